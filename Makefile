@@ -1,0 +1,109 @@
+# gjpt: spectral, polarization-aware path tracer (generalized Jones calculus, OpenCL).
+#
+#   make            build build/render and build/gjm
+#   make test       build and run the cmocka suite (kernels on PoCL's CPU device),
+#                   host tests again under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make run        render the default scene (scenes/cornell_box) to out/
+#   make bench      benchmarks (bench/), not part of the tests
+#
+# Missing Debian packages are installed by tools/install_deps.sh (apt-get, as root).
+
+BUILD    ?= build
+CC       := cc
+CXX      := c++
+ROOT     := $(abspath .)
+
+OPENEXR_CFLAGS := -I/usr/include/OpenEXR -I/usr/include/Imath
+WARN     := -Wall -Wextra -Werror
+DEFS     := -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -DCL_TARGET_OPENCL_VERSION=120 \
+            -DGJPT_SOURCE_DIR=\"$(ROOT)\"
+CFLAGS   ?= -O2 -g
+CXXFLAGS ?= -O2 -g
+ALL_CFLAGS   := -std=c11 $(WARN) $(DEFS) -Ihost $(OPENEXR_CFLAGS) $(CFLAGS)
+ALL_CXXFLAGS := -std=c++17 $(WARN) $(DEFS) -Ihost $(CXXFLAGS)
+LDLIBS   := -ltinygltf -lOpenEXRCore-3_1 -lcjson -lOpenCL -lstdc++ -lpthread -lm
+SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+
+# Host library: every host source except the programs' mains.
+MAINS      := host/main.c host/gjm_tool.c
+HOST_C     := $(filter-out $(MAINS),$(wildcard host/*.c))
+HOST_CXX   := $(wildcard host/*.cpp)
+LIB_OBJ    := $(HOST_C:%.c=$(BUILD)/obj/%.o) $(HOST_CXX:%.cpp=$(BUILD)/obj/%.o)
+SANLIB_OBJ := $(HOST_C:%.c=$(BUILD)/san/%.o) $(HOST_CXX:%.cpp=$(BUILD)/san/%.o)
+
+# Tests: test_host_*.c are pure host code (also run under the sanitizers);
+# test_cl_*.c drive kernels on an OpenCL device (PoCL in CI).
+TESTS_HOST := $(wildcard tests/test_host_*.c)
+TESTS_CL   := $(wildcard tests/test_cl_*.c)
+TEST_BINS  := $(TESTS_HOST:tests/%.c=$(BUILD)/tests/%) $(TESTS_CL:tests/%.c=$(BUILD)/tests/%)
+SAN_BINS   := $(TESTS_HOST:tests/%.c=$(BUILD)/san/tests/%)
+TEST_COMMON_C := $(wildcard tests/common/*.c)
+
+BENCH_SRCS := $(wildcard bench/bench_*.c)
+BENCH_BINS := $(BENCH_SRCS:bench/%.c=$(BUILD)/bench/%)
+
+DEPS_OK := $(BUILD)/.deps-ok
+
+.PHONY: all test test-build run bench clean deps
+all: $(BUILD)/render $(BUILD)/gjm
+
+deps: $(DEPS_OK)
+$(DEPS_OK): tools/install_deps.sh
+	@bash tools/install_deps.sh
+	@mkdir -p $(@D) && touch $@
+
+$(BUILD)/obj/%.o: %.c | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -MMD -MP -c $< -o $@
+$(BUILD)/obj/%.o: %.cpp | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(CXX) $(ALL_CXXFLAGS) -MMD -MP -c $< -o $@
+$(BUILD)/san/%.o: %.c | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(SAN) -O1 -MMD -MP -c $< -o $@
+$(BUILD)/san/%.o: %.cpp | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(CXX) $(ALL_CXXFLAGS) $(SAN) -O1 -MMD -MP -c $< -o $@
+
+$(BUILD)/libgjpt.a: $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+$(BUILD)/libgjpt_san.a: $(SANLIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/render: $(BUILD)/obj/host/main.o $(BUILD)/libgjpt.a
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+$(BUILD)/gjm: $(BUILD)/obj/host/gjm_tool.o $(BUILD)/libgjpt.a
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+
+TEST_COMMON_OBJ := $(TEST_COMMON_C:%.c=$(BUILD)/obj/%.o)
+TEST_COMMON_SAN := $(TEST_COMMON_C:%.c=$(BUILD)/san/%.o)
+$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_COMMON_OBJ) $(BUILD)/libgjpt.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -lcmocka -o $@
+$(BUILD)/san/tests/%: $(BUILD)/san/tests/%.o $(TEST_COMMON_SAN) $(BUILD)/libgjpt_san.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(SAN) $^ $(LDLIBS) -lcmocka -o $@
+
+$(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(BUILD)/libgjpt.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+
+test-build: all $(TEST_BINS) $(SAN_BINS)
+
+# The suite: every test binary, then the host tests under the sanitizers.
+test: test-build
+	@bash tests/run_tests.sh $(TEST_BINS) $(SAN_BINS)
+
+run: all
+	@mkdir -p out
+	$(BUILD)/render scenes/cornell_box.gltf -o out/cornell_box.exr --png out/cornell_box.png
+
+bench: all $(BENCH_BINS)
+	@bash bench/run_all.sh
+
+clean:
+	rm -rf $(BUILD)
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

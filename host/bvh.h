@@ -1,0 +1,38 @@
+/* Bounding volume hierarchy over triangles, built on the host with a binned
+ * surface-area-heuristic builder and flattened depth-first into the compact
+ * node array that kernels/geometry/bvh_traverse.h walks. */
+#ifndef GJ_BVH_H
+#define GJ_BVH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../kernels/geometry/bvh_node.h"
+
+typedef struct gj_bvh {
+    gj_bvh_node *nodes;
+    size_t num_nodes;
+    /* prim_order[i] = original index of the i-th triangle in leaf order.
+     * The renderer permutes every per-triangle array with it. */
+    uint32_t *prim_order;
+    size_t num_prims;
+    double build_ms;
+    int max_depth;
+} gj_bvh;
+
+typedef struct gj_bvh_options {
+    int bins;            /* SAH bins per axis (default 16) */
+    int max_leaf;        /* triangles per leaf at most (default 4) */
+    float traversal_cost;/* relative to one triangle test (default 1) */
+} gj_bvh_options;
+
+/* Builds over triangles given as 9 floats each (v0, v1, v2) in `tri_verts`.
+ * opts may be NULL. Returns 0, non-zero with a message on failure (out of memory). */
+int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                 gj_bvh *bvh, char *err, size_t errlen);
+void gj_bvh_free(gj_bvh *bvh);
+
+/* Bytes of node + leaf-ordered triangle data per triangle (for --verbose). */
+double gj_bvh_bytes_per_triangle(const gj_bvh *bvh);
+
+#endif

@@ -1,0 +1,83 @@
+/* OpenCL runtime: device discovery and choice, context and queue, program builds
+ * from kernels/ with #include resolution and an on-disk binary cache, error names.
+ *
+ * Conventions: functions that can fail return 0 on success and non-zero on failure,
+ * writing a one-line message (naming the file and the problem) into err[errlen]. */
+#ifndef GJ_CL_RUNTIME_H
+#define GJ_CL_RUNTIME_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include <CL/cl.h>
+
+typedef struct gj_cl {
+    cl_platform_id platform;
+    cl_device_id device;
+    cl_context context;
+    cl_command_queue queue; /* in-order, CL_QUEUE_PROFILING_ENABLE */
+    cl_device_type type;
+    char device_name[256];
+    char platform_name[256];
+    char vendor[256];
+    char driver_version[128];
+    char device_version[128];  /* "OpenCL 3.0 PoCL ..." */
+    char c_version[128];       /* CL_DEVICE_OPENCL_C_VERSION */
+    char extensions[8192];
+    int has_fp64;              /* cl_khr_fp64 or CL_DEVICE_DOUBLE_FP_CONFIG != 0 */
+    cl_uint compute_units;
+    cl_ulong global_mem;
+    cl_ulong max_alloc;
+    size_t max_work_group;
+} gj_cl;
+
+/* Program build statistics, process-wide (tests count compilations). */
+typedef struct gj_build_stats {
+    int compiled;    /* programs built from source */
+    int cache_hits;  /* programs loaded from the binary cache */
+} gj_build_stats;
+
+/* "CL_INVALID_WORK_GROUP_SIZE" for -54; "CL_UNKNOWN_ERROR(-1234)" style for others
+ * (returned in a static buffer for unknown codes). */
+const char *gj_cl_error_name(cl_int err);
+
+/* Prints every platform and device (type, compute units, memory, OpenCL C version,
+ * fp64). Returns 0, or non-zero with a message on stderr when no platform exists. */
+int gj_cl_list_devices(FILE *out);
+
+/* Opens a device. spec: NULL or "" -> $GJPT_DEVICE -> first GPU -> first CPU.
+ * A spec of digits is a global device index (as listed); anything else a
+ * case-insensitive substring of "platform name / device name". */
+int gj_cl_open(gj_cl *cl, const char *spec, char *err, size_t errlen);
+void gj_cl_close(gj_cl *cl);
+
+/* Root of the source tree ($GJPT_SOURCE_DIR, else the compiled-in path). */
+const char *gj_source_dir(void);
+/* Directory holding kernels/ ($GJPT_KERNEL_DIR, else <source dir>/kernels). */
+const char *gj_kernel_dir(void);
+
+/* Builds the program in file `path` (absolute, or relative to the kernel dir).
+ * #include "x.h" is resolved by the host: first next to the including file, then
+ * in the kernel dir; the flattened source carries #line directives so build logs
+ * name the original file and line. `options` are extra build options (e.g.
+ * "-DGJ_DOUBLE=1"); -cl-std=CL1.2 is always added. The compiled binary is cached
+ * under $GJPT_CACHE_DIR (else $XDG_CACHE_HOME/gjpt, else ~/.cache/gjpt) keyed by
+ * device, platform, driver version, flattened source and options;
+ * $GJPT_NO_CACHE=1 disables the cache. On a build failure the build log is
+ * written to stderr and the function fails. */
+int gj_cl_build_program(gj_cl *cl, const char *path, const char *options,
+                        cl_program *out, char *err, size_t errlen);
+
+/* Process-wide build counters (for tests and --verbose). */
+gj_build_stats gj_cl_build_stats(void);
+
+/* Reads a whole file into a malloc'd NUL-terminated buffer; NULL on failure. */
+char *gj_read_file(const char *path, size_t *size);
+
+/* Formats "<what>: <CL error name>" into err and returns non-zero when st != CL_SUCCESS. */
+int gj_cl_fail(cl_int st, const char *what, char *err, size_t errlen);
+
+/* Milliseconds between CL_PROFILING_COMMAND_START and _END of an event. */
+double gj_cl_event_ms(cl_event ev);
+
+#endif
