@@ -1,0 +1,169 @@
+/* 3x3 complex matrices, row-major: m[3*row + col]. Jones transfer matrices, coherency
+ * matrices, media (Gamma) and their exponentials. */
+#ifndef GJ_MATH_CMAT3_H
+#define GJ_MATH_CMAT3_H
+
+#include "cvec3.h"
+
+typedef struct {
+    cplx m[9];
+} cmat3;
+
+GJ_INLINE cmat3 cm3_zero(void)
+{
+    cmat3 r;
+    for (int k = 0; k < 9; ++k)
+        r.m[k] = cx_zero();
+    return r;
+}
+
+/* s*I */
+GJ_INLINE cmat3 cm3_scalar(cplx s)
+{
+    cmat3 r = cm3_zero();
+    r.m[0] = s;
+    r.m[4] = s;
+    r.m[8] = s;
+    return r;
+}
+
+GJ_INLINE cmat3 cm3_identity(void) { return cm3_scalar(cx_one()); }
+
+/* Real 3x3 (row-major) as a complex matrix. */
+GJ_INLINE cmat3 cm3_from_rows(real3 r0, real3 r1, real3 r2)
+{
+    cmat3 r;
+    r.m[0] = cx_real(r0.x); r.m[1] = cx_real(r0.y); r.m[2] = cx_real(r0.z);
+    r.m[3] = cx_real(r1.x); r.m[4] = cx_real(r1.y); r.m[5] = cx_real(r1.z);
+    r.m[6] = cx_real(r2.x); r.m[7] = cx_real(r2.y); r.m[8] = cx_real(r2.z);
+    return r;
+}
+
+GJ_INLINE cmat3 cm3_add(cmat3 a, cmat3 b)
+{
+    for (int k = 0; k < 9; ++k)
+        a.m[k] = cx_add(a.m[k], b.m[k]);
+    return a;
+}
+
+GJ_INLINE cmat3 cm3_sub(cmat3 a, cmat3 b)
+{
+    for (int k = 0; k < 9; ++k)
+        a.m[k] = cx_sub(a.m[k], b.m[k]);
+    return a;
+}
+
+/* a + s*I */
+GJ_INLINE cmat3 cm3_add_diag(cmat3 a, cplx s)
+{
+    a.m[0] = cx_add(a.m[0], s);
+    a.m[4] = cx_add(a.m[4], s);
+    a.m[8] = cx_add(a.m[8], s);
+    return a;
+}
+
+GJ_INLINE cmat3 cm3_scale(cmat3 a, real s)
+{
+    for (int k = 0; k < 9; ++k)
+        a.m[k] = cx_scale(a.m[k], s);
+    return a;
+}
+
+GJ_INLINE cmat3 cm3_cscale(cmat3 a, cplx s)
+{
+    for (int k = 0; k < 9; ++k)
+        a.m[k] = cx_mul(a.m[k], s);
+    return a;
+}
+
+/* a*b */
+GJ_INLINE cmat3 cm3_mul(cmat3 a, cmat3 b)
+{
+    cmat3 r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            cplx s = cx_mul(a.m[3 * i], b.m[j]);
+            s = cx_madd(a.m[3 * i + 1], b.m[3 + j], s);
+            s = cx_madd(a.m[3 * i + 2], b.m[6 + j], s);
+            r.m[3 * i + j] = s;
+        }
+    return r;
+}
+
+/* a*v */
+GJ_INLINE cvec3 cm3_mul_vec(cmat3 a, cvec3 v)
+{
+    return cv3(cx_madd(a.m[2], v.z, cx_madd(a.m[1], v.y, cx_mul(a.m[0], v.x))),
+               cx_madd(a.m[5], v.z, cx_madd(a.m[4], v.y, cx_mul(a.m[3], v.x))),
+               cx_madd(a.m[8], v.z, cx_madd(a.m[7], v.y, cx_mul(a.m[6], v.x))));
+}
+
+/* a^H (conjugate transpose) */
+GJ_INLINE cmat3 cm3_adjoint(cmat3 a)
+{
+    cmat3 r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            r.m[3 * i + j] = cx_conj(a.m[3 * j + i]);
+    return r;
+}
+
+GJ_INLINE cmat3 cm3_transpose(cmat3 a)
+{
+    cmat3 r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            r.m[3 * i + j] = a.m[3 * j + i];
+    return r;
+}
+
+GJ_INLINE cplx cm3_trace(cmat3 a) { return cx_add(cx_add(a.m[0], a.m[4]), a.m[8]); }
+
+/* ||a||_F^2 and ||a||_F */
+GJ_INLINE real cm3_frobenius2(cmat3 a)
+{
+    real s = R(0.0);
+    for (int k = 0; k < 9; ++k)
+        s += cx_abs2(a.m[k]);
+    return s;
+}
+
+GJ_INLINE real cm3_frobenius(cmat3 a) { return sqrt(cm3_frobenius2(a)); }
+
+/* Outer product a b^H (e.g. the coherency matrix E E^H of a field). */
+GJ_INLINE cmat3 cm3_outer(cvec3 a, cvec3 b)
+{
+    cmat3 r;
+    cplx av[3] = {a.x, a.y, a.z}, bv[3] = {b.x, b.y, b.z};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            r.m[3 * i + j] = cx_mul(av[i], cx_conj(bv[j]));
+    return r;
+}
+
+/* Real outer product a b^T. */
+GJ_INLINE cmat3 cm3_outer_real(real3 a, real3 b)
+{
+    return cm3_from_rows(make_real3(a.x * b.x, a.x * b.y, a.x * b.z),
+                         make_real3(a.y * b.x, a.y * b.y, a.y * b.z),
+                         make_real3(a.z * b.x, a.z * b.y, a.z * b.z));
+}
+
+/* Projector onto the plane transverse to the unit direction w: P = I - w w^T. */
+GJ_INLINE cmat3 cm3_projector(real3 w)
+{
+    return cm3_from_rows(make_real3(R(1.0) - w.x * w.x, -w.x * w.y, -w.x * w.z),
+                         make_real3(-w.y * w.x, R(1.0) - w.y * w.y, -w.y * w.z),
+                         make_real3(-w.z * w.x, -w.z * w.y, R(1.0) - w.z * w.z));
+}
+
+/* Determinant. */
+GJ_INLINE cplx cm3_det(cmat3 a)
+{
+    cplx m0 = cx_sub(cx_mul(a.m[4], a.m[8]), cx_mul(a.m[5], a.m[7]));
+    cplx m1 = cx_sub(cx_mul(a.m[3], a.m[8]), cx_mul(a.m[5], a.m[6]));
+    cplx m2 = cx_sub(cx_mul(a.m[3], a.m[7]), cx_mul(a.m[4], a.m[6]));
+    return cx_add(cx_sub(cx_mul(a.m[0], m0), cx_mul(a.m[1], m1)), cx_mul(a.m[2], m2));
+}
+
+#endif

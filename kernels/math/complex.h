@@ -1,0 +1,82 @@
+/* Complex scalars: cplx = real2, .x real part, .y imaginary part. */
+#ifndef GJ_MATH_COMPLEX_H
+#define GJ_MATH_COMPLEX_H
+
+#include "real.h"
+
+typedef real2 cplx;
+
+GJ_INLINE cplx cx(real re, real im) { return make_real2(re, im); }
+GJ_INLINE cplx cx_real(real re) { return make_real2(re, R(0.0)); }
+GJ_INLINE cplx cx_zero(void) { return make_real2(R(0.0), R(0.0)); }
+GJ_INLINE cplx cx_one(void) { return make_real2(R(1.0), R(0.0)); }
+
+GJ_INLINE cplx cx_add(cplx a, cplx b) { return cx(a.x + b.x, a.y + b.y); }
+GJ_INLINE cplx cx_sub(cplx a, cplx b) { return cx(a.x - b.x, a.y - b.y); }
+GJ_INLINE cplx cx_neg(cplx a) { return cx(-a.x, -a.y); }
+GJ_INLINE cplx cx_conj(cplx a) { return cx(a.x, -a.y); }
+GJ_INLINE cplx cx_scale(cplx a, real s) { return cx(a.x * s, a.y * s); }
+/* i*a */
+GJ_INLINE cplx cx_mul_i(cplx a) { return cx(-a.y, a.x); }
+
+GJ_INLINE cplx cx_mul(cplx a, cplx b)
+{
+    return cx(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x);
+}
+
+/* a*b + c */
+GJ_INLINE cplx cx_madd(cplx a, cplx b, cplx c)
+{
+    return cx(c.x + a.x * b.x - a.y * b.y, c.y + a.x * b.y + a.y * b.x);
+}
+
+/* conj(a)*b */
+GJ_INLINE cplx cx_conj_mul(cplx a, cplx b)
+{
+    return cx(a.x * b.x + a.y * b.y, a.x * b.y - a.y * b.x);
+}
+
+GJ_INLINE real cx_abs2(cplx a) { return a.x * a.x + a.y * a.y; }
+GJ_INLINE real cx_abs(cplx a) { return hypot(a.x, a.y); }
+GJ_INLINE real cx_arg(cplx a) { return atan2(a.y, a.x); }
+
+/* a/b by Smith's method (no overflow of |b|^2 for large b). */
+GJ_INLINE cplx cx_div(cplx a, cplx b)
+{
+    if (fabs(b.x) >= fabs(b.y)) {
+        real t = b.y / b.x, d = b.x + b.y * t;
+        return cx((a.x + a.y * t) / d, (a.y - a.x * t) / d);
+    }
+    real t = b.x / b.y, d = b.y + b.x * t;
+    return cx((a.x * t + a.y) / d, (a.y * t - a.x) / d);
+}
+
+GJ_INLINE cplx cx_recip(cplx b) { return cx_div(cx_one(), b); }
+
+/* e^{i*theta} */
+GJ_INLINE cplx cx_expi(real theta) { return cx(cos(theta), sin(theta)); }
+
+/* e^a */
+GJ_INLINE cplx cx_exp(cplx a) { return cx_scale(cx_expi(a.y), exp(a.x)); }
+
+/* Principal square root (branch cut on the negative real axis), without cancellation:
+ * the larger of the two parts comes from sqrt((|a| + |re|)/2). */
+GJ_INLINE cplx cx_sqrt(cplx a)
+{
+    if (a.x == R(0.0) && a.y == R(0.0))
+        return cx_zero();
+    real t = sqrt((fabs(a.x) + cx_abs(a)) * R(0.5));
+    if (a.x >= R(0.0))
+        return cx(t, a.y / (R(2.0) * t));
+    return cx(fabs(a.y) / (R(2.0) * t), copysign(t, a.y));
+}
+
+/* Principal cube root |a|^{1/3} e^{i arg(a)/3}. */
+GJ_INLINE cplx cx_cbrt(cplx a)
+{
+    if (a.x == R(0.0) && a.y == R(0.0))
+        return cx_zero();
+    return cx_scale(cx_expi(cx_arg(a) / R(3.0)), cbrt(cx_abs(a)));
+}
+
+#endif

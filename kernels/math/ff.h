@@ -1,0 +1,229 @@
+/* Compensated "float-float" arithmetic: a value is the unevaluated sum hi + lo of two
+ * reals with |lo| <= ulp(hi)/2, about twice the precision of `real` (2^-48 relative in
+ * the float build, 2^-106 in the double build). Error-free transformations after
+ * Dekker (1971) and Knuth (TwoSum), products with fma (Ogita, Rump, Oishi 2005);
+ * algorithms as in Hida, Li, Bailey, "Library for double-double and quad-double
+ * arithmetic" (2001). They need every operation rounded on its own: real.h turns
+ * OpenCL FP_CONTRACT off and the build must not use -cl-fast-relaxed-math or
+ * -cl-unsafe-math-optimizations.
+ *
+ * Used for the scalar part of the GJM (characteristic polynomial, eigenvalues, the
+ * phase l*Re(g)); 3x3 matrix work stays in `real`. */
+#ifndef GJ_MATH_FF_H
+#define GJ_MATH_FF_H
+
+#include "complex.h"
+
+typedef struct {
+    real hi, lo;
+} ffr;
+
+typedef struct {
+    ffr re, im;
+} ffc;
+
+#if GJ_DOUBLE
+#define GJ_FF_TWO_PI_HI R(6.283185307179586)
+#define GJ_FF_TWO_PI_LO R(2.4492935982947064e-16)
+#define GJ_FF_INV_TWO_PI R(0.15915494309189535)
+#define GJ_FF_SQRT3_2_HI R(0.8660254037844386)
+#define GJ_FF_SQRT3_2_LO R(5.0175421109034514e-17)
+#else
+#define GJ_FF_TWO_PI_HI R(6.2831854820251465)
+#define GJ_FF_TWO_PI_LO R(-1.748455531e-07)
+#define GJ_FF_INV_TWO_PI R(0.15915493667125702)
+#define GJ_FF_SQRT3_2_HI R(0.8660253882408142)
+#define GJ_FF_SQRT3_2_LO R(1.554362505e-08)
+#endif
+
+GJ_INLINE ffr ff_make(real hi, real lo)
+{
+    ffr r;
+    r.hi = hi;
+    r.lo = lo;
+    return r;
+}
+
+GJ_INLINE ffr ff_from(real a) { return ff_make(a, R(0.0)); }
+GJ_INLINE real ff_to(ffr a) { return a.hi + a.lo; }
+GJ_INLINE ffr ff_neg(ffr a) { return ff_make(-a.hi, -a.lo); }
+
+/* s + e = a + b exactly, for |a| >= |b| (Dekker's Fast2Sum). */
+GJ_INLINE ffr ff_quick_two_sum(real a, real b)
+{
+    real s = a + b;
+    return ff_make(s, b - (s - a));
+}
+
+/* s + e = a + b exactly (Knuth's TwoSum). */
+GJ_INLINE ffr ff_two_sum(real a, real b)
+{
+    real s = a + b;
+    real bb = s - a;
+    return ff_make(s, (a - (s - bb)) + (b - bb));
+}
+
+/* p + e = a*b exactly. */
+GJ_INLINE ffr ff_two_prod(real a, real b)
+{
+    real p = a * b;
+    return ff_make(p, fma(a, b, -p));
+}
+
+GJ_INLINE ffr ff_add(ffr a, ffr b)
+{
+    ffr s = ff_two_sum(a.hi, b.hi);
+    ffr t = ff_two_sum(a.lo, b.lo);
+    s.lo += t.hi;
+    s = ff_quick_two_sum(s.hi, s.lo);
+    s.lo += t.lo;
+    return ff_quick_two_sum(s.hi, s.lo);
+}
+
+GJ_INLINE ffr ff_sub(ffr a, ffr b) { return ff_add(a, ff_neg(b)); }
+
+GJ_INLINE ffr ff_add_r(ffr a, real b)
+{
+    ffr s = ff_two_sum(a.hi, b);
+    s.lo += a.lo;
+    return ff_quick_two_sum(s.hi, s.lo);
+}
+
+GJ_INLINE ffr ff_mul(ffr a, ffr b)
+{
+    ffr p = ff_two_prod(a.hi, b.hi);
+    p.lo += a.hi * b.lo + a.lo * b.hi;
+    return ff_quick_two_sum(p.hi, p.lo);
+}
+
+GJ_INLINE ffr ff_mul_r(ffr a, real b)
+{
+    ffr p = ff_two_prod(a.hi, b);
+    p.lo += a.lo * b;
+    return ff_quick_two_sum(p.hi, p.lo);
+}
+
+/* Multiplication by a power of two is exact. */
+GJ_INLINE ffr ff_ldexp(ffr a, real pow2) { return ff_make(a.hi * pow2, a.lo * pow2); }
+
+GJ_INLINE ffr ff_div(ffr a, ffr b)
+{
+    real q1 = a.hi / b.hi;
+    ffr r = ff_sub(a, ff_mul_r(b, q1));
+    real q2 = r.hi / b.hi;
+    r = ff_sub(r, ff_mul_r(b, q2));
+    real q3 = r.hi / b.hi;
+    ffr q = ff_quick_two_sum(q1, q2);
+    return ff_add_r(q, q3);
+}
+
+GJ_INLINE ffr ff_div_r(ffr a, real b)
+{
+    real q1 = a.hi / b;
+    ffr r = ff_sub(a, ff_two_prod(q1, b));
+    real q2 = (r.hi + r.lo) / b;
+    return ff_quick_two_sum(q1, q2);
+}
+
+GJ_INLINE ffr ff_sqrt(ffr a)
+{
+    if (a.hi <= R(0.0))
+        return ff_from(R(0.0));
+    real s = sqrt(a.hi);
+    ffr r = ff_sub(a, ff_two_prod(s, s));
+    return ff_quick_two_sum(s, r.hi / (R(2.0) * s));
+}
+
+/* a - 2*pi*k reduced to about [-pi, pi], rounded to real. The reduction is done in
+ * float-float with 2*pi as a float-float constant, so a phase of 1e6 rad keeps ~1e-9
+ * rad absolute accuracy (float build) instead of the 0.06 rad a float holds. */
+GJ_INLINE real ff_reduce_2pi(ffr a)
+{
+    real k = rint(a.hi * GJ_FF_INV_TWO_PI);
+    ffr t = ff_two_prod(k, GJ_FF_TWO_PI_HI);
+    t.lo += k * GJ_FF_TWO_PI_LO;
+    return ff_to(ff_sub(a, t));
+}
+
+/* ---- complex float-float ---- */
+
+GJ_INLINE ffc ffc_make(ffr re, ffr im)
+{
+    ffc r;
+    r.re = re;
+    r.im = im;
+    return r;
+}
+
+GJ_INLINE ffc ffc_from(cplx a) { return ffc_make(ff_from(a.x), ff_from(a.y)); }
+GJ_INLINE cplx ffc_to(ffc a) { return cx(ff_to(a.re), ff_to(a.im)); }
+GJ_INLINE ffc ffc_zero(void) { return ffc_from(cx_zero()); }
+GJ_INLINE ffc ffc_add(ffc a, ffc b) { return ffc_make(ff_add(a.re, b.re), ff_add(a.im, b.im)); }
+GJ_INLINE ffc ffc_sub(ffc a, ffc b) { return ffc_make(ff_sub(a.re, b.re), ff_sub(a.im, b.im)); }
+GJ_INLINE ffc ffc_neg(ffc a) { return ffc_make(ff_neg(a.re), ff_neg(a.im)); }
+GJ_INLINE ffc ffc_mul_i(ffc a) { return ffc_make(ff_neg(a.im), a.re); }
+GJ_INLINE ffc ffc_add_c(ffc a, cplx b) { return ffc_make(ff_add_r(a.re, b.x), ff_add_r(a.im, b.y)); }
+GJ_INLINE ffc ffc_mul_r(ffc a, real s) { return ffc_make(ff_mul_r(a.re, s), ff_mul_r(a.im, s)); }
+GJ_INLINE ffc ffc_ldexp(ffc a, real pow2) { return ffc_make(ff_ldexp(a.re, pow2), ff_ldexp(a.im, pow2)); }
+GJ_INLINE ffc ffc_div_r(ffc a, real s) { return ffc_make(ff_div_r(a.re, s), ff_div_r(a.im, s)); }
+
+GJ_INLINE ffc ffc_mul(ffc a, ffc b)
+{
+    return ffc_make(ff_sub(ff_mul(a.re, b.re), ff_mul(a.im, b.im)),
+                    ff_add(ff_mul(a.re, b.im), ff_mul(a.im, b.re)));
+}
+
+/* Exact float-float product of two complex reals. */
+GJ_INLINE ffc ffc_mul_cc(cplx a, cplx b)
+{
+    return ffc_make(ff_sub(ff_two_prod(a.x, b.x), ff_two_prod(a.y, b.y)),
+                    ff_add(ff_two_prod(a.x, b.y), ff_two_prod(a.y, b.x)));
+}
+
+GJ_INLINE ffc ffc_mul_c(ffc a, cplx b)
+{
+    return ffc_make(ff_sub(ff_mul_r(a.re, b.x), ff_mul_r(a.im, b.y)),
+                    ff_add(ff_mul_r(a.re, b.y), ff_mul_r(a.im, b.x)));
+}
+
+GJ_INLINE ffc ffc_div(ffc a, ffc b)
+{
+    /* a * conj(b) / |b|^2, with b scaled by a power of two near 1/|b| so that |b|^2
+     * neither overflows nor underflows. */
+    real m = fmax(fabs(b.re.hi), fabs(b.im.hi));
+    real s = (m > R(0.0)) ? exp2(-rint(log2(m))) : R(1.0);
+    ffc bs = ffc_ldexp(b, s);
+    ffr den = ff_add(ff_mul(bs.re, bs.re), ff_mul(bs.im, bs.im));
+    ffc num = ffc_mul(a, ffc_make(bs.re, ff_neg(bs.im)));
+    return ffc_ldexp(ffc_make(ff_div(num.re, den), ff_div(num.im, den)), s);
+}
+
+/* Principal square root: real-precision start, one Newton step in float-float. */
+GJ_INLINE ffc ffc_sqrt(ffc a)
+{
+    cplx s0 = cx_sqrt(ffc_to(a));
+    if (s0.x == R(0.0) && s0.y == R(0.0))
+        return ffc_zero();
+    ffc s = ffc_from(s0);
+    return ffc_ldexp(ffc_add(s, ffc_div(a, s)), R(0.5));
+}
+
+/* Principal cube root: real-precision start, one Newton step u - (u^3 - a)/(3u^2). */
+GJ_INLINE ffc ffc_cbrt(ffc a)
+{
+    cplx u0 = cx_cbrt(ffc_to(a));
+    if (u0.x == R(0.0) && u0.y == R(0.0))
+        return ffc_zero();
+    ffc u = ffc_from(u0);
+    ffc u2 = ffc_mul_cc(u0, u0);
+    ffc res = ffc_sub(ffc_mul(u2, u), a);
+    return ffc_sub(u, ffc_div(res, ffc_mul_r(u2, R(3.0))));
+}
+
+/* e^a rounded to complex real; the phase Im(a) is reduced in float-float. */
+GJ_INLINE cplx ffc_exp(ffc a)
+{
+    return cx_scale(cx_expi(ff_reduce_2pi(a.im)), exp(ff_to(a.re)));
+}
+
+#endif

@@ -1,0 +1,210 @@
+/* Generalized Jones matrices (thesis eqs. 7-8 and section 3.3):
+ *   Gamma = g*I + A  (the differential GJM, A traceless), X(l) = exp(i*l*Gamma).
+ *
+ * Closed form: Cayley-Hamilton in Newton form over the eigenvalues lambda_k of A,
+ *   exp(i l Gamma) = F[z1] I + F[z1,z2] (i l)(A - l1 I) + F[z1,z2,z3] (i l)^2 (A - l1 I)(A - l2 I),
+ * with z_k = i l (g + lambda_k) and F[...] the divided differences of exp. This is the
+ * Hermite interpolation polynomial of exp on the spectrum, so it is exact for repeated
+ * and defective (Jordan) spectra as well when the divided differences are the confluent
+ * ones: the numerical choices below are what keep it accurate there (docs/gjm.md):
+ *  - the characteristic polynomial lambda^3 - 3q lambda - 2r (q = tr(A^2)/6,
+ *    r = tr(A^3)/6 = det(A)/2) and its Cardano roots are computed in float-float (ff.h)
+ *    from the stored entries of A, so the roots are those of A's polynomial to ~2^-48
+ *    even where they are ill-conditioned (double roots, Jordan blocks);
+ *  - Cardano's square root takes the sign that maximizes |r +- sqrt(r^2 - q^3)|;
+ *  - degeneracy is judged on the phase differences |l (lambda_i - lambda_j)|: a cluster
+ *    of diameter < 1 uses a Taylor series of the divided differences about i l g;
+ *    otherwise F[a,b] = (e^a - e^b)/(a - b), or e^{(a+b)/2} sinh(h)/h (series, h = (a-b)/2)
+ *    for a close pair, and F[z1,z2,z3] is formed from the two most distant nodes;
+ *  - every exponential is taken of i l (g + lambda_k) (growth of exp(i l A) combined with
+ *    e^{-l kappa} first) and its phase l*Re(g + lambda_k) is reduced mod 2 pi in ff. */
+#ifndef GJ_OPTICS_GJM_H
+#define GJ_OPTICS_GJM_H
+
+#include "math/cmat3.h"
+#include "math/ff.h"
+
+/* The nine complex coefficients of the thesis's Gell-Mann parametrisation, in the order
+ * g, gq_xy, gu_xy, gv_xy, gq_z, gu_xz, gv_xz, gu_yz, gv_yz. */
+typedef struct {
+    cplx c[9];
+} gjm_coefs;
+
+enum { GJM_G = 0, GJM_QXY, GJM_UXY, GJM_VXY, GJM_QZ, GJM_UXZ, GJM_VXZ, GJM_UYZ, GJM_VYZ };
+
+/* The traceless A of eq. 8:
+ * A = 1/2 [[q_xy + 2/3 q_z, u_xy - i v_xy, u_xz - i v_xz],
+ *          [u_xy + i v_xy, -q_xy + 2/3 q_z, u_yz - i v_yz],
+ *          [u_xz + i v_xz, u_yz + i v_yz,  -4/3 q_z]]. */
+GJ_INLINE cmat3 gjm_traceless_part(gjm_coefs k)
+{
+    cmat3 a;
+    cplx qz3 = cx_scale(k.c[GJM_QZ], R(1.0) / R(3.0));
+    a.m[0] = cx_scale(cx_add(k.c[GJM_QXY], cx_scale(qz3, R(2.0))), R(0.5));
+    a.m[4] = cx_scale(cx_sub(cx_scale(qz3, R(2.0)), k.c[GJM_QXY]), R(0.5));
+    a.m[8] = cx_scale(qz3, R(-2.0));
+    a.m[1] = cx_scale(cx_sub(k.c[GJM_UXY], cx_mul_i(k.c[GJM_VXY])), R(0.5));
+    a.m[3] = cx_scale(cx_add(k.c[GJM_UXY], cx_mul_i(k.c[GJM_VXY])), R(0.5));
+    a.m[2] = cx_scale(cx_sub(k.c[GJM_UXZ], cx_mul_i(k.c[GJM_VXZ])), R(0.5));
+    a.m[6] = cx_scale(cx_add(k.c[GJM_UXZ], cx_mul_i(k.c[GJM_VXZ])), R(0.5));
+    a.m[5] = cx_scale(cx_sub(k.c[GJM_UYZ], cx_mul_i(k.c[GJM_VYZ])), R(0.5));
+    a.m[7] = cx_scale(cx_add(k.c[GJM_UYZ], cx_mul_i(k.c[GJM_VYZ])), R(0.5));
+    return a;
+}
+
+/* Gamma = g I + A (eq. 7). */
+GJ_INLINE cmat3 gjm_gamma(gjm_coefs k) { return cm3_add_diag(gjm_traceless_part(k), k.c[GJM_G]); }
+
+/* Eigenvalues of a traceless A in float-float: roots of lambda^3 - 3q lambda - 2r by
+ * Cardano, lambda_k = u w^k + q/(u w^k), u^3 = r + s, s = +-sqrt(r^2 - q^3) with the sign
+ * that makes |r + s| largest (no cancellation), w = e^{2 pi i/3}. */
+GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a, ffc lam[3])
+{
+    /* tr(A^2) = sum_i a_ii^2 + 2 sum_{i<j} a_ij a_ji; products of reals are exact in ff. */
+    ffc t2 = ffc_add(ffc_add(ffc_mul_cc(a.m[0], a.m[0]), ffc_mul_cc(a.m[4], a.m[4])),
+                     ffc_mul_cc(a.m[8], a.m[8]));
+    ffc off = ffc_add(ffc_add(ffc_mul_cc(a.m[1], a.m[3]), ffc_mul_cc(a.m[2], a.m[6])),
+                      ffc_mul_cc(a.m[5], a.m[7]));
+    t2 = ffc_add(t2, ffc_ldexp(off, R(2.0)));
+    ffc q = ffc_div_r(t2, R(6.0));
+    /* det(A) by cofactors of the first row; 2x2 minors exact in ff. */
+    ffc m0 = ffc_sub(ffc_mul_cc(a.m[4], a.m[8]), ffc_mul_cc(a.m[5], a.m[7]));
+    ffc m1 = ffc_sub(ffc_mul_cc(a.m[3], a.m[8]), ffc_mul_cc(a.m[5], a.m[6]));
+    ffc m2 = ffc_sub(ffc_mul_cc(a.m[3], a.m[7]), ffc_mul_cc(a.m[4], a.m[6]));
+    ffc det = ffc_add(ffc_sub(ffc_mul_c(m0, a.m[0]), ffc_mul_c(m1, a.m[1])), ffc_mul_c(m2, a.m[2]));
+    ffc r = ffc_ldexp(det, R(0.5));
+
+    ffc disc = ffc_sub(ffc_mul(r, r), ffc_mul(ffc_mul(q, q), q));
+    ffc s = ffc_sqrt(disc);
+    cplx rc = ffc_to(r), sc = ffc_to(s);
+    ffc w = (rc.x * sc.x + rc.y * sc.y >= R(0.0)) ? ffc_add(r, s) : ffc_sub(r, s);
+    ffc u = ffc_cbrt(w);
+    if (u.re.hi == R(0.0) && u.im.hi == R(0.0)) {
+        /* w = 0 with the larger-modulus sign means r = 0 and q = 0: all roots are 0. */
+        lam[0] = lam[1] = lam[2] = ffc_zero();
+        return;
+    }
+    ffc v = ffc_div(q, u);
+    ffc om = ffc_make(ff_from(R(-0.5)), ff_make(GJ_FF_SQRT3_2_HI, GJ_FF_SQRT3_2_LO));
+    ffc omc = ffc_make(om.re, ff_neg(om.im));
+    lam[0] = ffc_add(u, v);
+    lam[1] = ffc_add(ffc_mul(u, om), ffc_mul(v, omc));
+    lam[2] = ffc_add(ffc_mul(u, omc), ffc_mul(v, om));
+}
+
+/* Phase differences below this diameter use the Taylor series of the divided differences. */
+#define GJM_CLUSTER_DIAMETER R(1.0)
+#if GJ_DOUBLE
+#define GJM_TAYLOR_TERMS 18
+#define GJM_SINHC_TERMS 8
+#else
+#define GJM_TAYLOR_TERMS 11
+#define GJM_SINHC_TERMS 5
+#endif
+
+/* sinh(h)/h for |h| < 1/2: sum h^{2k}/(2k+1)! (Horner). */
+GJ_INLINE cplx gjm_sinhc_series(cplx h)
+{
+    cplx h2 = cx_mul(h, h);
+    cplx s = cx_one();
+    for (int k = GJM_SINHC_TERMS; k >= 1; --k)
+        s = cx_add(cx_one(), cx_scale(cx_mul(h2, s), R(1.0) / (real)((2 * k) * (2 * k + 1))));
+    return s;
+}
+
+/* F[a, b] for nodes a, b (ff), their exponentials ea, eb and difference dab = a - b. */
+GJ_INLINE cplx gjm_divdiff2(ffc a, ffc b, cplx ea, cplx eb, cplx dab)
+{
+    if (cx_abs2(dab) >= R(1.0))
+        return cx_div(cx_sub(ea, eb), dab);
+    /* e^{(a+b)/2} sinh(h)/h, h = (a - b)/2 */
+    cplx em = ffc_exp(ffc_ldexp(ffc_add(a, b), R(0.5)));
+    return cx_mul(em, gjm_sinhc_series(cx_scale(dab, R(0.5))));
+}
+
+/* exp(i l (g I + A)) for a traceless A. */
+GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
+{
+    ffc lam[3];
+    gjm_eigenvalues_traceless(a, lam);
+
+    /* Phase differences dz_ij = i l (lambda_i - lambda_j); order the nodes so that
+     * (n0, n2) is the most distant pair. */
+    cplx d01 = cx_scale(cx_mul_i(ffc_to(ffc_sub(lam[0], lam[1]))), l);
+    cplx d02 = cx_scale(cx_mul_i(ffc_to(ffc_sub(lam[0], lam[2]))), l);
+    cplx d12 = cx_scale(cx_mul_i(ffc_to(ffc_sub(lam[1], lam[2]))), l);
+    real a01 = cx_abs2(d01), a02 = cx_abs2(d02), a12 = cx_abs2(d12);
+    int n0 = 0, n1 = 1, n2 = 2;
+    cplx dz01 = d01, dz12 = d12, dz02 = d02; /* dz_ab = z_{n_a} - z_{n_b} */
+    if (a01 >= a02 && a01 >= a12) {          /* pair (0,1): order 0,2,1 */
+        n1 = 2; n2 = 1;
+        dz01 = d02; dz12 = cx_neg(d12); dz02 = d01;
+    } else if (a12 >= a02 && a12 >= a01) {   /* pair (1,2): order 1,0,2 */
+        n0 = 1; n1 = 0;
+        dz01 = cx_neg(d01); dz12 = d02; dz02 = d12;
+    }
+    real diam2 = fmax(a01, fmax(a02, a12));
+
+    /* c = i l g: the isotropic phase and attenuation, exact product in ff. */
+    ffc c = ffc_make(ff_neg(ff_two_prod(l, g.y)), ff_two_prod(l, g.x));
+    cplx d0, d1, d2;
+    if (diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER) {
+        /* Taylor about c: with w_k = i l lambda_k (|w_k| <= 2/3 diameter),
+         * F[z1..zm] = e^c sum_n h_{n-m+1}(w_1..w_m)/n!, h the complete symmetric polynomials. */
+        cplx w0 = cx_scale(cx_mul_i(ffc_to(lam[n0])), l);
+        cplx w1 = cx_scale(cx_mul_i(ffc_to(lam[n1])), l);
+        cplx w2 = cx_scale(cx_mul_i(ffc_to(lam[n2])), l);
+        cplx p = cx_one(), h2 = cx_one(), h3 = cx_one();
+        cplx s1 = cx_one(), s2 = cx_scale(cx_one(), R(0.5));
+        real f1 = R(1.0), f2 = R(0.5);
+        for (int k = 1; k <= GJM_TAYLOR_TERMS; ++k) {
+            p = cx_mul(p, w0);
+            h2 = cx_madd(w1, h2, p);
+            h3 = cx_madd(w2, h3, h2);
+            f1 /= (real)(k + 1);
+            f2 /= (real)(k + 2);
+            s1 = cx_add(s1, cx_scale(h2, f1));
+            s2 = cx_add(s2, cx_scale(h3, f2));
+        }
+        cplx ec = ffc_exp(c);
+        d0 = cx_mul(ec, cx_exp(w0));
+        d1 = cx_mul(ec, s1);
+        d2 = cx_mul(ec, s2);
+    } else {
+        ffc z0 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n0], l)));
+        ffc z1 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n1], l)));
+        ffc z2 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n2], l)));
+        cplx e0 = ffc_exp(z0), e1 = ffc_exp(z1), e2 = ffc_exp(z2);
+        d0 = e0;
+        d1 = gjm_divdiff2(z0, z1, e0, e1, dz01);
+        cplx f12 = gjm_divdiff2(z1, z2, e1, e2, dz12);
+        /* F[z0,z1,z2] = (F[z1,z2] - F[z0,z1]) / (z2 - z0), |z2 - z0| = diameter >= 1 */
+        d2 = cx_div(cx_sub(f12, d1), cx_neg(dz02));
+    }
+
+    /* X = d0 I + d1 (i M1) - d2 M1 M2, M_k = l (A - lambda_{n_k} I). */
+    cmat3 la = cm3_scale(a, l);
+    cmat3 m1 = cm3_add_diag(la, cx_neg(cx_scale(ffc_to(lam[n0]), l)));
+    cmat3 m2 = cm3_add_diag(la, cx_neg(cx_scale(ffc_to(lam[n1]), l)));
+    cmat3 m12 = cm3_mul(m1, m2);
+    cplx id1 = cx_mul_i(d1);
+    cmat3 x;
+    for (int k = 0; k < 9; ++k)
+        x.m[k] = cx_sub(cx_mul(id1, m1.m[k]), cx_mul(d2, m12.m[k]));
+    return cm3_add_diag(x, d0);
+}
+
+/* X = exp(i l Gamma) from the nine coefficients (eq. 7-8). */
+GJ_INLINE cmat3 gjm_eval(gjm_coefs k, real l)
+{
+    return gjm_exp_traceless(k.c[GJM_G], gjm_traceless_part(k), l);
+}
+
+/* exp(i l M) for any 3x3 complex M (e.g. P Gamma P): M = (tr M / 3) I + traceless rest. */
+GJ_INLINE cmat3 gjm_expi(cmat3 m, real l)
+{
+    cplx g = cx_scale(cm3_trace(m), R(1.0) / R(3.0));
+    return gjm_exp_traceless(g, cm3_add_diag(m, cx_neg(g)), l);
+}
+
+#endif
