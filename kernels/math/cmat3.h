@@ -166,4 +166,19 @@ GJ_INLINE cplx cm3_det(cmat3 a)
     return cx_add(cx_sub(cx_mul(a.m[0], m0), cx_mul(a.m[1], m1)), cx_mul(a.m[2], m2));
 }
 
+/* Inverse by the adjugate (for small, well-conditioned matrices). */
+GJ_INLINE cmat3 cm3_inverse(cmat3 a)
+{
+    cmat3 adj;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            /* cofactor of a_ji */
+            int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;
+            adj.m[3 * i + j] = cx_sub(cx_mul(a.m[3 * r0 + c0], a.m[3 * r1 + c1]),
+                                      cx_mul(a.m[3 * r0 + c1], a.m[3 * r1 + c0]));
+        }
+    cplx det = cx_add(cx_add(cx_mul(a.m[0], adj.m[0]), cx_mul(a.m[1], adj.m[3])), cx_mul(a.m[2], adj.m[6]));
+    return cm3_cscale(adj, cx_recip(det));
+}
+
 #endif

@@ -1,0 +1,104 @@
+/* Host side of tests/kernels/gjm_eval.cl. */
+#include "gjm_eval.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *gjm_eval_kernel_path(void)
+{
+    static char path[1024];
+    snprintf(path, sizeof path, "%s/tests/kernels/gjm_eval.cl", gj_source_dir());
+    return path;
+}
+
+int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen)
+{
+    if (is_double && !cl->has_fp64) {
+        snprintf(err, errlen, "device \"%s\" has no double precision (cl_khr_fp64): cannot use --double",
+                 cl->device_name);
+        return 1;
+    }
+    return gj_cl_build_program(cl, gjm_eval_kernel_path(), is_double ? "-DGJ_DOUBLE=1" : "", out,
+                               err, errlen);
+}
+
+/* doubles -> device reals */
+static void *pack(const double *v, size_t count, int is_double)
+{
+    if (is_double) {
+        double *p = malloc(count * sizeof *p);
+        if (p)
+            memcpy(p, v, count * sizeof *p);
+        return p;
+    }
+    float *p = malloc(count * sizeof *p);
+    if (p)
+        for (size_t k = 0; k < count; ++k)
+            p[k] = (float)v[k];
+    return p;
+}
+
+int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
+                 const double *l, double *out, size_t n, double *ms, char *err, size_t errlen)
+{
+    if (n == 0)
+        return 0;
+    size_t rs = is_double ? sizeof(double) : sizeof(float);
+    int rc = 1;
+    cl_int st;
+    cl_kernel k = NULL;
+    cl_mem bin = NULL, bl = NULL, bout = NULL;
+    cl_event ev = NULL;
+    void *hin = pack(in, 18 * n, is_double), *hl = pack(l, n, is_double), *hout = malloc(18 * n * rs);
+    if (!hin || !hl || !hout) {
+        snprintf(err, errlen, "%s: out of memory for %zu items", kernel, n);
+        goto done;
+    }
+    k = clCreateKernel(prog, kernel, &st);
+    if (gj_cl_fail(st, kernel, err, errlen))
+        goto done;
+    bin = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, 18 * n * rs, hin, &st);
+    if (gj_cl_fail(st, "clCreateBuffer", err, errlen))
+        goto done;
+    bl = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, n * rs, hl, &st);
+    if (gj_cl_fail(st, "clCreateBuffer", err, errlen))
+        goto done;
+    bout = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, 18 * n * rs, NULL, &st);
+    if (gj_cl_fail(st, "clCreateBuffer", err, errlen))
+        goto done;
+    cl_uint cn = (cl_uint)n;
+    st = clSetKernelArg(k, 0, sizeof bin, &bin);
+    st |= clSetKernelArg(k, 1, sizeof bl, &bl);
+    st |= clSetKernelArg(k, 2, sizeof bout, &bout);
+    st |= clSetKernelArg(k, 3, sizeof cn, &cn);
+    if (gj_cl_fail(st, "clSetKernelArg", err, errlen))
+        goto done;
+    size_t global = n;
+    st = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, NULL, 0, NULL, &ev);
+    if (gj_cl_fail(st, kernel, err, errlen))
+        goto done;
+    st = clEnqueueReadBuffer(cl->queue, bout, CL_TRUE, 0, 18 * n * rs, hout, 0, NULL, NULL);
+    if (gj_cl_fail(st, "clEnqueueReadBuffer", err, errlen))
+        goto done;
+    if (ms)
+        *ms = gj_cl_event_ms(ev);
+    for (size_t j = 0; j < 18 * n; ++j)
+        out[j] = is_double ? ((double *)hout)[j] : (double)((float *)hout)[j];
+    rc = 0;
+done:
+    if (ev)
+        clReleaseEvent(ev);
+    if (bout)
+        clReleaseMemObject(bout);
+    if (bl)
+        clReleaseMemObject(bl);
+    if (bin)
+        clReleaseMemObject(bin);
+    if (k)
+        clReleaseKernel(k);
+    free(hin);
+    free(hl);
+    free(hout);
+    return rc;
+}

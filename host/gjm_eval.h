@@ -1,0 +1,24 @@
+/* Running the GJM kernels (tests/kernels/gjm_eval.cl) on an OpenCL device, for the
+ * `gjm` tool, the tests and the benchmark. All host data are doubles; the float
+ * program receives them rounded to float (exact for reference inputs). */
+#ifndef GJ_GJM_EVAL_H
+#define GJ_GJM_EVAL_H
+
+#include <stddef.h>
+
+#include "cl_runtime.h"
+
+/* Absolute path of the kernel file. */
+const char *gjm_eval_kernel_path(void);
+
+/* Builds gjm_eval.cl in float, or in double (-DGJ_DOUBLE=1; fails with a clear message
+ * when the device has no fp64). */
+int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen);
+
+/* Runs `kernel` (gjm_eval_closed, gjm_eval_pade, gjm_expi_closed, gjm_gamma_of) on n
+ * items: in has 18 doubles per item, l one per item, out receives 18 per item.
+ * *ms (optional) is the kernel's device time. */
+int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
+                 const double *l, double *out, size_t n, double *ms, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,62 @@
+/* Test and tool kernels for generalized Jones matrices: one work-item per case.
+ * Buffers hold `real` (float, or double with -DGJ_DOUBLE=1):
+ *   coefs: 18 per case (9 complex coefficients, gjm.h order, [re, im]),
+ *   mats:  18 per case (a row-major 3x3 complex matrix), l: 1 per case. */
+#include "optics/gjm.h"
+#include "optics/gjm_pade.h"
+
+GJ_INLINE cmat3 load_cmat3(global const real *p)
+{
+    cmat3 m;
+    for (int k = 0; k < 9; ++k)
+        m.m[k] = cx(p[2 * k], p[2 * k + 1]);
+    return m;
+}
+
+GJ_INLINE void store_cmat3(global real *p, cmat3 m)
+{
+    for (int k = 0; k < 9; ++k) {
+        p[2 * k] = m.m[k].x;
+        p[2 * k + 1] = m.m[k].y;
+    }
+}
+
+GJ_INLINE gjm_coefs load_coefs(global const real *p)
+{
+    gjm_coefs k;
+    for (int j = 0; j < 9; ++j)
+        k.c[j] = cx(p[2 * j], p[2 * j + 1]);
+    return k;
+}
+
+/* X = exp(i l Gamma(coefs)), closed form (gjm.h) */
+kernel void gjm_eval_closed(global const real *coefs, global const real *l, global real *x, uint n)
+{
+    uint i = get_global_id(0);
+    if (i < n)
+        store_cmat3(x + 18 * i, gjm_eval(load_coefs(coefs + 18 * i), l[i]));
+}
+
+/* X = exp(i l Gamma(coefs)), scaling and squaring (gjm_pade.h) */
+kernel void gjm_eval_pade(global const real *coefs, global const real *l, global real *x, uint n)
+{
+    uint i = get_global_id(0);
+    if (i < n)
+        store_cmat3(x + 18 * i, gjm_pade_eval(load_coefs(coefs + 18 * i), l[i]));
+}
+
+/* X = exp(i l M) for a general M (any trace), closed form */
+kernel void gjm_expi_closed(global const real *m, global const real *l, global real *x, uint n)
+{
+    uint i = get_global_id(0);
+    if (i < n)
+        store_cmat3(x + 18 * i, gjm_expi(load_cmat3(m + 18 * i), l[i]));
+}
+
+/* Gamma = g I + A from the coefficients (eq. 7-8), to check the construction (l unused) */
+kernel void gjm_gamma_of(global const real *coefs, global const real *l, global real *gamma, uint n)
+{
+    uint i = get_global_id(0);
+    if (i < n)
+        store_cmat3(gamma + 18 * i, gjm_gamma(load_coefs(coefs + 18 * i)));
+}
