@@ -164,6 +164,13 @@ static int load_case(const cJSON *c, int idx, gjm_case *out, const char *path, c
                         idx, out->id);
         out->has_ref = 1;
     }
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(c, "A");
+    if (a) {
+        if (read_matrix(a, out->a_ref))
+            return fail(err, errlen, "%s: case %d (%s): \"A\" must be a 3x3 matrix of [re, im]", path,
+                        idx, out->id);
+        out->has_a = 1;
+    }
     const cJSON *derived = cJSON_GetObjectItemCaseSensitive(c, "derived");
     const cJSON *cs = derived ? cJSON_GetObjectItemCaseSensitive(derived, "cond_scale") : NULL;
     if (cJSON_IsNumber(cs) && isfinite(cs->valuedouble)) {

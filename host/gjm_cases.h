@@ -16,6 +16,8 @@ typedef struct gjm_case {
     double coefs[9][2];   /* [re, im] in gjm_coef_names order */
     int has_ref;          /* the case has a reference X */
     double x_ref[9][2];   /* row-major 3x3 */
+    int has_a;            /* the case has the reference traceless part "A" */
+    double a_ref[9][2];
     double cond_scale;    /* from derived.cond_scale, else l*(|g| + ||A||_2) */
 } gjm_case;
 

@@ -60,3 +60,14 @@ kernel void gjm_gamma_of(global const real *coefs, global const real *l, global 
     if (i < n)
         store_cmat3(gamma + 18 * i, gjm_gamma(load_coefs(coefs + 18 * i)));
 }
+
+/* X = exp(i l M) for a general M, scaling and squaring (the oracle for gjm_expi_closed) */
+kernel void gjm_expi_pade(global const real *m, global const real *l, global real *x, uint n)
+{
+    uint i = get_global_id(0);
+    if (i < n) {
+        cmat3 a = load_cmat3(m + 18 * i);
+        cplx g = cx_scale(cm3_trace(a), R(1.0) / R(3.0));
+        store_cmat3(x + 18 * i, gjm_pade_exp_traceless(g, cm3_add_diag(a, cx_neg(g)), l[i]));
+    }
+}

@@ -1,0 +1,556 @@
+/* Generalized Jones matrices on the OpenCL device (kernels/optics/gjm.h through
+ * tests/kernels/gjm_eval.cl): the reference cases (shared/reference/gjm, copied to
+ * tests/data/gjm) in float and double, the construction of Gamma, algebraic properties on
+ * random media, the general-trace exponential, and the `gjm` tool.
+ * The float and the double program are each built once (group setup). */
+#include <complex.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "cl_runtime.h"
+#include "gjm_cases.h"
+#include "gjm_eval.h"
+
+typedef double complex dc;
+
+static gj_cl cl;
+static cl_program prog[2]; /* [0] float, [1] double (NULL without fp64) */
+static gjm_case_file ref;
+
+#define U32 (5.9604644775390625e-08) /* 2^-24 */
+#define U64 (1.1102230246251565e-16) /* 2^-53 */
+
+/* ---- small double-complex 3x3 helpers (host side) ---- */
+static void to_dc(const double m[18], dc out[9])
+{
+    for (int k = 0; k < 9; ++k)
+        out[k] = m[2 * k] + I * m[2 * k + 1];
+}
+static void mul3(const dc a[9], const dc b[9], dc out[9])
+{
+    dc r[9];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            r[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+    memcpy(out, r, sizeof r);
+}
+static double fro3(const dc a[9])
+{
+    double s = 0;
+    for (int k = 0; k < 9; ++k)
+        s += creal(a[k] * conj(a[k]));
+    return sqrt(s);
+}
+static double fro_diff(const dc a[9], const dc b[9])
+{
+    dc d[9];
+    for (int k = 0; k < 9; ++k)
+        d[k] = a[k] - b[k];
+    return fro3(d);
+}
+static dc det3(const dc a[9])
+{
+    return a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) +
+           a[2] * (a[3] * a[7] - a[4] * a[6]);
+}
+
+/* deterministic generator (splitmix64), values rounded to float so that the float and
+ * the double program see the same inputs */
+static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
+static double urand(void)
+{
+    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * 0x1.0p-53;
+}
+static double frand(double lo, double hi) { return (double)(float)(lo + (hi - lo) * urand()); }
+
+/* Random medium: anisotropic coefficients of scale ~1, g = n + i kappa; lossless (all
+ * imaginary parts 0) or passive (kappa >= ||Im part of A||_F, so Gamma's anti-Hermitian
+ * part is positive semi-definite and ||X||_2 <= 1). */
+static void random_medium(double coefs[18], int lossless, double im_scale)
+{
+    for (int k = 1; k < 9; ++k) {
+        coefs[2 * k] = frand(-1, 1);
+        coefs[2 * k + 1] = lossless ? 0 : frand(-im_scale, im_scale);
+    }
+    coefs[0] = frand(1.0, 2.5);
+    coefs[1] = 0;
+    if (!lossless) {
+        double c2[9][2], gm[9][2], s = 0;
+        memcpy(c2, coefs, sizeof c2);
+        for (int k = 1; k < 9; ++k)
+            c2[k][0] = 0; /* imaginary parts only: i * Gamma_a */
+        c2[0][0] = c2[0][1] = 0;
+        gjm_case_gamma(c2, gm);
+        for (int k = 0; k < 9; ++k)
+            s += gm[k][0] * gm[k][0] + gm[k][1] * gm[k][1];
+        coefs[1] = (double)(float)(sqrt(s) * (1.0 + urand()));
+    }
+}
+static double gamma_norm(const double coefs[18])
+{
+    double gm[9][2], s = 0;
+    gjm_case_gamma((const double(*)[2])coefs, gm);
+    for (int k = 0; k < 9; ++k)
+        s += gm[k][0] * gm[k][0] + gm[k][1] * gm[k][1];
+    return sqrt(s);
+}
+/* a value with a 12-bit significand, so sums of two stay exact in float */
+static double round12(double x)
+{
+    int e;
+    double m = frexp(x, &e);
+    return ldexp(nearbyint(ldexp(m, 12)), e - 12);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    char err[1024];
+    if (gj_cl_open(&cl, NULL, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    if (gjm_eval_build(&cl, 0, &prog[0], err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    if (cl.has_fp64 && gjm_eval_build(&cl, 1, &prog[1], err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    if (gjm_cases_load(GJPT_SOURCE_DIR "/tests/data/gjm/cases.json", &ref, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    for (int p = 0; p < 2; ++p)
+        if (prog[p])
+            clReleaseProgram(prog[p]);
+    gjm_cases_free(&ref);
+    gj_cl_close(&cl);
+    return 0;
+}
+
+static void run(int dbl, const char *kernel, const double *in, const double *l, double *out, size_t n)
+{
+    char err[1024];
+    int rc = gjm_eval_run(&cl, prog[dbl], dbl, kernel, in, l, out, n, NULL, err, sizeof err);
+    if (rc)
+        fail_msg("%s", err);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Every reference case within err <= tol(cond_scale); prints a per-family table. */
+static void check_reference(int dbl, const char *kernel)
+{
+    if (!prog[dbl])
+        skip();
+    size_t n = (size_t)ref.n;
+    double *in = calloc(18 * n, sizeof *in), *l = calloc(n, sizeof *l), *x = calloc(18 * n, sizeof *x);
+    double *errs = calloc(n, sizeof *errs), *ratios = calloc(n, sizeof *ratios);
+    assert_non_null(in && l && x && errs && ratios);
+    for (size_t i = 0; i < n; ++i) {
+        memcpy(in + 18 * i, ref.cases[i].coefs, 18 * sizeof(double));
+        l[i] = ref.cases[i].l;
+    }
+    run(dbl, kernel, in, l, x, n);
+    int bad = 0;
+    for (size_t i = 0; i < n; ++i) {
+        errs[i] = gjm_case_err((const double(*)[2])(x + 18 * i), ref.cases[i].x_ref);
+        ratios[i] = errs[i] / gjm_case_tolerance(dbl, ref.cases[i].cond_scale);
+        if (!(ratios[i] <= 1.0)) {
+            ++bad;
+            printf("  FAIL %s (%s): err %.3e, ratio %.3g\n", ref.cases[i].id, ref.cases[i].family,
+                   errs[i], ratios[i]);
+        }
+    }
+    /* per-family table, families in order of first appearance */
+    printf("%s, %s: tolerance %s\n", kernel, dbl ? "double" : "float",
+           dbl ? "1e-10 + 1024*2^-53*cond_scale" : "1e-5 + 16*2^-24*cond_scale");
+    printf("  %-24s %5s %12s %12s %12s\n", "family", "count", "median err", "max err", "worst ratio");
+    int *done = calloc(n, sizeof *done);
+    double *tmp = calloc(n, sizeof *tmp);
+    for (size_t i = 0; i < n; ++i) {
+        if (done[i])
+            continue;
+        int cnt = 0;
+        double mx = 0, wr = 0;
+        for (size_t j = i; j < n; ++j)
+            if (!strcmp(ref.cases[j].family, ref.cases[i].family)) {
+                done[j] = 1;
+                tmp[cnt++] = errs[j];
+                mx = fmax(mx, errs[j]);
+                wr = fmax(wr, ratios[j]);
+            }
+        qsort(tmp, (size_t)cnt, sizeof *tmp, cmp_double);
+        double med = cnt % 2 ? tmp[cnt / 2] : 0.5 * (tmp[cnt / 2 - 1] + tmp[cnt / 2]);
+        printf("  %-24s %5d %12.3e %12.3e %12.3g\n", ref.cases[i].family, cnt, med, mx, wr);
+    }
+    free(done);
+    free(tmp);
+    free(in);
+    free(l);
+    free(x);
+    free(errs);
+    free(ratios);
+    assert_int_equal(bad, 0);
+}
+
+static void test_reference_float(void **state)
+{
+    (void)state;
+    check_reference(0, "gjm_eval_closed");
+}
+
+static void test_reference_double(void **state)
+{
+    (void)state;
+    check_reference(1, "gjm_eval_closed");
+}
+
+/* The oracle used below must itself be right: Pade scaling and squaring in double. */
+static void test_reference_pade_double(void **state)
+{
+    (void)state;
+    check_reference(1, "gjm_eval_pade");
+}
+
+/* Gamma - g I from the kernel against the reference A of every case. */
+static void test_gamma_construction(void **state)
+{
+    (void)state;
+    size_t n = (size_t)ref.n;
+    double *in = calloc(18 * n, sizeof *in), *l = calloc(n, sizeof *l), *x = calloc(18 * n, sizeof *x);
+    assert_non_null(in && l && x);
+    for (size_t i = 0; i < n; ++i)
+        memcpy(in + 18 * i, ref.cases[i].coefs, 18 * sizeof(double));
+    for (int dbl = 0; dbl < 2; ++dbl) {
+        if (!prog[dbl])
+            continue;
+        run(dbl, "gjm_gamma_of", in, l, x, n);
+        double worst = 0;
+        for (size_t i = 0; i < n; ++i) {
+            const gjm_case *c = &ref.cases[i];
+            assert_true(c->has_a);
+            double d = 0, s = 0;
+            for (int k = 0; k < 9; ++k) {
+                double re = x[18 * i + 2 * k], im = x[18 * i + 2 * k + 1];
+                if (k % 4 == 0)
+                    re -= c->coefs[0][0], im -= c->coefs[0][1];
+                d += pow(re - c->a_ref[k][0], 2) + pow(im - c->a_ref[k][1], 2);
+                s += pow(c->a_ref[k][0], 2) + pow(c->a_ref[k][1], 2);
+            }
+            /* float: a few roundings of the entries (2/3 q_z) plus subtracting g back
+             * (|g| up to ~2.5e2 relative to |A|) */
+            double rel = sqrt(d) / fmax(sqrt(s), 1e-30);
+            double gscale = hypot(c->coefs[0][0], c->coefs[0][1]) / fmax(sqrt(s), 1e-30);
+            double tol = (dbl ? 8 * U64 : 8 * U32) * (1 + gscale);
+            if (rel > tol)
+                fail_msg("%s: Gamma - gI differs from A by %.3e (tol %.3e)", c->id, rel, tol);
+            worst = fmax(worst, rel / tol);
+        }
+        printf("Gamma construction (%s): worst ratio %.3g\n", dbl ? "double" : "float", worst);
+    }
+    free(in);
+    free(l);
+    free(x);
+}
+
+/* Properties on random media with l ||Gamma||_F <= 100. Tolerances (documented):
+ * float rounding of the 3x3 work gives errors ~ u32 * l||Gamma|| (the entries of l*A are
+ * rounded once, every product adds ~u32 * |terms|), i.e. <= ~6e-6 at l||Gamma|| = 100:
+ * unitarity and det are checked at 1e-5 (the issue's figure), the semigroup law (three
+ * evaluations and a product) at 1e-5 + 8 u32 * l||Gamma||, relative to max(1, ||X||);
+ * double at 1e-12 + 64 u64 * l||Gamma||. */
+#define NPROP 256
+static void test_properties(void **state)
+{
+    (void)state;
+    static double coefs[4 * NPROP * 18], l[4 * NPROP], x[4 * NPROP * 18], nrm[NPROP];
+    for (int dbl = 0; dbl < 2; ++dbl) {
+        if (!prog[dbl])
+            continue;
+        rng_state = 12345;
+        /* items: [0,N) lossless X(l); [N,2N) lossless with g = 0 (det);
+         * [2N,3N) passive X(a); [3N,4N) passive X(b); X(a+b) in a second run */
+        for (int i = 0; i < NPROP; ++i) {
+            double *c = coefs + 18 * i;
+            random_medium(c, 1, 0);
+            nrm[i] = gamma_norm(c);
+            l[i] = (double)(float)(pow(10.0, frand(-2, 2)) / nrm[i]);
+            memcpy(coefs + 18 * (NPROP + i), c, 18 * sizeof(double));
+            coefs[18 * (NPROP + i)] = 0;
+            l[NPROP + i] = l[i];
+            double *p = coefs + 18 * (2 * NPROP + i);
+            random_medium(p, 0, 0.3);
+            memcpy(coefs + 18 * (3 * NPROP + i), p, 18 * sizeof(double));
+            double lab = pow(10.0, frand(-2, 2)) / gamma_norm(p);
+            l[2 * NPROP + i] = round12(lab * frand(0.1, 0.9));
+            l[3 * NPROP + i] = round12(lab - l[2 * NPROP + i]);
+        }
+        run(dbl, "gjm_eval_closed", coefs, l, x, 4 * NPROP);
+        static double lsum[NPROP], xsum[NPROP * 18];
+        for (int i = 0; i < NPROP; ++i) {
+            lsum[i] = l[2 * NPROP + i] + l[3 * NPROP + i];
+            assert_true((double)(float)lsum[i] == lsum[i]);
+        }
+        run(dbl, "gjm_eval_closed", coefs + 18 * 2 * NPROP, lsum, xsum, NPROP);
+        double wu = 0, wd = 0, ws = 0;
+        for (int i = 0; i < NPROP; ++i) {
+            double lg = l[i] * nrm[i];
+            double tol1 = dbl ? 1e-12 + 64 * U64 * lg : 1e-5;
+            dc xm[9], xh[9], xx[9];
+            to_dc(x + 18 * i, xm);
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b)
+                    xh[3 * a + b] = conj(xm[3 * b + a]);
+            mul3(xh, xm, xx);
+            for (int k = 0; k < 9; k += 4)
+                xx[k] -= 1;
+            double eu = fro3(xx);
+            if (eu > tol1)
+                fail_msg("lossless medium %d (l||Gamma|| = %.3g): ||X^H X - I||_F = %.3e > %.3e", i, lg, eu, tol1);
+            wu = fmax(wu, eu / tol1);
+            to_dc(x + 18 * (NPROP + i), xm);
+            double ed = cabs(det3(xm) - 1);
+            if (ed > tol1)
+                fail_msg("medium %d (l||A|| ~ %.3g): |det exp(i l A) - 1| = %.3e > %.3e", i, lg, ed, tol1);
+            wd = fmax(wd, ed / tol1);
+            /* semigroup X(a+b) = X(a) X(b) */
+            dc xa[9], xb[9], xab[9], xs[9];
+            to_dc(x + 18 * (2 * NPROP + i), xa);
+            to_dc(x + 18 * (3 * NPROP + i), xb);
+            to_dc(xsum + 18 * i, xs);
+            mul3(xa, xb, xab);
+            double ls = lsum[i] * gamma_norm(coefs + 18 * (2 * NPROP + i));
+            double tol3 = (dbl ? 1e-12 + 64 * U64 * ls : 1e-5 + 8 * U32 * ls) * fmax(1, fro3(xs));
+            double es = fro_diff(xab, xs);
+            if (es > tol3)
+                fail_msg("passive medium %d (l||Gamma|| = %.3g): ||X(a)X(b) - X(a+b)|| = %.3e > %.3e", i, ls, es, tol3);
+            ws = fmax(ws, es / tol3);
+        }
+        printf("properties (%s, %d media each): worst ratio unitarity %.3g, det %.3g, semigroup %.3g\n",
+               dbl ? "double" : "float", NPROP, wu, wd, ws);
+    }
+}
+
+/* d/dl exp(i l Gamma) = i Gamma exp(i l Gamma), by central differences in double:
+ * truncation (h||Gamma||)^2/6 and rounding u64/(h||Gamma||) with h||Gamma|| = 1e-5 give
+ * ~1e-11 relative; tolerance 1e-8 * max(1, ||X||) * ||Gamma||. */
+static void test_derivative_double(void **state)
+{
+    (void)state;
+    if (!prog[1])
+        skip();
+    enum { N = 64 };
+    static double coefs[3 * N * 18], l[3 * N], x[3 * N * 18];
+    rng_state = 777;
+    for (int i = 0; i < N; ++i) {
+        double *c = coefs + 18 * i;
+        random_medium(c, i % 2, 0.3);
+        double nr = gamma_norm(c), l0 = pow(10.0, frand(-1, 2)) / nr, h = 1e-5 / nr;
+        memcpy(coefs + 18 * (N + i), c, 18 * sizeof(double));
+        memcpy(coefs + 18 * (2 * N + i), c, 18 * sizeof(double));
+        l[i] = l0;
+        l[N + i] = l0 + h;
+        l[2 * N + i] = l0 - h;
+    }
+    run(1, "gjm_eval_closed", coefs, l, x, 3 * N);
+    double worst = 0;
+    for (int i = 0; i < N; ++i) {
+        double gm[9][2];
+        gjm_case_gamma((const double(*)[2])(coefs + 18 * i), gm);
+        dc g[9], x0[9], xp[9], xm[9], gx[9], fd[9];
+        to_dc((const double *)gm, g);
+        to_dc(x + 18 * i, x0);
+        to_dc(x + 18 * (N + i), xp);
+        to_dc(x + 18 * (2 * N + i), xm);
+        mul3(g, x0, gx);
+        double h = l[N + i] - l[i], h2 = l[i] - l[2 * N + i];
+        for (int k = 0; k < 9; ++k) {
+            gx[k] *= I;
+            fd[k] = (xp[k] - xm[k]) / (h + h2);
+        }
+        double tol = 1e-8 * fmax(1, fro3(x0)) * gamma_norm(coefs + 18 * i);
+        double e = fro_diff(fd, gx);
+        if (e > tol)
+            fail_msg("medium %d: ||dX/dl - i Gamma X|| = %.3e > %.3e", i, e, tol);
+        worst = fmax(worst, e / tol);
+    }
+    printf("derivative (double, %d media): worst ratio %.3g\n", N, worst);
+}
+
+/* exp(i l M) for general M (any trace), incl. the renderer's P Gamma P, against Pade in
+ * double (the oracle passes the reference cases above). */
+static void test_general_trace(void **state)
+{
+    (void)state;
+    enum { N = 128 };
+    static double m[N * 18], l[N], x[N * 18], xref[N * 18], nrm[N];
+    rng_state = 4242;
+    for (int i = 0; i < N; ++i) {
+        double c[18], gm[9][2];
+        random_medium(c, i % 3 == 0, 0.2);
+        gjm_case_gamma((const double(*)[2])c, gm);
+        dc g[9];
+        to_dc((const double *)gm, g);
+        if (i % 2) { /* P Gamma P for a random direction w */
+            double w[3] = {frand(-1, 1), frand(-1, 1), frand(-1, 1)};
+            double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+            dc p[9];
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b)
+                    p[3 * a + b] = (a == b) - w[a] * w[b] / (wn * wn);
+            mul3(p, g, g);
+            mul3(g, p, g);
+        }
+        double s = 0;
+        for (int k = 0; k < 9; ++k) {
+            m[18 * i + 2 * k] = (double)(float)creal(g[k]);
+            m[18 * i + 2 * k + 1] = (double)(float)cimag(g[k]);
+            s += pow(m[18 * i + 2 * k], 2) + pow(m[18 * i + 2 * k + 1], 2);
+        }
+        nrm[i] = sqrt(s);
+        l[i] = (double)(float)(pow(10.0, frand(-2, 2)) / nrm[i]);
+    }
+    if (!prog[1])
+        skip();
+    run(1, "gjm_expi_pade", m, l, xref, N);
+    for (int dbl = 0; dbl < 2; ++dbl) {
+        run(dbl, "gjm_expi_closed", m, l, x, N);
+        double worst = 0;
+        for (int i = 0; i < N; ++i) {
+            dc a[9], b[9];
+            to_dc(x + 18 * i, a);
+            to_dc(xref + 18 * i, b);
+            double lg = l[i] * nrm[i];
+            double tol = (dbl ? 1e-10 + 1024 * U64 * lg : 1e-5 + 16 * U32 * lg) * fmax(1, fro3(b));
+            double e = fro_diff(a, b);
+            if (e > tol)
+                fail_msg("M %d (l||M|| = %.3g): %s closed form differs from Pade (double) by %.3e > %.3e", i, lg,
+                         dbl ? "double" : "float", e, tol);
+            worst = fmax(worst, e / tol);
+        }
+        printf("general trace exp(i l M) (%s closed form vs double Pade): worst ratio %.3g\n", dbl ? "double" : "float", worst);
+    }
+}
+
+/* The gjm tool (build/gjm, next to this binary's directory): summary line on the
+ * reference file, and clear failures on bad input. */
+static int run_tool(const char *args, char *out, size_t outlen)
+{
+    char exe[1024], cmd[4096];
+    ssize_t k = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    assert_true(k > 0);
+    exe[k] = 0;
+    for (int cut = 0; cut < 2; ++cut) /* .../build/tests/test_cl_gjm -> .../build */
+        *strrchr(exe, '/') = 0;
+    char log[] = "/tmp/gjpt-test-gjm-XXXXXX";
+    int fd = mkstemp(log);
+    assert_true(fd >= 0);
+    close(fd);
+    snprintf(cmd, sizeof cmd, "'%s/gjm' %s >'%s' 2>&1", exe, args, log);
+    int st = system(cmd);
+    size_t size = 0;
+    char *text = gj_read_file(log, &size);
+    snprintf(out, outlen, "%s", text ? text : "");
+    free(text);
+    unlink(log);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void test_tool(void **state)
+{
+    (void)state;
+    char out[8192], args[2048];
+    char dir[] = "/tmp/gjpt-test-gjm-dir-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    snprintf(args, sizeof args, "eval '%s/tests/data/gjm/cases.json' -o '%s/out.json'", GJPT_SOURCE_DIR, dir);
+    assert_int_equal(run_tool(args, out, sizeof out), 0);
+    char *last = strstr(out, "296 cases, 296 within tolerance, worst ratio ");
+    if (!last)
+        fail_msg("unexpected gjm output:\n%s", out);
+    printf("gjm eval: %s", last);
+    /* the output is the input plus X_eval / err / err_ratio per case */
+    char path[512], err[512];
+    snprintf(path, sizeof path, "%s/out.json", dir);
+    gjm_case_file f;
+    assert_int_equal(gjm_cases_load(path, &f, err, sizeof err), 0);
+    assert_int_equal(f.n, 296);
+    gjm_cases_free(&f);
+    size_t size = 0;
+    char *text = gj_read_file(path, &size);
+    assert_non_null(text);
+    assert_non_null(strstr(text, "\"X_eval\""));
+    assert_non_null(strstr(text, "\"err_ratio\""));
+    free(text);
+
+    /* bad inputs: non-zero exit and a message naming the file (and the case) */
+    snprintf(args, sizeof args, "eval '%s/missing.json' -o '%s/o.json'", dir, dir);
+    assert_int_not_equal(run_tool(args, out, sizeof out), 0);
+    assert_non_null(strstr(out, "missing.json"));
+    const char *bad[][2] = {
+        {"not json {", "not valid JSON"},
+        {"{\"cases\": 3}", "cases"},
+        {"{\"cases\": [{\"id\": \"c0\", \"l\": 1, \"coefs\": {\"g\": [1, 0]}}]}", "c0"},
+        {"{\"cases\": [{\"id\": \"c1\", \"l\": 1, \"coefs\": {\"g\": [1, 0], \"gq_xy\": [0], \"gu_xy\": [0, 0],"
+         "\"gv_xy\": [0, 0], \"gq_z\": [0, 0], \"gu_xz\": [0, 0], \"gv_xz\": [0, 0], \"gu_yz\": [0, 0],"
+         "\"gv_yz\": [0, 0]}}]}", "gq_xy"},
+        {"{\"cases\": [{\"id\": \"c2\", \"coefs\": {}}]}", "\"l\""},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        snprintf(path, sizeof path, "%s/bad%zu.json", dir, i);
+        FILE *fp = fopen(path, "w");
+        assert_non_null(fp);
+        fputs(bad[i][0], fp);
+        fclose(fp);
+        snprintf(args, sizeof args, "eval '%s' -o '%s/o.json'", path, dir);
+        int rc = run_tool(args, out, sizeof out);
+        if (rc == 0 || !strstr(out, path) || !strstr(out, bad[i][1]))
+            fail_msg("bad input %zu: exit %d, message: %s", i, rc, out);
+    }
+    assert_int_equal(run_tool("--help", out, sizeof out), 0);
+    assert_non_null(strstr(out, "usage: gjm eval"));
+    assert_int_not_equal(run_tool("eval", out, sizeof out), 0);
+    snprintf(args, sizeof args, "rm -rf '%s'", dir);
+    assert_int_equal(system(args), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_gamma_construction),
+        cmocka_unit_test(test_reference_float),
+        cmocka_unit_test(test_reference_double),
+        cmocka_unit_test(test_reference_pade_double),
+        cmocka_unit_test(test_properties),
+        cmocka_unit_test(test_derivative_double),
+        cmocka_unit_test(test_general_trace),
+        cmocka_unit_test(test_tool),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
