@@ -26,6 +26,8 @@ typedef float real;
 typedef float2 real2;
 typedef float3 real3;
 typedef float4 real4;
+/* Guard: any use of the double type in a float build after this header fails to compile. */
+#define double gj_the_float_build_must_not_use_double
 #endif
 #define GJ_INLINE static inline
 #else /* host C */
