@@ -70,13 +70,12 @@ GJ_INLINE ffr ff_two_prod(real a, real b)
     return ff_make(p, fma(a, b, -p));
 }
 
+/* Sum with error <= ~2 eps^2 (|a| + |b|) ("sloppy" addition of Hida-Li-Bailey): relative
+ * to the magnitude of the terms, which is what the GJM's backward-error argument needs. */
 GJ_INLINE ffr ff_add(ffr a, ffr b)
 {
     ffr s = ff_two_sum(a.hi, b.hi);
-    ffr t = ff_two_sum(a.lo, b.lo);
-    s.lo += t.hi;
-    s = ff_quick_two_sum(s.hi, s.lo);
-    s.lo += t.lo;
+    s.lo += a.lo + b.lo;
     return ff_quick_two_sum(s.hi, s.lo);
 }
 
@@ -186,16 +185,15 @@ GJ_INLINE ffc ffc_mul_c(ffc a, cplx b)
                     ff_add(ff_mul_r(a.re, b.y), ff_mul_r(a.im, b.x)));
 }
 
+/* a / b: quotient q1 in real, then one correction q1 + (a - b q1)/b with the residual
+ * in float-float. Operands are O(1) in the GJM (A is scaled to unit size first). */
 GJ_INLINE ffc ffc_div(ffc a, ffc b)
 {
-    /* a * conj(b) / |b|^2, with b scaled by a power of two near 1/|b| so that |b|^2
-     * neither overflows nor underflows. */
-    real m = fmax(fabs(b.re.hi), fabs(b.im.hi));
-    real s = (m > R(0.0)) ? exp2(-rint(log2(m))) : R(1.0);
-    ffc bs = ffc_ldexp(b, s);
-    ffr den = ff_add(ff_mul(bs.re, bs.re), ff_mul(bs.im, bs.im));
-    ffc num = ffc_mul(a, ffc_make(bs.re, ff_neg(bs.im)));
-    return ffc_ldexp(ffc_make(ff_div(num.re, den), ff_div(num.im, den)), s);
+    cplx bc = ffc_to(b);
+    cplx q1 = cx_div(ffc_to(a), bc);
+    ffc res = ffc_sub(a, ffc_mul_c(b, q1));
+    cplx q2 = cx_div(ffc_to(res), bc);
+    return ffc_make(ff_quick_two_sum(q1.x, q2.x), ff_quick_two_sum(q1.y, q2.y));
 }
 
 /* Principal square root: real-precision start, one Newton step in float-float. */

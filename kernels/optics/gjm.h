@@ -8,9 +8,10 @@
  * and defective (Jordan) spectra as well when the divided differences are the confluent
  * ones: the numerical choices below are what keep it accurate there (docs/gjm.md):
  *  - the characteristic polynomial lambda^3 - 3q lambda - 2r (q = tr(A^2)/6,
- *    r = tr(A^3)/6 = det(A)/2) and its Cardano roots are computed in float-float (ff.h)
- *    from the stored entries of A, so the roots are those of A's polynomial to ~2^-48
- *    even where they are ill-conditioned (double roots, Jordan blocks);
+ *    r = tr(A^3)/6 = det(A)/2) is computed in float-float (ff.h) from the stored entries
+ *    of A, and its roots are made consistent with it to ~2^-48 (Cardano, one float-float
+ *    Newton step, exact deflation), so the interpolation is that of A's own polynomial even
+ *    where the roots are ill-conditioned (double roots, Jordan blocks);
  *  - Cardano's square root takes the sign that maximizes |r +- sqrt(r^2 - q^3)|;
  *  - degeneracy is judged on the phase differences |l (lambda_i - lambda_j)|: a cluster
  *    of diameter < 1 uses a Taylor series of the divided differences about i l g;
@@ -55,11 +56,33 @@ GJ_INLINE cmat3 gjm_traceless_part(gjm_coefs k)
 /* Gamma = g I + A (eq. 7). */
 GJ_INLINE cmat3 gjm_gamma(gjm_coefs k) { return cm3_add_diag(gjm_traceless_part(k), k.c[GJM_G]); }
 
-/* Eigenvalues of a traceless A in float-float: roots of lambda^3 - 3q lambda - 2r by
- * Cardano, lambda_k = u w^k + q/(u w^k), u^3 = r + s, s = +-sqrt(r^2 - q^3) with the sign
- * that makes |r + s| largest (no cancellation), w = e^{2 pi i/3}. */
-GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a, ffc lam[3])
+/* Eigenvalues of a traceless A in float-float, as roots of lambda^3 - 3q lambda - 2r with
+ * q = tr(A^2)/6 and r = det(A)/2 computed in float-float from the entries (exact products).
+ * What the GJM needs is roots whose symmetric functions reproduce (0, -3q, 2r) to ~2^-48
+ * (float build): then the interpolation polynomial is that of A itself, even for double
+ * roots, where the roots themselves are only determined to sqrt(2^-48) |A|. So:
+ *  1. Cardano in `real` on the rounded q, r: u^3 = r + s, s = +-sqrt(r^2 - q^3) with the
+ *     sign that makes |r + s| largest (no cancellation), lambda_k = u w^k + q/(u w^k);
+ *  2. the most isolated of the three (a simple root, well-conditioned) gets one Newton
+ *     step with the residual evaluated in float-float;
+ *  3. the other two from the exact relations lambda_a + lambda_b = -lambda_3 and
+ *     lambda_a lambda_b = lambda_3^2 - 3q: -lambda_3/2 +- sqrt(3q - 3 lambda_3^2/4), the
+ *     square root with one float-float Newton step. */
+GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
 {
+    /* Work on A * 2^-e with its largest entry in [1, 2): exact, and keeps q^3, r^2 in
+     * range for any |A| (|A| = 1e-7 would make r^2 underflow in float). */
+    real amax = R(0.0);
+    for (int k = 0; k < 9; ++k)
+        amax = fmax(amax, fmax(fabs(a_in.m[k].x), fabs(a_in.m[k].y)));
+    if (amax == R(0.0)) {
+        lam[0] = lam[1] = lam[2] = ffc_zero();
+        return;
+    }
+    int e = ilogb(amax);
+    cmat3 a = cm3_scale(a_in, ldexp(R(1.0), -e));
+    real back = ldexp(R(1.0), e);
+
     /* tr(A^2) = sum_i a_ii^2 + 2 sum_{i<j} a_ij a_ji; products of reals are exact in ff. */
     ffc t2 = ffc_add(ffc_add(ffc_mul_cc(a.m[0], a.m[0]), ffc_mul_cc(a.m[4], a.m[4])),
                      ffc_mul_cc(a.m[8], a.m[8]));
@@ -74,22 +97,44 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a, ffc lam[3])
     ffc det = ffc_add(ffc_sub(ffc_mul_c(m0, a.m[0]), ffc_mul_c(m1, a.m[1])), ffc_mul_c(m2, a.m[2]));
     ffc r = ffc_ldexp(det, R(0.5));
 
-    ffc disc = ffc_sub(ffc_mul(r, r), ffc_mul(ffc_mul(q, q), q));
-    ffc s = ffc_sqrt(disc);
-    cplx rc = ffc_to(r), sc = ffc_to(s);
-    ffc w = (rc.x * sc.x + rc.y * sc.y >= R(0.0)) ? ffc_add(r, s) : ffc_sub(r, s);
-    ffc u = ffc_cbrt(w);
-    if (u.re.hi == R(0.0) && u.im.hi == R(0.0)) {
+    /* 1. Cardano in real */
+    cplx qc = ffc_to(q), rc = ffc_to(r);
+    cplx sc = cx_sqrt(cx_sub(cx_mul(rc, rc), cx_mul(cx_mul(qc, qc), qc)));
+    cplx w = (rc.x * sc.x + rc.y * sc.y >= R(0.0)) ? cx_add(rc, sc) : cx_sub(rc, sc);
+    cplx u = cx_cbrt(w);
+    if (u.x == R(0.0) && u.y == R(0.0)) {
         /* w = 0 with the larger-modulus sign means r = 0 and q = 0: all roots are 0. */
         lam[0] = lam[1] = lam[2] = ffc_zero();
         return;
     }
-    ffc v = ffc_div(q, u);
-    ffc om = ffc_make(ff_from(R(-0.5)), ff_make(GJ_FF_SQRT3_2_HI, GJ_FF_SQRT3_2_LO));
-    ffc omc = ffc_make(om.re, ff_neg(om.im));
-    lam[0] = ffc_add(u, v);
-    lam[1] = ffc_add(ffc_mul(u, om), ffc_mul(v, omc));
-    lam[2] = ffc_add(ffc_mul(u, omc), ffc_mul(v, om));
+    cplx v = cx_div(qc, u);
+    cplx om = cx(R(-0.5), GJ_FF_SQRT3_2_HI), omc = cx_conj(om);
+    cplx l0 = cx_add(u, v);
+    cplx l1 = cx_add(cx_mul(u, om), cx_mul(v, omc));
+    cplx l2 = cx_add(cx_mul(u, omc), cx_mul(v, om));
+
+    /* 2. the most isolated root, one Newton step x - p(x)/p'(x) with p(x) in ff */
+    real d01 = cx_abs2(cx_sub(l0, l1)), d02 = cx_abs2(cx_sub(l0, l2)), d12 = cx_abs2(cx_sub(l1, l2));
+    real i0 = fmin(d01, d02), i1 = fmin(d01, d12), i2 = fmin(d02, d12);
+    int j = (i0 >= i1 && i0 >= i2) ? 0 : (i1 >= i2 ? 1 : 2);
+    cplx x = j == 0 ? l0 : (j == 1 ? l1 : l2);
+    ffc x2 = ffc_mul_cc(x, x);
+    ffc p = ffc_sub(ffc_mul_c(x2, x), ffc_add(ffc_mul_r(ffc_mul_c(q, x), R(3.0)), ffc_ldexp(r, R(2.0))));
+    cplx dp = cx_scale(cx_sub(ffc_to(x2), qc), R(3.0));
+    ffc lj = ffc_from(x);
+    if (dp.x != R(0.0) || dp.y != R(0.0))
+        lj = ffc_add_c(lj, cx_neg(cx_div(ffc_to(p), dp)));
+
+    /* 3. the pair: -lj/2 +- sqrt(3q - 3 lj^2 / 4) */
+    ffc disc = ffc_sub(ffc_mul_r(q, R(3.0)), ffc_mul_r(ffc_mul(lj, lj), R(0.75)));
+    cplx s0 = cx_sqrt(ffc_to(disc));
+    ffc sq = ffc_from(s0);
+    if (s0.x != R(0.0) || s0.y != R(0.0))
+        sq = ffc_add_c(sq, cx_div(ffc_to(ffc_sub(disc, ffc_mul_cc(s0, s0))), cx_scale(s0, R(2.0))));
+    ffc mid = ffc_ldexp(lj, R(-0.5));
+    lam[0] = ffc_ldexp(lj, back);
+    lam[1] = ffc_ldexp(ffc_add(mid, sq), back);
+    lam[2] = ffc_ldexp(ffc_sub(mid, sq), back);
 }
 
 /* Phase differences below this diameter use the Taylor series of the divided differences. */
