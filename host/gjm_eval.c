@@ -74,8 +74,11 @@ int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, 
     st |= clSetKernelArg(k, 3, sizeof cn, &cn);
     if (gj_cl_fail(st, "clSetKernelArg", err, errlen))
         goto done;
-    size_t global = n;
-    st = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, NULL, 0, NULL, &ev);
+    /* An explicit small work-group: left to itself PoCL may pick thousands of work-items
+     * per group, and their private 3x3 matrices overflow the worker thread's stack. */
+    size_t local = 64 < cl->max_work_group ? 64 : cl->max_work_group;
+    size_t global = (n + local - 1) / local * local;
+    st = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev);
     if (gj_cl_fail(st, kernel, err, errlen))
         goto done;
     st = clEnqueueReadBuffer(cl->queue, bout, CL_TRUE, 0, 18 * n * rs, hout, 0, NULL, NULL);

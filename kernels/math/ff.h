@@ -144,6 +144,42 @@ GJ_INLINE real ff_reduce_2pi(ffr a)
     return ff_to(ff_sub(a, t));
 }
 
+/* Accumulator for sums of products in twice the working precision (Ogita, Rump, Oishi,
+ * "Accurate sum and dot product", SIAM J. Sci. Comput. 26 (2005), algorithm Dot2):
+ * the running sum s plus an uncompensated real c collecting every rounding error. */
+typedef struct {
+    real s, c;
+} ff_acc;
+
+GJ_INLINE ff_acc ff_acc_zero(void)
+{
+    ff_acc a;
+    a.s = R(0.0);
+    a.c = R(0.0);
+    return a;
+}
+
+/* acc + x*y */
+GJ_INLINE ff_acc ff_acc_prod(ff_acc a, real x, real y)
+{
+    real p = x * y;
+    real pe = fma(x, y, -p);
+    ffr t = ff_two_sum(a.s, p);
+    a.s = t.hi;
+    a.c += t.lo + pe;
+    return a;
+}
+
+/* acc + x*y for a float-float x: the low part's product is accumulated uncompensated. */
+GJ_INLINE ff_acc ff_acc_prod_ff(ff_acc a, ffr x, real y)
+{
+    a = ff_acc_prod(a, x.hi, y);
+    a.c += x.lo * y;
+    return a;
+}
+
+GJ_INLINE ffr ff_acc_value(ff_acc a) { return ff_quick_two_sum(a.s, a.c); }
+
 /* ---- complex float-float ---- */
 
 GJ_INLINE ffc ffc_make(ffr re, ffr im)

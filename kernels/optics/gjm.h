@@ -67,7 +67,8 @@ GJ_INLINE cmat3 gjm_gamma(gjm_coefs k) { return cm3_add_diag(gjm_traceless_part(
  *     step with the residual evaluated in float-float;
  *  3. the other two from the exact relations lambda_a + lambda_b = -lambda_3 and
  *     lambda_a lambda_b = lambda_3^2 - 3q: -lambda_3/2 +- sqrt(3q - 3 lambda_3^2/4), the
- *     square root with one float-float Newton step. */
+ *     square root with one float-float Newton step.
+ * Q = 3q and R = 2r are accumulated from exact products with Dot2 (ff.h). */
 GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
 {
     /* Work on A * 2^-e with its largest entry in [1, 2): exact, and keeps q^3, r^2 in
@@ -83,22 +84,52 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     cmat3 a = cm3_scale(a_in, ldexp(R(1.0), -e));
     real back = ldexp(R(1.0), e);
 
-    /* tr(A^2) = sum_i a_ii^2 + 2 sum_{i<j} a_ij a_ji; products of reals are exact in ff. */
-    ffc t2 = ffc_add(ffc_add(ffc_mul_cc(a.m[0], a.m[0]), ffc_mul_cc(a.m[4], a.m[4])),
-                     ffc_mul_cc(a.m[8], a.m[8]));
-    ffc off = ffc_add(ffc_add(ffc_mul_cc(a.m[1], a.m[3]), ffc_mul_cc(a.m[2], a.m[6])),
-                      ffc_mul_cc(a.m[5], a.m[7]));
-    t2 = ffc_add(t2, ffc_ldexp(off, R(2.0)));
-    ffc q = ffc_div_r(t2, R(6.0));
-    /* det(A) by cofactors of the first row; 2x2 minors exact in ff. */
-    ffc m0 = ffc_sub(ffc_mul_cc(a.m[4], a.m[8]), ffc_mul_cc(a.m[5], a.m[7]));
-    ffc m1 = ffc_sub(ffc_mul_cc(a.m[3], a.m[8]), ffc_mul_cc(a.m[5], a.m[6]));
-    ffc m2 = ffc_sub(ffc_mul_cc(a.m[3], a.m[7]), ffc_mul_cc(a.m[4], a.m[6]));
-    ffc det = ffc_add(ffc_sub(ffc_mul_c(m0, a.m[0]), ffc_mul_c(m1, a.m[1])), ffc_mul_c(m2, a.m[2]));
-    ffc r = ffc_ldexp(det, R(0.5));
+    /* Q = tr(A^2)/2 = 3q and R = det(A) = 2r, sums of exact products accumulated in
+     * twice the working precision (Dot2). Characteristic polynomial: x^3 - Q x - R. */
+    ff_acc qre = ff_acc_zero(), qim = ff_acc_zero();
+    for (int i = 0; i < 3; ++i) {
+        cplx d = a.m[4 * i];
+        qre = ff_acc_prod(qre, R(0.5) * d.x, d.x);
+        qre = ff_acc_prod(qre, -R(0.5) * d.y, d.y);
+        qim = ff_acc_prod(qim, d.x, d.y);
+    }
+    for (int k = 0; k < 3; ++k) { /* pairs (0,1), (0,2), (1,2) */
+        int ij = k == 0 ? 1 : (k == 1 ? 2 : 5), ji = k == 0 ? 3 : (k == 1 ? 6 : 7);
+        cplx x = a.m[ij], y = a.m[ji];
+        qre = ff_acc_prod(qre, x.x, y.x);
+        qre = ff_acc_prod(qre, -x.y, y.y);
+        qim = ff_acc_prod(qim, x.x, y.y);
+        qim = ff_acc_prod(qim, x.y, y.x);
+    }
+    ffc Q = ffc_make(ff_acc_value(qre), ff_acc_value(qim));
+    /* det(A) = sum_k a_0k C_k, cofactors C_k from exact 2x2 products */
+    ff_acc dre = ff_acc_zero(), dim = ff_acc_zero();
+    for (int k = 0; k < 3; ++k) {
+        int c1 = k == 0 ? 1 : 0, c2 = k == 2 ? 1 : 2; /* remaining columns */
+        cplx p11 = a.m[3 + c1], p12 = a.m[3 + c2], p21 = a.m[6 + c1], p22 = a.m[6 + c2];
+        /* minor = p11 p22 - p12 p21 */
+        ff_acc mre = ff_acc_zero(), mim = ff_acc_zero();
+        mre = ff_acc_prod(mre, p11.x, p22.x);
+        mre = ff_acc_prod(mre, -p11.y, p22.y);
+        mre = ff_acc_prod(mre, -p12.x, p21.x);
+        mre = ff_acc_prod(mre, p12.y, p21.y);
+        mim = ff_acc_prod(mim, p11.x, p22.y);
+        mim = ff_acc_prod(mim, p11.y, p22.x);
+        mim = ff_acc_prod(mim, -p12.x, p21.y);
+        mim = ff_acc_prod(mim, -p12.y, p21.x);
+        ffr mr = ff_acc_value(mre), mi = ff_acc_value(mim);
+        cplx s = a.m[k];
+        if (k == 1)
+            s = cx_neg(s);
+        dre = ff_acc_prod_ff(dre, mr, s.x);
+        dre = ff_acc_prod_ff(dre, mi, -s.y);
+        dim = ff_acc_prod_ff(dim, mr, s.y);
+        dim = ff_acc_prod_ff(dim, mi, s.x);
+    }
+    ffc Rd = ffc_make(ff_acc_value(dre), ff_acc_value(dim));
 
-    /* 1. Cardano in real */
-    cplx qc = ffc_to(q), rc = ffc_to(r);
+    /* 1. Cardano in real: q = Q/3, r = R/2 */
+    cplx qc = cx_scale(ffc_to(Q), R(1.0) / R(3.0)), rc = cx_scale(ffc_to(Rd), R(0.5));
     cplx sc = cx_sqrt(cx_sub(cx_mul(rc, rc), cx_mul(cx_mul(qc, qc), qc)));
     cplx w = (rc.x * sc.x + rc.y * sc.y >= R(0.0)) ? cx_add(rc, sc) : cx_sub(rc, sc);
     cplx u = cx_cbrt(w);
@@ -113,20 +144,20 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     cplx l1 = cx_add(cx_mul(u, om), cx_mul(v, omc));
     cplx l2 = cx_add(cx_mul(u, omc), cx_mul(v, om));
 
-    /* 2. the most isolated root, one Newton step x - p(x)/p'(x) with p(x) in ff */
+    /* 2. the most isolated root, one Newton step x - p(x)/p'(x), p(x) = x^3 - Q x - R in ff */
     real d01 = cx_abs2(cx_sub(l0, l1)), d02 = cx_abs2(cx_sub(l0, l2)), d12 = cx_abs2(cx_sub(l1, l2));
     real i0 = fmin(d01, d02), i1 = fmin(d01, d12), i2 = fmin(d02, d12);
     int j = (i0 >= i1 && i0 >= i2) ? 0 : (i1 >= i2 ? 1 : 2);
     cplx x = j == 0 ? l0 : (j == 1 ? l1 : l2);
     ffc x2 = ffc_mul_cc(x, x);
-    ffc p = ffc_sub(ffc_mul_c(x2, x), ffc_add(ffc_mul_r(ffc_mul_c(q, x), R(3.0)), ffc_ldexp(r, R(2.0))));
-    cplx dp = cx_scale(cx_sub(ffc_to(x2), qc), R(3.0));
+    ffc p = ffc_sub(ffc_mul_c(x2, x), ffc_add(ffc_mul_c(Q, x), Rd));
+    cplx dp = cx_sub(cx_scale(ffc_to(x2), R(3.0)), ffc_to(Q));
     ffc lj = ffc_from(x);
     if (dp.x != R(0.0) || dp.y != R(0.0))
         lj = ffc_add_c(lj, cx_neg(cx_div(ffc_to(p), dp)));
 
-    /* 3. the pair: -lj/2 +- sqrt(3q - 3 lj^2 / 4) */
-    ffc disc = ffc_sub(ffc_mul_r(q, R(3.0)), ffc_mul_r(ffc_mul(lj, lj), R(0.75)));
+    /* 3. the pair: -lj/2 +- sqrt(Q - 3 lj^2 / 4) */
+    ffc disc = ffc_sub(Q, ffc_mul_r(ffc_mul(lj, lj), R(0.75)));
     cplx s0 = cx_sqrt(ffc_to(disc));
     ffc sq = ffc_from(s0);
     if (s0.x != R(0.0) || s0.y != R(0.0))
