@@ -170,6 +170,7 @@ int main(int argc, char **argv)
     printf("\n%-8s %-12s %-10s %14s %14s %12s\n", "real", "method", "workload", "exp/s", "ratio to pade",
            "worst ratio");
     const char *kern[2] = {"gjm_eval_closed", "gjm_eval_pade"}, *kname[2] = {"closed", "pade"};
+    double rates[2][2][2] = {{{0}}}, worst[2][2] = {{0}}; /* [precision][workload][method] */
     for (int dbl = 0; dbl < nprec; ++dbl) {
         for (int w = 0; w < 2; ++w) {
             const double *in = w ? in_mod : in_ref, *l = w ? l_mod : l_ref;
@@ -181,12 +182,23 @@ int main(int argc, char **argv)
             for (int m = 0; m < 2; ++m) {
                 const char *id = "-";
                 double wr = worst_ratio(&cl, prog[dbl], dbl, kern[m], &f, &id);
+                rates[dbl][w][m] = r[m];
+                worst[dbl][m] = wr;
                 printf("%-8s %-12s %-10s %14.4g %14.2f %8.3g (%s)\n", dbl ? "double" : "float", kname[m],
                        w ? "moderate" : "reference", r[m], r[m] / r[1], wr, id);
             }
         }
     }
     printf("\nworst ratio: max over the %d reference cases of err / tolerance (<= 1 is within)\n", f.n);
+    if (nprec == 2 && worst[0][0] <= 1 && worst[0][1] > 1 && worst[1][1] <= 1) {
+        /* float Pade misses the float tolerance: the cheapest scaling and squaring that meets
+         * it on every case is the double one */
+        for (int w = 0; w < 2; ++w)
+            printf("equal accuracy, %s workload: closed form (float) %.4g exp/s vs Pade (double, the "
+                   "cheapest Pade within the float tolerance) %.4g exp/s: %.2fx\n",
+                   w ? "moderate" : "reference", rates[0][w][0], rates[1][w][1],
+                   rates[0][w][0] / rates[1][w][1]);
+    }
     printf("targets: closed form >= 3x the Pade rate at equal or better accuracy; warm build < 0.2 s\n");
 
     for (int dbl = 0; dbl < nprec; ++dbl)

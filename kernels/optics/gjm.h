@@ -69,6 +69,26 @@ GJ_INLINE cmat3 gjm_gamma(gjm_coefs k) { return cm3_add_diag(gjm_traceless_part(
  *     lambda_a lambda_b = lambda_3^2 - 3q: -lambda_3/2 +- sqrt(3q - 3 lambda_3^2/4), the
  *     square root with one float-float Newton step.
  * Q = 3q and R = 2r are accumulated from exact products with Dot2 (ff.h). */
+/* Square and cube roots for the scaled problem (|z| = O(1): no hypot needed). */
+GJ_INLINE cplx gjm_sqrt_scaled(cplx a)
+{
+    real m = sqrt(a.x * a.x + a.y * a.y);
+    if (m == R(0.0))
+        return cx_zero();
+    real t = sqrt((fabs(a.x) + m) * R(0.5));
+    if (a.x >= R(0.0))
+        return cx(t, a.y / (R(2.0) * t));
+    return cx(fabs(a.y) / (R(2.0) * t), copysign(t, a.y));
+}
+
+GJ_INLINE cplx gjm_cbrt_scaled(cplx a)
+{
+    real m2 = a.x * a.x + a.y * a.y;
+    if (m2 == R(0.0))
+        return cx_zero();
+    return cx_scale(cx_expi(atan2(a.y, a.x) / R(3.0)), cbrt(sqrt(m2)));
+}
+
 GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
 {
     /* Work on A * 2^-e with its largest entry in [1, 2): exact, and keeps q^3, r^2 in
@@ -130,9 +150,9 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
 
     /* 1. Cardano in real: q = Q/3, r = R/2 */
     cplx qc = cx_scale(ffc_to(Q), R(1.0) / R(3.0)), rc = cx_scale(ffc_to(Rd), R(0.5));
-    cplx sc = cx_sqrt(cx_sub(cx_mul(rc, rc), cx_mul(cx_mul(qc, qc), qc)));
+    cplx sc = gjm_sqrt_scaled(cx_sub(cx_mul(rc, rc), cx_mul(cx_mul(qc, qc), qc)));
     cplx w = (rc.x * sc.x + rc.y * sc.y >= R(0.0)) ? cx_add(rc, sc) : cx_sub(rc, sc);
-    cplx u = cx_cbrt(w);
+    cplx u = gjm_cbrt_scaled(w);
     if (u.x == R(0.0) && u.y == R(0.0)) {
         /* w = 0 with the larger-modulus sign means r = 0 and q = 0: all roots are 0. */
         lam[0] = lam[1] = lam[2] = ffc_zero();
@@ -158,7 +178,7 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
 
     /* 3. the pair: -lj/2 +- sqrt(Q - 3 lj^2 / 4) */
     ffc disc = ffc_sub(Q, ffc_mul_r(ffc_mul(lj, lj), R(0.75)));
-    cplx s0 = cx_sqrt(ffc_to(disc));
+    cplx s0 = gjm_sqrt_scaled(ffc_to(disc));
     ffc sq = ffc_from(s0);
     if (s0.x != R(0.0) || s0.y != R(0.0))
         sq = ffc_add_c(sq, cx_div(ffc_to(ffc_sub(disc, ffc_mul_cc(s0, s0))), cx_scale(s0, R(2.0))));
@@ -171,10 +191,10 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
 /* Phase differences below this diameter use the Taylor series of the divided differences. */
 #define GJM_CLUSTER_DIAMETER R(1.0)
 #if GJ_DOUBLE
-#define GJM_TAYLOR_TERMS 18
+#define GJM_TAYLOR_TERMS 17 /* first omitted term <= C(20,2) (2/3)^18 / 20! < 1e-19 */
 #define GJM_SINHC_TERMS 8
 #else
-#define GJM_TAYLOR_TERMS 11
+#define GJM_TAYLOR_TERMS 9 /* first omitted term <= C(12,2) (2/3)^10 / 12! < 3e-9 */
 #define GJM_SINHC_TERMS 5
 #endif
 
