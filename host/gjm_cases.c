@@ -1,6 +1,7 @@
 /* Reading and writing gjm-reference/1 case files (cJSON). */
 #include "gjm_cases.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -74,7 +75,9 @@ void gjm_case_gamma(const double c[9][2], double gm[9][2])
 
 double gjm_norm2(const double m[9][2])
 {
-    /* H = M^H M (Hermitian, positive semi-definite); power iteration from (1,1,1)+noise */
+    /* largest eigenvalue of the Hermitian H = M^H M by the trigonometric solution of its
+     * characteristic cubic (Smith, CACM 4 (1961)); H = q I + p B with tr B = 0, the
+     * eigenvalues of B are 2 cos(phi + 2 pi k/3), cos(3 phi) = det(B)/2. */
     double h[9][2];
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
@@ -87,26 +90,23 @@ double gjm_norm2(const double m[9][2])
             h[3 * i + j][0] = re;
             h[3 * i + j][1] = im;
         }
-    double v[3][2] = {{1, 0}, {0.7, 0.1}, {0.4, -0.3}}, lam = 0;
-    for (int it = 0; it < 300; ++it) {
-        double w[3][2], n = 0;
-        for (int i = 0; i < 3; ++i) {
-            w[i][0] = w[i][1] = 0;
-            for (int k = 0; k < 3; ++k) {
-                const double *a = h[3 * i + k];
-                w[i][0] += a[0] * v[k][0] - a[1] * v[k][1];
-                w[i][1] += a[0] * v[k][1] + a[1] * v[k][0];
-            }
-            n += w[i][0] * w[i][0] + w[i][1] * w[i][1];
-        }
-        n = sqrt(n);
-        if (n == 0)
-            return 0;
-        lam = n;
-        for (int i = 0; i < 3; ++i)
-            v[i][0] = w[i][0] / n, v[i][1] = w[i][1] / n;
+    double q = (h[0][0] + h[4][0] + h[8][0]) / 3;
+    double off = h[1][0] * h[1][0] + h[1][1] * h[1][1] + h[2][0] * h[2][0] + h[2][1] * h[2][1] +
+                 h[5][0] * h[5][0] + h[5][1] * h[5][1];
+    double p2 = pow(h[0][0] - q, 2) + pow(h[4][0] - q, 2) + pow(h[8][0] - q, 2) + 2 * off;
+    double lmax = q;
+    if (p2 > 0) {
+        double p = sqrt(p2 / 6);
+        double complex b[9];
+        for (int k = 0; k < 9; ++k)
+            b[k] = (h[k][0] + I * h[k][1] - (k % 4 == 0 ? q : 0)) / p;
+        double complex det = b[0] * (b[4] * b[8] - b[5] * b[7]) - b[1] * (b[3] * b[8] - b[5] * b[6]) +
+                             b[2] * (b[3] * b[7] - b[4] * b[6]);
+        double r = creal(det) / 2;
+        r = r < -1 ? -1 : (r > 1 ? 1 : r);
+        lmax = q + 2 * p * cos(acos(r) / 3);
     }
-    return sqrt(lam);
+    return lmax > 0 ? sqrt(lmax) : 0;
 }
 
 double gjm_case_err(const double x[9][2], const double ref[9][2])
