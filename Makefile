@@ -107,3 +107,17 @@ clean:
 	rm -rf $(BUILD)
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+
+# RGB -> spectrum uplift table (Jakob & Hanika 2019), made by the project's own
+# optimiser (tools/rgb2spec_opt.c, ~10 s on 2 cores); read at run time by
+# host/spectrum.c from <source dir>/data/rgb2spec_srgb.bin.
+RGB2SPEC := data/rgb2spec_srgb.bin
+$(BUILD)/tools/rgb2spec_opt: tools/rgb2spec_opt.c host/cie_tables.c host/spectrum.h | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) tools/rgb2spec_opt.c host/cie_tables.c -lm -lpthread -o $@
+$(RGB2SPEC): $(BUILD)/tools/rgb2spec_opt
+	@mkdir -p $(@D)
+	$(BUILD)/tools/rgb2spec_opt $@ 64 2
+all: $(RGB2SPEC)
+test-build: $(RGB2SPEC)
+$(BUILD)/tests/test_host_spectrum $(BUILD)/san/tests/test_host_spectrum: | $(RGB2SPEC)

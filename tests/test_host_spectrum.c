@@ -362,7 +362,7 @@ static void test_uplift_vs_mitsuba(void **state)
         printf("uplift %s rgb (%.4f %.4f %.4f): c = (%.6g %.6g %.6g), max |ours - Mitsuba| = %.4f,"
                " round trip under D65 (%.4f %.4f %.4f)\n", names[m], rgb[0], rgb[1], rgb[2], c[0],
                c[1], c[2], worst, back[0], back[1], back[2]);
-        assert_true(worst < 0.02);
+        assert_true(worst < 0.005); /* measured 0.0020 (red) */
         for (int k = 0; k < 3; k++) assert_float_equal(back[k], rgb[k], 0.01);
     }
     cJSON *light = cJSON_GetObjectItem(cJSON_GetObjectItem(mitsuba, "emission"), "light");
@@ -380,7 +380,7 @@ static void test_uplift_vs_mitsuba(void **state)
                                               rgb[2], 360.0f + i), ours, 1e-5 * ours);
     }
     printf("uplift light emission: max |ours - Mitsuba| = %.4f (max relative %.4f)\n", worst, rel);
-    assert_true(rel < 0.02);
+    assert_true(rel < 0.002); /* measured 0.0008 */
     /* White (1,1,1) emission -> sRGB (1,1,1) (to the CIE-table difference). */
     cJSON *w = cJSON_GetObjectItem(cJSON_GetObjectItem(mitsuba, "emission"), "white_1.0");
     v = cJSON_GetObjectItem(w, "values");
@@ -400,13 +400,20 @@ static void test_uplift_vs_mitsuba(void **state)
     for (int k = 0; k < 3; k++) assert_float_equal(out[k], 1.0, 3e-3);
 }
 
-/* Uplift of every grid corner class and random RGBs: bounded, and their D65
- * reflected colour returns the RGB (the optimiser's objective, within 0.01). */
+/* Uplift of the RGB cube corners and random RGBs: bounded, and their colour
+ * under D65 returns the RGB (the optimiser's objective; the residual is what the
+ * sigmoid family and the trilinear lookup leave: measured 1.9e-3 at worst, near (0.79, 1, 1)). */
 static void test_uplift_round_trip(void **state)
 {
     (void)state;
     uint64_t rng = 99;
-    double worst = 0;
+    double worst = 0, d65[GJ_CIE_COUNT], wxyz[3];
+    float wrgb[3] = {0, 0, 0};
+    /* The optimiser's illuminant: D65 scaled so that s = 1 has Y = 1 exactly
+     * (Mitsuba's constant gives Y = 0.9989 with our CIE table). */
+    for (int i = 0; i < GJ_CIE_COUNT; i++) d65[i] = gj_d65(360.0f + i);
+    gj_spectrum_to_xyz(d65, wxyz);
+    for (int i = 0; i < GJ_CIE_COUNT; i++) d65[i] /= wxyz[1];
     for (int n = 0; n < 300; n++) {
         float rgb[3], c[3];
         for (int k = 0; k < 3; k++) rgb[k] = (float)(splitmix(&rng) >> 40) * 0x1p-24f;
@@ -416,14 +423,19 @@ static void test_uplift_round_trip(void **state)
         for (int i = 0; i < GJ_CIE_COUNT; i++) {
             double r = gj_sigmoid_spectrum(c, 360.0f + i);
             assert_true(r >= 0.0 && r <= 1.0);
-            s[i] = r * gj_d65_normalized(gj_d65_5nm, 360.0f + i);
+            s[i] = r * d65[i];
         }
         gj_spectrum_to_xyz(s, xyz);
         gj_xyz_to_rgb(xyz, back);
-        for (int k = 0; k < 3; k++) worst = fmax(worst, fabs(back[k] - rgb[k]));
+        for (int k = 0; k < 3; k++)
+            if (fabs(back[k] - rgb[k]) > worst) {
+                worst = fabs(back[k] - rgb[k]);
+                memcpy(wrgb, rgb, sizeof wrgb);
+            }
     }
-    printf("uplift round trip (300 RGBs incl. corners): max |rgb' - rgb| = %.4f\n", worst);
-    assert_true(worst < 0.01);
+    printf("uplift round trip (300 RGBs incl. corners): max |rgb' - rgb| = %.4f at (%.3f %.3f %.3f)\n",
+           worst, wrgb[0], wrgb[1], wrgb[2]);
+    assert_true(worst < 3e-3);
 }
 
 static void test_uplift_bad_file(void **state)
