@@ -1,0 +1,56 @@
+/* OpenEXR output and input through the OpenEXR C API (openexr.h, OpenEXRCore).
+ *
+ * Written files: one scanline part, ZIP compression, channels R, G, B (linear
+ * Rec.709), optionally XYZ.X, XYZ.Y, XYZ.Z and the Stokes layers S0.R, S0.G,
+ * S0.B, ..., S3.B; half by default, float on request. Header: `chromaticities`
+ * (Rec.709 primaries, D65 white), int `gjpt/spp`, string `gjpt/renderer`.
+ * Images are pixel-major, rows top to bottom (row 0 = data window min y).
+ * Functions return 0, or non-zero with a message naming the file and the problem. */
+#ifndef GJ_IMAGE_EXR_H
+#define GJ_IMAGE_EXR_H
+
+#include <stddef.h>
+
+#ifndef GJPT_VERSION
+#define GJPT_VERSION "0.1"
+#endif
+
+typedef struct gj_exr_write_opts {
+    int use_float;          /* 0: half (default), 1: 32-bit float channels */
+    int spp;                /* "gjpt/spp" attribute; < 0: not written */
+    const char *renderer;   /* "gjpt/renderer"; NULL: "gjpt " GJPT_VERSION */
+    const float *xyz;       /* NULL or width*height*3: XYZ.X, XYZ.Y, XYZ.Z */
+    const float *stokes;    /* NULL or 4 planes of width*height*3 (film.h layout): S0.R .. S3.B */
+} gj_exr_write_opts;
+
+/* opts may be NULL (half RGB, no spp). */
+int gj_exr_write(const char *path, int width, int height, const float *rgb,
+                 const gj_exr_write_opts *opts, char *err, size_t errlen);
+
+typedef struct gj_exr_image {
+    int width, height;
+    int channels;          /* 3 (RGB) or 4 (RGBA) */
+    float *pixels;         /* width*height*channels, rows top to bottom */
+    int spp;               /* "gjpt/spp", -1 when absent */
+    int has_chromaticities;
+    float chromaticities[8]; /* red xy, green xy, blue xy, white xy */
+    char renderer[128];    /* "gjpt/renderer", "" when absent */
+} gj_exr_image;
+
+/* Reads any RGB(A) EXR (first part; half, float or uint channels; scanline or
+ * tiled, level 0). A luminance-only file (Y) is read as grey RGB. Free with
+ * gj_exr_image_free. */
+int gj_exr_read(const char *path, gj_exr_image *img, char *err, size_t errlen);
+void gj_exr_image_free(gj_exr_image *img);
+
+/* Reads the named channels of the first part into a malloc'd interleaved float
+ * array (width*height*n). Fails if a channel is missing. */
+int gj_exr_read_channels(const char *path, const char *const *names, int n, int *width,
+                         int *height, float **out, char *err, size_t errlen);
+
+/* Number and names of the channels of the first part (sorted, as stored), joined
+ * with ',' into buf. */
+int gj_exr_channel_list(const char *path, char *buf, size_t buflen, int *count, char *err,
+                        size_t errlen);
+
+#endif

@@ -1,0 +1,291 @@
+/* EXR (OpenEXR C API) and PNG (stb) output and input. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <openexr.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "image_exr.h"
+#include "image_png.h"
+
+/* stb_image as a static copy for this test only (Debian's header declares some
+ * static functions it never defines, which -Wunused-function reports at the end
+ * of the file, so that warning stays off here). */
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#include <stb/stb_image.h>
+#pragma GCC diagnostic pop
+
+static char dir[256], err[1024];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(dir, sizeof dir, "/tmp/gjpt_test_image_XXXXXX");
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    const char *names[] = {"a.exr", "b.exr", "tiled.exr", "p.png", "f.png"};
+    char p[512];
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        snprintf(p, sizeof p, "%s/%s", dir, names[i]);
+        unlink(p);
+    }
+    rmdir(dir);
+    return 0;
+}
+
+static float value(int x, int y, int c) { return 0.01f * (float)(x + 1) * (float)(c + 1) + 0.37f * (float)y; }
+
+/* Half RGB: values round trip within half precision; header attributes. */
+static void test_exr_half_rgb(void **state)
+{
+    (void)state;
+    enum { W = 7, H = 5 };
+    float rgb[W * H * 3];
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++)
+            for (int c = 0; c < 3; c++) rgb[(y * W + x) * 3 + c] = value(x, y, c);
+    char path[512];
+    snprintf(path, sizeof path, "%s/a.exr", dir);
+    gj_exr_write_opts o = {0, 128, NULL, NULL, NULL};
+    if (gj_exr_write(path, W, H, rgb, &o, err, sizeof err)) fail_msg("%s", err);
+    gj_exr_image img;
+    if (gj_exr_read(path, &img, err, sizeof err)) fail_msg("%s", err);
+    assert_int_equal(img.width, W);
+    assert_int_equal(img.height, H);
+    assert_int_equal(img.channels, 3);
+    assert_int_equal(img.spp, 128);
+    assert_true(img.has_chromaticities);
+    const float rec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+    for (int i = 0; i < 8; i++) assert_float_equal(img.chromaticities[i], rec709[i], 0.0);
+    assert_string_equal(img.renderer, "gjpt " GJPT_VERSION);
+    for (int i = 0; i < W * H * 3; i++) assert_float_equal(img.pixels[i], rgb[i], fabsf(rgb[i]) * 4.9e-4f);
+    gj_exr_image_free(&img);
+    char list[256];
+    int n;
+    if (gj_exr_channel_list(path, list, sizeof list, &n, err, sizeof err)) fail_msg("%s", err);
+    assert_int_equal(n, 3);
+    assert_string_equal(list, "B,G,R");
+    /* The channels are half. */
+    exr_context_t ctxt;
+    assert_int_equal(exr_start_read(&ctxt, path, NULL), EXR_ERR_SUCCESS);
+    const exr_attr_chlist_t *chl;
+    assert_int_equal(exr_get_channels(ctxt, 0, &chl), EXR_ERR_SUCCESS);
+    for (int c = 0; c < chl->num_channels; c++) assert_int_equal(chl->entries[c].pixel_type, EXR_PIXEL_HALF);
+    exr_finish(&ctxt);
+}
+
+/* Float RGB with the XYZ and Stokes layers: all 18 channels, exact values. */
+static void test_exr_float_layers(void **state)
+{
+    (void)state;
+    enum { W = 6, H = 9 };
+    float rgb[W * H * 3], xyz[W * H * 3], st[4 * W * H * 3];
+    for (int i = 0; i < W * H * 3; i++) {
+        rgb[i] = 0.1f * i + 1e-3f;
+        xyz[i] = 1.0f / (1 + i);
+    }
+    for (int i = 0; i < 4 * W * H * 3; i++) st[i] = (float)i * (i % 2 ? -0.5f : 0.25f);
+    char path[512];
+    snprintf(path, sizeof path, "%s/b.exr", dir);
+    gj_exr_write_opts o = {1, 7, "gjpt test", xyz, st};
+    if (gj_exr_write(path, W, H, rgb, &o, err, sizeof err)) fail_msg("%s", err);
+    char list[512];
+    int n;
+    if (gj_exr_channel_list(path, list, sizeof list, &n, err, sizeof err)) fail_msg("%s", err);
+    assert_int_equal(n, 18);
+    assert_string_equal(list, "B,G,R,S0.B,S0.G,S0.R,S1.B,S1.G,S1.R,S2.B,S2.G,S2.R,S3.B,S3.G,S3.R,XYZ.X,XYZ.Y,XYZ.Z");
+    const char *names[] = {"XYZ.Y", "S2.G", "S3.R", "R"};
+    float *out;
+    int w, h;
+    if (gj_exr_read_channels(path, names, 4, &w, &h, &out, err, sizeof err)) fail_msg("%s", err);
+    assert_int_equal(w, W);
+    assert_int_equal(h, H);
+    for (int p = 0; p < W * H; p++) {
+        assert_float_equal(out[4 * p + 0], xyz[3 * p + 1], 0.0);
+        assert_float_equal(out[4 * p + 1], st[(2 * W * H + p) * 3 + 1], 0.0);
+        assert_float_equal(out[4 * p + 2], st[(3 * W * H + p) * 3 + 0], 0.0);
+        assert_float_equal(out[4 * p + 3], rgb[3 * p], 0.0);
+    }
+    free(out);
+    gj_exr_image img;
+    if (gj_exr_read(path, &img, err, sizeof err)) fail_msg("%s", err);
+    assert_int_equal(img.spp, 7);
+    assert_string_equal(img.renderer, "gjpt test");
+    gj_exr_image_free(&img);
+    const char *missing[] = {"S4.R"};
+    assert_int_not_equal(gj_exr_read_channels(path, missing, 1, &w, &h, &out, err, sizeof err), 0);
+    assert_non_null(strstr(err, "no channel S4.R"));
+    assert_non_null(strstr(err, path));
+}
+
+/* A tiled RGBA float file written with the C API directly reads back. */
+static void test_exr_read_tiled(void **state)
+{
+    (void)state;
+    enum { W = 10, H = 7, T = 4 };
+    float px[W * H * 4];
+    for (int i = 0; i < W * H * 4; i++) px[i] = 0.5f * i - 3.0f;
+    char path[512];
+    snprintf(path, sizeof path, "%s/tiled.exr", dir);
+    exr_context_t ctxt;
+    int part;
+    assert_int_equal(exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, NULL), EXR_ERR_SUCCESS);
+    assert_int_equal(exr_add_part(ctxt, "tiles", EXR_STORAGE_TILED, &part), EXR_ERR_SUCCESS);
+    assert_int_equal(exr_initialize_required_attr_simple(ctxt, part, W, H, EXR_COMPRESSION_ZIP), EXR_ERR_SUCCESS);
+    assert_int_equal(exr_set_tile_descriptor(ctxt, part, T, T, EXR_TILE_ONE_LEVEL, EXR_TILE_ROUND_DOWN), EXR_ERR_SUCCESS);
+    const char *names[4] = {"A", "B", "G", "R"}; /* sorted, as stored */
+    const int comp[4] = {3, 2, 1, 0};
+    for (int c = 0; c < 4; c++)
+        assert_int_equal(exr_add_channel(ctxt, part, names[c], EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1), EXR_ERR_SUCCESS);
+    assert_int_equal(exr_write_header(ctxt), EXR_ERR_SUCCESS);
+    exr_encode_pipeline_t enc;
+    memset(&enc, 0, sizeof enc);
+    int first = 1;
+    for (int ty = 0; ty < (H + T - 1) / T; ty++)
+        for (int tx = 0; tx < (W + T - 1) / T; tx++) {
+            exr_chunk_info_t ci;
+            assert_int_equal(exr_write_tile_chunk_info(ctxt, part, tx, ty, 0, 0, &ci), EXR_ERR_SUCCESS);
+            if (first) assert_int_equal(exr_encoding_initialize(ctxt, part, &ci, &enc), EXR_ERR_SUCCESS);
+            else assert_int_equal(exr_encoding_update(ctxt, part, &ci, &enc), EXR_ERR_SUCCESS);
+            for (int c = 0; c < enc.channel_count; c++) {
+                int k = -1;
+                for (int j = 0; j < 4; j++) if (!strcmp(enc.channels[c].channel_name, names[j])) k = comp[j];
+                assert_true(k >= 0);
+                enc.channels[c].encode_from_ptr = (const uint8_t *)(px + ((ty * T) * W + tx * T) * 4 + k);
+                enc.channels[c].user_pixel_stride = 16;
+                enc.channels[c].user_line_stride = W * 16;
+                enc.channels[c].user_data_type = EXR_PIXEL_FLOAT;
+                enc.channels[c].user_bytes_per_element = 4;
+            }
+            if (first) assert_int_equal(exr_encoding_choose_default_routines(ctxt, part, &enc), EXR_ERR_SUCCESS);
+            first = 0;
+            assert_int_equal(exr_encoding_run(ctxt, part, &enc), EXR_ERR_SUCCESS);
+        }
+    exr_encoding_destroy(ctxt, &enc);
+    assert_int_equal(exr_finish(&ctxt), EXR_ERR_SUCCESS);
+
+    gj_exr_image img;
+    if (gj_exr_read(path, &img, err, sizeof err)) fail_msg("%s", err);
+    assert_int_equal(img.width, W);
+    assert_int_equal(img.height, H);
+    assert_int_equal(img.channels, 4);
+    assert_int_equal(img.spp, -1);
+    assert_false(img.has_chromaticities);
+    for (int i = 0; i < W * H * 4; i++) assert_float_equal(img.pixels[i], px[i], 0.0);
+    gj_exr_image_free(&img);
+}
+
+static void test_exr_errors(void **state)
+{
+    (void)state;
+    gj_exr_image img;
+    assert_int_not_equal(gj_exr_read("/nonexistent/env.exr", &img, err, sizeof err), 0);
+    assert_non_null(strstr(err, "/nonexistent/env.exr"));
+    /* Not an EXR file. */
+    char path[512];
+    snprintf(path, sizeof path, "%s/p.png", dir);
+    FILE *f = fopen(path, "wb");
+    fputs("this is not an image", f);
+    fclose(f);
+    assert_int_not_equal(gj_exr_read(path, &img, err, sizeof err), 0);
+    assert_non_null(strstr(err, path));
+    printf("EXR error message: %s\n", err);
+    float rgb[3] = {1, 2, 3};
+    assert_int_not_equal(gj_exr_write("/nonexistent/dir/out.exr", 1, 1, rgb, NULL, err, sizeof err), 0);
+    assert_non_null(strstr(err, "/nonexistent/dir/out.exr"));
+    assert_int_not_equal(gj_exr_write(path, 0, 1, rgb, NULL, err, sizeof err), 0);
+}
+
+static void test_srgb_encode(void **state)
+{
+    (void)state;
+    assert_int_equal(gj_srgb_encode8(0.0f), 0);
+    assert_int_equal(gj_srgb_encode8(1.0f), 255);
+    assert_int_equal(gj_srgb_encode8(5.0f), 255);
+    assert_int_equal(gj_srgb_encode8(-1.0f), 0);
+    assert_int_equal(gj_srgb_encode8(NAN), 0);
+    assert_int_equal(gj_srgb_encode8(0.5f), 188);   /* 1.055 * 0.5^(1/2.4) - 0.055 = 0.7354 */
+    assert_int_equal(gj_srgb_encode8(0.18f), 118);  /* 0.4614 */
+    assert_int_equal(gj_srgb_encode8(0.002f), 7);   /* linear segment: 12.92 * 0.002 = 0.0258 */
+}
+
+/* Preview PNG: exposure, clamp, sRGB; decoded with stb_image. */
+static void test_png_preview(void **state)
+{
+    (void)state;
+    enum { W = 4, H = 3 };
+    float rgb[W * H * 3];
+    for (int i = 0; i < W * H * 3; i++) rgb[i] = (float)i / (W * H * 3) - 0.1f;
+    rgb[5] = 100.0f;
+    char path[512];
+    snprintf(path, sizeof path, "%s/p.png", dir);
+    if (gj_png_write_preview(path, W, H, rgb, 1.0f, err, sizeof err)) fail_msg("%s", err);
+    int w, h, n;
+    unsigned char *d = stbi_load(path, &w, &h, &n, 3);
+    assert_non_null(d);
+    assert_int_equal(w, W);
+    assert_int_equal(h, H);
+    for (int i = 0; i < W * H * 3; i++) assert_int_equal(d[i], gj_srgb_encode8(2.0f * rgb[i]));
+    assert_int_equal(d[5], 255);
+    assert_int_equal(d[0], 0);
+    stbi_image_free(d);
+}
+
+static void test_png_false_colour(void **state)
+{
+    (void)state;
+    enum { W = 16, H = 2 };
+    uint8_t buf[W * H * 3];
+    for (int x = 0; x < W; x++) {
+        gj_colormap_sequential(x / (W - 1.0f), buf + 3 * x);
+        gj_colormap_cyclic(x / (float)W, buf + 3 * (W + x));
+    }
+    assert_int_equal(buf[0], 68);
+    assert_int_equal(buf[3 * (W - 1) + 1], 231);
+    uint8_t a[3], b[3];
+    gj_colormap_cyclic(0.0f, a);
+    gj_colormap_cyclic(1.0f, b);
+    assert_memory_equal(a, b, 3); /* cyclic */
+    assert_int_equal(a[0], 255);
+    char path[512];
+    snprintf(path, sizeof path, "%s/f.png", dir);
+    if (gj_png_write_rgb8(path, W, H, buf, err, sizeof err)) fail_msg("%s", err);
+    int w, h, n;
+    unsigned char *d = stbi_load(path, &w, &h, &n, 3);
+    assert_non_null(d);
+    assert_memory_equal(d, buf, sizeof buf);
+    stbi_image_free(d);
+    assert_int_not_equal(gj_png_write_rgb8("/nonexistent/dir/x.png", W, H, buf, err, sizeof err), 0);
+    assert_non_null(strstr(err, "/nonexistent/dir/x.png"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_exr_half_rgb),
+        cmocka_unit_test(test_exr_float_layers),
+        cmocka_unit_test(test_exr_read_tiled),
+        cmocka_unit_test(test_exr_errors),
+        cmocka_unit_test(test_srgb_encode),
+        cmocka_unit_test(test_png_preview),
+        cmocka_unit_test(test_png_false_colour),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
