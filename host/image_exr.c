@@ -64,7 +64,12 @@ int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_
     if (opts->stokes)
         for (int j = 0; j < 4; j++)
             for (int c = 0; c < 3; c++) {
-                snprintf(ch[nch].name, sizeof ch[nch].name, "S%d.%c", j, "RGB"[c]);
+                char *nm = ch[nch].name; /* "S<j>.<c>" */
+                nm[0] = 'S';
+                nm[1] = (char)('0' + j);
+                nm[2] = '.';
+                nm[3] = "RGB"[c];
+                nm[4] = 0;
                 ch[nch++].base = opts->stokes + j * plane + c;
             }
     exr_pixel_type_t ptype = opts->use_float ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
