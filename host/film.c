@@ -2,6 +2,7 @@
 #include "film.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,11 +24,10 @@ struct gj_film {
 typedef struct film_node { float x, y, z, p; } film_node;
 static film_node nodes[GJ_CIE_COUNT];
 static double inv_y_integral;
-static int nodes_ready = 0;
+static pthread_once_t nodes_once = PTHREAD_ONCE_INIT;
 
 static void init_nodes(void)
 {
-    if (nodes_ready) return;
     const float *wl = gj_wavelength_table(NULL);
     for (int i = 0; i < GJ_CIE_COUNT; i++) {
         nodes[i].x = gj_cie1931_xbar[i];
@@ -36,7 +36,6 @@ static void init_nodes(void)
         nodes[i].p = wl[i];
     }
     inv_y_integral = 1.0 / gj_cie_y_integral();
-    nodes_ready = 1;
 }
 
 gj_film *gj_film_create(int width, int height, char *err, size_t errlen)
@@ -45,7 +44,7 @@ gj_film *gj_film_create(int width, int height, char *err, size_t errlen)
         snprintf(err, errlen, "film: bad size %d x %d", width, height);
         return NULL;
     }
-    init_nodes();
+    pthread_once(&nodes_once, init_nodes);
     gj_film *f = calloc(1, sizeof *f);
     if (!f) goto oom;
     f->width = width;

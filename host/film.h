@@ -9,7 +9,7 @@
  * value is the mean over its samples; XYZ -> RGB uses gj_xyz_to_linear_srgb.
  *
  * Pixel index = y * width + x, row 0 at the top (as EXR and PNG store images).
- * Sums are doubles. Not thread-safe (one film per thread, then merge). */
+ * Sums are doubles. A film is not thread-safe: use one film per thread, then merge. */
 #ifndef GJ_FILM_H
 #define GJ_FILM_H
 

@@ -196,6 +196,13 @@ static void test_inverse_cdf_exact(void **state)
     printf("inverse CDF: max |CDF(sample(u)) - u| = %.3g, sample(1-2^-24) = %.5f nm\n", worst, lmax);
     assert_true(worst < 1e-6);
     assert_true(lmax > 829.9f && lmax <= 830.0f);
+    /* Out-of-range u stays in range with a positive pdf. */
+    assert_float_equal(gj_wavelength_sample(1.0f, &pdf), 830.0, 0.0);
+    assert_true(pdf > 0);
+    assert_float_equal(gj_wavelength_sample(-0.5f, &pdf), 360.0, 0.0);
+    assert_true(pdf > 0);
+    assert_float_equal(gj_wavelength_sample(NAN, &pdf), 360.0, 0.0);
+    assert_true(pdf > 0);
 }
 
 static uint64_t splitmix(uint64_t *s)

@@ -58,7 +58,7 @@ GJ_SPEC_FN float gj_sample_wavelength(__global const float *table, float u, floa
     }
     float p0 = table[lo], p1 = table[lo + 1];
     float d = u - cdf[lo];
-    if (d < 0.0f) d = 0.0f;
+    if (!(d >= 0.0f)) d = 0.0f; /* also u = NaN -> lambda = 360 */
     /* p0 t + (p1 - p0) t^2 / 2 = d, the root in [0, 1] in the form without
      * cancellation: t = 2 d / (p0 + sqrt(p0^2 + 2 (p1 - p0) d)). */
     float disc = p0 * p0 + 2.0f * (p1 - p0) * d;
