@@ -18,6 +18,7 @@
 #include <cmocka.h>
 
 #include "cl_runtime.h"
+#include "common/kernel_rows.h"
 
 typedef struct csv {
     int ncols, nrows;
@@ -87,82 +88,24 @@ static void csv_free(csv *c)
     free(c->tag);
 }
 
-typedef struct ctx {
-    gj_cl cl;
-    cl_program prog[2]; /* float, double (NULL without fp64) */
-} ctx;
-
-static ctx g;
+static gj_rows g;
 
 static int setup(void **state)
 {
     (void)state;
-    char err[1024];
-    if (gj_cl_open(&g.cl, NULL, err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    char path[1024];
-    snprintf(path, sizeof path, "%s/tests/kernels/fresnel_eval.cl", gj_source_dir());
-    if (gj_cl_build_program(&g.cl, path, "", &g.prog[0], err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    if (g.cl.has_fp64 && gj_cl_build_program(&g.cl, path, "-DGJ_DOUBLE=1", &g.prog[1], err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    return 0;
+    return gj_rows_open(&g, "tests/kernels/fresnel_eval.cl");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    for (int i = 0; i < 2; i++)
-        if (g.prog[i])
-            clReleaseProgram(g.prog[i]);
-    gj_cl_close(&g.cl);
+    gj_rows_close(&g);
     return 0;
 }
 
-/* Runs kernel `name` over n rows of `nin` doubles each (converted to the program's real),
- * returns n * nout doubles. */
 static double *run(int dbl, const char *name, const double *in, int n, int nin, int nout)
 {
-    size_t rs = dbl ? sizeof(double) : sizeof(float);
-    char *hin = malloc(rs * (size_t)n * (size_t)nin);
-    for (int i = 0; i < n * nin; i++) {
-        if (dbl)
-            ((double *)hin)[i] = in[i];
-        else
-            ((float *)hin)[i] = (float)in[i];
-    }
-    cl_int st;
-    cl_kernel k = clCreateKernel(g.prog[dbl], name, &st);
-    assert_int_equal(st, CL_SUCCESS);
-    cl_mem bin = clCreateBuffer(g.cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, rs * (size_t)n * (size_t)nin,
-                                hin, &st);
-    assert_int_equal(st, CL_SUCCESS);
-    cl_mem bout = clCreateBuffer(g.cl.context, CL_MEM_WRITE_ONLY, rs * (size_t)n * (size_t)nout, NULL, &st);
-    assert_int_equal(st, CL_SUCCESS);
-    clSetKernelArg(k, 0, sizeof bin, &bin);
-    clSetKernelArg(k, 1, sizeof bout, &bout);
-    clSetKernelArg(k, 2, sizeof n, &n);
-    size_t gsz = (size_t)n;
-    assert_int_equal(clEnqueueNDRangeKernel(g.cl.queue, k, 1, NULL, &gsz, NULL, 0, NULL, NULL), CL_SUCCESS);
-    char *hout = malloc(rs * (size_t)n * (size_t)nout);
-    assert_int_equal(clEnqueueReadBuffer(g.cl.queue, bout, CL_TRUE, 0, rs * (size_t)n * (size_t)nout, hout, 0,
-                                         NULL, NULL),
-                     CL_SUCCESS);
-    double *out = malloc(sizeof(double) * (size_t)n * (size_t)nout);
-    for (int i = 0; i < n * nout; i++)
-        out[i] = dbl ? ((double *)hout)[i] : (double)((float *)hout)[i];
-    free(hin);
-    free(hout);
-    clReleaseMemObject(bin);
-    clReleaseMemObject(bout);
-    clReleaseKernel(k);
-    return out;
+    return gj_rows_run(&g, dbl, name, NULL, in, n, nin, nout);
 }
 
 static const char *cols[12] = {"rs_re", "rs_im", "rp_re", "rp_im", "ts_re", "ts_im",
