@@ -10,6 +10,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* Room for a material's "extras" JSON (the polarizer scenes need about 260 bytes). */
+#define GJ_EXTRAS_JSON_MAX 1024
+
 enum { GJ_ALPHA_OPAQUE = 0, GJ_ALPHA_MASK = 1, GJ_ALPHA_BLEND = 2 };
 enum { GJ_LIGHT_POINT = 0, GJ_LIGHT_SPOT = 1, GJ_LIGHT_DIRECTIONAL = 2 };
 
@@ -46,7 +49,17 @@ typedef struct gj_material {
     gj_texref emissive_tex;           /* sRGB-encoded RGB */
     gj_texref normal_tex;
     gj_texref iridescence_thickness_tex;
-    char extras_json[256];    /* the material's glTF "extras" as compact JSON, "" if none */
+    char extras_json[GJ_EXTRAS_JSON_MAX]; /* the material's glTF "extras" as compact JSON, "" if none
+                                             (cut at a UTF-8 boundary, with a warning, if longer) */
+    /* Added by the scene loader (after the fields above): */
+    float normal_scale;                   /* normalTexture.scale (1 when absent) */
+    float occlusion_strength;             /* occlusionTexture.strength (1 when absent) */
+    gj_texref occlusion_tex;              /* R = occlusion */
+    gj_texref transmission_tex;           /* KHR_materials_transmission, R = factor */
+    gj_texref specular_tex;               /* KHR_materials_specular, A = factor */
+    gj_texref specular_color_tex;         /* KHR_materials_specular, RGB (sRGB-encoded) */
+    gj_texref thickness_tex;              /* KHR_materials_volume, G = thickness */
+    gj_texref iridescence_tex;            /* KHR_materials_iridescence, R = factor */
 } gj_material;
 
 /* 8-bit RGBA texture, rows top to bottom as stored in the image file. */
@@ -73,7 +86,7 @@ typedef struct gj_camera {
     float to_world[16];       /* column-major 4x4 (glTF order): camera looks down local -Z, +Y up */
     float yfov;               /* radians */
     float aspect;             /* 0 when the file gives none */
-    float znear, zfar;
+    float znear, zfar;        /* zfar 0 = infinite (glTF: zfar absent) */
 } gj_camera;
 
 /* Triangles are in world space, 3 vertex indices each into the vertex arrays. */
@@ -86,7 +99,9 @@ typedef struct gj_scene {
     float *texcoords1;        /* 2 per vertex (copy of set 0 where missing) */
     size_t num_triangles;
     uint32_t *indices;        /* 3 per triangle */
-    int32_t *tri_material;    /* per triangle, index into materials (a default material exists) */
+    int32_t *tri_material;    /* per triangle, index into materials; primitives without a material
+                                 use gj_material_default(), appended once after the file's materials
+                                 (only when some primitive needs it) */
     size_t num_materials;
     gj_material *materials;
     size_t num_textures;
@@ -114,5 +129,19 @@ gj_camera gj_scene_default_camera(const gj_scene *scene, float aspect);
 /* Default material (index 0 is NOT reserved; this is what a primitive without
  * a material gets): white-ish grey diffuse, glTF defaults. */
 gj_material gj_material_default(void);
+
+/* Identity texture reference (texture -1, set 0, identity transform). */
+gj_texref gj_texref_none(void);
+
+/* Helpers used by the loader (C, no tinygltf): */
+/* Appends one line to scene->warnings. Returns 0, or -1 when out of memory. */
+int gj_scene_add_warning(gj_scene *scene, const char *line);
+/* Recomputes bounds_min/max from the positions (all zero when there are none). */
+void gj_scene_compute_bounds(gj_scene *scene);
+/* Sets has_emissive_triangles from tri_material and the materials' emissive. */
+void gj_scene_update_emissive(gj_scene *scene);
+/* Checks that indices, tri_material and every float array are in range and
+ * finite. Returns 0, or -1 with a message (prefixed with scene->path). */
+int gj_scene_validate(const gj_scene *scene, char *err, size_t errlen);
 
 #endif
