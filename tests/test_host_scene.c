@@ -1,0 +1,650 @@
+/* glTF scene loading (host/scene.h): the public Khronos sample scenes, the
+ * benchmark scenes, hand-made feature files and bad input.
+ *
+ * Expected numbers were read from the files independently of the loader (the
+ * JSON and .bin read with Python's json/struct, PNGs decoded with zlib), as the
+ * comments say. Data: tests/data/scenes/ (see its README.md). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "scene.h"
+
+#define DATA GJPT_SOURCE_DIR "/tests/data/scenes/"
+
+static void load_ok(const char *rel, gj_scene *s)
+{
+    char path[1024], err[1024];
+    snprintf(path, sizeof path, "%s%s", DATA, rel);
+    int rc = gj_scene_load_gltf(path, s, err, sizeof err);
+    if (rc != 0) print_error("load failed: %s\n", err);
+    assert_int_equal(rc, 0);
+    char verr[512];
+    int vrc = gj_scene_validate(s, verr, sizeof verr);
+    if (vrc != 0) print_error("%s\n", verr);
+    assert_int_equal(vrc, 0);
+}
+
+/* A bad file: non-zero return, one line naming the file and containing `what`. */
+static void load_bad(const char *rel, const char *what)
+{
+    char path[1024], err[1024];
+    snprintf(path, sizeof path, "%s%s", DATA, rel);
+    gj_scene s;
+    memset(&s, 0x5a, sizeof s); /* the loader must not trust what is there */
+    int rc = gj_scene_load_gltf(path, &s, err, sizeof err);
+    if (rc == 0 || !strstr(err, what) || !strstr(err, path) || strchr(err, '\n'))
+        print_error("%s: rc %d, message \"%s\", expected to contain \"%s\"\n", rel, rc, err, what);
+    assert_int_not_equal(rc, 0);
+    assert_non_null(strstr(err, path));
+    assert_non_null(strstr(err, what));
+    assert_null(strchr(err, '\n'));
+    assert_int_equal(s.num_triangles, 0);
+    assert_null(s.positions);
+    gj_scene_free(&s); /* harmless after a failed load */
+}
+
+static void assert_close(double got, double want, double tol)
+{
+    if (!(fabs(got - want) <= tol)) print_error("got %.9g, want %.9g (tol %g)\n", got, want, tol);
+    assert_true(fabs(got - want) <= tol);
+}
+
+static void assert_vec3(const float *v, double x, double y, double z, double tol)
+{
+    assert_close(v[0], x, tol);
+    assert_close(v[1], y, tol);
+    assert_close(v[2], z, tol);
+}
+
+static void assert_counts(const gj_scene *s, size_t verts, size_t tris, size_t mats, size_t texs,
+                          size_t lights, size_t cams)
+{
+    if (s->num_vertices != verts || s->num_triangles != tris || s->num_materials != mats ||
+        s->num_textures != texs || s->num_lights != lights || s->num_cameras != cams)
+        print_error("counts v%zu t%zu m%zu x%zu l%zu c%zu\n", s->num_vertices, s->num_triangles,
+                    s->num_materials, s->num_textures, s->num_lights, s->num_cameras);
+    assert_int_equal(s->num_vertices, verts);
+    assert_int_equal(s->num_triangles, tris);
+    assert_int_equal(s->num_materials, mats);
+    assert_int_equal(s->num_textures, texs);
+    assert_int_equal(s->num_lights, lights);
+    assert_int_equal(s->num_cameras, cams);
+}
+
+/* Every normal unit length; every triangle's stored normals on the front side
+ * of cross(p1-p0, p2-p0) when the file's normals are consistent with its winding. */
+static void assert_unit_normals(const gj_scene *s)
+{
+    for (size_t v = 0; v < s->num_vertices; ++v) {
+        const float *n = &s->normals[3 * v];
+        assert_close(sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0, 1e-5);
+    }
+}
+
+static int front_facing(const gj_scene *s, size_t t)
+{
+    const uint32_t *i = &s->indices[3 * t];
+    const float *p0 = &s->positions[3 * i[0]], *p1 = &s->positions[3 * i[1]], *p2 = &s->positions[3 * i[2]];
+    double e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    double e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    double g[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const float *n = &s->normals[3 * i[0]];
+    return g[0] * n[0] + g[1] * n[1] + g[2] * n[2] > 0.0;
+}
+
+/* ---- Khronos sample scenes ------------------------------------------------------ */
+
+/* Box: one mesh (24 vertices with normals, 36 indices), under a node with matrix
+ * [1,0,0,0, 0,0,-1,0, 0,1,0,0, 0,0,0,1] (column-major), so world = (x, z, -y).
+ * Vertex 0 = (-0.5,-0.5,0.5), normal (0,0,1); material "Red" baseColorFactor
+ * (0.8,0,0,1), metallicFactor 0, roughness absent (1). */
+static void test_box(void **state)
+{
+    (void)state;
+    gj_scene a, b;
+    load_ok("external/Box/glTF/Box.gltf", &a);
+    load_ok("external/Box/glTF-Binary/Box.glb", &b);
+    assert_counts(&a, 24, 12, 1, 0, 0, 0);
+    assert_counts(&b, 24, 12, 1, 0, 0, 0);
+    assert_vec3(&a.positions[0], -0.5, 0.5, 0.5, 1e-6);
+    assert_vec3(&a.normals[0], 0.0, 1.0, 0.0, 1e-6);
+    assert_vec3(a.bounds_min, -0.5, -0.5, -0.5, 1e-6);
+    assert_vec3(a.bounds_max, 0.5, 0.5, 0.5, 1e-6);
+    /* indices 0 1 2 3 2 1 */
+    assert_int_equal(a.indices[0], 0);
+    assert_int_equal(a.indices[3], 3);
+    assert_int_equal(a.indices[5], 1);
+    for (size_t t = 0; t < a.num_triangles; ++t) assert_true(front_facing(&a, t));
+    assert_unit_normals(&a);
+    const gj_material *m = &a.materials[0];
+    assert_string_equal(m->name, "Red");
+    assert_close(m->base_color[0], 0.8, 1e-6);
+    assert_close(m->base_color[1], 0.0, 0.0);
+    assert_close(m->base_color[3], 1.0, 0.0);
+    assert_close(m->metallic, 0.0, 0.0);
+    assert_close(m->roughness, 1.0, 0.0);
+    assert_close(m->specular, 1.0, 0.0);
+    assert_close(m->ior, 1.5, 0.0);
+    assert_int_equal(m->alpha_mode, GJ_ALPHA_OPAQUE);
+    assert_int_equal(m->double_sided, 0);
+    assert_int_equal(m->base_color_tex.texture, -1);
+    assert_string_equal(m->extras_json, "");
+    assert_int_equal(a.has_emissive_triangles, 0);
+    assert_null(a.warnings);
+    /* .gltf and .glb hold the same data */
+    assert_memory_equal(a.positions, b.positions, 3 * sizeof(float) * a.num_vertices);
+    assert_memory_equal(a.normals, b.normals, 3 * sizeof(float) * a.num_vertices);
+    assert_memory_equal(a.indices, b.indices, 3 * sizeof(uint32_t) * a.num_triangles);
+    gj_scene_free(&a);
+    gj_scene_free(&b);
+}
+
+/* BoxTextured: Box plus TEXCOORD_0 (vertex 0 = (6, 0)) and CesiumLogoFlat.png
+ * (256x256 palette PNG; pixel (0,0) = (220,220,220), (200,37) = (108,173,223),
+ * opaque), sampler magFilter 9729 (linear), wrap 10497 both. */
+static void test_box_textured(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("external/BoxTextured/glTF/BoxTextured.gltf", &s);
+    assert_counts(&s, 24, 12, 1, 1, 0, 0);
+    assert_close(s.texcoords0[0], 6.0, 0.0);
+    assert_close(s.texcoords0[1], 0.0, 0.0);
+    assert_close(s.texcoords1[0], 6.0, 0.0); /* no TEXCOORD_1: copy of set 0 */
+    const gj_material *m = &s.materials[0];
+    assert_string_equal(m->name, "Texture");
+    assert_int_equal(m->base_color_tex.texture, 0);
+    assert_int_equal(m->base_color_tex.texcoord, 0);
+    assert_close(m->base_color_tex.transform[0], 1.0, 0.0);
+    assert_close(m->base_color_tex.transform[2], 0.0, 0.0);
+    assert_close(m->base_color_tex.transform[4], 1.0, 0.0);
+    const gj_texture *t = &s.textures[0];
+    assert_int_equal(t->width, 256);
+    assert_int_equal(t->height, 256);
+    assert_int_equal(t->wrap_s, 10497);
+    assert_int_equal(t->wrap_t, 10497);
+    assert_int_equal(t->nearest, 0);
+    const uint8_t *p00 = &t->rgba[0];
+    const uint8_t *p = &t->rgba[4 * (37 * 256 + 200)];
+    assert_int_equal(p00[0], 220);
+    assert_int_equal(p00[1], 220);
+    assert_int_equal(p00[2], 220);
+    assert_int_equal(p00[3], 255);
+    assert_int_equal(p[0], 108);
+    assert_int_equal(p[1], 173);
+    assert_int_equal(p[2], 223);
+    assert_int_equal(p[3], 255);
+    gj_scene_free(&s);
+}
+
+/* Cameras: a 2-triangle square without normals or material under rotation
+ * quaternion (-0.383, 0, 0, 0.92375) (normalized: R(0,1,0) = (0, 0.706623, -0.707590));
+ * camera 0 perspective (aspect 1, yfov 0.7, znear 0.01, zfar 100) at (0.5,0.5,3);
+ * camera 1 orthographic (skipped with a warning). */
+static void test_cameras(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("external/Cameras/glTF/Cameras.gltf", &s);
+    /* flat normals: every triangle gets its own 3 vertices; plus the default material */
+    assert_counts(&s, 6, 2, 1, 0, 0, 1);
+    assert_string_equal(s.materials[0].name, "default");
+    assert_int_equal(s.tri_material[0], 0);
+    assert_int_equal(s.tri_material[1], 0);
+    /* triangle 0 = indices (0,1,2) = (0,0,0), (1,0,0), (0,1,0) rotated */
+    assert_vec3(&s.positions[0], 0, 0, 0, 1e-6);
+    assert_vec3(&s.positions[3], 1, 0, 0, 1e-6);
+    assert_vec3(&s.positions[6], 0, 0.706623, -0.707590, 1e-5);
+    /* flat normal = R (0,0,1) = (0, 0.707590, 0.706623) */
+    for (int v = 0; v < 6; ++v) assert_vec3(&s.normals[3 * v], 0, 0.707590, 0.706623, 1e-5);
+    for (size_t t = 0; t < s.num_triangles; ++t) assert_true(front_facing(&s, t));
+    const gj_camera *c = &s.cameras[0];
+    assert_close(c->yfov, 0.7, 1e-7);
+    assert_close(c->aspect, 1.0, 0.0);
+    assert_close(c->znear, 0.01, 1e-9);
+    assert_close(c->zfar, 100.0, 0.0);
+    assert_vec3(&c->to_world[12], 0.5, 0.5, 3.0, 0.0);
+    assert_close(c->to_world[0], 1.0, 0.0);
+    assert_close(c->to_world[5], 1.0, 0.0);
+    assert_non_null(s.warnings);
+    assert_non_null(strstr(s.warnings, "orthographic"));
+    gj_scene_free(&s);
+}
+
+/* DirectionalLight (glb): 3 meshes of 5374 vertices each... totals from the JSON:
+ * 16122 vertices, 31800 triangles, 3 materials (baseColor 0.6 grey); light "Sun"
+ * directional, colour (0.9,0.8,0.1), intensity 1, node rotation identity ->
+ * direction (0,0,-1); camera yfov 0.65, aspect 1.777, znear 0.3, zfar 5 at (0,0,2).
+ * KHR_lights_punctual is in extensionsRequired (supported). */
+static void test_directional_light(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("external/DirectionalLight/glTF-Binary/DirectionalLight.glb", &s);
+    assert_counts(&s, 16122, 31800, 3, 0, 1, 1);
+    const gj_light *l = &s.lights[0];
+    assert_int_equal(l->type, GJ_LIGHT_DIRECTIONAL);
+    assert_vec3(l->color, 0.9, 0.8, 0.1, 1e-7);
+    assert_close(l->intensity, 1.0, 0.0);
+    assert_vec3(l->direction, 0, 0, -1, 1e-7);
+    const gj_camera *c = &s.cameras[0];
+    assert_close(c->yfov, 0.65, 1e-7);
+    assert_close(c->aspect, 1.777, 1e-6);
+    assert_close(c->znear, 0.3, 1e-7);
+    assert_close(c->zfar, 5.0, 0.0);
+    assert_vec3(&c->to_world[12], 0, 0, 2, 0.0);
+    assert_close(s.materials[0].base_color[0], 0.6, 1e-6);
+    assert_unit_normals(&s);
+    gj_scene_free(&s);
+}
+
+/* IridescenceSuzanne (glb): 9963 vertices, 11808 triangles, 3 materials:
+ *  0: ior 2.0, iridescence 1, iridescenceIor 1.33, thickness max 400 (min default 100),
+ *     transmission 0, volume thickness 2, metallic 0, roughness 0.1, baseColor 0.4
+ *  1: no ior (1.5), iridescence 1 / 1.33 / [100,400], metallic 1
+ *  2: ior 1.5, iridescence 1 / 1.8 / [200,600] with thickness texture 0, transmission 1
+ * one texture "noise" 1024x1024 (embedded PNG); one directional light, intensity 2, at (5,5,5). */
+static void test_iridescence_suzanne(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("external/IridescenceSuzanne/glTF-Binary/IridescenceSuzanne.glb", &s);
+    assert_counts(&s, 9963, 11808, 3, 1, 1, 0);
+    const gj_material *m = s.materials;
+    assert_close(m[0].ior, 2.0, 0.0);
+    assert_close(m[1].ior, 1.5, 0.0);
+    assert_close(m[2].ior, 1.5, 0.0);
+    for (int i = 0; i < 3; ++i) {
+        assert_close(m[i].iridescence, 1.0, 0.0);
+        assert_close(m[i].thickness, 2.0, 0.0);
+        assert_true(isinf(m[i].attenuation_distance));
+    }
+    assert_close(m[0].iridescence_ior, 1.33, 1e-6);
+    assert_close(m[0].iridescence_thickness[0], 100.0, 0.0);
+    assert_close(m[0].iridescence_thickness[1], 400.0, 0.0);
+    assert_close(m[2].iridescence_ior, 1.8, 1e-6);
+    assert_close(m[2].iridescence_thickness[0], 200.0, 0.0);
+    assert_close(m[2].iridescence_thickness[1], 600.0, 0.0);
+    assert_int_equal(m[2].iridescence_thickness_tex.texture, 0);
+    assert_int_equal(m[0].iridescence_thickness_tex.texture, -1);
+    assert_close(m[0].transmission, 0.0, 0.0);
+    assert_close(m[2].transmission, 1.0, 0.0);
+    assert_close(m[0].roughness, 0.1, 1e-7);
+    assert_close(m[1].metallic, 1.0, 0.0);
+    assert_close(m[0].base_color[0], 0.4, 1e-7);
+    assert_int_equal(s.textures[0].width, 1024);
+    assert_int_equal(s.textures[0].height, 1024);
+    assert_int_equal(s.lights[0].type, GJ_LIGHT_DIRECTIONAL);
+    assert_close(s.lights[0].intensity, 2.0, 0.0);
+    assert_vec3(s.lights[0].position, 5, 5, 5, 0.0);
+    assert_unit_normals(&s);
+    gj_scene_free(&s);
+}
+
+/* MetalRoughSpheresNoTextures (glb): 528291 vertices, 1040409 triangles, 98 materials
+ * (all doubleSided) and one primitive without material (-> the default, 99th). */
+static void test_metal_rough_spheres(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("external/MetalRoughSpheresNoTextures/glTF-Binary/MetalRoughSpheresNoTextures.glb", &s);
+    assert_counts(&s, 528291, 1040409, 99, 0, 0, 0);
+    for (int i = 0; i < 98; ++i) assert_int_equal(s.materials[i].double_sided, 1);
+    assert_string_equal(s.materials[98].name, "default");
+    assert_int_equal(s.materials[98].double_sided, 0);
+    gj_scene_free(&s);
+}
+
+/* TextureCoordinateTest: 20 vertices, 10 triangles, 5 doubleSided materials
+ * (BottomLeftMat = 1: baseColor (0, 0.16, 0.8, 1), texture 0), one 512x512 texture. */
+static void test_texture_coordinate(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("external/TextureCoordinateTest/glTF/TextureCoordinateTest.gltf", &s);
+    assert_counts(&s, 20, 10, 5, 1, 0, 0);
+    for (int i = 0; i < 5; ++i) assert_int_equal(s.materials[i].double_sided, 1);
+    assert_string_equal(s.materials[1].name, "BottomLeftMat");
+    assert_close(s.materials[1].base_color[1], 0.16, 1e-7);
+    assert_close(s.materials[1].base_color[2], 0.8, 1e-7);
+    assert_int_equal(s.materials[1].base_color_tex.texture, 0);
+    assert_int_equal(s.materials[0].base_color_tex.texture, -1);
+    assert_int_equal(s.textures[0].width, 512);
+    assert_int_equal(s.textures[0].height, 512);
+    gj_scene_free(&s);
+}
+
+/* TransmissionTest (glb): 66902 vertices, 128775 triangles, 14 materials, 9 textures,
+ * 1 camera (yfov 0.6024156808853149, aspect 1.3333333730697632); KHR_xmp used (warned).
+ *  3 BlueTransWithMask: MASK (cutoff default 0.5), transmission 1 with texture 1,
+ *    baseColor texture 2, doubleSided, roughness 0
+ *  5 RedTransTextureRough: roughness absent (1), metallicRoughness texture 4
+ *  13 LabelMaterial: emissiveFactor (1,1,1), emissive texture 8, roughness 0.9 */
+static void test_transmission(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("external/TransmissionTest/glTF-Binary/TransmissionTest.glb", &s);
+    assert_counts(&s, 66902, 128775, 14, 9, 0, 1);
+    const gj_material *m = s.materials;
+    assert_string_equal(m[3].name, "BlueTransWithMask");
+    assert_int_equal(m[3].alpha_mode, GJ_ALPHA_MASK);
+    assert_close(m[3].alpha_cutoff, 0.5, 0.0);
+    assert_close(m[3].transmission, 1.0, 0.0);
+    assert_int_equal(m[3].transmission_tex.texture, 1);
+    assert_int_equal(m[3].base_color_tex.texture, 2);
+    assert_int_equal(m[3].double_sided, 1);
+    assert_close(m[3].roughness, 0.0, 0.0);
+    assert_close(m[5].roughness, 1.0, 0.0);
+    assert_int_equal(m[5].metallic_roughness_tex.texture, 4);
+    assert_int_equal(m[0].double_sided, 0);
+    assert_close(m[0].transmission, 0.0, 0.0);
+    assert_string_equal(m[13].name, "LabelMaterial");
+    assert_vec3(m[13].emissive, 1, 1, 1, 0.0);
+    assert_int_equal(m[13].emissive_tex.texture, 8);
+    assert_close(m[13].roughness, 0.9, 1e-7);
+    assert_int_equal(s.has_emissive_triangles, 1);
+    assert_close(s.cameras[0].yfov, 0.6024156808853149, 1e-7);
+    assert_close(s.cameras[0].aspect, 1.3333333730697632, 1e-7);
+    assert_non_null(s.warnings);
+    assert_non_null(strstr(s.warnings, "KHR_xmp"));
+    assert_string_equal(s.textures[0].name, "texture28577");
+    assert_int_equal(s.textures[0].width, 2048);
+    gj_scene_free(&s);
+}
+
+/* ---- benchmark scenes (shared/bench/scenes, copied) -------------------------------- */
+
+/* cornell: 8 meshes of 4 or 24 vertices (72), 36 triangles; materials white, red,
+ * green, light, all with KHR_materials_specular specularFactor 0; light emissive
+ * (1, 0.7607168107902321, 0.36730135421765375) x strength 18.387; camera at
+ * (0,0,3.9), yfov 0.6860478 (39.3077 deg), aspect 1. Light quad: y = 0.99. */
+static void test_cornell(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("bench/cornell.gltf", &s);
+    assert_counts(&s, 72, 36, 4, 0, 0, 1);
+    const char *names[4] = {"white", "red", "green", "light"};
+    for (int i = 0; i < 4; ++i) {
+        assert_string_equal(s.materials[i].name, names[i]);
+        assert_close(s.materials[i].specular, 0.0, 0.0);
+        assert_close(s.materials[i].metallic, 0.0, 0.0);
+        assert_close(s.materials[i].roughness, 1.0, 0.0);
+        assert_int_equal(s.materials[i].double_sided, 0);
+        assert_non_null(strstr(s.materials[i].extras_json, "\"mitsuba\""));
+    }
+    assert_vec3(s.materials[0].base_color, 0.885809, 0.698859, 0.666422, 1e-7);
+    assert_vec3(s.materials[1].base_color, 0.570068, 0.0430135, 0.0443706, 1e-7);
+    assert_vec3(s.materials[2].base_color, 0.105421, 0.37798, 0.076425, 1e-7);
+    assert_vec3(s.materials[3].emissive, 18.387, 18.387 * 0.7607168107902321, 18.387 * 0.36730135421765375, 2e-6);
+    assert_vec3(s.materials[0].emissive, 0, 0, 0, 0.0);
+    assert_int_equal(s.has_emissive_triangles, 1);
+    /* the last two triangles are the light's */
+    assert_int_equal(s.tri_material[34], 3);
+    assert_int_equal(s.tri_material[35], 3);
+    assert_close(s.positions[3 * s.indices[3 * 35] + 1], 0.99, 1e-6);
+    for (size_t t = 0; t < s.num_triangles; ++t) assert_true(front_facing(&s, t));
+    assert_vec3(&s.cameras[0].to_world[12], 0, 0, 3.9, 1e-6);
+    assert_close(s.cameras[0].yfov, 39.3077 * M_PI / 180.0, 1e-6);
+    assert_close(s.cameras[0].aspect, 1.0, 0.0);
+    assert_vec3(s.bounds_min, -1, -1.01, -1, 1e-6); /* large box: y = -0.4 - 0.61 */
+    assert_vec3(s.bounds_max, 1, 1, 1, 1e-6);
+    gj_scene_free(&s);
+}
+
+/* polarizers: the sheet parameters survive in extras_json (up to ~260 bytes). */
+static void test_polarizer_extras(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("bench/polarizers/crossed_hwp45.gltf", &s);
+    assert_counts(&s, 16, 8, 4, 0, 0, 1);
+    assert_null(s.warnings); /* nothing cut */
+    assert_string_equal(s.materials[2].name, "mid_retarder");
+    assert_non_null(strstr(s.materials[2].extras_json, "\"retardance_deg\":180.0"));
+    assert_non_null(strstr(s.materials[3].extras_json,
+                           "\"transmission_axis_world\":[6.123233995736766e-17,-1.0,0.0]"));
+    assert_int_equal(s.materials[3].extras_json[strlen(s.materials[3].extras_json) - 1], '}');
+    assert_vec3(s.materials[0].emissive, 1, 1, 1, 0.0);
+    gj_scene_free(&s);
+
+    load_ok("bench/polarizers/d045.gltf", &s);
+    assert_counts(&s, 12, 6, 3, 0, 0, 1);
+    assert_non_null(strstr(s.materials[2].extras_json, "\"theta_deg\":45.0"));
+    assert_close(s.cameras[0].yfov, M_PI / 6.0, 1e-7);
+    gj_scene_free(&s);
+}
+
+/* ---- hand-made feature files (synthetic/make_synthetic.py) -------------------------- */
+
+/* modes.gltf: strip (4 vertices -> 2), fan (5 -> 3), non-indexed list (6 -> 2),
+ * ubyte-indexed list (-> 2), POINTS (skipped). No normals: flat, unwelded. */
+static void test_modes(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("synthetic/modes.gltf", &s);
+    assert_counts(&s, 27, 9, 1, 0, 0, 0);
+    assert_non_null(s.warnings);
+    assert_non_null(strstr(s.warnings, "POINTS"));
+    /* strip triangle 1 = {v1, v3, v2} (spec: v_i, v_{i+2}, v_{i+1} for odd i) */
+    assert_vec3(&s.positions[9 + 0], 1, 0, 0, 0.0);
+    assert_vec3(&s.positions[9 + 3], 1, 1, 0, 0.0);
+    assert_vec3(&s.positions[9 + 6], 0, 1, 0, 0.0);
+    /* fan triangle 0 = {v1, v2, v0}: (1,0,1), (1,1,1), (0,0,1) */
+    assert_vec3(&s.positions[18 + 0], 1, 0, 1, 0.0);
+    assert_vec3(&s.positions[18 + 3], 1, 1, 1, 0.0);
+    assert_vec3(&s.positions[18 + 6], 0, 0, 1, 0.0);
+    for (size_t t = 0; t < s.num_triangles; ++t) {
+        assert_true(front_facing(&s, t));
+        assert_vec3(&s.normals[9 * t], 0, 0, 1, 0.0); /* all counter-clockwise seen from +z */
+    }
+    gj_scene_free(&s);
+}
+
+/* hierarchy.gltf (scene 1 of 2):
+ *  grandchild: T(1,2,3) R_z(90 deg) S(2) * [translate (0,0,5)]: (x,y,z) -> (1-2y, 2+2x, 3+2(z+5))
+ *  mirror: S(-1,1,1), T(0,0,-4): winding flipped, normal stays (0,0,1)
+ *  sparse: vertex 2 replaced by (0,2,0), T(0,0,-8), no material (default)
+ * texcoords: ubyte normalized (255,0),(0,51) -> (1,0),(0,0.2); ushort (65535,0),(0,13107) -> (1,0),(0,0.2) */
+static void test_hierarchy(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("synthetic/hierarchy.gltf", &s);
+    assert_counts(&s, 9, 3, 2, 0, 0, 0);
+    assert_non_null(strstr(s.warnings, "loading scene 1"));
+    /* grandchild */
+    assert_vec3(&s.positions[0], 1, 2, 13, 1e-6);
+    assert_vec3(&s.positions[3], 1, 4, 13, 1e-6);
+    assert_vec3(&s.positions[6], -1, 2, 13, 1e-6);
+    assert_vec3(&s.normals[0], 0, 0, 1, 1e-6);
+    assert_true(front_facing(&s, 0));
+    assert_close(s.texcoords0[2], 1.0, 0.0);
+    assert_close(s.texcoords0[5], 0.2, 1e-7);
+    assert_close(s.texcoords1[2], 1.0, 0.0);
+    assert_close(s.texcoords1[5], 0.2, 1e-7);
+    /* mirror: x negated, normal by the inverse transpose (still +z), winding swapped */
+    assert_vec3(&s.positions[9 + 3], -1, 0, -4, 0.0);
+    assert_vec3(&s.normals[9], 0, 0, 1, 0.0);
+    assert_int_equal(s.indices[3], 3);
+    assert_int_equal(s.indices[4], 5);
+    assert_int_equal(s.indices[5], 4);
+    assert_true(front_facing(&s, 1));
+    /* sparse */
+    assert_vec3(&s.positions[18 + 6], 0, 2, -8, 0.0);
+    assert_vec3(&s.positions[18 + 3], 1, 0, -8, 0.0);
+    assert_int_equal(s.tri_material[2], 1);
+    assert_string_equal(s.materials[1].name, "default");
+    assert_int_equal(s.tri_material[0], 0);
+    assert_vec3(s.bounds_min, -1, 0, -8, 0.0);
+    assert_vec3(s.bounds_max, 1, 4, 13, 1e-6);
+    gj_scene_free(&s);
+}
+
+/* materials_lights.gltf: every material extension read, KHR_texture_transform
+ * (offset (0.5,0.25), rotation pi/2, scale (2,3), texCoord 1 -> M = [0 3 0.5; -2 0 0.25]),
+ * extras of 1511 bytes (cut, warned), a 2x1 data-URI PNG ((255,0,0,255), (0,128,255,64))
+ * with clamp/mirror wrap and NEAREST, and three lights. */
+static void test_materials_lights(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("synthetic/materials_lights.gltf", &s);
+    assert_counts(&s, 6, 2, 2, 1, 3, 0);
+    const gj_material *m = &s.materials[0];
+    assert_vec3(m->base_color, 0.25, 0.5, 0.75, 0.0);
+    assert_close(m->base_color[3], 0.9, 1e-7);
+    assert_close(m->metallic, 0.125, 0.0);
+    assert_close(m->roughness, 0.375, 0.0);
+    assert_vec3(m->emissive, 4, 2, 1, 0.0);
+    assert_close(m->specular, 0.7, 1e-7);
+    assert_vec3(m->specular_color, 0.9, 0.8, 0.6, 1e-7);
+    assert_close(m->ior, 1.7, 1e-7);
+    assert_close(m->transmission, 0.6, 1e-7);
+    assert_int_equal(m->transmission_tex.texture, 0);
+    assert_close(m->thickness, 0.2, 1e-7);
+    assert_close(m->attenuation_distance, 3.5, 0.0);
+    assert_vec3(m->attenuation_color, 0.5, 0.6, 0.7, 1e-7);
+    assert_close(m->dispersion, 0.05, 1e-8);
+    assert_close(m->iridescence, 0.8, 1e-7);
+    assert_close(m->iridescence_ior, 1.4, 1e-7);
+    assert_close(m->iridescence_thickness[0], 150, 0.0);
+    assert_close(m->iridescence_thickness[1], 500, 0.0);
+    assert_int_equal(m->alpha_mode, GJ_ALPHA_MASK);
+    assert_close(m->alpha_cutoff, 0.3, 1e-7);
+    assert_int_equal(m->double_sided, 1);
+    assert_int_equal(m->normal_tex.texture, 0);
+    assert_close(m->normal_scale, 0.5, 0.0);
+    assert_int_equal(m->emissive_tex.texture, 0);
+    assert_int_equal(m->metallic_roughness_tex.texture, 0);
+    const gj_texref *bt = &m->base_color_tex;
+    assert_int_equal(bt->texture, 0);
+    assert_int_equal(bt->texcoord, 1);
+    const double want[6] = {0, 3, 0.5, -2, 0, 0.25};
+    for (int k = 0; k < 6; ++k) assert_close(bt->transform[k], want[k], 1e-6);
+    /* extras: cut to fit, still a C string, warned */
+    assert_int_equal(strlen(m->extras_json), GJ_EXTRAS_JSON_MAX - 1);
+    assert_memory_equal(m->extras_json, "{\"note\":\"xxx", 12);
+    assert_non_null(strstr(s.warnings, "extras JSON (1511 bytes) cut"));
+    assert_non_null(strstr(s.warnings, "KHR_materials_clearcoat"));
+    assert_int_equal(s.materials[1].alpha_mode, GJ_ALPHA_BLEND);
+    assert_string_equal(s.materials[1].extras_json, "{\"polarizer\":{\"theta_deg\":45.0}}");
+    assert_int_equal(s.has_emissive_triangles, 1);
+    /* texture */
+    const gj_texture *t = &s.textures[0];
+    assert_string_equal(t->name, "two-pixels");
+    assert_int_equal(t->width, 2);
+    assert_int_equal(t->height, 1);
+    const uint8_t want_px[8] = {255, 0, 0, 255, 0, 128, 255, 64};
+    assert_memory_equal(t->rgba, want_px, 8);
+    assert_int_equal(t->wrap_s, 33071);
+    assert_int_equal(t->wrap_t, 33648);
+    assert_int_equal(t->nearest, 1);
+    /* lights (node order: point, spot, sun) */
+    const gj_light *l = s.lights;
+    assert_int_equal(l[0].type, GJ_LIGHT_POINT);
+    assert_vec3(l[0].color, 1, 0.5, 0.25, 0.0);
+    assert_close(l[0].intensity, 100, 0.0);
+    assert_close(l[0].range, 10, 0.0);
+    assert_vec3(l[0].position, 1, 2, 3, 0.0);
+    assert_int_equal(l[1].type, GJ_LIGHT_SPOT);
+    assert_vec3(l[1].color, 1, 1, 1, 0.0);
+    assert_close(l[1].range, 0.0, 0.0);
+    assert_close(l[1].inner_cone, 0.2, 1e-7);
+    assert_close(l[1].outer_cone, 0.6, 1e-7);
+    assert_vec3(l[1].position, 0, -1, 0, 0.0);
+    assert_vec3(l[1].direction, 0, 1, 0, 1e-6); /* -Z rotated +90 deg about x */
+    assert_int_equal(l[2].type, GJ_LIGHT_DIRECTIONAL);
+    assert_close(l[2].intensity, 3, 0.0);
+    assert_vec3(l[2].direction, 0, 0, -1, 0.0);
+    gj_scene_free(&s);
+}
+
+static void test_defaults(void **state)
+{
+    (void)state;
+    gj_material m = gj_material_default();
+    assert_close(m.ior, 1.5, 0.0);
+    assert_close(m.specular, 1.0, 0.0);
+    assert_true(isinf(m.attenuation_distance));
+    assert_int_equal(m.base_color_tex.texture, -1);
+    assert_close(m.base_color_tex.transform[0], 1.0, 0.0);
+
+    gj_scene s;
+    load_ok("bench/cornell.gltf", &s);
+    gj_camera c = gj_scene_default_camera(&s, 1.0f);
+    /* centred on the bounds, looking down -Z from outside the bounding sphere */
+    assert_close(c.to_world[12], 0.0, 1e-6);
+    assert_close(c.to_world[13], -0.005, 1e-6);
+    double r = sqrt(1.0 + 1.005 * 1.005 + 1.0);
+    assert_close(c.to_world[14], r / sin(0.5 * c.yfov), 1e-4);
+    assert_close(c.to_world[10], 1.0, 0.0);
+    gj_scene_free(&s);
+}
+
+/* ---- bad input ----------------------------------------------------------------------- */
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    load_bad("synthetic/no_such_file.gltf", "cannot open file");
+    load_bad("synthetic/bad_malformed.gltf", "parse error");
+    load_bad("synthetic/bad_missing_buffer.gltf", "File not found");
+    load_bad("synthetic/bad_missing_buffer.gltf", "does_not_exist.bin");
+    load_bad("synthetic/bad_short_buffer.gltf", "File size mismatch");
+    load_bad("synthetic/bad_view_range.gltf", "buffer too short");
+    load_bad("synthetic/bad_accessor_range.gltf", "accessor 1 (NORMAL of mesh 'tri' primitive 0)");
+    load_bad("synthetic/bad_accessor_range.gltf", "out of range");
+    load_bad("synthetic/bad_accessor_index.gltf", "accessor 42 out of range");
+    load_bad("synthetic/bad_index_range.gltf", "index 2 is 7, out of range (3 vertices)");
+    load_bad("synthetic/bad_nan_position.gltf", "accessor 0 (POSITION of mesh 'tri' primitive 0): component 4");
+    load_bad("synthetic/bad_nan_position.gltf", "is NaN");
+    load_bad("synthetic/bad_inf_normal.gltf", "(NORMAL of mesh 'tri' primitive 0): component 5 (element 1) is infinite");
+    load_bad("synthetic/bad_nan_texcoord.gltf", "(TEXCOORD_0 of mesh 'tri' primitive 0): component 2 (element 1) is NaN");
+    load_bad("synthetic/bad_missing_texture.gltf", "no_such_texture.png");
+    load_bad("synthetic/bad_missing_texture.gltf", "could not be loaded");
+    load_bad("synthetic/bad_required_extension.gltf",
+             "required extension 'KHR_draco_mesh_compression' is not supported");
+    load_bad("synthetic/bad_node_cycle.gltf", "reached twice");
+    load_bad("synthetic/bad_material_index.gltf", "material 5 out of range");
+
+    /* NULL path and a tiny message buffer do not crash */
+    gj_scene s;
+    char small[8];
+    assert_int_not_equal(gj_scene_load_gltf(NULL, &s, small, sizeof small), 0);
+    assert_true(strlen(small) < sizeof small);
+    gj_scene_free(&s);
+    assert_int_not_equal(gj_scene_load_gltf(DATA "synthetic/bad_malformed.gltf", &s, NULL, 0), 0);
+    gj_scene_free(&s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_box),
+        cmocka_unit_test(test_box_textured),
+        cmocka_unit_test(test_cameras),
+        cmocka_unit_test(test_directional_light),
+        cmocka_unit_test(test_iridescence_suzanne),
+        cmocka_unit_test(test_metal_rough_spheres),
+        cmocka_unit_test(test_texture_coordinate),
+        cmocka_unit_test(test_transmission),
+        cmocka_unit_test(test_cornell),
+        cmocka_unit_test(test_polarizer_extras),
+        cmocka_unit_test(test_modes),
+        cmocka_unit_test(test_hierarchy),
+        cmocka_unit_test(test_materials_lights),
+        cmocka_unit_test(test_defaults),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests_name("host_scene", tests, NULL, NULL);
+}
