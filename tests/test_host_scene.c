@@ -400,6 +400,41 @@ static void test_cornell(void **state)
     gj_scene_free(&s);
 }
 
+/* scenes/cornell_box.gltf (tools/make_cornell_box.py) is the same scene as the
+ * benchmark's cornell.gltf: same triangles to float32 rounding (1.2e-7), materials,
+ * emission and camera. */
+static void test_default_scene(void **state)
+{
+    (void)state;
+    gj_scene ours, ref;
+    char path[1024], err[512];
+    snprintf(path, sizeof path, "%s/scenes/cornell_box.gltf", GJPT_SOURCE_DIR);
+    int rc = gj_scene_load_gltf(path, &ours, err, sizeof err);
+    if (rc != 0) print_error("%s\n", err);
+    assert_int_equal(rc, 0);
+    load_ok("bench/cornell.gltf", &ref);
+    assert_counts(&ours, 72, 36, 4, 0, 0, 1);
+    assert_null(ours.warnings);
+    for (size_t i = 0; i < 3 * ref.num_vertices; ++i) {
+        assert_close(ours.positions[i], ref.positions[i], 2.4e-7);
+        assert_close(ours.normals[i], ref.normals[i], 2e-7);
+    }
+    assert_memory_equal(ours.indices, ref.indices, 3 * sizeof(uint32_t) * ref.num_triangles);
+    assert_memory_equal(ours.tri_material, ref.tri_material, sizeof(int32_t) * ref.num_triangles);
+    assert_memory_equal(ours.texcoords0, ref.texcoords0, 2 * sizeof(float) * ref.num_vertices);
+    for (int m = 0; m < 4; ++m) {
+        assert_string_equal(ours.materials[m].name, ref.materials[m].name);
+        assert_memory_equal(ours.materials[m].base_color, ref.materials[m].base_color, sizeof(float) * 4);
+        assert_close(ours.materials[m].specular, 0.0, 0.0);
+        for (int k = 0; k < 3; ++k) assert_close(ours.materials[m].emissive[k], ref.materials[m].emissive[k], 2e-6);
+    }
+    assert_memory_equal(ours.cameras[0].to_world, ref.cameras[0].to_world, sizeof(float) * 16);
+    assert_close(ours.cameras[0].yfov, ref.cameras[0].yfov, 0.0);
+    assert_int_equal(ours.has_emissive_triangles, 1);
+    gj_scene_free(&ours);
+    gj_scene_free(&ref);
+}
+
 /* polarizers: the sheet parameters survive in extras_json (up to ~260 bytes). */
 static void test_polarizer_extras(void **state)
 {
@@ -639,6 +674,7 @@ int main(void)
         cmocka_unit_test(test_texture_coordinate),
         cmocka_unit_test(test_transmission),
         cmocka_unit_test(test_cornell),
+        cmocka_unit_test(test_default_scene),
         cmocka_unit_test(test_polarizer_extras),
         cmocka_unit_test(test_modes),
         cmocka_unit_test(test_hierarchy),
