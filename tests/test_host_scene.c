@@ -489,14 +489,17 @@ static void test_modes(void **state)
  *  grandchild: T(1,2,3) R_z(90 deg) S(2) * [translate (0,0,5)]: (x,y,z) -> (1-2y, 2+2x, 3+2(z+5))
  *  mirror: S(-1,1,1), T(0,0,-4): winding flipped, normal stays (0,0,1)
  *  sparse: vertex 2 replaced by (0,2,0), T(0,0,-8), no material (default)
+ *  sparse-zero: sparse accessor without bufferView (zeros; vertices 1, 2 set to (1,0,0),
+ *    (0,1,0)), T(0,0,-12); NORMAL of vertex 1 is (0,0,0): replaced by the face normal (0,0,1)
  * texcoords: ubyte normalized (255,0),(0,51) -> (1,0),(0,0.2); ushort (65535,0),(0,13107) -> (1,0),(0,0.2) */
 static void test_hierarchy(void **state)
 {
     (void)state;
     gj_scene s;
     load_ok("synthetic/hierarchy.gltf", &s);
-    assert_counts(&s, 9, 3, 2, 0, 0, 0);
+    assert_counts(&s, 12, 4, 2, 0, 0, 0);
     assert_non_null(strstr(s.warnings, "loading scene 1"));
+    assert_non_null(strstr(s.warnings, "1 zero-length normals replaced"));
     /* grandchild */
     assert_vec3(&s.positions[0], 1, 2, 13, 1e-6);
     assert_vec3(&s.positions[3], 1, 4, 13, 1e-6);
@@ -520,7 +523,13 @@ static void test_hierarchy(void **state)
     assert_int_equal(s.tri_material[2], 1);
     assert_string_equal(s.materials[1].name, "default");
     assert_int_equal(s.tri_material[0], 0);
-    assert_vec3(s.bounds_min, -1, 0, -8, 0.0);
+    /* sparse without bufferView, regenerated normal */
+    assert_vec3(&s.positions[27], 0, 0, -12, 0.0);
+    assert_vec3(&s.positions[30], 1, 0, -12, 0.0);
+    assert_vec3(&s.positions[33], 0, 1, -12, 0.0);
+    assert_vec3(&s.normals[30], 0, 0, 1, 0.0);
+    assert_true(front_facing(&s, 3));
+    assert_vec3(s.bounds_min, -1, 0, -12, 0.0);
     assert_vec3(s.bounds_max, 1, 4, 13, 1e-6);
     gj_scene_free(&s);
 }

@@ -127,10 +127,22 @@ def hierarchy():
     base["min"], base["max"] = [0, 0, 0], [1, 2, 0]
     b.g["accessors"].append(base)
     sparse_pos = len(b.g["accessors"]) - 1
+    # Sparse without bufferView: zeros with vertices 1 and 2 set; its NORMAL has a zero
+    # vector at vertex 1 (replaced by the face normal).
+    sp2_idx = b.view(struct.pack("<2B", 1, 2))
+    sp2_val = b.view(struct.pack("<6f", 1, 0, 0, 0, 1, 0))
+    b.g["accessors"].append({"componentType": FLOAT, "count": 3, "type": "VEC3", "min": [0, 0, 0],
+                             "max": [1, 1, 0],
+                             "sparse": {"count": 2, "indices": {"bufferView": sp2_idx, "componentType": UBYTE},
+                                        "values": {"bufferView": sp2_val}}})
+    zero_pos = len(b.g["accessors"]) - 1
+    zero_nrm = b.accessor([(0, 0, 1), (0, 0, 0), (0, 0, 1)], FLOAT, "VEC3")
     b.g["materials"] = [{"name": "plain"}]
     b.mesh("tri", [{"attributes": {"POSITION": pos, "NORMAL": nrm, "TEXCOORD_0": uv0, "TEXCOORD_1": uv1},
                     "indices": idx, "material": 0}])
     b.mesh("sparse", [{"attributes": {"POSITION": sparse_pos, "NORMAL": nrm}, "indices": idx}])
+    b.mesh("sparse-zero", [{"attributes": {"POSITION": zero_pos, "NORMAL": zero_nrm}, "indices": idx,
+                            "material": 0}])
     s = math.sqrt(0.5)
     # grandchild world = T(1,2,3) * Rz(90) * S(2) * M(translate 0,0,5) * I
     grandchild = b.node(name="grandchild", mesh=0)
@@ -139,8 +151,10 @@ def hierarchy():
                     children=[child])
     mirror = b.node(name="mirror", mesh=0, scale=[-1, 1, 1], translation=[0, 0, -4])
     sparse = b.node(name="sparse", mesh=1, translation=[0, 0, -8])
+    sparse_zero = b.node(name="sparse-zero", mesh=2, translation=[0, 0, -12])
     other = b.node(name="other-scene", mesh=0, translation=[100, 0, 0])
-    b.g["scenes"] = [{"name": "unused", "nodes": [other]}, {"name": "used", "nodes": [parent, mirror, sparse]}]
+    b.g["scenes"] = [{"name": "unused", "nodes": [other]},
+                     {"name": "used", "nodes": [parent, mirror, sparse, sparse_zero]}]
     b.g["scene"] = 1
     b.write("hierarchy.gltf")
 
