@@ -267,8 +267,11 @@ void Loader::check_extensions()
     }
 }
 
-// KHR_texture_transform: uv' = T * R * S * (u, v, 1), with R rotating by -rotation
-// in the (u, v) plane as the extension's README writes it.
+// KHR_texture_transform: uv' = T * R * S * (u, v, 1) with R = [cos sin; -sin cos]
+// (row-major): "counter-clockwise" in glTF's v-down UV space, as the implementations
+// (Khronos sample viewer, three.js, Babylon.js, Blender) and the TextureTransformTest
+// sample model have it. The GLSL listing in the extension's README has the opposite
+// sign (KhronosGroup/glTF issue 1563).
 gj_texref Loader::texref_transform(gj_texref t, const tinygltf::Value &tt, const std::string &ctx)
 {
     double off[2] = {0, 0}, sc[2] = {1, 1};
