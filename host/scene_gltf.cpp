@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdarg>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -235,6 +236,14 @@ double num(const tinygltf::Value &obj, const char *key, double dflt)
     return v.GetNumberAsDouble();
 }
 
+// A JSON number used as an index or set number: an int, or `bad` when it is not a
+// whole number in int range (the cast itself would be undefined behaviour).
+int as_index(double v, int bad)
+{
+    if (!(v >= -2147483648.0 && v <= 2147483647.0) || v != std::floor(v)) return bad;
+    return static_cast<int>(v);
+}
+
 // Reads an array of n numbers; returns false (leaving out unchanged) when absent.
 bool num_array(const tinygltf::Value &obj, const char *key, size_t n, double *out)
 {
@@ -289,7 +298,7 @@ gj_texref Loader::texref_transform(gj_texref t, const tinygltf::Value &tt, const
     t.transform[4] = static_cast<float>(c * sc[1]);
     t.transform[5] = static_cast<float>(off[1]);
     if (tt.IsObject() && tt.Has("texCoord") && tt.Get("texCoord").IsNumber())
-        t.texcoord = tt.Get("texCoord").GetNumberAsInt();
+        t.texcoord = as_index(tt.Get("texCoord").GetNumberAsDouble(), -1);
     return t;
 }
 
@@ -313,8 +322,8 @@ gj_texref Loader::texref(int index, int texcoord, const tinygltf::ExtensionMap &
 gj_texref Loader::texref_value(const tinygltf::Value &info, const std::string &ctx)
 {
     if (!info.IsObject() || !info.Has("index")) return gj_texref_none();
-    int index = static_cast<int>(num(info, "index", -1));
-    int texcoord = static_cast<int>(num(info, "texCoord", 0));
+    int index = as_index(num(info, "index", -1), INT32_MAX);
+    int texcoord = as_index(num(info, "texCoord", 0), -1);
     tinygltf::ExtensionMap ext;
     if (info.Has("extensions") && info.Get("extensions").IsObject()) {
         const tinygltf::Value &e = info.Get("extensions");
@@ -590,6 +599,10 @@ std::vector<double> Loader::read_accessor(int ai, int want_type, const std::stri
         return buf.data.data() + bv.byteOffset;
     };
 
+    // Data from a buffer view is bounded by the file's size; an accessor without one
+    // (zeros, maybe sparse) is not, so keep it to a sane size.
+    if (a.bufferView < 0 && count > (size_t(1) << 24))
+        fail("%s: count %zu without a bufferView is too large", actx.c_str(), count);
     std::vector<double> out(count * static_cast<size_t>(ncomp), 0.0);
     if (a.bufferView >= 0) {
         const size_t stride =
@@ -865,7 +878,7 @@ void Loader::add_light(const Mat4 &world, const tinygltf::Value &ext, int node)
 {
     if (!ext.IsObject() || !ext.Has("light") || !ext.Get("light").IsNumber())
         fail("node %d: KHR_lights_punctual without a light index", node);
-    const int li = ext.Get("light").GetNumberAsInt();
+    const int li = as_index(ext.Get("light").GetNumberAsDouble(), -1);
     if (li < 0 || static_cast<size_t>(li) >= m_.lights.size())
         fail("node %d: light %d out of range (%zu lights)", node, li, m_.lights.size());
     const tinygltf::Light &l = m_.lights[li];

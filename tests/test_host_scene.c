@@ -660,6 +660,8 @@ static void test_bad_input(void **state)
              "required extension 'KHR_draco_mesh_compression' is not supported");
     load_bad("synthetic/bad_node_cycle.gltf", "reached twice");
     load_bad("synthetic/bad_material_index.gltf", "material 5 out of range");
+    load_bad("synthetic/bad_huge_accessor.gltf", "count 100000000 without a bufferView is too large");
+    load_bad("synthetic/bad_light_index.gltf", "light -1 out of range");
 
     /* NULL path and a tiny message buffer do not crash */
     gj_scene s;

@@ -283,6 +283,18 @@ def bad_files():
     b.g["nodes"][0]["children"] = [1]
     b.g["nodes"].append({"name": "loop", "children": [0]})
     b.write("bad_node_cycle.gltf")
+    # An accessor without bufferView (zeros) of 1e8 elements: refused, not allocated.
+    b = triangle_builder()
+    b.g["accessors"].append({"componentType": FLOAT, "count": 100000000, "type": "VEC3"})
+    b.g["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = len(b.g["accessors"]) - 1
+    b.write("bad_huge_accessor.gltf")
+    # A light index that is not a whole number.
+    b = triangle_builder()
+    b.g["extensionsUsed"] = ["KHR_lights_punctual"]
+    b.g["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "point"}]}}
+    b.g["nodes"].append({"extensions": {"KHR_lights_punctual": {"light": 1e30}}})
+    b.g["scenes"][0]["nodes"].append(1)
+    b.write("bad_light_index.gltf")
     # Material index out of range.
     b = triangle_builder()
     b.g["meshes"][0]["primitives"][0]["material"] = 5
