@@ -17,7 +17,7 @@ typedef struct gj_bvh {
     uint32_t *prim_order;
     size_t num_prims;
     double build_ms;
-    int max_depth;
+    int max_depth;       /* root = depth 0; always < GJ_BVH_STACK_SIZE */
 } gj_bvh;
 
 typedef struct gj_bvh_options {
@@ -34,5 +34,17 @@ void gj_bvh_free(gj_bvh *bvh);
 
 /* Bytes of node + leaf-ordered triangle data per triangle (for --verbose). */
 double gj_bvh_bytes_per_triangle(const gj_bvh *bvh);
+
+/* Leaf-ordered triangle data that the kernels read (the `tris` argument of
+ * gj_bvh_closest / gj_bvh_any in kernels/geometry/bvh_traverse.h): per triangle
+ * GJ_BVH_TRI_FLOAT4S float4, namely v0, v1, v2 with w = 0, for the triangle
+ * prim_order[i] at position i. `out` holds 4 * GJ_BVH_TRI_FLOAT4S * num_prims
+ * floats. The vertices are copied bit for bit, so that triangles sharing a
+ * vertex see the same float values (watertight intersection). */
+#define GJ_BVH_TRI_FLOAT4S 3
+void gj_bvh_pack_triangles(const gj_bvh *bvh, const float *tri_verts, float *out);
+
+/* Number of leaves and the mean leaf size (for --verbose and the tests). */
+size_t gj_bvh_num_leaves(const gj_bvh *bvh);
 
 #endif

@@ -1,0 +1,338 @@
+/* Binned SAH BVH builder (Wald 2007, "On fast construction of SAH-based bounding
+ * volume hierarchies"): at every node the triangle centroids are binned along
+ * all three axes, the split plane with the lowest surface-area-heuristic cost
+ * (MacDonald & Booth 1990) is taken, and the node becomes a leaf when that is
+ * cheaper. Degenerate cases (coincident centroids, tiny extents, very deep
+ * trees) fall back to median splits. The tree is written straight into the
+ * depth-first sibling-pair layout of kernels/geometry/bvh_node.h. */
+#include "bvh.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define GJ_BVH_MAX_BINS 64
+/* Below this depth the SAH decides; from it on median splits keep the depth
+ * under GJ_BVH_STACK_SIZE (each median split halves the count: <= 27 more levels
+ * for 2^32 triangles). */
+#define GJ_BVH_SAH_DEPTH_LIMIT 32
+
+typedef struct prim_box {
+    float lo[3], hi[3];
+    float c[3]; /* centroid of the box */
+} prim_box;
+
+typedef struct aabb {
+    float lo[3], hi[3];
+} aabb;
+
+typedef struct builder {
+    const prim_box *prims;
+    uint32_t *idx;
+    gj_bvh_node *nodes;
+    size_t num_nodes;
+    int bins, max_leaf;
+    double ct; /* traversal cost relative to one triangle test */
+    int max_depth;
+} builder;
+
+static void aabb_empty(aabb *b)
+{
+    for (int k = 0; k < 3; k++) { b->lo[k] = FLT_MAX; b->hi[k] = -FLT_MAX; }
+}
+
+static void aabb_grow_box(aabb *b, const float *lo, const float *hi)
+{
+    for (int k = 0; k < 3; k++) {
+        if (lo[k] < b->lo[k]) b->lo[k] = lo[k];
+        if (hi[k] > b->hi[k]) b->hi[k] = hi[k];
+    }
+}
+
+/* Half the surface area, in double so that huge scenes do not overflow. */
+static double aabb_half_area(const aabb *b)
+{
+    if (b->lo[0] > b->hi[0]) return 0.0;
+    double dx = (double)b->hi[0] - b->lo[0];
+    double dy = (double)b->hi[1] - b->lo[1];
+    double dz = (double)b->hi[2] - b->lo[2];
+    return dx * dy + dy * dz + dz * dx;
+}
+
+static void make_leaf(builder *B, gj_bvh_node *n, size_t begin, size_t end)
+{
+    n->offset = (int)begin;
+    n->count = (int)(end - begin);
+    (void)B;
+}
+
+/* Reorders idx[begin,end) so that idx[mid] has the median centroid along `axis`,
+ * smaller ones before it and larger ones after (quickselect, Hoare partition). */
+static void median_partition(builder *B, size_t begin, size_t end, int axis)
+{
+    uint32_t *idx = B->idx;
+    long lo = (long)begin, hi = (long)end - 1, mid = (long)(begin + (end - begin) / 2);
+    while (lo < hi) {
+        float pivot = B->prims[idx[lo + (hi - lo) / 2]].c[axis];
+        long i = lo, j = hi;
+        while (i <= j) {
+            while (B->prims[idx[i]].c[axis] < pivot) i++;
+            while (B->prims[idx[j]].c[axis] > pivot) j--;
+            if (i <= j) {
+                uint32_t t = idx[i]; idx[i] = idx[j]; idx[j] = t;
+                i++; j--;
+            }
+        }
+        /* now [lo, j] <= pivot <= [i, hi], and everything in (j, i) equals pivot */
+        if (mid <= j) hi = j;
+        else if (mid >= i) lo = i;
+        else break;
+    }
+}
+
+typedef struct bin {
+    aabb box;
+    size_t count;
+} bin;
+
+/* Builds the subtree of node `ni` over idx[begin,end); `box` is its bounds. */
+static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aabb *box, int depth)
+{
+    gj_bvh_node *n = &B->nodes[ni];
+    for (int k = 0; k < 3; k++) { n->bmin[k] = box->lo[k]; n->bmax[k] = box->hi[k]; }
+    if (depth > B->max_depth) B->max_depth = depth;
+    size_t count = end - begin;
+    if (count == 0) { /* only for an empty scene: an empty leaf that nothing hits */
+        n->offset = 0; n->count = 0;
+        return;
+    }
+    if (count == 1) { make_leaf(B, n, begin, end); return; }
+
+    /* centroid bounds */
+    aabb cb;
+    aabb_empty(&cb);
+    for (size_t i = begin; i < end; i++) aabb_grow_box(&cb, B->prims[B->idx[i]].c, B->prims[B->idx[i]].c);
+
+    int best_axis = -1, best_split = -1;
+    double best_cost = INFINITY;
+    float scale[3] = {0, 0, 0};
+    int nb = B->bins;
+    int axis_ok[3] = {0, 0, 0};
+    if (depth < GJ_BVH_SAH_DEPTH_LIMIT) {
+        for (int k = 0; k < 3; k++) {
+            float ext = cb.hi[k] - cb.lo[k];
+            /* an extent that is 0 or so small that nb/ext overflows cannot be binned */
+            float s = ext > 0.0f ? (float)nb * (1.0f - 1e-6f) / ext : 0.0f;
+            if (ext > 0.0f && isfinite(s) && s > 0.0f) { axis_ok[k] = 1; scale[k] = s; }
+        }
+        if (axis_ok[0] || axis_ok[1] || axis_ok[2]) {
+            bin bins[3][GJ_BVH_MAX_BINS];
+            for (int k = 0; k < 3; k++)
+                for (int b = 0; b < nb; b++) { aabb_empty(&bins[k][b].box); bins[k][b].count = 0; }
+            for (size_t i = begin; i < end; i++) {
+                const prim_box *p = &B->prims[B->idx[i]];
+                for (int k = 0; k < 3; k++) {
+                    if (!axis_ok[k]) continue;
+                    int b = (int)((p->c[k] - cb.lo[k]) * scale[k]);
+                    if (b < 0) b = 0;
+                    if (b >= nb) b = nb - 1;
+                    aabb_grow_box(&bins[k][b].box, p->lo, p->hi);
+                    bins[k][b].count++;
+                }
+            }
+            double parent_area = aabb_half_area(box);
+            for (int k = 0; k < 3; k++) {
+                if (!axis_ok[k]) continue;
+                /* sweep from the right: area and count of bins [b, nb) */
+                double right_area[GJ_BVH_MAX_BINS];
+                size_t right_count[GJ_BVH_MAX_BINS];
+                aabb acc;
+                aabb_empty(&acc);
+                size_t c = 0;
+                for (int b = nb - 1; b > 0; b--) {
+                    aabb_grow_box(&acc, bins[k][b].box.lo, bins[k][b].box.hi);
+                    c += bins[k][b].count;
+                    right_area[b] = aabb_half_area(&acc);
+                    right_count[b] = c;
+                }
+                aabb_empty(&acc);
+                c = 0;
+                for (int b = 0; b < nb - 1; b++) {
+                    aabb_grow_box(&acc, bins[k][b].box.lo, bins[k][b].box.hi);
+                    c += bins[k][b].count;
+                    if (c == 0 || right_count[b + 1] == 0) continue;
+                    double cost = aabb_half_area(&acc) * (double)c + right_area[b + 1] * (double)right_count[b + 1];
+                    if (cost < best_cost) { best_cost = cost; best_axis = k; best_split = b + 1; }
+                }
+            }
+            /* SAH relative to the parent: Ct + (A_L N_L + A_R N_R) / A */
+            if (best_axis >= 0)
+                best_cost = parent_area > 0.0 ? B->ct + best_cost / parent_area : B->ct + (double)count;
+        }
+    }
+
+    if ((int)count <= B->max_leaf && (best_axis < 0 || best_cost >= (double)count)) {
+        make_leaf(B, n, begin, end);
+        return;
+    }
+
+    size_t mid;
+    if (best_axis >= 0) {
+        /* partition by bin of the centroid along best_axis */
+        size_t i = begin, j = end;
+        int k = best_axis;
+        while (i < j) {
+            const prim_box *p = &B->prims[B->idx[i]];
+            int b = (int)((p->c[k] - cb.lo[k]) * scale[k]);
+            if (b < 0) b = 0;
+            if (b >= nb) b = nb - 1;
+            if (b < best_split) i++;
+            else { j--; uint32_t t = B->idx[i]; B->idx[i] = B->idx[j]; B->idx[j] = t; }
+        }
+        mid = i;
+        if (mid == begin || mid == end) { /* cannot happen with consistent binning; be safe */
+            mid = begin + count / 2;
+        }
+    } else {
+        /* no usable SAH split (coincident centroids or too deep): median along the widest axis */
+        int k = 0;
+        float ext[3];
+        for (int a = 0; a < 3; a++) ext[a] = cb.hi[a] - cb.lo[a];
+        if (ext[1] > ext[k]) k = 1;
+        if (ext[2] > ext[k]) k = 2;
+        if (ext[k] > 0.0f) median_partition(B, begin, end, k);
+        mid = begin + count / 2;
+    }
+
+    aabb lb, rb;
+    aabb_empty(&lb);
+    aabb_empty(&rb);
+    for (size_t i = begin; i < mid; i++) aabb_grow_box(&lb, B->prims[B->idx[i]].lo, B->prims[B->idx[i]].hi);
+    for (size_t i = mid; i < end; i++) aabb_grow_box(&rb, B->prims[B->idx[i]].lo, B->prims[B->idx[i]].hi);
+
+    size_t left = B->num_nodes;
+    B->num_nodes += 2;
+    n->offset = (int)left;
+    n->count = 0;
+    build_node(B, left, begin, mid, &lb, depth + 1);
+    build_node(B, left + 1, mid, end, &rb, depth + 1);
+}
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                 gj_bvh *bvh, char *err, size_t errlen)
+{
+    double t0 = now_ms();
+    memset(bvh, 0, sizeof *bvh);
+    gj_bvh_options o = {16, 4, 1.0f};
+    if (opts) {
+        if (opts->bins > 0) o.bins = opts->bins;
+        if (opts->max_leaf > 0) o.max_leaf = opts->max_leaf;
+        if (opts->traversal_cost > 0.0f) o.traversal_cost = opts->traversal_cost;
+    }
+    if (o.bins < 2) o.bins = 2;
+    if (o.bins > GJ_BVH_MAX_BINS) o.bins = GJ_BVH_MAX_BINS;
+    if (num_tris > (size_t)0x3fffffff) {
+        snprintf(err, errlen, "bvh: %zu triangles is more than the node format's int offsets hold", num_tris);
+        return 1;
+    }
+
+    size_t max_nodes = 2 * (num_tris > 0 ? num_tris : 1) + 2;
+    prim_box *prims = malloc((num_tris ? num_tris : 1) * sizeof *prims);
+    uint32_t *idx = malloc((num_tris ? num_tris : 1) * sizeof *idx);
+    gj_bvh_node *nodes = NULL;
+    /* 64-byte aligned so that each sibling pair shares one cache line */
+    if (posix_memalign((void **)&nodes, 64, max_nodes * sizeof *nodes) != 0) nodes = NULL;
+    if (!prims || !idx || !nodes) {
+        free(prims); free(idx); free(nodes);
+        snprintf(err, errlen, "bvh: out of memory for %zu triangles", num_tris);
+        return 1;
+    }
+    memset(nodes, 0, max_nodes * sizeof *nodes);
+
+    aabb root;
+    aabb_empty(&root);
+    for (size_t i = 0; i < num_tris; i++) {
+        const float *v = tri_verts + 9 * i;
+        prim_box *p = &prims[i];
+        for (int k = 0; k < 3; k++) {
+            float lo = v[k], hi = v[k];
+            if (v[3 + k] < lo) lo = v[3 + k];
+            if (v[3 + k] > hi) hi = v[3 + k];
+            if (v[6 + k] < lo) lo = v[6 + k];
+            if (v[6 + k] > hi) hi = v[6 + k];
+            p->lo[k] = lo; p->hi[k] = hi;
+            p->c[k] = 0.5f * lo + 0.5f * hi; /* no overflow for huge coordinates */
+        }
+        aabb_grow_box(&root, p->lo, p->hi);
+        idx[i] = (uint32_t)i;
+    }
+    if (num_tris == 0)
+        for (int k = 0; k < 3; k++) { root.lo[k] = 0.0f; root.hi[k] = 0.0f; }
+
+    builder B = {prims, idx, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, 0};
+    /* node 1: padding, an empty interior-looking node that nothing references */
+    build_node(&B, 0, 0, num_tris, &root, 0);
+    free(prims);
+
+    gj_bvh_node *shrunk = NULL;
+    if (posix_memalign((void **)&shrunk, 64, B.num_nodes * sizeof *shrunk) == 0) {
+        memcpy(shrunk, nodes, B.num_nodes * sizeof *shrunk);
+        free(nodes);
+        nodes = shrunk;
+    }
+    bvh->nodes = nodes;
+    bvh->num_nodes = B.num_nodes;
+    bvh->prim_order = idx;
+    bvh->num_prims = num_tris;
+    bvh->max_depth = B.max_depth;
+    bvh->build_ms = now_ms() - t0;
+    return 0;
+}
+
+void gj_bvh_free(gj_bvh *bvh)
+{
+    if (!bvh) return;
+    free(bvh->nodes);
+    free(bvh->prim_order);
+    memset(bvh, 0, sizeof *bvh);
+}
+
+double gj_bvh_bytes_per_triangle(const gj_bvh *bvh)
+{
+    if (bvh->num_prims == 0) return 0.0;
+    double bytes = (double)bvh->num_nodes * sizeof(gj_bvh_node) +
+                   (double)bvh->num_prims * GJ_BVH_TRI_FLOAT4S * 4 * sizeof(float);
+    return bytes / (double)bvh->num_prims;
+}
+
+void gj_bvh_pack_triangles(const gj_bvh *bvh, const float *tri_verts, float *out)
+{
+    for (size_t i = 0; i < bvh->num_prims; i++) {
+        const float *v = tri_verts + 9 * (size_t)bvh->prim_order[i];
+        float *o = out + 4 * GJ_BVH_TRI_FLOAT4S * i;
+        for (int j = 0; j < 3; j++) {
+            o[4 * j + 0] = v[3 * j + 0];
+            o[4 * j + 1] = v[3 * j + 1];
+            o[4 * j + 2] = v[3 * j + 2];
+            o[4 * j + 3] = 0.0f;
+        }
+    }
+}
+
+size_t gj_bvh_num_leaves(const gj_bvh *bvh)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < bvh->num_nodes; i++)
+        if (i != 1 && bvh->nodes[i].count > 0) n++;
+    return n;
+}

@@ -1,0 +1,272 @@
+/* Host tests of the BVH builder (host/bvh.c): tree invariants on random,
+ * thin, degenerate and coincident inputs, huge and tiny coordinates, the
+ * leaf-order permutation and the packed triangle data. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "bvh.h"
+
+static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
+static double rnd(void) /* splitmix64 -> [0,1) */
+{
+    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* Checks every invariant of the layout in bvh_node.h; returns the number of leaves. */
+static size_t check_tree(const gj_bvh *bvh, const float *verts, size_t n)
+{
+    assert_int_equal(bvh->num_prims, n);
+    assert_true(bvh->num_nodes >= 1);
+    assert_true(bvh->max_depth < GJ_BVH_STACK_SIZE);
+    unsigned char *seen = calloc(n ? n : 1, 1);
+    unsigned char *ref = calloc(bvh->num_nodes, 1);
+    assert_non_null(seen);
+    assert_non_null(ref);
+    /* prim_order is a permutation */
+    for (size_t i = 0; i < n; i++) {
+        assert_true(bvh->prim_order[i] < n);
+        assert_int_equal(seen[bvh->prim_order[i]], 0);
+        seen[bvh->prim_order[i]] = 1;
+    }
+    memset(seen, 0, n ? n : 1);
+    if (n == 0) {
+        assert_int_equal(bvh->nodes[0].count, 0);
+        assert_int_equal(bvh->nodes[0].offset, 0);
+        free(seen); free(ref);
+        return 0;
+    }
+    /* walk from the root with an explicit stack */
+    size_t stack[GJ_BVH_STACK_SIZE + 1];
+    int depth[GJ_BVH_STACK_SIZE + 1];
+    int sp = 0;
+    stack[sp] = 0; depth[sp] = 0; sp++;
+    ref[0] = 1;
+    size_t leaves = 0, covered = 0;
+    while (sp > 0) {
+        sp--;
+        size_t ni = stack[sp];
+        int d = depth[sp];
+        const gj_bvh_node *nd = &bvh->nodes[ni];
+        for (int k = 0; k < 3; k++) assert_true(nd->bmin[k] <= nd->bmax[k]);
+        if (nd->count > 0) {
+            leaves++;
+            assert_true(nd->offset >= 0);
+            assert_true((size_t)nd->offset + (size_t)nd->count <= n);
+            for (int i = nd->offset; i < nd->offset + nd->count; i++) {
+                assert_int_equal(seen[i], 0); /* every triangle in exactly one leaf */
+                seen[i] = 1;
+                covered++;
+                const float *v = verts + 9 * (size_t)bvh->prim_order[i];
+                for (int j = 0; j < 3; j++)
+                    for (int k = 0; k < 3; k++) {
+                        assert_true(v[3 * j + k] >= nd->bmin[k]);
+                        assert_true(v[3 * j + k] <= nd->bmax[k]);
+                    }
+            }
+        } else {
+            assert_int_equal(nd->count, 0);
+            size_t c = (size_t)nd->offset;
+            assert_true(c >= 2 && c % 2 == 0 && c + 1 < bvh->num_nodes); /* sibling pair at even index */
+            assert_true(c > ni);                                         /* depth-first: children after parent */
+            for (size_t s = c; s <= c + 1; s++) {
+                assert_int_equal(ref[s], 0); /* every node has exactly one parent */
+                ref[s] = 1;
+                for (int k = 0; k < 3; k++) { /* child bounds inside parent bounds */
+                    assert_true(bvh->nodes[s].bmin[k] >= nd->bmin[k]);
+                    assert_true(bvh->nodes[s].bmax[k] <= nd->bmax[k]);
+                }
+                assert_true(sp < GJ_BVH_STACK_SIZE);
+                stack[sp] = s; depth[sp] = d + 1; sp++;
+            }
+        }
+    }
+    assert_int_equal(covered, n);
+    for (size_t i = 2; i < bvh->num_nodes; i++) assert_int_equal(ref[i], 1); /* no orphan nodes */
+    assert_int_equal(leaves, gj_bvh_num_leaves(bvh));
+    free(seen);
+    free(ref);
+    return leaves;
+}
+
+static void build_ok(const float *verts, size_t n, const gj_bvh_options *o, gj_bvh *bvh)
+{
+    char err[256] = "";
+    int rc = gj_bvh_build(verts, n, o, bvh, err, sizeof err);
+    if (rc) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+}
+
+static float *random_soup(size_t n, double size, double scale, double cx)
+{
+    float *v = malloc(9 * n * sizeof *v);
+    for (size_t i = 0; i < n; i++) {
+        double c[3] = {cx + scale * rnd(), cx + scale * rnd(), cx + scale * rnd()};
+        for (int j = 0; j < 3; j++)
+            for (int k = 0; k < 3; k++) v[9 * i + 3 * j + k] = (float)(c[k] + size * (rnd() - 0.5));
+    }
+    return v;
+}
+
+static void test_empty(void **state)
+{
+    (void)state;
+    gj_bvh bvh;
+    build_ok(NULL, 0, NULL, &bvh);
+    check_tree(&bvh, NULL, 0);
+    assert_true(gj_bvh_bytes_per_triangle(&bvh) == 0.0);
+    gj_bvh_free(&bvh);
+}
+
+static void test_one_triangle(void **state)
+{
+    (void)state;
+    const float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    gj_bvh bvh;
+    build_ok(v, 1, NULL, &bvh);
+    assert_int_equal(check_tree(&bvh, v, 1), 1);
+    assert_int_equal(bvh.nodes[0].count, 1);
+    float packed[12];
+    gj_bvh_pack_triangles(&bvh, v, packed);
+    const float want[12] = {0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0};
+    assert_memory_equal(packed, want, sizeof want);
+    gj_bvh_free(&bvh);
+}
+
+static void test_identical_triangles(void **state)
+{
+    (void)state;
+    size_t n = 1000;
+    float *v = malloc(9 * n * sizeof *v);
+    for (size_t i = 0; i < n; i++) {
+        const float t[9] = {0.5f, 0.25f, 1, 2, 0.25f, 1, 0.5f, 3, 1};
+        memcpy(v + 9 * i, t, sizeof t);
+    }
+    gj_bvh bvh;
+    build_ok(v, n, NULL, &bvh);
+    size_t leaves = check_tree(&bvh, v, n);
+    assert_true(leaves >= n / 4); /* leaves of at most max_leaf triangles */
+    gj_bvh_free(&bvh);
+    free(v);
+}
+
+static void test_degenerate_and_thin(void **state)
+{
+    (void)state;
+    /* points, segments, needles and a coincident-centroid fan, mixed with ordinary triangles */
+    size_t n = 4000;
+    float *v = random_soup(n, 0.05, 1.0, 0.0);
+    for (size_t i = 0; i < n; i += 4) {
+        float *t = v + 9 * i;
+        if (i % 16 == 0) for (int j = 3; j < 9; j++) t[j] = t[j % 3];        /* a point */
+        else if (i % 16 == 4) for (int k = 0; k < 3; k++) t[6 + k] = t[3 + k]; /* a segment */
+        else if (i % 16 == 8) { t[3] = t[0] + 1e-7f; t[6] = t[0] + 10.0f; }   /* a needle */
+        else { for (int j = 0; j < 9; j++) t[j] = (j % 3 == 0) ? 0.5f : (float)((j % 3) - 1) * (float)(i % 7); }
+    }
+    gj_bvh bvh;
+    build_ok(v, n, NULL, &bvh);
+    check_tree(&bvh, v, n);
+    gj_bvh_free(&bvh);
+    free(v);
+}
+
+static void test_huge_and_tiny(void **state)
+{
+    (void)state;
+    const double scales[3] = {1e30, 1e-30, 1e-38};
+    for (int s = 0; s < 3; s++) {
+        size_t n = 3000;
+        float *v = random_soup(n, scales[s] * 0.01, scales[s], s == 0 ? -0.5e30 : 0.0);
+        gj_bvh bvh;
+        build_ok(v, n, NULL, &bvh);
+        check_tree(&bvh, v, n);
+        gj_bvh_free(&bvh);
+        free(v);
+    }
+    /* far from the origin: large coordinates with a tiny spread (centroid extent of a few ulps) */
+    size_t n = 2000;
+    float *v = random_soup(n, 1e-3, 1e-3, 1e7);
+    gj_bvh bvh;
+    build_ok(v, n, NULL, &bvh);
+    check_tree(&bvh, v, n);
+    gj_bvh_free(&bvh);
+    free(v);
+}
+
+/* A long sequence of nested triangles makes a maximally unbalanced SAH tree;
+ * the depth must stay under the kernels' stack. */
+static void test_depth_bound(void **state)
+{
+    (void)state;
+    size_t n = 20000;
+    float *v = malloc(9 * n * sizeof *v);
+    for (size_t i = 0; i < n; i++) {
+        float x = ldexpf(1.0f, -(int)(i % 120)); /* geometric sizes */
+        const float t[9] = {x, 0, 0, 0, x, 0, 0, 0, x};
+        memcpy(v + 9 * i, t, sizeof t);
+    }
+    gj_bvh bvh;
+    build_ok(v, n, NULL, &bvh);
+    check_tree(&bvh, v, n);
+    gj_bvh_free(&bvh);
+    free(v);
+}
+
+static void test_random_quality(void **state)
+{
+    (void)state;
+    size_t n = 50000;
+    float *v = random_soup(n, 0.01, 1.0, 0.0);
+    const int leaf_sizes[2] = {4, 1};
+    for (int m = 0; m < 2; m++) {
+        gj_bvh_options o = {32, leaf_sizes[m], 1.0f};
+        gj_bvh bvh;
+        build_ok(v, n, &o, &bvh);
+        size_t leaves = check_tree(&bvh, v, n);
+        for (size_t i = 0; i < bvh.num_nodes; i++)
+            assert_true(bvh.nodes[i].count <= leaf_sizes[m]);
+        /* a reasonable SAH tree over a uniform soup is nearly balanced */
+        assert_true(bvh.max_depth < 40);
+        assert_true(leaves >= n / (size_t)leaf_sizes[m]);
+        double bpt = gj_bvh_bytes_per_triangle(&bvh);
+        assert_true(bpt > 48.0 && bpt < 48.0 + 32.0 * 2.5);
+        printf("# random soup %zu tris, max_leaf %d: %zu nodes, %zu leaves, depth %d, %.1f bytes/tri, %.1f ms\n",
+               n, leaf_sizes[m], bvh.num_nodes, leaves, bvh.max_depth, bpt, bvh.build_ms);
+        /* packed data follows prim_order */
+        float *packed = malloc(12 * n * sizeof *packed);
+        gj_bvh_pack_triangles(&bvh, v, packed);
+        for (size_t i = 0; i < n; i += 97)
+            for (int j = 0; j < 3; j++) {
+                assert_memory_equal(packed + 12 * i + 4 * j, v + 9 * (size_t)bvh.prim_order[i] + 3 * j, 3 * sizeof(float));
+                assert_true(packed[12 * i + 4 * j + 3] == 0.0f);
+            }
+        free(packed);
+        gj_bvh_free(&bvh);
+    }
+    free(v);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_empty),
+        cmocka_unit_test(test_one_triangle),
+        cmocka_unit_test(test_identical_triangles),
+        cmocka_unit_test(test_degenerate_and_thin),
+        cmocka_unit_test(test_huge_and_tiny),
+        cmocka_unit_test(test_depth_bound),
+        cmocka_unit_test(test_random_quality),
+    };
+    return cmocka_run_group_tests_name("host_bvh", tests, NULL, NULL);
+}
