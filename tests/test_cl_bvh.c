@@ -1,0 +1,561 @@
+/* BVH traversal kernels (kernels/geometry/bvh_traverse.h, triangle.h) on the
+ * OpenCL device, against brute force over all triangles with the same
+ * watertight test (tests/kernels/bvh_test.cl):
+ *  - closest hit equals brute force on random rays over an icosphere, a
+ *    subdivided cube (axis-aligned faces, flat boxes) and a soup of thin and
+ *    degenerate triangles, including axis-parallel directions;
+ *  - any hit agrees with closest hit within random tmax;
+ *  - rays aimed exactly at shared vertices and edges of closed meshes hit
+ *    exactly one triangle, and the BVH reports that hit. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "bvh.h"
+#include "cl_runtime.h"
+
+static gj_cl cl;
+static cl_program prog;
+static cl_kernel k_closest, k_any, k_brute;
+
+static uint64_t rng_state = 12345;
+static double rnd(void) /* splitmix64 -> [0,1) */
+{
+    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
+typedef struct mesh {
+    float *v; /* 9 floats per triangle */
+    size_t n, cap;
+} mesh;
+
+static void mesh_add(mesh *m, const float *a, const float *b, const float *c)
+{
+    if (m->n == m->cap) {
+        m->cap = m->cap ? 2 * m->cap : 256;
+        m->v = realloc(m->v, 9 * m->cap * sizeof(float));
+        assert_non_null(m->v);
+    }
+    float *t = m->v + 9 * m->n++;
+    memcpy(t, a, 3 * sizeof(float));
+    memcpy(t + 3, b, 3 * sizeof(float));
+    memcpy(t + 6, c, 3 * sizeof(float));
+}
+
+/* ---------------------------------------------------------------- meshes */
+
+/* Icosphere: vertices shared bit for bit through an index table. */
+typedef struct icos {
+    float (*p)[3];
+    int np;
+    int (*f)[3];
+    int nf;
+} icos;
+
+static int ico_midpoint(icos *s, int (*edges)[3], int *ne, int a, int b)
+{
+    int lo = a < b ? a : b, hi = a < b ? b : a;
+    for (int i = 0; i < *ne; i++)
+        if (edges[i][0] == lo && edges[i][1] == hi) return edges[i][2];
+    double m[3], len = 0;
+    for (int k = 0; k < 3; k++) { m[k] = 0.5 * ((double)s->p[a][k] + s->p[b][k]); len += m[k] * m[k]; }
+    len = sqrt(len);
+    for (int k = 0; k < 3; k++) s->p[s->np][k] = (float)(m[k] / len);
+    edges[*ne][0] = lo; edges[*ne][1] = hi; edges[*ne][2] = s->np;
+    (*ne)++;
+    return s->np++;
+}
+
+static mesh icosphere(int level, icos *out)
+{
+    const double t = (1.0 + sqrt(5.0)) / 2.0;
+    const double base[12][3] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    const int faces[20][3] = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                              {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                              {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+    int maxf = 20 << (2 * level), maxp = 12 + 3 * maxf;
+    icos s = {malloc((size_t)maxp * sizeof *s.p), 12, malloc((size_t)maxf * sizeof *s.f), 20};
+    for (int i = 0; i < 12; i++) {
+        double l = sqrt(base[i][0] * base[i][0] + base[i][1] * base[i][1] + base[i][2] * base[i][2]);
+        for (int k = 0; k < 3; k++) s.p[i][k] = (float)(base[i][k] / l);
+    }
+    memcpy(s.f, faces, sizeof faces);
+    int (*edges)[3] = malloc((size_t)3 * maxf * sizeof *edges);
+    for (int l = 0; l < level; l++) {
+        int (*nf)[3] = malloc((size_t)4 * s.nf * sizeof *nf);
+        int ne = 0;
+        for (int i = 0; i < s.nf; i++) {
+            int a = s.f[i][0], b = s.f[i][1], c = s.f[i][2];
+            int ab = ico_midpoint(&s, edges, &ne, a, b);
+            int bc = ico_midpoint(&s, edges, &ne, b, c);
+            int ca = ico_midpoint(&s, edges, &ne, c, a);
+            int q[4][3] = {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}};
+            memcpy(nf[4 * i], q, sizeof q);
+        }
+        memcpy(s.f, nf, (size_t)4 * s.nf * sizeof *nf);
+        s.nf *= 4;
+        free(nf);
+    }
+    free(edges);
+    mesh m = {0};
+    for (int i = 0; i < s.nf; i++) mesh_add(&m, s.p[s.f[i][0]], s.p[s.f[i][1]], s.p[s.f[i][2]]);
+    *out = s;
+    return m;
+}
+
+/* Cube [-1,1]^3, every face an n x n grid of quads split into two triangles; the
+ * grid coordinates come from one table, so shared vertices are bit-identical. */
+static mesh grid_cube(int n, float *g)
+{
+    for (int i = 0; i <= n; i++) g[i] = (float)(-1.0 + 2.0 * i / n);
+    mesh m = {0};
+    for (int axis = 0; axis < 3; axis++)
+        for (int side = 0; side < 2; side++)
+            for (int i = 0; i < n; i++)
+                for (int j = 0; j < n; j++) {
+                    float q[4][3];
+                    int ii[4] = {i, i + 1, i + 1, i}, jj[4] = {j, j, j + 1, j + 1};
+                    for (int c = 0; c < 4; c++) {
+                        q[c][axis] = side ? 1.0f : -1.0f;
+                        q[c][(axis + 1) % 3] = g[ii[c]];
+                        q[c][(axis + 2) % 3] = g[jj[c]];
+                    }
+                    /* alternate the diagonal so vertices see 4- and 8-triangle fans */
+                    if ((i + j) % 2) { mesh_add(&m, q[0], q[1], q[2]); mesh_add(&m, q[0], q[2], q[3]); }
+                    else { mesh_add(&m, q[0], q[1], q[3]); mesh_add(&m, q[1], q[2], q[3]); }
+                }
+    return m;
+}
+
+/* Thin, tiny, huge and degenerate triangles around the unit cube. */
+static mesh soup(size_t n)
+{
+    mesh m = {0};
+    for (size_t i = 0; i < n; i++) {
+        float a[3], b[3], c[3];
+        double size = (i % 5 == 0) ? 1.0 : (i % 5 == 1 ? 1e-4 : 0.05);
+        for (int k = 0; k < 3; k++) {
+            a[k] = (float)(2 * rnd() - 1);
+            b[k] = (float)(a[k] + size * (rnd() - 0.5));
+            c[k] = (float)(a[k] + size * (rnd() - 0.5));
+        }
+        switch (i % 7) {
+        case 0: for (int k = 0; k < 3; k++) c[k] = a[k] + 1e-6f * (b[k] - a[k]); break; /* sliver */
+        case 1: for (int k = 0; k < 3; k++) c[k] = 0.5f * (a[k] + b[k]); break;          /* collinear */
+        case 2: memcpy(b, a, sizeof a); memcpy(c, a, sizeof a); break;                  /* point */
+        case 3: b[0] = a[0] + 3.0f; c[0] = a[0] + 3.0f; c[1] = a[1] + 1e-5f; break;      /* needle */
+        case 4: c[2] = a[2]; b[2] = a[2]; break;                                        /* axis-aligned */
+        default: break;
+        }
+        mesh_add(&m, a, b, c);
+    }
+    return m;
+}
+
+/* ---------------------------------------------------------------- device side */
+
+typedef struct scene_dev {
+    gj_bvh bvh;
+    cl_mem nodes, tris;
+    size_t n;
+} scene_dev;
+
+static void scene_upload(const mesh *m, scene_dev *s)
+{
+    char err[256] = "";
+    int rc = gj_bvh_build(m->v, m->n, NULL, &s->bvh, err, sizeof err);
+    if (rc) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    s->n = m->n;
+    size_t tbytes = (m->n ? m->n : 1) * 4 * GJ_BVH_TRI_FLOAT4S * sizeof(float);
+    float *packed = calloc(1, tbytes);
+    gj_bvh_pack_triangles(&s->bvh, m->v, packed);
+    cl_int st;
+    s->nodes = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                              s->bvh.num_nodes * sizeof(gj_bvh_node), s->bvh.nodes, &st);
+    assert_int_equal(st, CL_SUCCESS);
+    s->tris = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, tbytes, packed, &st);
+    assert_int_equal(st, CL_SUCCESS);
+    free(packed);
+}
+
+static void scene_release(scene_dev *s)
+{
+    clReleaseMemObject(s->nodes);
+    clReleaseMemObject(s->tris);
+    gj_bvh_free(&s->bvh);
+}
+
+typedef struct rays {
+    float (*o)[4], (*d)[4]; /* (org, tmin), (dir, tmax) */
+    size_t n, cap;
+} rays;
+
+static void ray_add(rays *r, const float *o, const float *d, float tmin, float tmax)
+{
+    if (r->n == r->cap) {
+        r->cap = r->cap ? 2 * r->cap : 1024;
+        r->o = realloc(r->o, r->cap * sizeof *r->o);
+        r->d = realloc(r->d, r->cap * sizeof *r->d);
+    }
+    float *po = r->o[r->n], *pd = r->d[r->n];
+    for (int k = 0; k < 3; k++) { po[k] = o[k]; pd[k] = d[k]; }
+    po[3] = tmin;
+    pd[3] = tmax;
+    r->n++;
+}
+
+typedef struct results {
+    float (*bvh)[4], (*brute)[4];
+    int *any, *count;
+} results;
+
+static cl_mem buf_in(const void *p, size_t bytes)
+{
+    cl_int st;
+    cl_mem b = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, bytes, (void *)p, &st);
+    assert_int_equal(st, CL_SUCCESS);
+    return b;
+}
+
+static cl_mem buf_out(size_t bytes)
+{
+    cl_int st;
+    cl_mem b = clCreateBuffer(cl.context, CL_MEM_WRITE_ONLY, bytes, NULL, &st);
+    assert_int_equal(st, CL_SUCCESS);
+    return b;
+}
+
+static void run_kernel(cl_kernel k, size_t n)
+{
+    cl_int st = clEnqueueNDRangeKernel(cl.queue, k, 1, NULL, &n, NULL, 0, NULL, NULL);
+    assert_int_equal(st, CL_SUCCESS);
+}
+
+static void trace_all(const scene_dev *s, const rays *r, results *res)
+{
+    size_t n = r->n;
+    cl_mem o = buf_in(r->o, n * sizeof *r->o), d = buf_in(r->d, n * sizeof *r->d);
+    cl_mem hb = buf_out(n * 16), hr = buf_out(n * 16), ha = buf_out(n * 4), hc = buf_out(n * 4);
+    int nt = (int)s->n;
+    clSetKernelArg(k_closest, 0, sizeof(cl_mem), &s->nodes);
+    clSetKernelArg(k_closest, 1, sizeof(cl_mem), &s->tris);
+    clSetKernelArg(k_closest, 2, sizeof(cl_mem), &o);
+    clSetKernelArg(k_closest, 3, sizeof(cl_mem), &d);
+    clSetKernelArg(k_closest, 4, sizeof(cl_mem), &hb);
+    run_kernel(k_closest, n);
+    clSetKernelArg(k_any, 0, sizeof(cl_mem), &s->nodes);
+    clSetKernelArg(k_any, 1, sizeof(cl_mem), &s->tris);
+    clSetKernelArg(k_any, 2, sizeof(cl_mem), &o);
+    clSetKernelArg(k_any, 3, sizeof(cl_mem), &d);
+    clSetKernelArg(k_any, 4, sizeof(cl_mem), &ha);
+    run_kernel(k_any, n);
+    clSetKernelArg(k_brute, 0, sizeof(cl_mem), &s->nodes);
+    clSetKernelArg(k_brute, 1, sizeof(cl_mem), &s->tris);
+    clSetKernelArg(k_brute, 2, sizeof(int), &nt);
+    clSetKernelArg(k_brute, 3, sizeof(cl_mem), &o);
+    clSetKernelArg(k_brute, 4, sizeof(cl_mem), &d);
+    clSetKernelArg(k_brute, 5, sizeof(cl_mem), &hr);
+    clSetKernelArg(k_brute, 6, sizeof(cl_mem), &hc);
+    run_kernel(k_brute, n);
+    res->bvh = malloc(n * 16);
+    res->brute = malloc(n * 16);
+    res->any = malloc(n * 4);
+    res->count = malloc(n * 4);
+    assert_int_equal(clEnqueueReadBuffer(cl.queue, hb, CL_TRUE, 0, n * 16, res->bvh, 0, NULL, NULL), CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(cl.queue, hr, CL_TRUE, 0, n * 16, res->brute, 0, NULL, NULL), CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(cl.queue, ha, CL_TRUE, 0, n * 4, res->any, 0, NULL, NULL), CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(cl.queue, hc, CL_TRUE, 0, n * 4, res->count, 0, NULL, NULL), CL_SUCCESS);
+    cl_mem all[6] = {o, d, hb, hr, ha, hc};
+    for (int i = 0; i < 6; i++) clReleaseMemObject(all[i]);
+}
+
+static void results_free(results *r)
+{
+    free(r->bvh); free(r->brute); free(r->any); free(r->count);
+}
+
+static int prim_of(const float *h)
+{
+    int p;
+    memcpy(&p, &h[3], sizeof p);
+    return p;
+}
+
+/* BVH closest == brute force (the same triangle and bit-identical t, barycentrics;
+ * on exact ties in t a different triangle is allowed), any == (closest hit). */
+static void compare(const char *what, const scene_dev *s, const rays *r, const results *res, size_t *hits_out)
+{
+    (void)s;
+    size_t hits = 0, ties = 0, bad = 0, bad_any = 0;
+    for (size_t i = 0; i < r->n; i++) {
+        int pb = prim_of(res->bvh[i]), pr = prim_of(res->brute[i]);
+        int ok; /* both index the leaf-ordered triangle buffer */
+        if (pr < 0) ok = pb < 0;
+        else if (pb < 0) ok = 0;
+        else if (pb == pr) ok = memcmp(res->bvh[i], res->brute[i], 12) == 0;
+        else { ok = res->bvh[i][0] == res->brute[i][0]; ties += ok; }
+        if (!ok && bad < 5)
+            fprintf(stderr, "%s ray %zu: bvh prim %d t %.9g, brute prim %d t %.9g\n", what, i, pb,
+                    res->bvh[i][0], pr, res->brute[i][0]);
+        bad += !ok;
+        if (res->any[i] != (pr >= 0)) {
+            if (bad_any < 5) fprintf(stderr, "%s ray %zu: any %d, closest prim %d\n", what, i, res->any[i], pr);
+            bad_any++;
+        }
+        hits += pr >= 0;
+    }
+    printf("# %s: %zu rays, %zu hits, %zu exact ties, %zu mismatches, %zu any-hit mismatches\n", what, r->n,
+           hits, ties, bad, bad_any);
+    assert_int_equal(bad, 0);
+    assert_int_equal(bad_any, 0);
+    assert_true(ties * 100 <= r->n);
+    if (hits_out) *hits_out = hits;
+}
+
+static void random_rays(rays *r, size_t n, double box, int finite_tmax)
+{
+    for (size_t i = 0; i < n; i++) {
+        float o[3], d[3];
+        for (int k = 0; k < 3; k++) o[k] = (float)(box * (2 * rnd() - 1));
+        double g[3], len = 0;
+        for (int k = 0; k < 3; k++) {
+            /* sum of uniforms: rough Gaussian, enough for direction spread */
+            g[k] = rnd() + rnd() + rnd() - 1.5;
+            len += g[k] * g[k];
+        }
+        for (int k = 0; k < 3; k++) d[k] = (float)(g[k] / sqrt(len));
+        if (i % 10 == 1) d[i % 3] = 0.0f;                                             /* one zero component */
+        if (i % 10 == 2) { d[0] = d[1] = d[2] = 0.0f; d[i % 3] = (i & 8) ? 1.0f : -1.0f; } /* axis-parallel */
+        if (i % 10 == 3) o[(i / 10) % 3] = (float)(rnd() < 0.5 ? -1.0 : 1.0);          /* origin on a face plane */
+        float tmax = finite_tmax ? (float)(3.0 * rnd()) : INFINITY;
+        ray_add(r, o, d, 0.0f, tmax);
+    }
+}
+
+static void check_random(const char *what, const mesh *m, size_t n, double box)
+{
+    scene_dev s;
+    scene_upload(m, &s);
+    rays r = {0};
+    random_rays(&r, n / 2, box, 0);
+    random_rays(&r, n - n / 2, box, 1);
+    results res;
+    trace_all(&s, &r, &res);
+    size_t hits;
+    compare(what, &s, &r, &res, &hits);
+    assert_true(hits > r.n / 10); /* the rays do meet the mesh */
+    results_free(&res);
+    free(r.o); free(r.d);
+    scene_release(&s);
+}
+
+static void test_random_icosphere(void **state)
+{
+    (void)state;
+    icos s;
+    mesh m = icosphere(3, &s);
+    check_random("icosphere", &m, 6000, 1.5);
+    free(s.p); free(s.f); free(m.v);
+}
+
+static void test_random_cube(void **state)
+{
+    (void)state;
+    float g[9];
+    mesh m = grid_cube(8, g);
+    check_random("grid cube", &m, 6000, 1.5);
+    free(m.v);
+}
+
+static void test_random_soup(void **state)
+{
+    (void)state;
+    mesh m = soup(3000);
+    check_random("thin/degenerate soup", &m, 6000, 1.2);
+    free(m.v);
+}
+
+/* Rays through the given points of a closed convex mesh around the origin, from
+ * inside (tmax = inf) and from outside (stopping before the centre): each must
+ * cross the surface exactly once. */
+static void check_exact_crossings(const char *what, const mesh *m, const float (*pts)[3], size_t np,
+                                  const rays *extra)
+{
+    scene_dev s;
+    scene_upload(m, &s);
+    rays r = {0};
+    const float inner[2][3] = {{0.0f, 0.0f, 0.0f}, {0.0625f, -0.125f, 0.1875f}};
+    for (size_t i = 0; i < np; i++) {
+        for (int c = 0; c < 2; c++) {
+            float d[3];
+            for (int k = 0; k < 3; k++) d[k] = pts[i][k] - inner[c][k];
+            ray_add(&r, inner[c], d, 0.0f, INFINITY);
+        }
+        float o[3], d[3];
+        for (int k = 0; k < 3; k++) { o[k] = 3.0f * pts[i][k]; d[k] = -pts[i][k]; }
+        ray_add(&r, o, d, 0.0f, 2.9f); /* the centre is at t = 3 */
+    }
+    if (extra)
+        for (size_t i = 0; i < extra->n; i++) ray_add(&r, extra->o[i], extra->d[i], extra->o[i][3], extra->d[i][3]);
+    results res;
+    trace_all(&s, &r, &res);
+    size_t bad = 0;
+    for (size_t i = 0; i < r.n; i++)
+        if (res.count[i] != 1 || prim_of(res.bvh[i]) < 0) {
+            if (bad < 5)
+                fprintf(stderr, "%s ray %zu: %d triangles hit, bvh prim %d\n", what, i, res.count[i],
+                        prim_of(res.bvh[i]));
+            bad++;
+        }
+    printf("# %s: %zu rays through vertices and edges, %zu not crossing exactly once\n", what, r.n, bad);
+    assert_int_equal(bad, 0);
+    compare(what, &s, &r, &res, NULL);
+    results_free(&res);
+    free(r.o); free(r.d);
+    scene_release(&s);
+}
+
+static void test_exact_icosphere(void **state)
+{
+    (void)state;
+    icos s;
+    mesh m = icosphere(3, &s);
+    /* every vertex, and points on every edge (midpoint and a quarter point) */
+    size_t np = 0;
+    float (*pts)[3] = malloc((size_t)(s.np + 6 * s.nf) * sizeof *pts);
+    for (int i = 0; i < s.np; i++) memcpy(pts[np++], s.p[i], sizeof pts[0]);
+    for (int f = 0; f < s.nf; f++)
+        for (int e = 0; e < 3; e++) {
+            const float *a = s.p[s.f[f][e]], *b = s.p[s.f[f][(e + 1) % 3]];
+            for (int k = 0; k < 3; k++) {
+                pts[np][k] = 0.5f * (a[k] + b[k]);
+                pts[np + 1][k] = a[k] + 0.25f * (b[k] - a[k]);
+            }
+            np += 2;
+        }
+    check_exact_crossings("icosphere vertices/edges", &m, (const float (*)[3])pts, np, NULL);
+    free(pts); free(s.p); free(s.f); free(m.v);
+}
+
+static void test_exact_cube(void **state)
+{
+    (void)state;
+    const int n = 8;
+    float g[9];
+    mesh m = grid_cube(n, g);
+    /* grid vertices and edge midpoints of all faces, cube edges and corners included */
+    size_t np = 0;
+    float (*pts)[3] = malloc((size_t)6 * (2 * n + 1) * (2 * n + 1) * sizeof *pts);
+    for (int axis = 0; axis < 3; axis++)
+        for (int side = 0; side < 2; side++)
+            for (int i = 0; i <= 2 * n; i++)
+                for (int j = 0; j <= 2 * n; j++) {
+                    float *p = pts[np++];
+                    p[axis] = side ? 1.0f : -1.0f;
+                    p[(axis + 1) % 3] = (i % 2) ? 0.5f * (g[i / 2] + g[i / 2 + 1]) : g[i / 2];
+                    p[(axis + 2) % 3] = (j % 2) ? 0.5f * (g[j / 2] + g[j / 2 + 1]) : g[j / 2];
+                }
+    /* axis-parallel rays onto interior grid vertices and edges: the edge functions
+     * are exactly 0 there, so only the tie rule decides */
+    rays extra = {0};
+    for (int axis = 0; axis < 3; axis++)
+        for (int side = 0; side < 2; side++)
+            for (int i = 1; i < 2 * n; i++)
+                for (int j = 1; j < 2 * n; j++) {
+                    float o[3], d[3] = {0, 0, 0};
+                    o[axis] = 0.0f;
+                    o[(axis + 1) % 3] = (i % 2) ? 0.5f * (g[i / 2] + g[i / 2 + 1]) : g[i / 2];
+                    o[(axis + 2) % 3] = (j % 2) ? 0.5f * (g[j / 2] + g[j / 2 + 1]) : g[j / 2];
+                    d[axis] = side ? 1.0f : -1.0f;
+                    ray_add(&extra, o, d, 0.0f, INFINITY);
+                }
+    check_exact_crossings("cube vertices/edges", &m, (const float (*)[3])pts, np, &extra);
+    free(pts); free(extra.o); free(extra.d); free(m.v);
+}
+
+static void test_empty_and_single(void **state)
+{
+    (void)state;
+    mesh empty = {0};
+    const float tri[9] = {-1, -1, 1, 1, -1, 1, 0, 1, 1};
+    mesh one = {0};
+    mesh_add(&one, tri, tri + 3, tri + 6);
+    rays r = {0};
+    const float o[3] = {0, 0, 0}, up[3] = {0, 0, 1}, down[3] = {0, 0, -1};
+    ray_add(&r, o, up, 0.0f, INFINITY);
+    ray_add(&r, o, down, 0.0f, INFINITY);
+    ray_add(&r, o, up, 0.0f, 0.5f); /* stops short */
+    const mesh *ms[2] = {&empty, &one};
+    for (int c = 0; c < 2; c++) {
+        scene_dev s;
+        scene_upload(ms[c], &s);
+        results res;
+        trace_all(&s, &r, &res);
+        compare(c ? "single triangle" : "empty scene", &s, &r, &res, NULL);
+        assert_int_equal(prim_of(res.bvh[0]), c ? 0 : -1);
+        if (c) {
+            assert_true(res.bvh[0][0] == 1.0f);
+            assert_true(fabsf(res.bvh[0][1] - 0.25f) < 1e-6f && fabsf(res.bvh[0][2] - 0.5f) < 1e-6f);
+        }
+        assert_int_equal(prim_of(res.bvh[1]), -1);
+        assert_int_equal(prim_of(res.bvh[2]), -1);
+        results_free(&res);
+        scene_release(&s);
+    }
+    free(r.o); free(r.d); free(one.v);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    char err[512] = "";
+    if (gj_cl_open(&cl, NULL, err, sizeof err)) { fprintf(stderr, "%s\n", err); return -1; }
+    char path[1024];
+    snprintf(path, sizeof path, "%s/tests/kernels/bvh_test.cl", gj_source_dir());
+    if (gj_cl_build_program(&cl, path, "", &prog, err, sizeof err)) { fprintf(stderr, "%s\n", err); return -1; }
+    cl_int st;
+    k_closest = clCreateKernel(prog, "bvh_closest", &st);
+    if (st != CL_SUCCESS) return -1;
+    k_any = clCreateKernel(prog, "bvh_any", &st);
+    if (st != CL_SUCCESS) return -1;
+    k_brute = clCreateKernel(prog, "brute_closest", &st);
+    if (st != CL_SUCCESS) return -1;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    clReleaseKernel(k_closest);
+    clReleaseKernel(k_any);
+    clReleaseKernel(k_brute);
+    clReleaseProgram(prog);
+    gj_cl_close(&cl);
+    return 0;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_empty_and_single),
+        cmocka_unit_test(test_random_icosphere),
+        cmocka_unit_test(test_random_cube),
+        cmocka_unit_test(test_random_soup),
+        cmocka_unit_test(test_exact_icosphere),
+        cmocka_unit_test(test_exact_cube),
+    };
+    return cmocka_run_group_tests_name("cl_bvh", tests, setup, teardown);
+}
