@@ -18,6 +18,10 @@
 
 #include "../kernels/spectral/sample.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct gj_film gj_film;
 
 /* NULL (message in err) for a bad size or no memory. */
@@ -52,5 +56,9 @@ uint32_t gj_film_max_spp(const gj_film *film);
 uint64_t gj_film_total_samples(const gj_film *film);
 uint64_t gj_film_rejected(const gj_film *film);
 uint64_t gj_film_nonfinite(const gj_film *film);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #ifndef GJPT_VERSION
 #define GJPT_VERSION "0.1"
 #endif
@@ -52,5 +56,9 @@ int gj_exr_read_channels(const char *path, const char *const *names, int n, int 
  * with ',' into buf. */
 int gj_exr_channel_list(const char *path, char *buf, size_t buflen, int *count, char *err,
                         size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -8,6 +8,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* sRGB transfer function (IEC 61966-2-1) of a linear value clamped to [0, 1],
  * rounded to 8 bits; NaN -> 0. */
 uint8_t gj_srgb_encode8(float linear);
@@ -25,5 +29,9 @@ int gj_png_write_rgb8(const char *path, int width, int height, const uint8_t *rg
  * angles such as AoLP: t = angle / pi). */
 void gj_colormap_sequential(float t, uint8_t rgb[3]);
 void gj_colormap_cyclic(float t, uint8_t rgb[3]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

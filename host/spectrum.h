@@ -12,6 +12,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define GJ_CIE_FIRST_NM 360
 #define GJ_CIE_LAST_NM 830
 #define GJ_CIE_COUNT 471  /* 1 nm steps */
@@ -84,5 +88,9 @@ float gj_sigmoid_spectrum(const float c[3], float lambda);
  * coefficients once: gj_emission_params, then gj_emission_eval. */
 int gj_emission_params(const float rgb[3], float *f, float c[3]);
 float gj_emission_eval(float f, const float c[3], float lambda);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -12,7 +12,7 @@ typedef struct gj_spectral_sample {
     float stokes[4];
 } gj_spectral_sample;
 
-#ifndef __OPENCL_VERSION__
+#if !defined(__OPENCL_VERSION__) && !defined(__cplusplus)
 _Static_assert(sizeof(gj_spectral_sample) == 24, "gj_spectral_sample must be 24 bytes");
 #endif
 
