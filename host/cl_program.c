@@ -297,7 +297,7 @@ static void store_cached(cl_program prog, const char *file)
         return;
     unsigned char *bins[1] = {bin};
     if (clGetProgramInfo(prog, CL_PROGRAM_BINARIES, sizeof bins, bins, NULL) == CL_SUCCESS) {
-        char tmp[4200];
+        char tmp[4300]; /* file (< 4200) + ".<pid>.tmp" */
         snprintf(tmp, sizeof tmp, "%s.%ld.tmp", file, (long)getpid());
         FILE *f = fopen(tmp, "wb");
         if (f) {
