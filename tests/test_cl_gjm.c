@@ -179,8 +179,14 @@ static void check_reference(int dbl, const char *kernel)
     }
     run(dbl, kernel, in, l, x, n);
     int bad = 0;
+    double strict = 0; /* float: against 1e-5 + 16 u32 l ||A||_2 (phase l Re g kept in ff) */
     for (size_t i = 0; i < n; ++i) {
         errs[i] = gjm_case_err((const double(*)[2])(x + 18 * i), ref.cases[i].x_ref);
+        double am[9][2];
+        gjm_case_gamma(ref.cases[i].coefs, am);
+        for (int k = 0; k < 9; k += 4)
+            am[k][0] -= ref.cases[i].coefs[0][0], am[k][1] -= ref.cases[i].coefs[0][1];
+        strict = fmax(strict, errs[i] / (1e-5 + 16 * U32 * fabs(ref.cases[i].l) * gjm_norm2(am)));
         ratios[i] = errs[i] / gjm_case_tolerance(dbl, ref.cases[i].cond_scale);
         if (!(ratios[i] <= 1.0)) {
             ++bad;
@@ -210,6 +216,8 @@ static void check_reference(int dbl, const char *kernel)
         double med = cnt % 2 ? tmp[cnt / 2] : 0.5 * (tmp[cnt / 2 - 1] + tmp[cnt / 2]);
         printf("  %-24s %5d %12.3e %12.3e %12.3g\n", ref.cases[i].family, cnt, med, mx, wr);
     }
+    if (!dbl)
+        printf("  worst ratio against the stricter float tolerance 1e-5 + 16*2^-24*l*||A||_2: %.3g\n", strict);
     free(done);
     free(tmp);
     free(in);
