@@ -541,6 +541,13 @@ static void test_tool(void **state)
         if (rc == 0 || !strstr(out, path) || !strstr(out, bad[i][1]))
             fail_msg("bad input %zu: exit %d, message: %s", i, rc, out);
     }
+    /* --double on a device without fp64: a clear refusal (simulated on this device) */
+    gj_cl nofp64 = cl;
+    nofp64.has_fp64 = 0;
+    cl_program none = NULL;
+    assert_int_not_equal(gjm_eval_build(&nofp64, 1, &none, err, sizeof err), 0);
+    assert_null(none);
+    assert_non_null(strstr(err, "no double precision"));
     assert_int_equal(run_tool("--help", out, sizeof out), 0);
     assert_non_null(strstr(out, "usage: gjm eval"));
     assert_int_not_equal(run_tool("eval", out, sizeof out), 0);
