@@ -366,6 +366,47 @@ static void test_properties(void **state)
     }
 }
 
+/* Magnitude range: Gamma -> 2^k Gamma, l -> 2^-k l is an exact change of the inputs that
+ * leaves X unchanged; with k = +-100 the characteristic polynomial (|A|^3 ~ 2^+-300) would
+ * overflow / underflow a float unless the kernel rescales (it does, by 2^-e exactly). */
+static void test_scale_invariance(void **state)
+{
+    (void)state;
+    enum { N = 64 };
+    static double coefs[3 * N * 18], l[3 * N], x[3 * N * 18];
+    rng_state = 999;
+    for (int i = 0; i < N; ++i) {
+        double *c = coefs + 18 * i;
+        random_medium(c, i % 2, 0.3);
+        l[i] = (double)(float)(pow(10.0, frand(-1, 2)) / gamma_norm(c));
+        for (int s = 1; s <= 2; ++s) {
+            double k = s == 1 ? 0x1p100 : 0x1p-100;
+            for (int j = 0; j < 18; ++j)
+                coefs[18 * (s * N + i) + j] = c[j] * k;
+            l[s * N + i] = l[i] / k;
+        }
+    }
+    for (int dbl = 0; dbl < 2; ++dbl) {
+        if (!prog[dbl])
+            continue;
+        run(dbl, "gjm_eval_closed", coefs, l, x, 3 * N);
+        double worst = 0;
+        for (int i = 0; i < N; ++i)
+            for (int s = 1; s <= 2; ++s) {
+                dc a[9], b[9];
+                to_dc(x + 18 * i, a);
+                to_dc(x + 18 * (s * N + i), b);
+                double e = fro_diff(a, b) / fmax(1, fro3(a));
+                double tol = dbl ? 1e-13 : 1e-6;
+                if (!(e <= tol))
+                    fail_msg("medium %d scaled by 2^%d: X differs by %.3e (%s)", i, s == 1 ? 100 : -100, e,
+                             dbl ? "double" : "float");
+                worst = fmax(worst, e);
+            }
+        printf("scale invariance (%s, Gamma * 2^+-100): worst difference %.3g\n", dbl ? "double" : "float", worst);
+    }
+}
+
 /* d/dl exp(i l Gamma) = i Gamma exp(i l Gamma), by central differences in double:
  * truncation (h||Gamma||)^2/6 and rounding u64/(h||Gamma||) with h||Gamma|| = 1e-5 give
  * ~1e-11 relative; tolerance 1e-8 * max(1, ||X||) * ||Gamma||. */
@@ -563,6 +604,7 @@ int main(void)
         cmocka_unit_test(test_reference_double),
         cmocka_unit_test(test_reference_pade_double),
         cmocka_unit_test(test_properties),
+        cmocka_unit_test(test_scale_invariance),
         cmocka_unit_test(test_derivative_double),
         cmocka_unit_test(test_general_trace),
         cmocka_unit_test(test_tool),

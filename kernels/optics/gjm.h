@@ -101,7 +101,8 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
         return;
     }
     int e = ilogb(amax);
-    cmat3 a = cm3_scale(a_in, ldexp(R(1.0), -e));
+    /* 2^-e in two factors: 2^149 (a subnormal float A) is not representable in one */
+    cmat3 a = cm3_scale(cm3_scale(a_in, ldexp(R(1.0), -e / 2)), ldexp(R(1.0), -e + e / 2));
     real back = ldexp(R(1.0), e);
 
     /* Q = tr(A^2)/2 = 3q and R = det(A) = 2r, sums of exact products accumulated in
