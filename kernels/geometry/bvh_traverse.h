@@ -79,14 +79,15 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const
     if (!gj_slab(lo, hi, org_lo, org_hi, inv, neg, tmin, tmax, &tent)) return 0;
     gj_ray_shear sh = gj_ray_shear_make(org, dir, eps);
 
-    int stack[GJ_BVH_STACK_SIZE];
+    /* the node being visited is carried as its (offset, count) words, so a step
+     * reads only the sibling pair of its children; the stack holds the same
+     * words and the entry distance of each postponed subtree */
+    int2 stack[GJ_BVH_STACK_SIZE];
     float stack_t[GJ_BVH_STACK_SIZE];
     int sp = 0;
     float closest = tmax;
-    int node = 0;
+    int offset = as_int(lo.w), count = as_int(hi.w);
     for (;;) {
-        int offset = as_int(nf[2 * node].w);
-        int count = as_int(nf[2 * node + 1].w);
         if (count > 0) {
             for (int i = offset; i < offset + count; i++) {
                 float t, b1, b2;
@@ -106,16 +107,24 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const
             float ta, tb;
             int ha = gj_slab(alo, ahi, org_lo, org_hi, inv, neg, tmin, closest, &ta);
             int hb = gj_slab(blo, bhi, org_lo, org_hi, inv, neg, tmin, closest, &tb);
+            int2 a = (int2)(as_int(alo.w), as_int(ahi.w));
+            int2 b = (int2)(as_int(blo.w), as_int(bhi.w));
             if (ha && hb) {
-                int near_first = ta <= tb;
-                stack[sp] = near_first ? offset + 1 : offset;
-                stack_t[sp] = near_first ? tb : ta;
+                int a_first = ta <= tb;
+                stack[sp] = a_first ? b : a;
+                stack_t[sp] = a_first ? tb : ta;
                 sp++;
-                node = near_first ? offset : offset + 1;
+                int2 n = a_first ? a : b;
+                offset = n.x;
+                count = n.y;
                 continue;
             }
-            if (ha) { node = offset; continue; }
-            if (hb) { node = offset + 1; continue; }
+            if (ha || hb) {
+                int2 n = ha ? a : b;
+                offset = n.x;
+                count = n.y;
+                continue;
+            }
         }
         /* pop the next subtree that can still hold a closer hit */
         for (;;) {
@@ -123,7 +132,8 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const
             sp--;
             if (stack_t[sp] <= closest * GJ_SLAB_TFAR_SCALE) break;
         }
-        node = stack[sp];
+        offset = stack[sp].x;
+        count = stack[sp].y;
     }
 }
 
