@@ -325,6 +325,79 @@ static void compare(const char *what, const scene_dev *s, const rays *r, const r
     if (hits_out) *hits_out = hits;
 }
 
+/* Host double-precision reference (Moeller-Trumbore in double): closest hit over
+ * all triangles. Returns the original triangle index or -1; *ambiguous is set
+ * when the answer is not clear-cut in float: a hit near an edge, or grazing, or
+ * on a sliver, another hit within a relative 1e-4 in t, or a hit at t = tmin or
+ * tmax within 1e-5 (origins on the surface). */
+static int ref_closest(const mesh *m, const float *o, const float *d, float tmin, float tmax, double *t_out,
+                       int *ambiguous)
+{
+    double best = INFINITY, second = INFINITY;
+    int prim = -1, best_edge = 0, any_near_end = 0;
+    for (size_t k = 0; k < m->n; k++) {
+        const float *v = m->v + 9 * k;
+        double e1[3], e2[3], s[3], p[3], q[3];
+        for (int c = 0; c < 3; c++) { e1[c] = (double)v[3 + c] - v[c]; e2[c] = (double)v[6 + c] - v[c]; s[c] = (double)o[c] - v[c]; }
+        p[0] = d[1] * e2[2] - d[2] * e2[1]; p[1] = d[2] * e2[0] - d[0] * e2[2]; p[2] = d[0] * e2[1] - d[1] * e2[0];
+        double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        double nl = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        double dl = sqrt((double)d[0] * d[0] + (double)d[1] * d[1] + (double)d[2] * d[2]);
+        if (nl == 0.0) continue;
+        int grazing = fabs(det) < 1e-3 * nl * dl; /* ray nearly in the triangle's plane */
+        double l1 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], l2 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+        double l3 = (e2[0] - e1[0]) * (e2[0] - e1[0]) + (e2[1] - e1[1]) * (e2[1] - e1[1]) + (e2[2] - e1[2]) * (e2[2] - e1[2]);
+        double lmax = fmax(l1, fmax(l2, l3));
+        /* thin triangles (2 area < 0.05 longest edge^2; 0.87 for an equilateral one): in
+         * float the barycentric weights across the thin direction, hence t, carry a
+         * relative error of about ulp(|v - org|) / width, beyond this check's 1e-5;
+         * the brute-force comparison covers them bit for bit */
+        int sliver = nl < 5e-2 * lmax;
+        if (det == 0.0) continue;
+        double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) / det;
+        q[0] = s[1] * e1[2] - s[2] * e1[1]; q[1] = s[2] * e1[0] - s[0] * e1[2]; q[2] = s[0] * e1[1] - s[1] * e1[0];
+        double vv = (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) / det;
+        double t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) / det;
+        const double tol = 1e-4;
+        if (u < -tol || vv < -tol || u + vv > 1 + tol) continue;
+        /* a hit within 1e-5 of tmin or tmax (an origin on the surface) can go either way */
+        int near_end = fabs(t - tmin) <= 1e-5 * (1.0 + fabs(t)) || (isfinite(tmax) && fabs(t - tmax) <= 1e-5 * (1.0 + t));
+        if (near_end) { any_near_end = 1; continue; }
+        if (t <= tmin || t >= tmax) continue;
+        int near_edge = u < tol || vv < tol || u + vv > 1 - tol || grazing || sliver;
+        if (t < best) { second = best; best = t; prim = (int)k; best_edge = near_edge; }
+        else if (t < second) second = t;
+        if (near_edge && fabs(t - best) <= 1e-4 * best) best_edge = 1;
+    }
+    *t_out = best;
+    *ambiguous = any_near_end || (prim >= 0 && (best_edge || second - best <= 1e-4 * best));
+    return prim;
+}
+
+/* BVH closest against the double reference where the reference is unambiguous. */
+static void compare_double(const char *what, const mesh *m, const scene_dev *s, const rays *r, const results *res)
+{
+    size_t checked = 0, bad = 0;
+    for (size_t i = 0; i < r->n; i++) {
+        double t;
+        int amb;
+        int pr = ref_closest(m, r->o[i], r->d[i], r->o[i][3], r->d[i][3], &t, &amb);
+        if (amb) continue;
+        int pb = prim_of(res->bvh[i]);
+        int pbo = pb >= 0 ? (int)s->bvh.prim_order[pb] : -1;
+        int ok = pbo == pr && (pr < 0 || fabs(res->bvh[i][0] - t) <= 1e-5 * t + 1e-6);
+        if (!ok && bad < 5)
+            fprintf(stderr, "%s ray %zu: bvh triangle %d t %.9g, double reference %d t %.9g\n", what, i, pbo,
+                    res->bvh[i][0], pr, t);
+        bad += !ok;
+        checked++;
+    }
+    printf("# %s: %zu of %zu rays unambiguous in double precision, %zu disagree\n", what, checked, r->n, bad);
+    assert_int_equal(bad, 0);
+    assert_true(checked * 10 >= r->n * 9);
+}
+
 static void random_rays(rays *r, size_t n, double box, int finite_tmax)
 {
     for (size_t i = 0; i < n; i++) {
@@ -357,6 +430,7 @@ static void check_random(const char *what, const mesh *m, size_t n, double box)
     size_t hits;
     compare(what, &s, &r, &res, &hits);
     assert_true(hits > r.n / 10); /* the rays do meet the mesh */
+    compare_double(what, m, &s, &r, &res);
     results_free(&res);
     free(r.o); free(r.d);
     scene_release(&s);
