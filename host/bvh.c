@@ -3,8 +3,10 @@
  * all three axes, the split plane with the lowest surface-area-heuristic cost
  * (MacDonald & Booth 1990) is taken, and the node becomes a leaf when that is
  * cheaper. Degenerate cases (coincident centroids, tiny extents, very deep
- * trees) fall back to median splits. The tree is written straight into the
- * depth-first sibling-pair layout of kernels/geometry/bvh_node.h. */
+ * trees) fall back to median splits. The binary tree is then collapsed into
+ * the 4-wide layout of kernels/geometry/bvh_node.h: every node takes its
+ * grandchildren (each level of the wide tree spans two binary levels), and the
+ * largest-area interior child is opened further while slots are free. */
 #include "bvh.h"
 
 #include <float.h>
@@ -15,10 +17,19 @@
 #include <time.h>
 
 #define GJ_BVH_MAX_BINS 64
-/* Below this depth the SAH decides; from it on median splits keep the depth
- * under GJ_BVH_STACK_SIZE (each median split halves the count: <= 27 more levels
- * for 2^32 triangles). */
+/* Below this binary depth the SAH decides; from it on median splits keep the
+ * binary depth under 60 (each halves the count: <= 27 more levels for 2^32
+ * triangles), so the 4-wide depth stays <= 30 <= GJ_BVH_MAX_DEPTH. */
 #define GJ_BVH_SAH_DEPTH_LIMIT 32
+
+/* The binary tree the SAH builder makes (then collapsed to the 4-wide layout):
+ * interior: children at offset, offset + 1; leaf: count > 0 triangles at offset. */
+typedef struct node2 {
+    float bmin[3];
+    int offset;
+    float bmax[3];
+    int count;
+} node2;
 
 typedef struct prim_box {
     float lo[3], hi[3];
@@ -32,7 +43,7 @@ typedef struct aabb {
 typedef struct builder {
     const prim_box *prims;
     uint32_t *idx;
-    gj_bvh_node *nodes;
+    node2 *nodes;
     size_t num_nodes;
     int bins, max_leaf;
     double ct; /* traversal cost relative to one triangle test */
@@ -62,7 +73,7 @@ static double aabb_half_area(const aabb *b)
     return dx * dy + dy * dz + dz * dx;
 }
 
-static void make_leaf(builder *B, gj_bvh_node *n, size_t begin, size_t end)
+static void make_leaf(builder *B, node2 *n, size_t begin, size_t end)
 {
     n->offset = (int)begin;
     n->count = (int)(end - begin);
@@ -101,7 +112,7 @@ typedef struct bin {
 /* Builds the subtree of node `ni` over idx[begin,end); `box` is its bounds. */
 static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aabb *box, int depth)
 {
-    gj_bvh_node *n = &B->nodes[ni];
+    node2 *n = &B->nodes[ni];
     for (int k = 0; k < 3; k++) { n->bmin[k] = box->lo[k]; n->bmax[k] = box->hi[k]; }
     if (depth > B->max_depth) B->max_depth = depth;
     size_t count = end - begin;
@@ -221,6 +232,78 @@ static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aa
     build_node(B, left + 1, mid, end, &rb, depth + 1);
 }
 
+/* ---------------------------------------------------------------- 4-wide collapse */
+
+typedef struct collapser {
+    const node2 *n2;
+    gj_bvh_node *out;
+    size_t num;
+    int max_depth;
+} collapser;
+
+static double node2_half_area(const node2 *n)
+{
+    double dx = (double)n->bmax[0] - n->bmin[0], dy = (double)n->bmax[1] - n->bmin[1];
+    double dz = (double)n->bmax[2] - n->bmin[2];
+    return dx * dy + dy * dz + dz * dx;
+}
+
+/* Emits the wide node for binary node ni (an interior node, or the root when it
+ * is a leaf; (size_t)-1 for an empty scene) and its subtree; returns its index. */
+static size_t collapse(collapser *C, size_t ni, int depth)
+{
+    size_t me = C->num++;
+    if (depth > C->max_depth) C->max_depth = depth;
+    size_t kids[GJ_BVH_WIDTH];
+    int nk = 0;
+    if (ni != (size_t)-1) {
+        const node2 *n = &C->n2[ni];
+        if (n->count > 0) {
+            kids[nk++] = ni; /* the whole scene is one leaf */
+        } else {
+            /* grandchildren first: each wide level spans two binary levels */
+            for (size_t c = (size_t)n->offset; c <= (size_t)n->offset + 1; c++) {
+                if (C->n2[c].count > 0) kids[nk++] = c;
+                else { kids[nk++] = (size_t)C->n2[c].offset; kids[nk++] = (size_t)C->n2[c].offset + 1; }
+            }
+            /* then open the largest interior child while a slot is free */
+            while (nk < GJ_BVH_WIDTH) {
+                int best = -1;
+                double best_area = -1.0;
+                for (int j = 0; j < nk; j++)
+                    if (C->n2[kids[j]].count == 0 && node2_half_area(&C->n2[kids[j]]) > best_area) {
+                        best = j;
+                        best_area = node2_half_area(&C->n2[kids[j]]);
+                    }
+                if (best < 0) break;
+                size_t open = kids[best];
+                kids[best] = (size_t)C->n2[open].offset;
+                kids[nk++] = (size_t)C->n2[open].offset + 1;
+            }
+        }
+    }
+    for (int j = 0; j < GJ_BVH_WIDTH; j++) {
+        gj_bvh_node *w = &C->out[me];
+        if (j >= nk) {
+            for (int k = 0; k < 3; k++) { w->bmin[k][j] = INFINITY; w->bmax[k][j] = -INFINITY; }
+            w->offset[j] = 0;
+            w->count[j] = -1;
+            continue;
+        }
+        const node2 *c = &C->n2[kids[j]];
+        for (int k = 0; k < 3; k++) { w->bmin[k][j] = c->bmin[k]; w->bmax[k][j] = c->bmax[k]; }
+        if (c->count > 0) {
+            w->offset[j] = c->offset;
+            w->count[j] = c->count;
+        } else {
+            int sub = (int)collapse(C, kids[j], depth + 1); /* C->out does not move */
+            C->out[me].offset[j] = sub;
+            C->out[me].count[j] = 0;
+        }
+    }
+    return me;
+}
+
 static double now_ms(void)
 {
     struct timespec ts;
@@ -249,15 +332,12 @@ int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
     size_t max_nodes = 2 * (num_tris > 0 ? num_tris : 1) + 2;
     prim_box *prims = malloc((num_tris ? num_tris : 1) * sizeof *prims);
     uint32_t *idx = malloc((num_tris ? num_tris : 1) * sizeof *idx);
-    gj_bvh_node *nodes = NULL;
-    /* 64-byte aligned so that each sibling pair shares one cache line */
-    if (posix_memalign((void **)&nodes, 64, max_nodes * sizeof *nodes) != 0) nodes = NULL;
+    node2 *nodes = calloc(max_nodes, sizeof *nodes);
     if (!prims || !idx || !nodes) {
         free(prims); free(idx); free(nodes);
         snprintf(err, errlen, "bvh: out of memory for %zu triangles", num_tris);
         return 1;
     }
-    memset(nodes, 0, max_nodes * sizeof *nodes);
 
     aabb root;
     aabb_empty(&root);
@@ -279,22 +359,33 @@ int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
     if (num_tris == 0)
         for (int k = 0; k < 3; k++) { root.lo[k] = 0.0f; root.hi[k] = 0.0f; }
 
+    /* binary tree: root at 0, children pairs from 2 on (node 1 unused) */
     builder B = {prims, idx, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, 0};
-    /* node 1: padding, an empty interior-looking node that nothing references */
     build_node(&B, 0, 0, num_tris, &root, 0);
     free(prims);
 
-    gj_bvh_node *shrunk = NULL;
-    if (posix_memalign((void **)&shrunk, 64, B.num_nodes * sizeof *shrunk) == 0) {
-        memcpy(shrunk, nodes, B.num_nodes * sizeof *shrunk);
-        free(nodes);
-        nodes = shrunk;
+    /* 4-wide tree: at most one node per binary interior node, plus the root */
+    size_t max4 = B.num_nodes / 2 + 1;
+    gj_bvh_node *wide = NULL;
+    if (posix_memalign((void **)&wide, 64, max4 * sizeof *wide) != 0) wide = NULL;
+    if (!wide) {
+        free(nodes); free(idx);
+        snprintf(err, errlen, "bvh: out of memory for %zu nodes", max4);
+        return 1;
     }
-    bvh->nodes = nodes;
-    bvh->num_nodes = B.num_nodes;
+    collapser C = {nodes, wide, 0, 0};
+    collapse(&C, num_tris ? 0 : (size_t)-1, 0);
+    free(nodes);
+    if (C.max_depth > GJ_BVH_MAX_DEPTH) { /* cannot happen: the binary depth is < 64 */
+        free(wide); free(idx);
+        snprintf(err, errlen, "bvh: tree depth %d exceeds the kernels' limit %d", C.max_depth, GJ_BVH_MAX_DEPTH);
+        return 1;
+    }
+    bvh->nodes = wide;
+    bvh->num_nodes = C.num;
     bvh->prim_order = idx;
     bvh->num_prims = num_tris;
-    bvh->max_depth = B.max_depth;
+    bvh->max_depth = C.max_depth;
     bvh->build_ms = now_ms() - t0;
     return 0;
 }
@@ -333,6 +424,6 @@ size_t gj_bvh_num_leaves(const gj_bvh *bvh)
 {
     size_t n = 0;
     for (size_t i = 0; i < bvh->num_nodes; i++)
-        if (i != 1 && bvh->nodes[i].count > 0) n++;
+        for (int c = 0; c < GJ_BVH_WIDTH; c++) n += bvh->nodes[i].count[c] > 0;
     return n;
 }

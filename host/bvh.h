@@ -10,14 +10,14 @@
 #include "../kernels/geometry/bvh_node.h"
 
 typedef struct gj_bvh {
-    gj_bvh_node *nodes;
+    gj_bvh_node *nodes;  /* 4-wide nodes (bvh_node.h), 64-byte aligned; upload as is */
     size_t num_nodes;
     /* prim_order[i] = original index of the i-th triangle in leaf order.
      * The renderer permutes every per-triangle array with it. */
     uint32_t *prim_order;
     size_t num_prims;
     double build_ms;
-    int max_depth;       /* root = depth 0; always < GJ_BVH_STACK_SIZE */
+    int max_depth;       /* of the 4-wide tree, root = 0; always <= GJ_BVH_MAX_DEPTH */
 } gj_bvh;
 
 typedef struct gj_bvh_options {

@@ -24,12 +24,14 @@ static double rnd(void) /* splitmix64 -> [0,1) */
     return (double)(z >> 11) * (1.0 / 9007199254740992.0);
 }
 
-/* Checks every invariant of the layout in bvh_node.h; returns the number of leaves. */
+/* Checks every invariant of the 4-wide layout in bvh_node.h; returns the number of leaves. */
 static size_t check_tree(const gj_bvh *bvh, const float *verts, size_t n)
 {
     assert_int_equal(bvh->num_prims, n);
     assert_true(bvh->num_nodes >= 1);
-    assert_true(bvh->max_depth < GJ_BVH_STACK_SIZE);
+    assert_true(bvh->max_depth <= GJ_BVH_MAX_DEPTH);
+    assert_true(3 * GJ_BVH_MAX_DEPTH + 1 <= GJ_BVH_STACK_SIZE);
+    assert_int_equal((uintptr_t)bvh->nodes % 64, 0);
     unsigned char *seen = calloc(n ? n : 1, 1);
     unsigned char *ref = calloc(bvh->num_nodes, 1);
     assert_non_null(seen);
@@ -41,59 +43,74 @@ static size_t check_tree(const gj_bvh *bvh, const float *verts, size_t n)
         seen[bvh->prim_order[i]] = 1;
     }
     memset(seen, 0, n ? n : 1);
-    if (n == 0) {
-        assert_int_equal(bvh->nodes[0].count, 0);
-        assert_int_equal(bvh->nodes[0].offset, 0);
-        free(seen); free(ref);
-        return 0;
-    }
-    /* walk from the root with an explicit stack */
-    size_t stack[GJ_BVH_STACK_SIZE + 1];
-    int depth[GJ_BVH_STACK_SIZE + 1];
+    /* walk from the root with an explicit stack; the parent box of the root is everything */
+    size_t stack[4 * GJ_BVH_STACK_SIZE];
+    int depth[4 * GJ_BVH_STACK_SIZE];
+    float pbox[4 * GJ_BVH_STACK_SIZE][6];
     int sp = 0;
-    stack[sp] = 0; depth[sp] = 0; sp++;
+    stack[sp] = 0; depth[sp] = 0;
+    for (int k = 0; k < 3; k++) { pbox[sp][k] = -INFINITY; pbox[sp][3 + k] = INFINITY; }
+    sp++;
     ref[0] = 1;
     size_t leaves = 0, covered = 0;
+    int max_depth = 0;
     while (sp > 0) {
         sp--;
         size_t ni = stack[sp];
         int d = depth[sp];
+        float parent[6];
+        memcpy(parent, pbox[sp], sizeof parent);
+        if (d > max_depth) max_depth = d;
         const gj_bvh_node *nd = &bvh->nodes[ni];
-        for (int k = 0; k < 3; k++) assert_true(nd->bmin[k] <= nd->bmax[k]);
-        if (nd->count > 0) {
-            leaves++;
-            assert_true(nd->offset >= 0);
-            assert_true((size_t)nd->offset + (size_t)nd->count <= n);
-            for (int i = nd->offset; i < nd->offset + nd->count; i++) {
-                assert_int_equal(seen[i], 0); /* every triangle in exactly one leaf */
-                seen[i] = 1;
-                covered++;
-                const float *v = verts + 9 * (size_t)bvh->prim_order[i];
-                for (int j = 0; j < 3; j++)
-                    for (int k = 0; k < 3; k++) {
-                        assert_true(v[3 * j + k] >= nd->bmin[k]);
-                        assert_true(v[3 * j + k] <= nd->bmax[k]);
-                    }
-            }
-        } else {
-            assert_int_equal(nd->count, 0);
-            size_t c = (size_t)nd->offset;
-            assert_true(c >= 2 && c % 2 == 0 && c + 1 < bvh->num_nodes); /* sibling pair at even index */
-            assert_true(c > ni);                                         /* depth-first: children after parent */
-            for (size_t s = c; s <= c + 1; s++) {
-                assert_int_equal(ref[s], 0); /* every node has exactly one parent */
-                ref[s] = 1;
-                for (int k = 0; k < 3; k++) { /* child bounds inside parent bounds */
-                    assert_true(bvh->nodes[s].bmin[k] >= nd->bmin[k]);
-                    assert_true(bvh->nodes[s].bmax[k] <= nd->bmax[k]);
+        int used = 0;
+        for (int c = 0; c < GJ_BVH_WIDTH; c++) {
+            if (nd->count[c] < 0) { /* empty slot: an empty box, only after the used ones */
+                assert_int_equal(nd->count[c], -1);
+                for (int k = 0; k < 3; k++) {
+                    assert_true(isinf(nd->bmin[k][c]) && nd->bmin[k][c] > 0);
+                    assert_true(isinf(nd->bmax[k][c]) && nd->bmax[k][c] < 0);
                 }
-                assert_true(sp < GJ_BVH_STACK_SIZE);
-                stack[sp] = s; depth[sp] = d + 1; sp++;
+                continue;
+            }
+            assert_int_equal(used, c);
+            used++;
+            for (int k = 0; k < 3; k++) { /* child bounds inside parent bounds */
+                assert_true(nd->bmin[k][c] <= nd->bmax[k][c]);
+                assert_true(nd->bmin[k][c] >= parent[k]);
+                assert_true(nd->bmax[k][c] <= parent[3 + k]);
+            }
+            if (nd->count[c] > 0) {
+                leaves++;
+                assert_true(nd->offset[c] >= 0);
+                assert_true((size_t)nd->offset[c] + (size_t)nd->count[c] <= n);
+                for (int i = nd->offset[c]; i < nd->offset[c] + nd->count[c]; i++) {
+                    assert_int_equal(seen[i], 0); /* every triangle in exactly one leaf */
+                    seen[i] = 1;
+                    covered++;
+                    const float *v = verts + 9 * (size_t)bvh->prim_order[i];
+                    for (int j = 0; j < 3; j++)
+                        for (int k = 0; k < 3; k++) {
+                            assert_true(v[3 * j + k] >= nd->bmin[k][c]);
+                            assert_true(v[3 * j + k] <= nd->bmax[k][c]);
+                        }
+                }
+            } else {
+                size_t ch = (size_t)nd->offset[c];
+                assert_true(ch > ni && ch < bvh->num_nodes); /* depth-first: children after parent */
+                assert_int_equal(ref[ch], 0);                 /* every node has exactly one parent */
+                ref[ch] = 1;
+                assert_true(sp < 4 * GJ_BVH_STACK_SIZE);
+                stack[sp] = ch; depth[sp] = d + 1;
+                for (int k = 0; k < 3; k++) { pbox[sp][k] = nd->bmin[k][c]; pbox[sp][3 + k] = nd->bmax[k][c]; }
+                sp++;
             }
         }
+        /* only the root may have fewer than two children (a scene of 0 or one leaf) */
+        if (ni != 0) assert_true(used >= 2);
     }
     assert_int_equal(covered, n);
-    for (size_t i = 2; i < bvh->num_nodes; i++) assert_int_equal(ref[i], 1); /* no orphan nodes */
+    for (size_t i = 0; i < bvh->num_nodes; i++) assert_int_equal(ref[i], 1); /* no orphan nodes */
+    assert_int_equal(max_depth, bvh->max_depth);
     assert_int_equal(leaves, gj_bvh_num_leaves(bvh));
     free(seen);
     free(ref);
@@ -125,6 +142,8 @@ static void test_empty(void **state)
     gj_bvh bvh;
     build_ok(NULL, 0, NULL, &bvh);
     check_tree(&bvh, NULL, 0);
+    assert_int_equal(bvh.num_nodes, 1);
+    for (int c = 0; c < GJ_BVH_WIDTH; c++) assert_int_equal(bvh.nodes[0].count[c], -1);
     assert_true(gj_bvh_bytes_per_triangle(&bvh) == 0.0);
     gj_bvh_free(&bvh);
 }
@@ -136,7 +155,7 @@ static void test_one_triangle(void **state)
     gj_bvh bvh;
     build_ok(v, 1, NULL, &bvh);
     assert_int_equal(check_tree(&bvh, v, 1), 1);
-    assert_int_equal(bvh.nodes[0].count, 1);
+    assert_int_equal(bvh.nodes[0].count[0], 1);
     float packed[12];
     gj_bvh_pack_triangles(&bvh, v, packed);
     const float want[12] = {0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0};
@@ -235,12 +254,15 @@ static void test_random_quality(void **state)
         build_ok(v, n, &o, &bvh);
         size_t leaves = check_tree(&bvh, v, n);
         for (size_t i = 0; i < bvh.num_nodes; i++)
-            assert_true(bvh.nodes[i].count <= leaf_sizes[m]);
-        /* a reasonable SAH tree over a uniform soup is nearly balanced */
-        assert_true(bvh.max_depth < 40);
+            for (int c = 0; c < GJ_BVH_WIDTH; c++) assert_true(bvh.nodes[i].count[c] <= leaf_sizes[m]);
+        /* a reasonable SAH tree over a uniform soup is nearly balanced: binary depth
+         * about log2(n) = 16, two binary levels per wide level */
+        assert_true(bvh.max_depth <= 12);
         assert_true(leaves >= n / (size_t)leaf_sizes[m]);
+        /* wide nodes hold at least two children on average */
+        assert_true(bvh.num_nodes * 2 <= leaves + 1);
         double bpt = gj_bvh_bytes_per_triangle(&bvh);
-        assert_true(bpt > 48.0 && bpt < 48.0 + 32.0 * 2.5);
+        assert_true(bpt > 48.0 && bpt < 48.0 + 128.0 * 0.7);
         printf("# random soup %zu tris, max_leaf %d: %zu nodes, %zu leaves, depth %d, %.1f bytes/tri, %.1f ms\n",
                n, leaf_sizes[m], bvh.num_nodes, leaves, bvh.max_depth, bpt, bvh.build_ms);
         /* packed data follows prim_order */

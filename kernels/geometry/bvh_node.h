@@ -1,26 +1,32 @@
 /* BVH node layout shared by the host builder (C) and the kernels (OpenCL C).
  *
- * 32 bytes per node, read by the kernels as two float4: (bmin, offset) and
- * (bmax, count).
- *  - leaf (count > 0): `count` triangles starting at `offset` in the
- *    leaf-ordered triangle array (gj_bvh_pack_triangles in host/bvh.h);
- *  - interior (count == 0): the two children are the sibling pair at
- *    `offset` (left) and `offset + 1` (right).
- * Node 0 is the root, node 1 is padding (never referenced), so every sibling
- * pair starts at an even index: with a 64-byte aligned array the two boxes a
- * traversal step tests share one cache line. Pairs are laid out depth-first
- * (a pair's subtrees follow it, left subtree first). */
+ * A 4-wide BVH: each node holds the boxes of its (up to) four children in
+ * structure-of-arrays form, so that a traversal step slab-tests all four with
+ * float4 arithmetic (as Embree's BVH4 does with SSE). 128 bytes per node, read
+ * by the kernels as eight float4: bmin x/y/z, bmax x/y/z, offset, count.
+ *  - child c is a leaf when count[c] > 0: count[c] triangles starting at
+ *    offset[c] in the leaf-ordered triangle array (gj_bvh_pack_triangles);
+ *  - an interior child when count[c] == 0: offset[c] is its node index;
+ *  - an empty slot when count[c] == -1: its box is empty (bmin = +inf,
+ *    bmax = -inf), which no slab test hits.
+ * Node 0 is the root; nodes are in depth-first order (a node's subtrees follow
+ * it, in child order). The array is 64-byte aligned. */
 #ifndef GJ_BVH_NODE_H
 #define GJ_BVH_NODE_H
 
+#define GJ_BVH_WIDTH 4
+
 typedef struct gj_bvh_node {
-    float bmin[3];
-    int offset;   /* leaf: first triangle; interior: index of the left child (right = +1) */
-    float bmax[3];
-    int count;    /* leaf: number of triangles (>0); interior: 0 */
+    float bmin[3][GJ_BVH_WIDTH]; /* bmin[axis][child] */
+    float bmax[3][GJ_BVH_WIDTH];
+    int offset[GJ_BVH_WIDTH];    /* leaf child: first triangle; interior child: node index */
+    int count[GJ_BVH_WIDTH];     /* leaf child: triangles (>0); interior child: 0; empty: -1 */
 } gj_bvh_node;
 
-/* Traversal stack depth of the kernels; the builder keeps the tree depth below it. */
-#define GJ_BVH_STACK_SIZE 64
+/* Traversal stack depth of the kernels. A step pops one entry and pushes at most
+ * four, so the stack needs 3 * depth + 1 entries; the builder keeps the 4-wide
+ * depth at or below GJ_BVH_MAX_DEPTH. */
+#define GJ_BVH_STACK_SIZE 96
+#define GJ_BVH_MAX_DEPTH 31
 
 #endif

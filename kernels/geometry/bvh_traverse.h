@@ -1,17 +1,20 @@
-/* Stack-based, ordered BVH traversal over the node layout of bvh_node.h and the
+/* Stack-based, ordered traversal of the 4-wide BVH of bvh_node.h over the
  * leaf-ordered triangles of host/bvh.h (gj_bvh_pack_triangles):
  *   tris[3 i + 0..2] = v0, v1, v2 of leaf-order triangle i (w unused).
  *
- * At an interior node both child boxes (one cache line) are slab-tested; the
- * nearer hit child is visited next and the other pushed with its entry
- * distance, which is skipped on pop when a closer hit has been found.
+ * A step slab-tests the four child boxes of a node at once (float4), pushes the
+ * children that are hit with their entry distances, nearest on top, and pops:
+ * entries farther than the closest hit so far are skipped, leaves are
+ * intersected, the first interior node is expanded next.
  *
  * Robust slab test (Ize 2013, "Robust BVH ray traversal", JCGT 2(2)): the exit
  * distance is scaled up by a few ulps so that rounding never culls a box the ray
  * touches. A zero direction component gives an infinite reciprocal; the near and
- * far planes are picked by the sign of the reciprocal (as in pbrt), so an origin
- * exactly on a slab plane gives 0 * inf = NaN only for that one plane, and
- * fmin/fmax drop it: that slab then does not constrain the ray (conservative).
+ * far planes are picked per ray by the sign of the reciprocal (as in pbrt), so
+ * an origin exactly on a slab plane gives 0 * inf = NaN only for that one plane,
+ * and fmin/fmax drop it: that slab then does not constrain the ray
+ * (conservative). Empty child slots have inverted infinite boxes, which give
+ * entry distance +inf on every axis and are never hit.
  *
  * The watertight triangle test itself rounds: in the sheared frame its vertices
  * carry errors of about 2.5 ulp of |v - org| (Woop et al. 2013, sec. 4), so it
@@ -36,31 +39,20 @@ typedef struct gj_hit {
  * 2.5 ulp for 1/x, so take 2^-20 (about 8 ulp). */
 #define GJ_SLAB_TFAR_SCALE (1.0f + 0x1p-20f)
 
-/* Entry distance of the box [lo - e, hi + e] if the ray overlaps it within
- * [tmin, tmax]; org_lo = org + e, org_hi = org - e. */
-static inline int gj_slab(float4 lo, float4 hi, float3 org_lo, float3 org_hi, float3 inv, int3 neg, float tmin,
-                          float tmax, float *tentry)
-{
-    float3 t0 = (lo.xyz - org_lo) * inv;
-    float3 t1 = (hi.xyz - org_hi) * inv;
-    float3 tn = select(t0, t1, neg);
-    float3 tf = select(t1, t0, neg);
-    float tnear = fmax(fmax(tn.x, tn.y), fmax(tn.z, tmin));
-    float tfar = fmin(fmin(tf.x, tf.y), fmin(tf.z, tmax)) * GJ_SLAB_TFAR_SCALE;
-    *tentry = tnear;
-    return tnear <= tfar;
-}
-
 /* Tolerance of the hit-point check of gj_triangle_intersect for a ray from org,
- * from the scene bounds in the root node. */
+ * from the scene bounds (the children of the root; empty slots left out). */
 static inline float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org)
 {
     __global const float4 *nf = (__global const float4 *)nodes;
-    float3 ao = fabs(org), ab = fmax(fabs(nf[0].xyz), fabs(nf[1].xyz));
-    return 0x1p-21f * (fmax(fmax(ao.x, ao.y), ao.z) + fmax(fmax(ab.x, ab.y), ab.z));
+    int4 valid = as_int4(nf[7]) >= 0;
+    float4 m = fmax(fmax(fabs(nf[0]), fabs(nf[3])), fmax(fmax(fabs(nf[1]), fabs(nf[4])), fmax(fabs(nf[2]), fabs(nf[5]))));
+    m = select((float4)(0.0f), m, valid);
+    float3 ao = fabs(org);
+    return 0x1p-21f * (fmax(fmax(ao.x, ao.y), ao.z) + fmax(fmax(m.x, m.y), fmax(m.z, m.w)));
 }
 
-/* Shared body of the two queries; any != 0 stops at the first hit. */
+/* Shared body of the two queries; any != 0 stops at the first hit. Uses
+ * GJ_BVH_STACK_SIZE entries of (offset, count) and distance (12 bytes each). */
 static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const float4 *tris,
                                float3 org, float3 dir, float tmin, float tmax, int any, gj_hit *hit)
 {
@@ -69,27 +61,54 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const
     hit->u = 0.0f;
     hit->v = 0.0f;
     hit->prim = -1;
-    float4 lo = nf[0], hi = nf[1];
-    if (as_int(hi.w) == 0 && as_int(lo.w) == 0) return 0; /* empty scene */
     float3 inv = 1.0f / dir;
-    int3 neg = inv < 0.0f; /* sign of the reciprocal: -0 counts as negative */
     float eps = gj_bvh_ray_eps(nodes, org);
-    float3 org_lo = org + 2.0f * eps, org_hi = org - 2.0f * eps;
-    float tent;
-    if (!gj_slab(lo, hi, org_lo, org_hi, inv, neg, tmin, tmax, &tent)) return 0;
     gj_ray_shear sh = gj_ray_shear_make(org, dir, eps);
+    /* Per axis: which plane of a box the ray meets first (by the sign of the
+     * reciprocal, -0 counting as negative) and the origin shifted by 2 eps away
+     * from that plane, so the box is widened on both sides. The near plane of
+     * child boxes is at float4 nf[8 n + near_k], the far one at nf[8 n + far_k]. */
+    int nx = inv.x < 0.0f ? 3 : 0, ny = inv.y < 0.0f ? 4 : 1, nz = inv.z < 0.0f ? 5 : 2;
+    int fx = nx == 0 ? 3 : 0, fy = ny == 1 ? 4 : 1, fz = nz == 2 ? 5 : 2;
+    float e2 = 2.0f * eps;
+    float onx = org.x + (nx == 0 ? e2 : -e2), ofx = org.x + (nx == 0 ? -e2 : e2);
+    float ony = org.y + (ny == 1 ? e2 : -e2), ofy = org.y + (ny == 1 ? -e2 : e2);
+    float onz = org.z + (nz == 2 ? e2 : -e2), ofz = org.z + (nz == 2 ? -e2 : e2);
 
-    /* the node being visited is carried as its (offset, count) words, so a step
-     * reads only the sibling pair of its children; the stack holds the same
-     * words and the entry distance of each postponed subtree */
     int2 stack[GJ_BVH_STACK_SIZE];
     float stack_t[GJ_BVH_STACK_SIZE];
     int sp = 0;
     float closest = tmax;
-    int offset = as_int(lo.w), count = as_int(hi.w);
+    int node = 0;
     for (;;) {
-        if (count > 0) {
-            for (int i = offset; i < offset + count; i++) {
+        /* slab test of the four children of `node` */
+        __global const float4 *n = nf + 8 * node;
+        float4 tn = fmax(fmax((n[nx] - onx) * inv.x, (n[ny] - ony) * inv.y), fmax((n[nz] - onz) * inv.z, (float4)(tmin)));
+        float4 tf = fmin(fmin((n[fx] - ofx) * inv.x, (n[fy] - ofy) * inv.y), fmin((n[fz] - ofz) * inv.z, (float4)(closest)));
+        int4 hit4 = tn <= tf * GJ_SLAB_TFAR_SCALE;
+        int4 off4 = as_int4(n[6]), cnt4 = as_int4(n[7]);
+        /* push the hit children, then order the pushed ones nearest on top */
+        int base = sp;
+        if (hit4.s0) { stack[sp] = (int2)(off4.s0, cnt4.s0); stack_t[sp] = tn.s0; sp++; }
+        if (hit4.s1) { stack[sp] = (int2)(off4.s1, cnt4.s1); stack_t[sp] = tn.s1; sp++; }
+        if (hit4.s2) { stack[sp] = (int2)(off4.s2, cnt4.s2); stack_t[sp] = tn.s2; sp++; }
+        if (hit4.s3) { stack[sp] = (int2)(off4.s3, cnt4.s3); stack_t[sp] = tn.s3; sp++; }
+        for (int i = base + 1; i < sp; i++) { /* insertion sort, descending t */
+            int2 e = stack[i];
+            float t = stack_t[i];
+            int j = i - 1;
+            while (j >= base && stack_t[j] < t) { stack[j + 1] = stack[j]; stack_t[j + 1] = stack_t[j]; j--; }
+            stack[j + 1] = e;
+            stack_t[j + 1] = t;
+        }
+        /* pop until an interior node to expand; leaves are intersected on the way */
+        for (;;) {
+            if (sp == 0) return hit->prim >= 0;
+            sp--;
+            if (stack_t[sp] > closest * GJ_SLAB_TFAR_SCALE) continue;
+            int2 e = stack[sp];
+            if (e.y == 0) { node = e.x; break; }
+            for (int i = e.x; i < e.x + e.y; i++) {
                 float t, b1, b2;
                 if (gj_triangle_intersect(&sh, tris[3 * i].xyz, tris[3 * i + 1].xyz, tris[3 * i + 2].xyz,
                                           tmin, closest, &t, &b1, &b2)) {
@@ -101,39 +120,7 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const
                     if (any) return 1;
                 }
             }
-        } else {
-            float4 alo = nf[2 * offset], ahi = nf[2 * offset + 1];
-            float4 blo = nf[2 * offset + 2], bhi = nf[2 * offset + 3];
-            float ta, tb;
-            int ha = gj_slab(alo, ahi, org_lo, org_hi, inv, neg, tmin, closest, &ta);
-            int hb = gj_slab(blo, bhi, org_lo, org_hi, inv, neg, tmin, closest, &tb);
-            int2 a = (int2)(as_int(alo.w), as_int(ahi.w));
-            int2 b = (int2)(as_int(blo.w), as_int(bhi.w));
-            if (ha && hb) {
-                int a_first = ta <= tb;
-                stack[sp] = a_first ? b : a;
-                stack_t[sp] = a_first ? tb : ta;
-                sp++;
-                int2 n = a_first ? a : b;
-                offset = n.x;
-                count = n.y;
-                continue;
-            }
-            if (ha || hb) {
-                int2 n = ha ? a : b;
-                offset = n.x;
-                count = n.y;
-                continue;
-            }
         }
-        /* pop the next subtree that can still hold a closer hit */
-        for (;;) {
-            if (sp == 0) return hit->prim >= 0;
-            sp--;
-            if (stack_t[sp] <= closest * GJ_SLAB_TFAR_SCALE) break;
-        }
-        offset = stack[sp].x;
-        count = stack[sp].y;
     }
 }
 
