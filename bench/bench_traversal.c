@@ -7,7 +7,8 @@
  *
  *   bench_traversal --tris scene.tris --rays rays.bin [--query closest|any|both]
  *                   [--repeat 5] [--hits hits.bin] [--device SPEC] [--local N]
- *                   [--bins N] [--max-leaf N] [--ct X] [--label TEXT]
+ *                   [--bins N] [--max-leaf N] [--ct X] [--greedy-collapse 0|1]
+ *                   [--label TEXT]
  * scene.tris: "GJTRIS01", uint32 count, uint32 0, count x 9 float32
  * (bench/traversal_triangles.py writes it from a glTF in the kit's order). */
 #include <math.h>
@@ -107,6 +108,7 @@ int main(int argc, char **argv)
     int repeat = 5;
     size_t local = 0;
     gj_bvh_options bo = {16, 4, 1.0f};
+    int greedy = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -122,6 +124,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--bins")) bo.bins = atoi(v);
         else if (!strcmp(a, "--max-leaf")) bo.max_leaf = atoi(v);
         else if (!strcmp(a, "--ct")) bo.traversal_cost = (float)atof(v);
+        else if (!strcmp(a, "--greedy-collapse")) greedy = atoi(v);
         else { fprintf(stderr, "bench_traversal: unknown option %s\n", a); return 1; }
         i++;
     }
@@ -154,7 +157,7 @@ int main(int argc, char **argv)
 
     gj_bvh bvh;
     char err[512];
-    if (gj_bvh_build(verts, ntris, &bo, &bvh, err, sizeof err)) die(err);
+    if ((greedy ? gj_bvh_build_greedy : gj_bvh_build)(verts, ntris, &bo, &bvh, err, sizeof err)) die(err);
     float *packed = malloc((size_t)ntris * 4 * GJ_BVH_TRI_FLOAT4S * sizeof(float) + 16);
     if (!packed) die("out of memory");
     gj_bvh_pack_triangles(&bvh, verts, packed);

@@ -4,9 +4,8 @@
  * (MacDonald & Booth 1990) is taken, and the node becomes a leaf when that is
  * cheaper. Degenerate cases (coincident centroids, tiny extents, very deep
  * trees) fall back to median splits. The binary tree is then collapsed into
- * the 4-wide layout of kernels/geometry/bvh_node.h: every node takes its
- * grandchildren (each level of the wide tree spans two binary levels), and the
- * largest-area interior child is opened further while slots are free. */
+ * the 4-wide layout of kernels/geometry/bvh_node.h with SAH-optimal cuts
+ * (optimal_cuts below). */
 #include "bvh.h"
 
 #include <float.h>
@@ -239,6 +238,7 @@ typedef struct collapser {
     gj_bvh_node *out;
     size_t num;
     int max_depth;
+    const uint32_t (*cut)[GJ_BVH_WIDTH]; /* chosen children per binary interior node, or NULL */
 } collapser;
 
 static double node2_half_area(const node2 *n)
@@ -248,8 +248,87 @@ static double node2_half_area(const node2 *n)
     return dx * dy + dy * dz + dz * dx;
 }
 
+/* Optimal cuts by dynamic programming over the binary tree (in the spirit of the
+ * SAH-optimal collapse of Aila, Karras & Laine 2013, "On quality metrics of
+ * bounding volume hierarchies"): the wide node made from binary node X takes as
+ * children a cut of X's subtree with at most four nodes; its expected cost is
+ *   1 + sum_k A_k / A_X * (cost(k) if k is interior, else n_k),
+ * one wide step costing about one triangle test. Children come before parents
+ * in the binary array, so one backward sweep solves it. */
+typedef struct cut_search {
+    const node2 *n2;
+    const float *cost;
+    double area_x;
+    uint32_t frontier[GJ_BVH_WIDTH];
+    int n;
+    double best;
+    uint32_t best_cut[GJ_BVH_WIDTH];
+    int best_n;
+} cut_search;
+
+static double child_cost(const cut_search *S, uint32_t k)
+{
+    const node2 *c = &S->n2[k];
+    double a = S->area_x > 0.0 ? node2_half_area(c) / S->area_x : 1.0;
+    return a * (c->count > 0 ? (double)c->count : (double)S->cost[k]);
+}
+
+static void search_cuts(cut_search *S)
+{
+    double c = 1.0;
+    for (int j = 0; j < S->n; j++) c += child_cost(S, S->frontier[j]);
+    if (c < S->best) {
+        S->best = c;
+        S->best_n = S->n;
+        memcpy(S->best_cut, S->frontier, sizeof S->frontier);
+    }
+    if (S->n == GJ_BVH_WIDTH) return;
+    for (int j = 0; j < S->n; j++) {
+        uint32_t k = S->frontier[j];
+        if (S->n2[k].count > 0) continue;
+        /* open k: its children replace it (keeping the order), then recurse */
+        uint32_t saved[GJ_BVH_WIDTH];
+        memcpy(saved, S->frontier, sizeof saved);
+        for (int m = S->n; m > j + 1; m--) S->frontier[m] = S->frontier[m - 1];
+        S->frontier[j] = (uint32_t)S->n2[k].offset;
+        S->frontier[j + 1] = (uint32_t)S->n2[k].offset + 1;
+        S->n++;
+        search_cuts(S);
+        S->n--;
+        memcpy(S->frontier, saved, sizeof saved);
+    }
+}
+
+static uint32_t (*optimal_cuts(const node2 *n2, size_t num2))[GJ_BVH_WIDTH]
+{
+    float *cost = calloc(num2, sizeof *cost);
+    uint32_t (*cut)[GJ_BVH_WIDTH] = calloc(num2, sizeof *cut);
+    if (!cost || !cut) { free(cost); free(cut); return NULL; }
+    for (size_t x = num2; x-- > 0;) {
+        if (x == 1 || n2[x].count != 0) continue; /* padding, leaves */
+        if (x == 0 && n2[0].offset == 0) continue; /* empty scene */
+        cut_search S;
+        memset(&S, 0, sizeof S);
+        S.n2 = n2;
+        S.cost = cost;
+        S.area_x = node2_half_area(&n2[x]);
+        S.frontier[0] = (uint32_t)n2[x].offset;
+        S.frontier[1] = (uint32_t)n2[x].offset + 1;
+        S.n = 2;
+        S.best = INFINITY;
+        search_cuts(&S);
+        cost[x] = (float)S.best;
+        for (int j = 0; j < GJ_BVH_WIDTH; j++) cut[x][j] = j < S.best_n ? S.best_cut[j] : UINT32_MAX;
+    }
+    free(cost);
+    return cut;
+}
+
 /* Emits the wide node for binary node ni (an interior node, or the root when it
- * is a leaf; (size_t)-1 for an empty scene) and its subtree; returns its index. */
+ * is a leaf; (size_t)-1 for an empty scene) and its subtree; returns its index.
+ * Children: the DP's cut when given, else the grandchildren (each wide level
+ * then spans two binary levels, which bounds the depth) topped up by opening
+ * the largest interior child. */
 static size_t collapse(collapser *C, size_t ni, int depth)
 {
     size_t me = C->num++;
@@ -260,13 +339,14 @@ static size_t collapse(collapser *C, size_t ni, int depth)
         const node2 *n = &C->n2[ni];
         if (n->count > 0) {
             kids[nk++] = ni; /* the whole scene is one leaf */
+        } else if (C->cut) {
+            for (int j = 0; j < GJ_BVH_WIDTH; j++)
+                if (C->cut[ni][j] != UINT32_MAX) kids[nk++] = C->cut[ni][j];
         } else {
-            /* grandchildren first: each wide level spans two binary levels */
             for (size_t c = (size_t)n->offset; c <= (size_t)n->offset + 1; c++) {
                 if (C->n2[c].count > 0) kids[nk++] = c;
                 else { kids[nk++] = (size_t)C->n2[c].offset; kids[nk++] = (size_t)C->n2[c].offset + 1; }
             }
-            /* then open the largest interior child while a slot is free */
             while (nk < GJ_BVH_WIDTH) {
                 int best = -1;
                 double best_area = -1.0;
@@ -311,7 +391,7 @@ static double now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts, int greedy,
                  gj_bvh *bvh, char *err, size_t errlen)
 {
     double t0 = now_ms();
@@ -373,10 +453,19 @@ int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
         snprintf(err, errlen, "bvh: out of memory for %zu nodes", max4);
         return 1;
     }
-    collapser C = {nodes, wide, 0, 0};
-    collapse(&C, num_tris ? 0 : (size_t)-1, 0);
+    uint32_t (*cut)[GJ_BVH_WIDTH] = greedy ? NULL : optimal_cuts(nodes, B.num_nodes);
+    collapser C = {nodes, wide, 0, 0, (const uint32_t (*)[GJ_BVH_WIDTH])cut};
+    if (cut) collapse(&C, num_tris ? 0 : (size_t)-1, 0);
+    if (!cut || C.max_depth > GJ_BVH_MAX_DEPTH) {
+        /* no memory for the DP, or a degenerate tree too deep for the kernels'
+         * stack: grandchildren-first halves the binary depth (< 60) */
+        collapser G = {nodes, wide, 0, 0, NULL};
+        collapse(&G, num_tris ? 0 : (size_t)-1, 0);
+        C = G;
+    }
+    free(cut);
     free(nodes);
-    if (C.max_depth > GJ_BVH_MAX_DEPTH) { /* cannot happen: the binary depth is < 64 */
+    if (C.max_depth > GJ_BVH_MAX_DEPTH) { /* cannot happen: the binary depth is < 60 */
         free(wide); free(idx);
         snprintf(err, errlen, "bvh: tree depth %d exceeds the kernels' limit %d", C.max_depth, GJ_BVH_MAX_DEPTH);
         return 1;
@@ -388,6 +477,18 @@ int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
     bvh->max_depth = C.max_depth;
     bvh->build_ms = now_ms() - t0;
     return 0;
+}
+
+int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                 gj_bvh *bvh, char *err, size_t errlen)
+{
+    return build(tri_verts, num_tris, opts, 0, bvh, err, errlen);
+}
+
+int gj_bvh_build_greedy(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                        gj_bvh *bvh, char *err, size_t errlen)
+{
+    return build(tri_verts, num_tris, opts, 1, bvh, err, errlen);
 }
 
 void gj_bvh_free(gj_bvh *bvh)

@@ -30,6 +30,10 @@ typedef struct gj_bvh_options {
  * opts may be NULL. Returns 0, non-zero with a message on failure (out of memory). */
 int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
                  gj_bvh *bvh, char *err, size_t errlen);
+/* The same with the simple grandchildren-first 4-wide collapse instead of the
+ * SAH-optimal cuts (for comparisons: bench_traversal --greedy-collapse 1). */
+int gj_bvh_build_greedy(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                        gj_bvh *bvh, char *err, size_t errlen);
 void gj_bvh_free(gj_bvh *bvh);
 
 /* Bytes of node + leaf-ordered triangle data per triangle (for --verbose). */
