@@ -107,7 +107,7 @@ int main(int argc, char **argv)
     const char *label = "";
     int repeat = 5;
     size_t local = 0;
-    gj_bvh_options bo = {16, 4, 1.0f};
+    gj_bvh_options bo = {16, 4, 2.0f};
     int greedy = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];

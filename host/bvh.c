@@ -396,7 +396,7 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
 {
     double t0 = now_ms();
     memset(bvh, 0, sizeof *bvh);
-    gj_bvh_options o = {16, 4, 1.0f};
+    gj_bvh_options o = {16, 4, 2.0f};
     if (opts) {
         if (opts->bins > 0) o.bins = opts->bins;
         if (opts->max_leaf > 0) o.max_leaf = opts->max_leaf;

@@ -23,7 +23,8 @@ typedef struct gj_bvh {
 typedef struct gj_bvh_options {
     int bins;            /* SAH bins per axis (default 16) */
     int max_leaf;        /* triangles per leaf at most (default 4) */
-    float traversal_cost;/* relative to one triangle test (default 1) */
+    float traversal_cost;/* binary SAH: one node step relative to one triangle test
+                          * (default 2, measured best for the 4-wide traversal) */
 } gj_bvh_options;
 
 /* Builds over triangles given as 9 floats each (v0, v1, v2) in `tri_verts`.

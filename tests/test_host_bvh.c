@@ -275,6 +275,11 @@ static void test_random_quality(void **state)
             }
         free(packed);
         gj_bvh_free(&bvh);
+        /* the greedy collapse gives a valid tree over the same leaves */
+        char err[256] = "";
+        assert_int_equal(gj_bvh_build_greedy(v, n, &o, &bvh, err, sizeof err), 0);
+        assert_int_equal(check_tree(&bvh, v, n), leaves);
+        gj_bvh_free(&bvh);
     }
     free(v);
 }
