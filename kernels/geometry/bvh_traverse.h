@@ -89,6 +89,8 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const
         int4 off4 = as_int4(n[6]), cnt4 = as_int4(n[7]);
         /* push the hit children, then order the pushed ones nearest on top */
         int base = sp;
+        if (any) /* shadow rays: leaves first, they are the likeliest to end the search */
+            tn = select(tn, (float4)(-INFINITY), cnt4 > 0);
         if (hit4.s0) { stack[sp] = (int2)(off4.s0, cnt4.s0); stack_t[sp] = tn.s0; sp++; }
         if (hit4.s1) { stack[sp] = (int2)(off4.s1, cnt4.s1); stack_t[sp] = tn.s1; sp++; }
         if (hit4.s2) { stack[sp] = (int2)(off4.s2, cnt4.s2); stack_t[sp] = tn.s2; sp++; }
