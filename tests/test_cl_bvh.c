@@ -330,6 +330,8 @@ static void compare(const char *what, const scene_dev *s, const rays *r, const r
  * when the answer is not clear-cut in float: a hit near an edge, or grazing, or
  * on a sliver, another hit within a relative 1e-4 in t, or a hit at t = tmin or
  * tmax within 1e-5 (origins on the surface). */
+static double ref_scale = 1.0; /* length scale of the scene for the absolute tolerances */
+
 static int ref_closest(const mesh *m, const float *o, const float *d, float tmin, float tmax, double *t_out,
                        int *ambiguous)
 {
@@ -362,7 +364,8 @@ static int ref_closest(const mesh *m, const float *o, const float *d, float tmin
         const double tol = 1e-4;
         if (u < -tol || vv < -tol || u + vv > 1 + tol) continue;
         /* a hit within 1e-5 of tmin or tmax (an origin on the surface) can go either way */
-        int near_end = fabs(t - tmin) <= 1e-5 * (1.0 + fabs(t)) || (isfinite(tmax) && fabs(t - tmax) <= 1e-5 * (1.0 + t));
+        int near_end = fabs(t - tmin) <= 1e-5 * (ref_scale + fabs(t)) ||
+                       (isfinite(tmax) && fabs(t - tmax) <= 1e-5 * (ref_scale + t));
         if (near_end) { any_near_end = 1; continue; }
         if (t <= tmin || t >= tmax) continue;
         int near_edge = u < tol || vv < tol || u + vv > 1 - tol || grazing || sliver;
@@ -386,7 +389,7 @@ static void compare_double(const char *what, const mesh *m, const scene_dev *s, 
         if (amb) continue;
         int pb = prim_of(res->bvh[i]);
         int pbo = pb >= 0 ? (int)s->bvh.prim_order[pb] : -1;
-        int ok = pbo == pr && (pr < 0 || fabs(res->bvh[i][0] - t) <= 1e-5 * t + 1e-6);
+        int ok = pbo == pr && (pr < 0 || fabs(res->bvh[i][0] - t) <= 1e-5 * t + 1e-6 * ref_scale);
         if (!ok && bad < 5)
             fprintf(stderr, "%s ray %zu: bvh triangle %d t %.9g, double reference %d t %.9g\n", what, i, pbo,
                     res->bvh[i][0], pr, t);
@@ -418,22 +421,42 @@ static void random_rays(rays *r, size_t n, double box, int finite_tmax)
     }
 }
 
-static void check_random(const char *what, const mesh *m, size_t n, double box)
+/* Maps the mesh and the rays by x -> scale x + shift (in float), for scenes far
+ * from the origin or at other scales. */
+static void place(mesh *m, rays *r, float scale, const float shift[3])
 {
-    scene_dev s;
-    scene_upload(m, &s);
+    for (size_t i = 0; i < 3 * m->n; i++) /* every vertex; shared ones stay bit-identical */
+        for (int k = 0; k < 3; k++) m->v[3 * i + k] = m->v[3 * i + k] * scale + shift[k];
+    for (size_t i = 0; i < r->n; i++) {
+        for (int k = 0; k < 3; k++) r->o[i][k] = r->o[i][k] * scale + shift[k];
+        r->d[i][3] *= scale;
+    }
+}
+
+static void check_random_placed(const char *what, mesh *m, size_t n, double box, float scale, const float shift[3])
+{
     rays r = {0};
     random_rays(&r, n / 2, box, 0);
     random_rays(&r, n - n / 2, box, 1);
+    if (shift) place(m, &r, scale, shift);
+    ref_scale = scale;
+    scene_dev s;
+    scene_upload(m, &s);
     results res;
     trace_all(&s, &r, &res);
     size_t hits;
     compare(what, &s, &r, &res, &hits);
     assert_true(hits > r.n / 10); /* the rays do meet the mesh */
     compare_double(what, m, &s, &r, &res);
+    ref_scale = 1.0;
     results_free(&res);
     free(r.o); free(r.d);
     scene_release(&s);
+}
+
+static void check_random(const char *what, mesh *m, size_t n, double box)
+{
+    check_random_placed(what, m, n, box, 1.0f, NULL);
 }
 
 static void test_random_icosphere(void **state)
@@ -442,6 +465,21 @@ static void test_random_icosphere(void **state)
     icos s;
     mesh m = icosphere(3, &s);
     check_random("icosphere", &m, 6000, 1.5);
+    free(s.p); free(s.f); free(m.v);
+}
+
+/* far from the origin and large, then tiny: the traversal's widening and the
+ * ghost-hit tolerance scale with the coordinates */
+static void test_random_placed_icosphere(void **state)
+{
+    (void)state;
+    const float far[3] = {1e5f, -2e5f, 3e4f}, near0[3] = {1e-3f, 0.0f, -2e-3f};
+    icos s;
+    mesh m = icosphere(3, &s);
+    check_random_placed("icosphere x1000 at 2e5", &m, 4000, 1.5, 1000.0f, far);
+    free(s.p); free(s.f); free(m.v);
+    m = icosphere(3, &s);
+    check_random_placed("icosphere x1e-4 near 0", &m, 4000, 1.5, 1e-4f, near0);
     free(s.p); free(s.f); free(m.v);
 }
 
@@ -465,13 +503,15 @@ static void test_random_soup(void **state)
 /* Rays through the given points of a closed convex mesh around the origin, from
  * inside (tmax = inf) and from outside (stopping before the centre): each must
  * cross the surface exactly once. */
-static void check_exact_crossings(const char *what, const mesh *m, const float (*pts)[3], size_t np,
-                                  const rays *extra)
+static void check_exact_crossings_at(const char *what, const mesh *m, const float (*pts)[3], size_t np,
+                                     const rays *extra, float scale, const float ctr[3])
 {
     scene_dev s;
     scene_upload(m, &s);
     rays r = {0};
-    const float inner[2][3] = {{0.0f, 0.0f, 0.0f}, {0.0625f, -0.125f, 0.1875f}};
+    float inner[2][3] = {{0.0f, 0.0f, 0.0f}, {0.0625f, -0.125f, 0.1875f}};
+    for (int c = 0; c < 2; c++)
+        for (int k = 0; k < 3; k++) inner[c][k] = ctr[k] + scale * inner[c][k];
     for (size_t i = 0; i < np; i++) {
         for (int c = 0; c < 2; c++) {
             float d[3];
@@ -479,7 +519,7 @@ static void check_exact_crossings(const char *what, const mesh *m, const float (
             ray_add(&r, inner[c], d, 0.0f, INFINITY);
         }
         float o[3], d[3];
-        for (int k = 0; k < 3; k++) { o[k] = 3.0f * pts[i][k]; d[k] = -pts[i][k]; }
+        for (int k = 0; k < 3; k++) { d[k] = pts[i][k] - ctr[k]; o[k] = ctr[k] + 3.0f * d[k]; d[k] = -d[k]; }
         ray_add(&r, o, d, 0.0f, 2.9f); /* the centre is at t = 3 */
     }
     if (extra)
@@ -502,6 +542,13 @@ static void check_exact_crossings(const char *what, const mesh *m, const float (
     scene_release(&s);
 }
 
+static void check_exact_crossings(const char *what, const mesh *m, const float (*pts)[3], size_t np,
+                                  const rays *extra)
+{
+    const float zero[3] = {0.0f, 0.0f, 0.0f};
+    check_exact_crossings_at(what, m, pts, np, extra, 1.0f, zero);
+}
+
 static void test_exact_icosphere(void **state)
 {
     (void)state;
@@ -521,6 +568,13 @@ static void test_exact_icosphere(void **state)
             np += 2;
         }
     check_exact_crossings("icosphere vertices/edges", &m, (const float (*)[3])pts, np, NULL);
+    /* the same far from the origin: 1000 x at (1e5, -2e5, 3e4) */
+    const float ctr[3] = {1e5f, -2e5f, 3e4f};
+    for (size_t i = 0; i < 9 * m.n; i++) m.v[i] = m.v[i] * 1000.0f + ctr[i % 3];
+    for (size_t i = 0; i < np; i++)
+        for (int k = 0; k < 3; k++) pts[i][k] = pts[i][k] * 1000.0f + ctr[k];
+    check_exact_crossings_at("icosphere x1000 at 2e5 vertices/edges", &m, (const float (*)[3])pts, np, NULL,
+                             1000.0f, ctr);
     free(pts); free(s.p); free(s.f); free(m.v);
 }
 
@@ -626,6 +680,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_empty_and_single),
         cmocka_unit_test(test_random_icosphere),
+        cmocka_unit_test(test_random_placed_icosphere),
         cmocka_unit_test(test_random_cube),
         cmocka_unit_test(test_random_soup),
         cmocka_unit_test(test_exact_icosphere),
