@@ -30,9 +30,12 @@ typedef struct node2 {
     int count;
 } node2;
 
+/* Per-triangle build record; the records themselves are partitioned (not an
+ * index array into them), so that every pass reads memory in order. */
 typedef struct prim_box {
     float lo[3], hi[3];
-    float c[3]; /* centroid of the box */
+    float c[3];  /* centroid of the box */
+    uint32_t id; /* input triangle index */
 } prim_box;
 
 typedef struct aabb {
@@ -40,8 +43,7 @@ typedef struct aabb {
 } aabb;
 
 typedef struct builder {
-    const prim_box *prims;
-    uint32_t *idx;
+    prim_box *prims;
     node2 *nodes;
     size_t num_nodes;
     int bins, max_leaf;
@@ -79,20 +81,27 @@ static void make_leaf(builder *B, node2 *n, size_t begin, size_t end)
     (void)B;
 }
 
-/* Reorders idx[begin,end) so that idx[mid] has the median centroid along `axis`,
- * smaller ones before it and larger ones after (quickselect, Hoare partition). */
+static void swap_prims(prim_box *p, size_t i, size_t j)
+{
+    prim_box t = p[i];
+    p[i] = p[j];
+    p[j] = t;
+}
+
+/* Reorders prims[begin,end) so that prims[mid] has the median centroid along
+ * `axis`, smaller ones before it and larger ones after (quickselect, Hoare). */
 static void median_partition(builder *B, size_t begin, size_t end, int axis)
 {
-    uint32_t *idx = B->idx;
+    prim_box *p = B->prims;
     long lo = (long)begin, hi = (long)end - 1, mid = (long)(begin + (end - begin) / 2);
     while (lo < hi) {
-        float pivot = B->prims[idx[lo + (hi - lo) / 2]].c[axis];
+        float pivot = p[lo + (hi - lo) / 2].c[axis];
         long i = lo, j = hi;
         while (i <= j) {
-            while (B->prims[idx[i]].c[axis] < pivot) i++;
-            while (B->prims[idx[j]].c[axis] > pivot) j--;
+            while (p[i].c[axis] < pivot) i++;
+            while (p[j].c[axis] > pivot) j--;
             if (i <= j) {
-                uint32_t t = idx[i]; idx[i] = idx[j]; idx[j] = t;
+                swap_prims(p, (size_t)i, (size_t)j);
                 i++; j--;
             }
         }
@@ -108,8 +117,17 @@ typedef struct bin {
     size_t count;
 } bin;
 
-/* Builds the subtree of node `ni` over idx[begin,end); `box` is its bounds. */
-static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aabb *box, int depth)
+static int bin_of(const prim_box *p, int k, const aabb *cb, const float *scale, int nb)
+{
+    int b = (int)((p->c[k] - cb->lo[k]) * scale[k]);
+    if (b < 0) b = 0;
+    if (b >= nb) b = nb - 1;
+    return b;
+}
+
+/* Builds the subtree of node `ni` over prims[begin,end); `box` is their bounds
+ * and `cb` the bounds of their centroids. */
+static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aabb *box, const aabb *cb, int depth)
 {
     node2 *n = &B->nodes[ni];
     for (int k = 0; k < 3; k++) { n->bmin[k] = box->lo[k]; n->bmax[k] = box->hi[k]; }
@@ -121,34 +139,27 @@ static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aa
     }
     if (count == 1) { make_leaf(B, n, begin, end); return; }
 
-    /* centroid bounds */
-    aabb cb;
-    aabb_empty(&cb);
-    for (size_t i = begin; i < end; i++) aabb_grow_box(&cb, B->prims[B->idx[i]].c, B->prims[B->idx[i]].c);
-
     int best_axis = -1, best_split = -1;
     double best_cost = INFINITY;
     float scale[3] = {0, 0, 0};
     int nb = B->bins;
     int axis_ok[3] = {0, 0, 0};
+    bin bins[3][GJ_BVH_MAX_BINS];
     if (depth < GJ_BVH_SAH_DEPTH_LIMIT) {
         for (int k = 0; k < 3; k++) {
-            float ext = cb.hi[k] - cb.lo[k];
+            float ext = cb->hi[k] - cb->lo[k];
             /* an extent that is 0 or so small that nb/ext overflows cannot be binned */
-            float s = ext > 0.0f ? (float)nb * (1.0f - 1e-6f) / ext : 0.0f;
-            if (ext > 0.0f && isfinite(s) && s > 0.0f) { axis_ok[k] = 1; scale[k] = s; }
+            float sc = ext > 0.0f ? (float)nb * (1.0f - 1e-6f) / ext : 0.0f;
+            if (ext > 0.0f && isfinite(sc) && sc > 0.0f) { axis_ok[k] = 1; scale[k] = sc; }
         }
         if (axis_ok[0] || axis_ok[1] || axis_ok[2]) {
-            bin bins[3][GJ_BVH_MAX_BINS];
             for (int k = 0; k < 3; k++)
                 for (int b = 0; b < nb; b++) { aabb_empty(&bins[k][b].box); bins[k][b].count = 0; }
             for (size_t i = begin; i < end; i++) {
-                const prim_box *p = &B->prims[B->idx[i]];
+                const prim_box *p = &B->prims[i];
                 for (int k = 0; k < 3; k++) {
                     if (!axis_ok[k]) continue;
-                    int b = (int)((p->c[k] - cb.lo[k]) * scale[k]);
-                    if (b < 0) b = 0;
-                    if (b >= nb) b = nb - 1;
+                    int b = bin_of(p, k, cb, scale, nb);
                     aabb_grow_box(&bins[k][b].box, p->lo, p->hi);
                     bins[k][b].count++;
                 }
@@ -189,46 +200,46 @@ static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aa
         return;
     }
 
-    size_t mid;
+    size_t mid = begin;
+    aabb lb, rb, lcb, rcb;
+    aabb_empty(&lb); aabb_empty(&rb); aabb_empty(&lcb); aabb_empty(&rcb);
     if (best_axis >= 0) {
-        /* partition by bin of the centroid along best_axis */
+        /* partition by bin along best_axis; the children's bounds are the unions
+         * of their bins, their centroid bounds are gathered on the way */
         size_t i = begin, j = end;
         int k = best_axis;
         while (i < j) {
-            const prim_box *p = &B->prims[B->idx[i]];
-            int b = (int)((p->c[k] - cb.lo[k]) * scale[k]);
-            if (b < 0) b = 0;
-            if (b >= nb) b = nb - 1;
-            if (b < best_split) i++;
-            else { j--; uint32_t t = B->idx[i]; B->idx[i] = B->idx[j]; B->idx[j] = t; }
+            const prim_box *p = &B->prims[i];
+            if (bin_of(p, k, cb, scale, nb) < best_split) { aabb_grow_box(&lcb, p->c, p->c); i++; }
+            else { j--; aabb_grow_box(&rcb, p->c, p->c); swap_prims(B->prims, i, j); }
         }
         mid = i;
-        if (mid == begin || mid == end) { /* cannot happen with consistent binning; be safe */
-            mid = begin + count / 2;
-        }
-    } else {
+        for (int b = 0; b < nb; b++)
+            aabb_grow_box(b < best_split ? &lb : &rb, bins[k][b].box.lo, bins[k][b].box.hi);
+    }
+    if (mid == begin || mid == end) {
         /* no usable SAH split (coincident centroids or too deep): median along the widest axis */
         int k = 0;
         float ext[3];
-        for (int a = 0; a < 3; a++) ext[a] = cb.hi[a] - cb.lo[a];
+        for (int a = 0; a < 3; a++) ext[a] = cb->hi[a] - cb->lo[a];
         if (ext[1] > ext[k]) k = 1;
         if (ext[2] > ext[k]) k = 2;
         if (ext[k] > 0.0f) median_partition(B, begin, end, k);
         mid = begin + count / 2;
+        aabb_empty(&lb); aabb_empty(&rb); aabb_empty(&lcb); aabb_empty(&rcb);
+        for (size_t i = begin; i < end; i++) {
+            const prim_box *p = &B->prims[i];
+            aabb_grow_box(i < mid ? &lb : &rb, p->lo, p->hi);
+            aabb_grow_box(i < mid ? &lcb : &rcb, p->c, p->c);
+        }
     }
-
-    aabb lb, rb;
-    aabb_empty(&lb);
-    aabb_empty(&rb);
-    for (size_t i = begin; i < mid; i++) aabb_grow_box(&lb, B->prims[B->idx[i]].lo, B->prims[B->idx[i]].hi);
-    for (size_t i = mid; i < end; i++) aabb_grow_box(&rb, B->prims[B->idx[i]].lo, B->prims[B->idx[i]].hi);
 
     size_t left = B->num_nodes;
     B->num_nodes += 2;
     n->offset = (int)left;
     n->count = 0;
-    build_node(B, left, begin, mid, &lb, depth + 1);
-    build_node(B, left + 1, mid, end, &rb, depth + 1);
+    build_node(B, left, begin, mid, &lb, &lcb, depth + 1);
+    build_node(B, left + 1, mid, end, &rb, &rcb, depth + 1);
 }
 
 /* ---------------------------------------------------------------- 4-wide collapse */
@@ -413,14 +424,15 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
     prim_box *prims = malloc((num_tris ? num_tris : 1) * sizeof *prims);
     uint32_t *idx = malloc((num_tris ? num_tris : 1) * sizeof *idx);
     node2 *nodes = calloc(max_nodes, sizeof *nodes);
+    aabb root, croot;
+    aabb_empty(&root);
+    aabb_empty(&croot);
     if (!prims || !idx || !nodes) {
         free(prims); free(idx); free(nodes);
         snprintf(err, errlen, "bvh: out of memory for %zu triangles", num_tris);
         return 1;
     }
 
-    aabb root;
-    aabb_empty(&root);
     for (size_t i = 0; i < num_tris; i++) {
         const float *v = tri_verts + 9 * i;
         prim_box *p = &prims[i];
@@ -433,15 +445,17 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
             p->lo[k] = lo; p->hi[k] = hi;
             p->c[k] = 0.5f * lo + 0.5f * hi; /* no overflow for huge coordinates */
         }
+        p->id = (uint32_t)i;
         aabb_grow_box(&root, p->lo, p->hi);
-        idx[i] = (uint32_t)i;
+        aabb_grow_box(&croot, p->c, p->c);
     }
     if (num_tris == 0)
         for (int k = 0; k < 3; k++) { root.lo[k] = 0.0f; root.hi[k] = 0.0f; }
 
     /* binary tree: root at 0, children pairs from 2 on (node 1 unused) */
-    builder B = {prims, idx, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, 0};
-    build_node(&B, 0, 0, num_tris, &root, 0);
+    builder B = {prims, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, 0};
+    build_node(&B, 0, 0, num_tris, &root, &croot, 0);
+    for (size_t i = 0; i < num_tris; i++) idx[i] = prims[i].id;
     free(prims);
 
     /* 4-wide tree: at most one node per binary interior node, plus the root */
