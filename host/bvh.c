@@ -435,6 +435,12 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
 
     for (size_t i = 0; i < num_tris; i++) {
         const float *v = tri_verts + 9 * i;
+        for (int j = 0; j < 9; j++)
+            if (!isfinite(v[j])) {
+                free(prims); free(idx); free(nodes);
+                snprintf(err, errlen, "bvh: triangle %zu has a non-finite vertex coordinate (%g)", i, (double)v[j]);
+                return 1;
+            }
         prim_box *p = &prims[i];
         for (int k = 0; k < 3; k++) {
             float lo = v[k], hi = v[k];

@@ -28,7 +28,9 @@ typedef struct gj_bvh_options {
 } gj_bvh_options;
 
 /* Builds over triangles given as 9 floats each (v0, v1, v2) in `tri_verts`.
- * opts may be NULL. Returns 0, non-zero with a message on failure (out of memory). */
+ * opts may be NULL. Degenerate triangles (points, segments, slivers) are fine.
+ * Returns 0, or non-zero with a message on failure (out of memory, a NaN or
+ * infinite coordinate). */
 int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
                  gj_bvh *bvh, char *err, size_t errlen);
 /* The same with the simple grandchildren-first 4-wide collapse instead of the

@@ -284,6 +284,20 @@ static void test_random_quality(void **state)
     free(v);
 }
 
+static void test_rejects_non_finite(void **state)
+{
+    (void)state;
+    float v[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1};
+    v[13] = INFINITY;
+    gj_bvh bvh;
+    char err[256] = "";
+    assert_int_not_equal(gj_bvh_build(v, 2, NULL, &bvh, err, sizeof err), 0);
+    assert_non_null(strstr(err, "triangle 1"));
+    v[13] = NAN;
+    assert_int_not_equal(gj_bvh_build(v, 2, NULL, &bvh, err, sizeof err), 0);
+    assert_non_null(strstr(err, "non-finite"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -294,6 +308,7 @@ int main(void)
         cmocka_unit_test(test_huge_and_tiny),
         cmocka_unit_test(test_depth_bound),
         cmocka_unit_test(test_random_quality),
+        cmocka_unit_test(test_rejects_non_finite),
     };
     return cmocka_run_group_tests_name("host_bvh", tests, NULL, NULL);
 }
