@@ -1,6 +1,16 @@
 /* Bounding volume hierarchy over triangles, built on the host with a binned
- * surface-area-heuristic builder and flattened depth-first into the compact
- * node array that kernels/geometry/bvh_traverse.h walks. */
+ * surface-area-heuristic builder, collapsed into a 4-wide tree and flattened
+ * depth-first into the node array that kernels/geometry/bvh_traverse.h walks.
+ *
+ * Use from the renderer:
+ *   gj_bvh_build(verts, n, NULL, &bvh, err, sizeof err);
+ *   upload bvh.nodes (bvh.num_nodes * sizeof(gj_bvh_node) bytes) and the output
+ *   of gj_bvh_pack_triangles (n * GJ_BVH_TRI_FLOAT4S float4); permute every
+ *   per-triangle attribute array with bvh.prim_order so that a hit's `prim`
+ *   (leaf order) indexes it directly.
+ * Kernels: gj_bvh_closest / gj_bvh_any, one ray per work-item; on PoCL's CPU
+ * device pass an explicit local size (256 measured best; NULL was 1.6x slower).
+ * Each work-item keeps GJ_BVH_STACK_SIZE * 12 bytes of traversal stack. */
 #ifndef GJ_BVH_H
 #define GJ_BVH_H
 
@@ -51,7 +61,7 @@ double gj_bvh_bytes_per_triangle(const gj_bvh *bvh);
 #define GJ_BVH_TRI_FLOAT4S 3
 void gj_bvh_pack_triangles(const gj_bvh *bvh, const float *tri_verts, float *out);
 
-/* Number of leaves and the mean leaf size (for --verbose and the tests). */
+/* Number of leaf children over all nodes (for --verbose and the tests). */
 size_t gj_bvh_num_leaves(const gj_bvh *bvh);
 
 #endif
