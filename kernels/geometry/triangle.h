@@ -26,9 +26,10 @@
 #ifndef GJ_TRIANGLE_H
 #define GJ_TRIANGLE_H
 
-/* U*By - ... must not be fused into FMAs: the exact negation between
- * neighbouring triangles needs every product rounded the same way. */
-#pragma OPENCL FP_CONTRACT OFF
+/* The products below must not be fused into FMAs: the exact negation of an
+ * edge function between neighbouring triangles needs every product rounded the
+ * same way. The pragma is scoped to the function bodies (C99 6.10.6 block
+ * scope), so code that includes this header keeps its own contraction setting. */
 
 typedef struct gj_ray_shear {
     float3 org;
@@ -71,6 +72,7 @@ static inline gj_ray_shear gj_ray_shear_make(float3 org, float3 dir, float eps)
  * with 0 and 1 are exact, so this rounds exactly like the paper's formula. */
 static inline float3 gj_shear_vertex(const gj_ray_shear *r, float3 v)
 {
+#pragma OPENCL FP_CONTRACT OFF
     float3 p = v - r->org;
     return p.x * r->c0 + p.y * r->c1 + p.z * r->c2;
 }
@@ -87,6 +89,7 @@ static inline int gj_edge_owns_tie(float ex, float ey)
 static inline int gj_triangle_intersect(const gj_ray_shear *r, float3 v0, float3 v1, float3 v2,
                                         float tmin, float tmax, float *t, float *b1, float *b2)
 {
+#pragma OPENCL FP_CONTRACT OFF
     float3 A = gj_shear_vertex(r, v0);
     float3 B = gj_shear_vertex(r, v1);
     float3 C = gj_shear_vertex(r, v2);
