@@ -3,8 +3,9 @@
  * all three axes, the split plane with the lowest surface-area-heuristic cost
  * (MacDonald & Booth 1990) is taken, and the node becomes a leaf when that is
  * cheaper. Degenerate cases (coincident centroids, tiny extents, very deep
- * trees) fall back to median splits. The tree is written straight into the
- * depth-first sibling-pair layout of kernels/geometry/bvh_node.h. */
+ * trees) fall back to median splits. The binary tree is then collapsed into
+ * the 4-wide layout of kernels/geometry/bvh_node.h with SAH-optimal cuts
+ * (optimal_cuts below). */
 #include "bvh.h"
 
 #include <float.h>
@@ -15,14 +16,26 @@
 #include <time.h>
 
 #define GJ_BVH_MAX_BINS 64
-/* Below this depth the SAH decides; from it on median splits keep the depth
- * under GJ_BVH_STACK_SIZE (each median split halves the count: <= 27 more levels
- * for 2^32 triangles). */
+/* Below this binary depth the SAH decides; from it on median splits keep the
+ * binary depth under 60 (each halves the count: <= 27 more levels for 2^32
+ * triangles), so the 4-wide depth stays <= 30 <= GJ_BVH_MAX_DEPTH. */
 #define GJ_BVH_SAH_DEPTH_LIMIT 32
 
+/* The binary tree the SAH builder makes (then collapsed to the 4-wide layout):
+ * interior: children at offset, offset + 1; leaf: count > 0 triangles at offset. */
+typedef struct node2 {
+    float bmin[3];
+    int offset;
+    float bmax[3];
+    int count;
+} node2;
+
+/* Per-triangle build record; the records themselves are partitioned (not an
+ * index array into them), so that every pass reads memory in order. */
 typedef struct prim_box {
     float lo[3], hi[3];
-    float c[3]; /* centroid of the box */
+    float c[3];  /* centroid of the box */
+    uint32_t id; /* input triangle index */
 } prim_box;
 
 typedef struct aabb {
@@ -30,9 +43,8 @@ typedef struct aabb {
 } aabb;
 
 typedef struct builder {
-    const prim_box *prims;
-    uint32_t *idx;
-    gj_bvh_node *nodes;
+    prim_box *prims;
+    node2 *nodes;
     size_t num_nodes;
     int bins, max_leaf;
     double ct; /* traversal cost relative to one triangle test */
@@ -62,27 +74,34 @@ static double aabb_half_area(const aabb *b)
     return dx * dy + dy * dz + dz * dx;
 }
 
-static void make_leaf(builder *B, gj_bvh_node *n, size_t begin, size_t end)
+static void make_leaf(builder *B, node2 *n, size_t begin, size_t end)
 {
     n->offset = (int)begin;
     n->count = (int)(end - begin);
     (void)B;
 }
 
-/* Reorders idx[begin,end) so that idx[mid] has the median centroid along `axis`,
- * smaller ones before it and larger ones after (quickselect, Hoare partition). */
+static void swap_prims(prim_box *p, size_t i, size_t j)
+{
+    prim_box t = p[i];
+    p[i] = p[j];
+    p[j] = t;
+}
+
+/* Reorders prims[begin,end) so that prims[mid] has the median centroid along
+ * `axis`, smaller ones before it and larger ones after (quickselect, Hoare). */
 static void median_partition(builder *B, size_t begin, size_t end, int axis)
 {
-    uint32_t *idx = B->idx;
+    prim_box *p = B->prims;
     long lo = (long)begin, hi = (long)end - 1, mid = (long)(begin + (end - begin) / 2);
     while (lo < hi) {
-        float pivot = B->prims[idx[lo + (hi - lo) / 2]].c[axis];
+        float pivot = p[lo + (hi - lo) / 2].c[axis];
         long i = lo, j = hi;
         while (i <= j) {
-            while (B->prims[idx[i]].c[axis] < pivot) i++;
-            while (B->prims[idx[j]].c[axis] > pivot) j--;
+            while (p[i].c[axis] < pivot) i++;
+            while (p[j].c[axis] > pivot) j--;
             if (i <= j) {
-                uint32_t t = idx[i]; idx[i] = idx[j]; idx[j] = t;
+                swap_prims(p, (size_t)i, (size_t)j);
                 i++; j--;
             }
         }
@@ -98,10 +117,19 @@ typedef struct bin {
     size_t count;
 } bin;
 
-/* Builds the subtree of node `ni` over idx[begin,end); `box` is its bounds. */
-static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aabb *box, int depth)
+static int bin_of(const prim_box *p, int k, const aabb *cb, const float *scale, int nb)
 {
-    gj_bvh_node *n = &B->nodes[ni];
+    int b = (int)((p->c[k] - cb->lo[k]) * scale[k]);
+    if (b < 0) b = 0;
+    if (b >= nb) b = nb - 1;
+    return b;
+}
+
+/* Builds the subtree of node `ni` over prims[begin,end); `box` is their bounds
+ * and `cb` the bounds of their centroids. */
+static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aabb *box, const aabb *cb, int depth)
+{
+    node2 *n = &B->nodes[ni];
     for (int k = 0; k < 3; k++) { n->bmin[k] = box->lo[k]; n->bmax[k] = box->hi[k]; }
     if (depth > B->max_depth) B->max_depth = depth;
     size_t count = end - begin;
@@ -111,34 +139,27 @@ static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aa
     }
     if (count == 1) { make_leaf(B, n, begin, end); return; }
 
-    /* centroid bounds */
-    aabb cb;
-    aabb_empty(&cb);
-    for (size_t i = begin; i < end; i++) aabb_grow_box(&cb, B->prims[B->idx[i]].c, B->prims[B->idx[i]].c);
-
     int best_axis = -1, best_split = -1;
     double best_cost = INFINITY;
     float scale[3] = {0, 0, 0};
     int nb = B->bins;
     int axis_ok[3] = {0, 0, 0};
+    bin bins[3][GJ_BVH_MAX_BINS];
     if (depth < GJ_BVH_SAH_DEPTH_LIMIT) {
         for (int k = 0; k < 3; k++) {
-            float ext = cb.hi[k] - cb.lo[k];
+            float ext = cb->hi[k] - cb->lo[k];
             /* an extent that is 0 or so small that nb/ext overflows cannot be binned */
-            float s = ext > 0.0f ? (float)nb * (1.0f - 1e-6f) / ext : 0.0f;
-            if (ext > 0.0f && isfinite(s) && s > 0.0f) { axis_ok[k] = 1; scale[k] = s; }
+            float sc = ext > 0.0f ? (float)nb * (1.0f - 1e-6f) / ext : 0.0f;
+            if (ext > 0.0f && isfinite(sc) && sc > 0.0f) { axis_ok[k] = 1; scale[k] = sc; }
         }
         if (axis_ok[0] || axis_ok[1] || axis_ok[2]) {
-            bin bins[3][GJ_BVH_MAX_BINS];
             for (int k = 0; k < 3; k++)
                 for (int b = 0; b < nb; b++) { aabb_empty(&bins[k][b].box); bins[k][b].count = 0; }
             for (size_t i = begin; i < end; i++) {
-                const prim_box *p = &B->prims[B->idx[i]];
+                const prim_box *p = &B->prims[i];
                 for (int k = 0; k < 3; k++) {
                     if (!axis_ok[k]) continue;
-                    int b = (int)((p->c[k] - cb.lo[k]) * scale[k]);
-                    if (b < 0) b = 0;
-                    if (b >= nb) b = nb - 1;
+                    int b = bin_of(p, k, cb, scale, nb);
                     aabb_grow_box(&bins[k][b].box, p->lo, p->hi);
                     bins[k][b].count++;
                 }
@@ -179,46 +200,199 @@ static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aa
         return;
     }
 
-    size_t mid;
+    size_t mid = begin;
+    aabb lb, rb, lcb, rcb;
+    aabb_empty(&lb); aabb_empty(&rb); aabb_empty(&lcb); aabb_empty(&rcb);
     if (best_axis >= 0) {
-        /* partition by bin of the centroid along best_axis */
+        /* partition by bin along best_axis; the children's bounds are the unions
+         * of their bins, their centroid bounds are gathered on the way */
         size_t i = begin, j = end;
         int k = best_axis;
         while (i < j) {
-            const prim_box *p = &B->prims[B->idx[i]];
-            int b = (int)((p->c[k] - cb.lo[k]) * scale[k]);
-            if (b < 0) b = 0;
-            if (b >= nb) b = nb - 1;
-            if (b < best_split) i++;
-            else { j--; uint32_t t = B->idx[i]; B->idx[i] = B->idx[j]; B->idx[j] = t; }
+            const prim_box *p = &B->prims[i];
+            if (bin_of(p, k, cb, scale, nb) < best_split) { aabb_grow_box(&lcb, p->c, p->c); i++; }
+            else { j--; aabb_grow_box(&rcb, p->c, p->c); swap_prims(B->prims, i, j); }
         }
         mid = i;
-        if (mid == begin || mid == end) { /* cannot happen with consistent binning; be safe */
-            mid = begin + count / 2;
-        }
-    } else {
+        for (int b = 0; b < nb; b++)
+            aabb_grow_box(b < best_split ? &lb : &rb, bins[k][b].box.lo, bins[k][b].box.hi);
+    }
+    if (mid == begin || mid == end) {
         /* no usable SAH split (coincident centroids or too deep): median along the widest axis */
         int k = 0;
         float ext[3];
-        for (int a = 0; a < 3; a++) ext[a] = cb.hi[a] - cb.lo[a];
+        for (int a = 0; a < 3; a++) ext[a] = cb->hi[a] - cb->lo[a];
         if (ext[1] > ext[k]) k = 1;
         if (ext[2] > ext[k]) k = 2;
         if (ext[k] > 0.0f) median_partition(B, begin, end, k);
         mid = begin + count / 2;
+        aabb_empty(&lb); aabb_empty(&rb); aabb_empty(&lcb); aabb_empty(&rcb);
+        for (size_t i = begin; i < end; i++) {
+            const prim_box *p = &B->prims[i];
+            aabb_grow_box(i < mid ? &lb : &rb, p->lo, p->hi);
+            aabb_grow_box(i < mid ? &lcb : &rcb, p->c, p->c);
+        }
     }
-
-    aabb lb, rb;
-    aabb_empty(&lb);
-    aabb_empty(&rb);
-    for (size_t i = begin; i < mid; i++) aabb_grow_box(&lb, B->prims[B->idx[i]].lo, B->prims[B->idx[i]].hi);
-    for (size_t i = mid; i < end; i++) aabb_grow_box(&rb, B->prims[B->idx[i]].lo, B->prims[B->idx[i]].hi);
 
     size_t left = B->num_nodes;
     B->num_nodes += 2;
     n->offset = (int)left;
     n->count = 0;
-    build_node(B, left, begin, mid, &lb, depth + 1);
-    build_node(B, left + 1, mid, end, &rb, depth + 1);
+    build_node(B, left, begin, mid, &lb, &lcb, depth + 1);
+    build_node(B, left + 1, mid, end, &rb, &rcb, depth + 1);
+}
+
+/* ---------------------------------------------------------------- 4-wide collapse */
+
+typedef struct collapser {
+    const node2 *n2;
+    gj_bvh_node *out;
+    size_t num;
+    int max_depth;
+    const uint32_t (*cut)[GJ_BVH_WIDTH]; /* chosen children per binary interior node, or NULL */
+} collapser;
+
+static double node2_half_area(const node2 *n)
+{
+    double dx = (double)n->bmax[0] - n->bmin[0], dy = (double)n->bmax[1] - n->bmin[1];
+    double dz = (double)n->bmax[2] - n->bmin[2];
+    return dx * dy + dy * dz + dz * dx;
+}
+
+/* Optimal cuts by dynamic programming over the binary tree (in the spirit of the
+ * SAH-optimal collapse of Aila, Karras & Laine 2013, "On quality metrics of
+ * bounding volume hierarchies"): the wide node made from binary node X takes as
+ * children a cut of X's subtree with at most four nodes; its expected cost is
+ *   1 + sum_k A_k / A_X * (cost(k) if k is interior, else n_k),
+ * one wide step costing about one triangle test. Children come before parents
+ * in the binary array, so one backward sweep solves it. */
+typedef struct cut_search {
+    const node2 *n2;
+    const float *cost;
+    double area_x;
+    uint32_t frontier[GJ_BVH_WIDTH];
+    int n;
+    double best;
+    uint32_t best_cut[GJ_BVH_WIDTH];
+    int best_n;
+} cut_search;
+
+static double child_cost(const cut_search *S, uint32_t k)
+{
+    const node2 *c = &S->n2[k];
+    double a = S->area_x > 0.0 ? node2_half_area(c) / S->area_x : 1.0;
+    return a * (c->count > 0 ? (double)c->count : (double)S->cost[k]);
+}
+
+static void search_cuts(cut_search *S)
+{
+    double c = 1.0;
+    for (int j = 0; j < S->n; j++) c += child_cost(S, S->frontier[j]);
+    if (c < S->best) {
+        S->best = c;
+        S->best_n = S->n;
+        memcpy(S->best_cut, S->frontier, sizeof S->frontier);
+    }
+    if (S->n == GJ_BVH_WIDTH) return;
+    for (int j = 0; j < S->n; j++) {
+        uint32_t k = S->frontier[j];
+        if (S->n2[k].count > 0) continue;
+        /* open k: its children replace it (keeping the order), then recurse */
+        uint32_t saved[GJ_BVH_WIDTH];
+        memcpy(saved, S->frontier, sizeof saved);
+        for (int m = S->n; m > j + 1; m--) S->frontier[m] = S->frontier[m - 1];
+        S->frontier[j] = (uint32_t)S->n2[k].offset;
+        S->frontier[j + 1] = (uint32_t)S->n2[k].offset + 1;
+        S->n++;
+        search_cuts(S);
+        S->n--;
+        memcpy(S->frontier, saved, sizeof saved);
+    }
+}
+
+static uint32_t (*optimal_cuts(const node2 *n2, size_t num2))[GJ_BVH_WIDTH]
+{
+    float *cost = calloc(num2, sizeof *cost);
+    uint32_t (*cut)[GJ_BVH_WIDTH] = calloc(num2, sizeof *cut);
+    if (!cost || !cut) { free(cost); free(cut); return NULL; }
+    for (size_t x = num2; x-- > 0;) {
+        if (x == 1 || n2[x].count != 0) continue; /* padding, leaves */
+        if (x == 0 && n2[0].offset == 0) continue; /* empty scene */
+        cut_search S;
+        memset(&S, 0, sizeof S);
+        S.n2 = n2;
+        S.cost = cost;
+        S.area_x = node2_half_area(&n2[x]);
+        S.frontier[0] = (uint32_t)n2[x].offset;
+        S.frontier[1] = (uint32_t)n2[x].offset + 1;
+        S.n = 2;
+        S.best = INFINITY;
+        search_cuts(&S);
+        cost[x] = (float)S.best;
+        for (int j = 0; j < GJ_BVH_WIDTH; j++) cut[x][j] = j < S.best_n ? S.best_cut[j] : UINT32_MAX;
+    }
+    free(cost);
+    return cut;
+}
+
+/* Emits the wide node for binary node ni (an interior node, or the root when it
+ * is a leaf; (size_t)-1 for an empty scene) and its subtree; returns its index.
+ * Children: the DP's cut when given, else the grandchildren (each wide level
+ * then spans two binary levels, which bounds the depth) topped up by opening
+ * the largest interior child. */
+static size_t collapse(collapser *C, size_t ni, int depth)
+{
+    size_t me = C->num++;
+    if (depth > C->max_depth) C->max_depth = depth;
+    size_t kids[GJ_BVH_WIDTH];
+    int nk = 0;
+    if (ni != (size_t)-1) {
+        const node2 *n = &C->n2[ni];
+        if (n->count > 0) {
+            kids[nk++] = ni; /* the whole scene is one leaf */
+        } else if (C->cut) {
+            for (int j = 0; j < GJ_BVH_WIDTH; j++)
+                if (C->cut[ni][j] != UINT32_MAX) kids[nk++] = C->cut[ni][j];
+        } else {
+            for (size_t c = (size_t)n->offset; c <= (size_t)n->offset + 1; c++) {
+                if (C->n2[c].count > 0) kids[nk++] = c;
+                else { kids[nk++] = (size_t)C->n2[c].offset; kids[nk++] = (size_t)C->n2[c].offset + 1; }
+            }
+            while (nk < GJ_BVH_WIDTH) {
+                int best = -1;
+                double best_area = -1.0;
+                for (int j = 0; j < nk; j++)
+                    if (C->n2[kids[j]].count == 0 && node2_half_area(&C->n2[kids[j]]) > best_area) {
+                        best = j;
+                        best_area = node2_half_area(&C->n2[kids[j]]);
+                    }
+                if (best < 0) break;
+                size_t open = kids[best];
+                kids[best] = (size_t)C->n2[open].offset;
+                kids[nk++] = (size_t)C->n2[open].offset + 1;
+            }
+        }
+    }
+    for (int j = 0; j < GJ_BVH_WIDTH; j++) {
+        gj_bvh_node *w = &C->out[me];
+        if (j >= nk) {
+            for (int k = 0; k < 3; k++) { w->bmin[k][j] = INFINITY; w->bmax[k][j] = -INFINITY; }
+            w->offset[j] = 0;
+            w->count[j] = -1;
+            continue;
+        }
+        const node2 *c = &C->n2[kids[j]];
+        for (int k = 0; k < 3; k++) { w->bmin[k][j] = c->bmin[k]; w->bmax[k][j] = c->bmax[k]; }
+        if (c->count > 0) {
+            w->offset[j] = c->offset;
+            w->count[j] = c->count;
+        } else {
+            int sub = (int)collapse(C, kids[j], depth + 1); /* C->out does not move */
+            C->out[me].offset[j] = sub;
+            C->out[me].count[j] = 0;
+        }
+    }
+    return me;
 }
 
 static double now_ms(void)
@@ -228,12 +402,12 @@ static double now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts, int greedy,
                  gj_bvh *bvh, char *err, size_t errlen)
 {
     double t0 = now_ms();
     memset(bvh, 0, sizeof *bvh);
-    gj_bvh_options o = {16, 4, 1.0f};
+    gj_bvh_options o = {16, 4, 2.0f};
     if (opts) {
         if (opts->bins > 0) o.bins = opts->bins;
         if (opts->max_leaf > 0) o.max_leaf = opts->max_leaf;
@@ -249,20 +423,24 @@ int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
     size_t max_nodes = 2 * (num_tris > 0 ? num_tris : 1) + 2;
     prim_box *prims = malloc((num_tris ? num_tris : 1) * sizeof *prims);
     uint32_t *idx = malloc((num_tris ? num_tris : 1) * sizeof *idx);
-    gj_bvh_node *nodes = NULL;
-    /* 64-byte aligned so that each sibling pair shares one cache line */
-    if (posix_memalign((void **)&nodes, 64, max_nodes * sizeof *nodes) != 0) nodes = NULL;
+    node2 *nodes = calloc(max_nodes, sizeof *nodes);
+    aabb root, croot;
+    aabb_empty(&root);
+    aabb_empty(&croot);
     if (!prims || !idx || !nodes) {
         free(prims); free(idx); free(nodes);
         snprintf(err, errlen, "bvh: out of memory for %zu triangles", num_tris);
         return 1;
     }
-    memset(nodes, 0, max_nodes * sizeof *nodes);
 
-    aabb root;
-    aabb_empty(&root);
     for (size_t i = 0; i < num_tris; i++) {
         const float *v = tri_verts + 9 * i;
+        for (int j = 0; j < 9; j++)
+            if (!isfinite(v[j])) {
+                free(prims); free(idx); free(nodes);
+                snprintf(err, errlen, "bvh: triangle %zu has a non-finite vertex coordinate (%g)", i, (double)v[j]);
+                return 1;
+            }
         prim_box *p = &prims[i];
         for (int k = 0; k < 3; k++) {
             float lo = v[k], hi = v[k];
@@ -273,30 +451,64 @@ int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
             p->lo[k] = lo; p->hi[k] = hi;
             p->c[k] = 0.5f * lo + 0.5f * hi; /* no overflow for huge coordinates */
         }
+        p->id = (uint32_t)i;
         aabb_grow_box(&root, p->lo, p->hi);
-        idx[i] = (uint32_t)i;
+        aabb_grow_box(&croot, p->c, p->c);
     }
     if (num_tris == 0)
         for (int k = 0; k < 3; k++) { root.lo[k] = 0.0f; root.hi[k] = 0.0f; }
 
-    builder B = {prims, idx, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, 0};
-    /* node 1: padding, an empty interior-looking node that nothing references */
-    build_node(&B, 0, 0, num_tris, &root, 0);
+    /* binary tree: root at 0, children pairs from 2 on (node 1 unused) */
+    builder B = {prims, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, 0};
+    build_node(&B, 0, 0, num_tris, &root, &croot, 0);
+    for (size_t i = 0; i < num_tris; i++) idx[i] = prims[i].id;
     free(prims);
 
-    gj_bvh_node *shrunk = NULL;
-    if (posix_memalign((void **)&shrunk, 64, B.num_nodes * sizeof *shrunk) == 0) {
-        memcpy(shrunk, nodes, B.num_nodes * sizeof *shrunk);
-        free(nodes);
-        nodes = shrunk;
+    /* 4-wide tree: at most one node per binary interior node, plus the root */
+    size_t max4 = B.num_nodes / 2 + 1;
+    gj_bvh_node *wide = NULL;
+    if (posix_memalign((void **)&wide, 64, max4 * sizeof *wide) != 0) wide = NULL;
+    if (!wide) {
+        free(nodes); free(idx);
+        snprintf(err, errlen, "bvh: out of memory for %zu nodes", max4);
+        return 1;
     }
-    bvh->nodes = nodes;
-    bvh->num_nodes = B.num_nodes;
+    uint32_t (*cut)[GJ_BVH_WIDTH] = greedy ? NULL : optimal_cuts(nodes, B.num_nodes);
+    collapser C = {nodes, wide, 0, 0, (const uint32_t (*)[GJ_BVH_WIDTH])cut};
+    if (cut) collapse(&C, num_tris ? 0 : (size_t)-1, 0);
+    if (!cut || C.max_depth > GJ_BVH_MAX_DEPTH) {
+        /* no memory for the DP, or a degenerate tree too deep for the kernels'
+         * stack: grandchildren-first halves the binary depth (< 60) */
+        collapser G = {nodes, wide, 0, 0, NULL};
+        collapse(&G, num_tris ? 0 : (size_t)-1, 0);
+        C = G;
+    }
+    free(cut);
+    free(nodes);
+    if (C.max_depth > GJ_BVH_MAX_DEPTH) { /* cannot happen: the binary depth is < 60 */
+        free(wide); free(idx);
+        snprintf(err, errlen, "bvh: tree depth %d exceeds the kernels' limit %d", C.max_depth, GJ_BVH_MAX_DEPTH);
+        return 1;
+    }
+    bvh->nodes = wide;
+    bvh->num_nodes = C.num;
     bvh->prim_order = idx;
     bvh->num_prims = num_tris;
-    bvh->max_depth = B.max_depth;
+    bvh->max_depth = C.max_depth;
     bvh->build_ms = now_ms() - t0;
     return 0;
+}
+
+int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                 gj_bvh *bvh, char *err, size_t errlen)
+{
+    return build(tri_verts, num_tris, opts, 0, bvh, err, errlen);
+}
+
+int gj_bvh_build_greedy(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                        gj_bvh *bvh, char *err, size_t errlen)
+{
+    return build(tri_verts, num_tris, opts, 1, bvh, err, errlen);
 }
 
 void gj_bvh_free(gj_bvh *bvh)
@@ -333,6 +545,6 @@ size_t gj_bvh_num_leaves(const gj_bvh *bvh)
 {
     size_t n = 0;
     for (size_t i = 0; i < bvh->num_nodes; i++)
-        if (i != 1 && bvh->nodes[i].count > 0) n++;
+        for (int c = 0; c < GJ_BVH_WIDTH; c++) n += bvh->nodes[i].count[c] > 0;
     return n;
 }
