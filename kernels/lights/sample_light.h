@@ -1,0 +1,97 @@
+/* Next-event estimation: choose one entry of the light table by its pmf (CDF
+ * search), sample a point or direction on it and return the incident radiance,
+ * the direction, the distance for the shadow ray and the solid-angle pdf
+ * (including the pmf; +inf for delta lights, which MIS never weights down). */
+#ifndef GJ_LIGHTS_SAMPLE_LIGHT_H
+#define GJ_LIGHTS_SAMPLE_LIGHT_H
+
+#include "light_gpu.h"
+#include "environment.h"
+
+typedef struct gj_light_sample {
+    float3 wi;      /* unit, from the shading point toward the light */
+    float dist;     /* shadow ray length (INFINITY for directional/environment) */
+    float Li;       /* radiance (area, environment) or irradiance-like term (punctual) */
+    float pdf;      /* solid-angle pdf times pmf; INFINITY for delta lights */
+    float pmf;
+} gj_light_sample;
+
+/* KHR_lights_punctual spot attenuation: smooth between outer and inner cone. */
+inline float gj_spot_falloff(float cos_angle, float cos_outer, float cos_inner)
+{
+    if (cos_angle <= cos_outer) return 0.0f;
+    if (cos_angle >= cos_inner) return 1.0f;
+    float t = (cos_angle - cos_outer) / fmax(cos_inner - cos_outer, 1e-4f);
+    return t * t;
+}
+
+/* Solid-angle pdf (times pmf) of hitting emissive triangle light `l` from p at hit point q. */
+inline float gj_tri_light_pdf(__global const gj_gpu_light *l, float3 p, float3 q, float cos_l)
+{
+    float3 d = q - p;
+    float d2 = dot(d, d);
+    return cos_l > 0.0f ? l->pmf * d2 / (cos_l * l->area) : 0.0f;
+}
+
+inline int gj_sample_light(__global const gj_frame *fr, __global const gj_gpu_light *lights,
+                           __global const float *light_cdf, __global const float4 *env_tex,
+                           __global const float *env_cdf, __global const float *d65,
+                           float3 p, float lambda, float u_pick, float2 u, gj_light_sample *ls)
+{
+    int n = fr->num_lights;
+    if (n <= 0) return 0;
+    int k = gj_cdf_search(light_cdf, n, u_pick);
+    __global const gj_gpu_light *l = &lights[k];
+    float pmf = l->pmf;
+    ls->pmf = pmf;
+    if (!(pmf > 0.0f)) return 0;
+    float4 emit = vload4(0, l->emit);
+    if (l->type == GJ_LIGHT_TRI) {
+        float2 b = gj_square_to_triangle(u);
+        float3 v0 = vload3(0, l->p0), e1 = vload3(0, l->p1), e2 = vload3(0, l->p2);
+        float3 q = v0 + b.x * e1 + b.y * e2;
+        float3 nl = normalize(cross(e1, e2));
+        float3 d = q - p;
+        float d2 = dot(d, d);
+        float dist = sqrt(d2);
+        if (!(dist > 0.0f)) return 0;
+        ls->wi = d / dist;
+        float cos_l = -dot(nl, ls->wi);   /* one-sided: front face only */
+        if (cos_l <= 0.0f) return 0;
+        ls->dist = dist;
+        ls->pdf = pmf * d2 / (cos_l * l->area);
+        ls->Li = gj_emission_coef(emit, d65, lambda);
+        return ls->Li > 0.0f;
+    }
+    if (l->type == GJ_LIGHT_POINT || l->type == GJ_LIGHT_SPOT) {
+        float3 d = vload3(0, l->p0) - p;
+        float d2 = dot(d, d);
+        float dist = sqrt(d2);
+        if (!(dist > 0.0f)) return 0;
+        ls->wi = d / dist;
+        ls->dist = dist;
+        ls->pdf = INFINITY;
+        float I = gj_emission_coef(emit, d65, lambda);
+        if (l->type == GJ_LIGHT_SPOT)
+            I *= gj_spot_falloff(dot(-ls->wi, vload3(0, l->p1)), l->p2[0], l->p2[1]);
+        ls->Li = I / (d2 * pmf);  /* intensity / r^2, divided by the pick probability */
+        return ls->Li > 0.0f;
+    }
+    if (l->type == GJ_LIGHT_DIR) {
+        ls->wi = -vload3(0, l->p1);
+        ls->dist = INFINITY;
+        ls->pdf = INFINITY;
+        ls->Li = gj_emission_coef(emit, d65, lambda) / pmf;
+        return ls->Li > 0.0f;
+    }
+    /* environment */
+    float pdf;
+    ls->wi = gj_env_sample(fr, env_cdf, u, &pdf);
+    if (!(pdf > 0.0f)) return 0;
+    ls->dist = INFINITY;
+    ls->pdf = pdf * pmf;
+    ls->Li = gj_env_radiance(fr, env_tex, d65, ls->wi, lambda);
+    return ls->Li > 0.0f;
+}
+
+#endif

@@ -1,0 +1,40 @@
+/* Device form of one glTF metallic-roughness material, shared by the host
+ * (host/scene_gpu.c fills it) and the kernels. Plain 4-byte fields only, so the
+ * C and OpenCL C layouts agree (96 bytes).
+ *
+ * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
+ * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
+ * scale * s(lambda) * D65n(lambda), with the coefficients of rgb / scale and
+ * scale = 2 max(rgb) (SCENES.md). A base-colour texture is sampled per hit and
+ * uplifted there (gj_uplift_lookup), times base_rgb. */
+#ifndef GJ_MATERIAL_GPU_H
+#define GJ_MATERIAL_GPU_H
+
+#define GJ_MAT_DOUBLE_SIDED 1
+#define GJ_MAT_ALPHA_MASK   2
+#define GJ_MAT_EMISSIVE     4
+
+typedef struct gj_gpu_material {
+    float base[4];        /* sigmoid c0, c1, c2 of baseColorFactor; [3] = baseColor alpha */
+    float emit[4];        /* sigmoid c0, c1, c2 of emissive / scale; [3] = scale (0: none) */
+    float base_rgb[4];    /* baseColorFactor (for textured colours) */
+    float tex_xf[6];      /* KHR_texture_transform of the base-colour texture (2x3) */
+    int base_tex;         /* index into the texture table, -1: none */
+    int base_texcoord;    /* TEXCOORD set (0 or 1) */
+    float metallic;
+    float alpha;          /* GGX alpha = roughness^2, clamped to >= 1e-3 */
+    float spec_f0;        /* dielectric F0 = min(((ior-1)/(ior+1))^2 * specularColor, 1) * specular */
+    float spec_f90;       /* KHR_materials_specular specularFactor */
+    int flags;            /* GJ_MAT_* */
+    float alpha_cutoff;
+    int pad[2];
+} gj_gpu_material;
+
+/* One texture in the shared RGBA8 texel buffer. */
+typedef struct gj_gpu_texture {
+    int offset;           /* first texel (uchar4 units) */
+    int width, height;
+    int flags;            /* bit 0: wrap s clamp, bit 1: wrap t clamp, bit 2: mirror s, bit 3: mirror t, bit 4: nearest */
+} gj_gpu_texture;
+
+#endif

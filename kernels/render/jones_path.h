@@ -1,0 +1,113 @@
+/* The polarization part of the path state (PHYSICS.md s. 2): the Jones transfer
+ * matrix T (3x3 complex, in the state buffer at GJ_S_T as 9 (re, im) pairs,
+ * row-major), the depolarizing-vertex rule and the Stokes vector of a
+ * coherency matrix in the sensor frame.
+ *
+ * Stokes convention (sensor frame (e_x, e_y, k) right-handed, k = the direction
+ * the light travels, toward the camera; e_x = camera right, e_y = camera up, both
+ * made transverse to the pixel's ray): with field components E_x, E_y,
+ *   S0 = |E_x|^2 + |E_y|^2,  S1 = |E_x|^2 - |E_y|^2,
+ *   S2 = 2 Re(conj(E_x) E_y)  (+45 deg, between e_x and e_y, is S2 > 0),
+ *   S3 = 2 Im(conj(E_x) E_y)  (the stokes_canonical of shared/reference/gjv).
+ * For a coherency matrix C = <E E^H> these are sums over its field ensemble; the
+ * matrices met here are C = T P(d) T^H / 2 = 1/2 sum_k (T s_k)(T s_k)^H with
+ * (s_1, s_2) an orthonormal basis of the plane transverse to d, so the 3x3
+ * products are never formed. */
+#ifndef GJ_RENDER_JONES_PATH_H
+#define GJ_RENDER_JONES_PATH_H
+
+#include "../state.h"
+#include "../sampling/warp.h"
+
+typedef struct gj_cv3f { float2 x, y, z; } gj_cv3f;
+
+inline float2 gj_cmulf(float2 a, float2 b) { return (float2)(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
+
+/* T v for a real v. */
+inline gj_cv3f gj_T_apply(__global const float *S, uint N, uint i, float3 v)
+{
+    float2 t[9];
+    for (int k = 0; k < 9; k++)
+        t[k] = (float2)(GJ_SF(S, N, GJ_S_T + 2 * k, i), GJ_SF(S, N, GJ_S_T + 2 * k + 1, i));
+    gj_cv3f r;
+    r.x = t[0] * v.x + t[1] * v.y + t[2] * v.z;
+    r.y = t[3] * v.x + t[4] * v.y + t[5] * v.z;
+    r.z = t[6] * v.x + t[7] * v.y + t[8] * v.z;
+    return r;
+}
+
+inline void gj_T_set_identity(__global float *S, uint N, uint i)
+{
+    for (int k = 0; k < 18; k++) GJ_SF(S, N, GJ_S_T + k, i) = (k == 0 || k == 8 || k == 16) ? 1.0f : 0.0f;
+}
+
+/* T <- r_s a s^T + r_p b p_i^T with a = T s, b = T p_o: T times the interface
+ * Jones matrix J = r_s s s^T + r_p p_o p_i^T (PHYSICS.md s. 3). */
+inline void gj_T_times_interface(__global float *S, uint N, uint i, int t_identity,
+                                 float3 s, float3 p_i, float3 p_o, float2 r_s, float2 r_p)
+{
+    gj_cv3f a, b;
+    if (t_identity) {
+        a.x = (float2)(s.x, 0.0f); a.y = (float2)(s.y, 0.0f); a.z = (float2)(s.z, 0.0f);
+        b.x = (float2)(p_o.x, 0.0f); b.y = (float2)(p_o.y, 0.0f); b.z = (float2)(p_o.z, 0.0f);
+    } else {
+        a = gj_T_apply(S, N, i, s);
+        b = gj_T_apply(S, N, i, p_o);
+    }
+    float2 ra[3] = { gj_cmulf(r_s, a.x), gj_cmulf(r_s, a.y), gj_cmulf(r_s, a.z) };
+    float2 rb[3] = { gj_cmulf(r_p, b.x), gj_cmulf(r_p, b.y), gj_cmulf(r_p, b.z) };
+    float sv[3] = { s.x, s.y, s.z }, pv[3] = { p_i.x, p_i.y, p_i.z };
+    for (int row = 0; row < 3; row++)
+        for (int col = 0; col < 3; col++) {
+            float2 m = ra[row] * sv[col] + rb[row] * pv[col];
+            GJ_SF(S, N, GJ_S_T + 2 * (3 * row + col), i) = m.x;
+            GJ_SF(S, N, GJ_S_T + 2 * (3 * row + col) + 1, i) = m.y;
+        }
+}
+
+/* The sensor frame of a camera ray d (unit): e_x = right made transverse to d,
+ * e_y = (-d) x e_x, so (e_x, e_y, -d) is right-handed for light travelling to
+ * the camera along -d. */
+inline void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *ey)
+{
+    float3 x = right - dot(right, d) * d;
+    float l = length(x);
+    if (!(l > 1e-6f)) { float3 b; gj_onb(d, &x, &b); } else x /= l;
+    *ex = x;
+    *ey = cross(-d, x);
+}
+
+/* The anchor of the current vertex: the sensor Stokes vector that unpolarized
+ * light of unit intensity leaving the vertex along d (toward the camera side,
+ * either sign) produces, times the path weight:
+ *   before any depolarizing vertex: w Stokes(T P(d) T^H / 2)  (sensor frame),
+ *   after one: w ||T P(d)||_F^2 / 2 stokes_sensor.
+ * *k_out gets ||T P(d)||_F^2 / 2 (the factor of the later-depolarizing rule). */
+inline float4 gj_vertex_anchor(__global const float *S, uint N, uint i, uint flags, float3 d,
+                               float3 ex, float3 ey, float *k_out)
+{
+    float w = GJ_SF(S, N, GJ_S_W, i);
+    float3 s1, s2;
+    gj_onb(d, &s1, &s2);
+    if (flags & GJ_PATH_T_IDENTITY) {
+        *k_out = 1.0f;
+        if (flags & GJ_PATH_DEPOLARIZED) return w * gj_state_load4(S, N, GJ_S_STOKES, i);
+        /* C = P(d)/2, E components are real. */
+        float ax1 = dot(s1, ex), ay1 = dot(s1, ey), ax2 = dot(s2, ex), ay2 = dot(s2, ey);
+        float xx = ax1 * ax1 + ax2 * ax2, yy = ay1 * ay1 + ay2 * ay2, xy = ax1 * ay1 + ax2 * ay2;
+        return 0.5f * w * (float4)(xx + yy, xx - yy, 2.0f * xy, 0.0f);
+    }
+    gj_cv3f a = gj_T_apply(S, N, i, s1), b = gj_T_apply(S, N, i, s2);
+    float k = 0.5f * (dot(a.x, a.x) + dot(a.y, a.y) + dot(a.z, a.z) + dot(b.x, b.x) + dot(b.y, b.y) + dot(b.z, b.z));
+    *k_out = k;
+    if (flags & GJ_PATH_DEPOLARIZED) return w * k * gj_state_load4(S, N, GJ_S_STOKES, i);
+    float2 ax = a.x * ex.x + a.y * ex.y + a.z * ex.z, ay = a.x * ey.x + a.y * ey.y + a.z * ey.z;
+    float2 bx = b.x * ex.x + b.y * ex.y + b.z * ex.z, by = b.x * ey.x + b.y * ey.y + b.z * ey.z;
+    float xx = dot(ax, ax) + dot(bx, bx), yy = dot(ay, ay) + dot(by, by);
+    /* conj(E_x) E_y summed over the two fields. */
+    float2 xy = (float2)(ax.x * ay.x + ax.y * ay.y, ax.x * ay.y - ax.y * ay.x)
+              + (float2)(bx.x * by.x + bx.y * by.y, bx.x * by.y - bx.y * by.x);
+    return 0.5f * w * (float4)(xx + yy, xx - yy, 2.0f * xy.x, 2.0f * xy.y);
+}
+
+#endif

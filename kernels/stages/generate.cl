@@ -1,0 +1,41 @@
+/* Stage 1, generate: every free path slot takes the next camera sample of the
+ * pass (path regeneration, PHYSICS.md s. 6: slots never idle while samples are
+ * left), samples a position in its pixel (box filter) and one wavelength
+ * (stratified per pixel), and starts the path with T = I, w = 1. */
+#include "../state.h"
+#include "../render/frame.h"
+#include "../render/camera.h"
+#include "../sampling/rng.h"
+#include "../spectral/wavelength.h"
+
+__kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr,
+                          __global const float *wl_table, __global uint *counters)
+{
+    uint i = get_global_id(0);
+    if (i >= N) return;
+    if (GJ_SU(S, N, GJ_S_FLAGS, i) & GJ_PATH_ALIVE) return;
+    uint g = atomic_inc(&counters[0]);
+    if (g >= fr->pass_end) return;
+    uint pixel = g % fr->num_pixels;
+    uint sample = fr->spp_done + g / fr->num_pixels;
+    gj_rng rng = gj_rng_key(pixel, sample, fr->seed);
+    float2 up = gj_rng_2d(rng, GJ_DIM_PIXEL);
+    float3 org, dir;
+    gj_camera_ray(fr, pixel, up, &org, &dir);
+    float pdf;
+    float lambda = gj_sample_wavelength(wl_table, gj_wavelength_u(pixel ^ (fr->seed * 0x9E3779B9u), sample), &pdf);
+    gj_state_store3(S, N, GJ_S_ORG, i, org);
+    gj_state_store3(S, N, GJ_S_DIR, i, dir);
+    gj_state_store3(S, N, GJ_S_CAM_DIR, i, dir);
+    GJ_SF(S, N, GJ_S_LAMBDA, i) = lambda;
+    GJ_SF(S, N, GJ_S_W, i) = 1.0f;
+    gj_state_store4(S, N, GJ_S_L, i, (float4)(0.0f));
+    gj_state_store4(S, N, GJ_S_STOKES, i, (float4)(0.0f));
+    for (int k = 0; k < 18; k++) GJ_SF(S, N, GJ_S_T + k, i) = (k == 0 || k == 8 || k == 16) ? 1.0f : 0.0f;
+    GJ_SF(S, N, GJ_S_PIXEL, i) = as_float(pixel);
+    GJ_SF(S, N, GJ_S_SAMPLE, i) = as_float(sample);
+    GJ_SF(S, N, GJ_S_OUT, i) = as_float(g - fr->pass_begin);
+    GJ_SF(S, N, GJ_S_DEPTH, i) = as_float(0);
+    GJ_SF(S, N, GJ_S_PDF, i) = INFINITY;
+    GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(GJ_PATH_ALIVE | GJ_PATH_T_IDENTITY | GJ_PATH_EXTEND);
+}

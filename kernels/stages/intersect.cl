@@ -1,0 +1,22 @@
+/* Stage 2, intersect: the closest hit of every extension ray (BVH traversal only,
+ * so that this kernel keeps the low register count of traversal). */
+#include "../state.h"
+#include "../render/frame.h"
+#include "../geometry/bvh_traverse.h"
+
+__kernel void gj_intersect(__global float *S, uint N, __global const gj_frame *fr,
+                           __global const gj_bvh_node *nodes, __global const float4 *tris)
+{
+    uint i = get_global_id(0);
+    if (i >= N) return;
+    if (!(GJ_SU(S, N, GJ_S_FLAGS, i) & GJ_PATH_EXTEND)) return;
+    float3 org = gj_state_load3(S, N, GJ_S_ORG, i);
+    float3 dir = gj_state_load3(S, N, GJ_S_DIR, i);
+    float tmin = as_int(GJ_SF(S, N, GJ_S_DEPTH, i)) == 0 ? 0.0f : fr->ray_eps;
+    gj_hit hit;
+    int found = gj_bvh_closest(nodes, tris, org, dir, tmin, INFINITY, &hit);
+    GJ_SF(S, N, GJ_S_HIT_T, i) = found ? hit.t : INFINITY;
+    GJ_SF(S, N, GJ_S_HIT_U, i) = hit.u;
+    GJ_SF(S, N, GJ_S_HIT_V, i) = hit.v;
+    GJ_SF(S, N, GJ_S_HIT_PRIM, i) = as_float(found ? hit.prim : -1);
+}

@@ -1,0 +1,73 @@
+/* Path state of the wavefront integrator, structure of arrays: one float buffer
+ * `S` of GJ_STATE_FIELDS rows of N floats; field f of path slot i is S[f*N + i]
+ * (integers are stored bit for bit with as_float/as_uint). Each slot holds one
+ * path and one wavelength (PHYSICS.md s. 2):
+ *   T       3x3 complex Jones transfer matrix, from the field leaving the current
+ *           vertex toward the camera to the field at the last anchor (the sensor
+ *           or the last depolarizing vertex), row-major, (re, im) pairs;
+ *   w       scalar weight (pdfs, Russian roulette; 1/p(lambda) is the host's);
+ *   stokes  the sensor Stokes vector of the first depolarizing vertex (valid once
+ *           GJ_PATH_DEPOLARIZED is set);
+ *   L       the Stokes sample accumulated so far (sensor frame).
+ * The sensor frame is the camera's right/up made transverse to the pixel's ray;
+ * the ray direction is kept in CAM_DIR so that any stage can rebuild it. */
+#ifndef GJ_STATE_H
+#define GJ_STATE_H
+
+#define GJ_S_ORG       0   /* 3: ray origin (the last vertex) */
+#define GJ_S_DIR       3   /* 3: ray direction (unit) */
+#define GJ_S_LAMBDA    6   /* wavelength, nm */
+#define GJ_S_W         7   /* scalar weight */
+#define GJ_S_STOKES    8   /* 4: stokes_sensor */
+#define GJ_S_L        12   /* 4: accumulated sample */
+#define GJ_S_T        16   /* 18: Jones transfer matrix */
+#define GJ_S_PIXEL    34   /* uint */
+#define GJ_S_SAMPLE   35   /* uint: sample index inside the pixel */
+#define GJ_S_DEPTH    36   /* int: path segments traced (1 after the camera ray) */
+#define GJ_S_FLAGS    37   /* uint: GJ_PATH_* */
+#define GJ_S_PDF      38   /* solid-angle pdf of the last BSDF sample (MIS); inf after a delta */
+#define GJ_S_HIT_T    39
+#define GJ_S_HIT_U    40
+#define GJ_S_HIT_V    41
+#define GJ_S_HIT_PRIM 42   /* int, -1: miss */
+#define GJ_S_CAM_DIR  43   /* 3: the camera ray (sensor frame) */
+#define GJ_S_SH_L     46   /* 4: shadow ray contribution, added when unoccluded */
+#define GJ_S_SH_DIR   50   /* 3: shadow ray direction (origin: GJ_S_ORG) */
+#define GJ_S_SH_TMAX  53
+#define GJ_S_OUT      54   /* uint: index of the sample in this pass's output */
+#define GJ_S_PREV_N   55   /* unused slot kept for alignment */
+#define GJ_STATE_FIELDS 56
+
+#define GJ_PATH_ALIVE       1u  /* the slot holds a path */
+#define GJ_PATH_DEPOLARIZED 2u  /* a depolarizing vertex was passed: stokes valid */
+#define GJ_PATH_T_IDENTITY  4u  /* T is exactly the identity (skips the 3x3 work) */
+#define GJ_PATH_DONE        8u  /* finished: write_samples writes and frees the slot */
+#define GJ_PATH_SHADOW     16u  /* a shadow ray is pending */
+#define GJ_PATH_EXTEND     32u  /* the ray in ORG/DIR is to be intersected */
+
+#define GJ_SF(S, N, f, i)  (S)[(size_t)(f) * (N) + (i)]
+#define GJ_SU(S, N, f, i)  as_uint(GJ_SF(S, N, f, i))
+#define GJ_SI(S, N, f, i)  as_int(GJ_SF(S, N, f, i))
+
+inline float3 gj_state_load3(__global const float *S, uint N, int f, uint i)
+{
+    return (float3)(GJ_SF(S, N, f, i), GJ_SF(S, N, f + 1, i), GJ_SF(S, N, f + 2, i));
+}
+
+inline void gj_state_store3(__global float *S, uint N, int f, uint i, float3 v)
+{
+    GJ_SF(S, N, f, i) = v.x; GJ_SF(S, N, f + 1, i) = v.y; GJ_SF(S, N, f + 2, i) = v.z;
+}
+
+inline float4 gj_state_load4(__global const float *S, uint N, int f, uint i)
+{
+    return (float4)(GJ_SF(S, N, f, i), GJ_SF(S, N, f + 1, i), GJ_SF(S, N, f + 2, i), GJ_SF(S, N, f + 3, i));
+}
+
+inline void gj_state_store4(__global float *S, uint N, int f, uint i, float4 v)
+{
+    GJ_SF(S, N, f, i) = v.x; GJ_SF(S, N, f + 1, i) = v.y;
+    GJ_SF(S, N, f + 2, i) = v.z; GJ_SF(S, N, f + 3, i) = v.w;
+}
+
+#endif
