@@ -208,6 +208,7 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
                 gj_state_store3(S, N, GJ_S_SH_DIR, i, ls.wi);
                 GJ_SF(S, N, GJ_S_SH_TMAX, i) = isinf(ls.dist) ? INFINITY : ls.dist * (1.0f - 1e-4f);
                 flags |= GJ_PATH_SHADOW;
+                atomic_inc(&counters[3]);
             }
         }
     }
