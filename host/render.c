@@ -316,6 +316,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         st = clEnqueueReadBuffer(cl->queue, r.out, CL_TRUE, 0, pass_samples * sizeof(gj_spectral_sample), host_out, 0,
                                  NULL, NULL);
         if (st != CL_SUCCESS) { rc = GJ_EXIT_OPENCL; gj_cl_fail(st, "reading the samples", err, errlen); break; }
+        if (o->on_samples) o->on_samples(host_out, pass_samples, o->user);
         gj_film_add_samples(film, host_out, pass_samples);
         spp_done += spp_pass;
         stats->passes++;

@@ -47,6 +47,9 @@ typedef struct gj_render_options {
     /* Called after a pass when checkpoint_s has elapsed since the last one. */
     void (*checkpoint)(const gj_film *film, void *user);
     void *user;
+    /* Called with every finished pass's raw samples before they enter the film
+     * (tests check radiometry per sample with it). */
+    void (*on_samples)(const gj_spectral_sample *samples, size_t n, void *user);
     /* Set (e.g. by a SIGINT handler) to stop after the current stage loop. */
     volatile sig_atomic_t *interrupt;
 } gj_render_options;

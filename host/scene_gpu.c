@@ -43,15 +43,15 @@ typedef struct host_buf { const void *data; size_t bytes; cl_mem *out; const cha
 static int build_env_map(const char *path, float **tex_out, float **cdf_out, int *w_out, int *h_out,
                          double *mean_lum, char *err, size_t errlen)
 {
-    gj_image_f img;
-    if (gj_exr_read_rgb(path, &img, err, errlen)) return GJ_EXIT_INPUT;
-    int W = img.width, H = img.height;
+    gj_exr_image img;
+    if (gj_exr_read(path, &img, err, errlen)) return GJ_EXIT_INPUT;
+    int W = img.width, H = img.height, nc = img.channels;
     size_t n = (size_t)W * H;
     float *tex = malloc(n * 4 * sizeof(float));
     float *cdf = malloc(((size_t)H + 1 + (size_t)H * (W + 1)) * sizeof(float));
     double *rowsum = malloc((size_t)H * sizeof(double));
     if (!tex || !cdf || !rowsum) {
-        free(tex); free(cdf); free(rowsum); gj_image_f_free(&img);
+        free(tex); free(cdf); free(rowsum); gj_exr_image_free(&img);
         snprintf(err, errlen, "%s: out of memory for a %dx%d environment", path, W, H);
         return GJ_EXIT_INPUT;
     }
@@ -62,7 +62,7 @@ static int build_env_map(const char *path, float **tex_out, float **cdf_out, int
         double acc = 0.0;
         cond[0] = 0.0f;
         for (int c = 0; c < W; c++) {
-            const float *px = img.rgb + ((size_t)r * W + c) * 3;
+            const float *px = img.pixels + ((size_t)r * W + c) * nc;
             float rgb[3] = { fmaxf(px[0], 0.0f), fmaxf(px[1], 0.0f), fmaxf(px[2], 0.0f) };
             if (!isfinite(rgb[0]) || !isfinite(rgb[1]) || !isfinite(rgb[2])) rgb[0] = rgb[1] = rgb[2] = 0.0f;
             float f, co[3];
@@ -87,7 +87,7 @@ static int build_env_map(const char *path, float **tex_out, float **cdf_out, int
     for (int r = 0; r < H; r++) wsum += sin(M_PI * (r + 0.5) / H) * W;
     *mean_lum = wsum > 0 ? lum_sum / wsum : 0.0;
     free(rowsum);
-    gj_image_f_free(&img);
+    gj_exr_image_free(&img);
     *tex_out = tex; *cdf_out = cdf; *w_out = W; *h_out = H;
     return 0;
 }
@@ -290,7 +290,10 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
         rc = build_env_map(env->path, &env_tex, &env_cdf, &g->env_width, &g->env_height, &env_lum, err, errlen);
         if (rc) { free(power); goto fail; }
     }
-    if (g->env_type != GJ_ENV_NONE && env_lum > 0.0) {
+    /* Only a map is sampled by next-event estimation: for a uniform environment
+     * BRDF sampling alone is better (a cosine lobe is its exact importance
+     * sampling for Lambert), so it is reached by BRDF sampling only, MIS weight 1. */
+    if (g->env_type == GJ_ENV_MAP && env_lum > 0.0) {
         gj_gpu_light *l = &lights[nl];
         l->type = GJ_LIGHT_ENV;
         l->prim = -1;

@@ -45,6 +45,7 @@
 #define GJ_PATH_SHADOW     16u  /* a shadow ray is pending */
 #define GJ_PATH_EXTEND     32u  /* the ray in ORG/DIR is to be intersected */
 
+#ifdef __OPENCL_VERSION__
 #define GJ_SF(S, N, f, i)  (S)[(size_t)(f) * (N) + (i)]
 #define GJ_SU(S, N, f, i)  as_uint(GJ_SF(S, N, f, i))
 #define GJ_SI(S, N, f, i)  as_int(GJ_SF(S, N, f, i))
@@ -69,5 +70,6 @@ inline void gj_state_store4(__global float *S, uint N, int f, uint i, float4 v)
     GJ_SF(S, N, f, i) = v.x; GJ_SF(S, N, f + 1, i) = v.y;
     GJ_SF(S, N, f + 2, i) = v.z; GJ_SF(S, N, f + 3, i) = v.w;
 }
+#endif /* __OPENCL_VERSION__ */
 
 #endif

@@ -184,6 +184,8 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
     float q_spec = gj_pbr_spec_prob(&pbr, wo_l.z);
     float q_diff = 1.0f - q_spec;
     float3 pe = p;   /* vertex; the rays leave with tmin = ray_eps */
+    /* The shadow ray leaves from here even when the path ends at this vertex. */
+    gj_state_store3(S, N, GJ_S_ORG, i, pe);
 
     /* Next-event estimation. */
     gj_light_sample ls;
@@ -277,7 +279,6 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
         return;
     }
     GJ_SF(S, N, GJ_S_W, i) = w;
-    gj_state_store3(S, N, GJ_S_ORG, i, pe);
     gj_state_store3(S, N, GJ_S_DIR, i, wi);
     GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(flags | GJ_PATH_EXTEND);
     atomic_inc(&counters[1]);

@@ -1,0 +1,258 @@
+/* Renderer tests on PoCL: white furnaces and NaN/Inf freedom.
+ *
+ *  - convex furnace: a closed, one-sided sphere of albedo 1 in a uniform white
+ *    environment is invisible: every sample's S0 equals the environment's
+ *    radiance at its wavelength (NEE of the environment + BRDF sampling, MIS);
+ *  - enclosure furnace: the camera inside a closed sphere whose inner surface
+ *    emits Le and reflects with albedo a (Lambert) sees, with max_depth D
+ *    segments, L = Le (1 + a + ... + a^(D-1)) exactly (area-light NEE + MIS +
+ *    Russian roulette are all unbiased), per wavelength;
+ *  - the colour pipeline: the image mean of such a render is the expected RGB.
+ * Scenes are built in memory (no loader involved). Each pixel's estimate must be
+ * within 1% of the analytic value: 1024 spp on a 12x12 image keep the Monte
+ * Carlo error small against the 1% bound (see run_furnace). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cl_runtime.h"
+#include "film.h"
+#include "render.h"
+#include "scene.h"
+#include "spectrum.h"
+
+static gj_cl g_cl;
+
+/* A UV sphere of radius r at the origin; inward = 1 winds the triangles so that
+ * their front faces (and stored normals) point inside. */
+static void make_sphere(gj_scene *s, float r, int inward, const gj_material *mat)
+{
+    const int nu = 24, nv = 12;
+    memset(s, 0, sizeof(*s));
+    snprintf(s->path, sizeof(s->path), "%s", inward ? "<enclosure sphere>" : "<furnace sphere>");
+    s->num_vertices = (size_t)(nu + 1) * (nv + 1);
+    s->positions = malloc(s->num_vertices * 3 * sizeof(float));
+    s->normals = malloc(s->num_vertices * 3 * sizeof(float));
+    s->texcoords0 = calloc(s->num_vertices * 2, sizeof(float));
+    s->texcoords1 = calloc(s->num_vertices * 2, sizeof(float));
+    for (int j = 0; j <= nv; j++)
+        for (int i = 0; i <= nu; i++) {
+            double th = M_PI * j / nv, ph = 2 * M_PI * i / nu;
+            float n[3] = { (float)(sin(th) * cos(ph)), (float)cos(th), (float)(sin(th) * sin(ph)) };
+            size_t v = (size_t)j * (nu + 1) + i;
+            for (int k = 0; k < 3; k++) {
+                s->positions[3 * v + k] = r * n[k];
+                s->normals[3 * v + k] = inward ? -n[k] : n[k];
+            }
+        }
+    s->num_triangles = 0;
+    s->indices = malloc((size_t)nu * nv * 6 * sizeof(uint32_t));
+    for (int j = 0; j < nv; j++)
+        for (int i = 0; i < nu; i++) {
+            uint32_t a = j * (nu + 1) + i, b = a + 1, c = a + (nu + 1), d = c + 1;
+            uint32_t t[2][3] = { { a, b, c }, { b, d, c } };  /* outward: ccw seen from outside */
+            for (int q = 0; q < 2; q++) {
+                if ((j == 0 && q == 0) || (j == nv - 1 && q == 1)) continue; /* degenerate at the poles */
+                uint32_t *o = s->indices + 3 * s->num_triangles++;
+                o[0] = t[q][0];
+                o[1] = inward ? t[q][2] : t[q][1];
+                o[2] = inward ? t[q][1] : t[q][2];
+            }
+        }
+    /* Flat shading: unshared vertices with the face normal (with interpolated
+     * normals, directions above the shading but below the geometric hemisphere
+     * are lost and a closed furnace is dark by ~0.5%: the integrator is tested
+     * here, not shading normals). Positions are copied bit for bit, so the mesh
+     * stays watertight. */
+    {
+        size_t nv2 = s->num_triangles * 3;
+        float *pos = malloc(nv2 * 3 * sizeof(float)), *nrm = malloc(nv2 * 3 * sizeof(float));
+        for (size_t t = 0; t < s->num_triangles; t++) {
+            float *p0 = s->positions + 3 * s->indices[3 * t], *p1 = s->positions + 3 * s->indices[3 * t + 1],
+                  *p2 = s->positions + 3 * s->indices[3 * t + 2];
+            float e1[3] = { p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2] };
+            float e2[3] = { p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2] };
+            float n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
+            float l = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            for (int k = 0; k < 3; k++) {
+                memcpy(pos + 9 * t + 3 * k, s->positions + 3 * s->indices[3 * t + k], 3 * sizeof(float));
+                for (int q = 0; q < 3; q++) nrm[9 * t + 3 * k + q] = n[q] / l;
+                s->indices[3 * t + k] = (uint32_t)(3 * t + k);
+            }
+        }
+        free(s->positions); free(s->normals); free(s->texcoords0); free(s->texcoords1);
+        s->num_vertices = nv2;
+        s->positions = pos;
+        s->normals = nrm;
+        s->texcoords0 = calloc(nv2 * 2, sizeof(float));
+        s->texcoords1 = calloc(nv2 * 2, sizeof(float));
+    }
+    s->tri_material = calloc(s->num_triangles, sizeof(int32_t));
+    s->num_materials = 1;
+    s->materials = malloc(sizeof(gj_material));
+    s->materials[0] = *mat;
+    for (int k = 0; k < 3; k++) { s->bounds_min[k] = -r; s->bounds_max[k] = r; }
+    s->has_emissive_triangles = mat->emissive[0] > 0.0f;
+}
+
+static gj_material lambert(float albedo)
+{
+    gj_material m = gj_material_default();
+    m.base_color[0] = m.base_color[1] = m.base_color[2] = albedo;
+    m.base_color[3] = 1.0f;
+    m.metallic = 0.0f;
+    m.roughness = 1.0f;
+    m.specular = 0.0f;
+    m.double_sided = 0;
+    m.emissive[0] = m.emissive[1] = m.emissive[2] = 0.0f;
+    return m;
+}
+
+typedef struct check {
+    int pixels;
+    double *ratio_sum;   /* per pixel: sum of S0 / expected(lambda) */
+    uint32_t *count;
+    float le_f, le_c[3]; /* emitted spectrum (d65 emitter) */
+    float rho_c[3];      /* albedo spectrum */
+    int series_terms;    /* expected = Le * sum_{k<terms} rho^k */
+    int bad;             /* non-finite or negative S0 */
+} check;
+
+static void on_samples(const gj_spectral_sample *s, size_t n, void *user)
+{
+    check *c = user;
+    for (size_t i = 0; i < n; i++) {
+        if (s[i].pixel >= (uint32_t)c->pixels) { c->bad++; continue; }
+        float le = gj_emission_eval(c->le_f, c->le_c, s[i].lambda);
+        float rho = gj_sigmoid_spectrum(c->rho_c, s[i].lambda);
+        double e = 0.0, a = 1.0;
+        for (int k = 0; k < c->series_terms; k++) { e += a; a *= rho; }
+        e *= le;
+        if (!isfinite(s[i].stokes[0]) || s[i].stokes[0] < 0.0f) c->bad++;
+        c->ratio_sum[s[i].pixel] += s[i].stokes[0] / e;
+        c->count[s[i].pixel]++;
+    }
+}
+
+static void run_furnace(int inward, float albedo, int max_depth, int series_terms, double rgb_expected)
+{
+    gj_material m = lambert(albedo);
+    if (inward) {
+        m.emissive[0] = m.emissive[1] = m.emissive[2] = 1.0f;
+    }
+    gj_scene s;
+    make_sphere(&s, 1.0f, inward, &m);
+    gj_camera cam = gj_scene_default_camera(&s, 1.0f);
+    if (inward) { /* at the centre, looking down -z */
+        cam.to_world[12] = cam.to_world[13] = cam.to_world[14] = 0.0f;
+        cam.yfov = 1.2f;
+    }
+    gj_render_options o;
+    gj_render_options_default(&o);
+    /* The convex furnace has zero variance (BRDF sampling is exact for it);
+     * the enclosure's per-pixel error at 4096 spp is ~0.25% (1% = 4 sigma). */
+    o.width = o.height = inward ? 8 : 12;
+    o.spp = inward ? 4096 : 256;
+    o.max_depth = max_depth;
+    o.camera = &cam;
+    o.seed = 7;
+    if (!inward) {
+        o.env.type = GJ_ENV_UNIFORM;
+        o.env.color[0] = o.env.color[1] = o.env.color[2] = 1.0f;
+    }
+    check c;
+    memset(&c, 0, sizeof(c));
+    c.pixels = o.width * o.height;
+    c.ratio_sum = calloc(c.pixels, sizeof(double));
+    c.count = calloc(c.pixels, sizeof(uint32_t));
+    float white[3] = { 1.0f, 1.0f, 1.0f }, alb[3] = { albedo, albedo, albedo };
+    assert_int_equal(gj_emission_params(white, &c.le_f, c.le_c), 0);
+    assert_int_equal(gj_rgb_to_sigmoid(alb, c.rho_c), 0);
+    c.series_terms = series_terms;
+    o.on_samples = on_samples;
+    o.user = &c;
+    char err[512] = "";
+    gj_film *film = gj_film_create(o.width, o.height, err, sizeof(err));
+    assert_non_null(film);
+    gj_render_stats st;
+    int rc = gj_render(&g_cl, &s, &o, film, &st, NULL, err, sizeof(err));
+    if (rc) fprintf(stderr, "render failed: %s\n", err);
+    assert_int_equal(rc, 0);
+    assert_int_equal(st.spp_done, o.spp);
+    assert_int_equal(c.bad, 0);
+    assert_int_equal((int)st.nonfinite, 0);
+    double worst = 0.0, mean_ratio = 0.0;
+    for (int p = 0; p < c.pixels; p++) {
+        assert_int_equal(c.count[p], o.spp);
+        double r = c.ratio_sum[p] / c.count[p];
+        mean_ratio += r / c.pixels;
+        if (fabs(r - 1.0) > worst) worst = fabs(r - 1.0);
+    }
+
+    /* Colour: the image mean against the expected grey (D65 white develops to
+     * (1.0000, 1.0001, 0.9998), shared/reference/README.md s. 4). */
+    float *rgb = malloc(sizeof(float) * 3 * c.pixels);
+    gj_film_resolve_rgb(film, rgb);
+    double mean[3] = { 0, 0, 0 };
+    for (int p = 0; p < c.pixels; p++)
+        for (int k = 0; k < 3; k++) {
+            assert_true(isfinite(rgb[3 * p + k]));
+            mean[k] += rgb[3 * p + k] / c.pixels;
+        }
+    printf("furnace %s albedo %.2f depth %d: worst pixel |S0/expected - 1| = %.4f (mean %.5f), mean RGB %.4f %.4f %.4f (expected %.4f)\n",
+           inward ? "enclosure" : "convex", albedo, max_depth, worst, mean_ratio, mean[0], mean[1], mean[2], rgb_expected);
+    assert_true(worst < 0.01);
+    for (int k = 0; k < 3; k++) assert_true(fabs(mean[k] / rgb_expected - 1.0) < 0.01);
+    free(rgb);
+    gj_film_destroy(film);
+    free(c.ratio_sum);
+    free(c.count);
+    gj_scene_free(&s);
+}
+
+static void test_convex_furnace_albedo1(void **state)
+{
+    (void)state;
+    run_furnace(0, 1.0f, 8, 1, 1.0);
+}
+
+static void test_enclosure_furnace_albedo_half(void **state)
+{
+    (void)state;
+    /* 8 segments: emission seen after 1..8 segments = 1 + a + ... + a^7. */
+    run_furnace(1, 0.5f, 8, 8, (1.0 - pow(0.5, 8)) / 0.5);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    char err[512];
+    if (gj_cl_open(&g_cl, NULL, err, sizeof(err))) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    gj_cl_close(&g_cl);
+    return 0;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_convex_furnace_albedo1),
+        cmocka_unit_test(test_enclosure_furnace_albedo_half),
+    };
+    return cmocka_run_group_tests_name("cl_render", tests, setup, teardown);
+}
