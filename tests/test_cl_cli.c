@@ -1,0 +1,301 @@
+/* The `render` command line, run as a child process: bad input gives its
+ * message (naming the file) and documented exit code (docs/cli.md), no crash;
+ * a good render writes an EXR with the expected channels and a PNG; the time
+ * limit and SIGINT stop with the passes completed written.
+ * The binary is $GJPT_RENDER (default <source dir>/build/render). */
+#include <math.h>
+#include <setjmp.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "cl_runtime.h"
+#include "image_exr.h"
+
+static char g_dir[256];
+static char g_render[1024];
+static char g_cornell[1024];
+
+/* Runs render with argv (NULL-terminated, argv[0] excluded); stderr into
+ * *err_out (malloc'd). kill_after > 0: SIGINT after that many seconds.
+ * Returns the exit code, or 1000 + signal when it died of a signal. */
+static int run_render(const char *const *args, char **err_out, double kill_after)
+{
+    char errpath[512];
+    snprintf(errpath, sizeof(errpath), "%s/stderr.txt", g_dir);
+    pid_t pid = fork();
+    if (pid == 0) {
+        FILE *e = freopen(errpath, "w", stderr);
+        (void)e;
+        if (!freopen("/dev/null", "w", stdout)) _exit(99);
+        const char *argv[64];
+        int n = 0;
+        argv[n++] = g_render;
+        for (int i = 0; args[i] && n < 63; i++) argv[n++] = args[i];
+        argv[n] = NULL;
+        execv(g_render, (char *const *)argv);
+        _exit(98);
+    }
+    int status = 0;
+    if (kill_after > 0) {
+        struct timespec ts = { (time_t)kill_after, (long)((kill_after - (time_t)kill_after) * 1e9) };
+        nanosleep(&ts, NULL);
+        kill(pid, SIGINT);
+    }
+    waitpid(pid, &status, 0);
+    if (err_out) {
+        size_t n;
+        *err_out = gj_read_file(errpath, &n);
+        if (!*err_out) *err_out = strdup("");
+    }
+    if (WIFSIGNALED(status)) return 1000 + WTERMSIG(status);
+    return WEXITSTATUS(status);
+}
+
+static void expect(const char *const *args, int code, const char *needle)
+{
+    char *err = NULL;
+    int rc = run_render(args, &err, 0);
+    if (rc != code || (needle && !strstr(err, needle)))
+        fprintf(stderr, "render %s ...: exit %d (expected %d), stderr:\n%s\n", args[0], rc, code, err);
+    assert_int_equal(rc, code);
+    if (needle) assert_non_null(strstr(err, needle));
+    assert_true(strlen(err) > 0);
+    free(err);
+}
+
+static void write_file(const char *name, const void *data, size_t n)
+{
+    char p[512];
+    snprintf(p, sizeof(p), "%s/%s", g_dir, name);
+    FILE *f = fopen(p, "wb");
+    assert_non_null(f);
+    fwrite(data, 1, n, f);
+    fclose(f);
+}
+
+/* A one-triangle glTF; bin = file name of its buffer, byte_length as declared. */
+static void write_gltf(const char *name, const char *bin, int byte_length, const char *extra_material)
+{
+    char j[4096];
+    snprintf(j, sizeof(j),
+             "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
+             "\"nodes\":[{\"mesh\":0}],"
+             "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1,\"material\":0}]}],"
+             "\"materials\":[{%s}],%s"
+             "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+             "\"min\":[0,0,0],\"max\":[1,1,0]},"
+             "{\"bufferView\":1,\"componentType\":5125,\"count\":3,\"type\":\"SCALAR\"}],"
+             "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":36},"
+             "{\"buffer\":0,\"byteOffset\":36,\"byteLength\":12}],"
+             "\"buffers\":[{\"uri\":\"%s\",\"byteLength\":%d}]}",
+             extra_material ? extra_material : "",
+             extra_material && strstr(extra_material, "baseColorTexture")
+                 ? "\"textures\":[{\"source\":0}],\"images\":[{\"uri\":\"missing_texture.png\"}],"
+                 : "",
+             bin, byte_length);
+    write_file(name, j, strlen(j));
+}
+
+static void write_bin(const char *name, float first_x, uint32_t third_index, size_t bytes)
+{
+    unsigned char buf[48];
+    float p[9] = { first_x, 0, 0, 1, 0, 0, 0, 1, 0 };
+    uint32_t idx[3] = { 0, 1, third_index };
+    memcpy(buf, p, 36);
+    memcpy(buf + 36, idx, 12);
+    write_file(name, buf, bytes);
+}
+
+static void path_in_dir(char *out, size_t n, const char *name) { snprintf(out, n, "%s/%s", g_dir, name); }
+
+static void test_usage_errors(void **state)
+{
+    (void)state;
+    const char *a0[] = { NULL };
+    expect(a0, 1, "no scene");
+    const char *a1[] = { g_cornell, NULL };
+    expect(a1, 1, "-o");
+    const char *a2[] = { g_cornell, "-o", "x.exr", "--bogus", NULL };
+    expect(a2, 1, "--bogus");
+    const char *a3[] = { g_cornell, "-o", "x.exr", "--spp", "abc", NULL };
+    expect(a3, 1, "abc");
+    const char *a4[] = { g_cornell, "-o", "x.exr", "--env-color", "1,2", NULL };
+    expect(a4, 1, "--env-color");
+    const char *a5[] = { g_cornell, "-o", "x.exr", "--camera", "5", NULL };
+    expect(a5, 1, "camera");
+}
+
+static void test_bad_scenes(void **state)
+{
+    (void)state;
+    char p[512], out[512];
+    path_in_dir(out, sizeof(out), "bad.exr");
+    path_in_dir(p, sizeof(p), "does_not_exist.gltf");
+    const char *a[] = { p, "-o", out, "--quiet", NULL };
+    expect(a, 2, "does_not_exist.gltf");
+
+    write_file("malformed.gltf", "{ \"asset\": { \"version\": ", 24);
+    path_in_dir(p, sizeof(p), "malformed.gltf");
+    expect(a, 2, "malformed.gltf");
+
+    write_gltf("nobuffer.gltf", "nothere.bin", 48, NULL);
+    path_in_dir(p, sizeof(p), "nobuffer.gltf");
+    expect(a, 2, "nothere.bin");
+
+    write_bin("short.bin", 0.0f, 2, 40);
+    write_gltf("short.gltf", "short.bin", 48, NULL);
+    path_in_dir(p, sizeof(p), "short.gltf");
+    expect(a, 2, "short.gltf");
+
+    write_bin("range.bin", 0.0f, 7, 48);
+    write_gltf("range.gltf", "range.bin", 48, NULL);
+    path_in_dir(p, sizeof(p), "range.gltf");
+    expect(a, 2, "range.gltf");
+
+    write_bin("nan.bin", NAN, 2, 48);
+    write_gltf("nan.gltf", "nan.bin", 48, NULL);
+    path_in_dir(p, sizeof(p), "nan.gltf");
+    expect(a, 2, "nan.gltf");
+
+    write_bin("tex.bin", 0.0f, 2, 48);
+    write_gltf("tex.gltf", "tex.bin", 48, "\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0}}");
+    path_in_dir(p, sizeof(p), "tex.gltf");
+    expect(a, 2, "missing_texture.png");
+
+    /* A good scene with a missing environment map. */
+    char env[512];
+    path_in_dir(env, sizeof(env), "no_env.exr");
+    const char *b[] = { g_cornell, "-o", out, "--quiet", "--env", env, NULL };
+    expect(b, 2, "no_env.exr");
+}
+
+static void test_bad_device(void **state)
+{
+    (void)state;
+    char out[512];
+    path_in_dir(out, sizeof(out), "dev.exr");
+    const char *a[] = { g_cornell, "-o", out, "--quiet", "--device", "no-such-device-xyz", NULL };
+    expect(a, 3, "no-such-device-xyz");
+}
+
+static void test_render_outputs(void **state)
+{
+    (void)state;
+    char out[512], png[512], js[512];
+    path_in_dir(out, sizeof(out), "good.exr");
+    path_in_dir(png, sizeof(png), "good.png");
+    path_in_dir(js, sizeof(js), "prof.json");
+    const char *a[] = { g_cornell, "-o", out, "--png", png, "--spp", "2", "--width", "24", "--height", "16",
+                        "--stokes", "--xyz", "--profile-json", js, "--quiet", NULL };
+    char *err = NULL;
+    int rc = run_render(a, &err, 0);
+    if (rc) fprintf(stderr, "%s\n", err);
+    free(err);
+    assert_int_equal(rc, 0);
+    char list[2048], e[512];
+    int count = 0;
+    assert_int_equal(gj_exr_channel_list(out, list, sizeof(list), &count, e, sizeof(e)), 0);
+    const char *want[] = { "R", "G", "B", "XYZ.X", "XYZ.Y", "XYZ.Z", "S0.R", "S1.G", "S2.B", "S3.R" };
+    for (size_t i = 0; i < sizeof(want) / sizeof(want[0]); i++) {
+        char key[32];
+        snprintf(key, sizeof(key), ",%s,", want[i]);
+        char padded[2100];
+        snprintf(padded, sizeof(padded), ",%s,", list);
+        if (!strstr(padded, key)) fprintf(stderr, "channel %s missing in '%s'\n", want[i], list);
+        assert_non_null(strstr(padded, key));
+    }
+    assert_int_equal(count, 3 + 3 + 12);
+    gj_exr_image img;
+    assert_int_equal(gj_exr_read(out, &img, e, sizeof(e)), 0);
+    assert_int_equal(img.width, 24);
+    assert_int_equal(img.height, 16);
+    assert_int_equal(img.spp, 2);
+    assert_true(img.has_chromaticities);
+    double mean = 0.0;
+    for (int i = 0; i < img.width * img.height * img.channels; i++) {
+        assert_true(isfinite(img.pixels[i]));
+        mean += img.pixels[i];
+    }
+    assert_true(mean > 0.0);
+    gj_exr_image_free(&img);
+    struct stat sb;
+    assert_int_equal(stat(png, &sb), 0);
+    assert_true(sb.st_size > 100);
+    assert_int_equal(stat(js, &sb), 0);
+    assert_true(sb.st_size > 100);
+}
+
+static void test_time_limit_and_interrupt(void **state)
+{
+    (void)state;
+    char out[512], e[512];
+    path_in_dir(out, sizeof(out), "tl.exr");
+    const char *a[] = { g_cornell, "-o", out, "--spp", "1000000", "--width", "16", "--height", "16",
+                        "--time-limit", "0.5", "--quiet", NULL };
+    char *err = NULL;
+    assert_int_equal(run_render(a, &err, 0), 0);
+    assert_non_null(strstr(err, "time limit"));
+    free(err);
+    gj_exr_image img;
+    assert_int_equal(gj_exr_read(out, &img, e, sizeof(e)), 0);
+    assert_true(img.spp > 0 && img.spp < 1000000);
+    gj_exr_image_free(&img);
+
+    path_in_dir(out, sizeof(out), "int.exr");
+    const char *b[] = { g_cornell, "-o", out, "--spp", "1000000", "--width", "16", "--height", "16", "--quiet", NULL };
+    int rc = run_render(b, &err, 2.0);
+    if (rc != 130) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 130);
+    assert_non_null(strstr(err, "interrupted"));
+    free(err);
+    assert_int_equal(gj_exr_read(out, &img, e, sizeof(e)), 0);
+    assert_true(img.spp > 0);
+    gj_exr_image_free(&img);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(g_dir, sizeof(g_dir), "/tmp/gjpt_cli_XXXXXX");
+    if (!mkdtemp(g_dir)) return -1;
+    const char *r = getenv("GJPT_RENDER");
+    snprintf(g_render, sizeof(g_render), "%s", r ? r : GJPT_SOURCE_DIR "/build/render");
+    snprintf(g_cornell, sizeof(g_cornell), "%s/tests/data/render/cornell.gltf", gj_source_dir());
+    if (access(g_render, X_OK)) {
+        fprintf(stderr, "test_cl_cli: %s is not built (make build/render)\n", g_render);
+        return -1;
+    }
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[512];
+    snprintf(cmd, sizeof(cmd), "rm -rf '%s'", g_dir);
+    return system(cmd) == 0 ? 0 : 0;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_usage_errors),
+        cmocka_unit_test(test_bad_scenes),
+        cmocka_unit_test(test_bad_device),
+        cmocka_unit_test(test_render_outputs),
+        cmocka_unit_test(test_time_limit_and_interrupt),
+    };
+    return cmocka_run_group_tests_name("cl_cli", tests, setup, teardown);
+}
