@@ -123,6 +123,7 @@ typedef struct check {
     float rho_c[3];      /* albedo spectrum */
     int series_terms;    /* expected = Le * sum_{k<terms} rho^k */
     int bad;             /* non-finite or negative S0 */
+    double max_pol;      /* max (|S1| + |S2| + |S3|) / S0 */
 } check;
 
 static void on_samples(const gj_spectral_sample *s, size_t n, void *user)
@@ -137,13 +138,18 @@ static void on_samples(const gj_spectral_sample *s, size_t n, void *user)
         e *= le;
         if (!isfinite(s[i].stokes[0]) || s[i].stokes[0] < 0.0f) c->bad++;
         c->ratio_sum[s[i].pixel] += s[i].stokes[0] / e;
+        if (s[i].stokes[0] > 0.0f) {
+            double pol = (fabs(s[i].stokes[1]) + fabs(s[i].stokes[2]) + fabs(s[i].stokes[3])) / s[i].stokes[0];
+            if (pol > c->max_pol) c->max_pol = pol;
+        }
         c->count[s[i].pixel]++;
     }
 }
 
-static void run_furnace(int inward, float albedo, int max_depth, int series_terms, double rgb_expected)
+static void run_furnace(int inward, float albedo, int metal, int max_depth, int series_terms, double rgb_expected)
 {
     gj_material m = lambert(albedo);
+    if (metal) { m.metallic = 1.0f; m.roughness = 0.0f; }
     if (inward) {
         m.emissive[0] = m.emissive[1] = m.emissive[2] = 1.0f;
     }
@@ -208,7 +214,10 @@ static void run_furnace(int inward, float albedo, int max_depth, int series_term
         }
     printf("furnace %s albedo %.2f depth %d: worst pixel |S0/expected - 1| = %.4f (mean %.5f), mean RGB %.4f %.4f %.4f (expected %.4f)\n",
            inward ? "enclosure" : "convex", albedo, max_depth, worst, mean_ratio, mean[0], mean[1], mean[2], rgb_expected);
+    printf("  max (|S1|+|S2|+|S3|)/S0 = %.2e\n", c.max_pol);
     assert_true(worst < 0.01);
+    /* Unpolarized light through depolarizing or s/p-symmetric events stays unpolarized. */
+    assert_true(c.max_pol < 1e-4);
     for (int k = 0; k < 3; k++) assert_true(fabs(mean[k] / rgb_expected - 1.0) < 0.01);
     free(rgb);
     gj_film_destroy(film);
@@ -220,14 +229,23 @@ static void run_furnace(int inward, float albedo, int max_depth, int series_term
 static void test_convex_furnace_albedo1(void **state)
 {
     (void)state;
-    run_furnace(0, 1.0f, 8, 1, 1.0);
+    run_furnace(0, 1.0f, 0, 8, 1, 1.0);
+}
+
+/* A perfect mirror sphere (metallic 1, base colour 1, roughness 0 -> alpha 1e-3:
+ * Schlick F = 1, G2/G1 = 1 to ~1e-6) is invisible too, through the Jones path
+ * (T <- T J, then the environment seen through T). */
+static void test_convex_furnace_mirror(void **state)
+{
+    (void)state;
+    run_furnace(0, 1.0f, 1, 8, 1, 1.0);
 }
 
 static void test_enclosure_furnace_albedo_half(void **state)
 {
     (void)state;
     /* 8 segments: emission seen after 1..8 segments = 1 + a + ... + a^7. */
-    run_furnace(1, 0.5f, 8, 8, (1.0 - pow(0.5, 8)) / 0.5);
+    run_furnace(1, 0.5f, 0, 8, 8, (1.0 - pow(0.5, 8)) / 0.5);
 }
 
 static int setup(void **state)
@@ -252,6 +270,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_convex_furnace_albedo1),
+        cmocka_unit_test(test_convex_furnace_mirror),
         cmocka_unit_test(test_enclosure_furnace_albedo_half),
     };
     return cmocka_run_group_tests_name("cl_render", tests, setup, teardown);

@@ -84,14 +84,19 @@ inline void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *ey)
  *   after one: w ||T P(d)||_F^2 / 2 stokes_sensor.
  * *k_out gets ||T P(d)||_F^2 / 2 (the factor of the later-depolarizing rule). */
 inline float4 gj_vertex_anchor(__global const float *S, uint N, uint i, uint flags, float3 d,
-                               float3 ex, float3 ey, float *k_out)
+                               float3 cam_right, float *k_out)
 {
     float w = GJ_SF(S, N, GJ_S_W, i);
+    if ((flags & GJ_PATH_T_IDENTITY) && (flags & GJ_PATH_DEPOLARIZED)) {
+        *k_out = 1.0f;
+        return w * gj_state_load4(S, N, GJ_S_STOKES, i);
+    }
     float3 s1, s2;
     gj_onb(d, &s1, &s2);
+    float3 ex, ey;
+    gj_sensor_frame(gj_state_load3(S, N, GJ_S_CAM_DIR, i), cam_right, &ex, &ey);
     if (flags & GJ_PATH_T_IDENTITY) {
         *k_out = 1.0f;
-        if (flags & GJ_PATH_DEPOLARIZED) return w * gj_state_load4(S, N, GJ_S_STOKES, i);
         /* C = P(d)/2, E components are real. */
         float ax1 = dot(s1, ex), ay1 = dot(s1, ey), ax2 = dot(s2, ex), ay2 = dot(s2, ey);
         float xx = ax1 * ax1 + ax2 * ax2, yy = ay1 * ay1 + ay2 * ay2, xy = ax1 * ay1 + ax2 * ay2;

@@ -1,7 +1,7 @@
 /* Stage 1, generate: every free path slot takes the next camera sample of the
  * pass (path regeneration, PHYSICS.md s. 6: slots never idle while samples are
  * left), samples a position in its pixel (box filter) and one wavelength
- * (stratified per pixel), and starts the path with T = I, w = 1. */
+ * (stratified per pixel), and starts the path with T = I (by flag), w = 1. */
 #include "../state.h"
 #include "../render/frame.h"
 #include "../render/camera.h"
@@ -30,8 +30,8 @@ __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr
     GJ_SF(S, N, GJ_S_LAMBDA, i) = lambda;
     GJ_SF(S, N, GJ_S_W, i) = 1.0f;
     gj_state_store4(S, N, GJ_S_L, i, (float4)(0.0f));
-    gj_state_store4(S, N, GJ_S_STOKES, i, (float4)(0.0f));
-    for (int k = 0; k < 18; k++) GJ_SF(S, N, GJ_S_T + k, i) = (k == 0 || k == 8 || k == 16) ? 1.0f : 0.0f;
+    /* T and stokes are not written: GJ_PATH_T_IDENTITY says T = I, and stokes is
+     * read only once GJ_PATH_DEPOLARIZED is set. */
     GJ_SF(S, N, GJ_S_PIXEL, i) = as_float(pixel);
     GJ_SF(S, N, GJ_S_SAMPLE, i) = as_float(sample);
     GJ_SF(S, N, GJ_S_OUT, i) = as_float(g - fr->pass_begin);

@@ -78,16 +78,13 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
     float lambda = GJ_SF(S, N, GJ_S_LAMBDA, i);
     float pdf_prev = GJ_SF(S, N, GJ_S_PDF, i);
     float4 L = gj_state_load4(S, N, GJ_S_L, i);
-    float3 cam_dir = gj_state_load3(S, N, GJ_S_CAM_DIR, i);
-    float3 ex, ey;
-    gj_sensor_frame(cam_dir, vload3(0, fr->cam_right), &ex, &ey);
     gj_rng rng = gj_rng_key(GJ_SU(S, N, GJ_S_PIXEL, i), GJ_SU(S, N, GJ_S_SAMPLE, i), fr->seed);
     int prim = GJ_SI(S, N, GJ_S_HIT_PRIM, i);
 
     float k_anchor;
     /* The anchor for light leaving the hit point toward the previous vertex
      * (d = the ray direction: P(d) = P(-d)). */
-    float4 anchor = gj_vertex_anchor(S, N, i, flags, dir, ex, ey, &k_anchor);
+    float4 anchor = gj_vertex_anchor(S, N, i, flags, dir, vload3(0, fr->cam_right), &k_anchor);
 
     if (prim < 0) {
         if (fr->env_type != GJ_ENV_NONE) {
@@ -236,7 +233,7 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
             } else {
                 w *= k_anchor;   /* w <- w ||T P(w_o)||^2 / 2 */
             }
-            if (!(flags & GJ_PATH_T_IDENTITY)) { gj_T_set_identity(S, N, i); flags |= GJ_PATH_T_IDENTITY; }
+            flags |= GJ_PATH_T_IDENTITY;   /* T <- I (the matrix is not read while the flag is set) */
             w *= f_d * wi_l.z / (q_diff * pd);
             GJ_SF(S, N, GJ_S_PDF, i) = q_diff * pd;
         }
