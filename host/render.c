@@ -194,11 +194,14 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
 
     /* Path slots and the pass output. */
     size_t num_pixels = (size_t)o->width * o->height;
-    size_t slots = o->slots > 0 ? (size_t)o->slots : (cl->type & CL_DEVICE_TYPE_GPU ? (size_t)1 << 20 : (size_t)1 << 16);
+    /* CPUs: few slots, so that the path state (56 floats a slot) stays in the
+     * caches between stages; GPUs: enough to fill the device. */
+    size_t slots = o->slots > 0 ? (size_t)o->slots : (cl->type & CL_DEVICE_TYPE_GPU ? (size_t)1 << 20 : (size_t)8192);
     size_t total_samples = num_pixels * (size_t)o->spp;
     if (slots > total_samples) slots = total_samples;
     slots = (slots + r.local - 1) / r.local * r.local;
-    size_t max_pass_samples = slots * 8 > num_pixels ? slots * 8 : num_pixels;
+    /* Passes of up to 4M samples (100 MB of output), at least one spp. */
+    size_t max_pass_samples = (size_t)1 << 22 > num_pixels ? (size_t)1 << 22 : num_pixels;
     if (max_pass_samples > total_samples) max_pass_samples = total_samples;
     max_pass_samples = (max_pass_samples + num_pixels - 1) / num_pixels * num_pixels;
     if (max_pass_samples > ((size_t)1 << 31)) max_pass_samples = ((size_t)1 << 31) / num_pixels * num_pixels;
@@ -272,6 +275,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         if (st == CL_SUCCESS) st = clEnqueueWriteBuffer(cl->queue, r.counters, CL_TRUE, 0, sizeof(zeros), zeros, 0, NULL, NULL);
         if (st != CL_SUCCESS) { rc = GJ_EXIT_OPENCL; gj_cl_fail(st, "writing the frame constants", err, errlen); break; }
         double tp = now_s();
+        const int iters_per_sync = prof ? 1 : 4;
         size_t cont = 0, next = 0;
         int abort_pass = 0;
         for (int iter = 0;; iter++) {
@@ -282,10 +286,16 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
                 gj_profile_live(prof, iter, (double)active / (double)slots);
                 prof->extension_rays += active;
             }
-            static const cl_uint zero1 = 0;
-            st = clEnqueueWriteBuffer(cl->queue, r.counters, CL_FALSE, sizeof(cl_uint), sizeof(cl_uint), &zero1, 0, NULL, NULL);
-            if (st != CL_SUCCESS) { rc = GJ_EXIT_OPENCL; gj_cl_fail(st, "resetting counters", err, errlen); break; }
-            for (int k = 0; k < K_COUNT && !rc; k++) rc = enqueue(&r, k, slots, prof, err, errlen);
+            /* Several wavefront iterations per host sync (an iteration on a
+             * drained wavefront costs only the launches); one with a profile,
+             * which counts the live slots of every iteration. */
+            for (int rep = 0; rep < iters_per_sync && !rc; rep++) {
+                static const cl_uint zero1 = 0;
+                st = clEnqueueWriteBuffer(cl->queue, r.counters, CL_FALSE, sizeof(cl_uint), sizeof(cl_uint), &zero1, 0,
+                                          NULL, NULL);
+                if (st != CL_SUCCESS) { rc = GJ_EXIT_OPENCL; gj_cl_fail(st, "resetting counters", err, errlen); break; }
+                for (int k = 0; k < K_COUNT && !rc; k++) rc = enqueue(&r, k, slots, prof, err, errlen);
+            }
             if (rc) break;
             cl_uint c[4];
             st = clEnqueueReadBuffer(cl->queue, r.counters, CL_TRUE, 0, sizeof(c), c, 0, NULL, NULL);
