@@ -11,10 +11,20 @@
 __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr,
                           __global const float *wl_table, __global uint *counters)
 {
+    /* Sample ids: one global atomic per work-group (the free slots of the group
+     * count themselves in local memory), not one per slot: the counter's cache
+     * line is shared by all cores. */
+    __local uint n_free, base;
     uint i = get_global_id(0);
-    if (i >= N) return;
-    if (GJ_SU(S, N, GJ_S_FLAGS, i) & GJ_PATH_ALIVE) return;
-    uint g = atomic_inc(&counters[0]);
+    if (get_local_id(0) == 0) n_free = 0;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    int free_slot = i < N && !(GJ_SU(S, N, GJ_S_FLAGS, i) & GJ_PATH_ALIVE);
+    uint mine = free_slot ? atomic_inc(&n_free) : 0u;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (get_local_id(0) == 0) base = n_free ? atomic_add(&counters[0], n_free) : 0u;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (!free_slot) return;
+    uint g = base + mine;
     if (g >= fr->pass_end) return;
     uint pixel = g % fr->num_pixels;
     uint sample = fr->spp_done + g / fr->num_pixels;

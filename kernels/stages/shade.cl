@@ -128,7 +128,6 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
         gj_state_store3(S, N, GJ_S_ORG, i, p);
         GJ_SF(S, N, GJ_S_DEPTH, i) = as_float(depth - 1);
         GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(flags | GJ_PATH_EXTEND);
-        atomic_inc(&counters[1]);
         return;
     }
 
@@ -198,7 +197,8 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
             if (isinf(ls.pdf)) {
                 c = ls.Li * (f_d + f_s) * wi_l.z;
             } else {
-                gj_pbr_pdf(&pbr, wo_l, wi_l, &p_d, &p_s);
+                p_d = gj_cosine_hemisphere_pdf(wi_l.z);
+                p_s = q_spec > 0.0f ? gj_ggx_reflect_pdf(wo_l, normalize(wo_l + wi_l), pbr.alpha) : 0.0f;
                 c = ls.Li * wi_l.z / ls.pdf *
                     (f_d * gj_mis_power(ls.pdf, q_diff * p_d) + f_s * gj_mis_power(ls.pdf, q_spec * p_s));
             }
@@ -207,7 +207,6 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
                 gj_state_store3(S, N, GJ_S_SH_DIR, i, ls.wi);
                 GJ_SF(S, N, GJ_S_SH_TMAX, i) = isinf(ls.dist) ? INFINITY : ls.dist * (1.0f - 1e-4f);
                 flags |= GJ_PATH_SHADOW;
-                atomic_inc(&counters[3]);
             }
         }
     }
@@ -278,5 +277,4 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
     GJ_SF(S, N, GJ_S_W, i) = w;
     gj_state_store3(S, N, GJ_S_DIR, i, wi);
     GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(flags | GJ_PATH_EXTEND);
-    atomic_inc(&counters[1]);
 }

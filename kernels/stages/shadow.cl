@@ -5,11 +5,18 @@
 #include "../geometry/bvh_traverse.h"
 
 __kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
-                        __global const gj_bvh_node *nodes, __global const float4 *tris)
+                        __global const gj_bvh_node *nodes, __global const float4 *tris,
+                        __global uint *counters)
 {
+    /* counters[3] += shadow rays traced (work-group reduction, for --profile). */
+    __local uint n_rays;
     uint i = get_global_id(0);
-    if (i >= N) return;
-    uint flags = GJ_SU(S, N, GJ_S_FLAGS, i);
+    if (get_local_id(0) == 0) n_rays = 0;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    uint flags = i < N ? GJ_SU(S, N, GJ_S_FLAGS, i) : 0u;
+    if (flags & GJ_PATH_SHADOW) atomic_inc(&n_rays);
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (get_local_id(0) == 0 && n_rays) atomic_add(&counters[3], n_rays);
     if (!(flags & GJ_PATH_SHADOW)) return;
     GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(flags & ~GJ_PATH_SHADOW);
     float3 org = gj_state_load3(S, N, GJ_S_ORG, i);

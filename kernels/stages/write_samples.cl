@@ -7,9 +7,17 @@
 __kernel void gj_write_samples(__global float *S, uint N, __global gj_spectral_sample *out,
                                __global uint *counters)
 {
+    /* counters[1] += slots still alive (a work-group reduction in local memory,
+     * one global atomic per group): the host stops a pass when it is 0 and the
+     * pass has no samples left. */
+    __local uint n_alive;
     uint i = get_global_id(0);
-    if (i >= N) return;
-    uint flags = GJ_SU(S, N, GJ_S_FLAGS, i);
+    if (get_local_id(0) == 0) n_alive = 0;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    uint flags = i < N ? GJ_SU(S, N, GJ_S_FLAGS, i) : 0u;
+    if ((flags & GJ_PATH_ALIVE) && !(flags & GJ_PATH_DONE)) atomic_inc(&n_alive);
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (get_local_id(0) == 0 && n_alive) atomic_add(&counters[1], n_alive);
     if (!(flags & GJ_PATH_DONE)) return;
     uint o = GJ_SU(S, N, GJ_S_OUT, i);
     float4 L = gj_state_load4(S, N, GJ_S_L, i);
