@@ -19,11 +19,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
 #include "cl_runtime.h"
 #include "film.h"
+#include "image_exr.h"
 #include "render.h"
 #include "scene.h"
 #include "spectrum.h"
@@ -146,6 +148,8 @@ static void on_samples(const gj_spectral_sample *s, size_t n, void *user)
     }
 }
 
+static const char *g_env_map = NULL; /* set: the convex furnace uses this map */
+
 static void run_furnace(int inward, float albedo, int metal, int max_depth, int series_terms, double rgb_expected)
 {
     gj_material m = lambert(albedo);
@@ -172,6 +176,12 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
     if (!inward) {
         o.env.type = GJ_ENV_UNIFORM;
         o.env.color[0] = o.env.color[1] = o.env.color[2] = 1.0f;
+    }
+    if (!inward && g_env_map) {
+        o.env.type = GJ_ENV_MAP;
+        o.env.path = g_env_map;
+        o.width = o.height = 8;
+        o.spp = 2048;
     }
     check c;
     memset(&c, 0, sizeof(c));
@@ -215,7 +225,15 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
     printf("furnace %s albedo %.2f depth %d: worst pixel |S0/expected - 1| = %.4f (mean %.5f), mean RGB %.4f %.4f %.4f (expected %.4f)\n",
            inward ? "enclosure" : "convex", albedo, max_depth, worst, mean_ratio, mean[0], mean[1], mean[2], rgb_expected);
     printf("  max (|S1|+|S2|+|S3|)/S0 = %.2e\n", c.max_pol);
-    assert_true(worst < 0.01);
+    if (g_env_map) {
+        /* Light sampling of the map + BRDF sampling with MIS: unbiased but not
+         * zero-variance: the image mean within 1% (its standard error is ~0.1%),
+         * every pixel within 5% (~4 sigma at 2048 spp). */
+        assert_true(fabs(mean_ratio - 1.0) < 0.01);
+        assert_true(worst < 0.05);
+    } else {
+        assert_true(worst < 0.01);
+    }
     /* Unpolarized light through depolarizing or s/p-symmetric events stays unpolarized. */
     assert_true(c.max_pol < 1e-4);
     for (int k = 0; k < 3; k++) assert_true(fabs(mean[k] / rgb_expected - 1.0) < 0.01);
@@ -241,11 +259,121 @@ static void test_convex_furnace_mirror(void **state)
     run_furnace(0, 1.0f, 1, 8, 1, 1.0);
 }
 
+/* The same sphere in a constant equirectangular map (an EXR written here):
+ * the map's importance sampling (NEE) and its MIS with BRDF sampling must add
+ * up to the same invisible sphere. */
+static void test_convex_furnace_env_map(void **state)
+{
+    (void)state;
+    const int w = 32, h = 16;
+    float *rgb = malloc(sizeof(float) * 3 * w * h);
+    for (int i = 0; i < 3 * w * h; i++) rgb[i] = 1.0f;
+    char path[] = "/tmp/gjpt_env_XXXXXX.exr";
+    int fd = mkstemps(path, 4);
+    assert_true(fd >= 0);
+    close(fd);
+    gj_exr_write_opts eo;
+    memset(&eo, 0, sizeof(eo));
+    eo.use_float = 1;
+    eo.spp = -1;
+    char err[256];
+    assert_int_equal(gj_exr_write(path, w, h, rgb, &eo, err, sizeof(err)), 0);
+    free(rgb);
+    g_env_map = path;
+    run_furnace(0, 1.0f, 0, 8, 1, 1.0);
+    g_env_map = NULL;
+    unlink(path);
+}
+
 static void test_enclosure_furnace_albedo_half(void **state)
 {
     (void)state;
     /* 8 segments: emission seen after 1..8 segments = 1 + a + ... + a^7. */
     run_furnace(1, 0.5f, 0, 8, 8, (1.0 - pow(0.5, 8)) / 0.5);
+}
+
+/* Punctual lights: a Lambert plane (albedo 0.5) 1 m below a point light, a
+ * spot light aimed at it and a directional light, seen straight down through a
+ * narrow camera: L = rho/pi * I / d^2 (point, spot inside its inner cone) and
+ * rho/pi * E (directional, normal incidence), per wavelength, with max_depth 2
+ * (direct light only) these are exact up to the pixel's tiny footprint. */
+typedef struct punctual_check { float f, c[3], rho_c[3]; double sum; size_t n; } punctual_check;
+
+static void on_punctual(const gj_spectral_sample *s, size_t n, void *user)
+{
+    punctual_check *c = user;
+    for (size_t i = 0; i < n; i++) {
+        double e = gj_emission_eval(c->f, c->c, s[i].lambda) * gj_sigmoid_spectrum(c->rho_c, s[i].lambda) / M_PI;
+        c->sum += s[i].stokes[0] / e;
+        c->n++;
+    }
+}
+
+static void test_punctual_lights(void **state)
+{
+    (void)state;
+    for (int type = 0; type < 3; type++) {
+        gj_scene s;
+        memset(&s, 0, sizeof(s));
+        snprintf(s.path, sizeof(s.path), "<plane>");
+        float P[12] = { -10, 0, -10, 10, 0, -10, 10, 0, 10, -10, 0, 10 };
+        uint32_t I[6] = { 0, 2, 1, 0, 3, 2 };   /* front faces +y */
+        s.num_vertices = 4;
+        s.positions = malloc(sizeof(P));
+        memcpy(s.positions, P, sizeof(P));
+        s.normals = malloc(sizeof(P));
+        for (int v = 0; v < 4; v++) { s.normals[3 * v] = 0; s.normals[3 * v + 1] = 1; s.normals[3 * v + 2] = 0; }
+        s.texcoords0 = calloc(8, sizeof(float));
+        s.texcoords1 = calloc(8, sizeof(float));
+        s.num_triangles = 2;
+        s.indices = malloc(sizeof(I));
+        memcpy(s.indices, I, sizeof(I));
+        s.tri_material = calloc(2, sizeof(int32_t));
+        s.num_materials = 1;
+        s.materials = malloc(sizeof(gj_material));
+        s.materials[0] = lambert(0.5f);
+        s.bounds_min[0] = -10; s.bounds_min[1] = 0; s.bounds_min[2] = -10;
+        s.bounds_max[0] = 10; s.bounds_max[1] = 0; s.bounds_max[2] = 10;
+        s.num_lights = 1;
+        s.lights = calloc(1, sizeof(gj_light));
+        gj_light *l = &s.lights[0];
+        l->type = type == 0 ? GJ_LIGHT_POINT : type == 1 ? GJ_LIGHT_SPOT : GJ_LIGHT_DIRECTIONAL;
+        l->color[0] = 1.0f; l->color[1] = 0.8f; l->color[2] = 0.6f;
+        l->intensity = 3.0f;
+        l->position[1] = 1.0f;
+        l->direction[1] = -1.0f;
+        l->inner_cone = 0.3f;
+        l->outer_cone = 0.5f;
+        gj_camera cam;
+        memset(&cam, 0, sizeof(cam));
+        float M[16] = { 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 2, 0, 1 }; /* at (0,2,0) looking down -y */
+        memcpy(cam.to_world, M, sizeof(M));
+        cam.yfov = 1e-3f;
+        gj_render_options o;
+        gj_render_options_default(&o);
+        o.width = o.height = 1;
+        o.spp = 64;
+        o.max_depth = 2;
+        o.camera = &cam;
+        punctual_check c;
+        memset(&c, 0, sizeof(c));
+        float rgb[3] = { 3.0f, 2.4f, 1.8f }, alb[3] = { 0.5f, 0.5f, 0.5f };
+        assert_int_equal(gj_emission_params(rgb, &c.f, c.c), 0);
+        assert_int_equal(gj_rgb_to_sigmoid(alb, c.rho_c), 0);
+        o.on_samples = on_punctual;
+        o.user = &c;
+        char err[512] = "";
+        gj_film *film = gj_film_create(1, 1, err, sizeof(err));
+        gj_render_stats st;
+        int rc = gj_render(&g_cl, &s, &o, film, &st, NULL, err, sizeof(err));
+        if (rc) fprintf(stderr, "%s\n", err);
+        assert_int_equal(rc, 0);
+        double r = c.sum / c.n;
+        printf("punctual light type %d: mean S0 / (rho/pi * I) = %.6f\n", type, r);
+        assert_true(fabs(r - 1.0) < 1e-3);
+        gj_film_destroy(film);
+        gj_scene_free(&s);
+    }
 }
 
 static int setup(void **state)
@@ -271,7 +399,9 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_convex_furnace_albedo1),
         cmocka_unit_test(test_convex_furnace_mirror),
+        cmocka_unit_test(test_convex_furnace_env_map),
         cmocka_unit_test(test_enclosure_furnace_albedo_half),
+        cmocka_unit_test(test_punctual_lights),
     };
     return cmocka_run_group_tests_name("cl_render", tests, setup, teardown);
 }
