@@ -51,7 +51,7 @@ static void usage(FILE *f)
         "  --checkpoint S         rewrite the outputs every S seconds (default 60; 0 = never)\n"
         "  --device N|NAME        OpenCL device: index from --list-devices or a name substring\n"
         "  --list-devices         list OpenCL platforms and devices and exit\n"
-        "  --slots N              path slots of the wavefront (default: 65536 CPU, 1048576 GPU)\n"
+        "  --slots N              path slots of the wavefront (default: 8192 CPU, 1048576 GPU)\n"
         "  --profile              print a per-kernel profile after the render\n"
         "  --profile-json FILE    write the profile as JSON\n"
         "  --verbose              scene counts, BVH build, device, timings\n"
