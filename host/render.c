@@ -157,7 +157,9 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
 
     /* The program. On NVIDIA a profile asks the compiler for register counts. */
     int nv = strstr(cl->extensions, "cl_nv_device_attribute_query") != NULL;
-    const char *opts = (prof && nv) ? "-cl-nv-verbose" : "";
+    char opts[512];
+    const char *extra = getenv("GJPT_CL_OPTIONS"); /* experiments: extra build options */
+    snprintf(opts, sizeof(opts), "%s %s", (prof && nv) ? "-cl-nv-verbose" : "", extra ? extra : "");
     if (prof && nv) setenv("GJPT_NO_CACHE", "1", 1); /* a cached binary has no build log */
     if (gj_cl_build_program(cl, "stages/render.cl", opts, &r.prog, err, errlen)) {
         rc = GJ_EXIT_OPENCL;

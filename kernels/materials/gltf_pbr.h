@@ -56,6 +56,11 @@ inline float gj_pbr_spec_prob(const gj_pbr *p, float cos_o)
 /* Both lobes' values for the pair (wo, wi), wo.z > 0 and wi.z > 0. */
 inline void gj_pbr_eval(const gj_pbr *p, float3 wo, float3 wi, float *f_diff, float *f_spec)
 {
+    if (p->f90 == 0.0f && p->f0 == 0.0f && p->metallic == 0.0f) {   /* pure Lambert */
+        *f_diff = p->rho * GJ_INV_PI;
+        *f_spec = 0.0f;
+        return;
+    }
     float3 h = wo + wi;
     float hl = length(h);
     h = hl > 0.0f ? h / hl : (float3)(0.0f, 0.0f, 1.0f);

@@ -6,15 +6,30 @@
 #define GJ_PI      3.14159265358979323846f
 #define GJ_INV_PI  0.31830988618379067154f
 
-/* Concentric map of the square to the unit disk (Shirley & Chiu 1997). */
+/* cos and sin of a in [-pi/4, pi/4] by Taylor polynomials (degree 8 and 9: error
+ * below 4e-9 there, under float rounding): the library's sin/cos with argument
+ * reduction cost more than the whole BRDF sample on PoCL's CPU device. */
+inline float2 gj_cos_sin_quarter(float a)
+{
+    float a2 = a * a;
+    float c = 1.0f + a2 * (-0.5f + a2 * (1.0f / 24.0f + a2 * (-1.0f / 720.0f + a2 * (1.0f / 40320.0f))));
+    float s = a * (1.0f + a2 * (-1.0f / 6.0f + a2 * (1.0f / 120.0f + a2 * (-1.0f / 5040.0f + a2 * (1.0f / 362880.0f)))));
+    return (float2)(c, s);
+}
+
+/* Concentric map of the square to the unit disk (Shirley & Chiu 1997): the
+ * angle is (pi/4) o.y/o.x or pi/2 - (pi/4) o.x/o.y, so only cos/sin on
+ * [-pi/4, pi/4] are needed. */
 inline float2 gj_square_to_disk(float2 u)
 {
     float2 o = 2.0f * u - 1.0f;
     if (o.x == 0.0f && o.y == 0.0f) return (float2)(0.0f, 0.0f);
-    float r, th;
-    if (fabs(o.x) > fabs(o.y)) { r = o.x; th = (GJ_PI * 0.25f) * (o.y / o.x); }
-    else { r = o.y; th = GJ_PI * 0.5f - (GJ_PI * 0.25f) * (o.x / o.y); }
-    return r * (float2)(cos(th), sin(th));
+    if (fabs(o.x) > fabs(o.y)) {
+        float2 cs = gj_cos_sin_quarter((GJ_PI * 0.25f) * (o.y / o.x));
+        return o.x * cs;
+    }
+    float2 cs = gj_cos_sin_quarter((GJ_PI * 0.25f) * (o.x / o.y));
+    return o.y * (float2)(cs.y, cs.x);   /* cos(pi/2 - a) = sin a, sin(pi/2 - a) = cos a */
 }
 
 /* Cosine-weighted hemisphere around +z (Malley's method); pdf = cos / pi. */
