@@ -201,7 +201,10 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     size_t slots = o->slots > 0 ? (size_t)o->slots : (cl->type & CL_DEVICE_TYPE_GPU ? (size_t)1 << 20 : (size_t)8192);
     size_t total_samples = num_pixels * (size_t)o->spp;
     if (slots > total_samples) slots = total_samples;
-    slots = (slots + r.local - 1) / r.local * r.local;
+    /* A multiple of the work-group size and of the state's block (state.h). */
+    size_t quantum = r.local % GJ_STATE_BLOCK == 0 ? r.local
+                   : (GJ_STATE_BLOCK % r.local == 0 ? GJ_STATE_BLOCK : r.local * GJ_STATE_BLOCK);
+    slots = (slots + quantum - 1) / quantum * quantum;
     /* Passes of up to 4M samples (100 MB of output), at least one spp. */
     size_t max_pass_samples = (size_t)1 << 22 > num_pixels ? (size_t)1 << 22 : num_pixels;
     if (max_pass_samples > total_samples) max_pass_samples = total_samples;

@@ -1,5 +1,5 @@
 /* Path state of the wavefront integrator, structure of arrays: one float buffer
- * `S` of GJ_STATE_FIELDS rows of N floats; field f of path slot i is S[f*N + i]
+ * `S`; field f of path slot i is GJ_SF(S, N, f, i) (blocked SoA, below)
  * (integers are stored bit for bit with as_float/as_uint). Each slot holds one
  * path and one wavelength (PHYSICS.md s. 2):
  *   T       3x3 complex Jones transfer matrix, from the field leaving the current
@@ -45,8 +45,14 @@
 #define GJ_PATH_SHADOW     16u  /* a shadow ray is pending */
 #define GJ_PATH_EXTEND     32u  /* the ray in ORG/DIR is to be intersected */
 
+/* Blocked structure of arrays: slots in blocks of GJ_STATE_BLOCK, each block
+ * holding all fields, field-major inside (GJ_STATE_BLOCK consecutive floats per
+ * field): coalesced like plain SoA on GPUs, and one work-group's state is one
+ * contiguous 14 KB range on CPUs (measured on PoCL: fewer cache misses than rows
+ * of N floats). N must be a multiple of GJ_STATE_BLOCK. */
+#define GJ_STATE_BLOCK 64
 #ifdef __OPENCL_VERSION__
-#define GJ_SF(S, N, f, i)  (S)[(size_t)(f) * (N) + (i)]
+#define GJ_SF(S, N, f, i)  (S)[((size_t)((i) / GJ_STATE_BLOCK) * GJ_STATE_FIELDS + (f)) * GJ_STATE_BLOCK + ((i) % GJ_STATE_BLOCK)]
 #define GJ_SU(S, N, f, i)  as_uint(GJ_SF(S, N, f, i))
 #define GJ_SI(S, N, f, i)  as_int(GJ_SF(S, N, f, i))
 
