@@ -188,6 +188,25 @@ static void test_bad_device(void **state)
     path_in_dir(out, sizeof(out), "dev.exr");
     const char *a[] = { g_cornell, "-o", out, "--quiet", "--device", "no-such-device-xyz", NULL };
     expect(a, 3, "no-such-device-xyz");
+    /* No OpenCL platform at all (the ICD loader finds no vendor file): exit 3
+     * and the runtime's hint on installing PoCL. */
+    setenv("OCL_ICD_VENDORS", "/nonexistent_gjpt_vendors", 1);
+    const char *b[] = { g_cornell, "-o", out, "--quiet", NULL };
+    expect(b, 3, "pocl");
+    unsetenv("OCL_ICD_VENDORS");
+}
+
+/* A scene that does not fit the device: exit 4 with a message naming the
+ * scene (the device is made small with GJPT_DEVICE_MEM_LIMIT). */
+static void test_device_memory(void **state)
+{
+    (void)state;
+    char out[512];
+    path_in_dir(out, sizeof(out), "mem.exr");
+    setenv("GJPT_DEVICE_MEM_LIMIT", "4096", 1);
+    const char *a[] = { g_cornell, "-o", out, "--quiet", NULL };
+    expect(a, 4, "cornell.gltf");
+    unsetenv("GJPT_DEVICE_MEM_LIMIT");
 }
 
 static void test_render_outputs(void **state)
@@ -294,6 +313,7 @@ int main(void)
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_bad_scenes),
         cmocka_unit_test(test_bad_device),
+        cmocka_unit_test(test_device_memory),
         cmocka_unit_test(test_render_outputs),
         cmocka_unit_test(test_time_limit_and_interrupt),
     };
