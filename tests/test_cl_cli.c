@@ -194,6 +194,17 @@ static void test_bad_device(void **state)
     const char *b[] = { g_cornell, "-o", out, "--quiet", NULL };
     expect(b, 3, "pocl");
     unsetenv("OCL_ICD_VENDORS");
+    /* A kernel that does not compile: exit 3 with the build log naming the file. */
+    char kdir[512], cmd[1200];
+    path_in_dir(kdir, sizeof(kdir), "kernels");
+    snprintf(cmd, sizeof(cmd), "mkdir -p '%s/stages'", kdir);
+    assert_int_equal(system(cmd), 0);
+    write_file("kernels/stages/render.cl", "__kernel void gj_generate( { this is not C }\n", 45);
+    setenv("GJPT_KERNEL_DIR", kdir, 1);
+    setenv("GJPT_NO_CACHE", "1", 1);
+    expect(b, 3, "render.cl");
+    unsetenv("GJPT_KERNEL_DIR");
+    unsetenv("GJPT_NO_CACHE");
 }
 
 /* A scene that does not fit the device: exit 4 with a message naming the
