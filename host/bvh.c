@@ -3,8 +3,9 @@
  * all three axes, the split plane with the lowest surface-area-heuristic cost
  * (MacDonald & Booth 1990) is taken, and the node becomes a leaf when that is
  * cheaper. Degenerate cases (coincident centroids, tiny extents, very deep
- * trees) fall back to median splits. The tree is written straight into the
- * depth-first sibling-pair layout of kernels/geometry/bvh_node.h. */
+ * trees) fall back to median splits. The binary tree is then collapsed into
+ * the 4-wide layout of kernels/geometry/bvh_node.h with SAH-optimal cuts
+ * (optimal_cuts below). */
 #include "bvh.h"
 
 #include <float.h>
@@ -15,10 +16,19 @@
 #include <time.h>
 
 #define GJ_BVH_MAX_BINS 64
-/* Below this depth the SAH decides; from it on median splits keep the depth
- * under GJ_BVH_STACK_SIZE (each median split halves the count: <= 27 more levels
- * for 2^32 triangles). */
+/* Below this binary depth the SAH decides; from it on median splits keep the
+ * binary depth under 60 (each halves the count: <= 27 more levels for 2^32
+ * triangles), so the 4-wide depth stays <= 30 <= GJ_BVH_MAX_DEPTH. */
 #define GJ_BVH_SAH_DEPTH_LIMIT 32
+
+/* The binary tree the SAH builder makes (then collapsed to the 4-wide layout):
+ * interior: children at offset, offset + 1; leaf: count > 0 triangles at offset. */
+typedef struct node2 {
+    float bmin[3];
+    int offset;
+    float bmax[3];
+    int count;
+} node2;
 
 typedef struct prim_box {
     float lo[3], hi[3];
@@ -32,7 +42,7 @@ typedef struct aabb {
 typedef struct builder {
     const prim_box *prims;
     uint32_t *idx;
-    gj_bvh_node *nodes;
+    node2 *nodes;
     size_t num_nodes;
     int bins, max_leaf;
     double ct; /* traversal cost relative to one triangle test */
@@ -62,7 +72,7 @@ static double aabb_half_area(const aabb *b)
     return dx * dy + dy * dz + dz * dx;
 }
 
-static void make_leaf(builder *B, gj_bvh_node *n, size_t begin, size_t end)
+static void make_leaf(builder *B, node2 *n, size_t begin, size_t end)
 {
     n->offset = (int)begin;
     n->count = (int)(end - begin);
@@ -101,7 +111,7 @@ typedef struct bin {
 /* Builds the subtree of node `ni` over idx[begin,end); `box` is its bounds. */
 static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aabb *box, int depth)
 {
-    gj_bvh_node *n = &B->nodes[ni];
+    node2 *n = &B->nodes[ni];
     for (int k = 0; k < 3; k++) { n->bmin[k] = box->lo[k]; n->bmax[k] = box->hi[k]; }
     if (depth > B->max_depth) B->max_depth = depth;
     size_t count = end - begin;
@@ -221,6 +231,159 @@ static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aa
     build_node(B, left + 1, mid, end, &rb, depth + 1);
 }
 
+/* ---------------------------------------------------------------- 4-wide collapse */
+
+typedef struct collapser {
+    const node2 *n2;
+    gj_bvh_node *out;
+    size_t num;
+    int max_depth;
+    const uint32_t (*cut)[GJ_BVH_WIDTH]; /* chosen children per binary interior node, or NULL */
+} collapser;
+
+static double node2_half_area(const node2 *n)
+{
+    double dx = (double)n->bmax[0] - n->bmin[0], dy = (double)n->bmax[1] - n->bmin[1];
+    double dz = (double)n->bmax[2] - n->bmin[2];
+    return dx * dy + dy * dz + dz * dx;
+}
+
+/* Optimal cuts by dynamic programming over the binary tree (in the spirit of the
+ * SAH-optimal collapse of Aila, Karras & Laine 2013, "On quality metrics of
+ * bounding volume hierarchies"): the wide node made from binary node X takes as
+ * children a cut of X's subtree with at most four nodes; its expected cost is
+ *   1 + sum_k A_k / A_X * (cost(k) if k is interior, else n_k),
+ * one wide step costing about one triangle test. Children come before parents
+ * in the binary array, so one backward sweep solves it. */
+typedef struct cut_search {
+    const node2 *n2;
+    const float *cost;
+    double area_x;
+    uint32_t frontier[GJ_BVH_WIDTH];
+    int n;
+    double best;
+    uint32_t best_cut[GJ_BVH_WIDTH];
+    int best_n;
+} cut_search;
+
+static double child_cost(const cut_search *S, uint32_t k)
+{
+    const node2 *c = &S->n2[k];
+    double a = S->area_x > 0.0 ? node2_half_area(c) / S->area_x : 1.0;
+    return a * (c->count > 0 ? (double)c->count : (double)S->cost[k]);
+}
+
+static void search_cuts(cut_search *S)
+{
+    double c = 1.0;
+    for (int j = 0; j < S->n; j++) c += child_cost(S, S->frontier[j]);
+    if (c < S->best) {
+        S->best = c;
+        S->best_n = S->n;
+        memcpy(S->best_cut, S->frontier, sizeof S->frontier);
+    }
+    if (S->n == GJ_BVH_WIDTH) return;
+    for (int j = 0; j < S->n; j++) {
+        uint32_t k = S->frontier[j];
+        if (S->n2[k].count > 0) continue;
+        /* open k: its children replace it (keeping the order), then recurse */
+        uint32_t saved[GJ_BVH_WIDTH];
+        memcpy(saved, S->frontier, sizeof saved);
+        for (int m = S->n; m > j + 1; m--) S->frontier[m] = S->frontier[m - 1];
+        S->frontier[j] = (uint32_t)S->n2[k].offset;
+        S->frontier[j + 1] = (uint32_t)S->n2[k].offset + 1;
+        S->n++;
+        search_cuts(S);
+        S->n--;
+        memcpy(S->frontier, saved, sizeof saved);
+    }
+}
+
+static uint32_t (*optimal_cuts(const node2 *n2, size_t num2))[GJ_BVH_WIDTH]
+{
+    float *cost = calloc(num2, sizeof *cost);
+    uint32_t (*cut)[GJ_BVH_WIDTH] = calloc(num2, sizeof *cut);
+    if (!cost || !cut) { free(cost); free(cut); return NULL; }
+    for (size_t x = num2; x-- > 0;) {
+        if (x == 1 || n2[x].count != 0) continue; /* padding, leaves */
+        if (x == 0 && n2[0].offset == 0) continue; /* empty scene */
+        cut_search S;
+        memset(&S, 0, sizeof S);
+        S.n2 = n2;
+        S.cost = cost;
+        S.area_x = node2_half_area(&n2[x]);
+        S.frontier[0] = (uint32_t)n2[x].offset;
+        S.frontier[1] = (uint32_t)n2[x].offset + 1;
+        S.n = 2;
+        S.best = INFINITY;
+        search_cuts(&S);
+        cost[x] = (float)S.best;
+        for (int j = 0; j < GJ_BVH_WIDTH; j++) cut[x][j] = j < S.best_n ? S.best_cut[j] : UINT32_MAX;
+    }
+    free(cost);
+    return cut;
+}
+
+/* Emits the wide node for binary node ni (an interior node, or the root when it
+ * is a leaf; (size_t)-1 for an empty scene) and its subtree; returns its index.
+ * Children: the DP's cut when given, else the grandchildren (each wide level
+ * then spans two binary levels, which bounds the depth) topped up by opening
+ * the largest interior child. */
+static size_t collapse(collapser *C, size_t ni, int depth)
+{
+    size_t me = C->num++;
+    if (depth > C->max_depth) C->max_depth = depth;
+    size_t kids[GJ_BVH_WIDTH];
+    int nk = 0;
+    if (ni != (size_t)-1) {
+        const node2 *n = &C->n2[ni];
+        if (n->count > 0) {
+            kids[nk++] = ni; /* the whole scene is one leaf */
+        } else if (C->cut) {
+            for (int j = 0; j < GJ_BVH_WIDTH; j++)
+                if (C->cut[ni][j] != UINT32_MAX) kids[nk++] = C->cut[ni][j];
+        } else {
+            for (size_t c = (size_t)n->offset; c <= (size_t)n->offset + 1; c++) {
+                if (C->n2[c].count > 0) kids[nk++] = c;
+                else { kids[nk++] = (size_t)C->n2[c].offset; kids[nk++] = (size_t)C->n2[c].offset + 1; }
+            }
+            while (nk < GJ_BVH_WIDTH) {
+                int best = -1;
+                double best_area = -1.0;
+                for (int j = 0; j < nk; j++)
+                    if (C->n2[kids[j]].count == 0 && node2_half_area(&C->n2[kids[j]]) > best_area) {
+                        best = j;
+                        best_area = node2_half_area(&C->n2[kids[j]]);
+                    }
+                if (best < 0) break;
+                size_t open = kids[best];
+                kids[best] = (size_t)C->n2[open].offset;
+                kids[nk++] = (size_t)C->n2[open].offset + 1;
+            }
+        }
+    }
+    for (int j = 0; j < GJ_BVH_WIDTH; j++) {
+        gj_bvh_node *w = &C->out[me];
+        if (j >= nk) {
+            for (int k = 0; k < 3; k++) { w->bmin[k][j] = INFINITY; w->bmax[k][j] = -INFINITY; }
+            w->offset[j] = 0;
+            w->count[j] = -1;
+            continue;
+        }
+        const node2 *c = &C->n2[kids[j]];
+        for (int k = 0; k < 3; k++) { w->bmin[k][j] = c->bmin[k]; w->bmax[k][j] = c->bmax[k]; }
+        if (c->count > 0) {
+            w->offset[j] = c->offset;
+            w->count[j] = c->count;
+        } else {
+            int sub = (int)collapse(C, kids[j], depth + 1); /* C->out does not move */
+            C->out[me].offset[j] = sub;
+            C->out[me].count[j] = 0;
+        }
+    }
+    return me;
+}
+
 static double now_ms(void)
 {
     struct timespec ts;
@@ -228,12 +391,12 @@ static double now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts, int greedy,
                  gj_bvh *bvh, char *err, size_t errlen)
 {
     double t0 = now_ms();
     memset(bvh, 0, sizeof *bvh);
-    gj_bvh_options o = {16, 4, 1.0f};
+    gj_bvh_options o = {16, 4, 2.0f};
     if (opts) {
         if (opts->bins > 0) o.bins = opts->bins;
         if (opts->max_leaf > 0) o.max_leaf = opts->max_leaf;
@@ -249,15 +412,12 @@ int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
     size_t max_nodes = 2 * (num_tris > 0 ? num_tris : 1) + 2;
     prim_box *prims = malloc((num_tris ? num_tris : 1) * sizeof *prims);
     uint32_t *idx = malloc((num_tris ? num_tris : 1) * sizeof *idx);
-    gj_bvh_node *nodes = NULL;
-    /* 64-byte aligned so that each sibling pair shares one cache line */
-    if (posix_memalign((void **)&nodes, 64, max_nodes * sizeof *nodes) != 0) nodes = NULL;
+    node2 *nodes = calloc(max_nodes, sizeof *nodes);
     if (!prims || !idx || !nodes) {
         free(prims); free(idx); free(nodes);
         snprintf(err, errlen, "bvh: out of memory for %zu triangles", num_tris);
         return 1;
     }
-    memset(nodes, 0, max_nodes * sizeof *nodes);
 
     aabb root;
     aabb_empty(&root);
@@ -279,24 +439,56 @@ int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
     if (num_tris == 0)
         for (int k = 0; k < 3; k++) { root.lo[k] = 0.0f; root.hi[k] = 0.0f; }
 
+    /* binary tree: root at 0, children pairs from 2 on (node 1 unused) */
     builder B = {prims, idx, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, 0};
-    /* node 1: padding, an empty interior-looking node that nothing references */
     build_node(&B, 0, 0, num_tris, &root, 0);
     free(prims);
 
-    gj_bvh_node *shrunk = NULL;
-    if (posix_memalign((void **)&shrunk, 64, B.num_nodes * sizeof *shrunk) == 0) {
-        memcpy(shrunk, nodes, B.num_nodes * sizeof *shrunk);
-        free(nodes);
-        nodes = shrunk;
+    /* 4-wide tree: at most one node per binary interior node, plus the root */
+    size_t max4 = B.num_nodes / 2 + 1;
+    gj_bvh_node *wide = NULL;
+    if (posix_memalign((void **)&wide, 64, max4 * sizeof *wide) != 0) wide = NULL;
+    if (!wide) {
+        free(nodes); free(idx);
+        snprintf(err, errlen, "bvh: out of memory for %zu nodes", max4);
+        return 1;
     }
-    bvh->nodes = nodes;
-    bvh->num_nodes = B.num_nodes;
+    uint32_t (*cut)[GJ_BVH_WIDTH] = greedy ? NULL : optimal_cuts(nodes, B.num_nodes);
+    collapser C = {nodes, wide, 0, 0, (const uint32_t (*)[GJ_BVH_WIDTH])cut};
+    if (cut) collapse(&C, num_tris ? 0 : (size_t)-1, 0);
+    if (!cut || C.max_depth > GJ_BVH_MAX_DEPTH) {
+        /* no memory for the DP, or a degenerate tree too deep for the kernels'
+         * stack: grandchildren-first halves the binary depth (< 60) */
+        collapser G = {nodes, wide, 0, 0, NULL};
+        collapse(&G, num_tris ? 0 : (size_t)-1, 0);
+        C = G;
+    }
+    free(cut);
+    free(nodes);
+    if (C.max_depth > GJ_BVH_MAX_DEPTH) { /* cannot happen: the binary depth is < 60 */
+        free(wide); free(idx);
+        snprintf(err, errlen, "bvh: tree depth %d exceeds the kernels' limit %d", C.max_depth, GJ_BVH_MAX_DEPTH);
+        return 1;
+    }
+    bvh->nodes = wide;
+    bvh->num_nodes = C.num;
     bvh->prim_order = idx;
     bvh->num_prims = num_tris;
-    bvh->max_depth = B.max_depth;
+    bvh->max_depth = C.max_depth;
     bvh->build_ms = now_ms() - t0;
     return 0;
+}
+
+int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                 gj_bvh *bvh, char *err, size_t errlen)
+{
+    return build(tri_verts, num_tris, opts, 0, bvh, err, errlen);
+}
+
+int gj_bvh_build_greedy(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                        gj_bvh *bvh, char *err, size_t errlen)
+{
+    return build(tri_verts, num_tris, opts, 1, bvh, err, errlen);
 }
 
 void gj_bvh_free(gj_bvh *bvh)
@@ -333,6 +525,6 @@ size_t gj_bvh_num_leaves(const gj_bvh *bvh)
 {
     size_t n = 0;
     for (size_t i = 0; i < bvh->num_nodes; i++)
-        if (i != 1 && bvh->nodes[i].count > 0) n++;
+        for (int c = 0; c < GJ_BVH_WIDTH; c++) n += bvh->nodes[i].count[c] > 0;
     return n;
 }

@@ -10,26 +10,31 @@
 #include "../kernels/geometry/bvh_node.h"
 
 typedef struct gj_bvh {
-    gj_bvh_node *nodes;
+    gj_bvh_node *nodes;  /* 4-wide nodes (bvh_node.h), 64-byte aligned; upload as is */
     size_t num_nodes;
     /* prim_order[i] = original index of the i-th triangle in leaf order.
      * The renderer permutes every per-triangle array with it. */
     uint32_t *prim_order;
     size_t num_prims;
     double build_ms;
-    int max_depth;       /* root = depth 0; always < GJ_BVH_STACK_SIZE */
+    int max_depth;       /* of the 4-wide tree, root = 0; always <= GJ_BVH_MAX_DEPTH */
 } gj_bvh;
 
 typedef struct gj_bvh_options {
     int bins;            /* SAH bins per axis (default 16) */
     int max_leaf;        /* triangles per leaf at most (default 4) */
-    float traversal_cost;/* relative to one triangle test (default 1) */
+    float traversal_cost;/* binary SAH: one node step relative to one triangle test
+                          * (default 2, measured best for the 4-wide traversal) */
 } gj_bvh_options;
 
 /* Builds over triangles given as 9 floats each (v0, v1, v2) in `tri_verts`.
  * opts may be NULL. Returns 0, non-zero with a message on failure (out of memory). */
 int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
                  gj_bvh *bvh, char *err, size_t errlen);
+/* The same with the simple grandchildren-first 4-wide collapse instead of the
+ * SAH-optimal cuts (for comparisons: bench_traversal --greedy-collapse 1). */
+int gj_bvh_build_greedy(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                        gj_bvh *bvh, char *err, size_t errlen);
 void gj_bvh_free(gj_bvh *bvh);
 
 /* Bytes of node + leaf-ordered triangle data per triangle (for --verbose). */

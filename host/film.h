@@ -9,7 +9,7 @@
  * value is the mean over its samples; XYZ -> RGB uses gj_xyz_to_linear_srgb.
  *
  * Pixel index = y * width + x, row 0 at the top (as EXR and PNG store images).
- * Sums are doubles. Not thread-safe (one film per thread, then merge). */
+ * Sums are doubles. A film is not thread-safe: use one film per thread, then merge. */
 #ifndef GJ_FILM_H
 #define GJ_FILM_H
 
@@ -17,6 +17,10 @@
 #include <stdint.h>
 
 #include "../kernels/spectral/sample.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef struct gj_film gj_film;
 
@@ -52,5 +56,9 @@ uint32_t gj_film_max_spp(const gj_film *film);
 uint64_t gj_film_total_samples(const gj_film *film);
 uint64_t gj_film_rejected(const gj_film *film);
 uint64_t gj_film_nonfinite(const gj_film *film);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
