@@ -275,7 +275,7 @@ int main(int argc, char **argv)
     o.camera = &cam;
     o.time_limit_s = c.time_limit;
     o.checkpoint_s = c.checkpoint;
-    o.progress = !c.quiet && isatty(2) ? 1 : !c.quiet;
+    o.progress = c.quiet ? 0 : isatty(2) ? 1 : 2;
     o.verbose = c.verbose;
     o.slots = c.slots;
     o.profile = c.profile || c.profile_json;

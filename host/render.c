@@ -56,6 +56,8 @@ static void frame_from_camera(gj_frame *fr, const gj_camera *c, int width, int h
     fr->height = height;
 }
 
+static int g_progress_lines; /* stderr is not a terminal: whole lines, seldom */
+
 static void progress_print(double done, double total, double rate, double elapsed, int final)
 {
     const int W = 30;
@@ -66,9 +68,9 @@ static void progress_print(double done, double total, double rate, double elapse
     for (int i = 0; i < W; i++) bar[i] = i < n ? '=' : (i == n ? '>' : ' ');
     bar[W] = 0;
     double eta = rate > 0 ? (total - done) / rate : 0.0;
-    fprintf(stderr, "\r[%s] %5.1f%% %.1f/%.0f Msamples  %.2f Msamples/s  %s %.1f s   ", bar, 100.0 * f, done / 1e6,
+    fprintf(stderr, "%s[%s] %5.1f%% %.1f/%.0f Msamples  %.2f Msamples/s  %s %.1f s   ", g_progress_lines ? "" : "\r", bar, 100.0 * f, done / 1e6,
             total / 1e6, rate / 1e6, final ? "time" : "ETA", final ? elapsed : eta);
-    if (final) fputc('\n', stderr);
+    if (final || g_progress_lines) fputc('\n', stderr);
     fflush(stderr);
 }
 
@@ -262,7 +264,8 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     if (prof) prof->slots = slots;
 
     stats->setup_seconds = now_s() - t_setup;
-    double t0 = now_s(), last_ckpt = t0, last_progress = 0.0;
+    double t0 = now_s(), last_ckpt = t0, last_progress = t0;
+    g_progress_lines = o->progress == 2;
     int spp_done = 0;
     int spp_pass = (int)((slots + num_pixels - 1) / num_pixels);
     if (spp_pass > o->spp) spp_pass = o->spp;
@@ -319,7 +322,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
                 stats->time_limited = 1;
                 break;
             }
-            if (o->progress && tn - last_progress > 0.25) {
+            if (o->progress && tn - last_progress > (g_progress_lines ? 10.0 : 0.25)) {
                 double in_pass = (double)(next < pass_samples ? next : pass_samples) - (double)cont;
                 double done = (double)spp_done * num_pixels + (in_pass > 0 ? in_pass : 0);
                 double rt = rate > 0 ? rate : done / (tn - t0 + 1e-9);
@@ -338,7 +341,10 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         double tn = now_s();
         double pass_rate = pass_samples / fmax(tn - tp, 1e-9);
         rate = pass_rate;
-        if (o->progress) progress_print((double)spp_done * num_pixels, (double)total_samples, rate, tn - t0, 0);
+        if (o->progress && (!g_progress_lines || tn - last_progress > 10.0)) {
+            progress_print((double)spp_done * num_pixels, (double)total_samples, rate, tn - t0, 0);
+            last_progress = tn;
+        }
         /* Next pass: about one second of work (or until the time limit). */
         double target = 1.0;
         if (o->time_limit_s > 0) {

@@ -39,7 +39,7 @@ typedef struct gj_render_options {
     const gj_camera *camera;    /* the camera to render (required) */
     double time_limit_s;        /* 0: none */
     double checkpoint_s;        /* 0: no checkpoints */
-    int progress;               /* progress bar on stderr */
+    int progress;               /* 1: progress bar on stderr (a terminal); 2: a line every 10 s */
     int verbose;
     int profile;                /* collect gj_profile (event timing) */
     int slots;                  /* path slots; 0: automatic */
