@@ -56,22 +56,22 @@
 #define GJ_SU(S, N, f, i)  as_uint(GJ_SF(S, N, f, i))
 #define GJ_SI(S, N, f, i)  as_int(GJ_SF(S, N, f, i))
 
-inline float3 gj_state_load3(__global const float *S, uint N, int f, uint i)
+static inline float3 gj_state_load3(__global const float *S, uint N, int f, uint i)
 {
     return (float3)(GJ_SF(S, N, f, i), GJ_SF(S, N, f + 1, i), GJ_SF(S, N, f + 2, i));
 }
 
-inline void gj_state_store3(__global float *S, uint N, int f, uint i, float3 v)
+static inline void gj_state_store3(__global float *S, uint N, int f, uint i, float3 v)
 {
     GJ_SF(S, N, f, i) = v.x; GJ_SF(S, N, f + 1, i) = v.y; GJ_SF(S, N, f + 2, i) = v.z;
 }
 
-inline float4 gj_state_load4(__global const float *S, uint N, int f, uint i)
+static inline float4 gj_state_load4(__global const float *S, uint N, int f, uint i)
 {
     return (float4)(GJ_SF(S, N, f, i), GJ_SF(S, N, f + 1, i), GJ_SF(S, N, f + 2, i), GJ_SF(S, N, f + 3, i));
 }
 
-inline void gj_state_store4(__global float *S, uint N, int f, uint i, float4 v)
+static inline void gj_state_store4(__global float *S, uint N, int f, uint i, float4 v)
 {
     GJ_SF(S, N, f, i) = v.x; GJ_SF(S, N, f + 1, i) = v.y;
     GJ_SF(S, N, f + 2, i) = v.z; GJ_SF(S, N, f + 3, i) = v.w;

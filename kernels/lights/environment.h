@@ -15,14 +15,14 @@
 #include "../sampling/warp.h"
 #include "../spectral/uplift.h"
 
-inline float2 gj_env_dir_to_uv(float3 d)
+static inline float2 gj_env_dir_to_uv(float3 d)
 {
     float phi = atan2(d.x, -d.z);
     float theta = acos(clamp(d.y, -1.0f, 1.0f));
     return (float2)(phi * (0.5f * GJ_INV_PI) + 0.5f, theta * GJ_INV_PI);
 }
 
-inline float3 gj_env_uv_to_dir(float2 uv)
+static inline float3 gj_env_uv_to_dir(float2 uv)
 {
     float phi = 2.0f * GJ_PI * (uv.x - 0.5f), theta = GJ_PI * uv.y;
     float st = sin(theta);
@@ -30,13 +30,13 @@ inline float3 gj_env_uv_to_dir(float2 uv)
 }
 
 /* Spectral radiance of coefficients (c0, c1, c2, scale) at lambda. */
-inline float gj_emission_coef(float4 c, __global const float *d65, float lambda)
+static inline float gj_emission_coef(float4 c, __global const float *d65, float lambda)
 {
     if (!(c.w > 0.0f)) return 0.0f;
     return c.w * gj_sigmoid_eval(c.x, c.y, c.z, lambda) * gj_d65_normalized(d65, lambda);
 }
 
-inline int gj_env_texel_index(__global const gj_frame *fr, float2 uv, int *row, int *col)
+static inline int gj_env_texel_index(__global const gj_frame *fr, float2 uv, int *row, int *col)
 {
     int W = fr->env_width, H = fr->env_height;
     int c = clamp((int)(uv.x * (float)W), 0, W - 1);
@@ -45,7 +45,7 @@ inline int gj_env_texel_index(__global const gj_frame *fr, float2 uv, int *row, 
     return r * W + c;
 }
 
-inline float gj_env_radiance(__global const gj_frame *fr, __global const float4 *env_tex,
+static inline float gj_env_radiance(__global const gj_frame *fr, __global const float4 *env_tex,
                              __global const float *d65, float3 d, float lambda)
 {
     if (fr->env_type == GJ_ENV_UNIFORM)
@@ -59,7 +59,7 @@ inline float gj_env_radiance(__global const gj_frame *fr, __global const float4 
 }
 
 /* Solid-angle pdf of direction d under gj_env_sample. */
-inline float gj_env_pdf(__global const gj_frame *fr, __global const float *env_cdf, float3 d)
+static inline float gj_env_pdf(__global const gj_frame *fr, __global const float *env_cdf, float3 d)
 {
     if (fr->env_type == GJ_ENV_UNIFORM) return 0.25f * GJ_INV_PI;
     int W = fr->env_width, H = fr->env_height;
@@ -74,7 +74,7 @@ inline float gj_env_pdf(__global const gj_frame *fr, __global const float *env_c
 }
 
 /* Largest i in [0, n-1] with cdf[i] <= u (cdf has n+1 entries, cdf[0] = 0). */
-inline int gj_cdf_search(__global const float *cdf, int n, float u)
+static inline int gj_cdf_search(__global const float *cdf, int n, float u)
 {
     int lo = 0, hi = n - 1;
     while (lo < hi) {
@@ -84,7 +84,7 @@ inline int gj_cdf_search(__global const float *cdf, int n, float u)
     return lo;
 }
 
-inline float3 gj_env_sample(__global const gj_frame *fr, __global const float *env_cdf, float2 u, float *pdf)
+static inline float3 gj_env_sample(__global const gj_frame *fr, __global const float *env_cdf, float2 u, float *pdf)
 {
     if (fr->env_type == GJ_ENV_UNIFORM) {
         *pdf = 0.25f * GJ_INV_PI;

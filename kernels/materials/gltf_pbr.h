@@ -25,26 +25,26 @@ typedef struct gj_pbr {
     float f0, f90;
 } gj_pbr;
 
-inline float gj_schlick_weight(float c)
+static inline float gj_schlick_weight(float c)
 {
     float m = clamp(1.0f - c, 0.0f, 1.0f);
     float m2 = m * m;
     return m2 * m2 * m;
 }
 
-inline float gj_pbr_fresnel_dielectric(const gj_pbr *p, float vh)
+static inline float gj_pbr_fresnel_dielectric(const gj_pbr *p, float vh)
 {
     return p->f0 + (p->f90 - p->f0) * gj_schlick_weight(vh);
 }
 
-inline float gj_pbr_fresnel_metal(const gj_pbr *p, float vh)
+static inline float gj_pbr_fresnel_metal(const gj_pbr *p, float vh)
 {
     return p->rho + (1.0f - p->rho) * gj_schlick_weight(vh);
 }
 
 /* Probability of choosing the specular lobe for outgoing wo (an estimate of the
  * lobes' albedos, from the Fresnel terms at n.wo). */
-inline float gj_pbr_spec_prob(const gj_pbr *p, float cos_o)
+static inline float gj_pbr_spec_prob(const gj_pbr *p, float cos_o)
 {
     float fd = gj_pbr_fresnel_dielectric(p, cos_o);
     float es = (1.0f - p->metallic) * fd + p->metallic * gj_pbr_fresnel_metal(p, cos_o);
@@ -54,7 +54,7 @@ inline float gj_pbr_spec_prob(const gj_pbr *p, float cos_o)
 }
 
 /* Both lobes' values for the pair (wo, wi), wo.z > 0 and wi.z > 0. */
-inline void gj_pbr_eval(const gj_pbr *p, float3 wo, float3 wi, float *f_diff, float *f_spec)
+static inline void gj_pbr_eval(const gj_pbr *p, float3 wo, float3 wi, float *f_diff, float *f_spec)
 {
     if (p->f90 == 0.0f && p->f0 == 0.0f && p->metallic == 0.0f) {   /* pure Lambert */
         *f_diff = p->rho * GJ_INV_PI;
@@ -78,7 +78,7 @@ inline void gj_pbr_eval(const gj_pbr *p, float3 wo, float3 wi, float *f_diff, fl
 }
 
 /* Lobe pdfs of wi (solid angle), each without the lobe probability. */
-inline void gj_pbr_pdf(const gj_pbr *p, float3 wo, float3 wi, float *pdf_diff, float *pdf_spec)
+static inline void gj_pbr_pdf(const gj_pbr *p, float3 wo, float3 wi, float *pdf_diff, float *pdf_spec)
 {
     *pdf_diff = gj_cosine_hemisphere_pdf(wi.z);
     float3 h = normalize(wo + wi);
@@ -86,7 +86,7 @@ inline void gj_pbr_pdf(const gj_pbr *p, float3 wo, float3 wi, float *pdf_diff, f
 }
 
 /* Fresnel of the specular layer for the microfacet m at v.m (scalar, s = p). */
-inline float gj_pbr_spec_fresnel(const gj_pbr *p, float vm)
+static inline float gj_pbr_spec_fresnel(const gj_pbr *p, float vm)
 {
     return (1.0f - p->metallic) * gj_pbr_fresnel_dielectric(p, vm) + p->metallic * gj_pbr_fresnel_metal(p, vm);
 }

@@ -6,12 +6,12 @@
 
 #include "material_gpu.h"
 
-inline float gj_srgb_to_linear(float c)
+static inline float gj_srgb_to_linear(float c)
 {
     return c <= 0.04045f ? c * (1.0f / 12.92f) : pow((c + 0.055f) * (1.0f / 1.055f), 2.4f);
 }
 
-inline int gj_tex_wrap(int i, int n, int clampf, int mirror)
+static inline int gj_tex_wrap(int i, int n, int clampf, int mirror)
 {
     if (clampf) return clamp(i, 0, n - 1);
     if (mirror) {
@@ -22,7 +22,7 @@ inline int gj_tex_wrap(int i, int n, int clampf, int mirror)
     return ((i % n) + n) % n;
 }
 
-inline float4 gj_tex_texel(__global const uchar4 *texels, gj_gpu_texture t, int x, int y)
+static inline float4 gj_tex_texel(__global const uchar4 *texels, gj_gpu_texture t, int x, int y)
 {
     x = gj_tex_wrap(x, t.width, t.flags & 1, t.flags & 4);
     y = gj_tex_wrap(y, t.height, t.flags & 2, t.flags & 8);
@@ -32,7 +32,7 @@ inline float4 gj_tex_texel(__global const uchar4 *texels, gj_gpu_texture t, int 
 }
 
 /* Linear RGBA at uv (glTF: v grows downward, row 0 at the top). */
-inline float4 gj_tex_sample_srgb(__global const uchar4 *texels, gj_gpu_texture t, float2 uv)
+static inline float4 gj_tex_sample_srgb(__global const uchar4 *texels, gj_gpu_texture t, float2 uv)
 {
     float x = uv.x * (float)t.width - 0.5f, y = uv.y * (float)t.height - 0.5f;
     if (t.flags & 16) return gj_tex_texel(texels, t, (int)floor(x + 0.5f), (int)floor(y + 0.5f));

@@ -21,10 +21,10 @@
 
 typedef struct gj_cv3f { float2 x, y, z; } gj_cv3f;
 
-inline float2 gj_cmulf(float2 a, float2 b) { return (float2)(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
+static inline float2 gj_cmulf(float2 a, float2 b) { return (float2)(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
 
 /* T v for a real v. */
-inline gj_cv3f gj_T_apply(__global const float *S, uint N, uint i, float3 v)
+static inline gj_cv3f gj_T_apply(__global const float *S, uint N, uint i, float3 v)
 {
     float2 t[9];
     for (int k = 0; k < 9; k++)
@@ -36,14 +36,14 @@ inline gj_cv3f gj_T_apply(__global const float *S, uint N, uint i, float3 v)
     return r;
 }
 
-inline void gj_T_set_identity(__global float *S, uint N, uint i)
+static inline void gj_T_set_identity(__global float *S, uint N, uint i)
 {
     for (int k = 0; k < 18; k++) GJ_SF(S, N, GJ_S_T + k, i) = (k == 0 || k == 8 || k == 16) ? 1.0f : 0.0f;
 }
 
 /* T <- r_s a s^T + r_p b p_i^T with a = T s, b = T p_o: T times the interface
  * Jones matrix J = r_s s s^T + r_p p_o p_i^T (PHYSICS.md s. 3). */
-inline void gj_T_times_interface(__global float *S, uint N, uint i, int t_identity,
+static inline void gj_T_times_interface(__global float *S, uint N, uint i, int t_identity,
                                  float3 s, float3 p_i, float3 p_o, float2 r_s, float2 r_p)
 {
     gj_cv3f a, b;
@@ -68,7 +68,7 @@ inline void gj_T_times_interface(__global float *S, uint N, uint i, int t_identi
 /* The sensor frame of a camera ray d (unit): e_x = right made transverse to d,
  * e_y = (-d) x e_x, so (e_x, e_y, -d) is right-handed for light travelling to
  * the camera along -d. */
-inline void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *ey)
+static inline void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *ey)
 {
     float3 x = right - dot(right, d) * d;
     float l = length(x);
@@ -83,7 +83,7 @@ inline void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *ey)
  *   before any depolarizing vertex: w Stokes(T P(d) T^H / 2)  (sensor frame),
  *   after one: w ||T P(d)||_F^2 / 2 stokes_sensor.
  * *k_out gets ||T P(d)||_F^2 / 2 (the factor of the later-depolarizing rule). */
-inline float4 gj_vertex_anchor(__global const float *S, uint N, uint i, uint flags, float3 d,
+static inline float4 gj_vertex_anchor(__global const float *S, uint N, uint i, uint flags, float3 d,
                                float3 cam_right, float *k_out)
 {
     float w = GJ_SF(S, N, GJ_S_W, i);

@@ -5,7 +5,7 @@
 
 /* Weight of the strategy with density `pa` against one with density `pb`. An
  * infinite pa (a delta strategy) gets weight 1. */
-inline float gj_mis_power(float pa, float pb)
+static inline float gj_mis_power(float pa, float pb)
 {
     if (isinf(pa)) return 1.0f;
     float a = pa * pa, b = pb * pb;

@@ -8,7 +8,7 @@
 #ifndef GJ_SAMPLING_RNG_H
 #define GJ_SAMPLING_RNG_H
 
-inline uint3 gj_pcg3d(uint3 v)
+static inline uint3 gj_pcg3d(uint3 v)
 {
     v = v * 1664525u + 1013904223u;
     v.x += v.y * v.z; v.y += v.z * v.x; v.z += v.x * v.y;
@@ -21,7 +21,7 @@ inline uint3 gj_pcg3d(uint3 v)
  * into the sample index's high bits by the caller through gj_rng_key). */
 typedef struct gj_rng { uint pixel, sample; } gj_rng;
 
-inline gj_rng gj_rng_key(uint pixel, uint sample, uint seed)
+static inline gj_rng gj_rng_key(uint pixel, uint sample, uint seed)
 {
     gj_rng r;
     r.pixel = pixel;
@@ -30,14 +30,14 @@ inline gj_rng gj_rng_key(uint pixel, uint sample, uint seed)
 }
 
 /* Uniform float in [0, 1) for dimension `dim` (24 random bits, never 1). */
-inline float gj_rng_1d(gj_rng r, uint dim)
+static inline float gj_rng_1d(gj_rng r, uint dim)
 {
     uint3 h = gj_pcg3d((uint3)(r.pixel, r.sample, dim));
     return (float)(h.x >> 8) * (1.0f / 16777216.0f);
 }
 
 /* Two uniform floats from one hash (dimensions dim and dim+1 are consumed). */
-inline float2 gj_rng_2d(gj_rng r, uint dim)
+static inline float2 gj_rng_2d(gj_rng r, uint dim)
 {
     uint3 h = gj_pcg3d((uint3)(r.pixel, r.sample, dim));
     return (float2)((float)(h.x >> 8), (float)(h.y >> 8)) * (1.0f / 16777216.0f);
@@ -56,7 +56,7 @@ inline float2 gj_rng_2d(gj_rng r, uint dim)
 #define GJ_DIM_RR         6u
 #define GJ_DIM_ALPHA      7u
 
-inline uint gj_vertex_dim(int vertex, uint offset)
+static inline uint gj_vertex_dim(int vertex, uint offset)
 {
     return GJ_DIM_VERTEX0 + (uint)vertex * GJ_DIM_PER_VERTEX + offset;
 }

@@ -35,7 +35,7 @@
  * PHYSICS.md s. 3 and the reflection amplitudes. Here r_s = -r, r_p = r with
  * r = sqrt(F) of the scalar (Schlick) Fresnel of the glTF model; a perfect
  * mirror is r_s = -1, r_p = +1. */
-inline void gj_specular_jones(float3 d_in, float3 m, float3 w_o, float F,
+static inline void gj_specular_jones(float3 d_in, float3 m, float3 w_o, float F,
                               float3 *s, float3 *p_i, float3 *p_o, float2 *r_s, float2 *r_p)
 {
     float3 c = cross(d_in, m);
@@ -50,7 +50,7 @@ inline void gj_specular_jones(float3 d_in, float3 m, float3 w_o, float F,
     *r_p = (float2)(r, 0.0f);
 }
 
-inline void gj_finish(__global float *S, uint N, uint i, uint flags)
+static inline void gj_finish(__global float *S, uint N, uint i, uint flags)
 {
     GJ_SF(S, N, GJ_S_FLAGS, i) = as_float((flags | GJ_PATH_DONE) & ~GJ_PATH_EXTEND);
 }
