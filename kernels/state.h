@@ -44,6 +44,7 @@
 #define GJ_PATH_DONE        8u  /* finished: write_samples writes and frees the slot */
 #define GJ_PATH_SHADOW     16u  /* a shadow ray is pending */
 #define GJ_PATH_EXTEND     32u  /* the ray in ORG/DIR is to be intersected */
+#define GJ_PATH_CAMERA     64u  /* the ray is the camera ray (from the lens: tmin = 0) */
 
 /* Blocked structure of arrays: slots in blocks of GJ_STATE_BLOCK, each block
  * holding all fields, field-major inside (GJ_STATE_BLOCK consecutive floats per

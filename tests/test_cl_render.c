@@ -149,11 +149,13 @@ static void on_samples(const gj_spectral_sample *s, size_t n, void *user)
 }
 
 static const char *g_env_map = NULL; /* set: the convex furnace uses this map */
+static int g_cutout = 0;              /* set: the sphere is alpha MASK with alpha 0 */
 
 static void run_furnace(int inward, float albedo, int metal, int max_depth, int series_terms, double rgb_expected)
 {
     gj_material m = lambert(albedo);
     if (metal) { m.metallic = 1.0f; m.roughness = 0.0f; }
+    if (g_cutout) { m.alpha_mode = GJ_ALPHA_MASK; m.alpha_cutoff = 0.5f; m.base_color[3] = 0.0f; m.base_color[0] = 0.2f; }
     if (inward) {
         m.emissive[0] = m.emissive[1] = m.emissive[2] = 1.0f;
     }
@@ -285,6 +287,16 @@ static void test_convex_furnace_env_map(void **state)
     unlink(path);
 }
 
+/* A fully cut-out sphere (alpha MASK, alpha 0; albedo 0.2, so a visible one
+ * would fail): the camera rays pass through it and see the environment. */
+static void test_convex_furnace_alpha_cutout(void **state)
+{
+    (void)state;
+    g_cutout = 1;
+    run_furnace(0, 1.0f, 0, 8, 1, 1.0);
+    g_cutout = 0;
+}
+
 static void test_enclosure_furnace_albedo_half(void **state)
 {
     (void)state;
@@ -400,6 +412,7 @@ int main(void)
         cmocka_unit_test(test_convex_furnace_albedo1),
         cmocka_unit_test(test_convex_furnace_mirror),
         cmocka_unit_test(test_convex_furnace_env_map),
+        cmocka_unit_test(test_convex_furnace_alpha_cutout),
         cmocka_unit_test(test_enclosure_furnace_albedo_half),
         cmocka_unit_test(test_punctual_lights),
     };

@@ -9,10 +9,12 @@ __kernel void gj_intersect(__global float *S, uint N, __global const gj_frame *f
 {
     uint i = get_global_id(0);
     if (i >= N) return;
-    if (!(GJ_SU(S, N, GJ_S_FLAGS, i) & GJ_PATH_EXTEND)) return;
+    uint flags = GJ_SU(S, N, GJ_S_FLAGS, i);
+    if (!(flags & GJ_PATH_EXTEND)) return;
     float3 org = gj_state_load3(S, N, GJ_S_ORG, i);
     float3 dir = gj_state_load3(S, N, GJ_S_DIR, i);
-    float tmin = as_int(GJ_SF(S, N, GJ_S_DEPTH, i)) == 0 ? 0.0f : fr->ray_eps;
+    /* Rays leaving a surface skip ray_eps (self-intersection); camera rays start at the lens. */
+    float tmin = (flags & GJ_PATH_CAMERA) ? 0.0f : fr->ray_eps;
     gj_hit hit;
     int found = gj_bvh_closest(nodes, tris, org, dir, tmin, INFINITY, &hit);
     GJ_SF(S, N, GJ_S_HIT_T, i) = found ? hit.t : INFINITY;

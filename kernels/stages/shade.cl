@@ -69,7 +69,7 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
     if (i >= N) return;
     uint flags = GJ_SU(S, N, GJ_S_FLAGS, i);
     if (!(flags & GJ_PATH_EXTEND)) return;
-    flags &= ~GJ_PATH_EXTEND;
+    flags &= ~(GJ_PATH_EXTEND | GJ_PATH_CAMERA);
 
     int depth = GJ_SI(S, N, GJ_S_DEPTH, i) + 1;   /* segments traced, this one included */
     GJ_SF(S, N, GJ_S_DEPTH, i) = as_float(depth);
