@@ -227,6 +227,9 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
             float cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2], cz = e1[0] * e2[1] - e1[1] * e2[0];
             float area = 0.5f * sqrtf(cx * cx + cy * cy + cz * cz);
             if (!(area > 0.0f)) continue;
+            lights[nl].n[0] = cx / (2.0f * area);
+            lights[nl].n[1] = cy / (2.0f * area);
+            lights[nl].n[2] = cz / (2.0f * area);
             gj_gpu_light *l = &lights[nl];
             l->type = GJ_LIGHT_TRI;
             l->prim = (int)i;

@@ -25,6 +25,7 @@ typedef struct gj_gpu_light {
     float p0[4];     /* tri: v0; point/spot: position */
     float p1[4];     /* tri: v1 - v0; spot/directional: the direction the light points */
     float p2[4];     /* tri: v2 - v0; spot: cos(outer), cos(inner) */
+    float n[4];      /* tri: unit geometric normal (front face) */
     float emit[4];   /* sigmoid c0, c1, c2 and scale of the emitted spectrum */
 } gj_gpu_light;
 

@@ -33,7 +33,7 @@ static inline float gj_tri_light_pdf(__global const gj_gpu_light *l, float3 p, f
     return cos_l > 0.0f ? l->pmf * d2 / (cos_l * l->area) : 0.0f;
 }
 
-static inline int gj_sample_light(__global const gj_frame *fr, __global const gj_gpu_light *lights,
+__attribute__((always_inline)) static inline int gj_sample_light(__global const gj_frame *fr, __global const gj_gpu_light *lights,
                            __global const float *light_cdf, __global const float4 *env_tex,
                            __global const float *env_cdf, __global const float *d65,
                            float3 p, float lambda, float u_pick, float2 u, gj_light_sample *ls)
@@ -50,7 +50,7 @@ static inline int gj_sample_light(__global const gj_frame *fr, __global const gj
         float2 b = gj_square_to_triangle(u);
         float3 v0 = vload3(0, l->p0), e1 = vload3(0, l->p1), e2 = vload3(0, l->p2);
         float3 q = v0 + b.x * e1 + b.y * e2;
-        float3 nl = normalize(cross(e1, e2));
+        float3 nl = vload3(0, l->n);
         float3 d = q - p;
         float d2 = dot(d, d);
         float dist = sqrt(d2);

@@ -83,7 +83,7 @@ static inline void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *e
  *   before any depolarizing vertex: w Stokes(T P(d) T^H / 2)  (sensor frame),
  *   after one: w ||T P(d)||_F^2 / 2 stokes_sensor.
  * *k_out gets ||T P(d)||_F^2 / 2 (the factor of the later-depolarizing rule). */
-static inline float4 gj_vertex_anchor(__global const float *S, uint N, uint i, uint flags, float3 d,
+__attribute__((always_inline)) static inline float4 gj_vertex_anchor(__global const float *S, uint N, uint i, uint flags, float3 d,
                                float3 cam_right, float *k_out)
 {
     float w = GJ_SF(S, N, GJ_S_W, i);
