@@ -80,6 +80,7 @@ gj_material gj_material_default(void)
     m.specular_color_tex = gj_texref_none();
     m.thickness_tex = gj_texref_none();
     m.iridescence_tex = gj_texref_none();
+    m.optics = gj_material_optics_none();
     return m;
 }
 

@@ -10,6 +10,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "scene_optics.h"
+
 /* Room for a material's "extras" JSON (the polarizer scenes need about 260 bytes). */
 #define GJ_EXTRAS_JSON_MAX 1024
 
@@ -60,6 +62,13 @@ typedef struct gj_material {
     gj_texref specular_color_tex;         /* KHR_materials_specular, RGB (sRGB-encoded) */
     gj_texref thickness_tex;              /* KHR_materials_volume, G = thickness */
     gj_texref iridescence_tex;            /* KHR_materials_iridescence, R = factor */
+    /* Polarization optics (host/scene_optics.h, docs/extensions/): GJPT_materials_optical_element,
+     * GJPT_materials_medium (or KHR_materials_volume/ior/dispersion mapped onto a medium),
+     * GJPT_materials_conductor, GJPT_emitter_polarization, and the bench scenes' polarizer /
+     * retarder extras. Vectors in world space: a material with local-space axes used by nodes
+     * with different transforms is copied once per distinct world result (appended after the
+     * file's materials, named "<name>@node<N>"). */
+    gj_material_optics optics;
 } gj_material;
 
 /* 8-bit RGBA texture, rows top to bottom as stored in the image file. */
