@@ -1,0 +1,586 @@
+/* The vendor optics extensions (docs/extensions/GJPT_*.md) as the glTF loader reads them:
+ * every extension from small files (values, defaults, axes through rotated / scaled nodes,
+ * per-node material copies), the benchmark polarizer scenes' extras, one bad file per
+ * defect (message and non-zero return), the shipped optics scenes and the documented
+ * examples. Data: tests/data/scenes/optics/ (make_optics_tests.py) and scenes/.
+ *
+ * Expected numbers are worked out by hand from the files (the comments say how). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "metals.h"
+#include "scene.h"
+
+#define DATA GJPT_SOURCE_DIR "/tests/data/scenes/optics/"
+#define PI 3.14159265358979323846
+#define S2 0.70710678118654752
+
+static void load_path(const char *path, gj_scene *s)
+{
+    char err[1024];
+    int rc = gj_scene_load_gltf(path, s, err, sizeof err);
+    if (rc != 0) print_error("load failed: %s\n", err);
+    assert_int_equal(rc, 0);
+    char verr[512];
+    int vrc = gj_scene_validate(s, verr, sizeof verr);
+    if (vrc != 0) print_error("%s\n", verr);
+    assert_int_equal(vrc, 0);
+}
+
+static void load_ok(const char *rel, gj_scene *s)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s%s", DATA, rel);
+    load_path(path, s);
+}
+
+static void assert_close(double got, double want, double tol)
+{
+    if (!(fabs(got - want) <= tol)) print_error("got %.9g, want %.9g (tol %g)\n", got, want, tol);
+    assert_true(fabs(got - want) <= tol);
+}
+
+static void assert_vec3(const float *v, double x, double y, double z, double tol)
+{
+    assert_close(v[0], x, tol);
+    assert_close(v[1], y, tol);
+    assert_close(v[2], z, tol);
+}
+
+static const gj_material *find_material(const gj_scene *s, const char *name)
+{
+    for (size_t i = 0; i < s->num_materials; ++i)
+        if (strcmp(s->materials[i].name, name) == 0) return &s->materials[i];
+    print_error("no material '%s'\n", name);
+    fail();
+    return NULL;
+}
+
+static int material_index(const gj_scene *s, const char *name)
+{
+    return (int)(find_material(s, name) - s->materials);
+}
+
+/* ---- GJPT_materials_optical_element ------------------------------------------------ */
+
+/* good_element.gltf (make_optics_tests.py): node order pol_rot (Rz 90), pol_plain, qwp,
+ * circ_front, circ_flipped (Ry 180), hwp_scaled (Rz 30 * S(3, 0.5, 1)), circ_given. */
+static void test_element(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("good_element.gltf", &s);
+    assert_int_equal(s.num_materials, 7); /* 5 + pol@node1 + circ@node4 */
+
+    /* pol: local axis (2,0,0) -> unit -> Rz(90) -> (0,1,0); transmittance 0.81 -> t_pass 0.9,
+     * extinction 10^4 -> t_block = 0.9 / 100 */
+    const gj_material *pol = &s.materials[0];
+    assert_string_equal(pol->name, "pol");
+    assert_int_equal(pol->optics.flags, GJ_OPTICS_ELEMENT);
+    assert_int_equal(pol->optics.element.type, GJ_ELEMENT_LINEAR_POLARIZER);
+    assert_vec3(pol->optics.element.axis, 0, 1, 0, 1e-7);
+    assert_close(pol->optics.element.t_pass, 0.9, 1e-7);
+    assert_close(pol->optics.element.t_block, 0.009, 1e-8);
+    assert_int_equal(s.tri_material[0], 0);
+    /* the unrotated node gets its own copy with the axis (1,0,0) */
+    const int pol1 = material_index(&s, "pol@node1");
+    assert_int_equal(pol1, 5);
+    assert_int_equal(s.tri_material[2], pol1);
+    assert_vec3(s.materials[pol1].optics.element.axis, 1, 0, 0, 0.0);
+    assert_close(s.materials[pol1].optics.element.t_block, 0.009, 1e-8);
+
+    /* qwp: world space (node ignored), (1,1,0)/sqrt2, 0.25 waves at 550 nm = pi/2 there */
+    const gj_optical_element *q = &s.materials[1].optics.element;
+    assert_int_equal(q->type, GJ_ELEMENT_RETARDER);
+    assert_vec3(q->axis, S2, S2, 0, 1e-7);
+    assert_close(q->retardance, PI / 2, 1e-6);
+    assert_close(q->design_lambda, 550, 0.0);
+    assert_close(q->t_pass, 1.0, 0.0);
+
+    /* circular polarizer, default QWP: front node (normal +Z): pass +X, QWP (X+Y)/sqrt2 */
+    const gj_optical_element *c = &s.materials[2].optics.element;
+    assert_int_equal(c->type, GJ_ELEMENT_CIRCULAR_POLARIZER);
+    assert_vec3(c->axis, 1, 0, 0, 1e-7);
+    assert_vec3(c->normal, 0, 0, 1, 1e-7);
+    assert_vec3(c->qwp_fast_axis, S2, S2, 0, 1e-7);
+    assert_close(c->retardance, PI / 2, 1e-6);
+    assert_close(c->design_lambda, 0, 0.0);
+    assert_close(c->t_block, 0, 0.0);
+    /* flipped node (Ry 180): normal -Z, pass -X, QWP = -X turned +45 deg about -Z = (-X+Y)/sqrt2 */
+    const int cf = material_index(&s, "circ@node4");
+    assert_int_equal(s.tri_material[8], cf);
+    const gj_optical_element *f = &s.materials[cf].optics.element;
+    assert_vec3(f->normal, 0, 0, -1, 1e-7);
+    assert_vec3(f->axis, -1, 0, 0, 1e-7);
+    assert_vec3(f->qwp_fast_axis, -S2, S2, 0, 1e-7);
+
+    /* hwp: local (0,1,0) through R_z(30) S(3,0.5,1): (0,0.5,0) -> 0.5 (-sin30, cos30, 0) -> unit */
+    const gj_optical_element *h = &s.materials[3].optics.element;
+    assert_vec3(h->axis, -0.5, sqrt(0.75), 0, 1e-6);
+    assert_close(h->retardance, PI, 1e-6);
+
+    /* circ_given: explicit world QWP axis, extinction 100 -> t_block 0.1, zero-order at 560 */
+    const gj_optical_element *g = &s.materials[4].optics.element;
+    assert_vec3(g->qwp_fast_axis, S2, -S2, 0, 1e-7);
+    assert_close(g->t_block, 0.1, 1e-7);
+    assert_close(g->design_lambda, 560, 0.0);
+    assert_non_null(s.warnings);
+    assert_non_null(strstr(s.warnings, "material 4 'circ_given': GJPT_materials_optical_element: unknown member 'note'"));
+    gj_scene_free(&s);
+}
+
+/* ---- GJPT_materials_medium --------------------------------------------------------- */
+
+static double row_dot(const float *a, const float *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void assert_orthonormal_rows(const float axes[9])
+{
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) assert_close(row_dot(&axes[3 * i], &axes[3 * j]), i == j ? 1.0 : 0.0, 1e-6);
+}
+
+static void test_medium(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("good_medium.gltf", &s);
+    assert_int_equal(s.num_materials, 6);
+
+    /* glass: Cauchy (1.5046, 0.0042); attenuation 2 /m at 500 nm: kappa = 2 * 500e-9 / (4 pi) */
+    const gj_material_optics *o = &find_material(&s, "glass")->optics;
+    assert_int_equal(o->flags, GJ_OPTICS_MEDIUM);
+    assert_int_equal(o->medium_type, GJ_MEDIUM_TYPE_ISOTROPIC);
+    assert_int_equal(o->medium.kind, GJ_MEDIUM_PRINCIPAL);
+    for (int k = 0; k < 3; ++k) {
+        assert_int_equal(o->medium.model[k], GJ_IOR_CAUCHY);
+        assert_close(o->medium.coef[k][0], 1.5046, 1e-7);
+        assert_close(o->medium.coef[k][1], 0.0042, 1e-9);
+        assert_close(o->medium.kappa[k], 2.0 * 500e-9 / (4 * PI), 1e-13);
+    }
+    assert_close(gj_ior_eval(GJ_IOR_CAUCHY, o->medium.coef[0], 500.0), 1.5046 + 0.0042 / 0.25, 1e-6);
+    assert_close(o->medium.rot_power, 0.0, 0.0);
+
+    /* quartz: optic axis local +Z, node Rx(90) -> world -Y (row 2); n_o on rows 0, 1;
+     * absorption [o, e] = [1e-7, 3e-7]. Ghosh 1999 at 589.3 nm: n_o 1.5442, n_e 1.5533. */
+    o = &find_material(&s, "quartz")->optics;
+    assert_int_equal(o->medium_type, GJ_MEDIUM_TYPE_UNIAXIAL);
+    assert_vec3(&o->medium.axes[6], 0, -1, 0, 1e-7);
+    assert_orthonormal_rows(o->medium.axes);
+    for (int k = 0; k < 3; ++k) assert_int_equal(o->medium.model[k], GJ_IOR_SELLMEIER);
+    assert_close(o->medium.kappa[0], 1e-7, 1e-14); /* float: 1.2e-7 relative */
+    assert_close(o->medium.kappa[1], 1e-7, 1e-14);
+    assert_close(o->medium.kappa[2], 3e-7, 4e-14);
+    const double n_o = gj_ior_eval(o->medium.model[0], o->medium.coef[0], 589.3);
+    const double n_e = gj_ior_eval(o->medium.model[2], o->medium.coef[2], 589.3);
+    assert_close(n_o, 1.5442, 2e-4);
+    assert_close(n_e, 1.5533, 2e-4);
+    assert_close(n_e - n_o, 0.0091, 1e-4);
+
+    /* biaxial, world space: axes (1,0,0), (1,1,0), (0,0,5) -> the identity; axis 2 Abbe */
+    o = &find_material(&s, "biax")->optics;
+    assert_int_equal(o->medium_type, GJ_MEDIUM_TYPE_BIAXIAL);
+    assert_vec3(&o->medium.axes[0], 1, 0, 0, 1e-7);
+    assert_vec3(&o->medium.axes[3], 0, 1, 0, 1e-7);
+    assert_vec3(&o->medium.axes[6], 0, 0, 1, 1e-7);
+    assert_int_equal(o->medium.model[0], GJ_IOR_CONSTANT);
+    assert_close(o->medium.coef[1][0], 1.53, 1e-7);
+    assert_int_equal(o->medium.model[2], GJ_IOR_ABBE);
+    assert_close(o->medium.coef[2][0], 1.55, 1e-7);
+    assert_close(o->medium.coef[2][1], 20.0 / 40.0, 1e-7);
+
+    /* sugar: 0.0332 deg/mm = 0.0332 * pi/180 * 1000 rad/m; CD delta_kappa 1e-6 -> 5e-7 */
+    o = &find_material(&s, "sugar")->optics;
+    assert_close(o->medium.rot_power, 0.0332 * PI / 180 * 1000, 1e-6);
+    assert_close(o->medium.rot_lambda, 589.3, 1e-4);
+    assert_close(o->medium.circ_dichroism, 5e-7, 1e-13);
+    assert_close(o->medium.kappa[0], 1e-6, 1e-13);
+    assert_close(o->medium.coef[2][0], 1.36, 1e-7);
+
+    /* raw, node Rz(90): A = [[.005, .001], [-.001, -.005]] (q_xy 0.01, v_xy 0.002i) becomes
+     * R A R^T = [[-.005, .001], [-.001, .005]]: q_xy -> -0.01, v_xy unchanged, g unchanged */
+    o = &find_material(&s, "raw")->optics;
+    assert_int_equal(o->medium_type, GJ_MEDIUM_TYPE_RAW);
+    assert_int_equal(o->medium.kind, GJ_MEDIUM_RAW);
+    const double want[18] = {1.5, 1e-6, -0.01, 0, 0, 0, 0, 0.002, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < 18; ++i) assert_close(o->medium.raw[i], want[i], 1e-8);
+    /* raw in world space: not rotated */
+    o = &find_material(&s, "raw_world")->optics;
+    assert_close(o->medium.raw[2], 0.01, 1e-9);
+    gj_scene_free(&s);
+}
+
+/* KHR_materials_volume + ior + dispersion -> isotropic Abbe medium (n_d 1.6, 20/V = 0.5);
+ * thin-walled (thickness 0) -> none; a GJPT medium wins over KHR. */
+static void test_khr_volume(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("good_khr_volume.gltf", &s);
+    const gj_material *m = find_material(&s, "flint");
+    assert_int_equal(m->optics.flags, GJ_OPTICS_MEDIUM | GJ_OPTICS_MEDIUM_FROM_KHR);
+    for (int k = 0; k < 3; ++k) {
+        assert_int_equal(m->optics.medium.model[k], GJ_IOR_ABBE);
+        assert_close(m->optics.medium.coef[k][0], 1.6, 1e-7);
+        assert_close(m->optics.medium.coef[k][1], 0.5, 1e-7);
+        assert_close(m->optics.medium.kappa[k], 0.0, 0.0); /* absorption stays as the colour */
+    }
+    assert_vec3(m->attenuation_color, 0.9, 0.5, 0.2, 1e-7);
+    assert_close(m->attenuation_distance, 0.5, 0.0);
+    assert_int_equal(find_material(&s, "thin")->optics.flags, 0);
+    const gj_material *o = find_material(&s, "override");
+    assert_int_equal(o->optics.flags, GJ_OPTICS_MEDIUM);
+    assert_close(o->optics.medium.coef[0][0], 1.33, 1e-7);
+    gj_scene_free(&s);
+}
+
+/* ---- GJPT_materials_conductor ------------------------------------------------------ */
+
+static void test_conductor(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("good_conductor.gltf", &s);
+    const gj_conductor *c = &find_material(&s, "gold")->optics.conductor;
+    assert_int_equal(c->kind, GJ_CONDUCTOR_TABULATED);
+    assert_int_equal(c->metal, gj_metal_find("Au"));
+    float n, k;
+    gj_metal_ior(c->metal, 550.0f, &n, &k);
+    assert_close(c->n, n, 0.0);
+    assert_close(c->k, k, 0.0);
+    c = &find_material(&s, "copper")->optics.conductor;
+    assert_int_equal(c->metal, gj_metal_find("Cu"));
+    c = &find_material(&s, "const")->optics.conductor;
+    assert_int_equal(c->kind, GJ_CONDUCTOR_CONSTANT);
+    assert_int_equal(c->metal, -1);
+    assert_close(c->n, 0.2, 1e-7);
+    assert_close(c->k, 3.5, 0.0);
+    const gj_material *p = find_material(&s, "plain_metal");
+    assert_int_equal(p->optics.flags, 0);
+    assert_int_equal(p->optics.conductor.kind, GJ_CONDUCTOR_NONE);
+    gj_scene_free(&s);
+}
+
+/* ---- GJPT_emitter_polarization ----------------------------------------------------- */
+
+static void test_emitter(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("good_emitter.gltf", &s);
+    /* linear, degree 0.5 at 30 deg: (1, 0.5 cos 60, 0.5 sin 60, 0), reference local +X */
+    const gj_emitter_polarization *e = &find_material(&s, "lin")->optics.emitter;
+    assert_int_equal(find_material(&s, "lin")->optics.flags, GJ_OPTICS_EMITTER);
+    assert_int_equal(e->type, GJ_EMITTER_LINEAR);
+    assert_close(e->stokes[0], 1, 0.0);
+    assert_close(e->stokes[1], 0.25, 1e-7);
+    assert_close(e->stokes[2], 0.5 * sqrt(0.75), 1e-7);
+    assert_close(e->stokes[3], 0, 1e-7);
+    assert_vec3(e->reference_axis, 1, 0, 0, 0.0);
+    /* circular right: S3 = -1 (clockwise looking into the beam); reference +Y through Rz(90) = -X */
+    e = &find_material(&s, "circ_right")->optics.emitter;
+    assert_int_equal(e->type, GJ_EMITTER_CIRCULAR);
+    assert_close(e->stokes[1], 0, 1e-7);
+    assert_close(e->stokes[2], 0, 1e-7);
+    assert_close(e->stokes[3], -1, 1e-7);
+    assert_vec3(e->reference_axis, -1, 0, 0, 1e-7);
+    /* elliptical left, chi 20, psi -45: (1, 0, -cos 40, sin 40); world reference +Z */
+    e = &find_material(&s, "ell_left")->optics.emitter;
+    assert_close(e->stokes[1], 0, 1e-7);
+    assert_close(e->stokes[2], -cos(40 * PI / 180), 1e-7);
+    assert_close(e->stokes[3], sin(40 * PI / 180), 1e-7);
+    assert_vec3(e->reference_axis, 0, 0, 1, 0.0);
+    e = &find_material(&s, "unpol")->optics.emitter;
+    assert_int_equal(e->type, GJ_EMITTER_UNPOLARIZED);
+    assert_close(e->stokes[1] * e->stokes[1] + e->stokes[2] * e->stokes[2] + e->stokes[3] * e->stokes[3], 0, 0.0);
+    assert_non_null(strstr(s.warnings, "material 4 'not_emissive': GJPT_emitter_polarization: the material has no emission"));
+    gj_scene_free(&s);
+}
+
+/* The four extensions in extensionsRequired load like optional ones. */
+static void test_required(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("good_required.gltf", &s);
+    assert_int_equal(s.materials[0].optics.flags, GJ_OPTICS_ELEMENT);
+    assert_int_equal(s.materials[1].optics.flags, GJ_OPTICS_CONDUCTOR);
+    assert_int_equal(s.materials[1].optics.conductor.metal, gj_metal_find("Au"));
+    assert_int_equal(s.materials[2].optics.flags, GJ_OPTICS_MEDIUM);
+    assert_int_equal(s.materials[3].optics.flags, GJ_OPTICS_EMITTER);
+    assert_null(s.warnings);
+    gj_scene_free(&s);
+}
+
+/* Materials without any optics, and gj_material_default(). */
+static void test_defaults(void **state)
+{
+    (void)state;
+    gj_material m = gj_material_default();
+    assert_int_equal(m.optics.flags, 0);
+    assert_int_equal(m.optics.element.type, GJ_ELEMENT_NONE);
+    assert_int_equal(m.optics.conductor.metal, -1);
+    assert_close(m.optics.emitter.stokes[0], 1.0, 0.0);
+    gj_scene s;
+    char path[1024];
+    snprintf(path, sizeof path, "%s", GJPT_SOURCE_DIR "/scenes/cornell_box.gltf");
+    load_path(path, &s);
+    for (size_t i = 0; i < s.num_materials; ++i) assert_int_equal(s.materials[i].optics.flags, 0);
+    gj_scene_free(&s);
+}
+
+/* ---- the benchmark polarizer scenes: extras -> elements ---------------------------- */
+
+static void test_bench_extras(void **state)
+{
+    (void)state;
+    gj_scene s;
+    /* three_0_45_90: p1 (theta 0) along +X, mid (45) (1,-1,0)/sqrt2, p2 (90) -Y; ideal */
+    load_ok("bench/three_0_45_90.gltf", &s);
+    assert_int_equal(s.materials[0].optics.flags, 0); /* backlight */
+    const uint32_t fx = GJ_OPTICS_ELEMENT | GJ_OPTICS_ELEMENT_FROM_EXTRAS;
+    for (int i = 1; i <= 3; ++i) {
+        assert_int_equal(s.materials[i].optics.flags, fx);
+        assert_int_equal(s.materials[i].optics.element.type, GJ_ELEMENT_LINEAR_POLARIZER);
+        assert_close(s.materials[i].optics.element.t_pass, 1.0, 0.0);
+        assert_close(s.materials[i].optics.element.t_block, 0.0, 0.0);
+    }
+    assert_vec3(s.materials[1].optics.element.axis, 1, 0, 0, 1e-7);
+    assert_vec3(s.materials[2].optics.element.axis, S2, -S2, 0, 1e-7);
+    assert_vec3(s.materials[3].optics.element.axis, 0, -1, 0, 1e-7);
+    assert_null(s.warnings);
+    gj_scene_free(&s);
+
+    /* crossed_qwp45: the mid sheet is a quarter-wave retarder, fast axis (1,-1,0)/sqrt2 */
+    load_ok("bench/crossed_qwp45.gltf", &s);
+    const gj_optical_element *r = &s.materials[2].optics.element;
+    assert_int_equal(r->type, GJ_ELEMENT_RETARDER);
+    assert_vec3(r->axis, S2, -S2, 0, 1e-7);
+    assert_close(r->retardance, PI / 2, 1e-6);
+    assert_close(r->design_lambda, 0, 0.0);
+    assert_vec3(s.materials[3].optics.element.axis, 0, -1, 0, 1e-7);
+    gj_scene_free(&s);
+
+    load_ok("bench/d090.gltf", &s);
+    assert_vec3(s.materials[1].optics.element.axis, 1, 0, 0, 1e-7);
+    assert_vec3(s.materials[2].optics.element.axis, 0, -1, 0, 1e-7);
+    gj_scene_free(&s);
+
+    /* theta only (no world axis): the bench convention (cos, -sin, 0), with a warning */
+    load_ok("good_extras_theta.gltf", &s);
+    assert_vec3(s.materials[0].optics.element.axis, sqrt(0.75), -0.5, 0, 1e-7);
+    assert_non_null(strstr(s.warnings, "theta_deg taken in the bench scenes' frame"));
+    gj_scene_free(&s);
+}
+
+/* ---- bad input ------------------------------------------------------------------- */
+
+static const struct {
+    const char *file, *what;
+} kBad[] = {
+    {"element_type", "material 1 'bad_element_type': GJPT_materials_optical_element.type: unknown type 'wire_grid'"},
+    {"element_axis_zero", "GJPT_materials_optical_element.transmission_axis: axis has zero length"},
+    {"element_axis_count", "material 1 'bad_element_axis_count': GJPT_materials_optical_element.transmission_axis: expected 3 numbers"},
+    {"element_axis_type", "GJPT_materials_optical_element.transmission_axis: expected 3 numbers"},
+    {"element_axis_missing", "GJPT_materials_optical_element: missing required member 'fast_axis'"},
+    {"element_type_missing", "GJPT_materials_optical_element: missing required member 'type'"},
+    {"element_extinction", "GJPT_materials_optical_element.extinction_ratio: 0.5 is not >= 1"},
+    {"element_transmittance", "GJPT_materials_optical_element.transmittance: 1.5 is not in (0, 1]"},
+    {"element_waves_no_design", "retardance_waves needs design_wavelength_nm"},
+    {"element_two_retardances", "give retardance_deg or retardance_waves, not both"},
+    {"element_space", "GJPT_materials_optical_element.space: unknown value 'object'"},
+    {"element_not_object", "material 1 'bad_element_not_object': GJPT_materials_optical_element: expected an object"},
+    {"element_circular_closed", "circular polarizer on a primitive without a definite normal"},
+    {"element_circular_axis_normal", "transmission_axis is along the sheet's normal (node 1)"},
+    {"medium_kind", "GJPT_materials_medium.kind: unknown kind 'plasma'"},
+    {"medium_kind_missing", "GJPT_materials_medium: missing required member 'kind'"},
+    {"medium_optic_axis", "material 1 'bad_medium_optic_axis': GJPT_materials_medium.optic_axis: expected 3 numbers"},
+    {"medium_optic_axis_zero", "GJPT_materials_medium.optic_axis: axis has zero length"},
+    {"medium_ior_negative", "GJPT_materials_medium.ior: index -1.5 is not > 0"},
+    {"medium_ior_zero", "GJPT_materials_medium.n_e: index 0 is not > 0"},
+    {"medium_ior_string", "GJPT_materials_medium.ior: expected a number or a dispersion object, got a string"},
+    {"medium_ior_model", "GJPT_materials_medium.ior: unknown dispersion model 'herzberger'"},
+    {"medium_sellmeier_pole", "GJPT_materials_medium.ior: sellmeier: n(lambda) is not a positive finite number"},
+    {"medium_sellmeier_short", "GJPT_materials_medium.ior.sellmeier.B: expected 3 numbers"},
+    {"medium_abbe_vd", "GJPT_materials_medium.ior.abbe.vd: Abbe number must be > 0"},
+    {"medium_axes_degenerate", "GJPT_materials_medium.axes: degenerate"},
+    {"medium_axes_zero", "GJPT_materials_medium.axes: degenerate"},
+    {"medium_indices_count", "GJPT_materials_medium.indices: expected 3 indices"},
+    {"medium_absorption_negative", "GJPT_materials_medium.absorption: must be >= 0"},
+    {"medium_attenuation_no_lambda", "GJPT_materials_medium.attenuation: missing required member 'wavelength_nm'"},
+    {"medium_raw_no_g", "GJPT_materials_medium.coefficients: missing required member 'g'"},
+    {"medium_raw_complex", "GJPT_materials_medium.coefficients.gq_xy: expected 2 numbers"},
+    {"medium_cd_no_absorption", "GJPT_materials_medium.circular_dichroism: |kappa_L - kappa_R|/2"},
+    {"medium_rotatory_missing", "GJPT_materials_medium.rotatory_power: missing required member 'deg_per_mm'"},
+    {"medium_with_element", "GJPT_materials_medium: cannot be combined with a polarizer/retarder in extras"},
+    {"conductor_metal", "GJPT_materials_conductor.metal: unknown metal 'unobtainium' (known: Au (gold), Ag (silver), Cu (copper), Al (aluminium/aluminum))"},
+    {"conductor_both", "GJPT_materials_conductor: give exactly one of 'metal' or 'n' and 'k'"},
+    {"conductor_k_negative", "GJPT_materials_conductor.k: -3 is not >= 0"},
+    {"conductor_n_zero", "GJPT_materials_conductor.n: 0 is not > 0"},
+    {"conductor_metal_type", "GJPT_materials_conductor.metal: expected a string, got a number"},
+    {"emitter_degree", "material 1 'bad_emitter_degree': GJPT_emitter_polarization.degree: 1.5 is not in [0, 1]"},
+    {"emitter_degree_negative", "GJPT_emitter_polarization.degree: -0.1 is not in [0, 1]"},
+    {"emitter_type", "GJPT_emitter_polarization.type: unknown type 'radial'"},
+    {"emitter_handedness_missing", "GJPT_emitter_polarization: missing required member 'handedness'"},
+    {"emitter_handedness", "GJPT_emitter_polarization.handedness: unknown value 'clockwise'"},
+    {"emitter_ellipticity", "GJPT_emitter_polarization.ellipticity_deg: 60 is not in [0, 45]"},
+    {"emitter_reference_axis", "GJPT_emitter_polarization.reference_axis: axis has zero length"},
+    {"extras_axis", "material 1 'bad_extras_axis': extras.polarizer.transmission_axis_world: expected 3 numbers"},
+    {"extras_type", "extras.retarder.type: unknown type 'wave_plate'"},
+    {"extras_retardance_missing", "extras.retarder: missing required member 'retardance_deg'"},
+};
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < sizeof kBad / sizeof kBad[0]; ++i) {
+        char path[1024], err[1024];
+        snprintf(path, sizeof path, "%sbad_%s.gltf", DATA, kBad[i].file);
+        gj_scene s;
+        memset(&s, 0x5a, sizeof s);
+        int rc = gj_scene_load_gltf(path, &s, err, sizeof err);
+        if (rc == 0 || !strstr(err, kBad[i].what) || strncmp(err, path, strlen(path)) != 0 || strchr(err, '\n'))
+            print_error("bad_%s: rc %d, message \"%s\", expected \"%s\"\n", kBad[i].file, rc, err, kBad[i].what);
+        assert_int_not_equal(rc, 0);
+        assert_int_equal(strncmp(err, path, strlen(path)), 0);
+        assert_non_null(strstr(err, kBad[i].what));
+        assert_null(strchr(err, '\n'));
+        assert_int_equal(s.num_materials, 0);
+        assert_null(s.materials);
+        gj_scene_free(&s);
+    }
+}
+
+/* ---- the shipped scenes and the documented examples ---------------------------------- */
+
+/* Each scene of tools/make_optics_scenes.py, with what must be in it. */
+static const struct {
+    const char *file;
+    uint32_t flags; /* union of the materials' optics flags it must have */
+    int elements;   /* at least this many element materials */
+} kScenes[] = {
+    {"polarizers.gltf", GJ_OPTICS_ELEMENT, 3},
+    {"brewster_window.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_MEDIUM | GJ_OPTICS_MEDIUM_FROM_KHR, 1},
+    {"soap_film.gltf", 0, 0},
+    {"oil_slick.gltf", 0, 0},
+    {"dispersive_prism.gltf", GJ_OPTICS_MEDIUM | GJ_OPTICS_MEDIUM_FROM_KHR, 0},
+    {"birefringent_wedge.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_MEDIUM, 2},
+    {"sugar_solution.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_MEDIUM, 2},
+    {"circular_polarizer_mirror.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_CONDUCTOR, 2},
+    {"metal_spheres.gltf", GJ_OPTICS_CONDUCTOR, 0},
+};
+
+static void test_scenes(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < sizeof kScenes / sizeof kScenes[0]; ++i) {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/scenes/%s", GJPT_SOURCE_DIR, kScenes[i].file);
+        gj_scene s;
+        load_path(path, &s);
+        uint32_t flags = 0;
+        int elements = 0;
+        for (size_t m = 0; m < s.num_materials; ++m) {
+            flags |= s.materials[m].optics.flags;
+            elements += (s.materials[m].optics.flags & GJ_OPTICS_ELEMENT) != 0;
+        }
+        if ((flags & kScenes[i].flags) != kScenes[i].flags || elements < kScenes[i].elements || s.warnings)
+            print_error("%s: flags %#x, %d elements, warnings: %s\n", kScenes[i].file, flags, elements,
+                        s.warnings ? s.warnings : "none");
+        assert_int_equal(flags & kScenes[i].flags, kScenes[i].flags);
+        assert_true(elements >= kScenes[i].elements);
+        assert_null(s.warnings);
+        assert_true(s.num_cameras >= 1);
+        assert_true(s.has_emissive_triangles || s.num_lights > 0);
+        gj_scene_free(&s);
+    }
+}
+
+static void test_examples(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *name;
+        uint32_t flag;
+    } ex[] = {
+        {"GJPT_materials_optical_element", GJ_OPTICS_ELEMENT},
+        {"GJPT_materials_medium", GJ_OPTICS_MEDIUM},
+        {"GJPT_materials_conductor", GJ_OPTICS_CONDUCTOR},
+        {"GJPT_emitter_polarization", GJ_OPTICS_EMITTER},
+    };
+    for (size_t i = 0; i < sizeof ex / sizeof ex[0]; ++i) {
+        char rel[256];
+        snprintf(rel, sizeof rel, "examples/%s.gltf", ex[i].name);
+        gj_scene s;
+        load_ok(rel, &s);
+        assert_true(s.num_materials >= 1);
+        for (size_t m = 0; m < s.num_materials; ++m) assert_true(s.materials[m].optics.flags & ex[i].flag);
+        if (s.warnings) print_error("%s: %s\n", rel, s.warnings);
+        assert_null(s.warnings);
+        gj_scene_free(&s);
+    }
+}
+
+/* ---- the C helpers --------------------------------------------------------------- */
+
+static void test_helpers(void **state)
+{
+    (void)state;
+    char err[256];
+    /* Sellmeier with a pole at 500 nm (C = 0.25 um^2) inside the range */
+    const float pole[6] = {1, 0, 0, 0.25f, 0, 0};
+    assert_int_not_equal(gj_ior_check(GJ_IOR_SELLMEIER, pole, err, sizeof err), 0);
+    /* BK7 (Schott): n(587.6) = 1.5168 */
+    const float bk7[6] = {1.03961212f, 0.231792344f, 1.01046945f, 0.00600069867f, 0.0200179144f, 103.560653f};
+    assert_int_equal(gj_ior_check(GJ_IOR_SELLMEIER, bk7, err, sizeof err), 0);
+    assert_close(gj_ior_eval(GJ_IOR_SELLMEIER, bk7, 587.56), 1.5168, 1e-4);
+    /* Abbe: n(587.56) = n_d */
+    const float abbe[6] = {1.6f, 0.5f, 0, 0, 0, 0};
+    assert_close(gj_ior_eval(GJ_IOR_ABBE, abbe, 587.56), 1.6, 1e-5);
+    /* kappa: alpha = 4 pi kappa / lambda */
+    assert_close(gj_kappa_from_attenuation(4 * PI, 1000.0), 1e-6, 1e-18);
+    /* Gram-Schmidt keeps a0, and the sign of a2 */
+    double ax[3][3] = {{0, 0, 2}, {1, 0, 1}, {0, -3, 0}};
+    assert_int_equal(gj_optics_orthonormalize(ax), 0);
+    assert_close(ax[0][2], 1, 1e-12);
+    assert_close(ax[1][0], 1, 1e-12);
+    assert_close(ax[2][1], -1, 1e-12);
+    double dg[3][3] = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    assert_int_not_equal(gj_optics_orthonormalize(dg), 0);
+    /* a raw rotation by the identity changes nothing; by 90 deg twice = 180 deg leaves a
+     * symmetric in-plane tensor unchanged */
+    float raw[18] = {1.5f, 0, 0.01f, 0, 0.003f, 0, 0, 0.002f, 0.02f, 0, 0.004f, 0, 0, 0, 0, 0.001f, 0, 0};
+    float r2[18];
+    memcpy(r2, raw, sizeof raw);
+    const double rz[3][3] = {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}};
+    gj_raw_coefficients_rotate(r2, rz);
+    gj_raw_coefficients_rotate(r2, rz);
+    /* R(180) about z: xz, yz terms flip sign, xy terms and diagonals stay */
+    const double sign[9] = {1, 1, 1, 1, 1, -1, -1, -1, -1};
+    for (int i = 0; i < 9; ++i) {
+        assert_close(r2[2 * i], sign[i] * raw[2 * i], 1e-8);
+        assert_close(r2[2 * i + 1], sign[i] * raw[2 * i + 1], 1e-8);
+    }
+    float st[4];
+    gj_stokes_from_ellipse(1.0, 0.0, PI / 4, st);
+    assert_close(st[3], 1.0, 1e-7);
+    assert_string_equal(gj_element_type_name(GJ_ELEMENT_CIRCULAR_POLARIZER), "circular_polarizer");
+    assert_string_equal(gj_medium_type_name(GJ_MEDIUM_TYPE_UNIAXIAL), "uniaxial");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_element),   cmocka_unit_test(test_medium),       cmocka_unit_test(test_khr_volume),
+        cmocka_unit_test(test_conductor), cmocka_unit_test(test_emitter),      cmocka_unit_test(test_required),
+        cmocka_unit_test(test_defaults),  cmocka_unit_test(test_bench_extras), cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_helpers),   cmocka_unit_test(test_examples),     cmocka_unit_test(test_scenes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
