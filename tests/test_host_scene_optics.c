@@ -203,12 +203,12 @@ static void test_medium(void **state)
     assert_close(o->medium.kappa[0], 1e-6, 1e-13);
     assert_close(o->medium.coef[2][0], 1.36, 1e-7);
 
-    /* raw, node Rz(90): A = [[.005, .001], [-.001, -.005]] (q_xy 0.01, v_xy 0.002i) becomes
-     * R A R^T = [[-.005, .001], [-.001, .005]]: q_xy -> -0.01, v_xy unchanged, g unchanged */
+    /* raw, node Rz(90): A = [[.005, -.001i], [.001i, -.005]] (q_xy 0.01, v_xy 0.002) becomes
+     * R A R^T = [[-.005, -.001i], [.001i, .005]]: q_xy -> -0.01, v_xy unchanged, g unchanged */
     o = &find_material(&s, "raw")->optics;
     assert_int_equal(o->medium_type, GJ_MEDIUM_TYPE_RAW);
     assert_int_equal(o->medium.kind, GJ_MEDIUM_RAW);
-    const double want[18] = {1.5, 1e-6, -0.01, 0, 0, 0, 0, 0.002, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const double want[18] = {1.5, 1e-6, -0.01, 0, 0, 0, 0.002, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (int i = 0; i < 18; ++i) assert_close(o->medium.raw[i], want[i], 1e-8);
     /* raw in world space: not rotated */
     o = &find_material(&s, "raw_world")->optics;

@@ -157,7 +157,7 @@ def good_files():
         mat("sugar", {MED: {"kind": "isotropic", "ior": 1.36, "absorption": 1e-6,
                             "rotatory_power": {"deg_per_mm": 0.0332, "wavelength_nm": 589.3},
                             "circular_dichroism": {"delta_kappa": 1e-6}}}),
-        mat("raw", {MED: {"kind": "raw", "coefficients": {"g": [1.5, 1e-6], "gq_xy": [0.01, 0], "gv_xy": [0, 0.002]}}}),
+        mat("raw", {MED: {"kind": "raw", "coefficients": {"g": [1.5, 1e-6], "gq_xy": [0.01, 0], "gv_xy": [0.002, 0]}}}),
         mat("raw_world", {MED: {"kind": "raw", "space": "world",
                                 "coefficients": {"g": [1.5, 0], "gq_xy": [0.01, 0]}}}),
     ]
