@@ -306,7 +306,43 @@ def examples():
         write(os.path.join("examples", fn[:-3] + ".gltf"), gltf(mats, box_materials=box))
 
 
+def check_schemas():
+    """With the jsonschema package (optional): every GJPT extension object in the good files
+    and examples validates against docs/extensions/*.schema.json; lists the bad files the
+    schema alone also rejects (the others are caught only by the loader's semantic checks)."""
+    try:
+        import jsonschema
+    except ImportError:
+        print("jsonschema not installed: schemas not checked")
+        return
+    docs = os.path.join(ROOT, "docs", "extensions")
+    schemas = {}
+    for name in (ELEM, MED, COND, EMIT):
+        s = json.load(open(os.path.join(docs, name + ".schema.json")))
+        jsonschema.Draft202012Validator.check_schema(s)
+        schemas[name] = jsonschema.Draft202012Validator(s)
+    files = []
+    for d, _, fs in os.walk(HERE):
+        files += [os.path.join(d, f) for f in fs if f.endswith(".gltf") and "bench" not in d]
+    rejected = []
+    for f in sorted(files):
+        g = json.load(open(f))
+        errs = []
+        for m in g.get("materials", []):
+            for name, body in m.get("extensions", {}).items():
+                if name in schemas:
+                    errs += [e.message for e in schemas[name].iter_errors(body)]
+        rel = os.path.relpath(f, HERE)
+        if os.path.basename(f).startswith("bad_"):
+            if errs:
+                rejected.append(os.path.basename(f)[4:-5])
+        elif errs:
+            raise SystemExit("%s: schema errors: %s" % (rel, errs))
+    print("schemas: good files and examples valid; schema also rejects: " + " ".join(rejected))
+
+
 if __name__ == "__main__":
     good_files()
     bad_files()
     examples()
+    check_schemas()
