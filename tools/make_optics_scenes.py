@@ -1,0 +1,513 @@
+#!/usr/bin/env python3
+"""Writes gjpt's polarization-optics showcase scenes into scenes/ (glTF 2.0, .gltf + .bin).
+
+Standard-library Python:  python3 tools/make_optics_scenes.py [--out DIR]
+
+Each scene shows one effect (scenes/README.md, section "Polarization optics scenes",
+describes what to look for). Units are metres; +y is up; every scene has a perspective
+camera and an emissive light. The project's vendor extensions are described in
+docs/extensions/GJPT_*.md; the KHR extensions are the Khronos ones.
+
+  polarizers                  three linear polarizers (0, 45, 90 deg) over a light box
+  brewster_window             a glass plate at Brewster's angle, a bright background, an analyzer
+  soap_film                   a soap bubble (KHR_materials_iridescence, thickness gradient)
+  oil_slick                   an oil film on dark water (KHR_materials_iridescence)
+  dispersive_prism            a flint prism (KHR_materials_dispersion) casting a slit's spectrum
+  birefringent_wedge          a quartz wedge (GJPT_materials_medium, uniaxial) between crossed polarizers
+  sugar_solution              a 1 dm sucrose cell (rotatory power) between polarizers
+  circular_polarizer_mirror   circular polarizer sheets over an aluminium mirror, one flipped
+  metal_spheres               a gold and a copper sphere (GJPT_materials_conductor)
+"""
+import argparse
+import json
+import math
+import os
+import struct
+import zlib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+ELEM, MED, COND, EMIT = ("GJPT_materials_optical_element", "GJPT_materials_medium",
+                         "GJPT_materials_conductor", "GJPT_emitter_polarization")
+
+# alpha-quartz, Ghosh 1999 (Opt. Commun. 163, 95), n^2 = A + B L^2/(L^2-C) + D L^2/(L^2-E)
+# written as a 3-term Sellmeier with C_1 = 0 (B_1 = A - 1); L in um.
+QUARTZ_O = {"sellmeier": {"B": [0.28604141, 1.07044083, 1.10202242], "C": [0.0, 1.00585997e-2, 100.0]}}
+QUARTZ_E = {"sellmeier": {"B": [0.28851804, 1.09509924, 1.15662475], "C": [0.0, 1.02101864e-2, 100.0]}}
+
+
+# ---- small vector helpers -------------------------------------------------------------
+def add(a, b): return [a[i] + b[i] for i in range(3)]
+def sub(a, b): return [a[i] - b[i] for i in range(3)]
+def mul(a, s): return [a[i] * s for i in range(3)]
+def dot(a, b): return sum(a[i] * b[i] for i in range(3))
+def cross(a, b): return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+def norm(a):
+    l = math.sqrt(dot(a, a))
+    return [c / l for c in a]
+
+
+def quat(axis, deg):
+    """Unit quaternion (x, y, z, w): rotation by deg about a unit axis (right-handed)."""
+    h = math.radians(deg) / 2
+    a = norm(axis)
+    return [a[0] * math.sin(h), a[1] * math.sin(h), a[2] * math.sin(h), math.cos(h)]
+
+
+def look_at(eye, target, up=(0.0, 1.0, 0.0)):
+    """Column-major 4x4 node matrix of a glTF camera at eye looking at target (local -Z)."""
+    f = norm(sub(target, eye))
+    r = norm(cross(f, list(up)))
+    u = cross(r, f)
+    b = mul(f, -1.0)
+    return r + [0.0] + u + [0.0] + b + [0.0] + list(eye) + [1.0]
+
+
+def png_gray(width, height, value):
+    """A greyscale 8-bit PNG (bytes); value(x, y) in [0, 1], row 0 = top of the image."""
+    rows = b""
+    for y in range(height):
+        rows += b"\x00" + bytes(max(0, min(255, int(round(255 * value(x, y))))) for x in range(width))
+    def chunk(tag, data):
+        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b"")
+
+
+# ---- glTF builder ---------------------------------------------------------------------
+class Scene:
+    def __init__(self, name, description):
+        self.name = name
+        self.blob = bytearray()
+        self.exts = set()
+        self.g = {"asset": {"version": "2.0", "generator": "gjpt tools/make_optics_scenes.py",
+                            "extras": {"description": description, "units": "metres"}},
+                  "scene": 0, "scenes": [{"name": name, "nodes": []}], "nodes": [], "meshes": [],
+                  "materials": [], "cameras": [], "buffers": [], "bufferViews": [], "accessors": []}
+
+    def _view(self, data, target=None):
+        while len(self.blob) % 4:
+            self.blob.append(0)
+        v = {"buffer": 0, "byteOffset": len(self.blob), "byteLength": len(data)}
+        if target:
+            v["target"] = target
+        self.g["bufferViews"].append(v)
+        self.blob += data
+        return len(self.g["bufferViews"]) - 1
+
+    def _accessor(self, flat, ctype, atype, n, target):
+        fmt = "f" if ctype == 5126 else "I"
+        data = struct.pack("<%d%s" % (len(flat), fmt), *flat)
+        acc = {"bufferView": self._view(data, target), "componentType": ctype, "count": len(flat) // n, "type": atype}
+        if atype == "VEC3" and ctype == 5126:
+            acc["min"] = [min(flat[i::3]) for i in range(3)]
+            acc["max"] = [max(flat[i::3]) for i in range(3)]
+        self.g["accessors"].append(acc)
+        return len(self.g["accessors"]) - 1
+
+    def material(self, name, base=(0.8, 0.8, 0.8), metallic=0.0, roughness=1.0, ext=None, **kw):
+        m = {"name": name, "pbrMetallicRoughness": {"baseColorFactor": list(base) + [1.0],
+                                                     "metallicFactor": metallic, "roughnessFactor": roughness}}
+        if ext:
+            m["extensions"] = ext
+            self.exts.update(ext.keys())
+        m.update(kw)
+        self.g["materials"].append(m)
+        return len(self.g["materials"]) - 1
+
+    def emissive(self, name, rgb, strength):
+        return self.material(name, base=(0.0, 0.0, 0.0), emissiveFactor=list(rgb),
+                             ext={"KHR_materials_emissive_strength": {"emissiveStrength": strength}})
+
+    def mesh(self, name, pos, nrm, idx, material, uv=None):
+        attrs = {"POSITION": self._accessor([c for p in pos for c in p], 5126, "VEC3", 3, 34962)}
+        if nrm is not None:
+            attrs["NORMAL"] = self._accessor([c for p in nrm for c in p], 5126, "VEC3", 3, 34962)
+        if uv is not None:
+            attrs["TEXCOORD_0"] = self._accessor([c for p in uv for c in p], 5126, "VEC2", 2, 34962)
+        prim = {"attributes": attrs, "indices": self._accessor(idx, 5125, "SCALAR", 1, 34963),
+                "material": material, "mode": 4}
+        self.g["meshes"].append({"name": name, "primitives": [prim]})
+        return len(self.g["meshes"]) - 1
+
+    def node(self, name, **kw):
+        n = {"name": name}
+        n.update(kw)
+        self.g["nodes"].append(n)
+        self.g["scenes"][0]["nodes"].append(len(self.g["nodes"]) - 1)
+        return len(self.g["nodes"]) - 1
+
+    def add(self, name, geom, material, **node):
+        """geom = (positions, normals or None, indices[, uvs])."""
+        m = self.mesh(name, geom[0], geom[1], geom[2], material, geom[3] if len(geom) > 3 else None)
+        return self.node(name, mesh=m, **node)
+
+    def camera(self, eye, target, yfov_deg, aspect=1.5, up=(0.0, 1.0, 0.0), znear=0.01):
+        self.g["cameras"].append({"type": "perspective", "perspective": {
+            "yfov": math.radians(yfov_deg), "aspectRatio": aspect, "znear": znear}})
+        self.node("camera", camera=len(self.g["cameras"]) - 1, matrix=look_at(eye, target, up))
+
+    def texture_png(self, name, png):
+        self.g.setdefault("images", []).append({"name": name, "mimeType": "image/png",
+                                                "bufferView": self._view(png)})
+        self.g.setdefault("samplers", []).append({"magFilter": 9729, "minFilter": 9729,
+                                                  "wrapS": 33071, "wrapT": 33071})
+        self.g.setdefault("textures", []).append({"source": len(self.g["images"]) - 1,
+                                                  "sampler": len(self.g["samplers"]) - 1})
+        return len(self.g["textures"]) - 1
+
+    def write(self, out_dir):
+        self.g["extensionsUsed"] = sorted(self.exts)
+        if not self.g["extensionsUsed"]:
+            del self.g["extensionsUsed"]
+        bin_name = self.name + ".bin"
+        self.g["buffers"] = [{"byteLength": len(self.blob), "uri": bin_name}]
+        with open(os.path.join(out_dir, bin_name), "wb") as f:
+            f.write(self.blob)
+        with open(os.path.join(out_dir, self.name + ".gltf"), "w") as f:
+            json.dump(self.g, f, indent=1)
+            f.write("\n")
+
+
+# ---- geometry (counter-clockwise front faces, outward normals) ----------------------------
+def quad(center, u, v):
+    """Rectangle center +- u/2 +- v/2, normal u x v; uv (0,0) at -u,+v (top-left)."""
+    c, hu, hv = center, mul(u, 0.5), mul(v, 0.5)
+    p = [sub(sub(c, hu), hv), sub(add(c, hu), hv), add(add(c, hu), hv), add(sub(c, hu), hv)]
+    n = norm(cross(u, v))
+    return p, [n] * 4, [0, 1, 2, 0, 2, 3], [[0, 1], [1, 1], [1, 0], [0, 0]]
+
+
+def box(center, size):
+    """Closed axis-aligned box, flat normals (24 vertices)."""
+    pos, nrm, idx = [], [], []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            n = [0.0, 0.0, 0.0]
+            n[axis] = sign
+            u = [0.0, 0.0, 0.0]
+            v = [0.0, 0.0, 0.0]
+            u[(axis + 1) % 3] = size[(axis + 1) % 3]
+            v[(axis + 2) % 3] = size[(axis + 2) % 3]
+            if sign < 0:
+                u, v = v, u
+            fc = list(center)
+            fc[axis] += sign * size[axis] / 2
+            p, nn, ii, _ = quad(fc, u, v)
+            base = len(pos)
+            pos += p
+            nrm += nn
+            idx += [base + i for i in ii]
+    return pos, nrm, idx
+
+
+def prism(base_pts, height):
+    """Closed vertical prism: a counter-clockwise (seen from +y) polygon in the xz plane,
+    given as [x, z] points, extruded from y = 0 to y = height; flat normals."""
+    pos, nrm, idx = [], [], []
+    def face(pts):
+        n = norm(cross(sub(pts[1], pts[0]), sub(pts[2], pts[0])))
+        base = len(pos)
+        pos.extend(pts)
+        nrm.extend([n] * len(pts))
+        for i in range(1, len(pts) - 1):
+            idx.extend([base, base + i, base + i + 1])
+    k = len(base_pts)
+    area2 = sum(base_pts[i][1] * base_pts[(i + 1) % k][0] - base_pts[i][0] * base_pts[(i + 1) % k][1]
+                for i in range(k))  # > 0: counter-clockwise seen from +y
+    if area2 < 0:
+        base_pts = list(reversed(base_pts))
+    bot = [[p[0], 0.0, p[1]] for p in base_pts]
+    top = [[p[0], height, p[1]] for p in base_pts]
+    face(list(reversed(bot)))   # normal -y
+    face(top)                   # normal +y (counter-clockwise seen from +y)
+    for i in range(k):
+        j = (i + 1) % k
+        face([bot[i], bot[j], top[j], top[i]])
+    # every face outward (checked)
+    cx = sum(p[0] for p in base_pts) / k
+    cz = sum(p[1] for p in base_pts) / k
+    for t in range(0, len(idx), 3):
+        a, b, c = pos[idx[t]], pos[idx[t + 1]], pos[idx[t + 2]]
+        n = cross(sub(b, a), sub(c, a))
+        mid = mul(add(add(a, b), c), 1.0 / 3.0)
+        out = sub(mid, [cx, height / 2, cz])
+        assert dot(n, out) > 0, "prism face not outward"
+    return pos, nrm, idx
+
+
+def sphere(center, radius, nu=36, nv=18):
+    """UV sphere, smooth normals; v = 0 at the top (+y), u around +y."""
+    pos, nrm, uv, idx = [], [], [], []
+    for j in range(nv + 1):
+        th = math.pi * j / nv
+        for i in range(nu + 1):
+            ph = 2 * math.pi * i / nu
+            n = [math.sin(th) * math.cos(ph), math.cos(th), -math.sin(th) * math.sin(ph)]
+            pos.append(add(center, mul(n, radius)))
+            nrm.append(n)
+            uv.append([i / nu, j / nv])
+    for j in range(nv):
+        for i in range(nu):
+            a = j * (nu + 1) + i
+            b = a + nu + 1
+            if j > 0:
+                idx += [a, b, a + 1]
+            if j < nv - 1:
+                idx += [a + 1, b, b + 1]
+    return pos, nrm, idx, uv
+
+
+def wedge(x0, x1, y0, y1, t1):
+    """Closed wedge: x in [x0, x1], y in [y0, y1], z from 0 to t(x) = t1 (x - x0) / (x1 - x0)."""
+    pos, nrm, idx = prism([[x0, 0.0], [x1, 0.0], [x1, t1]], y1 - y0)
+    return [[p[0], p[1] + y0, p[2]] for p in pos], nrm, idx
+
+
+def polarizer_ext(**kw):
+    e = {"type": "linear_polarizer", "transmission_axis": [1, 0, 0]}
+    e.update(kw)
+    return {ELEM: e}
+
+
+# ---- the scenes -----------------------------------------------------------------------
+def polarizers():
+    s = Scene("polarizers", "Three ideal linear polarizers at 0, 45 and 90 degrees over a light box, overlapping.")
+    light = s.emissive("light_box", (1, 1, 1), 4.0)
+    s.add("light_box", quad([0, 0, 0], [0.9, 0, 0], [0, 0.6, 0]), light)
+    # One material, transmission axis local +X; each sheet's node turns it about +z (towards +y).
+    pol = s.material("polarizer", base=(1, 1, 1), ext=polarizer_ext(), doubleSided=True)
+    for k, (deg, x) in enumerate([(0, -0.14), (45, 0.0), (90, 0.14)]):
+        s.add("polarizer_%d" % deg, quad([0, 0, 0], [0.32, 0, 0], [0, 0.36, 0]), pol,
+              translation=[x, 0, 0.05 + 0.03 * k], rotation=quat([0, 0, 1], deg))
+    s.camera([0, 0, 1.6], [0, 0, 0], 28)
+    return s
+
+
+def brewster_window():
+    n = 1.5
+    tb = math.degrees(math.atan(n))  # 56.31 deg
+    s = Scene("brewster_window", "A glass plate (n = 1.5) seen at Brewster's angle (%.2f deg) in front of a bright "
+              "background; the reflection of a blue panel is s-polarized; an analyzer covers the left half." % tb)
+    glass = s.material("window_glass", base=(1, 1, 1), roughness=0.0, ext={
+        "KHR_materials_transmission": {"transmissionFactor": 1.0},
+        "KHR_materials_ior": {"ior": n},
+        "KHR_materials_volume": {"thicknessFactor": 0.02}})
+    # plate 0.8 x 0.8 x 0.02, normal +z turned about +y by the Brewster angle
+    s.add("window", box([0, 0, 0], [0.8, 0.8, 0.02]), glass, rotation=quat([0, 1, 0], tb))
+    nrm = [math.sin(math.radians(tb)), 0.0, math.cos(math.radians(tb))]
+    d = [0.0, 0.0, -1.0]
+    r = sub(d, mul(nrm, 2 * dot(d, nrm)))  # mirror direction of the view axis
+    bg = s.emissive("background", (1.0, 0.95, 0.85), 3.0)
+    s.add("background", quad([0, 0, -1.5], [3.0, 0, 0], [0, 2.0, 0]), bg)
+    blue = s.emissive("reflected_panel", (0.35, 0.55, 1.0), 6.0)
+    c = mul(r, 1.6)
+    u = norm(cross([0, 1, 0], mul(r, -1.0)))
+    s.add("reflected_panel", quad(c, mul(u, 1.2), [0, 1.2, 0]), blue)  # faces -r (towards the window)
+    ana = s.material("analyzer", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext(space="world"))
+    s.add("analyzer", quad([-0.35, 0, 1.5], [0.7, 0, 0], [0, 1.0, 0]), ana)
+    s.camera([0, 0, 3.0], [0, 0, 0], 30, aspect=1.0)
+    return s
+
+
+def soap_film():
+    s = Scene("soap_film", "A soap bubble: a thin-walled sphere with a water film (n 1.33) whose thickness "
+              "grows from 100 nm at the top to 900 nm at the bottom (KHR_materials_iridescence).")
+    tex = s.texture_png("film_thickness", png_gray(4, 64, lambda x, y: (y + 0.5) / 64.0))
+    film = s.material("soap_film", base=(1, 1, 1), roughness=0.0, doubleSided=True, ext={
+        "KHR_materials_transmission": {"transmissionFactor": 1.0},
+        "KHR_materials_ior": {"ior": 1.0},
+        "KHR_materials_iridescence": {"iridescenceFactor": 1.0, "iridescenceIor": 1.33,
+                                      "iridescenceThicknessMinimum": 100.0,
+                                      "iridescenceThicknessMaximum": 900.0,
+                                      "iridescenceThicknessTexture": {"index": tex}}})
+    s.add("bubble", sphere([0, 0.35, 0], 0.3), film)
+    floor = s.material("dark_floor", base=(0.05, 0.05, 0.05))
+    s.add("floor", quad([0, 0, 0], [4, 0, 0], [0, 0, -4]), floor)
+    soft = s.emissive("softbox", (1, 1, 1), 5.0)
+    s.add("softbox", quad([-0.6, 1.2, -1.2], [1.2, 0, 0.6], [0, 1.0, 0.3]), soft)  # faces the bubble
+    backdrop = s.material("black_backdrop", base=(0.01, 0.01, 0.01))
+    s.add("backdrop", quad([0, 1.0, -2.0], [4, 0, 0], [0, 2.0, 0]), backdrop)
+    s.camera([0.4, 0.45, 1.6], [0, 0.35, 0], 30)
+    return s
+
+
+def oil_slick():
+    s = Scene("oil_slick", "An oil film (n 1.47, 150-650 nm thick, swirled) floating on dark water (n 1.33), "
+              "seen at a grazing angle under a bright overcast sky panel (KHR_materials_iridescence).")
+    def swirl(x, y):
+        u, v = x / 63.0 - 0.5, y / 63.0 - 0.5
+        r = math.hypot(u, v)
+        return 0.5 + 0.5 * math.sin(14 * r + 3 * math.atan2(v, u) + 4 * u)
+    tex = s.texture_png("oil_thickness", png_gray(64, 64, swirl))
+    water = s.material("water_with_oil", base=(0.02, 0.025, 0.03), roughness=0.02, ext={
+        "KHR_materials_ior": {"ior": 1.33},
+        "KHR_materials_iridescence": {"iridescenceFactor": 1.0, "iridescenceIor": 1.47,
+                                      "iridescenceThicknessMinimum": 150.0,
+                                      "iridescenceThicknessMaximum": 650.0,
+                                      "iridescenceThicknessTexture": {"index": tex}}})
+    s.add("water", quad([0, 0, 0], [3, 0, 0], [0, 0, -3]), water)
+    sky = s.emissive("sky_panel", (0.9, 0.95, 1.0), 2.0)
+    s.add("sky", quad([0, 2.0, -2.5], [8, 0, 0], [0, 0, 4]), sky)  # faces -y, above the water
+    s.camera([0, 0.5, 1.6], [0, 0, -0.3], 35)
+    return s
+
+
+def dispersive_prism():
+    s = Scene("dispersive_prism", "An equilateral dense-flint prism (n_d 1.62, Abbe number 30) at minimum deviation: "
+              "a narrow slit of white light becomes a spectrum on a white screen (KHR_materials_dispersion).")
+    n_d, V = 1.62, 30.0
+    side, height = 0.08, 0.1
+    h = side * math.sqrt(3) / 2
+    # triangle in the xz plane, apex towards +z, centroid at the origin (counter-clockwise from +y)
+    A, B, C = [0.0, 2 * h / 3], [side / 2, -h / 3], [-side / 2, -h / 3]
+    glass = s.material("flint_glass", base=(1, 1, 1), roughness=0.0, ext={
+        "KHR_materials_transmission": {"transmissionFactor": 1.0},
+        "KHR_materials_ior": {"ior": n_d},
+        "KHR_materials_volume": {"thicknessFactor": side},
+        "KHR_materials_dispersion": {"dispersion": 20.0 / V}})
+    s.add("prism", prism([A, B, C], height), glass)
+    # minimum deviation at the d line: i = asin(n sin 30), D = 2 i - 60
+    i = math.degrees(math.asin(n_d * 0.5))
+    dev = 2 * i - 60.0
+    tilt = i - 30.0   # the beam inside runs along +x; outside it is tilted by +-(i - 30) deg
+    def d(deg):
+        return [math.cos(math.radians(deg)), 0.0, math.sin(math.radians(deg))]
+    d_in, d_out = d(tilt), d(-tilt)
+    y_mid = height / 2
+    entry = [(A[0] + C[0]) / 2, y_mid, (A[1] + C[1]) / 2]
+    exit_ = [(A[0] + B[0]) / 2, y_mid, (A[1] + B[1]) / 2]
+    # slit light: a 2 mm x 6 cm emissive strip 0.8 m before the entry face, facing along d_in
+    slit_c = sub(entry, mul(d_in, 0.8))
+    w_in = norm(cross([0, 1, 0], d_in))  # horizontal, across the beam
+    slit = s.emissive("slit_light", (1, 1, 1), 400.0)
+    s.add("slit_light", quad(slit_c, mul(w_in, 0.002), [0, 0.06, 0]), slit)  # normal w_in x y = d_in
+    # a black baffle with a 2 mm slit 0.2 m before the prism collimates the beam
+    black = s.material("black_baffle", base=(0.01, 0.01, 0.01), doubleSided=True)
+    bc = sub(entry, mul(d_in, 0.2))
+    bc[1] = 0.1  # 0.2 m tall, standing on the table
+    for side_sign in (-1, 1):
+        off = mul(w_in, side_sign * (0.001 + 0.1))
+        s.add("baffle_%s" % ("l" if side_sign < 0 else "r"), quad(add(bc, off), mul(w_in, -0.2), [0, 0.2, 0]), black)
+    # white screen 0.6 m after the exit face, perpendicular to the d-line ray, facing the prism
+    sc = add(exit_, mul(d_out, 1.0))
+    sc[1] = 0.075  # 0.15 m tall, standing on the table
+    w_out = norm(cross([0, 1, 0], d_out))
+    white = s.material("screen", base=(0.9, 0.9, 0.9))
+    s.add("screen", quad(sc, mul(w_out, -0.3), [0, 0.15, 0]), white)  # normal -d_out: faces the prism
+    floor = s.material("table", base=(0.08, 0.08, 0.08))
+    s.add("table", quad([0, -0.0005, 0], [4, 0, 0], [0, 0, -4]), floor)
+    eye = add(add(mul(add(exit_, sc), 0.5), [0, 0.45, 0]), mul(w_out, -0.5))
+    s.camera(eye, add(mul(add(exit_, sc), 0.5), [0, 0.03, 0]), 50)
+    s.g["asset"]["extras"]["minimum_deviation_deg"] = round(dev, 3)
+    return s
+
+
+def birefringent_wedge():
+    s = Scene("birefringent_wedge", "A quartz wedge (0 to 0.3 mm thick over 40 mm, optic axis in its plane at 45 deg) "
+              "between crossed polarizers over a light box: interference colours (Michel-Levy) in bands "
+              "of equal thickness.")
+    light = s.emissive("light_box", (1, 1, 1), 4.0)
+    s.add("light_box", quad([0, 0, -0.02], [0.08, 0, 0], [0, 0.06, 0]), light)
+    pol = s.material("polarizer_0", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
+    s.add("polarizer", quad([0, 0, -0.01], [0.06, 0, 0], [0, 0.05, 0]), pol)
+    ana = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
+    s.add("analyzer", quad([0, 0, 0], [0.06, 0, 0], [0, 0.05, 0]), ana,
+          translation=[0, 0, 0.01], rotation=quat([0, 0, 1], 90))
+    quartz = s.material("quartz", base=(1, 1, 1), roughness=0.0, ext={
+        MED: {"kind": "uniaxial", "n_o": QUARTZ_O, "n_e": QUARTZ_E, "optic_axis": [1, 1, 0]}})
+    s.add("wedge", wedge(-0.02, 0.02, -0.015, 0.015, 0.0003), quartz)
+    s.camera([0, 0, 0.2], [0, 0, 0], 16)
+    return s
+
+
+def sugar_solution():
+    alpha = 66.5      # specific rotation of sucrose at 589.3 nm, deg dm^-1 (g/mL)^-1
+    conc = 0.5        # g/mL
+    length_dm = 1.0   # the cell's length (0.1 m)
+    deg_per_mm = alpha * conc / 100.0
+    s = Scene("sugar_solution", "A 1 dm cell of sucrose solution (%.2f g/mL: %.2f deg/dm at 589.3 nm) between a "
+              "polarizer and two analyzer halves: crossed (left) and turned by the rotation (right)."
+              % (conc, alpha * conc))
+    light = s.emissive("light_box", (1, 1, 1), 4.0)
+    s.add("light_box", quad([0, 0, -0.03], [0.08, 0, 0], [0, 0.08, 0]), light)
+    pol = s.material("polarizer_0", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
+    s.add("polarizer", quad([0, 0, -0.02], [0.06, 0, 0], [0, 0.06, 0]), pol)
+    solution = s.material("sucrose_solution", base=(1, 1, 1), roughness=0.0, ext={
+        MED: {"kind": "isotropic", "ior": 1.40,
+              "rotatory_power": {"deg_per_mm": deg_per_mm, "wavelength_nm": 589.3}}})
+    s.add("solution", box([0, 0, 0.05], [0.03, 0.03, 0.1]), solution)
+    # the cell's opaque sleeve (open at both ends), 1 mm clear of the liquid
+    sleeve = s.material("black_sleeve", base=(0.02, 0.02, 0.02), doubleSided=True)
+    for k, (c, u, v) in enumerate([([0, 0.016, 0.05], [0.032, 0, 0], [0, 0, -0.1]),
+                                   ([0, -0.016, 0.05], [0.032, 0, 0], [0, 0, 0.1]),
+                                   ([0.016, 0, 0.05], [0, 0, -0.1], [0, 0.032, 0]),
+                                   ([-0.016, 0, 0.05], [0, 0, 0.1], [0, 0.032, 0])]):
+        s.add("sleeve_%d" % k, quad(c, u, v), sleeve)
+    crossed = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
+    s.add("analyzer_crossed", quad([0, 0, 0], [0.025, 0, 0], [0, 0.05, 0]), crossed,
+          translation=[-0.0125, 0, 0.11], rotation=quat([0, 0, 1], 90))
+    turned = s.material("analyzer_90_plus_rotation", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
+    # dextrorotatory: clockwise seen facing the beam (the camera looks along -z): -rotation about +z
+    s.add("analyzer_turned", quad([0, 0, 0], [0.025, 0, 0], [0, 0.05, 0]), turned,
+          translation=[0.0125, 0, 0.11], rotation=quat([0, 0, 1], 90 - alpha * conc * length_dm))
+    s.camera([0, 0, 0.45], [0, 0, 0.05], 9)
+    return s
+
+
+def circular_polarizer_mirror():
+    s = Scene("circular_polarizer_mirror", "Two circular polarizer sheets on a smooth aluminium mirror: the left one "
+              "with its linear polarizer facing up looks black (the mirror flips the handedness), the right one "
+              "flipped (plate side up) does not.")
+    mirror = s.material("aluminium_mirror", base=(0.91, 0.92, 0.92), metallic=1.0, roughness=0.0,
+                        ext={COND: {"metal": "Al"}})
+    s.add("mirror", box([0, -0.005, 0], [0.5, 0.01, 0.3]), mirror)
+    floor = s.material("grey_table", base=(0.4, 0.4, 0.4))
+    s.add("table", quad([0, -0.0101, 0], [3, 0, 0], [0, 0, -3]), floor)
+    cp = s.material("circular_polarizer", base=(1, 1, 1), doubleSided=True,
+                    ext={ELEM: {"type": "circular_polarizer", "transmission_axis": [1, 0, 0]}})
+    sheet = quad([0, 0, 0], [0.16, 0, 0], [0, 0.16, 0])  # local normal +z
+    # left: local +z -> world +y (front side up); right: local +z -> world -y (flipped)
+    s.add("sheet_front_up", sheet, cp, translation=[-0.11, 0.004, 0], rotation=quat([1, 0, 0], -90))
+    s.add("sheet_flipped", sheet, cp, translation=[0.11, 0.004, 0], rotation=quat([1, 0, 0], 90))
+    panel = s.emissive("overhead_panel", (1, 1, 1), 3.0)
+    s.add("overhead_panel", quad([0, 1.0, -0.3], [1.2, 0, 0], [0, 0.25, 1.0]), panel)  # faces down-ish
+    s.camera([0, 1.0, 0.3], [0, 0, 0], 28)
+    return s
+
+
+def metal_spheres():
+    s = Scene("metal_spheres", "A gold and a copper sphere (tabulated n + ik, GJPT_materials_conductor) on a grey "
+              "floor under an area light; reflection off metal turns linear into elliptical polarization.")
+    gold = s.material("gold", base=(1.0, 0.78, 0.34), metallic=1.0, roughness=0.08, ext={COND: {"metal": "Au"}})
+    copper = s.material("copper", base=(0.96, 0.64, 0.54), metallic=1.0, roughness=0.08, ext={COND: {"metal": "Cu"}})
+    s.add("gold_sphere", sphere([-0.3, 0.25, 0], 0.25), gold)
+    s.add("copper_sphere", sphere([0.3, 0.25, 0], 0.25), copper)
+    floor = s.material("grey_floor", base=(0.5, 0.5, 0.5))
+    s.add("floor", quad([0, 0, 0], [4, 0, 0], [0, 0, -4]), floor)
+    light = s.emissive("area_light", (1, 1, 1), 8.0)
+    s.add("area_light", quad([0, 1.6, 0.3], [1.0, 0, 0], [0, 0, 0.6]), light)  # faces -y
+    wall = s.material("backdrop", base=(0.2, 0.2, 0.22))
+    s.add("backdrop", quad([0, 1.0, -1.0], [4, 0, 0], [0, 2.0, 0]), wall)
+    s.camera([0, 0.45, 1.8], [0, 0.25, 0], 30)
+    return s
+
+
+SCENES = [polarizers, brewster_window, soap_film, oil_slick, dispersive_prism, birefringent_wedge,
+          sugar_solution, circular_polarizer_mirror, metal_spheres]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default=os.path.join(ROOT, "scenes"))
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    for make in SCENES:
+        s = make()
+        s.write(a.out)
+        print("%-28s %5d bytes of binary, %d materials" % (s.name, len(s.blob), len(s.g["materials"])))
+
+
+if __name__ == "__main__":
+    main()
