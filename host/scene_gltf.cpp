@@ -1044,11 +1044,13 @@ void Loader::read_optics(size_t i, const tinygltf::Material &src, gj_material &m
     const tinygltf::Value *medium = find_ext(src.extensions, kMediumExt);
     const tinygltf::Value *conductor = find_ext(src.extensions, kConductorExt);
     const tinygltf::Value *emitter = find_ext(src.extensions, kEmitterExt);
-    // find_ext skips members that are not objects: those are errors here.
+    // tinygltf drops extension members that are not objects; the original JSON still names them.
     for (const char *name : {kElementExt, kMediumExt, kConductorExt, kEmitterExt}) {
         auto it = src.extensions.find(name);
-        if (it != src.extensions.end() && !it->second.IsObject())
-            parse.error(name, std::string("expected an object, got ") + json_type_name(it->second));
+        if ((it != src.extensions.end() && !it->second.IsObject()) ||
+            (it == src.extensions.end() &&
+             src.extensions_json_string.find(std::string("\"") + name + "\"") != std::string::npos))
+            parse.error(name, "expected an object");
     }
     if (element) {
         parse.element(*element, ol);
