@@ -367,6 +367,22 @@ static void test_bench_extras(void **state)
     assert_vec3(s.materials[3].optics.element.axis, 0, -1, 0, 1e-7);
     gj_scene_free(&s);
 
+    /* the same file rewritten by tools/convert_polarizer_extras.py (extension required):
+     * the same elements, now from the extension */
+    gj_scene c;
+    load_ok("bench/crossed_qwp45.gltf", &s);
+    load_ok("bench/crossed_qwp45_converted.gltf", &c);
+    assert_int_equal(s.num_materials, c.num_materials);
+    for (size_t i = 0; i < s.num_materials; ++i) {
+        const gj_material_optics *a = &s.materials[i].optics, *b = &c.materials[i].optics;
+        assert_int_equal(a->flags & ~(uint32_t)GJ_OPTICS_ELEMENT_FROM_EXTRAS, b->flags);
+        assert_int_equal(b->flags & GJ_OPTICS_ELEMENT_FROM_EXTRAS, 0);
+        assert_memory_equal(&a->element, &b->element, sizeof a->element);
+        assert_string_equal(c.materials[i].extras_json, i == 0 ? s.materials[0].extras_json : "");
+    }
+    gj_scene_free(&c);
+    gj_scene_free(&s);
+
     load_ok("bench/d090.gltf", &s);
     assert_vec3(s.materials[1].optics.element.axis, 1, 0, 0, 1e-7);
     assert_vec3(s.materials[2].optics.element.axis, 0, -1, 0, 1e-7);
