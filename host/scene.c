@@ -221,6 +221,9 @@ int gj_scene_validate(const gj_scene *scene, char *err, size_t errlen)
             &mat->transmission_tex, &mat->specular_tex, &mat->specular_color_tex,
             &mat->thickness_tex, &mat->iridescence_tex,
         };
+        char oerr[256];
+        if (gj_material_optics_check(&mat->optics, oerr, sizeof oerr) != 0)
+            return fail(scene, err, errlen, "material %zu ('%s'): %s", m, mat->name, oerr);
         for (size_t r = 0; r < sizeof refs / sizeof refs[0]; ++r) {
             int32_t tex = refs[r]->texture;
             if (tex < -1 || (tex >= 0 && (size_t)tex >= scene->num_textures)) {

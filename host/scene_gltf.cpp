@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -617,6 +618,8 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
         }
         if (!(m.raw[0] > 0.0f)) error(p + ".g", "the real part (the mean index) must be > 0");
         if (m.raw[1] < 0.0f) error(p + ".g", "the imaginary part (absorption) must be >= 0");
+        char e[256];
+        if (gj_raw_coefficients_check(m.raw, e, sizeof e) != 0) error(p, e);
         // mean index for the boundary: Re g in every axis slot (media.h reads raw[0..1] for RAW)
         for (int k = 0; k < 3; ++k) m.coef[k][0] = m.raw[0];
     } else {
@@ -1469,7 +1472,8 @@ void Loader::add_primitive(const Mat4 &world, int mesh_i, int prim_i)
         for (size_t t = 0; t + 2 < tris.size(); t += 3) std::swap(tris[t + 1], tris[t + 2]);
 
     // Optics with node-local axes: one material slot per distinct world result.
-    if (material < static_cast<int>(optics_local_.size()) && optics_local_[material].per_instance()) {
+    const int file_material = material < static_cast<int>(optics_local_.size()) ? material : -1;
+    if (file_material >= 0 && optics_local_[material].per_instance()) {
         double mean[3] = {0, 0, 0}, total = 0.0;
         for (size_t t = 0; t + 2 < tris.size(); t += 3) {
             double fn[3]; // |cross| = 2 * area: area weighting
@@ -1481,6 +1485,28 @@ void Loader::add_primitive(const Mat4 &world, int mesh_i, int prim_i)
         if (!(std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]) >= 0.9 * total))
             mean[0] = mean[1] = mean[2] = 0.0;
         material = optics_instance(material, world, mean);
+    }
+    // A GJPT medium fills the inside of a closed surface: warn about open primitives
+    // (edges matched by their world end points).
+    if (file_material >= 0 &&
+        (optics_local_[file_material].o.flags & (GJ_OPTICS_MEDIUM | GJ_OPTICS_MEDIUM_FROM_KHR)) == GJ_OPTICS_MEDIUM) {
+        using Pt = std::array<float, 3>;
+        auto pt = [&](uint32_t v) {
+            return Pt{static_cast<float>(wp[v * 3]), static_cast<float>(wp[v * 3 + 1]), static_cast<float>(wp[v * 3 + 2])};
+        };
+        std::map<std::pair<Pt, Pt>, int> edges;
+        for (size_t t = 0; t + 2 < tris.size(); t += 3)
+            for (int k = 0; k < 3; ++k) {
+                Pt a = pt(tris[t + k]), b = pt(tris[t + (k + 1) % 3]);
+                if (b < a) std::swap(a, b);
+                ++edges[{a, b}];
+            }
+        size_t open = 0;
+        for (const auto &e : edges) open += e.second != 2;
+        if (open)
+            warnings.push_back(strf("%s: material %d '%s' has %s but the primitive is not closed (%zu edges not "
+                                    "shared by exactly two triangles)",
+                                    where.c_str(), material, mats_[material].name, kMediumExt, open));
     }
 
     const size_t base = pos_.size() / 3;

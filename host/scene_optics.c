@@ -3,6 +3,8 @@
  * read in scene_gltf.cpp. */
 #include "scene_optics.h"
 
+#include "metals.h"
+
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -222,6 +224,108 @@ void gj_raw_coefficients_rotate(float raw[18], const double rot[3][3])
             for (int k = 0; k < 3; ++k) b[i][j] += t[i][k] * rot[j][k];
         }
     matrix_to_raw(b, raw);
+}
+
+int gj_raw_coefficients_check(const float raw[18], char *err, size_t errlen)
+{
+    double complex a[3][3], k[3][3];
+    raw_to_matrix(raw, a);
+    const double complex g = raw[0] + I * raw[1];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            double complex gij = a[i][j] + (i == j ? g : 0.0);
+            double complex gji = a[j][i] + (i == j ? g : 0.0);
+            k[i][j] = (gij - conj(gji)) / (2.0 * I);
+        }
+    /* K Hermitian: PSD iff every principal minor is >= 0 (to rounding, relative to K's size) */
+    double scale = 0.0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) scale = fmax(scale, cabs(k[i][j]));
+    if (scale == 0.0) return 0;
+    const double eps = 1e-6;
+    double minor = 0.0; /* the most negative principal minor, in units of scale^order */
+    for (int i = 0; i < 3; ++i) minor = fmin(minor, creal(k[i][i]) / scale);
+    for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j)
+            minor = fmin(minor, creal(k[i][i] * k[j][j] - k[i][j] * k[j][i]) / (scale * scale));
+    double complex det = k[0][0] * (k[1][1] * k[2][2] - k[1][2] * k[2][1]) -
+                         k[0][1] * (k[1][0] * k[2][2] - k[1][2] * k[2][0]) +
+                         k[0][2] * (k[1][0] * k[2][1] - k[1][1] * k[2][0]);
+    minor = fmin(minor, creal(det) / (scale * scale * scale));
+    if (minor < -eps) {
+        char msg[200];
+        snprintf(msg, sizeof msg,
+                 "the coefficients amplify light (the absorbing part (Gamma - Gamma^H)/2i is not positive "
+                 "semi-definite); raise Im g");
+        return fail(err, errlen, msg);
+    }
+    return 0;
+}
+
+static int finite_all(const float *v, size_t n)
+{
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+static int unit(const float v[3])
+{
+    double l = sqrt((double)v[0] * v[0] + (double)v[1] * v[1] + (double)v[2] * v[2]);
+    return fabs(l - 1.0) < 1e-4;
+}
+
+int gj_material_optics_check(const gj_material_optics *o, char *err, size_t errlen)
+{
+    if (o->flags & GJ_OPTICS_ELEMENT) {
+        const gj_optical_element *e = &o->element;
+        if (e->type < GJ_ELEMENT_LINEAR_POLARIZER || e->type > GJ_ELEMENT_CIRCULAR_POLARIZER)
+            return fail(err, errlen, "optical element of unknown type");
+        if (!finite_all(e->axis, 3) || !unit(e->axis)) return fail(err, errlen, "optical element axis is not a unit vector");
+        if (e->type == GJ_ELEMENT_CIRCULAR_POLARIZER && (!finite_all(e->qwp_fast_axis, 3) || !unit(e->qwp_fast_axis)))
+            return fail(err, errlen, "circular polarizer's plate axis is not a unit vector");
+        if (!(e->t_pass > 0.0f && e->t_pass <= 1.0f) || !(e->t_block >= 0.0f && e->t_block <= e->t_pass))
+            return fail(err, errlen, "optical element transmittances out of range");
+        if (!isfinite(e->retardance) || !(e->design_lambda >= 0.0f) || !isfinite(e->design_lambda))
+            return fail(err, errlen, "optical element retardance is not finite");
+    }
+    if (o->flags & GJ_OPTICS_MEDIUM) {
+        const gj_medium_desc *m = &o->medium;
+        if (m->kind != GJ_MEDIUM_PRINCIPAL && m->kind != GJ_MEDIUM_RAW) return fail(err, errlen, "medium of unknown kind");
+        if (!finite_all(m->axes, 9) || !finite_all(&m->coef[0][0], 18) || !finite_all(m->kappa, 3) ||
+            !finite_all(m->raw, 18) || !isfinite(m->rot_power) || !isfinite(m->rot_lambda) ||
+            !isfinite(m->circ_dichroism))
+            return fail(err, errlen, "medium has a value that is not finite");
+        if (m->kind == GJ_MEDIUM_PRINCIPAL) {
+            for (int k = 0; k < 3; ++k) {
+                if (!unit(&m->axes[3 * k])) return fail(err, errlen, "medium axis is not a unit vector");
+                if (m->model[k] < GJ_IOR_CONSTANT || m->model[k] > GJ_IOR_ABBE)
+                    return fail(err, errlen, "medium axis has an unknown dispersion model");
+                if (!(m->kappa[k] >= 0.0f)) return fail(err, errlen, "medium kappa is negative");
+            }
+            if (!(m->rot_lambda > 0.0f)) return fail(err, errlen, "medium rot_lambda is not > 0");
+        } else if (gj_raw_coefficients_check(m->raw, err, errlen) != 0) {
+            return -1;
+        }
+    }
+    if (o->flags & GJ_OPTICS_CONDUCTOR) {
+        const gj_conductor *c = &o->conductor;
+        if (c->kind == GJ_CONDUCTOR_TABULATED && (c->metal < 0 || c->metal >= gj_metal_count))
+            return fail(err, errlen, "conductor: metal index out of range");
+        if (c->kind != GJ_CONDUCTOR_TABULATED && c->kind != GJ_CONDUCTOR_CONSTANT)
+            return fail(err, errlen, "conductor of unknown kind");
+        if (!(c->n > 0.0f) || !(c->k >= 0.0f) || !isfinite(c->n) || !isfinite(c->k))
+            return fail(err, errlen, "conductor index out of range");
+    }
+    if (o->flags & GJ_OPTICS_EMITTER) {
+        const gj_emitter_polarization *e = &o->emitter;
+        if (!finite_all(e->stokes, 4) || e->stokes[0] != 1.0f ||
+            e->stokes[1] * e->stokes[1] + e->stokes[2] * e->stokes[2] + e->stokes[3] * e->stokes[3] > 1.0f + 1e-5f)
+            return fail(err, errlen, "emitter Stokes vector is not (1, S1, S2, S3) with degree <= 1");
+        if (!finite_all(e->reference_axis, 3) || !unit(e->reference_axis))
+            return fail(err, errlen, "emitter reference axis is not a unit vector");
+    }
+    return 0;
 }
 
 static void apply(const double lin[3][3], const float v[3], double out[3])

@@ -150,6 +150,16 @@ int gj_optics_resolve(const gj_material_optics *local, uint32_t local_mask, int 
                       const double lin[3][3], const double normal[3], gj_material_optics *out,
                       char *err, size_t errlen);
 
+/* Passivity of raw coefficients: the absorbing (anti-Hermitian) part of Gamma = g I + A,
+ * K = (Gamma - Gamma^H) / (2i), must be positive semi-definite (no polarization gains energy).
+ * Returns 0, or -1 with a message giving K's smallest principal minor. */
+int gj_raw_coefficients_check(const float raw[18], char *err, size_t errlen);
+
+/* Consistency of a resolved optics record (what gj_scene_validate checks for every material):
+ * finite values, unit axes, known enum values, kappa >= 0, a known metal. Returns 0, or -1
+ * with a message. */
+int gj_material_optics_check(const gj_material_optics *o, char *err, size_t errlen);
+
 /* Names of the enum values (for messages and the docs). */
 const char *gj_element_type_name(int type);
 const char *gj_medium_type_name(int type);

@@ -316,6 +316,12 @@ static void test_required(void **state)
     assert_int_equal(s.materials[3].optics.flags, GJ_OPTICS_EMITTER);
     assert_null(s.warnings);
     gj_scene_free(&s);
+    /* a medium on a quad: 4 open edges, a warning */
+    load_ok("good_medium_open.gltf", &s);
+    assert_int_equal(s.materials[0].optics.flags, GJ_OPTICS_MEDIUM);
+    assert_non_null(s.warnings);
+    assert_non_null(strstr(s.warnings, "material 0 'film' has GJPT_materials_medium but the primitive is not closed (4 edges"));
+    gj_scene_free(&s);
 }
 
 /* Materials without any optics, and gj_material_default(). */
@@ -432,6 +438,7 @@ static const struct {
     {"medium_attenuation_no_lambda", "GJPT_materials_medium.attenuation: missing required member 'wavelength_nm'"},
     {"medium_raw_no_g", "GJPT_materials_medium.coefficients: missing required member 'g'"},
     {"medium_raw_complex", "GJPT_materials_medium.coefficients.gq_xy: expected 2 numbers"},
+    {"medium_raw_gain", "GJPT_materials_medium.coefficients: the coefficients amplify light"},
     {"medium_cd_no_absorption", "GJPT_materials_medium.circular_dichroism: |kappa_L - kappa_R|/2"},
     {"medium_rotatory_missing", "GJPT_materials_medium.rotatory_power: missing required member 'deg_per_mm'"},
     {"medium_with_element", "GJPT_materials_medium: cannot be combined with a polarizer/retarder in extras"},
@@ -583,6 +590,35 @@ static void test_helpers(void **state)
         assert_close(r2[2 * i], sign[i] * raw[2 * i], 1e-8);
         assert_close(r2[2 * i + 1], sign[i] * raw[2 * i + 1], 1e-8);
     }
+    /* raw passivity: Hermitian A with Im g >= 0 is fine; an anti-Hermitian v with Im g = 0 gains */
+    const float passive[18] = {1.5f, 1e-6f, 0.01f, 0, 0, 0, 0.002f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const float lossless[18] = {1.5f, 0, 0.01f, 0, 0.02f, 0, 0.002f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    float gain[18] = {1.5f, 0, 0, 0, 0, 0, 0, 0.002f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    assert_int_equal(gj_raw_coefficients_check(passive, err, sizeof err), 0);
+    assert_int_equal(gj_raw_coefficients_check(lossless, err, sizeof err), 0);
+    assert_int_not_equal(gj_raw_coefficients_check(gain, err, sizeof err), 0);
+    gain[1] = 0.001f; /* K = 0.001 I +- 0.001: eigenvalues 0.002, 0, 0.001: passive again */
+    assert_int_equal(gj_raw_coefficients_check(gain, err, sizeof err), 0);
+    gain[1] = 0.0009f;
+    assert_int_not_equal(gj_raw_coefficients_check(gain, err, sizeof err), 0);
+    /* gj_material_optics_check catches a broken record */
+    gj_material_optics o = gj_material_optics_none();
+    assert_int_equal(gj_material_optics_check(&o, err, sizeof err), 0);
+    o.flags = GJ_OPTICS_ELEMENT;
+    o.element.type = GJ_ELEMENT_LINEAR_POLARIZER;
+    assert_int_equal(gj_material_optics_check(&o, err, sizeof err), 0);
+    o.element.axis[1] = 1.0f; /* (1, 1, 0): not unit */
+    assert_int_not_equal(gj_material_optics_check(&o, err, sizeof err), 0);
+    o = gj_material_optics_none();
+    o.flags = GJ_OPTICS_CONDUCTOR;
+    o.conductor.kind = GJ_CONDUCTOR_TABULATED;
+    o.conductor.metal = gj_metal_count;
+    o.conductor.n = 1.0f;
+    assert_int_not_equal(gj_material_optics_check(&o, err, sizeof err), 0);
+    o = gj_material_optics_none();
+    o.flags = GJ_OPTICS_MEDIUM;
+    o.medium.kappa[1] = -1e-3f;
+    assert_int_not_equal(gj_material_optics_check(&o, err, sizeof err), 0);
     float st[4];
     gj_stokes_from_ellipse(1.0, 0.0, PI / 4, st);
     assert_close(st[3], 1.0, 1e-7);

@@ -208,7 +208,10 @@ def good_files():
             mat("au", {COND: {"metal": "gold"}}),
             mat("med", {MED: {"kind": "isotropic", "ior": 1.5}}),
             mat("em", {EMIT: {"type": "linear"}}, emissiveFactor=[1, 1, 1])]
-    write("good_required.gltf", gltf(mats, required=[ELEM, MED, COND, EMIT]))
+    write("good_required.gltf", gltf(mats, required=[ELEM, MED, COND, EMIT], box_materials=(2,)))
+
+    # a medium on an open surface (a quad): loads, with a warning
+    write("good_medium_open.gltf", gltf([mat("film", {MED: {"kind": "isotropic", "ior": 1.5}})]))
 
     # bench-style extras without the world axis (theta only): warning, bench convention
     ex = mat("p", extras={"polarizer": {"type": "ideal_linear_polarizer", "theta_deg": 30}})
@@ -261,6 +264,7 @@ def bad_files():
     bad("medium_attenuation_no_lambda", M, {"kind": "isotropic", "ior": 1.5, "attenuation": {"per_m": 1.0}}, box=True)
     bad("medium_raw_no_g", M, {"kind": "raw", "coefficients": {"gq_xy": [0.01, 0]}}, box=True)
     bad("medium_raw_complex", M, {"kind": "raw", "coefficients": {"g": [1.5, 0], "gq_xy": [0.01]}}, box=True)
+    bad("medium_raw_gain", M, {"kind": "raw", "coefficients": {"g": [1.5, 0], "gv_xy": [0, 0.002]}}, box=True)
     bad("medium_cd_no_absorption", M, {"kind": "isotropic", "ior": 1.5,
                                        "circular_dichroism": {"delta_kappa": 1e-5}}, box=True)
     bad("medium_rotatory_missing", M, {"kind": "isotropic", "ior": 1.5,
