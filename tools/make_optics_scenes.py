@@ -273,14 +273,18 @@ def polarizer_ext(**kw):
 
 # ---- the scenes -----------------------------------------------------------------------
 def polarizers():
-    s = Scene("polarizers", "Three ideal linear polarizers at 0, 45 and 90 degrees over a light box, overlapping.")
+    s = Scene("polarizers", "Ideal linear polarizers at 0, 45 and 90 degrees over a light box, overlapping; the "
+              "45-degree sheet covers only the upper half, so 0+90 alone (crossed, dark) and 0+45+90 (1/8) both show.")
     light = s.emissive("light_box", (1, 1, 1), 4.0)
     s.add("light_box", quad([0, 0, 0], [0.9, 0, 0], [0, 0.6, 0]), light)
-    # One material, transmission axis local +X; each sheet's node turns it about +z (towards +y).
-    pol = s.material("polarizer", base=(1, 1, 1), ext=polarizer_ext(), doubleSided=True)
-    for k, (deg, x) in enumerate([(0, -0.14), (45, 0.0), (90, 0.14)]):
-        s.add("polarizer_%d" % deg, quad([0, 0, 0], [0.32, 0, 0], [0, 0.36, 0]), pol,
-              translation=[x, 0, 0.05 + 0.03 * k], rotation=quat([0, 0, 1], deg))
+    # one material per sheet; axes in the sheets' local space = world here (nodes only translate)
+    for k, (deg, axis, x, y, h) in enumerate([(0, [1, 0, 0], -0.14, 0.0, 0.36),
+                                             (45, [1, 1, 0], 0.0, 0.09, 0.18),
+                                             (90, [0, 1, 0], 0.14, 0.0, 0.36)]):
+        pol = s.material("polarizer_%d" % deg, base=(1, 1, 1), doubleSided=True,
+                         ext=polarizer_ext(transmission_axis=axis))
+        s.add("polarizer_%d" % deg, quad([0, 0, 0], [0.32, 0, 0], [0, h, 0]), pol,
+              translation=[x, y, 0.05 + 0.03 * k])
     s.camera([0, 0, 1.6], [0, 0, 0], 28)
     return s
 
