@@ -242,7 +242,7 @@ public:
     void members(const tinygltf::Value &o, const std::string &path, std::initializer_list<const char *> known) const
     {
         for (const std::string &k : o.Keys()) {
-            bool found = false;
+            bool found = k == "extensions" || k == "extras"; // glTF allows them on every object
             for (const char *n : known) found = found || k == n;
             if (!found) warn(path, "unknown member '" + k + "' ignored");
         }
@@ -725,6 +725,10 @@ void OpticsParser::emitter(const tinygltf::Value &ext, bool emissive, OpticsLoca
         error(path + ".handedness", "unknown value '" + h + "' (expected \"left\" or \"right\")");
     };
     double chi = 0.0;
+    if (type == "unpolarized" || type == "linear")
+        for (const char *k : {"handedness", "ellipticity_deg"})
+            if (ext.Has(k)) warn(path, std::string(k) + " ignored for type " + type);
+    if (type == "circular" && ext.Has("ellipticity_deg")) warn(path, "ellipticity_deg ignored for type circular");
     if (type == "unpolarized") {
         e.type = GJ_EMITTER_UNPOLARIZED;
         if (ext.Has("degree") && degree != 0.0) error(path + ".degree", "must be 0 (or absent) for type unpolarized");

@@ -300,6 +300,8 @@ static void test_emitter(void **state)
     assert_int_equal(e->type, GJ_EMITTER_UNPOLARIZED);
     assert_close(e->stokes[1] * e->stokes[1] + e->stokes[2] * e->stokes[2] + e->stokes[3] * e->stokes[3], 0, 0.0);
     assert_non_null(strstr(s.warnings, "material 4 'not_emissive': GJPT_emitter_polarization: the material has no emission"));
+    assert_non_null(strstr(s.warnings, "material 3 'unpol': GJPT_emitter_polarization: handedness ignored for type unpolarized"));
+    assert_null(strstr(s.warnings, "extras")); /* extras inside an extension object are allowed */
     gj_scene_free(&s);
 }
 

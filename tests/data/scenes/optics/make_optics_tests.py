@@ -184,7 +184,7 @@ def good_files():
         mat("circ_right", {EMIT: {"type": "circular", "handedness": "right", "reference_axis": [0, 1, 0]}}, **em),
         mat("ell_left", {EMIT: {"type": "elliptical", "handedness": "left", "ellipticity_deg": 20,
                                 "angle_deg": -45, "space": "world", "reference_axis": [0, 0, 1]}}, **em),
-        mat("unpol", {EMIT: {"type": "unpolarized"}}, **em),
+        mat("unpol", {EMIT: {"type": "unpolarized", "handedness": "left", "extras": {"note": "fine"}}}, **em),
         mat("not_emissive", {EMIT: {"type": "linear"}}),
     ]
     nodes = [{"name": "lin", "mesh": 0}, {"name": "circ_rot", "mesh": 1, "rotation": rot("z", 90)},
