@@ -179,8 +179,14 @@ static void check_reference(int dbl, const char *kernel)
     }
     run(dbl, kernel, in, l, x, n);
     int bad = 0;
+    double strict = 0; /* float: against 1e-5 + 16 u32 l ||A||_2 (phase l Re g kept in ff) */
     for (size_t i = 0; i < n; ++i) {
         errs[i] = gjm_case_err((const double(*)[2])(x + 18 * i), ref.cases[i].x_ref);
+        double am[9][2];
+        gjm_case_gamma(ref.cases[i].coefs, am);
+        for (int k = 0; k < 9; k += 4)
+            am[k][0] -= ref.cases[i].coefs[0][0], am[k][1] -= ref.cases[i].coefs[0][1];
+        strict = fmax(strict, errs[i] / (1e-5 + 16 * U32 * fabs(ref.cases[i].l) * gjm_norm2(am)));
         ratios[i] = errs[i] / gjm_case_tolerance(dbl, ref.cases[i].cond_scale);
         if (!(ratios[i] <= 1.0)) {
             ++bad;
@@ -210,6 +216,8 @@ static void check_reference(int dbl, const char *kernel)
         double med = cnt % 2 ? tmp[cnt / 2] : 0.5 * (tmp[cnt / 2 - 1] + tmp[cnt / 2]);
         printf("  %-24s %5d %12.3e %12.3e %12.3g\n", ref.cases[i].family, cnt, med, mx, wr);
     }
+    if (!dbl)
+        printf("  worst ratio against the stricter float tolerance 1e-5 + 16*2^-24*l*||A||_2: %.3g\n", strict);
     free(done);
     free(tmp);
     free(in);
@@ -355,6 +363,47 @@ static void test_properties(void **state)
         }
         printf("properties (%s, %d media each): worst ratio unitarity %.3g, det %.3g, semigroup %.3g\n",
                dbl ? "double" : "float", NPROP, wu, wd, ws);
+    }
+}
+
+/* Magnitude range: Gamma -> 2^k Gamma, l -> 2^-k l is an exact change of the inputs that
+ * leaves X unchanged; with k = +-100 the characteristic polynomial (|A|^3 ~ 2^+-300) would
+ * overflow / underflow a float unless the kernel rescales (it does, by 2^-e exactly). */
+static void test_scale_invariance(void **state)
+{
+    (void)state;
+    enum { N = 64 };
+    static double coefs[3 * N * 18], l[3 * N], x[3 * N * 18];
+    rng_state = 999;
+    for (int i = 0; i < N; ++i) {
+        double *c = coefs + 18 * i;
+        random_medium(c, i % 2, 0.3);
+        l[i] = (double)(float)(pow(10.0, frand(-1, 2)) / gamma_norm(c));
+        for (int s = 1; s <= 2; ++s) {
+            double k = s == 1 ? 0x1p100 : 0x1p-100;
+            for (int j = 0; j < 18; ++j)
+                coefs[18 * (s * N + i) + j] = c[j] * k;
+            l[s * N + i] = l[i] / k;
+        }
+    }
+    for (int dbl = 0; dbl < 2; ++dbl) {
+        if (!prog[dbl])
+            continue;
+        run(dbl, "gjm_eval_closed", coefs, l, x, 3 * N);
+        double worst = 0;
+        for (int i = 0; i < N; ++i)
+            for (int s = 1; s <= 2; ++s) {
+                dc a[9], b[9];
+                to_dc(x + 18 * i, a);
+                to_dc(x + 18 * (s * N + i), b);
+                double e = fro_diff(a, b) / fmax(1, fro3(a));
+                double tol = dbl ? 1e-13 : 1e-6;
+                if (!(e <= tol))
+                    fail_msg("medium %d scaled by 2^%d: X differs by %.3e (%s)", i, s == 1 ? 100 : -100, e,
+                             dbl ? "double" : "float");
+                worst = fmax(worst, e);
+            }
+        printf("scale invariance (%s, Gamma * 2^+-100): worst difference %.3g\n", dbl ? "double" : "float", worst);
     }
 }
 
@@ -533,6 +582,13 @@ static void test_tool(void **state)
         if (rc == 0 || !strstr(out, path) || !strstr(out, bad[i][1]))
             fail_msg("bad input %zu: exit %d, message: %s", i, rc, out);
     }
+    /* --double on a device without fp64: a clear refusal (simulated on this device) */
+    gj_cl nofp64 = cl;
+    nofp64.has_fp64 = 0;
+    cl_program none = NULL;
+    assert_int_not_equal(gjm_eval_build(&nofp64, 1, &none, err, sizeof err), 0);
+    assert_null(none);
+    assert_non_null(strstr(err, "no double precision"));
     assert_int_equal(run_tool("--help", out, sizeof out), 0);
     assert_non_null(strstr(out, "usage: gjm eval"));
     assert_int_not_equal(run_tool("eval", out, sizeof out), 0);
@@ -548,6 +604,7 @@ int main(void)
         cmocka_unit_test(test_reference_double),
         cmocka_unit_test(test_reference_pade_double),
         cmocka_unit_test(test_properties),
+        cmocka_unit_test(test_scale_invariance),
         cmocka_unit_test(test_derivative_double),
         cmocka_unit_test(test_general_trace),
         cmocka_unit_test(test_tool),
