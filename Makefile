@@ -121,3 +121,7 @@ $(RGB2SPEC): $(BUILD)/tools/rgb2spec_opt
 all: $(RGB2SPEC)
 test-build: $(RGB2SPEC)
 $(BUILD)/tests/test_host_spectrum $(BUILD)/san/tests/test_host_spectrum: | $(RGB2SPEC)
+
+# tests/test_host_scene_optics.c runs the kernels' media header (kernels/optics/media.h) on the
+# host on the media the loader fills, so it needs the kernels' include root.
+$(BUILD)/obj/tests/test_host_scene_optics.o $(BUILD)/san/tests/test_host_scene_optics.o: ALL_CFLAGS += -Ikernels

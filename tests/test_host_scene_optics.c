@@ -18,6 +18,12 @@
 #include "metals.h"
 #include "scene.h"
 
+/* The kernels' media header, evaluated on the host in double precision on the records the
+ * loader fills (real.h compiles as host C; `__global` means nothing here). */
+#define GJ_DOUBLE 1
+#define __global
+#include "optics/media.h"
+
 #define DATA GJPT_SOURCE_DIR "/tests/data/scenes/optics/"
 #define PI 3.14159265358979323846
 #define S2 0.70710678118654752
@@ -628,6 +634,64 @@ static void test_helpers(void **state)
     assert_string_equal(gj_medium_type_name(GJ_MEDIUM_TYPE_UNIAXIAL), "uniaxial");
 }
 
+/* ---- the loaded media through the kernels' segment matrix ------------------------------ */
+
+static double wrap_pi(double a)
+{
+    while (a > PI) a -= 2 * PI;
+    while (a <= -PI) a += 2 * PI;
+    return a;
+}
+
+/* Quartz (optic axis world -Y after the node's rotation): light along +Z through 1 mm sees
+ * the retardance k0 d (n_e - n_o) between the Y (extraordinary) and X (ordinary)
+ * polarizations, and the decays exp(-k0 kappa d) with kappa_o = 1e-7, kappa_e = 3e-7. The
+ * sugar solution turns the plane of polarization clockwise seen facing the beam (negative
+ * about +Z) by 0.0332 deg/mm, scaled by Biot's law, and absorbs the S3 > 0 ("left") mode
+ * more: kappa +- delta_kappa/2. */
+static void test_media_through_kernels(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("good_medium.gltf", &s);
+    const gj_medium_desc *q = &find_material(&s, "quartz")->optics.medium;
+    const real3 w = make_real3(0, 0, 1);
+    const double lam = 589.3, d = 1e-3, k0 = 2 * PI / (lam * 1e-9);
+    cmat3 x = gj_medium_segment(q, w, lam, k0, d);
+    const double n_o = gj_ior_eval(q->model[0], q->coef[0], lam), n_e = gj_ior_eval(q->model[2], q->coef[2], lam);
+    /* the loader's float coefficients through the kernel's double formulas agree with gj_ior_eval */
+    assert_close(gj_medium_axis_index(q, 2, lam), n_e, 1e-12);
+    const double ret = wrap_pi(cx_arg(x.m[4]) - cx_arg(x.m[0])); /* e (Y) minus o (X) */
+    assert_close(ret, wrap_pi(k0 * d * (n_e - n_o)), 1e-6);
+    assert_close(cx_abs(x.m[0]), exp(-k0 * 1e-7 * d), 1e-7);
+    assert_close(cx_abs(x.m[4]), exp(-k0 * 3e-7 * d), 1e-7);
+    assert_close(cx_abs(x.m[1]), 0.0, 1e-9);
+    /* along the optic axis (world -Y): no birefringence */
+    x = gj_medium_segment(q, make_real3(0, -1, 0), lam, k0, d);
+    assert_close(wrap_pi(cx_arg(x.m[0]) - cx_arg(x.m[8])), 0.0, 1e-9);
+
+    const gj_medium_desc *sug = &find_material(&s, "sugar")->optics.medium;
+    const double l = 0.1;
+    for (int i = 0; i < 2; ++i) {
+        const double lm = i == 0 ? 589.3 : 450.0, kk = 2 * PI / (lm * 1e-9);
+        x = gj_medium_segment(sug, w, lm, kk, l);
+        /* X-polarized in: out = first column */
+        const double ang = atan2(x.m[3].x, x.m[0].x);
+        const double want = -0.0332 * 100.0 * (589.3 / lm) * (589.3 / lm) * PI / 180.0;
+        assert_close(ang, want, 1e-6);
+        /* circular modes: (1, i) (S3 > 0) decays with kappa + 5e-7, (1, -i) with kappa - 5e-7 */
+        for (int h = -1; h <= 1; h += 2) {
+            const double c = sqrt(0.5);
+            cplx ex = cx(c, 0), ey = cx(0, h * c); /* (1, h i)/sqrt2 */
+            cplx ox = cx_add(cx_mul(x.m[0], ex), cx_mul(x.m[1], ey));
+            cplx oy = cx_add(cx_mul(x.m[3], ex), cx_mul(x.m[4], ey));
+            const double amp = sqrt(cx_abs2(ox) + cx_abs2(oy));
+            assert_close(amp, exp(-kk * (1e-6 + h * 5e-7) * l), 1e-9);
+        }
+    }
+    gj_scene_free(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -635,6 +699,7 @@ int main(void)
         cmocka_unit_test(test_conductor), cmocka_unit_test(test_emitter),      cmocka_unit_test(test_required),
         cmocka_unit_test(test_defaults),  cmocka_unit_test(test_bench_extras), cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_helpers),   cmocka_unit_test(test_examples),     cmocka_unit_test(test_scenes),
+        cmocka_unit_test(test_media_through_kernels),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
