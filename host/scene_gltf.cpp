@@ -212,7 +212,8 @@ struct OpticsLocal {
     gj_material_optics o;
     uint32_t local_mask = 0; // GJ_OPTICS_ELEMENT / _MEDIUM / _EMITTER: vectors in node-local space
     int default_qwp = 0;     // circular polarizer without fast_axis: built about the primitive's normal
-    bool per_instance() const { return local_mask != 0 || default_qwp; }
+    bool needs_normal = false; // circular polarizer: element.normal is the primitive's normal
+    bool per_instance() const { return local_mask != 0 || default_qwp || needs_normal; }
 };
 
 const char *json_type_name(const tinygltf::Value &v)
@@ -447,6 +448,7 @@ void OpticsParser::element(const tinygltf::Value &ext, OpticsLocal &out) const
         e.t_pass = e.t_block = static_cast<float>(std::sqrt(t));
     } else if (type == "circular_polarizer") {
         e.type = GJ_ELEMENT_CIRCULAR_POLARIZER;
+        out.needs_normal = true;
         members(ext, path, {"type", "space", "transmission_axis", "fast_axis", "transmittance", "extinction_ratio",
                             "retardance_deg", "retardance_waves", "design_wavelength_nm"});
         if (!ext.Has("transmission_axis")) error(path, "missing required member 'transmission_axis'");

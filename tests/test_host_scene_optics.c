@@ -135,6 +135,7 @@ static void test_element(void **state)
     /* circ_given: explicit world QWP axis, extinction 100 -> t_block 0.1, zero-order at 560 */
     const gj_optical_element *g = &s.materials[4].optics.element;
     assert_vec3(g->qwp_fast_axis, S2, -S2, 0, 1e-7);
+    assert_vec3(g->normal, 0, 0, 1, 1e-7); /* the quad's normal, although the axes are world */
     assert_close(g->t_block, 0.1, 1e-7);
     assert_close(g->design_lambda, 560, 0.0);
     assert_non_null(s.warnings);
