@@ -96,9 +96,10 @@ static int set_args(render_ctx *r, const gj_scene_gpu *g, cl_uint N, char *err, 
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->tris); ARG(4, g->tri_normals); ARG(5, g->tri_uvs);
     ARG(6, g->tri_mat); ARG(7, g->tri_light); ARG(8, g->mats); ARG(9, g->textures); ARG(10, g->texels);
     ARG(11, g->uplift); ARG(12, g->lights); ARG(13, g->light_cdf); ARG(14, g->env_tex); ARG(15, g->env_cdf);
-    ARG(16, g->d65); ARG(17, r->counters);
+    ARG(16, g->d65); ARG(17, r->counters); ARG(18, g->optics); ARG(19, g->media);
     k = r->k[K_SHADOW];
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->nodes); ARG(4, g->tris); ARG(5, r->counters);
+    ARG(6, g->tri_mat); ARG(7, g->optics);
     k = r->k[K_WRITE];
     ARG(0, r->state); ARG(1, N); ARG(2, r->out); ARG(3, r->counters);
 #undef ARG
@@ -161,7 +162,10 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     int nv = strstr(cl->extensions, "cl_nv_device_attribute_query") != NULL;
     char opts[512];
     const char *extra = getenv("GJPT_CL_OPTIONS"); /* experiments: extra build options */
-    snprintf(opts, sizeof(opts), "%s %s", (prof && nv) ? "-cl-nv-verbose" : "", extra ? extra : "");
+    const char *nopol_env = getenv("GJPT_NO_POLARIZATION");
+    int no_pol = o->no_polarization || (nopol_env && atoi(nopol_env) > 0);
+    snprintf(opts, sizeof(opts), "%s %s %s", (prof && nv) ? "-cl-nv-verbose" : "",
+             no_pol ? "-DGJ_NO_POLARIZATION" : "", extra ? extra : "");
     if (prof && nv) setenv("GJPT_NO_CACHE", "1", 1); /* a cached binary has no build log */
     if (gj_cl_build_program(cl, "stages/render.cl", opts, &r.prog, err, errlen)) {
         rc = GJ_EXIT_OPENCL;
@@ -198,7 +202,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
 
     /* Path slots and the pass output. */
     size_t num_pixels = (size_t)o->width * o->height;
-    /* CPUs: few slots, so that the path state (56 floats a slot) stays in the
+    /* CPUs: few slots, so that the path state (GJ_STATE_FIELDS floats a slot) stays in the
      * caches between stages; GPUs: enough to fill the device. */
     size_t slots = o->slots > 0 ? (size_t)o->slots : (cl->type & CL_DEVICE_TYPE_GPU ? (size_t)1 << 20 : (size_t)8192);
     size_t total_samples = num_pixels * (size_t)o->spp;
@@ -261,6 +265,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     float cmax = fmaxf(fabsf(g.center[0]), fmaxf(fabsf(g.center[1]), fabsf(g.center[2])));
     fr.ray_eps = 2e-5f * (g.radius + cmax);
     fr.num_pixels = (cl_uint)num_pixels;
+    fr.optics_flags = g.optics_flags;
     if (prof) prof->slots = slots;
 
     stats->setup_seconds = now_s() - t_setup;

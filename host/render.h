@@ -43,6 +43,9 @@ typedef struct gj_render_options {
     int verbose;
     int profile;                /* collect gj_profile (event timing) */
     int slots;                  /* path slots; 0: automatic */
+    int no_polarization;        /* 1: scalar transport (kernels built with -DGJ_NO_POLARIZATION: intensity
+                                   only, Fresnel as unpolarized averages, sheets as neutral filters);
+                                   for measuring the cost of polarization. Also $GJPT_NO_POLARIZATION=1 */
     gj_env_options env;
     /* Called after a pass when checkpoint_s has elapsed since the last one. */
     void (*checkpoint)(const gj_film *film, void *user);

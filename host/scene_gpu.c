@@ -13,6 +13,7 @@
 #include "spectrum.h"
 #include "../kernels/lights/light_gpu.h"
 #include "../kernels/materials/material_gpu.h"
+#include "../kernels/render/optics_gpu.h"
 
 static float luminance(const float rgb[3])
 {
@@ -121,6 +122,8 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
     gj_gpu_texture *texs = NULL;
     uint8_t *texels = NULL;
     gj_gpu_light *lights = NULL;
+    gj_gpu_optics *optics = NULL;
+    gj_medium_desc *media = NULL;
     gj_bvh bvh;
     memset(&bvh, 0, sizeof(bvh));
 
@@ -178,6 +181,54 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
         d->base_texcoord = src.base_color_tex.texcoord == 1 ? 1 : 0;
         memcpy(d->tex_xf, src.base_color_tex.transform, sizeof(d->tex_xf));
     }
+
+    /* Polarization optics, one record per material, and the medium table. */
+    optics = calloc(nm, sizeof(gj_gpu_optics));
+    media = calloc(nm, sizeof(gj_medium_desc));
+    if (!optics || !media) goto oom;
+    size_t nmed = 0;
+    for (size_t m = 0; m < nm; m++) {
+        gj_gpu_optics *o = &optics[m];
+        o->medium = -1;
+        o->emit_stokes[0] = 1.0f;
+        o->emit_ref[0] = 1.0f;
+        if (!scene->num_materials) continue;
+        const gj_material *src = &scene->materials[m];
+        const gj_material_optics *so = &src->optics;
+        if (so->flags & GJ_OPTICS_ELEMENT && so->element.type != GJ_ELEMENT_NONE) {
+            const gj_optical_element *e = &so->element;
+            o->flags |= GJ_OPT_SHEET;
+            o->element = e->type;
+            memcpy(o->axis, e->axis, 3 * sizeof(float));
+            memcpy(o->qwp_fast, e->qwp_fast_axis, 3 * sizeof(float));
+            memcpy(o->normal, e->normal, 3 * sizeof(float));
+            o->t_pass = e->t_pass;
+            o->t_block = e->t_block;
+            o->retardance = e->retardance;
+            o->design_lambda = e->design_lambda;
+            g->optics_flags |= GJ_SCENE_HAS_SHEETS;
+        } else if (so->flags & GJ_OPTICS_MEDIUM) {
+            o->flags |= GJ_OPT_MEDIUM;
+            o->medium = (int)nmed;
+            media[nmed++] = so->medium;
+            if ((so->flags & GJ_OPTICS_MEDIUM_FROM_KHR) && isfinite(src->attenuation_distance) &&
+                src->attenuation_distance > 0.0f) {
+                float c[3], col[3];
+                for (int k = 0; k < 3; k++) col[k] = fminf(fmaxf(src->attenuation_color[k], 1e-4f), 1.0f);
+                gj_rgb_to_sigmoid(col, c);
+                o->att[0] = c[0]; o->att[1] = c[1]; o->att[2] = c[2];
+                o->att[3] = src->attenuation_distance;
+            }
+            g->optics_flags |= GJ_SCENE_HAS_MEDIA;
+        }
+        if ((so->flags & GJ_OPTICS_EMITTER) && so->emitter.type != GJ_EMITTER_UNPOLARIZED) {
+            o->flags |= GJ_OPT_EMITTER_POL;
+            memcpy(o->emit_stokes, so->emitter.stokes, 4 * sizeof(float));
+            memcpy(o->emit_ref, so->emitter.reference_axis, 3 * sizeof(float));
+            g->optics_flags |= GJ_SCENE_HAS_POL_EMITTERS;
+        }
+    }
+    g->num_media = nmed;
 
     /* Textures: one RGBA8 buffer. */
     size_t ntex = scene->num_textures, ntexels = 0;
@@ -355,6 +406,8 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
         { tmat, nt * sizeof(int32_t), &g->tri_mat, "triangle materials" },
         { tlight, nt * sizeof(int32_t), &g->tri_light, "triangle lights" },
         { mats, nm * sizeof(gj_gpu_material), &g->mats, "materials" },
+        { optics, nm * sizeof(gj_gpu_optics), &g->optics, "material optics" },
+        { media, (nmed ? nmed : 1) * sizeof(gj_medium_desc), &g->media, "media" },
         { texs, (ntex ? ntex : 1) * sizeof(gj_gpu_texture), &g->textures, "texture table" },
         { texels, (ntexels ? ntexels : 1) * 4, &g->texels, "texels" },
         { up, n_up * sizeof(float), &g->uplift, "uplift table" },
@@ -394,6 +447,7 @@ fail:
     gj_scene_gpu_release(g);
 done:
     free(verts); free(packed); free(nrm); free(uvs); free(tmat); free(tlight); free(mats);
+    free(optics); free(media);
     free(texs); free(texels); free(lights); free(light_cdf); free(env_tex); free(env_cdf);
     gj_bvh_free(&bvh);
     return rc;
@@ -403,7 +457,7 @@ void gj_scene_gpu_release(gj_scene_gpu *g)
 {
     cl_mem *m[] = { &g->nodes, &g->tris, &g->tri_normals, &g->tri_uvs, &g->tri_mat, &g->tri_light,
                     &g->mats, &g->textures, &g->texels, &g->uplift, &g->lights, &g->light_cdf,
-                    &g->env_tex, &g->env_cdf, &g->d65, &g->wl_table };
+                    &g->env_tex, &g->env_cdf, &g->d65, &g->wl_table, &g->optics, &g->media };
     for (size_t k = 0; k < sizeof(m) / sizeof(m[0]); k++)
         if (*m[k]) { clReleaseMemObject(*m[k]); *m[k] = NULL; }
 }

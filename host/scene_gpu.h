@@ -22,6 +22,7 @@ typedef struct gj_env_options {
 typedef struct gj_scene_gpu {
     cl_mem nodes, tris, tri_normals, tri_uvs, tri_mat, tri_light;
     cl_mem mats, textures, texels, uplift, lights, light_cdf, env_tex, env_cdf, d65, wl_table;
+    cl_mem optics, media;      /* gj_gpu_optics per material, gj_medium_desc table (kernels/render/optics_gpu.h) */
     size_t num_tris, num_nodes, num_lights, num_emissive_tris, num_punctual;
     size_t device_bytes;       /* all buffers above */
     double bvh_ms, bvh_bytes_per_tri;
@@ -31,6 +32,8 @@ typedef struct gj_scene_gpu {
     float env_coef[4];
     int default_env;           /* the scene had no light: uniform white was added */
     float center[3], radius;
+    int optics_flags;          /* GJ_SCENE_HAS_* (kernels/render/optics_gpu.h) */
+    size_t num_media;
 } gj_scene_gpu;
 
 int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *env,

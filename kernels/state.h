@@ -8,7 +8,12 @@
  *   w       scalar weight (pdfs, Russian roulette; 1/p(lambda) is the host's);
  *   stokes  the sensor Stokes vector of the first depolarizing vertex (valid once
  *           GJ_PATH_DEPOLARIZED is set);
- *   L       the Stokes sample accumulated so far (sensor frame).
+ *   L       the Stokes sample accumulated so far (sensor frame);
+ *   media   a small stack of the media the path is inside (entering a medium mesh
+ *           through its front face pushes, leaving through its back face pops);
+ *   shadow  the pending next-event ray: SH_L (a Stokes vector, scaled by the
+ *           intensity that arrives through the sheets on the ray) and the Jones
+ *           term SH_K, SH_M (contribution SH_K Stokes(M J_sh C_e J_sh^H M^H)).
  * The sensor frame is the camera's right/up made transverse to the pixel's ray;
  * the ray direction is kept in CAM_DIR so that any stage can rebuild it. */
 #ifndef GJ_STATE_H
@@ -35,8 +40,15 @@
 #define GJ_S_SH_DIR   50   /* 3: shadow ray direction (origin: GJ_S_ORG) */
 #define GJ_S_SH_TMAX  53
 #define GJ_S_OUT      54   /* uint: index of the sample in this pass's output */
-#define GJ_S_PREV_N   55   /* unused slot kept for alignment */
-#define GJ_STATE_FIELDS 56
+#define GJ_S_MED      55   /* int: medium stack depth (0: outside every medium) */
+#define GJ_S_VTX      56   /* 3: the last scattering vertex (sheets are passed without moving it:
+                              the light pdf of MIS is measured from here) */
+#define GJ_S_MED_STACK 59  /* GJ_MEDIUM_STACK (4) ints: optics indices of the media entered, innermost last */
+#define GJ_S_SH_M     63   /* 18: M = T J_bsdf of the shadow ray's Jones term (shadow.cl) */
+#define GJ_S_SH_K     81   /* scalar factor of the Jones term (0: none; SH_L only) */
+#define GJ_S_SH_EMAT  82   /* int: optics index of the sampled emitter's material, -1: unpolarized */
+#define GJ_S_SH_DEPTH 83   /* int: path depth of the shadow ray's vertex */
+#define GJ_STATE_FIELDS 84
 
 #define GJ_PATH_ALIVE       1u  /* the slot holds a path */
 #define GJ_PATH_DEPOLARIZED 2u  /* a depolarizing vertex was passed: stokes valid */
@@ -45,6 +57,7 @@
 #define GJ_PATH_SHADOW     16u  /* a shadow ray is pending */
 #define GJ_PATH_EXTEND     32u  /* the ray in ORG/DIR is to be intersected */
 #define GJ_PATH_CAMERA     64u  /* the ray is the camera ray (from the lens: tmin = 0) */
+#define GJ_PATH_SH_DEPOL  128u  /* the pending shadow ray's vertex was past a depolarizing vertex */
 
 /* Blocked structure of arrays: slots in blocks of GJ_STATE_BLOCK, each block
  * holding all fields, field-major inside (GJ_STATE_BLOCK consecutive floats per

@@ -14,6 +14,7 @@ typedef struct gj_light_sample {
     float Li;       /* radiance (area, environment) or irradiance-like term (punctual) */
     float pdf;      /* solid-angle pdf times pmf; INFINITY for delta lights */
     float pmf;
+    int prim;       /* the emissive triangle (leaf order) of a GJ_LIGHT_TRI sample, else -1 */
 } gj_light_sample;
 
 /* KHR_lights_punctual spot attenuation: smooth between outer and inner cone. */
@@ -44,6 +45,7 @@ __attribute__((always_inline)) static inline int gj_sample_light(__global const 
     __global const gj_gpu_light *l = &lights[k];
     float pmf = l->pmf;
     ls->pmf = pmf;
+    ls->prim = l->type == GJ_LIGHT_TRI ? l->prim : -1;
     if (!(pmf > 0.0f)) return 0;
     float4 emit = vload4(0, l->emit);
     if (l->type == GJ_LIGHT_TRI) {

@@ -31,7 +31,8 @@ typedef struct gj_frame {
     unsigned int pass_begin; /* first global sample id of this pass */
     unsigned int pass_end;
     unsigned int spp_done;   /* samples per pixel finished before this pass */
-    int pad[2];
+    int optics_flags;     /* GJ_SCENE_HAS_* (kernels/render/optics_gpu.h) */
+    int pad[1];
 } gj_frame;
 
 #endif

@@ -18,6 +18,8 @@
 
 #include "../state.h"
 #include "../sampling/warp.h"
+#include "../math/cmat3.h"
+#include "../optics/stokes.h"
 
 typedef struct gj_cv3f { float2 x, y, z; } gj_cv3f;
 
@@ -87,6 +89,13 @@ __attribute__((always_inline)) static inline float4 gj_vertex_anchor(__global co
                                float3 cam_right, float *k_out)
 {
     float w = GJ_SF(S, N, GJ_S_W, i);
+#ifdef GJ_NO_POLARIZATION
+    /* Scalar transport: intensity only, T is never formed. */
+    (void)d; (void)cam_right;
+    *k_out = 1.0f;
+    return (flags & GJ_PATH_DEPOLARIZED) ? w * gj_state_load4(S, N, GJ_S_STOKES, i) : (float4)(w, 0.0f, 0.0f, 0.0f);
+
+#endif
     if ((flags & GJ_PATH_T_IDENTITY) && (flags & GJ_PATH_DEPOLARIZED)) {
         *k_out = 1.0f;
         return w * gj_state_load4(S, N, GJ_S_STOKES, i);
@@ -113,6 +122,49 @@ __attribute__((always_inline)) static inline float4 gj_vertex_anchor(__global co
     float2 xy = (float2)(ax.x * ay.x + ax.y * ay.y, ax.x * ay.y - ax.y * ay.x)
               + (float2)(bx.x * by.x + bx.y * by.y, bx.x * by.y - bx.y * by.x);
     return 0.5f * w * (float4)(xx + yy, xx - yy, 2.0f * xy.x, 2.0f * xy.y);
+}
+
+
+/* T as a matrix (the identity while GJ_PATH_T_IDENTITY is set). */
+static inline cmat3 gj_T_load(__global const float *S, uint N, uint i, uint flags)
+{
+    if (flags & GJ_PATH_T_IDENTITY) return cm3_identity();
+    cmat3 t;
+    for (int k = 0; k < 9; k++) t.m[k] = (float2)(GJ_SF(S, N, GJ_S_T + 2 * k, i), GJ_SF(S, N, GJ_S_T + 2 * k + 1, i));
+    return t;
+}
+
+static inline void gj_mat_store(__global float *S, uint N, uint i, int field, cmat3 t)
+{
+    for (int k = 0; k < 9; k++) { GJ_SF(S, N, field + 2 * k, i) = t.m[k].x; GJ_SF(S, N, field + 2 * k + 1, i) = t.m[k].y; }
+}
+
+static inline cmat3 gj_mat_load(__global const float *S, uint N, uint i, int field)
+{
+    cmat3 t;
+    for (int k = 0; k < 9; k++) t.m[k] = (float2)(GJ_SF(S, N, field + 2 * k, i), GJ_SF(S, N, field + 2 * k + 1, i));
+    return t;
+}
+
+/* T <- T J (a non-depolarizing event with Jones matrix J, PHYSICS.md s. 2); the
+ * caller clears GJ_PATH_T_IDENTITY. */
+static inline void gj_T_mul(__global float *S, uint N, uint i, uint flags, cmat3 J)
+{
+    gj_mat_store(S, N, i, GJ_S_T, (flags & GJ_PATH_T_IDENTITY) ? J : cm3_mul(gj_T_load(S, N, i, flags), J));
+}
+
+/* The sensor Stokes vector (times w) of light with coherency C (3x3) leaving the
+ * current vertex toward the camera through the transfer matrix A (T, or T J of a
+ * next-event term): Stokes(A C A^H) in the sensor frame before any depolarizing
+ * vertex, trace(A C A^H) stokes_sensor after one (w: the path weight). */
+static inline float4 gj_coherency_anchor(__global const float *S, uint N, uint i, int depolarized, float w,
+                                         cmat3 A, cmat3 C, float3 cam_right)
+{
+    cmat3 D = cm3_mul(A, cm3_mul(C, cm3_adjoint(A)));
+    if (depolarized) return (w * cm3_trace(D).x) * gj_state_load4(S, N, GJ_S_STOKES, i);
+    float3 ex, ey;
+    gj_sensor_frame(gj_state_load3(S, N, GJ_S_CAM_DIR, i), cam_right, &ex, &ey);
+    return w * stokes_of_coherency(D, ex, ey);
 }
 
 #endif

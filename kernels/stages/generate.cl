@@ -47,5 +47,6 @@ __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr
     GJ_SF(S, N, GJ_S_OUT, i) = as_float(g - fr->pass_begin);
     GJ_SF(S, N, GJ_S_DEPTH, i) = as_float(0);
     GJ_SF(S, N, GJ_S_PDF, i) = INFINITY;
+    GJ_SF(S, N, GJ_S_MED, i) = as_float(0);   /* the camera is outside every medium */
     GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(GJ_PATH_ALIVE | GJ_PATH_T_IDENTITY | GJ_PATH_EXTEND | GJ_PATH_CAMERA);
 }

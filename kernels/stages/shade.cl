@@ -9,6 +9,26 @@
  *    Russian roulette from rr_depth, and the extension ray stored.
  * Depth counts path segments as Mitsuba's max_depth: the camera ray is segment 1.
  *
+ * Optics (kernels/render/optics_gpu.h):
+ *  - a segment inside a medium applies T <- T gj_medium_segment(medium, -dir, ...)
+ *    (the light travels along -dir) before anything else at its end;
+ *  - a sheet is a pass-through vertex: T <- T J_sheet(-dir), the ray goes on
+ *    straight from the hit (the last scattering vertex VTX and the BSDF pdf are
+ *    kept for MIS), no BSDF sampling, no next-event estimation; it counts as a
+ *    path vertex (Mitsuba's null BSDFs do);
+ *  - a medium mesh's surface is a smooth dielectric (medium_boundary.h) between
+ *    the medium the path is in and the one across; a refraction pushes (front face)
+ *    or pops (back face) the path's medium stack. No next-event estimation from
+ *    inside a medium (the boundary blocks shadow rays, as a refracting one does);
+ *  - a polarized emitter's light has the coherency of emitter_polarization.h.
+ * The next-event estimate is split for the shadow stage: SH_L (the parts whose
+ * polarization no longer matters: the diffuse lobe depolarizes, so only the
+ * intensity the shadow ray brings through its sheets counts) and the Jones term
+ * SH_K, SH_M = T J_spec (Stokes(M J_sh C_e J_sh^H M^H) there). Scenes without
+ * sheets and polarized emitters fold the specular part into SH_L (below).
+ * GJ_NO_POLARIZATION builds the scalar transport (intensity only: Fresnel as the
+ * unpolarized average, sheets as neutral filters), for measuring the cost. 
+ *
  * Polarization (PHYSICS.md s. 2, kernels/render/jones_path.h): every radiance
  * that reaches the path here is unpolarized (emitters and environment emit
  * unpolarized light, the diffuse base depolarizes), and the specular lobe's
@@ -19,6 +39,7 @@
  * w ||T P||^2/2 stokes_sensor after depolarization). When J becomes a Fresnel
  * Jones matrix (r_s != r_p) the specular NEE term must use Stokes(T J C_e J^H T^H)
  * instead: see gj_specular_jones below, the one place that builds J. */
+#define GJ_K0_PER_METRE(lambda_nm) (6.283185307f / ((lambda_nm) * 1e-9f))
 #include "../state.h"
 #include "../render/frame.h"
 #include "../render/jones_path.h"
@@ -29,6 +50,11 @@
 #include "../materials/texture.h"
 #include "../lights/sample_light.h"
 #include "../spectral/uplift.h"
+#include "../render/optics_gpu.h"
+#include "../render/sheet.h"
+#include "../render/medium_boundary.h"
+#include "../lights/emitter_polarization.h"
+#include "../optics/media.h"
 
 /* The specular lobe's Jones matrix for light arriving along d_in (travel
  * direction) reflected about microfacet normal m into w_o: the s/p frame of
@@ -63,7 +89,8 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
                        __global const float *uplift, __global const gj_gpu_light *lights,
                        __global const float *light_cdf, __global const float4 *env_tex,
                        __global const float *env_cdf, __global const float *d65,
-                       __global uint *counters)
+                       __global uint *counters, __global const gj_gpu_optics *optics,
+                       __global const gj_medium_desc *media)
 {
     uint i = get_global_id(0);
     if (i >= N) return;
@@ -80,6 +107,27 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
     float4 L = gj_state_load4(S, N, GJ_S_L, i);
     gj_rng rng = gj_rng_key(GJ_SU(S, N, GJ_S_PIXEL, i), GJ_SU(S, N, GJ_S_SAMPLE, i), fr->seed);
     int prim = GJ_SI(S, N, GJ_S_HIT_PRIM, i);
+
+    /* The segment just traced crossed the medium on top of the stack. */
+    int med_depth = (fr->optics_flags & GJ_SCENE_HAS_MEDIA) ? GJ_SI(S, N, GJ_S_MED, i) : 0;
+    if (med_depth > 0 && prim >= 0) {
+        __global const gj_gpu_optics *mo = &optics[GJ_SI(S, N, GJ_S_MED_STACK + med_depth - 1, i)];
+        float len = GJ_SF(S, N, GJ_S_HIT_T, i);
+        float att = 1.0f;
+        if (mo->att[3] > 0.0f) {   /* KHR_materials_volume: intensity decays as c(lambda)^(l/d) */
+            float c = fmax(gj_sigmoid_eval(mo->att[0], mo->att[1], mo->att[2], lambda), 1e-6f);
+            att = exp(0.5f * log(c) * len / mo->att[3]);
+        }
+#ifndef GJ_NO_POLARIZATION
+        cmat3 X = gj_medium_segment(&media[mo->medium], -dir, lambda, GJ_K0_PER_METRE(lambda), len);
+        if (att != 1.0f) X = cm3_scale(X, att);
+        gj_T_mul(S, N, i, flags, X);
+        flags &= ~GJ_PATH_T_IDENTITY;
+#else
+        float2 nm = gj_medium_mean_index(&media[mo->medium], lambda);
+        GJ_SF(S, N, GJ_S_W, i) *= att * att * exp(-2.0f * GJ_K0_PER_METRE(lambda) * nm.y * len);
+#endif
+    }
 
     float k_anchor;
     /* The anchor for light leaving the hit point toward the previous vertex
@@ -131,16 +179,46 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
         return;
     }
 
+    __global const gj_gpu_optics *opt = &optics[tri_mat[prim]];
+    int oflags = opt->flags;
+    if (oflags & GJ_OPT_SHEET) {
+        /* A sheet: T <- T J(-dir), straight on; a path vertex without scattering. */
+        if (fr->max_depth >= 0 && depth >= fr->max_depth) {
+            gj_finish(S, N, i, flags);
+            return;
+        }
+#ifndef GJ_NO_POLARIZATION
+        gj_T_mul(S, N, i, flags, gj_sheet_jones(opt, -dir, ng, lambda));
+        flags &= ~GJ_PATH_T_IDENTITY;
+#else
+        GJ_SF(S, N, GJ_S_W, i) *= gj_sheet_unpolarized(opt);
+#endif
+        gj_state_store3(S, N, GJ_S_ORG, i, p);
+        GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(flags | GJ_PATH_EXTEND);
+        return;
+    }
+
     /* Emission: front face only. */
     if (front && mat->emit[3] > 0.0f) {
         float Le = gj_emission_coef(vload4(0, mat->emit), d65, lambda);
         float mis = 1.0f;
         int li = tri_light[prim];
-        if (depth > 1 && li >= 0)
-            mis = gj_mis_power(pdf_prev, gj_tri_light_pdf(&lights[li], org, p, -dot(ng, dir)));
-        L += (Le * mis) * anchor;
+        if (depth > 1 && li >= 0) {
+            /* From the last scattering vertex (sheets passed since do not move it). */
+            float3 vtx = isinf(pdf_prev) ? org : gj_state_load3(S, N, GJ_S_VTX, i);
+            mis = gj_mis_power(pdf_prev, gj_tri_light_pdf(&lights[li], vtx, p, -dot(ng, dir)));
+        }
+#ifndef GJ_NO_POLARIZATION
+        if (oflags & GJ_OPT_EMITTER_POL)
+            L += (Le * mis) * gj_coherency_anchor(S, N, i, flags & GJ_PATH_DEPOLARIZED, GJ_SF(S, N, GJ_S_W, i),
+                                                  gj_T_load(S, N, i, flags), gj_emitter_coherency(opt, -dir),
+                                                  vload3(0, fr->cam_right));
+        else
+#endif
+            L += (Le * mis) * anchor;
     }
-    if (!front && !(mflags & GJ_MAT_DOUBLE_SIDED)) {   /* one-sided: black back face */
+    int boundary = oflags & GJ_OPT_MEDIUM;
+    if (!front && !boundary && !(mflags & GJ_MAT_DOUBLE_SIDED)) {   /* one-sided: black back face */
         gj_state_store4(S, N, GJ_S_L, i, L);
         gj_finish(S, N, i, flags);
         return;
@@ -151,8 +229,50 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
         return;
     }
 
+    float w = GJ_SF(S, N, GJ_S_W, i);
+    float3 wi;
+    int alive = 1;
+    if (!front) ng = -ng;   /* the geometric normal on the side the ray came from */
+    gj_state_store3(S, N, GJ_S_ORG, i, p);
+    gj_state_store3(S, N, GJ_S_VTX, i, p);
+    if (boundary) {
+        /* A medium's boundary: smooth dielectric between the medium the path is in
+         * (n_a) and the one across the surface (n_b). */
+        int here = tri_mat[prim];
+        int top = med_depth > 0 ? GJ_SI(S, N, GJ_S_MED_STACK + med_depth - 1, i) : -1;
+        int across = front ? here : (top == here ? (med_depth > 1 ? GJ_SI(S, N, GJ_S_MED_STACK + med_depth - 2, i) : -1) : top);
+        int inside = front ? top : here;
+        float2 n_a = inside >= 0 ? gj_medium_mean_index(&media[optics[inside].medium], lambda) : (float2)(1.0f, 0.0f);
+        float2 n_b = across >= 0 ? gj_medium_mean_index(&media[optics[across].medium], lambda) : (float2)(1.0f, 0.0f);
+        float3 n0 = tri_normals[3 * prim].xyz, n1 = tri_normals[3 * prim + 1].xyz, n2 = tri_normals[3 * prim + 2].xyz;
+        float3 nb = (1.0f - u - v) * n0 + u * n1 + v * n2;
+        float nbl = length(nb);
+        nb = nbl > 0.0f ? nb / nbl : ng;
+        if (dot(nb, ng) < 0.0f) nb = -nb;
+        if (dot(nb, dir) >= -1e-4f) nb = ng;
+        cmat3 J;
+        float wt;
+        int crossed = gj_dielectric_boundary(dir, nb, n_a, n_b, gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_LOBE)), &wi, &J, &wt);
+        alive = crossed ? dot(wi, ng) < 0.0f : dot(wi, ng) > 0.0f;
+        if (alive) {
+#ifndef GJ_NO_POLARIZATION
+            gj_T_mul(S, N, i, flags, J);
+            flags &= ~GJ_PATH_T_IDENTITY;
+#endif
+            w *= wt;
+            if (crossed) {
+                if (front && med_depth < GJ_MEDIUM_STACK) {
+                    GJ_SF(S, N, GJ_S_MED_STACK + med_depth, i) = as_float(here);
+                    med_depth++;
+                } else if (!front && top == here) {
+                    med_depth--;
+                }
+                GJ_SF(S, N, GJ_S_MED, i) = as_float(med_depth);
+            }
+            GJ_SF(S, N, GJ_S_PDF, i) = INFINITY;
+        }
+    } else {
     /* Shading frame on the side the ray came from. */
-    if (!front) ng = -ng;
     float3 wo = -dir;
     float3 n0 = tri_normals[3 * prim].xyz, n1 = tri_normals[3 * prim + 1].xyz, n2 = tri_normals[3 * prim + 2].xyz;
     float3 ns = (1.0f - u - v) * n0 + u * n1 + v * n2;
@@ -179,43 +299,61 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
     pbr.f90 = mat->spec_f90;
     float q_spec = gj_pbr_spec_prob(&pbr, wo_l.z);
     float q_diff = 1.0f - q_spec;
-    float3 pe = p;   /* vertex; the rays leave with tmin = ray_eps */
-    /* The shadow ray leaves from here even when the path ends at this vertex. */
-    gj_state_store3(S, N, GJ_S_ORG, i, pe);
+    float3 pe = p;   /* vertex; the rays leave with tmin = ray_eps (ORG, VTX stored above:
+                        the shadow ray leaves from here even when the path ends at this vertex) */
 
     /* Next-event estimation. */
     gj_light_sample ls;
     float2 ul = gj_rng_2d(rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_POS));
-    if (gj_sample_light(fr, lights, light_cdf, env_tex, env_cdf, d65, pe, lambda,
+    if (med_depth == 0 &&
+        gj_sample_light(fr, lights, light_cdf, env_tex, env_cdf, d65, pe, lambda,
                         gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_PICK)), ul, &ls)
         && dot(ls.wi, ng) > 0.0f) {
         float3 wi_l = (float3)(dot(ls.wi, tt), dot(ls.wi, bb), dot(ls.wi, ns));
         if (wi_l.z > 0.0f) {
             float f_d, f_s, p_d, p_s;
             gj_pbr_eval(&pbr, wo_l, wi_l, &f_d, &f_s);
-            float c;
+            float c_d, c_s;
             if (isinf(ls.pdf)) {
-                c = ls.Li * (f_d + f_s) * wi_l.z;
+                c_d = ls.Li * f_d * wi_l.z;
+                c_s = ls.Li * f_s * wi_l.z;
             } else {
                 p_d = gj_cosine_hemisphere_pdf(wi_l.z);
                 p_s = q_spec > 0.0f ? gj_ggx_reflect_pdf(wo_l, normalize(wo_l + wi_l), pbr.alpha) : 0.0f;
-                c = ls.Li * wi_l.z / ls.pdf *
-                    (f_d * gj_mis_power(ls.pdf, q_diff * p_d) + f_s * gj_mis_power(ls.pdf, q_spec * p_s));
+                c_d = ls.Li * wi_l.z / ls.pdf * f_d * gj_mis_power(ls.pdf, q_diff * p_d);
+                c_s = ls.Li * wi_l.z / ls.pdf * f_s * gj_mis_power(ls.pdf, q_spec * p_s);
             }
-            if (c > 0.0f) {
-                gj_state_store4(S, N, GJ_S_SH_L, i, c * anchor);
+            int emat = ls.prim >= 0 ? tri_mat[ls.prim] : -1;
+            if (emat >= 0 && !(optics[emat].flags & GJ_OPT_EMITTER_POL)) emat = -1;
+            float k_s = 0.0f;
+#ifndef GJ_NO_POLARIZATION
+            /* The specular lobe's Jones matrix matters when the light reaching it is
+             * polarized (sheets on the shadow ray, a polarized emitter); otherwise
+             * its term is a scalar times the anchor (see the top of this file). */
+            if (c_s > 0.0f && (emat >= 0 || (fr->optics_flags & GJ_SCENE_HAS_SHEETS))) {
+                float3 m = normalize(wo + ls.wi);
+                float3 s_ax = gj_fresnel_s_axis(-ls.wi, m);
+                cmat3 Js = gj_interface_jones(-ls.wi, wo, s_ax, (float2)(-1.0f, 0.0f), (float2)(1.0f, 0.0f));
+                gj_mat_store(S, N, i, GJ_S_SH_M, cm3_mul(gj_T_load(S, N, i, flags), Js));
+                k_s = c_s * GJ_SF(S, N, GJ_S_W, i);
+                c_s = 0.0f;
+            }
+#endif
+            if (c_d + c_s > 0.0f || k_s > 0.0f) {
+                gj_state_store4(S, N, GJ_S_SH_L, i, (c_d + c_s) * anchor);
+                GJ_SF(S, N, GJ_S_SH_K, i) = k_s;
+                GJ_SF(S, N, GJ_S_SH_EMAT, i) = as_float(emat);
+                GJ_SF(S, N, GJ_S_SH_DEPTH, i) = as_float(depth);
                 gj_state_store3(S, N, GJ_S_SH_DIR, i, ls.wi);
                 GJ_SF(S, N, GJ_S_SH_TMAX, i) = isinf(ls.dist) ? INFINITY : ls.dist * (1.0f - 1e-4f);
                 flags |= GJ_PATH_SHADOW;
+                flags = (flags & GJ_PATH_DEPOLARIZED) ? (flags | GJ_PATH_SH_DEPOL) : (flags & ~GJ_PATH_SH_DEPOL);
             }
         }
     }
 
     /* BRDF sampling: one lobe. */
-    float w = GJ_SF(S, N, GJ_S_W, i);
     float2 ub = gj_rng_2d(rng, gj_vertex_dim(depth, GJ_DIM_BSDF));
-    float3 wi;
-    int alive = 1;
     if (gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_LOBE)) >= q_spec) {
         /* Diffuse lobe: a depolarizing event. */
         float3 wi_l = gj_square_to_cosine_hemisphere(ub);
@@ -247,14 +385,21 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
             float F = gj_pbr_spec_fresnel(&pbr, dot(wo_l, m_l));
             float3 s, p_i, p_o;
             float2 r_s, r_p;
+#ifndef GJ_NO_POLARIZATION
             gj_specular_jones(-wi, m, wo, F, &s, &p_i, &p_o, &r_s, &r_p);
             gj_T_times_interface(S, N, i, flags & GJ_PATH_T_IDENTITY, s, p_i, p_o, r_s, r_p);
             flags &= ~GJ_PATH_T_IDENTITY;
+#else
+            (void)s; (void)p_i; (void)p_o; (void)r_s; (void)r_p;
+            w *= F;
+#endif
             /* f cos / pdf without F (it is in J): G2 / G1(wo), over the lobe choice. */
             w *= gj_ggx_g2(wo_l, wi_l, pbr.alpha) / (gj_ggx_g1(wo_l, pbr.alpha) * q_spec);
             GJ_SF(S, N, GJ_S_PDF, i) = q_spec * gj_ggx_reflect_pdf(wo_l, m_l, pbr.alpha);
         }
     }
+
+    } /* not a medium boundary */
 
     /* Russian roulette on an estimate of the throughput to the sensor. */
     if (alive && depth >= fr->rr_depth) {

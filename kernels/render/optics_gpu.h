@@ -1,0 +1,45 @@
+/* Device form of a material's polarization optics (host/scene_optics.h), shared by
+ * the host (host/scene_gpu.c fills it, one record per material, same index as
+ * gj_gpu_material) and the stages. Plain 4-byte fields only (C and OpenCL C agree).
+ *
+ *  - GJ_OPT_SHEET: a thin optical element (polarizer, retarder, circular polarizer):
+ *    a pass-through surface; paths and shadow rays go on straight through it with
+ *    its Jones matrix (kernels/optics/elements.h);
+ *  - GJ_OPT_MEDIUM: the closed mesh bounds a medium (entry `medium` of the medium
+ *    table, kernels/optics/medium_desc.h); its boundary is a smooth dielectric with
+ *    the medium's mean index; KHR_materials_volume attenuation is `att`;
+ *  - GJ_OPT_EMITTER_POL: the emission is polarized: Stokes (1, S1, S2, S3) in the
+ *    frame s = normalize(P(w) ref), p = w x s (GJPT_emitter_polarization). */
+#ifndef GJ_RENDER_OPTICS_GPU_H
+#define GJ_RENDER_OPTICS_GPU_H
+
+#define GJ_OPT_SHEET       1
+#define GJ_OPT_MEDIUM      2
+#define GJ_OPT_EMITTER_POL 4
+
+/* gj_frame.optics_flags: what the scene holds (lets the stages skip work). */
+#define GJ_SCENE_HAS_SHEETS  1
+#define GJ_SCENE_HAS_MEDIA   2
+#define GJ_SCENE_HAS_POL_EMITTERS 4
+
+/* Medium stack depth of a path (state.h GJ_S_MED_STACK). */
+#define GJ_MEDIUM_STACK 4
+
+typedef struct gj_gpu_optics {
+    int flags;            /* GJ_OPT_* */
+    int element;          /* GJ_ELEMENT_* of host/scene_optics.h (1 linear polarizer, 2 retarder, 3 circular) */
+    int medium;           /* index into the medium table, -1: none */
+    int pad0;
+    float axis[4];        /* polarizer pass axis / retarder fast axis (world, unit) */
+    float qwp_fast[4];    /* circular polarizer: its quarter-wave plate's fast axis */
+    float normal[4];      /* circular polarizer: its front normal */
+    float t_pass, t_block;/* amplitude transmittances (polarizers) */
+    float retardance;     /* radians at design_lambda */
+    float design_lambda;  /* nm; 0: achromatic */
+    float emit_stokes[4]; /* (1, S1, S2, S3), degree folded in */
+    float emit_ref[4];    /* reference axis of the emitter's frame (world, unit) */
+    float att[4];         /* KHR_materials_volume: sigmoid c0, c1, c2 of attenuationColor,
+                             [3] = attenuationDistance (0: no attenuation) */
+} gj_gpu_optics;
+
+#endif
