@@ -266,6 +266,10 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     fr.ray_eps = 2e-5f * (g.radius + cmax);
     fr.num_pixels = (cl_uint)num_pixels;
     fr.optics_flags = g.optics_flags;
+    /* $GJPT_FIXED_LAMBDA (nm): every path at that wavelength (tests of dispersion;
+     * the film still weights by the sampling pdf, so colours are not meaningful). */
+    const char *fixed = getenv("GJPT_FIXED_LAMBDA");
+    if (fixed && atof(fixed) >= 360.0 && atof(fixed) <= 830.0) fr.fixed_lambda = (float)atof(fixed);
     if (prof) prof->slots = slots;
 
     stats->setup_seconds = now_s() - t_setup;

@@ -15,43 +15,68 @@
 
 #include "../optics/fresnel.h"
 
-/* dir: the path's ray (unit); n: the surface normal on the ray's side (dot(n, dir) < 0).
- * Returns 1 for a refraction (the path crosses into n_b), 0 for a reflection. */
+/* dir: the path's ray (unit); n: the surface normal on the ray's side (dot(n, dir) < 0);
+ * T: the path's transfer matrix (NULL: the identity), which picks the event: with
+ * probability proportional to ||T J_r||^2 and ||T J_t||^2 (J_t without the radiance
+ * compression), so that the weight of a polarized path does not swing by the ratio
+ * of the s and p reflectances at every event (near Brewster's angle an R-based
+ * choice multiplies one polarization by up to 2 per reflection: heavy tails inside
+ * a glass sphere). Returns 1 for a refraction (the path crosses into n_b), 0 for a
+ * reflection. */
 static inline int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, float2 n_b, float u,
-                                         float3 *wi, cmat3 *J, float *weight)
+                                         const cmat3 *T, float3 *wi, cmat3 *J, float *weight)
 {
     float cos_a = fmin(fmax(-dot(n, dir), 0.0f), 1.0f);
     gj_fresnel fa = gj_fresnel_interface(n_a, n_b, cos_a);
     float Rr = 0.5f * (cx_abs2(fa.rs) + cx_abs2(fa.rp));
     float eta = n_a.x / n_b.x;
     float sin2_b = eta * eta * (1.0f - cos_a * cos_a);
-    if (sin2_b >= 1.0f) Rr = 1.0f;
-    if (u < Rr || Rr >= 1.0f) {
-        float3 r = dir + 2.0f * cos_a * n;
+    float3 r = dir + 2.0f * cos_a * n;
+    if (sin2_b >= 1.0f) {   /* total internal reflection */
         *wi = r;
 #ifndef GJ_NO_POLARIZATION
-        float3 s = gj_fresnel_s_axis(-r, n);
-        *J = gj_interface_jones(-r, -dir, s, fa.rs, fa.rp);
-        *weight = 1.0f / Rr;
-#else
-        *weight = 1.0f;
+        *J = gj_interface_jones(-r, -dir, gj_fresnel_s_axis(-r, n), fa.rs, fa.rp);
 #endif
+        *weight = 1.0f;
         return 0;
     }
     float cos_b = sqrt(fmax(1.0f - sin2_b, 0.0f));
     float3 t = normalize(eta * dir + (eta * cos_a - cos_b) * n);
-    *wi = t;
 #ifndef GJ_NO_POLARIZATION
+    cmat3 Jr = gj_interface_jones(-r, -dir, gj_fresnel_s_axis(-r, n), fa.rs, fa.rp);
     gj_fresnel fb = gj_fresnel_interface(n_b, n_a, cos_b);
     float2 ts, tp;
     gj_fresnel_radiance_t(n_b, n_a, fb, &ts, &tp);
-    float3 s = gj_fresnel_s_axis(-t, n);
-    *J = cm3_scale(gj_interface_jones(-t, -dir, s, ts, tp), eta);
-    *weight = 1.0f / (1.0f - Rr);
-#else
-    *weight = eta * eta;
-#endif
+    cmat3 Jt = gj_interface_jones(-t, -dir, gj_fresnel_s_axis(-t, n), ts, tp);
+    float a_r, a_t;
+    if (T) {
+        a_r = cm3_frobenius2(cm3_mul(*T, Jr));
+        a_t = cm3_frobenius2(cm3_mul(*T, Jt));
+    } else {
+        a_r = 2.0f * Rr;
+        a_t = cx_abs2(ts) + cx_abs2(tp);
+    }
+    float p_r = a_r + a_t > 0.0f ? a_r / (a_r + a_t) : Rr;
+    if (u < p_r) {
+        *wi = r;
+        *J = Jr;
+        *weight = 1.0f / p_r;
+        return 0;
+    }
+    *wi = t;
+    *J = cm3_scale(Jt, eta);
+    *weight = 1.0f / (1.0f - p_r);
     return 1;
+#else
+    if (u < Rr) {
+        *wi = r;
+        *weight = 1.0f;
+        return 0;
+    }
+    *wi = t;
+    *weight = eta * eta;
+    return 1;
+#endif
 }
 
 #endif

@@ -34,6 +34,7 @@ __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr
     gj_camera_ray(fr, pixel, up, &org, &dir);
     float pdf;
     float lambda = gj_sample_wavelength(wl_table, gj_wavelength_u(pixel ^ (fr->seed * 0x9E3779B9u), sample), &pdf);
+    if (fr->fixed_lambda > 0.0f) lambda = fr->fixed_lambda;   /* tests only (frame.h) */
     gj_state_store3(S, N, GJ_S_ORG, i, org);
     gj_state_store3(S, N, GJ_S_DIR, i, dir);
     gj_state_store3(S, N, GJ_S_CAM_DIR, i, dir);

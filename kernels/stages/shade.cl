@@ -250,13 +250,20 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
         nb = nbl > 0.0f ? nb / nbl : ng;
         if (dot(nb, ng) < 0.0f) nb = -nb;
         if (dot(nb, dir) >= -1e-4f) nb = ng;
-        cmat3 J;
+        cmat3 J, Tcur;
         float wt;
-        int crossed = gj_dielectric_boundary(dir, nb, n_a, n_b, gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_LOBE)), &wi, &J, &wt);
+#ifndef GJ_NO_POLARIZATION
+        int t_id = flags & GJ_PATH_T_IDENTITY;
+        if (!t_id) Tcur = gj_T_load(S, N, i, flags);
+#else
+        int t_id = 1;
+#endif
+        int crossed = gj_dielectric_boundary(dir, nb, n_a, n_b, gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_LOBE)),
+                                             t_id ? 0 : &Tcur, &wi, &J, &wt);
         alive = crossed ? dot(wi, ng) < 0.0f : dot(wi, ng) > 0.0f;
         if (alive) {
 #ifndef GJ_NO_POLARIZATION
-            gj_T_mul(S, N, i, flags, J);
+            gj_mat_store(S, N, i, GJ_S_T, t_id ? J : cm3_mul(Tcur, J));
             flags &= ~GJ_PATH_T_IDENTITY;
 #endif
             w *= wt;
@@ -408,6 +415,13 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
             float t2 = 0.0f;
             for (int k = 0; k < 18; k++) { float e = GJ_SF(S, N, GJ_S_T + k, i); t2 += e * e; }
             est *= 0.5f * t2;
+        }
+        if (med_depth > 0) {
+            /* Without the radiance compression (n_outside / n_inside)^2 of entering the
+             * medium (pbrt-v4's etaScale): it is undone on the way out, and a throughput
+             * estimate that counts it kills most paths inside glass at depth >= rr_depth. */
+            float n_in = gj_medium_mean_index(&media[optics[GJ_SI(S, N, GJ_S_MED_STACK + med_depth - 1, i)].medium], lambda).x;
+            est *= n_in * n_in;
         }
         float q = fmin(est, 0.95f);
         if (gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_RR)) >= q) alive = 0;

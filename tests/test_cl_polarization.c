@@ -1,0 +1,801 @@
+/* Rendered checks of the polarization transport (kernels/stages/shade.cl, shadow.cl):
+ *
+ *  - the bench's polarizer scenes (tests/data/render/polarizers, copied from
+ *    shared/bench/scenes/polarizers): centre / backlight = the SCENES.md table
+ *    within 1% (Malus's law cos^2 at 0, 30, 45, 60, 90 deg; three sheets; the
+ *    crossed wave plates at normal incidence: a far camera with a narrow field);
+ *    and the scalar build (GJ_NO_POLARIZATION) gives Mitsuba's unpolarized 0.25;
+ *  - a circular polarizer over a mirror is dark (< 1% of the flipped sheet);
+ *  - furnaces: a glass sphere, a birefringent (uniaxial) cube and a quarter-wave
+ *    sheet in a uniform unpolarized environment are invisible: S0 = emission
+ *    within 1% at every pixel, S1..S3 within noise of 0;
+ *  - a birefringent plate between crossed polarizers has the colour of the
+ *    analytic 1/2 sin^2(pi R / lambda) spectrum (CIE Delta E 2000 < 2);
+ *  - a 30 deg prism deviates each wavelength as Snell's law with its Sellmeier
+ *    index predicts (the edge of an emitter seen through it, $GJPT_FIXED_LAMBDA);
+ *  - a linearly polarized emitter (GJPT_emitter_polarization) seen directly and
+ *    through a polarizer.
+ * Per-sample values are divided by the emitted spectrum at the sample's wavelength,
+ * so that ideal sheets give exact ratios (no colour noise) and the tolerances are
+ * set by the Monte Carlo error of the paths alone (stated per test). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cl_runtime.h"
+#include "film.h"
+#include "render.h"
+#include "scene.h"
+#include "scene_optics.h"
+#include "spectrum.h"
+
+static gj_cl g_cl;
+static int g_rr_depth = 5;   /* Russian roulette from this depth (furnaces: none) */
+
+/* ---- scenes built in memory ---------------------------------------------- */
+
+typedef struct builder {
+    gj_scene s;
+    size_t cap_v, cap_t;
+} builder;
+
+static void b_init(builder *b, const char *name)
+{
+    memset(b, 0, sizeof(*b));
+    snprintf(b->s.path, sizeof(b->s.path), "<%s>", name);
+}
+
+static int b_material(builder *b, const gj_material *m)
+{
+    b->s.materials = realloc(b->s.materials, (b->s.num_materials + 1) * sizeof(gj_material));
+    b->s.materials[b->s.num_materials] = *m;
+    return (int)b->s.num_materials++;
+}
+
+/* One flat triangle (its own vertices, normal = the winding's). */
+static void b_tri(builder *b, const double p0[3], const double p1[3], const double p2[3], int mat)
+{
+    gj_scene *s = &b->s;
+    if (s->num_vertices + 3 > b->cap_v) {
+        b->cap_v = 2 * b->cap_v + 24;
+        s->positions = realloc(s->positions, b->cap_v * 3 * sizeof(float));
+        s->normals = realloc(s->normals, b->cap_v * 3 * sizeof(float));
+        s->texcoords0 = realloc(s->texcoords0, b->cap_v * 2 * sizeof(float));
+        s->texcoords1 = realloc(s->texcoords1, b->cap_v * 2 * sizeof(float));
+    }
+    if (s->num_triangles + 1 > b->cap_t) {
+        b->cap_t = 2 * b->cap_t + 8;
+        s->indices = realloc(s->indices, b->cap_t * 3 * sizeof(uint32_t));
+        s->tri_material = realloc(s->tri_material, b->cap_t * sizeof(int32_t));
+    }
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; k++) { e1[k] = p1[k] - p0[k]; e2[k] = p2[k] - p0[k]; }
+    double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
+    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    const double *p[3] = { p0, p1, p2 };
+    for (int v = 0; v < 3; v++) {
+        size_t vi = s->num_vertices++;
+        for (int k = 0; k < 3; k++) {
+            s->positions[3 * vi + k] = (float)p[v][k];
+            s->normals[3 * vi + k] = (float)(n[k] / l);
+        }
+        s->texcoords0[2 * vi] = s->texcoords0[2 * vi + 1] = 0.0f;
+        s->texcoords1[2 * vi] = s->texcoords1[2 * vi + 1] = 0.0f;
+        s->indices[3 * s->num_triangles + v] = (uint32_t)vi;
+    }
+    s->tri_material[s->num_triangles++] = mat;
+}
+
+/* A parallelogram c +- u +- v, front face (normal) along u x v. */
+static void b_quad(builder *b, const double c[3], const double u[3], const double v[3], int mat)
+{
+    double q[4][3];
+    for (int k = 0; k < 3; k++) {
+        q[0][k] = c[k] - u[k] - v[k];
+        q[1][k] = c[k] + u[k] - v[k];
+        q[2][k] = c[k] + u[k] + v[k];
+        q[3][k] = c[k] - u[k] + v[k];
+    }
+    b_tri(b, q[0], q[1], q[2], mat);
+    b_tri(b, q[0], q[2], q[3], mat);
+}
+
+/* An axis-aligned box, faces outward. */
+static void b_box(builder *b, const double lo[3], const double hi[3], int mat)
+{
+    double c[3], h[3];
+    for (int k = 0; k < 3; k++) { c[k] = 0.5 * (lo[k] + hi[k]); h[k] = 0.5 * (hi[k] - lo[k]); }
+    for (int ax = 0; ax < 3; ax++)
+        for (int sg = -1; sg <= 1; sg += 2) {
+            int a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
+            double fc[3] = { c[0], c[1], c[2] }, u[3] = { 0, 0, 0 }, v[3] = { 0, 0, 0 };
+            fc[ax] += sg * h[ax];
+            u[a1] = h[a1];
+            v[a2] = sg * h[a2];   /* u x v along +-ax */
+            b_quad(b, fc, u, v, mat);
+        }
+}
+
+/* A closed UV sphere, flat triangles, faces outward. */
+static void b_sphere(builder *b, double r, int mat)
+{
+    const int nu = 32, nv = 16;
+    for (int j = 0; j < nv; j++)
+        for (int i = 0; i < nu; i++) {
+            double p[4][3];
+            for (int q = 0; q < 4; q++) {
+                int jj = j + (q >= 2), ii = i + (q == 1 || q == 2);
+                double th = M_PI * jj / nv, ph = 2 * M_PI * ii / nu;
+                p[q][0] = r * sin(th) * cos(ph);
+                p[q][1] = r * cos(th);
+                p[q][2] = r * sin(th) * sin(ph);
+            }
+            /* q0 (j,i) q1 (j,i+1) q2 (j+1,i+1) q3 (j+1,i); (x, y, z) = (sin cos, cos, sin sin)
+             * is left-handed in (theta, phi), so phi x theta points outward */
+            if (j > 0) b_tri(b, p[0], p[1], p[3], mat);
+            if (j < nv - 1) b_tri(b, p[1], p[2], p[3], mat);
+        }
+}
+
+static void b_done(builder *b)
+{
+    gj_scene_compute_bounds(&b->s);
+    gj_scene_update_emissive(&b->s);
+}
+
+static gj_material m_base(void)
+{
+    gj_material m = gj_material_default();
+    m.base_color[0] = m.base_color[1] = m.base_color[2] = 0.0f;
+    m.base_color[3] = 1.0f;
+    m.metallic = 0.0f;
+    m.roughness = 1.0f;
+    m.specular = 0.0f;
+    m.double_sided = 0;
+    m.emissive[0] = m.emissive[1] = m.emissive[2] = 0.0f;
+    m.optics = gj_material_optics_none();
+    return m;
+}
+
+static gj_material m_emitter(void)
+{
+    gj_material m = m_base();
+    m.emissive[0] = m.emissive[1] = m.emissive[2] = 1.0f;
+    return m;
+}
+
+static gj_material m_polarizer(double ax, double ay, double az)
+{
+    gj_material m = m_base();
+    m.optics.flags = GJ_OPTICS_ELEMENT;
+    m.optics.element.type = GJ_ELEMENT_LINEAR_POLARIZER;
+    double l = sqrt(ax * ax + ay * ay + az * az);
+    m.optics.element.axis[0] = (float)(ax / l);
+    m.optics.element.axis[1] = (float)(ay / l);
+    m.optics.element.axis[2] = (float)(az / l);
+    m.optics.element.t_pass = 1.0f;
+    m.optics.element.t_block = 0.0f;
+    m.double_sided = 1;
+    return m;
+}
+
+static gj_material m_medium(double n_o, double n_e, const double axis[3])
+{
+    gj_material m = m_base();
+    m.optics.flags = GJ_OPTICS_MEDIUM;
+    m.optics.medium_type = n_e == n_o ? GJ_MEDIUM_TYPE_ISOTROPIC : GJ_MEDIUM_TYPE_UNIAXIAL;
+    gj_medium_desc *d = &m.optics.medium;
+    memset(d, 0, sizeof(*d));
+    d->kind = GJ_MEDIUM_PRINCIPAL;
+    double a2[3] = { axis[0], axis[1], axis[2] }, a0[3], a1[3];
+    gj_optics_normalize(a2);
+    gj_optics_complete_basis(a2, a0, a1);
+    for (int k = 0; k < 3; k++) {
+        d->axes[k] = (float)a0[k];
+        d->axes[3 + k] = (float)a1[k];
+        d->axes[6 + k] = (float)a2[k];
+        d->model[k] = GJ_IOR_CONSTANT;
+    }
+    d->coef[0][0] = d->coef[1][0] = (float)n_o;
+    d->coef[2][0] = (float)n_e;
+    d->rot_lambda = 589.3f;
+    return m;
+}
+
+static gj_camera cam_at(double x, double y, double z, double yfov, double aspect)
+{
+    gj_camera c;
+    memset(&c, 0, sizeof(c));
+    for (int k = 0; k < 16; k++) c.to_world[k] = (k % 5 == 0) ? 1.0f : 0.0f;
+    c.to_world[12] = (float)x;
+    c.to_world[13] = (float)y;
+    c.to_world[14] = (float)z;
+    c.yfov = (float)yfov;
+    c.aspect = (float)aspect;
+    return c;
+}
+
+/* ---- rendering with per-pixel statistics --------------------------------- */
+
+/* Per pixel: sums of S_j / Le(lambda) (Le: the white (1,1,1) emission every test
+ * uses), of (S0/Le)^2, the sample count and the count of samples with S0 > 0. */
+typedef struct stats {
+    int w, h;
+    double *s[4], *sq[4];
+    uint32_t *n, *lit;
+    float le_f, le_c[3];
+    int bad, dbg;
+    long hist[6];
+} stats;
+
+static void on_samples(const gj_spectral_sample *smp, size_t n, void *user)
+{
+    stats *st = user;
+    for (size_t i = 0; i < n; i++) {
+        uint32_t p = smp[i].pixel;
+        if (p >= (uint32_t)(st->w * st->h) || !isfinite(smp[i].stokes[0])) { st->bad++; continue; }
+        double le = gj_emission_eval(st->le_f, st->le_c, smp[i].lambda);
+        for (int j = 0; j < 4; j++) st->s[j][p] += smp[i].stokes[j] / le;
+        for (int j = 0; j < 4; j++) st->sq[j][p] += (smp[i].stokes[j] / le) * (smp[i].stokes[j] / le);
+        st->n[p]++;
+        if (smp[i].stokes[0] > 0.0f) st->lit[p]++;
+        if (getenv("GJPT_TEST_VERBOSE")) {
+            double r = smp[i].stokes[0] / le;
+            int bin = r < 0.01 ? 0 : r < 0.9 ? 1 : r < 1.02 ? 2 : r < 1.1 ? 3 : r < 2 ? 4 : 5;
+            st->hist[bin]++;
+        }
+    }
+}
+
+static void stats_free(stats *st)
+{
+    for (int j = 0; j < 4; j++) { free(st->s[j]); free(st->sq[j]); } free(st->n); free(st->lit);
+}
+
+/* Renders scene s; env_white: a uniform white environment. Returns the film (the caller frees). */
+static gj_film *render(const gj_scene *s, const gj_camera *cam, int w, int h, int spp, int env_white,
+                       int max_depth, int no_pol, stats *st)
+{
+    memset(st, 0, sizeof(*st));
+    st->w = w;
+    st->h = h;
+    for (int j = 0; j < 4; j++) {
+        st->s[j] = calloc((size_t)w * h, sizeof(double));
+        st->sq[j] = calloc((size_t)w * h, sizeof(double));
+    }
+    st->n = calloc((size_t)w * h, sizeof(uint32_t));
+    st->lit = calloc((size_t)w * h, sizeof(uint32_t));
+    float white[3] = { 1.0f, 1.0f, 1.0f };
+    assert_int_equal(gj_emission_params(white, &st->le_f, st->le_c), 0);
+    gj_render_options o;
+    gj_render_options_default(&o);
+    o.width = w;
+    o.height = h;
+    o.spp = spp;
+    o.max_depth = max_depth;
+    o.rr_depth = g_rr_depth;
+    o.camera = cam;
+    o.seed = 11;
+    o.no_polarization = no_pol;
+    if (env_white) {
+        o.env.type = GJ_ENV_UNIFORM;
+        o.env.color[0] = o.env.color[1] = o.env.color[2] = 1.0f;
+    }
+    o.on_samples = on_samples;
+    o.user = st;
+    char err[1024] = "";
+    gj_film *film = gj_film_create(w, h, err, sizeof(err));
+    assert_non_null(film);
+    gj_render_stats rs;
+    int rc = gj_render(&g_cl, s, &o, film, &rs, NULL, err, sizeof(err));
+    if (rc) fprintf(stderr, "render %s failed: %s\n", s->path, err);
+    assert_int_equal(rc, 0);
+    assert_int_equal(st->bad, 0);
+    assert_int_equal((int)rs.nonfinite, 0);
+    return film;
+}
+
+/* ---- the bench's polarizer scenes ----------------------------------------- */
+
+/* Pixels whose whole footprint is inside a region, from the camera at (0,0,zc)
+ * looking down -z (SCENES.md geometry): the ray at every sheet plane inside the
+ * x range of the centre region (all sheets overlap) or outside every sheet (bare). */
+static int classify(int px, int py, int w, int h, double zc, double tan_half)
+{
+    double margin = 1.2;   /* pixels */
+    int centre = 1, bare = 1;
+    for (int corner = 0; corner < 4; corner++) {
+        double fx = (px + 0.5 + margin * ((corner & 1) ? 1 : -1)) / w, fy = (py + 0.5 + margin * ((corner & 2) ? 1 : -1)) / h;
+        double dx = (2 * fx - 1) * tan_half * w / h, dy = (1 - 2 * fy) * tan_half;
+        const double zs[3] = { 0.5, 0.75, 1.0 };
+        for (int k = 0; k < 3; k++) {
+            double x = (zc - zs[k]) * dx, y = (zc - zs[k]) * dy;
+            if (!(fabs(x) < 0.30 && fabs(y) < 0.45)) centre = 0;
+            if (fabs(y) < 0.45 + 0.02) bare = 0;
+        }
+    }
+    return centre ? 1 : (bare ? 2 : 0);
+}
+
+static double polarizer_ratio(const char *config, int normal_incidence, int no_pol)
+{
+    char path[1024], err[1024];
+    snprintf(path, sizeof(path), "%s/tests/data/render/polarizers/%s.gltf", GJPT_SOURCE_DIR, config);
+    gj_scene s;
+    int rc = gj_scene_load_gltf(path, &s, err, sizeof(err));
+    if (rc) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    double zc = normal_incidence ? 500.0 : 5.0;
+    double yfov = normal_incidence ? 30.0 * M_PI / 180.0 / 100.0 : 30.0 * M_PI / 180.0;
+    gj_camera cam = cam_at(0, 0, zc, yfov, 1.0);
+    stats st;
+    const int W = 32;
+    gj_film *film = render(&s, &cam, W, W, 4, 0, 8, no_pol, &st);
+    double c = 0, b = 0;
+    int nc = 0, nb = 0;
+    for (int y = 0; y < W; y++)
+        for (int x = 0; x < W; x++) {
+            int k = classify(x, y, W, W, zc, tan(0.5 * yfov));
+            double v = st.s[0][y * W + x] / st.n[y * W + x];
+            if (k == 1) { c += v; nc++; }
+            if (k == 2) { b += v; nb++; }
+        }
+    assert_true(nc >= 4 && nb >= 16);
+    double r = (c / nc) / (b / nb);
+    printf("  %-14s %s%s centre/bare = %.5f (%d centre, %d bare pixels; bare S0/Le %.5f)\n", config,
+           normal_incidence ? "normal incidence" : "bench camera", no_pol ? ", scalar build" : "", r, nc, nb, b / nb);
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&s);
+    return r;
+}
+
+static void check_ratio(double r, double expected)
+{
+    /* 1% of the value, or 1% of the unpolarized 0.5 where the value is 0. */
+    double tol = 0.01 * (expected > 0.0 ? expected : 0.5);
+    if (fabs(r - expected) > tol) fprintf(stderr, "ratio %.5f, expected %.5f +- %.5f\n", r, expected, tol);
+    assert_true(fabs(r - expected) <= tol);
+}
+
+static void test_polarizer_scenes(void **state)
+{
+    (void)state;
+    /* Straight camera rays through ideal sheets onto a black emitter: every sample's
+     * S0/Le is exact (no Monte Carlo error); the 1% bound is the issue's. */
+    const char *names[] = { "d000", "d030", "d045", "d060", "d090", "three_0_45_90" };
+    const double expected[] = { 0.5, 0.375, 0.25, 0.125, 0.0, 0.125 };
+    for (int k = 0; k < 6; k++) check_ratio(polarizer_ratio(names[k], 0, 0), expected[k]);
+    check_ratio(polarizer_ratio("crossed_hwp45", 1, 0), 0.5);
+    check_ratio(polarizer_ratio("crossed_qwp45", 1, 0), 0.25);
+}
+
+static void test_polarizer_scalar_build(void **state)
+{
+    (void)state;
+    /* Mitsuba's unpolarized variants: each polarizer a neutral 50% filter. */
+    check_ratio(polarizer_ratio("d090", 0, 1), 0.25);
+    check_ratio(polarizer_ratio("d000", 0, 1), 0.25);
+}
+
+/* ---- circular polarizer over a mirror ------------------------------------- */
+
+static double circular_over_mirror(int flipped)
+{
+    builder b;
+    b_init(&b, flipped ? "flipped circular polarizer over a mirror" : "circular polarizer over a mirror");
+    gj_material mirror = m_base();
+    mirror.base_color[0] = mirror.base_color[1] = mirror.base_color[2] = 1.0f;
+    mirror.metallic = 1.0f;
+    mirror.roughness = 0.0f;
+    mirror.specular = 1.0f;
+    int mm = b_material(&b, &mirror);
+    gj_material cp = m_base();
+    cp.double_sided = 1;
+    cp.optics.flags = GJ_OPTICS_ELEMENT;
+    gj_optical_element *e = &cp.optics.element;
+    e->type = GJ_ELEMENT_CIRCULAR_POLARIZER;
+    e->axis[0] = 1.0f;
+    double sz = flipped ? -1.0 : 1.0;
+    /* QWP fast axis = (a + n x a)/sqrt2 about the front normal n = (0, 0, sz). */
+    e->qwp_fast_axis[0] = (float)M_SQRT1_2;
+    e->qwp_fast_axis[1] = (float)(sz * M_SQRT1_2);
+    e->normal[2] = (float)sz;
+    e->t_pass = 1.0f;
+    e->retardance = (float)(M_PI / 2);
+    int mc = b_material(&b, &cp);
+    double c0[3] = { 0, 0, 0 }, c1[3] = { 0, 0, 0.5 }, u[3] = { 3, 0, 0 }, v[3] = { 0, 3, 0 }, vf[3] = { 0, -3, 0 };
+    b_quad(&b, c0, u, v, mm);
+    b_quad(&b, c1, u, flipped ? vf : v, mc);
+    b_done(&b);
+    gj_camera cam = cam_at(0, 0, 5, 0.3, 1.0);
+    stats st;
+    gj_film *film = render(&b.s, &cam, 8, 8, 16, 1, 8, 0, &st);
+    double m = 0;
+    for (int p = 0; p < 64; p++) m += st.s[0][p] / st.n[p] / 64;
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&b.s);
+    return m;
+}
+
+static void test_circular_polarizer_mirror(void **state)
+{
+    (void)state;
+    double dark = circular_over_mirror(0), bright = circular_over_mirror(1);
+    printf("  circular polarizer over a mirror: S0/Le %.3e, flipped %.5f\n", dark, bright);
+    assert_true(bright > 0.2);
+    assert_true(dark < 0.01 * bright);
+}
+
+/* ---- furnaces ------------------------------------------------------------- */
+
+static void furnace(builder *b, const char *what, int spp)
+{
+    b_done(b);
+    gj_camera cam = cam_at(0, 0, 4, 0.6, 1.0);
+    stats st;
+    const int W = 8;
+    /* No Russian roulette (it is unbiased, but its kills would dominate the variance)
+     * and up to 1000 segments: a faceted sphere traps some rays by total internal
+     * reflection for more than 64 segments (with 64, ~0.3% of the samples were lost,
+     * 1.6% in a silhouette pixel). Then S0/Le is 1 to ~1e-4 per sample. */
+    g_rr_depth = 1000;
+    gj_film *film = render(&b->s, &cam, W, W, spp, 1, 1000, 0, &st);
+    g_rr_depth = 5;
+    double worst = 0, worst_sig = 0, worst_pol = 0;
+    for (int p = 0; p < W * W; p++) {
+        double n = st.n[p], m = st.s[0][p] / n;
+        double var = fmax(st.sq[0][p] / n - m * m, 0.0);
+        double se = sqrt(var / n);
+        if (fabs(m - 1) > worst) { worst = fabs(m - 1); worst_sig = se; }
+        for (int j = 1; j < 4; j++) {
+            double mj = st.s[j][p] / n, sej = sqrt(fmax(st.sq[j][p] / n - mj * mj, 0.0) / n);
+            /* |S_j| within 5 of its standard errors of 0 (64 pixels x 3 components: a
+             * 5 sigma excursion has a chance of ~1e-4) */
+            double z = fabs(mj) / fmax(sej, 1e-7);
+            if (z > worst_pol) worst_pol = z;
+            if (!(fabs(mj) < 5 * sej + 1e-5)) fprintf(stderr, "pixel %d S%d = %.5f, standard error %.5f\n", p, j, mj, sej);
+            assert_true(fabs(mj) < 5 * sej + 1e-5);
+        }
+    }
+    if (getenv("GJPT_TEST_VERBOSE")) printf("hist 0:%ld <0.9:%ld ~1:%ld 1.02-1.1:%ld <2:%ld >2:%ld\n", st.hist[0], st.hist[1], st.hist[2], st.hist[3], st.hist[4], st.hist[5]);
+    printf("  furnace %-28s worst |S0/Le - 1| = %.4f (its standard error %.4f), worst |S1..3| = %.1f se\n", what,
+           worst, worst_sig, worst_pol);
+    assert_true(worst < 0.01);
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&b->s);
+}
+
+static void test_furnace_glass_sphere(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "glass sphere furnace");
+    double ax[3] = { 0, 0, 1 };
+    gj_material g = m_medium(1.5, 1.5, ax);
+    b_sphere(&b, 1.0, b_material(&b, &g));
+    furnace(&b, "glass sphere (n 1.5)", 1024);
+}
+
+static void test_furnace_birefringent_cube(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "birefringent cube furnace");
+    double ax[3] = { 1, 1, 0.3 };   /* optic axis oblique to every face */
+    gj_material g = m_medium(1.658, 1.486, ax);   /* calcite-like */
+    double lo[3] = { -0.8, -0.8, -0.8 }, hi[3] = { 0.8, 0.8, 0.8 };
+    b_box(&b, lo, hi, b_material(&b, &g));
+    furnace(&b, "uniaxial cube (calcite-like)", 1024);
+}
+
+static void test_furnace_wave_plate(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "wave plate furnace");
+    gj_material r = m_base();
+    r.double_sided = 1;
+    r.optics.flags = GJ_OPTICS_ELEMENT;
+    r.optics.element.type = GJ_ELEMENT_RETARDER;
+    r.optics.element.axis[0] = (float)cos(0.5);
+    r.optics.element.axis[1] = (float)sin(0.5);
+    r.optics.element.t_pass = 1.0f;
+    r.optics.element.retardance = (float)(M_PI / 2);
+    double c[3] = { 0, 0, 0 }, u[3] = { 0.7, 0, 0.3 }, v[3] = { 0, 0.7, 0 };
+    b_quad(&b, c, u, v, b_material(&b, &r));
+    furnace(&b, "quarter-wave sheet", 64);
+}
+
+/* ---- birefringent plate between crossed polarizers: colour --------------- */
+
+static void xyz_to_lab(const double xyz[3], const double white[3], double lab[3])
+{
+    double f[3];
+    for (int k = 0; k < 3; k++) {
+        double t = xyz[k] / white[k];
+        f[k] = t > 216.0 / 24389.0 ? cbrt(t) : (24389.0 / 27.0 * t + 16.0) / 116.0;
+    }
+    lab[0] = 116.0 * f[1] - 16.0;
+    lab[1] = 500.0 * (f[0] - f[1]);
+    lab[2] = 200.0 * (f[1] - f[2]);
+}
+
+/* CIE Delta E 2000 (Sharma, Wu, Dalal 2005). */
+static double delta_e2000(const double a[3], const double b[3])
+{
+    double C1 = hypot(a[1], a[2]), C2 = hypot(b[1], b[2]), Cm = 0.5 * (C1 + C2);
+    double G = 0.5 * (1 - sqrt(pow(Cm, 7) / (pow(Cm, 7) + pow(25.0, 7))));
+    double a1 = (1 + G) * a[1], a2 = (1 + G) * b[1];
+    double c1 = hypot(a1, a[2]), c2 = hypot(a2, b[2]);
+    double h1 = atan2(a[2], a1), h2 = atan2(b[2], a2);
+    if (h1 < 0) h1 += 2 * M_PI;
+    if (h2 < 0) h2 += 2 * M_PI;
+    double dL = b[0] - a[0], dC = c2 - c1, dh = 0;
+    if (c1 * c2 != 0) {
+        dh = h2 - h1;
+        if (dh > M_PI) dh -= 2 * M_PI;
+        if (dh < -M_PI) dh += 2 * M_PI;
+    }
+    double dH = 2 * sqrt(c1 * c2) * sin(dh / 2);
+    double Lm = 0.5 * (a[0] + b[0]), cm = 0.5 * (c1 + c2), hm = h1 + h2;
+    if (c1 * c2 != 0) {
+        if (fabs(h1 - h2) <= M_PI) hm = 0.5 * (h1 + h2);
+        else hm = (h1 + h2 < 2 * M_PI) ? 0.5 * (h1 + h2 + 2 * M_PI) : 0.5 * (h1 + h2 - 2 * M_PI);
+    }
+    double T = 1 - 0.17 * cos(hm - M_PI / 6) + 0.24 * cos(2 * hm) + 0.32 * cos(3 * hm + M_PI / 30) -
+               0.20 * cos(4 * hm - 63 * M_PI / 180);
+    double dth = 30 * M_PI / 180 * exp(-pow((hm * 180 / M_PI - 275) / 25, 2));
+    double Rc = 2 * sqrt(pow(cm, 7) / (pow(cm, 7) + pow(25.0, 7)));
+    double SL = 1 + 0.015 * (Lm - 50) * (Lm - 50) / sqrt(20 + (Lm - 50) * (Lm - 50));
+    double SC = 1 + 0.045 * cm, SH = 1 + 0.015 * cm * T, RT = -sin(2 * dth) * Rc;
+    return sqrt(pow(dL / SL, 2) + pow(dC / SC, 2) + pow(dH / SH, 2) + RT * (dC / SC) * (dH / SH));
+}
+
+static void test_birefringent_plate_colour(void **state)
+{
+    (void)state;
+    /* Backlight (white, z = 0), polarizer along x (z = 0.5), a plate of thickness d
+     * (z in [0.9, 0.9 + d]) with its optic axis in the plate plane at 45 deg,
+     * polarizer along y (z = 1.5); a far camera on the axis (normal incidence). */
+    const double d = 0.1, n_o = 1.5, dn = 8e-6;  /* R = d dn = 800 nm: a second-order colour */
+    builder b;
+    b_init(&b, "birefringent plate between crossed polarizers");
+    gj_material em = m_emitter(), p1 = m_polarizer(1, 0, 0), p2 = m_polarizer(0, 1, 0);
+    double ax[3] = { 1, 1, 0 };
+    gj_material plate = m_medium(n_o, n_o + dn, ax);
+    int me = b_material(&b, &em), m1 = b_material(&b, &p1), m2 = b_material(&b, &p2), mp = b_material(&b, &plate);
+    double c0[3] = { 0, 0, 0 }, c1[3] = { 0, 0, 0.5 }, c2[3] = { 0, 0, 1.5 }, u[3] = { 1, 0, 0 }, v[3] = { 0, 1, 0 };
+    b_quad(&b, c0, u, v, me);
+    b_quad(&b, c1, u, v, m1);
+    b_quad(&b, c2, u, v, m2);
+    double lo[3] = { -0.8, -0.8, 0.9 }, hi[3] = { 0.8, 0.8, 0.9 + d };
+    b_box(&b, lo, hi, mp);
+    b_done(&b);
+    gj_camera cam = cam_at(0, 0, 100, 0.004, 1.0);
+    stats st;
+    const int W = 4;
+    gj_film *film = render(&b.s, &cam, W, W, 4096, 0, -1, 0, &st);
+    float *xyz = malloc(sizeof(float) * 3 * W * W);
+    gj_film_resolve_xyz(film, xyz);
+    double got[3] = { 0, 0, 0 };
+    for (int p = 0; p < W * W; p++)
+        for (int k = 0; k < 3; k++) got[k] += xyz[3 * p + k] / (W * W);
+    /* Analytic: Le(lambda) T_F 1/2 sin^2(pi R / lambda), T_F the incoherent
+     * transmittance of the plate's two faces at normal incidence, (1-R)/(1+R). */
+    double n_m = n_o + dn / 3, Rf = pow((n_m - 1) / (n_m + 1), 2), TF = (1 - Rf) / (1 + Rf);
+    double spec[GJ_CIE_COUNT], spec_w[GJ_CIE_COUNT], want[3], white[3];
+    for (int k = 0; k < GJ_CIE_COUNT; k++) {
+        double l = 360.0 + k, le = gj_emission_eval(st.le_f, st.le_c, (float)l);
+        double sn = sin(M_PI * d * dn / (l * 1e-9));
+        spec[k] = le * TF * 0.5 * sn * sn;
+        spec_w[k] = le;
+    }
+    gj_spectrum_to_xyz(spec, want);
+    gj_spectrum_to_xyz(spec_w, white);
+    double lab_got[3], lab_want[3];
+    xyz_to_lab(got, white, lab_got);
+    xyz_to_lab(want, white, lab_want);
+    double de = delta_e2000(lab_want, lab_got);
+    printf("  plate R = %.0f nm: XYZ rendered %.4f %.4f %.4f, analytic %.4f %.4f %.4f; Lab %.2f %.2f %.2f vs %.2f %.2f %.2f: "
+           "Delta E 2000 = %.3f\n", d * dn * 1e9, got[0], got[1], got[2], want[0], want[1], want[2], lab_got[0], lab_got[1],
+           lab_got[2], lab_want[0], lab_want[1], lab_want[2], de);
+    assert_true(de < 2.0);
+    free(xyz);
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&b.s);
+}
+
+/* ---- prism dispersion ------------------------------------------------------ */
+
+/* BK7 (Schott): Sellmeier B and C (um^2). */
+static const float k_bk7[6] = { 1.03961212f, 0.231792344f, 1.01046945f, 0.00600069867f, 0.0200179144f, 103.560653f };
+
+static void refract3(const double d[3], const double n_side[3], double eta, double out[3])
+{
+    /* n_side: unit normal on the side d comes from (dot(d, n) < 0); eta = n_from / n_to */
+    double c = -(d[0] * n_side[0] + d[1] * n_side[1] + d[2] * n_side[2]);
+    double k = 1 - eta * eta * (1 - c * c);
+    double t = eta * c - sqrt(k);
+    for (int i = 0; i < 3; i++) out[i] = eta * d[i] + t * n_side[i];
+}
+
+/* x on the screen (z = -10) of the camera ray through image column u (continuous,
+ * pixels) of a W x 1 image, traced analytically through the prism. */
+static double prism_screen_x(double u, int W, double tan_half_x, double n)
+{
+    double d[3] = { (2 * u / W - 1) * tan_half_x, 0, -1 };
+    double l = sqrt(d[0] * d[0] + 1);
+    d[0] /= l; d[2] /= l;
+    /* front face z = -1, normal +z */
+    double p[3] = { d[0] / -d[2] * 1.0, 0, -1 };
+    double nf[3] = { 0, 0, 1 }, t1[3];
+    refract3(d, nf, 1.0 / n, t1);
+    /* hypotenuse through (-1, -1) and (1, -1 - 2 tan30) (x, z), outward normal (-1/2, -sqrt3/2) */
+    double no[3] = { -0.5, 0, -sqrt(3.0) / 2 };
+    double q0[3] = { -1, 0, -1 };
+    double s = ((q0[0] - p[0]) * no[0] + (q0[2] - p[2]) * no[2]) / (t1[0] * no[0] + t1[2] * no[2]);
+    double p2[3] = { p[0] + s * t1[0], 0, p[2] + s * t1[2] };
+    double ni[3] = { -no[0], 0, -no[2] }, t2[3];   /* the normal on the inside */
+    refract3(t1, ni, n, t2);
+    double s2 = (-10 - p2[2]) / t2[2];
+    return p2[0] + s2 * t2[0];
+}
+
+static void test_prism_dispersion(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "prism");
+    gj_material glass = m_medium(1.5, 1.5, (double[3]){ 0, 0, 1 });
+    for (int k = 0; k < 3; k++) {
+        glass.optics.medium.model[k] = GJ_IOR_SELLMEIER;
+        memcpy(glass.optics.medium.coef[k], k_bk7, sizeof(k_bk7));
+    }
+    int mg = b_material(&b, &glass);
+    gj_material em = m_emitter();
+    int me = b_material(&b, &em);
+    /* Prism: cross-section (x, z) (-1,-1), (1,-1), (1,-1-2tan30), extruded over y in [-1, 1]. */
+    double zb = -1 - 2 * tan(M_PI / 6);
+    double A[3] = { -1, -1, -1 }, B[3] = { 1, -1, -1 }, C[3] = { 1, -1, zb };
+    double A2[3] = { -1, 1, -1 }, B2[3] = { 1, 1, -1 }, C2[3] = { 1, 1, zb };
+    b_tri(&b, A, B, B2, mg); b_tri(&b, A, B2, A2, mg);     /* front z = -1, normal +z */
+    b_tri(&b, B, C, C2, mg); b_tri(&b, B, C2, B2, mg);     /* x = 1, normal +x */
+    b_tri(&b, C, A, A2, mg); b_tri(&b, C, A2, C2, mg);     /* hypotenuse, normal (-1/2, 0, -sqrt3/2) */
+    b_tri(&b, A, C, B, mg);                                /* y = -1, normal -y */
+    b_tri(&b, A2, B2, C2, mg);                             /* y = +1, normal +y */
+    /* Emitting half-plane x > x0 on the screen z = -10, facing +z. */
+    const double x0 = 3.0;
+    double sc[3] = { x0 + 10, 0, -10 }, su[3] = { 10, 0, 0 }, sv[3] = { 0, 10, 0 };
+    b_quad(&b, sc, su, sv, me);
+    b_done(&b);
+    const int W = 128;
+    double tan_half_x = tan(1.5 * M_PI / 180);
+    gj_camera cam = cam_at(0, 0, 0, 2 * atan(tan_half_x / W), (double)W);
+    const double lambdas[3] = { 450.0, 550.0, 650.0 };
+    double edge[3];
+    for (int k = 0; k < 3; k++) {
+        char buf[32];
+        snprintf(buf, sizeof(buf), "%.1f", lambdas[k]);
+        setenv("GJPT_FIXED_LAMBDA", buf, 1);
+        stats st;
+        gj_film *film = render(&b.s, &cam, W, 1, 2048, 0, 3, 0, &st);
+        unsetenv("GJPT_FIXED_LAMBDA");
+        double n = gj_ior_eval(GJ_IOR_SELLMEIER, k_bk7, lambdas[k]);
+        double lo = 0, hi = W;   /* screen x grows with u */
+        for (int it = 0; it < 60; it++) {
+            double mid = 0.5 * (lo + hi);
+            if (prism_screen_x(mid, W, tan_half_x, n) < x0) lo = mid; else hi = mid;
+        }
+        /* Max depth 3 segments: only the paths refracted at both faces reach the screen
+         * (those reflected inside would add their own displaced edges). Reflected paths
+         * (Fresnel, ~10%) miss the screen: the lit fraction is rescaled between its
+         * floor and its plateau (the columns more than 6 from the edge),
+         * and the edge is the count of dark columns in the window of +-6 around it
+         * (no clamping: unbiased). Standard error ~0.05 px at 2048 spp. */
+        int e0 = (int)lo - 6, e1 = (int)lo + 7;
+        assert_true(e0 > 8 && e1 < W - 8);
+        double plateau = 0, floor_ = 0, dark = e0;
+        for (int x = 0; x < e0; x++) floor_ += (double)st.lit[x] / st.n[x] / e0;
+        for (int x = e1; x < W; x++) plateau += (double)st.lit[x] / st.n[x] / (W - e1);
+        assert_true(plateau > 0.8 && floor_ < 0.1);
+        for (int x = e0; x < e1; x++) dark += 1.0 - ((double)st.lit[x] / st.n[x] - floor_) / (plateau - floor_);
+        if (getenv("GJPT_TEST_VERBOSE")) for (int x = 0; x < W; x++) printf("%d:%.2f ", x, (double)st.lit[x] / st.n[x]);
+        edge[k] = dark;
+        printf("  prism at %.0f nm (n %.5f): emitter edge at column %.2f, Snell %.2f (lit fraction %.3f)\n", lambdas[k], n,
+               dark, lo, plateau);
+        assert_true(fabs(dark - lo) < 0.25);
+        stats_free(&st);
+        gj_film_destroy(film);
+    }
+    /* The test can fail: blue and red are far apart. */
+    assert_true(edge[2] - edge[0] > 10.0);   /* blue deviates more: its edge is further left */
+    gj_scene_free(&b.s);
+}
+
+/* ---- polarized emitter ----------------------------------------------------- */
+
+static void test_polarized_emitter(void **state)
+{
+    (void)state;
+    /* A backlight emitting light linearly polarized along world y (reference axis
+     * y, S1 = 1): seen directly S1/S0 = -1 (sensor frame: S1 > 0 along camera
+     * right); behind a polarizer along x it is dark, along y it passes. */
+    builder b;
+    b_init(&b, "polarized emitter");
+    gj_material em = m_emitter();
+    em.optics.flags = GJ_OPTICS_EMITTER;
+    em.optics.emitter.type = GJ_EMITTER_LINEAR;
+    em.optics.emitter.stokes[0] = 1.0f;
+    em.optics.emitter.stokes[1] = 1.0f;
+    em.optics.emitter.reference_axis[0] = 0.0f;
+    em.optics.emitter.reference_axis[1] = 1.0f;
+    gj_material px = m_polarizer(1, 0, 0), py = m_polarizer(0, 1, 0);
+    int me = b_material(&b, &em), mx = b_material(&b, &px), my = b_material(&b, &py);
+    double c0[3] = { 0, 0, 0 }, u[3] = { 3, 0, 0 }, v[3] = { 0, 3, 0 };
+    double cl[3] = { -1, 0, 0.5 }, cr[3] = { 1, 0, 0.5 }, uh[3] = { 0.6, 0, 0 }, vh[3] = { 0, 0.6, 0 };
+    b_quad(&b, c0, u, v, me);
+    b_quad(&b, cl, uh, vh, mx);
+    b_quad(&b, cr, uh, vh, my);
+    b_done(&b);
+    gj_camera cam = cam_at(0, 0, 5, 0.8, 1.0);
+    stats st;
+    const int W = 16;
+    gj_film *film = render(&b.s, &cam, W, W, 4, 0, 8, 0, &st);
+    /* Pixel rows: the centre row band; columns: left sheet, right sheet, top bare band. */
+    int pl = 8 * W + 4, pr = 8 * W + 11, pb = 1 * W + 8;
+    double sl = st.s[0][pl] / st.n[pl], sr = st.s[0][pr] / st.n[pr], s0 = st.s[0][pb] / st.n[pb],
+           s1 = st.s[1][pb] / st.n[pb];
+    printf("  polarized emitter: bare S0 %.4f S1 %.4f; behind x polarizer %.2e, behind y polarizer %.4f\n", s0, s1, sl, sr);
+    assert_true(fabs(s0 - 1.0) < 1e-3);
+    assert_true(fabs(s1 + 1.0) < 1e-2);
+    assert_true(sl < 1e-3);
+    assert_true(fabs(sr - 1.0) < 1e-2);
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&b.s);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    char err[512];
+    if (gj_cl_open(&g_cl, NULL, err, sizeof(err))) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    gj_cl_close(&g_cl);
+    return 0;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_polarizer_scenes),
+        cmocka_unit_test(test_circular_polarizer_mirror),
+        cmocka_unit_test(test_furnace_wave_plate),
+        cmocka_unit_test(test_furnace_glass_sphere),
+        cmocka_unit_test(test_furnace_birefringent_cube),
+        cmocka_unit_test(test_birefringent_plate_colour),
+        cmocka_unit_test(test_prism_dispersion),
+        cmocka_unit_test(test_polarized_emitter),
+        cmocka_unit_test(test_polarizer_scalar_build),
+    };
+    return cmocka_run_group_tests_name("cl_polarization", tests, setup, teardown);
+}
