@@ -1,10 +1,20 @@
-/* Counter-based random numbers: a sample's random number is a pure function of
+/* Random numbers of a path: a sample's random number is a pure function of
  * (pixel, sample index, dimension, seed), so a render is reproducible bit for bit
  * and any range of samples can be rendered anywhere and merged (PHYSICS.md s. 6).
  *
- * Hash: pcg3d of Jarzynski & Olano, "Hash Functions for GPU Rendering", JCGT 2020:
- * three rounds of LCG + cross multiplies over a uint3, no state, no branches (it
- * vectorizes on PoCL's CPU device). */
+ * Each pair of dimensions (gj_rng_2d) is the 2D Sobol (0,2)-sequence (van der
+ * Corput x Pascal-matrix dimension) of the pixel's sample index, Owen-scrambled
+ * and index-shuffled per (pixel, dimension, seed): B. Burley, "Practical
+ * Hash-based Owen Scrambling", JCGT 9(4) 2020 ("padded" Sobol: every pair has its
+ * own shuffle, so pairs are decorrelated). Any 2^k consecutive samples of a pixel
+ * starting at a multiple of 2^k are a (0,k,2)-net in every pair (stratified in x,
+ * in y and jointly), and every single point is uniform over the scrambles (the
+ * scramble adds a uniform seed), so the estimator stays unbiased while its
+ * variance falls faster than 1/spp. gj_rng_1d is the x of the same construction.
+ *
+ * The per-(pixel, dimension) seeds come from pcg3d (Jarzynski & Olano, "Hash
+ * Functions for GPU Rendering", JCGT 2020). No loops with data-dependent trip
+ * counts, no tables: it vectorizes on PoCL's CPU device. */
 #ifndef GJ_SAMPLING_RNG_H
 #define GJ_SAMPLING_RNG_H
 
@@ -17,36 +27,10 @@ static inline uint3 gj_pcg3d(uint3 v)
     return v;
 }
 
-/* Key of one camera sample: the pixel and the sample index (the seed is folded
- * into the sample index's high bits by the caller through gj_rng_key). */
-typedef struct gj_rng { uint pixel, sample; } gj_rng;
-
-static inline gj_rng gj_rng_key(uint pixel, uint sample, uint seed)
-{
-    gj_rng r;
-    r.pixel = pixel;
-    r.sample = sample ^ (seed * 0x9E3779B9u);
-    return r;
-}
-
-/* Uniform float in [0, 1) for dimension `dim` (24 random bits, never 1). */
-static inline float gj_rng_1d(gj_rng r, uint dim)
-{
-    uint3 h = gj_pcg3d((uint3)(r.pixel, r.sample, dim));
-    return (float)(h.x >> 8) * (1.0f / 16777216.0f);
-}
-
-/* Two uniform floats from one hash (dimensions dim and dim+1 are consumed). */
-static inline float2 gj_rng_2d(gj_rng r, uint dim)
-{
-    uint3 h = gj_pcg3d((uint3)(r.pixel, r.sample, dim));
-    return (float2)((float)(h.x >> 8), (float)(h.y >> 8)) * (1.0f / 16777216.0f);
-}
-
 /* Dimension layout of one path: a fixed block per vertex, so that changing the
  * number of random numbers one vertex uses does not reshuffle later vertices. */
 #define GJ_DIM_PIXEL      0u   /* 2: position inside the pixel */
-#define GJ_DIM_LAMBDA     2u   /* 1: wavelength rotation */
+#define GJ_DIM_LAMBDA     2u   /* 1: wavelength (gj_rng_camera) */
 #define GJ_DIM_VERTEX0    4u
 #define GJ_DIM_PER_VERTEX 8u
 #define GJ_DIM_LIGHT_PICK 0u   /* offsets inside a vertex block */
@@ -55,6 +39,115 @@ static inline float2 gj_rng_2d(gj_rng r, uint dim)
 #define GJ_DIM_BSDF       4u   /* 2 */
 #define GJ_DIM_RR         6u
 #define GJ_DIM_ALPHA      7u
+
+/* Key of one camera sample: its pixel, its sample index inside the pixel (the
+ * sequence index) and the render seed. */
+typedef struct gj_rng { uint pixel, sample, seed; } gj_rng;
+
+static inline gj_rng gj_rng_key(uint pixel, uint sample, uint seed)
+{
+    gj_rng r;
+    r.pixel = pixel;
+    r.sample = sample;
+    r.seed = seed;
+    return r;
+}
+
+static inline uint gj_reverse_bits(uint x)
+{
+    x = (x << 16) | (x >> 16);
+    x = ((x & 0x00ff00ffu) << 8) | ((x >> 8) & 0x00ff00ffu);
+    x = ((x & 0x0f0f0f0fu) << 4) | ((x >> 4) & 0x0f0f0f0fu);
+    x = ((x & 0x33333333u) << 2) | ((x >> 2) & 0x33333333u);
+    x = ((x & 0x55555555u) << 1) | ((x >> 1) & 0x55555555u);
+    return x;
+}
+
+/* A Laine-Karras style hash: a bijection of 32-bit words in which bit j of the
+ * result is bit j of x flipped by a function of the lower bits and the seed
+ * (adds, odd multiplies, x ^= x * even). On bit-reversed fixed-point values this
+ * is a nested (Owen) scramble; the add makes the result uniform for a uniform
+ * seed. Constants: N. Vegdahl's improved variant of Burley's (2020) hash. */
+static inline uint gj_lk_scramble(uint x, uint seed)
+{
+    x ^= x * 0x3d20adeau;
+    x += seed;
+    x *= (seed >> 16) | 1u;
+    x ^= x * 0x05526c56u;
+    x ^= x * 0x53a22864u;
+    return x;
+}
+
+/* Owen-scrambled shuffle of the sample index: maps every aligned block of 2^k
+ * indices onto an aligned block of 2^k indices, so prefixes stay nets. */
+static inline uint gj_shuffle_index(uint n, uint seed)
+{
+    return gj_reverse_bits(gj_lk_scramble(gj_reverse_bits(n), seed));
+}
+
+/* Bit-reversed Sobol dimension 1 (Pascal matrix): the XOR of the reversed
+ * direction numbers rv_b of the set bits b of n, rv_0 = 1, rv_b = rv_{b-1} ^ (rv_{b-1} << 1). */
+static inline uint gj_sobol1_reversed(uint n)
+{
+    uint r = 0u, rv = 1u;
+    for (int b = 0; b < 32; b++) {
+        r ^= rv & (0u - ((n >> b) & 1u));
+        rv ^= rv << 1;
+    }
+    return r;
+}
+
+static inline float gj_u32_to_unit(uint v)
+{
+    return (float)(v >> 8) * (1.0f / 16777216.0f); /* 24 bits: [0, 1), never 1 */
+}
+
+/* Bit-reversed Sobol dimension 2 (Joe-Kuo: s = 2, a = 1, m = 1, 3): reversed
+ * direction numbers rv_1 = 1, rv_2 = 3, rv_k = rv_{k-1} ^ rv_{k-2} ^ (rv_{k-2} << 2). */
+static inline uint gj_sobol2_reversed(uint n)
+{
+    uint r = 0u, a = 1u, b = 3u;
+    for (int k = 0; k < 32; k++) {
+        r ^= a & (0u - ((n >> k) & 1u));
+        uint c = b ^ a ^ (a << 2);
+        a = b;
+        b = c;
+    }
+    return r;
+}
+
+/* The camera sample's three numbers, jointly stratified: (x, y) the position in
+ * the pixel, z the wavelength's u. The first three Sobol dimensions of one
+ * shuffled index, each Owen-scrambled: every aligned block of 2^k samples of a
+ * pixel is a (0,k,2)-net in (x, y) and a (1,k,3)-net in (x, y, z), so the
+ * samples of a pixel that hit an object (an edge through the pixel) still have
+ * stratified wavelengths (one wavelength per path: a bright emitter's edge pixels
+ * otherwise carry most of the image's error). */
+static inline float4 gj_rng_camera(gj_rng r)
+{
+    uint3 s = gj_pcg3d((uint3)(r.pixel, GJ_DIM_PIXEL, r.seed));
+    uint sz = gj_pcg3d((uint3)(r.pixel, GJ_DIM_LAMBDA, r.seed)).x;
+    uint n = gj_shuffle_index(r.sample, s.x);
+    uint x = gj_reverse_bits(gj_lk_scramble(n, s.y));
+    uint y = gj_reverse_bits(gj_lk_scramble(gj_sobol1_reversed(n), s.z));
+    uint z = gj_reverse_bits(gj_lk_scramble(gj_sobol2_reversed(n), sz));
+    return (float4)(gj_u32_to_unit(x), gj_u32_to_unit(y), gj_u32_to_unit(z), 0.0f);
+}
+
+/* The path's other dimensions: independent uniform numbers (a hash of the
+ * pixel, the sample index with the seed folded in, and the dimension). */
+static inline float gj_rng_1d(gj_rng r, uint dim)
+{
+    uint3 h = gj_pcg3d((uint3)(r.pixel, r.sample ^ (r.seed * 0x9E3779B9u), dim));
+    return gj_u32_to_unit(h.x);
+}
+
+/* Two uniform floats from one hash (dimensions dim and dim+1 are consumed). */
+static inline float2 gj_rng_2d(gj_rng r, uint dim)
+{
+    uint3 h = gj_pcg3d((uint3)(r.pixel, r.sample ^ (r.seed * 0x9E3779B9u), dim));
+    return (float2)(gj_u32_to_unit(h.x), gj_u32_to_unit(h.y));
+}
 
 static inline uint gj_vertex_dim(int vertex, uint offset)
 {

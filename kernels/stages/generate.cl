@@ -1,7 +1,7 @@
 /* Stage 1, generate: every free path slot takes the next camera sample of the
  * pass (path regeneration, PHYSICS.md s. 6: slots never idle while samples are
  * left), samples a position in its pixel (box filter) and one wavelength
- * (stratified per pixel), and starts the path with T = I (by flag), w = 1. */
+ * (jointly stratified per pixel: gj_rng_camera), and starts the path with T = I (by flag), w = 1. */
 #include "../state.h"
 #include "../render/frame.h"
 #include "../render/camera.h"
@@ -29,11 +29,11 @@ __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr
     uint pixel = g % fr->num_pixels;
     uint sample = fr->spp_done + g / fr->num_pixels;
     gj_rng rng = gj_rng_key(pixel, sample, fr->seed);
-    float2 up = gj_rng_2d(rng, GJ_DIM_PIXEL);
+    float4 uc = gj_rng_camera(rng); /* pixel position and wavelength, jointly stratified */
     float3 org, dir;
-    gj_camera_ray(fr, pixel, up, &org, &dir);
+    gj_camera_ray(fr, pixel, uc.xy, &org, &dir);
     float pdf;
-    float lambda = gj_sample_wavelength(wl_table, gj_wavelength_u(pixel ^ (fr->seed * 0x9E3779B9u), sample), &pdf);
+    float lambda = gj_sample_wavelength(wl_table, uc.z, &pdf);
     gj_state_store3(S, N, GJ_S_ORG, i, org);
     gj_state_store3(S, N, GJ_S_DIR, i, dir);
     gj_state_store3(S, N, GJ_S_CAM_DIR, i, dir);
