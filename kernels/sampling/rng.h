@@ -14,7 +14,7 @@
  *
  * The per-(pixel, dimension) seeds come from pcg3d (Jarzynski & Olano, "Hash
  * Functions for GPU Rendering", JCGT 2020). No loops with data-dependent trip
- * counts, no tables: it vectorizes on PoCL's CPU device. */
+ * counts (PoCL's vectorizer gives up on those). */
 #ifndef GJ_SAMPLING_RNG_H
 #define GJ_SAMPLING_RNG_H
 
@@ -86,34 +86,52 @@ static inline uint gj_shuffle_index(uint n, uint seed)
 }
 
 /* Bit-reversed Sobol dimension 1 (Pascal matrix): the XOR of the reversed
- * direction numbers rv_b of the set bits b of n, rv_0 = 1, rv_b = rv_{b-1} ^ (rv_{b-1} << 1). */
+ * direction numbers rv_b = (1 + X)^b (bit k <-> X^k) over the set bits b of n.
+ * Since (1 + X)^b = X^b prod_{j in b} (1 + X^-(2^j)) over GF(2), five butterfly
+ * steps compute it (no 32-step loop). */
 static inline uint gj_sobol1_reversed(uint n)
 {
-    uint r = 0u, rv = 1u;
-    for (int b = 0; b < 32; b++) {
-        r ^= rv & (0u - ((n >> b) & 1u));
-        rv ^= rv << 1;
-    }
+    n ^= (n & 0xaaaaaaaau) >> 1;
+    n ^= (n & 0xccccccccu) >> 2;
+    n ^= (n & 0xf0f0f0f0u) >> 4;
+    n ^= (n & 0xff00ff00u) >> 8;
+    n ^= (n & 0xffff0000u) >> 16;
+    return n;
+}
+
+/* Bit-reversed Sobol dimension 2 (Joe-Kuo: s = 2, a = 1, m = 1, 3; reversed
+ * direction numbers rv_0 = 1, rv_1 = 3, rv_k = rv_{k-1} ^ rv_{k-2} ^ (rv_{k-2} << 2)),
+ * by nibbles: gj_sobol2_nibbles[c][v] is the XOR of rv_{4c+b} over the set bits
+ * b of v (made by the recurrence; tested against it on the host). */
+__constant uint gj_sobol2_nibbles[8][16] = {
+    0x00000000u, 0x00000001u, 0x00000003u, 0x00000002u, 0x00000006u, 0x00000007u, 0x00000005u, 0x00000004u,
+    0x00000009u, 0x00000008u, 0x0000000au, 0x0000000bu, 0x0000000fu, 0x0000000eu, 0x0000000cu, 0x0000000du,
+    0x00000000u, 0x00000017u, 0x0000003au, 0x0000002du, 0x00000071u, 0x00000066u, 0x0000004bu, 0x0000005cu,
+    0x000000a3u, 0x000000b4u, 0x00000099u, 0x0000008eu, 0x000000d2u, 0x000000c5u, 0x000000e8u, 0x000000ffu,
+    0x00000000u, 0x00000116u, 0x00000339u, 0x0000022fu, 0x00000677u, 0x00000761u, 0x0000054eu, 0x00000458u,
+    0x000009aau, 0x000008bcu, 0x00000a93u, 0x00000b85u, 0x00000fddu, 0x00000ecbu, 0x00000ce4u, 0x00000df2u,
+    0x00000000u, 0x00001601u, 0x00003903u, 0x00002f02u, 0x00007706u, 0x00006107u, 0x00004e05u, 0x00005804u,
+    0x0000aa09u, 0x0000bc08u, 0x0000930au, 0x0000850bu, 0x0000dd0fu, 0x0000cb0eu, 0x0000e40cu, 0x0000f20du,
+    0x00000000u, 0x00010117u, 0x0003033au, 0x0002022du, 0x00060671u, 0x00070766u, 0x0005054bu, 0x0004045cu,
+    0x000909a3u, 0x000808b4u, 0x000a0a99u, 0x000b0b8eu, 0x000f0fd2u, 0x000e0ec5u, 0x000c0ce8u, 0x000d0dffu,
+    0x00000000u, 0x00171616u, 0x003a3939u, 0x002d2f2fu, 0x00717777u, 0x00666161u, 0x004b4e4eu, 0x005c5858u,
+    0x00a3aaaau, 0x00b4bcbcu, 0x00999393u, 0x008e8585u, 0x00d2ddddu, 0x00c5cbcbu, 0x00e8e4e4u, 0x00fff2f2u,
+    0x00000000u, 0x01170001u, 0x033a0003u, 0x022d0002u, 0x06710006u, 0x07660007u, 0x054b0005u, 0x045c0004u,
+    0x09a30009u, 0x08b40008u, 0x0a99000au, 0x0b8e000bu, 0x0fd2000fu, 0x0ec5000eu, 0x0ce8000cu, 0x0dff000du,
+    0x00000000u, 0x16160017u, 0x3939003au, 0x2f2f002du, 0x77770071u, 0x61610066u, 0x4e4e004bu, 0x5858005cu,
+    0xaaaa00a3u, 0xbcbc00b4u, 0x93930099u, 0x8585008eu, 0xdddd00d2u, 0xcbcb00c5u, 0xe4e400e8u, 0xf2f200ffu
+};
+
+static inline uint gj_sobol2_reversed(uint n)
+{
+    uint r = 0u;
+    for (int c = 0; c < 8; c++) r ^= gj_sobol2_nibbles[c][(n >> (4 * c)) & 15u];
     return r;
 }
 
 static inline float gj_u32_to_unit(uint v)
 {
     return (float)(v >> 8) * (1.0f / 16777216.0f); /* 24 bits: [0, 1), never 1 */
-}
-
-/* Bit-reversed Sobol dimension 2 (Joe-Kuo: s = 2, a = 1, m = 1, 3): reversed
- * direction numbers rv_1 = 1, rv_2 = 3, rv_k = rv_{k-1} ^ rv_{k-2} ^ (rv_{k-2} << 2). */
-static inline uint gj_sobol2_reversed(uint n)
-{
-    uint r = 0u, a = 1u, b = 3u;
-    for (int k = 0; k < 32; k++) {
-        r ^= a & (0u - ((n >> k) & 1u));
-        uint c = b ^ a ^ (a << 2);
-        a = b;
-        b = c;
-    }
-    return r;
 }
 
 /* The camera sample's three numbers, jointly stratified: (x, y) the position in

@@ -50,11 +50,14 @@ GJ_SPEC_FN float gj_wavelength_pdf_eval(__global const float *table, float lambd
 GJ_SPEC_FN float gj_sample_wavelength(__global const float *table, float u, float *pdf)
 {
     __global const float *cdf = table + GJ_LAMBDA_NODES;
-    /* Largest i in [0, 469] with cdf[i] <= u. */
-    int lo = 0, hi = GJ_LAMBDA_NODES - 2;
-    while (lo < hi) {
-        int mid = (lo + hi + 1) >> 1;
-        if (cdf[mid] <= u) lo = mid; else hi = mid - 1;
+    /* Largest i in [0, 469] with cdf[i] <= u (cdf[0] = 0): a binary search with
+     * a fixed number of steps (256, 128, ..., 1) and no branches on the data, so
+     * that it compiles to selects (and PoCL can vectorize it across work-items). */
+    int lo = 0;
+    for (int step = 256; step > 0; step >>= 1) {
+        int cand = lo + step;
+        int c = cand < GJ_LAMBDA_NODES - 1 ? cand : GJ_LAMBDA_NODES - 2;
+        lo = (cand <= GJ_LAMBDA_NODES - 2 && cdf[c] <= u) ? cand : lo;
     }
     float p0 = table[lo], p1 = table[lo + 1];
     float d = u - cdf[lo];
