@@ -152,17 +152,42 @@ static inline float4 gj_rng_camera(gj_rng r)
     return (float4)(gj_u32_to_unit(x), gj_u32_to_unit(y), gj_u32_to_unit(z), 0.0f);
 }
 
-/* The path's other dimensions: independent uniform numbers (a hash of the
- * pixel, the sample index with the seed folded in, and the dimension). */
+/* One Owen-scrambled, index-shuffled Sobol pair (dimensions 0 and 1 of the
+ * sequence) of the pixel's sample index, for the dimension pair `dim`. */
+static inline float2 gj_rng_sobol_pair(gj_rng r, uint dim)
+{
+    uint3 s = gj_pcg3d((uint3)(r.pixel, dim, r.seed));
+    uint n = gj_shuffle_index(r.sample, s.x);
+    uint x = gj_reverse_bits(gj_lk_scramble(n, s.y));
+    uint y = gj_reverse_bits(gj_lk_scramble(gj_sobol1_reversed(n), s.z));
+    return (float2)(gj_u32_to_unit(x), gj_u32_to_unit(y));
+}
+
+/* Dimensions below GJ_DIM_SOBOL_END are stratified per pixel like the camera
+ * sample (Sobol pairs); the others are independent uniform numbers (a hash of
+ * the pixel, the sample index with the seed folded in, and the dimension).
+ * Default 0: on the Cornell box, Sobol pairs for the first surface vertex's light
+ * and BSDF samples (-DGJ_DIM_SOBOL_END=20) lowered RMSE by only ~1% (the noise
+ * left is mostly the one wavelength per path), for more integer work per vertex. */
+#ifndef GJ_DIM_SOBOL_END
+#define GJ_DIM_SOBOL_END 0u
+#endif
+
 static inline float gj_rng_1d(gj_rng r, uint dim)
 {
+    if (dim < GJ_DIM_SOBOL_END) {
+        uint2 s = gj_pcg3d((uint3)(r.pixel, dim, r.seed)).xy;
+        uint n = gj_shuffle_index(r.sample, s.x);
+        return gj_u32_to_unit(gj_reverse_bits(gj_lk_scramble(n, s.y)));
+    }
     uint3 h = gj_pcg3d((uint3)(r.pixel, r.sample ^ (r.seed * 0x9E3779B9u), dim));
     return gj_u32_to_unit(h.x);
 }
 
-/* Two uniform floats from one hash (dimensions dim and dim+1 are consumed). */
+/* Two uniform floats (dimensions dim and dim+1 are consumed). */
 static inline float2 gj_rng_2d(gj_rng r, uint dim)
 {
+    if (dim < GJ_DIM_SOBOL_END) return gj_rng_sobol_pair(r, dim);
     uint3 h = gj_pcg3d((uint3)(r.pixel, r.sample ^ (r.seed * 0x9E3779B9u), dim));
     return (float2)(gj_u32_to_unit(h.x), gj_u32_to_unit(h.y));
 }
