@@ -1,0 +1,33 @@
+/* Device record of one surface material for the polarization BSDFs (kernels/materials/bsdf.h),
+ * shared by the host (host/material_gpu.c fills it from a gj_material) and the kernels.
+ * Plain 4-byte fields only, so the C and OpenCL C layouts agree (96 bytes).
+ *
+ * Per-hit inputs that come from textures (base colour, iridescence thickness) are NOT in
+ * here: the integrator samples them and passes them to gj_bsdf_setup. */
+#ifndef GJ_MATERIALS_BSDF_GPU_H
+#define GJ_MATERIALS_BSDF_GPU_H
+
+/* gj_gpu_bsdf.conductor: where the metal's complex index comes from. */
+#define GJ_BSDF_METAL_GULBRANDSEN 0 /* glTF metallic: base colour -> Gulbrandsen 2014 (edge tint = base colour) */
+#define GJ_BSDF_METAL_TABLE 1       /* GJPT_materials_conductor by name: host/metals.h table index `metal` */
+#define GJ_BSDF_METAL_CONSTANT 2    /* GJPT_materials_conductor n + ik */
+
+typedef struct gj_gpu_bsdf {
+    float metallic;       /* probability of the conductor component (1 with GJPT_materials_conductor) */
+    float transmission;   /* KHR_materials_transmission: probability of the glass component among the rest */
+    float alpha;          /* GGX alpha = roughness^2; < GJ_BSDF_SMOOTH_ALPHA: smooth (delta) interface */
+    float spec_factor;    /* KHR_materials_specular specularFactor: scales the coat reflectance (0: bare Lambert) */
+    float spec_color[3];  /* sigmoid coefficients of specularColorFactor (times the coat reflectance) */
+    int ior_model;        /* GJ_IOR_* (kernels/optics/medium_desc.h) of the dielectric (coat and glass) */
+    float ior_coef[6];    /* its coefficients: CONSTANT n; ABBE n_d, 20/V_d; CAUCHY A,B,C; SELLMEIER B1-3,C1-3 */
+    int conductor;        /* GJ_BSDF_METAL_* */
+    int metal;            /* table index (GJ_BSDF_METAL_TABLE), else -1 */
+    float metal_n, metal_k; /* GJ_BSDF_METAL_CONSTANT */
+    float irid_factor;    /* KHR_materials_iridescence factor: probability that the film is present */
+    float irid_ior;       /* film index */
+    float irid_thickness[2]; /* min, max (nm): d = mix(min, max, thickness texture value) */
+    int flags;            /* reserved (0) */
+    int pad;
+} gj_gpu_bsdf;
+
+#endif
