@@ -1,13 +1,133 @@
-/* Definitions of the BSDF API of bsdf.h (stubs: being written). */
+/* Definitions of the BSDF API declared in bsdf.h: the per-vertex setup (component choice,
+ * indices at lambda) and the dispatch to the lobes (dielectric.h, conductor.h,
+ * coated_diffuse.h). */
 #ifndef GJ_MATERIALS_BSDF_IMPL_H
 #define GJ_MATERIALS_BSDF_IMPL_H
-GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const float *metal_nk,
-                                real lambda, real rho, real film_t, real u_select)
+
+#include "../optics/dispersion.h"
+#include "../optics/medium_desc.h"
+#include "../optics/metal.h"
+#include "../spectral/uplift.h"
+#include "coated_diffuse.h"
+#include "conductor.h"
+#include "dielectric.h"
+
+/* n(lambda) of a GJ_IOR_* model (medium_desc.h). */
+GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
 {
-    (void)rec; (void)metal_nk; (void)film_t; (void)u_select;
+    switch (model) {
+    case GJ_IOR_CAUCHY: return gj_cauchy(c[0], c[1], c[2], lambda);
+    case GJ_IOR_SELLMEIER:
+        return gj_sellmeier(make_real3(c[0], c[1], c[2]), make_real3(c[3], c[4], c[5]), lambda);
+    case GJ_IOR_ABBE: return gj_abbe_ior(c[0], c[1], lambda);
+    default: return c[0];
+    }
+}
+
+GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const float *metal_nk,
+                                real lambda, real rho, real film_t, real u)
+{
     gj_bsdf b;
-    b.kind = GJ_BSDF_COATED_DIFFUSE; b.film = 0; b.alpha = R(1.0); b.lambda = lambda; b.ior = R(1.5);
-    b.n_metal = cx(R(1.0), R(0.0)); b.rho = rho; b.spec_k = R(0.0); b.film_ior = R(1.0); b.film_d = R(0.0);
+    b.lambda = lambda;
+    b.rho = rho;
+    b.alpha = rec->alpha;
+    b.ior = gj_bsdf_ior(rec->ior_model, rec->ior_coef, lambda);
+    b.n_metal = cx_one();
+    b.spec_k = R(0.0);
+    b.film = 0;
+    b.film_ior = rec->irid_ior;
+    b.film_d = rec->irid_thickness[0] + (rec->irid_thickness[1] - rec->irid_thickness[0]) * film_t;
+    /* One uniform number, rescaled after each choice (metal | glass | coated diffuse; film). */
+    real pm = rec->metallic, pt = rec->transmission;
+    if (u < pm) {
+        b.kind = GJ_BSDF_CONDUCTOR;
+        u = u / pm;
+        if (rec->conductor == GJ_BSDF_METAL_TABLE)
+            b.n_metal = gj_metal_ior(metal_nk, rec->metal, lambda);
+        else if (rec->conductor == GJ_BSDF_METAL_CONSTANT)
+            b.n_metal = cx(rec->metal_n, rec->metal_k);
+        else
+            b.n_metal = gj_gulbrandsen_ior(rho, rho);   /* edge tint = base colour */
+    } else {
+        u = pm < R(1.0) ? (u - pm) / (R(1.0) - pm) : R(0.0);
+        if (u < pt) {
+            b.kind = GJ_BSDF_DIELECTRIC;
+            u = u / pt;
+        } else {
+            b.kind = GJ_BSDF_COATED_DIFFUSE;
+            u = pt < R(1.0) ? (u - pt) / (R(1.0) - pt) : R(0.0);
+            real sc = gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda);
+            b.spec_k = clamp(rec->spec_factor * sc, R(0.0), R(1.0));
+        }
+    }
+    b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
     return b;
 }
+
+GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)
+{
+    return b->kind != GJ_BSDF_COATED_DIFFUSE && b->alpha < GJ_BSDF_SMOOTH_ALPHA;
+}
+
+/* The shading frame on wo's side: nf, ngf, and whether wo is inside (back side of ng). */
+GJ_INLINE int gj_bsdf_side(real3 n, real3 ng, real3 wo, float3 *nf, float3 *ngf)
+{
+    int inside = dot(wo, ng) < 0.0f;
+    float3 g = inside ? -ng : ng;
+    float3 s = inside ? -n : n;
+    if (dot(s, g) < 0.0f) s = -s;
+    if (dot(s, wo) <= 1e-4f) s = g;
+    *nf = s;
+    *ngf = g;
+    return inside;
+}
+
+GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real u_lobe, real u1,
+                                         real u2)
+{
+    float3 nf, ngf, t, bb;
+    int inside = gj_bsdf_side(n, ng, wo, &nf, &ngf);
+    gj_onb(nf, &t, &bb);
+    float3 wo_l = (float3)(dot(wo, t), dot(wo, bb), dot(wo, nf));
+    if (b->kind == GJ_BSDF_DIELECTRIC) {
+        real n_o = inside ? b->ior : R(1.0), n_x = inside ? R(1.0) : b->ior;
+        return gj_dielectric_sample(b, t, bb, nf, wo, wo_l, n_o, n_x, u_lobe, u1, u2);
+    }
+    gj_bsdf_sampled r;
+    if (b->kind == GJ_BSDF_CONDUCTOR) r = gj_conductor_sample(b, t, bb, nf, wo, wo_l, u1, u2);
+    else r = gj_coated_diffuse_sample(b, t, bb, nf, ngf, wo, wo_l, u_lobe, u1, u2);
+    /* Opaque: the light must come from wo's side of the geometry too. */
+    if (!(r.flags & GJ_BSDF_ABSORBED) && !(dot(r.wi, ngf) > 0.0f)) {
+        r.flags = GJ_BSDF_ABSORBED;
+        r.weight = R(0.0);
+    }
+    return r;
+}
+
+GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real3 wi)
+{
+    gj_bsdf_value v;
+    v.flags = 0;
+    v.value_jones = R(0.0);
+    v.value_depol = R(0.0);
+    v.pdf_jones = R(0.0);
+    v.pdf_depol = R(0.0);
+    v.t_enter = R(0.0);
+    float3 nf, ngf, t, bb;
+    int inside = gj_bsdf_side(n, ng, wo, &nf, &ngf);
+    gj_onb(nf, &t, &bb);
+    float3 wo_l = (float3)(dot(wo, t), dot(wo, bb), dot(wo, nf));
+    if (b->kind == GJ_BSDF_DIELECTRIC) {
+        /* The light must be on the side of the geometry the lobe's wi is on. */
+        real n_o = inside ? b->ior : R(1.0), n_x = inside ? R(1.0) : b->ior;
+        if ((dot(wi, ngf) > 0.0f) != (dot(wi, nf) > 0.0f)) return v;
+        gj_dielectric_eval(b, t, bb, nf, wo, wo_l, wi, n_o, n_x, &v);
+        return v;
+    }
+    if (!(dot(wi, ngf) > 0.0f)) return v;
+    if (b->kind == GJ_BSDF_CONDUCTOR) gj_conductor_eval(b, t, bb, nf, wo, wo_l, wi, &v);
+    else gj_coated_diffuse_eval(b, t, bb, nf, wo, wo_l, wi, &v);
+    return v;
+}
+
 #endif

@@ -1,0 +1,149 @@
+/* Test kernels for the polarization BSDFs (kernels/materials/bsdf.h), float build.
+ * Each work-item is one configuration; Monte Carlo loops run inside it with a
+ * counter-based hash (fixed trip count = the row's sample count). */
+#include "materials/bsdf.h"
+
+#define IN_STRIDE 20
+#define OUT_STRIDE 12
+
+/* PCG-style integer hash (O'Neill 2014 output permutation) -> uniform [0, 1). */
+static inline float u01(uint a, uint b)
+{
+    uint s = a * 747796405u + b * 2891336453u + 1442695041u;
+    s = s * 747796405u + 2891336453u;
+    uint w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
+    w = (w >> 22u) ^ w;
+    return (float)(w >> 8) * (1.0f / 16777216.0f);
+}
+
+/* Coherency J P(d) J^H / 2 (times k), accumulated as its Stokes vector in the frame
+ * (ex, ey) (S2 = 2 Re(conj Ex Ey), S3 = 2 Im(conj Ex Ey), jones_path.h). Fields J s1, J s2
+ * for an orthonormal basis (s1, s2) of the plane transverse to d. */
+static inline float4 stokes_of(gj_jones_iface j, float3 d, float3 ex, float3 ey, float k)
+{
+    float3 s1, s2;
+    gj_onb(d, &s1, &s2);
+    float4 acc = (float4)(0.0f);
+    for (int q = 0; q < 2; q++) {
+        float3 v = q ? s2 : s1;
+        cvec3 e = cv3(cx_real(v.x), cx_real(v.y), cx_real(v.z));
+        cvec3 o = gj_jones_iface_apply(j, e);
+        float2 x = o.x * ex.x + o.y * ex.y + o.z * ex.z, y = o.x * ey.x + o.y * ey.y + o.z * ey.z;
+        float xx = dot(x, x), yy = dot(y, y);
+        float2 xy = (float2)(x.x * y.x + x.y * y.y, x.x * y.y - x.y * y.x);
+        acc += (float4)(xx + yy, xx - yy, 2.0f * xy.x, 2.0f * xy.y);
+    }
+    return 0.5f * k * acc;
+}
+
+/* Unpolarized intensity fraction ||J P(d)||^2 / 2. */
+static inline float trans_of(gj_jones_iface j, float3 d)
+{
+    float3 ex, ey;
+    gj_onb(-d, &ex, &ey);   /* any frame: S0 only */
+    return stokes_of(j, d, ex, ey, 1.0f).x;
+}
+
+/* Uniform-environment furnace. in: rec, lambda, rho, film_t, wo(3), n(3), mode, nsamp, seed,
+ * env_in (radiance inside the dielectric; 1 outside), a_re, a_im, b_re, b_im (mode 2).
+ * mode 0: BSDF sampling; mode 1: gj_bsdf_eval with uniform sphere sampling;
+ * mode 2: polarized incident state (a, b) in each sample's (s, p_in) basis, flux average.
+ * out: [0..3] Stokes (frame s(wo), p(wo)) of everything, [4..7] of the depolarizing lobe,
+ * [8] S0 of transmitted samples, [9] mean of S0^2 per sample, [10] mode 0: fraction not
+ * absorbed, mode 1: integral of pdf_jones + pdf_depol, [11] S0 of delta samples. */
+__kernel void bsdf_furnace(__global const gj_gpu_bsdf *recs, __global const float *metal_nk,
+                           __global const float *in, __global float *out, int n)
+{
+    int i = get_global_id(0);
+    if (i >= n) return;
+    __global const float *a = in + IN_STRIDE * i;
+    __global const gj_gpu_bsdf *rec = recs + (int)a[0];
+    float3 wo = normalize((float3)(a[4], a[5], a[6]));
+    float3 nn = normalize((float3)(a[7], a[8], a[9]));
+    int mode = (int)a[10], ns = (int)a[11];
+    uint seed = (uint)a[12];
+    float env_in = a[13];
+    float2 ca = (float2)(a[14], a[15]), cb = (float2)(a[16], a[17]);
+    int inside = dot(wo, nn) < 0.0f;
+    float3 nf = inside ? -nn : nn;
+    float3 ex = gj_fresnel_s_axis(wo, nf);
+    float3 ey = cross(wo, ex);
+    float4 tot = (float4)(0.0f), dep = (float4)(0.0f);
+    float tr = 0.0f, sq = 0.0f, valid = 0.0f, del = 0.0f;
+    for (int k = 0; k < ns; k++) {
+        uint c = (uint)k * 8u;
+        gj_bsdf b = gj_bsdf_setup(rec, metal_nk, a[1], a[2], a[3], u01(seed, c));
+        float4 st = (float4)(0.0f), sd = (float4)(0.0f);
+        if (mode == 1) {
+            float3 wi = gj_square_to_sphere((float2)(u01(seed, c + 1), u01(seed, c + 2)));
+            float inv_p = 4.0f * GJ_PI;
+            gj_bsdf_value v = gj_bsdf_eval(&b, nn, nn, wo, wi);
+            float L = (dot(wi, nn) < 0.0f) ? env_in : 1.0f;   /* env_in behind the surface */
+            if (v.flags & GJ_BSDF_LOBE_JONES) st += stokes_of(v.J, -wi, ex, ey, v.value_jones * L * inv_p);
+            if (v.flags & GJ_BSDF_LOBE_DEPOL) {
+                gj_jones_iface je = v.J_exit;
+                if (v.flags & GJ_BSDF_BARE_BASE) je = gj_iface_make(wo, wo, nf, cx_one(), cx_one());
+                sd = stokes_of(je, wo, ex, ey, v.value_depol * v.t_enter * L * inv_p);
+            }
+            if ((v.flags & GJ_BSDF_LOBE_JONES) && dot(wi, nn) * dot(wo, nn) < 0.0f) tr += st.x;
+            valid += (v.pdf_jones + v.pdf_depol) * inv_p;
+        } else {
+            gj_bsdf_sampled r = gj_bsdf_sample(&b, nn, nn, wo, u01(seed, c + 3), u01(seed, c + 1), u01(seed, c + 2));
+            if (r.flags & GJ_BSDF_ABSORBED) continue;
+            valid += 1.0f;
+            float L = (dot(r.wi, nn) < 0.0f) ? env_in : 1.0f;
+            if (mode == 2) {
+                /* Flux: undo the radiance compression (eta^2 = (n_wi/n_wo)^2). */
+                cvec3 e;
+                float3 s = r.J.s, p = r.J.p_in;
+                e.x = ca * s.x + cb * p.x;
+                e.y = ca * s.y + cb * p.y;
+                e.z = ca * s.z + cb * p.z;
+                cvec3 o = gj_jones_iface_apply(r.J, e);
+                float f = r.weight * r.eta * r.eta * (cx_abs2(o.x) + cx_abs2(o.y) + cx_abs2(o.z));
+                st = (float4)(f, 0.0f, 0.0f, 0.0f);
+                if (r.flags & GJ_BSDF_TRANSMISSION) tr += f;
+            } else if (r.flags & GJ_BSDF_DEPOLARIZING) {
+                gj_jones_iface je = r.J, jn = r.J_enter;
+                if (r.flags & GJ_BSDF_BARE_BASE) {
+                    je = gj_iface_make(wo, wo, nf, cx_one(), cx_one());
+                    jn = gj_iface_make(-r.wi, -r.wi, nf, cx_one(), cx_one());
+                }
+                sd = stokes_of(je, wo, ex, ey, r.weight * trans_of(jn, -r.wi) * L);
+            } else {
+                st = stokes_of(r.J, -r.wi, ex, ey, r.weight * L);
+                if (r.flags & GJ_BSDF_TRANSMISSION) tr += st.x;
+            }
+            if (r.flags & GJ_BSDF_DELTA) del += st.x;
+        }
+        tot += st + sd;
+        dep += sd;
+        sq += (st.x + sd.x) * (st.x + sd.x);
+    }
+    float inv = 1.0f / (float)ns;
+    __global float *o = out + OUT_STRIDE * i;
+    vstore4(tot * inv, 0, o);
+    vstore4(dep * inv, 1, o);
+    o[8] = tr * inv;
+    o[9] = sq * inv;
+    o[10] = valid * inv;
+    o[11] = del * inv;
+}
+
+/* One deterministic sample (u_lobe, u1, u2 given). in: rec, lambda, rho, film_t, wo(3), n(3),
+ * u_lobe, u1, u2. out: a_s (re, im), a_p (re, im), weight, pdf, flags, eta, wi (3), kind. */
+__kernel void bsdf_one(__global const gj_gpu_bsdf *recs, __global const float *metal_nk,
+                       __global const float *in, __global float *out, int n)
+{
+    int i = get_global_id(0);
+    if (i >= n) return;
+    __global const float *a = in + IN_STRIDE * i;
+    float3 wo = normalize((float3)(a[4], a[5], a[6]));
+    float3 nn = normalize((float3)(a[7], a[8], a[9]));
+    gj_bsdf b = gj_bsdf_setup(recs + (int)a[0], metal_nk, a[1], a[2], a[3], 0.5f);
+    gj_bsdf_sampled r = gj_bsdf_sample(&b, nn, nn, wo, a[10], a[11], a[12]);
+    __global float *o = out + OUT_STRIDE * i;
+    o[0] = r.J.a_s.x; o[1] = r.J.a_s.y; o[2] = r.J.a_p.x; o[3] = r.J.a_p.y;
+    o[4] = r.weight; o[5] = r.pdf; o[6] = (float)r.flags; o[7] = r.eta;
+    o[8] = r.wi.x; o[9] = r.wi.y; o[10] = r.wi.z; o[11] = (float)b.kind;
+}
