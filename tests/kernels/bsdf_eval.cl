@@ -47,7 +47,9 @@ static inline float trans_of(gj_jones_iface j, float3 d)
 /* Uniform-environment furnace. in: rec, lambda, rho, film_t, wo(3), n(3), mode, nsamp, seed,
  * env_in (radiance inside the dielectric; 1 outside), a_re, a_im, b_re, b_im (mode 2).
  * mode 0: BSDF sampling; mode 1: gj_bsdf_eval with uniform sphere sampling;
- * mode 2: polarized incident state (a, b) in each sample's (s, p_in) basis, flux average.
+ * mode 2: polarized incident state (a, b) in each sample's (s, p_in) basis, flux average;
+ * mode 3: for every sampled non-delta direction, gj_bsdf_eval there: out[0..3] = worst
+ *         |pdf_eval/pdf - 1|, worst |value/pdf_eval / weight - 1|, worst J difference, count.
  * out: [0..3] Stokes (frame s(wo), p(wo)) of everything, [4..7] of the depolarizing lobe,
  * [8] S0 of transmitted samples, [9] mean of S0^2 per sample, [10] mode 0: fraction not
  * absorbed, mode 1: integral of pdf_jones + pdf_depol, [11] S0 of delta samples. */
@@ -68,8 +70,10 @@ __kernel void bsdf_furnace(__global const gj_gpu_bsdf *recs, __global const floa
     float3 nf = inside ? -nn : nn;
     float3 ex = gj_fresnel_s_axis(wo, nf);
     float3 ey = cross(wo, ex);
-    float4 tot = (float4)(0.0f), dep = (float4)(0.0f);
+    /* Kahan-compensated sums (20000 float additions would lose 1e-4 otherwise). */
+    float4 tot = (float4)(0.0f), dep = (float4)(0.0f), tot_c = (float4)(0.0f), dep_c = (float4)(0.0f);
     float tr = 0.0f, sq = 0.0f, valid = 0.0f, del = 0.0f;
+    float4 mx = (float4)(0.0f);   /* mode 3: worst relative pdf / weight / J mismatch, count */
     for (int k = 0; k < ns; k++) {
         uint c = (uint)k * 8u;
         gj_bsdf b = gj_bsdf_setup(rec, metal_nk, a[1], a[2], a[3], u01(seed, c));
@@ -91,6 +95,27 @@ __kernel void bsdf_furnace(__global const gj_gpu_bsdf *recs, __global const floa
             gj_bsdf_sampled r = gj_bsdf_sample(&b, nn, nn, wo, u01(seed, c + 3), u01(seed, c + 1), u01(seed, c + 2));
             if (r.flags & GJ_BSDF_ABSORBED) continue;
             valid += 1.0f;
+            if (mode == 3) {
+                /* sample vs eval at the sampled direction (non-delta lobes) */
+                if (r.flags & GJ_BSDF_DELTA) continue;
+                gj_bsdf_value v = gj_bsdf_eval(&b, nn, nn, wo, r.wi);
+                int dl = (r.flags & GJ_BSDF_DEPOLARIZING) != 0;
+                float pe = dl ? v.pdf_depol : v.pdf_jones;
+                float we = (dl ? v.value_depol : v.value_jones) / pe;
+                uint need = dl ? GJ_BSDF_LOBE_DEPOL : GJ_BSDF_LOBE_JONES;
+                float dj = 0.0f;
+                if (!dl || !(r.flags & GJ_BSDF_BARE_BASE)) {
+                    gj_jones_iface a1 = dl ? v.J_exit : v.J, a2 = r.J;
+                    dj = cx_abs(cx_sub(a1.a_s, a2.a_s)) + cx_abs(cx_sub(a1.a_p, a2.a_p)) +
+                         length(a1.s - a2.s) + length(a1.p_in - a2.p_in) + length(a1.p_out - a2.p_out);
+                }
+                if (!(v.flags & need)) { pe = 0.0f; we = 0.0f; }
+                mx.x = fmax(mx.x, fabs(pe / r.pdf - 1.0f));
+                mx.y = fmax(mx.y, fabs(we / r.weight - 1.0f));
+                mx.z = fmax(mx.z, dj);
+                mx.w += 1.0f;
+                continue;
+            }
             float L = (dot(r.wi, nn) < 0.0f) ? env_in : 1.0f;
             if (mode == 2) {
                 /* Flux: undo the radiance compression (eta^2 = (n_wi/n_wo)^2). */
@@ -116,8 +141,13 @@ __kernel void bsdf_furnace(__global const gj_gpu_bsdf *recs, __global const floa
             }
             if (r.flags & GJ_BSDF_DELTA) del += st.x;
         }
-        tot += st + sd;
-        dep += sd;
+        float4 y = st + sd - tot_c, t4 = tot + y;
+        tot_c = (t4 - tot) - y;
+        tot = t4;
+        y = sd - dep_c;
+        t4 = dep + y;
+        dep_c = (t4 - dep) - y;
+        dep = t4;
         sq += (st.x + sd.x) * (st.x + sd.x);
     }
     float inv = 1.0f / (float)ns;
@@ -128,6 +158,7 @@ __kernel void bsdf_furnace(__global const gj_gpu_bsdf *recs, __global const floa
     o[9] = sq * inv;
     o[10] = valid * inv;
     o[11] = del * inv;
+    if (mode == 3) vstore4(mx, 0, o);
 }
 
 /* One deterministic sample (u_lobe, u1, u2 given). in: rec, lambda, rho, film_t, wo(3), n(3),
