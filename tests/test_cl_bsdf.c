@@ -547,6 +547,85 @@ static void test_thin_film(void **state)
     free(ref);
 }
 
+/* Dispersion (KHR_materials_dispersion's Abbe form, Sellmeier) reaches the interface, and
+ * a refraction reports eta = n(wi side)/n(wo side). R(0) = ((n-1)/(n+1))^2. */
+static void test_dispersion_eta(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf recs[2];
+    recs[0] = rec_glass(1.5168f, 1e-3f);
+    recs[0].ior_model = 3; /* GJ_IOR_ABBE: n_d, 20 / V_d */
+    recs[0].ior_coef[1] = 20.0f / 64.17f;
+    recs[1] = rec_glass(1.5f, 1e-3f);
+    recs[1].ior_model = 2; /* GJ_IOR_SELLMEIER, N-BK7 (Schott) */
+    const float bk7[6] = {1.03961212f, 0.231792344f, 1.01046945f, 0.00600069867f, 0.0200179144f, 103.560653f};
+    memcpy(recs[1].ior_coef, bk7, sizeof bk7);
+    const double lam[3] = {486.13, 587.56, 656.27};
+    float in[12 * IN_STRIDE];
+    for (int m = 0; m < 2; m++)
+        for (int i = 0; i < 3; i++)
+            for (int t = 0; t < 2; t++) {
+                float *a = in + IN_STRIDE * (6 * m + 2 * i + t);
+                row(a, m, (float)lam[i], 1.0f, t ? 180.0 : 0.0, 0, 0, 0, 1.0f);
+                a[10] = t ? 0.999f : 0.0f;   /* t = 1: refraction from inside */
+            }
+    float *o = run("bsdf_one", recs, 2, in, 12);
+    for (int m = 0; m < 2; m++)
+        for (int i = 0; i < 3; i++) {
+            double n;
+            if (m == 0) {
+                n = 1.5168 + (1.5168 - 1) / 64.17 * (523655.0 / (lam[i] * lam[i]) - 1.5168);
+            } else {
+                double l2 = lam[i] * lam[i] * 1e-6;
+                n = sqrt(1 + bk7[0] * l2 / (l2 - bk7[3]) + bk7[1] * l2 / (l2 - bk7[4]) + bk7[2] * l2 / (l2 - bk7[5]));
+            }
+            const float *r = o + OUT_STRIDE * (6 * m + 2 * i), *t = r + OUT_STRIDE;
+            double R = r[0] * r[0] + r[1] * r[1], Rref = pow((n - 1) / (n + 1), 2);
+            printf("  %s %.2f nm: n %.6f, R(0) %.7f (ref %.7f); refraction from inside: eta %.6f flags %d wi.z %+.3f\n",
+                   m ? "N-BK7 Sellmeier" : "Abbe n_d 1.5168 V_d 64.17", lam[i], n, R, Rref, t[7], (int)t[6], t[10]);
+            assert_true(fabs(R - Rref) < 2e-6);
+            assert_true(((int)t[6] & 3) == 3);   /* DELTA | TRANSMISSION */
+            assert_true(fabs(t[7] - 1.0 / n) < 2e-6);
+            assert_true(t[10] > 0.999f);
+        }
+    free(o);
+}
+
+/* A thin film over a metal (KHR_materials_iridescence on a conductor) at normal incidence:
+ * the Airy sum r = (r01 + r12 e^{2i beta}) / (1 + r01 r12 e^{2i beta}), beta = 2 pi n1 d / lambda,
+ * in double on the host with gold's table index. */
+static void test_film_on_metal(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf rec = rec_base();
+    rec.metallic = 1.0f;
+    rec.conductor = GJ_BSDF_METAL_TABLE;
+    rec.metal = gj_metal_find("Au");
+    rec.irid_factor = 1.0f;
+    rec.irid_ior = 1.4f;
+    rec.irid_thickness[0] = rec.irid_thickness[1] = 250.0f;
+    const float lam[4] = {420, 500, 580, 700};
+    float in[4 * IN_STRIDE];
+    for (int i = 0; i < 4; i++)
+        row(in + IN_STRIDE * i, 0, lam[i], 1.0f, 0, 0, 0, 0, 1.0f);
+    float *o = run("bsdf_one", &rec, 1, in, 4);
+    for (int i = 0; i < 4; i++) {
+        float n, k;
+        gj_metal_ior(rec.metal, lam[i], &n, &k);
+        double complex n2 = n + I * k, n1 = 1.4;
+        double complex r01 = (1 - n1) / (1 + n1), r12 = (n1 - n2) / (n1 + n2);
+        double complex ph = cexp(2 * I * 2 * M_PI * 1.4 * 250.0 / lam[i]);
+        double complex r = (r01 + r12 * ph) / (1 + r01 * r12 * ph);
+        double R = cabs(r) * cabs(r);
+        const float *q = o + OUT_STRIDE * i;
+        double Rs = q[0] * q[0] + q[1] * q[1];
+        printf("  film n 1.4, 250 nm on gold, %.0f nm: R %.6f (Airy %.6f; bare gold %.4f)\n", lam[i], Rs, R,
+               (pow(n - 1, 2) + k * k) / (pow(n + 1, 2) + k * k));
+        assert_true(fabs(Rs - R) < 1e-5);
+    }
+    free(o);
+}
+
 /* gj_material -> gj_gpu_bsdf. */
 static void test_material_record(void **state)
 {
@@ -587,6 +666,8 @@ int main(void)
         cmocka_unit_test(test_brewster),
         cmocka_unit_test(test_conductors),
         cmocka_unit_test(test_thin_film),
+        cmocka_unit_test(test_dispersion_eta),
+        cmocka_unit_test(test_film_on_metal),
         cmocka_unit_test(test_dielectric_estimator),
         cmocka_unit_test(test_dielectric_invisible),
         cmocka_unit_test(test_lambert_exact),
