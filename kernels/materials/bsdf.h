@@ -41,9 +41,13 @@
  *   NEE:  gj_bsdf_value v = gj_bsdf_eval(&b, n, ng, wo, wi);   (v.flags == 0: nothing)
  *         contributions are per lobe (see below); MIS weights per lobe with v.pdf_jones /
  *         v.pdf_depol (each already includes the lobe-selection probability), as today.
- *         gj_bsdf_has_smooth_only(&b) says NEE is useless (all lobes delta).
+ *         gj_bsdf_has_smooth_only(&b) says NEE is useless (all lobes delta). For a dielectric
+ *         (b.kind == GJ_BSDF_DIELECTRIC) lights behind the surface count too (transmission):
+ *         do not reject dot(wi, ng) < 0 there; eval rejects what the geometry forbids.
  *
- *   BSDF sampling: gj_bsdf_sampled r = gj_bsdf_sample(&b, n, ng, wo, u1, u2, u3);
+ *   BSDF sampling: gj_bsdf_sampled r = gj_bsdf_sample(&b, n, ng, wo, u_lobe, u1, u2);
+ *         u_lobe picks the lobe (reflect/refract, specular/diffuse), (u1, u2) the direction
+ *         (the diffuse lobe uses them exactly as shade.cl's Lambert lobe does today);
  *         r.flags & GJ_BSDF_ABSORBED: the path ends (no valid direction).
  *         r.pdf is the solid-angle pdf including the lobe choice (DELTA: the discrete
  *         probability, do not MIS); r.eta = n(wi side)/n(wo side) when TRANSMISSION
@@ -146,7 +150,7 @@ typedef struct gj_bsdf_value {
     real value_jones;       /* scalar part of f |cos_i| of the Jones lobe (not in J) */
     real value_depol;       /* rho/pi |cos_i| of the diffuse base (coat transmission in the J's) */
     real pdf_jones, pdf_depol; /* pdf of BSDF sampling producing wi by that lobe (choice included) */
-    real t_enter;           /* (|J_enter a_s|^2 + |a_p|^2)/2: unpolarized entry transmittance */
+    real t_enter;           /* (|a_s|^2 + |a_p|^2)/2 of J_enter: unpolarized entry transmittance (1 bare) */
     uint flags;             /* GJ_BSDF_LOBE_*, GJ_BSDF_BARE_BASE */
 } gj_bsdf_value;
 
