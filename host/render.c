@@ -97,6 +97,7 @@ static int set_args(render_ctx *r, const gj_scene_gpu *g, cl_uint N, char *err, 
     ARG(6, g->tri_mat); ARG(7, g->tri_light); ARG(8, g->mats); ARG(9, g->textures); ARG(10, g->texels);
     ARG(11, g->uplift); ARG(12, g->lights); ARG(13, g->light_cdf); ARG(14, g->env_tex); ARG(15, g->env_cdf);
     ARG(16, g->d65); ARG(17, r->counters); ARG(18, g->optics); ARG(19, g->media);
+    ARG(20, g->bsdfs); ARG(21, g->metal_nk);
     k = r->k[K_SHADOW];
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->nodes); ARG(4, g->tris); ARG(5, r->counters);
     ARG(6, g->tri_mat); ARG(7, g->optics);

@@ -9,6 +9,8 @@
 
 #include "bvh.h"
 #include "image_exr.h"
+#include "material_gpu.h"
+#include "metals.h"
 #include "render.h"
 #include "spectrum.h"
 #include "../kernels/lights/light_gpu.h"
@@ -124,6 +126,8 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
     gj_gpu_light *lights = NULL;
     gj_gpu_optics *optics = NULL;
     gj_medium_desc *media = NULL;
+    gj_gpu_bsdf *bsdfs = NULL;
+    float *metal_nk = NULL;
     gj_bvh bvh;
     memset(&bvh, 0, sizeof(bvh));
 
@@ -229,6 +233,18 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
         }
     }
     g->num_media = nmed;
+
+    /* Surface BSDF records (kernels/materials/bsdf_gpu.h) and the metal tables. */
+    bsdfs = calloc(nm, sizeof(gj_gpu_bsdf));
+    metal_nk = gj_metal_pack();
+    if (!bsdfs || !metal_nk) goto oom;
+    for (size_t m = 0; m < nm; m++) {
+        gj_material src = scene->num_materials ? scene->materials[m] : gj_material_default();
+        if (gj_bsdf_gpu_from_material(&src, &bsdfs[m], err, errlen)) {
+            rc = GJ_EXIT_INPUT;
+            goto fail;
+        }
+    }
 
     /* Textures: one RGBA8 buffer. */
     size_t ntex = scene->num_textures, ntexels = 0;
@@ -408,6 +424,8 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
         { mats, nm * sizeof(gj_gpu_material), &g->mats, "materials" },
         { optics, nm * sizeof(gj_gpu_optics), &g->optics, "material optics" },
         { media, (nmed ? nmed : 1) * sizeof(gj_medium_desc), &g->media, "media" },
+        { bsdfs, nm * sizeof(gj_gpu_bsdf), &g->bsdfs, "material BSDFs" },
+        { metal_nk, (size_t)gj_metal_count * GJ_METAL_SAMPLES * 2 * sizeof(float), &g->metal_nk, "metal tables" },
         { texs, (ntex ? ntex : 1) * sizeof(gj_gpu_texture), &g->textures, "texture table" },
         { texels, (ntexels ? ntexels : 1) * 4, &g->texels, "texels" },
         { up, n_up * sizeof(float), &g->uplift, "uplift table" },
@@ -447,7 +465,7 @@ fail:
     gj_scene_gpu_release(g);
 done:
     free(verts); free(packed); free(nrm); free(uvs); free(tmat); free(tlight); free(mats);
-    free(optics); free(media);
+    free(optics); free(media); free(bsdfs); free(metal_nk);
     free(texs); free(texels); free(lights); free(light_cdf); free(env_tex); free(env_cdf);
     gj_bvh_free(&bvh);
     return rc;
@@ -457,7 +475,7 @@ void gj_scene_gpu_release(gj_scene_gpu *g)
 {
     cl_mem *m[] = { &g->nodes, &g->tris, &g->tri_normals, &g->tri_uvs, &g->tri_mat, &g->tri_light,
                     &g->mats, &g->textures, &g->texels, &g->uplift, &g->lights, &g->light_cdf,
-                    &g->env_tex, &g->env_cdf, &g->d65, &g->wl_table, &g->optics, &g->media };
+                    &g->env_tex, &g->env_cdf, &g->d65, &g->wl_table, &g->optics, &g->media, &g->bsdfs, &g->metal_nk };
     for (size_t k = 0; k < sizeof(m) / sizeof(m[0]); k++)
         if (*m[k]) { clReleaseMemObject(*m[k]); *m[k] = NULL; }
 }

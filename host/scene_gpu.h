@@ -23,6 +23,7 @@ typedef struct gj_scene_gpu {
     cl_mem nodes, tris, tri_normals, tri_uvs, tri_mat, tri_light;
     cl_mem mats, textures, texels, uplift, lights, light_cdf, env_tex, env_cdf, d65, wl_table;
     cl_mem optics, media;      /* gj_gpu_optics per material, gj_medium_desc table (kernels/render/optics_gpu.h) */
+    cl_mem bsdfs, metal_nk;    /* gj_gpu_bsdf per material (host/material_gpu.h), the metal n,k tables */
     size_t num_tris, num_nodes, num_lights, num_emissive_tris, num_punctual;
     size_t device_bytes;       /* all buffers above */
     double bvh_ms, bvh_bytes_per_tri;

@@ -29,16 +29,14 @@
  * GJ_NO_POLARIZATION builds the scalar transport (intensity only: Fresnel as the
  * unpolarized average, sheets as neutral filters), for measuring the cost. 
  *
- * Polarization (PHYSICS.md s. 2, kernels/render/jones_path.h): every radiance
- * that reaches the path here is unpolarized (emitters and environment emit
- * unpolarized light, the diffuse base depolarizes), and the specular lobe's
- * Jones matrix J = r (s s^T + p_o p_i^T) maps the transverse plane of the
- * incident light onto that of the outgoing direction times a scalar r. For such
- * light J C_e J^H = |r|^2 L P(w_o)/2, so every contribution of a vertex is a
- * scalar times the vertex anchor gj_vertex_anchor (w Stokes(T P T^H / 2), or
- * w ||T P||^2/2 stokes_sensor after depolarization). When J becomes a Fresnel
- * Jones matrix (r_s != r_p) the specular NEE term must use Stokes(T J C_e J^H T^H)
- * instead: see gj_specular_jones below, the one place that builds J. */
+ * Surfaces: the polarization BSDFs of kernels/materials/bsdf.h (glTF coated
+ * diffuse with J_exit / J_enter around the depolarizing base, smooth and rough
+ * dielectric and conductor, thin films), used as its usage notes say: a Jones lobe
+ * is T <- T J; the diffuse base is the depolarizing rule of PHYSICS.md s. 2
+ * applied to T J_exit, then T <- J_enter. Next-event estimation: the diffuse part
+ * is anchor(T J_exit) times the unpolarized entry transmittance; the Jones part
+ * is Stokes(T J C_e J^H T^H), computed here for unpolarized light with no sheets,
+ * else deferred to the shadow stage (SH_M = T J). */
 #define GJ_K0_PER_METRE(lambda_nm) (6.283185307f / ((lambda_nm) * 1e-9f))
 #include "../state.h"
 #include "../render/frame.h"
@@ -46,7 +44,7 @@
 #include "../sampling/rng.h"
 #include "../sampling/warp.h"
 #include "../sampling/mis.h"
-#include "../materials/gltf_pbr.h"
+#include "../materials/bsdf.h"
 #include "../materials/texture.h"
 #include "../lights/sample_light.h"
 #include "../spectral/uplift.h"
@@ -55,26 +53,6 @@
 #include "../render/medium_boundary.h"
 #include "../lights/emitter_polarization.h"
 #include "../optics/media.h"
-
-/* The specular lobe's Jones matrix for light arriving along d_in (travel
- * direction) reflected about microfacet normal m into w_o: the s/p frame of
- * PHYSICS.md s. 3 and the reflection amplitudes. Here r_s = -r, r_p = r with
- * r = sqrt(F) of the scalar (Schlick) Fresnel of the glTF model; a perfect
- * mirror is r_s = -1, r_p = +1. */
-static inline void gj_specular_jones(float3 d_in, float3 m, float3 w_o, float F,
-                              float3 *s, float3 *p_i, float3 *p_o, float2 *r_s, float2 *r_p)
-{
-    float3 c = cross(d_in, m);
-    float l = length(c);
-    if (l > 1e-6f) c /= l;
-    else { float3 b; gj_onb(d_in, &c, &b); }
-    *s = c;
-    *p_i = cross(d_in, c);
-    *p_o = cross(w_o, c);
-    float r = sqrt(fmax(F, 0.0f));
-    *r_s = (float2)(-r, 0.0f);
-    *r_p = (float2)(r, 0.0f);
-}
 
 static inline void gj_finish(__global float *S, uint N, uint i, uint flags)
 {
@@ -90,7 +68,8 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
                        __global const float *light_cdf, __global const float4 *env_tex,
                        __global const float *env_cdf, __global const float *d65,
                        __global uint *counters, __global const gj_gpu_optics *optics,
-                       __global const gj_medium_desc *media)
+                       __global const gj_medium_desc *media, __global const gj_gpu_bsdf *bsdfs,
+                       __global const float *metal_nk)
 {
     uint i = get_global_id(0);
     if (i >= N) return;
@@ -218,7 +197,8 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
             L += (Le * mis) * anchor;
     }
     int boundary = oflags & GJ_OPT_MEDIUM;
-    if (!front && !boundary && !(mflags & GJ_MAT_DOUBLE_SIDED)) {   /* one-sided: black back face */
+    if (!front && !boundary && !(mflags & GJ_MAT_DOUBLE_SIDED) && !(bsdfs[tri_mat[prim]].transmission > 0.0f)) {
+        /* one-sided: black back face (glass: the back face is its inside) */
         gj_state_store4(S, N, GJ_S_L, i, L);
         gj_finish(S, N, i, flags);
         return;
@@ -279,133 +259,138 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
             GJ_SF(S, N, GJ_S_PDF, i) = INFINITY;
         }
     } else {
-    /* Shading frame on the side the ray came from. */
+    /* The surface BSDF (kernels/materials/bsdf.h; normals on the front side of the
+     * mesh, the BSDF decides the side from wo). */
     float3 wo = -dir;
+    float3 ngf = front ? ng : -ng;   /* front-side geometric normal */
     float3 n0 = tri_normals[3 * prim].xyz, n1 = tri_normals[3 * prim + 1].xyz, n2 = tri_normals[3 * prim + 2].xyz;
     float3 ns = (1.0f - u - v) * n0 + u * n1 + v * n2;
     float nsl = length(ns);
-    ns = nsl > 0.0f ? ns / nsl : ng;
-    if (dot(ns, ng) < 0.0f) ns = -ns;
-    if (dot(ns, wo) <= 1e-4f) ns = ng;
-    float3 tt, bb;
-    gj_onb(ns, &tt, &bb);
-    float3 wo_l = (float3)(dot(wo, tt), dot(wo, bb), dot(wo, ns));
-
-    gj_pbr pbr;
+    ns = nsl > 0.0f ? ns / nsl : ngf;
+    if (dot(ns, ngf) < 0.0f) ns = -ns;
+    float rho;
     if (textured) {
         float c[3];
         gj_uplift_lookup(uplift, texc.x * mat->base_rgb[0], texc.y * mat->base_rgb[1],
                          texc.z * mat->base_rgb[2], c);
-        pbr.rho = gj_sigmoid_eval(c[0], c[1], c[2], lambda);
+        rho = gj_sigmoid_eval(c[0], c[1], c[2], lambda);
     } else {
-        pbr.rho = gj_sigmoid_eval(base.x, base.y, base.z, lambda);
+        rho = gj_sigmoid_eval(base.x, base.y, base.z, lambda);
     }
-    pbr.metallic = mat->metallic;
-    pbr.alpha = mat->alpha;
-    pbr.f0 = mat->spec_f0;
-    pbr.f90 = mat->spec_f90;
-    float q_spec = gj_pbr_spec_prob(&pbr, wo_l.z);
-    float q_diff = 1.0f - q_spec;
+    gj_bsdf bsdf = gj_bsdf_setup(&bsdfs[tri_mat[prim]], metal_nk, lambda, rho, 1.0f,
+                                 gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_ALPHA)));
     float3 pe = p;   /* vertex; the rays leave with tmin = ray_eps (ORG, VTX stored above:
                         the shadow ray leaves from here even when the path ends at this vertex) */
+    float3 cam_right = vload3(0, fr->cam_right);
+    float3 ng_side = ng;   /* the geometric normal on wo's side */
 
-    /* Next-event estimation. */
+    /* Next-event estimation (not from inside a medium, not at a delta-only surface). */
     gj_light_sample ls;
     float2 ul = gj_rng_2d(rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_POS));
-    if (med_depth == 0 &&
+    if (med_depth == 0 && !gj_bsdf_has_smooth_only(&bsdf) &&
         gj_sample_light(fr, lights, light_cdf, env_tex, env_cdf, d65, pe, lambda,
                         gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_PICK)), ul, &ls)
-        && dot(ls.wi, ng) > 0.0f) {
-        float3 wi_l = (float3)(dot(ls.wi, tt), dot(ls.wi, bb), dot(ls.wi, ns));
-        if (wi_l.z > 0.0f) {
-            float f_d, f_s, p_d, p_s;
-            gj_pbr_eval(&pbr, wo_l, wi_l, &f_d, &f_s);
-            float c_d, c_s;
-            if (isinf(ls.pdf)) {
-                c_d = ls.Li * f_d * wi_l.z;
-                c_s = ls.Li * f_s * wi_l.z;
-            } else {
-                p_d = gj_cosine_hemisphere_pdf(wi_l.z);
-                p_s = q_spec > 0.0f ? gj_ggx_reflect_pdf(wo_l, normalize(wo_l + wi_l), pbr.alpha) : 0.0f;
-                c_d = ls.Li * wi_l.z / ls.pdf * f_d * gj_mis_power(ls.pdf, q_diff * p_d);
-                c_s = ls.Li * wi_l.z / ls.pdf * f_s * gj_mis_power(ls.pdf, q_spec * p_s);
-            }
-            int emat = ls.prim >= 0 ? tri_mat[ls.prim] : -1;
-            if (emat >= 0 && !(optics[emat].flags & GJ_OPT_EMITTER_POL)) emat = -1;
-            float k_s = 0.0f;
+        && (bsdf.kind == GJ_BSDF_DIELECTRIC || dot(ls.wi, ng_side) > 0.0f)) {
+        gj_bsdf_value bv = gj_bsdf_eval(&bsdf, ns, ngf, wo, ls.wi);
+        int delta_light = isinf(ls.pdf);
+        float c_d = 0.0f, c_s = 0.0f;
+        if (bv.flags & GJ_BSDF_LOBE_DEPOL)
+            c_d = ls.Li * bv.value_depol * (delta_light ? 1.0f : gj_mis_power(ls.pdf, bv.pdf_depol) / ls.pdf);
+        if (bv.flags & GJ_BSDF_LOBE_JONES)
+            c_s = ls.Li * bv.value_jones * (delta_light ? 1.0f : gj_mis_power(ls.pdf, bv.pdf_jones) / ls.pdf);
+        int emat = ls.prim >= 0 ? tri_mat[ls.prim] : -1;
+        if (emat >= 0 && !(optics[emat].flags & GJ_OPT_EMITTER_POL)) emat = -1;
+        float4 shl = (float4)(0.0f);
+        float k_s = 0.0f;
+        float wcur = GJ_SF(S, N, GJ_S_W, i);
 #ifndef GJ_NO_POLARIZATION
-            /* The specular lobe's Jones matrix matters when the light reaching it is
-             * polarized (sheets on the shadow ray, a polarized emitter); otherwise
-             * its term is a scalar times the anchor (see the top of this file). */
-            if (c_s > 0.0f && (emat >= 0 || (fr->optics_flags & GJ_SCENE_HAS_SHEETS))) {
-                float3 m = normalize(wo + ls.wi);
-                float3 s_ax = gj_fresnel_s_axis(-ls.wi, m);
-                cmat3 Js = gj_interface_jones(-ls.wi, wo, s_ax, (float2)(-1.0f, 0.0f), (float2)(1.0f, 0.0f));
-                gj_mat_store(S, N, i, GJ_S_SH_M, cm3_mul(gj_T_load(S, N, i, flags), Js));
-                k_s = c_s * GJ_SF(S, N, GJ_S_W, i);
-                c_s = 0.0f;
-            }
-#endif
-            if (c_d + c_s > 0.0f || k_s > 0.0f) {
-                gj_state_store4(S, N, GJ_S_SH_L, i, (c_d + c_s) * anchor);
-                GJ_SF(S, N, GJ_S_SH_K, i) = k_s;
-                GJ_SF(S, N, GJ_S_SH_EMAT, i) = as_float(emat);
-                GJ_SF(S, N, GJ_S_SH_DEPTH, i) = as_float(depth);
-                gj_state_store3(S, N, GJ_S_SH_DIR, i, ls.wi);
-                GJ_SF(S, N, GJ_S_SH_TMAX, i) = isinf(ls.dist) ? INFINITY : ls.dist * (1.0f - 1e-4f);
-                flags |= GJ_PATH_SHADOW;
-                flags = (flags & GJ_PATH_DEPOLARIZED) ? (flags | GJ_PATH_SH_DEPOL) : (flags & ~GJ_PATH_SH_DEPOL);
+        int polarized_light = emat >= 0 || (fr->optics_flags & GJ_SCENE_HAS_SHEETS);
+        if (c_d > 0.0f) {
+            /* Diffuse base: the depolarizing rule through the coat's exit (J_exit),
+             * times the unpolarized entry transmittance (exact for unpolarized light;
+             * light polarized by sheets on the shadow ray sees the entry coat's average). */
+            float4 anc = (bv.flags & GJ_BSDF_BARE_BASE) ? anchor
+                : gj_coherency_anchor(S, N, i, flags & GJ_PATH_DEPOLARIZED, wcur,
+                                      cm3_mul(gj_T_load(S, N, i, flags), gj_jones_iface_matrix(bv.J_exit)),
+                                      cm3_scale(cm3_projector(wo), 0.5f), cam_right);
+            shl += (c_d * bv.t_enter) * anc;
+        }
+        if (c_s > 0.0f) {
+            cmat3 M = cm3_mul(gj_T_load(S, N, i, flags), gj_jones_iface_matrix(bv.J));
+            if (polarized_light) {
+                gj_mat_store(S, N, i, GJ_S_SH_M, M);
+                k_s = c_s * wcur;
+            } else {
+                shl += c_s * gj_coherency_anchor(S, N, i, flags & GJ_PATH_DEPOLARIZED, wcur, M,
+                                                 cm3_scale(cm3_projector(ls.wi), 0.5f), cam_right);
             }
         }
-    }
-
-    /* BRDF sampling: one lobe. */
-    float2 ub = gj_rng_2d(rng, gj_vertex_dim(depth, GJ_DIM_BSDF));
-    if (gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_LOBE)) >= q_spec) {
-        /* Diffuse lobe: a depolarizing event. */
-        float3 wi_l = gj_square_to_cosine_hemisphere(ub);
-        float f_d, f_s;
-        gj_pbr_eval(&pbr, wo_l, wi_l, &f_d, &f_s);
-        float pd = gj_cosine_hemisphere_pdf(wi_l.z);
-        wi = gj_to_world(wi_l, tt, bb, ns);
-        alive = pd > 0.0f && q_diff > 0.0f && dot(wi, ng) > 0.0f;
-        if (alive) {
-            if (!(flags & GJ_PATH_DEPOLARIZED)) {
-                /* First depolarizing vertex: stokes_sensor = Stokes(T P(w_o) T^H / 2). */
-                gj_state_store4(S, N, GJ_S_STOKES, i, anchor / w);
-                flags |= GJ_PATH_DEPOLARIZED;
-            } else {
-                w *= k_anchor;   /* w <- w ||T P(w_o)||^2 / 2 */
-            }
-            flags |= GJ_PATH_T_IDENTITY;   /* T <- I (the matrix is not read while the flag is set) */
-            w *= f_d * wi_l.z / (q_diff * pd);
-            GJ_SF(S, N, GJ_S_PDF, i) = q_diff * pd;
-        }
-    } else {
-        /* Specular lobe: a Jones event, T <- T J. */
-        float3 m_l = gj_ggx_sample_vn(wo_l, pbr.alpha, ub);
-        float3 wi_l = 2.0f * dot(wo_l, m_l) * m_l - wo_l;
-        wi = gj_to_world(wi_l, tt, bb, ns);
-        alive = wi_l.z > 0.0f && dot(wi, ng) > 0.0f;
-        if (alive) {
-            float3 m = gj_to_world(m_l, tt, bb, ns);
-            float F = gj_pbr_spec_fresnel(&pbr, dot(wo_l, m_l));
-            float3 s, p_i, p_o;
-            float2 r_s, r_p;
-#ifndef GJ_NO_POLARIZATION
-            gj_specular_jones(-wi, m, wo, F, &s, &p_i, &p_o, &r_s, &r_p);
-            gj_T_times_interface(S, N, i, flags & GJ_PATH_T_IDENTITY, s, p_i, p_o, r_s, r_p);
-            flags &= ~GJ_PATH_T_IDENTITY;
 #else
-            (void)s; (void)p_i; (void)p_o; (void)r_s; (void)r_p;
-            w *= F;
+        float t_exit = (bv.flags & GJ_BSDF_BARE_BASE) ? 1.0f : 0.5f * (cx_abs2(bv.J_exit.a_s) + cx_abs2(bv.J_exit.a_p));
+        shl = (c_d * bv.t_enter * t_exit + c_s * 0.5f * (cx_abs2(bv.J.a_s) + cx_abs2(bv.J.a_p))) * anchor;
 #endif
-            /* f cos / pdf without F (it is in J): G2 / G1(wo), over the lobe choice. */
-            w *= gj_ggx_g2(wo_l, wi_l, pbr.alpha) / (gj_ggx_g1(wo_l, pbr.alpha) * q_spec);
-            GJ_SF(S, N, GJ_S_PDF, i) = q_spec * gj_ggx_reflect_pdf(wo_l, m_l, pbr.alpha);
+        if (k_s > 0.0f || shl.x > 0.0f) {
+            gj_state_store4(S, N, GJ_S_SH_L, i, shl);
+            GJ_SF(S, N, GJ_S_SH_K, i) = k_s;
+            GJ_SF(S, N, GJ_S_SH_EMAT, i) = as_float(emat);
+            GJ_SF(S, N, GJ_S_SH_DEPTH, i) = as_float(depth);
+            gj_state_store3(S, N, GJ_S_SH_DIR, i, ls.wi);
+            GJ_SF(S, N, GJ_S_SH_TMAX, i) = isinf(ls.dist) ? INFINITY : ls.dist * (1.0f - 1e-4f);
+            flags |= GJ_PATH_SHADOW;
+            flags = (flags & GJ_PATH_DEPOLARIZED) ? (flags | GJ_PATH_SH_DEPOL) : (flags & ~GJ_PATH_SH_DEPOL);
         }
     }
 
+    /* BSDF sampling: one lobe. */
+    float2 ub = gj_rng_2d(rng, gj_vertex_dim(depth, GJ_DIM_BSDF));
+    gj_bsdf_sampled r = gj_bsdf_sample(&bsdf, ns, ngf, wo, gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_LOBE)), ub.x, ub.y);
+    wi = r.wi;
+    alive = !(r.flags & GJ_BSDF_ABSORBED) && r.weight > 0.0f;
+    if (alive) {
+#ifndef GJ_NO_POLARIZATION
+        if (r.flags & GJ_BSDF_DEPOLARIZING) {
+            /* Diffuse base under the coat: T J_exit, the depolarizing rule, T <- J_enter. */
+            int bare = r.flags & GJ_BSDF_BARE_BASE;
+            if (bare) {
+                if (!(flags & GJ_PATH_DEPOLARIZED)) {
+                    gj_state_store4(S, N, GJ_S_STOKES, i, anchor / w);
+                    flags |= GJ_PATH_DEPOLARIZED;
+                } else {
+                    w *= k_anchor;   /* w <- w ||T P(w_o)||^2 / 2 */
+                }
+                flags |= GJ_PATH_T_IDENTITY;
+            } else {
+                cmat3 Te = cm3_mul(gj_T_load(S, N, i, flags), gj_jones_iface_matrix(r.J));
+                float4 a = gj_coherency_anchor(S, N, i, flags & GJ_PATH_DEPOLARIZED, 1.0f, Te,
+                                               cm3_scale(cm3_projector(wo), 0.5f), cam_right);
+                if (!(flags & GJ_PATH_DEPOLARIZED)) {
+                    gj_state_store4(S, N, GJ_S_STOKES, i, a);
+                    flags |= GJ_PATH_DEPOLARIZED;
+                } else {
+                    w *= 0.5f * cm3_frobenius2(cm3_mul(Te, cm3_projector(wo)));   /* ||T J_exit P(wo)||^2 / 2 */
+                }
+                gj_mat_store(S, N, i, GJ_S_T, gj_jones_iface_matrix(r.J_enter));
+                flags &= ~GJ_PATH_T_IDENTITY;
+            }
+        } else {
+            gj_T_times_interface(S, N, i, flags & GJ_PATH_T_IDENTITY, r.J.s, r.J.p_in, r.J.p_out, r.J.a_s, r.J.a_p);
+            flags &= ~GJ_PATH_T_IDENTITY;
+        }
+#else
+        if (r.flags & GJ_BSDF_DEPOLARIZING) {
+            if (!(r.flags & GJ_BSDF_BARE_BASE))
+                w *= 0.25f * (cx_abs2(r.J.a_s) + cx_abs2(r.J.a_p)) * (cx_abs2(r.J_enter.a_s) + cx_abs2(r.J_enter.a_p));
+            if (!(flags & GJ_PATH_DEPOLARIZED)) {
+                gj_state_store4(S, N, GJ_S_STOKES, i, (float4)(1.0f, 0.0f, 0.0f, 0.0f));
+                flags |= GJ_PATH_DEPOLARIZED;
+            }
+        } else {
+            w *= 0.5f * (cx_abs2(r.J.a_s) + cx_abs2(r.J.a_p));
+        }
+#endif
+        w *= r.weight;
+        GJ_SF(S, N, GJ_S_PDF, i) = (r.flags & GJ_BSDF_DELTA) ? INFINITY : r.pdf;
+    }
     } /* not a medium boundary */
 
     /* Russian roulette on an estimate of the throughput to the sensor. */
