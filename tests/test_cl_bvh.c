@@ -4,7 +4,9 @@
  *  - closest hit equals brute force on random rays over an icosphere, a
  *    subdivided cube (axis-aligned faces, flat boxes) and a soup of thin and
  *    degenerate triangles, including axis-parallel directions;
- *  - any hit agrees with closest hit within random tmax;
+ *  - any hit agrees with closest hit within random [tmin, tmax];
+ *  - the same far from the origin (x1000 at 2e5) and tiny (x1e-4), and against
+ *    a host double-precision reference where its answer is unambiguous;
  *  - rays aimed exactly at shared vertices and edges of closed meshes hit
  *    exactly one triangle, and the BVH reports that hit. */
 #include <math.h>
@@ -417,7 +419,9 @@ static void random_rays(rays *r, size_t n, double box, int finite_tmax)
         if (i % 10 == 2) { d[0] = d[1] = d[2] = 0.0f; d[i % 3] = (i & 8) ? 1.0f : -1.0f; } /* axis-parallel */
         if (i % 10 == 3) o[(i / 10) % 3] = (float)(rnd() < 0.5 ? -1.0 : 1.0);          /* origin on a face plane */
         float tmax = finite_tmax ? (float)(3.0 * rnd()) : INFINITY;
-        ray_add(r, o, d, 0.0f, tmax);
+        /* a third of the bounded rays start at tmin > 0 (shadow rays, offset origins) */
+        float tmin = finite_tmax && i % 3 == 0 ? (float)(0.5 * tmax * rnd()) : 0.0f;
+        ray_add(r, o, d, tmin, tmax);
     }
 }
 
@@ -429,6 +433,7 @@ static void place(mesh *m, rays *r, float scale, const float shift[3])
         for (int k = 0; k < 3; k++) m->v[3 * i + k] = m->v[3 * i + k] * scale + shift[k];
     for (size_t i = 0; i < r->n; i++) {
         for (int k = 0; k < 3; k++) r->o[i][k] = r->o[i][k] * scale + shift[k];
+        r->o[i][3] *= scale;
         r->d[i][3] *= scale;
     }
 }
