@@ -8,9 +8,9 @@
  *   of gj_bvh_pack_triangles (n * GJ_BVH_TRI_FLOAT4S float4); permute every
  *   per-triangle attribute array with bvh.prim_order so that a hit's `prim`
  *   (leaf order) indexes it directly.
- * Kernels: gj_bvh_closest / gj_bvh_any, one ray per work-item; on PoCL's CPU
- * device pass an explicit local size (256 measured best; NULL was 1.6x slower).
- * Each work-item keeps GJ_BVH_STACK_SIZE * 12 bytes of traversal stack. */
+ * Kernels: gj_bvh_closest / gj_bvh_any, one ray per work-item (on PoCL's CPU
+ * device local sizes 16 to 256 ran alike, see bench/traversal.md). Each
+ * work-item keeps GJ_BVH_STACK_SIZE * 12 bytes of traversal stack. */
 #ifndef GJ_BVH_H
 #define GJ_BVH_H
 
