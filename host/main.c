@@ -11,6 +11,7 @@
 #include "film.h"
 #include "image_exr.h"
 #include "image_png.h"
+#include "output.h"
 #include "profile.h"
 #include "render.h"
 #include "scene.h"
@@ -47,6 +48,12 @@ static void usage(FILE *f)
         "  --exr-float            32-bit float EXR channels (default half)\n"
         "  --xyz                  add XYZ.X/Y/Z layers\n"
         "  --stokes               add Stokes layers S0..S3 (R, G, B each; sensor frame, docs/rendering.md)\n"
+        "  --analyzer DEG         view through an ideal linear analyzer at DEG (from camera right\n"
+        "                         toward up): the RGB/XYZ/PNG images become (S0 + S1 cos2a + S2 sin2a)/2\n"
+        "  --polarization-camera  also write the four analyzer images OUT_pol000/045/090/135.exr and\n"
+        "                         the 2x2 mosaic OUT_mosaic.exr ([[90,45],[135,0]]; PNGs with --png)\n"
+        "  --aolp FILE.png        angle of linear polarization, false colour (hue; dark = unpolarized)\n"
+        "  --dolp FILE.png        degree of linear polarization, false colour\n"
         "  --time-limit S         stop after S seconds (whole passes are kept)\n"
         "  --checkpoint S         rewrite the outputs every S seconds (default 60; 0 = never)\n"
         "  --device N|NAME        OpenCL device: index from --list-devices or a name substring\n"
@@ -64,7 +71,9 @@ static void usage(FILE *f)
 }
 
 typedef struct cli {
-    const char *scene, *out, *png, *profile_json, *device, *env_path;
+    const char *scene, *out, *png, *profile_json, *device, *env_path, *aolp_png, *dolp_png;
+    int have_analyzer, polarization_camera;
+    double analyzer_deg;
     int spp, width, height, max_depth, rr_depth, camera, exr_float, xyz, stokes;
     int profile, verbose, quiet, list_devices, slots, have_env_color;
     unsigned int seed;
@@ -148,6 +157,10 @@ static int parse_args(int argc, char **argv, cli *c)
         else if (!strcmp(a, "--exr-float")) c->exr_float = 1;
         else if (!strcmp(a, "--xyz")) c->xyz = 1;
         else if (!strcmp(a, "--stokes")) c->stokes = 1;
+        else if (!strcmp(a, "--analyzer")) { NEEDV(); if (parse_double(a, v, -1e6, &c->analyzer_deg)) return 1; c->have_analyzer = 1; }
+        else if (!strcmp(a, "--polarization-camera")) c->polarization_camera = 1;
+        else if (!strcmp(a, "--aolp")) { NEEDV(); c->aolp_png = v; }
+        else if (!strcmp(a, "--dolp")) { NEEDV(); c->dolp_png = v; }
         else if (!strcmp(a, "--time-limit")) { NEEDV(); if (parse_double(a, v, 0.0, &c->time_limit)) return 1; }
         else if (!strcmp(a, "--checkpoint")) { NEEDV(); if (parse_double(a, v, 0.0, &c->checkpoint)) return 1; }
         else if (!strcmp(a, "--device")) { NEEDV(); c->device = v; }
@@ -170,31 +183,21 @@ static int parse_args(int argc, char **argv, cli *c)
 
 static int write_outputs(const cli *c, const gj_film *film, int final, char *err, size_t errlen)
 {
-    int w = gj_film_width(film), h = gj_film_height(film);
-    size_t n = (size_t)w * h;
-    float *rgb = malloc(n * 3 * sizeof(float));
-    float *xyz = c->xyz ? malloc(n * 3 * sizeof(float)) : NULL;
-    float *stokes = c->stokes ? malloc(n * 12 * sizeof(float)) : NULL;
-    if (!rgb || (c->xyz && !xyz) || (c->stokes && !stokes)) {
-        free(rgb); free(xyz); free(stokes);
-        snprintf(err, errlen, "out of memory for the output images");
-        return GJ_EXIT_OUTPUT;
-    }
-    gj_film_resolve_rgb(film, rgb);
-    if (xyz) gj_film_resolve_xyz(film, xyz);
-    if (stokes) gj_film_resolve_stokes(film, stokes);
-    gj_exr_write_opts eo;
-    memset(&eo, 0, sizeof(eo));
-    eo.use_float = c->exr_float;
-    eo.spp = (int)gj_film_min_spp(film);
-    eo.xyz = xyz;
-    eo.stokes = stokes;
-    int rc = 0;
-    if (gj_exr_write(c->out, w, h, rgb, &eo, err, errlen)) rc = GJ_EXIT_OUTPUT;
-    if (!rc && c->png && gj_png_write_preview(c->png, w, h, rgb, (float)c->exposure, err, errlen)) rc = GJ_EXIT_OUTPUT;
     (void)final;
-    free(rgb); free(xyz); free(stokes);
-    return rc;
+    gj_output_opts o;
+    memset(&o, 0, sizeof o);
+    o.exr = c->out;
+    o.png = c->png;
+    o.exposure = c->exposure;
+    o.exr_float = c->exr_float;
+    o.xyz = c->xyz;
+    o.stokes = c->stokes;
+    o.analyzer = c->have_analyzer;
+    o.analyzer_deg = c->analyzer_deg;
+    o.polarization_camera = c->polarization_camera;
+    o.aolp_png = c->aolp_png;
+    o.dolp_png = c->dolp_png;
+    return gj_output_write(&o, film, err, errlen) ? GJ_EXIT_OUTPUT : 0;
 }
 
 static void checkpoint_cb(const gj_film *film, void *user)

@@ -267,6 +267,61 @@ static void test_render_outputs(void **state)
     assert_true(sb.st_size > 100);
 }
 
+/* --analyzer, --polarization-camera, --aolp, --dolp. The cornell box is unpolarized
+ * (Lambertian, specularFactor 0, unpolarized emission), so every analyzer image is
+ * exactly half the intensity image rendered with the same seed. */
+static void test_polarimetric_outputs(void **state)
+{
+    (void)state;
+    char plain[512], an[512], aolp[512], dolp[512], png[512];
+    path_in_dir(plain, sizeof(plain), "plain.exr");
+    path_in_dir(an, sizeof(an), "an.exr");
+    path_in_dir(aolp, sizeof(aolp), "aolp.png");
+    path_in_dir(dolp, sizeof(dolp), "dolp.png");
+    path_in_dir(png, sizeof(png), "an.png");
+    const char *a[] = { g_cornell, "-o", plain, "--spp", "2", "--width", "16", "--height", "16", "--exr-float",
+                        "--quiet", NULL };
+    const char *b[] = { g_cornell, "-o", an, "--spp", "2", "--width", "16", "--height", "16", "--exr-float",
+                        "--analyzer", "30", "--polarization-camera", "--png", png, "--aolp", aolp, "--dolp", dolp,
+                        "--quiet", NULL };
+    char *err = NULL;
+    assert_int_equal(run_render(a, &err, 0), 0);
+    free(err);
+    err = NULL;
+    int rc = run_render(b, &err, 0);
+    if (rc) fprintf(stderr, "%s\n", err);
+    free(err);
+    assert_int_equal(rc, 0);
+    gj_exr_image p0, p1;
+    char e[512];
+    assert_int_equal(gj_exr_read(plain, &p0, e, sizeof(e)), 0);
+    assert_int_equal(gj_exr_read(an, &p1, e, sizeof(e)), 0);
+    assert_int_equal(p0.width * p0.height * p0.channels, p1.width * p1.height * p1.channels);
+    for (int i = 0; i < p0.width * p0.height * p0.channels; i++) {
+        if (!(fabsf(p1.pixels[i] - 0.5f * p0.pixels[i]) <= 1e-5f * (1.0f + fabsf(p0.pixels[i]))))
+            fprintf(stderr, "pixel value %d: analyzer %g, plain %g\n", i, p1.pixels[i], p0.pixels[i]);
+        assert_true(fabsf(p1.pixels[i] - 0.5f * p0.pixels[i]) <= 1e-5f * (1.0f + fabsf(p0.pixels[i])));
+    }
+    gj_exr_image_free(&p1);
+    const char *suffix[] = { "an_pol000.exr", "an_pol045.exr", "an_pol090.exr", "an_pol135.exr", "an_mosaic.exr",
+                             "an_pol000.png", "an_mosaic.png", "aolp.png", "dolp.png" };
+    for (size_t k = 0; k < sizeof(suffix) / sizeof(suffix[0]); k++) {
+        char f[512];
+        struct stat sb;
+        path_in_dir(f, sizeof(f), suffix[k]);
+        if (stat(f, &sb) != 0) fprintf(stderr, "missing %s\n", f);
+        assert_int_equal(stat(f, &sb), 0);
+        assert_true(sb.st_size > 50);
+        if (k == 2) { /* the 90-degree analyzer image: also half of the plain one */
+            assert_int_equal(gj_exr_read(f, &p1, e, sizeof(e)), 0);
+            for (int i = 0; i < p0.width * p0.height * p0.channels; i++)
+                assert_true(fabsf(p1.pixels[i] - 0.5f * p0.pixels[i]) <= 1e-5f * (1.0f + fabsf(p0.pixels[i])));
+            gj_exr_image_free(&p1);
+        }
+    }
+    gj_exr_image_free(&p0);
+}
+
 static void test_time_limit_and_interrupt(void **state)
 {
     (void)state;
@@ -326,6 +381,7 @@ int main(void)
         cmocka_unit_test(test_bad_device),
         cmocka_unit_test(test_device_memory),
         cmocka_unit_test(test_render_outputs),
+        cmocka_unit_test(test_polarimetric_outputs),
         cmocka_unit_test(test_time_limit_and_interrupt),
     };
     return cmocka_run_group_tests_name("cl_cli", tests, setup, teardown);
