@@ -45,6 +45,8 @@ BENCH_BINS := $(BENCH_SRCS:bench/%.c=$(BUILD)/bench/%)
 DEPS_OK := $(BUILD)/.deps-ok
 
 .PHONY: all test test-build run bench clean deps
+# keep the objects of test and bench programs (make would delete them as intermediates)
+.SECONDARY:
 all: $(BUILD)/render $(BUILD)/gjm
 
 deps: $(DEPS_OK)
