@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Writes gjpt's polarization-optics showcase scenes into scenes/ (glTF 2.0, .gltf + .bin).
 
-Standard-library Python:  python3 tools/make_optics_scenes.py [--out DIR]
+Standard-library Python:  python3 tools/make_optics_scenes.py [--out DIR] [--check]
+(--check traces a few rays through the written files: the Brewster reflection and the mirror
+reach their panels, the prism sends the slit's light onto the screen.)
 
 Each scene shows one effect (scenes/README.md, section "Polarization optics scenes",
 describes what to look for). Units are metres; +y is up; every scene has a perspective
@@ -498,6 +500,121 @@ def metal_spheres():
     return s
 
 
+
+# ---- --check: trace a few rays through the written files (geometry sanity) ------------
+def load_triangles(out_dir, name):
+    """World triangles per node name, and the camera (eye, forward), from a written scene."""
+    with open(os.path.join(out_dir, name + ".gltf")) as f:
+        g = json.load(f)
+    with open(os.path.join(out_dir, name + ".bin"), "rb") as f:
+        blob = f.read()
+
+    def acc(i):
+        a = g["accessors"][i]
+        v = g["bufferViews"][a["bufferView"]]
+        n = {"VEC3": 3, "VEC2": 2, "SCALAR": 1}[a["type"]]
+        d = struct.unpack_from("<%d%s" % (a["count"] * n, "f" if a["componentType"] == 5126 else "I"), blob,
+                               v["byteOffset"])
+        return [d[i * n:(i + 1) * n] for i in range(a["count"])] if n > 1 else list(d)
+
+    def qmat(q):
+        x, y, z, w = q
+        return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    tris, cam = {}, None
+    for node in g["nodes"]:
+        if "camera" in node:
+            m = node["matrix"]
+            cam = (m[12:15], [-m[8], -m[9], -m[10]])
+        if "mesh" not in node:
+            continue
+        R = qmat(node.get("rotation", [0, 0, 0, 1]))
+        T = node.get("translation", [0, 0, 0])
+        S = node.get("scale", [1, 1, 1])
+        prim = g["meshes"][node["mesh"]]["primitives"][0]
+        P = [[sum(R[r][c] * v[c] * S[c] for c in range(3)) + T[r] for r in range(3)]
+             for v in acc(prim["attributes"]["POSITION"])]
+        I = acc(prim["indices"])
+        tris[node["name"]] = [(P[I[k]], P[I[k + 1]], P[I[k + 2]]) for k in range(0, len(I), 3)]
+    return tris, cam
+
+
+def first_hit(tris, o, d, skip=()):
+    best = None
+    for name, ts in tris.items():
+        if name in skip:
+            continue
+        for a, b, c in ts:
+            e1, e2 = sub(b, a), sub(c, a)
+            pv = cross(d, e2)
+            det = dot(e1, pv)
+            if abs(det) < 1e-15:
+                continue
+            tv = sub(o, a)
+            u = dot(tv, pv) / det
+            q = cross(tv, e1)
+            v = dot(d, q) / det
+            t = dot(e2, q) / det
+            if u >= 0 and v >= 0 and u + v <= 1 and t > 1e-7 and (best is None or t < best[0]):
+                best = (t, norm(cross(e1, e2)), name)
+    return best
+
+
+def follow(tris, o, d, specular, skip=(), index=None, bounces=4):
+    """Names hit along a ray: mirror reflection off `specular` names, Snell refraction through
+    `index` = {name: n}; stops at anything else."""
+    names = []
+    for _ in range(bounces):
+        h = first_hit(tris, o, d, skip)
+        if not h:
+            names.append("(nothing)")
+            break
+        t, n, name = h
+        o = add(o, mul(d, t))
+        names.append(name)
+        if name in specular:
+            d = sub(d, mul(n, 2 * dot(d, n)))
+        elif index and name in index:
+            eta = 1.0 / index[name] if dot(d, n) < 0 else index[name]
+            nn = n if dot(d, n) < 0 else mul(n, -1.0)
+            c = -dot(d, nn)
+            d = add(mul(d, eta), mul(nn, eta * c - math.sqrt(1 - eta * eta * (1 - c * c))))
+        else:
+            break
+    return names, o
+
+
+def check(out_dir):
+    ok = True
+    tris, (eye, fwd) = load_triangles(out_dir, "brewster_window")
+    for off in ([0, 0, 0], [0.05, 0.05, 0], [-0.05, -0.05, 0]):
+        names, _ = follow(tris, eye, norm(add(fwd, off)), ("window",), skip=("analyzer",))
+        ok &= names == ["window", "reflected_panel"]
+        print("brewster_window: camera ray %s: %s" % (off, " -> ".join(names)))
+    tris, (eye, fwd) = load_triangles(out_dir, "circular_polarizer_mirror")
+    for off in ([0, 0, 0], [0.1, 0, 0], [-0.1, 0, 0]):
+        names, _ = follow(tris, eye, norm(add(fwd, off)), ("mirror",), skip=("sheet_front_up", "sheet_flipped"))
+        ok &= names == ["mirror", "overhead_panel"]
+        print("circular_polarizer_mirror: camera ray %s: %s" % (off, " -> ".join(names)))
+    tris, _ = load_triangles(out_dir, "dispersive_prism")
+    a, b, c = tris["slit_light"][0]
+    centre = mul(add(add(a, b), add(c, tris["slit_light"][1][2])), 0.25)
+    d = norm(cross(sub(b, a), sub(c, a)))
+    hits = {}
+    for lam in (400.0, 587.56, 700.0):  # the scene's Abbe model (n_d 1.62, V_d 30)
+        n = 1.62 + 0.62 / 30.0 * (523655.0 / lam ** 2 - 1.5168)
+        names, p = follow(tris, centre, d, (), index={"prism": n})
+        ok &= names == ["prism", "prism", "screen"]
+        hits[lam] = p
+        print("dispersive_prism: slit ray at %.0f nm (n %.4f): %s at (%.3f, %.3f, %.3f)" %
+              ((lam, n, " -> ".join(names)) + tuple(p)))
+    spread = math.sqrt(dot(sub(hits[400.0], hits[700.0]), sub(hits[400.0], hits[700.0])))
+    print("dispersive_prism: 400-700 nm spread on the screen %.1f cm" % (100 * spread))
+    print("check: " + ("ok" if ok else "FAILED"))
+    return ok
+
+
 SCENES = [polarizers, brewster_window, soap_film, oil_slick, dispersive_prism, birefringent_wedge,
           sugar_solution, circular_polarizer_mirror, metal_spheres]
 
@@ -505,12 +622,15 @@ SCENES = [polarizers, brewster_window, soap_film, oil_slick, dispersive_prism, b
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default=os.path.join(ROOT, "scenes"))
+    ap.add_argument("--check", action="store_true", help="after writing, trace a few rays to check the geometry")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     for make in SCENES:
         s = make()
         s.write(a.out)
         print("%-28s %5d bytes of binary, %d materials" % (s.name, len(s.blob), len(s.g["materials"])))
+    if a.check and not check(a.out):
+        raise SystemExit(1)
 
 
 if __name__ == "__main__":
