@@ -1,6 +1,16 @@
 /* Bounding volume hierarchy over triangles, built on the host with a binned
- * surface-area-heuristic builder and flattened depth-first into the compact
- * node array that kernels/geometry/bvh_traverse.h walks. */
+ * surface-area-heuristic builder, collapsed into a 4-wide tree and flattened
+ * depth-first into the node array that kernels/geometry/bvh_traverse.h walks.
+ *
+ * Use from the renderer:
+ *   gj_bvh_build(verts, n, NULL, &bvh, err, sizeof err);
+ *   upload bvh.nodes (bvh.num_nodes * sizeof(gj_bvh_node) bytes) and the output
+ *   of gj_bvh_pack_triangles (n * GJ_BVH_TRI_FLOAT4S float4); permute every
+ *   per-triangle attribute array with bvh.prim_order so that a hit's `prim`
+ *   (leaf order) indexes it directly.
+ * Kernels: gj_bvh_closest / gj_bvh_any, one ray per work-item (on PoCL's CPU
+ * device local sizes 16 to 256 ran alike, see bench/traversal.md). Each
+ * work-item keeps GJ_BVH_STACK_SIZE * 12 bytes of traversal stack. */
 #ifndef GJ_BVH_H
 #define GJ_BVH_H
 
@@ -10,26 +20,33 @@
 #include "../kernels/geometry/bvh_node.h"
 
 typedef struct gj_bvh {
-    gj_bvh_node *nodes;
+    gj_bvh_node *nodes;  /* 4-wide nodes (bvh_node.h), 64-byte aligned; upload as is */
     size_t num_nodes;
     /* prim_order[i] = original index of the i-th triangle in leaf order.
      * The renderer permutes every per-triangle array with it. */
     uint32_t *prim_order;
     size_t num_prims;
     double build_ms;
-    int max_depth;       /* root = depth 0; always < GJ_BVH_STACK_SIZE */
+    int max_depth;       /* of the 4-wide tree, root = 0; always <= GJ_BVH_MAX_DEPTH */
 } gj_bvh;
 
 typedef struct gj_bvh_options {
     int bins;            /* SAH bins per axis (default 16) */
     int max_leaf;        /* triangles per leaf at most (default 4) */
-    float traversal_cost;/* relative to one triangle test (default 1) */
+    float traversal_cost;/* binary SAH: one node step relative to one triangle test
+                          * (default 2, measured best for the 4-wide traversal) */
 } gj_bvh_options;
 
 /* Builds over triangles given as 9 floats each (v0, v1, v2) in `tri_verts`.
- * opts may be NULL. Returns 0, non-zero with a message on failure (out of memory). */
+ * opts may be NULL. Degenerate triangles (points, segments, slivers) are fine.
+ * Returns 0, or non-zero with a message on failure (out of memory, a NaN or
+ * infinite coordinate). */
 int gj_bvh_build(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
                  gj_bvh *bvh, char *err, size_t errlen);
+/* The same with the simple grandchildren-first 4-wide collapse instead of the
+ * SAH-optimal cuts (for comparisons: bench_traversal --greedy-collapse 1). */
+int gj_bvh_build_greedy(const float *tri_verts, size_t num_tris, const gj_bvh_options *opts,
+                        gj_bvh *bvh, char *err, size_t errlen);
 void gj_bvh_free(gj_bvh *bvh);
 
 /* Bytes of node + leaf-ordered triangle data per triangle (for --verbose). */
@@ -44,7 +61,7 @@ double gj_bvh_bytes_per_triangle(const gj_bvh *bvh);
 #define GJ_BVH_TRI_FLOAT4S 3
 void gj_bvh_pack_triangles(const gj_bvh *bvh, const float *tri_verts, float *out);
 
-/* Number of leaves and the mean leaf size (for --verbose and the tests). */
+/* Number of leaf children over all nodes (for --verbose and the tests). */
 size_t gj_bvh_num_leaves(const gj_bvh *bvh);
 
 #endif
