@@ -2,8 +2,8 @@
 """Writes gjpt's polarization-optics showcase scenes into scenes/ (glTF 2.0, .gltf + .bin).
 
 Standard-library Python:  python3 tools/make_optics_scenes.py [--out DIR] [--check]
-(--check traces a few rays through the written files: the Brewster reflection and the mirror
-reach their panels, the prism sends the slit's light onto the screen.)
+(--check traces a few rays through the written files: the Brewster, mirror, oil and bubble
+reflections reach their lights, the prism sends the slit's light onto the screen.)
 
 Each scene shows one effect (scenes/README.md, section "Polarization optics scenes",
 describes what to look for). Units are metres; +y is up; every scene has a perspective
@@ -331,11 +331,17 @@ def soap_film():
     s.add("bubble", sphere([0, 0.35, 0], 0.3), film)
     floor = s.material("dark_floor", base=(0.05, 0.05, 0.05))
     s.add("floor", quad([0, 0, 0], [4, 0, 0], [0, 0, -4]), floor)
+    # a softbox behind and above the camera, facing the bubble: its reflection fills the bubble
     soft = s.emissive("softbox", (1, 1, 1), 5.0)
-    s.add("softbox", quad([-0.6, 1.2, -1.2], [1.2, 0, 0.6], [0, 1.0, 0.3]), soft)  # faces the bubble
+    eye, target = [0.4, 0.45, 1.6], [0, 0.35, 0]
+    c = add(add(eye, mul(norm(sub(eye, target)), 0.6)), [0, 0.3, 0])
+    n = norm(sub(target, c))
+    v = norm(sub([0, 1, 0], mul(n, n[1])))
+    u = cross(v, n)  # u x v = n
+    s.add("softbox", quad(c, mul(u, 1.6), mul(v, 1.2)), soft)
     backdrop = s.material("black_backdrop", base=(0.01, 0.01, 0.01))
     s.add("backdrop", quad([0, 1.0, -2.0], [4, 0, 0], [0, 2.0, 0]), backdrop)
-    s.camera([0.4, 0.45, 1.6], [0, 0.35, 0], 30)
+    s.camera(eye, target, 30)
     return s
 
 
@@ -353,9 +359,15 @@ def oil_slick():
                                       "iridescenceThicknessMinimum": 150.0,
                                       "iridescenceThicknessMaximum": 650.0,
                                       "iridescenceThicknessTexture": {"index": tex}}})
-    s.add("water", quad([0, 0, 0], [3, 0, 0], [0, 0, -3]), water)
-    sky = s.emissive("sky_panel", (0.9, 0.95, 1.0), 2.0)
-    s.add("sky", quad([0, 2.0, -2.5], [8, 0, 0], [0, 0, 4]), sky)  # faces -y, above the water
+    s.add("oil_slick", quad([0, 0.001, -0.3], [3, 0, 0], [0, 0, -3]), water)
+    # the open water around it, out to the sky wall: the same dark dielectric without the film
+    clear = s.material("water", base=(0.02, 0.025, 0.03), roughness=0.02, ext={"KHR_materials_ior": {"ior": 1.33}})
+    s.add("water", quad([0, 0, -2.5], [24, 0, 0], [0, 0, -8]), clear)
+    # the sky: a far emissive wall (seen above the horizon, and reflected at grazing angles)
+    # and a panel overhead
+    sky = s.emissive("sky", (0.9, 0.95, 1.0), 2.0)
+    s.add("sky_wall", quad([0, 3.0, -6.0], [24, 0, 0], [0, 6.0, 0]), sky)  # faces +z
+    s.add("sky_overhead", quad([0, 3.0, -1.0], [24, 0, 0], [0, 0, 10.0]), sky)  # faces -y
     s.camera([0, 0.5, 1.6], [0, 0, -0.3], 35)
     return s
 
@@ -597,6 +609,16 @@ def check(out_dir):
         names, _ = follow(tris, eye, norm(add(fwd, off)), ("mirror",), skip=("sheet_front_up", "sheet_flipped"))
         ok &= names == ["mirror", "overhead_panel"]
         print("circular_polarizer_mirror: camera ray %s: %s" % (off, " -> ".join(names)))
+    tris, (eye, fwd) = load_triangles(out_dir, "oil_slick")
+    for off in ([0, 0, 0], [0.2, -0.1, 0], [-0.2, 0.05, 0]):
+        names, _ = follow(tris, eye, norm(add(fwd, off)), ("oil_slick", "water"))
+        ok &= names[0] == "oil_slick" and names[1] in ("sky_wall", "sky_overhead")
+        print("oil_slick: camera ray %s: %s" % (off, " -> ".join(names)))
+    tris, (eye, fwd) = load_triangles(out_dir, "soap_film")
+    for off in ([0, 0, 0], [0.01, 0.01, 0], [-0.01, -0.01, 0]):  # the centre of the bubble
+        names, _ = follow(tris, eye, norm(add(fwd, off)), ("bubble",), bounces=2)
+        ok &= names == ["bubble", "softbox"]
+        print("soap_film: camera ray %s: %s" % (off, " -> ".join(names)))
     tris, _ = load_triangles(out_dir, "dispersive_prism")
     a, b, c = tris["slit_light"][0]
     centre = mul(add(add(a, b), add(c, tris["slit_light"][1][2])), 0.25)
