@@ -416,8 +416,9 @@ def dispersive_prism():
     s.add("screen", quad(sc, mul(w_out, -0.3), [0, 0.15, 0]), white)  # normal -d_out: faces the prism
     floor = s.material("table", base=(0.08, 0.08, 0.08))
     s.add("table", quad([0, -0.0005, 0], [4, 0, 0], [0, 0, -4]), floor)
-    eye = add(add(mul(add(exit_, sc), 0.5), [0, 0.45, 0]), mul(w_out, -0.5))
-    s.camera(eye, add(mul(add(exit_, sc), 0.5), [0, 0.03, 0]), 50)
+    # camera above and behind the prism, looking over it at the screen (face-on)
+    eye = add(add(sub(exit_, mul(d_out, 0.4)), [0, 0.3, 0]), mul(w_out, 0.1))
+    s.camera(eye, add(add(exit_, mul(sub(sc, exit_), 0.55)), [0, -0.1, 0]), 50)
     s.g["asset"]["extras"]["minimum_deviation_deg"] = round(dev, 3)
     return s
 
@@ -430,9 +431,8 @@ def birefringent_wedge():
     s.add("light_box", quad([0, 0, -0.02], [0.08, 0, 0], [0, 0.06, 0]), light)
     pol = s.material("polarizer_0", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
     s.add("polarizer", quad([0, 0, -0.01], [0.06, 0, 0], [0, 0.05, 0]), pol)
-    ana = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
-    s.add("analyzer", quad([0, 0, 0], [0.06, 0, 0], [0, 0.05, 0]), ana,
-          translation=[0, 0, 0.01], rotation=quat([0, 0, 1], 90))
+    ana = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext(transmission_axis=[0, 1, 0]))
+    s.add("analyzer", quad([0, 0, 0.01], [0.06, 0, 0], [0, 0.05, 0]), ana)
     quartz = s.material("quartz", base=(1, 1, 1), roughness=0.0, ext={
         MED: {"kind": "uniaxial", "n_o": QUARTZ_O, "n_e": QUARTZ_E, "optic_axis": [1, 1, 0]}})
     s.add("wedge", wedge(-0.02, 0.02, -0.015, 0.015, 0.0003), quartz)
@@ -463,13 +463,15 @@ def sugar_solution():
                                    ([0.016, 0, 0.05], [0, 0, -0.1], [0, 0.032, 0]),
                                    ([-0.016, 0, 0.05], [0, 0, 0.1], [0, 0.032, 0])]):
         s.add("sleeve_%d" % k, quad(c, u, v), sleeve)
-    crossed = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
-    s.add("analyzer_crossed", quad([0, 0, 0], [0.025, 0, 0], [0, 0.05, 0]), crossed,
-          translation=[-0.0125, 0, 0.11], rotation=quat([0, 0, 1], 90))
-    turned = s.material("analyzer_90_plus_rotation", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
-    # dextrorotatory: clockwise seen facing the beam (the camera looks along -z): -rotation about +z
-    s.add("analyzer_turned", quad([0, 0, 0], [0.025, 0, 0], [0, 0.05, 0]), turned,
-          translation=[0.0125, 0, 0.11], rotation=quat([0, 0, 1], 90 - alpha * conc * length_dm))
+    crossed = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True,
+                         ext=polarizer_ext(transmission_axis=[0, 1, 0]))
+    s.add("analyzer_crossed", quad([-0.0125, 0, 0.11], [0.025, 0, 0], [0, 0.05, 0]), crossed)
+    # dextrorotatory: clockwise seen facing the beam (the camera looks along -z), i.e. a negative
+    # angle about +z; the analyzer perpendicular to the turned plane is at 90 - rotation degrees
+    a = math.radians(90 - alpha * conc * length_dm)
+    turned = s.material("analyzer_90_minus_rotation", base=(1, 1, 1), doubleSided=True,
+                        ext=polarizer_ext(transmission_axis=[math.cos(a), math.sin(a), 0]))
+    s.add("analyzer_turned", quad([0.0125, 0, 0.11], [0.025, 0, 0], [0, 0.05, 0]), turned)
     s.camera([0, 0, 0.45], [0, 0, 0.05], 9)
     return s
 
