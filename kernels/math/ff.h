@@ -3,9 +3,9 @@
  * the float build, 2^-106 in the double build). Error-free transformations after
  * Dekker (1971) and Knuth (TwoSum), products with fma (Ogita, Rump, Oishi 2005);
  * algorithms as in Hida, Li, Bailey, "Library for double-double and quad-double
- * arithmetic" (2001). They need every operation rounded on its own: real.h turns
- * OpenCL FP_CONTRACT off and the build must not use -cl-fast-relaxed-math or
- * -cl-unsafe-math-optimizations.
+ * arithmetic" (2001). They need every operation rounded on its own: every function
+ * here starts with GJ_NO_CONTRACT (real.h: FP_CONTRACT OFF for that body only), and the
+ * build must not use -cl-fast-relaxed-math or -cl-unsafe-math-optimizations.
  *
  * Used for the scalar part of the GJM (characteristic polynomial, eigenvalues, the
  * phase l*Re(g)); 3x3 matrix work stays in `real`. */
@@ -38,19 +38,21 @@ typedef struct {
 
 GJ_INLINE ffr ff_make(real hi, real lo)
 {
+    GJ_NO_CONTRACT
     ffr r;
     r.hi = hi;
     r.lo = lo;
     return r;
 }
 
-GJ_INLINE ffr ff_from(real a) { return ff_make(a, R(0.0)); }
-GJ_INLINE real ff_to(ffr a) { return a.hi + a.lo; }
-GJ_INLINE ffr ff_neg(ffr a) { return ff_make(-a.hi, -a.lo); }
+GJ_INLINE ffr ff_from(real a) { GJ_NO_CONTRACT return ff_make(a, R(0.0)); }
+GJ_INLINE real ff_to(ffr a) { GJ_NO_CONTRACT return a.hi + a.lo; }
+GJ_INLINE ffr ff_neg(ffr a) { GJ_NO_CONTRACT return ff_make(-a.hi, -a.lo); }
 
 /* s + e = a + b exactly, for |a| >= |b| (Dekker's Fast2Sum). */
 GJ_INLINE ffr ff_quick_two_sum(real a, real b)
 {
+    GJ_NO_CONTRACT
     real s = a + b;
     return ff_make(s, b - (s - a));
 }
@@ -58,6 +60,7 @@ GJ_INLINE ffr ff_quick_two_sum(real a, real b)
 /* s + e = a + b exactly (Knuth's TwoSum). */
 GJ_INLINE ffr ff_two_sum(real a, real b)
 {
+    GJ_NO_CONTRACT
     real s = a + b;
     real bb = s - a;
     return ff_make(s, (a - (s - bb)) + (b - bb));
@@ -66,6 +69,7 @@ GJ_INLINE ffr ff_two_sum(real a, real b)
 /* p + e = a*b exactly. */
 GJ_INLINE ffr ff_two_prod(real a, real b)
 {
+    GJ_NO_CONTRACT
     real p = a * b;
     return ff_make(p, fma(a, b, -p));
 }
@@ -74,15 +78,17 @@ GJ_INLINE ffr ff_two_prod(real a, real b)
  * to the magnitude of the terms, which is what the GJM's backward-error argument needs. */
 GJ_INLINE ffr ff_add(ffr a, ffr b)
 {
+    GJ_NO_CONTRACT
     ffr s = ff_two_sum(a.hi, b.hi);
     s.lo += a.lo + b.lo;
     return ff_quick_two_sum(s.hi, s.lo);
 }
 
-GJ_INLINE ffr ff_sub(ffr a, ffr b) { return ff_add(a, ff_neg(b)); }
+GJ_INLINE ffr ff_sub(ffr a, ffr b) { GJ_NO_CONTRACT return ff_add(a, ff_neg(b)); }
 
 GJ_INLINE ffr ff_add_r(ffr a, real b)
 {
+    GJ_NO_CONTRACT
     ffr s = ff_two_sum(a.hi, b);
     s.lo += a.lo;
     return ff_quick_two_sum(s.hi, s.lo);
@@ -90,6 +96,7 @@ GJ_INLINE ffr ff_add_r(ffr a, real b)
 
 GJ_INLINE ffr ff_mul(ffr a, ffr b)
 {
+    GJ_NO_CONTRACT
     ffr p = ff_two_prod(a.hi, b.hi);
     p.lo += a.hi * b.lo + a.lo * b.hi;
     return ff_quick_two_sum(p.hi, p.lo);
@@ -97,16 +104,18 @@ GJ_INLINE ffr ff_mul(ffr a, ffr b)
 
 GJ_INLINE ffr ff_mul_r(ffr a, real b)
 {
+    GJ_NO_CONTRACT
     ffr p = ff_two_prod(a.hi, b);
     p.lo += a.lo * b;
     return ff_quick_two_sum(p.hi, p.lo);
 }
 
 /* Multiplication by a power of two is exact. */
-GJ_INLINE ffr ff_ldexp(ffr a, real pow2) { return ff_make(a.hi * pow2, a.lo * pow2); }
+GJ_INLINE ffr ff_ldexp(ffr a, real pow2) { GJ_NO_CONTRACT return ff_make(a.hi * pow2, a.lo * pow2); }
 
 GJ_INLINE ffr ff_div(ffr a, ffr b)
 {
+    GJ_NO_CONTRACT
     real q1 = a.hi / b.hi;
     ffr r = ff_sub(a, ff_mul_r(b, q1));
     real q2 = r.hi / b.hi;
@@ -118,6 +127,7 @@ GJ_INLINE ffr ff_div(ffr a, ffr b)
 
 GJ_INLINE ffr ff_div_r(ffr a, real b)
 {
+    GJ_NO_CONTRACT
     real q1 = a.hi / b;
     ffr r = ff_sub(a, ff_two_prod(q1, b));
     real q2 = (r.hi + r.lo) / b;
@@ -126,6 +136,7 @@ GJ_INLINE ffr ff_div_r(ffr a, real b)
 
 GJ_INLINE ffr ff_sqrt(ffr a)
 {
+    GJ_NO_CONTRACT
     if (a.hi <= R(0.0))
         return ff_from(R(0.0));
     real s = sqrt(a.hi);
@@ -138,6 +149,7 @@ GJ_INLINE ffr ff_sqrt(ffr a)
  * rad absolute accuracy (float build) instead of the 0.06 rad a float holds. */
 GJ_INLINE real ff_reduce_2pi(ffr a)
 {
+    GJ_NO_CONTRACT
     real k = rint(a.hi * GJ_FF_INV_TWO_PI);
     ffr t = ff_two_prod(k, GJ_FF_TWO_PI_HI);
     t.lo += k * GJ_FF_TWO_PI_LO;
@@ -153,6 +165,7 @@ typedef struct {
 
 GJ_INLINE ff_acc ff_acc_zero(void)
 {
+    GJ_NO_CONTRACT
     ff_acc a;
     a.s = R(0.0);
     a.c = R(0.0);
@@ -162,6 +175,7 @@ GJ_INLINE ff_acc ff_acc_zero(void)
 /* acc + x*y */
 GJ_INLINE ff_acc ff_acc_prod(ff_acc a, real x, real y)
 {
+    GJ_NO_CONTRACT
     real p = x * y;
     real pe = fma(x, y, -p);
     ffr t = ff_two_sum(a.s, p);
@@ -173,37 +187,40 @@ GJ_INLINE ff_acc ff_acc_prod(ff_acc a, real x, real y)
 /* acc + x*y for a float-float x: the low part's product is accumulated uncompensated. */
 GJ_INLINE ff_acc ff_acc_prod_ff(ff_acc a, ffr x, real y)
 {
+    GJ_NO_CONTRACT
     a = ff_acc_prod(a, x.hi, y);
     a.c += x.lo * y;
     return a;
 }
 
-GJ_INLINE ffr ff_acc_value(ff_acc a) { return ff_quick_two_sum(a.s, a.c); }
+GJ_INLINE ffr ff_acc_value(ff_acc a) { GJ_NO_CONTRACT return ff_quick_two_sum(a.s, a.c); }
 
 /* ---- complex float-float ---- */
 
 GJ_INLINE ffc ffc_make(ffr re, ffr im)
 {
+    GJ_NO_CONTRACT
     ffc r;
     r.re = re;
     r.im = im;
     return r;
 }
 
-GJ_INLINE ffc ffc_from(cplx a) { return ffc_make(ff_from(a.x), ff_from(a.y)); }
-GJ_INLINE cplx ffc_to(ffc a) { return cx(ff_to(a.re), ff_to(a.im)); }
-GJ_INLINE ffc ffc_zero(void) { return ffc_from(cx_zero()); }
-GJ_INLINE ffc ffc_add(ffc a, ffc b) { return ffc_make(ff_add(a.re, b.re), ff_add(a.im, b.im)); }
-GJ_INLINE ffc ffc_sub(ffc a, ffc b) { return ffc_make(ff_sub(a.re, b.re), ff_sub(a.im, b.im)); }
-GJ_INLINE ffc ffc_neg(ffc a) { return ffc_make(ff_neg(a.re), ff_neg(a.im)); }
-GJ_INLINE ffc ffc_mul_i(ffc a) { return ffc_make(ff_neg(a.im), a.re); }
-GJ_INLINE ffc ffc_add_c(ffc a, cplx b) { return ffc_make(ff_add_r(a.re, b.x), ff_add_r(a.im, b.y)); }
-GJ_INLINE ffc ffc_mul_r(ffc a, real s) { return ffc_make(ff_mul_r(a.re, s), ff_mul_r(a.im, s)); }
-GJ_INLINE ffc ffc_ldexp(ffc a, real pow2) { return ffc_make(ff_ldexp(a.re, pow2), ff_ldexp(a.im, pow2)); }
-GJ_INLINE ffc ffc_div_r(ffc a, real s) { return ffc_make(ff_div_r(a.re, s), ff_div_r(a.im, s)); }
+GJ_INLINE ffc ffc_from(cplx a) { GJ_NO_CONTRACT return ffc_make(ff_from(a.x), ff_from(a.y)); }
+GJ_INLINE cplx ffc_to(ffc a) { GJ_NO_CONTRACT return cx(ff_to(a.re), ff_to(a.im)); }
+GJ_INLINE ffc ffc_zero(void) { GJ_NO_CONTRACT return ffc_from(cx_zero()); }
+GJ_INLINE ffc ffc_add(ffc a, ffc b) { GJ_NO_CONTRACT return ffc_make(ff_add(a.re, b.re), ff_add(a.im, b.im)); }
+GJ_INLINE ffc ffc_sub(ffc a, ffc b) { GJ_NO_CONTRACT return ffc_make(ff_sub(a.re, b.re), ff_sub(a.im, b.im)); }
+GJ_INLINE ffc ffc_neg(ffc a) { GJ_NO_CONTRACT return ffc_make(ff_neg(a.re), ff_neg(a.im)); }
+GJ_INLINE ffc ffc_mul_i(ffc a) { GJ_NO_CONTRACT return ffc_make(ff_neg(a.im), a.re); }
+GJ_INLINE ffc ffc_add_c(ffc a, cplx b) { GJ_NO_CONTRACT return ffc_make(ff_add_r(a.re, b.x), ff_add_r(a.im, b.y)); }
+GJ_INLINE ffc ffc_mul_r(ffc a, real s) { GJ_NO_CONTRACT return ffc_make(ff_mul_r(a.re, s), ff_mul_r(a.im, s)); }
+GJ_INLINE ffc ffc_ldexp(ffc a, real pow2) { GJ_NO_CONTRACT return ffc_make(ff_ldexp(a.re, pow2), ff_ldexp(a.im, pow2)); }
+GJ_INLINE ffc ffc_div_r(ffc a, real s) { GJ_NO_CONTRACT return ffc_make(ff_div_r(a.re, s), ff_div_r(a.im, s)); }
 
 GJ_INLINE ffc ffc_mul(ffc a, ffc b)
 {
+    GJ_NO_CONTRACT
     return ffc_make(ff_sub(ff_mul(a.re, b.re), ff_mul(a.im, b.im)),
                     ff_add(ff_mul(a.re, b.im), ff_mul(a.im, b.re)));
 }
@@ -211,12 +228,14 @@ GJ_INLINE ffc ffc_mul(ffc a, ffc b)
 /* Exact float-float product of two complex reals. */
 GJ_INLINE ffc ffc_mul_cc(cplx a, cplx b)
 {
+    GJ_NO_CONTRACT
     return ffc_make(ff_sub(ff_two_prod(a.x, b.x), ff_two_prod(a.y, b.y)),
                     ff_add(ff_two_prod(a.x, b.y), ff_two_prod(a.y, b.x)));
 }
 
 GJ_INLINE ffc ffc_mul_c(ffc a, cplx b)
 {
+    GJ_NO_CONTRACT
     return ffc_make(ff_sub(ff_mul_r(a.re, b.x), ff_mul_r(a.im, b.y)),
                     ff_add(ff_mul_r(a.re, b.y), ff_mul_r(a.im, b.x)));
 }
@@ -225,6 +244,7 @@ GJ_INLINE ffc ffc_mul_c(ffc a, cplx b)
  * in float-float. Operands are O(1) in the GJM (A is scaled to unit size first). */
 GJ_INLINE ffc ffc_div(ffc a, ffc b)
 {
+    GJ_NO_CONTRACT
     cplx bc = ffc_to(b);
     cplx q1 = cx_div(ffc_to(a), bc);
     ffc res = ffc_sub(a, ffc_mul_c(b, q1));
@@ -235,6 +255,7 @@ GJ_INLINE ffc ffc_div(ffc a, ffc b)
 /* Principal square root: real-precision start, one Newton step in float-float. */
 GJ_INLINE ffc ffc_sqrt(ffc a)
 {
+    GJ_NO_CONTRACT
     cplx s0 = cx_sqrt(ffc_to(a));
     if (s0.x == R(0.0) && s0.y == R(0.0))
         return ffc_zero();
@@ -245,6 +266,7 @@ GJ_INLINE ffc ffc_sqrt(ffc a)
 /* Principal cube root: real-precision start, one Newton step u - (u^3 - a)/(3u^2). */
 GJ_INLINE ffc ffc_cbrt(ffc a)
 {
+    GJ_NO_CONTRACT
     cplx u0 = cx_cbrt(ffc_to(a));
     if (u0.x == R(0.0) && u0.y == R(0.0))
         return ffc_zero();
@@ -257,6 +279,7 @@ GJ_INLINE ffc ffc_cbrt(ffc a)
 /* e^a rounded to complex real; the phase Im(a) is reduced in float-float. */
 GJ_INLINE cplx ffc_exp(ffc a)
 {
+    GJ_NO_CONTRACT
     return cx_scale(cx_expi(ff_reduce_2pi(a.im)), exp(ff_to(a.re)));
 }
 

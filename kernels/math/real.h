@@ -12,9 +12,21 @@
 #define GJ_DOUBLE 0
 #endif
 
+/* GJ_NO_CONTRACT, written as the first thing in a function body, turns floating-point
+ * contraction (a*b + c fused into one fma) off until the end of that body: float-float
+ * arithmetic (ff.h) needs each product and sum rounded on its own. The pragma may stand
+ * at the start of a compound statement and then holds to its end (C99 7.12.2, OpenCL
+ * 1.2 s. 6.10), so everything else (3x3 products, the renderer) keeps OpenCL's default,
+ * FP_CONTRACT ON. GCC on the host: -std=c11 already means -ffp-contract=off. */
 #ifdef __OPENCL_VERSION__
-/* Float-float arithmetic (ff.h) needs each product and sum rounded separately. */
-#pragma OPENCL FP_CONTRACT OFF
+#define GJ_NO_CONTRACT _Pragma("OPENCL FP_CONTRACT OFF")
+#elif defined(__clang__)
+#define GJ_NO_CONTRACT _Pragma("STDC FP_CONTRACT OFF")
+#else
+#define GJ_NO_CONTRACT
+#endif
+
+#ifdef __OPENCL_VERSION__
 #if GJ_DOUBLE
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 typedef double real;
