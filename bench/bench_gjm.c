@@ -6,8 +6,8 @@
  *   build/bench/bench_gjm [--device N|NAME] [--items N] [--cases FILE]
  *
  * Workloads: "reference" tiles the 296 reference cases (l||A|| up to 1e4, l|g| up to
- * 8.5e5); "moderate" draws random passive media with l||Gamma||_F log-uniform in
- * [1e-2, 1e2] (typical path segments). */
+ * 8.5e5); "renderer-like" draws random passive media with l||Gamma||_F log-uniform in
+ * [1e-2, 1e2] (typical path segments; the distribution of the property tests). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -65,22 +65,22 @@ static double worst_ratio(gj_cl *cl, cl_program prog, int dbl, const char *kerne
     return worst;
 }
 
-/* best of `reps` kernel times (device profiling), in exponentials per second */
-static double rate(gj_cl *cl, cl_program prog, int dbl, const char *kernel, const double *in, const double *l,
-                   double *x, size_t n, int reps)
+/* best of `reps` runs, in exponentials per second: wall[0] from the kernel's device
+ * (wall-clock) time, cpu[0] per second of process CPU time (all PoCL threads), the
+ * steadier figure on a machine shared with other work */
+static void rate(gj_cl *cl, cl_program prog, int dbl, const char *kernel, const double *in, const double *l,
+                 double *x, size_t n, int reps, double *wall, double *cpu)
 {
     char err[1024];
-    double best = 1e300;
     for (int r = 0; r < reps; ++r) {
-        double ms = 0;
-        if (gjm_eval_run(cl, prog, dbl, kernel, in, l, x, n, &ms, err, sizeof err)) {
+        double ms = 0, cpu_ms = 0;
+        if (gjm_eval_run_cpu(cl, prog, dbl, kernel, in, l, x, n, &ms, &cpu_ms, err, sizeof err)) {
             fprintf(stderr, "bench_gjm: %s\n", err);
             exit(1);
         }
-        if (ms < best)
-            best = ms;
+        *wall = fmax(*wall, n / (ms * 1e-3));
+        *cpu = fmax(*cpu, n / (fmax(cpu_ms, 1e-3) * 1e-3));
     }
-    return n / (best * 1e-3);
 }
 
 int main(int argc, char **argv)
@@ -167,25 +167,25 @@ int main(int argc, char **argv)
         l_mod[i] = (double)(float)(pow(10.0, -2 + 4 * urand()) / sqrt(s + m[0] * m[0]));
     }
 
-    printf("\n%-8s %-12s %-10s %14s %14s %12s\n", "real", "method", "workload", "exp/s", "ratio to pade",
-           "worst ratio");
+    printf("\n%-7s %-7s %-14s %11s %11s %9s %9s %s\n", "real", "method", "workload", "exp/s", "exp/cpu-s",
+           "vs pade", "(cpu)", "worst ratio");
     const char *kern[2] = {"gjm_eval_closed", "gjm_eval_pade"}, *kname[2] = {"closed", "pade"};
-    double rates[2][2][2] = {{{0}}}, worst[2][2] = {{0}}; /* [precision][workload][method] */
+    const char *wname[2] = {"reference", "renderer-like"};
+    /* [precision][workload][method] */
+    double wall[2][2][2] = {{{0}}}, cpu[2][2][2] = {{{0}}}, worst[2][2] = {{0}};
     for (int dbl = 0; dbl < nprec; ++dbl) {
         for (int w = 0; w < 2; ++w) {
             const double *in = w ? in_mod : in_ref, *l = w ? l_mod : l_ref;
             /* alternate the two methods and keep each one's best: the machine is shared */
-            double r[2] = {0, 0};
             for (int rep = 0; rep < 5; ++rep)
                 for (int m = 0; m < 2; ++m)
-                    r[m] = fmax(r[m], rate(&cl, prog[dbl], dbl, kern[m], in, l, x, n, 1));
+                    rate(&cl, prog[dbl], dbl, kern[m], in, l, x, n, 1, &wall[dbl][w][m], &cpu[dbl][w][m]);
             for (int m = 0; m < 2; ++m) {
                 const char *id = "-";
-                double wr = worst_ratio(&cl, prog[dbl], dbl, kern[m], &f, &id);
-                rates[dbl][w][m] = r[m];
-                worst[dbl][m] = wr;
-                printf("%-8s %-12s %-10s %14.4g %14.2f %8.3g (%s)\n", dbl ? "double" : "float", kname[m],
-                       w ? "moderate" : "reference", r[m], r[m] / r[1], wr, id);
+                worst[dbl][m] = worst_ratio(&cl, prog[dbl], dbl, kern[m], &f, &id);
+                printf("%-7s %-7s %-14s %11.4g %11.4g %9.2f %9.2f %8.3g (%s)\n", dbl ? "double" : "float",
+                       kname[m], wname[w], wall[dbl][w][m], cpu[dbl][w][m], wall[dbl][w][m] / wall[dbl][w][1],
+                       cpu[dbl][w][m] / cpu[dbl][w][1], worst[dbl][m], id);
             }
         }
     }
@@ -194,11 +194,14 @@ int main(int argc, char **argv)
         /* float Pade misses the float tolerance: the cheapest scaling and squaring that meets
          * it on every case is the double one */
         for (int w = 0; w < 2; ++w)
-            printf("equal accuracy, %s workload: closed form (float) %.4g exp/s vs Pade (double, the "
-                   "cheapest Pade within the float tolerance) %.4g exp/s: %.2fx\n",
-                   w ? "moderate" : "reference", rates[0][w][0], rates[1][w][1],
-                   rates[0][w][0] / rates[1][w][1]);
+            printf("equal accuracy, %s: closed form (float) vs Pade (double, the cheapest Pade within the "
+                   "float tolerance): %.2fx wall, %.2fx cpu\n",
+                   wname[w], wall[0][w][0] / wall[1][w][1], cpu[0][w][0] / cpu[1][w][1]);
     }
+    if (nprec == 2 && worst[1][0] <= 1)
+        for (int w = 0; w < 2; ++w)
+            printf("double closed form vs double Pade, %s: %.2fx wall, %.2fx cpu\n", wname[w],
+                   wall[1][w][0] / wall[1][w][1], cpu[1][w][0] / cpu[1][w][1]);
     printf("targets: closed form >= 3x the Pade rate at equal or better accuracy; warm build < 0.2 s\n");
 
     for (int dbl = 0; dbl < nprec; ++dbl)

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 const char *gjm_eval_kernel_path(void)
 {
@@ -19,8 +20,9 @@ int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t 
                  cl->device_name);
         return 1;
     }
-    return gj_cl_build_program(cl, gjm_eval_kernel_path(), is_double ? "-DGJ_DOUBLE=1" : "", out,
-                               err, errlen);
+    char opt[512];
+    snprintf(opt, sizeof opt, "%s %s", is_double ? "-DGJ_DOUBLE=1" : "", getenv("GJM_XOPT") ? getenv("GJM_XOPT") : "");
+    return gj_cl_build_program(cl, gjm_eval_kernel_path(), opt, out, err, errlen);
 }
 
 /* doubles -> device reals */
@@ -39,8 +41,22 @@ static void *pack(const double *v, size_t count, int is_double)
     return p;
 }
 
+static double process_cpu_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return 1e3 * t.tv_sec + 1e-6 * t.tv_nsec;
+}
+
 int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
                  const double *l, double *out, size_t n, double *ms, char *err, size_t errlen)
+{
+    return gjm_eval_run_cpu(cl, prog, is_double, kernel, in, l, out, n, ms, NULL, err, errlen);
+}
+
+int gjm_eval_run_cpu(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
+                     const double *l, double *out, size_t n, double *ms, double *cpu_ms, char *err,
+                     size_t errlen)
 {
     if (n == 0)
         return 0;
@@ -78,9 +94,15 @@ int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, 
      * per group, and their private 3x3 matrices overflow the worker thread's stack. */
     size_t local = 64 < cl->max_work_group ? 64 : cl->max_work_group;
     size_t global = (n + local - 1) / local * local;
+    double cpu0 = process_cpu_ms();
     st = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev);
     if (gj_cl_fail(st, kernel, err, errlen))
         goto done;
+    st = clWaitForEvents(1, &ev);
+    if (gj_cl_fail(st, kernel, err, errlen))
+        goto done;
+    if (cpu_ms)
+        *cpu_ms = process_cpu_ms() - cpu0;
     st = clEnqueueReadBuffer(cl->queue, bout, CL_TRUE, 0, 18 * n * rs, hout, 0, NULL, NULL);
     if (gj_cl_fail(st, "clEnqueueReadBuffer", err, errlen))
         goto done;

@@ -21,4 +21,11 @@ int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t 
 int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
                  const double *l, double *out, size_t n, double *ms, char *err, size_t errlen);
 
+/* The same, also giving *cpu_ms (optional): the process CPU time (all threads) from the
+ * kernel's enqueue to its completion; on a CPU device shared with other work this is a
+ * steadier cost measure than the device's wall-clock time. */
+int gjm_eval_run_cpu(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
+                     const double *l, double *out, size_t n, double *ms, double *cpu_ms, char *err,
+                     size_t errlen);
+
 #endif

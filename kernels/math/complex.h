@@ -2,7 +2,7 @@
 #ifndef GJ_MATH_COMPLEX_H
 #define GJ_MATH_COMPLEX_H
 
-#include "real.h"
+#include "elementary.h"
 
 typedef real2 cplx;
 
@@ -53,8 +53,8 @@ GJ_INLINE cplx cx_div(cplx a, cplx b)
 
 GJ_INLINE cplx cx_recip(cplx b) { return cx_div(cx_one(), b); }
 
-/* e^{i*theta} */
-GJ_INLINE cplx cx_expi(real theta) { return cx(cos(theta), sin(theta)); }
+/* e^{i*theta} (elementary.h: inline, see there) */
+GJ_INLINE cplx cx_expi(real theta) { return gj_cos_sin(theta); }
 
 /* e^a */
 GJ_INLINE cplx cx_exp(cplx a) { return cx_scale(cx_expi(a.y), exp(a.x)); }

@@ -1,0 +1,151 @@
+/* Inline elementary functions for the GJM's scalar part: (cos, sin), atan2 and cbrt
+ * written out in `real` arithmetic, without calls. PoCL's builtins for these call
+ * non-inlined routines (argument reduction, SLEEF kernels), which cost as much as the
+ * arithmetic around them and keep the work-item loop from being vectorized. Accuracy
+ * is stated at each function (a few ulp; the callers need no more). */
+#ifndef GJ_MATH_ELEMENTARY_H
+#define GJ_MATH_ELEMENTARY_H
+
+#include "real.h"
+#ifndef __OPENCL_VERSION__
+#include <string.h>
+#endif
+
+/* (cos theta, sin theta), inline and branch-free for |theta| < 2^20 (float)
+ * resp. 2^30 (double): theta = k pi/2 + r with k = rint(2 theta/pi) and r by Cody-Waite
+ * with pi/2 in three parts and fma (each step exact but for one rounding of a number
+ * <= pi/4, so |error of r| ~ 2 ulp(pi/4) for every such theta), then the Taylor series
+ * of sin and cos on |r| <= pi/4 (float: through r^9 and r^10, first omitted terms
+ * 1.8e-9 and 1.1e-10; double: through r^17 and r^18, < 1e-19) and the quadrant k mod 4.
+ * Larger |theta| go to the builtins (their own Payne-Hanek reduction). PoCL's builtin
+ * sin/cos call a non-inlined reduction routine, which also stops vectorization. */
+#if GJ_DOUBLE
+#define GJ_EXPI_FAST_LIMIT R(1073741824.0)
+#define GJ_PIO2_1 R(1.5707963267948966)
+#define GJ_PIO2_2 R(6.123233995736766e-17)
+#define GJ_PIO2_3 R(-1.4973849048591698e-33)
+#define GJ_2_OVER_PI R(0.6366197723675814)
+#else
+#define GJ_EXPI_FAST_LIMIT R(1048576.0)
+#define GJ_PIO2_1 R(1.5707963705062866)
+#define GJ_PIO2_2 R(-4.371138828673793e-08)
+#define GJ_PIO2_3 R(-1.7151245100058819e-15)
+#define GJ_2_OVER_PI R(0.6366197466850281)
+#endif
+
+GJ_INLINE real2 gj_cos_sin(real theta)
+{
+    if (!(fabs(theta) < GJ_EXPI_FAST_LIMIT))
+        return make_real2(cos(theta), sin(theta));
+    real k = rint(theta * GJ_2_OVER_PI);
+    real r = fma(-k, GJ_PIO2_1, theta);
+    r = fma(-k, GJ_PIO2_2, r);
+    r = fma(-k, GJ_PIO2_3, r);
+    real r2 = r * r;
+#if GJ_DOUBLE
+    real s = R(1.0) / R(1307674368000.0) + r2 * (R(-1.0) / R(355687428096000.0));
+    s = R(-1.0) / R(6227020800.0) + r2 * s;
+    s = R(1.0) / R(39916800.0) + r2 * s;
+    s = R(-1.0) / R(362880.0) + r2 * s;
+    s = R(1.0) / R(5040.0) + r2 * s;
+    s = R(-1.0) / R(120.0) + r2 * s;
+    s = R(1.0) / R(6.0) + r2 * s;
+    real c = R(1.0) / R(20922789888000.0) + r2 * (R(-1.0) / R(6402373705728000.0));
+    c = R(-1.0) / R(87178291200.0) + r2 * c;
+    c = R(1.0) / R(479001600.0) + r2 * c;
+    c = R(-1.0) / R(3628800.0) + r2 * c;
+    c = R(1.0) / R(40320.0) + r2 * c;
+    c = R(-1.0) / R(720.0) + r2 * c;
+    c = R(1.0) / R(24.0) + r2 * c;
+    c = R(-0.5) + r2 * c;
+    /* s holds 1/3! - r^2/5! + ...: sin r = r - r^3 s */
+#else
+    real s = R(1.0) / R(120.0) + r2 * (R(-1.0) / R(5040.0) + r2 * (R(1.0) / R(362880.0)));
+    s = R(1.0) / R(6.0) - r2 * s;
+    real c = R(1.0) / R(24.0) + r2 * (R(-1.0) / R(720.0) + r2 * (R(1.0) / R(40320.0) +
+                                                              r2 * (R(-1.0) / R(3628800.0))));
+    c = R(-0.5) + r2 * c;
+#endif
+    real sn = r - r * r2 * s;
+    real cs = R(1.0) + r2 * c;
+    int q = (int)k & 3;
+    real sq = (q & 1) ? cs : sn, cq = (q & 1) ? sn : cs;
+    return make_real2((q == 1 || q == 2) ? -cq : cq, (q & 2) ? -sq : sq);
+}
+
+
+/* atan2(y, x) in (-pi, pi]: t = min(|x|,|y|)/max(|x|,|y|) in [0, 1], reduced to
+ * |t| <= tan(pi/8) by atan t = pi/4 + atan((t - 1)/(t + 1)), then the Taylor series
+ * t - t^3/3 + ... (float: through t^17, omitted term < tan(pi/8)^19/19 = 2.8e-9;
+ * double: through t^37, < 3.2e-17); octant by symmetries. atan2(0, 0) = 0. */
+GJ_INLINE real gj_atan2(real y, real x)
+{
+    real ax = fabs(x), ay = fabs(y);
+    real mx = fmax(ax, ay), mn = fmin(ax, ay);
+    real t = mx > R(0.0) ? mn / mx : R(0.0);
+    int big = t > R(0.41421356237309503);
+    t = big ? (t - R(1.0)) / (t + R(1.0)) : t;
+    real t2 = t * t;
+#if GJ_DOUBLE
+    real p = R(1.0) / R(37.0);
+    for (int k = 17; k >= 0; --k)
+        p = ((k & 1) ? R(-1.0) : R(1.0)) / (real)(2 * k + 1) + t2 * p;
+#else
+    real p = R(1.0) / R(17.0);
+    p = R(-1.0) / R(15.0) + t2 * p;
+    p = R(1.0) / R(13.0) + t2 * p;
+    p = R(-1.0) / R(11.0) + t2 * p;
+    p = R(1.0) / R(9.0) + t2 * p;
+    p = R(-1.0) / R(7.0) + t2 * p;
+    p = R(1.0) / R(5.0) + t2 * p;
+    p = R(-1.0) / R(3.0) + t2 * p;
+    p = R(1.0) + t2 * p;
+#endif
+    real a = (big ? R(0.78539816339744831) : R(0.0)) + t * p;
+    a = ay > ax ? R(1.5707963267948966) - a : a;
+    a = x < R(0.0) ? R(3.1415926535897932) - a : a;
+    return y < R(0.0) ? -a : a;
+}
+
+/* Real cube root of x >= 0: the exponent divided by 3 on the bit pattern (Kahan's
+ * starting value, relative error < 4%), then Newton steps y <- y - (y^3 - x)/(3 y^2)
+ * (error squared each time: 3 steps in float, 4 in double, to ~1 ulp). Tiny x (where
+ * the bit trick would meet subnormals) are scaled by 2^96 (float) / 2^192 (double). */
+GJ_INLINE real gj_cbrt(real x)
+{
+#if GJ_DOUBLE
+    int tiny = x < R(1e-280);
+    real xs = tiny ? x * R(6.277101735386681e57) : x; /* 2^192 */
+#ifdef __OPENCL_VERSION__
+    ulong b = as_ulong(xs);
+    real y = as_double((((b >> 32) / 3 + 715094163ul) << 32));
+#else
+    unsigned long long b;
+    memcpy(&b, &xs, sizeof b);
+    b = ((b >> 32) / 3 + 715094163ull) << 32;
+    real y;
+    memcpy(&y, &b, sizeof y);
+#endif
+    for (int k = 0; k < 4; ++k)
+        y = y - (y * y * y - xs) / (R(3.0) * y * y);
+    y = tiny ? y * R(5.421010862427522e-20) : y; /* 2^-64 */
+#else
+    int tiny = x < R(1e-30);
+    real xs = tiny ? x * R(79228162514264337593543950336.0) : x; /* 2^96 */
+#ifdef __OPENCL_VERSION__
+    real y = as_float(as_uint(xs) / 3u + 709921077u);
+#else
+    unsigned int b;
+    memcpy(&b, &xs, sizeof b);
+    b = b / 3u + 709921077u;
+    real y;
+    memcpy(&y, &b, sizeof y);
+#endif
+    for (int k = 0; k < 3; ++k)
+        y = y - (y * y * y - xs) / (R(3.0) * y * y);
+    y = tiny ? y * R(2.3283064365386963e-10) : y; /* 2^-32 */
+#endif
+    return x > R(0.0) ? y : R(0.0);
+}
+
+#endif
