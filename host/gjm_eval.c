@@ -20,9 +20,8 @@ int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t 
                  cl->device_name);
         return 1;
     }
-    char opt[512];
-    snprintf(opt, sizeof opt, "%s %s", is_double ? "-DGJ_DOUBLE=1" : "", getenv("GJM_XOPT") ? getenv("GJM_XOPT") : "");
-    return gj_cl_build_program(cl, gjm_eval_kernel_path(), opt, out, err, errlen);
+    return gj_cl_build_program(cl, gjm_eval_kernel_path(), is_double ? "-DGJ_DOUBLE=1" : "", out,
+                               err, errlen);
 }
 
 /* doubles -> device reals */

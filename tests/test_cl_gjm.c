@@ -596,9 +596,64 @@ static void test_tool(void **state)
     assert_int_equal(system(args), 0);
 }
 
+
+/* math/elementary.h on the device against the host's libm in double: (cos, sin) with
+ * |theta| up to 1e5 and beyond the inline range (2^20 float, 2^30 double: the builtins),
+ * atan2 in all quadrants (zeros included), cbrt over the normal range, exp over the
+ * range with normal results. Bounds: the functions' stated accuracy (a few ulp) with
+ * margin: |cos/sin error| <= 4u, relative error <= 8u for atan2 and cbrt, <= 4u for exp,
+ * u the unit roundoff of the precision. */
+static void test_elementary(void **state)
+{
+    (void)state;
+    enum { NE = 4096 };
+    static double in[NE * 18], l[NE], out[NE * 18];
+    for (int dbl = 0; dbl < 2; ++dbl) {
+        if (!prog[dbl])
+            continue;
+        double u = dbl ? U64 : U32;
+        rng_state = 777;
+        for (int i = 0; i < NE; ++i) {
+            double *p = in + 18 * i;
+            memset(p, 0, 18 * sizeof(double));
+            double th = (2 * urand() - 1) * pow(10.0, 5 * urand());
+            if (i % 64 == 0)
+                th *= 1e3; /* beyond the inline range */
+            double ay = (2 * urand() - 1) * pow(10.0, 6 * urand() - 3), ax = (2 * urand() - 1) * pow(10.0, 6 * urand() - 3);
+            if (i % 17 == 0)
+                ay = 0;
+            if (i % 19 == 0)
+                ax = 0;
+            double c = pow(10.0, (dbl ? 600 : 74) * urand() - (dbl ? 300 : 37));
+            double e = dbl ? 1400 * urand() - 700 : 175 * urand() - 87;
+            double v[5] = {th, ay, ax, c, e};
+            for (int k = 0; k < 5; ++k)
+                p[k] = dbl ? v[k] : (double)(float)v[k];
+            l[i] = 0;
+        }
+        run(dbl, "gjm_elementary", in, l, out, NE);
+        double w[4] = {0, 0, 0, 0};
+        for (int i = 0; i < NE; ++i) {
+            const double *p = in + 18 * i, *q = out + 18 * i;
+            w[0] = fmax(w[0], fmax(fabs(q[0] - cos(p[0])), fabs(q[1] - sin(p[0]))) / u);
+            double at = atan2(p[1], p[2]);
+            w[1] = fmax(w[1], at == 0 ? (q[2] != 0) * 1e300 : fabs(q[2] - at) / fabs(at) / u);
+            w[2] = fmax(w[2], fabs(q[3] - cbrt(p[3])) / cbrt(p[3]) / u);
+            w[3] = fmax(w[3], fabs(q[4] - exp(p[4])) / exp(p[4]) / u);
+        }
+        printf("elementary (%s): worst error / u: cos,sin %.3g, atan2 %.3g, cbrt %.3g, exp %.3g\n",
+               dbl ? "double" : "float", w[0], w[1], w[2], w[3]);
+        assert_true(w[0] <= 4);
+        assert_true(w[1] <= 8);
+        assert_true(w[2] <= 8);
+        assert_true(w[3] <= 4);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_elementary),
         cmocka_unit_test(test_gamma_construction),
         cmocka_unit_test(test_reference_float),
         cmocka_unit_test(test_reference_double),

@@ -57,7 +57,7 @@ GJ_INLINE cplx cx_recip(cplx b) { return cx_div(cx_one(), b); }
 GJ_INLINE cplx cx_expi(real theta) { return gj_cos_sin(theta); }
 
 /* e^a */
-GJ_INLINE cplx cx_exp(cplx a) { return cx_scale(cx_expi(a.y), exp(a.x)); }
+GJ_INLINE cplx cx_exp(cplx a) { return cx_scale(cx_expi(a.y), gj_exp(a.x)); }
 
 /* Principal square root (branch cut on the negative real axis), without cancellation:
  * the larger of the two parts comes from sqrt((|a| + |re|)/2). */

@@ -148,4 +148,100 @@ GJ_INLINE real gj_cbrt(real x)
     return x > R(0.0) ? y : R(0.0);
 }
 
+/* ilogb(x) for a finite x != 0 and 2^n, on the bit patterns (the builtins are calls in
+ * PoCL); subnormal x and 2^n go to the builtins. */
+GJ_INLINE int gj_ilogb(real x)
+{
+#if GJ_DOUBLE
+#ifdef __OPENCL_VERSION__
+    int e = (int)((as_ulong(x) >> 52) & 0x7ff);
+#else
+    unsigned long long b;
+    memcpy(&b, &x, sizeof b);
+    int e = (int)((b >> 52) & 0x7ff);
+#endif
+    return e == 0 ? ilogb(x) : e - 1023;
+#else
+#ifdef __OPENCL_VERSION__
+    int e = (int)((as_uint(x) >> 23) & 0xff);
+#else
+    unsigned int b;
+    memcpy(&b, &x, sizeof b);
+    int e = (int)((b >> 23) & 0xff);
+#endif
+    return e == 0 ? ilogb(x) : e - 127;
+#endif
+}
+
+GJ_INLINE real gj_pow2(int n)
+{
+#if GJ_DOUBLE
+    if (n < -1022)
+        return ldexp(R(1.0), n);
+#ifdef __OPENCL_VERSION__
+    return as_double((ulong)(n + 1023) << 52);
+#else
+    unsigned long long b = (unsigned long long)(n + 1023) << 52;
+    real r;
+    memcpy(&r, &b, sizeof r);
+    return r;
+#endif
+#else
+    if (n < -126)
+        return ldexp(R(1.0), n);
+#ifdef __OPENCL_VERSION__
+    return as_float((uint)(n + 127) << 23);
+#else
+    unsigned int b = (unsigned int)(n + 127) << 23;
+    real r;
+    memcpy(&r, &b, sizeof r);
+    return r;
+#endif
+#endif
+}
+
+/* e^x: x = k ln2 + r with k = rint(x / ln2), r by Cody-Waite (ln2 in two parts, fma),
+ * |r| <= ln2/2, Taylor series of e^r (float: through r^7, omitted term < 5.5e-9; double:
+ * through r^13, < 4.4e-18), times 2^k in two exact factors (no overflow of the factor
+ * for k down to the subnormal range). x below the underflow threshold gives 0, above
+ * the overflow threshold +inf, NaN gives NaN. */
+GJ_INLINE real gj_exp(real x)
+{
+#if GJ_DOUBLE
+    real xc = fmin(fmax(x, R(-745.2)), R(709.8));
+    real k = rint(xc * R(1.4426950408889634));
+    real r = fma(-k, R(0.6931471805599453), xc);
+    r = fma(-k, R(2.3190468138462996e-17), r);
+    real p = R(1.0) / R(6227020800.0);
+    p = R(1.0) / R(479001600.0) + r * p;
+    p = R(1.0) / R(39916800.0) + r * p;
+    p = R(1.0) / R(3628800.0) + r * p;
+    p = R(1.0) / R(362880.0) + r * p;
+    p = R(1.0) / R(40320.0) + r * p;
+    p = R(1.0) / R(5040.0) + r * p;
+#else
+    real xc = fmin(fmax(x, R(-104.0)), R(89.0));
+    real k = rint(xc * R(1.4426950408889634));
+    real r = fma(-k, R(0.6931471824645996), xc);
+    r = fma(-k, R(-1.904654299957768e-09), r);
+    real p = R(1.0) / R(5040.0);
+#endif
+    p = R(1.0) / R(720.0) + r * p;
+    p = R(1.0) / R(120.0) + r * p;
+    p = R(1.0) / R(24.0) + r * p;
+    p = R(1.0) / R(6.0) + r * p;
+    p = R(0.5) + r * p;
+    p = R(1.0) + r * p;
+    p = R(1.0) + r * p;
+    int ki = (int)k, k1 = ki / 2;
+    real y = p * gj_pow2(k1) * gj_pow2(ki - k1);
+#if GJ_DOUBLE
+    y = x > R(709.8) ? y * R(2.0) : y;
+    return x < R(-745.2) ? R(0.0) : (x != x ? x : y);
+#else
+    y = x > R(89.0) ? y * R(2.0) : y;
+    return x < R(-104.0) ? R(0.0) : (x != x ? x : y);
+#endif
+}
+
 #endif

@@ -280,7 +280,7 @@ GJ_INLINE ffc ffc_cbrt(ffc a)
 GJ_INLINE cplx ffc_exp(ffc a)
 {
     GJ_NO_CONTRACT
-    return cx_scale(cx_expi(ff_reduce_2pi(a.im)), exp(ff_to(a.re)));
+    return cx_scale(cx_expi(ff_reduce_2pi(a.im)), gj_exp(ff_to(a.re)));
 }
 
 #endif

@@ -100,10 +100,10 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
         lam[0] = lam[1] = lam[2] = ffc_zero();
         return;
     }
-    int e = ilogb(amax);
+    int e = gj_ilogb(amax);
     /* 2^-e in two factors: 2^149 (a subnormal float A) is not representable in one */
-    cmat3 a = cm3_scale(cm3_scale(a_in, ldexp(R(1.0), -e / 2)), ldexp(R(1.0), -e + e / 2));
-    real back = ldexp(R(1.0), e);
+    cmat3 a = cm3_scale(cm3_scale(a_in, gj_pow2(-e / 2)), gj_pow2(-e + e / 2));
+    real back = gj_pow2(e);
 
     /* Q = tr(A^2)/2 = 3q and R = det(A) = 2r, sums of exact products accumulated in
      * twice the working precision (Dot2). Characteristic polynomial: x^3 - Q x - R. */
@@ -189,62 +189,6 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     lam[2] = ffc_ldexp(ffc_sub(mid, sq), back);
 }
 
-
-/* Eigenvalues of a traceless A in plain `real` (the fast path): the same steps as
- * gjm_eigenvalues_traceless with every sum and product rounded to real. */
-GJ_INLINE void gjm_eigenvalues_plain(cmat3 a_in, cplx lam[3], real *kappa2)
-{
-    *kappa2 = R(0.0);
-    real amax = R(0.0);
-    for (int k = 0; k < 9; ++k)
-        amax = fmax(amax, fmax(fabs(a_in.m[k].x), fabs(a_in.m[k].y)));
-    if (amax == R(0.0)) {
-        lam[0] = lam[1] = lam[2] = cx_zero();
-        return;
-    }
-    int e = ilogb(amax);
-    cmat3 a = cm3_scale(cm3_scale(a_in, ldexp(R(1.0), -e / 2)), ldexp(R(1.0), -e + e / 2));
-    real back = ldexp(R(1.0), e);
-    cplx Q = cx_scale(cx_add(cx_add(cx_mul(a.m[0], a.m[0]), cx_mul(a.m[4], a.m[4])), cx_mul(a.m[8], a.m[8])),
-                      R(0.5));
-    Q = cx_add(Q, cx_add(cx_add(cx_mul(a.m[1], a.m[3]), cx_mul(a.m[2], a.m[6])), cx_mul(a.m[5], a.m[7])));
-    cplx Rd = cm3_det(a);
-    cplx qc = cx_scale(Q, R(1.0) / R(3.0)), rc = cx_scale(Rd, R(0.5));
-    cplx sc = gjm_sqrt_scaled(cx_sub(cx_mul(rc, rc), cx_mul(cx_mul(qc, qc), qc)));
-    cplx w = (rc.x * sc.x + rc.y * sc.y >= R(0.0)) ? cx_add(rc, sc) : cx_sub(rc, sc);
-    cplx u = gjm_cbrt_scaled(w);
-    if (u.x == R(0.0) && u.y == R(0.0)) {
-        lam[0] = lam[1] = lam[2] = cx_zero();
-        *kappa2 = GJ_REAL_MAX;
-        return;
-    }
-    cplx v = cx_div(qc, u);
-    cplx om = cx(R(-0.5), GJ_FF_SQRT3_2_HI), omc = cx_conj(om);
-    cplx l0 = cx_add(u, v);
-    cplx l1 = cx_add(cx_mul(u, om), cx_mul(v, omc));
-    cplx l2 = cx_add(cx_mul(u, omc), cx_mul(v, om));
-    real d01 = cx_abs2(cx_sub(l0, l1)), d02 = cx_abs2(cx_sub(l0, l2)), d12 = cx_abs2(cx_sub(l1, l2));
-    real i0 = fmin(d01, d02), i1 = fmin(d01, d12), i2 = fmin(d02, d12);
-    int j = (i0 >= i1 && i0 >= i2) ? 0 : (i1 >= i2 ? 1 : 2);
-    cplx x = j == 0 ? l0 : (j == 1 ? l1 : l2);
-    cplx x2 = cx_mul(x, x);
-    cplx p = cx_sub(cx_mul(cx_sub(x2, Q), x), Rd);
-    cplx dp = cx_sub(cx_scale(x2, R(3.0)), Q);
-    if (dp.x != R(0.0) || dp.y != R(0.0))
-        x = cx_sub(x, cx_div(p, dp));
-    cplx sq = gjm_sqrt_scaled(cx_sub(Q, cx_scale(cx_mul(x, x), R(0.75))));
-    cplx mid = cx_scale(x, R(-0.5));
-    cplx p0 = cx_add(mid, sq), p1 = cx_sub(mid, sq);
-    /* kappa_k = ||A||_F^2 / |p'(lambda_k)|, p'(lambda_k) = prod_{j != k} (lambda_k - lambda_j) */
-    real nf = cm3_frobenius2(a);
-    cplx e01 = cx_sub(x, p0), e02 = cx_sub(x, p1), e12 = cx_scale(sq, R(2.0));
-    real q0 = cx_abs2(e01) * cx_abs2(e02), q1 = cx_abs2(e01) * cx_abs2(e12), q2 = cx_abs2(e02) * cx_abs2(e12);
-    *kappa2 = nf * nf * (R(1.0) / q0 + R(1.0) / q1 + R(1.0) / q2);
-    lam[0] = cx_scale(x, back);
-    lam[1] = cx_scale(p0, back);
-    lam[2] = cx_scale(p1, back);
-}
-
 /* Phase differences below this diameter use the Taylor series of the divided differences. */
 #define GJM_CLUSTER_DIAMETER R(1.0)
 #if GJ_DOUBLE
@@ -279,19 +223,7 @@ GJ_INLINE cplx gjm_divdiff2(ffc a, ffc b, cplx ea, cplx eb, cplx dab)
 GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
 {
     ffc lam[3];
-#if defined(GJM_X_NOEIG)
-    for (int k = 0; k < 3; ++k)
-        lam[k] = ffc_from(a.m[4 * k]);
-#elif defined(GJM_X_PLAIN)
-    cplx lp[3];
-    real k2;
-    gjm_eigenvalues_plain(a, lp, &k2);
-    (void)k2;
-    for (int k = 0; k < 3; ++k)
-        lam[k] = ffc_from(lp[k]);
-#else
     gjm_eigenvalues_traceless(a, lam);
-#endif
 
     /* Phase differences dz_ij = i l (lambda_i - lambda_j); order the nodes so that
      * (n0, n2) is the most distant pair. */

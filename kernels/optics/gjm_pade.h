@@ -22,11 +22,13 @@
 
 #include "optics/gjm.h"
 
+/* ||a||_1 (max column sum of moduli; |z| as sqrt(x^2 + y^2): no hypot call, entries
+ * here are far from overflow) */
 GJ_INLINE real cm3_norm1(cmat3 a)
 {
     real best = R(0.0);
     for (int j = 0; j < 3; ++j)
-        best = fmax(best, cx_abs(a.m[j]) + cx_abs(a.m[3 + j]) + cx_abs(a.m[6 + j]));
+        best = fmax(best, sqrt(cx_abs2(a.m[j])) + sqrt(cx_abs2(a.m[3 + j])) + sqrt(cx_abs2(a.m[6 + j])));
     return best;
 }
 
@@ -111,7 +113,7 @@ GJ_INLINE cmat3 gjm_pade_expm(cmat3 m)
     int s = 0;
     if (nrm > GJM_PADE_THETA_MAX)
         s = (int)ceil(log2(nrm / GJM_PADE_THETA_MAX));
-    m = cm3_scale(m, exp2((real)-s));
+    m = cm3_scale(m, gj_pow2(-s));
 #if GJ_DOUBLE
     cmat3 x = gjm_pade_13(m);
 #else

@@ -71,3 +71,23 @@ kernel void gjm_expi_pade(global const real *m, global const real *l, global rea
         store_cmat3(x + 18 * i, gjm_pade_exp_traceless(g, cm3_add_diag(a, cx_neg(g)), l[i]));
     }
 }
+
+/* The inline elementary functions (math/elementary.h), for their accuracy test: per item
+ * in = (theta, y, x, c, e, ...), out = (cos theta, sin theta, atan2(y, x), cbrt(c), exp(e)) */
+kernel void gjm_elementary(global const real *in, global const real *l, global real *out, uint n)
+{
+    uint i = get_global_id(0);
+    if (i < n) {
+        global const real *p = in + 18 * i;
+        global real *q = out + 18 * i;
+        real2 cs = gj_cos_sin(p[0]);
+        q[0] = cs.x;
+        q[1] = cs.y;
+        q[2] = gj_atan2(p[1], p[2]);
+        q[3] = gj_cbrt(p[3]);
+        q[4] = gj_exp(p[4]);
+        for (int k = 5; k < 18; ++k)
+            q[k] = R(0.0);
+    }
+    (void)l;
+}
