@@ -7,7 +7,7 @@
  * Degree m and scaling s from the 1-norm: the smallest m in the list with
  * ||M||_1 <= theta_m is used unscaled; otherwise the largest m with s = ceil(log2(
  * ||M||_1 / theta_max)) and s squarings. theta_m is the largest norm at which the [m/m]
- * approximant's backward error is <= the unit roundoff u (Higham's Table 2.3):
+ * approximant's backward error is <= the unit roundoff u (Higham 2005, section 2):
  *   double (u = 2^-53): m = 3, 5, 7, 9, 13, theta = 1.50e-2, 2.54e-1, 9.50e-1, 2.10, 5.37;
  *   float  (u = 2^-24): m = 3, 5, 7,        theta = 4.26e-1, 1.88, 3.93
  * (MATLAB's expm uses the same float values for single input). r_m = (V - U)^-1 (V + U)
