@@ -12,6 +12,7 @@ typedef struct {
 GJ_INLINE cmat3 cm3_zero(void)
 {
     cmat3 r;
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         r.m[k] = cx_zero();
     return r;
@@ -41,6 +42,7 @@ GJ_INLINE cmat3 cm3_from_rows(real3 r0, real3 r1, real3 r2)
 
 GJ_INLINE cmat3 cm3_add(cmat3 a, cmat3 b)
 {
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         a.m[k] = cx_add(a.m[k], b.m[k]);
     return a;
@@ -48,6 +50,7 @@ GJ_INLINE cmat3 cm3_add(cmat3 a, cmat3 b)
 
 GJ_INLINE cmat3 cm3_sub(cmat3 a, cmat3 b)
 {
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         a.m[k] = cx_sub(a.m[k], b.m[k]);
     return a;
@@ -64,6 +67,7 @@ GJ_INLINE cmat3 cm3_add_diag(cmat3 a, cplx s)
 
 GJ_INLINE cmat3 cm3_scale(cmat3 a, real s)
 {
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         a.m[k] = cx_scale(a.m[k], s);
     return a;
@@ -71,6 +75,7 @@ GJ_INLINE cmat3 cm3_scale(cmat3 a, real s)
 
 GJ_INLINE cmat3 cm3_cscale(cmat3 a, cplx s)
 {
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         a.m[k] = cx_mul(a.m[k], s);
     return a;
@@ -80,7 +85,9 @@ GJ_INLINE cmat3 cm3_cscale(cmat3 a, cplx s)
 GJ_INLINE cmat3 cm3_mul(cmat3 a, cmat3 b)
 {
     cmat3 r;
+    GJ_UNROLL
     for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
         for (int j = 0; j < 3; ++j) {
             cplx s = cx_mul(a.m[3 * i], b.m[j]);
             s = cx_madd(a.m[3 * i + 1], b.m[3 + j], s);
@@ -102,7 +109,9 @@ GJ_INLINE cvec3 cm3_mul_vec(cmat3 a, cvec3 v)
 GJ_INLINE cmat3 cm3_adjoint(cmat3 a)
 {
     cmat3 r;
+    GJ_UNROLL
     for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
         for (int j = 0; j < 3; ++j)
             r.m[3 * i + j] = cx_conj(a.m[3 * j + i]);
     return r;
@@ -111,7 +120,9 @@ GJ_INLINE cmat3 cm3_adjoint(cmat3 a)
 GJ_INLINE cmat3 cm3_transpose(cmat3 a)
 {
     cmat3 r;
+    GJ_UNROLL
     for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
         for (int j = 0; j < 3; ++j)
             r.m[3 * i + j] = a.m[3 * j + i];
     return r;
@@ -123,6 +134,7 @@ GJ_INLINE cplx cm3_trace(cmat3 a) { return cx_add(cx_add(a.m[0], a.m[4]), a.m[8]
 GJ_INLINE real cm3_frobenius2(cmat3 a)
 {
     real s = R(0.0);
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         s += cx_abs2(a.m[k]);
     return s;
@@ -135,7 +147,9 @@ GJ_INLINE cmat3 cm3_outer(cvec3 a, cvec3 b)
 {
     cmat3 r;
     cplx av[3] = {a.x, a.y, a.z}, bv[3] = {b.x, b.y, b.z};
+    GJ_UNROLL
     for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
         for (int j = 0; j < 3; ++j)
             r.m[3 * i + j] = cx_mul(av[i], cx_conj(bv[j]));
     return r;
@@ -170,7 +184,9 @@ GJ_INLINE cplx cm3_det(cmat3 a)
 GJ_INLINE cmat3 cm3_inverse(cmat3 a)
 {
     cmat3 adj;
+    GJ_UNROLL
     for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
         for (int j = 0; j < 3; ++j) {
             /* cofactor of a_ji */
             int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;

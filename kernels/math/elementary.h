@@ -88,6 +88,7 @@ GJ_INLINE real gj_atan2(real y, real x)
     real t2 = t * t;
 #if GJ_DOUBLE
     real p = R(1.0) / R(37.0);
+    GJ_UNROLL
     for (int k = 17; k >= 0; --k)
         p = ((k & 1) ? R(-1.0) : R(1.0)) / (real)(2 * k + 1) + t2 * p;
 #else
@@ -126,6 +127,7 @@ GJ_INLINE real gj_cbrt(real x)
     real y;
     memcpy(&y, &b, sizeof y);
 #endif
+    GJ_UNROLL
     for (int k = 0; k < 4; ++k)
         y = y - (y * y * y - xs) / (R(3.0) * y * y);
     y = tiny ? y * R(5.421010862427522e-20) : y; /* 2^-64 */
@@ -141,6 +143,7 @@ GJ_INLINE real gj_cbrt(real x)
     real y;
     memcpy(&y, &b, sizeof y);
 #endif
+    GJ_UNROLL
     for (int k = 0; k < 3; ++k)
         y = y - (y * y * y - xs) / (R(3.0) * y * y);
     y = tiny ? y * R(2.3283064365386963e-10) : y; /* 2^-32 */

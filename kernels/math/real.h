@@ -26,6 +26,15 @@
 #define GJ_NO_CONTRACT
 #endif
 
+/* GJ_UNROLL before a loop with a constant trip count asks for full unrolling: PoCL
+ * otherwise keeps short loops over the 9 entries of a 3x3 matrix as loops, with their
+ * operands in memory (measured: a 3x3 product chain ran 2.3-3x faster unrolled). */
+#if defined(__OPENCL_VERSION__) || defined(__clang__)
+#define GJ_UNROLL _Pragma("unroll")
+#else
+#define GJ_UNROLL _Pragma("GCC unroll 32")
+#endif
+
 #ifdef __OPENCL_VERSION__
 #if GJ_DOUBLE
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable

@@ -94,6 +94,7 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     /* Work on A * 2^-e with its largest entry in [1, 2): exact, and keeps q^3, r^2 in
      * range for any |A| (|A| = 1e-7 would make r^2 underflow in float). */
     real amax = R(0.0);
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         amax = fmax(amax, fmax(fabs(a_in.m[k].x), fabs(a_in.m[k].y)));
     if (amax == R(0.0)) {
@@ -108,12 +109,14 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     /* Q = tr(A^2)/2 = 3q and R = det(A) = 2r, sums of exact products accumulated in
      * twice the working precision (Dot2). Characteristic polynomial: x^3 - Q x - R. */
     ff_acc qre = ff_acc_zero(), qim = ff_acc_zero();
+    GJ_UNROLL
     for (int i = 0; i < 3; ++i) {
         cplx d = a.m[4 * i];
         qre = ff_acc_prod(qre, R(0.5) * d.x, d.x);
         qre = ff_acc_prod(qre, -R(0.5) * d.y, d.y);
         qim = ff_acc_prod(qim, d.x, d.y);
     }
+    GJ_UNROLL
     for (int k = 0; k < 3; ++k) { /* pairs (0,1), (0,2), (1,2) */
         int ij = k == 0 ? 1 : (k == 1 ? 2 : 5), ji = k == 0 ? 3 : (k == 1 ? 6 : 7);
         cplx x = a.m[ij], y = a.m[ji];
@@ -125,6 +128,7 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     ffc Q = ffc_make(ff_acc_value(qre), ff_acc_value(qim));
     /* det(A) = sum_k a_0k C_k, cofactors C_k from exact 2x2 products */
     ff_acc dre = ff_acc_zero(), dim = ff_acc_zero();
+    GJ_UNROLL
     for (int k = 0; k < 3; ++k) {
         int c1 = k == 0 ? 1 : 0, c2 = k == 2 ? 1 : 2; /* remaining columns */
         cplx p11 = a.m[3 + c1], p12 = a.m[3 + c2], p21 = a.m[6 + c1], p22 = a.m[6 + c2];
@@ -204,6 +208,7 @@ GJ_INLINE cplx gjm_sinhc_series(cplx h)
 {
     cplx h2 = cx_mul(h, h);
     cplx s = cx_one();
+    GJ_UNROLL
     for (int k = GJM_SINHC_TERMS; k >= 1; --k)
         s = cx_add(cx_one(), cx_scale(cx_mul(h2, s), R(1.0) / (real)((2 * k) * (2 * k + 1))));
     return s;
@@ -254,6 +259,7 @@ GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
         cplx p = cx_one(), h2 = cx_one(), h3 = cx_one();
         cplx s1 = cx_one(), s2 = cx_scale(cx_one(), R(0.5));
         real f1 = R(1.0), f2 = R(0.5);
+        GJ_UNROLL
         for (int k = 1; k <= GJM_TAYLOR_TERMS; ++k) {
             p = cx_mul(p, w0);
             h2 = cx_madd(w1, h2, p);
@@ -286,6 +292,7 @@ GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
     cmat3 m12 = cm3_mul(m1, m2);
     cplx id1 = cx_mul_i(d1);
     cmat3 x;
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         x.m[k] = cx_sub(cx_mul(id1, m1.m[k]), cx_mul(d2, m12.m[k]));
     return cm3_add_diag(x, d0);

@@ -27,6 +27,7 @@
 GJ_INLINE real cm3_norm1(cmat3 a)
 {
     real best = R(0.0);
+    GJ_UNROLL
     for (int j = 0; j < 3; ++j)
         best = fmax(best, sqrt(cx_abs2(a.m[j])) + sqrt(cx_abs2(a.m[3 + j])) + sqrt(cx_abs2(a.m[6 + j])));
     return best;
@@ -36,6 +37,7 @@ GJ_INLINE real cm3_norm1(cmat3 a)
 GJ_INLINE cmat3 gjm_pade_comb(real c0, real c1, cmat3 p1, real c2, cmat3 p2, real c3, cmat3 p3)
 {
     cmat3 r;
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         r.m[k] = cx_add(cx_add(cx_scale(p1.m[k], c1), cx_scale(p2.m[k], c2)), cx_scale(p3.m[k], c3));
     return cm3_add_diag(r, cx_real(c0));

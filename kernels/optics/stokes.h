@@ -26,7 +26,9 @@ GJ_INLINE cplx stokes_bilinear(real3 a, cmat3 c, real3 b)
 {
     real av[3] = {a.x, a.y, a.z}, bv[3] = {b.x, b.y, b.z};
     cplx s = cx_zero();
+    GJ_UNROLL
     for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
         for (int j = 0; j < 3; ++j)
             s = cx_add(s, cx_scale(c.m[3 * i + j], av[i] * bv[j]));
     return s;

@@ -8,6 +8,7 @@
 GJ_INLINE cmat3 load_cmat3(global const real *p)
 {
     cmat3 m;
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         m.m[k] = cx(p[2 * k], p[2 * k + 1]);
     return m;
@@ -15,6 +16,7 @@ GJ_INLINE cmat3 load_cmat3(global const real *p)
 
 GJ_INLINE void store_cmat3(global real *p, cmat3 m)
 {
+    GJ_UNROLL
     for (int k = 0; k < 9; ++k) {
         p[2 * k] = m.m[k].x;
         p[2 * k + 1] = m.m[k].y;
@@ -24,6 +26,7 @@ GJ_INLINE void store_cmat3(global real *p, cmat3 m)
 GJ_INLINE gjm_coefs load_coefs(global const real *p)
 {
     gjm_coefs k;
+    GJ_UNROLL
     for (int j = 0; j < 9; ++j)
         k.c[j] = cx(p[2 * j], p[2 * j + 1]);
     return k;
@@ -86,6 +89,7 @@ kernel void gjm_elementary(global const real *in, global const real *l, global r
         q[2] = gj_atan2(p[1], p[2]);
         q[3] = gj_cbrt(p[3]);
         q[4] = gj_exp(p[4]);
+        GJ_UNROLL
         for (int k = 5; k < 18; ++k)
             q[k] = R(0.0);
     }
