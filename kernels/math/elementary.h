@@ -1,8 +1,9 @@
-/* Inline elementary functions for the GJM's scalar part: (cos, sin), atan2 and cbrt
- * written out in `real` arithmetic, without calls. PoCL's builtins for these call
+/* Inline elementary functions for the GJM's scalar part: (cos, sin), atan2, cbrt, exp,
+ * ilogb and 2^n written out in `real` arithmetic, without calls (the builtins only as
+ * fallbacks for arguments outside the inline ranges). PoCL's builtins for these call
  * non-inlined routines (argument reduction, SLEEF kernels), which cost as much as the
- * arithmetic around them and keep the work-item loop from being vectorized. Accuracy
- * is stated at each function (a few ulp; the callers need no more). */
+ * arithmetic around them. Accuracy is stated at each function (a few ulp; the callers
+ * need no more) and checked against libm by test_cl_gjm (test_elementary). */
 #ifndef GJ_MATH_ELEMENTARY_H
 #define GJ_MATH_ELEMENTARY_H
 
@@ -11,7 +12,7 @@
 #include <string.h>
 #endif
 
-/* (cos theta, sin theta), inline and branch-free for |theta| < 2^20 (float)
+/* (cos theta, sin theta), inline for |theta| < 2^20 (float)
  * resp. 2^30 (double): theta = k pi/2 + r with k = rint(2 theta/pi) and r by Cody-Waite
  * with pi/2 in three parts and fma (each step exact but for one rounding of a number
  * <= pi/4, so |error of r| ~ 2 ulp(pi/4) for every such theta), then the Taylor series
@@ -72,7 +73,6 @@ GJ_INLINE real2 gj_cos_sin(real theta)
     real sq = (q & 1) ? cs : sn, cq = (q & 1) ? sn : cs;
     return make_real2((q == 1 || q == 2) ? -cq : cq, (q & 2) ? -sq : sq);
 }
-
 
 /* atan2(y, x) in (-pi, pi]: t = min(|x|,|y|)/max(|x|,|y|) in [0, 1], reduced to
  * |t| <= tan(pi/8) by atan t = pi/4 + atan((t - 1)/(t + 1)), then the Taylor series
