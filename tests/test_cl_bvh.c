@@ -4,7 +4,9 @@
  *  - closest hit equals brute force on random rays over an icosphere, a
  *    subdivided cube (axis-aligned faces, flat boxes) and a soup of thin and
  *    degenerate triangles, including axis-parallel directions;
- *  - any hit agrees with closest hit within random tmax;
+ *  - any hit agrees with closest hit within random [tmin, tmax];
+ *  - the same far from the origin (x1000 at 2e5) and tiny (x1e-4), and against
+ *    a host double-precision reference where its answer is unambiguous;
  *  - rays aimed exactly at shared vertices and edges of closed meshes hit
  *    exactly one triangle, and the BVH reports that hit. */
 #include <math.h>
@@ -325,6 +327,82 @@ static void compare(const char *what, const scene_dev *s, const rays *r, const r
     if (hits_out) *hits_out = hits;
 }
 
+/* Host double-precision reference (Moeller-Trumbore in double): closest hit over
+ * all triangles. Returns the original triangle index or -1; *ambiguous is set
+ * when the answer is not clear-cut in float: a hit near an edge, or grazing, or
+ * on a sliver, another hit within a relative 1e-4 in t, or a hit at t = tmin or
+ * tmax within 1e-5 (origins on the surface). */
+static double ref_scale = 1.0; /* length scale of the scene for the absolute tolerances */
+
+static int ref_closest(const mesh *m, const float *o, const float *d, float tmin, float tmax, double *t_out,
+                       int *ambiguous)
+{
+    double best = INFINITY, second = INFINITY;
+    int prim = -1, best_edge = 0, any_near_end = 0;
+    for (size_t k = 0; k < m->n; k++) {
+        const float *v = m->v + 9 * k;
+        double e1[3], e2[3], s[3], p[3], q[3];
+        for (int c = 0; c < 3; c++) { e1[c] = (double)v[3 + c] - v[c]; e2[c] = (double)v[6 + c] - v[c]; s[c] = (double)o[c] - v[c]; }
+        p[0] = d[1] * e2[2] - d[2] * e2[1]; p[1] = d[2] * e2[0] - d[0] * e2[2]; p[2] = d[0] * e2[1] - d[1] * e2[0];
+        double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        double nl = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        double dl = sqrt((double)d[0] * d[0] + (double)d[1] * d[1] + (double)d[2] * d[2]);
+        if (nl == 0.0) continue;
+        int grazing = fabs(det) < 1e-3 * nl * dl; /* ray nearly in the triangle's plane */
+        double l1 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], l2 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+        double l3 = (e2[0] - e1[0]) * (e2[0] - e1[0]) + (e2[1] - e1[1]) * (e2[1] - e1[1]) + (e2[2] - e1[2]) * (e2[2] - e1[2]);
+        double lmax = fmax(l1, fmax(l2, l3));
+        /* thin triangles (2 area < 0.05 longest edge^2; 0.87 for an equilateral one): in
+         * float the barycentric weights across the thin direction, hence t, carry a
+         * relative error of about ulp(|v - org|) / width, beyond this check's 1e-5;
+         * the brute-force comparison covers them bit for bit */
+        int sliver = nl < 5e-2 * lmax;
+        if (det == 0.0) continue;
+        double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) / det;
+        q[0] = s[1] * e1[2] - s[2] * e1[1]; q[1] = s[2] * e1[0] - s[0] * e1[2]; q[2] = s[0] * e1[1] - s[1] * e1[0];
+        double vv = (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) / det;
+        double t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) / det;
+        const double tol = 1e-4;
+        if (u < -tol || vv < -tol || u + vv > 1 + tol) continue;
+        /* a hit within 1e-5 of tmin or tmax (an origin on the surface) can go either way */
+        int near_end = fabs(t - tmin) <= 1e-5 * (ref_scale + fabs(t)) ||
+                       (isfinite(tmax) && fabs(t - tmax) <= 1e-5 * (ref_scale + t));
+        if (near_end) { any_near_end = 1; continue; }
+        if (t <= tmin || t >= tmax) continue;
+        int near_edge = u < tol || vv < tol || u + vv > 1 - tol || grazing || sliver;
+        if (t < best) { second = best; best = t; prim = (int)k; best_edge = near_edge; }
+        else if (t < second) second = t;
+        if (near_edge && fabs(t - best) <= 1e-4 * best) best_edge = 1;
+    }
+    *t_out = best;
+    *ambiguous = any_near_end || (prim >= 0 && (best_edge || second - best <= 1e-4 * best));
+    return prim;
+}
+
+/* BVH closest against the double reference where the reference is unambiguous. */
+static void compare_double(const char *what, const mesh *m, const scene_dev *s, const rays *r, const results *res)
+{
+    size_t checked = 0, bad = 0;
+    for (size_t i = 0; i < r->n; i++) {
+        double t;
+        int amb;
+        int pr = ref_closest(m, r->o[i], r->d[i], r->o[i][3], r->d[i][3], &t, &amb);
+        if (amb) continue;
+        int pb = prim_of(res->bvh[i]);
+        int pbo = pb >= 0 ? (int)s->bvh.prim_order[pb] : -1;
+        int ok = pbo == pr && (pr < 0 || fabs(res->bvh[i][0] - t) <= 1e-5 * t + 1e-6 * ref_scale);
+        if (!ok && bad < 5)
+            fprintf(stderr, "%s ray %zu: bvh triangle %d t %.9g, double reference %d t %.9g\n", what, i, pbo,
+                    res->bvh[i][0], pr, t);
+        bad += !ok;
+        checked++;
+    }
+    printf("# %s: %zu of %zu rays unambiguous in double precision, %zu disagree\n", what, checked, r->n, bad);
+    assert_int_equal(bad, 0);
+    assert_true(checked * 10 >= r->n * 9);
+}
+
 static void random_rays(rays *r, size_t n, double box, int finite_tmax)
 {
     for (size_t i = 0; i < n; i++) {
@@ -341,25 +419,49 @@ static void random_rays(rays *r, size_t n, double box, int finite_tmax)
         if (i % 10 == 2) { d[0] = d[1] = d[2] = 0.0f; d[i % 3] = (i & 8) ? 1.0f : -1.0f; } /* axis-parallel */
         if (i % 10 == 3) o[(i / 10) % 3] = (float)(rnd() < 0.5 ? -1.0 : 1.0);          /* origin on a face plane */
         float tmax = finite_tmax ? (float)(3.0 * rnd()) : INFINITY;
-        ray_add(r, o, d, 0.0f, tmax);
+        /* a third of the bounded rays start at tmin > 0 (shadow rays, offset origins) */
+        float tmin = finite_tmax && i % 3 == 0 ? (float)(0.5 * tmax * rnd()) : 0.0f;
+        ray_add(r, o, d, tmin, tmax);
     }
 }
 
-static void check_random(const char *what, const mesh *m, size_t n, double box)
+/* Maps the mesh and the rays by x -> scale x + shift (in float), for scenes far
+ * from the origin or at other scales. */
+static void place(mesh *m, rays *r, float scale, const float shift[3])
 {
-    scene_dev s;
-    scene_upload(m, &s);
+    for (size_t i = 0; i < 3 * m->n; i++) /* every vertex; shared ones stay bit-identical */
+        for (int k = 0; k < 3; k++) m->v[3 * i + k] = m->v[3 * i + k] * scale + shift[k];
+    for (size_t i = 0; i < r->n; i++) {
+        for (int k = 0; k < 3; k++) r->o[i][k] = r->o[i][k] * scale + shift[k];
+        r->o[i][3] *= scale;
+        r->d[i][3] *= scale;
+    }
+}
+
+static void check_random_placed(const char *what, mesh *m, size_t n, double box, float scale, const float shift[3])
+{
     rays r = {0};
     random_rays(&r, n / 2, box, 0);
     random_rays(&r, n - n / 2, box, 1);
+    if (shift) place(m, &r, scale, shift);
+    ref_scale = scale;
+    scene_dev s;
+    scene_upload(m, &s);
     results res;
     trace_all(&s, &r, &res);
     size_t hits;
     compare(what, &s, &r, &res, &hits);
     assert_true(hits > r.n / 10); /* the rays do meet the mesh */
+    compare_double(what, m, &s, &r, &res);
+    ref_scale = 1.0;
     results_free(&res);
     free(r.o); free(r.d);
     scene_release(&s);
+}
+
+static void check_random(const char *what, mesh *m, size_t n, double box)
+{
+    check_random_placed(what, m, n, box, 1.0f, NULL);
 }
 
 static void test_random_icosphere(void **state)
@@ -368,6 +470,21 @@ static void test_random_icosphere(void **state)
     icos s;
     mesh m = icosphere(3, &s);
     check_random("icosphere", &m, 6000, 1.5);
+    free(s.p); free(s.f); free(m.v);
+}
+
+/* far from the origin and large, then tiny: the traversal's widening and the
+ * ghost-hit tolerance scale with the coordinates */
+static void test_random_placed_icosphere(void **state)
+{
+    (void)state;
+    const float far[3] = {1e5f, -2e5f, 3e4f}, near0[3] = {1e-3f, 0.0f, -2e-3f};
+    icos s;
+    mesh m = icosphere(3, &s);
+    check_random_placed("icosphere x1000 at 2e5", &m, 4000, 1.5, 1000.0f, far);
+    free(s.p); free(s.f); free(m.v);
+    m = icosphere(3, &s);
+    check_random_placed("icosphere x1e-4 near 0", &m, 4000, 1.5, 1e-4f, near0);
     free(s.p); free(s.f); free(m.v);
 }
 
@@ -391,13 +508,15 @@ static void test_random_soup(void **state)
 /* Rays through the given points of a closed convex mesh around the origin, from
  * inside (tmax = inf) and from outside (stopping before the centre): each must
  * cross the surface exactly once. */
-static void check_exact_crossings(const char *what, const mesh *m, const float (*pts)[3], size_t np,
-                                  const rays *extra)
+static void check_exact_crossings_at(const char *what, const mesh *m, const float (*pts)[3], size_t np,
+                                     const rays *extra, float scale, const float ctr[3])
 {
     scene_dev s;
     scene_upload(m, &s);
     rays r = {0};
-    const float inner[2][3] = {{0.0f, 0.0f, 0.0f}, {0.0625f, -0.125f, 0.1875f}};
+    float inner[2][3] = {{0.0f, 0.0f, 0.0f}, {0.0625f, -0.125f, 0.1875f}};
+    for (int c = 0; c < 2; c++)
+        for (int k = 0; k < 3; k++) inner[c][k] = ctr[k] + scale * inner[c][k];
     for (size_t i = 0; i < np; i++) {
         for (int c = 0; c < 2; c++) {
             float d[3];
@@ -405,7 +524,7 @@ static void check_exact_crossings(const char *what, const mesh *m, const float (
             ray_add(&r, inner[c], d, 0.0f, INFINITY);
         }
         float o[3], d[3];
-        for (int k = 0; k < 3; k++) { o[k] = 3.0f * pts[i][k]; d[k] = -pts[i][k]; }
+        for (int k = 0; k < 3; k++) { d[k] = pts[i][k] - ctr[k]; o[k] = ctr[k] + 3.0f * d[k]; d[k] = -d[k]; }
         ray_add(&r, o, d, 0.0f, 2.9f); /* the centre is at t = 3 */
     }
     if (extra)
@@ -428,6 +547,13 @@ static void check_exact_crossings(const char *what, const mesh *m, const float (
     scene_release(&s);
 }
 
+static void check_exact_crossings(const char *what, const mesh *m, const float (*pts)[3], size_t np,
+                                  const rays *extra)
+{
+    const float zero[3] = {0.0f, 0.0f, 0.0f};
+    check_exact_crossings_at(what, m, pts, np, extra, 1.0f, zero);
+}
+
 static void test_exact_icosphere(void **state)
 {
     (void)state;
@@ -447,6 +573,13 @@ static void test_exact_icosphere(void **state)
             np += 2;
         }
     check_exact_crossings("icosphere vertices/edges", &m, (const float (*)[3])pts, np, NULL);
+    /* the same far from the origin: 1000 x at (1e5, -2e5, 3e4) */
+    const float ctr[3] = {1e5f, -2e5f, 3e4f};
+    for (size_t i = 0; i < 9 * m.n; i++) m.v[i] = m.v[i] * 1000.0f + ctr[i % 3];
+    for (size_t i = 0; i < np; i++)
+        for (int k = 0; k < 3; k++) pts[i][k] = pts[i][k] * 1000.0f + ctr[k];
+    check_exact_crossings_at("icosphere x1000 at 2e5 vertices/edges", &m, (const float (*)[3])pts, np, NULL,
+                             1000.0f, ctr);
     free(pts); free(s.p); free(s.f); free(m.v);
 }
 
@@ -552,6 +685,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_empty_and_single),
         cmocka_unit_test(test_random_icosphere),
+        cmocka_unit_test(test_random_placed_icosphere),
         cmocka_unit_test(test_random_cube),
         cmocka_unit_test(test_random_soup),
         cmocka_unit_test(test_exact_icosphere),
