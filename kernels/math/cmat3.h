@@ -97,6 +97,30 @@ GJ_INLINE cmat3 cm3_mul(cmat3 a, cmat3 b)
     return r;
 }
 
+/* a*b with fused multiply-adds: each entry's real and imaginary part a chain of six fma
+ * (one rounding per term instead of two; the same error bound as cm3_mul, about 10% faster
+ * on PoCL). The Pade peer's products (gjm_pade.h) use it. */
+GJ_INLINE cmat3 cm3_mul_fma(cmat3 a, cmat3 b)
+{
+    cmat3 r;
+    GJ_UNROLL
+    for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
+        for (int j = 0; j < 3; ++j) {
+            real re = R(0.0), im = R(0.0);
+            GJ_UNROLL
+            for (int k = 0; k < 3; ++k) {
+                cplx x = a.m[3 * i + k], y = b.m[3 * k + j];
+                re = fma(x.x, y.x, re);
+                re = fma(-x.y, y.y, re);
+                im = fma(x.x, y.y, im);
+                im = fma(x.y, y.x, im);
+            }
+            r.m[3 * i + j] = cx(re, im);
+        }
+    return r;
+}
+
 /* a*v */
 GJ_INLINE cvec3 cm3_mul_vec(cmat3 a, cvec3 v)
 {

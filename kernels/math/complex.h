@@ -1,4 +1,8 @@
-/* Complex scalars: cplx = real2, .x real part, .y imaginary part. */
+/* Complex scalars: cplx = real2, .x real part, .y imaginary part.
+ * The arithmetic here rounds every product on its own (GJ_NO_CONTRACT, real.h): with
+ * contraction, a.x*b.x - a.y*b.y becomes fma(a.x, b.x, -(a.y*b.y)), which rounds the two
+ * products differently; on the GJM reference cases that raised individual errors up to
+ * 3x (repeated_diagonalizable worst ratio 0.0105 -> 0.0161), for no measurable speed. */
 #ifndef GJ_MATH_COMPLEX_H
 #define GJ_MATH_COMPLEX_H
 
@@ -6,43 +10,47 @@
 
 typedef real2 cplx;
 
-GJ_INLINE cplx cx(real re, real im) { return make_real2(re, im); }
-GJ_INLINE cplx cx_real(real re) { return make_real2(re, R(0.0)); }
-GJ_INLINE cplx cx_zero(void) { return make_real2(R(0.0), R(0.0)); }
-GJ_INLINE cplx cx_one(void) { return make_real2(R(1.0), R(0.0)); }
+GJ_INLINE cplx cx(real re, real im) { GJ_NO_CONTRACT return make_real2(re, im); }
+GJ_INLINE cplx cx_real(real re) { GJ_NO_CONTRACT return make_real2(re, R(0.0)); }
+GJ_INLINE cplx cx_zero(void) { GJ_NO_CONTRACT return make_real2(R(0.0), R(0.0)); }
+GJ_INLINE cplx cx_one(void) { GJ_NO_CONTRACT return make_real2(R(1.0), R(0.0)); }
 
-GJ_INLINE cplx cx_add(cplx a, cplx b) { return cx(a.x + b.x, a.y + b.y); }
-GJ_INLINE cplx cx_sub(cplx a, cplx b) { return cx(a.x - b.x, a.y - b.y); }
-GJ_INLINE cplx cx_neg(cplx a) { return cx(-a.x, -a.y); }
-GJ_INLINE cplx cx_conj(cplx a) { return cx(a.x, -a.y); }
-GJ_INLINE cplx cx_scale(cplx a, real s) { return cx(a.x * s, a.y * s); }
+GJ_INLINE cplx cx_add(cplx a, cplx b) { GJ_NO_CONTRACT return cx(a.x + b.x, a.y + b.y); }
+GJ_INLINE cplx cx_sub(cplx a, cplx b) { GJ_NO_CONTRACT return cx(a.x - b.x, a.y - b.y); }
+GJ_INLINE cplx cx_neg(cplx a) { GJ_NO_CONTRACT return cx(-a.x, -a.y); }
+GJ_INLINE cplx cx_conj(cplx a) { GJ_NO_CONTRACT return cx(a.x, -a.y); }
+GJ_INLINE cplx cx_scale(cplx a, real s) { GJ_NO_CONTRACT return cx(a.x * s, a.y * s); }
 /* i*a */
-GJ_INLINE cplx cx_mul_i(cplx a) { return cx(-a.y, a.x); }
+GJ_INLINE cplx cx_mul_i(cplx a) { GJ_NO_CONTRACT return cx(-a.y, a.x); }
 
 GJ_INLINE cplx cx_mul(cplx a, cplx b)
 {
+    GJ_NO_CONTRACT
     return cx(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x);
 }
 
 /* a*b + c */
 GJ_INLINE cplx cx_madd(cplx a, cplx b, cplx c)
 {
+    GJ_NO_CONTRACT
     return cx(c.x + a.x * b.x - a.y * b.y, c.y + a.x * b.y + a.y * b.x);
 }
 
 /* conj(a)*b */
 GJ_INLINE cplx cx_conj_mul(cplx a, cplx b)
 {
+    GJ_NO_CONTRACT
     return cx(a.x * b.x + a.y * b.y, a.x * b.y - a.y * b.x);
 }
 
-GJ_INLINE real cx_abs2(cplx a) { return a.x * a.x + a.y * a.y; }
-GJ_INLINE real cx_abs(cplx a) { return hypot(a.x, a.y); }
-GJ_INLINE real cx_arg(cplx a) { return atan2(a.y, a.x); }
+GJ_INLINE real cx_abs2(cplx a) { GJ_NO_CONTRACT return a.x * a.x + a.y * a.y; }
+GJ_INLINE real cx_abs(cplx a) { GJ_NO_CONTRACT return hypot(a.x, a.y); }
+GJ_INLINE real cx_arg(cplx a) { GJ_NO_CONTRACT return atan2(a.y, a.x); }
 
 /* a/b by Smith's method (no overflow of |b|^2 for large b). */
 GJ_INLINE cplx cx_div(cplx a, cplx b)
 {
+    GJ_NO_CONTRACT
     if (fabs(b.x) >= fabs(b.y)) {
         real t = b.y / b.x, d = b.x + b.y * t;
         return cx((a.x + a.y * t) / d, (a.y - a.x * t) / d);
@@ -51,18 +59,19 @@ GJ_INLINE cplx cx_div(cplx a, cplx b)
     return cx((a.x * t + a.y) / d, (a.y * t - a.x) / d);
 }
 
-GJ_INLINE cplx cx_recip(cplx b) { return cx_div(cx_one(), b); }
+GJ_INLINE cplx cx_recip(cplx b) { GJ_NO_CONTRACT return cx_div(cx_one(), b); }
 
 /* e^{i*theta} (elementary.h: inline, see there) */
-GJ_INLINE cplx cx_expi(real theta) { return gj_cos_sin(theta); }
+GJ_INLINE cplx cx_expi(real theta) { GJ_NO_CONTRACT return gj_cos_sin(theta); }
 
 /* e^a */
-GJ_INLINE cplx cx_exp(cplx a) { return cx_scale(cx_expi(a.y), gj_exp(a.x)); }
+GJ_INLINE cplx cx_exp(cplx a) { GJ_NO_CONTRACT return cx_scale(cx_expi(a.y), gj_exp(a.x)); }
 
 /* Principal square root (branch cut on the negative real axis), without cancellation:
  * the larger of the two parts comes from sqrt((|a| + |re|)/2). */
 GJ_INLINE cplx cx_sqrt(cplx a)
 {
+    GJ_NO_CONTRACT
     if (a.x == R(0.0) && a.y == R(0.0))
         return cx_zero();
     real t = sqrt((fabs(a.x) + cx_abs(a)) * R(0.5));
@@ -74,6 +83,7 @@ GJ_INLINE cplx cx_sqrt(cplx a)
 /* Principal cube root |a|^{1/3} e^{i arg(a)/3}. */
 GJ_INLINE cplx cx_cbrt(cplx a)
 {
+    GJ_NO_CONTRACT
     if (a.x == R(0.0) && a.y == R(0.0))
         return cx_zero();
     return cx_scale(cx_expi(cx_arg(a) / R(3.0)), cbrt(cx_abs(a)));

@@ -289,6 +289,9 @@ GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
     cmat3 la = cm3_scale(a, l);
     cmat3 m1 = cm3_add_diag(la, cx_neg(cx_scale(ffc_to(lam[n0]), l)));
     cmat3 m2 = cm3_add_diag(la, cx_neg(cx_scale(ffc_to(lam[n1]), l)));
+    /* separately rounded products (cm3_mul, not cm3_mul_fma): for (near-)repeated
+     * eigenvalues M1 M2 cancels, and the fma form's uneven rounding of the two products
+     * of a complex multiply raised the worst repeated_diagonalizable error by 50% */
     cmat3 m12 = cm3_mul(m1, m2);
     cplx id1 = cx_mul_i(d1);
     cmat3 x;

@@ -46,16 +46,16 @@ GJ_INLINE cmat3 gjm_pade_comb(real c0, real c1, cmat3 p1, real c2, cmat3 p2, rea
 /* r_m(M) = (V - U)^-1 (V + U) */
 GJ_INLINE cmat3 gjm_pade_solve(cmat3 u, cmat3 v)
 {
-    return cm3_mul(cm3_inverse(cm3_sub(v, u)), cm3_add(v, u));
+    return cm3_mul_fma(cm3_inverse(cm3_sub(v, u)), cm3_add(v, u));
 }
 
 /* [m/m] Pade approximant for m = 3, 5, 7, 9 (Higham's b_k, b_m = 1) */
 GJ_INLINE cmat3 gjm_pade_low(cmat3 a, int m)
 {
-    cmat3 a2 = cm3_mul(a, a);
-    cmat3 a4 = m >= 5 ? cm3_mul(a2, a2) : cm3_zero();
-    cmat3 a6 = m >= 7 ? cm3_mul(a2, a4) : cm3_zero();
-    cmat3 a8 = m >= 9 ? cm3_mul(a4, a4) : cm3_zero();
+    cmat3 a2 = cm3_mul_fma(a, a);
+    cmat3 a4 = m >= 5 ? cm3_mul_fma(a2, a2) : cm3_zero();
+    cmat3 a6 = m >= 7 ? cm3_mul_fma(a2, a4) : cm3_zero();
+    cmat3 a8 = m >= 9 ? cm3_mul_fma(a4, a4) : cm3_zero();
     cmat3 u, v;
     if (m == 3) {
         u = gjm_pade_comb(R(60.0), R(1.0), a2, R(0.0), a4, R(0.0), a6);
@@ -71,22 +71,22 @@ GJ_INLINE cmat3 gjm_pade_low(cmat3 a, int m)
         v = cm3_add(gjm_pade_comb(R(17643225600.0), R(2075673600.0), a2, R(30270240.0), a4, R(110880.0), a6),
                     cm3_scale(a8, R(90.0)));
     }
-    return gjm_pade_solve(cm3_mul(a, u), v);
+    return gjm_pade_solve(cm3_mul_fma(a, u), v);
 }
 
 #if GJ_DOUBLE
 /* [13/13] with 6 products (Higham 2005, eq. 2.6 ff.) */
 GJ_INLINE cmat3 gjm_pade_13(cmat3 a)
 {
-    cmat3 a2 = cm3_mul(a, a), a4 = cm3_mul(a2, a2), a6 = cm3_mul(a2, a4);
+    cmat3 a2 = cm3_mul_fma(a, a), a4 = cm3_mul_fma(a2, a2), a6 = cm3_mul_fma(a2, a4);
     cmat3 u1 = gjm_pade_comb(R(0.0), R(1.0), a6, R(16380.0), a4, R(40840800.0), a2);
     cmat3 u2 = gjm_pade_comb(R(32382376266240000.0), R(1187353796428800.0), a2, R(10559470521600.0), a4,
                              R(33522128640.0), a6);
-    cmat3 u = cm3_mul(a, cm3_add(cm3_mul(a6, u1), u2));
+    cmat3 u = cm3_mul_fma(a, cm3_add(cm3_mul_fma(a6, u1), u2));
     cmat3 v1 = gjm_pade_comb(R(0.0), R(182.0), a6, R(960960.0), a4, R(1323241920.0), a2);
     cmat3 v2 = gjm_pade_comb(R(64764752532480000.0), R(7771770303897600.0), a2, R(129060195264000.0), a4,
                              R(670442572800.0), a6);
-    return gjm_pade_solve(u, cm3_add(cm3_mul(a6, v1), v2));
+    return gjm_pade_solve(u, cm3_add(cm3_mul_fma(a6, v1), v2));
 }
 #define GJM_PADE_THETA_MAX R(5.371920351148152)
 #else
@@ -122,7 +122,7 @@ GJ_INLINE cmat3 gjm_pade_expm(cmat3 m)
     cmat3 x = gjm_pade_low(m, 7);
 #endif
     for (int k = 0; k < s; ++k)
-        x = cm3_mul(x, x);
+        x = cm3_mul_fma(x, x);
     return x;
 }
 
