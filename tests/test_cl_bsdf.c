@@ -626,6 +626,35 @@ static void test_film_on_metal(void **state)
     free(o);
 }
 
+/* specularFactor 0 reproduces today's Lambert lobe of stages/shade.cl bit for bit (direction,
+ * weight, pdf), for random normals, shading normals, wo on either side and rho. */
+static void test_lambert_bits(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf rec = rec_base();
+    rec.spec_factor = 0.0f;
+    rec.alpha = 0.3f;
+    float in[8 * IN_STRIDE];
+    memset(in, 0, sizeof in);
+    for (int i = 0; i < 8; i++) {
+        in[IN_STRIDE * i + 1] = (float)(900 + i);
+        in[IN_STRIDE * i + 2] = 4000.0f;
+    }
+    float *o = run("lambert_bits", &rec, 1, in, 8);
+    double bad[4] = {0, 0, 0, 0}, trials = 0;
+    for (int i = 0; i < 8; i++) {
+        for (int k = 0; k < 4; k++)
+            bad[k] += o[OUT_STRIDE * i + k];
+        trials += o[OUT_STRIDE * i + 4];
+    }
+    printf("  %.0f Lambert samples: mismatches wi %.0f, weight %.0f, pdf %.0f, flags/alive %.0f\n", trials, bad[0],
+           bad[1], bad[2], bad[3]);
+    assert_true(trials > 30000);
+    for (int k = 0; k < 4; k++)
+        assert_true(bad[k] == 0);
+    free(o);
+}
+
 /* gj_material -> gj_gpu_bsdf. */
 static void test_material_record(void **state)
 {
@@ -671,6 +700,7 @@ int main(void)
         cmocka_unit_test(test_dielectric_estimator),
         cmocka_unit_test(test_dielectric_invisible),
         cmocka_unit_test(test_lambert_exact),
+        cmocka_unit_test(test_lambert_bits),
         cmocka_unit_test(test_coated_polarization),
         cmocka_unit_test(test_furnace_rough),
     };

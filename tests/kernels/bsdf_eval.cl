@@ -178,3 +178,55 @@ __kernel void bsdf_one(__global const gj_gpu_bsdf *recs, __global const float *m
     o[4] = r.weight; o[5] = r.pdf; o[6] = (float)r.flags; o[7] = r.eta;
     o[8] = r.wi.x; o[9] = r.wi.y; o[10] = r.wi.z; o[11] = (float)b.kind;
 }
+
+/* specularFactor 0 against today's Lambert lobe of stages/shade.cl, bit for bit: the same
+ * frame (ns flipped to ng's side, ng if ns is below wo's horizon; gj_onb), warp and weight
+ * f_d wi.z / (q_diff pd). in: rec, seed, count. out: [0] mismatches of wi, [1] of weight,
+ * [2] of pdf, [3] of the flags (must be DEPOLARIZING | BARE_BASE), [4] trials. */
+__kernel void lambert_bits(__global const gj_gpu_bsdf *recs, __global const float *metal_nk,
+                           __global const float *in, __global float *out, int n)
+{
+    int i = get_global_id(0);
+    if (i >= n) return;
+    __global const float *a = in + IN_STRIDE * i;
+    uint seed = (uint)a[1];
+    int cnt = (int)a[2];
+    float4 bad = (float4)(0.0f);
+    int trials = 0;
+    for (int k = 0; k < cnt; k++) {
+        uint c = (uint)k * 8u;
+        float3 ng = gj_square_to_sphere((float2)(u01(seed, c), u01(seed, c + 1)));
+        float3 ns = normalize(ng + 0.3f * gj_square_to_sphere((float2)(u01(seed, c + 2), u01(seed, c + 3))));
+        float3 wo = gj_square_to_sphere((float2)(u01(seed, c + 4), u01(seed, c + 5)));
+        float2 ub = (float2)(u01(seed, c + 6), u01(seed, c + 7));
+        float rho = u01(seed, c + 8);
+        if (fabs(dot(wo, ng)) < 1e-3f) continue;
+        trials++;
+        /* shade.cl */
+        float3 g = dot(wo, ng) > 0.0f ? ng : -ng;
+        float3 s = ns;
+        if (dot(s, g) < 0.0f) s = -s;
+        if (dot(s, wo) <= 1e-4f) s = g;
+        float3 tt, bb;
+        gj_onb(s, &tt, &bb);
+        float3 wi_l = gj_square_to_cosine_hemisphere(ub);
+        float f_d = rho * GJ_INV_PI, q_diff = 1.0f;
+        float pd = gj_cosine_hemisphere_pdf(wi_l.z);
+        float3 wi = gj_to_world(wi_l, tt, bb, s);
+        int alive = pd > 0.0f && q_diff > 0.0f && dot(wi, g) > 0.0f;
+        float w = f_d * wi_l.z / (q_diff * pd);
+        /* bsdf.h */
+        gj_bsdf b = gj_bsdf_setup(recs + (int)a[0], metal_nk, 550.0f, rho, 1.0f, u01(seed, c + 9));
+        gj_bsdf_sampled r = gj_bsdf_sample(&b, ns, ng, wo, u01(seed, c + 10), ub.x, ub.y);
+        int ralive = !(r.flags & GJ_BSDF_ABSORBED);
+        if (alive != ralive) { bad.w += 1.0f; continue; }
+        if (!alive) continue;
+        if (any(as_uint3(r.wi) != as_uint3(wi))) bad.x += 1.0f;
+        if (as_uint(r.weight) != as_uint(w)) bad.y += 1.0f;
+        if (as_uint(r.pdf) != as_uint(q_diff * pd)) bad.z += 1.0f;
+        if (r.flags != (GJ_BSDF_DEPOLARIZING | GJ_BSDF_BARE_BASE)) bad.w += 1.0f;
+    }
+    __global float *o = out + OUT_STRIDE * i;
+    vstore4(bad, 0, o);
+    o[4] = (float)trials;
+}
