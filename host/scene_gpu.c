@@ -184,6 +184,17 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
                           ? src.base_color_tex.texture : -1;
         d->base_texcoord = src.base_color_tex.texcoord == 1 ? 1 : 0;
         memcpy(d->tex_xf, src.base_color_tex.transform, sizeof(d->tex_xf));
+        /* metallicRoughnessTexture and emissiveTexture (kernels/materials/material_textures.h) */
+        d->roughness = rough;
+        const gj_texref *mr = &src.metallic_roughness_tex, *et = &src.emissive_tex;
+        d->mr_tex = (mr->texture >= 0 && (size_t)mr->texture < scene->num_textures) ? mr->texture : -1;
+        d->mr_texcoord = mr->texcoord == 1 ? 1 : 0;
+        memcpy(d->mr_xf, mr->transform, sizeof(d->mr_xf));
+        d->emit_tex = (d->emit[3] > 0.0f && et->texture >= 0 && (size_t)et->texture < scene->num_textures)
+                          ? et->texture : -1;
+        d->emit_texcoord = et->texcoord == 1 ? 1 : 0;
+        memcpy(d->emit_xf, et->transform, sizeof(d->emit_xf));
+        memcpy(d->emit_rgb, src.emissive, 3 * sizeof(float));
     }
 
     /* Polarization optics, one record per material, and the medium table. */
@@ -306,6 +317,8 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
             memcpy(l->p2, e2, 3 * sizeof(float));
             memcpy(l->emit, m->emit, 4 * sizeof(float));
             const gj_material *sm = scene->num_materials ? &scene->materials[mi] : NULL;
+            /* By the factor even with an emissive texture (the texel only scales it down):
+             * unbiased, as every emitting triangle keeps a non-zero probability. */
             power[nl] = M_PI * area * (sm ? luminance(sm->emissive) : 1.0);
             tlight[i] = (int)nl;
             nl++;

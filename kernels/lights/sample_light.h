@@ -15,6 +15,8 @@ typedef struct gj_light_sample {
     float pdf;      /* solid-angle pdf times pmf; INFINITY for delta lights */
     float pmf;
     int prim;       /* the emissive triangle (leaf order) of a GJ_LIGHT_TRI sample, else -1 */
+    float2 bary;    /* GJ_LIGHT_TRI: barycentrics (u, v) of the point (weights of v1, v2), for
+                       an emissive texture (shade.cl evaluates Li there; Li here is the factor's) */
 } gj_light_sample;
 
 /* KHR_lights_punctual spot attenuation: smooth between outer and inner cone. */
@@ -52,6 +54,7 @@ __attribute__((always_inline)) static inline int gj_sample_light(__global const 
         float2 b = gj_square_to_triangle(u);
         float3 v0 = vload3(0, l->p0), e1 = vload3(0, l->p1), e2 = vload3(0, l->p2);
         float3 q = v0 + b.x * e1 + b.y * e2;
+        ls->bary = b;
         float3 nl = vload3(0, l->n);
         float3 d = q - p;
         float d2 = dot(d, d);

@@ -38,6 +38,11 @@
  *                choice both are unbiased for that component, so their expectation is the
  *                linear glTF mix (an incoherent mixture of the components' coherencies).
  *
+ *   Textured metallic / roughness (glTF metallicRoughnessTexture):
+ *   gj_bsdf b = gj_bsdf_setup_mr(&recs[mat], metal_nk, lambda, rho, film_t, metallic, alpha, u_select);
+ *       the same with the per-hit conductor probability `metallic` and GGX `alpha` in place
+ *       of recs[mat].metallic and .alpha (gj_bsdf_setup is this with those two).
+ *
  *   NEE:  gj_bsdf_value v = gj_bsdf_eval(&b, n, ng, wo, wi);   (v.flags == 0: nothing)
  *         contributions are per lobe (see below); MIS weights per lobe with v.pdf_jones /
  *         v.pdf_depol (each already includes the lobe-selection probability), as today.
@@ -177,6 +182,7 @@ GJ_INLINE cvec3 gj_jones_iface_apply(gj_jones_iface j, cvec3 e)
 /* ---- the API (defined in bsdf_impl.h) -------------------------------------------------
  * gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const float *metal_nk,
  *                       real lambda, real rho, real film_t, real u_select);
+ * gj_bsdf gj_bsdf_setup_mr(rec, metal_nk, lambda, rho, film_t, real metallic, real alpha, u_select);
  *     metal_nk: the metal table buffer (host/metals.h gj_metal_pack, kernels/optics/metal.h);
  *     may be any valid buffer when no material uses GJ_BSDF_METAL_TABLE.
  * gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, real3 wo,

@@ -24,13 +24,16 @@ GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
     }
 }
 
-GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const float *metal_nk,
-                                real lambda, real rho, real film_t, real u)
+/* gj_bsdf_setup with the per-hit metallic (conductor probability, in [0, 1]) and GGX
+ * alpha given instead of rec->metallic and rec->alpha (glTF metallicRoughnessTexture:
+ * metallic = rec->metallic * B, alpha = max((roughnessFactor * G)^2, 1e-3)). */
+GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global const float *metal_nk,
+                                   real lambda, real rho, real film_t, real metallic, real alpha, real u)
 {
     gj_bsdf b;
     b.lambda = lambda;
     b.rho = rho;
-    b.alpha = rec->alpha;
+    b.alpha = alpha;
     b.ior = gj_bsdf_ior(rec->ior_model, rec->ior_coef, lambda);
     b.n_metal = cx_one();
     b.spec_k = R(0.0);
@@ -38,7 +41,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const 
     b.film_ior = rec->irid_ior;
     b.film_d = rec->irid_thickness[0] + (rec->irid_thickness[1] - rec->irid_thickness[0]) * film_t;
     /* One uniform number, rescaled after each choice (metal | glass | coated diffuse; film). */
-    real pm = rec->metallic, pt = rec->transmission;
+    real pm = metallic, pt = rec->transmission;
     if (u < pm) {
         b.kind = GJ_BSDF_CONDUCTOR;
         u = u / pm;
@@ -62,6 +65,12 @@ GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const 
     }
     b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
     return b;
+}
+
+GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const float *metal_nk,
+                                real lambda, real rho, real film_t, real u)
+{
+    return gj_bsdf_setup_mr(rec, metal_nk, lambda, rho, film_t, rec->metallic, rec->alpha, u);
 }
 
 GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)

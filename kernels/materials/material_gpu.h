@@ -1,12 +1,15 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/scene_gpu.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (96 bytes).
+ * C and OpenCL C layouts agree (192 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
  * scale * s(lambda) * D65n(lambda), with the coefficients of rgb / scale and
  * scale = 2 max(rgb) (SCENES.md). A base-colour texture is sampled per hit and
- * uplifted there (gj_uplift_lookup), times base_rgb. */
+ * uplifted there (gj_uplift_lookup), times base_rgb. The metallic-roughness
+ * texture (linear; B = metallic, G = roughness) scales metallic and roughness per
+ * hit; the emissive texture (sRGB) scales emit_rgb per hit, and that RGB is then
+ * uplifted the same way as emit (kernels/materials/material_textures.h). */
 #ifndef GJ_MATERIAL_GPU_H
 #define GJ_MATERIAL_GPU_H
 
@@ -27,7 +30,15 @@ typedef struct gj_gpu_material {
     float spec_f90;       /* KHR_materials_specular specularFactor */
     int flags;            /* GJ_MAT_* */
     float alpha_cutoff;
-    int pad[2];
+    float roughness;      /* roughnessFactor clamped to [0, 1] (alpha of a textured roughness) */
+    int mr_tex;           /* metallicRoughnessTexture: texture index, -1: none */
+    int mr_texcoord;      /* its TEXCOORD set (0 or 1) */
+    float mr_xf[6];       /* its KHR_texture_transform (2x3) */
+    int emit_tex;         /* emissiveTexture: texture index, -1: none */
+    int emit_texcoord;    /* its TEXCOORD set */
+    float emit_xf[6];     /* its KHR_texture_transform */
+    float emit_rgb[4];    /* emissiveFactor * KHR_materials_emissive_strength ([3] unused) */
+    int pad;
 } gj_gpu_material;
 
 /* One texture in the shared RGBA8 texel buffer. */

@@ -46,6 +46,7 @@
 #include "../sampling/mis.h"
 #include "../materials/bsdf.h"
 #include "../materials/texture.h"
+#include "../materials/material_textures.h"
 #include "../lights/sample_light.h"
 #include "../spectral/uplift.h"
 #include "../render/optics_gpu.h"
@@ -179,7 +180,10 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
 
     /* Emission: front face only. */
     if (front && mat->emit[3] > 0.0f) {
-        float Le = gj_emission_coef(vload4(0, mat->emit), d65, lambda);
+        /* emissiveTexture: the texel times emissiveFactor * strength, uplifted here */
+        float Le = mat->emit_tex >= 0
+                       ? gj_mat_emission_textured(mat, textures, texels, tri_uvs, uplift, d65, prim, u, v, lambda)
+                       : gj_emission_coef(vload4(0, mat->emit), d65, lambda);
         float mis = 1.0f;
         int li = tri_light[prim];
         if (depth > 1 && li >= 0) {
@@ -277,8 +281,18 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
     } else {
         rho = gj_sigmoid_eval(base.x, base.y, base.z, lambda);
     }
-    gj_bsdf bsdf = gj_bsdf_setup(&bsdfs[tri_mat[prim]], metal_nk, lambda, rho, 1.0f,
-                                 gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_ALPHA)));
+    gj_bsdf bsdf;
+    if (mat->mr_tex >= 0) {
+        /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
+        float2 mr = gj_mat_mr_texel(mat, textures, texels, tri_uvs, prim, u, v);
+        __global const gj_gpu_bsdf *rec = &bsdfs[tri_mat[prim]];
+        bsdf = gj_bsdf_setup_mr(rec, metal_nk, lambda, rho, 1.0f, rec->metallic * mr.x,
+                                gj_mat_alpha(mat->roughness * mr.y),
+                                gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_ALPHA)));
+    } else {
+        bsdf = gj_bsdf_setup(&bsdfs[tri_mat[prim]], metal_nk, lambda, rho, 1.0f,
+                             gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_ALPHA)));
+    }
     float3 pe = p;   /* vertex; the rays leave with tmin = ray_eps (ORG, VTX stored above:
                         the shadow ray leaves from here even when the path ends at this vertex) */
     float3 cam_right = vload3(0, fr->cam_right);
@@ -291,6 +305,9 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
         gj_sample_light(fr, lights, light_cdf, env_tex, env_cdf, d65, pe, lambda,
                         gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_PICK)), ul, &ls)
         && (bsdf.kind == GJ_BSDF_DIELECTRIC || dot(ls.wi, ng_side) > 0.0f)) {
+        if (ls.prim >= 0 && mats[tri_mat[ls.prim]].emit_tex >= 0)   /* textured emitter: Li at the sampled point */
+            ls.Li = gj_mat_emission_textured(&mats[tri_mat[ls.prim]], textures, texels, tri_uvs, uplift, d65,
+                                             ls.prim, ls.bary.x, ls.bary.y, lambda);
         gj_bsdf_value bv = gj_bsdf_eval(&bsdf, ns, ngf, wo, ls.wi);
         int delta_light = isinf(ls.pdf);
         float c_d = 0.0f, c_s = 0.0f;

@@ -1,0 +1,49 @@
+/* Per-hit material inputs from the glTF metallicRoughnessTexture and emissiveTexture
+ * (gj_gpu_material, material_gpu.h); the base colour is sampled in shade.cl.
+ *
+ *  - metallic = metallicFactor * B, roughness = roughnessFactor * G of the linear
+ *    metallic-roughness texel (glTF 2.0 s. 3.9.2), alpha = max(roughness^2, 1e-3)
+ *    as the untextured record (host/scene_gpu.c, host/material_gpu.c);
+ *  - emission: rgb = emissiveFactor * strength * (sRGB-decoded texel), the spectrum
+ *    Mitsuba's d65 emitter of that rgb (gj_uplift_emission, the per-hit form of
+ *    what the host computes once for an untextured emitter: gj_emission_params). */
+#ifndef GJ_MATERIALS_MATERIAL_TEXTURES_H
+#define GJ_MATERIALS_MATERIAL_TEXTURES_H
+
+#include "material_gpu.h"
+#include "texture.h"
+#include "../spectral/uplift.h"
+
+/* The (B, G) texel of the metallic-roughness texture at barycentrics (u, v) of prim
+ * (the material must have mr_tex >= 0): .x scales metallic, .y roughness. */
+static inline float2 gj_mat_mr_texel(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+                                     __global const uchar4 *texels, __global const float2 *tri_uvs, int prim,
+                                     float u, float v)
+{
+    float2 uv = gj_tex_uv(tri_uvs, prim, mat->mr_texcoord, mat->mr_xf, u, v);
+    float4 t = gj_tex_sample_linear(texels, textures[mat->mr_tex], uv);
+    return (float2)(t.z, t.y);
+}
+
+/* GGX alpha of roughness r (clamped as the host does for the factor). */
+static inline float gj_mat_alpha(float r)
+{
+    r = clamp(r, 0.0f, 1.0f);
+    return fmax(r * r, 1e-3f);
+}
+
+/* Emitted radiance at lambda of a material with an emissive texture (emit_tex >= 0)
+ * at barycentrics (u, v) of prim. */
+static inline float gj_mat_emission_textured(__global const gj_gpu_material *mat,
+                                             __global const gj_gpu_texture *textures,
+                                             __global const uchar4 *texels, __global const float2 *tri_uvs,
+                                             __global const float *uplift, __global const float *d65, int prim,
+                                             float u, float v, float lambda)
+{
+    float2 uv = gj_tex_uv(tri_uvs, prim, mat->emit_texcoord, mat->emit_xf, u, v);
+    float4 t = gj_tex_sample_srgb(texels, textures[mat->emit_tex], uv);
+    return gj_uplift_emission(uplift, d65, mat->emit_rgb[0] * t.x, mat->emit_rgb[1] * t.y, mat->emit_rgb[2] * t.z,
+                              lambda);
+}
+
+#endif
