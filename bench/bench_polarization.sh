@@ -34,11 +34,12 @@ python3 -c 'import mitsuba, numpy, OpenEXR' 2>/dev/null || bash "$SHARED/bench/i
 
 # The glass-and-metal scene, both formats, from the Cornell box files.
 python3 - "$SHARED/bench/scenes/cornell" "$OUT" <<'EOF'
-import json, os, sys
+import json, os, shutil, sys
 src, out = sys.argv[1], sys.argv[2]
 g = json.load(open(os.path.join(src, 'cornell.gltf')))
-for b in g['buffers']:
-    b['uri'] = os.path.join(src, b['uri'])
+for b in g['buffers']:   # the buffer next to the new file (relative uri)
+    shutil.copyfile(os.path.join(src, b['uri']), os.path.join(out, os.path.basename(b['uri'])))
+    b['uri'] = os.path.basename(b['uri'])
 mats = g['materials']
 mats.append({'name': 'glass', 'pbrMetallicRoughness': {'baseColorFactor': [1, 1, 1, 1], 'metallicFactor': 0, 'roughnessFactor': 0},
              'extensions': {'KHR_materials_transmission': {'transmissionFactor': 1},
