@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Writes gjpt's polarization-optics showcase scenes into scenes/ (glTF 2.0, .gltf + .bin).
 
-Standard-library Python:  python3 tools/make_optics_scenes.py [--out DIR]
+Standard-library Python:  python3 tools/make_optics_scenes.py [--out DIR] [--check]
+(--check traces a few rays through the written files: the Brewster, mirror, oil and bubble
+reflections reach their lights, the prism sends the slit's light onto the screen.)
 
 Each scene shows one effect (scenes/README.md, section "Polarization optics scenes",
 describes what to look for). Units are metres; +y is up; every scene has a perspective
@@ -329,11 +331,17 @@ def soap_film():
     s.add("bubble", sphere([0, 0.35, 0], 0.3), film)
     floor = s.material("dark_floor", base=(0.05, 0.05, 0.05))
     s.add("floor", quad([0, 0, 0], [4, 0, 0], [0, 0, -4]), floor)
+    # a softbox behind and above the camera, facing the bubble: its reflection fills the bubble
     soft = s.emissive("softbox", (1, 1, 1), 5.0)
-    s.add("softbox", quad([-0.6, 1.2, -1.2], [1.2, 0, 0.6], [0, 1.0, 0.3]), soft)  # faces the bubble
+    eye, target = [0.4, 0.45, 1.6], [0, 0.35, 0]
+    c = add(add(eye, mul(norm(sub(eye, target)), 0.6)), [0, 0.3, 0])
+    n = norm(sub(target, c))
+    v = norm(sub([0, 1, 0], mul(n, n[1])))
+    u = cross(v, n)  # u x v = n
+    s.add("softbox", quad(c, mul(u, 1.6), mul(v, 1.2)), soft)
     backdrop = s.material("black_backdrop", base=(0.01, 0.01, 0.01))
     s.add("backdrop", quad([0, 1.0, -2.0], [4, 0, 0], [0, 2.0, 0]), backdrop)
-    s.camera([0.4, 0.45, 1.6], [0, 0.35, 0], 30)
+    s.camera(eye, target, 30)
     return s
 
 
@@ -351,9 +359,15 @@ def oil_slick():
                                       "iridescenceThicknessMinimum": 150.0,
                                       "iridescenceThicknessMaximum": 650.0,
                                       "iridescenceThicknessTexture": {"index": tex}}})
-    s.add("water", quad([0, 0, 0], [3, 0, 0], [0, 0, -3]), water)
-    sky = s.emissive("sky_panel", (0.9, 0.95, 1.0), 2.0)
-    s.add("sky", quad([0, 2.0, -2.5], [8, 0, 0], [0, 0, 4]), sky)  # faces -y, above the water
+    s.add("oil_slick", quad([0, 0.001, -0.3], [3, 0, 0], [0, 0, -3]), water)
+    # the open water around it, out to the sky wall: the same dark dielectric without the film
+    clear = s.material("water", base=(0.02, 0.025, 0.03), roughness=0.02, ext={"KHR_materials_ior": {"ior": 1.33}})
+    s.add("water", quad([0, 0, -2.5], [24, 0, 0], [0, 0, -8]), clear)
+    # the sky: a far emissive wall (seen above the horizon, and reflected at grazing angles)
+    # and a panel overhead
+    sky = s.emissive("sky", (0.9, 0.95, 1.0), 2.0)
+    s.add("sky_wall", quad([0, 3.0, -6.0], [24, 0, 0], [0, 6.0, 0]), sky)  # faces +z
+    s.add("sky_overhead", quad([0, 3.0, -1.0], [24, 0, 0], [0, 0, 10.0]), sky)  # faces -y
     s.camera([0, 0.5, 1.6], [0, 0, -0.3], 35)
     return s
 
@@ -402,8 +416,9 @@ def dispersive_prism():
     s.add("screen", quad(sc, mul(w_out, -0.3), [0, 0.15, 0]), white)  # normal -d_out: faces the prism
     floor = s.material("table", base=(0.08, 0.08, 0.08))
     s.add("table", quad([0, -0.0005, 0], [4, 0, 0], [0, 0, -4]), floor)
-    eye = add(add(mul(add(exit_, sc), 0.5), [0, 0.45, 0]), mul(w_out, -0.5))
-    s.camera(eye, add(mul(add(exit_, sc), 0.5), [0, 0.03, 0]), 50)
+    # camera above and behind the prism, looking over it at the screen (face-on)
+    eye = add(add(sub(exit_, mul(d_out, 0.4)), [0, 0.3, 0]), mul(w_out, 0.1))
+    s.camera(eye, add(add(exit_, mul(sub(sc, exit_), 0.55)), [0, -0.1, 0]), 50)
     s.g["asset"]["extras"]["minimum_deviation_deg"] = round(dev, 3)
     return s
 
@@ -416,9 +431,8 @@ def birefringent_wedge():
     s.add("light_box", quad([0, 0, -0.02], [0.08, 0, 0], [0, 0.06, 0]), light)
     pol = s.material("polarizer_0", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
     s.add("polarizer", quad([0, 0, -0.01], [0.06, 0, 0], [0, 0.05, 0]), pol)
-    ana = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
-    s.add("analyzer", quad([0, 0, 0], [0.06, 0, 0], [0, 0.05, 0]), ana,
-          translation=[0, 0, 0.01], rotation=quat([0, 0, 1], 90))
+    ana = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext(transmission_axis=[0, 1, 0]))
+    s.add("analyzer", quad([0, 0, 0.01], [0.06, 0, 0], [0, 0.05, 0]), ana)
     quartz = s.material("quartz", base=(1, 1, 1), roughness=0.0, ext={
         MED: {"kind": "uniaxial", "n_o": QUARTZ_O, "n_e": QUARTZ_E, "optic_axis": [1, 1, 0]}})
     s.add("wedge", wedge(-0.02, 0.02, -0.015, 0.015, 0.0003), quartz)
@@ -449,13 +463,15 @@ def sugar_solution():
                                    ([0.016, 0, 0.05], [0, 0, -0.1], [0, 0.032, 0]),
                                    ([-0.016, 0, 0.05], [0, 0, 0.1], [0, 0.032, 0])]):
         s.add("sleeve_%d" % k, quad(c, u, v), sleeve)
-    crossed = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
-    s.add("analyzer_crossed", quad([0, 0, 0], [0.025, 0, 0], [0, 0.05, 0]), crossed,
-          translation=[-0.0125, 0, 0.11], rotation=quat([0, 0, 1], 90))
-    turned = s.material("analyzer_90_plus_rotation", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
-    # dextrorotatory: clockwise seen facing the beam (the camera looks along -z): -rotation about +z
-    s.add("analyzer_turned", quad([0, 0, 0], [0.025, 0, 0], [0, 0.05, 0]), turned,
-          translation=[0.0125, 0, 0.11], rotation=quat([0, 0, 1], 90 - alpha * conc * length_dm))
+    crossed = s.material("analyzer_90", base=(1, 1, 1), doubleSided=True,
+                         ext=polarizer_ext(transmission_axis=[0, 1, 0]))
+    s.add("analyzer_crossed", quad([-0.0125, 0, 0.11], [0.025, 0, 0], [0, 0.05, 0]), crossed)
+    # dextrorotatory: clockwise seen facing the beam (the camera looks along -z), i.e. a negative
+    # angle about +z; the analyzer perpendicular to the turned plane is at 90 - rotation degrees
+    a = math.radians(90 - alpha * conc * length_dm)
+    turned = s.material("analyzer_90_minus_rotation", base=(1, 1, 1), doubleSided=True,
+                        ext=polarizer_ext(transmission_axis=[math.cos(a), math.sin(a), 0]))
+    s.add("analyzer_turned", quad([0.0125, 0, 0.11], [0.025, 0, 0], [0, 0.05, 0]), turned)
     s.camera([0, 0, 0.45], [0, 0, 0.05], 9)
     return s
 
@@ -498,6 +514,131 @@ def metal_spheres():
     return s
 
 
+
+# ---- --check: trace a few rays through the written files (geometry sanity) ------------
+def load_triangles(out_dir, name):
+    """World triangles per node name, and the camera (eye, forward), from a written scene."""
+    with open(os.path.join(out_dir, name + ".gltf")) as f:
+        g = json.load(f)
+    with open(os.path.join(out_dir, name + ".bin"), "rb") as f:
+        blob = f.read()
+
+    def acc(i):
+        a = g["accessors"][i]
+        v = g["bufferViews"][a["bufferView"]]
+        n = {"VEC3": 3, "VEC2": 2, "SCALAR": 1}[a["type"]]
+        d = struct.unpack_from("<%d%s" % (a["count"] * n, "f" if a["componentType"] == 5126 else "I"), blob,
+                               v["byteOffset"])
+        return [d[i * n:(i + 1) * n] for i in range(a["count"])] if n > 1 else list(d)
+
+    def qmat(q):
+        x, y, z, w = q
+        return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    tris, cam = {}, None
+    for node in g["nodes"]:
+        if "camera" in node:
+            m = node["matrix"]
+            cam = (m[12:15], [-m[8], -m[9], -m[10]])
+        if "mesh" not in node:
+            continue
+        R = qmat(node.get("rotation", [0, 0, 0, 1]))
+        T = node.get("translation", [0, 0, 0])
+        S = node.get("scale", [1, 1, 1])
+        prim = g["meshes"][node["mesh"]]["primitives"][0]
+        P = [[sum(R[r][c] * v[c] * S[c] for c in range(3)) + T[r] for r in range(3)]
+             for v in acc(prim["attributes"]["POSITION"])]
+        I = acc(prim["indices"])
+        tris[node["name"]] = [(P[I[k]], P[I[k + 1]], P[I[k + 2]]) for k in range(0, len(I), 3)]
+    return tris, cam
+
+
+def first_hit(tris, o, d, skip=()):
+    best = None
+    for name, ts in tris.items():
+        if name in skip:
+            continue
+        for a, b, c in ts:
+            e1, e2 = sub(b, a), sub(c, a)
+            pv = cross(d, e2)
+            det = dot(e1, pv)
+            if abs(det) < 1e-15:
+                continue
+            tv = sub(o, a)
+            u = dot(tv, pv) / det
+            q = cross(tv, e1)
+            v = dot(d, q) / det
+            t = dot(e2, q) / det
+            if u >= 0 and v >= 0 and u + v <= 1 and t > 1e-7 and (best is None or t < best[0]):
+                best = (t, norm(cross(e1, e2)), name)
+    return best
+
+
+def follow(tris, o, d, specular, skip=(), index=None, bounces=4):
+    """Names hit along a ray: mirror reflection off `specular` names, Snell refraction through
+    `index` = {name: n}; stops at anything else."""
+    names = []
+    for _ in range(bounces):
+        h = first_hit(tris, o, d, skip)
+        if not h:
+            names.append("(nothing)")
+            break
+        t, n, name = h
+        o = add(o, mul(d, t))
+        names.append(name)
+        if name in specular:
+            d = sub(d, mul(n, 2 * dot(d, n)))
+        elif index and name in index:
+            eta = 1.0 / index[name] if dot(d, n) < 0 else index[name]
+            nn = n if dot(d, n) < 0 else mul(n, -1.0)
+            c = -dot(d, nn)
+            d = add(mul(d, eta), mul(nn, eta * c - math.sqrt(1 - eta * eta * (1 - c * c))))
+        else:
+            break
+    return names, o
+
+
+def check(out_dir):
+    ok = True
+    tris, (eye, fwd) = load_triangles(out_dir, "brewster_window")
+    for off in ([0, 0, 0], [0.05, 0.05, 0], [-0.05, -0.05, 0]):
+        names, _ = follow(tris, eye, norm(add(fwd, off)), ("window",), skip=("analyzer",))
+        ok &= names == ["window", "reflected_panel"]
+        print("brewster_window: camera ray %s: %s" % (off, " -> ".join(names)))
+    tris, (eye, fwd) = load_triangles(out_dir, "circular_polarizer_mirror")
+    for off in ([0, 0, 0], [0.1, 0, 0], [-0.1, 0, 0]):
+        names, _ = follow(tris, eye, norm(add(fwd, off)), ("mirror",), skip=("sheet_front_up", "sheet_flipped"))
+        ok &= names == ["mirror", "overhead_panel"]
+        print("circular_polarizer_mirror: camera ray %s: %s" % (off, " -> ".join(names)))
+    tris, (eye, fwd) = load_triangles(out_dir, "oil_slick")
+    for off in ([0, 0, 0], [0.2, -0.1, 0], [-0.2, 0.05, 0]):
+        names, _ = follow(tris, eye, norm(add(fwd, off)), ("oil_slick", "water"))
+        ok &= names[0] == "oil_slick" and names[1] in ("sky_wall", "sky_overhead")
+        print("oil_slick: camera ray %s: %s" % (off, " -> ".join(names)))
+    tris, (eye, fwd) = load_triangles(out_dir, "soap_film")
+    for off in ([0, 0, 0], [0.01, 0.01, 0], [-0.01, -0.01, 0]):  # the centre of the bubble
+        names, _ = follow(tris, eye, norm(add(fwd, off)), ("bubble",), bounces=2)
+        ok &= names == ["bubble", "softbox"]
+        print("soap_film: camera ray %s: %s" % (off, " -> ".join(names)))
+    tris, _ = load_triangles(out_dir, "dispersive_prism")
+    a, b, c = tris["slit_light"][0]
+    centre = mul(add(add(a, b), add(c, tris["slit_light"][1][2])), 0.25)
+    d = norm(cross(sub(b, a), sub(c, a)))
+    hits = {}
+    for lam in (400.0, 587.56, 700.0):  # the scene's Abbe model (n_d 1.62, V_d 30)
+        n = 1.62 + 0.62 / 30.0 * (523655.0 / lam ** 2 - 1.5168)
+        names, p = follow(tris, centre, d, (), index={"prism": n})
+        ok &= names == ["prism", "prism", "screen"]
+        hits[lam] = p
+        print("dispersive_prism: slit ray at %.0f nm (n %.4f): %s at (%.3f, %.3f, %.3f)" %
+              ((lam, n, " -> ".join(names)) + tuple(p)))
+    spread = math.sqrt(dot(sub(hits[400.0], hits[700.0]), sub(hits[400.0], hits[700.0])))
+    print("dispersive_prism: 400-700 nm spread on the screen %.1f cm" % (100 * spread))
+    print("check: " + ("ok" if ok else "FAILED"))
+    return ok
+
+
 SCENES = [polarizers, brewster_window, soap_film, oil_slick, dispersive_prism, birefringent_wedge,
           sugar_solution, circular_polarizer_mirror, metal_spheres]
 
@@ -505,12 +646,15 @@ SCENES = [polarizers, brewster_window, soap_film, oil_slick, dispersive_prism, b
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default=os.path.join(ROOT, "scenes"))
+    ap.add_argument("--check", action="store_true", help="after writing, trace a few rays to check the geometry")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     for make in SCENES:
         s = make()
         s.write(a.out)
         print("%-28s %5d bytes of binary, %d materials" % (s.name, len(s.blob), len(s.g["materials"])))
+    if a.check and not check(a.out):
+        raise SystemExit(1)
 
 
 if __name__ == "__main__":
