@@ -28,12 +28,19 @@ if [ ! -f "$REF" ]; then
 fi
 # Warm the kernel binary cache so that our timings exclude the one-off build.
 "$RENDER" "$SCENE" -o "$OUT/warm.exr" --spp 1 --quiet > /dev/null
+# Our timings come from a run without --profile (the profile waits for every
+# launch to time it: ~10% slower); one profiled run at the first spp gives the
+# per-stage rays/s.
+first=${SPPS%% *}
+"$RENDER" "$SCENE" -o "$OUT/ours_profiled.exr" --spp "$first" --seed 1 --quiet --checkpoint 0 \
+    --profile-json "$OUT/ours_profile.json" > /dev/null
 for spp in $SPPS; do
   t0=$(date +%s.%N)
-  "$RENDER" "$SCENE" -o "$OUT/ours_${spp}.exr" --spp "$spp" --seed 1 --exr-float --quiet \
-      --checkpoint 0 --profile-json "$OUT/ours_${spp}_profile.json" > /dev/null
+  frame=$("$RENDER" "$SCENE" -o "$OUT/ours_${spp}.exr" --spp "$spp" --seed 1 --exr-float --quiet \
+      --checkpoint 0 --verbose 2>&1 | sed -n 's/.* spp in [0-9]* passes, \([0-9.]*\) s,.*/\1/p')
   t1=$(date +%s.%N)
-  echo "{\"spp\": $spp, \"wall_s\": $(echo "$t1 - $t0" | bc -l)}" > "$OUT/ours_${spp}_time.json"
+  echo "{\"spp\": $spp, \"wall_s\": $(echo "$t1 - $t0" | bc -l), \"frame_s\": ${frame:-0}, \"load\": \"$(cut -d' ' -f1-3 /proc/loadavg)\"}" \
+      > "$OUT/ours_${spp}_time.json"
   python3 "$SHARED/bench/run_peer.py" --scene cornell --spp "$spp" --variant "$VARIANT" --seed 1 \
       --name "peer_${spp}" --out "$OUT" > "$OUT/peer_${spp}.json"
   python3 "$SHARED/bench/compare.py" "$OUT/ours_${spp}.exr" "$OUT/peer_${spp}.exr" --ref "$REF" --json \

@@ -20,23 +20,24 @@ def main():
     rows = []
     for spp in spps:
         cmp = load(os.path.join(out, f'compare_{spp}.json'))
-        prof = load(os.path.join(out, f'ours_{spp}_profile.json'))
-        ours_t = load(os.path.join(out, f'ours_{spp}_time.json'))['wall_s']
+        ours = load(os.path.join(out, f'ours_{spp}_time.json'))
         peer = load(os.path.join(out, f'peer_{spp}.json'))
         n = 256 * 256 * spp
-        rows.append(dict(spp=spp, ours_wall=ours_t, ours_frame=prof['frame_seconds'],
+        rows.append(dict(spp=spp, ours_wall=ours['wall_s'], ours_frame=ours['frame_s'], load=ours.get('load', '?'),
                          peer_render=peer['seconds_render'], peer_total=peer['seconds_total'],
-                         ours_sps=n / prof['frame_seconds'], peer_sps=peer['samples_per_s'],
+                         ours_sps=n / ours['frame_s'], peer_sps=peer['samples_per_s'],
                          rmse_ours=cmp['rmse_ours_vs_ref'][3], rmse_peer=cmp['rmse_peer_vs_ref'][3],
-                         mean_ours=cmp['mean_ours'][:3], mean_peer=cmp['mean_peer'][:3],
-                         rays=prof['rays']))
-    print(f"{'spp':>6} {'ours s':>8} {'ours Ms/s':>10} {'RMSE ours':>10} | {'peer s':>8} {'peer Ms/s':>10} {'RMSE peer':>10}")
+                         mean_ours=cmp['mean_ours'][:3], mean_peer=cmp['mean_peer'][:3]))
+    print(f"{'spp':>6} {'ours s':>8} {'ours Ms/s':>10} {'RMSE ours':>10} {'*sqrt(spp)':>10} | {'peer s':>8} "
+          f"{'peer Ms/s':>10} {'RMSE peer':>10} {'*sqrt(spp)':>10}  load (1/5/15 min)")
     for r in rows:
-        print(f"{r['spp']:6d} {r['ours_frame']:8.2f} {r['ours_sps']/1e6:10.3f} {r['rmse_ours']:10.4f} | "
-              f"{r['peer_render']:8.2f} {r['peer_sps']/1e6:10.3f} {r['rmse_peer']:10.4f}")
+        q = r['spp'] ** 0.5
+        print(f"{r['spp']:6d} {r['ours_frame']:8.2f} {r['ours_sps']/1e6:10.3f} {r['rmse_ours']:10.4f} {r['rmse_ours']*q:10.3f} | "
+              f"{r['peer_render']:8.2f} {r['peer_sps']/1e6:10.3f} {r['rmse_peer']:10.4f} {r['rmse_peer']*q:10.3f}  {r['load']}")
     last = rows[-1]
-    ry = last['rays']
-    print(f"ours rays/s at {last['spp']} spp: camera {ry['camera_per_s']/1e6:.2f} M, extension "
+    prof = load(os.path.join(out, 'ours_profile.json'))
+    ry = prof['rays']
+    print(f"ours rays/s (profiled run, {spps[0]} spp): camera {ry['camera_per_s']/1e6:.2f} M, extension "
           f"{ry['extension_per_s']/1e6:.2f} M, shadow {ry['shadow_per_s']/1e6:.2f} M")
     co = last['rmse_ours'] * last['ours_frame'] ** 0.5
     cp = last['rmse_peer'] * last['peer_render'] ** 0.5
