@@ -1,0 +1,23 @@
+/* Test kernels for kernels/sampling/rng.h (test_cl_sampling.c). */
+#include "sampling/rng.h"
+
+/* out[i] = the camera sample of sample index i of `pixel` (x, y, z, 0). */
+__kernel void camera_samples(__global float4 *out, uint pixel, uint seed, uint n)
+{
+    uint i = get_global_id(0);
+    if (i < n) out[i] = gj_rng_camera(gj_rng_key(pixel, i, seed));
+}
+
+/* out[i] = the camera sample of sample index `sample` of pixel i. */
+__kernel void camera_samples_pixels(__global float4 *out, uint sample, uint seed, uint n)
+{
+    uint i = get_global_id(0);
+    if (i < n) out[i] = gj_rng_camera(gj_rng_key(i, sample, seed));
+}
+
+/* out[i] = (bit-reversed Sobol dimension 1, dimension 2) of idx[i]. */
+__kernel void sobol_dims(__global uint2 *out, __global const uint *idx, uint n)
+{
+    uint i = get_global_id(0);
+    if (i < n) out[i] = (uint2)(gj_sobol1_reversed(idx[i]), gj_sobol2_reversed(idx[i]));
+}

@@ -1,0 +1,200 @@
+/* kernels/sampling/rng.h on the device: the Sobol dimensions against their
+ * defining recurrences, the stratification of a pixel's camera samples (every
+ * aligned block of 2^k samples is a (0,k,2)-net in the pixel position and a
+ * (1,k,3)-net with the wavelength's u), and that one sample index is uniform
+ * over the pixels (the scrambles keep the estimator unbiased). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cl_runtime.h"
+
+static gj_cl cl;
+static cl_program prog;
+
+static int setup(void **state)
+{
+    (void)state;
+    char err[4352];
+    if (gj_cl_open(&cl, NULL, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    char path[1024];
+    snprintf(path, sizeof path, "%s/tests/kernels/sampling_check.cl", gj_source_dir());
+    if (gj_cl_build_program(&cl, path, "", &prog, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    clReleaseProgram(prog);
+    gj_cl_close(&cl);
+    return 0;
+}
+
+/* Runs kernel `name` over n work-items with args (out buffer, a, b, n) and reads
+ * back out_bytes. */
+static void run(const char *name, void *out, size_t out_bytes, cl_mem in, cl_uint a, cl_uint b, cl_uint n)
+{
+    cl_int st;
+    cl_kernel k = clCreateKernel(prog, name, &st);
+    assert_int_equal(st, CL_SUCCESS);
+    cl_mem o = clCreateBuffer(cl.context, CL_MEM_WRITE_ONLY, out_bytes, NULL, &st);
+    assert_int_equal(st, CL_SUCCESS);
+    int i = 0;
+    st = clSetKernelArg(k, i++, sizeof(o), &o);
+    if (in) st |= clSetKernelArg(k, i++, sizeof(in), &in);
+    else {
+        st |= clSetKernelArg(k, i++, sizeof(a), &a);
+        st |= clSetKernelArg(k, i++, sizeof(b), &b);
+    }
+    st |= clSetKernelArg(k, i++, sizeof(n), &n);
+    assert_int_equal(st, CL_SUCCESS);
+    size_t g = n;
+    assert_int_equal(clEnqueueNDRangeKernel(cl.queue, k, 1, NULL, &g, NULL, 0, NULL, NULL), CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(cl.queue, o, CL_TRUE, 0, out_bytes, out, 0, NULL, NULL), CL_SUCCESS);
+    clReleaseMemObject(o);
+    clReleaseKernel(k);
+}
+
+/* The defining recurrences (bit-reversed direction numbers, one per index bit). */
+static uint32_t sobol1_ref(uint32_t n)
+{
+    uint32_t r = 0, rv = 1;
+    for (int b = 0; b < 32; b++, rv ^= rv << 1)
+        if (n >> b & 1) r ^= rv;
+    return r;
+}
+
+static uint32_t sobol2_ref(uint32_t n)
+{
+    uint32_t r = 0, a = 1, b = 3; /* Joe-Kuo s = 2, a = 1, m = (1, 3) */
+    for (int k = 0; k < 32; k++) {
+        if (n >> k & 1) r ^= a;
+        uint32_t c = b ^ a ^ (a << 2);
+        a = b;
+        b = c;
+    }
+    return r;
+}
+
+static void test_sobol_dimensions(void **state)
+{
+    (void)state;
+    enum { N = 1 << 16 };
+    uint32_t *idx = malloc(N * sizeof *idx), *out = malloc(2 * N * sizeof *out);
+    assert_non_null(idx);
+    assert_non_null(out);
+    uint32_t x = 12345u;
+    for (int i = 0; i < N; i++) {
+        x = x * 1664525u + 1013904223u;
+        idx[i] = i < 4096 ? (uint32_t)i : x;
+    }
+    cl_int st;
+    cl_mem in = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, N * sizeof *idx, idx, &st);
+    assert_int_equal(st, CL_SUCCESS);
+    run("sobol_dims", out, 2 * N * sizeof *out, in, 0, 0, N);
+    clReleaseMemObject(in);
+    int bad = 0;
+    for (int i = 0; i < N; i++) bad += out[2 * i] != sobol1_ref(idx[i]) || out[2 * i + 1] != sobol2_ref(idx[i]);
+    printf("Sobol dimensions 1, 2: %d of %d indices differ from the recurrences\n", bad, N);
+    assert_int_equal(bad, 0);
+    free(idx);
+    free(out);
+}
+
+/* Top `bits` bits of u in [0, 1). */
+static unsigned cell(float u, int bits)
+{
+    return bits ? (unsigned)(u * (float)(1u << bits)) : 0u;
+}
+
+static void test_camera_samples_stratified(void **state)
+{
+    (void)state;
+    enum { K = 8, N = 1 << K, BLOCKS = 4 };
+    float (*s)[4] = malloc(sizeof(float[4]) * N * BLOCKS);
+    assert_non_null(s);
+    const cl_uint pixels[] = { 0, 1, 777, 65535 }, seeds[] = { 0, 1, 42 };
+    int bad2 = 0, bad3 = 0, boxes = 0;
+    for (size_t p = 0; p < sizeof pixels / sizeof *pixels; p++)
+        for (size_t q = 0; q < sizeof seeds / sizeof *seeds; q++) {
+            run("camera_samples", s, sizeof(float[4]) * N * BLOCKS, NULL, pixels[p], seeds[q], N * BLOCKS);
+            for (int k = 1; k <= K; k++)
+                for (int m = 0; m < (N * BLOCKS >> k); m++) {
+                    const int n0 = m << k, n = 1 << k;
+                    static int cnt[N];
+                    /* (0,k,2)-net: every 2^-a x 2^-(k-a) box holds one sample. */
+                    for (int a = 0; a <= k; a++) {
+                        memset(cnt, 0, sizeof cnt);
+                        for (int i = n0; i < n0 + n; i++) cnt[cell(s[i][0], a) << (k - a) | cell(s[i][1], k - a)]++;
+                        for (int c = 0; c < n; c++) bad2 += cnt[c] != 1;
+                        boxes += n;
+                    }
+                    /* (1,k,3)-net: every box of volume 2^(1-k) holds two. */
+                    for (int a = 0; a <= k - 1; a++)
+                        for (int b = 0; a + b <= k - 1; b++) {
+                            const int c3 = k - 1 - a - b;
+                            memset(cnt, 0, sizeof cnt);
+                            for (int i = n0; i < n0 + n; i++)
+                                cnt[((cell(s[i][0], a) << b | cell(s[i][1], b)) << c3) | cell(s[i][2], c3)]++;
+                            for (int c = 0; c < n / 2; c++) bad3 += cnt[c] != 2;
+                        }
+                }
+        }
+    printf("camera samples: %d of %d (0,k,2) boxes and %d (1,k,3) boxes not stratified\n", bad2, boxes, bad3);
+    assert_int_equal(bad2, 0);
+    assert_int_equal(bad3, 0);
+    free(s);
+}
+
+static void test_camera_samples_uniform_over_pixels(void **state)
+{
+    (void)state;
+    enum { P = 1 << 16, BINS = 16 };
+    float (*s)[4] = malloc(sizeof(float[4]) * P);
+    assert_non_null(s);
+    const cl_uint samples[] = { 0, 1, 5, 1000 };
+    for (size_t j = 0; j < sizeof samples / sizeof *samples; j++) {
+        run("camera_samples_pixels", s, sizeof(float[4]) * P, NULL, samples[j], 7, P);
+        for (int d = 0; d < 3; d++) {
+            double mean = 0.0;
+            int hist[BINS] = { 0 };
+            for (int i = 0; i < P; i++) {
+                assert_true(s[i][d] >= 0.0f && s[i][d] < 1.0f);
+                mean += s[i][d];
+                hist[(int)(s[i][d] * BINS)]++;
+            }
+            mean /= P;
+            double chi2 = 0.0, e = (double)P / BINS;
+            for (int b = 0; b < BINS; b++) chi2 += (hist[b] - e) * (hist[b] - e) / e;
+            /* mean: 5 sigma of sqrt(1/12/P); chi2 with 15 degrees of freedom: p < 1e-4 above 46. */
+            printf("sample %u dim %d: mean %.5f chi2 %.1f\n", samples[j], d, mean, chi2);
+            assert_true(fabs(mean - 0.5) < 5.0 * sqrt(1.0 / 12.0 / P));
+            assert_true(chi2 < 46.0);
+        }
+    }
+    free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sobol_dimensions),
+        cmocka_unit_test(test_camera_samples_stratified),
+        cmocka_unit_test(test_camera_samples_uniform_over_pixels),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
