@@ -10,6 +10,11 @@
 #include "../kernels/spectral/sample.h"
 #include "../kernels/state.h"
 
+/* Wavefront iterations enqueued per host sync (counter read), without --profile. */
+#ifndef GJ_ITERS_PER_SYNC
+#define GJ_ITERS_PER_SYNC 4
+#endif
+
 enum { K_GENERATE, K_INTERSECT, K_SHADE, K_SHADOW, K_WRITE, K_COUNT };
 static const char *const kernel_names[K_COUNT] = { "gj_generate", "gj_intersect", "gj_shade", "gj_shadow",
                                                    "gj_write_samples" };
@@ -283,7 +288,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         if (st == CL_SUCCESS) st = clEnqueueWriteBuffer(cl->queue, r.counters, CL_TRUE, 0, sizeof(zeros), zeros, 0, NULL, NULL);
         if (st != CL_SUCCESS) { rc = GJ_EXIT_OPENCL; gj_cl_fail(st, "writing the frame constants", err, errlen); break; }
         double tp = now_s();
-        const int iters_per_sync = prof ? 1 : 4;
+        const int iters_per_sync = prof ? 1 : GJ_ITERS_PER_SYNC;
         size_t cont = 0, next = 0;
         int abort_pass = 0;
         for (int iter = 0;; iter++) {
@@ -298,9 +303,12 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
              * drained wavefront costs only the launches); one with a profile,
              * which counts the live slots of every iteration. */
             for (int rep = 0; rep < iters_per_sync && !rc; rep++) {
+                /* counters[1] (paths continuing) is read only after the last
+                 * iteration of the batch: reset it only before that one. */
                 static const cl_uint zero1 = 0;
-                st = clEnqueueWriteBuffer(cl->queue, r.counters, CL_FALSE, sizeof(cl_uint), sizeof(cl_uint), &zero1, 0,
-                                          NULL, NULL);
+                if (rep == iters_per_sync - 1)
+                    st = clEnqueueWriteBuffer(cl->queue, r.counters, CL_FALSE, sizeof(cl_uint), sizeof(cl_uint), &zero1,
+                                              0, NULL, NULL);
                 if (st != CL_SUCCESS) { rc = GJ_EXIT_OPENCL; gj_cl_fail(st, "resetting counters", err, errlen); break; }
                 for (int k = 0; k < K_COUNT && !rc; k++) rc = enqueue(&r, k, slots, prof, err, errlen);
             }
