@@ -34,6 +34,7 @@ __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr
     gj_camera_ray(fr, pixel, uc.xy, &org, &dir);
     float pdf;
     float lambda = gj_sample_wavelength(wl_table, uc.z, &pdf);
+    if (fr->fixed_lambda > 0.0f) lambda = fr->fixed_lambda;   /* tests only (frame.h) */
     gj_state_store3(S, N, GJ_S_ORG, i, org);
     gj_state_store3(S, N, GJ_S_DIR, i, dir);
     gj_state_store3(S, N, GJ_S_CAM_DIR, i, dir);
@@ -47,5 +48,6 @@ __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr
     GJ_SF(S, N, GJ_S_OUT, i) = as_float(g - fr->pass_begin);
     GJ_SF(S, N, GJ_S_DEPTH, i) = as_float(0);
     GJ_SF(S, N, GJ_S_PDF, i) = INFINITY;
+    GJ_SF(S, N, GJ_S_MED, i) = as_float(0);   /* the camera is outside every medium */
     GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(GJ_PATH_ALIVE | GJ_PATH_T_IDENTITY | GJ_PATH_EXTEND | GJ_PATH_CAMERA);
 }
