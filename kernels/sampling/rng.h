@@ -2,19 +2,20 @@
  * (pixel, sample index, dimension, seed), so a render is reproducible bit for bit
  * and any range of samples can be rendered anywhere and merged (PHYSICS.md s. 6).
  *
- * Each pair of dimensions (gj_rng_2d) is the 2D Sobol (0,2)-sequence (van der
- * Corput x Pascal-matrix dimension) of the pixel's sample index, Owen-scrambled
- * and index-shuffled per (pixel, dimension, seed): B. Burley, "Practical
- * Hash-based Owen Scrambling", JCGT 9(4) 2020 ("padded" Sobol: every pair has its
- * own shuffle, so pairs are decorrelated). Any 2^k consecutive samples of a pixel
- * starting at a multiple of 2^k are a (0,k,2)-net in every pair (stratified in x,
- * in y and jointly), and every single point is uniform over the scrambles (the
- * scramble adds a uniform seed), so the estimator stays unbiased while its
- * variance falls faster than 1/spp. gj_rng_1d is the x of the same construction.
+ * The camera sample (position in the pixel, the wavelength's u: gj_rng_camera) is
+ * the first three dimensions of the Sobol sequence of the pixel's sample index,
+ * index-shuffled and Owen-scrambled per (pixel, seed) with hashes: B. Burley,
+ * "Practical Hash-based Owen Scrambling", JCGT 9(4) 2020. Any 2^k consecutive
+ * samples of a pixel starting at a multiple of 2^k are a (0,k,2)-net in the
+ * position and a (1,k,3)-net with the wavelength, and every single point is
+ * uniform over the scrambles (the scramble adds a uniform seed), so the estimator
+ * stays unbiased while its variance falls faster than 1/spp. The other
+ * dimensions (gj_rng_1d, gj_rng_2d: light, BSDF, roulette) are independent
+ * uniform numbers unless GJ_DIM_SOBOL_END says otherwise (below).
  *
- * The per-(pixel, dimension) seeds come from pcg3d (Jarzynski & Olano, "Hash
- * Functions for GPU Rendering", JCGT 2020). No loops with data-dependent trip
- * counts (PoCL's vectorizer gives up on those). */
+ * Hash: pcg3d of Jarzynski & Olano, "Hash Functions for GPU Rendering", JCGT
+ * 2020. No loops with data-dependent trip counts (PoCL's vectorizer gives up on
+ * those). tests/test_cl_sampling.c checks the nets and the uniformity. */
 #ifndef GJ_SAMPLING_RNG_H
 #define GJ_SAMPLING_RNG_H
 
