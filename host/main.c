@@ -52,6 +52,8 @@ static void usage(FILE *f)
         "                         toward up): the RGB/XYZ/PNG images become (S0 + S1 cos2a + S2 sin2a)/2\n"
         "  --polarization-camera  also write the four analyzer images OUT_pol000/045/090/135.exr and\n"
         "                         the 2x2 mosaic OUT_mosaic.exr ([[90,45],[135,0]]; PNGs with --png)\n"
+        "  --no-polarization      scalar transport (intensity only; Fresnel as unpolarized averages,\n"
+        "                         polarizers as 50%% filters): to measure the cost of polarization\n"
         "  --aolp FILE.png        angle of linear polarization, false colour (hue; dark = unpolarized)\n"
         "  --dolp FILE.png        degree of linear polarization, false colour\n"
         "  --time-limit S         stop after S seconds (whole passes are kept)\n"
@@ -72,7 +74,7 @@ static void usage(FILE *f)
 
 typedef struct cli {
     const char *scene, *out, *png, *profile_json, *device, *env_path, *aolp_png, *dolp_png;
-    int have_analyzer, polarization_camera;
+    int have_analyzer, polarization_camera, no_polarization;
     double analyzer_deg;
     int spp, width, height, max_depth, rr_depth, camera, exr_float, xyz, stokes;
     int profile, verbose, quiet, list_devices, slots, have_env_color;
@@ -159,6 +161,7 @@ static int parse_args(int argc, char **argv, cli *c)
         else if (!strcmp(a, "--stokes")) c->stokes = 1;
         else if (!strcmp(a, "--analyzer")) { NEEDV(); if (parse_double(a, v, -1e6, &c->analyzer_deg)) return 1; c->have_analyzer = 1; }
         else if (!strcmp(a, "--polarization-camera")) c->polarization_camera = 1;
+        else if (!strcmp(a, "--no-polarization")) c->no_polarization = 1;
         else if (!strcmp(a, "--aolp")) { NEEDV(); c->aolp_png = v; }
         else if (!strcmp(a, "--dolp")) { NEEDV(); c->dolp_png = v; }
         else if (!strcmp(a, "--time-limit")) { NEEDV(); if (parse_double(a, v, 0.0, &c->time_limit)) return 1; }
@@ -285,6 +288,7 @@ int main(int argc, char **argv)
     if (c.env_path) { o.env.type = GJ_ENV_MAP; o.env.path = c.env_path; }
     else if (c.have_env_color) { o.env.type = GJ_ENV_UNIFORM; memcpy(o.env.color, c.env_color, sizeof(o.env.color)); }
     o.checkpoint = checkpoint_cb;
+    o.no_polarization = c.no_polarization;
     o.user = &c;
     o.interrupt = &g_interrupt;
     signal(SIGINT, on_sigint);

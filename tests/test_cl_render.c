@@ -11,6 +11,8 @@
  * Scenes are built in memory (no loader involved). Each pixel's estimate must be
  * within 1% of the analytic value: 1024 spp on a 12x12 image keep the Monte
  * Carlo error small against the 1% bound (see run_furnace). */
+#include <complex.h>
+#undef I /* the tests name variables I */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -126,7 +128,36 @@ typedef struct check {
     int series_terms;    /* expected = Le * sum_{k<terms} rho^k */
     int bad;             /* non-finite or negative S0 */
     double max_pol;      /* max (|S1| + |S2| + |S3|) / S0 */
+    int metal;           /* a conductor: its Fresnel diattenuation polarizes (see metal_dolp_bound) */
+    double pol_excess;   /* max of (|S1|+|S2|+|S3|)/S0 - the physical bound of the sample */
 } check;
+
+/* The largest degree of linear polarization |R_s - R_p| / (R_s + R_p) that one
+ * reflection of unpolarized light off the conductor of the glTF metal model can give,
+ * over all incidence angles: the index is Gulbrandsen 2014 from the base-colour
+ * reflectance r with edge tint r (kernels/materials/bsdf_impl.h, kernels/optics/metal.h),
+ * evaluated in double on a fine angle grid (the maximum sits near grazing). A white
+ * base colour is not a perfect mirror: its uplifted spectrum is ~0.998 around 580 nm,
+ * which makes n ~ 4, k ~ 89, and ~4% DoLP at 89 degrees, as for any real metal. */
+static double metal_dolp_bound(double r)
+{
+    r = r < 0.0 ? 0.0 : (r > 0.9999 ? 0.9999 : r);
+    double sr = sqrt(r), g = r;
+    double n = g * (1 - r) / (1 + r) + (1 - g) * (1 + sr) / (1 - sr);
+    double k2 = (r * (n + 1) * (n + 1) - (n - 1) * (n - 1)) / (1 - r);
+    double complex N = n + _Complex_I * sqrt(k2 > 0 ? k2 : 0);
+    double best = 0;
+    for (int a = 0; a < 9000; a++) {
+        double t = a * 0.01 * M_PI / 180.0, c = cos(t), s2 = sin(t) * sin(t);
+        double complex kz = csqrt(N * N - s2);
+        if (cimag(kz) < 0) kz = -kz;
+        double complex rs = (c - kz) / (c + kz), rp = (N * N * c - kz) / (N * N * c + kz);
+        double Rs = cabs(rs) * cabs(rs), Rp = cabs(rp) * cabs(rp);
+        double d = fabs(Rs - Rp) / (Rs + Rp);
+        if (d > best) best = d;
+    }
+    return best;
+}
 
 static void on_samples(const gj_spectral_sample *s, size_t n, void *user)
 {
@@ -143,6 +174,13 @@ static void on_samples(const gj_spectral_sample *s, size_t n, void *user)
         if (s[i].stokes[0] > 0.0f) {
             double pol = (fabs(s[i].stokes[1]) + fabs(s[i].stokes[2]) + fabs(s[i].stokes[3])) / s[i].stokes[0];
             if (pol > c->max_pol) c->max_pol = pol;
+            if (c->metal) {
+                /* the bound at the smaller reflectance of the 1 nm neighbourhood (the bound grows as r falls) */
+                double r1 = gj_sigmoid_spectrum(c->rho_c, floorf(s[i].lambda));
+                double r2 = gj_sigmoid_spectrum(c->rho_c, floorf(s[i].lambda) + 1.0f);
+                double excess = pol - 1.001 * metal_dolp_bound(fmin(fmin(r1, r2), rho));
+                if (excess > c->pol_excess) c->pol_excess = excess;
+            }
         }
         c->count[s[i].pixel]++;
     }
@@ -187,6 +225,7 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
     }
     check c;
     memset(&c, 0, sizeof(c));
+    c.metal = metal;
     c.pixels = o.width * o.height;
     c.ratio_sum = calloc(c.pixels, sizeof(double));
     c.count = calloc(c.pixels, sizeof(uint32_t));
@@ -236,8 +275,15 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
     } else {
         assert_true(worst < 0.01);
     }
-    /* Unpolarized light through depolarizing or s/p-symmetric events stays unpolarized. */
-    assert_true(c.max_pol < 1e-4);
+    if (metal) {
+        /* A conductor's reflection polarizes unpolarized light by its diattenuation, and by
+         * no more than that (float rounding of the Stokes sums: 1e-4). */
+        printf("  conductor: worst DoLP above the Fresnel bound %.2e\n", c.pol_excess);
+        assert_true(c.pol_excess < 1e-4);
+    } else {
+        /* Unpolarized light through depolarizing events stays unpolarized. */
+        assert_true(c.max_pol < 1e-4);
+    }
     for (int k = 0; k < 3; k++) assert_true(fabs(mean[k] / rgb_expected - 1.0) < 0.01);
     free(rgb);
     gj_film_destroy(film);
@@ -252,9 +298,10 @@ static void test_convex_furnace_albedo1(void **state)
     run_furnace(0, 1.0f, 0, 8, 1, 1.0);
 }
 
-/* A perfect mirror sphere (metallic 1, base colour 1, roughness 0 -> alpha 1e-3:
- * Schlick F = 1, G2/G1 = 1 to ~1e-6) is invisible too, through the Jones path
- * (T <- T J, then the environment seen through T). */
+/* A white metal sphere (metallic 1, base colour 1, roughness 0) is invisible too (its
+ * uplifted reflectance is 0.998..1, so S0 stays within 1%), through the Jones path
+ * (T <- T J, then the environment seen through T); its Fresnel reflection polarizes
+ * the silhouette a little, never more than metal_dolp_bound allows. */
 static void test_convex_furnace_mirror(void **state)
 {
     (void)state;
