@@ -105,7 +105,8 @@ static int set_args(render_ctx *r, const gj_scene_gpu *g, cl_uint N, char *err, 
     ARG(20, g->bsdfs); ARG(21, g->metal_nk);
     k = r->k[K_SHADOW];
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->nodes); ARG(4, g->tris); ARG(5, r->counters);
-    ARG(6, g->tri_mat); ARG(7, g->optics);
+    ARG(6, g->tri_mat); ARG(7, g->optics); ARG(8, g->mats); ARG(9, g->textures); ARG(10, g->texels);
+    ARG(11, g->tri_uvs);
     k = r->k[K_WRITE];
     ARG(0, r->state); ARG(1, N); ARG(2, r->out); ARG(3, r->counters);
 #undef ARG

@@ -178,7 +178,10 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
         d->spec_f0 = fminf(f0 * sc, 1.0f) * src.specular;
         d->spec_f90 = src.specular;
         if (src.double_sided) d->flags |= GJ_MAT_DOUBLE_SIDED;
-        if (src.alpha_mode == GJ_ALPHA_MASK) d->flags |= GJ_MAT_ALPHA_MASK;
+        if (src.alpha_mode == GJ_ALPHA_MASK) {
+            d->flags |= GJ_MAT_ALPHA_MASK;
+            g->optics_flags |= GJ_SCENE_HAS_CUTOUTS; /* shadow rays then test alpha */
+        }
         d->alpha_cutoff = src.alpha_cutoff;
         d->base_tex = (src.base_color_tex.texture >= 0 && (size_t)src.base_color_tex.texture < scene->num_textures)
                           ? src.base_color_tex.texture : -1;

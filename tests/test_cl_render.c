@@ -368,29 +368,42 @@ static void on_punctual(const gj_spectral_sample *s, size_t n, void *user)
     }
 }
 
+/* Point, spot and directional lights over a Lambertian floor, and (occ = 1, 2) a small
+ * quad between the light and the floor point seen, out of the camera's view: cut out by
+ * its alpha MASK (occ 1) the shadow ray passes it, opaque (occ 2) it blocks. */
 static void test_punctual_lights(void **state)
 {
     (void)state;
+    for (int occ = 0; occ < 3; occ++)
     for (int type = 0; type < 3; type++) {
         gj_scene s;
         memset(&s, 0, sizeof(s));
         snprintf(s.path, sizeof(s.path), "<plane>");
-        float P[12] = { -10, 0, -10, 10, 0, -10, 10, 0, 10, -10, 0, 10 };
-        uint32_t I[6] = { 0, 2, 1, 0, 3, 2 };   /* front faces +y */
-        s.num_vertices = 4;
+        float P[24] = { -10, 0, -10, 10, 0, -10, 10, 0, 10, -10, 0, 10,
+                        -0.2f, 0.5f, -0.2f, 0.2f, 0.5f, -0.2f, 0.2f, 0.5f, 0.2f, -0.2f, 0.5f, 0.2f };
+        uint32_t I[12] = { 0, 2, 1, 0, 3, 2, 4, 6, 5, 4, 7, 6 };   /* front faces +y */
+        int nv = occ ? 8 : 4, ntri = occ ? 4 : 2;
+        s.num_vertices = (size_t)nv;
         s.positions = malloc(sizeof(P));
         memcpy(s.positions, P, sizeof(P));
         s.normals = malloc(sizeof(P));
-        for (int v = 0; v < 4; v++) { s.normals[3 * v] = 0; s.normals[3 * v + 1] = 1; s.normals[3 * v + 2] = 0; }
-        s.texcoords0 = calloc(8, sizeof(float));
-        s.texcoords1 = calloc(8, sizeof(float));
-        s.num_triangles = 2;
+        for (int v = 0; v < 8; v++) { s.normals[3 * v] = 0; s.normals[3 * v + 1] = 1; s.normals[3 * v + 2] = 0; }
+        s.texcoords0 = calloc(16, sizeof(float));
+        s.texcoords1 = calloc(16, sizeof(float));
+        s.num_triangles = (size_t)ntri;
         s.indices = malloc(sizeof(I));
         memcpy(s.indices, I, sizeof(I));
-        s.tri_material = calloc(2, sizeof(int32_t));
-        s.num_materials = 1;
-        s.materials = malloc(sizeof(gj_material));
+        s.tri_material = calloc(4, sizeof(int32_t));
+        s.tri_material[2] = s.tri_material[3] = 1;
+        s.num_materials = occ ? 2 : 1;
+        s.materials = malloc(2 * sizeof(gj_material));
         s.materials[0] = lambert(0.5f);
+        s.materials[1] = lambert(0.5f);
+        if (occ == 1) {
+            s.materials[1].alpha_mode = GJ_ALPHA_MASK;
+            s.materials[1].alpha_cutoff = 0.5f;
+            s.materials[1].base_color[3] = 0.0f;
+        }
         s.bounds_min[0] = -10; s.bounds_min[1] = 0; s.bounds_min[2] = -10;
         s.bounds_max[0] = 10; s.bounds_max[1] = 0; s.bounds_max[2] = 10;
         s.num_lights = 1;
@@ -405,7 +418,9 @@ static void test_punctual_lights(void **state)
         l->outer_cone = 0.5f;
         gj_camera cam;
         memset(&cam, 0, sizeof(cam));
-        float M[16] = { 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 2, 0, 1 }; /* at (0,2,0) looking down -y */
+        /* at (1.5, 1, 0) looking at the origin (the occluder is off the camera ray) */
+        const float zx = 0.83205029f, zy = 0.5547002f;
+        float M[16] = { 0, 0, -1, 0, -zy, zx, 0, 0, zx, zy, 0, 0, 1.5f, 1.0f, 0, 1 };
         memcpy(cam.to_world, M, sizeof(M));
         cam.yfov = 1e-3f;
         gj_render_options o;
@@ -428,8 +443,10 @@ static void test_punctual_lights(void **state)
         if (rc) fprintf(stderr, "%s\n", err);
         assert_int_equal(rc, 0);
         double r = c.sum / c.n;
-        printf("punctual light type %d: mean S0 / (rho/pi * I) = %.6f\n", type, r);
-        assert_true(fabs(r - 1.0) < 1e-3);
+        printf("punctual light type %d, occluder %s: mean S0 / (rho/pi * I) = %.6f\n", type,
+               occ == 0 ? "none" : occ == 1 ? "cut out" : "opaque", r);
+        if (occ < 2) assert_true(fabs(r - 1.0) < 1e-3);
+        else assert_true(r < 1e-6);
         gj_film_destroy(film);
         gj_scene_free(&s);
     }

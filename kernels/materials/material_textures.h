@@ -25,6 +25,22 @@ static inline float2 gj_mat_mr_texel(__global const gj_gpu_material *mat, __glob
     return (float2)(t.z, t.y);
 }
 
+/* Alpha MASK (glTF 2.0 s. 3.9.4): 1 when the hit at barycentrics (u, v) of prim is cut
+ * out (baseColorFactor.a times the base-colour texture's alpha below alphaCutoff), so
+ * rays (camera, extension and shadow alike) go on through it. */
+static inline int gj_mat_cut_out(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+                                 __global const uchar4 *texels, __global const float2 *tri_uvs, int prim, float u,
+                                 float v)
+{
+    if (!(mat->flags & GJ_MAT_ALPHA_MASK)) return 0;
+    float a = mat->base[3];
+    if (mat->base_tex >= 0) {
+        float2 uv = gj_tex_uv(tri_uvs, prim, mat->base_texcoord, mat->tex_xf, u, v);
+        a *= gj_tex_sample_srgb(texels, textures[mat->base_tex], uv).w;
+    }
+    return a < mat->alpha_cutoff;
+}
+
 /* GGX alpha of roughness r (clamped as the host does for the factor). */
 static inline float gj_mat_alpha(float r)
 {

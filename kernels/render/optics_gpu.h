@@ -21,6 +21,7 @@
 #define GJ_SCENE_HAS_SHEETS  1
 #define GJ_SCENE_HAS_MEDIA   2
 #define GJ_SCENE_HAS_POL_EMITTERS 4
+#define GJ_SCENE_HAS_CUTOUTS 8    /* alpha MASK materials: shadow rays test their alpha */
 
 /* Medium stack depth of a path (state.h GJ_S_MED_STACK). */
 #define GJ_MEDIUM_STACK 4

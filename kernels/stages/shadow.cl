@@ -3,7 +3,8 @@
  * ray: a sheet multiplies the shadow ray's Jones matrix (J_sh <- J_sh J_sheet: the
  * first sheet met from the vertex is the last the light crosses, as on a path) and
  * counts as a path vertex (a contribution past Mitsuba's max_depth is dropped, so
- * that the means agree with BSDF sampling through the sheets); any other surface
+ * that the means agree with BSDF sampling through the sheets); a surface cut out by
+ * its alpha MASK is passed (not a vertex, as for extension rays); any other surface
  * blocks. The contribution the shade stage prepared (shade.cl) is then
  *   SH_L trace(J_sh C_e J_sh^H) + SH_K Stokes(M J_sh C_e J_sh^H M^H)
  * with C_e the emitter's normalized coherency (trace 1) for light travelling along
@@ -15,13 +16,16 @@
 #include "../render/sheet.h"
 #include "../lights/emitter_polarization.h"
 #include "../geometry/bvh_traverse.h"
+#include "../materials/material_textures.h"
 
 #define GJ_SHADOW_MAX_SHEETS 16
 
 __kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
                         __global const gj_bvh_node *nodes, __global const float4 *tris,
                         __global uint *counters, __global const int *tri_mat,
-                        __global const gj_gpu_optics *optics)
+                        __global const gj_gpu_optics *optics, __global const gj_gpu_material *mats,
+                        __global const gj_gpu_texture *textures, __global const uchar4 *texels,
+                        __global const float2 *tri_uvs)
 {
     /* counters[3] += shadow rays traced (work-group reduction, for --profile). */
     __local uint n_rays;
@@ -40,7 +44,8 @@ __kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
     float4 L = gj_state_load4(S, N, GJ_S_L, i);
     float4 shl = gj_state_load4(S, N, GJ_S_SH_L, i);
     int opt_flags = fr->optics_flags;
-    if (!(opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_POL_EMITTERS))) {
+    const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS);
+    if (!(opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_POL_EMITTERS | GJ_SCENE_HAS_CUTOUTS))) {
         /* Unpolarized light, nothing between: the prepared contribution as it is. */
         if (gj_bvh_any(nodes, tris, org, dir, fr->ray_eps, tmax)) return;
         gj_state_store4(S, N, GJ_S_L, i, L + shl);
@@ -53,7 +58,7 @@ __kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
 #else
     float tsh = 1.0f;
 #endif
-    if (!(opt_flags & GJ_SCENE_HAS_SHEETS)) {
+    if (!walk) {
         if (gj_bvh_any(nodes, tris, org, dir, fr->ray_eps, tmax)) return;
     } else {
         int depth = GJ_SI(S, N, GJ_S_SH_DEPTH, i);
@@ -61,7 +66,12 @@ __kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
         for (;;) {
             gj_hit hit;
             if (!gj_bvh_closest(nodes, tris, org, dir, tmin, tmax, &hit)) break;
-            __global const gj_gpu_optics *o = &optics[tri_mat[hit.prim]];
+            int m = tri_mat[hit.prim];
+            if (gj_mat_cut_out(&mats[m], textures, texels, tri_uvs, hit.prim, hit.u, hit.v)) {
+                tmin = hit.t + fr->ray_eps;
+                continue;
+            }
+            __global const gj_gpu_optics *o = &optics[m];
             if (!(o->flags & GJ_OPT_SHEET)) return;   /* opaque: blocked */
             n_sheets++;
             if (n_sheets > GJ_SHADOW_MAX_SHEETS) return;
