@@ -17,6 +17,8 @@
 #include "../kernels/materials/material_gpu.h"
 #include "../kernels/render/optics_gpu.h"
 
+_Static_assert(sizeof(gj_gpu_material) == 224, "gj_gpu_material: host and kernel layouts must agree");
+
 static float luminance(const float rgb[3])
 {
     return 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2];
@@ -193,6 +195,10 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
         d->mr_tex = (mr->texture >= 0 && (size_t)mr->texture < scene->num_textures) ? mr->texture : -1;
         d->mr_texcoord = mr->texcoord == 1 ? 1 : 0;
         memcpy(d->mr_xf, mr->transform, sizeof(d->mr_xf));
+        const gj_texref *it = &src.iridescence_thickness_tex;
+        d->irid_tex = (it->texture >= 0 && (size_t)it->texture < scene->num_textures) ? it->texture : -1;
+        d->irid_texcoord = it->texcoord == 1 ? 1 : 0;
+        memcpy(d->irid_xf, it->transform, sizeof(d->irid_xf));
         d->emit_tex = (d->emit[3] > 0.0f && et->texture >= 0 && (size_t)et->texture < scene->num_textures)
                           ? et->texture : -1;
         d->emit_texcoord = et->texcoord == 1 ? 1 : 0;

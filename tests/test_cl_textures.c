@@ -140,6 +140,53 @@ static void test_metallic_roughness_texture(void **state)
     gj_scene_free(&s);
 }
 
+/* KHR_materials_iridescence's thickness texture (G channel, linear): the mr.gltf texture
+ * reused as iridescenceThicknessTexture (G = 0 on the left half, 1 on the right, same
+ * TEXCOORD_1 and transform) on a black smooth dielectric with a film of 100..900 nm:
+ * each half must match the untextured film of thickness 100 nm resp. 900 nm. */
+static void test_iridescence_thickness_texture(void **state)
+{
+    (void)state;
+    const int W = 8, H = 8, SPP = 64, D = 4;
+    gj_scene s;
+    load("mr.gltf", &s);
+    gj_material *m = &s.materials[0];
+    assert_true(m->metallic_roughness_tex.texture >= 0);
+    m->iridescence_thickness_tex = m->metallic_roughness_tex;
+    m->metallic_roughness_tex.texture = -1;
+    m->metallic = 0.0f;
+    m->roughness = 0.0f;
+    m->specular = 1.0f;
+    m->base_color[0] = m->base_color[1] = m->base_color[2] = 0.0f;
+    m->iridescence = 1.0f;
+    m->iridescence_ior = 1.33f;
+    m->iridescence_thickness[0] = 100.0f;
+    m->iridescence_thickness[1] = 900.0f;
+    float *tex = render(&s, W, H, SPP, D);
+    m->iridescence_thickness_tex.texture = -1;
+    m->iridescence_thickness[1] = 100.0f; /* untextured: the maximum */
+    float *thin = render(&s, W, H, SPP, D);
+    m->iridescence_thickness[0] = m->iridescence_thickness[1] = 900.0f;
+    float *thick = render(&s, W, H, SPP, D);
+    double tl[3], tr[3], a[3], b[3], c[3], d[3];
+    region_mean(tex, W, H, 0, W / 2, tl);
+    region_mean(tex, W, H, W / 2, W, tr);
+    region_mean(thin, W, H, 0, W / 2, a);
+    region_mean(thick, W, H, W / 2, W, b);
+    region_mean(thick, W, H, 0, W / 2, c);
+    region_mean(thin, W, H, W / 2, W, d);
+    printf("iridescence thickness: left %.4f %.4f %.4f vs 100 nm %.4f %.4f %.4f (900 nm %.4f %.4f %.4f)\n", tl[0],
+           tl[1], tl[2], a[0], a[1], a[2], c[0], c[1], c[2]);
+    printf("                       right %.4f %.4f %.4f vs 900 nm %.4f %.4f %.4f (100 nm %.4f %.4f %.4f)\n", tr[0],
+           tr[1], tr[2], b[0], b[1], b[2], d[0], d[1], d[2]);
+    assert_true(rel_diff(a, c) > 0.05); /* the two films look different */
+    assert_true(rel_diff(b, d) > 0.05);
+    assert_true(rel_diff(tl, a) < 0.01);
+    assert_true(rel_diff(tr, b) < 0.01);
+    free(tex); free(thin); free(thick);
+    gj_scene_free(&s);
+}
+
 static void test_emissive_texture_direct(void **state)
 {
     (void)state;
@@ -271,6 +318,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_metallic_roughness_texture),
+        cmocka_unit_test(test_iridescence_thickness_texture),
         cmocka_unit_test(test_emissive_texture_direct),
         cmocka_unit_test(test_emissive_texture_nee_uniform),
         cmocka_unit_test(test_emissive_texture_nee_two_colours),

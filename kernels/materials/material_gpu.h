@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/scene_gpu.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (192 bytes).
+ * C and OpenCL C layouts agree (224 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
@@ -38,7 +38,10 @@ typedef struct gj_gpu_material {
     int emit_texcoord;    /* its TEXCOORD set */
     float emit_xf[6];     /* its KHR_texture_transform */
     float emit_rgb[4];    /* emissiveFactor * KHR_materials_emissive_strength ([3] unused) */
-    int pad;
+    int irid_tex;         /* KHR_materials_iridescence iridescenceThicknessTexture, -1: none */
+    int irid_texcoord;    /* its TEXCOORD set */
+    float irid_xf[6];     /* its KHR_texture_transform */
+    int pad[1];
 } gj_gpu_material;
 
 /* One texture in the shared RGBA8 texel buffer. */

@@ -41,6 +41,18 @@ static inline int gj_mat_cut_out(__global const gj_gpu_material *mat, __global c
     return a < mat->alpha_cutoff;
 }
 
+/* The film thickness parameter t in [0, 1] of KHR_materials_iridescence at barycentrics
+ * (u, v) of prim: the G channel of iridescenceThicknessTexture (linear), so that the
+ * thickness is mix(thicknessMinimum, thicknessMaximum, t); 1 (the maximum) without one. */
+static inline float gj_mat_film_t(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+                                  __global const uchar4 *texels, __global const float2 *tri_uvs, int prim, float u,
+                                  float v)
+{
+    if (mat->irid_tex < 0) return 1.0f;
+    float2 uv = gj_tex_uv(tri_uvs, prim, mat->irid_texcoord, mat->irid_xf, u, v);
+    return gj_tex_sample_linear(texels, textures[mat->irid_tex], uv).y;
+}
+
 /* GGX alpha of roughness r (clamped as the host does for the factor). */
 static inline float gj_mat_alpha(float r)
 {

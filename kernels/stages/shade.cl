@@ -282,15 +282,16 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
         rho = gj_sigmoid_eval(base.x, base.y, base.z, lambda);
     }
     gj_bsdf bsdf;
+    float film_t = gj_mat_film_t(mat, textures, texels, tri_uvs, prim, u, v);
     if (mat->mr_tex >= 0) {
         /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
         float2 mr = gj_mat_mr_texel(mat, textures, texels, tri_uvs, prim, u, v);
         __global const gj_gpu_bsdf *rec = &bsdfs[tri_mat[prim]];
-        bsdf = gj_bsdf_setup_mr(rec, metal_nk, lambda, rho, 1.0f, rec->metallic * mr.x,
+        bsdf = gj_bsdf_setup_mr(rec, metal_nk, lambda, rho, film_t, rec->metallic * mr.x,
                                 gj_mat_alpha(mat->roughness * mr.y),
                                 gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_ALPHA)));
     } else {
-        bsdf = gj_bsdf_setup(&bsdfs[tri_mat[prim]], metal_nk, lambda, rho, 1.0f,
+        bsdf = gj_bsdf_setup(&bsdfs[tri_mat[prim]], metal_nk, lambda, rho, film_t,
                              gj_rng_1d(rng, gj_vertex_dim(depth, GJ_DIM_ALPHA)));
     }
     float3 pe = p;   /* vertex; the rays leave with tmin = ray_eps (ORG, VTX stored above:
