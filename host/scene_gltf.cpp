@@ -1087,8 +1087,11 @@ void Loader::read_optics(size_t i, const tinygltf::Material &src, gj_material &m
     // KHR_materials_volume (+ KHR_materials_ior, KHR_materials_dispersion) as an isotropic
     // dispersive medium; its absorption stays as attenuation_color / attenuation_distance
     // (kappa(lambda) = -ln(c(lambda)) lambda / (4 pi d), docs/extensions/GJPT_materials_medium.md).
+    /* KHR_materials_volume describes the inside of a surface that transmits light: it
+     * only applies together with KHR_materials_transmission (its spec), so an opaque
+     * material with a volume (IridescenceSuzanne) stays opaque. */
     if (!(f & (GJ_OPTICS_MEDIUM | GJ_OPTICS_ELEMENT | GJ_OPTICS_CONDUCTOR)) &&
-        find_ext(src.extensions, "KHR_materials_volume") && mat.thickness > 0.0f) {
+        find_ext(src.extensions, "KHR_materials_volume") && mat.thickness > 0.0f && mat.transmission > 0.0f) {
         gj_medium_desc &m = ol.o.medium;
         const int model = mat.dispersion > 0.0f ? GJ_IOR_ABBE : GJ_IOR_CONSTANT;
         for (int k = 0; k < 3; ++k) {
