@@ -4,7 +4,8 @@
 #   GJM exponentials (closed form vs scaling-and-squaring), kernel build times
 #   traversal against Embree (needs embreex: pip install embreex==4.4.0.post1 numpy)
 #   cornell against Mitsuba 3 (installed by ../shared/bench/install_peer.sh)
-#   the cost of polarization (when bench/bench_polarization.sh exists)
+#   the cost of polarization (full Jones state vs scalar, vs the peer's polarized variants)
+#   the polarizer scenes side by side with the peer
 set -uo pipefail
 cd "$(dirname "$0")/.."
 status=0
@@ -12,5 +13,6 @@ run() { echo "==== $*"; "$@" || { echo "==== FAILED: $*"; status=1; }; }
 run build/bench/bench_gjm
 run bash bench/run_traversal.sh
 run bash bench/bench_cornell.sh
-[ -f bench/bench_polarization.sh ] && run bash bench/bench_polarization.sh
+run bash bench/bench_polarization.sh
+run bash bench/bench_polarizers.sh
 exit $status
