@@ -47,11 +47,7 @@ GJ_INLINE real gj_coat_spec_prob(const gj_bsdf *b, gj_fresnel fo)
 GJ_INLINE gj_bsdf_sampled gj_coated_diffuse_sample(const gj_bsdf *b, float3 t, float3 bb, float3 nf, float3 ngf,
                                                    float3 wo, float3 wo_l, real u_lobe, real u1, real u2)
 {
-    gj_bsdf_sampled r;
-    r.flags = GJ_BSDF_ABSORBED;
-    r.weight = R(0.0);
-    r.pdf = R(0.0);
-    r.eta = R(1.0);
+    gj_bsdf_sampled r = gj_bsdf_sampled_absorbed();
     int bare = b->spec_k <= R(0.0);
     gj_fresnel fo;
     real q = R(0.0);

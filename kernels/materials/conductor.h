@@ -17,13 +17,9 @@ GJ_INLINE gj_jones_iface gj_conductor_jones(const gj_bsdf *b, float3 wo, float3 
 GJ_INLINE gj_bsdf_sampled gj_conductor_sample(const gj_bsdf *b, float3 t, float3 bb, float3 nf, float3 wo,
                                               float3 wo_l, real u1, real u2)
 {
-    gj_bsdf_sampled r;
-    r.flags = GJ_BSDF_ABSORBED;
-    r.weight = R(0.0);
-    r.pdf = R(0.0);
-    r.eta = R(1.0);
+    gj_bsdf_sampled r = gj_bsdf_sampled_absorbed();
     int smooth = b->alpha < GJ_BSDF_SMOOTH_ALPHA;
-    float3 m_l = smooth ? (float3)(0.0f, 0.0f, 1.0f) : gj_ggx_sample_vn(wo_l, b->alpha, (float2)(u1, u2));
+    float3 m_l = gj_bsdf_sample_normal(b, wo_l, u1, u2);
     float3 m = gj_to_world(m_l, t, bb, nf);
     float3 wi = gj_mf_reflect(wo, m);
     if (!(dot(wi, nf) > 0.0f) || !(dot(wo, m) > 0.0f)) return r;

@@ -12,6 +12,25 @@
 #include "../optics/thinfilm.h"
 #include "microfacet.h"
 
+/* A sample that scatters nothing (the result of every failed sampling branch). */
+GJ_INLINE gj_bsdf_sampled gj_bsdf_sampled_absorbed(void)
+{
+    gj_bsdf_sampled r;
+    r.flags = GJ_BSDF_ABSORBED;
+    r.weight = R(0.0);
+    r.pdf = R(0.0);
+    r.eta = R(1.0);
+    return r;
+}
+
+/* The microfacet normal of a sample in the local frame: the macro normal of a smooth
+ * interface, else a GGX visible normal (Heitz 2018) for wo_l (wo in the local frame). */
+GJ_INLINE float3 gj_bsdf_sample_normal(const gj_bsdf *b, float3 wo_l, real u1, real u2)
+{
+    return b->alpha < GJ_BSDF_SMOOTH_ALPHA ? (float3)(0.0f, 0.0f, 1.0f)
+                                           : gj_ggx_sample_vn(wo_l, b->alpha, (float2)(u1, u2));
+}
+
 /* Amplitudes of the bare interface n_i -> n_t, or of the thin-film stack n_i | film | n_t
  * (the film lies between the two media, so the same call serves both sides). */
 GJ_INLINE gj_fresnel gj_bsdf_interface(const gj_bsdf *b, cplx n_i, cplx n_t, real cos_i)
@@ -57,13 +76,9 @@ GJ_INLINE gj_bsdf_sampled gj_dielectric_sample(const gj_bsdf *b, float3 t, float
                                                float3 wo, float3 wo_l, real n_o, real n_x,
                                                real u_lobe, real u1, real u2)
 {
-    gj_bsdf_sampled r;
-    r.flags = GJ_BSDF_ABSORBED;
-    r.weight = R(0.0);
-    r.pdf = R(0.0);
-    r.eta = R(1.0);
+    gj_bsdf_sampled r = gj_bsdf_sampled_absorbed();
     int smooth = b->alpha < GJ_BSDF_SMOOTH_ALPHA;
-    float3 m_l = smooth ? (float3)(0.0f, 0.0f, 1.0f) : gj_ggx_sample_vn(wo_l, b->alpha, (float2)(u1, u2));
+    float3 m_l = gj_bsdf_sample_normal(b, wo_l, u1, u2);
     float3 m = gj_to_world(m_l, t, bb, nf);
     float wom = dot(wo, m);
     if (!(wom > 0.0f)) return r;
