@@ -30,13 +30,13 @@
 #include <cmocka.h>
 
 #include "cl_runtime.h"
+#include "common/cl_fixture.h"
 #include "film.h"
 #include "render.h"
 #include "scene.h"
 #include "scene_optics.h"
 #include "spectrum.h"
 
-static gj_cl g_cl;
 static int g_rr_depth = 5;   /* Russian roulette from this depth (furnaces: none) */
 
 /* ---- scenes built in memory ---------------------------------------------- */
@@ -766,24 +766,6 @@ static void test_polarized_emitter(void **state)
     gj_scene_free(&b.s);
 }
 
-static int setup(void **state)
-{
-    (void)state;
-    char err[512];
-    if (gj_cl_open(&g_cl, NULL, err, sizeof(err))) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    gj_cl_close(&g_cl);
-    return 0;
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -797,5 +779,5 @@ int main(void)
         cmocka_unit_test(test_polarized_emitter),
         cmocka_unit_test(test_polarizer_scalar_build),
     };
-    return cmocka_run_group_tests_name("cl_polarization", tests, setup, teardown);
+    return cmocka_run_group_tests_name("cl_polarization", tests, gj_test_cl_setup, gj_test_cl_teardown);
 }

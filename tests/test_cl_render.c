@@ -26,13 +26,13 @@
 #include <cmocka.h>
 
 #include "cl_runtime.h"
+#include "common/cl_fixture.h"
 #include "film.h"
 #include "image_exr.h"
 #include "render.h"
 #include "scene.h"
 #include "spectrum.h"
 
-static gj_cl g_cl;
 
 /* A UV sphere of radius r at the origin; inward = 1 winds the triangles so that
  * their front faces (and stored normals) point inside. */
@@ -452,24 +452,6 @@ static void test_punctual_lights(void **state)
     }
 }
 
-static int setup(void **state)
-{
-    (void)state;
-    char err[512];
-    if (gj_cl_open(&g_cl, NULL, err, sizeof(err))) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    gj_cl_close(&g_cl);
-    return 0;
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -480,5 +462,5 @@ int main(void)
         cmocka_unit_test(test_enclosure_furnace_albedo_half),
         cmocka_unit_test(test_punctual_lights),
     };
-    return cmocka_run_group_tests_name("cl_render", tests, setup, teardown);
+    return cmocka_run_group_tests_name("cl_render", tests, gj_test_cl_setup, gj_test_cl_teardown);
 }

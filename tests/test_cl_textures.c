@@ -36,11 +36,11 @@
 #include <cmocka.h>
 
 #include "cl_runtime.h"
+#include "common/cl_fixture.h"
 #include "film.h"
 #include "render.h"
 #include "scene.h"
 
-static gj_cl g_cl;
 
 static void load(const char *name, gj_scene *s)
 {
@@ -296,24 +296,6 @@ static void test_emissive_texture_nee_two_colours(void **state)
     gj_scene_free(&r);
 }
 
-static int setup(void **state)
-{
-    (void)state;
-    char err[512];
-    if (gj_cl_open(&g_cl, NULL, err, sizeof(err))) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    gj_cl_close(&g_cl);
-    return 0;
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -323,5 +305,5 @@ int main(void)
         cmocka_unit_test(test_emissive_texture_nee_uniform),
         cmocka_unit_test(test_emissive_texture_nee_two_colours),
     };
-    return cmocka_run_group_tests_name("cl_textures", tests, setup, teardown);
+    return cmocka_run_group_tests_name("cl_textures", tests, gj_test_cl_setup, gj_test_cl_teardown);
 }
