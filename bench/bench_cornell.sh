@@ -39,7 +39,7 @@ for spp in $SPPS; do
   frame=$("$RENDER" "$SCENE" -o "$OUT/ours_${spp}.exr" --spp "$spp" --seed 1 --exr-float --quiet \
       --checkpoint 0 --verbose 2>&1 | sed -n 's/.* spp in [0-9]* passes, \([0-9.]*\) s,.*/\1/p')
   t1=$(date +%s.%N)
-  echo "{\"spp\": $spp, \"wall_s\": $(echo "$t1 - $t0" | bc -l), \"frame_s\": ${frame:-0}, \"load\": \"$(cut -d' ' -f1-3 /proc/loadavg)\"}" \
+  echo "{\"spp\": $spp, \"wall_s\": $(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.3f", b-a}'), \"frame_s\": ${frame:-0}, \"load\": \"$(cut -d' ' -f1-3 /proc/loadavg)\"}" \
       > "$OUT/ours_${spp}_time.json"
   python3 "$SHARED/bench/run_peer.py" --scene cornell --spp "$spp" --variant "$VARIANT" --seed 1 \
       --name "peer_${spp}" --out "$OUT" > "$OUT/peer_${spp}.json"
