@@ -90,28 +90,35 @@ typedef struct render_ctx {
 
 static int set_args(render_ctx *r, const gj_scene_gpu *g, cl_uint N, char *err, size_t errlen)
 {
-    cl_int st = 0;
+    cl_int st = CL_SUCCESS;
     cl_kernel k;
-#define ARG(i, v) st |= clSetKernelArg(k, i, sizeof(v), &(v))
-    k = r->k[K_GENERATE];
+    int which = K_GENERATE, bad_kernel = -1, bad_arg = -1;
+    /* The first failure is reported with its kernel, argument index and error name. */
+#define ARG(i, v)                                                                             \
+    do {                                                                                      \
+        cl_int s_ = clSetKernelArg(k, i, sizeof(v), &(v));                                    \
+        if (s_ != CL_SUCCESS && st == CL_SUCCESS) { st = s_; bad_kernel = which; bad_arg = i; } \
+    } while (0)
+    k = r->k[which = K_GENERATE];
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->wl_table); ARG(4, r->counters);
-    k = r->k[K_INTERSECT];
+    k = r->k[which = K_INTERSECT];
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->nodes); ARG(4, g->tris);
-    k = r->k[K_SHADE];
+    k = r->k[which = K_SHADE];
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->tris); ARG(4, g->tri_normals); ARG(5, g->tri_uvs);
     ARG(6, g->tri_mat); ARG(7, g->tri_light); ARG(8, g->mats); ARG(9, g->textures); ARG(10, g->texels);
     ARG(11, g->uplift); ARG(12, g->lights); ARG(13, g->light_cdf); ARG(14, g->env_tex); ARG(15, g->env_cdf);
     ARG(16, g->d65); ARG(17, r->counters); ARG(18, g->optics); ARG(19, g->media);
     ARG(20, g->bsdfs); ARG(21, g->metal_nk);
-    k = r->k[K_SHADOW];
+    k = r->k[which = K_SHADOW];
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->nodes); ARG(4, g->tris); ARG(5, r->counters);
     ARG(6, g->tri_mat); ARG(7, g->optics); ARG(8, g->mats); ARG(9, g->textures); ARG(10, g->texels);
     ARG(11, g->tri_uvs);
-    k = r->k[K_WRITE];
+    k = r->k[which = K_WRITE];
     ARG(0, r->state); ARG(1, N); ARG(2, r->out); ARG(3, r->counters);
 #undef ARG
     if (st != CL_SUCCESS) {
-        snprintf(err, errlen, "setting the render kernels' arguments failed (%d)", st);
+        snprintf(err, errlen, "clSetKernelArg(%s, argument %d): %s", kernel_names[bad_kernel], bad_arg,
+                 gj_cl_error_name(st));
         return GJ_EXIT_OPENCL;
     }
     return 0;
