@@ -63,7 +63,8 @@ static void frame_from_camera(gj_frame *fr, const gj_camera *c, int width, int h
 
 static int g_progress_lines; /* stderr is not a terminal: whole lines, seldom */
 
-static void progress_print(double done, double total, double rate, double elapsed, int final)
+/* [bar] percent, samples per pixel done/total, Msamples/s, ETA (or the time taken). */
+static void progress_print(double done, double total, double pixels, double rate, double elapsed, int final)
 {
     const int W = 30;
     double f = total > 0 ? done / total : 1.0;
@@ -73,8 +74,9 @@ static void progress_print(double done, double total, double rate, double elapse
     for (int i = 0; i < W; i++) bar[i] = i < n ? '=' : (i == n ? '>' : ' ');
     bar[W] = 0;
     double eta = rate > 0 ? (total - done) / rate : 0.0;
-    fprintf(stderr, "%s[%s] %5.1f%% %.1f/%.0f Msamples  %.2f Msamples/s  %s %.1f s   ", g_progress_lines ? "" : "\r", bar, 100.0 * f, done / 1e6,
-            total / 1e6, rate / 1e6, final ? "time" : "ETA", final ? elapsed : eta);
+    fprintf(stderr, "%s[%s] %5.1f%%  %.0f/%.0f spp  %.2f Msamples/s  %s %.1f s   ", g_progress_lines ? "" : "\r", bar,
+            100.0 * f, pixels > 0 ? floor(done / pixels) : 0.0, pixels > 0 ? total / pixels : 0.0, rate / 1e6,
+            final ? "time" : "ETA", final ? elapsed : eta);
     if (final || g_progress_lines) fputc('\n', stderr);
     fflush(stderr);
 }
@@ -352,7 +354,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
                 double in_pass = (double)(next < pass_samples ? next : pass_samples) - (double)cont;
                 double done = (double)spp_done * num_pixels + (in_pass > 0 ? in_pass : 0);
                 double rt = rate > 0 ? rate : done / (tn - t0 + 1e-9);
-                progress_print(done, (double)total_samples, rt, tn - t0, 0);
+                progress_print(done, (double)total_samples, (double)num_pixels, rt, tn - t0, 0);
                 last_progress = tn;
             }
         }
@@ -368,7 +370,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         double pass_rate = pass_samples / fmax(tn - tp, 1e-9);
         rate = pass_rate;
         if (o->progress && (!g_progress_lines || tn - last_progress > 10.0)) {
-            progress_print((double)spp_done * num_pixels, (double)total_samples, rate, tn - t0, 0);
+            progress_print((double)spp_done * num_pixels, (double)total_samples, (double)num_pixels, rate, tn - t0, 0);
             last_progress = tn;
         }
         /* Next pass: about one second of work (or until the time limit). */
@@ -390,7 +392,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     stats->seconds = now_s() - t0;
     stats->spp_done = spp_done;
     stats->samples = (uint64_t)spp_done * num_pixels;
-    if (o->progress && !rc) progress_print((double)stats->samples, (double)total_samples,
+    if (o->progress && !rc) progress_print((double)stats->samples, (double)total_samples, (double)num_pixels,
                                            stats->samples / fmax(stats->seconds, 1e-9), stats->seconds, 1);
     if (prof) {
         prof->frame_seconds = stats->seconds;
