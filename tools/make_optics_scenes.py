@@ -277,7 +277,8 @@ def polarizer_ext(**kw):
 def polarizers():
     s = Scene("polarizers", "Ideal linear polarizers at 0, 45 and 90 degrees over a light box, overlapping; the "
               "45-degree sheet covers only the upper half, so 0+90 alone (crossed, dark) and 0+45+90 (1/8) both show.")
-    light = s.emissive("light_box", (1, 1, 1), 4.0)
+    # radiance 1: the bare box is 1, one sheet 1/2, two 1/4, 0+45+90 1/8 (unclipped in a PNG preview)
+    light = s.emissive("light_box", (1, 1, 1), 1.0)
     s.add("light_box", quad([0, 0, 0], [0.9, 0, 0], [0, 0.6, 0]), light)
     # one material per sheet; axes in the sheets' local space = world here (nodes only translate)
     for k, (deg, axis, x, y, h) in enumerate([(0, [1, 0, 0], -0.14, 0.0, 0.36),
@@ -305,9 +306,9 @@ def brewster_window():
     nrm = [math.sin(math.radians(tb)), 0.0, math.cos(math.radians(tb))]
     d = [0.0, 0.0, -1.0]
     r = sub(d, mul(nrm, 2 * dot(d, nrm)))  # mirror direction of the view axis
-    bg = s.emissive("background", (1.0, 0.95, 0.85), 3.0)
+    bg = s.emissive("background", (1.0, 0.95, 0.85), 0.8)   # below 1 through the plate: unclipped
     s.add("background", quad([0, 0, -1.5], [3.0, 0, 0], [0, 2.0, 0]), bg)
-    blue = s.emissive("reflected_panel", (0.35, 0.55, 1.0), 6.0)
+    blue = s.emissive("reflected_panel", (0.35, 0.55, 1.0), 2.5)
     c = mul(r, 1.6)
     u = norm(cross([0, 1, 0], mul(r, -1.0)))
     s.add("reflected_panel", quad(c, mul(u, 1.2), [0, 1.2, 0]), blue)  # faces -r (towards the window)
