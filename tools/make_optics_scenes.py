@@ -402,13 +402,9 @@ def dispersive_prism():
     w_in = norm(cross([0, 1, 0], d_in))  # horizontal, across the beam
     slit = s.emissive("slit_light", (1, 1, 1), 400.0)
     s.add("slit_light", quad(slit_c, mul(w_in, 0.002), [0, 0.06, 0]), slit)  # normal w_in x y = d_in
-    # a black baffle with a 2 mm slit 0.2 m before the prism collimates the beam
-    black = s.material("black_baffle", base=(0.01, 0.01, 0.01), doubleSided=True)
-    bc = sub(entry, mul(d_in, 0.2))
-    bc[1] = 0.1  # 0.2 m tall, standing on the table
-    for side_sign in (-1, 1):
-        off = mul(w_in, side_sign * (0.001 + 0.1))
-        s.add("baffle_%s" % ("l" if side_sign < 0 else "r"), quad(add(bc, off), mul(w_in, -0.2), [0, 0.2, 0]), black)
+    # (no baffle: the 2 mm slit at 0.8 m already makes a beam of ~2.5 mrad, far narrower than
+    # the ~80 mrad the prism spreads 400-700 nm over; a baffle would also hide the slit from
+    # camera 0, which looks back through the prism)
     # white screen 0.6 m after the exit face, perpendicular to the d-line ray, facing the prism
     sc = add(exit_, mul(d_out, 1.0))
     sc[1] = 0.075  # 0.15 m tall, standing on the table
@@ -417,7 +413,14 @@ def dispersive_prism():
     s.add("screen", quad(sc, mul(w_out, -0.3), [0, 0.15, 0]), white)  # normal -d_out: faces the prism
     floor = s.material("table", base=(0.08, 0.08, 0.08))
     s.add("table", quad([0, -0.0005, 0], [4, 0, 0], [0, 0, -4]), floor)
-    # camera above and behind the prism, looking over it at the screen (face-on)
+    # camera 0, the spectroscope view: 0.3 m after the exit face on the d-line ray, looking back
+    # through the prism at the slit, which it sees spread into its spectrum (camera rays refract
+    # through the prism straight onto the light: converges at low spp)
+    eye0 = add(exit_, mul(d_out, 0.3))
+    s.camera(eye0, exit_, 12)
+    # camera 1 (--camera 1): above and behind the prism, looking over it at the screen (face-on);
+    # the spectrum cast on the screen is a caustic (screen -> prism -> slit light), which a
+    # unidirectional path tracer resolves only slowly (thousands of spp)
     eye = add(add(sub(exit_, mul(d_out, 0.4)), [0, 0.3, 0]), mul(w_out, 0.1))
     s.camera(eye, add(add(exit_, mul(sub(sc, exit_), 0.55)), [0, -0.1, 0]), 50)
     s.g["asset"]["extras"]["minimum_deviation_deg"] = round(dev, 3)
