@@ -333,14 +333,15 @@ def soap_film():
     floor = s.material("dark_floor", base=(0.05, 0.05, 0.05))
     s.add("floor", quad([0, 0, 0], [4, 0, 0], [0, 0, -4]), floor)
     # a softbox behind and above the camera, facing the bubble: its reflection fills the bubble
-    soft = s.emissive("softbox", (1, 1, 1), 5.0)
+    soft = s.emissive("softbox", (1, 1, 1), 3.0)
     eye, target = [0.4, 0.45, 1.6], [0, 0.35, 0]
     c = add(add(eye, mul(norm(sub(eye, target)), 0.6)), [0, 0.3, 0])
     n = norm(sub(target, c))
     v = norm(sub([0, 1, 0], mul(n, n[1])))
     u = cross(v, n)  # u x v = n
-    s.add("softbox", quad(c, mul(u, 1.6), mul(v, 1.2)), soft)
-    backdrop = s.material("black_backdrop", base=(0.01, 0.01, 0.01))
+    s.add("softbox", quad(c, mul(u, 4.0), mul(v, 3.0)), soft)   # ~80 x 65 deg seen from the bubble
+    # a dim grey backdrop: seen through the bubble, and reflected near its rim
+    backdrop = s.emissive("grey_backdrop", (1, 1, 1), 0.12)
     s.add("backdrop", quad([0, 1.0, -2.0], [4, 0, 0], [0, 2.0, 0]), backdrop)
     s.camera(eye, target, 30)
     return s
