@@ -279,6 +279,6 @@ const double gj_linear_srgb_to_xyz[3][3] = {
 
 /* Wavelength sampling mixture (tools/gen_cie_tables.py, choose_sampling_weights):
  * weights of the normalised WSS fits of xbar, ybar, zbar, minimising the largest
- * relative variance of X, Y, Z for a constant spectrum (per sample: 0.8793, 0.8927, 0.8967). */
-const double gj_wavelength_mix_weights[3] = {0.210, 0.330, 0.460};
+ * relative variance of linear Rec.709 R, G, B for D65 light (per sample: 4.4290, 2.4757, 4.4215). */
+const double gj_wavelength_mix_weights[3] = {0.525, 0.350, 0.125};
 const double gj_wavelength_uniform_fraction = 0.02;

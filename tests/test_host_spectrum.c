@@ -238,7 +238,36 @@ static void test_equal_energy_monte_carlo(void **state)
         printf("MC equal energy %c: %.6f +- %.6f (relative variance per sample %.3f)\n", "XYZ"[k],
                mean, se, var / (mean * mean));
         assert_true(fabs(mean - expect[k]) < 5 * se);
-        assert_true(var < 1.0); /* the mixture's design value is 0.90 */
+    }
+}
+
+/* The mixture's design (tools/gen_cie_tables.py, choose_sampling_weights): the
+ * relative variance per sample of linear Rec.709 R, G, B of D65 light is at most
+ * 4.43 (R and B; G 2.48). Monte Carlo over 2^20 samples estimates it within ~1%
+ * (its own standard error), so 4.6 fails only if the weights or the sampler change
+ * for the worse; the weights of the XYZ design of the first version gave R 7.4. */
+static void test_rgb_variance_design(void **state)
+{
+    (void)state;
+    const int n = 1 << 20;
+    double s1[3] = {0}, s2[3] = {0};
+    uint64_t rng = 6789;
+    for (int i = 0; i < n; i++) {
+        float u = (float)(splitmix(&rng) >> 40) * 0x1p-24f, pdf, c[3];
+        float l = gj_wavelength_sample(u, &pdf);
+        gj_cmf_eval(l, c);
+        double e = gj_d65(l) / pdf;
+        for (int k = 0; k < 3; k++) {
+            double v = e * (gj_xyz_to_linear_srgb[k][0] * c[0] + gj_xyz_to_linear_srgb[k][1] * c[1] +
+                            gj_xyz_to_linear_srgb[k][2] * c[2]);
+            s1[k] += v;
+            s2[k] += v * v;
+        }
+    }
+    for (int k = 0; k < 3; k++) {
+        double mean = s1[k] / n, rv = (s2[k] / n - mean * mean) / (mean * mean);
+        printf("D65 %c: relative variance per sample %.3f\n", "RGB"[k], rv);
+        assert_true(rv < 4.6);
     }
 }
 
@@ -467,6 +496,7 @@ int main(void)
         cmocka_unit_test(test_pdf_positive_normalised),
         cmocka_unit_test(test_inverse_cdf_exact),
         cmocka_unit_test(test_equal_energy_monte_carlo),
+        cmocka_unit_test(test_rgb_variance_design),
         cmocka_unit_test(test_stratified_u),
         cmocka_unit_test(test_stratified_error),
         cmocka_unit_test(test_sigmoid_eval_vs_mitsuba),

@@ -63,17 +63,23 @@ def trapezoid(v):
     return sum(v) - 0.5 * (v[0] + v[-1])
 
 
-def choose_sampling_weights(cmf):
+def choose_sampling_weights(cmf, d65, xyz_to_rgb):
     """Weights w (sum 1) of p ~ (1-eps) sum_k w_k fit_k/int(fit_k) + eps/470.
 
-    Chosen to balance the Monte Carlo variance of X, Y and Z for a constant
-    spectrum with the TABULATED CMFs as the integrands: minimise
-    max_k [ int(cmf_k^2 / p) / (int cmf_k)^2 - 1 ] (relative variance per sample)
-    over a 0.005 grid on the simplex. Integrals: trapezoid rule on the 1 nm nodes.
+    Chosen for what the renderer outputs: linear Rec.709 R, G, B of light whose
+    spectrum is D65 (every emitter is an uplifted colour times D65). The integrand
+    of channel c is D65(l) rbar_c(l), rbar_c = the row c of XYZ -> RGB applied to
+    the TABULATED CMFs; rbar_R has a large negative lobe in the blue-green, so R
+    is the hardest channel. Minimise the largest relative variance per sample
+    max_c [ int(f_c^2 / p) / (int f_c)^2 - 1 ] over a 0.005 grid on the simplex
+    (so no channel is much noisier than the others). Integrals: trapezoid rule on
+    the 1 nm nodes; D65 linearly interpolated from its 5 nm table.
     """
     fits = [wss_fit(LMIN + i) for i in range(N)]
     fint = [trapezoid([f[k] for f in fits]) for k in range(3)]
-    cint = [trapezoid([c[k] for c in cmf]) for k in range(3)]
+    integrand = [[d65[i] * sum(xyz_to_rgb[c][k] * cmf[i][k] for k in range(3)) for c in range(3)]
+                 for i in range(N)]
+    fint_c = [trapezoid([f[c] for f in integrand]) for c in range(3)]
     best = None
     steps = 200
     for a in range(steps + 1):
@@ -83,8 +89,8 @@ def choose_sampling_weights(cmf):
                  + UNIFORM_FRACTION / (LMAX - LMIN) for f in fits]
             z = trapezoid(p)
             p = [q / z for q in p]
-            rv = [trapezoid([c[k] ** 2 / q for c, q in zip(cmf, p)]) / cint[k] ** 2 - 1
-                  for k in range(3)]
+            rv = [trapezoid([f[c] ** 2 / q for f, q in zip(integrand, p)]) / fint_c[c] ** 2 - 1
+                  for c in range(3)]
             score = max(rv)
             if best is None or score < best[0]:
                 best = (score, w, rv)
@@ -119,7 +125,10 @@ def main():
     m = mats["derived_from_primaries_d65"]
     minv = mats["inverse_rgb_to_xyz_derived"]
 
-    score, w, rv = choose_sampling_weights(cmf)
+    d65_5nm = [float(v) for v in d65_txt]
+    d65_1nm = [d65_5nm[min(i // 5, 93)] + (d65_5nm[min(i // 5, 93) + 1] - d65_5nm[min(i // 5, 93)])
+               * (i - 5 * min(i // 5, 93)) / 5.0 for i in range(N)]
+    score, w, rv = choose_sampling_weights(cmf, d65_1nm, [[float(v) for v in r] for r in m])
 
     out = []
     o = out.append
@@ -154,7 +163,7 @@ def main():
     o("")
     o("/* Wavelength sampling mixture (tools/gen_cie_tables.py, choose_sampling_weights):")
     o(" * weights of the normalised WSS fits of xbar, ybar, zbar, minimising the largest")
-    o(" * relative variance of X, Y, Z for a constant spectrum (per sample: %s). */"
+    o(" * relative variance of linear Rec.709 R, G, B for D65 light (per sample: %s). */"
       % ", ".join("%.4f" % v for v in rv))
     o("const double gj_wavelength_mix_weights[3] = {%.3f, %.3f, %.3f};" % w)
     o("const double gj_wavelength_uniform_fraction = %r;" % UNIFORM_FRACTION)
