@@ -38,7 +38,7 @@ static void usage(FILE *f)
         "                         camera's aspect ratio, else square)\n"
         "  --max-depth D          path segments as Mitsuba counts them: 1 = emitters seen\n"
         "                         directly, 2 = direct lighting (default 8; -1 unlimited)\n"
-        "  --rr-depth D           Russian roulette from D segments (default 5)\n"
+        "  --rr-depth D           Russian roulette from D segments (default 1)\n"
         "  --seed S               random seed (default 0)\n"
         "  --camera N             camera index in the file (default 0; none: frame the scene)\n"
         "  --env FILE.exr         equirectangular environment (importance sampled)\n"
@@ -119,7 +119,7 @@ static int parse_args(int argc, char **argv, cli *c)
     memset(c, 0, sizeof(*c));
     c->spp = 64;
     c->max_depth = 8;
-    c->rr_depth = 5;
+    c->rr_depth = 1;
     c->checkpoint = 60.0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];

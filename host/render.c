@@ -33,7 +33,7 @@ void gj_render_options_default(gj_render_options *o)
     o->height = 256;
     o->spp = 16;
     o->max_depth = 8;
-    o->rr_depth = 5;
+    o->rr_depth = 1;   /* docs/rendering.md: measured on the Cornell benchmark */
     o->env.type = GJ_ENV_NONE;
 }
 

@@ -188,6 +188,10 @@ static void on_samples(const gj_spectral_sample *s, size_t n, void *user)
 
 static const char *g_env_map = NULL; /* set: the convex furnace uses this map */
 static int g_cutout = 0;              /* set: the sphere is alpha MASK with alpha 0 */
+/* Russian roulette from this depth. The per-pixel 1% checks were designed for
+ * roulette from depth 5 (the convex furnace's paths never get there: zero
+ * variance); test_enclosure_furnace_roulette runs the renderer's default. */
+static int g_rr_depth = 5;
 
 static void run_furnace(int inward, float albedo, int metal, int max_depth, int series_terms, double rgb_expected)
 {
@@ -211,6 +215,7 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
     o.width = o.height = inward ? 8 : 12;
     o.spp = inward ? 4096 : 256;
     o.max_depth = max_depth;
+    o.rr_depth = g_rr_depth;
     o.camera = &cam;
     o.seed = 7;
     if (!inward) {
@@ -271,6 +276,12 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
          * zero-variance: the image mean within 1% (its standard error is ~0.1%),
          * every pixel within 5% (~4 sigma at 2048 spp). */
         assert_true(fabs(mean_ratio - 1.0) < 0.01);
+        assert_true(worst < 0.05);
+    } else if (g_rr_depth < 5) {
+        /* Roulette at every vertex: unbiased, with a per-pixel standard error of
+         * ~0.8% at 4096 spp (measured): the image mean (64 pixels, ~0.1%) within
+         * 0.5%, every pixel within 5% (~6 sigma). */
+        assert_true(fabs(mean_ratio - 1.0) < 0.005);
         assert_true(worst < 0.05);
     } else {
         assert_true(worst < 0.01);
@@ -349,6 +360,18 @@ static void test_enclosure_furnace_albedo_half(void **state)
     (void)state;
     /* 8 segments: emission seen after 1..8 segments = 1 + a + ... + a^7. */
     run_furnace(1, 0.5f, 0, 8, 8, (1.0 - pow(0.5, 8)) / 0.5);
+}
+
+/* The same enclosure with the renderer's default roulette (from depth 1). */
+static void test_enclosure_furnace_roulette(void **state)
+{
+    (void)state;
+    gj_render_options d;
+    gj_render_options_default(&d);
+    assert_true(d.rr_depth < 5);
+    g_rr_depth = d.rr_depth;
+    run_furnace(1, 0.5f, 0, 8, 8, (1.0 - pow(0.5, 8)) / 0.5);
+    g_rr_depth = 5;
 }
 
 /* Punctual lights: a Lambert plane (albedo 0.5) 1 m below a point light, a
@@ -460,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_convex_furnace_env_map),
         cmocka_unit_test(test_convex_furnace_alpha_cutout),
         cmocka_unit_test(test_enclosure_furnace_albedo_half),
+        cmocka_unit_test(test_enclosure_furnace_roulette),
         cmocka_unit_test(test_punctual_lights),
     };
     return cmocka_run_group_tests_name("cl_render", tests, gj_test_cl_setup, gj_test_cl_teardown);
