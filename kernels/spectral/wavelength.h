@@ -51,14 +51,21 @@ GJ_SPEC_FN float gj_sample_wavelength(__global const float *table, float u, floa
 {
     __global const float *cdf = table + GJ_LAMBDA_NODES;
     /* Largest i in [0, 469] with cdf[i] <= u (cdf[0] = 0): a binary search with
-     * a fixed number of steps (256, 128, ..., 1) and no branches on the data, so
-     * that it compiles to selects (and PoCL can vectorize it across work-items). */
+     * a fixed number of steps (256, 128, ..., 1), written out and with arithmetic
+     * instead of a conditional: as a loop, the x86 backend turned the select on the
+     * loop-carried index into a branch, mispredicted half the time (a quarter of
+     * gj_generate's time). */
     int lo = 0;
-    for (int step = 256; step > 0; step >>= 1) {
-        int cand = lo + step;
-        int c = cand < GJ_LAMBDA_NODES - 1 ? cand : GJ_LAMBDA_NODES - 2;
-        lo = (cand <= GJ_LAMBDA_NODES - 2 && cdf[c] <= u) ? cand : lo;
+#define GJ_CDF_STEP(step)                                                                     \
+    {                                                                                         \
+        int cand = lo + (step);                                                               \
+        int c = cand < GJ_LAMBDA_NODES - 1 ? cand : GJ_LAMBDA_NODES - 2;                      \
+        int take = (cand <= GJ_LAMBDA_NODES - 2) & (cdf[c] <= u);                             \
+        lo += (step) & -take;                                                                 \
     }
+    GJ_CDF_STEP(256) GJ_CDF_STEP(128) GJ_CDF_STEP(64) GJ_CDF_STEP(32) GJ_CDF_STEP(16)
+    GJ_CDF_STEP(8) GJ_CDF_STEP(4) GJ_CDF_STEP(2) GJ_CDF_STEP(1)
+#undef GJ_CDF_STEP
     float p0 = table[lo], p1 = table[lo + 1];
     float d = u - cdf[lo];
     if (!(d >= 0.0f)) d = 0.0f; /* also u = NaN -> lambda = 360 */
