@@ -6,7 +6,8 @@
  *  - next-event estimation prepares one shadow ray (the shadow stage tests it);
  *  - the BRDF is sampled (one lobe), the path state updated with the
  *    depolarizing rule (diffuse lobe) or the Jones rule (specular lobe),
- *    Russian roulette from rr_depth, and the extension ray stored.
+ *    Russian roulette (from rr_depth after a diffuse lobe, else from 5 at least),
+ *    and the extension ray stored.
  * Depth counts path segments as Mitsuba's max_depth: the camera ray is segment 1.
  *
  * Optics (kernels/render/optics_gpu.h):
@@ -38,6 +39,8 @@
  * is Stokes(T J C_e J^H T^H), computed here for unpolarized light with no sheets,
  * else deferred to the shadow stage (SH_M = T J). */
 #define GJ_K0_PER_METRE(lambda_nm) (6.283185307f / ((lambda_nm) * 1e-9f))
+/* Russian roulette after a non-diffuse scattering starts no earlier than this depth. */
+#define GJ_RR_DEPTH_GLOSSY 5
 #include "../state.h"
 #include "../render/frame.h"
 #include "../render/jones_path.h"
@@ -216,6 +219,7 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
     float w = GJ_SF(S, N, GJ_S_W, i);
     float3 wi;
     int alive = 1;
+    int diffuse_vertex = 0;   /* the scattering here sampled the diffuse (depolarizing) lobe */
     if (!front) ng = -ng;   /* the geometric normal on the side the ray came from */
     gj_state_store3(S, N, GJ_S_ORG, i, p);
     gj_state_store3(S, N, GJ_S_VTX, i, p);
@@ -408,11 +412,18 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
 #endif
         w *= r.weight;
         GJ_SF(S, N, GJ_S_PDF, i) = (r.flags & GJ_BSDF_DELTA) ? INFINITY : r.pdf;
+        diffuse_vertex = (r.flags & GJ_BSDF_DEPOLARIZING) != 0;
     }
     } /* not a medium boundary */
 
-    /* Russian roulette on an estimate of the throughput to the sensor. */
-    if (alive && depth >= fr->rr_depth) {
+    /* Russian roulette on an estimate of the throughput to the sensor: from rr_depth
+     * after a diffuse scattering, from max(rr_depth, GJ_RR_DEPTH_GLOSSY) after any
+     * other. The direct light of a vertex comes from its next-event estimate and,
+     * MIS-weighted, from the emitter the BSDF-sampled ray hits next: the estimate
+     * takes nearly all of it at a diffuse vertex, the BSDF sample most of it at a
+     * glossy one (and all at a delta one), so only a diffuse vertex can end the
+     * path at once for little variance (measured in docs/rendering.md). */
+    if (alive && depth >= (diffuse_vertex ? fr->rr_depth : max(fr->rr_depth, GJ_RR_DEPTH_GLOSSY))) {
         float est = w * ((flags & GJ_PATH_DEPOLARIZED) ? GJ_SF(S, N, GJ_S_STOKES, i) : 1.0f);
         if (!(flags & GJ_PATH_T_IDENTITY)) {
             float t2 = 0.0f;
