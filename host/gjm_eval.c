@@ -15,13 +15,19 @@ const char *gjm_eval_kernel_path(void)
 
 int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen)
 {
+    return gjm_eval_build_lanes(cl, is_double, GJM_EVAL_LANES, out, err, errlen);
+}
+
+int gjm_eval_build_lanes(gj_cl *cl, int is_double, int lanes, cl_program *out, char *err, size_t errlen)
+{
     if (is_double && !cl->has_fp64) {
         snprintf(err, errlen, "device \"%s\" has no double precision (cl_khr_fp64): cannot use --double",
                  cl->device_name);
         return 1;
     }
-    return gj_cl_build_program(cl, gjm_eval_kernel_path(), is_double ? "-DGJ_DOUBLE=1" : "", out,
-                               err, errlen);
+    char opts[64];
+    snprintf(opts, sizeof opts, "-DGJ_LANES=%d%s", lanes, is_double ? " -DGJ_DOUBLE=1" : "");
+    return gj_cl_build_program(cl, gjm_eval_kernel_path(), opts, out, err, errlen);
 }
 
 /* doubles -> device reals */
@@ -57,6 +63,13 @@ int gjm_eval_run_cpu(gj_cl *cl, cl_program prog, int is_double, const char *kern
                      const double *l, double *out, size_t n, double *ms, double *cpu_ms, char *err,
                      size_t errlen)
 {
+    return gjm_eval_run_lanes(cl, prog, is_double, kernel, 1, in, l, out, n, ms, cpu_ms, err, errlen);
+}
+
+int gjm_eval_run_lanes(gj_cl *cl, cl_program prog, int is_double, const char *kernel, int lanes,
+                       const double *in, const double *l, double *out, size_t n, double *ms, double *cpu_ms,
+                       char *err, size_t errlen)
+{
     if (n == 0)
         return 0;
     size_t rs = is_double ? sizeof(double) : sizeof(float);
@@ -90,9 +103,13 @@ int gjm_eval_run_cpu(gj_cl *cl, cl_program prog, int is_double, const char *kern
     if (gj_cl_fail(st, "clSetKernelArg", err, errlen))
         goto done;
     /* An explicit small work-group: left to itself PoCL may pick thousands of work-items
-     * per group, and their private 3x3 matrices overflow the worker thread's stack. */
-    size_t local = 64 < cl->max_work_group ? 64 : cl->max_work_group;
-    size_t global = (n + local - 1) / local * local;
+     * per group, and their private 3x3 matrices overflow the worker thread's stack.
+     * Lane kernels: `lanes` cases per work-item, 64 cases per group as well. */
+    size_t per = lanes > 1 ? (size_t)lanes : 1, items = (n + per - 1) / per;
+    size_t local = 64 / per > 0 ? 64 / per : 1;
+    if (local > cl->max_work_group)
+        local = cl->max_work_group;
+    size_t global = (items + local - 1) / local * local;
     double cpu0 = process_cpu_ms();
     st = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev);
     if (gj_cl_fail(st, kernel, err, errlen))

@@ -11,12 +11,18 @@
 /* Absolute path of the kernel file. */
 const char *gjm_eval_kernel_path(void);
 
-/* Builds gjm_eval.cl in float, or in double (-DGJ_DOUBLE=1; fails with a clear message
- * when the device has no fp64). */
-int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen);
+/* Cases per work-item of the lane kernels (gjm_eval_closed_lanes, gjm_eval_pade_lanes:
+ * kernels/optics/gjm_lanes.h) in the programs gjm_eval_build makes (-DGJ_LANES). */
+#define GJM_EVAL_LANES 16
 
-/* Runs `kernel` (gjm_eval_closed, gjm_eval_pade, gjm_expi_closed, gjm_gamma_of) on n
- * items: in has 18 doubles per item, l one per item, out receives 18 per item.
+/* Builds gjm_eval.cl in float, or in double (-DGJ_DOUBLE=1; fails with a clear message
+ * when the device has no fp64), with GJM_EVAL_LANES lanes. */
+int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen);
+/* The same with `lanes` (2, 4, 8 or 16) cases per work-item in the lane kernels. */
+int gjm_eval_build_lanes(gj_cl *cl, int is_double, int lanes, cl_program *out, char *err, size_t errlen);
+
+/* Runs `kernel` (gjm_eval_closed, gjm_eval_pade, gjm_expi_closed, gjm_gamma_of: one case
+ * per work-item) on n items: in has 18 doubles per item, l one per item, out receives 18 per item.
  * *ms (optional) is the kernel's device time. */
 int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
                  const double *l, double *out, size_t n, double *ms, char *err, size_t errlen);
@@ -27,5 +33,11 @@ int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, 
 int gjm_eval_run_cpu(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
                      const double *l, double *out, size_t n, double *ms, double *cpu_ms, char *err,
                      size_t errlen);
+
+/* The same for any kernel with `lanes` cases per work-item (1 for the scalar kernels; the
+ * lanes the program was built with for the *_lanes kernels). */
+int gjm_eval_run_lanes(gj_cl *cl, cl_program prog, int is_double, const char *kernel, int lanes,
+                       const double *in, const double *l, double *out, size_t n, double *ms, double *cpu_ms,
+                       char *err, size_t errlen);
 
 #endif

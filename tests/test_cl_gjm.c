@@ -150,10 +150,13 @@ static int teardown(void **state)
     return 0;
 }
 
+/* *_lanes kernels take GJM_EVAL_LANES cases per work-item */
 static void run(int dbl, const char *kernel, const double *in, const double *l, double *out, size_t n)
 {
     char err[1024];
-    int rc = gjm_eval_run(&cl, prog[dbl], dbl, kernel, in, l, out, n, NULL, err, sizeof err);
+    size_t len = strlen(kernel);
+    int lanes = len > 6 && !strcmp(kernel + len - 6, "_lanes") ? GJM_EVAL_LANES : 1;
+    int rc = gjm_eval_run_lanes(&cl, prog[dbl], dbl, kernel, lanes, in, l, out, n, NULL, NULL, err, sizeof err);
     if (rc)
         fail_msg("%s", err);
 }
@@ -245,6 +248,105 @@ static void test_reference_pade_double(void **state)
 {
     (void)state;
     check_reference(1, "gjm_eval_pade");
+}
+
+/* The closed form on lanes (kernels/optics/gjm_lanes.h): every reference case within the
+ * tolerance (tail group included: 296 is not a multiple of the lanes), and each lane equal
+ * to the scalar kernel's result to within a small fraction of the tolerance (the two run
+ * the same operations; printed: how many agree bit for bit). */
+static void check_lanes_reference(int dbl)
+{
+    if (!prog[dbl])
+        skip();
+    check_reference(dbl, "gjm_eval_closed_lanes");
+    size_t n = (size_t)ref.n;
+    double *in = calloc(18 * n, sizeof *in), *l = calloc(n, sizeof *l);
+    double *xs = calloc(18 * n, sizeof *xs), *xl = calloc(18 * n, sizeof *xl);
+    assert_non_null(in && l && xs && xl);
+    for (size_t i = 0; i < n; ++i) {
+        memcpy(in + 18 * i, ref.cases[i].coefs, 18 * sizeof(double));
+        l[i] = ref.cases[i].l;
+    }
+    run(dbl, "gjm_eval_closed", in, l, xs, n);
+    run(dbl, "gjm_eval_closed_lanes", in, l, xl, n);
+    int same = 0;
+    double worst = 0;
+    for (size_t i = 0; i < n; ++i) {
+        same += !memcmp(xs + 18 * i, xl + 18 * i, 18 * sizeof(double));
+        double d = gjm_case_err((const double(*)[2])(xl + 18 * i), (const double(*)[2])(xs + 18 * i)) /
+                   gjm_case_tolerance(dbl, ref.cases[i].cond_scale);
+        if (!(d <= 1.0 / 16))
+            fail_msg("%s: lanes differ from the scalar kernel by %.3g of the tolerance", ref.cases[i].id, d);
+        worst = fmax(worst, d);
+    }
+    printf("closed form on %d lanes vs scalar (%s): %d of %zu cases bit-identical, worst difference %.3g of "
+           "the tolerance\n", GJM_EVAL_LANES, dbl ? "double" : "float", same, n, worst);
+    free(in);
+    free(l);
+    free(xs);
+    free(xl);
+}
+
+static void test_reference_lanes_float(void **state)
+{
+    (void)state;
+    check_lanes_reference(0);
+}
+
+static void test_reference_lanes_double(void **state)
+{
+    (void)state;
+    check_lanes_reference(1);
+}
+
+/* Neighbouring lanes on different paths (cluster / Taylor, defective, Cardano branch,
+ * near-degenerate, zero A, large l): each lane gives exactly what it gives in a group of
+ * copies of itself (lane independence), and its reference within tolerance. */
+static void test_lanes_mixed_group(void **state)
+{
+    (void)state;
+    enum { L = GJM_EVAL_LANES };
+    const char *fam[] = {"tiny_l", "defective", "cardano_branch", "near_degenerate", "zero_A", "large_l"};
+    int pick[L], used[6] = {0};
+    for (int j = 0; j < L; ++j) { /* family j % 6, its (used+1)-th case */
+        int f = j % 6, seen = 0;
+        pick[j] = -1;
+        for (int i = 0; i < ref.n && pick[j] < 0; ++i)
+            if (!strcmp(ref.cases[i].family, fam[f]) && seen++ == used[f])
+                pick[j] = i;
+        assert_true(pick[j] >= 0);
+        used[f] += 3; /* spread over the family */
+    }
+    static double in[(L + L * L) * 18], l[L + L * L], x[(L + L * L) * 18];
+    for (int j = 0; j < L; ++j) {
+        const gjm_case *c = &ref.cases[pick[j]];
+        memcpy(in + 18 * j, c->coefs, sizeof c->coefs);
+        l[j] = c->l;
+        for (int k = 0; k < L; ++k) { /* group j + 1: L copies of case j */
+            memcpy(in + 18 * (L + L * j + k), c->coefs, sizeof c->coefs);
+            l[L + L * j + k] = c->l;
+        }
+    }
+    for (int dbl = 0; dbl < 2; ++dbl) {
+        if (!prog[dbl])
+            continue;
+        run(dbl, "gjm_eval_closed_lanes", in, l, x, L + L * L);
+        double worst = 0;
+        for (int j = 0; j < L; ++j) {
+            const gjm_case *c = &ref.cases[pick[j]];
+            for (int k = 0; k < L; ++k)
+                if (memcmp(x + 18 * j, x + 18 * (L + L * j + k), 18 * sizeof(double)))
+                    fail_msg("%s (%s) in lane %d of a mixed group differs from its copy in lane %d of a uniform "
+                             "group (%s)", c->id, c->family, j, k, dbl ? "double" : "float");
+            double r = gjm_case_err((const double(*)[2])(x + 18 * j), c->x_ref) / gjm_case_tolerance(dbl, c->cond_scale);
+            if (!(r <= 1))
+                fail_msg("%s (%s) in lane %d of a mixed group: ratio %.3g (%s)", c->id, c->family, j, r,
+                         dbl ? "double" : "float");
+            worst = fmax(worst, r);
+        }
+        printf("mixed lane group (%s, %d lanes, families tiny_l / defective / cardano_branch / near_degenerate "
+               "/ zero_A / large_l): lane independent, worst ratio %.3g\n", dbl ? "double" : "float", L, worst);
+    }
 }
 
 /* Gamma - g I from the kernel against the reference A of every case. */
@@ -658,6 +760,9 @@ int main(void)
         cmocka_unit_test(test_reference_float),
         cmocka_unit_test(test_reference_double),
         cmocka_unit_test(test_reference_pade_double),
+        cmocka_unit_test(test_reference_lanes_float),
+        cmocka_unit_test(test_reference_lanes_double),
+        cmocka_unit_test(test_lanes_mixed_group),
         cmocka_unit_test(test_properties),
         cmocka_unit_test(test_scale_invariance),
         cmocka_unit_test(test_derivative_double),

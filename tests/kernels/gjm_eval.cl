@@ -1,9 +1,11 @@
-/* Test and tool kernels for generalized Jones matrices: one work-item per case.
- * Buffers hold `real` (float, or double with -DGJ_DOUBLE=1):
+/* Test and tool kernels for generalized Jones matrices: one work-item per case, or
+ * GJ_LANES cases per work-item for the *_lanes kernels (optics/gjm_lanes.h; GJ_LANES is a
+ * build option, default 16). Buffers hold `real` (float, or double with -DGJ_DOUBLE=1):
  *   coefs: 18 per case (9 complex coefficients, gjm.h order, [re, im]),
  *   mats:  18 per case (a row-major 3x3 complex matrix), l: 1 per case. */
 #include "optics/gjm.h"
 #include "optics/gjm_pade.h"
+#include "optics/gjm_pade_lanes.h"
 
 GJ_INLINE cmat3 load_cmat3(global const real *p)
 {
@@ -94,4 +96,54 @@ kernel void gjm_elementary(global const real *in, global const real *l, global r
             q[k] = R(0.0);
     }
     (void)l;
+}
+
+/* ---- GJ_LANES cases per work-item (lanes), the same buffers ---- */
+
+/* Cases [base, base + GJ_LANES) of work-item get_global_id(0); lanes past n repeat the
+ * last case (computed, not stored). Returns the number of lanes to store (0: none). */
+GJ_INLINE uint lanes_cases(uint n, uint idx[GJ_LANES])
+{
+    uint base = (uint)get_global_id(0) * GJ_LANES;
+    GJ_UNROLL
+    for (int j = 0; j < GJ_LANES; ++j)
+        idx[j] = min(base + (uint)j, n - 1);
+    return base < n ? min(n - base, (uint)GJ_LANES) : 0u;
+}
+
+GJ_INLINE lreal lanes_load_l(global const real *l, const uint idx[GJ_LANES])
+{
+    real t[GJ_LANES];
+    GJ_UNROLL
+    for (int j = 0; j < GJ_LANES; ++j)
+        t[j] = l[idx[j]];
+    return l_load(0, t);
+}
+
+GJ_INLINE lgjm_coefs lanes_load_coefs(global const real *p, const uint idx[GJ_LANES])
+{
+    lcmat3 m = lcm3_load18(p, idx);
+    lgjm_coefs k;
+    GJ_UNROLL
+    for (int j = 0; j < 9; ++j)
+        k.c[j] = m.m[j];
+    return k;
+}
+
+/* X = exp(i l Gamma(coefs)), closed form on lanes (gjm_lanes.h) */
+kernel void gjm_eval_closed_lanes(global const real *coefs, global const real *l, global real *x, uint n)
+{
+    uint idx[GJ_LANES];
+    uint count = lanes_cases(n, idx);
+    if (count)
+        lcm3_store18(x, idx, count, lgjm_eval(lanes_load_coefs(coefs, idx), lanes_load_l(l, idx)));
+}
+
+/* X = exp(i l Gamma(coefs)), scaling and squaring on lanes (gjm_pade_lanes.h) */
+kernel void gjm_eval_pade_lanes(global const real *coefs, global const real *l, global real *x, uint n)
+{
+    uint idx[GJ_LANES];
+    uint count = lanes_cases(n, idx);
+    if (count)
+        lcm3_store18(x, idx, count, lgjm_pade_eval(lanes_load_coefs(coefs, idx), lanes_load_l(l, idx)));
 }

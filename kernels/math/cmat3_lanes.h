@@ -1,0 +1,158 @@
+/* 3x3 complex matrices on lanes (real_lanes.h): lcmat3 holds GJ_LANES row-major matrices
+ * entry by entry (m[3*row + col] an lcplx), the operations of cmat3.h that the GJM and
+ * its Pade peer use, with the same operations as the scalar ones. */
+#ifndef GJ_MATH_CMAT3_LANES_H
+#define GJ_MATH_CMAT3_LANES_H
+
+#include "complex_lanes.h"
+
+typedef struct {
+    lcplx m[9];
+} lcmat3;
+
+GJ_INLINE lcmat3 lcm3_zero(void)
+{
+    lcmat3 r;
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k)
+        r.m[k] = lc_zero();
+    return r;
+}
+
+GJ_INLINE lcmat3 lcm3_sel(lmask c, lcmat3 t, lcmat3 f)
+{
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k)
+        t.m[k] = lc_sel(c, t.m[k], f.m[k]);
+    return t;
+}
+
+GJ_INLINE lcmat3 lcm3_add(lcmat3 a, lcmat3 b)
+{
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k)
+        a.m[k] = lc_add(a.m[k], b.m[k]);
+    return a;
+}
+
+GJ_INLINE lcmat3 lcm3_sub(lcmat3 a, lcmat3 b)
+{
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k)
+        a.m[k] = lc_sub(a.m[k], b.m[k]);
+    return a;
+}
+
+GJ_INLINE lcmat3 lcm3_add_diag(lcmat3 a, lcplx s)
+{
+    a.m[0] = lc_add(a.m[0], s);
+    a.m[4] = lc_add(a.m[4], s);
+    a.m[8] = lc_add(a.m[8], s);
+    return a;
+}
+
+GJ_INLINE lcmat3 lcm3_scale(lcmat3 a, lreal s)
+{
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k)
+        a.m[k] = lc_scale(a.m[k], s);
+    return a;
+}
+
+GJ_INLINE lcmat3 lcm3_cscale(lcmat3 a, lcplx s)
+{
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k)
+        a.m[k] = lc_mul(a.m[k], s);
+    return a;
+}
+
+/* cm3_mul: separately rounded products */
+GJ_INLINE lcmat3 lcm3_mul(lcmat3 a, lcmat3 b)
+{
+    lcmat3 r;
+    GJ_UNROLL
+    for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
+        for (int j = 0; j < 3; ++j) {
+            lcplx s = lc_mul(a.m[3 * i], b.m[j]);
+            s = lc_madd(a.m[3 * i + 1], b.m[3 + j], s);
+            s = lc_madd(a.m[3 * i + 2], b.m[6 + j], s);
+            r.m[3 * i + j] = s;
+        }
+    return r;
+}
+
+/* cm3_mul_fma: each part a chain of six fma */
+GJ_INLINE lcmat3 lcm3_mul_fma(lcmat3 a, lcmat3 b)
+{
+    lcmat3 r;
+    GJ_UNROLL
+    for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
+        for (int j = 0; j < 3; ++j) {
+            lreal re = l_bc(R(0.0)), im = l_bc(R(0.0));
+            GJ_UNROLL
+            for (int k = 0; k < 3; ++k) {
+                lcplx x = a.m[3 * i + k], y = b.m[3 * k + j];
+                re = fma(x.x, y.x, re);
+                re = fma(-x.y, y.y, re);
+                im = fma(x.x, y.y, im);
+                im = fma(x.y, y.x, im);
+            }
+            r.m[3 * i + j] = lc(re, im);
+        }
+    return r;
+}
+
+/* cm3_inverse: adjugate over the determinant */
+GJ_INLINE lcmat3 lcm3_inverse(lcmat3 a)
+{
+    lcmat3 adj;
+    GJ_UNROLL
+    for (int i = 0; i < 3; ++i)
+        GJ_UNROLL
+        for (int j = 0; j < 3; ++j) {
+            int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;
+            adj.m[3 * i + j] = lc_sub(lc_mul(a.m[3 * r0 + c0], a.m[3 * r1 + c1]),
+                                      lc_mul(a.m[3 * r0 + c1], a.m[3 * r1 + c0]));
+        }
+    lcplx det = lc_add(lc_add(lc_mul(a.m[0], adj.m[0]), lc_mul(a.m[1], adj.m[3])), lc_mul(a.m[2], adj.m[6]));
+    return lcm3_cscale(adj, lc_div(lc_one(), det));
+}
+
+/* Load / store the matrices of lanes [0, GJ_LANES) from row-major [re, im] arrays of 18
+ * reals per matrix at p + 18 * idx[j] (the scalar kernels' layout), through a private
+ * transpose. */
+GJ_INLINE lcmat3 lcm3_load18(global const real *p, const uint *idx)
+{
+    real t[18][GJ_LANES];
+    GJ_UNROLL
+    for (int j = 0; j < GJ_LANES; ++j)
+        GJ_UNROLL
+        for (int c = 0; c < 18; ++c)
+            t[c][j] = p[18 * idx[j] + c];
+    lcmat3 m;
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k)
+        m.m[k] = lc(l_load(0, t[2 * k]), l_load(0, t[2 * k + 1]));
+    return m;
+}
+
+GJ_INLINE void lcm3_store18(global real *p, const uint *idx, uint count, lcmat3 m)
+{
+    real t[18][GJ_LANES];
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k) {
+        l_store(m.m[k].x, 0, t[2 * k]);
+        l_store(m.m[k].y, 0, t[2 * k + 1]);
+    }
+    GJ_UNROLL
+    for (int j = 0; j < GJ_LANES; ++j)
+        if ((uint)j < count)
+            GJ_UNROLL
+            for (int c = 0; c < 18; ++c)
+                p[18 * idx[j] + c] = t[c][j];
+}
+
+#endif

@@ -1,0 +1,241 @@
+/* Lanes: one formula evaluated on GJ_LANES independent inputs per work-item, with the
+ * OpenCL vector types (`lreal` = floatN, or doubleN with -DGJ_DOUBLE=1; N = GJ_LANES, 8 or
+ * 16, default 16) standing for N scalar `real`s side by side. Data-dependent choices are
+ * made per lane with l_sel (OpenCL select); a side of a choice that no lane needs can be
+ * skipped with a lane-uniform any() test. Used by kernels/optics/gjm_lanes.h (closed-form
+ * GJM) and gjm_pade_lanes.h (its scaling-and-squaring peer); docs/gjm.md section 8.
+ *
+ * This file: the lane types (lreal, the lane integers and masks lint), and the inline
+ * elementary functions of elementary.h on lanes, each the same operations as its scalar
+ * counterpart (same constants, polynomials, contraction context), so that every lane gives
+ * the scalar result; the scalar functions' fallbacks to the builtins (arguments outside the
+ * inline range, subnormals) become per-lane selects.
+ * OpenCL C only (the host has no vector types with these operators). */
+#ifndef GJ_MATH_REAL_LANES_H
+#define GJ_MATH_REAL_LANES_H
+
+#include "elementary.h"
+
+#ifndef __OPENCL_VERSION__
+#error "real_lanes.h needs OpenCL C vector types"
+#endif
+
+#ifndef GJ_LANES
+#define GJ_LANES 16
+#endif
+#if GJ_LANES != 2 && GJ_LANES != 4 && GJ_LANES != 8 && GJ_LANES != 16
+#error "GJ_LANES must be 2, 4, 8 or 16 (an OpenCL vector width)"
+#endif
+
+#define GJL_PASTE_(a, b) a##b
+#define GJL_PASTE(a, b) GJL_PASTE_(a, b)
+
+#if GJ_DOUBLE
+typedef GJL_PASTE(double, GJ_LANES) lreal;
+typedef GJL_PASTE(long, GJ_LANES) lint;   /* lane integers and masks (comparisons give -1 / 0) */
+typedef GJL_PASTE(ulong, GJ_LANES) lbits; /* bit patterns */
+#define l_to_int GJL_PASTE(convert_long, GJ_LANES)
+#define l_bits GJL_PASTE(as_ulong, GJ_LANES)
+#define l_bits_int GJL_PASTE(as_long, GJ_LANES)
+#define l_int_bits GJL_PASTE(as_ulong, GJ_LANES)
+#define l_from_bits GJL_PASTE(as_double, GJ_LANES)
+#else
+typedef GJL_PASTE(float, GJ_LANES) lreal;
+typedef GJL_PASTE(int, GJ_LANES) lint;
+typedef GJL_PASTE(uint, GJ_LANES) lbits;
+#define l_to_int GJL_PASTE(convert_int, GJ_LANES)
+#define l_bits GJL_PASTE(as_uint, GJ_LANES)
+#define l_bits_int GJL_PASTE(as_int, GJ_LANES)
+#define l_int_bits GJL_PASTE(as_uint, GJ_LANES)
+#define l_from_bits GJL_PASTE(as_float, GJ_LANES)
+#endif
+#define l_load GJL_PASTE(vload, GJ_LANES)
+#define l_store GJL_PASTE(vstore, GJ_LANES)
+
+typedef lint lmask;
+
+typedef struct {
+    lreal x, y;
+} lreal2;
+
+/* m ? t : f, per lane */
+GJ_INLINE lreal l_sel(lmask m, lreal t, lreal f) { return select(f, t, m); }
+GJ_INLINE lint l_seli(lmask m, lint t, lint f) { return select(f, t, m); }
+/* a real broadcast to every lane */
+GJ_INLINE lreal l_bc(real x) { return (lreal)(x); }
+
+/* gj_cos_sin on lanes; lanes outside the inline range take the builtins (computed only
+ * when some lane needs them). */
+GJ_INLINE lreal2 l_cos_sin(lreal theta)
+{
+    lmask outside = !(fabs(theta) < GJ_EXPI_FAST_LIMIT);
+    lreal th = l_sel(outside, l_bc(R(0.0)), theta); /* keeps k finite in every lane */
+    lreal k = rint(th * GJ_2_OVER_PI);
+    lreal r = fma(-k, l_bc(GJ_PIO2_1), th);
+    r = fma(-k, l_bc(GJ_PIO2_2), r);
+    r = fma(-k, l_bc(GJ_PIO2_3), r);
+    lreal r2 = r * r;
+#if GJ_DOUBLE
+    lreal s = R(1.0) / R(1307674368000.0) + r2 * (R(-1.0) / R(355687428096000.0));
+    s = R(-1.0) / R(6227020800.0) + r2 * s;
+    s = R(1.0) / R(39916800.0) + r2 * s;
+    s = R(-1.0) / R(362880.0) + r2 * s;
+    s = R(1.0) / R(5040.0) + r2 * s;
+    s = R(-1.0) / R(120.0) + r2 * s;
+    s = R(1.0) / R(6.0) + r2 * s;
+    lreal c = R(1.0) / R(20922789888000.0) + r2 * (R(-1.0) / R(6402373705728000.0));
+    c = R(-1.0) / R(87178291200.0) + r2 * c;
+    c = R(1.0) / R(479001600.0) + r2 * c;
+    c = R(-1.0) / R(3628800.0) + r2 * c;
+    c = R(1.0) / R(40320.0) + r2 * c;
+    c = R(-1.0) / R(720.0) + r2 * c;
+    c = R(1.0) / R(24.0) + r2 * c;
+    c = R(-0.5) + r2 * c;
+#else
+    lreal s = R(1.0) / R(120.0) + r2 * (R(-1.0) / R(5040.0) + r2 * (R(1.0) / R(362880.0)));
+    s = R(1.0) / R(6.0) - r2 * s;
+    lreal c = R(1.0) / R(24.0) + r2 * (R(-1.0) / R(720.0) + r2 * (R(1.0) / R(40320.0) +
+                                                               r2 * (R(-1.0) / R(3628800.0))));
+    c = R(-0.5) + r2 * c;
+#endif
+    lreal sn = r - r * r2 * s;
+    lreal cs = R(1.0) + r2 * c;
+    lint q = l_to_int(k) & 3;
+    lmask odd = (q & 1) != 0;
+    lreal sq = l_sel(odd, cs, sn), cq = l_sel(odd, sn, cs);
+    lreal2 v;
+    v.x = l_sel((q == 1) | (q == 2), -cq, cq);
+    v.y = l_sel((q & 2) != 0, -sq, sq);
+    if (any(outside)) {
+        v.x = l_sel(outside, cos(theta), v.x);
+        v.y = l_sel(outside, sin(theta), v.y);
+    }
+    return v;
+}
+
+/* gj_atan2 on lanes */
+GJ_INLINE lreal l_atan2(lreal y, lreal x)
+{
+    lreal ax = fabs(x), ay = fabs(y);
+    lreal mx = fmax(ax, ay), mn = fmin(ax, ay);
+    lreal t = l_sel(mx > R(0.0), mn / mx, l_bc(R(0.0)));
+    lmask big = t > R(0.41421356237309503);
+    t = l_sel(big, (t - R(1.0)) / (t + R(1.0)), t);
+    lreal t2 = t * t;
+#if GJ_DOUBLE
+    lreal p = l_bc(R(1.0) / R(37.0));
+    GJ_UNROLL
+    for (int k = 17; k >= 0; --k)
+        p = ((k & 1) ? R(-1.0) : R(1.0)) / (real)(2 * k + 1) + t2 * p;
+#else
+    lreal p = l_bc(R(1.0) / R(17.0));
+    p = R(-1.0) / R(15.0) + t2 * p;
+    p = R(1.0) / R(13.0) + t2 * p;
+    p = R(-1.0) / R(11.0) + t2 * p;
+    p = R(1.0) / R(9.0) + t2 * p;
+    p = R(-1.0) / R(7.0) + t2 * p;
+    p = R(1.0) / R(5.0) + t2 * p;
+    p = R(-1.0) / R(3.0) + t2 * p;
+    p = R(1.0) + t2 * p;
+#endif
+    lreal a = l_sel(big, l_bc(R(0.78539816339744831)), l_bc(R(0.0))) + t * p;
+    a = l_sel(ay > ax, R(1.5707963267948966) - a, a);
+    a = l_sel(x < R(0.0), R(3.1415926535897932) - a, a);
+    return l_sel(y < R(0.0), -a, a);
+}
+
+/* gj_cbrt on lanes (x >= 0) */
+GJ_INLINE lreal l_cbrt(lreal x)
+{
+#if GJ_DOUBLE
+    lmask tiny = x < R(1e-280);
+    lreal xs = l_sel(tiny, x * R(6.277101735386681e57), x); /* 2^192 */
+    lbits b = l_bits(xs);
+    lreal y = l_from_bits((((b >> 32) / 3ul + 715094163ul) << 32));
+    GJ_UNROLL
+    for (int k = 0; k < 4; ++k)
+        y = y - (y * y * y - xs) / (R(3.0) * y * y);
+    y = l_sel(tiny, y * R(5.421010862427522e-20), y); /* 2^-64 */
+#else
+    lmask tiny = x < R(1e-30);
+    lreal xs = l_sel(tiny, x * R(79228162514264337593543950336.0), x); /* 2^96 */
+    lreal y = l_from_bits(l_bits(xs) / 3u + 709921077u);
+    GJ_UNROLL
+    for (int k = 0; k < 3; ++k)
+        y = y - (y * y * y - xs) / (R(3.0) * y * y);
+    y = l_sel(tiny, y * R(2.3283064365386963e-10), y); /* 2^-32 */
+#endif
+    return l_sel(x > R(0.0), y, l_bc(R(0.0)));
+}
+
+/* gj_ilogb on lanes, for finite x > 0 (subnormal lanes: exponent of x * 2^64, resp.
+ * 2^128 in double, less 64 resp. 128) */
+GJ_INLINE lint l_ilogb(lreal x)
+{
+#if GJ_DOUBLE
+    lint e = l_bits_int((l_bits(x) >> 52) & 0x7fful);
+    lint es = l_bits_int((l_bits(x * R(3.402823669209385e38)) >> 52) & 0x7fful) - 1023 - 128;
+    return l_seli(e == 0, es, e - 1023);
+#else
+    lint e = l_bits_int((l_bits(x) >> 23) & 0xffu);
+    lint es = l_bits_int((l_bits(x * R(18446744073709551616.0)) >> 23) & 0xffu) - 127 - 64;
+    return l_seli(e == 0, es, e - 127);
+#endif
+}
+
+/* gj_pow2 on lanes, for n >= -149 (float) / -1074 (double): subnormal results as the exact
+ * product 2^(n + 64) * 2^-64 */
+GJ_INLINE lreal l_pow2(lint n)
+{
+#if GJ_DOUBLE
+    lreal normal = l_from_bits(l_int_bits(n + 1023) << 52);
+    lreal sub = l_from_bits(l_int_bits(n + 1023 + 128) << 52) * R(2.938735877055719e-39); /* 2^-128 */
+    return l_sel(n < -1022, sub, normal);
+#else
+    lreal normal = l_from_bits(l_int_bits(n + 127) << 23);
+    lreal sub = l_from_bits(l_int_bits(n + 127 + 64) << 23) * R(5.421010862427522e-20); /* 2^-64 */
+    return l_sel(n < -126, sub, normal);
+#endif
+}
+
+/* gj_exp on lanes */
+GJ_INLINE lreal l_exp(lreal x)
+{
+#if GJ_DOUBLE
+    lreal xc = fmin(fmax(x, R(-745.2)), R(709.8));
+    lreal k = rint(xc * R(1.4426950408889634));
+    lreal r = fma(-k, l_bc(R(0.6931471805599453)), xc);
+    r = fma(-k, l_bc(R(2.3190468138462996e-17)), r);
+    lreal p = l_bc(R(1.0) / R(6227020800.0));
+    p = R(1.0) / R(479001600.0) + r * p;
+    p = R(1.0) / R(39916800.0) + r * p;
+    p = R(1.0) / R(3628800.0) + r * p;
+    p = R(1.0) / R(362880.0) + r * p;
+    p = R(1.0) / R(40320.0) + r * p;
+    p = R(1.0) / R(5040.0) + r * p;
+#else
+    lreal xc = fmin(fmax(x, R(-104.0)), R(89.0));
+    lreal k = rint(xc * R(1.4426950408889634));
+    lreal r = fma(-k, l_bc(R(0.6931471824645996)), xc);
+    r = fma(-k, l_bc(R(-1.904654299957768e-09)), r);
+    lreal p = l_bc(R(1.0) / R(5040.0));
+#endif
+    p = R(1.0) / R(720.0) + r * p;
+    p = R(1.0) / R(120.0) + r * p;
+    p = R(1.0) / R(24.0) + r * p;
+    p = R(1.0) / R(6.0) + r * p;
+    p = R(0.5) + r * p;
+    p = R(1.0) + r * p;
+    p = R(1.0) + r * p;
+    lint ki = l_to_int(k), k1 = ki / 2;
+    lreal y = p * l_pow2(k1) * l_pow2(ki - k1);
+#if GJ_DOUBLE
+    y = l_sel(x > R(709.8), y * R(2.0), y);
+    return l_sel(x < R(-745.2), l_bc(R(0.0)), l_sel(x != x, x, y));
+#else
+    y = l_sel(x > R(89.0), y * R(2.0), y);
+    return l_sel(x < R(-104.0), l_bc(R(0.0)), l_sel(x != x, x, y));
+#endif
+}
+
+#endif
