@@ -1,13 +1,16 @@
 /* GJM benchmark (not a test): exp(i l Gamma) per second on the device, closed form
  * (kernels/optics/gjm.h) vs scaling and squaring with Pade (kernels/optics/gjm_pade.h),
- * in float and double, with each method's accuracy on the reference cases (worst
- * err/tolerance ratio) and the cold / warm program build times.
+ * in float and double, one case per work-item (scalar) and on 8 and 16 SIMD lanes per
+ * work-item (gjm_lanes.h, gjm_pade_lanes.h), with each variant's accuracy on the reference
+ * cases (worst err/tolerance ratio), the equal-accuracy comparisons, the Pade peer's
+ * lockstep cost and the cold / warm program build times.
  *
  *   build/bench/bench_gjm [--device N|NAME] [--items N] [--cases FILE]
  *
  * Workloads: "reference" tiles the 296 reference cases (l||A|| up to 1e4, l|g| up to
  * 8.5e5); "renderer-like" draws random passive media with l||Gamma||_F log-uniform in
- * [1e-2, 1e2] (typical path segments; the distribution of the property tests). */
+ * [1e-2, 1e2] (typical path segments; the distribution of the property tests);
+ * "renderer-sorted": the same media sorted by ||M||_1 (neighbouring lanes alike). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -36,8 +39,22 @@ static double urand(void)
     return (double)((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
 }
 
-static double worst_ratio(gj_cl *cl, cl_program prog, int dbl, const char *kernel, const gjm_case_file *f,
-                          const char **worst_id)
+/* One kernel variant: method, cases per work-item (1: the scalar kernels) */
+typedef struct {
+    const char *method, *kernel;
+    int lanes;
+} variant;
+static const variant variants[] = {
+    {"closed", "gjm_eval_closed", 1},        {"pade", "gjm_eval_pade", 1},
+    {"closed", "gjm_eval_closed_lanes", 8},  {"pade", "gjm_eval_pade_lanes", 8},
+    {"closed", "gjm_eval_closed_lanes", 16}, {"pade", "gjm_eval_pade_lanes", 16},
+};
+enum { NVAR = sizeof variants / sizeof variants[0] };
+
+/* worst err / tolerance over the reference cases: *own against the variant's precision's
+ * tolerance, the return value against the float tolerance (for "equal accuracy") */
+static double worst_ratio(gj_cl *cl, cl_program prog, int dbl, const variant *v, const gjm_case_file *f,
+                          double *own, const char **worst_id)
 {
     size_t n = (size_t)f->n;
     double *in = calloc(18 * n, sizeof *in), *l = calloc(n, sizeof *l), *x = calloc(18 * n, sizeof *x);
@@ -46,41 +63,89 @@ static double worst_ratio(gj_cl *cl, cl_program prog, int dbl, const char *kerne
         memcpy(in + 18 * i, f->cases[i].coefs, 18 * sizeof(double));
         l[i] = f->cases[i].l;
     }
-    double worst = -1;
-    if (gjm_eval_run(cl, prog, dbl, kernel, in, l, x, n, NULL, err, sizeof err)) {
+    if (gjm_eval_run_lanes(cl, prog, dbl, v->kernel, v->lanes, in, l, x, n, NULL, NULL, err, sizeof err)) {
         fprintf(stderr, "bench_gjm: %s\n", err);
         exit(1);
     }
+    double worst = -1, worst_f = -1;
     for (size_t i = 0; i < n; ++i) {
-        double r = gjm_case_err((const double(*)[2])(x + 18 * i), f->cases[i].x_ref) /
-                   gjm_case_tolerance(dbl, f->cases[i].cond_scale);
+        double e = gjm_case_err((const double(*)[2])(x + 18 * i), f->cases[i].x_ref);
+        double r = e / gjm_case_tolerance(dbl, f->cases[i].cond_scale);
+        double rf = e / gjm_case_tolerance(0, f->cases[i].cond_scale);
         if (!(r <= worst)) {
             worst = r;
             *worst_id = f->cases[i].id;
         }
+        if (!(rf <= worst_f))
+            worst_f = rf;
     }
     free(in);
     free(l);
     free(x);
-    return worst;
+    *own = worst;
+    return worst_f;
 }
 
-/* best of `reps` runs, in exponentials per second: wall[0] from the kernel's device
- * (wall-clock) time, cpu[0] per second of process CPU time (all PoCL threads), the
+/* best of `reps` runs, in exponentials per second: wall from the kernel's device
+ * (wall-clock) time, cpu per second of process CPU time (all PoCL threads), the
  * steadier figure on a machine shared with other work */
-static void rate(gj_cl *cl, cl_program prog, int dbl, const char *kernel, const double *in, const double *l,
-                 double *x, size_t n, int reps, double *wall, double *cpu)
+static void rate(gj_cl *cl, cl_program prog, int dbl, const variant *v, const double *in, const double *l,
+                 double *x, size_t n, double *wall, double *cpu)
 {
     char err[1024];
-    for (int r = 0; r < reps; ++r) {
-        double ms = 0, cpu_ms = 0;
-        if (gjm_eval_run_cpu(cl, prog, dbl, kernel, in, l, x, n, &ms, &cpu_ms, err, sizeof err)) {
-            fprintf(stderr, "bench_gjm: %s\n", err);
-            exit(1);
-        }
-        *wall = fmax(*wall, n / (ms * 1e-3));
-        *cpu = fmax(*cpu, n / (fmax(cpu_ms, 1e-3) * 1e-3));
+    double ms = 0, cpu_ms = 0;
+    if (gjm_eval_run_lanes(cl, prog, dbl, v->kernel, v->lanes, in, l, x, n, &ms, &cpu_ms, err, sizeof err)) {
+        fprintf(stderr, "bench_gjm: %s\n", err);
+        exit(1);
     }
+    *wall = fmax(*wall, n / (ms * 1e-3));
+    *cpu = fmax(*cpu, n / (fmax(cpu_ms, 1e-3) * 1e-3));
+}
+
+/* ||M||_1 of M = i l A - l Im(g) I, the matrix the Pade peer exponentiates */
+static double pade_norm(const double *coefs, double l)
+{
+    double gm[9][2];
+    gjm_case_gamma((const double(*)[2])coefs, gm);
+    double best = 0;
+    for (int j = 0; j < 3; ++j) {
+        double s = 0;
+        for (int i = 0; i < 3; ++i) {
+            double re = gm[3 * i + j][0], im = gm[3 * i + j][1];
+            if (i == j)
+                re -= coefs[0], im -= coefs[1];
+            /* i l (re + i im) = -l im + i l re; diagonal: - l Im g */
+            double mre = -l * im - (i == j ? l * coefs[1] : 0), mim = l * re;
+            s += hypot(mre, mim);
+        }
+        best = fmax(best, s);
+    }
+    return best;
+}
+
+/* Higham's choice for one matrix (gjm_pade.h): squarings s, the degree in *deg */
+static int pade_squarings(double nrm, int dbl, int *deg)
+{
+    static const double tf[] = {4.258730016922831e-1, 1.880152677804762, 3.925724783138660};
+    static const double td[] = {1.495585217958292e-2, 2.539398330063230e-1, 9.504178996162932e-1,
+                                2.097847961257068, 5.371920351148152};
+    static const int mf[] = {3, 5, 7}, md[] = {3, 5, 7, 9, 13};
+    const double *t = dbl ? td : tf;
+    const int *m = dbl ? md : mf;
+    int nt = dbl ? 5 : 3;
+    for (int k = 0; k < nt - 1; ++k)
+        if (nrm <= t[k]) {
+            *deg = m[k];
+            return 0;
+        }
+    *deg = m[nt - 1];
+    return nrm > t[nt - 1] ? (int)ceil(log2(nrm / t[nt - 1])) : 0;
+}
+
+static int cmp_key(const void *a, const void *b)
+{
+    double x = ((const double *)a)[0], y = ((const double *)b)[0];
+    return (x > y) - (x < y);
 }
 
 int main(int argc, char **argv)
@@ -122,97 +187,160 @@ int main(int argc, char **argv)
     }
     printf("device: %s (%s, %s)\n", cl.device_name, cl.platform_name, cl.device_version);
 
-    cl_program prog[2] = {NULL, NULL};
+    /* programs [precision][0: 8 lanes, 1: 16 lanes]; the scalar kernels from the 16-lane one */
+    cl_program prog[2][2] = {{NULL, NULL}, {NULL, NULL}};
     int nprec = cl.has_fp64 ? 2 : 1;
-    for (int dbl = 0; dbl < nprec; ++dbl) {
-        double t0 = now_s();
-        if (gjm_eval_build(&cl, dbl, &prog[dbl], err, sizeof err)) {
-            fprintf(stderr, "bench_gjm: %s\n", err);
-            return 1;
+    for (int dbl = 0; dbl < nprec; ++dbl)
+        for (int w = 0; w < 2; ++w) {
+            int lanes = w ? 16 : 8;
+            double t0 = now_s();
+            if (gjm_eval_build_lanes(&cl, dbl, lanes, &prog[dbl][w], err, sizeof err)) {
+                fprintf(stderr, "bench_gjm: %s\n", err);
+                return 1;
+            }
+            double cold = now_s() - t0;
+            gj_build_stats s0 = gj_cl_build_stats();
+            clReleaseProgram(prog[dbl][w]);
+            t0 = now_s();
+            if (gjm_eval_build_lanes(&cl, dbl, lanes, &prog[dbl][w], err, sizeof err)) {
+                fprintf(stderr, "bench_gjm: %s\n", err);
+                return 1;
+            }
+            double warm = now_s() - t0;
+            gj_build_stats s1 = gj_cl_build_stats();
+            printf("program build (%s, GJ_LANES=%d): cold %.3f s, warm %.3f s (%s; target < 0.2 s)\n",
+                   dbl ? "double" : "float", lanes, cold, warm,
+                   s1.cache_hits > s0.cache_hits ? "cache hit" : "NO cache hit");
         }
-        double cold = now_s() - t0;
-        gj_build_stats s0 = gj_cl_build_stats();
-        clReleaseProgram(prog[dbl]);
-        t0 = now_s();
-        if (gjm_eval_build(&cl, dbl, &prog[dbl], err, sizeof err)) {
-            fprintf(stderr, "bench_gjm: %s\n", err);
-            return 1;
-        }
-        double warm = now_s() - t0;
-        gj_build_stats s1 = gj_cl_build_stats();
-        printf("program build (%s): cold %.3f s, warm %.3f s (%s; target < 0.2 s)\n", dbl ? "double" : "float",
-               cold, warm, s1.cache_hits > s0.cache_hits ? "cache hit" : "NO cache hit");
-    }
 
-    /* workloads */
+    /* workloads: reference (tiled), renderer-like, renderer-like sorted by ||M||_1 (neighbouring
+     * lanes alike: the lockstep-free reference point for the lane kernels) */
+    enum { NW = 3 };
     size_t n = items;
-    double *in_ref = malloc(18 * n * sizeof(double)), *l_ref = malloc(n * sizeof(double));
-    double *in_mod = malloc(18 * n * sizeof(double)), *l_mod = malloc(n * sizeof(double));
-    double *x = malloc(18 * n * sizeof(double));
-    if (!in_ref || !l_ref || !in_mod || !l_mod || !x) {
+    double *in_w[NW], *l_w[NW];
+    for (int w = 0; w < NW; ++w) {
+        in_w[w] = malloc(18 * n * sizeof(double));
+        l_w[w] = malloc(n * sizeof(double));
+    }
+    double *x = malloc(18 * n * sizeof(double)), *key = malloc(2 * n * sizeof(double));
+    if (!in_w[0] || !in_w[1] || !in_w[2] || !l_w[0] || !l_w[1] || !l_w[2] || !x || !key) {
         fprintf(stderr, "bench_gjm: out of memory\n");
         return 1;
     }
     for (size_t i = 0; i < n; ++i) {
         const gjm_case *c = &f.cases[i % (size_t)f.n];
-        memcpy(in_ref + 18 * i, c->coefs, 18 * sizeof(double));
-        l_ref[i] = c->l;
-        double *m = in_mod + 18 * i, s = 0;
+        memcpy(in_w[0] + 18 * i, c->coefs, 18 * sizeof(double));
+        l_w[0][i] = c->l;
+        double *m = in_w[1] + 18 * i, s = 0;
         for (int k = 2; k < 18; ++k)
             m[k] = (double)(float)((k & 1 ? 0.1 : 1.0) * (2 * urand() - 1));
         m[0] = (double)(float)(1 + 1.5 * urand());
         m[1] = 1.0; /* kappa >= ||Im A||: passive */
         for (int k = 2; k < 18; ++k)
             s += m[k] * m[k];
-        l_mod[i] = (double)(float)(pow(10.0, -2 + 4 * urand()) / sqrt(s + m[0] * m[0]));
+        l_w[1][i] = (double)(float)(pow(10.0, -2 + 4 * urand()) / sqrt(s + m[0] * m[0]));
+        key[2 * i] = pade_norm(m, l_w[1][i]);
+        key[2 * i + 1] = (double)i;
     }
+    qsort(key, n, 2 * sizeof(double), cmp_key);
+    for (size_t i = 0; i < n; ++i) {
+        size_t j = (size_t)key[2 * i + 1];
+        memcpy(in_w[2] + 18 * i, in_w[1] + 18 * j, 18 * sizeof(double));
+        l_w[2][i] = l_w[1][j];
+    }
+    const char *wname[NW] = {"reference", "renderer-like", "renderer-sorted"};
 
-    printf("\n%-7s %-7s %-14s %11s %11s %9s %9s %s\n", "real", "method", "workload", "exp/s", "exp/cpu-s",
-           "vs pade", "(cpu)", "worst ratio");
-    const char *kern[2] = {"gjm_eval_closed", "gjm_eval_pade"}, *kname[2] = {"closed", "pade"};
-    const char *wname[2] = {"reference", "renderer-like"};
-    /* [precision][workload][method] */
-    double wall[2][2][2] = {{{0}}}, cpu[2][2][2] = {{{0}}}, worst[2][2] = {{0}};
-    for (int dbl = 0; dbl < nprec; ++dbl) {
-        for (int w = 0; w < 2; ++w) {
-            const double *in = w ? in_mod : in_ref, *l = w ? l_mod : l_ref;
-            /* alternate the two methods and keep each one's best: the machine is shared */
+    /* what lockstep costs the Pade peer: squarings per exponential, each lane's own vs the
+     * largest of its group (the group's degree is the largest too) */
+    printf("\nPade lockstep cost (Higham's s and degree per matrix, host-side from ||M||_1):\n");
+    for (int dbl = 0; dbl < nprec; ++dbl)
+        for (int w = 0; w < NW; ++w) {
+            double own = 0, g8 = 0, g16 = 0, up8 = 0, up16 = 0;
+            for (int L = 8; L <= 16; L += 8)
+                for (size_t b = 0; b < n; b += (size_t)L) {
+                    int smax = 0, dmax = 0, dg[16], sg[16];
+                    for (int j = 0; j < L && b + (size_t)j < n; ++j) {
+                        sg[j] = pade_squarings(pade_norm(in_w[w] + 18 * (b + j), l_w[w][b + j]), dbl, &dg[j]);
+                        smax = sg[j] > smax ? sg[j] : smax;
+                        dmax = dg[j] > dmax ? dg[j] : dmax;
+                    }
+                    for (int j = 0; j < L && b + (size_t)j < n; ++j) {
+                        if (L == 8)
+                            own += sg[j], g8 += smax, up8 += dg[j] < dmax;
+                        else
+                            g16 += smax, up16 += dg[j] < dmax;
+                    }
+                }
+            printf("  %-6s %-15s squarings per exp: own %.2f, group of 8 %.2f, of 16 %.2f; "
+                   "raised degree: %.0f%% (8), %.0f%% (16)\n",
+                   dbl ? "double" : "float", wname[w], own / n, g8 / n, g16 / n, 100 * up8 / n, 100 * up16 / n);
+        }
+
+    printf("\n%-7s %-7s %5s %-16s %11s %11s %9s %11s %11s\n", "real", "method", "lanes", "workload", "exp/s",
+           "exp/cpu-s", "vs pade", "worst", "worst (f32 tol)");
+    /* [precision][workload][variant] */
+    static double wall[2][NW][NVAR], cpu[2][NW][NVAR], worst[2][NVAR], worst_f[2][NVAR];
+    const char *worst_id[2][NVAR];
+    for (int dbl = 0; dbl < nprec; ++dbl)
+        for (int v = 0; v < NVAR; ++v)
+            worst_f[dbl][v] = worst_ratio(&cl, prog[dbl][variants[v].lanes == 8 ? 0 : 1], dbl, &variants[v], &f,
+                                          &worst[dbl][v], &worst_id[dbl][v]);
+    for (int dbl = 0; dbl < nprec; ++dbl)
+        for (int w = 0; w < NW; ++w) {
+            /* alternate the variants and keep each one's best: the machine is shared */
             for (int rep = 0; rep < 5; ++rep)
-                for (int m = 0; m < 2; ++m)
-                    rate(&cl, prog[dbl], dbl, kern[m], in, l, x, n, 1, &wall[dbl][w][m], &cpu[dbl][w][m]);
-            for (int m = 0; m < 2; ++m) {
-                const char *id = "-";
-                worst[dbl][m] = worst_ratio(&cl, prog[dbl], dbl, kern[m], &f, &id);
-                printf("%-7s %-7s %-14s %11.4g %11.4g %9.2f %9.2f %8.3g (%s)\n", dbl ? "double" : "float",
-                       kname[m], wname[w], wall[dbl][w][m], cpu[dbl][w][m], wall[dbl][w][m] / wall[dbl][w][1],
-                       cpu[dbl][w][m] / cpu[dbl][w][1], worst[dbl][m], id);
+                for (int v = 0; v < NVAR; ++v)
+                    rate(&cl, prog[dbl][variants[v].lanes == 8 ? 0 : 1], dbl, &variants[v], in_w[w], l_w[w], x,
+                         n, &wall[dbl][w][v], &cpu[dbl][w][v]);
+            for (int v = 0; v < NVAR; ++v) {
+                int peer = v | 1; /* the Pade variant of the same lanes */
+                printf("%-7s %-7s %5d %-16s %11.4g %11.4g %9.2f %8.3g (%s) %8.3g\n", dbl ? "double" : "float",
+                       variants[v].method, variants[v].lanes, wname[w], wall[dbl][w][v], cpu[dbl][w][v],
+                       cpu[dbl][w][v] / cpu[dbl][w][peer], worst[dbl][v], worst_id[dbl][v], worst_f[dbl][v]);
             }
         }
-    }
-    printf("\nworst ratio: max over the %d reference cases of err / tolerance (<= 1 is within)\n", f.n);
-    if (nprec == 2 && worst[0][0] <= 1 && worst[0][1] > 1 && worst[1][1] <= 1) {
-        /* float Pade misses the float tolerance: the cheapest scaling and squaring that meets
-         * it on every case is the double one */
-        for (int w = 0; w < 2; ++w)
-            printf("equal accuracy, %s: closed form (float) vs Pade (double, the cheapest Pade within the "
-                   "float tolerance): %.2fx wall, %.2fx cpu\n",
-                   wname[w], wall[0][w][0] / wall[1][w][1], cpu[0][w][0] / cpu[1][w][1]);
-    }
-    if (nprec == 2 && worst[1][0] <= 1)
-        for (int w = 0; w < 2; ++w)
-            printf("double closed form vs double Pade, %s: %.2fx wall, %.2fx cpu\n", wname[w],
-                   wall[1][w][0] / wall[1][w][1], cpu[1][w][0] / cpu[1][w][1]);
+    printf("\nvs pade: exp per CPU-s against the Pade peer of the same precision and lanes\n");
+    printf("worst: max over the %d reference cases of err / tolerance of that precision (<= 1 is within);\n"
+           "worst (f32 tol): against the float tolerance\n", f.n);
+
+    /* equal accuracy: the fastest closed form and the fastest Pade within the float tolerance
+     * on every reference case, among the lane variants, and among the scalar ones */
+    for (int lanes_rows = 1; lanes_rows >= 0; --lanes_rows)
+        for (int w = 0; w < NW; ++w) {
+            double best[2] = {0, 0};
+            int bd[2] = {-1, -1}, bv[2] = {-1, -1};
+            for (int dbl = 0; dbl < nprec; ++dbl)
+                for (int v = 0; v < NVAR; ++v) {
+                    int m = v & 1;
+                    if ((variants[v].lanes > 1) != lanes_rows || !(worst_f[dbl][v] <= 1))
+                        continue;
+                    if (cpu[dbl][w][v] > best[m])
+                        best[m] = cpu[dbl][w][v], bd[m] = dbl, bv[m] = v;
+                }
+            if (bv[0] < 0 || bv[1] < 0) {
+                printf("equal accuracy (%s, %s): no %s variant within the float tolerance\n",
+                       lanes_rows ? "lanes" : "scalar", wname[w], bv[0] < 0 ? "closed" : "pade");
+                continue;
+            }
+            printf("equal accuracy (%s), %s: closed %s x%d %.4g vs pade %s x%d %.4g exp/cpu-s: %.2fx "
+                   "(wall %.2fx)\n",
+                   lanes_rows ? "lanes" : "scalar", wname[w], bd[0] ? "double" : "float", variants[bv[0]].lanes,
+                   best[0], bd[1] ? "double" : "float", variants[bv[1]].lanes, best[1], best[0] / best[1],
+                   wall[bd[0]][w][bv[0]] / wall[bd[1]][w][bv[1]]);
+        }
     printf("targets: closed form >= 3x the Pade rate at equal or better accuracy; warm build < 0.2 s\n");
 
     for (int dbl = 0; dbl < nprec; ++dbl)
-        clReleaseProgram(prog[dbl]);
+        for (int w = 0; w < 2; ++w)
+            clReleaseProgram(prog[dbl][w]);
     gjm_cases_free(&f);
     gj_cl_close(&cl);
-    free(in_ref);
-    free(l_ref);
-    free(in_mod);
-    free(l_mod);
+    for (int w = 0; w < NW; ++w) {
+        free(in_w[w]);
+        free(l_w[w]);
+    }
     free(x);
+    free(key);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", cache);
     return system(cmd) == 0 ? 0 : 1;

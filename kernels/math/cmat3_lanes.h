@@ -10,7 +10,7 @@ typedef struct {
     lcplx m[9];
 } lcmat3;
 
-GJ_INLINE lcmat3 lcm3_zero(void)
+GJL_INLINE lcmat3 lcm3_zero(void)
 {
     lcmat3 r;
     GJ_UNROLL
@@ -19,7 +19,7 @@ GJ_INLINE lcmat3 lcm3_zero(void)
     return r;
 }
 
-GJ_INLINE lcmat3 lcm3_sel(lmask c, lcmat3 t, lcmat3 f)
+GJL_INLINE lcmat3 lcm3_sel(lmask c, lcmat3 t, lcmat3 f)
 {
     GJ_UNROLL
     for (int k = 0; k < 9; ++k)
@@ -27,7 +27,7 @@ GJ_INLINE lcmat3 lcm3_sel(lmask c, lcmat3 t, lcmat3 f)
     return t;
 }
 
-GJ_INLINE lcmat3 lcm3_add(lcmat3 a, lcmat3 b)
+GJL_INLINE lcmat3 lcm3_add(lcmat3 a, lcmat3 b)
 {
     GJ_UNROLL
     for (int k = 0; k < 9; ++k)
@@ -35,7 +35,7 @@ GJ_INLINE lcmat3 lcm3_add(lcmat3 a, lcmat3 b)
     return a;
 }
 
-GJ_INLINE lcmat3 lcm3_sub(lcmat3 a, lcmat3 b)
+GJL_INLINE lcmat3 lcm3_sub(lcmat3 a, lcmat3 b)
 {
     GJ_UNROLL
     for (int k = 0; k < 9; ++k)
@@ -43,7 +43,7 @@ GJ_INLINE lcmat3 lcm3_sub(lcmat3 a, lcmat3 b)
     return a;
 }
 
-GJ_INLINE lcmat3 lcm3_add_diag(lcmat3 a, lcplx s)
+GJL_INLINE lcmat3 lcm3_add_diag(lcmat3 a, lcplx s)
 {
     a.m[0] = lc_add(a.m[0], s);
     a.m[4] = lc_add(a.m[4], s);
@@ -51,7 +51,7 @@ GJ_INLINE lcmat3 lcm3_add_diag(lcmat3 a, lcplx s)
     return a;
 }
 
-GJ_INLINE lcmat3 lcm3_scale(lcmat3 a, lreal s)
+GJL_INLINE lcmat3 lcm3_scale(lcmat3 a, lreal s)
 {
     GJ_UNROLL
     for (int k = 0; k < 9; ++k)
@@ -59,7 +59,7 @@ GJ_INLINE lcmat3 lcm3_scale(lcmat3 a, lreal s)
     return a;
 }
 
-GJ_INLINE lcmat3 lcm3_cscale(lcmat3 a, lcplx s)
+GJL_INLINE lcmat3 lcm3_cscale(lcmat3 a, lcplx s)
 {
     GJ_UNROLL
     for (int k = 0; k < 9; ++k)
@@ -68,7 +68,7 @@ GJ_INLINE lcmat3 lcm3_cscale(lcmat3 a, lcplx s)
 }
 
 /* cm3_mul: separately rounded products */
-GJ_INLINE lcmat3 lcm3_mul(lcmat3 a, lcmat3 b)
+GJL_INLINE lcmat3 lcm3_mul(lcmat3 a, lcmat3 b)
 {
     lcmat3 r;
     GJ_UNROLL
@@ -84,7 +84,7 @@ GJ_INLINE lcmat3 lcm3_mul(lcmat3 a, lcmat3 b)
 }
 
 /* cm3_mul_fma: each part a chain of six fma */
-GJ_INLINE lcmat3 lcm3_mul_fma(lcmat3 a, lcmat3 b)
+GJL_INLINE lcmat3 lcm3_mul_fma(lcmat3 a, lcmat3 b)
 {
     lcmat3 r;
     GJ_UNROLL
@@ -106,7 +106,7 @@ GJ_INLINE lcmat3 lcm3_mul_fma(lcmat3 a, lcmat3 b)
 }
 
 /* cm3_inverse: adjugate over the determinant */
-GJ_INLINE lcmat3 lcm3_inverse(lcmat3 a)
+GJL_INLINE lcmat3 lcm3_inverse(lcmat3 a)
 {
     lcmat3 adj;
     GJ_UNROLL
@@ -124,7 +124,7 @@ GJ_INLINE lcmat3 lcm3_inverse(lcmat3 a)
 /* Load / store the matrices of lanes [0, GJ_LANES) from row-major [re, im] arrays of 18
  * reals per matrix at p + 18 * idx[j] (the scalar kernels' layout), through a private
  * transpose. */
-GJ_INLINE lcmat3 lcm3_load18(global const real *p, const uint *idx)
+GJL_INLINE lcmat3 lcm3_load18(global const real *p, const uint *idx)
 {
     real t[18][GJ_LANES];
     GJ_UNROLL
@@ -139,7 +139,49 @@ GJ_INLINE lcmat3 lcm3_load18(global const real *p, const uint *idx)
     return m;
 }
 
-GJ_INLINE void lcm3_store18(global real *p, const uint *idx, uint count, lcmat3 m)
+/* The same for a full group of consecutive matrices p[0 .. 18 * GJ_LANES): 18 contiguous
+ * vector loads, the transpose on private copies at constant offsets (which the compiler
+ * turns into register shuffles). */
+GJL_INLINE lcmat3 lcm3_load18_block(global const real *p)
+{
+    real t[18 * GJ_LANES];
+    GJ_UNROLL
+    for (int r = 0; r < 18; ++r)
+        l_store(l_load(r, p), r, t);
+    lcmat3 m;
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k) {
+        real re[GJ_LANES], im[GJ_LANES];
+        GJ_UNROLL
+        for (int j = 0; j < GJ_LANES; ++j) {
+            re[j] = t[18 * j + 2 * k];
+            im[j] = t[18 * j + 2 * k + 1];
+        }
+        m.m[k] = lc(l_load(0, re), l_load(0, im));
+    }
+    return m;
+}
+
+GJL_INLINE void lcm3_store18_block(global real *p, lcmat3 m)
+{
+    real t[18 * GJ_LANES];
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k) {
+        real re[GJ_LANES], im[GJ_LANES];
+        l_store(m.m[k].x, 0, re);
+        l_store(m.m[k].y, 0, im);
+        GJ_UNROLL
+        for (int j = 0; j < GJ_LANES; ++j) {
+            t[18 * j + 2 * k] = re[j];
+            t[18 * j + 2 * k + 1] = im[j];
+        }
+    }
+    GJ_UNROLL
+    for (int r = 0; r < 18; ++r)
+        l_store(l_load(r, t), r, p);
+}
+
+GJL_INLINE void lcm3_store18(global real *p, const uint *idx, uint count, lcmat3 m)
 {
     real t[18][GJ_LANES];
     GJ_UNROLL

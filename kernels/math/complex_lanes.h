@@ -9,7 +9,7 @@
 
 typedef lreal2 lcplx;
 
-GJ_INLINE lcplx lc(lreal re, lreal im)
+GJL_INLINE lcplx lc(lreal re, lreal im)
 {
     GJ_NO_CONTRACT
     lcplx r;
@@ -17,39 +17,39 @@ GJ_INLINE lcplx lc(lreal re, lreal im)
     r.y = im;
     return r;
 }
-GJ_INLINE lcplx lc_bc(cplx a) { GJ_NO_CONTRACT return lc(l_bc(a.x), l_bc(a.y)); }
-GJ_INLINE lcplx lc_real(lreal re) { GJ_NO_CONTRACT return lc(re, l_bc(R(0.0))); }
-GJ_INLINE lcplx lc_zero(void) { GJ_NO_CONTRACT return lc(l_bc(R(0.0)), l_bc(R(0.0))); }
-GJ_INLINE lcplx lc_one(void) { GJ_NO_CONTRACT return lc(l_bc(R(1.0)), l_bc(R(0.0))); }
-GJ_INLINE lcplx lc_sel(lmask m, lcplx t, lcplx f) { GJ_NO_CONTRACT return lc(l_sel(m, t.x, f.x), l_sel(m, t.y, f.y)); }
+GJL_INLINE lcplx lc_bc(cplx a) { GJ_NO_CONTRACT return lc(l_bc(a.x), l_bc(a.y)); }
+GJL_INLINE lcplx lc_real(lreal re) { GJ_NO_CONTRACT return lc(re, l_bc(R(0.0))); }
+GJL_INLINE lcplx lc_zero(void) { GJ_NO_CONTRACT return lc(l_bc(R(0.0)), l_bc(R(0.0))); }
+GJL_INLINE lcplx lc_one(void) { GJ_NO_CONTRACT return lc(l_bc(R(1.0)), l_bc(R(0.0))); }
+GJL_INLINE lcplx lc_sel(lmask m, lcplx t, lcplx f) { GJ_NO_CONTRACT return lc(l_sel(m, t.x, f.x), l_sel(m, t.y, f.y)); }
 
-GJ_INLINE lcplx lc_add(lcplx a, lcplx b) { GJ_NO_CONTRACT return lc(a.x + b.x, a.y + b.y); }
-GJ_INLINE lcplx lc_sub(lcplx a, lcplx b) { GJ_NO_CONTRACT return lc(a.x - b.x, a.y - b.y); }
-GJ_INLINE lcplx lc_neg(lcplx a) { GJ_NO_CONTRACT return lc(-a.x, -a.y); }
-GJ_INLINE lcplx lc_conj(lcplx a) { GJ_NO_CONTRACT return lc(a.x, -a.y); }
-GJ_INLINE lcplx lc_scale(lcplx a, lreal s) { GJ_NO_CONTRACT return lc(a.x * s, a.y * s); }
-GJ_INLINE lcplx lc_mul_i(lcplx a) { GJ_NO_CONTRACT return lc(-a.y, a.x); }
+GJL_INLINE lcplx lc_add(lcplx a, lcplx b) { GJ_NO_CONTRACT return lc(a.x + b.x, a.y + b.y); }
+GJL_INLINE lcplx lc_sub(lcplx a, lcplx b) { GJ_NO_CONTRACT return lc(a.x - b.x, a.y - b.y); }
+GJL_INLINE lcplx lc_neg(lcplx a) { GJ_NO_CONTRACT return lc(-a.x, -a.y); }
+GJL_INLINE lcplx lc_conj(lcplx a) { GJ_NO_CONTRACT return lc(a.x, -a.y); }
+GJL_INLINE lcplx lc_scale(lcplx a, lreal s) { GJ_NO_CONTRACT return lc(a.x * s, a.y * s); }
+GJL_INLINE lcplx lc_mul_i(lcplx a) { GJ_NO_CONTRACT return lc(-a.y, a.x); }
 
-GJ_INLINE lcplx lc_mul(lcplx a, lcplx b)
+GJL_INLINE lcplx lc_mul(lcplx a, lcplx b)
 {
     GJ_NO_CONTRACT
     return lc(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x);
 }
 
 /* a*b + c */
-GJ_INLINE lcplx lc_madd(lcplx a, lcplx b, lcplx c)
+GJL_INLINE lcplx lc_madd(lcplx a, lcplx b, lcplx c)
 {
     GJ_NO_CONTRACT
     return lc(c.x + a.x * b.x - a.y * b.y, c.y + a.x * b.y + a.y * b.x);
 }
 
-GJ_INLINE lreal lc_abs2(lcplx a) { GJ_NO_CONTRACT return a.x * a.x + a.y * a.y; }
+GJL_INLINE lreal lc_abs2(lcplx a) { GJ_NO_CONTRACT return a.x * a.x + a.y * a.y; }
 
 /* a/b by Smith's method. Scalar branches: |b.x| >= |b.y|: t = b.y/b.x, d = b.x + b.y t,
  * ((a.x + a.y t)/d, (a.y - a.x t)/d); else t = b.x/b.y, d = b.y + b.x t,
  * ((a.x t + a.y)/d, (a.y t - a.x)/d). With (p, q) = (a.x, a.y) resp. (a.y, a.x) both are
  * ((p + q t)/d, +-(q - p t)/d), bit for bit (sums commute, -(u - v) = v - u exactly). */
-GJ_INLINE lcplx lc_div(lcplx a, lcplx b)
+GJL_INLINE lcplx lc_div(lcplx a, lcplx b)
 {
     GJ_NO_CONTRACT
     lmask m = fabs(b.x) >= fabs(b.y);
@@ -60,7 +60,7 @@ GJ_INLINE lcplx lc_div(lcplx a, lcplx b)
     return lc((p + q * t) / d, l_sel(m, v, -v) / d);
 }
 
-GJ_INLINE lcplx lc_expi(lreal theta) { GJ_NO_CONTRACT return l_cos_sin(theta); }
-GJ_INLINE lcplx lc_exp(lcplx a) { GJ_NO_CONTRACT return lc_scale(lc_expi(a.y), l_exp(a.x)); }
+GJL_INLINE lcplx lc_expi(lreal theta) { GJ_NO_CONTRACT return l_cos_sin(theta); }
+GJL_INLINE lcplx lc_exp(lcplx a) { GJ_NO_CONTRACT return lc_scale(lc_expi(a.y), l_exp(a.x)); }
 
 #endif

@@ -15,7 +15,7 @@ typedef struct {
     lffr re, im;
 } lffc;
 
-GJ_INLINE lffr lff_make(lreal hi, lreal lo)
+GJL_INLINE lffr lff_make(lreal hi, lreal lo)
 {
     GJ_NO_CONTRACT
     lffr r;
@@ -23,19 +23,19 @@ GJ_INLINE lffr lff_make(lreal hi, lreal lo)
     r.lo = lo;
     return r;
 }
-GJ_INLINE lffr lff_from(lreal a) { GJ_NO_CONTRACT return lff_make(a, l_bc(R(0.0))); }
-GJ_INLINE lreal lff_to(lffr a) { GJ_NO_CONTRACT return a.hi + a.lo; }
-GJ_INLINE lffr lff_neg(lffr a) { GJ_NO_CONTRACT return lff_make(-a.hi, -a.lo); }
-GJ_INLINE lffr lff_sel(lmask m, lffr t, lffr f) { GJ_NO_CONTRACT return lff_make(l_sel(m, t.hi, f.hi), l_sel(m, t.lo, f.lo)); }
+GJL_INLINE lffr lff_from(lreal a) { GJ_NO_CONTRACT return lff_make(a, l_bc(R(0.0))); }
+GJL_INLINE lreal lff_to(lffr a) { GJ_NO_CONTRACT return a.hi + a.lo; }
+GJL_INLINE lffr lff_neg(lffr a) { GJ_NO_CONTRACT return lff_make(-a.hi, -a.lo); }
+GJL_INLINE lffr lff_sel(lmask m, lffr t, lffr f) { GJ_NO_CONTRACT return lff_make(l_sel(m, t.hi, f.hi), l_sel(m, t.lo, f.lo)); }
 
-GJ_INLINE lffr lff_quick_two_sum(lreal a, lreal b)
+GJL_INLINE lffr lff_quick_two_sum(lreal a, lreal b)
 {
     GJ_NO_CONTRACT
     lreal s = a + b;
     return lff_make(s, b - (s - a));
 }
 
-GJ_INLINE lffr lff_two_sum(lreal a, lreal b)
+GJL_INLINE lffr lff_two_sum(lreal a, lreal b)
 {
     GJ_NO_CONTRACT
     lreal s = a + b;
@@ -43,14 +43,14 @@ GJ_INLINE lffr lff_two_sum(lreal a, lreal b)
     return lff_make(s, (a - (s - bb)) + (b - bb));
 }
 
-GJ_INLINE lffr lff_two_prod(lreal a, lreal b)
+GJL_INLINE lffr lff_two_prod(lreal a, lreal b)
 {
     GJ_NO_CONTRACT
     lreal p = a * b;
     return lff_make(p, fma(a, b, -p));
 }
 
-GJ_INLINE lffr lff_add(lffr a, lffr b)
+GJL_INLINE lffr lff_add(lffr a, lffr b)
 {
     GJ_NO_CONTRACT
     lffr s = lff_two_sum(a.hi, b.hi);
@@ -58,9 +58,9 @@ GJ_INLINE lffr lff_add(lffr a, lffr b)
     return lff_quick_two_sum(s.hi, s.lo);
 }
 
-GJ_INLINE lffr lff_sub(lffr a, lffr b) { GJ_NO_CONTRACT return lff_add(a, lff_neg(b)); }
+GJL_INLINE lffr lff_sub(lffr a, lffr b) { GJ_NO_CONTRACT return lff_add(a, lff_neg(b)); }
 
-GJ_INLINE lffr lff_add_r(lffr a, lreal b)
+GJL_INLINE lffr lff_add_r(lffr a, lreal b)
 {
     GJ_NO_CONTRACT
     lffr s = lff_two_sum(a.hi, b);
@@ -68,7 +68,7 @@ GJ_INLINE lffr lff_add_r(lffr a, lreal b)
     return lff_quick_two_sum(s.hi, s.lo);
 }
 
-GJ_INLINE lffr lff_mul(lffr a, lffr b)
+GJL_INLINE lffr lff_mul(lffr a, lffr b)
 {
     GJ_NO_CONTRACT
     lffr p = lff_two_prod(a.hi, b.hi);
@@ -76,7 +76,7 @@ GJ_INLINE lffr lff_mul(lffr a, lffr b)
     return lff_quick_two_sum(p.hi, p.lo);
 }
 
-GJ_INLINE lffr lff_mul_r(lffr a, lreal b)
+GJL_INLINE lffr lff_mul_r(lffr a, lreal b)
 {
     GJ_NO_CONTRACT
     lffr p = lff_two_prod(a.hi, b);
@@ -84,10 +84,10 @@ GJ_INLINE lffr lff_mul_r(lffr a, lreal b)
     return lff_quick_two_sum(p.hi, p.lo);
 }
 
-GJ_INLINE lffr lff_ldexp(lffr a, lreal pow2) { GJ_NO_CONTRACT return lff_make(a.hi * pow2, a.lo * pow2); }
+GJL_INLINE lffr lff_ldexp(lffr a, lreal pow2) { GJ_NO_CONTRACT return lff_make(a.hi * pow2, a.lo * pow2); }
 
 /* ff_reduce_2pi on lanes */
-GJ_INLINE lreal lff_reduce_2pi(lffr a)
+GJL_INLINE lreal lff_reduce_2pi(lffr a)
 {
     GJ_NO_CONTRACT
     lreal k = rint(a.hi * GJ_FF_INV_TWO_PI);
@@ -101,7 +101,7 @@ typedef struct {
     lreal s, c;
 } lff_acc;
 
-GJ_INLINE lff_acc lff_acc_zero(void)
+GJL_INLINE lff_acc lff_acc_zero(void)
 {
     GJ_NO_CONTRACT
     lff_acc a;
@@ -110,7 +110,7 @@ GJ_INLINE lff_acc lff_acc_zero(void)
     return a;
 }
 
-GJ_INLINE lff_acc lff_acc_prod(lff_acc a, lreal x, lreal y)
+GJL_INLINE lff_acc lff_acc_prod(lff_acc a, lreal x, lreal y)
 {
     GJ_NO_CONTRACT
     lreal p = x * y;
@@ -121,7 +121,7 @@ GJ_INLINE lff_acc lff_acc_prod(lff_acc a, lreal x, lreal y)
     return a;
 }
 
-GJ_INLINE lff_acc lff_acc_prod_ff(lff_acc a, lffr x, lreal y)
+GJL_INLINE lff_acc lff_acc_prod_ff(lff_acc a, lffr x, lreal y)
 {
     GJ_NO_CONTRACT
     a = lff_acc_prod(a, x.hi, y);
@@ -129,11 +129,11 @@ GJ_INLINE lff_acc lff_acc_prod_ff(lff_acc a, lffr x, lreal y)
     return a;
 }
 
-GJ_INLINE lffr lff_acc_value(lff_acc a) { GJ_NO_CONTRACT return lff_quick_two_sum(a.s, a.c); }
+GJL_INLINE lffr lff_acc_value(lff_acc a) { GJ_NO_CONTRACT return lff_quick_two_sum(a.s, a.c); }
 
 /* ---- complex float-float ---- */
 
-GJ_INLINE lffc lffc_make(lffr re, lffr im)
+GJL_INLINE lffc lffc_make(lffr re, lffr im)
 {
     GJ_NO_CONTRACT
     lffc r;
@@ -141,32 +141,32 @@ GJ_INLINE lffc lffc_make(lffr re, lffr im)
     r.im = im;
     return r;
 }
-GJ_INLINE lffc lffc_from(lcplx a) { GJ_NO_CONTRACT return lffc_make(lff_from(a.x), lff_from(a.y)); }
-GJ_INLINE lcplx lffc_to(lffc a) { GJ_NO_CONTRACT return lc(lff_to(a.re), lff_to(a.im)); }
-GJ_INLINE lffc lffc_zero(void) { GJ_NO_CONTRACT return lffc_from(lc_zero()); }
-GJ_INLINE lffc lffc_sel(lmask m, lffc t, lffc f) { GJ_NO_CONTRACT return lffc_make(lff_sel(m, t.re, f.re), lff_sel(m, t.im, f.im)); }
-GJ_INLINE lffc lffc_add(lffc a, lffc b) { GJ_NO_CONTRACT return lffc_make(lff_add(a.re, b.re), lff_add(a.im, b.im)); }
-GJ_INLINE lffc lffc_sub(lffc a, lffc b) { GJ_NO_CONTRACT return lffc_make(lff_sub(a.re, b.re), lff_sub(a.im, b.im)); }
-GJ_INLINE lffc lffc_mul_i(lffc a) { GJ_NO_CONTRACT return lffc_make(lff_neg(a.im), a.re); }
-GJ_INLINE lffc lffc_add_c(lffc a, lcplx b) { GJ_NO_CONTRACT return lffc_make(lff_add_r(a.re, b.x), lff_add_r(a.im, b.y)); }
-GJ_INLINE lffc lffc_mul_r(lffc a, lreal s) { GJ_NO_CONTRACT return lffc_make(lff_mul_r(a.re, s), lff_mul_r(a.im, s)); }
-GJ_INLINE lffc lffc_ldexp(lffc a, lreal pow2) { GJ_NO_CONTRACT return lffc_make(lff_ldexp(a.re, pow2), lff_ldexp(a.im, pow2)); }
+GJL_INLINE lffc lffc_from(lcplx a) { GJ_NO_CONTRACT return lffc_make(lff_from(a.x), lff_from(a.y)); }
+GJL_INLINE lcplx lffc_to(lffc a) { GJ_NO_CONTRACT return lc(lff_to(a.re), lff_to(a.im)); }
+GJL_INLINE lffc lffc_zero(void) { GJ_NO_CONTRACT return lffc_from(lc_zero()); }
+GJL_INLINE lffc lffc_sel(lmask m, lffc t, lffc f) { GJ_NO_CONTRACT return lffc_make(lff_sel(m, t.re, f.re), lff_sel(m, t.im, f.im)); }
+GJL_INLINE lffc lffc_add(lffc a, lffc b) { GJ_NO_CONTRACT return lffc_make(lff_add(a.re, b.re), lff_add(a.im, b.im)); }
+GJL_INLINE lffc lffc_sub(lffc a, lffc b) { GJ_NO_CONTRACT return lffc_make(lff_sub(a.re, b.re), lff_sub(a.im, b.im)); }
+GJL_INLINE lffc lffc_mul_i(lffc a) { GJ_NO_CONTRACT return lffc_make(lff_neg(a.im), a.re); }
+GJL_INLINE lffc lffc_add_c(lffc a, lcplx b) { GJ_NO_CONTRACT return lffc_make(lff_add_r(a.re, b.x), lff_add_r(a.im, b.y)); }
+GJL_INLINE lffc lffc_mul_r(lffc a, lreal s) { GJ_NO_CONTRACT return lffc_make(lff_mul_r(a.re, s), lff_mul_r(a.im, s)); }
+GJL_INLINE lffc lffc_ldexp(lffc a, lreal pow2) { GJ_NO_CONTRACT return lffc_make(lff_ldexp(a.re, pow2), lff_ldexp(a.im, pow2)); }
 
-GJ_INLINE lffc lffc_mul(lffc a, lffc b)
+GJL_INLINE lffc lffc_mul(lffc a, lffc b)
 {
     GJ_NO_CONTRACT
     return lffc_make(lff_sub(lff_mul(a.re, b.re), lff_mul(a.im, b.im)),
                      lff_add(lff_mul(a.re, b.im), lff_mul(a.im, b.re)));
 }
 
-GJ_INLINE lffc lffc_mul_cc(lcplx a, lcplx b)
+GJL_INLINE lffc lffc_mul_cc(lcplx a, lcplx b)
 {
     GJ_NO_CONTRACT
     return lffc_make(lff_sub(lff_two_prod(a.x, b.x), lff_two_prod(a.y, b.y)),
                      lff_add(lff_two_prod(a.x, b.y), lff_two_prod(a.y, b.x)));
 }
 
-GJ_INLINE lffc lffc_mul_c(lffc a, lcplx b)
+GJL_INLINE lffc lffc_mul_c(lffc a, lcplx b)
 {
     GJ_NO_CONTRACT
     return lffc_make(lff_sub(lff_mul_r(a.re, b.x), lff_mul_r(a.im, b.y)),
@@ -174,7 +174,7 @@ GJ_INLINE lffc lffc_mul_c(lffc a, lcplx b)
 }
 
 /* e^a rounded to complex real; the phase Im(a) reduced in float-float (ffc_exp) */
-GJ_INLINE lcplx lffc_exp(lffc a)
+GJL_INLINE lcplx lffc_exp(lffc a)
 {
     GJ_NO_CONTRACT
     return lc_scale(lc_expi(lff_reduce_2pi(a.im)), l_exp(lff_to(a.re)));

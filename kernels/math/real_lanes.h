@@ -27,6 +27,11 @@
 #error "GJ_LANES must be 2, 4, 8 or 16 (an OpenCL vector width)"
 #endif
 
+/* Lane functions are always inlined: PoCL's inliner left the larger ones (cos/sin, the
+ * divided differences, the whole exponential) as calls, whose struct-of-vector arguments
+ * go through the stack. */
+#define GJL_INLINE static inline __attribute__((always_inline))
+
 #define GJL_PASTE_(a, b) a##b
 #define GJL_PASTE(a, b) GJL_PASTE_(a, b)
 
@@ -59,17 +64,18 @@ typedef struct {
 } lreal2;
 
 /* m ? t : f, per lane */
-GJ_INLINE lreal l_sel(lmask m, lreal t, lreal f) { return select(f, t, m); }
-GJ_INLINE lint l_seli(lmask m, lint t, lint f) { return select(f, t, m); }
+GJL_INLINE lreal l_sel(lmask m, lreal t, lreal f) { return select(f, t, m); }
+GJL_INLINE lint l_seli(lmask m, lint t, lint f) { return select(f, t, m); }
 /* a real broadcast to every lane */
-GJ_INLINE lreal l_bc(real x) { return (lreal)(x); }
+GJL_INLINE lreal l_bc(real x) { return (lreal)(x); }
 
-/* gj_cos_sin on lanes; lanes outside the inline range take the builtins (computed only
- * when some lane needs them). */
-GJ_INLINE lreal2 l_cos_sin(lreal theta)
+/* gj_cos_sin on lanes, for |theta| < GJ_EXPI_FAST_LIMIT (2^20 float, 2^30 double): the
+ * scalar function's fallback to the builtins beyond that range is left out (a vector call
+ * that clobbers every register, in each inlined copy); the GJM passes reduced phases
+ * (|theta| <= ~pi) and atan2/3 only. Lanes outside the range (unselected lanes of a
+ * branch; NaN) give NaN or garbage, never an error. */
+GJL_INLINE lreal2 l_cos_sin(lreal th)
 {
-    lmask outside = !(fabs(theta) < GJ_EXPI_FAST_LIMIT);
-    lreal th = l_sel(outside, l_bc(R(0.0)), theta); /* keeps k finite in every lane */
     lreal k = rint(th * GJ_2_OVER_PI);
     lreal r = fma(-k, l_bc(GJ_PIO2_1), th);
     r = fma(-k, l_bc(GJ_PIO2_2), r);
@@ -106,15 +112,11 @@ GJ_INLINE lreal2 l_cos_sin(lreal theta)
     lreal2 v;
     v.x = l_sel((q == 1) | (q == 2), -cq, cq);
     v.y = l_sel((q & 2) != 0, -sq, sq);
-    if (any(outside)) {
-        v.x = l_sel(outside, cos(theta), v.x);
-        v.y = l_sel(outside, sin(theta), v.y);
-    }
     return v;
 }
 
 /* gj_atan2 on lanes */
-GJ_INLINE lreal l_atan2(lreal y, lreal x)
+GJL_INLINE lreal l_atan2(lreal y, lreal x)
 {
     lreal ax = fabs(x), ay = fabs(y);
     lreal mx = fmax(ax, ay), mn = fmin(ax, ay);
@@ -145,7 +147,7 @@ GJ_INLINE lreal l_atan2(lreal y, lreal x)
 }
 
 /* gj_cbrt on lanes (x >= 0) */
-GJ_INLINE lreal l_cbrt(lreal x)
+GJL_INLINE lreal l_cbrt(lreal x)
 {
 #if GJ_DOUBLE
     lmask tiny = x < R(1e-280);
@@ -170,7 +172,7 @@ GJ_INLINE lreal l_cbrt(lreal x)
 
 /* gj_ilogb on lanes, for finite x > 0 (subnormal lanes: exponent of x * 2^64, resp.
  * 2^128 in double, less 64 resp. 128) */
-GJ_INLINE lint l_ilogb(lreal x)
+GJL_INLINE lint l_ilogb(lreal x)
 {
 #if GJ_DOUBLE
     lint e = l_bits_int((l_bits(x) >> 52) & 0x7fful);
@@ -185,7 +187,7 @@ GJ_INLINE lint l_ilogb(lreal x)
 
 /* gj_pow2 on lanes, for n >= -149 (float) / -1074 (double): subnormal results as the exact
  * product 2^(n + 64) * 2^-64 */
-GJ_INLINE lreal l_pow2(lint n)
+GJL_INLINE lreal l_pow2(lint n)
 {
 #if GJ_DOUBLE
     lreal normal = l_from_bits(l_int_bits(n + 1023) << 52);
@@ -199,7 +201,7 @@ GJ_INLINE lreal l_pow2(lint n)
 }
 
 /* gj_exp on lanes */
-GJ_INLINE lreal l_exp(lreal x)
+GJL_INLINE lreal l_exp(lreal x)
 {
 #if GJ_DOUBLE
     lreal xc = fmin(fmax(x, R(-745.2)), R(709.8));

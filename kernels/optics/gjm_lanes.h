@@ -26,7 +26,7 @@ typedef struct {
     lcplx c[9];
 } lgjm_coefs;
 
-GJ_INLINE lcmat3 lgjm_traceless_part(lgjm_coefs k)
+GJL_INLINE lcmat3 lgjm_traceless_part(lgjm_coefs k)
 {
     lcmat3 a;
     lcplx qz3 = lc_scale(k.c[GJM_QZ], l_bc(R(1.0) / R(3.0)));
@@ -44,17 +44,18 @@ GJ_INLINE lcmat3 lgjm_traceless_part(lgjm_coefs k)
 }
 
 /* gjm_sqrt_scaled: 0 where a = 0 */
-GJ_INLINE lcplx lgjm_sqrt_scaled(lcplx a)
+GJL_INLINE lcplx lgjm_sqrt_scaled(lcplx a)
 {
     lreal m = sqrt(a.x * a.x + a.y * a.y);
     lreal t = sqrt((fabs(a.x) + m) * R(0.5));
-    lcplx pos = lc(t, a.y / (R(2.0) * t));
-    lcplx neg = lc(fabs(a.y) / (R(2.0) * t), copysign(t, a.y));
+    lreal q = a.y / (R(2.0) * t); /* |q| = fabs(a.y) / (2 t) exactly: one division for both */
+    lcplx pos = lc(t, q);
+    lcplx neg = lc(fabs(q), copysign(t, a.y));
     return lc_sel(m == R(0.0), lc_zero(), lc_sel(a.x >= R(0.0), pos, neg));
 }
 
 /* gjm_cbrt_scaled: 0 where a = 0 */
-GJ_INLINE lcplx lgjm_cbrt_scaled(lcplx a)
+GJL_INLINE lcplx lgjm_cbrt_scaled(lcplx a)
 {
     lreal m2 = a.x * a.x + a.y * a.y;
     lcplx u = lc_scale(lc_expi(l_atan2(a.y, a.x) / R(3.0)), l_cbrt(sqrt(m2)));
@@ -62,7 +63,7 @@ GJ_INLINE lcplx lgjm_cbrt_scaled(lcplx a)
 }
 
 /* gjm_eigenvalues_traceless on lanes */
-GJ_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
+GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
 {
     lreal amax = l_bc(R(0.0));
     GJ_UNROLL
@@ -158,7 +159,7 @@ GJ_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
 }
 
 /* gjm_sinhc_series on lanes */
-GJ_INLINE lcplx lgjm_sinhc_series(lcplx h)
+GJL_INLINE lcplx lgjm_sinhc_series(lcplx h)
 {
     lcplx h2 = lc_mul(h, h);
     lcplx s = lc_one();
@@ -169,7 +170,7 @@ GJ_INLINE lcplx lgjm_sinhc_series(lcplx h)
 }
 
 /* gjm_divdiff2 on lanes: each formula only when some lane needs it */
-GJ_INLINE lcplx lgjm_divdiff2(lffc a, lffc b, lcplx ea, lcplx eb, lcplx dab)
+GJL_INLINE lcplx lgjm_divdiff2(lffc a, lffc b, lcplx ea, lcplx eb, lcplx dab)
 {
     lmask far = lc_abs2(dab) >= R(1.0);
     lcplx r = lc_zero();
@@ -183,7 +184,7 @@ GJ_INLINE lcplx lgjm_divdiff2(lffc a, lffc b, lcplx ea, lcplx eb, lcplx dab)
 }
 
 /* gjm_exp_traceless on lanes: exp(i l (g I + A)), A traceless */
-GJ_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
+GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
 {
     lffc lam[3];
     lgjm_eigenvalues_traceless(a, lam);
@@ -208,9 +209,10 @@ GJ_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
     lmask cluster = diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER;
     lcplx d0 = lc_zero(), d1 = lc_zero(), d2 = lc_zero();
     if (any(cluster)) {
-        lcplx w0 = lc_scale(lc_mul_i(lffc_to(ln0)), l);
-        lcplx w1 = lc_scale(lc_mul_i(lffc_to(ln1)), l);
-        lcplx w2 = lc_scale(lc_mul_i(lffc_to(ln2)), l);
+        /* lanes outside the cluster get w = 0 (their Taylor result is not used) */
+        lcplx w0 = lc_sel(cluster, lc_scale(lc_mul_i(lffc_to(ln0)), l), lc_zero());
+        lcplx w1 = lc_sel(cluster, lc_scale(lc_mul_i(lffc_to(ln1)), l), lc_zero());
+        lcplx w2 = lc_sel(cluster, lc_scale(lc_mul_i(lffc_to(ln2)), l), lc_zero());
         lcplx p = lc_one(), h2 = lc_one(), h3 = lc_one();
         lcplx s1 = lc_one(), s2 = lc_scale(lc_one(), l_bc(R(0.5)));
         real f1 = R(1.0), f2 = R(0.5);
@@ -255,7 +257,7 @@ GJ_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
     return lcm3_add_diag(x, d0);
 }
 
-GJ_INLINE lcmat3 lgjm_eval(lgjm_coefs k, lreal l)
+GJL_INLINE lcmat3 lgjm_eval(lgjm_coefs k, lreal l)
 {
     return lgjm_exp_traceless(k.c[GJM_G], lgjm_traceless_part(k), l);
 }

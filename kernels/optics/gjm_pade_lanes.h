@@ -14,7 +14,7 @@
 #include "optics/gjm_lanes.h"
 #include "optics/gjm_pade.h"
 
-GJ_INLINE lreal lcm3_norm1(lcmat3 a)
+GJL_INLINE lreal lcm3_norm1(lcmat3 a)
 {
     lreal best = l_bc(R(0.0));
     GJ_UNROLL
@@ -23,7 +23,7 @@ GJ_INLINE lreal lcm3_norm1(lcmat3 a)
     return best;
 }
 
-GJ_INLINE lcmat3 lgjm_pade_comb(real c0, real c1, lcmat3 p1, real c2, lcmat3 p2, real c3, lcmat3 p3)
+GJL_INLINE lcmat3 lgjm_pade_comb(real c0, real c1, lcmat3 p1, real c2, lcmat3 p2, real c3, lcmat3 p3)
 {
     lcmat3 r;
     GJ_UNROLL
@@ -33,13 +33,13 @@ GJ_INLINE lcmat3 lgjm_pade_comb(real c0, real c1, lcmat3 p1, real c2, lcmat3 p2,
     return lcm3_add_diag(r, lc_real(l_bc(c0)));
 }
 
-GJ_INLINE lcmat3 lgjm_pade_solve(lcmat3 u, lcmat3 v)
+GJL_INLINE lcmat3 lgjm_pade_solve(lcmat3 u, lcmat3 v)
 {
     return lcm3_mul_fma(lcm3_inverse(lcm3_sub(v, u)), lcm3_add(v, u));
 }
 
 /* [m/m] for a lane-uniform m = 3, 5, 7, 9 */
-GJ_INLINE lcmat3 lgjm_pade_low(lcmat3 a, int m)
+GJL_INLINE lcmat3 lgjm_pade_low(lcmat3 a, int m)
 {
     lcmat3 a2 = lcm3_mul_fma(a, a);
     lcmat3 a4 = m >= 5 ? lcm3_mul_fma(a2, a2) : lcm3_zero();
@@ -64,7 +64,7 @@ GJ_INLINE lcmat3 lgjm_pade_low(lcmat3 a, int m)
 }
 
 #if GJ_DOUBLE
-GJ_INLINE lcmat3 lgjm_pade_13(lcmat3 a)
+GJL_INLINE lcmat3 lgjm_pade_13(lcmat3 a)
 {
     lcmat3 a2 = lcm3_mul_fma(a, a), a4 = lcm3_mul_fma(a2, a2), a6 = lcm3_mul_fma(a2, a4);
     lcmat3 u1 = lgjm_pade_comb(R(0.0), R(1.0), a6, R(16380.0), a4, R(40840800.0), a2);
@@ -79,7 +79,7 @@ GJ_INLINE lcmat3 lgjm_pade_13(lcmat3 a)
 #endif
 
 /* exp(M) on lanes: the group's degree, each lane's own scaling */
-GJ_INLINE lcmat3 lgjm_pade_expm(lcmat3 m)
+GJL_INLINE lcmat3 lgjm_pade_expm(lcmat3 m)
 {
     lreal nrm = lcm3_norm1(m);
     /* s = ceil(log2(nrm / theta_max)) for nrm > theta_max: the exponent of the ratio,
@@ -108,14 +108,14 @@ GJ_INLINE lcmat3 lgjm_pade_expm(lcmat3 m)
     return x;
 }
 
-GJ_INLINE lcmat3 lgjm_pade_exp_traceless(lcplx g, lcmat3 a, lreal l)
+GJL_INLINE lcmat3 lgjm_pade_exp_traceless(lcplx g, lcmat3 a, lreal l)
 {
     lcmat3 m = lcm3_add_diag(lcm3_cscale(a, lc(l_bc(R(0.0)), l)), lc_real(-l * g.y));
     lcplx phase = lc_expi(lff_reduce_2pi(lff_two_prod(l, g.x)));
     return lcm3_cscale(lgjm_pade_expm(m), phase);
 }
 
-GJ_INLINE lcmat3 lgjm_pade_eval(lgjm_coefs k, lreal l)
+GJL_INLINE lcmat3 lgjm_pade_eval(lgjm_coefs k, lreal l)
 {
     return lgjm_pade_exp_traceless(k.c[GJM_G], lgjm_traceless_part(k), l);
 }

@@ -100,50 +100,74 @@ kernel void gjm_elementary(global const real *in, global const real *l, global r
 
 /* ---- GJ_LANES cases per work-item (lanes), the same buffers ---- */
 
-/* Cases [base, base + GJ_LANES) of work-item get_global_id(0); lanes past n repeat the
- * last case (computed, not stored). Returns the number of lanes to store (0: none). */
-GJ_INLINE uint lanes_cases(uint n, uint idx[GJ_LANES])
+/* The inputs of work-item get_global_id(0): cases [base, base + GJ_LANES). A full group
+ * is read as 18 (resp. 1) contiguous vectors and transposed in registers
+ * (lcm3_load18_block); the last, partial group case by case, its lanes past n repeating
+ * case n - 1 (computed, not stored). */
+typedef struct {
+    uint base, count;      /* first case, lanes to store */
+    uint idx[GJ_LANES];    /* partial group: the case of each lane */
+} lanes_group;
+
+GJ_INLINE lanes_group lanes_group_of(uint n)
 {
-    uint base = (uint)get_global_id(0) * GJ_LANES;
+    lanes_group g;
+    g.base = (uint)get_global_id(0) * GJ_LANES;
+    g.count = g.base < n ? min(n - g.base, (uint)GJ_LANES) : 0u;
     GJ_UNROLL
     for (int j = 0; j < GJ_LANES; ++j)
-        idx[j] = min(base + (uint)j, n - 1);
-    return base < n ? min(n - base, (uint)GJ_LANES) : 0u;
+        g.idx[j] = min(g.base + (uint)j, n - 1);
+    return g;
 }
 
-GJ_INLINE lreal lanes_load_l(global const real *l, const uint idx[GJ_LANES])
+GJ_INLINE void lanes_load(const lanes_group *g, global const real *coefs, global const real *l, lgjm_coefs *k,
+                          lreal *lv)
 {
-    real t[GJ_LANES];
-    GJ_UNROLL
-    for (int j = 0; j < GJ_LANES; ++j)
-        t[j] = l[idx[j]];
-    return l_load(0, t);
-}
-
-GJ_INLINE lgjm_coefs lanes_load_coefs(global const real *p, const uint idx[GJ_LANES])
-{
-    lcmat3 m = lcm3_load18(p, idx);
-    lgjm_coefs k;
+    lcmat3 m;
+    if (g->count == GJ_LANES) {
+        m = lcm3_load18_block(coefs + 18 * g->base);
+        *lv = l_load(0, l + g->base);
+    } else {
+        m = lcm3_load18(coefs, g->idx);
+        real t[GJ_LANES];
+        GJ_UNROLL
+        for (int j = 0; j < GJ_LANES; ++j)
+            t[j] = l[g->idx[j]];
+        *lv = l_load(0, t);
+    }
     GJ_UNROLL
     for (int j = 0; j < 9; ++j)
-        k.c[j] = m.m[j];
-    return k;
+        k->c[j] = m.m[j];
+}
+
+GJ_INLINE void lanes_store(const lanes_group *g, global real *x, lcmat3 m)
+{
+    if (g->count == GJ_LANES)
+        lcm3_store18_block(x + 18 * g->base, m);
+    else
+        lcm3_store18(x, g->idx, g->count, m);
 }
 
 /* X = exp(i l Gamma(coefs)), closed form on lanes (gjm_lanes.h) */
 kernel void gjm_eval_closed_lanes(global const real *coefs, global const real *l, global real *x, uint n)
 {
-    uint idx[GJ_LANES];
-    uint count = lanes_cases(n, idx);
-    if (count)
-        lcm3_store18(x, idx, count, lgjm_eval(lanes_load_coefs(coefs, idx), lanes_load_l(l, idx)));
+    lanes_group g = lanes_group_of(n);
+    if (g.count == 0)
+        return;
+    lgjm_coefs k;
+    lreal lv;
+    lanes_load(&g, coefs, l, &k, &lv);
+    lanes_store(&g, x, lgjm_eval(k, lv));
 }
 
 /* X = exp(i l Gamma(coefs)), scaling and squaring on lanes (gjm_pade_lanes.h) */
 kernel void gjm_eval_pade_lanes(global const real *coefs, global const real *l, global real *x, uint n)
 {
-    uint idx[GJ_LANES];
-    uint count = lanes_cases(n, idx);
-    if (count)
-        lcm3_store18(x, idx, count, lgjm_pade_eval(lanes_load_coefs(coefs, idx), lanes_load_l(l, idx)));
+    lanes_group g = lanes_group_of(n);
+    if (g.count == 0)
+        return;
+    lgjm_coefs k;
+    lreal lv;
+    lanes_load(&g, coefs, l, &k, &lv);
+    lanes_store(&g, x, lgjm_pade_eval(k, lv));
 }
