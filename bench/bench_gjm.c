@@ -288,7 +288,7 @@ int main(int argc, char **argv)
     for (int dbl = 0; dbl < nprec; ++dbl)
         for (int w = 0; w < NW; ++w) {
             /* alternate the variants and keep each one's best: the machine is shared */
-            for (int rep = 0; rep < 5; ++rep)
+            for (int rep = 0; rep < 9; ++rep)
                 for (int v = 0; v < NVAR; ++v)
                     rate(&cl, prog[dbl][variants[v].lanes == 8 ? 0 : 1], dbl, &variants[v], in_w[w], l_w[w], x,
                          n, &wall[dbl][w][v], &cpu[dbl][w][v]);

@@ -8,8 +8,8 @@
  * This file: the lane types (lreal, the lane integers and masks lint), and the inline
  * elementary functions of elementary.h on lanes, each the same operations as its scalar
  * counterpart (same constants, polynomials, contraction context), so that every lane gives
- * the scalar result; the scalar functions' fallbacks to the builtins (arguments outside the
- * inline range, subnormals) become per-lane selects.
+ * the scalar result; the subnormal fallbacks of ilogb / 2^n become per-lane selects, the
+ * builtin fallback of cos/sin beyond 2^20 (2^30) rad is left out (see l_cos_sin).
  * OpenCL C only (the host has no vector types with these operators). */
 #ifndef GJ_MATH_REAL_LANES_H
 #define GJ_MATH_REAL_LANES_H
