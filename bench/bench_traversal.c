@@ -158,9 +158,10 @@ int main(int argc, char **argv)
     gj_bvh bvh;
     char err[512];
     if ((greedy ? gj_bvh_build_greedy : gj_bvh_build)(verts, ntris, &bo, &bvh, err, sizeof err)) die(err);
-    float *packed = malloc((size_t)ntris * 4 * GJ_BVH_TRI_FLOAT4S * sizeof(float) + 16);
-    if (!packed) die("out of memory");
-    gj_bvh_pack_triangles(&bvh, verts, packed);
+    size_t trav_bytes = gj_bvh_traversal_float4s(&bvh) * 16;
+    float *trav = malloc(trav_bytes);
+    if (!trav) die("out of memory");
+    gj_bvh_pack_traversal(&bvh, verts, trav);
 
     gj_cl cl;
     if (gj_cl_open(&cl, device, err, sizeof err)) die(err);
@@ -169,12 +170,8 @@ int main(int argc, char **argv)
     snprintf(path, sizeof path, "%s/tests/kernels/bvh_bench.cl", gj_source_dir());
     if (gj_cl_build_program(&cl, path, "", &prog, err, sizeof err)) die(err);
     cl_int st;
-    cl_mem dnodes = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-                                   bvh.num_nodes * sizeof(gj_bvh_node), bvh.nodes, &st);
-    check(st, "nodes buffer");
-    cl_mem dtris = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-                                  ((size_t)ntris ? ntris : 1) * 4 * GJ_BVH_TRI_FLOAT4S * sizeof(float), packed, &st);
-    check(st, "triangle buffer");
+    cl_mem dtrav = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, trav_bytes, trav, &st);
+    check(st, "traversal buffer");
     size_t gpad = local ? (nrays + local - 1) / local * local : nrays;
     /* padded rays (a padding ray has tmax = 0 and hits nothing) */
     float *rays = calloc(gpad, 32);
@@ -194,10 +191,9 @@ int main(int argc, char **argv)
         if ((q == 0 && !do_closest) || (q == 1 && !do_any)) continue;
         cl_kernel k = clCreateKernel(prog, q == 0 ? "trace_closest" : "trace_any", &st);
         check(st, "clCreateKernel");
-        clSetKernelArg(k, 0, sizeof(cl_mem), &dnodes);
-        clSetKernelArg(k, 1, sizeof(cl_mem), &dtris);
-        clSetKernelArg(k, 2, sizeof(cl_mem), &drays);
-        clSetKernelArg(k, 3, sizeof(cl_mem), q == 0 ? &dhits : &docc);
+        clSetKernelArg(k, 0, sizeof(cl_mem), &dtrav);
+        clSetKernelArg(k, 1, sizeof(cl_mem), &drays);
+        clSetKernelArg(k, 2, sizeof(cl_mem), q == 0 ? &dhits : &docc);
         double w0 = now_s();
         double cpu;
         run_query(&cl, k, nrays, local, repeat, ms, &cpu);
@@ -236,27 +232,28 @@ int main(int argc, char **argv)
                "\"query\": \"%s\", \"threads\": \"%s\", \"device\": \"%s\", \"local_size\": %zu, "
                "\"mrays_per_s_median\": %.3f, \"mrays_per_s_min\": %.3f, \"mrays_per_s_max\": %.3f, "
                "\"mrays_per_cpu_s\": %.3f, "
-               "\"hit_fraction\": %.4f, \"build_s\": %.3f, \"bytes_per_triangle\": %.1f, \"nodes\": %zu, "
+               "\"hit_fraction\": %.4f, \"build_s\": %.3f, \"bytes_per_triangle\": %.1f, "
+               "\"bytes_per_triangle_nodes_tris\": %.1f, \"nodes\": %zu, "
                "\"leaves\": %zu, \"max_depth\": %d, \"bins\": %d, \"max_leaf\": %d, \"repeat\": %d, "
                "\"wall_s_all_passes\": %.3f, \"loadavg_before\": %.2f}\n",
                label, ntris, nrays, kind, q == 0 ? "closest" : "any", threads ? threads : "all",
                cl.device_name, local, nrays / (med * 1e3), nrays / (ms[repeat - 1] * 1e3), nrays / (ms[0] * 1e3),
                (double)nrays * repeat / (cpu * 1e6),
-               (double)nhit / nrays, bvh.build_ms * 1e-3, gj_bvh_bytes_per_triangle(&bvh), bvh.num_nodes,
+               (double)nhit / nrays, bvh.build_ms * 1e-3, ntris ? (double)trav_bytes / ntris : 0.0,
+               gj_bvh_bytes_per_triangle(&bvh), bvh.num_nodes,
                gj_bvh_num_leaves(&bvh), bvh.max_depth, bo.bins, bo.max_leaf, repeat, wall, load_before);
         fflush(stdout);
         clReleaseKernel(k);
     }
     free(ms);
-    clReleaseMemObject(dnodes);
-    clReleaseMemObject(dtris);
+    clReleaseMemObject(dtrav);
     clReleaseMemObject(drays);
     clReleaseMemObject(dhits);
     clReleaseMemObject(docc);
     clReleaseProgram(prog);
     gj_cl_close(&cl);
     gj_bvh_free(&bvh);
-    free(packed);
+    free(trav);
     free(rays);
     free(rfile);
     free(tfile);

@@ -495,6 +495,11 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
     bvh->prim_order = idx;
     bvh->num_prims = num_tris;
     bvh->max_depth = C.max_depth;
+    if (gj_bvh_traversal_float4s(bvh) > (size_t)INT32_MAX) { /* the leaves' int offsets in float4 */
+        snprintf(err, errlen, "bvh: %zu triangles make a traversal buffer too large for its int offsets", num_tris);
+        gj_bvh_free(bvh);
+        return 1;
+    }
     bvh->build_ms = now_ms() - t0;
     return 0;
 }
@@ -539,6 +544,41 @@ void gj_bvh_pack_triangles(const gj_bvh *bvh, const float *tri_verts, float *out
             o[4 * j + 3] = 0.0f;
         }
     }
+}
+
+size_t gj_bvh_traversal_float4s(const gj_bvh *bvh)
+{
+    size_t groups = 0;
+    for (size_t i = 0; i < bvh->num_nodes; i++)
+        for (int c = 0; c < GJ_BVH_WIDTH; c++)
+            if (bvh->nodes[i].count[c] > 0) groups += ((size_t)bvh->nodes[i].count[c] + 3) / 4;
+    return bvh->num_nodes * (sizeof(gj_bvh_node) / 16) + groups * GJ_BVH_TRI4_FLOAT4S;
+}
+
+void gj_bvh_pack_traversal(const gj_bvh *bvh, const float *tri_verts, float *out)
+{
+    gj_bvh_node *nodes = (gj_bvh_node *)out;
+    memcpy(nodes, bvh->nodes, bvh->num_nodes * sizeof(gj_bvh_node));
+    size_t at = bvh->num_nodes * (sizeof(gj_bvh_node) / 16); /* next group, in float4 */
+    for (size_t i = 0; i < bvh->num_nodes; i++)
+        for (int c = 0; c < GJ_BVH_WIDTH; c++) {
+            int first = bvh->nodes[i].count[c] > 0 ? bvh->nodes[i].offset[c] : 0;
+            int count = bvh->nodes[i].count[c] > 0 ? bvh->nodes[i].count[c] : 0;
+            if (count == 0) continue;
+            nodes[i].offset[c] = (int)at;
+            nodes[i].count[c] = (count + 3) / 4;
+            for (int g0 = 0; g0 < count; g0 += 4) {
+                float *g = out + 4 * at; /* g[4 (3 vertex + axis) + lane] */
+                int32_t *prim = (int32_t *)(g + 4 * 9);
+                for (int lane = 0; lane < 4; lane++) {
+                    int tri = first + g0 + lane;
+                    const float *v = g0 + lane < count ? tri_verts + 9 * (size_t)bvh->prim_order[tri] : NULL;
+                    for (int j = 0; j < 9; j++) g[4 * j + lane] = v ? v[j] : 0.0f;
+                    prim[lane] = v ? tri : -1;
+                }
+                at += GJ_BVH_TRI4_FLOAT4S;
+            }
+        }
 }
 
 size_t gj_bvh_num_leaves(const gj_bvh *bvh)

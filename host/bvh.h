@@ -4,10 +4,12 @@
  *
  * Use from the renderer:
  *   gj_bvh_build(verts, n, NULL, &bvh, err, sizeof err);
- *   upload bvh.nodes (bvh.num_nodes * sizeof(gj_bvh_node) bytes) and the output
- *   of gj_bvh_pack_triangles (n * GJ_BVH_TRI_FLOAT4S float4); permute every
- *   per-triangle attribute array with bvh.prim_order so that a hit's `prim`
- *   (leaf order) indexes it directly.
+ *   upload the output of gj_bvh_pack_traversal (gj_bvh_traversal_float4s(&bvh)
+ *   float4: the nodes and the leaves' triangles in SIMD groups), which the
+ *   traversal reads, and the output of gj_bvh_pack_triangles (n *
+ *   GJ_BVH_TRI_FLOAT4S float4), which shading reads; permute every per-triangle
+ *   attribute array with bvh.prim_order so that a hit's `prim` (leaf order)
+ *   indexes it directly.
  * Kernels: gj_bvh_closest / gj_bvh_any, one ray per work-item (on PoCL's CPU
  * device local sizes 16 to 256 ran alike, see bench/traversal.md). Each
  * work-item keeps GJ_BVH_STACK_SIZE * 12 bytes of traversal stack. */
@@ -49,7 +51,8 @@ int gj_bvh_build_greedy(const float *tri_verts, size_t num_tris, const gj_bvh_op
                         gj_bvh *bvh, char *err, size_t errlen);
 void gj_bvh_free(gj_bvh *bvh);
 
-/* Bytes of node + leaf-ordered triangle data per triangle (for --verbose). */
+/* Bytes of node + leaf-ordered triangle data per triangle (bvh.nodes and the
+ * output of gj_bvh_pack_triangles). */
 double gj_bvh_bytes_per_triangle(const gj_bvh *bvh);
 
 /* Leaf-ordered triangle data that the kernels read (the `tris` argument of
@@ -60,6 +63,19 @@ double gj_bvh_bytes_per_triangle(const gj_bvh *bvh);
  * vertex see the same float values (watertight intersection). */
 #define GJ_BVH_TRI_FLOAT4S 3
 void gj_bvh_pack_triangles(const gj_bvh *bvh, const float *tri_verts, float *out);
+
+/* The traversal buffer that gj_bvh_closest / gj_bvh_any read (their `nodes`
+ * argument): bvh.nodes (num_nodes * 8 float4), then per leaf its triangles in
+ * groups of four in the SIMD layout of kernels/geometry/triangle4.h
+ * (GJ_BVH_TRI4_FLOAT4S float4 per group, bvh_node.h: the vertex coordinates of the four
+ * lanes as float4s, then the leaf-order triangle index of each lane, -1 and
+ * zero vertices in padding lanes). In the buffer's copy of the nodes, a leaf
+ * child's offset is the float4 index of its first group and its count the
+ * number of groups, ceil(triangles / 4); interior children are unchanged. The
+ * vertices are copied bit for bit. gj_bvh_traversal_float4s gives the size in
+ * float4 (16 bytes); `out` must be aligned for float (malloc's is). */
+size_t gj_bvh_traversal_float4s(const gj_bvh *bvh);
+void gj_bvh_pack_traversal(const gj_bvh *bvh, const float *tri_verts, float *out);
 
 /* Number of leaf children over all nodes (for --verbose and the tests). */
 size_t gj_bvh_num_leaves(const gj_bvh *bvh);

@@ -104,7 +104,7 @@ static int set_args(render_ctx *r, const gj_scene_gpu *g, cl_uint N, char *err, 
     k = r->k[which = K_GENERATE];
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->wl_table); ARG(4, r->counters);
     k = r->k[which = K_INTERSECT];
-    ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->nodes); ARG(4, g->tris);
+    ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->nodes);
     k = r->k[which = K_SHADE];
     ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->tris); ARG(4, g->tri_normals); ARG(5, g->tri_uvs);
     ARG(6, g->tri_mat); ARG(7, g->tri_light); ARG(8, g->mats); ARG(9, g->textures); ARG(10, g->texels);

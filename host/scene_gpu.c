@@ -119,7 +119,7 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
         return GJ_EXIT_INPUT;
     }
     int rc = GJ_EXIT_INPUT;
-    float *verts = NULL, *packed = NULL, *nrm = NULL, *uvs = NULL, *light_cdf = NULL;
+    float *verts = NULL, *packed = NULL, *trav = NULL, *nrm = NULL, *uvs = NULL, *light_cdf = NULL;
     float *env_tex = NULL, *env_cdf = NULL;
     int32_t *tmat = NULL, *tlight = NULL;
     gj_gpu_material *mats = NULL;
@@ -140,18 +140,21 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
             memcpy(verts + t * 9 + k * 3, scene->positions + 3 * (size_t)scene->indices[3 * t + k], 3 * sizeof(float));
     if (gj_bvh_build(verts, nt, NULL, &bvh, err, errlen)) { rc = GJ_EXIT_INPUT; goto fail; }
     g->bvh_ms = bvh.build_ms;
-    g->bvh_bytes_per_tri = gj_bvh_bytes_per_triangle(&bvh);
     g->bvh_depth = bvh.max_depth;
     g->num_nodes = bvh.num_nodes;
     g->num_tris = nt;
 
+    size_t trav_bytes = gj_bvh_traversal_float4s(&bvh) * 4 * sizeof(float);
+    trav = malloc(trav_bytes);
     packed = malloc(nt * 4 * GJ_BVH_TRI_FLOAT4S * sizeof(float));
     nrm = malloc(nt * 12 * sizeof(float));
     uvs = malloc(nt * 12 * sizeof(float));
     tmat = malloc(nt * sizeof(int32_t));
     tlight = malloc(nt * sizeof(int32_t));
-    if (!packed || !nrm || !uvs || !tmat || !tlight) goto oom;
+    if (!trav || !packed || !nrm || !uvs || !tmat || !tlight) goto oom;
+    gj_bvh_pack_traversal(&bvh, verts, trav);
     gj_bvh_pack_triangles(&bvh, verts, packed);
+    g->bvh_bytes_per_tri = (double)(trav_bytes + nt * 4 * GJ_BVH_TRI_FLOAT4S * sizeof(float)) / (double)nt;
 
     /* Materials. */
     size_t nm = scene->num_materials ? scene->num_materials : 1;
@@ -437,7 +440,7 @@ int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *
     size_t env_cdf_bytes = env_cdf ? ((size_t)g->env_height + 1 + (size_t)g->env_height * (g->env_width + 1)) * sizeof(float)
                                    : sizeof(dummy);
     host_buf bufs[] = {
-        { bvh.nodes, bvh.num_nodes * sizeof(gj_bvh_node), &g->nodes, "BVH nodes" },
+        { trav, trav_bytes, &g->nodes, "BVH" },
         { packed, nt * 4 * GJ_BVH_TRI_FLOAT4S * sizeof(float), &g->tris, "triangles" },
         { nrm, nt * 12 * sizeof(float), &g->tri_normals, "normals" },
         { uvs, nt * 12 * sizeof(float), &g->tri_uvs, "texture coordinates" },
@@ -486,7 +489,7 @@ oom:
 fail:
     gj_scene_gpu_release(g);
 done:
-    free(verts); free(packed); free(nrm); free(uvs); free(tmat); free(tlight); free(mats);
+    free(verts); free(trav); free(packed); free(nrm); free(uvs); free(tmat); free(tlight); free(mats);
     free(optics); free(media); free(bsdfs); free(metal_nk);
     free(texs); free(texels); free(lights); free(light_cdf); free(env_tex); free(env_cdf);
     gj_bvh_free(&bvh);

@@ -1,6 +1,6 @@
-/* BVH traversal kernels (kernels/geometry/bvh_traverse.h, triangle.h) on the
- * OpenCL device, against brute force over all triangles with the same
- * watertight test (tests/kernels/bvh_test.cl):
+/* BVH traversal kernels (kernels/geometry/bvh_traverse.h, triangle4.h,
+ * triangle.h) on the OpenCL device, against brute force over all triangles
+ * with the same watertight test (tests/kernels/bvh_test.cl):
  *  - closest hit equals brute force on random rays over an icosphere, a
  *    subdivided cube (axis-aligned faces, flat boxes) and a soup of thin and
  *    degenerate triangles, including axis-parallel directions;
@@ -8,7 +8,12 @@
  *  - the same far from the origin (x1000 at 2e5) and tiny (x1e-4), and against
  *    a host double-precision reference where its answer is unambiguous;
  *  - rays aimed exactly at shared vertices and edges of closed meshes hit
- *    exactly one triangle, and the BVH reports that hit. */
+ *    exactly one triangle, and the BVH reports that hit;
+ *  - on all of these rays, closest and any hit are bit for bit those of the
+ *    scalar traversal that the SIMD leaves replaced, and the SIMD leaf test
+ *    (triangle4.h) agrees lane by lane with the scalar test (hit/miss, t, u, v
+ *    bit for bit; padding lanes miss), at the ray's tmax and at a tmax that
+ *    puts the nearest hit on the boundary of the t test. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -25,7 +30,7 @@
 
 static gj_cl cl;
 static cl_program prog;
-static cl_kernel k_closest, k_any, k_brute;
+static cl_kernel k_closest, k_any, k_brute, k_scalar, k_lanes;
 
 static uint64_t rng_state = 12345;
 static double rnd(void) /* splitmix64 -> [0,1) */
@@ -170,8 +175,11 @@ static mesh soup(size_t n)
 
 typedef struct scene_dev {
     gj_bvh bvh;
-    cl_mem nodes, tris;
+    cl_mem trav;  /* traversal buffer: nodes and SIMD leaf groups (gj_bvh_pack_traversal) */
+    cl_mem nodes; /* host-layout nodes, for the scalar reference traversal */
+    cl_mem tris;
     size_t n;
+    int first_group, num_groups; /* the groups in trav: float4 index, count */
 } scene_dev;
 
 static void scene_upload(const mesh *m, scene_dev *s)
@@ -191,10 +199,22 @@ static void scene_upload(const mesh *m, scene_dev *s)
     s->tris = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, tbytes, packed, &st);
     assert_int_equal(st, CL_SUCCESS);
     free(packed);
+    size_t nf4 = gj_bvh_traversal_float4s(&s->bvh);
+    float *trav = malloc(nf4 * 16);
+    assert_non_null(trav);
+    gj_bvh_pack_traversal(&s->bvh, m->v, trav);
+    s->trav = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, nf4 * 16, trav, &st);
+    assert_int_equal(st, CL_SUCCESS);
+    free(trav);
+    s->first_group = (int)(s->bvh.num_nodes * sizeof(gj_bvh_node) / 16);
+    s->num_groups = (int)((nf4 - (size_t)s->first_group) / GJ_BVH_TRI4_FLOAT4S);
+    assert_int_equal((size_t)s->first_group + (size_t)s->num_groups * GJ_BVH_TRI4_FLOAT4S, nf4);
+    assert_true((size_t)s->num_groups * 4 >= m->n);
 }
 
 static void scene_release(scene_dev *s)
 {
+    clReleaseMemObject(s->trav);
     clReleaseMemObject(s->nodes);
     clReleaseMemObject(s->tris);
     gj_bvh_free(&s->bvh);
@@ -220,8 +240,9 @@ static void ray_add(rays *r, const float *o, const float *d, float tmin, float t
 }
 
 typedef struct results {
-    float (*bvh)[4], (*brute)[4];
-    int *any, *count;
+    float (*bvh)[4], (*brute)[4], (*scalar)[4];
+    int *any, *count, *scalar_any;
+    int lane_hits, lane_bad, lane_padding; /* tri4_lanes over all rays */
 } results;
 
 static cl_mem buf_in(const void *p, size_t bytes)
@@ -251,19 +272,32 @@ static void trace_all(const scene_dev *s, const rays *r, results *res)
     size_t n = r->n;
     cl_mem o = buf_in(r->o, n * sizeof *r->o), d = buf_in(r->d, n * sizeof *r->d);
     cl_mem hb = buf_out(n * 16), hr = buf_out(n * 16), ha = buf_out(n * 4), hc = buf_out(n * 4);
+    cl_mem hs = buf_out(n * 16), hsa = buf_out(n * 4), hl = buf_out(n * 16);
     int nt = (int)s->n;
-    clSetKernelArg(k_closest, 0, sizeof(cl_mem), &s->nodes);
-    clSetKernelArg(k_closest, 1, sizeof(cl_mem), &s->tris);
-    clSetKernelArg(k_closest, 2, sizeof(cl_mem), &o);
-    clSetKernelArg(k_closest, 3, sizeof(cl_mem), &d);
-    clSetKernelArg(k_closest, 4, sizeof(cl_mem), &hb);
+    clSetKernelArg(k_closest, 0, sizeof(cl_mem), &s->trav);
+    clSetKernelArg(k_closest, 1, sizeof(cl_mem), &o);
+    clSetKernelArg(k_closest, 2, sizeof(cl_mem), &d);
+    clSetKernelArg(k_closest, 3, sizeof(cl_mem), &hb);
     run_kernel(k_closest, n);
-    clSetKernelArg(k_any, 0, sizeof(cl_mem), &s->nodes);
-    clSetKernelArg(k_any, 1, sizeof(cl_mem), &s->tris);
-    clSetKernelArg(k_any, 2, sizeof(cl_mem), &o);
-    clSetKernelArg(k_any, 3, sizeof(cl_mem), &d);
-    clSetKernelArg(k_any, 4, sizeof(cl_mem), &ha);
+    clSetKernelArg(k_any, 0, sizeof(cl_mem), &s->trav);
+    clSetKernelArg(k_any, 1, sizeof(cl_mem), &o);
+    clSetKernelArg(k_any, 2, sizeof(cl_mem), &d);
+    clSetKernelArg(k_any, 3, sizeof(cl_mem), &ha);
     run_kernel(k_any, n);
+    clSetKernelArg(k_scalar, 0, sizeof(cl_mem), &s->nodes);
+    clSetKernelArg(k_scalar, 1, sizeof(cl_mem), &s->tris);
+    clSetKernelArg(k_scalar, 2, sizeof(cl_mem), &o);
+    clSetKernelArg(k_scalar, 3, sizeof(cl_mem), &d);
+    clSetKernelArg(k_scalar, 4, sizeof(cl_mem), &hs);
+    clSetKernelArg(k_scalar, 5, sizeof(cl_mem), &hsa);
+    run_kernel(k_scalar, n);
+    clSetKernelArg(k_lanes, 0, sizeof(cl_mem), &s->trav);
+    clSetKernelArg(k_lanes, 1, sizeof(int), &s->first_group);
+    clSetKernelArg(k_lanes, 2, sizeof(int), &s->num_groups);
+    clSetKernelArg(k_lanes, 3, sizeof(cl_mem), &o);
+    clSetKernelArg(k_lanes, 4, sizeof(cl_mem), &d);
+    clSetKernelArg(k_lanes, 5, sizeof(cl_mem), &hl);
+    run_kernel(k_lanes, n);
     clSetKernelArg(k_brute, 0, sizeof(cl_mem), &s->nodes);
     clSetKernelArg(k_brute, 1, sizeof(cl_mem), &s->tris);
     clSetKernelArg(k_brute, 2, sizeof(int), &nt);
@@ -280,13 +314,26 @@ static void trace_all(const scene_dev *s, const rays *r, results *res)
     assert_int_equal(clEnqueueReadBuffer(cl.queue, hr, CL_TRUE, 0, n * 16, res->brute, 0, NULL, NULL), CL_SUCCESS);
     assert_int_equal(clEnqueueReadBuffer(cl.queue, ha, CL_TRUE, 0, n * 4, res->any, 0, NULL, NULL), CL_SUCCESS);
     assert_int_equal(clEnqueueReadBuffer(cl.queue, hc, CL_TRUE, 0, n * 4, res->count, 0, NULL, NULL), CL_SUCCESS);
-    cl_mem all[6] = {o, d, hb, hr, ha, hc};
-    for (int i = 0; i < 6; i++) clReleaseMemObject(all[i]);
+    res->scalar = malloc(n * 16);
+    res->scalar_any = malloc(n * 4);
+    int (*lanes)[4] = malloc(n * 16);
+    assert_int_equal(clEnqueueReadBuffer(cl.queue, hs, CL_TRUE, 0, n * 16, res->scalar, 0, NULL, NULL), CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(cl.queue, hsa, CL_TRUE, 0, n * 4, res->scalar_any, 0, NULL, NULL), CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(cl.queue, hl, CL_TRUE, 0, n * 16, lanes, 0, NULL, NULL), CL_SUCCESS);
+    res->lane_hits = res->lane_bad = res->lane_padding = 0;
+    for (size_t i = 0; i < n; i++) {
+        res->lane_hits += lanes[i][0];
+        res->lane_bad += lanes[i][1];
+        res->lane_padding += lanes[i][2];
+    }
+    free(lanes);
+    cl_mem all[9] = {o, d, hb, hr, ha, hc, hs, hsa, hl};
+    for (int i = 0; i < 9; i++) clReleaseMemObject(all[i]);
 }
 
 static void results_free(results *r)
 {
-    free(r->bvh); free(r->brute); free(r->any); free(r->count);
+    free(r->bvh); free(r->brute); free(r->any); free(r->count); free(r->scalar); free(r->scalar_any);
 }
 
 static int prim_of(const float *h)
@@ -294,6 +341,29 @@ static int prim_of(const float *h)
     int p;
     memcpy(&p, &h[3], sizeof p);
     return p;
+}
+
+/* The SIMD traversal == the scalar one it replaced, bit for bit (t, u, v and
+ * prim: the same triangle also on exact ties), any hit alike; and the SIMD
+ * leaf test == the scalar test on every lane of every group. */
+static void compare_scalar(const char *what, const rays *r, const results *res)
+{
+    size_t bad = 0, bad_any = 0;
+    for (size_t i = 0; i < r->n; i++) {
+        if (memcmp(res->bvh[i], res->scalar[i], 16) != 0) {
+            if (bad < 5)
+                fprintf(stderr, "%s ray %zu: simd prim %d t %.9g, scalar prim %d t %.9g\n", what, i,
+                        prim_of(res->bvh[i]), res->bvh[i][0], prim_of(res->scalar[i]), res->scalar[i][0]);
+            bad++;
+        }
+        bad_any += res->any[i] != res->scalar_any[i];
+    }
+    printf("# %s: simd vs scalar traversal: %zu closest, %zu any mismatches; leaf lanes: %d scalar hits, "
+           "%d padding lanes per ray, %d lane mismatches\n", what, bad, bad_any, res->lane_hits,
+           r->n ? res->lane_padding / (int)r->n : 0, res->lane_bad);
+    assert_int_equal(bad, 0);
+    assert_int_equal(bad_any, 0);
+    assert_int_equal(res->lane_bad, 0);
 }
 
 /* BVH closest == brute force (the same triangle and bit-identical t, barycentrics;
@@ -325,6 +395,7 @@ static void compare(const char *what, const scene_dev *s, const rays *r, const r
     assert_int_equal(bad_any, 0);
     assert_true(ties * 100 <= r->n);
     if (hits_out) *hits_out = hits;
+    compare_scalar(what, r, res);
 }
 
 /* Host double-precision reference (Moeller-Trumbore in double): closest hit over
@@ -639,6 +710,7 @@ static void test_empty_and_single(void **state)
         trace_all(&s, &r, &res);
         compare(c ? "single triangle" : "empty scene", &s, &r, &res, NULL);
         assert_int_equal(prim_of(res.bvh[0]), c ? 0 : -1);
+        assert_int_equal(res.lane_padding, c ? 3 * (int)r.n : 0); /* one group: the triangle and 3 padding lanes */
         if (c) {
             assert_true(res.bvh[0][0] == 1.0f);
             assert_true(fabsf(res.bvh[0][1] - 0.25f) < 1e-6f && fabsf(res.bvh[0][2] - 0.5f) < 1e-6f);
@@ -666,6 +738,10 @@ static int setup(void **state)
     if (st != CL_SUCCESS) return -1;
     k_brute = clCreateKernel(prog, "brute_closest", &st);
     if (st != CL_SUCCESS) return -1;
+    k_scalar = clCreateKernel(prog, "scalar_closest", &st);
+    if (st != CL_SUCCESS) return -1;
+    k_lanes = clCreateKernel(prog, "tri4_lanes", &st);
+    if (st != CL_SUCCESS) return -1;
     return 0;
 }
 
@@ -675,6 +751,8 @@ static int teardown(void **state)
     clReleaseKernel(k_closest);
     clReleaseKernel(k_any);
     clReleaseKernel(k_brute);
+    clReleaseKernel(k_scalar);
+    clReleaseKernel(k_lanes);
     clReleaseProgram(prog);
     gj_cl_close(&cl);
     return 0;

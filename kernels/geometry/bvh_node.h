@@ -10,7 +10,12 @@
  *  - an empty slot when count[c] == -1: its box is empty (bmin = +inf,
  *    bmax = -inf), which no slab test hits.
  * Node 0 is the root; nodes are in depth-first order (a node's subtrees follow
- * it, in child order). The array is 64-byte aligned. */
+ * it, in child order). The array is 64-byte aligned.
+ *
+ * The kernels traverse a copy of the nodes followed by the leaves' triangles
+ * in SIMD groups of four (gj_bvh_pack_traversal, host/bvh.h; triangle4.h): in
+ * that copy a leaf child's offset is the float4 index of its first group in
+ * the buffer and its count the number of groups. */
 #ifndef GJ_BVH_NODE_H
 #define GJ_BVH_NODE_H
 
@@ -27,6 +32,8 @@ typedef struct gj_bvh_node {
  * four, so the stack needs 3 * depth + 1 entries; the builder keeps the 4-wide
  * depth at or below GJ_BVH_MAX_DEPTH. */
 #define GJ_BVH_STACK_SIZE 96
+/* float4 per group of four triangles in the traversal buffer (triangle4.h) */
+#define GJ_BVH_TRI4_FLOAT4S 10
 #define GJ_BVH_MAX_DEPTH 31
 
 #endif

@@ -1,11 +1,14 @@
-/* Stack-based, ordered traversal of the 4-wide BVH of bvh_node.h over the
- * leaf-ordered triangles of host/bvh.h (gj_bvh_pack_triangles):
- *   tris[3 i + 0..2] = v0, v1, v2 of leaf-order triangle i (w unused).
+/* Stack-based, ordered traversal of the 4-wide BVH of bvh_node.h, in the
+ * traversal buffer of host/bvh.h (gj_bvh_pack_traversal): the nodes, followed
+ * by the leaves' triangles in groups of four (triangle4.h); a leaf child's
+ * offset is the float4 index of its first group in the buffer, its count the
+ * number of groups.
  *
  * A step slab-tests the four child boxes of a node at once (float4), pushes the
  * children that are hit with their entry distances, nearest on top, and pops:
  * entries farther than the closest hit so far are skipped, leaves are
- * intersected, the first interior node is expanded next.
+ * intersected four triangles at a time, the first interior node is expanded
+ * next.
  *
  * Robust slab test (Ize 2013, "Robust BVH ray traversal", JCGT 2(2)): the exit
  * distance is scaled up by a few ulps so that rounding never culls a box the ray
@@ -23,12 +26,17 @@
  * triangle's box (gj_bvh_ray_eps); traversal widens every box by 2 eps so that
  * it never culls a hit the test accepts (or a ray through an edge on a box face
  * could leak between two leaves). Folded into two shifted copies of the
- * origin, the widening costs nothing per box. */
+ * origin, the widening costs nothing per box.
+ *
+ * The hits are those of the scalar loop that tested a leaf's triangles one by
+ * one with gj_triangle_intersect(..., tmin, closest so far): each group's lanes
+ * are the scalar test bit for bit, and the lanes that pass are replayed in
+ * leaf order against the shrinking closest (triangle4.h). */
 #ifndef GJ_BVH_TRAVERSE_H
 #define GJ_BVH_TRAVERSE_H
 
 #include "bvh_node.h"
-#include "triangle.h"
+#include "triangle4.h"
 
 typedef struct gj_hit {
     float t, u, v; /* distance; barycentrics of v1 and v2 */
@@ -51,10 +59,21 @@ static inline float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org
     return 0x1p-21f * (fmax(fmax(ao.x, ao.y), ao.z) + fmax(fmax(m.x, m.y), fmax(m.z, m.w)));
 }
 
-/* Shared body of the two queries; any != 0 stops at the first hit. Uses
+/* Takes lane k of the group hit *h if the scalar loop would: lanes before k
+ * may have lowered *closest (the replay of triangle4.h). */
+#define GJ_TRI4_TAKE(k)                                                                     \
+    if (m.s##k && h4.st.s##k < closest * h4.adet.s##k) {                                \
+        closest = h4.t.s##k;                                                                \
+        hit->t = h4.t.s##k;                                                                 \
+        hit->u = h4.b1.s##k;                                                                \
+        hit->v = h4.b2.s##k;                                                                \
+        hit->prim = as_int4(g[9]).s##k;                                                     \
+    }
+
+/* Shared body of the two queries; any_hit != 0 stops at the first hit. Uses
  * GJ_BVH_STACK_SIZE entries of (offset, count) and distance (12 bytes each). */
-static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const float4 *tris,
-                               float3 org, float3 dir, float tmin, float tmax, int any, gj_hit *hit)
+static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
+                               int any_hit, gj_hit *hit)
 {
     __global const float4 *nf = (__global const float4 *)nodes;
     hit->t = tmax;
@@ -89,7 +108,7 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const
         int4 off4 = as_int4(n[6]), cnt4 = as_int4(n[7]);
         /* push the hit children, then order the pushed ones nearest on top */
         int base = sp;
-        if (any) /* shadow rays: leaves first, they are the likeliest to end the search */
+        if (any_hit) /* shadow rays: leaves first, they are the likeliest to end the search */
             tn = select(tn, (float4)(-INFINITY), cnt4 > 0);
         if (hit4.s0) { stack[sp] = (int2)(off4.s0, cnt4.s0); stack_t[sp] = tn.s0; sp++; }
         if (hit4.s1) { stack[sp] = (int2)(off4.s1, cnt4.s1); stack_t[sp] = tn.s1; sp++; }
@@ -110,35 +129,35 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, __global const
             if (stack_t[sp] > closest * GJ_SLAB_TFAR_SCALE) continue;
             int2 e = stack[sp];
             if (e.y == 0) { node = e.x; break; }
-            for (int i = e.x; i < e.x + e.y; i++) {
-                float t, b1, b2;
-                if (gj_triangle_intersect(&sh, tris[3 * i].xyz, tris[3 * i + 1].xyz, tris[3 * i + 2].xyz,
-                                          tmin, closest, &t, &b1, &b2)) {
-                    closest = t;
-                    hit->t = t;
-                    hit->u = b1;
-                    hit->v = b2;
-                    hit->prim = i;
-                    if (any) return 1;
-                }
+            for (int k = 0; k < e.y; k++) {
+                __global const float4 *g = nf + e.x + GJ_BVH_TRI4_FLOAT4S * k;
+                gj_tri4_hits h4;
+                int4 m = gj_triangle4_intersect(&sh, g, tmin, closest, &h4);
+                if (!any(m)) continue;
+                if (any_hit) return 1; /* hit is not filled in */
+                GJ_TRI4_TAKE(0)
+                GJ_TRI4_TAKE(1)
+                GJ_TRI4_TAKE(2)
+                GJ_TRI4_TAKE(3)
             }
         }
     }
 }
 
+#undef GJ_TRI4_TAKE
+
 /* Closest hit with tmin < t < tmax; returns 1 and fills *hit, or 0 (hit->prim = -1). */
-static inline int gj_bvh_closest(__global const gj_bvh_node *nodes, __global const float4 *tris,
-                                 float3 org, float3 dir, float tmin, float tmax, gj_hit *hit)
+static inline int gj_bvh_closest(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
+                                 gj_hit *hit)
 {
-    return gj_bvh_trace(nodes, tris, org, dir, tmin, tmax, 0, hit);
+    return gj_bvh_trace(nodes, org, dir, tmin, tmax, 0, hit);
 }
 
 /* 1 if any triangle is hit with tmin < t < tmax (shadow rays). */
-static inline int gj_bvh_any(__global const gj_bvh_node *nodes, __global const float4 *tris,
-                             float3 org, float3 dir, float tmin, float tmax)
+static inline int gj_bvh_any(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax)
 {
     gj_hit h;
-    return gj_bvh_trace(nodes, tris, org, dir, tmin, tmax, 1, &h);
+    return gj_bvh_trace(nodes, org, dir, tmin, tmax, 1, &h);
 }
 
 #endif

@@ -5,7 +5,7 @@
 #include "../geometry/bvh_traverse.h"
 
 __kernel void gj_intersect(__global float *S, uint N, __global const gj_frame *fr,
-                           __global const gj_bvh_node *nodes, __global const float4 *tris)
+                           __global const gj_bvh_node *nodes)
 {
     uint i = get_global_id(0);
     if (i >= N) return;
@@ -16,7 +16,7 @@ __kernel void gj_intersect(__global float *S, uint N, __global const gj_frame *f
     /* Rays leaving a surface skip ray_eps (self-intersection); camera rays start at the lens. */
     float tmin = (flags & GJ_PATH_CAMERA) ? 0.0f : fr->ray_eps;
     gj_hit hit;
-    int found = gj_bvh_closest(nodes, tris, org, dir, tmin, INFINITY, &hit);
+    int found = gj_bvh_closest(nodes, org, dir, tmin, INFINITY, &hit);
     GJ_SF(S, N, GJ_S_HIT_T, i) = found ? hit.t : INFINITY;
     GJ_SF(S, N, GJ_S_HIT_U, i) = hit.u;
     GJ_SF(S, N, GJ_S_HIT_V, i) = hit.v;

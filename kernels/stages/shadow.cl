@@ -47,7 +47,7 @@ __kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
     const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS);
     if (!(opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_POL_EMITTERS | GJ_SCENE_HAS_CUTOUTS))) {
         /* Unpolarized light, nothing between: the prepared contribution as it is. */
-        if (gj_bvh_any(nodes, tris, org, dir, fr->ray_eps, tmax)) return;
+        if (gj_bvh_any(nodes, org, dir, fr->ray_eps, tmax)) return;
         gj_state_store4(S, N, GJ_S_L, i, L + shl);
         return;
     }
@@ -59,13 +59,13 @@ __kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
     float tsh = 1.0f;
 #endif
     if (!walk) {
-        if (gj_bvh_any(nodes, tris, org, dir, fr->ray_eps, tmax)) return;
+        if (gj_bvh_any(nodes, org, dir, fr->ray_eps, tmax)) return;
     } else {
         int depth = GJ_SI(S, N, GJ_S_SH_DEPTH, i);
         float tmin = fr->ray_eps;
         for (;;) {
             gj_hit hit;
-            if (!gj_bvh_closest(nodes, tris, org, dir, tmin, tmax, &hit)) break;
+            if (!gj_bvh_closest(nodes, org, dir, tmin, tmax, &hit)) break;
             int m = tri_mat[hit.prim];
             if (gj_mat_cut_out(&mats[m], textures, texels, tri_uvs, hit.prim, hit.u, hit.v)) {
                 tmin = hit.t + fr->ray_eps;
