@@ -7,7 +7,8 @@
  *
  *   bench_traversal --tris scene.tris --rays rays.bin [--query closest|any|both]
  *                   [--repeat 5] [--hits hits.bin] [--device SPEC] [--local N]
- *                   [--bins N] [--max-leaf N] [--ct X] [--greedy-collapse 0|1]
+ *                   [--bins N] [--max-leaf N] [--ct X] [--group-cost X (< 0: per triangle)]
+ *                   [--greedy-collapse 0|1]
  *                   [--label TEXT]
  * scene.tris: "GJTRIS01", uint32 count, uint32 0, count x 9 float32
  * (bench/traversal_triangles.py writes it from a glTF in the kit's order). */
@@ -107,7 +108,7 @@ int main(int argc, char **argv)
     const char *label = "";
     int repeat = 5;
     size_t local = 0;
-    gj_bvh_options bo = {16, 4, 2.0f};
+    gj_bvh_options bo = {16, 4, 2.0f, 0.0f};
     int greedy = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -124,6 +125,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--bins")) bo.bins = atoi(v);
         else if (!strcmp(a, "--max-leaf")) bo.max_leaf = atoi(v);
         else if (!strcmp(a, "--ct")) bo.traversal_cost = (float)atof(v);
+        else if (!strcmp(a, "--group-cost")) bo.group_cost = (float)atof(v);
         else if (!strcmp(a, "--greedy-collapse")) greedy = atoi(v);
         else { fprintf(stderr, "bench_traversal: unknown option %s\n", a); return 1; }
         i++;
@@ -234,14 +236,15 @@ int main(int argc, char **argv)
                "\"mrays_per_cpu_s\": %.3f, "
                "\"hit_fraction\": %.4f, \"build_s\": %.3f, \"bytes_per_triangle\": %.1f, "
                "\"bytes_per_triangle_nodes_tris\": %.1f, \"nodes\": %zu, "
-               "\"leaves\": %zu, \"max_depth\": %d, \"bins\": %d, \"max_leaf\": %d, \"repeat\": %d, "
+               "\"leaves\": %zu, \"max_depth\": %d, \"bins\": %d, \"max_leaf\": %d, \"group_cost\": %.2f, \"repeat\": %d, "
                "\"wall_s_all_passes\": %.3f, \"loadavg_before\": %.2f}\n",
                label, ntris, nrays, kind, q == 0 ? "closest" : "any", threads ? threads : "all",
                cl.device_name, local, nrays / (med * 1e3), nrays / (ms[repeat - 1] * 1e3), nrays / (ms[0] * 1e3),
                (double)nrays * repeat / (cpu * 1e6),
                (double)nhit / nrays, bvh.build_ms * 1e-3, ntris ? (double)trav_bytes / ntris : 0.0,
                gj_bvh_bytes_per_triangle(&bvh), bvh.num_nodes,
-               gj_bvh_num_leaves(&bvh), bvh.max_depth, bo.bins, bo.max_leaf, repeat, wall, load_before);
+               gj_bvh_num_leaves(&bvh), bvh.max_depth, bo.bins, bo.max_leaf,
+               bo.group_cost != 0.0f ? bo.group_cost : GJ_BVH_DEFAULT_GROUP_COST, repeat, wall, load_before);
         fflush(stdout);
         clReleaseKernel(k);
     }

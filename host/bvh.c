@@ -48,8 +48,18 @@ typedef struct builder {
     size_t num_nodes;
     int bins, max_leaf;
     double ct; /* traversal cost relative to one triangle test */
+    double gc; /* cost of a group of four triangles (leaf_cost) */
     int max_depth;
 } builder;
+
+/* SAH cost of intersecting n triangles: the kernels test a leaf's triangles in
+ * SIMD groups of four (kernels/geometry/triangle4.h), so n costs ceil(n / 4)
+ * group tests of gc each (as Embree's SAH counts triangle4 blocks); gc <= 0
+ * counts one per triangle (the scalar model). */
+static double leaf_cost(double gc, size_t n)
+{
+    return gc > 0.0 ? gc * (double)((n + 3) / 4) : (double)n;
+}
 
 static void aabb_empty(aabb *b)
 {
@@ -185,17 +195,18 @@ static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aa
                     aabb_grow_box(&acc, bins[k][b].box.lo, bins[k][b].box.hi);
                     c += bins[k][b].count;
                     if (c == 0 || right_count[b + 1] == 0) continue;
-                    double cost = aabb_half_area(&acc) * (double)c + right_area[b + 1] * (double)right_count[b + 1];
+                    double cost = aabb_half_area(&acc) * leaf_cost(B->gc, c) +
+                                  right_area[b + 1] * leaf_cost(B->gc, right_count[b + 1]);
                     if (cost < best_cost) { best_cost = cost; best_axis = k; best_split = b + 1; }
                 }
             }
             /* SAH relative to the parent: Ct + (A_L N_L + A_R N_R) / A */
             if (best_axis >= 0)
-                best_cost = parent_area > 0.0 ? B->ct + best_cost / parent_area : B->ct + (double)count;
+                best_cost = parent_area > 0.0 ? B->ct + best_cost / parent_area : B->ct + leaf_cost(B->gc, count);
         }
     }
 
-    if ((int)count <= B->max_leaf && (best_axis < 0 || best_cost >= (double)count)) {
+    if ((int)count <= B->max_leaf && (best_axis < 0 || best_cost >= leaf_cost(B->gc, count))) {
         make_leaf(B, n, begin, end);
         return;
     }
@@ -269,6 +280,7 @@ static double node2_half_area(const node2 *n)
 typedef struct cut_search {
     const node2 *n2;
     const float *cost;
+    double gc; /* leaf_cost's group cost */
     double area_x;
     uint32_t frontier[GJ_BVH_WIDTH];
     int n;
@@ -281,7 +293,7 @@ static double child_cost(const cut_search *S, uint32_t k)
 {
     const node2 *c = &S->n2[k];
     double a = S->area_x > 0.0 ? node2_half_area(c) / S->area_x : 1.0;
-    return a * (c->count > 0 ? (double)c->count : (double)S->cost[k]);
+    return a * (c->count > 0 ? leaf_cost(S->gc, (size_t)c->count) : (double)S->cost[k]);
 }
 
 static void search_cuts(cut_search *S)
@@ -310,7 +322,7 @@ static void search_cuts(cut_search *S)
     }
 }
 
-static uint32_t (*optimal_cuts(const node2 *n2, size_t num2))[GJ_BVH_WIDTH]
+static uint32_t (*optimal_cuts(const node2 *n2, size_t num2, double gc))[GJ_BVH_WIDTH]
 {
     float *cost = calloc(num2, sizeof *cost);
     uint32_t (*cut)[GJ_BVH_WIDTH] = calloc(num2, sizeof *cut);
@@ -322,6 +334,7 @@ static uint32_t (*optimal_cuts(const node2 *n2, size_t num2))[GJ_BVH_WIDTH]
         memset(&S, 0, sizeof S);
         S.n2 = n2;
         S.cost = cost;
+        S.gc = gc;
         S.area_x = node2_half_area(&n2[x]);
         S.frontier[0] = (uint32_t)n2[x].offset;
         S.frontier[1] = (uint32_t)n2[x].offset + 1;
@@ -407,11 +420,12 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
 {
     double t0 = now_ms();
     memset(bvh, 0, sizeof *bvh);
-    gj_bvh_options o = {16, 4, 2.0f};
+    gj_bvh_options o = {16, 4, 2.0f, GJ_BVH_DEFAULT_GROUP_COST};
     if (opts) {
         if (opts->bins > 0) o.bins = opts->bins;
         if (opts->max_leaf > 0) o.max_leaf = opts->max_leaf;
         if (opts->traversal_cost > 0.0f) o.traversal_cost = opts->traversal_cost;
+        if (opts->group_cost != 0.0f) o.group_cost = opts->group_cost;
     }
     if (o.bins < 2) o.bins = 2;
     if (o.bins > GJ_BVH_MAX_BINS) o.bins = GJ_BVH_MAX_BINS;
@@ -459,7 +473,7 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
         for (int k = 0; k < 3; k++) { root.lo[k] = 0.0f; root.hi[k] = 0.0f; }
 
     /* binary tree: root at 0, children pairs from 2 on (node 1 unused) */
-    builder B = {prims, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, 0};
+    builder B = {prims, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, o.group_cost, 0};
     build_node(&B, 0, 0, num_tris, &root, &croot, 0);
     for (size_t i = 0; i < num_tris; i++) idx[i] = prims[i].id;
     free(prims);
@@ -473,7 +487,7 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
         snprintf(err, errlen, "bvh: out of memory for %zu nodes", max4);
         return 1;
     }
-    uint32_t (*cut)[GJ_BVH_WIDTH] = greedy ? NULL : optimal_cuts(nodes, B.num_nodes);
+    uint32_t (*cut)[GJ_BVH_WIDTH] = greedy ? NULL : optimal_cuts(nodes, B.num_nodes, o.group_cost);
     collapser C = {nodes, wide, 0, 0, (const uint32_t (*)[GJ_BVH_WIDTH])cut};
     if (cut) collapse(&C, num_tris ? 0 : (size_t)-1, 0);
     if (!cut || C.max_depth > GJ_BVH_MAX_DEPTH) {

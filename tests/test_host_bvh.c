@@ -249,7 +249,7 @@ static void test_random_quality(void **state)
     float *v = random_soup(n, 0.01, 1.0, 0.0);
     const int leaf_sizes[2] = {4, 1};
     for (int m = 0; m < 2; m++) {
-        gj_bvh_options o = {32, leaf_sizes[m], 1.0f};
+        gj_bvh_options o = {32, leaf_sizes[m], 1.0f, 0.0f};
         gj_bvh bvh;
         build_ok(v, n, &o, &bvh);
         size_t leaves = check_tree(&bvh, v, n);

@@ -47,6 +47,24 @@ typedef struct gj_hit {
  * 2.5 ulp for 1/x, so take 2^-20 (about 8 ulp). */
 #define GJ_SLAB_TFAR_SCALE (1.0f + 0x1p-20f)
 
+/* max (min) of a and the non-NaN ones of x, y, z, for a not NaN: what the
+ * nested fmax (fmin) gives (up to the sign of a zero, which no comparison
+ * sees), as selects that map to single maxps/minps instructions (the operand
+ * order makes a NaN lose) instead of fmax's NaN fix-up sequence. */
+static inline float4 gj_slab_max(float4 a, float4 x, float4 y, float4 z)
+{
+    a = select(a, x, x > a);
+    a = select(a, y, y > a);
+    return select(a, z, z > a);
+}
+
+static inline float4 gj_slab_min(float4 a, float4 x, float4 y, float4 z)
+{
+    a = select(a, x, x < a);
+    a = select(a, y, y < a);
+    return select(a, z, z < a);
+}
+
 /* Tolerance of the hit-point check of gj_triangle_intersect for a ray from org,
  * from the scene bounds (the children of the root; empty slots left out). */
 static inline float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org)
@@ -87,12 +105,14 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, fl
      * reciprocal, -0 counting as negative) and the origin shifted by 2 eps away
      * from that plane, so the box is widened on both sides. The near plane of
      * child boxes is at float4 nf[8 n + near_k], the far one at nf[8 n + far_k]. */
-    int nx = inv.x < 0.0f ? 3 : 0, ny = inv.y < 0.0f ? 4 : 1, nz = inv.z < 0.0f ? 5 : 2;
-    int fx = nx == 0 ? 3 : 0, fy = ny == 1 ? 4 : 1, fz = nz == 2 ? 5 : 2;
-    float e2 = 2.0f * eps;
-    float onx = org.x + (nx == 0 ? e2 : -e2), ofx = org.x + (nx == 0 ? -e2 : e2);
-    float ony = org.y + (ny == 1 ? e2 : -e2), ofy = org.y + (ny == 1 ? -e2 : e2);
-    float onz = org.z + (nz == 2 ? e2 : -e2), ofz = org.z + (nz == 2 ? -e2 : e2);
+    int nx = 3 * (inv.x < 0.0f), ny = 1 + 3 * (inv.y < 0.0f), nz = 2 + 3 * (inv.z < 0.0f);
+    int fx = 3 - nx, fy = 5 - ny, fz = 7 - nz;
+    /* 2 eps, negated where inv < 0, by flipping the sign bit: no selects, which
+     * the compiler may turn into mispredicted branches */
+    float3 e2 = as_float3(as_int3((float3)(2.0f * eps)) ^ ((inv < 0.0f) & (int3)(INT_MIN)));
+    float onx = org.x + e2.x, ofx = org.x - e2.x;
+    float ony = org.y + e2.y, ofy = org.y - e2.y;
+    float onz = org.z + e2.z, ofz = org.z - e2.z;
 
     int2 stack[GJ_BVH_STACK_SIZE];
     float stack_t[GJ_BVH_STACK_SIZE];
@@ -102,8 +122,8 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, fl
     for (;;) {
         /* slab test of the four children of `node` */
         __global const float4 *n = nf + 8 * node;
-        float4 tn = fmax(fmax((n[nx] - onx) * inv.x, (n[ny] - ony) * inv.y), fmax((n[nz] - onz) * inv.z, (float4)(tmin)));
-        float4 tf = fmin(fmin((n[fx] - ofx) * inv.x, (n[fy] - ofy) * inv.y), fmin((n[fz] - ofz) * inv.z, (float4)(closest)));
+        float4 tn = gj_slab_max((float4)(tmin), (n[nx] - onx) * inv.x, (n[ny] - ony) * inv.y, (n[nz] - onz) * inv.z);
+        float4 tf = gj_slab_min((float4)(closest), (n[fx] - ofx) * inv.x, (n[fy] - ofy) * inv.y, (n[fz] - ofz) * inv.z);
         int4 hit4 = tn <= tf * GJ_SLAB_TFAR_SCALE;
         int4 off4 = as_int4(n[6]), cnt4 = as_int4(n[7]);
         /* push the hit children, then order the pushed ones nearest on top */

@@ -40,31 +40,44 @@ typedef struct gj_ray_shear {
     float eps; /* absolute tolerance of the hit-point bounds check (world units) */
 } gj_ray_shear;
 
+/* v[k] for k in 0..2, by bit masks: no branch, and the bits of v[k] exactly. */
+static inline float gj_pick3(float3 v, int k)
+{
+    int3 b = as_int3(v) & ((int3)(0, 1, 2) == (int3)(k));
+    return as_float(b.x | b.y | b.z);
+}
+
 /* eps must cover the rounding of the test and of org + t dir: about 4 ulp of the
- * largest coordinate magnitude involved (gj_bvh_ray_eps in bvh_traverse.h). */
+ * largest coordinate magnitude involved (gj_bvh_ray_eps in bvh_traverse.h).
+ * The choices are made with integer arithmetic and bit masks rather than
+ * selects, which the compiler may turn into branches that incoherent rays
+ * mispredict; the results are those of the plain formulation bit for bit
+ * (tests/kernels/bvh_test.cl keeps it as the reference). */
 static inline gj_ray_shear gj_ray_shear_make(float3 org, float3 dir, float eps)
 {
     float3 ad = fabs(dir);
-    /* kz = dimension of the largest |dir| component; kx, ky the next ones cyclically */
-    int kz = (ad.x >= ad.y) ? ((ad.x >= ad.z) ? 0 : 2) : ((ad.y >= ad.z) ? 1 : 2);
-    float dz = kz == 0 ? dir.x : (kz == 1 ? dir.y : dir.z);
-    int kx = kz == 2 ? 0 : kz + 1;
-    int ky = kx == 2 ? 0 : kx + 1;
+    /* kz = dimension of the largest |dir| component (the first on ties); kx, ky
+     * the next ones cyclically */
+    int xy = ad.x >= ad.y, xz = ad.x >= ad.z, yz = ad.y >= ad.z;
+    int kz = 2 - 2 * (xy & xz) - ((xy ^ 1) & yz);
+    int kx = kz + 1 - 3 * (kz == 2);
+    int ky = kx + 1 - 3 * (kx == 2);
     /* keep the winding: swap kx, ky when looking down -z */
-    if (dz < 0.0f) { int t = kx; kx = ky; ky = t; }
-    float dx = kx == 0 ? dir.x : (kx == 1 ? dir.y : dir.z);
-    float dy = ky == 0 ? dir.x : (ky == 1 ? dir.y : dir.z);
-    float sz = 1.0f / dz;
-    float sx = dx * sz, sy = dy * sz;
-    float3 ex = (float3)(1.0f, 0.0f, 0.0f), ey = (float3)(0.0f, 1.0f, 0.0f);
-    float3 ez = (float3)(-sx, -sy, sz);
+    int swap = -(gj_pick3(dir, kz) < 0.0f) & (kx ^ ky);
+    kx ^= swap;
+    ky ^= swap;
+    float sz = gj_pick3(1.0f / dir, kz); /* = 1 / dz: both correctly rounded */
+    float sx = gj_pick3(dir, kx) * sz, sy = gj_pick3(dir, ky) * sz;
+    int3 ex = as_int3((float3)(1.0f, 0.0f, 0.0f)), ey = as_int3((float3)(0.0f, 1.0f, 0.0f));
+    int3 ez = as_int3((float3)(-sx, -sy, sz));
+    /* column j = ex if j == kx, ey if j == ky, ez if j == kz */
     gj_ray_shear r;
     r.org = org;
     r.dir = dir;
     r.eps = eps;
-    r.c0 = kx == 0 ? ex : (ky == 0 ? ey : ez);
-    r.c1 = kx == 1 ? ex : (ky == 1 ? ey : ez);
-    r.c2 = kx == 2 ? ex : (ky == 2 ? ey : ez);
+    r.c0 = as_float3((ex & -(int3)(kx == 0)) | (ey & -(int3)(ky == 0)) | (ez & -(int3)(kz == 0)));
+    r.c1 = as_float3((ex & -(int3)(kx == 1)) | (ey & -(int3)(ky == 1)) | (ez & -(int3)(kz == 1)));
+    r.c2 = as_float3((ex & -(int3)(kx == 2)) | (ey & -(int3)(ky == 2)) | (ez & -(int3)(kz == 2)));
     return r;
 }
 

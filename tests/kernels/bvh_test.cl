@@ -26,8 +26,34 @@ __kernel void bvh_any(__global const gj_bvh_node *bvh, __global const float4 *or
     occluded[i] = gj_bvh_any(bvh, o.xyz, d.xyz, o.w, d.w);
 }
 
-/* Closest hit by testing every triangle (the lowest index wins exact ties),
- * and the number of triangles hit within (tmin, tmax). Only the root node is
+/* gj_ray_shear_make as it was written before its branch-free form (the
+ * reference that form must match bit for bit). */
+static gj_ray_shear ref_shear_make(float3 org, float3 dir, float eps)
+{
+    float3 ad = fabs(dir);
+    int kz = (ad.x >= ad.y) ? ((ad.x >= ad.z) ? 0 : 2) : ((ad.y >= ad.z) ? 1 : 2);
+    float dz = kz == 0 ? dir.x : (kz == 1 ? dir.y : dir.z);
+    int kx = kz == 2 ? 0 : kz + 1;
+    int ky = kx == 2 ? 0 : kx + 1;
+    if (dz < 0.0f) { int t = kx; kx = ky; ky = t; }
+    float dx = kx == 0 ? dir.x : (kx == 1 ? dir.y : dir.z);
+    float dy = ky == 0 ? dir.x : (ky == 1 ? dir.y : dir.z);
+    float sz = 1.0f / dz;
+    float sx = dx * sz, sy = dy * sz;
+    float3 ex = (float3)(1.0f, 0.0f, 0.0f), ey = (float3)(0.0f, 1.0f, 0.0f);
+    float3 ez = (float3)(-sx, -sy, sz);
+    gj_ray_shear r;
+    r.org = org;
+    r.dir = dir;
+    r.eps = eps;
+    r.c0 = kx == 0 ? ex : (ky == 0 ? ey : ez);
+    r.c1 = kx == 1 ? ex : (ky == 1 ? ey : ez);
+    r.c2 = kx == 2 ? ex : (ky == 2 ? ey : ez);
+    return r;
+}
+
+/* Closest hit by testing every triangle (the lowest index wins exact ties;
+ * the reference ray setup), and the number of triangles hit within (tmin, tmax). Only the root node is
  * read, for the tolerance of the ghost-hit check. */
 __kernel void brute_closest(__global const gj_bvh_node *nodes, __global const float4 *tris, int num_tris,
                             __global const float4 *org_tmin, __global const float4 *dir_tmax,
@@ -35,7 +61,7 @@ __kernel void brute_closest(__global const gj_bvh_node *nodes, __global const fl
 {
     size_t i = get_global_id(0);
     float4 o = org_tmin[i], d = dir_tmax[i];
-    gj_ray_shear sh = gj_ray_shear_make(o.xyz, d.xyz, gj_bvh_ray_eps(nodes, o.xyz));
+    gj_ray_shear sh = ref_shear_make(o.xyz, d.xyz, gj_bvh_ray_eps(nodes, o.xyz));
     float best = d.w, bu = 0.0f, bv = 0.0f;
     int prim = -1, n = 0;
     for (int k = 0; k < num_tris; k++) {
@@ -52,7 +78,8 @@ __kernel void brute_closest(__global const gj_bvh_node *nodes, __global const fl
 
 /* The traversal as it was before the SIMD leaves (host-layout nodes: a leaf is
  * a range of triangles, tested one by one with the scalar test against the
- * shrinking closest hit), kept as the reference that gj_bvh_closest /
+ * shrinking closest hit; fmin/fmax slab tests, selects in the ray setup), kept
+ * as the reference that gj_bvh_closest /
  * gj_bvh_any must reproduce bit for bit. */
 static int scalar_trace(__global const gj_bvh_node *nodes, __global const float4 *tris, float3 org, float3 dir,
                         float tmin, float tmax, int any_hit, gj_hit *hit)
@@ -64,7 +91,7 @@ static int scalar_trace(__global const gj_bvh_node *nodes, __global const float4
     hit->prim = -1;
     float3 inv = 1.0f / dir;
     float eps = gj_bvh_ray_eps(nodes, org);
-    gj_ray_shear sh = gj_ray_shear_make(org, dir, eps);
+    gj_ray_shear sh = ref_shear_make(org, dir, eps);
     int nx = inv.x < 0.0f ? 3 : 0, ny = inv.y < 0.0f ? 4 : 1, nz = inv.z < 0.0f ? 5 : 2;
     int fx = nx == 0 ? 3 : 0, fy = ny == 1 ? 4 : 1, fz = nz == 2 ? 5 : 2;
     float e2 = 2.0f * eps;
