@@ -85,7 +85,7 @@ static inline float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org
         hit->t = h4.t.s##k;                                                                 \
         hit->u = h4.b1.s##k;                                                                \
         hit->v = h4.b2.s##k;                                                                \
-        hit->prim = as_int4(g[9]).s##k;                                                     \
+        hit->prim = prim4.s##k;                                                             \
     }
 
 /* Shared body of the two queries; any_hit != 0 stops at the first hit. Uses
@@ -155,10 +155,24 @@ static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, fl
                 int4 m = gj_triangle4_intersect(&sh, g, tmin, closest, &h4);
                 if (!any(m)) continue;
                 if (any_hit) return 1; /* hit is not filled in */
-                GJ_TRI4_TAKE(0)
-                GJ_TRI4_TAKE(1)
-                GJ_TRI4_TAKE(2)
-                GJ_TRI4_TAKE(3)
+                int4 prim4 = as_int4(g[9]);
+                if (m.s0 + m.s1 + m.s2 + m.s3 == -1) {
+                    /* one lane (the common case): it passed against the current
+                     * closest hit, take it; its bits picked by masks, no branches */
+                    int4 a = as_int4(h4.t) & m, b = as_int4(h4.b1) & m, c = as_int4(h4.b2) & m, d = prim4 & m;
+                    int4 r = (int4)(a.s0, b.s0, c.s0, d.s0) | (int4)(a.s1, b.s1, c.s1, d.s1) |
+                             (int4)(a.s2, b.s2, c.s2, d.s2) | (int4)(a.s3, b.s3, c.s3, d.s3);
+                    closest = as_float(r.s0);
+                    hit->t = closest;
+                    hit->u = as_float(r.s1);
+                    hit->v = as_float(r.s2);
+                    hit->prim = r.s3;
+                } else {
+                    GJ_TRI4_TAKE(0)
+                    GJ_TRI4_TAKE(1)
+                    GJ_TRI4_TAKE(2)
+                    GJ_TRI4_TAKE(3)
+                }
             }
         }
     }

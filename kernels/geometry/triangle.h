@@ -38,6 +38,10 @@ typedef struct gj_ray_shear {
     float3 c0, c1, c2;
     float3 dir;
     float eps; /* absolute tolerance of the hit-point bounds check (world units) */
+    /* the same in the permuted form of triangle4.h: the axes kx, ky, kz, the
+     * origin's coordinates along them, -Sx, -Sy, Sz */
+    int kx, ky, kz;
+    float okx, oky, okz, msx, msy, sz;
 } gj_ray_shear;
 
 /* v[k] for k in 0..2, by bit masks: no branch, and the bits of v[k] exactly. */
@@ -78,6 +82,15 @@ static inline gj_ray_shear gj_ray_shear_make(float3 org, float3 dir, float eps)
     r.c0 = as_float3((ex & -(int3)(kx == 0)) | (ey & -(int3)(ky == 0)) | (ez & -(int3)(kz == 0)));
     r.c1 = as_float3((ex & -(int3)(kx == 1)) | (ey & -(int3)(ky == 1)) | (ez & -(int3)(kz == 1)));
     r.c2 = as_float3((ex & -(int3)(kx == 2)) | (ey & -(int3)(ky == 2)) | (ez & -(int3)(kz == 2)));
+    r.kx = kx;
+    r.ky = ky;
+    r.kz = kz;
+    r.okx = gj_pick3(org, kx);
+    r.oky = gj_pick3(org, ky);
+    r.okz = gj_pick3(org, kz);
+    r.msx = -sx;
+    r.msy = -sy;
+    r.sz = sz;
     return r;
 }
 

@@ -50,21 +50,23 @@ static inline int4 gj_triangle4_intersect(const gj_ray_shear *r, __global const 
                                           gj_tri4_hits *h)
 {
 #pragma OPENCL FP_CONTRACT OFF
-    const float3 c0 = r->c0, c1 = r->c1, c2 = r->c2;
-    /* gj_shear_vertex on four vertices: p = v - org, then p.x c0 + p.y c1 + p.z c2
-     * per component, summed left to right as the float3 expression there */
-    float4 px = g[0] - r->org.x, py = g[1] - r->org.y, pz = g[2] - r->org.z;
-    float4 Ax = px * c0.x + py * c1.x + pz * c2.x;
-    float4 Ay = px * c0.y + py * c1.y + pz * c2.y;
-    float4 Az = px * c0.z + py * c1.z + pz * c2.z;
-    px = g[3] - r->org.x; py = g[4] - r->org.y; pz = g[5] - r->org.z;
-    float4 Bx = px * c0.x + py * c1.x + pz * c2.x;
-    float4 By = px * c0.y + py * c1.y + pz * c2.y;
-    float4 Bz = px * c0.z + py * c1.z + pz * c2.z;
-    px = g[6] - r->org.x; py = g[7] - r->org.y; pz = g[8] - r->org.z;
-    float4 Cx = px * c0.x + py * c1.x + pz * c2.x;
-    float4 Cy = px * c0.y + py * c1.y + pz * c2.y;
-    float4 Cz = px * c0.z + py * c1.z + pz * c2.z;
+    /* gj_shear_vertex on four vertices. There each sheared coordinate is the
+     * sum, in axis order, of pk = p[kx] (times 1), a zero (p[ky] or p[kx] times
+     * 0) and a product with rk = p[kz]; whatever the order, that sum rounds to
+     * (pk + product) + zero bit for bit: the zero only settles the sign of an
+     * exact zero result (-0 iff all terms are -0) and is NaN exactly when the
+     * original has a NaN term. So, with qk = p[ky]:
+     *   x = (pk + rk (-Sx)) + qk 0,  y = (qk + rk (-Sy)) + pk 0,
+     *   z = (rk Sz + pk 0) + qk 0,
+     * five products per vertex instead of nine. */
+    const int kx = r->kx, ky = r->ky, kz = r->kz;
+    const float msx = r->msx, msy = r->msy, sz = r->sz;
+    float4 pk = g[kx] - r->okx, qk = g[ky] - r->oky, rk = g[kz] - r->okz, zp = pk * 0.0f, zq = qk * 0.0f;
+    float4 Ax = (pk + rk * msx) + zq, Ay = (qk + rk * msy) + zp, Az = (rk * sz + zp) + zq;
+    pk = g[3 + kx] - r->okx; qk = g[3 + ky] - r->oky; rk = g[3 + kz] - r->okz; zp = pk * 0.0f; zq = qk * 0.0f;
+    float4 Bx = (pk + rk * msx) + zq, By = (qk + rk * msy) + zp, Bz = (rk * sz + zp) + zq;
+    pk = g[6 + kx] - r->okx; qk = g[6 + ky] - r->oky; rk = g[6 + kz] - r->okz; zp = pk * 0.0f; zq = qk * 0.0f;
+    float4 Cx = (pk + rk * msx) + zq, Cy = (qk + rk * msy) + zp, Cz = (rk * sz + zp) + zq;
     /* scaled barycentrics (Woop et al. 2013, eq. 5) */
     float4 U = Cx * By - Cy * Bx;
     float4 V = Ax * Cy - Ay * Cx;
