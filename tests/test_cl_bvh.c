@@ -690,6 +690,45 @@ static void test_exact_cube(void **state)
     free(pts); free(extra.o); free(extra.d); free(m.v);
 }
 
+/* An octahedron whose zero coordinates are -0 on some vertices, rays from
+ * origins with +0 and -0 coordinates (and -0 direction components) through its
+ * vertices and edge midpoints: vertex minus origin gives -0 there, so the
+ * sheared coordinates and the edge functions meet signed zeros, which decide
+ * the sign of a zero barycentric in the hit record (the SIMD test must give the
+ * scalar test's bits, tested through compare). */
+static void test_signed_zeros(void **state)
+{
+    (void)state;
+    const float z = -0.0f;
+    const float v[6][3] = {{1, z, 0}, {-1, 0, z}, {z, 1, z}, {0, -1, 0}, {z, 0, 1}, {0, z, -1}};
+    const int f[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+    mesh m = {0};
+    for (int i = 0; i < 8; i++) mesh_add(&m, v[f[i][0]], v[f[i][1]], v[f[i][2]]);
+    float pts[6 + 12][3];
+    int np = 0;
+    for (int i = 0; i < 6; i++) memcpy(pts[np++], v[i], sizeof pts[0]);
+    for (int i = 0; i < 8; i++)
+        for (int e = 0; e < 3; e++) {
+            const float *a = v[f[i][e]], *b = v[f[i][(e + 1) % 3]];
+            if (f[i][e] > f[i][(e + 1) % 3]) continue; /* each edge once per face pair, roughly */
+            if (np < 18)
+                for (int k = 0; k < 3; k++) pts[np][k] = 0.5f * a[k] + 0.5f * b[k];
+            np += np < 18;
+        }
+    const float origins[4][3] = {{0, 0, 0}, {z, z, z}, {z, 0, z}, {0, z, 0}};
+    rays r = {0};
+    for (int o = 0; o < 4; o++)
+        for (int i = 0; i < np; i++) {
+            float d[3];
+            for (int k = 0; k < 3; k++) d[k] = pts[i][k] - origins[o][k];
+            ray_add(&r, origins[o], d, 0.0f, INFINITY);
+            for (int k = 0; k < 3; k++) d[k] = d[k] == 0.0f ? z : d[k]; /* -0 direction components */
+            ray_add(&r, origins[o], d, 0.0f, INFINITY);
+        }
+    check_exact_crossings("octahedron with -0 coordinates", &m, NULL, 0, &r);
+    free(r.o); free(r.d); free(m.v);
+}
+
 static void test_empty_and_single(void **state)
 {
     (void)state;
@@ -768,6 +807,7 @@ int main(void)
         cmocka_unit_test(test_random_soup),
         cmocka_unit_test(test_exact_icosphere),
         cmocka_unit_test(test_exact_cube),
+        cmocka_unit_test(test_signed_zeros),
     };
     return cmocka_run_group_tests_name("cl_bvh", tests, setup, teardown);
 }
