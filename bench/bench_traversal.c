@@ -7,7 +7,7 @@
  *
  *   bench_traversal --tris scene.tris --rays rays.bin [--query closest|any|both]
  *                   [--repeat 5] [--hits hits.bin] [--device SPEC] [--local N]
- *                   [--bins N] [--max-leaf N] [--ct X] [--group-cost X (< 0: per triangle)]
+ *                   [--bins N] [--max-leaf N] [--ct X] [--group-cost X (0: per triangle)]
  *                   [--greedy-collapse 0|1]
  *                   [--label TEXT]
  * scene.tris: "GJTRIS01", uint32 count, uint32 0, count x 9 float32
@@ -244,7 +244,7 @@ int main(int argc, char **argv)
                (double)nhit / nrays, bvh.build_ms * 1e-3, ntris ? (double)trav_bytes / ntris : 0.0,
                gj_bvh_bytes_per_triangle(&bvh), bvh.num_nodes,
                gj_bvh_num_leaves(&bvh), bvh.max_depth, bo.bins, bo.max_leaf,
-               bo.group_cost != 0.0f ? bo.group_cost : GJ_BVH_DEFAULT_GROUP_COST, repeat, wall, load_before);
+               bo.group_cost > 0.0f ? bo.group_cost : 0.0f, repeat, wall, load_before);
         fflush(stdout);
         clReleaseKernel(k);
     }

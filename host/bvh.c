@@ -420,12 +420,12 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
 {
     double t0 = now_ms();
     memset(bvh, 0, sizeof *bvh);
-    gj_bvh_options o = {16, 4, 2.0f, GJ_BVH_DEFAULT_GROUP_COST};
+    gj_bvh_options o = {16, 4, 2.0f, 0.0f};
     if (opts) {
         if (opts->bins > 0) o.bins = opts->bins;
         if (opts->max_leaf > 0) o.max_leaf = opts->max_leaf;
         if (opts->traversal_cost > 0.0f) o.traversal_cost = opts->traversal_cost;
-        if (opts->group_cost != 0.0f) o.group_cost = opts->group_cost;
+        o.group_cost = opts->group_cost;
     }
     if (o.bins < 2) o.bins = 2;
     if (o.bins > GJ_BVH_MAX_BINS) o.bins = GJ_BVH_MAX_BINS;

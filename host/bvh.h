@@ -37,13 +37,12 @@ typedef struct gj_bvh_options {
     int max_leaf;        /* triangles per leaf at most (default 4) */
     float traversal_cost;/* binary SAH: one node step relative to one triangle test
                           * (default 2, measured best for the 4-wide traversal) */
-    float group_cost;    /* SAH cost of one SIMD test of a group of four triangles
-                          * relative to one triangle test: a leaf of n triangles costs
-                          * ceil(n / 4) groups (0 = default GJ_BVH_DEFAULT_GROUP_COST;
-                          * < 0: n, one per triangle, the scalar model) */
+    float group_cost;    /* > 0: SAH cost of one SIMD test of a group of four triangles
+                          * relative to one triangle test, a leaf of n triangles then
+                          * costs ceil(n / 4) groups; <= 0 (default): n, one per
+                          * triangle, which measured faster with the SIMD leaves too
+                          * (bench/traversal.md) */
 } gj_bvh_options;
-
-#define GJ_BVH_DEFAULT_GROUP_COST 2.0f
 
 /* Builds over triangles given as 9 floats each (v0, v1, v2) in `tri_verts`.
  * opts may be NULL. Degenerate triangles (points, segments, slivers) are fine.
