@@ -1,6 +1,7 @@
 /* Host tests of the BVH builder (host/bvh.c): tree invariants on random,
  * thin, degenerate and coincident inputs, huge and tiny coordinates, the
- * leaf-order permutation and the packed triangle data. */
+ * leaf-order permutation, the packed triangle data and the traversal buffer
+ * with its SIMD leaf groups. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -284,6 +285,94 @@ static void test_random_quality(void **state)
     free(v);
 }
 
+/* The traversal buffer (gj_bvh_pack_traversal): the nodes as built except that
+ * a leaf child points to its SIMD groups, whose lanes hold the leaf's
+ * triangles in leaf order bit for bit, then padding (index -1, zero vertices);
+ * the groups of all leaves tile the buffer after the nodes. */
+static void check_traversal(const gj_bvh *bvh, const float *verts)
+{
+    size_t nf4 = gj_bvh_traversal_float4s(bvh), node_f4 = bvh->num_nodes * sizeof(gj_bvh_node) / 16;
+    assert_true(nf4 >= node_f4);
+    assert_int_equal((nf4 - node_f4) % GJ_BVH_TRI4_FLOAT4S, 0);
+    float *buf = malloc(nf4 * 16);
+    assert_non_null(buf);
+    memset(buf, 0xa5, nf4 * 16); /* every float must be written */
+    gj_bvh_pack_traversal(bvh, verts, buf);
+    size_t ngroups = (nf4 - node_f4) / GJ_BVH_TRI4_FLOAT4S;
+    unsigned char *used = calloc(ngroups ? ngroups : 1, 1);
+    const gj_bvh_node *tn = (const gj_bvh_node *)buf;
+    for (size_t i = 0; i < bvh->num_nodes; i++) {
+        const gj_bvh_node *a = &bvh->nodes[i], *b = &tn[i];
+        assert_memory_equal(a->bmin, b->bmin, sizeof a->bmin);
+        assert_memory_equal(a->bmax, b->bmax, sizeof a->bmax);
+        for (int c = 0; c < GJ_BVH_WIDTH; c++) {
+            if (a->count[c] <= 0) {
+                assert_int_equal(b->offset[c], a->offset[c]);
+                assert_int_equal(b->count[c], a->count[c]);
+                continue;
+            }
+            int n = a->count[c], groups = (n + 3) / 4;
+            assert_int_equal(b->count[c], groups);
+            assert_true((size_t)b->offset[c] >= node_f4);
+            assert_int_equal(((size_t)b->offset[c] - node_f4) % GJ_BVH_TRI4_FLOAT4S, 0);
+            size_t g0 = ((size_t)b->offset[c] - node_f4) / GJ_BVH_TRI4_FLOAT4S;
+            assert_true(g0 + (size_t)groups <= ngroups);
+            for (int g = 0; g < groups; g++) {
+                assert_int_equal(used[g0 + g], 0); /* each group belongs to one leaf */
+                used[g0 + g] = 1;
+                const float *grp = buf + 4 * ((size_t)b->offset[c] + (size_t)GJ_BVH_TRI4_FLOAT4S * g);
+                const int32_t *prim = (const int32_t *)(grp + 36);
+                for (int lane = 0; lane < 4; lane++) {
+                    int k = 4 * g + lane;
+                    if (k < n) {
+                        assert_int_equal(prim[lane], a->offset[c] + k);
+                        const float *v = verts + 9 * (size_t)bvh->prim_order[a->offset[c] + k];
+                        for (int j = 0; j < 9; j++) assert_memory_equal(&grp[4 * j + lane], &v[j], sizeof(float));
+                    } else {
+                        assert_int_equal(prim[lane], -1);
+                        for (int j = 0; j < 9; j++) assert_true(grp[4 * j + lane] == 0.0f);
+                    }
+                }
+            }
+        }
+    }
+    for (size_t g = 0; g < ngroups; g++) assert_int_equal(used[g], 1);
+    free(used);
+    free(buf);
+}
+
+static void test_traversal_buffer(void **state)
+{
+    (void)state;
+    size_t n = 3000;
+    float *v = random_soup(n, 0.05, 1.0, 0.0);
+    for (size_t i = 0; i < n; i += 7) for (int j = 3; j < 9; j++) v[9 * i + j] = v[9 * i + j % 3]; /* points */
+    const int leaf_sizes[4] = {1, 4, 7, 13};
+    const float group_costs[3] = {0.0f, 1.0f, 2.0f};
+    for (int m = 0; m < 4; m++)
+        for (int gc = 0; gc < 3; gc++) {
+            gj_bvh_options o = {16, leaf_sizes[m], 2.0f, group_costs[gc]};
+            gj_bvh bvh;
+            build_ok(v, n, &o, &bvh);
+            check_tree(&bvh, v, n);
+            for (size_t i = 0; i < bvh.num_nodes; i++)
+                for (int c = 0; c < GJ_BVH_WIDTH; c++) assert_true(bvh.nodes[i].count[c] <= leaf_sizes[m]);
+            check_traversal(&bvh, v);
+            gj_bvh_free(&bvh);
+        }
+    /* a single triangle: one group, three padding lanes; an empty scene: nodes only */
+    gj_bvh bvh;
+    build_ok(v, 1, NULL, &bvh);
+    assert_int_equal(gj_bvh_traversal_float4s(&bvh), 8 + GJ_BVH_TRI4_FLOAT4S);
+    check_traversal(&bvh, v);
+    gj_bvh_free(&bvh);
+    build_ok(NULL, 0, NULL, &bvh);
+    assert_int_equal(gj_bvh_traversal_float4s(&bvh), 8);
+    check_traversal(&bvh, NULL);
+    gj_bvh_free(&bvh);
+    free(v);
+}
+
 static void test_rejects_non_finite(void **state)
 {
     (void)state;
@@ -308,6 +397,7 @@ int main(void)
         cmocka_unit_test(test_huge_and_tiny),
         cmocka_unit_test(test_depth_bound),
         cmocka_unit_test(test_random_quality),
+        cmocka_unit_test(test_traversal_buffer),
         cmocka_unit_test(test_rejects_non_finite),
     };
     return cmocka_run_group_tests_name("host_bvh", tests, NULL, NULL);

@@ -15,7 +15,7 @@
  * touches. A zero direction component gives an infinite reciprocal; the near and
  * far planes are picked per ray by the sign of the reciprocal (as in pbrt), so
  * an origin exactly on a slab plane gives 0 * inf = NaN only for that one plane,
- * and fmin/fmax drop it: that slab then does not constrain the ray
+ * and the min/max over the slabs drop it: that slab then does not constrain the ray
  * (conservative). Empty child slots have inverted infinite boxes, which give
  * entry distance +inf on every axis and are never hit.
  *
@@ -77,8 +77,8 @@ static inline float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org
     return 0x1p-21f * (fmax(fmax(ao.x, ao.y), ao.z) + fmax(fmax(m.x, m.y), fmax(m.z, m.w)));
 }
 
-/* Takes lane k of the group hit *h if the scalar loop would: lanes before k
- * may have lowered *closest (the replay of triangle4.h). */
+/* Takes lane k of group g (results h4, mask m) if the scalar loop would:
+ * lanes before k may have lowered `closest` (the replay of triangle4.h). */
 #define GJ_TRI4_TAKE(k)                                                                     \
     if (m.s##k && h4.st.s##k < closest * h4.adet.s##k) {                                \
         closest = h4.t.s##k;                                                                \
