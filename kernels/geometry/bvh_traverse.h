@@ -89,8 +89,11 @@ static inline float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org
     }
 
 /* Shared body of the two queries; any_hit != 0 stops at the first hit. Uses
- * GJ_BVH_STACK_SIZE entries of (offset, count) and distance (12 bytes each). */
-static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
+ * GJ_BVH_STACK_SIZE entries of (offset, count) and distance (12 bytes each).
+ * Always inlined, so that each call site gets the code for its constant any_hit
+ * (the shadow kernel's three call sites made LLVM call one shared copy, which
+ * tests any_hit at run time and keeps the hit record in memory). */
+__attribute__((always_inline)) static inline int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
                                int any_hit, gj_hit *hit)
 {
     __global const float4 *nf = (__global const float4 *)nodes;
