@@ -48,8 +48,18 @@ typedef struct builder {
     size_t num_nodes;
     int bins, max_leaf;
     double ct; /* traversal cost relative to one triangle test */
+    double gc; /* cost of a group of four triangles (leaf_cost) */
     int max_depth;
 } builder;
+
+/* SAH cost of intersecting n triangles: the kernels test a leaf's triangles in
+ * SIMD groups of four (kernels/geometry/triangle4.h), so n costs ceil(n / 4)
+ * group tests of gc each (as Embree's SAH counts triangle4 blocks); gc <= 0
+ * counts one per triangle (the scalar model). */
+static double leaf_cost(double gc, size_t n)
+{
+    return gc > 0.0 ? gc * (double)((n + 3) / 4) : (double)n;
+}
 
 static void aabb_empty(aabb *b)
 {
@@ -185,17 +195,18 @@ static void build_node(builder *B, size_t ni, size_t begin, size_t end, const aa
                     aabb_grow_box(&acc, bins[k][b].box.lo, bins[k][b].box.hi);
                     c += bins[k][b].count;
                     if (c == 0 || right_count[b + 1] == 0) continue;
-                    double cost = aabb_half_area(&acc) * (double)c + right_area[b + 1] * (double)right_count[b + 1];
+                    double cost = aabb_half_area(&acc) * leaf_cost(B->gc, c) +
+                                  right_area[b + 1] * leaf_cost(B->gc, right_count[b + 1]);
                     if (cost < best_cost) { best_cost = cost; best_axis = k; best_split = b + 1; }
                 }
             }
             /* SAH relative to the parent: Ct + (A_L N_L + A_R N_R) / A */
             if (best_axis >= 0)
-                best_cost = parent_area > 0.0 ? B->ct + best_cost / parent_area : B->ct + (double)count;
+                best_cost = parent_area > 0.0 ? B->ct + best_cost / parent_area : B->ct + leaf_cost(B->gc, count);
         }
     }
 
-    if ((int)count <= B->max_leaf && (best_axis < 0 || best_cost >= (double)count)) {
+    if ((int)count <= B->max_leaf && (best_axis < 0 || best_cost >= leaf_cost(B->gc, count))) {
         make_leaf(B, n, begin, end);
         return;
     }
@@ -269,6 +280,7 @@ static double node2_half_area(const node2 *n)
 typedef struct cut_search {
     const node2 *n2;
     const float *cost;
+    double gc; /* leaf_cost's group cost */
     double area_x;
     uint32_t frontier[GJ_BVH_WIDTH];
     int n;
@@ -281,7 +293,7 @@ static double child_cost(const cut_search *S, uint32_t k)
 {
     const node2 *c = &S->n2[k];
     double a = S->area_x > 0.0 ? node2_half_area(c) / S->area_x : 1.0;
-    return a * (c->count > 0 ? (double)c->count : (double)S->cost[k]);
+    return a * (c->count > 0 ? leaf_cost(S->gc, (size_t)c->count) : (double)S->cost[k]);
 }
 
 static void search_cuts(cut_search *S)
@@ -310,7 +322,7 @@ static void search_cuts(cut_search *S)
     }
 }
 
-static uint32_t (*optimal_cuts(const node2 *n2, size_t num2))[GJ_BVH_WIDTH]
+static uint32_t (*optimal_cuts(const node2 *n2, size_t num2, double gc))[GJ_BVH_WIDTH]
 {
     float *cost = calloc(num2, sizeof *cost);
     uint32_t (*cut)[GJ_BVH_WIDTH] = calloc(num2, sizeof *cut);
@@ -322,6 +334,7 @@ static uint32_t (*optimal_cuts(const node2 *n2, size_t num2))[GJ_BVH_WIDTH]
         memset(&S, 0, sizeof S);
         S.n2 = n2;
         S.cost = cost;
+        S.gc = gc;
         S.area_x = node2_half_area(&n2[x]);
         S.frontier[0] = (uint32_t)n2[x].offset;
         S.frontier[1] = (uint32_t)n2[x].offset + 1;
@@ -407,11 +420,12 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
 {
     double t0 = now_ms();
     memset(bvh, 0, sizeof *bvh);
-    gj_bvh_options o = {16, 4, 2.0f};
+    gj_bvh_options o = {16, 4, 2.0f, 0.0f};
     if (opts) {
         if (opts->bins > 0) o.bins = opts->bins;
         if (opts->max_leaf > 0) o.max_leaf = opts->max_leaf;
         if (opts->traversal_cost > 0.0f) o.traversal_cost = opts->traversal_cost;
+        o.group_cost = opts->group_cost;
     }
     if (o.bins < 2) o.bins = 2;
     if (o.bins > GJ_BVH_MAX_BINS) o.bins = GJ_BVH_MAX_BINS;
@@ -459,7 +473,7 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
         for (int k = 0; k < 3; k++) { root.lo[k] = 0.0f; root.hi[k] = 0.0f; }
 
     /* binary tree: root at 0, children pairs from 2 on (node 1 unused) */
-    builder B = {prims, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, 0};
+    builder B = {prims, nodes, 2, o.bins, o.max_leaf, o.traversal_cost, o.group_cost, 0};
     build_node(&B, 0, 0, num_tris, &root, &croot, 0);
     for (size_t i = 0; i < num_tris; i++) idx[i] = prims[i].id;
     free(prims);
@@ -473,7 +487,7 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
         snprintf(err, errlen, "bvh: out of memory for %zu nodes", max4);
         return 1;
     }
-    uint32_t (*cut)[GJ_BVH_WIDTH] = greedy ? NULL : optimal_cuts(nodes, B.num_nodes);
+    uint32_t (*cut)[GJ_BVH_WIDTH] = greedy ? NULL : optimal_cuts(nodes, B.num_nodes, o.group_cost);
     collapser C = {nodes, wide, 0, 0, (const uint32_t (*)[GJ_BVH_WIDTH])cut};
     if (cut) collapse(&C, num_tris ? 0 : (size_t)-1, 0);
     if (!cut || C.max_depth > GJ_BVH_MAX_DEPTH) {
@@ -495,6 +509,11 @@ static int build(const float *tri_verts, size_t num_tris, const gj_bvh_options *
     bvh->prim_order = idx;
     bvh->num_prims = num_tris;
     bvh->max_depth = C.max_depth;
+    if (gj_bvh_traversal_float4s(bvh) > (size_t)INT32_MAX) { /* the leaves' int offsets in float4 */
+        snprintf(err, errlen, "bvh: %zu triangles make a traversal buffer too large for its int offsets", num_tris);
+        gj_bvh_free(bvh);
+        return 1;
+    }
     bvh->build_ms = now_ms() - t0;
     return 0;
 }
@@ -539,6 +558,41 @@ void gj_bvh_pack_triangles(const gj_bvh *bvh, const float *tri_verts, float *out
             o[4 * j + 3] = 0.0f;
         }
     }
+}
+
+size_t gj_bvh_traversal_float4s(const gj_bvh *bvh)
+{
+    size_t groups = 0;
+    for (size_t i = 0; i < bvh->num_nodes; i++)
+        for (int c = 0; c < GJ_BVH_WIDTH; c++)
+            if (bvh->nodes[i].count[c] > 0) groups += ((size_t)bvh->nodes[i].count[c] + 3) / 4;
+    return bvh->num_nodes * (sizeof(gj_bvh_node) / 16) + groups * GJ_BVH_TRI4_FLOAT4S;
+}
+
+void gj_bvh_pack_traversal(const gj_bvh *bvh, const float *tri_verts, float *out)
+{
+    gj_bvh_node *nodes = (gj_bvh_node *)out;
+    memcpy(nodes, bvh->nodes, bvh->num_nodes * sizeof(gj_bvh_node));
+    size_t at = bvh->num_nodes * (sizeof(gj_bvh_node) / 16); /* next group, in float4 */
+    for (size_t i = 0; i < bvh->num_nodes; i++)
+        for (int c = 0; c < GJ_BVH_WIDTH; c++) {
+            int first = bvh->nodes[i].count[c] > 0 ? bvh->nodes[i].offset[c] : 0;
+            int count = bvh->nodes[i].count[c] > 0 ? bvh->nodes[i].count[c] : 0;
+            if (count == 0) continue;
+            nodes[i].offset[c] = (int)at;
+            nodes[i].count[c] = (count + 3) / 4;
+            for (int g0 = 0; g0 < count; g0 += 4) {
+                float *g = out + 4 * at; /* g[4 (3 vertex + axis) + lane] */
+                int32_t *prim = (int32_t *)(g + 4 * 9);
+                for (int lane = 0; lane < 4; lane++) {
+                    int tri = first + g0 + lane;
+                    const float *v = g0 + lane < count ? tri_verts + 9 * (size_t)bvh->prim_order[tri] : NULL;
+                    for (int j = 0; j < 9; j++) g[4 * j + lane] = v ? v[j] : 0.0f;
+                    prim[lane] = v ? tri : -1;
+                }
+                at += GJ_BVH_TRI4_FLOAT4S;
+            }
+        }
 }
 
 size_t gj_bvh_num_leaves(const gj_bvh *bvh)
