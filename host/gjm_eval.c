@@ -95,6 +95,18 @@ int gjm_eval_run_lanes(gj_cl *cl, cl_program prog, int is_double, const char *ke
     bout = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, 18 * n * rs, NULL, &st);
     if (gj_cl_fail(st, "clCreateBuffer", err, errlen))
         goto done;
+    /* Timed runs: write the output buffer once before the timed kernel. A fresh buffer's
+     * pages are mapped by the kernel's first stores (page faults inside the timing);
+     * glibc serves allocations above its mmap threshold (at most 32 MiB) with fresh pages
+     * every time, so the double programs' 38 MB outputs at 2^18 items paid ~10-20 ms of
+     * page faults per run while the float ones (19 MB, reused heap pages) did not. */
+    if (ms || cpu_ms) {
+        cl_uchar zero = 0;
+        st = clEnqueueFillBuffer(cl->queue, bout, &zero, 1, 0, 18 * n * rs, 0, NULL, NULL);
+        st |= clFinish(cl->queue);
+        if (gj_cl_fail(st, "clEnqueueFillBuffer", err, errlen))
+            goto done;
+    }
     cl_uint cn = (cl_uint)n;
     st = clSetKernelArg(k, 0, sizeof bin, &bin);
     st |= clSetKernelArg(k, 1, sizeof bl, &bl);

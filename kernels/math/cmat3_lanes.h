@@ -95,10 +95,10 @@ GJL_INLINE lcmat3 lcm3_mul_fma(lcmat3 a, lcmat3 b)
             GJ_UNROLL
             for (int k = 0; k < 3; ++k) {
                 lcplx x = a.m[3 * i + k], y = b.m[3 * k + j];
-                re = fma(x.x, y.x, re);
-                re = fma(-x.y, y.y, re);
-                im = fma(x.x, y.y, im);
-                im = fma(x.y, y.x, im);
+                re = l_fma(x.x, y.x, re);
+                re = l_fma(-x.y, y.y, re);
+                im = l_fma(x.x, y.y, im);
+                im = l_fma(x.y, y.x, im);
             }
             r.m[3 * i + j] = lc(re, im);
         }
@@ -141,7 +141,73 @@ GJL_INLINE lcmat3 lcm3_load18(global const real *p, const uint *idx)
 
 /* The same for a full group of consecutive matrices p[0 .. 18 * GJ_LANES): 18 contiguous
  * vector loads, the transpose on private copies at constant offsets (which the compiler
- * turns into register shuffles). */
+ * turns into register shuffles). 32 lanes: two 16-lane transposes (the 32-wide one
+ * compiled to ~3x the shuffles and spills). */
+#if GJ_LANES == 32
+GJL_INLINE void lcm3_load18_half(global const real *p, lhalf re[9], lhalf im[9])
+{
+    real t[18 * 16];
+    GJ_UNROLL
+    for (int r = 0; r < 18; ++r)
+        vstore16(vload16(r, p), r, t);
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k) {
+        real a[16], b[16];
+        GJ_UNROLL
+        for (int j = 0; j < 16; ++j) {
+            a[j] = t[18 * j + 2 * k];
+            b[j] = t[18 * j + 2 * k + 1];
+        }
+        re[k] = vload16(0, a);
+        im[k] = vload16(0, b);
+    }
+}
+
+GJL_INLINE lcmat3 lcm3_load18_block(global const real *p)
+{
+    lhalf re0[9], im0[9], re1[9], im1[9];
+    lcm3_load18_half(p, re0, im0);
+    lcm3_load18_half(p + 18 * 16, re1, im1);
+    lcmat3 m;
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k)
+        m.m[k] = lc(GJL_CAT(re0[k], re1[k]), GJL_CAT(im0[k], im1[k]));
+    return m;
+}
+
+GJL_INLINE void lcm3_store18_half(global real *p, const lhalf re[9], const lhalf im[9])
+{
+    real t[18 * 16];
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k) {
+        real a[16], b[16];
+        vstore16(re[k], 0, a);
+        vstore16(im[k], 0, b);
+        GJ_UNROLL
+        for (int j = 0; j < 16; ++j) {
+            t[18 * j + 2 * k] = a[j];
+            t[18 * j + 2 * k + 1] = b[j];
+        }
+    }
+    GJ_UNROLL
+    for (int r = 0; r < 18; ++r)
+        vstore16(vload16(r, t), r, p);
+}
+
+GJL_INLINE void lcm3_store18_block(global real *p, lcmat3 m)
+{
+    lhalf re0[9], im0[9], re1[9], im1[9];
+    GJ_UNROLL
+    for (int k = 0; k < 9; ++k) {
+        re0[k] = m.m[k].x.lo;
+        im0[k] = m.m[k].y.lo;
+        re1[k] = m.m[k].x.hi;
+        im1[k] = m.m[k].y.hi;
+    }
+    lcm3_store18_half(p, re0, im0);
+    lcm3_store18_half(p + 18 * 16, re1, im1);
+}
+#else
 GJL_INLINE lcmat3 lcm3_load18_block(global const real *p)
 {
     real t[18 * GJ_LANES];
@@ -180,6 +246,7 @@ GJL_INLINE void lcm3_store18_block(global real *p, lcmat3 m)
     for (int r = 0; r < 18; ++r)
         l_store(l_load(r, t), r, p);
 }
+#endif
 
 GJL_INLINE void lcm3_store18(global real *p, const uint *idx, uint count, lcmat3 m)
 {

@@ -52,7 +52,7 @@ GJL_INLINE lreal lc_abs2(lcplx a) { GJ_NO_CONTRACT return a.x * a.x + a.y * a.y;
 GJL_INLINE lcplx lc_div(lcplx a, lcplx b)
 {
     GJ_NO_CONTRACT
-    lmask m = fabs(b.x) >= fabs(b.y);
+    lmask m = l_fabs(b.x) >= l_fabs(b.y);
     lreal big = l_sel(m, b.x, b.y), small = l_sel(m, b.y, b.x);
     lreal p = l_sel(m, a.x, a.y), q = l_sel(m, a.y, a.x);
     lreal t = small / big, d = big + small * t;

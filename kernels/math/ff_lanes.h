@@ -47,7 +47,7 @@ GJL_INLINE lffr lff_two_prod(lreal a, lreal b)
 {
     GJ_NO_CONTRACT
     lreal p = a * b;
-    return lff_make(p, fma(a, b, -p));
+    return lff_make(p, l_fma(a, b, -p));
 }
 
 GJL_INLINE lffr lff_add(lffr a, lffr b)
@@ -90,7 +90,7 @@ GJL_INLINE lffr lff_ldexp(lffr a, lreal pow2) { GJ_NO_CONTRACT return lff_make(a
 GJL_INLINE lreal lff_reduce_2pi(lffr a)
 {
     GJ_NO_CONTRACT
-    lreal k = rint(a.hi * GJ_FF_INV_TWO_PI);
+    lreal k = l_rint(a.hi * GJ_FF_INV_TWO_PI);
     lffr t = lff_two_prod(k, l_bc(GJ_FF_TWO_PI_HI));
     t.lo += k * GJ_FF_TWO_PI_LO;
     return lff_to(lff_sub(a, t));
@@ -114,7 +114,7 @@ GJL_INLINE lff_acc lff_acc_prod(lff_acc a, lreal x, lreal y)
 {
     GJ_NO_CONTRACT
     lreal p = x * y;
-    lreal pe = fma(x, y, -p);
+    lreal pe = l_fma(x, y, -p);
     lffr t = lff_two_sum(a.s, p);
     a.s = t.hi;
     a.c += t.lo + pe;

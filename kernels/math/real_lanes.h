@@ -23,8 +23,8 @@
 #ifndef GJ_LANES
 #define GJ_LANES 16
 #endif
-#if GJ_LANES != 2 && GJ_LANES != 4 && GJ_LANES != 8 && GJ_LANES != 16
-#error "GJ_LANES must be 2, 4, 8 or 16 (an OpenCL vector width)"
+#if GJ_LANES != 2 && GJ_LANES != 4 && GJ_LANES != 8 && GJ_LANES != 16 && GJ_LANES != 32
+#error "GJ_LANES must be 2, 4, 8, 16 (an OpenCL vector width) or 32 (two 16-lane halves)"
 #endif
 
 /* Lane functions are always inlined: PoCL's inliner left the larger ones (cos/sin, the
@@ -35,6 +35,54 @@
 #define GJL_PASTE_(a, b) a##b
 #define GJL_PASTE(a, b) GJL_PASTE_(a, b)
 
+#if GJ_LANES == 32
+/* 32 lanes: clang extended vectors of 32 components (OpenCL C has none, but PoCL's clang
+ * accepts them), which the code generator splits into two 16-lane halves, operation by
+ * operation. The halves are two independent dependency chains interleaved instruction by
+ * instruction: the closed form's long scalar chains (Cardano, Newton, the roots' square
+ * root, the divided differences) are latency-bound on 16 lanes (docs/gjm.md section 8),
+ * and the second half fills the gaps. OpenCL's builtins stop at 16 components: the l_*
+ * wrappers below apply them to the two halves. */
+#if GJ_DOUBLE
+typedef double lreal __attribute__((ext_vector_type(32)));
+typedef long lint __attribute__((ext_vector_type(32)));
+typedef ulong lbits __attribute__((ext_vector_type(32)));
+typedef double16 lhalf;
+#else
+typedef float lreal __attribute__((ext_vector_type(32)));
+typedef int lint __attribute__((ext_vector_type(32)));
+typedef uint lbits __attribute__((ext_vector_type(32)));
+typedef float16 lhalf;
+#endif
+#define GJL_CAT(a, b)                                                                                         \
+    __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, \
+                            21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31)
+GJL_INLINE lreal l_fma(lreal a, lreal b, lreal c) { return GJL_CAT(fma(a.lo, b.lo, c.lo), fma(a.hi, b.hi, c.hi)); }
+GJL_INLINE lreal l_sqrt(lreal a) { return GJL_CAT(sqrt(a.lo), sqrt(a.hi)); }
+GJL_INLINE lreal l_fabs(lreal a) { return GJL_CAT(fabs(a.lo), fabs(a.hi)); }
+GJL_INLINE lreal l_rint(lreal a) { return GJL_CAT(rint(a.lo), rint(a.hi)); }
+GJL_INLINE lreal l_fmin(lreal a, lreal b) { return GJL_CAT(fmin(a.lo, b.lo), fmin(a.hi, b.hi)); }
+GJL_INLINE lreal l_fmax(lreal a, lreal b) { return GJL_CAT(fmax(a.lo, b.lo), fmax(a.hi, b.hi)); }
+GJL_INLINE lreal l_copysign(lreal a, lreal b) { return GJL_CAT(copysign(a.lo, b.lo), copysign(a.hi, b.hi)); }
+/* masks are -1 / 0 (comparisons): any lane set */
+GJL_INLINE int l_any(lint m) { return any(m.lo) | any(m.hi); }
+/* m ? t : f per lane (OpenCL's vector ?: selects by the mask's sign bit, as select) */
+GJL_INLINE lreal l_select(lreal f, lreal t, lint m) { return GJL_CAT(select(f.lo, t.lo, m.lo), select(f.hi, t.hi, m.hi)); }
+GJL_INLINE lint l_selecti(lint f, lint t, lint m) { return GJL_CAT(select(f.lo, t.lo, m.lo), select(f.hi, t.hi, m.hi)); }
+#define l_to_int(x) __builtin_convertvector((x), lint)
+#define l_bits(x) __builtin_astype((x), lbits)
+#define l_bits_int(x) __builtin_astype((x), lint)
+#define l_int_bits(x) __builtin_astype((x), lbits)
+#define l_from_bits(x) __builtin_astype((x), lreal)
+/* vloadN / vstoreN: two halves */
+#define l_load(i, p) GJL_CAT(GJL_PASTE(vload, 16)(2 * (i), (p)), GJL_PASTE(vload, 16)(2 * (i) + 1, (p)))
+#define l_store(v, i, p)                                                                                      \
+    do {                                                                                                      \
+        lreal l_store_v_ = (v);                                                                               \
+        vstore16(l_store_v_.lo, 2 * (i), (p));                                                                \
+        vstore16(l_store_v_.hi, 2 * (i) + 1, (p));                                                            \
+    } while (0)
+#else
 #if GJ_DOUBLE
 typedef GJL_PASTE(double, GJ_LANES) lreal;
 typedef GJL_PASTE(long, GJ_LANES) lint;   /* lane integers and masks (comparisons give -1 / 0) */
@@ -56,6 +104,18 @@ typedef GJL_PASTE(uint, GJ_LANES) lbits;
 #endif
 #define l_load GJL_PASTE(vload, GJ_LANES)
 #define l_store GJL_PASTE(vstore, GJ_LANES)
+/* the builtins, per lane (the 32-lane build splits them in halves) */
+#define l_fma fma
+#define l_sqrt sqrt
+#define l_fabs fabs
+#define l_rint rint
+#define l_fmin fmin
+#define l_fmax fmax
+#define l_copysign copysign
+#define l_any any
+#define l_select select
+#define l_selecti select
+#endif
 
 typedef lint lmask;
 
@@ -64,8 +124,8 @@ typedef struct {
 } lreal2;
 
 /* m ? t : f, per lane */
-GJL_INLINE lreal l_sel(lmask m, lreal t, lreal f) { return select(f, t, m); }
-GJL_INLINE lint l_seli(lmask m, lint t, lint f) { return select(f, t, m); }
+GJL_INLINE lreal l_sel(lmask m, lreal t, lreal f) { return l_select(f, t, m); }
+GJL_INLINE lint l_seli(lmask m, lint t, lint f) { return l_selecti(f, t, m); }
 /* a real broadcast to every lane */
 GJL_INLINE lreal l_bc(real x) { return (lreal)(x); }
 
@@ -76,10 +136,10 @@ GJL_INLINE lreal l_bc(real x) { return (lreal)(x); }
  * branch; NaN) give NaN or garbage, never an error. */
 GJL_INLINE lreal2 l_cos_sin(lreal th)
 {
-    lreal k = rint(th * GJ_2_OVER_PI);
-    lreal r = fma(-k, l_bc(GJ_PIO2_1), th);
-    r = fma(-k, l_bc(GJ_PIO2_2), r);
-    r = fma(-k, l_bc(GJ_PIO2_3), r);
+    lreal k = l_rint(th * GJ_2_OVER_PI);
+    lreal r = l_fma(-k, l_bc(GJ_PIO2_1), th);
+    r = l_fma(-k, l_bc(GJ_PIO2_2), r);
+    r = l_fma(-k, l_bc(GJ_PIO2_3), r);
     lreal r2 = r * r;
 #if GJ_DOUBLE
     lreal s = R(1.0) / R(1307674368000.0) + r2 * (R(-1.0) / R(355687428096000.0));
@@ -118,8 +178,8 @@ GJL_INLINE lreal2 l_cos_sin(lreal th)
 /* gj_atan2 on lanes */
 GJL_INLINE lreal l_atan2(lreal y, lreal x)
 {
-    lreal ax = fabs(x), ay = fabs(y);
-    lreal mx = fmax(ax, ay), mn = fmin(ax, ay);
+    lreal ax = l_fabs(x), ay = l_fabs(y);
+    lreal mx = l_fmax(ax, ay), mn = l_fmin(ax, ay);
     lreal t = l_sel(mx > R(0.0), mn / mx, l_bc(R(0.0)));
     lmask big = t > R(0.41421356237309503);
     t = l_sel(big, (t - R(1.0)) / (t + R(1.0)), t);
@@ -204,10 +264,10 @@ GJL_INLINE lreal l_pow2(lint n)
 GJL_INLINE lreal l_exp(lreal x)
 {
 #if GJ_DOUBLE
-    lreal xc = fmin(fmax(x, R(-745.2)), R(709.8));
-    lreal k = rint(xc * R(1.4426950408889634));
-    lreal r = fma(-k, l_bc(R(0.6931471805599453)), xc);
-    r = fma(-k, l_bc(R(2.3190468138462996e-17)), r);
+    lreal xc = l_fmin(l_fmax(x, l_bc(R(-745.2))), l_bc(R(709.8)));
+    lreal k = l_rint(xc * R(1.4426950408889634));
+    lreal r = l_fma(-k, l_bc(R(0.6931471805599453)), xc);
+    r = l_fma(-k, l_bc(R(2.3190468138462996e-17)), r);
     lreal p = l_bc(R(1.0) / R(6227020800.0));
     p = R(1.0) / R(479001600.0) + r * p;
     p = R(1.0) / R(39916800.0) + r * p;
@@ -216,10 +276,10 @@ GJL_INLINE lreal l_exp(lreal x)
     p = R(1.0) / R(40320.0) + r * p;
     p = R(1.0) / R(5040.0) + r * p;
 #else
-    lreal xc = fmin(fmax(x, R(-104.0)), R(89.0));
-    lreal k = rint(xc * R(1.4426950408889634));
-    lreal r = fma(-k, l_bc(R(0.6931471824645996)), xc);
-    r = fma(-k, l_bc(R(-1.904654299957768e-09)), r);
+    lreal xc = l_fmin(l_fmax(x, l_bc(R(-104.0))), l_bc(R(89.0)));
+    lreal k = l_rint(xc * R(1.4426950408889634));
+    lreal r = l_fma(-k, l_bc(R(0.6931471824645996)), xc);
+    r = l_fma(-k, l_bc(R(-1.904654299957768e-09)), r);
     lreal p = l_bc(R(1.0) / R(5040.0));
 #endif
     p = R(1.0) / R(720.0) + r * p;

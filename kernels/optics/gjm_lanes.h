@@ -46,11 +46,11 @@ GJL_INLINE lcmat3 lgjm_traceless_part(lgjm_coefs k)
 /* gjm_sqrt_scaled: 0 where a = 0 */
 GJL_INLINE lcplx lgjm_sqrt_scaled(lcplx a)
 {
-    lreal m = sqrt(a.x * a.x + a.y * a.y);
-    lreal t = sqrt((fabs(a.x) + m) * R(0.5));
+    lreal m = l_sqrt(a.x * a.x + a.y * a.y);
+    lreal t = l_sqrt((l_fabs(a.x) + m) * R(0.5));
     lreal q = a.y / (R(2.0) * t); /* |q| = fabs(a.y) / (2 t) exactly: one division for both */
     lcplx pos = lc(t, q);
-    lcplx neg = lc(fabs(q), copysign(t, a.y));
+    lcplx neg = lc(l_fabs(q), l_copysign(t, a.y));
     return lc_sel(m == R(0.0), lc_zero(), lc_sel(a.x >= R(0.0), pos, neg));
 }
 
@@ -58,7 +58,7 @@ GJL_INLINE lcplx lgjm_sqrt_scaled(lcplx a)
 GJL_INLINE lcplx lgjm_cbrt_scaled(lcplx a)
 {
     lreal m2 = a.x * a.x + a.y * a.y;
-    lcplx u = lc_scale(lc_expi(l_atan2(a.y, a.x) / R(3.0)), l_cbrt(sqrt(m2)));
+    lcplx u = lc_scale(lc_expi(l_atan2(a.y, a.x) / R(3.0)), l_cbrt(l_sqrt(m2)));
     return lc_sel(m2 == R(0.0), lc_zero(), u);
 }
 
@@ -68,7 +68,7 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
     lreal amax = l_bc(R(0.0));
     GJ_UNROLL
     for (int k = 0; k < 9; ++k)
-        amax = fmax(amax, fmax(fabs(a_in.m[k].x), fabs(a_in.m[k].y)));
+        amax = l_fmax(amax, l_fmax(l_fabs(a_in.m[k].x), l_fabs(a_in.m[k].y)));
     lmask all_zero = amax == R(0.0);
     lint e = l_ilogb(l_sel(all_zero, l_bc(R(1.0)), amax));
     lcmat3 a = lcm3_scale(lcm3_scale(a_in, l_pow2(-e / 2)), l_pow2(-e + e / 2));
@@ -133,7 +133,7 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
 
     /* 2. the most isolated root, one float-float Newton step */
     lreal d01 = lc_abs2(lc_sub(l0, l1)), d02 = lc_abs2(lc_sub(l0, l2)), d12 = lc_abs2(lc_sub(l1, l2));
-    lreal i0 = fmin(d01, d02), i1 = fmin(d01, d12), i2 = fmin(d02, d12);
+    lreal i0 = l_fmin(d01, d02), i1 = l_fmin(d01, d12), i2 = l_fmin(d02, d12);
     lmask j0 = (i0 >= i1) & (i0 >= i2), j1 = i1 >= i2;
     lcplx x = lc_sel(j0, l0, lc_sel(j1, l1, l2));
     lffc x2 = lffc_mul_cc(x, x);
@@ -174,9 +174,9 @@ GJL_INLINE lcplx lgjm_divdiff2(lffc a, lffc b, lcplx ea, lcplx eb, lcplx dab)
 {
     lmask far = lc_abs2(dab) >= R(1.0);
     lcplx r = lc_zero();
-    if (any(far))
+    if (l_any(far))
         r = lc_div(lc_sub(ea, eb), dab);
-    if (any(!far)) {
+    if (l_any(!far)) {
         lcplx em = lffc_exp(lffc_ldexp(lffc_add(a, b), l_bc(R(0.5))));
         r = lc_sel(far, r, lc_mul(em, lgjm_sinhc_series(lc_scale(dab, l_bc(R(0.5))))));
     }
@@ -203,12 +203,12 @@ GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
     lcplx dz01 = lc_sel(p01, d02, lc_sel(p12, lc_neg(d01), d01));
     lcplx dz12 = lc_sel(p01, lc_neg(d12), lc_sel(p12, d02, d12));
     lcplx dz02 = lc_sel(p01, d01, lc_sel(p12, d12, d02));
-    lreal diam2 = fmax(a01, fmax(a02, a12));
+    lreal diam2 = l_fmax(a01, l_fmax(a02, a12));
 
     lffc c = lffc_make(lff_neg(lff_two_prod(l, g.y)), lff_two_prod(l, g.x));
     lmask cluster = diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER;
     lcplx d0 = lc_zero(), d1 = lc_zero(), d2 = lc_zero();
-    if (any(cluster)) {
+    if (l_any(cluster)) {
         /* lanes outside the cluster get w = 0 (their Taylor result is not used) */
         lcplx w0 = lc_sel(cluster, lc_scale(lc_mul_i(lffc_to(ln0)), l), lc_zero());
         lcplx w1 = lc_sel(cluster, lc_scale(lc_mul_i(lffc_to(ln1)), l), lc_zero());
@@ -231,7 +231,7 @@ GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
         d1 = lc_mul(ec, s1);
         d2 = lc_mul(ec, s2);
     }
-    if (any(~cluster)) {
+    if (l_any(~cluster)) {
         lffc z0 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln0, l)));
         lffc z1 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln1, l)));
         lffc z2 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln2, l)));

@@ -19,7 +19,7 @@ GJL_INLINE lreal lcm3_norm1(lcmat3 a)
     lreal best = l_bc(R(0.0));
     GJ_UNROLL
     for (int j = 0; j < 3; ++j)
-        best = fmax(best, sqrt(lc_abs2(a.m[j])) + sqrt(lc_abs2(a.m[3 + j])) + sqrt(lc_abs2(a.m[6 + j])));
+        best = l_fmax(best, l_sqrt(lc_abs2(a.m[j])) + l_sqrt(lc_abs2(a.m[3 + j])) + l_sqrt(lc_abs2(a.m[6 + j])));
     return best;
 }
 
@@ -91,19 +91,19 @@ GJL_INLINE lcmat3 lgjm_pade_expm(lcmat3 m)
     lint s = l_seli(scaled, e + l_seli(r1 == l_pow2(e), (lint)(0), (lint)(1)), (lint)(0));
     lcmat3 x;
 #if GJ_DOUBLE
-    if (!any(nrm > R(2.097847961257068))) {
-        int deg = any(nrm > R(9.504178996162932e-1)) ? 9
-                  : any(nrm > R(2.539398330063230e-1)) ? 7
-                  : any(nrm > R(1.495585217958292e-2)) ? 5 : 3;
+    if (!l_any(nrm > R(2.097847961257068))) {
+        int deg = l_any(nrm > R(9.504178996162932e-1)) ? 9
+                  : l_any(nrm > R(2.539398330063230e-1)) ? 7
+                  : l_any(nrm > R(1.495585217958292e-2)) ? 5 : 3;
         return lgjm_pade_low(m, deg);
     }
     x = lgjm_pade_13(lcm3_scale(m, l_pow2(-s)));
 #else
-    if (!any(nrm > R(1.880152677804762)))
-        return lgjm_pade_low(m, any(nrm > R(4.258730016922831e-1)) ? 5 : 3);
+    if (!l_any(nrm > R(1.880152677804762)))
+        return lgjm_pade_low(m, l_any(nrm > R(4.258730016922831e-1)) ? 5 : 3);
     x = lgjm_pade_low(lcm3_scale(m, l_pow2(-s)), 7);
 #endif
-    for (int k = 0; any(k < s); ++k)
+    for (int k = 0; l_any(k < s); ++k)
         x = lcm3_sel(k < s, lcm3_mul_fma(x, x), x);
     return x;
 }

@@ -109,7 +109,7 @@ typedef struct {
     uint idx[GJ_LANES];    /* partial group: the case of each lane */
 } lanes_group;
 
-GJ_INLINE lanes_group lanes_group_of(uint n)
+GJL_INLINE lanes_group lanes_group_of(uint n)
 {
     lanes_group g;
     g.base = (uint)get_global_id(0) * GJ_LANES;
@@ -120,7 +120,7 @@ GJ_INLINE lanes_group lanes_group_of(uint n)
     return g;
 }
 
-GJ_INLINE void lanes_load(const lanes_group *g, global const real *coefs, global const real *l, lgjm_coefs *k,
+GJL_INLINE void lanes_load(const lanes_group *g, global const real *coefs, global const real *l, lgjm_coefs *k,
                           lreal *lv)
 {
     lcmat3 m;
@@ -140,7 +140,7 @@ GJ_INLINE void lanes_load(const lanes_group *g, global const real *coefs, global
         k->c[j] = m.m[j];
 }
 
-GJ_INLINE void lanes_store(const lanes_group *g, global real *x, lcmat3 m)
+GJL_INLINE void lanes_store(const lanes_group *g, global real *x, lcmat3 m)
 {
     if (g->count == GJ_LANES)
         lcm3_store18_block(x + 18 * g->base, m);
