@@ -60,6 +60,17 @@ GJL_INLINE lcplx lc_div(lcplx a, lcplx b)
     return lc((p + q * t) / d, l_sel(m, v, -v) / d);
 }
 
+/* 1/b = conj(b) / |b|^2: one real division, for |b|^2 in the normal range (the closed
+ * form's divisors: differences of scaled roots, phase differences >= 1, derivatives), and
+ * off the critical path where b is known before the dividend (a product then replaces a
+ * division after it). Within a few ulps of Smith's quotient. */
+GJL_INLINE lcplx lc_inv(lcplx b)
+{
+    GJ_NO_CONTRACT
+    lreal s = R(1.0) / (b.x * b.x + b.y * b.y);
+    return lc(b.x * s, -b.y * s);
+}
+
 GJL_INLINE lcplx lc_expi(lreal theta) { GJ_NO_CONTRACT return l_cos_sin(theta); }
 GJL_INLINE lcplx lc_exp(lcplx a) { GJ_NO_CONTRACT return lc_scale(lc_expi(a.y), l_exp(a.x)); }
 

@@ -119,6 +119,13 @@ typedef GJL_PASTE(uint, GJ_LANES) lbits;
 
 typedef lint lmask;
 
+/* the smallest normal real */
+#if GJ_DOUBLE
+#define GJL_REAL_MIN R(2.2250738585072014e-308)
+#else
+#define GJL_REAL_MIN R(1.1754943508222875e-38)
+#endif
+
 typedef struct {
     lreal x, y;
 } lreal2;
@@ -180,9 +187,11 @@ GJL_INLINE lreal l_atan2(lreal y, lreal x)
 {
     lreal ax = l_fabs(x), ay = l_fabs(y);
     lreal mx = l_fmax(ax, ay), mn = l_fmin(ax, ay);
-    lreal t = l_sel(mx > R(0.0), mn / mx, l_bc(R(0.0)));
-    lmask big = t > R(0.41421356237309503);
-    t = l_sel(big, (t - R(1.0)) / (t + R(1.0)), t);
+    /* one division: t = mn/mx, or (t - 1)/(t + 1) = (mn - mx)/(mn + mx) above tan(pi/8)
+     * (the test on mn > tan(pi/8) mx, not on the quotient) */
+    lmask big = mn > R(0.41421356237309503) * mx;
+    lreal num = l_sel(big, mn - mx, mn), den = l_sel(big, mn + mx, mx);
+    lreal t = l_sel(mx > R(0.0), num / den, l_bc(R(0.0)));
     lreal t2 = t * t;
 #if GJ_DOUBLE
     lreal p = l_bc(R(1.0) / R(37.0));

@@ -43,23 +43,31 @@ GJL_INLINE lcmat3 lgjm_traceless_part(lgjm_coefs k)
     return a;
 }
 
-/* gjm_sqrt_scaled: 0 where a = 0 */
+/* gjm_sqrt_scaled: 0 where a = 0. q = a.y / (2t) is computed as a.y t / (|a.x| + m)
+ * (2 t^2 = |a.x| + m): the division then runs alongside the second square root instead of
+ * after it (a shorter dependency chain; within an ulp or two of the scalar quotient). */
 GJL_INLINE lcplx lgjm_sqrt_scaled(lcplx a)
 {
     lreal m = l_sqrt(a.x * a.x + a.y * a.y);
-    lreal t = l_sqrt((l_fabs(a.x) + m) * R(0.5));
-    lreal q = a.y / (R(2.0) * t); /* |q| = fabs(a.y) / (2 t) exactly: one division for both */
+    lreal h = l_fabs(a.x) + m;
+    lreal t = l_sqrt(h * R(0.5));
+    lreal q = a.y * (R(1.0) / h) * t; /* |q| = fabs(a.y) t / h: one division for both */
     lcplx pos = lc(t, q);
     lcplx neg = lc(l_fabs(q), l_copysign(t, a.y));
     return lc_sel(m == R(0.0), lc_zero(), lc_sel(a.x >= R(0.0), pos, neg));
 }
 
-/* gjm_cbrt_scaled: 0 where a = 0 */
-GJL_INLINE lcplx lgjm_cbrt_scaled(lcplx a)
+/* gjm_cbrt_scaled: u = cbrt(a) (0 where a = 0), and *v = q / u = q conj(e) / |u| from
+ * u = |u| e (|e| = 1): the reciprocal of |u| is taken while cos/sin of arg(a)/3 are
+ * evaluated, so v costs a product after u instead of a complex division. */
+GJL_INLINE lcplx lgjm_cbrt_scaled(lcplx a, lcplx q, lcplx *v)
 {
     lreal m2 = a.x * a.x + a.y * a.y;
-    lcplx u = lc_scale(lc_expi(l_atan2(a.y, a.x) / R(3.0)), l_cbrt(l_sqrt(m2)));
-    return lc_sel(m2 == R(0.0), lc_zero(), u);
+    lreal y = l_cbrt(l_sqrt(m2));
+    lreal yinv = R(1.0) / y;
+    lcplx e = lc_expi(l_atan2(a.y, a.x) * (R(1.0) / R(3.0)));
+    *v = lc_scale(lc_mul(q, lc_conj(e)), yinv);
+    return lc_sel(m2 == R(0.0), lc_zero(), lc_scale(e, y));
 }
 
 /* gjm_eigenvalues_traceless on lanes */
@@ -122,10 +130,10 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
     lcplx qc = lc_scale(lffc_to(Q), l_bc(R(1.0) / R(3.0))), rc = lc_scale(lffc_to(Rd), l_bc(R(0.5)));
     lcplx sc = lgjm_sqrt_scaled(lc_sub(lc_mul(rc, rc), lc_mul(lc_mul(qc, qc), qc)));
     lcplx w = lc_sel(rc.x * sc.x + rc.y * sc.y >= R(0.0), lc_add(rc, sc), lc_sub(rc, sc));
-    lcplx u = lgjm_cbrt_scaled(w);
+    lcplx v;
+    lcplx u = lgjm_cbrt_scaled(w, qc, &v);
     /* lanes with u = 0 (q = r = 0) or A = 0: all roots 0, selected at the end */
     lmask zero = all_zero | ((u.x == R(0.0)) & (u.y == R(0.0)));
-    lcplx v = lc_div(qc, u);
     lcplx om = lc_bc(cx(R(-0.5), GJ_FF_SQRT3_2_HI)), omc = lc_conj(om);
     lcplx l0 = lc_add(u, v);
     lcplx l1 = lc_add(lc_mul(u, om), lc_mul(v, omc));
@@ -136,20 +144,23 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
     lreal i0 = l_fmin(d01, d02), i1 = l_fmin(d01, d12), i2 = l_fmin(d02, d12);
     lmask j0 = (i0 >= i1) & (i0 >= i2), j1 = i1 >= i2;
     lcplx x = lc_sel(j0, l0, lc_sel(j1, l1, l2));
+    /* p'(x) = 3x^2 - Q in real (it only scales the step) and its reciprocal alongside the
+     * float-float residual; lanes with |p'|^2 below the normal range keep x (the scalar
+     * code: p' = 0) */
     lffc x2 = lffc_mul_cc(x, x);
     lffc p = lffc_sub(lffc_mul_c(x2, x), lffc_add(lffc_mul_c(Q, x), Rd));
-    lcplx dp = lc_sub(lc_scale(lffc_to(x2), l_bc(R(3.0))), lffc_to(Q));
+    lcplx dp = lc_sub(lc_scale(lc_mul(x, x), l_bc(R(3.0))), lffc_to(Q));
     lffc lj = lffc_from(x);
-    lmask dp_nonzero = (dp.x != R(0.0)) | (dp.y != R(0.0));
-    lj = lffc_sel(dp_nonzero, lffc_add_c(lj, lc_neg(lc_div(lffc_to(p), dp))), lj);
+    lmask dp_nonzero = lc_abs2(dp) >= GJL_REAL_MIN;
+    lj = lffc_sel(dp_nonzero, lffc_add_c(lj, lc_neg(lc_mul(lffc_to(p), lc_inv(dp)))), lj);
 
     /* 3. the pair: -lj/2 +- sqrt(Q - 3 lj^2 / 4) */
     lffc disc = lffc_sub(Q, lffc_mul_r(lffc_mul(lj, lj), l_bc(R(0.75))));
     lcplx s0 = lgjm_sqrt_scaled(lffc_to(disc));
     lffc sq = lffc_from(s0);
-    lmask s0_nonzero = (s0.x != R(0.0)) | (s0.y != R(0.0));
+    lmask s0_nonzero = lc_abs2(s0) >= GJL_REAL_MIN;
     sq = lffc_sel(s0_nonzero,
-                  lffc_add_c(sq, lc_div(lffc_to(lffc_sub(disc, lffc_mul_cc(s0, s0))), lc_scale(s0, l_bc(R(2.0))))),
+                  lffc_add_c(sq, lc_mul(lffc_to(lffc_sub(disc, lffc_mul_cc(s0, s0))), lc_inv(lc_scale(s0, l_bc(R(2.0)))))),
                   sq);
     lffc mid = lffc_ldexp(lj, l_bc(R(-0.5)));
     lffc z = lffc_zero();
@@ -158,32 +169,53 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
     lam[2] = lffc_sel(zero, z, lffc_ldexp(lffc_sub(mid, sq), back));
 }
 
-/* gjm_sinhc_series on lanes */
-GJL_INLINE lcplx lgjm_sinhc_series(lcplx h)
+/* Series of the divided differences about a node (all of exp's divided differences are
+ * e^{z0} times those of exp at the differences z_k - z0):
+ *   F[z0, z1]     = e^{z0} phi1(a),      phi1(a) = (e^a - 1)/a = sum_n a^n / (n+1)!,
+ *   F[z0, z1, z2] = e^{z0} phi2(a, b),   phi2(a, b) = sum_n h_n(a, b) / (n+2)!,
+ * a = z1 - z0, b = z2 - z0, h_n the complete homogeneous symmetric polynomials
+ * (h_n(a, b) = a^n + b h_{n-1}(a, b)). For |a|, |b| < 1 the first omitted term is below
+ * (N+2)/(N+3)! (N + 1 terms): 1.9e-9 in float (N = 10), 3.9e-19 in double (N = 18). */
+#if GJ_DOUBLE
+#define GJM_LANES_SERIES_N 18
+#else
+#define GJM_LANES_SERIES_N 10
+#endif
+
+GJL_INLINE lcplx lgjm_phi1(lcplx a)
 {
-    lcplx h2 = lc_mul(h, h);
-    lcplx s = lc_one();
+    real f = R(1.0);
     GJ_UNROLL
-    for (int k = GJM_SINHC_TERMS; k >= 1; --k)
-        s = lc_add(lc_one(), lc_scale(lc_mul(h2, s), l_bc(R(1.0) / (real)((2 * k) * (2 * k + 1)))));
+    for (int n = 1; n <= GJM_LANES_SERIES_N + 1; ++n)
+        f /= (real)n;
+    lcplx s = lc_real(l_bc(f)); /* 1/(N+1)! */
+    GJ_UNROLL
+    for (int n = GJM_LANES_SERIES_N - 1; n >= 0; --n) {
+        f *= (real)(n + 2); /* 1/(n+1)! */
+        s = lc_add(lc_real(l_bc(f)), lc_mul(a, s));
+    }
     return s;
 }
 
-/* gjm_divdiff2 on lanes: each formula only when some lane needs it */
-GJL_INLINE lcplx lgjm_divdiff2(lffc a, lffc b, lcplx ea, lcplx eb, lcplx dab)
+/* phi1(a) and phi2(a, b) together (the powers a^n shared) */
+GJL_INLINE lcplx lgjm_phi12(lcplx a, lcplx b, lcplx *phi2)
 {
-    lmask far = lc_abs2(dab) >= R(1.0);
-    lcplx r = lc_zero();
-    if (l_any(far))
-        r = lc_div(lc_sub(ea, eb), dab);
-    if (l_any(!far)) {
-        lcplx em = lffc_exp(lffc_ldexp(lffc_add(a, b), l_bc(R(0.5))));
-        r = lc_sel(far, r, lc_mul(em, lgjm_sinhc_series(lc_scale(dab, l_bc(R(0.5))))));
+    lcplx p = lc_one(), h = lc_one();
+    lcplx s1 = lc_one(), s2 = lc_real(l_bc(R(0.5)));
+    real f1 = R(1.0), f2 = R(0.5);
+    GJ_UNROLL
+    for (int n = 1; n <= GJM_LANES_SERIES_N; ++n) {
+        p = lc_mul(p, a);
+        h = lc_madd(b, h, p);
+        f1 /= (real)(n + 1);
+        f2 /= (real)(n + 2);
+        s1 = lc_add(s1, lc_scale(p, l_bc(f1)));
+        s2 = lc_add(s2, lc_scale(h, l_bc(f2)));
     }
-    return r;
+    *phi2 = s2;
+    return s1;
 }
 
-/* gjm_exp_traceless on lanes: exp(i l (g I + A)), A traceless */
 GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
 {
     lffc lam[3];
@@ -205,44 +237,41 @@ GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
     lcplx dz02 = lc_sel(p01, d01, lc_sel(p12, d12, d02));
     lreal diam2 = l_fmax(a01, l_fmax(a02, a12));
 
+    /* The divided differences, all from e^{z0}, e^{z1}, e^{z2} (each phase reduced in ff):
+     *  - F[z0,z1] = (e^{z1} - e^{z0}) / (z1 - z0) where |z1 - z0| >= 1, else e^{z0} phi1(z1 - z0);
+     *    F[z1,z2] likewise from e^{z1};
+     *  - F[z0,z1,z2] = (F[z1,z2] - F[z0,z1]) / (z2 - z0) where the phase diameter |z2 - z0| >= 1,
+     *    else (a cluster) e^{z0} phi2(z1 - z0, z2 - z0).
+     * gjm.h expands clusters about i l g and close pairs about their midpoint, each with its own
+     * exponential(s): on lanes a group mixing the cases paid up to seven exponentials; here
+     * three, and the series without range reduction (|arguments| < 1). The reciprocals of the
+     * differences (|.| >= 1 where used) are taken before the exponentials are known. */
     lffc c = lffc_make(lff_neg(lff_two_prod(l, g.y)), lff_two_prod(l, g.x));
     lmask cluster = diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER;
-    lcplx d0 = lc_zero(), d1 = lc_zero(), d2 = lc_zero();
-    if (l_any(cluster)) {
-        /* lanes outside the cluster get w = 0 (their Taylor result is not used) */
-        lcplx w0 = lc_sel(cluster, lc_scale(lc_mul_i(lffc_to(ln0)), l), lc_zero());
-        lcplx w1 = lc_sel(cluster, lc_scale(lc_mul_i(lffc_to(ln1)), l), lc_zero());
-        lcplx w2 = lc_sel(cluster, lc_scale(lc_mul_i(lffc_to(ln2)), l), lc_zero());
-        lcplx p = lc_one(), h2 = lc_one(), h3 = lc_one();
-        lcplx s1 = lc_one(), s2 = lc_scale(lc_one(), l_bc(R(0.5)));
-        real f1 = R(1.0), f2 = R(0.5);
-        GJ_UNROLL
-        for (int k = 1; k <= GJM_TAYLOR_TERMS; ++k) {
-            p = lc_mul(p, w0);
-            h2 = lc_madd(w1, h2, p);
-            h3 = lc_madd(w2, h3, h2);
-            f1 /= (real)(k + 1);
-            f2 /= (real)(k + 2);
-            s1 = lc_add(s1, lc_scale(h2, l_bc(f1)));
-            s2 = lc_add(s2, lc_scale(h3, l_bc(f2)));
-        }
-        lcplx ec = lffc_exp(c);
-        d0 = lc_mul(ec, lc_exp(w0));
-        d1 = lc_mul(ec, s1);
-        d2 = lc_mul(ec, s2);
-    }
+    lcplx x01 = lc_neg(dz01), x02 = lc_neg(dz02), x12 = lc_neg(dz12); /* z1 - z0, z2 - z0, z2 - z1 */
+    lmask near01 = lc_abs2(x01) < R(1.0); /* every cluster lane too (|x01| <= diameter) */
+    lffc z0 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln0, l)));
+    lcplx e0 = lffc_exp(z0);
+    lcplx f01 = lc_zero(), f12 = lc_zero(), f012 = lc_zero();
     if (l_any(~cluster)) {
-        lffc z0 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln0, l)));
+        lcplx r01 = lc_inv(x01), r12 = lc_inv(x12);
         lffc z1 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln1, l)));
         lffc z2 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln2, l)));
-        lcplx e0 = lffc_exp(z0), e1 = lffc_exp(z1), e2 = lffc_exp(z2);
-        lcplx f01 = lgjm_divdiff2(z0, z1, e0, e1, dz01);
-        lcplx f12 = lgjm_divdiff2(z1, z2, e1, e2, dz12);
-        lcplx f012 = lc_div(lc_sub(f12, f01), lc_neg(dz02));
-        d0 = lc_sel(cluster, d0, e0);
-        d1 = lc_sel(cluster, d1, f01);
-        d2 = lc_sel(cluster, d2, f012);
+        lcplx e1 = lffc_exp(z1), e2 = lffc_exp(z2);
+        f01 = lc_mul(lc_sub(e1, e0), r01);
+        f12 = lc_mul(lc_sub(e2, e1), r12);
+        lmask near12 = ~cluster & (lc_abs2(x12) < R(1.0));
+        if (l_any(near12))
+            f12 = lc_sel(near12, lc_mul(e1, lgjm_phi1(lc_sel(near12, x12, lc_zero()))), f12);
     }
+    /* lanes outside get zero arguments (their series result is not used) */
+    lcplx phi2 = lc_zero();
+    if (l_any(near01)) { /* one evaluation order for every lane (lane independence) */
+        lcplx phi1 = lgjm_phi12(lc_sel(near01, x01, lc_zero()), lc_sel(cluster, x02, lc_zero()), &phi2);
+        f01 = lc_sel(near01, lc_mul(e0, phi1), f01);
+    }
+    f012 = lc_sel(cluster, lc_mul(e0, phi2), lc_mul(lc_sub(f12, f01), lc_inv(x02)));
+    lcplx d0 = e0, d1 = f01, d2 = f012;
 
     /* X = d0 I + d1 (i M1) - d2 M1 M2 */
     lcmat3 la = lcm3_scale(a, l);
