@@ -25,8 +25,9 @@ int gjm_eval_build_lanes(gj_cl *cl, int is_double, int lanes, cl_program *out, c
                  cl->device_name);
         return 1;
     }
-    char opts[64];
-    snprintf(opts, sizeof opts, "-DGJ_LANES=%d%s", lanes, is_double ? " -DGJ_DOUBLE=1" : "");
+    char opts[512];
+    const char *extra = getenv("GJM_EXTRA_OPTS");
+    snprintf(opts, sizeof opts, "-DGJ_LANES=%d%s %s", lanes, is_double ? " -DGJ_DOUBLE=1" : "", extra ? extra : "");
     return gj_cl_build_program(cl, gjm_eval_kernel_path(), opts, out, err, errlen);
 }
 

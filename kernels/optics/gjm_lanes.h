@@ -148,14 +148,18 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
      * float-float residual; lanes with |p'|^2 below the normal range keep x (the scalar
      * code: p' = 0) */
     lffc x2 = lffc_mul_cc(x, x);
-    lffc p = lffc_sub(lffc_mul_c(x2, x), lffc_add(lffc_mul_c(Q, x), Rd));
+    lffc p = lffc_sub(lffc_mul_c(lffc_sub(x2, Q), x), Rd); /* Horner: (x^2 - Q) x - R */
     lcplx dp = lc_sub(lc_scale(lc_mul(x, x), l_bc(R(3.0))), lffc_to(Q));
     lffc lj = lffc_from(x);
     lmask dp_nonzero = lc_abs2(dp) >= GJL_REAL_MIN;
-    lj = lffc_sel(dp_nonzero, lffc_add_c(lj, lc_neg(lc_mul(lffc_to(p), lc_inv(dp)))), lj);
+    lcplx step = lc_sel(dp_nonzero, lc_neg(lc_mul(lffc_to(p), lc_inv(dp))), lc_zero());
+    lj = lffc_add_c(lj, step); /* x + step exactly (TwoSum) */
 
     /* 3. the pair: -lj/2 +- sqrt(Q - 3 lj^2 / 4) */
-    lffc disc = lffc_sub(Q, lffc_mul_r(lffc_mul(lj, lj), l_bc(R(0.75))));
+    /* lj^2 = x^2 + step (2x + step) exactly: x^2 is the float-float x2 above, the
+     * correction (|step| ~ u |x|) in real */
+    lffc lj2 = lffc_add_c(x2, lc_mul(step, lc_add(lc_scale(x, l_bc(R(2.0))), step)));
+    lffc disc = lffc_sub(Q, lffc_mul_r(lj2, l_bc(R(0.75))));
     lcplx s0 = lgjm_sqrt_scaled(lffc_to(disc));
     lffc sq = lffc_from(s0);
     lmask s0_nonzero = lc_abs2(s0) >= GJL_REAL_MIN;
