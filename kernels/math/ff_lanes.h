@@ -110,6 +110,16 @@ GJL_INLINE lff_acc lff_acc_zero(void)
     return a;
 }
 
+/* an accumulator holding x*y exactly (the first term: no TwoSum with zero) */
+GJL_INLINE lff_acc lff_acc_first(lreal x, lreal y)
+{
+    GJ_NO_CONTRACT
+    lff_acc a;
+    a.s = x * y;
+    a.c = l_fma(x, y, -a.s);
+    return a;
+}
+
 GJL_INLINE lff_acc lff_acc_prod(lff_acc a, lreal x, lreal y)
 {
     GJ_NO_CONTRACT
@@ -125,6 +135,14 @@ GJL_INLINE lff_acc lff_acc_prod_ff(lff_acc a, lffr x, lreal y)
 {
     GJ_NO_CONTRACT
     a = lff_acc_prod(a, x.hi, y);
+    a.c += x.lo * y;
+    return a;
+}
+
+GJL_INLINE lff_acc lff_acc_first_ff(lffr x, lreal y)
+{
+    GJ_NO_CONTRACT
+    lff_acc a = lff_acc_first(x.hi, y);
     a.c += x.lo * y;
     return a;
 }

@@ -79,13 +79,23 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
         amax = l_fmax(amax, l_fmax(l_fabs(a_in.m[k].x), l_fabs(a_in.m[k].y)));
     lmask all_zero = amax == R(0.0);
     lint e = l_ilogb(l_sel(all_zero, l_bc(R(1.0)), amax));
-    lcmat3 a = lcm3_scale(lcm3_scale(a_in, l_pow2(-e / 2)), l_pow2(-e + e / 2));
+    /* A 2^-e: one exact product where 2^-e is a normal number; lanes with a subnormal
+     * largest entry (e below the normal range: 2^-e not representable) in two factors */
+#if GJ_DOUBLE
+    lmask tiny = e < -1022;
+#else
+    lmask tiny = e < -126;
+#endif
+    lcmat3 a = lcm3_scale(a_in, l_pow2(l_seli(tiny, -e / 2, -e)));
+    if (l_any(tiny))
+        a = lcm3_sel(tiny, lcm3_scale(a, l_pow2(-e + e / 2)), a);
     lreal back = l_pow2(e);
 
     /* Q = tr(A^2)/2, R = det(A) by Dot2 (as gjm.h) */
-    lff_acc qre = lff_acc_zero(), qim = lff_acc_zero();
+    lff_acc qre = lff_acc_first(R(0.5) * a.m[0].x, a.m[0].x), qim = lff_acc_first(a.m[0].x, a.m[0].y);
+    qre = lff_acc_prod(qre, -R(0.5) * a.m[0].y, a.m[0].y);
     GJ_UNROLL
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 1; i < 3; ++i) {
         lcplx d = a.m[4 * i];
         qre = lff_acc_prod(qre, R(0.5) * d.x, d.x);
         qre = lff_acc_prod(qre, -R(0.5) * d.y, d.y);
@@ -101,17 +111,15 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
         qim = lff_acc_prod(qim, x.y, y.x);
     }
     lffc Q = lffc_make(lff_acc_value(qre), lff_acc_value(qim));
-    lff_acc dre = lff_acc_zero(), dim = lff_acc_zero();
+    lff_acc dre, dim;
     GJ_UNROLL
     for (int k = 0; k < 3; ++k) {
         int c1 = k == 0 ? 1 : 0, c2 = k == 2 ? 1 : 2;
         lcplx p11 = a.m[3 + c1], p12 = a.m[3 + c2], p21 = a.m[6 + c1], p22 = a.m[6 + c2];
-        lff_acc mre = lff_acc_zero(), mim = lff_acc_zero();
-        mre = lff_acc_prod(mre, p11.x, p22.x);
+        lff_acc mre = lff_acc_first(p11.x, p22.x), mim = lff_acc_first(p11.x, p22.y);
         mre = lff_acc_prod(mre, -p11.y, p22.y);
         mre = lff_acc_prod(mre, -p12.x, p21.x);
         mre = lff_acc_prod(mre, p12.y, p21.y);
-        mim = lff_acc_prod(mim, p11.x, p22.y);
         mim = lff_acc_prod(mim, p11.y, p22.x);
         mim = lff_acc_prod(mim, -p12.x, p21.y);
         mim = lff_acc_prod(mim, -p12.y, p21.x);
@@ -119,9 +127,14 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
         lcplx s = a.m[k];
         if (k == 1)
             s = lc_neg(s);
-        dre = lff_acc_prod_ff(dre, mr, s.x);
+        if (k == 0) {
+            dre = lff_acc_first_ff(mr, s.x);
+            dim = lff_acc_first_ff(mr, s.y);
+        } else {
+            dre = lff_acc_prod_ff(dre, mr, s.x);
+            dim = lff_acc_prod_ff(dim, mr, s.y);
+        }
         dre = lff_acc_prod_ff(dre, mi, -s.y);
-        dim = lff_acc_prod_ff(dim, mr, s.y);
         dim = lff_acc_prod_ff(dim, mi, s.x);
     }
     lffc Rd = lffc_make(lff_acc_value(dre), lff_acc_value(dim));
