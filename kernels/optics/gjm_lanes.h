@@ -233,6 +233,15 @@ GJL_INLINE lcplx lgjm_phi12(lcplx a, lcplx b, lcplx *phi2)
     return s1;
 }
 
+/* The node z = c + i l lambda: its phase l (Re g + Re lambda) in float-float (reduced mod
+ * 2 pi by lffc_exp), its real part -l (Im g + Im lambda) in real (an error u l |Im g| in
+ * the exponent: within the u cond_scale term of the tolerance) */
+GJL_INLINE lffc lgjm_node(lffc c, lffc lam, lreal l)
+{
+    lreal re = lff_to(c.re) - l * lff_to(lam.im);
+    return lffc_make(lff_from(re), lff_add(c.im, lff_mul_r(lam.re, l)));
+}
+
 GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
 {
     lffc lam[3];
@@ -267,13 +276,12 @@ GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
     lmask cluster = diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER;
     lcplx x01 = lc_neg(dz01), x02 = lc_neg(dz02), x12 = lc_neg(dz12); /* z1 - z0, z2 - z0, z2 - z1 */
     lmask near01 = lc_abs2(x01) < R(1.0); /* every cluster lane too (|x01| <= diameter) */
-    lffc z0 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln0, l)));
+    lffc z0 = lgjm_node(c, ln0, l);
     lcplx e0 = lffc_exp(z0);
     lcplx f01 = lc_zero(), f12 = lc_zero(), f012 = lc_zero();
     if (l_any(~cluster)) {
         lcplx r01 = lc_inv(x01), r12 = lc_inv(x12);
-        lffc z1 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln1, l)));
-        lffc z2 = lffc_add(c, lffc_mul_i(lffc_mul_r(ln2, l)));
+        lffc z1 = lgjm_node(c, ln1, l), z2 = lgjm_node(c, ln2, l);
         lcplx e1 = lffc_exp(z1), e2 = lffc_exp(z2);
         f01 = lc_mul(lc_sub(e1, e0), r01);
         f12 = lc_mul(lc_sub(e2, e1), r12);
