@@ -1,6 +1,6 @@
 /* GJM benchmark (not a test): exp(i l Gamma) per second on the device, closed form
  * (kernels/optics/gjm.h) vs scaling and squaring with Pade (kernels/optics/gjm_pade.h),
- * in float and double, one case per work-item (scalar) and on 8 and 16 SIMD lanes per
+ * in float and double, one case per work-item (scalar) and on 8, 16 and 32 SIMD lanes per
  * work-item (gjm_lanes.h, gjm_pade_lanes.h), with each variant's accuracy on the reference
  * cases (worst err/tolerance ratio), the equal-accuracy comparisons, the Pade peer's
  * lockstep cost and the cold / warm program build times.
@@ -48,7 +48,10 @@ static const variant variants[] = {
     {"closed", "gjm_eval_closed", 1},        {"pade", "gjm_eval_pade", 1},
     {"closed", "gjm_eval_closed_lanes", 8},  {"pade", "gjm_eval_pade_lanes", 8},
     {"closed", "gjm_eval_closed_lanes", 16}, {"pade", "gjm_eval_pade_lanes", 16},
+    {"closed", "gjm_eval_closed_lanes", 32}, {"pade", "gjm_eval_pade_lanes", 32},
 };
+enum { NWIDTH = 3 }; /* lane programs: 8, 16, 32 lanes */
+static int width_index(int lanes) { return lanes == 8 ? 0 : lanes == 32 ? 2 : 1; }
 enum { NVAR = sizeof variants / sizeof variants[0] };
 
 /* worst err / tolerance over the reference cases: *own against the variant's precision's
@@ -187,12 +190,13 @@ int main(int argc, char **argv)
     }
     printf("device: %s (%s, %s)\n", cl.device_name, cl.platform_name, cl.device_version);
 
-    /* programs [precision][0: 8 lanes, 1: 16 lanes]; the scalar kernels from the 16-lane one */
-    cl_program prog[2][2] = {{NULL, NULL}, {NULL, NULL}};
+    /* programs [precision][0: 8 lanes, 1: 16 lanes, 2: 32 lanes]; the scalar kernels from the
+     * 16-lane one */
+    cl_program prog[2][NWIDTH] = {{NULL, NULL, NULL}, {NULL, NULL, NULL}};
     int nprec = cl.has_fp64 ? 2 : 1;
     for (int dbl = 0; dbl < nprec; ++dbl)
-        for (int w = 0; w < 2; ++w) {
-            int lanes = w ? 16 : 8;
+        for (int w = 0; w < NWIDTH; ++w) {
+            int lanes = 8 << w;
             double t0 = now_s();
             if (gjm_eval_build_lanes(&cl, dbl, lanes, &prog[dbl][w], err, sizeof err)) {
                 fprintf(stderr, "bench_gjm: %s\n", err);
@@ -255,25 +259,27 @@ int main(int argc, char **argv)
     printf("\nPade lockstep cost (Higham's s and degree per matrix, host-side from ||M||_1):\n");
     for (int dbl = 0; dbl < nprec; ++dbl)
         for (int w = 0; w < NW; ++w) {
-            double own = 0, g8 = 0, g16 = 0, up8 = 0, up16 = 0;
-            for (int L = 8; L <= 16; L += 8)
+            double own = 0, g[3] = {0, 0, 0}, up[3] = {0, 0, 0};
+            for (int wl = 0; wl < 3; ++wl) {
+                int L = 8 << wl;
                 for (size_t b = 0; b < n; b += (size_t)L) {
-                    int smax = 0, dmax = 0, dg[16], sg[16];
+                    int smax = 0, dmax = 0, dg[32], sg[32];
                     for (int j = 0; j < L && b + (size_t)j < n; ++j) {
                         sg[j] = pade_squarings(pade_norm(in_w[w] + 18 * (b + j), l_w[w][b + j]), dbl, &dg[j]);
                         smax = sg[j] > smax ? sg[j] : smax;
                         dmax = dg[j] > dmax ? dg[j] : dmax;
                     }
                     for (int j = 0; j < L && b + (size_t)j < n; ++j) {
-                        if (L == 8)
-                            own += sg[j], g8 += smax, up8 += dg[j] < dmax;
-                        else
-                            g16 += smax, up16 += dg[j] < dmax;
+                        if (wl == 0)
+                            own += sg[j];
+                        g[wl] += smax, up[wl] += dg[j] < dmax;
                     }
                 }
-            printf("  %-6s %-15s squarings per exp: own %.2f, group of 8 %.2f, of 16 %.2f; "
-                   "raised degree: %.0f%% (8), %.0f%% (16)\n",
-                   dbl ? "double" : "float", wname[w], own / n, g8 / n, g16 / n, 100 * up8 / n, 100 * up16 / n);
+            }
+            printf("  %-6s %-15s squarings per exp: own %.2f, group of 8 %.2f, of 16 %.2f, of 32 %.2f; "
+                   "raised degree: %.0f%% (8), %.0f%% (16), %.0f%% (32)\n",
+                   dbl ? "double" : "float", wname[w], own / n, g[0] / n, g[1] / n, g[2] / n, 100 * up[0] / n,
+                   100 * up[1] / n, 100 * up[2] / n);
         }
 
     printf("\n%-7s %-7s %5s %-16s %11s %11s %9s %11s %11s\n", "real", "method", "lanes", "workload", "exp/s",
@@ -283,14 +289,14 @@ int main(int argc, char **argv)
     const char *worst_id[2][NVAR];
     for (int dbl = 0; dbl < nprec; ++dbl)
         for (int v = 0; v < NVAR; ++v)
-            worst_f[dbl][v] = worst_ratio(&cl, prog[dbl][variants[v].lanes == 8 ? 0 : 1], dbl, &variants[v], &f,
+            worst_f[dbl][v] = worst_ratio(&cl, prog[dbl][width_index(variants[v].lanes)], dbl, &variants[v], &f,
                                           &worst[dbl][v], &worst_id[dbl][v]);
     for (int dbl = 0; dbl < nprec; ++dbl)
         for (int w = 0; w < NW; ++w) {
             /* alternate the variants and keep each one's best: the machine is shared */
             for (int rep = 0; rep < 9; ++rep)
                 for (int v = 0; v < NVAR; ++v)
-                    rate(&cl, prog[dbl][variants[v].lanes == 8 ? 0 : 1], dbl, &variants[v], in_w[w], l_w[w], x,
+                    rate(&cl, prog[dbl][width_index(variants[v].lanes)], dbl, &variants[v], in_w[w], l_w[w], x,
                          n, &wall[dbl][w][v], &cpu[dbl][w][v]);
             for (int v = 0; v < NVAR; ++v) {
                 int peer = v | 1; /* the Pade variant of the same lanes */
@@ -331,7 +337,7 @@ int main(int argc, char **argv)
     printf("targets: closed form >= 3x the Pade rate at equal or better accuracy; warm build < 0.2 s\n");
 
     for (int dbl = 0; dbl < nprec; ++dbl)
-        for (int w = 0; w < 2; ++w)
+        for (int w = 0; w < NWIDTH; ++w)
             clReleaseProgram(prog[dbl][w]);
     gjm_cases_free(&f);
     gj_cl_close(&cl);
