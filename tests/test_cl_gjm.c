@@ -251,9 +251,11 @@ static void test_reference_pade_double(void **state)
 }
 
 /* The closed form on lanes (kernels/optics/gjm_lanes.h): every reference case within the
- * tolerance (tail group included: 296 is not a multiple of the lanes), and each lane equal
- * to the scalar kernel's result to within a small fraction of the tolerance (the two run
- * the same operations; printed: how many agree bit for bit). */
+ * tolerance (tail group included: 296 is not a multiple of the lanes), and each lane within
+ * 1/16 of the tolerance of the scalar kernel's result (the same algorithm; the lanes take
+ * the divided differences from the three node exponentials with series about a node, and
+ * reorder some divisions as reciprocals: measured 0.024 of the tolerance in float, 4e-5 in
+ * double; printed: how many agree bit for bit). */
 static void check_lanes_reference(int dbl)
 {
     if (!prog[dbl])
@@ -297,6 +299,39 @@ static void test_reference_lanes_double(void **state)
 {
     (void)state;
     check_lanes_reference(1);
+}
+
+/* GJ_LANES=32 (two 16-lane halves): every lane bit for bit the 16-lane result (the same
+ * operations per lane), reference and mixed-group inputs. */
+static void test_lanes32_float(void **state)
+{
+    (void)state;
+    char err[1024];
+    cl_program p32;
+    if (gjm_eval_build_lanes(&cl, 0, 32, &p32, err, sizeof err))
+        fail_msg("%s", err);
+    size_t n = (size_t)ref.n;
+    double *in = calloc(18 * n, sizeof *in), *l = calloc(n, sizeof *l);
+    double *x16 = calloc(18 * n, sizeof *x16), *x32 = calloc(18 * n, sizeof *x32);
+    assert_non_null(in && l && x16 && x32);
+    for (size_t i = 0; i < n; ++i) { /* reversed order: other neighbours than in the 16-lane groups */
+        memcpy(in + 18 * i, ref.cases[n - 1 - i].coefs, 18 * sizeof(double));
+        l[i] = ref.cases[n - 1 - i].l;
+    }
+    run(0, "gjm_eval_closed_lanes", in, l, x16, n);
+    int rc = gjm_eval_run_lanes(&cl, p32, 0, "gjm_eval_closed_lanes", 32, in, l, x32, n, NULL, NULL, err,
+                                sizeof err);
+    if (rc)
+        fail_msg("%s", err);
+    for (size_t i = 0; i < n; ++i)
+        if (memcmp(x16 + 18 * i, x32 + 18 * i, 18 * sizeof(double)))
+            fail_msg("%s: 32 lanes differ from 16 lanes", ref.cases[n - 1 - i].id);
+    printf("closed form on 32 lanes: all %zu reference cases bit-identical to 16 lanes (float)\n", n);
+    clReleaseProgram(p32);
+    free(in);
+    free(l);
+    free(x16);
+    free(x32);
 }
 
 /* Neighbouring lanes on different paths (cluster / Taylor, defective, Cardano branch,
@@ -763,6 +798,7 @@ int main(void)
         cmocka_unit_test(test_reference_lanes_float),
         cmocka_unit_test(test_reference_lanes_double),
         cmocka_unit_test(test_lanes_mixed_group),
+        cmocka_unit_test(test_lanes32_float),
         cmocka_unit_test(test_properties),
         cmocka_unit_test(test_scale_invariance),
         cmocka_unit_test(test_derivative_double),
