@@ -52,12 +52,23 @@ GJL_INLINE lreal lc_abs2(lcplx a) { GJ_NO_CONTRACT return a.x * a.x + a.y * a.y;
 GJL_INLINE lcplx lc_div(lcplx a, lcplx b)
 {
     GJ_NO_CONTRACT
-    lmask m = fabs(b.x) >= fabs(b.y);
+    lmask m = l_fabs(b.x) >= l_fabs(b.y);
     lreal big = l_sel(m, b.x, b.y), small = l_sel(m, b.y, b.x);
     lreal p = l_sel(m, a.x, a.y), q = l_sel(m, a.y, a.x);
     lreal t = small / big, d = big + small * t;
     lreal v = q - p * t;
     return lc((p + q * t) / d, l_sel(m, v, -v) / d);
+}
+
+/* 1/b = conj(b) / |b|^2: one real division, for |b|^2 in the normal range (the closed
+ * form's divisors: differences of scaled roots, phase differences >= 1, derivatives), and
+ * off the critical path where b is known before the dividend (a product then replaces a
+ * division after it). Within a few ulps of Smith's quotient. */
+GJL_INLINE lcplx lc_inv(lcplx b)
+{
+    GJ_NO_CONTRACT
+    lreal s = R(1.0) / (b.x * b.x + b.y * b.y);
+    return lc(b.x * s, -b.y * s);
 }
 
 GJL_INLINE lcplx lc_expi(lreal theta) { GJ_NO_CONTRACT return l_cos_sin(theta); }
