@@ -105,8 +105,9 @@ static int cmd_eval(int argc, char **argv)
         memcpy(coefs + 18 * i, f.cases[i].coefs, 18 * sizeof(double));
         l[i] = f.cases[i].l;
     }
-    /* closed form on lanes (gjm_lanes.h: the same results as the scalar kernel, bit for bit,
-     * ~5x its rate on a SIMD CPU device); --pade: the scalar peer (the oracle) */
+    /* closed form on lanes (gjm_lanes.h: within 0.024 of the tolerance of the scalar kernel on
+     * every reference case, ~9x its rate on a SIMD CPU device, docs/gjm.md s. 8); --pade: the
+     * scalar peer (the oracle) */
     if (gjm_eval_run_lanes(&cl, prog, is_double, pade ? "gjm_eval_pade" : "gjm_eval_closed_lanes",
                            pade ? 1 : GJM_EVAL_LANES, coefs, l, &x[0][0][0], n, NULL, NULL, err, sizeof err)) {
         fprintf(stderr, "gjm: %s: %s\n", in, err);
