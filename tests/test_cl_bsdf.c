@@ -23,6 +23,7 @@
 
 #include <cmocka.h>
 
+#include "common/cl_fixture.h"
 #include "cl_runtime.h"
 #include "material_gpu.h"
 #include "metals.h"
@@ -35,28 +36,10 @@ static gj_cl cl;
 static cl_program prog;
 static cl_mem metal_buf;
 
-#define CHECK(call)                                                                                    \
-    do {                                                                                               \
-        cl_int st_ = (call);                                                                           \
-        if (st_ != CL_SUCCESS) {                                                                       \
-            fprintf(stderr, "%s:%d: %s: %s\n", __FILE__, __LINE__, #call, gj_cl_error_name(st_));     \
-            abort();                                                                                   \
-        }                                                                                              \
-    } while (0)
-
 static int setup(void **state)
 {
     (void)state;
-    char err[4096], path[1024];
-    if (gj_cl_open(&cl, NULL, err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    snprintf(path, sizeof path, "%s/tests/kernels/bsdf_eval.cl", gj_source_dir());
-    if (gj_cl_build_program(&cl, path, "", &prog, err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
+    if (gj_test_cl_open_program(&cl, "bsdf_eval.cl", "", &prog)) return -1;
     float *nk = gj_metal_pack();
     cl_int st;
     metal_buf = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,

@@ -26,6 +26,7 @@
 #include <cmocka.h>
 
 #include "bvh.h"
+#include "common/cl_fixture.h"
 #include "cl_runtime.h"
 
 static gj_cl cl;
@@ -765,11 +766,7 @@ static void test_empty_and_single(void **state)
 static int setup(void **state)
 {
     (void)state;
-    char err[512] = "";
-    if (gj_cl_open(&cl, NULL, err, sizeof err)) { fprintf(stderr, "%s\n", err); return -1; }
-    char path[1024];
-    snprintf(path, sizeof path, "%s/tests/kernels/bvh_test.cl", gj_source_dir());
-    if (gj_cl_build_program(&cl, path, "", &prog, err, sizeof err)) { fprintf(stderr, "%s\n", err); return -1; }
+    if (gj_test_cl_open_program(&cl, "bvh_test.cl", "", &prog)) return -1;
     cl_int st;
     k_closest = clCreateKernel(prog, "bvh_closest", &st);
     if (st != CL_SUCCESS) return -1;

@@ -14,6 +14,7 @@
 #include <cjson/cJSON.h>
 #include <cmocka.h>
 
+#include "common/cl_fixture.h"
 #include "cl_runtime.h"
 
 #define GJV_OUT 38
@@ -100,11 +101,8 @@ static int setup(void **state)
 {
     (void)state;
     char err[1024];
-    if (gj_cl_open(&cl, NULL, err, sizeof err))
-        return fprintf(stderr, "%s\n", err), -1;
+    if (gj_test_cl_open_program(&cl, "gjv_eval.cl", "", &prog[0])) return -1;
     const char *path = GJPT_SOURCE_DIR "/tests/kernels/gjv_eval.cl";
-    if (gj_cl_build_program(&cl, path, "", &prog[0], err, sizeof err))
-        return fprintf(stderr, "%s\n", err), -1;
     if (cl.has_fp64 && gj_cl_build_program(&cl, path, "-DGJ_DOUBLE=1", &prog[1], err, sizeof err))
         return fprintf(stderr, "%s\n", err), -1;
     return load_reference(GJPT_SOURCE_DIR "/tests/data/gjv/cases.json") ? -1 : 0;

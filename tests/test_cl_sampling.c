@@ -14,6 +14,7 @@
 
 #include <cmocka.h>
 
+#include "common/cl_fixture.h"
 #include "cl_runtime.h"
 
 static gj_cl cl;
@@ -22,18 +23,7 @@ static cl_program prog;
 static int setup(void **state)
 {
     (void)state;
-    char err[4352];
-    if (gj_cl_open(&cl, NULL, err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    char path[1024];
-    snprintf(path, sizeof path, "%s/tests/kernels/sampling_check.cl", gj_source_dir());
-    if (gj_cl_build_program(&cl, path, "", &prog, err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    return 0;
+    return gj_test_cl_open_program(&cl, "sampling_check.cl", "", &prog);
 }
 
 static int teardown(void **state)

@@ -13,6 +13,7 @@
 
 #include <cmocka.h>
 
+#include "common/cl_fixture.h"
 #include "cl_runtime.h"
 #include "film.h"
 #include "spectrum.h"
@@ -30,16 +31,7 @@ static int setup(void **state)
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    if (gj_cl_open(&cl, NULL, err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    char path[1024];
-    snprintf(path, sizeof path, "%s/tests/kernels/spectral_check.cl", gj_source_dir());
-    if (gj_cl_build_program(&cl, path, "", &prog, err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
+    if (gj_test_cl_open_program(&cl, "spectral_check.cl", "", &prog)) return -1;
     return 0;
 }
 

@@ -22,3 +22,18 @@ int gj_test_cl_teardown(void **state)
     gj_cl_close(&g_cl);
     return 0;
 }
+
+int gj_test_cl_open_program(gj_cl *cl, const char *file, const char *options, cl_program *prog)
+{
+    char err[4352], path[1024];
+    if (gj_cl_open(cl, NULL, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    snprintf(path, sizeof path, "%s/tests/kernels/%s", gj_source_dir(), file);
+    if (gj_cl_build_program(cl, path, options, prog, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    return 0;
+}

@@ -3,11 +3,30 @@
 #ifndef GJ_TEST_CL_FIXTURE_H
 #define GJ_TEST_CL_FIXTURE_H
 
+#include <stdio.h>
+#include <stdlib.h>
+
 #include "cl_runtime.h"
 
 extern gj_cl g_cl;
 
 int gj_test_cl_setup(void **state);
 int gj_test_cl_teardown(void **state);
+
+/* Opens the default device into *cl and builds the test kernel file tests/kernels/<file>
+ * with `options` into *prog. On failure prints the error (with the build log) to stderr
+ * and returns -1, as a cmocka group setup does. */
+int gj_test_cl_open_program(gj_cl *cl, const char *file, const char *options, cl_program *prog);
+
+/* Aborts the test binary with the call, the place and the error name when an OpenCL
+ * call does not return CL_SUCCESS. */
+#define CHECK(call)                                                                                    \
+    do {                                                                                               \
+        cl_int st_ = (call);                                                                           \
+        if (st_ != CL_SUCCESS) {                                                                       \
+            fprintf(stderr, "%s:%d: %s: %s\n", __FILE__, __LINE__, #call, gj_cl_error_name(st_));     \
+            abort();                                                                                   \
+        }                                                                                              \
+    } while (0)
 
 #endif

@@ -1,5 +1,6 @@
 /* Test helper: row kernels in float and double (see kernel_rows.h). */
 #include "kernel_rows.h"
+#include "cl_fixture.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,15 +32,6 @@ void gj_rows_close(gj_rows *r)
             clReleaseProgram(r->prog[i]);
     gj_cl_close(&r->cl);
 }
-
-#define CHECK(call)                                                                                    \
-    do {                                                                                               \
-        cl_int st_ = (call);                                                                           \
-        if (st_ != CL_SUCCESS) {                                                                       \
-            fprintf(stderr, "%s:%d: %s: %s\n", __FILE__, __LINE__, #call, gj_cl_error_name(st_));     \
-            abort();                                                                                   \
-        }                                                                                              \
-    } while (0)
 
 double *gj_rows_run(gj_rows *r, int dbl, const char *kernel, cl_mem extra, const double *in, int n, int nin,
                     int nout)
