@@ -34,6 +34,75 @@
 #define GJ_2_OVER_PI R(0.6366197466850281)
 #endif
 
+/* The polynomial kernels of gj_cos_sin, gj_atan2 and gj_exp, for any real type T (real,
+ * or the lane vectors of real_lanes.h, which use the same coefficients and operations):
+ *  GJ_SIN_COS_POLY: with r2 = r^2 (|r| <= pi/4), declares T s, c with
+ *    sin r = r - r^3 s and cos r = 1 + r^2 c (float: through r^9 and r^10; double: r^17, r^18);
+ *  GJ_ATAN_POLY: with t2 = t^2 (|t| <= tan(pi/8)), declares T p with atan t = t p
+ *    (float: through t^17; double: t^37);
+ *  GJ_EXP_POLY: with |r| <= ln2/2, declares T p = e^r (float: through r^7; double: r^13). */
+#if GJ_DOUBLE
+#define GJ_SIN_COS_POLY(T, r2, s, c)                                                               \
+    T s = (T)(R(1.0) / R(1307674368000.0)) + (r2) * (R(-1.0) / R(355687428096000.0));              \
+    s = R(-1.0) / R(6227020800.0) + (r2) * s;                                                      \
+    s = R(1.0) / R(39916800.0) + (r2) * s;                                                         \
+    s = R(-1.0) / R(362880.0) + (r2) * s;                                                          \
+    s = R(1.0) / R(5040.0) + (r2) * s;                                                             \
+    s = R(-1.0) / R(120.0) + (r2) * s;                                                             \
+    s = R(1.0) / R(6.0) + (r2) * s;                                                                \
+    T c = (T)(R(1.0) / R(20922789888000.0)) + (r2) * (R(-1.0) / R(6402373705728000.0));            \
+    c = R(-1.0) / R(87178291200.0) + (r2) * c;                                                     \
+    c = R(1.0) / R(479001600.0) + (r2) * c;                                                        \
+    c = R(-1.0) / R(3628800.0) + (r2) * c;                                                         \
+    c = R(1.0) / R(40320.0) + (r2) * c;                                                            \
+    c = R(-1.0) / R(720.0) + (r2) * c;                                                             \
+    c = R(1.0) / R(24.0) + (r2) * c;                                                               \
+    c = R(-0.5) + (r2) * c
+#define GJ_ATAN_POLY(T, t2, p)                                                                     \
+    T p = (T)(R(1.0) / R(37.0));                                                                   \
+    GJ_UNROLL                                                                                      \
+    for (int k_ = 17; k_ >= 0; --k_)                                                               \
+        p = ((k_ & 1) ? R(-1.0) : R(1.0)) / (real)(2 * k_ + 1) + (t2) * p
+#define GJ_EXP_POLY(T, r, p)                                                                       \
+    T p = (T)(R(1.0) / R(6227020800.0));                                                           \
+    p = R(1.0) / R(479001600.0) + (r) * p;                                                         \
+    p = R(1.0) / R(39916800.0) + (r) * p;                                                          \
+    p = R(1.0) / R(3628800.0) + (r) * p;                                                           \
+    p = R(1.0) / R(362880.0) + (r) * p;                                                            \
+    p = R(1.0) / R(40320.0) + (r) * p;                                                             \
+    p = R(1.0) / R(5040.0) + (r) * p;                                                              \
+    GJ_EXP_POLY_LOW(r, p)
+#else
+#define GJ_SIN_COS_POLY(T, r2, s, c)                                                               \
+    T s = (T)(R(1.0) / R(120.0)) + (r2) * (R(-1.0) / R(5040.0) + (r2) * (R(1.0) / R(362880.0)));   \
+    s = R(1.0) / R(6.0) - (r2) * s;                                                                \
+    T c = (T)(R(1.0) / R(24.0)) + (r2) * (R(-1.0) / R(720.0) + (r2) * (R(1.0) / R(40320.0) +       \
+                                                                       (r2) * (R(-1.0) / R(3628800.0)))); \
+    c = R(-0.5) + (r2) * c
+#define GJ_ATAN_POLY(T, t2, p)                                                                     \
+    T p = (T)(R(1.0) / R(17.0));                                                                   \
+    p = R(-1.0) / R(15.0) + (t2) * p;                                                              \
+    p = R(1.0) / R(13.0) + (t2) * p;                                                               \
+    p = R(-1.0) / R(11.0) + (t2) * p;                                                              \
+    p = R(1.0) / R(9.0) + (t2) * p;                                                                \
+    p = R(-1.0) / R(7.0) + (t2) * p;                                                               \
+    p = R(1.0) / R(5.0) + (t2) * p;                                                                \
+    p = R(-1.0) / R(3.0) + (t2) * p;                                                               \
+    p = R(1.0) + (t2) * p
+#define GJ_EXP_POLY(T, r, p)                                                                       \
+    T p = (T)(R(1.0) / R(5040.0));                                                                 \
+    GJ_EXP_POLY_LOW(r, p)
+#endif
+/* the terms through r^6 / 6!, common to both precisions */
+#define GJ_EXP_POLY_LOW(r, p)                                                                      \
+    p = R(1.0) / R(720.0) + (r) * p;                                                               \
+    p = R(1.0) / R(120.0) + (r) * p;                                                               \
+    p = R(1.0) / R(24.0) + (r) * p;                                                                \
+    p = R(1.0) / R(6.0) + (r) * p;                                                                 \
+    p = R(0.5) + (r) * p;                                                                          \
+    p = R(1.0) + (r) * p;                                                                          \
+    p = R(1.0) + (r) * p
+
 GJ_INLINE real2 gj_cos_sin(real theta)
 {
     if (!(fabs(theta) < GJ_EXPI_FAST_LIMIT))
@@ -43,30 +112,7 @@ GJ_INLINE real2 gj_cos_sin(real theta)
     r = fma(-k, GJ_PIO2_2, r);
     r = fma(-k, GJ_PIO2_3, r);
     real r2 = r * r;
-#if GJ_DOUBLE
-    real s = R(1.0) / R(1307674368000.0) + r2 * (R(-1.0) / R(355687428096000.0));
-    s = R(-1.0) / R(6227020800.0) + r2 * s;
-    s = R(1.0) / R(39916800.0) + r2 * s;
-    s = R(-1.0) / R(362880.0) + r2 * s;
-    s = R(1.0) / R(5040.0) + r2 * s;
-    s = R(-1.0) / R(120.0) + r2 * s;
-    s = R(1.0) / R(6.0) + r2 * s;
-    real c = R(1.0) / R(20922789888000.0) + r2 * (R(-1.0) / R(6402373705728000.0));
-    c = R(-1.0) / R(87178291200.0) + r2 * c;
-    c = R(1.0) / R(479001600.0) + r2 * c;
-    c = R(-1.0) / R(3628800.0) + r2 * c;
-    c = R(1.0) / R(40320.0) + r2 * c;
-    c = R(-1.0) / R(720.0) + r2 * c;
-    c = R(1.0) / R(24.0) + r2 * c;
-    c = R(-0.5) + r2 * c;
-    /* s holds 1/3! - r^2/5! + ...: sin r = r - r^3 s */
-#else
-    real s = R(1.0) / R(120.0) + r2 * (R(-1.0) / R(5040.0) + r2 * (R(1.0) / R(362880.0)));
-    s = R(1.0) / R(6.0) - r2 * s;
-    real c = R(1.0) / R(24.0) + r2 * (R(-1.0) / R(720.0) + r2 * (R(1.0) / R(40320.0) +
-                                                              r2 * (R(-1.0) / R(3628800.0))));
-    c = R(-0.5) + r2 * c;
-#endif
+    GJ_SIN_COS_POLY(real, r2, s, c);
     real sn = r - r * r2 * s;
     real cs = R(1.0) + r2 * c;
     int q = (int)k & 3;
@@ -86,22 +132,7 @@ GJ_INLINE real gj_atan2(real y, real x)
     int big = t > R(0.41421356237309503);
     t = big ? (t - R(1.0)) / (t + R(1.0)) : t;
     real t2 = t * t;
-#if GJ_DOUBLE
-    real p = R(1.0) / R(37.0);
-    GJ_UNROLL
-    for (int k = 17; k >= 0; --k)
-        p = ((k & 1) ? R(-1.0) : R(1.0)) / (real)(2 * k + 1) + t2 * p;
-#else
-    real p = R(1.0) / R(17.0);
-    p = R(-1.0) / R(15.0) + t2 * p;
-    p = R(1.0) / R(13.0) + t2 * p;
-    p = R(-1.0) / R(11.0) + t2 * p;
-    p = R(1.0) / R(9.0) + t2 * p;
-    p = R(-1.0) / R(7.0) + t2 * p;
-    p = R(1.0) / R(5.0) + t2 * p;
-    p = R(-1.0) / R(3.0) + t2 * p;
-    p = R(1.0) + t2 * p;
-#endif
+    GJ_ATAN_POLY(real, t2, p);
     real a = (big ? R(0.78539816339744831) : R(0.0)) + t * p;
     a = ay > ax ? R(1.5707963267948966) - a : a;
     a = x < R(0.0) ? R(3.1415926535897932) - a : a;
@@ -215,27 +246,13 @@ GJ_INLINE real gj_exp(real x)
     real k = rint(xc * R(1.4426950408889634));
     real r = fma(-k, R(0.6931471805599453), xc);
     r = fma(-k, R(2.3190468138462996e-17), r);
-    real p = R(1.0) / R(6227020800.0);
-    p = R(1.0) / R(479001600.0) + r * p;
-    p = R(1.0) / R(39916800.0) + r * p;
-    p = R(1.0) / R(3628800.0) + r * p;
-    p = R(1.0) / R(362880.0) + r * p;
-    p = R(1.0) / R(40320.0) + r * p;
-    p = R(1.0) / R(5040.0) + r * p;
 #else
     real xc = fmin(fmax(x, R(-104.0)), R(89.0));
     real k = rint(xc * R(1.4426950408889634));
     real r = fma(-k, R(0.6931471824645996), xc);
     r = fma(-k, R(-1.904654299957768e-09), r);
-    real p = R(1.0) / R(5040.0);
 #endif
-    p = R(1.0) / R(720.0) + r * p;
-    p = R(1.0) / R(120.0) + r * p;
-    p = R(1.0) / R(24.0) + r * p;
-    p = R(1.0) / R(6.0) + r * p;
-    p = R(0.5) + r * p;
-    p = R(1.0) + r * p;
-    p = R(1.0) + r * p;
+    GJ_EXP_POLY(real, r, p);
     int ki = (int)k, k1 = ki / 2;
     real y = p * gj_pow2(k1) * gj_pow2(ki - k1);
 #if GJ_DOUBLE

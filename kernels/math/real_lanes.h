@@ -148,29 +148,7 @@ GJL_INLINE lreal2 l_cos_sin(lreal th)
     r = l_fma(-k, l_bc(GJ_PIO2_2), r);
     r = l_fma(-k, l_bc(GJ_PIO2_3), r);
     lreal r2 = r * r;
-#if GJ_DOUBLE
-    lreal s = R(1.0) / R(1307674368000.0) + r2 * (R(-1.0) / R(355687428096000.0));
-    s = R(-1.0) / R(6227020800.0) + r2 * s;
-    s = R(1.0) / R(39916800.0) + r2 * s;
-    s = R(-1.0) / R(362880.0) + r2 * s;
-    s = R(1.0) / R(5040.0) + r2 * s;
-    s = R(-1.0) / R(120.0) + r2 * s;
-    s = R(1.0) / R(6.0) + r2 * s;
-    lreal c = R(1.0) / R(20922789888000.0) + r2 * (R(-1.0) / R(6402373705728000.0));
-    c = R(-1.0) / R(87178291200.0) + r2 * c;
-    c = R(1.0) / R(479001600.0) + r2 * c;
-    c = R(-1.0) / R(3628800.0) + r2 * c;
-    c = R(1.0) / R(40320.0) + r2 * c;
-    c = R(-1.0) / R(720.0) + r2 * c;
-    c = R(1.0) / R(24.0) + r2 * c;
-    c = R(-0.5) + r2 * c;
-#else
-    lreal s = R(1.0) / R(120.0) + r2 * (R(-1.0) / R(5040.0) + r2 * (R(1.0) / R(362880.0)));
-    s = R(1.0) / R(6.0) - r2 * s;
-    lreal c = R(1.0) / R(24.0) + r2 * (R(-1.0) / R(720.0) + r2 * (R(1.0) / R(40320.0) +
-                                                               r2 * (R(-1.0) / R(3628800.0))));
-    c = R(-0.5) + r2 * c;
-#endif
+    GJ_SIN_COS_POLY(lreal, r2, s, c);
     lreal sn = r - r * r2 * s;
     lreal cs = R(1.0) + r2 * c;
     lint q = l_to_int(k) & 3;
@@ -193,22 +171,7 @@ GJL_INLINE lreal l_atan2(lreal y, lreal x)
     lreal num = l_sel(big, mn - mx, mn), den = l_sel(big, mn + mx, mx);
     lreal t = l_sel(mx > R(0.0), num / den, l_bc(R(0.0)));
     lreal t2 = t * t;
-#if GJ_DOUBLE
-    lreal p = l_bc(R(1.0) / R(37.0));
-    GJ_UNROLL
-    for (int k = 17; k >= 0; --k)
-        p = ((k & 1) ? R(-1.0) : R(1.0)) / (real)(2 * k + 1) + t2 * p;
-#else
-    lreal p = l_bc(R(1.0) / R(17.0));
-    p = R(-1.0) / R(15.0) + t2 * p;
-    p = R(1.0) / R(13.0) + t2 * p;
-    p = R(-1.0) / R(11.0) + t2 * p;
-    p = R(1.0) / R(9.0) + t2 * p;
-    p = R(-1.0) / R(7.0) + t2 * p;
-    p = R(1.0) / R(5.0) + t2 * p;
-    p = R(-1.0) / R(3.0) + t2 * p;
-    p = R(1.0) + t2 * p;
-#endif
+    GJ_ATAN_POLY(lreal, t2, p);
     lreal a = l_sel(big, l_bc(R(0.78539816339744831)), l_bc(R(0.0))) + t * p;
     a = l_sel(ay > ax, R(1.5707963267948966) - a, a);
     a = l_sel(x < R(0.0), R(3.1415926535897932) - a, a);
@@ -277,27 +240,13 @@ GJL_INLINE lreal l_exp(lreal x)
     lreal k = l_rint(xc * R(1.4426950408889634));
     lreal r = l_fma(-k, l_bc(R(0.6931471805599453)), xc);
     r = l_fma(-k, l_bc(R(2.3190468138462996e-17)), r);
-    lreal p = l_bc(R(1.0) / R(6227020800.0));
-    p = R(1.0) / R(479001600.0) + r * p;
-    p = R(1.0) / R(39916800.0) + r * p;
-    p = R(1.0) / R(3628800.0) + r * p;
-    p = R(1.0) / R(362880.0) + r * p;
-    p = R(1.0) / R(40320.0) + r * p;
-    p = R(1.0) / R(5040.0) + r * p;
 #else
     lreal xc = l_fmin(l_fmax(x, l_bc(R(-104.0))), l_bc(R(89.0)));
     lreal k = l_rint(xc * R(1.4426950408889634));
     lreal r = l_fma(-k, l_bc(R(0.6931471824645996)), xc);
     r = l_fma(-k, l_bc(R(-1.904654299957768e-09)), r);
-    lreal p = l_bc(R(1.0) / R(5040.0));
 #endif
-    p = R(1.0) / R(720.0) + r * p;
-    p = R(1.0) / R(120.0) + r * p;
-    p = R(1.0) / R(24.0) + r * p;
-    p = R(1.0) / R(6.0) + r * p;
-    p = R(0.5) + r * p;
-    p = R(1.0) + r * p;
-    p = R(1.0) + r * p;
+    GJ_EXP_POLY(lreal, r, p);
     lint ki = l_to_int(k), k1 = ki / 2;
     lreal y = p * l_pow2(k1) * l_pow2(ki - k1);
 #if GJ_DOUBLE
