@@ -20,13 +20,23 @@ int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t 
 
 int gjm_eval_build_lanes(gj_cl *cl, int is_double, int lanes, cl_program *out, char *err, size_t errlen)
 {
+    return gjm_eval_build_options(cl, is_double, lanes, getenv("GJM_EXTRA_OPTS"), out, err, errlen);
+}
+
+int gjm_eval_build_scalar(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen)
+{
+    return gjm_eval_build_options(cl, is_double, GJM_EVAL_LANES, "-DGJM_EVAL_SCALAR_ONLY", out, err, errlen);
+}
+
+int gjm_eval_build_options(gj_cl *cl, int is_double, int lanes, const char *extra, cl_program *out, char *err,
+                           size_t errlen)
+{
     if (is_double && !cl->has_fp64) {
         snprintf(err, errlen, "device \"%s\" has no double precision (cl_khr_fp64): cannot use --double",
                  cl->device_name);
         return 1;
     }
     char opts[512];
-    const char *extra = getenv("GJM_EXTRA_OPTS");
     snprintf(opts, sizeof opts, "-DGJ_LANES=%d%s %s", lanes, is_double ? " -DGJ_DOUBLE=1" : "", extra ? extra : "");
     return gj_cl_build_program(cl, gjm_eval_kernel_path(), opts, out, err, errlen);
 }

@@ -20,6 +20,13 @@ const char *gjm_eval_kernel_path(void);
 int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen);
 /* The same with `lanes` (2, 4, 8 or 16) cases per work-item in the lane kernels. */
 int gjm_eval_build_lanes(gj_cl *cl, int is_double, int lanes, cl_program *out, char *err, size_t errlen);
+/* The one-case kernels alone (-DGJM_EVAL_SCALAR_ONLY), for a device whose compiler refuses
+ * the lane code (wide vector types). */
+int gjm_eval_build_scalar(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen);
+/* The same with extra build options appended (`extra` may be NULL); gjm_eval_build_lanes
+ * appends those of the environment variable GJM_EXTRA_OPTS (for experiments). */
+int gjm_eval_build_options(gj_cl *cl, int is_double, int lanes, const char *extra, cl_program *out, char *err,
+                           size_t errlen);
 
 /* Runs `kernel` (gjm_eval_closed, gjm_eval_pade, gjm_expi_closed, gjm_gamma_of: one case
  * per work-item) on n items: in has 18 doubles per item, l one per item, out receives 18 per item.

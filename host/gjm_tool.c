@@ -97,9 +97,16 @@ static int cmd_eval(int argc, char **argv)
         fprintf(stderr, "gjm: out of memory\n");
         goto done;
     }
+    int scalar_only = 0;
     if (gjm_eval_build(&cl, is_double, &prog, err, sizeof err)) {
-        fprintf(stderr, "gjm: %s\n", err);
-        goto done;
+        /* a compiler that refuses the lane code: the one-case kernels alone, if they build */
+        char err2[4096];
+        if (gjm_eval_build_scalar(&cl, is_double, &prog, err2, sizeof err2)) {
+            fprintf(stderr, "gjm: %s\n", err);
+            goto done;
+        }
+        fprintf(stderr, "gjm: the lane kernels do not build on this device; using the one-case kernels\n");
+        scalar_only = 1;
     }
     for (size_t i = 0; i < n; ++i) {
         memcpy(coefs + 18 * i, f.cases[i].coefs, 18 * sizeof(double));
@@ -108,8 +115,9 @@ static int cmd_eval(int argc, char **argv)
     /* closed form on lanes (gjm_lanes.h: within 0.024 of the tolerance of the scalar kernel on
      * every reference case, ~9x its rate on a SIMD CPU device, docs/gjm.md s. 8); --pade: the
      * scalar peer (the oracle) */
-    if (gjm_eval_run_lanes(&cl, prog, is_double, pade ? "gjm_eval_pade" : "gjm_eval_closed_lanes",
-                           pade ? 1 : GJM_EVAL_LANES, coefs, l, &x[0][0][0], n, NULL, NULL, err, sizeof err)) {
+    const char *kernel = pade ? "gjm_eval_pade" : scalar_only ? "gjm_eval_closed" : "gjm_eval_closed_lanes";
+    if (gjm_eval_run_lanes(&cl, prog, is_double, kernel, pade || scalar_only ? 1 : GJM_EVAL_LANES, coefs, l,
+                           &x[0][0][0], n, NULL, NULL, err, sizeof err)) {
         fprintf(stderr, "gjm: %s: %s\n", in, err);
         goto done;
     }

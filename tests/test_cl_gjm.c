@@ -726,6 +726,14 @@ static void test_tool(void **state)
     assert_int_not_equal(gjm_eval_build(&nofp64, 1, &none, err, sizeof err), 0);
     assert_null(none);
     assert_non_null(strstr(err, "no double precision"));
+    /* a device whose compiler refuses the lane code (simulated: an invalid lane count in the
+     * extra options): the tool says so and evaluates with the one-case kernels */
+    snprintf(args, sizeof args, "eval '%s/tests/data/gjm/cases.json' -o '%s/scalar.json'", GJPT_SOURCE_DIR, dir);
+    setenv("GJM_EXTRA_OPTS", "-DGJ_LANES=5", 1);
+    int rc = run_tool(args, out, sizeof out);
+    unsetenv("GJM_EXTRA_OPTS");
+    if (rc != 0 || !strstr(out, "lane kernels do not build") || !strstr(out, "296 cases, 296 within tolerance"))
+        fail_msg("fallback to the one-case kernels: exit %d, output:\n%s", rc, out);
     assert_int_equal(run_tool("--help", out, sizeof out), 0);
     assert_non_null(strstr(out, "usage: gjm eval"));
     assert_int_not_equal(run_tool("eval", out, sizeof out), 0);

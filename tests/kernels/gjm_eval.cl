@@ -5,7 +5,10 @@
  *   mats:  18 per case (a row-major 3x3 complex matrix), l: 1 per case. */
 #include "optics/gjm.h"
 #include "optics/gjm_pade.h"
+#ifndef GJM_EVAL_SCALAR_ONLY /* -DGJM_EVAL_SCALAR_ONLY: the one-case kernels alone (devices whose
+                              * compiler refuses the lane code, gjm_eval_build_scalar) */
 #include "optics/gjm_pade_lanes.h"
+#endif
 
 GJ_INLINE cmat3 load_cmat3(global const real *p)
 {
@@ -98,6 +101,7 @@ kernel void gjm_elementary(global const real *in, global const real *l, global r
     (void)l;
 }
 
+#ifndef GJM_EVAL_SCALAR_ONLY
 /* ---- GJ_LANES cases per work-item (lanes), the same buffers ---- */
 
 /* The inputs of work-item get_global_id(0): cases [base, base + GJ_LANES). A full group
@@ -171,3 +175,4 @@ kernel void gjm_eval_pade_lanes(global const real *coefs, global const real *l, 
     lanes_load(&g, coefs, l, &k, &lv);
     lanes_store(&g, x, lgjm_pade_eval(k, lv));
 }
+#endif /* GJM_EVAL_SCALAR_ONLY */
