@@ -5,7 +5,15 @@
  * cases (worst err/tolerance ratio), the equal-accuracy comparisons, the Pade peer's
  * lockstep cost and the cold / warm program build times.
  *
- *   build/bench/bench_gjm [--device N|NAME] [--items N] [--cases FILE]
+ *   build/bench/bench_gjm [--device N|NAME] [--items N] [--cases FILE] [--scalar-only] [--cost-split]
+ *
+ * --scalar-only: the one-case kernels alone (no lane programs: on a GPU a warp is the SIMD
+ * group, and the lane programs' cold builds are long).
+ *
+ * --cost-split: instead of the full table, what each part of the float closed form on 16
+ * lanes costs (variants with parts removed, GJM_LANES_COST_SPLIT in gjm_lanes.h: wrong
+ * results, timing only) against the double Pade peer on 8 lanes, and the ratios each
+ * variant would reach: the bound on what any faster eigenvalue solve could give.
  *
  * Workloads: "reference" tiles the 296 reference cases (l||A|| up to 1e4, l|g| up to
  * 8.5e5); "renderer-like" draws random passive media with l||Gamma||_F log-uniform in
@@ -151,10 +159,72 @@ static int cmp_key(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* --cost-split: the float closed form on 16 lanes with parts removed (GJM_LANES_COST_SPLIT,
+ * gjm_lanes.h; wrong results, timing only) against the double Pade peer on 8 lanes (the
+ * cheapest scaling and squaring within the float tolerance), best of 9 alternated runs. */
+static int cost_split(gj_cl *cl, const gjm_case_file *f, double **in_w, double **l_w, const char **wname, int nw,
+                      size_t n)
+{
+    enum { NSPLIT = 4 };
+    static const char *what[NSPLIT + 1] = {
+        "closed form (float-float eigenvalues: within the tolerance)",
+        "eigenvalues in plain real, no float-float (misses the tolerance)",
+        "no eigenvalue solve (the diagonal of A)",
+        "no eigenvalue solve, no divided differences (load, assembly, store)",
+        "Pade peer, double, 8 lanes",
+    };
+    static const variant closed16 = {"closed", "gjm_eval_closed_lanes", 16};
+    static const variant pade8 = {"pade", "gjm_eval_pade_lanes", 8};
+    if (!cl->has_fp64) {
+        fprintf(stderr, "bench_gjm: --cost-split needs a device with fp64 (the double Pade peer)\n");
+        return 1;
+    }
+    cl_program prog[NSPLIT + 1];
+    char err[1024], opts[64];
+    for (int k = 0; k <= NSPLIT; ++k) {
+        snprintf(opts, sizeof opts, "-DGJM_LANES_COST_SPLIT=%d", k < NSPLIT ? k : 0);
+        if (gjm_eval_build_options(cl, k == NSPLIT, k < NSPLIT ? 16 : 8, opts, &prog[k], err, sizeof err)) {
+            fprintf(stderr, "bench_gjm: %s\n", err);
+            return 1;
+        }
+    }
+    double *x = malloc(18 * n * sizeof(double));
+    if (!x) {
+        fprintf(stderr, "bench_gjm: out of memory\n");
+        return 1;
+    }
+    double worst_f[NSPLIT + 1], own;
+    const char *id;
+    for (int k = 0; k <= NSPLIT; ++k)
+        worst_f[k] = worst_ratio(cl, prog[k], k == NSPLIT, k < NSPLIT ? &closed16 : &pade8, f, &own, &id);
+    printf("\ncost split: float closed form on 16 lanes, parts removed, against the double Pade peer on 8 lanes\n");
+    printf("(exp per CPU-second, best of 9 alternated runs; ns = 1e9 / rate; worst = err / float tolerance)\n");
+    for (int w = 0; w < nw; ++w) {
+        double wall[NSPLIT + 1] = {0}, cpu[NSPLIT + 1] = {0};
+        for (int rep = 0; rep < 9; ++rep)
+            for (int k = 0; k <= NSPLIT; ++k)
+                rate(cl, prog[k], k == NSPLIT, k < NSPLIT ? &closed16 : &pade8, in_w[w], l_w[w], x, n, &wall[k],
+                     &cpu[k]);
+        printf("\n%s:\n", wname[w]);
+        for (int k = 0; k <= NSPLIT; ++k)
+            printf("  %-68s %10.4g exp/cpu-s %6.1f ns  vs pade %5.2fx  worst %.3g\n", what[k], cpu[k], 1e9 / cpu[k],
+                   cpu[k] / cpu[NSPLIT], worst_f[k]);
+        printf("  parts (ns per exp): float-float of the eigenvalue solve %.1f, plain eigenvalue solve %.1f, "
+               "divided differences %.1f, load + assembly + store %.1f\n",
+               1e9 / cpu[0] - 1e9 / cpu[1], 1e9 / cpu[1] - 1e9 / cpu[2], 1e9 / cpu[2] - 1e9 / cpu[3], 1e9 / cpu[3]);
+        printf("  3x the peer needs %.1f ns per exp\n", 1e9 / (3 * cpu[NSPLIT]));
+    }
+    free(x);
+    for (int k = 0; k <= NSPLIT; ++k)
+        clReleaseProgram(prog[k]);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *device = NULL, *cases_path = GJPT_SOURCE_DIR "/tests/data/gjm/cases.json";
     size_t items = 1 << 18;
+    int cost_split_only = 0, scalar_only = 0;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--device") && i + 1 < argc)
             device = argv[++i];
@@ -162,8 +232,12 @@ int main(int argc, char **argv)
             items = (size_t)atol(argv[++i]);
         else if (!strcmp(argv[i], "--cases") && i + 1 < argc)
             cases_path = argv[++i];
+        else if (!strcmp(argv[i], "--cost-split"))
+            cost_split_only = 1;
+        else if (!strcmp(argv[i], "--scalar-only"))
+            scalar_only = 1;
         else {
-            fprintf(stderr, "usage: bench_gjm [--device N|NAME] [--items N] [--cases FILE]\n");
+            fprintf(stderr, "usage: bench_gjm [--device N|NAME] [--items N] [--cases FILE] [--scalar-only] [--cost-split]\n");
             return 2;
         }
     }
@@ -194,13 +268,20 @@ int main(int argc, char **argv)
      * 16-lane one */
     cl_program prog[2][NWIDTH] = {{NULL, NULL, NULL}, {NULL, NULL, NULL}};
     int nprec = cl.has_fp64 ? 2 : 1;
-    for (int dbl = 0; dbl < nprec; ++dbl)
-        for (int w = 0; w < NWIDTH; ++w) {
+    cl_program prog_scalar[2] = {NULL, NULL}; /* the one-case kernels: from the 16-lane program */
+    for (int dbl = 0; dbl < nprec && !cost_split_only; ++dbl) {
+        for (int w = 0; w < NWIDTH && !scalar_only; ++w) {
             int lanes = 8 << w;
             double t0 = now_s();
             if (gjm_eval_build_lanes(&cl, dbl, lanes, &prog[dbl][w], err, sizeof err)) {
-                fprintf(stderr, "bench_gjm: %s\n", err);
-                return 1;
+                /* a compiler that refuses a lane width (e.g. 32-wide vectors): its rows are left out */
+                char *nl = strchr(err, '\n');
+                if (nl)
+                    *nl = 0;
+                printf("program build (%s, GJ_LANES=%d): FAILED, its rows left out (%s)\n", dbl ? "double" : "float",
+                       lanes, err);
+                prog[dbl][w] = NULL;
+                continue;
             }
             double cold = now_s() - t0;
             gj_build_stats s0 = gj_cl_build_stats();
@@ -216,6 +297,30 @@ int main(int argc, char **argv)
                    dbl ? "double" : "float", lanes, cold, warm,
                    s1.cache_hits > s0.cache_hits ? "cache hit" : "NO cache hit");
         }
+        if (prog[dbl][1]) {
+            prog_scalar[dbl] = prog[dbl][1];
+            clRetainProgram(prog_scalar[dbl]);
+        } else {
+            double t0 = now_s();
+            gj_build_stats s0 = gj_cl_build_stats();
+            if (gjm_eval_build_scalar(&cl, dbl, &prog_scalar[dbl], err, sizeof err)) {
+                fprintf(stderr, "bench_gjm: %s\n", err);
+                return 1;
+            }
+            double cold = now_s() - t0;
+            gj_build_stats s1 = gj_cl_build_stats();
+            clReleaseProgram(prog_scalar[dbl]);
+            t0 = now_s();
+            if (gjm_eval_build_scalar(&cl, dbl, &prog_scalar[dbl], err, sizeof err)) {
+                fprintf(stderr, "bench_gjm: %s\n", err);
+                return 1;
+            }
+            gj_build_stats s2 = gj_cl_build_stats();
+            printf("program build (%s, one-case kernels only): %s %.3f s, warm %.3f s (%s; target < 0.2 s)\n",
+                   dbl ? "double" : "float", s1.cache_hits > s0.cache_hits ? "cached" : "cold", cold,
+                   now_s() - t0, s2.cache_hits > s1.cache_hits ? "cache hit" : "NO cache hit");
+        }
+    }
 
     /* workloads: reference (tiled), renderer-like, renderer-like sorted by ||M||_1 (neighbouring
      * lanes alike: the lockstep-free reference point for the lane kernels) */
@@ -253,6 +358,20 @@ int main(int argc, char **argv)
         l_w[2][i] = l_w[1][j];
     }
     const char *wname[NW] = {"reference", "renderer-like", "renderer-sorted"};
+    if (cost_split_only) {
+        int rc = cost_split(&cl, &f, in_w, l_w, wname, NW, n);
+        gjm_cases_free(&f);
+        gj_cl_close(&cl);
+        for (int w = 0; w < NW; ++w) {
+            free(in_w[w]);
+            free(l_w[w]);
+        }
+        free(x);
+        free(key);
+        char cmd[128];
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", cache);
+        return system(cmd) == 0 ? rc : 1;
+    }
 
     /* what lockstep costs the Pade peer: squarings per exponential, each lane's own vs the
      * largest of its group (the group's degree is the largest too) */
@@ -286,20 +405,28 @@ int main(int argc, char **argv)
            "exp/cpu-s", "vs pade", "worst", "worst (f32 tol)");
     /* [precision][workload][variant] */
     static double wall[2][NW][NVAR], cpu[2][NW][NVAR], worst[2][NVAR], worst_f[2][NVAR];
+#define PROG_OF(dbl, v) (variants[v].lanes == 1 ? prog_scalar[dbl] : prog[dbl][width_index(variants[v].lanes)])
     const char *worst_id[2][NVAR];
     for (int dbl = 0; dbl < nprec; ++dbl)
-        for (int v = 0; v < NVAR; ++v)
-            worst_f[dbl][v] = worst_ratio(&cl, prog[dbl][width_index(variants[v].lanes)], dbl, &variants[v], &f,
-                                          &worst[dbl][v], &worst_id[dbl][v]);
+        for (int v = 0; v < NVAR; ++v) {
+            cl_program pv = PROG_OF(dbl, v);
+            worst_f[dbl][v] = worst[dbl][v] = NAN;
+            worst_id[dbl][v] = "not built";
+            if (pv)
+                worst_f[dbl][v] = worst_ratio(&cl, pv, dbl, &variants[v], &f, &worst[dbl][v], &worst_id[dbl][v]);
+        }
     for (int dbl = 0; dbl < nprec; ++dbl)
         for (int w = 0; w < NW; ++w) {
             /* alternate the variants and keep each one's best: the machine is shared */
             for (int rep = 0; rep < 9; ++rep)
                 for (int v = 0; v < NVAR; ++v)
-                    rate(&cl, prog[dbl][width_index(variants[v].lanes)], dbl, &variants[v], in_w[w], l_w[w], x,
-                         n, &wall[dbl][w][v], &cpu[dbl][w][v]);
+                    if (PROG_OF(dbl, v))
+                        rate(&cl, PROG_OF(dbl, v), dbl, &variants[v], in_w[w], l_w[w], x, n, &wall[dbl][w][v],
+                             &cpu[dbl][w][v]);
             for (int v = 0; v < NVAR; ++v) {
                 int peer = v | 1; /* the Pade variant of the same lanes */
+                if (!PROG_OF(dbl, v))
+                    continue;
                 printf("%-7s %-7s %5d %-16s %11.4g %11.4g %9.2f %8.3g (%s) %8.3g\n", dbl ? "double" : "float",
                        variants[v].method, variants[v].lanes, wname[w], wall[dbl][w][v], cpu[dbl][w][v],
                        cpu[dbl][w][v] / cpu[dbl][w][peer], worst[dbl][v], worst_id[dbl][v], worst_f[dbl][v]);
@@ -311,7 +438,8 @@ int main(int argc, char **argv)
 
     /* equal accuracy: the fastest closed form and the fastest Pade within the float tolerance
      * on every reference case, among the lane variants, and among the scalar ones */
-    for (int lanes_rows = 1; lanes_rows >= 0; --lanes_rows)
+    int on_gpu = (cl.type & CL_DEVICE_TYPE_GPU) != 0;
+    for (int lanes_rows = !scalar_only; lanes_rows >= 0; --lanes_rows)
         for (int w = 0; w < NW; ++w) {
             double best[2] = {0, 0};
             int bd[2] = {-1, -1}, bv[2] = {-1, -1};
@@ -320,25 +448,32 @@ int main(int argc, char **argv)
                     int m = v & 1;
                     if ((variants[v].lanes > 1) != lanes_rows || !(worst_f[dbl][v] <= 1))
                         continue;
-                    if (cpu[dbl][w][v] > best[m])
-                        best[m] = cpu[dbl][w][v], bd[m] = dbl, bv[m] = v;
+                    /* on a CPU device, exp per CPU-second (steady on a shared machine); on a
+                     * GPU the host only waits, so the device's wall-clock rate */
+                    double r = on_gpu ? wall[dbl][w][v] : cpu[dbl][w][v];
+                    if (r > best[m])
+                        best[m] = r, bd[m] = dbl, bv[m] = v;
                 }
             if (bv[0] < 0 || bv[1] < 0) {
                 printf("equal accuracy (%s, %s): no %s variant within the float tolerance\n",
                        lanes_rows ? "lanes" : "scalar", wname[w], bv[0] < 0 ? "closed" : "pade");
                 continue;
             }
-            printf("equal accuracy (%s), %s: closed %s x%d %.4g vs pade %s x%d %.4g exp/cpu-s: %.2fx "
+            printf("equal accuracy (%s), %s: closed %s x%d %.4g vs pade %s x%d %.4g %s: %.2fx "
                    "(wall %.2fx)\n",
                    lanes_rows ? "lanes" : "scalar", wname[w], bd[0] ? "double" : "float", variants[bv[0]].lanes,
-                   best[0], bd[1] ? "double" : "float", variants[bv[1]].lanes, best[1], best[0] / best[1],
-                   wall[bd[0]][w][bv[0]] / wall[bd[1]][w][bv[1]]);
+                   best[0], bd[1] ? "double" : "float", variants[bv[1]].lanes, best[1],
+                   on_gpu ? "exp/s" : "exp/cpu-s", best[0] / best[1], wall[bd[0]][w][bv[0]] / wall[bd[1]][w][bv[1]]);
         }
     printf("targets: closed form >= 3x the Pade rate at equal or better accuracy; warm build < 0.2 s\n");
 
-    for (int dbl = 0; dbl < nprec; ++dbl)
+    for (int dbl = 0; dbl < nprec; ++dbl) {
         for (int w = 0; w < NWIDTH; ++w)
-            clReleaseProgram(prog[dbl][w]);
+            if (prog[dbl][w])
+                clReleaseProgram(prog[dbl][w]);
+        if (prog_scalar[dbl])
+            clReleaseProgram(prog_scalar[dbl]);
+    }
     gjm_cases_free(&f);
     gj_cl_close(&cl);
     for (int w = 0; w < NW; ++w) {

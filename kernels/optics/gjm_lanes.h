@@ -13,7 +13,16 @@
  *  - cluster (Taylor) or not, close pair (sinh series) or not: each side evaluated only
  *    when some lane of the group needs it (lane-uniform any()), then selected.
  * So a group costs its straight-line part plus both sides of the cluster test only where
- * its lanes disagree. Results match the scalar kernel lane by lane (test_cl_gjm). */
+ * its lanes disagree. Results match the scalar kernel lane by lane (test_cl_gjm).
+ *
+ * GJM_LANES_COST_SPLIT (benchmark only, `bench_gjm --cost-split`; WRONG results) removes
+ * parts to measure what they cost: 1 = characteristic polynomial and roots in plain real
+ * (Cardano's roots, no float-float anywhere: the cheapest eigenvalue solve, which misses
+ * the tolerance), 2 = no eigenvalue solve (the diagonal of A instead), 3 = no eigenvalue
+ * solve and no divided differences (load, assembly, store). */
+#ifndef GJM_LANES_COST_SPLIT
+#define GJM_LANES_COST_SPLIT 0
+#endif
 #ifndef GJ_OPTICS_GJM_LANES_H
 #define GJ_OPTICS_GJM_LANES_H
 
@@ -73,6 +82,10 @@ GJL_INLINE lcplx lgjm_cbrt_scaled(lcplx a, lcplx q, lcplx *v)
 /* gjm_eigenvalues_traceless on lanes */
 GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
 {
+#if GJM_LANES_COST_SPLIT >= 2
+    lam[0] = lffc_from(a_in.m[0]), lam[1] = lffc_from(a_in.m[4]), lam[2] = lffc_from(a_in.m[8]);
+    return;
+#endif
     lreal amax = l_bc(R(0.0));
     GJ_UNROLL
     for (int k = 0; k < 9; ++k)
@@ -91,6 +104,19 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
         a = lcm3_sel(tiny, lcm3_scale(a, l_pow2(-e + e / 2)), a);
     lreal back = l_pow2(e);
 
+#if GJM_LANES_COST_SPLIT == 1
+    /* Q and R in plain real (cost split only) */
+    lcplx qs = lc_zero();
+    GJ_UNROLL
+    for (int i = 0; i < 3; ++i)
+        qs = lc_add(qs, lc_scale(lc_mul(a.m[4 * i], a.m[4 * i]), l_bc(R(0.5))));
+    qs = lc_add(qs, lc_add(lc_mul(a.m[1], a.m[3]), lc_add(lc_mul(a.m[2], a.m[6]), lc_mul(a.m[5], a.m[7]))));
+    lcplx m0 = lc_sub(lc_mul(a.m[4], a.m[8]), lc_mul(a.m[5], a.m[7]));
+    lcplx m1 = lc_sub(lc_mul(a.m[3], a.m[8]), lc_mul(a.m[5], a.m[6]));
+    lcplx m2 = lc_sub(lc_mul(a.m[3], a.m[7]), lc_mul(a.m[4], a.m[6]));
+    lcplx rs = lc_add(lc_sub(lc_mul(a.m[0], m0), lc_mul(a.m[1], m1)), lc_mul(a.m[2], m2));
+    lffc Q = lffc_from(qs), Rd = lffc_from(rs);
+#else
     /* Q = tr(A^2)/2, R = det(A) by Dot2 (as gjm.h) */
     lff_acc qre = lff_acc_first(R(0.5) * a.m[0].x, a.m[0].x), qim = lff_acc_first(a.m[0].x, a.m[0].y);
     qre = lff_acc_prod(qre, -R(0.5) * a.m[0].y, a.m[0].y);
@@ -139,6 +165,8 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
     }
     lffc Rd = lffc_make(lff_acc_value(dre), lff_acc_value(dim));
 
+#endif
+
     /* 1. Cardano, the sign of the square root per lane */
     lcplx qc = lc_scale(lffc_to(Q), l_bc(R(1.0) / R(3.0))), rc = lc_scale(lffc_to(Rd), l_bc(R(0.5)));
     lcplx sc = lgjm_sqrt_scaled(lc_sub(lc_mul(rc, rc), lc_mul(lc_mul(qc, qc), qc)));
@@ -152,6 +180,12 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
     lcplx l1 = lc_add(lc_mul(u, om), lc_mul(v, omc));
     lcplx l2 = lc_add(lc_mul(u, omc), lc_mul(v, om));
 
+#if GJM_LANES_COST_SPLIT == 1
+    lam[0] = lffc_sel(zero, lffc_zero(), lffc_ldexp(lffc_from(l0), back));
+    lam[1] = lffc_sel(zero, lffc_zero(), lffc_ldexp(lffc_from(l1), back));
+    lam[2] = lffc_sel(zero, lffc_zero(), lffc_ldexp(lffc_from(l2), back));
+    return;
+#endif
     /* 2. the most isolated root, one float-float Newton step */
     lreal d01 = lc_abs2(lc_sub(l0, l1)), d02 = lc_abs2(lc_sub(l0, l2)), d12 = lc_abs2(lc_sub(l1, l2));
     lreal i0 = l_fmin(d01, d02), i1 = l_fmin(d01, d12), i2 = l_fmin(d02, d12);
@@ -272,6 +306,10 @@ GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
      * exponential(s): on lanes a group mixing the cases paid up to seven exponentials; here
      * three, and the series without range reduction (|arguments| < 1). The reciprocals of the
      * differences (|.| >= 1 where used) are taken before the exponentials are known. */
+#if GJM_LANES_COST_SPLIT == 3
+    (void)g, (void)diam2, (void)ln2;
+    lcplx d0 = dz01, d1 = dz12, d2 = dz02; /* no divided differences (cost split only) */
+#else
     lffc c = lffc_make(lff_neg(lff_two_prod(l, g.y)), lff_two_prod(l, g.x));
     lmask cluster = diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER;
     lcplx x01 = lc_neg(dz01), x02 = lc_neg(dz02), x12 = lc_neg(dz12); /* z1 - z0, z2 - z0, z2 - z1 */
@@ -297,6 +335,7 @@ GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
     }
     f012 = lc_sel(cluster, lc_mul(e0, phi2), lc_mul(lc_sub(f12, f01), lc_inv(x02)));
     lcplx d0 = e0, d1 = f01, d2 = f012;
+#endif
 
     /* X = d0 I + d1 (i M1) - d2 M1 M2 */
     lcmat3 la = lcm3_scale(a, l);
