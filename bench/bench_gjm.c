@@ -220,6 +220,42 @@ static int cost_split(gj_cl *cl, const gjm_case_file *f, double **in_w, double *
     return 0;
 }
 
+/* Builds the program with `lanes` lanes (0: the one-case kernels alone) twice, cold then
+ * from the binary cache, and prints both times. A failed build (a compiler that refuses a
+ * lane width, e.g. 32-wide vectors) is reported and leaves *prog NULL; returns 1 then. */
+static int build_timed(gj_cl *cl, int dbl, int lanes, cl_program *prog)
+{
+    char err[1024], what[64];
+    if (lanes)
+        snprintf(what, sizeof what, "GJ_LANES=%d", lanes);
+    else
+        snprintf(what, sizeof what, "one-case kernels only");
+    double t[3];
+    gj_build_stats st[3];
+    for (int k = 0; k < 2; ++k) {
+        if (k)
+            clReleaseProgram(*prog);
+        t[k] = now_s();
+        st[k] = gj_cl_build_stats();
+        int bad = lanes ? gjm_eval_build_lanes(cl, dbl, lanes, prog, err, sizeof err)
+                        : gjm_eval_build_scalar(cl, dbl, prog, err, sizeof err);
+        if (bad) {
+            char *nl = strchr(err, '\n');
+            if (nl)
+                *nl = 0;
+            printf("program build (%s, %s): FAILED, its rows left out (%s)\n", dbl ? "double" : "float", what, err);
+            *prog = NULL;
+            return 1;
+        }
+    }
+    t[2] = now_s();
+    st[2] = gj_cl_build_stats();
+    printf("program build (%s, %s): %s %.3f s, warm %.3f s (%s; target < 0.2 s)\n", dbl ? "double" : "float", what,
+           st[1].cache_hits > st[0].cache_hits ? "cached" : "cold", t[1] - t[0], t[2] - t[1],
+           st[2].cache_hits > st[1].cache_hits ? "cache hit" : "NO cache hit");
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *device = NULL, *cases_path = GJPT_SOURCE_DIR "/tests/data/gjm/cases.json";
@@ -270,55 +306,13 @@ int main(int argc, char **argv)
     int nprec = cl.has_fp64 ? 2 : 1;
     cl_program prog_scalar[2] = {NULL, NULL}; /* the one-case kernels: from the 16-lane program */
     for (int dbl = 0; dbl < nprec && !cost_split_only; ++dbl) {
-        for (int w = 0; w < NWIDTH && !scalar_only; ++w) {
-            int lanes = 8 << w;
-            double t0 = now_s();
-            if (gjm_eval_build_lanes(&cl, dbl, lanes, &prog[dbl][w], err, sizeof err)) {
-                /* a compiler that refuses a lane width (e.g. 32-wide vectors): its rows are left out */
-                char *nl = strchr(err, '\n');
-                if (nl)
-                    *nl = 0;
-                printf("program build (%s, GJ_LANES=%d): FAILED, its rows left out (%s)\n", dbl ? "double" : "float",
-                       lanes, err);
-                prog[dbl][w] = NULL;
-                continue;
-            }
-            double cold = now_s() - t0;
-            gj_build_stats s0 = gj_cl_build_stats();
-            clReleaseProgram(prog[dbl][w]);
-            t0 = now_s();
-            if (gjm_eval_build_lanes(&cl, dbl, lanes, &prog[dbl][w], err, sizeof err)) {
-                fprintf(stderr, "bench_gjm: %s\n", err);
-                return 1;
-            }
-            double warm = now_s() - t0;
-            gj_build_stats s1 = gj_cl_build_stats();
-            printf("program build (%s, GJ_LANES=%d): cold %.3f s, warm %.3f s (%s; target < 0.2 s)\n",
-                   dbl ? "double" : "float", lanes, cold, warm,
-                   s1.cache_hits > s0.cache_hits ? "cache hit" : "NO cache hit");
-        }
+        for (int w = 0; w < NWIDTH && !scalar_only; ++w)
+            build_timed(&cl, dbl, 8 << w, &prog[dbl][w]); /* NULL where it fails: rows left out */
         if (prog[dbl][1]) {
             prog_scalar[dbl] = prog[dbl][1];
             clRetainProgram(prog_scalar[dbl]);
-        } else {
-            double t0 = now_s();
-            gj_build_stats s0 = gj_cl_build_stats();
-            if (gjm_eval_build_scalar(&cl, dbl, &prog_scalar[dbl], err, sizeof err)) {
-                fprintf(stderr, "bench_gjm: %s\n", err);
-                return 1;
-            }
-            double cold = now_s() - t0;
-            gj_build_stats s1 = gj_cl_build_stats();
-            clReleaseProgram(prog_scalar[dbl]);
-            t0 = now_s();
-            if (gjm_eval_build_scalar(&cl, dbl, &prog_scalar[dbl], err, sizeof err)) {
-                fprintf(stderr, "bench_gjm: %s\n", err);
-                return 1;
-            }
-            gj_build_stats s2 = gj_cl_build_stats();
-            printf("program build (%s, one-case kernels only): %s %.3f s, warm %.3f s (%s; target < 0.2 s)\n",
-                   dbl ? "double" : "float", s1.cache_hits > s0.cache_hits ? "cached" : "cold", cold,
-                   now_s() - t0, s2.cache_hits > s1.cache_hits ? "cache hit" : "NO cache hit");
+        } else if (build_timed(&cl, dbl, 0, &prog_scalar[dbl])) {
+            return 1;
         }
     }
 
@@ -358,19 +352,10 @@ int main(int argc, char **argv)
         l_w[2][i] = l_w[1][j];
     }
     const char *wname[NW] = {"reference", "renderer-like", "renderer-sorted"};
+    int rc = 0;
     if (cost_split_only) {
-        int rc = cost_split(&cl, &f, in_w, l_w, wname, NW, n);
-        gjm_cases_free(&f);
-        gj_cl_close(&cl);
-        for (int w = 0; w < NW; ++w) {
-            free(in_w[w]);
-            free(l_w[w]);
-        }
-        free(x);
-        free(key);
-        char cmd[128];
-        snprintf(cmd, sizeof cmd, "rm -rf '%s'", cache);
-        return system(cmd) == 0 ? rc : 1;
+        rc = cost_split(&cl, &f, in_w, l_w, wname, NW, n);
+        goto done;
     }
 
     /* what lockstep costs the Pade peer: squarings per exponential, each lane's own vs the
@@ -455,7 +440,7 @@ int main(int argc, char **argv)
                         best[m] = r, bd[m] = dbl, bv[m] = v;
                 }
             if (bv[0] < 0 || bv[1] < 0) {
-                printf("equal accuracy (%s, %s): no %s variant within the float tolerance\n",
+                printf("equal accuracy (%s, %s): no %s variant built and within the float tolerance\n",
                        lanes_rows ? "lanes" : "scalar", wname[w], bv[0] < 0 ? "closed" : "pade");
                 continue;
             }
@@ -467,6 +452,7 @@ int main(int argc, char **argv)
         }
     printf("targets: closed form >= 3x the Pade rate at equal or better accuracy; warm build < 0.2 s\n");
 
+done:
     for (int dbl = 0; dbl < nprec; ++dbl) {
         for (int w = 0; w < NWIDTH; ++w)
             if (prog[dbl][w])
@@ -484,5 +470,5 @@ int main(int argc, char **argv)
     free(key);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", cache);
-    return system(cmd) == 0 ? 0 : 1;
+    return system(cmd) == 0 ? rc : 1;
 }
