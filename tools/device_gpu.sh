@@ -3,9 +3,12 @@
 # (tools/device_kit.sh): OpenCL through NVIDIA's ICD, then
 #   1. the device list;
 #   2. `gjm eval` on the reference cases, float and double (accuracy on the GPU);
-#   3. the GJM benchmark (closed form vs scaling and squaring, bench/bench_gjm.c);
-#   4. a profiled Cornell box render (render --profile).
-# Each step has its own time limit, so one that hangs leaves the others their time; logs and
+#   3. the GJM benchmark, one case per work-item (closed form vs scaling and squaring,
+#      bench/bench_gjm.c);
+#   4. a profiled Cornell box render (render --profile);
+#   5. the GJM benchmark with the lane programs too.
+# Each step has its own time limit (together 600 s, one device call's limit), so one that hangs
+# leaves the others their time; logs and
 # results go to $OUT (the device tool's folder) or out/device.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -29,16 +32,18 @@ export LD_LIBRARY_PATH="$PWD/.device/lib$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_P
 export GJPT_SOURCE_DIR="$PWD" GJPT_CACHE_DIR=/tmp/gjpt-cache
 bin=.device/bin
 (nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv 2>&1 || true) | tee "$out/devices.txt"
-timeout 60 $bin/render --list-devices 2>&1 | tee -a "$out/devices.txt"
+timeout 30 $bin/render --list-devices 2>&1 | tee -a "$out/devices.txt"
 for prec in float double; do
     opt=$([ $prec = double ] && echo --double)
-    /usr/bin/time -f "gjm eval $prec: %e s" timeout 180 $bin/gjm eval tests/data/gjm/cases.json \
-        -o "$out/gjm_$prec.json" $opt --device "$dev" 2>&1 | tail -4
+    t0=$SECONDS
+    timeout 90 $bin/gjm eval tests/data/gjm/cases.json -o "$out/gjm_$prec.json" $opt --device "$dev" 2>&1 | tail -4
+    echo "gjm eval $prec: $((SECONDS - t0)) s (cold program build included)"
 done | tee "$out/gjm.txt"
-# the one-case kernels first (a warp is the GPU's SIMD group; short builds), then the lane
-# programs too (long cold builds, and a compiler may refuse the 32-wide vectors: left out)
-timeout 150 $bin/bench_gjm --device "$dev" --items "${GJPT_BENCH_ITEMS:-1048576}" --scalar-only 2>&1 |
+# the one-case kernels (a warp is the GPU's SIMD group; short builds), the profiled render,
+# then the lane programs too (long cold builds; a compiler may refuse the 32-wide vectors:
+# left out), last since most likely to run out of time
+timeout 120 $bin/bench_gjm --device "$dev" --items "${GJPT_BENCH_ITEMS:-1048576}" --scalar-only 2>&1 |
     tee "$out/bench_gjm_scalar.txt"
-timeout 300 $bin/bench_gjm --device "$dev" --items "${GJPT_BENCH_ITEMS:-1048576}" 2>&1 | tee "$out/bench_gjm.txt"
-timeout 120 $bin/render scenes/cornell_box.gltf -o /tmp/cornell_gpu.exr --spp 256 --device "$dev" \
+timeout 90 $bin/render scenes/cornell_box.gltf -o /tmp/cornell_gpu.exr --spp 256 --device "$dev" \
     --profile --profile-json "$out/cornell_profile.json" --verbose --quiet 2>&1 | tee "$out/cornell.txt"
+timeout 180 $bin/bench_gjm --device "$dev" --items "${GJPT_BENCH_ITEMS:-1048576}" 2>&1 | tee "$out/bench_gjm.txt"
