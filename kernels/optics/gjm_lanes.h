@@ -80,8 +80,9 @@ GJL_INLINE lcplx lgjm_cbrt_scaled(lcplx a, lcplx q, lcplx *v)
 }
 
 /* gjm_eigenvalues_traceless on lanes */
-GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
+GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3], lcplx *tau_out)
 {
+    *tau_out = lc_zero();
 #if GJM_LANES_COST_SPLIT >= 2
     lam[0] = lffc_from(a_in.m[0]), lam[1] = lffc_from(a_in.m[4]), lam[2] = lffc_from(a_in.m[8]);
     return;
@@ -136,6 +137,21 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
         qim = lff_acc_prod(qim, x.x, y.y);
         qim = lff_acc_prod(qim, x.y, y.x);
     }
+    /* The stored A is traceless only up to the rounding of its entries (a medium whose axes
+     * are off the coordinate axes): t = tr A ~ u |A|, by TwoSum to ~u^2 |A|. The polynomial
+     * is that of A0 = A - tau I, tau = t/3 (*tau_out, for the nodes and the M_k):
+     * Q(A0) = Q(A) - t^2/6, R(A0) = det A + tau Q(A) + O(tau^3), corrections needed to
+     * relative u only (into the Dot2 compensations). Taken as traceless, a near-double
+     * root's pair was split by sqrt(u) |A| instead of u |A| (tests/data/gjm/axis_cases.json:
+     * up to 1.6x the float tolerance at l |A| = 1e4). As gjm.h. */
+    lffr tx0 = lff_two_sum(a.m[0].x, a.m[4].x), ty0 = lff_two_sum(a.m[0].y, a.m[4].y);
+    lffr tx1 = lff_two_sum(tx0.hi, a.m[8].x), ty1 = lff_two_sum(ty0.hi, a.m[8].y);
+    lcplx tr = lc(tx1.hi + (tx0.lo + tx1.lo), ty1.hi + (ty0.lo + ty1.lo));
+    lcplx tau = lc_scale(tr, l_bc(R(1.0) / R(3.0)));
+    *tau_out = lc_scale(tau, back);
+    lcplx qa = lc(qre.s, qim.s); /* Q(A) to relative u */
+    qre.c -= (tr.x * tr.x - tr.y * tr.y) * (R(1.0) / R(6.0));
+    qim.c -= (tr.x * tr.y) * (R(1.0) / R(3.0));
     lffc Q = lffc_make(lff_acc_value(qre), lff_acc_value(qim));
     lff_acc dre, dim;
     GJ_UNROLL
@@ -163,6 +179,8 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3])
         dre = lff_acc_prod_ff(dre, mi, -s.y);
         dim = lff_acc_prod_ff(dim, mi, s.x);
     }
+    dre.c += tau.x * qa.x - tau.y * qa.y;
+    dim.c += tau.x * qa.y + tau.y * qa.x;
     lffc Rd = lffc_make(lff_acc_value(dre), lff_acc_value(dim));
 
 #endif
@@ -279,7 +297,8 @@ GJL_INLINE lffc lgjm_node(lffc c, lffc lam, lreal l)
 GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
 {
     lffc lam[3];
-    lgjm_eigenvalues_traceless(a, lam);
+    lcplx tau; /* tr(A)/3 left by rounding: the eigenvalues are those of A - tau I */
+    lgjm_eigenvalues_traceless(a, lam, &tau);
 
     lcplx d01 = lc_scale(lc_mul_i(lffc_to(lffc_sub(lam[0], lam[1]))), l);
     lcplx d02 = lc_scale(lc_mul_i(lffc_to(lffc_sub(lam[0], lam[2]))), l);
@@ -307,10 +326,12 @@ GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
      * three, and the series without range reduction (|arguments| < 1). The reciprocals of the
      * differences (|.| >= 1 where used) are taken before the exponentials are known. */
 #if GJM_LANES_COST_SPLIT == 3
-    (void)g, (void)diam2, (void)ln2;
+    (void)g, (void)diam2, (void)ln2, (void)tau;
     lcplx d0 = dz01, d1 = dz12, d2 = dz02; /* no divided differences (cost split only) */
 #else
-    lffc c = lffc_make(lff_neg(lff_two_prod(l, g.y)), lff_two_prod(l, g.x));
+    /* i l (g + tau) in float-float: every node is c + i l lambda_k */
+    lffc c = lffc_make(lff_sub(lff_neg(lff_two_prod(l, g.y)), lff_two_prod(l, tau.y)),
+                       lff_add(lff_two_prod(l, g.x), lff_two_prod(l, tau.x)));
     lmask cluster = diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER;
     lcplx x01 = lc_neg(dz01), x02 = lc_neg(dz02), x12 = lc_neg(dz12); /* z1 - z0, z2 - z0, z2 - z1 */
     lmask near01 = lc_abs2(x01) < R(1.0); /* every cluster lane too (|x01| <= diameter) */
@@ -337,10 +358,10 @@ GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
     lcplx d0 = e0, d1 = f01, d2 = f012;
 #endif
 
-    /* X = d0 I + d1 (i M1) - d2 M1 M2 */
+    /* X = d0 I + d1 (i M1) - d2 M1 M2, M_k = l (A - tau I - lambda_{n_k} I) */
     lcmat3 la = lcm3_scale(a, l);
-    lcmat3 m1 = lcm3_add_diag(la, lc_neg(lc_scale(lffc_to(ln0), l)));
-    lcmat3 m2 = lcm3_add_diag(la, lc_neg(lc_scale(lffc_to(ln1), l)));
+    lcmat3 m1 = lcm3_add_diag(la, lc_neg(lc_scale(lc_add(lffc_to(ln0), tau), l)));
+    lcmat3 m2 = lcm3_add_diag(la, lc_neg(lc_scale(lc_add(lffc_to(ln1), tau), l)));
     lcmat3 m12 = lcm3_mul(m1, m2);
     lcplx id1 = lc_mul_i(d1);
     lcmat3 x;
