@@ -193,35 +193,55 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     lam[2] = ffc_ldexp(ffc_sub(mid, sq), back);
 }
 
-/* Phase differences below this diameter use the Taylor series of the divided differences. */
+/* Phase differences below this diameter use the series of the divided differences. */
 #define GJM_CLUSTER_DIAMETER R(1.0)
+
+/* Series of the divided differences about a node (all of exp's divided differences are
+ * e^{z0} times those of exp at the differences z_k - z0):
+ *   F[z0, z1]     = e^{z0} phi1(a),      phi1(a) = (e^a - 1)/a = sum_n a^n / (n+1)!,
+ *   F[z0, z1, z2] = e^{z0} phi2(a, b),   phi2(a, b) = sum_n h_n(a, b) / (n+2)!,
+ * a = z1 - z0, b = z2 - z0, h_n the complete homogeneous symmetric polynomials
+ * (h_n(a, b) = a^n + b h_{n-1}(a, b)). For |a|, |b| < 1 the first omitted term is below
+ * (N+2)/(N+3)! (N + 1 terms): 1.9e-9 in float (N = 10), 3.9e-19 in double (N = 18). */
 #if GJ_DOUBLE
-#define GJM_TAYLOR_TERMS 17 /* first omitted term <= C(20,2) (2/3)^18 / 20! < 1e-19 */
-#define GJM_SINHC_TERMS 8
+#define GJM_SERIES_N 18
 #else
-#define GJM_TAYLOR_TERMS 9 /* first omitted term <= C(12,2) (2/3)^10 / 12! < 3e-9 */
-#define GJM_SINHC_TERMS 5
+#define GJM_SERIES_N 10
 #endif
 
-/* sinh(h)/h for |h| < 1/2: sum h^{2k}/(2k+1)! (Horner). */
-GJ_INLINE cplx gjm_sinhc_series(cplx h)
+/* phi1(a) by Horner */
+GJ_INLINE cplx gjm_phi1(cplx a)
 {
-    cplx h2 = cx_mul(h, h);
-    cplx s = cx_one();
+    real f = R(1.0);
     GJ_UNROLL
-    for (int k = GJM_SINHC_TERMS; k >= 1; --k)
-        s = cx_add(cx_one(), cx_scale(cx_mul(h2, s), R(1.0) / (real)((2 * k) * (2 * k + 1))));
+    for (int n = 1; n <= GJM_SERIES_N + 1; ++n)
+        f /= (real)n;
+    cplx s = cx_real(f); /* 1/(N+1)! */
+    GJ_UNROLL
+    for (int n = GJM_SERIES_N - 1; n >= 0; --n) {
+        f *= (real)(n + 2); /* 1/(n+1)! */
+        s = cx_add(cx_real(f), cx_mul(a, s));
+    }
     return s;
 }
 
-/* F[a, b] for nodes a, b (ff), their exponentials ea, eb and difference dab = a - b. */
-GJ_INLINE cplx gjm_divdiff2(ffc a, ffc b, cplx ea, cplx eb, cplx dab)
+/* phi1(a) and phi2(a, b) together (the powers a^n shared) */
+GJ_INLINE cplx gjm_phi12(cplx a, cplx b, cplx *phi2)
 {
-    if (cx_abs2(dab) >= R(1.0))
-        return cx_div(cx_sub(ea, eb), dab);
-    /* e^{(a+b)/2} sinh(h)/h, h = (a - b)/2 */
-    cplx em = ffc_exp(ffc_ldexp(ffc_add(a, b), R(0.5)));
-    return cx_mul(em, gjm_sinhc_series(cx_scale(dab, R(0.5))));
+    cplx p = cx_one(), h = cx_one();
+    cplx s1 = cx_one(), s2 = cx_real(R(0.5));
+    real f1 = R(1.0), f2 = R(0.5);
+    GJ_UNROLL
+    for (int n = 1; n <= GJM_SERIES_N; ++n) {
+        p = cx_mul(p, a);
+        h = cx_madd(b, h, p);
+        f1 /= (real)(n + 1);
+        f2 /= (real)(n + 2);
+        s1 = cx_add(s1, cx_scale(p, f1));
+        s2 = cx_add(s2, cx_scale(h, f2));
+    }
+    *phi2 = s2;
+    return s1;
 }
 
 /* exp(i l (g I + A)) for a traceless A. */
@@ -237,52 +257,40 @@ GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
     cplx d12 = cx_scale(cx_mul_i(ffc_to(ffc_sub(lam[1], lam[2]))), l);
     real a01 = cx_abs2(d01), a02 = cx_abs2(d02), a12 = cx_abs2(d12);
     int n0 = 0, n1 = 1, n2 = 2;
-    cplx dz01 = d01, dz12 = d12, dz02 = d02; /* dz_ab = z_{n_a} - z_{n_b} */
+    cplx x01 = cx_neg(d01), x12 = cx_neg(d12), x02 = cx_neg(d02); /* x_ab = z_{n_b} - z_{n_a} */
     if (a01 >= a02 && a01 >= a12) {          /* pair (0,1): order 0,2,1 */
         n1 = 2; n2 = 1;
-        dz01 = d02; dz12 = cx_neg(d12); dz02 = d01;
+        x01 = cx_neg(d02); x12 = d12; x02 = cx_neg(d01);
     } else if (a12 >= a02 && a12 >= a01) {   /* pair (1,2): order 1,0,2 */
         n0 = 1; n1 = 0;
-        dz01 = cx_neg(d01); dz12 = d02; dz02 = d12;
+        x01 = d01; x12 = cx_neg(d02); x02 = cx_neg(d12);
     }
     real diam2 = fmax(a01, fmax(a02, a12));
 
+    /* The divided differences from the node exponentials e^{z0}, e^{z1}, e^{z2} only (each
+     * phase reduced in ff), z_k = i l (g + lambda_{n_k}):
+     *  - a cluster (phase diameter |z2 - z0| < 1): F[z0,z1] = e^{z0} phi1(z1 - z0) and
+     *    F[z0,z1,z2] = e^{z0} phi2(z1 - z0, z2 - z0), one exponential;
+     *  - else F[z0,z1] = (e^{z1} - e^{z0}) / (z1 - z0) where |z1 - z0| >= 1, else
+     *    e^{z0} phi1(z1 - z0); F[z1,z2] likewise from e^{z1}; and
+     *    F[z0,z1,z2] = (F[z1,z2] - F[z0,z1]) / (z2 - z0), |z2 - z0| = diameter >= 1. */
     /* c = i l g: the isotropic phase and attenuation, exact product in ff. */
     ffc c = ffc_make(ff_neg(ff_two_prod(l, g.y)), ff_two_prod(l, g.x));
-    cplx d0, d1, d2;
+    ffc z0 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n0], l)));
+    cplx e0 = ffc_exp(z0);
+    cplx d0 = e0, d1, d2;
     if (diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER) {
-        /* Taylor about c: with w_k = i l lambda_k (|w_k| <= 2/3 diameter),
-         * F[z1..zm] = e^c sum_n h_{n-m+1}(w_1..w_m)/n!, h the complete symmetric polynomials. */
-        cplx w0 = cx_scale(cx_mul_i(ffc_to(lam[n0])), l);
-        cplx w1 = cx_scale(cx_mul_i(ffc_to(lam[n1])), l);
-        cplx w2 = cx_scale(cx_mul_i(ffc_to(lam[n2])), l);
-        cplx p = cx_one(), h2 = cx_one(), h3 = cx_one();
-        cplx s1 = cx_one(), s2 = cx_scale(cx_one(), R(0.5));
-        real f1 = R(1.0), f2 = R(0.5);
-        GJ_UNROLL
-        for (int k = 1; k <= GJM_TAYLOR_TERMS; ++k) {
-            p = cx_mul(p, w0);
-            h2 = cx_madd(w1, h2, p);
-            h3 = cx_madd(w2, h3, h2);
-            f1 /= (real)(k + 1);
-            f2 /= (real)(k + 2);
-            s1 = cx_add(s1, cx_scale(h2, f1));
-            s2 = cx_add(s2, cx_scale(h3, f2));
-        }
-        cplx ec = ffc_exp(c);
-        d0 = cx_mul(ec, cx_exp(w0));
-        d1 = cx_mul(ec, s1);
-        d2 = cx_mul(ec, s2);
+        cplx phi2;
+        cplx phi1 = gjm_phi12(x01, x02, &phi2);
+        d1 = cx_mul(e0, phi1);
+        d2 = cx_mul(e0, phi2);
     } else {
-        ffc z0 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n0], l)));
         ffc z1 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n1], l)));
         ffc z2 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n2], l)));
-        cplx e0 = ffc_exp(z0), e1 = ffc_exp(z1), e2 = ffc_exp(z2);
-        d0 = e0;
-        d1 = gjm_divdiff2(z0, z1, e0, e1, dz01);
-        cplx f12 = gjm_divdiff2(z1, z2, e1, e2, dz12);
-        /* F[z0,z1,z2] = (F[z1,z2] - F[z0,z1]) / (z2 - z0), |z2 - z0| = diameter >= 1 */
-        d2 = cx_div(cx_sub(f12, d1), cx_neg(dz02));
+        cplx e1 = ffc_exp(z1), e2 = ffc_exp(z2);
+        d1 = cx_abs2(x01) >= R(1.0) ? cx_div(cx_sub(e1, e0), x01) : cx_mul(e0, gjm_phi1(x01));
+        cplx f12 = cx_abs2(x12) >= R(1.0) ? cx_div(cx_sub(e2, e1), x12) : cx_mul(e1, gjm_phi1(x12));
+        d2 = cx_div(cx_sub(f12, d1), x02);
     }
 
     /* X = d0 I + d1 (i M1) - d2 M1 M2, M_k = l (A - lambda_{n_k} I). */
