@@ -244,6 +244,16 @@ GJ_INLINE cplx gjm_phi12(cplx a, cplx b, cplx *phi2)
     return s1;
 }
 
+/* e^z for the node z = c + i l lambda: its phase l (Re g + Re lambda) in float-float,
+ * reduced mod 2 pi, its real part -l (Im g + Im lambda) in real (an error u l |Im g| in
+ * the exponent: within the u cond_scale term of the tolerance) */
+GJ_INLINE cplx gjm_node_exp(ffc c, ffc lam, real l)
+{
+    real re = ff_to(c.re) - l * ff_to(lam.im);
+    ffr phase = ff_add(c.im, ff_mul_r(lam.re, l));
+    return cx_scale(cx_expi(ff_reduce_2pi(phase)), gj_exp(re));
+}
+
 /* exp(i l (g I + A)) for a traceless A. */
 GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
 {
@@ -276,8 +286,7 @@ GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
      *    F[z0,z1,z2] = (F[z1,z2] - F[z0,z1]) / (z2 - z0), |z2 - z0| = diameter >= 1. */
     /* c = i l g: the isotropic phase and attenuation, exact product in ff. */
     ffc c = ffc_make(ff_neg(ff_two_prod(l, g.y)), ff_two_prod(l, g.x));
-    ffc z0 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n0], l)));
-    cplx e0 = ffc_exp(z0);
+    cplx e0 = gjm_node_exp(c, lam[n0], l);
     cplx d0 = e0, d1, d2;
     if (diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER) {
         cplx phi2;
@@ -285,9 +294,7 @@ GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
         d1 = cx_mul(e0, phi1);
         d2 = cx_mul(e0, phi2);
     } else {
-        ffc z1 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n1], l)));
-        ffc z2 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n2], l)));
-        cplx e1 = ffc_exp(z1), e2 = ffc_exp(z2);
+        cplx e1 = gjm_node_exp(c, lam[n1], l), e2 = gjm_node_exp(c, lam[n2], l);
         d1 = cx_abs2(x01) >= R(1.0) ? cx_div(cx_sub(e1, e0), x01) : cx_mul(e0, gjm_phi1(x01));
         cplx f12 = cx_abs2(x12) >= R(1.0) ? cx_div(cx_sub(e2, e1), x12) : cx_mul(e1, gjm_phi1(x12));
         d2 = cx_div(cx_sub(f12, d1), x02);
