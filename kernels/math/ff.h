@@ -172,6 +172,17 @@ GJ_INLINE ff_acc ff_acc_zero(void)
     return a;
 }
 
+/* The accumulator holding the one exact product x*y (what ff_acc_prod gives from
+ * ff_acc_zero, without the TwoSum with 0). */
+GJ_INLINE ff_acc ff_acc_first(real x, real y)
+{
+    GJ_NO_CONTRACT
+    ff_acc a;
+    a.s = x * y;
+    a.c = fma(x, y, -a.s);
+    return a;
+}
+
 /* acc + x*y */
 GJ_INLINE ff_acc ff_acc_prod(ff_acc a, real x, real y)
 {
@@ -189,6 +200,15 @@ GJ_INLINE ff_acc ff_acc_prod_ff(ff_acc a, ffr x, real y)
 {
     GJ_NO_CONTRACT
     a = ff_acc_prod(a, x.hi, y);
+    a.c += x.lo * y;
+    return a;
+}
+
+/* ff_acc_first for a float-float x */
+GJ_INLINE ff_acc ff_acc_first_ff(ffr x, real y)
+{
+    GJ_NO_CONTRACT
+    ff_acc a = ff_acc_first(x.hi, y);
     a.c += x.lo * y;
     return a;
 }

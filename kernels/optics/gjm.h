@@ -69,24 +69,29 @@ GJ_INLINE cmat3 gjm_gamma(gjm_coefs k) { return cm3_add_diag(gjm_traceless_part(
  *     lambda_a lambda_b = lambda_3^2 - 3q: -lambda_3/2 +- sqrt(3q - 3 lambda_3^2/4), the
  *     square root with one float-float Newton step.
  * Q = 3q and R = 2r are accumulated from exact products with Dot2 (ff.h). */
-/* Square and cube roots for the scaled problem (|z| = O(1): no hypot needed). */
+/* Square and cube roots for the scaled problem (|z| = O(1): no hypot needed). In the
+ * square root, q = a.y / (2t) is computed as a.y t / (|a.x| + m) (2 t^2 = |a.x| + m): the
+ * division runs alongside the second square root instead of after it. */
 GJ_INLINE cplx gjm_sqrt_scaled(cplx a)
 {
     real m = sqrt(a.x * a.x + a.y * a.y);
     if (m == R(0.0))
         return cx_zero();
-    real t = sqrt((fabs(a.x) + m) * R(0.5));
+    real h = fabs(a.x) + m;
+    real t = sqrt(h * R(0.5));
+    real q = a.y * (R(1.0) / h) * t;
     if (a.x >= R(0.0))
-        return cx(t, a.y / (R(2.0) * t));
-    return cx(fabs(a.y) / (R(2.0) * t), copysign(t, a.y));
+        return cx(t, q);
+    return cx(fabs(q), copysign(t, a.y));
 }
 
+/* Principal cube root; arg(a)/3 as a product. */
 GJ_INLINE cplx gjm_cbrt_scaled(cplx a)
 {
     real m2 = a.x * a.x + a.y * a.y;
     if (m2 == R(0.0))
         return cx_zero();
-    return cx_scale(cx_expi(gj_atan2(a.y, a.x) / R(3.0)), gj_cbrt(sqrt(m2)));
+    return cx_scale(cx_expi(gj_atan2(a.y, a.x) * (R(1.0) / R(3.0))), gj_cbrt(sqrt(m2)));
 }
 
 GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
@@ -102,15 +107,21 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
         return;
     }
     int e = gj_ilogb(amax);
-    /* 2^-e in two factors: 2^149 (a subnormal float A) is not representable in one */
-    cmat3 a = cm3_scale(cm3_scale(a_in, gj_pow2(-e / 2)), gj_pow2(-e + e / 2));
+    /* 2^-e in one exact product, in two where amax is subnormal (2^149 is not a float) */
+#if GJ_DOUBLE
+    int tiny = e < -1022;
+#else
+    int tiny = e < -126;
+#endif
+    cmat3 a = tiny ? cm3_scale(cm3_scale(a_in, gj_pow2(-e / 2)), gj_pow2(-e + e / 2)) : cm3_scale(a_in, gj_pow2(-e));
     real back = gj_pow2(e);
 
     /* Q = tr(A^2)/2 = 3q and R = det(A) = 2r, sums of exact products accumulated in
      * twice the working precision (Dot2). Characteristic polynomial: x^3 - Q x - R. */
-    ff_acc qre = ff_acc_zero(), qim = ff_acc_zero();
+    ff_acc qre = ff_acc_first(R(0.5) * a.m[0].x, a.m[0].x), qim = ff_acc_first(a.m[0].x, a.m[0].y);
+    qre = ff_acc_prod(qre, -R(0.5) * a.m[0].y, a.m[0].y);
     GJ_UNROLL
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 1; i < 3; ++i) {
         cplx d = a.m[4 * i];
         qre = ff_acc_prod(qre, R(0.5) * d.x, d.x);
         qre = ff_acc_prod(qre, -R(0.5) * d.y, d.y);
@@ -127,18 +138,16 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     }
     ffc Q = ffc_make(ff_acc_value(qre), ff_acc_value(qim));
     /* det(A) = sum_k a_0k C_k, cofactors C_k from exact 2x2 products */
-    ff_acc dre = ff_acc_zero(), dim = ff_acc_zero();
+    ff_acc dre, dim;
     GJ_UNROLL
     for (int k = 0; k < 3; ++k) {
         int c1 = k == 0 ? 1 : 0, c2 = k == 2 ? 1 : 2; /* remaining columns */
         cplx p11 = a.m[3 + c1], p12 = a.m[3 + c2], p21 = a.m[6 + c1], p22 = a.m[6 + c2];
         /* minor = p11 p22 - p12 p21 */
-        ff_acc mre = ff_acc_zero(), mim = ff_acc_zero();
-        mre = ff_acc_prod(mre, p11.x, p22.x);
+        ff_acc mre = ff_acc_first(p11.x, p22.x), mim = ff_acc_first(p11.x, p22.y);
         mre = ff_acc_prod(mre, -p11.y, p22.y);
         mre = ff_acc_prod(mre, -p12.x, p21.x);
         mre = ff_acc_prod(mre, p12.y, p21.y);
-        mim = ff_acc_prod(mim, p11.x, p22.y);
         mim = ff_acc_prod(mim, p11.y, p22.x);
         mim = ff_acc_prod(mim, -p12.x, p21.y);
         mim = ff_acc_prod(mim, -p12.y, p21.x);
@@ -146,9 +155,14 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
         cplx s = a.m[k];
         if (k == 1)
             s = cx_neg(s);
-        dre = ff_acc_prod_ff(dre, mr, s.x);
+        if (k == 0) {
+            dre = ff_acc_first_ff(mr, s.x);
+            dim = ff_acc_first_ff(mr, s.y);
+        } else {
+            dre = ff_acc_prod_ff(dre, mr, s.x);
+            dim = ff_acc_prod_ff(dim, mr, s.y);
+        }
         dre = ff_acc_prod_ff(dre, mi, -s.y);
-        dim = ff_acc_prod_ff(dim, mr, s.y);
         dim = ff_acc_prod_ff(dim, mi, s.x);
     }
     ffc Rd = ffc_make(ff_acc_value(dre), ff_acc_value(dim));
@@ -163,6 +177,10 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
         lam[0] = lam[1] = lam[2] = ffc_zero();
         return;
     }
+    /* v = q/u by division: v = q conj(e)/|u| from u = |u| e (gjm_lanes.h) loses the exact
+     * roots of exactly representable double roots (|e| != 1 by an ulp): the uniaxial median
+     * error rose from 1.3e-7 to 2.5e-6 (float), a repeated_diagonalizable case 32x (double),
+     * for no measurable speed */
     cplx v = cx_div(qc, u);
     cplx om = cx(R(-0.5), GJ_FF_SQRT3_2_HI), omc = cx_conj(om);
     cplx l0 = cx_add(u, v);
