@@ -94,6 +94,18 @@ GJ_INLINE cplx gjm_cbrt_scaled(cplx a)
     return cx_scale(cx_expi(gj_atan2(a.y, a.x) * (R(1.0) / R(3.0))), gj_cbrt(sqrt(m2)));
 }
 
+/* 1/b = conj(b) / |b|^2 (|b|^2 a normal number), for a divisor known before the dividend */
+GJ_INLINE cplx gjm_inv(cplx b)
+{
+    real s = R(1.0) / cx_abs2(b);
+    return cx(b.x * s, -b.y * s);
+}
+#if GJ_DOUBLE
+#define GJM_REAL_MIN R(2.2250738585072014e-308)
+#else
+#define GJM_REAL_MIN R(1.1754943508222875e-38)
+#endif
+
 GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
 {
     /* Work on A * 2^-e with its largest entry in [1, 2): exact, and keeps q^3, r^2 in
@@ -193,18 +205,22 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     int j = (i0 >= i1 && i0 >= i2) ? 0 : (i1 >= i2 ? 1 : 2);
     cplx x = j == 0 ? l0 : (j == 1 ? l1 : l2);
     ffc x2 = ffc_mul_cc(x, x);
-    ffc p = ffc_sub(ffc_mul_c(x2, x), ffc_add(ffc_mul_c(Q, x), Rd));
-    cplx dp = cx_sub(cx_scale(ffc_to(x2), R(3.0)), ffc_to(Q));
+    ffc p = ffc_sub(ffc_mul_c(ffc_sub(x2, Q), x), Rd); /* Horner: (x^2 - Q) x - R */
+    /* p'(x) = 3x^2 - Q in real (it only scales the step) and its reciprocal alongside the
+     * float-float residual; |p'|^2 below the normal range keeps x */
+    cplx dp = cx_sub(cx_scale(cx_mul(x, x), R(3.0)), ffc_to(Q));
     ffc lj = ffc_from(x);
-    if (dp.x != R(0.0) || dp.y != R(0.0))
-        lj = ffc_add_c(lj, cx_neg(cx_div(ffc_to(p), dp)));
+    cplx step = cx_abs2(dp) >= GJM_REAL_MIN ? cx_neg(cx_mul(ffc_to(p), gjm_inv(dp))) : cx_zero();
+    lj = ffc_add_c(lj, step); /* x + step exactly (TwoSum) */
 
-    /* 3. the pair: -lj/2 +- sqrt(Q - 3 lj^2 / 4) */
-    ffc disc = ffc_sub(Q, ffc_mul_r(ffc_mul(lj, lj), R(0.75)));
+    /* 3. the pair: -lj/2 +- sqrt(Q - 3 lj^2 / 4); lj^2 = x^2 + step (2x + step) exactly:
+     * x^2 is the float-float x2 above, the correction (|step| ~ u |x|) in real */
+    ffc lj2 = ffc_add_c(x2, cx_mul(step, cx_add(cx_scale(x, R(2.0)), step)));
+    ffc disc = ffc_sub(Q, ffc_mul_r(lj2, R(0.75)));
     cplx s0 = gjm_sqrt_scaled(ffc_to(disc));
     ffc sq = ffc_from(s0);
-    if (s0.x != R(0.0) || s0.y != R(0.0))
-        sq = ffc_add_c(sq, cx_div(ffc_to(ffc_sub(disc, ffc_mul_cc(s0, s0))), cx_scale(s0, R(2.0))));
+    if (cx_abs2(s0) >= GJM_REAL_MIN)
+        sq = ffc_add_c(sq, cx_mul(ffc_to(ffc_sub(disc, ffc_mul_cc(s0, s0))), gjm_inv(cx_scale(s0, R(2.0)))));
     ffc mid = ffc_ldexp(lj, R(-0.5));
     lam[0] = ffc_ldexp(lj, back);
     lam[1] = ffc_ldexp(ffc_add(mid, sq), back);
