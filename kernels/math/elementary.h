@@ -123,14 +123,16 @@ GJ_INLINE real2 gj_cos_sin(real theta)
 /* atan2(y, x) in (-pi, pi]: t = min(|x|,|y|)/max(|x|,|y|) in [0, 1], reduced to
  * |t| <= tan(pi/8) by atan t = pi/4 + atan((t - 1)/(t + 1)), then the Taylor series
  * t - t^3/3 + ... (float: through t^17, omitted term < tan(pi/8)^19/19 = 2.8e-9;
- * double: through t^37, < 3.2e-17); octant by symmetries. atan2(0, 0) = 0. */
+ * double: through t^37, < 3.2e-17); octant by symmetries. atan2(0, 0) = 0. One
+ * division, as l_atan2: (t - 1)/(t + 1) = (mn - mx)/(mn + mx), the test on
+ * mn > tan(pi/8) mx instead of on the quotient. */
 GJ_INLINE real gj_atan2(real y, real x)
 {
     real ax = fabs(x), ay = fabs(y);
     real mx = fmax(ax, ay), mn = fmin(ax, ay);
-    real t = mx > R(0.0) ? mn / mx : R(0.0);
-    int big = t > R(0.41421356237309503);
-    t = big ? (t - R(1.0)) / (t + R(1.0)) : t;
+    int big = mn > R(0.41421356237309503) * mx;
+    real num = big ? mn - mx : mn, den = big ? mn + mx : mx;
+    real t = mx > R(0.0) ? num / den : R(0.0);
     real t2 = t * t;
     GJ_ATAN_POLY(real, t2, p);
     real a = (big ? R(0.78539816339744831) : R(0.0)) + t * p;
