@@ -13,10 +13,11 @@
  *    Newton step, exact deflation), so the interpolation is that of A's own polynomial even
  *    where the roots are ill-conditioned (double roots, Jordan blocks);
  *  - Cardano's square root takes the sign that maximizes |r +- sqrt(r^2 - q^3)|;
- *  - degeneracy is judged on the phase differences |l (lambda_i - lambda_j)|: a cluster
- *    of diameter < 1 uses a Taylor series of the divided differences about i l g;
- *    otherwise F[a,b] = (e^a - e^b)/(a - b), or e^{(a+b)/2} sinh(h)/h (series, h = (a-b)/2)
- *    for a close pair, and F[z1,z2,z3] is formed from the two most distant nodes;
+ *  - degeneracy is judged on the phase differences |l (lambda_i - lambda_j)|, and the
+ *    divided differences come from the three node exponentials only: F[a,b] =
+ *    (e^b - e^a)/(b - a), or e^a times a series in b - a for a close pair (|b - a| < 1);
+ *    F[z1,z2,z3] from the two most distant nodes, or e^{z1} times a series for a cluster
+ *    (phase diameter < 1);
  *  - every exponential is taken of i l (g + lambda_k) (growth of exp(i l A) combined with
  *    e^{-l kappa} first) and its phase l*Re(g + lambda_k) is reduced mod 2 pi in ff. */
 #ifndef GJ_OPTICS_GJM_H
@@ -56,19 +57,6 @@ GJ_INLINE cmat3 gjm_traceless_part(gjm_coefs k)
 /* Gamma = g I + A (eq. 7). */
 GJ_INLINE cmat3 gjm_gamma(gjm_coefs k) { return cm3_add_diag(gjm_traceless_part(k), k.c[GJM_G]); }
 
-/* Eigenvalues of a traceless A in float-float, as roots of lambda^3 - 3q lambda - 2r with
- * q = tr(A^2)/6 and r = det(A)/2 computed in float-float from the entries (exact products).
- * What the GJM needs is roots whose symmetric functions reproduce (0, -3q, 2r) to ~2^-48
- * (float build): then the interpolation polynomial is that of A itself, even for double
- * roots, where the roots themselves are only determined to sqrt(2^-48) |A|. So:
- *  1. Cardano in `real` on the rounded q, r: u^3 = r + s, s = +-sqrt(r^2 - q^3) with the
- *     sign that makes |r + s| largest (no cancellation), lambda_k = u w^k + q/(u w^k);
- *  2. the most isolated of the three (a simple root, well-conditioned) gets one Newton
- *     step with the residual evaluated in float-float;
- *  3. the other two from the exact relations lambda_a + lambda_b = -lambda_3 and
- *     lambda_a lambda_b = lambda_3^2 - 3q: -lambda_3/2 +- sqrt(3q - 3 lambda_3^2/4), the
- *     square root with one float-float Newton step.
- * Q = 3q and R = 2r are accumulated from exact products with Dot2 (ff.h). */
 /* Square and cube roots for the scaled problem (|z| = O(1): no hypot needed). In the
  * square root, q = a.y / (2t) is computed as a.y t / (|a.x| + m) (2 t^2 = |a.x| + m): the
  * division runs alongside the second square root instead of after it. */
@@ -106,6 +94,19 @@ GJ_INLINE cplx gjm_inv(cplx b)
 #define GJM_REAL_MIN R(1.1754943508222875e-38)
 #endif
 
+/* Eigenvalues of a traceless A in float-float, as roots of lambda^3 - 3q lambda - 2r with
+ * q = tr(A^2)/6 and r = det(A)/2 computed in float-float from the entries (exact products).
+ * What the GJM needs is roots whose symmetric functions reproduce (0, -3q, 2r) to ~2^-48
+ * (float build): then the interpolation polynomial is that of A itself, even for double
+ * roots, where the roots themselves are only determined to sqrt(2^-48) |A|. So:
+ *  1. Cardano in `real` on the rounded q, r: u^3 = r + s, s = +-sqrt(r^2 - q^3) with the
+ *     sign that makes |r + s| largest (no cancellation), lambda_k = u w^k + q/(u w^k);
+ *  2. the most isolated of the three (a simple root, well-conditioned) gets one Newton
+ *     step with the residual evaluated in float-float;
+ *  3. the other two from the exact relations lambda_a + lambda_b = -lambda_3 and
+ *     lambda_a lambda_b = lambda_3^2 - 3q: -lambda_3/2 +- sqrt(3q - 3 lambda_3^2/4), the
+ *     square root with one float-float Newton step.
+ * Q = 3q and R = 2r are accumulated from exact products with Dot2 (ff.h). */
 GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
 {
     /* Work on A * 2^-e with its largest entry in [1, 2): exact, and keeps q^3, r^2 in
