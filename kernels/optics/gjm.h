@@ -107,7 +107,7 @@ GJ_INLINE cplx gjm_inv(cplx b)
  *     lambda_a lambda_b = lambda_3^2 - 3q: -lambda_3/2 +- sqrt(3q - 3 lambda_3^2/4), the
  *     square root with one float-float Newton step.
  * Q = 3q and R = 2r are accumulated from exact products with Dot2 (ff.h). */
-GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
+GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3], cplx *tau_out)
 {
     /* Work on A * 2^-e with its largest entry in [1, 2): exact, and keeps q^3, r^2 in
      * range for any |A| (|A| = 1e-7 would make r^2 underflow in float). */
@@ -115,6 +115,7 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         amax = fmax(amax, fmax(fabs(a_in.m[k].x), fabs(a_in.m[k].y)));
+    *tau_out = cx_zero();
     if (amax == R(0.0)) {
         lam[0] = lam[1] = lam[2] = ffc_zero();
         return;
@@ -149,6 +150,22 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
         qim = ff_acc_prod(qim, x.x, y.y);
         qim = ff_acc_prod(qim, x.y, y.x);
     }
+    /* The stored A is traceless only up to the rounding of its entries: t = tr A ~ u |A|
+     * (exact to ~u^2 |A| by TwoSum). The polynomial is that of the traceless A0 = A - tau I,
+     * tau = t/3 (*tau_out, for the caller's A - lambda I). Taken as A's own, it made a
+     * near-double root's pair split by sqrt(u) |A| instead of u |A| (a uniaxial medium with
+     * its optic axis off the coordinate axes: a phase error l sqrt(u) |A|, err 0.8 at
+     * l|A| = 2.5e4). Q(A0) = Q(A) - t^2/6 and R(A0) = det(A) + tau Q(A) + O(tau^3):
+     * corrections of ~u^2 |A|^2 and ~u |A|^3, needed to relative accuracy u only, so plain
+     * products into the Dot2 compensations. */
+    ffr tx0 = ff_two_sum(a.m[0].x, a.m[4].x), ty0 = ff_two_sum(a.m[0].y, a.m[4].y);
+    ffr tx1 = ff_two_sum(tx0.hi, a.m[8].x), ty1 = ff_two_sum(ty0.hi, a.m[8].y);
+    cplx tr = cx(tx1.hi + (tx0.lo + tx1.lo), ty1.hi + (ty0.lo + ty1.lo));
+    cplx tau = cx_scale(tr, R(1.0) / R(3.0));
+    *tau_out = cx_scale(tau, back);
+    cplx qa = cx(qre.s, qim.s); /* Q(A) to relative u */
+    qre.c -= (tr.x * tr.x - tr.y * tr.y) * (R(1.0) / R(6.0));
+    qim.c -= (tr.x * tr.y) * (R(1.0) / R(3.0));
     ffc Q = ffc_make(ff_acc_value(qre), ff_acc_value(qim));
     /* det(A) = sum_k a_0k C_k, cofactors C_k from exact 2x2 products */
     ff_acc dre, dim;
@@ -178,6 +195,8 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
         dre = ff_acc_prod_ff(dre, mi, -s.y);
         dim = ff_acc_prod_ff(dim, mi, s.x);
     }
+    dre.c += tau.x * qa.x - tau.y * qa.y;
+    dim.c += tau.x * qa.y + tau.y * qa.x;
     ffc Rd = ffc_make(ff_acc_value(dre), ff_acc_value(dim));
 
     /* 1. Cardano in real: q = Q/3, r = R/2 */
@@ -186,7 +205,7 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     cplx w = (rc.x * sc.x + rc.y * sc.y >= R(0.0)) ? cx_add(rc, sc) : cx_sub(rc, sc);
     cplx u = gjm_cbrt_scaled(w);
     if (u.x == R(0.0) && u.y == R(0.0)) {
-        /* w = 0 with the larger-modulus sign means r = 0 and q = 0: all roots are 0. */
+        /* w = 0 with the larger-modulus sign means r = 0 and q = 0: all roots of A0 are 0. */
         lam[0] = lam[1] = lam[2] = ffc_zero();
         return;
     }
@@ -293,7 +312,8 @@ GJ_INLINE cplx gjm_node_exp(ffc c, ffc lam, real l)
 GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
 {
     ffc lam[3];
-    gjm_eigenvalues_traceless(a, lam);
+    cplx tau; /* tr(A)/3 left by rounding: the nodes are those of A - tau I */
+    gjm_eigenvalues_traceless(a, lam, &tau);
 
     /* Phase differences dz_ij = i l (lambda_i - lambda_j); order the nodes so that
      * (n0, n2) is the most distant pair. */
@@ -335,10 +355,10 @@ GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
         d2 = cx_div(cx_sub(f12, d1), x02);
     }
 
-    /* X = d0 I + d1 (i M1) - d2 M1 M2, M_k = l (A - lambda_{n_k} I). */
+    /* X = d0 I + d1 (i M1) - d2 M1 M2, M_k = l (A - tau I - lambda_{n_k} I). */
     cmat3 la = cm3_scale(a, l);
-    cmat3 m1 = cm3_add_diag(la, cx_neg(cx_scale(ffc_to(lam[n0]), l)));
-    cmat3 m2 = cm3_add_diag(la, cx_neg(cx_scale(ffc_to(lam[n1]), l)));
+    cmat3 m1 = cm3_add_diag(la, cx_neg(cx_scale(cx_add(ffc_to(lam[n0]), tau), l)));
+    cmat3 m2 = cm3_add_diag(la, cx_neg(cx_scale(cx_add(ffc_to(lam[n1]), tau), l)));
     /* separately rounded products (cm3_mul, not cm3_mul_fma): for (near-)repeated
      * eigenvalues M1 M2 cancels, and the fma form's uneven rounding of the two products
      * of a complex multiply raised the worst repeated_diagonalizable error by 50% */
