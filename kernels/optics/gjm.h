@@ -13,10 +13,11 @@
  *    Newton step, exact deflation), so the interpolation is that of A's own polynomial even
  *    where the roots are ill-conditioned (double roots, Jordan blocks);
  *  - Cardano's square root takes the sign that maximizes |r +- sqrt(r^2 - q^3)|;
- *  - degeneracy is judged on the phase differences |l (lambda_i - lambda_j)|: a cluster
- *    of diameter < 1 uses a Taylor series of the divided differences about i l g;
- *    otherwise F[a,b] = (e^a - e^b)/(a - b), or e^{(a+b)/2} sinh(h)/h (series, h = (a-b)/2)
- *    for a close pair, and F[z1,z2,z3] is formed from the two most distant nodes;
+ *  - degeneracy is judged on the phase differences |l (lambda_i - lambda_j)|, and the
+ *    divided differences come from the three node exponentials only: F[a,b] =
+ *    (e^b - e^a)/(b - a), or e^a times a series in b - a for a close pair (|b - a| < 1);
+ *    F[z1,z2,z3] from the two most distant nodes, or e^{z1} times a series for a cluster
+ *    (phase diameter < 1);
  *  - every exponential is taken of i l (g + lambda_k) (growth of exp(i l A) combined with
  *    e^{-l kappa} first) and its phase l*Re(g + lambda_k) is reduced mod 2 pi in ff. */
 #ifndef GJ_OPTICS_GJM_H
@@ -56,6 +57,43 @@ GJ_INLINE cmat3 gjm_traceless_part(gjm_coefs k)
 /* Gamma = g I + A (eq. 7). */
 GJ_INLINE cmat3 gjm_gamma(gjm_coefs k) { return cm3_add_diag(gjm_traceless_part(k), k.c[GJM_G]); }
 
+/* Square and cube roots for the scaled problem (|z| = O(1): no hypot needed). In the
+ * square root, q = a.y / (2t) is computed as a.y t / (|a.x| + m) (2 t^2 = |a.x| + m): the
+ * division runs alongside the second square root instead of after it. */
+GJ_INLINE cplx gjm_sqrt_scaled(cplx a)
+{
+    real m = sqrt(a.x * a.x + a.y * a.y);
+    if (m == R(0.0))
+        return cx_zero();
+    real h = fabs(a.x) + m;
+    real t = sqrt(h * R(0.5));
+    real q = a.y * (R(1.0) / h) * t;
+    if (a.x >= R(0.0))
+        return cx(t, q);
+    return cx(fabs(q), copysign(t, a.y));
+}
+
+/* Principal cube root; arg(a)/3 as a product. */
+GJ_INLINE cplx gjm_cbrt_scaled(cplx a)
+{
+    real m2 = a.x * a.x + a.y * a.y;
+    if (m2 == R(0.0))
+        return cx_zero();
+    return cx_scale(cx_expi(gj_atan2(a.y, a.x) * (R(1.0) / R(3.0))), gj_cbrt(sqrt(m2)));
+}
+
+/* 1/b = conj(b) / |b|^2 (|b|^2 a normal number), for a divisor known before the dividend */
+GJ_INLINE cplx gjm_inv(cplx b)
+{
+    real s = R(1.0) / cx_abs2(b);
+    return cx(b.x * s, -b.y * s);
+}
+#if GJ_DOUBLE
+#define GJM_REAL_MIN R(2.2250738585072014e-308)
+#else
+#define GJM_REAL_MIN R(1.1754943508222875e-38)
+#endif
+
 /* Eigenvalues of a traceless A in float-float, as roots of lambda^3 - 3q lambda - 2r with
  * q = tr(A^2)/6 and r = det(A)/2 computed in float-float from the entries (exact products).
  * What the GJM needs is roots whose symmetric functions reproduce (0, -3q, 2r) to ~2^-48
@@ -69,27 +107,7 @@ GJ_INLINE cmat3 gjm_gamma(gjm_coefs k) { return cm3_add_diag(gjm_traceless_part(
  *     lambda_a lambda_b = lambda_3^2 - 3q: -lambda_3/2 +- sqrt(3q - 3 lambda_3^2/4), the
  *     square root with one float-float Newton step.
  * Q = 3q and R = 2r are accumulated from exact products with Dot2 (ff.h). */
-/* Square and cube roots for the scaled problem (|z| = O(1): no hypot needed). */
-GJ_INLINE cplx gjm_sqrt_scaled(cplx a)
-{
-    real m = sqrt(a.x * a.x + a.y * a.y);
-    if (m == R(0.0))
-        return cx_zero();
-    real t = sqrt((fabs(a.x) + m) * R(0.5));
-    if (a.x >= R(0.0))
-        return cx(t, a.y / (R(2.0) * t));
-    return cx(fabs(a.y) / (R(2.0) * t), copysign(t, a.y));
-}
-
-GJ_INLINE cplx gjm_cbrt_scaled(cplx a)
-{
-    real m2 = a.x * a.x + a.y * a.y;
-    if (m2 == R(0.0))
-        return cx_zero();
-    return cx_scale(cx_expi(gj_atan2(a.y, a.x) / R(3.0)), gj_cbrt(sqrt(m2)));
-}
-
-GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
+GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3], cplx *tau_out)
 {
     /* Work on A * 2^-e with its largest entry in [1, 2): exact, and keeps q^3, r^2 in
      * range for any |A| (|A| = 1e-7 would make r^2 underflow in float). */
@@ -97,20 +115,27 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     GJ_UNROLL
     for (int k = 0; k < 9; ++k)
         amax = fmax(amax, fmax(fabs(a_in.m[k].x), fabs(a_in.m[k].y)));
+    *tau_out = cx_zero();
     if (amax == R(0.0)) {
         lam[0] = lam[1] = lam[2] = ffc_zero();
         return;
     }
     int e = gj_ilogb(amax);
-    /* 2^-e in two factors: 2^149 (a subnormal float A) is not representable in one */
-    cmat3 a = cm3_scale(cm3_scale(a_in, gj_pow2(-e / 2)), gj_pow2(-e + e / 2));
+    /* 2^-e in one exact product, in two where amax is subnormal (2^149 is not a float) */
+#if GJ_DOUBLE
+    int tiny = e < -1022;
+#else
+    int tiny = e < -126;
+#endif
+    cmat3 a = tiny ? cm3_scale(cm3_scale(a_in, gj_pow2(-e / 2)), gj_pow2(-e + e / 2)) : cm3_scale(a_in, gj_pow2(-e));
     real back = gj_pow2(e);
 
     /* Q = tr(A^2)/2 = 3q and R = det(A) = 2r, sums of exact products accumulated in
      * twice the working precision (Dot2). Characteristic polynomial: x^3 - Q x - R. */
-    ff_acc qre = ff_acc_zero(), qim = ff_acc_zero();
+    ff_acc qre = ff_acc_first(R(0.5) * a.m[0].x, a.m[0].x), qim = ff_acc_first(a.m[0].x, a.m[0].y);
+    qre = ff_acc_prod(qre, -R(0.5) * a.m[0].y, a.m[0].y);
     GJ_UNROLL
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 1; i < 3; ++i) {
         cplx d = a.m[4 * i];
         qre = ff_acc_prod(qre, R(0.5) * d.x, d.x);
         qre = ff_acc_prod(qre, -R(0.5) * d.y, d.y);
@@ -125,20 +150,34 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
         qim = ff_acc_prod(qim, x.x, y.y);
         qim = ff_acc_prod(qim, x.y, y.x);
     }
+    /* The stored A is traceless only up to the rounding of its entries: t = tr A ~ u |A|
+     * (exact to ~u^2 |A| by TwoSum). The polynomial is that of the traceless A0 = A - tau I,
+     * tau = t/3 (*tau_out, for the caller's A - lambda I). Taken as A's own, it made a
+     * near-double root's pair split by sqrt(u) |A| instead of u |A| (a uniaxial medium with
+     * its optic axis off the coordinate axes: a phase error l sqrt(u) |A|, err 0.8 at
+     * l|A| = 2.5e4). Q(A0) = Q(A) - t^2/6 and R(A0) = det(A) + tau Q(A) + O(tau^3):
+     * corrections of ~u^2 |A|^2 and ~u |A|^3, needed to relative accuracy u only, so plain
+     * products into the Dot2 compensations. */
+    ffr tx0 = ff_two_sum(a.m[0].x, a.m[4].x), ty0 = ff_two_sum(a.m[0].y, a.m[4].y);
+    ffr tx1 = ff_two_sum(tx0.hi, a.m[8].x), ty1 = ff_two_sum(ty0.hi, a.m[8].y);
+    cplx tr = cx(tx1.hi + (tx0.lo + tx1.lo), ty1.hi + (ty0.lo + ty1.lo));
+    cplx tau = cx_scale(tr, R(1.0) / R(3.0));
+    *tau_out = cx_scale(tau, back);
+    cplx qa = cx(qre.s, qim.s); /* Q(A) to relative u */
+    qre.c -= (tr.x * tr.x - tr.y * tr.y) * (R(1.0) / R(6.0));
+    qim.c -= (tr.x * tr.y) * (R(1.0) / R(3.0));
     ffc Q = ffc_make(ff_acc_value(qre), ff_acc_value(qim));
     /* det(A) = sum_k a_0k C_k, cofactors C_k from exact 2x2 products */
-    ff_acc dre = ff_acc_zero(), dim = ff_acc_zero();
+    ff_acc dre, dim;
     GJ_UNROLL
     for (int k = 0; k < 3; ++k) {
         int c1 = k == 0 ? 1 : 0, c2 = k == 2 ? 1 : 2; /* remaining columns */
         cplx p11 = a.m[3 + c1], p12 = a.m[3 + c2], p21 = a.m[6 + c1], p22 = a.m[6 + c2];
         /* minor = p11 p22 - p12 p21 */
-        ff_acc mre = ff_acc_zero(), mim = ff_acc_zero();
-        mre = ff_acc_prod(mre, p11.x, p22.x);
+        ff_acc mre = ff_acc_first(p11.x, p22.x), mim = ff_acc_first(p11.x, p22.y);
         mre = ff_acc_prod(mre, -p11.y, p22.y);
         mre = ff_acc_prod(mre, -p12.x, p21.x);
         mre = ff_acc_prod(mre, p12.y, p21.y);
-        mim = ff_acc_prod(mim, p11.x, p22.y);
         mim = ff_acc_prod(mim, p11.y, p22.x);
         mim = ff_acc_prod(mim, -p12.x, p21.y);
         mim = ff_acc_prod(mim, -p12.y, p21.x);
@@ -146,11 +185,18 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
         cplx s = a.m[k];
         if (k == 1)
             s = cx_neg(s);
-        dre = ff_acc_prod_ff(dre, mr, s.x);
+        if (k == 0) {
+            dre = ff_acc_first_ff(mr, s.x);
+            dim = ff_acc_first_ff(mr, s.y);
+        } else {
+            dre = ff_acc_prod_ff(dre, mr, s.x);
+            dim = ff_acc_prod_ff(dim, mr, s.y);
+        }
         dre = ff_acc_prod_ff(dre, mi, -s.y);
-        dim = ff_acc_prod_ff(dim, mr, s.y);
         dim = ff_acc_prod_ff(dim, mi, s.x);
     }
+    dre.c += tau.x * qa.x - tau.y * qa.y;
+    dim.c += tau.x * qa.y + tau.y * qa.x;
     ffc Rd = ffc_make(ff_acc_value(dre), ff_acc_value(dim));
 
     /* 1. Cardano in real: q = Q/3, r = R/2 */
@@ -159,10 +205,14 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     cplx w = (rc.x * sc.x + rc.y * sc.y >= R(0.0)) ? cx_add(rc, sc) : cx_sub(rc, sc);
     cplx u = gjm_cbrt_scaled(w);
     if (u.x == R(0.0) && u.y == R(0.0)) {
-        /* w = 0 with the larger-modulus sign means r = 0 and q = 0: all roots are 0. */
+        /* w = 0 with the larger-modulus sign means r = 0 and q = 0: all roots of A0 are 0. */
         lam[0] = lam[1] = lam[2] = ffc_zero();
         return;
     }
+    /* v = q/u by division: v = q conj(e)/|u| from u = |u| e (gjm_lanes.h) loses the exact
+     * roots of exactly representable double roots (|e| != 1 by an ulp): the uniaxial median
+     * error rose from 1.3e-7 to 2.5e-6 (float), a repeated_diagonalizable case 32x (double),
+     * for no measurable speed */
     cplx v = cx_div(qc, u);
     cplx om = cx(R(-0.5), GJ_FF_SQRT3_2_HI), omc = cx_conj(om);
     cplx l0 = cx_add(u, v);
@@ -175,60 +225,95 @@ GJ_INLINE void gjm_eigenvalues_traceless(cmat3 a_in, ffc lam[3])
     int j = (i0 >= i1 && i0 >= i2) ? 0 : (i1 >= i2 ? 1 : 2);
     cplx x = j == 0 ? l0 : (j == 1 ? l1 : l2);
     ffc x2 = ffc_mul_cc(x, x);
-    ffc p = ffc_sub(ffc_mul_c(x2, x), ffc_add(ffc_mul_c(Q, x), Rd));
-    cplx dp = cx_sub(cx_scale(ffc_to(x2), R(3.0)), ffc_to(Q));
+    ffc p = ffc_sub(ffc_mul_c(ffc_sub(x2, Q), x), Rd); /* Horner: (x^2 - Q) x - R */
+    /* p'(x) = 3x^2 - Q in real (it only scales the step) and its reciprocal alongside the
+     * float-float residual; |p'|^2 below the normal range keeps x */
+    cplx dp = cx_sub(cx_scale(cx_mul(x, x), R(3.0)), ffc_to(Q));
     ffc lj = ffc_from(x);
-    if (dp.x != R(0.0) || dp.y != R(0.0))
-        lj = ffc_add_c(lj, cx_neg(cx_div(ffc_to(p), dp)));
+    cplx step = cx_abs2(dp) >= GJM_REAL_MIN ? cx_neg(cx_mul(ffc_to(p), gjm_inv(dp))) : cx_zero();
+    lj = ffc_add_c(lj, step); /* x + step exactly (TwoSum) */
 
-    /* 3. the pair: -lj/2 +- sqrt(Q - 3 lj^2 / 4) */
-    ffc disc = ffc_sub(Q, ffc_mul_r(ffc_mul(lj, lj), R(0.75)));
+    /* 3. the pair: -lj/2 +- sqrt(Q - 3 lj^2 / 4); lj^2 = x^2 + step (2x + step) exactly:
+     * x^2 is the float-float x2 above, the correction (|step| ~ u |x|) in real */
+    ffc lj2 = ffc_add_c(x2, cx_mul(step, cx_add(cx_scale(x, R(2.0)), step)));
+    ffc disc = ffc_sub(Q, ffc_mul_r(lj2, R(0.75)));
     cplx s0 = gjm_sqrt_scaled(ffc_to(disc));
     ffc sq = ffc_from(s0);
-    if (s0.x != R(0.0) || s0.y != R(0.0))
-        sq = ffc_add_c(sq, cx_div(ffc_to(ffc_sub(disc, ffc_mul_cc(s0, s0))), cx_scale(s0, R(2.0))));
+    if (cx_abs2(s0) >= GJM_REAL_MIN)
+        sq = ffc_add_c(sq, cx_mul(ffc_to(ffc_sub(disc, ffc_mul_cc(s0, s0))), gjm_inv(cx_scale(s0, R(2.0)))));
     ffc mid = ffc_ldexp(lj, R(-0.5));
     lam[0] = ffc_ldexp(lj, back);
     lam[1] = ffc_ldexp(ffc_add(mid, sq), back);
     lam[2] = ffc_ldexp(ffc_sub(mid, sq), back);
 }
 
-/* Phase differences below this diameter use the Taylor series of the divided differences. */
+/* Phase differences below this diameter use the series of the divided differences. */
 #define GJM_CLUSTER_DIAMETER R(1.0)
+
+/* Series of the divided differences about a node (all of exp's divided differences are
+ * e^{z0} times those of exp at the differences z_k - z0):
+ *   F[z0, z1]     = e^{z0} phi1(a),      phi1(a) = (e^a - 1)/a = sum_n a^n / (n+1)!,
+ *   F[z0, z1, z2] = e^{z0} phi2(a, b),   phi2(a, b) = sum_n h_n(a, b) / (n+2)!,
+ * a = z1 - z0, b = z2 - z0, h_n the complete homogeneous symmetric polynomials
+ * (h_n(a, b) = a^n + b h_{n-1}(a, b)). For |a|, |b| < 1 the first omitted term is below
+ * (N+2)/(N+3)! (N + 1 terms): 1.9e-9 in float (N = 10), 3.9e-19 in double (N = 18). */
 #if GJ_DOUBLE
-#define GJM_TAYLOR_TERMS 17 /* first omitted term <= C(20,2) (2/3)^18 / 20! < 1e-19 */
-#define GJM_SINHC_TERMS 8
+#define GJM_SERIES_N 18
 #else
-#define GJM_TAYLOR_TERMS 9 /* first omitted term <= C(12,2) (2/3)^10 / 12! < 3e-9 */
-#define GJM_SINHC_TERMS 5
+#define GJM_SERIES_N 10
 #endif
 
-/* sinh(h)/h for |h| < 1/2: sum h^{2k}/(2k+1)! (Horner). */
-GJ_INLINE cplx gjm_sinhc_series(cplx h)
+/* phi1(a) by Horner */
+GJ_INLINE cplx gjm_phi1(cplx a)
 {
-    cplx h2 = cx_mul(h, h);
-    cplx s = cx_one();
+    real f = R(1.0);
     GJ_UNROLL
-    for (int k = GJM_SINHC_TERMS; k >= 1; --k)
-        s = cx_add(cx_one(), cx_scale(cx_mul(h2, s), R(1.0) / (real)((2 * k) * (2 * k + 1))));
+    for (int n = 1; n <= GJM_SERIES_N + 1; ++n)
+        f /= (real)n;
+    cplx s = cx_real(f); /* 1/(N+1)! */
+    GJ_UNROLL
+    for (int n = GJM_SERIES_N - 1; n >= 0; --n) {
+        f *= (real)(n + 2); /* 1/(n+1)! */
+        s = cx_add(cx_real(f), cx_mul(a, s));
+    }
     return s;
 }
 
-/* F[a, b] for nodes a, b (ff), their exponentials ea, eb and difference dab = a - b. */
-GJ_INLINE cplx gjm_divdiff2(ffc a, ffc b, cplx ea, cplx eb, cplx dab)
+/* phi1(a) and phi2(a, b) together (the powers a^n shared) */
+GJ_INLINE cplx gjm_phi12(cplx a, cplx b, cplx *phi2)
 {
-    if (cx_abs2(dab) >= R(1.0))
-        return cx_div(cx_sub(ea, eb), dab);
-    /* e^{(a+b)/2} sinh(h)/h, h = (a - b)/2 */
-    cplx em = ffc_exp(ffc_ldexp(ffc_add(a, b), R(0.5)));
-    return cx_mul(em, gjm_sinhc_series(cx_scale(dab, R(0.5))));
+    cplx p = cx_one(), h = cx_one();
+    cplx s1 = cx_one(), s2 = cx_real(R(0.5));
+    real f1 = R(1.0), f2 = R(0.5);
+    GJ_UNROLL
+    for (int n = 1; n <= GJM_SERIES_N; ++n) {
+        p = cx_mul(p, a);
+        h = cx_madd(b, h, p);
+        f1 /= (real)(n + 1);
+        f2 /= (real)(n + 2);
+        s1 = cx_add(s1, cx_scale(p, f1));
+        s2 = cx_add(s2, cx_scale(h, f2));
+    }
+    *phi2 = s2;
+    return s1;
+}
+
+/* e^z for the node z = c + i l lambda: its phase l (Re g + Re lambda) in float-float,
+ * reduced mod 2 pi, its real part -l (Im g + Im lambda) in real (an error u l |Im g| in
+ * the exponent: within the u cond_scale term of the tolerance) */
+GJ_INLINE cplx gjm_node_exp(ffc c, ffc lam, real l)
+{
+    real re = ff_to(c.re) - l * ff_to(lam.im);
+    ffr phase = ff_add(c.im, ff_mul_r(lam.re, l));
+    return cx_scale(cx_expi(ff_reduce_2pi(phase)), gj_exp(re));
 }
 
 /* exp(i l (g I + A)) for a traceless A. */
 GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
 {
     ffc lam[3];
-    gjm_eigenvalues_traceless(a, lam);
+    cplx tau; /* tr(A)/3 left by rounding: the nodes are those of A - tau I */
+    gjm_eigenvalues_traceless(a, lam, &tau);
 
     /* Phase differences dz_ij = i l (lambda_i - lambda_j); order the nodes so that
      * (n0, n2) is the most distant pair. */
@@ -237,58 +322,43 @@ GJ_INLINE cmat3 gjm_exp_traceless(cplx g, cmat3 a, real l)
     cplx d12 = cx_scale(cx_mul_i(ffc_to(ffc_sub(lam[1], lam[2]))), l);
     real a01 = cx_abs2(d01), a02 = cx_abs2(d02), a12 = cx_abs2(d12);
     int n0 = 0, n1 = 1, n2 = 2;
-    cplx dz01 = d01, dz12 = d12, dz02 = d02; /* dz_ab = z_{n_a} - z_{n_b} */
+    cplx x01 = cx_neg(d01), x12 = cx_neg(d12), x02 = cx_neg(d02); /* x_ab = z_{n_b} - z_{n_a} */
     if (a01 >= a02 && a01 >= a12) {          /* pair (0,1): order 0,2,1 */
         n1 = 2; n2 = 1;
-        dz01 = d02; dz12 = cx_neg(d12); dz02 = d01;
+        x01 = cx_neg(d02); x12 = d12; x02 = cx_neg(d01);
     } else if (a12 >= a02 && a12 >= a01) {   /* pair (1,2): order 1,0,2 */
         n0 = 1; n1 = 0;
-        dz01 = cx_neg(d01); dz12 = d02; dz02 = d12;
+        x01 = d01; x12 = cx_neg(d02); x02 = cx_neg(d12);
     }
     real diam2 = fmax(a01, fmax(a02, a12));
 
+    /* The divided differences from the node exponentials e^{z0}, e^{z1}, e^{z2} only (each
+     * phase reduced in ff), z_k = i l (g + lambda_{n_k}):
+     *  - a cluster (phase diameter |z2 - z0| < 1): F[z0,z1] = e^{z0} phi1(z1 - z0) and
+     *    F[z0,z1,z2] = e^{z0} phi2(z1 - z0, z2 - z0), one exponential;
+     *  - else F[z0,z1] = (e^{z1} - e^{z0}) / (z1 - z0) where |z1 - z0| >= 1, else
+     *    e^{z0} phi1(z1 - z0); F[z1,z2] likewise from e^{z1}; and
+     *    F[z0,z1,z2] = (F[z1,z2] - F[z0,z1]) / (z2 - z0), |z2 - z0| = diameter >= 1. */
     /* c = i l g: the isotropic phase and attenuation, exact product in ff. */
     ffc c = ffc_make(ff_neg(ff_two_prod(l, g.y)), ff_two_prod(l, g.x));
-    cplx d0, d1, d2;
+    cplx e0 = gjm_node_exp(c, lam[n0], l);
+    cplx d0 = e0, d1, d2;
     if (diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER) {
-        /* Taylor about c: with w_k = i l lambda_k (|w_k| <= 2/3 diameter),
-         * F[z1..zm] = e^c sum_n h_{n-m+1}(w_1..w_m)/n!, h the complete symmetric polynomials. */
-        cplx w0 = cx_scale(cx_mul_i(ffc_to(lam[n0])), l);
-        cplx w1 = cx_scale(cx_mul_i(ffc_to(lam[n1])), l);
-        cplx w2 = cx_scale(cx_mul_i(ffc_to(lam[n2])), l);
-        cplx p = cx_one(), h2 = cx_one(), h3 = cx_one();
-        cplx s1 = cx_one(), s2 = cx_scale(cx_one(), R(0.5));
-        real f1 = R(1.0), f2 = R(0.5);
-        GJ_UNROLL
-        for (int k = 1; k <= GJM_TAYLOR_TERMS; ++k) {
-            p = cx_mul(p, w0);
-            h2 = cx_madd(w1, h2, p);
-            h3 = cx_madd(w2, h3, h2);
-            f1 /= (real)(k + 1);
-            f2 /= (real)(k + 2);
-            s1 = cx_add(s1, cx_scale(h2, f1));
-            s2 = cx_add(s2, cx_scale(h3, f2));
-        }
-        cplx ec = ffc_exp(c);
-        d0 = cx_mul(ec, cx_exp(w0));
-        d1 = cx_mul(ec, s1);
-        d2 = cx_mul(ec, s2);
+        cplx phi2;
+        cplx phi1 = gjm_phi12(x01, x02, &phi2);
+        d1 = cx_mul(e0, phi1);
+        d2 = cx_mul(e0, phi2);
     } else {
-        ffc z0 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n0], l)));
-        ffc z1 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n1], l)));
-        ffc z2 = ffc_add(c, ffc_mul_i(ffc_mul_r(lam[n2], l)));
-        cplx e0 = ffc_exp(z0), e1 = ffc_exp(z1), e2 = ffc_exp(z2);
-        d0 = e0;
-        d1 = gjm_divdiff2(z0, z1, e0, e1, dz01);
-        cplx f12 = gjm_divdiff2(z1, z2, e1, e2, dz12);
-        /* F[z0,z1,z2] = (F[z1,z2] - F[z0,z1]) / (z2 - z0), |z2 - z0| = diameter >= 1 */
-        d2 = cx_div(cx_sub(f12, d1), cx_neg(dz02));
+        cplx e1 = gjm_node_exp(c, lam[n1], l), e2 = gjm_node_exp(c, lam[n2], l);
+        d1 = cx_abs2(x01) >= R(1.0) ? cx_div(cx_sub(e1, e0), x01) : cx_mul(e0, gjm_phi1(x01));
+        cplx f12 = cx_abs2(x12) >= R(1.0) ? cx_div(cx_sub(e2, e1), x12) : cx_mul(e1, gjm_phi1(x12));
+        d2 = cx_div(cx_sub(f12, d1), x02);
     }
 
-    /* X = d0 I + d1 (i M1) - d2 M1 M2, M_k = l (A - lambda_{n_k} I). */
+    /* X = d0 I + d1 (i M1) - d2 M1 M2, M_k = l (A - tau I - lambda_{n_k} I). */
     cmat3 la = cm3_scale(a, l);
-    cmat3 m1 = cm3_add_diag(la, cx_neg(cx_scale(ffc_to(lam[n0]), l)));
-    cmat3 m2 = cm3_add_diag(la, cx_neg(cx_scale(ffc_to(lam[n1]), l)));
+    cmat3 m1 = cm3_add_diag(la, cx_neg(cx_scale(cx_add(ffc_to(lam[n0]), tau), l)));
+    cmat3 m2 = cm3_add_diag(la, cx_neg(cx_scale(cx_add(ffc_to(lam[n1]), tau), l)));
     /* separately rounded products (cm3_mul, not cm3_mul_fma): for (near-)repeated
      * eigenvalues M1 M2 cancels, and the fma form's uneven rounding of the two products
      * of a complex multiply raised the worst repeated_diagonalizable error by 50% */
