@@ -139,7 +139,7 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3], lcplx *tau_
     }
     /* The stored A is traceless only up to the rounding of its entries (a medium whose axes
      * are off the coordinate axes): t = tr A ~ u |A|, by TwoSum to ~u^2 |A|. The polynomial
-     * is that of A0 = A - tau I, tau = t/3 (*tau_out, for the nodes and the M_k):
+     * is that of A0 = A - tau I, tau = t/3 (*tau_out, for the M_k):
      * Q(A0) = Q(A) - t^2/6, R(A0) = det A + tau Q(A) + O(tau^3), corrections needed to
      * relative u only (into the Dot2 compensations). Taken as traceless, a near-double
      * root's pair was split by sqrt(u) |A| instead of u |A| (tests/data/gjm/axis_cases.json:
@@ -329,9 +329,10 @@ GJL_INLINE lcmat3 lgjm_exp_traceless(lcplx g, lcmat3 a, lreal l)
     (void)g, (void)diam2, (void)ln2, (void)tau;
     lcplx d0 = dz01, d1 = dz12, d2 = dz02; /* no divided differences (cost split only) */
 #else
-    /* i l (g + tau) in float-float: every node is c + i l lambda_k */
-    lffc c = lffc_make(lff_sub(lff_neg(lff_two_prod(l, g.y)), lff_two_prod(l, tau.y)),
-                       lff_add(lff_two_prod(l, g.x), lff_two_prod(l, tau.x)));
+    /* i l g in float-float: every node is c + i l lambda_k (tau stays out: the exact A is
+     * traceless, tau is the rounding of its entries; exponentiating it measured less
+     * accurate on the scalar kernel, 27 of 34 differing reference cases) */
+    lffc c = lffc_make(lff_neg(lff_two_prod(l, g.y)), lff_two_prod(l, g.x));
     lmask cluster = diam2 < GJM_CLUSTER_DIAMETER * GJM_CLUSTER_DIAMETER;
     lcplx x01 = lc_neg(dz01), x02 = lc_neg(dz02), x12 = lc_neg(dz12); /* z1 - z0, z2 - z0, z2 - z1 */
     lmask near01 = lc_abs2(x01) < R(1.0); /* every cluster lane too (|x01| <= diameter) */
