@@ -25,7 +25,8 @@ typedef double complex dc;
 
 static gj_cl cl;
 static cl_program prog[2]; /* [0] float, [1] double (NULL without fp64) */
-static gjm_case_file ref;
+static gjm_case_file ref;  /* tests/data/gjm/cases.json: the reference set */
+static gjm_case_file axis; /* tests/data/gjm/axis_cases.json: uniaxial, tilted axes */
 
 #define U32 (5.9604644775390625e-08) /* 2^-24 */
 #define U64 (1.1102230246251565e-16) /* 2^-53 */
@@ -136,6 +137,10 @@ static int setup(void **state)
         fprintf(stderr, "%s\n", err);
         return -1;
     }
+    if (gjm_cases_load(GJPT_SOURCE_DIR "/tests/data/gjm/axis_cases.json", &axis, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
     return 0;
 }
 
@@ -146,6 +151,7 @@ static int teardown(void **state)
         if (prog[p])
             clReleaseProgram(prog[p]);
     gjm_cases_free(&ref);
+    gjm_cases_free(&axis);
     gj_cl_close(&cl);
     return 0;
 }
@@ -167,33 +173,33 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Every reference case within err <= tol(cond_scale); prints a per-family table. */
-static void check_reference(int dbl, const char *kernel)
+/* Every case of `set` within err <= tol(cond_scale); prints a per-family table. */
+static void check_cases(const gjm_case_file *set, int dbl, const char *kernel)
 {
     if (!prog[dbl])
         skip();
-    size_t n = (size_t)ref.n;
+    size_t n = (size_t)set->n;
     double *in = calloc(18 * n, sizeof *in), *l = calloc(n, sizeof *l), *x = calloc(18 * n, sizeof *x);
     double *errs = calloc(n, sizeof *errs), *ratios = calloc(n, sizeof *ratios);
     assert_non_null(in && l && x && errs && ratios);
     for (size_t i = 0; i < n; ++i) {
-        memcpy(in + 18 * i, ref.cases[i].coefs, 18 * sizeof(double));
-        l[i] = ref.cases[i].l;
+        memcpy(in + 18 * i, set->cases[i].coefs, 18 * sizeof(double));
+        l[i] = set->cases[i].l;
     }
     run(dbl, kernel, in, l, x, n);
     int bad = 0;
     double strict = 0; /* float: against 1e-5 + 16 u32 l ||A||_2 (phase l Re g kept in ff) */
     for (size_t i = 0; i < n; ++i) {
-        errs[i] = gjm_case_err((const double(*)[2])(x + 18 * i), ref.cases[i].x_ref);
+        errs[i] = gjm_case_err((const double(*)[2])(x + 18 * i), set->cases[i].x_ref);
         double am[9][2];
-        gjm_case_gamma(ref.cases[i].coefs, am);
+        gjm_case_gamma(set->cases[i].coefs, am);
         for (int k = 0; k < 9; k += 4)
-            am[k][0] -= ref.cases[i].coefs[0][0], am[k][1] -= ref.cases[i].coefs[0][1];
-        strict = fmax(strict, errs[i] / (1e-5 + 16 * U32 * fabs(ref.cases[i].l) * gjm_norm2(am)));
-        ratios[i] = errs[i] / gjm_case_tolerance(dbl, ref.cases[i].cond_scale);
+            am[k][0] -= set->cases[i].coefs[0][0], am[k][1] -= set->cases[i].coefs[0][1];
+        strict = fmax(strict, errs[i] / (1e-5 + 16 * U32 * fabs(set->cases[i].l) * gjm_norm2(am)));
+        ratios[i] = errs[i] / gjm_case_tolerance(dbl, set->cases[i].cond_scale);
         if (!(ratios[i] <= 1.0)) {
             ++bad;
-            printf("  FAIL %s (%s): err %.3e, ratio %.3g\n", ref.cases[i].id, ref.cases[i].family,
+            printf("  FAIL %s (%s): err %.3e, ratio %.3g\n", set->cases[i].id, set->cases[i].family,
                    errs[i], ratios[i]);
         }
     }
@@ -209,7 +215,7 @@ static void check_reference(int dbl, const char *kernel)
         int cnt = 0;
         double mx = 0, wr = 0;
         for (size_t j = i; j < n; ++j)
-            if (!strcmp(ref.cases[j].family, ref.cases[i].family)) {
+            if (!strcmp(set->cases[j].family, set->cases[i].family)) {
                 done[j] = 1;
                 tmp[cnt++] = errs[j];
                 mx = fmax(mx, errs[j]);
@@ -217,7 +223,7 @@ static void check_reference(int dbl, const char *kernel)
             }
         qsort(tmp, (size_t)cnt, sizeof *tmp, cmp_double);
         double med = cnt % 2 ? tmp[cnt / 2] : 0.5 * (tmp[cnt / 2 - 1] + tmp[cnt / 2]);
-        printf("  %-24s %5d %12.3e %12.3e %12.3g\n", ref.cases[i].family, cnt, med, mx, wr);
+        printf("  %-24s %5d %12.3e %12.3e %12.3g\n", set->cases[i].family, cnt, med, mx, wr);
     }
     if (!dbl)
         printf("  worst ratio against the stricter float tolerance 1e-5 + 16*2^-24*l*||A||_2: %.3g\n", strict);
@@ -230,6 +236,8 @@ static void check_reference(int dbl, const char *kernel)
     free(ratios);
     assert_int_equal(bad, 0);
 }
+
+static void check_reference(int dbl, const char *kernel) { check_cases(&ref, dbl, kernel); }
 
 static void test_reference_float(void **state)
 {
@@ -248,6 +256,24 @@ static void test_reference_pade_double(void **state)
 {
     (void)state;
     check_reference(1, "gjm_eval_pade");
+}
+
+/* Uniaxial media with tilted optic axes (tests/data/gjm/axis_cases.json, l |A| from 30 to
+ * 2.5e4): their A, rounded to float, is traceless only to ~u |A|, which the closed form must
+ * take into account (a pair split by sqrt(u) |A| missed the float tolerance by 1.6x). The
+ * scalar and the lane closed form, float and double. */
+static void test_axis_cases_float(void **state)
+{
+    (void)state;
+    check_cases(&axis, 0, "gjm_eval_closed");
+    check_cases(&axis, 0, "gjm_eval_closed_lanes");
+}
+
+static void test_axis_cases_double(void **state)
+{
+    (void)state;
+    check_cases(&axis, 1, "gjm_eval_closed");
+    check_cases(&axis, 1, "gjm_eval_closed_lanes");
 }
 
 /* The closed form on lanes (kernels/optics/gjm_lanes.h): every reference case within the
@@ -803,6 +829,8 @@ int main(void)
         cmocka_unit_test(test_reference_float),
         cmocka_unit_test(test_reference_double),
         cmocka_unit_test(test_reference_pade_double),
+        cmocka_unit_test(test_axis_cases_float),
+        cmocka_unit_test(test_axis_cases_double),
         cmocka_unit_test(test_reference_lanes_float),
         cmocka_unit_test(test_reference_lanes_double),
         cmocka_unit_test(test_lanes_mixed_group),
