@@ -66,17 +66,12 @@ GJL_INLINE lcplx lgjm_sqrt_scaled(lcplx a)
     return lc_sel(m == R(0.0), lc_zero(), lc_sel(a.x >= R(0.0), pos, neg));
 }
 
-/* gjm_cbrt_scaled: u = cbrt(a) (0 where a = 0), and *v = q / u = q conj(e) / |u| from
- * u = |u| e (|e| = 1): the reciprocal of |u| is taken while cos/sin of arg(a)/3 are
- * evaluated, so v costs a product after u instead of a complex division. */
-GJL_INLINE lcplx lgjm_cbrt_scaled(lcplx a, lcplx q, lcplx *v)
+/* gjm_cbrt_scaled: u = cbrt(a), 0 where a = 0 */
+GJL_INLINE lcplx lgjm_cbrt_scaled(lcplx a)
 {
     lreal m2 = a.x * a.x + a.y * a.y;
-    lreal y = l_cbrt(l_sqrt(m2));
-    lreal yinv = R(1.0) / y;
     lcplx e = lc_expi(l_atan2(a.y, a.x) * (R(1.0) / R(3.0)));
-    *v = lc_scale(lc_mul(q, lc_conj(e)), yinv);
-    return lc_sel(m2 == R(0.0), lc_zero(), lc_scale(e, y));
+    return lc_sel(m2 == R(0.0), lc_zero(), lc_scale(e, l_cbrt(l_sqrt(m2))));
 }
 
 /* gjm_eigenvalues_traceless on lanes */
@@ -189,8 +184,11 @@ GJL_INLINE void lgjm_eigenvalues_traceless(lcmat3 a_in, lffc lam[3], lcplx *tau_
     lcplx qc = lc_scale(lffc_to(Q), l_bc(R(1.0) / R(3.0))), rc = lc_scale(lffc_to(Rd), l_bc(R(0.5)));
     lcplx sc = lgjm_sqrt_scaled(lc_sub(lc_mul(rc, rc), lc_mul(lc_mul(qc, qc), qc)));
     lcplx w = lc_sel(rc.x * sc.x + rc.y * sc.y >= R(0.0), lc_add(rc, sc), lc_sub(rc, sc));
-    lcplx v;
-    lcplx u = lgjm_cbrt_scaled(w, qc, &v);
+    lcplx u = lgjm_cbrt_scaled(w);
+    /* v = q/u by division, as gjm.h: q conj(e)/|u| from u = |u| e (|e| = 1 only to an ulp)
+     * lost the exact roots of exactly representable double roots (uniaxial median error
+     * 3.1e-6 instead of 1.4e-7), for no measurable speed */
+    lcplx v = lc_div(qc, u);
     /* lanes with u = 0 (q = r = 0) or A = 0: all roots 0, selected at the end */
     lmask zero = all_zero | ((u.x == R(0.0)) & (u.y == R(0.0)));
     lcplx om = lc_bc(cx(R(-0.5), GJ_FF_SQRT3_2_HI)), omc = lc_conj(om);
