@@ -112,7 +112,7 @@ static int cmd_eval(int argc, char **argv)
         memcpy(coefs + 18 * i, f.cases[i].coefs, 18 * sizeof(double));
         l[i] = f.cases[i].l;
     }
-    /* closed form on lanes (gjm_lanes.h: within 0.024 of the tolerance of the scalar kernel on
+    /* closed form on lanes (gjm_lanes.h: within 0.012 of the tolerance of the scalar kernel on
      * every reference case, ~9x its rate on a SIMD CPU device, docs/gjm.md s. 8); --pade: the
      * scalar peer (the oracle) */
     const char *kernel = pade ? "gjm_eval_pade" : scalar_only ? "gjm_eval_closed" : "gjm_eval_closed_lanes";

@@ -278,10 +278,10 @@ static void test_axis_cases_double(void **state)
 
 /* The closed form on lanes (kernels/optics/gjm_lanes.h): every reference case within the
  * tolerance (tail group included: 296 is not a multiple of the lanes), and each lane within
- * 1/16 of the tolerance of the scalar kernel's result (the same algorithm; the lanes take
- * the divided differences from the three node exponentials with series about a node, and
- * reorder some divisions as reciprocals: measured 0.024 of the tolerance in float, 4e-5 in
- * double; printed: how many agree bit for bit). */
+ * 1/16 of the tolerance of the scalar kernel's result (the same algorithm and divided
+ * differences; the lanes select where the scalar code branches and reorder some divisions
+ * as reciprocals: measured 0.0114 of the tolerance in float, 4.3e-6 in double; printed: how
+ * many agree bit for bit). */
 static void check_lanes_reference(int dbl)
 {
     if (!prog[dbl])

@@ -20,11 +20,12 @@
  * (Cardano's roots, no float-float anywhere: the cheapest eigenvalue solve, which misses
  * the tolerance), 2 = no eigenvalue solve (the diagonal of A instead), 3 = no eigenvalue
  * solve and no divided differences (load, assembly, store). */
+#ifndef GJ_OPTICS_GJM_LANES_H
+#define GJ_OPTICS_GJM_LANES_H
+
 #ifndef GJM_LANES_COST_SPLIT
 #define GJM_LANES_COST_SPLIT 0
 #endif
-#ifndef GJ_OPTICS_GJM_LANES_H
-#define GJ_OPTICS_GJM_LANES_H
 
 #include "math/cmat3_lanes.h"
 #include "math/ff_lanes.h"
