@@ -127,3 +127,8 @@ $(BUILD)/tests/test_host_spectrum $(BUILD)/san/tests/test_host_spectrum: | $(RGB
 # tests/test_host_scene_optics.c runs the kernels' media header (kernels/optics/media.h) on the
 # host on the media the loader fills, so it needs the kernels' include root.
 $(BUILD)/obj/tests/test_host_scene_optics.o $(BUILD)/san/tests/test_host_scene_optics.o: ALL_CFLAGS += -Ikernels
+
+# tools/exr_diff: compares two EXR files value by value (tools/check_images.sh).
+$(BUILD)/tools/exr_diff: $(BUILD)/obj/tools/exr_diff.o $(BUILD)/libgjpt.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
