@@ -19,15 +19,19 @@ DEFS     := -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -DCL_TARGET_OPENCL_VERSI
             -DGJPT_SOURCE_DIR=\"$(ROOT)\"
 CFLAGS   ?= -O2 -g
 CXXFLAGS ?= -O2 -g
-ALL_CFLAGS   := -std=c11 $(WARN) $(DEFS) -Ihost $(OPENEXR_CFLAGS) $(CFLAGS)
-ALL_CXXFLAGS := -std=c++17 $(WARN) $(DEFS) -Ihost $(CXXFLAGS)
+# Includes: host headers by their path under host/ ("cl/runtime.h"), the kernel headers the
+# host shares by their path from the root ("kernels/render/frame.h"); -Ikernels resolves the
+# kernel headers' own includes (kernel-root paths, as the OpenCL program builder does).
+INCLUDES := -Ihost -I. -Ikernels
+ALL_CFLAGS   := -std=c11 $(WARN) $(DEFS) $(INCLUDES) $(OPENEXR_CFLAGS) $(CFLAGS)
+ALL_CXXFLAGS := -std=c++17 $(WARN) $(DEFS) $(INCLUDES) $(CXXFLAGS)
 LDLIBS   := -ltinygltf -lOpenEXRCore-3_1 -lcjson -lOpenCL -lstdc++ -lpthread -lm
 SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
 # Host library: every host source except the programs' mains.
-MAINS      := host/main.c host/gjm_tool.c
-HOST_C     := $(filter-out $(MAINS),$(wildcard host/*.c))
-HOST_CXX   := $(wildcard host/*.cpp)
+MAINS      := host/cli/main.c host/tools/gjm/main.c
+HOST_C     := $(filter-out $(MAINS),$(shell find host -name '*.c' | sort))
+HOST_CXX   := $(shell find host -name '*.cpp' | sort)
 LIB_OBJ    := $(HOST_C:%.c=$(BUILD)/obj/%.o) $(HOST_CXX:%.cpp=$(BUILD)/obj/%.o)
 SANLIB_OBJ := $(HOST_C:%.c=$(BUILD)/san/%.o) $(HOST_CXX:%.cpp=$(BUILD)/san/%.o)
 
@@ -74,9 +78,9 @@ $(BUILD)/libgjpt_san.a: $(SANLIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(BUILD)/render: $(BUILD)/obj/host/main.o $(BUILD)/libgjpt.a
+$(BUILD)/render: $(BUILD)/obj/host/cli/main.o $(BUILD)/libgjpt.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
-$(BUILD)/gjm: $(BUILD)/obj/host/gjm_tool.o $(BUILD)/libgjpt.a
+$(BUILD)/gjm: $(BUILD)/obj/host/tools/gjm/main.o $(BUILD)/libgjpt.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 TEST_COMMON_OBJ := $(TEST_COMMON_C:%.c=$(BUILD)/obj/%.o)
@@ -112,11 +116,11 @@ clean:
 
 # RGB -> spectrum uplift table (Jakob & Hanika 2019), made by the project's own
 # optimiser (tools/rgb2spec_opt.c, ~10 s on 2 cores); read at run time by
-# host/spectrum.c from <source dir>/data/rgb2spec_srgb.bin.
+# host/spectral/spectrum.c from <source dir>/data/rgb2spec_srgb.bin.
 RGB2SPEC := data/rgb2spec_srgb.bin
-$(BUILD)/tools/rgb2spec_opt: tools/rgb2spec_opt.c host/cie_tables.c host/spectrum.h | $(DEPS_OK)
+$(BUILD)/tools/rgb2spec_opt: tools/rgb2spec_opt.c host/spectral/cie_tables.c host/spectral/spectrum.h | $(DEPS_OK)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) tools/rgb2spec_opt.c host/cie_tables.c -lm -lpthread -o $@
+	$(CC) $(ALL_CFLAGS) tools/rgb2spec_opt.c host/spectral/cie_tables.c -lm -lpthread -o $@
 $(RGB2SPEC): $(BUILD)/tools/rgb2spec_opt
 	@mkdir -p $(@D)
 	$(BUILD)/tools/rgb2spec_opt $@ 64 2
@@ -124,9 +128,6 @@ all: $(RGB2SPEC)
 test-build: $(RGB2SPEC)
 $(BUILD)/tests/test_host_spectrum $(BUILD)/san/tests/test_host_spectrum: | $(RGB2SPEC)
 
-# tests/test_host_scene_optics.c runs the kernels' media header (kernels/optics/media.h) on the
-# host on the media the loader fills, so it needs the kernels' include root.
-$(BUILD)/obj/tests/test_host_scene_optics.o $(BUILD)/san/tests/test_host_scene_optics.o: ALL_CFLAGS += -Ikernels
 
 # tools/exr_diff: compares two EXR files value by value (tools/check_images.sh).
 $(BUILD)/tools/exr_diff: $(BUILD)/obj/tools/exr_diff.o $(BUILD)/libgjpt.a

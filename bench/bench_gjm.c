@@ -27,9 +27,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cl_runtime.h"
-#include "gjm_cases.h"
-#include "gjm_eval.h"
+#include "cl/runtime.h"
+#include "tools/gjm/cases.h"
+#include "tools/gjm/eval.h"
 
 static double now_s(void)
 {

@@ -21,8 +21,8 @@
 
 #include <sys/resource.h>
 
-#include "bvh.h"
-#include "cl_runtime.h"
+#include "geometry/bvh.h"
+#include "cl/runtime.h"
 
 static void die(const char *msg)
 {

@@ -24,10 +24,10 @@
 #include <cmocka.h>
 
 #include "common/cl_fixture.h"
-#include "cl_runtime.h"
-#include "material_gpu.h"
-#include "metals.h"
-#include "spectrum.h"
+#include "cl/runtime.h"
+#include "device/bsdfs.h"
+#include "spectral/metals.h"
+#include "spectral/spectrum.h"
 
 #define IN_STRIDE 20
 #define OUT_STRIDE 12

@@ -25,9 +25,9 @@
 
 #include <cmocka.h>
 
-#include "bvh.h"
+#include "geometry/bvh.h"
 #include "common/cl_fixture.h"
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 
 static gj_cl cl;
 static cl_program prog;

@@ -20,8 +20,8 @@
 
 #include <cmocka.h>
 
-#include "cl_runtime.h"
-#include "image_exr.h"
+#include "cl/runtime.h"
+#include "image/exr.h"
 
 static char g_dir[256];
 static char g_render[1024];

@@ -17,7 +17,7 @@
 
 #include <cmocka.h>
 
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 #include "common/kernel_rows.h"
 
 typedef struct csv {

@@ -17,9 +17,9 @@
 
 #include <cmocka.h>
 
-#include "cl_runtime.h"
-#include "gjm_cases.h"
-#include "gjm_eval.h"
+#include "cl/runtime.h"
+#include "tools/gjm/cases.h"
+#include "tools/gjm/eval.h"
 
 typedef double complex dc;
 

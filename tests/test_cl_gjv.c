@@ -15,7 +15,7 @@
 #include <cmocka.h>
 
 #include "common/cl_fixture.h"
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 
 #define GJV_OUT 38
 #define MAXC 512

@@ -12,10 +12,10 @@
 
 #include <cmocka.h>
 
-#include "../kernels/optics/medium_desc.h"
-#include "cl_runtime.h"
+#include "kernels/optics/medium_desc.h"
+#include "cl/runtime.h"
 #include "common/kernel_rows.h"
-#include "metals.h"
+#include "spectral/metals.h"
 
 static gj_rows g;
 

@@ -29,13 +29,13 @@
 
 #include <cmocka.h>
 
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 #include "common/cl_fixture.h"
-#include "film.h"
-#include "render.h"
-#include "scene.h"
-#include "scene_optics.h"
-#include "spectrum.h"
+#include "film/film.h"
+#include "render/render.h"
+#include "scene/scene.h"
+#include "scene/optics.h"
+#include "spectral/spectrum.h"
 
 static int g_rr_depth = 5;   /* Russian roulette from this depth (furnaces: none) */
 

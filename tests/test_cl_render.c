@@ -25,13 +25,13 @@
 
 #include <cmocka.h>
 
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 #include "common/cl_fixture.h"
-#include "film.h"
-#include "image_exr.h"
-#include "render.h"
-#include "scene.h"
-#include "spectrum.h"
+#include "film/film.h"
+#include "image/exr.h"
+#include "render/render.h"
+#include "scene/scene.h"
+#include "spectral/spectrum.h"
 
 
 /* A UV sphere of radius r at the origin; inward = 1 winds the triangles so that

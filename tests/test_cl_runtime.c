@@ -11,7 +11,7 @@
 
 #include <cmocka.h>
 
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 
 static char tmpdir[256];
 

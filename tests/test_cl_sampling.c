@@ -15,7 +15,7 @@
 #include <cmocka.h>
 
 #include "common/cl_fixture.h"
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 
 static gj_cl cl;
 static cl_program prog;

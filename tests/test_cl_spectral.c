@@ -14,11 +14,11 @@
 #include <cmocka.h>
 
 #include "common/cl_fixture.h"
-#include "cl_runtime.h"
-#include "film.h"
-#include "spectrum.h"
-#include "../kernels/spectral/uplift.h"
-#include "../kernels/spectral/wavelength.h"
+#include "cl/runtime.h"
+#include "film/film.h"
+#include "spectral/spectrum.h"
+#include "kernels/spectral/uplift.h"
+#include "kernels/spectral/wavelength.h"
 
 static gj_cl cl;
 static cl_program prog;

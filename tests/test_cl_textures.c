@@ -35,11 +35,11 @@
 
 #include <cmocka.h>
 
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 #include "common/cl_fixture.h"
-#include "film.h"
-#include "render.h"
-#include "scene.h"
+#include "film/film.h"
+#include "render/render.h"
+#include "scene/scene.h"
 
 
 static void load(const char *name, gj_scene *s)

@@ -1,4 +1,4 @@
-/* Host tests of the BVH builder (host/bvh.c): tree invariants on random,
+/* Host tests of the BVH builder (host/geometry/bvh.c): tree invariants on random,
  * thin, degenerate and coincident inputs, huge and tiny coordinates, the
  * leaf-order permutation, the packed triangle data and the traversal buffer
  * with its SIMD leaf groups. */
@@ -13,7 +13,7 @@
 
 #include <cmocka.h>
 
-#include "bvh.h"
+#include "geometry/bvh.h"
 
 static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
 static double rnd(void) /* splitmix64 -> [0,1) */

@@ -11,9 +11,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "film.h"
-#include "spectrum.h"
-#include "../kernels/spectral/wavelength.h"
+#include "film/film.h"
+#include "spectral/spectrum.h"
+#include "kernels/spectral/wavelength.h"
 
 static char err[512];
 

@@ -1,4 +1,4 @@
-/* Case-file handling of the gjm tool (host/gjm_cases.c), pure host code (also run under
+/* Case-file handling of the gjm tool (host/tools/gjm/cases.c), pure host code (also run under
  * ASan + UBSan): the reference file loads, Gamma from the coefficients matches the
  * reference A, the error metric and tolerances, write-back, and bad inputs fail with a
  * message naming the file and the case. */
@@ -14,8 +14,8 @@
 
 #include <cmocka.h>
 
-#include "cl_runtime.h"
-#include "gjm_cases.h"
+#include "cl/runtime.h"
+#include "tools/gjm/cases.h"
 
 static char dir[64];
 

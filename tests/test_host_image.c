@@ -12,8 +12,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "image_exr.h"
-#include "image_png.h"
+#include "image/exr.h"
+#include "image/png.h"
 
 /* stb_image as a static copy for this test only (Debian's header declares some
  * static functions it never defines, which -Wunused-function reports at the end

@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "polarimetry.h"
+#include "film/polarimetry.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -1,4 +1,4 @@
-/* glTF scene loading (host/scene.h): the public Khronos sample scenes, the
+/* glTF scene loading (host/scene/scene.h): the public Khronos sample scenes, the
  * benchmark scenes, hand-made feature files and bad input.
  *
  * Expected numbers were read from the files independently of the loader (the
@@ -14,7 +14,7 @@
 
 #include <cmocka.h>
 
-#include "scene.h"
+#include "scene/scene.h"
 
 #define DATA GJPT_SOURCE_DIR "/tests/data/scenes/"
 

@@ -15,14 +15,14 @@
 
 #include <cmocka.h>
 
-#include "metals.h"
-#include "scene.h"
+#include "spectral/metals.h"
+#include "scene/scene.h"
 
 /* The kernels' media header, evaluated on the host in double precision on the records the
  * loader fills (real.h compiles as host C; `__global` means nothing here). */
 #define GJ_DOUBLE 1
 #define __global
-#include "optics/media.h"
+#include "kernels/optics/media.h"
 
 #define DATA GJPT_SOURCE_DIR "/tests/data/scenes/optics/"
 #define PI 3.14159265358979323846

@@ -13,10 +13,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "film.h"
-#include "spectrum.h"
-#include "../kernels/spectral/uplift.h"
-#include "../kernels/spectral/wavelength.h"
+#include "film/film.h"
+#include "spectral/spectrum.h"
+#include "kernels/spectral/uplift.h"
+#include "kernels/spectral/wavelength.h"
 
 #define DATA GJPT_SOURCE_DIR "/tests/data/cie/"
 

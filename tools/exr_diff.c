@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_exr.h"
+#include "image/exr.h"
 
 #define MAX_CHANNELS 64
 

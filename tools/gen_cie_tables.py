@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Generates host/cie_tables.c from the founders' CIE reference data.
+"""Generates host/spectral/cie_tables.c from the founders' CIE reference data.
 
-    python3 tools/gen_cie_tables.py [/work/shared/reference/cie] > host/cie_tables.c
+    python3 tools/gen_cie_tables.py [/work/shared/reference/cie] > host/spectral/cie_tables.c
 
 Inputs (CSV, see shared/reference/README.md section 4):
   cie1931_2deg_cmf_1nm.csv          CIE 1931 2-degree xbar, ybar, zbar, 360..830 nm, 1 nm

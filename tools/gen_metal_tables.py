@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes host/metal_tables.c: spectral complex indices n + ik of the metals gjpt knows by
+"""Writes host/spectral/metal_tables.c: spectral complex indices n + ik of the metals gjpt knows by
 name, 360-830 nm at 1 nm, from data/ior/*.csv (see data/ior/README.md for sources)."""
 import csv, os, sys
 

@@ -7,7 +7,7 @@
  * For every grid RGB, Gauss-Newton finds c minimising the CIELAB (CIE 1976)
  * distance between the colour of the reflectance s under D65 and the target:
  *   XYZ(s) = sum_l s(l) D65(l) cmf(l) dl / sum_l D65(l) ybar(l) dl     (1 nm, trapezoid)
- *   target = RGB -> XYZ with host/cie_tables.c gj_linear_srgb_to_xyz,
+ *   target = RGB -> XYZ with host/spectral/cie_tables.c gj_linear_srgb_to_xyz,
  * both mapped to Lab with the white point XYZ(s = 1). The Jacobian is analytic.
  *
  * Grid (the paper's section 4): for each m = index of the largest component,
@@ -18,7 +18,7 @@
  * downwards, each point starting from its neighbour's solution.
  *
  * The coefficients are stored converted to l in nm (c0 nm^-2, c1 nm^-1, c2), as
- * kernels/spectral/uplift.h evaluates them. Output format: see host/spectrum.c
+ * kernels/spectral/uplift.h evaluates them. Output format: see host/spectral/spectrum.c
  * (gj_uplift_init).
  *
  *   rgb2spec_opt OUT.bin [res=64] [threads=2]
@@ -31,7 +31,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "spectrum.h"
+#include "spectral/spectrum.h"
 
 #define NL GJ_CIE_COUNT
 

@@ -13,7 +13,7 @@
  * it, in child order). The array is 64-byte aligned.
  *
  * The kernels traverse a copy of the nodes followed by the leaves' triangles
- * in SIMD groups of four (gj_bvh_pack_traversal, host/bvh.h; triangle4.h): in
+ * in SIMD groups of four (gj_bvh_pack_traversal, host/geometry/bvh.h; triangle4.h): in
  * that copy a leaf child's offset is the float4 index of its first group in
  * the buffer and its count the number of groups. */
 #ifndef GJ_BVH_NODE_H

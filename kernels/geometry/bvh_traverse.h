@@ -1,5 +1,5 @@
 /* Stack-based, ordered traversal of the 4-wide BVH of bvh_node.h, in the
- * traversal buffer of host/bvh.h (gj_bvh_pack_traversal): the nodes, followed
+ * traversal buffer of host/geometry/bvh.h (gj_bvh_pack_traversal): the nodes, followed
  * by the leaves' triangles in groups of four (triangle4.h); a leaf child's
  * offset is the float4 index of its first group in the buffer, its count the
  * number of groups.
@@ -35,8 +35,8 @@
 #ifndef GJ_BVH_TRAVERSE_H
 #define GJ_BVH_TRAVERSE_H
 
-#include "bvh_node.h"
-#include "triangle4.h"
+#include "geometry/bvh_node.h"
+#include "geometry/triangle4.h"
 
 typedef struct gj_hit {
     float t, u, v; /* distance; barycentrics of v1 and v2 */

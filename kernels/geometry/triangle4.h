@@ -5,7 +5,7 @@
  * needs the vertices themselves).
  *
  * A group is GJ_BVH_TRI4_FLOAT4S float4 (160 bytes, bvh_node.h), written by
- * gj_bvh_pack_traversal (host/bvh.c):
+ * gj_bvh_pack_traversal (host/geometry/bvh.c):
  *   g[0..2] = x, y, z of v0 of the four lanes, g[3..5] of v1, g[6..8] of v2,
  *   g[9]    = as int4: the leaf-order triangle index of each lane, -1 for a
  *             padding lane (its vertices are all 0, a point, which never hits;
@@ -30,7 +30,7 @@
 #ifndef GJ_TRIANGLE4_H
 #define GJ_TRIANGLE4_H
 
-#include "triangle.h"
+#include "geometry/triangle.h"
 
 /* Per-lane results of gj_triangle4_intersect. */
 typedef struct gj_tri4_hits {

@@ -1,5 +1,5 @@
 /* The normalized coherency matrix (trace 1) of emitted light leaving along w
- * (GJPT_emitter_polarization, host/scene_optics.h): with s = normalize(P(w) ref),
+ * (GJPT_emitter_polarization, host/scene/optics.h): with s = normalize(P(w) ref),
  * p = w x s and the Stokes vector (1, S1, S2, S3) (degree of polarization d folded in,
  * so C = (1-d) P(w)/2 + d C_pure),
  *   C = 1/2 [(1+S1) s s^T + (1-S1) p p^T + (S2 - i S3) s p^T + (S2 + i S3) p s^T]
@@ -8,9 +8,9 @@
 #ifndef GJ_LIGHTS_EMITTER_POLARIZATION_H
 #define GJ_LIGHTS_EMITTER_POLARIZATION_H
 
-#include "../math/cmat3.h"
-#include "../optics/elements.h"
-#include "../render/optics_gpu.h"
+#include "math/cmat3.h"
+#include "optics/elements.h"
+#include "render/optics_gpu.h"
 
 static inline cmat3 gj_emitter_coherency(__global const gj_gpu_optics *o, float3 w)
 {

@@ -11,9 +11,9 @@
 #ifndef GJ_LIGHTS_ENVIRONMENT_H
 #define GJ_LIGHTS_ENVIRONMENT_H
 
-#include "../render/frame.h"
-#include "../sampling/warp.h"
-#include "../spectral/uplift.h"
+#include "render/frame.h"
+#include "sampling/warp.h"
+#include "spectral/uplift.h"
 
 static inline float2 gj_env_dir_to_uv(float3 d)
 {

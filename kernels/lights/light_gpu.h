@@ -1,4 +1,4 @@
-/* Device light table shared by host (host/scene_gpu.c) and kernels: emissive
+/* Device light table shared by host (host/device/scene_device.c) and kernels: emissive
  * triangles, punctual lights (KHR_lights_punctual) and the environment, one entry
  * each, chosen for next-event estimation with probability `pmf` (proportional to
  * an estimate of the emitted power) through the CDF buffer.

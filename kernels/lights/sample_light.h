@@ -5,8 +5,8 @@
 #ifndef GJ_LIGHTS_SAMPLE_LIGHT_H
 #define GJ_LIGHTS_SAMPLE_LIGHT_H
 
-#include "light_gpu.h"
-#include "environment.h"
+#include "lights/light_gpu.h"
+#include "lights/environment.h"
 
 typedef struct gj_light_sample {
     float3 wi;      /* unit, from the shading point toward the light */

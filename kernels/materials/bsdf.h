@@ -96,9 +96,9 @@
 #ifndef GJ_MATERIALS_BSDF_H
 #define GJ_MATERIALS_BSDF_H
 
-#include "../sampling/warp.h"
-#include "../math/cmat3.h"
-#include "bsdf_gpu.h"
+#include "sampling/warp.h"
+#include "math/cmat3.h"
+#include "materials/bsdf_gpu.h"
 
 /* Flags of a sampled lobe (gj_bsdf_sampled.flags). */
 #define GJ_BSDF_DELTA 1u          /* Dirac lobe: pdf is a discrete probability, no MIS */
@@ -183,13 +183,13 @@ GJ_INLINE cvec3 gj_jones_iface_apply(gj_jones_iface j, cvec3 e)
  * gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const float *metal_nk,
  *                       real lambda, real rho, real film_t, real u_select);
  * gj_bsdf gj_bsdf_setup_mr(rec, metal_nk, lambda, rho, film_t, real metallic, real alpha, u_select);
- *     metal_nk: the metal table buffer (host/metals.h gj_metal_pack, kernels/optics/metal.h);
+ *     metal_nk: the metal table buffer (host/spectral/metals.h gj_metal_pack, kernels/optics/metal.h);
  *     may be any valid buffer when no material uses GJ_BSDF_METAL_TABLE.
  * gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, real3 wo,
  *                                real u_lobe, real u1, real u2);
  * gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real3 wi);
  * int gj_bsdf_has_smooth_only(const gj_bsdf *b);   1: every lobe is delta (skip NEE)
  * ------------------------------------------------------------------------------------ */
-#include "bsdf_impl.h"
+#include "materials/bsdf_impl.h"
 
 #endif

@@ -1,5 +1,5 @@
 /* Device record of one surface material for the polarization BSDFs (kernels/materials/bsdf.h),
- * shared by the host (host/material_gpu.c fills it from a gj_material) and the kernels.
+ * shared by the host (host/device/bsdfs.c fills it from a gj_material) and the kernels.
  * Plain 4-byte fields only, so the C and OpenCL C layouts agree (96 bytes).
  *
  * Per-hit inputs that come from textures (base colour, iridescence thickness) are NOT in
@@ -9,7 +9,7 @@
 
 /* gj_gpu_bsdf.conductor: where the metal's complex index comes from. */
 #define GJ_BSDF_METAL_GULBRANDSEN 0 /* glTF metallic: base colour -> Gulbrandsen 2014 (edge tint = base colour) */
-#define GJ_BSDF_METAL_TABLE 1       /* GJPT_materials_conductor by name: host/metals.h table index `metal` */
+#define GJ_BSDF_METAL_TABLE 1       /* GJPT_materials_conductor by name: host/spectral/metals.h table index `metal` */
 #define GJ_BSDF_METAL_CONSTANT 2    /* GJPT_materials_conductor n + ik */
 
 typedef struct gj_gpu_bsdf {

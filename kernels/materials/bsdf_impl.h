@@ -4,13 +4,13 @@
 #ifndef GJ_MATERIALS_BSDF_IMPL_H
 #define GJ_MATERIALS_BSDF_IMPL_H
 
-#include "../optics/dispersion.h"
-#include "../optics/medium_desc.h"
-#include "../optics/metal.h"
-#include "../spectral/uplift.h"
-#include "coated_diffuse.h"
-#include "conductor.h"
-#include "dielectric.h"
+#include "optics/dispersion.h"
+#include "optics/medium_desc.h"
+#include "optics/metal.h"
+#include "spectral/uplift.h"
+#include "materials/coated_diffuse.h"
+#include "materials/conductor.h"
+#include "materials/dielectric.h"
 
 /* n(lambda) of a GJ_IOR_* model (medium_desc.h). */
 GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)

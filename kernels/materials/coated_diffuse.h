@@ -20,7 +20,7 @@
 #ifndef GJ_MATERIALS_COATED_DIFFUSE_H
 #define GJ_MATERIALS_COATED_DIFFUSE_H
 
-#include "dielectric.h"
+#include "materials/dielectric.h"
 
 /* Coat reflection at cos c (air -> coat), unscaled amplitudes. */
 GJ_INLINE gj_fresnel gj_coat_fresnel(const gj_bsdf *b, real c)

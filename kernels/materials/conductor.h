@@ -5,7 +5,7 @@
 #ifndef GJ_MATERIALS_CONDUCTOR_H
 #define GJ_MATERIALS_CONDUCTOR_H
 
-#include "dielectric.h"
+#include "materials/dielectric.h"
 
 /* Reflection of the (micro)surface m: light along -wi -> wo. */
 GJ_INLINE gj_jones_iface gj_conductor_jones(const gj_bsdf *b, float3 wo, float3 wi, float3 m)

@@ -8,9 +8,9 @@
 #ifndef GJ_MATERIALS_DIELECTRIC_H
 #define GJ_MATERIALS_DIELECTRIC_H
 
-#include "../optics/fresnel.h"
-#include "../optics/thinfilm.h"
-#include "microfacet.h"
+#include "optics/fresnel.h"
+#include "optics/thinfilm.h"
+#include "materials/microfacet.h"
 
 /* A sample that scatters nothing (the result of every failed sampling branch). */
 GJ_INLINE gj_bsdf_sampled gj_bsdf_sampled_absorbed(void)

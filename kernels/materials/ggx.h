@@ -4,7 +4,7 @@
 #ifndef GJ_MATERIALS_GGX_H
 #define GJ_MATERIALS_GGX_H
 
-#include "../sampling/warp.h"
+#include "sampling/warp.h"
 
 /* D(m) for an isotropic alpha. */
 static inline float gj_ggx_d(float3 m, float alpha)

@@ -15,8 +15,8 @@
 #ifndef GJ_MATERIALS_GLTF_PBR_H
 #define GJ_MATERIALS_GLTF_PBR_H
 
-#include "ggx.h"
-#include "material_gpu.h"
+#include "materials/ggx.h"
+#include "materials/material_gpu.h"
 
 typedef struct gj_pbr {
     float rho;       /* base colour reflectance at the path's wavelength */

@@ -1,5 +1,5 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
- * (host/scene_gpu.c fills it) and the kernels. Plain 4-byte fields only, so the
+ * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
  * C and OpenCL C layouts agree (224 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm

@@ -3,16 +3,16 @@
  *
  *  - metallic = metallicFactor * B, roughness = roughnessFactor * G of the linear
  *    metallic-roughness texel (glTF 2.0 s. 3.9.2), alpha = max(roughness^2, 1e-3)
- *    as the untextured record (host/scene_gpu.c, host/material_gpu.c);
+ *    as the untextured record (host/device/scene_device.c, host/device/bsdfs.c);
  *  - emission: rgb = emissiveFactor * strength * (sRGB-decoded texel), the spectrum
  *    Mitsuba's d65 emitter of that rgb (gj_uplift_emission, the per-hit form of
  *    what the host computes once for an untextured emitter: gj_emission_params). */
 #ifndef GJ_MATERIALS_MATERIAL_TEXTURES_H
 #define GJ_MATERIALS_MATERIAL_TEXTURES_H
 
-#include "material_gpu.h"
-#include "texture.h"
-#include "../spectral/uplift.h"
+#include "materials/material_gpu.h"
+#include "materials/texture.h"
+#include "spectral/uplift.h"
 
 /* The (B, G) texel of the metallic-roughness texture at barycentrics (u, v) of prim
  * (the material must have mr_tex >= 0): .x scales metallic, .y roughness. */

@@ -7,7 +7,7 @@
 #ifndef GJ_MATERIALS_MICROFACET_H
 #define GJ_MATERIALS_MICROFACET_H
 
-#include "ggx.h"
+#include "materials/ggx.h"
 
 /* Mirror wo about m. */
 GJ_INLINE float3 gj_mf_reflect(float3 wo, float3 m)

@@ -5,7 +5,7 @@
 #ifndef GJ_MATERIALS_TEXTURE_H
 #define GJ_MATERIALS_TEXTURE_H
 
-#include "material_gpu.h"
+#include "materials/material_gpu.h"
 
 static inline float gj_srgb_to_linear(float c)
 {

@@ -3,7 +3,7 @@
 #ifndef GJ_MATH_CMAT3_H
 #define GJ_MATH_CMAT3_H
 
-#include "cvec3.h"
+#include "math/cvec3.h"
 
 typedef struct {
     cplx m[9];

@@ -4,7 +4,7 @@
 #ifndef GJ_MATH_CMAT3_LANES_H
 #define GJ_MATH_CMAT3_LANES_H
 
-#include "complex_lanes.h"
+#include "math/complex_lanes.h"
 
 typedef struct {
     lcplx m[9];

@@ -6,7 +6,7 @@
 #ifndef GJ_MATH_COMPLEX_H
 #define GJ_MATH_COMPLEX_H
 
-#include "elementary.h"
+#include "math/elementary.h"
 
 typedef real2 cplx;
 

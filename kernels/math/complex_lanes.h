@@ -5,7 +5,7 @@
 #ifndef GJ_MATH_COMPLEX_LANES_H
 #define GJ_MATH_COMPLEX_LANES_H
 
-#include "real_lanes.h"
+#include "math/real_lanes.h"
 
 typedef lreal2 lcplx;
 

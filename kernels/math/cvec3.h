@@ -2,7 +2,7 @@
 #ifndef GJ_MATH_CVEC3_H
 #define GJ_MATH_CVEC3_H
 
-#include "complex.h"
+#include "math/complex.h"
 
 typedef struct {
     cplx x, y, z;

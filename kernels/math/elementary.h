@@ -7,7 +7,7 @@
 #ifndef GJ_MATH_ELEMENTARY_H
 #define GJ_MATH_ELEMENTARY_H
 
-#include "real.h"
+#include "math/real.h"
 #ifndef __OPENCL_VERSION__
 #include <string.h>
 #endif

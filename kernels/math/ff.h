@@ -12,7 +12,7 @@
 #ifndef GJ_MATH_FF_H
 #define GJ_MATH_FF_H
 
-#include "complex.h"
+#include "math/complex.h"
 
 typedef struct {
     real hi, lo;

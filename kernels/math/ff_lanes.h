@@ -4,8 +4,8 @@
 #ifndef GJ_MATH_FF_LANES_H
 #define GJ_MATH_FF_LANES_H
 
-#include "complex_lanes.h"
-#include "ff.h"
+#include "math/complex_lanes.h"
+#include "math/ff.h"
 
 typedef struct {
     lreal hi, lo;

@@ -14,7 +14,7 @@
 #ifndef GJ_MATH_REAL_LANES_H
 #define GJ_MATH_REAL_LANES_H
 
-#include "elementary.h"
+#include "math/elementary.h"
 
 #ifndef __OPENCL_VERSION__
 #error "real_lanes.h needs OpenCL C vector types"

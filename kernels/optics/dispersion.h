@@ -8,7 +8,7 @@
 #ifndef GJ_OPTICS_DISPERSION_H
 #define GJ_OPTICS_DISPERSION_H
 
-#include "../math/real.h"
+#include "math/real.h"
 
 GJ_INLINE real gj_sellmeier(real3 b, real3 c, real lambda_nm)
 {

@@ -13,7 +13,7 @@
 #ifndef GJ_OPTICS_ELEMENTS_H
 #define GJ_OPTICS_ELEMENTS_H
 
-#include "../math/cmat3.h"
+#include "math/cmat3.h"
 
 /* normalize(P(w) a); falls back to any transverse axis when a is along w. */
 GJ_INLINE real3 gj_transverse_axis(real3 w, real3 a)

@@ -19,9 +19,9 @@
 #ifndef GJ_OPTICS_FRESNEL_H
 #define GJ_OPTICS_FRESNEL_H
 
-#include "../math/cmat3.h"
-#include "../math/complex.h"
-#include "../math/cvec3.h"
+#include "math/cmat3.h"
+#include "math/complex.h"
+#include "math/cvec3.h"
 
 /* Amplitude ratios (reflected / incident, transmitted / incident) of one interface. */
 typedef struct gj_fresnel {

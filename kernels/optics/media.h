@@ -25,9 +25,9 @@
 #ifndef GJ_OPTICS_MEDIA_H
 #define GJ_OPTICS_MEDIA_H
 
-#include "dispersion.h"
-#include "gjm.h"
-#include "medium_desc.h"
+#include "optics/dispersion.h"
+#include "optics/gjm.h"
+#include "optics/medium_desc.h"
 
 #ifndef GJ_TWO_PI
 #define GJ_TWO_PI R(6.283185307179586)

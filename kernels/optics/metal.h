@@ -1,5 +1,5 @@
 /* Complex indices of conductors.
- *  - Tabulated metals (host/metals.h): n + ik at 1 nm over 360-830 nm, uploaded as one
+ *  - Tabulated metals (host/spectral/metals.h): n + ik at 1 nm over 360-830 nm, uploaded as one
  *    float buffer, metal after metal (GJ_METAL_SAMPLES pairs each), linearly interpolated.
  *  - glTF metallic base colour to a complex index: Gulbrandsen 2014, "Artist Friendly
  *    Metallic Fresnel" (JCGT 3(4)), eqs. 6-7: from the normal-incidence reflectance r and
@@ -11,7 +11,7 @@
 #ifndef GJ_OPTICS_METAL_H
 #define GJ_OPTICS_METAL_H
 
-#include "../math/complex.h"
+#include "math/complex.h"
 
 #define GJ_METAL_LAMBDA_MIN 360
 #define GJ_METAL_SAMPLES 471

@@ -12,7 +12,7 @@
 #ifndef GJ_OPTICS_THINFILM_H
 #define GJ_OPTICS_THINFILM_H
 
-#include "fresnel.h"
+#include "optics/fresnel.h"
 
 #ifndef GJ_PI
 #define GJ_PI R(3.14159265358979323846)

@@ -3,7 +3,7 @@
 #ifndef GJ_RENDER_CAMERA_H
 #define GJ_RENDER_CAMERA_H
 
-#include "frame.h"
+#include "render/frame.h"
 
 static inline void gj_camera_ray(__global const gj_frame *fr, uint pixel, float2 u, float3 *org, float3 *dir)
 {

@@ -1,4 +1,4 @@
-/* Per-render constants shared by the host (host/render.c) and every stage:
+/* Per-render constants shared by the host (host/render/render.c) and every stage:
  * camera, image, integrator settings, light counts, environment. Plain 4-byte
  * fields only (same layout in C and OpenCL C). */
 #ifndef GJ_RENDER_FRAME_H

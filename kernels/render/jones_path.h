@@ -16,10 +16,10 @@
 #ifndef GJ_RENDER_JONES_PATH_H
 #define GJ_RENDER_JONES_PATH_H
 
-#include "../state.h"
-#include "../sampling/warp.h"
-#include "../math/cmat3.h"
-#include "../optics/stokes.h"
+#include "state.h"
+#include "sampling/warp.h"
+#include "math/cmat3.h"
+#include "optics/stokes.h"
 
 typedef struct gj_cv3f { float2 x, y, z; } gj_cv3f;
 

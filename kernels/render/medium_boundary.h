@@ -13,7 +13,7 @@
 #ifndef GJ_RENDER_MEDIUM_BOUNDARY_H
 #define GJ_RENDER_MEDIUM_BOUNDARY_H
 
-#include "../optics/fresnel.h"
+#include "optics/fresnel.h"
 
 /* dir: the path's ray (unit); n: the surface normal on the ray's side (dot(n, dir) < 0);
  * T: the path's transfer matrix (NULL: the identity), which picks the event: with

@@ -1,5 +1,5 @@
-/* Device form of a material's polarization optics (host/scene_optics.h), shared by
- * the host (host/scene_gpu.c fills it, one record per material, same index as
+/* Device form of a material's polarization optics (host/scene/optics.h), shared by
+ * the host (host/device/scene_device.c fills it, one record per material, same index as
  * gj_gpu_material) and the stages. Plain 4-byte fields only (C and OpenCL C agree).
  *
  *  - GJ_OPT_SHEET: a thin optical element (polarizer, retarder, circular polarizer):
@@ -28,7 +28,7 @@
 
 typedef struct gj_gpu_optics {
     int flags;            /* GJ_OPT_* */
-    int element;          /* GJ_ELEMENT_* of host/scene_optics.h (1 linear polarizer, 2 retarder, 3 circular) */
+    int element;          /* GJ_ELEMENT_* of host/scene/optics.h (1 linear polarizer, 2 retarder, 3 circular) */
     int medium;           /* index into the medium table, -1: none */
     int pad0;
     float axis[4];        /* polarizer pass axis / retarder fast axis (world, unit) */

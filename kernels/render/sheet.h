@@ -6,8 +6,8 @@
 #ifndef GJ_RENDER_SHEET_H
 #define GJ_RENDER_SHEET_H
 
-#include "../optics/elements.h"
-#include "optics_gpu.h"
+#include "optics/elements.h"
+#include "render/optics_gpu.h"
 
 static inline cmat3 gj_sheet_jones(__global const gj_gpu_optics *o, float3 w_light, float3 ng, float lambda)
 {

@@ -1,4 +1,4 @@
-/* CIE D65 from the table the host uploads (host/spectrum.h: gj_d65_table):
+/* CIE D65 from the table the host uploads (host/spectral/spectrum.h: gj_d65_table):
  * 95 values, 360..830 nm every 5 nm, linearly interpolated (as Mitsuba 3 does).
  * GJ_D65_NORMALIZATION = 1 / 98.99741751876255 is Mitsuba's MI_CIE_D65_NORMALIZATION:
  * it scales D65 to unit luminance, so an RGB (1,1,1) emitter renders as ~(1,1,1).
@@ -6,7 +6,7 @@
 #ifndef GJ_SPECTRAL_ILLUMINANT_H
 #define GJ_SPECTRAL_ILLUMINANT_H
 
-#include "compat.h"
+#include "spectral/compat.h"
 
 #define GJ_D65_COUNT 95
 #define GJ_D65_STEP_NM 5.0f

@@ -4,7 +4,7 @@
  * A reflectance is the sigmoid of a quadratic in lambda (nm):
  *   x = c0 l^2 + c1 l + c2,   s(l) = 1/2 + x / (2 sqrt(1 + x^2))      (eq. 3, 4)
  * The coefficients of an RGB come from the table made by tools/rgb2spec_opt.c
- * (host/spectrum.h: gj_uplift_table), laid out as floats:
+ * (host/spectral/spectrum.h: gj_uplift_table), laid out as floats:
  *   t[0]                 = res (grid size per axis, e.g. 64)
  *   t[1 .. res]          = scale[z]: the brightness grid, increasing, 0 .. 1
  *   t[1 + res + 3 * ((((m * res + z) * res + y) * res + x))) + k] = c_k
@@ -18,8 +18,8 @@
 #ifndef GJ_SPECTRAL_UPLIFT_H
 #define GJ_SPECTRAL_UPLIFT_H
 
-#include "compat.h"
-#include "illuminant.h"
+#include "spectral/compat.h"
+#include "spectral/illuminant.h"
 
 /* s(x) = 1/2 + x / (2 sqrt(1 + x^2)), written without overflow or cancellation:
  * for |x| > 1 with w = 1/|x|, s(-|x|) = w^2 / (2 q (q + 1)), q = sqrt(1 + w^2). */

@@ -2,8 +2,8 @@
  *
  * The pdf is piecewise linear in lambda with nodes every 1 nm over [360, 830];
  * its node values are a mixture of the Wyman-Sloan-Shirley 2013 multi-lobe fits
- * of xbar, ybar, zbar plus a small uniform part (host/spectrum.c builds it, the
- * weights are in host/cie_tables.c). The host uploads the table
+ * of xbar, ybar, zbar plus a small uniform part (host/spectral/spectrum.c builds it, the
+ * weights are in host/spectral/cie_tables.c). The host uploads the table
  *
  *   table[0 .. 470]    pdf at lambda = 360 + i nm   (1/nm, > 0)
  *   table[471 .. 941]  CDF at lambda = 360 + i nm   (table[471] = 0, table[941] = 1)
@@ -18,7 +18,7 @@
 #ifndef GJ_SPECTRAL_WAVELENGTH_H
 #define GJ_SPECTRAL_WAVELENGTH_H
 
-#include "compat.h"
+#include "spectral/compat.h"
 
 #define GJ_LAMBDA_MIN 360.0f
 #define GJ_LAMBDA_MAX 830.0f

@@ -2,11 +2,11 @@
  * pass (path regeneration, PHYSICS.md s. 6: slots never idle while samples are
  * left), samples a position in its pixel (box filter) and one wavelength
  * (jointly stratified per pixel: gj_rng_camera), and starts the path with T = I (by flag), w = 1. */
-#include "../state.h"
-#include "../render/frame.h"
-#include "../render/camera.h"
-#include "../sampling/rng.h"
-#include "../spectral/wavelength.h"
+#include "state.h"
+#include "render/frame.h"
+#include "render/camera.h"
+#include "sampling/rng.h"
+#include "spectral/wavelength.h"
 
 __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr,
                           __global const float *wl_table, __global uint *counters)

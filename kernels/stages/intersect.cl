@@ -1,8 +1,8 @@
 /* Stage 2, intersect: the closest hit of every extension ray (BVH traversal only,
  * so that this kernel keeps the low register count of traversal). */
-#include "../state.h"
-#include "../render/frame.h"
-#include "../geometry/bvh_traverse.h"
+#include "state.h"
+#include "render/frame.h"
+#include "geometry/bvh_traverse.h"
 
 __kernel void gj_intersect(__global float *S, uint N, __global const gj_frame *fr,
                            __global const gj_bvh_node *nodes)

@@ -1,7 +1,7 @@
 /* The render program: all five wavefront stages in one OpenCL program (one
  * build, one binary-cache entry); each stage is its own kernel and file. */
-#include "generate.cl"
-#include "intersect.cl"
-#include "shade.cl"
-#include "shadow.cl"
-#include "write_samples.cl"
+#include "stages/generate.cl"
+#include "stages/intersect.cl"
+#include "stages/shade.cl"
+#include "stages/shadow.cl"
+#include "stages/write_samples.cl"

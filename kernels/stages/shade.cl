@@ -41,22 +41,22 @@
 #define GJ_K0_PER_METRE(lambda_nm) (6.283185307f / ((lambda_nm) * 1e-9f))
 /* Russian roulette after a non-diffuse scattering starts no earlier than this depth. */
 #define GJ_RR_DEPTH_GLOSSY 5
-#include "../state.h"
-#include "../render/frame.h"
-#include "../render/jones_path.h"
-#include "../sampling/rng.h"
-#include "../sampling/warp.h"
-#include "../sampling/mis.h"
-#include "../materials/bsdf.h"
-#include "../materials/texture.h"
-#include "../materials/material_textures.h"
-#include "../lights/sample_light.h"
-#include "../spectral/uplift.h"
-#include "../render/optics_gpu.h"
-#include "../render/sheet.h"
-#include "../render/medium_boundary.h"
-#include "../lights/emitter_polarization.h"
-#include "../optics/media.h"
+#include "state.h"
+#include "render/frame.h"
+#include "render/jones_path.h"
+#include "sampling/rng.h"
+#include "sampling/warp.h"
+#include "sampling/mis.h"
+#include "materials/bsdf.h"
+#include "materials/texture.h"
+#include "materials/material_textures.h"
+#include "lights/sample_light.h"
+#include "spectral/uplift.h"
+#include "render/optics_gpu.h"
+#include "render/sheet.h"
+#include "render/medium_boundary.h"
+#include "lights/emitter_polarization.h"
+#include "optics/media.h"
 
 static inline void gj_finish(__global float *S, uint N, uint i, uint flags)
 {

@@ -9,14 +9,14 @@
  *   SH_L trace(J_sh C_e J_sh^H) + SH_K Stokes(M J_sh C_e J_sh^H M^H)
  * with C_e the emitter's normalized coherency (trace 1) for light travelling along
  * -dir (kernels/lights/emitter_polarization.h). */
-#include "../state.h"
-#include "../render/frame.h"
-#include "../render/jones_path.h"
-#include "../render/optics_gpu.h"
-#include "../render/sheet.h"
-#include "../lights/emitter_polarization.h"
-#include "../geometry/bvh_traverse.h"
-#include "../materials/material_textures.h"
+#include "state.h"
+#include "render/frame.h"
+#include "render/jones_path.h"
+#include "render/optics_gpu.h"
+#include "render/sheet.h"
+#include "lights/emitter_polarization.h"
+#include "geometry/bvh_traverse.h"
+#include "materials/material_textures.h"
 
 #define GJ_SHADOW_MAX_SHEETS 16
 

@@ -1,8 +1,8 @@
 /* Stage 5, write samples: every finished path writes its spectral sample
  * (pixel, lambda, Stokes S0..S3 in the sensor frame; no 1/p(lambda), the film
  * applies it) at its place in the pass's output and frees its slot. */
-#include "../state.h"
-#include "../spectral/sample.h"
+#include "state.h"
+#include "spectral/sample.h"
 
 __kernel void gj_write_samples(__global float *S, uint N, __global gj_spectral_sample *out,
                                __global uint *counters)

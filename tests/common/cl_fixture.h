@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 
 extern gj_cl g_cl;
 

@@ -4,7 +4,7 @@
 #ifndef GJ_TEST_KERNEL_ROWS_H
 #define GJ_TEST_KERNEL_ROWS_H
 
-#include "cl_runtime.h"
+#include "cl/runtime.h"
 
 typedef struct gj_rows {
     gj_cl cl;

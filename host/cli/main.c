@@ -1,0 +1,337 @@
+/* `render`: the gjpt command line (docs/cli.md). */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cl/runtime.h"
+#include "film/film.h"
+#include "image/exr.h"
+#include "image/png.h"
+#include "film/output.h"
+#include "render/profile.h"
+#include "render/render.h"
+#include "scene/scene.h"
+
+static volatile sig_atomic_t g_interrupt = 0;
+
+static void on_sigint(int sig)
+{
+    (void)sig;
+    g_interrupt = 1;
+    signal(SIGINT, SIG_DFL); /* a second Ctrl-C ends the process at once */
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: render SCENE.gltf|.glb -o OUT.exr [options]\n"
+        "\n"
+        "Spectral, polarization-aware path tracer (OpenCL). Writes a linear Rec.709 EXR.\n"
+        "\n"
+        "  -o, --output FILE      output EXR (required)\n"
+        "  --spp N                samples per pixel (default 64)\n"
+        "  --width W, --height H  image size (default 256 wide; the other side from the\n"
+        "                         camera's aspect ratio, else square)\n"
+        "  --max-depth D          path segments as Mitsuba counts them: 1 = emitters seen\n"
+        "                         directly, 2 = direct lighting (default 8; -1 unlimited)\n"
+        "  --rr-depth D           Russian roulette from D segments after a diffuse vertex,\n"
+        "                         after others from max(D, 5) (default 1)\n"
+        "  --seed S               random seed (default 0)\n"
+        "  --camera N             camera index in the file (default 0; none: frame the scene)\n"
+        "  --env FILE.exr         equirectangular environment (importance sampled)\n"
+        "  --env-color R,G,B      uniform environment radiance (linear RGB)\n"
+        "  --png FILE             sRGB preview PNG\n"
+        "  --exposure EV          preview exposure in stops (default 0)\n"
+        "  --exr-float            32-bit float EXR channels (default half)\n"
+        "  --xyz                  add XYZ.X/Y/Z layers\n"
+        "  --stokes               add Stokes layers S0..S3 (R, G, B each; sensor frame, docs/rendering.md)\n"
+        "  --analyzer DEG         view through an ideal linear analyzer at DEG (from camera right\n"
+        "                         toward up): the RGB/XYZ/PNG images become (S0 + S1 cos2a + S2 sin2a)/2\n"
+        "  --polarization-camera  also write the four analyzer images OUT_pol000/045/090/135.exr and\n"
+        "                         the 2x2 mosaic OUT_mosaic.exr ([[90,45],[135,0]]; PNGs with --png)\n"
+        "  --no-polarization      scalar transport (intensity only; Fresnel as unpolarized averages,\n"
+        "                         polarizers as 50%% filters): to measure the cost of polarization\n"
+        "  --aolp FILE.png        angle of linear polarization, false colour (hue; dark = unpolarized)\n"
+        "  --dolp FILE.png        degree of linear polarization, false colour\n"
+        "  --time-limit S         stop after S seconds (whole passes are kept)\n"
+        "  --checkpoint S         rewrite the outputs every S seconds (default 60; 0 = never)\n"
+        "  --device N|NAME        OpenCL device: index from --list-devices or a name substring\n"
+        "  --list-devices         list OpenCL platforms and devices and exit\n"
+        "  --slots N              path slots of the wavefront (default: 8192 CPU, 1048576 GPU)\n"
+        "  --profile              print a per-kernel profile after the render\n"
+        "  --profile-json FILE    write the profile as JSON\n"
+        "  --verbose              scene counts, BVH build, device, timings\n"
+        "  --quiet                no progress bar\n"
+        "  --help, --version\n"
+        "\n"
+        "Exit codes: 0 ok, 1 usage, 2 bad scene or input file, 3 OpenCL/device or kernel\n"
+        "build problem, 4 out of device memory, 5 cannot write output, 130 interrupted\n"
+        "(Ctrl-C; the passes completed were written).\n");
+}
+
+typedef struct cli {
+    const char *scene, *out, *png, *profile_json, *device, *env_path, *aolp_png, *dolp_png;
+    int have_analyzer, polarization_camera, no_polarization;
+    double analyzer_deg;
+    int spp, width, height, max_depth, rr_depth, camera, exr_float, xyz, stokes;
+    int profile, verbose, quiet, list_devices, slots, have_env_color;
+    unsigned int seed;
+    double time_limit, checkpoint, exposure;
+    float env_color[3];
+} cli;
+
+typedef struct outputs {
+    const cli *c;
+    int width, height;
+} outputs;
+
+static int parse_int(const char *opt, const char *v, int lo, int hi, int *out)
+{
+    char *end;
+    errno = 0;
+    long x = strtol(v, &end, 10);
+    if (errno || *end || end == v || x < lo || x > hi) {
+        fprintf(stderr, "render: %s: '%s' is not an integer in [%d, %d]\n", opt, v, lo, hi);
+        return 1;
+    }
+    *out = (int)x;
+    return 0;
+}
+
+static int parse_double(const char *opt, const char *v, double lo, double *out)
+{
+    char *end;
+    errno = 0;
+    double x = strtod(v, &end);
+    if (errno || *end || end == v || !isfinite(x) || x < lo) {
+        fprintf(stderr, "render: %s: '%s' is not a number >= %g\n", opt, v, lo);
+        return 1;
+    }
+    *out = x;
+    return 0;
+}
+
+static int parse_args(int argc, char **argv, cli *c)
+{
+    memset(c, 0, sizeof(*c));
+    c->spp = 64;
+    c->max_depth = 8;
+    c->rr_depth = 1;
+    c->checkpoint = 60.0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+#define NEEDV() do { if (!v) { fprintf(stderr, "render: %s needs a value\n", a); return 1; } i++; } while (0)
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); exit(0); }
+        else if (!strcmp(a, "--version")) { printf("render (gjpt) %s\n", GJPT_VERSION); exit(0); }
+        else if (!strcmp(a, "-o") || !strcmp(a, "--output")) { NEEDV(); c->out = v; }
+        else if (!strcmp(a, "--spp")) { NEEDV(); if (parse_int(a, v, 1, 1 << 24, &c->spp)) return 1; }
+        else if (!strcmp(a, "--width")) { NEEDV(); if (parse_int(a, v, 1, 32768, &c->width)) return 1; }
+        else if (!strcmp(a, "--height")) { NEEDV(); if (parse_int(a, v, 1, 32768, &c->height)) return 1; }
+        else if (!strcmp(a, "--max-depth")) { NEEDV(); if (parse_int(a, v, -1, 1000, &c->max_depth)) return 1;
+                                              if (c->max_depth == 0) { fprintf(stderr, "render: --max-depth 0 renders nothing; use >= 1 or -1\n"); return 1; } }
+        else if (!strcmp(a, "--rr-depth")) { NEEDV(); if (parse_int(a, v, 1, 1000, &c->rr_depth)) return 1; }
+        else if (!strcmp(a, "--seed")) { int s; NEEDV(); if (parse_int(a, v, 0, 2147483647, &s)) return 1; c->seed = (unsigned)s; }
+        else if (!strcmp(a, "--camera")) { NEEDV(); if (parse_int(a, v, 0, 1 << 20, &c->camera)) return 1; }
+        else if (!strcmp(a, "--slots")) { NEEDV(); if (parse_int(a, v, 64, 1 << 26, &c->slots)) return 1; }
+        else if (!strcmp(a, "--env")) { NEEDV(); c->env_path = v; }
+        else if (!strcmp(a, "--env-color")) {
+            NEEDV();
+            char *end;
+            const char *p = v;
+            for (int k = 0; k < 3; k++) {
+                errno = 0;
+                c->env_color[k] = strtof(p, &end);
+                if (errno || end == p || !isfinite(c->env_color[k]) || c->env_color[k] < 0.0f ||
+                    (k < 2 && *end != ',') || (k == 2 && *end)) {
+                    fprintf(stderr, "render: --env-color: '%s' is not R,G,B (three numbers >= 0)\n", v);
+                    return 1;
+                }
+                p = end + 1;
+            }
+            c->have_env_color = 1;
+        }
+        else if (!strcmp(a, "--png")) { NEEDV(); c->png = v; }
+        else if (!strcmp(a, "--exposure")) { NEEDV(); if (parse_double(a, v, -100.0, &c->exposure)) return 1; }
+        else if (!strcmp(a, "--exr-float")) c->exr_float = 1;
+        else if (!strcmp(a, "--xyz")) c->xyz = 1;
+        else if (!strcmp(a, "--stokes")) c->stokes = 1;
+        else if (!strcmp(a, "--analyzer")) { NEEDV(); if (parse_double(a, v, -1e6, &c->analyzer_deg)) return 1; c->have_analyzer = 1; }
+        else if (!strcmp(a, "--polarization-camera")) c->polarization_camera = 1;
+        else if (!strcmp(a, "--no-polarization")) c->no_polarization = 1;
+        else if (!strcmp(a, "--aolp")) { NEEDV(); c->aolp_png = v; }
+        else if (!strcmp(a, "--dolp")) { NEEDV(); c->dolp_png = v; }
+        else if (!strcmp(a, "--time-limit")) { NEEDV(); if (parse_double(a, v, 0.0, &c->time_limit)) return 1; }
+        else if (!strcmp(a, "--checkpoint")) { NEEDV(); if (parse_double(a, v, 0.0, &c->checkpoint)) return 1; }
+        else if (!strcmp(a, "--device")) { NEEDV(); c->device = v; }
+        else if (!strcmp(a, "--list-devices")) c->list_devices = 1;
+        else if (!strcmp(a, "--profile")) c->profile = 1;
+        else if (!strcmp(a, "--profile-json")) { NEEDV(); c->profile_json = v; }
+        else if (!strcmp(a, "--verbose") || !strcmp(a, "-v")) c->verbose = 1;
+        else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) c->quiet = 1;
+        else if (a[0] == '-' && a[1]) { fprintf(stderr, "render: unknown option '%s' (see --help)\n", a); return 1; }
+        else if (!c->scene) c->scene = a;
+        else { fprintf(stderr, "render: more than one scene given ('%s', '%s')\n", c->scene, a); return 1; }
+#undef NEEDV
+    }
+    if (c->list_devices) return 0;
+    if (!c->scene) { fprintf(stderr, "render: no scene given (see --help)\n"); return 1; }
+    if (!c->out) { fprintf(stderr, "render: no output given: -o OUT.exr\n"); return 1; }
+    if (c->env_path && c->have_env_color) { fprintf(stderr, "render: --env and --env-color exclude each other\n"); return 1; }
+    return 0;
+}
+
+static int write_outputs(const cli *c, const gj_film *film, int final, char *err, size_t errlen)
+{
+    (void)final;
+    gj_output_opts o;
+    memset(&o, 0, sizeof o);
+    o.exr = c->out;
+    o.png = c->png;
+    o.exposure = c->exposure;
+    o.exr_float = c->exr_float;
+    o.xyz = c->xyz;
+    o.stokes = c->stokes;
+    o.analyzer = c->have_analyzer;
+    o.analyzer_deg = c->analyzer_deg;
+    o.polarization_camera = c->polarization_camera;
+    o.aolp_png = c->aolp_png;
+    o.dolp_png = c->dolp_png;
+    return gj_output_write(&o, film, err, errlen) ? GJ_EXIT_OUTPUT : 0;
+}
+
+static void checkpoint_cb(const gj_film *film, void *user)
+{
+    const cli *c = user;
+    char err[512];
+    if (write_outputs(c, film, 0, err, sizeof(err))) fprintf(stderr, "\nrender: checkpoint: %s\n", err);
+}
+
+int main(int argc, char **argv)
+{
+    cli c;
+    if (parse_args(argc, argv, &c)) return GJ_EXIT_USAGE;
+    if (c.list_devices) return gj_cl_list_devices(stdout) ? GJ_EXIT_OPENCL : GJ_EXIT_OK;
+
+    char err[2048] = "";
+    gj_scene scene;
+    if (gj_scene_load_gltf(c.scene, &scene, err, sizeof(err))) {
+        fprintf(stderr, "render: %s\n", err);
+        return GJ_EXIT_INPUT;
+    }
+    if (scene.warnings) fprintf(stderr, "render: %s: warning: %s\n", c.scene, scene.warnings);
+
+    /* Camera and image size. */
+    gj_camera cam;
+    float file_aspect = 0.0f;
+    if (scene.num_cameras > 0) {
+        if ((size_t)c.camera >= scene.num_cameras) {
+            fprintf(stderr, "render: %s: --camera %d: the file has %zu camera(s)\n", c.scene, c.camera, scene.num_cameras);
+            gj_scene_free(&scene);
+            return GJ_EXIT_USAGE;
+        }
+        cam = scene.cameras[c.camera];
+        file_aspect = cam.aspect;
+    } else if (c.camera > 0) {
+        fprintf(stderr, "render: %s: --camera %d: the file has no camera\n", c.scene, c.camera);
+        gj_scene_free(&scene);
+        return GJ_EXIT_USAGE;
+    }
+    int width = c.width, height = c.height;
+    float aspect = file_aspect > 0.0f ? file_aspect : 1.0f;
+    if (!width && !height) width = 256;
+    if (!width) width = (int)lroundf(height * aspect);
+    if (!height) height = (int)lroundf(width / aspect);
+    if (width < 1) width = 1;
+    if (height < 1) height = 1;
+    if (scene.num_cameras == 0) {
+        cam = gj_scene_default_camera(&scene, (float)width / height);
+        if (c.verbose) fprintf(stderr, "render: %s has no camera: framing the scene bounds\n", c.scene);
+    }
+
+    gj_cl cl;
+    if (gj_cl_open(&cl, c.device, err, sizeof(err))) {
+        fprintf(stderr, "render: %s\n", err);
+        gj_scene_free(&scene);
+        return GJ_EXIT_OPENCL;
+    }
+    if (c.verbose)
+        fprintf(stderr, "render: device %s (%s, %s), %u compute units, %.0f MiB, fp64 %s\n", cl.device_name,
+                cl.platform_name, cl.device_version, cl.compute_units, cl.global_mem / 1048576.0,
+                cl.has_fp64 ? "yes" : "no");
+
+    gj_film *film = gj_film_create(width, height, err, sizeof(err));
+    if (!film) {
+        fprintf(stderr, "render: %s\n", err);
+        gj_cl_close(&cl);
+        gj_scene_free(&scene);
+        return GJ_EXIT_USAGE;
+    }
+    gj_render_options o;
+    gj_render_options_default(&o);
+    o.width = width;
+    o.height = height;
+    o.spp = c.spp;
+    o.max_depth = c.max_depth;
+    o.rr_depth = c.rr_depth;
+    o.seed = c.seed;
+    o.camera = &cam;
+    o.time_limit_s = c.time_limit;
+    o.checkpoint_s = c.checkpoint;
+    o.progress = c.quiet ? 0 : isatty(2) ? 1 : 2;
+    o.verbose = c.verbose;
+    o.slots = c.slots;
+    o.profile = c.profile || c.profile_json;
+    if (c.env_path) { o.env.type = GJ_ENV_MAP; o.env.path = c.env_path; }
+    else if (c.have_env_color) { o.env.type = GJ_ENV_UNIFORM; memcpy(o.env.color, c.env_color, sizeof(o.env.color)); }
+    o.checkpoint = checkpoint_cb;
+    o.no_polarization = c.no_polarization;
+    o.user = &c;
+    o.interrupt = &g_interrupt;
+    signal(SIGINT, on_sigint);
+
+    gj_profile *prof = o.profile ? calloc(1, sizeof(gj_profile)) : NULL;
+    gj_render_stats st;
+    int rc = gj_render(&cl, &scene, &o, film, &st, prof, err, sizeof(err));
+    if (rc && rc != GJ_EXIT_INTERRUPTED) {
+        fprintf(stderr, "render: %s\n", err);
+    } else {
+        if (st.default_env)
+            fprintf(stderr, "render: %s has no light: lit by a uniform white environment\n", c.scene);
+        if (c.verbose) {
+            fprintf(stderr, "render: %zu triangles, %zu materials, %zu textures, %zu emissive triangles, %zu punctual lights, %zu camera(s)\n",
+                    scene.num_triangles, scene.num_materials, scene.num_textures, st.gpu.num_emissive_tris,
+                    st.gpu.num_punctual, scene.num_cameras);
+            fprintf(stderr, "render: BVH %zu nodes, depth %d, built in %.1f ms, %.1f bytes/triangle; device buffers %.1f MiB\n",
+                    st.gpu.num_nodes, st.gpu.bvh_depth, st.gpu.bvh_ms, st.gpu.bvh_bytes_per_tri, st.gpu.device_bytes / 1048576.0);
+            fprintf(stderr, "render: setup %.2f s, %d spp in %d passes, %.2f s, %.3f Msamples/s\n", st.setup_seconds,
+                    st.spp_done, st.passes, st.seconds, st.samples / 1e6 / (st.seconds > 0 ? st.seconds : 1e-9));
+        }
+        if (st.nonfinite) fprintf(stderr, "render: warning: %llu samples were NaN/Inf and were counted as 0\n",
+                                  (unsigned long long)st.nonfinite);
+        if (st.time_limited) fprintf(stderr, "render: time limit reached after %d spp\n", st.spp_done);
+        if (rc == GJ_EXIT_INTERRUPTED) fprintf(stderr, "render: interrupted: writing the %d spp completed\n", st.spp_done);
+        if (st.spp_done > 0) {
+            int wrc = write_outputs(&c, film, 1, err, sizeof(err));
+            if (wrc) { fprintf(stderr, "render: %s\n", err); rc = wrc; }
+        } else if (rc == GJ_EXIT_INTERRUPTED) {
+            fprintf(stderr, "render: no pass completed: nothing written\n");
+        }
+        if (prof) {
+            if (c.profile) gj_profile_print(prof, stdout);
+            if (c.profile_json && gj_profile_write_json(prof, c.profile_json, err, sizeof(err))) {
+                fprintf(stderr, "render: %s\n", err);
+                if (!rc) rc = GJ_EXIT_OUTPUT;
+            }
+        }
+    }
+    free(prof);
+    gj_film_destroy(film);
+    gj_cl_close(&cl);
+    gj_scene_free(&scene);
+    return rc;
+}

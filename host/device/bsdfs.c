@@ -1,0 +1,74 @@
+/* gj_material -> gj_gpu_bsdf (host/device/bsdfs.h). */
+#include "device/bsdfs.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "kernels/optics/medium_desc.h"
+#include "spectral/metals.h"
+#include "spectral/spectrum.h"
+
+static float clamp01(float x) { return x < 0.0f ? 0.0f : (x > 1.0f ? 1.0f : x); }
+
+int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err, size_t errlen)
+{
+    memset(out, 0, sizeof *out);
+    out->metallic = clamp01(m->metallic);
+    out->transmission = clamp01(m->transmission);
+    float rough = clamp01(m->roughness);
+    out->alpha = fmaxf(rough * rough, 1e-3f);
+    out->spec_factor = clamp01(m->specular);
+    if (gj_rgb_to_sigmoid(m->specular_color, out->spec_color)) {
+        snprintf(err, errlen, "material '%s': the RGB uplift table is not loaded (specularColorFactor)", m->name);
+        return -1;
+    }
+    /* Dielectric index. */
+    const gj_material_optics *o = &m->optics;
+    if ((o->flags & GJ_OPTICS_MEDIUM) && o->medium.kind == GJ_MEDIUM_PRINCIPAL) {
+        out->ior_model = o->medium.model[0];
+        memcpy(out->ior_coef, o->medium.coef[0], sizeof out->ior_coef);
+    } else if (m->dispersion > 0.0f) {
+        out->ior_model = GJ_IOR_ABBE;
+        out->ior_coef[0] = m->ior;
+        out->ior_coef[1] = m->dispersion;
+    } else {
+        out->ior_model = GJ_IOR_CONSTANT;
+        out->ior_coef[0] = m->ior;
+    }
+    if (out->ior_model == GJ_IOR_CONSTANT && !(out->ior_coef[0] >= 1.0f)) {
+        snprintf(err, errlen, "material '%s': ior %g is not >= 1", m->name, (double)out->ior_coef[0]);
+        return -1;
+    }
+    /* Conductor. */
+    out->conductor = GJ_BSDF_METAL_GULBRANDSEN;
+    out->metal = -1;
+    if (o->flags & GJ_OPTICS_CONDUCTOR) {
+        out->metallic = 1.0f;
+        if (o->conductor.kind == GJ_CONDUCTOR_TABULATED) {
+            if (o->conductor.metal < 0 || o->conductor.metal >= gj_metal_count) {
+                snprintf(err, errlen, "material '%s': conductor metal index %d is not in the table (0..%d)",
+                         m->name, o->conductor.metal, gj_metal_count - 1);
+                return -1;
+            }
+            out->conductor = GJ_BSDF_METAL_TABLE;
+            out->metal = o->conductor.metal;
+        } else if (o->conductor.kind == GJ_CONDUCTOR_CONSTANT) {
+            out->conductor = GJ_BSDF_METAL_CONSTANT;
+            out->metal_n = o->conductor.n;
+            out->metal_k = o->conductor.k;
+        }
+    }
+    /* Thin film. */
+    out->irid_factor = clamp01(m->iridescence);
+    out->irid_ior = m->iridescence_ior;
+    out->irid_thickness[0] = m->iridescence_thickness[0];
+    out->irid_thickness[1] = m->iridescence_thickness[1];
+    if (out->irid_factor > 0.0f && !(out->irid_ior > 0.0f && out->irid_thickness[0] >= 0.0f &&
+                                     out->irid_thickness[1] >= 0.0f)) {
+        snprintf(err, errlen, "material '%s': iridescence ior %g / thickness %g..%g nm invalid", m->name,
+                 (double)out->irid_ior, (double)out->irid_thickness[0], (double)out->irid_thickness[1]);
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,212 @@
+/* Film reduction of spectral samples (see film.h). */
+#include "film/film.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "spectral/spectrum.h"
+#include "kernels/spectral/wavelength.h"
+
+#define SUMS_PER_PIXEL 12 /* S0..S3 x (X, Y, Z) */
+
+struct gj_film {
+    int width, height;
+    size_t npix;
+    double *sum;     /* npix * 12 */
+    uint32_t *count; /* npix */
+    uint64_t rejected, nonfinite;
+};
+
+/* Per 1 nm node: xbar, ybar, zbar, pdf, in one cache line pair for the lookup. */
+typedef struct film_node { float x, y, z, p; } film_node;
+static film_node nodes[GJ_CIE_COUNT];
+static double inv_y_integral;
+static pthread_once_t nodes_once = PTHREAD_ONCE_INIT;
+
+static void init_nodes(void)
+{
+    const float *wl = gj_wavelength_table(NULL);
+    for (int i = 0; i < GJ_CIE_COUNT; i++) {
+        nodes[i].x = gj_cie1931_xbar[i];
+        nodes[i].y = gj_cie1931_ybar[i];
+        nodes[i].z = gj_cie1931_zbar[i];
+        nodes[i].p = wl[i];
+    }
+    inv_y_integral = 1.0 / gj_cie_y_integral();
+}
+
+gj_film *gj_film_create(int width, int height, char *err, size_t errlen)
+{
+    if (width <= 0 || height <= 0 || (size_t)width * (size_t)height > ((size_t)1 << 31)) {
+        snprintf(err, errlen, "film: bad size %d x %d", width, height);
+        return NULL;
+    }
+    pthread_once(&nodes_once, init_nodes);
+    gj_film *f = calloc(1, sizeof *f);
+    if (!f) goto oom;
+    f->width = width;
+    f->height = height;
+    f->npix = (size_t)width * (size_t)height;
+    f->sum = calloc(f->npix * SUMS_PER_PIXEL, sizeof *f->sum);
+    f->count = calloc(f->npix, sizeof *f->count);
+    if (!f->sum || !f->count) goto oom;
+    return f;
+oom:
+    if (f) {
+        free(f->sum);
+        free(f->count);
+        free(f);
+    }
+    snprintf(err, errlen, "film: out of memory for %d x %d pixels", width, height);
+    return NULL;
+}
+
+void gj_film_destroy(gj_film *f)
+{
+    if (!f) return;
+    free(f->sum);
+    free(f->count);
+    free(f);
+}
+
+void gj_film_clear(gj_film *f)
+{
+    memset(f->sum, 0, f->npix * SUMS_PER_PIXEL * sizeof *f->sum);
+    memset(f->count, 0, f->npix * sizeof *f->count);
+    f->rejected = f->nonfinite = 0;
+}
+
+int gj_film_width(const gj_film *f) { return f->width; }
+int gj_film_height(const gj_film *f) { return f->height; }
+
+void gj_film_add_samples(gj_film *f, const gj_spectral_sample *s, size_t n)
+{
+    const size_t npix = f->npix;
+    for (size_t k = 0; k < n; k++) {
+        const gj_spectral_sample *q = &s[k];
+        if (q->pixel >= npix) {
+            f->rejected++;
+            continue;
+        }
+        f->count[q->pixel]++;
+        float lambda = q->lambda;
+        float s0 = q->stokes[0], s1 = q->stokes[1], s2 = q->stokes[2], s3 = q->stokes[3];
+        if (!(lambda >= GJ_LAMBDA_MIN && lambda <= GJ_LAMBDA_MAX) ||
+            !isfinite(s0) || !isfinite(s1) || !isfinite(s2) || !isfinite(s3)) {
+            f->nonfinite++;
+            continue;
+        }
+        float t;
+        int i = gj_lambda_bin(lambda, &t);
+        const film_node a = nodes[i], b = nodes[i + 1];
+        /* The pdf exactly as gj_wavelength_pdf_eval computes it (same float ops). */
+        float p = a.p + (b.p - a.p) * t;
+        double w = inv_y_integral / (double)p;
+        double cx = (double)(a.x + (b.x - a.x) * t) * w;
+        double cy = (double)(a.y + (b.y - a.y) * t) * w;
+        double cz = (double)(a.z + (b.z - a.z) * t) * w;
+        double *acc = f->sum + (size_t)q->pixel * SUMS_PER_PIXEL;
+        acc[0] += s0 * cx;  acc[1] += s0 * cy;  acc[2] += s0 * cz;
+        acc[3] += s1 * cx;  acc[4] += s1 * cy;  acc[5] += s1 * cz;
+        acc[6] += s2 * cx;  acc[7] += s2 * cy;  acc[8] += s2 * cz;
+        acc[9] += s3 * cx;  acc[10] += s3 * cy; acc[11] += s3 * cz;
+    }
+}
+
+int gj_film_merge(gj_film *dst, const gj_film *src, char *err, size_t errlen)
+{
+    if (dst->width != src->width || dst->height != src->height) {
+        snprintf(err, errlen, "film merge: size %d x %d into %d x %d", src->width, src->height,
+                 dst->width, dst->height);
+        return 1;
+    }
+    for (size_t i = 0; i < dst->npix * SUMS_PER_PIXEL; i++) dst->sum[i] += src->sum[i];
+    for (size_t i = 0; i < dst->npix; i++) dst->count[i] += src->count[i];
+    dst->rejected += src->rejected;
+    dst->nonfinite += src->nonfinite;
+    return 0;
+}
+
+/* Mean XYZ of Stokes component j at pixel i. */
+static void pixel_xyz(const gj_film *f, size_t i, int j, double xyz[3])
+{
+    uint32_t c = f->count[i];
+    double inv = c ? 1.0 / (double)c : 0.0;
+    const double *acc = f->sum + i * SUMS_PER_PIXEL + 3 * j;
+    xyz[0] = acc[0] * inv;
+    xyz[1] = acc[1] * inv;
+    xyz[2] = acc[2] * inv;
+}
+
+void gj_film_resolve_xyz(const gj_film *f, float *out)
+{
+    for (size_t i = 0; i < f->npix; i++) {
+        double xyz[3];
+        pixel_xyz(f, i, 0, xyz);
+        for (int c = 0; c < 3; c++) out[3 * i + c] = (float)xyz[c];
+    }
+}
+
+void gj_film_resolve_rgb(const gj_film *f, float *out)
+{
+    for (size_t i = 0; i < f->npix; i++) {
+        double xyz[3], rgb[3];
+        pixel_xyz(f, i, 0, xyz);
+        gj_xyz_to_rgb(xyz, rgb);
+        for (int c = 0; c < 3; c++) out[3 * i + c] = (float)rgb[c];
+    }
+}
+
+void gj_film_resolve_stokes_xyz(const gj_film *f, float *out)
+{
+    for (int j = 0; j < 4; j++) {
+        float *plane = out + (size_t)j * f->npix * 3;
+        for (size_t i = 0; i < f->npix; i++) {
+            double xyz[3];
+            pixel_xyz(f, i, j, xyz);
+            for (int c = 0; c < 3; c++) plane[3 * i + c] = (float)xyz[c];
+        }
+    }
+}
+
+void gj_film_resolve_stokes(const gj_film *f, float *out)
+{
+    for (int j = 0; j < 4; j++) {
+        float *plane = out + (size_t)j * f->npix * 3;
+        for (size_t i = 0; i < f->npix; i++) {
+            double xyz[3], rgb[3];
+            pixel_xyz(f, i, j, xyz);
+            gj_xyz_to_rgb(xyz, rgb);
+            for (int c = 0; c < 3; c++) plane[3 * i + c] = (float)rgb[c];
+        }
+    }
+}
+
+const uint32_t *gj_film_counts(const gj_film *f) { return f->count; }
+
+uint32_t gj_film_min_spp(const gj_film *f)
+{
+    uint32_t m = UINT32_MAX;
+    for (size_t i = 0; i < f->npix; i++) m = f->count[i] < m ? f->count[i] : m;
+    return m;
+}
+
+uint32_t gj_film_max_spp(const gj_film *f)
+{
+    uint32_t m = 0;
+    for (size_t i = 0; i < f->npix; i++) m = f->count[i] > m ? f->count[i] : m;
+    return m;
+}
+
+uint64_t gj_film_total_samples(const gj_film *f)
+{
+    uint64_t n = 0;
+    for (size_t i = 0; i < f->npix; i++) n += f->count[i];
+    return n;
+}
+
+uint64_t gj_film_rejected(const gj_film *f) { return f->rejected; }
+uint64_t gj_film_nonfinite(const gj_film *f) { return f->nonfinite; }

@@ -1,0 +1,385 @@
+/* OpenEXR writing and reading with the OpenEXR C API (see image_exr.h). */
+#include "image/exr.h"
+
+#include <openexr.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The library reports details through a callback: keep the last message. */
+static char exr_last_msg[512];
+
+static void exr_on_error(exr_const_context_t ctxt, exr_result_t code, const char *msg)
+{
+    (void)ctxt;
+    snprintf(exr_last_msg, sizeof exr_last_msg, "%s (%s)", msg ? msg : "",
+             exr_get_error_code_as_string(code));
+}
+
+static int exr_fail(exr_result_t rv, const char *path, const char *what, char *err, size_t errlen)
+{
+    if (rv == EXR_ERR_SUCCESS) return 0;
+    snprintf(err, errlen, "%s: %s failed: %s", path, what,
+             exr_last_msg[0] ? exr_last_msg : exr_get_default_error_message(rv));
+    return 1;
+}
+
+static exr_context_initializer_t exr_init(void)
+{
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = exr_on_error;
+    exr_last_msg[0] = 0;
+    return init;
+}
+
+/* ---- writing --------------------------------------------------------------- */
+
+typedef struct out_channel {
+    char name[8];
+    const float *base; /* first pixel's value; consecutive pixels 3 floats apart */
+} out_channel;
+
+int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_write_opts *opts,
+                 char *err, size_t errlen)
+{
+    gj_exr_write_opts def = {0, -1, NULL, NULL, NULL};
+    if (!opts) opts = &def;
+    if (w <= 0 || h <= 0 || !rgb) {
+        snprintf(err, errlen, "%s: bad image for EXR output (%d x %d)", path, w, h);
+        return 1;
+    }
+    out_channel ch[3 + 3 + 12];
+    int nch = 0;
+    const size_t plane = (size_t)w * h * 3;
+    for (int c = 0; c < 3; c++) {
+        snprintf(ch[nch].name, sizeof ch[nch].name, "%c", "RGB"[c]);
+        ch[nch++].base = rgb + c;
+    }
+    if (opts->xyz)
+        for (int c = 0; c < 3; c++) {
+            snprintf(ch[nch].name, sizeof ch[nch].name, "XYZ.%c", "XYZ"[c]);
+            ch[nch++].base = opts->xyz + c;
+        }
+    if (opts->stokes)
+        for (int j = 0; j < 4; j++)
+            for (int c = 0; c < 3; c++) {
+                char *nm = ch[nch].name; /* "S<j>.<c>" */
+                nm[0] = 'S';
+                nm[1] = (char)('0' + j);
+                nm[2] = '.';
+                nm[3] = "RGB"[c];
+                nm[4] = 0;
+                ch[nch++].base = opts->stokes + j * plane + c;
+            }
+    exr_pixel_type_t ptype = opts->use_float ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
+
+    exr_context_initializer_t init = exr_init();
+    exr_context_t ctxt = NULL;
+    exr_result_t rv = exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &init);
+    if (exr_fail(rv, path, "opening for writing", err, errlen)) return 1;
+    int part = 0, bad = 0;
+    bad = exr_fail(exr_add_part(ctxt, "rgb", EXR_STORAGE_SCANLINE, &part), path, "add part", err, errlen) ||
+          exr_fail(exr_initialize_required_attr_simple(ctxt, part, w, h, EXR_COMPRESSION_ZIP), path,
+                   "header", err, errlen);
+    for (int i = 0; i < nch && !bad; i++)
+        bad = exr_fail(exr_add_channel(ctxt, part, ch[i].name, ptype, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1),
+                       path, "add channel", err, errlen);
+    if (!bad) {
+        /* Rec.709 / sRGB primaries and D65 white (ITU-R BT.709). */
+        exr_attr_chromaticities_t chroma = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+        char renderer[160];
+        snprintf(renderer, sizeof renderer, "%s", opts->renderer ? opts->renderer : "gjpt " GJPT_VERSION);
+        bad = exr_fail(exr_attr_set_chromaticities(ctxt, part, "chromaticities", &chroma), path,
+                       "chromaticities attribute", err, errlen) ||
+              exr_fail(exr_attr_set_string(ctxt, part, "gjpt/renderer", renderer), path,
+                       "renderer attribute", err, errlen) ||
+              (opts->spp >= 0 && exr_fail(exr_attr_set_int(ctxt, part, "gjpt/spp", opts->spp), path,
+                                          "spp attribute", err, errlen)) ||
+              exr_fail(exr_write_header(ctxt), path, "writing the header", err, errlen);
+    }
+    int32_t lines = 1;
+    if (!bad) bad = exr_fail(exr_get_scanlines_per_chunk(ctxt, part, &lines), path, "chunk size", err, errlen);
+
+    exr_encode_pipeline_t enc;
+    memset(&enc, 0, sizeof enc);
+    int enc_ready = 0;
+    for (int y = 0; y < h && !bad; y += lines) {
+        exr_chunk_info_t cinfo;
+        bad = exr_fail(exr_write_scanline_chunk_info(ctxt, part, y, &cinfo), path, "chunk info", err, errlen);
+        if (bad) break;
+        if (!enc_ready)
+            bad = exr_fail(exr_encoding_initialize(ctxt, part, &cinfo, &enc), path, "encoder", err, errlen);
+        else
+            bad = exr_fail(exr_encoding_update(ctxt, part, &cinfo, &enc), path, "encoder", err, errlen);
+        if (bad) break;
+        for (int c = 0; c < enc.channel_count; c++) {
+            exr_coding_channel_info_t *ci = &enc.channels[c];
+            const float *src = NULL;
+            for (int i = 0; i < nch; i++)
+                if (strcmp(ci->channel_name, ch[i].name) == 0) src = ch[i].base;
+            if (!src) {
+                snprintf(err, errlen, "%s: internal error: unknown channel %s", path, ci->channel_name);
+                bad = 1;
+                break;
+            }
+            ci->encode_from_ptr = (const uint8_t *)(src + (size_t)cinfo.start_y * w * 3);
+            ci->user_pixel_stride = 3 * (int32_t)sizeof(float);
+            ci->user_line_stride = w * 3 * (int32_t)sizeof(float);
+            ci->user_data_type = EXR_PIXEL_FLOAT;
+            ci->user_bytes_per_element = (int16_t)sizeof(float);
+        }
+        if (bad) break;
+        if (!enc_ready) {
+            bad = exr_fail(exr_encoding_choose_default_routines(ctxt, part, &enc), path, "encoder setup",
+                           err, errlen);
+            enc_ready = 1;
+        }
+        if (!bad) bad = exr_fail(exr_encoding_run(ctxt, part, &enc), path, "writing pixels", err, errlen);
+    }
+    if (enc_ready) exr_encoding_destroy(ctxt, &enc);
+    rv = exr_finish(&ctxt);
+    if (!bad) bad = exr_fail(rv, path, "closing", err, errlen);
+    if (bad) remove(path);
+    return bad;
+}
+
+/* ---- reading --------------------------------------------------------------- */
+
+static int open_read(const char *path, exr_context_t *ctxt, char *err, size_t errlen)
+{
+    exr_context_initializer_t init = exr_init();
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open EXR file", path);
+        return 1;
+    }
+    fclose(f);
+    if (exr_fail(exr_start_read(ctxt, path, &init), path, "reading the EXR header", err, errlen)) {
+        exr_finish(ctxt);
+        return 1;
+    }
+    return 0;
+}
+
+/* Decodes channels names[0..n) of part 0 into out (w*h*n floats, interleaved). */
+static int read_part(exr_context_t ctxt, const char *path, const char *const *names, int n, int *pw,
+                     int *ph, float **pout, char *err, size_t errlen)
+{
+    exr_storage_t storage;
+    exr_attr_box2i_t dw;
+    const exr_attr_chlist_t *chl = NULL;
+    if (exr_fail(exr_get_storage(ctxt, 0, &storage), path, "storage type", err, errlen) ||
+        exr_fail(exr_get_data_window(ctxt, 0, &dw), path, "data window", err, errlen) ||
+        exr_fail(exr_get_channels(ctxt, 0, &chl), path, "channel list", err, errlen))
+        return 1;
+    if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED) {
+        snprintf(err, errlen, "%s: deep EXR images are not supported", path);
+        return 1;
+    }
+    int64_t w64 = (int64_t)dw.max.x - dw.min.x + 1, h64 = (int64_t)dw.max.y - dw.min.y + 1;
+    if (w64 <= 0 || h64 <= 0 || w64 * h64 > ((int64_t)1 << 30)) {
+        snprintf(err, errlen, "%s: unsupported data window %lld x %lld", path, (long long)w64,
+                 (long long)h64);
+        return 1;
+    }
+    int w = (int)w64, h = (int)h64;
+    for (int i = 0; i < n; i++) {
+        int found = 0;
+        for (int c = 0; c < chl->num_channels; c++)
+            if (strcmp(chl->entries[c].name.str, names[i]) == 0) {
+                found = 1;
+                if (chl->entries[c].x_sampling != 1 || chl->entries[c].y_sampling != 1) {
+                    snprintf(err, errlen, "%s: channel %s is subsampled (not supported)", path, names[i]);
+                    return 1;
+                }
+            }
+        if (!found) {
+            snprintf(err, errlen, "%s: no channel %s", path, names[i]);
+            return 1;
+        }
+    }
+    float *out = calloc((size_t)w * h * n, sizeof *out);
+    if (!out) {
+        snprintf(err, errlen, "%s: out of memory for %d x %d pixels", path, w, h);
+        return 1;
+    }
+
+    /* The chunks: scanline blocks, or level-0 tiles. */
+    int32_t lines = 1;
+    uint32_t tw = 0, th = 0;
+    int tiles_x = 1, nchunks;
+    if (storage == EXR_STORAGE_SCANLINE) {
+        if (exr_fail(exr_get_scanlines_per_chunk(ctxt, 0, &lines), path, "chunk size", err, errlen)) {
+            free(out);
+            return 1;
+        }
+        nchunks = (h + lines - 1) / lines;
+    } else {
+        exr_tile_level_mode_t lm;
+        exr_tile_round_mode_t rm;
+        if (exr_fail(exr_get_tile_descriptor(ctxt, 0, &tw, &th, &lm, &rm), path, "tile description",
+                     err, errlen)) {
+            free(out);
+            return 1;
+        }
+        tiles_x = (int)((w + tw - 1) / tw);
+        nchunks = tiles_x * (int)((h + th - 1) / th);
+    }
+
+    exr_decode_pipeline_t dec;
+    memset(&dec, 0, sizeof dec);
+    int dec_ready = 0, bad = 0;
+    for (int k = 0; k < nchunks && !bad; k++) {
+        exr_chunk_info_t cinfo;
+        int x0, y0;
+        if (storage == EXR_STORAGE_SCANLINE) {
+            x0 = 0;
+            y0 = k * lines;
+            bad = exr_fail(exr_read_scanline_chunk_info(ctxt, 0, dw.min.y + y0, &cinfo), path,
+                           "reading chunk info", err, errlen);
+            if (!bad) y0 = cinfo.start_y - dw.min.y;
+        } else {
+            int tx = k % tiles_x, ty = k / tiles_x;
+            x0 = tx * (int)tw;
+            y0 = ty * (int)th;
+            bad = exr_fail(exr_read_tile_chunk_info(ctxt, 0, tx, ty, 0, 0, &cinfo), path,
+                           "reading tile info", err, errlen);
+        }
+        if (bad) break;
+        if (!dec_ready)
+            bad = exr_fail(exr_decoding_initialize(ctxt, 0, &cinfo, &dec), path, "decoder", err, errlen);
+        else
+            bad = exr_fail(exr_decoding_update(ctxt, 0, &cinfo, &dec), path, "decoder", err, errlen);
+        if (bad) break;
+        for (int c = 0; c < dec.channel_count; c++) {
+            exr_coding_channel_info_t *ci = &dec.channels[c];
+            ci->decode_to_ptr = NULL;
+            for (int i = 0; i < n; i++)
+                if (strcmp(ci->channel_name, names[i]) == 0) {
+                    ci->decode_to_ptr = (uint8_t *)(out + ((size_t)y0 * w + x0) * n + i);
+                    ci->user_pixel_stride = n * (int32_t)sizeof(float);
+                    ci->user_line_stride = w * n * (int32_t)sizeof(float);
+                    ci->user_data_type = EXR_PIXEL_FLOAT;
+                    ci->user_bytes_per_element = (int16_t)sizeof(float);
+                }
+        }
+        if (!dec_ready) {
+            bad = exr_fail(exr_decoding_choose_default_routines(ctxt, 0, &dec), path, "decoder setup",
+                           err, errlen);
+            dec_ready = 1;
+        }
+        if (!bad) bad = exr_fail(exr_decoding_run(ctxt, 0, &dec), path, "decoding pixels", err, errlen);
+    }
+    if (dec_ready) exr_decoding_destroy(ctxt, &dec);
+    if (bad) {
+        free(out);
+        return 1;
+    }
+    *pw = w;
+    *ph = h;
+    *pout = out;
+    return 0;
+}
+
+int gj_exr_read_channels(const char *path, const char *const *names, int n, int *width, int *height,
+                         float **out, char *err, size_t errlen)
+{
+    exr_context_t ctxt = NULL;
+    if (open_read(path, &ctxt, err, errlen)) return 1;
+    int bad = read_part(ctxt, path, names, n, width, height, out, err, errlen);
+    exr_finish(&ctxt);
+    return bad;
+}
+
+static int has_channel(const exr_attr_chlist_t *chl, const char *name)
+{
+    for (int c = 0; c < chl->num_channels; c++)
+        if (strcmp(chl->entries[c].name.str, name) == 0) return 1;
+    return 0;
+}
+
+int gj_exr_read(const char *path, gj_exr_image *img, char *err, size_t errlen)
+{
+    memset(img, 0, sizeof *img);
+    img->spp = -1;
+    exr_context_t ctxt = NULL;
+    if (open_read(path, &ctxt, err, errlen)) return 1;
+    const exr_attr_chlist_t *chl = NULL;
+    if (exr_fail(exr_get_channels(ctxt, 0, &chl), path, "channel list", err, errlen)) {
+        exr_finish(&ctxt);
+        return 1;
+    }
+    static const char *const rgba[4] = {"R", "G", "B", "A"};
+    static const char *const lum[1] = {"Y"};
+    int bad, w = 0, h = 0;
+    float *px = NULL;
+    if (has_channel(chl, "R") && has_channel(chl, "G") && has_channel(chl, "B")) {
+        img->channels = has_channel(chl, "A") ? 4 : 3;
+        bad = read_part(ctxt, path, rgba, img->channels, &w, &h, &px, err, errlen);
+    } else if (has_channel(chl, "Y")) {
+        img->channels = 3;
+        bad = read_part(ctxt, path, lum, 1, &w, &h, &px, err, errlen);
+        if (!bad) {
+            float *grey = malloc((size_t)w * h * 3 * sizeof *grey);
+            if (!grey) {
+                snprintf(err, errlen, "%s: out of memory", path);
+                bad = 1;
+            } else {
+                for (size_t i = 0; i < (size_t)w * h; i++) grey[3 * i] = grey[3 * i + 1] = grey[3 * i + 2] = px[i];
+            }
+            free(px);
+            px = grey;
+        }
+    } else {
+        snprintf(err, errlen, "%s: no R, G, B (or Y) channels in the first part", path);
+        bad = 1;
+    }
+    if (!bad) {
+        img->width = w;
+        img->height = h;
+        img->pixels = px;
+        int32_t spp;
+        if (exr_attr_get_int(ctxt, 0, "gjpt/spp", &spp) == EXR_ERR_SUCCESS) img->spp = spp;
+        exr_attr_chromaticities_t ch;
+        if (exr_attr_get_chromaticities(ctxt, 0, "chromaticities", &ch) == EXR_ERR_SUCCESS) {
+            float v[8] = {ch.red_x, ch.red_y, ch.green_x, ch.green_y, ch.blue_x, ch.blue_y, ch.white_x,
+                          ch.white_y};
+            memcpy(img->chromaticities, v, sizeof v);
+            img->has_chromaticities = 1;
+        }
+        int32_t len;
+        const char *s;
+        if (exr_attr_get_string(ctxt, 0, "gjpt/renderer", &len, &s) == EXR_ERR_SUCCESS && s)
+            snprintf(img->renderer, sizeof img->renderer, "%.*s", (int)len, s);
+    }
+    exr_finish(&ctxt);
+    return bad;
+}
+
+void gj_exr_image_free(gj_exr_image *img)
+{
+    free(img->pixels);
+    img->pixels = NULL;
+}
+
+int gj_exr_channel_list(const char *path, char *buf, size_t buflen, int *count, char *err, size_t errlen)
+{
+    exr_context_t ctxt = NULL;
+    if (open_read(path, &ctxt, err, errlen)) return 1;
+    const exr_attr_chlist_t *chl = NULL;
+    int bad = exr_fail(exr_get_channels(ctxt, 0, &chl), path, "channel list", err, errlen);
+    if (!bad) {
+        size_t used = 0;
+        if (buflen) buf[0] = 0;
+        for (int c = 0; c < chl->num_channels; c++) {
+            int wrote = snprintf(buf + used, buflen > used ? buflen - used : 0, "%s%s", c ? "," : "",
+                                 chl->entries[c].name.str);
+            if (wrote > 0) used += (size_t)wrote;
+            if (used >= buflen) used = buflen ? buflen - 1 : 0;
+        }
+        *count = chl->num_channels;
+    }
+    exr_finish(&ctxt);
+    return bad;
+}

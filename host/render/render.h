@@ -1,0 +1,81 @@
+/* The wavefront path tracer's host side: builds the render program, dispatches
+ * the five stages (kernels/stages/) over the path-state buffer in progressive
+ * passes, reduces each finished pass into the film, and reports progress, time
+ * limits, checkpoints, interrupts and (optionally) a kernel profile.
+ *
+ * One pass renders `spp_pass` samples of every pixel. Path slots are refilled
+ * with new camera samples as their paths end (path regeneration), so the stages
+ * run on mostly live slots until the pass runs dry. The film only ever holds
+ * whole passes: an interrupt or a time limit discards the pass in flight. */
+#ifndef GJ_RENDER_H
+#define GJ_RENDER_H
+
+#include <signal.h>
+#include <stdint.h>
+
+#include "cl/runtime.h"
+#include "film/film.h"
+#include "render/profile.h"
+#include "scene/scene.h"
+#include "device/scene_device.h"
+
+/* Exit codes of `render` (docs/cli.md); the library's error returns use the same values. */
+enum {
+    GJ_EXIT_OK = 0,
+    GJ_EXIT_USAGE = 1,          /* bad command line */
+    GJ_EXIT_INPUT = 2,          /* missing or malformed scene, env map or other input */
+    GJ_EXIT_OPENCL = 3,         /* no OpenCL platform/device, kernel build or launch failure */
+    GJ_EXIT_DEVICE_MEMORY = 4,  /* the scene or the path state does not fit the device */
+    GJ_EXIT_OUTPUT = 5,         /* cannot write the output image */
+    GJ_EXIT_INTERRUPTED = 130   /* SIGINT: the passes completed were written */
+};
+
+typedef struct gj_render_options {
+    int width, height;          /* image size (> 0) */
+    int spp;                    /* samples per pixel (> 0) */
+    int max_depth;              /* path segments, Mitsuba's max_depth (default 8; -1 unlimited) */
+    int rr_depth;               /* Russian roulette from this many segments (default 5) */
+    unsigned int seed;
+    const gj_camera *camera;    /* the camera to render (required) */
+    double time_limit_s;        /* 0: none */
+    double checkpoint_s;        /* 0: no checkpoints */
+    int progress;               /* 1: progress bar on stderr (a terminal); 2: a line every 10 s */
+    int verbose;
+    int profile;                /* collect gj_profile (event timing) */
+    int slots;                  /* path slots; 0: automatic */
+    int no_polarization;        /* 1: scalar transport (kernels built with -DGJ_NO_POLARIZATION: intensity
+                                   only, Fresnel as unpolarized averages, sheets as neutral filters);
+                                   for measuring the cost of polarization. Also $GJPT_NO_POLARIZATION=1 */
+    gj_env_options env;
+    /* Called after a pass when checkpoint_s has elapsed since the last one. */
+    void (*checkpoint)(const gj_film *film, void *user);
+    void *user;
+    /* Called with every finished pass's raw samples before they enter the film
+     * (tests check radiometry per sample with it). */
+    void (*on_samples)(const gj_spectral_sample *samples, size_t n, void *user);
+    /* Set (e.g. by a SIGINT handler) to stop after the current stage loop. */
+    volatile sig_atomic_t *interrupt;
+} gj_render_options;
+
+typedef struct gj_render_stats {
+    double seconds;             /* wall time of the passes */
+    double setup_seconds;       /* program build + scene upload */
+    uint64_t samples;           /* camera samples in the film */
+    int spp_done;
+    int passes;
+    int interrupted, time_limited;
+    uint64_t nonfinite;         /* samples written as 0 because they were NaN/Inf */
+    int default_env;            /* the scene had no light: lit by a uniform white environment */
+    gj_scene_gpu gpu;           /* counts and sizes for --verbose (its buffers are released) */
+} gj_render_stats;
+
+/* Fills defaults: 256x256 is NOT a default here (the CLI picks sizes). */
+void gj_render_options_default(gj_render_options *o);
+
+/* Renders into `film` (created by the caller at width x height). profile may be
+ * NULL. Returns GJ_EXIT_OK, GJ_EXIT_INTERRUPTED (film holds the passes done), or
+ * an error code with a message. */
+int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_film *film,
+              gj_render_stats *stats, gj_profile *profile, char *err, size_t errlen);
+
+#endif

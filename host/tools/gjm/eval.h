@@ -1,0 +1,50 @@
+/* Running the GJM kernels (tests/kernels/gjm_eval.cl) on an OpenCL device, for the
+ * `gjm` tool, the tests and the benchmark. All host data are doubles; the float
+ * program receives them rounded to float (exact for reference inputs). */
+#ifndef GJ_GJM_EVAL_H
+#define GJ_GJM_EVAL_H
+
+#include <stddef.h>
+
+#include "cl/runtime.h"
+
+/* Absolute path of the kernel file. */
+const char *gjm_eval_kernel_path(void);
+
+/* Cases per work-item of the lane kernels (gjm_eval_closed_lanes, gjm_eval_pade_lanes:
+ * kernels/optics/gjm_lanes.h) in the programs gjm_eval_build makes (-DGJ_LANES). */
+#define GJM_EVAL_LANES 16
+
+/* Builds gjm_eval.cl in float, or in double (-DGJ_DOUBLE=1; fails with a clear message
+ * when the device has no fp64), with GJM_EVAL_LANES lanes. */
+int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen);
+/* The same with `lanes` (2, 4, 8 or 16) cases per work-item in the lane kernels. */
+int gjm_eval_build_lanes(gj_cl *cl, int is_double, int lanes, cl_program *out, char *err, size_t errlen);
+/* The one-case kernels alone (-DGJM_EVAL_SCALAR_ONLY), for a device whose compiler refuses
+ * the lane code (wide vector types). */
+int gjm_eval_build_scalar(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen);
+/* The same with extra build options appended (`extra` may be NULL); gjm_eval_build_lanes
+ * appends those of the environment variable GJM_EXTRA_OPTS (for experiments). */
+int gjm_eval_build_options(gj_cl *cl, int is_double, int lanes, const char *extra, cl_program *out, char *err,
+                           size_t errlen);
+
+/* Runs `kernel` (gjm_eval_closed, gjm_eval_pade, gjm_expi_closed, gjm_gamma_of: one case
+ * per work-item) on n items: in has 18 doubles per item, l one per item, out receives 18 per item.
+ * *ms (optional) is the kernel's device time. */
+int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
+                 const double *l, double *out, size_t n, double *ms, char *err, size_t errlen);
+
+/* The same, also giving *cpu_ms (optional): the process CPU time (all threads) from the
+ * kernel's enqueue to its completion; on a CPU device shared with other work this is a
+ * steadier cost measure than the device's wall-clock time. */
+int gjm_eval_run_cpu(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
+                     const double *l, double *out, size_t n, double *ms, double *cpu_ms, char *err,
+                     size_t errlen);
+
+/* The same for any kernel with `lanes` cases per work-item (1 for the scalar kernels; the
+ * lanes the program was built with for the *_lanes kernels). */
+int gjm_eval_run_lanes(gj_cl *cl, cl_program prog, int is_double, const char *kernel, int lanes,
+                       const double *in, const double *l, double *out, size_t n, double *ms, double *cpu_ms,
+                       char *err, size_t errlen);
+
+#endif
