@@ -276,11 +276,38 @@ static void test_png_false_colour(void **state)
     assert_non_null(strstr(err, "/nonexistent/dir/x.png"));
 }
 
+/* A float image whose first ZIP chunk deflates to exactly its packed size (tests/data/image/
+ * README.md): it must read back bit for bit (the writer stores such a chunk raw). */
+static void test_exr_zip_chunk_equal_size(void **state)
+{
+    (void)state;
+    enum { W = 32, H = 32 };
+    static float rgb[W * H * 3];
+    char src[1024];
+    snprintf(src, sizeof src, "%s/tests/data/image/zip_chunk_equal_size.f32", GJPT_SOURCE_DIR);
+    FILE *f = fopen(src, "rb");
+    assert_non_null(f);
+    assert_int_equal(fread(rgb, sizeof(float), W * H * 3, f), W * H * 3);
+    fclose(f);
+    char p[512];
+    snprintf(p, sizeof p, "%s/a.exr", dir);
+    gj_exr_write_opts o = {1, 4, NULL, NULL, NULL};
+    assert_int_equal(gj_exr_write(p, W, H, rgb, &o, err, sizeof err), 0);
+    gj_exr_image img;
+    assert_int_equal(gj_exr_read(p, &img, err, sizeof err), 0);
+    assert_int_equal(img.channels, 3);
+    int differ = 0;
+    for (int i = 0; i < W * H * 3; i++) differ += memcmp(&img.pixels[i], &rgb[i], sizeof(float)) != 0;
+    assert_int_equal(differ, 0);
+    gj_exr_image_free(&img);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exr_half_rgb),
         cmocka_unit_test(test_exr_float_layers),
+        cmocka_unit_test(test_exr_zip_chunk_equal_size),
         cmocka_unit_test(test_exr_read_tiled),
         cmocka_unit_test(test_exr_errors),
         cmocka_unit_test(test_srgb_encode),

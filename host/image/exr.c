@@ -40,6 +40,25 @@ typedef struct out_channel {
     const float *base; /* first pixel's value; consecutive pixels 3 floats apart */
 } out_channel;
 
+/* The compression routine the library chose (ZIP), wrapped by compress_chunk below. */
+static exr_result_t (*library_compress_fn)(exr_encode_pipeline_t *);
+
+/* OpenEXRCore before 3.4.8 (Debian 12 ships 3.1.5) keeps a chunk's zlib output when it is
+ * exactly as long as the packed data; a reader takes a chunk of that length for raw data, so
+ * the chunk reads back as garbage (openexr issue 2306: "ZIPS/ZIP encoder corruption when
+ * compressed size equals packed size"; seen here on a 32x32 float render, 16 rows wrong).
+ * As the fixed library does: a chunk that does not get smaller is stored raw. */
+static exr_result_t compress_chunk(exr_encode_pipeline_t *enc)
+{
+    exr_result_t rv = library_compress_fn(enc);
+    if (rv == EXR_ERR_SUCCESS && enc->compressed_bytes >= enc->packed_bytes &&
+        enc->compressed_buffer != enc->packed_buffer && enc->compressed_alloc_size >= enc->packed_bytes) {
+        memcpy(enc->compressed_buffer, enc->packed_buffer, enc->packed_bytes);
+        enc->compressed_bytes = enc->packed_bytes;
+    }
+    return rv;
+}
+
 int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_write_opts *opts,
                  char *err, size_t errlen)
 {
@@ -133,6 +152,10 @@ int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_
         if (!enc_ready) {
             bad = exr_fail(exr_encoding_choose_default_routines(ctxt, part, &enc), path, "encoder setup",
                            err, errlen);
+            if (!bad && enc.compress_fn) {
+                library_compress_fn = enc.compress_fn;
+                enc.compress_fn = compress_chunk;
+            }
             enc_ready = 1;
         }
         if (!bad) bad = exr_fail(exr_encoding_run(ctxt, part, &enc), path, "writing pixels", err, errlen);
