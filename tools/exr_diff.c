@@ -1,5 +1,6 @@
 /* exr_diff A.exr B.exr: compares every channel of two EXR files (as floats) and prints
- * "N of M values differ, largest |a - b| X (channel C, relative R)" or "identical values".
+ * "N of M values differ (K by more than 1e-3 relative), largest |a - b| X (channel C, relative R),
+ * mean R G B a vs b" or "identical values".
  * Exit 0 when every value is bit for bit the same, 1 when any differs, 2 on a read error
  * or when the files do not have the same size and channels. Used by tools/check_images.sh. */
 #include <math.h>
@@ -52,20 +53,28 @@ int main(int argc, char **argv)
         free(b);
         return 2;
     }
-    size_t total = (size_t)wa * ha * n, differ = 0, worst = 0;
-    double worst_abs = 0.0;
+    size_t total = (size_t)wa * ha * n, differ = 0, large = 0, worst = 0;
+    double worst_abs = 0.0, mean_a[3] = { 0, 0, 0 }, mean_b[3] = { 0, 0, 0 };
     for (size_t i = 0; i < total; i++) {
+        const char *c = names[i % n];
+        int rgb = !strcmp(c, "R") ? 0 : !strcmp(c, "G") ? 1 : !strcmp(c, "B") ? 2 : -1;
+        if (rgb >= 0) { mean_a[rgb] += a[i]; mean_b[rgb] += b[i]; }
         if (memcmp(&a[i], &b[i], sizeof(float)) == 0) continue;
         differ++;
         double d = fabs((double)a[i] - (double)b[i]);
+        if (d > 1e-3 * fmax(fabs((double)a[i]), fabs((double)b[i]))) large++;
         if (!(d <= worst_abs)) { worst_abs = d; worst = i; }
     }
+    size_t pixels = (size_t)wa * ha;
     if (!differ) {
         printf("identical values\n");
     } else {
         double ref = fmax(fabs((double)a[worst]), fabs((double)b[worst]));
-        printf("%zu of %zu values differ, largest |a - b| %.3g (channel %s, relative %.3g)\n", differ, total,
-               worst_abs, names[worst % n], ref > 0.0 ? worst_abs / ref : 0.0);
+        printf("%zu of %zu values differ (%zu by more than 1e-3 relative), largest |a - b| %.3g (channel %s, "
+               "relative %.3g); mean RGB %.6g %.6g %.6g vs %.6g %.6g %.6g\n",
+               differ, total, large, worst_abs, names[worst % n], ref > 0.0 ? worst_abs / ref : 0.0,
+               mean_a[0] / pixels, mean_a[1] / pixels, mean_a[2] / pixels, mean_b[0] / pixels, mean_b[1] / pixels,
+               mean_b[2] / pixels);
     }
     free(a);
     free(b);
