@@ -348,8 +348,10 @@ __kernel void gj_shade(__global float *S, uint N, __global const gj_frame *fr,
             }
         }
 #else
-        float t_exit = (bv.flags & GJ_BSDF_BARE_BASE) ? 1.0f : 0.5f * (cx_abs2(bv.J_exit.a_s) + cx_abs2(bv.J_exit.a_p));
-        shl = (c_d * bv.t_enter * t_exit + c_s * 0.5f * (cx_abs2(bv.J.a_s) + cx_abs2(bv.J.a_p))) * anchor;
+        /* bv.J_exit and bv.J are set only for the lobes present (c_d, c_s > 0) */
+        float t_exit = (bv.flags & GJ_BSDF_BARE_BASE) || !(c_d > 0.0f) ? 1.0f : 0.5f * (cx_abs2(bv.J_exit.a_s) + cx_abs2(bv.J_exit.a_p));
+        float t_jones = c_s > 0.0f ? 0.5f * (cx_abs2(bv.J.a_s) + cx_abs2(bv.J.a_p)) : 0.0f;
+        shl = (c_d * bv.t_enter * t_exit + c_s * t_jones) * anchor;
 #endif
         if (k_s > 0.0f || shl.x > 0.0f) {
             gj_state_store4(S, N, GJ_S_SH_L, i, shl);
