@@ -6,15 +6,16 @@
 #ifndef GJ_SPECTRAL_ILLUMINANT_H
 #define GJ_SPECTRAL_ILLUMINANT_H
 
-#include "spectral/compat.h"
+#include "compat.h"
 
 #define GJ_D65_COUNT 95
 #define GJ_D65_STEP_NM 5.0f
 #define GJ_D65_NORMALIZATION 0.010101273599490354f
 
 /* D65 relative SPD (100 at 560 nm); 0 outside [360, 830]. */
-GJ_SPEC_FN float gj_d65_eval(__global const float *table, float lambda)
+GJ_INLINE float gj_d65_eval(__global const float *table, float lambda)
 {
+    GJ_NO_CONTRACT
     if (!(lambda >= 360.0f && lambda <= 830.0f)) return 0.0f;
     float f = (lambda - 360.0f) / GJ_D65_STEP_NM;
     int i = (int)GJ_FLOORF(f);
@@ -25,8 +26,9 @@ GJ_SPEC_FN float gj_d65_eval(__global const float *table, float lambda)
 }
 
 /* D65 scaled to unit luminance (Mitsuba's `d65` plugin before its RGB factor). */
-GJ_SPEC_FN float gj_d65_normalized(__global const float *table, float lambda)
+GJ_INLINE float gj_d65_normalized(__global const float *table, float lambda)
 {
+    GJ_NO_CONTRACT
     return gj_d65_eval(table, lambda) * GJ_D65_NORMALIZATION;
 }
 

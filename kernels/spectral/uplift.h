@@ -18,13 +18,14 @@
 #ifndef GJ_SPECTRAL_UPLIFT_H
 #define GJ_SPECTRAL_UPLIFT_H
 
-#include "spectral/compat.h"
+#include "compat.h"
 #include "spectral/illuminant.h"
 
 /* s(x) = 1/2 + x / (2 sqrt(1 + x^2)), written without overflow or cancellation:
  * for |x| > 1 with w = 1/|x|, s(-|x|) = w^2 / (2 q (q + 1)), q = sqrt(1 + w^2). */
-GJ_SPEC_FN float gj_sigmoid(float x)
+GJ_INLINE float gj_sigmoid(float x)
 {
+    GJ_NO_CONTRACT
     float a = x < 0.0f ? -x : x;
     if (a <= 1.0f) return 0.5f + 0.5f * x / GJ_SQRTF(1.0f + x * x);
     float w = 1.0f / a;
@@ -34,20 +35,23 @@ GJ_SPEC_FN float gj_sigmoid(float x)
 }
 
 /* The uplifted reflectance at lambda (nm) for coefficients (c0, c1, c2). */
-GJ_SPEC_FN float gj_sigmoid_eval(float c0, float c1, float c2, float lambda)
+GJ_INLINE float gj_sigmoid_eval(float c0, float c1, float c2, float lambda)
 {
+    GJ_NO_CONTRACT
     float x = (c0 * lambda + c1) * lambda + c2;
     return gj_sigmoid(x);
 }
 
-GJ_SPEC_FN float gj_uplift_clamp01(float v)
+GJ_INLINE float gj_uplift_clamp01(float v)
 {
+    GJ_NO_CONTRACT
     return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; /* NaN -> 0 */
 }
 
 /* Coefficients of a reflectance RGB (linear Rec.709, clamped to [0, 1]). */
-GJ_SPEC_FN void gj_uplift_lookup(__global const float *table, float r, float g, float b, float *c)
+GJ_INLINE void gj_uplift_lookup(__global const float *table, float r, float g, float b, float *c)
 {
+    GJ_NO_CONTRACT
     int res = (int)table[0];
     __global const float *scale = table + 1;
     __global const float *coef = table + 1 + res;
@@ -91,18 +95,20 @@ GJ_SPEC_FN void gj_uplift_lookup(__global const float *table, float r, float g, 
 }
 
 /* Reflectance of an RGB at lambda (textured colours: one lookup per evaluation). */
-GJ_SPEC_FN float gj_uplift_reflectance(__global const float *table, float r, float g, float b,
+GJ_INLINE float gj_uplift_reflectance(__global const float *table, float r, float g, float b,
                                        float lambda)
 {
+    GJ_NO_CONTRACT
     float c[3];
     gj_uplift_lookup(table, r, g, b, c);
     return gj_sigmoid_eval(c[0], c[1], c[2], lambda);
 }
 
 /* Emitted radiance of an RGB emitter at lambda (Mitsuba 3 `d65` plugin). */
-GJ_SPEC_FN float gj_uplift_emission(__global const float *table, __global const float *d65,
+GJ_INLINE float gj_uplift_emission(__global const float *table, __global const float *d65,
                                     float r, float g, float b, float lambda)
 {
+    GJ_NO_CONTRACT
     float f = r > g ? r : g;
     f = 2.0f * (f > b ? f : b);
     if (!(f > 0.0f)) return 0.0f;

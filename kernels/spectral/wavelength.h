@@ -18,7 +18,7 @@
 #ifndef GJ_SPECTRAL_WAVELENGTH_H
 #define GJ_SPECTRAL_WAVELENGTH_H
 
-#include "spectral/compat.h"
+#include "compat.h"
 
 #define GJ_LAMBDA_MIN 360.0f
 #define GJ_LAMBDA_MAX 830.0f
@@ -26,8 +26,9 @@
 #define GJ_WAVELENGTH_TABLE_SIZE (2 * GJ_LAMBDA_NODES)
 
 /* Bin index and position in it for lambda (clamped to the table). */
-GJ_SPEC_FN int gj_lambda_bin(float lambda, float *t)
+GJ_INLINE int gj_lambda_bin(float lambda, float *t)
 {
+    GJ_NO_CONTRACT
     float f = lambda - GJ_LAMBDA_MIN;
     int i = (int)GJ_FLOORF(f);
     if (i < 0) i = 0;
@@ -37,8 +38,9 @@ GJ_SPEC_FN int gj_lambda_bin(float lambda, float *t)
 }
 
 /* p(lambda) in 1/nm; 0 outside [360, 830]. */
-GJ_SPEC_FN float gj_wavelength_pdf_eval(__global const float *table, float lambda)
+GJ_INLINE float gj_wavelength_pdf_eval(__global const float *table, float lambda)
 {
+    GJ_NO_CONTRACT
     if (!(lambda >= GJ_LAMBDA_MIN && lambda <= GJ_LAMBDA_MAX)) return 0.0f;
     float t;
     int i = gj_lambda_bin(lambda, &t);
@@ -47,8 +49,9 @@ GJ_SPEC_FN float gj_wavelength_pdf_eval(__global const float *table, float lambd
 }
 
 /* Inverts the CDF at u in [0, 1): returns lambda in [360, 830] and its pdf. */
-GJ_SPEC_FN float gj_sample_wavelength(__global const float *table, float u, float *pdf)
+GJ_INLINE float gj_sample_wavelength(__global const float *table, float u, float *pdf)
 {
+    GJ_NO_CONTRACT
     __global const float *cdf = table + GJ_LAMBDA_NODES;
     /* Largest i in [0, 469] with cdf[i] <= u (cdf[0] = 0): a binary search with
      * a fixed number of steps (256, 128, ..., 1), written out and with arithmetic
@@ -82,8 +85,9 @@ GJ_SPEC_FN float gj_sample_wavelength(__global const float *table, float u, floa
 }
 
 /* 32-bit integer hash (lowbias32, C. Wellons): decorrelates per-pixel rotations. */
-GJ_SPEC_FN unsigned int gj_hash_u32(unsigned int x)
+GJ_INLINE unsigned int gj_hash_u32(unsigned int x)
 {
+    GJ_NO_CONTRACT
     x ^= x >> 16;
     x *= 0x7feb352du;
     x ^= x >> 15;
@@ -96,8 +100,9 @@ GJ_SPEC_FN unsigned int gj_hash_u32(unsigned int x)
  * the R1 / golden-ratio sequence in 32-bit fixed point (0x9e3779b9 = 2^32 / phi)
  * with a per-pixel random rotation r. Any n consecutive samples of a pixel are
  * stratified (gaps of at most three sizes, all < 2.7/n). */
-GJ_SPEC_FN float gj_wavelength_u(unsigned int pixel, unsigned int sample_index)
+GJ_INLINE float gj_wavelength_u(unsigned int pixel, unsigned int sample_index)
 {
+    GJ_NO_CONTRACT
     unsigned int v = gj_hash_u32(pixel * 0x27d4eb2du + 0x165667b1u) + sample_index * 0x9e3779b9u;
     return (float)(v >> 8) * (1.0f / 16777216.0f);
 }
@@ -105,24 +110,28 @@ GJ_SPEC_FN float gj_wavelength_u(unsigned int pixel, unsigned int sample_index)
 /* Wyman, Sloan, Shirley 2013 ("Simple analytic approximations to the CIE XYZ
  * color matching functions", JCGT 2(2)), multi-lobe fits, constants of the
  * paper's code listing: g(mu; a, b) = exp(-((l - mu) (l < mu ? a : b))^2 / 2). */
-GJ_SPEC_FN float gj_wss_lobe(float l, float mu, float a, float b)
+GJ_INLINE float gj_wss_lobe(float l, float mu, float a, float b)
 {
+    GJ_NO_CONTRACT
     float t = (l - mu) * (l < mu ? a : b);
     return GJ_EXPF(-0.5f * t * t);
 }
-GJ_SPEC_FN float gj_wss_xbar(float l)
+GJ_INLINE float gj_wss_xbar(float l)
 {
+    GJ_NO_CONTRACT
     return 0.362f * gj_wss_lobe(l, 442.0f, 0.0624f, 0.0374f)
          + 1.056f * gj_wss_lobe(l, 599.8f, 0.0264f, 0.0323f)
          - 0.065f * gj_wss_lobe(l, 501.1f, 0.0490f, 0.0382f);
 }
-GJ_SPEC_FN float gj_wss_ybar(float l)
+GJ_INLINE float gj_wss_ybar(float l)
 {
+    GJ_NO_CONTRACT
     return 0.821f * gj_wss_lobe(l, 568.8f, 0.0213f, 0.0247f)
          + 0.286f * gj_wss_lobe(l, 530.9f, 0.0613f, 0.0322f);
 }
-GJ_SPEC_FN float gj_wss_zbar(float l)
+GJ_INLINE float gj_wss_zbar(float l)
 {
+    GJ_NO_CONTRACT
     return 1.217f * gj_wss_lobe(l, 437.0f, 0.0845f, 0.0278f)
          + 0.681f * gj_wss_lobe(l, 459.0f, 0.0385f, 0.0725f);
 }

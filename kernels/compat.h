@@ -1,0 +1,41 @@
+/* What every kernel header may rely on, in OpenCL C 1.2 and in host C11 alike (the
+ * spectral, optics and math headers also compile on the host, so that the host and the
+ * tests evaluate the very same formulas as the kernels):
+ *  - GJ_INLINE: how kernel functions are declared (static inline); GJ_FORCE_INLINE where
+ *    a compiler's inliner was measured to leave a large function as a call (its struct
+ *    arguments then go through the stack);
+ *  - GJ_NO_CONTRACT: written as the first thing in a function body, turns floating-point
+ *    contraction (a*b + c fused into one fma) off until the end of that body (C99 7.12.2,
+ *    OpenCL 1.2 s. 6.10: the pragma at the start of a compound statement holds to its
+ *    end). Only there: a file-scope pragma would hold for whatever a program includes
+ *    after the header, so the rounding of unrelated code would depend on include order.
+ *    Everything else keeps OpenCL's default, FP_CONTRACT ON. GCC on the host: -std=c11
+ *    already means -ffp-contract=off;
+ *  - on the host: __global as nothing, and the float functions the headers use. */
+#ifndef GJ_COMPAT_H
+#define GJ_COMPAT_H
+
+#define GJ_INLINE static inline
+#define GJ_FORCE_INLINE static inline __attribute__((always_inline))
+
+#ifdef __OPENCL_VERSION__
+#define GJ_NO_CONTRACT _Pragma("OPENCL FP_CONTRACT OFF")
+#define GJ_SQRTF(x) sqrt(x)
+#define GJ_FLOORF(x) floor(x)
+#define GJ_EXPF(x) exp(x)
+#else
+#if defined(__clang__)
+#define GJ_NO_CONTRACT _Pragma("STDC FP_CONTRACT OFF")
+#else
+#define GJ_NO_CONTRACT
+#endif
+#include <math.h>
+#define GJ_SQRTF(x) sqrtf(x)
+#define GJ_FLOORF(x) floorf(x)
+#define GJ_EXPF(x) expf(x)
+#ifndef __global
+#define __global
+#endif
+#endif
+
+#endif
