@@ -8,7 +8,8 @@
 
 #include "kernels/render/frame.h"
 #include "kernels/spectral/sample.h"
-#include "kernels/state.h"
+#include "kernels/render/path_state.h"
+#include "kernels/render/scene_buffers.h"
 
 /* Wavefront iterations enqueued per host sync (counter read), without --profile. */
 #ifndef GJ_ITERS_PER_SYNC
@@ -101,22 +102,18 @@ static int set_args(render_ctx *r, const gj_scene_gpu *g, cl_uint N, char *err, 
         cl_int s_ = clSetKernelArg(k, i, sizeof(v), &(v));                                    \
         if (s_ != CL_SUCCESS && st == CL_SUCCESS) { st = s_; bad_kernel = which; bad_arg = i; } \
     } while (0)
-    k = r->k[which = K_GENERATE];
-    ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->wl_table); ARG(4, r->counters);
-    k = r->k[which = K_INTERSECT];
-    ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->nodes);
-    k = r->k[which = K_SHADE];
-    ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->tris); ARG(4, g->tri_normals); ARG(5, g->tri_uvs);
-    ARG(6, g->tri_mat); ARG(7, g->tri_light); ARG(8, g->mats); ARG(9, g->textures); ARG(10, g->texels);
-    ARG(11, g->uplift); ARG(12, g->lights); ARG(13, g->light_cdf); ARG(14, g->env_tex); ARG(15, g->env_cdf);
-    ARG(16, g->d65); ARG(17, r->counters); ARG(18, g->optics); ARG(19, g->media);
-    ARG(20, g->bsdfs); ARG(21, g->metal_nk);
-    k = r->k[which = K_SHADOW];
-    ARG(0, r->state); ARG(1, N); ARG(2, r->frame); ARG(3, g->nodes); ARG(4, g->tris); ARG(5, r->counters);
-    ARG(6, g->tri_mat); ARG(7, g->optics); ARG(8, g->mats); ARG(9, g->textures); ARG(10, g->texels);
-    ARG(11, g->tri_uvs);
-    k = r->k[which = K_WRITE];
-    ARG(0, r->state); ARG(1, N); ARG(2, r->out); ARG(3, r->counters);
+    for (which = 0; which < K_COUNT; which++) {
+        k = r->k[which];
+        int a = 0;
+        ARG(a, r->state); a++;
+        ARG(a, N); a++;
+        ARG(a, r->frame); a++;
+        ARG(a, r->counters); a++;
+        ARG(a, r->out); a++;
+#define BIND_SCENE_BUFFER(name, type, what) ARG(a, g->name); a++;
+        GJ_SCENE_BUFFERS(BIND_SCENE_BUFFER)
+#undef BIND_SCENE_BUFFER
+    }
 #undef ARG
     if (st != CL_SUCCESS) {
         snprintf(err, errlen, "clSetKernelArg(%s, argument %d): %s", kernel_names[bad_kernel], bad_arg,

@@ -1,7 +1,7 @@
 /* The polarization part of the path state (PHYSICS.md s. 2): the Jones transfer
- * matrix T (3x3 complex, in the state buffer at GJ_S_T as 9 (re, im) pairs,
- * row-major), the depolarizing-vertex rule and the Stokes vector of a
- * coherency matrix in the sensor frame.
+ * matrix T (3x3 complex, the path state's field T: 9 (re, im) pairs, row-major),
+ * the depolarizing-vertex rule and the Stokes vector of a coherency matrix in the
+ * sensor frame.
  *
  * Stokes convention (sensor frame (e_x, e_y, k) right-handed, k = the direction
  * the light travels, toward the camera; e_x = camera right, e_y = camera up, both
@@ -16,21 +16,20 @@
 #ifndef GJ_RENDER_JONES_PATH_H
 #define GJ_RENDER_JONES_PATH_H
 
-#include "state.h"
+#include "render/path_state.h"
 #include "sampling/warp.h"
 #include "math/cmat3.h"
 #include "optics/stokes.h"
 
 typedef struct gj_cv3f { float2 x, y, z; } gj_cv3f;
 
-static inline float2 gj_cmulf(float2 a, float2 b) { return (float2)(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
+GJ_INLINE float2 gj_cmulf(float2 a, float2 b) { return (float2)(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
 
 /* T v for a real v. */
-static inline gj_cv3f gj_T_apply(__global const float *S, uint N, uint i, float3 v)
+GJ_INLINE gj_cv3f gj_T_apply(gj_slot ps, float3 v)
 {
-    float2 t[9];
-    for (int k = 0; k < 9; k++)
-        t[k] = (float2)(GJ_SF(S, N, GJ_S_T + 2 * k, i), GJ_SF(S, N, GJ_S_T + 2 * k + 1, i));
+    cmat3 T = gj_get_T(ps);
+    const float2 *t = T.m;
     gj_cv3f r;
     r.x = t[0] * v.x + t[1] * v.y + t[2] * v.z;
     r.y = t[3] * v.x + t[4] * v.y + t[5] * v.z;
@@ -38,39 +37,33 @@ static inline gj_cv3f gj_T_apply(__global const float *S, uint N, uint i, float3
     return r;
 }
 
-static inline void gj_T_set_identity(__global float *S, uint N, uint i)
-{
-    for (int k = 0; k < 18; k++) GJ_SF(S, N, GJ_S_T + k, i) = (k == 0 || k == 8 || k == 16) ? 1.0f : 0.0f;
-}
-
 /* T <- r_s a s^T + r_p b p_i^T with a = T s, b = T p_o: T times the interface
  * Jones matrix J = r_s s s^T + r_p p_o p_i^T (PHYSICS.md s. 3). */
-static inline void gj_T_times_interface(__global float *S, uint N, uint i, int t_identity,
-                                 float3 s, float3 p_i, float3 p_o, float2 r_s, float2 r_p)
+GJ_INLINE void gj_T_times_interface(gj_slot ps, int t_identity, float3 s, float3 p_i, float3 p_o, float2 r_s,
+                                    float2 r_p)
 {
     gj_cv3f a, b;
     if (t_identity) {
         a.x = (float2)(s.x, 0.0f); a.y = (float2)(s.y, 0.0f); a.z = (float2)(s.z, 0.0f);
         b.x = (float2)(p_o.x, 0.0f); b.y = (float2)(p_o.y, 0.0f); b.z = (float2)(p_o.z, 0.0f);
     } else {
-        a = gj_T_apply(S, N, i, s);
-        b = gj_T_apply(S, N, i, p_o);
+        a = gj_T_apply(ps, s);
+        b = gj_T_apply(ps, p_o);
     }
     float2 ra[3] = { gj_cmulf(r_s, a.x), gj_cmulf(r_s, a.y), gj_cmulf(r_s, a.z) };
     float2 rb[3] = { gj_cmulf(r_p, b.x), gj_cmulf(r_p, b.y), gj_cmulf(r_p, b.z) };
     float sv[3] = { s.x, s.y, s.z }, pv[3] = { p_i.x, p_i.y, p_i.z };
+    cmat3 T;
     for (int row = 0; row < 3; row++)
-        for (int col = 0; col < 3; col++) {
-            float2 m = ra[row] * sv[col] + rb[row] * pv[col];
-            GJ_SF(S, N, GJ_S_T + 2 * (3 * row + col), i) = m.x;
-            GJ_SF(S, N, GJ_S_T + 2 * (3 * row + col) + 1, i) = m.y;
-        }
+        for (int col = 0; col < 3; col++)
+            T.m[3 * row + col] = ra[row] * sv[col] + rb[row] * pv[col];
+    gj_set_T(ps, T);
 }
 
 /* The sensor frame of a camera ray d (unit): e_x = right made transverse to d,
  * e_y = (-d) x e_x, so (e_x, e_y, -d) is right-handed for light travelling to
  * the camera along -d. */
-static inline void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *ey)
+GJ_INLINE void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *ey)
 {
     float3 x = right - dot(right, d) * d;
     float l = length(x);
@@ -85,25 +78,24 @@ static inline void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *e
  *   before any depolarizing vertex: w Stokes(T P(d) T^H / 2)  (sensor frame),
  *   after one: w ||T P(d)||_F^2 / 2 stokes_sensor.
  * *k_out gets ||T P(d)||_F^2 / 2 (the factor of the later-depolarizing rule). */
-__attribute__((always_inline)) static inline float4 gj_vertex_anchor(__global const float *S, uint N, uint i, uint flags, float3 d,
-                               float3 cam_right, float *k_out)
+GJ_FORCE_INLINE float4 gj_vertex_anchor(gj_slot ps, uint flags, float3 d, float3 cam_right, float *k_out)
 {
-    float w = GJ_SF(S, N, GJ_S_W, i);
+    float w = gj_get_w(ps);
 #ifdef GJ_NO_POLARIZATION
     /* Scalar transport: intensity only, T is never formed. */
     (void)d; (void)cam_right;
     *k_out = 1.0f;
-    return (flags & GJ_PATH_DEPOLARIZED) ? w * gj_state_load4(S, N, GJ_S_STOKES, i) : (float4)(w, 0.0f, 0.0f, 0.0f);
+    return (flags & GJ_PATH_DEPOLARIZED) ? w * gj_get_stokes(ps) : (float4)(w, 0.0f, 0.0f, 0.0f);
 
 #endif
     if ((flags & GJ_PATH_T_IDENTITY) && (flags & GJ_PATH_DEPOLARIZED)) {
         *k_out = 1.0f;
-        return w * gj_state_load4(S, N, GJ_S_STOKES, i);
+        return w * gj_get_stokes(ps);
     }
     float3 s1, s2;
     gj_onb(d, &s1, &s2);
     float3 ex, ey;
-    gj_sensor_frame(gj_state_load3(S, N, GJ_S_CAM_DIR, i), cam_right, &ex, &ey);
+    gj_sensor_frame(gj_get_cam_dir(ps), cam_right, &ex, &ey);
     if (flags & GJ_PATH_T_IDENTITY) {
         *k_out = 1.0f;
         /* C = P(d)/2, E components are real. */
@@ -111,10 +103,10 @@ __attribute__((always_inline)) static inline float4 gj_vertex_anchor(__global co
         float xx = ax1 * ax1 + ax2 * ax2, yy = ay1 * ay1 + ay2 * ay2, xy = ax1 * ay1 + ax2 * ay2;
         return 0.5f * w * (float4)(xx + yy, xx - yy, 2.0f * xy, 0.0f);
     }
-    gj_cv3f a = gj_T_apply(S, N, i, s1), b = gj_T_apply(S, N, i, s2);
+    gj_cv3f a = gj_T_apply(ps, s1), b = gj_T_apply(ps, s2);
     float k = 0.5f * (dot(a.x, a.x) + dot(a.y, a.y) + dot(a.z, a.z) + dot(b.x, b.x) + dot(b.y, b.y) + dot(b.z, b.z));
     *k_out = k;
-    if (flags & GJ_PATH_DEPOLARIZED) return w * k * gj_state_load4(S, N, GJ_S_STOKES, i);
+    if (flags & GJ_PATH_DEPOLARIZED) return w * k * gj_get_stokes(ps);
     float2 ax = a.x * ex.x + a.y * ex.y + a.z * ex.z, ay = a.x * ey.x + a.y * ey.y + a.z * ey.z;
     float2 bx = b.x * ex.x + b.y * ex.y + b.z * ex.z, by = b.x * ey.x + b.y * ey.y + b.z * ey.z;
     float xx = dot(ax, ax) + dot(bx, bx), yy = dot(ay, ay) + dot(by, by);
@@ -126,44 +118,29 @@ __attribute__((always_inline)) static inline float4 gj_vertex_anchor(__global co
 
 
 /* T as a matrix (the identity while GJ_PATH_T_IDENTITY is set). */
-static inline cmat3 gj_T_load(__global const float *S, uint N, uint i, uint flags)
+GJ_INLINE cmat3 gj_T_load(gj_slot ps, uint flags)
 {
     if (flags & GJ_PATH_T_IDENTITY) return cm3_identity();
-    cmat3 t;
-    for (int k = 0; k < 9; k++) t.m[k] = (float2)(GJ_SF(S, N, GJ_S_T + 2 * k, i), GJ_SF(S, N, GJ_S_T + 2 * k + 1, i));
-    return t;
-}
-
-static inline void gj_mat_store(__global float *S, uint N, uint i, int field, cmat3 t)
-{
-    for (int k = 0; k < 9; k++) { GJ_SF(S, N, field + 2 * k, i) = t.m[k].x; GJ_SF(S, N, field + 2 * k + 1, i) = t.m[k].y; }
-}
-
-static inline cmat3 gj_mat_load(__global const float *S, uint N, uint i, int field)
-{
-    cmat3 t;
-    for (int k = 0; k < 9; k++) t.m[k] = (float2)(GJ_SF(S, N, field + 2 * k, i), GJ_SF(S, N, field + 2 * k + 1, i));
-    return t;
+    return gj_get_T(ps);
 }
 
 /* T <- T J (a non-depolarizing event with Jones matrix J, PHYSICS.md s. 2); the
  * caller clears GJ_PATH_T_IDENTITY. */
-static inline void gj_T_mul(__global float *S, uint N, uint i, uint flags, cmat3 J)
+GJ_INLINE void gj_T_mul(gj_slot ps, uint flags, cmat3 J)
 {
-    gj_mat_store(S, N, i, GJ_S_T, (flags & GJ_PATH_T_IDENTITY) ? J : cm3_mul(gj_T_load(S, N, i, flags), J));
+    gj_set_T(ps, (flags & GJ_PATH_T_IDENTITY) ? J : cm3_mul(gj_T_load(ps, flags), J));
 }
 
 /* The sensor Stokes vector (times w) of light with coherency C (3x3) leaving the
  * current vertex toward the camera through the transfer matrix A (T, or T J of a
  * next-event term): Stokes(A C A^H) in the sensor frame before any depolarizing
  * vertex, trace(A C A^H) stokes_sensor after one (w: the path weight). */
-static inline float4 gj_coherency_anchor(__global const float *S, uint N, uint i, int depolarized, float w,
-                                         cmat3 A, cmat3 C, float3 cam_right)
+GJ_INLINE float4 gj_coherency_anchor(gj_slot ps, int depolarized, float w, cmat3 A, cmat3 C, float3 cam_right)
 {
     cmat3 D = cm3_mul(A, cm3_mul(C, cm3_adjoint(A)));
-    if (depolarized) return (w * cm3_trace(D).x) * gj_state_load4(S, N, GJ_S_STOKES, i);
+    if (depolarized) return (w * cm3_trace(D).x) * gj_get_stokes(ps);
     float3 ex, ey;
-    gj_sensor_frame(gj_state_load3(S, N, GJ_S_CAM_DIR, i), cam_right, &ex, &ey);
+    gj_sensor_frame(gj_get_cam_dir(ps), cam_right, &ex, &ey);
     return w * stokes_of_coherency(D, ex, ey);
 }
 

@@ -2,14 +2,13 @@
  * pass (path regeneration, PHYSICS.md s. 6: slots never idle while samples are
  * left), samples a position in its pixel (box filter) and one wavelength
  * (jointly stratified per pixel: gj_rng_camera), and starts the path with T = I (by flag), w = 1. */
-#include "state.h"
-#include "render/frame.h"
+#include "stages/kernel_args.h"
+#include "render/path_state.h"
 #include "render/camera.h"
 #include "sampling/rng.h"
 #include "spectral/wavelength.h"
 
-__kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr,
-                          __global const float *wl_table, __global uint *counters)
+__kernel void gj_generate(GJ_KERNEL_ARGS)
 {
     /* Sample ids: one global atomic per work-group (the free slots of the group
      * count themselves in local memory), not one per slot: the counter's cache
@@ -18,7 +17,8 @@ __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr
     uint i = get_global_id(0);
     if (get_local_id(0) == 0) n_free = 0;
     barrier(CLK_LOCAL_MEM_FENCE);
-    int free_slot = i < N && !(GJ_SU(S, N, GJ_S_FLAGS, i) & GJ_PATH_ALIVE);
+    gj_slot ps = gj_slot_at(S, i);
+    int free_slot = i < N && !(gj_get_flags(ps) & GJ_PATH_ALIVE);
     uint mine = free_slot ? atomic_inc(&n_free) : 0u;
     barrier(CLK_LOCAL_MEM_FENCE);
     if (get_local_id(0) == 0) base = n_free ? atomic_add(&counters[0], n_free) : 0u;
@@ -35,19 +35,19 @@ __kernel void gj_generate(__global float *S, uint N, __global const gj_frame *fr
     float pdf;
     float lambda = gj_sample_wavelength(wl_table, uc.z, &pdf);
     if (fr->fixed_lambda > 0.0f) lambda = fr->fixed_lambda;   /* tests only (frame.h) */
-    gj_state_store3(S, N, GJ_S_ORG, i, org);
-    gj_state_store3(S, N, GJ_S_DIR, i, dir);
-    gj_state_store3(S, N, GJ_S_CAM_DIR, i, dir);
-    GJ_SF(S, N, GJ_S_LAMBDA, i) = lambda;
-    GJ_SF(S, N, GJ_S_W, i) = 1.0f;
-    gj_state_store4(S, N, GJ_S_L, i, (float4)(0.0f));
+    gj_set_org(ps, org);
+    gj_set_dir(ps, dir);
+    gj_set_cam_dir(ps, dir);
+    gj_set_lambda(ps, lambda);
+    gj_set_w(ps, 1.0f);
+    gj_set_L(ps, (float4)(0.0f));
     /* T and stokes are not written: GJ_PATH_T_IDENTITY says T = I, and stokes is
      * read only once GJ_PATH_DEPOLARIZED is set. */
-    GJ_SF(S, N, GJ_S_PIXEL, i) = as_float(pixel);
-    GJ_SF(S, N, GJ_S_SAMPLE, i) = as_float(sample);
-    GJ_SF(S, N, GJ_S_OUT, i) = as_float(g - fr->pass_begin);
-    GJ_SF(S, N, GJ_S_DEPTH, i) = as_float(0);
-    GJ_SF(S, N, GJ_S_PDF, i) = INFINITY;
-    GJ_SF(S, N, GJ_S_MED, i) = as_float(0);   /* the camera is outside every medium */
-    GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(GJ_PATH_ALIVE | GJ_PATH_T_IDENTITY | GJ_PATH_EXTEND | GJ_PATH_CAMERA);
+    gj_set_pixel(ps, pixel);
+    gj_set_sample(ps, sample);
+    gj_set_out(ps, g - fr->pass_begin);
+    gj_set_depth(ps, 0);
+    gj_set_pdf(ps, INFINITY);
+    gj_set_med_depth(ps, 0);   /* the camera is outside every medium */
+    gj_set_flags(ps, GJ_PATH_ALIVE | GJ_PATH_T_IDENTITY | GJ_PATH_EXTEND | GJ_PATH_CAMERA);
 }

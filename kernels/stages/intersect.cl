@@ -1,24 +1,24 @@
 /* Stage 2, intersect: the closest hit of every extension ray (BVH traversal only,
  * so that this kernel keeps the low register count of traversal). */
-#include "state.h"
-#include "render/frame.h"
+#include "stages/kernel_args.h"
+#include "render/path_state.h"
 #include "geometry/bvh_traverse.h"
 
-__kernel void gj_intersect(__global float *S, uint N, __global const gj_frame *fr,
-                           __global const gj_bvh_node *nodes)
+__kernel void gj_intersect(GJ_KERNEL_ARGS)
 {
     uint i = get_global_id(0);
     if (i >= N) return;
-    uint flags = GJ_SU(S, N, GJ_S_FLAGS, i);
+    gj_slot ps = gj_slot_at(S, i);
+    uint flags = gj_get_flags(ps);
     if (!(flags & GJ_PATH_EXTEND)) return;
-    float3 org = gj_state_load3(S, N, GJ_S_ORG, i);
-    float3 dir = gj_state_load3(S, N, GJ_S_DIR, i);
+    float3 org = gj_get_org(ps);
+    float3 dir = gj_get_dir(ps);
     /* Rays leaving a surface skip ray_eps (self-intersection); camera rays start at the lens. */
     float tmin = (flags & GJ_PATH_CAMERA) ? 0.0f : fr->ray_eps;
     gj_hit hit;
     int found = gj_bvh_closest(nodes, org, dir, tmin, INFINITY, &hit);
-    GJ_SF(S, N, GJ_S_HIT_T, i) = found ? hit.t : INFINITY;
-    GJ_SF(S, N, GJ_S_HIT_U, i) = hit.u;
-    GJ_SF(S, N, GJ_S_HIT_V, i) = hit.v;
-    GJ_SF(S, N, GJ_S_HIT_PRIM, i) = as_float(found ? hit.prim : -1);
+    gj_set_hit_t(ps, found ? hit.t : INFINITY);
+    gj_set_hit_u(ps, hit.u);
+    gj_set_hit_v(ps, hit.v);
+    gj_set_hit_prim(ps, found ? hit.prim : -1);
 }

@@ -9,8 +9,8 @@
  *   SH_L trace(J_sh C_e J_sh^H) + SH_K Stokes(M J_sh C_e J_sh^H M^H)
  * with C_e the emitter's normalized coherency (trace 1) for light travelling along
  * -dir (kernels/lights/emitter_polarization.h). */
-#include "state.h"
-#include "render/frame.h"
+#include "stages/kernel_args.h"
+#include "render/path_state.h"
 #include "render/jones_path.h"
 #include "render/optics_gpu.h"
 #include "render/sheet.h"
@@ -20,39 +20,35 @@
 
 #define GJ_SHADOW_MAX_SHEETS 16
 
-__kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
-                        __global const gj_bvh_node *nodes, __global const float4 *tris,
-                        __global uint *counters, __global const int *tri_mat,
-                        __global const gj_gpu_optics *optics, __global const gj_gpu_material *mats,
-                        __global const gj_gpu_texture *textures, __global const uchar4 *texels,
-                        __global const float2 *tri_uvs)
+__kernel void gj_shadow(GJ_KERNEL_ARGS)
 {
     /* counters[3] += shadow rays traced (work-group reduction, for --profile). */
     __local uint n_rays;
     uint i = get_global_id(0);
     if (get_local_id(0) == 0) n_rays = 0;
     barrier(CLK_LOCAL_MEM_FENCE);
-    uint flags = i < N ? GJ_SU(S, N, GJ_S_FLAGS, i) : 0u;
+    gj_slot ps = gj_slot_at(S, i);
+    uint flags = i < N ? gj_get_flags(ps) : 0u;
     if (flags & GJ_PATH_SHADOW) atomic_inc(&n_rays);
     barrier(CLK_LOCAL_MEM_FENCE);
     if (get_local_id(0) == 0 && n_rays) atomic_add(&counters[3], n_rays);
     if (!(flags & GJ_PATH_SHADOW)) return;
-    GJ_SF(S, N, GJ_S_FLAGS, i) = as_float(flags & ~GJ_PATH_SHADOW);
-    float3 org = gj_state_load3(S, N, GJ_S_ORG, i);
-    float3 dir = gj_state_load3(S, N, GJ_S_SH_DIR, i);
-    float tmax = GJ_SF(S, N, GJ_S_SH_TMAX, i);
-    float4 L = gj_state_load4(S, N, GJ_S_L, i);
-    float4 shl = gj_state_load4(S, N, GJ_S_SH_L, i);
+    gj_set_flags(ps, flags & ~GJ_PATH_SHADOW);
+    float3 org = gj_get_org(ps);
+    float3 dir = gj_get_sh_dir(ps);
+    float tmax = gj_get_sh_tmax(ps);
+    float4 L = gj_get_L(ps);
+    float4 shl = gj_get_sh_L(ps);
     int opt_flags = fr->optics_flags;
     const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS);
     if (!(opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_POL_EMITTERS | GJ_SCENE_HAS_CUTOUTS))) {
         /* Unpolarized light, nothing between: the prepared contribution as it is. */
         if (gj_bvh_any(nodes, org, dir, fr->ray_eps, tmax)) return;
-        gj_state_store4(S, N, GJ_S_L, i, L + shl);
+        gj_set_L(ps, L + shl);
         return;
     }
     int n_sheets = 0;
-    float lambda = GJ_SF(S, N, GJ_S_LAMBDA, i);
+    float lambda = gj_get_lambda(ps);
 #ifndef GJ_NO_POLARIZATION
     cmat3 Jsh = cm3_identity();
 #else
@@ -61,7 +57,7 @@ __kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
     if (!walk) {
         if (gj_bvh_any(nodes, org, dir, fr->ray_eps, tmax)) return;
     } else {
-        int depth = GJ_SI(S, N, GJ_S_SH_DEPTH, i);
+        int depth = gj_get_sh_depth(ps);
         float tmin = fr->ray_eps;
         for (;;) {
             gj_hit hit;
@@ -87,16 +83,15 @@ __kernel void gj_shadow(__global float *S, uint N, __global const gj_frame *fr,
         }
     }
 #ifndef GJ_NO_POLARIZATION
-    int emat = GJ_SI(S, N, GJ_S_SH_EMAT, i);
+    int emat = gj_get_sh_emat(ps);
     cmat3 C = gj_emitter_coherency(emat >= 0 ? &optics[emat] : 0, -dir);
     if (n_sheets) C = cm3_mul(Jsh, cm3_mul(C, cm3_adjoint(Jsh)));
     L += cm3_trace(C).x * shl;
-    float ks = GJ_SF(S, N, GJ_S_SH_K, i);
+    float ks = gj_get_sh_k(ps);
     if (ks > 0.0f)
-        L += gj_coherency_anchor(S, N, i, flags & GJ_PATH_SH_DEPOL, ks, gj_mat_load(S, N, i, GJ_S_SH_M), C,
-                                 vload3(0, fr->cam_right));
+        L += gj_coherency_anchor(ps, flags & GJ_PATH_SH_DEPOL, ks, gj_get_sh_M(ps), C, vload3(0, fr->cam_right));
 #else
     L += tsh * shl;
 #endif
-    gj_state_store4(S, N, GJ_S_L, i, L);
+    gj_set_L(ps, L);
 }

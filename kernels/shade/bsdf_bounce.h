@@ -1,0 +1,105 @@
+/* A surface's BSDF at a hit (materials/bsdf.h, per-hit inputs from the material's textures)
+ * and the BSDF bounce: one lobe sampled, the path state updated with the depolarizing rule
+ * (diffuse lobe) or the Jones rule (specular lobe), PHYSICS.md s. 2:
+ *  - a Jones lobe is T <- T J;
+ *  - the diffuse base under a coat is the depolarizing rule applied to T J_exit, then
+ *    T <- J_enter (the first depolarizing vertex stores its sensor Stokes vector, a later
+ *    one scales w by ||T J_exit P(wo)||^2 / 2).
+ * GJ_NO_POLARIZATION carries the intensity only (Fresnel as the unpolarized average). */
+#ifndef GJ_SHADE_BSDF_BOUNCE_H
+#define GJ_SHADE_BSDF_BOUNCE_H
+
+#include "materials/bsdf.h"
+#include "materials/material_textures.h"
+#include "shade/medium.h"
+#include "spectral/uplift.h"
+
+/* The BSDF of the hit: base colour uplifted at lambda, metallic-roughness and iridescence
+ * textures; ngf is the front-side geometric normal. */
+GJ_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_shade_path *pt, const gj_shade_hit *h)
+{
+    __global const gj_gpu_material *mat = h->m;
+    float lambda = pt->lambda;
+    float rho;
+    if (h->textured) {
+        float c[3];
+        float4 texc = h->texc;
+        gj_uplift_lookup(sd->uplift, texc.x * mat->base_rgb[0], texc.y * mat->base_rgb[1], texc.z * mat->base_rgb[2], c);
+        rho = gj_sigmoid_eval(c[0], c[1], c[2], lambda);
+    } else {
+        rho = gj_sigmoid_eval(h->base.x, h->base.y, h->base.z, lambda);
+    }
+    float film_t = gj_mat_film_t(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
+    float u_alpha = gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_ALPHA));
+    __global const gj_gpu_bsdf *rec = &sd->bsdfs[h->mat];
+    if (mat->mr_tex < 0) return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
+    /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
+    float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
+    return gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, rec->metallic * mr.x,
+                            gj_mat_alpha(mat->roughness * mr.y), u_alpha);
+}
+
+/* Samples one lobe of the BSDF at the hit (ns: shading normal, ngf: front-side geometric
+ * normal) and updates the path: T (or stokes and w at a depolarizing vertex), sc->w, sc->wi,
+ * sc->alive, sc->diffuse_vertex and the stored pdf for MIS. */
+GJ_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 ns,
+                                    float3 ngf, gj_shade_scatter *sc)
+{
+    float3 wo = -pt->dir;
+    float2 ub = gj_rng_2d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_BSDF));
+    gj_bsdf_sampled r = gj_bsdf_sample(bsdf, ns, ngf, wo, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
+                                       ub.x, ub.y);
+    sc->wi = r.wi;
+    sc->alive = !(r.flags & GJ_BSDF_ABSORBED) && r.weight > 0.0f;
+    if (!sc->alive) return;
+    gj_slot ps = pt->ps;
+    float w = sc->w;
+#ifndef GJ_NO_POLARIZATION
+    float3 cam_right = vload3(0, sd->fr->cam_right);
+    if (r.flags & GJ_BSDF_DEPOLARIZING) {
+        /* Diffuse base under the coat: T J_exit, the depolarizing rule, T <- J_enter. */
+        int bare = r.flags & GJ_BSDF_BARE_BASE;
+        if (bare) {
+            if (!(pt->flags & GJ_PATH_DEPOLARIZED)) {
+                gj_set_stokes(ps, pt->anchor / w);
+                pt->flags |= GJ_PATH_DEPOLARIZED;
+            } else {
+                w *= pt->k_anchor;   /* w <- w ||T P(w_o)||^2 / 2 */
+            }
+            pt->flags |= GJ_PATH_T_IDENTITY;
+        } else {
+            cmat3 Te = cm3_mul(gj_T_load(ps, pt->flags), gj_jones_iface_matrix(r.J));
+            float4 a = gj_coherency_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, 1.0f, Te,
+                                           cm3_scale(cm3_projector(wo), 0.5f), cam_right);
+            if (!(pt->flags & GJ_PATH_DEPOLARIZED)) {
+                gj_set_stokes(ps, a);
+                pt->flags |= GJ_PATH_DEPOLARIZED;
+            } else {
+                w *= 0.5f * cm3_frobenius2(cm3_mul(Te, cm3_projector(wo)));   /* ||T J_exit P(wo)||^2 / 2 */
+            }
+            gj_set_T(ps, gj_jones_iface_matrix(r.J_enter));
+            pt->flags &= ~GJ_PATH_T_IDENTITY;
+        }
+    } else {
+        gj_T_times_interface(ps, pt->flags & GJ_PATH_T_IDENTITY, r.J.s, r.J.p_in, r.J.p_out, r.J.a_s, r.J.a_p);
+        pt->flags &= ~GJ_PATH_T_IDENTITY;
+    }
+#else
+    if (r.flags & GJ_BSDF_DEPOLARIZING) {
+        if (!(r.flags & GJ_BSDF_BARE_BASE))
+            w *= 0.25f * (cx_abs2(r.J.a_s) + cx_abs2(r.J.a_p)) * (cx_abs2(r.J_enter.a_s) + cx_abs2(r.J_enter.a_p));
+        if (!(pt->flags & GJ_PATH_DEPOLARIZED)) {
+            gj_set_stokes(ps, (float4)(1.0f, 0.0f, 0.0f, 0.0f));
+            pt->flags |= GJ_PATH_DEPOLARIZED;
+        }
+    } else {
+        w *= 0.5f * (cx_abs2(r.J.a_s) + cx_abs2(r.J.a_p));
+    }
+#endif
+    w *= r.weight;
+    sc->w = w;
+    gj_set_pdf(ps, (r.flags & GJ_BSDF_DELTA) ? INFINITY : r.pdf);
+    sc->diffuse_vertex = (r.flags & GJ_BSDF_DEPOLARIZING) != 0;
+}
+
+#endif

@@ -1,0 +1,96 @@
+/* Media in the shade stage (render/optics_gpu.h):
+ *  - a segment inside a medium applies T <- T gj_medium_segment(medium, -dir, ...) (the
+ *    light travels along -dir) before anything else at its end, with KHR_materials_volume
+ *    attenuation as an amplitude factor;
+ *  - a medium mesh's surface is a smooth dielectric (render/medium_boundary.h) between the
+ *    medium the path is in and the one across; a refraction pushes (front face) or pops
+ *    (back face) the path's medium stack. */
+#ifndef GJ_SHADE_MEDIUM_H
+#define GJ_SHADE_MEDIUM_H
+
+#include "optics/media.h"
+#include "render/medium_boundary.h"
+#include "shade/surface.h"
+#include "spectral/uplift.h"
+
+/* What a scattering step leaves for Russian roulette and the next segment. */
+typedef struct gj_shade_scatter {
+    float w;             /* the path weight after the vertex */
+    float3 wi;           /* the next ray's direction */
+    int alive;           /* the path goes on */
+    int diffuse_vertex;  /* the diffuse (depolarizing) lobe was sampled */
+} gj_shade_scatter;
+
+/* The segment just traced crossed the medium on top of the path's stack. */
+GJ_INLINE void gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_path *pt, int prim)
+{
+    if (!(pt->med_depth > 0 && prim >= 0)) return;
+    __global const gj_gpu_optics *mo = &sd->optics[gj_get_med_stack(pt->ps, pt->med_depth - 1)];
+    float lambda = pt->lambda;
+    float len = gj_get_hit_t(pt->ps);
+    float att = 1.0f;
+    if (mo->att[3] > 0.0f) {   /* KHR_materials_volume: intensity decays as c(lambda)^(l/d) */
+        float c = fmax(gj_sigmoid_eval(mo->att[0], mo->att[1], mo->att[2], lambda), 1e-6f);
+        att = exp(0.5f * log(c) * len / mo->att[3]);
+    }
+#ifndef GJ_NO_POLARIZATION
+    cmat3 X = gj_medium_segment(&sd->media[mo->medium], -pt->dir, lambda, GJ_K0_PER_METRE(lambda), len);
+    if (att != 1.0f) X = cm3_scale(X, att);
+    gj_T_mul(pt->ps, pt->flags, X);
+    pt->flags &= ~GJ_PATH_T_IDENTITY;
+#else
+    float2 nm = gj_medium_mean_index(&sd->media[mo->medium], lambda);
+    gj_set_w(pt->ps, gj_get_w(pt->ps) * (att * att * exp(-2.0f * GJ_K0_PER_METRE(lambda) * nm.y * len)));
+#endif
+}
+
+/* Mean index of the medium of material `m`, vacuum for -1. */
+GJ_INLINE float2 gj_shade_medium_index(const gj_scene_data *sd, int m, float lambda)
+{
+    return m >= 0 ? gj_medium_mean_index(&sd->media[sd->optics[m].medium], lambda) : (float2)(1.0f, 0.0f);
+}
+
+/* A medium's boundary: smooth dielectric between the medium the path is in (n_a) and the one
+ * across the surface (n_b); ng is the geometric normal on the ray's side. */
+GJ_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h, float3 ng,
+                                        gj_shade_scatter *sc)
+{
+    int here = h->mat, med_depth = pt->med_depth;
+    int top = med_depth > 0 ? gj_get_med_stack(pt->ps, med_depth - 1) : -1;
+    int across = h->front ? here : (top == here ? (med_depth > 1 ? gj_get_med_stack(pt->ps, med_depth - 2) : -1) : top);
+    int inside = h->front ? top : here;
+    float2 n_a = gj_shade_medium_index(sd, inside, pt->lambda);
+    float2 n_b = gj_shade_medium_index(sd, across, pt->lambda);
+    float3 nb = gj_shade_normal(sd, h, ng);
+    if (dot(nb, pt->dir) >= -1e-4f) nb = ng;
+    cmat3 J, Tcur;
+    float wt;
+#ifndef GJ_NO_POLARIZATION
+    int t_id = pt->flags & GJ_PATH_T_IDENTITY;
+    if (!t_id) Tcur = gj_T_load(pt->ps, pt->flags);
+#else
+    int t_id = 1;
+#endif
+    int crossed = gj_dielectric_boundary(pt->dir, nb, n_a, n_b, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
+                                         t_id ? 0 : &Tcur, &sc->wi, &J, &wt);
+    sc->alive = crossed ? dot(sc->wi, ng) < 0.0f : dot(sc->wi, ng) > 0.0f;
+    if (!sc->alive) return;
+#ifndef GJ_NO_POLARIZATION
+    gj_set_T(pt->ps, t_id ? J : cm3_mul(Tcur, J));
+    pt->flags &= ~GJ_PATH_T_IDENTITY;
+#endif
+    sc->w *= wt;
+    if (crossed) {
+        if (h->front && med_depth < GJ_MEDIUM_STACK) {
+            gj_set_med_stack(pt->ps, med_depth, here);
+            med_depth++;
+        } else if (!h->front && top == here) {
+            med_depth--;
+        }
+        gj_set_med_depth(pt->ps, med_depth);
+        pt->med_depth = med_depth;
+    }
+    gj_set_pdf(pt->ps, INFINITY);
+}
+
+#endif

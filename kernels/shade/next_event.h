@@ -1,0 +1,94 @@
+/* Next-event estimation at a surface vertex (not from inside a medium: the boundary blocks
+ * shadow rays as a refracting one does; not at a delta-only surface): one light sample,
+ * its contribution prepared for the shadow stage (stages/shadow.cl), MIS-weighted (power
+ * heuristic) against BSDF sampling.
+ *
+ * The estimate is split: sh_L (the parts whose polarization no longer matters: the diffuse
+ * lobe depolarizes, so only the intensity the shadow ray brings through its sheets counts)
+ * and the Jones term sh_k, sh_M = T J_spec (Stokes(M J_sh C_e J_sh^H M^H) there). The
+ * diffuse part is anchor(T J_exit) times the unpolarized entry transmittance; scenes without
+ * sheets and polarized emitters fold the specular part into sh_L (Stokes(T J C_e J^H T^H)
+ * computed here for unpolarized light). */
+#ifndef GJ_SHADE_NEXT_EVENT_H
+#define GJ_SHADE_NEXT_EVENT_H
+
+#include "lights/sample_light.h"
+#include "materials/bsdf.h"
+#include "materials/material_textures.h"
+#include "sampling/mis.h"
+#include "shade/shade_path.h"
+
+/* p: the vertex; ns, ngf: shading and front-side geometric normal; ng_side: the geometric
+ * normal on wo's side. */
+GJ_INLINE void gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 p,
+                                   float3 ns, float3 ngf, float3 ng_side)
+{
+    __global const gj_frame *fr = sd->fr;
+    float lambda = pt->lambda;
+    int depth = pt->depth;
+    float3 wo = -pt->dir;
+    gj_light_sample ls;
+    float2 ul = gj_rng_2d(pt->rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_POS));
+    if (!(pt->med_depth == 0 && !gj_bsdf_has_smooth_only(bsdf) &&
+          gj_sample_light(fr, sd->lights, sd->light_cdf, sd->env_tex, sd->env_cdf, sd->d65, p, lambda,
+                          gj_rng_1d(pt->rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_PICK)), ul, &ls) &&
+          (bsdf->kind == GJ_BSDF_DIELECTRIC || dot(ls.wi, ng_side) > 0.0f)))
+        return;
+    __global const int *tri_mat = sd->tri_mat;
+    if (ls.prim >= 0 && sd->mats[tri_mat[ls.prim]].emit_tex >= 0)   /* textured emitter: Li at the sampled point */
+        ls.Li = gj_mat_emission_textured(&sd->mats[tri_mat[ls.prim]], sd->textures, sd->texels, sd->tri_uvs,
+                                         sd->uplift, sd->d65, ls.prim, ls.bary.x, ls.bary.y, lambda);
+    gj_bsdf_value bv = gj_bsdf_eval(bsdf, ns, ngf, wo, ls.wi);
+    int delta_light = isinf(ls.pdf);
+    float c_d = 0.0f, c_s = 0.0f;
+    if (bv.flags & GJ_BSDF_LOBE_DEPOL)
+        c_d = ls.Li * bv.value_depol * (delta_light ? 1.0f : gj_mis_power(ls.pdf, bv.pdf_depol) / ls.pdf);
+    if (bv.flags & GJ_BSDF_LOBE_JONES)
+        c_s = ls.Li * bv.value_jones * (delta_light ? 1.0f : gj_mis_power(ls.pdf, bv.pdf_jones) / ls.pdf);
+    int emat = ls.prim >= 0 ? tri_mat[ls.prim] : -1;
+    if (emat >= 0 && !(sd->optics[emat].flags & GJ_OPT_EMITTER_POL)) emat = -1;
+    float4 shl = (float4)(0.0f);
+    float k_s = 0.0f;
+    gj_slot ps = pt->ps;
+#ifndef GJ_NO_POLARIZATION
+    float wcur = gj_get_w(ps);
+    float3 cam_right = vload3(0, fr->cam_right);
+    int polarized_light = emat >= 0 || (fr->optics_flags & GJ_SCENE_HAS_SHEETS);
+    if (c_d > 0.0f) {
+        /* Diffuse base: the depolarizing rule through the coat's exit (J_exit),
+         * times the unpolarized entry transmittance (exact for unpolarized light;
+         * light polarized by sheets on the shadow ray sees the entry coat's average). */
+        float4 anc = (bv.flags & GJ_BSDF_BARE_BASE) ? pt->anchor
+            : gj_coherency_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, wcur,
+                                  cm3_mul(gj_T_load(ps, pt->flags), gj_jones_iface_matrix(bv.J_exit)),
+                                  cm3_scale(cm3_projector(wo), 0.5f), cam_right);
+        shl += (c_d * bv.t_enter) * anc;
+    }
+    if (c_s > 0.0f) {
+        cmat3 M = cm3_mul(gj_T_load(ps, pt->flags), gj_jones_iface_matrix(bv.J));
+        if (polarized_light) {
+            gj_set_sh_M(ps, M);
+            k_s = c_s * wcur;
+        } else {
+            shl += c_s * gj_coherency_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, wcur, M,
+                                             cm3_scale(cm3_projector(ls.wi), 0.5f), cam_right);
+        }
+    }
+#else
+    /* bv.J_exit and bv.J are set only for the lobes present (c_d, c_s > 0) */
+    float t_exit = (bv.flags & GJ_BSDF_BARE_BASE) || !(c_d > 0.0f) ? 1.0f : 0.5f * (cx_abs2(bv.J_exit.a_s) + cx_abs2(bv.J_exit.a_p));
+    float t_jones = c_s > 0.0f ? 0.5f * (cx_abs2(bv.J.a_s) + cx_abs2(bv.J.a_p)) : 0.0f;
+    shl = (c_d * bv.t_enter * t_exit + c_s * t_jones) * pt->anchor;
+#endif
+    if (!(k_s > 0.0f || shl.x > 0.0f)) return;
+    gj_set_sh_L(ps, shl);
+    gj_set_sh_k(ps, k_s);
+    gj_set_sh_emat(ps, emat);
+    gj_set_sh_depth(ps, depth);
+    gj_set_sh_dir(ps, ls.wi);
+    gj_set_sh_tmax(ps, isinf(ls.dist) ? INFINITY : ls.dist * (1.0f - 1e-4f));
+    pt->flags |= GJ_PATH_SHADOW;
+    pt->flags = (pt->flags & GJ_PATH_DEPOLARIZED) ? (pt->flags | GJ_PATH_SH_DEPOL) : (pt->flags & ~GJ_PATH_SH_DEPOL);
+}
+
+#endif

@@ -1,0 +1,44 @@
+/* Russian roulette on an estimate of the throughput to the sensor: from rr_depth after a
+ * diffuse scattering, from max(rr_depth, GJ_RR_DEPTH_GLOSSY) after any other. The direct
+ * light of a vertex comes from its next-event estimate and, MIS-weighted, from the emitter
+ * the BSDF-sampled ray hits next: the estimate takes nearly all of it at a diffuse vertex,
+ * the BSDF sample most of it at a glossy one (and all at a delta one), so only a diffuse
+ * vertex can end the path at once for little variance (measured in docs/rendering.md). */
+#ifndef GJ_SHADE_ROULETTE_H
+#define GJ_SHADE_ROULETTE_H
+
+#include "optics/media.h"
+#include "shade/medium.h"
+
+/* Russian roulette after a non-diffuse scattering starts no earlier than this depth. */
+#define GJ_RR_DEPTH_GLOSSY 5
+
+GJ_INLINE void gj_shade_roulette(const gj_scene_data *sd, const gj_shade_path *pt, gj_shade_scatter *sc)
+{
+    int rr_depth = sd->fr->rr_depth;
+    if (!(sc->alive && pt->depth >= (sc->diffuse_vertex ? rr_depth : max(rr_depth, GJ_RR_DEPTH_GLOSSY)))) return;
+    float est = sc->w * ((pt->flags & GJ_PATH_DEPOLARIZED) ? gj_get_stokes(pt->ps).x : 1.0f);
+    if (!(pt->flags & GJ_PATH_T_IDENTITY)) {
+        cmat3 T = gj_get_T(pt->ps);
+        float t2 = 0.0f;
+        for (int k = 0; k < 9; k++) {
+            float e = T.m[k].x;
+            t2 += e * e;
+            e = T.m[k].y;
+            t2 += e * e;
+        }
+        est *= 0.5f * t2;
+    }
+    if (pt->med_depth > 0) {
+        /* Without the radiance compression (n_outside / n_inside)^2 of entering the
+         * medium (pbrt-v4's etaScale): it is undone on the way out, and a throughput
+         * estimate that counts it kills most paths inside glass at depth >= rr_depth. */
+        float n_in = gj_shade_medium_index(sd, gj_get_med_stack(pt->ps, pt->med_depth - 1), pt->lambda).x;
+        est *= n_in * n_in;
+    }
+    float q = fmin(est, 0.95f);
+    if (gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_RR)) >= q) sc->alive = 0;
+    else sc->w /= q;
+}
+
+#endif

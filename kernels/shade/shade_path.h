@@ -1,0 +1,57 @@
+/* What the shade stage knows of one path at the end of its segment, passed to each of its
+ * steps (the headers of kernels/shade/, called in order by stages/shade.cl): the slot, the flags as they
+ * will be stored, the depth, the ray, the sample so far, the random-number key and the
+ * anchor of the hit; and the hit itself once it is set up (shade/surface.h). */
+#ifndef GJ_SHADE_SHADE_PATH_H
+#define GJ_SHADE_SHADE_PATH_H
+
+#include "materials/material_gpu.h"
+#include "render/jones_path.h"
+#include "render/optics_gpu.h"
+#include "sampling/rng.h"
+#include "stages/kernel_args.h"
+
+#define GJ_K0_PER_METRE(lambda_nm) (6.283185307f / ((lambda_nm) * 1e-9f))
+
+typedef struct gj_shade_path {
+    gj_slot ps;          /* the path's slot */
+    uint flags;          /* GJ_PATH_*, EXTEND and CAMERA cleared, as they will be stored */
+    int depth;           /* path segments traced, this one included */
+    float3 dir, org;     /* the ray just traced (org: the vertex it left) */
+    float lambda;
+    float pdf_prev;      /* solid-angle pdf of the BSDF sample that made the ray (MIS); inf after a delta */
+    float4 L;            /* the Stokes sample so far */
+    gj_rng rng;
+    int med_depth;       /* medium stack depth (0 where the scene has no media) */
+    float4 anchor;       /* gj_vertex_anchor of light leaving the hit toward the previous vertex */
+    float k_anchor;      /* its ||T P(d)||^2 / 2 */
+} gj_shade_path;
+
+typedef struct gj_shade_hit {
+    int prim;            /* triangle (leaf order) */
+    float u, v;          /* barycentrics of v1, v2 */
+    float3 p;            /* the point */
+    float3 ng;           /* unit geometric normal (front side) */
+    int front;           /* the ray hit the front face */
+    int mat;             /* material index */
+    __global const gj_gpu_material *m;
+    __global const gj_gpu_optics *opt;
+    float4 base;         /* sigmoid coefficients of baseColorFactor, [3] its alpha */
+    int textured;        /* a base-colour texture was sampled: texc */
+    float4 texc;         /* the base-colour texel (sRGB decoded), 1 without a texture */
+} gj_shade_hit;
+
+/* The path ends here: write_samples takes its sample. */
+GJ_INLINE void gj_shade_finish(gj_slot ps, uint flags)
+{
+    gj_set_flags(ps, (flags | GJ_PATH_DONE) & ~GJ_PATH_EXTEND);
+}
+
+/* The sample so far is stored and the path ends. */
+GJ_INLINE void gj_shade_end(gj_shade_path *pt)
+{
+    gj_set_L(pt->ps, pt->L);
+    gj_shade_finish(pt->ps, pt->flags);
+}
+
+#endif
