@@ -1,9 +1,14 @@
-/* gj_material -> gj_gpu_bsdf (host/device/bsdfs.h). */
+/* BSDF records on the device: gj_material -> gj_gpu_bsdf (host/device/bsdfs.h), one per
+ * material, and the metal n, k tables. */
 #include "device/bsdfs.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+
+#include "core/exit_codes.h"
+#include "device/scene_arrays.h"
 
 #include "kernels/optics/medium_desc.h"
 #include "spectral/metals.h"
@@ -69,6 +74,21 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
         snprintf(err, errlen, "material '%s': iridescence ior %g / thickness %g..%g nm invalid", m->name,
                  (double)out->irid_ior, (double)out->irid_thickness[0], (double)out->irid_thickness[1]);
         return -1;
+    }
+    return 0;
+}
+
+int gj_device_bsdfs(const gj_scene *scene, gj_scene_arrays *a, char *err, size_t errlen)
+{
+    size_t nm = a->num_materials;
+    gj_gpu_bsdf *bsdfs = calloc(nm, sizeof(gj_gpu_bsdf));
+    float *metal_nk = gj_metal_pack();
+    gj_host_array_own(&a->bsdfs, bsdfs, nm * sizeof(gj_gpu_bsdf));
+    gj_host_array_own(&a->metal_nk, metal_nk, (size_t)gj_metal_count * GJ_METAL_SAMPLES * 2 * sizeof(float));
+    if (!bsdfs || !metal_nk) return gj_scene_arrays_oom(scene, err, errlen);
+    for (size_t m = 0; m < nm; m++) {
+        gj_material src = gj_scene_material(scene, m);
+        if (gj_bsdf_gpu_from_material(&src, &bsdfs[m], err, errlen)) return GJ_EXIT_INPUT;
     }
     return 0;
 }

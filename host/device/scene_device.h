@@ -1,17 +1,20 @@
-/* The scene on the device: gj_scene + BVH + spectral tables flattened into
- * OpenCL buffers in the BVH's leaf order (every per-triangle array permuted by
- * prim_order), the light table for next-event estimation and the environment.
+/* The scene on the device: gj_scene + BVH + spectral tables flattened into the OpenCL
+ * buffers of kernels/render/scene_buffers.h (one handle each, in gj_device_buffers), every
+ * per-triangle array in the BVH's leaf order, the light table for next-event estimation and
+ * the environment. Each concept is filled by its own file of host/device/ (scene_arrays.h);
+ * this file uploads them and releases them.
  *
- * Errors return a GJ_EXIT_* code (host/render/render.h) with a message: bad input (2),
+ * Errors return a GJ_EXIT_* code (host/core/exit_codes.h) with a message: bad input (2),
  * OpenCL failure (3), scene too large for the device (4). */
-#ifndef GJ_SCENE_GPU_H
-#define GJ_SCENE_GPU_H
+#ifndef GJ_DEVICE_SCENE_DEVICE_H
+#define GJ_DEVICE_SCENE_DEVICE_H
 
 #include <stddef.h>
 
 #include "cl/runtime.h"
-#include "scene/scene.h"
 #include "kernels/render/frame.h"
+#include "kernels/render/scene_buffers.h"
+#include "scene/scene.h"
 
 typedef struct gj_env_options {
     int type;            /* GJ_ENV_NONE: none given (white if the scene has no light) */
@@ -19,11 +22,15 @@ typedef struct gj_env_options {
     const char *path;    /* GJ_ENV_MAP: equirectangular EXR */
 } gj_env_options;
 
+/* One handle per scene buffer, named as in kernels/render/scene_buffers.h. */
+typedef struct gj_device_buffers {
+#define GJ_DEVICE_BUFFER_HANDLE(name, type, what) cl_mem name;
+    GJ_SCENE_BUFFERS(GJ_DEVICE_BUFFER_HANDLE)
+#undef GJ_DEVICE_BUFFER_HANDLE
+} gj_device_buffers;
+
 typedef struct gj_scene_gpu {
-    cl_mem nodes, tris, tri_normals, tri_uvs, tri_mat, tri_light;
-    cl_mem mats, textures, texels, uplift, lights, light_cdf, env_tex, env_cdf, d65, wl_table;
-    cl_mem optics, media;      /* gj_gpu_optics per material, gj_medium_desc table (kernels/render/optics_gpu.h) */
-    cl_mem bsdfs, metal_nk;    /* gj_gpu_bsdf per material (host/device/bsdfs.h), the metal n,k tables */
+    gj_device_buffers buf;
     size_t num_tris, num_nodes, num_lights, num_emissive_tris, num_punctual;
     size_t device_bytes;       /* all buffers above */
     double bvh_ms, bvh_bytes_per_tri;
@@ -40,10 +47,5 @@ typedef struct gj_scene_gpu {
 int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *env,
                         gj_scene_gpu *g, char *err, size_t errlen);
 void gj_scene_gpu_release(gj_scene_gpu *g);
-
-/* Checks that buffers of `total` bytes, the largest `largest`, fit the device;
- * returns 0, or 4 (GJ_EXIT_DEVICE_MEMORY) with a message naming `what`. */
-int gj_device_memory_check(const gj_cl *cl, const char *what, size_t total, size_t largest,
-                           char *err, size_t errlen);
 
 #endif

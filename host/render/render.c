@@ -6,6 +6,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "device/memory.h"
 #include "kernels/render/frame.h"
 #include "kernels/spectral/sample.h"
 #include "kernels/render/path_state.h"
@@ -110,7 +111,7 @@ static int set_args(render_ctx *r, const gj_scene_gpu *g, cl_uint N, char *err, 
         ARG(a, r->frame); a++;
         ARG(a, r->counters); a++;
         ARG(a, r->out); a++;
-#define BIND_SCENE_BUFFER(name, type, what) ARG(a, g->name); a++;
+#define BIND_SCENE_BUFFER(name, type, what) ARG(a, g->buf.name); a++;
         GJ_SCENE_BUFFERS(BIND_SCENE_BUFFER)
 #undef BIND_SCENE_BUFFER
     }

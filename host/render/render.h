@@ -14,21 +14,11 @@
 #include <stdint.h>
 
 #include "cl/runtime.h"
+#include "core/exit_codes.h"
 #include "film/film.h"
 #include "render/profile.h"
 #include "scene/scene.h"
 #include "device/scene_device.h"
-
-/* Exit codes of `render` (docs/cli.md); the library's error returns use the same values. */
-enum {
-    GJ_EXIT_OK = 0,
-    GJ_EXIT_USAGE = 1,          /* bad command line */
-    GJ_EXIT_INPUT = 2,          /* missing or malformed scene, env map or other input */
-    GJ_EXIT_OPENCL = 3,         /* no OpenCL platform/device, kernel build or launch failure */
-    GJ_EXIT_DEVICE_MEMORY = 4,  /* the scene or the path state does not fit the device */
-    GJ_EXIT_OUTPUT = 5,         /* cannot write the output image */
-    GJ_EXIT_INTERRUPTED = 130   /* SIGINT: the passes completed were written */
-};
 
 typedef struct gj_render_options {
     int width, height;          /* image size (> 0) */

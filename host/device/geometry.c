@@ -1,0 +1,82 @@
+/* Geometry on the device: the BVH (built here, host/geometry/bvh.h), its traversal copy
+ * (nodes), the triangles in its leaf order (tris) and every per-triangle attribute in the
+ * same order (tri_normals, tri_uvs, tri_mat); the scene's extent (camera framing, ray
+ * offsets, light power estimates). */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/exit_codes.h"
+#include "device/scene_arrays.h"
+#include "geometry/bvh.h"
+
+static void scene_extent(const gj_scene *scene, gj_scene_gpu *g)
+{
+    float radius = 0.0f;
+    for (int k = 0; k < 3; k++) {
+        g->center[k] = 0.5f * (scene->bounds_min[k] + scene->bounds_max[k]);
+        float h = 0.5f * (scene->bounds_max[k] - scene->bounds_min[k]);
+        radius += h * h;
+    }
+    g->radius = sqrtf(radius);
+    if (!(g->radius > 0.0f)) g->radius = 1.0f;
+}
+
+int gj_device_geometry(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *g, char *err, size_t errlen)
+{
+    size_t nt = scene->num_triangles, nm = gj_scene_material_count(scene);
+    a->num_materials = nm;
+    gj_bvh bvh;
+    memset(&bvh, 0, sizeof(bvh));
+    float *verts = malloc(nt * 9 * sizeof(float));
+    if (!verts) return gj_scene_arrays_oom(scene, err, errlen);
+    for (size_t t = 0; t < nt; t++)
+        for (int k = 0; k < 3; k++)
+            memcpy(verts + t * 9 + k * 3, scene->positions + 3 * (size_t)scene->indices[3 * t + k], 3 * sizeof(float));
+    if (gj_bvh_build(verts, nt, NULL, &bvh, err, errlen)) {
+        free(verts);
+        return GJ_EXIT_INPUT;
+    }
+    g->bvh_ms = bvh.build_ms;
+    g->bvh_depth = bvh.max_depth;
+    g->num_nodes = bvh.num_nodes;
+    g->num_tris = nt;
+
+    size_t trav_bytes = gj_bvh_traversal_float4s(&bvh) * 4 * sizeof(float);
+    size_t packed_bytes = nt * 4 * GJ_BVH_TRI_FLOAT4S * sizeof(float);
+    float *trav = malloc(trav_bytes), *packed = malloc(packed_bytes);
+    float *nrm = malloc(nt * 12 * sizeof(float)), *uvs = malloc(nt * 12 * sizeof(float));
+    int32_t *tmat = malloc(nt * sizeof(int32_t));
+    gj_host_array_own(&a->nodes, trav, trav_bytes);
+    gj_host_array_own(&a->tris, packed, packed_bytes);
+    gj_host_array_own(&a->tri_normals, nrm, nt * 12 * sizeof(float));
+    gj_host_array_own(&a->tri_uvs, uvs, nt * 12 * sizeof(float));
+    gj_host_array_own(&a->tri_mat, tmat, nt * sizeof(int32_t));
+    if (!trav || !packed || !nrm || !uvs || !tmat) {
+        free(verts);
+        gj_bvh_free(&bvh);
+        return gj_scene_arrays_oom(scene, err, errlen);
+    }
+    gj_bvh_pack_traversal(&bvh, verts, trav);
+    gj_bvh_pack_triangles(&bvh, verts, packed);
+    g->bvh_bytes_per_tri = (double)(trav_bytes + packed_bytes) / (double)nt;
+
+    for (size_t i = 0; i < nt; i++) {
+        uint32_t t = bvh.prim_order[i];
+        int32_t mi = scene->tri_material[t];
+        if (mi < 0 || (size_t)mi >= nm) mi = 0;
+        tmat[i] = mi;
+        for (int k = 0; k < 3; k++) {
+            uint32_t vi = scene->indices[3 * t + k];
+            memcpy(nrm + i * 12 + k * 4, scene->normals + 3 * (size_t)vi, 3 * sizeof(float));
+            nrm[i * 12 + k * 4 + 3] = 0.0f;
+            memcpy(uvs + i * 12 + k * 2, scene->texcoords0 + 2 * (size_t)vi, 2 * sizeof(float));
+            memcpy(uvs + i * 12 + 6 + k * 2, scene->texcoords1 + 2 * (size_t)vi, 2 * sizeof(float));
+        }
+    }
+    free(verts);
+    gj_bvh_free(&bvh);
+    scene_extent(scene, g);
+    return 0;
+}
