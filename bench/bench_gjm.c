@@ -31,6 +31,18 @@
 #include "tools/gjm/cases.h"
 #include "tools/gjm/eval.h"
 
+/* The environment's settings (gj_settings_from_env), the device from --device if given. */
+static const gj_settings *bench_settings(const char *device)
+{
+    static gj_settings s;
+    gj_settings_from_env(&s);
+    if (device) {
+        snprintf(s.device, sizeof s.device, "%s", device);
+        snprintf(s.device_origin, sizeof s.device_origin, "--device");
+    }
+    return &s;
+}
+
 static double now_s(void)
 {
     struct timespec t;
@@ -289,7 +301,7 @@ int main(int argc, char **argv)
 
     char err[1024];
     gj_cl cl;
-    if (gj_cl_open(&cl, device, err, sizeof err)) {
+    if (gj_cl_open(&cl, bench_settings(device), err, sizeof err)) {
         fprintf(stderr, "bench_gjm: %s\n", err);
         return 1;
     }

@@ -24,6 +24,18 @@
 #include "geometry/bvh.h"
 #include "cl/runtime.h"
 
+/* The environment's settings (gj_settings_from_env), the device from --device if given. */
+static const gj_settings *bench_settings(const char *device)
+{
+    static gj_settings s;
+    gj_settings_from_env(&s);
+    if (device) {
+        snprintf(s.device, sizeof s.device, "%s", device);
+        snprintf(s.device_origin, sizeof s.device_origin, "--device");
+    }
+    return &s;
+}
+
 static void die(const char *msg)
 {
     fprintf(stderr, "bench_traversal: %s\n", msg);
@@ -166,10 +178,10 @@ int main(int argc, char **argv)
     gj_bvh_pack_traversal(&bvh, verts, trav);
 
     gj_cl cl;
-    if (gj_cl_open(&cl, device, err, sizeof err)) die(err);
+    if (gj_cl_open(&cl, bench_settings(device), err, sizeof err)) die(err);
     cl_program prog;
-    char path[1024];
-    snprintf(path, sizeof path, "%s/tests/kernels/bvh_bench.cl", gj_source_dir());
+    char path[GJ_SETTINGS_PATH_MAX + 64];
+    snprintf(path, sizeof path, "%s/tests/kernels/bvh_bench.cl", cl.settings.source_dir);
     if (gj_cl_build_program(&cl, path, "", &prog, err, sizeof err)) die(err);
     cl_int st;
     cl_mem dtrav = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, trav_bytes, trav, &st);

@@ -471,7 +471,7 @@ static void test_thin_film(void **state)
 {
     (void)state;
     char path[1024];
-    snprintf(path, sizeof path, "%s/tests/data/optics/thin_films.csv", gj_source_dir());
+    snprintf(path, sizeof path, "%s/tests/data/optics/thin_films.csv", GJPT_SOURCE_DIR);
     FILE *f = fopen(path, "r");
     assert_non_null(f);
     char line[4096];

@@ -357,7 +357,7 @@ static int setup(void **state)
     if (!mkdtemp(g_dir)) return -1;
     const char *r = getenv("GJPT_RENDER");
     snprintf(g_render, sizeof(g_render), "%s", r ? r : GJPT_SOURCE_DIR "/build/render");
-    snprintf(g_cornell, sizeof(g_cornell), "%s/tests/data/render/cornell.gltf", gj_source_dir());
+    snprintf(g_cornell, sizeof(g_cornell), "%s/tests/data/render/cornell.gltf", GJPT_SOURCE_DIR);
     if (access(g_render, X_OK)) {
         fprintf(stderr, "test_cl_cli: %s is not built (make build/render)\n", g_render);
         return -1;

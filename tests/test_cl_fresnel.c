@@ -41,7 +41,7 @@ static double at(const csv *c, int row, const char *name) { return c->v[row * c-
 static void csv_load(csv *c, const char *rel)
 {
     char path[1024];
-    snprintf(path, sizeof path, "%s/tests/data/optics/%s", gj_source_dir(), rel);
+    snprintf(path, sizeof path, "%s/tests/data/optics/%s", GJPT_SOURCE_DIR, rel);
     FILE *f = fopen(path, "r");
     assert_non_null(f);
     char line[4096];

@@ -18,6 +18,7 @@
 #include <cmocka.h>
 
 #include "cl/runtime.h"
+#include "common/cl_fixture.h"
 #include "tools/gjm/cases.h"
 #include "tools/gjm/eval.h"
 
@@ -121,7 +122,7 @@ static int setup(void **state)
 {
     (void)state;
     char err[1024];
-    if (gj_cl_open(&cl, NULL, err, sizeof err)) {
+    if (gj_cl_open(&cl, gj_test_settings(), err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
         return -1;
     }

@@ -12,7 +12,7 @@
  *  - a birefringent plate between crossed polarizers has the colour of the
  *    analytic 1/2 sin^2(pi R / lambda) spectrum (CIE Delta E 2000 < 2);
  *  - a 30 deg prism deviates each wavelength as Snell's law with its Sellmeier
- *    index predicts (the edge of an emitter seen through it, $GJPT_FIXED_LAMBDA);
+ *    index predicts (the edge of an emitter seen through it, gj_render_options.fixed_lambda);
  *  - a linearly polarized emitter (GJPT_emitter_polarization) seen directly and
  *    through a polarizer.
  * Per-sample values are divided by the emitted spectrum at the sample's wavelength,
@@ -38,6 +38,8 @@
 #include "spectral/spectrum.h"
 
 static int g_rr_depth = 5;   /* Russian roulette from this depth (furnaces: none) */
+/* > 0: every path of render() at this wavelength (gj_render_options.fixed_lambda) */
+static float g_fixed_lambda = 0.0f;
 
 /* ---- scenes built in memory ---------------------------------------------- */
 
@@ -284,6 +286,7 @@ static gj_film *render(const gj_scene *s, const gj_camera *cam, int w, int h, in
     o.camera = cam;
     o.seed = 11;
     o.no_polarization = no_pol;
+    o.fixed_lambda = g_fixed_lambda;
     if (env_white) {
         o.env.type = GJ_ENV_UNIFORM;
         o.env.color[0] = o.env.color[1] = o.env.color[2] = 1.0f;
@@ -685,12 +688,10 @@ static void test_prism_dispersion(void **state)
     const double lambdas[3] = { 450.0, 550.0, 650.0 };
     double edge[3];
     for (int k = 0; k < 3; k++) {
-        char buf[32];
-        snprintf(buf, sizeof(buf), "%.1f", lambdas[k]);
-        setenv("GJPT_FIXED_LAMBDA", buf, 1);
+        g_fixed_lambda = (float)lambdas[k];
         stats st;
         gj_film *film = render(&b.s, &cam, W, 1, 2048, 0, 3, 0, &st);
-        unsetenv("GJPT_FIXED_LAMBDA");
+        g_fixed_lambda = 0.0f;
         double n = gj_ior_eval(GJ_IOR_SELLMEIER, k_bk7, lambdas[k]);
         double lo = 0, hi = W;   /* screen x grows with u */
         for (int it = 0; it < 60; it++) {

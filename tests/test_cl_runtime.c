@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include "cl/runtime.h"
+#include "core/settings.h"
 
 static char tmpdir[256];
 
@@ -21,6 +22,18 @@ static void write_file(const char *path, const char *text)
     assert_non_null(f);
     fputs(text, f);
     fclose(f);
+}
+
+/* The environment's settings (as `render` reads them), the device `device` when not NULL. */
+static const gj_settings *env_settings(const char *device)
+{
+    static gj_settings s;
+    gj_settings_from_env(&s);
+    if (device) {
+        snprintf(s.device, sizeof s.device, "%s", device);
+        snprintf(s.device_origin, sizeof s.device_origin, "--device");
+    }
+    return &s;
 }
 
 static int setup(void **state)
@@ -81,7 +94,7 @@ static void test_device_choice(void **state)
     gj_cl cl;
     char err[512];
     unsetenv("GJPT_DEVICE");
-    assert_int_equal(gj_cl_open(&cl, NULL, err, sizeof err), 0);
+    assert_int_equal(gj_cl_open(&cl, env_settings(NULL), err, sizeof err), 0);
     assert_true(strlen(cl.device_name) > 0);
     assert_non_null(cl.queue);
     cl_command_queue_properties qp = 0;
@@ -92,7 +105,7 @@ static void test_device_choice(void **state)
     snprintf(first, sizeof first, "%s", cl.device_name);
     gj_cl_close(&cl);
 
-    assert_int_equal(gj_cl_open(&cl, "0", err, sizeof err), 0);
+    assert_int_equal(gj_cl_open(&cl, env_settings("0"), err, sizeof err), 0);
     gj_cl_close(&cl);
 
     /* a name substring, case-insensitive */
@@ -100,16 +113,16 @@ static void test_device_choice(void **state)
     snprintf(sub, sizeof sub, "%.4s", first);
     for (char *s = sub; *s; s++)
         *s = (char)((*s >= 'a' && *s <= 'z') ? *s - 32 : (*s >= 'A' && *s <= 'Z') ? *s + 32 : *s);
-    assert_int_equal(gj_cl_open(&cl, sub, err, sizeof err), 0);
+    assert_int_equal(gj_cl_open(&cl, env_settings(sub), err, sizeof err), 0);
     gj_cl_close(&cl);
 
-    assert_int_not_equal(gj_cl_open(&cl, "no-such-device-xyz", err, sizeof err), 0);
+    assert_int_not_equal(gj_cl_open(&cl, env_settings("no-such-device-xyz"), err, sizeof err), 0);
     assert_non_null(strstr(err, "no-such-device-xyz"));
-    assert_int_not_equal(gj_cl_open(&cl, "999", err, sizeof err), 0);
+    assert_int_not_equal(gj_cl_open(&cl, env_settings("999"), err, sizeof err), 0);
     assert_non_null(strstr(err, "no such device"));
 
     setenv("GJPT_DEVICE", "no-such-env-device", 1);
-    assert_int_not_equal(gj_cl_open(&cl, NULL, err, sizeof err), 0);
+    assert_int_not_equal(gj_cl_open(&cl, env_settings(NULL), err, sizeof err), 0);
     assert_non_null(strstr(err, "GJPT_DEVICE"));
     unsetenv("GJPT_DEVICE");
 }
@@ -138,7 +151,7 @@ static void test_build_include_and_cache(void **state)
     (void)state;
     gj_cl cl;
     char err[1024];
-    assert_int_equal(gj_cl_open(&cl, NULL, err, sizeof err), 0);
+    assert_int_equal(gj_cl_open(&cl, env_settings(NULL), err, sizeof err), 0);
     char hdr[600], src[600];
     snprintf(hdr, sizeof hdr, "%s/local_helper.h", tmpdir);
     snprintf(src, sizeof src, "%s/fill.cl", tmpdir);
@@ -181,11 +194,18 @@ static void test_build_include_and_cache(void **state)
     assert_true(run_fill(&cl, prog) == 16.5f);
     clReleaseProgram(prog);
 
-    /* GJPT_NO_CACHE=1 always compiles. */
+    /* GJPT_NO_CACHE=1 (settings.no_cache) always compiles. */
     setenv("GJPT_NO_CACHE", "1", 1);
-    assert_int_equal(gj_cl_build_program(&cl, src, "-DOFFSET=0.5f", &prog, err, sizeof err), 0);
+    assert_int_equal(env_settings(NULL)->no_cache, 1);
     unsetenv("GJPT_NO_CACHE");
+    cl.settings.no_cache = 1;
+    assert_int_equal(gj_cl_build_program(&cl, src, "-DOFFSET=0.5f", &prog, err, sizeof err), 0);
+    cl.settings.no_cache = 0;
     assert_int_equal(gj_cl_build_stats().compiled, s4.compiled + 1);
+    clReleaseProgram(prog);
+    /* and so does GJ_BUILD_NO_CACHE */
+    assert_int_equal(gj_cl_build_program_flags(&cl, src, "-DOFFSET=0.5f", GJ_BUILD_NO_CACHE, &prog, err, sizeof err), 0);
+    assert_int_equal(gj_cl_build_stats().compiled, s4.compiled + 2);
     clReleaseProgram(prog);
     gj_cl_close(&cl);
 }
@@ -195,7 +215,7 @@ static void test_build_failure_reports_log(void **state)
     (void)state;
     gj_cl cl;
     char err[1024];
-    assert_int_equal(gj_cl_open(&cl, NULL, err, sizeof err), 0);
+    assert_int_equal(gj_cl_open(&cl, env_settings(NULL), err, sizeof err), 0);
     char src[600], logpath[600];
     snprintf(src, sizeof src, "%s/broken.cl", tmpdir);
     snprintf(logpath, sizeof logpath, "%s/stderr.txt", tmpdir);

@@ -10,31 +10,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#ifndef GJPT_SOURCE_DIR
-#define GJPT_SOURCE_DIR "."
-#endif
-
 #define MAX_INCLUDE_DEPTH 32
 
 static gj_build_stats g_stats;
 
 gj_build_stats gj_cl_build_stats(void) { return g_stats; }
-
-const char *gj_source_dir(void)
-{
-    const char *env = getenv("GJPT_SOURCE_DIR");
-    return (env && *env) ? env : GJPT_SOURCE_DIR;
-}
-
-const char *gj_kernel_dir(void)
-{
-    static char buf[4096];
-    const char *env = getenv("GJPT_KERNEL_DIR");
-    if (env && *env)
-        return env;
-    snprintf(buf, sizeof buf, "%s/kernels", gj_source_dir());
-    return buf;
-}
 
 char *gj_read_file(const char *path, size_t *size)
 {
@@ -148,7 +128,7 @@ static int parse_include(const char *line, size_t len, char *name, size_t namele
     return 1;
 }
 
-static int flatten(sbuf *out, const char *path, int depth, char *err, size_t errlen)
+static int flatten(sbuf *out, const char *path, const char *kernel_dir, int depth, char *err, size_t errlen)
 {
     if (depth > MAX_INCLUDE_DEPTH) {
         snprintf(err, errlen, "%s: #include nested deeper than %d (recursive include?)", path,
@@ -174,14 +154,14 @@ static int flatten(sbuf *out, const char *path, int depth, char *err, size_t err
             char cand[4096 + 1024 + 2];
             snprintf(cand, sizeof cand, "%s/%s", dir, name);
             if (!file_exists(cand))
-                snprintf(cand, sizeof cand, "%s/%s", gj_kernel_dir(), name);
+                snprintf(cand, sizeof cand, "%s/%s", kernel_dir, name);
             if (!file_exists(cand)) {
                 snprintf(err, errlen, "%s:%d: #include \"%s\": not found next to the file nor in %s", path,
-                         line_no, name, gj_kernel_dir());
+                         line_no, name, kernel_dir);
                 free(src);
                 return 1;
             }
-            if (flatten(out, cand, depth + 1, err, errlen)) {
+            if (flatten(out, cand, kernel_dir, depth + 1, err, errlen)) {
                 free(src);
                 return 1;
             }
@@ -218,21 +198,11 @@ static void hash_bytes(key128 *k, const void *data, size_t n)
     k->b = (k->b ^ 0xfe) * 0x00000100000001b3ULL;
 }
 
-static int cache_dir(char *out, size_t n)
+/* The cache directory (made if missing); non-zero when there is none. */
+static int cache_dir(const char *dir, char *out, size_t n)
 {
-    const char *env = getenv("GJPT_CACHE_DIR");
-    if (env && *env) {
-        snprintf(out, n, "%s", env);
-    } else {
-        const char *xdg = getenv("XDG_CACHE_HOME");
-        const char *home = getenv("HOME");
-        if (xdg && *xdg)
-            snprintf(out, n, "%s/gjpt", xdg);
-        else if (home && *home)
-            snprintf(out, n, "%s/.cache/gjpt", home);
-        else
-            return 1;
-    }
+    if (!*dir) return 1;
+    snprintf(out, n, "%s", dir);
     /* mkdir -p */
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s", out);
@@ -315,15 +285,22 @@ static void store_cached(cl_program prog, const char *file)
 int gj_cl_build_program(gj_cl *cl, const char *path, const char *options, cl_program *out, char *err,
                         size_t errlen)
 {
+    return gj_cl_build_program_flags(cl, path, options, 0, out, err, errlen);
+}
+
+int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, int flags, cl_program *out,
+                              char *err, size_t errlen)
+{
     *out = NULL;
-    char full[4096];
+    const char *kernel_dir = cl->settings.kernel_dir;
+    char full[GJ_SETTINGS_PATH_MAX + 1024];
     if (path[0] == '/')
         snprintf(full, sizeof full, "%s", path);
     else
-        snprintf(full, sizeof full, "%s/%s", gj_kernel_dir(), path);
+        snprintf(full, sizeof full, "%s/%s", kernel_dir, path);
 
     sbuf src = {0};
-    if (flatten(&src, full, 0, err, errlen)) {
+    if (flatten(&src, full, kernel_dir, 0, err, errlen)) {
         free(src.p);
         return 1;
     }
@@ -338,11 +315,10 @@ int gj_cl_build_program(gj_cl *cl, const char *path, const char *options, cl_pro
     hash_bytes(&key, opts, strlen(opts));
     hash_bytes(&key, src.p, src.n);
 
-    const char *nocache = getenv("GJPT_NO_CACHE");
-    int use_cache = !(nocache && *nocache && strcmp(nocache, "0") != 0);
+    int use_cache = !cl->settings.no_cache && !(flags & GJ_BUILD_NO_CACHE);
     char dir[4096], file[4200];
     file[0] = 0;
-    if (use_cache && cache_dir(dir, sizeof dir) == 0) {
+    if (use_cache && cache_dir(cl->settings.cache_dir, dir, sizeof dir) == 0) {
         snprintf(file, sizeof file, "%s/%016llx%016llx.clbin", dir, (unsigned long long)key.a,
                  (unsigned long long)key.b);
         cl_program prog = load_cached(cl, file, opts);
@@ -370,7 +346,7 @@ int gj_cl_build_program(gj_cl *cl, const char *path, const char *options, cl_pro
         clReleaseProgram(prog);
         return 1;
     }
-    if (getenv("GJPT_BUILD_LOG"))
+    if (cl->settings.build_log)
         print_build_log(cl, prog, full);
     if (file[0])
         store_cached(prog, file);

@@ -174,9 +174,11 @@ static int choose(const device_entry *devs, int n, const char *spec, const char 
     return n > 0 ? 0 : -1;
 }
 
-int gj_cl_open(gj_cl *cl, const char *spec, char *err, size_t errlen)
+int gj_cl_open(gj_cl *cl, const gj_settings *settings, char *err, size_t errlen)
 {
     memset(cl, 0, sizeof *cl);
+    if (settings) cl->settings = *settings;
+    else gj_settings_default(&cl->settings);
     device_entry devs[MAX_DEVICES];
     cl_int st;
     int n = enumerate(devs, MAX_DEVICES, &st);
@@ -184,12 +186,7 @@ int gj_cl_open(gj_cl *cl, const char *spec, char *err, size_t errlen)
         snprintf(err, errlen, "%s (%s)", no_platform_help, gj_cl_error_name(st));
         return 1;
     }
-    const char *origin = "--device";
-    if (!spec || !*spec) {
-        spec = getenv("GJPT_DEVICE");
-        origin = "GJPT_DEVICE";
-    }
-    int idx = choose(devs, n, spec, origin, err, errlen);
+    int idx = choose(devs, n, cl->settings.device, cl->settings.device_origin, err, errlen);
     if (idx < 0)
         return 1;
     cl->platform = devs[idx].platform;

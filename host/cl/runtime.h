@@ -11,6 +11,8 @@
 
 #include <CL/cl.h>
 
+#include "core/settings.h"
+
 typedef struct gj_cl {
     cl_platform_id platform;
     cl_device_id device;
@@ -29,6 +31,7 @@ typedef struct gj_cl {
     cl_ulong global_mem;
     cl_ulong max_alloc;
     size_t max_work_group;
+    gj_settings settings;      /* as given to gj_cl_open: kernel sources, cache, build log, memory limit */
 } gj_cl;
 
 /* Program build statistics, process-wide (tests count compilations). */
@@ -45,28 +48,28 @@ const char *gj_cl_error_name(cl_int err);
  * fp64). Returns 0, or non-zero with a message on stderr when no platform exists. */
 int gj_cl_list_devices(FILE *out);
 
-/* Opens a device. spec: NULL or "" -> $GJPT_DEVICE -> first GPU -> first CPU.
- * A spec of digits is a global device index (as listed); anything else a
- * case-insensitive substring of "platform name / device name". */
-int gj_cl_open(gj_cl *cl, const char *spec, char *err, size_t errlen);
+/* Opens the device settings->device names (NULL settings: gj_settings_default): a spec of
+ * digits is a global device index (as listed), anything else a case-insensitive substring of
+ * "platform name / device name"; "" picks the first GPU, else the first CPU. The settings are
+ * kept in cl->settings. */
+int gj_cl_open(gj_cl *cl, const gj_settings *settings, char *err, size_t errlen);
 void gj_cl_close(gj_cl *cl);
 
-/* Root of the source tree ($GJPT_SOURCE_DIR, else the compiled-in path). */
-const char *gj_source_dir(void);
-/* Directory holding kernels/ ($GJPT_KERNEL_DIR, else <source dir>/kernels). */
-const char *gj_kernel_dir(void);
-
-/* Builds the program in file `path` (absolute, or relative to the kernel dir).
+/* Builds the program in file `path` (absolute, or relative to cl->settings.kernel_dir).
  * #include "x.h" is resolved by the host: first next to the including file, then
  * in the kernel dir; the flattened source carries #line directives so build logs
  * name the original file and line. `options` are extra build options (e.g.
  * "-DGJ_DOUBLE=1"); -cl-std=CL1.2 is always added. The compiled binary is cached
- * under $GJPT_CACHE_DIR (else $XDG_CACHE_HOME/gjpt, else ~/.cache/gjpt) keyed by
- * device, platform, driver version, flattened source and options;
- * $GJPT_NO_CACHE=1 disables the cache. On a build failure the build log is
- * written to stderr and the function fails. */
+ * in cl->settings.cache_dir keyed by device, platform, driver version, flattened
+ * source and options (not with settings.no_cache or GJ_BUILD_NO_CACHE). On a build
+ * failure the build log is written to stderr and the function fails. */
 int gj_cl_build_program(gj_cl *cl, const char *path, const char *options,
                         cl_program *out, char *err, size_t errlen);
+/* gj_cl_build_program with flags: GJ_BUILD_NO_CACHE compiles from source (a program loaded
+ * from a binary has no build log, e.g. NVIDIA's -cl-nv-verbose register counts). */
+#define GJ_BUILD_NO_CACHE 1
+int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, int flags,
+                              cl_program *out, char *err, size_t errlen);
 
 /* Process-wide build counters (for tests and --verbose). */
 gj_build_stats gj_cl_build_stats(void);

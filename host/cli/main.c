@@ -8,12 +8,14 @@
 #include <unistd.h>
 
 #include "cl/runtime.h"
+#include "core/settings.h"
 #include "film/film.h"
 #include "image/exr.h"
 #include "image/png.h"
 #include "film/output.h"
 #include "render/profile.h"
 #include "render/render.h"
+#include "spectral/spectrum.h"
 #include "scene/scene.h"
 
 static volatile sig_atomic_t g_interrupt = 0;
@@ -118,9 +120,12 @@ static int parse_double(const char *opt, const char *v, double lo, double *out)
 static int parse_args(int argc, char **argv, cli *c)
 {
     memset(c, 0, sizeof(*c));
-    c->spp = 64;
-    c->max_depth = 8;
-    c->rr_depth = 1;
+    gj_render_options d;
+    gj_render_options_default(&d);
+    c->spp = d.spp;
+    c->max_depth = d.max_depth;
+    c->rr_depth = d.rr_depth;
+    c->seed = d.seed;
     c->checkpoint = 60.0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -253,8 +258,19 @@ int main(int argc, char **argv)
         if (c.verbose) fprintf(stderr, "render: %s has no camera: framing the scene bounds\n", c.scene);
     }
 
+    gj_settings settings;
+    gj_settings_from_env(&settings);
+    if (c.device) {
+        snprintf(settings.device, sizeof settings.device, "%s", c.device);
+        snprintf(settings.device_origin, sizeof settings.device_origin, "--device");
+    }
+    if (gj_uplift_init(settings.rgb2spec, err, sizeof err)) {
+        fprintf(stderr, "render: %s\n", err);
+        gj_scene_free(&scene);
+        return GJ_EXIT_INPUT;
+    }
     gj_cl cl;
-    if (gj_cl_open(&cl, c.device, err, sizeof(err))) {
+    if (gj_cl_open(&cl, &settings, err, sizeof(err))) {
         fprintf(stderr, "render: %s\n", err);
         gj_scene_free(&scene);
         return GJ_EXIT_OPENCL;
@@ -273,6 +289,7 @@ int main(int argc, char **argv)
     }
     gj_render_options o;
     gj_render_options_default(&o);
+    gj_render_options_from_settings(&o, &settings);
     o.width = width;
     o.height = height;
     o.spp = c.spp;
@@ -289,7 +306,7 @@ int main(int argc, char **argv)
     if (c.env_path) { o.env.type = GJ_ENV_MAP; o.env.path = c.env_path; }
     else if (c.have_env_color) { o.env.type = GJ_ENV_UNIFORM; memcpy(o.env.color, c.env_color, sizeof(o.env.color)); }
     o.checkpoint = checkpoint_cb;
-    o.no_polarization = c.no_polarization;
+    if (c.no_polarization) o.no_polarization = 1;
     o.user = &c;
     o.interrupt = &g_interrupt;
     signal(SIGINT, on_sigint);

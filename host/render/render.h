@@ -15,27 +15,33 @@
 
 #include "cl/runtime.h"
 #include "core/exit_codes.h"
+#include "core/settings.h"
 #include "film/film.h"
 #include "render/profile.h"
 #include "scene/scene.h"
 #include "device/scene_device.h"
 
 typedef struct gj_render_options {
-    int width, height;          /* image size (> 0) */
-    int spp;                    /* samples per pixel (> 0) */
+    int width, height;          /* image size (> 0; default 256 x 256, the CLI takes the height from
+                                   the camera's aspect ratio) */
+    int spp;                    /* samples per pixel (> 0; default 64) */
     int max_depth;              /* path segments, Mitsuba's max_depth (default 8; -1 unlimited) */
-    int rr_depth;               /* Russian roulette from this many segments (default 5) */
-    unsigned int seed;
+    int rr_depth;               /* Russian roulette from this many segments after a diffuse vertex,
+                                   from max(rr_depth, 5) after others (default 1, docs/rendering.md) */
+    unsigned int seed;          /* default 0 */
     const gj_camera *camera;    /* the camera to render (required) */
     double time_limit_s;        /* 0: none */
-    double checkpoint_s;        /* 0: no checkpoints */
+    double checkpoint_s;        /* 0: no checkpoints (the CLI's default is 60) */
     int progress;               /* 1: progress bar on stderr (a terminal); 2: a line every 10 s */
     int verbose;
     int profile;                /* collect gj_profile (event timing) */
-    int slots;                  /* path slots; 0: automatic */
+    int slots;                  /* path slots; 0: automatic (8192 on CPUs, 1048576 on GPUs) */
     int no_polarization;        /* 1: scalar transport (kernels built with -DGJ_NO_POLARIZATION: intensity
                                    only, Fresnel as unpolarized averages, sheets as neutral filters);
-                                   for measuring the cost of polarization. Also $GJPT_NO_POLARIZATION=1 */
+                                   for measuring the cost of polarization */
+    float fixed_lambda;         /* > 0 (360..830 nm): every path at this wavelength (tests of dispersion) */
+    size_t local_size;          /* work-group size of the stages; 0: 64 */
+    const char *cl_options;     /* extra build options of the render program (experiments), or NULL */
     gj_env_options env;
     /* Called after a pass when checkpoint_s has elapsed since the last one. */
     void (*checkpoint)(const gj_film *film, void *user);
@@ -59,8 +65,11 @@ typedef struct gj_render_stats {
     gj_scene_gpu gpu;           /* counts and sizes for --verbose (its buffers are released) */
 } gj_render_stats;
 
-/* Fills defaults: 256x256 is NOT a default here (the CLI picks sizes). */
+/* The defaults of every option (stated above; the CLI starts from them). */
 void gj_render_options_default(gj_render_options *o);
+/* The options that come from the environment (gj_settings: GJPT_NO_POLARIZATION,
+ * GJPT_FIXED_LAMBDA, GJPT_LOCAL_SIZE, GJPT_CL_OPTIONS); settings must outlive o. */
+void gj_render_options_from_settings(gj_render_options *o, const gj_settings *settings);
 
 /* Renders into `film` (created by the caller at width x height). profile may be
  * NULL. Returns GJ_EXIT_OK, GJ_EXIT_INTERRUPTED (film holds the passes done), or

@@ -169,13 +169,10 @@ static float *uplift = NULL;
 static size_t uplift_count = 0;
 static int uplift_failed = 0;
 
+/* <source dir>/data/rgb2spec_srgb.bin, the source dir compiled in (GJPT_SOURCE_DIR). */
 static const char *default_uplift_path(char *buf, size_t n)
 {
-    const char *env = getenv("GJPT_RGB2SPEC");
-    if (env && *env) return env;
-    const char *root = getenv("GJPT_SOURCE_DIR");
-    if (!root || !*root) root = GJPT_SOURCE_DIR;
-    snprintf(buf, n, "%s/data/rgb2spec_srgb.bin", root);
+    snprintf(buf, n, "%s/data/rgb2spec_srgb.bin", GJPT_SOURCE_DIR);
     return buf;
 }
 

@@ -69,8 +69,9 @@ float gj_d65(float lambda);
 
 /* ---- RGB uplift (Jakob & Hanika 2019) ------------------------------------ */
 
-/* Loads the coefficient table made by tools/rgb2spec_opt.c. path NULL: the
- * environment variable GJPT_RGB2SPEC, else <source dir>/data/rgb2spec_srgb.bin.
+/* Loads the coefficient table made by tools/rgb2spec_opt.c (`render` passes
+ * gj_settings.rgb2spec). path NULL: <source dir>/data/rgb2spec_srgb.bin of the
+ * compiled-in source dir.
  * Returns 0, or non-zero with a message naming the file and the problem. Loading
  * again replaces the table. */
 int gj_uplift_init(const char *path, char *err, size_t errlen);

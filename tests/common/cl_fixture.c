@@ -5,11 +5,22 @@
 
 gj_cl g_cl;
 
+const gj_settings *gj_test_settings(void)
+{
+    static gj_settings s;
+    static int read;
+    if (!read) {
+        gj_settings_from_env(&s);
+        read = 1;
+    }
+    return &s;
+}
+
 int gj_test_cl_setup(void **state)
 {
     (void)state;
     char err[512];
-    if (gj_cl_open(&g_cl, NULL, err, sizeof(err))) {
+    if (gj_cl_open(&g_cl, gj_test_settings(), err, sizeof(err))) {
         fprintf(stderr, "%s\n", err);
         return -1;
     }
@@ -25,12 +36,12 @@ int gj_test_cl_teardown(void **state)
 
 int gj_test_cl_open_program(gj_cl *cl, const char *file, const char *options, cl_program *prog)
 {
-    char err[4352], path[1024];
-    if (gj_cl_open(cl, NULL, err, sizeof err)) {
+    char err[4352], path[GJ_SETTINGS_PATH_MAX + 256];
+    if (gj_cl_open(cl, gj_test_settings(), err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    snprintf(path, sizeof path, "%s/tests/kernels/%s", gj_source_dir(), file);
+    snprintf(path, sizeof path, "%s/tests/kernels/%s", cl->settings.source_dir, file);
     if (gj_cl_build_program(cl, path, options, prog, err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
         return -1;

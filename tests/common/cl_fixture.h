@@ -1,4 +1,4 @@
-/* Test helper: one OpenCL device (the default choice of gj_cl_open) shared by the tests
+/* Test helper: one OpenCL device (gj_test_settings: GJPT_DEVICE, else the default choice) shared by the tests
  * of a cmocka group, opened in the group setup and closed in its teardown. */
 #ifndef GJ_TEST_CL_FIXTURE_H
 #define GJ_TEST_CL_FIXTURE_H
@@ -10,10 +10,14 @@
 
 extern gj_cl g_cl;
 
+/* The settings of the environment (gj_settings_from_env: GJPT_DEVICE picks the device the
+ * kernel tests run on, as for `render`), read once. */
+const gj_settings *gj_test_settings(void);
+
 int gj_test_cl_setup(void **state);
 int gj_test_cl_teardown(void **state);
 
-/* Opens the default device into *cl and builds the test kernel file tests/kernels/<file>
+/* Opens the device of gj_test_settings into *cl and builds the test kernel file tests/kernels/<file>
  * with `options` into *prog. On failure prints the error (with the build log) to stderr
  * and returns -1, as a cmocka group setup does. */
 int gj_test_cl_open_program(gj_cl *cl, const char *file, const char *options, cl_program *prog);

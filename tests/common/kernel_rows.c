@@ -7,13 +7,13 @@
 
 int gj_rows_open(gj_rows *r, const char *path)
 {
-    char err[2048], full[2048];
+    char err[2048], full[GJ_SETTINGS_PATH_MAX + 1024];
     r->prog[0] = r->prog[1] = NULL;
-    if (gj_cl_open(&r->cl, NULL, err, sizeof err)) {
+    if (gj_cl_open(&r->cl, gj_test_settings(), err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    snprintf(full, sizeof full, "%s/%s", gj_source_dir(), path);
+    snprintf(full, sizeof full, "%s/%s", r->cl.settings.source_dir, path);
     if (gj_cl_build_program(&r->cl, full, "", &r->prog[0], err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
         return -1;

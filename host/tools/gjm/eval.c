@@ -6,10 +6,10 @@
 #include <string.h>
 #include <time.h>
 
-const char *gjm_eval_kernel_path(void)
+const char *gjm_eval_kernel_path(const gj_cl *cl)
 {
-    static char path[1024];
-    snprintf(path, sizeof path, "%s/tests/kernels/gjm_eval.cl", gj_source_dir());
+    static char path[GJ_SETTINGS_PATH_MAX + 64];
+    snprintf(path, sizeof path, "%s/tests/kernels/gjm_eval.cl", cl->settings.source_dir);
     return path;
 }
 
@@ -20,7 +20,7 @@ int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t 
 
 int gjm_eval_build_lanes(gj_cl *cl, int is_double, int lanes, cl_program *out, char *err, size_t errlen)
 {
-    return gjm_eval_build_options(cl, is_double, lanes, getenv("GJM_EXTRA_OPTS"), out, err, errlen);
+    return gjm_eval_build_options(cl, is_double, lanes, cl->settings.gjm_extra_options, out, err, errlen);
 }
 
 int gjm_eval_build_scalar(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen)
@@ -38,7 +38,7 @@ int gjm_eval_build_options(gj_cl *cl, int is_double, int lanes, const char *extr
     }
     char opts[512];
     snprintf(opts, sizeof opts, "-DGJ_LANES=%d%s %s", lanes, is_double ? " -DGJ_DOUBLE=1" : "", extra ? extra : "");
-    return gj_cl_build_program(cl, gjm_eval_kernel_path(), opts, out, err, errlen);
+    return gj_cl_build_program(cl, gjm_eval_kernel_path(cl), opts, out, err, errlen);
 }
 
 /* doubles -> device reals */

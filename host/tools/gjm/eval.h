@@ -9,7 +9,7 @@
 #include "cl/runtime.h"
 
 /* Absolute path of the kernel file. */
-const char *gjm_eval_kernel_path(void);
+const char *gjm_eval_kernel_path(const gj_cl *cl);
 
 /* Cases per work-item of the lane kernels (gjm_eval_closed_lanes, gjm_eval_pade_lanes:
  * kernels/optics/gjm_lanes.h) in the programs gjm_eval_build makes (-DGJ_LANES). */

@@ -82,8 +82,14 @@ static int cmd_eval(int argc, char **argv)
         fprintf(stderr, "gjm: %s\n", err);
         return 1;
     }
+    gj_settings settings;
+    gj_settings_from_env(&settings);
+    if (device) {
+        snprintf(settings.device, sizeof settings.device, "%s", device);
+        snprintf(settings.device_origin, sizeof settings.device_origin, "--device");
+    }
     gj_cl cl;
-    if (gj_cl_open(&cl, device, err, sizeof err)) {
+    if (gj_cl_open(&cl, &settings, err, sizeof err)) {
         fprintf(stderr, "gjm: %s\n", err);
         gjm_cases_free(&f);
         return 1;

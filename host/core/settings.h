@@ -1,0 +1,41 @@
+/* Settings that come from the environment: gj_settings_from_env is the one place where gjpt
+ * reads environment variables. `render`, `gjm`, the benchmarks and the test fixtures fill a
+ * gj_settings with it and pass it down: gj_cl_open keeps a copy in gj_cl (device choice,
+ * kernel sources, binary cache, build log, memory limit), and `render` copies the rendering
+ * ones into gj_render_options. Library code never calls getenv. The variables and their
+ * defaults are listed in docs/cli.md ("Environment"). */
+#ifndef GJ_CORE_SETTINGS_H
+#define GJ_CORE_SETTINGS_H
+
+#define GJ_SETTINGS_PATH_MAX 4096
+
+typedef struct gj_settings {
+    char device[256];                       /* GJPT_DEVICE: default device (index or name substring);
+                                               "": the first GPU, else the first CPU */
+    char device_origin[32];                 /* where device came from, for messages ("GJPT_DEVICE",
+                                               "--device") */
+    char source_dir[GJ_SETTINGS_PATH_MAX];  /* GJPT_SOURCE_DIR: the source tree (data/, tests/kernels/);
+                                               default: where it was built */
+    char kernel_dir[GJ_SETTINGS_PATH_MAX];  /* GJPT_KERNEL_DIR: kernel sources; default <source_dir>/kernels */
+    char cache_dir[GJ_SETTINGS_PATH_MAX];   /* GJPT_CACHE_DIR: compiled program binaries; default
+                                               $XDG_CACHE_HOME/gjpt, else $HOME/.cache/gjpt ("": none) */
+    int no_cache;                           /* GJPT_NO_CACHE=1: always compile from source */
+    int build_log;                          /* GJPT_BUILD_LOG=1: print the log of every successful build */
+    char cl_options[1024];                  /* GJPT_CL_OPTIONS: extra build options of the render program */
+    int local_size;                         /* GJPT_LOCAL_SIZE: work-group size of the stages (0: 64) */
+    unsigned long long device_mem_limit;    /* GJPT_DEVICE_MEM_LIMIT: bytes the device is taken to have
+                                               (0: its own size; tests reach the out-of-memory path) */
+    int no_polarization;                    /* GJPT_NO_POLARIZATION=1: as --no-polarization */
+    float fixed_lambda;                     /* GJPT_FIXED_LAMBDA: every path at this wavelength, nm
+                                               (360..830, tests of dispersion; 0: sampled) */
+    char rgb2spec[GJ_SETTINGS_PATH_MAX];    /* GJPT_RGB2SPEC: the RGB uplift table; default
+                                               <source_dir>/data/rgb2spec_srgb.bin */
+    char gjm_extra_options[1024];           /* GJM_EXTRA_OPTS: extra build options of the gjm tool's kernels */
+} gj_settings;
+
+/* The defaults: the compiled-in source tree, no environment read. */
+void gj_settings_default(gj_settings *s);
+/* The defaults, then every variable set in the environment. */
+void gj_settings_from_env(gj_settings *s);
+
+#endif

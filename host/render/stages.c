@@ -1,0 +1,117 @@
+/* The wavefront's stages on the host (see stages.h). */
+#include "render/stages.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/exit_codes.h"
+#include "kernels/render/scene_buffers.h"
+
+static const char *const stage_names[GJ_STAGE_COUNT] = { "gj_generate", "gj_intersect", "gj_shade", "gj_shadow",
+                                                         "gj_write_samples" };
+
+/* The build log of a program (profiles read NVIDIA's register counts from it); NULL if none. */
+static char *build_log(const gj_cl *cl, cl_program prog)
+{
+    size_t n = 0;
+    clGetProgramBuildInfo(prog, cl->device, CL_PROGRAM_BUILD_LOG, 0, NULL, &n);
+    char *log = calloc(n + 1, 1);
+    if (log) clGetProgramBuildInfo(prog, cl->device, CL_PROGRAM_BUILD_LOG, n, log, NULL);
+    return log;
+}
+
+int gj_stages_build(gj_stages *st, gj_cl *cl, const char *options, size_t local_size, gj_profile *prof, char *err,
+                    size_t errlen)
+{
+    memset(st, 0, sizeof *st);
+    st->cl = cl;
+    /* On NVIDIA a profile asks the compiler for register counts; a cached binary has no build log. */
+    int nv = strstr(cl->extensions, "cl_nv_device_attribute_query") != NULL;
+    char opts[1536];
+    snprintf(opts, sizeof(opts), "%s %s", (prof && nv) ? "-cl-nv-verbose" : "", options ? options : "");
+    if (gj_cl_build_program_flags(cl, "stages/render.cl", opts, (prof && nv) ? GJ_BUILD_NO_CACHE : 0, &st->prog, err,
+                                  errlen))
+        return GJ_EXIT_OPENCL;
+    char *log = prof ? build_log(cl, st->prog) : NULL;
+    st->local = local_size > 0 ? local_size : 64;
+    if (st->local > cl->max_work_group) st->local = cl->max_work_group;
+    for (int i = 0; i < GJ_STAGE_COUNT; i++) {
+        cl_int s;
+        st->k[i] = clCreateKernel(st->prog, stage_names[i], &s);
+        if (s != CL_SUCCESS) {
+            snprintf(err, errlen, "stages/render.cl: no kernel %s: %s", stage_names[i], gj_cl_error_name(s));
+            free(log);
+            return GJ_EXIT_OPENCL;
+        }
+        size_t wg = 0;
+        clGetKernelWorkGroupInfo(st->k[i], cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof(wg), &wg, NULL);
+        if (wg > 0 && st->local > wg) st->local = wg;
+        if (prof) st->profile_index[i] = gj_profile_add_kernel(prof, cl, st->k[i], stage_names[i], log);
+    }
+    if (prof)
+        for (int i = 0; i < prof->num_kernels; i++)
+            prof->k[i].occupancy = gj_profile_nv_occupancy(cl, prof->k[i].registers, st->local);
+    free(log);
+    return 0;
+}
+
+int gj_stages_bind(gj_stages *st, cl_mem state, cl_uint slots, cl_mem frame, cl_mem counters, cl_mem out,
+                   const gj_device_buffers *buf, char *err, size_t errlen)
+{
+    cl_int s = CL_SUCCESS;
+    int bad_kernel = -1, bad_arg = -1;
+    for (int which = 0; which < GJ_STAGE_COUNT; which++) {
+        cl_kernel k = st->k[which];
+        int a = 0;
+        /* The first failure is reported with its kernel, argument index and error name. */
+#define BIND(size, ptr)                                                                              \
+    do {                                                                                             \
+        cl_int s_ = clSetKernelArg(k, (cl_uint)a, size, ptr);                                        \
+        if (s_ != CL_SUCCESS && s == CL_SUCCESS) { s = s_; bad_kernel = which; bad_arg = a; }        \
+        a++;                                                                                         \
+    } while (0)
+        /* GJ_RENDER_ARGS */
+        BIND(sizeof state, &state);
+        BIND(sizeof slots, &slots);
+        BIND(sizeof frame, &frame);
+        BIND(sizeof counters, &counters);
+        BIND(sizeof out, &out);
+#define BIND_SCENE_BUFFER(name, type, what) BIND(sizeof buf->name, &buf->name);
+        GJ_SCENE_BUFFERS(BIND_SCENE_BUFFER)
+#undef BIND_SCENE_BUFFER
+#undef BIND
+    }
+    if (s != CL_SUCCESS) {
+        snprintf(err, errlen, "clSetKernelArg(%s, argument %d): %s", stage_names[bad_kernel], bad_arg,
+                 gj_cl_error_name(s));
+        return GJ_EXIT_OPENCL;
+    }
+    return 0;
+}
+
+int gj_stages_enqueue(gj_stages *st, int which, size_t global, gj_profile *prof, char *err, size_t errlen)
+{
+    cl_event ev = NULL;
+    size_t g = (global + st->local - 1) / st->local * st->local;
+    cl_int s = clEnqueueNDRangeKernel(st->cl->queue, st->k[which], 1, NULL, &g, &st->local, 0, NULL, prof ? &ev : NULL);
+    if (s != CL_SUCCESS) {
+        snprintf(err, errlen, "launching %s (global %zu, local %zu): %s", stage_names[which], g, st->local,
+                 gj_cl_error_name(s));
+        return s == CL_OUT_OF_RESOURCES || s == CL_MEM_OBJECT_ALLOCATION_FAILURE ? GJ_EXIT_DEVICE_MEMORY : GJ_EXIT_OPENCL;
+    }
+    if (prof) {
+        clWaitForEvents(1, &ev);
+        gj_profile_launch(prof, st->profile_index[which], g, st->local, ev);
+        clReleaseEvent(ev);
+    }
+    return 0;
+}
+
+void gj_stages_release(gj_stages *st)
+{
+    for (int i = 0; i < GJ_STAGE_COUNT; i++)
+        if (st->k[i]) clReleaseKernel(st->k[i]);
+    if (st->prog) clReleaseProgram(st->prog);
+    memset(st, 0, sizeof *st);
+}

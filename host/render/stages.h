@@ -1,0 +1,38 @@
+/* The wavefront's stages on the host: the render program (kernels/stages/render.cl) built,
+ * its five kernels created, every stage's arguments bound from one list (the render's buffers,
+ * then each buffer of kernels/render/scene_buffers.h: GJ_KERNEL_ARGS of
+ * kernels/stages/kernel_args.h), and the launches. */
+#ifndef GJ_RENDER_STAGES_H
+#define GJ_RENDER_STAGES_H
+
+#include <stddef.h>
+
+#include "cl/runtime.h"
+#include "device/scene_device.h"
+#include "render/profile.h"
+
+enum { GJ_STAGE_GENERATE, GJ_STAGE_INTERSECT, GJ_STAGE_SHADE, GJ_STAGE_SHADOW, GJ_STAGE_WRITE, GJ_STAGE_COUNT };
+
+typedef struct gj_stages {
+    gj_cl *cl;
+    cl_program prog;
+    cl_kernel k[GJ_STAGE_COUNT];
+    int profile_index[GJ_STAGE_COUNT];
+    size_t local;               /* work-group size of every launch */
+} gj_stages;
+
+/* Builds the program and creates the kernels. options: extra build options; local_size: the
+ * wanted work-group size (0: 64), lowered to what the device and every kernel allow. With a
+ * profile the kernels are registered in it (on NVIDIA with -cl-nv-verbose register counts, so
+ * compiled from source). GJ_EXIT_OPENCL with a message on failure. */
+int gj_stages_build(gj_stages *st, gj_cl *cl, const char *options, size_t local_size, gj_profile *prof, char *err,
+                    size_t errlen);
+/* Binds the same arguments to every stage (the order of GJ_KERNEL_ARGS). */
+int gj_stages_bind(gj_stages *st, cl_mem state, cl_uint slots, cl_mem frame, cl_mem counters, cl_mem out,
+                   const gj_device_buffers *buf, char *err, size_t errlen);
+/* Launches stage `which` over `global` work-items (rounded up to the work-group size); with a
+ * profile, waits for it and records its time. */
+int gj_stages_enqueue(gj_stages *st, int which, size_t global, gj_profile *prof, char *err, size_t errlen);
+void gj_stages_release(gj_stages *st);
+
+#endif
