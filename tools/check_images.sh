@@ -25,7 +25,7 @@ cleanup() {
 trap cleanup EXIT
 
 echo "check_images: building the working tree"
-make -s all "$root/build/tools/exr_diff" >"$tmp/build_work.log" 2>&1 || { cat "$tmp/build_work.log"; exit 2; }
+make -s all build/tools/exr_diff >"$tmp/build_work.log" 2>&1 || { cat "$tmp/build_work.log"; exit 2; }
 echo "check_images: building $base_rev ($(git rev-parse --short "$base_rev")) in a worktree"
 git worktree add --detach "$tmp/base_tree" "$base_rev" >/dev/null 2>&1 || { echo "cannot check out $base_rev"; exit 2; }
 # the uplift table is data built by make (about 10 s): reuse the working tree's when present

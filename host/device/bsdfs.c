@@ -21,8 +21,7 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
     memset(out, 0, sizeof *out);
     out->metallic = clamp01(m->metallic);
     out->transmission = clamp01(m->transmission);
-    float rough = clamp01(m->roughness);
-    out->alpha = fmaxf(rough * rough, 1e-3f);
+    out->alpha = gj_ggx_alpha(m->roughness);
     out->spec_factor = clamp01(m->specular);
     if (gj_rgb_to_sigmoid(m->specular_color, out->spec_color)) {
         snprintf(err, errlen, "material '%s': the RGB uplift table is not loaded (specularColorFactor)", m->name);

@@ -13,7 +13,8 @@
  *    selects the tabulated metal (index into host/spectral/metals.h, the table uploaded by
  *    gj_metal_pack) or the constant n + ik; otherwise Gulbrandsen 2014 from the base colour;
  *  - transmission (KHR_materials_transmission) is the glass probability of the rest;
- *  - alpha = max(roughness^2, 1e-3) as host/device/scene_device.c;
+ *  - alpha = gj_ggx_alpha(roughness) (kernels/materials/bsdf_gpu.h, as the kernels for a
+ *    textured roughness);
  *  - the dielectric index: the interior medium's first principal axis (GJPT_materials_medium,
  *    or KHR_materials_volume/ior/dispersion mapped onto it), else KHR_materials_dispersion's
  *    Abbe form when dispersion > 0, else the constant ior;

@@ -10,7 +10,7 @@
 #include "kernels/render/optics_gpu.h"
 #include "spectral/spectrum.h"
 
-_Static_assert(sizeof(gj_gpu_material) == 224, "gj_gpu_material: host and kernel layouts must agree");
+_Static_assert(sizeof(gj_gpu_material) == 208, "gj_gpu_material: host and kernel layouts must agree");
 
 /* A material's texture reference: its index (-1 when there is none or it is out of range),
  * TEXCOORD set (0 or 1) and transform. */
@@ -40,15 +40,7 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
             d->emit[0] = c[0]; d->emit[1] = c[1]; d->emit[2] = c[2]; d->emit[3] = f;
             d->flags |= GJ_MAT_EMISSIVE;
         }
-        d->metallic = fminf(fmaxf(src.metallic, 0.0f), 1.0f);
         float rough = fminf(fmaxf(src.roughness, 0.0f), 1.0f);
-        d->alpha = fmaxf(rough * rough, 1e-3f);
-        float ior = src.ior > 0.0f ? src.ior : 1.5f;
-        float f0 = (ior - 1.0f) / (ior + 1.0f);
-        f0 *= f0;
-        float sc = (src.specular_color[0] + src.specular_color[1] + src.specular_color[2]) / 3.0f;
-        d->spec_f0 = fminf(f0 * sc, 1.0f) * src.specular;
-        d->spec_f90 = src.specular;
         if (src.double_sided) d->flags |= GJ_MAT_DOUBLE_SIDED;
         if (src.alpha_mode == GJ_ALPHA_MASK) {
             d->flags |= GJ_MAT_ALPHA_MASK;

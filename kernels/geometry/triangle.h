@@ -26,6 +26,8 @@
 #ifndef GJ_TRIANGLE_H
 #define GJ_TRIANGLE_H
 
+#include "compat.h"
+
 /* The products below must not be fused into FMAs: the exact negation of an
  * edge function between neighbouring triangles needs every product rounded the
  * same way. The pragma is scoped to the function bodies (C99 6.10.6 block
@@ -45,7 +47,7 @@ typedef struct gj_ray_shear {
 } gj_ray_shear;
 
 /* v[k] for k in 0..2, by bit masks: no branch, and the bits of v[k] exactly. */
-static inline float gj_pick3(float3 v, int k)
+GJ_INLINE float gj_pick3(float3 v, int k)
 {
     int3 b = as_int3(v) & ((int3)(0, 1, 2) == (int3)(k));
     return as_float(b.x | b.y | b.z);
@@ -57,7 +59,7 @@ static inline float gj_pick3(float3 v, int k)
  * selects, which the compiler may turn into branches that incoherent rays
  * mispredict; the results are those of the plain formulation bit for bit
  * (tests/kernels/bvh_test.cl keeps it as the reference). */
-static inline gj_ray_shear gj_ray_shear_make(float3 org, float3 dir, float eps)
+GJ_INLINE gj_ray_shear gj_ray_shear_make(float3 org, float3 dir, float eps)
 {
     float3 ad = fabs(dir);
     /* kz = dimension of the largest |dir| component (the first on ties); kx, ky
@@ -96,7 +98,7 @@ static inline gj_ray_shear gj_ray_shear_make(float3 org, float3 dir, float eps)
 
 /* (p[kx] - Sx p[kz], p[ky] - Sy p[kz], Sz p[kz]) for p = v - org. The products
  * with 0 and 1 are exact, so this rounds exactly like the paper's formula. */
-static inline float3 gj_shear_vertex(const gj_ray_shear *r, float3 v)
+GJ_INLINE float3 gj_shear_vertex(const gj_ray_shear *r, float3 v)
 {
 #pragma OPENCL FP_CONTRACT OFF
     float3 p = v - r->org;
@@ -105,14 +107,14 @@ static inline float3 gj_shear_vertex(const gj_ray_shear *r, float3 v)
 
 /* Top-left tie rule for an edge function that is exactly 0; (ex, ey) is the edge
  * direction with the inside on its left. */
-static inline int gj_edge_owns_tie(float ex, float ey)
+GJ_INLINE int gj_edge_owns_tie(float ex, float ey)
 {
     return ey > 0.0f || (ey == 0.0f && ex > 0.0f);
 }
 
 /* Returns 1 and sets *t, *b1, *b2 (barycentrics of v1 and v2) on a hit with
  * tmin < t < tmax. */
-static inline int gj_triangle_intersect(const gj_ray_shear *r, float3 v0, float3 v1, float3 v2,
+GJ_INLINE int gj_triangle_intersect(const gj_ray_shear *r, float3 v0, float3 v1, float3 v2,
                                         float tmin, float tmax, float *t, float *b1, float *b2)
 {
 #pragma OPENCL FP_CONTRACT OFF

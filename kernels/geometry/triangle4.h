@@ -30,6 +30,7 @@
 #ifndef GJ_TRIANGLE4_H
 #define GJ_TRIANGLE4_H
 
+#include "compat.h"
 #include "geometry/triangle.h"
 
 /* Per-lane results of gj_triangle4_intersect. */
@@ -39,14 +40,14 @@ typedef struct gj_tri4_hits {
 } gj_tri4_hits;
 
 /* Top-left tie rule of gj_edge_owns_tie, per lane. */
-static inline int4 gj_edge_owns_tie4(float4 ex, float4 ey)
+GJ_INLINE int4 gj_edge_owns_tie4(float4 ex, float4 ey)
 {
     return (ey > 0.0f) | ((ey == 0.0f) & (ex > 0.0f));
 }
 
 /* Mask (-1 per lane) of the lanes of group g that gj_triangle_intersect(r, ...,
  * tmin, tmax) would accept; fills *h for them. */
-static inline int4 gj_triangle4_intersect(const gj_ray_shear *r, __global const float4 *g, float tmin, float tmax,
+GJ_INLINE int4 gj_triangle4_intersect(const gj_ray_shear *r, __global const float4 *g, float tmin, float tmax,
                                           gj_tri4_hits *h)
 {
 #pragma OPENCL FP_CONTRACT OFF

@@ -8,11 +8,12 @@
 #ifndef GJ_LIGHTS_EMITTER_POLARIZATION_H
 #define GJ_LIGHTS_EMITTER_POLARIZATION_H
 
+#include "compat.h"
 #include "math/cmat3.h"
 #include "optics/elements.h"
 #include "render/optics_gpu.h"
 
-static inline cmat3 gj_emitter_coherency(__global const gj_gpu_optics *o, float3 w)
+GJ_INLINE cmat3 gj_emitter_coherency(__global const gj_gpu_optics *o, float3 w)
 {
     if (!o || !(o->flags & GJ_OPT_EMITTER_POL)) return cm3_scale(cm3_projector(w), 0.5f);
     float3 s = gj_transverse_axis(w, vload3(0, o->emit_ref));

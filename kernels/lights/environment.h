@@ -11,18 +11,19 @@
 #ifndef GJ_LIGHTS_ENVIRONMENT_H
 #define GJ_LIGHTS_ENVIRONMENT_H
 
+#include "compat.h"
 #include "render/frame.h"
 #include "sampling/warp.h"
 #include "spectral/uplift.h"
 
-static inline float2 gj_env_dir_to_uv(float3 d)
+GJ_INLINE float2 gj_env_dir_to_uv(float3 d)
 {
     float phi = atan2(d.x, -d.z);
     float theta = acos(clamp(d.y, -1.0f, 1.0f));
     return (float2)(phi * (0.5f * GJ_INV_PI) + 0.5f, theta * GJ_INV_PI);
 }
 
-static inline float3 gj_env_uv_to_dir(float2 uv)
+GJ_INLINE float3 gj_env_uv_to_dir(float2 uv)
 {
     float phi = 2.0f * GJ_PI * (uv.x - 0.5f), theta = GJ_PI * uv.y;
     float st = sin(theta);
@@ -30,13 +31,13 @@ static inline float3 gj_env_uv_to_dir(float2 uv)
 }
 
 /* Spectral radiance of coefficients (c0, c1, c2, scale) at lambda. */
-static inline float gj_emission_coef(float4 c, __global const float *d65, float lambda)
+GJ_INLINE float gj_emission_coef(float4 c, __global const float *d65, float lambda)
 {
     if (!(c.w > 0.0f)) return 0.0f;
     return c.w * gj_sigmoid_eval(c.x, c.y, c.z, lambda) * gj_d65_normalized(d65, lambda);
 }
 
-static inline int gj_env_texel_index(__global const gj_frame *fr, float2 uv, int *row, int *col)
+GJ_INLINE int gj_env_texel_index(__global const gj_frame *fr, float2 uv, int *row, int *col)
 {
     int W = fr->env_width, H = fr->env_height;
     int c = clamp((int)(uv.x * (float)W), 0, W - 1);
@@ -45,7 +46,7 @@ static inline int gj_env_texel_index(__global const gj_frame *fr, float2 uv, int
     return r * W + c;
 }
 
-static inline float gj_env_radiance(__global const gj_frame *fr, __global const float4 *env_tex,
+GJ_INLINE float gj_env_radiance(__global const gj_frame *fr, __global const float4 *env_tex,
                              __global const float *d65, float3 d, float lambda)
 {
     if (fr->env_type == GJ_ENV_UNIFORM)
@@ -59,7 +60,7 @@ static inline float gj_env_radiance(__global const gj_frame *fr, __global const 
 }
 
 /* Solid-angle pdf of direction d under gj_env_sample. */
-static inline float gj_env_pdf(__global const gj_frame *fr, __global const float *env_cdf, float3 d)
+GJ_INLINE float gj_env_pdf(__global const gj_frame *fr, __global const float *env_cdf, float3 d)
 {
     if (fr->env_type == GJ_ENV_UNIFORM) return 0.25f * GJ_INV_PI;
     int W = fr->env_width, H = fr->env_height;
@@ -74,7 +75,7 @@ static inline float gj_env_pdf(__global const gj_frame *fr, __global const float
 }
 
 /* Largest i in [0, n-1] with cdf[i] <= u (cdf has n+1 entries, cdf[0] = 0). */
-static inline int gj_cdf_search(__global const float *cdf, int n, float u)
+GJ_INLINE int gj_cdf_search(__global const float *cdf, int n, float u)
 {
     int lo = 0, hi = n - 1;
     while (lo < hi) {
@@ -84,7 +85,7 @@ static inline int gj_cdf_search(__global const float *cdf, int n, float u)
     return lo;
 }
 
-static inline float3 gj_env_sample(__global const gj_frame *fr, __global const float *env_cdf, float2 u, float *pdf)
+GJ_INLINE float3 gj_env_sample(__global const gj_frame *fr, __global const float *env_cdf, float2 u, float *pdf)
 {
     if (fr->env_type == GJ_ENV_UNIFORM) {
         *pdf = 0.25f * GJ_INV_PI;

@@ -5,6 +5,7 @@
 #ifndef GJ_LIGHTS_SAMPLE_LIGHT_H
 #define GJ_LIGHTS_SAMPLE_LIGHT_H
 
+#include "compat.h"
 #include "lights/light_gpu.h"
 #include "lights/environment.h"
 
@@ -20,7 +21,7 @@ typedef struct gj_light_sample {
 } gj_light_sample;
 
 /* KHR_lights_punctual spot attenuation: smooth between outer and inner cone. */
-static inline float gj_spot_falloff(float cos_angle, float cos_outer, float cos_inner)
+GJ_INLINE float gj_spot_falloff(float cos_angle, float cos_outer, float cos_inner)
 {
     if (cos_angle <= cos_outer) return 0.0f;
     if (cos_angle >= cos_inner) return 1.0f;
@@ -29,14 +30,14 @@ static inline float gj_spot_falloff(float cos_angle, float cos_outer, float cos_
 }
 
 /* Solid-angle pdf (times pmf) of hitting emissive triangle light `l` from p at hit point q. */
-static inline float gj_tri_light_pdf(__global const gj_gpu_light *l, float3 p, float3 q, float cos_l)
+GJ_INLINE float gj_tri_light_pdf(__global const gj_gpu_light *l, float3 p, float3 q, float cos_l)
 {
     float3 d = q - p;
     float d2 = dot(d, d);
     return cos_l > 0.0f ? l->pmf * d2 / (cos_l * l->area) : 0.0f;
 }
 
-__attribute__((always_inline)) static inline int gj_sample_light(__global const gj_frame *fr, __global const gj_gpu_light *lights,
+GJ_FORCE_INLINE int gj_sample_light(__global const gj_frame *fr, __global const gj_gpu_light *lights,
                            __global const float *light_cdf, __global const float4 *env_tex,
                            __global const float *env_cdf, __global const float *d65,
                            float3 p, float lambda, float u_pick, float2 u, gj_light_sample *ls)

@@ -7,10 +7,21 @@
 #ifndef GJ_MATERIALS_BSDF_GPU_H
 #define GJ_MATERIALS_BSDF_GPU_H
 
+#include "compat.h"
+
 /* gj_gpu_bsdf.conductor: where the metal's complex index comes from. */
 #define GJ_BSDF_METAL_GULBRANDSEN 0 /* glTF metallic: base colour -> Gulbrandsen 2014 (edge tint = base colour) */
 #define GJ_BSDF_METAL_TABLE 1       /* GJPT_materials_conductor by name: host/spectral/metals.h table index `metal` */
 #define GJ_BSDF_METAL_CONSTANT 2    /* GJPT_materials_conductor n + ik */
+
+/* GGX alpha of a glTF roughness: roughness^2 of the roughness clamped to [0, 1], at least
+ * 1e-3 (the host for roughnessFactor, the kernels for a textured roughness per hit). */
+GJ_INLINE float gj_ggx_alpha(float roughness)
+{
+    float r = roughness > 0.0f ? (roughness < 1.0f ? roughness : 1.0f) : 0.0f;
+    float a = r * r;
+    return a > 1e-3f ? a : 1e-3f;
+}
 
 typedef struct gj_gpu_bsdf {
     float metallic;       /* probability of the conductor component (1 with GJPT_materials_conductor) */

@@ -15,7 +15,7 @@
  * Energy: R(wo) + T(wo) rho <T(wi)>_cos <= 1. The internal reflections of the coat and
  * the 1/n^2 of the refracted solid angle are left out (as glTF's (1 - F) rho/pi does),
  * so that spec_k = 0 is EXACTLY Lambert rho/pi: no coat, J_exit = J_enter = identity
- * (GJ_BSDF_BARE_BASE), the same arithmetic as kernels/materials/gltf_pbr.h.
+ * (GJ_BSDF_BARE_BASE).
  * Lobe choice: specular with q = Rc / (Rc + (1 - Rc) rho), Rc = spec_k R_unpol(n.wo). */
 #ifndef GJ_MATERIALS_COATED_DIFFUSE_H
 #define GJ_MATERIALS_COATED_DIFFUSE_H

@@ -4,10 +4,11 @@
 #ifndef GJ_MATERIALS_GGX_H
 #define GJ_MATERIALS_GGX_H
 
+#include "compat.h"
 #include "sampling/warp.h"
 
 /* D(m) for an isotropic alpha. */
-static inline float gj_ggx_d(float3 m, float alpha)
+GJ_INLINE float gj_ggx_d(float3 m, float alpha)
 {
     if (m.z <= 0.0f) return 0.0f;
     float a2 = alpha * alpha;
@@ -16,7 +17,7 @@ static inline float gj_ggx_d(float3 m, float alpha)
 }
 
 /* Smith Lambda(w) (Heitz 2014, eq. 72 for GGX). */
-static inline float gj_ggx_lambda(float3 w, float alpha)
+GJ_INLINE float gj_ggx_lambda(float3 w, float alpha)
 {
     float c2 = w.z * w.z;
     float s2 = fmax(0.0f, 1.0f - c2);
@@ -25,16 +26,16 @@ static inline float gj_ggx_lambda(float3 w, float alpha)
     return 0.5f * (sqrt(1.0f + t2) - 1.0f);
 }
 
-static inline float gj_ggx_g1(float3 w, float alpha) { return 1.0f / (1.0f + gj_ggx_lambda(w, alpha)); }
+GJ_INLINE float gj_ggx_g1(float3 w, float alpha) { return 1.0f / (1.0f + gj_ggx_lambda(w, alpha)); }
 
 /* Height-correlated masking-shadowing G2(wo, wi). */
-static inline float gj_ggx_g2(float3 wo, float3 wi, float alpha)
+GJ_INLINE float gj_ggx_g2(float3 wo, float3 wi, float alpha)
 {
     return 1.0f / (1.0f + gj_ggx_lambda(wo, alpha) + gj_ggx_lambda(wi, alpha));
 }
 
 /* Samples a visible normal for wo (wo.z > 0). pdf(m) = G1(wo) max(0, wo.m) D(m) / wo.z. */
-static inline float3 gj_ggx_sample_vn(float3 wo, float alpha, float2 u)
+GJ_INLINE float3 gj_ggx_sample_vn(float3 wo, float alpha, float2 u)
 {
     float3 vh = normalize((float3)(alpha * wo.x, alpha * wo.y, wo.z));
     float lensq = vh.x * vh.x + vh.y * vh.y;
@@ -51,7 +52,7 @@ static inline float3 gj_ggx_sample_vn(float3 wo, float alpha, float2 u)
 
 /* Density of the reflected direction wi = reflect(wo, m) under visible-normal
  * sampling: G1(wo) D(m) / (4 wo.z) (the Jacobian 1/(4 wo.m) cancels wo.m). */
-static inline float gj_ggx_reflect_pdf(float3 wo, float3 m, float alpha)
+GJ_INLINE float gj_ggx_reflect_pdf(float3 wo, float3 m, float alpha)
 {
     if (wo.z <= 0.0f) return 0.0f;
     return gj_ggx_g1(wo, alpha) * gj_ggx_d(m, alpha) / (4.0f * wo.z);

@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (224 bytes).
+ * C and OpenCL C layouts agree (208 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
@@ -24,13 +24,10 @@ typedef struct gj_gpu_material {
     float tex_xf[6];      /* KHR_texture_transform of the base-colour texture (2x3) */
     int base_tex;         /* index into the texture table, -1: none */
     int base_texcoord;    /* TEXCOORD set (0 or 1) */
-    float metallic;
-    float alpha;          /* GGX alpha = roughness^2, clamped to >= 1e-3 */
-    float spec_f0;        /* dielectric F0 = min(((ior-1)/(ior+1))^2 * specularColor, 1) * specular */
-    float spec_f90;       /* KHR_materials_specular specularFactor */
     int flags;            /* GJ_MAT_* */
     float alpha_cutoff;
-    float roughness;      /* roughnessFactor clamped to [0, 1] (alpha of a textured roughness) */
+    float roughness;      /* roughnessFactor clamped to [0, 1], times the texture's G per hit (the
+                              factors of an untextured material are in its gj_gpu_bsdf) */
     int mr_tex;           /* metallicRoughnessTexture: texture index, -1: none */
     int mr_texcoord;      /* its TEXCOORD set (0 or 1) */
     float mr_xf[6];       /* its KHR_texture_transform (2x3) */

@@ -2,21 +2,22 @@
  * (gj_gpu_material, material_gpu.h); the base colour is sampled in shade.cl.
  *
  *  - metallic = metallicFactor * B, roughness = roughnessFactor * G of the linear
- *    metallic-roughness texel (glTF 2.0 s. 3.9.2), alpha = max(roughness^2, 1e-3)
- *    as the untextured record (host/device/scene_device.c, host/device/bsdfs.c);
+ *    metallic-roughness texel (glTF 2.0 s. 3.9.2), alpha = gj_ggx_alpha(roughness)
+ *    as the untextured record (materials/bsdf_gpu.h, host/device/bsdfs.c);
  *  - emission: rgb = emissiveFactor * strength * (sRGB-decoded texel), the spectrum
  *    Mitsuba's d65 emitter of that rgb (gj_uplift_emission, the per-hit form of
  *    what the host computes once for an untextured emitter: gj_emission_params). */
 #ifndef GJ_MATERIALS_MATERIAL_TEXTURES_H
 #define GJ_MATERIALS_MATERIAL_TEXTURES_H
 
+#include "compat.h"
 #include "materials/material_gpu.h"
 #include "materials/texture.h"
 #include "spectral/uplift.h"
 
 /* The (B, G) texel of the metallic-roughness texture at barycentrics (u, v) of prim
  * (the material must have mr_tex >= 0): .x scales metallic, .y roughness. */
-static inline float2 gj_mat_mr_texel(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+GJ_INLINE float2 gj_mat_mr_texel(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
                                      __global const uchar4 *texels, __global const float2 *tri_uvs, int prim,
                                      float u, float v)
 {
@@ -28,7 +29,7 @@ static inline float2 gj_mat_mr_texel(__global const gj_gpu_material *mat, __glob
 /* Alpha MASK (glTF 2.0 s. 3.9.4): 1 when the hit at barycentrics (u, v) of prim is cut
  * out (baseColorFactor.a times the base-colour texture's alpha below alphaCutoff), so
  * rays (camera, extension and shadow alike) go on through it. */
-static inline int gj_mat_cut_out(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+GJ_INLINE int gj_mat_cut_out(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
                                  __global const uchar4 *texels, __global const float2 *tri_uvs, int prim, float u,
                                  float v)
 {
@@ -44,7 +45,7 @@ static inline int gj_mat_cut_out(__global const gj_gpu_material *mat, __global c
 /* The film thickness parameter t in [0, 1] of KHR_materials_iridescence at barycentrics
  * (u, v) of prim: the G channel of iridescenceThicknessTexture (linear), so that the
  * thickness is mix(thicknessMinimum, thicknessMaximum, t); 1 (the maximum) without one. */
-static inline float gj_mat_film_t(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+GJ_INLINE float gj_mat_film_t(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
                                   __global const uchar4 *texels, __global const float2 *tri_uvs, int prim, float u,
                                   float v)
 {
@@ -53,16 +54,9 @@ static inline float gj_mat_film_t(__global const gj_gpu_material *mat, __global 
     return gj_tex_sample_linear(texels, textures[mat->irid_tex], uv).y;
 }
 
-/* GGX alpha of roughness r (clamped as the host does for the factor). */
-static inline float gj_mat_alpha(float r)
-{
-    r = clamp(r, 0.0f, 1.0f);
-    return fmax(r * r, 1e-3f);
-}
-
 /* Emitted radiance at lambda of a material with an emissive texture (emit_tex >= 0)
  * at barycentrics (u, v) of prim. */
-static inline float gj_mat_emission_textured(__global const gj_gpu_material *mat,
+GJ_INLINE float gj_mat_emission_textured(__global const gj_gpu_material *mat,
                                              __global const gj_gpu_texture *textures,
                                              __global const uchar4 *texels, __global const float2 *tri_uvs,
                                              __global const float *uplift, __global const float *d65, int prim,

@@ -5,14 +5,15 @@
 #ifndef GJ_MATERIALS_TEXTURE_H
 #define GJ_MATERIALS_TEXTURE_H
 
+#include "compat.h"
 #include "materials/material_gpu.h"
 
-static inline float gj_srgb_to_linear(float c)
+GJ_INLINE float gj_srgb_to_linear(float c)
 {
     return c <= 0.04045f ? c * (1.0f / 12.92f) : pow((c + 0.055f) * (1.0f / 1.055f), 2.4f);
 }
 
-static inline int gj_tex_wrap(int i, int n, int clampf, int mirror)
+GJ_INLINE int gj_tex_wrap(int i, int n, int clampf, int mirror)
 {
     if (clampf) return clamp(i, 0, n - 1);
     if (mirror) {
@@ -24,7 +25,7 @@ static inline int gj_tex_wrap(int i, int n, int clampf, int mirror)
 }
 
 /* One texel in [0, 1]; srgb: RGB decoded to linear (alpha is always linear). */
-static inline float4 gj_tex_texel(__global const uchar4 *texels, gj_gpu_texture t, int x, int y, int srgb)
+GJ_INLINE float4 gj_tex_texel(__global const uchar4 *texels, gj_gpu_texture t, int x, int y, int srgb)
 {
     x = gj_tex_wrap(x, t.width, t.flags & 1, t.flags & 4);
     y = gj_tex_wrap(y, t.height, t.flags & 2, t.flags & 8);
@@ -35,7 +36,7 @@ static inline float4 gj_tex_texel(__global const uchar4 *texels, gj_gpu_texture 
 }
 
 /* Filtered RGBA at uv (glTF: v grows downward, row 0 at the top). */
-static inline float4 gj_tex_sample(__global const uchar4 *texels, gj_gpu_texture t, float2 uv, int srgb)
+GJ_INLINE float4 gj_tex_sample(__global const uchar4 *texels, gj_gpu_texture t, float2 uv, int srgb)
 {
     float x = uv.x * (float)t.width - 0.5f, y = uv.y * (float)t.height - 0.5f;
     if (t.flags & 16) return gj_tex_texel(texels, t, (int)floor(x + 0.5f), (int)floor(y + 0.5f), srgb);
@@ -48,13 +49,13 @@ static inline float4 gj_tex_sample(__global const uchar4 *texels, gj_gpu_texture
 }
 
 /* Linear RGBA of an sRGB-encoded colour texture. */
-static inline float4 gj_tex_sample_srgb(__global const uchar4 *texels, gj_gpu_texture t, float2 uv)
+GJ_INLINE float4 gj_tex_sample_srgb(__global const uchar4 *texels, gj_gpu_texture t, float2 uv)
 {
     return gj_tex_sample(texels, t, uv, 1);
 }
 
 /* RGBA of a texture that stores linear data (metallicRoughnessTexture). */
-static inline float4 gj_tex_sample_linear(__global const uchar4 *texels, gj_gpu_texture t, float2 uv)
+GJ_INLINE float4 gj_tex_sample_linear(__global const uchar4 *texels, gj_gpu_texture t, float2 uv)
 {
     return gj_tex_sample(texels, t, uv, 0);
 }
@@ -62,7 +63,7 @@ static inline float4 gj_tex_sample_linear(__global const uchar4 *texels, gj_gpu_
 /* The texture coordinate of TEXCOORD set `set` (0, 1) at barycentrics (u, v) of
  * triangle prim (tri_uvs: 6 float2 per triangle, set 0 then set 1), through a
  * KHR_texture_transform 2x3 matrix xf. */
-static inline float2 gj_tex_uv(__global const float2 *tri_uvs, int prim, int set, __global const float *xf,
+GJ_INLINE float2 gj_tex_uv(__global const float2 *tri_uvs, int prim, int set, __global const float *xf,
                                float u, float v)
 {
     float2 t0 = tri_uvs[6 * prim + set * 3 + 0];

@@ -3,9 +3,10 @@
 #ifndef GJ_RENDER_CAMERA_H
 #define GJ_RENDER_CAMERA_H
 
+#include "compat.h"
 #include "render/frame.h"
 
-static inline void gj_camera_ray(__global const gj_frame *fr, uint pixel, float2 u, float3 *org, float3 *dir)
+GJ_INLINE void gj_camera_ray(__global const gj_frame *fr, uint pixel, float2 u, float3 *org, float3 *dir)
 {
     int px = (int)(pixel % (uint)fr->width), py = (int)(pixel / (uint)fr->width);
     float sx = (2.0f * ((float)px + u.x) / (float)fr->width - 1.0f) * fr->tan_half_fov_y * fr->aspect;

@@ -13,6 +13,7 @@
 #ifndef GJ_RENDER_MEDIUM_BOUNDARY_H
 #define GJ_RENDER_MEDIUM_BOUNDARY_H
 
+#include "compat.h"
 #include "optics/fresnel.h"
 
 /* dir: the path's ray (unit); n: the surface normal on the ray's side (dot(n, dir) < 0);
@@ -23,7 +24,7 @@
  * choice multiplies one polarization by up to 2 per reflection: heavy tails inside
  * a glass sphere). Returns 1 for a refraction (the path crosses into n_b), 0 for a
  * reflection. */
-static inline int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, float2 n_b, float u,
+GJ_INLINE int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, float2 n_b, float u,
                                          const cmat3 *T, float3 *wi, cmat3 *J, float *weight)
 {
     float cos_a = fmin(fmax(-dot(n, dir), 0.0f), 1.0f);

@@ -6,10 +6,11 @@
 #ifndef GJ_RENDER_SHEET_H
 #define GJ_RENDER_SHEET_H
 
+#include "compat.h"
 #include "optics/elements.h"
 #include "render/optics_gpu.h"
 
-static inline cmat3 gj_sheet_jones(__global const gj_gpu_optics *o, float3 w_light, float3 ng, float lambda)
+GJ_INLINE cmat3 gj_sheet_jones(__global const gj_gpu_optics *o, float3 w_light, float3 ng, float lambda)
 {
     float3 axis = vload3(0, o->axis);
     if (o->element == 1)
@@ -29,7 +30,7 @@ static inline cmat3 gj_sheet_jones(__global const gj_gpu_optics *o, float3 w_lig
 
 /* The sheet's intensity transmittance for unpolarized light (the scalar transport
  * of GJ_NO_POLARIZATION: a polarizer is a neutral filter, a retarder transparent). */
-static inline float gj_sheet_unpolarized(__global const gj_gpu_optics *o)
+GJ_INLINE float gj_sheet_unpolarized(__global const gj_gpu_optics *o)
 {
     if (o->element == 2) return o->t_pass * o->t_pass;
     return 0.5f * (o->t_pass * o->t_pass + o->t_block * o->t_block);

@@ -3,9 +3,11 @@
 #ifndef GJ_SAMPLING_MIS_H
 #define GJ_SAMPLING_MIS_H
 
+#include "compat.h"
+
 /* Weight of the strategy with density `pa` against one with density `pb`. An
  * infinite pa (a delta strategy) gets weight 1. */
-static inline float gj_mis_power(float pa, float pb)
+GJ_INLINE float gj_mis_power(float pa, float pb)
 {
     if (isinf(pa)) return 1.0f;
     float a = pa * pa, b = pb * pb;

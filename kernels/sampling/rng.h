@@ -19,7 +19,9 @@
 #ifndef GJ_SAMPLING_RNG_H
 #define GJ_SAMPLING_RNG_H
 
-static inline uint3 gj_pcg3d(uint3 v)
+#include "compat.h"
+
+GJ_INLINE uint3 gj_pcg3d(uint3 v)
 {
     v = v * 1664525u + 1013904223u;
     v.x += v.y * v.z; v.y += v.z * v.x; v.z += v.x * v.y;
@@ -45,7 +47,7 @@ static inline uint3 gj_pcg3d(uint3 v)
  * sequence index) and the render seed. */
 typedef struct gj_rng { uint pixel, sample, seed; } gj_rng;
 
-static inline gj_rng gj_rng_key(uint pixel, uint sample, uint seed)
+GJ_INLINE gj_rng gj_rng_key(uint pixel, uint sample, uint seed)
 {
     gj_rng r;
     r.pixel = pixel;
@@ -54,7 +56,7 @@ static inline gj_rng gj_rng_key(uint pixel, uint sample, uint seed)
     return r;
 }
 
-static inline uint gj_reverse_bits(uint x)
+GJ_INLINE uint gj_reverse_bits(uint x)
 {
     x = (x << 16) | (x >> 16);
     x = ((x & 0x00ff00ffu) << 8) | ((x >> 8) & 0x00ff00ffu);
@@ -69,7 +71,7 @@ static inline uint gj_reverse_bits(uint x)
  * (adds, odd multiplies, x ^= x * even). On bit-reversed fixed-point values this
  * is a nested (Owen) scramble; the add makes the result uniform for a uniform
  * seed. Constants: N. Vegdahl's improved variant of Burley's (2020) hash. */
-static inline uint gj_lk_scramble(uint x, uint seed)
+GJ_INLINE uint gj_lk_scramble(uint x, uint seed)
 {
     x ^= x * 0x3d20adeau;
     x += seed;
@@ -81,7 +83,7 @@ static inline uint gj_lk_scramble(uint x, uint seed)
 
 /* Owen-scrambled shuffle of the sample index: maps every aligned block of 2^k
  * indices onto an aligned block of 2^k indices, so prefixes stay nets. */
-static inline uint gj_shuffle_index(uint n, uint seed)
+GJ_INLINE uint gj_shuffle_index(uint n, uint seed)
 {
     return gj_reverse_bits(gj_lk_scramble(gj_reverse_bits(n), seed));
 }
@@ -90,7 +92,7 @@ static inline uint gj_shuffle_index(uint n, uint seed)
  * direction numbers rv_b = (1 + X)^b (bit k <-> X^k) over the set bits b of n.
  * Since (1 + X)^b = X^b prod_{j in b} (1 + X^-(2^j)) over GF(2), five butterfly
  * steps compute it (no 32-step loop). */
-static inline uint gj_sobol1_reversed(uint n)
+GJ_INLINE uint gj_sobol1_reversed(uint n)
 {
     n ^= (n & 0xaaaaaaaau) >> 1;
     n ^= (n & 0xccccccccu) >> 2;
@@ -123,14 +125,14 @@ __constant uint gj_sobol2_nibbles[8][16] = {
     0xaaaa00a3u, 0xbcbc00b4u, 0x93930099u, 0x8585008eu, 0xdddd00d2u, 0xcbcb00c5u, 0xe4e400e8u, 0xf2f200ffu
 };
 
-static inline uint gj_sobol2_reversed(uint n)
+GJ_INLINE uint gj_sobol2_reversed(uint n)
 {
     uint r = 0u;
     for (int c = 0; c < 8; c++) r ^= gj_sobol2_nibbles[c][(n >> (4 * c)) & 15u];
     return r;
 }
 
-static inline float gj_u32_to_unit(uint v)
+GJ_INLINE float gj_u32_to_unit(uint v)
 {
     return (float)(v >> 8) * (1.0f / 16777216.0f); /* 24 bits: [0, 1), never 1 */
 }
@@ -142,7 +144,7 @@ static inline float gj_u32_to_unit(uint v)
  * samples of a pixel that hit an object (an edge through the pixel) still have
  * stratified wavelengths (one wavelength per path: a bright emitter's edge pixels
  * otherwise carry most of the image's error). */
-static inline float4 gj_rng_camera(gj_rng r)
+GJ_INLINE float4 gj_rng_camera(gj_rng r)
 {
     uint3 s = gj_pcg3d((uint3)(r.pixel, GJ_DIM_PIXEL, r.seed));
     uint sz = gj_pcg3d((uint3)(r.pixel, GJ_DIM_LAMBDA, r.seed)).x;
@@ -155,7 +157,7 @@ static inline float4 gj_rng_camera(gj_rng r)
 
 /* One Owen-scrambled, index-shuffled Sobol pair (dimensions 0 and 1 of the
  * sequence) of the pixel's sample index, for the dimension pair `dim`. */
-static inline float2 gj_rng_sobol_pair(gj_rng r, uint dim)
+GJ_INLINE float2 gj_rng_sobol_pair(gj_rng r, uint dim)
 {
     uint3 s = gj_pcg3d((uint3)(r.pixel, dim, r.seed));
     uint n = gj_shuffle_index(r.sample, s.x);
@@ -174,7 +176,7 @@ static inline float2 gj_rng_sobol_pair(gj_rng r, uint dim)
 #define GJ_DIM_SOBOL_END 0u
 #endif
 
-static inline float gj_rng_1d(gj_rng r, uint dim)
+GJ_INLINE float gj_rng_1d(gj_rng r, uint dim)
 {
     if (dim < GJ_DIM_SOBOL_END) {
         uint2 s = gj_pcg3d((uint3)(r.pixel, dim, r.seed)).xy;
@@ -186,14 +188,14 @@ static inline float gj_rng_1d(gj_rng r, uint dim)
 }
 
 /* Two uniform floats (dimensions dim and dim+1 are consumed). */
-static inline float2 gj_rng_2d(gj_rng r, uint dim)
+GJ_INLINE float2 gj_rng_2d(gj_rng r, uint dim)
 {
     if (dim < GJ_DIM_SOBOL_END) return gj_rng_sobol_pair(r, dim);
     uint3 h = gj_pcg3d((uint3)(r.pixel, r.sample ^ (r.seed * 0x9E3779B9u), dim));
     return (float2)(gj_u32_to_unit(h.x), gj_u32_to_unit(h.y));
 }
 
-static inline uint gj_vertex_dim(int vertex, uint offset)
+GJ_INLINE uint gj_vertex_dim(int vertex, uint offset)
 {
     return GJ_DIM_VERTEX0 + (uint)vertex * GJ_DIM_PER_VERTEX + offset;
 }

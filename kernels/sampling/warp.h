@@ -3,13 +3,15 @@
 #ifndef GJ_SAMPLING_WARP_H
 #define GJ_SAMPLING_WARP_H
 
+#include "compat.h"
+
 #define GJ_PI      3.14159265358979323846f
 #define GJ_INV_PI  0.31830988618379067154f
 
 /* cos and sin of a in [-pi/4, pi/4] by Taylor polynomials (degree 8 and 9: error
  * below 4e-9 there, under float rounding): the library's sin/cos with argument
  * reduction cost more than the whole BRDF sample on PoCL's CPU device. */
-static inline float2 gj_cos_sin_quarter(float a)
+GJ_INLINE float2 gj_cos_sin_quarter(float a)
 {
     float a2 = a * a;
     float c = 1.0f + a2 * (-0.5f + a2 * (1.0f / 24.0f + a2 * (-1.0f / 720.0f + a2 * (1.0f / 40320.0f))));
@@ -20,7 +22,7 @@ static inline float2 gj_cos_sin_quarter(float a)
 /* Concentric map of the square to the unit disk (Shirley & Chiu 1997): the
  * angle is (pi/4) o.y/o.x or pi/2 - (pi/4) o.x/o.y, so only cos/sin on
  * [-pi/4, pi/4] are needed. */
-static inline float2 gj_square_to_disk(float2 u)
+GJ_INLINE float2 gj_square_to_disk(float2 u)
 {
     float2 o = 2.0f * u - 1.0f;
     if (o.x == 0.0f && o.y == 0.0f) return (float2)(0.0f, 0.0f);
@@ -33,27 +35,27 @@ static inline float2 gj_square_to_disk(float2 u)
 }
 
 /* Cosine-weighted hemisphere around +z (Malley's method); pdf = cos / pi. */
-static inline float3 gj_square_to_cosine_hemisphere(float2 u)
+GJ_INLINE float3 gj_square_to_cosine_hemisphere(float2 u)
 {
     float2 d = gj_square_to_disk(u);
     float z = sqrt(fmax(0.0f, 1.0f - d.x * d.x - d.y * d.y));
     return (float3)(d.x, d.y, z);
 }
 
-static inline float gj_cosine_hemisphere_pdf(float cos_theta)
+GJ_INLINE float gj_cosine_hemisphere_pdf(float cos_theta)
 {
     return fmax(cos_theta, 0.0f) * GJ_INV_PI;
 }
 
 /* Uniform point on a triangle (barycentrics b1, b2) by the square-root warp. */
-static inline float2 gj_square_to_triangle(float2 u)
+GJ_INLINE float2 gj_square_to_triangle(float2 u)
 {
     float s = sqrt(u.x);
     return (float2)(1.0f - s, u.y * s);
 }
 
 /* Uniform direction on the unit sphere; pdf = 1 / (4 pi). */
-static inline float3 gj_square_to_sphere(float2 u)
+GJ_INLINE float3 gj_square_to_sphere(float2 u)
 {
     float z = 1.0f - 2.0f * u.x;
     float r = sqrt(fmax(0.0f, 1.0f - z * z));
@@ -63,7 +65,7 @@ static inline float3 gj_square_to_sphere(float2 u)
 
 /* Uniform direction in the cone around +z with cos(half angle) = cos_max;
  * pdf = 1 / (2 pi (1 - cos_max)). */
-static inline float3 gj_square_to_cone(float2 u, float cos_max)
+GJ_INLINE float3 gj_square_to_cone(float2 u, float cos_max)
 {
     float z = 1.0f - u.x * (1.0f - cos_max);
     float r = sqrt(fmax(0.0f, 1.0f - z * z));
@@ -72,7 +74,7 @@ static inline float3 gj_square_to_cone(float2 u, float cos_max)
 }
 
 /* Orthonormal basis (t, b, n) around a unit n (Duff et al. 2017, JCGT 6(1)). */
-static inline void gj_onb(float3 n, float3 *t, float3 *b)
+GJ_INLINE void gj_onb(float3 n, float3 *t, float3 *b)
 {
     float sign = n.z >= 0.0f ? 1.0f : -1.0f;
     float a = -1.0f / (sign + n.z);
@@ -81,7 +83,7 @@ static inline void gj_onb(float3 n, float3 *t, float3 *b)
     *b = (float3)(c, sign + n.y * n.y * a, -n.y);
 }
 
-static inline float3 gj_to_world(float3 v, float3 t, float3 b, float3 n)
+GJ_INLINE float3 gj_to_world(float3 v, float3 t, float3 b, float3 n)
 {
     return v.x * t + v.y * b + v.z * n;
 }

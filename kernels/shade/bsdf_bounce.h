@@ -36,7 +36,7 @@ GJ_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_shade_pa
     /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
     float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
     return gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, rec->metallic * mr.x,
-                            gj_mat_alpha(mat->roughness * mr.y), u_alpha);
+                            gj_ggx_alpha(mat->roughness * mr.y), u_alpha);
 }
 
 /* Samples one lobe of the BSDF at the hit (ns: shading normal, ngf: front-side geometric

@@ -1,13 +1,14 @@
 /* Test kernels for the polarization BSDFs (kernels/materials/bsdf.h), float build.
  * Each work-item is one configuration; Monte Carlo loops run inside it with a
  * counter-based hash (fixed trip count = the row's sample count). */
+#include "compat.h"
 #include "materials/bsdf.h"
 
 #define IN_STRIDE 20
 #define OUT_STRIDE 12
 
 /* PCG-style integer hash (O'Neill 2014 output permutation) -> uniform [0, 1). */
-static inline float u01(uint a, uint b)
+GJ_INLINE float u01(uint a, uint b)
 {
     uint s = a * 747796405u + b * 2891336453u + 1442695041u;
     s = s * 747796405u + 2891336453u;
@@ -19,7 +20,7 @@ static inline float u01(uint a, uint b)
 /* Coherency J P(d) J^H / 2 (times k), accumulated as its Stokes vector in the frame
  * (ex, ey) (S2 = 2 Re(conj Ex Ey), S3 = 2 Im(conj Ex Ey), jones_path.h). Fields J s1, J s2
  * for an orthonormal basis (s1, s2) of the plane transverse to d. */
-static inline float4 stokes_of(gj_jones_iface j, float3 d, float3 ex, float3 ey, float k)
+GJ_INLINE float4 stokes_of(gj_jones_iface j, float3 d, float3 ex, float3 ey, float k)
 {
     float3 s1, s2;
     gj_onb(d, &s1, &s2);
@@ -37,7 +38,7 @@ static inline float4 stokes_of(gj_jones_iface j, float3 d, float3 ex, float3 ey,
 }
 
 /* Unpolarized intensity fraction ||J P(d)||^2 / 2. */
-static inline float trans_of(gj_jones_iface j, float3 d)
+GJ_INLINE float trans_of(gj_jones_iface j, float3 d)
 {
     float3 ex, ey;
     gj_onb(-d, &ex, &ey);   /* any frame: S0 only */
