@@ -1,6 +1,6 @@
 /* The plain-C side of the vendor optics extensions (host/scene/optics.h): defaults,
  * unit conversions, checks and the local -> world resolution of axes. The JSON itself is
- * read in scene_gltf.cpp. */
+ * read in optics_gltf.cpp. */
 #include "scene/optics.h"
 
 #include "spectral/metals.h"

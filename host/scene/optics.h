@@ -5,7 +5,7 @@
  * one), conductors (tabulated metals by name or a constant n + ik) and the polarization
  * of emitted light.
  *
- * The loader (scene_gltf.cpp) parses the JSON and fills these structs through the plain-C
+ * The loader (optics_gltf.cpp) parses the JSON and fills these structs through the plain-C
  * helpers below (defaults, unit conversions, checks, local -> world). Every vector here
  * is in WORLD space, unit length; every length unit is the scene's (metres).
  *

@@ -1,5 +1,5 @@
 /* The C side of the scene: freeing, defaults (material, camera) and the checks
- * every loaded scene passes. The glTF reader itself is scene_gltf.cpp. */
+ * every loaded scene passes. The glTF reader itself is gltf_loader.cpp (gltf_internal.hpp). */
 #include "scene/scene.h"
 
 #include <math.h>
@@ -7,6 +7,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* Every texture reference of material *m, as an initializer of an array of pointers
+ * (gj_material_default sets them, gj_scene_validate checks them). */
+#define GJ_MATERIAL_TEXREFS(m)                                                                \
+    {&(m)->base_color_tex, &(m)->metallic_roughness_tex, &(m)->emissive_tex, &(m)->normal_tex,  \
+     &(m)->iridescence_thickness_tex, &(m)->occlusion_tex, &(m)->transmission_tex,            \
+     &(m)->specular_tex, &(m)->specular_color_tex, &(m)->thickness_tex, &(m)->iridescence_tex}
 
 void gj_scene_free(gj_scene *scene)
 {
@@ -66,20 +73,11 @@ gj_material gj_material_default(void)
     m.alpha_mode = GJ_ALPHA_OPAQUE;
     m.alpha_cutoff = 0.5f;
     m.double_sided = 0;
-    m.base_color_tex = gj_texref_none();
-    m.metallic_roughness_tex = gj_texref_none();
-    m.emissive_tex = gj_texref_none();
-    m.normal_tex = gj_texref_none();
-    m.iridescence_thickness_tex = gj_texref_none();
+    gj_texref *const refs[] = GJ_MATERIAL_TEXREFS(&m);
+    for (size_t r = 0; r < sizeof refs / sizeof refs[0]; ++r) *refs[r] = gj_texref_none();
     m.extras_json[0] = '\0';
     m.normal_scale = 1.0f;
     m.occlusion_strength = 1.0f;
-    m.occlusion_tex = gj_texref_none();
-    m.transmission_tex = gj_texref_none();
-    m.specular_tex = gj_texref_none();
-    m.specular_color_tex = gj_texref_none();
-    m.thickness_tex = gj_texref_none();
-    m.iridescence_tex = gj_texref_none();
     m.optics = gj_material_optics_none();
     return m;
 }
@@ -215,12 +213,7 @@ int gj_scene_validate(const gj_scene *scene, char *err, size_t errlen)
     }
     for (size_t m = 0; m < scene->num_materials; ++m) {
         const gj_material *mat = &scene->materials[m];
-        const gj_texref *refs[] = {
-            &mat->base_color_tex, &mat->metallic_roughness_tex, &mat->emissive_tex,
-            &mat->normal_tex, &mat->iridescence_thickness_tex, &mat->occlusion_tex,
-            &mat->transmission_tex, &mat->specular_tex, &mat->specular_color_tex,
-            &mat->thickness_tex, &mat->iridescence_tex,
-        };
+        const gj_texref *const refs[] = GJ_MATERIAL_TEXREFS(mat);
         char oerr[256];
         if (gj_material_optics_check(&mat->optics, oerr, sizeof oerr) != 0)
             return fail(scene, err, errlen, "material %zu ('%s'): %s", m, mat->name, oerr);

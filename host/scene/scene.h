@@ -1,6 +1,6 @@
 /* The scene as the renderer sees it: world-space triangles with per-vertex
  * attributes, materials, textures, punctual lights, cameras and the environment.
- * Loaded from glTF 2.0 by scene_gltf.cpp (tinygltf behind this C API); every
+ * Loaded from glTF 2.0 by gltf_loader.cpp (tinygltf behind this C API); every
  * other part of gjpt is C and uses only this header.
  *
  * Units: metres, radians. Colours are linear Rec.709, as glTF stores them. */

@@ -1,0 +1,143 @@
+// glTF materials -> gj_material: pbrMetallicRoughness, the normal, occlusion and emissive
+// textures, alpha mode, extras, and the KHR_materials_* extensions (emissive_strength,
+// specular, ior, transmission, volume, dispersion, iridescence). The project's optics
+// extensions of a material are read by optics_gltf.cpp (read_optics, called last).
+#include "scene/gltf_internal.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+namespace gj_gltf {
+
+namespace {
+
+// Cuts s to fit n bytes (with the NUL) without splitting a UTF-8 sequence.
+bool copy_utf8_truncated(char *dst, size_t n, const std::string &s)
+{
+    size_t len = s.size();
+    bool cut = false;
+    if (len + 1 > n) {
+        len = n - 1;
+        while (len > 0 && (static_cast<unsigned char>(s[len]) & 0xC0) == 0x80) --len;
+        cut = true;
+    }
+    memcpy(dst, s.data(), len);
+    dst[len] = '\0';
+    return cut;
+}
+
+} // namespace
+
+void Loader::read_materials()
+{
+    for (size_t i = 0; i < m_.materials.size(); ++i) {
+        const tinygltf::Material &src = m_.materials[i];
+        const std::string ctx = strf("material %zu ('%s')", i, src.name.c_str());
+        gj_material mat = gj_material_default();
+        copy_name(mat.name, sizeof mat.name, src.name.empty() ? strf("material%zu", i) : src.name);
+        // A textureInfo of the material (pbr, normal, occlusion, emissive).
+        auto tex = [&](const auto &info, const char *name) {
+            return texref(info.index, info.texCoord, info.extensions, ctx + " " + name);
+        };
+        // A textureInfo inside an extension object, when present.
+        auto ext_tex = [&](const tinygltf::Value &ext, const char *key, gj_texref &out) {
+            if (ext.Has(key)) out = texref_value(ext.Get(key), ctx + " " + key);
+        };
+        // An RGB factor of an extension, (1, 1, 1) when absent.
+        auto ext_rgb = [](const tinygltf::Value &ext, const char *key, float out[3]) {
+            double c[3] = {1, 1, 1};
+            num_array(ext, key, 3, c);
+            for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(c[k]);
+        };
+
+        const tinygltf::PbrMetallicRoughness &pbr = src.pbrMetallicRoughness;
+        if (pbr.baseColorFactor.size() != 4) fail("%s: baseColorFactor needs 4 values", ctx.c_str());
+        for (int k = 0; k < 4; ++k) mat.base_color[k] = static_cast<float>(pbr.baseColorFactor[k]);
+        mat.metallic = static_cast<float>(pbr.metallicFactor);
+        mat.roughness = static_cast<float>(pbr.roughnessFactor);
+        mat.base_color_tex = tex(pbr.baseColorTexture, "baseColorTexture");
+        mat.metallic_roughness_tex = tex(pbr.metallicRoughnessTexture, "metallicRoughnessTexture");
+        mat.normal_tex = tex(src.normalTexture, "normalTexture");
+        mat.normal_scale = static_cast<float>(src.normalTexture.scale);
+        mat.occlusion_tex = tex(src.occlusionTexture, "occlusionTexture");
+        mat.occlusion_strength = static_cast<float>(src.occlusionTexture.strength);
+        mat.emissive_tex = tex(src.emissiveTexture, "emissiveTexture");
+
+        double emissive[3] = {0, 0, 0};
+        if (!src.emissiveFactor.empty()) {
+            if (src.emissiveFactor.size() != 3) fail("%s: emissiveFactor needs 3 values", ctx.c_str());
+            for (int k = 0; k < 3; ++k) emissive[k] = src.emissiveFactor[k];
+        }
+        double strength = 1.0;
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_emissive_strength"))
+            strength = num(*e, "emissiveStrength", 1.0);
+        for (int k = 0; k < 3; ++k) mat.emissive[k] = static_cast<float>(emissive[k] * strength);
+
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_specular")) {
+            mat.specular = static_cast<float>(num(*e, "specularFactor", 1.0));
+            ext_rgb(*e, "specularColorFactor", mat.specular_color);
+            ext_tex(*e, "specularTexture", mat.specular_tex);
+            ext_tex(*e, "specularColorTexture", mat.specular_color_tex);
+        }
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_ior"))
+            mat.ior = static_cast<float>(num(*e, "ior", 1.5));
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_transmission")) {
+            mat.transmission = static_cast<float>(num(*e, "transmissionFactor", 0.0));
+            ext_tex(*e, "transmissionTexture", mat.transmission_tex);
+        }
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_volume")) {
+            mat.thickness = static_cast<float>(num(*e, "thicknessFactor", 0.0));
+            mat.attenuation_distance = static_cast<float>(num(*e, "attenuationDistance", INFINITY));
+            ext_rgb(*e, "attenuationColor", mat.attenuation_color);
+            ext_tex(*e, "thicknessTexture", mat.thickness_tex);
+        }
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_dispersion"))
+            mat.dispersion = static_cast<float>(num(*e, "dispersion", 0.0));
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_iridescence")) {
+            mat.iridescence = static_cast<float>(num(*e, "iridescenceFactor", 0.0));
+            mat.iridescence_ior = static_cast<float>(num(*e, "iridescenceIor", 1.3));
+            mat.iridescence_thickness[0] = static_cast<float>(num(*e, "iridescenceThicknessMinimum", 100.0));
+            mat.iridescence_thickness[1] = static_cast<float>(num(*e, "iridescenceThicknessMaximum", 400.0));
+            ext_tex(*e, "iridescenceTexture", mat.iridescence_tex);
+            ext_tex(*e, "iridescenceThicknessTexture", mat.iridescence_thickness_tex);
+        }
+        for (const auto &kv : src.extensions) {
+            if (!is_supported_extension(kv.first))
+                warnings.push_back(strf("%s: extension '%s' ignored", ctx.c_str(), kv.first.c_str()));
+        }
+
+        if (src.alphaMode == "OPAQUE") {
+            mat.alpha_mode = GJ_ALPHA_OPAQUE;
+        } else if (src.alphaMode == "MASK") {
+            mat.alpha_mode = GJ_ALPHA_MASK;
+        } else if (src.alphaMode == "BLEND") {
+            mat.alpha_mode = GJ_ALPHA_BLEND;
+        } else {
+            fail("%s: unknown alphaMode '%s'", ctx.c_str(), src.alphaMode.c_str());
+        }
+        mat.alpha_cutoff = static_cast<float>(src.alphaCutoff);
+        mat.double_sided = src.doubleSided ? 1 : 0;
+
+        if (!src.extras_json_string.empty() && src.extras_json_string != "null") {
+            if (copy_utf8_truncated(mat.extras_json, sizeof mat.extras_json, src.extras_json_string))
+                warnings.push_back(strf("%s: extras JSON (%zu bytes) cut to %zu bytes", ctx.c_str(),
+                                        src.extras_json_string.size(), strlen(mat.extras_json)));
+        }
+
+        // Every value the renderer reads must be a finite number (attenuation distance may be +inf).
+        const float check[] = {mat.base_color[0], mat.base_color[1], mat.base_color[2], mat.base_color[3],
+                               mat.metallic, mat.roughness, mat.emissive[0], mat.emissive[1], mat.emissive[2],
+                               mat.specular, mat.specular_color[0], mat.specular_color[1],
+                               mat.specular_color[2], mat.ior, mat.transmission, mat.dispersion,
+                               mat.thickness, mat.iridescence, mat.iridescence_ior,
+                               mat.iridescence_thickness[0], mat.iridescence_thickness[1], mat.alpha_cutoff};
+        for (float v : check)
+            if (!std::isfinite(v)) fail("%s: a material parameter is not finite", ctx.c_str());
+        if (std::isnan(mat.attenuation_distance)) fail("%s: attenuationDistance is NaN", ctx.c_str());
+        read_optics(i, src, mat);
+        mats_.push_back(mat);
+    }
+}
+
+} // namespace gj_gltf
