@@ -133,3 +133,25 @@ $(BUILD)/tests/test_host_spectrum $(BUILD)/san/tests/test_host_spectrum: | $(RGB
 $(BUILD)/tools/exr_diff: $(BUILD)/obj/tools/exr_diff.o $(BUILD)/libgjpt.a
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+
+# The project's extension schemas (docs/extensions/*.schema.json) embedded in the library as C
+# strings, so that the renderer checks extension objects against them on load wherever it is
+# installed (host/scene/optics_schema.h). Each line escaped by sed; no generator to build.
+OPTICS_SCHEMAS   := $(sort $(wildcard docs/extensions/*.schema.json))
+OPTICS_SCHEMAS_C := $(BUILD)/gen/scene/optics_schemas.c
+$(OPTICS_SCHEMAS_C): $(OPTICS_SCHEMAS)
+	@mkdir -p $(@D)
+	@{ echo '/* Made by the Makefile from docs/extensions/<name>.schema.json: do not edit. */'; \
+	  echo '#include "scene/optics_schema.h"'; echo 'const gj_embedded_schema gj_optics_schemas[] = {'; \
+	  for f in $(OPTICS_SCHEMAS); do \
+	    echo "{\"$$(basename $$f .schema.json)\","; sed -e 's/[\\"?]/\\&/g' -e 's/^/ "/' -e 's/$$/\\n"/' $$f; echo '},'; \
+	  done; \
+	  echo '};'; echo 'const size_t gj_optics_schema_count = $(words $(OPTICS_SCHEMAS));'; } >$@.tmp && mv $@.tmp $@
+$(BUILD)/obj/gen/%.o: $(BUILD)/gen/%.c | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -MMD -MP -c $< -o $@
+$(BUILD)/san/gen/%.o: $(BUILD)/gen/%.c | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(SAN) -O1 -MMD -MP -c $< -o $@
+$(BUILD)/libgjpt.a: $(BUILD)/obj/gen/scene/optics_schemas.o
+$(BUILD)/libgjpt_san.a: $(BUILD)/san/gen/scene/optics_schemas.o

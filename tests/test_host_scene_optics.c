@@ -2,7 +2,10 @@
  * every extension from small files (values, defaults, axes through rotated / scaled nodes,
  * per-node material copies), the benchmark polarizer scenes' extras, one bad file per
  * defect (message and non-zero return), the shipped optics scenes and the documented
- * examples. Data: tests/data/scenes/optics/ (make_optics_tests.py) and scenes/.
+ * examples, and the extensions' JSON Schemas checked on load (what they catch beyond the
+ * loader's own checks, where the two agree, the validator's messages, every good file of
+ * scenes/ and tests/data accepted). Data: tests/data/scenes/optics/ (make_optics_tests.py)
+ * and scenes/.
  *
  * Expected numbers are worked out by hand from the files (the comments say how). */
 #include <math.h>
@@ -14,8 +17,12 @@
 #include <string.h>
 
 #include <cmocka.h>
+#include <cjson/cJSON.h>
+#include <dirent.h>
+#include <sys/stat.h>
 
 #include "spectral/metals.h"
+#include "scene/optics_schema.h"
 #include "scene/scene.h"
 
 /* The kernels' media header, evaluated on the host in double precision on the records the
@@ -466,7 +473,55 @@ static const struct {
     {"extras_axis", "material 1 'bad_extras_axis': extras.polarizer.transmission_axis_world: expected 3 numbers"},
     {"extras_type", "extras.retarder.type: unknown type 'wave_plate'"},
     {"extras_retardance_missing", "extras.retarder: missing required member 'retardance_deg'"},
+    /* caught by the JSON Schema only: the loader alone loads these, with warnings at most */
+    {"schema_element_extensions", "material 1 'bad_schema_element_extensions': GJPT_materials_optical_element.extensions: "
+                                  "expected an object, got a number (GJPT_materials_optical_element.schema.json)"},
+    {"schema_element_retardances", "GJPT_materials_optical_element: give retardance_deg or retardance_waves, not both "
+                                   "(GJPT_materials_optical_element.schema.json)"},
+    {"schema_medium_unused_axis", "GJPT_materials_medium.optic_axis: expected 3 items, got 2 (GJPT_materials_medium.schema.json)"},
+    {"schema_medium_raw_absorption", "GJPT_materials_medium.absorption: -0.1 is not >= 0 (GJPT_materials_medium.schema.json)"},
+    {"schema_emitter_handedness", "GJPT_emitter_polarization.handedness: unknown value 'up' (expected \"left\" or "
+                                  "\"right\") (GJPT_emitter_polarization.schema.json)"},
 };
+
+/* The bad files whose extension objects the schema alone accepts: defects only the loader's
+ * semantic checks see (zero axes, degenerate axes, a Sellmeier pole, passivity, an unknown
+ * metal, the primitive's normal, combinations of extensions) and the extras (no schema).
+ * The schema alone rejects every other bad file too. */
+static const char *const kSchemaPasses[] = {
+    "element_axis_zero",      "element_circular_closed",  "element_circular_axis_normal",
+    "medium_optic_axis_zero", "medium_sellmeier_pole",    "medium_axes_degenerate",
+    "medium_axes_zero",       "medium_raw_gain",          "medium_cd_no_absorption",
+    "medium_with_element",    "conductor_metal",          "emitter_reference_axis",
+    "extras_axis",            "extras_type",              "extras_retardance_missing",
+};
+
+/* The schema's verdict on the "extensions" of material 1 of a bad file (cJSON reads the file:
+ * tinygltf would drop the non-object members some of them have). */
+static int schema_rejects(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    const long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *text = malloc((size_t)n + 1);
+    assert_non_null(text);
+    assert_int_equal(fread(text, 1, (size_t)n, f), (size_t)n);
+    text[n] = '\0';
+    fclose(f);
+    cJSON *g = cJSON_Parse(text);
+    free(text);
+    assert_non_null(g);
+    const cJSON *m = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(g, "materials"), 1);
+    const cJSON *ext = cJSON_GetObjectItemCaseSensitive(m, "extensions");
+    char *json = ext ? cJSON_PrintUnformatted(ext) : NULL;
+    char err[512];
+    const int rc = gj_optics_schema_check(json ? json : "{}", err, sizeof err);
+    cJSON_free(json);
+    cJSON_Delete(g);
+    return rc != 0;
+}
 
 static void test_bad_input(void **state)
 {
@@ -486,7 +541,160 @@ static void test_bad_input(void **state)
         assert_int_equal(s.num_materials, 0);
         assert_null(s.materials);
         gj_scene_free(&s);
+        /* the loader's own checks come first (their messages stay); the schema's name the
+         * schema. Where the loader catches the defect, the schema agrees unless the defect is
+         * one it cannot see (kSchemaPasses). */
+        const int by_schema = strncmp(kBad[i].file, "schema_", 7) == 0;
+        assert_int_equal(strstr(err, ".schema.json)") != NULL, by_schema);
+        int passes = 0;
+        for (size_t k = 0; k < sizeof kSchemaPasses / sizeof kSchemaPasses[0]; ++k)
+            passes = passes || strcmp(kBad[i].file, kSchemaPasses[k]) == 0;
+        if (schema_rejects(path) == passes) print_error("bad_%s: the schema alone %s it\n", kBad[i].file, passes ? "rejects" : "accepts");
+        assert_int_equal(schema_rejects(path), !passes);
     }
+}
+
+/* Every bad_*.gltf of the optics data is in kBad. */
+static void test_bad_files_listed(void **state)
+{
+    (void)state;
+    DIR *d = opendir(DATA);
+    assert_non_null(d);
+    int files = 0;
+    for (struct dirent *e; (e = readdir(d));) {
+        const size_t n = strlen(e->d_name);
+        if (strncmp(e->d_name, "bad_", 4) != 0 || n < 9 || strcmp(e->d_name + n - 5, ".gltf") != 0) continue;
+        ++files;
+        int listed = 0;
+        for (size_t i = 0; i < sizeof kBad / sizeof kBad[0]; ++i)
+            listed = listed || (strlen(kBad[i].file) == n - 9 && strncmp(e->d_name + 4, kBad[i].file, n - 9) == 0);
+        if (!listed) print_error("%s is not in kBad\n", e->d_name);
+        assert_true(listed);
+    }
+    closedir(d);
+    assert_int_equal(files, (int)(sizeof kBad / sizeof kBad[0]));
+}
+
+/* ---- the JSON Schemas (docs/extensions/, embedded at build time) ---------------------- */
+
+static void expect_schema(const char *extensions, const char *what)
+{
+    char err[512];
+    const int rc = gj_optics_schema_check(extensions, err, sizeof err);
+    if (what ? (rc == 0 || !strstr(err, what)) : rc != 0)
+        print_error("%s: rc %d, \"%s\", expected %s\n", extensions, rc, err, what ? what : "valid");
+    if (!what) {
+        assert_int_equal(rc, 0);
+        return;
+    }
+    assert_int_not_equal(rc, 0);
+    assert_non_null(strstr(err, what));
+}
+
+/* The validator's keywords, one message each (the loader's path style, the schema named). */
+static void test_schema_messages(void **state)
+{
+    (void)state;
+    char err[512];
+    assert_int_equal(gj_optics_schemas_build(err, sizeof err), 0);
+    assert_int_equal(gj_optics_schema_count, 4);
+    static const char *const names[] = {"GJPT_emitter_polarization", "GJPT_materials_conductor", "GJPT_materials_medium",
+                                        "GJPT_materials_optical_element"};
+    for (size_t i = 0; i < 4; ++i) assert_string_equal(gj_optics_schemas[i].name, names[i]);
+
+    /* valid, and other extensions are not looked at */
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"uniaxial\", \"n_o\": 1.54, "
+                  "\"n_e\": {\"cauchy\": [1.55, 0.004]}, \"optic_axis\": [0, 0, 1], \"note\": 1}, "
+                  "\"KHR_materials_ior\": {\"ior\": \"x\"}}", NULL);
+    expect_schema("{}", NULL);
+    /* type, of the object itself */
+    expect_schema("{\"GJPT_materials_conductor\": 5}",
+                  "GJPT_materials_conductor: expected an object, got a number (GJPT_materials_conductor.schema.json)");
+    /* $ref + oneOf: every alternative wants another type; or the one the value was meant to be */
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"isotropic\", \"ior\": \"glass\"}}",
+                  "GJPT_materials_medium.ior: expected a number or an object, got a string");
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"isotropic\", \"ior\": {\"cauchy\": [1.5, \"x\"]}}}",
+                  "GJPT_materials_medium.ior.cauchy[1]: expected a number, got a string");
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"isotropic\", \"ior\": {\"cauchy\": [1.5]}}}",
+                  "GJPT_materials_medium.ior.cauchy: expected 2 to 3 items, got 1");
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"isotropic\", \"ior\": 0}}",
+                  "GJPT_materials_medium.ior: 0 is not > 0");
+    /* additionalProperties false (an IOR is one model) */
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"isotropic\", "
+                  "\"ior\": {\"cauchy\": [1.5, 0.01], \"abbe\": {\"nd\": 1.5, \"vd\": 40}}}}",
+                  "GJPT_materials_medium.ior: member 'abbe' is not allowed here");
+    /* items, minItems = maxItems */
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"biaxial\", \"indices\": [1.5, 1.6], "
+                  "\"axes\": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}}",
+                  "GJPT_materials_medium.indices: expected 3 items, got 2");
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"biaxial\", \"indices\": [1.5, 1.6, 1.7], "
+                  "\"axes\": [[1, 0, 0], [0, 1], [0, 0, 1]]}}",
+                  "GJPT_materials_medium.axes[1]: expected 3 items, got 2");
+    /* enum, minimum, maximum */
+    expect_schema("{\"GJPT_emitter_polarization\": {\"type\": \"radial\"}}",
+                  "GJPT_emitter_polarization.type: unknown value 'radial' (expected \"unpolarized\", \"linear\", "
+                  "\"circular\" or \"elliptical\")");
+    expect_schema("{\"GJPT_materials_conductor\": {\"n\": 0.2, \"k\": -1}}", "GJPT_materials_conductor.k: -1 is not >= 0");
+    expect_schema("{\"GJPT_emitter_polarization\": {\"type\": \"circular\", \"handedness\": \"left\", "
+                  "\"ellipticity_deg\": 60}}",
+                  "GJPT_emitter_polarization.ellipticity_deg: 60 is not <= 45");
+    /* if / then: required, const */
+    expect_schema("{\"GJPT_emitter_polarization\": {\"type\": \"circular\"}}",
+                  "GJPT_emitter_polarization: missing required member 'handedness'");
+    expect_schema("{\"GJPT_emitter_polarization\": {\"type\": \"unpolarized\", \"degree\": 0.5}}",
+                  "GJPT_emitter_polarization.degree: must be 0");
+    /* dependentRequired, not (both members; any of some) */
+    expect_schema("{\"GJPT_materials_optical_element\": {\"type\": \"retarder\", \"fast_axis\": [1, 0, 0], "
+                  "\"retardance_waves\": 0.25}}",
+                  "GJPT_materials_optical_element: retardance_waves needs design_wavelength_nm");
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"isotropic\", \"ior\": 1.5, \"absorption\": 0, "
+                  "\"attenuation\": {\"per_m\": 1, \"wavelength_nm\": 500}}}",
+                  "GJPT_materials_medium: give absorption or attenuation, not both");
+    expect_schema("{\"GJPT_materials_conductor\": {\"metal\": \"Au\", \"k\": 1}}",
+                  "GJPT_materials_conductor: must not have n or k");
+    expect_schema("{\"GJPT_materials_conductor\": {\"n\": 0.2}}", "GJPT_materials_conductor: missing required member 'k'");
+    /* not JSON, not an object */
+    expect_schema("[1]", "extensions: expected an object");
+    expect_schema("{", "extensions: ");
+}
+
+/* Every scene of scenes/ and every good file of tests/data (all but bad_*) loads: the schemas
+ * accept what the loader accepts there. */
+static int load_tree(const char *dir)
+{
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    int loaded = 0;
+    for (struct dirent *e; (e = readdir(d));) {
+        if (e->d_name[0] == '.') continue;
+        char path[1024];
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        struct stat st;
+        assert_int_equal(stat(path, &st), 0);
+        if (S_ISDIR(st.st_mode)) {
+            loaded += load_tree(path);
+            continue;
+        }
+        const size_t n = strlen(e->d_name);
+        const int gltf = n > 5 && (strcmp(e->d_name + n - 5, ".gltf") == 0 || strcmp(e->d_name + n - 4, ".glb") == 0);
+        if (!gltf || strncmp(e->d_name, "bad_", 4) == 0) continue;
+        gj_scene s;
+        char err[1024];
+        const int rc = gj_scene_load_gltf(path, &s, err, sizeof err);
+        if (rc != 0) print_error("%s\n", err);
+        assert_int_equal(rc, 0);
+        gj_scene_free(&s);
+        ++loaded;
+    }
+    closedir(d);
+    return loaded;
+}
+
+static void test_schema_good_files(void **state)
+{
+    (void)state;
+    const int n = load_tree(GJPT_SOURCE_DIR "/scenes") + load_tree(GJPT_SOURCE_DIR "/tests/data");
+    assert_true(n >= 50);
 }
 
 /* ---- the shipped scenes and the documented examples ---------------------------------- */
@@ -700,7 +908,8 @@ int main(void)
         cmocka_unit_test(test_conductor), cmocka_unit_test(test_emitter),      cmocka_unit_test(test_required),
         cmocka_unit_test(test_defaults),  cmocka_unit_test(test_bench_extras), cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_helpers),   cmocka_unit_test(test_examples),     cmocka_unit_test(test_scenes),
-        cmocka_unit_test(test_media_through_kernels),
+        cmocka_unit_test(test_media_through_kernels), cmocka_unit_test(test_bad_files_listed),
+        cmocka_unit_test(test_schema_messages), cmocka_unit_test(test_schema_good_files),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

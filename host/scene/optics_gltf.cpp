@@ -22,6 +22,7 @@
 extern "C" {
 #include "spectral/metals.h"
 #include "scene/optics.h"
+#include "scene/optics_schema.h"
 }
 
 namespace gj_gltf {
@@ -617,6 +618,14 @@ void Loader::read_optics(size_t i, const tinygltf::Material &src, gj_material &m
                                        ((f & GJ_OPTICS_ELEMENT_FROM_EXTRAS) ? "a polarizer/retarder in extras" : kElementExt));
     if ((f & GJ_OPTICS_MEDIUM) && (f & GJ_OPTICS_CONDUCTOR))
         parse.error(kConductorExt, std::string("cannot be combined with ") + kMediumExt + " (a metal has no interior)");
+
+    // Then the extension objects against their JSON Schemas (docs/extensions/, embedded): the
+    // structure the checks above do not look at (optics_schema.h).
+    if (element || medium || conductor || emitter) {
+        char e[512];
+        if (gj_optics_schema_check(src.extensions_json_string.c_str(), e, sizeof e) != 0)
+            fail("%s: %s", mctx.c_str(), e);
+    }
 
     // KHR_materials_volume (+ KHR_materials_ior, KHR_materials_dispersion) as an isotropic
     // dispersive medium; its absorption stays as attenuation_color / attenuation_distance

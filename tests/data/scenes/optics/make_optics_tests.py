@@ -291,6 +291,18 @@ def bad_files():
                                                         "retardance_deg": 90}})
     bad("extras_retardance_missing", None, None, extras={"retarder": {"fast_axis_world": [1, 0, 0]}})
 
+    # Caught by the JSON Schemas (docs/extensions/*.schema.json, checked on load after the
+    # loader's own checks) and not by those: a member the type or kind does not use (which the
+    # loader ignores with a warning) given with a wrong type or range, or a member combination
+    # the schema rules out for every type; "extensions" that is not an object.
+    bad("schema_element_extensions", E, {"type": "linear_polarizer", "transmission_axis": [1, 0, 0], "extensions": 5})
+    bad("schema_element_retardances", E, {"type": "linear_polarizer", "transmission_axis": [1, 0, 0],
+                                          "retardance_deg": 90, "retardance_waves": 0.25, "design_wavelength_nm": 550})
+    bad("schema_medium_unused_axis", M, {"kind": "isotropic", "ior": 1.5, "optic_axis": [0, 1]}, box=True)
+    bad("schema_medium_raw_absorption", M, {"kind": "raw", "coefficients": {"g": [1.5, 0]}, "absorption": -0.1},
+        box=True)
+    bad("schema_emitter_handedness", X, {"type": "linear", "handedness": "up"}, **ee)
+
 
 def examples():
     """Each docs/extensions/GJPT_*.md: the first ```json block after '## Example' is a
@@ -311,9 +323,11 @@ def examples():
 
 
 def check_schemas():
-    """With the jsonschema package (optional): every GJPT extension object in the good files
-    and examples validates against docs/extensions/*.schema.json; lists the bad files the
-    schema alone also rejects (the others are caught only by the loader's semantic checks)."""
+    """With the jsonschema package (optional; a second opinion on the loader's own validator,
+    host/scene/json_schema.hpp): every GJPT extension object in the good files and examples
+    validates against docs/extensions/*.schema.json; lists the bad files the schema alone also
+    rejects (the others are caught only by the loader's semantic checks; test_bad_input's
+    kSchemaPasses lists those)."""
     try:
         import jsonschema
     except ImportError:
