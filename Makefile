@@ -155,3 +155,12 @@ $(BUILD)/san/gen/%.o: $(BUILD)/gen/%.c | $(DEPS_OK)
 	$(CC) $(ALL_CFLAGS) $(SAN) -O1 -MMD -MP -c $< -o $@
 $(BUILD)/libgjpt.a: $(BUILD)/obj/gen/scene/optics_schemas.o
 $(BUILD)/libgjpt_san.a: $(BUILD)/san/gen/scene/optics_schemas.o
+
+# The metal n, k tables (host/spectral/metals.h) made from data/ior/*.csv and data/ior/metals.tsv
+# (the metals, their names and sources) by tools/gen_metal_tables.awk.
+METAL_TABLES_C := $(BUILD)/gen/spectral/metal_tables.c
+$(METAL_TABLES_C): tools/gen_metal_tables.awk data/ior/metals.tsv $(wildcard data/ior/*.csv)
+	@mkdir -p $(@D)
+	awk -v dir=data/ior -f tools/gen_metal_tables.awk data/ior/metals.tsv >$@.tmp && mv $@.tmp $@
+$(BUILD)/libgjpt.a: $(BUILD)/obj/gen/spectral/metal_tables.o
+$(BUILD)/libgjpt_san.a: $(BUILD)/san/gen/spectral/metal_tables.o
