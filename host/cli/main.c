@@ -27,22 +27,30 @@ static void on_sigint(int sig)
     signal(SIGINT, SIG_DFL); /* a second Ctrl-C ends the process at once */
 }
 
+/* CLI defaults that are not render options. */
+#define CLI_DEFAULT_WIDTH 256
+#define CLI_DEFAULT_CHECKPOINT_S 60.0
+
 static void usage(FILE *f)
 {
+    gj_render_options d;
+    gj_render_options_default(&d);
     fprintf(f,
         "usage: render SCENE.gltf|.glb -o OUT.exr [options]\n"
         "\n"
         "Spectral, polarization-aware path tracer (OpenCL). Writes a linear Rec.709 EXR.\n"
         "\n"
         "  -o, --output FILE      output EXR (required)\n"
-        "  --spp N                samples per pixel (default 64)\n"
-        "  --width W, --height H  image size (default 256 wide; the other side from the\n"
+        "  --spp N                samples per pixel (default %d)\n"
+        "  --width W, --height H  image size (default %d wide; the other side from the\n"
         "                         camera's aspect ratio, else square)\n"
         "  --max-depth D          path segments as Mitsuba counts them: 1 = emitters seen\n"
-        "                         directly, 2 = direct lighting (default 8; -1 unlimited)\n"
+        "                         directly, 2 = direct lighting (default %d; -1 unlimited)\n"
         "  --rr-depth D           Russian roulette from D segments after a diffuse vertex,\n"
-        "                         after others from max(D, 5) (default 1)\n"
-        "  --seed S               random seed (default 0)\n"
+        "                         after others from max(D, 5) (default %d)\n"
+        "  --seed S               random seed (default %u)\n",
+        d.spp, CLI_DEFAULT_WIDTH, d.max_depth, d.rr_depth, d.seed);
+    fprintf(f,
         "  --camera N             camera index in the file (default 0; none: frame the scene)\n"
         "  --env FILE.exr         equirectangular environment (importance sampled)\n"
         "  --env-color R,G,B      uniform environment radiance (linear RGB)\n"
@@ -60,7 +68,7 @@ static void usage(FILE *f)
         "  --aolp FILE.png        angle of linear polarization, false colour (hue; dark = unpolarized)\n"
         "  --dolp FILE.png        degree of linear polarization, false colour\n"
         "  --time-limit S         stop after S seconds (whole passes are kept)\n"
-        "  --checkpoint S         rewrite the outputs every S seconds (default 60; 0 = never)\n"
+        "  --checkpoint S         rewrite the outputs every S seconds (default %g; 0 = never)\n"
         "  --device N|NAME        OpenCL device: index from --list-devices or a name substring\n"
         "  --list-devices         list OpenCL platforms and devices and exit\n"
         "  --slots N              path slots of the wavefront (default: 8192 CPU, 1048576 GPU)\n"
@@ -70,9 +78,12 @@ static void usage(FILE *f)
         "  --quiet                no progress bar\n"
         "  --help, --version\n"
         "\n"
-        "Exit codes: 0 ok, 1 usage, 2 bad scene or input file, 3 OpenCL/device or kernel\n"
-        "build problem, 4 out of device memory, 5 cannot write output, 130 interrupted\n"
-        "(Ctrl-C; the passes completed were written).\n");
+        "Environment variables and defaults: docs/cli.md.\n"
+        "Exit codes: %d ok, %d usage, %d bad scene or input file, %d OpenCL/device or kernel\n"
+        "build problem, %d out of device memory, %d cannot write output, %d interrupted\n"
+        "(Ctrl-C; the passes completed were written).\n",
+        CLI_DEFAULT_CHECKPOINT_S, GJ_EXIT_OK, GJ_EXIT_USAGE, GJ_EXIT_INPUT, GJ_EXIT_OPENCL, GJ_EXIT_DEVICE_MEMORY,
+        GJ_EXIT_OUTPUT, GJ_EXIT_INTERRUPTED);
 }
 
 typedef struct cli {
@@ -126,7 +137,7 @@ static int parse_args(int argc, char **argv, cli *c)
     c->max_depth = d.max_depth;
     c->rr_depth = d.rr_depth;
     c->seed = d.seed;
-    c->checkpoint = 60.0;
+    c->checkpoint = CLI_DEFAULT_CHECKPOINT_S;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -248,7 +259,7 @@ int main(int argc, char **argv)
     }
     int width = c.width, height = c.height;
     float aspect = file_aspect > 0.0f ? file_aspect : 1.0f;
-    if (!width && !height) width = 256;
+    if (!width && !height) width = CLI_DEFAULT_WIDTH;
     if (!width) width = (int)lroundf(height * aspect);
     if (!height) height = (int)lroundf(width / aspect);
     if (width < 1) width = 1;
