@@ -16,7 +16,7 @@
 
 /* The BSDF of the hit: base colour uplifted at lambda, metallic-roughness and iridescence
  * textures; ngf is the front-side geometric normal. */
-GJ_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_shade_path *pt, const gj_shade_hit *h)
+GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_shade_path *pt, const gj_shade_hit *h)
 {
     __global const gj_gpu_material *mat = h->m;
     float lambda = pt->lambda;
@@ -42,7 +42,7 @@ GJ_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_shade_pa
 /* Samples one lobe of the BSDF at the hit (ns: shading normal, ngf: front-side geometric
  * normal) and updates the path: T (or stokes and w at a depolarizing vertex), sc->w, sc->wi,
  * sc->alive, sc->diffuse_vertex and the stored pdf for MIS. */
-GJ_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 ns,
+GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 ns,
                                     float3 ngf, gj_shade_scatter *sc)
 {
     float3 wo = -pt->dir;

@@ -13,7 +13,7 @@
 #include "shade/shade_path.h"
 
 /* The ray left the scene: the environment (MIS against its importance sampling); the path ends. */
-GJ_INLINE void gj_shade_miss(const gj_scene_data *sd, gj_shade_path *pt)
+GJ_FORCE_INLINE void gj_shade_miss(const gj_scene_data *sd, gj_shade_path *pt)
 {
     __global const gj_frame *fr = sd->fr;
     if (fr->env_type != GJ_ENV_NONE) {
@@ -27,7 +27,7 @@ GJ_INLINE void gj_shade_miss(const gj_scene_data *sd, gj_shade_path *pt)
 }
 
 /* The hit surface's emission toward the previous vertex. */
-GJ_INLINE void gj_shade_emission(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h)
+GJ_FORCE_INLINE void gj_shade_emission(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h)
 {
     __global const gj_gpu_material *mat = h->m;
     if (!(h->front && mat->emit[3] > 0.0f)) return;

@@ -22,7 +22,7 @@ typedef struct gj_shade_scatter {
 } gj_shade_scatter;
 
 /* The segment just traced crossed the medium on top of the path's stack. */
-GJ_INLINE void gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_path *pt, int prim)
+GJ_FORCE_INLINE void gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_path *pt, int prim)
 {
     if (!(pt->med_depth > 0 && prim >= 0)) return;
     __global const gj_gpu_optics *mo = &sd->optics[gj_get_med_stack(pt->ps, pt->med_depth - 1)];
@@ -52,7 +52,7 @@ GJ_INLINE float2 gj_shade_medium_index(const gj_scene_data *sd, int m, float lam
 
 /* A medium's boundary: smooth dielectric between the medium the path is in (n_a) and the one
  * across the surface (n_b); ng is the geometric normal on the ray's side. */
-GJ_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h, float3 ng,
+GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h, float3 ng,
                                         gj_shade_scatter *sc)
 {
     int here = h->mat, med_depth = pt->med_depth;

@@ -20,7 +20,7 @@
 
 /* p: the vertex; ns, ngf: shading and front-side geometric normal; ng_side: the geometric
  * normal on wo's side. */
-GJ_INLINE void gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 p,
+GJ_FORCE_INLINE void gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 p,
                                    float3 ns, float3 ngf, float3 ng_side)
 {
     __global const gj_frame *fr = sd->fr;

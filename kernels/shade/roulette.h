@@ -13,7 +13,7 @@
 /* Russian roulette after a non-diffuse scattering starts no earlier than this depth. */
 #define GJ_RR_DEPTH_GLOSSY 5
 
-GJ_INLINE void gj_shade_roulette(const gj_scene_data *sd, const gj_shade_path *pt, gj_shade_scatter *sc)
+GJ_FORCE_INLINE void gj_shade_roulette(const gj_scene_data *sd, const gj_shade_path *pt, gj_shade_scatter *sc)
 {
     int rr_depth = sd->fr->rr_depth;
     if (!(sc->alive && pt->depth >= (sc->diffuse_vertex ? rr_depth : max(rr_depth, GJ_RR_DEPTH_GLOSSY)))) return;

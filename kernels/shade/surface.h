@@ -9,7 +9,7 @@
 #include "shade/shade_path.h"
 
 /* Position, geometric normal, side and material of the hit, and its base colour. */
-GJ_INLINE void gj_shade_hit_setup(const gj_scene_data *sd, const gj_shade_path *pt, int prim, gj_shade_hit *h)
+GJ_FORCE_INLINE void gj_shade_hit_setup(const gj_scene_data *sd, const gj_shade_path *pt, int prim, gj_shade_hit *h)
 {
     float u = gj_get_hit_u(pt->ps), v = gj_get_hit_v(pt->ps);
     h->prim = prim;
@@ -40,7 +40,7 @@ GJ_INLINE void gj_shade_hit_setup(const gj_scene_data *sd, const gj_shade_path *
 }
 
 /* The interpolated vertex normal (unit) on the side of g, g itself where it vanishes. */
-GJ_INLINE float3 gj_shade_normal(const gj_scene_data *sd, const gj_shade_hit *h, float3 g)
+GJ_FORCE_INLINE float3 gj_shade_normal(const gj_scene_data *sd, const gj_shade_hit *h, float3 g)
 {
     __global const float4 *tn = sd->tri_normals;
     float3 n0 = tn[3 * h->prim].xyz, n1 = tn[3 * h->prim + 1].xyz, n2 = tn[3 * h->prim + 2].xyz;
@@ -53,7 +53,7 @@ GJ_INLINE float3 gj_shade_normal(const gj_scene_data *sd, const gj_shade_hit *h,
 
 /* Alpha MASK: a hit cut out by the material's alpha is no path vertex; the ray goes on
  * unchanged from the hit. Returns 1 (and continues the path) when cut out. */
-GJ_INLINE int gj_shade_cut_out(gj_shade_path *pt, const gj_shade_hit *h)
+GJ_FORCE_INLINE int gj_shade_cut_out(gj_shade_path *pt, const gj_shade_hit *h)
 {
     float alpha_tex = h->textured ? h->texc.w : 1.0f;
     if (!((h->m->flags & GJ_MAT_ALPHA_MASK) && h->base.w * alpha_tex < h->m->alpha_cutoff)) return 0;
@@ -65,7 +65,7 @@ GJ_INLINE int gj_shade_cut_out(gj_shade_path *pt, const gj_shade_hit *h)
 
 /* A sheet: T <- T J(-dir), the ray goes on straight from the hit; a path vertex without
  * scattering (the last scattering vertex and the BSDF pdf are kept for MIS). */
-GJ_INLINE void gj_shade_sheet(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h)
+GJ_FORCE_INLINE void gj_shade_sheet(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h)
 {
     if (sd->fr->max_depth >= 0 && pt->depth >= sd->fr->max_depth) {
         gj_shade_finish(pt->ps, pt->flags);
