@@ -31,18 +31,6 @@
 #include "tools/gjm/cases.h"
 #include "tools/gjm/eval.h"
 
-/* The environment's settings (gj_settings_from_env), the device from --device if given. */
-static const gj_settings *bench_settings(const char *device)
-{
-    static gj_settings s;
-    gj_settings_from_env(&s);
-    if (device) {
-        snprintf(s.device, sizeof s.device, "%s", device);
-        snprintf(s.device_origin, sizeof s.device_origin, "--device");
-    }
-    return &s;
-}
-
 static double now_s(void)
 {
     struct timespec t;
@@ -300,8 +288,11 @@ int main(int argc, char **argv)
     unsetenv("GJPT_NO_CACHE");
 
     char err[1024];
+    gj_settings settings;
+    gj_settings_from_env(&settings);
+    gj_settings_set_device(&settings, device);
     gj_cl cl;
-    if (gj_cl_open(&cl, bench_settings(device), err, sizeof err)) {
+    if (gj_cl_open(&cl, &settings, err, sizeof err)) {
         fprintf(stderr, "bench_gjm: %s\n", err);
         return 1;
     }

@@ -24,18 +24,6 @@
 #include "geometry/bvh.h"
 #include "cl/runtime.h"
 
-/* The environment's settings (gj_settings_from_env), the device from --device if given. */
-static const gj_settings *bench_settings(const char *device)
-{
-    static gj_settings s;
-    gj_settings_from_env(&s);
-    if (device) {
-        snprintf(s.device, sizeof s.device, "%s", device);
-        snprintf(s.device_origin, sizeof s.device_origin, "--device");
-    }
-    return &s;
-}
-
 static void die(const char *msg)
 {
     fprintf(stderr, "bench_traversal: %s\n", msg);
@@ -177,8 +165,11 @@ int main(int argc, char **argv)
     if (!trav) die("out of memory");
     gj_bvh_pack_traversal(&bvh, verts, trav);
 
+    gj_settings settings;
+    gj_settings_from_env(&settings);
+    gj_settings_set_device(&settings, device);
     gj_cl cl;
-    if (gj_cl_open(&cl, bench_settings(device), err, sizeof err)) die(err);
+    if (gj_cl_open(&cl, &settings, err, sizeof err)) die(err);
     cl_program prog;
     char path[GJ_SETTINGS_PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/tests/kernels/bvh_bench.cl", cl.settings.source_dir);

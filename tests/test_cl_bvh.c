@@ -28,20 +28,14 @@
 #include "geometry/bvh.h"
 #include "common/cl_fixture.h"
 #include "cl/runtime.h"
+#include "common/test_util.h"
 
 static gj_cl cl;
 static cl_program prog;
 static cl_kernel k_closest, k_any, k_brute, k_scalar, k_lanes;
 
 static uint64_t rng_state = 12345;
-static double rnd(void) /* splitmix64 -> [0,1) */
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
+static double rnd(void) { return gj_test_rnd(&rng_state); }
 
 typedef struct mesh {
     float *v; /* 9 floats per triangle */

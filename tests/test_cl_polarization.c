@@ -36,6 +36,7 @@
 #include "scene/scene.h"
 #include "scene/optics.h"
 #include "spectral/spectrum.h"
+#include "common/test_util.h"
 
 static int g_rr_depth = 5;   /* Russian roulette from this depth (furnaces: none) */
 /* > 0: every path of render() at this wavelength (gj_render_options.fixed_lambda) */
@@ -152,19 +153,7 @@ static void b_done(builder *b)
     gj_scene_update_emissive(&b->s);
 }
 
-static gj_material m_base(void)
-{
-    gj_material m = gj_material_default();
-    m.base_color[0] = m.base_color[1] = m.base_color[2] = 0.0f;
-    m.base_color[3] = 1.0f;
-    m.metallic = 0.0f;
-    m.roughness = 1.0f;
-    m.specular = 0.0f;
-    m.double_sided = 0;
-    m.emissive[0] = m.emissive[1] = m.emissive[2] = 0.0f;
-    m.optics = gj_material_optics_none();
-    return m;
-}
+static gj_material m_base(void) { return gj_test_lambert(0.0f); }
 
 static gj_material m_emitter(void)
 {
@@ -276,15 +265,8 @@ static gj_film *render(const gj_scene *s, const gj_camera *cam, int w, int h, in
     st->lit = calloc((size_t)w * h, sizeof(uint32_t));
     float white[3] = { 1.0f, 1.0f, 1.0f };
     assert_int_equal(gj_emission_params(white, &st->le_f, st->le_c), 0);
-    gj_render_options o;
-    gj_render_options_default(&o);
-    o.width = w;
-    o.height = h;
-    o.spp = spp;
-    o.max_depth = max_depth;
+    gj_render_options o = gj_test_render_options(w, h, spp, max_depth, cam);
     o.rr_depth = g_rr_depth;
-    o.camera = cam;
-    o.seed = 11;
     o.no_polarization = no_pol;
     o.fixed_lambda = g_fixed_lambda;
     if (env_white) {

@@ -32,6 +32,7 @@
 #include "render/render.h"
 #include "scene/scene.h"
 #include "spectral/spectrum.h"
+#include "common/test_util.h"
 
 
 /* A UV sphere of radius r at the origin; inward = 1 winds the triangles so that
@@ -106,18 +107,7 @@ static void make_sphere(gj_scene *s, float r, int inward, const gj_material *mat
     s->has_emissive_triangles = mat->emissive[0] > 0.0f;
 }
 
-static gj_material lambert(float albedo)
-{
-    gj_material m = gj_material_default();
-    m.base_color[0] = m.base_color[1] = m.base_color[2] = albedo;
-    m.base_color[3] = 1.0f;
-    m.metallic = 0.0f;
-    m.roughness = 1.0f;
-    m.specular = 0.0f;
-    m.double_sided = 0;
-    m.emissive[0] = m.emissive[1] = m.emissive[2] = 0.0f;
-    return m;
-}
+static gj_material lambert(float albedo) { return gj_test_lambert(albedo); }
 
 typedef struct check {
     int pixels;

@@ -29,10 +29,7 @@ static const gj_settings *env_settings(const char *device)
 {
     static gj_settings s;
     gj_settings_from_env(&s);
-    if (device) {
-        snprintf(s.device, sizeof s.device, "%s", device);
-        snprintf(s.device_origin, sizeof s.device_origin, "--device");
-    }
+    gj_settings_set_device(&s, device);
     return &s;
 }
 

@@ -40,6 +40,7 @@
 #include "film/film.h"
 #include "render/render.h"
 #include "scene/scene.h"
+#include "common/test_util.h"
 
 
 static void load(const char *name, gj_scene *s)
@@ -55,14 +56,7 @@ static void load(const char *name, gj_scene *s)
 /* Renders s from its first camera; returns the w x h linear RGB image (malloc). */
 static float *render(const gj_scene *s, int w, int h, int spp, int max_depth)
 {
-    gj_render_options o;
-    gj_render_options_default(&o);
-    o.width = w;
-    o.height = h;
-    o.spp = spp;
-    o.max_depth = max_depth;
-    o.camera = &s->cameras[0];
-    o.seed = 11;
+    gj_render_options o = gj_test_render_options(w, h, spp, max_depth, &s->cameras[0]);
     char err[512] = "";
     gj_film *film = gj_film_create(w, h, err, sizeof(err));
     assert_non_null(film);

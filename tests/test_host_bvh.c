@@ -14,16 +14,10 @@
 #include <cmocka.h>
 
 #include "geometry/bvh.h"
+#include "common/test_util.h"
 
 static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
-static double rnd(void) /* splitmix64 -> [0,1) */
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
+static double rnd(void) { return gj_test_rnd(&rng_state); }
 
 /* Checks every invariant of the 4-wide layout in bvh_node.h; returns the number of leaves. */
 static size_t check_tree(const gj_bvh *bvh, const float *verts, size_t n)

@@ -15,20 +15,15 @@
 #include <cmocka.h>
 
 #include "scene/scene.h"
+#include "common/test_util.h"
 
 #define DATA GJPT_SOURCE_DIR "/tests/data/scenes/"
 
 static void load_ok(const char *rel, gj_scene *s)
 {
-    char path[1024], err[1024];
+    char path[1024];
     snprintf(path, sizeof path, "%s%s", DATA, rel);
-    int rc = gj_scene_load_gltf(path, s, err, sizeof err);
-    if (rc != 0) print_error("load failed: %s\n", err);
-    assert_int_equal(rc, 0);
-    char verr[512];
-    int vrc = gj_scene_validate(s, verr, sizeof verr);
-    if (vrc != 0) print_error("%s\n", verr);
-    assert_int_equal(vrc, 0);
+    gj_test_load_scene(path, s);
 }
 
 /* A bad file: non-zero return, one line naming the file and containing `what`. */
@@ -50,18 +45,8 @@ static void load_bad(const char *rel, const char *what)
     gj_scene_free(&s); /* harmless after a failed load */
 }
 
-static void assert_close(double got, double want, double tol)
-{
-    if (!(fabs(got - want) <= tol)) print_error("got %.9g, want %.9g (tol %g)\n", got, want, tol);
-    assert_true(fabs(got - want) <= tol);
-}
-
-static void assert_vec3(const float *v, double x, double y, double z, double tol)
-{
-    assert_close(v[0], x, tol);
-    assert_close(v[1], y, tol);
-    assert_close(v[2], z, tol);
-}
+#define assert_close gj_test_assert_close
+#define assert_vec3 gj_test_assert_vec3
 
 static void assert_counts(const gj_scene *s, size_t verts, size_t tris, size_t mats, size_t texs,
                           size_t lights, size_t cams)

@@ -30,22 +30,13 @@
 #define GJ_DOUBLE 1
 #define __global
 #include "kernels/optics/media.h"
+#include "common/test_util.h"
 
 #define DATA GJPT_SOURCE_DIR "/tests/data/scenes/optics/"
 #define PI 3.14159265358979323846
 #define S2 0.70710678118654752
 
-static void load_path(const char *path, gj_scene *s)
-{
-    char err[1024];
-    int rc = gj_scene_load_gltf(path, s, err, sizeof err);
-    if (rc != 0) print_error("load failed: %s\n", err);
-    assert_int_equal(rc, 0);
-    char verr[512];
-    int vrc = gj_scene_validate(s, verr, sizeof verr);
-    if (vrc != 0) print_error("%s\n", verr);
-    assert_int_equal(vrc, 0);
-}
+static void load_path(const char *path, gj_scene *s) { gj_test_load_scene(path, s); }
 
 static void load_ok(const char *rel, gj_scene *s)
 {
@@ -54,18 +45,8 @@ static void load_ok(const char *rel, gj_scene *s)
     load_path(path, s);
 }
 
-static void assert_close(double got, double want, double tol)
-{
-    if (!(fabs(got - want) <= tol)) print_error("got %.9g, want %.9g (tol %g)\n", got, want, tol);
-    assert_true(fabs(got - want) <= tol);
-}
-
-static void assert_vec3(const float *v, double x, double y, double z, double tol)
-{
-    assert_close(v[0], x, tol);
-    assert_close(v[1], y, tol);
-    assert_close(v[2], z, tol);
-}
+#define assert_close gj_test_assert_close
+#define assert_vec3 gj_test_assert_vec3
 
 static const gj_material *find_material(const gj_scene *s, const char *name)
 {

@@ -271,10 +271,7 @@ int main(int argc, char **argv)
 
     gj_settings settings;
     gj_settings_from_env(&settings);
-    if (c.device) {
-        snprintf(settings.device, sizeof settings.device, "%s", c.device);
-        snprintf(settings.device_origin, sizeof settings.device_origin, "--device");
-    }
+    gj_settings_set_device(&settings, c.device);
     if (gj_uplift_init(settings.rgb2spec, err, sizeof err)) {
         fprintf(stderr, "render: %s\n", err);
         gj_scene_free(&scene);

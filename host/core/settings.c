@@ -72,3 +72,10 @@ void gj_settings_from_env(gj_settings *s)
     if ((v = env("GJPT_FIXED_LAMBDA")) && atof(v) >= 360.0 && atof(v) <= 830.0) s->fixed_lambda = (float)atof(v);
     env_string("GJM_EXTRA_OPTS", s->gjm_extra_options, sizeof s->gjm_extra_options);
 }
+
+void gj_settings_set_device(gj_settings *s, const char *device)
+{
+    if (!device) return;
+    snprintf(s->device, sizeof s->device, "%s", device);
+    snprintf(s->device_origin, sizeof s->device_origin, "--device");
+}

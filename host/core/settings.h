@@ -37,5 +37,7 @@ typedef struct gj_settings {
 void gj_settings_default(gj_settings *s);
 /* The defaults, then every variable set in the environment. */
 void gj_settings_from_env(gj_settings *s);
+/* A device named on a command line (--device) over the environment's; NULL leaves it. */
+void gj_settings_set_device(gj_settings *s, const char *device);
 
 #endif

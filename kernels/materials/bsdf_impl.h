@@ -91,22 +91,36 @@ GJ_INLINE int gj_bsdf_side(real3 n, real3 ng, real3 wo, float3 *nf, float3 *ngf)
     return inside;
 }
 
+/* The local frame of a BSDF query on wo's side: shading normal nf and tangents t, bb, the
+ * geometric normal ngf, wo in local coordinates, and the indices on wo's side (n_o) and
+ * beyond (n_x) of a dielectric. */
+typedef struct gj_bsdf_frame {
+    float3 nf, ngf, t, bb, wo_l;
+    real n_o, n_x;
+} gj_bsdf_frame;
+
+GJ_INLINE gj_bsdf_frame gj_bsdf_frame_at(const gj_bsdf *b, real3 n, real3 ng, real3 wo)
+{
+    gj_bsdf_frame f;
+    int inside = gj_bsdf_side(n, ng, wo, &f.nf, &f.ngf);
+    gj_onb(f.nf, &f.t, &f.bb);
+    f.wo_l = (float3)(dot(wo, f.t), dot(wo, f.bb), dot(wo, f.nf));
+    f.n_o = inside ? b->ior : R(1.0);
+    f.n_x = inside ? R(1.0) : b->ior;
+    return f;
+}
+
 GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real u_lobe, real u1,
                                          real u2)
 {
-    float3 nf, ngf, t, bb;
-    int inside = gj_bsdf_side(n, ng, wo, &nf, &ngf);
-    gj_onb(nf, &t, &bb);
-    float3 wo_l = (float3)(dot(wo, t), dot(wo, bb), dot(wo, nf));
-    if (b->kind == GJ_BSDF_DIELECTRIC) {
-        real n_o = inside ? b->ior : R(1.0), n_x = inside ? R(1.0) : b->ior;
-        return gj_dielectric_sample(b, t, bb, nf, wo, wo_l, n_o, n_x, u_lobe, u1, u2);
-    }
+    gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
+    if (b->kind == GJ_BSDF_DIELECTRIC)
+        return gj_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, f.n_o, f.n_x, u_lobe, u1, u2);
     gj_bsdf_sampled r;
-    if (b->kind == GJ_BSDF_CONDUCTOR) r = gj_conductor_sample(b, t, bb, nf, wo, wo_l, u1, u2);
-    else r = gj_coated_diffuse_sample(b, t, bb, nf, ngf, wo, wo_l, u_lobe, u1, u2);
+    if (b->kind == GJ_BSDF_CONDUCTOR) r = gj_conductor_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, u1, u2);
+    else r = gj_coated_diffuse_sample(b, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, u_lobe, u1, u2);
     /* Opaque: the light must come from wo's side of the geometry too. */
-    if (!(r.flags & GJ_BSDF_ABSORBED) && !(dot(r.wi, ngf) > 0.0f)) {
+    if (!(r.flags & GJ_BSDF_ABSORBED) && !(dot(r.wi, f.ngf) > 0.0f)) {
         r.flags = GJ_BSDF_ABSORBED;
         r.weight = R(0.0);
     }
@@ -122,20 +136,16 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
     v.pdf_jones = R(0.0);
     v.pdf_depol = R(0.0);
     v.t_enter = R(0.0);
-    float3 nf, ngf, t, bb;
-    int inside = gj_bsdf_side(n, ng, wo, &nf, &ngf);
-    gj_onb(nf, &t, &bb);
-    float3 wo_l = (float3)(dot(wo, t), dot(wo, bb), dot(wo, nf));
+    gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
     if (b->kind == GJ_BSDF_DIELECTRIC) {
         /* The light must be on the side of the geometry the lobe's wi is on. */
-        real n_o = inside ? b->ior : R(1.0), n_x = inside ? R(1.0) : b->ior;
-        if ((dot(wi, ngf) > 0.0f) != (dot(wi, nf) > 0.0f)) return v;
-        gj_dielectric_eval(b, t, bb, nf, wo, wo_l, wi, n_o, n_x, &v);
+        if ((dot(wi, f.ngf) > 0.0f) != (dot(wi, f.nf) > 0.0f)) return v;
+        gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
         return v;
     }
-    if (!(dot(wi, ngf) > 0.0f)) return v;
-    if (b->kind == GJ_BSDF_CONDUCTOR) gj_conductor_eval(b, t, bb, nf, wo, wo_l, wi, &v);
-    else gj_coated_diffuse_eval(b, t, bb, nf, wo, wo_l, wi, &v);
+    if (!(dot(wi, f.ngf) > 0.0f)) return v;
+    if (b->kind == GJ_BSDF_CONDUCTOR) gj_conductor_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
+    else gj_coated_diffuse_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
     return v;
 }
 

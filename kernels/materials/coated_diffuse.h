@@ -44,17 +44,22 @@ GJ_INLINE real gj_coat_spec_prob(const gj_bsdf *b, gj_fresnel fo)
     return d > R(0.0) ? rc / d : R(1.0);
 }
 
+/* The coat's reflection at wo (*fo, set unless bare) and the probability of the specular
+ * lobe (0 for a bare base, spec_k = 0). */
+GJ_INLINE real gj_coat_lobe_prob(const gj_bsdf *b, int bare, float3 wo_l, gj_fresnel *fo)
+{
+    if (bare) return R(0.0);
+    *fo = gj_coat_fresnel(b, wo_l.z);
+    return gj_coat_spec_prob(b, *fo);
+}
+
 GJ_INLINE gj_bsdf_sampled gj_coated_diffuse_sample(const gj_bsdf *b, float3 t, float3 bb, float3 nf, float3 ngf,
                                                    float3 wo, float3 wo_l, real u_lobe, real u1, real u2)
 {
     gj_bsdf_sampled r = gj_bsdf_sampled_absorbed();
     int bare = b->spec_k <= R(0.0);
     gj_fresnel fo;
-    real q = R(0.0);
-    if (!bare) {
-        fo = gj_coat_fresnel(b, wo_l.z);
-        q = gj_coat_spec_prob(b, fo);
-    }
+    real q = gj_coat_lobe_prob(b, bare, wo_l, &fo);
     if (u_lobe < q) {
         int smooth = b->alpha < GJ_BSDF_SMOOTH_ALPHA;
         float3 m_l = smooth ? (float3)(0.0f, 0.0f, 1.0f) : gj_ggx_sample_vn(wo_l, b->alpha, (float2)(u1, u2));
@@ -105,11 +110,7 @@ GJ_INLINE void gj_coated_diffuse_eval(const gj_bsdf *b, float3 t, float3 bb, flo
     if (!(wiz > 0.0f)) return;
     int bare = b->spec_k <= R(0.0);
     gj_fresnel fo;
-    real q = R(0.0);
-    if (!bare) {
-        fo = gj_coat_fresnel(b, wo_l.z);
-        q = gj_coat_spec_prob(b, fo);
-    }
+    real q = gj_coat_lobe_prob(b, bare, wo_l, &fo);
     /* Diffuse lobe. */
     v->value_depol = (b->rho * GJ_INV_PI) * wiz;
     v->pdf_depol = (1.0f - q) * gj_cosine_hemisphere_pdf(wiz);

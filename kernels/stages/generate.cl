@@ -11,8 +11,8 @@
 __kernel void gj_generate(GJ_KERNEL_ARGS)
 {
     /* Sample ids: one global atomic per work-group (the free slots of the group
-     * count themselves in local memory), not one per slot: the counter's cache
-     * line is shared by all cores. */
+     * count themselves in local memory, as stages/group_count.h), not one per slot:
+     * the counter's cache line is shared by all cores. */
     __local uint n_free, base;
     uint i = get_global_id(0);
     if (get_local_id(0) == 0) n_free = 0;

@@ -10,6 +10,7 @@
  * with C_e the emitter's normalized coherency (trace 1) for light travelling along
  * -dir (kernels/lights/emitter_polarization.h). */
 #include "stages/kernel_args.h"
+#include "stages/group_count.h"
 #include "render/path_state.h"
 #include "render/jones_path.h"
 #include "render/optics_gpu.h"
@@ -22,16 +23,12 @@
 
 __kernel void gj_shadow(GJ_KERNEL_ARGS)
 {
-    /* counters[3] += shadow rays traced (work-group reduction, for --profile). */
+    /* counters[3] += shadow rays traced (for --profile). */
     __local uint n_rays;
     uint i = get_global_id(0);
-    if (get_local_id(0) == 0) n_rays = 0;
-    barrier(CLK_LOCAL_MEM_FENCE);
     gj_slot ps = gj_slot_at(S, i);
     uint flags = i < N ? gj_get_flags(ps) : 0u;
-    if (flags & GJ_PATH_SHADOW) atomic_inc(&n_rays);
-    barrier(CLK_LOCAL_MEM_FENCE);
-    if (get_local_id(0) == 0 && n_rays) atomic_add(&counters[3], n_rays);
+    gj_group_count(&n_rays, (flags & GJ_PATH_SHADOW) != 0, &counters[3]);
     if (!(flags & GJ_PATH_SHADOW)) return;
     gj_set_flags(ps, flags & ~GJ_PATH_SHADOW);
     float3 org = gj_get_org(ps);

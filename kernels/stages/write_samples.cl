@@ -2,22 +2,18 @@
  * (pixel, lambda, Stokes S0..S3 in the sensor frame; no 1/p(lambda), the film
  * applies it) at its place in the pass's output and frees its slot. */
 #include "stages/kernel_args.h"
+#include "stages/group_count.h"
 #include "render/path_state.h"
 
 __kernel void gj_write_samples(GJ_KERNEL_ARGS)
 {
-    /* counters[1] += slots still alive (a work-group reduction in local memory,
-     * one global atomic per group): the host stops a pass when it is 0 and the
+    /* counters[1] += slots still alive: the host stops a pass when it is 0 and the
      * pass has no samples left. */
     __local uint n_alive;
     uint i = get_global_id(0);
-    if (get_local_id(0) == 0) n_alive = 0;
-    barrier(CLK_LOCAL_MEM_FENCE);
     gj_slot ps = gj_slot_at(S, i);
     uint flags = i < N ? gj_get_flags(ps) : 0u;
-    if ((flags & GJ_PATH_ALIVE) && !(flags & GJ_PATH_DONE)) atomic_inc(&n_alive);
-    barrier(CLK_LOCAL_MEM_FENCE);
-    if (get_local_id(0) == 0 && n_alive) atomic_add(&counters[1], n_alive);
+    gj_group_count(&n_alive, (flags & GJ_PATH_ALIVE) && !(flags & GJ_PATH_DONE), &counters[1]);
     if (!(flags & GJ_PATH_DONE)) return;
     uint o = gj_get_out(ps);
     float4 L = gj_get_L(ps);

@@ -84,10 +84,7 @@ static int cmd_eval(int argc, char **argv)
     }
     gj_settings settings;
     gj_settings_from_env(&settings);
-    if (device) {
-        snprintf(settings.device, sizeof settings.device, "%s", device);
-        snprintf(settings.device_origin, sizeof settings.device_origin, "--device");
-    }
+    gj_settings_set_device(&settings, device);
     gj_cl cl;
     if (gj_cl_open(&cl, &settings, err, sizeof err)) {
         fprintf(stderr, "gjm: %s\n", err);

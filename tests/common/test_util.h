@@ -1,0 +1,29 @@
+/* Test helpers shared by several test files: a reproducible random number stream, cmocka
+ * assertions with a tolerance, the plain materials and render options the render tests
+ * start from. */
+#ifndef GJ_TEST_UTIL_H
+#define GJ_TEST_UTIL_H
+
+#include <stdint.h>
+
+#include "render/render.h"
+#include "scene/scene.h"
+
+/* splitmix64 of *state, as a double in [0, 1). */
+double gj_test_rnd(uint64_t *state);
+
+/* |got - want| <= tol (a cmocka failure naming both values otherwise). */
+void gj_test_assert_close(double got, double want, double tol);
+void gj_test_assert_vec3(const float *v, double x, double y, double z, double tol);
+
+/* Loads a glTF file that must load and validate (cmocka failures with the loader's message). */
+void gj_test_load_scene(const char *path, gj_scene *s);
+
+/* A one-sided Lambertian material of the given albedo: no coat (specular 0), roughness 1, no
+ * emission, no optics. */
+gj_material gj_test_lambert(float albedo);
+
+/* Render options of w x h pixels, spp, max_depth, the camera, seed 11; the rest defaults. */
+gj_render_options gj_test_render_options(int w, int h, int spp, int max_depth, const gj_camera *camera);
+
+#endif
