@@ -5,6 +5,7 @@
 #                   host tests again under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make run        render the default scene (scenes/cornell_box) to out/
 #   make bench      benchmarks (bench/), not part of the tests
+#   make occupancy  static GPU registers/stack/occupancy of the stages (tools/occupancy.sh)
 #
 # Missing Debian packages are installed by tools/install_deps.sh (apt-get, as root).
 
@@ -48,7 +49,7 @@ BENCH_BINS := $(BENCH_SRCS:bench/%.c=$(BUILD)/bench/%)
 
 DEPS_OK := $(BUILD)/.deps-ok
 
-.PHONY: all test test-build run bench clean deps
+.PHONY: all test test-build run bench clean deps occupancy
 # keep the objects of test and bench programs (make would delete them as intermediates)
 .SECONDARY:
 all: $(BUILD)/render $(BUILD)/gjm
@@ -108,6 +109,13 @@ run: all
 
 bench: all $(BENCH_BINS)
 	@bash bench/run_all.sh
+
+# Static GPU registers, stack and occupancy of the stages, without a GPU (tools/occupancy.sh:
+# clang-15 with libclc-15 and rocm-device-libs, NVIDIA's ptxas from the PyPI wheel
+# nvidia-cuda-nvcc-cu12 in .venv); the JSON in build/occupancy.json. Not part of the tests.
+occupancy:
+	@mkdir -p $(BUILD)
+	@bash tools/occupancy.sh kernels $(BUILD)/occupancy.json
 
 clean:
 	rm -rf $(BUILD)

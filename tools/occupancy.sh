@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Static GPU resource usage of the render program's stages, without a GPU (docs/gpu notes in
-# docs/architecture.md "Checks"): kernels/stages/render.cl compiled by clang-15 (OpenCL C 1.2,
+# Static GPU resource usage of the render program's stages, without a GPU (`make occupancy`):
+# kernels/stages/render.cl compiled by clang-15 (OpenCL C 1.2,
 # -O3, -D__OPENCL_VERSION__=120 as the vendors' compilers define it)
 #   - for nvptx64-nvidia-nvcl (sm_80 PTX, libclc's builtins linked), then NVIDIA's ptxas -v for
 #     sm_80 and sm_90: registers and stack bytes per work-item, theoretical occupancy

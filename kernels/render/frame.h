@@ -32,7 +32,7 @@ typedef struct gj_frame {
     unsigned int pass_end;
     unsigned int spp_done;   /* samples per pixel finished before this pass */
     int optics_flags;     /* GJ_SCENE_HAS_* (kernels/render/optics_gpu.h) */
-    float fixed_lambda;   /* > 0: every path at this wavelength (nm; tests: $GJPT_FIXED_LAMBDA) */
+    float fixed_lambda;   /* > 0: every path at this wavelength (nm; gj_render_options.fixed_lambda, tests) */
 } gj_frame;
 
 #endif
