@@ -122,13 +122,22 @@ clean:
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
 
+# The CIE tables (host/spectral/spectrum.h) made from data/cie by tools/gen_cie_tables.py
+# (python3; ~12 s: it also chooses the wavelength-sampling mixture's weights).
+CIE_TABLES_C := $(BUILD)/gen/spectral/cie_tables.c
+$(CIE_TABLES_C): tools/gen_cie_tables.py $(wildcard data/cie/*.csv) | $(DEPS_OK)
+	@mkdir -p $(@D)
+	python3 tools/gen_cie_tables.py data/cie >$@.tmp && mv $@.tmp $@
+$(BUILD)/libgjpt.a: $(BUILD)/obj/gen/spectral/cie_tables.o
+$(BUILD)/libgjpt_san.a: $(BUILD)/san/gen/spectral/cie_tables.o
+
 # RGB -> spectrum uplift table (Jakob & Hanika 2019), made by the project's own
 # optimiser (tools/rgb2spec_opt.c, ~10 s on 2 cores); read at run time by
 # host/spectral/spectrum.c from <source dir>/data/rgb2spec_srgb.bin.
 RGB2SPEC := data/rgb2spec_srgb.bin
-$(BUILD)/tools/rgb2spec_opt: tools/rgb2spec_opt.c host/spectral/cie_tables.c host/spectral/spectrum.h | $(DEPS_OK)
+$(BUILD)/tools/rgb2spec_opt: tools/rgb2spec_opt.c $(CIE_TABLES_C) host/spectral/spectrum.h | $(DEPS_OK)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) tools/rgb2spec_opt.c host/spectral/cie_tables.c -lm -lpthread -o $@
+	$(CC) $(ALL_CFLAGS) tools/rgb2spec_opt.c $(CIE_TABLES_C) -lm -lpthread -o $@
 $(RGB2SPEC): $(BUILD)/tools/rgb2spec_opt
 	@mkdir -p $(@D)
 	$(BUILD)/tools/rgb2spec_opt $@ 64 2

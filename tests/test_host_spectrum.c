@@ -19,6 +19,7 @@
 #include "kernels/spectral/wavelength.h"
 
 #define DATA GJPT_SOURCE_DIR "/tests/data/cie/"
+#define CIE_DATA GJPT_SOURCE_DIR "/data/cie/"
 
 /* Reads a numeric CSV with a header line: up to maxrows rows of ncol columns. */
 static int read_csv(const char *path, int ncol, double *out, int maxrows)
@@ -53,7 +54,7 @@ static double cie[GJ_CIE_COUNT * 4];
 static int setup(void **state)
 {
     (void)state;
-    return read_csv(DATA "cie1931_2deg_cmf_1nm.csv", 4, cie, GJ_CIE_COUNT) == GJ_CIE_COUNT ? 0 : -1;
+    return read_csv(CIE_DATA "cie1931_2deg_cmf_1nm.csv", 4, cie, GJ_CIE_COUNT) == GJ_CIE_COUNT ? 0 : -1;
 }
 
 /* The generated C tables are the CSV's values. */
@@ -480,7 +481,7 @@ static void test_uplift_bad_file(void **state)
     char err[4352];
     assert_int_not_equal(gj_uplift_init("/nonexistent/table.bin", err, sizeof err), 0);
     assert_non_null(strstr(err, "/nonexistent/table.bin"));
-    assert_int_not_equal(gj_uplift_init(DATA "xyz_to_linear_srgb.csv", err, sizeof err), 0);
+    assert_int_not_equal(gj_uplift_init(CIE_DATA "xyz_to_linear_srgb.csv", err, sizeof err), 0);
     assert_non_null(strstr(err, "bad header"));
     cJSON_Delete(mitsuba);
 }

@@ -5,7 +5,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential pkg-config
+  build-essential pkg-config python3
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers clinfo
   libtinygltf-dev nlohmann-json3-dev libstb-dev
   libopenexr-dev libcjson-dev libcmocka-dev
