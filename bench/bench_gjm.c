@@ -1,7 +1,8 @@
 /* GJM benchmark (not a test): exp(i l Gamma) per second on the device, closed form
  * (kernels/optics/gjm.h) vs scaling and squaring with Pade (kernels/optics/gjm_pade.h),
- * in float and double, one case per work-item (scalar) and on 8, 16 and 32 SIMD lanes per
- * work-item (gjm_lanes.h, gjm_pade_lanes.h), with each variant's accuracy on the reference
+ * in float and double, one case per work-item (scalar: the headers at GJ_LANES = 1) and on
+ * 8, 16 and 32 SIMD lanes per work-item (the same headers at GJ_LANES = 8, 16, 32), with
+ * each variant's accuracy on the reference
  * cases (worst err/tolerance ratio), the equal-accuracy comparisons, the Pade peer's
  * lockstep cost and the cold / warm program build times.
  *
@@ -11,7 +12,7 @@
  * group, and the lane programs' cold builds are long).
  *
  * --cost-split: instead of the full table, what each part of the float closed form on 16
- * lanes costs (variants with parts removed, GJM_LANES_COST_SPLIT in gjm_lanes.h: wrong
+ * lanes costs (variants with parts removed, GJM_LANES_COST_SPLIT in gjm.h: wrong
  * results, timing only) against the double Pade peer on 8 lanes, and the ratios each
  * variant would reach: the bound on what any faster eigenvalue solve could give.
  *
@@ -160,7 +161,7 @@ static int cmp_key(const void *a, const void *b)
 }
 
 /* --cost-split: the float closed form on 16 lanes with parts removed (GJM_LANES_COST_SPLIT,
- * gjm_lanes.h; wrong results, timing only) against the double Pade peer on 8 lanes (the
+ * gjm.h; wrong results, timing only) against the double Pade peer on 8 lanes (the
  * cheapest scaling and squaring within the float tolerance), best of 9 alternated runs. */
 static int cost_split(gj_cl *cl, const gjm_case_file *f, double **in_w, double **l_w, const char **wname, int nw,
                       size_t n)
@@ -300,20 +301,16 @@ int main(int argc, char **argv)
     }
     printf("device: %s (%s, %s)\n", cl.device_name, cl.platform_name, cl.device_version);
 
-    /* programs [precision][0: 8 lanes, 1: 16 lanes, 2: 32 lanes]; the scalar kernels from the
-     * 16-lane one */
+    /* programs [precision][0: 8 lanes, 1: 16 lanes, 2: 32 lanes], and the one-case kernels
+     * (width 1) */
     cl_program prog[2][NWIDTH] = {{NULL, NULL, NULL}, {NULL, NULL, NULL}};
     int nprec = cl.has_fp64 ? 2 : 1;
-    cl_program prog_scalar[2] = {NULL, NULL}; /* the one-case kernels: from the 16-lane program */
+    cl_program prog_scalar[2] = {NULL, NULL};
     for (int dbl = 0; dbl < nprec && !cost_split_only; ++dbl) {
         for (int w = 0; w < NWIDTH && !scalar_only; ++w)
             build_timed(&cl, dbl, 8 << w, &prog[dbl][w]); /* NULL where it fails: rows left out */
-        if (prog[dbl][1]) {
-            prog_scalar[dbl] = prog[dbl][1];
-            clRetainProgram(prog_scalar[dbl]);
-        } else if (build_timed(&cl, dbl, 0, &prog_scalar[dbl])) {
+        if (build_timed(&cl, dbl, 0, &prog_scalar[dbl]))
             return 1;
-        }
     }
 
     /* workloads: reference (tiled), renderer-like, renderer-like sorted by ||M||_1 (neighbouring

@@ -1,8 +1,9 @@
 /* Generalized Jones matrices on the OpenCL device (kernels/optics/gjm.h through
  * tests/kernels/gjm_eval.cl): the reference cases (shared/reference/gjm, copied to
  * tests/data/gjm) in float and double, the construction of Gamma, algebraic properties on
- * random media, the general-trace exponential, and the `gjm` tool.
- * The float and the double program are each built once (group setup). */
+ * random media, the general-trace exponential, the lane instantiation against the one-case
+ * one, and the `gjm` tool. The float and the double program are each built once at width
+ * 1 (the one-case kernels) and once at GJM_EVAL_LANES (the lane kernels) (group setup). */
 #include <complex.h>
 #include <math.h>
 #include <setjmp.h>
@@ -24,7 +25,8 @@
 typedef double complex dc;
 
 static gj_cl cl;
-static cl_program prog[2]; /* [0] float, [1] double (NULL without fp64) */
+static cl_program prog[2];  /* width 1: [0] float, [1] double (NULL without fp64) */
+static cl_program lprog[2]; /* the same at GJM_EVAL_LANES lanes */
 static gjm_case_file ref;  /* tests/data/gjm/cases.json: the reference set */
 static gjm_case_file axis; /* tests/data/gjm/axis_cases.json: uniaxial, tilted axes */
 
@@ -125,14 +127,12 @@ static int setup(void **state)
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    if (gjm_eval_build(&cl, 0, &prog[0], err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    if (cl.has_fp64 && gjm_eval_build(&cl, 1, &prog[1], err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
+    for (int dbl = 0; dbl < 1 + cl.has_fp64; ++dbl)
+        if (gjm_eval_build_scalar(&cl, dbl, &prog[dbl], err, sizeof err) ||
+            gjm_eval_build(&cl, dbl, &lprog[dbl], err, sizeof err)) {
+            fprintf(stderr, "%s\n", err);
+            return -1;
+        }
     if (gjm_cases_load(GJPT_SOURCE_DIR "/tests/data/gjm/cases.json", &ref, err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
         return -1;
@@ -147,22 +147,26 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    for (int p = 0; p < 2; ++p)
+    for (int p = 0; p < 2; ++p) {
         if (prog[p])
             clReleaseProgram(prog[p]);
+        if (lprog[p])
+            clReleaseProgram(lprog[p]);
+    }
     gjm_cases_free(&ref);
     gjm_cases_free(&axis);
     gj_cl_close(&cl);
     return 0;
 }
 
-/* *_lanes kernels take GJM_EVAL_LANES cases per work-item */
+/* *_lanes kernels: the lane program, GJM_EVAL_LANES cases per work-item */
 static void run(int dbl, const char *kernel, const double *in, const double *l, double *out, size_t n)
 {
     char err[1024];
     size_t len = strlen(kernel);
     int lanes = len > 6 && !strcmp(kernel + len - 6, "_lanes") ? GJM_EVAL_LANES : 1;
-    int rc = gjm_eval_run_lanes(&cl, prog[dbl], dbl, kernel, lanes, in, l, out, n, NULL, NULL, err, sizeof err);
+    int rc = gjm_eval_run_lanes(&cl, lanes > 1 ? lprog[dbl] : prog[dbl], dbl, kernel, lanes, in, l, out, n, NULL,
+                                NULL, err, sizeof err);
     if (rc)
         fail_msg("%s", err);
 }
@@ -276,12 +280,12 @@ static void test_axis_cases_double(void **state)
     check_cases(&axis, 1, "gjm_eval_closed_lanes");
 }
 
-/* The closed form on lanes (kernels/optics/gjm_lanes.h): every reference case within the
- * tolerance (tail group included: 296 is not a multiple of the lanes), and each lane within
- * 1/16 of the tolerance of the scalar kernel's result (the same algorithm and divided
- * differences; the lanes select where the scalar code branches and reorder some divisions
- * as reciprocals: measured 0.0114 of the tolerance in float, 4.3e-6 in double; printed: how
- * many agree bit for bit). */
+/* The closed form on lanes (kernels/optics/gjm.h at GJ_LANES = GJM_EVAL_LANES): every
+ * reference case within the tolerance (tail group included: 296 is not a multiple of the
+ * lanes), and each lane within 1/16 of the tolerance of the width-1 instantiation's result
+ * (the same source; where a vector compiler may schedule, contract-free, the same
+ * operations differently, or the width-1 build skips a side by a branch, the results may
+ * differ by roundings; printed: how many agree bit for bit). */
 static void check_lanes_reference(int dbl)
 {
     if (!prog[dbl])

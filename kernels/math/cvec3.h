@@ -1,4 +1,4 @@
-/* Complex 3-vectors (fields, generalized Jones vectors). */
+/* Complex 3-vectors (fields, generalized Jones vectors), of lanes (real.h) like cplx. */
 #ifndef GJ_MATH_CVEC3_H
 #define GJ_MATH_CVEC3_H
 
@@ -8,14 +8,7 @@ typedef struct {
     cplx x, y, z;
 } cvec3;
 
-GJ_INLINE cvec3 cv3(cplx x, cplx y, cplx z)
-{
-    cvec3 v;
-    v.x = x;
-    v.y = y;
-    v.z = z;
-    return v;
-}
+GJ_INLINE cvec3 cv3(cplx x, cplx y, cplx z) { cvec3 v; v.x = x; v.y = y; v.z = z; return v; }
 
 GJ_INLINE cvec3 cv3_zero(void) { return cv3(cx_zero(), cx_zero(), cx_zero()); }
 /* A real vector as a complex one. */
@@ -31,7 +24,7 @@ GJ_INLINE cvec3 cv3_sub(cvec3 a, cvec3 b)
     return cv3(cx_sub(a.x, b.x), cx_sub(a.y, b.y), cx_sub(a.z, b.z));
 }
 
-GJ_INLINE cvec3 cv3_scale(cvec3 a, real s)
+GJ_INLINE cvec3 cv3_scale(cvec3 a, lreal s)
 {
     return cv3(cx_scale(a.x, s), cx_scale(a.y, s), cx_scale(a.z, s));
 }
@@ -56,7 +49,7 @@ GJ_INLINE cplx cv3_dot_real(real3 w, cvec3 a)
 }
 
 /* |a|^2 */
-GJ_INLINE real cv3_norm2(cvec3 a) { return cx_abs2(a.x) + cx_abs2(a.y) + cx_abs2(a.z); }
-GJ_INLINE real cv3_norm(cvec3 a) { return sqrt(cv3_norm2(a)); }
+GJ_INLINE lreal cv3_norm2(cvec3 a) { return cx_abs2(a.x) + cx_abs2(a.y) + cx_abs2(a.z); }
+GJ_INLINE lreal cv3_norm(cvec3 a) { return l_sqrt(cv3_norm2(a)); }
 
 #endif

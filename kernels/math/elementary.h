@@ -1,16 +1,13 @@
 /* Inline elementary functions for the GJM's scalar part: (cos, sin), atan2, cbrt, exp,
- * ilogb and 2^n written out in `real` arithmetic, without calls (the builtins only as
- * fallbacks for arguments outside the inline ranges). PoCL's builtins for these call
- * non-inlined routines (argument reduction, SLEEF kernels), which cost as much as the
- * arithmetic around them. Accuracy is stated at each function (a few ulp; the callers
- * need no more) and checked against libm by test_cl_gjm (test_elementary). */
+ * ilogb and 2^n written out in lane arithmetic (real.h: `lreal`, per-lane selects), without
+ * calls. PoCL's builtins for these call non-inlined routines (argument reduction, SLEEF
+ * kernels), which cost as much as the arithmetic around them. Accuracy is stated at each
+ * function (a few ulp; the callers need no more) and checked against libm by test_cl_gjm
+ * (test_elementary, width 1). */
 #ifndef GJ_MATH_ELEMENTARY_H
 #define GJ_MATH_ELEMENTARY_H
 
 #include "math/real.h"
-#ifndef __OPENCL_VERSION__
-#include <string.h>
-#endif
 
 /* (cos theta, sin theta), inline for |theta| < 2^20 (float)
  * resp. 2^30 (double): theta = k pi/2 + r with k = rint(2 theta/pi) and r by Cody-Waite
@@ -18,8 +15,11 @@
  * <= pi/4, so |error of r| ~ 2 ulp(pi/4) for every such theta), then the Taylor series
  * of sin and cos on |r| <= pi/4 (float: through r^9 and r^10, first omitted terms
  * 1.8e-9 and 1.1e-10; double: through r^17 and r^18, < 1e-19) and the quadrant k mod 4.
- * Larger |theta| go to the builtins (their own Payne-Hanek reduction). PoCL's builtin
- * sin/cos call a non-inlined reduction routine, which also stops vectorization. */
+ * Larger |theta| go to the builtins (their own Payne-Hanek reduction) at width 1 only:
+ * on lanes the fallback (a vector call that clobbers every register, in each inlined copy)
+ * is left out, and lanes outside the range (NaN, unselected lanes of a branch) give NaN or
+ * garbage, never an error; the lane kernels pass only reduced phases (|theta| <= ~pi) and
+ * atan2/3. PoCL's builtin sin/cos call a non-inlined reduction routine. */
 #if GJ_DOUBLE
 #define GJ_EXPI_FAST_LIMIT R(1073741824.0)
 #define GJ_PIO2_1 R(1.5707963267948966)
@@ -34,8 +34,7 @@
 #define GJ_2_OVER_PI R(0.6366197466850281)
 #endif
 
-/* The polynomial kernels of gj_cos_sin, gj_atan2 and gj_exp, for any real type T (real,
- * or the lane vectors of real_lanes.h, which use the same coefficients and operations):
+/* The polynomial kernels of gj_cos_sin, gj_atan2 and gj_exp, on lreal T:
  *  GJ_SIN_COS_POLY: with r2 = r^2 (|r| <= pi/4), declares T s, c with
  *    sin r = r - r^3 s and cos r = 1 + r^2 c (float: through r^9 and r^10; double: r^17, r^18);
  *  GJ_ATAN_POLY: with t2 = t^2 (|t| <= tan(pi/8)), declares T p with atan t = t p
@@ -103,137 +102,105 @@
     p = R(1.0) + (r) * p;                                                                          \
     p = R(1.0) + (r) * p
 
-GJ_INLINE real2 gj_cos_sin(real theta)
+GJ_INLINE lreal2 gj_cos_sin(lreal theta)
 {
+#if GJ_LANES == 1
     if (!(fabs(theta) < GJ_EXPI_FAST_LIMIT))
         return make_real2(cos(theta), sin(theta));
-    real k = rint(theta * GJ_2_OVER_PI);
-    real r = fma(-k, GJ_PIO2_1, theta);
-    r = fma(-k, GJ_PIO2_2, r);
-    r = fma(-k, GJ_PIO2_3, r);
-    real r2 = r * r;
-    GJ_SIN_COS_POLY(real, r2, s, c);
-    real sn = r - r * r2 * s;
-    real cs = R(1.0) + r2 * c;
-    int q = (int)k & 3;
-    real sq = (q & 1) ? cs : sn, cq = (q & 1) ? sn : cs;
-    return make_real2((q == 1 || q == 2) ? -cq : cq, (q & 2) ? -sq : sq);
+#endif
+    lreal k = l_rint(theta * GJ_2_OVER_PI);
+    lreal r = l_fma(-k, GJ_PIO2_1, theta);
+    r = l_fma(-k, GJ_PIO2_2, r);
+    r = l_fma(-k, GJ_PIO2_3, r);
+    lreal r2 = r * r;
+    GJ_SIN_COS_POLY(lreal, r2, s, c);
+    lreal sn = r - r * r2 * s;
+    lreal cs = R(1.0) + r2 * c;
+    lint q = l_to_int(k) & 3;
+    lmask odd = (q & 1) != 0;
+    lreal sq = l_sel(odd, cs, sn), cq = l_sel(odd, sn, cs);
+    return make_lreal2(l_sel((q == 1) | (q == 2), -cq, cq), l_sel((q & 2) != 0, -sq, sq));
 }
 
 /* atan2(y, x) in (-pi, pi]: t = min(|x|,|y|)/max(|x|,|y|) in [0, 1], reduced to
  * |t| <= tan(pi/8) by atan t = pi/4 + atan((t - 1)/(t + 1)), then the Taylor series
  * t - t^3/3 + ... (float: through t^17, omitted term < tan(pi/8)^19/19 = 2.8e-9;
  * double: through t^37, < 3.2e-17); octant by symmetries. atan2(0, 0) = 0. One
- * division, as l_atan2: (t - 1)/(t + 1) = (mn - mx)/(mn + mx), the test on
- * mn > tan(pi/8) mx instead of on the quotient. */
-GJ_INLINE real gj_atan2(real y, real x)
+ * division: (t - 1)/(t + 1) = (mn - mx)/(mn + mx), the test on mn > tan(pi/8) mx instead
+ * of on the quotient. */
+GJ_INLINE lreal gj_atan2(lreal y, lreal x)
 {
-    real ax = fabs(x), ay = fabs(y);
-    real mx = fmax(ax, ay), mn = fmin(ax, ay);
-    int big = mn > R(0.41421356237309503) * mx;
-    real num = big ? mn - mx : mn, den = big ? mn + mx : mx;
-    real t = mx > R(0.0) ? num / den : R(0.0);
-    real t2 = t * t;
-    GJ_ATAN_POLY(real, t2, p);
-    real a = (big ? R(0.78539816339744831) : R(0.0)) + t * p;
-    a = ay > ax ? R(1.5707963267948966) - a : a;
-    a = x < R(0.0) ? R(3.1415926535897932) - a : a;
-    return y < R(0.0) ? -a : a;
+    lreal ax = l_fabs(x), ay = l_fabs(y);
+    lreal mx = l_fmax(ax, ay), mn = l_fmin(ax, ay);
+    lmask big = mn > R(0.41421356237309503) * mx;
+    lreal num = l_sel(big, mn - mx, mn), den = l_sel(big, mn + mx, mx);
+    lreal t = l_sel(mx > R(0.0), num / den, R(0.0));
+    lreal t2 = t * t;
+    GJ_ATAN_POLY(lreal, t2, p);
+    lreal a = l_sel(big, R(0.78539816339744831), R(0.0)) + t * p;
+    a = l_sel(ay > ax, R(1.5707963267948966) - a, a);
+    a = l_sel(x < R(0.0), R(3.1415926535897932) - a, a);
+    return l_sel(y < R(0.0), -a, a);
 }
 
 /* Real cube root of x >= 0: the exponent divided by 3 on the bit pattern (Kahan's
  * starting value, relative error < 4%), then Newton steps y <- y - (y^3 - x)/(3 y^2)
  * (error squared each time: 3 steps in float, 4 in double, to ~1 ulp). Tiny x (where
  * the bit trick would meet subnormals) are scaled by 2^96 (float) / 2^192 (double). */
-GJ_INLINE real gj_cbrt(real x)
+GJ_INLINE lreal gj_cbrt(lreal x)
 {
 #if GJ_DOUBLE
-    int tiny = x < R(1e-280);
-    real xs = tiny ? x * R(6.277101735386681e57) : x; /* 2^192 */
-#ifdef __OPENCL_VERSION__
-    ulong b = as_ulong(xs);
-    real y = as_double((((b >> 32) / 3 + 715094163ul) << 32));
-#else
-    unsigned long long b;
-    memcpy(&b, &xs, sizeof b);
-    b = ((b >> 32) / 3 + 715094163ull) << 32;
-    real y;
-    memcpy(&y, &b, sizeof y);
-#endif
+    lmask tiny = x < R(1e-280);
+    lreal xs = l_sel(tiny, x * R(6.277101735386681e57), x); /* 2^192 */
+    lreal y = l_from_bits((((l_bits(xs) >> 32) / 3ul + 715094163ul) << 32));
     GJ_UNROLL
     for (int k = 0; k < 4; ++k)
         y = y - (y * y * y - xs) / (R(3.0) * y * y);
-    y = tiny ? y * R(5.421010862427522e-20) : y; /* 2^-64 */
+    y = l_sel(tiny, y * R(5.421010862427522e-20), y); /* 2^-64 */
 #else
-    int tiny = x < R(1e-30);
-    real xs = tiny ? x * R(79228162514264337593543950336.0) : x; /* 2^96 */
-#ifdef __OPENCL_VERSION__
-    real y = as_float(as_uint(xs) / 3u + 709921077u);
-#else
-    unsigned int b;
-    memcpy(&b, &xs, sizeof b);
-    b = b / 3u + 709921077u;
-    real y;
-    memcpy(&y, &b, sizeof y);
-#endif
+    lmask tiny = x < R(1e-30);
+    lreal xs = l_sel(tiny, x * R(79228162514264337593543950336.0), x); /* 2^96 */
+    lreal y = l_from_bits(l_bits(xs) / 3u + 709921077u);
     GJ_UNROLL
     for (int k = 0; k < 3; ++k)
         y = y - (y * y * y - xs) / (R(3.0) * y * y);
-    y = tiny ? y * R(2.3283064365386963e-10) : y; /* 2^-32 */
+    y = l_sel(tiny, y * R(2.3283064365386963e-10), y); /* 2^-32 */
 #endif
-    return x > R(0.0) ? y : R(0.0);
+    return l_sel(x > R(0.0), y, R(0.0));
 }
 
-/* ilogb(x) for a finite x != 0 and 2^n, on the bit patterns (the builtins are calls in
- * PoCL); subnormal x and 2^n go to the builtins. */
-GJ_INLINE int gj_ilogb(real x)
-{
+/* ilogb(x) for a finite x > 0 and 2^n, on the bit patterns (the builtins are calls in
+ * PoCL): subnormal x as the exponent of x 2^64 (float) resp. x 2^128 (double), less 64
+ * resp. 128; 2^n for n >= -149 (float) / -1074 (double), subnormal results as the exact
+ * product 2^(n + 64) 2^-64 resp. 2^(n + 128) 2^-128. */
 #if GJ_DOUBLE
-#ifdef __OPENCL_VERSION__
-    int e = (int)((as_ulong(x) >> 52) & 0x7ff);
+#define GJ_EXP_BITS(b) ((b) >> 52 & 0x7fful)
+#define GJ_BITS_OF_EXP(e) (l_int_bits(e) << 52)
+#define GJ_EXP_BIAS 1023
+#define GJ_SUB_SHIFT 128
+#define GJ_SUB_UP R(3.402823669209385e38)    /* 2^128 */
+#define GJ_SUB_DOWN R(2.938735877055719e-39) /* 2^-128 */
 #else
-    unsigned long long b;
-    memcpy(&b, &x, sizeof b);
-    int e = (int)((b >> 52) & 0x7ff);
+#define GJ_EXP_BITS(b) ((b) >> 23 & 0xffu)
+#define GJ_BITS_OF_EXP(e) (l_int_bits(e) << 23)
+#define GJ_EXP_BIAS 127
+#define GJ_SUB_SHIFT 64
+#define GJ_SUB_UP R(18446744073709551616.0)  /* 2^64 */
+#define GJ_SUB_DOWN R(5.421010862427522e-20) /* 2^-64 */
 #endif
-    return e == 0 ? ilogb(x) : e - 1023;
-#else
-#ifdef __OPENCL_VERSION__
-    int e = (int)((as_uint(x) >> 23) & 0xff);
-#else
-    unsigned int b;
-    memcpy(&b, &x, sizeof b);
-    int e = (int)((b >> 23) & 0xff);
-#endif
-    return e == 0 ? ilogb(x) : e - 127;
-#endif
+
+GJ_INLINE lint gj_ilogb(lreal x)
+{
+    lint e = l_bits_int(GJ_EXP_BITS(l_bits(x)));
+    lint es = l_bits_int(GJ_EXP_BITS(l_bits(x * GJ_SUB_UP))) - (GJ_EXP_BIAS + GJ_SUB_SHIFT);
+    return l_seli(e == 0, es, e - GJ_EXP_BIAS);
 }
 
-GJ_INLINE real gj_pow2(int n)
+GJ_INLINE lreal gj_pow2(lint n)
 {
-#if GJ_DOUBLE
-    if (n < -1022)
-        return ldexp(R(1.0), n);
-#ifdef __OPENCL_VERSION__
-    return as_double((ulong)(n + 1023) << 52);
-#else
-    unsigned long long b = (unsigned long long)(n + 1023) << 52;
-    real r;
-    memcpy(&r, &b, sizeof r);
-    return r;
-#endif
-#else
-    if (n < -126)
-        return ldexp(R(1.0), n);
-#ifdef __OPENCL_VERSION__
-    return as_float((uint)(n + 127) << 23);
-#else
-    unsigned int b = (unsigned int)(n + 127) << 23;
-    real r;
-    memcpy(&r, &b, sizeof r);
-    return r;
-#endif
-#endif
+    lreal normal = l_from_bits(GJ_BITS_OF_EXP(n + GJ_EXP_BIAS));
+    lreal sub = l_from_bits(GJ_BITS_OF_EXP(n + (GJ_EXP_BIAS + GJ_SUB_SHIFT))) * GJ_SUB_DOWN;
+    return l_sel(n < 1 - GJ_EXP_BIAS, sub, normal);
 }
 
 /* e^x: x = k ln2 + r with k = rint(x / ln2), r by Cody-Waite (ln2 in two parts, fma),
@@ -241,29 +208,29 @@ GJ_INLINE real gj_pow2(int n)
  * through r^13, < 4.4e-18), times 2^k in two exact factors (no overflow of the factor
  * for k down to the subnormal range). x below the underflow threshold gives 0, above
  * the overflow threshold +inf, NaN gives NaN. */
-GJ_INLINE real gj_exp(real x)
+#if GJ_DOUBLE
+#define GJ_EXP_LO R(-745.2)
+#define GJ_EXP_HI R(709.8)
+#define GJ_LN2_HI R(0.6931471805599453)
+#define GJ_LN2_LO R(2.3190468138462996e-17)
+#else
+#define GJ_EXP_LO R(-104.0)
+#define GJ_EXP_HI R(89.0)
+#define GJ_LN2_HI R(0.6931471824645996)
+#define GJ_LN2_LO R(-1.904654299957768e-09)
+#endif
+
+GJ_INLINE lreal gj_exp(lreal x)
 {
-#if GJ_DOUBLE
-    real xc = fmin(fmax(x, R(-745.2)), R(709.8));
-    real k = rint(xc * R(1.4426950408889634));
-    real r = fma(-k, R(0.6931471805599453), xc);
-    r = fma(-k, R(2.3190468138462996e-17), r);
-#else
-    real xc = fmin(fmax(x, R(-104.0)), R(89.0));
-    real k = rint(xc * R(1.4426950408889634));
-    real r = fma(-k, R(0.6931471824645996), xc);
-    r = fma(-k, R(-1.904654299957768e-09), r);
-#endif
-    GJ_EXP_POLY(real, r, p);
-    int ki = (int)k, k1 = ki / 2;
-    real y = p * gj_pow2(k1) * gj_pow2(ki - k1);
-#if GJ_DOUBLE
-    y = x > R(709.8) ? y * R(2.0) : y;
-    return x < R(-745.2) ? R(0.0) : (x != x ? x : y);
-#else
-    y = x > R(89.0) ? y * R(2.0) : y;
-    return x < R(-104.0) ? R(0.0) : (x != x ? x : y);
-#endif
+    lreal xc = l_fmin(l_fmax(x, GJ_EXP_LO), GJ_EXP_HI);
+    lreal k = l_rint(xc * R(1.4426950408889634));
+    lreal r = l_fma(-k, GJ_LN2_HI, xc);
+    r = l_fma(-k, GJ_LN2_LO, r);
+    GJ_EXP_POLY(lreal, r, p);
+    lint ki = l_to_int(k), k1 = ki / 2;
+    lreal y = p * gj_pow2(k1) * gj_pow2(ki - k1);
+    y = l_sel(x > GJ_EXP_HI, y * R(2.0), y);
+    return l_sel(x < GJ_EXP_LO, R(0.0), l_sel(x != x, x, y));
 }
 
 #endif

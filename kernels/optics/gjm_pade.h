@@ -16,30 +16,27 @@
  *
  * Same trace handling as gjm.h for a fair comparison: Gamma = g I + A, the attenuation
  * l Im(g) goes into the matrix (so exp stays in range), the phase l Re(g) is applied as
- * a scalar with its mod-2pi reduction in float-float. */
+ * a scalar with its mod-2pi reduction in float-float.
+ *
+ * On lanes (math/real.h) as lockstep execution has to run it: the lanes of a group share
+ * one instruction stream, so
+ *  - the Pade degree is the largest any lane of the group needs (Higham's choice per lane,
+ *    then the maximum; a higher degree than a lane needs is at least as accurate for it:
+ *    its norm is below the smaller theta, so it stays unscaled), one evaluation for all;
+ *  - each lane keeps its own scaling s (no over-scaling of the small-norm lanes), and the
+ *    group runs max s squarings, a lane keeping its result once its own s is done.
+ * At width 1 that is Higham's choice for the one case. s = ceil(log2(||M||_1 / theta_max))
+ * is taken exactly from the exponent bits. */
 #ifndef GJ_OPTICS_GJM_PADE_H
 #define GJ_OPTICS_GJM_PADE_H
 
 #include "optics/gjm.h"
 
-/* ||a||_1 (max column sum of moduli; |z| as sqrt(x^2 + y^2): no hypot call, entries
- * here are far from overflow) */
-GJ_INLINE real cm3_norm1(cmat3 a)
-{
-    real best = R(0.0);
-    GJ_UNROLL
-    for (int j = 0; j < 3; ++j)
-        best = fmax(best, sqrt(cx_abs2(a.m[j])) + sqrt(cx_abs2(a.m[3 + j])) + sqrt(cx_abs2(a.m[6 + j])));
-    return best;
-}
-
 /* c0 I + c1 P1 + c2 P2 + c3 P3 (real coefficients) */
 GJ_INLINE cmat3 gjm_pade_comb(real c0, real c1, cmat3 p1, real c2, cmat3 p2, real c3, cmat3 p3)
 {
     cmat3 r;
-    GJ_UNROLL
-    for (int k = 0; k < 9; ++k)
-        r.m[k] = cx_add(cx_add(cx_scale(p1.m[k], c1), cx_scale(p2.m[k], c2)), cx_scale(p3.m[k], c3));
+    GJ_CM3_EACH(k) r.m[k] = cx_add(cx_add(cx_scale(p1.m[k], c1), cx_scale(p2.m[k], c2)), cx_scale(p3.m[k], c3));
     return cm3_add_diag(r, cx_real(c0));
 }
 
@@ -49,7 +46,7 @@ GJ_INLINE cmat3 gjm_pade_solve(cmat3 u, cmat3 v)
     return cm3_mul_fma(cm3_inverse(cm3_sub(v, u)), cm3_add(v, u));
 }
 
-/* [m/m] Pade approximant for m = 3, 5, 7, 9 (Higham's b_k, b_m = 1) */
+/* [m/m] Pade approximant for a lane-uniform m = 3, 5, 7, 9 (Higham's b_k, b_m = 1) */
 GJ_INLINE cmat3 gjm_pade_low(cmat3 a, int m)
 {
     cmat3 a2 = cm3_mul_fma(a, a);
@@ -93,41 +90,42 @@ GJ_INLINE cmat3 gjm_pade_13(cmat3 a)
 #define GJM_PADE_THETA_MAX R(3.925724783138660)
 #endif
 
-/* exp(M) for any M (Higham 2005, Algorithm 2.3). */
+/* exp(M) for any M (Higham 2005, Algorithm 2.3): the group's degree, each lane's own
+ * scaling */
 GJ_INLINE cmat3 gjm_pade_expm(cmat3 m)
 {
-    real nrm = cm3_norm1(m);
+    lreal nrm = cm3_norm1(m);
 #if GJ_DOUBLE
-    if (nrm <= R(1.495585217958292e-2))
-        return gjm_pade_low(m, 3);
-    if (nrm <= R(2.539398330063230e-1))
-        return gjm_pade_low(m, 5);
-    if (nrm <= R(9.504178996162932e-1))
-        return gjm_pade_low(m, 7);
-    if (nrm <= R(2.097847961257068))
-        return gjm_pade_low(m, 9);
+    if (!l_any(nrm > R(2.097847961257068))) {
+        int deg = l_any(nrm > R(9.504178996162932e-1))   ? 9
+                  : l_any(nrm > R(2.539398330063230e-1)) ? 7
+                  : l_any(nrm > R(1.495585217958292e-2)) ? 5
+                                                         : 3;
+        return gjm_pade_low(m, deg);
+    }
 #else
-    if (nrm <= R(4.258730016922831e-1))
-        return gjm_pade_low(m, 3);
-    if (nrm <= R(1.880152677804762))
-        return gjm_pade_low(m, 5);
+    if (!l_any(nrm > R(1.880152677804762)))
+        return gjm_pade_low(m, l_any(nrm > R(4.258730016922831e-1)) ? 5 : 3);
 #endif
-    int s = 0;
-    if (nrm > GJM_PADE_THETA_MAX)
-        s = (int)ceil(log2(nrm / GJM_PADE_THETA_MAX));
+    /* s = ceil(log2(nrm / theta_max)) for nrm > theta_max: the exponent of the ratio,
+     * plus one unless the ratio is a power of two */
+    lmask scaled = nrm > GJM_PADE_THETA_MAX;
+    lreal r1 = l_sel(scaled, nrm / GJM_PADE_THETA_MAX, R(1.0));
+    lint e = gj_ilogb(r1);
+    lint s = l_seli(scaled, e + l_seli(r1 == gj_pow2(e), 0, 1), 0);
     m = cm3_scale(m, gj_pow2(-s));
 #if GJ_DOUBLE
     cmat3 x = gjm_pade_13(m);
 #else
     cmat3 x = gjm_pade_low(m, 7);
 #endif
-    for (int k = 0; k < s; ++k)
-        x = cm3_mul_fma(x, x);
+    for (int k = 0; l_any(k < s); ++k)
+        x = cm3_sel(k < s, cm3_mul_fma(x, x), x);
     return x;
 }
 
 /* exp(i l (g I + A)) for a traceless A. */
-GJ_INLINE cmat3 gjm_pade_exp_traceless(cplx g, cmat3 a, real l)
+GJ_INLINE cmat3 gjm_pade_exp_traceless(cplx g, cmat3 a, lreal l)
 {
     /* i l (A + i Im(g) I) = i l A - l Im(g) I */
     cmat3 m = cm3_add_diag(cm3_cscale(a, cx(R(0.0), l)), cx_real(-l * g.y));
@@ -135,7 +133,7 @@ GJ_INLINE cmat3 gjm_pade_exp_traceless(cplx g, cmat3 a, real l)
     return cm3_cscale(gjm_pade_expm(m), phase);
 }
 
-GJ_INLINE cmat3 gjm_pade_eval(gjm_coefs k, real l)
+GJ_INLINE cmat3 gjm_pade_eval(gjm_coefs k, lreal l)
 {
     return gjm_pade_exp_traceless(k.c[GJM_G], gjm_traceless_part(k), l);
 }

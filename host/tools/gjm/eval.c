@@ -25,7 +25,7 @@ int gjm_eval_build_lanes(gj_cl *cl, int is_double, int lanes, cl_program *out, c
 
 int gjm_eval_build_scalar(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen)
 {
-    return gjm_eval_build_options(cl, is_double, GJM_EVAL_LANES, "-DGJM_EVAL_SCALAR_ONLY", out, err, errlen);
+    return gjm_eval_build_options(cl, is_double, 1, NULL, out, err, errlen);
 }
 
 int gjm_eval_build_options(gj_cl *cl, int is_double, int lanes, const char *extra, cl_program *out, char *err,

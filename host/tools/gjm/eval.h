@@ -11,25 +11,27 @@
 /* Absolute path of the kernel file. */
 const char *gjm_eval_kernel_path(void);
 
-/* Cases per work-item of the lane kernels (gjm_eval_closed_lanes, gjm_eval_pade_lanes:
- * kernels/optics/gjm_lanes.h) in the programs gjm_eval_build makes (-DGJ_LANES). */
+/* The program is built at one lane width (-DGJ_LANES, kernels/math/real.h): width 1 has
+ * the one-case kernels (gjm_eval_closed, gjm_eval_pade, gjm_expi_closed, gjm_expi_pade,
+ * gjm_gamma_of, gjm_elementary), width N > 1 the lane kernels (gjm_eval_closed_lanes,
+ * gjm_eval_pade_lanes: N cases per work-item), the same headers instantiated on lanes.
+ * GJM_EVAL_LANES: the width of the lane programs gjm_eval_build makes. */
 #define GJM_EVAL_LANES 16
 
-/* Builds gjm_eval.cl in float, or in double (-DGJ_DOUBLE=1; fails with a clear message
- * when the device has no fp64), with GJM_EVAL_LANES lanes. */
+/* Builds gjm_eval.cl with the lane kernels on GJM_EVAL_LANES lanes, in float, or in double
+ * (-DGJ_DOUBLE=1; fails with a clear message when the device has no fp64). */
 int gjm_eval_build(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen);
-/* The same with `lanes` (2, 4, 8 or 16) cases per work-item in the lane kernels. */
+/* The same at width `lanes` (2, 4, 8, 16 or 32; 1: the one-case kernels), with the extra
+ * options of the environment variable GJM_EXTRA_OPTS appended (for experiments). */
 int gjm_eval_build_lanes(gj_cl *cl, int is_double, int lanes, cl_program *out, char *err, size_t errlen);
-/* The one-case kernels alone (-DGJM_EVAL_SCALAR_ONLY), for a device whose compiler refuses
- * the lane code (wide vector types). */
+/* The one-case kernels (width 1, no extra options): the renderer's scalar closed form, the
+ * Pade peer, and the closed form where a compiler refuses the lane code (wide vectors). */
 int gjm_eval_build_scalar(gj_cl *cl, int is_double, cl_program *out, char *err, size_t errlen);
-/* The same with extra build options appended (`extra` may be NULL); gjm_eval_build_lanes
- * appends those of the environment variable GJM_EXTRA_OPTS (for experiments). */
+/* The program at width `lanes` with extra build options appended (`extra` may be NULL). */
 int gjm_eval_build_options(gj_cl *cl, int is_double, int lanes, const char *extra, cl_program *out, char *err,
                            size_t errlen);
 
-/* Runs `kernel` (gjm_eval_closed, gjm_eval_pade, gjm_expi_closed, gjm_gamma_of: one case
- * per work-item) on n items: in has 18 doubles per item, l one per item, out receives 18 per item.
+/* Runs `kernel` (a one-case kernel of a width-1 program) on n items: in has 18 doubles per item, l one per item, out receives 18 per item.
  * *ms (optional) is the kernel's device time. */
 int gjm_eval_run(gj_cl *cl, cl_program prog, int is_double, const char *kernel, const double *in,
                  const double *l, double *out, size_t n, double *ms, char *err, size_t errlen);
@@ -41,8 +43,8 @@ int gjm_eval_run_cpu(gj_cl *cl, cl_program prog, int is_double, const char *kern
                      const double *l, double *out, size_t n, double *ms, double *cpu_ms, char *err,
                      size_t errlen);
 
-/* The same for any kernel with `lanes` cases per work-item (1 for the scalar kernels; the
- * lanes the program was built with for the *_lanes kernels). */
+/* The same for any kernel with `lanes` cases per work-item (1 for the one-case kernels; the
+ * width the program was built with for the *_lanes kernels). */
 int gjm_eval_run_lanes(gj_cl *cl, cl_program prog, int is_double, const char *kernel, int lanes,
                        const double *in, const double *l, double *out, size_t n, double *ms, double *cpu_ms,
                        char *err, size_t errlen);

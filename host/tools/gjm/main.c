@@ -97,11 +97,14 @@ static int cmd_eval(int argc, char **argv)
         fprintf(stderr, "gjm: out of memory\n");
         goto done;
     }
-    int scalar_only = 0;
-    if (gjm_eval_build(&cl, is_double, &prog, err, sizeof err)) {
+    /* --pade: the one-case peer (the oracle), from the one-case program; the closed form on
+     * lanes, or the one-case program where the lane program does not build */
+    int scalar_only = pade;
+    if (pade ? gjm_eval_build_scalar(&cl, is_double, &prog, err, sizeof err)
+             : gjm_eval_build(&cl, is_double, &prog, err, sizeof err)) {
         /* a compiler that refuses the lane code: the one-case kernels alone, if they build */
         char err2[4096];
-        if (gjm_eval_build_scalar(&cl, is_double, &prog, err2, sizeof err2)) {
+        if (pade || gjm_eval_build_scalar(&cl, is_double, &prog, err2, sizeof err2)) {
             fprintf(stderr, "gjm: %s\n", err);
             goto done;
         }
@@ -112,11 +115,11 @@ static int cmd_eval(int argc, char **argv)
         memcpy(coefs + 18 * i, f.cases[i].coefs, 18 * sizeof(double));
         l[i] = f.cases[i].l;
     }
-    /* closed form on lanes (gjm_lanes.h: within 0.012 of the tolerance of the scalar kernel on
-     * every reference case, ~9x its rate on a SIMD CPU device, docs/gjm.md s. 8); --pade: the
-     * scalar peer (the oracle) */
+    /* closed form on lanes (gjm.h at GJ_LANES = GJM_EVAL_LANES: within 0.012 of the tolerance
+     * of the one-case kernel on every reference case, ~9x its rate on a SIMD CPU device,
+     * docs/gjm.md s. 8) */
     const char *kernel = pade ? "gjm_eval_pade" : scalar_only ? "gjm_eval_closed" : "gjm_eval_closed_lanes";
-    if (gjm_eval_run_lanes(&cl, prog, is_double, kernel, pade || scalar_only ? 1 : GJM_EVAL_LANES, coefs, l,
+    if (gjm_eval_run_lanes(&cl, prog, is_double, kernel, scalar_only ? 1 : GJM_EVAL_LANES, coefs, l,
                            &x[0][0][0], n, NULL, NULL, err, sizeof err)) {
         fprintf(stderr, "gjm: %s: %s\n", in, err);
         goto done;
