@@ -42,16 +42,12 @@ GJ_INLINE cmat3 cm3_from_rows(real3 r0, real3 r1, real3 r2)
     return r;
 }
 
-/* c ? t : f per lane */
-GJ_INLINE cmat3 cm3_sel(lmask c, cmat3 t, cmat3 f)
-{
+/* c ? t : f per lane (width 1: l_sel, the ternary) */
 #if GJ_LANES == 1
-    return c ? t : f;
+#define cm3_sel l_sel
 #else
-    GJ_CM3_EACH(k) t.m[k] = cx_sel(c, t.m[k], f.m[k]);
-    return t;
+GJ_INLINE cmat3 cm3_sel(lmask c, cmat3 t, cmat3 f) { GJ_CM3_EACH(k) t.m[k] = cx_sel(c, t.m[k], f.m[k]); return t; }
 #endif
-}
 GJ_INLINE cmat3 cm3_add(cmat3 a, cmat3 b) { GJ_CM3_EACH(k) a.m[k] = cx_add(a.m[k], b.m[k]); return a; }
 GJ_INLINE cmat3 cm3_sub(cmat3 a, cmat3 b) { GJ_CM3_EACH(k) a.m[k] = cx_sub(a.m[k], b.m[k]); return a; }
 GJ_INLINE cmat3 cm3_scale(cmat3 a, lreal s) { GJ_CM3_EACH(k) a.m[k] = cx_scale(a.m[k], s); return a; }

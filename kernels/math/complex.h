@@ -15,8 +15,12 @@ GJ_INLINE cplx cx(lreal re, lreal im) { GJ_NO_CONTRACT return make_lreal2(re, im
 GJ_INLINE cplx cx_real(lreal re) { GJ_NO_CONTRACT return cx(re, R(0.0)); }
 GJ_INLINE cplx cx_zero(void) { GJ_NO_CONTRACT return cx(R(0.0), R(0.0)); }
 GJ_INLINE cplx cx_one(void) { GJ_NO_CONTRACT return cx(R(1.0), R(0.0)); }
-/* m ? t : f per lane */
-GJ_INLINE cplx cx_sel(lmask m, cplx t, cplx f) { return GJ_SEL_WHOLE(m, t, f, cx(l_sel(m, t.x, f.x), l_sel(m, t.y, f.y))); }
+/* m ? t : f per lane (width 1: l_sel, the ternary) */
+#if GJ_LANES == 1
+#define cx_sel l_sel
+#else
+GJ_INLINE cplx cx_sel(lmask m, cplx t, cplx f) { return cx(l_sel(m, t.x, f.x), l_sel(m, t.y, f.y)); }
+#endif
 
 GJ_INLINE cplx cx_add(cplx a, cplx b) { GJ_NO_CONTRACT return cx(a.x + b.x, a.y + b.y); }
 GJ_INLINE cplx cx_sub(cplx a, cplx b) { GJ_NO_CONTRACT return cx(a.x - b.x, a.y - b.y); }

@@ -41,21 +41,17 @@
  *    (float: through t^17; double: t^37);
  *  GJ_EXP_POLY: with |r| <= ln2/2, declares T p = e^r (float: through r^7; double: r^13). */
 #if GJ_DOUBLE
+/* one Horner step of both: sin's coefficient 1/(2k+1)! and cos's 1/(2k+2)! side by side */
+#define GJ_SIN_COS_STEP(r2, s, c, ks, kc) s = (ks) + (r2) * s, c = (kc) + (r2) * c
 #define GJ_SIN_COS_POLY(T, r2, s, c)                                                               \
     T s = (T)(R(1.0) / R(1307674368000.0)) + (r2) * (R(-1.0) / R(355687428096000.0));              \
-    s = R(-1.0) / R(6227020800.0) + (r2) * s;                                                      \
-    s = R(1.0) / R(39916800.0) + (r2) * s;                                                         \
-    s = R(-1.0) / R(362880.0) + (r2) * s;                                                          \
-    s = R(1.0) / R(5040.0) + (r2) * s;                                                             \
-    s = R(-1.0) / R(120.0) + (r2) * s;                                                             \
-    s = R(1.0) / R(6.0) + (r2) * s;                                                                \
     T c = (T)(R(1.0) / R(20922789888000.0)) + (r2) * (R(-1.0) / R(6402373705728000.0));            \
-    c = R(-1.0) / R(87178291200.0) + (r2) * c;                                                     \
-    c = R(1.0) / R(479001600.0) + (r2) * c;                                                        \
-    c = R(-1.0) / R(3628800.0) + (r2) * c;                                                         \
-    c = R(1.0) / R(40320.0) + (r2) * c;                                                            \
-    c = R(-1.0) / R(720.0) + (r2) * c;                                                             \
-    c = R(1.0) / R(24.0) + (r2) * c;                                                               \
+    GJ_SIN_COS_STEP(r2, s, c, R(-1.0) / R(6227020800.0), R(-1.0) / R(87178291200.0));             \
+    GJ_SIN_COS_STEP(r2, s, c, R(1.0) / R(39916800.0), R(1.0) / R(479001600.0));                    \
+    GJ_SIN_COS_STEP(r2, s, c, R(-1.0) / R(362880.0), R(-1.0) / R(3628800.0));                      \
+    GJ_SIN_COS_STEP(r2, s, c, R(1.0) / R(5040.0), R(1.0) / R(40320.0));                            \
+    GJ_SIN_COS_STEP(r2, s, c, R(-1.0) / R(120.0), R(-1.0) / R(720.0));                             \
+    GJ_SIN_COS_STEP(r2, s, c, R(1.0) / R(6.0), R(1.0) / R(24.0));                                  \
     c = R(-0.5) + (r2) * c
 #define GJ_ATAN_POLY(T, t2, p)                                                                     \
     T p = (T)(R(1.0) / R(37.0));                                                                   \

@@ -40,7 +40,12 @@ GJ_INLINE ffr ff_make(lreal hi, lreal lo) { GJ_NO_CONTRACT ffr r; r.hi = hi; r.l
 GJ_INLINE ffr ff_from(lreal a) { GJ_NO_CONTRACT return ff_make(a, R(0.0)); }
 GJ_INLINE lreal ff_to(ffr a) { GJ_NO_CONTRACT return a.hi + a.lo; }
 GJ_INLINE ffr ff_neg(ffr a) { GJ_NO_CONTRACT return ff_make(-a.hi, -a.lo); }
-GJ_INLINE ffr ff_sel(lmask m, ffr t, ffr f) { return GJ_SEL_WHOLE(m, t, f, ff_make(l_sel(m, t.hi, f.hi), l_sel(m, t.lo, f.lo))); }
+#if GJ_LANES == 1 /* m ? t : f per lane (width 1: l_sel, the ternary) */
+#define ff_sel l_sel
+#define ffc_sel l_sel
+#else
+GJ_INLINE ffr ff_sel(lmask m, ffr t, ffr f) { return ff_make(l_sel(m, t.hi, f.hi), l_sel(m, t.lo, f.lo)); }
+#endif
 
 /* s + e = a + b exactly, for |a| >= |b| (Dekker's Fast2Sum). */
 GJ_INLINE ffr ff_quick_two_sum(lreal a, lreal b)
@@ -165,7 +170,9 @@ GJ_INLINE ffc ffc_make(ffr re, ffr im) { GJ_NO_CONTRACT ffc r; r.re = re; r.im =
 GJ_INLINE ffc ffc_from(cplx a) { GJ_NO_CONTRACT return ffc_make(ff_from(a.x), ff_from(a.y)); }
 GJ_INLINE cplx ffc_to(ffc a) { GJ_NO_CONTRACT return cx(ff_to(a.re), ff_to(a.im)); }
 GJ_INLINE ffc ffc_zero(void) { GJ_NO_CONTRACT return ffc_from(cx_zero()); }
-GJ_INLINE ffc ffc_sel(lmask m, ffc t, ffc f) { return GJ_SEL_WHOLE(m, t, f, ffc_make(ff_sel(m, t.re, f.re), ff_sel(m, t.im, f.im))); }
+#if GJ_LANES > 1
+GJ_INLINE ffc ffc_sel(lmask m, ffc t, ffc f) { return ffc_make(ff_sel(m, t.re, f.re), ff_sel(m, t.im, f.im)); }
+#endif
 GJ_INLINE ffc ffc_add(ffc a, ffc b) { GJ_NO_CONTRACT return ffc_make(ff_add(a.re, b.re), ff_add(a.im, b.im)); }
 GJ_INLINE ffc ffc_sub(ffc a, ffc b) { GJ_NO_CONTRACT return ffc_make(ff_sub(a.re, b.re), ff_sub(a.im, b.im)); }
 GJ_INLINE ffc ffc_neg(ffc a) { GJ_NO_CONTRACT return ffc_make(ff_neg(a.re), ff_neg(a.im)); }

@@ -153,12 +153,16 @@ GJ_INLINE real l_from_bits(lbits b) { real x; memcpy(&x, &b, sizeof x); return x
 #define l_int_bits(x) ((lbits)(x))
 /* masks are 1 / 0: any lane set */
 #define l_any(m) (m)
-GJ_INLINE lreal l_sel(lmask m, lreal t, lreal f) { return m ? t : f; }
-GJ_INLINE lint l_seli(lmask m, lint t, lint f) { return m ? t : f; }
-/* m ? t : f for a whole struct of lanes (complex numbers, matrices...): at width 1 the
- * value itself (a vector real2 or a struct chosen as one), on lanes `parts`, the select
- * part by part */
-#define GJ_SEL_WHOLE(m, t, f, parts) ((m) ? (t) : (f))
+/* m ? t : f: the C ternary, for a real and for any whole value (the selects of complex,
+ * float-float and matrix values, cx_sel, ff_sel, ffc_sel, cm3_sel, are this at width 1).
+ * A macro: only the chosen side is evaluated, as where the scalar code branched. As
+ * functions (arguments evaluated ahead of the choice, structs selected part by part) they
+ * cost the scalar closed form 8% in float (a float2 complex number taken apart and put
+ * together at every select) and 8% in double (the SLP vectorizer then paired gj_cos_sin's
+ * two polynomials into double2 operations with shuffles around them). The arguments are
+ * pure expressions. */
+#define l_sel(m, t, f) ((m) ? (t) : (f))
+#define l_seli(m, t, f) ((m) ? (t) : (f))
 #else /* GJ_LANES > 1 */
 #define GJ_PASTE_(a, b) a##b
 #define GJ_PASTE(a, b) GJ_PASTE_(a, b)
@@ -227,12 +231,14 @@ typedef GJ_PASTE(uint, GJ_LANES) lbits;
 GJ_INLINE lreal l_sel(lint m, lreal t, lreal f) { return select(f, t, m); }
 GJ_INLINE lint l_seli(lint m, lint t, lint f) { return select(f, t, m); }
 #endif
-#define GJ_SEL_WHOLE(m, t, f, parts) (parts)
 typedef lint lmask;
 typedef struct {
     lreal x, y;
 } lreal2;
 #endif /* GJ_LANES */
+
+/* every lane set (at width 1: m) */
+#define l_all(m) (!l_any(!(m)))
 
 #if GJ_LANES != 32 /* the builtins, per lane (32: the wrappers above, on the halves) */
 #define l_fma fma

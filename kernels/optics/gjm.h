@@ -46,9 +46,6 @@
 #include "math/cmat3.h"
 #include "math/ff.h"
 
-/* all lanes set (at width 1: m) */
-#define l_all(m) (!l_any(!(m)))
-
 /* The nine complex coefficients of the thesis's Gell-Mann parametrisation, in the order
  * g, gq_xy, gu_xy, gv_xy, gq_z, gu_xz, gv_xz, gu_yz, gv_yz. */
 typedef struct {
