@@ -111,6 +111,15 @@ static double gamma_norm(const double coefs[18])
         s += gm[k][0] * gm[k][0] + gm[k][1] * gm[k][1];
     return sqrt(s);
 }
+/* Medium i of a random set (lossless for odd i, else passive) and a length *l with
+ * l ||Gamma||_F log-uniform in [0.1, 100]; returns ||Gamma||_F. */
+static double random_medium_path(double coefs[18], int i, double *l)
+{
+    random_medium(coefs, i % 2, 0.3);
+    double nr = gamma_norm(coefs);
+    *l = pow(10.0, frand(-1, 2)) / nr;
+    return nr;
+}
 /* a value with a 12-bit significand, so sums of two stay exact in float */
 static double round12(double x)
 {
@@ -543,9 +552,9 @@ static void test_scale_invariance(void **state)
     static double coefs[3 * N * 18], l[3 * N], x[3 * N * 18];
     rng_state = 999;
     for (int i = 0; i < N; ++i) {
-        double *c = coefs + 18 * i;
-        random_medium(c, i % 2, 0.3);
-        l[i] = (double)(float)(pow(10.0, frand(-1, 2)) / gamma_norm(c));
+        double *c = coefs + 18 * i, l0;
+        random_medium_path(c, i, &l0);
+        l[i] = (double)(float)l0;
         for (int s = 1; s <= 2; ++s) {
             double k = s == 1 ? 0x1p100 : 0x1p-100;
             for (int j = 0; j < 18; ++j)
@@ -586,9 +595,8 @@ static void test_derivative_double(void **state)
     static double coefs[3 * N * 18], l[3 * N], x[3 * N * 18];
     rng_state = 777;
     for (int i = 0; i < N; ++i) {
-        double *c = coefs + 18 * i;
-        random_medium(c, i % 2, 0.3);
-        double nr = gamma_norm(c), l0 = pow(10.0, frand(-1, 2)) / nr, h = 1e-5 / nr;
+        double *c = coefs + 18 * i, l0;
+        double h = 1e-5 / random_medium_path(c, i, &l0);
         memcpy(coefs + 18 * (N + i), c, 18 * sizeof(double));
         memcpy(coefs + 18 * (2 * N + i), c, 18 * sizeof(double));
         l[i] = l0;

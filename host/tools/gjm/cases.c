@@ -157,19 +157,18 @@ static int load_case(const cJSON *c, int idx, gjm_case *out, const char *path, c
             return fail(err, errlen, "%s: case %d (%s): coefs.%s must be [re, im] (two finite numbers)",
                         path, idx, out->id, gjm_coef_names[k]);
     }
-    const cJSON *x = cJSON_GetObjectItemCaseSensitive(c, "X");
-    if (x) {
-        if (read_matrix(x, out->x_ref))
-            return fail(err, errlen, "%s: case %d (%s): \"X\" must be a 3x3 matrix of [re, im]", path,
-                        idx, out->id);
-        out->has_ref = 1;
-    }
-    const cJSON *a = cJSON_GetObjectItemCaseSensitive(c, "A");
-    if (a) {
-        if (read_matrix(a, out->a_ref))
-            return fail(err, errlen, "%s: case %d (%s): \"A\" must be a 3x3 matrix of [re, im]", path,
-                        idx, out->id);
-        out->has_a = 1;
+    /* the optional reference matrices X and A */
+    static const char *const mat_names[2] = {"X", "A"};
+    double(*mats[2])[2] = {out->x_ref, out->a_ref};
+    int *has[2] = {&out->has_ref, &out->has_a};
+    for (int k = 0; k < 2; ++k) {
+        const cJSON *m = cJSON_GetObjectItemCaseSensitive(c, mat_names[k]);
+        if (!m)
+            continue;
+        if (read_matrix(m, mats[k]))
+            return fail(err, errlen, "%s: case %d (%s): \"%s\" must be a 3x3 matrix of [re, im]", path, idx,
+                        out->id, mat_names[k]);
+        *has[k] = 1;
     }
     const cJSON *derived = cJSON_GetObjectItemCaseSensitive(c, "derived");
     const cJSON *cs = derived ? cJSON_GetObjectItemCaseSensitive(derived, "cond_scale") : NULL;
