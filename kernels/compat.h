@@ -1,22 +1,32 @@
 /* What every kernel header may rely on, in OpenCL C 1.2 and in host C11 alike (the
  * spectral, optics and math headers also compile on the host, so that the host and the
  * tests evaluate the very same formulas as the kernels):
- *  - GJ_INLINE: how kernel functions are declared (static inline); GJ_FORCE_INLINE where
- *    a compiler's inliner was measured to leave a large function as a call (its struct
- *    arguments then go through the stack);
+ *  - GJ_INLINE: how kernel functions are declared (static inline; forced on lanes, below);
+ *    GJ_FORCE_INLINE where a compiler's inliner was measured to leave a large function as a
+ *    call (its struct arguments then go through the stack);
  *  - GJ_NO_CONTRACT: written as the first thing in a function body, turns floating-point
  *    contraction (a*b + c fused into one fma) off until the end of that body (C99 7.12.2,
  *    OpenCL 1.2 s. 6.10: the pragma at the start of a compound statement holds to its
  *    end). Only there: a file-scope pragma would hold for whatever a program includes
  *    after the header, so the rounding of unrelated code would depend on include order.
- *    Everything else keeps OpenCL's default, FP_CONTRACT ON. GCC on the host: -std=c11
- *    already means -ffp-contract=off;
+ *    Everything else keeps OpenCL's default, FP_CONTRACT ON (float-float arithmetic, ff.h,
+ *    needs each product and sum rounded on its own). GCC on the host: -std=c11 already means
+ *    -ffp-contract=off;
  *  - on the host: __global as nothing, and the float functions the headers use. */
 #ifndef GJ_COMPAT_H
 #define GJ_COMPAT_H
 
-#define GJ_INLINE static inline
 #define GJ_FORCE_INLINE static inline __attribute__((always_inline))
+/* Programs built with lanes (-DGJ_LANES=N > 1, math/real.h) force every function inline:
+ * PoCL's inliner left the larger lane functions (cos/sin, the divided differences, the whole
+ * exponential) as calls whose struct-of-vector arguments went through the stack (forced: the
+ * double lane kernels ~30% faster). At width 1 the compiler decides (measured: no gain from
+ * forcing it for the scalar kernels). */
+#if defined(GJ_LANES) && GJ_LANES > 1
+#define GJ_INLINE GJ_FORCE_INLINE
+#else
+#define GJ_INLINE static inline
+#endif
 
 #ifdef __OPENCL_VERSION__
 #define GJ_NO_CONTRACT _Pragma("OPENCL FP_CONTRACT OFF")

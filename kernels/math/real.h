@@ -28,6 +28,8 @@
 #ifndef GJ_MATH_REAL_H
 #define GJ_MATH_REAL_H
 
+#include "compat.h"   /* GJ_INLINE (forced on lanes), GJ_NO_CONTRACT */
+
 #ifndef GJ_DOUBLE
 #define GJ_DOUBLE 0
 #endif
@@ -42,20 +44,6 @@
 #error "GJ_LANES > 1 needs OpenCL C vector types"
 #endif
 
-/* GJ_NO_CONTRACT, written as the first thing in a function body, turns floating-point
- * contraction (a*b + c fused into one fma) off until the end of that body: float-float
- * arithmetic (ff.h) needs each product and sum rounded on its own. The pragma may stand
- * at the start of a compound statement and then holds to its end (C99 7.12.2, OpenCL
- * 1.2 s. 6.10), so everything else (3x3 products, the renderer) keeps OpenCL's default,
- * FP_CONTRACT ON. GCC on the host: -std=c11 already means -ffp-contract=off. */
-#ifdef __OPENCL_VERSION__
-#define GJ_NO_CONTRACT _Pragma("OPENCL FP_CONTRACT OFF")
-#elif defined(__clang__)
-#define GJ_NO_CONTRACT _Pragma("STDC FP_CONTRACT OFF")
-#else
-#define GJ_NO_CONTRACT
-#endif
-
 /* GJ_UNROLL before a loop with a constant trip count asks for full unrolling: PoCL
  * otherwise keeps short loops over the 9 entries of a 3x3 matrix as loops, with their
  * operands in memory (measured: a 3x3 product chain ran 2.3-3x faster unrolled). */
@@ -63,17 +51,6 @@
 #define GJ_UNROLL _Pragma("unroll")
 #else
 #define GJ_UNROLL _Pragma("GCC unroll 32")
-#endif
-
-/* GJ_INLINE: every function of the kernel headers. On lanes it forces inlining: PoCL's
- * inliner left the larger lane functions (cos/sin, the divided differences, the whole
- * exponential) as calls whose struct-of-vector arguments went through the stack (forced:
- * the double lane kernels ~30% faster). At width 1 the compiler decides (measured: no
- * gain from forcing it for the scalar kernels). */
-#if GJ_LANES > 1
-#define GJ_INLINE static inline __attribute__((always_inline))
-#else
-#define GJ_INLINE static inline
 #endif
 
 #ifdef __OPENCL_VERSION__
