@@ -23,9 +23,6 @@
 #define GJ_SCENE_HAS_POL_EMITTERS 4
 #define GJ_SCENE_HAS_CUTOUTS 8    /* alpha MASK materials: shadow rays test their alpha */
 
-/* Medium stack depth of a path (state.h GJ_S_MED_STACK). */
-#define GJ_MEDIUM_STACK 4
-
 typedef struct gj_gpu_optics {
     int flags;            /* GJ_OPT_* */
     int element;          /* GJ_ELEMENT_* of host/scene/optics.h (1 linear polarizer, 2 retarder, 3 circular) */
