@@ -63,7 +63,7 @@ void gj_settings_from_env(gj_settings *s)
     else if (home) path_join(s->cache_dir, sizeof s->cache_dir, home, ".cache/gjpt");
     env_string("GJPT_CACHE_DIR", s->cache_dir, sizeof s->cache_dir);
     s->no_cache = env_flag("GJPT_NO_CACHE");
-    s->build_log = env(("GJPT_BUILD_LOG")) != NULL;
+    s->build_log = env("GJPT_BUILD_LOG") != NULL;
     env_string("GJPT_CL_OPTIONS", s->cl_options, sizeof s->cl_options);
     const char *v;
     if ((v = env("GJPT_LOCAL_SIZE")) && atoi(v) > 0) s->local_size = atoi(v);

@@ -16,8 +16,8 @@
 #include "render/scene_buffers.h"
 #include "spectral/sample.h"
 
-/* The render's buffers and values (argument indices 0 .. GJ_RENDER_ARG_COUNT - 1); the host's
- * enum in host/render/stages.c follows this order. */
+/* The render's buffers and values, arguments 0..4; gj_stages_bind (host/render/stages.c) binds
+ * them in this order, then the scene buffers. */
 #define GJ_RENDER_ARGS                                                                              \
     __global float *S,                    /* path state (render/path_state.h) */                    \
     uint N,                               /* path slots */                                          \
@@ -25,7 +25,6 @@
     __global uint *counters,              /* [0] samples taken, [1] paths alive, [2] non-finite     \
                                              samples, [3] shadow rays */                            \
     __global gj_spectral_sample *out      /* the pass's samples */
-#define GJ_RENDER_ARG_COUNT 5
 
 #define GJ_SCENE_BUFFER_PARAM(name, type, what) , __global const type *name
 #define GJ_KERNEL_ARGS GJ_RENDER_ARGS GJ_SCENE_BUFFERS(GJ_SCENE_BUFFER_PARAM)
