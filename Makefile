@@ -97,11 +97,19 @@ $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(BUILD)/libgjpt.a
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
-test-build: all $(TEST_BINS) $(SAN_BINS)
+test-build: all $(TEST_BINS) $(SAN_BINS) $(BUILD)/tools/exr_means
 
-# The suite: every test binary, then the host tests under the sanitizers.
+# The suite: every test binary (the kernel tests on every OpenCL implementation found, with
+# Intel's CPU runtime installed into .venv by tools/install_opencl_runtimes.sh; CI sets
+# GJPT_REQUIRE_SECOND_OPENCL=1 so that a failed install fails), the cross-implementation
+# renders, then the host tests under the sanitizers. An OCL_ICD_VENDORS of the caller's is kept.
+OPENCL_VENDORS := $(BUILD)/opencl-vendors
 test: test-build
-	@bash tests/run_tests.sh $(TEST_BINS) $(SAN_BINS)
+	@bash tools/install_opencl_runtimes.sh $(BUILD) || { [ "$${GJPT_REQUIRE_SECOND_OPENCL:-0}" != 1 ] && \
+	    echo "make test: no second OpenCL implementation; the kernel tests run on the system's only" >&2; }
+	@if [ -z "$${OCL_ICD_VENDORS:-}" ] && [ -e $(OPENCL_VENDORS)/intel-cpu.icd ]; then \
+	    export OCL_ICD_VENDORS=$(ROOT)/$(OPENCL_VENDORS); fi; \
+	RENDER=$(BUILD)/render EXR_MEANS=$(BUILD)/tools/exr_means bash tests/run_tests.sh $(TEST_BINS) $(SAN_BINS)
 
 run: all
 	@mkdir -p out
@@ -146,8 +154,12 @@ test-build: $(RGB2SPEC)
 $(BUILD)/tests/test_host_spectrum $(BUILD)/san/tests/test_host_spectrum: | $(RGB2SPEC)
 
 
-# tools/exr_diff: compares two EXR files value by value (tools/check_images.sh).
+# tools/exr_diff: compares two EXR files value by value (tools/check_images.sh);
+# tools/exr_means: their channel means within the noise (tests/cross_implementation.sh).
 $(BUILD)/tools/exr_diff: $(BUILD)/obj/tools/exr_diff.o $(BUILD)/libgjpt.a
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+$(BUILD)/tools/exr_means: $(BUILD)/obj/tools/exr_means.o $(BUILD)/libgjpt.a
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 

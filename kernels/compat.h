@@ -16,7 +16,11 @@
 #ifndef GJ_COMPAT_H
 #define GJ_COMPAT_H
 
+#ifdef GJ_NO_FORCE_INLINE
+#define GJ_FORCE_INLINE static inline
+#else
 #define GJ_FORCE_INLINE static inline __attribute__((always_inline))
+#endif
 /* Programs built with lanes (-DGJ_LANES=N > 1, math/real.h) force every function inline:
  * PoCL's inliner left the larger lane functions (cos/sin, the divided differences, the whole
  * exponential) as calls whose struct-of-vector arguments went through the stack (forced: the
@@ -26,6 +30,22 @@
 #define GJ_INLINE GJ_FORCE_INLINE
 #else
 #define GJ_INLINE static inline
+#endif
+
+/* GJ_SCALAR_WORK_ITEMS, before a kernel's name: asks Intel's OpenCL CPU compiler not to
+ * vectorize that kernel across work-items (its intel_vec_len_hint extension; other compilers
+ * do not have the attribute, and the macro is empty there). For the test kernels that run
+ * thousands of BSDF samples in a loop per work-item: Intel's work-item vectorizer (runtime
+ * 2026.2) returned garbage sample directions in the vector lanes of those kernels, which
+ * -cl-opt-disable, CL_CONFIG_USE_VECTORIZER=False and PoCL do not show, and which Oclgrind
+ * finds no uninitialised or out-of-bounds access behind (docs/device.md). */
+#if defined(__OPENCL_VERSION__) && defined(__has_attribute)
+#if __has_attribute(intel_vec_len_hint)
+#define GJ_SCALAR_WORK_ITEMS __attribute__((intel_vec_len_hint(1)))
+#endif
+#endif
+#ifndef GJ_SCALAR_WORK_ITEMS
+#define GJ_SCALAR_WORK_ITEMS
 #endif
 
 #ifdef __OPENCL_VERSION__

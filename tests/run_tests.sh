@@ -1,19 +1,59 @@
 #!/usr/bin/env bash
 # Runs every test binary given on the command line; prints one closing line
-# "tests: N passed, N failed" (binaries, each a cmocka group).
+# "tests: N passed, N failed" (runs of binaries, each a cmocka group).
+# The kernel tests (test_cl_*) run once on every OpenCL implementation the ICD loader shows
+# (the first device of each platform in `render --list-devices`, picked by GJPT_DEVICE);
+# GJPT_DEVICE set by the caller runs them on that device only. RENDER names the render
+# binary (default: build/render next to the tests).
 set -u
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+render=${RENDER:-build/render}
+devices=() device_names=()
+if [ -n "${GJPT_DEVICE:-}" ]; then
+    devices=("$GJPT_DEVICE"); device_names=("GJPT_DEVICE=$GJPT_DEVICE")
+elif [ -x "$render" ]; then
+    # "platform: NAME (...)" then "  [N] device" lines: the first index under each platform
+    while IFS=$'\t' read -r idx name; do
+        devices+=("$idx"); device_names+=("$name")
+    done < <("$render" --list-devices 2>/dev/null | awk '
+        /^platform: / { p = substr($0, 11); sub(/ \(.*$/, "", p); first = 1; next }
+        first && /^  \[[0-9]+\]/ { i = $1; gsub(/[\[\]]/, "", i); d = $0; sub(/^  \[[0-9]+\] /, "", d);
+                                   printf "%s\t%s / %s\n", i, p, d; first = 0 }')
+fi
+[ ${#devices[@]} -gt 0 ] || { devices=(""); device_names=("default device"); }
+echo "OpenCL implementations for the kernel tests: ${#devices[@]}"
+for k in "${!devices[@]}"; do echo "  [${devices[$k]}] ${device_names[$k]}"; done
 passed=0; failed=0; failed_names=()
+run_one() {   # binary, label, then the environment's GJPT_DEVICE
+    local t=$1 label=$2
+    echo "=== $label"
+    local start end
+    start=$(date +%s.%N)
+    if "$t"; then passed=$((passed+1)); else failed=$((failed+1)); failed_names+=("$label"); fi
+    end=$(date +%s.%N)
+    awk -v t="$label" -v a="$start" -v b="$end" 'BEGIN{printf "=== %s: %.1f s\n", t, b-a}'
+}
 for t in "$@"; do
-  echo "=== $t"
-  start=$(date +%s.%N)
-  if "$t"; then passed=$((passed+1)); else failed=$((failed+1)); failed_names+=("$t"); fi
-  end=$(date +%s.%N)
-  awk -v t="$t" -v a="$start" -v b="$end" 'BEGIN{printf "=== %s: %.1f s\n", t, b-a}'
+    case "$(basename "$t")" in
+    test_cl_*)
+        for k in "${!devices[@]}"; do
+            GJPT_DEVICE=${devices[$k]} run_one "$t" "$t on ${device_names[$k]}"
+        done ;;
+    *) run_one "$t" "$t" ;;
+    esac
 done
+# The same scenes on two implementations (EXR_MEANS: tools/exr_means, built by make test).
+if [ ${#devices[@]} -ge 2 ] && [ -n "${EXR_MEANS:-}" ]; then
+    label="tests/cross_implementation.sh on ${device_names[0]} and ${device_names[1]}"
+    echo "=== $label"
+    if bash "$(dirname "$0")/cross_implementation.sh" "$render" "$EXR_MEANS" "${devices[0]}" "${devices[1]}"; then
+        passed=$((passed+1)); else failed=$((failed+1)); failed_names+=("$label"); fi
+elif [ -n "${EXR_MEANS:-}" ]; then
+    echo "=== tests/cross_implementation.sh: skipped, one OpenCL implementation (docs/opencl.md adds another)"
+fi
 if [ $failed -gt 0 ]; then
-  echo "failed: ${failed_names[*]}"
+    printf 'failed:\n'; printf '  %s\n' "${failed_names[@]}"
 fi
 echo "tests: $passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -686,7 +686,9 @@ static void test_general_trace(void **state)
 
 /* The gjm tool (build/gjm, next to this binary's directory): summary line on the
  * reference file, and clear failures on bad input. */
-static int run_tool(const char *args, char *out, size_t outlen)
+/* Runs build/gjm with args; *out gets all it printed (stdout and stderr, however long: a
+ * vendor's build log can be many kilobytes), replacing what *out held. Returns the exit code. */
+static int run_tool(const char *args, char **out)
 {
     char exe[1024], cmd[4096];
     ssize_t k = readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -701,9 +703,11 @@ static int run_tool(const char *args, char *out, size_t outlen)
     snprintf(cmd, sizeof cmd, "'%s/gjm' %s >'%s' 2>&1", exe, args, log);
     int st = system(cmd);
     size_t size = 0;
-    char *text = gj_read_file(log, &size);
-    snprintf(out, outlen, "%s", text ? text : "");
-    free(text);
+    free(*out);
+    *out = gj_read_file(log, &size);
+    if (!*out)
+        *out = calloc(1, 1);
+    assert_non_null(*out);
     unlink(log);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
@@ -711,11 +715,11 @@ static int run_tool(const char *args, char *out, size_t outlen)
 static void test_tool(void **state)
 {
     (void)state;
-    char out[8192], args[2048];
+    char *out = NULL, args[2048];
     char dir[] = "/tmp/gjpt-test-gjm-dir-XXXXXX";
     assert_non_null(mkdtemp(dir));
     snprintf(args, sizeof args, "eval '%s/tests/data/gjm/cases.json' -o '%s/out.json'", GJPT_SOURCE_DIR, dir);
-    assert_int_equal(run_tool(args, out, sizeof out), 0);
+    assert_int_equal(run_tool(args, &out), 0);
     char *last = strstr(out, "296 cases, 296 within tolerance, worst ratio ");
     if (!last)
         fail_msg("unexpected gjm output:\n%s", out);
@@ -736,7 +740,7 @@ static void test_tool(void **state)
 
     /* bad inputs: non-zero exit and a message naming the file (and the case) */
     snprintf(args, sizeof args, "eval '%s/missing.json' -o '%s/o.json'", dir, dir);
-    assert_int_not_equal(run_tool(args, out, sizeof out), 0);
+    assert_int_not_equal(run_tool(args, &out), 0);
     assert_non_null(strstr(out, "missing.json"));
     const char *bad[][2] = {
         {"not json {", "not valid JSON"},
@@ -754,7 +758,7 @@ static void test_tool(void **state)
         fputs(bad[i][0], fp);
         fclose(fp);
         snprintf(args, sizeof args, "eval '%s' -o '%s/o.json'", path, dir);
-        int rc = run_tool(args, out, sizeof out);
+        int rc = run_tool(args, &out);
         if (rc == 0 || !strstr(out, path) || !strstr(out, bad[i][1]))
             fail_msg("bad input %zu: exit %d, message: %s", i, rc, out);
     }
@@ -769,13 +773,14 @@ static void test_tool(void **state)
      * extra options): the tool says so and evaluates with the one-case kernels */
     snprintf(args, sizeof args, "eval '%s/tests/data/gjm/cases.json' -o '%s/scalar.json'", GJPT_SOURCE_DIR, dir);
     setenv("GJM_EXTRA_OPTS", "-DGJ_LANES=5", 1);
-    int rc = run_tool(args, out, sizeof out);
+    int rc = run_tool(args, &out);
     unsetenv("GJM_EXTRA_OPTS");
     if (rc != 0 || !strstr(out, "lane kernels do not build") || !strstr(out, "296 cases, 296 within tolerance"))
         fail_msg("fallback to the one-case kernels: exit %d, output:\n%s", rc, out);
-    assert_int_equal(run_tool("--help", out, sizeof out), 0);
+    assert_int_equal(run_tool("--help", &out), 0);
     assert_non_null(strstr(out, "usage: gjm eval"));
-    assert_int_not_equal(run_tool("eval", out, sizeof out), 0);
+    assert_int_not_equal(run_tool("eval", &out), 0);
+    free(out);
     snprintf(args, sizeof args, "rm -rf '%s'", dir);
     assert_int_equal(system(args), 0);
 }

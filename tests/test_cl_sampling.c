@@ -179,12 +179,39 @@ static void test_camera_samples_uniform_over_pixels(void **state)
     free(s);
 }
 
+/* The portable bit reversal (-DGJ_PORTABLE_BITREVERSE=1, the table form that Oclgrind can
+ * run) gives the default's camera samples bit for bit: 4096 samples of two pixels. */
+static void test_portable_bitreverse(void **state)
+{
+    (void)state;
+    cl_program fast = prog, portable = NULL;
+    char path[GJ_SETTINGS_PATH_MAX + 64], err[4096];
+    snprintf(path, sizeof path, "%s/tests/kernels/sampling_check.cl", cl.settings.source_dir);
+    if (gj_cl_build_program(&cl, path, "-DGJ_PORTABLE_BITREVERSE=1", &portable, err, sizeof err))
+        fail_msg("%s", err);
+    enum { n = 4096 };
+    static float a[n * 4], b[n * 4];
+    unsigned differ = 0;
+    for (cl_uint pixel = 7; pixel < 9; pixel++) {
+        prog = fast;
+        run("camera_samples", a, sizeof a, NULL, pixel, 1234u, n);
+        prog = portable;
+        run("camera_samples", b, sizeof b, NULL, pixel, 1234u, n);
+        differ += memcmp(a, b, sizeof a) != 0;
+    }
+    prog = fast;
+    clReleaseProgram(portable);
+    printf("  portable bit reversal: %s\n", differ ? "camera samples differ" : "camera samples identical");
+    assert_int_equal(differ, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sobol_dimensions),
         cmocka_unit_test(test_camera_samples_stratified),
         cmocka_unit_test(test_camera_samples_uniform_over_pixels),
+        cmocka_unit_test(test_portable_bitreverse),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -2,6 +2,7 @@
  * name the original files), and an on-disk cache of program binaries keyed by
  * device, driver, flattened source and options. */
 #include "cl/runtime.h"
+#include "cl/quirks.h"
 
 #include <errno.h>
 #include <stdint.h>
@@ -304,8 +305,9 @@ int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, 
         free(src.p);
         return 1;
     }
-    char opts[2048];
-    snprintf(opts, sizeof opts, "-cl-std=CL1.2 %s", options ? options : "");
+    char opts[2048], quirks[256];
+    gj_cl_quirk_options(cl, quirks, sizeof quirks);
+    snprintf(opts, sizeof opts, "-cl-std=CL1.2 %s%s%s", quirks, quirks[0] ? " " : "", options ? options : "");
 
     key128 key = {0xcbf29ce484222325ULL, 0x84222325cbf29ce4ULL};
     hash_bytes(&key, cl->platform_name, strlen(cl->platform_name));

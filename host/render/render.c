@@ -8,6 +8,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cl/quirks.h"
 #include "device/memory.h"
 #include "kernels/render/frame.h"
 #include "kernels/render/path_state.h"
@@ -114,8 +115,7 @@ static int create_buffers(render_run *r, const gj_scene_gpu *g, char *err, size_
     }
     rc = gj_stages_bind(&r->stages, r->state, (cl_uint)r->slots, r->frame, r->counters, r->out, &g->buf, err, errlen);
     if (rc) return rc;
-    cl_uint zero = 0;
-    st = clEnqueueFillBuffer(cl->queue, r->state, &zero, sizeof(zero), 0, state_bytes, 0, NULL, NULL);
+    st = gj_cl_zero_buffer(cl, r->state, state_bytes);
     if (st != CL_SUCCESS) return gj_cl_fail(st, "clearing the path state", err, errlen) ? GJ_EXIT_OPENCL : 0;
     return 0;
 }

@@ -56,6 +56,27 @@ GJ_INLINE gj_rng gj_rng_key(uint pixel, uint sample, uint seed)
     return r;
 }
 
+#if defined(GJ_PORTABLE_BITREVERSE) && GJ_PORTABLE_BITREVERSE
+/* The 32-bit reversal as four table lookups (bytes reversed, then swapped): the same
+ * function, in a form that compilers do not turn into the llvm.bitreverse intrinsic, which
+ * some OpenCL implementations cannot run (Oclgrind 21.10; host/cl/quirks.h). The mask-and-
+ * shift form below stays the default: one instruction where the target has it. */
+__constant uchar gj_reverse_byte[256] = {
+#define GJ_R2(n) n, n + 2 * 64, n + 1 * 64, n + 3 * 64
+#define GJ_R4(n) GJ_R2(n), GJ_R2(n + 2 * 16), GJ_R2(n + 1 * 16), GJ_R2(n + 3 * 16)
+#define GJ_R6(n) GJ_R4(n), GJ_R4(n + 2 * 4), GJ_R4(n + 1 * 4), GJ_R4(n + 3 * 4)
+    GJ_R6(0), GJ_R6(2), GJ_R6(1), GJ_R6(3)
+#undef GJ_R6
+#undef GJ_R4
+#undef GJ_R2
+};
+
+GJ_INLINE uint gj_reverse_bits(uint x)
+{
+    return ((uint)gj_reverse_byte[x & 0xffu] << 24) | ((uint)gj_reverse_byte[(x >> 8) & 0xffu] << 16) |
+           ((uint)gj_reverse_byte[(x >> 16) & 0xffu] << 8) | (uint)gj_reverse_byte[x >> 24];
+}
+#else
 GJ_INLINE uint gj_reverse_bits(uint x)
 {
     x = (x << 16) | (x >> 16);
@@ -65,6 +86,7 @@ GJ_INLINE uint gj_reverse_bits(uint x)
     x = ((x & 0x55555555u) << 1) | ((x >> 1) & 0x55555555u);
     return x;
 }
+#endif
 
 /* A Laine-Karras style hash: a bijection of 32-bit words in which bit j of the
  * result is bit j of x flipped by a function of the lower bits and the seed

@@ -16,6 +16,15 @@ const gj_settings *gj_test_settings(void)
     return &s;
 }
 
+/* Names the device a test binary runs on, once per process (make test runs the kernel tests
+ * on every OpenCL implementation it finds; tests/run_tests.sh). */
+static void print_device(const gj_cl *cl)
+{
+    static int printed;
+    if (printed++) return;
+    printf("  OpenCL device: %s / %s (driver %s)\n", cl->platform_name, cl->device_name, cl->driver_version);
+}
+
 int gj_test_cl_setup(void **state)
 {
     (void)state;
@@ -24,6 +33,7 @@ int gj_test_cl_setup(void **state)
         fprintf(stderr, "%s\n", err);
         return -1;
     }
+    print_device(&g_cl);
     return 0;
 }
 
@@ -41,6 +51,7 @@ int gj_test_cl_open_program(gj_cl *cl, const char *file, const char *options, cl
         fprintf(stderr, "%s\n", err);
         return -1;
     }
+    print_device(cl);
     snprintf(path, sizeof path, "%s/tests/kernels/%s", cl->settings.source_dir, file);
     if (gj_cl_build_program(cl, path, options, prog, err, sizeof err)) {
         fprintf(stderr, "%s\n", err);

@@ -7,6 +7,17 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdlib.h>
+
+/* GJPT_TEST_FILTER=PATTERN runs only the tests whose names match (cmocka's * and ?
+ * wildcards), in every test binary: set before main, as cmocka reads it when a group starts
+ * (tools/check_ub.sh runs single kernel tests under Oclgrind this way). */
+__attribute__((constructor)) static void gj_test_filter_from_env(void)
+{
+    const char *pattern = getenv("GJPT_TEST_FILTER");
+    if (pattern && *pattern)
+        cmocka_set_test_filter(pattern);
+}
 
 double gj_test_rnd(uint64_t *state)
 {

@@ -54,7 +54,7 @@ GJ_INLINE float trans_of(gj_jones_iface j, float3 d)
  * out: [0..3] Stokes (frame s(wo), p(wo)) of everything, [4..7] of the depolarizing lobe,
  * [8] S0 of transmitted samples, [9] mean of S0^2 per sample, [10] mode 0: fraction not
  * absorbed, mode 1: integral of pdf_jones + pdf_depol, [11] S0 of delta samples. */
-__kernel void bsdf_furnace(__global const gj_gpu_bsdf *recs, __global const float *metal_nk,
+__kernel GJ_SCALAR_WORK_ITEMS void bsdf_furnace(__global const gj_gpu_bsdf *recs, __global const float *metal_nk,
                            __global const float *in, __global float *out, int n)
 {
     int i = get_global_id(0);
@@ -184,7 +184,7 @@ __kernel void bsdf_one(__global const gj_gpu_bsdf *recs, __global const float *m
  * frame (ns flipped to ng's side, ng if ns is below wo's horizon; gj_onb), warp and weight
  * f_d wi.z / (q_diff pd). in: rec, seed, count. out: [0] mismatches of wi, [1] of weight,
  * [2] of pdf, [3] of the flags (must be DEPOLARIZING | BARE_BASE), [4] trials. */
-__kernel void lambert_bits(__global const gj_gpu_bsdf *recs, __global const float *metal_nk,
+__kernel GJ_SCALAR_WORK_ITEMS void lambert_bits(__global const gj_gpu_bsdf *recs, __global const float *metal_nk,
                            __global const float *in, __global float *out, int n)
 {
     int i = get_global_id(0);
