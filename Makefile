@@ -5,7 +5,9 @@
 #                   host tests again under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make run        render the default scene (scenes/cornell_box) to out/
 #   make bench      benchmarks (bench/), not part of the tests
-#   make occupancy  static GPU registers/stack/occupancy of the stages (tools/occupancy.sh)
+#   make occupancy  static GPU registers/stack/occupancy of the stages (tools/occupancy.sh), and
+#                   every kernel program compiled for sm_90, gfx90a, gfx1030 (tools/gpu_compile_check.sh)
+#   make check-ub   the kernels under Oclgrind's memory, uninitialised-value and race checks
 #
 # Missing Debian packages are installed by tools/install_deps.sh (apt-get, as root).
 
@@ -49,7 +51,7 @@ BENCH_BINS := $(BENCH_SRCS:bench/%.c=$(BUILD)/bench/%)
 
 DEPS_OK := $(BUILD)/.deps-ok
 
-.PHONY: all test test-build run bench clean deps occupancy
+.PHONY: all test test-build run bench clean deps occupancy check-ub
 # keep the objects of test and bench programs (make would delete them as intermediates)
 .SECONDARY:
 all: $(BUILD)/render $(BUILD)/gjm
@@ -124,6 +126,12 @@ bench: all $(BENCH_BINS)
 occupancy:
 	@mkdir -p $(BUILD)
 	@bash tools/occupancy.sh kernels $(BUILD)/occupancy.json
+
+# The kernels under Oclgrind's out-of-bounds, uninitialised-value and data-race checks: every
+# render stage on each scene at 8x8 pixels, 1 spp, 64 slots, and gjm eval's kernels
+# (tools/check_ub.sh, ~1 min; Debian oclgrind).
+check-ub: all
+	@bash tools/check_ub.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

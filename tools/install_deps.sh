@@ -5,10 +5,13 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential pkg-config python3
+  build-essential pkg-config python3 python3-venv
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers clinfo
   libtinygltf-dev nlohmann-json3-dev libstb-dev
   libopenexr-dev libcjson-dev libcmocka-dev
+  # the kernel checks: Oclgrind (make check-ub), clang-15 with libclc and ROCm's device
+  # libraries for the GPU compiles (make occupancy)
+  oclgrind clang-15 libclc-15 rocm-device-libs
 )
 
 missing=()

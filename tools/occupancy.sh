@@ -17,7 +17,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 kdir=$(cd "${1:-kernels}" && pwd)
 json=${2:-}
-ptxas=${PTXAS:-$(ls .venv/lib/python3*/site-packages/nvidia/cuda_nvcc/bin/ptxas 2>/dev/null | head -1 || true)}
+find_ptxas() { ls .venv/lib/python3*/site-packages/nvidia/cuda_nvcc/bin/ptxas 2>/dev/null | head -1 || true; }
+ptxas=${PTXAS:-$(find_ptxas)}
+if [ -z "${PTXAS:-}" ] && [ ! -x "$ptxas" ]; then   # NVIDIA's assembler, from PyPI, into the project's venv
+    { [ -x .venv/bin/pip ] || python3 -m venv .venv; } &&
+        .venv/bin/pip install --quiet --disable-pip-version-check nvidia-cuda-nvcc-cu12 >&2 || true
+    ptxas=$(find_ptxas)
+fi
 [ -x "$ptxas" ] || { echo "occupancy: no ptxas (pip install nvidia-cuda-nvcc-cu12 into .venv, or set PTXAS)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -71,4 +77,5 @@ for k in $stages; do
     echo "$line"
 done
 [ -n "$json" ] && printf '\n}\n' >>"$json"
-exit 0
+# every kernel program of the project, test kernels included, must compile for the GPUs
+bash tools/gpu_compile_check.sh "$ptxas"

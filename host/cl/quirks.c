@@ -2,6 +2,7 @@
 #include "cl/quirks.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void gj_cl_quirk_options(const gj_cl *cl, char *out, size_t n)
@@ -18,11 +19,15 @@ cl_int gj_cl_zero_buffer(gj_cl *cl, cl_mem m, size_t size)
         cl_int st = clEnqueueFillBuffer(cl->queue, m, &zero, sizeof zero, 0, size, 0, NULL, NULL);
         return st == CL_SUCCESS ? clFinish(cl->queue) : st;
     }
-    static const unsigned char zeros[1 << 16];
-    for (size_t at = 0; at < size; at += sizeof zeros) {
-        size_t n = size - at < sizeof zeros ? size - at : sizeof zeros;
-        cl_int st = clEnqueueWriteBuffer(cl->queue, m, CL_TRUE, at, n, zeros, 0, NULL, NULL);
-        if (st != CL_SUCCESS) return st;
-    }
-    return CL_SUCCESS;
+    /* one write from offset 0 (gj_cl_quirk_whole_writes: not in pieces) */
+    void *zeros = calloc(1, size ? size : 1);
+    if (!zeros) return CL_OUT_OF_HOST_MEMORY;
+    cl_int st = clEnqueueWriteBuffer(cl->queue, m, CL_TRUE, 0, size, zeros, 0, NULL, NULL);
+    free(zeros);
+    return st;
+}
+
+int gj_cl_quirk_whole_writes(const gj_cl *cl)
+{
+    return strstr(cl->platform_name, "Oclgrind") != NULL;
 }

@@ -17,7 +17,13 @@ void gj_cl_quirk_options(const gj_cl *cl, char *out, size_t n);
 
 /* Sets bytes [0, size) of buffer m to zero: clEnqueueFillBuffer, except on Oclgrind, whose
  * uninitialised-value check does not count a fill as a write (21.10: every later read of
- * the filled bytes is reported), where zeros are written from a static block. Blocking. */
+ * the filled bytes is reported), where zeros are written from a host copy in one write.
+ * Blocking. */
 cl_int gj_cl_zero_buffer(gj_cl *cl, cl_mem m, size_t size);
+
+/* Non-zero where a buffer must be written whole, from offset 0: Oclgrind 21.10 marks the
+ * bytes of a buffer uninitialised again after a clEnqueueWriteBuffer at a non-zero offset
+ * (a 4-byte write at offset 4 and every later read of the buffer is reported). */
+int gj_cl_quirk_whole_writes(const gj_cl *cl);
 
 #endif

@@ -148,7 +148,11 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
         gj_cl_fail(st, "writing the frame constants", err, errlen);
         return GJ_EXIT_OPENCL;
     }
-    const int iters_per_sync = prof ? 1 : GJ_ITERS_PER_SYNC;
+    /* Where buffers must be written whole (gj_cl_quirk_whole_writes: Oclgrind), one iteration
+     * per sync and counters[1] reset by writing all four counters as last read. */
+    const int whole_writes = gj_cl_quirk_whole_writes(cl);
+    const int iters_per_sync = prof || whole_writes ? 1 : GJ_ITERS_PER_SYNC;
+    cl_uint c[4] = { 0, 0, 0, 0 };
     size_t slots = r->slots, cont = 0, next = 0;
     for (int iter = 0;; iter++) {
         size_t remaining = next < pass_samples ? pass_samples - next : 0;
@@ -165,9 +169,14 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
             /* counters[1] (paths continuing) is read only after the last iteration of the
              * batch: reset it only before that one. */
             static const cl_uint zero1 = 0;
-            if (rep == iters_per_sync - 1) {
+            if (rep == iters_per_sync - 1 && whole_writes) {
+                c[1] = 0;
+                st = clEnqueueWriteBuffer(cl->queue, r->counters, CL_TRUE, 0, sizeof c, c, 0, NULL, NULL);
+            } else if (rep == iters_per_sync - 1) {
                 st = clEnqueueWriteBuffer(cl->queue, r->counters, CL_FALSE, sizeof(cl_uint), sizeof(cl_uint), &zero1, 0,
                                           NULL, NULL);
+            }
+            if (rep == iters_per_sync - 1) {
                 if (st != CL_SUCCESS) {
                     gj_cl_fail(st, "resetting counters", err, errlen);
                     return GJ_EXIT_OPENCL;
@@ -178,7 +187,6 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
                 if (rc) return rc;
             }
         }
-        cl_uint c[4];
         st = clEnqueueReadBuffer(cl->queue, r->counters, CL_TRUE, 0, sizeof(c), c, 0, NULL, NULL);
         if (st != CL_SUCCESS) {
             gj_cl_fail(st, "reading the counters (a kernel failed?)", err, errlen);

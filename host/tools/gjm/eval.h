@@ -15,7 +15,10 @@ const char *gjm_eval_kernel_path(const gj_cl *cl);
  * the one-case kernels (gjm_eval_closed, gjm_eval_pade, gjm_expi_closed, gjm_expi_pade,
  * gjm_gamma_of, gjm_elementary), width N > 1 the lane kernels (gjm_eval_closed_lanes,
  * gjm_eval_pade_lanes: N cases per work-item), the same headers instantiated on lanes.
- * GJM_EVAL_LANES: the width of the lane programs gjm_eval_build makes. */
+ * GJM_EVAL_LANES: the width of the lane programs gjm_eval_build makes. `gjm eval` uses them on
+ * CPU devices only (they fill a CPU's SIMD registers; a GPU's work-items are its SIMD lanes
+ * already, and AMD's compiler took over 10 minutes on the 16-lane double program, so GPUs
+ * get the one-case kernels). */
 #define GJM_EVAL_LANES 16
 
 /* Builds gjm_eval.cl with the lane kernels on GJM_EVAL_LANES lanes, in float, or in double

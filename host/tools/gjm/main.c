@@ -101,13 +101,14 @@ static int cmd_eval(int argc, char **argv)
         goto done;
     }
     /* --pade: the one-case peer (the oracle), from the one-case program; the closed form on
-     * lanes, or the one-case program where the lane program does not build */
-    int scalar_only = pade;
-    if (pade ? gjm_eval_build_scalar(&cl, is_double, &prog, err, sizeof err)
+     * lanes on a CPU device (GJM_EVAL_LANES_ON_CPU_ONLY), or the one-case program where the lane
+     * program does not build */
+    int scalar_only = pade || !(cl.type & CL_DEVICE_TYPE_CPU);
+    if (scalar_only ? gjm_eval_build_scalar(&cl, is_double, &prog, err, sizeof err)
              : gjm_eval_build(&cl, is_double, &prog, err, sizeof err)) {
         /* a compiler that refuses the lane code: the one-case kernels alone, if they build */
         char err2[4096];
-        if (pade || gjm_eval_build_scalar(&cl, is_double, &prog, err2, sizeof err2)) {
+        if (scalar_only || gjm_eval_build_scalar(&cl, is_double, &prog, err2, sizeof err2)) {
             fprintf(stderr, "gjm: %s\n", err);
             goto done;
         }

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# `make check-ub`: the kernels run under Oclgrind (Debian `oclgrind`, an OpenCL device simulator)
+# with its out-of-bounds, uninitialised-value (--uninitialized) and data-race (--data-races)
+# checks, at a tiny size (docs/opencl.md):
+#   - every render stage: each scene in scenes/ at 8x8 pixels, 1 spp, 64 path slots;
+#   - `gjm eval`'s kernels: the first 16 reference cases, closed form and Pade, float and double.
+# The host builds the kernels for Oclgrind with host/cl/quirks.c's options. Prints one line per
+# run with its count of reports; exit 0 when there are none, 1 otherwise.
+#   tools/check_ub.sh [BUILD_DIR]
+set -uo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+command -v oclgrind >/dev/null || { echo "check-ub: oclgrind missing (apt-get install oclgrind)" >&2; exit 2; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export GJPT_CACHE_DIR="$tmp/cache"
+checks=(--uninitialized --data-races --max-errors 1000)
+total=0
+report() {   # name log rc
+    local n
+    n=$(grep '^[A-Z]' "$2" | grep -vc '^Oclgrind: ')   # each diagnostic starts a line
+    printf '  %-34s %s\n' "$1" "$([ "$3" -eq 0 ] && echo "$n reports" || echo "FAILED (exit $3), $n reports")"
+    if [ "$n" -gt 0 ] || [ "$3" -ne 0 ]; then sed -n '1,40p' "$2" | sed 's/^/      /'; total=$((total + n + 1)); fi
+}
+echo "check-ub: render stages under Oclgrind (8x8, 1 spp, 64 slots)"
+for scene in scenes/*.gltf; do
+    name=$(basename "$scene" .gltf)
+    oclgrind "${checks[@]}" --log "$tmp/$name.log" "$build/render" "$scene" --width 8 --height 8 --spp 1 \
+        --slots 64 -o "$tmp/$name.exr" >"$tmp/$name.out" 2>&1
+    rc=$?
+    [ $rc -eq 0 ] || cat "$tmp/$name.out" >>"$tmp/$name.log"
+    report "$name" "$tmp/$name.log" $rc
+done
+echo "check-ub: gjm eval kernels under Oclgrind (16 reference cases)"
+python3 - "$tmp/cases.json" <<'PY'
+import json, sys
+d = json.load(open("tests/data/gjm/cases.json"))
+d["cases"] = d["cases"][:16]
+d["n_cases"] = len(d["cases"])
+json.dump(d, open(sys.argv[1], "w"))
+PY
+for mode in "" "--pade" "--double" "--double --pade"; do
+    name="gjm eval ${mode:-closed form}"
+    oclgrind "${checks[@]}" --log "$tmp/gjm.log" "$build/gjm" eval "$tmp/cases.json" -o "$tmp/out.json" $mode \
+        >"$tmp/gjm.out" 2>&1
+    rc=$?
+    [ $rc -eq 0 ] || cat "$tmp/gjm.out" >>"$tmp/gjm.log"
+    report "$name" "$tmp/gjm.log" $rc
+done
+if [ $total -eq 0 ]; then echo "check-ub: no reports"; else echo "check-ub: REPORTS (above)"; fi
+[ $total -eq 0 ]

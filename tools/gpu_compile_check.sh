@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Every OpenCL program of the project compiled for GPUs without a GPU (part of `make occupancy`,
+# which CI runs): the render program and every test kernel, in each configuration the host
+# builds, by clang-15 for nvptx64-nvidia-nvcl (sm_80 PTX with libclc's builtins, then NVIDIA's
+# ptxas for sm_90) and for amdgcn-amd-amdhsa gfx90a and gfx1030 (ROCm's device libraries), with
+# -D__OPENCL_VERSION__=120 as the vendors' compilers define it. A kernel that a GPU compiler
+# refuses fails here, not on a user's GPU.
+#   tools/gpu_compile_check.sh PTXAS     exit 0 when everything compiles, 1 otherwise
+set -uo pipefail
+cd "$(dirname "$0")/.."
+ptxas=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+# program | build options, as the host passes them on a GPU (gjm eval's lane programs, width 16,
+# are built on CPU devices only: host/tools/gjm/eval.h)
+configs=$(cat <<'LIST'
+kernels/stages/render.cl|
+tests/kernels/bsdf_eval.cl|
+tests/kernels/bvh_bench.cl|
+tests/kernels/bvh_test.cl|
+tests/kernels/fresnel_eval.cl|
+tests/kernels/gjm_eval.cl|-DGJ_LANES=1
+tests/kernels/gjm_eval.cl|-DGJ_LANES=1 -DGJ_DOUBLE=1
+tests/kernels/gjv_eval.cl|
+tests/kernels/gjv_eval.cl|-DGJ_DOUBLE=1
+tests/kernels/optics_eval.cl|
+tests/kernels/sampling_check.cl|
+tests/kernels/sampling_check.cl|-DGJ_PORTABLE_BITREVERSE=1
+tests/kernels/spectral_check.cl|
+LIST
+)
+missing=$(for f in tests/kernels/*.cl; do grep -q "^$f|" <<<"$configs" || echo "$f"; done)
+[ -z "$missing" ] || { echo "gpu compile check: add to tools/gpu_compile_check.sh: $missing" >&2; exit 1; }
+common=(-x cl -cl-std=CL1.2 -D__OPENCL_VERSION__=120 -O3 -Ikernels -Xclang -finclude-default-header)
+compile() {   # index program options target
+    local i=$1 prog=$2 opts=$3 target=$4 log="$tmp/$1.$4.log"
+    case $target in
+    sm_90)
+        clang-15 "${common[@]}" $opts -target nvptx64-nvidia-nvcl -march=sm_80 -Xclang -mlink-builtin-bitcode \
+            -Xclang /usr/lib/clc/nvptx64--nvidiacl.bc -S "$prog" -o "$tmp/$i.ptx" >"$log" 2>&1 &&
+            "$ptxas" -arch=sm_90 "$tmp/$i.ptx" -o /dev/null >>"$log" 2>&1 ;;
+    *)
+        clang-15 "${common[@]}" $opts -target amdgcn-amd-amdhsa -mcpu="$target" \
+            --rocm-device-lib-path=/usr/lib/x86_64-linux-gnu/amdgcn/bitcode -c "$prog" -o "$tmp/$i.$target.o" \
+            >"$log" 2>&1 ;;
+    esac
+    if [ $? -eq 0 ]; then echo "ok    $target $prog $opts"; else echo "FAIL  $target $prog $opts"; sed 's/^/      /' "$log" | head -20; fi
+}
+export -f compile
+export tmp ptxas
+common_str="${common[*]}"
+i=0
+while IFS='|' read -r prog opts; do
+    [ -n "$prog" ] || continue
+    for target in sm_90 gfx90a gfx1030; do echo "$i|$prog|$opts|$target"; done
+    i=$((i + 1))
+done <<<"$configs" >"$tmp/jobs"
+COMMON="$common_str" xargs -P 2 -I{} bash -c 'IFS="|" read -r i p o t <<<"{}"; common=($COMMON); compile "$i" "$p" "$o" "$t"' \
+    <"$tmp/jobs" >"$tmp/report"
+sort -k3,3 -k2,2 "$tmp/report"
+fails=$(grep -c '^FAIL' "$tmp/report")
+total=$(grep -c '^\(ok\|FAIL\)' "$tmp/report")
+echo "gpu compile check: $((total - fails)) of $total program builds compile for sm_90, gfx90a and gfx1030"
+[ "$fails" -eq 0 ]
