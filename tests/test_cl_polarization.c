@@ -9,6 +9,8 @@
  *  - furnaces: a glass sphere, a birefringent (uniaxial) cube and a quarter-wave
  *    sheet in a uniform unpolarized environment are invisible: S0 = emission
  *    within 1% at every pixel, S1..S3 within noise of 0;
+ *  - light inside a medium: a floor and an emitter inside a closed index-1.0 box render
+ *    as without the box (the image means within 4 standard errors);
  *  - a birefringent plate between crossed polarizers has the colour of the
  *    analytic 1/2 sin^2(pi R / lambda) spectrum (CIE Delta E 2000 < 2);
  *  - a 30 deg prism deviates each wavelength as Snell's law with its Sellmeier
@@ -501,6 +503,64 @@ static void test_furnace_wave_plate(void **state)
     furnace(&b, "quarter-wave sheet", 64);
 }
 
+/* ---- light inside a medium ------------------------------------------------ */
+
+/* A floor (Lambert 0.8, z = 0, facing +z) lit by a small emitter facing it (z = 1), no
+ * environment; with box = 1 both inside a closed box of an index-1.0, non-absorbing medium,
+ * which must change nothing. Inside a medium next-event estimation is skipped, so the
+ * emitter hit by the BSDF sample is the only estimate of the floor's direct light and must
+ * take the full MIS weight (issue 11: with the weight against the light sampling that never
+ * happened, the boxed floor was at 0.3% of the bare one). Returns the image mean of S0/Le and
+ * its standard error (from the per-pixel sample variances). */
+static double floor_and_emitter(int box, double *se)
+{
+    builder b;
+    b_init(&b, box ? "floor and emitter in an index-1 box" : "floor and emitter");
+    gj_material fl = m_base(), em = m_emitter();
+    fl.base_color[0] = fl.base_color[1] = fl.base_color[2] = 0.8f;
+    double ax[3] = { 0, 0, 1 };
+    gj_material md = m_medium(1.0, 1.0, ax);
+    int mf = b_material(&b, &fl), me = b_material(&b, &em), mm = b_material(&b, &md);
+    double c0[3] = { 0, 0, 0 }, u[3] = { 1.2, 0, 0 }, v[3] = { 0, 1.2, 0 };
+    double ce[3] = { 0.6, 0, 1 }, ue[3] = { 0.3, 0, 0 }, ve[3] = { 0, -0.3, 0 };   /* faces -z */
+    b_quad(&b, c0, u, v, mf);
+    b_quad(&b, ce, ue, ve, me);
+    if (box) {
+        double lo[3] = { -1.5, -1.5, -0.5 }, hi[3] = { 1.5, 1.5, 1.5 };
+        b_box(&b, lo, hi, mm);
+    }
+    b_done(&b);
+    gj_camera cam = cam_at(0, 0, 5, 0.5, 1.0);
+    stats st;
+    const int W = 16;
+    gj_film *film = render(&b.s, &cam, W, W, 256, 0, 8, 0, &st);
+    double m = 0, var = 0;
+    for (int p = 0; p < W * W; p++) {
+        double n = st.n[p], mp = st.s[0][p] / n;
+        m += mp / (W * W);
+        var += fmax(st.sq[0][p] / n - mp * mp, 0.0) / n / ((double)W * W * W * W);
+    }
+    *se = sqrt(var);
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&b.s);
+    return m;
+}
+
+static void test_light_inside_medium(void **state)
+{
+    (void)state;
+    double se_bare, se_box;
+    double bare = floor_and_emitter(0, &se_bare), boxed = floor_and_emitter(1, &se_box);
+    double se = sqrt(se_bare * se_bare + se_box * se_box);
+    printf("  floor and emitter: mean S0/Le %.5f (se %.5f), inside an index-1 box %.5f (se %.5f): %.1f se apart\n",
+           bare, se_bare, boxed, se_box, fabs(boxed - bare) / se);
+    assert_true(bare > 0.01);
+    /* the same expectation: the difference within 4 standard errors (exceeded by chance
+     * with a probability of ~6e-5; the seed is fixed) */
+    assert_true(fabs(boxed - bare) < 4.0 * se);
+}
+
 /* ---- birefringent plate between crossed polarizers: colour --------------- */
 
 static void xyz_to_lab(const double xyz[3], const double white[3], double lab[3])
@@ -757,6 +817,7 @@ int main(void)
         cmocka_unit_test(test_furnace_wave_plate),
         cmocka_unit_test(test_furnace_glass_sphere),
         cmocka_unit_test(test_furnace_birefringent_cube),
+        cmocka_unit_test(test_light_inside_medium),
         cmocka_unit_test(test_birefringent_plate_colour),
         cmocka_unit_test(test_prism_dispersion),
         cmocka_unit_test(test_polarized_emitter),

@@ -31,7 +31,8 @@
     X(sample, U1)       /* sample index inside the pixel */                                         \
     X(depth, I1)        /* path segments traced (1 after the camera ray) */                         \
     X(flags, U1)        /* GJ_PATH_* */                                                             \
-    X(pdf, F1)          /* solid-angle pdf of the last BSDF sample (MIS); inf after a delta */      \
+    X(pdf, F1)          /* solid-angle pdf of the last BSDF sample (MIS); inf: the next light hit   \
+                           takes the full weight (after a delta, or no light sampling there) */     \
     X(hit_t, F1)        /* the closest hit of the extension ray (intersect stage) */                \
     X(hit_u, F1)                                                                                    \
     X(hit_v, F1)                                                                                    \

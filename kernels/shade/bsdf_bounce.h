@@ -41,9 +41,11 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_sh
 
 /* Samples one lobe of the BSDF at the hit (ns: shading normal, ngf: front-side geometric
  * normal) and updates the path: T (or stokes and w at a depolarizing vertex), sc->w, sc->wi,
- * sc->alive, sc->diffuse_vertex and the stored pdf for MIS. */
+ * sc->alive, sc->diffuse_vertex and the stored pdf for MIS: infinite (the next emitter or
+ * environment hit takes the full weight) after a delta lobe, or where light sampling was not
+ * done at this vertex (nee = 0, gj_shade_next_event). */
 GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 ns,
-                                    float3 ngf, gj_shade_scatter *sc)
+                                    float3 ngf, int nee, gj_shade_scatter *sc)
 {
     float3 wo = -pt->dir;
     float2 ub = gj_rng_2d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_BSDF));
@@ -98,7 +100,7 @@ GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path
 #endif
     w *= r.weight;
     sc->w = w;
-    gj_set_pdf(ps, (r.flags & GJ_BSDF_DELTA) ? INFINITY : r.pdf);
+    gj_set_pdf(ps, (r.flags & GJ_BSDF_DELTA) || !nee ? INFINITY : r.pdf);
     sc->diffuse_vertex = (r.flags & GJ_BSDF_DEPOLARIZING) != 0;
 }
 

@@ -8,7 +8,14 @@
  * and the Jones term sh_k, sh_M = T J_spec (Stokes(M J_sh C_e J_sh^H M^H) there). The
  * diffuse part is anchor(T J_exit) times the unpolarized entry transmittance; scenes without
  * sheets and polarized emitters fold the specular part into sh_L (Stokes(T J C_e J^H T^H)
- * computed here for unpolarized light). */
+ * computed here for unpolarized light).
+ *
+ * Returns whether light sampling was a strategy at this vertex (it is not inside a medium
+ * nor at a delta-only surface): where it was not, the emitter or environment that the BSDF
+ * sample reaches is the only estimate of that light and takes the full weight (Veach 1997,
+ * s. 9.2: the weights of the strategies that can produce a path sum to 1), which
+ * gj_shade_bsdf_bounce records as an infinite pdf. A light sample that fails or points
+ * below the surface is a sample of the strategy with contribution 0: it returns 1. */
 #ifndef GJ_SHADE_NEXT_EVENT_H
 #define GJ_SHADE_NEXT_EVENT_H
 
@@ -20,7 +27,7 @@
 
 /* p: the vertex; ns, ngf: shading and front-side geometric normal; ng_side: the geometric
  * normal on wo's side. */
-GJ_FORCE_INLINE void gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 p,
+GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 p,
                                    float3 ns, float3 ngf, float3 ng_side)
 {
     __global const gj_frame *fr = sd->fr;
@@ -29,11 +36,12 @@ GJ_FORCE_INLINE void gj_shade_next_event(const gj_scene_data *sd, gj_shade_path 
     float3 wo = -pt->dir;
     gj_light_sample ls;
     float2 ul = gj_rng_2d(pt->rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_POS));
-    if (!(pt->med_depth == 0 && !gj_bsdf_has_smooth_only(bsdf) &&
-          gj_sample_light(fr, sd->lights, sd->light_cdf, sd->env_tex, sd->env_cdf, sd->d65, p, lambda,
+    if (!(pt->med_depth == 0 && !gj_bsdf_has_smooth_only(bsdf)))
+        return 0;
+    if (!(gj_sample_light(fr, sd->lights, sd->light_cdf, sd->env_tex, sd->env_cdf, sd->d65, p, lambda,
                           gj_rng_1d(pt->rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_PICK)), ul, &ls) &&
           (bsdf->kind == GJ_BSDF_DIELECTRIC || dot(ls.wi, ng_side) > 0.0f)))
-        return;
+        return 1;
     __global const int *tri_mat = sd->tri_mat;
     if (ls.prim >= 0 && sd->mats[tri_mat[ls.prim]].emit_tex >= 0)   /* textured emitter: Li at the sampled point */
         ls.Li = gj_mat_emission_textured(&sd->mats[tri_mat[ls.prim]], sd->textures, sd->texels, sd->tri_uvs,
@@ -80,7 +88,7 @@ GJ_FORCE_INLINE void gj_shade_next_event(const gj_scene_data *sd, gj_shade_path 
     float t_jones = c_s > 0.0f ? 0.5f * (cx_abs2(bv.J.a_s) + cx_abs2(bv.J.a_p)) : 0.0f;
     shl = (c_d * bv.t_enter * t_exit + c_s * t_jones) * pt->anchor;
 #endif
-    if (!(k_s > 0.0f || shl.x > 0.0f)) return;
+    if (!(k_s > 0.0f || shl.x > 0.0f)) return 1;
     gj_set_sh_L(ps, shl);
     gj_set_sh_k(ps, k_s);
     gj_set_sh_emat(ps, emat);
@@ -89,6 +97,7 @@ GJ_FORCE_INLINE void gj_shade_next_event(const gj_scene_data *sd, gj_shade_path 
     gj_set_sh_tmax(ps, isinf(ls.dist) ? INFINITY : ls.dist * (1.0f - 1e-4f));
     pt->flags |= GJ_PATH_SHADOW;
     pt->flags = (pt->flags & GJ_PATH_DEPOLARIZED) ? (pt->flags | GJ_PATH_SH_DEPOL) : (pt->flags & ~GJ_PATH_SH_DEPOL);
+    return 1;
 }
 
 #endif

@@ -19,7 +19,8 @@ typedef struct gj_shade_path {
     int depth;           /* path segments traced, this one included */
     float3 dir, org;     /* the ray just traced (org: the vertex it left) */
     float lambda;
-    float pdf_prev;      /* solid-angle pdf of the BSDF sample that made the ray (MIS); inf after a delta */
+    float pdf_prev;      /* solid-angle pdf of the BSDF sample that made the ray (MIS); inf after a delta
+                            or where the vertex did no light sampling (full weight) */
     float4 L;            /* the Stokes sample so far */
     gj_rng rng;
     int med_depth;       /* medium stack depth (0 where the scene has no media) */

@@ -81,8 +81,8 @@ __kernel void gj_shade(GJ_KERNEL_ARGS)
         float3 ngf = h.ng;
         float3 ns = gj_shade_normal(&sd, &h, ngf);
         gj_bsdf bsdf = gj_shade_bsdf_setup(&sd, &pt, &h);
-        gj_shade_next_event(&sd, &pt, &bsdf, h.p, ns, ngf, ng_side);
-        gj_shade_bsdf_bounce(&sd, &pt, &bsdf, ns, ngf, &sc);
+        int nee = gj_shade_next_event(&sd, &pt, &bsdf, h.p, ns, ngf, ng_side);
+        gj_shade_bsdf_bounce(&sd, &pt, &bsdf, ns, ngf, nee, &sc);
     }
     gj_shade_roulette(&sd, &pt, &sc);
 
