@@ -146,6 +146,15 @@ test-build: $(RGB2SPEC)
 $(BUILD)/tests/test_host_spectrum $(BUILD)/san/tests/test_host_spectrum: | $(RGB2SPEC)
 
 
+# The glTF base's coat-albedo table (kernels/materials/coat_albedo_table.h, committed: it changes
+# only with the coat's GGX model) made by tools/gen_coat_albedo.c (~7 s): `make coat-albedo-table`.
+.PHONY: coat-albedo-table
+coat-albedo-table:
+	@mkdir -p $(BUILD)/tools
+	$(CC) -std=c11 $(WARN) -D_DEFAULT_SOURCE -O2 tools/gen_coat_albedo.c -lm -o $(BUILD)/tools/gen_coat_albedo
+	$(BUILD)/tools/gen_coat_albedo >kernels/materials/coat_albedo_table.h.tmp
+	mv kernels/materials/coat_albedo_table.h.tmp kernels/materials/coat_albedo_table.h
+
 # tools/exr_diff: compares two EXR files value by value (tools/check_images.sh).
 $(BUILD)/tools/exr_diff: $(BUILD)/obj/tools/exr_diff.o $(BUILD)/libgjpt.a
 	@mkdir -p $(@D)

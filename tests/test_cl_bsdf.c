@@ -358,6 +358,49 @@ static void test_furnace_rough(void **state)
     free(o);
 }
 
+/* The glTF base (coated diffuse) at albedo 1 in a uniform white environment: energy is
+ * conserved (issue 14: the coat's internal reflections were lost, 0.88-0.91 for ior 1.5), at
+ * every roughness and index, within 1% of 1 and never above 1 (beyond 5 standard errors and
+ * float rounding). Roughness 0 is the smooth coat (its delta lobe included by sampling). */
+static void test_furnace_coated_base(void **state)
+{
+    (void)state;
+    const float rough[] = {0.0f, 0.25f, 0.5f, 1.0f}, ior[] = {1.3f, 1.5f, 2.0f};
+    const double ang[] = {0, 45, 75, 85};
+    enum { NRO = 4, NIO = 3, NA = 4 };
+    const int ns = 40000;
+    gj_gpu_bsdf recs[NRO * NIO];
+    float in[NRO * NIO * NA * IN_STRIDE];
+    for (int a = 0; a < NRO; a++)
+        for (int b = 0; b < NIO; b++) {
+            int m = a * NIO + b;
+            recs[m] = rec_base();
+            recs[m].alpha = gj_ggx_alpha(rough[a]);
+            recs[m].ior_coef[0] = ior[b];
+            for (int i = 0; i < NA; i++)
+                row(in + IN_STRIDE * (m * NA + i), m, 550.0f, 1.0f, ang[i], 0, ns, 5000 + m * NA + i, 1.0f);
+        }
+    float *o = run("bsdf_furnace", recs, NRO * NIO, in, NRO * NIO * NA);
+    double worst = 0;
+    int bad = 0;
+    for (int a = 0; a < NRO; a++)
+        for (int b = 0; b < NIO; b++) {
+            printf("  coated base roughness %.2f ior %.1f: albedo", rough[a], ior[b]);
+            for (int i = 0; i < NA; i++) {
+                const float *r = o + OUT_STRIDE * ((a * NIO + b) * NA + i);
+                double sig = sqrt(fmax(r[9] - r[0] * r[0], 0) / ns);
+                printf(" %.0f deg %.4f (+-%.4f)%s", ang[i], r[0], sig, i + 1 < NA ? "," : "\n");
+                worst = fmax(worst, fabs(r[0] - 1.0));
+                /* unpolarized light stays unpolarized in S2, S3 (S1: the coat's diattenuation) */
+                bad += !(fabs(r[0] - 1.0) < 0.01) + !(r[0] <= 1.0 + 5 * sig + 1e-5) +
+                       !(fabs(r[2]) <= 5 * sig + 1e-5 && fabs(r[3]) <= 5 * sig + 1e-5);
+            }
+        }
+    printf("  worst |albedo - 1| = %.4f\n", worst);
+    assert_int_equal(bad, 0);
+    free(o);
+}
+
 /* ---- deterministic checks ----------------------------------------------------------- */
 static void test_brewster(void **state)
 {
@@ -433,14 +476,18 @@ static void test_coated_polarization(void **state)
     /* spec_k as the kernel computes it */
     double k = gj_sigmoid_spectrum(rec.spec_color, 550.0f);
     k = fmin(fmax(k, 0), 1);
-    /* expected diffuse albedo T(wo) * rho * 2 int T(theta) cos sin */
-    double avg = 0;
+    /* expected diffuse albedo T(wo) * rho * 2 int T(theta) cos sin / (1 - k E_avg), with E_avg =
+     * 2 int R(theta) cos sin the coat's hemispherical reflectance (albedo scaling, coated_diffuse.h):
+     * T(wo) rho */
+    double avg = 0, e_avg = 0;
     const int nq = 4000;
     for (int q = 0; q < nq; q++) {
         double t = (q + 0.5) * (M_PI / 2) / nq;
         ref_fresnel f = ref_interface(1.0, 1.5, cos(t));
         avg += (1 - k * 0.5 * (f.Rs + f.Rp)) * 2 * cos(t) * sin(t) * (M_PI / 2) / nq;
+        e_avg += 0.5 * (f.Rs + f.Rp) * 2 * cos(t) * sin(t) * (M_PI / 2) / nq;
     }
+    avg /= 1 - k * e_avg;
     for (int i = 0; i < 4; i++) {
         const float *r = o + OUT_STRIDE * i;
         ref_fresnel f = ref_interface(1.0, 1.5, cos(ang[i] * M_PI / 180));
@@ -686,6 +733,7 @@ int main(void)
         cmocka_unit_test(test_lambert_bits),
         cmocka_unit_test(test_coated_polarization),
         cmocka_unit_test(test_furnace_rough),
+        cmocka_unit_test(test_furnace_coated_base),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -3,6 +3,7 @@
  *  - convex furnace: a closed, one-sided sphere of albedo 1 in a uniform white
  *    environment is invisible: every sample's S0 equals the environment's
  *    radiance at its wavelength (NEE of the environment + BRDF sampling, MIS);
+ *    so is the glTF base (coat over a white base) in the image mean;
  *  - enclosure furnace: the camera inside a closed sphere whose inner surface
  *    emits Le and reflects with albedo a (Lambert) sees, with max_depth D
  *    segments, L = Le (1 + a + ... + a^(D-1)) exactly (area-light NEE + MIS +
@@ -178,6 +179,7 @@ static void on_samples(const gj_spectral_sample *s, size_t n, void *user)
 
 static const char *g_env_map = NULL; /* set: the convex furnace uses this map */
 static int g_cutout = 0;              /* set: the sphere is alpha MASK with alpha 0 */
+static float g_coat = -1.0f;          /* >= 0: the glTF base (specular 1, ior 1.5) of this roughness */
 /* Russian roulette from this depth. The per-pixel 1% checks were designed for
  * roulette from depth 5 (the convex furnace's paths never get there: zero
  * variance); test_enclosure_furnace_roulette runs the renderer's default. */
@@ -187,6 +189,7 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
 {
     gj_material m = lambert(albedo);
     if (metal) { m.metallic = 1.0f; m.roughness = 0.0f; }
+    if (g_coat >= 0.0f) { m.specular = 1.0f; m.ior = 1.5f; m.roughness = g_coat; }
     if (g_cutout) { m.alpha_mode = GJ_ALPHA_MASK; m.alpha_cutoff = 0.5f; m.base_color[3] = 0.0f; m.base_color[0] = 0.2f; }
     if (inward) {
         m.emissive[0] = m.emissive[1] = m.emissive[2] = 1.0f;
@@ -194,6 +197,7 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
     gj_scene s;
     make_sphere(&s, 1.0f, inward, &m);
     gj_camera cam = gj_scene_default_camera(&s, 1.0f);
+    if (g_coat >= 0.0f) cam.yfov = 2.0f * asinf(1.0f / cam.to_world[14]);   /* the sphere inscribed in the frame */
     if (inward) { /* at the centre, looking down -z */
         cam.to_world[12] = cam.to_world[13] = cam.to_world[14] = 0.0f;
         cam.yfov = 1.2f;
@@ -267,6 +271,11 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
          * every pixel within 5% (~4 sigma at 2048 spp). */
         assert_true(fabs(mean_ratio - 1.0) < 0.01);
         assert_true(worst < 0.05);
+    } else if (g_coat >= 0.0f) {
+        /* The coat's lobes are sampled, not exact: the image mean (the sphere inscribed in
+         * the frame: 79% of it) within 1% (its standard error is ~0.1%), every pixel within 5%. */
+        assert_true(fabs(mean_ratio - 1.0) < 0.01);
+        assert_true(worst < 0.05);
     } else if (g_rr_depth < 5) {
         /* Roulette at every vertex: unbiased, with a per-pixel standard error of
          * ~0.8% at 4096 spp (measured): the image mean (64 pixels, ~0.1%) within
@@ -281,8 +290,9 @@ static void run_furnace(int inward, float albedo, int metal, int max_depth, int 
          * no more than that (float rounding of the Stokes sums: 1e-4). */
         printf("  conductor: worst DoLP above the Fresnel bound %.2e\n", c.pol_excess);
         assert_true(c.pol_excess < 1e-4);
-    } else {
-        /* Unpolarized light through depolarizing events stays unpolarized. */
+    } else if (g_coat < 0.0f) {
+        /* Unpolarized light through depolarizing events stays unpolarized (the coat's
+         * samples are polarized by its diattenuation; only their sum is not). */
         assert_true(c.max_pol < 1e-4);
     }
     for (int k = 0; k < 3; k++) assert_true(fabs(mean[k] / rgb_expected - 1.0) < 0.01);
@@ -297,6 +307,21 @@ static void test_convex_furnace_albedo1(void **state)
 {
     (void)state;
     run_furnace(0, 1.0f, 0, 8, 1, 1.0);
+}
+
+/* The glTF base (base colour 1, metallic 0, specular 1, ior 1.5) at roughness 0, 0.5 and 1
+ * is invisible too: the coat's reflection and the base under it conserve energy (issue 14:
+ * before the albedo scaling of materials/coated_diffuse.h, 0.91, 0.91 and 0.88). */
+static void test_convex_furnace_coated_base(void **state)
+{
+    (void)state;
+    const float r[3] = { 0.0f, 0.5f, 1.0f };
+    for (int k = 0; k < 3; k++) {
+        g_coat = r[k];
+        printf("  glTF base, roughness %.1f:\n", r[k]);
+        run_furnace(0, 1.0f, 0, 8, 1, 1.0);
+    }
+    g_coat = -1.0f;
 }
 
 /* A white metal sphere (metallic 1, base colour 1, roughness 0) is invisible too (its
@@ -470,6 +495,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_convex_furnace_albedo1),
         cmocka_unit_test(test_convex_furnace_mirror),
+        cmocka_unit_test(test_convex_furnace_coated_base),
         cmocka_unit_test(test_convex_furnace_env_map),
         cmocka_unit_test(test_convex_furnace_alpha_cutout),
         cmocka_unit_test(test_enclosure_furnace_albedo_half),

@@ -4,22 +4,34 @@
  * (PHYSICS.md section 2, layered materials):
  *   specular lobe: J = sqrt(spec_k) (r_s s s^T + r_p p_r p_i^T) in the microfacet frame,
  *                  scalar D G2 / (4 cos_o) (f cos_i), GGX visible-normal sampled;
- *   diffuse lobe:  J_exit(wo) . depolarize . J_enter(wi), scalar rho/pi cos_i, with the
- *                  coat's transmission diattenuators (smooth interface at the shading
- *                  normal, also for a rough coat: an approximation)
- *                    J(w) = a_s s s^T + a_p p p^T,  a_{s,p} = sqrt(1 - spec_k R_{s,p}(cos w)),
- *                  s = normalize(w x n), p = w x s; for a lossless coat 1 - R = T, the
- *                  radiance-normalised |t'|^2. Light leaving the base is unpolarized; after
- *                  J_exit it is partially polarized along p (T_p > T_s): the degree is
- *                  (T_p - T_s)/(T_p + T_s), zero at normal exit (shape from polarization).
- * Energy: R(wo) + T(wo) rho <T(wi)>_cos <= 1. The internal reflections of the coat and
- * the 1/n^2 of the refracted solid angle are left out (as glTF's (1 - F) rho/pi does),
- * so that spec_k = 0 is EXACTLY Lambert rho/pi: no coat, J_exit = J_enter = identity
- * (GJ_BSDF_BARE_BASE).
- * Lobe choice: specular with q = Rc / (Rc + (1 - Rc) rho), Rc = spec_k R_unpol(n.wo). */
+ *   diffuse lobe:  J_exit(wo) . depolarize . J_enter(wi), scalar rho / (pi (1 - spec_k E_avg)) cos_i,
+ *                  with the coat's transmission diattenuators (smooth interface at the shading
+ *                  normal, also for a rough coat)
+ *                    J(w) = a_s s s^T + a_p p p^T,  a_{s,p} = sqrt(1 - spec_k R'_{s,p}(cos w)),
+ *                  s = normalize(w x n), p = w x s. Smooth coat: R' = R, the interface's (for a
+ *                  lossless coat 1 - R = T, the radiance-normalised |t'|^2). Rough coat: R' =
+ *                  R E(mu)/R_unpol(mu), the s/p ratio of the smooth interface scaled to the rough
+ *                  reflection's directional albedo E (coat_albedo.h), so that the unpolarized
+ *                  transmission is 1 - spec_k E(mu), what the rough lobe does not reflect.
+ *                  Light leaving the base is unpolarized; after J_exit it is partially polarized
+ *                  along p (T_p > T_s): the degree is (T_p - T_s)/(T_p + T_s), zero at normal exit
+ *                  (shape from polarization).
+ * Energy (albedo scaling, Kulla & Conty 2017; for the smooth coat the same as summing the coat's
+ * internal reflections in closed form at rho = 1): the diffuse lobe is
+ *   f_d = (1 - spec_k E(mu_o)) (1 - spec_k E(mu_i)) rho / (pi (1 - spec_k E_avg)),
+ * reciprocal, and its albedo is (1 - spec_k E(mu_o)) rho: the base's albedo times what the coat
+ * lets in, so R(wo) + T(wo) rho = 1 at rho = 1, for every roughness and index (the light the
+ * coat reflects back into the base is not lost). It keeps rho the albedo of the base seen
+ * through the coat, as glTF's base colour means. spec_k = 0 is EXACTLY Lambert rho/pi: no coat,
+ * J_exit = J_enter = identity (GJ_BSDF_BARE_BASE). A coat with a thin film keeps the
+ * single-scattering layer (R' = R of the film stack, no 1/(1 - spec_k E_avg): the table has no
+ * film; energy <= 1, the internal reflections lost).
+ * Lobe choice: specular with q = Rc / (Rc + (1 - Rc) rho), Rc = spec_k R_unpol(n.wo) (smooth
+ * coat), spec_k E(n.wo) (rough). */
 #ifndef GJ_MATERIALS_COATED_DIFFUSE_H
 #define GJ_MATERIALS_COATED_DIFFUSE_H
 
+#include "materials/coat_albedo.h"
 #include "materials/dielectric.h"
 
 /* Coat reflection at cos c (air -> coat), unscaled amplitudes. */
@@ -28,18 +40,43 @@ GJ_INLINE gj_fresnel gj_coat_fresnel(const gj_bsdf *b, real c)
     return gj_bsdf_interface(b, cx_one(), cx_real(b->ior), fmin(fabs(c), R(1.0)));
 }
 
-/* Transmission diattenuator of the coat transverse to w (w either sign). */
-GJ_INLINE gj_jones_iface gj_coat_diattenuator(const gj_bsdf *b, gj_fresnel f, float3 w, float3 n)
+/* Whether the coat's transmission is albedo-scaled (no film: coat_albedo.h tabulates the bare coat). */
+GJ_INLINE int gj_coat_scaled(const gj_bsdf *b) { return !b->film; }
+
+/* Transmission diattenuator of the coat transverse to w (w either sign); f: the coat's Fresnel
+ * at mu = |w.n|. A rough coat's reflectances are scaled to its albedo E(mu). */
+GJ_INLINE gj_jones_iface gj_coat_diattenuator(const gj_bsdf *b, gj_fresnel f, float3 w, float3 n, real mu)
 {
-    real as = sqrt(fmax(R(0.0), R(1.0) - b->spec_k * cx_abs2(f.rs)));
-    real ap = sqrt(fmax(R(0.0), R(1.0) - b->spec_k * cx_abs2(f.rp)));
+    real rs = cx_abs2(f.rs), rp = cx_abs2(f.rp);
+    if (b->alpha >= GJ_BSDF_SMOOTH_ALPHA && gj_coat_scaled(b)) {
+        real r = R(0.5) * (rs + rp);
+        real e = gj_coat_albedo(fmin(fabs(mu), R(1.0)), sqrt(b->alpha), gj_coat_albedo_s(b->ior));
+        real k = r > R(1e-6) ? e / r : R(1.0);
+        rs *= k;
+        rp *= k;
+    }
+    real as = sqrt(fmax(R(0.0), R(1.0) - b->spec_k * rs));
+    real ap = sqrt(fmax(R(0.0), R(1.0) - b->spec_k * rp));
     return gj_iface_make(w, w, n, cx_real(as), cx_real(ap));
 }
 
-GJ_INLINE real gj_coat_spec_prob(const gj_bsdf *b, gj_fresnel fo)
+/* 1 / (1 - spec_k E_avg): the diffuse lobe's normalization, so that its entry transmission
+ * integrates to 1 over the cosine-weighted hemisphere (coat_albedo.h). */
+GJ_INLINE real gj_coat_base_norm(const gj_bsdf *b)
+{
+    if (!gj_coat_scaled(b)) return R(1.0);
+    real r = b->alpha >= GJ_BSDF_SMOOTH_ALPHA ? sqrt(b->alpha) : R(0.0);
+    return R(1.0) / (R(1.0) - b->spec_k * gj_coat_albedo_avg(r, gj_coat_albedo_s(b->ior)));
+}
+
+/* The specular lobe's probability q = Rc / (Rc + (1 - Rc) rho), Rc the coat's reflectance at wo
+ * (mu_o = cos): the smooth interface's, or the rough lobe's albedo E(mu_o). */
+GJ_INLINE real gj_coat_spec_prob(const gj_bsdf *b, gj_fresnel fo, real mu_o)
 {
     if (b->spec_k <= R(0.0)) return R(0.0);
-    real rc = b->spec_k * gj_fresnel_unpolarized(fo);
+    real rc = b->spec_k * (b->alpha >= GJ_BSDF_SMOOTH_ALPHA && gj_coat_scaled(b)
+                               ? gj_coat_albedo(fmin(fabs(mu_o), R(1.0)), sqrt(b->alpha), gj_coat_albedo_s(b->ior))
+                               : gj_fresnel_unpolarized(fo));
     real d = rc + (R(1.0) - rc) * b->rho;
     return d > R(0.0) ? rc / d : R(1.0);
 }
@@ -50,7 +87,7 @@ GJ_INLINE real gj_coat_lobe_prob(const gj_bsdf *b, int bare, float3 wo_l, gj_fre
 {
     if (bare) return R(0.0);
     *fo = gj_coat_fresnel(b, wo_l.z);
-    return gj_coat_spec_prob(b, *fo);
+    return gj_coat_spec_prob(b, *fo, wo_l.z);
 }
 
 GJ_INLINE gj_bsdf_sampled gj_coated_diffuse_sample(const gj_bsdf *b, float3 t, float3 bb, float3 nf, float3 ngf,
@@ -97,8 +134,9 @@ GJ_INLINE gj_bsdf_sampled gj_coated_diffuse_sample(const gj_bsdf *b, float3 t, f
     if (bare) {
         r.flags |= GJ_BSDF_BARE_BASE;
     } else {
-        r.J = gj_coat_diattenuator(b, fo, wo, nf);
-        r.J_enter = gj_coat_diattenuator(b, gj_coat_fresnel(b, wi_l.z), -wi, nf);
+        r.weight *= gj_coat_base_norm(b);
+        r.J = gj_coat_diattenuator(b, fo, wo, nf, wo_l.z);
+        r.J_enter = gj_coat_diattenuator(b, gj_coat_fresnel(b, wi_l.z), -wi, nf, wi_l.z);
     }
     return r;
 }
@@ -119,9 +157,10 @@ GJ_INLINE void gj_coated_diffuse_eval(const gj_bsdf *b, float3 t, float3 bb, flo
         v->t_enter = R(1.0);
         return;
     }
+    v->value_depol *= gj_coat_base_norm(b);
     gj_fresnel fi = gj_coat_fresnel(b, wiz);
-    v->J_exit = gj_coat_diattenuator(b, fo, wo, nf);
-    v->J_enter = gj_coat_diattenuator(b, fi, -wi, nf);
+    v->J_exit = gj_coat_diattenuator(b, fo, wo, nf, wo_l.z);
+    v->J_enter = gj_coat_diattenuator(b, fi, -wi, nf, wiz);
     v->t_enter = R(0.5) * (cx_abs2(v->J_enter.a_s) + cx_abs2(v->J_enter.a_p));
     if (v->value_depol > 0.0f) v->flags |= GJ_BSDF_LOBE_DEPOL;
     /* Specular lobe (rough coats only; a smooth coat's is delta). */
