@@ -7,7 +7,8 @@
  *    eval / pdf under uniform sampling (and the pdf integrates to the sampled fraction);
  *  - Brewster's angle, gold's normal reflectance from the metal table, Gulbrandsen's R(0);
  *  - coated diffuse: exit polarization (T_p > T_s: p-polarized, S1 < 0 in the (s, p) frame)
- *    and unpolarized at normal exit;
+ *    and unpolarized at normal exit; the white furnace of the glTF base (coat over a white
+ *    base) within 1% of 1 and never above it, at roughness 0 to 1 and ior 1.3 to 2;
  *  - thin films: the soap / TiO2 rows of tests/data/optics/thin_films.csv.
  * Statistical tolerances are 5 standard errors from the per-sample variance (derived in
  * closed form where the estimator is known, else measured), plus float rounding. */

@@ -69,7 +69,8 @@
  *            later ones:                w <- w * ||T P(wo)||_F^2 / 2;
  *          (J_exit P(wo) = J_exit, so that is Stokes(T_old J_exit J_exit^H T_old^H / 2).)
  *       3. T <- J_enter                    (GJ_BSDF_BARE_BASE: T <- I, as today)
- *       4. w <- w * r.weight               (= rho cos/pdf / lobe probability; no Fresnel in it)
+ *       4. w <- w * r.weight               (= rho cos/pdf / lobe probability / (1 - spec_k E_avg),
+ *                                           coated_diffuse.h; no Fresnel in it)
  *     At the emitter later, trace(T C_e T^H) then contains J_enter's transmission
  *     |a_s|^2, |a_p|^2 of the light entering the coat (PHYSICS.md's emitter rule unchanged).
  *   NEE (v from gj_bsdf_eval, light coherency C_e along -wi, light pdf p_l):
