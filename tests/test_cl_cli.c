@@ -190,10 +190,14 @@ static void test_bad_device(void **state)
     expect(a, 3, "no-such-device-xyz");
     /* No OpenCL platform at all (the ICD loader finds no vendor file): exit 3
      * and the runtime's hint on installing PoCL. */
+    const char *vendors = getenv("OCL_ICD_VENDORS");   /* make test's, kept for the later runs */
+    char saved[1024];
+    snprintf(saved, sizeof saved, "%s", vendors ? vendors : "");
     setenv("OCL_ICD_VENDORS", "/nonexistent_gjpt_vendors", 1);
     const char *b[] = { g_cornell, "-o", out, "--quiet", NULL };
     expect(b, 3, "pocl");
-    unsetenv("OCL_ICD_VENDORS");
+    if (vendors) setenv("OCL_ICD_VENDORS", saved, 1);
+    else unsetenv("OCL_ICD_VENDORS");
     /* A kernel that does not compile: exit 3 with the build log naming the file. */
     char kdir[512], cmd[1200];
     path_in_dir(kdir, sizeof(kdir), "kernels");
