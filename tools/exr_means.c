@@ -49,7 +49,7 @@ int main(int argc, char **argv)
         double se = sqrt((va + vb) / n), d = fabs(ma - mb), m = 0.5 * (fabs(ma) + fabs(mb));
         int ok = d <= 0.005 * m || d <= 4.0 * se;
         agree &= ok;
-        printf("  %s %.5g vs %.5g (%+.3f%%, %.1f SE)%s", names[c], ma, mb, m > 0 ? 100.0 * (mb - ma) / m : 0.0,
+        printf("  %s %.6g vs %.6g (%+.1e, %.2f SE)%s", names[c], ma, mb, m > 0 ? (mb - ma) / m : 0.0,
                se > 0 ? d / se : 0.0, ok ? "" : " DISAGREE");
     }
     printf("\n");
