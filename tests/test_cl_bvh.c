@@ -757,10 +757,14 @@ static void test_empty_and_single(void **state)
     free(r.o); free(r.d); free(one.v);
 }
 
+/* The traversal of the program's options: "" is the CPU's (SIMD leaves), -DGJ_TARGET_GPU
+ * the GPU's (kernels/geometry/bvh_traverse_gpu.h), both run on the test device. */
+static const char *program_options = "";
+
 static int setup(void **state)
 {
     (void)state;
-    if (gj_test_cl_open_program(&cl, "bvh_test.cl", "", &prog)) return -1;
+    if (gj_test_cl_open_program(&cl, "bvh_test.cl", program_options, &prog)) return -1;
     cl_int st;
     k_closest = clCreateKernel(prog, "bvh_closest", &st);
     if (st != CL_SUCCESS) return -1;
@@ -800,5 +804,7 @@ int main(void)
         cmocka_unit_test(test_exact_cube),
         cmocka_unit_test(test_signed_zeros),
     };
-    return cmocka_run_group_tests_name("cl_bvh", tests, setup, teardown);
+    int failed = cmocka_run_group_tests_name("cl_bvh", tests, setup, teardown);
+    program_options = "-DGJ_TARGET_GPU";
+    return failed + cmocka_run_group_tests_name("cl_bvh_gpu_traversal", tests, setup, teardown);
 }

@@ -35,5 +35,12 @@ typedef struct gj_bvh_node {
 /* float4 per group of four triangles in the traversal buffer (triangle4.h) */
 #define GJ_BVH_TRI4_FLOAT4S 10
 #define GJ_BVH_MAX_DEPTH 31
+/* The GPU traversal (bvh_traverse_gpu.h) packs a leaf child into one 32-bit stack
+ * entry: its offset / 2 (group offsets are even: nodes are 8 float4, groups 10)
+ * and its group count - 1 in 5 bits. So on GPUs the traversal buffer holds fewer
+ * than GJ_BVH_GPU_MAX_FLOAT4S float4 (2 GiB) and a leaf at most
+ * GJ_BVH_GPU_MAX_LEAF_GROUPS groups (128 triangles; the builder's default is 4). */
+#define GJ_BVH_GPU_MAX_FLOAT4S (1 << 27)
+#define GJ_BVH_GPU_MAX_LEAF_GROUPS 32
 
 #endif

@@ -184,18 +184,25 @@ GJ_FORCE_INLINE int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, 
 
 #undef GJ_TRI4_TAKE
 
+#ifdef GJ_TARGET_GPU
+#include "geometry/bvh_traverse_gpu.h"
+#define GJ_BVH_TRACE gj_bvh_trace_gpu
+#else
+#define GJ_BVH_TRACE gj_bvh_trace
+#endif
+
 /* Closest hit with tmin < t < tmax; returns 1 and fills *hit, or 0 (hit->prim = -1). */
 GJ_INLINE int gj_bvh_closest(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
                                  gj_hit *hit)
 {
-    return gj_bvh_trace(nodes, org, dir, tmin, tmax, 0, hit);
+    return GJ_BVH_TRACE(nodes, org, dir, tmin, tmax, 0, hit);
 }
 
 /* 1 if any triangle is hit with tmin < t < tmax (shadow rays). */
 GJ_INLINE int gj_bvh_any(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax)
 {
     gj_hit h;
-    return gj_bvh_trace(nodes, org, dir, tmin, tmax, 1, &h);
+    return GJ_BVH_TRACE(nodes, org, dir, tmin, tmax, 1, &h);
 }
 
 #endif

@@ -7,6 +7,7 @@
  * Rays: org_tmin[i] = (org, tmin), dir_tmax[i] = (dir, tmax).
  * Hits: (t, u, v, as_float(prim)), prim = -1 on a miss. */
 #include "geometry/bvh_traverse.h"
+#include "geometry/triangle4_lane.h"
 
 __kernel void bvh_closest(__global const gj_bvh_node *bvh, __global const float4 *org_tmin,
                           __global const float4 *dir_tmax, __global float4 *hits)
@@ -160,7 +161,8 @@ __kernel void scalar_closest(__global const gj_bvh_node *nodes, __global const f
 /* Lane `lane` of group g against gj_triangle_intersect on the same vertices
  * (the group's own floats) and (tmin, tmax): hit/miss must agree and, on a
  * hit, t, b1, b2 bit for bit; a padding lane must miss in both (its zero
- * vertices alone already do). Returns 1 on a mismatch; *t_hit = the scalar
+ * vertices alone already do). The same for the scalar lane test of the GPU
+ * traversal (triangle4_lane.h). Returns 1 on a mismatch; *t_hit = the scalar
  * t on a scalar hit of a real lane, else +inf. */
 static int lane_differs(const gj_ray_shear *sh, __global const float4 *g, int lane, int4 m, const gj_tri4_hits *h,
                         float tmin, float tmax, float *t_hit)
@@ -176,10 +178,13 @@ static int lane_differs(const gj_ray_shear *sh, __global const float4 *g, int la
     int s = gj_triangle_intersect(sh, v0, v1, v2, tmin, tmax, &t, &b1, &b2);
     int4 mm = m;
     int v = ((const int *)&mm)[lane] != 0;
+    float lt = 0.0f, lb1 = 0.0f, lb2 = 0.0f;
+    int l = gj_triangle4_lane_intersect(sh, (__global const float *)g, lane, tmin, tmax, &lt, &lb1, &lb2);
     *t_hit = s && prim >= 0 ? t : INFINITY;
-    if (prim < 0) return s || v;
-    if (s != v) return 1;
+    if (prim < 0) return s || v || l;
+    if (s != v || s != l) return 1;
     if (!s) return 0;
+    if (as_uint(t) != as_uint(lt) || as_uint(b1) != as_uint(lb1) || as_uint(b2) != as_uint(lb2)) return 1;
     float4 ht = h->t, hb1 = h->b1, hb2 = h->b2;
     return as_uint(t) != as_uint(((const float *)&ht)[lane]) || as_uint(b1) != as_uint(((const float *)&hb1)[lane]) ||
            as_uint(b2) != as_uint(((const float *)&hb2)[lane]);
