@@ -4,6 +4,9 @@
  *  - GJ_INLINE: how kernel functions are declared (static inline; forced on lanes, below);
  *    GJ_FORCE_INLINE where a compiler's inliner was measured to leave a large function as a
  *    call (its struct arguments then go through the stack);
+ *  - GJ_GPU_INLINE: forced inline in programs built for GPUs (-DGJ_TARGET_GPU), where a call
+ *    passes its arguments and keeps its locals in the stack frame (local memory); GJ_INLINE
+ *    elsewhere;
  *  - GJ_NO_CONTRACT: written as the first thing in a function body, turns floating-point
  *    contraction (a*b + c fused into one fma) off until the end of that body (C99 7.12.2,
  *    OpenCL 1.2 s. 6.10: the pragma at the start of a compound statement holds to its
@@ -26,6 +29,12 @@
 #define GJ_INLINE GJ_FORCE_INLINE
 #else
 #define GJ_INLINE static inline
+#endif
+
+#ifdef GJ_TARGET_GPU
+#define GJ_GPU_INLINE GJ_FORCE_INLINE
+#else
+#define GJ_GPU_INLINE GJ_INLINE
 #endif
 
 #ifdef __OPENCL_VERSION__

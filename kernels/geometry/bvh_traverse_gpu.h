@@ -60,11 +60,13 @@ GJ_FORCE_INLINE int gj_bvh_trace_gpu(__global const gj_bvh_node *nodes, float3 o
     int e = 0; /* the entry to visit: the root */
     for (;;) {
         if (e >= 0) { /* a node: slab test of its four children */
-            __global const float4 *n = nf + 8 * e;
-            float4 tn = gj_slab_max((float4)(tmin), (n[nx] - onx) * inv.x, (n[ny] - ony) * inv.y, (n[nz] - onz) * inv.z);
-            float4 tf = gj_slab_min((float4)(closest), (n[fx] - ofx) * inv.x, (n[fy] - ofy) * inv.y, (n[fz] - ofz) * inv.z);
+            int n = 8 * e; /* 32-bit float4 indices from nf, not 64-bit pointers: fewer registers */
+            float4 tn = gj_slab_max((float4)(tmin), (nf[n + nx] - onx) * inv.x, (nf[n + ny] - ony) * inv.y,
+                                    (nf[n + nz] - onz) * inv.z);
+            float4 tf = gj_slab_min((float4)(closest), (nf[n + fx] - ofx) * inv.x, (nf[n + fy] - ofy) * inv.y,
+                                    (nf[n + fz] - ofz) * inv.z);
             int4 h = tn <= tf * GJ_SLAB_TFAR_SCALE;
-            int4 off4 = as_int4(n[6]), cnt4 = as_int4(n[7]);
+            int4 off4 = as_int4(nf[n + 6]), cnt4 = as_int4(nf[n + 7]);
             int4 e4 = select(off4, GJ_BVH_GPU_LEAF_ENTRY(off4, cnt4), cnt4 > 0);
             float4 t = any_hit ? select(tn, (float4)(-INFINITY), cnt4 > 0) : tn; /* shadow rays: leaves first */
             int nhit = -(h.s0 + h.s1 + h.s2 + h.s3);
@@ -84,11 +86,10 @@ GJ_FORCE_INLINE int gj_bvh_trace_gpu(__global const gj_bvh_node *nodes, float3 o
             __global const float *g = (__global const float *)(nf + GJ_BVH_GPU_LEAF_OFFSET(e));
             int lanes = 4 * GJ_BVH_GPU_LEAF_GROUPS(e);
             for (int k = 0; k < lanes; k++) {
-                __global const float *gk = g + 4 * GJ_BVH_TRI4_FLOAT4S * (k >> 2);
-                int lane = k & 3;
-                int pk = as_int(gk[36 + lane]);
+                int lane = 4 * GJ_BVH_TRI4_FLOAT4S * (k >> 2) + (k & 3); /* float index of lane k from g */
+                int pk = as_int(g[36 + lane]);
                 float th, u, v;
-                if (pk < 0 || !gj_triangle4_lane_intersect(&sh, gk, lane, tmin, closest, &th, &u, &v)) continue;
+                if (pk < 0 || !gj_triangle4_lane_intersect(&sh, g, lane, tmin, closest, &th, &u, &v)) continue;
                 if (any_hit) return 1; /* hit is not filled in */
                 closest = th;
                 hu = u;

@@ -17,14 +17,16 @@
 #include "geometry/triangle.h"
 
 /* 1 and *t, *b1, *b2 if lane `lane` of the group at gf (GJ_BVH_TRI4_FLOAT4S
- * float4, read as floats: coordinate a of vertex j at gf[4 (3 j + a) + lane])
+ * float4, read as floats: coordinate a of vertex j at gf[4 (3 j + a) + lane];
+ * lane may also count on into the following groups, 40 floats per group)
  * is hit with tmin < t < tmax. The caller skips padding lanes. */
 GJ_FORCE_INLINE int gj_triangle4_lane_intersect(const gj_ray_shear *r, __global const float *gf, int lane, float tmin,
                                                 float tmax, float *t, float *b1, float *b2)
 {
 #pragma OPENCL FP_CONTRACT OFF
-    __global const float *p = gf + lane;
-    const int kx = 4 * r->kx, ky = 4 * r->ky, kz = 4 * r->kz;
+    __global const float *p = gf;
+    /* 32-bit indices from gf, not 64-bit pointers: fewer registers on GPUs */
+    const int kx = 4 * r->kx + lane, ky = 4 * r->ky + lane, kz = 4 * r->kz + lane;
     const float msx = r->msx, msy = r->msy, sz = r->sz;
     float pk = p[kx] - r->okx, qk = p[ky] - r->oky, rk = p[kz] - r->okz, zp = pk * 0.0f, zq = qk * 0.0f;
     float Ax = (pk + rk * msx) + zq, Ay = (qk + rk * msy) + zp, Az = (rk * sz + zp) + zq;
@@ -53,11 +55,11 @@ GJ_FORCE_INLINE int gj_triangle4_lane_intersect(const gj_ray_shear *r, __global 
     float th = T * inv;
     /* the ghost-hit check: the hit point inside the triangle's box widened by eps */
     float P = r->org.x + th * r->dir.x;
-    if (P < fmin(fmin(p[0], p[12]), p[24]) - r->eps || P > fmax(fmax(p[0], p[12]), p[24]) + r->eps) return 0;
+    if (P < fmin(fmin(p[0 + lane], p[12 + lane]), p[24 + lane]) - r->eps || P > fmax(fmax(p[0 + lane], p[12 + lane]), p[24 + lane]) + r->eps) return 0;
     P = r->org.y + th * r->dir.y;
-    if (P < fmin(fmin(p[4], p[16]), p[28]) - r->eps || P > fmax(fmax(p[4], p[16]), p[28]) + r->eps) return 0;
+    if (P < fmin(fmin(p[4 + lane], p[16 + lane]), p[28 + lane]) - r->eps || P > fmax(fmax(p[4 + lane], p[16 + lane]), p[28 + lane]) + r->eps) return 0;
     P = r->org.z + th * r->dir.z;
-    if (P < fmin(fmin(p[8], p[20]), p[32]) - r->eps || P > fmax(fmax(p[8], p[20]), p[32]) + r->eps) return 0;
+    if (P < fmin(fmin(p[8 + lane], p[20 + lane]), p[32 + lane]) - r->eps || P > fmax(fmax(p[8 + lane], p[20 + lane]), p[32 + lane]) + r->eps) return 0;
     *t = th;
     *b1 = V * inv;
     *b2 = W * inv;
