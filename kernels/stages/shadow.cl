@@ -31,30 +31,29 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
     gj_group_count(&n_rays, (flags & GJ_PATH_SHADOW) != 0, &counters[3]);
     if (!(flags & GJ_PATH_SHADOW)) return;
     gj_set_flags(ps, flags & ~GJ_PATH_SHADOW);
+    /* Each field is read where it is needed, so that no more than the ray is live across a
+     * traversal (GPU registers). */
     float3 org = gj_get_org(ps);
     float3 dir = gj_get_sh_dir(ps);
     float tmax = gj_get_sh_tmax(ps);
-    float4 L = gj_get_L(ps);
-    float4 shl = gj_get_sh_L(ps);
     int opt_flags = fr->optics_flags;
     const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS);
-    if (!(opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_POL_EMITTERS | GJ_SCENE_HAS_CUTOUTS))) {
-        /* Unpolarized light, nothing between: the prepared contribution as it is. */
-        if (gj_bvh_any(nodes, org, dir, fr->ray_eps, tmax)) return;
-        gj_set_L(ps, L + shl);
-        return;
-    }
     int n_sheets = 0;
-    float lambda = gj_get_lambda(ps);
 #ifndef GJ_NO_POLARIZATION
-    cmat3 Jsh = cm3_identity();
+    /* the triangles of the sheets met, in order: their Jones matrices are multiplied after
+     * the walk (the same products in the same order), not kept live across its traversals */
+    int sheet_prim[GJ_SHADOW_MAX_SHEETS];
 #else
     float tsh = 1.0f;
 #endif
     if (!walk) {
         if (gj_bvh_any(nodes, org, dir, fr->ray_eps, tmax)) return;
+        if (!(opt_flags & GJ_SCENE_HAS_POL_EMITTERS)) {
+            /* Unpolarized light, nothing between: the prepared contribution as it is. */
+            gj_set_L(ps, gj_get_L(ps) + gj_get_sh_L(ps));
+            return;
+        }
     } else {
-        int depth = gj_get_sh_depth(ps);
         float tmin = fr->ray_eps;
         for (;;) {
             gj_hit hit;
@@ -66,23 +65,33 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
             }
             __global const gj_gpu_optics *o = &optics[m];
             if (!(o->flags & GJ_OPT_SHEET)) return;   /* opaque: blocked */
-            n_sheets++;
-            if (n_sheets > GJ_SHADOW_MAX_SHEETS) return;
-            if (fr->max_depth >= 0 && depth + n_sheets >= fr->max_depth) return;
+            if (n_sheets == GJ_SHADOW_MAX_SHEETS) return;
+            if (fr->max_depth >= 0 && gj_get_sh_depth(ps) + n_sheets + 1 >= fr->max_depth) return;
 #ifndef GJ_NO_POLARIZATION
-            float3 v0 = tris[3 * hit.prim].xyz, v1 = tris[3 * hit.prim + 1].xyz, v2 = tris[3 * hit.prim + 2].xyz;
-            float3 ng = cross(v1 - v0, v2 - v0);
-            Jsh = cm3_mul(Jsh, gj_sheet_jones(o, -dir, ng, lambda));
+            sheet_prim[n_sheets] = hit.prim;
 #else
             tsh *= gj_sheet_unpolarized(o);
 #endif
+            n_sheets++;
             tmin = hit.t + fr->ray_eps;
         }
     }
+    float4 L = gj_get_L(ps);
+    float4 shl = gj_get_sh_L(ps);
 #ifndef GJ_NO_POLARIZATION
     int emat = gj_get_sh_emat(ps);
     cmat3 C = gj_emitter_coherency(emat >= 0 ? &optics[emat] : 0, -dir);
-    if (n_sheets) C = cm3_mul(Jsh, cm3_mul(C, cm3_adjoint(Jsh)));
+    if (n_sheets) {
+        float lambda = gj_get_lambda(ps);
+        cmat3 Jsh = cm3_identity();
+        for (int k = 0; k < n_sheets; k++) {
+            int prim = sheet_prim[k];
+            float3 v0 = tris[3 * prim].xyz, v1 = tris[3 * prim + 1].xyz, v2 = tris[3 * prim + 2].xyz;
+            float3 ng = cross(v1 - v0, v2 - v0);
+            Jsh = cm3_mul(Jsh, gj_sheet_jones(&optics[tri_mat[prim]], -dir, ng, lambda));
+        }
+        C = cm3_mul(Jsh, cm3_mul(C, cm3_adjoint(Jsh)));
+    }
     L += cm3_trace(C).x * shl;
     float ks = gj_get_sh_k(ps);
     if (ks > 0.0f)
