@@ -9,6 +9,8 @@
 #   - for amdgcn-amd-amdhsa gfx90a and gfx1030 with ROCm's device libraries
 #     (-Rpass-analysis=kernel-resource-usage): VGPRs, scratch bytes per lane, waves per SIMD.
 # The vendors' OpenCL compilers use the same back ends, so this is a close proxy.
+# The program is built with the options the host gives a GPU (host/render/render.c:
+# -DGJ_TARGET_GPU), or with $OCC_OPTIONS where set (OCC_OPTIONS= for the CPU variant).
 #
 #   tools/occupancy.sh [KERNEL_DIR] [JSON_OUT]     (default: kernels/, no JSON)
 # Needs clang-15, libclc-15, rocm-device-libs (Debian) and ptxas (PyPI nvidia-cuda-nvcc-cu12,
@@ -21,7 +23,8 @@ ptxas=${PTXAS:-$(ls .venv/lib/python3*/site-packages/nvidia/cuda_nvcc/bin/ptxas 
 [ -x "$ptxas" ] || { echo "occupancy: no ptxas (pip install nvidia-cuda-nvcc-cu12 into .venv, or set PTXAS)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-common=(-x cl -cl-std=CL1.2 -D__OPENCL_VERSION__=120 -O3 -I"$kdir")
+read -r -a gpu_opts <<<"${OCC_OPTIONS--DGJ_TARGET_GPU}"
+common=(-x cl -cl-std=CL1.2 -D__OPENCL_VERSION__=120 -O3 -I"$kdir" "${gpu_opts[@]}")
 stages="gj_generate gj_intersect gj_shade gj_shadow gj_write_samples"
 
 clang-15 "${common[@]}" -target nvptx64-nvidia-nvcl -march=sm_80 -Xclang -finclude-default-header \

@@ -43,7 +43,8 @@ int gj_device_geometry(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *
     g->num_nodes = bvh.num_nodes;
     g->num_tris = nt;
 
-    size_t trav_bytes = gj_bvh_traversal_float4s(&bvh) * 4 * sizeof(float);
+    g->bvh_float4s = gj_bvh_traversal_float4s(&bvh);
+    size_t trav_bytes = g->bvh_float4s * 4 * sizeof(float);
     size_t packed_bytes = nt * 4 * GJ_BVH_TRI_FLOAT4S * sizeof(float);
     float *trav = malloc(trav_bytes), *packed = malloc(packed_bytes);
     float *nrm = malloc(nt * 12 * sizeof(float)), *uvs = malloc(nt * 12 * sizeof(float));

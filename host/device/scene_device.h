@@ -34,6 +34,7 @@ typedef struct gj_scene_gpu {
     size_t num_tris, num_nodes, num_lights, num_emissive_tris, num_punctual;
     size_t device_bytes;       /* all buffers above */
     double bvh_ms, bvh_bytes_per_tri;
+    size_t bvh_float4s;        /* the traversal buffer (nodes), in float4 */
     int bvh_depth;
     int env_light;             /* index of the environment in the light table, -1: none */
     int env_type, env_width, env_height;

@@ -8,7 +8,9 @@
 #include <string.h>
 #include <time.h>
 
+#include "core/exit_codes.h"
 #include "device/memory.h"
+#include "kernels/geometry/bvh_node.h"
 #include "kernels/render/frame.h"
 #include "kernels/render/path_state.h"
 #include "kernels/spectral/sample.h"
@@ -218,10 +220,21 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
     return 0;
 }
 
-/* The build options of the render program. */
-static void program_options(const gj_render_options *o, char *opts, size_t n)
+/* The build options of the render program. GPUs get the kernels' GPU variants
+ * (-DGJ_TARGET_GPU: kernels/geometry/bvh_traverse_gpu.h), whose traversal stack entries
+ * address at most GJ_BVH_GPU_MAX_FLOAT4S of the BVH (bvh_node.h; the leaves the upload
+ * builds hold one group of four triangles, far below GJ_BVH_GPU_MAX_LEAF_GROUPS). */
+static int program_options(const gj_render_options *o, const gj_cl *cl, const gj_scene_gpu *g, char *opts, size_t n,
+                           char *err, size_t errlen)
 {
-    snprintf(opts, n, "%s %s", o->no_polarization ? "-DGJ_NO_POLARIZATION" : "", o->cl_options ? o->cl_options : "");
+    int gpu = (cl->type & CL_DEVICE_TYPE_GPU) != 0;
+    if (gpu && g->bvh_float4s >= (size_t)GJ_BVH_GPU_MAX_FLOAT4S) {
+        snprintf(err, errlen, "render: the BVH (%zu MiB) exceeds the GPU traversal's 2 GiB", g->bvh_float4s >> 16);
+        return GJ_EXIT_INPUT;
+    }
+    snprintf(opts, n, "%s %s %s", gpu ? "-DGJ_TARGET_GPU" : "", o->no_polarization ? "-DGJ_NO_POLARIZATION" : "",
+             o->cl_options ? o->cl_options : "");
+    return 0;
 }
 
 int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_film *film,
@@ -244,8 +257,8 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     stats->default_env = g.default_env;
 
     char opts[1536];
-    program_options(o, opts, sizeof opts);
-    rc = gj_stages_build(&r.stages, cl, opts, o->local_size, prof, err, errlen);
+    rc = program_options(o, cl, &g, opts, sizeof opts, err, errlen);
+    if (!rc) rc = gj_stages_build(&r.stages, cl, opts, o->local_size, prof, err, errlen);
     if (!rc) {
         plan_slots(&r);
         rc = create_buffers(&r, &g, err, errlen);
