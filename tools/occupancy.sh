@@ -23,28 +23,37 @@ ptxas=${PTXAS:-$(ls .venv/lib/python3*/site-packages/nvidia/cuda_nvcc/bin/ptxas 
 [ -x "$ptxas" ] || { echo "occupancy: no ptxas (pip install nvidia-cuda-nvcc-cu12 into .venv, or set PTXAS)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# A GPU's options: the scenes without sheets or cut-outs (most) get the plain shadow stage
+# (-DGJ_SHADOW_ANY_HIT_ONLY); the others are measured as the row gj_shadow_walk.
 read -r -a gpu_opts <<<"${OCC_OPTIONS--DGJ_TARGET_GPU}"
 common=(-x cl -cl-std=CL1.2 -D__OPENCL_VERSION__=120 -O3 -I"$kdir" "${gpu_opts[@]}")
-stages="gj_generate gj_intersect gj_shade gj_shadow gj_write_samples"
+stages="gj_generate gj_intersect gj_shade gj_shadow gj_shadow_walk gj_write_samples"
 
-clang-15 "${common[@]}" -target nvptx64-nvidia-nvcl -march=sm_80 -Xclang -finclude-default-header \
-    -Xclang -mlink-builtin-bitcode -Xclang /usr/lib/clc/nvptx64--nvidiacl.bc -S "$kdir/stages/render.cl" \
-    -o "$tmp/render.ptx" 2>"$tmp/nv.log" || { cat "$tmp/nv.log"; exit 2; }
-for arch in sm_80 sm_90; do
-    "$ptxas" -arch=$arch -v "$tmp/render.ptx" -o /dev/null 2>&1 |
-        awk -v arch=$arch '/Compiling entry function/ { k = $7; gsub(/[\047]/, "", k) }
-                           /bytes stack frame/ && k != "" && !(k in stack) { stack[k] = $1 }
-                           /Used [0-9]+ registers/ && k != "" { for (i = 1; i <= NF; i++) if ($i == "Used") reg[k] = $(i + 1); k = "" }
-                           END { for (k in reg) print arch, k, reg[k], stack[k] }' >>"$tmp/nv.txt"
-done
-for gfx in gfx90a gfx1030; do
-    clang-15 "${common[@]}" -target amdgcn-amd-amdhsa -mcpu=$gfx \
-        --rocm-device-lib-path=/usr/lib/x86_64-linux-gnu/amdgcn/bitcode -Rpass-analysis=kernel-resource-usage \
-        -c "$kdir/stages/render.cl" -o "$tmp/render.o" 2>&1 |
-        sed -n 's/.*remark: *//p' | sed 's/ \[-Rpass.*//; s/^ *//' |
-        awk -v gfx=$gfx '/^Function Name:/ { k = $3 } /^VGPRs:/ { v[k] = $2 } /^ScratchSize/ { s[k] = $NF }
-                         /^Occupancy/ { o[k] = $NF } END { for (k in v) print gfx, k, v[k], s[k], o[k] }' >>"$tmp/amd.txt"
-done
+# measure SUFFIX OPTIONS...: every kernel of the program built with OPTIONS, named kernel SUFFIX
+measure() {
+    local suffix=$1
+    shift
+    clang-15 "${common[@]}" "$@" -target nvptx64-nvidia-nvcl -march=sm_80 -Xclang -finclude-default-header \
+        -Xclang -mlink-builtin-bitcode -Xclang /usr/lib/clc/nvptx64--nvidiacl.bc -S "$kdir/stages/render.cl" \
+        -o "$tmp/render.ptx" 2>"$tmp/nv.log" || { cat "$tmp/nv.log"; exit 2; }
+    for arch in sm_80 sm_90; do
+        "$ptxas" -arch=$arch -v "$tmp/render.ptx" -o /dev/null 2>&1 |
+            awk -v arch=$arch -v sfx="$suffix" '/Compiling entry function/ { k = $7; gsub(/[\047]/, "", k); k = k sfx }
+                               /bytes stack frame/ && k != "" && !(k in stack) { stack[k] = $1 }
+                               /Used [0-9]+ registers/ && k != "" { for (i = 1; i <= NF; i++) if ($i == "Used") reg[k] = $(i + 1); k = "" }
+                               END { for (k in reg) print arch, k, reg[k], stack[k] }' >>"$tmp/nv.txt"
+    done
+    for gfx in gfx90a gfx1030; do
+        clang-15 "${common[@]}" "$@" -target amdgcn-amd-amdhsa -mcpu=$gfx \
+            --rocm-device-lib-path=/usr/lib/x86_64-linux-gnu/amdgcn/bitcode -Rpass-analysis=kernel-resource-usage \
+            -c "$kdir/stages/render.cl" -o "$tmp/render.o" 2>&1 |
+            sed -n 's/.*remark: *//p' | sed 's/ \[-Rpass.*//; s/^ *//' |
+            awk -v gfx=$gfx -v sfx="$suffix" '/^Function Name:/ { k = $3 sfx } /^VGPRs:/ { v[k] = $2 } /^ScratchSize/ { s[k] = $NF }
+                             /^Occupancy/ { o[k] = $NF } END { for (k in v) print gfx, k, v[k], s[k], o[k] }' >>"$tmp/amd.txt"
+    done
+}
+measure "" -DGJ_SHADOW_ANY_HIT_ONLY
+measure _walk
 
 occ() {   # NVIDIA theoretical occupancy of r registers per work-item, work-groups of 64
     awk -v r="$1" 'BEGIN { if (r <= 0) { printf "?"; exit } per_warp = int((r * 32 + 255) / 256) * 256; w = int(65536 / per_warp); w -= w % 2;

@@ -37,7 +37,13 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
     float3 dir = gj_get_sh_dir(ps);
     float tmax = gj_get_sh_tmax(ps);
     int opt_flags = fr->optics_flags;
+#ifdef GJ_SHADOW_ANY_HIT_ONLY
+    /* built so for scenes with neither sheets nor cut-outs (host/render/render.c): without the
+     * walk's code the kernel needs the registers of one any-hit traversal only */
+    const int walk = 0;
+#else
     const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS);
+#endif
     int n_sheets = 0;
 #ifndef GJ_NO_POLARIZATION
     /* the triangles of the sheets met, in order: their Jones matrices are multiplied after
