@@ -4,9 +4,6 @@
  *  - GJ_INLINE: how kernel functions are declared (static inline; forced on lanes, below);
  *    GJ_FORCE_INLINE where a compiler's inliner was measured to leave a large function as a
  *    call (its struct arguments then go through the stack);
- *  - GJ_GPU_INLINE: forced inline in programs built for GPUs (-DGJ_TARGET_GPU), where a call
- *    passes its arguments and keeps its locals in the stack frame (local memory); GJ_INLINE
- *    elsewhere;
  *  - GJ_NO_CONTRACT: written as the first thing in a function body, turns floating-point
  *    contraction (a*b + c fused into one fma) off until the end of that body (C99 7.12.2,
  *    OpenCL 1.2 s. 6.10: the pragma at the start of a compound statement holds to its
@@ -23,18 +20,15 @@
 /* Programs built with lanes (-DGJ_LANES=N > 1, math/real.h) force every function inline:
  * PoCL's inliner left the larger lane functions (cos/sin, the divided differences, the whole
  * exponential) as calls whose struct-of-vector arguments went through the stack (forced: the
- * double lane kernels ~30% faster). At width 1 the compiler decides (measured: no gain from
- * forcing it for the scalar kernels). */
-#if defined(GJ_LANES) && GJ_LANES > 1
+ * double lane kernels ~30% faster). So do programs built for GPUs (-DGJ_TARGET_GPU): NVPTX
+ * left cm3_mul, the Fresnel interfaces, the BVH queries... as calls, whose arguments and
+ * locals went through the stack frame (local memory; measured with make occupancy: gj_shade
+ * 752 -> 72 bytes of stack on sm_90). At width 1 on CPUs the compiler decides (measured: no
+ * gain from forcing it for the scalar kernels). */
+#if (defined(GJ_LANES) && GJ_LANES > 1) || defined(GJ_TARGET_GPU)
 #define GJ_INLINE GJ_FORCE_INLINE
 #else
 #define GJ_INLINE static inline
-#endif
-
-#ifdef GJ_TARGET_GPU
-#define GJ_GPU_INLINE GJ_FORCE_INLINE
-#else
-#define GJ_GPU_INLINE GJ_INLINE
 #endif
 
 #ifdef __OPENCL_VERSION__

@@ -52,14 +52,14 @@ typedef struct gj_hit {
  * nested fmax (fmin) gives (up to the sign of a zero, which no comparison
  * sees), as selects that map to single maxps/minps instructions (the operand
  * order makes a NaN lose) instead of fmax's NaN fix-up sequence. */
-GJ_GPU_INLINE float4 gj_slab_max(float4 a, float4 x, float4 y, float4 z)
+GJ_INLINE float4 gj_slab_max(float4 a, float4 x, float4 y, float4 z)
 {
     a = select(a, x, x > a);
     a = select(a, y, y > a);
     return select(a, z, z > a);
 }
 
-GJ_GPU_INLINE float4 gj_slab_min(float4 a, float4 x, float4 y, float4 z)
+GJ_INLINE float4 gj_slab_min(float4 a, float4 x, float4 y, float4 z)
 {
     a = select(a, x, x < a);
     a = select(a, y, y < a);
@@ -68,7 +68,7 @@ GJ_GPU_INLINE float4 gj_slab_min(float4 a, float4 x, float4 y, float4 z)
 
 /* Tolerance of the hit-point check of gj_triangle_intersect for a ray from org,
  * from the scene bounds (the children of the root; empty slots left out). */
-GJ_GPU_INLINE float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org)
+GJ_INLINE float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org)
 {
     __global const float4 *nf = (__global const float4 *)nodes;
     int4 valid = as_int4(nf[7]) >= 0;
@@ -192,14 +192,14 @@ GJ_FORCE_INLINE int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, 
 #endif
 
 /* Closest hit with tmin < t < tmax; returns 1 and fills *hit, or 0 (hit->prim = -1). */
-GJ_GPU_INLINE int gj_bvh_closest(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
+GJ_INLINE int gj_bvh_closest(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
                                  gj_hit *hit)
 {
     return GJ_BVH_TRACE(nodes, org, dir, tmin, tmax, 0, hit);
 }
 
 /* 1 if any triangle is hit with tmin < t < tmax (shadow rays). */
-GJ_GPU_INLINE int gj_bvh_any(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax)
+GJ_INLINE int gj_bvh_any(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax)
 {
     gj_hit h;
     return GJ_BVH_TRACE(nodes, org, dir, tmin, tmax, 1, &h);

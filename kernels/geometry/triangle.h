@@ -47,7 +47,7 @@ typedef struct gj_ray_shear {
 } gj_ray_shear;
 
 /* v[k] for k in 0..2, by bit masks: no branch, and the bits of v[k] exactly. */
-GJ_GPU_INLINE float gj_pick3(float3 v, int k)
+GJ_INLINE float gj_pick3(float3 v, int k)
 {
     int3 b = as_int3(v) & ((int3)(0, 1, 2) == (int3)(k));
     return as_float(b.x | b.y | b.z);
@@ -59,7 +59,7 @@ GJ_GPU_INLINE float gj_pick3(float3 v, int k)
  * selects, which the compiler may turn into branches that incoherent rays
  * mispredict; the results are those of the plain formulation bit for bit
  * (tests/kernels/bvh_test.cl keeps it as the reference). */
-GJ_GPU_INLINE gj_ray_shear gj_ray_shear_make(float3 org, float3 dir, float eps)
+GJ_INLINE gj_ray_shear gj_ray_shear_make(float3 org, float3 dir, float eps)
 {
     float3 ad = fabs(dir);
     /* kz = dimension of the largest |dir| component (the first on ties); kx, ky
@@ -107,7 +107,7 @@ GJ_INLINE float3 gj_shear_vertex(const gj_ray_shear *r, float3 v)
 
 /* Top-left tie rule for an edge function that is exactly 0; (ex, ey) is the edge
  * direction with the inside on its left. */
-GJ_GPU_INLINE int gj_edge_owns_tie(float ex, float ey)
+GJ_INLINE int gj_edge_owns_tie(float ex, float ey)
 {
     return ey > 0.0f || (ey == 0.0f && ex > 0.0f);
 }

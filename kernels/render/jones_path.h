@@ -135,7 +135,7 @@ GJ_INLINE void gj_T_mul(gj_slot ps, uint flags, cmat3 J)
  * current vertex toward the camera through the transfer matrix A (T, or T J of a
  * next-event term): Stokes(A C A^H) in the sensor frame before any depolarizing
  * vertex, trace(A C A^H) stokes_sensor after one (w: the path weight). */
-GJ_GPU_INLINE float4 gj_coherency_anchor(gj_slot ps, int depolarized, float w, cmat3 A, cmat3 C, float3 cam_right)
+GJ_INLINE float4 gj_coherency_anchor(gj_slot ps, int depolarized, float w, cmat3 A, cmat3 C, float3 cam_right)
 {
     cmat3 D = cm3_mul(A, cm3_mul(C, cm3_adjoint(A)));
     if (depolarized) return (w * cm3_trace(D).x) * gj_get_stokes(ps);
