@@ -11,7 +11,9 @@
 # --analyzer and an environment colour. Identical files print `same`; others print the
 # largest absolute difference over all channels (build/tools/exr_diff). Exit 0 when every
 # image is identical, 1 when any differs, 2 on a build or render failure.
-# CHECK_IMAGES_KEEP=DIR keeps the images (DIR/base, DIR/work).
+# CHECK_IMAGES_KEEP=DIR keeps the images (DIR/base, DIR/work). CHECK_IMAGES_WORK_OPTIONS=OPTS builds
+# the working tree's render program with OPTS too (GJPT_CL_OPTIONS): e.g. -DGJ_TARGET_GPU, the
+# GPU variants of the kernels, against the CPU's on the same device.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -55,7 +57,8 @@ for r in "${runs[@]}"; do
         echo "FAIL   $name: the base build failed:"; tail -3 "$tmp/base/$name.log"; fail=$((fail + 1)); continue
     fi
     # shellcheck disable=SC2086
-    if ! "$root/build/render" "$root/$scene" -o "$tmp/work/$name.exr" "${common[@]}" $extra \
+    if ! GJPT_CL_OPTIONS="${CHECK_IMAGES_WORK_OPTIONS:-${GJPT_CL_OPTIONS:-}}" \
+            "$root/build/render" "$root/$scene" -o "$tmp/work/$name.exr" "${common[@]}" $extra \
             >"$tmp/work/$name.log" 2>&1; then
         echo "FAIL   $name: the working tree's build failed:"; tail -3 "$tmp/work/$name.log"; fail=$((fail + 1)); continue
     fi
