@@ -24,9 +24,12 @@
 /* Programs built with lanes (-DGJ_LANES=N > 1, math/real.h) force every function inline:
  * PoCL's inliner left the larger lane functions (cos/sin, the divided differences, the whole
  * exponential) as calls whose struct-of-vector arguments went through the stack (forced: the
- * double lane kernels ~30% faster). At width 1 the compiler decides (measured: no gain from
- * forcing it for the scalar kernels). */
-#if defined(GJ_LANES) && GJ_LANES > 1
+ * double lane kernels ~30% faster). So do programs built for GPUs (-DGJ_TARGET_GPU): NVPTX
+ * left cm3_mul, the Fresnel interfaces, the BVH queries... as calls, whose arguments and
+ * locals went through the stack frame (local memory; measured with make occupancy: gj_shade
+ * 752 -> 72 bytes of stack on sm_90). At width 1 on CPUs the compiler decides (measured: no
+ * gain from forcing it for the scalar kernels). */
+#if (defined(GJ_LANES) && GJ_LANES > 1) || defined(GJ_TARGET_GPU)
 #define GJ_INLINE GJ_FORCE_INLINE
 #else
 #define GJ_INLINE static inline
