@@ -14,10 +14,13 @@ trap 'rm -rf "$tmp"' EXIT
 # program | build options, as the host passes them on a GPU (gjm eval's lane programs, width 16,
 # are built on CPU devices only: host/tools/gjm/eval.h)
 configs=$(cat <<'LIST'
+kernels/stages/render.cl|-DGJ_TARGET_GPU
+kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY
 kernels/stages/render.cl|
 tests/kernels/bsdf_eval.cl|
 tests/kernels/bvh_bench.cl|
 tests/kernels/bvh_test.cl|
+tests/kernels/bvh_test.cl|-DGJ_TARGET_GPU
 tests/kernels/fresnel_eval.cl|
 tests/kernels/gjm_eval.cl|-DGJ_LANES=1
 tests/kernels/gjm_eval.cl|-DGJ_LANES=1 -DGJ_DOUBLE=1
