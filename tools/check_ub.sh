@@ -2,7 +2,8 @@
 # `make check-ub`: the kernels run under Oclgrind (Debian `oclgrind`, an OpenCL device simulator)
 # with its out-of-bounds, uninitialised-value (--uninitialized) and data-race (--data-races)
 # checks, at a tiny size (docs/opencl.md):
-#   - every render stage: each scene in scenes/ at 8x8 pixels, 1 spp, 64 path slots;
+#   - every render stage: each scene in scenes/ at 8x8 pixels, 1 spp, 64 path slots, and three of
+#     them again with the GPU variant of the stages (-DGJ_TARGET_GPU);
 #   - `gjm eval`'s kernels: the first 16 reference cases, closed form and Pade, float and double.
 # The host builds the kernels for Oclgrind with host/cl/quirks.c's options. Prints one line per
 # run with its count of reports; exit 0 when there are none, 1 otherwise.
@@ -30,6 +31,15 @@ for scene in scenes/*.gltf; do
     rc=$?
     [ $rc -eq 0 ] || cat "$tmp/$name.out" >>"$tmp/$name.log"
     report "$name" "$tmp/$name.log" $rc
+done
+echo "check-ub: the GPU variant of the stages (-DGJ_TARGET_GPU: the GPU traversal and shadow)"
+for scene in scenes/cornell_box.gltf scenes/polarizers.gltf scenes/metal_spheres.gltf; do
+    name="$(basename "$scene" .gltf) (GPU variant)"
+    GJPT_CL_OPTIONS=-DGJ_TARGET_GPU oclgrind "${checks[@]}" --log "$tmp/gpu.log" "$build/render" "$scene" \
+        --width 8 --height 8 --spp 1 --slots 64 -o "$tmp/gpu.exr" >"$tmp/gpu.out" 2>&1
+    rc=$?
+    [ $rc -eq 0 ] || cat "$tmp/gpu.out" >>"$tmp/gpu.log"
+    report "$name" "$tmp/gpu.log" $rc
 done
 echo "check-ub: gjm eval kernels under Oclgrind (16 reference cases)"
 python3 - "$tmp/cases.json" <<'PY'
