@@ -51,7 +51,7 @@ BENCH_BINS := $(BENCH_SRCS:bench/%.c=$(BUILD)/bench/%)
 
 DEPS_OK := $(BUILD)/.deps-ok
 
-.PHONY: all test test-build run bench clean deps occupancy check-ub
+.PHONY: all test test-build run bench clean deps occupancy check-ub fuzz fuzz-build
 # keep the objects of test and bench programs (make would delete them as intermediates)
 .SECONDARY:
 all: $(BUILD)/render $(BUILD)/gjm
@@ -132,6 +132,43 @@ occupancy:
 # (tools/check_ub.sh, ~1 min; Debian oclgrind).
 check-ub: all
 	@bash tools/check_ub.sh $(BUILD)
+
+# Fuzzing (tests/fuzz/, docs/fuzzing.md): libFuzzer targets over the scene load path, the
+# environment-map EXR reader and gjm eval's case files, the host library built again by clang-15
+# with ASan + UBSan and the fuzzer's coverage. `make fuzz` runs each target for FUZZ_SECONDS
+# (default 30) from the seed corpus (tools/fuzz_corpus.py) and fails on any crash, leak or UB
+# report; FUZZ_TARGETS picks targets, FUZZ_ARGS adds libFuzzer options.
+FUZZ_CC      := clang-15
+FUZZ_CXX     := clang++-15
+FUZZ_FLAGS   := -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
+                -fno-sanitize-recover=all
+FUZZ_TARGETS ?= fuzz_gltf fuzz_env_exr fuzz_gjm_cases
+FUZZ_SECONDS ?= 30
+FUZZ_LIB_OBJ := $(HOST_C:%.c=$(BUILD)/fuzz/%.o) $(HOST_CXX:%.cpp=$(BUILD)/fuzz/%.o) \
+                $(BUILD)/fuzz/gen/spectral/cie_tables.o $(BUILD)/fuzz/gen/spectral/metal_tables.o \
+                $(BUILD)/fuzz/gen/scene/optics_schemas.o $(BUILD)/fuzz/tests/fuzz/fuzz_file.o
+$(BUILD)/fuzz/%.o: %.c | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) -std=c11 $(WARN) $(DEFS) $(INCLUDES) $(OPENEXR_CFLAGS) $(FUZZ_FLAGS) -MMD -MP -c $< -o $@
+# The SAH BVH build has no branch on the input's bytes worth guiding the fuzzer; with the
+# comparison tracing it took a minute on one 300 KB sample model: sanitizers only, -O2.
+$(BUILD)/fuzz/host/geometry/bvh.o: host/geometry/bvh.c | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) -std=c11 $(WARN) $(DEFS) $(INCLUDES) -g -O2 -fsanitize=address,undefined -fno-sanitize-recover=all \
+	    -MMD -MP -c $< -o $@
+$(BUILD)/fuzz/%.o: %.cpp | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(FUZZ_CXX) -std=c++17 $(WARN) $(DEFS) $(INCLUDES) $(FUZZ_FLAGS) -MMD -MP -c $< -o $@
+$(BUILD)/fuzz/gen/%.o: $(BUILD)/gen/%.c
+	@mkdir -p $(@D)
+	$(FUZZ_CC) -std=c11 $(WARN) $(DEFS) $(INCLUDES) $(FUZZ_FLAGS) -c $< -o $@
+$(BUILD)/fuzz/bin/%: $(BUILD)/fuzz/tests/fuzz/%.o $(FUZZ_LIB_OBJ)
+	@mkdir -p $(@D)
+	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer $^ $(LDLIBS) -o $@
+fuzz-build: $(FUZZ_TARGETS:%=$(BUILD)/fuzz/bin/%) $(BUILD)/render $(RGB2SPEC)
+fuzz: fuzz-build
+	@python3 tools/fuzz_corpus.py $(BUILD)/fuzz/seeds $(BUILD)/render ../shared/scenes-external
+	@bash tools/run_fuzz.sh $(BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 clean:
 	rm -rf $(BUILD)

@@ -10,8 +10,8 @@ PACKAGES=(
   libtinygltf-dev nlohmann-json3-dev libstb-dev
   libopenexr-dev libcjson-dev libcmocka-dev
   # the kernel checks: Oclgrind (make check-ub), clang-15 with libclc and ROCm's device
-  # libraries for the GPU compiles (make occupancy)
-  oclgrind clang-15 libclc-15 rocm-device-libs
+  # libraries for the GPU compiles (make occupancy); libFuzzer for make fuzz
+  oclgrind clang-15 libclc-15 rocm-device-libs libfuzzer-15-dev
 )
 
 missing=()

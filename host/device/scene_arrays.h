@@ -24,6 +24,13 @@ typedef struct gj_scene_arrays {
     size_t num_materials;     /* records in mats, optics, bsdfs (the scene's, or 1 default) */
 } gj_scene_arrays;
 
+/* Every concept's arrays of the scene, in gj_scene_gpu_upload's order, on the host only (no
+ * device: the fuzz targets and tests call it directly); the figures and flags in g.
+ * Returns 0 (free the arrays with gj_scene_arrays_free), or a GJ_EXIT_* code with a message
+ * (nothing left to free). */
+int gj_scene_arrays_build(const gj_scene *scene, const gj_env_options *env, gj_scene_arrays *a, gj_scene_gpu *g,
+                          char *err, size_t errlen);
+
 /* Takes ownership of p (malloc'd, bytes long). */
 void gj_host_array_own(gj_host_array *a, void *p, size_t bytes);
 /* A table that outlives the arrays. */

@@ -88,31 +88,40 @@ static int upload_arrays(gj_cl *cl, const gj_scene *scene, const gj_scene_arrays
     return 0;
 }
 
-int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *env,
-                        gj_scene_gpu *g, char *err, size_t errlen)
+int gj_scene_arrays_build(const gj_scene *scene, const gj_env_options *env, gj_scene_arrays *a, gj_scene_gpu *g,
+                          char *err, size_t errlen)
 {
     memset(g, 0, sizeof(*g));
+    memset(a, 0, sizeof *a);
     g->env_light = -1;
     if (scene->num_triangles == 0) {
         snprintf(err, errlen, "%s: the scene has no triangles", scene->path);
         return GJ_EXIT_INPUT;
     }
-    gj_scene_arrays a;
-    memset(&a, 0, sizeof a);
     gj_light_table lt;
     memset(&lt, 0, sizeof lt);
-    int rc = gj_device_geometry(scene, &a, g, err, errlen);
-    if (!rc) rc = gj_device_materials(scene, &a, g, err, errlen);
-    if (!rc) rc = gj_device_optics(scene, &a, g, err, errlen);
-    if (!rc) rc = gj_device_bsdfs(scene, &a, err, errlen);
-    if (!rc) rc = gj_device_textures(scene, &a, err, errlen);
-    if (!rc) rc = gj_device_lights(scene, &a, g, &lt, err, errlen);
-    if (!rc) rc = gj_device_environment(scene, env, &a, g, &lt, err, errlen);
-    if (!rc) rc = gj_device_light_cdf(scene, &a, g, &lt, err, errlen);
-    if (!rc) rc = gj_device_spectral_tables(&a, err, errlen);
-    if (!rc) rc = upload_arrays(cl, scene, &a, g, err, errlen);
+    int rc = gj_device_geometry(scene, a, g, err, errlen);
+    if (!rc) rc = gj_device_materials(scene, a, g, err, errlen);
+    if (!rc) rc = gj_device_optics(scene, a, g, err, errlen);
+    if (!rc) rc = gj_device_bsdfs(scene, a, err, errlen);
+    if (!rc) rc = gj_device_textures(scene, a, err, errlen);
+    if (!rc) rc = gj_device_lights(scene, a, g, &lt, err, errlen);
+    if (!rc) rc = gj_device_environment(scene, env, a, g, &lt, err, errlen);
+    if (!rc) rc = gj_device_light_cdf(scene, a, g, &lt, err, errlen);
+    if (!rc) rc = gj_device_spectral_tables(a, err, errlen);
     free(lt.lights);
     free(lt.power);
+    if (rc) gj_scene_arrays_free(a);
+    return rc;
+}
+
+int gj_scene_gpu_upload(gj_cl *cl, const gj_scene *scene, const gj_env_options *env,
+                        gj_scene_gpu *g, char *err, size_t errlen)
+{
+    gj_scene_arrays a;
+    int rc = gj_scene_arrays_build(scene, env, &a, g, err, errlen);
+    if (rc) return rc;
+    rc = upload_arrays(cl, scene, &a, g, err, errlen);
     gj_scene_arrays_free(&a);
     if (rc) gj_scene_gpu_release(g);
     return rc;
