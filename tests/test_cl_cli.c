@@ -28,9 +28,9 @@ static char g_render[1024];
 static char g_cornell[1024];
 
 /* Runs render with argv (NULL-terminated, argv[0] excluded); stderr into
- * *err_out (malloc'd). kill_after > 0: SIGINT after that many seconds.
+ * *err_out (malloc'd). kill_after > 0: signal sig after that many seconds.
  * Returns the exit code, or 1000 + signal when it died of a signal. */
-static int run_render(const char *const *args, char **err_out, double kill_after)
+static int run_render_signal(const char *const *args, char **err_out, double kill_after, int sig)
 {
     char errpath[512];
     snprintf(errpath, sizeof(errpath), "%s/stderr.txt", g_dir);
@@ -51,7 +51,7 @@ static int run_render(const char *const *args, char **err_out, double kill_after
     if (kill_after > 0) {
         struct timespec ts = { (time_t)kill_after, (long)((kill_after - (time_t)kill_after) * 1e9) };
         nanosleep(&ts, NULL);
-        kill(pid, SIGINT);
+        kill(pid, sig);
     }
     waitpid(pid, &status, 0);
     if (err_out) {
@@ -61,6 +61,11 @@ static int run_render(const char *const *args, char **err_out, double kill_after
     }
     if (WIFSIGNALED(status)) return 1000 + WTERMSIG(status);
     return WEXITSTATUS(status);
+}
+
+static int run_render(const char *const *args, char **err_out, double kill_after)
+{
+    return run_render_signal(args, err_out, kill_after, SIGINT);
 }
 
 static void expect(const char *const *args, int code, const char *needle)
@@ -354,6 +359,32 @@ static void test_time_limit_and_interrupt(void **state)
     gj_exr_image_free(&img);
 }
 
+/* SIGTERM (timeout, Slurm, Kubernetes) and SIGHUP stop as SIGINT does: the passes
+ * completed are written, exit 128 + the signal. */
+static void test_sigterm_sighup(void **state)
+{
+    (void)state;
+    const int sigs[2] = { SIGTERM, SIGHUP };
+    const int codes[2] = { 143, 129 };
+    const char *names[2] = { "SIGTERM", "SIGHUP" };
+    for (int k = 0; k < 2; k++) {
+        char out[512], e[512];
+        path_in_dir(out, sizeof(out), k ? "hup.exr" : "term.exr");
+        const char *b[] = { g_cornell, "-o", out, "--spp", "1000000", "--width", "16", "--height", "16",
+                            "--quiet", NULL };
+        char *err = NULL;
+        int rc = run_render_signal(b, &err, 2.0, sigs[k]);
+        if (rc != codes[k]) fprintf(stderr, "%s: exit %d, stderr:\n%s\n", names[k], rc, err);
+        assert_int_equal(rc, codes[k]);
+        assert_non_null(strstr(err, names[k]));
+        free(err);
+        gj_exr_image img;
+        assert_int_equal(gj_exr_read(out, &img, e, sizeof(e)), 0);
+        assert_true(img.spp > 0);
+        gj_exr_image_free(&img);
+    }
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -387,6 +418,7 @@ int main(void)
         cmocka_unit_test(test_render_outputs),
         cmocka_unit_test(test_polarimetric_outputs),
         cmocka_unit_test(test_time_limit_and_interrupt),
+        cmocka_unit_test(test_sigterm_sighup),
     };
     return cmocka_run_group_tests_name("cl_cli", tests, setup, teardown);
 }

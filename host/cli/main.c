@@ -19,12 +19,24 @@
 #include "scene/scene.h"
 
 static volatile sig_atomic_t g_interrupt = 0;
+static volatile sig_atomic_t g_signal = 0; /* the first of SIGINT, SIGTERM, SIGHUP received */
 
-static void on_sigint(int sig)
+/* SIGINT, SIGTERM (timeout, Slurm, Kubernetes) and SIGHUP alike: finish the iteration,
+ * write the passes completed, exit 128 + the signal. A second one ends the process at once. */
+static void on_stop_signal(int sig)
 {
-    (void)sig;
+    if (!g_signal) g_signal = sig;
     g_interrupt = 1;
-    signal(SIGINT, SIG_DFL); /* a second Ctrl-C ends the process at once */
+    signal(sig, SIG_DFL);
+}
+
+static int interrupted_exit_code(void)
+{
+    switch (g_signal) {
+    case SIGTERM: return GJ_EXIT_TERMINATED;
+    case SIGHUP: return GJ_EXIT_HANGUP;
+    default: return GJ_EXIT_INTERRUPTED;
+    }
 }
 
 /* CLI defaults that are not render options. */
@@ -80,10 +92,10 @@ static void usage(FILE *f)
         "\n"
         "Environment variables and defaults: docs/cli.md.\n"
         "Exit codes: %d ok, %d usage, %d bad scene or input file, %d OpenCL/device or kernel\n"
-        "build problem, %d out of device memory, %d cannot write output, %d interrupted\n"
-        "(Ctrl-C; the passes completed were written).\n",
+        "build problem, %d out of device memory, %d cannot write output; %d SIGINT (Ctrl-C),\n"
+        "%d SIGTERM, %d SIGHUP: stopped after the iteration, the passes completed were written.\n",
         CLI_DEFAULT_CHECKPOINT_S, GJ_EXIT_OK, GJ_EXIT_USAGE, GJ_EXIT_INPUT, GJ_EXIT_OPENCL, GJ_EXIT_DEVICE_MEMORY,
-        GJ_EXIT_OUTPUT, GJ_EXIT_INTERRUPTED);
+        GJ_EXIT_OUTPUT, GJ_EXIT_INTERRUPTED, GJ_EXIT_TERMINATED, GJ_EXIT_HANGUP);
 }
 
 typedef struct cli {
@@ -317,7 +329,9 @@ int main(int argc, char **argv)
     if (c.no_polarization) o.no_polarization = 1;
     o.user = &c;
     o.interrupt = &g_interrupt;
-    signal(SIGINT, on_sigint);
+    signal(SIGINT, on_stop_signal);
+    signal(SIGTERM, on_stop_signal);
+    signal(SIGHUP, on_stop_signal);
 
     gj_profile *prof = o.profile ? calloc(1, sizeof(gj_profile)) : NULL;
     gj_render_stats st;
@@ -339,11 +353,15 @@ int main(int argc, char **argv)
         if (st.nonfinite) fprintf(stderr, "render: warning: %llu samples were NaN/Inf and were counted as 0\n",
                                   (unsigned long long)st.nonfinite);
         if (st.time_limited) fprintf(stderr, "render: time limit reached after %d spp\n", st.spp_done);
-        if (rc == GJ_EXIT_INTERRUPTED) fprintf(stderr, "render: interrupted: writing the %d spp completed\n", st.spp_done);
+        if (rc == GJ_EXIT_INTERRUPTED) {
+            rc = interrupted_exit_code();
+            fprintf(stderr, "render: interrupted (%s): writing the %d spp completed\n",
+                    g_signal == SIGTERM ? "SIGTERM" : g_signal == SIGHUP ? "SIGHUP" : "SIGINT", st.spp_done);
+        }
         if (st.spp_done > 0) {
             int wrc = write_outputs(&c, film, 1, err, sizeof(err));
             if (wrc) { fprintf(stderr, "render: %s\n", err); rc = wrc; }
-        } else if (rc == GJ_EXIT_INTERRUPTED) {
+        } else if (g_signal) {
             fprintf(stderr, "render: no pass completed: nothing written\n");
         }
         if (prof) {
