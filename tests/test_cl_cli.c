@@ -359,6 +359,72 @@ static void test_time_limit_and_interrupt(void **state)
     gj_exr_image_free(&img);
 }
 
+/* Every output path is checked before the scene is read: exit 5 at once, naming the path,
+ * and nothing written (a copy of the scene given as -o keeps its bytes). */
+static void test_output_paths_checked_first(void **state)
+{
+    (void)state;
+    char good[512], missing[512], dir[512], scene[512], notdir[512], ro[512], cmd[4096];
+    path_in_dir(good, sizeof good, "first.exr");
+    path_in_dir(missing, sizeof missing, "no_such_folder/out.exr");
+    path_in_dir(dir, sizeof dir, "a_folder");
+    path_in_dir(notdir, sizeof notdir, "plain_file/out.exr");
+    path_in_dir(scene, sizeof scene, "scene_copy.gltf");
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s' && cp '%s' '%s' && cp '%.*s.bin' '%s/cornell.bin'", dir, g_cornell, scene,
+             (int)strlen(g_cornell) - 5, g_cornell, g_dir);
+    assert_int_equal(system(cmd), 0);
+    write_file("plain_file", "x", 1);
+    size_t scene_bytes = 0;
+    char *before = gj_read_file(scene, &scene_bytes);
+    assert_non_null(before);
+    /* No such device: a check made after the device is opened gives exit 3 instead. */
+#define LONG "--device", "no-such-device-xyz", "--quiet"
+    const char *a1[] = { g_cornell, "-o", missing, LONG, NULL };
+    expect(a1, 5, "no_such_folder");
+    const char *a2[] = { g_cornell, "-o", dir, LONG, NULL };
+    expect(a2, 5, "a_folder");
+    const char *a3[] = { g_cornell, "-o", notdir, LONG, NULL };
+    expect(a3, 5, "plain_file");
+    const char *a4[] = { scene, "-o", scene, LONG, NULL };
+    expect(a4, 5, "scene_copy.gltf");
+    const char *a5[] = { g_cornell, "-o", good, "--png", missing, LONG, NULL };
+    expect(a5, 5, "no_such_folder");
+    const char *a6[] = { g_cornell, "-o", good, "--aolp", dir, LONG, NULL };
+    expect(a6, 5, "a_folder");
+    const char *a7[] = { g_cornell, "-o", good, "--profile-json", missing, LONG, NULL };
+    expect(a7, 5, "no_such_folder");
+    /* The polarization camera's files: OUT_pol045.exr is a directory. */
+    char pol[512];
+    path_in_dir(pol, sizeof pol, "first_pol045.exr");
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", pol);
+    assert_int_equal(system(cmd), 0);
+    const char *a8[] = { g_cornell, "-o", good, "--polarization-camera", LONG, NULL };
+    expect(a8, 5, "first_pol045.exr");
+    const char *a9[] = { g_cornell, "-o", good, "--env", good, LONG, NULL };
+    write_file("first.exr", "x", 1);
+    expect(a9, 5, "first.exr");
+    if (geteuid() != 0) {
+        path_in_dir(ro, sizeof ro, "read_only.exr");
+        write_file("read_only.exr", "x", 1);
+        assert_int_equal(chmod(ro, 0444), 0);
+        const char *a10[] = { g_cornell, "-o", ro, LONG, NULL };
+        expect(a10, 5, "read_only.exr");
+    } else {
+        fprintf(stderr, "test_output_paths_checked_first: running as root: the unwritable-file case is skipped\n");
+    }
+#undef LONG
+    size_t after_bytes = 0;
+    char *after = gj_read_file(scene, &after_bytes);
+    assert_non_null(after);
+    assert_int_equal(after_bytes, scene_bytes);
+    assert_memory_equal(after, before, scene_bytes);
+    free(before);
+    free(after);
+    struct stat sb;
+    assert_int_equal(stat(good, &sb), 0);
+    assert_int_equal(sb.st_size, 1); /* never written */
+}
+
 /* SIGTERM (timeout, Slurm, Kubernetes) and SIGHUP stop as SIGINT does: the passes
  * completed are written, exit 128 + the signal. */
 static void test_sigterm_sighup(void **state)
@@ -419,6 +485,7 @@ int main(void)
         cmocka_unit_test(test_polarimetric_outputs),
         cmocka_unit_test(test_time_limit_and_interrupt),
         cmocka_unit_test(test_sigterm_sighup),
+        cmocka_unit_test(test_output_paths_checked_first),
     };
     return cmocka_run_group_tests_name("cl_cli", tests, setup, teardown);
 }

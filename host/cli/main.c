@@ -13,6 +13,7 @@
 #include "image/exr.h"
 #include "image/png.h"
 #include "film/output.h"
+#include "film/output_check.h"
 #include "render/profile.h"
 #include "render/render.h"
 #include "spectral/spectrum.h"
@@ -213,9 +214,8 @@ static int parse_args(int argc, char **argv, cli *c)
     return 0;
 }
 
-static int write_outputs(const cli *c, const gj_film *film, int final, char *err, size_t errlen)
+static void output_opts(const cli *c, gj_output_opts *op)
 {
-    (void)final;
     gj_output_opts o;
     memset(&o, 0, sizeof o);
     o.exr = c->out;
@@ -229,6 +229,27 @@ static int write_outputs(const cli *c, const gj_film *film, int final, char *err
     o.polarization_camera = c->polarization_camera;
     o.aolp_png = c->aolp_png;
     o.dolp_png = c->dolp_png;
+    *op = o;
+}
+
+/* Every output path, before the scene is read and the first kernel runs. */
+static int check_outputs(const cli *c, char *err, size_t errlen)
+{
+    gj_output_opts o;
+    output_opts(c, &o);
+    const char *inputs[2] = {c->scene, c->env_path};
+    if (gj_output_check(&o, inputs, 2, err, errlen))
+        return GJ_EXIT_OUTPUT;
+    if (c->profile_json && gj_output_check_path(c->profile_json, inputs, 2, err, errlen))
+        return GJ_EXIT_OUTPUT;
+    return 0;
+}
+
+static int write_outputs(const cli *c, const gj_film *film, int final, char *err, size_t errlen)
+{
+    (void)final;
+    gj_output_opts o;
+    output_opts(c, &o);
     return gj_output_write(&o, film, err, errlen) ? GJ_EXIT_OUTPUT : 0;
 }
 
@@ -246,6 +267,10 @@ int main(int argc, char **argv)
     if (c.list_devices) return gj_cl_list_devices(stdout) ? GJ_EXIT_OPENCL : GJ_EXIT_OK;
 
     char err[2048] = "";
+    if (check_outputs(&c, err, sizeof err)) {
+        fprintf(stderr, "render: %s\n", err);
+        return GJ_EXIT_OUTPUT;
+    }
     gj_scene scene;
     if (gj_scene_load_gltf(c.scene, &scene, err, sizeof(err))) {
         fprintf(stderr, "render: %s\n", err);

@@ -10,6 +10,8 @@
 #include "image/png.h"
 #include "film/polarimetry.h"
 
+const char *const gj_polarization_camera_suffix[5] = {"_pol000", "_pol045", "_pol090", "_pol135", "_mosaic"};
+
 void gj_output_path_with_suffix(const char *path, const char *suffix, char *out, size_t n)
 {
     const char *slash = strrchr(path, '/');
@@ -74,7 +76,7 @@ int gj_output_write(const gj_output_opts *o, const gj_film *film, char *err, siz
     if (write_image(o, o->exr, o->png, w, h, rgb, xyz, o->stokes ? stokes : NULL, spp, err, errlen))
         goto done;
     if (o->polarization_camera) {
-        static const char *suffix[5] = {"_pol000", "_pol045", "_pol090", "_pol135", "_mosaic"};
+        const char *const *suffix = gj_polarization_camera_suffix;
         for (int k = 0; k < 5; k++) {
             char exr[4096], png[4096];
             if (k < 4)

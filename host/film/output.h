@@ -25,6 +25,9 @@ typedef struct gj_output_opts {
 /* Returns 0, or non-zero with a message naming the file. */
 int gj_output_write(const gj_output_opts *o, const gj_film *film, char *err, size_t errlen);
 
+/* The suffixes of the polarization camera's files: 0, 45, 90, 135 degrees, the mosaic. */
+extern const char *const gj_polarization_camera_suffix[5];
+
 /* "dir/name.exr" + "_pol045" -> "dir/name_pol045.exr" (suffix before the extension). */
 void gj_output_path_with_suffix(const char *path, const char *suffix, char *out, size_t n);
 

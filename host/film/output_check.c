@@ -1,0 +1,92 @@
+/* Output paths checked before a render (see output_check.h). */
+#include "film/output_check.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static void folder_of(const char *path, char *out, size_t n)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(out, n, ".");
+    else if (slash == path)
+        snprintf(out, n, "/");
+    else
+        snprintf(out, n, "%.*s", (int)(slash - path), path);
+}
+
+int gj_output_check_path(const char *path, const char *const *inputs, size_t num_inputs, char *err, size_t errlen)
+{
+    if (!path[0]) {
+        snprintf(err, errlen, "an output path is empty");
+        return 1;
+    }
+    if (path[strlen(path) - 1] == '/') {
+        snprintf(err, errlen, "%s: cannot write: the output path names a folder", path);
+        return 1;
+    }
+    char folder[4096];
+    folder_of(path, folder, sizeof folder);
+    struct stat fs;
+    if (stat(folder, &fs)) {
+        snprintf(err, errlen, "%s: cannot write: the folder '%s' %s", path, folder,
+                 errno == ENOENT ? "does not exist" : strerror(errno));
+        return 1;
+    }
+    if (!S_ISDIR(fs.st_mode)) {
+        snprintf(err, errlen, "%s: cannot write: '%s' is not a folder", path, folder);
+        return 1;
+    }
+    struct stat st;
+    if (stat(path, &st) == 0) {
+        if (S_ISDIR(st.st_mode)) {
+            snprintf(err, errlen, "%s: cannot write: it is a directory", path);
+            return 1;
+        }
+        for (size_t i = 0; i < num_inputs; i++) {
+            struct stat is;
+            if (inputs[i] && stat(inputs[i], &is) == 0 && is.st_dev == st.st_dev && is.st_ino == st.st_ino) {
+                snprintf(err, errlen, "%s: refusing to write over the input file '%s'", path, inputs[i]);
+                return 1;
+            }
+        }
+        if (access(path, W_OK)) {
+            snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+            return 1;
+        }
+    } else if (errno != ENOENT) {
+        snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+        return 1;
+    }
+    /* The folder must be writable too: an output is written as a temporary file there, then renamed. */
+    if (access(folder, W_OK | X_OK)) {
+        snprintf(err, errlen, "%s: cannot write: the folder '%s' is not writable (%s)", path, folder, strerror(errno));
+        return 1;
+    }
+    return 0;
+}
+
+int gj_output_check(const gj_output_opts *o, const char *const *inputs, size_t num_inputs, char *err, size_t errlen)
+{
+    const char *plain[4] = {o->exr, o->png, o->aolp_png, o->dolp_png};
+    for (int k = 0; k < 4; k++)
+        if (plain[k] && gj_output_check_path(plain[k], inputs, num_inputs, err, errlen))
+            return 1;
+    if (o->polarization_camera) {
+        for (int k = 0; k < 5; k++) {
+            char p[4096];
+            gj_output_path_with_suffix(o->exr, gj_polarization_camera_suffix[k], p, sizeof p);
+            if (gj_output_check_path(p, inputs, num_inputs, err, errlen))
+                return 1;
+            if (o->png) {
+                gj_output_path_with_suffix(o->png, gj_polarization_camera_suffix[k], p, sizeof p);
+                if (gj_output_check_path(p, inputs, num_inputs, err, errlen))
+                    return 1;
+            }
+        }
+    }
+    return 0;
+}
