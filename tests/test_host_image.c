@@ -10,6 +10,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "image/exr.h"
@@ -213,6 +218,103 @@ static void test_exr_errors(void **state)
     assert_int_not_equal(gj_exr_write(path, 0, 1, rgb, NULL, err, sizeof err), 0);
 }
 
+static char *slurp(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    char *buf = malloc(1 << 20);
+    *n = fread(buf, 1, 1 << 20, f);
+    fclose(f);
+    return buf;
+}
+
+static int count_entries(const char *folder)
+{
+    DIR *d = opendir(folder);
+    int n = 0;
+    for (struct dirent *e; d && (e = readdir(d));)
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
+    if (d) closedir(d);
+    return n;
+}
+
+/* Outputs are replaced atomically: a write that fails part way (here the file size limit,
+ * RLIMIT_FSIZE, as a full disk would: EFBIG instead of ENOSPC) leaves the old EXR and PNG
+ * whole and no temporary file; a write that succeeds replaces them, leaving nothing else;
+ * a path that is not a regular file (/dev/null) is written in place, not replaced. */
+static void test_outputs_replaced_atomically(void **state)
+{
+    (void)state;
+    char sub[512], exr[600], png[600];
+    snprintf(sub, sizeof sub, "%s/atomic", dir);
+    assert_int_equal(mkdir(sub, 0777), 0);
+    snprintf(exr, sizeof exr, "%s/keep.exr", sub);
+    snprintf(png, sizeof png, "%s/keep.png", sub);
+    float small[3 * 4] = {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f, 0.9f, 1.0f, 1.1f, 1.2f};
+    assert_int_equal(gj_exr_write(exr, 2, 2, small, NULL, err, sizeof err), 0);
+    assert_int_equal(gj_png_write_preview(png, 2, 2, small, 0.0f, err, sizeof err), 0);
+    assert_int_equal(count_entries(sub), 2);
+    size_t exr_n = 0, png_n = 0;
+    char *exr_before = slurp(exr, &exr_n), *png_before = slurp(png, &png_n);
+    assert_non_null(exr_before);
+    assert_non_null(png_before);
+
+    const int w = 256, h = 256; /* noise: neither file compresses below the limit */
+    float *big = malloc(sizeof(float) * 3 * w * h);
+    uint32_t r = 12345;
+    for (int i = 0; i < 3 * w * h; i++) { r = r * 1664525u + 1013904223u; big[i] = (float)(r >> 8) / 16777216.0f; }
+    pid_t pid = fork();
+    if (pid == 0) {
+        signal(SIGXFSZ, SIG_IGN);
+        struct rlimit lim = {4096, 4096};
+        if (setrlimit(RLIMIT_FSIZE, &lim)) _exit(90);
+        int bits = 0;
+        gj_exr_write_opts fo;
+        memset(&fo, 0, sizeof fo);
+        fo.use_float = 1;
+        fo.spp = 1;
+        if (gj_exr_write(exr, w, h, big, &fo, err, sizeof err)) { bits |= 1; fprintf(stderr, "expected: %s\n", err); }
+        if (gj_png_write_preview(png, w, h, big, 0.0f, err, sizeof err)) { bits |= 2; fprintf(stderr, "expected: %s\n", err); }
+        _exit(bits);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 3); /* both writes failed */
+    size_t n = 0;
+    char *exr_after = slurp(exr, &n);
+    assert_int_equal(n, exr_n);
+    assert_memory_equal(exr_after, exr_before, n);
+    char *png_after = slurp(png, &n);
+    assert_int_equal(n, png_n);
+    assert_memory_equal(png_after, png_before, n);
+    assert_int_equal(count_entries(sub), 2); /* no temporary left */
+    free(exr_after);
+    free(png_after);
+
+    /* A write that succeeds replaces the file; still nothing else in the folder. */
+    assert_int_equal(gj_exr_write(exr, w, h, big, NULL, err, sizeof err), 0);
+    assert_int_equal(gj_png_write_preview(png, w, h, big, 0.0f, err, sizeof err), 0);
+    assert_int_equal(count_entries(sub), 2);
+    gj_exr_image img;
+    assert_int_equal(gj_exr_read(exr, &img, err, sizeof err), 0);
+    assert_int_equal(img.width, w);
+    gj_exr_image_free(&img);
+    struct stat st;
+    assert_int_equal(stat(png, &st), 0);
+    assert_true((size_t)st.st_size > png_n);
+    /* Not a regular file: written in place. */
+    assert_int_equal(gj_exr_write("/dev/null", 2, 2, small, NULL, err, sizeof err), 0);
+    assert_int_equal(stat("/dev/null", &st), 0);
+    assert_true(S_ISCHR(st.st_mode));
+    unlink(exr);
+    unlink(png);
+    rmdir(sub);
+    free(big);
+    free(exr_before);
+    free(png_before);
+}
+
 static void test_srgb_encode(void **state)
 {
     (void)state;
@@ -310,6 +412,7 @@ int main(void)
         cmocka_unit_test(test_exr_zip_chunk_equal_size),
         cmocka_unit_test(test_exr_read_tiled),
         cmocka_unit_test(test_exr_errors),
+        cmocka_unit_test(test_outputs_replaced_atomically),
         cmocka_unit_test(test_srgb_encode),
         cmocka_unit_test(test_png_preview),
         cmocka_unit_test(test_png_false_colour),

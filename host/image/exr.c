@@ -1,6 +1,8 @@
 /* OpenEXR writing and reading with the OpenEXR C API (see image_exr.h). */
 #include "image/exr.h"
 
+#include "core/atomic_file.h"
+
 #include <openexr.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -59,8 +61,9 @@ static exr_result_t compress_chunk(exr_encode_pipeline_t *enc)
     return rv;
 }
 
-int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_write_opts *opts,
-                 char *err, size_t errlen)
+/* Writes the EXR into file; messages name path. */
+static int write_exr_file(const char *file, const char *path, int w, int h, const float *rgb,
+                          const gj_exr_write_opts *opts, char *err, size_t errlen)
 {
     gj_exr_write_opts def = {0, -1, NULL, NULL, NULL};
     if (!opts) opts = &def;
@@ -95,7 +98,7 @@ int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_
 
     exr_context_initializer_t init = exr_init();
     exr_context_t ctxt = NULL;
-    exr_result_t rv = exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &init);
+    exr_result_t rv = exr_start_write(&ctxt, file, EXR_WRITE_FILE_DIRECTLY, &init);
     if (exr_fail(rv, path, "opening for writing", err, errlen)) return 1;
     int part = 0, bad = 0;
     bad = exr_fail(exr_add_part(ctxt, "rgb", EXR_STORAGE_SCANLINE, &part), path, "add part", err, errlen) ||
@@ -163,8 +166,19 @@ int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_
     if (enc_ready) exr_encoding_destroy(ctxt, &enc);
     rv = exr_finish(&ctxt);
     if (!bad) bad = exr_fail(rv, path, "closing", err, errlen);
-    if (bad) remove(path);
     return bad;
+}
+
+int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_write_opts *opts,
+                 char *err, size_t errlen)
+{
+    gj_atomic_file a;
+    if (gj_atomic_begin(&a, path, err, errlen)) return 1;
+    if (write_exr_file(a.tmp, path, w, h, rgb, opts, err, errlen)) {
+        gj_atomic_abort(&a);
+        return 1;
+    }
+    return gj_atomic_commit(&a, err, errlen);
 }
 
 /* ---- reading --------------------------------------------------------------- */

@@ -2,6 +2,8 @@
  * linkage so it cannot clash with another copy (tinygltf carries one). */
 #include "image/png.h"
 
+#include "core/atomic_file.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,11 +38,15 @@ static int check_size(const char *path, int w, int h, const void *data, char *er
 int gj_png_write_rgb8(const char *path, int w, int h, const uint8_t *rgb8, char *err, size_t errlen)
 {
     if (check_size(path, w, h, rgb8, err, errlen)) return 1;
-    if (!stbi_write_png(path, w, h, 3, rgb8, w * 3)) {
-        snprintf(err, errlen, "%s: cannot write PNG file", path);
+    int len = 0;
+    unsigned char *png = stbi_write_png_to_mem(rgb8, w * 3, w, h, 3, &len);
+    if (!png) {
+        snprintf(err, errlen, "%s: out of memory encoding the PNG", path);
         return 1;
     }
-    return 0;
+    int rc = gj_atomic_write_bytes(path, png, (size_t)len, err, errlen);
+    free(png);
+    return rc;
 }
 
 int gj_png_write_preview(const char *path, int w, int h, const float *rgb, float exposure_stops,

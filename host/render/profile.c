@@ -1,7 +1,10 @@
 /* Kernel profile (see profile.h). */
 #include "render/profile.h"
 
+#include "core/atomic_file.h"
+
 #include <cjson/cJSON.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -161,20 +164,17 @@ int gj_profile_write_json(const gj_profile *p, const char *path, char *err, size
     cJSON_AddNumberToObject(rays, "shadow_per_s", p->shadow_rays / s);
     char *txt = cJSON_Print(root);
     cJSON_Delete(root);
-    FILE *f = fopen(path, "w");
-    if (!f) {
+    size_t n = txt ? strlen(txt) : 0;
+    char *line = txt ? realloc(txt, n + 1) : NULL;
+    if (!line) {
         free(txt);
-        snprintf(err, errlen, "%s: cannot open for writing", path);
+        snprintf(err, errlen, "%s: out of memory for the profile JSON", path);
         return 5;
     }
-    fputs(txt, f);
-    fputc('\n', f);
-    free(txt);
-    if (fclose(f)) {
-        snprintf(err, errlen, "%s: write failed", path);
-        return 5;
-    }
-    return 0;
+    line[n] = '\n'; /* the JSON and a newline, no terminator written */
+    int rc = gj_atomic_write_bytes(path, line, n + 1, err, errlen) ? 5 : 0;
+    free(line);
+    return rc;
 }
 
 double gj_profile_nv_occupancy(const gj_cl *cl, int regs, size_t local_size)
