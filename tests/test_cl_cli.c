@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include <cmocka.h>
+#include <openexr.h>
 
 #include "cl/runtime.h"
 #include "image/exr.h"
@@ -425,6 +426,60 @@ static void test_output_paths_checked_first(void **state)
     assert_int_equal(sb.st_size, 1); /* never written */
 }
 
+/* The pixel type of an EXR's first channel. */
+static exr_pixel_type_t exr_first_pixel_type(const char *path)
+{
+    exr_context_t ctxt;
+    assert_int_equal(exr_start_read(&ctxt, path, NULL), EXR_ERR_SUCCESS);
+    const exr_attr_chlist_t *chl;
+    assert_int_equal(exr_get_channels(ctxt, 0, &chl), EXR_ERR_SUCCESS);
+    exr_pixel_type_t t = chl->entries[0].pixel_type;
+    for (int c = 0; c < chl->num_channels; c++) assert_int_equal(chl->entries[c].pixel_type, t);
+    exr_finish(&ctxt);
+    return t;
+}
+
+/* The EXR is float by default (as Mitsuba's and Cycles'); --exr-half writes half and warns,
+ * with a count, when values above 65504 became inf. */
+static void test_exr_float_default_half_warns(void **state)
+{
+    (void)state;
+    char scene[512], fl[512], hf[512], e[512];
+    write_bin("bright.bin", 0.0f, 2, 48);
+    write_gltf("bright.gltf", "bright.bin", 48, NULL);
+    path_in_dir(scene, sizeof scene, "bright.gltf");
+    path_in_dir(fl, sizeof fl, "bright_float.exr");
+    path_in_dir(hf, sizeof hf, "bright_half.exr");
+    const char *a[] = { scene, "-o", fl, "--spp", "1", "--width", "8", "--height", "8", "--env-color",
+                        "100000,100000,100000", "--quiet", NULL };
+    const char *b[] = { scene, "-o", hf, "--spp", "1", "--width", "8", "--height", "8", "--env-color",
+                        "100000,100000,100000", "--exr-half", "--quiet", NULL };
+    char *err = NULL;
+    int rc = run_render(a, &err, 0);
+    if (rc) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    assert_null(strstr(err, "65504"));
+    free(err);
+    assert_int_equal(exr_first_pixel_type(fl), EXR_PIXEL_FLOAT);
+    gj_exr_image img;
+    assert_int_equal(gj_exr_read(fl, &img, e, sizeof e), 0);
+    float hi = 0.0f;
+    for (int i = 0; i < img.width * img.height * img.channels; i++) {
+        assert_true(isfinite(img.pixels[i]));
+        if (img.pixels[i] > hi) hi = img.pixels[i];
+    }
+    assert_true(hi > 65504.0f);
+    gj_exr_image_free(&img);
+    rc = run_render(b, &err, 0);
+    if (rc || !strstr(err, "65504")) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    assert_non_null(strstr(err, "warning"));
+    assert_non_null(strstr(err, "65504"));
+    assert_non_null(strstr(err, "bright_half.exr"));
+    free(err);
+    assert_int_equal(exr_first_pixel_type(hf), EXR_PIXEL_HALF);
+}
+
 /* SIGTERM (timeout, Slurm, Kubernetes) and SIGHUP stop as SIGINT does: the passes
  * completed are written, exit 128 + the signal. */
 static void test_sigterm_sighup(void **state)
@@ -486,6 +541,7 @@ int main(void)
         cmocka_unit_test(test_time_limit_and_interrupt),
         cmocka_unit_test(test_sigterm_sighup),
         cmocka_unit_test(test_output_paths_checked_first),
+        cmocka_unit_test(test_exr_float_default_half_warns),
     };
     return cmocka_run_group_tests_name("cl_cli", tests, setup, teardown);
 }

@@ -349,7 +349,6 @@ static void test_convex_furnace_env_map(void **state)
     close(fd);
     gj_exr_write_opts eo;
     memset(&eo, 0, sizeof(eo));
-    eo.use_float = 1;
     eo.spp = -1;
     char err[256];
     assert_int_equal(gj_exr_write(path, w, h, rgb, &eo, err, sizeof(err)), 0);

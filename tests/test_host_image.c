@@ -68,7 +68,7 @@ static void test_exr_half_rgb(void **state)
             for (int c = 0; c < 3; c++) rgb[(y * W + x) * 3 + c] = value(x, y, c);
     char path[512];
     snprintf(path, sizeof path, "%s/a.exr", dir);
-    gj_exr_write_opts o = {0, 128, NULL, NULL, NULL};
+    gj_exr_write_opts o = {1, 128, NULL, NULL, NULL};
     if (gj_exr_write(path, W, H, rgb, &o, err, sizeof err)) fail_msg("%s", err);
     gj_exr_image img;
     if (gj_exr_read(path, &img, err, sizeof err)) fail_msg("%s", err);
@@ -109,7 +109,7 @@ static void test_exr_float_layers(void **state)
     for (int i = 0; i < 4 * W * H * 3; i++) st[i] = (float)i * (i % 2 ? -0.5f : 0.25f);
     char path[512];
     snprintf(path, sizeof path, "%s/b.exr", dir);
-    gj_exr_write_opts o = {1, 7, "gjpt test", xyz, st};
+    gj_exr_write_opts o = {0, 7, "gjpt test", xyz, st};
     if (gj_exr_write(path, W, H, rgb, &o, err, sizeof err)) fail_msg("%s", err);
     char list[512];
     int n;
@@ -271,7 +271,6 @@ static void test_outputs_replaced_atomically(void **state)
         int bits = 0;
         gj_exr_write_opts fo;
         memset(&fo, 0, sizeof fo);
-        fo.use_float = 1;
         fo.spp = 1;
         if (gj_exr_write(exr, w, h, big, &fo, err, sizeof err)) { bits |= 1; fprintf(stderr, "expected: %s\n", err); }
         if (gj_png_write_preview(png, w, h, big, 0.0f, err, sizeof err)) { bits |= 2; fprintf(stderr, "expected: %s\n", err); }
@@ -393,7 +392,7 @@ static void test_exr_zip_chunk_equal_size(void **state)
     fclose(f);
     char p[512];
     snprintf(p, sizeof p, "%s/a.exr", dir);
-    gj_exr_write_opts o = {1, 4, NULL, NULL, NULL};
+    gj_exr_write_opts o = {0, 4, NULL, NULL, NULL};
     assert_int_equal(gj_exr_write(p, W, H, rgb, &o, err, sizeof err), 0);
     gj_exr_image img;
     assert_int_equal(gj_exr_read(p, &img, err, sizeof err), 0);

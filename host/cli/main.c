@@ -69,7 +69,8 @@ static void usage(FILE *f)
         "  --env-color R,G,B      uniform environment radiance (linear RGB)\n"
         "  --png FILE             sRGB preview PNG\n"
         "  --exposure EV          preview exposure in stops (default 0)\n"
-        "  --exr-float            32-bit float EXR channels (default half)\n"
+        "  --exr-half             16-bit half EXR channels (default 32-bit float; --exr-float is\n"
+        "                         accepted); a warning counts the values above 65504 that become inf\n"
         "  --xyz                  add XYZ.X/Y/Z layers\n"
         "  --stokes               add Stokes layers S0..S3 (R, G, B each; sensor frame, docs/rendering.md)\n"
         "  --analyzer DEG         view through an ideal linear analyzer at DEG (from camera right\n"
@@ -103,7 +104,7 @@ typedef struct cli {
     const char *scene, *out, *png, *profile_json, *device, *env_path, *aolp_png, *dolp_png;
     int have_analyzer, polarization_camera, no_polarization;
     double analyzer_deg;
-    int spp, width, height, max_depth, rr_depth, camera, exr_float, xyz, stokes;
+    int spp, width, height, max_depth, rr_depth, camera, exr_half, xyz, stokes;
     int profile, verbose, quiet, list_devices, slots, have_env_color;
     unsigned int seed;
     double time_limit, checkpoint, exposure;
@@ -186,7 +187,8 @@ static int parse_args(int argc, char **argv, cli *c)
         }
         else if (!strcmp(a, "--png")) { NEEDV(); c->png = v; }
         else if (!strcmp(a, "--exposure")) { NEEDV(); if (parse_double(a, v, -100.0, &c->exposure)) return 1; }
-        else if (!strcmp(a, "--exr-float")) c->exr_float = 1;
+        else if (!strcmp(a, "--exr-float")) c->exr_half = 0;
+        else if (!strcmp(a, "--exr-half")) c->exr_half = 1;
         else if (!strcmp(a, "--xyz")) c->xyz = 1;
         else if (!strcmp(a, "--stokes")) c->stokes = 1;
         else if (!strcmp(a, "--analyzer")) { NEEDV(); if (parse_double(a, v, -1e6, &c->analyzer_deg)) return 1; c->have_analyzer = 1; }
@@ -221,7 +223,7 @@ static void output_opts(const cli *c, gj_output_opts *op)
     o.exr = c->out;
     o.png = c->png;
     o.exposure = c->exposure;
-    o.exr_float = c->exr_float;
+    o.exr_half = c->exr_half;
     o.xyz = c->xyz;
     o.stokes = c->stokes;
     o.analyzer = c->have_analyzer;
@@ -248,9 +250,19 @@ static int check_outputs(const cli *c, char *err, size_t errlen)
 static int write_outputs(const cli *c, const gj_film *film, int final, char *err, size_t errlen)
 {
     (void)final;
+    static int warned_half;
+    size_t overflows = 0;
     gj_output_opts o;
     output_opts(c, &o);
-    return gj_output_write(&o, film, err, errlen) ? GJ_EXIT_OUTPUT : 0;
+    o.half_overflows = &overflows;
+    if (gj_output_write(&o, film, err, errlen)) return GJ_EXIT_OUTPUT;
+    if (overflows && !warned_half) {
+        warned_half = 1;
+        fprintf(stderr, "%srender: warning: %s: %zu values above %g (the largest half) were written as inf "
+                "(--exr-half); the default float EXR keeps them\n", final ? "" : "\n", c->out, overflows,
+                (double)GJ_HALF_MAX);
+    }
+    return 0;
 }
 
 static void checkpoint_cb(const gj_film *film, void *user)

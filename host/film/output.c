@@ -26,10 +26,15 @@ static int write_image(const gj_output_opts *o, const char *exr, const char *png
 {
     gj_exr_write_opts eo;
     memset(&eo, 0, sizeof eo);
-    eo.use_float = o->exr_float;
+    eo.use_half = o->exr_half;
     eo.spp = spp;
     eo.xyz = xyz;
     eo.stokes = stokes;
+    if (o->exr_half && o->half_overflows) {
+        size_t n = (size_t)w * (size_t)h * 3;
+        *o->half_overflows += gj_exr_half_overflows(rgb, n) + (xyz ? gj_exr_half_overflows(xyz, n) : 0) +
+                              (stokes ? gj_exr_half_overflows(stokes, 4 * n) : 0);
+    }
     if (gj_exr_write(exr, w, h, rgb, &eo, err, errlen))
         return 1;
     if (png && gj_png_write_preview(png, w, h, rgb, (float)o->exposure, err, errlen))

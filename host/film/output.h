@@ -14,7 +14,8 @@ typedef struct gj_output_opts {
     const char *exr;        /* required */
     const char *png;        /* NULL: none */
     double exposure;        /* PNG preview exposure, stops */
-    int exr_float, xyz, stokes;
+    int exr_half, xyz, stokes;  /* exr_half: half channels instead of float */
+    size_t *half_overflows; /* NULL, or += the values beyond half's range written as +-inf */
     int analyzer;           /* 1: RGB/XYZ/PNG are seen through an analyzer at analyzer_deg */
     double analyzer_deg;
     int polarization_camera;/* 1: also OUT_pol000/045/090/135.exr and OUT_mosaic.exr (+ .png) */

@@ -3,6 +3,7 @@
 
 #include "core/atomic_file.h"
 
+#include <math.h>
 #include <openexr.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -61,6 +62,14 @@ static exr_result_t compress_chunk(exr_encode_pipeline_t *enc)
     return rv;
 }
 
+size_t gj_exr_half_overflows(const float *v, size_t n)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        k += isfinite(v[i]) && fabsf(v[i]) > GJ_HALF_MAX;
+    return k;
+}
+
 /* Writes the EXR into file; messages name path. */
 static int write_exr_file(const char *file, const char *path, int w, int h, const float *rgb,
                           const gj_exr_write_opts *opts, char *err, size_t errlen)
@@ -94,7 +103,7 @@ static int write_exr_file(const char *file, const char *path, int w, int h, cons
                 nm[4] = 0;
                 ch[nch++].base = opts->stokes + j * plane + c;
             }
-    exr_pixel_type_t ptype = opts->use_float ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
+    exr_pixel_type_t ptype = opts->use_half ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
 
     exr_context_initializer_t init = exr_init();
     exr_context_t ctxt = NULL;

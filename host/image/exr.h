@@ -20,16 +20,21 @@ extern "C" {
 #endif
 
 typedef struct gj_exr_write_opts {
-    int use_float;          /* 0: half (default), 1: 32-bit float channels */
+    int use_half;           /* 0: 32-bit float channels (default), 1: half (|v| > 65504 becomes +-inf) */
     int spp;                /* "gjpt/spp" attribute; < 0: not written */
     const char *renderer;   /* "gjpt/renderer"; NULL: "gjpt " GJPT_VERSION */
     const float *xyz;       /* NULL or width*height*3: XYZ.X, XYZ.Y, XYZ.Z */
     const float *stokes;    /* NULL or 4 planes of width*height*3 (film.h layout): S0.R .. S3.B */
 } gj_exr_write_opts;
 
-/* opts may be NULL (half RGB, no spp). */
+/* opts may be NULL (float RGB, no spp). */
 int gj_exr_write(const char *path, int width, int height, const float *rgb,
                  const gj_exr_write_opts *opts, char *err, size_t errlen);
+
+/* The largest finite half, and how many of n values lie beyond it (|v| > 65504, finite):
+ * those a half EXR turns into +-inf. */
+#define GJ_HALF_MAX 65504.0f
+size_t gj_exr_half_overflows(const float *v, size_t n);
 
 typedef struct gj_exr_image {
     int width, height;
