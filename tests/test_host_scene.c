@@ -8,9 +8,11 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -658,6 +660,60 @@ static void test_bad_input(void **state)
     gj_scene_free(&s);
 }
 
+/* A glTF whose extras nest `depth` arrays deep (inside a string when quoted), as .gltf or .glb. */
+static void write_nested(const char *path, int depth, int quoted, int glb)
+{
+    size_t cap = (size_t)depth * 2 + 256;
+    char *j = malloc(cap);
+    size_t n = (size_t)snprintf(j, cap, "{\"asset\":{\"version\":\"2.0\"},\"extras\":%s", quoted ? "\"" : "");
+    for (int i = 0; i < depth; i++) j[n++] = '[';
+    for (int i = 0; i < depth; i++) j[n++] = ']';
+    n += (size_t)snprintf(j + n, cap - n, "%s}", quoted ? "\"" : "");
+    while (glb && n % 4) j[n++] = ' ';
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    if (glb) {
+        uint32_t head[5] = {0x46546C67u, 2, (uint32_t)(20 + n), (uint32_t)n, 0x4E4F534Au}; /* glTF, JSON */
+        fwrite(head, 4, 5, f);
+    }
+    fwrite(j, 1, n, f);
+    fclose(f);
+    free(j);
+}
+
+/* JSON nested 50,000 deep (which overflowed the parser's stack: SIGSEGV) is refused before
+ * parsing, in a .gltf and in a .glb's JSON chunk, naming the file and the depth; brackets in a
+ * string and moderate nesting are not. */
+static void test_deep_json_refused(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gjpt_deep_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[256], err[1024];
+    for (int glb = 0; glb < 2; glb++) {
+        snprintf(path, sizeof path, "%s/deep.%s", dir, glb ? "glb" : "gltf");
+        write_nested(path, 50000, 0, glb);
+        gj_scene s;
+        int rc = gj_scene_load_gltf(path, &s, err, sizeof err);
+        printf("deep %s: %s\n", glb ? "glb" : "gltf", err);
+        assert_int_not_equal(rc, 0);
+        assert_non_null(strstr(err, path));
+        assert_non_null(strstr(err, "nested 50001 deep"));
+        gj_scene_free(&s);
+        /* the same brackets in a string, and 100 deep: no depth complaint */
+        write_nested(path, 50000, 1, glb);
+        gj_scene_load_gltf(path, &s, err, sizeof err);
+        assert_null(strstr(err, "nested"));
+        gj_scene_free(&s);
+        write_nested(path, 100, 0, glb);
+        gj_scene_load_gltf(path, &s, err, sizeof err);
+        assert_null(strstr(err, "nested"));
+        gj_scene_free(&s);
+        unlink(path);
+    }
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -677,6 +733,7 @@ int main(void)
         cmocka_unit_test(test_materials_lights),
         cmocka_unit_test(test_defaults),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_deep_json_refused),
     };
     return cmocka_run_group_tests_name("host_scene", tests, NULL, NULL);
 }

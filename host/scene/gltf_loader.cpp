@@ -4,6 +4,7 @@
 // Materials: gltf_materials.cpp; the project's optics extensions: optics_gltf.cpp; what they
 // share: gltf_internal.hpp. What is read, and what is not, is listed in docs/scenes.md.
 #include "scene/gltf_internal.hpp"
+#include "scene/json_depth.h"
 
 #include <algorithm>
 #include <array>
@@ -845,17 +846,48 @@ std::string one_line(const std::string &s)
     return out;
 }
 
-bool read_magic(const std::string &path, char magic[4], std::string &why)
+bool read_whole_file(const std::string &path, std::vector<unsigned char> &data, std::string &why)
 {
     FILE *f = fopen(path.c_str(), "rb");
     if (!f) {
         why = strerror(errno);
         return false;
     }
-    size_t got = fread(magic, 1, 4, f);
+    unsigned char buf[65536];
+    size_t got;
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0) data.insert(data.end(), buf, buf + got);
+    bool bad = ferror(f);
+    if (bad) why = strerror(errno);
     fclose(f);
-    if (got < 4) memset(magic + got, 0, 4 - got);
-    return true;
+    return !bad;
+}
+
+// The JSON text of a .gltf, or the JSON chunk of a .glb (NULL and n = 0 when the GLB header
+// is short; tinygltf reports that).
+const char *gltf_json_bytes(const std::vector<unsigned char> &data, bool glb, size_t &n)
+{
+    n = 0;
+    if (!glb) {
+        n = data.size();
+        return reinterpret_cast<const char *>(data.data());
+    }
+    if (data.size() < 20) return nullptr;
+    uint32_t len;
+    memcpy(&len, data.data() + 12, 4);
+    n = std::min<size_t>(len, data.size() - 20);
+    return reinterpret_cast<const char *>(data.data() + 20);
+}
+
+// Refuses JSON nested deeper than GJ_JSON_MAX_DEPTH before the recursive parser sees it.
+void check_json_depth(const std::vector<unsigned char> &data, bool glb)
+{
+    size_t n = 0, at = 0;
+    const char *json = gltf_json_bytes(data, glb, n);
+    if (!json) return;
+    int depth = gj_json_depth(json, n, GJ_JSON_MAX_DEPTH, &at);
+    if (depth > GJ_JSON_MAX_DEPTH)
+        gj_gltf::fail("JSON nested %d deep (deeper than %d from byte %zu%s); refused before parsing (it would overflow "
+             "the parser's stack)", depth, GJ_JSON_MAX_DEPTH, at + (glb ? 20 : 0), glb ? " of the GLB" : "");
 }
 
 } // namespace
@@ -875,16 +907,26 @@ extern "C" int gj_scene_load_gltf(const char *path, gj_scene *scene, char *err, 
     };
     if (!path) return report("no file name given");
     try {
-        char magic[4];
+        std::vector<unsigned char> data;
         std::string why;
-        if (!read_magic(path, magic, why)) return report("cannot open file (" + why + ")");
+        if (!read_whole_file(path, data, why)) return report("cannot open file (" + why + ")");
+        if (data.size() > 0xffffffffu) return report("file larger than 4 GiB");
+        bool glb = data.size() >= 4 && memcmp(data.data(), "glTF", 4) == 0;
+        check_json_depth(data, glb);
+        std::string base_dir = path;
+        size_t slash = base_dir.find_last_of('/');
+        base_dir = slash == std::string::npos ? std::string() : base_dir.substr(0, slash);
         tinygltf::Model model;
         tinygltf::TinyGLTF gltf;
         gltf.SetStoreOriginalJSONForExtrasAndExtensions(true);
         std::string terr, twarn;
         bool ok;
-        if (memcmp(magic, "glTF", 4) == 0) ok = gltf.LoadBinaryFromFile(&model, &terr, &twarn, path);
-        else ok = gltf.LoadASCIIFromFile(&model, &terr, &twarn, path);
+        if (data.empty()) ok = false, terr = "Empty file.";
+        else if (glb)
+            ok = gltf.LoadBinaryFromMemory(&model, &terr, &twarn, data.data(), (unsigned)data.size(), base_dir);
+        else
+            ok = gltf.LoadASCIIFromString(&model, &terr, &twarn, reinterpret_cast<const char *>(data.data()),
+                                          (unsigned)data.size(), base_dir);
         if (!ok) {
             std::string msg = one_line(terr);
             if (msg.empty()) msg = one_line(twarn);
