@@ -426,6 +426,25 @@ static void test_output_paths_checked_first(void **state)
     assert_int_equal(sb.st_size, 1); /* never written */
 }
 
+/* A buffer uri outside the scene's folder: exit 2 naming the uri; --allow-outside-paths lets
+ * it load (then the missing device gives exit 3). */
+static void test_outside_paths(void **state)
+{
+    (void)state;
+    char sub[512], scene[600], out[512], cmd[1400];
+    path_in_dir(sub, sizeof sub, "inner");
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", sub);
+    assert_int_equal(system(cmd), 0);
+    write_bin("up.bin", 0.0f, 2, 48);
+    write_gltf("inner/up.gltf", "../up.bin", 48, NULL);
+    snprintf(scene, sizeof scene, "%s/up.gltf", sub);
+    path_in_dir(out, sizeof out, "up.exr");
+    const char *a[] = { scene, "-o", out, "--quiet", "--device", "no-such-device-xyz", NULL };
+    expect(a, 2, "'../up.bin' is outside");
+    const char *b[] = { scene, "-o", out, "--quiet", "--device", "no-such-device-xyz", "--allow-outside-paths", NULL };
+    expect(b, 3, "no-such-device-xyz");
+}
+
 /* The pixel type of an EXR's first channel. */
 static exr_pixel_type_t exr_first_pixel_type(const char *path)
 {
@@ -542,6 +561,7 @@ int main(void)
         cmocka_unit_test(test_sigterm_sighup),
         cmocka_unit_test(test_output_paths_checked_first),
         cmocka_unit_test(test_exr_float_default_half_warns),
+        cmocka_unit_test(test_outside_paths),
     };
     return cmocka_run_group_tests_name("cl_cli", tests, setup, teardown);
 }

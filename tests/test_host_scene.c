@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmocka.h>
@@ -660,6 +661,73 @@ static void test_bad_input(void **state)
     gj_scene_free(&s);
 }
 
+/* A one-triangle glTF whose buffer has the given uri. */
+static void write_triangle_gltf(const char *path, const char *buffer_uri)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fprintf(f,
+            "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],"
+            "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}],"
+            "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+            "\"min\":[0,0,0],\"max\":[1,1,0]},{\"bufferView\":1,\"componentType\":5125,\"count\":3,\"type\":\"SCALAR\"}],"
+            "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":36},{\"buffer\":0,\"byteOffset\":36,\"byteLength\":12}],"
+            "\"buffers\":[{\"uri\":\"%s\",\"byteLength\":48}]}",
+            buffer_uri);
+    fclose(f);
+}
+
+/* Buffer uris resolving outside the scene's folder (../, an absolute path) are refused,
+ * naming the uri, unless allowed (render --allow-outside-paths); inside ones load. */
+static void test_outside_paths_refused(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gjpt_paths_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char sub[256], bin[512], inner[512], gltf[512], uri[512], err[1024];
+    snprintf(sub, sizeof sub, "%s/scene", dir);
+    assert_int_equal(mkdir(sub, 0777), 0);
+    float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    uint32_t idx[3] = {0, 1, 2};
+    snprintf(bin, sizeof bin, "%s/outside.bin", dir);
+    snprintf(inner, sizeof inner, "%s/inside.bin", sub);
+    for (int k = 0; k < 2; k++) {
+        FILE *f = fopen(k ? inner : bin, "wb");
+        assert_non_null(f);
+        fwrite(p, 4, 9, f);
+        fwrite(idx, 4, 3, f);
+        fclose(f);
+    }
+    snprintf(gltf, sizeof gltf, "%s/t.gltf", sub);
+    gj_scene s;
+    write_triangle_gltf(gltf, "inside.bin");
+    assert_int_equal(gj_scene_load_gltf(gltf, &s, err, sizeof err), 0);
+    gj_scene_free(&s);
+    for (int k = 0; k < 2; k++) {
+        if (k) snprintf(uri, sizeof uri, "%s", bin);
+        else snprintf(uri, sizeof uri, "../outside.bin");
+        write_triangle_gltf(gltf, uri);
+        int rc = gj_scene_load_gltf(gltf, &s, err, sizeof err);
+        printf("uri %s: %s\n", uri, err);
+        assert_int_not_equal(rc, 0);
+        assert_non_null(strstr(err, gltf));
+        assert_non_null(strstr(err, uri));
+        assert_non_null(strstr(err, "outside the scene's folder"));
+        assert_non_null(strstr(err, "--allow-outside-paths"));
+        gj_scene_free(&s);
+        rc = gj_scene_load_gltf_ex(gltf, &s, 1, err, sizeof err);
+        if (rc) printf("allowed: %s\n", err);
+        assert_int_equal(rc, 0);
+        assert_int_equal(s.num_triangles, 1);
+        gj_scene_free(&s);
+    }
+    unlink(gltf);
+    unlink(inner);
+    unlink(bin);
+    rmdir(sub);
+    rmdir(dir);
+}
+
 /* A glTF whose extras nest `depth` arrays deep (inside a string when quoted), as .gltf or .glb. */
 static void write_nested(const char *path, int depth, int quoted, int glb)
 {
@@ -734,6 +802,7 @@ int main(void)
         cmocka_unit_test(test_defaults),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_deep_json_refused),
+        cmocka_unit_test(test_outside_paths_refused),
     };
     return cmocka_run_group_tests_name("host_scene", tests, NULL, NULL);
 }

@@ -79,6 +79,8 @@ static void usage(FILE *f)
         "                         the 2x2 mosaic OUT_mosaic.exr ([[90,45],[135,0]]; PNGs with --png)\n"
         "  --no-polarization      scalar transport (intensity only; Fresnel as unpolarized averages,\n"
         "                         polarizers as 50%% filters): to measure the cost of polarization\n"
+        "  --allow-outside-paths  let the scene's buffer and image uris point outside its folder\n"
+        "                         (refused by default: ../ or absolute paths)\n"
         "  --aolp FILE.png        angle of linear polarization, false colour (hue; dark = unpolarized)\n"
         "  --dolp FILE.png        degree of linear polarization, false colour\n"
         "  --time-limit S         stop after S seconds (whole passes are kept)\n"
@@ -102,7 +104,7 @@ static void usage(FILE *f)
 
 typedef struct cli {
     const char *scene, *out, *png, *profile_json, *device, *env_path, *aolp_png, *dolp_png;
-    int have_analyzer, polarization_camera, no_polarization;
+    int have_analyzer, polarization_camera, no_polarization, allow_outside_paths;
     double analyzer_deg;
     int spp, width, height, max_depth, rr_depth, camera, exr_half, xyz, stokes;
     int profile, verbose, quiet, list_devices, slots, have_env_color;
@@ -194,6 +196,7 @@ static int parse_args(int argc, char **argv, cli *c)
         else if (!strcmp(a, "--analyzer")) { NEEDV(); if (parse_double(a, v, -1e6, &c->analyzer_deg)) return 1; c->have_analyzer = 1; }
         else if (!strcmp(a, "--polarization-camera")) c->polarization_camera = 1;
         else if (!strcmp(a, "--no-polarization")) c->no_polarization = 1;
+        else if (!strcmp(a, "--allow-outside-paths")) c->allow_outside_paths = 1;
         else if (!strcmp(a, "--aolp")) { NEEDV(); c->aolp_png = v; }
         else if (!strcmp(a, "--dolp")) { NEEDV(); c->dolp_png = v; }
         else if (!strcmp(a, "--time-limit")) { NEEDV(); if (parse_double(a, v, 0.0, &c->time_limit)) return 1; }
@@ -284,7 +287,7 @@ int main(int argc, char **argv)
         return GJ_EXIT_OUTPUT;
     }
     gj_scene scene;
-    if (gj_scene_load_gltf(c.scene, &scene, err, sizeof(err))) {
+    if (gj_scene_load_gltf_ex(c.scene, &scene, c.allow_outside_paths, err, sizeof(err))) {
         fprintf(stderr, "render: %s\n", err);
         return GJ_EXIT_INPUT;
     }

@@ -5,6 +5,7 @@
 // share: gltf_internal.hpp. What is read, and what is not, is listed in docs/scenes.md.
 #include "scene/gltf_internal.hpp"
 #include "scene/json_depth.h"
+#include "scene/resource_guard.hpp"
 
 #include <algorithm>
 #include <array>
@@ -894,6 +895,12 @@ void check_json_depth(const std::vector<unsigned char> &data, bool glb)
 
 extern "C" int gj_scene_load_gltf(const char *path, gj_scene *scene, char *err, size_t errlen)
 {
+    return gj_scene_load_gltf_ex(path, scene, 0, err, errlen);
+}
+
+extern "C" int gj_scene_load_gltf_ex(const char *path, gj_scene *scene, int allow_outside_paths, char *err,
+                                     size_t errlen)
+{
     if (err && errlen) err[0] = '\0';
     if (!scene) return -1;
     memset(scene, 0, sizeof *scene);
@@ -919,6 +926,8 @@ extern "C" int gj_scene_load_gltf(const char *path, gj_scene *scene, char *err, 
         tinygltf::Model model;
         tinygltf::TinyGLTF gltf;
         gltf.SetStoreOriginalJSONForExtrasAndExtensions(true);
+        gj_gltf::ResourceGuard guard;
+        gj_gltf::install_resource_guard(gltf, guard, base_dir, allow_outside_paths != 0);
         std::string terr, twarn;
         bool ok;
         if (data.empty()) ok = false, terr = "Empty file.";
@@ -927,6 +936,10 @@ extern "C" int gj_scene_load_gltf(const char *path, gj_scene *scene, char *err, 
         else
             ok = gltf.LoadASCIIFromString(&model, &terr, &twarn, reinterpret_cast<const char *>(data.data()),
                                           (unsigned)data.size(), base_dir);
+        if (!guard.refused.empty())
+            return report("uri '" + guard.refused + "' is outside the scene's folder '" +
+                          (base_dir.empty() ? std::string(".") : base_dir) +
+                          "'; refused (--allow-outside-paths allows it)");
         if (!ok) {
             std::string msg = one_line(terr);
             if (msg.empty()) msg = one_line(twarn);

@@ -130,6 +130,9 @@ typedef struct gj_scene {
  * the problem (missing file, malformed JSON, missing/short buffer, index out of
  * range, NaN/Inf vertex data, missing texture, unsupported required extension). */
 int gj_scene_load_gltf(const char *path, gj_scene *scene, char *err, size_t errlen);
+/* The same; allow_outside_paths = 1 lets buffer and image uris resolve outside the scene's
+ * folder (gj_scene_load_gltf refuses them, naming the uri). */
+int gj_scene_load_gltf_ex(const char *path, gj_scene *scene, int allow_outside_paths, char *err, size_t errlen);
 void gj_scene_free(gj_scene *scene);
 
 /* A default camera framing the scene bounds (looking down -Z). */
