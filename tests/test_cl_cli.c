@@ -445,6 +445,39 @@ static void test_outside_paths(void **state)
     expect(b, 3, "no-such-device-xyz");
 }
 
+/* Messages that name the file and the problem: a directory as the scene (was "out of memory"),
+ * a file that is not glTF (printed its raw bytes), an undecodable texture (named no uri), an
+ * invalid KHR_materials_ior (named no file). */
+static void test_messages_name_the_problem(void **state)
+{
+    (void)state;
+    char p[512], out[512];
+    path_in_dir(out, sizeof out, "msg.exr");
+    const char *a[] = { p, "-o", out, "--quiet", "--spp", "1", "--width", "8", "--height", "8", NULL };
+    snprintf(p, sizeof p, "%s", g_dir);
+    expect(a, 2, "is a directory");
+    const unsigned char junk[8] = { 0x89, 0x01, 0xfe, 'x', 0x00, 0x7f, 0xc3, 0x28 };
+    write_file("junk.gltf", junk, sizeof junk);
+    path_in_dir(p, sizeof p, "junk.gltf");
+    char *err = NULL;
+    assert_int_equal(run_render(a, &err, 0), 2);
+    assert_non_null(strstr(err, "junk.gltf: not a glTF file"));
+    for (const char *c = err; *c; c++) assert_true(*c == '\n' || (*c >= 0x20 && *c < 0x7f));
+    free(err);
+    write_bin("msg.bin", 0.0f, 2, 48);
+    char mat[256];
+    snprintf(mat, sizeof mat, "\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0}}");
+    write_gltf("msg_tex.gltf", "msg.bin", 48, mat);
+    /* write_gltf names its texture missing_texture.png: give it the broken bytes */
+    write_file("missing_texture.png", "\x89PNG\r\n\x1a\ngarbage garbage garbage", 31);
+    path_in_dir(p, sizeof p, "msg_tex.gltf");
+    expect(a, 2, "'missing_texture.png'");
+    write_gltf("msg_ior.gltf", "msg.bin", 48, "\"extensions\":{\"KHR_materials_ior\":{\"ior\":0.5}}");
+    path_in_dir(p, sizeof p, "msg_ior.gltf");
+    expect(a, 2, "msg_ior.gltf: material");
+    expect(a, 2, "KHR_materials_ior");
+}
+
 /* The pixel type of an EXR's first channel. */
 static exr_pixel_type_t exr_first_pixel_type(const char *path)
 {
@@ -562,6 +595,7 @@ int main(void)
         cmocka_unit_test(test_output_paths_checked_first),
         cmocka_unit_test(test_exr_float_default_half_warns),
         cmocka_unit_test(test_outside_paths),
+        cmocka_unit_test(test_messages_name_the_problem),
     };
     return cmocka_run_group_tests_name("cl_cli", tests, setup, teardown);
 }

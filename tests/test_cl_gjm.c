@@ -738,9 +738,9 @@ static void test_tool(void **state)
     assert_non_null(strstr(text, "\"err_ratio\""));
     free(text);
 
-    /* bad inputs: non-zero exit and a message naming the file (and the case) */
+    /* bad inputs: exit 2 (as render's, core/exit_codes.h) and a message naming the file (and the case) */
     snprintf(args, sizeof args, "eval '%s/missing.json' -o '%s/o.json'", dir, dir);
-    assert_int_not_equal(run_tool(args, &out), 0);
+    assert_int_equal(run_tool(args, &out), 2);
     assert_non_null(strstr(out, "missing.json"));
     const char *bad[][2] = {
         {"not json {", "not valid JSON"},
@@ -759,7 +759,7 @@ static void test_tool(void **state)
         fclose(fp);
         snprintf(args, sizeof args, "eval '%s' -o '%s/o.json'", path, dir);
         int rc = run_tool(args, &out);
-        if (rc == 0 || !strstr(out, path) || !strstr(out, bad[i][1]))
+        if (rc != 2 || !strstr(out, path) || !strstr(out, bad[i][1]))
             fail_msg("bad input %zu: exit %d, message: %s", i, rc, out);
     }
     /* --double on a device without fp64: a clear refusal (simulated on this device) */
@@ -779,7 +779,26 @@ static void test_tool(void **state)
         fail_msg("fallback to the one-case kernels: exit %d, output:\n%s", rc, out);
     assert_int_equal(run_tool("--help", &out), 0);
     assert_non_null(strstr(out, "usage: gjm eval"));
-    assert_int_not_equal(run_tool("eval", &out), 0);
+    /* usage: exit 1 */
+    assert_int_equal(run_tool("eval", &out), 1);
+    assert_int_equal(run_tool("frobnicate", &out), 1);
+    snprintf(args, sizeof args, "eval '%s/tests/data/gjm/cases.json' -o '%s/o.json' --bogus", GJPT_SOURCE_DIR, dir);
+    assert_int_equal(run_tool(args, &out), 1);
+    /* a case out of tolerance (reference X = 5 I, exp(0) = I): exit 6, the output written */
+    snprintf(path, sizeof path, "%s/wrong.json", dir);
+    FILE *fw = fopen(path, "w");
+    assert_non_null(fw);
+    fputs("{\"cases\": [{\"id\": \"wrong\", \"l\": 1, \"coefs\": {\"g\": [0, 0], \"gq_xy\": [0, 0], "
+          "\"gu_xy\": [0, 0], \"gv_xy\": [0, 0], \"gq_z\": [0, 0], \"gu_xz\": [0, 0], \"gv_xz\": [0, 0], "
+          "\"gu_yz\": [0, 0], \"gv_yz\": [0, 0]}, \"X\": [[[5, 0], [0, 0], [0, 0]], [[0, 0], [5, 0], [0, 0]], "
+          "[[0, 0], [0, 0], [5, 0]]]}]}", fw);
+    fclose(fw);
+    snprintf(args, sizeof args, "eval '%s' -o '%s/wrong_out.json'", path, dir);
+    int trc = run_tool(args, &out);
+    if (trc != 6 || !strstr(out, "1 cases, 0 within tolerance") || !strstr(out, "out of tolerance"))
+        fail_msg("a case out of tolerance: exit %d, output:\n%s", trc, out);
+    snprintf(path, sizeof path, "%s/wrong_out.json", dir);
+    assert_int_equal(access(path, R_OK), 0);
     free(out);
     snprintf(args, sizeof args, "rm -rf '%s'", dir);
     assert_int_equal(system(args), 0);

@@ -95,7 +95,7 @@ static void usage(FILE *f)
         "  --help, --version\n"
         "\n"
         "Environment variables and defaults: docs/cli.md.\n"
-        "Exit codes: %d ok, %d usage, %d bad scene or input file, %d OpenCL/device or kernel\n"
+        "Exit codes (shared with gjm, docs/cli.md): %d ok, %d usage, %d bad scene or input file, %d OpenCL/device or kernel\n"
         "build problem, %d out of device memory, %d cannot write output; %d SIGINT (Ctrl-C),\n"
         "%d SIGTERM, %d SIGHUP: stopped after the iteration, the passes completed were written.\n",
         CLI_DEFAULT_CHECKPOINT_S, GJ_EXIT_OK, GJ_EXIT_USAGE, GJ_EXIT_INPUT, GJ_EXIT_OPENCL, GJ_EXIT_DEVICE_MEMORY,

@@ -41,7 +41,7 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
         out->ior_coef[0] = m->ior;
     }
     if (out->ior_model == GJ_IOR_CONSTANT && !(out->ior_coef[0] >= 1.0f)) {
-        snprintf(err, errlen, "material '%s': ior %g is not >= 1", m->name, (double)out->ior_coef[0]);
+        snprintf(err, errlen, "material '%s': ior %g (KHR_materials_ior) is not >= 1", m->name, (double)out->ior_coef[0]);
         return -1;
     }
     /* Conductor. */
@@ -87,7 +87,11 @@ int gj_device_bsdfs(const gj_scene *scene, gj_scene_arrays *a, char *err, size_t
     if (!bsdfs || !metal_nk) return gj_scene_arrays_oom(scene, err, errlen);
     for (size_t m = 0; m < nm; m++) {
         gj_material src = gj_scene_material(scene, m);
-        if (gj_bsdf_gpu_from_material(&src, &bsdfs[m], err, errlen)) return GJ_EXIT_INPUT;
+        char why[512];
+        if (gj_bsdf_gpu_from_material(&src, &bsdfs[m], why, sizeof why)) {
+            snprintf(err, errlen, "%s: %s", scene->path, why);
+            return GJ_EXIT_INPUT;
+        }
     }
     return 0;
 }

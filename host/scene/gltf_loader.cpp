@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 namespace gj_gltf {
 
 namespace {
@@ -839,6 +841,10 @@ std::string one_line(const std::string &s)
     for (char c : s) {
         if (c == '\n' || c == '\r') {
             if (!out.empty() && out.compare(out.size() >= 2 ? out.size() - 2 : 0, 2, "; ") != 0) out += "; ";
+        } else if ((unsigned char)c < 0x20 || (unsigned char)c >= 0x7f) {
+            char hex[8]; // raw bytes of a broken file (a parser quotes what it read) shown as \xNN
+            snprintf(hex, sizeof hex, "\\x%02x", (unsigned char)c);
+            out += hex;
         } else {
             out += c;
         }
@@ -849,6 +855,11 @@ std::string one_line(const std::string &s)
 
 bool read_whole_file(const std::string &path, std::vector<unsigned char> &data, std::string &why)
 {
+    struct stat st;
+    if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+        why = "it is a directory, not a .gltf or .glb file";
+        return false;
+    }
     FILE *f = fopen(path.c_str(), "rb");
     if (!f) {
         why = strerror(errno);
@@ -861,6 +872,22 @@ bool read_whole_file(const std::string &path, std::vector<unsigned char> &data, 
     if (bad) why = strerror(errno);
     fclose(f);
     return !bad;
+}
+
+// tinygltf's image decoder, its failure message completed with the image's uri (tinygltf names
+// only the image index and the often empty name).
+bool load_image_naming_uri(tinygltf::Image *image, const int index, std::string *err, std::string *warn, int w,
+                           int h, const unsigned char *bytes, int size, void *)
+{
+    if (tinygltf::LoadImageData(image, index, err, warn, w, h, bytes, size, nullptr)) return true;
+    if (err) {
+        while (!err->empty() && (err->back() == '\n' || err->back() == ' ')) err->pop_back();
+        const std::string &u = image->uri;
+        *err += u.empty() ? " (embedded in a bufferView)"
+                : u.compare(0, 5, "data:") == 0 ? " (an embedded data: uri)"
+                                                : " (uri '" + u + "': not a PNG or JPEG we can decode)";
+    }
+    return false;
 }
 
 // The JSON text of a .gltf, or the JSON chunk of a .glb (NULL and n = 0 when the GLB header
@@ -919,6 +946,11 @@ extern "C" int gj_scene_load_gltf_ex(const char *path, gj_scene *scene, int allo
         if (!read_whole_file(path, data, why)) return report("cannot open file (" + why + ")");
         if (data.size() > 0xffffffffu) return report("file larger than 4 GiB");
         bool glb = data.size() >= 4 && memcmp(data.data(), "glTF", 4) == 0;
+        size_t first = 0;
+        while (first < data.size() && strchr(" \t\r\n", data[first])) first++;
+        if (first + 3 <= data.size() && memcmp(data.data() + first, "\xef\xbb\xbf", 3) == 0) first += 3; // UTF-8 BOM
+        if (!glb && !data.empty() && (first >= data.size() || data[first] != '{'))
+            return report("not a glTF file: neither a JSON object ('{') nor a GLB ('glTF' header)");
         check_json_depth(data, glb);
         std::string base_dir = path;
         size_t slash = base_dir.find_last_of('/');
@@ -928,6 +960,7 @@ extern "C" int gj_scene_load_gltf_ex(const char *path, gj_scene *scene, int allo
         gltf.SetStoreOriginalJSONForExtrasAndExtensions(true);
         gj_gltf::ResourceGuard guard;
         gj_gltf::install_resource_guard(gltf, guard, base_dir, allow_outside_paths != 0);
+        gltf.SetImageLoader(load_image_naming_uri, nullptr);
         std::string terr, twarn;
         bool ok;
         if (data.empty()) ok = false, terr = "Empty file.";

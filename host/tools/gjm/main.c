@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "cl/runtime.h"
+#include "core/exit_codes.h"
 #include "tools/gjm/cases.h"
 #include "tools/gjm/eval.h"
 
@@ -37,6 +38,11 @@ static void usage(FILE *out)
           "\n"
           "Last line on stdout: N cases, K within tolerance, worst ratio R (case id)\n",
           out);
+    fprintf(out,
+            "\nExit codes (as render's, docs/cli.md): %d all cases within tolerance (or no reference X),\n"
+            "%d usage, %d bad or missing case file, %d OpenCL/device or kernel build problem, %d cannot\n"
+            "write the output, %d some cases out of tolerance (the output was written).\n",
+            GJ_EXIT_OK, GJ_EXIT_USAGE, GJ_EXIT_INPUT, GJ_EXIT_OPENCL, GJ_EXIT_OUTPUT, GJ_EXIT_TOLERANCE);
 }
 
 static int cmd_eval(int argc, char **argv)
@@ -47,13 +53,13 @@ static int cmd_eval(int argc, char **argv)
         if (!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) {
             if (++i >= argc) {
                 fprintf(stderr, "gjm: %s needs a file name\n", argv[i - 1]);
-                return 2;
+                return GJ_EXIT_USAGE;
             }
             out = argv[i];
         } else if (!strcmp(argv[i], "--device")) {
             if (++i >= argc) {
                 fprintf(stderr, "gjm: --device needs an index or a name\n");
-                return 2;
+                return GJ_EXIT_USAGE;
             }
             device = argv[i];
         } else if (!strcmp(argv[i], "--double")) {
@@ -62,25 +68,25 @@ static int cmd_eval(int argc, char **argv)
             pade = 1;
         } else if (argv[i][0] == '-' && argv[i][1]) {
             fprintf(stderr, "gjm: unknown option %s (see gjm --help)\n", argv[i]);
-            return 2;
+            return GJ_EXIT_USAGE;
         } else if (!in) {
             in = argv[i];
         } else {
             fprintf(stderr, "gjm: more than one input file (%s, %s)\n", in, argv[i]);
-            return 2;
+            return GJ_EXIT_USAGE;
         }
     }
     if (!in || !out) {
         fprintf(stderr, "gjm eval: %s\n", !in ? "missing input file" : "missing -o OUT.json");
         usage(stderr);
-        return 2;
+        return GJ_EXIT_USAGE;
     }
 
     char err[1024];
     gjm_case_file f;
     if (gjm_cases_load(in, &f, err, sizeof err)) {
         fprintf(stderr, "gjm: %s\n", err);
-        return 1;
+        return GJ_EXIT_INPUT;
     }
     gj_settings settings;
     gj_settings_from_env(&settings);
@@ -89,15 +95,16 @@ static int cmd_eval(int argc, char **argv)
     if (gj_cl_open(&cl, &settings, err, sizeof err)) {
         fprintf(stderr, "gjm: %s\n", err);
         gjm_cases_free(&f);
-        return 1;
+        return GJ_EXIT_OPENCL;
     }
-    int rc = 1;
+    int rc = GJ_EXIT_OPENCL;
     cl_program prog = NULL;
     size_t n = (size_t)f.n;
     double *coefs = calloc(18 * n + 1, sizeof *coefs), *l = calloc(n + 1, sizeof *l);
     double(*x)[9][2] = calloc(n + 1, sizeof *x);
     if (!coefs || !l || !x) {
         fprintf(stderr, "gjm: out of memory\n");
+        rc = GJ_EXIT_INPUT;
         goto done;
     }
     /* --pade: the one-case peer (the oracle), from the one-case program; the closed form on
@@ -130,6 +137,7 @@ static int cmd_eval(int argc, char **argv)
     }
     if (gjm_cases_write(&f, (const double(*)[9][2])x, is_double, out, err, sizeof err)) {
         fprintf(stderr, "gjm: %s\n", err);
+        rc = GJ_EXIT_OUTPUT;
         goto done;
     }
     int nref = 0, ok = 0;
@@ -154,7 +162,8 @@ static int cmd_eval(int argc, char **argv)
         printf("%zu cases, 0 within tolerance, worst ratio - (no reference X in the file)\n", n);
     else
         printf("%zu cases, %d within tolerance, worst ratio %.3g (%s)\n", n, ok, worst, worst_id);
-    rc = 0;
+    rc = ok == nref ? GJ_EXIT_OK : GJ_EXIT_TOLERANCE;
+    if (rc) fprintf(stderr, "gjm: %s: %d of %d cases out of tolerance (written to %s)\n", in, nref - ok, nref, out);
 done:
     if (prog)
         clReleaseProgram(prog);
@@ -170,16 +179,16 @@ int main(int argc, char **argv)
 {
     if (argc < 2) {
         usage(stderr);
-        return 2;
+        return GJ_EXIT_USAGE;
     }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
         usage(stdout);
         return 0;
     }
     if (!strcmp(argv[1], "--list-devices"))
-        return gj_cl_list_devices(stdout) ? 1 : 0;
+        return gj_cl_list_devices(stdout) ? GJ_EXIT_OPENCL : GJ_EXIT_OK;
     if (!strcmp(argv[1], "eval"))
         return cmd_eval(argc - 2, argv + 2);
     fprintf(stderr, "gjm: unknown command \"%s\" (see gjm --help)\n", argv[1]);
-    return 2;
+    return GJ_EXIT_USAGE;
 }
