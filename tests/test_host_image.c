@@ -314,6 +314,118 @@ static void test_outputs_replaced_atomically(void **state)
     free(png_before);
 }
 
+/* Writes an EXR with the given channels (any order), each a per-channel constant plus a small
+ * ramp, as the pixel type given, scanline or tiled, with OpenEXRCore directly. */
+static void write_exr_layout(const char *path, int w, int h, const char *const *names, const float *values, int n,
+                             exr_pixel_type_t type, int tiled)
+{
+    exr_context_t ctxt;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    assert_int_equal(exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &init), EXR_ERR_SUCCESS);
+    int part;
+    assert_int_equal(exr_add_part(ctxt, "p", tiled ? EXR_STORAGE_TILED : EXR_STORAGE_SCANLINE, &part), EXR_ERR_SUCCESS);
+    assert_int_equal(exr_initialize_required_attr_simple(ctxt, part, w, h, EXR_COMPRESSION_ZIP), EXR_ERR_SUCCESS);
+    if (tiled) assert_int_equal(exr_set_tile_descriptor(ctxt, part, 8, 8, EXR_TILE_ONE_LEVEL, EXR_TILE_ROUND_DOWN), EXR_ERR_SUCCESS);
+    for (int c = 0; c < n; c++)
+        assert_int_equal(exr_add_channel(ctxt, part, names[c], type, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1), EXR_ERR_SUCCESS);
+    assert_int_equal(exr_write_header(ctxt), EXR_ERR_SUCCESS);
+    /* planar float source: channel c at plane c */
+    float *src = malloc(sizeof(float) * (size_t)w * h * n);
+    for (int c = 0; c < n; c++)
+        for (int i = 0; i < w * h; i++) src[(size_t)c * w * h + i] = values[c] + 0.001f * (float)(i % 7);
+    int32_t lines = 1;
+    uint32_t tw = 8, th = 8;
+    int tiles_x = (w + 7) / 8, nchunks;
+    if (!tiled) {
+        assert_int_equal(exr_get_scanlines_per_chunk(ctxt, part, &lines), EXR_ERR_SUCCESS);
+        nchunks = (h + lines - 1) / lines;
+    } else {
+        nchunks = tiles_x * ((h + 7) / 8);
+    }
+    exr_encode_pipeline_t enc;
+    memset(&enc, 0, sizeof enc);
+    for (int k = 0; k < nchunks; k++) {
+        exr_chunk_info_t ci;
+        int x0 = 0, y0;
+        if (!tiled) {
+            y0 = k * lines;
+            assert_int_equal(exr_write_scanline_chunk_info(ctxt, part, y0, &ci), EXR_ERR_SUCCESS);
+        } else {
+            x0 = (k % tiles_x) * (int)tw;
+            y0 = (k / tiles_x) * (int)th;
+            assert_int_equal(exr_write_tile_chunk_info(ctxt, part, k % tiles_x, k / tiles_x, 0, 0, &ci), EXR_ERR_SUCCESS);
+        }
+        if (k == 0) assert_int_equal(exr_encoding_initialize(ctxt, part, &ci, &enc), EXR_ERR_SUCCESS);
+        else assert_int_equal(exr_encoding_update(ctxt, part, &ci, &enc), EXR_ERR_SUCCESS);
+        for (int c = 0; c < enc.channel_count; c++) {
+            int idx = -1;
+            for (int j = 0; j < n; j++)
+                if (!strcmp(enc.channels[c].channel_name, names[j])) idx = j;
+            assert_true(idx >= 0);
+            enc.channels[c].encode_from_ptr = (const uint8_t *)(src + (size_t)idx * w * h + (size_t)y0 * w + x0);
+            enc.channels[c].user_pixel_stride = 4;
+            enc.channels[c].user_line_stride = 4 * w;
+            enc.channels[c].user_data_type = EXR_PIXEL_FLOAT;
+            enc.channels[c].user_bytes_per_element = 4;
+        }
+        if (k == 0) assert_int_equal(exr_encoding_choose_default_routines(ctxt, part, &enc), EXR_ERR_SUCCESS);
+        assert_int_equal(exr_encoding_run(ctxt, part, &enc), EXR_ERR_SUCCESS);
+    }
+    exr_encoding_destroy(ctxt, &enc);
+    assert_int_equal(exr_finish(&ctxt), EXR_ERR_SUCCESS);
+    free(src);
+}
+
+/* Every channel layout the reader takes (RGB, RGBA, Y; written in several orders) in every
+ * pixel type OpenEXR writes (half, float, uint), scanline and tiled: R, G, B read back as
+ * written. An RGBA half environment map was read shuffled ((0.2, 0.3, 0.8) as (1.00, 0.79, 0.30)). */
+static void test_exr_read_every_layout(void **state)
+{
+    (void)state;
+    static const char *const layouts[][4] = {
+        {"R", "G", "B", NULL}, {"B", "G", "R", NULL}, {"R", "G", "B", "A"}, {"A", "B", "G", "R"},
+        {"Y", NULL, NULL, NULL}, {"R", "G", "B", "Z"},
+    };
+    const exr_pixel_type_t types[3] = {EXR_PIXEL_HALF, EXR_PIXEL_FLOAT, EXR_PIXEL_UINT};
+    const char *type_names[3] = {"half", "float", "uint"};
+    char path[512];
+    snprintf(path, sizeof path, "%s/a.exr", dir);
+    const int w = 21, h = 19;
+    for (size_t l = 0; l < sizeof layouts / sizeof layouts[0]; l++)
+        for (int t = 0; t < 3; t++)
+            for (int tiled = 0; tiled < 2; tiled++) {
+                const char *names[4];
+                float values[4];
+                int n = 0;
+                for (; n < 4 && layouts[l][n]; n++) {
+                    names[n] = layouts[l][n];
+                    const char *c = names[n];
+                    values[n] = types[t] == EXR_PIXEL_UINT ? (float)(10 + 7 * n) /* integers */
+                                : !strcmp(c, "R") ? 0.2f : !strcmp(c, "G") ? 0.3f : !strcmp(c, "B") ? 0.8f
+                                : !strcmp(c, "Y") ? 0.4f : 1.0f;
+                }
+                write_exr_layout(path, w, h, names, values, n, types[t], tiled);
+                gj_exr_image img;
+                if (gj_exr_read(path, &img, err, sizeof err)) fail_msg("%s", err);
+                float want[3];
+                for (int k = 0; k < 3; k++) {
+                    const char *c = names[0][0] == 'Y' ? "Y" : (const char *[]){"R", "G", "B"}[k];
+                    for (int j = 0; j < n; j++)
+                        if (!strcmp(names[j], c)) want[k] = values[j];
+                }
+                for (int i = 0; i < w * h; i++)
+                    for (int k = 0; k < 3; k++) {
+                        float got = img.pixels[(size_t)i * img.channels + k];
+                        float exp = want[k] + (types[t] == EXR_PIXEL_UINT ? 0.0f : 0.001f * (float)(i % 7));
+                        if (!(fabsf(got - exp) <= 1e-3f * fabsf(exp) + 1e-6f))
+                            fail_msg("layout %zu (%s%s%s%s) %s %s: pixel %d channel %d is %g, wrote %g", l, names[0],
+                                     n > 1 ? names[1] : "", n > 2 ? names[2] : "", n > 3 ? names[3] : "",
+                                     type_names[t], tiled ? "tiled" : "scanline", i, k, got, exp);
+                    }
+                gj_exr_image_free(&img);
+            }
+}
+
 static void test_srgb_encode(void **state)
 {
     (void)state;
@@ -412,6 +524,7 @@ int main(void)
         cmocka_unit_test(test_exr_read_tiled),
         cmocka_unit_test(test_exr_errors),
         cmocka_unit_test(test_outputs_replaced_atomically),
+        cmocka_unit_test(test_exr_read_every_layout),
         cmocka_unit_test(test_srgb_encode),
         cmocka_unit_test(test_png_preview),
         cmocka_unit_test(test_png_false_colour),

@@ -245,8 +245,18 @@ static int read_part(exr_context_t ctxt, const char *path, const char *const *na
             return 1;
         }
     }
-    float *out = calloc((size_t)w * h * n, sizeof *out);
-    if (!out) {
+    /* Decoded with two floats of padding per pixel (stride n + 2), then packed. OpenEXRCore 3.1.5's
+     * fast path for four half channels decoded into a packed interleaved buffer writes them in the
+     * file's order (A, B, G, R) whatever the pointers say (an RGBA half map read shuffled), and a
+     * channel left out (decode_to_ptr NULL, e.g. Z beside R, G, B) can crash it; so every channel
+     * is decoded, the ones not asked for into the last padding slot, and the padded stride keeps
+     * the library on its per-channel path. */
+    size_t plane = (size_t)w * h;
+    const int stride = n + 2;
+    float *out = calloc(plane * n, sizeof *out), *planes = calloc(plane * stride, sizeof *planes);
+    if (!out || !planes) {
+        free(out);
+        free(planes);
         snprintf(err, errlen, "%s: out of memory for %d x %d pixels", path, w, h);
         return 1;
     }
@@ -300,12 +310,16 @@ static int read_part(exr_context_t ctxt, const char *path, const char *const *na
         if (bad) break;
         for (int c = 0; c < dec.channel_count; c++) {
             exr_coding_channel_info_t *ci = &dec.channels[c];
-            ci->decode_to_ptr = NULL;
+            ci->decode_to_ptr = (uint8_t *)(planes + ((size_t)y0 * w + x0) * stride + n + 1);
+            ci->user_pixel_stride = stride * (int32_t)sizeof(float);
+            ci->user_line_stride = w * stride * (int32_t)sizeof(float);
+            ci->user_data_type = EXR_PIXEL_FLOAT;
+            ci->user_bytes_per_element = (int16_t)sizeof(float);
             for (int i = 0; i < n; i++)
                 if (strcmp(ci->channel_name, names[i]) == 0) {
-                    ci->decode_to_ptr = (uint8_t *)(out + ((size_t)y0 * w + x0) * n + i);
-                    ci->user_pixel_stride = n * (int32_t)sizeof(float);
-                    ci->user_line_stride = w * n * (int32_t)sizeof(float);
+                    ci->decode_to_ptr = (uint8_t *)(planes + ((size_t)y0 * w + x0) * stride + i);
+                    ci->user_pixel_stride = stride * (int32_t)sizeof(float);
+                    ci->user_line_stride = w * stride * (int32_t)sizeof(float);
                     ci->user_data_type = EXR_PIXEL_FLOAT;
                     ci->user_bytes_per_element = (int16_t)sizeof(float);
                 }
@@ -318,6 +332,10 @@ static int read_part(exr_context_t ctxt, const char *path, const char *const *na
         if (!bad) bad = exr_fail(exr_decoding_run(ctxt, 0, &dec), path, "decoding pixels", err, errlen);
     }
     if (dec_ready) exr_decoding_destroy(ctxt, &dec);
+    if (!bad)
+        for (size_t p = 0; p < plane; p++)
+            for (int i = 0; i < n; i++) out[p * n + i] = planes[p * stride + i];
+    free(planes);
     if (bad) {
         free(out);
         return 1;
