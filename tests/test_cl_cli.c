@@ -478,6 +478,26 @@ static void test_messages_name_the_problem(void **state)
     expect(a, 2, "KHR_materials_ior");
 }
 
+/* Polarimetric outputs with scalar transport (--no-polarization or GJPT_NO_POLARIZATION=1)
+ * are refused (they were written, silently unpolarized). */
+static void test_polarimetry_needs_polarization(void **state)
+{
+    (void)state;
+    char out[512], png[512];
+    path_in_dir(out, sizeof out, "scalar.exr");
+    path_in_dir(png, sizeof png, "scalar_aolp.png");
+    const char *opt[][2] = { { "--stokes", NULL }, { "--analyzer", "30" }, { "--polarization-camera", NULL },
+                             { "--aolp", png }, { "--dolp", png } };
+    for (int k = 0; k < 5; k++) {
+        const char *a[] = { g_cornell, "-o", out, "--quiet", "--no-polarization", opt[k][0], opt[k][1], NULL };
+        expect(a, 1, opt[k][0]);
+    }
+    setenv("GJPT_NO_POLARIZATION", "1", 1);
+    const char *b[] = { g_cornell, "-o", out, "--quiet", "--stokes", NULL };
+    expect(b, 1, "GJPT_NO_POLARIZATION");
+    unsetenv("GJPT_NO_POLARIZATION");
+}
+
 /* The pixel type of an EXR's first channel. */
 static exr_pixel_type_t exr_first_pixel_type(const char *path)
 {
@@ -596,6 +616,7 @@ int main(void)
         cmocka_unit_test(test_exr_float_default_half_warns),
         cmocka_unit_test(test_outside_paths),
         cmocka_unit_test(test_messages_name_the_problem),
+        cmocka_unit_test(test_polarimetry_needs_polarization),
     };
     return cmocka_run_group_tests_name("cl_cli", tests, setup, teardown);
 }

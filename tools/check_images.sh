@@ -7,7 +7,7 @@
 #
 # BASE_REV is built in a temporary git worktree; the working tree is built with `make all`.
 # Each scene is rendered at 32x32, 4 spp, seed 1, float EXR with the XYZ and Stokes layers
-# (so every polarization channel is compared too); a few scenes again with --no-polarization,
+# (so every polarization channel is compared too); a few scenes again with --no-polarization (no Stokes),
 # --analyzer and an environment colour. Identical files print `same`; others print the
 # largest absolute difference over all channels (build/tools/exr_diff). Exit 0 when every
 # image is identical, 1 when any differs, 2 on a build or render failure.
@@ -34,16 +34,17 @@ make -s -C "$tmp/base_tree" all >"$tmp/build_base.log" 2>&1 || { cat "$tmp/build
 
 scenes=(scenes/*.gltf tests/data/render/*.gltf tests/data/render/polarizers/*.gltf
         tests/data/render/textures/*.gltf tests/data/scenes/external/*/glTF*/*.gl*)
-common=(--width 32 --height 32 --spp 4 --seed 1 --exr-float --xyz --stokes --quiet --checkpoint 0)
+# --stokes on every run but the scalar one (render refuses Stokes layers with --no-polarization)
+common=(--width 32 --height 32 --spp 4 --seed 1 --exr-float --xyz --quiet --checkpoint 0)
 # name | scene | extra options
 runs=()
 for s in "${scenes[@]}"; do
-    n=${s//\//_}; runs+=("${n%.*}|$s|")
+    n=${s//\//_}; runs+=("${n%.*}|$s|--stokes")
 done
 runs+=("cornell_nopol|scenes/cornell_box.gltf|--no-polarization")
-runs+=("polarizers_analyzer|scenes/polarizers.gltf|--analyzer 30")
-runs+=("metal_env|scenes/metal_spheres.gltf|--env-color 0.2,0.3,0.5")
-runs+=("wedge_depth3|scenes/birefringent_wedge.gltf|--max-depth 3 --rr-depth 2")
+runs+=("polarizers_analyzer|scenes/polarizers.gltf|--stokes --analyzer 30")
+runs+=("metal_env|scenes/metal_spheres.gltf|--stokes --env-color 0.2,0.3,0.5")
+runs+=("wedge_depth3|scenes/birefringent_wedge.gltf|--stokes --max-depth 3 --rr-depth 2")
 
 mkdir -p "$tmp/base" "$tmp/work"
 same=0; diff=0; fail=0

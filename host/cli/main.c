@@ -324,6 +324,17 @@ int main(int argc, char **argv)
     gj_settings settings;
     gj_settings_from_env(&settings);
     gj_settings_set_device(&settings, c.device);
+    /* Polarimetric outputs of scalar transport would be silently wrong (no S1..S3). */
+    if (c.no_polarization || settings.no_polarization) {
+        const char *what = c.stokes ? "--stokes" : c.have_analyzer ? "--analyzer" : c.polarization_camera
+                           ? "--polarization-camera" : c.aolp_png ? "--aolp" : c.dolp_png ? "--dolp" : NULL;
+        if (what) {
+            fprintf(stderr, "render: %s needs polarized transport; it cannot be combined with %s\n", what,
+                    c.no_polarization ? "--no-polarization" : "GJPT_NO_POLARIZATION=1");
+            gj_scene_free(&scene);
+            return GJ_EXIT_USAGE;
+        }
+    }
     if (gj_uplift_init(settings.rgb2spec, err, sizeof err)) {
         fprintf(stderr, "render: %s\n", err);
         gj_scene_free(&scene);
