@@ -728,6 +728,63 @@ static void test_outside_paths_refused(void **state)
     rmdir(dir);
 }
 
+/* Cameras that would render a silently wrong image are refused: a zero matrix, a zero scale,
+ * an aspect ratio of 1e30; a regular small camera loads. */
+static void test_degenerate_cameras(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gjpt_cams_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char bin[256], gltf[256], err[1024];
+    snprintf(bin, sizeof bin, "%s/inside.bin", dir);
+    float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    uint32_t idx[3] = {0, 1, 2};
+    FILE *f = fopen(bin, "wb");
+    assert_non_null(f);
+    fwrite(p, 4, 9, f);
+    fwrite(idx, 4, 3, f);
+    fclose(f);
+    snprintf(gltf, sizeof gltf, "%s/cam.gltf", dir);
+    const char *cases[][3] = {
+        {"\"matrix\":[0,0,0,0, 0,0,0,0, 0,0,0,0, 0,0,0,0]", "1.5", "singular"},
+        {"\"scale\":[0,0,0],\"translation\":[0,0,3]", "1.5", "singular"},
+        {"\"scale\":[1,0,1],\"translation\":[0,0,3]", "1.5", "singular"},
+        {"\"translation\":[0,0,3]", "1e30", "aspectRatio 1e+30"},
+        {"\"translation\":[0,0,3]", "-2", "aspectRatio -2"},
+        {"\"scale\":[1e-3,1e-3,1e-3],\"translation\":[0,0,3]", "1.5", NULL},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        f = fopen(gltf, "wb");
+        assert_non_null(f);
+        fprintf(f,
+                "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],"
+                "\"nodes\":[{\"mesh\":0},{\"camera\":0,%s}],"
+                "\"cameras\":[{\"type\":\"perspective\",\"perspective\":{\"yfov\":0.8,\"znear\":0.01,\"aspectRatio\":%s}}],"
+                "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}],"
+                "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+                "\"min\":[0,0,0],\"max\":[1,1,0]},{\"bufferView\":1,\"componentType\":5125,\"count\":3,\"type\":\"SCALAR\"}],"
+                "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":36},{\"buffer\":0,\"byteOffset\":36,\"byteLength\":12}],"
+                "\"buffers\":[{\"uri\":\"inside.bin\",\"byteLength\":48}]}",
+                cases[k][0], cases[k][1]);
+        fclose(f);
+        gj_scene s;
+        int rc = gj_scene_load_gltf(gltf, &s, err, sizeof err);
+        printf("camera case %zu: rc %d %s\n", k, rc, rc ? err : "");
+        if (cases[k][2]) {
+            assert_int_not_equal(rc, 0);
+            assert_non_null(strstr(err, gltf));
+            assert_non_null(strstr(err, cases[k][2]));
+        } else {
+            assert_int_equal(rc, 0);
+            assert_int_equal(s.num_cameras, 1);
+        }
+        gj_scene_free(&s);
+    }
+    unlink(gltf);
+    unlink(bin);
+    rmdir(dir);
+}
+
 /* A glTF whose extras nest `depth` arrays deep (inside a string when quoted), as .gltf or .glb. */
 static void write_nested(const char *path, int depth, int quoted, int glb)
 {
@@ -803,6 +860,7 @@ int main(void)
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_deep_json_refused),
         cmocka_unit_test(test_outside_paths_refused),
+        cmocka_unit_test(test_degenerate_cameras),
     };
     return cmocka_run_group_tests_name("host_scene", tests, NULL, NULL);
 }

@@ -710,6 +710,20 @@ void Loader::add_camera(const Mat4 &world, int ci, int node)
         fail("camera %d ('%s'): yfov %g is not in (0, pi)", ci, c.name.c_str(), c.perspective.yfov);
     for (float v : cam.to_world)
         if (!std::isfinite(v)) fail("camera %d ('%s'): node %d transform is not finite", ci, c.name.c_str(), node);
+    // A zero scale or matrix collapses every ray (a black image): refused. Relative to the
+    // axes' lengths, so that a small but regular camera passes.
+    const double *m = world.data();
+    double det = m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) +
+                 m[8] * (m[1] * m[6] - m[5] * m[2]);
+    double len = 1.0;
+    for (int k = 0; k < 3; ++k) len *= std::sqrt(m[4 * k] * m[4 * k] + m[4 * k + 1] * m[4 * k + 1] + m[4 * k + 2] * m[4 * k + 2]);
+    if (!(std::fabs(det) > 1e-9 * len) || !(len > 0.0))
+        fail("camera %d ('%s'): node %d transform is singular (a zero scale or matrix; determinant %g): the camera "
+             "would see nothing", ci, c.name.c_str(), node, det);
+    // glTF: aspectRatio > 0 when given; beyond 1e4 either way the image is a line of pixels.
+    const double ar = c.perspective.aspectRatio;
+    if (ar != 0.0 && !(ar >= 1e-4 && ar <= 1e4))
+        fail("camera %d ('%s'): aspectRatio %g is not in [1e-4, 1e4]", ci, c.name.c_str(), ar);
     cams_.push_back(cam);
 }
 
