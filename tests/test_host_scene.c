@@ -785,6 +785,35 @@ static void test_degenerate_cameras(void **state)
     rmdir(dir);
 }
 
+/* Geometry at 1e30 (which disappeared from the image) is refused, naming the vertex. */
+static void test_far_geometry_refused(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gjpt_far_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char bin[256], gltf[256], err[1024];
+    snprintf(bin, sizeof bin, "%s/inside.bin", dir);
+    snprintf(gltf, sizeof gltf, "%s/far.gltf", dir);
+    float p[9] = {1e30f, 0, 0, 1e30f + 1e24f, 0, 0, 1e30f, 1e24f, 0};
+    uint32_t idx[3] = {0, 1, 2};
+    FILE *f = fopen(bin, "wb");
+    assert_non_null(f);
+    fwrite(p, 4, 9, f);
+    fwrite(idx, 4, 3, f);
+    fclose(f);
+    write_triangle_gltf(gltf, "inside.bin");
+    gj_scene s;
+    int rc = gj_scene_load_gltf(gltf, &s, err, sizeof err);
+    printf("far: %s\n", err);
+    assert_int_not_equal(rc, 0);
+    assert_non_null(strstr(err, gltf));
+    assert_non_null(strstr(err, "vertex 0 is 1e+30"));
+    gj_scene_free(&s);
+    unlink(gltf);
+    unlink(bin);
+    rmdir(dir);
+}
+
 /* A glTF whose extras nest `depth` arrays deep (inside a string when quoted), as .gltf or .glb. */
 static void write_nested(const char *path, int depth, int quoted, int glb)
 {
@@ -861,6 +890,7 @@ int main(void)
         cmocka_unit_test(test_deep_json_refused),
         cmocka_unit_test(test_outside_paths_refused),
         cmocka_unit_test(test_degenerate_cameras),
+        cmocka_unit_test(test_far_geometry_refused),
     };
     return cmocka_run_group_tests_name("host_scene", tests, NULL, NULL);
 }

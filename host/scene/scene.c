@@ -198,6 +198,12 @@ int gj_scene_validate(const gj_scene *scene, char *err, size_t errlen)
         check_finite(scene, scene->texcoords1, 2 * scene->num_vertices, "TEXCOORD_1", err, errlen)) {
         return -1;
     }
+    for (size_t i = 0; i < 3 * scene->num_vertices; ++i)
+        if (fabsf(scene->positions[i]) > GJ_SCENE_MAX_COORD)
+            return fail(scene, err, errlen,
+                        "world position of vertex %zu is %g, beyond +-%g, the range of the tracer's float ray "
+                        "arithmetic (such geometry would silently disappear)", i / 3, (double)scene->positions[i],
+                        (double)GJ_SCENE_MAX_COORD);
     for (size_t t = 0; t < scene->num_triangles; ++t) {
         for (int k = 0; k < 3; ++k) {
             if (scene->indices[3 * t + k] >= scene->num_vertices) {

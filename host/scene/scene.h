@@ -126,6 +126,10 @@ typedef struct gj_scene {
     char *warnings;
 } gj_scene;
 
+/* The largest world coordinate accepted, with margin below where squared distances overflow
+ * float (about 1.8e19): geometry at 1e30 was silently never hit. */
+#define GJ_SCENE_MAX_COORD 1e15f
+
 /* Loads a .gltf or .glb. Returns 0, or non-zero with a message naming the file and
  * the problem (missing file, malformed JSON, missing/short buffer, index out of
  * range, NaN/Inf vertex data, missing texture, unsupported required extension). */
