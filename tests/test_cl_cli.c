@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include <cmocka.h>
+#include <openexr.h>
 
 #include "cl/runtime.h"
 #include "image/exr.h"
@@ -28,9 +29,9 @@ static char g_render[1024];
 static char g_cornell[1024];
 
 /* Runs render with argv (NULL-terminated, argv[0] excluded); stderr into
- * *err_out (malloc'd). kill_after > 0: SIGINT after that many seconds.
+ * *err_out (malloc'd). kill_after > 0: signal sig after that many seconds.
  * Returns the exit code, or 1000 + signal when it died of a signal. */
-static int run_render(const char *const *args, char **err_out, double kill_after)
+static int run_render_signal(const char *const *args, char **err_out, double kill_after, int sig)
 {
     char errpath[512];
     snprintf(errpath, sizeof(errpath), "%s/stderr.txt", g_dir);
@@ -51,7 +52,7 @@ static int run_render(const char *const *args, char **err_out, double kill_after
     if (kill_after > 0) {
         struct timespec ts = { (time_t)kill_after, (long)((kill_after - (time_t)kill_after) * 1e9) };
         nanosleep(&ts, NULL);
-        kill(pid, SIGINT);
+        kill(pid, sig);
     }
     waitpid(pid, &status, 0);
     if (err_out) {
@@ -61,6 +62,11 @@ static int run_render(const char *const *args, char **err_out, double kill_after
     }
     if (WIFSIGNALED(status)) return 1000 + WTERMSIG(status);
     return WEXITSTATUS(status);
+}
+
+static int run_render(const char *const *args, char **err_out, double kill_after)
+{
+    return run_render_signal(args, err_out, kill_after, SIGINT);
 }
 
 static void expect(const char *const *args, int code, const char *needle)
@@ -354,6 +360,224 @@ static void test_time_limit_and_interrupt(void **state)
     gj_exr_image_free(&img);
 }
 
+/* Every output path is checked before the scene is read: exit 5 at once, naming the path,
+ * and nothing written (a copy of the scene given as -o keeps its bytes). */
+static void test_output_paths_checked_first(void **state)
+{
+    (void)state;
+    char good[512], missing[512], dir[512], scene[512], notdir[512], ro[512], cmd[4096];
+    path_in_dir(good, sizeof good, "first.exr");
+    path_in_dir(missing, sizeof missing, "no_such_folder/out.exr");
+    path_in_dir(dir, sizeof dir, "a_folder");
+    path_in_dir(notdir, sizeof notdir, "plain_file/out.exr");
+    path_in_dir(scene, sizeof scene, "scene_copy.gltf");
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s' && cp '%s' '%s' && cp '%.*s.bin' '%s/cornell.bin'", dir, g_cornell, scene,
+             (int)strlen(g_cornell) - 5, g_cornell, g_dir);
+    assert_int_equal(system(cmd), 0);
+    write_file("plain_file", "x", 1);
+    size_t scene_bytes = 0;
+    char *before = gj_read_file(scene, &scene_bytes);
+    assert_non_null(before);
+    /* No such device: a check made after the device is opened gives exit 3 instead. */
+#define LONG "--device", "no-such-device-xyz", "--quiet"
+    const char *a1[] = { g_cornell, "-o", missing, LONG, NULL };
+    expect(a1, 5, "no_such_folder");
+    const char *a2[] = { g_cornell, "-o", dir, LONG, NULL };
+    expect(a2, 5, "a_folder");
+    const char *a3[] = { g_cornell, "-o", notdir, LONG, NULL };
+    expect(a3, 5, "plain_file");
+    const char *a4[] = { scene, "-o", scene, LONG, NULL };
+    expect(a4, 5, "scene_copy.gltf");
+    const char *a5[] = { g_cornell, "-o", good, "--png", missing, LONG, NULL };
+    expect(a5, 5, "no_such_folder");
+    const char *a6[] = { g_cornell, "-o", good, "--aolp", dir, LONG, NULL };
+    expect(a6, 5, "a_folder");
+    const char *a7[] = { g_cornell, "-o", good, "--profile-json", missing, LONG, NULL };
+    expect(a7, 5, "no_such_folder");
+    /* The polarization camera's files: OUT_pol045.exr is a directory. */
+    char pol[512];
+    path_in_dir(pol, sizeof pol, "first_pol045.exr");
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", pol);
+    assert_int_equal(system(cmd), 0);
+    const char *a8[] = { g_cornell, "-o", good, "--polarization-camera", LONG, NULL };
+    expect(a8, 5, "first_pol045.exr");
+    const char *a9[] = { g_cornell, "-o", good, "--env", good, LONG, NULL };
+    write_file("first.exr", "x", 1);
+    expect(a9, 5, "first.exr");
+    if (geteuid() != 0) {
+        path_in_dir(ro, sizeof ro, "read_only.exr");
+        write_file("read_only.exr", "x", 1);
+        assert_int_equal(chmod(ro, 0444), 0);
+        const char *a10[] = { g_cornell, "-o", ro, LONG, NULL };
+        expect(a10, 5, "read_only.exr");
+    } else {
+        fprintf(stderr, "test_output_paths_checked_first: running as root: the unwritable-file case is skipped\n");
+    }
+#undef LONG
+    size_t after_bytes = 0;
+    char *after = gj_read_file(scene, &after_bytes);
+    assert_non_null(after);
+    assert_int_equal(after_bytes, scene_bytes);
+    assert_memory_equal(after, before, scene_bytes);
+    free(before);
+    free(after);
+    struct stat sb;
+    assert_int_equal(stat(good, &sb), 0);
+    assert_int_equal(sb.st_size, 1); /* never written */
+}
+
+/* A buffer uri outside the scene's folder: exit 2 naming the uri; --allow-outside-paths lets
+ * it load (then the missing device gives exit 3). */
+static void test_outside_paths(void **state)
+{
+    (void)state;
+    char sub[512], scene[600], out[512], cmd[1400];
+    path_in_dir(sub, sizeof sub, "inner");
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", sub);
+    assert_int_equal(system(cmd), 0);
+    write_bin("up.bin", 0.0f, 2, 48);
+    write_gltf("inner/up.gltf", "../up.bin", 48, NULL);
+    snprintf(scene, sizeof scene, "%s/up.gltf", sub);
+    path_in_dir(out, sizeof out, "up.exr");
+    const char *a[] = { scene, "-o", out, "--quiet", "--device", "no-such-device-xyz", NULL };
+    expect(a, 2, "'../up.bin' is outside");
+    const char *b[] = { scene, "-o", out, "--quiet", "--device", "no-such-device-xyz", "--allow-outside-paths", NULL };
+    expect(b, 3, "no-such-device-xyz");
+}
+
+/* Messages that name the file and the problem: a directory as the scene (was "out of memory"),
+ * a file that is not glTF (printed its raw bytes), an undecodable texture (named no uri), an
+ * invalid KHR_materials_ior (named no file). */
+static void test_messages_name_the_problem(void **state)
+{
+    (void)state;
+    char p[512], out[512];
+    path_in_dir(out, sizeof out, "msg.exr");
+    const char *a[] = { p, "-o", out, "--quiet", "--spp", "1", "--width", "8", "--height", "8", NULL };
+    snprintf(p, sizeof p, "%s", g_dir);
+    expect(a, 2, "is a directory");
+    const unsigned char junk[8] = { 0x89, 0x01, 0xfe, 'x', 0x00, 0x7f, 0xc3, 0x28 };
+    write_file("junk.gltf", junk, sizeof junk);
+    path_in_dir(p, sizeof p, "junk.gltf");
+    char *err = NULL;
+    assert_int_equal(run_render(a, &err, 0), 2);
+    assert_non_null(strstr(err, "junk.gltf: not a glTF file"));
+    for (const char *c = err; *c; c++) assert_true(*c == '\n' || (*c >= 0x20 && *c < 0x7f));
+    free(err);
+    write_bin("msg.bin", 0.0f, 2, 48);
+    char mat[256];
+    snprintf(mat, sizeof mat, "\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0}}");
+    write_gltf("msg_tex.gltf", "msg.bin", 48, mat);
+    /* write_gltf names its texture missing_texture.png: give it the broken bytes */
+    write_file("missing_texture.png", "\x89PNG\r\n\x1a\ngarbage garbage garbage", 31);
+    path_in_dir(p, sizeof p, "msg_tex.gltf");
+    expect(a, 2, "'missing_texture.png'");
+    write_gltf("msg_ior.gltf", "msg.bin", 48, "\"extensions\":{\"KHR_materials_ior\":{\"ior\":0.5}}");
+    path_in_dir(p, sizeof p, "msg_ior.gltf");
+    expect(a, 2, "msg_ior.gltf: material");
+    expect(a, 2, "KHR_materials_ior");
+}
+
+/* Polarimetric outputs with scalar transport (--no-polarization or GJPT_NO_POLARIZATION=1)
+ * are refused (they were written, silently unpolarized). */
+static void test_polarimetry_needs_polarization(void **state)
+{
+    (void)state;
+    char out[512], png[512];
+    path_in_dir(out, sizeof out, "scalar.exr");
+    path_in_dir(png, sizeof png, "scalar_aolp.png");
+    const char *opt[][2] = { { "--stokes", NULL }, { "--analyzer", "30" }, { "--polarization-camera", NULL },
+                             { "--aolp", png }, { "--dolp", png } };
+    for (int k = 0; k < 5; k++) {
+        const char *a[] = { g_cornell, "-o", out, "--quiet", "--no-polarization", opt[k][0], opt[k][1], NULL };
+        expect(a, 1, opt[k][0]);
+    }
+    setenv("GJPT_NO_POLARIZATION", "1", 1);
+    const char *b[] = { g_cornell, "-o", out, "--quiet", "--stokes", NULL };
+    expect(b, 1, "GJPT_NO_POLARIZATION");
+    unsetenv("GJPT_NO_POLARIZATION");
+}
+
+/* The pixel type of an EXR's first channel. */
+static exr_pixel_type_t exr_first_pixel_type(const char *path)
+{
+    exr_context_t ctxt;
+    assert_int_equal(exr_start_read(&ctxt, path, NULL), EXR_ERR_SUCCESS);
+    const exr_attr_chlist_t *chl;
+    assert_int_equal(exr_get_channels(ctxt, 0, &chl), EXR_ERR_SUCCESS);
+    exr_pixel_type_t t = chl->entries[0].pixel_type;
+    for (int c = 0; c < chl->num_channels; c++) assert_int_equal(chl->entries[c].pixel_type, t);
+    exr_finish(&ctxt);
+    return t;
+}
+
+/* The EXR is float by default (as Mitsuba's and Cycles'); --exr-half writes half and warns,
+ * with a count, when values above 65504 became inf. */
+static void test_exr_float_default_half_warns(void **state)
+{
+    (void)state;
+    char scene[512], fl[512], hf[512], e[512];
+    write_bin("bright.bin", 0.0f, 2, 48);
+    write_gltf("bright.gltf", "bright.bin", 48, NULL);
+    path_in_dir(scene, sizeof scene, "bright.gltf");
+    path_in_dir(fl, sizeof fl, "bright_float.exr");
+    path_in_dir(hf, sizeof hf, "bright_half.exr");
+    const char *a[] = { scene, "-o", fl, "--spp", "1", "--width", "8", "--height", "8", "--env-color",
+                        "100000,100000,100000", "--quiet", NULL };
+    const char *b[] = { scene, "-o", hf, "--spp", "1", "--width", "8", "--height", "8", "--env-color",
+                        "100000,100000,100000", "--exr-half", "--quiet", NULL };
+    char *err = NULL;
+    int rc = run_render(a, &err, 0);
+    if (rc) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    assert_null(strstr(err, "65504"));
+    free(err);
+    assert_int_equal(exr_first_pixel_type(fl), EXR_PIXEL_FLOAT);
+    gj_exr_image img;
+    assert_int_equal(gj_exr_read(fl, &img, e, sizeof e), 0);
+    float hi = 0.0f;
+    for (int i = 0; i < img.width * img.height * img.channels; i++) {
+        assert_true(isfinite(img.pixels[i]));
+        if (img.pixels[i] > hi) hi = img.pixels[i];
+    }
+    assert_true(hi > 65504.0f);
+    gj_exr_image_free(&img);
+    rc = run_render(b, &err, 0);
+    if (rc || !strstr(err, "65504")) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    assert_non_null(strstr(err, "warning"));
+    assert_non_null(strstr(err, "65504"));
+    assert_non_null(strstr(err, "bright_half.exr"));
+    free(err);
+    assert_int_equal(exr_first_pixel_type(hf), EXR_PIXEL_HALF);
+}
+
+/* SIGTERM (timeout, Slurm, Kubernetes) and SIGHUP stop as SIGINT does: the passes
+ * completed are written, exit 128 + the signal. */
+static void test_sigterm_sighup(void **state)
+{
+    (void)state;
+    const int sigs[2] = { SIGTERM, SIGHUP };
+    const int codes[2] = { 143, 129 };
+    const char *names[2] = { "SIGTERM", "SIGHUP" };
+    for (int k = 0; k < 2; k++) {
+        char out[512], e[512];
+        path_in_dir(out, sizeof(out), k ? "hup.exr" : "term.exr");
+        const char *b[] = { g_cornell, "-o", out, "--spp", "1000000", "--width", "16", "--height", "16",
+                            "--quiet", NULL };
+        char *err = NULL;
+        int rc = run_render_signal(b, &err, 2.0, sigs[k]);
+        if (rc != codes[k]) fprintf(stderr, "%s: exit %d, stderr:\n%s\n", names[k], rc, err);
+        assert_int_equal(rc, codes[k]);
+        assert_non_null(strstr(err, names[k]));
+        free(err);
+        gj_exr_image img;
+        assert_int_equal(gj_exr_read(out, &img, e, sizeof(e)), 0);
+        assert_true(img.spp > 0);
+        gj_exr_image_free(&img);
+    }
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -387,6 +611,12 @@ int main(void)
         cmocka_unit_test(test_render_outputs),
         cmocka_unit_test(test_polarimetric_outputs),
         cmocka_unit_test(test_time_limit_and_interrupt),
+        cmocka_unit_test(test_sigterm_sighup),
+        cmocka_unit_test(test_output_paths_checked_first),
+        cmocka_unit_test(test_exr_float_default_half_warns),
+        cmocka_unit_test(test_outside_paths),
+        cmocka_unit_test(test_messages_name_the_problem),
+        cmocka_unit_test(test_polarimetry_needs_polarization),
     };
     return cmocka_run_group_tests_name("cl_cli", tests, setup, teardown);
 }

@@ -10,6 +10,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "image/exr.h"
@@ -63,7 +68,7 @@ static void test_exr_half_rgb(void **state)
             for (int c = 0; c < 3; c++) rgb[(y * W + x) * 3 + c] = value(x, y, c);
     char path[512];
     snprintf(path, sizeof path, "%s/a.exr", dir);
-    gj_exr_write_opts o = {0, 128, NULL, NULL, NULL};
+    gj_exr_write_opts o = {1, 128, NULL, NULL, NULL};
     if (gj_exr_write(path, W, H, rgb, &o, err, sizeof err)) fail_msg("%s", err);
     gj_exr_image img;
     if (gj_exr_read(path, &img, err, sizeof err)) fail_msg("%s", err);
@@ -104,7 +109,7 @@ static void test_exr_float_layers(void **state)
     for (int i = 0; i < 4 * W * H * 3; i++) st[i] = (float)i * (i % 2 ? -0.5f : 0.25f);
     char path[512];
     snprintf(path, sizeof path, "%s/b.exr", dir);
-    gj_exr_write_opts o = {1, 7, "gjpt test", xyz, st};
+    gj_exr_write_opts o = {0, 7, "gjpt test", xyz, st};
     if (gj_exr_write(path, W, H, rgb, &o, err, sizeof err)) fail_msg("%s", err);
     char list[512];
     int n;
@@ -213,6 +218,214 @@ static void test_exr_errors(void **state)
     assert_int_not_equal(gj_exr_write(path, 0, 1, rgb, NULL, err, sizeof err), 0);
 }
 
+static char *slurp(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    char *buf = malloc(1 << 20);
+    *n = fread(buf, 1, 1 << 20, f);
+    fclose(f);
+    return buf;
+}
+
+static int count_entries(const char *folder)
+{
+    DIR *d = opendir(folder);
+    int n = 0;
+    for (struct dirent *e; d && (e = readdir(d));)
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
+    if (d) closedir(d);
+    return n;
+}
+
+/* Outputs are replaced atomically: a write that fails part way (here the file size limit,
+ * RLIMIT_FSIZE, as a full disk would: EFBIG instead of ENOSPC) leaves the old EXR and PNG
+ * whole and no temporary file; a write that succeeds replaces them, leaving nothing else;
+ * a path that is not a regular file (/dev/null) is written in place, not replaced. */
+static void test_outputs_replaced_atomically(void **state)
+{
+    (void)state;
+    char sub[512], exr[600], png[600];
+    snprintf(sub, sizeof sub, "%s/atomic", dir);
+    assert_int_equal(mkdir(sub, 0777), 0);
+    snprintf(exr, sizeof exr, "%s/keep.exr", sub);
+    snprintf(png, sizeof png, "%s/keep.png", sub);
+    float small[3 * 4] = {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f, 0.9f, 1.0f, 1.1f, 1.2f};
+    assert_int_equal(gj_exr_write(exr, 2, 2, small, NULL, err, sizeof err), 0);
+    assert_int_equal(gj_png_write_preview(png, 2, 2, small, 0.0f, err, sizeof err), 0);
+    assert_int_equal(count_entries(sub), 2);
+    size_t exr_n = 0, png_n = 0;
+    char *exr_before = slurp(exr, &exr_n), *png_before = slurp(png, &png_n);
+    assert_non_null(exr_before);
+    assert_non_null(png_before);
+
+    const int w = 256, h = 256; /* noise: neither file compresses below the limit */
+    float *big = malloc(sizeof(float) * 3 * w * h);
+    uint32_t r = 12345;
+    for (int i = 0; i < 3 * w * h; i++) { r = r * 1664525u + 1013904223u; big[i] = (float)(r >> 8) / 16777216.0f; }
+    pid_t pid = fork();
+    if (pid == 0) {
+        signal(SIGXFSZ, SIG_IGN);
+        struct rlimit lim = {4096, 4096};
+        if (setrlimit(RLIMIT_FSIZE, &lim)) _exit(90);
+        int bits = 0;
+        gj_exr_write_opts fo;
+        memset(&fo, 0, sizeof fo);
+        fo.spp = 1;
+        if (gj_exr_write(exr, w, h, big, &fo, err, sizeof err)) { bits |= 1; fprintf(stderr, "expected: %s\n", err); }
+        if (gj_png_write_preview(png, w, h, big, 0.0f, err, sizeof err)) { bits |= 2; fprintf(stderr, "expected: %s\n", err); }
+        _exit(bits);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 3); /* both writes failed */
+    size_t n = 0;
+    char *exr_after = slurp(exr, &n);
+    assert_int_equal(n, exr_n);
+    assert_memory_equal(exr_after, exr_before, n);
+    char *png_after = slurp(png, &n);
+    assert_int_equal(n, png_n);
+    assert_memory_equal(png_after, png_before, n);
+    assert_int_equal(count_entries(sub), 2); /* no temporary left */
+    free(exr_after);
+    free(png_after);
+
+    /* A write that succeeds replaces the file; still nothing else in the folder. */
+    assert_int_equal(gj_exr_write(exr, w, h, big, NULL, err, sizeof err), 0);
+    assert_int_equal(gj_png_write_preview(png, w, h, big, 0.0f, err, sizeof err), 0);
+    assert_int_equal(count_entries(sub), 2);
+    gj_exr_image img;
+    assert_int_equal(gj_exr_read(exr, &img, err, sizeof err), 0);
+    assert_int_equal(img.width, w);
+    gj_exr_image_free(&img);
+    struct stat st;
+    assert_int_equal(stat(png, &st), 0);
+    assert_true((size_t)st.st_size > png_n);
+    /* Not a regular file: written in place. */
+    assert_int_equal(gj_exr_write("/dev/null", 2, 2, small, NULL, err, sizeof err), 0);
+    assert_int_equal(stat("/dev/null", &st), 0);
+    assert_true(S_ISCHR(st.st_mode));
+    unlink(exr);
+    unlink(png);
+    rmdir(sub);
+    free(big);
+    free(exr_before);
+    free(png_before);
+}
+
+/* Writes an EXR with the given channels (any order), each a per-channel constant plus a small
+ * ramp, as the pixel type given, scanline or tiled, with OpenEXRCore directly. */
+static void write_exr_layout(const char *path, int w, int h, const char *const *names, const float *values, int n,
+                             exr_pixel_type_t type, int tiled)
+{
+    exr_context_t ctxt;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    assert_int_equal(exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &init), EXR_ERR_SUCCESS);
+    int part;
+    assert_int_equal(exr_add_part(ctxt, "p", tiled ? EXR_STORAGE_TILED : EXR_STORAGE_SCANLINE, &part), EXR_ERR_SUCCESS);
+    assert_int_equal(exr_initialize_required_attr_simple(ctxt, part, w, h, EXR_COMPRESSION_ZIP), EXR_ERR_SUCCESS);
+    if (tiled) assert_int_equal(exr_set_tile_descriptor(ctxt, part, 8, 8, EXR_TILE_ONE_LEVEL, EXR_TILE_ROUND_DOWN), EXR_ERR_SUCCESS);
+    for (int c = 0; c < n; c++)
+        assert_int_equal(exr_add_channel(ctxt, part, names[c], type, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1), EXR_ERR_SUCCESS);
+    assert_int_equal(exr_write_header(ctxt), EXR_ERR_SUCCESS);
+    /* planar float source: channel c at plane c */
+    float *src = malloc(sizeof(float) * (size_t)w * h * n);
+    for (int c = 0; c < n; c++)
+        for (int i = 0; i < w * h; i++) src[(size_t)c * w * h + i] = values[c] + 0.001f * (float)(i % 7);
+    int32_t lines = 1;
+    uint32_t tw = 8, th = 8;
+    int tiles_x = (w + 7) / 8, nchunks;
+    if (!tiled) {
+        assert_int_equal(exr_get_scanlines_per_chunk(ctxt, part, &lines), EXR_ERR_SUCCESS);
+        nchunks = (h + lines - 1) / lines;
+    } else {
+        nchunks = tiles_x * ((h + 7) / 8);
+    }
+    exr_encode_pipeline_t enc;
+    memset(&enc, 0, sizeof enc);
+    for (int k = 0; k < nchunks; k++) {
+        exr_chunk_info_t ci;
+        int x0 = 0, y0;
+        if (!tiled) {
+            y0 = k * lines;
+            assert_int_equal(exr_write_scanline_chunk_info(ctxt, part, y0, &ci), EXR_ERR_SUCCESS);
+        } else {
+            x0 = (k % tiles_x) * (int)tw;
+            y0 = (k / tiles_x) * (int)th;
+            assert_int_equal(exr_write_tile_chunk_info(ctxt, part, k % tiles_x, k / tiles_x, 0, 0, &ci), EXR_ERR_SUCCESS);
+        }
+        if (k == 0) assert_int_equal(exr_encoding_initialize(ctxt, part, &ci, &enc), EXR_ERR_SUCCESS);
+        else assert_int_equal(exr_encoding_update(ctxt, part, &ci, &enc), EXR_ERR_SUCCESS);
+        for (int c = 0; c < enc.channel_count; c++) {
+            int idx = -1;
+            for (int j = 0; j < n; j++)
+                if (!strcmp(enc.channels[c].channel_name, names[j])) idx = j;
+            assert_true(idx >= 0);
+            enc.channels[c].encode_from_ptr = (const uint8_t *)(src + (size_t)idx * w * h + (size_t)y0 * w + x0);
+            enc.channels[c].user_pixel_stride = 4;
+            enc.channels[c].user_line_stride = 4 * w;
+            enc.channels[c].user_data_type = EXR_PIXEL_FLOAT;
+            enc.channels[c].user_bytes_per_element = 4;
+        }
+        if (k == 0) assert_int_equal(exr_encoding_choose_default_routines(ctxt, part, &enc), EXR_ERR_SUCCESS);
+        assert_int_equal(exr_encoding_run(ctxt, part, &enc), EXR_ERR_SUCCESS);
+    }
+    exr_encoding_destroy(ctxt, &enc);
+    assert_int_equal(exr_finish(&ctxt), EXR_ERR_SUCCESS);
+    free(src);
+}
+
+/* Every channel layout the reader takes (RGB, RGBA, Y; written in several orders) in every
+ * pixel type OpenEXR writes (half, float, uint), scanline and tiled: R, G, B read back as
+ * written. An RGBA half environment map was read shuffled ((0.2, 0.3, 0.8) as (1.00, 0.79, 0.30)). */
+static void test_exr_read_every_layout(void **state)
+{
+    (void)state;
+    static const char *const layouts[][4] = {
+        {"R", "G", "B", NULL}, {"B", "G", "R", NULL}, {"R", "G", "B", "A"}, {"A", "B", "G", "R"},
+        {"Y", NULL, NULL, NULL}, {"R", "G", "B", "Z"},
+    };
+    const exr_pixel_type_t types[3] = {EXR_PIXEL_HALF, EXR_PIXEL_FLOAT, EXR_PIXEL_UINT};
+    const char *type_names[3] = {"half", "float", "uint"};
+    char path[512];
+    snprintf(path, sizeof path, "%s/a.exr", dir);
+    const int w = 21, h = 19;
+    for (size_t l = 0; l < sizeof layouts / sizeof layouts[0]; l++)
+        for (int t = 0; t < 3; t++)
+            for (int tiled = 0; tiled < 2; tiled++) {
+                const char *names[4];
+                float values[4];
+                int n = 0;
+                for (; n < 4 && layouts[l][n]; n++) {
+                    names[n] = layouts[l][n];
+                    const char *c = names[n];
+                    values[n] = types[t] == EXR_PIXEL_UINT ? (float)(10 + 7 * n) /* integers */
+                                : !strcmp(c, "R") ? 0.2f : !strcmp(c, "G") ? 0.3f : !strcmp(c, "B") ? 0.8f
+                                : !strcmp(c, "Y") ? 0.4f : 1.0f;
+                }
+                write_exr_layout(path, w, h, names, values, n, types[t], tiled);
+                gj_exr_image img;
+                if (gj_exr_read(path, &img, err, sizeof err)) fail_msg("%s", err);
+                float want[3];
+                for (int k = 0; k < 3; k++) {
+                    const char *c = names[0][0] == 'Y' ? "Y" : (const char *[]){"R", "G", "B"}[k];
+                    for (int j = 0; j < n; j++)
+                        if (!strcmp(names[j], c)) want[k] = values[j];
+                }
+                for (int i = 0; i < w * h; i++)
+                    for (int k = 0; k < 3; k++) {
+                        float got = img.pixels[(size_t)i * img.channels + k];
+                        float exp = want[k] + (types[t] == EXR_PIXEL_UINT ? 0.0f : 0.001f * (float)(i % 7));
+                        if (!(fabsf(got - exp) <= 1e-3f * fabsf(exp) + 1e-6f))
+                            fail_msg("layout %zu (%s%s%s%s) %s %s: pixel %d channel %d is %g, wrote %g", l, names[0],
+                                     n > 1 ? names[1] : "", n > 2 ? names[2] : "", n > 3 ? names[3] : "",
+                                     type_names[t], tiled ? "tiled" : "scanline", i, k, got, exp);
+                    }
+                gj_exr_image_free(&img);
+            }
+}
+
 static void test_srgb_encode(void **state)
 {
     (void)state;
@@ -291,7 +504,7 @@ static void test_exr_zip_chunk_equal_size(void **state)
     fclose(f);
     char p[512];
     snprintf(p, sizeof p, "%s/a.exr", dir);
-    gj_exr_write_opts o = {1, 4, NULL, NULL, NULL};
+    gj_exr_write_opts o = {0, 4, NULL, NULL, NULL};
     assert_int_equal(gj_exr_write(p, W, H, rgb, &o, err, sizeof err), 0);
     gj_exr_image img;
     assert_int_equal(gj_exr_read(p, &img, err, sizeof err), 0);
@@ -310,6 +523,8 @@ int main(void)
         cmocka_unit_test(test_exr_zip_chunk_equal_size),
         cmocka_unit_test(test_exr_read_tiled),
         cmocka_unit_test(test_exr_errors),
+        cmocka_unit_test(test_outputs_replaced_atomically),
+        cmocka_unit_test(test_exr_read_every_layout),
         cmocka_unit_test(test_srgb_encode),
         cmocka_unit_test(test_png_preview),
         cmocka_unit_test(test_png_false_colour),

@@ -8,9 +8,12 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -658,6 +661,213 @@ static void test_bad_input(void **state)
     gj_scene_free(&s);
 }
 
+/* A one-triangle glTF whose buffer has the given uri. */
+static void write_triangle_gltf(const char *path, const char *buffer_uri)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fprintf(f,
+            "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],"
+            "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}],"
+            "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+            "\"min\":[0,0,0],\"max\":[1,1,0]},{\"bufferView\":1,\"componentType\":5125,\"count\":3,\"type\":\"SCALAR\"}],"
+            "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":36},{\"buffer\":0,\"byteOffset\":36,\"byteLength\":12}],"
+            "\"buffers\":[{\"uri\":\"%s\",\"byteLength\":48}]}",
+            buffer_uri);
+    fclose(f);
+}
+
+/* Buffer uris resolving outside the scene's folder (../, an absolute path) are refused,
+ * naming the uri, unless allowed (render --allow-outside-paths); inside ones load. */
+static void test_outside_paths_refused(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gjpt_paths_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char sub[256], bin[512], inner[512], gltf[512], uri[512], err[1024];
+    snprintf(sub, sizeof sub, "%s/scene", dir);
+    assert_int_equal(mkdir(sub, 0777), 0);
+    float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    uint32_t idx[3] = {0, 1, 2};
+    snprintf(bin, sizeof bin, "%s/outside.bin", dir);
+    snprintf(inner, sizeof inner, "%s/inside.bin", sub);
+    for (int k = 0; k < 2; k++) {
+        FILE *f = fopen(k ? inner : bin, "wb");
+        assert_non_null(f);
+        fwrite(p, 4, 9, f);
+        fwrite(idx, 4, 3, f);
+        fclose(f);
+    }
+    snprintf(gltf, sizeof gltf, "%s/t.gltf", sub);
+    gj_scene s;
+    write_triangle_gltf(gltf, "inside.bin");
+    assert_int_equal(gj_scene_load_gltf(gltf, &s, err, sizeof err), 0);
+    gj_scene_free(&s);
+    for (int k = 0; k < 2; k++) {
+        if (k) snprintf(uri, sizeof uri, "%s", bin);
+        else snprintf(uri, sizeof uri, "../outside.bin");
+        write_triangle_gltf(gltf, uri);
+        int rc = gj_scene_load_gltf(gltf, &s, err, sizeof err);
+        printf("uri %s: %s\n", uri, err);
+        assert_int_not_equal(rc, 0);
+        assert_non_null(strstr(err, gltf));
+        assert_non_null(strstr(err, uri));
+        assert_non_null(strstr(err, "outside the scene's folder"));
+        assert_non_null(strstr(err, "--allow-outside-paths"));
+        gj_scene_free(&s);
+        rc = gj_scene_load_gltf_ex(gltf, &s, 1, err, sizeof err);
+        if (rc) printf("allowed: %s\n", err);
+        assert_int_equal(rc, 0);
+        assert_int_equal(s.num_triangles, 1);
+        gj_scene_free(&s);
+    }
+    unlink(gltf);
+    unlink(inner);
+    unlink(bin);
+    rmdir(sub);
+    rmdir(dir);
+}
+
+/* Cameras that would render a silently wrong image are refused: a zero matrix, a zero scale,
+ * an aspect ratio of 1e30; a regular small camera loads. */
+static void test_degenerate_cameras(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gjpt_cams_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char bin[256], gltf[256], err[1024];
+    snprintf(bin, sizeof bin, "%s/inside.bin", dir);
+    float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    uint32_t idx[3] = {0, 1, 2};
+    FILE *f = fopen(bin, "wb");
+    assert_non_null(f);
+    fwrite(p, 4, 9, f);
+    fwrite(idx, 4, 3, f);
+    fclose(f);
+    snprintf(gltf, sizeof gltf, "%s/cam.gltf", dir);
+    const char *cases[][3] = {
+        {"\"matrix\":[0,0,0,0, 0,0,0,0, 0,0,0,0, 0,0,0,0]", "1.5", "singular"},
+        {"\"scale\":[0,0,0],\"translation\":[0,0,3]", "1.5", "singular"},
+        {"\"scale\":[1,0,1],\"translation\":[0,0,3]", "1.5", "singular"},
+        {"\"translation\":[0,0,3]", "1e30", "aspectRatio 1e+30"},
+        {"\"translation\":[0,0,3]", "-2", "aspectRatio -2"},
+        {"\"scale\":[1e-3,1e-3,1e-3],\"translation\":[0,0,3]", "1.5", NULL},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        f = fopen(gltf, "wb");
+        assert_non_null(f);
+        fprintf(f,
+                "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],"
+                "\"nodes\":[{\"mesh\":0},{\"camera\":0,%s}],"
+                "\"cameras\":[{\"type\":\"perspective\",\"perspective\":{\"yfov\":0.8,\"znear\":0.01,\"aspectRatio\":%s}}],"
+                "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}],"
+                "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+                "\"min\":[0,0,0],\"max\":[1,1,0]},{\"bufferView\":1,\"componentType\":5125,\"count\":3,\"type\":\"SCALAR\"}],"
+                "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":36},{\"buffer\":0,\"byteOffset\":36,\"byteLength\":12}],"
+                "\"buffers\":[{\"uri\":\"inside.bin\",\"byteLength\":48}]}",
+                cases[k][0], cases[k][1]);
+        fclose(f);
+        gj_scene s;
+        int rc = gj_scene_load_gltf(gltf, &s, err, sizeof err);
+        printf("camera case %zu: rc %d %s\n", k, rc, rc ? err : "");
+        if (cases[k][2]) {
+            assert_int_not_equal(rc, 0);
+            assert_non_null(strstr(err, gltf));
+            assert_non_null(strstr(err, cases[k][2]));
+        } else {
+            assert_int_equal(rc, 0);
+            assert_int_equal(s.num_cameras, 1);
+        }
+        gj_scene_free(&s);
+    }
+    unlink(gltf);
+    unlink(bin);
+    rmdir(dir);
+}
+
+/* Geometry at 1e30 (which disappeared from the image) is refused, naming the vertex. */
+static void test_far_geometry_refused(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gjpt_far_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char bin[256], gltf[256], err[1024];
+    snprintf(bin, sizeof bin, "%s/inside.bin", dir);
+    snprintf(gltf, sizeof gltf, "%s/far.gltf", dir);
+    float p[9] = {1e30f, 0, 0, 1e30f + 1e24f, 0, 0, 1e30f, 1e24f, 0};
+    uint32_t idx[3] = {0, 1, 2};
+    FILE *f = fopen(bin, "wb");
+    assert_non_null(f);
+    fwrite(p, 4, 9, f);
+    fwrite(idx, 4, 3, f);
+    fclose(f);
+    write_triangle_gltf(gltf, "inside.bin");
+    gj_scene s;
+    int rc = gj_scene_load_gltf(gltf, &s, err, sizeof err);
+    printf("far: %s\n", err);
+    assert_int_not_equal(rc, 0);
+    assert_non_null(strstr(err, gltf));
+    assert_non_null(strstr(err, "vertex 0 is 1e+30"));
+    gj_scene_free(&s);
+    unlink(gltf);
+    unlink(bin);
+    rmdir(dir);
+}
+
+/* A glTF whose extras nest `depth` arrays deep (inside a string when quoted), as .gltf or .glb. */
+static void write_nested(const char *path, int depth, int quoted, int glb)
+{
+    size_t cap = (size_t)depth * 2 + 256;
+    char *j = malloc(cap);
+    size_t n = (size_t)snprintf(j, cap, "{\"asset\":{\"version\":\"2.0\"},\"extras\":%s", quoted ? "\"" : "");
+    for (int i = 0; i < depth; i++) j[n++] = '[';
+    for (int i = 0; i < depth; i++) j[n++] = ']';
+    n += (size_t)snprintf(j + n, cap - n, "%s}", quoted ? "\"" : "");
+    while (glb && n % 4) j[n++] = ' ';
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    if (glb) {
+        uint32_t head[5] = {0x46546C67u, 2, (uint32_t)(20 + n), (uint32_t)n, 0x4E4F534Au}; /* glTF, JSON */
+        fwrite(head, 4, 5, f);
+    }
+    fwrite(j, 1, n, f);
+    fclose(f);
+    free(j);
+}
+
+/* JSON nested 50,000 deep (which overflowed the parser's stack: SIGSEGV) is refused before
+ * parsing, in a .gltf and in a .glb's JSON chunk, naming the file and the depth; brackets in a
+ * string and moderate nesting are not. */
+static void test_deep_json_refused(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/gjpt_deep_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[256], err[1024];
+    for (int glb = 0; glb < 2; glb++) {
+        snprintf(path, sizeof path, "%s/deep.%s", dir, glb ? "glb" : "gltf");
+        write_nested(path, 50000, 0, glb);
+        gj_scene s;
+        int rc = gj_scene_load_gltf(path, &s, err, sizeof err);
+        printf("deep %s: %s\n", glb ? "glb" : "gltf", err);
+        assert_int_not_equal(rc, 0);
+        assert_non_null(strstr(err, path));
+        assert_non_null(strstr(err, "nested 50001 deep"));
+        gj_scene_free(&s);
+        /* the same brackets in a string, and 100 deep: no depth complaint */
+        write_nested(path, 50000, 1, glb);
+        gj_scene_load_gltf(path, &s, err, sizeof err);
+        assert_null(strstr(err, "nested"));
+        gj_scene_free(&s);
+        write_nested(path, 100, 0, glb);
+        gj_scene_load_gltf(path, &s, err, sizeof err);
+        assert_null(strstr(err, "nested"));
+        gj_scene_free(&s);
+        unlink(path);
+    }
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -677,6 +887,10 @@ int main(void)
         cmocka_unit_test(test_materials_lights),
         cmocka_unit_test(test_defaults),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_deep_json_refused),
+        cmocka_unit_test(test_outside_paths_refused),
+        cmocka_unit_test(test_degenerate_cameras),
+        cmocka_unit_test(test_far_geometry_refused),
     };
     return cmocka_run_group_tests_name("host_scene", tests, NULL, NULL);
 }

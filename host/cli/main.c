@@ -13,18 +13,31 @@
 #include "image/exr.h"
 #include "image/png.h"
 #include "film/output.h"
+#include "film/output_check.h"
 #include "render/profile.h"
 #include "render/render.h"
 #include "spectral/spectrum.h"
 #include "scene/scene.h"
 
 static volatile sig_atomic_t g_interrupt = 0;
+static volatile sig_atomic_t g_signal = 0; /* the first of SIGINT, SIGTERM, SIGHUP received */
 
-static void on_sigint(int sig)
+/* SIGINT, SIGTERM (timeout, Slurm, Kubernetes) and SIGHUP alike: finish the iteration,
+ * write the passes completed, exit 128 + the signal. A second one ends the process at once. */
+static void on_stop_signal(int sig)
 {
-    (void)sig;
+    if (!g_signal) g_signal = sig;
     g_interrupt = 1;
-    signal(SIGINT, SIG_DFL); /* a second Ctrl-C ends the process at once */
+    signal(sig, SIG_DFL);
+}
+
+static int interrupted_exit_code(void)
+{
+    switch (g_signal) {
+    case SIGTERM: return GJ_EXIT_TERMINATED;
+    case SIGHUP: return GJ_EXIT_HANGUP;
+    default: return GJ_EXIT_INTERRUPTED;
+    }
 }
 
 /* CLI defaults that are not render options. */
@@ -56,7 +69,8 @@ static void usage(FILE *f)
         "  --env-color R,G,B      uniform environment radiance (linear RGB)\n"
         "  --png FILE             sRGB preview PNG\n"
         "  --exposure EV          preview exposure in stops (default 0)\n"
-        "  --exr-float            32-bit float EXR channels (default half)\n"
+        "  --exr-half             16-bit half EXR channels (default 32-bit float; --exr-float is\n"
+        "                         accepted); a warning counts the values above 65504 that become inf\n"
         "  --xyz                  add XYZ.X/Y/Z layers\n"
         "  --stokes               add Stokes layers S0..S3 (R, G, B each; sensor frame, docs/rendering.md)\n"
         "  --analyzer DEG         view through an ideal linear analyzer at DEG (from camera right\n"
@@ -65,6 +79,8 @@ static void usage(FILE *f)
         "                         the 2x2 mosaic OUT_mosaic.exr ([[90,45],[135,0]]; PNGs with --png)\n"
         "  --no-polarization      scalar transport (intensity only; Fresnel as unpolarized averages,\n"
         "                         polarizers as 50%% filters): to measure the cost of polarization\n"
+        "  --allow-outside-paths  let the scene's buffer and image uris point outside its folder\n"
+        "                         (refused by default: ../ or absolute paths)\n"
         "  --aolp FILE.png        angle of linear polarization, false colour (hue; dark = unpolarized)\n"
         "  --dolp FILE.png        degree of linear polarization, false colour\n"
         "  --time-limit S         stop after S seconds (whole passes are kept)\n"
@@ -79,18 +95,18 @@ static void usage(FILE *f)
         "  --help, --version\n"
         "\n"
         "Environment variables and defaults: docs/cli.md.\n"
-        "Exit codes: %d ok, %d usage, %d bad scene or input file, %d OpenCL/device or kernel\n"
-        "build problem, %d out of device memory, %d cannot write output, %d interrupted\n"
-        "(Ctrl-C; the passes completed were written).\n",
+        "Exit codes (shared with gjm, docs/cli.md): %d ok, %d usage, %d bad scene or input file, %d OpenCL/device or kernel\n"
+        "build problem, %d out of device memory, %d cannot write output; %d SIGINT (Ctrl-C),\n"
+        "%d SIGTERM, %d SIGHUP: stopped after the iteration, the passes completed were written.\n",
         CLI_DEFAULT_CHECKPOINT_S, GJ_EXIT_OK, GJ_EXIT_USAGE, GJ_EXIT_INPUT, GJ_EXIT_OPENCL, GJ_EXIT_DEVICE_MEMORY,
-        GJ_EXIT_OUTPUT, GJ_EXIT_INTERRUPTED);
+        GJ_EXIT_OUTPUT, GJ_EXIT_INTERRUPTED, GJ_EXIT_TERMINATED, GJ_EXIT_HANGUP);
 }
 
 typedef struct cli {
     const char *scene, *out, *png, *profile_json, *device, *env_path, *aolp_png, *dolp_png;
-    int have_analyzer, polarization_camera, no_polarization;
+    int have_analyzer, polarization_camera, no_polarization, allow_outside_paths;
     double analyzer_deg;
-    int spp, width, height, max_depth, rr_depth, camera, exr_float, xyz, stokes;
+    int spp, width, height, max_depth, rr_depth, camera, exr_half, xyz, stokes;
     int profile, verbose, quiet, list_devices, slots, have_env_color;
     unsigned int seed;
     double time_limit, checkpoint, exposure;
@@ -173,12 +189,14 @@ static int parse_args(int argc, char **argv, cli *c)
         }
         else if (!strcmp(a, "--png")) { NEEDV(); c->png = v; }
         else if (!strcmp(a, "--exposure")) { NEEDV(); if (parse_double(a, v, -100.0, &c->exposure)) return 1; }
-        else if (!strcmp(a, "--exr-float")) c->exr_float = 1;
+        else if (!strcmp(a, "--exr-float")) c->exr_half = 0;
+        else if (!strcmp(a, "--exr-half")) c->exr_half = 1;
         else if (!strcmp(a, "--xyz")) c->xyz = 1;
         else if (!strcmp(a, "--stokes")) c->stokes = 1;
         else if (!strcmp(a, "--analyzer")) { NEEDV(); if (parse_double(a, v, -1e6, &c->analyzer_deg)) return 1; c->have_analyzer = 1; }
         else if (!strcmp(a, "--polarization-camera")) c->polarization_camera = 1;
         else if (!strcmp(a, "--no-polarization")) c->no_polarization = 1;
+        else if (!strcmp(a, "--allow-outside-paths")) c->allow_outside_paths = 1;
         else if (!strcmp(a, "--aolp")) { NEEDV(); c->aolp_png = v; }
         else if (!strcmp(a, "--dolp")) { NEEDV(); c->dolp_png = v; }
         else if (!strcmp(a, "--time-limit")) { NEEDV(); if (parse_double(a, v, 0.0, &c->time_limit)) return 1; }
@@ -201,15 +219,14 @@ static int parse_args(int argc, char **argv, cli *c)
     return 0;
 }
 
-static int write_outputs(const cli *c, const gj_film *film, int final, char *err, size_t errlen)
+static void output_opts(const cli *c, gj_output_opts *op)
 {
-    (void)final;
     gj_output_opts o;
     memset(&o, 0, sizeof o);
     o.exr = c->out;
     o.png = c->png;
     o.exposure = c->exposure;
-    o.exr_float = c->exr_float;
+    o.exr_half = c->exr_half;
     o.xyz = c->xyz;
     o.stokes = c->stokes;
     o.analyzer = c->have_analyzer;
@@ -217,7 +234,38 @@ static int write_outputs(const cli *c, const gj_film *film, int final, char *err
     o.polarization_camera = c->polarization_camera;
     o.aolp_png = c->aolp_png;
     o.dolp_png = c->dolp_png;
-    return gj_output_write(&o, film, err, errlen) ? GJ_EXIT_OUTPUT : 0;
+    *op = o;
+}
+
+/* Every output path, before the scene is read and the first kernel runs. */
+static int check_outputs(const cli *c, char *err, size_t errlen)
+{
+    gj_output_opts o;
+    output_opts(c, &o);
+    const char *inputs[2] = {c->scene, c->env_path};
+    if (gj_output_check(&o, inputs, 2, err, errlen))
+        return GJ_EXIT_OUTPUT;
+    if (c->profile_json && gj_output_check_path(c->profile_json, inputs, 2, err, errlen))
+        return GJ_EXIT_OUTPUT;
+    return 0;
+}
+
+static int write_outputs(const cli *c, const gj_film *film, int final, char *err, size_t errlen)
+{
+    (void)final;
+    static int warned_half;
+    size_t overflows = 0;
+    gj_output_opts o;
+    output_opts(c, &o);
+    o.half_overflows = &overflows;
+    if (gj_output_write(&o, film, err, errlen)) return GJ_EXIT_OUTPUT;
+    if (overflows && !warned_half) {
+        warned_half = 1;
+        fprintf(stderr, "%srender: warning: %s: %zu values above %g (the largest half) were written as inf "
+                "(--exr-half); the default float EXR keeps them\n", final ? "" : "\n", c->out, overflows,
+                (double)GJ_HALF_MAX);
+    }
+    return 0;
 }
 
 static void checkpoint_cb(const gj_film *film, void *user)
@@ -234,8 +282,12 @@ int main(int argc, char **argv)
     if (c.list_devices) return gj_cl_list_devices(stdout) ? GJ_EXIT_OPENCL : GJ_EXIT_OK;
 
     char err[2048] = "";
+    if (check_outputs(&c, err, sizeof err)) {
+        fprintf(stderr, "render: %s\n", err);
+        return GJ_EXIT_OUTPUT;
+    }
     gj_scene scene;
-    if (gj_scene_load_gltf(c.scene, &scene, err, sizeof(err))) {
+    if (gj_scene_load_gltf_ex(c.scene, &scene, c.allow_outside_paths, err, sizeof(err))) {
         fprintf(stderr, "render: %s\n", err);
         return GJ_EXIT_INPUT;
     }
@@ -272,6 +324,17 @@ int main(int argc, char **argv)
     gj_settings settings;
     gj_settings_from_env(&settings);
     gj_settings_set_device(&settings, c.device);
+    /* Polarimetric outputs of scalar transport would be silently wrong (no S1..S3). */
+    if (c.no_polarization || settings.no_polarization) {
+        const char *what = c.stokes ? "--stokes" : c.have_analyzer ? "--analyzer" : c.polarization_camera
+                           ? "--polarization-camera" : c.aolp_png ? "--aolp" : c.dolp_png ? "--dolp" : NULL;
+        if (what) {
+            fprintf(stderr, "render: %s needs polarized transport; it cannot be combined with %s\n", what,
+                    c.no_polarization ? "--no-polarization" : "GJPT_NO_POLARIZATION=1");
+            gj_scene_free(&scene);
+            return GJ_EXIT_USAGE;
+        }
+    }
     if (gj_uplift_init(settings.rgb2spec, err, sizeof err)) {
         fprintf(stderr, "render: %s\n", err);
         gj_scene_free(&scene);
@@ -317,7 +380,9 @@ int main(int argc, char **argv)
     if (c.no_polarization) o.no_polarization = 1;
     o.user = &c;
     o.interrupt = &g_interrupt;
-    signal(SIGINT, on_sigint);
+    signal(SIGINT, on_stop_signal);
+    signal(SIGTERM, on_stop_signal);
+    signal(SIGHUP, on_stop_signal);
 
     gj_profile *prof = o.profile ? calloc(1, sizeof(gj_profile)) : NULL;
     gj_render_stats st;
@@ -339,11 +404,15 @@ int main(int argc, char **argv)
         if (st.nonfinite) fprintf(stderr, "render: warning: %llu samples were NaN/Inf and were counted as 0\n",
                                   (unsigned long long)st.nonfinite);
         if (st.time_limited) fprintf(stderr, "render: time limit reached after %d spp\n", st.spp_done);
-        if (rc == GJ_EXIT_INTERRUPTED) fprintf(stderr, "render: interrupted: writing the %d spp completed\n", st.spp_done);
+        if (rc == GJ_EXIT_INTERRUPTED) {
+            rc = interrupted_exit_code();
+            fprintf(stderr, "render: interrupted (%s): writing the %d spp completed\n",
+                    g_signal == SIGTERM ? "SIGTERM" : g_signal == SIGHUP ? "SIGHUP" : "SIGINT", st.spp_done);
+        }
         if (st.spp_done > 0) {
             int wrc = write_outputs(&c, film, 1, err, sizeof(err));
             if (wrc) { fprintf(stderr, "render: %s\n", err); rc = wrc; }
-        } else if (rc == GJ_EXIT_INTERRUPTED) {
+        } else if (g_signal) {
             fprintf(stderr, "render: no pass completed: nothing written\n");
         }
         if (prof) {

@@ -10,6 +10,8 @@
 #include "image/png.h"
 #include "film/polarimetry.h"
 
+const char *const gj_polarization_camera_suffix[5] = {"_pol000", "_pol045", "_pol090", "_pol135", "_mosaic"};
+
 void gj_output_path_with_suffix(const char *path, const char *suffix, char *out, size_t n)
 {
     const char *slash = strrchr(path, '/');
@@ -24,10 +26,15 @@ static int write_image(const gj_output_opts *o, const char *exr, const char *png
 {
     gj_exr_write_opts eo;
     memset(&eo, 0, sizeof eo);
-    eo.use_float = o->exr_float;
+    eo.use_half = o->exr_half;
     eo.spp = spp;
     eo.xyz = xyz;
     eo.stokes = stokes;
+    if (o->exr_half && o->half_overflows) {
+        size_t n = (size_t)w * (size_t)h * 3;
+        *o->half_overflows += gj_exr_half_overflows(rgb, n) + (xyz ? gj_exr_half_overflows(xyz, n) : 0) +
+                              (stokes ? gj_exr_half_overflows(stokes, 4 * n) : 0);
+    }
     if (gj_exr_write(exr, w, h, rgb, &eo, err, errlen))
         return 1;
     if (png && gj_png_write_preview(png, w, h, rgb, (float)o->exposure, err, errlen))
@@ -74,7 +81,7 @@ int gj_output_write(const gj_output_opts *o, const gj_film *film, char *err, siz
     if (write_image(o, o->exr, o->png, w, h, rgb, xyz, o->stokes ? stokes : NULL, spp, err, errlen))
         goto done;
     if (o->polarization_camera) {
-        static const char *suffix[5] = {"_pol000", "_pol045", "_pol090", "_pol135", "_mosaic"};
+        const char *const *suffix = gj_polarization_camera_suffix;
         for (int k = 0; k < 5; k++) {
             char exr[4096], png[4096];
             if (k < 4)

@@ -1,6 +1,9 @@
 /* OpenEXR writing and reading with the OpenEXR C API (see image_exr.h). */
 #include "image/exr.h"
 
+#include "core/atomic_file.h"
+
+#include <math.h>
 #include <openexr.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -59,8 +62,17 @@ static exr_result_t compress_chunk(exr_encode_pipeline_t *enc)
     return rv;
 }
 
-int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_write_opts *opts,
-                 char *err, size_t errlen)
+size_t gj_exr_half_overflows(const float *v, size_t n)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        k += isfinite(v[i]) && fabsf(v[i]) > GJ_HALF_MAX;
+    return k;
+}
+
+/* Writes the EXR into file; messages name path. */
+static int write_exr_file(const char *file, const char *path, int w, int h, const float *rgb,
+                          const gj_exr_write_opts *opts, char *err, size_t errlen)
 {
     gj_exr_write_opts def = {0, -1, NULL, NULL, NULL};
     if (!opts) opts = &def;
@@ -91,11 +103,11 @@ int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_
                 nm[4] = 0;
                 ch[nch++].base = opts->stokes + j * plane + c;
             }
-    exr_pixel_type_t ptype = opts->use_float ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
+    exr_pixel_type_t ptype = opts->use_half ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
 
     exr_context_initializer_t init = exr_init();
     exr_context_t ctxt = NULL;
-    exr_result_t rv = exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &init);
+    exr_result_t rv = exr_start_write(&ctxt, file, EXR_WRITE_FILE_DIRECTLY, &init);
     if (exr_fail(rv, path, "opening for writing", err, errlen)) return 1;
     int part = 0, bad = 0;
     bad = exr_fail(exr_add_part(ctxt, "rgb", EXR_STORAGE_SCANLINE, &part), path, "add part", err, errlen) ||
@@ -163,8 +175,19 @@ int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_
     if (enc_ready) exr_encoding_destroy(ctxt, &enc);
     rv = exr_finish(&ctxt);
     if (!bad) bad = exr_fail(rv, path, "closing", err, errlen);
-    if (bad) remove(path);
     return bad;
+}
+
+int gj_exr_write(const char *path, int w, int h, const float *rgb, const gj_exr_write_opts *opts,
+                 char *err, size_t errlen)
+{
+    gj_atomic_file a;
+    if (gj_atomic_begin(&a, path, err, errlen)) return 1;
+    if (write_exr_file(a.tmp, path, w, h, rgb, opts, err, errlen)) {
+        gj_atomic_abort(&a);
+        return 1;
+    }
+    return gj_atomic_commit(&a, err, errlen);
 }
 
 /* ---- reading --------------------------------------------------------------- */
@@ -222,8 +245,18 @@ static int read_part(exr_context_t ctxt, const char *path, const char *const *na
             return 1;
         }
     }
-    float *out = calloc((size_t)w * h * n, sizeof *out);
-    if (!out) {
+    /* Decoded with two floats of padding per pixel (stride n + 2), then packed. OpenEXRCore 3.1.5's
+     * fast path for four half channels decoded into a packed interleaved buffer writes them in the
+     * file's order (A, B, G, R) whatever the pointers say (an RGBA half map read shuffled), and a
+     * channel left out (decode_to_ptr NULL, e.g. Z beside R, G, B) can crash it; so every channel
+     * is decoded, the ones not asked for into the last padding slot, and the padded stride keeps
+     * the library on its per-channel path. */
+    size_t plane = (size_t)w * h;
+    const int stride = n + 2;
+    float *out = calloc(plane * n, sizeof *out), *planes = calloc(plane * stride, sizeof *planes);
+    if (!out || !planes) {
+        free(out);
+        free(planes);
         snprintf(err, errlen, "%s: out of memory for %d x %d pixels", path, w, h);
         return 1;
     }
@@ -277,12 +310,16 @@ static int read_part(exr_context_t ctxt, const char *path, const char *const *na
         if (bad) break;
         for (int c = 0; c < dec.channel_count; c++) {
             exr_coding_channel_info_t *ci = &dec.channels[c];
-            ci->decode_to_ptr = NULL;
+            ci->decode_to_ptr = (uint8_t *)(planes + ((size_t)y0 * w + x0) * stride + n + 1);
+            ci->user_pixel_stride = stride * (int32_t)sizeof(float);
+            ci->user_line_stride = w * stride * (int32_t)sizeof(float);
+            ci->user_data_type = EXR_PIXEL_FLOAT;
+            ci->user_bytes_per_element = (int16_t)sizeof(float);
             for (int i = 0; i < n; i++)
                 if (strcmp(ci->channel_name, names[i]) == 0) {
-                    ci->decode_to_ptr = (uint8_t *)(out + ((size_t)y0 * w + x0) * n + i);
-                    ci->user_pixel_stride = n * (int32_t)sizeof(float);
-                    ci->user_line_stride = w * n * (int32_t)sizeof(float);
+                    ci->decode_to_ptr = (uint8_t *)(planes + ((size_t)y0 * w + x0) * stride + i);
+                    ci->user_pixel_stride = stride * (int32_t)sizeof(float);
+                    ci->user_line_stride = w * stride * (int32_t)sizeof(float);
                     ci->user_data_type = EXR_PIXEL_FLOAT;
                     ci->user_bytes_per_element = (int16_t)sizeof(float);
                 }
@@ -295,6 +332,10 @@ static int read_part(exr_context_t ctxt, const char *path, const char *const *na
         if (!bad) bad = exr_fail(exr_decoding_run(ctxt, 0, &dec), path, "decoding pixels", err, errlen);
     }
     if (dec_ready) exr_decoding_destroy(ctxt, &dec);
+    if (!bad)
+        for (size_t p = 0; p < plane; p++)
+            for (int i = 0; i < n; i++) out[p * n + i] = planes[p * stride + i];
+    free(planes);
     if (bad) {
         free(out);
         return 1;

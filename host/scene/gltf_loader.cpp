@@ -4,6 +4,8 @@
 // Materials: gltf_materials.cpp; the project's optics extensions: optics_gltf.cpp; what they
 // share: gltf_internal.hpp. What is read, and what is not, is listed in docs/scenes.md.
 #include "scene/gltf_internal.hpp"
+#include "scene/json_depth.h"
+#include "scene/resource_guard.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,6 +19,8 @@
 #include <exception>
 #include <string>
 #include <vector>
+
+#include <sys/stat.h>
 
 namespace gj_gltf {
 
@@ -706,6 +710,20 @@ void Loader::add_camera(const Mat4 &world, int ci, int node)
         fail("camera %d ('%s'): yfov %g is not in (0, pi)", ci, c.name.c_str(), c.perspective.yfov);
     for (float v : cam.to_world)
         if (!std::isfinite(v)) fail("camera %d ('%s'): node %d transform is not finite", ci, c.name.c_str(), node);
+    // A zero scale or matrix collapses every ray (a black image): refused. Relative to the
+    // axes' lengths, so that a small but regular camera passes.
+    const double *m = world.data();
+    double det = m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) +
+                 m[8] * (m[1] * m[6] - m[5] * m[2]);
+    double len = 1.0;
+    for (int k = 0; k < 3; ++k) len *= std::sqrt(m[4 * k] * m[4 * k] + m[4 * k + 1] * m[4 * k + 1] + m[4 * k + 2] * m[4 * k + 2]);
+    if (!(std::fabs(det) > 1e-9 * len) || !(len > 0.0))
+        fail("camera %d ('%s'): node %d transform is singular (a zero scale or matrix; determinant %g): the camera "
+             "would see nothing", ci, c.name.c_str(), node, det);
+    // glTF: aspectRatio > 0 when given; beyond 1e4 either way the image is a line of pixels.
+    const double ar = c.perspective.aspectRatio;
+    if (ar != 0.0 && !(ar >= 1e-4 && ar <= 1e4))
+        fail("camera %d ('%s'): aspectRatio %g is not in [1e-4, 1e4]", ci, c.name.c_str(), ar);
     cams_.push_back(cam);
 }
 
@@ -837,6 +855,10 @@ std::string one_line(const std::string &s)
     for (char c : s) {
         if (c == '\n' || c == '\r') {
             if (!out.empty() && out.compare(out.size() >= 2 ? out.size() - 2 : 0, 2, "; ") != 0) out += "; ";
+        } else if ((unsigned char)c < 0x20 || (unsigned char)c >= 0x7f) {
+            char hex[8]; // raw bytes of a broken file (a parser quotes what it read) shown as \xNN
+            snprintf(hex, sizeof hex, "\\x%02x", (unsigned char)c);
+            out += hex;
         } else {
             out += c;
         }
@@ -845,22 +867,80 @@ std::string one_line(const std::string &s)
     return out;
 }
 
-bool read_magic(const std::string &path, char magic[4], std::string &why)
+bool read_whole_file(const std::string &path, std::vector<unsigned char> &data, std::string &why)
 {
+    struct stat st;
+    if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+        why = "it is a directory, not a .gltf or .glb file";
+        return false;
+    }
     FILE *f = fopen(path.c_str(), "rb");
     if (!f) {
         why = strerror(errno);
         return false;
     }
-    size_t got = fread(magic, 1, 4, f);
+    unsigned char buf[65536];
+    size_t got;
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0) data.insert(data.end(), buf, buf + got);
+    bool bad = ferror(f);
+    if (bad) why = strerror(errno);
     fclose(f);
-    if (got < 4) memset(magic + got, 0, 4 - got);
-    return true;
+    return !bad;
+}
+
+// tinygltf's image decoder, its failure message completed with the image's uri (tinygltf names
+// only the image index and the often empty name).
+bool load_image_naming_uri(tinygltf::Image *image, const int index, std::string *err, std::string *warn, int w,
+                           int h, const unsigned char *bytes, int size, void *)
+{
+    if (tinygltf::LoadImageData(image, index, err, warn, w, h, bytes, size, nullptr)) return true;
+    if (err) {
+        while (!err->empty() && (err->back() == '\n' || err->back() == ' ')) err->pop_back();
+        const std::string &u = image->uri;
+        *err += u.empty() ? " (embedded in a bufferView)"
+                : u.compare(0, 5, "data:") == 0 ? " (an embedded data: uri)"
+                                                : " (uri '" + u + "': not a PNG or JPEG we can decode)";
+    }
+    return false;
+}
+
+// The JSON text of a .gltf, or the JSON chunk of a .glb (NULL and n = 0 when the GLB header
+// is short; tinygltf reports that).
+const char *gltf_json_bytes(const std::vector<unsigned char> &data, bool glb, size_t &n)
+{
+    n = 0;
+    if (!glb) {
+        n = data.size();
+        return reinterpret_cast<const char *>(data.data());
+    }
+    if (data.size() < 20) return nullptr;
+    uint32_t len;
+    memcpy(&len, data.data() + 12, 4);
+    n = std::min<size_t>(len, data.size() - 20);
+    return reinterpret_cast<const char *>(data.data() + 20);
+}
+
+// Refuses JSON nested deeper than GJ_JSON_MAX_DEPTH before the recursive parser sees it.
+void check_json_depth(const std::vector<unsigned char> &data, bool glb)
+{
+    size_t n = 0, at = 0;
+    const char *json = gltf_json_bytes(data, glb, n);
+    if (!json) return;
+    int depth = gj_json_depth(json, n, GJ_JSON_MAX_DEPTH, &at);
+    if (depth > GJ_JSON_MAX_DEPTH)
+        gj_gltf::fail("JSON nested %d deep (deeper than %d from byte %zu%s); refused before parsing (it would overflow "
+             "the parser's stack)", depth, GJ_JSON_MAX_DEPTH, at + (glb ? 20 : 0), glb ? " of the GLB" : "");
 }
 
 } // namespace
 
 extern "C" int gj_scene_load_gltf(const char *path, gj_scene *scene, char *err, size_t errlen)
+{
+    return gj_scene_load_gltf_ex(path, scene, 0, err, errlen);
+}
+
+extern "C" int gj_scene_load_gltf_ex(const char *path, gj_scene *scene, int allow_outside_paths, char *err,
+                                     size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
     if (!scene) return -1;
@@ -875,16 +955,38 @@ extern "C" int gj_scene_load_gltf(const char *path, gj_scene *scene, char *err, 
     };
     if (!path) return report("no file name given");
     try {
-        char magic[4];
+        std::vector<unsigned char> data;
         std::string why;
-        if (!read_magic(path, magic, why)) return report("cannot open file (" + why + ")");
+        if (!read_whole_file(path, data, why)) return report("cannot open file (" + why + ")");
+        if (data.size() > 0xffffffffu) return report("file larger than 4 GiB");
+        bool glb = data.size() >= 4 && memcmp(data.data(), "glTF", 4) == 0;
+        size_t first = 0;
+        while (first < data.size() && strchr(" \t\r\n", data[first])) first++;
+        if (first + 3 <= data.size() && memcmp(data.data() + first, "\xef\xbb\xbf", 3) == 0) first += 3; // UTF-8 BOM
+        if (!glb && !data.empty() && (first >= data.size() || data[first] != '{'))
+            return report("not a glTF file: neither a JSON object ('{') nor a GLB ('glTF' header)");
+        check_json_depth(data, glb);
+        std::string base_dir = path;
+        size_t slash = base_dir.find_last_of('/');
+        base_dir = slash == std::string::npos ? std::string() : base_dir.substr(0, slash);
         tinygltf::Model model;
         tinygltf::TinyGLTF gltf;
         gltf.SetStoreOriginalJSONForExtrasAndExtensions(true);
+        gj_gltf::ResourceGuard guard;
+        gj_gltf::install_resource_guard(gltf, guard, base_dir, allow_outside_paths != 0);
+        gltf.SetImageLoader(load_image_naming_uri, nullptr);
         std::string terr, twarn;
         bool ok;
-        if (memcmp(magic, "glTF", 4) == 0) ok = gltf.LoadBinaryFromFile(&model, &terr, &twarn, path);
-        else ok = gltf.LoadASCIIFromFile(&model, &terr, &twarn, path);
+        if (data.empty()) ok = false, terr = "Empty file.";
+        else if (glb)
+            ok = gltf.LoadBinaryFromMemory(&model, &terr, &twarn, data.data(), (unsigned)data.size(), base_dir);
+        else
+            ok = gltf.LoadASCIIFromString(&model, &terr, &twarn, reinterpret_cast<const char *>(data.data()),
+                                          (unsigned)data.size(), base_dir);
+        if (!guard.refused.empty())
+            return report("uri '" + guard.refused + "' is outside the scene's folder '" +
+                          (base_dir.empty() ? std::string(".") : base_dir) +
+                          "'; refused (--allow-outside-paths allows it)");
         if (!ok) {
             std::string msg = one_line(terr);
             if (msg.empty()) msg = one_line(twarn);

@@ -126,10 +126,17 @@ typedef struct gj_scene {
     char *warnings;
 } gj_scene;
 
+/* The largest world coordinate accepted, with margin below where squared distances overflow
+ * float (about 1.8e19): geometry at 1e30 was silently never hit. */
+#define GJ_SCENE_MAX_COORD 1e15f
+
 /* Loads a .gltf or .glb. Returns 0, or non-zero with a message naming the file and
  * the problem (missing file, malformed JSON, missing/short buffer, index out of
  * range, NaN/Inf vertex data, missing texture, unsupported required extension). */
 int gj_scene_load_gltf(const char *path, gj_scene *scene, char *err, size_t errlen);
+/* The same; allow_outside_paths = 1 lets buffer and image uris resolve outside the scene's
+ * folder (gj_scene_load_gltf refuses them, naming the uri). */
+int gj_scene_load_gltf_ex(const char *path, gj_scene *scene, int allow_outside_paths, char *err, size_t errlen);
 void gj_scene_free(gj_scene *scene);
 
 /* A default camera framing the scene bounds (looking down -Z). */
