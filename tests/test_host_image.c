@@ -461,6 +461,19 @@ static void test_png_preview(void **state)
     stbi_image_free(d);
 }
 
+/* A 1,367-byte EXR whose data window claims billions of bytes (fuzz_env_exr's out-of-memory
+ * finding, tests/data/exr/huge_window.exr) is refused before any allocation, with the reason. */
+static void test_exr_implausible_window(void **state)
+{
+    (void)state;
+    gj_exr_image img;
+    char err[512];
+    assert_int_not_equal(gj_exr_read(GJPT_SOURCE_DIR "/tests/data/exr/huge_window.exr", &img, err, sizeof err), 0);
+    printf("  huge window: %s\n", err);
+    assert_non_null(strstr(err, "huge_window.exr"));
+    assert_non_null(strstr(err, "implausible"));
+}
+
 static void test_png_false_colour(void **state)
 {
     (void)state;
@@ -528,6 +541,7 @@ int main(void)
         cmocka_unit_test(test_srgb_encode),
         cmocka_unit_test(test_png_preview),
         cmocka_unit_test(test_png_false_colour),
+        cmocka_unit_test(test_exr_implausible_window),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -9,6 +9,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+
+/* The largest ratio of decoded (half) bytes to file bytes read_part accepts. */
+#define GJ_EXR_MAX_RATIO 4096
 
 /* The library reports details through a callback: keep the last message. */
 static char exr_last_msg[512];
@@ -227,6 +231,21 @@ static int read_part(exr_context_t ctxt, const char *path, const char *const *na
     if (w64 <= 0 || h64 <= 0 || w64 * h64 > ((int64_t)1 << 30)) {
         snprintf(err, errlen, "%s: unsupported data window %lld x %lld", path, (long long)w64,
                  (long long)h64);
+        return 1;
+    }
+    /* A data window the file cannot hold: more than GJ_EXR_MAX_RATIO decoded bytes (half
+     * channels) per byte of file, beyond a 64 MiB floor. Lossless EXR codecs stay far below it
+     * (deflate at most ~1032:1, RLE 64:1); without it a 1 KB file could claim 2^30 pixels and
+     * make the reader allocate 20 GB (found by fuzz_env_exr, docs/fuzzing.md). */
+    struct stat st;
+    double file_bytes = stat(path, &st) == 0 ? (double)st.st_size : 0.0;
+    double decoded = (double)w64 * (double)h64 * (double)chl->num_channels * 2.0;
+    if (decoded > 64.0 * 1048576.0 && decoded > GJ_EXR_MAX_RATIO * file_bytes) {
+        snprintf(err, errlen,
+                 "%s: data window %lld x %lld with %d channels (%.0f MiB decoded) is implausible for a file of "
+                 "%.0f bytes (more than %d:1)",
+                 path, (long long)w64, (long long)h64, chl->num_channels, decoded / 1048576.0, file_bytes,
+                 GJ_EXR_MAX_RATIO);
         return 1;
     }
     int w = (int)w64, h = (int)h64;
