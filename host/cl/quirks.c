@@ -5,16 +5,22 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Oclgrind 21.10, the device simulator of make check-ub: every quirk below is its. */
+static int is_oclgrind(const gj_cl *cl)
+{
+    return strstr(cl->platform_name, "Oclgrind") != NULL;
+}
+
 void gj_cl_quirk_options(const gj_cl *cl, char *out, size_t n)
 {
     out[0] = 0;
-    if (strstr(cl->platform_name, "Oclgrind"))
+    if (is_oclgrind(cl))
         snprintf(out, n, "-cl-opt-disable -DGJ_PORTABLE_BITREVERSE=1 -DGJ_NO_FORCE_INLINE=1");
 }
 
 cl_int gj_cl_zero_buffer(gj_cl *cl, cl_mem m, size_t size)
 {
-    if (!strstr(cl->platform_name, "Oclgrind")) {
+    if (!is_oclgrind(cl)) {
         cl_uint zero = 0;
         cl_int st = clEnqueueFillBuffer(cl->queue, m, &zero, sizeof zero, 0, size, 0, NULL, NULL);
         return st == CL_SUCCESS ? clFinish(cl->queue) : st;
@@ -29,5 +35,5 @@ cl_int gj_cl_zero_buffer(gj_cl *cl, cl_mem m, size_t size)
 
 int gj_cl_quirk_whole_writes(const gj_cl *cl)
 {
-    return strstr(cl->platform_name, "Oclgrind") != NULL;
+    return is_oclgrind(cl);
 }

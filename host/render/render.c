@@ -172,14 +172,14 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
             /* counters[1] (paths continuing) is read only after the last iteration of the
              * batch: reset it only before that one. */
             static const cl_uint zero1 = 0;
-            if (rep == iters_per_sync - 1 && whole_writes) {
-                c[1] = 0;
-                st = clEnqueueWriteBuffer(cl->queue, r->counters, CL_TRUE, 0, sizeof c, c, 0, NULL, NULL);
-            } else if (rep == iters_per_sync - 1) {
-                st = clEnqueueWriteBuffer(cl->queue, r->counters, CL_FALSE, sizeof(cl_uint), sizeof(cl_uint), &zero1, 0,
-                                          NULL, NULL);
-            }
             if (rep == iters_per_sync - 1) {
+                if (whole_writes) {
+                    c[1] = 0;
+                    st = clEnqueueWriteBuffer(cl->queue, r->counters, CL_TRUE, 0, sizeof c, c, 0, NULL, NULL);
+                } else {
+                    st = clEnqueueWriteBuffer(cl->queue, r->counters, CL_FALSE, sizeof(cl_uint), sizeof(cl_uint),
+                                              &zero1, 0, NULL, NULL);
+                }
                 if (st != CL_SUCCESS) {
                     gj_cl_fail(st, "resetting counters", err, errlen);
                     return GJ_EXIT_OPENCL;
