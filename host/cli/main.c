@@ -20,6 +20,7 @@
 #include "film/spectral_film.h"
 #include "cli/merge.h"
 #include "cli/devices.h"
+#include "device/sky.h"
 #include "render/render_identity.h"
 #include "render/sample_ranges.h"
 #include "render/profile.h"
@@ -80,6 +81,8 @@ static void usage(FILE *f)
         "  --camera N             camera index in the file (default 0; none: frame the scene)\n"
         "  --env FILE.exr         equirectangular environment (importance sampled)\n"
         "  --env-color R,G,B      uniform environment radiance (linear RGB)\n"
+        "  --sky ELEV,AZIM[,TURBIDITY[,E0]]  analytic polarized Rayleigh sky and sun (degrees;\n"
+        "                         turbidity 1..20, default 2; docs/sky.md)\n"
         "  --png FILE             sRGB preview PNG (besides -o)\n"
         "  --exposure EV          preview exposure in stops (default 0)\n"
         "  --exr-half             16-bit half EXR channels (default 32-bit float; --exr-float is\n"
@@ -145,12 +148,13 @@ typedef struct cli {
     int have_analyzer, polarization_camera, no_polarization, allow_outside_paths;
     double analyzer_deg;
     int spp, width, height, max_depth, rr_depth, camera, exr_half, xyz, stokes;
-    int profile, verbose, quiet, list_devices, slots, have_env_color;
+    int profile, verbose, quiet, list_devices, slots, have_env_color, have_sky;
     const char *variant;        /* --variant NAME */
     int list_variants, material_report;
     unsigned int seed;
     double time_limit, checkpoint, exposure;
     float env_color[3];
+    float sky[4];          /* --sky (device/sky.h) */
     const gj_render_metadata *metadata; /* the render's record for the outputs' headers */
     int spp_given, have_samples, keep_state;
     gj_sample_range samples;    /* --samples A:B */
@@ -252,6 +256,12 @@ static int parse_args(int argc, char **argv, cli *c)
             }
             c->have_env_color = 1;
         }
+        else if (!strcmp(a, "--sky")) {
+            NEEDV();
+            char serr[256];
+            if (gj_sky_parse(v, c->sky, serr, sizeof serr)) { fprintf(stderr, "render: --sky: %s\n", serr); return 1; }
+            c->have_sky = 1;
+        }
         else if (!strcmp(a, "--png")) { NEEDV(); c->png = v; }
         else if (!strcmp(a, "--exposure")) { NEEDV(); if (parse_double(a, v, -100.0, &c->exposure)) return 1; }
         else if (!strcmp(a, "--exr-float")) c->exr_half = 0;
@@ -304,6 +314,10 @@ static int parse_args(int argc, char **argv, cli *c)
         return 1;
     }
     if (c->env_path && c->have_env_color) { fprintf(stderr, "render: --env and --env-color exclude each other\n"); return 1; }
+    if (c->have_sky && (c->env_path || c->have_env_color)) {
+        fprintf(stderr, "render: --sky excludes --env and --env-color (it is the environment)\n");
+        return 1;
+    }
     if (c->device && c->devices) { fprintf(stderr, "render: --device and --devices exclude each other\n"); return 1; }
     if (c->resume && c->aov_mask) {
         fprintf(stderr, "render: --aov cannot be combined with --resume (the film's state has no AOVs; render "
@@ -649,6 +663,7 @@ int main(int argc, char **argv)
     o.profile = c.profile || c.profile_json;
     if (c.env_path) { o.env.type = GJ_ENV_MAP; o.env.path = c.env_path; }
     else if (c.have_env_color) { o.env.type = GJ_ENV_UNIFORM; memcpy(o.env.color, c.env_color, sizeof(o.env.color)); }
+    else if (c.have_sky) { o.env.type = GJ_ENV_SKY; memcpy(o.env.sky, c.sky, sizeof(o.env.sky)); }
     o.checkpoint = checkpoint_cb;
     if (c.no_polarization) o.no_polarization = 1;
     /* The film's state (film_state.h): its device, identity and the samples it holds; the
@@ -736,7 +751,7 @@ int main(int argc, char **argv)
     } else {
         /* Which light the scene had (scene/lighting.h): the default environment always (it changes
          * the image), the scene's own lights unless --quiet. */
-        if (st.default_env || (!c.quiet && !c.env_path && !c.have_env_color)) {
+        if (st.default_env || (!c.quiet && !c.env_path && !c.have_env_color && !c.have_sky)) {
             gj_scene_lighting lighting;
             char line[768];
             gj_scene_lighting_rule(&scene, &lighting);

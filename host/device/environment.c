@@ -10,6 +10,7 @@
 
 #include "core/exit_codes.h"
 #include "device/scene_arrays.h"
+#include "device/sky.h"
 #include "image/exr.h"
 #include "scene/lighting.h"
 #include "spectral/spectrum.h"
@@ -80,6 +81,7 @@ int gj_device_environment(const gj_scene *scene, const gj_env_options *env, gj_s
                           gj_light_table *lt, char *err, size_t errlen)
 {
     double env_lum = 0.0;
+    if (env && env->type == GJ_ENV_SKY) return gj_device_sky(scene, env, a, g, lt, err, errlen);   /* --sky */
     g->env_type = env ? env->type : GJ_ENV_NONE;
     gj_scene_lighting lighting;
     if (g->env_type == GJ_ENV_NONE) gj_scene_lighting_rule(scene, &lighting);

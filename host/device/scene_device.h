@@ -20,6 +20,7 @@ typedef struct gj_env_options {
     int type;            /* GJ_ENV_NONE: none given (white if the scene has no light) */
     float color[3];      /* GJ_ENV_UNIFORM: linear RGB radiance */
     const char *path;    /* GJ_ENV_MAP: equirectangular EXR */
+    float sky[4];        /* GJ_ENV_SKY: sun elevation, azimuth (degrees), turbidity, E0 (device/sky.h) */
 } gj_env_options;
 
 /* One handle per scene buffer, named as in kernels/render/scene_buffers.h. */

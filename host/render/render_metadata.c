@@ -102,6 +102,9 @@ int gj_render_options_canonical(const gj_render_options *ro, int camera_index, c
     else if (ro->env.type == GJ_ENV_UNIFORM)
         snprintf(v[7], sizeof v[7], "color:%.9g,%.9g,%.9g", (double)ro->env.color[0], (double)ro->env.color[1],
                  (double)ro->env.color[2]);
+    else if (ro->env.type == GJ_ENV_SKY)
+        snprintf(v[7], sizeof v[7], "sky:%.9g,%.9g,%.9g,%.9g", (double)ro->env.sky[0], (double)ro->env.sky[1],
+                 (double)ro->env.sky[2], (double)ro->env.sky[3]);
     else snprintf(v[7], sizeof v[7], "none");
     snprintf(v[8], sizeof v[8], "%.9g", ro->fixed_lambda > 0.0f ? (double)ro->fixed_lambda : 0.0);
     snprintf(v[9], sizeof v[9], "%s", ro->cl_options ? ro->cl_options : "");

@@ -15,6 +15,7 @@
 #include "render/frame.h"
 #include "sampling/warp.h"
 #include "spectral/uplift.h"
+#include "lights/sky.h"
 
 GJ_INLINE float2 gj_env_dir_to_uv(float3 d)
 {
@@ -56,6 +57,7 @@ GJ_INLINE float gj_env_radiance(__global const gj_frame *fr, __global const floa
         int t = gj_env_texel_index(fr, gj_env_dir_to_uv(d), &r, &c);
         return gj_emission_coef(env_tex[t], d65, lambda);
     }
+    if (fr->env_type == GJ_ENV_SKY) return gj_sky_radiance(env_tex, d65, d, lambda);   /* env_tex: the sky's record */
     return 0.0f;
 }
 

@@ -16,6 +16,10 @@
 #define GJ_LIGHT_SPOT  2
 #define GJ_LIGHT_DIR   3
 #define GJ_LIGHT_ENV   4
+#define GJ_LIGHT_SUN   5   /* the sun's disk of --sky (lights/sky.h): p1 the direction toward it */
+
+/* gj_light_sample.prim of a sample of the --sky environment (its light is polarized) */
+#define GJ_LIGHT_PRIM_SKY (-2)
 
 typedef struct gj_gpu_light {
     int type;

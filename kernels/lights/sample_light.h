@@ -90,10 +90,24 @@ GJ_FORCE_INLINE int gj_sample_light(__global const gj_frame *fr, __global const 
         ls->Li = gj_emission_coef(emit, d65, lambda) / pmf;
         return ls->Li > 0.0f;
     }
+    if (l->type == GJ_LIGHT_SUN) {
+        /* uniform in the sun's cone (lights/sky.h); t = 1 - cos theta, kept apart from 1 */
+        __global const float4 *rec = env_tex;
+        float t = u.x * rec[1].z, r = sqrt(fmax(0.0f, t * (2.0f - t))), phi = 2.0f * GJ_PI * u.y;
+        float3 s = gj_sky_sun_dir(rec), tx, ty;
+        gj_onb(s, &tx, &ty);
+        ls->wi = normalize(gj_to_world((float3)(r * cos(phi), r * sin(phi), 1.0f - t), tx, ty, s));
+        if (!(ls->wi.y > 0.0f)) return 0;   /* below the horizon: the ground hides it */
+        ls->dist = INFINITY;
+        ls->pdf = pmf * gj_sky_sun_pdf(rec);
+        ls->Li = gj_sky_sun_radiance(rec, d65, lambda);
+        return ls->Li > 0.0f;
+    }
     /* environment */
     float pdf;
     ls->wi = gj_env_sample(fr, env_cdf, u, &pdf);
     if (!(pdf > 0.0f)) return 0;
+    if (fr->env_type == GJ_ENV_SKY) ls->prim = GJ_LIGHT_PRIM_SKY;
     ls->dist = INFINITY;
     ls->pdf = pdf * pmf;
     ls->Li = gj_env_radiance(fr, env_tex, d65, ls->wi, lambda);

@@ -7,6 +7,7 @@
 #define GJ_ENV_NONE    0
 #define GJ_ENV_UNIFORM 1
 #define GJ_ENV_MAP     2
+#define GJ_ENV_SKY     3     /* the analytic polarized sky of --sky (kernels/lights/sky.h) */
 
 typedef struct gj_frame {
     float cam_origin[4];

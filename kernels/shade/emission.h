@@ -8,6 +8,7 @@
 
 #include "lights/emitter_polarization.h"
 #include "lights/sample_light.h"
+#include "lights/sky_emission.h"
 #include "materials/material_textures.h"
 #include "sampling/mis.h"
 #include "shade/shade_path.h"
@@ -16,7 +17,8 @@
 GJ_FORCE_INLINE void gj_shade_miss(const gj_scene_data *sd, gj_shade_path *pt)
 {
     __global const gj_frame *fr = sd->fr;
-    if (fr->env_type != GJ_ENV_NONE) {
+    if (fr->env_type == GJ_ENV_SKY) gj_shade_miss_sky(sd, pt);   /* the polarized sky and the sun */
+    else if (fr->env_type != GJ_ENV_NONE) {
         float Le = gj_env_radiance(fr, sd->env_tex, sd->d65, pt->dir, pt->lambda);
         float mis = 1.0f;
         if (pt->depth > 1 && fr->env_light >= 0)

@@ -55,13 +55,14 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
         c_s = ls.Li * bv.value_jones * (delta_light ? 1.0f : gj_mis_power(ls.pdf, bv.pdf_jones) / ls.pdf);
     int emat = ls.prim >= 0 ? tri_mat[ls.prim] : -1;
     if (emat >= 0 && !(sd->optics[emat].flags & GJ_OPT_EMITTER_POL)) emat = -1;
+    if (ls.prim == GJ_LIGHT_PRIM_SKY) emat = GJ_LIGHT_PRIM_SKY;   /* the --sky's polarized light (shadow.cl) */
     float4 shl = (float4)(0.0f);
     float k_s = 0.0f;
     gj_slot ps = pt->ps;
 #ifndef GJ_NO_POLARIZATION
     float wcur = gj_get_w(ps);
     float3 cam_right = vload3(0, fr->cam_right);
-    int polarized_light = emat >= 0 || (fr->optics_flags & GJ_SCENE_HAS_SHEETS);
+    int polarized_light = emat != -1 || (fr->optics_flags & GJ_SCENE_HAS_SHEETS);
     if (c_d > 0.0f) {
         /* Diffuse base: the depolarizing rule through the coat's exit (J_exit),
          * times the unpolarized entry transmittance (exact for unpolarized light;

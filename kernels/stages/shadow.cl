@@ -16,6 +16,8 @@
 #include "render/optics_gpu.h"
 #include "render/sheet.h"
 #include "lights/emitter_polarization.h"
+#include "lights/light_gpu.h"
+#include "lights/sky.h"
 #include "geometry/bvh_traverse.h"
 #include "materials/material_textures.h"
 
@@ -86,7 +88,8 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
     float4 shl = gj_get_sh_L(ps);
 #ifndef GJ_NO_POLARIZATION
     int emat = gj_get_sh_emat(ps);
-    cmat3 C = gj_emitter_coherency(emat >= 0 ? &optics[emat] : 0, -dir);
+    cmat3 C = emat == GJ_LIGHT_PRIM_SKY ? gj_sky_coherency(env_tex, dir, gj_get_lambda(ps))   /* --sky */
+                                        : gj_emitter_coherency(emat >= 0 ? &optics[emat] : 0, -dir);
     if (n_sheets) {
         float lambda = gj_get_lambda(ps);
         cmat3 Jsh = cm3_identity();
