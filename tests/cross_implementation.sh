@@ -14,8 +14,10 @@ echo "cross-implementation renders: device $dev_a against device $dev_b (96x96, 
 bad=0
 for scene in scenes/*.gltf; do
     name=$(basename "$scene" .gltf)
+    extra=()
+    [ "$name" = sky_spheres ] && extra=(--sky 30,90,2)   # the scene made for --sky (docs/sky.md)
     for d in "$dev_a" "$dev_b"; do
-        if ! "$render" "$scene" --device "$d" --width 96 --height 96 --spp 32 --seed 7 -o "$out/$name.$d.exr" \
+        if ! "$render" "$scene" --device "$d" --width 96 --height 96 --spp 32 --seed 7 "${extra[@]}" -o "$out/$name.$d.exr" \
             >"$out/$name.$d.log" 2>&1; then
             echo "$name: render on device $d failed:"; tail -5 "$out/$name.$d.log"; bad=1; continue 2
         fi

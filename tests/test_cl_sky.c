@@ -67,7 +67,7 @@ static void add_tri(gj_scene *s, const double p[3][3], int mat)
     s->num_triangles++;
 }
 
-/* A scene with one Lambertian material; ground: a 20 m white square at y = 0 facing up, else
+/* A scene with one Lambertian material; ground: a 400 m white square at y = 0 facing up, else
  * one small triangle far below the horizon (a scene needs a triangle; it is never seen). */
 static void make_scene(gj_scene *s, int ground)
 {
@@ -77,14 +77,15 @@ static void make_scene(gj_scene *s, int ground)
     s->materials[0] = gj_test_lambert(1.0f);
     s->num_materials = 1;
     if (ground) {
-        const double a[3][3] = { { -10, 0, 10 }, { 10, 0, 10 }, { 10, 0, -10 } };
-        const double b[3][3] = { { -10, 0, 10 }, { 10, 0, -10 }, { -10, 0, -10 } };
+        const double a[3][3] = { { -200, 0, 200 }, { 200, 0, 200 }, { 200, 0, -200 } };
+        const double b[3][3] = { { -200, 0, 200 }, { 200, 0, -200 }, { -200, 0, -200 } };
         add_tri(s, a, 0);
         add_tri(s, b, 0);
     } else {
         const double a[3][3] = { { 0, -100, 0 }, { 1, -100, 0 }, { 0, -100, 1 } };
         add_tri(s, a, 0);
     }
+    gj_scene_compute_bounds(s);   /* the scene's radius: the ray offset and the lights' power estimates */
 }
 
 /* A pinhole camera at o with the given right and up axes (unit, orthogonal): it looks along

@@ -31,6 +31,7 @@ for scene in scenes/*.gltf; do
     polar=0
     grep -q 'GJPT_\|KHR_materials_iridescence\|KHR_materials_transmission' "$scene" && polar=1
     args=(--width 320 --spp "$spp" --quiet --png "$out/$name.png")
+    [ "$name" = sky_spheres ] && args+=(--sky 30,90,2 --exposure -1)   # made for the sky (docs/sky.md)
     [ $polar = 1 ] && args+=(--aolp "$out/${name}_aolp.png" --dolp "$out/${name}_dolp.png")
     t0=$(date +%s.%N)
     "$render" "$scene" -o "$tmp/$name.exr" "${args[@]}"

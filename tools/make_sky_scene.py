@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """Writes scenes/sky_spheres.gltf, the demo scene of --sky (docs/sky.md).
 
-A 40 x 40 m grey Lambertian ground, a black glossy dielectric sphere (glTF's coated diffuse,
+A 400 x 400 m grey Lambertian ground (to the horizon, nearly), a black glossy dielectric sphere (glTF's coated diffuse,
 ior 1.5, roughness 0.05: its reflection of the sky is polarized by Fresnel on top of the sky's
 own polarization) and a clear glass sphere (KHR_materials_transmission), camera at eye height
-looking toward the horizon so that the upper half of the picture is sky. No light of its own:
+looking toward the horizon (azimuth 0, -z) so that the upper half of the picture is sky;
+camera 1 looks straight up at the zenith (120 degree field, image up toward -z): the sky alone. No light of its own:
 render it with --sky (without, it gets the default white environment). Standard-library Python;
 the builder is tools/make_optics_scenes.py's.
 """
@@ -21,7 +22,7 @@ def sky_spheres():
                   "under the analytic polarized sky (render --sky ELEVATION,AZIMUTH[,TURBIDITY]; docs/sky.md).")
     ground = s.material("grey_ground", base=(0.3, 0.3, 0.3),
                         ext={"KHR_materials_specular": {"specularFactor": 0.0}})
-    s.add("ground", mos.quad([0, 0, 0], [40, 0, 0], [0, 0, -40]), ground)
+    s.add("ground", mos.quad([0, 0, 0], [400, 0, 0], [0, 0, -400]), ground)
     black = s.material("black_glossy", base=(0.02, 0.02, 0.02), roughness=0.05)
     s.add("glossy_sphere", mos.sphere([-0.6, 0.5, 0], 0.5, 64, 32), black)
     glass = s.material("glass", base=(1.0, 1.0, 1.0), roughness=0.0,
@@ -29,6 +30,8 @@ def sky_spheres():
                             "KHR_materials_ior": {"ior": 1.5}})
     s.add("glass_sphere", mos.sphere([0.6, 0.5, 0], 0.5, 64, 32), glass)
     s.camera([0, 0.9, 3.2], [0, 0.9, 0], 60, aspect=1.5)
+    # camera 1: straight up at the zenith, image up toward -z (azimuth 0), the sky dome alone
+    s.camera([0, 0.9, 3.2], [0, 10.9, 3.2], 120, aspect=1.0, up=(0.0, 0.0, -1.0))
     return s
 
 
