@@ -35,6 +35,7 @@
 #include "film/film.h"
 #include "kernels/lights/sky_model.h"
 #include "render/render.h"
+#include "scene/optics.h"
 #include "scene/scene.h"
 #include "spectral/spectrum.h"
 
@@ -457,6 +458,84 @@ static void test_ground_irradiance(void **state)
     gj_scene_free(&s);
 }
 
+/* The sky seen through an ideal linear polarizer sheet (camera looking up, the sheet 0.5 m
+ * above it filling the view, pass axis world x, then world z): S0 = a^T C_e a, a the pass
+ * axis made transverse to the ray (the sheet's off-axis rule, kernels/optics/elements.h),
+ * i.e. L ((1 - D)/2 + D (e.a)^2): the sky's coherency through a Jones matrix T != I at the
+ * miss (gj_coherency_anchor). (Off axis the two projected pass axes are not orthogonal: the
+ * two images do not add up to the sky's S0.) */
+static void test_through_polarizer(void **state)
+{
+    (void)state;
+    const int W = 32;
+    const float lambda = 600.0f, sky[4] = { 30.0f, 20.0f, 1.5f, 3.14159265f };   /* the sun outside the view */
+    float sunf[3];
+    gj_sky_sun_direction(sky[0], sky[1], sunf);
+    double sun[3] = { sunf[0], sunf[1], sunf[2] };
+    double beta = gj_sky_angstrom_beta(sky[2]), m0 = gj_sky_air_mass(sunf[1]), dmax = dmax_ref(lambda, sky[2]);
+    const double o[3] = { 0, 0, 0 }, right[3] = { 1, 0, 0 }, up[3] = { 0, 0, 1 };   /* looking up */
+    gj_camera cam = camera(o, right, up, M_PI / 2, 1.0);
+    double *total = calloc((size_t)W * W, sizeof(double));
+    double worst = 0;
+    for (int k = 0; k < 2; k++) {
+        double ax[3] = { k == 0, 0, k == 1 };
+        gj_scene s;
+        make_scene(&s, 0);
+        s.materials = realloc(s.materials, 2 * sizeof(gj_material));
+        gj_material m = gj_test_lambert(0.0f);
+        m.optics.flags = GJ_OPTICS_ELEMENT;
+        m.optics.element.type = GJ_ELEMENT_LINEAR_POLARIZER;
+        for (int j = 0; j < 3; j++) m.optics.element.axis[j] = (float)ax[j];
+        m.optics.element.t_pass = 1.0f;
+        m.optics.element.t_block = 0.0f;
+        m.double_sided = 1;
+        s.materials[1] = m;
+        s.num_materials = 2;
+        const double a[3][3] = { { -3, 0.5, -3 }, { 3, 0.5, -3 }, { 3, 0.5, 3 } };
+        const double b[3][3] = { { -3, 0.5, -3 }, { 3, 0.5, 3 }, { -3, 0.5, 3 } };
+        add_tri(&s, a, 1);
+        add_tri(&s, b, 1);
+        gj_scene_compute_bounds(&s);
+        sums st;
+        gj_film *film = render_sky(&s, &cam, W, W, 64, 8, sky, lambda, &st);
+        size_t nd;
+        const float *d65 = gj_d65_table(&nd);
+        double scale = sky[3] * d65[(int)((lambda - 360) / 5)] * 0.010101273599490354;
+        for (int y = 0; y < W; y++)
+            for (int x = 0; x < W; x++) {
+                double want = 0;
+                for (int j = 0; j < 16; j++)
+                    for (int i = 0; i < 16; i++) {
+                        double d[3], e[3], pa[3];
+                        ray_dir(&cam, W, W, x + (i + 0.5) / 16, y + (j + 0.5) / 16, d);
+                        double cg = v_dot(d, sun);
+                        double L = gj_sky_relative_radiance((float)beta, (float)m0, (float)d[1], (float)cg, lambda);
+                        double D = dmax * (1 - cg * cg) / (1 + cg * cg);
+                        v_cross(d, sun, e);
+                        v_norm(e);
+                        double ad = v_dot(ax, d);
+                        for (int q = 0; q < 3; q++) pa[q] = ax[q] - ad * d[q];
+                        v_norm(pa);
+                        double ea = v_dot(e, pa);
+                        want += L * ((1 - D) / 2 + D * ea * ea) / 256;
+                    }
+                int p = y * W + x;
+                double got = st.s[0][p] / st.n[p] / scale;
+                total[p] += got;
+                double rel = fabs(got / want - 1);
+                if (rel > worst) worst = rel;
+            }
+        sums_free(&st);
+        gj_film_destroy(film);
+        gj_scene_free(&s);
+    }
+    free(total);
+    printf("  through a polarizer (axis x, then z): S0 / a^T C a - 1 at most %.2e\n", worst);
+    /* what is left is the 64-sample Sobol estimate of each pixel's integral (the intensity
+     * changes by a few % across a pixel of ~3 degrees): 1.8e-3 at 16 spp, 2.3e-4 at 64 */
+    assert_true(worst < 1e-3);
+}
+
 static void test_bad_options(void **state)
 {
     (void)state;
@@ -502,6 +581,7 @@ int main(void)
         cmocka_unit_test(test_dolp_great_circle),
         cmocka_unit_test(test_sky_colour),
         cmocka_unit_test(test_ground_irradiance),
+        cmocka_unit_test(test_through_polarizer),
     };
     return cmocka_run_group_tests_name("cl_sky", tests, gj_test_cl_setup, gj_test_cl_teardown);
 }
