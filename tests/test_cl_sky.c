@@ -536,6 +536,90 @@ static void test_through_polarizer(void **state)
     assert_true(worst < 1e-3);
 }
 
+/* A white Lambertian ground under an ideal linear polarizer sheet (pass axis x, 400 m wide at
+ * 2 m: the ground sees the sky through it; max depth 4 lets the shadow ray cross it): the
+ * radiance is (E_sun/2 cos + E_sky,filtered)/pi, E_sky,filtered = the sky's L ((1 - D)/2 +
+ * D (e.a)^2) cos over the hemisphere (unfiltered where a ray from the centre passes beside
+ * the sheet). Checks the shadow stage's walk with the sky's coherency (J_sh C_e J_sh^H) and a
+ * miss through the sheet after a depolarizing vertex. */
+static void test_ground_under_polarizer(void **state)
+{
+    (void)state;
+    const int W = 16;
+    const float lambda = 450.0f, sky[4] = { 40.0f, 30.0f, 1.0f, 2.0f };
+    gj_scene s;
+    make_scene(&s, 1);
+    s.materials = realloc(s.materials, 2 * sizeof(gj_material));
+    gj_material m = gj_test_lambert(0.0f);
+    m.optics.flags = GJ_OPTICS_ELEMENT;
+    m.optics.element.type = GJ_ELEMENT_LINEAR_POLARIZER;
+    m.optics.element.axis[0] = 1.0f;
+    m.optics.element.t_pass = 1.0f;
+    m.optics.element.t_block = 0.0f;
+    m.double_sided = 1;
+    s.materials[1] = m;
+    s.num_materials = 2;
+    const double a[3][3] = { { -200, 2, -200 }, { 200, 2, -200 }, { 200, 2, 200 } };
+    const double b[3][3] = { { -200, 2, -200 }, { 200, 2, 200 }, { -200, 2, 200 } };
+    add_tri(&s, a, 1);
+    add_tri(&s, b, 1);
+    gj_scene_compute_bounds(&s);
+    const double o[3] = { 0, 1, 0 }, right[3] = { 1, 0, 0 }, up[3] = { 0, 0, -1 };   /* looking down */
+    gj_camera cam = camera(o, right, up, 20.0 * M_PI / 180, 1.0);
+    sums st;
+    gj_film *film = render_sky(&s, &cam, W, W, 256, 4, sky, lambda, &st);
+    float sunf[3];
+    gj_sky_sun_direction(sky[0], sky[1], sunf);
+    double sun[3] = { sunf[0], sunf[1], sunf[2] };
+    float beta = gj_sky_angstrom_beta(sky[2]), m0 = gj_sky_air_mass(sunf[1]);
+    double dmax = dmax_ref(lambda, sky[2]), e_sky = 0, e_unpol = 0;
+    const int NM = 2000, NP = 1000;
+    for (int i = 0; i < NM; i++) {
+        double mu = (i + 0.5) / NM, st_ = sqrt(1 - mu * mu);
+        for (int j = 0; j < NP; j++) {
+            double ph = 2 * M_PI * (j + 0.5) / NP, d[3] = { st_ * cos(ph), mu, st_ * sin(ph) };
+            double cg = v_dot(d, sun);
+            double L = gj_sky_relative_radiance(beta, m0, (float)mu, (float)cg, lambda), f = 1;
+            double t = 2 / mu;   /* to the sheet's plane */
+            if (fabs(t * d[0]) < 200 && fabs(t * d[2]) < 200) {
+                double D = dmax * (1 - cg * cg) / (1 + cg * cg), e[3], pa[3] = { 1 - d[0] * d[0], -d[0] * d[1], -d[0] * d[2] };
+                v_cross(d, sun, e);
+                v_norm(e);
+                v_norm(pa);
+                double ea = v_dot(e, pa);
+                f = (1 - D) / 2 + D * ea * ea;
+            }
+            e_sky += L * f * mu;
+            e_unpol += L * (f < 1 ? 0.5 : 1) * mu;
+        }
+    }
+    e_sky *= 2 * M_PI / ((double)NM * NP);
+    e_unpol *= 2 * M_PI / ((double)NM * NP);
+    double e_sun = 0.5 * gj_sky_sun_transmittance(beta, m0, lambda) * sunf[1];
+    size_t nd;
+    const float *d65 = gj_d65_table(&nd);
+    double scale = sky[3] * d65[(int)((lambda - 360) / 5)] * 0.010101273599490354;
+    double want = scale * (e_sun + e_sky) / M_PI;
+    double sum = 0, sq = 0;
+    long n = 0;
+    for (int p = 0; p < W * W; p++) {
+        sum += st.s[0][p];
+        sq += st.s0sq[p];
+        n += st.n[p];
+    }
+    double mean = sum / n, se = sqrt(fmax(sq / n - mean * mean, 0) / n);
+    printf("  ground under a polarizer: %.5f +- %.5f (1 s.e.), expected %.5f (sun %.5f, sky %.5f); %+.2f s.e.\n", mean,
+           se, want, scale * e_sun / M_PI, scale * e_sky / M_PI, (mean - want) / se);
+    assert_true(fabs(mean - want) < 4 * se + 1e-4 * want);
+    /* the test sees the sky's polarization: an unpolarized sky would give this */
+    double unpol = scale * (e_sun + e_unpol) / M_PI;
+    printf("  (with an unpolarized sky: %.5f, %+.1f s.e. away)\n", unpol, (unpol - want) / se);
+    assert_true(fabs(unpol - want) > 8 * se);
+    sums_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&s);
+}
+
 static void test_bad_options(void **state)
 {
     (void)state;
@@ -582,6 +666,7 @@ int main(void)
         cmocka_unit_test(test_sky_colour),
         cmocka_unit_test(test_ground_irradiance),
         cmocka_unit_test(test_through_polarizer),
+        cmocka_unit_test(test_ground_under_polarizer),
     };
     return cmocka_run_group_tests_name("cl_sky", tests, gj_test_cl_setup, gj_test_cl_teardown);
 }
