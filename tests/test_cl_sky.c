@@ -111,6 +111,9 @@ static gj_camera camera(const double o[3], const double right[3], const double u
 
 /* ---- per-pixel sums of the samples -------------------------------------------- */
 
+/* extra build options of the render program (GJ_SKY_NEE_ONLY), or NULL */
+static const char *g_cl_options;
+
 typedef struct sums {
     int w, h, bad;
     double *s[4], *s0sq;
@@ -142,6 +145,7 @@ static gj_film *render_sky(const gj_scene *s, const gj_camera *cam, int w, int h
     o.env.type = GJ_ENV_SKY;
     memcpy(o.env.sky, sky, 4 * sizeof(float));
     o.fixed_lambda = fixed_lambda;
+    o.cl_options = g_cl_options;
     o.on_samples = on_samples;
     o.user = st;
     char err[1024] = "";
@@ -620,6 +624,66 @@ static void test_ground_under_polarizer(void **state)
     gj_scene_free(&s);
 }
 
+/* Mean Stokes vector (S0, S1, S2 and their standard errors) of a black glossy dielectric
+ * ground (glTF's coat, ior 1.5, roughness `rough`) seen at 60 degrees from the normal, direct
+ * light only; nee_only: the program built with GJ_SKY_NEE_ONLY (the sky by next-event
+ * estimation alone). */
+static void glossy_ground(float rough, int nee_only, double mean[3], double se[3])
+{
+    const int W = 16;
+    const float lambda = 550.0f, sky[4] = { 35.0f, 180.0f, 2.0f, 2.0f };   /* the sun behind the camera */
+    gj_scene s;
+    make_scene(&s, 1);
+    s.materials[0].specular = 1.0f;
+    s.materials[0].roughness = rough;
+    s.materials[0].base_color[0] = s.materials[0].base_color[1] = s.materials[0].base_color[2] = 0.0f;
+    /* looking down -z at 30 degrees below the horizon */
+    const double o[3] = { 0, 1, 3 }, right[3] = { 1, 0, 0 }, up[3] = { 0, 0.8660254037844386, -0.5 };
+    gj_camera cam = camera(o, right, up, 10.0 * M_PI / 180, 1.0);
+    sums st;
+    g_cl_options = nee_only ? "-DGJ_SKY_NEE_ONLY" : NULL;
+    gj_film *film = render_sky(&s, &cam, W, W, 256, 2, sky, lambda, &st);
+    g_cl_options = NULL;
+    double sum[3] = { 0, 0, 0 }, sq = 0;
+    long n = 0;
+    for (int p = 0; p < W * W; p++) {
+        for (int j = 0; j < 3; j++) sum[j] += st.s[j][p];
+        sq += st.s0sq[p];
+        n += st.n[p];
+    }
+    /* S1, S2's standard errors bounded by S0's spread (|S1|, |S2| <= S0 in every sample) */
+    for (int j = 0; j < 3; j++) {
+        mean[j] = sum[j] / n;
+        se[j] = sqrt(fmax(sq / n - (sum[0] / n) * (sum[0] / n), 0) / n);
+    }
+    sums_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&s);
+}
+
+/* The glossy (Jones) lobe's light from the polarized sky by two estimators: MIS of next-event
+ * estimation and BSDF rays (the BSDF rays take most of it at this roughness: their misses
+ * apply T J C_e J^H T^H), and next-event estimation alone (the shadow stage's M C_e M^H,
+ * M = T J in sh_M): the means must agree. The sky's light is polarized here (E horizontal,
+ * s-polarized for the ground), so a shadow stage using C = P/2 fails it. */
+static void test_glossy_nee_only(void **state)
+{
+    (void)state;
+    const float roughs[2] = { 0.3f, 0.6f };
+    for (int r = 0; r < 2; r++) {
+        double a[3], sa[3], b[3], sb[3];
+        glossy_ground(roughs[r], 0, a, sa);
+        glossy_ground(roughs[r], 1, b, sb);
+        for (int j = 0; j < 2; j++) {
+            double z = (a[j] - b[j]) / sqrt(sa[j] * sa[j] + sb[j] * sb[j]);
+            printf("  glossy ground (roughness %.1f) S%d: MIS %.6f +- %.6f, sky by NEE alone %.6f +- %.6f: %+.2f s.e.\n",
+                   roughs[r], j, a[j], sa[j], b[j], sb[j], z);
+            assert_true(fabs(z) < 4.5);
+        }
+        assert_true(fabs(a[1]) > 0.05 * a[0]);   /* the light reflected is polarized */
+    }
+}
+
 static void test_bad_options(void **state)
 {
     (void)state;
@@ -667,6 +731,7 @@ int main(void)
         cmocka_unit_test(test_ground_irradiance),
         cmocka_unit_test(test_through_polarizer),
         cmocka_unit_test(test_ground_under_polarizer),
+        cmocka_unit_test(test_glossy_nee_only),
     };
     return cmocka_run_group_tests_name("cl_sky", tests, gj_test_cl_setup, gj_test_cl_teardown);
 }

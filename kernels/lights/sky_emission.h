@@ -2,7 +2,11 @@
  * sky's polarized radiance (coherency C_e = L C, PHYSICS.md s. 2) and, inside its disk, the
  * sun's unpolarized radiance, each MIS-weighted (power heuristic) against its own light
  * sampling at the previous vertex: the sky by the tabulated CDF (gj_env_pdf), the sun by
- * its cone. Called by gj_shade_miss (shade/emission.h). */
+ * its cone. Called by gj_shade_miss (shade/emission.h).
+ *
+ * GJ_SKY_NEE_ONLY (a build option for tests, GJPT_CL_OPTIONS / gj_render_options.cl_options):
+ * the sky reaches a scattering vertex by next-event estimation alone (weight 1 there, 0 for
+ * the BSDF rays' misses), so that a test compares the shadow stage's path with the misses'. */
 #ifndef GJ_LIGHTS_SKY_EMISSION_H
 #define GJ_LIGHTS_SKY_EMISSION_H
 
@@ -21,6 +25,9 @@ GJ_INLINE void gj_shade_miss_sky(const gj_scene_data *sd, gj_shade_path *pt)
         float mis = 1.0f;
         if (pt->depth > 1 && fr->env_light >= 0)
             mis = gj_mis_power(pt->pdf_prev, sd->lights[fr->env_light].pmf * gj_env_pdf(fr, sd->env_cdf, d));
+#ifdef GJ_SKY_NEE_ONLY
+        if (pt->depth > 1 && !isinf(pt->pdf_prev)) mis = 0.0f;
+#endif
 #ifndef GJ_NO_POLARIZATION
         uint f = pt->flags;
         if ((f & GJ_PATH_T_IDENTITY) && (f & GJ_PATH_DEPOLARIZED))

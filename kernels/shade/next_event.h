@@ -47,6 +47,9 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
         ls.Li = gj_mat_emission_textured(&sd->mats[tri_mat[ls.prim]], sd->textures, sd->texels, sd->tri_uvs,
                                          sd->uplift, sd->d65, ls.prim, ls.bary.x, ls.bary.y, lambda);
     gj_bsdf_value bv = gj_bsdf_eval(bsdf, ns, ngf, wo, ls.wi);
+#ifdef GJ_SKY_NEE_ONLY
+    if (ls.prim == GJ_LIGHT_PRIM_SKY) bv.pdf_depol = bv.pdf_jones = 0.0f;   /* tests: lights/sky_emission.h */
+#endif
     int delta_light = isinf(ls.pdf);
     float c_d = 0.0f, c_s = 0.0f;
     if (bv.flags & GJ_BSDF_LOBE_DEPOL)
