@@ -19,6 +19,7 @@
 #include "film/spectral_bins.h"
 #include "film/spectral_film.h"
 #include "cli/merge.h"
+#include "cli/trace.h"
 #include "cli/devices.h"
 #include "render/render_identity.h"
 #include "render/sample_ranges.h"
@@ -128,6 +129,8 @@ static void usage(FILE *f)
         "\n"
         "  render merge A.exr B.exr ... -o OUT.exr [output options]: adds partial renders of the same\n"
         "  scene and options (--samples ranges that do not overlap) weighted by their sample counts.\n"
+        "  render trace SCENE --ray OX,OY,OZ,DX,DY,DZ [--lambda NM] [--branch r|t,...] [--json]: one ray\n"
+        "  through the specular interfaces, its vertices and polarization ray-tracing matrix (docs/trace.md).\n"
         "\n"
         "Environment variables and defaults: docs/cli.md.\n"
         "Exit codes (shared with gjm, docs/cli.md): %d ok, %d usage, %d bad scene or input file, %d OpenCL/device or kernel\n"
@@ -471,6 +474,7 @@ static int load_resume(cli *c, const char *identity, gj_film **film, gj_film_sta
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "merge") == 0) return gj_cli_merge(argc - 1, argv + 1);
+    if (argc > 1 && strcmp(argv[1], "trace") == 0) return gj_cli_trace(argc - 1, argv + 1);
     cli c;
     if (parse_args(argc, argv, &c)) return GJ_EXIT_USAGE;
     if (c.list_devices) return gj_cl_list_devices(stdout) ? GJ_EXIT_OPENCL : GJ_EXIT_OK;

@@ -1,0 +1,203 @@
+/* `render trace` (docs/trace.md): one ray followed deterministically through the scene's
+ * specular interfaces, one work-item, with the renderer's scene buffers and the renderer's
+ * interface functions (the BSDF sampler of materials/bsdf.h for smooth dielectrics, smooth
+ * conductors and thin films; render/sheet.h for optical elements), so that the trace is the
+ * renderer's physics, not a second copy. Built as a program of its own (host/render/
+ * trace_stage.c); it takes the stages' arguments (stages/kernel_args.h) and two of its own
+ * (kernels/trace/trace_layout.h).
+ *
+ * Direction conventions. The trace ray is the LIGHT's direction of travel d. The renderer's
+ * sampler is called backward, as a camera path would call it, with wo = -d: it returns the
+ * continuing direction wi (the light's exit direction d_out = wi) and the interface-form
+ * J_b = a_s s s^T + a_p p_out p_in^T mapping light arriving along -wi = -d_out to light
+ * leaving along wo = -d. Reciprocity (Lorentz; the radiance-normalised t' of fresnel.h is
+ * symmetric in the two media) gives the forward matrix as its transpose,
+ *     J_f = J_b^T = a_s s s^T + a_p p_in p_out^T,
+ * which maps the field arriving along d to the field leaving along d_out (docs/trace.md
+ * s. "Conventions" derives it). Sheets are evaluated forward directly: gj_sheet_jones with
+ * w_light = d.
+ *
+ * The glTF mix (bsdf.h: conductor with probability metallic, glass with (1 - metallic)
+ * transmission, else coated diffuse; then the film with probability irid_factor) is not
+ * sampled: the trace follows the most probable component (ties: conductor, then glass), and
+ * the film when irid_factor > 1/2 (gj_bsdf_setup_mr called with the uniform number at the
+ * middle of that component's interval). */
+#include "stages/kernel_args.h"
+#include "aov/aov_trace.h"
+#include "materials/bsdf.h"
+#include "materials/material_textures.h"
+#include "render/sheet.h"
+#include "spectral/uplift.h"
+#include "trace/trace_layout.h"
+
+/* The component of material m the trace follows at barycentrics (u, v) of prim, with the
+ * per-hit inputs of shade/bsdf_bounce.h gj_shade_bsdf_setup (base colour, metallic-roughness
+ * and iridescence textures). */
+GJ_INLINE gj_bsdf gj_trace_bsdf(const gj_scene_data *sd, int m, int prim, float u, float v, float lambda)
+{
+    __global const gj_gpu_material *mat = &sd->mats[m];
+    __global const gj_gpu_bsdf *rec = &sd->bsdfs[m];
+    float4 base = vload4(0, mat->base);
+    float rho;
+    if (mat->base_tex >= 0) {
+        float2 uv = gj_tex_uv(sd->tri_uvs, prim, mat->base_texcoord, mat->tex_xf, u, v);
+        float4 texc = gj_tex_sample_srgb(sd->texels, sd->textures[mat->base_tex], uv);
+        float c[3];
+        gj_uplift_lookup(sd->uplift, texc.x * mat->base_rgb[0], texc.y * mat->base_rgb[1], texc.z * mat->base_rgb[2], c);
+        rho = gj_sigmoid_eval(c[0], c[1], c[2], lambda);
+    } else {
+        rho = gj_sigmoid_eval(base.x, base.y, base.z, lambda);
+    }
+    float film_t = gj_mat_film_t(mat, sd->textures, sd->texels, sd->tri_uvs, prim, u, v);
+    float metallic = rec->metallic, alpha = rec->alpha;
+    if (mat->mr_tex >= 0) {
+        float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, prim, u, v);
+        metallic *= mr.x;
+        alpha = gj_ggx_alpha(mat->roughness * mr.y);
+    }
+    float pm = metallic, pt = rec->transmission;
+    float p_glass = (1.0f - pm) * pt, p_diffuse = (1.0f - pm) * (1.0f - pt);
+    float us;
+    if (pm >= p_glass && pm >= p_diffuse) us = 0.5f * pm;
+    else if (p_glass >= p_diffuse) us = pm + (1.0f - pm) * 0.5f * pt;
+    else us = pm + (1.0f - pm) * (pt + 0.5f * (1.0f - pt));
+    return gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, metallic, alpha, us);
+}
+
+/* The forward matrix of a backward-sampled interface: J_b^T (see the top). */
+GJ_INLINE cmat3 gj_trace_forward(gj_jones_iface j)
+{
+    real3 t = j.p_in;
+    j.p_in = j.p_out;
+    j.p_out = t;
+    return gj_jones_iface_matrix(j);
+}
+
+GJ_INLINE void gj_trace_store3(__global float *o, int off, float3 v)
+{
+    o[off] = v.x;
+    o[off + 1] = v.y;
+    o[off + 2] = v.z;
+}
+
+__kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float *tout)
+{
+    if (get_global_id(0) != 0) return;
+    GJ_SCENE_DATA(sd);
+    float3 org = (float3)(tin[0], tin[1], tin[2]);
+    float3 d = normalize((float3)(tin[3], tin[4], tin[5]));
+    float lambda = tin[6];
+    int max_vertices = (int)tin[7], n_branch = (int)tin[8];
+    __global const float *branch = tin + GJ_TRACE_IN_FLOATS;
+    /* The transverse part of the PRT so far, for the default branch (the one whose output
+     * carries more of unpolarized light entering along the first direction). */
+    cmat3 P = cm3_projector(d);
+    float tmin = 0.0f;
+    int nv = 0, n_diel = 0, stop = GJ_TRACE_ESCAPED, stop_mat = -1;
+    float alpha_stop = 0.0f;
+    float3 stop_p = org;
+    for (;;) {
+        gj_hit h;
+        if (!gj_aov_closest_surface(&sd, org, d, tmin, &h)) break;
+        int prim = h.prim, m = sd.tri_mat[prim];
+        __global const float4 *tris = sd.tris;
+        float3 v0 = tris[3 * prim].xyz, v1 = tris[3 * prim + 1].xyz, v2 = tris[3 * prim + 2].xyz;
+        float3 p = (1.0f - h.u - h.v) * v0 + h.u * v1 + h.v * v2;
+        float3 ng = normalize(cross(v1 - v0, v2 - v0));
+        int front = dot(ng, d) < 0.0f;
+        __global const gj_gpu_optics *opt = &sd.optics[m];
+        stop_p = p;
+        stop_mat = m;
+        if (nv >= max_vertices) { stop = GJ_TRACE_MAX_REACHED; break; }
+        if (opt->flags & GJ_OPT_MEDIUM) { stop = GJ_TRACE_MEDIUM; break; }
+        __global float *o = tout + GJ_TRACE_HEAD_FLOATS + (size_t)nv * GJ_TRACE_VERTEX_FLOATS;
+        for (int k = 0; k < GJ_TRACE_VERTEX_FLOATS; k++) o[k] = 0.0f;
+        float3 d_out = d, normal = front ? ng : -ng;
+        cmat3 J;
+        int kind, flags = 0;
+        float n_in = 1.0f, n_out = 1.0f;
+        if (opt->flags & GJ_OPT_SHEET) {
+            J = gj_sheet_jones(opt, d, ng, lambda);
+            kind = GJ_TRACE_SHEET;
+        } else {
+            __global const gj_gpu_bsdf *rec = &sd.bsdfs[m];
+            if (!front && !(sd.mats[m].flags & GJ_MAT_DOUBLE_SIDED) && !(rec->transmission > 0.0f)) {
+                stop = GJ_TRACE_BACK_FACE;
+                break;
+            }
+            gj_bsdf b = gj_trace_bsdf(&sd, m, prim, h.u, h.v, lambda);
+            if (b.kind == GJ_BSDF_COATED_DIFFUSE) { stop = GJ_TRACE_DIFFUSE; break; }
+            if (!(b.alpha < GJ_BSDF_SMOOTH_ALPHA)) { stop = GJ_TRACE_ROUGH; alpha_stop = b.alpha; break; }
+            float3 ns = gj_aov_shading_normal(&sd, prim, h.u, h.v, ng);
+            float3 wo = -d;
+            gj_bsdf_frame f = gj_bsdf_frame_at(&b, ns, ng, wo);
+            normal = f.nf;
+            if (b.film) {
+                flags |= GJ_TRACE_F_FILM;
+                o[GJ_TRACE_V_FILM] = b.film_ior;
+                o[GJ_TRACE_V_FILM + 1] = b.film_d;
+            }
+            gj_bsdf_sampled r;
+            if (b.kind == GJ_BSDF_CONDUCTOR) {
+                r = gj_bsdf_sample(&b, ns, ng, wo, 0.5f, 0.5f, 0.5f);
+                kind = GJ_TRACE_CONDUCTOR;
+                o[GJ_TRACE_V_METAL] = b.n_metal.x;
+                o[GJ_TRACE_V_METAL + 1] = b.n_metal.y;
+            } else {
+                /* u_lobe 0: reflection (refraction only where P_r = 0); 1: refraction, or
+                 * reflection where refraction is impossible (dielectric.h). */
+                gj_bsdf_sampled rr = gj_bsdf_sample(&b, ns, ng, wo, 0.0f, 0.5f, 0.5f);
+                gj_bsdf_sampled rt = gj_bsdf_sample(&b, ns, ng, wo, 1.0f, 0.5f, 0.5f);
+                int has_r = !(rr.flags & (GJ_BSDF_ABSORBED | GJ_BSDF_TRANSMISSION));
+                int has_t = !(rt.flags & GJ_BSDF_ABSORBED) && (rt.flags & GJ_BSDF_TRANSMISSION);
+                if (!has_t && !(rt.flags & GJ_BSDF_ABSORBED)) flags |= GJ_TRACE_F_TIR;
+                int want;
+                if (n_diel < n_branch) {
+                    want = (int)branch[n_diel];
+                    flags |= GJ_TRACE_F_ASKED;
+                } else {
+                    float er = has_r ? cm3_frobenius2(cm3_mul(gj_trace_forward(rr.J), P)) : -1.0f;
+                    float et = has_t ? cm3_frobenius2(cm3_mul(gj_trace_forward(rt.J), P)) : -1.0f;
+                    want = et > er ? GJ_TRACE_BRANCH_T : GJ_TRACE_BRANCH_R;
+                }
+                n_diel++;
+                if (want == GJ_TRACE_BRANCH_T && !has_t) want = GJ_TRACE_BRANCH_R;   /* TIR: only r */
+                if (want == GJ_TRACE_BRANCH_R && !has_r) want = GJ_TRACE_BRANCH_T;   /* index matched */
+                r = want == GJ_TRACE_BRANCH_T ? rt : rr;
+                kind = want == GJ_TRACE_BRANCH_T ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION;
+                n_in = f.n_o;
+                n_out = kind == GJ_TRACE_REFRACTION ? f.n_x : f.n_o;
+            }
+            if (r.flags & GJ_BSDF_ABSORBED) { stop = GJ_TRACE_ABSORBED; break; }
+            d_out = normalize(r.wi);
+            J = gj_trace_forward(r.J);
+        }
+        P = cm3_mul(J, P);
+        gj_trace_store3(o, GJ_TRACE_V_POS, p);
+        gj_trace_store3(o, GJ_TRACE_V_IN, d);
+        gj_trace_store3(o, GJ_TRACE_V_OUT, d_out);
+        gj_trace_store3(o, GJ_TRACE_V_NORMAL, normal);
+        o[GJ_TRACE_V_KIND] = (float)kind;
+        o[GJ_TRACE_V_MATERIAL] = (float)m;
+        o[GJ_TRACE_V_FLAGS] = (float)flags;
+        o[GJ_TRACE_V_N_IN] = n_in;
+        o[GJ_TRACE_V_N_OUT] = n_out;
+        o[GJ_TRACE_V_COS_IN] = fabs(dot(d, normal));
+        o[GJ_TRACE_V_COS_OUT] = fabs(dot(d_out, normal));
+        for (int k = 0; k < 9; k++) {
+            o[GJ_TRACE_V_J + 2 * k] = J.m[k].x;
+            o[GJ_TRACE_V_J + 2 * k + 1] = J.m[k].y;
+        }
+        nv++;
+        org = p;
+        d = d_out;
+        tmin = fr->ray_eps;
+        stop_mat = -1;
+    }
+    tout[GJ_TRACE_H_STOP] = (float)stop;
+    tout[GJ_TRACE_H_VERTICES] = (float)nv;
+    tout[GJ_TRACE_H_MATERIAL] = (float)stop_mat;
+    gj_trace_store3(tout, GJ_TRACE_H_POS, stop_p);
+    gj_trace_store3(tout, GJ_TRACE_H_DIR, d);
+    tout[GJ_TRACE_H_ALPHA] = alpha_stop;
+}

@@ -1,0 +1,64 @@
+/* The polarization ray trace's input and output (kernels/stages/trace.cl, `render trace`,
+ * docs/trace.md), shared with the host (host/render/trace_stage.c). Plain floats.
+ *
+ * Input (GJ_TRACE_IN_FLOATS + branches): origin (3), direction (3, unit), lambda (nm),
+ * max vertices, number of branch letters, then one code per smooth-dielectric vertex in
+ * order (GJ_TRACE_BRANCH_R / _T; beyond the list: the more energetic branch).
+ *
+ * Output: a header of GJ_TRACE_HEAD_FLOATS, then GJ_TRACE_VERTEX_FLOATS per vertex. Each
+ * vertex's Jones matrix J is the forward one (the field arriving along `in` to the field
+ * leaving along `out`, flux-normalised amplitudes, 3x3 complex, row-major re, im pairs). */
+#ifndef GJ_TRACE_TRACE_LAYOUT_H
+#define GJ_TRACE_TRACE_LAYOUT_H
+
+#define GJ_TRACE_MAX_VERTICES 1024
+#define GJ_TRACE_IN_FLOATS 9
+#define GJ_TRACE_BRANCH_R 0
+#define GJ_TRACE_BRANCH_T 1
+
+/* Why the trace stopped (header GJ_TRACE_H_STOP). */
+#define GJ_TRACE_ESCAPED 0       /* the ray left the scene */
+#define GJ_TRACE_MAX_REACHED 1   /* --max-vertices vertices were traced; the next hit is the stop point */
+#define GJ_TRACE_ROUGH 2         /* a rough (GGX) conductor or dielectric */
+#define GJ_TRACE_DIFFUSE 3       /* a diffuse (coated or bare Lambertian) surface */
+#define GJ_TRACE_BACK_FACE 4     /* the back face of a one-sided opaque material (black in renders) */
+#define GJ_TRACE_MEDIUM 5        /* a GJPT_materials_medium boundary (media are not traced) */
+#define GJ_TRACE_ABSORBED 6      /* the interface gave no direction (e.g. below the geometric surface) */
+
+/* Header. */
+#define GJ_TRACE_H_STOP 0        /* GJ_TRACE_* */
+#define GJ_TRACE_H_VERTICES 1    /* vertices traced */
+#define GJ_TRACE_H_MATERIAL 2    /* material at the stop point, -1: none (escaped) */
+#define GJ_TRACE_H_POS 3         /* 3: the stop point (escaped: the last origin) */
+#define GJ_TRACE_H_DIR 6         /* 3: the ray's direction there */
+#define GJ_TRACE_H_ALPHA 9       /* GGX alpha of a rough stop */
+#define GJ_TRACE_HEAD_FLOATS 12
+
+/* Vertex kinds. */
+#define GJ_TRACE_REFLECTION 1    /* reflection at a smooth dielectric (branch r) */
+#define GJ_TRACE_REFRACTION 2    /* refraction at a smooth dielectric (branch t) */
+#define GJ_TRACE_CONDUCTOR 3     /* reflection at a smooth conductor */
+#define GJ_TRACE_SHEET 4         /* a thin optical element (polarizer, retarder): straight through */
+
+/* One vertex. */
+#define GJ_TRACE_V_POS 0         /* 3 */
+#define GJ_TRACE_V_IN 3          /* 3: the incident direction (unit) */
+#define GJ_TRACE_V_OUT 6         /* 3: the exit direction */
+#define GJ_TRACE_V_NORMAL 9      /* 3: the (shading) normal on the incident side */
+#define GJ_TRACE_V_KIND 12       /* GJ_TRACE_REFLECTION ... */
+#define GJ_TRACE_V_MATERIAL 13
+#define GJ_TRACE_V_FLAGS 14      /* GJ_TRACE_F_* */
+#define GJ_TRACE_V_N_IN 15       /* index on the incident side */
+#define GJ_TRACE_V_N_OUT 16      /* index on the exit side (reflection: n_in) */
+#define GJ_TRACE_V_COS_IN 17     /* |in . normal| */
+#define GJ_TRACE_V_COS_OUT 18    /* |out . normal| */
+#define GJ_TRACE_V_METAL 19      /* 2: the conductor's n, k */
+#define GJ_TRACE_V_FILM 21       /* 2: thin film index, thickness (nm) where GJ_TRACE_F_FILM */
+#define GJ_TRACE_V_J 23          /* 18: J, row-major, (re, im) */
+#define GJ_TRACE_VERTEX_FLOATS 41
+
+#define GJ_TRACE_F_TIR 1         /* total internal reflection (the t branch does not exist) */
+#define GJ_TRACE_F_FILM 2        /* the interface is a thin-film stack (KHR_materials_iridescence) */
+#define GJ_TRACE_F_ASKED 4       /* the branch came from --branch (else the more energetic one) */
+
+#endif
