@@ -1,0 +1,424 @@
+/* `render trace` (docs/trace.md): the polarization ray trace against analytic optics and the
+ * reference data, through the host function (gj_trace_run) on the test device, and its command
+ * line through the real binary ($GJPT_RENDER, default <source dir>/build/render):
+ * - one smooth glass plane (ior 1.5, KHR_materials_transmission): the reflected r_s, r_p and
+ *   the refracted t_s, t_p (the Fresnel field amplitudes of prt_fresnel) read off the 3x3 PRT
+ *   matrix in the s, p frames, air -> glass and glass -> air (total internal reflection
+ *   included), against shared/reference/optics/interfaces.csv (tests/data/optics) to 1e-5;
+ * - two fold mirrors (smooth conductors, out of one plane): the trace's P equals the product of
+ *   the two single-mirror traces' P to 1e-6;
+ * - total internal reflection: the s-p phase difference arg(r_p / r_s) at
+ *   cos theta = sqrt((1 - eta^2) / (1 + eta^2)) equals Azzam's maximum
+ *   2 atan((1 - eta^2) / (2 eta)), eta = 1/1.5, to 1e-5, and is smaller 1 degree either side;
+ * - P k_in = k_out (a glass slab, in and out, and a TIR trace), and the flux-normalised R and T
+ *   branches of the lossless plane: |P_r e|^2 + |P_t e|^2 = 1 for e = s and p, to 2e-6;
+ * - bad input: malformed --ray, a zero direction, a bad --branch letter, a missing scene: the
+ *   documented exit codes (1, 1, 1, 2) and a message naming the problem.
+ * Tolerances: the kernel works in float32 (the renderer's precision); an amplitude of a few
+ * float operations is good to a few 1e-7, so 1e-5 (the brief's figure) has a wide margin, and
+ * the energy sums (squares of those) 2e-6. */
+#include <complex.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "common/cl_fixture.h"
+#include "common/gltf_writer.h"
+#include "common/render_child.h"
+#include "common/test_util.h"
+#include "core/exit_codes.h"
+#include "render/trace_stage.h"
+
+static char g_dir[512];
+static char g_render[1024];
+static char g_plane[1024], g_slab[1024], g_mirror1[1024], g_mirror2[1024], g_mirrors[1024];
+
+static const double k_pi = 3.14159265358979323846;
+
+#define GLASS_MATERIALS                                                                                      \
+    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.5}}}]"
+#define GLASS_EXTENSIONS "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\"]"
+#define MIRROR_MATERIALS                                                                                     \
+    "[{\"name\":\"mirror\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.9,0.8,0.7,1],"                \
+    "\"metallicFactor\":1,\"roughnessFactor\":0}}]"
+
+/* A square of half-size a centred at c in the plane spanned by u, v (front normal u x v). */
+static gj_test_quad square(const double c[3], const double u[3], const double v[3], double a)
+{
+    gj_test_quad q;
+    const double su[4] = {-1, 1, 1, -1}, sv[4] = {-1, -1, 1, 1};
+    for (int i = 0; i < 4; i++)
+        for (int k = 0; k < 3; k++) q.p[i][k] = (float)(c[k] + a * (su[i] * u[k] + sv[i] * v[k]));
+    q.material = 0;
+    return q;
+}
+
+static void copy_path(char *dst, const char *src) { snprintf(dst, 1024, "%s", src); }
+
+static int setup(void **state)
+{
+    if (gj_test_cl_setup(state)) return -1;
+    snprintf(g_dir, sizeof g_dir, "%s", gj_test_temp_dir("trace"));
+    const char *r = getenv("GJPT_RENDER");
+    snprintf(g_render, sizeof g_render, "%s", r ? r : GJPT_SOURCE_DIR "/build/render");
+    const double o[3] = {0, 0, 0}, ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0};
+    /* the plane z = 0, front +z, glass below */
+    gj_test_quad plane = square(o, ex, ey, 10.0);
+    copy_path(g_plane, gj_test_write_quads(g_dir, "plane", &plane, 1, GLASS_MATERIALS, GLASS_EXTENSIONS, NULL));
+    gj_test_quad box[6];
+    const float lo[3] = {-5, -5, -1}, hi[3] = {5, 5, 0};
+    gj_test_box_quads(lo, hi, 0, box);
+    copy_path(g_slab, gj_test_write_quads(g_dir, "slab", box, 6, GLASS_MATERIALS, GLASS_EXTENSIONS, NULL));
+    /* Mirror 1 at the origin, normal (1, 0, 1)/sqrt2: -z -> +x. Mirror 2 at (3, 0, 0), normal
+     * (-1, 1, 0)/sqrt2: +x -> +y (a fold out of the first plane of incidence). */
+    const double h = sqrt(0.5);
+    const double u1[3] = {h, 0, -h}, c2[3] = {3, 0, 0}, u2[3] = {0, 0, 1}, v2[3] = {h, h, 0};
+    gj_test_quad m[2] = {square(o, u1, ey, 0.5), square(c2, u2, v2, 0.5)};
+    copy_path(g_mirror1, gj_test_write_quads(g_dir, "mirror1", &m[0], 1, MIRROR_MATERIALS, "", NULL));
+    copy_path(g_mirror2, gj_test_write_quads(g_dir, "mirror2", &m[1], 1, MIRROR_MATERIALS, "", NULL));
+    copy_path(g_mirrors, gj_test_write_quads(g_dir, "mirrors", m, 2, MIRROR_MATERIALS, "", NULL));
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    gj_test_remove_dir(g_dir);
+    return gj_test_cl_teardown(state);
+}
+
+/* Traces (org, dir) at 550 nm through the scene at path; branches "rt..." or NULL. */
+static void trace(const char *path, const double org[3], const double dir[3], const char *branches,
+                  gj_trace_result *res)
+{
+    gj_scene s;
+    gj_test_load_scene(path, &s);
+    int codes[64], n = 0;
+    for (const char *p = branches; p && *p; p++) codes[n++] = *p == 't' ? GJ_TRACE_BRANCH_T : GJ_TRACE_BRANCH_R;
+    gj_trace_request rq;
+    memset(&rq, 0, sizeof rq);
+    memcpy(rq.origin, org, sizeof rq.origin);
+    memcpy(rq.dir, dir, sizeof rq.dir);
+    rq.lambda = 550.0;
+    rq.max_vertices = 16;
+    rq.num_branches = n;
+    rq.branches = codes;
+    char err[2048];
+    int rc = gj_trace_run(&g_cl, &s, &rq, res, err, sizeof err);
+    if (rc) fail_msg("gj_trace_run: %s", err);
+    gj_scene_free(&s);
+}
+
+/* a^T M b for real a, b. */
+static double complex sandwich(const gj_trace_cmat M, const double a[3], const double b[3])
+{
+    double complex r = 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) r += a[i] * (M[3 * i + j][0] + I * M[3 * i + j][1]) * b[j];
+    return r;
+}
+
+static void cross3(const double a[3], const double b[3], double r[3])
+{
+    r[0] = a[1] * b[2] - a[2] * b[1];
+    r[1] = a[2] * b[0] - a[0] * b[2];
+    r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* |M e|^2 for a real e. */
+static double norm2_apply(const gj_trace_cmat M, const double e[3])
+{
+    double s = 0;
+    for (int i = 0; i < 3; i++) {
+        double complex x = 0;
+        for (int j = 0; j < 3; j++) x += (M[3 * i + j][0] + I * M[3 * i + j][1]) * e[j];
+        s += creal(x * conj(x));
+    }
+    return s;
+}
+
+static double g_worst_ref;   /* the largest |difference| from the reference of test_plane_against_reference */
+
+static void assert_cclose(double complex got, double re, double im, double tol, const char *what, double angle)
+{
+    g_worst_ref = fmax(g_worst_ref, cabs(got - (re + I * im)));
+    if (cabs(got - (re + I * im)) > tol)
+        fail_msg("%s at %g deg: %.9f%+.9fi, reference %.9f%+.9fi (|diff| %.3g > %g)", what, angle, creal(got),
+                 cimag(got), re, im, cabs(got - (re + I * im)), tol);
+}
+
+/* The ray onto the plane z = 0 at theta from the normal, in the xz plane: from above (air) or
+ * below (glass); s = (0, -1, 0) = normalize(d x z) for both. */
+static void plane_ray(double theta, int from_below, double org[3], double dir[3])
+{
+    double sn = sin(theta), cs = cos(theta);
+    org[0] = -sn;
+    org[1] = 0;
+    org[2] = from_below ? -cs : cs;
+    dir[0] = sn;
+    dir[1] = 0;
+    dir[2] = from_below ? cs : -cs;
+}
+
+typedef struct ref_row {
+    double n_i, n_t, angle, rs[2], rp[2], ts[2], tp[2];
+} ref_row;
+
+static int load_interfaces(ref_row *rows, int cap)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/tests/data/optics/interfaces.csv", GJPT_SOURCE_DIR);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[1024];
+    assert_non_null(fgets(line, sizeof line, f)); /* header */
+    int n = 0;
+    while (n < cap && fgets(line, sizeof line, f)) {
+        ref_row *r = &rows[n];
+        double nt_im;
+        if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &r->n_i, &r->n_t, &nt_im, &r->angle,
+                   &r->rs[0], &r->rs[1], &r->rp[0], &r->rp[1], &r->ts[0], &r->ts[1], &r->tp[0], &r->tp[1]) == 12)
+            n++;
+    }
+    fclose(f);
+    return n;
+}
+
+/* Every 5 degrees of the air -> 1.5 and 1.5 -> air rows: r (branch r) and t (branch t, below
+ * the critical angle) from the PRT matrix. */
+static void test_plane_against_reference(void **state)
+{
+    (void)state;
+    static ref_row rows[2048];
+    int n = load_interfaces(rows, 2048), checked = 0;
+    for (int i = 0; i < n; i++) {
+        const ref_row *r = &rows[i];
+        int from_below = r->n_i == 1.5 && r->n_t == 1.0;
+        if (!(from_below || (r->n_i == 1.0 && r->n_t == 1.5))) continue;
+        if ((int)r->angle % 5 != 0 || r->angle > 85) continue;
+        double th = r->angle * k_pi / 180.0, org[3], dir[3];
+        plane_ray(th, from_below, org, dir);
+        const double s[3] = {0, -1, 0};
+        gj_trace_result res;
+        trace(g_plane, org, dir, "r", &res);
+        assert_int_equal(res.num_vertices, 1);
+        assert_int_equal(res.v[0].kind, GJ_TRACE_REFLECTION);
+        double p_in[3], p_out[3];
+        cross3(res.v[0].in, s, p_in);
+        cross3(res.v[0].out, s, p_out);
+        assert_cclose(sandwich(res.P, s, s), r->rs[0], r->rs[1], 1e-5, from_below ? "r_s glass->air" : "r_s air->glass",
+                      r->angle);
+        assert_cclose(sandwich(res.P, p_out, p_in), r->rp[0], r->rp[1], 1e-5,
+                      from_below ? "r_p glass->air" : "r_p air->glass", r->angle);
+        gj_trace_result_free(&res);
+        checked++;
+        if (r->ts[0] == 0.0 && r->ts[1] == 0.0) continue;
+        int tir = from_below && sin(th) * 1.5 >= 1.0;
+        trace(g_plane, org, dir, "t", &res);
+        assert_int_equal(res.num_vertices, 1);
+        assert_int_equal(res.v[0].kind, tir ? GJ_TRACE_REFLECTION : GJ_TRACE_REFRACTION);
+        if (!tir) {
+            cross3(res.v[0].in, s, p_in);
+            cross3(res.v[0].out, s, p_out);
+            assert_cclose(sandwich(res.P_fresnel, s, s), r->ts[0], r->ts[1], 1e-5, "t_s", r->angle);
+            assert_cclose(sandwich(res.P_fresnel, p_out, p_in), r->tp[0], r->tp[1], 1e-5, "t_p", r->angle);
+            checked++;
+        }
+        gj_trace_result_free(&res);
+    }
+    printf("plane: %d amplitudes pairs against interfaces.csv, largest |difference| %.3g\n", checked, g_worst_ref);
+    assert_true(checked >= 50);
+}
+
+/* Two fold mirrors against the product of their single-mirror matrices. */
+static void test_fold_mirrors(void **state)
+{
+    (void)state;
+    const double org[3] = {0, 0, 5}, dir[3] = {0, 0, -1}, o2[3] = {0, 0, 0}, d2[3] = {1, 0, 0};
+    gj_trace_result both, one, two;
+    trace(g_mirrors, org, dir, NULL, &both);
+    trace(g_mirror1, org, dir, NULL, &one);
+    trace(g_mirror2, o2, d2, NULL, &two);
+    assert_int_equal(both.num_vertices, 2);
+    assert_int_equal(one.num_vertices, 1);
+    assert_int_equal(two.num_vertices, 1);
+    assert_int_equal(both.v[0].kind, GJ_TRACE_CONDUCTOR);
+    assert_int_equal(both.stop, GJ_TRACE_ESCAPED);
+    gj_test_assert_close(both.k_out[1], 1.0, 1e-6);
+    gj_trace_cmat prod;
+    gj_trace_cmat_mul(two.P, one.P, prod);
+    double worst = 0.0;
+    for (int k = 0; k < 9; k++)
+        worst = fmax(worst, hypot(prod[k][0] - both.P[k][0], prod[k][1] - both.P[k][1]));
+    printf("fold mirrors: |P - P2 P1| max %.3g\n", worst);
+    assert_true(worst < 1e-6);
+    /* a metal reflects neither all nor nothing, and the out-of-plane fold mixes x and z into y */
+    double ex[3] = {1, 0, 0};
+    double e = norm2_apply(both.P, ex);
+    assert_true(e > 0.3 && e < 1.0);
+    gj_trace_result_free(&both);
+    gj_trace_result_free(&one);
+    gj_trace_result_free(&two);
+}
+
+/* Azzam's maximum s-p phase difference of total internal reflection. */
+static void test_tir_phase_maximum(void **state)
+{
+    (void)state;
+    const double eta = 1.0 / 1.5;
+    const double want = 2.0 * atan((1.0 - eta * eta) / (2.0 * eta));
+    const double th_max = acos(sqrt((1.0 - eta * eta) / (1.0 + eta * eta)));
+    double phase[3];
+    for (int k = 0; k < 3; k++) {
+        double th = th_max + (k - 1) * k_pi / 180.0, org[3], dir[3];
+        plane_ray(th, 1, org, dir);
+        gj_trace_result res;
+        trace(g_plane, org, dir, NULL, &res);
+        assert_int_equal(res.num_vertices, 1);
+        assert_int_equal(res.v[0].kind, GJ_TRACE_REFLECTION);
+        assert_true(res.v[0].flags & GJ_TRACE_F_TIR);
+        const double s[3] = {0, -1, 0};
+        double p_in[3], p_out[3];
+        cross3(res.v[0].in, s, p_in);
+        cross3(res.v[0].out, s, p_out);
+        double complex rs = sandwich(res.P, s, s), rp = sandwich(res.P, p_out, p_in);
+        gj_test_assert_close(cabs(rs), 1.0, 1e-6);
+        gj_test_assert_close(cabs(rp), 1.0, 1e-6);
+        phase[k] = fabs(carg(rp / rs));
+        gj_trace_result_free(&res);
+    }
+    printf("TIR: |arg(r_p/r_s)| %.9f at the maximum's angle (Azzam %.9f), %.6f and %.6f 1 degree either side\n",
+           phase[1], want, phase[0], phase[2]);
+    gj_test_assert_close(phase[1], want, 1e-5);
+    assert_true(phase[0] < phase[1] && phase[2] < phase[1]);
+}
+
+static void assert_k_row(const gj_trace_result *r)
+{
+    double complex y[3];
+    for (int i = 0; i < 3; i++) {
+        y[i] = 0;
+        for (int j = 0; j < 3; j++) y[i] += (r->P[3 * i + j][0] + I * r->P[3 * i + j][1]) * r->k_in[j];
+        if (cabs(y[i] - r->k_out[i]) > 1e-6) fail_msg("P k_in - k_out: component %d is %.3g", i, cabs(y[i] - r->k_out[i]));
+    }
+}
+
+/* P k_in = k_out, and R + T = 1 for each polarization of the lossless plane. */
+static void test_k_row_and_energy(void **state)
+{
+    (void)state;
+    double org[3], dir[3];
+    gj_trace_result res;
+    /* through the slab: in (t) and out (t) */
+    plane_ray(0.6, 0, org, dir);
+    trace(g_slab, org, dir, "tt", &res);
+    assert_int_equal(res.num_vertices, 2);
+    assert_int_equal(res.v[1].kind, GJ_TRACE_REFRACTION);
+    for (int k = 0; k < 3; k++) gj_test_assert_close(res.k_out[k], res.k_in[k], 1e-6);   /* parallel slab */
+    assert_k_row(&res);
+    gj_trace_result_free(&res);
+    /* from inside the slab at 57 degrees: total internal reflections at its faces, then out
+     * through the side face at 33 degrees (the default branch there: t) */
+    const double inside[3] = {0, 0, -0.5}, steep[3] = {sin(1.0), 0, cos(1.0)};
+    trace(g_slab, inside, steep, NULL, &res);
+    assert_true(res.num_vertices >= 3);
+    assert_int_equal(res.v[res.num_vertices - 1].kind, GJ_TRACE_REFRACTION);
+    assert_true(res.v[0].flags & GJ_TRACE_F_TIR);
+    assert_k_row(&res);
+    gj_trace_result_free(&res);
+    double worst = 0.0;
+    for (int from_below = 0; from_below < 2; from_below++)
+        for (int deg = 0; deg <= 80; deg += 10) {
+            double th = deg * k_pi / 180.0;
+            if (from_below && 1.5 * sin(th) >= 1.0) continue;
+            plane_ray(th, from_below, org, dir);
+            gj_trace_result r, t;
+            trace(g_plane, org, dir, "r", &r);
+            trace(g_plane, org, dir, "t", &t);
+            assert_int_equal(t.v[0].kind, GJ_TRACE_REFRACTION);
+            assert_k_row(&r);
+            assert_k_row(&t);
+            const double s[3] = {0, -1, 0};
+            double p[3];
+            cross3(r.v[0].in, s, p);
+            for (int e = 0; e < 2; e++) {
+                const double *v = e ? p : s;
+                double sum = norm2_apply(r.P, v) + norm2_apply(t.P, v);
+                worst = fmax(worst, fabs(sum - 1.0));
+            }
+            gj_trace_result_free(&r);
+            gj_trace_result_free(&t);
+        }
+    printf("R + T - 1: max %.3g\n", worst);
+    assert_true(worst < 2e-6);
+}
+
+/* Bad input through the binary: exit codes and messages. */
+static void expect_cli(int code, const char *needle, const char *const *args)
+{
+    char *err = NULL, *out = NULL;
+    int rc = gj_test_run_child_io(g_render, g_dir, args, &out, &err, 0, 0);
+    if (rc != code || (needle && !strstr(err, needle)))
+        fprintf(stderr, "render %s %s ...: exit %d (expected %d), stderr:\n%s\n", args[0], args[1], rc, code, err);
+    assert_int_equal(rc, code);
+    if (needle) assert_non_null(strstr(err, needle));
+    free(err);
+    free(out);
+}
+
+static void test_cli_bad_input(void **state)
+{
+    (void)state;
+    if (access(g_render, X_OK)) {
+        fprintf(stderr, "test_cl_trace: %s is not built (make build/render)\n", g_render);
+        fail();
+    }
+    const char *malformed[] = {"trace", g_plane, "--ray", "0,0,1,0,0", NULL};
+    expect_cli(GJ_EXIT_USAGE, "--ray '0,0,1,0,0'", malformed);
+    const char *junk[] = {"trace", g_plane, "--ray", "0,0,1,0,0,-1x", NULL};
+    expect_cli(GJ_EXIT_USAGE, "unexpected 'x'", junk);
+    const char *zero[] = {"trace", g_plane, "--ray", "0,0,1,0,0,0", NULL};
+    expect_cli(GJ_EXIT_USAGE, "is zero", zero);
+    const char *branch[] = {"trace", g_plane, "--ray", "0,0,1,0,0,-1", "--branch", "r,x", NULL};
+    expect_cli(GJ_EXIT_USAGE, "'x' is not a branch", branch);
+    const char *lambda[] = {"trace", g_plane, "--ray", "0,0,1,0,0,-1", "--lambda", "2000", NULL};
+    expect_cli(GJ_EXIT_USAGE, "--lambda '2000'", lambda);
+    const char *no_ray[] = {"trace", g_plane, NULL};
+    expect_cli(GJ_EXIT_USAGE, "--ray", no_ray);
+    char missing[1100];
+    snprintf(missing, sizeof missing, "%s/no_such_scene.gltf", g_dir);
+    const char *none[] = {"trace", missing, "--ray", "0,0,1,0,0,-1", NULL};
+    expect_cli(GJ_EXIT_INPUT, "no_such_scene.gltf", none);
+    /* and a good one: the JSON names the stop and holds the matrix */
+    const char *good[] = {"trace", g_plane, "--ray", "0,0,1,0,0,-1", "--branch", "t", "--json", NULL};
+    char *out = NULL, *err = NULL;
+    int rc = gj_test_run_child_io(g_render, g_dir, good, &out, &err, 0, 0);
+    if (rc) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    assert_non_null(strstr(out, "\"event\": \"refraction\""));
+    assert_non_null(strstr(out, "\"reason\": \"escaped\""));
+    assert_non_null(strstr(out, "\"prt_fresnel\""));
+    free(out);
+    free(err);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_plane_against_reference),
+        cmocka_unit_test(test_fold_mirrors),
+        cmocka_unit_test(test_tir_phase_maximum),
+        cmocka_unit_test(test_k_row_and_energy),
+        cmocka_unit_test(test_cli_bad_input),
+    };
+    return cmocka_run_group_tests_name("cl_trace", tests, setup, teardown);
+}
