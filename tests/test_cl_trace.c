@@ -12,6 +12,9 @@
  *   2 atan((1 - eta^2) / (2 eta)), eta = 1/1.5, to 1e-5, and is smaller 1 degree either side;
  * - P k_in = k_out (a glass slab, in and out, and a TIR trace), and the flux-normalised R and T
  *   branches of the lossless plane: |P_r e|^2 + |P_t e|^2 = 1 for e = s and p, to 2e-6;
+ * - media: a glass slab as a medium (KHR_materials_volume: boundaries and a segment) and as a
+ *   surface BSDF give the same P to 1e-6; a 20 um uniaxial plate at normal incidence has
+ *   arg(P_xx / P_yy) = k0 d (n_e - n_o) to 1e-5 rad;
  * - bad input: malformed --ray, a zero direction, a bad --branch letter, a missing scene: the
  *   documented exit codes (1, 1, 1, 2) and a message naming the problem.
  * Tolerances: the kernel works in float32 (the renderer's precision); an amplitude of a few
@@ -39,6 +42,7 @@
 
 static char g_dir[512];
 static char g_render[1024];
+static char g_vslab[1024], g_plate[1024];
 static char g_plane[1024], g_slab[1024], g_mirror1[1024], g_mirror2[1024], g_mirrors[1024];
 
 static const double k_pi = 3.14159265358979323846;
@@ -48,6 +52,21 @@ static const double k_pi = 3.14159265358979323846;
     "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
     "\"KHR_materials_ior\":{\"ior\":1.5}}}]"
 #define GLASS_EXTENSIONS "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\"]"
+#define VOLUME_MATERIALS                                                                                     \
+    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.5},\"KHR_materials_volume\":{\"thicknessFactor\":1}}}]"
+#define VOLUME_EXTENSIONS                                                                                    \
+    "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\",\"KHR_materials_volume\"]"
+/* quartz-like constant indices, optic axis x */
+#define QUARTZ_NO 1.5442
+#define QUARTZ_NE 1.5533
+#define PLATE_D 20e-6
+#define QUARTZ_MATERIALS                                                                                     \
+    "[{\"name\":\"quartz\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"         \
+    "\"extensions\":{\"GJPT_materials_medium\":{\"kind\":\"uniaxial\",\"n_o\":1.5442,\"n_e\":1.5533,"         \
+    "\"optic_axis\":[1,0,0]}}}]"
+#define QUARTZ_EXTENSIONS "\"extensionsUsed\":[\"GJPT_materials_medium\"]"
 #define MIRROR_MATERIALS                                                                                     \
     "[{\"name\":\"mirror\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.9,0.8,0.7,1],"                \
     "\"metallicFactor\":1,\"roughnessFactor\":0}}]"
@@ -79,6 +98,12 @@ static int setup(void **state)
     const float lo[3] = {-5, -5, -1}, hi[3] = {5, 5, 0};
     gj_test_box_quads(lo, hi, 0, box);
     copy_path(g_slab, gj_test_write_quads(g_dir, "slab", box, 6, GLASS_MATERIALS, GLASS_EXTENSIONS, NULL));
+    /* the same slab as a medium (KHR_materials_volume), and a 20 um uniaxial plate 2 mm wide
+     * (small, so that the scene's ray offset, 2e-5 of its size, is far below its thickness) */
+    copy_path(g_vslab, gj_test_write_quads(g_dir, "vslab", box, 6, VOLUME_MATERIALS, VOLUME_EXTENSIONS, NULL));
+    const float plo[3] = {-1e-3f, -1e-3f, (float)-PLATE_D}, phi[3] = {1e-3f, 1e-3f, 0};
+    gj_test_box_quads(plo, phi, 0, box);
+    copy_path(g_plate, gj_test_write_quads(g_dir, "plate", box, 6, QUARTZ_MATERIALS, QUARTZ_EXTENSIONS, NULL));
     /* Mirror 1 at the origin, normal (1, 0, 1)/sqrt2: -z -> +x. Mirror 2 at (3, 0, 0), normal
      * (-1, 1, 0)/sqrt2: +x -> +y (a fold out of the first plane of incidence). */
     const double h = sqrt(0.5);
@@ -235,7 +260,7 @@ static void test_plane_against_reference(void **state)
         }
         gj_trace_result_free(&res);
     }
-    printf("plane: %d amplitudes pairs against interfaces.csv, largest |difference| %.3g\n", checked, g_worst_ref);
+    printf("plane: %d amplitude pairs against interfaces.csv, largest |difference| %.3g\n", checked, g_worst_ref);
     assert_true(checked >= 50);
 }
 
@@ -362,6 +387,46 @@ static void test_k_row_and_energy(void **state)
     assert_true(worst < 2e-6);
 }
 
+/* The slab as a medium (boundaries of render/medium_boundary.h, a segment between) gives the
+ * same P as the slab as a surface BSDF (materials/dielectric.h): two code paths of the renderer,
+ * one physics. A uniaxial plate at normal incidence, optic axis x: arg(P_xx / P_yy) is the
+ * retardance k0 d (n_e - n_o) (PHYSICS.md s. 4: exact perpendicular to the axis). */
+static void test_media(void **state)
+{
+    (void)state;
+    double org[3], dir[3];
+    plane_ray(0.6, 0, org, dir);
+    gj_trace_result b, m;
+    trace(g_slab, org, dir, "tt", &b);
+    trace(g_vslab, org, dir, "tt", &m);
+    assert_int_equal(b.num_vertices, 2);
+    assert_int_equal(m.num_vertices, 3);
+    assert_true(m.v[0].flags & GJ_TRACE_F_BOUNDARY);
+    assert_int_equal(m.v[1].kind, GJ_TRACE_SEGMENT);
+    gj_test_assert_close(m.v[1].length, 1.0 / cos(asin(sin(0.6) / 1.5)), 1e-5);
+    double worst = 0.0;
+    for (int k = 0; k < 9; k++) worst = fmax(worst, hypot(b.P[k][0] - m.P[k][0], b.P[k][1] - m.P[k][1]));
+    printf("slab: |P(medium) - P(surface BSDF)| max %.3g\n", worst);
+    assert_true(worst < 1e-6);
+    assert_k_row(&m);
+    gj_trace_result_free(&b);
+    gj_trace_result_free(&m);
+    const double o[3] = {0, 0, 1e-3}, down[3] = {0, 0, -1};
+    trace(g_plate, o, down, "tt", &m);
+    assert_int_equal(m.num_vertices, 3);
+    assert_int_equal(m.v[1].kind, GJ_TRACE_SEGMENT);
+    double complex pxx = m.P[0][0] + I * m.P[0][1], pyy = m.P[4][0] + I * m.P[4][1];
+    /* with the indices and the thickness as the scene holds them (float32): 1.5533 - 1.5442 in
+     * float is 0.00910008, 8.7e-6 relative above 0.0091, which would be 1.8e-5 rad here */
+    double want = 2.0 * k_pi / 550e-9 * (double)(float)PLATE_D * ((double)(float)QUARTZ_NE - (double)(float)QUARTZ_NO);
+    printf("plate: retardance %.7f rad (k0 d (n_e - n_o) = %.7f), |P_xx| %.7f |P_yy| %.7f\n", carg(pxx / pyy), want,
+           cabs(pxx), cabs(pyy));
+    gj_test_assert_close(carg(pxx / pyy), want, 1e-5);
+    gj_test_assert_close(cabs(pxx), cabs(pyy), 1e-6);
+    assert_k_row(&m);
+    gj_trace_result_free(&m);
+}
+
 /* Bad input through the binary: exit codes and messages. */
 static void expect_cli(int code, const char *needle, const char *const *args)
 {
@@ -418,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_fold_mirrors),
         cmocka_unit_test(test_tir_phase_maximum),
         cmocka_unit_test(test_k_row_and_energy),
+        cmocka_unit_test(test_media),
         cmocka_unit_test(test_cli_bad_input),
     };
     return cmocka_run_group_tests_name("cl_trace", tests, setup, teardown);

@@ -32,7 +32,7 @@ static void trace_usage(FILE *f)
             "                     commas optional); beyond the list: the more energetic branch\n"
             "  --max-vertices N   stop after N vertices (default %d, at most %d)\n"
             "  --json             the trace as JSON (docs/trace.md) instead of text\n"
-            "Stops at a rough or diffuse surface, at a medium boundary, when the ray escapes or at N vertices.\n"
+            "Stops at a rough or diffuse surface, when the ray escapes or after N vertices.\n"
             "Exit codes: %d ok, %d usage (malformed --ray, zero direction, bad --lambda/--branch/--max-vertices),\n"
             "%d missing or malformed scene, %d OpenCL/device problem, %d out of memory.\n",
             GJ_TRACE_LAMBDA_MIN, GJ_TRACE_LAMBDA_MAX, TRACE_DEFAULT_LAMBDA, TRACE_DEFAULT_MAX_VERTICES,
@@ -167,6 +167,8 @@ static void print_json(FILE *f, const char *path, const gj_scene *s, const gj_tr
         if (v->kind == GJ_TRACE_CONDUCTOR) fprintf(f, ", \"conductor\": {\"n\": %.9g, \"k\": %.9g}", v->metal_n, v->metal_k);
         if (v->flags & GJ_TRACE_F_FILM)
             fprintf(f, ", \"thin_film\": {\"ior\": %.9g, \"thickness_nm\": %.9g}", v->film_ior, v->film_d);
+        if (v->kind == GJ_TRACE_SEGMENT) fprintf(f, ", \"length\": %.9g", v->length);
+        fprintf(f, ", \"medium_boundary\": %s", (v->flags & GJ_TRACE_F_BOUNDARY) ? "true" : "false");
         fprintf(f, ", \"fresnel_factor\": %.9g,\n     \"jones\": ", v->fresnel_factor);
         print_cmat_json(f, v->J);
         fprintf(f, ",\n     \"prt_vertex\": ");
@@ -233,6 +235,15 @@ static void print_text(FILE *f, const char *path, const gj_scene *s, const gj_tr
         if (v->flags & GJ_TRACE_F_TIR) fprintf(f, ", total internal reflection");
         if (v->kind == GJ_TRACE_CONDUCTOR) fprintf(f, ", n + ik = %.6g + %.6gi", v->metal_n, v->metal_k);
         if (v->flags & GJ_TRACE_F_FILM) fprintf(f, ", thin film n %.6g, %.6g nm", v->film_ior, v->film_d);
+        if (v->flags & GJ_TRACE_F_BOUNDARY) fprintf(f, ", medium boundary");
+        if (v->kind == GJ_TRACE_SEGMENT) {
+            fprintf(f, ", %.6g m at mean index %.6g\n  to       ", v->length, v->n_in);
+            print_vec(f, v->pos);
+            fprintf(f, "  along ");
+            print_vec(f, v->in);
+            fprintf(f, "\n");
+            continue;
+        }
         fprintf(f, "\n  position ");
         print_vec(f, v->pos);
         fprintf(f, "  normal ");
@@ -250,7 +261,7 @@ static void print_text(FILE *f, const char *path, const gj_scene *s, const gj_tr
     case GJ_TRACE_ROUGH: fprintf(f, " surface (GGX alpha %.4g)", r->stop_alpha); break;
     case GJ_TRACE_DIFFUSE: fprintf(f, " surface"); break;
     case GJ_TRACE_BACK_FACE: fprintf(f, " (of a one-sided material: black in renders)"); break;
-    case GJ_TRACE_MEDIUM: fprintf(f, " boundary (media are not traced)"); break;
+    case GJ_TRACE_ABSORBED: fprintf(f, " (the interface gives no direction on its side)"); break;
     default: break;
     }
     if (r->stop_material >= 0) {

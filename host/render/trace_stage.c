@@ -22,7 +22,6 @@ const char *gj_trace_stop_name(int stop)
     case GJ_TRACE_ROUGH: return "rough";
     case GJ_TRACE_DIFFUSE: return "diffuse";
     case GJ_TRACE_BACK_FACE: return "back-face";
-    case GJ_TRACE_MEDIUM: return "medium";
     case GJ_TRACE_ABSORBED: return "absorbed";
     default: return "unknown";
     }
@@ -35,6 +34,7 @@ const char *gj_trace_kind_name(int kind)
     case GJ_TRACE_REFRACTION: return "refraction";
     case GJ_TRACE_CONDUCTOR: return "conductor";
     case GJ_TRACE_SHEET: return "sheet";
+    case GJ_TRACE_SEGMENT: return "medium";
     default: return "unknown";
     }
 }
@@ -138,6 +138,7 @@ static void read_result(const float *o, const double dir0[3], gj_trace_result *r
         v->metal_k = f[GJ_TRACE_V_METAL + 1];
         v->film_ior = f[GJ_TRACE_V_FILM];
         v->film_d = f[GJ_TRACE_V_FILM + 1];
+        v->length = f[GJ_TRACE_V_LENGTH];
         for (int k = 0; k < 9; k++) {
             v->J[k][0] = f[GJ_TRACE_V_J + 2 * k];
             v->J[k][1] = f[GJ_TRACE_V_J + 2 * k + 1];

@@ -30,12 +30,13 @@ typedef double gj_trace_cmat[9][2];
 
 typedef struct gj_trace_vertex {
     double pos[3], in[3], out[3], normal[3];
-    int kind;               /* GJ_TRACE_REFLECTION, _REFRACTION, _CONDUCTOR, _SHEET */
+    int kind;               /* GJ_TRACE_REFLECTION, _REFRACTION, _CONDUCTOR, _SHEET, _SEGMENT */
     int material;
     int flags;              /* GJ_TRACE_F_* */
     double n_in, n_out, cos_in, cos_out;
     double metal_n, metal_k;        /* GJ_TRACE_CONDUCTOR */
     double film_ior, film_d;        /* GJ_TRACE_F_FILM */
+    double length;                  /* GJ_TRACE_SEGMENT: the segment's length (m); pos is its end */
     gj_trace_cmat J;        /* the kernel's forward Jones matrix (flux-normalised amplitudes) */
     gj_trace_cmat P_q;      /* this vertex's PRT matrix J + k_out k_in^T */
     gj_trace_cmat P;        /* the cumulative PRT matrix after this vertex */
@@ -63,8 +64,8 @@ void gj_trace_result_free(gj_trace_result *res);
 /* r = a b. */
 void gj_trace_cmat_mul(const gj_trace_cmat a, const gj_trace_cmat b, gj_trace_cmat r);
 
-/* The name of a stop reason ("escaped", "max-vertices", "rough", "diffuse", "back-face", "medium",
- * "absorbed") and of a vertex kind ("reflection", "refraction", "conductor", "sheet"). */
+/* The name of a stop reason ("escaped", "max-vertices", "rough", "diffuse", "back-face", "absorbed")
+ * and of a vertex kind ("reflection", "refraction", "conductor", "sheet", "medium"). */
 const char *gj_trace_stop_name(int stop);
 const char *gj_trace_kind_name(int kind);
 

@@ -26,7 +26,9 @@
 #include "aov/aov_trace.h"
 #include "materials/bsdf.h"
 #include "materials/material_textures.h"
+#include "render/medium_boundary.h"
 #include "render/sheet.h"
+#include "shade/medium.h"
 #include "spectral/uplift.h"
 #include "trace/trace_layout.h"
 
@@ -80,6 +82,56 @@ GJ_INLINE void gj_trace_store3(__global float *o, int off, float3 v)
     o[off + 2] = v.z;
 }
 
+/* Writes one vertex (the fields of trace_layout.h the caller did not set). */
+GJ_INLINE void gj_trace_put(__global float *o, float3 p, float3 d, float3 d_out, float3 normal, int kind, int m,
+                            int flags, float n_in, float n_out, cmat3 J)
+{
+    gj_trace_store3(o, GJ_TRACE_V_POS, p);
+    gj_trace_store3(o, GJ_TRACE_V_IN, d);
+    gj_trace_store3(o, GJ_TRACE_V_OUT, d_out);
+    gj_trace_store3(o, GJ_TRACE_V_NORMAL, normal);
+    o[GJ_TRACE_V_KIND] = (float)kind;
+    o[GJ_TRACE_V_MATERIAL] = (float)m;
+    o[GJ_TRACE_V_FLAGS] = (float)flags;
+    o[GJ_TRACE_V_N_IN] = n_in;
+    o[GJ_TRACE_V_N_OUT] = n_out;
+    o[GJ_TRACE_V_COS_IN] = fabs(dot(d, normal));
+    o[GJ_TRACE_V_COS_OUT] = fabs(dot(d_out, normal));
+    for (int k = 0; k < 9; k++) {
+        o[GJ_TRACE_V_J + 2 * k] = J.m[k].x;
+        o[GJ_TRACE_V_J + 2 * k + 1] = J.m[k].y;
+    }
+}
+
+GJ_INLINE __global float *gj_trace_vertex(__global float *tout, int nv)
+{
+    __global float *o = tout + GJ_TRACE_HEAD_FLOATS + (size_t)nv * GJ_TRACE_VERTEX_FLOATS;
+    for (int k = 0; k < GJ_TRACE_VERTEX_FLOATS; k++) o[k] = 0.0f;
+    return o;
+}
+
+/* The branch of a smooth-dielectric vertex: the next letter of the list, else the one whose
+ * forward matrix Jr or Jt carries more of the PRT so far (||J P||_F^2); one that does not exist
+ * (t at total internal reflection, r at an index-matched interface) gives way to the other. */
+GJ_INLINE int gj_trace_branch(__global const float *branch, int n_branch, int *n_diel, int has_r, int has_t,
+                              cmat3 Jr, cmat3 Jt, cmat3 P, int *flags)
+{
+    int want;
+    if (*n_diel < n_branch) {
+        want = (int)branch[*n_diel];
+        *flags |= GJ_TRACE_F_ASKED;
+    } else {
+        float er = has_r ? cm3_frobenius2(cm3_mul(Jr, P)) : -1.0f;
+        float et = has_t ? cm3_frobenius2(cm3_mul(Jt, P)) : -1.0f;
+        want = et > er ? GJ_TRACE_BRANCH_T : GJ_TRACE_BRANCH_R;
+    }
+    (*n_diel)++;
+    if (!has_t) *flags |= GJ_TRACE_F_TIR;
+    if (want == GJ_TRACE_BRANCH_T && !has_t) want = GJ_TRACE_BRANCH_R;
+    if (want == GJ_TRACE_BRANCH_R && !has_r) want = GJ_TRACE_BRANCH_T;
+    return want;
+}
+
 __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float *tout)
 {
     if (get_global_id(0) != 0) return;
@@ -96,6 +148,10 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
     int nv = 0, n_diel = 0, stop = GJ_TRACE_ESCAPED, stop_mat = -1;
     float alpha_stop = 0.0f;
     float3 stop_p = org;
+    /* The media the ray is in (shade/medium.h's stack: a front-face refraction into a medium
+     * mesh pushes it, a back-face one pops it). */
+    int stack[GJ_MEDIUM_STACK];
+    int med_depth = 0;
     for (;;) {
         gj_hit h;
         if (!gj_aov_closest_surface(&sd, org, d, tmin, &h)) break;
@@ -105,18 +161,70 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
         float3 p = (1.0f - h.u - h.v) * v0 + h.u * v1 + h.v * v2;
         float3 ng = normalize(cross(v1 - v0, v2 - v0));
         int front = dot(ng, d) < 0.0f;
+        float3 ng_side = front ? ng : -ng;   /* on the side the ray comes from */
         __global const gj_gpu_optics *opt = &sd.optics[m];
         stop_p = p;
         stop_mat = m;
         if (nv >= max_vertices) { stop = GJ_TRACE_MAX_REACHED; break; }
-        if (opt->flags & GJ_OPT_MEDIUM) { stop = GJ_TRACE_MEDIUM; break; }
-        __global float *o = tout + GJ_TRACE_HEAD_FLOATS + (size_t)nv * GJ_TRACE_VERTEX_FLOATS;
-        for (int k = 0; k < GJ_TRACE_VERTEX_FLOATS; k++) o[k] = 0.0f;
-        float3 d_out = d, normal = front ? ng : -ng;
+        if (med_depth > 0) {
+            /* The segment just crossed, inside the medium on top of the stack (shade/medium.h
+             * gj_shade_medium_segment, the light travelling along d). */
+            int mm = stack[med_depth - 1];
+            __global const gj_gpu_optics *mo = &sd.optics[mm];
+            float len = length(p - org);
+            float att = 1.0f;
+            if (mo->att[3] > 0.0f) {
+                float c = fmax(gj_sigmoid_eval(mo->att[0], mo->att[1], mo->att[2], lambda), 1e-6f);
+                att = exp(0.5f * log(c) * len / mo->att[3]);
+            }
+            cmat3 X = gj_medium_segment(&sd.media[mo->medium], d, lambda, GJ_K0_PER_METRE(lambda), len);
+            if (att != 1.0f) X = cm3_scale(X, att);
+            __global float *o = gj_trace_vertex(tout, nv);
+            float2 nm = gj_shade_medium_index(&sd, mm, lambda);
+            gj_trace_put(o, p, d, d, (float3)(0.0f), GJ_TRACE_SEGMENT, mm, 0, nm.x, nm.x, X);
+            o[GJ_TRACE_V_LENGTH] = len;
+            P = cm3_mul(X, P);
+            if (++nv >= max_vertices) { stop = GJ_TRACE_MAX_REACHED; break; }
+        }
+        __global float *o = gj_trace_vertex(tout, nv);
+        float3 d_out = d, normal = ng_side;
         cmat3 J;
         int kind, flags = 0;
         float n_in = 1.0f, n_out = 1.0f;
-        if (opt->flags & GJ_OPT_SHEET) {
+        if (opt->flags & GJ_OPT_MEDIUM) {
+            /* A medium's boundary (shade/medium.h gj_shade_medium_boundary): the smooth
+             * dielectric of render/medium_boundary.h between the medium the ray is in and the
+             * one across, called backward (dir = d: the light arrives along -wi and leaves along
+             * -d) for either branch; forward: J_b^T, the refraction without the radiance
+             * compression n_a/n_b the renderer puts into its amplitudes. */
+            int top = med_depth > 0 ? stack[med_depth - 1] : -1;
+            int across = front ? m : (top == m ? (med_depth > 1 ? stack[med_depth - 2] : -1) : top);
+            int inside = front ? top : m;
+            float2 n_a = gj_shade_medium_index(&sd, inside, lambda), n_b = gj_shade_medium_index(&sd, across, lambda);
+            float3 nb = gj_aov_shading_normal(&sd, prim, h.u, h.v, ng_side);
+            if (dot(nb, d) >= -1e-4f) nb = ng_side;
+            cmat3 Jr, Jt, none = cm3_identity();
+            float3 wr, wt;
+            float wdummy;
+            int crossed_r = gj_dielectric_boundary(d, nb, n_a, n_b, 0.0f, 0, &none, &wr, &Jr, &wdummy);
+            int crossed_t = gj_dielectric_boundary(d, nb, n_a, n_b, 1.0f, 0, &none, &wt, &Jt, &wdummy);
+            Jr = cm3_transpose(Jr);
+            Jt = cm3_scale(cm3_transpose(Jt), n_b.x / n_a.x);
+            int want = gj_trace_branch(branch, n_branch, &n_diel, !crossed_r, crossed_t, Jr, Jt, P, &flags);
+            int crossed = want == GJ_TRACE_BRANCH_T ? crossed_t : crossed_r;
+            d_out = crossed ? wt : wr;
+            J = crossed ? Jt : Jr;
+            if (!(crossed ? dot(d_out, ng_side) < 0.0f : dot(d_out, ng_side) > 0.0f)) { stop = GJ_TRACE_ABSORBED; break; }
+            kind = crossed ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION;
+            flags |= GJ_TRACE_F_BOUNDARY;
+            normal = nb;
+            n_in = n_a.x;
+            n_out = crossed ? n_b.x : n_a.x;
+            if (crossed) {
+                if (front && med_depth < GJ_MEDIUM_STACK) stack[med_depth++] = m;
+                else if (!front && top == m) med_depth--;
+            }
+        } else if (opt->flags & GJ_OPT_SHEET) {
             J = gj_sheet_jones(opt, d, ng, lambda);
             kind = GJ_TRACE_SHEET;
         } else {
@@ -150,19 +258,9 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
                 gj_bsdf_sampled rt = gj_bsdf_sample(&b, ns, ng, wo, 1.0f, 0.5f, 0.5f);
                 int has_r = !(rr.flags & (GJ_BSDF_ABSORBED | GJ_BSDF_TRANSMISSION));
                 int has_t = !(rt.flags & GJ_BSDF_ABSORBED) && (rt.flags & GJ_BSDF_TRANSMISSION);
-                if (!has_t && !(rt.flags & GJ_BSDF_ABSORBED)) flags |= GJ_TRACE_F_TIR;
-                int want;
-                if (n_diel < n_branch) {
-                    want = (int)branch[n_diel];
-                    flags |= GJ_TRACE_F_ASKED;
-                } else {
-                    float er = has_r ? cm3_frobenius2(cm3_mul(gj_trace_forward(rr.J), P)) : -1.0f;
-                    float et = has_t ? cm3_frobenius2(cm3_mul(gj_trace_forward(rt.J), P)) : -1.0f;
-                    want = et > er ? GJ_TRACE_BRANCH_T : GJ_TRACE_BRANCH_R;
-                }
-                n_diel++;
-                if (want == GJ_TRACE_BRANCH_T && !has_t) want = GJ_TRACE_BRANCH_R;   /* TIR: only r */
-                if (want == GJ_TRACE_BRANCH_R && !has_r) want = GJ_TRACE_BRANCH_T;   /* index matched */
+                int want = gj_trace_branch(branch, n_branch, &n_diel, has_r, has_t, gj_trace_forward(rr.J),
+                                           gj_trace_forward(rt.J), P, &flags);
+                if (rt.flags & GJ_BSDF_ABSORBED) flags &= ~GJ_TRACE_F_TIR;   /* no direction, not TIR */
                 r = want == GJ_TRACE_BRANCH_T ? rt : rr;
                 kind = want == GJ_TRACE_BRANCH_T ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION;
                 n_in = f.n_o;
@@ -173,21 +271,7 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
             J = gj_trace_forward(r.J);
         }
         P = cm3_mul(J, P);
-        gj_trace_store3(o, GJ_TRACE_V_POS, p);
-        gj_trace_store3(o, GJ_TRACE_V_IN, d);
-        gj_trace_store3(o, GJ_TRACE_V_OUT, d_out);
-        gj_trace_store3(o, GJ_TRACE_V_NORMAL, normal);
-        o[GJ_TRACE_V_KIND] = (float)kind;
-        o[GJ_TRACE_V_MATERIAL] = (float)m;
-        o[GJ_TRACE_V_FLAGS] = (float)flags;
-        o[GJ_TRACE_V_N_IN] = n_in;
-        o[GJ_TRACE_V_N_OUT] = n_out;
-        o[GJ_TRACE_V_COS_IN] = fabs(dot(d, normal));
-        o[GJ_TRACE_V_COS_OUT] = fabs(dot(d_out, normal));
-        for (int k = 0; k < 9; k++) {
-            o[GJ_TRACE_V_J + 2 * k] = J.m[k].x;
-            o[GJ_TRACE_V_J + 2 * k + 1] = J.m[k].y;
-        }
+        gj_trace_put(o, p, d, d_out, normal, kind, m, flags, n_in, n_out, J);
         nv++;
         org = p;
         d = d_out;

@@ -5,6 +5,10 @@
  * max vertices, number of branch letters, then one code per smooth-dielectric vertex in
  * order (GJ_TRACE_BRANCH_R / _T; beyond the list: the more energetic branch).
  *
+ * Media (GJPT_materials_medium, KHR_materials_volume): a boundary is a smooth-dielectric
+ * vertex (GJ_TRACE_F_BOUNDARY), and each segment inside a medium a vertex of its own
+ * (GJ_TRACE_SEGMENT), both counted by max vertices.
+ *
  * Output: a header of GJ_TRACE_HEAD_FLOATS, then GJ_TRACE_VERTEX_FLOATS per vertex. Each
  * vertex's Jones matrix J is the forward one (the field arriving along `in` to the field
  * leaving along `out`, flux-normalised amplitudes, 3x3 complex, row-major re, im pairs). */
@@ -22,7 +26,6 @@
 #define GJ_TRACE_ROUGH 2         /* a rough (GGX) conductor or dielectric */
 #define GJ_TRACE_DIFFUSE 3       /* a diffuse (coated or bare Lambertian) surface */
 #define GJ_TRACE_BACK_FACE 4     /* the back face of a one-sided opaque material (black in renders) */
-#define GJ_TRACE_MEDIUM 5        /* a GJPT_materials_medium boundary (media are not traced) */
 #define GJ_TRACE_ABSORBED 6      /* the interface gave no direction (e.g. below the geometric surface) */
 
 /* Header. */
@@ -39,6 +42,7 @@
 #define GJ_TRACE_REFRACTION 2    /* refraction at a smooth dielectric (branch t) */
 #define GJ_TRACE_CONDUCTOR 3     /* reflection at a smooth conductor */
 #define GJ_TRACE_SHEET 4         /* a thin optical element (polarizer, retarder): straight through */
+#define GJ_TRACE_SEGMENT 5       /* a straight segment through a medium (ends at `pos`): its GJM */
 
 /* One vertex. */
 #define GJ_TRACE_V_POS 0         /* 3 */
@@ -55,10 +59,12 @@
 #define GJ_TRACE_V_METAL 19      /* 2: the conductor's n, k */
 #define GJ_TRACE_V_FILM 21       /* 2: thin film index, thickness (nm) where GJ_TRACE_F_FILM */
 #define GJ_TRACE_V_J 23          /* 18: J, row-major, (re, im) */
-#define GJ_TRACE_VERTEX_FLOATS 41
+#define GJ_TRACE_V_LENGTH 41     /* GJ_TRACE_SEGMENT: its length (scene units, metres) */
+#define GJ_TRACE_VERTEX_FLOATS 42
 
 #define GJ_TRACE_F_TIR 1         /* total internal reflection (the t branch does not exist) */
 #define GJ_TRACE_F_FILM 2        /* the interface is a thin-film stack (KHR_materials_iridescence) */
 #define GJ_TRACE_F_ASKED 4       /* the branch came from --branch (else the more energetic one) */
+#define GJ_TRACE_F_BOUNDARY 8    /* a medium's boundary (render/medium_boundary.h), not a surface BSDF */
 
 #endif
