@@ -15,6 +15,7 @@
  * - media: a glass slab as a medium (KHR_materials_volume: boundaries and a segment) and as a
  *   surface BSDF give the same P to 1e-6; a 20 um uniaxial plate at normal incidence has
  *   arg(P_xx / P_yy) = k0 d (n_e - n_o) to 1e-5 rad;
+ * - scenes/corner_cube.gltf: three TIRs, k_out = -k_in, |P e|^2 = 0.96^2 for every transverse e;
  * - bad input: malformed --ray, a zero direction, a bad --branch letter, a missing scene: the
  *   documented exit codes (1, 1, 1, 2) and a message naming the problem.
  * Tolerances: the kernel works in float32 (the renderer's precision); an amplitude of a few
@@ -427,6 +428,38 @@ static void test_media(void **state)
     gj_trace_result_free(&m);
 }
 
+/* scenes/corner_cube.gltf (the demo of docs/trace.md): in at normal incidence, three total
+ * internal reflections, out at normal incidence: k_out = -k_in, and the transverse part of P
+ * is (1 - R) times a unitary map, R = 0.04 at n = 1.5 (TIR is lossless, the two normal-incidence
+ * transmissions treat every polarization alike): P^H P = 0.96^2 on the transverse plane. */
+static void test_corner_cube(void **state)
+{
+    (void)state;
+    const double org[3] = {0.12, 0.13, 0.15}, dir[3] = {-1, -1, -1};
+    gj_trace_result r;
+    trace(GJPT_SOURCE_DIR "/scenes/corner_cube.gltf", org, dir, NULL, &r);
+    assert_int_equal(r.num_vertices, 9);
+    assert_int_equal(r.stop, GJ_TRACE_ESCAPED);
+    int tir = 0;
+    for (int i = 0; i < r.num_vertices; i++) tir += (r.v[i].flags & GJ_TRACE_F_TIR) != 0;
+    assert_int_equal(tir, 3);
+    for (int k = 0; k < 3; k++) gj_test_assert_close(r.k_out[k], -r.k_in[k], 1e-6);
+    assert_k_row(&r);
+    /* two transverse unit vectors of k_in */
+    double a[3] = {1, -1, 0}, b[3];
+    for (int k = 0; k < 3; k++) a[k] /= sqrt(2.0);
+    cross3(r.k_in, a, b);
+    double worst = 0.0;
+    for (int e = 0; e < 3; e++) {   /* a, b and (a + b)/sqrt2 */
+        double v[3];
+        for (int k = 0; k < 3; k++) v[k] = e == 0 ? a[k] : e == 1 ? b[k] : (a[k] + b[k]) / sqrt(2.0);
+        worst = fmax(worst, fabs(norm2_apply(r.P, v) - 0.96 * 0.96));
+    }
+    printf("corner cube: |P e|^2 - 0.9216 max %.3g over three polarizations\n", worst);
+    assert_true(worst < 2e-6);
+    gj_trace_result_free(&r);
+}
+
 /* Bad input through the binary: exit codes and messages. */
 static void expect_cli(int code, const char *needle, const char *const *args)
 {
@@ -484,6 +517,7 @@ int main(void)
         cmocka_unit_test(test_tir_phase_maximum),
         cmocka_unit_test(test_k_row_and_energy),
         cmocka_unit_test(test_media),
+        cmocka_unit_test(test_corner_cube),
         cmocka_unit_test(test_cli_bad_input),
     };
     return cmocka_run_group_tests_name("cl_trace", tests, setup, teardown);
