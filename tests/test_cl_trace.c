@@ -5,6 +5,7 @@
  *   the refracted t_s, t_p (the Fresnel field amplitudes of prt_fresnel) read off the 3x3 PRT
  *   matrix in the s, p frames, air -> glass and glass -> air (total internal reflection
  *   included), against shared/reference/optics/interfaces.csv (tests/data/optics) to 1e-5;
+ * - a soap film (300 nm, n 1.33, KHR_materials_iridescence) against thin_films.csv to 1e-5;
  * - two fold mirrors (smooth conductors, out of one plane): the trace's P equals the product of
  *   the two single-mirror traces' P to 1e-6;
  * - total internal reflection: the s-p phase difference arg(r_p / r_s) at
@@ -43,7 +44,8 @@
 
 static char g_dir[512];
 static char g_render[1024];
-static char g_vslab[1024], g_plate[1024];
+static char g_vslab[1024], g_plate[1024], g_film[1024];
+static double g_lambda = 550.0;   /* the wavelength of trace() */
 static char g_plane[1024], g_slab[1024], g_mirror1[1024], g_mirror2[1024], g_mirrors[1024];
 
 static const double k_pi = 3.14159265358979323846;
@@ -68,6 +70,14 @@ static const double k_pi = 3.14159265358979323846;
     "\"extensions\":{\"GJPT_materials_medium\":{\"kind\":\"uniaxial\",\"n_o\":1.5442,\"n_e\":1.5533,"         \
     "\"optic_axis\":[1,0,0]}}}]"
 #define QUARTZ_EXTENSIONS "\"extensionsUsed\":[\"GJPT_materials_medium\"]"
+/* a soap film: 300 nm of n = 1.33 between air and air (ior 1: no bare interface) */
+#define FILM_MATERIALS                                                                                       \
+    "[{\"name\":\"soap\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"           \
+    "\"doubleSided\":true,\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"         \
+    "\"KHR_materials_ior\":{\"ior\":1.0},\"KHR_materials_iridescence\":{\"iridescenceFactor\":1,"            \
+    "\"iridescenceIor\":1.33,\"iridescenceThicknessMinimum\":300,\"iridescenceThicknessMaximum\":300}}}]"
+#define FILM_EXTENSIONS                                                                                      \
+    "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\",\"KHR_materials_iridescence\"]"
 #define MIRROR_MATERIALS                                                                                     \
     "[{\"name\":\"mirror\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.9,0.8,0.7,1],"                \
     "\"metallicFactor\":1,\"roughnessFactor\":0}}]"
@@ -101,6 +111,7 @@ static int setup(void **state)
     copy_path(g_slab, gj_test_write_quads(g_dir, "slab", box, 6, GLASS_MATERIALS, GLASS_EXTENSIONS, NULL));
     /* the same slab as a medium (KHR_materials_volume), and a 20 um uniaxial plate 2 mm wide
      * (small, so that the scene's ray offset, 2e-5 of its size, is far below its thickness) */
+    copy_path(g_film, gj_test_write_quads(g_dir, "film", &plane, 1, FILM_MATERIALS, FILM_EXTENSIONS, NULL));
     copy_path(g_vslab, gj_test_write_quads(g_dir, "vslab", box, 6, VOLUME_MATERIALS, VOLUME_EXTENSIONS, NULL));
     const float plo[3] = {-1e-3f, -1e-3f, (float)-PLATE_D}, phi[3] = {1e-3f, 1e-3f, 0};
     gj_test_box_quads(plo, phi, 0, box);
@@ -122,7 +133,7 @@ static int teardown(void **state)
     return gj_test_cl_teardown(state);
 }
 
-/* Traces (org, dir) at 550 nm through the scene at path; branches "rt..." or NULL. */
+/* Traces (org, dir) at g_lambda through the scene at path; branches "rt..." or NULL. */
 static void trace(const char *path, const double org[3], const double dir[3], const char *branches,
                   gj_trace_result *res)
 {
@@ -134,7 +145,7 @@ static void trace(const char *path, const double org[3], const double dir[3], co
     memset(&rq, 0, sizeof rq);
     memcpy(rq.origin, org, sizeof rq.origin);
     memcpy(rq.dir, dir, sizeof rq.dir);
-    rq.lambda = 550.0;
+    rq.lambda = g_lambda;
     rq.max_vertices = 16;
     rq.num_branches = n;
     rq.branches = codes;
@@ -263,6 +274,62 @@ static void test_plane_against_reference(void **state)
     }
     printf("plane: %d amplitude pairs against interfaces.csv, largest |difference| %.3g\n", checked, g_worst_ref);
     assert_true(checked >= 50);
+}
+
+/* The soap film (KHR_materials_iridescence, gj_thin_film) against thin_films.csv's soap_d300
+ * rows at 450, 550, 650 nm and 0, 30, 60 degrees: r (branch r) and t (branch t; air on both
+ * sides, so the flux-normalised t' is the field amplitude t). */
+static void test_thin_film_against_reference(void **state)
+{
+    (void)state;
+    char path[1024], line[2048];
+    snprintf(path, sizeof path, "%s/tests/data/optics/thin_films.csv", GJPT_SOURCE_DIR);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    int checked = 0;
+    double worst = 0.0;
+    while (fgets(line, sizeof line, f)) {
+        if (strncmp(line, "soap_d300,", 10) != 0) continue;
+        double x[24];
+        char *p = line + 10;
+        int n = 0;
+        while (n < 23) {
+            char *end;
+            x[n++] = strtod(p, &end);
+            if (*end != ',') break;
+            p = end + 1;
+        }
+        assert_int_equal(n, 23);
+        /* x[0] wavelength, x[1] angle, x[11..18] rs, rp, ts, tp (re, im) */
+        int wl = (int)x[0];
+        if (wl != 450 && wl != 550 && wl != 650) continue;
+        g_lambda = x[0];
+        double th = x[1] * k_pi / 180.0, org[3], dir[3];
+        plane_ray(th, 0, org, dir);
+        const double s[3] = {0, -1, 0};
+        for (int b = 0; b < 2; b++) {
+            gj_trace_result r;
+            trace(g_film, org, dir, b ? "t" : "r", &r);
+            assert_int_equal(r.num_vertices, 1);
+            assert_true(r.v[0].flags & GJ_TRACE_F_FILM);
+            assert_int_equal(r.v[0].kind, b ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION);
+            double p_in[3], p_out[3];
+            cross3(r.v[0].in, s, p_in);
+            cross3(r.v[0].out, s, p_out);
+            double complex as = sandwich(r.P_fresnel, s, s), ap = sandwich(r.P_fresnel, p_out, p_in);
+            const double *w = x + (b ? 15 : 11);
+            assert_cclose(as, w[0], w[1], 1e-5, b ? "film t_s" : "film r_s", x[1]);
+            assert_cclose(ap, w[2], w[3], 1e-5, b ? "film t_p" : "film r_p", x[1]);
+            worst = fmax(worst, fmax(cabs(as - (w[0] + I * w[1])), cabs(ap - (w[2] + I * w[3]))));
+            gj_trace_result_free(&r);
+            checked++;
+        }
+    }
+    fclose(f);
+    g_lambda = 550.0;
+    printf("thin film: %d amplitude pairs against thin_films.csv (soap_d300), largest |difference| %.3g\n", checked,
+           worst);
+    assert_int_equal(checked, 18);
 }
 
 /* Two fold mirrors against the product of their single-mirror matrices. */
@@ -513,6 +580,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_plane_against_reference),
+        cmocka_unit_test(test_thin_film_against_reference),
         cmocka_unit_test(test_fold_mirrors),
         cmocka_unit_test(test_tir_phase_maximum),
         cmocka_unit_test(test_k_row_and_energy),
