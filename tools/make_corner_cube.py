@@ -6,13 +6,14 @@ KHR_materials_volume: a medium), edge 0.1 m along +x, +y, +z from its corner at 
 the entrance face x + y + z = 0.1 faces (1, 1, 1). A ray entering that face along -(1, 1, 1)
 meets the three faces x = 0, y = 0, z = 0 at 54.74 degrees (beyond the critical angle
 41.81 degrees: three total internal reflections) and leaves antiparallel to itself. A camera
-looks at the entrance face; the scene has no light (the white environment).
+looks at the entrance face, over a dark grey floor 2 cm below the corner (a lossless
+object alone in the uniform white environment, the scene's light, would be invisible).
 Uses the builder of tools/make_optics_scenes.py.  Usage: python3 tools/make_corner_cube.py [out_dir]"""
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from make_optics_scenes import Scene, cross, norm, sub  # noqa: E402
+from make_optics_scenes import Scene, cross, norm, quad, sub  # noqa: E402
 
 
 def tetra(a):
@@ -38,6 +39,8 @@ def main():
         "KHR_materials_ior": {"ior": 1.5},
         "KHR_materials_volume": {"thicknessFactor": 0.05}})
     s.add("corner_cube", tetra(0.1), glass)
+    floor = s.material("floor", base=(0.15, 0.15, 0.15), roughness=1.0)
+    s.add("floor", quad([0.05, -0.02, 0.05], [0, 0, 0.6], [0.6, 0, 0]), floor)   # normal +y
     s.camera([0.25, 0.22, 0.28], [0.033, 0.033, 0.033], 30, aspect=1.0)
     s.write(out)
 
