@@ -384,6 +384,12 @@ int gj_cli_trace(int argc, char **argv)
     if (rc) {
         fprintf(stderr, "render trace: %s\n", err);
     } else {
+        int dielectric = 0;
+        for (int i = 0; i < res.num_vertices; i++)
+            dielectric += res.v[i].kind == GJ_TRACE_REFLECTION || res.v[i].kind == GJ_TRACE_REFRACTION;
+        if (rq.num_branches > dielectric)
+            fprintf(stderr, "render trace: warning: --branch has %d letters, the trace met %d smooth-dielectric "
+                    "vertices (the rest were not used)\n", rq.num_branches, dielectric);
         if (json) print_json(stdout, scene_path, &scene, &rq, &res);
         else print_text(stdout, scene_path, &scene, &rq, &res);
         if (fflush(stdout) != 0) rc = GJ_EXIT_OUTPUT;

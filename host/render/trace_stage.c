@@ -155,7 +155,8 @@ static void read_result(const float *o, const double dir0[3], gj_trace_result *r
         }
         v->fresnel_factor = 1.0;
         if (v->kind == GJ_TRACE_REFRACTION) {
-            v->fresnel_factor = sqrt(v->n_in * v->cos_in / (v->n_out * v->cos_out));
+            double den = v->n_out * v->cos_out;   /* 0 only at grazing refraction, where t' = 0 */
+            v->fresnel_factor = den > 0.0 ? sqrt(v->n_in * v->cos_in / den) : 0.0;
             res->radiance_gain *= (v->n_out / v->n_in) * (v->n_out / v->n_in);
         }
         prt_vertex(v->J, 1.0, ki, ko, v->P_q);
