@@ -401,7 +401,8 @@ static void assert_k_row(const gj_trace_result *r)
     for (int i = 0; i < 3; i++) {
         y[i] = 0;
         for (int j = 0; j < 3; j++) y[i] += (r->P[3 * i + j][0] + I * r->P[3 * i + j][1]) * r->k_in[j];
-        if (cabs(y[i] - r->k_out[i]) > 1e-6) fail_msg("P k_in - k_out: component %d is %.3g", i, cabs(y[i] - r->k_out[i]));
+        if (cabs(y[i] - r->k_out[i]) > 1e-6)
+            fail_msg("P k_in - k_out: component %d is %.3g", i, cabs(y[i] - r->k_out[i]));
     }
 }
 

@@ -164,7 +164,8 @@ static void print_json(FILE *f, const char *path, const gj_scene *s, const gj_tr
         print_vec_json(f, v->out);
         fprintf(f, ",\n     \"n_in\": %.9g, \"n_out\": %.9g, \"cos_in\": %.9g, \"cos_out\": %.9g", v->n_in, v->n_out,
                 v->cos_in, v->cos_out);
-        if (v->kind == GJ_TRACE_CONDUCTOR) fprintf(f, ", \"conductor\": {\"n\": %.9g, \"k\": %.9g}", v->metal_n, v->metal_k);
+        if (v->kind == GJ_TRACE_CONDUCTOR)
+            fprintf(f, ", \"conductor\": {\"n\": %.9g, \"k\": %.9g}", v->metal_n, v->metal_k);
         if (v->flags & GJ_TRACE_F_FILM)
             fprintf(f, ", \"thin_film\": {\"ior\": %.9g, \"thickness_nm\": %.9g}", v->film_ior, v->film_d);
         if (v->kind == GJ_TRACE_SEGMENT) fprintf(f, ", \"length\": %.9g", v->length);
@@ -230,8 +231,8 @@ static void print_text(FILE *f, const char *path, const gj_scene *s, const gj_tr
         const char *b = branch_letter(v);
         fprintf(f, "vertex %d: %s at \"%s\"", i + 1, gj_trace_kind_name(v->kind), material_name(s, v->material));
         if (b)
-            fprintf(f, ", branch %s (%s), n %.6g -> %.6g", b, (v->flags & GJ_TRACE_F_ASKED) ? "asked" : "more energetic",
-                    v->n_in, v->n_out);
+            fprintf(f, ", branch %s (%s), n %.6g -> %.6g", b,
+                    (v->flags & GJ_TRACE_F_ASKED) ? "asked" : "more energetic", v->n_in, v->n_out);
         if (v->flags & GJ_TRACE_F_TIR) fprintf(f, ", total internal reflection");
         if (v->kind == GJ_TRACE_CONDUCTOR) fprintf(f, ", n + ik = %.6g + %.6gi", v->metal_n, v->metal_k);
         if (v->flags & GJ_TRACE_F_FILM) fprintf(f, ", thin film n %.6g, %.6g nm", v->film_ior, v->film_d);

@@ -45,7 +45,8 @@ GJ_INLINE gj_bsdf gj_trace_bsdf(const gj_scene_data *sd, int m, int prim, float 
         float2 uv = gj_tex_uv(sd->tri_uvs, prim, mat->base_texcoord, mat->tex_xf, u, v);
         float4 texc = gj_tex_sample_srgb(sd->texels, sd->textures[mat->base_tex], uv);
         float c[3];
-        gj_uplift_lookup(sd->uplift, texc.x * mat->base_rgb[0], texc.y * mat->base_rgb[1], texc.z * mat->base_rgb[2], c);
+        gj_uplift_lookup(sd->uplift, texc.x * mat->base_rgb[0], texc.y * mat->base_rgb[1], texc.z * mat->base_rgb[2],
+                         c);
         rho = gj_sigmoid_eval(c[0], c[1], c[2], lambda);
     } else {
         rho = gj_sigmoid_eval(base.x, base.y, base.z, lambda);
@@ -214,7 +215,10 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
             int crossed = want == GJ_TRACE_BRANCH_T ? crossed_t : crossed_r;
             d_out = crossed ? wt : wr;
             J = crossed ? Jt : Jr;
-            if (!(crossed ? dot(d_out, ng_side) < 0.0f : dot(d_out, ng_side) > 0.0f)) { stop = GJ_TRACE_ABSORBED; break; }
+            if (!(crossed ? dot(d_out, ng_side) < 0.0f : dot(d_out, ng_side) > 0.0f)) {
+                stop = GJ_TRACE_ABSORBED;
+                break;
+            }
             kind = crossed ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION;
             flags |= GJ_TRACE_F_BOUNDARY;
             normal = nb;
