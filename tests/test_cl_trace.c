@@ -6,6 +6,7 @@
  *   matrix in the s, p frames, air -> glass and glass -> air (total internal reflection
  *   included), against shared/reference/optics/interfaces.csv (tests/data/optics) to 1e-5;
  * - a soap film (300 nm, n 1.33, KHR_materials_iridescence) against thin_films.csv to 1e-5;
+ * - optical-element sheets: a 45-degree polarizer then a quarter-wave plate give Q A + k k^T to 1e-6;
  * - two fold mirrors (smooth conductors, out of one plane): the trace's P equals the product of
  *   the two single-mirror traces' P to 1e-6;
  * - total internal reflection: the s-p phase difference arg(r_p / r_s) at
@@ -44,7 +45,7 @@
 
 static char g_dir[512];
 static char g_render[1024];
-static char g_vslab[1024], g_plate[1024], g_film[1024];
+static char g_vslab[1024], g_plate[1024], g_film[1024], g_sheets[1024];
 static double g_lambda = 550.0;   /* the wavelength of trace() */
 static char g_plane[1024], g_slab[1024], g_mirror1[1024], g_mirror2[1024], g_mirrors[1024];
 
@@ -78,6 +79,13 @@ static const double k_pi = 3.14159265358979323846;
     "\"iridescenceIor\":1.33,\"iridescenceThicknessMinimum\":300,\"iridescenceThicknessMaximum\":300}}}]"
 #define FILM_EXTENSIONS                                                                                      \
     "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\",\"KHR_materials_iridescence\"]"
+/* a linear polarizer (pass axis (1, 1, 0), world) above a quarter-wave plate (fast axis x) */
+#define SHEET_MATERIALS                                                                                      \
+    "[{\"name\":\"polarizer_45\",\"extensions\":{\"GJPT_materials_optical_element\":{"                      \
+    "\"type\":\"linear_polarizer\",\"transmission_axis\":[1,1,0],\"space\":\"world\"}}},"                  \
+    "{\"name\":\"qwp_x\",\"extensions\":{\"GJPT_materials_optical_element\":{\"type\":\"retarder\","         \
+    "\"fast_axis\":[1,0,0],\"retardance_deg\":90,\"space\":\"world\"}}}]"
+#define SHEET_EXTENSIONS "\"extensionsUsed\":[\"GJPT_materials_optical_element\"]"
 #define MIRROR_MATERIALS                                                                                     \
     "[{\"name\":\"mirror\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.9,0.8,0.7,1],"                \
     "\"metallicFactor\":1,\"roughnessFactor\":0}}]"
@@ -111,6 +119,10 @@ static int setup(void **state)
     copy_path(g_slab, gj_test_write_quads(g_dir, "slab", box, 6, GLASS_MATERIALS, GLASS_EXTENSIONS, NULL));
     /* the same slab as a medium (KHR_materials_volume), and a 20 um uniaxial plate 2 mm wide
      * (small, so that the scene's ray offset, 2e-5 of its size, is far below its thickness) */
+    const double z1[3] = {0, 0, 0.1}, z2[3] = {0, 0, 0.05};
+    gj_test_quad sheets[2] = {square(z1, ex, ey, 1.0), square(z2, ex, ey, 1.0)};
+    sheets[1].material = 1;
+    copy_path(g_sheets, gj_test_write_quads(g_dir, "sheets", sheets, 2, SHEET_MATERIALS, SHEET_EXTENSIONS, NULL));
     copy_path(g_film, gj_test_write_quads(g_dir, "film", &plane, 1, FILM_MATERIALS, FILM_EXTENSIONS, NULL));
     copy_path(g_vslab, gj_test_write_quads(g_dir, "vslab", box, 6, VOLUME_MATERIALS, VOLUME_EXTENSIONS, NULL));
     const float plo[3] = {-1e-3f, -1e-3f, (float)-PLATE_D}, phi[3] = {1e-3f, 1e-3f, 0};
@@ -181,6 +193,17 @@ static double norm2_apply(const gj_trace_cmat M, const double e[3])
         s += creal(x * conj(x));
     }
     return s;
+}
+
+static void assert_k_row(const gj_trace_result *r)
+{
+    double complex y[3];
+    for (int i = 0; i < 3; i++) {
+        y[i] = 0;
+        for (int j = 0; j < 3; j++) y[i] += (r->P[3 * i + j][0] + I * r->P[3 * i + j][1]) * r->k_in[j];
+        if (cabs(y[i] - r->k_out[i]) > 1e-6)
+            fail_msg("P k_in - k_out: component %d is %.3g", i, cabs(y[i] - r->k_out[i]));
+    }
 }
 
 static double g_worst_ref;   /* the largest |difference| from the reference of test_plane_against_reference */
@@ -332,6 +355,36 @@ static void test_thin_film_against_reference(void **state)
     assert_int_equal(checked, 18);
 }
 
+/* Sheets (render/sheet.h): a linear polarizer at 45 degrees, then a quarter-wave plate with
+ * its fast axis along x, at normal incidence: P = Q A + k k^T with A = a a^T, a = (1, 1, 0)/sqrt2,
+ * Q = e^{-i pi/4} x x^T + e^{+i pi/4} y y^T (optics/elements.h's phase convention), to 1e-6; in
+ * the other order (A Q) two entries differ by 0.71, so the order is tested too. */
+static void test_sheets(void **state)
+{
+    (void)state;
+    const double org[3] = {0, 0, 1}, dir[3] = {0, 0, -1};
+    gj_trace_result r;
+    trace(g_sheets, org, dir, NULL, &r);
+    assert_int_equal(r.num_vertices, 2);
+    assert_int_equal(r.v[0].kind, GJ_TRACE_SHEET);
+    assert_int_equal(r.v[1].kind, GJ_TRACE_SHEET);
+    const double h = sqrt(0.5);
+    const double complex qx = h - I * h, qy = h + I * h;   /* e^{-+ i pi/4} */
+    double complex want[9] = {0};
+    /* Q A: row x is qx a_x a^T, row y qy a_y a^T (a = (h, h, 0)) */
+    for (int j = 0; j < 2; j++) {
+        want[0 * 3 + j] = qx * 0.5;
+        want[1 * 3 + j] = qy * 0.5;
+    }
+    want[8] = 1.0;   /* k k^T, k = -z */
+    double worst = 0.0;
+    for (int k = 0; k < 9; k++) worst = fmax(worst, cabs(r.P[k][0] + I * r.P[k][1] - want[k]));
+    printf("sheets: |P - (Q A + k k^T)| max %.3g\n", worst);
+    assert_true(worst < 1e-6);
+    assert_k_row(&r);
+    gj_trace_result_free(&r);
+}
+
 /* Two fold mirrors against the product of their single-mirror matrices. */
 static void test_fold_mirrors(void **state)
 {
@@ -395,16 +448,6 @@ static void test_tir_phase_maximum(void **state)
     assert_true(phase[0] < phase[1] && phase[2] < phase[1]);
 }
 
-static void assert_k_row(const gj_trace_result *r)
-{
-    double complex y[3];
-    for (int i = 0; i < 3; i++) {
-        y[i] = 0;
-        for (int j = 0; j < 3; j++) y[i] += (r->P[3 * i + j][0] + I * r->P[3 * i + j][1]) * r->k_in[j];
-        if (cabs(y[i] - r->k_out[i]) > 1e-6)
-            fail_msg("P k_in - k_out: component %d is %.3g", i, cabs(y[i] - r->k_out[i]));
-    }
-}
 
 /* P k_in = k_out, and R + T = 1 for each polarization of the lossless plane. */
 static void test_k_row_and_energy(void **state)
@@ -453,6 +496,16 @@ static void test_k_row_and_energy(void **state)
             gj_trace_result_free(&t);
         }
     printf("R + T - 1: max %.3g\n", worst);
+    /* the default branch: t at 30 degrees (R = 0.042), r at 88 degrees (R = 0.80) */
+    plane_ray(30.0 * k_pi / 180.0, 0, org, dir);
+    trace(g_plane, org, dir, NULL, &res);
+    assert_int_equal(res.v[0].kind, GJ_TRACE_REFRACTION);
+    assert_false(res.v[0].flags & GJ_TRACE_F_ASKED);
+    gj_trace_result_free(&res);
+    plane_ray(88.0 * k_pi / 180.0, 0, org, dir);
+    trace(g_plane, org, dir, NULL, &res);
+    assert_int_equal(res.v[0].kind, GJ_TRACE_REFLECTION);
+    gj_trace_result_free(&res);
     assert_true(worst < 2e-6);
 }
 
@@ -582,6 +635,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_plane_against_reference),
         cmocka_unit_test(test_thin_film_against_reference),
+        cmocka_unit_test(test_sheets),
         cmocka_unit_test(test_fold_mirrors),
         cmocka_unit_test(test_tir_phase_maximum),
         cmocka_unit_test(test_k_row_and_energy),
