@@ -1,7 +1,8 @@
 /* `render trace` (docs/trace.md): one ray followed deterministically through the scene's
  * specular interfaces, one work-item, with the renderer's scene buffers and the renderer's
  * interface functions (the BSDF sampler of materials/bsdf.h for smooth dielectrics, smooth
- * conductors and thin films; render/sheet.h for optical elements), so that the trace is the
+ * conductors and thin films; render/sheet.h for optical elements; render/medium_boundary.h,
+ * optics/media.h and shade/medium.h's stack for media), so that the trace is the
  * renderer's physics, not a second copy. Built as a program of its own (host/render/
  * trace_stage.c); it takes the stages' arguments (stages/kernel_args.h) and two of its own
  * (kernels/trace/trace_layout.h).
@@ -14,8 +15,8 @@
  * symmetric in the two media) gives the forward matrix as its transpose,
  *     J_f = J_b^T = a_s s s^T + a_p p_in p_out^T,
  * which maps the field arriving along d to the field leaving along d_out (docs/trace.md
- * s. "Conventions" derives it). Sheets are evaluated forward directly: gj_sheet_jones with
- * w_light = d.
+ * s. "Conventions" derives it). Sheets and medium segments are evaluated forward directly:
+ * gj_sheet_jones with w_light = d, gj_medium_segment with w = d.
  *
  * The glTF mix (bsdf.h: conductor with probability metallic, glass with (1 - metallic)
  * transmission, else coated diffuse; then the film with probability irid_factor) is not
