@@ -1,6 +1,6 @@
 /* Geometry on the device: the BVH (built here, host/geometry/bvh.h), its traversal copy
  * (nodes), the triangles in its leaf order (tris) and every per-triangle attribute in the
- * same order (tri_normals, tri_uvs, tri_mat); the scene's extent (camera framing, ray
+ * same order (tri_normals, tri_uvs, tri_tangents, tri_mat); the scene's extent (camera framing, ray
  * offsets, light power estimates). */
 #include <math.h>
 #include <stdint.h>
@@ -49,12 +49,17 @@ int gj_device_geometry(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *
     float *trav = malloc(trav_bytes), *packed = malloc(packed_bytes);
     float *nrm = malloc(nt * 12 * sizeof(float)), *uvs = malloc(nt * 12 * sizeof(float));
     int32_t *tmat = malloc(nt * sizeof(int32_t));
+    /* Tangents only where a material needs them (scene->tangents, host/scene/tangents.c);
+     * else one zero element, so plain scenes carry none. */
+    size_t tan_bytes = scene->tangents ? nt * 12 * sizeof(float) : 4 * sizeof(float);
+    float *tan = calloc(1, tan_bytes);
+    gj_host_array_own(&a->tri_tangents, tan, tan_bytes);
     gj_host_array_own(&a->nodes, trav, trav_bytes);
     gj_host_array_own(&a->tris, packed, packed_bytes);
     gj_host_array_own(&a->tri_normals, nrm, nt * 12 * sizeof(float));
     gj_host_array_own(&a->tri_uvs, uvs, nt * 12 * sizeof(float));
     gj_host_array_own(&a->tri_mat, tmat, nt * sizeof(int32_t));
-    if (!trav || !packed || !nrm || !uvs || !tmat) {
+    if (!trav || !packed || !nrm || !uvs || !tmat || !tan) {
         free(verts);
         gj_bvh_free(&bvh);
         return gj_scene_arrays_oom(scene, err, errlen);
@@ -74,6 +79,7 @@ int gj_device_geometry(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *
             nrm[i * 12 + k * 4 + 3] = 0.0f;
             memcpy(uvs + i * 12 + k * 2, scene->texcoords0 + 2 * (size_t)vi, 2 * sizeof(float));
             memcpy(uvs + i * 12 + 6 + k * 2, scene->texcoords1 + 2 * (size_t)vi, 2 * sizeof(float));
+            if (scene->tangents) memcpy(tan + i * 12 + k * 4, scene->tangents + 4 * (size_t)vi, 4 * sizeof(float));
         }
     }
     free(verts);

@@ -8,9 +8,10 @@
 #include "device/scene_arrays.h"
 #include "kernels/materials/material_gpu.h"
 #include "kernels/render/optics_gpu.h"
+#include "scene/tangents.h"
 #include "spectral/spectrum.h"
 
-_Static_assert(sizeof(gj_gpu_material) == 208, "gj_gpu_material: host and kernel layouts must agree");
+_Static_assert(sizeof(gj_gpu_material) == 284, "gj_gpu_material: host and kernel layouts must agree");
 
 /* A material's texture reference: its index (-1 when there is none or it is out of range),
  * TEXCOORD set (0 or 1) and transform. */
@@ -55,6 +56,20 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
         texture_slot(scene, &src.emissive_tex, &d->emit_tex, &d->emit_texcoord, d->emit_xf);
         if (!(d->emit[3] > 0.0f)) d->emit_tex = -1;
         memcpy(d->emit_rgb, src.emissive, 3 * sizeof(float));
+        /* Tangent space (kernels/shade/tangent_frame.h): normal map, KHR_materials_anisotropy. */
+        texture_slot(scene, &src.normal_tex, &d->normal_tex, &d->normal_texcoord, d->normal_xf);
+        d->normal_scale = src.normal_scale;
+        d->aniso_strength = fminf(fmaxf(src.anisotropy_strength, 0.0f), 1.0f);
+        d->aniso_rot[0] = cosf(src.anisotropy_rotation);
+        d->aniso_rot[1] = sinf(src.anisotropy_rotation);
+        texture_slot(scene, &src.anisotropy_tex, &d->aniso_tex, &d->aniso_texcoord, d->aniso_xf);
+        if (scene->tangents && gj_material_needs_tangents(scene, &src)) {
+            d->flags |= GJ_MAT_TANGENT_SPACE;
+        } else {
+            d->normal_tex = -1;
+            d->aniso_tex = -1;
+            d->aniso_strength = 0.0f;
+        }
     }
     return 0;
 }

@@ -29,6 +29,7 @@
 
 extern "C" {
 #include "scene/scene.h"
+#include "scene/tangents.h"
 }
 
 namespace gj_gltf {
@@ -119,6 +120,7 @@ private:
     std::string path_;
 
     std::vector<float> pos_, nrm_, uv0_, uv1_;
+    std::vector<float> tan_; // 4 per vertex: world TANGENT xyz, w; w = 0 where the primitive has none
     std::vector<uint32_t> idx_;
     std::vector<int32_t> tri_mat_;
     std::vector<gj_material> mats_;

@@ -117,6 +117,7 @@ const char *const kSupportedExtensions[] = {
     "KHR_materials_volume",
     "KHR_materials_dispersion",
     "KHR_materials_iridescence",
+    "KHR_materials_anisotropy", // anisotropic GGX (kernels/materials/anisotropic_ggx.h)
     "KHR_texture_transform",
     "KHR_mesh_quantization", // every component type is read, normalized or not
     "KHR_materials_variants", // gltf_variants.cpp (render --variant)
@@ -558,7 +559,7 @@ void Loader::add_primitive(const Mat4 &world, int mesh_i, int prim_i)
             warnings.push_back(strf("%s: %s is an unnormalized integer accessor (KHR_mesh_quantization)",
                                     where.c_str(), name));
         dst = read_accessor(ai, type, std::string(name) + " of " + where, true);
-        const size_t comps = (type == TINYGLTF_TYPE_VEC2) ? 2 : 3;
+        const size_t comps = (type == TINYGLTF_TYPE_VEC2) ? 2 : (type == TINYGLTF_TYPE_VEC4 ? 4 : 3);
         if (dst.size() / comps != n)
             fail("accessor %d (%s of %s): count %zu differs from POSITION count %zu", ai, name, where.c_str(),
                  dst.size() / comps, n);
@@ -566,6 +567,8 @@ void Loader::add_primitive(const Mat4 &world, int mesh_i, int prim_i)
     read_attr("NORMAL", TINYGLTF_TYPE_VEC3, N);
     read_attr("TEXCOORD_0", TINYGLTF_TYPE_VEC2, T0);
     read_attr("TEXCOORD_1", TINYGLTF_TYPE_VEC2, T1);
+    std::vector<double> TG; // TANGENT: xyz, w = bitangent sign (spec 3.7.2.1)
+    read_attr("TANGENT", TINYGLTF_TYPE_VEC4, TG);
 
     std::vector<uint32_t> order;
     if (p.indices >= 0) {
@@ -644,7 +647,26 @@ void Loader::add_primitive(const Mat4 &world, int mesh_i, int prim_i)
     const size_t base = pos_.size() / 3;
     const size_t ntri = tris.size() / 3;
     if (base + (N.empty() ? ntri * 3 : n) > 0xFFFFFFF0u) fail("%s: too many vertices in the scene", where.c_str());
+    // World tangents: xyz by the upper 3x3 (a direction on the surface), w negated by a
+    // mirroring transform (the bitangent cross(n, t) w must stay the image of the file's).
+    auto push_tangent = [&](size_t v) {
+        double t[3] = {0, 0, 0}, w = 0.0;
+        if (!TG.empty()) {
+            for (int r = 0; r < 3; ++r)
+                t[r] = world[r] * TG[v * 4] + world[4 + r] * TG[v * 4 + 1] + world[8 + r] * TG[v * 4 + 2];
+            const double l = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+            if (l > 0.0 && std::isfinite(l)) {
+                for (int k = 0; k < 3; ++k) t[k] /= l;
+                w = (TG[v * 4 + 3] < 0.0 ? -1.0 : 1.0) * (flip ? -1.0 : 1.0);
+            } else {
+                t[0] = t[1] = t[2] = 0.0; // unusable: generated instead (w = 0)
+            }
+        }
+        for (int k = 0; k < 3; ++k) tan_.push_back(static_cast<float>(t[k]));
+        tan_.push_back(static_cast<float>(w));
+    };
     auto push_vertex = [&](size_t v, const double nrm[3]) {
+        push_tangent(v);
         for (int k = 0; k < 3; ++k) pos_.push_back(static_cast<float>(wp[v * 3 + k]));
         for (int k = 0; k < 3; ++k) nrm_.push_back(static_cast<float>(nrm[k]));
         const float u0 = T0.empty() ? 0.0f : static_cast<float>(T0[v * 2]);
@@ -842,6 +864,7 @@ void Loader::to_scene(gj_scene *s) const
     s->normals = dup_array(nrm_);
     s->texcoords0 = dup_array(uv0_);
     s->texcoords1 = dup_array(uv1_);
+    s->tangents = dup_array(tan_);
     s->num_triangles = idx_.size() / 3;
     s->indices = dup_array(idx_);
     s->tri_material = dup_array(tri_mat_);
@@ -1088,6 +1111,7 @@ extern "C" int gj_scene_load_gltf_opts(const char *path, gj_scene *scene, const 
         gj_scene_compute_bounds(scene);
         gj_scene_update_emissive(scene);
         char verr[512];
+        if (gj_scene_tangents(scene, verr, sizeof verr) != 0) return report("out of memory");
         if (gj_scene_validate(scene, verr, sizeof verr) != 0) {
             // verr already names the file.
             std::string msg = verr;

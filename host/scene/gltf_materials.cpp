@@ -1,6 +1,6 @@
 // glTF materials -> gj_material: pbrMetallicRoughness, the normal, occlusion and emissive
 // textures, alpha mode, extras, and the KHR_materials_* extensions (emissive_strength,
-// specular, ior, transmission, volume, dispersion, iridescence). The project's optics
+// specular, ior, transmission, volume, dispersion, iridescence, anisotropy). The project's optics
 // extensions of a material are read by optics_gltf.cpp (read_optics, called last).
 #include "scene/gltf_internal.hpp"
 
@@ -52,7 +52,11 @@ std::string extension_note(const std::string &e, const gj_material &mat)
         return e + ": honoured (docs/extensions/" + e + ".schema.json)";
     if (e == "KHR_materials_clearcoat") return e + ": ignored: rendered without the clearcoat layer";
     if (e == "KHR_materials_sheen") return e + ": ignored: rendered without the sheen lobe";
-    if (e == "KHR_materials_anisotropy") return e + ": ignored: roughness is isotropic";
+    if (e == "KHR_materials_anisotropy")
+        return e + (mat.anisotropy_strength > 0.0f
+                        ? ": honoured (anisotropic GGX, alpha_t = mix(alpha, 1, strength^2) along the rotated "
+                          "tangent; anisotropyTexture RG direction, B strength)"
+                        : ": ignored: anisotropyStrength 0");
     if (e == "KHR_materials_unlit") return e + ": ignored: shaded as a lit material, not its base colour alone";
     if (e == "KHR_materials_diffuse_transmission") return e + ": ignored: no diffuse transmission";
     if (e == "KHR_materials_pbrSpecularGlossiness")
@@ -150,6 +154,11 @@ void Loader::read_materials()
             ext_tex(*e, "iridescenceTexture", mat.iridescence_tex);
             ext_tex(*e, "iridescenceThicknessTexture", mat.iridescence_thickness_tex);
         }
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_anisotropy")) {
+            mat.anisotropy_strength = static_cast<float>(num(*e, "anisotropyStrength", 0.0));
+            mat.anisotropy_rotation = static_cast<float>(num(*e, "anisotropyRotation", 0.0));
+            ext_tex(*e, "anisotropyTexture", mat.anisotropy_tex);
+        }
         for (const auto &kv : src.extensions) {
             if (!is_supported_extension(kv.first))
                 warnings.push_back(strf("%s: extension '%s' ignored", ctx.c_str(), kv.first.c_str()));
@@ -179,7 +188,8 @@ void Loader::read_materials()
                                mat.specular, mat.specular_color[0], mat.specular_color[1],
                                mat.specular_color[2], mat.ior, mat.transmission, mat.dispersion,
                                mat.thickness, mat.iridescence, mat.iridescence_ior,
-                               mat.iridescence_thickness[0], mat.iridescence_thickness[1], mat.alpha_cutoff};
+                               mat.iridescence_thickness[0], mat.iridescence_thickness[1], mat.alpha_cutoff,
+                               mat.normal_scale, mat.anisotropy_strength, mat.anisotropy_rotation};
         for (float v : check)
             if (!std::isfinite(v)) fail("%s: a material parameter is not finite", ctx.c_str());
         if (std::isnan(mat.attenuation_distance)) fail("%s: attenuationDistance is NaN", ctx.c_str());
@@ -194,7 +204,10 @@ void Loader::read_materials()
         note_texture(notes, "baseColorTexture", mat.base_color_tex, "honoured");
         note_texture(notes, "metallicRoughnessTexture", mat.metallic_roughness_tex, "honoured");
         note_texture(notes, "normalTexture", mat.normal_tex,
-                     "ignored: read, not used (shading normals are the mesh's)");
+                     "honoured (tangent space: TANGENT, else generated; the normal bent toward the geometric one "
+                     "where the mirror direction would go below the surface)");
+        note_texture(notes, "anisotropyTexture", mat.anisotropy_tex,
+                     mat.anisotropy_strength > 0.0f ? "honoured" : "ignored: anisotropyStrength 0");
         note_texture(notes, "occlusionTexture", mat.occlusion_tex,
                      "ignored: read, not used (the path tracer's own occlusion replaces it)");
         note_texture(notes, "emissiveTexture", mat.emissive_tex,

@@ -13,7 +13,8 @@
 #define GJ_MATERIAL_TEXREFS(m)                                                                \
     {&(m)->base_color_tex, &(m)->metallic_roughness_tex, &(m)->emissive_tex, &(m)->normal_tex,  \
      &(m)->iridescence_thickness_tex, &(m)->occlusion_tex, &(m)->transmission_tex,            \
-     &(m)->specular_tex, &(m)->specular_color_tex, &(m)->thickness_tex, &(m)->iridescence_tex}
+     &(m)->specular_tex, &(m)->specular_color_tex, &(m)->thickness_tex, &(m)->iridescence_tex,   \
+     &(m)->anisotropy_tex}
 
 void gj_scene_free(gj_scene *scene)
 {
@@ -22,6 +23,7 @@ void gj_scene_free(gj_scene *scene)
     free(scene->normals);
     free(scene->texcoords0);
     free(scene->texcoords1);
+    free(scene->tangents);
     free(scene->indices);
     free(scene->tri_material);
     free(scene->materials);
@@ -83,6 +85,8 @@ gj_material gj_material_default(void)
     m.extras_json[0] = '\0';
     m.normal_scale = 1.0f;
     m.occlusion_strength = 1.0f;
+    m.anisotropy_strength = 0.0f;
+    m.anisotropy_rotation = 0.0f;
     m.optics = gj_material_optics_none();
     return m;
 }
@@ -200,7 +204,8 @@ int gj_scene_validate(const gj_scene *scene, char *err, size_t errlen)
     if (check_finite(scene, scene->positions, 3 * scene->num_vertices, "world position", err, errlen) ||
         check_finite(scene, scene->normals, 3 * scene->num_vertices, "world normal", err, errlen) ||
         check_finite(scene, scene->texcoords0, 2 * scene->num_vertices, "TEXCOORD_0", err, errlen) ||
-        check_finite(scene, scene->texcoords1, 2 * scene->num_vertices, "TEXCOORD_1", err, errlen)) {
+        check_finite(scene, scene->texcoords1, 2 * scene->num_vertices, "TEXCOORD_1", err, errlen) ||
+        (scene->tangents && check_finite(scene, scene->tangents, 4 * scene->num_vertices, "TANGENT", err, errlen))) {
         return -1;
     }
     for (size_t i = 0; i < 3 * scene->num_vertices; ++i)

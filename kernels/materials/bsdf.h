@@ -43,6 +43,11 @@
  *       the same with the per-hit conductor probability `metallic` and GGX `alpha` in place
  *       of recs[mat].metallic and .alpha (gj_bsdf_setup is this with those two).
  *
+ *   KHR_materials_anisotropy: gj_bsdf_set_anisotropy(&b, strength, dir) after the setup:
+ *       alpha_t = mix(alpha, 1, strength^2) along the world direction dir (projected onto the
+ *       shading normal's plane), alpha_b = alpha along n x dir (materials/anisotropic_ggx.h);
+ *       strength 0 leaves b isotropic (bit-identical lobes).
+ *
  *   NEE:  gj_bsdf_value v = gj_bsdf_eval(&b, n, ng, wo, wi);   (v.flags == 0: nothing)
  *         contributions are per lobe (see below); MIS weights per lobe with v.pdf_jones /
  *         v.pdf_depol (each already includes the lobe-selection probability), as today.
@@ -131,7 +136,9 @@ typedef struct gj_jones_iface {
 typedef struct gj_bsdf {
     int kind;        /* GJ_BSDF_COATED_DIFFUSE / DIELECTRIC / CONDUCTOR */
     int film;        /* 1: the interface is the thin-film stack (KHR_materials_iridescence) */
-    real alpha;      /* GGX alpha; < GJ_BSDF_SMOOTH_ALPHA: smooth */
+    real alpha;      /* GGX alpha (alpha_b of an anisotropic lobe: along the bitangent); < GJ_BSDF_SMOOTH_ALPHA: smooth */
+    real alpha_t;    /* GGX alpha along the anisotropy direction aniso_t (= alpha: isotropic, aniso_t unused) */
+    float3 aniso_t;  /* KHR_materials_anisotropy: the direction (world) of alpha_t, gj_bsdf_set_anisotropy */
     real lambda;     /* nm */
     real ior;        /* dielectric index (glass, coat) at lambda, outside = 1 */
     cplx n_metal;    /* conductor complex index at lambda */

@@ -34,6 +34,8 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global con
     b.lambda = lambda;
     b.rho = rho;
     b.alpha = alpha;
+    b.alpha_t = alpha;
+    b.aniso_t = (float3)(0.0f);
     b.ior = gj_bsdf_ior(rec->ior_model, rec->ior_coef, lambda);
     b.n_metal = cx_one();
     b.spec_k = R(0.0);
@@ -73,6 +75,18 @@ GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const 
     return gj_bsdf_setup_mr(rec, metal_nk, lambda, rho, film_t, rec->metallic, rec->alpha, u);
 }
 
+/* KHR_materials_anisotropy: alpha_t = mix(alpha, 1, strength^2) along dir (world, any length
+ * > 0), alpha_b = alpha. A smooth alpha is raised to GJ_BSDF_SMOOTH_ALPHA first, so that an
+ * anisotropic lobe is always a rough (non-delta) one. strength <= 0 (or NaN): unchanged. */
+GJ_INLINE void gj_bsdf_set_anisotropy(gj_bsdf *b, real strength, float3 dir)
+{
+    if (!(strength > R(0.0))) return;
+    real s = fmin(strength, R(1.0));
+    b->alpha = fmax(b->alpha, GJ_BSDF_SMOOTH_ALPHA);
+    b->alpha_t = b->alpha + (R(1.0) - b->alpha) * s * s;
+    b->aniso_t = dir;
+}
+
 GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)
 {
     return b->kind != GJ_BSDF_COATED_DIFFUSE && b->alpha < GJ_BSDF_SMOOTH_ALPHA;
@@ -103,7 +117,8 @@ GJ_INLINE gj_bsdf_frame gj_bsdf_frame_at(const gj_bsdf *b, real3 n, real3 ng, re
 {
     gj_bsdf_frame f;
     int inside = gj_bsdf_side(n, ng, wo, &f.nf, &f.ngf);
-    gj_onb(f.nf, &f.t, &f.bb);
+    if (b->alpha_t != b->alpha) gj_aggx_frame(f.nf, b->aniso_t, &f.t, &f.bb);   /* t: the anisotropy direction */
+    else gj_onb(f.nf, &f.t, &f.bb);
     f.wo_l = (float3)(dot(wo, f.t), dot(wo, f.bb), dot(wo, f.nf));
     f.n_o = inside ? b->ior : R(1.0);
     f.n_x = inside ? R(1.0) : b->ior;

@@ -99,7 +99,7 @@ GJ_INLINE gj_bsdf_sampled gj_coated_diffuse_sample(const gj_bsdf *b, float3 t, f
     real q = gj_coat_lobe_prob(b, bare, wo_l, &fo);
     if (u_lobe < q) {
         int smooth = b->alpha < GJ_BSDF_SMOOTH_ALPHA;
-        float3 m_l = smooth ? (float3)(0.0f, 0.0f, 1.0f) : gj_ggx_sample_vn(wo_l, b->alpha, (float2)(u1, u2));
+        float3 m_l = smooth ? (float3)(0.0f, 0.0f, 1.0f) : gj_aggx_sample_vn(wo_l, b->alpha_t, b->alpha, (float2)(u1, u2));
         float3 m = gj_to_world(m_l, t, bb, nf);
         float3 wi = gj_mf_reflect(wo, m);
         float wom = dot(wo, m);
@@ -115,8 +115,8 @@ GJ_INLINE gj_bsdf_sampled gj_coated_diffuse_sample(const gj_bsdf *b, float3 t, f
         } else {
             float3 wi_l = (float3)(dot(wi, t), dot(wi, bb), dot(wi, nf));
             r.flags = 0;
-            r.weight = gj_ggx_g2(wo_l, wi_l, b->alpha) / (gj_ggx_g1(wo_l, b->alpha) * q);
-            r.pdf = q * gj_ggx_reflect_pdf(wo_l, m_l, b->alpha);
+            r.weight = gj_aggx_g2(wo_l, wi_l, b->alpha_t, b->alpha) / (gj_aggx_g1(wo_l, b->alpha_t, b->alpha) * q);
+            r.pdf = q * gj_aggx_reflect_pdf(wo_l, m_l, b->alpha_t, b->alpha);
         }
         return r;
     }
@@ -173,8 +173,8 @@ GJ_INLINE void gj_coated_diffuse_eval(const gj_bsdf *b, float3 t, float3 bb, flo
     gj_fresnel f = gj_coat_fresnel(b, wom);
     real k = sqrt(b->spec_k);
     v->J = gj_iface_make(-wi, wo, m, cx_scale(f.rs, k), cx_scale(f.rp, k));
-    v->value_jones = gj_ggx_d(m_l, b->alpha) * gj_ggx_g2(wo_l, wi_l, b->alpha) / (4.0f * wo_l.z);
-    v->pdf_jones = q * gj_ggx_reflect_pdf(wo_l, m_l, b->alpha);
+    v->value_jones = gj_aggx_d(m_l, b->alpha_t, b->alpha) * gj_aggx_g2(wo_l, wi_l, b->alpha_t, b->alpha) / (4.0f * wo_l.z);
+    v->pdf_jones = q * gj_aggx_reflect_pdf(wo_l, m_l, b->alpha_t, b->alpha);
     if (v->value_jones > 0.0f) v->flags |= GJ_BSDF_LOBE_JONES;
 }
 

@@ -32,8 +32,8 @@ GJ_INLINE gj_bsdf_sampled gj_conductor_sample(const gj_bsdf *b, float3 t, float3
     } else {
         float3 wi_l = (float3)(dot(wi, t), dot(wi, bb), dot(wi, nf));
         r.flags = 0;
-        r.weight = gj_ggx_g2(wo_l, wi_l, b->alpha) / gj_ggx_g1(wo_l, b->alpha);
-        r.pdf = gj_ggx_reflect_pdf(wo_l, m_l, b->alpha);
+        r.weight = gj_aggx_g2(wo_l, wi_l, b->alpha_t, b->alpha) / gj_aggx_g1(wo_l, b->alpha_t, b->alpha);
+        r.pdf = gj_aggx_reflect_pdf(wo_l, m_l, b->alpha_t, b->alpha);
     }
     return r;
 }
@@ -48,8 +48,8 @@ GJ_INLINE void gj_conductor_eval(const gj_bsdf *b, float3 t, float3 bb, float3 n
     float3 m_l = (float3)(dot(m, t), dot(m, bb), dot(m, nf));
     float3 wi_l = (float3)(dot(wi, t), dot(wi, bb), wiz);
     v->J = gj_conductor_jones(b, wo, wi, m);
-    v->value_jones = gj_ggx_d(m_l, b->alpha) * gj_ggx_g2(wo_l, wi_l, b->alpha) / (4.0f * wo_l.z);
-    v->pdf_jones = gj_ggx_reflect_pdf(wo_l, m_l, b->alpha);
+    v->value_jones = gj_aggx_d(m_l, b->alpha_t, b->alpha) * gj_aggx_g2(wo_l, wi_l, b->alpha_t, b->alpha) / (4.0f * wo_l.z);
+    v->pdf_jones = gj_aggx_reflect_pdf(wo_l, m_l, b->alpha_t, b->alpha);
     if (v->value_jones > 0.0f) v->flags |= GJ_BSDF_LOBE_JONES;
 }
 

@@ -28,7 +28,7 @@ GJ_INLINE gj_bsdf_sampled gj_bsdf_sampled_absorbed(void)
 GJ_INLINE float3 gj_bsdf_sample_normal(const gj_bsdf *b, float3 wo_l, real u1, real u2)
 {
     return b->alpha < GJ_BSDF_SMOOTH_ALPHA ? (float3)(0.0f, 0.0f, 1.0f)
-                                           : gj_ggx_sample_vn(wo_l, b->alpha, (float2)(u1, u2));
+                                           : gj_aggx_sample_vn(wo_l, b->alpha_t, b->alpha, (float2)(u1, u2));
 }
 
 /* Amplitudes of the bare interface n_i -> n_t, or of the thin-film stack n_i | film | n_t
@@ -112,8 +112,8 @@ GJ_INLINE gj_bsdf_sampled gj_dielectric_sample(const gj_bsdf *b, float3 t, float
         r.pdf = prob;
     } else {
         float3 wi_l = (float3)(dot(wi, t), dot(wi, bb), dot(wi, nf));
-        r.weight = scale * gj_ggx_g2(wo_l, wi_l, b->alpha) / (gj_ggx_g1(wo_l, b->alpha) * prob);
-        r.pdf = prob * gj_mf_vn_pdf(wo_l, m_l, b->alpha) * jac;
+        r.weight = scale * gj_aggx_g2(wo_l, wi_l, b->alpha_t, b->alpha) / (gj_aggx_g1(wo_l, b->alpha_t, b->alpha) * prob);
+        r.pdf = prob * gj_aggx_vn_pdf(wo_l, m_l, b->alpha_t, b->alpha) * jac;
     }
     return r;
 }
@@ -138,11 +138,11 @@ GJ_INLINE void gj_dielectric_eval(const gj_bsdf *b, float3 t, float3 bb, float3 
     if (wiz < 0.0f && !(wim < 0.0f)) return;
     float3 m_l = (float3)(dot(m, t), dot(m, bb), dot(m, nf));
     float3 wi_l = (float3)(dot(wi, t), dot(wi, bb), wiz);
-    float d = gj_ggx_d(m_l, b->alpha);
-    float g2 = gj_ggx_g2(wo_l, wi_l, b->alpha);
+    float d = gj_aggx_d(m_l, b->alpha_t, b->alpha);
+    float g2 = gj_aggx_g2(wo_l, wi_l, b->alpha_t, b->alpha);
     gj_fresnel fo = gj_bsdf_interface(b, cx_real(n_o), cx_real(n_x), fmin(wom, R(1.0)));
     real pr = fmin(gj_fresnel_unpolarized(fo), R(1.0));
-    float vpdf = gj_mf_vn_pdf(wo_l, m_l, b->alpha);
+    float vpdf = gj_aggx_vn_pdf(wo_l, m_l, b->alpha_t, b->alpha);
     if (wiz > 0.0f) {
         v->J = gj_iface_make(-wi, wo, m, fo.rs, fo.rp);
         v->value_jones = d * g2 / (4.0f * wo_l.z);

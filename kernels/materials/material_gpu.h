@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (208 bytes).
+ * C and OpenCL C layouts agree (284 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
@@ -16,6 +16,7 @@
 #define GJ_MAT_DOUBLE_SIDED 1
 #define GJ_MAT_ALPHA_MASK   2
 #define GJ_MAT_EMISSIVE     4
+#define GJ_MAT_TANGENT_SPACE 0x100 /* a normal map or anisotropy: the mesh's tangents are on the device */
 
 typedef struct gj_gpu_material {
     float base[4];        /* sigmoid c0, c1, c2 of baseColorFactor; [3] = baseColor alpha */
@@ -38,7 +39,16 @@ typedef struct gj_gpu_material {
     int irid_tex;         /* KHR_materials_iridescence iridescenceThicknessTexture, -1: none */
     int irid_texcoord;    /* its TEXCOORD set */
     float irid_xf[6];     /* its KHR_texture_transform */
-    int pad[1];
+    /* Tangent space (GJ_MAT_TANGENT_SPACE; kernels/shade/tangent_frame.h): */
+    int normal_tex;       /* normalTexture, -1: none (materials/normal_map.h) */
+    int normal_texcoord;  /* its TEXCOORD set */
+    float normal_xf[6];   /* its KHR_texture_transform */
+    float normal_scale;   /* normalTexture.scale */
+    float aniso_strength; /* KHR_materials_anisotropy anisotropyStrength in [0, 1] (0: isotropic) */
+    float aniso_rot[2];   /* cos, sin of anisotropyRotation (counter-clockwise from the tangent) */
+    int aniso_tex;        /* anisotropyTexture (RG direction, B strength), -1: none */
+    int aniso_texcoord;   /* its TEXCOORD set */
+    float aniso_xf[6];    /* its KHR_texture_transform */
 } gj_gpu_material;
 
 /* One texture in the shared RGBA8 texel buffer. */

@@ -8,6 +8,7 @@
 #define GJ_MATERIALS_MICROFACET_H
 
 #include "materials/ggx.h"
+#include "materials/anisotropic_ggx.h"
 
 /* Mirror wo about m. */
 GJ_INLINE float3 gj_mf_reflect(float3 wo, float3 m)

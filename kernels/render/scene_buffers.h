@@ -15,6 +15,7 @@
     X(tris, float4, "triangles")                     /* 3 vertices per triangle */                  \
     X(tri_normals, float4, "normals")                /* 3 vertex normals per triangle */            \
     X(tri_uvs, float2, "texture coordinates")        /* TEXCOORD_0 x3, TEXCOORD_1 x3 */             \
+    X(tri_tangents, float4, "tangents")              /* 3 vertex tangents (xyz, w sign) per triangle; 1 when unused */ \
     X(tri_mat, int, "triangle materials")            /* material index per triangle */              \
     X(tri_light, int, "triangle lights")             /* light table entry per triangle, -1 */       \
     X(mats, gj_gpu_material, "materials")            /* materials/material_gpu.h */                 \

@@ -21,6 +21,7 @@
 #include "shade/medium.h"
 #include "shade/next_event.h"
 #include "shade/bsdf_bounce.h"
+#include "shade/tangent_frame.h"
 #include "shade/roulette.h"
 
 __kernel void gj_shade(GJ_KERNEL_ARGS)
@@ -81,6 +82,7 @@ __kernel void gj_shade(GJ_KERNEL_ARGS)
         float3 ngf = h.ng;
         float3 ns = gj_shade_normal(&sd, &h, ngf);
         gj_bsdf bsdf = gj_shade_bsdf_setup(&sd, &pt, &h);
+        if (h.m->flags & GJ_MAT_TANGENT_SPACE) gj_shade_tangent_space(&sd, &pt, &h, ngf, &ns, &bsdf);
         int nee = gj_shade_next_event(&sd, &pt, &bsdf, h.p, ns, ngf, ng_side);
         gj_shade_bsdf_bounce(&sd, &pt, &bsdf, ns, ngf, nee, &sc);
     }
