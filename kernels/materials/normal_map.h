@@ -81,8 +81,10 @@ GJ_INLINE float3 gj_normal_valid_reflection(float3 n, float3 ng, float3 wo)
     float a = ix * ix + iz * iz;
     float bq = 2.0f * (a + iz * th);
     float c = (th + iz) * (th + iz);
-    float disc = sqrt(fmax(0.0f, bq * bq - 4.0f * a * c));
-    float nz2 = ix < 0.0f ? 0.25f * (bq + disc) / a : 0.25f * (bq - disc) / a;
+    /* sqrt(b^2 - 4ac) = 2 |ix| sqrt(a - th^2) (expanded: no cancellation when the roots nearly
+     * coincide, ix -> 0); the smaller root as c / (b + disc) (Cycles writes (b - disc) / 4a). */
+    float disc = 2.0f * fabs(ix) * sqrt(fmax(0.0f, a - th * th));
+    float nz2 = ix < 0.0f ? 0.25f * (bq + disc) / a : c / (bq + disc);
     float nx = sqrt(fmax(0.0f, 1.0f - nz2)), nz = sqrt(fmax(0.0f, nz2));
     return side * normalize(nx * x + nz * g);
 }
