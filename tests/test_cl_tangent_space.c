@@ -7,7 +7,9 @@
  *  - an anisotropic conductor plane under a point light at the camera: the highlight's second
  *    moments give its axis (the rotated tangent: anisotropyRotation) and its elongation, which
  *    grows with anisotropyStrength (the sweep grid of docs/materials/anisotropy_sweep.png,
- *    written when GJPT_DOCS_OUT names a folder). */
+ *    written when GJPT_DOCS_OUT names a folder);
+ *  - AnisotropyStrengthTest and NormalTangentTest (Khronos) load without an ignored-extension
+ *    warning and render finite, not black. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -290,12 +292,61 @@ static void test_anisotropic_highlight(void **state)
     }
 }
 
+/* ---- the Khronos test scenes ------------------------------------------------------ */
+/* Loads with no unsupported-extension warning and renders (uniform white environment, 24 x 24,
+ * 4 spp) finite and not black, with the tangent-space path in use. */
+static void render_khronos(const char *name)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/../shared/scenes-external/%s/glTF/%s.gltf", GJPT_SOURCE_DIR, name, name);
+    gj_scene s;
+    gj_test_load_scene(path, &s);
+    assert_true(s.warnings == NULL || !strstr(s.warnings, "ignored"));
+    assert_non_null(s.tangents);
+    gj_camera cam = s.num_cameras ? s.cameras[0] : gj_scene_default_camera(&s, 1.0f);
+    const int w = 24;
+    gj_render_options o = gj_test_render_options(w, w, 4, 4, &cam);
+    o.env.type = GJ_ENV_UNIFORM;
+    o.env.color[0] = o.env.color[1] = o.env.color[2] = 1.0f;
+    char err[512] = "";
+    gj_film *film = gj_film_create(w, w, err, sizeof err);
+    gj_render_stats st;
+    int rc = gj_render(&g_cl, &s, &o, film, &st, NULL, err, sizeof err);
+    if (rc) fprintf(stderr, "render failed: %s\n", err);
+    assert_int_equal(rc, 0);
+    assert_int_equal((int)st.nonfinite, 0);
+    float *rgb = malloc(sizeof(float) * 3 * w * w);
+    gj_film_resolve_rgb(film, rgb);
+    double mean = 0, lo = 1e30, hi = 0;
+    for (int i = 0; i < w * w; i++) {
+        double v = 0.2126 * rgb[3 * i] + 0.7152 * rgb[3 * i + 1] + 0.0722 * rgb[3 * i + 2];
+        assert_true(isfinite(v));
+        mean += v / (w * w);
+        lo = fmin(lo, v);
+        hi = fmax(hi, v);
+    }
+    printf("%s: mean luminance %.3f (min %.3f, max %.3f)\n", name, mean, lo, hi);
+    assert_true(mean > 0.1);
+    assert_true(hi - lo > 0.1); /* the objects, not only the environment */
+    free(rgb);
+    gj_film_destroy(film);
+    gj_scene_free(&s);
+}
+
+static void test_khronos_scenes(void **state)
+{
+    (void)state;
+    render_khronos("AnisotropyStrengthTest");
+    render_khronos("NormalTangentTest");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_flat_normal_map),
         cmocka_unit_test(test_tilted_normal_map_moves_highlight),
         cmocka_unit_test(test_anisotropic_highlight),
+        cmocka_unit_test(test_khronos_scenes),
     };
     return cmocka_run_group_tests_name("cl_tangent_space", tests, gj_test_cl_setup, gj_test_cl_teardown);
 }
