@@ -89,7 +89,7 @@ static void test_material_report(void **state)
     assert_contains(a, "KHR_materials_sheen: ignored");
     assert_contains(a, "KHR_materials_specular: approximated");
     assert_contains(a, "baseColorTexture (texture 0 't.png', TEXCOORD_0, KHR_texture_transform): honoured");
-    assert_contains(a, "normalTexture (texture 0 't.png', TEXCOORD_0): ignored");
+    assert_contains(a, "normalTexture (texture 0 't.png', TEXCOORD_0): honoured");
     assert_contains(a, "occlusionTexture (texture 0 't.png', TEXCOORD_0): ignored");
     assert_contains(a, "specularTexture (texture 0 't.png', TEXCOORD_0): ignored");
     assert_contains(a, "alphaMode BLEND: approximated: rendered OPAQUE");
@@ -131,7 +131,7 @@ static void test_material_report_clearcoat_sample(void **state)
     size_t coated = 0, normal = 0;
     for (size_t m = 0; m < s.num_materials; m++) {
         if (strstr(note(&s, m), "KHR_materials_clearcoat: ignored")) coated++;
-        if (strstr(note(&s, m), "normalTexture") && strstr(note(&s, m), "ignored: read, not used")) normal++;
+        if (strstr(note(&s, m), "normalTexture") && strstr(note(&s, m), "honoured (tangent space")) normal++;
     }
     assert_int_equal(coated, 6); /* the six *_Coated materials (the file's JSON) */
     assert_true(normal >= 1);    /* BaseNorm_Base */
