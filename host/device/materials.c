@@ -65,6 +65,7 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
         texture_slot(scene, &src.anisotropy_tex, &d->aniso_tex, &d->aniso_texcoord, d->aniso_xf);
         if (scene->tangents && gj_material_needs_tangents(scene, &src)) {
             d->flags |= GJ_MAT_TANGENT_SPACE;
+            g->optics_flags |= GJ_SCENE_HAS_TANGENT_SPACE;
         } else {
             d->normal_tex = -1;
             d->aniso_tex = -1;

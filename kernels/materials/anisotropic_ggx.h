@@ -9,15 +9,22 @@
  *   unstretching the sampled normal by (ax, ay, 1) (Heitz 2018, JCGT 7(4), listing 1).
  *
  * Every function falls back to the isotropic one of ggx.h when ax == ay, so isotropic
- * materials compute bit for bit what they did before anisotropy existed. */
+ * materials compute bit for bit what they did before anisotropy existed; a render program
+ * built with -DGJ_NO_TANGENT_SPACE (scenes without anisotropy) has the isotropic ones only. */
 #ifndef GJ_MATERIALS_ANISOTROPIC_GGX_H
 #define GJ_MATERIALS_ANISOTROPIC_GGX_H
 
 #include "materials/ggx.h"
 
+#ifdef GJ_NO_TANGENT_SPACE
+#define GJ_AGGX_ISOTROPIC(ax, ay) 1
+#else
+#define GJ_AGGX_ISOTROPIC(ax, ay) ((ax) == (ay))
+#endif
+
 GJ_INLINE float gj_aggx_d(float3 m, float ax, float ay)
 {
-    if (ax == ay) return gj_ggx_d(m, ax);
+    if (GJ_AGGX_ISOTROPIC(ax, ay)) return gj_ggx_d(m, ay);
     if (m.z <= 0.0f) return 0.0f;
     float x = m.x / ax, y = m.y / ay;
     float t = x * x + y * y + m.z * m.z;
@@ -26,7 +33,7 @@ GJ_INLINE float gj_aggx_d(float3 m, float ax, float ay)
 
 GJ_INLINE float gj_aggx_lambda(float3 w, float ax, float ay)
 {
-    if (ax == ay) return gj_ggx_lambda(w, ax);
+    if (GJ_AGGX_ISOTROPIC(ax, ay)) return gj_ggx_lambda(w, ay);
     float c2 = w.z * w.z;
     if (c2 <= 0.0f) return INFINITY;
     float t2 = (ax * ax * w.x * w.x + ay * ay * w.y * w.y) / c2;
@@ -35,21 +42,21 @@ GJ_INLINE float gj_aggx_lambda(float3 w, float ax, float ay)
 
 GJ_INLINE float gj_aggx_g1(float3 w, float ax, float ay)
 {
-    if (ax == ay) return gj_ggx_g1(w, ax);
+    if (GJ_AGGX_ISOTROPIC(ax, ay)) return gj_ggx_g1(w, ay);
     return 1.0f / (1.0f + gj_aggx_lambda(w, ax, ay));
 }
 
 /* Height-correlated masking-shadowing G2(wo, wi). */
 GJ_INLINE float gj_aggx_g2(float3 wo, float3 wi, float ax, float ay)
 {
-    if (ax == ay) return gj_ggx_g2(wo, wi, ax);
+    if (GJ_AGGX_ISOTROPIC(ax, ay)) return gj_ggx_g2(wo, wi, ay);
     return 1.0f / (1.0f + gj_aggx_lambda(wo, ax, ay) + gj_aggx_lambda(wi, ax, ay));
 }
 
 /* Samples a visible normal for wo (wo.z > 0): pdf(m) = G1(wo) max(0, wo.m) D(m) / wo.z. */
 GJ_INLINE float3 gj_aggx_sample_vn(float3 wo, float ax, float ay, float2 u)
 {
-    if (ax == ay) return gj_ggx_sample_vn(wo, ax, u);
+    if (GJ_AGGX_ISOTROPIC(ax, ay)) return gj_ggx_sample_vn(wo, ay, u);
     float3 vh = normalize((float3)(ax * wo.x, ay * wo.y, wo.z));
     float lensq = vh.x * vh.x + vh.y * vh.y;
     float3 t1 = lensq > 0.0f ? (float3)(-vh.y, vh.x, 0.0f) * rsqrt(lensq) : (float3)(1.0f, 0.0f, 0.0f);
@@ -66,7 +73,7 @@ GJ_INLINE float3 gj_aggx_sample_vn(float3 wo, float ax, float ay, float2 u)
 /* Density of wi = reflect(wo, m) under visible-normal sampling: G1(wo) D(m) / (4 wo.z). */
 GJ_INLINE float gj_aggx_reflect_pdf(float3 wo, float3 m, float ax, float ay)
 {
-    if (ax == ay) return gj_ggx_reflect_pdf(wo, m, ax);
+    if (GJ_AGGX_ISOTROPIC(ax, ay)) return gj_ggx_reflect_pdf(wo, m, ay);
     if (wo.z <= 0.0f) return 0.0f;
     return gj_aggx_g1(wo, ax, ay) * gj_aggx_d(m, ax, ay) / (4.0f * wo.z);
 }

@@ -117,8 +117,11 @@ GJ_INLINE gj_bsdf_frame gj_bsdf_frame_at(const gj_bsdf *b, real3 n, real3 ng, re
 {
     gj_bsdf_frame f;
     int inside = gj_bsdf_side(n, ng, wo, &f.nf, &f.ngf);
+#ifndef GJ_NO_TANGENT_SPACE
     if (b->alpha_t != b->alpha) gj_aggx_frame(f.nf, b->aniso_t, &f.t, &f.bb);   /* t: the anisotropy direction */
-    else gj_onb(f.nf, &f.t, &f.bb);
+    else
+#endif
+        gj_onb(f.nf, &f.t, &f.bb);
     f.wo_l = (float3)(dot(wo, f.t), dot(wo, f.bb), dot(wo, f.nf));
     f.n_o = inside ? b->ior : R(1.0);
     f.n_x = inside ? R(1.0) : b->ior;

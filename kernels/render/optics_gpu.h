@@ -22,6 +22,8 @@
 #define GJ_SCENE_HAS_MEDIA   2
 #define GJ_SCENE_HAS_POL_EMITTERS 4
 #define GJ_SCENE_HAS_CUTOUTS 8    /* alpha MASK materials: shadow rays test their alpha */
+#define GJ_SCENE_HAS_TANGENT_SPACE 0x100 /* normal maps or anisotropy (else the render program is built
+                                            with -DGJ_NO_TANGENT_SPACE: the isotropic code alone) */
 
 typedef struct gj_gpu_optics {
     int flags;            /* GJ_OPT_* */

@@ -82,7 +82,9 @@ __kernel void gj_shade(GJ_KERNEL_ARGS)
         float3 ngf = h.ng;
         float3 ns = gj_shade_normal(&sd, &h, ngf);
         gj_bsdf bsdf = gj_shade_bsdf_setup(&sd, &pt, &h);
+#ifndef GJ_NO_TANGENT_SPACE
         if (h.m->flags & GJ_MAT_TANGENT_SPACE) gj_shade_tangent_space(&sd, &pt, &h, ngf, &ns, &bsdf);
+#endif
         int nee = gj_shade_next_event(&sd, &pt, &bsdf, h.p, ns, ngf, ng_side);
         gj_shade_bsdf_bounce(&sd, &pt, &bsdf, ns, ngf, nee, &sc);
     }
