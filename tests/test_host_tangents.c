@@ -164,6 +164,8 @@ static void test_loaded_tangents(void **state)
     assert_true(s.warnings == NULL || !strstr(s.warnings, "KHR_materials_anisotropy"));
     assert_true(fabsf(s.materials[0].anisotropy_strength - 0.6f) < 1e-7f);
     assert_true(fabsf(s.materials[0].anisotropy_rotation - 0.25f) < 1e-7f);
+    assert_non_null(s.material_notes);
+    assert_non_null(strstr(s.material_notes[0], "KHR_materials_anisotropy: honoured"));
     /* node 0: as in the file; node 1: rotated to +y; node 2: mirrored to -x with w = -1 */
     const double want[3][4] = {{1, 0, 0, 1}, {0, 1, 0, 1}, {-1, 0, 0, -1}};
     for (int node = 0; node < 3; node++)
