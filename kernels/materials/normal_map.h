@@ -19,6 +19,7 @@
 
 #include "compat.h"
 #include "materials/texture.h"
+#include "sampling/warp.h"
 
 /* The tangent of `tangent` (xyz, w = bitangent sign) made orthogonal to n (unit), and the
  * bitangent cross(n, t) w. Returns 0 (t, b from gj_onb) when the tangent is (nearly) along n. */
