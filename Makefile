@@ -257,6 +257,15 @@ coat-albedo-table:
 	$(BUILD)/tools/gen_coat_albedo >kernels/materials/coat_albedo_table.h.tmp
 	mv kernels/materials/coat_albedo_table.h.tmp kernels/materials/coat_albedo_table.h
 
+# The KHR_materials_sheen albedo table (kernels/materials/sheen_albedo_table.h, committed) made by
+# tools/gen_sheen_albedo.c: `make sheen-albedo-table`.
+.PHONY: sheen-albedo-table
+sheen-albedo-table:
+	@mkdir -p $(BUILD)/tools
+	$(CC) -std=c11 $(WARN) -D_DEFAULT_SOURCE -O2 tools/gen_sheen_albedo.c -lm -o $(BUILD)/tools/gen_sheen_albedo
+	$(BUILD)/tools/gen_sheen_albedo >kernels/materials/sheen_albedo_table.h.tmp
+	mv kernels/materials/sheen_albedo_table.h.tmp kernels/materials/sheen_albedo_table.h
+
 # tools/exr_diff: compares two EXR files value by value (tools/check_images.sh);
 # tools/exr_means: their channel means within the noise (tests/cross_implementation.sh).
 $(BUILD)/tools/exr_diff: $(BUILD)/obj/tools/exr_diff.o $(BUILD)/libgjpt.a

@@ -63,6 +63,16 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
             out->metal_k = o->conductor.k;
         }
     }
+    /* KHR_materials_clearcoat, KHR_materials_sheen (kernels/materials/clearcoat_layer.h). */
+    out->cc_factor = clamp01(m->clearcoat);
+    out->cc_alpha = gj_ggx_alpha(m->clearcoat_roughness);
+    float sc[3] = {clamp01(m->sheen_color[0]), clamp01(m->sheen_color[1]), clamp01(m->sheen_color[2])};
+    out->sheen_max = fmaxf(sc[0], fmaxf(sc[1], sc[2]));
+    out->sheen_r = clamp01(m->sheen_roughness);
+    if (out->sheen_max > 0.0f && gj_rgb_to_sigmoid(sc, out->sheen_color)) {
+        snprintf(err, errlen, "material '%s': the RGB uplift table is not loaded (sheenColorFactor)", m->name);
+        return -1;
+    }
     /* Thin film. */
     out->irid_factor = clamp01(m->iridescence);
     out->irid_ior = m->iridescence_ior;

@@ -120,6 +120,8 @@ const char *const kSupportedExtensions[] = {
     "KHR_texture_transform",
     "KHR_mesh_quantization", // every component type is read, normalized or not
     "KHR_materials_variants", // gltf_variants.cpp (render --variant)
+    "KHR_materials_clearcoat", // kernels/materials/clearcoat_layer.h
+    "KHR_materials_sheen",
     // the project's vendor extensions (docs/extensions/)
     "GJPT_materials_optical_element",
     "GJPT_materials_medium",

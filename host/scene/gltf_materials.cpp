@@ -1,6 +1,6 @@
 // glTF materials -> gj_material: pbrMetallicRoughness, the normal, occlusion and emissive
 // textures, alpha mode, extras, and the KHR_materials_* extensions (emissive_strength,
-// specular, ior, transmission, volume, dispersion, iridescence). The project's optics
+// specular, ior, transmission, volume, dispersion, iridescence, clearcoat, sheen). The project's optics
 // extensions of a material are read by optics_gltf.cpp (read_optics, called last).
 #include "scene/gltf_internal.hpp"
 
@@ -50,8 +50,16 @@ std::string extension_note(const std::string &e, const gj_material &mat)
                    "min/max and iridescenceThicknessTexture); iridescenceTexture is not used";
     if (e == kElementExt || e == kMediumExt || e == kConductorExt || e == kEmitterExt)
         return e + ": honoured (docs/extensions/" + e + ".schema.json)";
-    if (e == "KHR_materials_clearcoat") return e + ": ignored: rendered without the clearcoat layer";
-    if (e == "KHR_materials_sheen") return e + ": ignored: rendered without the sheen lobe";
+    if (e == "KHR_materials_clearcoat")
+        return e + ": honoured (a second dielectric interface, ior 1.5, GGX of clearcoatRoughness, over the whole "
+                   "base; clearcoatTexture and clearcoatRoughnessTexture per hit)" +
+               (mat.clearcoat_normal_tex.texture >= 0
+                    ? "; approximated: clearcoatNormalTexture is recorded, not applied (the coat uses the "
+                      "shading normal)"
+                    : "");
+    if (e == "KHR_materials_sheen")
+        return e + ": honoured (Charlie sheen, Estevez-Kulla visibility, the layer below albedo-scaled by "
+                   "1 - max(sheenColor) E; sheenColorTexture and sheenRoughnessTexture per hit)";
     if (e == "KHR_materials_anisotropy") return e + ": ignored: roughness is isotropic";
     if (e == "KHR_materials_unlit") return e + ": ignored: shaded as a lit material, not its base colour alone";
     if (e == "KHR_materials_diffuse_transmission") return e + ": ignored: no diffuse transmission";
@@ -150,6 +158,23 @@ void Loader::read_materials()
             ext_tex(*e, "iridescenceTexture", mat.iridescence_tex);
             ext_tex(*e, "iridescenceThicknessTexture", mat.iridescence_thickness_tex);
         }
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_clearcoat")) {
+            mat.clearcoat = static_cast<float>(num(*e, "clearcoatFactor", 0.0));
+            mat.clearcoat_roughness = static_cast<float>(num(*e, "clearcoatRoughnessFactor", 0.0));
+            ext_tex(*e, "clearcoatTexture", mat.clearcoat_tex);
+            ext_tex(*e, "clearcoatRoughnessTexture", mat.clearcoat_roughness_tex);
+            ext_tex(*e, "clearcoatNormalTexture", mat.clearcoat_normal_tex);
+            if (e->Has("clearcoatNormalTexture"))
+                mat.clearcoat_normal_scale = static_cast<float>(num(e->Get("clearcoatNormalTexture"), "scale", 1.0));
+        }
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_sheen")) {
+            double c[3] = {0, 0, 0};
+            num_array(*e, "sheenColorFactor", 3, c);
+            for (int k = 0; k < 3; ++k) mat.sheen_color[k] = static_cast<float>(c[k]);
+            mat.sheen_roughness = static_cast<float>(num(*e, "sheenRoughnessFactor", 0.0));
+            ext_tex(*e, "sheenColorTexture", mat.sheen_color_tex);
+            ext_tex(*e, "sheenRoughnessTexture", mat.sheen_roughness_tex);
+        }
         for (const auto &kv : src.extensions) {
             if (!is_supported_extension(kv.first))
                 warnings.push_back(strf("%s: extension '%s' ignored", ctx.c_str(), kv.first.c_str()));
@@ -179,7 +204,9 @@ void Loader::read_materials()
                                mat.specular, mat.specular_color[0], mat.specular_color[1],
                                mat.specular_color[2], mat.ior, mat.transmission, mat.dispersion,
                                mat.thickness, mat.iridescence, mat.iridescence_ior,
-                               mat.iridescence_thickness[0], mat.iridescence_thickness[1], mat.alpha_cutoff};
+                               mat.iridescence_thickness[0], mat.iridescence_thickness[1], mat.alpha_cutoff,
+                               mat.clearcoat, mat.clearcoat_roughness, mat.clearcoat_normal_scale,
+                               mat.sheen_color[0], mat.sheen_color[1], mat.sheen_color[2], mat.sheen_roughness};
         for (float v : check)
             if (!std::isfinite(v)) fail("%s: a material parameter is not finite", ctx.c_str());
         if (std::isnan(mat.attenuation_distance)) fail("%s: attenuationDistance is NaN", ctx.c_str());
@@ -205,6 +232,12 @@ void Loader::read_materials()
         note_texture(notes, "thicknessTexture", mat.thickness_tex, unused);
         note_texture(notes, "iridescenceTexture", mat.iridescence_tex, unused);
         note_texture(notes, "iridescenceThicknessTexture", mat.iridescence_thickness_tex, "honoured");
+        note_texture(notes, "clearcoatTexture", mat.clearcoat_tex, "honoured");
+        note_texture(notes, "clearcoatRoughnessTexture", mat.clearcoat_roughness_tex, "honoured");
+        note_texture(notes, "clearcoatNormalTexture", mat.clearcoat_normal_tex,
+                     "ignored: recorded, not applied (the coat uses the shading normal)");
+        note_texture(notes, "sheenColorTexture", mat.sheen_color_tex, "honoured");
+        note_texture(notes, "sheenRoughnessTexture", mat.sheen_roughness_tex, "honoured");
         if (mat.alpha_mode == GJ_ALPHA_BLEND)
             notes.push_back("alphaMode BLEND: approximated: rendered OPAQUE (no blending by the base colour's alpha)");
         else if (mat.alpha_mode == GJ_ALPHA_MASK)

@@ -13,7 +13,9 @@
 #define GJ_MATERIAL_TEXREFS(m)                                                                \
     {&(m)->base_color_tex, &(m)->metallic_roughness_tex, &(m)->emissive_tex, &(m)->normal_tex,  \
      &(m)->iridescence_thickness_tex, &(m)->occlusion_tex, &(m)->transmission_tex,            \
-     &(m)->specular_tex, &(m)->specular_color_tex, &(m)->thickness_tex, &(m)->iridescence_tex}
+     &(m)->specular_tex, &(m)->specular_color_tex, &(m)->thickness_tex, &(m)->iridescence_tex,        \
+     &(m)->clearcoat_tex, &(m)->clearcoat_roughness_tex, &(m)->clearcoat_normal_tex,                  \
+     &(m)->sheen_color_tex, &(m)->sheen_roughness_tex}
 
 void gj_scene_free(gj_scene *scene)
 {
@@ -83,6 +85,7 @@ gj_material gj_material_default(void)
     m.extras_json[0] = '\0';
     m.normal_scale = 1.0f;
     m.occlusion_strength = 1.0f;
+    m.clearcoat_normal_scale = 1.0f;
     m.optics = gj_material_optics_none();
     return m;
 }

@@ -62,6 +62,16 @@ typedef struct gj_material {
     gj_texref specular_color_tex;         /* KHR_materials_specular, RGB (sRGB-encoded) */
     gj_texref thickness_tex;              /* KHR_materials_volume, G = thickness */
     gj_texref iridescence_tex;            /* KHR_materials_iridescence, R = factor */
+    float clearcoat;                      /* KHR_materials_clearcoat clearcoatFactor (0 when absent) */
+    float clearcoat_roughness;            /* clearcoatRoughnessFactor (0 when absent) */
+    float clearcoat_normal_scale;         /* clearcoatNormalTexture.scale (1) */
+    gj_texref clearcoat_tex;              /* R = factor */
+    gj_texref clearcoat_roughness_tex;    /* G = roughness */
+    gj_texref clearcoat_normal_tex;       /* tangent-space normal of the coat (recorded, not applied yet) */
+    float sheen_color[3];                 /* KHR_materials_sheen sheenColorFactor (0,0,0 when absent) */
+    float sheen_roughness;                /* sheenRoughnessFactor (0 when absent) */
+    gj_texref sheen_color_tex;            /* RGB (sRGB-encoded) */
+    gj_texref sheen_roughness_tex;        /* A = roughness */
     /* Polarization optics (host/scene/optics.h, docs/extensions/): GJPT_materials_optical_element,
      * GJPT_materials_medium (or KHR_materials_volume/ior/dispersion mapped onto a medium),
      * GJPT_materials_conductor, GJPT_emitter_polarization, and the bench scenes' polarizer /

@@ -38,6 +38,12 @@
  *                choice both are unbiased for that component, so their expectation is the
  *                linear glTF mix (an incoherent mixture of the components' coherencies).
  *
+ *                Then, per wo, the clearcoat's and the sheen's lobes or the base (clearcoat_layer.h),
+ *                from what is left of u_select (b.u_layer).
+ *
+ *   Textured clearcoat / sheen: gj_bsdf_set_layers(&b, cc, cc_alpha, sheen, sheen_max, sheen_r)
+ *       after the setup (clearcoat_layer.h; the setup calls it with the record's factors).
+ *
  *   Textured metallic / roughness (glTF metallicRoughnessTexture):
  *   gj_bsdf b = gj_bsdf_setup_mr(&recs[mat], metal_nk, lambda, rho, film_t, metallic, alpha, u_select);
  *       the same with the per-hit conductor probability `metallic` and GGX `alpha` in place
@@ -138,6 +144,11 @@ typedef struct gj_bsdf {
     real rho;        /* diffuse base reflectance */
     real spec_k;     /* coat reflectance scale in [0, 1] (specularFactor x specularColor) */
     real film_ior, film_d; /* film index and thickness (nm) */
+    /* KHR_materials_clearcoat / KHR_materials_sheen layers (clearcoat_layer.h; 0: absent) */
+    real cc, cc_alpha;     /* clearcoatFactor, GGX alpha of clearcoatRoughness */
+    real sheen, sheen_max, sheen_r; /* sheen colour at lambda, max(sheenColor RGB), sheenRoughness */
+    real layer_norm;       /* the diffuse base's renormalization under the clearcoat */
+    real u_layer;          /* the uniform left from u_select: picks coat / sheen / base at wo */
 } gj_bsdf;
 
 typedef struct gj_bsdf_sampled {

@@ -1,6 +1,6 @@
 /* Device record of one surface material for the polarization BSDFs (kernels/materials/bsdf.h),
  * shared by the host (host/device/bsdfs.c fills it from a gj_material) and the kernels.
- * Plain 4-byte fields only, so the C and OpenCL C layouts agree (96 bytes).
+ * Plain 4-byte fields only, so the C and OpenCL C layouts agree (128 bytes).
  *
  * Per-hit inputs that come from textures (base colour, iridescence thickness) are NOT in
  * here: the integrator samples them and passes them to gj_bsdf_setup. */
@@ -39,6 +39,12 @@ typedef struct gj_gpu_bsdf {
     float irid_thickness[2]; /* min, max (nm): d = mix(min, max, thickness texture value) */
     int flags;            /* reserved (0) */
     int pad;
+    float cc_factor;      /* KHR_materials_clearcoat clearcoatFactor (0: no clearcoat) */
+    float cc_alpha;       /* GGX alpha of clearcoatRoughnessFactor (gj_ggx_alpha) */
+    float sheen_color[3]; /* KHR_materials_sheen: sigmoid coefficients of sheenColorFactor */
+    float sheen_max;      /* max(sheenColorFactor) (0: no sheen) */
+    float sheen_r;        /* sheenRoughnessFactor in [0, 1] */
+    int pad2;
 } gj_gpu_bsdf;
 
 #endif

@@ -8,6 +8,7 @@
 #include "optics/medium_desc.h"
 #include "optics/metal.h"
 #include "spectral/uplift.h"
+#include "materials/clearcoat_layer.h"
 #include "materials/coated_diffuse.h"
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
@@ -64,6 +65,13 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global con
         }
     }
     b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
+    /* what is left of u picks the clearcoat / sheen / base component per wo (clearcoat_layer.h) */
+    real pf = rec->irid_factor;
+    b.u_layer = pf > R(0.0) ? (u < pf ? u / pf : (pf < R(1.0) ? (u - pf) / (R(1.0) - pf) : R(0.0))) : u;
+    real sheen = rec->sheen_max > R(0.0)
+                     ? gj_sigmoid_eval(rec->sheen_color[0], rec->sheen_color[1], rec->sheen_color[2], lambda)
+                     : R(0.0);
+    gj_bsdf_set_layers(&b, rec->cc_factor, rec->cc_alpha, sheen, rec->sheen_max, rec->sheen_r);
     return b;
 }
 
@@ -75,7 +83,8 @@ GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const 
 
 GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)
 {
-    return b->kind != GJ_BSDF_COATED_DIFFUSE && b->alpha < GJ_BSDF_SMOOTH_ALPHA;
+    return b->kind != GJ_BSDF_COATED_DIFFUSE && b->alpha < GJ_BSDF_SMOOTH_ALPHA &&
+           !(b->cc > R(0.0) && b->cc_alpha >= GJ_BSDF_SMOOTH_ALPHA) && !(b->sheen_max > R(0.0));
 }
 
 /* The shading frame on wo's side: nf, ngf, and whether wo is inside (back side of ng). */
@@ -97,6 +106,8 @@ GJ_INLINE int gj_bsdf_side(real3 n, real3 ng, real3 wo, float3 *nf, float3 *ngf)
 typedef struct gj_bsdf_frame {
     float3 nf, ngf, t, bb, wo_l;
     real n_o, n_x;
+    int inside;          /* wo on the back side (a dielectric's inside) */
+    gj_layer_pick pick;  /* clearcoat / sheen / base (clearcoat_layer.h) */
 } gj_bsdf_frame;
 
 GJ_INLINE gj_bsdf_frame gj_bsdf_frame_at(const gj_bsdf *b, real3 n, real3 ng, real3 wo)
@@ -107,6 +118,8 @@ GJ_INLINE gj_bsdf_frame gj_bsdf_frame_at(const gj_bsdf *b, real3 n, real3 ng, re
     f.wo_l = (float3)(dot(wo, f.t), dot(wo, f.bb), dot(wo, f.nf));
     f.n_o = inside ? b->ior : R(1.0);
     f.n_x = inside ? R(1.0) : b->ior;
+    f.inside = inside && b->kind == GJ_BSDF_DIELECTRIC;
+    f.pick = gj_layer_choose(b, f.wo_l.z, f.inside);
     return f;
 }
 
@@ -114,11 +127,25 @@ GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, re
                                          real u2)
 {
     gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
-    if (b->kind == GJ_BSDF_DIELECTRIC)
-        return gj_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, f.n_o, f.n_x, u_lobe, u1, u2);
+    if (f.pick.layer == GJ_LAYER_CLEARCOAT)
+        return gj_clearcoat_sample(b, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, f.pick.p, u1, u2);
+    if (f.pick.layer == GJ_LAYER_SHEEN) return gj_sheen_sample(b, f.pick, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, u1, u2);
     gj_bsdf_sampled r;
+    if (b->kind == GJ_BSDF_DIELECTRIC) {
+        r = gj_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, f.n_o, f.n_x, u_lobe, u1, u2);
+        if (gj_bsdf_layered(b) && !(r.flags & GJ_BSDF_ABSORBED)) {
+            /* signed cosines: > 0 outside (the layers' side) */
+            real wiz = dot(r.wi, f.nf);
+            real mo = f.inside ? -R(1.0) : f.wo_l.z;
+            real mi = f.inside ? (wiz < R(0.0) ? -wiz : -R(1.0)) : (wiz > R(0.0) ? wiz : -R(1.0));
+            gj_layer_base_sampled(b, f.pick, f.nf, wo, mo, mi, &r);
+        }
+        return r;
+    }
     if (b->kind == GJ_BSDF_CONDUCTOR) r = gj_conductor_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, u1, u2);
     else r = gj_coated_diffuse_sample(b, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, u_lobe, u1, u2);
+    if (gj_bsdf_layered(b) && !(r.flags & GJ_BSDF_ABSORBED))
+        gj_layer_base_sampled(b, f.pick, f.nf, wo, f.wo_l.z, dot(r.wi, f.nf), &r);
     /* Opaque: the light must come from wo's side of the geometry too. */
     if (!(r.flags & GJ_BSDF_ABSORBED) && !(dot(r.wi, f.ngf) > 0.0f)) {
         r.flags = GJ_BSDF_ABSORBED;
@@ -140,12 +167,28 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
     if (b->kind == GJ_BSDF_DIELECTRIC) {
         /* The light must be on the side of the geometry the lobe's wi is on. */
         if ((dot(wi, f.ngf) > 0.0f) != (dot(wi, f.nf) > 0.0f)) return v;
-        gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
+    } else if (!(dot(wi, f.ngf) > 0.0f)) return v;
+    if (f.pick.layer == GJ_LAYER_CLEARCOAT) {
+        gj_clearcoat_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.pick.p, &v);
         return v;
     }
-    if (!(dot(wi, f.ngf) > 0.0f)) return v;
+    if (f.pick.layer == GJ_LAYER_SHEEN) {
+        gj_sheen_eval(b, f.pick, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
+        return v;
+    }
+    real wiz = dot(wi, f.nf);
+    if (b->kind == GJ_BSDF_DIELECTRIC) {
+        gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
+        if (gj_bsdf_layered(b) && v.flags) {
+            real mo = f.inside ? -R(1.0) : f.wo_l.z;
+            real mi = f.inside ? (wiz < R(0.0) ? -wiz : -R(1.0)) : (wiz > R(0.0) ? wiz : -R(1.0));
+            gj_layer_base_value(b, f.pick, f.nf, wo, wi, mo, mi, &v);
+        }
+        return v;
+    }
     if (b->kind == GJ_BSDF_CONDUCTOR) gj_conductor_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
     else gj_coated_diffuse_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
+    if (gj_bsdf_layered(b) && v.flags) gj_layer_base_value(b, f.pick, f.nf, wo, wi, f.wo_l.z, wiz, &v);
     return v;
 }
 
