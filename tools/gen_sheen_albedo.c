@@ -59,7 +59,7 @@ int main(void)
                     e += d * v * ci;
                 }
             }
-            table[j][i] = e * (1.0 / NQ) * (2.0 * M_PI / NQ);   /* dcos (1/NQ) dphi (pi/(NQ/2)) x 2 */
+            table[j][i] = e * (1.0 / NQ) * (4.0 * M_PI / NQ);   /* dcos (1/NQ), dphi (pi/(NQ/2)), x 2 for phi in [pi, 2 pi] */
         }
     }
     printf("/* Made by tools/gen_sheen_albedo.c (make sheen-albedo-table): do not edit. The directional\n"

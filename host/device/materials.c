@@ -10,7 +10,7 @@
 #include "kernels/render/optics_gpu.h"
 #include "spectral/spectrum.h"
 
-_Static_assert(sizeof(gj_gpu_material) == 208, "gj_gpu_material: host and kernel layouts must agree");
+_Static_assert(sizeof(gj_gpu_material) == 352, "gj_gpu_material: host and kernel layouts must agree");
 
 /* A material's texture reference: its index (-1 when there is none or it is out of range),
  * TEXCOORD set (0 or 1) and transform. */
@@ -54,6 +54,18 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
         texture_slot(scene, &src.iridescence_thickness_tex, &d->irid_tex, &d->irid_texcoord, d->irid_xf);
         texture_slot(scene, &src.emissive_tex, &d->emit_tex, &d->emit_texcoord, d->emit_xf);
         if (!(d->emit[3] > 0.0f)) d->emit_tex = -1;
+        /* KHR_materials_clearcoat / sheen textures (kernels/materials/material_textures.h gj_mat_layers) */
+        texture_slot(scene, &src.clearcoat_tex, &d->cc_tex, &d->cc_texcoord, d->cc_xf);
+        texture_slot(scene, &src.clearcoat_roughness_tex, &d->ccr_tex, &d->ccr_texcoord, d->ccr_xf);
+        texture_slot(scene, &src.sheen_color_tex, &d->sheen_tex, &d->sheen_texcoord, d->sheen_xf);
+        texture_slot(scene, &src.sheen_roughness_tex, &d->sheenr_tex, &d->sheenr_texcoord, d->sheenr_xf);
+        for (int k = 0; k < 3; k++) d->sheen_rgb[k] = fminf(fmaxf(src.sheen_color[k], 0.0f), 1.0f);
+        d->cc_roughness = fminf(fmaxf(src.clearcoat_roughness, 0.0f), 1.0f);
+        if (!(src.clearcoat > 0.0f)) d->cc_tex = d->ccr_tex = -1;   /* no coat: nothing to texture */
+        if (!(d->sheen_rgb[0] > 0.0f || d->sheen_rgb[1] > 0.0f || d->sheen_rgb[2] > 0.0f))
+            d->sheen_tex = d->sheenr_tex = -1;
+        if (d->cc_tex >= 0 || d->ccr_tex >= 0 || d->sheen_tex >= 0 || d->sheenr_tex >= 0)
+            d->flags |= GJ_MAT_LAYER_TEX;
         memcpy(d->emit_rgb, src.emissive, 3 * sizeof(float));
     }
     return 0;

@@ -10,21 +10,26 @@
  *   else the base; every component's value is divided by its probability.
  * Energy (albedo scaling, Kulla & Conty 2017; the glTF extensions' (1 - clearcoat F) and
  * (1 - max(sheenColor) E)):
- *  - sheen over the base: the base times S = min(1 - smax E_sh(mu_o), 1 - smax E_sh(mu_i))
- *    (KHR_materials_sheen's reciprocal form; a transmitted lobe: 1 - smax E_sh at its outside
- *    direction). Energy <= 1 (the sheen's albedo plus what it leaves).
+ *  - sheen over the base, S(mu) = max(0, 1 - smax E_sh(mu)): the glossy (Jones) lobes times
+ *    min(S(mu_o), S(mu_i)) (KHR_materials_sheen's reciprocal form, exact at the mirror direction;
+ *    a transmitted lobe: S at its outside direction), the depolarizing diffuse base times
+ *    S(mu_o) S(mu_i) / N with N below (Kulla-Conty: exact for the Lambert base; the min form
+ *    lost 12% of a white Lambert base at normal incidence).
  *  - clearcoat over the base: light crosses the coat's transmission diattenuator D(w)
  *    (clearcoat.h) at each outside direction. For the glossy (Jones) lobes of the base
  *    (conductor, the base coat's reflection, the glass's reflection) the amplitudes are scaled by
- *    (T(mu_o) T(mu_i))^(1/4) per s / p: at the mirror direction the lobe loses exactly 1 - T, what
- *    the coat reflects (the coat-base interreflections of a lossless mirror all leave the
- *    surface), so a white mirror under the coat has albedo cc E_cc + (1 - cc E_cc) = 1 (rough:
- *    approximately). The glass's transmission crosses the coat once: sqrt(T) at its outside
+ *    sqrt(K) per s / p, K = T_o T_i / (1 - sqrt(R_o R_i)), R = 1 - T: the coat crossed on the way
+ *    in and out, with the series of coat-base interreflections of a white base summed in closed
+ *    form with the geometric mean of the two reflectances (reciprocal). At the mirror direction
+ *    K = T: a lossless mirror under a smooth coat has albedo cc E_cc + (1 - cc E_cc) = 1; rough
+ *    lobes within 1% (measured: min(T_o, T_i) lost up to 1.1%, sqrt(T_o T_i) gained up to 1%
+ *    at 85 degrees). The glass's transmission crosses the coat once: sqrt(T) at its outside
  *    direction. The depolarizing diffuse base: J_exit, J_enter times D(wo), D(wi) (the same s, p
  *    axes, so the products stay diattenuators), and the lobe renormalized by 1 / N,
  *    N = int (T_b T_cc)_{s,p average} 2 mu dmu the cosine-weighted transmission of both coats in
- *    series (8-point Gauss-Legendre, computed once per vertex in gj_bsdf_set_layers), so that its
- *    albedo is the exit transmission times rho (coated_diffuse.h's argument with two coats).
+ *    series times the sheen's S (8-point Gauss-Legendre, computed once per vertex in
+ *    gj_bsdf_set_layers), so that its albedo is the exit transmission times rho
+ *    (coated_diffuse.h's argument with two coats and the sheen).
  *    Polarization approximation: the glossy lobes' coat factors are applied to the microfacet
  *    frame's s / p (exact when m lies in the macro plane of incidence); the coat's normal is the
  *    shading normal (clearcoatNormalTexture is not applied).
@@ -107,12 +112,9 @@ GJ_INLINE void gj_bsdf_set_layers(gj_bsdf *b, real cc, real cc_alpha, real sheen
     b->sheen_max = clamp(sheen_max, R(0.0), R(1.0));
     b->sheen_r = sheen_r;
     b->layer_norm = R(1.0);
-    if (!(b->cc > R(0.0)) || b->kind != GJ_BSDF_COATED_DIFFUSE) return;
-    if (b->spec_k <= R(0.0) || !gj_coat_scaled(b)) {
-        b->layer_norm = R(1.0) / (R(1.0) - b->cc * gj_clearcoat_albedo_avg(b));
-        return;
-    }
-    /* N = int (T_b T_cc)_{avg s,p} 2 mu dmu, Gauss-Legendre (8 nodes on [0, 1]) */
+    if (!gj_bsdf_layered(b) || b->kind != GJ_BSDF_COATED_DIFFUSE) return;
+    /* N = int (T_b T_cc)_{avg s,p} S 2 mu dmu (Gauss-Legendre, 8 nodes on [0, 1]); T_b = 1 bare */
+    int coat = b->spec_k > R(0.0) && gj_coat_scaled(b);
     real n = R(0.0);
     for (int q = 0; q < 8; q++) {
         real x = (q & 1) ? -R(1.0) : R(1.0);
@@ -120,21 +122,34 @@ GJ_INLINE void gj_bsdf_set_layers(gj_bsdf *b, real cc, real cc_alpha, real sheen
         real xk = k == 0 ? R(0.1834346425) : k == 1 ? R(0.5255324099) : k == 2 ? R(0.7966664774) : R(0.9602898565);
         real wk = k == 0 ? R(0.3626837834) : k == 1 ? R(0.3137066459) : k == 2 ? R(0.2223810345) : R(0.1012285363);
         real mu = R(0.5) * (R(1.0) + x * xk);
-        float2 tb = gj_layer_base_coat_t(b, mu), tc = gj_clearcoat_t(b, mu);
-        n += wk * mu * (tb.x * tc.x + tb.y * tc.y) * R(0.5);   /* (w/2) 2 mu avg(T T) */
+        float2 tb = coat ? gj_layer_base_coat_t(b, mu) : (float2)(1.0f, 1.0f);
+        float2 tc = b->cc > R(0.0) ? gj_clearcoat_t(b, mu) : (float2)(1.0f, 1.0f);
+        real sh = b->sheen_max > R(0.0) ? fmax(R(0.0), R(1.0) - b->sheen_max * gj_sheen_albedo(mu, b->sheen_r))
+                                        : R(1.0);
+        n += wk * mu * (tb.x * tc.x + tb.y * tc.y) * R(0.5) * sh;   /* (w/2) 2 mu avg(T T) S */
     }
-    /* value_depol already carries 1 / (1 - spec_k E_b,avg) (gj_coat_base_norm): replace it by 1 / N */
-    b->layer_norm = n > R(0.0) ? R(1.0) / (n * gj_coat_base_norm(b)) : R(0.0);
+    /* value_depol carries 1 / (1 - spec_k E_b,avg) (gj_coat_base_norm, 1 bare or with a film):
+       replace it by 1 / N (a film keeps its single-scattering base, only the layers' N) */
+    real nb = coat ? R(1.0) / gj_coat_base_norm(b) : R(1.0);
+    b->layer_norm = n > R(0.0) ? nb / n : R(0.0);
 }
 
-/* The amplitude factors of the glossy lobes under the coat: per s / p, (T(mu_o) T(mu_i))^(1/4)
+/* The coat crossed twice with the interreflections between coat and (white) base summed:
+ * T_o T_i / (1 - sqrt(R_o R_i)), R = 1 - T; at the mirror direction (T_o = T_i = T) exactly T. */
+GJ_INLINE real gj_layer_coat_twice(real to, real ti)
+{
+    real d = R(1.0) - sqrt(fmax(R(0.0), (R(1.0) - to) * (R(1.0) - ti)));
+    return d > R(0.0) ? fmin(R(1.0), to * ti / d) : R(0.0);
+}
+
+/* The amplitude factors of the glossy lobes under the coat: per s / p, sqrt(gj_layer_coat_twice)
  * for a reflection (both outside), sqrt(T(mu_out)) for a transmission (mu_i < 0: wi is inside,
  * mu_o < 0: wo is inside). */
 GJ_INLINE float2 gj_layer_jones_factor(const gj_bsdf *b, real mu_o, real mu_i)
 {
     if (mu_o > R(0.0) && mu_i > R(0.0)) {
         float2 to = gj_clearcoat_t(b, mu_o), ti = gj_clearcoat_t(b, mu_i);
-        return (float2)(sqrt(sqrt(to.x * ti.x)), sqrt(sqrt(to.y * ti.y)));
+        return (float2)(sqrt(gj_layer_coat_twice(to.x, ti.x)), sqrt(gj_layer_coat_twice(to.y, ti.y)));
     }
     if (!(mu_o > R(0.0)) && !(mu_i > R(0.0))) return (float2)(1.0f, 1.0f);   /* inside the glass */
     float2 t = gj_clearcoat_t(b, mu_o > R(0.0) ? mu_o : mu_i);
@@ -142,12 +157,12 @@ GJ_INLINE float2 gj_layer_jones_factor(const gj_bsdf *b, real mu_o, real mu_i)
 }
 
 /* The sheen's scaling S of the layer below (header); mu < 0: that direction is inside. */
-GJ_INLINE real gj_layer_sheen_scale(const gj_bsdf *b, real sh_o, real mu_o, real mu_i)
+GJ_INLINE real gj_layer_sheen_scale(const gj_bsdf *b, real sh_o, real mu_o, real mu_i, int depol)
 {
     if (!(b->sheen_max > R(0.0))) return R(1.0);
-    real so = mu_o > R(0.0) ? R(1.0) - sh_o : R(1.0);
-    real si = mu_i > R(0.0) ? R(1.0) - b->sheen_max * gj_sheen_albedo(mu_i, b->sheen_r) : R(1.0);
-    return fmin(so, si);
+    real so = mu_o > R(0.0) ? fmax(R(0.0), R(1.0) - sh_o) : R(1.0);
+    real si = mu_i > R(0.0) ? fmax(R(0.0), R(1.0) - b->sheen_max * gj_sheen_albedo(mu_i, b->sheen_r)) : R(1.0);
+    return depol ? so * si : fmin(so, si);
 }
 
 /* The diffuse / sheen lobe's coat diattenuators: J_exit, J_enter times D(wo), D(wi) (bare: = them). */
@@ -171,12 +186,13 @@ GJ_INLINE void gj_layer_depol_coat(const gj_bsdf *b, float3 nf, float3 wo, float
 GJ_INLINE void gj_layer_base_sampled(const gj_bsdf *b, gj_layer_pick c, float3 nf, float3 wo, real mu_o, real mu_i,
                                      gj_bsdf_sampled *r)
 {
-    real s = gj_layer_sheen_scale(b, c.sh_o, mu_o, mu_i) / c.p;
+    int depol = (r->flags & GJ_BSDF_DEPOLARIZING) != 0;
+    real s = gj_layer_sheen_scale(b, c.sh_o, mu_o, mu_i, depol) / c.p;
+    if (depol) s *= b->layer_norm;
     if (b->cc > R(0.0)) {
-        if (r->flags & GJ_BSDF_DEPOLARIZING) {
+        if (depol) {
             gj_layer_depol_coat(b, nf, wo, r->wi, r->flags & GJ_BSDF_BARE_BASE, &r->J, &r->J_enter);
             r->flags &= ~GJ_BSDF_BARE_BASE;
-            s *= b->layer_norm;
         } else {
             float2 k = gj_layer_jones_factor(b, mu_o, mu_i);
             r->J.a_s = cx_scale(r->J.a_s, k.x);
@@ -190,9 +206,8 @@ GJ_INLINE void gj_layer_base_sampled(const gj_bsdf *b, gj_layer_pick c, float3 n
 GJ_INLINE void gj_layer_base_value(const gj_bsdf *b, gj_layer_pick c, float3 nf, float3 wo, float3 wi, real mu_o,
                                    real mu_i, gj_bsdf_value *v)
 {
-    real s = gj_layer_sheen_scale(b, c.sh_o, mu_o, mu_i) / c.p;
-    v->value_jones *= s;
-    v->value_depol *= s;
+    v->value_jones *= gj_layer_sheen_scale(b, c.sh_o, mu_o, mu_i, 0) / c.p;
+    v->value_depol *= gj_layer_sheen_scale(b, c.sh_o, mu_o, mu_i, 1) / c.p * b->layer_norm;
     if (!(b->cc > R(0.0))) return;
     if (v->flags & GJ_BSDF_LOBE_JONES) {
         float2 k = gj_layer_jones_factor(b, mu_o, mu_i);
@@ -202,7 +217,6 @@ GJ_INLINE void gj_layer_base_value(const gj_bsdf *b, gj_layer_pick c, float3 nf,
     if (v->flags & GJ_BSDF_LOBE_DEPOL) {
         gj_layer_depol_coat(b, nf, wo, wi, v->flags & GJ_BSDF_BARE_BASE, &v->J_exit, &v->J_enter);
         v->flags &= ~GJ_BSDF_BARE_BASE;
-        v->value_depol *= b->layer_norm;
         v->t_enter = R(0.5) * (cx_abs2(v->J_enter.a_s) + cx_abs2(v->J_enter.a_p));
     }
 }
@@ -211,6 +225,15 @@ GJ_INLINE void gj_layer_base_value(const gj_bsdf *b, gj_layer_pick c, float3 nf,
 GJ_INLINE real gj_layer_sheen_norm(const gj_bsdf *b)
 {
     return b->cc > R(0.0) ? R(1.0) / (R(1.0) - b->cc * gj_clearcoat_albedo_avg(b)) : R(1.0);
+}
+
+/* The sheen lobe f cos_i / sheen colour, divided by max(1, E(mu_o), E(mu_i)): the Charlie lobe's
+ * albedo exceeds 1 at grazing incidence for sheenRoughness below ~0.17 (the table: 1.9 at r = 0.03,
+ * mu -> 0); the reciprocal cap keeps its albedo at most 1 and changes nothing where E <= 1. */
+GJ_INLINE real gj_layer_sheen_lobe(const gj_bsdf *b, gj_layer_pick c, float3 wo_l, float3 wi_l)
+{
+    real eo = c.sh_o / b->sheen_max, ei = gj_sheen_albedo(wi_l.z, b->sheen_r);
+    return gj_sheen_brdf(wo_l, wi_l, b->sheen_r) * wi_l.z / fmax(R(1.0), fmax(eo, ei));
 }
 
 GJ_INLINE gj_bsdf_sampled gj_sheen_sample(const gj_bsdf *b, gj_layer_pick c, float3 t, float3 bb, float3 nf,
@@ -223,7 +246,7 @@ GJ_INLINE gj_bsdf_sampled gj_sheen_sample(const gj_bsdf *b, gj_layer_pick c, flo
     if (!(pd > 0.0f) || !(dot(wi, ngf) > 0.0f)) return r;
     r.wi = wi;
     r.pdf = pd;
-    r.weight = b->sheen * gj_sheen_brdf(wo_l, wi_l, b->sheen_r) * wi_l.z / (pd * c.p) * gj_layer_sheen_norm(b);
+    r.weight = b->sheen * gj_layer_sheen_lobe(b, c, wo_l, wi_l) / (pd * c.p) * gj_layer_sheen_norm(b);
     r.flags = GJ_BSDF_DEPOLARIZING | GJ_BSDF_BARE_BASE;
     if (b->cc > R(0.0)) {
         gj_layer_depol_coat(b, nf, wo, wi, 1, &r.J, &r.J_enter);
@@ -237,7 +260,7 @@ GJ_INLINE void gj_sheen_eval(const gj_bsdf *b, gj_layer_pick c, float3 t, float3
 {
     float3 wi_l = (float3)(dot(wi, t), dot(wi, bb), dot(wi, nf));
     if (!(wi_l.z > 0.0f)) return;
-    v->value_depol = b->sheen * gj_sheen_brdf(wo_l, wi_l, b->sheen_r) * wi_l.z / c.p * gj_layer_sheen_norm(b);
+    v->value_depol = b->sheen * gj_layer_sheen_lobe(b, c, wo_l, wi_l) / c.p * gj_layer_sheen_norm(b);
     v->pdf_depol = gj_cosine_hemisphere_pdf(wi_l.z);
     if (!(v->value_depol > 0.0f)) return;
     v->flags |= GJ_BSDF_LOBE_DEPOL;

@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (208 bytes).
+ * C and OpenCL C layouts agree (352 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
@@ -16,6 +16,7 @@
 #define GJ_MAT_DOUBLE_SIDED 1
 #define GJ_MAT_ALPHA_MASK   2
 #define GJ_MAT_EMISSIVE     4
+#define GJ_MAT_LAYER_TEX    8   /* a clearcoat or sheen texture (gj_mat_layers) */
 
 typedef struct gj_gpu_material {
     float base[4];        /* sigmoid c0, c1, c2 of baseColorFactor; [3] = baseColor alpha */
@@ -39,6 +40,18 @@ typedef struct gj_gpu_material {
     int irid_texcoord;    /* its TEXCOORD set */
     float irid_xf[6];     /* its KHR_texture_transform */
     int pad[1];
+    /* KHR_materials_clearcoat / KHR_materials_sheen textures (material_textures.h gj_mat_layers; the
+       factors are in the gj_gpu_bsdf); GJ_MAT_LAYER_TEX when any of them is there */
+    int cc_tex, cc_texcoord;       /* clearcoatTexture (R x clearcoatFactor), -1: none */
+    float cc_xf[6];
+    int ccr_tex, ccr_texcoord;     /* clearcoatRoughnessTexture (G x clearcoatRoughnessFactor) */
+    float ccr_xf[6];
+    int sheen_tex, sheen_texcoord; /* sheenColorTexture (sRGB RGB x sheenColorFactor) */
+    float sheen_xf[6];
+    int sheenr_tex, sheenr_texcoord; /* sheenRoughnessTexture (A x sheenRoughnessFactor) */
+    float sheenr_xf[6];
+    float sheen_rgb[3];            /* sheenColorFactor (clamped to [0, 1]) */
+    float cc_roughness;            /* clearcoatRoughnessFactor (clamped to [0, 1]) */
 } gj_gpu_material;
 
 /* One texture in the shared RGBA8 texel buffer. */
