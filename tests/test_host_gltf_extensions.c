@@ -85,8 +85,8 @@ static void test_material_report(void **state)
     gj_scene s;
     gj_test_load_scene(path, &s);
     const char *a = note(&s, 0);
-    assert_contains(a, "KHR_materials_clearcoat: ignored: rendered without the clearcoat layer");
-    assert_contains(a, "KHR_materials_sheen: ignored");
+    assert_contains(a, "KHR_materials_clearcoat: honoured (a second dielectric interface, ior 1.5");
+    assert_contains(a, "KHR_materials_sheen: honoured (Charlie sheen");
     assert_contains(a, "KHR_materials_specular: approximated");
     assert_contains(a, "baseColorTexture (texture 0 't.png', TEXCOORD_0, KHR_texture_transform): honoured");
     assert_contains(a, "normalTexture (texture 0 't.png', TEXCOORD_0): ignored");
@@ -113,7 +113,7 @@ static void test_material_report(void **state)
     fclose(f);
     assert_contains(text, "report.gltf: 2 material(s)\n");
     assert_contains(text, "material 0 'coated' (2 triangles):\n  pbrMetallicRoughness");
-    assert_contains(text, "\n  KHR_materials_clearcoat: ignored");
+    assert_contains(text, "\n  KHR_materials_clearcoat: honoured");
     assert_contains(text, "material 1 'glass' (2 triangles):\n");
     gj_scene_free(&s);
 }
@@ -130,7 +130,7 @@ static void test_material_report_clearcoat_sample(void **state)
     assert_int_equal(s.num_materials, 19);
     size_t coated = 0, normal = 0;
     for (size_t m = 0; m < s.num_materials; m++) {
-        if (strstr(note(&s, m), "KHR_materials_clearcoat: ignored")) coated++;
+        if (strstr(note(&s, m), "KHR_materials_clearcoat: honoured")) coated++;
         if (strstr(note(&s, m), "normalTexture") && strstr(note(&s, m), "ignored: read, not used")) normal++;
     }
     assert_int_equal(coated, 6); /* the six *_Coated materials (the file's JSON) */

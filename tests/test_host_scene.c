@@ -567,7 +567,8 @@ static void test_materials_lights(void **state)
     assert_int_equal(strlen(m->extras_json), GJ_EXTRAS_JSON_MAX - 1);
     assert_memory_equal(m->extras_json, "{\"note\":\"xxx", 12);
     assert_non_null(strstr(s.warnings, "extras JSON (1511 bytes) cut"));
-    assert_non_null(strstr(s.warnings, "KHR_materials_clearcoat"));
+    assert_null(strstr(s.warnings, "KHR_materials_clearcoat")); /* honoured (kernels/materials/clearcoat_layer.h) */
+    assert_close(m->clearcoat, 1.0, 0.0);
     assert_int_equal(s.materials[1].alpha_mode, GJ_ALPHA_BLEND);
     assert_string_equal(s.materials[1].extras_json, "{\"polarizer\":{\"theta_deg\":45.0}}");
     assert_int_equal(s.has_emissive_triangles, 1);
