@@ -695,6 +695,82 @@ static void test_khronos_samples(void **state)
     }
 }
 
+/* Mean of the image's columns [x0, x1) over rows [h/4, 3h/4). */
+static double column_mean(const float *rgb, int w, int h, int x0, int x1)
+{
+    double m = 0;
+    int n = 0;
+    for (int y = h / 4; y < 3 * h / 4; y++)
+        for (int x = x0; x < x1; x++, n++) m += (rgb[3 * ((size_t)y * w + x)] + rgb[3 * ((size_t)y * w + x) + 1] +
+                                                 rgb[3 * ((size_t)y * w + x) + 2]) / 3.0;
+    (void)w;
+    return m / n;
+}
+
+/* The textures per hit (material_textures.h gj_mat_layers): a quad whose clearcoatTexture (then
+ * sheenColorTexture) is black on its left half and white on its right renders, with the same seed,
+ * as the untextured material with factor 0 on the left and as the factor on the right (the same
+ * random numbers: the match is far tighter than the difference between the two references). */
+static void test_layer_textures(void **state)
+{
+    (void)state;
+    const char *dir = gj_test_temp_dir("layertex");
+    const int lit[4] = {2, 0, 3, 0};
+    gj_test_write_png(dir, "half.png", 4, 1, lit, 2, 255);
+    gj_test_quad q = {{{-1, -0.5f, 0}, {1, -0.5f, 0}, {1, 0.5f, 0}, {-1, 0.5f, 0}}, 0};
+    const char *tex = "\"textures\":[{\"source\":0}],\"images\":[{\"uri\":\"half.png\"}],"
+                      "\"extensionsUsed\":[\"KHR_materials_clearcoat\",\"KHR_materials_sheen\",\"KHR_materials_specular\"]";
+    const char *base = "\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.1,0.1,0.1,1],\"metallicFactor\":0}";
+    char m[6][512];
+    snprintf(m[0], sizeof m[0], "[{%s,\"extensions\":{\"KHR_materials_specular\":{\"specularFactor\":0},"
+             "\"KHR_materials_clearcoat\":{\"clearcoatFactor\":1,\"clearcoatRoughnessFactor\":0.3,"
+             "\"clearcoatTexture\":{\"index\":0}}}}]", base);
+    snprintf(m[1], sizeof m[1], "[{%s,\"extensions\":{\"KHR_materials_specular\":{\"specularFactor\":0}}}]", base);
+    snprintf(m[2], sizeof m[2], "[{%s,\"extensions\":{\"KHR_materials_specular\":{\"specularFactor\":0},"
+             "\"KHR_materials_clearcoat\":{\"clearcoatFactor\":1,\"clearcoatRoughnessFactor\":0.3}}}]", base);
+    snprintf(m[3], sizeof m[3], "[{%s,\"extensions\":{\"KHR_materials_specular\":{\"specularFactor\":0},"
+             "\"KHR_materials_sheen\":{\"sheenColorFactor\":[1,1,1],\"sheenRoughnessFactor\":0.6,"
+             "\"sheenColorTexture\":{\"index\":0}}}}]", base);
+    snprintf(m[4], sizeof m[4], "%s", m[1]);
+    snprintf(m[5], sizeof m[5], "[{%s,\"extensions\":{\"KHR_materials_specular\":{\"specularFactor\":0},"
+             "\"KHR_materials_sheen\":{\"sheenColorFactor\":[1,1,1],\"sheenRoughnessFactor\":0.6}}}]", base);
+    const int w = 64, h = 32;
+    gj_camera cam;
+    memset(&cam, 0, sizeof cam);
+    cam.to_world[0] = cam.to_world[5] = cam.to_world[10] = cam.to_world[15] = 1.0f;
+    cam.to_world[14] = 2.2f;
+    cam.yfov = (float)(2 * atan(0.5 / 2.2));
+    cam.aspect = (float)w / h;
+    cam.znear = 0.1f;
+    double left[6], right[6];
+    for (int k = 0; k < 6; k++) {
+        char name[16];
+        snprintf(name, sizeof name, "t%d", k);
+        const char *path = gj_test_write_quads(dir, name, &q, 1, m[k], tex, NULL);
+        gj_scene s;
+        gj_test_load_scene(path, &s);
+        float *rgb = render(&s, &cam, w, h, 64, 1, 21);
+        /* the quad spans the image's width; texels 0-1 are black, 2-3 white (linear filter: keep
+           clear of the middle and of the wrapped edge) */
+        left[k] = column_mean(rgb, w, h, (int)(0.15 * w), (int)(0.35 * w));
+        right[k] = column_mean(rgb, w, h, (int)(0.65 * w), (int)(0.85 * w));
+        free(rgb);
+        gj_scene_free(&s);
+    }
+    for (int t = 0; t < 2; t++) {
+        int a = 3 * t;
+        printf("  %s texture: left %.5f (factor 0: %.5f), right %.5f (untextured: %.5f; the references differ by "
+               "%.4f)\n", t ? "sheenColor" : "clearcoat", left[a], left[a + 1], right[a], right[a + 2],
+               fabs(right[a + 2] - right[a + 1]));
+        assert_true(fabs(right[a + 2] - right[a + 1]) > 0.01);
+        assert_true(fabs(left[a] - left[a + 1]) < 1e-4 * left[a + 1]);
+        /* the sheen colour is uplifted on the device (gj_uplift_lookup) instead of the host's sigmoid
+           fit: the same white within the table's interpolation */
+        assert_true(fabs(right[a] - right[a + 2]) < (t ? 2e-3 : 1e-4) * right[a + 2]);
+    }
+    gj_test_remove_dir(dir);
+}
+
 /* ---- the sweep --------------------------------------------------------------------------------- */
 enum { SW_COLS = 5, SW_ROWS = 3, SW_LAT = 12, SW_LON = 24 };
 /* sphere spacing: far enough apart that a sphere's rim sees little of its neighbours (8 degrees) */
@@ -768,8 +844,9 @@ static void test_sweep(void **state)
         for (int k = 0; k < 3; k++) n[k] = d[k] / l;
     }
     const int doc = getenv("GJPT_WRITE_DOC_IMAGES") != NULL;
-    const int w = doc ? 544 : 272, h = doc ? 288 : 144, spp = doc ? 512 : 192;
-    const double dist = 20.0, half_h = 3.0;
+    /* rows and columns of SW_STEP x SW_STEP cells exactly filling the image (a PNG per row: a band) */
+    const int w = doc ? 600 : 300, h = doc ? 360 : 180, spp = doc ? 512 : 192;
+    const double dist = 20.0, half_h = 0.5 * SW_ROWS * SW_STEP;
     gj_camera cam;
     memset(&cam, 0, sizeof cam);
     cam.to_world[0] = cam.to_world[5] = cam.to_world[10] = cam.to_world[15] = 1.0f;
@@ -856,6 +933,7 @@ int main(void)
         cmocka_unit_test(test_sample_matches_eval),
         cmocka_unit_test(test_chi2),
         cmocka_unit_test(test_khronos_samples),
+        cmocka_unit_test(test_layer_textures),
         cmocka_unit_test(test_sweep),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -6,7 +6,7 @@
  * with Estevez & Kulla's Charlie distribution (2017, "Production Friendly Microfacet Sheen BRDF"),
  *   D(h) = (2 + 1/a) sin(theta_h)^(1/a) / (2 pi),  a = r^2,
  * and their visibility from the fitted Lambda, V = 1 / ((1 + L(mu_o) + L(mu_i)) 4 mu_o mu_i),
- * clamped to [0, 1] as the glTF Sample Viewer does (so that this table is the viewer's E LUT).
+ * clamped to [0, 1] as the glTF Sample Viewer does (the model of the viewer's E LUT).
  * KHR_materials_sheen scales the layer below by 1 - max(sheenColor) E(mu) with this E.
  *
  * Quadrature: midpoint rule in (cos_i, phi_i) (dwi = dcos dphi, symmetric in phi so [0, pi]

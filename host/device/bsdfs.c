@@ -14,6 +14,8 @@
 #include "spectral/metals.h"
 #include "spectral/spectrum.h"
 
+_Static_assert(sizeof(gj_gpu_bsdf) == 128, "gj_gpu_bsdf: host and kernel layouts must agree");
+
 static float clamp01(float x) { return x < 0.0f ? 0.0f : (x > 1.0f ? 1.0f : x); }
 
 int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err, size_t errlen)
