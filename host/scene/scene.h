@@ -65,6 +65,16 @@ typedef struct gj_material {
     float anisotropy_strength;            /* KHR_materials_anisotropy anisotropyStrength (0 when absent) */
     float anisotropy_rotation;            /* anisotropyRotation (radians, counter-clockwise from the tangent) */
     gj_texref anisotropy_tex;             /* anisotropyTexture: RG direction in [-1, 1], B strength (linear) */
+    float clearcoat;                      /* KHR_materials_clearcoat clearcoatFactor (0 when absent) */
+    float clearcoat_roughness;            /* clearcoatRoughnessFactor (0 when absent) */
+    float clearcoat_normal_scale;         /* clearcoatNormalTexture.scale (1) */
+    gj_texref clearcoat_tex;              /* R = factor */
+    gj_texref clearcoat_roughness_tex;    /* G = roughness */
+    gj_texref clearcoat_normal_tex;       /* tangent-space normal of the coat (recorded, not applied yet) */
+    float sheen_color[3];                 /* KHR_materials_sheen sheenColorFactor (0,0,0 when absent) */
+    float sheen_roughness;                /* sheenRoughnessFactor (0 when absent) */
+    gj_texref sheen_color_tex;            /* RGB (sRGB-encoded) */
+    gj_texref sheen_roughness_tex;        /* A = roughness */
     /* Polarization optics (host/scene/optics.h, docs/extensions/): GJPT_materials_optical_element,
      * GJPT_materials_medium (or KHR_materials_volume/ior/dispersion mapped onto a medium),
      * GJPT_materials_conductor, GJPT_emitter_polarization, and the bench scenes' polarizer /
