@@ -176,7 +176,7 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
     double dir[3];
     int rc = check_request(rq, dir, err, errlen);
     if (rc) return rc;
-    gj_env_options env = {GJ_ENV_NONE, {0.0f, 0.0f, 0.0f}, NULL};
+    gj_env_options env = {.type = GJ_ENV_NONE, .color = {0.0f, 0.0f, 0.0f}, .path = NULL};
     gj_scene_gpu g;
     rc = gj_scene_gpu_upload(cl, scene, &env, &g, err, errlen);
     if (rc) return rc;
