@@ -128,8 +128,9 @@ static void b_box(builder *b, const double lo[3], const double hi[3], int mat)
         }
 }
 
-/* A closed UV sphere, flat triangles, faces outward. */
-static void b_sphere(builder *b, double r, int mat)
+/* A closed UV sphere of centre c, flat triangles, faces outward (inward: faces inward,
+ * the inner surface of a shell). */
+static void b_sphere_at(builder *b, const double c[3], double r, int inward, int mat)
 {
     const int nu = 32, nv = 16;
     for (int j = 0; j < nv; j++)
@@ -144,9 +145,24 @@ static void b_sphere(builder *b, double r, int mat)
             }
             /* q0 (j,i) q1 (j,i+1) q2 (j+1,i+1) q3 (j+1,i); (x, y, z) = (sin cos, cos, sin sin)
              * is left-handed in (theta, phi), so phi x theta points outward */
-            if (j > 0) b_tri(b, p[0], p[1], p[3], mat);
-            if (j < nv - 1) b_tri(b, p[1], p[2], p[3], mat);
+            for (int q = 0; q < 4; q++)
+                for (int k = 0; k < 3; k++) p[q][k] += c[k];
+            if (j > 0) {
+                if (inward) b_tri(b, p[0], p[3], p[1], mat);
+                else b_tri(b, p[0], p[1], p[3], mat);
+            }
+            if (j < nv - 1) {
+                if (inward) b_tri(b, p[1], p[3], p[2], mat);
+                else b_tri(b, p[1], p[2], p[3], mat);
+            }
         }
+}
+
+/* A closed UV sphere at the origin, faces outward. */
+static void b_sphere(builder *b, double r, int mat)
+{
+    const double c[3] = { 0, 0, 0 };
+    b_sphere_at(b, c, r, 0, mat);
 }
 
 static void b_done(builder *b)
@@ -485,6 +501,88 @@ static void test_furnace_birefringent_cube(void **state)
     furnace(&b, "uniaxial cube (calcite-like)", 1024);
 }
 
+/* Nested media (kernels/render/medium_stack.h): a water sphere (n 1.333) half inside a
+ * glass sphere (n 1.5), their surfaces crossing; each interface must use the two media it
+ * separates, or the radiance compressions (n_a / n_b)^2 do not cancel along a path and the
+ * pair shows (before the priority stack, leaving the glass from inside the water was an
+ * interface glass -> water: S0 off by up to (1.5/1.333)^2). */
+static void test_furnace_overlapping_media(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "overlapping media furnace");
+    double ax[3] = { 0, 0, 1 }, c0[3] = { -0.3, 0, 0 }, c1[3] = { 0.45, 0.15, 0.2 };
+    gj_material glass = m_medium(1.5, 1.5, ax), water = m_medium(1.333, 1.333, ax);
+    b_sphere_at(&b, c0, 0.8, 0, b_material(&b, &glass));
+    b_sphere_at(&b, c1, 0.55, 0, b_material(&b, &water));
+    furnace(&b, "water half in glass", 1024);
+}
+
+/* A glass of water as it is modelled: a glass shell (outer and inner surfaces, n 1.5) and
+ * the water (n 1.333) reaching 0.02 into the wall; the water's priority raised or not. */
+static void glass_of_water_furnace(int water_priority)
+{
+    builder b;
+    b_init(&b, "glass of water furnace");
+    double ax[3] = { 0, 0, 1 }, c[3] = { 0, 0, 0 };
+    gj_material glass = m_medium(1.5, 1.5, ax), water = m_medium(1.333, 1.333, ax);
+    water.optics.medium_priority = water_priority;
+    int mg = b_material(&b, &glass), mw = b_material(&b, &water);
+    b_sphere_at(&b, c, 1.0, 0, mg);
+    b_sphere_at(&b, c, 0.8, 1, mg);
+    b_sphere_at(&b, c, 0.82, 0, mw);
+    furnace(&b, water_priority ? "glass of water (water first)" : "glass of water", 1024);
+}
+
+static void test_furnace_glass_of_water(void **state)
+{
+    (void)state;
+    glass_of_water_furnace(0);
+    glass_of_water_furnace(1);
+}
+
+/* A medium of lower priority entirely inside one of higher priority is not there at all
+ * (its surfaces are false interfaces: no vertex, no depth, no random number used): a glass
+ * sphere in front of an emitter renders as without a sphere of index 1.2 in its middle.
+ * The two images differ only by the rounding of the glass's segments split in two at the
+ * inner sphere (the products of two GJM segments instead of one). */
+static void test_lower_priority_medium_invisible(void **state)
+{
+    (void)state;
+    const int W = 16;
+    double mean[2][16 * 16];
+    for (int inner = 0; inner < 2; inner++) {
+        builder b;
+        b_init(&b, inner ? "glass sphere with a lower-priority core" : "glass sphere");
+        double ax[3] = { 0, 0, 1 }, c[3] = { 0.1, 0, 0 };
+        gj_material glass = m_medium(1.5, 1.5, ax), core = m_medium(1.2, 1.2, ax), em = m_emitter();
+        glass.optics.medium_priority = 1;
+        core.optics.medium_priority = 0;
+        b_sphere(&b, 1.0, b_material(&b, &glass));
+        int mc = b_material(&b, &core);
+        if (inner) b_sphere_at(&b, c, 0.5, 0, mc);
+        double ce[3] = { 1.0, 0, -2 }, ue[3] = { 1.5, 0, 0 }, ve[3] = { 0, 2.5, 0 };   /* faces +z */
+        b_quad(&b, ce, ue, ve, b_material(&b, &em));
+        b_done(&b);
+        gj_camera cam = cam_at(0, 0, 4, 0.7, 1.0);
+        stats st;
+        gj_film *film = render(&b.s, &cam, W, W, 16, 0, 16, 0, &st);
+        for (int p = 0; p < W * W; p++) mean[inner][p] = st.s[0][p] / st.n[p];
+        stats_free(&st);
+        gj_film_destroy(film);
+        gj_scene_free(&b.s);
+    }
+    double worst = 0, lit = 0;
+    for (int p = 0; p < W * W; p++) {
+        worst = fmax(worst, fabs(mean[1][p] - mean[0][p]) / fmax(mean[0][p], 1e-3));
+        lit += mean[0][p] > 0.01;
+    }
+    printf("  lower-priority core in a glass sphere: worst relative pixel difference %.2e (%g of %d pixels lit)\n",
+           worst, lit, W * W);
+    assert_true(lit > W * W / 8);
+    assert_true(worst < 1e-4);
+}
+
 static void test_furnace_wave_plate(void **state)
 {
     (void)state;
@@ -817,6 +915,9 @@ int main(void)
         cmocka_unit_test(test_furnace_wave_plate),
         cmocka_unit_test(test_furnace_glass_sphere),
         cmocka_unit_test(test_furnace_birefringent_cube),
+        cmocka_unit_test(test_furnace_overlapping_media),
+        cmocka_unit_test(test_furnace_glass_of_water),
+        cmocka_unit_test(test_lower_priority_medium_invisible),
         cmocka_unit_test(test_light_inside_medium),
         cmocka_unit_test(test_birefringent_plate_colour),
         cmocka_unit_test(test_prism_dispersion),

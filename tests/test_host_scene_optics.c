@@ -235,6 +235,23 @@ static void test_khr_volume(void **state)
     gj_scene_free(&s);
 }
 
+/* Nesting priorities (GJPT_materials_medium.priority; a KHR_materials_volume medium's from
+ * the material's extras.gjpt_medium_priority; 0 by default) and the retarder's off_axis. */
+static void test_priority_off_axis(void **state)
+{
+    (void)state;
+    gj_scene s;
+    load_ok("good_priority_off_axis.gltf", &s);
+    assert_int_equal(find_material(&s, "glass_p2")->optics.medium_priority, 2);
+    const gj_material *k = find_material(&s, "khr_m1");
+    assert_int_equal(k->optics.flags, GJ_OPTICS_MEDIUM | GJ_OPTICS_MEDIUM_FROM_KHR);
+    assert_int_equal(k->optics.medium_priority, -1);
+    assert_int_equal(find_material(&s, "plain")->optics.medium_priority, 0);
+    assert_int_equal(find_material(&s, "retarder_mitsuba")->optics.element.off_axis, GJ_OFF_AXIS_MITSUBA);
+    assert_int_equal(find_material(&s, "retarder_none")->optics.element.off_axis, GJ_OFF_AXIS_NONE);
+    gj_scene_free(&s);
+}
+
 /* ---- GJPT_materials_conductor ------------------------------------------------------ */
 
 static void test_conductor(void **state)
@@ -439,6 +456,9 @@ static const struct {
     {"medium_cd_no_absorption", "GJPT_materials_medium.circular_dichroism: |kappa_L - kappa_R|/2"},
     {"medium_rotatory_missing", "GJPT_materials_medium.rotatory_power: missing required member 'deg_per_mm'"},
     {"medium_with_element", "GJPT_materials_medium: cannot be combined with a polarizer/retarder in extras"},
+    {"medium_priority", "GJPT_materials_medium.priority: expected an integer in [-1000000, 1000000], got 1.5"},
+    {"extras_priority", "material 1 'bad_extras_priority': extras.gjpt_medium_priority: expected a number, got a string"},
+    {"element_off_axis", "GJPT_materials_optical_element.off_axis: unknown value 'cosine' (expected \"none\" or \"mitsuba\")"},
     {"conductor_metal", "GJPT_materials_conductor.metal: unknown metal 'unobtainium' (known: Au (gold), Ag (silver), Cu (copper), Al (aluminium/aluminum))"},
     {"conductor_both", "GJPT_materials_conductor: give exactly one of 'metal' or 'n' and 'k'"},
     {"conductor_k_negative", "GJPT_materials_conductor.k: -3 is not >= 0"},
@@ -475,6 +495,7 @@ static const char *const kSchemaPasses[] = {
     "medium_axes_zero",       "medium_raw_gain",          "medium_cd_no_absorption",
     "medium_with_element",    "conductor_metal",          "emitter_reference_axis",
     "extras_axis",            "extras_type",              "extras_retardance_missing",
+    "extras_priority",
 };
 
 /* The schema's verdict on the "extensions" of material 1 of a bad file (cJSON reads the file:
@@ -886,6 +907,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_element),   cmocka_unit_test(test_medium),       cmocka_unit_test(test_khr_volume),
+        cmocka_unit_test(test_priority_off_axis),
         cmocka_unit_test(test_conductor), cmocka_unit_test(test_emitter),      cmocka_unit_test(test_required),
         cmocka_unit_test(test_defaults),  cmocka_unit_test(test_bench_extras), cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_helpers),   cmocka_unit_test(test_examples),     cmocka_unit_test(test_scenes),

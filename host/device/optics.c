@@ -37,10 +37,12 @@ int gj_device_optics(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *g,
             o->t_block = e->t_block;
             o->retardance = e->retardance;
             o->design_lambda = e->design_lambda;
+            if (e->type == GJ_ELEMENT_RETARDER && e->off_axis == GJ_OFF_AXIS_MITSUBA) o->flags |= GJ_OPT_RETARDANCE_COS;
             g->optics_flags |= GJ_SCENE_HAS_SHEETS;
         } else if (so->flags & GJ_OPTICS_MEDIUM) {
             o->flags |= GJ_OPT_MEDIUM;
             o->medium = (int)nmed;
+            o->priority = so->medium_priority;
             media[nmed++] = so->medium;
             if ((so->flags & GJ_OPTICS_MEDIUM_FROM_KHR) && isfinite(src->attenuation_distance) &&
                 src->attenuation_distance > 0.0f) {

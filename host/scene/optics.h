@@ -47,7 +47,14 @@ typedef struct gj_optical_element {
     float retardance;      /* radians (retarder; circular polarizer: its QWP), at design_lambda */
     float design_lambda;   /* nm; > 0: delta(lambda) = retardance * design_lambda / lambda
                               (zero-order plate); 0: achromatic, delta = retardance */
+    int32_t off_axis;      /* retarder: GJ_OFF_AXIS_* (how the retardance varies off axis) */
 } gj_optical_element;
+
+/* A retarder's retardance for a ray at angle theta_i to the sheet's normal ("off_axis"). */
+enum {
+    GJ_OFF_AXIS_NONE = 0,    /* delta at every angle (the axes projected, Korger et al. 2013) */
+    GJ_OFF_AXIS_MITSUBA = 1, /* delta |cos theta_i| (Mitsuba 3's retarder plugin) */
+};
 
 /* ---- GJPT_materials_medium ---------------------------------------------------------- */
 enum {
@@ -93,6 +100,9 @@ typedef struct gj_material_optics {
     int32_t medium_type;      /* GJ_MEDIUM_TYPE_* when GJ_OPTICS_MEDIUM */
     gj_optical_element element;
     gj_medium_desc medium;    /* exactly what the kernels read (kernels/optics/medium_desc.h) */
+    int32_t medium_priority;  /* nesting priority of the medium (GJPT_materials_medium.priority, or
+                                 extras.gjpt_medium_priority; 0 by default): where media overlap, the
+                                 higher one fills the overlap (kernels/render/medium_stack.h) */
     gj_conductor conductor;
     gj_emitter_polarization emitter;
 } gj_material_optics;

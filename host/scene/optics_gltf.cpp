@@ -109,6 +109,13 @@ public:
             out[i] = e.GetNumberAsDouble();
         }
     }
+    // A medium's nesting priority: an integer in [-1000000, 1000000].
+    int32_t priority(const tinygltf::Value &v, const std::string &path) const
+    {
+        const double d = number(v, path);
+        if (d != std::floor(d) || std::fabs(d) > 1e6) error(path, strf("expected an integer in [-1000000, 1000000], got %g", d));
+        return static_cast<int32_t>(d);
+    }
     // A direction: 3 numbers, not all zero.
     void axis(const tinygltf::Value &v, const std::string &path, float out[3]) const
     {
@@ -266,9 +273,12 @@ void OpticsParser::element(const tinygltf::Value &ext, OpticsLocal &out) const
     } else if (type == "retarder") {
         e.type = GJ_ELEMENT_RETARDER;
         members(ext, path, {"type", "space", "fast_axis", "transmittance", "retardance_deg", "retardance_waves",
-                            "design_wavelength_nm"});
+                            "design_wavelength_nm", "off_axis"});
         required_axis(ext, path, "fast_axis", e.axis);
         retardance(true, 0.0);
+        const std::string off = string(ext, path, "off_axis", "none");
+        if (off == "mitsuba") e.off_axis = GJ_OFF_AXIS_MITSUBA;
+        else if (off != "none") error(path + ".off_axis", "unknown value '" + off + "' (expected \"none\" or \"mitsuba\")");
         e.t_pass = e.t_block = static_cast<float>(std::sqrt(transmittance(ext, path)));
     } else if (type == "circular_polarizer") {
         e.type = GJ_ELEMENT_CIRCULAR_POLARIZER;
@@ -383,7 +393,8 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
     };
     if (kind == "isotropic") {
         out.o.medium_type = GJ_MEDIUM_TYPE_ISOTROPIC;
-        members(ext, path, {"kind", "space", "ior", "absorption", "attenuation", "rotatory_power", "circular_dichroism"});
+        members(ext, path, {"kind", "space", "priority", "ior", "absorption", "attenuation", "rotatory_power",
+                            "circular_dichroism"});
         ior(need("ior"), path + ".ior", &m.model[0], m.coef[0]);
         for (int k = 1; k < 3; ++k) {
             m.model[k] = m.model[0];
@@ -391,7 +402,7 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
         }
     } else if (kind == "uniaxial") {
         out.o.medium_type = GJ_MEDIUM_TYPE_UNIAXIAL;
-        members(ext, path, {"kind", "space", "n_o", "n_e", "optic_axis", "absorption", "attenuation",
+        members(ext, path, {"kind", "space", "priority", "n_o", "n_e", "optic_axis", "absorption", "attenuation",
                             "rotatory_power", "circular_dichroism"});
         ior(need("n_o"), path + ".n_o", &m.model[0], m.coef[0]);
         ior(need("n_e"), path + ".n_e", &m.model[2], m.coef[2]);
@@ -406,7 +417,7 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
         }
     } else if (kind == "biaxial") {
         out.o.medium_type = GJ_MEDIUM_TYPE_BIAXIAL;
-        members(ext, path, {"kind", "space", "indices", "axes", "absorption", "attenuation", "rotatory_power",
+        members(ext, path, {"kind", "space", "priority", "indices", "axes", "absorption", "attenuation", "rotatory_power",
                             "circular_dichroism"});
         const tinygltf::Value &ind = need("indices");
         if (!ind.IsArray() || ind.ArrayLen() != 3) error(path + ".indices", "expected 3 indices");
@@ -421,7 +432,7 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
     } else if (kind == "raw") {
         out.o.medium_type = GJ_MEDIUM_TYPE_RAW;
         m.kind = GJ_MEDIUM_RAW;
-        members(ext, path, {"kind", "space", "coefficients"});
+        members(ext, path, {"kind", "space", "priority", "coefficients"});
         const std::string p = path + ".coefficients";
         const tinygltf::Value &c = object(need("coefficients"), p);
         static const char *const names[9] = {"g", "gq_xy", "gu_xy", "gv_xy", "gq_z", "gu_xz", "gv_xz", "gu_yz", "gv_yz"};
@@ -481,6 +492,7 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
                               std::fabs(0.5 * delta), kmin));
         }
     }
+    if (ext.Has("priority")) out.o.medium_priority = priority(ext.Get("priority"), path + ".priority");
     out.o.flags |= GJ_OPTICS_MEDIUM;
     if (local && out.o.medium_type != GJ_MEDIUM_TYPE_ISOTROPIC) out.local_mask |= GJ_OPTICS_MEDIUM;
 }
@@ -651,6 +663,14 @@ void Loader::read_optics(size_t i, const tinygltf::Material &src, gj_material &m
             ol.o.medium_type = GJ_MEDIUM_TYPE_ISOTROPIC;
             ol.o.flags |= GJ_OPTICS_MEDIUM | GJ_OPTICS_MEDIUM_FROM_KHR;
         }
+    }
+    // A medium's nesting priority from the material's extras (for KHR_materials_volume media,
+    // which have no field for it; GJPT_materials_medium.priority wins).
+    if ((ol.o.flags & GJ_OPTICS_MEDIUM) && src.extras.IsObject() && src.extras.Has("gjpt_medium_priority")) {
+        if (medium && medium->Has("priority"))
+            parse.warn("extras.gjpt_medium_priority", std::string("ignored (") + kMediumExt + ".priority given)");
+        else
+            ol.o.medium_priority = parse.priority(src.extras.Get("gjpt_medium_priority"), "extras.gjpt_medium_priority");
     }
 
     if (!ol.per_instance()) {

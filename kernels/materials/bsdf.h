@@ -19,7 +19,8 @@
  * the mesh's winding / the glTF normal points to; do not flip them toward wo). The BSDF
  * decides the side from sign(dot(wo, ng)): opaque materials are two-sided (seen from the
  * back they are the same material), a dielectric's back side is its inside (index ior,
- * outside index 1: no nested media). If the shading normal is below wo's horizon the
+ * outside index 1; inside a medium gj_bsdf_outside_index makes every index relative to the
+ * medium's, bsdf_impl.h). If the shading normal is below wo's horizon the
  * geometric normal is used instead.
  *
  * Precision: written in `real`, but uses the float helpers of sampling/warp.h and

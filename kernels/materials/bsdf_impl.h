@@ -73,6 +73,19 @@ GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const 
     return gj_bsdf_setup_mr(rec, metal_nk, lambda, rho, film_t, rec->metallic, rec->alpha, u);
 }
 
+/* The surface inside a medium of real index n_out (the medium the path is in, instead of
+ * vacuum): every index relative to it and the wavelength in the medium, lambda / n_out.
+ * Fresnel amplitudes depend only on the index ratios and a film's phase on n_f d / lambda,
+ * so this is exact for a lossless outside (its absorption is the medium's segment). */
+GJ_INLINE void gj_bsdf_outside_index(gj_bsdf *b, real n_out)
+{
+    real inv = R(1.0) / n_out;
+    b->ior *= inv;
+    b->n_metal = cx_scale(b->n_metal, inv);
+    b->film_ior *= inv;
+    b->lambda *= inv;
+}
+
 GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)
 {
     return b->kind != GJ_BSDF_COATED_DIFFUSE && b->alpha < GJ_BSDF_SMOOTH_ALPHA;

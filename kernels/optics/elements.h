@@ -48,6 +48,17 @@ GJ_INLINE cmat3 gj_retarder(real3 w, real3 fast, real delta)
     return cm3_add(cm3_cscale(cm3_outer_real(f, f), cx(c, -sn)), cm3_cscale(cm3_outer_real(s, s), cx(c, sn)));
 }
 
+/* Mitsuba 3's off-axis retarder (src/bsdfs/retarder.cpp: "delta *= abs(cos_theta(wi))",
+ * a cosine falloff that approximates the angle-of-incidence behaviour): the retardance
+ * for light along w (unit) through a sheet of normal n (any length) is delta |w . n| / |n|.
+ * (A real plate's path length grows as 1/cos theta_t instead; this is the mode that agrees
+ * with Mitsuba.) */
+GJ_INLINE real gj_retardance_cos_falloff(real delta, real3 w, real3 n)
+{
+    real len = length(n);
+    return len > R(0.0) ? delta * fabs(dot(w, n)) / len : delta;
+}
+
 /* A circular polarizer sheet: a linear polarizer (pass axis `axis`) on the front side
  * (the side `normal` points to) and a quarter-wave plate (fast axis `fast`, at 45 deg
  * to `axis`) behind it. Light arriving on the front (w . normal < 0) meets the

@@ -7,7 +7,8 @@
  *    its Jones matrix (kernels/optics/elements.h);
  *  - GJ_OPT_MEDIUM: the closed mesh bounds a medium (entry `medium` of the medium
  *    table, kernels/optics/medium_desc.h); its boundary is a smooth dielectric with
- *    the medium's mean index; KHR_materials_volume attenuation is `att`;
+ *    the medium's mean index; KHR_materials_volume attenuation is `att`; where media
+ *    overlap, the one of higher `priority` fills the overlap (render/medium_stack.h);
  *  - GJ_OPT_EMITTER_POL: the emission is polarized: Stokes (1, S1, S2, S3) in the
  *    frame s = normalize(P(w) ref), p = w x s (GJPT_emitter_polarization). */
 #ifndef GJ_RENDER_OPTICS_GPU_H
@@ -16,6 +17,8 @@
 #define GJ_OPT_SHEET       1
 #define GJ_OPT_MEDIUM      2
 #define GJ_OPT_EMITTER_POL 4
+#define GJ_OPT_RETARDANCE_COS 8  /* retarder: retardance scaled by |cos theta_i| (Mitsuba 3's
+                                    retarder, off_axis "mitsuba"; kernels/render/sheet.h) */
 
 /* gj_frame.optics_flags: what the scene holds (lets the stages skip work). */
 #define GJ_SCENE_HAS_SHEETS  1
@@ -27,7 +30,7 @@ typedef struct gj_gpu_optics {
     int flags;            /* GJ_OPT_* */
     int element;          /* GJ_ELEMENT_* of host/scene/optics.h (1 linear polarizer, 2 retarder, 3 circular) */
     int medium;           /* index into the medium table, -1: none */
-    int pad0;
+    int priority;         /* medium: nesting priority (kernels/render/medium_stack.h), 0 by default */
     float axis[4];        /* polarizer pass axis / retarder fast axis (world, unit) */
     float qwp_fast[4];    /* circular polarizer: its quarter-wave plate's fast axis */
     float normal[4];      /* circular polarizer: its front normal */

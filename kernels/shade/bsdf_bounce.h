@@ -32,11 +32,19 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_sh
     float film_t = gj_mat_film_t(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
     float u_alpha = gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_ALPHA));
     __global const gj_gpu_bsdf *rec = &sd->bsdfs[h->mat];
-    if (mat->mr_tex < 0) return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
-    /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
-    float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
-    return gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, rec->metallic * mr.x,
-                            gj_ggx_alpha(mat->roughness * mr.y), u_alpha);
+    gj_bsdf b;
+    if (mat->mr_tex < 0) {
+        b = gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
+    } else {
+        /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
+        float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
+        b = gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, rec->metallic * mr.x,
+                             gj_ggx_alpha(mat->roughness * mr.y), u_alpha);
+    }
+    /* A surface inside a medium sees that medium outside (nested media; no NEE there). */
+    if (pt->med_depth > 0)
+        gj_bsdf_outside_index(&b, gj_shade_medium_index(sd, gj_get_med_stack(pt->ps, pt->med_depth - 1), lambda).x);
+    return b;
 }
 
 /* Samples one lobe of the BSDF at the hit (ns: shading normal, ngf: front-side geometric

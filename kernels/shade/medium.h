@@ -4,12 +4,14 @@
  *    attenuation as an amplitude factor;
  *  - a medium mesh's surface is a smooth dielectric (render/medium_boundary.h) between the
  *    medium the path is in and the one across; a refraction pushes (front face) or pops
- *    (back face) the path's medium stack. */
+ *    (back face) the path's medium stack, kept by priority (render/medium_stack.h: nested
+ *    and overlapping media; a false interface is passed without a vertex). */
 #ifndef GJ_SHADE_MEDIUM_H
 #define GJ_SHADE_MEDIUM_H
 
 #include "optics/media.h"
 #include "render/medium_boundary.h"
+#include "render/medium_stack.h"
 #include "shade/surface.h"
 #include "spectral/uplift.h"
 
@@ -50,15 +52,29 @@ GJ_INLINE float2 gj_shade_medium_index(const gj_scene_data *sd, int m, float lam
     return m >= 0 ? gj_medium_mean_index(&sd->media[sd->optics[m].medium], lambda) : (float2)(1.0f, 0.0f);
 }
 
-/* A medium's boundary: smooth dielectric between the medium the path is in (n_a) and the one
+/* A false interface of nested media (render/medium_stack.h: entering a medium below one of
+ * higher priority, leaving one that is not the one the path is in, or between two entries of
+ * one material): no path vertex, the ray goes on straight from the hit (as through a
+ * cut-out) and only the stack changes. Returns 1 (and continues the path) there. */
+GJ_FORCE_INLINE int gj_shade_medium_false_interface(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h)
+{
+    int inside, across;
+    if (gj_medium_interface(pt->ps, sd->optics, pt->med_depth, h->mat, h->front, &inside, &across)) return 0;
+    gj_set_med_depth(pt->ps, gj_medium_stack_cross(pt->ps, sd->optics, pt->med_depth, h->mat, h->front));
+    gj_set_org(pt->ps, h->p);
+    gj_set_depth(pt->ps, pt->depth - 1);
+    gj_set_flags(pt->ps, pt->flags | GJ_PATH_EXTEND);
+    return 1;
+}
+
+/* A medium's boundary (a true interface): smooth dielectric between the medium the path is in (n_a) and the one
  * across the surface (n_b); ng is the geometric normal on the ray's side. */
 GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h, float3 ng,
                                         gj_shade_scatter *sc)
 {
     int here = h->mat, med_depth = pt->med_depth;
-    int top = med_depth > 0 ? gj_get_med_stack(pt->ps, med_depth - 1) : -1;
-    int across = h->front ? here : (top == here ? (med_depth > 1 ? gj_get_med_stack(pt->ps, med_depth - 2) : -1) : top);
-    int inside = h->front ? top : here;
+    int inside, across;   /* a true interface (gj_shade_medium_false_interface passed the others) */
+    gj_medium_interface(pt->ps, sd->optics, med_depth, here, h->front, &inside, &across);
     float2 n_a = gj_shade_medium_index(sd, inside, pt->lambda);
     float2 n_b = gj_shade_medium_index(sd, across, pt->lambda);
     float3 nb = gj_shade_normal(sd, h, ng);
@@ -85,12 +101,7 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
 #endif
     sc->w *= wt;
     if (crossed) {
-        if (h->front && med_depth < GJ_MEDIUM_STACK) {
-            gj_set_med_stack(pt->ps, med_depth, here);
-            med_depth++;
-        } else if (!h->front && top == here) {
-            med_depth--;
-        }
+        med_depth = gj_medium_stack_cross(pt->ps, sd->optics, med_depth, here, h->front);
         gj_set_med_depth(pt->ps, med_depth);
         pt->med_depth = med_depth;
     }

@@ -3,6 +3,7 @@
  *  1. gj_shade_medium_segment  the segment inside a medium: T <- T exp(i k0 l Gamma);
  *  2. gj_shade_miss            a miss adds the environment, and the path ends;
  *  3. gj_shade_cut_out         an alpha-MASK cut-out lets the ray go on (no vertex);
+ *     gj_shade_medium_false_interface  so does a false interface of nested media;
  *     gj_shade_sheet           a sheet (thin optical element) lets it go on with its Jones matrix;
  *  4. gj_shade_emission        a front-face emitter adds its emission (MIS-weighted);
  *  5. gj_shade_scatters        a one-sided back face is black, max_depth ends the path;
@@ -56,6 +57,7 @@ __kernel void gj_shade(GJ_KERNEL_ARGS)
     gj_shade_hit h;
     gj_shade_hit_setup(&sd, &pt, prim, &h);
     if (gj_shade_cut_out(&pt, &h)) return;
+    if ((h.opt->flags & GJ_OPT_MEDIUM) && gj_shade_medium_false_interface(&sd, &pt, &h)) return;
     if (h.opt->flags & GJ_OPT_SHEET) {
         gj_shade_sheet(&sd, &pt, &h);
         return;

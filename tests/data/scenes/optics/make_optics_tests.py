@@ -213,6 +213,17 @@ def good_files():
     # a medium on an open surface (a quad): loads, with a warning
     write("good_medium_open.gltf", gltf([mat("film", {MED: {"kind": "isotropic", "ior": 1.5}})]))
 
+    # Nesting priorities of media (GJPT_materials_medium.priority, or the material's extras
+    # for a KHR_materials_volume medium) and the retarder's off-axis model.
+    mats = [mat("glass_p2", {MED: {"kind": "isotropic", "ior": 1.5, "priority": 2}}),
+            mat("khr_m1", vol, extras={"gjpt_medium_priority": -1}),
+            mat("plain", {MED: {"kind": "isotropic", "ior": 1.33}}),
+            mat("retarder_mitsuba", {ELEM: {"type": "retarder", "fast_axis": [1, 0, 0], "retardance_deg": 90,
+                                            "off_axis": "mitsuba"}}),
+            mat("retarder_none", {ELEM: {"type": "retarder", "fast_axis": [1, 0, 0], "retardance_deg": 90,
+                                         "off_axis": "none"}})]
+    write("good_priority_off_axis.gltf", gltf(mats, box_materials=range(3)))
+
     # bench-style extras without the world axis (theta only): warning, bench convention
     ex = mat("p", extras={"polarizer": {"type": "ideal_linear_polarizer", "theta_deg": 30}})
     write("good_extras_theta.gltf", gltf([ex]))
@@ -258,6 +269,12 @@ def bad_files():
                                       "axes": [[1, 0, 0], [2, 0, 0], [0, 0, 1]]}, box=True)
     bad("medium_axes_zero", M, {"kind": "biaxial", "indices": [1.5, 1.6, 1.7],
                                 "axes": [[1, 0, 0], [0, 0, 0], [0, 0, 1]]}, box=True)
+    bad("medium_priority", M, {"kind": "isotropic", "ior": 1.5, "priority": 1.5}, box=True)
+    bad("extras_priority", None, None, box=True, extras={"gjpt_medium_priority": "high"},
+        extensions={"KHR_materials_transmission": {"transmissionFactor": 1.0},
+                    "KHR_materials_volume": {"thicknessFactor": 0.1}})
+    bad("element_off_axis", E, {"type": "retarder", "fast_axis": [1, 0, 0], "retardance_deg": 90,
+                                "off_axis": "cosine"})
     bad("medium_indices_count", M, {"kind": "biaxial", "indices": [1.5, 1.6],
                                     "axes": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}, box=True)
     bad("medium_absorption_negative", M, {"kind": "isotropic", "ior": 1.5, "absorption": -0.1}, box=True)
