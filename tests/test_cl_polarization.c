@@ -583,6 +583,60 @@ static void test_lower_priority_medium_invisible(void **state)
     assert_true(worst < 1e-4);
 }
 
+/* A surface inside a medium sees that medium outside (gj_bsdf_outside_index): a smooth
+ * glass BSDF sphere (KHR_materials_transmission, ior 1.333, no volume) inside a water
+ * medium (n 1.333) is index-matched and vanishes; the image equals the water alone's within
+ * the Monte Carlo error (the glass vertices shift the random numbers of later vertices; the
+ * boundary choices are the only randomness). Before, its index was taken relative to
+ * vacuum and it refracted like glass of 1.333 in air (most pixels off by many se). */
+static void test_bsdf_inside_medium_index_matched(void **state)
+{
+    (void)state;
+    const int W = 16, spp = 64;
+    double mean[2][16 * 16], var[2][16 * 16];
+    for (int inner = 0; inner < 2; inner++) {
+        builder b;
+        b_init(&b, inner ? "glass BSDF sphere in water" : "water sphere");
+        double ax[3] = { 0, 0, 1 }, c[3] = { -0.1, 0.05, 0.1 };
+        gj_material water = m_medium(1.333, 1.333, ax), em = m_emitter(), glass = m_base();
+        glass.transmission = 1.0f;
+        glass.ior = 1.333f;
+        glass.roughness = 0.0f;
+        glass.specular = 1.0f;
+        glass.double_sided = 1;
+        b_sphere(&b, 1.0, b_material(&b, &water));
+        int mg = b_material(&b, &glass);
+        if (inner) b_sphere_at(&b, c, 0.6, 0, mg);
+        double ce[3] = { 1.0, 0, -2 }, ue[3] = { 1.5, 0, 0 }, ve[3] = { 0, 2.5, 0 };   /* faces +z */
+        b_quad(&b, ce, ue, ve, b_material(&b, &em));
+        b_done(&b);
+        gj_camera cam = cam_at(0, 0, 4, 0.7, 1.0);
+        stats st;
+        gj_film *film = render(&b.s, &cam, W, W, spp, 0, 32, 0, &st);
+        for (int p = 0; p < W * W; p++) {
+            double n = st.n[p], m = st.s[0][p] / n;
+            mean[inner][p] = m;
+            var[inner][p] = fmax(st.sq[0][p] / n - m * m, 0.0) / n;
+        }
+        stats_free(&st);
+        gj_film_destroy(film);
+        gj_scene_free(&b.s);
+    }
+    double worst = 0, sum = 0;
+    for (int p = 0; p < W * W; p++) {
+        double se = sqrt(var[0][p] + var[1][p]) + 1e-6;
+        double z = fabs(mean[1][p] - mean[0][p]) / se;
+        worst = fmax(worst, z);
+        sum += z * z;
+    }
+    double chi2 = sum / (W * W);
+    printf("  index-matched glass BSDF in water: worst pixel %.1f se, mean (diff/se)^2 %.2f\n", worst, chi2);
+    /* 256 pixels: a 5 se excursion has a chance of ~1.5e-4; the mean square is 1 +- 0.09 for
+     * independent pixels (a wrong index gives tens) */
+    assert_true(worst < 5.0);
+    assert_true(chi2 < 1.5);
+}
+
 static void test_furnace_wave_plate(void **state)
 {
     (void)state;
@@ -918,6 +972,7 @@ int main(void)
         cmocka_unit_test(test_furnace_overlapping_media),
         cmocka_unit_test(test_furnace_glass_of_water),
         cmocka_unit_test(test_lower_priority_medium_invisible),
+        cmocka_unit_test(test_bsdf_inside_medium_index_matched),
         cmocka_unit_test(test_light_inside_medium),
         cmocka_unit_test(test_birefringent_plate_colour),
         cmocka_unit_test(test_prism_dispersion),
