@@ -1,4 +1,8 @@
-/* Retarders off axis (kernels/render/sheet.h, kernels/optics/elements.h;
+/* Birefringent optics: double refraction at a uniaxial boundary (kernels/optics/uniaxial.h;
+ * the test functions below say what each checks: calcite's walk-off against the analytic
+ * angle, R + T = 1 over both modes, the o-wave's Snell law, the modes' polarizations, the
+ * isotropic limit against the reference Fresnel data), and
+ * retarders off axis (kernels/render/sheet.h, kernels/optics/elements.h;
  * GJPT_materials_optical_element "off_axis"):
  *
  *  - a retarder of retardance delta (fast axis f in the sheet's plane) crossed by light
@@ -153,10 +157,277 @@ static void test_retarder_off_axis(void **state)
     free(rec);
 }
 
+/* ---- double refraction at a uniaxial boundary (kernels/optics/uniaxial.h) ---------- */
+
+#define NO_CALCITE 1.6584
+#define NE_CALCITE 1.4864
+#define UX_IN 12
+#define UX_OUT 39
+
+static gj_rows gu;
+
+static int setup_ux(void **state)
+{
+    (void)state;
+    return gj_rows_open(&gu, "tests/kernels/uniaxial_eval.cl");
+}
+
+static int teardown_ux(void **state)
+{
+    (void)state;
+    gj_rows_close(&gu);
+    return 0;
+}
+
+static void norm3(double v[3])
+{
+    double l = sqrt(dot3(v, v));
+    for (int k = 0; k < 3; k++) v[k] /= l;
+}
+
+static double angle3(const double a[3], const double b[3])
+{
+    double c[3];
+    cross3(a, b, c);
+    return atan2(sqrt(dot3(c, c)), dot3(a, b));
+}
+
+/* Rows: from n1 onto the crystal (normal +z) at incidence theta in the plane at azimuth az,
+ * optic axis at polar angle ca from the normal and azimuth cz. */
+typedef struct uxrow {
+    double n1, theta, az, ca, cz, n_o, n_e;
+} uxrow;
+
+static void ux_input(const uxrow *r, double *in)
+{
+    double d[3] = { sin(r->theta) * cos(r->az), sin(r->theta) * sin(r->az), -cos(r->theta) };
+    double c[3] = { sin(r->ca) * cos(r->cz), sin(r->ca) * sin(r->cz), cos(r->ca) };
+    in[0] = r->n1;
+    for (int k = 0; k < 3; k++) {
+        in[1 + k] = d[k];
+        in[4 + k] = k == 2 ? 1.0 : 0.0;
+        in[7 + k] = c[k];
+    }
+    in[10] = r->n_o;
+    in[11] = r->n_e;
+}
+
+static int ux_rows(uxrow *rows, int cap)
+{
+    int n = 0;
+    const double n1s[2] = { 1.0, 1.333 };
+    for (int a = 0; a < 2; a++)
+        for (int t = 0; t < 9 && n < cap; t++)
+            for (int c = 0; c < 6 && n < cap; c++) {
+                uxrow r = { n1s[a], t * 10.0 * M_PI / 180, 0.3 * a, c * 30.0 * M_PI / 180, 0.7 + 0.9 * c,
+                            NO_CALCITE, NE_CALCITE };
+                rows[n++] = r;
+            }
+    return n;
+}
+
+/* The walk-off of calcite at the cleavage geometry (normal incidence, optic axis at 45 degrees
+ * to the normal: rho = atan((n_o^2 - n_e^2) / (n_o^2 + n_e^2)) = 6.22 degrees), and at every
+ * row: the e-wave's index on the index ellipsoid, its ray off k_e by rho(theta) in the plane of
+ * k_e and c; the o-wave by Snell's law at n_o, its ray along k_o. */
+static void test_calcite_walk_off(void **state)
+{
+    (void)state;
+    uxrow rows[128];
+    int n = ux_rows(rows, 127);
+    uxrow cleave = { 1.0, 0.0, 0.0, M_PI / 4, 0.0, NO_CALCITE, NE_CALCITE };
+    rows[n++] = cleave;
+    double *in = calloc((size_t)n * UX_IN, sizeof(double));
+    for (int i = 0; i < n; i++) ux_input(&rows[i], in + UX_IN * i);
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!gu.prog[dbl]) continue;
+        double *out = gj_rows_run(&gu, dbl, "eval_uniaxial", NULL, in, n, UX_IN, UX_OUT);
+        double tol = dbl ? 1e-12 : 2e-6;
+        double w_rho = 0, w_index = 0, w_plane = 0, w_snell = 0, w_oray = 0, rho_cleave = 0;
+        for (int i = 0; i < n; i++) {
+            const double *o = out + UX_OUT * i, *a = in + UX_IN * i;
+            assert_int_equal((int)o[38], 1);
+            double ko[3] = { o[0], o[1], o[2] }, ke[3] = { o[3], o[4], o[5] }, ro[3] = { o[6], o[7], o[8] },
+                   re[3] = { o[9], o[10], o[11] }, c[3] = { a[7], a[8], a[9] }, d[3] = { a[1], a[2], a[3] };
+            double kn[3] = { ke[0], ke[1], ke[2] };
+            norm3(kn);
+            double th = angle3(kn, c), no2 = NO_CALCITE * NO_CALCITE, ne2 = NE_CALCITE * NE_CALCITE;
+            double rho = atan((no2 - ne2) * sin(th) * cos(th) / (ne2 * cos(th) * cos(th) + no2 * sin(th) * sin(th)));
+            w_rho = fmax(w_rho, fabs(angle3(re, kn) - fabs(rho)));
+            double n_th = 1.0 / sqrt(cos(th) * cos(th) / no2 + sin(th) * sin(th) / ne2);
+            w_index = fmax(w_index, fabs(sqrt(dot3(ke, ke)) - n_th));
+            double kc[3];
+            cross3(kn, c, kc);   /* the ray lies in the plane of k_e and c */
+            if (dot3(kc, kc) > 1e-6) {
+                norm3(kc);
+                w_plane = fmax(w_plane, fabs(dot3(re, kc)));
+            }
+            /* o: |k_o| = n_o, tangential part = n1 sin(theta_i) (Snell), in the plane of incidence */
+            double sin_i = sqrt(d[0] * d[0] + d[1] * d[1]);
+            double kot = sqrt(ko[0] * ko[0] + ko[1] * ko[1]);
+            w_snell = fmax(w_snell, fmax(fabs(sqrt(dot3(ko, ko)) - NO_CALCITE), fabs(kot - a[0] * sin_i)));
+            w_snell = fmax(w_snell, fabs(ko[0] * d[1] - ko[1] * d[0]));
+            double kon[3] = { ko[0], ko[1], ko[2] };
+            norm3(kon);
+            w_oray = fmax(w_oray, angle3(ro, kon));
+            if (i == n - 1) {
+                rho_cleave = angle3(re, kn);
+                double expect = atan((no2 - ne2) / (no2 + ne2));
+                assert_true(fabs(rho_cleave - expect) < tol);
+                assert_true(fabs(expect * 180 / M_PI - 6.22) < 0.005);
+            }
+        }
+        printf("  calcite %s: walk-off at the cleavage geometry %.4f deg; over %d rows worst |rho - rho(theta)| %.1e rad, "
+               "|n_e(theta)| %.1e, ray off the (k_e, c) plane %.1e, o-wave Snell %.1e, o-ray off k_o %.1e\n",
+               dbl ? "double" : "float ", rho_cleave * 180 / M_PI, n, w_rho, w_index, w_plane, w_snell, w_oray);
+        assert_true(w_rho < tol);
+        assert_true(w_index < tol);
+        assert_true(w_plane < tol);
+        assert_true(w_snell < tol);
+        assert_true(w_oray < (dbl ? 1e-7 : 1e-3));   /* an angle: sqrt of rounding */
+        free(out);
+    }
+    free(in);
+}
+
+/* Energy: for incident s, p, linear at 45 degrees and circular light, the reflected and the
+ * two transmitted waves' normal fluxes add up to the incident flux, R + T = 1. */
+static void test_uniaxial_energy(void **state)
+{
+    (void)state;
+    uxrow rows[128];
+    int n = ux_rows(rows, 128);
+    double *in = calloc((size_t)n * UX_IN, sizeof(double));
+    for (int i = 0; i < n; i++) ux_input(&rows[i], in + UX_IN * i);
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!gu.prog[dbl]) continue;
+        double *out = gj_rows_run(&gu, dbl, "eval_uniaxial", NULL, in, n, UX_IN, UX_OUT);
+        const double complex pol[4][2] = { { 1, 0 }, { 0, 1 }, { M_SQRT1_2, M_SQRT1_2 }, { M_SQRT1_2, I * M_SQRT1_2 } };
+        double worst = 0, Rmax = 0;
+        for (int i = 0; i < n; i++) {
+            const double *o = out + UX_OUT * i;
+            for (int q = 0; q < 4; q++) {
+                double complex as = pol[q][0], ap = pol[q][1];
+                double complex rs = as * o[27] + ap * o[29], rp = as * o[28] + ap * o[30];
+                double complex to = as * o[31] + ap * o[33], te = as * o[32] + ap * o[34];
+                double R = creal(rs * conj(rs) + rp * conj(rp));
+                double T = (creal(to * conj(to)) * o[36] + creal(te * conj(te)) * o[37]) / o[35];
+                worst = fmax(worst, fabs(R + T - 1));
+                Rmax = fmax(Rmax, R);
+            }
+        }
+        printf("  uniaxial boundary %s: %d rows x 4 polarizations, worst |R + T - 1| = %.2e (R up to %.3f)\n",
+               dbl ? "double" : "float ", n, worst, Rmax);
+        assert_true(worst < (dbl ? 1e-12 : 1e-5));
+        free(out);
+    }
+    free(in);
+}
+
+/* The modes: transverse D (k . D = 0), E perpendicular to its ray; the o field normal to the
+ * plane of k_o and c, the e field's D in the plane of k_e and c; at normal incidence (one k)
+ * the two fields are orthogonal. */
+static void test_uniaxial_polarizations(void **state)
+{
+    (void)state;
+    uxrow rows[128];
+    int n = ux_rows(rows, 128);
+    double *in = calloc((size_t)n * UX_IN, sizeof(double));
+    for (int i = 0; i < n; i++) ux_input(&rows[i], in + UX_IN * i);
+    double *out = gj_rows_run(&gu, 0, "eval_uniaxial", NULL, in, n, UX_IN, UX_OUT);
+    double worst = 0, worst_normal = 0, oblique = 0;
+    for (int i = 0; i < n; i++) {
+        const double *o = out + UX_OUT * i, *a = in + UX_IN * i;
+        double ko[3] = { o[0], o[1], o[2] }, ke[3] = { o[3], o[4], o[5] }, ro[3] = { o[6], o[7], o[8] },
+               re[3] = { o[9], o[10], o[11] }, eo[3] = { o[12], o[13], o[14] }, ee[3] = { o[15], o[16], o[17] },
+               c[3] = { a[7], a[8], a[9] };
+        double ce = dot3(c, ee), De[3];
+        for (int k = 0; k < 3; k++)   /* D = eps E */
+            De[k] = NO_CALCITE * NO_CALCITE * (ee[k] - ce * c[k]) + NE_CALCITE * NE_CALCITE * ce * c[k];
+        double kc[3];
+        cross3(ke, c, kc);
+        double f[6] = { dot3(ko, eo), dot3(ke, De) / sqrt(dot3(De, De)), dot3(ro, eo), dot3(re, ee), dot3(c, eo),
+                        dot3(kc, De) / sqrt(dot3(De, De)) / sqrt(dot3(kc, kc) + 1e-30) };
+        for (int k = 0; k < 6; k++) worst = fmax(worst, fabs(f[k]));
+        if (rows[i].theta == 0) worst_normal = fmax(worst_normal, fabs(dot3(eo, ee)));
+        else oblique = fmax(oblique, fabs(dot3(eo, ee)));
+    }
+    printf("  uniaxial modes (float): worst transversality / plane residual %.1e; |E_o . E_e| %.1e at normal incidence, "
+           "up to %.3f oblique (different k: not orthogonal there)\n", worst, worst_normal, oblique);
+    assert_true(worst < 2e-6);
+    assert_true(worst_normal < 2e-6);
+    free(out);
+    free(in);
+}
+
+/* n_o = n_e: the crystal is glass; the o and e waves projected back onto the transmitted s
+ * and p axes give the isotropic Fresnel amplitudes of shared/reference/optics (1 -> 1.5). */
+static void test_uniaxial_isotropic_limit(void **state)
+{
+    (void)state;
+    char path[1024], line[4096];
+    snprintf(path, sizeof path, "%s/tests/data/optics/interfaces.csv", GJPT_SOURCE_DIR);
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    assert_non_null(fgets(line, sizeof line, fp));
+    double ref[90][5];
+    int n = 0;
+    while (fgets(line, sizeof line, fp) && n < 90) {
+        double v[16];
+        char *p = line;
+        for (int k = 0; k < 16; k++) {
+            v[k] = strtod(p, &p);
+            if (*p == ',') p++;
+        }
+        if (v[0] != 1.0 || v[1] != 1.5) continue;
+        ref[n][0] = v[3] * M_PI / 180;
+        ref[n][1] = v[4];   /* rs */
+        ref[n][2] = v[6];   /* rp */
+        ref[n][3] = v[8];   /* ts */
+        ref[n][4] = v[10];  /* tp */
+        n++;
+    }
+    fclose(fp);
+    assert_int_equal(n, 90);
+    double *in = calloc((size_t)n * UX_IN, sizeof(double));
+    for (int i = 0; i < n; i++) {
+        uxrow r = { 1.0, ref[i][0], 0.4, 1.1, 2.0, 1.5, 1.5 };
+        ux_input(&r, in + UX_IN * i);
+    }
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!gu.prog[dbl]) continue;
+        double *out = gj_rows_run(&gu, dbl, "eval_uniaxial", NULL, in, n, UX_IN, UX_OUT);
+        double worst = 0;
+        for (int i = 0; i < n; i++) {
+            const double *o = out + UX_OUT * i;
+            double eo[3] = { o[12], o[13], o[14] }, ee[3] = { o[15], o[16], o[17] }, s[3] = { o[18], o[19], o[20] };
+            double wt[3] = { o[6], o[7], o[8] }, pt[3];
+            cross3(wt, s, pt);
+            double ts = o[31] * dot3(eo, s) + o[32] * dot3(ee, s);    /* incident s -> s */
+            double tp = o[33] * dot3(eo, pt) + o[34] * dot3(ee, pt);  /* incident p -> p */
+            double x_sp = o[31] * dot3(eo, pt) + o[32] * dot3(ee, pt); /* s -> p: none */
+            double e[6] = { o[27] - ref[i][1], o[30] - ref[i][2], ts - ref[i][3], tp - ref[i][4], o[28], x_sp };
+            for (int k = 0; k < 6; k++) worst = fmax(worst, fabs(e[k]));
+        }
+        printf("  uniaxial boundary with n_o = n_e = 1.5 %s vs interfaces.csv (1 -> 1.5, 0-89 deg): worst |dr|, |dt| %.2e\n",
+               dbl ? "double" : "float ", worst);
+        assert_true(worst < (dbl ? 1e-12 : 1e-5));
+        free(out);
+    }
+    free(in);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_retarder_off_axis),
     };
-    return cmocka_run_group_tests_name("birefringence", tests, setup, teardown);
+    const struct CMUnitTest ux[] = {
+        cmocka_unit_test(test_calcite_walk_off),
+        cmocka_unit_test(test_uniaxial_energy),
+        cmocka_unit_test(test_uniaxial_polarizations),
+        cmocka_unit_test(test_uniaxial_isotropic_limit),
+    };
+    int rc = cmocka_run_group_tests_name("birefringence: uniaxial boundary", ux, setup_ux, teardown_ux);
+    return rc | cmocka_run_group_tests_name("birefringence: retarder sheets", tests, setup, teardown);
 }

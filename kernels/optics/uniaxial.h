@@ -1,0 +1,136 @@
+/* Double refraction at the boundary of a uniaxial crystal: the two eigenmodes a plane wave
+ * from an isotropic medium splits into, their directions and their complete Fresnel
+ * amplitudes (the boundary-value problem of McClain, Hillman & Chipman 1993, "Polarization
+ * ray tracing in anisotropic optically active media", JOSA A 10(11); Weidlich & Wilkie 2008,
+ * "Realistic rendering of birefringency in uniaxial crystals", ACM TOG 27(1)).
+ *
+ * Units: wave vectors in units of k0 (|k| = the mode's index), fields real (lossless media,
+ * both modes propagating: the caller checks `valid`). Optic axis c (unit), ordinary index
+ * n_o, extraordinary n_e; the relative permittivity is eps = n_o^2 (I - c c^T) + n_e^2 c c^T.
+ *
+ *  - ordinary wave: |k_o| = n_o (Snell's law at n_o), D_o = E_o along k_o x c, ray along k_o;
+ *  - extraordinary wave: k_e^T M k_e = 1 with M = I/n_e^2 + (1/n_o^2 - 1/n_e^2) c c^T (the
+ *    index ellipsoid: 1/n(theta)^2 = cos^2(theta)/n_o^2 + sin^2(theta)/n_e^2, theta the angle
+ *    between k and c), solved for the normal component with the tangential one of the
+ *    incident wave (Snell); D_e along k_e x (k_e x c), E_e = eps^-1 D_e; the ray (Poynting
+ *    vector E x H, H = k x E in these units) is along M k_e, off k_e by the walk-off angle
+ *    rho, tan(rho) = (n_o^2 - n_e^2) sin(theta) cos(theta) / (n_e^2 cos^2 + n_o^2 sin^2);
+ *  - amplitudes: the tangential E and H are continuous across the boundary; with the
+ *    incident wave of unit amplitude in s or p (PHYSICS.md s. 3 frames: s = normalize(d x N),
+ *    p = w x s per wave), the four unknowns (r_s, r_p, t_o, t_e) solve a 4x4 linear system
+ *    (Cramer's rule with 2x2 minors: no arrays).
+ * Energy: the normal flux of a wave of field E and wave vector k is (E x (k x E)) . normal;
+ * R + T = 1 over the two reflected and the two transmitted waves (tested). */
+#ifndef GJ_OPTICS_UNIAXIAL_H
+#define GJ_OPTICS_UNIAXIAL_H
+
+#include "math/real.h"
+
+/* The waves of one boundary. Amplitude a_XY: incident polarization X (s, p) into wave Y
+ * (reflected s, p; transmitted o, e), of the unit field vectors below. */
+typedef struct gj_uniaxial_waves {
+    real3 k_o, k_e;      /* wave vectors (|k| = index) */
+    real3 ray_o, ray_e;  /* ray (Poynting) directions, unit */
+    real3 e_o, e_e;      /* unit electric fields */
+    real3 s, p_i, p_r;   /* the incident side's s and p frames (incident, reflected) */
+    real r_ss, r_sp, r_ps, r_pp;   /* reflected s, p from incident s, p */
+    real t_so, t_se, t_po, t_pe;   /* transmitted o, e from incident s, p */
+    real flux_i;         /* normal flux of the unit incident wave, n1 cos(theta_i) */
+    real flux_o, flux_e; /* normal flux of the unit o and e waves (into the crystal) */
+    real flux_r;         /* of a unit reflected wave (= flux_i) */
+    int valid;           /* both transmitted modes propagate */
+} gj_uniaxial_waves;
+
+/* 2x2 minor of columns a, b on rows i, j. */
+#define GJ_UX_M(a, b, i, j) ((a).i * (b).j - (a).j * (b).i)
+
+/* det [a b c d] (columns, rows x y z w) by Laplace expansion on the first two columns. */
+GJ_INLINE real gj_det4(real4 a, real4 b, real4 c, real4 d)
+{
+    return GJ_UX_M(a, b, x, y) * GJ_UX_M(c, d, z, w) - GJ_UX_M(a, b, x, z) * GJ_UX_M(c, d, y, w) +
+           GJ_UX_M(a, b, x, w) * GJ_UX_M(c, d, y, z) + GJ_UX_M(a, b, y, z) * GJ_UX_M(c, d, x, w) -
+           GJ_UX_M(a, b, y, w) * GJ_UX_M(c, d, x, z) + GJ_UX_M(a, b, z, w) * GJ_UX_M(c, d, x, y);
+}
+
+/* The tangential components (t1 . E, t2 . E, t1 . H, t2 . H) of a wave, H = k x E. */
+GJ_INLINE real4 gj_ux_tangential(real3 t1, real3 t2, real3 k, real3 e)
+{
+    real3 h = cross(k, e);
+    return make_real4(dot(t1, e), dot(t2, e), dot(t1, h), dot(t2, h));
+}
+
+/* The normal flux (along nu) of a wave of field e and wave vector k: (e x (k x e)) . nu. */
+GJ_INLINE real gj_ux_flux(real3 k, real3 e, real3 nu)
+{
+    return dot(cross(e, cross(k, e)), nu);
+}
+
+/* Any unit vector perpendicular to unit a. */
+GJ_INLINE real3 gj_ux_perp(real3 a)
+{
+    real3 h = fabs(a.x) < R(0.9) ? make_real3(R(1.0), R(0.0), R(0.0)) : make_real3(R(0.0), R(1.0), R(0.0));
+    return normalize(cross(a, h));
+}
+
+/* The wave from the isotropic medium n1 along the unit direction d onto the crystal, whose
+ * surface has the unit normal N on the incident side (dot(d, N) < 0). */
+GJ_INLINE gj_uniaxial_waves gj_uniaxial_refract(real n1, real3 d, real3 N, real3 c, real n_o, real n_e)
+{
+    gj_uniaxial_waves w;
+    real3 nu = -N;   /* into the crystal */
+    real cos_i = -dot(d, N);
+    real3 kt = n1 * (d + cos_i * N);   /* tangential wave vector (Snell: shared by every wave) */
+    real kt2 = dot(kt, kt);
+    /* ordinary */
+    real qo2 = n_o * n_o - kt2;
+    /* extraordinary: (nu^T M nu) q^2 + 2 (kt^T M nu) q + kt^T M kt - 1 = 0, M = I/ne^2 + g c c^T */
+    real ie = R(1.0) / (n_e * n_e), g = R(1.0) / (n_o * n_o) - ie;
+    real cn = dot(c, nu), ct = dot(c, kt);
+    real qa = ie + g * cn * cn, qb = R(2.0) * g * ct * cn, qc = ie * kt2 + g * ct * ct - R(1.0);
+    real disc = qb * qb - R(4.0) * qa * qc;
+    w.valid = qo2 > R(0.0) && disc > R(0.0);
+    real qo = sqrt(fmax(qo2, R(0.0)));
+    real qe = (-qb + sqrt(fmax(disc, R(0.0)))) / (R(2.0) * qa);   /* the root whose energy goes in */
+    w.k_o = kt + qo * nu;
+    w.k_e = kt + qe * nu;
+    w.ray_o = normalize(w.k_o);
+    /* fields: D_o along k_o x c, D_e along k_e x (k_e x c) (in the plane of k_e and c) */
+    real3 dox = cross(w.k_o, c);
+    w.e_o = dot(dox, dox) > R(1e-12) * n_o * n_o ? normalize(dox) : gj_ux_perp(w.ray_o);
+    real3 dex = cross(w.k_e, cross(w.k_e, c));
+    /* along the optic axis the e-wave is degenerate with the o-wave: the other transverse axis */
+    real3 de = dot(dex, dex) > R(1e-12) ? dex : cross(w.k_e, w.e_o);
+    real3 ee = de / (n_o * n_o) + (R(1.0) / (n_e * n_e) - R(1.0) / (n_o * n_o)) * dot(c, de) * c;   /* eps^-1 D */
+    w.e_e = normalize(ee);
+    w.ray_e = normalize(cross(w.e_e, cross(w.k_e, w.e_e)));
+    /* the incident side: s = normalize(d x N), p = w x s */
+    real3 r = d + R(2.0) * cos_i * N;
+    real3 sx = cross(d, N);
+    w.s = dot(sx, sx) > R(1e-12) ? normalize(sx) : gj_ux_perp(d);
+    w.p_i = cross(d, w.s);
+    w.p_r = cross(r, w.s);
+    /* boundary conditions on the tangential axes t1 = s, t2 = N x s */
+    real3 t1 = w.s, t2 = cross(N, w.s);
+    real4 cs = -gj_ux_tangential(t1, t2, n1 * r, w.s), cp = -gj_ux_tangential(t1, t2, n1 * r, w.p_r);
+    real4 co = gj_ux_tangential(t1, t2, w.k_o, w.e_o), ce = gj_ux_tangential(t1, t2, w.k_e, w.e_e);
+    real4 bs = gj_ux_tangential(t1, t2, n1 * d, w.s), bp = gj_ux_tangential(t1, t2, n1 * d, w.p_i);
+    real det = gj_det4(cs, cp, co, ce);
+    real inv = det != R(0.0) ? R(1.0) / det : R(0.0);
+    w.r_ss = gj_det4(bs, cp, co, ce) * inv;
+    w.r_sp = gj_det4(cs, bs, co, ce) * inv;
+    w.t_so = gj_det4(cs, cp, bs, ce) * inv;
+    w.t_se = gj_det4(cs, cp, co, bs) * inv;
+    w.r_ps = gj_det4(bp, cp, co, ce) * inv;
+    w.r_pp = gj_det4(cs, bp, co, ce) * inv;
+    w.t_po = gj_det4(cs, cp, bp, ce) * inv;
+    w.t_pe = gj_det4(cs, cp, co, bp) * inv;
+    w.flux_i = n1 * cos_i;
+    w.flux_r = n1 * cos_i;
+    w.flux_o = gj_ux_flux(w.k_o, w.e_o, nu);
+    w.flux_e = gj_ux_flux(w.k_e, w.e_e, nu);
+    return w;
+}
+
+#undef GJ_UX_M
+
+#endif

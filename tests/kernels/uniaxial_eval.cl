@@ -1,0 +1,23 @@
+/* Test kernels: double refraction at a uniaxial boundary (kernels/optics/uniaxial.h), one
+ * row per work-item, in the program's precision. */
+#include "optics/uniaxial.h"
+
+GJ_INLINE void put3(__global real *o, real3 v) { o[0] = v.x; o[1] = v.y; o[2] = v.z; }
+
+/* in: n1, d (3), N (3), c (3), n_o, n_e.
+ * out: k_o, k_e, ray_o, ray_e, e_o, e_e, s, p_i, p_r (3 each), r_ss, r_sp, r_ps, r_pp, t_so,
+ * t_se, t_po, t_pe, flux_i, flux_o, flux_e, valid (39). */
+__kernel void eval_uniaxial(__global const real *in, __global real *out, int n)
+{
+    int i = get_global_id(0);
+    if (i >= n) return;
+    __global const real *a = in + 12 * i;
+    gj_uniaxial_waves w = gj_uniaxial_refract(a[0], make_real3(a[1], a[2], a[3]), make_real3(a[4], a[5], a[6]),
+                                              make_real3(a[7], a[8], a[9]), a[10], a[11]);
+    __global real *o = out + 39 * i;
+    put3(o, w.k_o); put3(o + 3, w.k_e); put3(o + 6, w.ray_o); put3(o + 9, w.ray_e);
+    put3(o + 12, w.e_o); put3(o + 15, w.e_e); put3(o + 18, w.s); put3(o + 21, w.p_i); put3(o + 24, w.p_r);
+    o[27] = w.r_ss; o[28] = w.r_sp; o[29] = w.r_ps; o[30] = w.r_pp;
+    o[31] = w.t_so; o[32] = w.t_se; o[33] = w.t_po; o[34] = w.t_pe;
+    o[35] = w.flux_i; o[36] = w.flux_o; o[37] = w.flux_e; o[38] = (real)w.valid;
+}
