@@ -417,6 +417,67 @@ static void test_uniaxial_isotropic_limit(void **state)
     free(in);
 }
 
+/* Leaving the crystal: each mode of every entry row, reversed (wave vector -k_m onto the same
+ * surface from inside), leaves along -d (Snell), R + T = 1 over the transmitted s, p and the two
+ * reflected modes, and the flux-normalized amplitudes are reciprocal to the entry's:
+ * |t(m -> X)| sqrt(F_X / F_m) = |t(X -> m)| sqrt(F_m / F_X) for X = s, p. */
+static void test_uniaxial_leave(void **state)
+{
+    (void)state;
+    uxrow rows[128];
+    int n = ux_rows(rows, 128);
+    double *in = calloc((size_t)n * UX_IN, sizeof(double));
+    for (int i = 0; i < n; i++) ux_input(&rows[i], in + UX_IN * i);
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!gu.prog[dbl]) continue;
+        double *ent = gj_rows_run(&gu, dbl, "eval_uniaxial", NULL, in, n, UX_IN, UX_OUT);
+        double *lin = calloc((size_t)n * 2 * 13, sizeof(double));
+        for (int i = 0; i < n; i++)
+            for (int m = 0; m < 2; m++) {
+                const double *o = ent + UX_OUT * i, *a = in + UX_IN * i;
+                double *l = lin + 13 * (2 * i + m);
+                const double *k = o + 3 * m;   /* k_o or k_e */
+                l[0] = -k[0];
+                l[1] = -k[1];
+                l[2] = 0.0;   /* the tangential part (normal +z) */
+                l[3] = m;
+                l[6] = 1.0;
+                for (int q = 0; q < 3; q++) l[7 + q] = a[7 + q];
+                l[10] = a[10];
+                l[11] = a[11];
+                l[12] = a[0];
+            }
+        double *lv = gj_rows_run(&gu, dbl, "eval_uniaxial_leave", NULL, lin, 2 * n, 13, 24);
+        double w_dir = 0, w_energy = 0, w_recip = 0;
+        for (int i = 0; i < n; i++)
+            for (int m = 0; m < 2; m++) {
+                const double *o = ent + UX_OUT * i, *a = in + UX_IN * i, *x = lv + 24 * (2 * i + m);
+                assert_int_equal((int)x[23], 1);
+                for (int q = 0; q < 3; q++) {
+                    w_dir = fmax(w_dir, fabs(x[q] + a[1 + q]));        /* d_t = -d */
+                    w_dir = fmax(w_dir, fabs(x[9 + q] + o[3 * m + q]));  /* k_i = -k_m */
+                }
+                double T = (x[15] * x[15] + x[16] * x[16]) * x[20], R = x[17] * x[17] * x[21] + x[18] * x[18] * x[22];
+                w_energy = fmax(w_energy, fabs((R + T) / x[19] - 1));
+                double Fm = m ? o[37] : o[36], Fi = o[35];
+                double t_sm = m ? o[32] : o[31], t_pm = m ? o[34] : o[33];
+                double ent_s = fabs(t_sm) * sqrt(Fm / Fi), ent_p = fabs(t_pm) * sqrt(Fm / Fi);
+                double lv_s = fabs(x[15]) * sqrt(x[20] / x[19]), lv_p = fabs(x[16]) * sqrt(x[20] / x[19]);
+                w_recip = fmax(w_recip, fmax(fabs(ent_s - lv_s), fabs(ent_p - lv_p)));
+            }
+        printf("  leaving the crystal %s: %d modes reversed, worst |d_t + d|, |k_i + k_m| %.1e, |R + T - 1| %.1e, "
+               "reciprocity of the flux-normalized t %.1e\n", dbl ? "double" : "float ", 2 * n, w_dir, w_energy, w_recip);
+        double tol = dbl ? 1e-12 : 1e-5;
+        assert_true(w_dir < tol);
+        assert_true(w_energy < tol);
+        assert_true(w_recip < tol);
+        free(lv);
+        free(lin);
+        free(ent);
+    }
+    free(in);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -427,6 +488,7 @@ int main(void)
         cmocka_unit_test(test_uniaxial_energy),
         cmocka_unit_test(test_uniaxial_polarizations),
         cmocka_unit_test(test_uniaxial_isotropic_limit),
+        cmocka_unit_test(test_uniaxial_leave),
     };
     int rc = cmocka_run_group_tests_name("birefringence: uniaxial boundary", ux, setup_ux, teardown_ux);
     return rc | cmocka_run_group_tests_name("birefringence: retarder sheets", tests, setup, teardown);

@@ -20,7 +20,12 @@
  *    p = w x s per wave), the four unknowns (r_s, r_p, t_o, t_e) solve a 4x4 linear system
  *    (Cramer's rule with 2x2 minors: no arrays).
  * Energy: the normal flux of a wave of field E and wave vector k is (E x (k x E)) . normal;
- * R + T = 1 over the two reflected and the two transmitted waves (tested). */
+ * R + T = 1 over the two reflected and the two transmitted waves (tested), entering
+ * (gj_uniaxial_refract) and leaving (gj_uniaxial_leave: a mode inside onto the surface, into
+ * s and p outside and two reflected modes); the flux-normalized amplitudes of the two are
+ * reciprocal (|t~(X -> m)| = |t~(m -> X)| for the reversed waves, tested).
+ * Limits: real fields only (lossless crystal; an evanescent wave, i.e. total internal
+ * reflection or a mode beyond its critical angle, gives valid = 0: the caller falls back). */
 #ifndef GJ_OPTICS_UNIAXIAL_H
 #define GJ_OPTICS_UNIAXIAL_H
 
@@ -72,6 +77,40 @@ GJ_INLINE real3 gj_ux_perp(real3 a)
     return normalize(cross(a, h));
 }
 
+/* The two modes of tangential wave vector kt (perpendicular to nu) whose energy flows along
+ * the unit normal nu: wave vectors k = kt + q nu and unit fields. Returns 1 when both
+ * propagate (no evanescent mode). */
+GJ_INLINE int gj_uniaxial_modes(real3 kt, real3 nu, real3 c, real n_o, real n_e, real3 *k_o, real3 *k_e, real3 *e_o,
+                                real3 *e_e)
+{
+    real kt2 = dot(kt, kt);
+    real qo2 = n_o * n_o - kt2;
+    /* extraordinary: (nu^T M nu) q^2 + 2 (kt^T M nu) q + kt^T M kt - 1 = 0, M = I/ne^2 + g c c^T */
+    real ie = R(1.0) / (n_e * n_e), io = R(1.0) / (n_o * n_o), g = io - ie;
+    real cn = dot(c, nu), ct = dot(c, kt);
+    real qa = ie + g * cn * cn, qb = R(2.0) * g * ct * cn, qc = ie * kt2 + g * ct * ct - R(1.0);
+    real disc = qb * qb - R(4.0) * qa * qc;
+    real qo = sqrt(fmax(qo2, R(0.0)));
+    /* the root whose energy (along M k: (M k) . nu = qb/2 + qa q) flows along nu */
+    real qe = (-qb + sqrt(fmax(disc, R(0.0)))) / (R(2.0) * qa);
+    *k_o = kt + qo * nu;
+    *k_e = kt + qe * nu;
+    /* fields: D_o along k_o x c, D_e along k_e x (k_e x c) (in the plane of k_e and c) */
+    real3 dox = cross(*k_o, c);
+    *e_o = dot(dox, dox) > R(1e-12) * n_o * n_o ? normalize(dox) : gj_ux_perp(normalize(*k_o));
+    real3 dex = cross(*k_e, cross(*k_e, c));
+    /* along the optic axis the e-wave is degenerate with the o-wave: the other transverse axis */
+    real3 de = dot(dex, dex) > R(1e-12) ? dex : cross(*k_e, *e_o);
+    *e_e = normalize(de * io + (ie - io) * dot(c, de) * c);   /* E = eps^-1 D */
+    return qo2 > R(0.0) && disc > R(0.0);
+}
+
+/* The ray (Poynting) direction of a wave: along e x (k x e). */
+GJ_INLINE real3 gj_uniaxial_ray(real3 k, real3 e)
+{
+    return normalize(cross(e, cross(k, e)));
+}
+
 /* The wave from the isotropic medium n1 along the unit direction d onto the crystal, whose
  * surface has the unit normal N on the incident side (dot(d, N) < 0). */
 GJ_INLINE gj_uniaxial_waves gj_uniaxial_refract(real n1, real3 d, real3 N, real3 c, real n_o, real n_e)
@@ -80,29 +119,9 @@ GJ_INLINE gj_uniaxial_waves gj_uniaxial_refract(real n1, real3 d, real3 N, real3
     real3 nu = -N;   /* into the crystal */
     real cos_i = -dot(d, N);
     real3 kt = n1 * (d + cos_i * N);   /* tangential wave vector (Snell: shared by every wave) */
-    real kt2 = dot(kt, kt);
-    /* ordinary */
-    real qo2 = n_o * n_o - kt2;
-    /* extraordinary: (nu^T M nu) q^2 + 2 (kt^T M nu) q + kt^T M kt - 1 = 0, M = I/ne^2 + g c c^T */
-    real ie = R(1.0) / (n_e * n_e), g = R(1.0) / (n_o * n_o) - ie;
-    real cn = dot(c, nu), ct = dot(c, kt);
-    real qa = ie + g * cn * cn, qb = R(2.0) * g * ct * cn, qc = ie * kt2 + g * ct * ct - R(1.0);
-    real disc = qb * qb - R(4.0) * qa * qc;
-    w.valid = qo2 > R(0.0) && disc > R(0.0);
-    real qo = sqrt(fmax(qo2, R(0.0)));
-    real qe = (-qb + sqrt(fmax(disc, R(0.0)))) / (R(2.0) * qa);   /* the root whose energy goes in */
-    w.k_o = kt + qo * nu;
-    w.k_e = kt + qe * nu;
-    w.ray_o = normalize(w.k_o);
-    /* fields: D_o along k_o x c, D_e along k_e x (k_e x c) (in the plane of k_e and c) */
-    real3 dox = cross(w.k_o, c);
-    w.e_o = dot(dox, dox) > R(1e-12) * n_o * n_o ? normalize(dox) : gj_ux_perp(w.ray_o);
-    real3 dex = cross(w.k_e, cross(w.k_e, c));
-    /* along the optic axis the e-wave is degenerate with the o-wave: the other transverse axis */
-    real3 de = dot(dex, dex) > R(1e-12) ? dex : cross(w.k_e, w.e_o);
-    real3 ee = de / (n_o * n_o) + (R(1.0) / (n_e * n_e) - R(1.0) / (n_o * n_o)) * dot(c, de) * c;   /* eps^-1 D */
-    w.e_e = normalize(ee);
-    w.ray_e = normalize(cross(w.e_e, cross(w.k_e, w.e_e)));
+    w.valid = gj_uniaxial_modes(kt, nu, c, n_o, n_e, &w.k_o, &w.k_e, &w.e_o, &w.e_e);
+    w.ray_o = gj_uniaxial_ray(w.k_o, w.e_o);
+    w.ray_e = gj_uniaxial_ray(w.k_e, w.e_e);
     /* the incident side: s = normalize(d x N), p = w x s */
     real3 r = d + R(2.0) * cos_i * N;
     real3 sx = cross(d, N);
@@ -129,6 +148,51 @@ GJ_INLINE gj_uniaxial_waves gj_uniaxial_refract(real n1, real3 d, real3 N, real3
     w.flux_o = gj_ux_flux(w.k_o, w.e_o, nu);
     w.flux_e = gj_ux_flux(w.k_e, w.e_e, nu);
     return w;
+}
+
+/* Leaving the crystal: a mode inside meets the surface and splits into the transmitted s and p
+ * waves in the isotropic medium n1 and the two reflected modes (each with its own direction:
+ * a reflection inside a crystal splits too). */
+typedef struct gj_uniaxial_exit {
+    real3 k_i, e_i;      /* the incident mode (wave vector, unit field) */
+    real3 d_t, s, p_t;   /* the transmitted direction and its s, p = d_t x s */
+    real3 k_ro, k_re, e_ro, e_re;  /* the reflected modes */
+    real t_s, t_p, r_o, r_e;       /* amplitudes from the unit incident mode */
+    real flux_i, flux_t, flux_ro, flux_re;   /* normal fluxes of unit waves (all positive) */
+    int valid;           /* transmitted and reflected waves all propagate (no total reflection) */
+} gj_uniaxial_exit;
+
+/* The mode `mode` (0: o, 1: e) of tangential wave vector kt whose energy flows along N, the
+ * unit normal of the surface on the isotropic side (out of the crystal). */
+GJ_INLINE gj_uniaxial_exit gj_uniaxial_leave(real3 kt, int mode, real3 N, real3 c, real n_o, real n_e, real n1)
+{
+    gj_uniaxial_exit x;
+    real3 ko, ke, eo, ee;
+    int ok = gj_uniaxial_modes(kt, N, c, n_o, n_e, &ko, &ke, &eo, &ee);
+    x.k_i = mode ? ke : ko;
+    x.e_i = mode ? ee : eo;
+    ok = gj_uniaxial_modes(kt, -N, c, n_o, n_e, &x.k_ro, &x.k_re, &x.e_ro, &x.e_re) && ok;
+    real kt2 = dot(kt, kt), qt2 = n1 * n1 - kt2;
+    x.valid = ok && qt2 > R(0.0);
+    x.d_t = (kt + sqrt(fmax(qt2, R(0.0))) * N) / n1;
+    real3 sx = cross(x.d_t, N);
+    x.s = dot(sx, sx) > R(1e-12) ? normalize(sx) : gj_ux_perp(x.d_t);
+    x.p_t = cross(x.d_t, x.s);
+    real3 t1 = x.s, t2 = cross(N, x.s);
+    real4 cs = gj_ux_tangential(t1, t2, n1 * x.d_t, x.s), cp = gj_ux_tangential(t1, t2, n1 * x.d_t, x.p_t);
+    real4 co = -gj_ux_tangential(t1, t2, x.k_ro, x.e_ro), ce = -gj_ux_tangential(t1, t2, x.k_re, x.e_re);
+    real4 b = gj_ux_tangential(t1, t2, x.k_i, x.e_i);
+    real det = gj_det4(cs, cp, co, ce);
+    real inv = det != R(0.0) ? R(1.0) / det : R(0.0);
+    x.t_s = gj_det4(b, cp, co, ce) * inv;
+    x.t_p = gj_det4(cs, b, co, ce) * inv;
+    x.r_o = gj_det4(cs, cp, b, ce) * inv;
+    x.r_e = gj_det4(cs, cp, co, b) * inv;
+    x.flux_i = gj_ux_flux(x.k_i, x.e_i, N);
+    x.flux_t = gj_ux_flux(n1 * x.d_t, x.s, N);
+    x.flux_ro = -gj_ux_flux(x.k_ro, x.e_ro, N);
+    x.flux_re = -gj_ux_flux(x.k_re, x.e_re, N);
+    return x;
 }
 
 #undef GJ_UX_M

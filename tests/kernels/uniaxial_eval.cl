@@ -21,3 +21,18 @@ __kernel void eval_uniaxial(__global const real *in, __global real *out, int n)
     o[31] = w.t_so; o[32] = w.t_se; o[33] = w.t_po; o[34] = w.t_pe;
     o[35] = w.flux_i; o[36] = w.flux_o; o[37] = w.flux_e; o[38] = (real)w.valid;
 }
+
+/* in: kt (3), mode (0 o, 1 e), N (3), c (3), n_o, n_e, n1.
+ * out: d_t, s, p_t, k_i, e_i (3 each), t_s, t_p, r_o, r_e, flux_i, flux_t, flux_ro, flux_re, valid (24). */
+__kernel void eval_uniaxial_leave(__global const real *in, __global real *out, int n)
+{
+    int i = get_global_id(0);
+    if (i >= n) return;
+    __global const real *a = in + 13 * i;
+    gj_uniaxial_exit x = gj_uniaxial_leave(make_real3(a[0], a[1], a[2]), (int)a[3], make_real3(a[4], a[5], a[6]),
+                                           make_real3(a[7], a[8], a[9]), a[10], a[11], a[12]);
+    __global real *o = out + 24 * i;
+    put3(o, x.d_t); put3(o + 3, x.s); put3(o + 6, x.p_t); put3(o + 9, x.k_i); put3(o + 12, x.e_i);
+    o[15] = x.t_s; o[16] = x.t_p; o[17] = x.r_o; o[18] = x.r_e;
+    o[19] = x.flux_i; o[20] = x.flux_t; o[21] = x.flux_ro; o[22] = x.flux_re; o[23] = (real)x.valid;
+}
