@@ -478,6 +478,84 @@ static void test_uniaxial_leave(void **state)
     free(in);
 }
 
+/* The e-wave's radiance invariant N = dS_k / d omega_ray (kernel) against a finite-difference
+ * Jacobian of its wave-vector ellipsoid's Gauss map (host, double): the area of a small patch
+ * of the ellipsoid over the solid angle of its ray directions (M k normalized). */
+static void ellipsoid_point(const double dir[3], const double c[3], double n_o, double n_e, double k[3])
+{
+    double cd = dot3(c, dir), q = (1.0 / (n_e * n_e)) + (1.0 / (n_o * n_o) - 1.0 / (n_e * n_e)) * cd * cd;
+    for (int j = 0; j < 3; j++) k[j] = dir[j] / sqrt(q);   /* k^T M k = 1 along dir */
+}
+
+static void ray_of(const double k[3], const double c[3], double n_o, double n_e, double r[3])
+{
+    double ie = 1.0 / (n_e * n_e), g = 1.0 / (n_o * n_o) - ie, ck = dot3(c, k);
+    for (int j = 0; j < 3; j++) r[j] = ie * k[j] + g * ck * c[j];
+    norm3(r);
+}
+
+static void test_uniaxial_radiance_invariant(void **state)
+{
+    (void)state;
+    enum { N = 24 };
+    double in[N * 9], fd[N];
+    double c[3] = { sin(0.7) * cos(0.3), sin(0.7) * sin(0.3), cos(0.7) };
+    for (int i = 0; i < N; i++) {
+        double th = 0.05 + 3.0 * i / N, ph = 0.4 + 0.9 * i;
+        double dir[3] = { sin(th) * cos(ph), sin(th) * sin(ph), cos(th) }, k[3];
+        ellipsoid_point(dir, c, NO_CALCITE, NE_CALCITE, k);
+        double *a = in + 9 * i;
+        for (int j = 0; j < 3; j++) {
+            a[j] = k[j];
+            a[4 + j] = c[j];
+        }
+        a[3] = 1;
+        a[7] = NO_CALCITE;
+        a[8] = NE_CALCITE;
+        /* a patch dir +- h t1 +- h t2 on the unit sphere of directions, mapped to the ellipsoid */
+        double t1[3], t2[3], h = 1e-4;
+        double ax[3] = { 0.3, 0.5, 0.8 };
+        cross3(dir, ax, t1);
+        norm3(t1);
+        cross3(dir, t1, t2);
+        double P[4][3], Q[4][3];
+        for (int q = 0; q < 4; q++) {
+            double su = (q == 1 || q == 2) ? h : -h, sv = q >= 2 ? h : -h, dq[3];
+            for (int j = 0; j < 3; j++) dq[j] = dir[j] + su * t1[j] + sv * t2[j];
+            norm3(dq);
+            ellipsoid_point(dq, c, NO_CALCITE, NE_CALCITE, P[q]);
+            ray_of(P[q], c, NO_CALCITE, NE_CALCITE, Q[q]);
+        }
+        /* areas of the quadrilaterals (diagonals' cross product / 2) */
+        double d1[3], d2[3], x[3], e1[3], e2[3], y[3];
+        for (int j = 0; j < 3; j++) {
+            d1[j] = P[2][j] - P[0][j];
+            d2[j] = P[3][j] - P[1][j];
+            e1[j] = Q[2][j] - Q[0][j];
+            e2[j] = Q[3][j] - Q[1][j];
+        }
+        cross3(d1, d2, x);
+        cross3(e1, e2, y);
+        fd[i] = sqrt(dot3(x, x)) / sqrt(dot3(y, y));
+    }
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!gu.prog[dbl]) continue;
+        double *out = gj_rows_run(&gu, dbl, "eval_uniaxial_n2", NULL, in, N, 9, 1);
+        double worst = 0, lo = 1e9, hi = 0;
+        for (int i = 0; i < N; i++) {
+            worst = fmax(worst, fabs(out[i] / fd[i] - 1));
+            lo = fmin(lo, out[i]);
+            hi = fmax(hi, out[i]);
+        }
+        printf("  e-wave radiance invariant %s: N from %.4f to %.4f (n_e^2 %.4f, n_o^2 %.4f), worst |N / finite "
+               "difference - 1| %.1e\n", dbl ? "double" : "float ", lo, hi, NE_CALCITE * NE_CALCITE,
+               NO_CALCITE * NO_CALCITE, worst);
+        /* the finite difference is second-order accurate: h^2 ~ 1e-8 relative */
+        assert_true(worst < (dbl ? 1e-6 : 2e-5));
+        free(out);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -489,6 +567,7 @@ int main(void)
         cmocka_unit_test(test_uniaxial_polarizations),
         cmocka_unit_test(test_uniaxial_isotropic_limit),
         cmocka_unit_test(test_uniaxial_leave),
+        cmocka_unit_test(test_uniaxial_radiance_invariant),
     };
     int rc = cmocka_run_group_tests_name("birefringence: uniaxial boundary", ux, setup_ux, teardown_ux);
     return rc | cmocka_run_group_tests_name("birefringence: retarder sheets", tests, setup, teardown);

@@ -111,6 +111,22 @@ GJ_INLINE real3 gj_uniaxial_ray(real3 k, real3 e)
     return normalize(cross(e, cross(k, e)));
 }
 
+/* The radiance invariant of a mode, the n^2 of L / n^2 in an isotropic medium: the area of the
+ * mode's wave-vector surface per solid angle of its ray directions, dS_k / d omega_ray (the
+ * etendue through a boundary is dA d^2 k_t with d^2 k_t = dS_k cos(theta_ray)), i.e. the inverse
+ * Gaussian curvature of the surface at k. o: the sphere of radius n_o, n_o^2; e: the ellipsoid
+ * k^T M k = 1 of semi-axes n_o (along c) and n_e, 1/K = n_o^2 n_e^4 |M k|^4 (n^2 when
+ * n_o = n_e = n). A refraction or reflection between modes a -> b carries the radiance ratio
+ * N_b / N_a besides its flux fraction. */
+GJ_INLINE real gj_uniaxial_radiance_n2(real3 k, int mode, real3 c, real n_o, real n_e)
+{
+    if (!mode) return n_o * n_o;
+    real ie = R(1.0) / (n_e * n_e), g = R(1.0) / (n_o * n_o) - ie;
+    real3 mk = ie * k + g * dot(c, k) * c;
+    real m2 = dot(mk, mk);
+    return n_o * n_o * n_e * n_e * n_e * n_e * m2 * m2;
+}
+
 /* The wave from the isotropic medium n1 along the unit direction d onto the crystal, whose
  * surface has the unit normal N on the incident side (dot(d, N) < 0). */
 GJ_INLINE gj_uniaxial_waves gj_uniaxial_refract(real n1, real3 d, real3 N, real3 c, real n_o, real n_e)

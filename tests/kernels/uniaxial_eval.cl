@@ -36,3 +36,12 @@ __kernel void eval_uniaxial_leave(__global const real *in, __global real *out, i
     o[15] = x.t_s; o[16] = x.t_p; o[17] = x.r_o; o[18] = x.r_e;
     o[19] = x.flux_i; o[20] = x.flux_t; o[21] = x.flux_ro; o[22] = x.flux_re; o[23] = (real)x.valid;
 }
+
+/* in: k (3), mode, c (3), n_o, n_e. out: the mode's radiance invariant N. */
+__kernel void eval_uniaxial_n2(__global const real *in, __global real *out, int n)
+{
+    int i = get_global_id(0);
+    if (i >= n) return;
+    __global const real *a = in + 9 * i;
+    out[i] = gj_uniaxial_radiance_n2(make_real3(a[0], a[1], a[2]), (int)a[3], make_real3(a[4], a[5], a[6]), a[7], a[8]);
+}
