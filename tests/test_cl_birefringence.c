@@ -417,6 +417,10 @@ static void test_uniaxial_isotropic_limit(void **state)
     free(in);
 }
 
+#define LV_OUT 41
+
+static double complex lv_c(const double *x, int k) { return x[k] + I * x[k + 1]; }
+
 /* Leaving the crystal: each mode of every entry row, reversed (wave vector -k_m onto the same
  * surface from inside), leaves along -d (Snell), R + T = 1 over the transmitted s, p and the two
  * reflected modes, and the flux-normalized amplitudes are reciprocal to the entry's:
@@ -447,22 +451,24 @@ static void test_uniaxial_leave(void **state)
                 l[11] = a[11];
                 l[12] = a[0];
             }
-        double *lv = gj_rows_run(&gu, dbl, "eval_uniaxial_leave", NULL, lin, 2 * n, 13, 24);
+        double *lv = gj_rows_run(&gu, dbl, "eval_uniaxial_leave", NULL, lin, 2 * n, 13, LV_OUT);
         double w_dir = 0, w_energy = 0, w_recip = 0;
         for (int i = 0; i < n; i++)
             for (int m = 0; m < 2; m++) {
-                const double *o = ent + UX_OUT * i, *a = in + UX_IN * i, *x = lv + 24 * (2 * i + m);
-                assert_int_equal((int)x[23], 1);
+                const double *o = ent + UX_OUT * i, *a = in + UX_IN * i, *x = lv + LV_OUT * (2 * i + m);
+                assert_int_equal((int)x[39], 1);
+                assert_int_equal((int)x[40], 0);
                 for (int q = 0; q < 3; q++) {
                     w_dir = fmax(w_dir, fabs(x[q] + a[1 + q]));        /* d_t = -d */
                     w_dir = fmax(w_dir, fabs(x[9 + q] + o[3 * m + q]));  /* k_i = -k_m */
                 }
-                double T = (x[15] * x[15] + x[16] * x[16]) * x[20], R = x[17] * x[17] * x[21] + x[18] * x[18] * x[22];
-                w_energy = fmax(w_energy, fabs((R + T) / x[19] - 1));
+                double ts = cabs(lv_c(x, 27)), tp = cabs(lv_c(x, 29)), ro = cabs(lv_c(x, 31)), re = cabs(lv_c(x, 33));
+                double T = (ts * ts + tp * tp) * x[36], R = ro * ro * x[37] + re * re * x[38];
+                w_energy = fmax(w_energy, fabs((R + T) / x[35] - 1));
                 double Fm = m ? o[37] : o[36], Fi = o[35];
                 double t_sm = m ? o[32] : o[31], t_pm = m ? o[34] : o[33];
                 double ent_s = fabs(t_sm) * sqrt(Fm / Fi), ent_p = fabs(t_pm) * sqrt(Fm / Fi);
-                double lv_s = fabs(x[15]) * sqrt(x[20] / x[19]), lv_p = fabs(x[16]) * sqrt(x[20] / x[19]);
+                double lv_s = ts * sqrt(x[36] / x[35]), lv_p = tp * sqrt(x[36] / x[35]);
                 w_recip = fmax(w_recip, fmax(fabs(ent_s - lv_s), fabs(ent_p - lv_p)));
             }
         printf("  leaving the crystal %s: %d modes reversed, worst |d_t + d|, |k_i + k_m| %.1e, |R + T - 1| %.1e, "
@@ -476,6 +482,119 @@ static void test_uniaxial_leave(void **state)
         free(ent);
     }
     free(in);
+}
+
+/* Total internal reflection inside the crystal (calcite into air, |k_t| > 1): no transmitted
+ * energy, the two reflected modes take it all (|r_o|^2 F_o + |r_e|^2 F_e = F_i); and with
+ * n_o = n_e = 1.5 the exit into air, s and p made of the two degenerate modes, reproduces the
+ * reference glass -> air amplitudes (interfaces.csv, 0-89 deg: partial and total reflection,
+ * complex r past 41.8 deg). */
+static void test_uniaxial_leave_tir(void **state)
+{
+    (void)state;
+    /* calcite, the incident mode's tangential wave vector from 1.05 to 1.6 (TIR into air) */
+    enum { NT = 48 };
+    double lin[NT * 13];
+    for (int i = 0; i < NT; i++) {
+        double kt = 1.05 + 0.55 * (i / 2) / (NT / 2 - 1), az = 0.3 * i;
+        double *l = lin + 13 * i;
+        memset(l, 0, 13 * sizeof(double));
+        l[0] = kt * cos(az);
+        l[1] = kt * sin(az);
+        l[3] = i % 2;
+        l[6] = 1.0;
+        l[7] = sin(0.9) * cos(0.2);
+        l[8] = sin(0.9) * sin(0.2);
+        l[9] = cos(0.9);
+        l[10] = NO_CALCITE;
+        l[11] = NE_CALCITE;
+        l[12] = 1.0;
+    }
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!gu.prog[dbl]) continue;
+        double *lv = gj_rows_run(&gu, dbl, "eval_uniaxial_leave", NULL, lin, NT, 13, LV_OUT);
+        double worst = 0, mix = 0;
+        for (int i = 0; i < NT; i++) {
+            const double *x = lv + LV_OUT * i;
+            if (!(int)x[39]) continue;   /* the e-mode past its own critical angle */
+            assert_int_equal((int)x[40], 1);
+            double ro = cabs(lv_c(x, 31)), re = cabs(lv_c(x, 33));
+            worst = fmax(worst, fabs((ro * ro * x[37] + re * re * x[38]) / x[35] - 1));
+            mix = fmax(mix, fmin(ro * ro * x[37], re * re * x[38]) / x[35]);
+        }
+        printf("  total internal reflection in calcite %s: worst |R - 1| %.1e over both reflected modes (the other "
+               "mode takes up to %.3f)\n", dbl ? "double" : "float ", worst, mix);
+        assert_true(worst < (dbl ? 1e-12 : 1e-5));
+        free(lv);
+    }
+    /* the isotropic limit against the reference glass -> air rows */
+    char path[1024], line[4096];
+    snprintf(path, sizeof path, "%s/tests/data/optics/interfaces.csv", GJPT_SOURCE_DIR);
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    assert_non_null(fgets(line, sizeof line, fp));
+    double ref[90][9];
+    int n = 0;
+    while (fgets(line, sizeof line, fp) && n < 90) {
+        double v[16];
+        char *p = line;
+        for (int k = 0; k < 16; k++) {
+            v[k] = strtod(p, &p);
+            if (*p == ',') p++;
+        }
+        if (v[0] != 1.5 || v[1] != 1.0) continue;
+        for (int k = 0; k < 9; k++) ref[n][k] = v[3 + k];   /* angle, rs, rp, ts, tp (re, im) */
+        n++;
+    }
+    fclose(fp);
+    assert_int_equal(n, 90);
+    double *li = calloc((size_t)n * 2 * 13, sizeof(double));
+    for (int i = 0; i < n; i++)
+        for (int m = 0; m < 2; m++) {
+            double *l = li + 13 * (2 * i + m), th = ref[i][0] * M_PI / 180;
+            l[0] = 1.5 * sin(th);
+            l[3] = m;
+            l[6] = 1.0;
+            l[7] = sin(1.1) * cos(2.0);
+            l[8] = sin(1.1) * sin(2.0);
+            l[9] = cos(1.1);
+            l[10] = l[11] = 1.5;
+            l[12] = 1.0;
+        }
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!gu.prog[dbl]) continue;
+        double *lv = gj_rows_run(&gu, dbl, "eval_uniaxial_leave", NULL, li, 2 * n, 13, LV_OUT);
+        double worst = 0;
+        for (int i = 0; i < n; i++) {
+            const double *xo = lv + LV_OUT * 2 * i, *xe = xo + LV_OUT;
+            double s[3] = { xo[3], xo[4], xo[5] }, ki[3] = { xo[9], xo[10], xo[11] }, kr[3] = { xo[21], xo[22], xo[23] };
+            double wi[3] = { ki[0] / 1.5, ki[1] / 1.5, ki[2] / 1.5 }, wr[3] = { kr[0] / 1.5, kr[1] / 1.5, kr[2] / 1.5 };
+            double pi_[3], pr[3], pt[3] = { xo[6], xo[7], xo[8] };
+            cross3(wi, s, pi_);
+            cross3(wr, s, pr);
+            const double *xm[2] = { xo, xe };
+            double complex got[2][4] = { { 0 } };   /* [incident s, p][rs or rp, ts or tp] */
+            for (int pol = 0; pol < 2; pol++)
+                for (int m = 0; m < 2; m++) {
+                    const double *x = xm[m];
+                    double ei[3] = { x[12], x[13], x[14] }, ero[3] = { x[15], x[16], x[17] }, ere[3] = { x[18], x[19], x[20] };
+                    double amp = dot3(ei, pol ? pi_ : s);   /* the incident s or p field in mode m */
+                    const double *axis_r = pol ? pr : s, *axis_t = pol ? pt : s;
+                    got[pol][0] += amp * (lv_c(x, 31) * dot3(ero, axis_r) + lv_c(x, 33) * dot3(ere, axis_r));
+                    got[pol][1] += amp * (pol ? lv_c(x, 29) : lv_c(x, 27));
+                    (void)axis_t;
+                }
+            double complex rs = ref[i][1] + I * ref[i][2], rp = ref[i][3] + I * ref[i][4];
+            double complex ts = ref[i][5] + I * ref[i][6], tp = ref[i][7] + I * ref[i][8];
+            worst = fmax(worst, fmax(cabs(got[0][0] - rs), cabs(got[1][0] - rp)));
+            if (ref[i][0] < 41.0) worst = fmax(worst, fmax(cabs(got[0][1] - ts), cabs(got[1][1] - tp)));
+        }
+        printf("  leaving glass-like (n_o = n_e = 1.5) %s vs interfaces.csv (1.5 -> 1, 0-89 deg): worst |dr|, |dt| %.2e\n",
+               dbl ? "double" : "float ", worst);
+        assert_true(worst < (dbl ? 1e-12 : 1e-5));
+        free(lv);
+    }
+    free(li);
 }
 
 /* The e-wave's radiance invariant N = dS_k / d omega_ray (kernel) against a finite-difference
@@ -567,6 +686,7 @@ int main(void)
         cmocka_unit_test(test_uniaxial_polarizations),
         cmocka_unit_test(test_uniaxial_isotropic_limit),
         cmocka_unit_test(test_uniaxial_leave),
+        cmocka_unit_test(test_uniaxial_leave_tir),
         cmocka_unit_test(test_uniaxial_radiance_invariant),
     };
     int rc = cmocka_run_group_tests_name("birefringence: uniaxial boundary", ux, setup_ux, teardown_ux);

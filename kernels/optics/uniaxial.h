@@ -24,11 +24,15 @@
  * (gj_uniaxial_refract) and leaving (gj_uniaxial_leave: a mode inside onto the surface, into
  * s and p outside and two reflected modes); the flux-normalized amplitudes of the two are
  * reciprocal (|t~(X -> m)| = |t~(m -> X)| for the reversed waves, tested).
- * Limits: real fields only (lossless crystal; an evanescent wave, i.e. total internal
- * reflection or a mode beyond its critical angle, gives valid = 0: the caller falls back). */
+ * Total internal reflection inside the crystal (gj_uniaxial_leave with |k_t| > n1: evanescent
+ * transmitted waves) is solved with complex amplitudes (checked against the reference
+ * glass -> air rows past 41.8 degrees in the isotropic limit). Limits: a lossless crystal (real
+ * mode fields); an evanescent crystal mode (entering from a denser medium past a mode's
+ * critical angle, or a reflected mode beyond its own) gives valid = 0: the caller falls back. */
 #ifndef GJ_OPTICS_UNIAXIAL_H
 #define GJ_OPTICS_UNIAXIAL_H
 
+#include "math/complex.h"
 #include "math/real.h"
 
 /* The waves of one boundary. Amplitude a_XY: incident polarization X (s, p) into wave Y
@@ -166,16 +170,51 @@ GJ_INLINE gj_uniaxial_waves gj_uniaxial_refract(real n1, real3 d, real3 N, real3
     return w;
 }
 
+/* A column of complex tangential components (t1 . E, t2 . E, t1 . H, t2 . H). */
+typedef struct gj_ux_c4 {
+    real4 re, im;
+} gj_ux_c4;
+
+GJ_INLINE gj_ux_c4 gj_ux_c4_real(real4 a)
+{
+    gj_ux_c4 c;
+    c.re = a;
+    c.im = make_real4(R(0.0), R(0.0), R(0.0), R(0.0));
+    return c;
+}
+
+/* Complex 2x2 minor of columns a, b on rows i, j. */
+#define GJ_UX_MC(a, b, i, j) \
+    cx_sub(cx_mul(cx((a).re.i, (a).im.i), cx((b).re.j, (b).im.j)), cx_mul(cx((a).re.j, (a).im.j), cx((b).re.i, (b).im.i)))
+
+/* det [a b c d] of complex columns (Laplace expansion on the first two, as gj_det4). */
+GJ_INLINE cplx gj_det4c(gj_ux_c4 a, gj_ux_c4 b, gj_ux_c4 c, gj_ux_c4 d)
+{
+    cplx t = cx_mul(GJ_UX_MC(a, b, x, y), GJ_UX_MC(c, d, z, w));
+    t = cx_sub(t, cx_mul(GJ_UX_MC(a, b, x, z), GJ_UX_MC(c, d, y, w)));
+    t = cx_add(t, cx_mul(GJ_UX_MC(a, b, x, w), GJ_UX_MC(c, d, y, z)));
+    t = cx_add(t, cx_mul(GJ_UX_MC(a, b, y, z), GJ_UX_MC(c, d, x, w)));
+    t = cx_sub(t, cx_mul(GJ_UX_MC(a, b, y, w), GJ_UX_MC(c, d, x, z)));
+    return cx_add(t, cx_mul(GJ_UX_MC(a, b, z, w), GJ_UX_MC(c, d, x, y)));
+}
+
+#undef GJ_UX_MC
+
 /* Leaving the crystal: a mode inside meets the surface and splits into the transmitted s and p
  * waves in the isotropic medium n1 and the two reflected modes (each with its own direction:
- * a reflection inside a crystal splits too). */
+ * a reflection inside a crystal splits too). Beyond the critical angle (|k_t| > n1) the
+ * transmitted waves are evanescent, k = k_t + i kappa N (kappa = sqrt(k_t^2 - n1^2)), and the
+ * amplitudes complex (total internal reflection, the reflected modes' phases). For either
+ * case the transmitted columns are, with kz = n1 cos(theta_t) or i kappa (H = k x E,
+ * E_p = k x s / n1): s: (1, 0, 0, kz), p: (0, kz / n1, -n1, 0). */
 typedef struct gj_uniaxial_exit {
     real3 k_i, e_i;      /* the incident mode (wave vector, unit field) */
-    real3 d_t, s, p_t;   /* the transmitted direction and its s, p = d_t x s */
+    real3 d_t, s, p_t;   /* the transmitted direction (tangential only under TIR) and its s, p = d_t x s */
     real3 k_ro, k_re, e_ro, e_re;  /* the reflected modes */
-    real t_s, t_p, r_o, r_e;       /* amplitudes from the unit incident mode */
-    real flux_i, flux_t, flux_ro, flux_re;   /* normal fluxes of unit waves (all positive) */
-    int valid;           /* transmitted and reflected waves all propagate (no total reflection) */
+    cplx t_s, t_p, r_o, r_e;       /* amplitudes from the unit incident mode */
+    real flux_i, flux_t, flux_ro, flux_re;   /* normal fluxes of unit waves (flux_t = 0 under TIR) */
+    int valid;           /* the incident and both reflected modes propagate */
+    int tir;             /* total internal reflection: the transmitted waves are evanescent */
 } gj_uniaxial_exit;
 
 /* The mode `mode` (0: o, 1: e) of tangential wave vector kt whose energy flows along N, the
@@ -189,23 +228,31 @@ GJ_INLINE gj_uniaxial_exit gj_uniaxial_leave(real3 kt, int mode, real3 N, real3 
     x.e_i = mode ? ee : eo;
     ok = gj_uniaxial_modes(kt, -N, c, n_o, n_e, &x.k_ro, &x.k_re, &x.e_ro, &x.e_re) && ok;
     real kt2 = dot(kt, kt), qt2 = n1 * n1 - kt2;
-    x.valid = ok && qt2 > R(0.0);
-    x.d_t = (kt + sqrt(fmax(qt2, R(0.0))) * N) / n1;
-    real3 sx = cross(x.d_t, N);
-    x.s = dot(sx, sx) > R(1e-12) ? normalize(sx) : gj_ux_perp(x.d_t);
+    x.valid = ok;
+    x.tir = !(qt2 > R(0.0));
+    real q = sqrt(fabs(qt2));
+    cplx kz = x.tir ? cx(R(0.0), q) : cx(q, R(0.0));
+    x.d_t = (kt + (x.tir ? R(0.0) : q) * N) / n1;
+    real3 sx = cross(kt, N);
+    x.s = dot(sx, sx) > R(1e-12) ? normalize(sx) : gj_ux_perp(N);
     x.p_t = cross(x.d_t, x.s);
     real3 t1 = x.s, t2 = cross(N, x.s);
-    real4 cs = gj_ux_tangential(t1, t2, n1 * x.d_t, x.s), cp = gj_ux_tangential(t1, t2, n1 * x.d_t, x.p_t);
-    real4 co = -gj_ux_tangential(t1, t2, x.k_ro, x.e_ro), ce = -gj_ux_tangential(t1, t2, x.k_re, x.e_re);
-    real4 b = gj_ux_tangential(t1, t2, x.k_i, x.e_i);
-    real det = gj_det4(cs, cp, co, ce);
-    real inv = det != R(0.0) ? R(1.0) / det : R(0.0);
-    x.t_s = gj_det4(b, cp, co, ce) * inv;
-    x.t_p = gj_det4(cs, b, co, ce) * inv;
-    x.r_o = gj_det4(cs, cp, b, ce) * inv;
-    x.r_e = gj_det4(cs, cp, co, b) * inv;
+    gj_ux_c4 cs, cp;
+    cs.re = make_real4(R(1.0), R(0.0), R(0.0), kz.x);
+    cs.im = make_real4(R(0.0), R(0.0), R(0.0), kz.y);
+    cp.re = make_real4(R(0.0), kz.x / n1, -n1, R(0.0));
+    cp.im = make_real4(R(0.0), kz.y / n1, R(0.0), R(0.0));
+    gj_ux_c4 co = gj_ux_c4_real(-gj_ux_tangential(t1, t2, x.k_ro, x.e_ro));
+    gj_ux_c4 ce = gj_ux_c4_real(-gj_ux_tangential(t1, t2, x.k_re, x.e_re));
+    gj_ux_c4 b = gj_ux_c4_real(gj_ux_tangential(t1, t2, x.k_i, x.e_i));
+    cplx det = gj_det4c(cs, cp, co, ce);
+    cplx inv = cx_abs2(det) > R(0.0) ? cx_div(cx_one(), det) : cx(R(0.0), R(0.0));
+    x.t_s = cx_mul(gj_det4c(b, cp, co, ce), inv);
+    x.t_p = cx_mul(gj_det4c(cs, b, co, ce), inv);
+    x.r_o = cx_mul(gj_det4c(cs, cp, b, ce), inv);
+    x.r_e = cx_mul(gj_det4c(cs, cp, co, b), inv);
     x.flux_i = gj_ux_flux(x.k_i, x.e_i, N);
-    x.flux_t = gj_ux_flux(n1 * x.d_t, x.s, N);
+    x.flux_t = x.tir ? R(0.0) : q;   /* (s x (n1 d_t x s)) . N */
     x.flux_ro = -gj_ux_flux(x.k_ro, x.e_ro, N);
     x.flux_re = -gj_ux_flux(x.k_re, x.e_re, N);
     return x;

@@ -23,7 +23,8 @@ __kernel void eval_uniaxial(__global const real *in, __global real *out, int n)
 }
 
 /* in: kt (3), mode (0 o, 1 e), N (3), c (3), n_o, n_e, n1.
- * out: d_t, s, p_t, k_i, e_i (3 each), t_s, t_p, r_o, r_e, flux_i, flux_t, flux_ro, flux_re, valid (24). */
+ * out: d_t, s, p_t, k_i, e_i, e_ro, e_re, k_ro, k_re (3 each), t_s, t_p, r_o, r_e (re, im each),
+ * flux_i, flux_t, flux_ro, flux_re, valid, tir (41). */
 __kernel void eval_uniaxial_leave(__global const real *in, __global real *out, int n)
 {
     int i = get_global_id(0);
@@ -31,10 +32,13 @@ __kernel void eval_uniaxial_leave(__global const real *in, __global real *out, i
     __global const real *a = in + 13 * i;
     gj_uniaxial_exit x = gj_uniaxial_leave(make_real3(a[0], a[1], a[2]), (int)a[3], make_real3(a[4], a[5], a[6]),
                                            make_real3(a[7], a[8], a[9]), a[10], a[11], a[12]);
-    __global real *o = out + 24 * i;
+    __global real *o = out + 41 * i;
     put3(o, x.d_t); put3(o + 3, x.s); put3(o + 6, x.p_t); put3(o + 9, x.k_i); put3(o + 12, x.e_i);
-    o[15] = x.t_s; o[16] = x.t_p; o[17] = x.r_o; o[18] = x.r_e;
-    o[19] = x.flux_i; o[20] = x.flux_t; o[21] = x.flux_ro; o[22] = x.flux_re; o[23] = (real)x.valid;
+    put3(o + 15, x.e_ro); put3(o + 18, x.e_re); put3(o + 21, x.k_ro); put3(o + 24, x.k_re);
+    o[27] = x.t_s.x; o[28] = x.t_s.y; o[29] = x.t_p.x; o[30] = x.t_p.y;
+    o[31] = x.r_o.x; o[32] = x.r_o.y; o[33] = x.r_e.x; o[34] = x.r_e.y;
+    o[35] = x.flux_i; o[36] = x.flux_t; o[37] = x.flux_ro; o[38] = x.flux_re;
+    o[39] = (real)x.valid; o[40] = (real)x.tir;
 }
 
 /* in: k (3), mode, c (3), n_o, n_e. out: the mode's radiance invariant N. */
