@@ -41,6 +41,9 @@
 #include "common/test_util.h"
 
 static int g_rr_depth = 5;   /* Russian roulette from this depth (furnaces: none) */
+/* > 0: furnace() takes per-pixel noise into account (double refraction: the event weights vary):
+ * each pixel within g_furnace_z standard errors or 1%, the image mean within 4 of its own and 0.5% */
+static double g_furnace_z = 0.0;
 /* > 0: every path of render() at this wavelength (gj_render_options.fixed_lambda) */
 static float g_fixed_lambda = 0.0f;
 
@@ -453,11 +456,14 @@ static void furnace(builder *b, const char *what, int spp)
     g_rr_depth = 1000;
     gj_film *film = render(&b->s, &cam, W, W, spp, 1, 1000, 0, &st);
     g_rr_depth = 5;
-    double worst = 0, worst_sig = 0, worst_pol = 0;
+    double worst = 0, worst_sig = 0, worst_pol = 0, mean_all = 0, var_all = 0;
     for (int p = 0; p < W * W; p++) {
         double n = st.n[p], m = st.s[0][p] / n;
         double var = fmax(st.sq[0][p] / n - m * m, 0.0);
         double se = sqrt(var / n);
+        mean_all += m / (W * W);
+        var_all += se * se / ((double)W * W * W * W);
+        if (g_furnace_z > 0) assert_true(fabs(m - 1) < fmax(0.01, g_furnace_z * se));
         if (fabs(m - 1) > worst) { worst = fabs(m - 1); worst_sig = se; }
         for (int j = 1; j < 4; j++) {
             double mj = st.s[j][p] / n, sej = sqrt(fmax(st.sq[j][p] / n - mj * mj, 0.0) / n);
@@ -470,9 +476,13 @@ static void furnace(builder *b, const char *what, int spp)
         }
     }
     if (getenv("GJPT_TEST_VERBOSE")) printf("hist 0:%ld <0.9:%ld ~1:%ld 1.02-1.1:%ld <2:%ld >2:%ld\n", st.hist[0], st.hist[1], st.hist[2], st.hist[3], st.hist[4], st.hist[5]);
-    printf("  furnace %-28s worst |S0/Le - 1| = %.4f (its standard error %.4f), worst |S1..3| = %.1f se\n", what,
-           worst, worst_sig, worst_pol);
-    assert_true(worst < 0.01);
+    printf("  furnace %-28s worst |S0/Le - 1| = %.4f (its standard error %.4f), worst |S1..3| = %.1f se; "
+           "image mean %.5f (se %.5f)\n", what, worst, worst_sig, worst_pol, mean_all, sqrt(var_all));
+    if (g_furnace_z > 0) {
+        assert_true(fabs(mean_all - 1) < 4 * sqrt(var_all) && fabs(mean_all - 1) < 0.005);
+    } else {
+        assert_true(worst < 0.01);
+    }
     stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b->s);
@@ -635,6 +645,28 @@ static void test_bsdf_inside_medium_index_matched(void **state)
      * independent pixels (a wrong index gives tens) */
     assert_true(worst < 5.0);
     assert_true(chi2 < 1.5);
+}
+
+/* Double refraction (GJPT_materials_medium "double_refraction", render/birefringent_boundary.h):
+ * a calcite cube whose boundary splits every wave into its o- and e-modes (walk-off, the
+ * complete Fresnel amplitudes of both, total internal reflection into two modes, each mode's
+ * radiance invariant) is invisible in the furnace too: the image mean within 4 standard errors
+ * of 1 (measured 1.0008, se 0.0011; before the evanescent reflected mode was solved, 0.9913),
+ * every pixel within 4.5 (the event weights vary: per-pixel se ~1.5% at 1024 spp). */
+static void test_furnace_double_refraction(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "double refraction furnace");
+    double ax[3] = { 1, 1, 0.3 };
+    gj_material g = m_medium(1.6584, 1.4864, ax);
+    g.optics.double_refraction = 1;
+    double lo[3] = { -0.8, -0.8, -0.8 }, hi[3] = { 0.8, 0.8, 0.8 };
+    b_box(&b, lo, hi, b_material(&b, &g));
+    /* 64 pixels: a 4.5 se excursion has a chance of ~4e-4 (the seed is fixed) */
+    g_furnace_z = 4.5;
+    furnace(&b, "calcite cube, double refraction", 1024);
+    g_furnace_z = 0.0;
 }
 
 static void test_furnace_wave_plate(void **state)
@@ -973,6 +1005,7 @@ int main(void)
         cmocka_unit_test(test_furnace_glass_of_water),
         cmocka_unit_test(test_lower_priority_medium_invisible),
         cmocka_unit_test(test_bsdf_inside_medium_index_matched),
+        cmocka_unit_test(test_furnace_double_refraction),
         cmocka_unit_test(test_light_inside_medium),
         cmocka_unit_test(test_birefringent_plate_colour),
         cmocka_unit_test(test_prism_dispersion),

@@ -100,6 +100,7 @@ typedef struct gj_material_optics {
     int32_t medium_type;      /* GJ_MEDIUM_TYPE_* when GJ_OPTICS_MEDIUM */
     gj_optical_element element;
     gj_medium_desc medium;    /* exactly what the kernels read (kernels/optics/medium_desc.h) */
+    int32_t double_refraction;/* uniaxial medium: double refraction at its boundary ("double_refraction") */
     int32_t medium_priority;  /* nesting priority of the medium (GJPT_materials_medium.priority, or
                                  extras.gjpt_medium_priority; 0 by default): where media overlap, the
                                  higher one fills the overlap (kernels/render/medium_stack.h) */

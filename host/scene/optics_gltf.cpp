@@ -402,13 +402,18 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
         }
     } else if (kind == "uniaxial") {
         out.o.medium_type = GJ_MEDIUM_TYPE_UNIAXIAL;
-        members(ext, path, {"kind", "space", "priority", "n_o", "n_e", "optic_axis", "absorption", "attenuation",
+        members(ext, path, {"kind", "space", "priority", "double_refraction", "n_o", "n_e", "optic_axis", "absorption", "attenuation",
                             "rotatory_power", "circular_dichroism"});
         ior(need("n_o"), path + ".n_o", &m.model[0], m.coef[0]);
         ior(need("n_e"), path + ".n_e", &m.model[2], m.coef[2]);
         m.model[1] = m.model[0];
         std::memcpy(m.coef[1], m.coef[0], sizeof m.coef[0]);
         axis(need("optic_axis"), path + ".optic_axis", &m.axes[6]); // row 2 = optic axis
+        if (ext.Has("double_refraction")) {
+            const tinygltf::Value &b = ext.Get("double_refraction");
+            if (!b.IsBool()) error(path + ".double_refraction", std::string("expected true or false, got ") + json_type_name(b));
+            out.o.double_refraction = b.Get<bool>() ? 1 : 0;
+        }
         double c[3] = {m.axes[6], m.axes[7], m.axes[8]}, b0[3], b1[3];
         gj_optics_complete_basis(c, b0, b1);
         for (int k = 0; k < 3; ++k) {

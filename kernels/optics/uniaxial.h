@@ -26,9 +26,10 @@
  * reciprocal (|t~(X -> m)| = |t~(m -> X)| for the reversed waves, tested).
  * Total internal reflection inside the crystal (gj_uniaxial_leave with |k_t| > n1: evanescent
  * transmitted waves) is solved with complex amplitudes (checked against the reference
- * glass -> air rows past 41.8 degrees in the isotropic limit). Limits: a lossless crystal (real
- * mode fields); an evanescent crystal mode (entering from a denser medium past a mode's
- * critical angle, or a reflected mode beyond its own) gives valid = 0: the caller falls back. */
+ * glass -> air rows past 41.8 degrees in the isotropic limit), and so is a reflected mode past its
+ * own critical angle (evanescent in the crystal, gj_uniaxial_mode_c). Limits: a lossless crystal;
+ * entering from a denser medium past a mode's critical angle (an evanescent transmitted mode)
+ * gives valid = 0 in gj_uniaxial_refract: the caller falls back. */
 #ifndef GJ_OPTICS_UNIAXIAL_H
 #define GJ_OPTICS_UNIAXIAL_H
 
@@ -200,6 +201,69 @@ GJ_INLINE cplx gj_det4c(gj_ux_c4 a, gj_ux_c4 b, gj_ux_c4 c, gj_ux_c4 d)
 
 #undef GJ_UX_MC
 
+/* The tangential column of a wave with complex wave vector kr + i ki and field er + i ei
+ * (an evanescent mode), H = k x E. */
+GJ_INLINE gj_ux_c4 gj_ux_tangential_c(real3 t1, real3 t2, real3 kr, real3 ki, real3 er, real3 ei)
+{
+    real3 hr = cross(kr, er) - cross(ki, ei), hi = cross(kr, ei) + cross(ki, er);
+    gj_ux_c4 c;
+    c.re = make_real4(dot(t1, er), dot(t2, er), dot(t1, hr), dot(t2, hr));
+    c.im = make_real4(dot(t1, ei), dot(t2, ei), dot(t1, hi), dot(t2, hi));
+    return c;
+}
+
+/* Mode `mode` of tangential wave vector kt, travelling along nu or, beyond its critical angle,
+ * evanescent and decaying along nu: k = kt + q nu with complex q (Im q > 0), E = eps^-1 D with
+ * D along k x c (o) or k x (k x c) (e), complex. Returns 1 when it propagates; *kr + i *ki,
+ * *er + i *ei (the field scaled to |E| = 1). */
+GJ_INLINE int gj_uniaxial_mode_c(real3 kt, real3 nu, real3 c, real n_o, real n_e, int mode, real3 *kr, real3 *ki,
+                                 real3 *er, real3 *ei)
+{
+    real3 ko, ke, eo, ee;
+    int ok = gj_uniaxial_modes(kt, nu, c, n_o, n_e, &ko, &ke, &eo, &ee);
+    real kt2 = dot(kt, kt);
+    real ie = R(1.0) / (n_e * n_e), io = R(1.0) / (n_o * n_o), g = io - ie;
+    real zero3x = R(0.0);
+    *ki = make_real3(zero3x, zero3x, zero3x);
+    *ei = make_real3(zero3x, zero3x, zero3x);
+    if (!mode) {
+        real qo2 = n_o * n_o - kt2;
+        if (qo2 > R(0.0)) {
+            *kr = ko;
+            *er = eo;
+            return 1;
+        }
+        real kap = sqrt(-qo2);
+        *kr = kt;
+        *ki = kap * nu;
+        real3 dr = cross(kt, c), di = kap * cross(nu, c);   /* D along k x c */
+        real l = sqrt(dot(dr, dr) + dot(di, di));
+        *er = l > R(0.0) ? dr / l : eo;
+        *ei = l > R(0.0) ? di / l : *ei;
+        return 0;
+    }
+    real cn = dot(c, nu), ct = dot(c, kt);
+    real qa = ie + g * cn * cn, qb = R(2.0) * g * ct * cn, qc = ie * kt2 + g * ct * ct - R(1.0);
+    real disc = qb * qb - R(4.0) * qa * qc;
+    if (disc > R(0.0)) {
+        *kr = ke;
+        *er = ee;
+        return ok || disc > R(0.0);
+    }
+    real qr = -qb / (R(2.0) * qa), qi = sqrt(-disc) / (R(2.0) * qa);
+    *kr = kt + qr * nu;
+    *ki = qi * nu;
+    /* D = k (k . c) - c (k . k), complex */
+    real kcr = dot(*kr, c), kci = dot(*ki, c);
+    real kkr = dot(*kr, *kr) - dot(*ki, *ki), kki = R(2.0) * dot(*kr, *ki);
+    real3 dr = *kr * kcr - *ki * kci - c * kkr, di = *kr * kci + *ki * kcr - c * kki;
+    real3 xr = dr * io + (ie - io) * dot(c, dr) * c, xi = di * io + (ie - io) * dot(c, di) * c;   /* eps^-1 D */
+    real l = sqrt(dot(xr, xr) + dot(xi, xi));
+    *er = xr / l;
+    *ei = xi / l;
+    return 0;
+}
+
 /* Leaving the crystal: a mode inside meets the surface and splits into the transmitted s and p
  * waves in the isotropic medium n1 and the two reflected modes (each with its own direction:
  * a reflection inside a crystal splits too). Beyond the critical angle (|k_t| > n1) the
@@ -210,10 +274,11 @@ GJ_INLINE cplx gj_det4c(gj_ux_c4 a, gj_ux_c4 b, gj_ux_c4 c, gj_ux_c4 d)
 typedef struct gj_uniaxial_exit {
     real3 k_i, e_i;      /* the incident mode (wave vector, unit field) */
     real3 d_t, s, p_t;   /* the transmitted direction (tangential only under TIR) and its s, p = d_t x s */
-    real3 k_ro, k_re, e_ro, e_re;  /* the reflected modes */
+    real3 k_ro, k_re, e_ro, e_re;  /* the reflected modes (of an evanescent one, the real parts) */
     cplx t_s, t_p, r_o, r_e;       /* amplitudes from the unit incident mode */
     real flux_i, flux_t, flux_ro, flux_re;   /* normal fluxes of unit waves (flux_t = 0 under TIR) */
-    int valid;           /* the incident and both reflected modes propagate */
+    int valid;           /* the incident mode propagates (a reflected mode past its critical angle is
+                            evanescent: solved with its complex field, flux 0) */
     int tir;             /* total internal reflection: the transmitted waves are evanescent */
 } gj_uniaxial_exit;
 
@@ -222,13 +287,11 @@ typedef struct gj_uniaxial_exit {
 GJ_INLINE gj_uniaxial_exit gj_uniaxial_leave(real3 kt, int mode, real3 N, real3 c, real n_o, real n_e, real n1)
 {
     gj_uniaxial_exit x;
-    real3 ko, ke, eo, ee;
-    int ok = gj_uniaxial_modes(kt, N, c, n_o, n_e, &ko, &ke, &eo, &ee);
-    x.k_i = mode ? ke : ko;
-    x.e_i = mode ? ee : eo;
-    ok = gj_uniaxial_modes(kt, -N, c, n_o, n_e, &x.k_ro, &x.k_re, &x.e_ro, &x.e_re) && ok;
+    real3 kii, eii, koi, kei, eoi, eei;
+    x.valid = gj_uniaxial_mode_c(kt, N, c, n_o, n_e, mode, &x.k_i, &kii, &x.e_i, &eii);
+    int ro = gj_uniaxial_mode_c(kt, -N, c, n_o, n_e, 0, &x.k_ro, &koi, &x.e_ro, &eoi);
+    int re = gj_uniaxial_mode_c(kt, -N, c, n_o, n_e, 1, &x.k_re, &kei, &x.e_re, &eei);
     real kt2 = dot(kt, kt), qt2 = n1 * n1 - kt2;
-    x.valid = ok;
     x.tir = !(qt2 > R(0.0));
     real q = sqrt(fabs(qt2));
     cplx kz = x.tir ? cx(R(0.0), q) : cx(q, R(0.0));
@@ -242,8 +305,11 @@ GJ_INLINE gj_uniaxial_exit gj_uniaxial_leave(real3 kt, int mode, real3 N, real3 
     cs.im = make_real4(R(0.0), R(0.0), R(0.0), kz.y);
     cp.re = make_real4(R(0.0), kz.x / n1, -n1, R(0.0));
     cp.im = make_real4(R(0.0), kz.y / n1, R(0.0), R(0.0));
-    gj_ux_c4 co = gj_ux_c4_real(-gj_ux_tangential(t1, t2, x.k_ro, x.e_ro));
-    gj_ux_c4 ce = gj_ux_c4_real(-gj_ux_tangential(t1, t2, x.k_re, x.e_re));
+    gj_ux_c4 co = gj_ux_tangential_c(t1, t2, x.k_ro, koi, x.e_ro, eoi), ce = gj_ux_tangential_c(t1, t2, x.k_re, kei, x.e_re, eei);
+    co.re = -co.re;
+    co.im = -co.im;
+    ce.re = -ce.re;
+    ce.im = -ce.im;
     gj_ux_c4 b = gj_ux_c4_real(gj_ux_tangential(t1, t2, x.k_i, x.e_i));
     cplx det = gj_det4c(cs, cp, co, ce);
     cplx inv = cx_abs2(det) > R(0.0) ? cx_div(cx_one(), det) : cx(R(0.0), R(0.0));
@@ -253,8 +319,8 @@ GJ_INLINE gj_uniaxial_exit gj_uniaxial_leave(real3 kt, int mode, real3 N, real3 
     x.r_e = cx_mul(gj_det4c(cs, cp, co, b), inv);
     x.flux_i = gj_ux_flux(x.k_i, x.e_i, N);
     x.flux_t = x.tir ? R(0.0) : q;   /* (s x (n1 d_t x s)) . N */
-    x.flux_ro = -gj_ux_flux(x.k_ro, x.e_ro, N);
-    x.flux_re = -gj_ux_flux(x.k_re, x.e_re, N);
+    x.flux_ro = ro ? -gj_ux_flux(x.k_ro, x.e_ro, N) : R(0.0);   /* an evanescent mode carries none */
+    x.flux_re = re ? -gj_ux_flux(x.k_re, x.e_re, N) : R(0.0);
     return x;
 }
 

@@ -17,6 +17,8 @@
 #define GJ_OPT_SHEET       1
 #define GJ_OPT_MEDIUM      2
 #define GJ_OPT_EMITTER_POL 4
+#define GJ_OPT_DOUBLE_REFRACTION 16  /* medium: a uniaxial crystal with double refraction
+                                       (render/birefringent_boundary.h, -DGJ_DOUBLE_REFRACTION) */
 #define GJ_OPT_RETARDANCE_COS 8  /* retarder: retardance scaled by |cos theta_i| (Mitsuba 3's
                                     retarder, off_axis "mitsuba"; kernels/render/sheet.h) */
 
@@ -25,6 +27,7 @@
 #define GJ_SCENE_HAS_MEDIA   2
 #define GJ_SCENE_HAS_POL_EMITTERS 4
 #define GJ_SCENE_HAS_CUTOUTS 8    /* alpha MASK materials: shadow rays test their alpha */
+#define GJ_SCENE_HAS_DOUBLE_REFRACTION 16   /* a crystal with double refraction: -DGJ_DOUBLE_REFRACTION */
 
 typedef struct gj_gpu_optics {
     int flags;            /* GJ_OPT_* */

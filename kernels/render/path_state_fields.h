@@ -61,5 +61,7 @@
 #define GJ_PATH_EXTEND     32u  /* the ray in org/dir is to be intersected */
 #define GJ_PATH_CAMERA     64u  /* the ray is the camera ray (from the lens: tmin = 0) */
 #define GJ_PATH_SH_DEPOL  128u  /* the pending shadow ray's vertex was past a depolarizing vertex */
+#define GJ_PATH_MODE      256u  /* inside a crystal with double refraction, in one mode (render/birefringent_boundary.h) */
+#define GJ_PATH_MODE_E    512u  /* that mode is the extraordinary one (else ordinary) */
 
 #endif

@@ -12,6 +12,9 @@
 #include "optics/media.h"
 #include "render/medium_boundary.h"
 #include "render/medium_stack.h"
+#if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+#include "shade/crystal_boundary.h"
+#endif
 #include "shade/surface.h"
 #include "spectral/uplift.h"
 
@@ -35,6 +38,13 @@ GJ_FORCE_INLINE void gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_p
         float c = fmax(gj_sigmoid_eval(mo->att[0], mo->att[1], mo->att[2], lambda), 1e-6f);
         att = exp(0.5f * log(c) * len / mo->att[3]);
     }
+#if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+    if (pt->flags & GJ_PATH_MODE) {   /* one crystal mode: no phase matters, only the (mean) absorption */
+        float k = gj_medium_mean_index(&sd->media[mo->medium], lambda).y;
+        gj_set_w(pt->ps, gj_get_w(pt->ps) * (att * att * exp(-2.0f * GJ_K0_PER_METRE(lambda) * k * len)));
+        return;
+    }
+#endif
 #ifndef GJ_NO_POLARIZATION
     cmat3 X = gj_medium_segment(&sd->media[mo->medium], -pt->dir, lambda, GJ_K0_PER_METRE(lambda), len);
     if (att != 1.0f) X = cm3_scale(X, att);
@@ -91,7 +101,17 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
 #else
     int t_id = 1;
 #endif
-    int crossed = gj_dielectric_boundary(pt->dir, nb, n_a, n_b, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
+    int crossed = -2;
+#if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+    crossed = gj_shade_crystal_boundary(sd, pt, inside, across, nb, !t_id, &Tcur, &sc->wi, &J, &wt);
+    if (crossed == -1) {
+        sc->alive = 0;
+        return;
+    }
+    if (crossed == -2) pt->flags &= ~(GJ_PATH_MODE | GJ_PATH_MODE_E);   /* the mean-index boundary and GJM */
+#endif
+    if (crossed == -2)
+        crossed = gj_dielectric_boundary(pt->dir, nb, n_a, n_b, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
                                          !t_id, &Tcur, &sc->wi, &J, &wt);
     sc->alive = crossed ? dot(sc->wi, ng) < 0.0f : dot(sc->wi, ng) > 0.0f;
     if (!sc->alive) return;

@@ -1,0 +1,172 @@
+/* The boundary of a uniaxial crystal with double refraction (GJPT_materials_medium
+ * "double_refraction": true; built with -DGJ_DOUBLE_REFRACTION where a scene has one), between
+ * the crystal and an isotropic medium of index n1 (kernels/optics/uniaxial.h for the optics).
+ *
+ * A path inside the crystal is in one of its two modes (path flags GJ_PATH_MODE, GJ_PATH_MODE_E):
+ * the light of that path travelled the crystal as the o- or the e-wave, along the mode's ray
+ * (Poynting) direction, which the camera path follows backward. One mode needs no phase (a
+ * path's global phase never matters) and no GJM: T's right factor is the mode's field.
+ *
+ * Each event is the light's own process, computed in the light's direction, with its Jones
+ * matrix from the field arriving to the field leaving toward the camera, the flux-normalized
+ * amplitudes (|a|^2 F_out / F_in) and the radiance ratio N_out / N_in as an amplitude factor
+ * sqrt(N_out / N_in) (N: n^2 outside, the mode's invariant gj_uniaxial_radiance_n2 inside);
+ * the event is chosen with probability proportional to ||T J||^2, as the smooth dielectric
+ * does (medium_boundary.h).
+ *  - The camera path outside (the light leaves the surface toward the camera on the outside):
+ *    the light came along -r and was reflected (the crystal's reflection mixes s and p), or
+ *    came out of the crystal in mode o or e (gj_uniaxial_leave; the path goes on backward along
+ *    that mode's ray inside).
+ *  - The camera path inside in mode m (the light leaves the surface into the crystal in mode m):
+ *    the light came from outside and was refracted into m (gj_uniaxial_refract from the
+ *    outside direction whose tangential wave vector is m's), or came in mode o or e from inside
+ *    and was reflected into m (gj_uniaxial_leave's reflected modes; total internal reflection
+ *    included). */
+#ifndef GJ_RENDER_BIREFRINGENT_BOUNDARY_H
+#define GJ_RENDER_BIREFRINGENT_BOUNDARY_H
+
+#include "compat.h"
+#include "math/cmat3.h"
+#include "optics/media.h"
+#include "optics/uniaxial.h"
+
+/* The crystal at one wavelength: optic axis c (unit), n_o, n_e. */
+typedef struct gj_crystal {
+    float3 c;
+    float n_o, n_e;
+} gj_crystal;
+
+GJ_INLINE gj_crystal gj_crystal_at(__global const gj_medium_desc *m, float lambda)
+{
+    gj_crystal x;
+    x.c = normalize((float3)(m->axes[6], m->axes[7], m->axes[8]));
+    x.n_o = gj_medium_axis_index(m, 0, lambda);
+    x.n_e = gj_medium_axis_index(m, 2, lambda);
+    return x;
+}
+
+/* The wave vector of mode `mode` whose ray is along the unit S: o: n_o S; e: M^-1 S scaled onto
+ * k^T M k = 1 (M^-1 = n_e^2 I + (n_o^2 - n_e^2) c c^T). */
+GJ_INLINE float3 gj_crystal_k_of_ray(gj_crystal x, int mode, float3 S)
+{
+    if (!mode) return x.n_o * S;
+    float3 v = x.n_e * x.n_e * S + (x.n_o * x.n_o - x.n_e * x.n_e) * dot(x.c, S) * x.c;
+    return v / sqrt(dot(v, S));
+}
+
+/* One event's weight for the choice: ||T J||^2 (||J||^2 without T). */
+GJ_INLINE float gj_crystal_event_weight(int has_T, const cmat3 *T, cmat3 J)
+{
+    return has_T ? cm3_frobenius2(cm3_mul(*T, J)) : cm3_frobenius2(J);
+}
+
+/* Chooses among three events of weights a0..a2 with u; returns the index (-1: none possible) and
+ * *weight = sum / a_chosen. */
+GJ_INLINE int gj_crystal_choose(float a0, float a1, float a2, float u, float *weight)
+{
+    float sum = a0 + a1 + a2;
+    if (!(sum > 0.0f)) return -1;
+    float t = u * sum;
+    int k = t < a0 ? 0 : (t < a0 + a1 || !(a2 > 0.0f) ? 1 : 2);
+    if (k == 1 && !(a1 > 0.0f)) k = a0 > 0.0f ? 0 : 2;
+    float a = k == 0 ? a0 : (k == 1 ? a1 : a2);
+    *weight = sum / a;
+    return k;
+}
+
+/* The camera path outside (isotropic n1, its ray `dir`, n: the surface normal on its side) at the
+ * crystal. Returns 1 when it crosses into the crystal (*mode: 0 o, 1 e), 0 for a reflection, -1
+ * when no event is possible, -2 where the optics do not apply (an evanescent crystal mode: the
+ * caller falls back to the mean-index boundary). */
+GJ_INLINE int gj_crystal_from_outside(float3 dir, float3 n, float n1, gj_crystal x, float u, int has_T, const cmat3 *T,
+                                      float3 *wi, cmat3 *J, float *weight, int *mode)
+{
+    float3 r = dir - 2.0f * dot(dir, n) * n;
+    /* reflection: the light along -r, reflected into -dir */
+    gj_uniaxial_waves w = gj_uniaxial_refract(n1, -r, n, x.c, x.n_o, x.n_e);
+    if (!w.valid) return -2;
+    cmat3 Jr = cm3_add(cm3_add(cm3_scale(cm3_outer_real(w.s, w.s), w.r_ss), cm3_scale(cm3_outer_real(w.p_r, w.s), w.r_sp)),
+                       cm3_add(cm3_scale(cm3_outer_real(w.s, w.p_i), w.r_ps), cm3_scale(cm3_outer_real(w.p_r, w.p_i), w.r_pp)));
+    /* the light leaving the crystal in mode m toward the camera (along -dir) */
+    float3 kt = -n1 * (dir - dot(dir, n) * n);
+    cmat3 Jm[2];
+    float3 ray[2];
+    float a[3];
+    a[0] = gj_crystal_event_weight(has_T, T, Jr);
+    for (int m = 0; m < 2; m++) {
+        gj_uniaxial_exit e = gj_uniaxial_leave(kt, m, n, x.c, x.n_o, x.n_e, n1);
+        float f = e.valid && !e.tir && e.flux_i > 0.0f
+                      ? sqrt(e.flux_t / e.flux_i * n1 * n1 / gj_uniaxial_radiance_n2(e.k_i, m, x.c, x.n_o, x.n_e))
+                      : 0.0f;
+        cmat3 Jt = cm3_add(cm3_cscale(cm3_outer_real(e.s, e.e_i), e.t_s), cm3_cscale(cm3_outer_real(e.p_t, e.e_i), e.t_p));
+        Jm[m] = cm3_scale(Jt, f);
+        ray[m] = gj_uniaxial_ray(e.k_i, e.e_i);
+        a[1 + m] = f > 0.0f ? gj_crystal_event_weight(has_T, T, Jm[m]) : 0.0f;
+    }
+    int k = gj_crystal_choose(a[0], a[1], a[2], u, weight);
+    if (k < 0) return -1;
+    if (k == 0) {
+        *wi = r;
+        *J = Jr;
+        return 0;
+    }
+    *mode = k - 1;
+    *wi = -ray[k - 1];
+    *J = Jm[k - 1];
+    return 1;
+}
+
+/* The camera path inside the crystal in mode `mode` (its ray `dir`, n: the surface normal on its
+ * side, into the crystal; n1 the index outside). Returns 1 when it crosses out (the light came
+ * in from outside), 0 for an internal reflection (*mode: the mode the light arrived in), -1 when
+ * no event is possible, -2 where the optics do not apply. */
+GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal x, float u, int has_T, const cmat3 *T,
+                                     float3 *wi, cmat3 *J, float *weight, int *mode)
+{
+    int m = *mode;
+    float3 km = gj_crystal_k_of_ray(x, m, -dir);   /* the light leaves the surface along -dir */
+    float Nm = gj_uniaxial_radiance_n2(km, m, x.c, x.n_o, x.n_e);
+    float3 kt = km - dot(km, n) * n;
+    float kt2 = dot(kt, kt);
+    float3 nout = -n;
+    cmat3 Jev[3];
+    float3 dirs[3];
+    float a[3];
+    /* the light from outside refracted into mode m */
+    a[0] = 0.0f;
+    Jev[0] = cm3_zero();
+    dirs[0] = dir;
+    if (kt2 < n1 * n1) {
+        float3 dl = (kt + sqrt(n1 * n1 - kt2) * n) / n1;
+        gj_uniaxial_waves w = gj_uniaxial_refract(n1, dl, nout, x.c, x.n_o, x.n_e);
+        if (!w.valid) return -2;
+        float tsm = m ? w.t_se : w.t_so, tpm = m ? w.t_pe : w.t_po;
+        float3 em = m ? w.e_e : w.e_o;
+        float fm = m ? w.flux_e : w.flux_o;
+        float f = sqrt(fm / w.flux_i * Nm / (n1 * n1));
+        Jev[0] = cm3_scale(cm3_add(cm3_scale(cm3_outer_real(em, w.s), tsm), cm3_scale(cm3_outer_real(em, w.p_i), tpm)), f);
+        dirs[0] = -dl;
+        a[0] = gj_crystal_event_weight(has_T, T, Jev[0]);
+    }
+    /* the light in mode m' from inside, reflected into m */
+    for (int mi = 0; mi < 2; mi++) {
+        gj_uniaxial_exit e = gj_uniaxial_leave(kt, mi, nout, x.c, x.n_o, x.n_e, n1);   /* !valid: no mode mi here */
+        cplx rm = m ? e.r_e : e.r_o;
+        float3 em = m ? e.e_re : e.e_ro;
+        float fr = m ? e.flux_re : e.flux_ro;
+        float Ni = gj_uniaxial_radiance_n2(e.k_i, mi, x.c, x.n_o, x.n_e);
+        float f = e.valid && e.flux_i > 0.0f ? sqrt(fr / e.flux_i * Nm / Ni) : 0.0f;
+        Jev[1 + mi] = cm3_cscale(cm3_outer_real(em, e.e_i), cx_scale(rm, f));
+        dirs[1 + mi] = -gj_uniaxial_ray(e.k_i, e.e_i);
+        a[1 + mi] = f > 0.0f ? gj_crystal_event_weight(has_T, T, Jev[1 + mi]) : 0.0f;
+    }
+    int k = gj_crystal_choose(a[0], a[1], a[2], u, weight);
+    if (k < 0) return -1;
+    *wi = dirs[k];
+    *J = Jev[k];
+    if (k == 0) return 1;
+    *mode = k - 1;
+    return 0;
+}
+
+#endif
