@@ -74,6 +74,48 @@ GJ_INLINE int gj_crystal_choose(float a0, float a1, float a2, float u, float *we
     return k;
 }
 
+/* One candidate event: its Jones matrix, the camera path's next direction, its choice weight. */
+typedef struct gj_crystal_event {
+    cmat3 J;
+    float3 dir;
+    float a;
+} gj_crystal_event;
+
+/* The light leaving the crystal in mode m toward the camera (tangential wave vector kt outside,
+ * n: the normal on the outside): J from the mode's field to the transmitted s, p field. */
+GJ_INLINE gj_crystal_event gj_crystal_exit_event(float3 kt, int m, float3 n, float n1, gj_crystal x, int has_T,
+                                                 const cmat3 *T)
+{
+    gj_crystal_event ev;
+    gj_uniaxial_exit e = gj_uniaxial_leave(kt, m, n, x.c, x.n_o, x.n_e, n1);
+    float f = e.valid && !e.tir && e.flux_i > 0.0f
+                  ? sqrt(e.flux_t / e.flux_i * n1 * n1 / gj_uniaxial_radiance_n2(e.k_i, m, x.c, x.n_o, x.n_e))
+                  : 0.0f;
+    cplx fs = cx_scale(e.t_s, f), fp = cx_scale(e.t_p, f);
+    ev.J = cm3_add(cm3_cscale(cm3_outer_real(e.s, e.e_i), fs), cm3_cscale(cm3_outer_real(e.p_t, e.e_i), fp));
+    ev.dir = -gj_uniaxial_ray(e.k_i, e.e_i);
+    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, ev.J) : 0.0f;
+    return ev;
+}
+
+/* The light in mode mi from inside reflected into the path's mode m (tangential kt, nout: the
+ * normal on the outside, n1 outside; Nm: mode m's radiance invariant). */
+GJ_INLINE gj_crystal_event gj_crystal_reflect_event(float3 kt, int mi, int m, float Nm, float3 nout, float n1,
+                                                    gj_crystal x, int has_T, const cmat3 *T)
+{
+    gj_crystal_event ev;
+    gj_uniaxial_exit e = gj_uniaxial_leave(kt, mi, nout, x.c, x.n_o, x.n_e, n1);   /* !valid: no mode mi here */
+    cplx rm = m ? e.r_e : e.r_o;
+    float3 em = m ? e.e_re : e.e_ro;
+    float fr = m ? e.flux_re : e.flux_ro;
+    float Ni = gj_uniaxial_radiance_n2(e.k_i, mi, x.c, x.n_o, x.n_e);
+    float f = e.valid && e.flux_i > 0.0f ? sqrt(fr / e.flux_i * Nm / Ni) : 0.0f;
+    ev.J = cm3_cscale(cm3_outer_real(em, e.e_i), cx_scale(rm, f));
+    ev.dir = -gj_uniaxial_ray(e.k_i, e.e_i);
+    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, ev.J) : 0.0f;
+    return ev;
+}
+
 /* The camera path outside (isotropic n1, its ray `dir`, n: the surface normal on its side) at the
  * crystal. Returns 1 when it crosses into the crystal (*mode: 0 o, 1 e), 0 for a reflection, -1
  * when no event is possible, -2 where the optics do not apply (an evanescent crystal mode: the
@@ -87,23 +129,12 @@ GJ_INLINE int gj_crystal_from_outside(float3 dir, float3 n, float n1, gj_crystal
     if (!w.valid) return -2;
     cmat3 Jr = cm3_add(cm3_add(cm3_scale(cm3_outer_real(w.s, w.s), w.r_ss), cm3_scale(cm3_outer_real(w.p_r, w.s), w.r_sp)),
                        cm3_add(cm3_scale(cm3_outer_real(w.s, w.p_i), w.r_ps), cm3_scale(cm3_outer_real(w.p_r, w.p_i), w.r_pp)));
-    /* the light leaving the crystal in mode m toward the camera (along -dir) */
+    float ar = gj_crystal_event_weight(has_T, T, Jr);
+    /* the light leaving the crystal in mode o or e toward the camera (along -dir) */
     float3 kt = -n1 * (dir - dot(dir, n) * n);
-    cmat3 Jm[2];
-    float3 ray[2];
-    float a[3];
-    a[0] = gj_crystal_event_weight(has_T, T, Jr);
-    for (int m = 0; m < 2; m++) {
-        gj_uniaxial_exit e = gj_uniaxial_leave(kt, m, n, x.c, x.n_o, x.n_e, n1);
-        float f = e.valid && !e.tir && e.flux_i > 0.0f
-                      ? sqrt(e.flux_t / e.flux_i * n1 * n1 / gj_uniaxial_radiance_n2(e.k_i, m, x.c, x.n_o, x.n_e))
-                      : 0.0f;
-        cmat3 Jt = cm3_add(cm3_cscale(cm3_outer_real(e.s, e.e_i), e.t_s), cm3_cscale(cm3_outer_real(e.p_t, e.e_i), e.t_p));
-        Jm[m] = cm3_scale(Jt, f);
-        ray[m] = gj_uniaxial_ray(e.k_i, e.e_i);
-        a[1 + m] = f > 0.0f ? gj_crystal_event_weight(has_T, T, Jm[m]) : 0.0f;
-    }
-    int k = gj_crystal_choose(a[0], a[1], a[2], u, weight);
+    gj_crystal_event eo = gj_crystal_exit_event(kt, 0, n, n1, x, has_T, T);
+    gj_crystal_event ee = gj_crystal_exit_event(kt, 1, n, n1, x, has_T, T);
+    int k = gj_crystal_choose(ar, eo.a, ee.a, u, weight);
     if (k < 0) return -1;
     if (k == 0) {
         *wi = r;
@@ -111,8 +142,8 @@ GJ_INLINE int gj_crystal_from_outside(float3 dir, float3 n, float n1, gj_crystal
         return 0;
     }
     *mode = k - 1;
-    *wi = -ray[k - 1];
-    *J = Jm[k - 1];
+    *wi = k == 1 ? eo.dir : ee.dir;
+    *J = k == 1 ? eo.J : ee.J;
     return 1;
 }
 
@@ -129,13 +160,10 @@ GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal 
     float3 kt = km - dot(km, n) * n;
     float kt2 = dot(kt, kt);
     float3 nout = -n;
-    cmat3 Jev[3];
-    float3 dirs[3];
-    float a[3];
-    /* the light from outside refracted into mode m */
-    a[0] = 0.0f;
-    Jev[0] = cm3_zero();
-    dirs[0] = dir;
+    /* the light from outside refracted into mode m (none past the critical angle) */
+    cmat3 Jt = cm3_zero();
+    float3 dt = dir;
+    float at = 0.0f;
     if (kt2 < n1 * n1) {
         float3 dl = (kt + sqrt(n1 * n1 - kt2) * n) / n1;
         gj_uniaxial_waves w = gj_uniaxial_refract(n1, dl, nout, x.c, x.n_o, x.n_e);
@@ -144,28 +172,23 @@ GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal 
         float3 em = m ? w.e_e : w.e_o;
         float fm = m ? w.flux_e : w.flux_o;
         float f = sqrt(fm / w.flux_i * Nm / (n1 * n1));
-        Jev[0] = cm3_scale(cm3_add(cm3_scale(cm3_outer_real(em, w.s), tsm), cm3_scale(cm3_outer_real(em, w.p_i), tpm)), f);
-        dirs[0] = -dl;
-        a[0] = gj_crystal_event_weight(has_T, T, Jev[0]);
+        Jt = cm3_add(cm3_scale(cm3_outer_real(em, w.s), tsm * f), cm3_scale(cm3_outer_real(em, w.p_i), tpm * f));
+        dt = -dl;
+        at = gj_crystal_event_weight(has_T, T, Jt);
     }
-    /* the light in mode m' from inside, reflected into m */
-    for (int mi = 0; mi < 2; mi++) {
-        gj_uniaxial_exit e = gj_uniaxial_leave(kt, mi, nout, x.c, x.n_o, x.n_e, n1);   /* !valid: no mode mi here */
-        cplx rm = m ? e.r_e : e.r_o;
-        float3 em = m ? e.e_re : e.e_ro;
-        float fr = m ? e.flux_re : e.flux_ro;
-        float Ni = gj_uniaxial_radiance_n2(e.k_i, mi, x.c, x.n_o, x.n_e);
-        float f = e.valid && e.flux_i > 0.0f ? sqrt(fr / e.flux_i * Nm / Ni) : 0.0f;
-        Jev[1 + mi] = cm3_cscale(cm3_outer_real(em, e.e_i), cx_scale(rm, f));
-        dirs[1 + mi] = -gj_uniaxial_ray(e.k_i, e.e_i);
-        a[1 + mi] = f > 0.0f ? gj_crystal_event_weight(has_T, T, Jev[1 + mi]) : 0.0f;
-    }
-    int k = gj_crystal_choose(a[0], a[1], a[2], u, weight);
+    /* the light in mode o or e from inside, reflected into m */
+    gj_crystal_event ro = gj_crystal_reflect_event(kt, 0, m, Nm, nout, n1, x, has_T, T);
+    gj_crystal_event re = gj_crystal_reflect_event(kt, 1, m, Nm, nout, n1, x, has_T, T);
+    int k = gj_crystal_choose(at, ro.a, re.a, u, weight);
     if (k < 0) return -1;
-    *wi = dirs[k];
-    *J = Jev[k];
-    if (k == 0) return 1;
+    if (k == 0) {
+        *wi = dt;
+        *J = Jt;
+        return 1;
+    }
     *mode = k - 1;
+    *wi = k == 1 ? ro.dir : re.dir;
+    *J = k == 1 ? ro.J : re.J;
     return 0;
 }
 
