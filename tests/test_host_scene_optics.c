@@ -249,6 +249,8 @@ static void test_priority_off_axis(void **state)
     assert_int_equal(find_material(&s, "plain")->optics.medium_priority, 0);
     assert_int_equal(find_material(&s, "retarder_mitsuba")->optics.element.off_axis, GJ_OFF_AXIS_MITSUBA);
     assert_int_equal(find_material(&s, "retarder_none")->optics.element.off_axis, GJ_OFF_AXIS_NONE);
+    assert_int_equal(find_material(&s, "calcite_dr")->optics.double_refraction, 1);
+    assert_int_equal(find_material(&s, "glass_p2")->optics.double_refraction, 0);
     gj_scene_free(&s);
 }
 
@@ -457,6 +459,7 @@ static const struct {
     {"medium_rotatory_missing", "GJPT_materials_medium.rotatory_power: missing required member 'deg_per_mm'"},
     {"medium_with_element", "GJPT_materials_medium: cannot be combined with a polarizer/retarder in extras"},
     {"medium_priority", "GJPT_materials_medium.priority: expected an integer in [-1000000, 1000000], got 1.5"},
+    {"medium_double_refraction", "GJPT_materials_medium.double_refraction: expected true or false, got a string"},
     {"extras_priority", "material 1 'bad_extras_priority': extras.gjpt_medium_priority: expected a number, got a string"},
     {"element_off_axis", "GJPT_materials_optical_element.off_axis: unknown value 'cosine' (expected \"none\" or \"mitsuba\")"},
     {"conductor_metal", "GJPT_materials_conductor.metal: unknown metal 'unobtainium' (known: Au (gold), Ag (silver), Cu (copper), Al (aluminium/aluminum))"},

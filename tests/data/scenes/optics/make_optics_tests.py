@@ -221,8 +221,10 @@ def good_files():
             mat("retarder_mitsuba", {ELEM: {"type": "retarder", "fast_axis": [1, 0, 0], "retardance_deg": 90,
                                             "off_axis": "mitsuba"}}),
             mat("retarder_none", {ELEM: {"type": "retarder", "fast_axis": [1, 0, 0], "retardance_deg": 90,
-                                         "off_axis": "none"}})]
-    write("good_priority_off_axis.gltf", gltf(mats, box_materials=range(3)))
+                                         "off_axis": "none"}}),
+            mat("calcite_dr", {MED: {"kind": "uniaxial", "n_o": 1.6584, "n_e": 1.4864, "optic_axis": [1, 0, 1],
+                                     "double_refraction": True}})]
+    write("good_priority_off_axis.gltf", gltf(mats, box_materials=(0, 1, 2, 5)))
 
     # bench-style extras without the world axis (theta only): warning, bench convention
     ex = mat("p", extras={"polarizer": {"type": "ideal_linear_polarizer", "theta_deg": 30}})
@@ -270,6 +272,8 @@ def bad_files():
     bad("medium_axes_zero", M, {"kind": "biaxial", "indices": [1.5, 1.6, 1.7],
                                 "axes": [[1, 0, 0], [0, 0, 0], [0, 0, 1]]}, box=True)
     bad("medium_priority", M, {"kind": "isotropic", "ior": 1.5, "priority": 1.5}, box=True)
+    bad("medium_double_refraction", M, {"kind": "uniaxial", "n_o": 1.66, "n_e": 1.49, "optic_axis": [0, 0, 1],
+                                        "double_refraction": "yes"}, box=True)
     bad("extras_priority", None, None, box=True, extras={"gjpt_medium_priority": "high"},
         extensions={"KHR_materials_transmission": {"transmissionFactor": 1.0},
                     "KHR_materials_volume": {"thicknessFactor": 0.1}})
