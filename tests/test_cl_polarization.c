@@ -669,6 +669,66 @@ static void test_furnace_double_refraction(void **state)
     g_furnace_z = 0.0;
 }
 
+/* The double image: a thin emitter line (along y) seen from far above (near-orthographic)
+ * through a calcite slab of thickness t = 1 whose optic axis is at 45 degrees to its normal in
+ * the x-z plane. The o-image lies over the line, polarized along y (S1/S0 = -1: E_o along
+ * k x c); the e-image is displaced in x by t tan(rho), rho = atan((n_o^2 - n_e^2) / (n_o^2 +
+ * n_e^2)) = 6.22 degrees (0.1091), polarized along x (S1/S0 = +1). Each holds about half of
+ * the transmitted light. */
+static void test_double_image_walk_off(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "calcite slab over a line");
+    double ax[3] = { 1, 0, 1 };
+    gj_material g = m_medium(1.6584, 1.4864, ax), em = m_emitter();
+    g.optics.double_refraction = 1;
+    double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 0 };
+    b_box(&b, lo, hi, b_material(&b, &g));
+    double ce[3] = { 0, 0, -1.05 }, ue[3] = { 0.01, 0, 0 }, ve[3] = { 0, 0.5, 0 };   /* faces +z */
+    b_quad(&b, ce, ue, ve, b_material(&b, &em));
+    b_done(&b);
+    const int W = 64, H = 4;
+    const double zc = 500.0, half_w = 0.25;   /* the view spans x in [-0.25, 0.25] */
+    gj_camera cam = cam_at(0, 0, zc, 2 * atan(half_w * H / W / zc), (double)W / H);
+    g_fixed_lambda = 589.0f;
+    stats st;
+    gj_film *film = render(&b.s, &cam, W, H, 256, 0, 16, 0, &st);
+    g_fixed_lambda = 0.0f;
+    double s0[64] = { 0 }, s1[64] = { 0 };
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            int p = y * W + x;
+            s0[x] += st.s[0][p] / st.n[p] / H;
+            s1[x] += st.s[1][p] / st.n[p] / H;
+        }
+    double wo = 0, xo = 0, we = 0, xe = 0, so = 0, se_ = 0;
+    for (int x = 0; x < W; x++) {
+        double px = (2.0 * (x + 0.5) / W - 1.0) * half_w;
+        if (s0[x] < 0.05) continue;
+        if (s1[x] < 0) { wo += s0[x]; xo += s0[x] * px; so += s1[x]; }
+        else { we += s0[x]; xe += s0[x] * px; se_ += s1[x]; }
+    }
+    assert_true(wo > 0 && we > 0);
+    xo /= wo;
+    xe /= we;
+    double no2 = 1.6584 * 1.6584, ne2 = 1.4864 * 1.4864, shift = (no2 - ne2) / (no2 + ne2);
+    double pix = 2 * half_w / W;
+    printf("  double image through 1 of calcite: o-image at x = %.4f (S1/S0 %.3f, light %.3f), e-image at %.4f "
+           "(S1/S0 %.3f, light %.3f): separation %.4f, t tan(rho) = %.4f (pixel %.4f)\n",
+           xo, so / wo, wo * pix / 0.02, xe, se_ / we, we * pix / 0.02, fabs(xe - xo), shift, pix);
+    assert_true(fabs(xo) < 0.5 * pix);
+    assert_true(fabs(fabs(xe - xo) - shift) < 0.5 * pix);
+    assert_true(so / wo < -0.98 && se_ / we > 0.98);
+    /* each image about half of the light through two faces at normal incidence ((1 - R)^2 / 2,
+     * R 4-6%): between 0.40 and 0.50 of the line's */
+    assert_true(wo * pix / 0.02 > 0.40 && wo * pix / 0.02 < 0.50);
+    assert_true(we * pix / 0.02 > 0.40 && we * pix / 0.02 < 0.50);
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&b.s);
+}
+
 static void test_furnace_wave_plate(void **state)
 {
     (void)state;
@@ -1006,6 +1066,7 @@ int main(void)
         cmocka_unit_test(test_lower_priority_medium_invisible),
         cmocka_unit_test(test_bsdf_inside_medium_index_matched),
         cmocka_unit_test(test_furnace_double_refraction),
+        cmocka_unit_test(test_double_image_walk_off),
         cmocka_unit_test(test_light_inside_medium),
         cmocka_unit_test(test_birefringent_plate_colour),
         cmocka_unit_test(test_prism_dispersion),
