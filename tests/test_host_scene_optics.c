@@ -719,6 +719,7 @@ static const struct {
     {"sugar_solution.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_MEDIUM, 2},
     {"circular_polarizer_mirror.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_CONDUCTOR, 2},
     {"metal_spheres.gltf", GJ_OPTICS_CONDUCTOR, 0},
+    {"calcite_rhomb.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_MEDIUM, 1},
 };
 
 static void test_scenes(void **state)

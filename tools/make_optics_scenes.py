@@ -19,6 +19,7 @@ docs/extensions/GJPT_*.md; the KHR extensions are the Khronos ones.
   sugar_solution              a 1 dm sucrose cell (rotatory power) between polarizers
   circular_polarizer_mirror   circular polarizer sheets over an aluminium mirror, one flipped
   metal_spheres               a gold and a copper sphere (GJPT_materials_conductor)
+  calcite_rhomb               a calcite block with double refraction over printed text, half under a polarizer
 """
 import argparse
 import json
@@ -445,6 +446,57 @@ def birefringent_wedge():
     return s
 
 
+# A 5 x 7 bitmap font for the printed text under the calcite rhomb.
+FONT = {
+    "C": ["01110", "10001", "10000", "10000", "10000", "10001", "01110"],
+    "A": ["01110", "10001", "10001", "11111", "10001", "10001", "10001"],
+    "L": ["10000", "10000", "10000", "10000", "10000", "10000", "11111"],
+    "I": ["01110", "00100", "00100", "00100", "00100", "00100", "01110"],
+    "T": ["11111", "00100", "00100", "00100", "00100", "00100", "00100"],
+    "E": ["11111", "10000", "10000", "11110", "10000", "10000", "11111"],
+    " ": ["00000"] * 7,
+}
+
+
+def text_png(lines, scale):
+    """Black text on white paper (sRGB greyscale PNG), 5 x 7 glyphs with 1-cell spacing."""
+    cols = max(len(t) for t in lines) * 6 + 1
+    rows = len(lines) * 9 + 1
+    def value(x, y):
+        cx, cy = x // scale, y // scale
+        line, gy = divmod(cy - 1, 9)
+        if cy < 1 or line >= len(lines) or gy >= 7:
+            return 1.0
+        ch, gx = divmod(cx - 1, 6)
+        t = lines[line]
+        if cx < 1 or ch >= len(t) or gx >= 5:
+            return 1.0
+        return 0.05 if FONT[t[ch]][gy][gx] == "1" else 1.0
+    return png_gray(cols * scale, rows * scale, value), cols / rows
+
+
+def calcite_rhomb():
+    s = Scene("calcite_rhomb", "A calcite block (GJPT_materials_medium, uniaxial, double_refraction; 40 mm thick, "
+              "optic axis at 45 deg to its faces) over text on a light table: a double image, the extraordinary one "
+              "shifted 4.4 mm by the walk-off; a linear polarizer over its right half passes only that one.")
+    png, aspect = text_png(["CALCITE", "CALCITE", "CALCITE"], 4)
+    tex = s.texture_png("printed_text", png)
+    paper_w = 0.11
+    # printed on a transparency over a light table: the text is the emitter's emissive texture,
+    # so every path through the crystal ends on it (no diffuse bounce under the crystal)
+    paper = s.material("light_table_text", base=(0, 0, 0), emissiveFactor=[1, 1, 1],
+                       emissiveTexture={"index": tex})
+    s.add("light_table", quad([0, 0, 0], [paper_w, 0, 0], [0, paper_w / aspect, 0]), paper)
+    calcite = s.material("calcite", base=(1, 1, 1), roughness=0.0, ext={
+        MED: {"kind": "uniaxial", "n_o": 1.6584, "n_e": 1.4864, "optic_axis": [1, 0, 1], "space": "world",
+              "double_refraction": True}})
+    s.add("calcite", box([0, 0, 0.0205], [0.07, 0.045, 0.04]), calcite)
+    pol = s.material("analyzer_0", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
+    s.add("analyzer", quad([0.0175, 0, 0.05], [0.035, 0, 0], [0, 0.05, 0]), pol)
+    s.camera([0, 0, 0.25], [0, 0, 0], 26)
+    return s
+
+
 def sugar_solution():
     alpha = 66.5      # specific rotation of sucrose at 589.3 nm, deg dm^-1 (g/mL)^-1
     conc = 0.5        # g/mL
@@ -645,7 +697,7 @@ def check(out_dir):
 
 
 SCENES = [polarizers, brewster_window, soap_film, oil_slick, dispersive_prism, birefringent_wedge,
-          sugar_solution, circular_polarizer_mirror, metal_spheres]
+          sugar_solution, circular_polarizer_mirror, metal_spheres, calcite_rhomb]
 
 
 def main():
