@@ -41,6 +41,9 @@
 #include "common/test_util.h"
 
 static int g_rr_depth = 5;   /* Russian roulette from this depth (furnaces: none) */
+/* > 0: furnace() takes per-pixel noise into account (double refraction: the event weights vary):
+ * each pixel within g_furnace_z standard errors or 1%, the image mean within 4 of its own and 0.5% */
+static double g_furnace_z = 0.0;
 /* > 0: every path of render() at this wavelength (gj_render_options.fixed_lambda) */
 static float g_fixed_lambda = 0.0f;
 
@@ -128,8 +131,9 @@ static void b_box(builder *b, const double lo[3], const double hi[3], int mat)
         }
 }
 
-/* A closed UV sphere, flat triangles, faces outward. */
-static void b_sphere(builder *b, double r, int mat)
+/* A closed UV sphere of centre c, flat triangles, faces outward (inward: faces inward,
+ * the inner surface of a shell). */
+static void b_sphere_at(builder *b, const double c[3], double r, int inward, int mat)
 {
     const int nu = 32, nv = 16;
     for (int j = 0; j < nv; j++)
@@ -144,9 +148,24 @@ static void b_sphere(builder *b, double r, int mat)
             }
             /* q0 (j,i) q1 (j,i+1) q2 (j+1,i+1) q3 (j+1,i); (x, y, z) = (sin cos, cos, sin sin)
              * is left-handed in (theta, phi), so phi x theta points outward */
-            if (j > 0) b_tri(b, p[0], p[1], p[3], mat);
-            if (j < nv - 1) b_tri(b, p[1], p[2], p[3], mat);
+            for (int q = 0; q < 4; q++)
+                for (int k = 0; k < 3; k++) p[q][k] += c[k];
+            if (j > 0) {
+                if (inward) b_tri(b, p[0], p[3], p[1], mat);
+                else b_tri(b, p[0], p[1], p[3], mat);
+            }
+            if (j < nv - 1) {
+                if (inward) b_tri(b, p[1], p[3], p[2], mat);
+                else b_tri(b, p[1], p[2], p[3], mat);
+            }
         }
+}
+
+/* A closed UV sphere at the origin, faces outward. */
+static void b_sphere(builder *b, double r, int mat)
+{
+    const double c[3] = { 0, 0, 0 };
+    b_sphere_at(b, c, r, 0, mat);
 }
 
 static void b_done(builder *b)
@@ -437,11 +456,14 @@ static void furnace(builder *b, const char *what, int spp)
     g_rr_depth = 1000;
     gj_film *film = render(&b->s, &cam, W, W, spp, 1, 1000, 0, &st);
     g_rr_depth = 5;
-    double worst = 0, worst_sig = 0, worst_pol = 0;
+    double worst = 0, worst_sig = 0, worst_pol = 0, mean_all = 0, var_all = 0;
     for (int p = 0; p < W * W; p++) {
         double n = st.n[p], m = st.s[0][p] / n;
         double var = fmax(st.sq[0][p] / n - m * m, 0.0);
         double se = sqrt(var / n);
+        mean_all += m / (W * W);
+        var_all += se * se / ((double)W * W * W * W);
+        if (g_furnace_z > 0) assert_true(fabs(m - 1) < fmax(0.01, g_furnace_z * se));
         if (fabs(m - 1) > worst) { worst = fabs(m - 1); worst_sig = se; }
         for (int j = 1; j < 4; j++) {
             double mj = st.s[j][p] / n, sej = sqrt(fmax(st.sq[j][p] / n - mj * mj, 0.0) / n);
@@ -454,9 +476,13 @@ static void furnace(builder *b, const char *what, int spp)
         }
     }
     if (getenv("GJPT_TEST_VERBOSE")) printf("hist 0:%ld <0.9:%ld ~1:%ld 1.02-1.1:%ld <2:%ld >2:%ld\n", st.hist[0], st.hist[1], st.hist[2], st.hist[3], st.hist[4], st.hist[5]);
-    printf("  furnace %-28s worst |S0/Le - 1| = %.4f (its standard error %.4f), worst |S1..3| = %.1f se\n", what,
-           worst, worst_sig, worst_pol);
-    assert_true(worst < 0.01);
+    printf("  furnace %-28s worst |S0/Le - 1| = %.4f (its standard error %.4f), worst |S1..3| = %.1f se; "
+           "image mean %.5f (se %.5f)\n", what, worst, worst_sig, worst_pol, mean_all, sqrt(var_all));
+    if (g_furnace_z > 0) {
+        assert_true(fabs(mean_all - 1) < 4 * sqrt(var_all) && fabs(mean_all - 1) < 0.005);
+    } else {
+        assert_true(worst < 0.01);
+    }
     stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b->s);
@@ -483,6 +509,224 @@ static void test_furnace_birefringent_cube(void **state)
     double lo[3] = { -0.8, -0.8, -0.8 }, hi[3] = { 0.8, 0.8, 0.8 };
     b_box(&b, lo, hi, b_material(&b, &g));
     furnace(&b, "uniaxial cube (calcite-like)", 1024);
+}
+
+/* Nested media (kernels/render/medium_stack.h): a water sphere (n 1.333) half inside a
+ * glass sphere (n 1.5), their surfaces crossing; each interface must use the two media it
+ * separates, or the radiance compressions (n_a / n_b)^2 do not cancel along a path and the
+ * pair shows (before the priority stack, leaving the glass from inside the water was an
+ * interface glass -> water: S0 off by up to (1.5/1.333)^2). */
+static void test_furnace_overlapping_media(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "overlapping media furnace");
+    double ax[3] = { 0, 0, 1 }, c0[3] = { -0.3, 0, 0 }, c1[3] = { 0.45, 0.15, 0.2 };
+    gj_material glass = m_medium(1.5, 1.5, ax), water = m_medium(1.333, 1.333, ax);
+    b_sphere_at(&b, c0, 0.8, 0, b_material(&b, &glass));
+    b_sphere_at(&b, c1, 0.55, 0, b_material(&b, &water));
+    furnace(&b, "water half in glass", 1024);
+}
+
+/* A glass of water as it is modelled: a glass shell (outer and inner surfaces, n 1.5) and
+ * the water (n 1.333) reaching 0.02 into the wall; the water's priority raised or not. */
+static void glass_of_water_furnace(int water_priority)
+{
+    builder b;
+    b_init(&b, "glass of water furnace");
+    double ax[3] = { 0, 0, 1 }, c[3] = { 0, 0, 0 };
+    gj_material glass = m_medium(1.5, 1.5, ax), water = m_medium(1.333, 1.333, ax);
+    water.optics.medium_priority = water_priority;
+    int mg = b_material(&b, &glass), mw = b_material(&b, &water);
+    b_sphere_at(&b, c, 1.0, 0, mg);
+    b_sphere_at(&b, c, 0.8, 1, mg);
+    b_sphere_at(&b, c, 0.82, 0, mw);
+    furnace(&b, water_priority ? "glass of water (water first)" : "glass of water", 1024);
+}
+
+static void test_furnace_glass_of_water(void **state)
+{
+    (void)state;
+    glass_of_water_furnace(0);
+    glass_of_water_furnace(1);
+}
+
+/* A medium of lower priority entirely inside one of higher priority is not there at all
+ * (its surfaces are false interfaces: no vertex, no depth, no random number used): a glass
+ * sphere in front of an emitter renders as without a sphere of index 1.2 in its middle.
+ * The two images differ only by the rounding of the glass's segments split in two at the
+ * inner sphere (the products of two GJM segments instead of one). */
+static void test_lower_priority_medium_invisible(void **state)
+{
+    (void)state;
+    const int W = 16;
+    double mean[2][16 * 16];
+    for (int inner = 0; inner < 2; inner++) {
+        builder b;
+        b_init(&b, inner ? "glass sphere with a lower-priority core" : "glass sphere");
+        double ax[3] = { 0, 0, 1 }, c[3] = { 0.1, 0, 0 };
+        gj_material glass = m_medium(1.5, 1.5, ax), core = m_medium(1.2, 1.2, ax), em = m_emitter();
+        glass.optics.medium_priority = 1;
+        core.optics.medium_priority = 0;
+        b_sphere(&b, 1.0, b_material(&b, &glass));
+        int mc = b_material(&b, &core);
+        if (inner) b_sphere_at(&b, c, 0.5, 0, mc);
+        double ce[3] = { 1.0, 0, -2 }, ue[3] = { 1.5, 0, 0 }, ve[3] = { 0, 2.5, 0 };   /* faces +z */
+        b_quad(&b, ce, ue, ve, b_material(&b, &em));
+        b_done(&b);
+        gj_camera cam = cam_at(0, 0, 4, 0.7, 1.0);
+        stats st;
+        gj_film *film = render(&b.s, &cam, W, W, 16, 0, 16, 0, &st);
+        for (int p = 0; p < W * W; p++) mean[inner][p] = st.s[0][p] / st.n[p];
+        stats_free(&st);
+        gj_film_destroy(film);
+        gj_scene_free(&b.s);
+    }
+    double worst = 0, lit = 0;
+    for (int p = 0; p < W * W; p++) {
+        worst = fmax(worst, fabs(mean[1][p] - mean[0][p]) / fmax(mean[0][p], 1e-3));
+        lit += mean[0][p] > 0.01;
+    }
+    printf("  lower-priority core in a glass sphere: worst relative pixel difference %.2e (%g of %d pixels lit)\n",
+           worst, lit, W * W);
+    assert_true(lit > W * W / 8);
+    assert_true(worst < 1e-4);
+}
+
+/* A surface inside a medium sees that medium outside (gj_bsdf_outside_index): a smooth
+ * glass BSDF sphere (KHR_materials_transmission, ior 1.333, no volume) inside a water
+ * medium (n 1.333) is index-matched and vanishes; the image equals the water alone's within
+ * the Monte Carlo error (the glass vertices shift the random numbers of later vertices; the
+ * boundary choices are the only randomness). Before, its index was taken relative to
+ * vacuum and it refracted like glass of 1.333 in air (most pixels off by many se). */
+static void test_bsdf_inside_medium_index_matched(void **state)
+{
+    (void)state;
+    const int W = 16, spp = 64;
+    double mean[2][16 * 16], var[2][16 * 16];
+    for (int inner = 0; inner < 2; inner++) {
+        builder b;
+        b_init(&b, inner ? "glass BSDF sphere in water" : "water sphere");
+        double ax[3] = { 0, 0, 1 }, c[3] = { -0.1, 0.05, 0.1 };
+        gj_material water = m_medium(1.333, 1.333, ax), em = m_emitter(), glass = m_base();
+        glass.transmission = 1.0f;
+        glass.ior = 1.333f;
+        glass.roughness = 0.0f;
+        glass.specular = 1.0f;
+        glass.double_sided = 1;
+        b_sphere(&b, 1.0, b_material(&b, &water));
+        int mg = b_material(&b, &glass);
+        if (inner) b_sphere_at(&b, c, 0.6, 0, mg);
+        double ce[3] = { 1.0, 0, -2 }, ue[3] = { 1.5, 0, 0 }, ve[3] = { 0, 2.5, 0 };   /* faces +z */
+        b_quad(&b, ce, ue, ve, b_material(&b, &em));
+        b_done(&b);
+        gj_camera cam = cam_at(0, 0, 4, 0.7, 1.0);
+        stats st;
+        gj_film *film = render(&b.s, &cam, W, W, spp, 0, 32, 0, &st);
+        for (int p = 0; p < W * W; p++) {
+            double n = st.n[p], m = st.s[0][p] / n;
+            mean[inner][p] = m;
+            var[inner][p] = fmax(st.sq[0][p] / n - m * m, 0.0) / n;
+        }
+        stats_free(&st);
+        gj_film_destroy(film);
+        gj_scene_free(&b.s);
+    }
+    double worst = 0, sum = 0;
+    for (int p = 0; p < W * W; p++) {
+        double se = sqrt(var[0][p] + var[1][p]) + 1e-6;
+        double z = fabs(mean[1][p] - mean[0][p]) / se;
+        worst = fmax(worst, z);
+        sum += z * z;
+    }
+    double chi2 = sum / (W * W);
+    printf("  index-matched glass BSDF in water: worst pixel %.1f se, mean (diff/se)^2 %.2f\n", worst, chi2);
+    /* 256 pixels: a 5 se excursion has a chance of ~1.5e-4; the mean square is 1 +- 0.09 for
+     * independent pixels (a wrong index gives tens) */
+    assert_true(worst < 5.0);
+    assert_true(chi2 < 1.5);
+}
+
+/* Double refraction (GJPT_materials_medium "double_refraction", render/birefringent_boundary.h):
+ * a calcite cube whose boundary splits every wave into its o- and e-modes (walk-off, the
+ * complete Fresnel amplitudes of both, total internal reflection into two modes, each mode's
+ * radiance invariant) is invisible in the furnace too: the image mean within 4 standard errors
+ * of 1 (measured 1.0008, se 0.0011; before the evanescent reflected mode was solved, 0.9913),
+ * every pixel within 4.5 (the event weights vary: per-pixel se ~1.5% at 1024 spp). */
+static void test_furnace_double_refraction(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "double refraction furnace");
+    double ax[3] = { 1, 1, 0.3 };
+    gj_material g = m_medium(1.6584, 1.4864, ax);
+    g.optics.double_refraction = 1;
+    double lo[3] = { -0.8, -0.8, -0.8 }, hi[3] = { 0.8, 0.8, 0.8 };
+    b_box(&b, lo, hi, b_material(&b, &g));
+    /* 64 pixels: a 4.5 se excursion has a chance of ~4e-4 (the seed is fixed) */
+    g_furnace_z = 4.5;
+    furnace(&b, "calcite cube, double refraction", 1024);
+    g_furnace_z = 0.0;
+}
+
+/* The double image: a thin emitter line (along y) seen from far above (near-orthographic)
+ * through a calcite slab of thickness t = 1 whose optic axis is at 45 degrees to its normal in
+ * the x-z plane. The o-image lies over the line, polarized along y (S1/S0 = -1: E_o along
+ * k x c); the e-image is displaced in x by t tan(rho), rho = atan((n_o^2 - n_e^2) / (n_o^2 +
+ * n_e^2)) = 6.22 degrees (0.1091), polarized along x (S1/S0 = +1). Each holds about half of
+ * the transmitted light. */
+static void test_double_image_walk_off(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "calcite slab over a line");
+    double ax[3] = { 1, 0, 1 };
+    gj_material g = m_medium(1.6584, 1.4864, ax), em = m_emitter();
+    g.optics.double_refraction = 1;
+    double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 0 };
+    b_box(&b, lo, hi, b_material(&b, &g));
+    double ce[3] = { 0, 0, -1.05 }, ue[3] = { 0.01, 0, 0 }, ve[3] = { 0, 0.5, 0 };   /* faces +z */
+    b_quad(&b, ce, ue, ve, b_material(&b, &em));
+    b_done(&b);
+    const int W = 64, H = 4;
+    const double zc = 500.0, half_w = 0.25;   /* the view spans x in [-0.25, 0.25] */
+    gj_camera cam = cam_at(0, 0, zc, 2 * atan(half_w * H / W / zc), (double)W / H);
+    g_fixed_lambda = 589.0f;
+    stats st;
+    gj_film *film = render(&b.s, &cam, W, H, 256, 0, 16, 0, &st);
+    g_fixed_lambda = 0.0f;
+    double s0[64] = { 0 }, s1[64] = { 0 };
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            int p = y * W + x;
+            s0[x] += st.s[0][p] / st.n[p] / H;
+            s1[x] += st.s[1][p] / st.n[p] / H;
+        }
+    double wo = 0, xo = 0, we = 0, xe = 0, so = 0, se_ = 0;
+    for (int x = 0; x < W; x++) {
+        double px = (2.0 * (x + 0.5) / W - 1.0) * half_w;
+        if (s0[x] < 0.05) continue;
+        if (s1[x] < 0) { wo += s0[x]; xo += s0[x] * px; so += s1[x]; }
+        else { we += s0[x]; xe += s0[x] * px; se_ += s1[x]; }
+    }
+    assert_true(wo > 0 && we > 0);
+    xo /= wo;
+    xe /= we;
+    double no2 = 1.6584 * 1.6584, ne2 = 1.4864 * 1.4864, shift = (no2 - ne2) / (no2 + ne2);
+    double pix = 2 * half_w / W;
+    printf("  double image through 1 of calcite: o-image at x = %.4f (S1/S0 %.3f, light %.3f), e-image at %.4f "
+           "(S1/S0 %.3f, light %.3f): separation %.4f, t tan(rho) = %.4f (pixel %.4f)\n",
+           xo, so / wo, wo * pix / 0.02, xe, se_ / we, we * pix / 0.02, fabs(xe - xo), shift, pix);
+    assert_true(fabs(xo) < 0.5 * pix);
+    assert_true(fabs(fabs(xe - xo) - shift) < 0.5 * pix);
+    assert_true(so / wo < -0.98 && se_ / we > 0.98);
+    /* each image about half of the light through two faces at normal incidence ((1 - R)^2 / 2,
+     * R 4-6%): between 0.40 and 0.50 of the line's */
+    assert_true(wo * pix / 0.02 > 0.40 && wo * pix / 0.02 < 0.50);
+    assert_true(we * pix / 0.02 > 0.40 && we * pix / 0.02 < 0.50);
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&b.s);
 }
 
 static void test_furnace_wave_plate(void **state)
@@ -817,6 +1061,12 @@ int main(void)
         cmocka_unit_test(test_furnace_wave_plate),
         cmocka_unit_test(test_furnace_glass_sphere),
         cmocka_unit_test(test_furnace_birefringent_cube),
+        cmocka_unit_test(test_furnace_overlapping_media),
+        cmocka_unit_test(test_furnace_glass_of_water),
+        cmocka_unit_test(test_lower_priority_medium_invisible),
+        cmocka_unit_test(test_bsdf_inside_medium_index_matched),
+        cmocka_unit_test(test_furnace_double_refraction),
+        cmocka_unit_test(test_double_image_walk_off),
         cmocka_unit_test(test_light_inside_medium),
         cmocka_unit_test(test_birefringent_plate_colour),
         cmocka_unit_test(test_prism_dispersion),

@@ -48,6 +48,9 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_sh
                       rec->cc_factor, rec->sheen_r, &cc, &cca, &sh, &shm, &shr);
         gj_bsdf_set_layers(&b, cc, cca, sh, shm, shr);
     }
+    /* A surface inside a medium sees that medium outside (nested media; no NEE there). */
+    if (pt->med_depth > 0)
+        gj_bsdf_outside_index(&b, gj_shade_medium_index(sd, gj_get_med_stack(pt->ps, pt->med_depth - 1), lambda).x);
     return b;
 }
 

@@ -4,12 +4,17 @@
  *    attenuation as an amplitude factor;
  *  - a medium mesh's surface is a smooth dielectric (render/medium_boundary.h) between the
  *    medium the path is in and the one across; a refraction pushes (front face) or pops
- *    (back face) the path's medium stack. */
+ *    (back face) the path's medium stack, kept by priority (render/medium_stack.h: nested
+ *    and overlapping media; a false interface is passed without a vertex). */
 #ifndef GJ_SHADE_MEDIUM_H
 #define GJ_SHADE_MEDIUM_H
 
 #include "optics/media.h"
 #include "render/medium_boundary.h"
+#include "render/medium_stack.h"
+#if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+#include "shade/crystal_boundary.h"
+#endif
 #include "shade/surface.h"
 #include "spectral/uplift.h"
 
@@ -33,6 +38,13 @@ GJ_FORCE_INLINE void gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_p
         float c = fmax(gj_sigmoid_eval(mo->att[0], mo->att[1], mo->att[2], lambda), 1e-6f);
         att = exp(0.5f * log(c) * len / mo->att[3]);
     }
+#if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+    if (pt->flags & GJ_PATH_MODE) {   /* one crystal mode: no phase matters, only the (mean) absorption */
+        float k = gj_medium_mean_index(&sd->media[mo->medium], lambda).y;
+        gj_set_w(pt->ps, gj_get_w(pt->ps) * (att * att * exp(-2.0f * GJ_K0_PER_METRE(lambda) * k * len)));
+        return;
+    }
+#endif
 #ifndef GJ_NO_POLARIZATION
     cmat3 X = gj_medium_segment(&sd->media[mo->medium], -pt->dir, lambda, GJ_K0_PER_METRE(lambda), len);
     if (att != 1.0f) X = cm3_scale(X, att);
@@ -50,15 +62,29 @@ GJ_INLINE float2 gj_shade_medium_index(const gj_scene_data *sd, int m, float lam
     return m >= 0 ? gj_medium_mean_index(&sd->media[sd->optics[m].medium], lambda) : (float2)(1.0f, 0.0f);
 }
 
-/* A medium's boundary: smooth dielectric between the medium the path is in (n_a) and the one
+/* A false interface of nested media (render/medium_stack.h: entering a medium below one of
+ * higher priority, leaving one that is not the one the path is in, or between two entries of
+ * one material): no path vertex, the ray goes on straight from the hit (as through a
+ * cut-out) and only the stack changes. Returns 1 (and continues the path) there. */
+GJ_FORCE_INLINE int gj_shade_medium_false_interface(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h)
+{
+    int inside, across;
+    if (gj_medium_interface(pt->ps, sd->optics, pt->med_depth, h->mat, h->front, &inside, &across)) return 0;
+    gj_set_med_depth(pt->ps, gj_medium_stack_cross(pt->ps, sd->optics, pt->med_depth, h->mat, h->front));
+    gj_set_org(pt->ps, h->p);
+    gj_set_depth(pt->ps, pt->depth - 1);
+    gj_set_flags(pt->ps, pt->flags | GJ_PATH_EXTEND);
+    return 1;
+}
+
+/* A medium's boundary (a true interface): smooth dielectric between the medium the path is in (n_a) and the one
  * across the surface (n_b); ng is the geometric normal on the ray's side. */
 GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h, float3 ng,
                                         gj_shade_scatter *sc)
 {
     int here = h->mat, med_depth = pt->med_depth;
-    int top = med_depth > 0 ? gj_get_med_stack(pt->ps, med_depth - 1) : -1;
-    int across = h->front ? here : (top == here ? (med_depth > 1 ? gj_get_med_stack(pt->ps, med_depth - 2) : -1) : top);
-    int inside = h->front ? top : here;
+    int inside, across;   /* a true interface (gj_shade_medium_false_interface passed the others) */
+    gj_medium_interface(pt->ps, sd->optics, med_depth, here, h->front, &inside, &across);
     float2 n_a = gj_shade_medium_index(sd, inside, pt->lambda);
     float2 n_b = gj_shade_medium_index(sd, across, pt->lambda);
     float3 nb = gj_shade_normal(sd, h, ng);
@@ -75,7 +101,17 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
 #else
     int t_id = 1;
 #endif
-    int crossed = gj_dielectric_boundary(pt->dir, nb, n_a, n_b, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
+    int crossed = -2;
+#if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+    crossed = gj_shade_crystal_boundary(sd, pt, inside, across, nb, !t_id, &Tcur, &sc->wi, &J, &wt);
+    if (crossed == -1) {
+        sc->alive = 0;
+        return;
+    }
+    if (crossed == -2) pt->flags &= ~(GJ_PATH_MODE | GJ_PATH_MODE_E);   /* the mean-index boundary and GJM */
+#endif
+    if (crossed == -2)
+        crossed = gj_dielectric_boundary(pt->dir, nb, n_a, n_b, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
                                          !t_id, &Tcur, &sc->wi, &J, &wt);
     sc->alive = crossed ? dot(sc->wi, ng) < 0.0f : dot(sc->wi, ng) > 0.0f;
     if (!sc->alive) return;
@@ -85,12 +121,7 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
 #endif
     sc->w *= wt;
     if (crossed) {
-        if (h->front && med_depth < GJ_MEDIUM_STACK) {
-            gj_set_med_stack(pt->ps, med_depth, here);
-            med_depth++;
-        } else if (!h->front && top == here) {
-            med_depth--;
-        }
+        med_depth = gj_medium_stack_cross(pt->ps, sd->optics, med_depth, here, h->front);
         gj_set_med_depth(pt->ps, med_depth);
         pt->med_depth = med_depth;
     }
