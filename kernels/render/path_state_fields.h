@@ -61,5 +61,6 @@
 #define GJ_PATH_EXTEND     32u  /* the ray in org/dir is to be intersected */
 #define GJ_PATH_CAMERA     64u  /* the ray is the camera ray (from the lens: tmin = 0) */
 #define GJ_PATH_SH_DEPOL  128u  /* the pending shadow ray's vertex was past a depolarizing vertex */
+#define GJ_PATH_JOINT_USED 256u /* the camera net's joint pair was used (sampling/rng.h gj_rng_joint) */
 
 #endif

@@ -154,6 +154,60 @@ GJ_INLINE uint gj_sobol2_reversed(uint n)
     return r;
 }
 
+/* Bit-reversed Sobol dimensions 3 and 4 (Joe-Kuo new-joe-kuo-6.21201 d = 4: s = 3, a = 1,
+ * m = 1, 3, 1; d = 5: s = 3, a = 2, m = 1, 1, 1), by nibbles as gj_sobol2_nibbles (made by
+ * the Bratley-Fox recurrence, tests/test_cl_sampling.c checks them against it). */
+__constant uint gj_sobol3_nibbles[8][16] = {
+    0x00000000u, 0x00000001u, 0x00000003u, 0x00000002u, 0x00000004u, 0x00000005u, 0x00000007u, 0x00000006u,
+    0x0000000au, 0x0000000bu, 0x00000009u, 0x00000008u, 0x0000000eu, 0x0000000fu, 0x0000000du, 0x0000000cu,
+    0x00000000u, 0x0000001fu, 0x0000002eu, 0x00000031u, 0x00000045u, 0x0000005au, 0x0000006bu, 0x00000074u,
+    0x000000c9u, 0x000000d6u, 0x000000e7u, 0x000000f8u, 0x0000008cu, 0x00000093u, 0x000000a2u, 0x000000bdu,
+    0x00000000u, 0x0000011bu, 0x000002a4u, 0x000003bfu, 0x0000079au, 0x00000681u, 0x0000053eu, 0x00000425u,
+    0x00000b67u, 0x00000a7cu, 0x000009c3u, 0x000008d8u, 0x00000cfdu, 0x00000de6u, 0x00000e59u, 0x00000f42u,
+    0x00000000u, 0x0000101eu, 0x0000302du, 0x00002033u, 0x00004041u, 0x0000505fu, 0x0000706cu, 0x00006072u,
+    0x0000a0c3u, 0x0000b0ddu, 0x000090eeu, 0x000080f0u, 0x0000e082u, 0x0000f09cu, 0x0000d0afu, 0x0000c0b1u,
+    0x00000000u, 0x0001f104u, 0x0002e28au, 0x0003138eu, 0x000457dfu, 0x0005a6dbu, 0x0006b555u, 0x00074451u,
+    0x000c9baeu, 0x000d6aaau, 0x000e7924u, 0x000f8820u, 0x0008cc71u, 0x00093d75u, 0x000a2efbu, 0x000bdfffu,
+    0x00000000u, 0x0011a105u, 0x002a7289u, 0x003bd38cu, 0x0079e7dbu, 0x006846deu, 0x00539552u, 0x00423457u,
+    0x00b6dba4u, 0x00a77aa1u, 0x009ca92du, 0x008d0828u, 0x00cf3c7fu, 0x00de9d7au, 0x00e54ef6u, 0x00f4eff3u,
+    0x00000000u, 0x0100011au, 0x030002a7u, 0x020003bdu, 0x0400079eu, 0x05000684u, 0x07000539u, 0x06000423u,
+    0x0a000b6du, 0x0b000a77u, 0x090009cau, 0x080008d0u, 0x0e000cf3u, 0x0f000de9u, 0x0d000e54u, 0x0c000f4eu,
+    0x00000000u, 0x1f001001u, 0x2e003003u, 0x31002002u, 0x45004004u, 0x5a005005u, 0x6b007007u, 0x74006006u,
+    0xc900a00au, 0xd600b00bu, 0xe7009009u, 0xf8008008u, 0x8c00e00eu, 0x9300f00fu, 0xa200d00du, 0xbd00c00cu
+};
+__constant uint gj_sobol4_nibbles[8][16] = {
+    0x00000000u, 0x00000001u, 0x00000002u, 0x00000003u, 0x00000004u, 0x00000005u, 0x00000006u, 0x00000007u,
+    0x0000000du, 0x0000000cu, 0x0000000fu, 0x0000000eu, 0x00000009u, 0x00000008u, 0x0000000bu, 0x0000000au,
+    0x00000000u, 0x0000001fu, 0x0000003bu, 0x00000024u, 0x0000005eu, 0x00000041u, 0x00000065u, 0x0000007au,
+    0x000000b9u, 0x000000a6u, 0x00000082u, 0x0000009du, 0x000000e7u, 0x000000f8u, 0x000000dcu, 0x000000c3u,
+    0x00000000u, 0x0000015au, 0x000003f4u, 0x000002aeu, 0x00000685u, 0x000007dfu, 0x00000571u, 0x0000042bu,
+    0x00000d0fu, 0x00000c55u, 0x00000efbu, 0x00000fa1u, 0x00000b8au, 0x00000ad0u, 0x0000087eu, 0x00000924u,
+    0x00000000u, 0x0000115bu, 0x000023f6u, 0x000032adu, 0x00004681u, 0x000057dau, 0x00006577u, 0x0000742cu,
+    0x0000dd02u, 0x0000cc59u, 0x0000fef4u, 0x0000efafu, 0x00009b83u, 0x00008ad8u, 0x0000b875u, 0x0000a92eu,
+    0x00000000u, 0x0001e144u, 0x000393cdu, 0x00027289u, 0x0005a6dfu, 0x0004479bu, 0x00063512u, 0x0007d456u,
+    0x000b4dbbu, 0x000aacffu, 0x0008de76u, 0x00093f32u, 0x000eeb64u, 0x000f0a20u, 0x000d78a9u, 0x000c99edu,
+    0x00000000u, 0x0014401eu, 0x003cd039u, 0x00289027u, 0x006df05au, 0x0079b044u, 0x00512063u, 0x0045607du,
+    0x00dbb0b4u, 0x00cff0aau, 0x00e7608du, 0x00f32093u, 0x00b640eeu, 0x00a200f0u, 0x008a90d7u, 0x009ed0c9u,
+    0x00000000u, 0x0101e145u, 0x020393cfu, 0x0302728au, 0x0405a6dbu, 0x0504479eu, 0x06063514u, 0x0707d451u,
+    0x0d0b4db6u, 0x0c0aacf3u, 0x0f08de79u, 0x0e093f3cu, 0x090eeb6du, 0x080f0a28u, 0x0b0d78a2u, 0x0a0c99e7u,
+    0x00000000u, 0x1f144001u, 0x3b3cd002u, 0x24289003u, 0x5e6df004u, 0x4179b005u, 0x65512006u, 0x7a456007u,
+    0xb9dbb00du, 0xa6cff00cu, 0x82e7600fu, 0x9df3200eu, 0xe7b64009u, 0xf8a20008u, 0xdc8a900bu, 0xc39ed00au
+};
+
+GJ_INLINE uint gj_sobol3_reversed(uint n)
+{
+    uint r = 0u;
+    for (int c = 0; c < 8; c++) r ^= gj_sobol3_nibbles[c][(n >> (4 * c)) & 15u];
+    return r;
+}
+
+GJ_INLINE uint gj_sobol4_reversed(uint n)
+{
+    uint r = 0u;
+    for (int c = 0; c < 8; c++) r ^= gj_sobol4_nibbles[c][(n >> (4 * c)) & 15u];
+    return r;
+}
+
 GJ_INLINE float gj_u32_to_unit(uint v)
 {
     return (float)(v >> 8) * (1.0f / 16777216.0f); /* 24 bits: [0, 1), never 1 */
@@ -185,6 +239,32 @@ GJ_INLINE float2 gj_rng_sobol_pair(gj_rng r, uint dim)
     uint n = gj_shuffle_index(r.sample, s.x);
     uint x = gj_reverse_bits(gj_lk_scramble(n, s.y));
     uint y = gj_reverse_bits(gj_lk_scramble(gj_sobol1_reversed(n), s.z));
+    return (float2)(gj_u32_to_unit(x), gj_u32_to_unit(y));
+}
+
+/* The pair that joins the camera sample's net: dimensions 3 and 4 of the same shuffled Sobol
+ * index as gj_rng_camera, each Owen-scrambled with its own seed, so that (x, y, lambda, u1, u2)
+ * of a pixel's 2^k aligned samples are one 5D net (each point uniform in [0,1)^5, its u1, u2
+ * independent of x, y, lambda and of the hashed dimensions). It serves the BSDF sample of the
+ * path's first vertex that is not smooth only (kernels/shade/bsdf_bounce.h, flag
+ * GJ_PATH_JOINT_USED: used once per path; the smooth vertices before it use no (u1, u2)).
+ * One wavelength per path leaves chroma noise where a path's brightness swings with that
+ * direction (a diffuse floor under glass: the caustic; glossy metal: the highlight), as the
+ * product of the direction's and the wavelength's variation; in one net the pairs
+ * (direction, wavelength) of a pixel are stratified jointly, not paired at random
+ * (bench/chroma.md). GJ_DIM_JOINT is the scramble's dimension id (an id no other dimension
+ * uses); -DGJ_DIM_JOINT=0: no joint pair, the sampling before (tests). */
+#ifndef GJ_DIM_JOINT
+#define GJ_DIM_JOINT 0x4a4f494eu
+#endif
+
+GJ_INLINE float2 gj_rng_joint(gj_rng r)
+{
+    uint sh = gj_pcg3d((uint3)(r.pixel, GJ_DIM_PIXEL, r.seed)).x;
+    uint2 s = gj_pcg3d((uint3)(r.pixel, GJ_DIM_JOINT, r.seed)).xy;
+    uint n = gj_shuffle_index(r.sample, sh);
+    uint x = gj_reverse_bits(gj_lk_scramble(gj_sobol3_reversed(n), s.x));
+    uint y = gj_reverse_bits(gj_lk_scramble(gj_sobol4_reversed(n), s.y));
     return (float2)(gj_u32_to_unit(x), gj_u32_to_unit(y));
 }
 
