@@ -9,9 +9,11 @@
  * samples of a pixel starting at a multiple of 2^k are a (0,k,2)-net in the
  * position and a (1,k,3)-net with the wavelength, and every single point is
  * uniform over the scrambles (the scramble adds a uniform seed), so the estimator
- * stays unbiased while its variance falls faster than 1/spp. The other
- * dimensions (gj_rng_1d, gj_rng_2d: light, BSDF, roulette) are independent
- * uniform numbers unless GJ_DIM_SOBOL_END says otherwise (below).
+ * stays unbiased while its variance falls faster than 1/spp. Dimensions 3 and 4
+ * of the same index (gj_rng_joint) serve the BSDF sample of the path's first
+ * vertex that is not smooth only (below). The other dimensions (gj_rng_1d,
+ * gj_rng_2d: light, BSDF, roulette) are independent uniform numbers unless
+ * GJ_DIM_SOBOL_END says otherwise (below).
  *
  * Hash: pcg3d of Jarzynski & Olano, "Hash Functions for GPU Rendering", JCGT
  * 2020. No loops with data-dependent trip counts (PoCL's vectorizer gives up on
