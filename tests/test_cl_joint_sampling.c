@@ -1,6 +1,7 @@
-/* The camera net's joint pair (kernels/sampling/rng.h gj_rng_joint: the BSDF sample of a
- * path's first vertex that is not smooth only, jointly stratified with the pixel position and
- * the wavelength) leaves the estimator unbiased: on the Cornell box of tests/data/render, as
+/* The camera net's joint numbers (kernels/sampling/rng.h gj_rng_joint: the BSDF sample of a
+ * path's first vertex that is not smooth only; gj_rng_joint_rr: the path's first Russian
+ * roulette; both jointly stratified with the pixel position and the wavelength) leave the
+ * estimator unbiased: on the Cornell box of tests/data/render, as
  * it is (diffuse) and with every material made a rough glTF metal (glossy first vertices),
  * the image mean and the mean of each quadrant agree with the sampling before
  * (-DGJ_DIM_JOINT=0) within 5 sigma, sigma estimated from two seeds of each (the pixels'

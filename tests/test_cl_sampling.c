@@ -204,12 +204,12 @@ static uint32_t sobol_ref(int s, unsigned a, const uint32_t *m_init, uint32_t n)
     return reverse32(x);
 }
 
-static void test_sobol_dimensions_3_4(void **state)
+static void test_sobol_dimensions_3_4_5(void **state)
 {
     (void)state;
     enum { N = 1 << 16 };
-    static const uint32_t m3[] = { 1, 3, 1 }, m4[] = { 1, 1, 1 }, m2[] = { 1, 3 };
-    uint32_t *idx = malloc(N * sizeof *idx), *out = malloc(2 * N * sizeof *out);
+    static const uint32_t m3[] = { 1, 3, 1 }, m4[] = { 1, 1, 1 }, m5[] = { 1, 1, 3, 3 }, m2[] = { 1, 3 };
+    uint32_t *idx = malloc(N * sizeof *idx), *out = malloc(4 * N * sizeof *out);
     assert_non_null(idx);
     assert_non_null(out);
     uint32_t x = 777u;
@@ -222,21 +222,23 @@ static void test_sobol_dimensions_3_4(void **state)
     cl_int st;
     cl_mem in = clCreateBuffer(cl.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, N * sizeof *idx, idx, &st);
     assert_int_equal(st, CL_SUCCESS);
-    run("sobol_dims34", out, 2 * N * sizeof *out, in, 0, 0, N);
+    run("sobol_dims345", out, 4 * N * sizeof *out, in, 0, 0, N);
     clReleaseMemObject(in);
     int bad = 0;
     for (int i = 0; i < N; i++)
-        bad += out[2 * i] != sobol_ref(3, 1, m3, idx[i]) || out[2 * i + 1] != sobol_ref(3, 2, m4, idx[i]);
-    printf("Sobol dimensions 3, 4: %d of %d indices differ from the recurrences\n", bad, N);
+        bad += out[4 * i] != sobol_ref(3, 1, m3, idx[i]) || out[4 * i + 1] != sobol_ref(3, 2, m4, idx[i]) ||
+               out[4 * i + 2] != sobol_ref(4, 1, m5, idx[i]);
+    printf("Sobol dimensions 3, 4, 5: %d of %d indices differ from the recurrences\n", bad, N);
     assert_int_equal(bad, 0);
     free(idx);
     free(out);
 }
 
-/* The joint pair (GJ_DIM_JOINT) with the wavelength's u: every aligned block of 2^k samples
- * of a pixel is stratified in u1 and in u2 alone ((0,k,1)-nets) and in (lambda, u1) as a
- * (2,k,2)-net, (lambda, u2) and (u1, u2) as (3,k,2)-nets (the t of Sobol dimensions 2-3,
- * 2-4 and 3-4, made by tools' recurrence up to k = 10). */
+/* The joint pair (gj_rng_joint) and roulette number (gj_rng_joint_rr) with the wavelength's
+ * u: every aligned block of 2^k samples of a pixel is stratified in u1, u2 and the roulette
+ * number alone ((0,k,1)-nets), in (lambda, u1) and (lambda, rr) as (2,k,2)-nets, in
+ * (lambda, u2) and (u1, u2) as (3,k,2)-nets (the t of Sobol dimensions 2-3, 2-5, 2-4 and 3-4,
+ * found by enumeration up to k = 10). */
 static int count_net(float (*s)[4], int n0, int k, int d0, int d1, int t)
 {
     static int cnt[1 << 10];
@@ -264,14 +266,14 @@ static void test_joint_pair_stratified(void **state)
             for (int k = 1; k <= K; k++)
                 for (int m = 0; m < (N * BLOCKS >> k); m++) {
                     const int n0 = m << k;
-                    /* 1D: u1 and u2 */
-                    for (int d = 1; d <= 2; d++) {
+                    /* 1D: u1, u2 and the roulette number */
+                    for (int d = 1; d <= 3; d++) {
                         static int c1[N];
                         memset(c1, 0, sizeof c1);
                         for (int i = n0; i < n0 + (1 << k); i++) c1[cell(s[i][d], k)]++;
                         for (int c = 0; c < (1 << k); c++) bad += c1[c] != 1;
                     }
-                    if (k >= 2) bad += count_net(s, n0, k, 0, 1, 2);
+                    if (k >= 2) bad += count_net(s, n0, k, 0, 1, 2) + count_net(s, n0, k, 0, 3, 2);
                     if (k >= 3) bad += count_net(s, n0, k, 0, 2, 3) + count_net(s, n0, k, 1, 2, 3);
                 }
         }
@@ -289,7 +291,7 @@ static void test_joint_pair_uniform_over_pixels(void **state)
     const cl_uint samples[] = { 0, 1, 5, 1000 };
     for (size_t j = 0; j < sizeof samples / sizeof *samples; j++) {
         run("joint_samples_pixels", s, sizeof(float[4]) * P, NULL, samples[j], 3, P);
-        for (int d = 1; d < 3; d++) {
+        for (int d = 1; d < 4; d++) {
             double mean = 0.0, corr = 0.0;
             int hist[BINS] = { 0 };
             for (int i = 0; i < P; i++) {
@@ -344,7 +346,7 @@ int main(void)
         cmocka_unit_test(test_sobol_dimensions),
         cmocka_unit_test(test_camera_samples_stratified),
         cmocka_unit_test(test_camera_samples_uniform_over_pixels),
-        cmocka_unit_test(test_sobol_dimensions_3_4),
+        cmocka_unit_test(test_sobol_dimensions_3_4_5),
         cmocka_unit_test(test_joint_pair_stratified),
         cmocka_unit_test(test_joint_pair_uniform_over_pixels),
         cmocka_unit_test(test_portable_bitreverse),

@@ -62,5 +62,6 @@
 #define GJ_PATH_CAMERA     64u  /* the ray is the camera ray (from the lens: tmin = 0) */
 #define GJ_PATH_SH_DEPOL  128u  /* the pending shadow ray's vertex was past a depolarizing vertex */
 #define GJ_PATH_JOINT_USED 256u /* the camera net's joint pair was used (sampling/rng.h gj_rng_joint) */
+#define GJ_PATH_JOINT_RR_USED 512u /* its roulette number was used (gj_rng_joint_rr) */
 
 #endif

@@ -210,6 +210,33 @@ GJ_INLINE uint gj_sobol4_reversed(uint n)
     return r;
 }
 
+/* Bit-reversed Sobol dimension 5 (Joe-Kuo d = 6: s = 4, a = 1, m = 1, 1, 3, 3), by nibbles. */
+__constant uint gj_sobol5_nibbles[8][16] = {
+    0x00000000u, 0x00000001u, 0x00000002u, 0x00000003u, 0x00000006u, 0x00000007u, 0x00000004u, 0x00000005u,
+    0x0000000cu, 0x0000000du, 0x0000000eu, 0x0000000fu, 0x0000000au, 0x0000000bu, 0x00000008u, 0x00000009u,
+    0x00000000u, 0x00000013u, 0x00000024u, 0x00000037u, 0x0000006au, 0x00000079u, 0x0000004eu, 0x0000005du,
+    0x000000dfu, 0x000000ccu, 0x000000fbu, 0x000000e8u, 0x000000b5u, 0x000000a6u, 0x00000091u, 0x00000082u,
+    0x00000000u, 0x00000107u, 0x0000020eu, 0x00000309u, 0x00000615u, 0x00000712u, 0x0000041bu, 0x0000051cu,
+    0x00000c28u, 0x00000d2fu, 0x00000e26u, 0x00000f21u, 0x00000a3du, 0x00000b3au, 0x00000833u, 0x00000934u,
+    0x00000000u, 0x00001379u, 0x000024fbu, 0x00003782u, 0x00006b6du, 0x00007814u, 0x00004f96u, 0x00005cefu,
+    0x0000ddd1u, 0x0000cea8u, 0x0000f92au, 0x0000ea53u, 0x0000b6bcu, 0x0000a5c5u, 0x00009247u, 0x0000813eu,
+    0x00000000u, 0x00010012u, 0x00020026u, 0x00030034u, 0x0006006cu, 0x0007007eu, 0x0004004au, 0x00050058u,
+    0x000c00d3u, 0x000d00c1u, 0x000e00f5u, 0x000f00e7u, 0x000a00bfu, 0x000b00adu, 0x00080099u, 0x0009008bu,
+    0x00000000u, 0x00130114u, 0x0024022au, 0x0037033eu, 0x006a067fu, 0x0079076bu, 0x004e0455u, 0x005d0541u,
+    0x00df0cf7u, 0x00cc0de3u, 0x00fb0eddu, 0x00e80fc9u, 0x00b50a88u, 0x00a60b9cu, 0x009108a2u, 0x008209b6u,
+    0x00000000u, 0x0107127eu, 0x020e26f5u, 0x0309348bu, 0x06156d78u, 0x07127f06u, 0x041b4b8du, 0x051c59f3u,
+    0x0c28d1f9u, 0x0d2fc387u, 0x0e26f70cu, 0x0f21e572u, 0x0a3dbc81u, 0x0b3aaeffu, 0x08339a74u, 0x0934880au,
+    0x00000000u, 0x1378136bu, 0x24f924ddu, 0x378137b6u, 0x6b6b6b01u, 0x7813786au, 0x4f924fdcu, 0x5cea5cb7u,
+    0xdddddd02u, 0xcea5ce69u, 0xf924f9dfu, 0xea5ceab4u, 0xb6b6b603u, 0xa5cea568u, 0x924f92deu, 0x813781b5u
+};
+
+GJ_INLINE uint gj_sobol5_reversed(uint n)
+{
+    uint r = 0u;
+    for (int c = 0; c < 8; c++) r ^= gj_sobol5_nibbles[c][(n >> (4 * c)) & 15u];
+    return r;
+}
+
 GJ_INLINE float gj_u32_to_unit(uint v)
 {
     return (float)(v >> 8) * (1.0f / 16777216.0f); /* 24 bits: [0, 1), never 1 */
@@ -268,6 +295,19 @@ GJ_INLINE float2 gj_rng_joint(gj_rng r)
     uint x = gj_reverse_bits(gj_lk_scramble(gj_sobol3_reversed(n), s.x));
     uint y = gj_reverse_bits(gj_lk_scramble(gj_sobol4_reversed(n), s.y));
     return (float2)(gj_u32_to_unit(x), gj_u32_to_unit(y));
+}
+
+/* Sobol dimension 5 of the same index: the path's first Russian roulette decision
+ * (kernels/shade/roulette.h, flag GJ_PATH_JOINT_RR_USED: once per path), so that of a
+ * pixel's samples that reach it with survival probability q, a share q survives up to the
+ * net's stratification instead of a binomial draw, jointly with the wavelength and the
+ * first direction. */
+GJ_INLINE float gj_rng_joint_rr(gj_rng r)
+{
+    uint sh = gj_pcg3d((uint3)(r.pixel, GJ_DIM_PIXEL, r.seed)).x;
+    uint s = gj_pcg3d((uint3)(r.pixel, GJ_DIM_JOINT + 1u, r.seed)).x;
+    uint n = gj_shuffle_index(r.sample, sh);
+    return gj_u32_to_unit(gj_reverse_bits(gj_lk_scramble(gj_sobol5_reversed(n), s)));
 }
 
 /* Dimensions below GJ_DIM_SOBOL_END are stratified per pixel like the camera

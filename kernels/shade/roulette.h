@@ -13,7 +13,7 @@
 /* Russian roulette after a non-diffuse scattering starts no earlier than this depth. */
 #define GJ_RR_DEPTH_GLOSSY 5
 
-GJ_FORCE_INLINE void gj_shade_roulette(const gj_scene_data *sd, const gj_shade_path *pt, gj_shade_scatter *sc)
+GJ_FORCE_INLINE void gj_shade_roulette(const gj_scene_data *sd, gj_shade_path *pt, gj_shade_scatter *sc)
 {
     int rr_depth = sd->fr->rr_depth;
     if (!(sc->alive && pt->depth >= (sc->diffuse_vertex ? rr_depth : max(rr_depth, GJ_RR_DEPTH_GLOSSY)))) return;
@@ -37,7 +37,11 @@ GJ_FORCE_INLINE void gj_shade_roulette(const gj_scene_data *sd, const gj_shade_p
         est *= n_in * n_in;
     }
     float q = fmin(est, 0.95f);
-    if (gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_RR)) >= q) sc->alive = 0;
+    /* the path's first roulette takes the camera net's number (sampling/rng.h) */
+    int joint = GJ_DIM_JOINT != 0u && !(pt->flags & GJ_PATH_JOINT_RR_USED);
+    float u = joint ? gj_rng_joint_rr(pt->rng) : gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_RR));
+    if (joint) pt->flags |= GJ_PATH_JOINT_RR_USED;
+    if (u >= q) sc->alive = 0;
     else sc->w /= q;
 }
 
