@@ -11,7 +11,8 @@
  * uniform over the scrambles (the scramble adds a uniform seed), so the estimator
  * stays unbiased while its variance falls faster than 1/spp. Dimensions 3 and 4
  * of the same index (gj_rng_joint) serve the BSDF sample of the path's first
- * vertex that is not smooth only (below). The other dimensions (gj_rng_1d,
+ * vertex that is not smooth only, dimension 5 (gj_rng_joint_rr) its first Russian
+ * roulette (below). The other dimensions (gj_rng_1d,
  * gj_rng_2d: light, BSDF, roulette) are independent uniform numbers unless
  * GJ_DIM_SOBOL_END says otherwise (below).
  *
