@@ -1,6 +1,7 @@
 /* Geometry on the device: the BVH (built here, host/geometry/bvh.h), its traversal copy
  * (nodes), the triangles in its leaf order (tris) and every per-triangle attribute in the
- * same order (tri_normals, tri_uvs, tri_mat); the scene's extent (camera framing, ray
+ * same order (tri_normals, tri_uvs with the two TEXCOORD sets of the triangle's material,
+ * tri_mat, tri_colors); the scene's extent (camera framing, ray
  * offsets, light power estimates). */
 #include <math.h>
 #include <stdint.h>
@@ -49,12 +50,16 @@ int gj_device_geometry(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *
     float *trav = malloc(trav_bytes), *packed = malloc(packed_bytes);
     float *nrm = malloc(nt * 12 * sizeof(float)), *uvs = malloc(nt * 12 * sizeof(float));
     int32_t *tmat = malloc(nt * sizeof(int32_t));
+    /* COLOR_0 per triangle corner when the scene has vertex colours, else one white element */
+    size_t ncol = scene->colors ? nt * 3 : 1;
+    float *cols = malloc((ncol ? ncol : 1) * 4 * sizeof(float));
     gj_host_array_own(&a->nodes, trav, trav_bytes);
     gj_host_array_own(&a->tris, packed, packed_bytes);
     gj_host_array_own(&a->tri_normals, nrm, nt * 12 * sizeof(float));
     gj_host_array_own(&a->tri_uvs, uvs, nt * 12 * sizeof(float));
     gj_host_array_own(&a->tri_mat, tmat, nt * sizeof(int32_t));
-    if (!trav || !packed || !nrm || !uvs || !tmat) {
+    gj_host_array_own(&a->tri_colors, cols, (ncol ? ncol : 1) * 4 * sizeof(float));
+    if (!trav || !packed || !nrm || !uvs || !tmat || !cols) {
         free(verts);
         gj_bvh_free(&bvh);
         return gj_scene_arrays_oom(scene, err, errlen);
@@ -63,17 +68,29 @@ int gj_device_geometry(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *
     gj_bvh_pack_triangles(&bvh, verts, packed);
     g->bvh_bytes_per_tri = (double)(trav_bytes + packed_bytes) / (double)nt;
 
+    if (!scene->colors) cols[0] = cols[1] = cols[2] = cols[3] = 1.0f;
+    /* the two UV slots of each triangle carry the TEXCOORD sets its material uses (gj_material_uv_sets) */
+    const float *slot_uvs[2] = {scene->texcoords0, scene->texcoords1};
+    int32_t slot_mat = -2;
     for (size_t i = 0; i < nt; i++) {
         uint32_t t = bvh.prim_order[i];
         int32_t mi = scene->tri_material[t];
         if (mi < 0 || (size_t)mi >= nm) mi = 0;
         tmat[i] = mi;
+        if (mi != slot_mat && scene->num_texcoord_sets > 2 && (size_t)mi < scene->num_materials) {
+            int sets[2];
+            gj_material_uv_sets(&scene->materials[mi], sets);
+            slot_uvs[0] = gj_scene_texcoords(scene, sets[0]);
+            slot_uvs[1] = gj_scene_texcoords(scene, sets[1]);
+            slot_mat = mi;
+        }
         for (int k = 0; k < 3; k++) {
             uint32_t vi = scene->indices[3 * t + k];
             memcpy(nrm + i * 12 + k * 4, scene->normals + 3 * (size_t)vi, 3 * sizeof(float));
             nrm[i * 12 + k * 4 + 3] = 0.0f;
-            memcpy(uvs + i * 12 + k * 2, scene->texcoords0 + 2 * (size_t)vi, 2 * sizeof(float));
-            memcpy(uvs + i * 12 + 6 + k * 2, scene->texcoords1 + 2 * (size_t)vi, 2 * sizeof(float));
+            memcpy(uvs + i * 12 + k * 2, slot_uvs[0] + 2 * (size_t)vi, 2 * sizeof(float));
+            memcpy(uvs + i * 12 + 6 + k * 2, slot_uvs[1] + 2 * (size_t)vi, 2 * sizeof(float));
+            if (scene->colors) memcpy(cols + (i * 3 + k) * 4, scene->colors + 4 * (size_t)vi, 4 * sizeof(float));
         }
     }
     free(verts);

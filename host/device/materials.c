@@ -13,12 +13,34 @@
 _Static_assert(sizeof(gj_gpu_material) == 208, "gj_gpu_material: host and kernel layouts must agree");
 
 /* A material's texture reference: its index (-1 when there is none or it is out of range),
- * TEXCOORD set (0 or 1) and transform. */
-static void texture_slot(const gj_scene *scene, const gj_texref *t, int *tex, int *texcoord, float xf[6])
+ * UV slot (0 or 1: which of the material's two TEXCOORD sets, gj_material_uv_sets; the set
+ * itself for a material whose textures use sets 0 and 1 only) and transform. */
+static void texture_slot(const gj_scene *scene, const int sets[2], const gj_texref *t, int *tex, int *texcoord,
+                         float xf[6])
 {
     *tex = (t->texture >= 0 && (size_t)t->texture < scene->num_textures) ? t->texture : -1;
-    *texcoord = t->texcoord == 1 ? 1 : 0;
+    *texcoord = gj_material_uv_slot(sets, t->texcoord);
     memcpy(xf, t->transform, 6 * sizeof(float));
+}
+
+/* Per material: whether a triangle of it has a vertex colour other than white (COLOR_0); one pass
+ * over the triangles. NULL (none) when the scene has no colours or out of memory (then 1 is
+ * returned in *oom). */
+static unsigned char *materials_with_vertex_colors(const gj_scene *scene, size_t nm, int *oom)
+{
+    *oom = 0;
+    if (!scene->colors) return NULL;
+    unsigned char *vc = calloc(nm ? nm : 1, 1);
+    if (!vc) { *oom = 1; return NULL; }
+    for (size_t t = 0; t < scene->num_triangles; t++) {
+        int32_t m = scene->tri_material[t];
+        if (m < 0 || (size_t)m >= nm || vc[m]) continue;
+        for (int k = 0; k < 3; k++) {
+            const float *c = scene->colors + 4 * (size_t)scene->indices[3 * t + k];
+            if (c[0] != 1.0f || c[1] != 1.0f || c[2] != 1.0f || c[3] != 1.0f) vc[m] = 1;
+        }
+    }
+    return vc;
 }
 
 int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *g, char *err, size_t errlen)
@@ -27,6 +49,9 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
     gj_gpu_material *mats = calloc(nm, sizeof(gj_gpu_material));
     if (!mats) return gj_scene_arrays_oom(scene, err, errlen);
     gj_host_array_own(&a->mats, mats, nm * sizeof(gj_gpu_material));
+    int oom;
+    unsigned char *vcol = materials_with_vertex_colors(scene, nm, &oom);
+    if (oom) return gj_scene_arrays_oom(scene, err, errlen);
     for (size_t m = 0; m < nm; m++) {
         gj_material src = gj_scene_material(scene, m);
         gj_gpu_material *d = &mats[m];
@@ -42,19 +67,23 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
         }
         float rough = fminf(fmaxf(src.roughness, 0.0f), 1.0f);
         if (src.double_sided) d->flags |= GJ_MAT_DOUBLE_SIDED;
+        if (vcol && vcol[m]) d->flags |= GJ_MAT_VERTEX_COLOR; /* COLOR_0 multiplies the base colour */
         if (src.alpha_mode == GJ_ALPHA_MASK) {
             d->flags |= GJ_MAT_ALPHA_MASK;
             g->optics_flags |= GJ_SCENE_HAS_CUTOUTS; /* shadow rays then test alpha */
         }
         d->alpha_cutoff = src.alpha_cutoff;
-        texture_slot(scene, &src.base_color_tex, &d->base_tex, &d->base_texcoord, d->tex_xf);
+        int sets[2];
+        gj_material_uv_sets(&src, sets);
+        texture_slot(scene, sets, &src.base_color_tex, &d->base_tex, &d->base_texcoord, d->tex_xf);
         /* metallicRoughnessTexture and emissiveTexture (kernels/materials/material_textures.h) */
         d->roughness = rough;
-        texture_slot(scene, &src.metallic_roughness_tex, &d->mr_tex, &d->mr_texcoord, d->mr_xf);
-        texture_slot(scene, &src.iridescence_thickness_tex, &d->irid_tex, &d->irid_texcoord, d->irid_xf);
-        texture_slot(scene, &src.emissive_tex, &d->emit_tex, &d->emit_texcoord, d->emit_xf);
+        texture_slot(scene, sets, &src.metallic_roughness_tex, &d->mr_tex, &d->mr_texcoord, d->mr_xf);
+        texture_slot(scene, sets, &src.iridescence_thickness_tex, &d->irid_tex, &d->irid_texcoord, d->irid_xf);
+        texture_slot(scene, sets, &src.emissive_tex, &d->emit_tex, &d->emit_texcoord, d->emit_xf);
         if (!(d->emit[3] > 0.0f)) d->emit_tex = -1;
         memcpy(d->emit_rgb, src.emissive, 3 * sizeof(float));
     }
+    free(vcol);
     return 0;
 }

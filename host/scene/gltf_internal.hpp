@@ -119,6 +119,9 @@ private:
     std::string path_;
 
     std::vector<float> pos_, nrm_, uv0_, uv1_;
+    std::vector<std::vector<float>> uvn_;         // TEXCOORD_2.. (uvn_[s - 2]), 2 per vertex, copies of set 0 where missing
+    std::vector<float> col_;                      // COLOR_0 as RGBA, 4 per vertex, once any primitive has one
+    bool any_col_ = false;                        // a primitive had COLOR_0 (col_ is kept from then on)
     std::vector<uint32_t> idx_;
     std::vector<int32_t> tri_mat_;
     std::vector<gj_material> mats_;

@@ -300,7 +300,7 @@ gj_texref Loader::texref(int index, int texcoord, const tinygltf::ExtensionMap &
     t.texture = index;
     t.texcoord = texcoord;
     if (const tinygltf::Value *tt = find_ext(ext, "KHR_texture_transform")) t = texref_transform(t, *tt, ctx);
-    if (t.texcoord < 0 || t.texcoord > 1) {
+    if (t.texcoord < 0 || t.texcoord > GJ_MAX_TEXCOORD) {
         warnings.push_back(strf("%s: TEXCOORD_%d is not supported, using TEXCOORD_0", ctx.c_str(), t.texcoord));
         t.texcoord = 0;
     }
@@ -566,6 +566,41 @@ void Loader::add_primitive(const Mat4 &world, int mesh_i, int prim_i)
     read_attr("NORMAL", TINYGLTF_TYPE_VEC3, N);
     read_attr("TEXCOORD_0", TINYGLTF_TYPE_VEC2, T0);
     read_attr("TEXCOORD_1", TINYGLTF_TYPE_VEC2, T1);
+    // TEXCOORD_2..: every set the primitive has (sets above are stored as the scene's texcoords_n)
+    std::vector<std::vector<double>> Tn;
+    for (int set = 2;; ++set) {
+        const std::string name = strf("TEXCOORD_%d", set);
+        if (attr(name.c_str()) < 0) {
+            // a gap (TEXCOORD_3 without TEXCOORD_2) is invalid glTF: sets past it are not read
+            for (const auto &kv : p.attributes)
+                if (kv.first.rfind("TEXCOORD_", 0) == 0 && atoi(kv.first.c_str() + 9) > set)
+                    warnings.push_back(strf("%s: %s ignored (no TEXCOORD_%d before it)", where.c_str(),
+                                            kv.first.c_str(), set));
+            break;
+        }
+        Tn.emplace_back();
+        read_attr(name.c_str(), TINYGLTF_TYPE_VEC2, Tn.back());
+    }
+    // COLOR_0 (glTF 2.0 s. 3.7.2.1: VEC3 or VEC4; float, normalized unsigned byte or short), linear RGB(A)
+    std::vector<double> C;
+    int c_comps = 0;
+    if (const int ci = attr("COLOR_0"); ci >= 0) {
+        if (static_cast<size_t>(ci) >= m_.accessors.size())
+            fail("%s: COLOR_0 accessor %d out of range (%zu accessors)", where.c_str(), ci, m_.accessors.size());
+        const tinygltf::Accessor &ca = m_.accessors[ci];
+        if (ca.type != TINYGLTF_TYPE_VEC3 && ca.type != TINYGLTF_TYPE_VEC4)
+            fail("accessor %d (COLOR_0 of %s): type must be VEC3 or VEC4", ci, where.c_str());
+        if (ca.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT &&
+            !(ca.normalized && (ca.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                                ca.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)))
+            fail("accessor %d (COLOR_0 of %s): componentType %d%s is not float or normalized unsigned byte/short",
+                 ci, where.c_str(), ca.componentType, ca.normalized ? "" : " (not normalized)");
+        c_comps = ca.type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
+        C = read_accessor(ci, ca.type, "COLOR_0 of " + where, true);
+        if (C.size() / c_comps != n)
+            fail("accessor %d (COLOR_0 of %s): count %zu differs from POSITION count %zu", ci, where.c_str(),
+                 C.size() / c_comps, n);
+    }
 
     std::vector<uint32_t> order;
     if (p.indices >= 0) {
@@ -640,8 +675,20 @@ void Loader::add_primitive(const Mat4 &world, int mesh_i, int prim_i)
 
     // The GJPT / KHR optics of the material: per-node copies, the medium's closedness.
     material = primitive_optics(material, world, wp, tris, where);
+    if (!C.empty() && static_cast<size_t>(material) < notes_.size()) {
+        const std::string note = "COLOR_0 (vertex colours, on some of its primitives): honoured (multiplies the base "
+                                 "colour, alpha too)";
+        std::vector<std::string> &nl = notes_[material];
+        if (std::find(nl.begin(), nl.end(), note) == nl.end()) nl.push_back(note);
+    }
 
     const size_t base = pos_.size() / 3;
+    // Sets and colours first seen on this primitive: the vertices before it get set 0's copy / white.
+    while (uvn_.size() < Tn.size()) uvn_.push_back(uv0_);
+    if (!C.empty() && !any_col_) {
+        col_.assign(base * 4, 1.0f);
+        any_col_ = true;
+    }
     const size_t ntri = tris.size() / 3;
     if (base + (N.empty() ? ntri * 3 : n) > 0xFFFFFFF0u) fail("%s: too many vertices in the scene", where.c_str());
     auto push_vertex = [&](size_t v, const double nrm[3]) {
@@ -653,6 +700,13 @@ void Loader::add_primitive(const Mat4 &world, int mesh_i, int prim_i)
         uv0_.push_back(v0);
         uv1_.push_back(T1.empty() ? u0 : static_cast<float>(T1[v * 2]));
         uv1_.push_back(T1.empty() ? v0 : static_cast<float>(T1[v * 2 + 1]));
+        for (size_t k = 0; k < uvn_.size(); ++k) {
+            uvn_[k].push_back(k < Tn.size() ? static_cast<float>(Tn[k][v * 2]) : u0);
+            uvn_[k].push_back(k < Tn.size() ? static_cast<float>(Tn[k][v * 2 + 1]) : v0);
+        }
+        if (any_col_)
+            for (int k = 0; k < 4; ++k)
+                col_.push_back(C.empty() ? 1.0f : (k < c_comps ? static_cast<float>(C[v * c_comps + k]) : 1.0f));
     };
     auto normalize = [](double v[3]) -> bool {
         double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -842,6 +896,15 @@ void Loader::to_scene(gj_scene *s) const
     s->normals = dup_array(nrm_);
     s->texcoords0 = dup_array(uv0_);
     s->texcoords1 = dup_array(uv1_);
+    if (!uvn_.empty()) {
+        std::vector<float> all;
+        for (const auto &set : uvn_) all.insert(all.end(), set.begin(), set.end());
+        s->num_texcoord_sets = 2 + uvn_.size();
+        s->texcoords_n = dup_array(all);
+    } else {
+        s->num_texcoord_sets = 2;
+    }
+    if (any_col_) s->colors = dup_array(col_);
     s->num_triangles = idx_.size() / 3;
     s->indices = dup_array(idx_);
     s->tri_material = dup_array(tri_mat_);

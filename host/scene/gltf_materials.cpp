@@ -205,6 +205,11 @@ void Loader::read_materials()
         note_texture(notes, "thicknessTexture", mat.thickness_tex, unused);
         note_texture(notes, "iridescenceTexture", mat.iridescence_tex, unused);
         note_texture(notes, "iridescenceThicknessTexture", mat.iridescence_thickness_tex, "honoured");
+        int uv_sets[2];
+        if (int nsets = gj_material_uv_sets(&mat, uv_sets); nsets > 2)
+            notes.push_back(strf("TEXCOORD sets: approximated: its textures use %d distinct sets; the renderer carries "
+                                 "two per material (TEXCOORD_%d, TEXCOORD_%d) and reads the others as TEXCOORD_%d",
+                                 nsets, uv_sets[0], uv_sets[1], uv_sets[0]));
         if (mat.alpha_mode == GJ_ALPHA_BLEND)
             notes.push_back("alphaMode BLEND: approximated: rendered OPAQUE (no blending by the base colour's alpha)");
         else if (mat.alpha_mode == GJ_ALPHA_MASK)

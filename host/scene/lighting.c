@@ -171,7 +171,7 @@ static double emitted_luminance(const gj_scene *s, size_t t, pyramid *pyr, int *
             if (pyramid_build(&s->textures[r->texture], pyr) != 0) return luminance(rgb); /* out of memory: the factor */
             *pyr_tex = r->texture;
         }
-        const float *uvs = r->texcoord == 1 ? s->texcoords1 : s->texcoords0;
+        const float *uvs = gj_scene_texcoords(s, r->texcoord);
         double uv[3][2];
         for (int k = 0; k < 3; k++) {
             const float *c = uvs ? &uvs[2 * s->indices[3 * t + k]] : (const float[2]){0, 0};

@@ -22,6 +22,8 @@ void gj_scene_free(gj_scene *scene)
     free(scene->normals);
     free(scene->texcoords0);
     free(scene->texcoords1);
+    free(scene->texcoords_n);
+    free(scene->colors);
     free(scene->indices);
     free(scene->tri_material);
     free(scene->materials);
@@ -200,7 +202,11 @@ int gj_scene_validate(const gj_scene *scene, char *err, size_t errlen)
     if (check_finite(scene, scene->positions, 3 * scene->num_vertices, "world position", err, errlen) ||
         check_finite(scene, scene->normals, 3 * scene->num_vertices, "world normal", err, errlen) ||
         check_finite(scene, scene->texcoords0, 2 * scene->num_vertices, "TEXCOORD_0", err, errlen) ||
-        check_finite(scene, scene->texcoords1, 2 * scene->num_vertices, "TEXCOORD_1", err, errlen)) {
+        check_finite(scene, scene->texcoords1, 2 * scene->num_vertices, "TEXCOORD_1", err, errlen) ||
+        (scene->texcoords_n && scene->num_texcoord_sets > 2 &&
+         check_finite(scene, scene->texcoords_n, 2 * (scene->num_texcoord_sets - 2) * scene->num_vertices,
+                      "TEXCOORD_2..", err, errlen)) ||
+        (scene->colors && check_finite(scene, scene->colors, 4 * scene->num_vertices, "COLOR_0", err, errlen))) {
         return -1;
     }
     for (size_t i = 0; i < 3 * scene->num_vertices; ++i)
@@ -237,4 +243,39 @@ int gj_scene_validate(const gj_scene *scene, char *err, size_t errlen)
         }
     }
     return 0;
+}
+
+const float *gj_scene_texcoords(const gj_scene *scene, int set)
+{
+    if (set == 1) return scene->texcoords1;
+    if (set >= 2 && scene->texcoords_n && (size_t)set < scene->num_texcoord_sets)
+        return scene->texcoords_n + (size_t)(set - 2) * scene->num_vertices * 2;
+    return scene->texcoords0;
+}
+
+int gj_material_uv_sets(const gj_material *m, int sets[2])
+{
+    const gj_texref *const refs[] = GJ_MATERIAL_TEXREFS(m);
+    int used[2] = {-1, -1}, n = 0, high = 0;
+    for (size_t i = 0; i < sizeof refs / sizeof refs[0]; i++) {
+        const gj_texref *r = refs[i];
+        if (r == &m->occlusion_tex || r->texture < 0) continue; /* occlusion: not sampled (docs/materials.md) */
+        int t = r->texcoord;
+        if (t == used[0] || t == used[1]) continue;
+        if (t > 1) high = 1;
+        if (n < 2) used[n] = t;
+        n++;
+    }
+    sets[0] = 0;
+    sets[1] = 1;
+    if (high) { /* a set above 1: the slots carry the sets used, in the order first referenced */
+        sets[0] = used[0];
+        sets[1] = used[1] >= 0 ? used[1] : used[0];
+    }
+    return n;
+}
+
+int gj_material_uv_slot(const int sets[2], int texcoord)
+{
+    return texcoord == sets[1] && texcoord != sets[0] ? 1 : 0;
 }

@@ -106,6 +106,13 @@ typedef struct gj_scene {
     float *normals;           /* 3 per vertex, unit (generated where the file has none) */
     float *texcoords0;        /* 2 per vertex (zeros where missing) */
     float *texcoords1;        /* 2 per vertex (copy of set 0 where missing) */
+    size_t num_texcoord_sets; /* TEXCOORD sets stored: 2 (sets 0, 1), or more with texcoords_n (0 = 2: scenes
+                                 made by hand) */
+    float *texcoords_n;       /* sets 2..num_texcoord_sets-1, each 2 per vertex: set s of vertex v at
+                                 texcoords_n[((s - 2) * num_vertices + v) * 2] (copy of set 0 where a
+                                 primitive lacks it); NULL when no primitive has TEXCOORD_2 */
+    float *colors;            /* COLOR_0, 4 per vertex, linear RGBA (VEC3: alpha 1; white where a primitive
+                                 has none); NULL when no primitive has COLOR_0 */
     size_t num_triangles;
     uint32_t *indices;        /* 3 per triangle */
     int32_t *tri_material;    /* per triangle, index into materials; primitives without a material
@@ -137,6 +144,21 @@ typedef struct gj_scene {
      * newline-separated (render --material-report). */
     char **material_notes;
 } gj_scene;
+
+/* The highest TEXCOORD set a texture reference may name (higher ones fall back to set 0 with a warning). */
+#define GJ_MAX_TEXCOORD 15
+
+/* Set `set` of TEXCOORD (2 floats per vertex): texcoords0/1 or a set of texcoords_n; set 0 where the
+ * scene has no such set. */
+const float *gj_scene_texcoords(const gj_scene *scene, int set);
+
+/* The two TEXCOORD sets of material m that the device's two UV slots carry (host/device/geometry.c,
+ * materials.c): {0, 1} when every texture the renderer samples uses set 0 or 1, else the first two
+ * distinct sets its texture references use. Returns how many distinct sets they use (a third one and
+ * more are read from slot 0: the material report says so). */
+int gj_material_uv_sets(const gj_material *m, int sets[2]);
+/* The slot (0 or 1) of TEXCOORD set `texcoord` for the sets of gj_material_uv_sets. */
+int gj_material_uv_slot(const int sets[2], int texcoord);
 
 /* Options of gj_scene_load_gltf_opts. */
 typedef struct gj_scene_load_options {

@@ -12,8 +12,10 @@
  *     its unpolarized transmittance; at most GJ_AOV_MAX_DELTA delta vertices (what is left
  *     beyond adds 0). The normal is the shading normal turned toward the ray, blended by
  *     the probability of each vertex's non-delta part. The environment has albedo 0 and
- *     normal 0 (OIDN's "no surface"); the back face of a one-sided material, which the path
- *     tracer renders black, has albedo 0 and its normal. */
+ *     normal 0 (OIDN's "no surface"). A back face is the same material seen from its side
+ *     (doubleSided is not a culling rule here: shade/surface.h gj_shade_scatters), but
+ *     the back face of a one-sided emitter, which the path tracer renders black, has
+ *     albedo 0 and its normal. */
 #ifndef GJ_AOV_AOV_TRACE_H
 #define GJ_AOV_AOV_TRACE_H
 
@@ -55,7 +57,7 @@ GJ_INLINE int gj_aov_closest_surface(const gj_scene_data *sd, float3 org, float3
     for (int k = 0; k < GJ_AOV_MAX_SEGMENTS; k++) {
         if (!gj_bvh_closest(sd->nodes, org, dir, tmin, INFINITY, h)) return 0;
         int m = sd->tri_mat[h->prim];
-        if (!gj_mat_cut_out(&sd->mats[m], sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v)) return 1;
+        if (!gj_mat_cut_out(&sd->mats[m], sd->textures, sd->texels, sd->tri_uvs, sd->tri_colors, h->prim, h->u, h->v)) return 1;
         tmin = h->t + sd->fr->ray_eps;
     }
     return 0;
@@ -112,8 +114,9 @@ GJ_INLINE void gj_aov_trace(const gj_scene_data *sd, __global const float4 *f0_t
         }
         int boundary = opt->flags & GJ_OPT_MEDIUM;
         __global const gj_gpu_bsdf *rec = &sd->bsdfs[m];
-        if (!front && !boundary && !(sd->mats[m].flags & GJ_MAT_DOUBLE_SIDED) && !(rec->transmission > 0.0f)) {
-            acc->normal += mass * nf;   /* a one-sided back face: black (shade/surface.h) */
+        if (!front && (sd->mats[m].flags & (GJ_MAT_EMISSIVE | GJ_MAT_DOUBLE_SIDED)) == GJ_MAT_EMISSIVE && !boundary &&
+            !(rec->transmission > 0.0f)) {
+            acc->normal += mass * nf;   /* a one-sided emitter's back face: black (shade/surface.h) */
             break;
         }
         gj_aov_albedo a;

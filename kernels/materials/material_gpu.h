@@ -16,6 +16,7 @@
 #define GJ_MAT_DOUBLE_SIDED 1
 #define GJ_MAT_ALPHA_MASK   2
 #define GJ_MAT_EMISSIVE     4
+#define GJ_MAT_VERTEX_COLOR 8   /* COLOR_0 (tri_colors) multiplies baseColor, alpha included */
 
 typedef struct gj_gpu_material {
     float base[4];        /* sigmoid c0, c1, c2 of baseColorFactor; [3] = baseColor alpha */
@@ -23,7 +24,7 @@ typedef struct gj_gpu_material {
     float base_rgb[4];    /* baseColorFactor (for textured colours) */
     float tex_xf[6];      /* KHR_texture_transform of the base-colour texture (2x3) */
     int base_tex;         /* index into the texture table, -1: none */
-    int base_texcoord;    /* TEXCOORD set (0 or 1) */
+    int base_texcoord;    /* UV slot (0 or 1) of tri_uvs: the material's TEXCOORD set (host/device/geometry.c) */
     int flags;            /* GJ_MAT_* */
     float alpha_cutoff;
     float roughness;      /* roughnessFactor clamped to [0, 1], times the texture's G per hit (the

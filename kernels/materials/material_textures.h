@@ -13,6 +13,7 @@
 #include "compat.h"
 #include "materials/material_gpu.h"
 #include "materials/texture.h"
+#include "materials/vertex_color.h"
 #include "spectral/uplift.h"
 
 /* The (B, G) texel of the metallic-roughness texture at barycentrics (u, v) of prim
@@ -30,8 +31,8 @@ GJ_INLINE float2 gj_mat_mr_texel(__global const gj_gpu_material *mat, __global c
  * out (baseColorFactor.a times the base-colour texture's alpha below alphaCutoff), so
  * rays (camera, extension and shadow alike) go on through it. */
 GJ_INLINE int gj_mat_cut_out(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
-                                 __global const uchar4 *texels, __global const float2 *tri_uvs, int prim, float u,
-                                 float v)
+                                 __global const uchar4 *texels, __global const float2 *tri_uvs,
+                                 __global const float4 *tri_colors, int prim, float u, float v)
 {
     if (!(mat->flags & GJ_MAT_ALPHA_MASK)) return 0;
     float a = mat->base[3];
@@ -39,6 +40,7 @@ GJ_INLINE int gj_mat_cut_out(__global const gj_gpu_material *mat, __global const
         float2 uv = gj_tex_uv(tri_uvs, prim, mat->base_texcoord, mat->tex_xf, u, v);
         a *= gj_tex_sample_srgb(texels, textures[mat->base_tex], uv).w;
     }
+    if (mat->flags & GJ_MAT_VERTEX_COLOR) a *= gj_vertex_color(tri_colors, prim, u, v).w;   /* COLOR_0 alpha */
     return a < mat->alpha_cutoff;
 }
 

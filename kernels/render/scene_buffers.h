@@ -16,6 +16,7 @@
     X(tri_normals, float4, "normals")                /* 3 vertex normals per triangle */            \
     X(tri_uvs, float2, "texture coordinates")        /* TEXCOORD_0 x3, TEXCOORD_1 x3 */             \
     X(tri_mat, int, "triangle materials")            /* material index per triangle */              \
+    X(tri_colors, float4, "vertex colours")          /* COLOR_0 x3 per triangle (1 when unused) */  \
     X(tri_light, int, "triangle lights")             /* light table entry per triangle, -1 */       \
     X(mats, gj_gpu_material, "materials")            /* materials/material_gpu.h */                 \
     X(textures, gj_gpu_texture, "texture table")     /* materials/material_gpu.h */                 \

@@ -1,10 +1,11 @@
 /* The hit of a path's segment (shade stage): its geometry and material, the base colour
- * (texture sampled per hit), and the two kinds of surface a path passes without scattering:
+ * (texture and COLOR_0 per hit), and the two kinds of surface a path passes without scattering:
  * an alpha-MASK cut-out and a sheet (a thin optical element, render/sheet.h). */
 #ifndef GJ_SHADE_SURFACE_H
 #define GJ_SHADE_SURFACE_H
 
 #include "materials/texture.h"
+#include "materials/vertex_color.h"
 #include "render/sheet.h"
 #include "shade/shade_path.h"
 
@@ -36,6 +37,10 @@ GJ_FORCE_INLINE void gj_shade_hit_setup(const gj_scene_data *sd, const gj_shade_
         float2 uvx = (float2)(mat->tex_xf[0] * uv.x + mat->tex_xf[1] * uv.y + mat->tex_xf[2],
                               mat->tex_xf[3] * uv.x + mat->tex_xf[4] * uv.y + mat->tex_xf[5]);
         h->texc = gj_tex_sample_srgb(sd->texels, sd->textures[mat->base_tex], uvx);
+    }
+    if (mat->flags & GJ_MAT_VERTEX_COLOR) {   /* COLOR_0 x baseColor (materials/vertex_color.h) */
+        h->texc *= gj_vertex_color(sd->tri_colors, prim, u, v);
+        h->textured = 1;
     }
 }
 
@@ -81,14 +86,18 @@ GJ_FORCE_INLINE void gj_shade_sheet(const gj_scene_data *sd, gj_shade_path *pt, 
     gj_set_flags(pt->ps, pt->flags | GJ_PATH_EXTEND);
 }
 
-/* Whether the path scatters at the hit: not at the back face of a one-sided material
- * (black; glass and medium boundaries are two-sided: their back face is their inside),
- * not past max_depth. */
+/* Whether the path scatters at the hit: not past max_depth, and not at the back face of a
+ * one-sided emitter. glTF's `doubleSided: false` is back-face culling, a rasterizer's
+ * visibility rule; a path tracer does not cull (the face blocks light either way), so the
+ * back face of an opaque material is the same material seen from that side (the BSDF
+ * takes its side from wo, materials/bsdf.h). An emissive one-sided material is a one-sided
+ * area light: it emits from its front face only (shade/emission.h) and its back face is
+ * black (the benchmark's area emitters, ../shared/bench/SCENES.md). docs/scenes.md. */
 GJ_INLINE int gj_shade_scatters(const gj_scene_data *sd, const gj_shade_path *pt, const gj_shade_hit *h)
 {
-    int boundary = h->opt->flags & GJ_OPT_MEDIUM;
-    if (!h->front && !boundary && !(h->m->flags & GJ_MAT_DOUBLE_SIDED) && !(sd->bsdfs[h->mat].transmission > 0.0f))
-        return 0;
+    if (!h->front && (h->m->flags & (GJ_MAT_EMISSIVE | GJ_MAT_DOUBLE_SIDED)) == GJ_MAT_EMISSIVE &&
+        !(h->opt->flags & GJ_OPT_MEDIUM) && !(sd->bsdfs[h->mat].transmission > 0.0f))
+        return 0;   /* (glass and medium boundaries: their back face is their inside) */
     return !(sd->fr->max_depth >= 0 && pt->depth >= sd->fr->max_depth);
 }
 

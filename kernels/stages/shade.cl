@@ -5,7 +5,7 @@
  *  3. gj_shade_cut_out         an alpha-MASK cut-out lets the ray go on (no vertex);
  *     gj_shade_sheet           a sheet (thin optical element) lets it go on with its Jones matrix;
  *  4. gj_shade_emission        a front-face emitter adds its emission (MIS-weighted);
- *  5. gj_shade_scatters        a one-sided back face is black, max_depth ends the path;
+ *  5. gj_shade_scatters        max_depth ends the path (every face scatters: doubleSided, surface.h);
  *  6. gj_shade_medium_boundary a medium's boundary: smooth dielectric, medium stack;
  *     or gj_shade_next_event   next-event estimation, prepared for the shadow stage,
  *     and gj_shade_bsdf_bounce one BSDF lobe sampled, the path state updated;

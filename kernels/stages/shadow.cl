@@ -65,7 +65,7 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
             gj_hit hit;
             if (!gj_bvh_closest(nodes, org, dir, tmin, tmax, &hit)) break;
             int m = tri_mat[hit.prim];
-            if (gj_mat_cut_out(&mats[m], textures, texels, tri_uvs, hit.prim, hit.u, hit.v)) {
+            if (gj_mat_cut_out(&mats[m], textures, texels, tri_uvs, tri_colors, hit.prim, hit.u, hit.v)) {
                 tmin = hit.t + fr->ray_eps;
                 continue;
             }

@@ -19,6 +19,23 @@ typedef struct gj_test_quad {
 const char *gj_test_write_quads(const char *dir, const char *name, const gj_test_quad *quads, size_t n,
                                 const char *materials_json, const char *extra_json, const char *prim_ext_json);
 
+/* One vertex attribute of gj_test_write_quad_attrs: name ("COLOR_0", "TEXCOORD_2"), accessor type
+ * ("VEC2", "VEC3", "VEC4"), componentType (5126 float, 5121 unsigned byte, 5123 unsigned short), normalized,
+ * and the values at the quad's 4 corners (integers already scaled: 255 is 1 as a normalized byte). */
+typedef struct gj_test_attr {
+    const char *name;
+    const char *type;
+    int component_type;
+    int normalized;
+    double v[4][4];
+} gj_test_attr;
+
+/* Writes dir/name.gltf and dir/name.bin: one quad (corners p, counter-clockwise seen from the front,
+ * indices 0 1 2, 0 2 3) with POSITION and the given attributes, material 0 of materials_json; extra_json
+ * as in gj_test_write_quads. Returns the .gltf path (static buffer). */
+const char *gj_test_write_quad_attrs(const char *dir, const char *name, const float p[4][3], const gj_test_attr *attrs,
+                                     size_t na, const char *materials_json, const char *extra_json);
+
 /* The six faces of the box [lo, hi], facing out, all with material m. */
 void gj_test_box_quads(const float lo[3], const float hi[3], int m, gj_test_quad out[6]);
 
