@@ -313,6 +313,87 @@ static void test_khronos_vertex_colors_and_uv_sets(void **state)
     gj_scene_free(&s);
 }
 
+/* KHR_materials_unlit: the quad shows its base colour whatever the light: equal to the Lambertian of that
+ * colour under a white environment (what it reflects), and the same image with or without the environment. */
+static void test_unlit(void **state)
+{
+    (void)state;
+    const char *dir = gj_test_temp_dir("gltf_unlit");
+    gj_camera cam = test_camera();
+    gj_scene ref, s;
+    load(write_lambert(dir, "lambert", 1, 0.8f, 0.3f, 0.1f, NULL, 0, ""), &ref);
+    float p[4][3];
+    quad_corners(0, p); /* seen from behind: unlit shows from both sides */
+    load(gj_test_write_quad_attrs(dir, "unlit", p, NULL, 0,
+                                  "[{\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.8,0.3,0.1,1]},"
+                                  "\"extensions\":{\"KHR_materials_unlit\":{}}}]",
+                                  "\"extensionsUsed\":[\"KHR_materials_unlit\"]"),
+         &s);
+    assert_null(s.warnings);
+    assert_int_equal(s.materials[0].unlit, 1);
+    float *ri = render(&ref, &cam, 1.0f, 64), *u1 = render(&s, &cam, 1.0f, 64), *u0 = render(&s, &cam, 0.0f, 64);
+    double rm[3], m1[3], m0[3];
+    mean_rgb(ri, 0, W, rm);
+    mean_rgb(u1, 0, W, m1);
+    mean_rgb(u0, 0, W, m0);
+    printf("unlit 0.8 0.3 0.1: %.4f %.4f %.4f (environment 0: %.4f %.4f %.4f), Lambert under white %.4f %.4f %.4f\n",
+           m1[0], m1[1], m1[2], m0[0], m0[1], m0[2], rm[0], rm[1], rm[2]);
+    assert_true(max_abs_diff(m1, m0) == 0.0);
+    /* the emitter's spectrum is the uplift of rgb / (2 max) scaled, the reflectance the uplift of rgb: the
+     * same colour up to the uplift's round trip (and the same wavelengths per sample) */
+    assert_true(max_abs_diff(m1, rm) < 0.01);
+    free(ri); free(u1); free(u0);
+    gj_scene_free(&ref);
+    gj_scene_free(&s);
+    gj_test_remove_dir(dir);
+}
+
+/* alphaMode BLEND: a black quad of alpha 0.25 over the left half of a white Lambertian, lit by a directional
+ * light along the view (E = 1 lux: the white quad's radiance is 1/pi) and nothing else. Camera rays see the
+ * white quad behind with probability 0.75 and its shadow rays pass the blend quad with 0.75 of the light:
+ * left / right = 0.5625 (opaque: 0; a shadow ray blocked: 0; passed whole: 0.75). */
+static void test_alpha_blend(void **state)
+{
+    (void)state;
+    const char *dir = gj_test_temp_dir("gltf_blend");
+    gj_camera cam = test_camera();
+    gj_test_quad q[2] = {
+        {{{-1, -1, -2}, {1, -1, -2}, {1, 1, -2}, {-1, 1, -2}}, 0},
+        {{{-1, -1, -1.5f}, {0, -1, -1.5f}, {0, 1, -1.5f}, {-1, 1, -1.5f}}, 1},
+    };
+    const char *mats = "[{\"pbrMetallicRoughness\":{\"baseColorFactor\":[1,1,1,1],\"metallicFactor\":0,"
+                       "\"roughnessFactor\":1},\"extensions\":{\"KHR_materials_specular\":{\"specularFactor\":0}}},"
+                       "{\"alphaMode\":\"BLEND\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0,0,0,0.25],"
+                       "\"metallicFactor\":0,\"roughnessFactor\":1},"
+                       "\"extensions\":{\"KHR_materials_specular\":{\"specularFactor\":0}}}]";
+    gj_scene s;
+    load(gj_test_write_quads(dir, "blend", q, 2, mats, kSpecularExt, NULL), &s);
+    assert_int_equal(s.materials[1].alpha_mode, GJ_ALPHA_BLEND);
+    gj_light sun;
+    memset(&sun, 0, sizeof sun);
+    sun.type = GJ_LIGHT_DIRECTIONAL;
+    sun.color[0] = sun.color[1] = sun.color[2] = 1.0f;
+    sun.intensity = 1.0f;
+    sun.direction[2] = -1.0f;
+    s.lights = &sun;
+    s.num_lights = 1;
+    float *img = render(&s, &cam, 0.0f, 256);
+    double ml[3], mr[3];
+    mean_rgb(img, 0, W / 2 - 2, ml);
+    mean_rgb(img, W / 2 + 2, W, mr);
+    free(img);
+    s.lights = NULL;
+    s.num_lights = 0;
+    printf("BLEND alpha 0.25: left %.4f, right %.4f (1/pi = %.4f): left / right %.4f (want 0.5625)\n", ml[1], mr[1],
+           1.0 / M_PI, ml[1] / mr[1]);
+    gj_test_assert_close(mr[1], 1.0 / M_PI, 0.01 / M_PI * 2);
+    /* the camera's pass or stop is a Bernoulli(0.75) per sample: 256 spp x 96 pixels, sigma 0.3% of 0.75;
+     * with the film's colour noise, 2% of the ratio is > 4 sigma */
+    gj_test_assert_close(ml[1] / mr[1], 0.5625, 0.5625 * 0.02);
+    gj_scene_free(&s);
+    gj_test_remove_dir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -320,6 +401,8 @@ int main(void)
         cmocka_unit_test(test_vertex_colors),
         cmocka_unit_test(test_texcoord_sets),
         cmocka_unit_test(test_khronos_vertex_colors_and_uv_sets),
+        cmocka_unit_test(test_unlit),
+        cmocka_unit_test(test_alpha_blend),
     };
     return cmocka_run_group_tests(tests, gj_test_cl_setup, gj_test_cl_teardown);
 }

@@ -71,7 +71,11 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
         if (src.alpha_mode == GJ_ALPHA_MASK) {
             d->flags |= GJ_MAT_ALPHA_MASK;
             g->optics_flags |= GJ_SCENE_HAS_CUTOUTS; /* shadow rays then test alpha */
+        } else if (src.alpha_mode == GJ_ALPHA_BLEND) {
+            d->flags |= GJ_MAT_ALPHA_BLEND;          /* stochastic transparency (shade/surface.h) */
+            g->optics_flags |= GJ_SCENE_HAS_CUTOUTS; /* shadow rays pass 1 - alpha (stages/shadow.cl) */
         }
+        if (src.unlit) d->flags |= GJ_MAT_UNLIT;     /* shade/unlit.h */
         d->alpha_cutoff = src.alpha_cutoff;
         int sets[2];
         gj_material_uv_sets(&src, sets);

@@ -117,6 +117,7 @@ const char *const kSupportedExtensions[] = {
     "KHR_materials_volume",
     "KHR_materials_dispersion",
     "KHR_materials_iridescence",
+    "KHR_materials_unlit", // the base colour as emission (kernels/shade/unlit.h)
     "KHR_texture_transform",
     "KHR_mesh_quantization", // every component type is read, normalized or not
     "KHR_materials_variants", // gltf_variants.cpp (render --variant)

@@ -53,7 +53,9 @@ std::string extension_note(const std::string &e, const gj_material &mat)
     if (e == "KHR_materials_clearcoat") return e + ": ignored: rendered without the clearcoat layer";
     if (e == "KHR_materials_sheen") return e + ": ignored: rendered without the sheen lobe";
     if (e == "KHR_materials_anisotropy") return e + ": ignored: roughness is isotropic";
-    if (e == "KHR_materials_unlit") return e + ": ignored: shaded as a lit material, not its base colour alone";
+    if (e == "KHR_materials_unlit")
+        return e + ": honoured (the base colour, texture and COLOR_0 included, is the surface's emitted radiance; it "
+                   "scatters nothing, is not sampled as a light, and ignores emissiveFactor)";
     if (e == "KHR_materials_diffuse_transmission") return e + ": ignored: no diffuse transmission";
     if (e == "KHR_materials_pbrSpecularGlossiness")
         return e + ": ignored: the material's pbrMetallicRoughness is used";
@@ -140,6 +142,7 @@ void Loader::read_materials()
             ext_rgb(*e, "attenuationColor", mat.attenuation_color);
             ext_tex(*e, "thicknessTexture", mat.thickness_tex);
         }
+        if (find_ext(src.extensions, "KHR_materials_unlit")) mat.unlit = 1;
         if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_dispersion"))
             mat.dispersion = static_cast<float>(num(*e, "dispersion", 0.0));
         if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_iridescence")) {
@@ -196,7 +199,8 @@ void Loader::read_materials()
         note_texture(notes, "normalTexture", mat.normal_tex,
                      "ignored: read, not used (shading normals are the mesh's)");
         note_texture(notes, "occlusionTexture", mat.occlusion_tex,
-                     "ignored: read, not used (the path tracer's own occlusion replaces it)");
+                     "ignored on purpose: a path tracer computes occlusion itself (baked ambient occlusion would "
+                     "darken it twice)");
         note_texture(notes, "emissiveTexture", mat.emissive_tex,
                      emits ? "honoured" : "ignored: emissiveFactor is 0");
         note_texture(notes, "transmissionTexture", mat.transmission_tex, unused);
@@ -211,7 +215,8 @@ void Loader::read_materials()
                                  "two per material (TEXCOORD_%d, TEXCOORD_%d) and reads the others as TEXCOORD_%d",
                                  nsets, uv_sets[0], uv_sets[1], uv_sets[0]));
         if (mat.alpha_mode == GJ_ALPHA_BLEND)
-            notes.push_back("alphaMode BLEND: approximated: rendered OPAQUE (no blending by the base colour's alpha)");
+            notes.push_back("alphaMode BLEND: honoured (stochastic transparency: the surface is there with probability "
+                            "alpha, camera and extension rays pass it otherwise; shadow rays pass 1 - alpha of the light)");
         else if (mat.alpha_mode == GJ_ALPHA_MASK)
             notes.push_back(strf("alphaMode MASK: honoured (cut-out below alphaCutoff %g)", mat.alpha_cutoff));
         if (mat.optics.flags & GJ_OPTICS_ELEMENT_FROM_EXTRAS)

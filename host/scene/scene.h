@@ -62,6 +62,7 @@ typedef struct gj_material {
     gj_texref specular_color_tex;         /* KHR_materials_specular, RGB (sRGB-encoded) */
     gj_texref thickness_tex;              /* KHR_materials_volume, G = thickness */
     gj_texref iridescence_tex;            /* KHR_materials_iridescence, R = factor */
+    int32_t unlit;                        /* KHR_materials_unlit: emits the base colour, scatters nothing */
     /* Polarization optics (host/scene/optics.h, docs/extensions/): GJPT_materials_optical_element,
      * GJPT_materials_medium (or KHR_materials_volume/ior/dispersion mapped onto a medium),
      * GJPT_materials_conductor, GJPT_emitter_polarization, and the bench scenes' polarizer /

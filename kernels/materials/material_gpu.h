@@ -17,6 +17,8 @@
 #define GJ_MAT_ALPHA_MASK   2
 #define GJ_MAT_EMISSIVE     4
 #define GJ_MAT_VERTEX_COLOR 8   /* COLOR_0 (tri_colors) multiplies baseColor, alpha included */
+#define GJ_MAT_ALPHA_BLEND  16  /* alphaMode BLEND: stochastic transparency (materials/material_textures.h) */
+#define GJ_MAT_UNLIT        32  /* KHR_materials_unlit: emits its base colour, scatters nothing (shade/unlit.h) */
 
 typedef struct gj_gpu_material {
     float base[4];        /* sigmoid c0, c1, c2 of baseColorFactor; [3] = baseColor alpha */

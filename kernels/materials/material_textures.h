@@ -27,21 +27,51 @@ GJ_INLINE float2 gj_mat_mr_texel(__global const gj_gpu_material *mat, __global c
     return (float2)(t.z, t.y);
 }
 
-/* Alpha MASK (glTF 2.0 s. 3.9.4): 1 when the hit at barycentrics (u, v) of prim is cut
- * out (baseColorFactor.a times the base-colour texture's alpha below alphaCutoff), so
- * rays (camera, extension and shadow alike) go on through it. */
-GJ_INLINE int gj_mat_cut_out(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
-                                 __global const uchar4 *texels, __global const float2 *tri_uvs,
-                                 __global const float4 *tri_colors, int prim, float u, float v)
+/* The material's alpha at barycentrics (u, v) of prim: baseColorFactor.a times the base-colour
+ * texture's alpha and COLOR_0's alpha (glTF 2.0 s. 3.9.2). */
+GJ_INLINE float gj_mat_alpha(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+                             __global const uchar4 *texels, __global const float2 *tri_uvs,
+                             __global const float4 *tri_colors, int prim, float u, float v)
 {
-    if (!(mat->flags & GJ_MAT_ALPHA_MASK)) return 0;
     float a = mat->base[3];
     if (mat->base_tex >= 0) {
         float2 uv = gj_tex_uv(tri_uvs, prim, mat->base_texcoord, mat->tex_xf, u, v);
         a *= gj_tex_sample_srgb(texels, textures[mat->base_tex], uv).w;
     }
     if (mat->flags & GJ_MAT_VERTEX_COLOR) a *= gj_vertex_color(tri_colors, prim, u, v).w;   /* COLOR_0 alpha */
-    return a < mat->alpha_cutoff;
+    return a;
+}
+
+/* Alpha MASK (glTF 2.0 s. 3.9.4): 1 when the hit at barycentrics (u, v) of prim is cut
+ * out (its alpha below alphaCutoff), so rays (camera, extension and shadow alike) go on
+ * through it. */
+GJ_INLINE int gj_mat_cut_out(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+                                 __global const uchar4 *texels, __global const float2 *tri_uvs,
+                                 __global const float4 *tri_colors, int prim, float u, float v)
+{
+    if (!(mat->flags & GJ_MAT_ALPHA_MASK)) return 0;
+    return gj_mat_alpha(mat, textures, texels, tri_uvs, tri_colors, prim, u, v) < mat->alpha_cutoff;
+}
+
+/* The fraction of a shadow ray's light that passes the hit: 1 where MASK cuts it out, 1 - alpha
+ * for alphaMode BLEND (the expectation of the stochastic transparency of camera and extension
+ * rays, shade/surface.h: the surface is there with probability alpha), else 0 (it blocks). */
+GJ_INLINE float gj_mat_pass_fraction(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+                                     __global const uchar4 *texels, __global const float2 *tri_uvs,
+                                     __global const float4 *tri_colors, int prim, float u, float v)
+{
+    if (!(mat->flags & (GJ_MAT_ALPHA_MASK | GJ_MAT_ALPHA_BLEND))) return 0.0f;
+    float a = gj_mat_alpha(mat, textures, texels, tri_uvs, tri_colors, prim, u, v);
+    if (mat->flags & GJ_MAT_ALPHA_MASK) return a < mat->alpha_cutoff ? 1.0f : 0.0f;
+    return 1.0f - clamp(a, 0.0f, 1.0f);
+}
+
+/* The random dimension of the BLEND decision at triangle prim on path segment `depth`: far above
+ * the vertex dimensions (sampling/rng.h), and one per triangle, since a pass-through is no path
+ * vertex (several layers crossed on one segment must not share one number). */
+GJ_INLINE uint gj_blend_dim(int depth, int prim)
+{
+    return 0x80000000u | (((uint)prim * 64u + ((uint)depth & 63u)) & 0x7FFFFFFFu);
 }
 
 /* The film thickness parameter t in [0, 1] of KHR_materials_iridescence at barycentrics

@@ -4,6 +4,7 @@
 #ifndef GJ_SHADE_SURFACE_H
 #define GJ_SHADE_SURFACE_H
 
+#include "materials/material_textures.h"
 #include "materials/texture.h"
 #include "materials/vertex_color.h"
 #include "render/sheet.h"
@@ -57,11 +58,17 @@ GJ_FORCE_INLINE float3 gj_shade_normal(const gj_scene_data *sd, const gj_shade_h
 }
 
 /* Alpha MASK: a hit cut out by the material's alpha is no path vertex; the ray goes on
- * unchanged from the hit. Returns 1 (and continues the path) when cut out. */
+ * unchanged from the hit. alphaMode BLEND: stochastic transparency (Enderton et al. 2010):
+ * the surface is there with probability alpha, else the ray goes on (an unbiased estimate of
+ * alpha x surface + (1 - alpha) x what lies behind, glTF 2.0 s. 3.9.4's blend; shadow rays
+ * take its expectation, stages/shadow.cl). Returns 1 (and continues the path) when passed. */
 GJ_FORCE_INLINE int gj_shade_cut_out(gj_shade_path *pt, const gj_shade_hit *h)
 {
-    float alpha_tex = h->textured ? h->texc.w : 1.0f;
-    if (!((h->m->flags & GJ_MAT_ALPHA_MASK) && h->base.w * alpha_tex < h->m->alpha_cutoff)) return 0;
+    float alpha = h->base.w * (h->textured ? h->texc.w : 1.0f);
+    int pass = (h->m->flags & GJ_MAT_ALPHA_MASK) && alpha < h->m->alpha_cutoff;
+    if (h->m->flags & GJ_MAT_ALPHA_BLEND)
+        pass = gj_rng_1d(pt->rng, gj_blend_dim(pt->depth, h->prim)) >= alpha;
+    if (!pass) return 0;
     gj_set_org(pt->ps, h->p);
     gj_set_depth(pt->ps, pt->depth - 1);
     gj_set_flags(pt->ps, pt->flags | GJ_PATH_EXTEND);

@@ -2,9 +2,10 @@
  * (kernels/shade/):
  *  1. gj_shade_medium_segment  the segment inside a medium: T <- T exp(i k0 l Gamma);
  *  2. gj_shade_miss            a miss adds the environment, and the path ends;
- *  3. gj_shade_cut_out         an alpha-MASK cut-out lets the ray go on (no vertex);
+ *  3. gj_shade_cut_out         an alpha-MASK cut-out or a BLEND pass lets the ray go on (no vertex);
  *     gj_shade_sheet           a sheet (thin optical element) lets it go on with its Jones matrix;
- *  4. gj_shade_emission        a front-face emitter adds its emission (MIS-weighted);
+ *  4. gj_shade_unlit           KHR_materials_unlit: its base colour as emission, the path ends;
+ *     gj_shade_emission        a front-face emitter adds its emission (MIS-weighted);
  *  5. gj_shade_scatters        max_depth ends the path (every face scatters: doubleSided, surface.h);
  *  6. gj_shade_medium_boundary a medium's boundary: smooth dielectric, medium stack;
  *     or gj_shade_next_event   next-event estimation, prepared for the shadow stage,
@@ -18,6 +19,7 @@
 #include "shade/shade_path.h"
 #include "shade/surface.h"
 #include "shade/emission.h"
+#include "shade/unlit.h"
 #include "shade/medium.h"
 #include "shade/next_event.h"
 #include "shade/bsdf_bounce.h"
@@ -60,6 +62,7 @@ __kernel void gj_shade(GJ_KERNEL_ARGS)
         gj_shade_sheet(&sd, &pt, &h);
         return;
     }
+    if (gj_shade_unlit(&sd, &pt, &h)) return;
     gj_shade_emission(&sd, &pt, &h);
     if (!gj_shade_scatters(&sd, &pt, &h)) {
         gj_shade_end(&pt);

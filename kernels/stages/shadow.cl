@@ -4,8 +4,10 @@
  * first sheet met from the vertex is the last the light crosses, as on a path) and
  * counts as a path vertex (a contribution past Mitsuba's max_depth is dropped, so
  * that the means agree with BSDF sampling through the sheets); a surface cut out by
- * its alpha MASK is passed (not a vertex, as for extension rays); any other surface
- * blocks. The contribution the shade stage prepared (shade.cl) is then
+ * its alpha MASK is passed (not a vertex, as for extension rays), an alphaMode BLEND
+ * surface passes 1 - alpha of the light (the expectation of the extension rays'
+ * stochastic transparency); any other surface blocks. The contribution the shade
+ * stage prepared (shade.cl) is then
  *   SH_L trace(J_sh C_e J_sh^H) + SH_K Stokes(M J_sh C_e J_sh^H M^H)
  * with C_e the emitter's normalized coherency (trace 1) for light travelling along
  * -dir (kernels/lights/emitter_polarization.h). */
@@ -45,6 +47,7 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
     const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS);
 #endif
     int n_sheets = 0;
+    float vis = 1.0f;   /* the product of the BLEND surfaces' 1 - alpha along the ray */
 #ifndef GJ_NO_POLARIZATION
     /* the triangles of the sheets met, in order: their Jones matrices are multiplied after
      * the walk (the same products in the same order), not kept live across its traversals */
@@ -65,7 +68,9 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
             gj_hit hit;
             if (!gj_bvh_closest(nodes, org, dir, tmin, tmax, &hit)) break;
             int m = tri_mat[hit.prim];
-            if (gj_mat_cut_out(&mats[m], textures, texels, tri_uvs, tri_colors, hit.prim, hit.u, hit.v)) {
+            float pass = gj_mat_pass_fraction(&mats[m], textures, texels, tri_uvs, tri_colors, hit.prim, hit.u, hit.v);
+            if (pass > 0.0f) {   /* MASK cut out (1) or BLEND (1 - alpha of the light goes on) */
+                vis *= pass;
                 tmin = hit.t + fr->ray_eps;
                 continue;
             }
@@ -84,6 +89,10 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
     }
     float4 L = gj_get_L(ps);
     float4 shl = gj_get_sh_L(ps);
+    if (vis < 1.0f) {   /* (1 exactly without BLEND surfaces: the same sums as before) */
+        if (!(vis > 0.0f)) return;
+        shl *= vis;
+    }
 #ifndef GJ_NO_POLARIZATION
     int emat = gj_get_sh_emat(ps);
     cmat3 C = gj_emitter_coherency(emat >= 0 ? &optics[emat] : 0, -dir);
@@ -99,7 +108,7 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
         C = cm3_mul(Jsh, cm3_mul(C, cm3_adjoint(Jsh)));
     }
     L += cm3_trace(C).x * shl;
-    float ks = gj_get_sh_k(ps);
+    float ks = gj_get_sh_k(ps) * vis;
     if (ks > 0.0f)
         L += gj_coherency_anchor(ps, flags & GJ_PATH_SH_DEPOL, ks, gj_get_sh_M(ps), C, vload3(0, fr->cam_right));
 #else
