@@ -16,6 +16,7 @@
  *    textures on TEXCOORD_2 and TEXCOORD_3;
  *  - the Khronos samples BoxVertexColors (vertex colour = vertex position, README) and MultiUVTest
  *    (two sets) load with their colours and sets, and render without a warning. */
+#include <dirent.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -394,6 +395,108 @@ static void test_alpha_blend(void **state)
     gj_test_remove_dir(dir);
 }
 
+/* Every scene of ../shared/scenes-external (its glTF/ variant, else its .glb) loads with no warning about an
+ * unsupported extension and renders (32 x 32, 4 spp, its first camera or the default one, the default
+ * lighting rule) an image that is not all black. Extensions other helpers implement are listed here until
+ * they land (remove each with its branch). */
+static const char *const kPendingExtensions[] = {"KHR_materials_clearcoat", "KHR_materials_sheen",
+                                                 "KHR_materials_anisotropy"};
+
+static int warning_is_pending(const char *line)
+{
+    for (size_t i = 0; i < sizeof kPendingExtensions / sizeof kPendingExtensions[0]; i++)
+        if (strstr(line, kPendingExtensions[i])) return 1;
+    return 0;
+}
+
+static int find_scene_file(const char *scene_dir, char *out, size_t n)
+{
+    const char *variants[2] = {"glTF", "glTF-Binary"};
+    const char *exts[2] = {".gltf", ".glb"};
+    for (int v = 0; v < 2; v++) {
+        char d[1100];
+        snprintf(d, sizeof d, "%.1024s/%s", scene_dir, variants[v]);
+        DIR *dir = opendir(d);
+        if (!dir) continue;
+        struct dirent *e;
+        int found = 0;
+        while (!found && (e = readdir(dir))) {
+            size_t l = strlen(e->d_name), el = strlen(exts[v]);
+            if (l > el && strcmp(e->d_name + l - el, exts[v]) == 0) {
+                snprintf(out, n, "%.1100s/%.255s", d, e->d_name);
+                found = 1;
+            }
+        }
+        closedir(dir);
+        if (found) return 1;
+    }
+    return 0;
+}
+
+static void test_every_external_scene(void **state)
+{
+    (void)state;
+    const char *root = GJPT_SOURCE_DIR "/../shared/scenes-external";
+    DIR *dir = opendir(root);
+    if (!dir) {
+        printf("no %s: skipped\n", root);
+        skip();
+    }
+    struct dirent *e;
+    int scenes = 0, failures = 0;
+    while ((e = readdir(dir))) {
+        if (e->d_name[0] == '.' || strcmp(e->d_name, "LICENSES") == 0) continue;
+        char sd[1024], path[2048];
+        snprintf(sd, sizeof sd, "%.700s/%.255s", root, e->d_name);
+        if (!find_scene_file(sd, path, sizeof path)) continue;
+        gj_scene s;
+        char err[512] = "";
+        if (gj_scene_load_gltf(path, &s, err, sizeof err)) {
+            printf("%s: does not load: %s\n", e->d_name, err);
+            failures++;
+            continue;
+        }
+        scenes++;
+        for (const char *p = s.warnings; p && *p;) {
+            const char *nl = strchr(p, '\n');
+            size_t len = nl ? (size_t)(nl - p) : strlen(p);
+            char line[1024];
+            snprintf(line, sizeof line, "%.*s", (int)(len < 1000 ? len : 1000), p);
+            if (strstr(line, "extension") && !warning_is_pending(line)) {
+                printf("%s: %s\n", e->d_name, line);
+                failures++;
+            }
+            p += len + (nl ? 1 : 0);
+        }
+        gj_camera cam = s.num_cameras ? s.cameras[0] : gj_scene_default_camera(&s, 1.0f);
+        gj_render_options o = gj_test_render_options(32, 32, 4, 8, &cam);
+        gj_film *film = gj_film_create(32, 32, err, sizeof err);
+        assert_non_null(film);
+        gj_render_stats st;
+        int rc = gj_render(&g_cl, &s, &o, film, &st, NULL, err, sizeof err);
+        double sum = 0.0, peak = 0.0;
+        if (!rc) {
+            float rgb[32 * 32 * 3];
+            gj_film_resolve_rgb(film, rgb);
+            for (int i = 0; i < 32 * 32 * 3; i++) {
+                sum += rgb[i];
+                peak = fmax(peak, rgb[i]);
+            }
+        }
+        gj_film_destroy(film);
+        printf("%-30s mean %.4f peak %.3f%s\n", e->d_name, sum / (32 * 32 * 3), peak, rc ? " (render failed)" : "");
+        if (rc || st.nonfinite || !(peak > 0.01)) {
+            printf("%s: %s\n", e->d_name, rc ? err : "all black or not finite");
+            failures++;
+        }
+        gj_scene_free(&s);
+    }
+    closedir(dir);
+    printf("%d external scenes\n", scenes);
+    assert_true(scenes >= 15);
+    assert_int_equal(failures, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -403,6 +506,7 @@ int main(void)
         cmocka_unit_test(test_khronos_vertex_colors_and_uv_sets),
         cmocka_unit_test(test_unlit),
         cmocka_unit_test(test_alpha_blend),
+        cmocka_unit_test(test_every_external_scene),
     };
     return cmocka_run_group_tests(tests, gj_test_cl_setup, gj_test_cl_teardown);
 }

@@ -118,6 +118,8 @@ const char *const kSupportedExtensions[] = {
     "KHR_materials_dispersion",
     "KHR_materials_iridescence",
     "KHR_materials_unlit", // the base colour as emission (kernels/shade/unlit.h)
+    "KHR_xmp",             // metadata (licence, authors): nothing to render
+    "KHR_xmp_json_ld",
     "KHR_texture_transform",
     "KHR_mesh_quantization", // every component type is read, normalized or not
     "KHR_materials_variants", // gltf_variants.cpp (render --variant)
