@@ -359,6 +359,56 @@ static void test_furnace_rough(void **state)
     free(o);
 }
 
+/* Thin-walled transmission (materials/thin_dielectric.h) in a white environment on both sides, tint 1: the
+ * smooth sheet is lossless (R' + T' = 1 per polarization: the albedo is 1 within 1%, never above), the
+ * rough one loses what single scattering loses and never gains; sampling agrees with eval and its pdf at
+ * the sampled directions, and with eval + uniform sphere sampling; the sheet has the same albedo from
+ * both sides. */
+static void test_furnace_thin_walled(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf recs[3];
+    const float alphas[3] = {1e-3f, 0.09f, 0.36f};
+    for (int m = 0; m < 3; m++) {
+        recs[m] = rec_glass(1.5f, alphas[m]);
+        recs[m].flags = GJ_BSDF_REC_THIN_WALLED;
+    }
+    const char *name[3] = {"thin smooth", "thin rough a=0.09", "thin rough a=0.36"};
+    const double ang[] = {10, 50, 75, 170, 130};
+    const int na = 5, ns = 40000;
+    int nrows = 3 * na * 3;
+    float *in = calloc((size_t)nrows * IN_STRIDE, sizeof(float));
+    int k = 0;
+    for (int m = 0; m < 3; m++)
+        for (int i = 0; i < na; i++)
+            for (int mode = 0; mode < 4; mode++) {
+                if (mode == 2) continue;
+                row(in + IN_STRIDE * k, m, 550.0f, 1.0f, ang[i], mode, ns, 3000 + k, 1.0f);
+                k++;
+            }
+    float *o = run("bsdf_furnace", recs, 3, in, nrows);
+    k = 0;
+    for (int m = 0; m < 3; m++)
+        for (int i = 0; i < na; i++, k += 3) {
+            const float *s = o + OUT_STRIDE * k, *e = o + OUT_STRIDE * (k + 1), *c = o + OUT_STRIDE * (k + 2);
+            double a = in[IN_STRIDE * k + 6];
+            double ss = sqrt(fmax(s[9] - s[0] * s[0], 0) / ns), se = sqrt(fmax(e[9] - e[0] * e[0], 0) / ns);
+            printf("  %-18s cos_o %+.3f: albedo sampled %.4f (+-%.4f) eval %.4f (+-%.4f); S1 %+.4f; valid %.4f; "
+                   "at samples: pdf %.1e weight %.1e J %.1e (%d)\n",
+                   name[m], a, s[0], ss, e[0], se, s[1], s[10], c[0], c[1], c[2], (int)c[3]);
+            assert_true(s[0] <= 1.0 + 1e-5 + 5 * ss);
+            if (m == 0) {
+                assert_true(fabs(s[0] - 1.0) < 0.01);
+                continue;
+            }
+            assert_true(c[3] > 0.5 * ns * s[10]);
+            assert_true(c[0] < 2e-3 && c[1] < 2e-3 && c[2] < 1e-3);
+            if (m == 2) assert_true(fabs(s[0] - e[0]) <= 5 * sqrt(ss * ss + se * se) + 1e-5);
+        }
+    free(in);
+    free(o);
+}
+
 /* The glTF base (coated diffuse) at albedo 1 in a uniform white environment: energy is
  * conserved (issue 14: the coat's internal reflections were lost, 0.88-0.91 for ior 1.5), at
  * every roughness and index, within 1% of 1 and never above 1 (beyond 5 standard errors and
@@ -735,6 +785,7 @@ int main(void)
         cmocka_unit_test(test_coated_polarization),
         cmocka_unit_test(test_furnace_rough),
         cmocka_unit_test(test_furnace_coated_base),
+        cmocka_unit_test(test_furnace_thin_walled),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -395,6 +395,71 @@ static void test_alpha_blend(void **state)
     gj_test_remove_dir(dir);
 }
 
+/* Thin-walled transmission (KHR_materials_transmission 1, no volume, ior 1.5, smooth) with base colour
+ * (1, 0.5, 0.25) in front of the camera, white environment: the sheet shows R' = 2R / (1 + R) of the
+ * environment (R = 0.04 at normal incidence: 0.0769) plus T' = 1 - R' of it tinted by the base colour:
+ * G = 0.0769 + 0.9231 x 0.5 = 0.538 (a refracting solid interface, untinted, would show 1). Then
+ * transmissionTexture: a texel of R = 0 renders exactly as transmissionFactor 0, R = 255 exactly as
+ * the untextured factor 1 (the same component choice from the same random numbers). */
+static void test_thin_walled_transmission(void **state)
+{
+    (void)state;
+    const char *dir = gj_test_temp_dir("gltf_thin");
+    gj_camera cam = test_camera();
+    float p[4][3];
+    quad_corners(1, p);
+    const char *ext = "\"extensionsUsed\":[\"KHR_materials_transmission\"]";
+    const char *fmt = "[{\"pbrMetallicRoughness\":{\"baseColorFactor\":[1,0.5,0.25,1],\"metallicFactor\":0,"
+                      "\"roughnessFactor\":0},\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":%s%s}}}]";
+    char mats[1024];
+    snprintf(mats, sizeof mats, fmt, "1", "");
+    gj_scene s;
+    load(gj_test_write_quad_attrs(dir, "thin", p, NULL, 0, mats, ext), &s);
+    assert_null(s.warnings);
+    float *img = render(&s, &cam, 1.0f, 64);
+    double m1[3];
+    mean_rgb(img, 0, W, m1);
+    free(img);
+    gj_scene_free(&s);
+    printf("thin-walled ior 1.5, tint (1, 0.5, 0.25): %.4f %.4f %.4f (G want 0.538)\n", m1[0], m1[1], m1[2]);
+    gj_test_assert_close(m1[1], 0.0769 + 0.9231 * 0.5, 0.011);   /* 2%: the film's colour noise in G */
+
+    /* transmissionTexture: the sheet in front of an emitter of radiance 1 (z = -3), no environment, so
+     * that the opaque base (factor 0) is black and the sheet (factor 1) shows T' x tint */
+    gj_test_quad q[2] = {
+        {{{-1, -1, -2}, {1, -1, -2}, {1, 1, -2}, {-1, 1, -2}}, 0},
+        {{{-2, -2, -3}, {2, -2, -3}, {2, 2, -3}, {-2, 2, -3}}, 1},
+    };
+    const char *emitter = ",{\"pbrMetallicRoughness\":{\"baseColorFactor\":[0,0,0,1]},\"emissiveFactor\":[1,1,1]}]";
+    double mt[2][3], mf[2][3];
+    for (int lit = 0; lit < 2; lit++) {
+        char name[32];
+        snprintf(name, sizeof name, "t%d.png", lit);
+        const int xy[2] = {0, 0};
+        gj_test_write_png(dir, name, 1, 1, xy, lit, 255);
+        char tex[512];
+        snprintf(tex, sizeof tex, "\"images\":[{\"uri\":\"%s\"}],\"textures\":[{\"source\":0}],%s", name, ext);
+        for (int textured = 1; textured >= 0; textured--) {
+            snprintf(mats, sizeof mats, fmt, textured || lit ? "1" : "0",
+                     textured ? ",\"transmissionTexture\":{\"index\":0}" : "");
+            mats[strlen(mats) - 1] = '\0';   /* drop the closing ']' */
+            strncat(mats, emitter, sizeof mats - strlen(mats) - 1);
+            snprintf(name, sizeof name, "%s%d", textured ? "tex" : "fac", lit);
+            load(gj_test_write_quads(dir, name, q, 2, mats, tex, NULL), &s);
+            if (textured) assert_int_equal(s.materials[0].transmission_tex.texture, 0);
+            img = render(&s, &cam, 0.0f, 16);
+            mean_rgb(img, 0, W, textured ? mt[lit] : mf[lit]);
+            free(img);
+            gj_scene_free(&s);
+        }
+        printf("transmissionTexture R %d: %.4f %.4f %.4f, factor %d: %.4f %.4f %.4f\n", lit ? 255 : 0, mt[lit][0],
+               mt[lit][1], mt[lit][2], lit, mf[lit][0], mf[lit][1], mf[lit][2]);
+        assert_true(max_abs_diff(mt[lit], mf[lit]) == 0.0);
+    }
+    assert_true(mf[0][1] < 0.01 && mf[1][1] > 0.4);   /* opaque: black; the sheet: 0.923 x 0.5 of the emitter */
+    gj_test_remove_dir(dir);
+}
+
 /* Every scene of ../shared/scenes-external (its glTF/ variant, else its .glb) loads with no warning about an
  * unsupported extension and renders (32 x 32, 4 spp, its first camera or the default one, the default
  * lighting rule) an image that is not all black. Extensions other helpers implement are listed here until
@@ -506,6 +571,7 @@ int main(void)
         cmocka_unit_test(test_khronos_vertex_colors_and_uv_sets),
         cmocka_unit_test(test_unlit),
         cmocka_unit_test(test_alpha_blend),
+        cmocka_unit_test(test_thin_walled_transmission),
         cmocka_unit_test(test_every_external_scene),
     };
     return cmocka_run_group_tests(tests, gj_test_cl_setup, gj_test_cl_teardown);

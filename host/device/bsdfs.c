@@ -63,6 +63,11 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
             out->metal_k = o->conductor.k;
         }
     }
+    /* Thin-walled transmission: glTF's transmission without KHR_materials_volume (or thicknessFactor 0)
+     * is a thin sheet; with a volume the surface is the boundary of a solid (a medium, or one refracting
+     * interface where the mesh does not close one). */
+    if (out->transmission > 0.0f && !(m->thickness > 0.0f) && !(o->flags & GJ_OPTICS_MEDIUM))
+        out->flags |= GJ_BSDF_REC_THIN_WALLED;
     /* Thin film. */
     out->irid_factor = clamp01(m->iridescence);
     out->irid_ior = m->iridescence_ior;

@@ -36,14 +36,24 @@ std::string extension_note(const std::string &e, const gj_material &mat)
     if (e == "KHR_materials_specular")
         return e + ": approximated: specularFactor and specularColorFactor scale the whole coat reflectance (the "
                    "colour too, not only F0); its textures are not used";
-    if (e == "KHR_materials_transmission")
-        return e + ": approximated: transmissionFactor mixes in a glass lobe; the base colour does not tint the "
-                   "transmitted light and transmissionTexture is not used";
+    if (e == "KHR_materials_transmission") {
+        if (!(mat.thickness > 0.0f) && mat.iridescence > 0.0f)
+            return e + ": approximated: thin-walled (no volume) with a thin film: rendered as the one filmed "
+                       "interface between its two sides (exact for ior 1, a soap film)";
+        if (!(mat.thickness > 0.0f))
+            return e + ": honoured (thin-walled, no volume: a sheet of index ior crossed without bending, its "
+                       "internal reflections summed per polarization, the transmitted light tinted by the base colour "
+                       "(kernels/materials/thin_dielectric.h))";
+        return e + ": approximated: with a volume, transmissionFactor mixes in a refracting glass lobe (or the medium "
+                   "boundary); the base colour does not tint it";
+    }
     if (e == "KHR_materials_volume")
         return e + (mat.thickness > 0.0f && mat.transmission > 0.0f
                         ? ": approximated: attenuationColor / attenuationDistance become the interior medium's "
                           "absorption (ray-traced, not thicknessFactor); thicknessTexture is not used"
-                        : ": ignored: thicknessFactor 0 or no transmission (thin-walled volumes are not done)");
+                        : (mat.transmission > 0.0f
+                               ? ": honoured: thicknessFactor 0 is thin-walled (KHR_materials_transmission's sheet)"
+                               : ": ignored: no transmission (KHR_materials_volume needs KHR_materials_transmission)"));
     if (e == "KHR_materials_dispersion") return e + ": honoured (the glass's index by the Abbe number about ior)";
     if (e == "KHR_materials_iridescence")
         return e + ": honoured (a thin film of iridescenceIor, iridescenceFactor as its weight, thickness from "
@@ -203,7 +213,9 @@ void Loader::read_materials()
                      "darken it twice)");
         note_texture(notes, "emissiveTexture", mat.emissive_tex,
                      emits ? "honoured" : "ignored: emissiveFactor is 0");
-        note_texture(notes, "transmissionTexture", mat.transmission_tex, unused);
+        note_texture(notes, "transmissionTexture", mat.transmission_tex,
+                     mat.transmission > 0.0f ? "honoured (R scales transmissionFactor per hit)"
+                                             : "ignored: transmissionFactor is 0");
         note_texture(notes, "specularTexture", mat.specular_tex, unused);
         note_texture(notes, "specularColorTexture", mat.specular_color_tex, unused);
         note_texture(notes, "thicknessTexture", mat.thickness_tex, unused);

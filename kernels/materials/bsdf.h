@@ -138,6 +138,7 @@ typedef struct gj_bsdf {
     real rho;        /* diffuse base reflectance */
     real spec_k;     /* coat reflectance scale in [0, 1] (specularFactor x specularColor) */
     real film_ior, film_d; /* film index and thickness (nm) */
+    int thin;        /* DIELECTRIC: a thin-walled sheet (materials/thin_dielectric.h), air on both sides */
 } gj_bsdf;
 
 typedef struct gj_bsdf_sampled {

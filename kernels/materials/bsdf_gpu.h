@@ -14,6 +14,10 @@
 #define GJ_BSDF_METAL_TABLE 1       /* GJPT_materials_conductor by name: host/spectral/metals.h table index `metal` */
 #define GJ_BSDF_METAL_CONSTANT 2    /* GJPT_materials_conductor n + ik */
 
+/* gj_gpu_bsdf.flags */
+#define GJ_BSDF_REC_THIN_WALLED 1  /* the glass component is a thin-walled sheet (KHR_materials_transmission
+                                      without a volume; materials/thin_dielectric.h) */
+
 /* GGX alpha of a glTF roughness: roughness^2 of the roughness clamped to [0, 1], at least
  * 1e-3 (the host for roughnessFactor, the kernels for a textured roughness per hit). */
 GJ_INLINE float gj_ggx_alpha(float roughness)
@@ -37,7 +41,7 @@ typedef struct gj_gpu_bsdf {
     float irid_factor;    /* KHR_materials_iridescence factor: probability that the film is present */
     float irid_ior;       /* film index */
     float irid_thickness[2]; /* min, max (nm): d = mix(min, max, thickness texture value) */
-    int flags;            /* reserved (0) */
+    int flags;            /* GJ_BSDF_REC_* */
     int pad;
 } gj_gpu_bsdf;
 

@@ -11,6 +11,7 @@
 #include "materials/coated_diffuse.h"
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
+#include "materials/thin_dielectric.h"
 
 /* n(lambda) of a GJ_IOR_* model (medium_desc.h). */
 GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
@@ -27,8 +28,19 @@ GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
 /* gj_bsdf_setup with the per-hit metallic (conductor probability, in [0, 1]) and GGX
  * alpha given instead of rec->metallic and rec->alpha (glTF metallicRoughnessTexture:
  * metallic = rec->metallic * B, alpha = max((roughnessFactor * G)^2, 1e-3)). */
+GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
+                                    real rho, real film_t, real metallic, real alpha, real transmission, real u);
+
 GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global const float *metal_nk,
                                    real lambda, real rho, real film_t, real metallic, real alpha, real u)
+{
+    return gj_bsdf_setup_mrt(rec, metal_nk, lambda, rho, film_t, metallic, alpha, rec->transmission, u);
+}
+
+/* gj_bsdf_setup_mr with the per-hit glass probability `transmission` (KHR_materials_transmission's
+ * transmissionFactor x transmissionTexture R) in place of rec->transmission. */
+GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
+                                    real rho, real film_t, real metallic, real alpha, real transmission, real u)
 {
     gj_bsdf b;
     b.lambda = lambda;
@@ -38,10 +50,11 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global con
     b.n_metal = cx_one();
     b.spec_k = R(0.0);
     b.film = 0;
+    b.thin = 0;
     b.film_ior = rec->irid_ior;
     b.film_d = rec->irid_thickness[0] + (rec->irid_thickness[1] - rec->irid_thickness[0]) * film_t;
     /* One uniform number, rescaled after each choice (metal | glass | coated diffuse; film). */
-    real pm = metallic, pt = rec->transmission;
+    real pm = metallic, pt = transmission;
     if (u < pm) {
         b.kind = GJ_BSDF_CONDUCTOR;
         u = u / pm;
@@ -56,6 +69,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global con
         if (u < pt) {
             b.kind = GJ_BSDF_DIELECTRIC;
             u = u / pt;
+            b.thin = (rec->flags & GJ_BSDF_REC_THIN_WALLED) != 0;
         } else {
             b.kind = GJ_BSDF_COATED_DIFFUSE;
             u = pt < R(1.0) ? (u - pt) / (R(1.0) - pt) : R(0.0);
@@ -64,6 +78,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global con
         }
     }
     b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
+    if (b.film) b.thin = 0;   /* a filmed sheet stays the one filmed interface (a soap film: ior 1 both sides) */
     return b;
 }
 
@@ -114,6 +129,8 @@ GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, re
                                          real u2)
 {
     gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
+    if (b->kind == GJ_BSDF_DIELECTRIC && b->thin)
+        return gj_thin_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, u_lobe, u1, u2);
     if (b->kind == GJ_BSDF_DIELECTRIC)
         return gj_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, f.n_o, f.n_x, u_lobe, u1, u2);
     gj_bsdf_sampled r;
@@ -140,6 +157,10 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
     if (b->kind == GJ_BSDF_DIELECTRIC) {
         /* The light must be on the side of the geometry the lobe's wi is on. */
         if ((dot(wi, f.ngf) > 0.0f) != (dot(wi, f.nf) > 0.0f)) return v;
+        if (b->thin) {
+            gj_thin_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
+            return v;
+        }
         gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
         return v;
     }

@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (208 bytes).
+ * C and OpenCL C layouts agree (240 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
@@ -41,6 +41,9 @@ typedef struct gj_gpu_material {
     int irid_tex;         /* KHR_materials_iridescence iridescenceThicknessTexture, -1: none */
     int irid_texcoord;    /* its TEXCOORD set */
     float irid_xf[6];     /* its KHR_texture_transform */
+    int trans_tex;        /* KHR_materials_transmission transmissionTexture (R, linear), -1: none */
+    int trans_texcoord;   /* its UV slot */
+    float trans_xf[6];    /* its KHR_texture_transform */
     int pad[1];
 } gj_gpu_material;
 

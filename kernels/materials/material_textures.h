@@ -86,6 +86,16 @@ GJ_INLINE float gj_mat_film_t(__global const gj_gpu_material *mat, __global cons
     return gj_tex_sample_linear(texels, textures[mat->irid_tex], uv).y;
 }
 
+/* KHR_materials_transmission: transmissionFactor x the R channel (linear) of transmissionTexture at
+ * barycentrics (u, v) of prim (the material must have trans_tex >= 0; factor: the record's). */
+GJ_INLINE float gj_mat_transmission(__global const gj_gpu_material *mat, __global const gj_gpu_texture *textures,
+                                    __global const uchar4 *texels, __global const float2 *tri_uvs, int prim, float u,
+                                    float v, float factor)
+{
+    float2 uv = gj_tex_uv(tri_uvs, prim, mat->trans_texcoord, mat->trans_xf, u, v);
+    return factor * gj_tex_sample_linear(texels, textures[mat->trans_tex], uv).x;
+}
+
 /* Emitted radiance at lambda of a material with an emissive texture (emit_tex >= 0)
  * at barycentrics (u, v) of prim. */
 GJ_INLINE float gj_mat_emission_textured(__global const gj_gpu_material *mat,

@@ -32,11 +32,17 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_sh
     float film_t = gj_mat_film_t(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
     float u_alpha = gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_ALPHA));
     __global const gj_gpu_bsdf *rec = &sd->bsdfs[h->mat];
-    if (mat->mr_tex < 0) return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
+    if (mat->mr_tex < 0 && mat->trans_tex < 0) return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
     /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
-    float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
-    return gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, rec->metallic * mr.x,
-                            gj_ggx_alpha(mat->roughness * mr.y), u_alpha);
+    float metallic = rec->metallic, alpha = rec->alpha, trans = rec->transmission;
+    if (mat->mr_tex >= 0) {
+        float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
+        metallic = rec->metallic * mr.x;
+        alpha = gj_ggx_alpha(mat->roughness * mr.y);
+    }
+    if (mat->trans_tex >= 0)   /* transmissionTexture: R scales transmissionFactor */
+        trans = gj_mat_transmission(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v, trans);
+    return gj_bsdf_setup_mrt(rec, sd->metal_nk, lambda, rho, film_t, metallic, alpha, trans, u_alpha);
 }
 
 /* Samples one lobe of the BSDF at the hit (ns: shading normal, ngf: front-side geometric
