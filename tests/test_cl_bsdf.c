@@ -25,6 +25,7 @@
 #include <cmocka.h>
 
 #include "common/cl_fixture.h"
+#include "common/test_util.h"
 #include "cl/runtime.h"
 #include "device/bsdfs.h"
 #include "spectral/metals.h"
@@ -409,6 +410,42 @@ static void test_furnace_thin_walled(void **state)
     free(o);
 }
 
+/* KHR_materials_specular's colour scales F0 only (GJ_BSDF_REC_SPEC_F0, materials/bsdf_impl.h
+ * gj_bsdf_specular): a smooth coat of ior 1.5 with specularColorFactor 0.5 over a black base reflects as
+ * the interface of index n' with ((n'-1)/(n'+1))^2 = 0.04 x 0.5, at every angle (normal incidence 0.02,
+ * rising to 1 at grazing, untinted), where scaling the whole reflectance would give 0.5 R_1.5 (80 deg:
+ * 0.195 instead of R_n'); over a white base the layer keeps its energy (furnace 1 within 1%). */
+static void test_specular_color_f0(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf rec = rec_base();
+    const float grey[3] = {0.5f, 0.5f, 0.5f};
+    assert_int_equal(gj_rgb_to_sigmoid(grey, rec.spec_color), 0);
+    rec.flags = GJ_BSDF_REC_SPEC_F0;
+    double sc = gj_sigmoid_spectrum(rec.spec_color, 550.0f);
+    double s = 0.2 * sqrt(sc), n2 = (1 + s) / (1 - s);
+    const double ang[3] = {1, 60, 80};
+    const int ns = 20000;
+    float in[6 * IN_STRIDE];
+    for (int i = 0; i < 3; i++) {
+        row(in + IN_STRIDE * i, 0, 550.0f, 0.0f, ang[i], 0, ns, 500 + i, 1.0f);
+        row(in + IN_STRIDE * (3 + i), 0, 550.0f, 1.0f, ang[i], 0, ns, 600 + i, 1.0f);
+    }
+    float *o = run("bsdf_furnace", &rec, 1, in, 6);
+    for (int i = 0; i < 3; i++) {
+        ref_fresnel f = ref_interface(1.0, n2, cos(ang[i] * M_PI / 180.0));
+        double want = 0.5 * (f.Rs + f.Rp), f15 = 0.5 * (ref_interface(1.0, 1.5, cos(ang[i] * M_PI / 180.0)).Rs +
+                                                          ref_interface(1.0, 1.5, cos(ang[i] * M_PI / 180.0)).Rp);
+        const float *b = o + OUT_STRIDE * i, *w = o + OUT_STRIDE * (3 + i);
+        double sw = sqrt(fmax(w[9] - w[0] * w[0], 0) / ns);
+        printf("  specular colour 0.5 (F0 only, n' %.4f), %2.0f deg: black base %.5f (want %.5f; whole-coat scale "
+               "%.5f), white base %.4f (+-%.4f)\n", n2, ang[i], b[0], want, sc * f15, w[0], sw);
+        gj_test_assert_close(b[0], want, 1e-4);
+        assert_true(fabs(w[0] - 1.0) < 0.01 && w[0] <= 1.0 + 1e-5 + 5 * sw);
+    }
+    free(o);
+}
+
 /* The glTF base (coated diffuse) at albedo 1 in a uniform white environment: energy is
  * conserved (issue 14: the coat's internal reflections were lost, 0.88-0.91 for ior 1.5), at
  * every roughness and index, within 1% of 1 and never above 1 (beyond 5 standard errors and
@@ -786,6 +823,7 @@ int main(void)
         cmocka_unit_test(test_furnace_rough),
         cmocka_unit_test(test_furnace_coated_base),
         cmocka_unit_test(test_furnace_thin_walled),
+        cmocka_unit_test(test_specular_color_f0),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

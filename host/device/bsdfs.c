@@ -63,6 +63,11 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
             out->metal_k = o->conductor.k;
         }
     }
+    /* KHR_materials_specular's colour scales F0 only (materials/bsdf_impl.h gj_bsdf_specular); a white
+     * colour leaves the coat as it is */
+    if (m->specular_color[0] != 1.0f || m->specular_color[1] != 1.0f || m->specular_color[2] != 1.0f ||
+        m->specular_color_tex.texture >= 0)
+        out->flags |= GJ_BSDF_REC_SPEC_F0;
     /* Thin-walled transmission: glTF's transmission without KHR_materials_volume (or thicknessFactor 0)
      * is a thin sheet; with a volume the surface is the boundary of a solid (a medium, or one refracting
      * interface where the mesh does not close one). */

@@ -10,7 +10,7 @@
 #include "kernels/render/optics_gpu.h"
 #include "spectral/spectrum.h"
 
-_Static_assert(sizeof(gj_gpu_material) == 240, "gj_gpu_material: host and kernel layouts must agree");
+_Static_assert(sizeof(gj_gpu_material) == 320, "gj_gpu_material: host and kernel layouts must agree");
 
 /* A material's texture reference: its index (-1 when there is none or it is out of range),
  * UV slot (0 or 1: which of the material's two TEXCOORD sets, gj_material_uv_sets; the set
@@ -87,6 +87,12 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
         texture_slot(scene, sets, &src.emissive_tex, &d->emit_tex, &d->emit_texcoord, d->emit_xf);
         texture_slot(scene, sets, &src.transmission_tex, &d->trans_tex, &d->trans_texcoord, d->trans_xf);
         if (!(src.transmission > 0.0f)) d->trans_tex = -1;   /* the factor is 0: nothing to scale */
+        /* KHR_materials_specular textures (kernels/shade/bsdf_bounce.h, materials/bsdf_impl.h gj_bsdf_specular) */
+        texture_slot(scene, sets, &src.specular_tex, &d->spec_tex, &d->spec_texcoord, d->spec_xf);
+        texture_slot(scene, sets, &src.specular_color_tex, &d->spec_color_tex, &d->spec_color_texcoord,
+                     d->spec_color_xf);
+        if (!(src.specular > 0.0f)) d->spec_tex = d->spec_color_tex = -1;   /* specularFactor 0: a bare base */
+        memcpy(d->spec_color_rgb, src.specular_color, 3 * sizeof(float));
         if (!(d->emit[3] > 0.0f)) d->emit_tex = -1;
         memcpy(d->emit_rgb, src.emissive, 3 * sizeof(float));
     }

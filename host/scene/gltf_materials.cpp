@@ -34,8 +34,13 @@ std::string extension_note(const std::string &e, const gj_material &mat)
     if (e == "KHR_materials_emissive_strength") return e + ": honoured (multiplies emissiveFactor)";
     if (e == "KHR_materials_ior") return e + ": honoured (the coat's and the glass's index)";
     if (e == "KHR_materials_specular")
-        return e + ": approximated: specularFactor and specularColorFactor scale the whole coat reflectance (the "
-                   "colour too, not only F0); its textures are not used";
+        return e + (mat.transmission > 0.0f
+                        ? ": approximated: honoured on the coated base (specularFactor x specularTexture A scales the "
+                          "coat, specularColorFactor x specularColorTexture its F0 only); the glass (transmission) "
+                          "component ignores it"
+                        : ": honoured (specularFactor x specularTexture A scales the coat's reflectance; "
+                          "specularColorFactor x specularColorTexture scales its F0 only: the coat takes the index "
+                          "of that F0, so the Fresnel still rises to 1 at grazing, untinted; F0 0 reflects nothing)");
     if (e == "KHR_materials_transmission") {
         if (!(mat.thickness > 0.0f) && mat.iridescence > 0.0f)
             return e + ": approximated: thin-walled (no volume) with a thin film: rendered as the one filmed "
@@ -216,8 +221,11 @@ void Loader::read_materials()
         note_texture(notes, "transmissionTexture", mat.transmission_tex,
                      mat.transmission > 0.0f ? "honoured (R scales transmissionFactor per hit)"
                                              : "ignored: transmissionFactor is 0");
-        note_texture(notes, "specularTexture", mat.specular_tex, unused);
-        note_texture(notes, "specularColorTexture", mat.specular_color_tex, unused);
+        note_texture(notes, "specularTexture", mat.specular_tex,
+                     mat.specular > 0.0f ? "honoured (A scales specularFactor per hit)" : "ignored: specularFactor is 0");
+        note_texture(notes, "specularColorTexture", mat.specular_color_tex,
+                     mat.specular > 0.0f ? "honoured (RGB, sRGB, scales specularColorFactor per hit)"
+                                         : "ignored: specularFactor is 0");
         note_texture(notes, "thicknessTexture", mat.thickness_tex, unused);
         note_texture(notes, "iridescenceTexture", mat.iridescence_tex, unused);
         note_texture(notes, "iridescenceThicknessTexture", mat.iridescence_thickness_tex, "honoured");

@@ -17,6 +17,8 @@
 /* gj_gpu_bsdf.flags */
 #define GJ_BSDF_REC_THIN_WALLED 1  /* the glass component is a thin-walled sheet (KHR_materials_transmission
                                       without a volume; materials/thin_dielectric.h) */
+#define GJ_BSDF_REC_SPEC_F0 2       /* KHR_materials_specular with a colour (specularColorFactor not white, or
+                                      specularColorTexture): the colour scales the coat's F0 only (gj_bsdf_specular) */
 
 /* GGX alpha of a glTF roughness: roughness^2 of the roughness clamped to [0, 1], at least
  * 1e-3 (the host for roughnessFactor, the kernels for a textured roughness per hit). */
@@ -32,7 +34,8 @@ typedef struct gj_gpu_bsdf {
     float transmission;   /* KHR_materials_transmission: probability of the glass component among the rest */
     float alpha;          /* GGX alpha = roughness^2; < GJ_BSDF_SMOOTH_ALPHA: smooth (delta) interface */
     float spec_factor;    /* KHR_materials_specular specularFactor: scales the coat reflectance (0: bare Lambert) */
-    float spec_color[3];  /* sigmoid coefficients of specularColorFactor (times the coat reflectance) */
+    float spec_color[3];  /* sigmoid coefficients of specularColorFactor (times the coat reflectance; with
+                              GJ_BSDF_REC_SPEC_F0 times its F0 only) */
     int ior_model;        /* GJ_IOR_* (kernels/optics/medium_desc.h) of the dielectric (coat and glass) */
     float ior_coef[6];    /* its coefficients: CONSTANT n; ABBE n_d, 20/V_d; CAUCHY A,B,C; SELLMEIER B1-3,C1-3 */
     int conductor;        /* GJ_BSDF_METAL_* */

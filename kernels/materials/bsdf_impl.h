@@ -25,6 +25,27 @@ GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
     }
 }
 
+/* KHR_materials_specular on the coated diffuse (no-op for the other components): `weight` =
+ * specularFactor (x specularTexture A) scales the coat's reflectance; `color` = specularColor at lambda
+ * (factor x specularColorTexture, uplifted). Without GJ_BSDF_REC_SPEC_F0 (a white colour) the coat is
+ * scaled by weight x color as before; with it the colour scales F0 only, as the extension says
+ * (F0 = min(((n-1)/(n+1))^2 x color, 1), the Fresnel rising to 1 at grazing, untinted): the coat takes
+ * the index whose normal reflectance is that F0, n' = (1 + sqrt F0)/(1 - sqrt F0) (a real interface, so
+ * its s/p polarization and albedo table stay consistent), sqrt F0 at most 0.75 (n' 7, the table's end). */
+GJ_INLINE void gj_bsdf_specular(gj_bsdf *b, __global const gj_gpu_bsdf *rec, real weight, real color)
+{
+    if (b->kind != GJ_BSDF_COATED_DIFFUSE) return;
+    if (!(rec->flags & GJ_BSDF_REC_SPEC_F0)) {
+        b->spec_k = clamp(weight * color, R(0.0), R(1.0));
+        return;
+    }
+    b->spec_k = clamp(weight, R(0.0), R(1.0));
+    real n = gj_bsdf_ior(rec->ior_model, rec->ior_coef, b->lambda);   /* the record's: idempotent */
+    real s0 = fmax(n - R(1.0), R(0.0)) / (n + R(1.0));
+    real s = fmin(s0 * sqrt(fmax(color, R(0.0))), R(0.75));
+    b->ior = (R(1.0) + s) / (R(1.0) - s);
+}
+
 /* gj_bsdf_setup with the per-hit metallic (conductor probability, in [0, 1]) and GGX
  * alpha given instead of rec->metallic and rec->alpha (glTF metallicRoughnessTexture:
  * metallic = rec->metallic * B, alpha = max((roughnessFactor * G)^2, 1e-3)). */
@@ -74,7 +95,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global co
             b.kind = GJ_BSDF_COATED_DIFFUSE;
             u = pt < R(1.0) ? (u - pt) / (R(1.0) - pt) : R(0.0);
             real sc = gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda);
-            b.spec_k = clamp(rec->spec_factor * sc, R(0.0), R(1.0));
+            gj_bsdf_specular(&b, rec, rec->spec_factor, sc);
         }
     }
     b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);

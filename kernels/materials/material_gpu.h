@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (240 bytes).
+ * C and OpenCL C layouts agree (320 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
@@ -44,7 +44,14 @@ typedef struct gj_gpu_material {
     int trans_tex;        /* KHR_materials_transmission transmissionTexture (R, linear), -1: none */
     int trans_texcoord;   /* its UV slot */
     float trans_xf[6];    /* its KHR_texture_transform */
-    int pad[1];
+    int spec_tex;         /* KHR_materials_specular specularTexture (A, linear), -1: none */
+    int spec_texcoord;
+    float spec_xf[6];
+    int spec_color_tex;   /* specularColorTexture (RGB, sRGB), -1: none */
+    int spec_color_texcoord;
+    float spec_color_xf[6];
+    float spec_color_rgb[3]; /* specularColorFactor (for the textured colour) */
+    int pad[2];
 } gj_gpu_material;
 
 /* One texture in the shared RGBA8 texel buffer. */

@@ -11,6 +11,7 @@
 #define GJ_MATERIALS_MATERIAL_TEXTURES_H
 
 #include "compat.h"
+#include "materials/bsdf_gpu.h"
 #include "materials/material_gpu.h"
 #include "materials/texture.h"
 #include "materials/vertex_color.h"
@@ -94,6 +95,29 @@ GJ_INLINE float gj_mat_transmission(__global const gj_gpu_material *mat, __globa
 {
     float2 uv = gj_tex_uv(tri_uvs, prim, mat->trans_texcoord, mat->trans_xf, u, v);
     return factor * gj_tex_sample_linear(texels, textures[mat->trans_tex], uv).x;
+}
+
+/* KHR_materials_specular per hit: *weight = specularFactor (x specularTexture A, linear) and the colour at
+ * lambda (specularColorFactor x specularColorTexture RGB, sRGB, uplifted as a reflectance scaled by its
+ * maximum; without the texture the record's sigmoid). The material has spec_tex or spec_color_tex >= 0. */
+GJ_INLINE float gj_mat_specular(__global const gj_gpu_material *mat, __global const gj_gpu_bsdf *rec,
+                                __global const gj_gpu_texture *textures, __global const uchar4 *texels,
+                                __global const float2 *tri_uvs, __global const float *uplift, int prim, float u,
+                                float v, float lambda, float *weight)
+{
+    *weight = rec->spec_factor;
+    if (mat->spec_tex >= 0) {
+        float2 uv = gj_tex_uv(tri_uvs, prim, mat->spec_texcoord, mat->spec_xf, u, v);
+        *weight *= gj_tex_sample_linear(texels, textures[mat->spec_tex], uv).w;
+    }
+    if (mat->spec_color_tex < 0) return gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda);
+    float2 uv = gj_tex_uv(tri_uvs, prim, mat->spec_color_texcoord, mat->spec_color_xf, u, v);
+    float4 t = gj_tex_sample_srgb(texels, textures[mat->spec_color_tex], uv);
+    float r = mat->spec_color_rgb[0] * t.x, g = mat->spec_color_rgb[1] * t.y, b = mat->spec_color_rgb[2] * t.z;
+    float f = fmax(fmax(r, g), fmax(b, 1.0f));   /* a colour above 1: its shape at 1, times f */
+    float c[3];
+    gj_uplift_lookup(uplift, r / f, g / f, b / f, c);
+    return f * gj_sigmoid_eval(c[0], c[1], c[2], lambda);
 }
 
 /* Emitted radiance at lambda of a material with an emissive texture (emit_tex >= 0)

@@ -14,8 +14,27 @@
 #include "shade/medium.h"
 #include "spectral/uplift.h"
 
-/* The BSDF of the hit: base colour uplifted at lambda, metallic-roughness and iridescence
- * textures; ngf is the front-side geometric normal. */
+/* gj_bsdf_setup with the metallic-roughness and transmission textures of the hit. */
+GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup_factors(const gj_scene_data *sd, const gj_shade_hit *h,
+                                                    __global const gj_gpu_bsdf *rec, float lambda, float rho,
+                                                    float film_t, float u_alpha)
+{
+    __global const gj_gpu_material *mat = h->m;
+    if (mat->mr_tex < 0 && mat->trans_tex < 0) return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
+    /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
+    float metallic = rec->metallic, alpha = rec->alpha, trans = rec->transmission;
+    if (mat->mr_tex >= 0) {
+        float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
+        metallic = rec->metallic * mr.x;
+        alpha = gj_ggx_alpha(mat->roughness * mr.y);
+    }
+    if (mat->trans_tex >= 0)   /* transmissionTexture: R scales transmissionFactor */
+        trans = gj_mat_transmission(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v, trans);
+    return gj_bsdf_setup_mrt(rec, sd->metal_nk, lambda, rho, film_t, metallic, alpha, trans, u_alpha);
+}
+
+/* The BSDF of the hit: base colour uplifted at lambda, metallic-roughness, transmission, specular and
+ * iridescence textures; ngf is the front-side geometric normal. */
 GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_shade_path *pt, const gj_shade_hit *h)
 {
     __global const gj_gpu_material *mat = h->m;
@@ -32,17 +51,15 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_sh
     float film_t = gj_mat_film_t(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
     float u_alpha = gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_ALPHA));
     __global const gj_gpu_bsdf *rec = &sd->bsdfs[h->mat];
-    if (mat->mr_tex < 0 && mat->trans_tex < 0) return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
-    /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
-    float metallic = rec->metallic, alpha = rec->alpha, trans = rec->transmission;
-    if (mat->mr_tex >= 0) {
-        float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
-        metallic = rec->metallic * mr.x;
-        alpha = gj_ggx_alpha(mat->roughness * mr.y);
+    if (mat->spec_tex >= 0 || mat->spec_color_tex >= 0) {   /* KHR_materials_specular textures */
+        gj_bsdf b = gj_shade_bsdf_setup_factors(sd, h, rec, lambda, rho, film_t, u_alpha);
+        float weight;
+        float color = gj_mat_specular(mat, rec, sd->textures, sd->texels, sd->tri_uvs, sd->uplift, h->prim, h->u,
+                                      h->v, lambda, &weight);
+        gj_bsdf_specular(&b, rec, weight, color);
+        return b;
     }
-    if (mat->trans_tex >= 0)   /* transmissionTexture: R scales transmissionFactor */
-        trans = gj_mat_transmission(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v, trans);
-    return gj_bsdf_setup_mrt(rec, sd->metal_nk, lambda, rho, film_t, metallic, alpha, trans, u_alpha);
+    return gj_shade_bsdf_setup_factors(sd, h, rec, lambda, rho, film_t, u_alpha);
 }
 
 /* Samples one lobe of the BSDF at the hit (ns: shading normal, ngf: front-side geometric
