@@ -446,6 +446,66 @@ static void test_specular_color_f0(void **state)
     free(o);
 }
 
+/* KHR_materials_diffuse_transmission on the coated base (white transmission colour): in a white
+ * environment on both sides the albedo is 1 within 1% (the light the coat lets through goes to the far
+ * side instead), never above; with the far side black, the factor-1 base shows only the coat's reflection
+ * (the albedo of the same coat over a black base), and the rough lobe's eval (uniform sphere) agrees with
+ * its sampling; from behind the surface is the same (two-sided). */
+static void test_furnace_diffuse_transmission(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf recs[3];
+    const float white[3] = {1, 1, 1};
+    for (int m = 0; m < 3; m++) {
+        recs[m] = rec_base();
+        assert_int_equal(gj_rgb_to_sigmoid(white, recs[m].dt_color), 0);
+    }
+    recs[0].dt_factor = 1.0f;              /* smooth coat, all transmitted */
+    recs[1].dt_factor = 0.5f;              /* rough coat, half */
+    recs[1].alpha = 0.25f;
+    recs[2].alpha = 0.25f;                 /* reference: the rough coat over a black base */
+    const double ang[3] = {10, 60, 170};
+    const int ns = 40000;
+    enum { NR = 2 * 3 * 2 * 2 };
+    float *in = calloc((size_t)NR * IN_STRIDE, sizeof(float));
+    int k = 0;
+    for (int m = 0; m < 2; m++)
+        for (int i = 0; i < 3; i++)
+            for (int env = 0; env < 2; env++)
+                for (int mode = 0; mode < 2; mode++, k++)
+                    row(in + IN_STRIDE * k, m, 550.0f, 1.0f, ang[i], mode, ns, 7000 + k, env ? 1.0f : 0.0f);
+    float *o = run("bsdf_furnace", recs, 3, in, NR);
+    float ref_in[3 * IN_STRIDE];
+    for (int i = 0; i < 3; i++) row(ref_in + IN_STRIDE * i, 2, 550.0f, 0.0f, ang[i] > 90 ? 180 - ang[i] : ang[i], 0,
+                                    ns, 8000 + i, 1.0f);
+    float *ro = run("bsdf_furnace", recs, 3, ref_in, 3);
+    k = 0;
+    for (int m = 0; m < 2; m++)
+        for (int i = 0; i < 3; i++)
+            for (int env = 0; env < 2; env++, k += 2) {
+                const float *sm = o + OUT_STRIDE * k, *ev = o + OUT_STRIDE * (k + 1);
+                double ss = sqrt(fmax(sm[9] - sm[0] * sm[0], 0) / ns), se = sqrt(fmax(ev[9] - ev[0] * ev[0], 0) / ns);
+                printf("  diffuse transmission %.1f %s, %3.0f deg, below the normal %s: albedo sampled %.4f (+-%.4f) eval %.4f "
+                       "(+-%.4f)\n", recs[m].dt_factor, m ? "rough" : "smooth", ang[i], env ? "white" : "black",
+                       sm[0], ss, ev[0], se);
+                assert_true(sm[0] <= 1.0 + 1e-5 + 5 * ss);
+                if (env) assert_true(fabs(sm[0] - 1.0) < 0.01);
+                if (m == 1) assert_true(fabs(sm[0] - ev[0]) <= 5 * sqrt(ss * ss + se * se) + 1e-4);
+                if (m == 1 && !env) {
+                    /* env_in lights the side below the normal: from the front, that black far side leaves the
+                     * coat's reflection + half of 1 - it; from behind (wo's own side black), the half of 1 - it
+                     * that crosses from the white front */
+                    double rc = ro[OUT_STRIDE * i];
+                    double want = ang[i] > 90 ? 0.5 * (1.0 - rc) : rc + 0.5 * (1.0 - rc);
+                    printf("    coat alone %.4f: want %.4f\n", rc, want);
+                    assert_true(fabs(sm[0] - want) < 0.01);
+                }
+            }
+    free(in);
+    free(o);
+    free(ro);
+}
+
 /* The glTF base (coated diffuse) at albedo 1 in a uniform white environment: energy is
  * conserved (issue 14: the coat's internal reflections were lost, 0.88-0.91 for ior 1.5), at
  * every roughness and index, within 1% of 1 and never above 1 (beyond 5 standard errors and
@@ -824,6 +884,7 @@ int main(void)
         cmocka_unit_test(test_furnace_coated_base),
         cmocka_unit_test(test_furnace_thin_walled),
         cmocka_unit_test(test_specular_color_f0),
+        cmocka_unit_test(test_furnace_diffuse_transmission),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

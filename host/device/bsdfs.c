@@ -68,6 +68,13 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
     if (m->specular_color[0] != 1.0f || m->specular_color[1] != 1.0f || m->specular_color[2] != 1.0f ||
         m->specular_color_tex.texture >= 0)
         out->flags |= GJ_BSDF_REC_SPEC_F0;
+    /* KHR_materials_diffuse_transmission (materials/bsdf_impl.h) */
+    out->dt_factor = clamp01(m->diffuse_transmission);
+    if (out->dt_factor > 0.0f && gj_rgb_to_sigmoid(m->diffuse_transmission_color, out->dt_color)) {
+        snprintf(err, errlen, "material '%s': the RGB uplift table is not loaded (diffuseTransmissionColorFactor)",
+                 m->name);
+        return -1;
+    }
     /* Thin-walled transmission: glTF's transmission without KHR_materials_volume (or thicknessFactor 0)
      * is a thin sheet; with a volume the surface is the boundary of a solid (a medium, or one refracting
      * interface where the mesh does not close one). */

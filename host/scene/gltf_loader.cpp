@@ -118,6 +118,7 @@ const char *const kSupportedExtensions[] = {
     "KHR_materials_dispersion",
     "KHR_materials_iridescence",
     "KHR_materials_unlit", // the base colour as emission (kernels/shade/unlit.h)
+    "KHR_materials_diffuse_transmission", // the coated base's diffuse lobe transmits (materials/bsdf_impl.h)
     "KHR_xmp",             // metadata (licence, authors): nothing to render
     "KHR_xmp_json_ld",
     "KHR_texture_transform",

@@ -71,7 +71,9 @@ std::string extension_note(const std::string &e, const gj_material &mat)
     if (e == "KHR_materials_unlit")
         return e + ": honoured (the base colour, texture and COLOR_0 included, is the surface's emitted radiance; it "
                    "scatters nothing, is not sampled as a light, and ignores emissiveFactor)";
-    if (e == "KHR_materials_diffuse_transmission") return e + ": ignored: no diffuse transmission";
+    if (e == "KHR_materials_diffuse_transmission")
+        return e + ": honoured (diffuseTransmissionFactor and ColorFactor: the coated base's Lambertian lobe "
+                   "transmits with that probability, in that colour, under the same coat; its textures are not used)";
     if (e == "KHR_materials_pbrSpecularGlossiness")
         return e + ": ignored: the material's pbrMetallicRoughness is used";
     return e + ": ignored: its parameters are not read";
@@ -158,6 +160,12 @@ void Loader::read_materials()
             ext_tex(*e, "thicknessTexture", mat.thickness_tex);
         }
         if (find_ext(src.extensions, "KHR_materials_unlit")) mat.unlit = 1;
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_diffuse_transmission")) {
+            mat.diffuse_transmission = static_cast<float>(num(*e, "diffuseTransmissionFactor", 0.0));
+            ext_rgb(*e, "diffuseTransmissionColorFactor", mat.diffuse_transmission_color);
+            ext_tex(*e, "diffuseTransmissionTexture", mat.diffuse_transmission_tex);
+            ext_tex(*e, "diffuseTransmissionColorTexture", mat.diffuse_transmission_color_tex);
+        }
         if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_dispersion"))
             mat.dispersion = static_cast<float>(num(*e, "dispersion", 0.0));
         if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_iridescence")) {
@@ -196,7 +204,9 @@ void Loader::read_materials()
                                mat.metallic, mat.roughness, mat.emissive[0], mat.emissive[1], mat.emissive[2],
                                mat.specular, mat.specular_color[0], mat.specular_color[1],
                                mat.specular_color[2], mat.ior, mat.transmission, mat.dispersion,
-                               mat.thickness, mat.iridescence, mat.iridescence_ior,
+                               mat.thickness, mat.iridescence, mat.iridescence_ior, mat.diffuse_transmission,
+                               mat.diffuse_transmission_color[0], mat.diffuse_transmission_color[1],
+                               mat.diffuse_transmission_color[2],
                                mat.iridescence_thickness[0], mat.iridescence_thickness[1], mat.alpha_cutoff};
         for (float v : check)
             if (!std::isfinite(v)) fail("%s: a material parameter is not finite", ctx.c_str());
@@ -226,7 +236,10 @@ void Loader::read_materials()
         note_texture(notes, "specularColorTexture", mat.specular_color_tex,
                      mat.specular > 0.0f ? "honoured (RGB, sRGB, scales specularColorFactor per hit)"
                                          : "ignored: specularFactor is 0");
-        note_texture(notes, "thicknessTexture", mat.thickness_tex, unused);
+        note_texture(notes, "thicknessTexture", mat.thickness_tex,
+                     "ignored on purpose: the path tracer measures the thickness by tracing the volume");
+        note_texture(notes, "diffuseTransmissionTexture", mat.diffuse_transmission_tex, unused);
+        note_texture(notes, "diffuseTransmissionColorTexture", mat.diffuse_transmission_color_tex, unused);
         note_texture(notes, "iridescenceTexture", mat.iridescence_tex, unused);
         note_texture(notes, "iridescenceThicknessTexture", mat.iridescence_thickness_tex, "honoured");
         int uv_sets[2];

@@ -13,7 +13,8 @@
 #define GJ_MATERIAL_TEXREFS(m)                                                                \
     {&(m)->base_color_tex, &(m)->metallic_roughness_tex, &(m)->emissive_tex, &(m)->normal_tex,  \
      &(m)->iridescence_thickness_tex, &(m)->occlusion_tex, &(m)->transmission_tex,            \
-     &(m)->specular_tex, &(m)->specular_color_tex, &(m)->thickness_tex, &(m)->iridescence_tex}
+     &(m)->specular_tex, &(m)->specular_color_tex, &(m)->thickness_tex, &(m)->iridescence_tex,           \
+     &(m)->diffuse_transmission_tex, &(m)->diffuse_transmission_color_tex}
 
 void gj_scene_free(gj_scene *scene)
 {
@@ -80,6 +81,9 @@ gj_material gj_material_default(void)
     m.alpha_mode = GJ_ALPHA_OPAQUE;
     m.alpha_cutoff = 0.5f;
     m.double_sided = 0;
+    m.unlit = 0;
+    m.diffuse_transmission = 0.0f;
+    for (int k = 0; k < 3; k++) m.diffuse_transmission_color[k] = 1.0f;
     gj_texref *const refs[] = GJ_MATERIAL_TEXREFS(&m);
     for (size_t r = 0; r < sizeof refs / sizeof refs[0]; ++r) *refs[r] = gj_texref_none();
     m.extras_json[0] = '\0';

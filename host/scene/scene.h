@@ -63,6 +63,10 @@ typedef struct gj_material {
     gj_texref thickness_tex;              /* KHR_materials_volume, G = thickness */
     gj_texref iridescence_tex;            /* KHR_materials_iridescence, R = factor */
     int32_t unlit;                        /* KHR_materials_unlit: emits the base colour, scatters nothing */
+    float diffuse_transmission;           /* KHR_materials_diffuse_transmission factor (0 when absent) */
+    float diffuse_transmission_color[3];  /* its colour factor (1, 1, 1 when absent) */
+    gj_texref diffuse_transmission_tex;       /* A = factor */
+    gj_texref diffuse_transmission_color_tex; /* RGB (sRGB-encoded) */
     /* Polarization optics (host/scene/optics.h, docs/extensions/): GJPT_materials_optical_element,
      * GJPT_materials_medium (or KHR_materials_volume/ior/dispersion mapped onto a medium),
      * GJPT_materials_conductor, GJPT_emitter_polarization, and the bench scenes' polarizer /

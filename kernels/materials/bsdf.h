@@ -139,6 +139,8 @@ typedef struct gj_bsdf {
     real spec_k;     /* coat reflectance scale in [0, 1] (specularFactor x specularColor) */
     real film_ior, film_d; /* film index and thickness (nm) */
     int thin;        /* DIELECTRIC: a thin-walled sheet (materials/thin_dielectric.h), air on both sides */
+    int dtrans;      /* COATED_DIFFUSE: the diffuse lobe transmits (KHR_materials_diffuse_transmission; rho is
+                        then diffuseTransmissionColor): the reflection's lobe mirrored through the surface */
 } gj_bsdf;
 
 typedef struct gj_bsdf_sampled {

@@ -1,6 +1,6 @@
 /* Device record of one surface material for the polarization BSDFs (kernels/materials/bsdf.h),
  * shared by the host (host/device/bsdfs.c fills it from a gj_material) and the kernels.
- * Plain 4-byte fields only, so the C and OpenCL C layouts agree (96 bytes).
+ * Plain 4-byte fields only, so the C and OpenCL C layouts agree (112 bytes).
  *
  * Per-hit inputs that come from textures (base colour, iridescence thickness) are NOT in
  * here: the integrator samples them and passes them to gj_bsdf_setup. */
@@ -46,6 +46,9 @@ typedef struct gj_gpu_bsdf {
     float irid_thickness[2]; /* min, max (nm): d = mix(min, max, thickness texture value) */
     int flags;            /* GJ_BSDF_REC_* */
     int pad;
+    float dt_factor;      /* KHR_materials_diffuse_transmission diffuseTransmissionFactor: probability that the
+                             coated base's diffuse lobe transmits (materials/bsdf_impl.h) */
+    float dt_color[3];    /* sigmoid coefficients of diffuseTransmissionColorFactor */
 } gj_gpu_bsdf;
 
 #endif

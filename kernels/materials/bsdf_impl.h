@@ -72,6 +72,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global co
     b.spec_k = R(0.0);
     b.film = 0;
     b.thin = 0;
+    b.dtrans = 0;
     b.film_ior = rec->irid_ior;
     b.film_d = rec->irid_thickness[0] + (rec->irid_thickness[1] - rec->irid_thickness[0]) * film_t;
     /* One uniform number, rescaled after each choice (metal | glass | coated diffuse; film). */
@@ -96,6 +97,12 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global co
             u = pt < R(1.0) ? (u - pt) / (R(1.0) - pt) : R(0.0);
             real sc = gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda);
             gj_bsdf_specular(&b, rec, rec->spec_factor, sc);
+            real pd = rec->dt_factor;
+            if (pd > R(0.0)) {   /* diffuse transmission: glTF's mix(diffuse_brdf, diffuse_btdf, factor) */
+                b.dtrans = u < pd;
+                u = b.dtrans ? u / pd : (u - pd) / (R(1.0) - pd);
+                if (b.dtrans) b.rho = gj_sigmoid_eval(rec->dt_color[0], rec->dt_color[1], rec->dt_color[2], lambda);
+            }
         }
     }
     b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
@@ -107,6 +114,21 @@ GJ_INLINE gj_bsdf gj_bsdf_setup(__global const gj_gpu_bsdf *rec, __global const 
                                 real lambda, real rho, real film_t, real u)
 {
     return gj_bsdf_setup_mr(rec, metal_nk, lambda, rho, film_t, rec->metallic, rec->alpha, u);
+}
+
+/* KHR_materials_diffuse_transmission: w mirrored through the surface (normal nf), and an interface-form
+ * Jones matrix mirrored with it (each axis mirrored: M J M, M the mirror). */
+GJ_INLINE float3 gj_dtrans_mirror(float3 w, float3 nf)
+{
+    return w - 2.0f * dot(w, nf) * nf;
+}
+
+GJ_INLINE gj_jones_iface gj_dtrans_mirror_iface(gj_jones_iface j, float3 nf)
+{
+    j.s = gj_dtrans_mirror(j.s, nf);
+    j.p_in = gj_dtrans_mirror(j.p_in, nf);
+    j.p_out = gj_dtrans_mirror(j.p_out, nf);
+    return j;
 }
 
 GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)
@@ -162,6 +184,14 @@ GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, re
         r.flags = GJ_BSDF_ABSORBED;
         r.weight = R(0.0);
     }
+    if (b->dtrans && (r.flags & GJ_BSDF_DEPOLARIZING) && !(r.flags & GJ_BSDF_ABSORBED)) {
+        /* diffuse transmission: the base's lobe mirrored through the surface, the coat on the far side
+         * the mirror image of this one (J_enter's axes mirrored: M J M is the entry diattenuator there) */
+        r.wi = gj_dtrans_mirror(r.wi, f.nf);
+        if (!(dot(r.wi, f.ngf) < 0.0f)) return gj_bsdf_sampled_absorbed();
+        r.J_enter = gj_dtrans_mirror_iface(r.J_enter, f.nf);
+        r.flags |= GJ_BSDF_TRANSMISSION;
+    }
     return r;
 }
 
@@ -183,6 +213,23 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
             return v;
         }
         gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
+        return v;
+    }
+    if (b->dtrans) {
+        /* the specular lobe on wo's side, the diffuse lobe on the far side only (mirrored) */
+        int behind = dot(wi, f.ngf) < 0.0f;
+        if (behind && !(dot(wi, f.nf) < 0.0f)) return v;
+        gj_coated_diffuse_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, behind ? gj_dtrans_mirror(wi, f.nf) : wi, &v);
+        if (behind) {
+            v.flags &= ~GJ_BSDF_LOBE_JONES;
+            v.value_jones = R(0.0);
+            v.pdf_jones = R(0.0);
+            v.J_enter = gj_dtrans_mirror_iface(v.J_enter, f.nf);
+        } else {
+            v.flags &= ~(GJ_BSDF_LOBE_DEPOL | GJ_BSDF_BARE_BASE);
+            v.value_depol = R(0.0);
+            v.pdf_depol = R(0.0);
+        }
         return v;
     }
     if (!(dot(wi, f.ngf) > 0.0f)) return v;

@@ -40,7 +40,7 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
         return 0;
     if (!(gj_sample_light(fr, sd->lights, sd->light_cdf, sd->env_tex, sd->env_cdf, sd->d65, p, lambda,
                           gj_rng_1d(pt->rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_PICK)), ul, &ls) &&
-          (bsdf->kind == GJ_BSDF_DIELECTRIC || dot(ls.wi, ng_side) > 0.0f)))
+          (bsdf->kind == GJ_BSDF_DIELECTRIC || bsdf->dtrans || dot(ls.wi, ng_side) > 0.0f)))
         return 1;
     __global const int *tri_mat = sd->tri_mat;
     if (ls.prim >= 0 && sd->mats[tri_mat[ls.prim]].emit_tex >= 0)   /* textured emitter: Li at the sampled point */
