@@ -203,6 +203,7 @@ static void test_vertex_colors(void **state)
         gj_scene s;
         load(write_lambert(dir, name, 1, 1.0f, 1.0f, 1.0f, &a[e], 1, ""), &s);
         assert_non_null(s.colors);
+        assert_non_null(strstr(s.material_notes[0], "COLOR_0 (vertex colours, on some of its primitives): honoured"));
         for (size_t v = 0; v < s.num_vertices; v++) {
             for (int k = 0; k < 3; k++) gj_test_assert_close(s.colors[4 * v + k], a[e].v[0][k] / scale[e], 1e-6);
             gj_test_assert_close(s.colors[4 * v + 3], 1.0, 0.0);
@@ -332,6 +333,7 @@ static void test_unlit(void **state)
          &s);
     assert_null(s.warnings);
     assert_int_equal(s.materials[0].unlit, 1);
+    assert_non_null(strstr(s.material_notes[0], "KHR_materials_unlit: honoured"));
     float *ri = render(&ref, &cam, 1.0f, 64), *u1 = render(&s, &cam, 1.0f, 64), *u0 = render(&s, &cam, 0.0f, 64);
     double rm[3], m1[3], m0[3];
     mean_rgb(ri, 0, W, rm);
@@ -370,6 +372,7 @@ static void test_alpha_blend(void **state)
     gj_scene s;
     load(gj_test_write_quads(dir, "blend", q, 2, mats, kSpecularExt, NULL), &s);
     assert_int_equal(s.materials[1].alpha_mode, GJ_ALPHA_BLEND);
+    assert_non_null(strstr(s.material_notes[1], "alphaMode BLEND: honoured"));
     gj_light sun;
     memset(&sun, 0, sizeof sun);
     sun.type = GJ_LIGHT_DIRECTIONAL;
@@ -416,6 +419,7 @@ static void test_thin_walled_transmission(void **state)
     gj_scene s;
     load(gj_test_write_quad_attrs(dir, "thin", p, NULL, 0, mats, ext), &s);
     assert_null(s.warnings);
+    assert_non_null(strstr(s.material_notes[0], "KHR_materials_transmission: honoured (thin-walled"));
     float *img = render(&s, &cam, 1.0f, 64);
     double m1[3];
     mean_rgb(img, 0, W, m1);
@@ -446,7 +450,11 @@ static void test_thin_walled_transmission(void **state)
             strncat(mats, emitter, sizeof mats - strlen(mats) - 1);
             snprintf(name, sizeof name, "%s%d", textured ? "tex" : "fac", lit);
             load(gj_test_write_quads(dir, name, q, 2, mats, tex, NULL), &s);
-            if (textured) assert_int_equal(s.materials[0].transmission_tex.texture, 0);
+            if (textured) {
+                assert_int_equal(s.materials[0].transmission_tex.texture, 0);
+                assert_non_null(strstr(s.material_notes[0], "transmissionTexture (texture 0"));
+                assert_non_null(strstr(s.material_notes[0], "honoured (R scales transmissionFactor per hit)"));
+            }
             img = render(&s, &cam, 0.0f, 16);
             mean_rgb(img, 0, W, textured ? mt[lit] : mf[lit]);
             free(img);

@@ -1,6 +1,6 @@
 // glTF materials -> gj_material: pbrMetallicRoughness, the normal, occlusion and emissive
 // textures, alpha mode, extras, and the KHR_materials_* extensions (emissive_strength,
-// specular, ior, transmission, volume, dispersion, iridescence). The project's optics
+// specular, ior, transmission, volume, dispersion, iridescence, unlit, diffuse_transmission). The project's optics
 // extensions of a material are read by optics_gltf.cpp (read_optics, called last).
 #include "scene/gltf_internal.hpp"
 
