@@ -341,8 +341,7 @@ static void test_transmission(void **state)
     assert_int_equal(s.has_emissive_triangles, 1);
     assert_close(s.cameras[0].yfov, 0.6024156808853149, 1e-7);
     assert_close(s.cameras[0].aspect, 1.3333333730697632, 1e-7);
-    assert_non_null(s.warnings);
-    assert_non_null(strstr(s.warnings, "KHR_xmp"));
+    assert_null(s.warnings);   /* KHR_xmp is metadata: read silently (issue 14) */
     assert_string_equal(s.textures[0].name, "texture28577");
     assert_int_equal(s.textures[0].width, 2048);
     gj_scene_free(&s);
