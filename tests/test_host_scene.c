@@ -310,7 +310,7 @@ static void test_texture_coordinate(void **state)
 }
 
 /* TransmissionTest (glb): 66902 vertices, 128775 triangles, 14 materials, 9 textures,
- * 1 camera (yfov 0.6024156808853149, aspect 1.3333333730697632); KHR_xmp used (warned).
+ * 1 camera (yfov 0.6024156808853149, aspect 1.3333333730697632); KHR_xmp used (metadata: no warning).
  *  3 BlueTransWithMask: MASK (cutoff default 0.5), transmission 1 with texture 1,
  *    baseColor texture 2, doubleSided, roughness 0
  *  5 RedTransTextureRough: roughness absent (1), metallicRoughness texture 4
