@@ -293,6 +293,9 @@ static void test_texcoord_sets(void **state)
 static void test_khronos_vertex_colors_and_uv_sets(void **state)
 {
     (void)state;
+    DIR *d = opendir(GJPT_SOURCE_DIR "/../shared/scenes-external/BoxVertexColors");
+    if (!d) skip();   /* no shared/ beside the tree */
+    closedir(d);
     gj_scene s;
     load(GJPT_SOURCE_DIR "/../shared/scenes-external/BoxVertexColors/glTF/BoxVertexColors.gltf", &s);
     assert_non_null(s.colors);
