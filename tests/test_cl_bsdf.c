@@ -25,6 +25,7 @@
 #include <cmocka.h>
 
 #include "common/cl_fixture.h"
+#include "common/test_util.h"
 #include "cl/runtime.h"
 #include "device/bsdfs.h"
 #include "spectral/metals.h"
@@ -357,6 +358,152 @@ static void test_furnace_rough(void **state)
         }
     free(in);
     free(o);
+}
+
+/* Thin-walled transmission (materials/thin_dielectric.h) in a white environment on both sides, tint 1: the
+ * smooth sheet is lossless (R' + T' = 1 per polarization: the albedo is 1 within 1%, never above), the
+ * rough one loses what single scattering loses and never gains; sampling agrees with eval and its pdf at
+ * the sampled directions, and with eval + uniform sphere sampling; the sheet has the same albedo from
+ * both sides. */
+static void test_furnace_thin_walled(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf recs[3];
+    const float alphas[3] = {1e-3f, 0.09f, 0.36f};
+    for (int m = 0; m < 3; m++) {
+        recs[m] = rec_glass(1.5f, alphas[m]);
+        recs[m].flags = GJ_BSDF_REC_THIN_WALLED;
+    }
+    const char *name[3] = {"thin smooth", "thin rough a=0.09", "thin rough a=0.36"};
+    const double ang[] = {10, 50, 75, 170, 130};
+    const int na = 5, ns = 40000;
+    int nrows = 3 * na * 3;
+    float *in = calloc((size_t)nrows * IN_STRIDE, sizeof(float));
+    int k = 0;
+    for (int m = 0; m < 3; m++)
+        for (int i = 0; i < na; i++)
+            for (int mode = 0; mode < 4; mode++) {
+                if (mode == 2) continue;
+                row(in + IN_STRIDE * k, m, 550.0f, 1.0f, ang[i], mode, ns, 3000 + k, 1.0f);
+                k++;
+            }
+    float *o = run("bsdf_furnace", recs, 3, in, nrows);
+    k = 0;
+    for (int m = 0; m < 3; m++)
+        for (int i = 0; i < na; i++, k += 3) {
+            const float *s = o + OUT_STRIDE * k, *e = o + OUT_STRIDE * (k + 1), *c = o + OUT_STRIDE * (k + 2);
+            double a = in[IN_STRIDE * k + 6];
+            double ss = sqrt(fmax(s[9] - s[0] * s[0], 0) / ns), se = sqrt(fmax(e[9] - e[0] * e[0], 0) / ns);
+            printf("  %-18s cos_o %+.3f: albedo sampled %.4f (+-%.4f) eval %.4f (+-%.4f); S1 %+.4f; valid %.4f; "
+                   "at samples: pdf %.1e weight %.1e J %.1e (%d)\n",
+                   name[m], a, s[0], ss, e[0], se, s[1], s[10], c[0], c[1], c[2], (int)c[3]);
+            assert_true(s[0] <= 1.0 + 1e-5 + 5 * ss);
+            if (m == 0) {
+                assert_true(fabs(s[0] - 1.0) < 0.01);
+                continue;
+            }
+            assert_true(c[3] > 0.5 * ns * s[10]);
+            assert_true(c[0] < 2e-3 && c[1] < 2e-3 && c[2] < 1e-3);
+            if (m == 2) assert_true(fabs(s[0] - e[0]) <= 5 * sqrt(ss * ss + se * se) + 1e-5);
+        }
+    free(in);
+    free(o);
+}
+
+/* KHR_materials_specular's colour scales F0 only (GJ_BSDF_REC_SPEC_F0, materials/bsdf_impl.h
+ * gj_bsdf_specular): a smooth coat of ior 1.5 with specularColorFactor 0.5 over a black base reflects as
+ * the interface of index n' with ((n'-1)/(n'+1))^2 = 0.04 x 0.5, at every angle (normal incidence 0.02,
+ * rising to 1 at grazing, untinted), where scaling the whole reflectance would give 0.5 R_1.5 (80 deg:
+ * 0.195 instead of R_n'); over a white base the layer keeps its energy (furnace 1 within 1%). */
+static void test_specular_color_f0(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf rec = rec_base();
+    const float grey[3] = {0.5f, 0.5f, 0.5f};
+    assert_int_equal(gj_rgb_to_sigmoid(grey, rec.spec_color), 0);
+    rec.flags = GJ_BSDF_REC_SPEC_F0;
+    double sc = gj_sigmoid_spectrum(rec.spec_color, 550.0f);
+    double s = 0.2 * sqrt(sc), n2 = (1 + s) / (1 - s);
+    const double ang[3] = {1, 60, 80};
+    const int ns = 20000;
+    float in[6 * IN_STRIDE];
+    for (int i = 0; i < 3; i++) {
+        row(in + IN_STRIDE * i, 0, 550.0f, 0.0f, ang[i], 0, ns, 500 + i, 1.0f);
+        row(in + IN_STRIDE * (3 + i), 0, 550.0f, 1.0f, ang[i], 0, ns, 600 + i, 1.0f);
+    }
+    float *o = run("bsdf_furnace", &rec, 1, in, 6);
+    for (int i = 0; i < 3; i++) {
+        ref_fresnel f = ref_interface(1.0, n2, cos(ang[i] * M_PI / 180.0));
+        double want = 0.5 * (f.Rs + f.Rp), f15 = 0.5 * (ref_interface(1.0, 1.5, cos(ang[i] * M_PI / 180.0)).Rs +
+                                                          ref_interface(1.0, 1.5, cos(ang[i] * M_PI / 180.0)).Rp);
+        const float *b = o + OUT_STRIDE * i, *w = o + OUT_STRIDE * (3 + i);
+        double sw = sqrt(fmax(w[9] - w[0] * w[0], 0) / ns);
+        printf("  specular colour 0.5 (F0 only, n' %.4f), %2.0f deg: black base %.5f (want %.5f; whole-coat scale "
+               "%.5f), white base %.4f (+-%.4f)\n", n2, ang[i], b[0], want, sc * f15, w[0], sw);
+        gj_test_assert_close(b[0], want, 1e-4);
+        assert_true(fabs(w[0] - 1.0) < 0.01 && w[0] <= 1.0 + 1e-5 + 5 * sw);
+    }
+    free(o);
+}
+
+/* KHR_materials_diffuse_transmission on the coated base (white transmission colour): in a white
+ * environment on both sides the albedo is 1 within 1% (the light the coat lets through goes to the far
+ * side instead), never above; with the far side black, the factor-1 base shows only the coat's reflection
+ * (the albedo of the same coat over a black base), and the rough lobe's eval (uniform sphere) agrees with
+ * its sampling; from behind the surface is the same (two-sided). */
+static void test_furnace_diffuse_transmission(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf recs[3];
+    const float white[3] = {1, 1, 1};
+    for (int m = 0; m < 3; m++) {
+        recs[m] = rec_base();
+        assert_int_equal(gj_rgb_to_sigmoid(white, recs[m].dt_color), 0);
+    }
+    recs[0].dt_factor = 1.0f;              /* smooth coat, all transmitted */
+    recs[1].dt_factor = 0.5f;              /* rough coat, half */
+    recs[1].alpha = 0.25f;
+    recs[2].alpha = 0.25f;                 /* reference: the rough coat over a black base */
+    const double ang[3] = {10, 60, 170};
+    const int ns = 40000;
+    enum { NR = 2 * 3 * 2 * 2 };
+    float *in = calloc((size_t)NR * IN_STRIDE, sizeof(float));
+    int k = 0;
+    for (int m = 0; m < 2; m++)
+        for (int i = 0; i < 3; i++)
+            for (int env = 0; env < 2; env++)
+                for (int mode = 0; mode < 2; mode++, k++)
+                    row(in + IN_STRIDE * k, m, 550.0f, 1.0f, ang[i], mode, ns, 7000 + k, env ? 1.0f : 0.0f);
+    float *o = run("bsdf_furnace", recs, 3, in, NR);
+    float ref_in[3 * IN_STRIDE];
+    for (int i = 0; i < 3; i++) row(ref_in + IN_STRIDE * i, 2, 550.0f, 0.0f, ang[i] > 90 ? 180 - ang[i] : ang[i], 0,
+                                    ns, 8000 + i, 1.0f);
+    float *ro = run("bsdf_furnace", recs, 3, ref_in, 3);
+    k = 0;
+    for (int m = 0; m < 2; m++)
+        for (int i = 0; i < 3; i++)
+            for (int env = 0; env < 2; env++, k += 2) {
+                const float *sm = o + OUT_STRIDE * k, *ev = o + OUT_STRIDE * (k + 1);
+                double ss = sqrt(fmax(sm[9] - sm[0] * sm[0], 0) / ns), se = sqrt(fmax(ev[9] - ev[0] * ev[0], 0) / ns);
+                printf("  diffuse transmission %.1f %s, %3.0f deg, below the normal %s: albedo sampled %.4f (+-%.4f) eval %.4f "
+                       "(+-%.4f)\n", recs[m].dt_factor, m ? "rough" : "smooth", ang[i], env ? "white" : "black",
+                       sm[0], ss, ev[0], se);
+                assert_true(sm[0] <= 1.0 + 1e-5 + 5 * ss);
+                if (env) assert_true(fabs(sm[0] - 1.0) < 0.01);
+                if (m == 1) assert_true(fabs(sm[0] - ev[0]) <= 5 * sqrt(ss * ss + se * se) + 1e-4);
+                if (m == 1 && !env) {
+                    /* env_in lights the side below the normal: from the front, that black far side leaves the
+                     * coat's reflection + half of 1 - it; from behind (wo's own side black), the half of 1 - it
+                     * that crosses from the white front */
+                    double rc = ro[OUT_STRIDE * i];
+                    double want = ang[i] > 90 ? 0.5 * (1.0 - rc) : rc + 0.5 * (1.0 - rc);
+                    printf("    coat alone %.4f: want %.4f\n", rc, want);
+                    assert_true(fabs(sm[0] - want) < 0.01);
+                }
+            }
+    free(in);
+    free(o);
+    free(ro);
 }
 
 /* The glTF base (coated diffuse) at albedo 1 in a uniform white environment: energy is
@@ -735,6 +882,9 @@ int main(void)
         cmocka_unit_test(test_coated_polarization),
         cmocka_unit_test(test_furnace_rough),
         cmocka_unit_test(test_furnace_coated_base),
+        cmocka_unit_test(test_furnace_thin_walled),
+        cmocka_unit_test(test_specular_color_f0),
+        cmocka_unit_test(test_furnace_diffuse_transmission),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

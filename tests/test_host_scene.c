@@ -310,7 +310,7 @@ static void test_texture_coordinate(void **state)
 }
 
 /* TransmissionTest (glb): 66902 vertices, 128775 triangles, 14 materials, 9 textures,
- * 1 camera (yfov 0.6024156808853149, aspect 1.3333333730697632); KHR_xmp used (warned).
+ * 1 camera (yfov 0.6024156808853149, aspect 1.3333333730697632); KHR_xmp used (metadata: no warning).
  *  3 BlueTransWithMask: MASK (cutoff default 0.5), transmission 1 with texture 1,
  *    baseColor texture 2, doubleSided, roughness 0
  *  5 RedTransTextureRough: roughness absent (1), metallicRoughness texture 4
@@ -341,8 +341,7 @@ static void test_transmission(void **state)
     assert_int_equal(s.has_emissive_triangles, 1);
     assert_close(s.cameras[0].yfov, 0.6024156808853149, 1e-7);
     assert_close(s.cameras[0].aspect, 1.3333333730697632, 1e-7);
-    assert_non_null(s.warnings);
-    assert_non_null(strstr(s.warnings, "KHR_xmp"));
+    assert_null(s.warnings);   /* KHR_xmp is metadata: read silently (issue 14) */
     assert_string_equal(s.textures[0].name, "texture28577");
     assert_int_equal(s.textures[0].width, 2048);
     gj_scene_free(&s);

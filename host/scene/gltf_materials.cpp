@@ -1,6 +1,7 @@
 // glTF materials -> gj_material: pbrMetallicRoughness, the normal, occlusion and emissive
 // textures, alpha mode, extras, and the KHR_materials_* extensions (emissive_strength,
-// specular, ior, transmission, volume, dispersion, iridescence, anisotropy, clearcoat, sheen). The project's optics
+// specular, ior, transmission, volume, dispersion, iridescence, anisotropy, clearcoat, sheen, unlit,
+// diffuse_transmission). The project's optics
 // extensions of a material are read by optics_gltf.cpp (read_optics, called last).
 #include "scene/gltf_internal.hpp"
 
@@ -34,16 +35,31 @@ std::string extension_note(const std::string &e, const gj_material &mat)
     if (e == "KHR_materials_emissive_strength") return e + ": honoured (multiplies emissiveFactor)";
     if (e == "KHR_materials_ior") return e + ": honoured (the coat's and the glass's index)";
     if (e == "KHR_materials_specular")
-        return e + ": approximated: specularFactor and specularColorFactor scale the whole coat reflectance (the "
-                   "colour too, not only F0); its textures are not used";
-    if (e == "KHR_materials_transmission")
-        return e + ": approximated: transmissionFactor mixes in a glass lobe; the base colour does not tint the "
-                   "transmitted light and transmissionTexture is not used";
+        return e + (mat.transmission > 0.0f
+                        ? ": approximated: honoured on the coated base (specularFactor x specularTexture A scales the "
+                          "coat, specularColorFactor x specularColorTexture its F0 only); the glass (transmission) "
+                          "component ignores it"
+                        : ": honoured (specularFactor x specularTexture A scales the coat's reflectance; "
+                          "specularColorFactor x specularColorTexture scales its F0 only: the coat takes the index "
+                          "of that F0, so the Fresnel still rises to 1 at grazing, untinted; F0 0 reflects nothing)");
+    if (e == "KHR_materials_transmission") {
+        if (!(mat.thickness > 0.0f) && mat.iridescence > 0.0f)
+            return e + ": approximated: thin-walled (no volume) with a thin film: rendered as the one filmed "
+                       "interface between its two sides (exact for ior 1, a soap film)";
+        if (!(mat.thickness > 0.0f))
+            return e + ": honoured (thin-walled, no volume: a sheet of index ior crossed without bending, its "
+                       "internal reflections summed per polarization, the transmitted light tinted by the base colour "
+                       "(kernels/materials/thin_dielectric.h))";
+        return e + ": approximated: with a volume, transmissionFactor mixes in a refracting glass lobe (or the medium "
+                   "boundary); the base colour does not tint it";
+    }
     if (e == "KHR_materials_volume")
         return e + (mat.thickness > 0.0f && mat.transmission > 0.0f
                         ? ": approximated: attenuationColor / attenuationDistance become the interior medium's "
                           "absorption (ray-traced, not thicknessFactor); thicknessTexture is not used"
-                        : ": ignored: thicknessFactor 0 or no transmission (thin-walled volumes are not done)");
+                        : (mat.transmission > 0.0f
+                               ? ": honoured: thicknessFactor 0 is thin-walled (KHR_materials_transmission's sheet)"
+                               : ": ignored: no transmission (KHR_materials_volume needs KHR_materials_transmission)"));
     if (e == "KHR_materials_dispersion") return e + ": honoured (the glass's index by the Abbe number about ior)";
     if (e == "KHR_materials_iridescence")
         return e + ": honoured (a thin film of iridescenceIor, iridescenceFactor as its weight, thickness from "
@@ -65,8 +81,12 @@ std::string extension_note(const std::string &e, const gj_material &mat)
                         ? ": honoured (anisotropic GGX, alpha_t = mix(alpha, 1, strength^2) along the rotated "
                           "tangent; anisotropyTexture RG direction, B strength)"
                         : ": ignored: anisotropyStrength 0");
-    if (e == "KHR_materials_unlit") return e + ": ignored: shaded as a lit material, not its base colour alone";
-    if (e == "KHR_materials_diffuse_transmission") return e + ": ignored: no diffuse transmission";
+    if (e == "KHR_materials_unlit")
+        return e + ": honoured (the base colour, texture and COLOR_0 included, is the surface's emitted radiance; it "
+                   "scatters nothing, is not sampled as a light, and ignores emissiveFactor)";
+    if (e == "KHR_materials_diffuse_transmission")
+        return e + ": honoured (diffuseTransmissionFactor and ColorFactor: the coated base's Lambertian lobe "
+                   "transmits with that probability, in that colour, under the same coat; its textures are not used)";
     if (e == "KHR_materials_pbrSpecularGlossiness")
         return e + ": ignored: the material's pbrMetallicRoughness is used";
     return e + ": ignored: its parameters are not read";
@@ -152,6 +172,13 @@ void Loader::read_materials()
             ext_rgb(*e, "attenuationColor", mat.attenuation_color);
             ext_tex(*e, "thicknessTexture", mat.thickness_tex);
         }
+        if (find_ext(src.extensions, "KHR_materials_unlit")) mat.unlit = 1;
+        if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_diffuse_transmission")) {
+            mat.diffuse_transmission = static_cast<float>(num(*e, "diffuseTransmissionFactor", 0.0));
+            ext_rgb(*e, "diffuseTransmissionColorFactor", mat.diffuse_transmission_color);
+            ext_tex(*e, "diffuseTransmissionTexture", mat.diffuse_transmission_tex);
+            ext_tex(*e, "diffuseTransmissionColorTexture", mat.diffuse_transmission_color_tex);
+        }
         if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_dispersion"))
             mat.dispersion = static_cast<float>(num(*e, "dispersion", 0.0));
         if (const tinygltf::Value *e = find_ext(src.extensions, "KHR_materials_iridescence")) {
@@ -212,7 +239,9 @@ void Loader::read_materials()
                                mat.metallic, mat.roughness, mat.emissive[0], mat.emissive[1], mat.emissive[2],
                                mat.specular, mat.specular_color[0], mat.specular_color[1],
                                mat.specular_color[2], mat.ior, mat.transmission, mat.dispersion,
-                               mat.thickness, mat.iridescence, mat.iridescence_ior,
+                               mat.thickness, mat.iridescence, mat.iridescence_ior, mat.diffuse_transmission,
+                               mat.diffuse_transmission_color[0], mat.diffuse_transmission_color[1],
+                               mat.diffuse_transmission_color[2],
                                mat.iridescence_thickness[0], mat.iridescence_thickness[1], mat.alpha_cutoff,
                                mat.normal_scale, mat.anisotropy_strength, mat.anisotropy_rotation,
                                mat.clearcoat, mat.clearcoat_roughness, mat.clearcoat_normal_scale,
@@ -236,13 +265,22 @@ void Loader::read_materials()
         note_texture(notes, "anisotropyTexture", mat.anisotropy_tex,
                      mat.anisotropy_strength > 0.0f ? "honoured" : "ignored: anisotropyStrength 0");
         note_texture(notes, "occlusionTexture", mat.occlusion_tex,
-                     "ignored: read, not used (the path tracer's own occlusion replaces it)");
+                     "ignored on purpose: a path tracer computes occlusion itself (baked ambient occlusion would "
+                     "darken it twice)");
         note_texture(notes, "emissiveTexture", mat.emissive_tex,
                      emits ? "honoured" : "ignored: emissiveFactor is 0");
-        note_texture(notes, "transmissionTexture", mat.transmission_tex, unused);
-        note_texture(notes, "specularTexture", mat.specular_tex, unused);
-        note_texture(notes, "specularColorTexture", mat.specular_color_tex, unused);
-        note_texture(notes, "thicknessTexture", mat.thickness_tex, unused);
+        note_texture(notes, "transmissionTexture", mat.transmission_tex,
+                     mat.transmission > 0.0f ? "honoured (R scales transmissionFactor per hit)"
+                                             : "ignored: transmissionFactor is 0");
+        note_texture(notes, "specularTexture", mat.specular_tex,
+                     mat.specular > 0.0f ? "honoured (A scales specularFactor per hit)" : "ignored: specularFactor is 0");
+        note_texture(notes, "specularColorTexture", mat.specular_color_tex,
+                     mat.specular > 0.0f ? "honoured (RGB, sRGB, scales specularColorFactor per hit)"
+                                         : "ignored: specularFactor is 0");
+        note_texture(notes, "thicknessTexture", mat.thickness_tex,
+                     "ignored on purpose: the path tracer measures the thickness by tracing the volume");
+        note_texture(notes, "diffuseTransmissionTexture", mat.diffuse_transmission_tex, unused);
+        note_texture(notes, "diffuseTransmissionColorTexture", mat.diffuse_transmission_color_tex, unused);
         note_texture(notes, "iridescenceTexture", mat.iridescence_tex, unused);
         note_texture(notes, "iridescenceThicknessTexture", mat.iridescence_thickness_tex, "honoured");
         note_texture(notes, "clearcoatTexture", mat.clearcoat_tex, "honoured");
@@ -251,8 +289,14 @@ void Loader::read_materials()
                      "ignored: recorded, not applied (the coat uses the shading normal)");
         note_texture(notes, "sheenColorTexture", mat.sheen_color_tex, "honoured");
         note_texture(notes, "sheenRoughnessTexture", mat.sheen_roughness_tex, "honoured");
+        int uv_sets[2];
+        if (int nsets = gj_material_uv_sets(&mat, uv_sets); nsets > 2)
+            notes.push_back(strf("TEXCOORD sets: approximated: its textures use %d distinct sets; the renderer carries "
+                                 "two per material (TEXCOORD_%d, TEXCOORD_%d) and reads the others as TEXCOORD_%d",
+                                 nsets, uv_sets[0], uv_sets[1], uv_sets[0]));
         if (mat.alpha_mode == GJ_ALPHA_BLEND)
-            notes.push_back("alphaMode BLEND: approximated: rendered OPAQUE (no blending by the base colour's alpha)");
+            notes.push_back("alphaMode BLEND: honoured (stochastic transparency: the surface is there with probability "
+                            "alpha, camera and extension rays pass it otherwise; shadow rays pass 1 - alpha of the light)");
         else if (mat.alpha_mode == GJ_ALPHA_MASK)
             notes.push_back(strf("alphaMode MASK: honoured (cut-out below alphaCutoff %g)", mat.alpha_cutoff));
         if (mat.optics.flags & GJ_OPTICS_ELEMENT_FROM_EXTRAS)

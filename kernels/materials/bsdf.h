@@ -157,6 +157,9 @@ typedef struct gj_bsdf {
     real sheen, sheen_max, sheen_r; /* sheen colour at lambda, max(sheenColor RGB), sheenRoughness */
     real layer_norm;       /* the diffuse base's renormalization under the clearcoat */
     real u_layer;          /* the uniform left from u_select: picks coat / sheen / base at wo */
+    int thin;        /* DIELECTRIC: a thin-walled sheet (materials/thin_dielectric.h), air on both sides */
+    int dtrans;      /* COATED_DIFFUSE: the diffuse lobe transmits (KHR_materials_diffuse_transmission; rho is
+                        then diffuseTransmissionColor): the reflection's lobe mirrored through the surface */
 } gj_bsdf;
 
 typedef struct gj_bsdf_sampled {

@@ -12,6 +12,7 @@
 #include "materials/coated_diffuse.h"
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
+#include "materials/thin_dielectric.h"
 
 /* n(lambda) of a GJ_IOR_* model (medium_desc.h). */
 GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
@@ -25,11 +26,43 @@ GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
     }
 }
 
+/* KHR_materials_specular on the coated diffuse (no-op for the other components): `weight` =
+ * specularFactor (x specularTexture A) scales the coat's reflectance; `color` = specularColor at lambda
+ * (factor x specularColorTexture, uplifted). Without GJ_BSDF_REC_SPEC_F0 (a white colour) the coat is
+ * scaled by weight x color as before; with it the colour scales F0 only, as the extension says
+ * (F0 = min(((n-1)/(n+1))^2 x color, 1), the Fresnel rising to 1 at grazing, untinted): the coat takes
+ * the index whose normal reflectance is that F0, n' = (1 + sqrt F0)/(1 - sqrt F0) (a real interface, so
+ * its s/p polarization and albedo table stay consistent), sqrt F0 at most 0.75 (n' 7, the table's end). */
+GJ_INLINE void gj_bsdf_specular(gj_bsdf *b, __global const gj_gpu_bsdf *rec, real weight, real color)
+{
+    if (b->kind != GJ_BSDF_COATED_DIFFUSE) return;
+    if (!(rec->flags & GJ_BSDF_REC_SPEC_F0)) {
+        b->spec_k = clamp(weight * color, R(0.0), R(1.0));
+        return;
+    }
+    b->spec_k = clamp(weight, R(0.0), R(1.0));
+    real n = gj_bsdf_ior(rec->ior_model, rec->ior_coef, b->lambda);   /* the record's: idempotent */
+    real s0 = fmax(n - R(1.0), R(0.0)) / (n + R(1.0));
+    real s = fmin(s0 * sqrt(fmax(color, R(0.0))), R(0.75));
+    b->ior = (R(1.0) + s) / (R(1.0) - s);
+}
+
 /* gj_bsdf_setup with the per-hit metallic (conductor probability, in [0, 1]) and GGX
  * alpha given instead of rec->metallic and rec->alpha (glTF metallicRoughnessTexture:
  * metallic = rec->metallic * B, alpha = max((roughnessFactor * G)^2, 1e-3)). */
+GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
+                                    real rho, real film_t, real metallic, real alpha, real transmission, real u);
+
 GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global const float *metal_nk,
                                    real lambda, real rho, real film_t, real metallic, real alpha, real u)
+{
+    return gj_bsdf_setup_mrt(rec, metal_nk, lambda, rho, film_t, metallic, alpha, rec->transmission, u);
+}
+
+/* gj_bsdf_setup_mr with the per-hit glass probability `transmission` (KHR_materials_transmission's
+ * transmissionFactor x transmissionTexture R) in place of rec->transmission. */
+GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
+                                    real rho, real film_t, real metallic, real alpha, real transmission, real u)
 {
     gj_bsdf b;
     b.lambda = lambda;
@@ -41,10 +74,12 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global con
     b.n_metal = cx_one();
     b.spec_k = R(0.0);
     b.film = 0;
+    b.thin = 0;
+    b.dtrans = 0;
     b.film_ior = rec->irid_ior;
     b.film_d = rec->irid_thickness[0] + (rec->irid_thickness[1] - rec->irid_thickness[0]) * film_t;
     /* One uniform number, rescaled after each choice (metal | glass | coated diffuse; film). */
-    real pm = metallic, pt = rec->transmission;
+    real pm = metallic, pt = transmission;
     if (u < pm) {
         b.kind = GJ_BSDF_CONDUCTOR;
         u = u / pm;
@@ -59,14 +94,22 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global con
         if (u < pt) {
             b.kind = GJ_BSDF_DIELECTRIC;
             u = u / pt;
+            b.thin = (rec->flags & GJ_BSDF_REC_THIN_WALLED) != 0;
         } else {
             b.kind = GJ_BSDF_COATED_DIFFUSE;
             u = pt < R(1.0) ? (u - pt) / (R(1.0) - pt) : R(0.0);
             real sc = gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda);
-            b.spec_k = clamp(rec->spec_factor * sc, R(0.0), R(1.0));
+            gj_bsdf_specular(&b, rec, rec->spec_factor, sc);
+            real pd = rec->dt_factor;
+            if (pd > R(0.0)) {   /* diffuse transmission: glTF's mix(diffuse_brdf, diffuse_btdf, factor) */
+                b.dtrans = u < pd;
+                u = b.dtrans ? u / pd : (u - pd) / (R(1.0) - pd);
+                if (b.dtrans) b.rho = gj_sigmoid_eval(rec->dt_color[0], rec->dt_color[1], rec->dt_color[2], lambda);
+            }
         }
     }
     b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
+    if (b.film) b.thin = 0;   /* a filmed sheet stays the one filmed interface (a soap film: ior 1 both sides) */
     /* what is left of u picks the clearcoat / sheen / base component per wo (clearcoat_layer.h) */
     real pf = rec->irid_factor;
     b.u_layer = pf > R(0.0) ? (u < pf ? u / pf : (pf < R(1.0) ? (u - pf) / (R(1.0) - pf) : R(0.0))) : u;
@@ -106,6 +149,21 @@ GJ_INLINE void gj_bsdf_outside_index(gj_bsdf *b, real n_out)
     b->n_metal = cx_scale(b->n_metal, inv);
     b->film_ior *= inv;
     b->lambda *= inv;
+}
+
+/* KHR_materials_diffuse_transmission: w mirrored through the surface (normal nf), and an interface-form
+ * Jones matrix mirrored with it (each axis mirrored: M J M, M the mirror). */
+GJ_INLINE float3 gj_dtrans_mirror(float3 w, float3 nf)
+{
+    return w - 2.0f * dot(w, nf) * nf;
+}
+
+GJ_INLINE gj_jones_iface gj_dtrans_mirror_iface(gj_jones_iface j, float3 nf)
+{
+    j.s = gj_dtrans_mirror(j.s, nf);
+    j.p_in = gj_dtrans_mirror(j.p_in, nf);
+    j.p_out = gj_dtrans_mirror(j.p_out, nf);
+    return j;
 }
 
 GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)
@@ -163,7 +221,8 @@ GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, re
     if (f.pick.layer == GJ_LAYER_SHEEN) return gj_sheen_sample(b, f.pick, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, u1, u2);
     gj_bsdf_sampled r;
     if (b->kind == GJ_BSDF_DIELECTRIC) {
-        r = gj_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, f.n_o, f.n_x, u_lobe, u1, u2);
+        r = b->thin ? gj_thin_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, u_lobe, u1, u2)
+                    : gj_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, f.n_o, f.n_x, u_lobe, u1, u2);
         if (gj_bsdf_layered(b) && !(r.flags & GJ_BSDF_ABSORBED)) {
             /* signed cosines: > 0 outside (the layers' side) */
             real wiz = dot(r.wi, f.nf);
@@ -182,6 +241,14 @@ GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, re
         r.flags = GJ_BSDF_ABSORBED;
         r.weight = R(0.0);
     }
+    if (b->dtrans && (r.flags & GJ_BSDF_DEPOLARIZING) && !(r.flags & GJ_BSDF_ABSORBED)) {
+        /* diffuse transmission: the base's lobe mirrored through the surface, the coat on the far side
+         * the mirror image of this one (J_enter's axes mirrored: M J M is the entry diattenuator there) */
+        r.wi = gj_dtrans_mirror(r.wi, f.nf);
+        if (!(dot(r.wi, f.ngf) < 0.0f)) return gj_bsdf_sampled_absorbed();
+        r.J_enter = gj_dtrans_mirror_iface(r.J_enter, f.nf);
+        r.flags |= GJ_BSDF_TRANSMISSION;
+    }
     return r;
 }
 
@@ -198,7 +265,7 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
     if (b->kind == GJ_BSDF_DIELECTRIC) {
         /* The light must be on the side of the geometry the lobe's wi is on. */
         if ((dot(wi, f.ngf) > 0.0f) != (dot(wi, f.nf) > 0.0f)) return v;
-    } else if (!(dot(wi, f.ngf) > 0.0f)) return v;
+    } else if (!(dot(wi, f.ngf) > 0.0f) && !(b->dtrans && f.pick.layer == GJ_LAYER_BASE)) return v;
     if (f.pick.layer == GJ_LAYER_CLEARCOAT) {
         gj_clearcoat_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.pick.p, &v);
         return v;
@@ -209,12 +276,33 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
     }
     real wiz = dot(wi, f.nf);
     if (b->kind == GJ_BSDF_DIELECTRIC) {
-        gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
+        if (b->thin) gj_thin_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
+        else gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
         if (gj_bsdf_layered(b) && v.flags) {
             real mo = f.inside ? -R(1.0) : f.wo_l.z;
             real mi = f.inside ? (wiz < R(0.0) ? -wiz : -R(1.0)) : (wiz > R(0.0) ? wiz : -R(1.0));
             gj_layer_base_value(b, f.pick, f.nf, wo, wi, mo, mi, &v);
         }
+        return v;
+    }
+    if (b->dtrans) {
+        /* the specular lobe on wo's side, the diffuse lobe on the far side only (mirrored); the layers
+         * above act on the mirrored direction, as gj_bsdf_sample applies them before mirroring */
+        int behind = dot(wi, f.ngf) < 0.0f;
+        if (behind && !(dot(wi, f.nf) < 0.0f)) return v;
+        real3 wm = behind ? gj_dtrans_mirror(wi, f.nf) : wi;
+        gj_coated_diffuse_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wm, &v);
+        if (behind) {
+            v.flags &= ~GJ_BSDF_LOBE_JONES;
+            v.value_jones = R(0.0);
+            v.pdf_jones = R(0.0);
+            v.J_enter = gj_dtrans_mirror_iface(v.J_enter, f.nf);
+        } else {
+            v.flags &= ~(GJ_BSDF_LOBE_DEPOL | GJ_BSDF_BARE_BASE);
+            v.value_depol = R(0.0);
+            v.pdf_depol = R(0.0);
+        }
+        if (gj_bsdf_layered(b) && v.flags) gj_layer_base_value(b, f.pick, f.nf, wo, wm, f.wo_l.z, dot(wm, f.nf), &v);
         return v;
     }
     if (b->kind == GJ_BSDF_CONDUCTOR) gj_conductor_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);

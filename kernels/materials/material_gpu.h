@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (428 bytes).
+ * C and OpenCL C layouts agree (544 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
@@ -18,6 +18,9 @@
 #define GJ_MAT_EMISSIVE     4
 #define GJ_MAT_TANGENT_SPACE 0x100 /* a normal map or anisotropy: the mesh's tangents are on the device */
 #define GJ_MAT_LAYER_TEX    0x200 /* a clearcoat or sheen texture (gj_mat_layers) */
+#define GJ_MAT_VERTEX_COLOR 8   /* COLOR_0 (tri_colors) multiplies baseColor, alpha included */
+#define GJ_MAT_ALPHA_BLEND  16  /* alphaMode BLEND: stochastic transparency (materials/material_textures.h) */
+#define GJ_MAT_UNLIT        32  /* KHR_materials_unlit: emits its base colour, scatters nothing (shade/unlit.h) */
 
 typedef struct gj_gpu_material {
     float base[4];        /* sigmoid c0, c1, c2 of baseColorFactor; [3] = baseColor alpha */
@@ -25,7 +28,7 @@ typedef struct gj_gpu_material {
     float base_rgb[4];    /* baseColorFactor (for textured colours) */
     float tex_xf[6];      /* KHR_texture_transform of the base-colour texture (2x3) */
     int base_tex;         /* index into the texture table, -1: none */
-    int base_texcoord;    /* TEXCOORD set (0 or 1) */
+    int base_texcoord;    /* UV slot (0 or 1) of tri_uvs: the material's TEXCOORD set (host/device/geometry.c) */
     int flags;            /* GJ_MAT_* */
     float alpha_cutoff;
     float roughness;      /* roughnessFactor clamped to [0, 1], times the texture's G per hit (the
@@ -62,6 +65,16 @@ typedef struct gj_gpu_material {
     float sheenr_xf[6];
     float sheen_rgb[3];            /* sheenColorFactor (clamped to [0, 1]) */
     float cc_roughness;            /* clearcoatRoughnessFactor (clamped to [0, 1]) */
+    int trans_tex;        /* KHR_materials_transmission transmissionTexture (R, linear), -1: none */
+    int trans_texcoord;   /* its UV slot */
+    float trans_xf[6];    /* its KHR_texture_transform */
+    int spec_tex;         /* KHR_materials_specular specularTexture (A, linear), -1: none */
+    int spec_texcoord;
+    float spec_xf[6];
+    int spec_color_tex;   /* specularColorTexture (RGB, sRGB), -1: none */
+    int spec_color_texcoord;
+    float spec_color_xf[6];
+    float spec_color_rgb[3]; /* specularColorFactor (for the textured colour) */
 } gj_gpu_material;
 
 /* One texture in the shared RGBA8 texel buffer. */
