@@ -14,7 +14,7 @@
 #include "spectral/metals.h"
 #include "spectral/spectrum.h"
 
-_Static_assert(sizeof(gj_gpu_bsdf) == 128, "gj_gpu_bsdf: host and kernel layouts must agree");
+_Static_assert(sizeof(gj_gpu_bsdf) == 144, "gj_gpu_bsdf: host and kernel layouts must agree");
 
 static float clamp01(float x) { return x < 0.0f ? 0.0f : (x > 1.0f ? 1.0f : x); }
 

@@ -11,7 +11,7 @@
 #include "scene/tangents.h"
 #include "spectral/spectrum.h"
 
-_Static_assert(sizeof(gj_gpu_material) == 544, "gj_gpu_material: host and kernel layouts must agree");
+_Static_assert(sizeof(gj_gpu_material) == 536, "gj_gpu_material: host and kernel layouts must agree");
 
 /* A material's texture reference: its index (-1 when there is none or it is out of range),
  * UV slot (0 or 1: which of the material's two TEXCOORD sets, gj_material_uv_sets; the set

@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (544 bytes).
+ * C and OpenCL C layouts agree (536 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
