@@ -294,8 +294,12 @@ int gj_material_optics_check(const gj_material_optics *o, char *err, size_t errl
         if (m->kind != GJ_MEDIUM_PRINCIPAL && m->kind != GJ_MEDIUM_RAW) return fail(err, errlen, "medium of unknown kind");
         if (!finite_all(m->axes, 9) || !finite_all(&m->coef[0][0], 18) || !finite_all(m->kappa, 3) ||
             !finite_all(m->raw, 18) || !isfinite(m->rot_power) || !isfinite(m->rot_lambda) ||
-            !isfinite(m->circ_dichroism))
+            !isfinite(m->circ_dichroism) || !finite_all(m->scat, 4))
             return fail(err, errlen, "medium has a value that is not finite");
+        if (!(m->scat[0] >= 0.0f) || (m->scat[2] != 0.0f && !(m->scat[1] > 0.0f)))
+            return fail(err, errlen, "medium scattering coefficient is negative (or its wavelength is not > 0)");
+        if (m->phase < GJ_PHASE_ISOTROPIC || m->phase > GJ_PHASE_HG || !(fabsf(m->scat[3]) < 1.0f))
+            return fail(err, errlen, "medium phase function unknown (or Henyey-Greenstein |g| >= 1)");
         if (m->kind == GJ_MEDIUM_PRINCIPAL) {
             for (int k = 0; k < 3; ++k) {
                 if (!unit(&m->axes[3 * k])) return fail(err, errlen, "medium axis is not a unit vector");

@@ -208,6 +208,8 @@ private:
     std::string mctx_;
     std::vector<std::string> &warn_;
 
+    // "scattering": sigma_s (1/m, constant or a power law from a wavelength) and the phase model.
+    void scattering(const tinygltf::Value &ext, gj_medium_desc &m) const;
     // kappa per principal axis from "absorption" (kappa) or "attenuation" (1/m at a wavelength).
     void absorption(const tinygltf::Value &ext, int mtype, float kappa[3]) const;
     // "transmittance": the intensity transmittance in (0, 1], 1 when absent.
@@ -366,6 +368,45 @@ void OpticsParser::absorption(const tinygltf::Value &ext, int mtype, float kappa
     for (int k = 0; k < 3; ++k) kappa[k] = static_cast<float>(v[k]);
 }
 
+void OpticsParser::scattering(const tinygltf::Value &ext, gj_medium_desc &m) const
+{
+    if (!ext.Has("scattering")) return;
+    const std::string p = std::string(kMediumExt) + ".scattering";
+    const tinygltf::Value &sc = object(ext.Get("scattering"), p);
+    members(sc, p, {"per_m", "wavelength_nm", "exponent", "phase", "g"});
+    const double sigma = required_number(sc, p, "per_m");
+    if (!(sigma >= 0.0)) error(p + ".per_m", strf("%g is not >= 0 (the scattering coefficient, 1/m)", sigma));
+    const bool has_lam = sc.Has("wavelength_nm"), has_exp = sc.Has("exponent");
+    if (has_lam != has_exp)
+        error(p, has_exp ? "exponent needs wavelength_nm (sigma_s = per_m (wavelength_nm / lambda)^exponent)"
+                         : "wavelength_nm without exponent (a constant needs neither; 4 is Rayleigh's 1/lambda^4)");
+    double lam = 550.0, ex = 0.0;
+    if (has_exp) {
+        lam = number(sc.Get("wavelength_nm"), p + ".wavelength_nm");
+        if (!(lam > 0.0)) error(p + ".wavelength_nm", "must be > 0");
+        ex = number(sc.Get("exponent"), p + ".exponent");
+        if (!(std::fabs(ex) <= 10.0)) error(p + ".exponent", strf("%g is not in [-10, 10]", ex));
+    }
+    const std::string phase = string(sc, p, "phase", nullptr);
+    double g = 0.0;
+    if (phase == "rayleigh") {
+        m.phase = GJ_PHASE_RAYLEIGH;
+    } else if (phase == "isotropic") {
+        m.phase = GJ_PHASE_ISOTROPIC;
+    } else if (phase == "henyey_greenstein") {
+        m.phase = GJ_PHASE_HG;
+        g = required_number(sc, p, "g");
+        if (!(g > -1.0 && g < 1.0)) error(p + ".g", strf("%g is not in (-1, 1) (the mean cosine of the scattering angle)", g));
+    } else {
+        error(p + ".phase", "unknown phase '" + phase + "' (expected \"rayleigh\", \"isotropic\" or \"henyey_greenstein\")");
+    }
+    if (m.phase != GJ_PHASE_HG && sc.Has("g")) warn(p + ".g", "ignored (only henyey_greenstein has g)");
+    m.scat[0] = static_cast<float>(sigma);
+    m.scat[1] = static_cast<float>(lam);
+    m.scat[2] = static_cast<float>(ex);
+    m.scat[3] = static_cast<float>(g);
+}
+
 void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
 {
     const std::string path = kMediumExt;
@@ -383,7 +424,8 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
     };
     if (kind == "isotropic") {
         out.o.medium_type = GJ_MEDIUM_TYPE_ISOTROPIC;
-        members(ext, path, {"kind", "space", "ior", "absorption", "attenuation", "rotatory_power", "circular_dichroism"});
+        members(ext, path, {"kind", "space", "ior", "absorption", "attenuation", "rotatory_power", "circular_dichroism",
+                            "scattering"});
         ior(need("ior"), path + ".ior", &m.model[0], m.coef[0]);
         for (int k = 1; k < 3; ++k) {
             m.model[k] = m.model[0];
@@ -392,7 +434,7 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
     } else if (kind == "uniaxial") {
         out.o.medium_type = GJ_MEDIUM_TYPE_UNIAXIAL;
         members(ext, path, {"kind", "space", "n_o", "n_e", "optic_axis", "absorption", "attenuation",
-                            "rotatory_power", "circular_dichroism"});
+                            "rotatory_power", "circular_dichroism", "scattering"});
         ior(need("n_o"), path + ".n_o", &m.model[0], m.coef[0]);
         ior(need("n_e"), path + ".n_e", &m.model[2], m.coef[2]);
         m.model[1] = m.model[0];
@@ -407,7 +449,7 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
     } else if (kind == "biaxial") {
         out.o.medium_type = GJ_MEDIUM_TYPE_BIAXIAL;
         members(ext, path, {"kind", "space", "indices", "axes", "absorption", "attenuation", "rotatory_power",
-                            "circular_dichroism"});
+                            "circular_dichroism", "scattering"});
         const tinygltf::Value &ind = need("indices");
         if (!ind.IsArray() || ind.ArrayLen() != 3) error(path + ".indices", "expected 3 indices");
         for (int k = 0; k < 3; ++k) ior(ind.Get(k), path + strf(".indices[%d]", k), &m.model[k], m.coef[k]);
@@ -421,7 +463,7 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
     } else if (kind == "raw") {
         out.o.medium_type = GJ_MEDIUM_TYPE_RAW;
         m.kind = GJ_MEDIUM_RAW;
-        members(ext, path, {"kind", "space", "coefficients"});
+        members(ext, path, {"kind", "space", "coefficients", "scattering"});
         const std::string p = path + ".coefficients";
         const tinygltf::Value &c = object(need("coefficients"), p);
         static const char *const names[9] = {"g", "gq_xy", "gu_xy", "gv_xy", "gq_z", "gu_xz", "gv_xz", "gu_yz", "gv_yz"};
@@ -481,6 +523,7 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
                               std::fabs(0.5 * delta), kmin));
         }
     }
+    scattering(ext, m);
     out.o.flags |= GJ_OPTICS_MEDIUM;
     if (local && out.o.medium_type != GJ_MEDIUM_TYPE_ISOTROPIC) out.local_mask |= GJ_OPTICS_MEDIUM;
 }

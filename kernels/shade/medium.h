@@ -2,12 +2,17 @@
  *  - a segment inside a medium applies T <- T gj_medium_segment(medium, -dir, ...) (the
  *    light travels along -dir) before anything else at its end, with KHR_materials_volume
  *    attenuation as an amplitude factor;
+ *  - a scattering medium samples a free flight on the segment (media/scatter.h);
  *  - a medium mesh's surface is a smooth dielectric (render/medium_boundary.h) between the
  *    medium the path is in and the one across; a refraction pushes (front face) or pops
- *    (back face) the path's medium stack. */
+ *    (back face) the path's medium stack. An index-matched surface (media/scatter.h) is no
+ *    interface: the path crosses it straight, unchanged, and like a sheet keeps the last
+ *    scattering vertex's pdf for MIS (shadow rays cross it too, stages/shadow.cl). */
 #ifndef GJ_SHADE_MEDIUM_H
 #define GJ_SHADE_MEDIUM_H
 
+#include "media/scatter.h"
+#include "media/transfer.h"
 #include "optics/media.h"
 #include "render/medium_boundary.h"
 #include "shade/surface.h"
@@ -21,33 +26,55 @@ typedef struct gj_shade_scatter {
     int diffuse_vertex;  /* the diffuse (depolarizing) lobe was sampled */
 } gj_shade_scatter;
 
-/* The segment just traced crossed the medium on top of the path's stack. */
-GJ_FORCE_INLINE void gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_path *pt, int prim)
+/* The medium on top of the path's stack (an optics index), -1 outside every medium. */
+GJ_INLINE int gj_shade_medium_top(const gj_shade_path *pt)
 {
-    if (!(pt->med_depth > 0 && prim >= 0)) return;
+    return pt->med_depth > 0 ? gj_get_med_stack(pt->ps, pt->med_depth - 1) : -1;
+}
+
+/* The segment just traced crossed the medium on top of the path's stack. A scattering
+ * medium samples a free flight (pdf sigma_s exp(-sigma_s t), media/scatter.h): when it ends
+ * before the hit, the segment stops there and the distance is returned (the caller makes
+ * the scattering vertex, shade/scatter_vertex.h); otherwise -1. */
+GJ_FORCE_INLINE float gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_path *pt, int prim)
+{
+    if (!(pt->med_depth > 0 && prim >= 0)) return -1.0f;
     __global const gj_gpu_optics *mo = &sd->optics[gj_get_med_stack(pt->ps, pt->med_depth - 1)];
     float lambda = pt->lambda;
     float len = gj_get_hit_t(pt->ps);
-    float att = 1.0f;
-    if (mo->att[3] > 0.0f) {   /* KHR_materials_volume: intensity decays as c(lambda)^(l/d) */
-        float c = fmax(gj_sigmoid_eval(mo->att[0], mo->att[1], mo->att[2], lambda), 1e-6f);
-        att = exp(0.5f * log(c) * len / mo->att[3]);
+    float t_s = -1.0f;
+    float sigma_s = gj_medium_sigma_s(&sd->media[mo->medium], lambda);
+    if (sigma_s > 0.0f) {
+        float t = gj_flight_distance(sigma_s, gj_rng_1d(pt->rng, GJ_DIM_FLIGHT(pt->depth)));
+        if (t < len) len = t_s = t;
     }
 #ifndef GJ_NO_POLARIZATION
-    cmat3 X = gj_medium_segment(&sd->media[mo->medium], -pt->dir, lambda, GJ_K0_PER_METRE(lambda), len);
-    if (att != 1.0f) X = cm3_scale(X, att);
-    gj_T_mul(pt->ps, pt->flags, X);
+    gj_T_mul(pt->ps, pt->flags, gj_medium_transfer(mo, sd->media, -pt->dir, lambda, len, 0));
     pt->flags &= ~GJ_PATH_T_IDENTITY;
 #else
-    float2 nm = gj_medium_mean_index(&sd->media[mo->medium], lambda);
-    gj_set_w(pt->ps, gj_get_w(pt->ps) * (att * att * exp(-2.0f * GJ_K0_PER_METRE(lambda) * nm.y * len)));
+    gj_set_w(pt->ps, gj_get_w(pt->ps) * gj_medium_transfer_scalar(mo, sd->media, lambda, len, 0));
 #endif
+    return t_s;
 }
 
 /* Mean index of the medium of material `m`, vacuum for -1. */
 GJ_INLINE float2 gj_shade_medium_index(const gj_scene_data *sd, int m, float lambda)
 {
     return m >= 0 ? gj_medium_mean_index(&sd->media[sd->optics[m].medium], lambda) : (float2)(1.0f, 0.0f);
+}
+
+/* The path crosses the boundary of medium material `here` (front face: enters it). */
+GJ_INLINE void gj_shade_medium_cross(gj_shade_path *pt, int front, int here, int top)
+{
+    int med_depth = pt->med_depth;
+    if (front && med_depth < GJ_MEDIUM_STACK) {
+        gj_set_med_stack(pt->ps, med_depth, here);
+        med_depth++;
+    } else if (!front && top == here) {
+        med_depth--;
+    }
+    gj_set_med_depth(pt->ps, med_depth);
+    pt->med_depth = med_depth;
 }
 
 /* A medium's boundary: smooth dielectric between the medium the path is in (n_a) and the one
@@ -61,6 +88,11 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
     int inside = h->front ? top : here;
     float2 n_a = gj_shade_medium_index(sd, inside, pt->lambda);
     float2 n_b = gj_shade_medium_index(sd, across, pt->lambda);
+    if (gj_index_matched(n_a, n_b)) {   /* no interface: straight on, pdf and vtx kept */
+        sc->wi = pt->dir;
+        gj_shade_medium_cross(pt, h->front, here, top);
+        return;
+    }
     float3 nb = gj_shade_normal(sd, h, ng);
     if (dot(nb, pt->dir) >= -1e-4f) nb = ng;
     cmat3 J, Tcur;
@@ -84,16 +116,7 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
     pt->flags &= ~GJ_PATH_T_IDENTITY;
 #endif
     sc->w *= wt;
-    if (crossed) {
-        if (h->front && med_depth < GJ_MEDIUM_STACK) {
-            gj_set_med_stack(pt->ps, med_depth, here);
-            med_depth++;
-        } else if (!h->front && top == here) {
-            med_depth--;
-        }
-        gj_set_med_depth(pt->ps, med_depth);
-        pt->med_depth = med_depth;
-    }
+    if (crossed) gj_shade_medium_cross(pt, h->front, here, top);
     gj_set_pdf(pt->ps, INFINITY);
 }
 

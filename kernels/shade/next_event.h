@@ -1,5 +1,5 @@
-/* Next-event estimation at a surface vertex (not from inside a medium: the boundary blocks
- * shadow rays as a refracting one does; not at a delta-only surface): one light sample,
+/* Next-event estimation at a surface vertex (not at a delta-only surface) and at a
+ * scattering point inside a medium (gj_shade_next_event_medium): one light sample,
  * its contribution prepared for the shadow stage (stages/shadow.cl), MIS-weighted (power
  * heuristic) against BSDF sampling.
  *
@@ -10,8 +10,14 @@
  * sheets and polarized emitters fold the specular part into sh_L (Stokes(T J C_e J^H T^H)
  * computed here for unpolarized light).
  *
- * Returns whether light sampling was a strategy at this vertex (it is not inside a medium
- * nor at a delta-only surface): where it was not, the emitter or environment that the BSDF
+ * Shadow rays cross sheets and index-matched medium boundaries, and are attenuated by the
+ * media they pass (stages/shadow.cl); a refracting boundary blocks them (the light beyond
+ * it is reached by the BSDF sample, whose next light hit takes the full weight: the
+ * boundary stores an infinite pdf). With media or sheets in the scene the Jones term goes
+ * to the shadow stage (sh_M), whose J_sh may then polarize.
+ *
+ * Returns whether light sampling was a strategy at this vertex (it is not at a delta-only
+ * surface): where it was not, the emitter or environment that the BSDF
  * sample reaches is the only estimate of that light and takes the full weight (Veach 1997,
  * s. 9.2: the weights of the strategies that can produce a path sum to 1), which
  * gj_shade_bsdf_bounce records as an infinite pdf. A light sample that fails or points
@@ -20,10 +26,26 @@
 #define GJ_SHADE_NEXT_EVENT_H
 
 #include "lights/sample_light.h"
+#include "media/scatter.h"
 #include "materials/bsdf.h"
 #include "materials/material_textures.h"
 #include "sampling/mis.h"
 #include "shade/shade_path.h"
+
+/* Stores the prepared shadow ray (stages/shadow.cl) of light sample ls. */
+GJ_INLINE void gj_shade_shadow_ray(gj_shade_path *pt, const gj_light_sample *ls, float4 shl, float k_s, int emat)
+{
+    if (!(k_s > 0.0f || shl.x > 0.0f)) return;
+    gj_slot ps = pt->ps;
+    gj_set_sh_L(ps, shl);
+    gj_set_sh_k(ps, k_s);
+    gj_set_sh_emat(ps, emat);
+    gj_set_sh_depth(ps, pt->depth);
+    gj_set_sh_dir(ps, ls->wi);
+    gj_set_sh_tmax(ps, isinf(ls->dist) ? INFINITY : ls->dist * (1.0f - 1e-4f));
+    pt->flags |= GJ_PATH_SHADOW;
+    pt->flags = (pt->flags & GJ_PATH_DEPOLARIZED) ? (pt->flags | GJ_PATH_SH_DEPOL) : (pt->flags & ~GJ_PATH_SH_DEPOL);
+}
 
 /* p: the vertex; ns, ngf: shading and front-side geometric normal; ng_side: the geometric
  * normal on wo's side. */
@@ -36,7 +58,7 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
     float3 wo = -pt->dir;
     gj_light_sample ls;
     float2 ul = gj_rng_2d(pt->rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_POS));
-    if (!(pt->med_depth == 0 && !gj_bsdf_has_smooth_only(bsdf)))
+    if (gj_bsdf_has_smooth_only(bsdf))
         return 0;
     if (!(gj_sample_light(fr, sd->lights, sd->light_cdf, sd->env_tex, sd->env_cdf, sd->d65, p, lambda,
                           gj_rng_1d(pt->rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_PICK)), ul, &ls) &&
@@ -61,7 +83,7 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
 #ifndef GJ_NO_POLARIZATION
     float wcur = gj_get_w(ps);
     float3 cam_right = vload3(0, fr->cam_right);
-    int polarized_light = emat >= 0 || (fr->optics_flags & GJ_SCENE_HAS_SHEETS);
+    int polarized_light = emat >= 0 || (fr->optics_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_MEDIA));
     if (c_d > 0.0f) {
         /* Diffuse base: the depolarizing rule through the coat's exit (J_exit),
          * times the unpolarized entry transmittance (exact for unpolarized light;
@@ -88,15 +110,52 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
     float t_jones = c_s > 0.0f ? 0.5f * (cx_abs2(bv.J.a_s) + cx_abs2(bv.J.a_p)) : 0.0f;
     shl = (c_d * bv.t_enter * t_exit + c_s * t_jones) * pt->anchor;
 #endif
-    if (!(k_s > 0.0f || shl.x > 0.0f)) return 1;
-    gj_set_sh_L(ps, shl);
-    gj_set_sh_k(ps, k_s);
-    gj_set_sh_emat(ps, emat);
-    gj_set_sh_depth(ps, depth);
-    gj_set_sh_dir(ps, ls.wi);
-    gj_set_sh_tmax(ps, isinf(ls.dist) ? INFINITY : ls.dist * (1.0f - 1e-4f));
-    pt->flags |= GJ_PATH_SHADOW;
-    pt->flags = (pt->flags & GJ_PATH_DEPOLARIZED) ? (pt->flags | GJ_PATH_SH_DEPOL) : (pt->flags & ~GJ_PATH_SH_DEPOL);
+    gj_shade_shadow_ray(pt, &ls, shl, k_s, emat);
+    return 1;
+}
+
+/* Next-event estimation at a scattering point p inside medium md (shade/scatter_vertex.h):
+ * the phase function instead of the BSDF, MIS against phase sampling. Rayleigh is a Jones
+ * event (M = T J, J = sqrt(3/(8 pi)) P(wo), the phase function in J's norm), the others
+ * depolarize (the phase function times the vertex's anchor, as a Lambertian base). Always a
+ * strategy: returns 1. */
+GJ_FORCE_INLINE int gj_shade_next_event_medium(const gj_scene_data *sd, gj_shade_path *pt,
+                                               __global const gj_medium_desc *md, float3 p)
+{
+    __global const gj_frame *fr = sd->fr;
+    float lambda = pt->lambda;
+    int depth = pt->depth;
+    gj_light_sample ls;
+    float2 ul = gj_rng_2d(pt->rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_POS));
+    if (!gj_sample_light(fr, sd->lights, sd->light_cdf, sd->env_tex, sd->env_cdf, sd->d65, p, lambda,
+                         gj_rng_1d(pt->rng, gj_vertex_dim(depth, GJ_DIM_LIGHT_PICK)), ul, &ls))
+        return 1;
+    __global const int *tri_mat = sd->tri_mat;
+    if (ls.prim >= 0 && sd->mats[tri_mat[ls.prim]].emit_tex >= 0)
+        ls.Li = gj_mat_emission_textured(&sd->mats[tri_mat[ls.prim]], sd->textures, sd->texels, sd->tri_uvs,
+                                         sd->uplift, sd->d65, ls.prim, ls.bary.x, ls.bary.y, lambda);
+    float ph = gj_phase_eval(md, dot(ls.wi, pt->dir));   /* cos theta = dot(-wi, wo) */
+    float c = ls.Li * (isinf(ls.pdf) ? 1.0f : gj_mis_power(ls.pdf, ph) / ls.pdf);
+    int emat = ls.prim >= 0 ? tri_mat[ls.prim] : -1;
+    if (emat >= 0 && !(sd->optics[emat].flags & GJ_OPT_EMITTER_POL)) emat = -1;
+    float4 shl = (float4)(0.0f);
+    float k_s = 0.0f;
+#ifndef GJ_NO_POLARIZATION
+    if (md->phase == GJ_PHASE_RAYLEIGH) {
+        gj_slot ps = pt->ps;
+        float wcur = gj_get_w(ps);
+        cmat3 M = cm3_mul(gj_T_load(ps, pt->flags), cm3_scale(cm3_projector(-pt->dir), GJ_RAYLEIGH_AMPLITUDE));
+        if (emat >= 0 || (fr->optics_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_MEDIA))) {
+            gj_set_sh_M(ps, M);
+            k_s = c * wcur;
+        } else {
+            shl = c * gj_coherency_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, wcur, M,
+                                          cm3_scale(cm3_projector(ls.wi), 0.5f), vload3(0, fr->cam_right));
+        }
+    } else
+#endif
+        shl = (c * ph) * pt->anchor;
+    gj_shade_shadow_ray(pt, &ls, shl, k_s, emat);
     return 1;
 }
 

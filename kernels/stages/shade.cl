@@ -1,6 +1,8 @@
 /* Stage 3, shade: at the end of every extension ray's segment, in named steps
  * (kernels/shade/):
  *  1. gj_shade_medium_segment  the segment inside a medium: T <- T exp(i k0 l Gamma);
+ *     gj_shade_medium_scatter  a scattering medium's free flight ended first: a scattering
+ *                              vertex there (next-event estimation, phase sampling, roulette);
  *  2. gj_shade_miss            a miss adds the environment, and the path ends;
  *  3. gj_shade_cut_out         an alpha-MASK cut-out lets the ray go on (no vertex);
  *     gj_shade_sheet           a sheet (thin optical element) lets it go on with its Jones matrix;
@@ -22,6 +24,7 @@
 #include "shade/next_event.h"
 #include "shade/bsdf_bounce.h"
 #include "shade/roulette.h"
+#include "shade/scatter_vertex.h"
 
 __kernel void gj_shade(GJ_KERNEL_ARGS)
 {
@@ -44,10 +47,14 @@ __kernel void gj_shade(GJ_KERNEL_ARGS)
     int prim = gj_get_hit_prim(pt.ps);
     pt.med_depth = (fr->optics_flags & GJ_SCENE_HAS_MEDIA) ? gj_get_med_depth(pt.ps) : 0;
 
-    gj_shade_medium_segment(&sd, &pt, prim);
+    float t_scatter = gj_shade_medium_segment(&sd, &pt, prim);
     /* The anchor for light leaving the hit point toward the previous vertex
      * (d = the ray direction: P(d) = P(-d)). */
     pt.anchor = gj_vertex_anchor(pt.ps, pt.flags, pt.dir, vload3(0, fr->cam_right), &pt.k_anchor);
+    if (t_scatter >= 0.0f) {
+        gj_shade_medium_scatter(&sd, &pt, t_scatter);
+        return;
+    }
     if (prim < 0) {
         gj_shade_miss(&sd, &pt);
         return;
@@ -71,12 +78,14 @@ __kernel void gj_shade(GJ_KERNEL_ARGS)
     sc.alive = 1;
     sc.diffuse_vertex = 0;
     float3 ng_side = h.front ? h.ng : -h.ng;   /* the geometric normal on the side the ray came from */
-    gj_set_org(pt.ps, h.p);
-    gj_set_vtx(pt.ps, h.p);   /* rays leave with tmin = ray_eps; the shadow ray leaves from here even
+    gj_set_org(pt.ps, h.p);   /* rays leave with tmin = ray_eps; the shadow ray leaves from here even
                                  when the path ends at this vertex */
     if (h.opt->flags & GJ_OPT_MEDIUM) {
+        /* no vtx: a refraction stores an infinite pdf, an index-matched crossing keeps the
+         * last scattering vertex for MIS as a sheet does */
         gj_shade_medium_boundary(&sd, &pt, &h, ng_side, &sc);
     } else {
+        gj_set_vtx(pt.ps, h.p);
         /* normals on the front side of the mesh; the BSDF decides the side from wo */
         float3 ngf = h.ng;
         float3 ns = gj_shade_normal(&sd, &h, ngf);

@@ -5,7 +5,12 @@
  * counts as a path vertex (a contribution past Mitsuba's max_depth is dropped, so
  * that the means agree with BSDF sampling through the sheets); a surface cut out by
  * its alpha MASK is passed (not a vertex, as for extension rays); any other surface
- * blocks. The contribution the shade stage prepared (shade.cl) is then
+ * blocks, except an index-matched medium boundary (kernels/media/shadow_crossing.h), which is
+ * passed like a sheet (a vertex for max_depth, as the path's own crossing is). The media along
+ * the ray attenuate it: each stretch inside a medium is a Jones matrix in J_sh (absorption,
+ * birefringence, KHR attenuation and the scattering extinction exp(-sigma_s l):
+ * kernels/media/transfer.h), from the stretch nearest the vertex (the path's medium) on.
+ * The contribution the shade stage prepared (shade.cl) is then
  *   SH_L trace(J_sh C_e J_sh^H) + SH_K Stokes(M J_sh C_e J_sh^H M^H)
  * with C_e the emitter's normalized coherency (trace 1) for light travelling along
  * -dir (kernels/lights/emitter_polarization.h). */
@@ -18,6 +23,8 @@
 #include "lights/emitter_polarization.h"
 #include "geometry/bvh_traverse.h"
 #include "materials/material_textures.h"
+#include "media/shadow_crossing.h"
+#include "media/transfer.h"
 
 #define GJ_SHADOW_MAX_SHEETS 16
 
@@ -42,15 +49,17 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
      * walk's code the kernel needs the registers of one any-hit traversal only */
     const int walk = 0;
 #else
-    const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS);
+    const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS | GJ_SCENE_HAS_MEDIA);
 #endif
-    int n_sheets = 0;
+    int n_sheets = 0;   /* sheets and index-matched boundaries crossed */
+    int med_d0 = (opt_flags & GJ_SCENE_HAS_MEDIA) ? gj_get_med_depth(ps) : 0;
 #ifndef GJ_NO_POLARIZATION
     /* the triangles of the sheets met, in order: their Jones matrices are multiplied after
      * the walk (the same products in the same order), not kept live across its traversals */
     int sheet_prim[GJ_SHADOW_MAX_SHEETS];
 #else
     float tsh = 1.0f;
+    float t_prev = 0.0f;
 #endif
     if (!walk) {
         if (gj_bvh_any(nodes, org, dir, fr->ray_eps, tmax)) return;
@@ -61,6 +70,7 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
         }
     } else {
         float tmin = fr->ray_eps;
+        int med_d = med_d0, pushed = -1;
         for (;;) {
             gj_hit hit;
             if (!gj_bvh_closest(nodes, org, dir, tmin, tmax, &hit)) break;
@@ -70,32 +80,60 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
                 continue;
             }
             __global const gj_gpu_optics *o = &optics[m];
-            if (!(o->flags & GJ_OPT_SHEET)) return;   /* opaque: blocked */
+            if (!(o->flags & (GJ_OPT_SHEET | GJ_OPT_MEDIUM))) return;   /* opaque: blocked */
             if (n_sheets == GJ_SHADOW_MAX_SHEETS) return;
             if (fr->max_depth >= 0 && gj_get_sh_depth(ps) + n_sheets + 1 >= fr->max_depth) return;
+#ifdef GJ_NO_POLARIZATION
+            int cur = gj_shadow_medium(ps, med_d, pushed);
+#endif
+            if ((o->flags & GJ_OPT_MEDIUM) &&
+                !gj_shadow_cross(optics, media, ps, m, gj_shadow_front(tris, hit.prim, dir), gj_get_lambda(ps), &med_d,
+                                 &pushed))
+                return;   /* a refracting boundary */
 #ifndef GJ_NO_POLARIZATION
             sheet_prim[n_sheets] = hit.prim;
 #else
-            tsh *= gj_sheet_unpolarized(o);
+            if (cur >= 0) tsh *= gj_medium_transfer_scalar(&optics[cur], media, gj_get_lambda(ps), hit.t - t_prev, 1);
+            t_prev = hit.t;
+            if (o->flags & GJ_OPT_SHEET) tsh *= gj_sheet_unpolarized(o);
 #endif
             n_sheets++;
             tmin = hit.t + fr->ray_eps;
         }
+#ifdef GJ_NO_POLARIZATION
+        int cur = gj_shadow_medium(ps, med_d, pushed);
+        if (cur >= 0 && isfinite(tmax))
+            tsh *= gj_medium_transfer_scalar(&optics[cur], media, gj_get_lambda(ps), tmax - t_prev, 1);
+#endif
     }
     float4 L = gj_get_L(ps);
     float4 shl = gj_get_sh_L(ps);
 #ifndef GJ_NO_POLARIZATION
     int emat = gj_get_sh_emat(ps);
     cmat3 C = gj_emitter_coherency(emat >= 0 ? &optics[emat] : 0, -dir);
-    if (n_sheets) {
+    if (n_sheets || med_d0 > 0) {
+        /* The walk replayed: a stretch inside a medium before each crossing (its distance from
+         * the crossing's plane), the sheet's matrix at a sheet, the medium stack updated at a
+         * boundary (already checked to pass). */
         float lambda = gj_get_lambda(ps);
         cmat3 Jsh = cm3_identity();
+        int med_d = med_d0, pushed = -1;
+        float t_prev = 0.0f;
         for (int k = 0; k < n_sheets; k++) {
             int prim = sheet_prim[k];
             float3 v0 = tris[3 * prim].xyz, v1 = tris[3 * prim + 1].xyz, v2 = tris[3 * prim + 2].xyz;
             float3 ng = cross(v1 - v0, v2 - v0);
-            Jsh = cm3_mul(Jsh, gj_sheet_jones(&optics[tri_mat[prim]], -dir, ng, lambda));
+            int cur = gj_shadow_medium(ps, med_d, pushed);
+            float t = dot(v0 - org, ng) / dot(dir, ng);
+            if (cur >= 0) Jsh = cm3_mul(Jsh, gj_medium_transfer(&optics[cur], media, -dir, lambda, t - t_prev, 1));
+            t_prev = t;
+            __global const gj_gpu_optics *o = &optics[tri_mat[prim]];
+            if (o->flags & GJ_OPT_SHEET) Jsh = cm3_mul(Jsh, gj_sheet_jones(o, -dir, ng, lambda));
+            else gj_shadow_cross(optics, media, ps, tri_mat[prim], dot(ng, dir) < 0.0f, lambda, &med_d, &pushed);
         }
+        int cur = gj_shadow_medium(ps, med_d, pushed);
+        if (cur >= 0 && isfinite(tmax))
+            Jsh = cm3_mul(Jsh, gj_medium_transfer(&optics[cur], media, -dir, lambda, tmax - t_prev, 1));
         C = cm3_mul(Jsh, cm3_mul(C, cm3_adjoint(Jsh)));
     }
     L += cm3_trace(C).x * shl;
