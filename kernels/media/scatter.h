@@ -101,6 +101,45 @@ GJ_INLINE float3 gj_phase_sample(__global const gj_medium_desc *m, float3 dir, f
  * light ||J P(wi)||_F^2 / 2 = 3/(16 pi) (1 + mu^2), the Rayleigh phase function. */
 #define GJ_RAYLEIGH_AMPLITUDE 0.345494149471f
 
+/* The dipole's pattern for the path's polarization state (Rayleigh events, polarized build).
+ * With A = T P(wo) (T the path's transfer matrix) the intensity an event sends toward the
+ * camera from light arriving along -wi is
+ *   ||T J P(wi)||_F^2 = 3/(8 pi) (tr M - wi^T M wi),  M = Re(A^H A),
+ * and M in the transverse basis (s1, s2) of wo is [[a, b], [b, c]]: a = ||T s1||^2,
+ * c = ||T s2||^2, b = Re <T s1, T s2>. Sampling wi with that density (its integral is
+ * (8 pi / 3) tr M) makes ||T J P(wi)||^2 / pdf = ||T P(wo)||^2 for every wi: the norm a
+ * polarized path carries no longer changes by up to 2 per event, which in a thick medium
+ * compounds into weights of 2^n (measured: a Rayleigh furnace of optical depth 3 averaged
+ * 2e17 with the unpolarized phase function as the pdf). For T = I (unpolarized) it is the
+ * Rayleigh phase function. */
+typedef struct gj_dipole_state {
+    float3 s1, s2;   /* transverse basis of wo */
+    float a, b, c;   /* M in that basis */
+} gj_dipole_state;
+
+GJ_INLINE float gj_dipole_pdf(const gj_dipole_state *d, float3 wi)
+{
+    float x = dot(wi, d->s1), y = dot(wi, d->s2);
+    float tr = d->a + d->c;
+    float f = tr - (d->a * x * x + 2.0f * d->b * x * y + d->c * y * y);
+    return (3.0f / (8.0f * GJ_PI)) * fmax(f, 0.0f) / tr;
+}
+
+/* M = lp e1 e1^T + lm e2 e2^T, and tr M - wi^T M wi = lp (1 - (wi.e1)^2) + lm (1 - (wi.e2)^2):
+ * one of the two dipole patterns (pick by lp : lm), cos alpha about its axis with density
+ * 3/4 (1 - c^2), i.e. c^3 - 3c = 2 - 4u: c = 2 cos((2 pi - acos(1 - 2u)) / 3). */
+GJ_INLINE float3 gj_dipole_sample(const gj_dipole_state *d, float u_lobe, float2 u)
+{
+    float h = 0.5f * (d->a - d->c), r = sqrt(h * h + d->b * d->b);
+    float lp = 0.5f * (d->a + d->c) + r;
+    float th = 0.5f * atan2(2.0f * d->b, d->a - d->c);
+    float ct = cos(th), st = sin(th);
+    float3 e1 = ct * d->s1 + st * d->s2, e2 = ct * d->s2 - st * d->s1;
+    float3 ax = u_lobe * (d->a + d->c) < lp ? e1 : e2;
+    float ca = fmin(fmax(2.0f * cos((2.0f * GJ_PI - acos(fmin(fmax(1.0f - 2.0f * u.x, -1.0f), 1.0f))) / 3.0f), -1.0f), 1.0f);
+    return gj_phase_direction(ax, ca, u.y);
+}
+
 /* Index-matched boundary (PHYSICS.md s. 3 with n_a = n_b: r = 0, t = 1): the path and the
  * shadow rays go through it unchanged. Equal real indices and absorption indices within
  * 1e-6 (the reflectance of a boundary that differs only in kappa by dk is ~(dk/2n)^2,

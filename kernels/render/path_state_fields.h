@@ -59,7 +59,9 @@
 #define GJ_PATH_DONE        8u  /* finished: write_samples writes and frees the slot */
 #define GJ_PATH_SHADOW     16u  /* a shadow ray is pending */
 #define GJ_PATH_EXTEND     32u  /* the ray in org/dir is to be intersected */
-#define GJ_PATH_CAMERA     64u  /* the ray is the camera ray (from the lens: tmin = 0) */
+#define GJ_PATH_CAMERA     64u  /* the ray is the camera ray (from the lens: tmin = 0); also set on a ray
+                                   leaving a medium scattering point (no surface there: tmin = 0) */
 #define GJ_PATH_SH_DEPOL  128u  /* the pending shadow ray's vertex was past a depolarizing vertex */
+#define GJ_PATH_SH_TMIN0  256u  /* the pending shadow ray leaves a medium scattering point: tmin = 0 */
 
 #endif

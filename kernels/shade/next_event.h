@@ -43,7 +43,7 @@ GJ_INLINE void gj_shade_shadow_ray(gj_shade_path *pt, const gj_light_sample *ls,
     gj_set_sh_depth(ps, pt->depth);
     gj_set_sh_dir(ps, ls->wi);
     gj_set_sh_tmax(ps, isinf(ls->dist) ? INFINITY : ls->dist * (1.0f - 1e-4f));
-    pt->flags |= GJ_PATH_SHADOW;
+    pt->flags = (pt->flags | GJ_PATH_SHADOW) & ~GJ_PATH_SH_TMIN0;
     pt->flags = (pt->flags & GJ_PATH_DEPOLARIZED) ? (pt->flags | GJ_PATH_SH_DEPOL) : (pt->flags & ~GJ_PATH_SH_DEPOL);
 }
 
@@ -116,11 +116,12 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
 
 /* Next-event estimation at a scattering point p inside medium md (shade/scatter_vertex.h):
  * the phase function instead of the BSDF, MIS against phase sampling. Rayleigh is a Jones
- * event (M = T J, J = sqrt(3/(8 pi)) P(wo), the phase function in J's norm), the others
+ * event (M = T J, J = sqrt(3/(8 pi)) P(wo), the phase function in J's norm; ds, when not
+ * null, the dipole pattern the vertex samples, whose pdf is the MIS weight's), the others
  * depolarize (the phase function times the vertex's anchor, as a Lambertian base). Always a
  * strategy: returns 1. */
 GJ_FORCE_INLINE int gj_shade_next_event_medium(const gj_scene_data *sd, gj_shade_path *pt,
-                                               __global const gj_medium_desc *md, float3 p)
+                                               __global const gj_medium_desc *md, float3 p, const gj_dipole_state *ds)
 {
     __global const gj_frame *fr = sd->fr;
     float lambda = pt->lambda;
@@ -135,13 +136,13 @@ GJ_FORCE_INLINE int gj_shade_next_event_medium(const gj_scene_data *sd, gj_shade
         ls.Li = gj_mat_emission_textured(&sd->mats[tri_mat[ls.prim]], sd->textures, sd->texels, sd->tri_uvs,
                                          sd->uplift, sd->d65, ls.prim, ls.bary.x, ls.bary.y, lambda);
     float ph = gj_phase_eval(md, dot(ls.wi, pt->dir));   /* cos theta = dot(-wi, wo) */
-    float c = ls.Li * (isinf(ls.pdf) ? 1.0f : gj_mis_power(ls.pdf, ph) / ls.pdf);
+    float c = ls.Li * (isinf(ls.pdf) ? 1.0f : gj_mis_power(ls.pdf, ds ? gj_dipole_pdf(ds, ls.wi) : ph) / ls.pdf);
     int emat = ls.prim >= 0 ? tri_mat[ls.prim] : -1;
     if (emat >= 0 && !(sd->optics[emat].flags & GJ_OPT_EMITTER_POL)) emat = -1;
     float4 shl = (float4)(0.0f);
     float k_s = 0.0f;
 #ifndef GJ_NO_POLARIZATION
-    if (md->phase == GJ_PHASE_RAYLEIGH) {
+    if (ds) {
         gj_slot ps = pt->ps;
         float wcur = gj_get_w(ps);
         cmat3 M = cm3_mul(gj_T_load(ps, pt->flags), cm3_scale(cm3_projector(-pt->dir), GJ_RAYLEIGH_AMPLITUDE));

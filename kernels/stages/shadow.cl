@@ -37,7 +37,8 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
     uint flags = i < N ? gj_get_flags(ps) : 0u;
     gj_group_count(&n_rays, (flags & GJ_PATH_SHADOW) != 0, &counters[3]);
     if (!(flags & GJ_PATH_SHADOW)) return;
-    gj_set_flags(ps, flags & ~GJ_PATH_SHADOW);
+    gj_set_flags(ps, flags & ~(GJ_PATH_SHADOW | GJ_PATH_SH_TMIN0));
+    float tmin = (flags & GJ_PATH_SH_TMIN0) ? 0.0f : fr->ray_eps;   /* 0 from a medium scattering point */
     /* Each field is read where it is needed, so that no more than the ray is live across a
      * traversal (GPU registers). */
     float3 org = gj_get_org(ps);
@@ -62,14 +63,13 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
     float t_prev = 0.0f;
 #endif
     if (!walk) {
-        if (gj_bvh_any(nodes, org, dir, fr->ray_eps, tmax)) return;
+        if (gj_bvh_any(nodes, org, dir, tmin, tmax)) return;
         if (!(opt_flags & GJ_SCENE_HAS_POL_EMITTERS)) {
             /* Unpolarized light, nothing between: the prepared contribution as it is. */
             gj_set_L(ps, gj_get_L(ps) + gj_get_sh_L(ps));
             return;
         }
     } else {
-        float tmin = fr->ray_eps;
         int med_d = med_d0, pushed = -1;
         for (;;) {
             gj_hit hit;
