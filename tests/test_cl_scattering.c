@@ -16,6 +16,8 @@
  *    of an emitter) and by the shadow rays' transmittance (a floor under the slab lit by a
  *    directional light: the test that fails before, when the slab's index-matched boundary
  *    blocked every shadow ray);
+ *  - the loader: the "scattering" member's forms and its errors (each naming the file);
+ *  - the scalar build passes the furnaces and the Beer-Lambert checks;
  *  - a lamp inside an index-1.0 box (sigma = 0) lights a floor outside it as without the box,
  *    and with the variance of the bare scene (NEE through the boundary), far below the
  *    BSDF-only variance of a box of index 1.0001 (a refracting boundary, which blocks NEE).
@@ -33,6 +35,7 @@
 
 #include "cl/runtime.h"
 #include "common/cl_fixture.h"
+#include "common/gltf_writer.h"
 #include "common/kernel_rows.h"
 #include "film/film.h"
 #include "kernels/optics/medium_desc.h"
@@ -45,6 +48,7 @@
 static int g_rr_depth = 5;   /* Russian roulette from this depth (furnaces: none) */
 /* > 0: every path of render() at this wavelength (gj_render_options.fixed_lambda) */
 static float g_fixed_lambda = 0.0f;
+static int g_no_pol = 0;   /* the scalar build (GJ_NO_POLARIZATION) for the tests that take it */
 
 /* ---- scenes built in memory (as tests/test_cl_polarization.c) ------------- */
 
@@ -560,7 +564,7 @@ static void furnace(int phase, double g, const char *name)
     stats st;
     const int W = 8;
     g_rr_depth = 1000;
-    gj_film *film = render(&b.s, &cam, W, W, 256, 1, 1000, 0, &st);
+    gj_film *film = render(&b.s, &cam, W, W, 256, 1, 1000, g_no_pol, &st);
     g_rr_depth = 5;
     double m[4], se, worst = 0.0, worst_pol = 0.0;
     image_means(&st, m, &se, NULL);
@@ -616,7 +620,7 @@ static void test_beer_lambert_paths(void **state)
     gj_camera cam = cam_at(0, 0, 3, 0.2, 1.0);
     stats st;
     g_fixed_lambda = 550.0f;
-    gj_film *film = render(&b.s, &cam, 8, 8, 512, 0, 3, 0, &st);
+    gj_film *film = render(&b.s, &cam, 8, 8, 512, 0, 3, g_no_pol, &st);
     g_fixed_lambda = 0.0f;
     double m[4], se;
     image_means(&st, m, &se, NULL);
@@ -667,7 +671,7 @@ static void test_beer_lambert_shadow_rays(void **state)
     for (int k = 0; k < 12; k++) cam.to_world[k] = rot.to_world[k];
     stats st;
     g_fixed_lambda = 550.0f;
-    gj_film *film = render(&b.s, &cam, 8, 8, 16, 0, 4, 0, &st);
+    gj_film *film = render(&b.s, &cam, 8, 8, 16, 0, 4, g_no_pol, &st);
     g_fixed_lambda = 0.0f;
     double m[4], se;
     image_means(&st, m, &se, NULL);
@@ -680,6 +684,18 @@ static void test_beer_lambert_shadow_rays(void **state)
     stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
+}
+
+/* The scalar build (GJ_NO_POLARIZATION: media as exp(-2 k0 kappa l), every phase model
+ * depolarizing): the furnaces and both Beer-Lambert checks with the same tolerances. */
+static void test_scalar_build(void **state)
+{
+    g_no_pol = 1;
+    furnace(GJ_PHASE_RAYLEIGH, 0.0, "rayleigh, scalar");
+    furnace(GJ_PHASE_HG, -0.3, "henyey-greenstein -0.3, scalar");
+    test_beer_lambert_paths(state);
+    test_beer_lambert_shadow_rays(state);
+    g_no_pol = 0;
 }
 
 /* ---- a lamp inside an index-matched box ----------------------------------- */
@@ -735,6 +751,72 @@ static void test_lamp_inside_medium(void **state)
     assert_true(var_box < 0.2 * var_ref);
 }
 
+/* ---- the loader (host/scene/optics_gltf.cpp) ------------------------------ */
+
+/* Writes a closed box with one GJPT_materials_medium material whose "scattering" member is
+ * `scat` and loads it: returns the loader's code, the error in err, the medium in *m. */
+static int load_scattering(const char *scat, char *err, size_t errlen, gj_medium_desc *m)
+{
+    static int n = 0;
+    char name[64], mats[1024];
+    snprintf(name, sizeof name, "scat%d", n++);
+    snprintf(mats, sizeof mats,
+             "[{\"name\":\"fog\",\"extensions\":{\"GJPT_materials_medium\":{\"kind\":\"isotropic\",\"ior\":1.0,"
+             "\"scattering\":%s}}}]", scat);
+    gj_test_quad q[6];
+    const float lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
+    gj_test_box_quads(lo, hi, 0, q);
+    const char *path = gj_test_write_quads(gj_test_temp_dir("scatter"), name, q, 6, mats,
+                                           "\"extensionsUsed\":[\"GJPT_materials_medium\"]", NULL);
+    gj_scene sc;
+    int rc = gj_scene_load_gltf(path, &sc, err, errlen);
+    if (rc == 0) {
+        *m = sc.materials[0].optics.medium;
+        gj_scene_free(&sc);
+    } else if (strncmp(err, path, strlen(path)) != 0) {
+        fprintf(stderr, "the error does not name the file: %s\n", err);
+        rc = -1000;
+    }
+    return rc;
+}
+
+static void test_loader(void **state)
+{
+    (void)state;
+    char err[1024];
+    gj_medium_desc m;
+    assert_int_equal(load_scattering("{\"per_m\":2.5,\"wavelength_nm\":550,\"exponent\":4,\"phase\":\"rayleigh\"}", err,
+                                     sizeof err, &m), 0);
+    assert_int_equal(m.phase, GJ_PHASE_RAYLEIGH);
+    assert_true(m.scat[0] == 2.5f && m.scat[1] == 550.0f && m.scat[2] == 4.0f);
+    assert_int_equal(load_scattering("{\"per_m\":0.3,\"phase\":\"henyey_greenstein\",\"g\":-0.25}", err, sizeof err, &m), 0);
+    assert_int_equal(m.phase, GJ_PHASE_HG);
+    assert_true(m.scat[0] == 0.3f && m.scat[2] == 0.0f && m.scat[3] == -0.25f);
+    assert_int_equal(load_scattering("{\"per_m\":1,\"phase\":\"isotropic\"}", err, sizeof err, &m), 0);
+    assert_int_equal(m.phase, GJ_PHASE_ISOTROPIC);
+    static const struct { const char *json, *what; } bad[] = {
+        { "{\"per_m\":-1,\"phase\":\"isotropic\"}", "GJPT_materials_medium.scattering.per_m: -1 is not >= 0" },
+        { "{\"per_m\":1,\"phase\":\"mie\"}", "GJPT_materials_medium.scattering.phase: unknown phase 'mie'" },
+        { "{\"per_m\":1}", "GJPT_materials_medium.scattering: missing required member 'phase'" },
+        { "{\"phase\":\"rayleigh\"}", "GJPT_materials_medium.scattering: missing required member 'per_m'" },
+        { "{\"per_m\":1,\"phase\":\"henyey_greenstein\"}", "GJPT_materials_medium.scattering: missing required member 'g'" },
+        { "{\"per_m\":1,\"phase\":\"henyey_greenstein\",\"g\":1}", "GJPT_materials_medium.scattering.g: 1 is not in (-1, 1)" },
+        { "{\"per_m\":1,\"exponent\":4,\"phase\":\"rayleigh\"}", "exponent needs wavelength_nm" },
+        { "{\"per_m\":1,\"wavelength_nm\":550,\"phase\":\"rayleigh\"}", "wavelength_nm without exponent" },
+        { "{\"per_m\":1,\"wavelength_nm\":-5,\"exponent\":4,\"phase\":\"rayleigh\"}",
+          "GJPT_materials_medium.scattering.wavelength_nm: must be > 0" },
+        { "2.0", "GJPT_materials_medium.scattering: expected an object" },
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        err[0] = 0;
+        int rc = load_scattering(bad[i].json, err, sizeof err, &m);
+        printf("  %-70s -> %s\n", bad[i].json, err);
+        assert_true(rc != 0 && rc != -1000);
+        assert_non_null(strstr(err, bad[i].what));
+        assert_null(strchr(err, '\n'));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest kernel_tests[] = {
@@ -742,6 +824,7 @@ int main(void)
         cmocka_unit_test(test_phase_sampling),
         cmocka_unit_test(test_rayleigh_jones_norm),
         cmocka_unit_test(test_dipole_sampling),
+        cmocka_unit_test(test_loader),
     };
     const struct CMUnitTest render_tests[] = {
         cmocka_unit_test(test_rayleigh_polarization),
@@ -751,6 +834,7 @@ int main(void)
         cmocka_unit_test(test_beer_lambert_paths),
         cmocka_unit_test(test_beer_lambert_shadow_rays),
         cmocka_unit_test(test_lamp_inside_medium),
+        cmocka_unit_test(test_scalar_build),
     };
     if (gj_rows_open(&g_rows, "tests/kernels/scatter_eval.cl") != 0) return 1;
     int rc = cmocka_run_group_tests_name("cl_scattering_kernels", kernel_tests, NULL, NULL);
