@@ -11,6 +11,9 @@
  *  - white furnace: a non-absorbing scattering box (index 1, optical depth 3) in a uniform
  *    white environment renders 1: every sample's S0 within 1e-4 (weight-1 flights; Rayleigh's
  *    dipole sampling keeps the norm), S1..S3 per pixel within 5 standard errors of 0;
+ *  - an emitting furnace: the same box inside an enclosure of emitting walls renders 1 (the
+ *    mean within 4 standard errors): next-event estimation at the scattering points and the
+ *    phase samples' light hits, MIS-weighted;
  *  - Beer-Lambert: unscattered light through a slab (scattering + absorption) is
  *    exp(-(sigma_a + sigma_s) d) of the bare emitter, by the paths' free flights (camera view
  *    of an emitter) and by the shadow rays' transmittance (a floor under the slab lit by a
@@ -593,6 +596,60 @@ static void test_furnace_rayleigh(void **state) { (void)state; furnace(GJ_PHASE_
 static void test_furnace_isotropic(void **state) { (void)state; furnace(GJ_PHASE_ISOTROPIC, 0.0, "isotropic"); }
 static void test_furnace_hg(void **state) { (void)state; furnace(GJ_PHASE_HG, 0.6, "henyey-greenstein 0.6"); }
 
+/* An emitting furnace: the scattering box inside a closed enclosure of black walls that emit
+ * radiance 1 inward (front faces in), the camera inside the enclosure. The radiance field is
+ * uniform 1 and a non-absorbing medium leaves it so; here the light comes through next-event
+ * estimation at every scattering point (the walls are area lights) and, MIS-weighted, through
+ * the phase samples that reach a wall: the test of both strategies' weights (Rayleigh: with
+ * the dipole pattern's pdf on both sides). The image mean within 4 standard errors of 1, every
+ * pixel within 5. */
+static void emitting_furnace(int phase, double g, const char *name)
+{
+    builder b;
+    b_init(&b, "emitting furnace");
+    gj_material md = m_scatter(1.0, 0.0, 3.0, phase, g), em = m_emitter();
+    double lo[3] = { -0.7, -0.7, -0.7 }, hi[3] = { 0.7, 0.7, 0.7 };
+    b_box(&b, lo, hi, b_material(&b, &md));
+    int me = b_material(&b, &em);
+    for (int ax = 0; ax < 3; ax++)
+        for (int sg = -1; sg <= 1; sg += 2) {   /* the faces of [-3, 3]^3, normals inward */
+            int a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
+            double fc[3] = { 0, 0, 0 }, u[3] = { 0, 0, 0 }, v[3] = { 0, 0, 0 };
+            fc[ax] = 3.0 * sg;
+            u[a1] = 3.0;
+            v[a2] = -3.0 * sg;
+            b_quad(&b, fc, u, v, me);
+        }
+    b_done(&b);
+    gj_camera cam = cam_at(0, 0, 2.5, 0.6, 1.0);
+    stats st;
+    const int W = 8;
+    g_rr_depth = 1000;
+    gj_film *film = render(&b.s, &cam, W, W, 256, 0, 1000, 0, &st);
+    g_rr_depth = 5;
+    double m[4], se, worst = 0.0;
+    image_means(&st, m, &se, NULL);
+    for (int p = 0; p < W * W; p++) {
+        double n = st.n[p], mp = st.s[0][p] / n, sep = sqrt(fmax(st.sq[0][p] / n - mp * mp, 0.0) / n);
+        worst = fmax(worst, fabs(mp - 1.0) / fmax(sep, 1e-7));
+    }
+    printf("  emitting furnace %-22s: image mean S0 %.5f (se %.5f, %.1f se from 1), worst pixel %.1f se\n", name, m[0],
+           se, fabs(m[0] - 1) / se, worst);
+    assert_true(fabs(m[0] - 1.0) < 4 * se);
+    assert_true(worst < 5.0);
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&b.s);
+}
+
+static void test_emitting_furnace(void **state)
+{
+    (void)state;
+    emitting_furnace(GJ_PHASE_ISOTROPIC, 0.0, "isotropic");
+    emitting_furnace(GJ_PHASE_HG, 0.7, "henyey-greenstein 0.7");
+    emitting_furnace(GJ_PHASE_RAYLEIGH, 0.0, "rayleigh");
+}
+
 /* ---- Beer-Lambert --------------------------------------------------------- */
 
 /* A slab [-1, 1]^2 x [0, d] (index 1, sigma_s, absorption index kappa at 550 nm: sigma_a =
@@ -831,6 +888,7 @@ int main(void)
         cmocka_unit_test(test_furnace_isotropic),
         cmocka_unit_test(test_furnace_hg),
         cmocka_unit_test(test_furnace_rayleigh),
+        cmocka_unit_test(test_emitting_furnace),
         cmocka_unit_test(test_beer_lambert_paths),
         cmocka_unit_test(test_beer_lambert_shadow_rays),
         cmocka_unit_test(test_lamp_inside_medium),
