@@ -31,6 +31,7 @@ tests/kernels/gjv_eval.cl|-DGJ_DOUBLE=1
 tests/kernels/optics_eval.cl|
 tests/kernels/sampling_check.cl|
 tests/kernels/sampling_check.cl|-DGJ_PORTABLE_BITREVERSE=1
+tests/kernels/scatter_eval.cl|
 tests/kernels/spectral_check.cl|
 LIST
 )
