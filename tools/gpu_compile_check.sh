@@ -16,6 +16,7 @@ trap 'rm -rf "$tmp"' EXIT
 configs=$(cat <<'LIST'
 kernels/stages/render.cl|-DGJ_TARGET_GPU
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY
+kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_NO_MEDIA
 kernels/stages/render.cl|
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
 kernels/stages/render.cl|-DGJ_AOV_STAGE

@@ -299,7 +299,8 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
  * address at most GJ_BVH_GPU_MAX_FLOAT4S of the BVH (bvh_node.h; the leaves the upload
  * builds hold one group of four triangles, far below GJ_BVH_GPU_MAX_LEAF_GROUPS). A scene
  * with neither sheets, cut-outs nor media gets a shadow stage without the walk through them
- * (-DGJ_SHADOW_ANY_HIT_ONLY, kernels/stages/shadow.cl), on every device. */
+ * (-DGJ_SHADOW_ANY_HIT_ONLY, kernels/stages/shadow.cl), one with sheets or cut-outs but no
+ * media a walk without the media's code (-DGJ_SHADOW_NO_MEDIA), on every device. */
 static int program_options(const gj_render_options *o, const gj_cl *cl, const gj_scene_gpu *g, char *opts, size_t n,
                            char stage_opts[GJ_STAGE_COUNT][64], char *err, size_t errlen)
 {
@@ -309,7 +310,9 @@ static int program_options(const gj_render_options *o, const gj_cl *cl, const gj
         return GJ_EXIT_INPUT;
     }
     int walk = (g->optics_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS | GJ_SCENE_HAS_MEDIA)) != 0;
-    snprintf(opts, n, "%s %s %s %s%s", gpu ? "-DGJ_TARGET_GPU" : "", walk ? "" : "-DGJ_SHADOW_ANY_HIT_ONLY",
+    int media = (g->optics_flags & GJ_SCENE_HAS_MEDIA) != 0;
+    snprintf(opts, n, "%s %s%s %s %s%s", gpu ? "-DGJ_TARGET_GPU" : "", walk ? "" : "-DGJ_SHADOW_ANY_HIT_ONLY",
+             walk && !media ? "-DGJ_SHADOW_NO_MEDIA" : "",
              o->no_polarization ? "-DGJ_NO_POLARIZATION" : "", o->aov ? GJ_AOV_STAGE_OPTION " " : "",
              o->cl_options ? o->cl_options : "");
     for (int i = 0; i < GJ_STAGE_COUNT; i++) stage_opts[i][0] = 0;

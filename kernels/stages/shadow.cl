@@ -53,7 +53,14 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
     const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS | GJ_SCENE_HAS_MEDIA);
 #endif
     int n_sheets = 0;   /* sheets and index-matched boundaries crossed */
-    int med_d0 = (opt_flags & GJ_SCENE_HAS_MEDIA) ? gj_get_med_depth(ps) : 0;
+#if defined(GJ_SHADOW_ANY_HIT_ONLY) || defined(GJ_SHADOW_NO_MEDIA)
+    /* built so for scenes without media (host/render/render.c): no medium code, the registers
+     * of the walk through sheets and cut-outs alone */
+    const int has_media = 0;
+#else
+    const int has_media = opt_flags & GJ_SCENE_HAS_MEDIA;
+#endif
+    int med_d0 = has_media ? gj_get_med_depth(ps) : 0;
 #ifndef GJ_NO_POLARIZATION
     /* the triangles of the sheets met, in order: their Jones matrices are multiplied after
      * the walk (the same products in the same order), not kept live across its traversals */
@@ -80,20 +87,21 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
                 continue;
             }
             __global const gj_gpu_optics *o = &optics[m];
-            if (!(o->flags & (GJ_OPT_SHEET | GJ_OPT_MEDIUM))) return;   /* opaque: blocked */
+            if (!(o->flags & (GJ_OPT_SHEET | (has_media ? GJ_OPT_MEDIUM : 0)))) return;   /* opaque: blocked */
             if (n_sheets == GJ_SHADOW_MAX_SHEETS) return;
             if (fr->max_depth >= 0 && gj_get_sh_depth(ps) + n_sheets + 1 >= fr->max_depth) return;
 #ifdef GJ_NO_POLARIZATION
             int cur = gj_shadow_medium(ps, med_d, pushed);
 #endif
-            if ((o->flags & GJ_OPT_MEDIUM) &&
+            if (has_media && (o->flags & GJ_OPT_MEDIUM) &&
                 !gj_shadow_cross(optics, media, ps, m, gj_shadow_front(tris, hit.prim, dir), gj_get_lambda(ps), &med_d,
                                  &pushed))
                 return;   /* a refracting boundary */
 #ifndef GJ_NO_POLARIZATION
             sheet_prim[n_sheets] = hit.prim;
 #else
-            if (cur >= 0) tsh *= gj_medium_transfer_scalar(&optics[cur], media, gj_get_lambda(ps), hit.t - t_prev, 1);
+            if (has_media && cur >= 0)
+                tsh *= gj_medium_transfer_scalar(&optics[cur], media, gj_get_lambda(ps), hit.t - t_prev, 1);
             t_prev = hit.t;
             if (o->flags & GJ_OPT_SHEET) tsh *= gj_sheet_unpolarized(o);
 #endif
@@ -102,7 +110,7 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
         }
 #ifdef GJ_NO_POLARIZATION
         int cur = gj_shadow_medium(ps, med_d, pushed);
-        if (cur >= 0 && isfinite(tmax))
+        if (has_media && cur >= 0 && isfinite(tmax))
             tsh *= gj_medium_transfer_scalar(&optics[cur], media, gj_get_lambda(ps), tmax - t_prev, 1);
 #endif
     }
@@ -125,14 +133,16 @@ __kernel void gj_shadow(GJ_KERNEL_ARGS)
             float3 ng = cross(v1 - v0, v2 - v0);
             int cur = gj_shadow_medium(ps, med_d, pushed);
             float t = dot(v0 - org, ng) / dot(dir, ng);
-            if (cur >= 0) Jsh = cm3_mul(Jsh, gj_medium_transfer(&optics[cur], media, -dir, lambda, t - t_prev, 1));
+            if (has_media && cur >= 0)
+                Jsh = cm3_mul(Jsh, gj_medium_transfer(&optics[cur], media, -dir, lambda, t - t_prev, 1));
             t_prev = t;
             __global const gj_gpu_optics *o = &optics[tri_mat[prim]];
             if (o->flags & GJ_OPT_SHEET) Jsh = cm3_mul(Jsh, gj_sheet_jones(o, -dir, ng, lambda));
-            else gj_shadow_cross(optics, media, ps, tri_mat[prim], dot(ng, dir) < 0.0f, lambda, &med_d, &pushed);
+            else if (has_media)
+                gj_shadow_cross(optics, media, ps, tri_mat[prim], dot(ng, dir) < 0.0f, lambda, &med_d, &pushed);
         }
         int cur = gj_shadow_medium(ps, med_d, pushed);
-        if (cur >= 0 && isfinite(tmax))
+        if (has_media && cur >= 0 && isfinite(tmax))
             Jsh = cm3_mul(Jsh, gj_medium_transfer(&optics[cur], media, -dir, lambda, tmax - t_prev, 1));
         C = cm3_mul(Jsh, cm3_mul(C, cm3_adjoint(Jsh)));
     }
