@@ -19,7 +19,8 @@
  * the mesh's winding / the glTF normal points to; do not flip them toward wo). The BSDF
  * decides the side from sign(dot(wo, ng)): opaque materials are two-sided (seen from the
  * back they are the same material), a dielectric's back side is its inside (index ior,
- * outside index 1: no nested media). If the shading normal is below wo's horizon the
+ * outside index 1; inside a medium gj_bsdf_outside_index makes every index relative to the
+ * medium's, bsdf_impl.h). If the shading normal is below wo's horizon the
  * geometric normal is used instead.
  *
  * Precision: written in `real`, but uses the float helpers of sampling/warp.h and
@@ -38,10 +39,21 @@
  *                choice both are unbiased for that component, so their expectation is the
  *                linear glTF mix (an incoherent mixture of the components' coherencies).
  *
+ *                Then, per wo, the clearcoat's and the sheen's lobes or the base (clearcoat_layer.h),
+ *                from what is left of u_select (b.u_layer).
+ *
+ *   Textured clearcoat / sheen: gj_bsdf_set_layers(&b, cc, cc_alpha, sheen, sheen_max, sheen_r)
+ *       after the setup (clearcoat_layer.h; the setup calls it with the record's factors).
+ *
  *   Textured metallic / roughness (glTF metallicRoughnessTexture):
  *   gj_bsdf b = gj_bsdf_setup_mr(&recs[mat], metal_nk, lambda, rho, film_t, metallic, alpha, u_select);
  *       the same with the per-hit conductor probability `metallic` and GGX `alpha` in place
  *       of recs[mat].metallic and .alpha (gj_bsdf_setup is this with those two).
+ *
+ *   KHR_materials_anisotropy: gj_bsdf_set_anisotropy(&b, strength, dir) after the setup:
+ *       alpha_t = mix(alpha, 1, strength^2) along the world direction dir (projected onto the
+ *       shading normal's plane), alpha_b = alpha along n x dir (materials/anisotropic_ggx.h);
+ *       strength 0 leaves b isotropic (bit-identical lobes).
  *
  *   NEE:  gj_bsdf_value v = gj_bsdf_eval(&b, n, ng, wo, wi);   (v.flags == 0: nothing)
  *         contributions are per lobe (see below); MIS weights per lobe with v.pdf_jones /
@@ -131,13 +143,20 @@ typedef struct gj_jones_iface {
 typedef struct gj_bsdf {
     int kind;        /* GJ_BSDF_COATED_DIFFUSE / DIELECTRIC / CONDUCTOR */
     int film;        /* 1: the interface is the thin-film stack (KHR_materials_iridescence) */
-    real alpha;      /* GGX alpha; < GJ_BSDF_SMOOTH_ALPHA: smooth */
+    real alpha;      /* GGX alpha (alpha_b of an anisotropic lobe: along the bitangent); < GJ_BSDF_SMOOTH_ALPHA: smooth */
+    real alpha_t;    /* GGX alpha along the anisotropy direction aniso_t (= alpha: isotropic, aniso_t unused) */
+    float3 aniso_t;  /* KHR_materials_anisotropy: the direction (world) of alpha_t, gj_bsdf_set_anisotropy */
     real lambda;     /* nm */
     real ior;        /* dielectric index (glass, coat) at lambda, outside = 1 */
     cplx n_metal;    /* conductor complex index at lambda */
     real rho;        /* diffuse base reflectance */
     real spec_k;     /* coat reflectance scale in [0, 1] (specularFactor x specularColor) */
     real film_ior, film_d; /* film index and thickness (nm) */
+    /* KHR_materials_clearcoat / KHR_materials_sheen layers (clearcoat_layer.h; 0: absent) */
+    real cc, cc_alpha;     /* clearcoatFactor, GGX alpha of clearcoatRoughness */
+    real sheen, sheen_max, sheen_r; /* sheen colour at lambda, max(sheenColor RGB), sheenRoughness */
+    real layer_norm;       /* the diffuse base's renormalization under the clearcoat */
+    real u_layer;          /* the uniform left from u_select: picks coat / sheen / base at wo */
 } gj_bsdf;
 
 typedef struct gj_bsdf_sampled {

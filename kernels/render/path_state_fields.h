@@ -62,6 +62,10 @@
 #define GJ_PATH_CAMERA     64u  /* the ray is the camera ray (from the lens: tmin = 0); also set on a ray
                                    leaving a medium scattering point (no surface there: tmin = 0) */
 #define GJ_PATH_SH_DEPOL  128u  /* the pending shadow ray's vertex was past a depolarizing vertex */
-#define GJ_PATH_SH_TMIN0  256u  /* the pending shadow ray leaves a medium scattering point: tmin = 0 */
+#define GJ_PATH_MODE      256u  /* inside a crystal with double refraction, in one mode (render/birefringent_boundary.h) */
+#define GJ_PATH_MODE_E    512u  /* that mode is the extraordinary one (else ordinary) */
+#define GJ_PATH_JOINT_USED 1024u /* the camera net's joint pair was used (sampling/rng.h gj_rng_joint) */
+#define GJ_PATH_JOINT_RR_USED 2048u /* its roulette number was used (gj_rng_joint_rr) */
+#define GJ_PATH_SH_TMIN0  4096u /* the pending shadow ray leaves a medium scattering point: tmin = 0 */
 
 #endif

@@ -32,11 +32,26 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_sh
     float film_t = gj_mat_film_t(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
     float u_alpha = gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_ALPHA));
     __global const gj_gpu_bsdf *rec = &sd->bsdfs[h->mat];
-    if (mat->mr_tex < 0) return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
-    /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
-    float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
-    return gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, rec->metallic * mr.x,
-                            gj_ggx_alpha(mat->roughness * mr.y), u_alpha);
+    gj_bsdf b;
+    if (mat->mr_tex < 0) {
+        b = gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
+    } else {
+        /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
+        float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v);
+        b = gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, rec->metallic * mr.x,
+                             gj_ggx_alpha(mat->roughness * mr.y), u_alpha);
+    }
+    if (mat->flags & GJ_MAT_LAYER_TEX) {
+        /* clearcoat / sheen textures (KHR_materials_clearcoat, KHR_materials_sheen) */
+        float cc, cca, sh, shm, shr;
+        gj_mat_layers(mat, sd->textures, sd->texels, sd->tri_uvs, sd->uplift, h->prim, h->u, h->v, lambda,
+                      rec->cc_factor, rec->sheen_r, &cc, &cca, &sh, &shm, &shr);
+        gj_bsdf_set_layers(&b, cc, cca, sh, shm, shr);
+    }
+    /* A surface inside a medium sees that medium outside (nested media; no NEE there). */
+    if (pt->med_depth > 0)
+        gj_bsdf_outside_index(&b, gj_shade_medium_index(sd, gj_get_med_stack(pt->ps, pt->med_depth - 1), lambda).x);
+    return b;
 }
 
 /* Samples one lobe of the BSDF at the hit (ns: shading normal, ngf: front-side geometric
@@ -48,7 +63,10 @@ GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path
                                     float3 ngf, int nee, gj_shade_scatter *sc)
 {
     float3 wo = -pt->dir;
-    float2 ub = gj_rng_2d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_BSDF));
+    /* the first vertex that is not smooth only takes the camera net's joint pair (rng.h) */
+    int joint = GJ_DIM_JOINT != 0u && !(pt->flags & GJ_PATH_JOINT_USED) && !gj_bsdf_has_smooth_only(bsdf);
+    float2 ub = joint ? gj_rng_joint(pt->rng) : gj_rng_2d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_BSDF));
+    if (joint) pt->flags |= GJ_PATH_JOINT_USED;
     gj_bsdf_sampled r = gj_bsdf_sample(bsdf, ns, ngf, wo, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
                                        ub.x, ub.y);
     sc->wi = r.wi;

@@ -5,9 +5,11 @@
  *  - a scattering medium samples a free flight on the segment (media/scatter.h);
  *  - a medium mesh's surface is a smooth dielectric (render/medium_boundary.h) between the
  *    medium the path is in and the one across; a refraction pushes (front face) or pops
- *    (back face) the path's medium stack. An index-matched surface (media/scatter.h) is no
- *    interface: the path crosses it straight, unchanged, and like a sheet keeps the last
- *    scattering vertex's pdf for MIS (shadow rays cross it too, stages/shadow.cl). */
+ *    (back face) the path's medium stack, kept by priority (render/medium_stack.h: nested
+ *    and overlapping media; a false interface is passed without a vertex). An index-matched
+ *    true interface (media/scatter.h) is no interface either: the path crosses it straight,
+ *    unchanged, and like a sheet keeps the last scattering vertex's pdf for MIS (shadow rays
+ *    cross it too, stages/shadow.cl). */
 #ifndef GJ_SHADE_MEDIUM_H
 #define GJ_SHADE_MEDIUM_H
 
@@ -15,6 +17,10 @@
 #include "media/transfer.h"
 #include "optics/media.h"
 #include "render/medium_boundary.h"
+#include "render/medium_stack.h"
+#if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+#include "shade/crystal_boundary.h"
+#endif
 #include "shade/surface.h"
 #include "spectral/uplift.h"
 
@@ -48,6 +54,12 @@ GJ_FORCE_INLINE float gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_
         float t = gj_flight_distance(sigma_s, gj_rng_1d(pt->rng, GJ_DIM_FLIGHT(pt->depth)));
         if (t < len) len = t_s = t;
     }
+#if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+    if (pt->flags & GJ_PATH_MODE) {   /* one crystal mode: no phase matters, only the (mean) absorption */
+        gj_set_w(pt->ps, gj_get_w(pt->ps) * gj_medium_transfer_scalar(mo, sd->media, lambda, len, 0));
+        return t_s;
+    }
+#endif
 #ifndef GJ_NO_POLARIZATION
     gj_T_mul(pt->ps, pt->flags, gj_medium_transfer(mo, sd->media, -pt->dir, lambda, len, 0));
     pt->flags &= ~GJ_PATH_T_IDENTITY;
@@ -63,34 +75,36 @@ GJ_INLINE float2 gj_shade_medium_index(const gj_scene_data *sd, int m, float lam
     return m >= 0 ? gj_medium_mean_index(&sd->media[sd->optics[m].medium], lambda) : (float2)(1.0f, 0.0f);
 }
 
-/* The path crosses the boundary of medium material `here` (front face: enters it). */
-GJ_INLINE void gj_shade_medium_cross(gj_shade_path *pt, int front, int here, int top)
+/* A false interface of nested media (render/medium_stack.h: entering a medium below one of
+ * higher priority, leaving one that is not the one the path is in, or between two entries of
+ * one material): no path vertex, the ray goes on straight from the hit (as through a
+ * cut-out) and only the stack changes. Returns 1 (and continues the path) there. */
+GJ_FORCE_INLINE int gj_shade_medium_false_interface(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h)
 {
-    int med_depth = pt->med_depth;
-    if (front && med_depth < GJ_MEDIUM_STACK) {
-        gj_set_med_stack(pt->ps, med_depth, here);
-        med_depth++;
-    } else if (!front && top == here) {
-        med_depth--;
-    }
-    gj_set_med_depth(pt->ps, med_depth);
-    pt->med_depth = med_depth;
+    int inside, across;
+    if (gj_medium_interface(pt->ps, sd->optics, pt->med_depth, h->mat, h->front, &inside, &across)) return 0;
+    gj_set_med_depth(pt->ps, gj_medium_stack_cross(pt->ps, sd->optics, pt->med_depth, h->mat, h->front));
+    gj_set_org(pt->ps, h->p);
+    gj_set_depth(pt->ps, pt->depth - 1);
+    gj_set_flags(pt->ps, pt->flags | GJ_PATH_EXTEND);
+    return 1;
 }
 
-/* A medium's boundary: smooth dielectric between the medium the path is in (n_a) and the one
+/* A medium's boundary (a true interface): smooth dielectric between the medium the path is in (n_a) and the one
  * across the surface (n_b); ng is the geometric normal on the ray's side. */
 GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_path *pt, const gj_shade_hit *h, float3 ng,
                                         gj_shade_scatter *sc)
 {
     int here = h->mat, med_depth = pt->med_depth;
-    int top = med_depth > 0 ? gj_get_med_stack(pt->ps, med_depth - 1) : -1;
-    int across = h->front ? here : (top == here ? (med_depth > 1 ? gj_get_med_stack(pt->ps, med_depth - 2) : -1) : top);
-    int inside = h->front ? top : here;
+    int inside, across;   /* a true interface (gj_shade_medium_false_interface passed the others) */
+    gj_medium_interface(pt->ps, sd->optics, med_depth, here, h->front, &inside, &across);
     float2 n_a = gj_shade_medium_index(sd, inside, pt->lambda);
     float2 n_b = gj_shade_medium_index(sd, across, pt->lambda);
     if (gj_index_matched(n_a, n_b)) {   /* no interface: straight on, pdf and vtx kept */
         sc->wi = pt->dir;
-        gj_shade_medium_cross(pt, h->front, here, top);
+        med_depth = gj_medium_stack_cross(pt->ps, sd->optics, med_depth, here, h->front);
+        gj_set_med_depth(pt->ps, med_depth);
+        pt->med_depth = med_depth;
         return;
     }
     float3 nb = gj_shade_normal(sd, h, ng);
@@ -107,7 +121,17 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
 #else
     int t_id = 1;
 #endif
-    int crossed = gj_dielectric_boundary(pt->dir, nb, n_a, n_b, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
+    int crossed = -2;
+#if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+    crossed = gj_shade_crystal_boundary(sd, pt, inside, across, nb, !t_id, &Tcur, &sc->wi, &J, &wt);
+    if (crossed == -1) {
+        sc->alive = 0;
+        return;
+    }
+    if (crossed == -2) pt->flags &= ~(GJ_PATH_MODE | GJ_PATH_MODE_E);   /* the mean-index boundary and GJM */
+#endif
+    if (crossed == -2)
+        crossed = gj_dielectric_boundary(pt->dir, nb, n_a, n_b, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
                                          !t_id, &Tcur, &sc->wi, &J, &wt);
     sc->alive = crossed ? dot(sc->wi, ng) < 0.0f : dot(sc->wi, ng) > 0.0f;
     if (!sc->alive) return;
@@ -116,7 +140,11 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
     pt->flags &= ~GJ_PATH_T_IDENTITY;
 #endif
     sc->w *= wt;
-    if (crossed) gj_shade_medium_cross(pt, h->front, here, top);
+    if (crossed) {
+        med_depth = gj_medium_stack_cross(pt->ps, sd->optics, med_depth, here, h->front);
+        gj_set_med_depth(pt->ps, med_depth);
+        pt->med_depth = med_depth;
+    }
     gj_set_pdf(pt->ps, INFINITY);
 }
 

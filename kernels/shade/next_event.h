@@ -69,6 +69,9 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
         ls.Li = gj_mat_emission_textured(&sd->mats[tri_mat[ls.prim]], sd->textures, sd->texels, sd->tri_uvs,
                                          sd->uplift, sd->d65, ls.prim, ls.bary.x, ls.bary.y, lambda);
     gj_bsdf_value bv = gj_bsdf_eval(bsdf, ns, ngf, wo, ls.wi);
+#ifdef GJ_SKY_NEE_ONLY
+    if (ls.prim == GJ_LIGHT_PRIM_SKY) bv.pdf_depol = bv.pdf_jones = 0.0f;   /* tests: lights/sky_emission.h */
+#endif
     int delta_light = isinf(ls.pdf);
     float c_d = 0.0f, c_s = 0.0f;
     if (bv.flags & GJ_BSDF_LOBE_DEPOL)
@@ -77,13 +80,14 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
         c_s = ls.Li * bv.value_jones * (delta_light ? 1.0f : gj_mis_power(ls.pdf, bv.pdf_jones) / ls.pdf);
     int emat = ls.prim >= 0 ? tri_mat[ls.prim] : -1;
     if (emat >= 0 && !(sd->optics[emat].flags & GJ_OPT_EMITTER_POL)) emat = -1;
+    if (ls.prim == GJ_LIGHT_PRIM_SKY) emat = GJ_LIGHT_PRIM_SKY;   /* the --sky's polarized light (shadow.cl) */
     float4 shl = (float4)(0.0f);
     float k_s = 0.0f;
     gj_slot ps = pt->ps;
 #ifndef GJ_NO_POLARIZATION
     float wcur = gj_get_w(ps);
     float3 cam_right = vload3(0, fr->cam_right);
-    int polarized_light = emat >= 0 || (fr->optics_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_MEDIA));
+    int polarized_light = emat != -1 || (fr->optics_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_MEDIA));
     if (c_d > 0.0f) {
         /* Diffuse base: the depolarizing rule through the coat's exit (J_exit),
          * times the unpolarized entry transmittance (exact for unpolarized light;
@@ -139,6 +143,7 @@ GJ_FORCE_INLINE int gj_shade_next_event_medium(const gj_scene_data *sd, gj_shade
     float c = ls.Li * (isinf(ls.pdf) ? 1.0f : gj_mis_power(ls.pdf, ds ? gj_dipole_pdf(ds, ls.wi) : ph) / ls.pdf);
     int emat = ls.prim >= 0 ? tri_mat[ls.prim] : -1;
     if (emat >= 0 && !(sd->optics[emat].flags & GJ_OPT_EMITTER_POL)) emat = -1;
+    if (ls.prim == GJ_LIGHT_PRIM_SKY) emat = GJ_LIGHT_PRIM_SKY;   /* the --sky's polarized light (shadow.cl) */
     float4 shl = (float4)(0.0f);
     float k_s = 0.0f;
 #ifndef GJ_NO_POLARIZATION
@@ -146,7 +151,7 @@ GJ_FORCE_INLINE int gj_shade_next_event_medium(const gj_scene_data *sd, gj_shade
         gj_slot ps = pt->ps;
         float wcur = gj_get_w(ps);
         cmat3 M = cm3_mul(gj_T_load(ps, pt->flags), cm3_scale(cm3_projector(-pt->dir), GJ_RAYLEIGH_AMPLITUDE));
-        if (emat >= 0 || (fr->optics_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_MEDIA))) {
+        if (emat != -1 || (fr->optics_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_MEDIA))) {
             gj_set_sh_M(ps, M);
             k_s = c * wcur;
         } else {

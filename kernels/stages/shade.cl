@@ -5,6 +5,7 @@
  *                              vertex there (next-event estimation, phase sampling, roulette);
  *  2. gj_shade_miss            a miss adds the environment, and the path ends;
  *  3. gj_shade_cut_out         an alpha-MASK cut-out lets the ray go on (no vertex);
+ *     gj_shade_medium_false_interface  so does a false interface of nested media;
  *     gj_shade_sheet           a sheet (thin optical element) lets it go on with its Jones matrix;
  *  4. gj_shade_emission        a front-face emitter adds its emission (MIS-weighted);
  *  5. gj_shade_scatters        a one-sided back face is black, max_depth ends the path;
@@ -23,6 +24,7 @@
 #include "shade/medium.h"
 #include "shade/next_event.h"
 #include "shade/bsdf_bounce.h"
+#include "shade/tangent_frame.h"
 #include "shade/roulette.h"
 #include "shade/scatter_vertex.h"
 
@@ -63,6 +65,7 @@ __kernel void gj_shade(GJ_KERNEL_ARGS)
     gj_shade_hit h;
     gj_shade_hit_setup(&sd, &pt, prim, &h);
     if (gj_shade_cut_out(&pt, &h)) return;
+    if ((h.opt->flags & GJ_OPT_MEDIUM) && gj_shade_medium_false_interface(&sd, &pt, &h)) return;
     if (h.opt->flags & GJ_OPT_SHEET) {
         gj_shade_sheet(&sd, &pt, &h);
         return;
@@ -90,6 +93,9 @@ __kernel void gj_shade(GJ_KERNEL_ARGS)
         float3 ngf = h.ng;
         float3 ns = gj_shade_normal(&sd, &h, ngf);
         gj_bsdf bsdf = gj_shade_bsdf_setup(&sd, &pt, &h);
+#ifndef GJ_NO_TANGENT_SPACE
+        if (h.m->flags & GJ_MAT_TANGENT_SPACE) gj_shade_tangent_space(&sd, &pt, &h, ngf, &ns, &bsdf);
+#endif
         int nee = gj_shade_next_event(&sd, &pt, &bsdf, h.p, ns, ngf, ng_side);
         gj_shade_bsdf_bounce(&sd, &pt, &bsdf, ns, ngf, nee, &sc);
     }

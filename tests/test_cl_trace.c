@@ -1,0 +1,647 @@
+/* `render trace` (docs/trace.md): the polarization ray trace against analytic optics and the
+ * reference data, through the host function (gj_trace_run) on the test device, and its command
+ * line through the real binary ($GJPT_RENDER, default <source dir>/build/render):
+ * - one smooth glass plane (ior 1.5, KHR_materials_transmission): the reflected r_s, r_p and
+ *   the refracted t_s, t_p (the Fresnel field amplitudes of prt_fresnel) read off the 3x3 PRT
+ *   matrix in the s, p frames, air -> glass and glass -> air (total internal reflection
+ *   included), against shared/reference/optics/interfaces.csv (tests/data/optics) to 1e-5;
+ * - a soap film (300 nm, n 1.33, KHR_materials_iridescence) against thin_films.csv to 1e-5;
+ * - optical-element sheets: a 45-degree polarizer then a quarter-wave plate give Q A + k k^T to 1e-6;
+ * - two fold mirrors (smooth conductors, out of one plane): the trace's P equals the product of
+ *   the two single-mirror traces' P to 1e-6;
+ * - total internal reflection: the s-p phase difference arg(r_p / r_s) at
+ *   cos theta = sqrt((1 - eta^2) / (1 + eta^2)) equals Azzam's maximum
+ *   2 atan((1 - eta^2) / (2 eta)), eta = 1/1.5, to 1e-5, and is smaller 1 degree either side;
+ * - P k_in = k_out (a glass slab, in and out, and a TIR trace), and the flux-normalised R and T
+ *   branches of the lossless plane: |P_r e|^2 + |P_t e|^2 = 1 for e = s and p, to 2e-6;
+ * - media: a glass slab as a medium (KHR_materials_volume: boundaries and a segment) and as a
+ *   surface BSDF give the same P to 1e-6; a 20 um uniaxial plate at normal incidence has
+ *   arg(P_xx / P_yy) = k0 d (n_e - n_o) to 1e-5 rad;
+ * - scenes/corner_cube.gltf: three TIRs, k_out = -k_in, |P e|^2 = 0.96^2 for every transverse e;
+ * - bad input: malformed --ray, a zero direction, a bad --branch letter, a missing scene: the
+ *   documented exit codes (1, 1, 1, 2) and a message naming the problem.
+ * Tolerances: the kernel works in float32 (the renderer's precision); an amplitude of a few
+ * float operations is good to a few 1e-7, so 1e-5 (the brief's figure) has a wide margin, and
+ * the energy sums (squares of those) 2e-6. */
+#include <complex.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "common/cl_fixture.h"
+#include "common/gltf_writer.h"
+#include "common/render_child.h"
+#include "common/test_util.h"
+#include "core/exit_codes.h"
+#include "render/trace_stage.h"
+
+static char g_dir[512];
+static char g_render[1024];
+static char g_vslab[1024], g_plate[1024], g_film[1024], g_sheets[1024];
+static double g_lambda = 550.0;   /* the wavelength of trace() */
+static char g_plane[1024], g_slab[1024], g_mirror1[1024], g_mirror2[1024], g_mirrors[1024];
+
+static const double k_pi = 3.14159265358979323846;
+
+#define GLASS_MATERIALS                                                                                      \
+    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.5}}}]"
+#define GLASS_EXTENSIONS "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\"]"
+#define VOLUME_MATERIALS                                                                                     \
+    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.5},\"KHR_materials_volume\":{\"thicknessFactor\":1}}}]"
+#define VOLUME_EXTENSIONS                                                                                    \
+    "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\",\"KHR_materials_volume\"]"
+/* quartz-like constant indices, optic axis x */
+#define QUARTZ_NO 1.5442
+#define QUARTZ_NE 1.5533
+#define PLATE_D 20e-6
+#define QUARTZ_MATERIALS                                                                                     \
+    "[{\"name\":\"quartz\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"         \
+    "\"extensions\":{\"GJPT_materials_medium\":{\"kind\":\"uniaxial\",\"n_o\":1.5442,\"n_e\":1.5533,"         \
+    "\"optic_axis\":[1,0,0]}}}]"
+#define QUARTZ_EXTENSIONS "\"extensionsUsed\":[\"GJPT_materials_medium\"]"
+/* a soap film: 300 nm of n = 1.33 between air and air (ior 1: no bare interface) */
+#define FILM_MATERIALS                                                                                       \
+    "[{\"name\":\"soap\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"           \
+    "\"doubleSided\":true,\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"         \
+    "\"KHR_materials_ior\":{\"ior\":1.0},\"KHR_materials_iridescence\":{\"iridescenceFactor\":1,"            \
+    "\"iridescenceIor\":1.33,\"iridescenceThicknessMinimum\":300,\"iridescenceThicknessMaximum\":300}}}]"
+#define FILM_EXTENSIONS                                                                                      \
+    "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\",\"KHR_materials_iridescence\"]"
+/* a linear polarizer (pass axis (1, 1, 0), world) above a quarter-wave plate (fast axis x) */
+#define SHEET_MATERIALS                                                                                      \
+    "[{\"name\":\"polarizer_45\",\"extensions\":{\"GJPT_materials_optical_element\":{"                      \
+    "\"type\":\"linear_polarizer\",\"transmission_axis\":[1,1,0],\"space\":\"world\"}}},"                  \
+    "{\"name\":\"qwp_x\",\"extensions\":{\"GJPT_materials_optical_element\":{\"type\":\"retarder\","         \
+    "\"fast_axis\":[1,0,0],\"retardance_deg\":90,\"space\":\"world\"}}}]"
+#define SHEET_EXTENSIONS "\"extensionsUsed\":[\"GJPT_materials_optical_element\"]"
+#define MIRROR_MATERIALS                                                                                     \
+    "[{\"name\":\"mirror\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.9,0.8,0.7,1],"                \
+    "\"metallicFactor\":1,\"roughnessFactor\":0}}]"
+
+/* A square of half-size a centred at c in the plane spanned by u, v (front normal u x v). */
+static gj_test_quad square(const double c[3], const double u[3], const double v[3], double a)
+{
+    gj_test_quad q;
+    const double su[4] = {-1, 1, 1, -1}, sv[4] = {-1, -1, 1, 1};
+    for (int i = 0; i < 4; i++)
+        for (int k = 0; k < 3; k++) q.p[i][k] = (float)(c[k] + a * (su[i] * u[k] + sv[i] * v[k]));
+    q.material = 0;
+    return q;
+}
+
+static void copy_path(char *dst, const char *src) { snprintf(dst, 1024, "%s", src); }
+
+static int setup(void **state)
+{
+    if (gj_test_cl_setup(state)) return -1;
+    snprintf(g_dir, sizeof g_dir, "%s", gj_test_temp_dir("trace"));
+    const char *r = getenv("GJPT_RENDER");
+    snprintf(g_render, sizeof g_render, "%s", r ? r : GJPT_SOURCE_DIR "/build/render");
+    const double o[3] = {0, 0, 0}, ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0};
+    /* the plane z = 0, front +z, glass below */
+    gj_test_quad plane = square(o, ex, ey, 10.0);
+    copy_path(g_plane, gj_test_write_quads(g_dir, "plane", &plane, 1, GLASS_MATERIALS, GLASS_EXTENSIONS, NULL));
+    gj_test_quad box[6];
+    const float lo[3] = {-5, -5, -1}, hi[3] = {5, 5, 0};
+    gj_test_box_quads(lo, hi, 0, box);
+    copy_path(g_slab, gj_test_write_quads(g_dir, "slab", box, 6, GLASS_MATERIALS, GLASS_EXTENSIONS, NULL));
+    /* the same slab as a medium (KHR_materials_volume), and a 20 um uniaxial plate 2 mm wide
+     * (small, so that the scene's ray offset, 2e-5 of its size, is far below its thickness) */
+    const double z1[3] = {0, 0, 0.1}, z2[3] = {0, 0, 0.05};
+    gj_test_quad sheets[2] = {square(z1, ex, ey, 1.0), square(z2, ex, ey, 1.0)};
+    sheets[1].material = 1;
+    copy_path(g_sheets, gj_test_write_quads(g_dir, "sheets", sheets, 2, SHEET_MATERIALS, SHEET_EXTENSIONS, NULL));
+    copy_path(g_film, gj_test_write_quads(g_dir, "film", &plane, 1, FILM_MATERIALS, FILM_EXTENSIONS, NULL));
+    copy_path(g_vslab, gj_test_write_quads(g_dir, "vslab", box, 6, VOLUME_MATERIALS, VOLUME_EXTENSIONS, NULL));
+    const float plo[3] = {-1e-3f, -1e-3f, (float)-PLATE_D}, phi[3] = {1e-3f, 1e-3f, 0};
+    gj_test_box_quads(plo, phi, 0, box);
+    copy_path(g_plate, gj_test_write_quads(g_dir, "plate", box, 6, QUARTZ_MATERIALS, QUARTZ_EXTENSIONS, NULL));
+    /* Mirror 1 at the origin, normal (1, 0, 1)/sqrt2: -z -> +x. Mirror 2 at (3, 0, 0), normal
+     * (-1, 1, 0)/sqrt2: +x -> +y (a fold out of the first plane of incidence). */
+    const double h = sqrt(0.5);
+    const double u1[3] = {h, 0, -h}, c2[3] = {3, 0, 0}, u2[3] = {0, 0, 1}, v2[3] = {h, h, 0};
+    gj_test_quad m[2] = {square(o, u1, ey, 0.5), square(c2, u2, v2, 0.5)};
+    copy_path(g_mirror1, gj_test_write_quads(g_dir, "mirror1", &m[0], 1, MIRROR_MATERIALS, "", NULL));
+    copy_path(g_mirror2, gj_test_write_quads(g_dir, "mirror2", &m[1], 1, MIRROR_MATERIALS, "", NULL));
+    copy_path(g_mirrors, gj_test_write_quads(g_dir, "mirrors", m, 2, MIRROR_MATERIALS, "", NULL));
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    gj_test_remove_dir(g_dir);
+    return gj_test_cl_teardown(state);
+}
+
+/* Traces (org, dir) at g_lambda through the scene at path; branches "rt..." or NULL. */
+static void trace(const char *path, const double org[3], const double dir[3], const char *branches,
+                  gj_trace_result *res)
+{
+    gj_scene s;
+    gj_test_load_scene(path, &s);
+    int codes[64], n = 0;
+    for (const char *p = branches; p && *p; p++) codes[n++] = *p == 't' ? GJ_TRACE_BRANCH_T : GJ_TRACE_BRANCH_R;
+    gj_trace_request rq;
+    memset(&rq, 0, sizeof rq);
+    memcpy(rq.origin, org, sizeof rq.origin);
+    memcpy(rq.dir, dir, sizeof rq.dir);
+    rq.lambda = g_lambda;
+    rq.max_vertices = 16;
+    rq.num_branches = n;
+    rq.branches = codes;
+    char err[2048];
+    int rc = gj_trace_run(&g_cl, &s, &rq, res, err, sizeof err);
+    if (rc) fail_msg("gj_trace_run: %s", err);
+    gj_scene_free(&s);
+}
+
+/* a^T M b for real a, b. */
+static double complex sandwich(const gj_trace_cmat M, const double a[3], const double b[3])
+{
+    double complex r = 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) r += a[i] * (M[3 * i + j][0] + I * M[3 * i + j][1]) * b[j];
+    return r;
+}
+
+static void cross3(const double a[3], const double b[3], double r[3])
+{
+    r[0] = a[1] * b[2] - a[2] * b[1];
+    r[1] = a[2] * b[0] - a[0] * b[2];
+    r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* |M e|^2 for a real e. */
+static double norm2_apply(const gj_trace_cmat M, const double e[3])
+{
+    double s = 0;
+    for (int i = 0; i < 3; i++) {
+        double complex x = 0;
+        for (int j = 0; j < 3; j++) x += (M[3 * i + j][0] + I * M[3 * i + j][1]) * e[j];
+        s += creal(x * conj(x));
+    }
+    return s;
+}
+
+static void assert_k_row(const gj_trace_result *r)
+{
+    double complex y[3];
+    for (int i = 0; i < 3; i++) {
+        y[i] = 0;
+        for (int j = 0; j < 3; j++) y[i] += (r->P[3 * i + j][0] + I * r->P[3 * i + j][1]) * r->k_in[j];
+        if (cabs(y[i] - r->k_out[i]) > 1e-6)
+            fail_msg("P k_in - k_out: component %d is %.3g", i, cabs(y[i] - r->k_out[i]));
+    }
+}
+
+static double g_worst_ref;   /* the largest |difference| from the reference of test_plane_against_reference */
+
+static void assert_cclose(double complex got, double re, double im, double tol, const char *what, double angle)
+{
+    g_worst_ref = fmax(g_worst_ref, cabs(got - (re + I * im)));
+    if (cabs(got - (re + I * im)) > tol)
+        fail_msg("%s at %g deg: %.9f%+.9fi, reference %.9f%+.9fi (|diff| %.3g > %g)", what, angle, creal(got),
+                 cimag(got), re, im, cabs(got - (re + I * im)), tol);
+}
+
+/* The ray onto the plane z = 0 at theta from the normal, in the xz plane: from above (air) or
+ * below (glass); s = (0, -1, 0) = normalize(d x z) for both. */
+static void plane_ray(double theta, int from_below, double org[3], double dir[3])
+{
+    double sn = sin(theta), cs = cos(theta);
+    org[0] = -sn;
+    org[1] = 0;
+    org[2] = from_below ? -cs : cs;
+    dir[0] = sn;
+    dir[1] = 0;
+    dir[2] = from_below ? cs : -cs;
+}
+
+typedef struct ref_row {
+    double n_i, n_t, angle, rs[2], rp[2], ts[2], tp[2];
+} ref_row;
+
+static int load_interfaces(ref_row *rows, int cap)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/tests/data/optics/interfaces.csv", GJPT_SOURCE_DIR);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[1024];
+    assert_non_null(fgets(line, sizeof line, f)); /* header */
+    int n = 0;
+    while (n < cap && fgets(line, sizeof line, f)) {
+        ref_row *r = &rows[n];
+        double nt_im;
+        if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &r->n_i, &r->n_t, &nt_im, &r->angle,
+                   &r->rs[0], &r->rs[1], &r->rp[0], &r->rp[1], &r->ts[0], &r->ts[1], &r->tp[0], &r->tp[1]) == 12)
+            n++;
+    }
+    fclose(f);
+    return n;
+}
+
+/* Every 5 degrees of the air -> 1.5 and 1.5 -> air rows: r (branch r) and t (branch t, below
+ * the critical angle) from the PRT matrix. */
+static void test_plane_against_reference(void **state)
+{
+    (void)state;
+    static ref_row rows[2048];
+    int n = load_interfaces(rows, 2048), checked = 0;
+    for (int i = 0; i < n; i++) {
+        const ref_row *r = &rows[i];
+        int from_below = r->n_i == 1.5 && r->n_t == 1.0;
+        if (!(from_below || (r->n_i == 1.0 && r->n_t == 1.5))) continue;
+        if ((int)r->angle % 5 != 0 || r->angle > 85) continue;
+        double th = r->angle * k_pi / 180.0, org[3], dir[3];
+        plane_ray(th, from_below, org, dir);
+        const double s[3] = {0, -1, 0};
+        gj_trace_result res;
+        trace(g_plane, org, dir, "r", &res);
+        assert_int_equal(res.num_vertices, 1);
+        assert_int_equal(res.v[0].kind, GJ_TRACE_REFLECTION);
+        double p_in[3], p_out[3];
+        cross3(res.v[0].in, s, p_in);
+        cross3(res.v[0].out, s, p_out);
+        assert_cclose(sandwich(res.P, s, s), r->rs[0], r->rs[1], 1e-5, from_below ? "r_s glass->air" : "r_s air->glass",
+                      r->angle);
+        assert_cclose(sandwich(res.P, p_out, p_in), r->rp[0], r->rp[1], 1e-5,
+                      from_below ? "r_p glass->air" : "r_p air->glass", r->angle);
+        gj_trace_result_free(&res);
+        checked++;
+        if (r->ts[0] == 0.0 && r->ts[1] == 0.0) continue;
+        int tir = from_below && sin(th) * 1.5 >= 1.0;
+        trace(g_plane, org, dir, "t", &res);
+        assert_int_equal(res.num_vertices, 1);
+        assert_int_equal(res.v[0].kind, tir ? GJ_TRACE_REFLECTION : GJ_TRACE_REFRACTION);
+        if (!tir) {
+            cross3(res.v[0].in, s, p_in);
+            cross3(res.v[0].out, s, p_out);
+            assert_cclose(sandwich(res.P_fresnel, s, s), r->ts[0], r->ts[1], 1e-5, "t_s", r->angle);
+            assert_cclose(sandwich(res.P_fresnel, p_out, p_in), r->tp[0], r->tp[1], 1e-5, "t_p", r->angle);
+            checked++;
+        }
+        gj_trace_result_free(&res);
+    }
+    printf("plane: %d amplitude pairs against interfaces.csv, largest |difference| %.3g\n", checked, g_worst_ref);
+    assert_true(checked >= 50);
+}
+
+/* The soap film (KHR_materials_iridescence, gj_thin_film) against thin_films.csv's soap_d300
+ * rows at 450, 550, 650 nm and 0, 30, 60 degrees: r (branch r) and t (branch t; air on both
+ * sides, so the flux-normalised t' is the field amplitude t). */
+static void test_thin_film_against_reference(void **state)
+{
+    (void)state;
+    char path[1024], line[2048];
+    snprintf(path, sizeof path, "%s/tests/data/optics/thin_films.csv", GJPT_SOURCE_DIR);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    int checked = 0;
+    double worst = 0.0;
+    while (fgets(line, sizeof line, f)) {
+        if (strncmp(line, "soap_d300,", 10) != 0) continue;
+        double x[24];
+        char *p = line + 10;
+        int n = 0;
+        while (n < 23) {
+            char *end;
+            x[n++] = strtod(p, &end);
+            if (*end != ',') break;
+            p = end + 1;
+        }
+        assert_int_equal(n, 23);
+        /* x[0] wavelength, x[1] angle, x[11..18] rs, rp, ts, tp (re, im) */
+        int wl = (int)x[0];
+        if (wl != 450 && wl != 550 && wl != 650) continue;
+        g_lambda = x[0];
+        double th = x[1] * k_pi / 180.0, org[3], dir[3];
+        plane_ray(th, 0, org, dir);
+        const double s[3] = {0, -1, 0};
+        for (int b = 0; b < 2; b++) {
+            gj_trace_result r;
+            trace(g_film, org, dir, b ? "t" : "r", &r);
+            assert_int_equal(r.num_vertices, 1);
+            assert_true(r.v[0].flags & GJ_TRACE_F_FILM);
+            assert_int_equal(r.v[0].kind, b ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION);
+            double p_in[3], p_out[3];
+            cross3(r.v[0].in, s, p_in);
+            cross3(r.v[0].out, s, p_out);
+            double complex as = sandwich(r.P_fresnel, s, s), ap = sandwich(r.P_fresnel, p_out, p_in);
+            const double *w = x + (b ? 15 : 11);
+            assert_cclose(as, w[0], w[1], 1e-5, b ? "film t_s" : "film r_s", x[1]);
+            assert_cclose(ap, w[2], w[3], 1e-5, b ? "film t_p" : "film r_p", x[1]);
+            worst = fmax(worst, fmax(cabs(as - (w[0] + I * w[1])), cabs(ap - (w[2] + I * w[3]))));
+            gj_trace_result_free(&r);
+            checked++;
+        }
+    }
+    fclose(f);
+    g_lambda = 550.0;
+    printf("thin film: %d amplitude pairs against thin_films.csv (soap_d300), largest |difference| %.3g\n", checked,
+           worst);
+    assert_int_equal(checked, 18);
+}
+
+/* Sheets (render/sheet.h): a linear polarizer at 45 degrees, then a quarter-wave plate with
+ * its fast axis along x, at normal incidence: P = Q A + k k^T with A = a a^T, a = (1, 1, 0)/sqrt2,
+ * Q = e^{-i pi/4} x x^T + e^{+i pi/4} y y^T (optics/elements.h's phase convention), to 1e-6; in
+ * the other order (A Q) two entries differ by 0.71, so the order is tested too. */
+static void test_sheets(void **state)
+{
+    (void)state;
+    const double org[3] = {0, 0, 1}, dir[3] = {0, 0, -1};
+    gj_trace_result r;
+    trace(g_sheets, org, dir, NULL, &r);
+    assert_int_equal(r.num_vertices, 2);
+    assert_int_equal(r.v[0].kind, GJ_TRACE_SHEET);
+    assert_int_equal(r.v[1].kind, GJ_TRACE_SHEET);
+    const double h = sqrt(0.5);
+    const double complex qx = h - I * h, qy = h + I * h;   /* e^{-+ i pi/4} */
+    double complex want[9] = {0};
+    /* Q A: row x is qx a_x a^T, row y qy a_y a^T (a = (h, h, 0)) */
+    for (int j = 0; j < 2; j++) {
+        want[0 * 3 + j] = qx * 0.5;
+        want[1 * 3 + j] = qy * 0.5;
+    }
+    want[8] = 1.0;   /* k k^T, k = -z */
+    double worst = 0.0;
+    for (int k = 0; k < 9; k++) worst = fmax(worst, cabs(r.P[k][0] + I * r.P[k][1] - want[k]));
+    printf("sheets: |P - (Q A + k k^T)| max %.3g\n", worst);
+    assert_true(worst < 1e-6);
+    assert_k_row(&r);
+    gj_trace_result_free(&r);
+}
+
+/* Two fold mirrors against the product of their single-mirror matrices. */
+static void test_fold_mirrors(void **state)
+{
+    (void)state;
+    const double org[3] = {0, 0, 5}, dir[3] = {0, 0, -1}, o2[3] = {0, 0, 0}, d2[3] = {1, 0, 0};
+    gj_trace_result both, one, two;
+    trace(g_mirrors, org, dir, NULL, &both);
+    trace(g_mirror1, org, dir, NULL, &one);
+    trace(g_mirror2, o2, d2, NULL, &two);
+    assert_int_equal(both.num_vertices, 2);
+    assert_int_equal(one.num_vertices, 1);
+    assert_int_equal(two.num_vertices, 1);
+    assert_int_equal(both.v[0].kind, GJ_TRACE_CONDUCTOR);
+    assert_int_equal(both.stop, GJ_TRACE_ESCAPED);
+    gj_test_assert_close(both.k_out[1], 1.0, 1e-6);
+    gj_trace_cmat prod;
+    gj_trace_cmat_mul(two.P, one.P, prod);
+    double worst = 0.0;
+    for (int k = 0; k < 9; k++)
+        worst = fmax(worst, hypot(prod[k][0] - both.P[k][0], prod[k][1] - both.P[k][1]));
+    printf("fold mirrors: |P - P2 P1| max %.3g\n", worst);
+    assert_true(worst < 1e-6);
+    /* a metal reflects neither all nor nothing, and the out-of-plane fold mixes x and z into y */
+    double ex[3] = {1, 0, 0};
+    double e = norm2_apply(both.P, ex);
+    assert_true(e > 0.3 && e < 1.0);
+    gj_trace_result_free(&both);
+    gj_trace_result_free(&one);
+    gj_trace_result_free(&two);
+}
+
+/* Azzam's maximum s-p phase difference of total internal reflection. */
+static void test_tir_phase_maximum(void **state)
+{
+    (void)state;
+    const double eta = 1.0 / 1.5;
+    const double want = 2.0 * atan((1.0 - eta * eta) / (2.0 * eta));
+    const double th_max = acos(sqrt((1.0 - eta * eta) / (1.0 + eta * eta)));
+    double phase[3];
+    for (int k = 0; k < 3; k++) {
+        double th = th_max + (k - 1) * k_pi / 180.0, org[3], dir[3];
+        plane_ray(th, 1, org, dir);
+        gj_trace_result res;
+        trace(g_plane, org, dir, NULL, &res);
+        assert_int_equal(res.num_vertices, 1);
+        assert_int_equal(res.v[0].kind, GJ_TRACE_REFLECTION);
+        assert_true(res.v[0].flags & GJ_TRACE_F_TIR);
+        const double s[3] = {0, -1, 0};
+        double p_in[3], p_out[3];
+        cross3(res.v[0].in, s, p_in);
+        cross3(res.v[0].out, s, p_out);
+        double complex rs = sandwich(res.P, s, s), rp = sandwich(res.P, p_out, p_in);
+        gj_test_assert_close(cabs(rs), 1.0, 1e-6);
+        gj_test_assert_close(cabs(rp), 1.0, 1e-6);
+        phase[k] = fabs(carg(rp / rs));
+        gj_trace_result_free(&res);
+    }
+    printf("TIR: |arg(r_p/r_s)| %.9f at the maximum's angle (Azzam %.9f), %.6f and %.6f 1 degree either side\n",
+           phase[1], want, phase[0], phase[2]);
+    gj_test_assert_close(phase[1], want, 1e-5);
+    assert_true(phase[0] < phase[1] && phase[2] < phase[1]);
+}
+
+
+/* P k_in = k_out, and R + T = 1 for each polarization of the lossless plane. */
+static void test_k_row_and_energy(void **state)
+{
+    (void)state;
+    double org[3], dir[3];
+    gj_trace_result res;
+    /* through the slab: in (t) and out (t) */
+    plane_ray(0.6, 0, org, dir);
+    trace(g_slab, org, dir, "tt", &res);
+    assert_int_equal(res.num_vertices, 2);
+    assert_int_equal(res.v[1].kind, GJ_TRACE_REFRACTION);
+    for (int k = 0; k < 3; k++) gj_test_assert_close(res.k_out[k], res.k_in[k], 1e-6);   /* parallel slab */
+    assert_k_row(&res);
+    gj_trace_result_free(&res);
+    /* from inside the slab at 57 degrees: total internal reflections at its faces, then out
+     * through the side face at 33 degrees (the default branch there: t) */
+    const double inside[3] = {0, 0, -0.5}, steep[3] = {sin(1.0), 0, cos(1.0)};
+    trace(g_slab, inside, steep, NULL, &res);
+    assert_true(res.num_vertices >= 3);
+    assert_int_equal(res.v[res.num_vertices - 1].kind, GJ_TRACE_REFRACTION);
+    assert_true(res.v[0].flags & GJ_TRACE_F_TIR);
+    assert_k_row(&res);
+    gj_trace_result_free(&res);
+    double worst = 0.0;
+    for (int from_below = 0; from_below < 2; from_below++)
+        for (int deg = 0; deg <= 80; deg += 10) {
+            double th = deg * k_pi / 180.0;
+            if (from_below && 1.5 * sin(th) >= 1.0) continue;
+            plane_ray(th, from_below, org, dir);
+            gj_trace_result r, t;
+            trace(g_plane, org, dir, "r", &r);
+            trace(g_plane, org, dir, "t", &t);
+            assert_int_equal(t.v[0].kind, GJ_TRACE_REFRACTION);
+            assert_k_row(&r);
+            assert_k_row(&t);
+            const double s[3] = {0, -1, 0};
+            double p[3];
+            cross3(r.v[0].in, s, p);
+            for (int e = 0; e < 2; e++) {
+                const double *v = e ? p : s;
+                double sum = norm2_apply(r.P, v) + norm2_apply(t.P, v);
+                worst = fmax(worst, fabs(sum - 1.0));
+            }
+            gj_trace_result_free(&r);
+            gj_trace_result_free(&t);
+        }
+    printf("R + T - 1: max %.3g\n", worst);
+    /* the default branch: t at 30 degrees (R = 0.042), r at 88 degrees (R = 0.80) */
+    plane_ray(30.0 * k_pi / 180.0, 0, org, dir);
+    trace(g_plane, org, dir, NULL, &res);
+    assert_int_equal(res.v[0].kind, GJ_TRACE_REFRACTION);
+    assert_false(res.v[0].flags & GJ_TRACE_F_ASKED);
+    gj_trace_result_free(&res);
+    plane_ray(88.0 * k_pi / 180.0, 0, org, dir);
+    trace(g_plane, org, dir, NULL, &res);
+    assert_int_equal(res.v[0].kind, GJ_TRACE_REFLECTION);
+    gj_trace_result_free(&res);
+    assert_true(worst < 2e-6);
+}
+
+/* The slab as a medium (boundaries of render/medium_boundary.h, a segment between) gives the
+ * same P as the slab as a surface BSDF (materials/dielectric.h): two code paths of the renderer,
+ * one physics. A uniaxial plate at normal incidence, optic axis x: arg(P_xx / P_yy) is the
+ * retardance k0 d (n_e - n_o) (PHYSICS.md s. 4: exact perpendicular to the axis). */
+static void test_media(void **state)
+{
+    (void)state;
+    double org[3], dir[3];
+    plane_ray(0.6, 0, org, dir);
+    gj_trace_result b, m;
+    trace(g_slab, org, dir, "tt", &b);
+    trace(g_vslab, org, dir, "tt", &m);
+    assert_int_equal(b.num_vertices, 2);
+    assert_int_equal(m.num_vertices, 3);
+    assert_true(m.v[0].flags & GJ_TRACE_F_BOUNDARY);
+    assert_int_equal(m.v[1].kind, GJ_TRACE_SEGMENT);
+    gj_test_assert_close(m.v[1].length, 1.0 / cos(asin(sin(0.6) / 1.5)), 1e-5);
+    double worst = 0.0;
+    for (int k = 0; k < 9; k++) worst = fmax(worst, hypot(b.P[k][0] - m.P[k][0], b.P[k][1] - m.P[k][1]));
+    printf("slab: |P(medium) - P(surface BSDF)| max %.3g\n", worst);
+    assert_true(worst < 1e-6);
+    assert_k_row(&m);
+    gj_trace_result_free(&b);
+    gj_trace_result_free(&m);
+    const double o[3] = {0, 0, 1e-3}, down[3] = {0, 0, -1};
+    trace(g_plate, o, down, "tt", &m);
+    assert_int_equal(m.num_vertices, 3);
+    assert_int_equal(m.v[1].kind, GJ_TRACE_SEGMENT);
+    double complex pxx = m.P[0][0] + I * m.P[0][1], pyy = m.P[4][0] + I * m.P[4][1];
+    /* with the indices and the thickness as the scene holds them (float32): 1.5533 - 1.5442 in
+     * float is 0.00910008, 8.7e-6 relative above 0.0091, which would be 1.8e-5 rad here */
+    double want = 2.0 * k_pi / 550e-9 * (double)(float)PLATE_D * ((double)(float)QUARTZ_NE - (double)(float)QUARTZ_NO);
+    printf("plate: retardance %.7f rad (k0 d (n_e - n_o) = %.7f), |P_xx| %.7f |P_yy| %.7f\n", carg(pxx / pyy), want,
+           cabs(pxx), cabs(pyy));
+    gj_test_assert_close(carg(pxx / pyy), want, 1e-5);
+    gj_test_assert_close(cabs(pxx), cabs(pyy), 1e-6);
+    assert_k_row(&m);
+    gj_trace_result_free(&m);
+}
+
+/* scenes/corner_cube.gltf (the demo of docs/trace.md): in at normal incidence, three total
+ * internal reflections, out at normal incidence: k_out = -k_in, and the transverse part of P
+ * is (1 - R) times a unitary map, R = 0.04 at n = 1.5 (TIR is lossless, the two normal-incidence
+ * transmissions treat every polarization alike): P^H P = 0.96^2 on the transverse plane. */
+static void test_corner_cube(void **state)
+{
+    (void)state;
+    const double org[3] = {0.12, 0.13, 0.15}, dir[3] = {-1, -1, -1};
+    gj_trace_result r;
+    trace(GJPT_SOURCE_DIR "/scenes/corner_cube.gltf", org, dir, NULL, &r);
+    assert_int_equal(r.num_vertices, 9);
+    assert_int_equal(r.stop, GJ_TRACE_ESCAPED);
+    int tir = 0;
+    for (int i = 0; i < r.num_vertices; i++) tir += (r.v[i].flags & GJ_TRACE_F_TIR) != 0;
+    assert_int_equal(tir, 3);
+    for (int k = 0; k < 3; k++) gj_test_assert_close(r.k_out[k], -r.k_in[k], 1e-6);
+    assert_k_row(&r);
+    /* two transverse unit vectors of k_in */
+    double a[3] = {1, -1, 0}, b[3];
+    for (int k = 0; k < 3; k++) a[k] /= sqrt(2.0);
+    cross3(r.k_in, a, b);
+    double worst = 0.0;
+    for (int e = 0; e < 3; e++) {   /* a, b and (a + b)/sqrt2 */
+        double v[3];
+        for (int k = 0; k < 3; k++) v[k] = e == 0 ? a[k] : e == 1 ? b[k] : (a[k] + b[k]) / sqrt(2.0);
+        worst = fmax(worst, fabs(norm2_apply(r.P, v) - 0.96 * 0.96));
+    }
+    printf("corner cube: |P e|^2 - 0.9216 max %.3g over three polarizations\n", worst);
+    assert_true(worst < 2e-6);
+    gj_trace_result_free(&r);
+}
+
+/* Bad input through the binary: exit codes and messages. */
+static void expect_cli(int code, const char *needle, const char *const *args)
+{
+    char *err = NULL, *out = NULL;
+    int rc = gj_test_run_child_io(g_render, g_dir, args, &out, &err, 0, 0);
+    if (rc != code || (needle && !strstr(err, needle)))
+        fprintf(stderr, "render %s %s ...: exit %d (expected %d), stderr:\n%s\n", args[0], args[1], rc, code, err);
+    assert_int_equal(rc, code);
+    if (needle) assert_non_null(strstr(err, needle));
+    free(err);
+    free(out);
+}
+
+static void test_cli_bad_input(void **state)
+{
+    (void)state;
+    if (access(g_render, X_OK)) {
+        fprintf(stderr, "test_cl_trace: %s is not built (make build/render)\n", g_render);
+        fail();
+    }
+    const char *malformed[] = {"trace", g_plane, "--ray", "0,0,1,0,0", NULL};
+    expect_cli(GJ_EXIT_USAGE, "--ray '0,0,1,0,0'", malformed);
+    const char *junk[] = {"trace", g_plane, "--ray", "0,0,1,0,0,-1x", NULL};
+    expect_cli(GJ_EXIT_USAGE, "unexpected 'x'", junk);
+    const char *zero[] = {"trace", g_plane, "--ray", "0,0,1,0,0,0", NULL};
+    expect_cli(GJ_EXIT_USAGE, "is zero", zero);
+    const char *branch[] = {"trace", g_plane, "--ray", "0,0,1,0,0,-1", "--branch", "r,x", NULL};
+    expect_cli(GJ_EXIT_USAGE, "'x' is not a branch", branch);
+    const char *lambda[] = {"trace", g_plane, "--ray", "0,0,1,0,0,-1", "--lambda", "2000", NULL};
+    expect_cli(GJ_EXIT_USAGE, "--lambda '2000'", lambda);
+    const char *no_ray[] = {"trace", g_plane, NULL};
+    expect_cli(GJ_EXIT_USAGE, "--ray", no_ray);
+    char missing[1100];
+    snprintf(missing, sizeof missing, "%s/no_such_scene.gltf", g_dir);
+    const char *none[] = {"trace", missing, "--ray", "0,0,1,0,0,-1", NULL};
+    expect_cli(GJ_EXIT_INPUT, "no_such_scene.gltf", none);
+    /* and a good one: the JSON names the stop and holds the matrix */
+    const char *good[] = {"trace", g_plane, "--ray", "0,0,1,0,0,-1", "--branch", "t", "--json", NULL};
+    char *out = NULL, *err = NULL;
+    int rc = gj_test_run_child_io(g_render, g_dir, good, &out, &err, 0, 0);
+    if (rc) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    assert_non_null(strstr(out, "\"event\": \"refraction\""));
+    assert_non_null(strstr(out, "\"reason\": \"escaped\""));
+    assert_non_null(strstr(out, "\"prt_fresnel\""));
+    free(out);
+    free(err);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_plane_against_reference),
+        cmocka_unit_test(test_thin_film_against_reference),
+        cmocka_unit_test(test_sheets),
+        cmocka_unit_test(test_fold_mirrors),
+        cmocka_unit_test(test_tir_phase_maximum),
+        cmocka_unit_test(test_k_row_and_energy),
+        cmocka_unit_test(test_media),
+        cmocka_unit_test(test_corner_cube),
+        cmocka_unit_test(test_cli_bad_input),
+    };
+    return cmocka_run_group_tests_name("cl_trace", tests, setup, teardown);
+}
