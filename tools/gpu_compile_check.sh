@@ -16,6 +16,7 @@ trap 'rm -rf "$tmp"' EXIT
 configs=$(cat <<'LIST'
 kernels/stages/render.cl|-DGJ_TARGET_GPU
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY
+kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_NO_MEDIA
 kernels/stages/render.cl|
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
 kernels/stages/render.cl|-DGJ_AOV_STAGE
@@ -33,6 +34,7 @@ tests/kernels/gjv_eval.cl|-DGJ_DOUBLE=1
 tests/kernels/optics_eval.cl|
 tests/kernels/sampling_check.cl|
 tests/kernels/sampling_check.cl|-DGJ_PORTABLE_BITREVERSE=1
+tests/kernels/scatter_eval.cl|
 tests/kernels/spectral_check.cl|
 LIST
 )
