@@ -17,6 +17,13 @@
  * - media: a glass slab as a medium (KHR_materials_volume: boundaries and a segment) and as a
  *   surface BSDF give the same P to 1e-6; a 20 um uniaxial plate at normal incidence has
  *   arg(P_xx / P_yy) = k0 d (n_e - n_o) to 1e-5 rad;
+ * - nested media (render/medium_stack.h): a glass of water, two glass walls (n 1.5) with water
+ *   (n 1.333) between them overlapping each wall by 0.05, traced straight through at 35 degrees:
+ *   the true interfaces air -> glass -> water -> glass -> air only (the two false ones in the
+ *   overlaps give no vertex, and the water's segment spans its false interface), the indices
+ *   of each vertex, and the glass -> water and water -> glass amplitudes (t_s, t_p of the
+ *   default branch, r_s, r_p of branch r) against the closed form of that pair in double, to
+ *   1e-5; a thin glass sheet (surface BSDF) inside water reflects with the water -> glass r_s;
  * - scenes/corner_cube.gltf: three TIRs, k_out = -k_in, |P e|^2 = 0.96^2 for every transverse e;
  * - bad input: malformed --ray, a zero direction, a bad --branch letter, a missing scene: the
  *   documented exit codes (1, 1, 1, 2) and a message naming the problem.
@@ -48,6 +55,7 @@ static char g_render[1024];
 static char g_vslab[1024], g_plate[1024], g_film[1024], g_sheets[1024];
 static double g_lambda = 550.0;   /* the wavelength of trace() */
 static char g_plane[1024], g_slab[1024], g_mirror1[1024], g_mirror2[1024], g_mirrors[1024];
+static char g_water_glass[1024], g_sheet_in_water[1024];
 
 static const double k_pi = 3.14159265358979323846;
 
@@ -90,6 +98,25 @@ static const double k_pi = 3.14159265358979323846;
     "[{\"name\":\"mirror\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.9,0.8,0.7,1],"                \
     "\"metallicFactor\":1,\"roughnessFactor\":0}}]"
 
+/* a glass of water: glass (0) and water (1) media (KHR_materials_volume) */
+#define N_GLASS 1.5
+#define N_WATER 1.333
+#define WATER_MATERIALS                                                                                      \
+    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.5},\"KHR_materials_volume\":{\"thicknessFactor\":1}}},"                 \
+    "{\"name\":\"water\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.333},\"KHR_materials_volume\":{\"thicknessFactor\":1}}}]"
+/* a thin glass sheet (surface BSDF, material 0) inside a water box (material 1, a medium) */
+#define SHEET_WATER_MATERIALS                                                                                \
+    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.5}}},"                                                               \
+    "{\"name\":\"water\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.333},\"KHR_materials_volume\":{\"thicknessFactor\":1}}}]"
+
 /* A square of half-size a centred at c in the plane spanned by u, v (front normal u x v). */
 static gj_test_quad square(const double c[3], const double u[3], const double v[3], double a)
 {
@@ -128,6 +155,21 @@ static int setup(void **state)
     const float plo[3] = {-1e-3f, -1e-3f, (float)-PLATE_D}, phi[3] = {1e-3f, 1e-3f, 0};
     gj_test_box_quads(plo, phi, 0, box);
     copy_path(g_plate, gj_test_write_quads(g_dir, "plate", box, 6, QUARTZ_MATERIALS, QUARTZ_EXTENSIONS, NULL));
+    /* the glass of water along z: walls z in [-0.2, 0] and [-1.2, -1.0], the water z in
+     * [-1.05, -0.15] (0.05 into each wall, tests/test_cl_nested.c's overlap) */
+    gj_test_quad wg[18];
+    const float w1lo[3] = {-5, -5, -0.2f}, w1hi[3] = {5, 5, 0}, w2lo[3] = {-5, -5, -1.2f}, w2hi[3] = {5, 5, -1.0f};
+    const float wlo[3] = {-4, -4, -1.05f}, whi[3] = {4, 4, -0.15f};
+    gj_test_box_quads(w1lo, w1hi, 0, wg);
+    gj_test_box_quads(w2lo, w2hi, 0, wg + 6);
+    gj_test_box_quads(wlo, whi, 1, wg + 12);
+    copy_path(g_water_glass, gj_test_write_quads(g_dir, "water_glass", wg, 18, WATER_MATERIALS, VOLUME_EXTENSIONS, NULL));
+    /* a glass sheet z = -0.5 inside the water box */
+    const double zs[3] = {0, 0, -0.5};
+    wg[0] = square(zs, ex, ey, 3.0);
+    gj_test_box_quads(wlo, whi, 1, wg + 1);
+    copy_path(g_sheet_in_water,
+              gj_test_write_quads(g_dir, "sheet_in_water", wg, 7, SHEET_WATER_MATERIALS, VOLUME_EXTENSIONS, NULL));
     /* Mirror 1 at the origin, normal (1, 0, 1)/sqrt2: -z -> +x. Mirror 2 at (3, 0, 0), normal
      * (-1, 1, 0)/sqrt2: +x -> +y (a fold out of the first plane of incidence). */
     const double h = sqrt(0.5);
@@ -549,6 +591,109 @@ static void test_media(void **state)
     gj_trace_result_free(&m);
 }
 
+/* ---- nested media: the closed form in double (tests/test_cl_nested.c, PHYSICS.md s. 3) ---- */
+
+typedef struct fres {
+    double complex rs, rp, ts, tp;
+} fres;
+
+static fres fresnel_pair(double ni, double nt, double cos_i)
+{
+    fres f;
+    double sin2 = 1.0 - cos_i * cos_i;
+    double complex kz_i = ni * cos_i, kz_t = csqrt(nt * nt - ni * ni * sin2);
+    f.rs = (kz_i - kz_t) / (kz_i + kz_t);
+    f.ts = 2 * kz_i / (kz_i + kz_t);
+    double complex a = nt * nt * kz_i, b = ni * ni * kz_t;
+    f.rp = (a - b) / (a + b);
+    f.tp = 2 * ni * nt * kz_i / (a + b);
+    return f;
+}
+
+static double g_worst_nested;
+
+/* The Fresnel field amplitudes of vertex v (s = (0, -1, 0), p = k x s) against f: t (refraction)
+ * or r (reflection). */
+static void check_vertex_amplitudes(const gj_trace_vertex *v, fres f, const char *what)
+{
+    const double s[3] = {0, -1, 0};
+    double p_in[3], p_out[3];
+    cross3(v->in, s, p_in);
+    cross3(v->out, s, p_out);
+    int t = v->kind == GJ_TRACE_REFRACTION;
+    double complex as = v->fresnel_factor * sandwich(v->J, s, s), ap = v->fresnel_factor * sandwich(v->J, p_out, p_in);
+    double complex ws = t ? f.ts : f.rs, wp = t ? f.tp : f.rp;
+    double e = fmax(cabs(as - ws), cabs(ap - wp));
+    g_worst_nested = fmax(g_worst_nested, e);
+    if (e > 1e-5)
+        fail_msg("%s: %s_s %.8f%+.8fi (closed form %.8f%+.8fi), %s_p %.8f%+.8fi (%.8f%+.8fi)", what, t ? "t" : "r",
+                 creal(as), cimag(as), creal(ws), cimag(ws), t ? "t" : "r", creal(ap), cimag(ap), creal(wp), cimag(wp));
+}
+
+/* The glass of water straight through at 35 degrees (see the top). */
+static void test_nested_glass_of_water(void **state)
+{
+    (void)state;
+    const double th = 35.0 * k_pi / 180.0;
+    const double ng = (double)(float)N_GLASS, nw = (double)(float)N_WATER;   /* as the scene holds them */
+    double org[3], dir[3];
+    plane_ray(th, 0, org, dir);
+    gj_trace_result r;
+    trace(g_water_glass, org, dir, NULL, &r);
+    /* boundary, segment (glass), boundary, segment (water), boundary, segment (glass), boundary */
+    assert_int_equal(r.num_vertices, 7);
+    assert_int_equal(r.stop, GJ_TRACE_ESCAPED);
+    const int kinds[7] = {GJ_TRACE_REFRACTION, GJ_TRACE_SEGMENT, GJ_TRACE_REFRACTION, GJ_TRACE_SEGMENT,
+                          GJ_TRACE_REFRACTION, GJ_TRACE_SEGMENT, GJ_TRACE_REFRACTION};
+    const int mats[7] = {0, 0, 1, 1, 0, 0, 0};
+    const double n_in[7] = {1, ng, ng, nw, nw, ng, ng}, n_out[7] = {ng, ng, nw, nw, ng, ng, 1};
+    for (int i = 0; i < 7; i++) {
+        assert_int_equal(r.v[i].kind, kinds[i]);
+        assert_int_equal(r.v[i].material, mats[i]);
+        gj_test_assert_close(r.v[i].n_in, n_in[i], 1e-6);
+        gj_test_assert_close(r.v[i].n_out, n_out[i], 1e-6);
+        if (i % 2 == 0) assert_true(r.v[i].flags & GJ_TRACE_F_BOUNDARY);
+    }
+    /* the interfaces at z = 0, -0.15, -1.0, -1.2 (none at the false -0.2 and -1.05) */
+    const double z[4] = {0, -0.15, -1.0, -1.2};
+    for (int i = 0; i < 4; i++) gj_test_assert_close(r.v[2 * i].pos[2], z[i], 1e-5);
+    /* the water's segment spans the overlap's false interface: 0.85 along z */
+    double sin_g = sin(th) / ng, cos_g = sqrt(1 - sin_g * sin_g), sin_w = sin(th) / nw, cos_w = sqrt(1 - sin_w * sin_w);
+    gj_test_assert_close(r.v[3].length, 0.85 / cos_w, 1e-5);
+    gj_test_assert_close(r.v[1].length, 0.15 / cos_g, 1e-5);
+    gj_test_assert_close(r.v[2].cos_in, cos_g, 1e-6);
+    gj_test_assert_close(r.v[2].cos_out, cos_w, 1e-6);
+    g_worst_nested = 0.0;
+    check_vertex_amplitudes(&r.v[0], fresnel_pair(1.0, ng, cos(th)), "air -> glass");
+    check_vertex_amplitudes(&r.v[2], fresnel_pair(ng, nw, cos_g), "glass -> water");
+    check_vertex_amplitudes(&r.v[4], fresnel_pair(nw, ng, cos_w), "water -> glass");
+    check_vertex_amplitudes(&r.v[6], fresnel_pair(ng, 1.0, cos_g), "glass -> air");
+    for (int k = 0; k < 3; k++) gj_test_assert_close(r.k_out[k], r.k_in[k], 1e-6);   /* parallel layers */
+    assert_k_row(&r);
+    gj_trace_result_free(&r);
+    /* branch r at the glass -> water interface: r_s, r_p of that pair (the reflected ray
+     * then leaves through the first wall) */
+    trace(g_water_glass, org, dir, "tr", &r);
+    assert_true(r.num_vertices >= 3);
+    assert_int_equal(r.v[2].kind, GJ_TRACE_REFLECTION);
+    gj_test_assert_close(r.v[2].n_in, ng, 1e-6);
+    check_vertex_amplitudes(&r.v[2], fresnel_pair(ng, nw, cos_g), "glass -> water (r)");
+    assert_k_row(&r);
+    gj_trace_result_free(&r);
+    /* a surface BSDF inside a medium: the glass sheet in water reflects with water -> glass */
+    trace(g_sheet_in_water, org, dir, "tr", &r);
+    assert_true(r.num_vertices >= 3);
+    assert_int_equal(r.v[0].kind, GJ_TRACE_REFRACTION);   /* air -> water */
+    assert_int_equal(r.v[1].kind, GJ_TRACE_SEGMENT);
+    assert_int_equal(r.v[2].kind, GJ_TRACE_REFLECTION);
+    assert_false(r.v[2].flags & GJ_TRACE_F_BOUNDARY);
+    gj_test_assert_close(r.v[2].n_in, nw, 1e-6);
+    check_vertex_amplitudes(&r.v[2], fresnel_pair(nw, ng, cos_w), "glass sheet in water (r)");
+    gj_trace_result_free(&r);
+    printf("glass of water: 4 true interfaces, no vertex at the 2 false ones; worst |amplitude - closed form| %.3g\n",
+           g_worst_nested);
+}
+
 /* scenes/corner_cube.gltf (the demo of docs/trace.md): in at normal incidence, three total
  * internal reflections, out at normal incidence: k_out = -k_in, and the transverse part of P
  * is (1 - R) times a unitary map, R = 0.04 at n = 1.5 (TIR is lossless, the two normal-incidence
@@ -640,6 +785,7 @@ int main(void)
         cmocka_unit_test(test_tir_phase_maximum),
         cmocka_unit_test(test_k_row_and_energy),
         cmocka_unit_test(test_media),
+        cmocka_unit_test(test_nested_glass_of_water),
         cmocka_unit_test(test_corner_cube),
         cmocka_unit_test(test_cli_bad_input),
     };

@@ -8,6 +8,7 @@
 
 #include "core/exit_codes.h"
 #include "device/scene_device.h"
+#include "kernels/render/path_state.h"
 #include "render/frame_constants.h"
 #include "render/render.h"
 #include "render/stages.h"
@@ -197,7 +198,7 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
     res->v = calloc((size_t)rq->max_vertices, sizeof *res->v);
     cl_program prog = NULL;
     cl_kernel k = NULL;
-    cl_mem frame = NULL, dummy = NULL, tin = NULL, tout = NULL;
+    cl_mem frame = NULL, dummy = NULL, state = NULL, tin = NULL, tout = NULL;
     if (!in || !out || !res->v) {
         snprintf(err, errlen, "out of host memory for the trace");
         rc = GJ_EXIT_DEVICE_MEMORY;
@@ -223,8 +224,12 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
     k = clCreateKernel(prog, kernel_name, &s);
     if (s == CL_SUCCESS)
         frame = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof fr, &fr, &s);
-    /* The stages' own buffers (path state, counters, samples) are not used: one small buffer for all. */
+    /* The stages' counters and samples are not used (one small buffer for both); the path state
+     * is one block, whose slot 0 holds the trace's medium stack (render/medium_stack.h). */
     if (s == CL_SUCCESS) dummy = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, 64, NULL, &s);
+    if (s == CL_SUCCESS)
+        state = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, (size_t)GJ_STATE_BLOCK * GJ_STATE_FIELDS * sizeof(float),
+                               NULL, &s);
     if (s == CL_SUCCESS)
         tin = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, n_in * sizeof *in, in, &s);
     if (s == CL_SUCCESS) tout = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, n_out * sizeof *out, NULL, &s);
@@ -234,7 +239,7 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
         goto done;
     }
     cl_uint next = 0;
-    rc = gj_stages_bind_kernel(k, kernel_name, dummy, 0, frame, dummy, dummy, &g.buf, &next, err, errlen);
+    rc = gj_stages_bind_kernel(k, kernel_name, state, 1, frame, dummy, dummy, &g.buf, &next, err, errlen);
     if (rc) goto done;
     s = clSetKernelArg(k, next, sizeof tin, &tin);
     if (s == CL_SUCCESS) s = clSetKernelArg(k, next + 1, sizeof tout, &tout);
@@ -251,6 +256,7 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
 done:
     if (tout) clReleaseMemObject(tout);
     if (tin) clReleaseMemObject(tin);
+    if (state) clReleaseMemObject(state);
     if (dummy) clReleaseMemObject(dummy);
     if (frame) clReleaseMemObject(frame);
     if (k) clReleaseKernel(k);

@@ -2,10 +2,17 @@
  * specular interfaces, one work-item, with the renderer's scene buffers and the renderer's
  * interface functions (the BSDF sampler of materials/bsdf.h for smooth dielectrics, smooth
  * conductors and thin films; render/sheet.h for optical elements; render/medium_boundary.h,
- * optics/media.h and shade/medium.h's stack for media), so that the trace is the
- * renderer's physics, not a second copy. Built as a program of its own (host/render/
+ * optics/media.h and render/medium_stack.h's nested-media stack for media), so that the trace
+ * is the renderer's physics, not a second copy. Built as a program of its own (host/render/
  * trace_stage.c); it takes the stages' arguments (stages/kernel_args.h) and two of its own
- * (kernels/trace/trace_layout.h).
+ * (kernels/trace/trace_layout.h). The medium stack lives in path slot 0 of the stages' path
+ * state S (the host allocates one block), so that medium_stack.h's functions run unchanged.
+ *
+ * Nested media follow the renderer (shade/medium.h, shade/bsdf_bounce.h): the stack sorted by
+ * priority; a false interface (entering a medium below a higher-priority one, leaving one that
+ * is not on top) gives no vertex, the ray goes on straight and only the stack changes (the
+ * medium on top is the same on both sides, so one segment vertex spans it); a surface BSDF
+ * inside a medium sees that medium's index outside (gj_bsdf_outside_index).
  *
  * Direction conventions. The trace ray is the LIGHT's direction of travel d. The renderer's
  * sampler is called backward, as a camera path would call it, with wo = -d: it returns the
@@ -28,6 +35,7 @@
 #include "materials/bsdf.h"
 #include "materials/material_textures.h"
 #include "render/medium_boundary.h"
+#include "render/medium_stack.h"
 #include "render/sheet.h"
 #include "shade/medium.h"
 #include "spectral/uplift.h"
@@ -36,7 +44,8 @@
 /* The component of material m the trace follows at barycentrics (u, v) of prim, with the
  * per-hit inputs of shade/bsdf_bounce.h gj_shade_bsdf_setup (base colour, metallic-roughness
  * and iridescence textures). */
-GJ_INLINE gj_bsdf gj_trace_bsdf(const gj_scene_data *sd, int m, int prim, float u, float v, float lambda)
+GJ_INLINE gj_bsdf gj_trace_bsdf(const gj_scene_data *sd, int m, int prim, float u, float v, float lambda,
+                                float n_outside)
 {
     __global const gj_gpu_material *mat = &sd->mats[m];
     __global const gj_gpu_bsdf *rec = &sd->bsdfs[m];
@@ -65,7 +74,10 @@ GJ_INLINE gj_bsdf gj_trace_bsdf(const gj_scene_data *sd, int m, int prim, float 
     if (pm >= p_glass && pm >= p_diffuse) us = 0.5f * pm;
     else if (p_glass >= p_diffuse) us = pm + (1.0f - pm) * 0.5f * pt;
     else us = pm + (1.0f - pm) * (pt + 0.5f * (1.0f - pt));
-    return gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, metallic, alpha, us);
+    gj_bsdf b = gj_bsdf_setup_mr(rec, sd->metal_nk, lambda, rho, film_t, metallic, alpha, us);
+    /* inside a medium: that medium's index outside (as gj_shade_bsdf_setup) */
+    if (n_outside != 1.0f) gj_bsdf_outside_index(&b, n_outside);
+    return b;
 }
 
 /* The forward matrix of a backward-sampled interface: J_b^T (see the top). */
@@ -150,10 +162,13 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
     int nv = 0, n_diel = 0, stop = GJ_TRACE_ESCAPED, stop_mat = -1;
     float alpha_stop = 0.0f;
     float3 stop_p = org;
-    /* The media the ray is in (shade/medium.h's stack: a front-face refraction into a medium
-     * mesh pushes it, a back-face one pops it). */
-    int stack[GJ_MEDIUM_STACK];
+    /* The media the ray is in (render/medium_stack.h's stack, in path slot 0 of S: a
+     * refraction through a true interface or a false interface crosses it). seg_org: where
+     * the segment inside the medium on top began (the last vertex; false interfaces are not
+     * vertices). */
+    gj_slot ps = gj_slot_at(S, 0);
     int med_depth = 0;
+    float3 seg_org = org;
     for (;;) {
         gj_hit h;
         if (!gj_aov_closest_surface(&sd, org, d, tmin, &h)) break;
@@ -165,15 +180,23 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
         int front = dot(ng, d) < 0.0f;
         float3 ng_side = front ? ng : -ng;   /* on the side the ray comes from */
         __global const gj_gpu_optics *opt = &sd.optics[m];
+        int inside = -1, across = -1;
+        if ((opt->flags & GJ_OPT_MEDIUM) && !gj_medium_interface(ps, sd.optics, med_depth, m, front, &inside, &across)) {
+            /* a false interface (shade/medium.h gj_shade_medium_false_interface): no vertex */
+            med_depth = gj_medium_stack_cross(ps, sd.optics, med_depth, m, front);
+            org = p;
+            tmin = fr->ray_eps;
+            continue;
+        }
         stop_p = p;
         stop_mat = m;
         if (nv >= max_vertices) { stop = GJ_TRACE_MAX_REACHED; break; }
         if (med_depth > 0) {
             /* The segment just crossed, inside the medium on top of the stack (shade/medium.h
-             * gj_shade_medium_segment, the light travelling along d). */
-            int mm = stack[med_depth - 1];
+             * gj_shade_medium_segment, the light travelling along d), from the last vertex. */
+            int mm = gj_get_med_stack(ps, med_depth - 1);
             __global const gj_gpu_optics *mo = &sd.optics[mm];
-            float len = length(p - org);
+            float len = length(p - seg_org);
             float att = 1.0f;
             if (mo->att[3] > 0.0f) {
                 float c = fmax(gj_sigmoid_eval(mo->att[0], mo->att[1], mo->att[2], lambda), 1e-6f);
@@ -199,9 +222,7 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
              * one across, called backward (dir = d: the light arrives along -wi and leaves along
              * -d) for either branch; forward: J_b^T, the refraction without the radiance
              * compression n_a/n_b the renderer puts into its amplitudes. */
-            int top = med_depth > 0 ? stack[med_depth - 1] : -1;
-            int across = front ? m : (top == m ? (med_depth > 1 ? stack[med_depth - 2] : -1) : top);
-            int inside = front ? top : m;
+            /* inside, across: gj_medium_interface above (a true interface) */
             float2 n_a = gj_shade_medium_index(&sd, inside, lambda), n_b = gj_shade_medium_index(&sd, across, lambda);
             float3 nb = gj_aov_shading_normal(&sd, prim, h.u, h.v, ng_side);
             if (dot(nb, d) >= -1e-4f) nb = ng_side;
@@ -225,10 +246,7 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
             normal = nb;
             n_in = n_a.x;
             n_out = crossed ? n_b.x : n_a.x;
-            if (crossed) {
-                if (front && med_depth < GJ_MEDIUM_STACK) stack[med_depth++] = m;
-                else if (!front && top == m) med_depth--;
-            }
+            if (crossed) med_depth = gj_medium_stack_cross(ps, sd.optics, med_depth, m, front);
         } else if (opt->flags & GJ_OPT_SHEET) {
             J = gj_sheet_jones(opt, d, ng, lambda);
             kind = GJ_TRACE_SHEET;
@@ -238,7 +256,9 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
                 stop = GJ_TRACE_BACK_FACE;
                 break;
             }
-            gj_bsdf b = gj_trace_bsdf(&sd, m, prim, h.u, h.v, lambda);
+            float n_outside =
+                med_depth > 0 ? gj_shade_medium_index(&sd, gj_get_med_stack(ps, med_depth - 1), lambda).x : 1.0f;
+            gj_bsdf b = gj_trace_bsdf(&sd, m, prim, h.u, h.v, lambda, n_outside);
             if (b.kind == GJ_BSDF_COATED_DIFFUSE) { stop = GJ_TRACE_DIFFUSE; break; }
             if (!(b.alpha < GJ_BSDF_SMOOTH_ALPHA)) { stop = GJ_TRACE_ROUGH; alpha_stop = b.alpha; break; }
             float3 ns = gj_aov_shading_normal(&sd, prim, h.u, h.v, ng);
@@ -268,8 +288,9 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
                 if (rt.flags & GJ_BSDF_ABSORBED) flags &= ~GJ_TRACE_F_TIR;   /* no direction, not TIR */
                 r = want == GJ_TRACE_BRANCH_T ? rt : rr;
                 kind = want == GJ_TRACE_BRANCH_T ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION;
-                n_in = f.n_o;
-                n_out = kind == GJ_TRACE_REFRACTION ? f.n_x : f.n_o;
+                /* the frame's indices are relative to the outside medium's */
+                n_in = f.n_o * n_outside;
+                n_out = (kind == GJ_TRACE_REFRACTION ? f.n_x : f.n_o) * n_outside;
             }
             if (r.flags & GJ_BSDF_ABSORBED) { stop = GJ_TRACE_ABSORBED; break; }
             d_out = normalize(r.wi);
@@ -279,6 +300,7 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
         gj_trace_put(o, p, d, d_out, normal, kind, m, flags, n_in, n_out, J);
         nv++;
         org = p;
+        seg_org = p;
         d = d_out;
         tmin = fr->ray_eps;
         stop_mat = -1;
