@@ -24,6 +24,12 @@
  *   of each vertex, and the glass -> water and water -> glass amplitudes (t_s, t_p of the
  *   default branch, r_s, r_p of branch r) against the closed form of that pair in double, to
  *   1e-5; a thin glass sheet (surface BSDF) inside water reflects with the water -> glass r_s;
+ * - double refraction (-DGJ_DOUBLE_REFRACTION): a calcite plate (n_o 1.6584, n_e 1.4864, optic
+ *   axis at 45 degrees to the normal, the cleavage geometry of tests/test_cl_birefringence.c) at
+ *   normal incidence: branch e walks off by rho, tan(rho) = (n_o^2 - n_e^2) sin cos /
+ *   (n_e^2 cos^2 + n_o^2 sin^2) = 6.22 degrees, the angle the trace reports (host and the text
+ *   of the binary) to 1e-4 degrees; branch o has no walk-off; both leave parallel to k_in; the
+ *   default takes the more energetic mode;
  * - scenes/corner_cube.gltf: three TIRs, k_out = -k_in, |P e|^2 = 0.96^2 for every transverse e;
  * - bad input: malformed --ray, a zero direction, a bad --branch letter, a missing scene: the
  *   documented exit codes (1, 1, 1, 2) and a message naming the problem.
@@ -55,7 +61,7 @@ static char g_render[1024];
 static char g_vslab[1024], g_plate[1024], g_film[1024], g_sheets[1024];
 static double g_lambda = 550.0;   /* the wavelength of trace() */
 static char g_plane[1024], g_slab[1024], g_mirror1[1024], g_mirror2[1024], g_mirrors[1024];
-static char g_water_glass[1024], g_sheet_in_water[1024];
+static char g_water_glass[1024], g_sheet_in_water[1024], g_calcite[1024];
 
 static const double k_pi = 3.14159265358979323846;
 
@@ -117,6 +123,14 @@ static const double k_pi = 3.14159265358979323846;
     "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
     "\"KHR_materials_ior\":{\"ior\":1.333},\"KHR_materials_volume\":{\"thicknessFactor\":1}}}]"
 
+/* calcite with double refraction, optic axis (1, 0, 1)/sqrt2: 45 degrees to the plate's normal z */
+#define NO_CALCITE 1.6584
+#define NE_CALCITE 1.4864
+#define CALCITE_MATERIALS                                                                                    \
+    "[{\"name\":\"calcite\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"        \
+    "\"extensions\":{\"GJPT_materials_medium\":{\"kind\":\"uniaxial\",\"n_o\":1.6584,\"n_e\":1.4864,"         \
+    "\"optic_axis\":[0.70710678,0,0.70710678],\"double_refraction\":true}}}]"
+
 /* A square of half-size a centred at c in the plane spanned by u, v (front normal u x v). */
 static gj_test_quad square(const double c[3], const double u[3], const double v[3], double a)
 {
@@ -164,6 +178,10 @@ static int setup(void **state)
     gj_test_box_quads(w2lo, w2hi, 0, wg + 6);
     gj_test_box_quads(wlo, whi, 1, wg + 12);
     copy_path(g_water_glass, gj_test_write_quads(g_dir, "water_glass", wg, 18, WATER_MATERIALS, VOLUME_EXTENSIONS, NULL));
+    /* a calcite plate z in [-0.5, 0] */
+    const float clo[3] = {-2, -2, -0.5f}, chi[3] = {2, 2, 0};
+    gj_test_box_quads(clo, chi, 0, box);
+    copy_path(g_calcite, gj_test_write_quads(g_dir, "calcite", box, 6, CALCITE_MATERIALS, QUARTZ_EXTENSIONS, NULL));
     /* a glass sheet z = -0.5 inside the water box */
     const double zs[3] = {0, 0, -0.5};
     wg[0] = square(zs, ex, ey, 3.0);
@@ -183,18 +201,22 @@ static int setup(void **state)
 
 static int teardown(void **state)
 {
-    gj_test_remove_dir(g_dir);
+    if (!getenv("GJPT_KEEP_TEST_FILES")) gj_test_remove_dir(g_dir);
     return gj_test_cl_teardown(state);
 }
 
-/* Traces (org, dir) at g_lambda through the scene at path; branches "rt..." or NULL. */
+/* Traces (org, dir) at g_lambda through the scene at path; branches "rtoe..." or NULL. */
 static void trace(const char *path, const double org[3], const double dir[3], const char *branches,
                   gj_trace_result *res)
 {
     gj_scene s;
     gj_test_load_scene(path, &s);
     int codes[64], n = 0;
-    for (const char *p = branches; p && *p; p++) codes[n++] = *p == 't' ? GJ_TRACE_BRANCH_T : GJ_TRACE_BRANCH_R;
+    for (const char *p = branches; p && *p; p++)
+        codes[n++] = *p == 't'   ? GJ_TRACE_BRANCH_T
+                     : *p == 'o' ? GJ_TRACE_BRANCH_O
+                     : *p == 'e' ? GJ_TRACE_BRANCH_E
+                                 : GJ_TRACE_BRANCH_R;
     gj_trace_request rq;
     memset(&rq, 0, sizeof rq);
     memcpy(rq.origin, org, sizeof rq.origin);
@@ -694,6 +716,123 @@ static void test_nested_glass_of_water(void **state)
            g_worst_nested);
 }
 
+/* Double refraction: calcite's walk-off at the cleavage geometry (see the top). */
+static void test_calcite_walk_off(void **state)
+{
+    (void)state;
+    const double no2 = (double)(float)NO_CALCITE * (double)(float)NO_CALCITE;
+    const double ne2 = (double)(float)NE_CALCITE * (double)(float)NE_CALCITE;
+    const double th = k_pi / 4, sn = sin(th), cs = cos(th);
+    const double rho = atan((no2 - ne2) * sn * cs / (ne2 * cs * cs + no2 * sn * sn)) * 180.0 / k_pi;
+    const double org[3] = {0.1, 0.2, 1}, dir[3] = {0, 0, -1};
+    gj_trace_result r;
+    double got[2];
+    for (int m = 0; m < 2; m++) {
+        trace(g_calcite, org, dir, m ? "et" : "ot", &r);
+        /* in (mode), the segment in that mode, out */
+        assert_int_equal(r.num_vertices, 3);
+        assert_int_equal(r.stop, GJ_TRACE_ESCAPED);
+        assert_true(r.v[0].flags & GJ_TRACE_F_CRYSTAL);
+        assert_int_equal(r.v[0].kind, GJ_TRACE_REFRACTION);
+        assert_int_equal(r.v[0].mode, m ? 2 : 1);
+        assert_int_equal(r.v[1].kind, GJ_TRACE_SEGMENT);
+        assert_int_equal(r.v[1].mode, m ? 2 : 1);
+        assert_int_equal(r.v[2].kind, GJ_TRACE_REFRACTION);
+        assert_int_equal(r.v[2].mode, 0);
+        /* at normal incidence the wave normal stays along the normal; the e ray walks off in x */
+        gj_test_assert_close(r.v[0].wave[2], -1.0, 1e-6);
+        got[m] = r.v[0].walk_off_deg;
+        gj_test_assert_close(r.v[1].walk_off_deg, got[m], 1e-4);
+        for (int k = 0; k < 3; k++) gj_test_assert_close(r.k_out[k], r.k_in[k], 1e-6);   /* parallel plate */
+        /* the exit point is displaced by 0.5 tan(rho) along the walk-off */
+        double shift = hypot(r.v[2].pos[0] - org[0], r.v[2].pos[1] - org[1]);
+        gj_test_assert_close(shift, 0.5 * tan((m ? rho : 0.0) * k_pi / 180.0), 1e-5);
+        assert_k_row(&r);
+        gj_trace_result_free(&r);
+    }
+    printf("calcite: walk-off e %.6f deg (tan rho closed form %.6f), o %.2e deg\n", got[1], rho, got[0]);
+    assert_true(fabs(rho - 6.22) < 0.005);
+    assert_true(fabs(got[1] - rho) < 1e-4);
+    assert_true(got[0] < 1e-4);
+    /* energy at an oblique entry (40 degrees, out of the axis' plane): the flux-normalised
+     * r, o and e vertex matrices of a lossless boundary keep |J_r e|^2 + |J_o e|^2 + |J_e e|^2 = 1
+     * for every transverse e (here s, p and their sum), and likewise leaving in either mode */
+    double worst = 0.0;
+    const double tho = 40.0 * k_pi / 180.0;
+    const double din[3] = {sin(tho) * cos(0.7), sin(tho) * sin(0.7), -cos(tho)};
+    const double oin[3] = {-din[0], -din[1], 1.0 - din[2]};
+    double sv[3], pv[3];
+    const double zz[3] = {0, 0, 1};
+    cross3(din, zz, sv);
+    double sl = sqrt(sv[0] * sv[0] + sv[1] * sv[1] + sv[2] * sv[2]);
+    for (int k = 0; k < 3; k++) sv[k] /= sl;
+    cross3(din, sv, pv);
+    const char *br[3] = {"r", "o", "e"};
+    for (int e = 0; e < 3; e++) {
+        double v[3];
+        for (int k = 0; k < 3; k++) v[k] = e == 0 ? sv[k] : e == 1 ? pv[k] : (sv[k] + pv[k]) / sqrt(2.0);
+        double sum = 0.0;
+        for (int b = 0; b < 3; b++) {
+            trace(g_calcite, oin, din, br[b], &r);
+            assert_true(r.v[0].flags & GJ_TRACE_F_CRYSTAL);
+            sum += norm2_apply(r.v[0].J, v);
+            gj_trace_result_free(&r);
+        }
+        worst = fmax(worst, fabs(sum - 1.0));
+    }
+    /* leaving: the e-mode's field onto the bottom face, out (t) and reflected into o and e */
+    for (int m = 0; m < 2; m++) {
+        const char *tb[3] = {m ? "et" : "ot", m ? "eo" : "oo", m ? "ee" : "oe"};
+        double sum = 0.0;
+        int have = 0;
+        for (int b = 0; b < 3; b++) {
+            trace(g_calcite, oin, din, tb[b], &r);
+            if (r.num_vertices >= 3 && (r.v[2].flags & GJ_TRACE_F_CRYSTAL)) {
+                /* the field arriving: the mode's field of vertex 1 (unit) */
+                double ef[3];
+                gj_trace_cmat E;
+                memcpy(E, r.v[1].J, sizeof E);
+                double n2 = 0;
+                for (int k = 0; k < 3; k++) {
+                    ef[k] = 0;
+                    n2 += E[4 * k][0];   /* the diagonal of e e^T: |e|^2 */
+                }
+                /* e e^T's column with the largest diagonal, normalised */
+                int c = 0;
+                for (int k = 1; k < 3; k++)
+                    if (E[4 * k][0] > E[4 * c][0]) c = k;
+                for (int k = 0; k < 3; k++) ef[k] = E[3 * k + c][0] / sqrt(E[4 * c][0] * n2);
+                sum += norm2_apply(r.v[2].J, ef);
+                have++;
+            }
+            gj_trace_result_free(&r);
+        }
+        assert_int_equal(have, 3);
+        worst = fmax(worst, fabs(sum - 1.0));
+    }
+    printf("calcite: |sum of |J e|^2 over the r, o, e (t, o, e) events - 1| max %.3g\n", worst);
+    assert_true(worst < 2e-6);
+    /* the default: the more energetic mode (the J with the larger ||J P||^2) */
+    trace(g_calcite, org, dir, NULL, &r);
+    assert_true(r.v[0].mode == 1 || r.v[0].mode == 2);
+    assert_false(r.v[0].flags & GJ_TRACE_F_ASKED);
+    gj_trace_result_free(&r);
+    /* the binary prints it */
+    if (access(g_render, X_OK)) fail_msg("%s is not built", g_render);
+    const char *args[] = {"trace", g_calcite, "--ray", "0.1,0.2,1,0,0,-1", "--branch", "e", NULL};
+    char *out = NULL, *err = NULL;
+    int rc = gj_test_run_child_io(g_render, g_dir, args, &out, &err, 0, 0);
+    if (rc) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    const char *w = strstr(out, "e-mode, walk-off ");
+    assert_non_null(w);
+    double printed = strtod(w + strlen("e-mode, walk-off "), NULL);
+    printf("calcite: the text output's walk-off %.6f deg\n", printed);
+    assert_true(fabs(printed - rho) < 1e-4);
+    free(out);
+    free(err);
+}
+
 /* scenes/corner_cube.gltf (the demo of docs/trace.md): in at normal incidence, three total
  * internal reflections, out at normal incidence: k_out = -k_in, and the transverse part of P
  * is (1 - R) times a unitary map, R = 0.04 at n = 1.5 (TIR is lossless, the two normal-incidence
@@ -786,6 +925,7 @@ int main(void)
         cmocka_unit_test(test_k_row_and_energy),
         cmocka_unit_test(test_media),
         cmocka_unit_test(test_nested_glass_of_water),
+        cmocka_unit_test(test_calcite_walk_off),
         cmocka_unit_test(test_corner_cube),
         cmocka_unit_test(test_cli_bad_input),
     };

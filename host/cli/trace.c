@@ -29,7 +29,8 @@ static void trace_usage(FILE *f)
             "ray-tracing matrix P in world coordinates (Yun, Crabtree & Chipman 2011: P k_in = k_out).\n"
             "  --lambda NM        wavelength in nm, %g..%g (default %g)\n"
             "  --branch r,t,...   the branch at each smooth-dielectric vertex in order (r reflect, t refract;\n"
-            "                     commas optional); beyond the list: the more energetic branch\n"
+            "                     o, e: a crystal's mode; commas optional); beyond the list: the more\n"
+            "                     energetic branch\n"
             "  --max-vertices N   stop after N vertices (default %d, at most %d)\n"
             "  --json             the trace as JSON (docs/trace.md) instead of text\n"
             "Stops at a rough or diffuse surface, when the ray escapes or after N vertices.\n"
@@ -83,15 +84,20 @@ static int parse_branches(const char *v, int *codes, int cap)
     int n = 0;
     for (const char *p = v; *p; p++) {
         if (*p == ',' || *p == ' ') continue;
-        if (*p != 'r' && *p != 't' && *p != 'R' && *p != 'T') {
-            fprintf(stderr, "render trace: --branch '%s': '%c' is not a branch (r reflects, t refracts)\n", v, *p);
+        const char *letters = "rtoeRTOE", *at = strchr(letters, *p);
+        if (!at) {
+            fprintf(stderr,
+                    "render trace: --branch '%s': '%c' is not a branch (r reflects, t refracts; o, e: a crystal's "
+                    "mode)\n",
+                    v, *p);
             return -1;
         }
         if (n == cap) {
             fprintf(stderr, "render trace: --branch: more than %d letters\n", cap);
             return -1;
         }
-        codes[n++] = (*p == 't' || *p == 'T') ? GJ_TRACE_BRANCH_T : GJ_TRACE_BRANCH_R;
+        static const int code[4] = {GJ_TRACE_BRANCH_R, GJ_TRACE_BRANCH_T, GJ_TRACE_BRANCH_O, GJ_TRACE_BRANCH_E};
+        codes[n++] = code[(at - letters) % 4];
     }
     return n;
 }
@@ -131,6 +137,7 @@ static const char *material_name(const gj_scene *s, int m)
 
 static const char *branch_letter(const gj_trace_vertex *v)
 {
+    if ((v->flags & GJ_TRACE_F_CRYSTAL) && v->mode > 0 && v->kind != GJ_TRACE_SEGMENT) return v->mode == 2 ? "e" : "o";
     return v->kind == GJ_TRACE_REFLECTION ? "r" : v->kind == GJ_TRACE_REFRACTION ? "t" : NULL;
 }
 
@@ -169,6 +176,11 @@ static void print_json(FILE *f, const char *path, const gj_scene *s, const gj_tr
         if (v->flags & GJ_TRACE_F_FILM)
             fprintf(f, ", \"thin_film\": {\"ior\": %.9g, \"thickness_nm\": %.9g}", v->film_ior, v->film_d);
         if (v->kind == GJ_TRACE_SEGMENT) fprintf(f, ", \"length\": %.9g", v->length);
+        if ((v->flags & GJ_TRACE_F_CRYSTAL) && v->mode > 0) {
+            fprintf(f, ", \"mode\": \"%s\", \"wave_normal\": ", v->mode == 2 ? "e" : "o");
+            print_vec_json(f, v->wave);
+            fprintf(f, ", \"walk_off_deg\": %.9g", v->walk_off_deg);
+        }
         fprintf(f, ", \"medium_boundary\": %s", (v->flags & GJ_TRACE_F_BOUNDARY) ? "true" : "false");
         fprintf(f, ", \"fresnel_factor\": %.9g,\n     \"jones\": ", v->fresnel_factor);
         print_cmat_json(f, v->J);
@@ -237,6 +249,9 @@ static void print_text(FILE *f, const char *path, const gj_scene *s, const gj_tr
         if (v->kind == GJ_TRACE_CONDUCTOR) fprintf(f, ", n + ik = %.6g + %.6gi", v->metal_n, v->metal_k);
         if (v->flags & GJ_TRACE_F_FILM) fprintf(f, ", thin film n %.6g, %.6g nm", v->film_ior, v->film_d);
         if (v->flags & GJ_TRACE_F_BOUNDARY) fprintf(f, ", medium boundary");
+        if ((v->flags & GJ_TRACE_F_CRYSTAL) && v->mode > 0)
+            fprintf(f, ", %s-mode, walk-off %.6f deg (ray vs wave normal (%.6f, %.6f, %.6f))", v->mode == 2 ? "e" : "o",
+                    v->walk_off_deg, v->wave[0], v->wave[1], v->wave[2]);
         if (v->kind == GJ_TRACE_SEGMENT) {
             fprintf(f, ", %.6g m at mean index %.6g\n  to       ", v->length, v->n_in);
             print_vec(f, v->pos);

@@ -8,6 +8,7 @@
 
 #include "core/exit_codes.h"
 #include "device/scene_device.h"
+#include "kernels/render/optics_gpu.h"
 #include "kernels/render/path_state.h"
 #include "render/frame_constants.h"
 #include "render/render.h"
@@ -140,6 +141,22 @@ static void read_result(const float *o, const double dir0[3], gj_trace_result *r
         v->film_ior = f[GJ_TRACE_V_FILM];
         v->film_d = f[GJ_TRACE_V_FILM + 1];
         v->length = f[GJ_TRACE_V_LENGTH];
+        v->mode = (int)f[GJ_TRACE_V_MODE];
+        double wl = 0.0, wd = 0.0;
+        for (int k = 0; k < 3; k++) {
+            v->wave[k] = f[GJ_TRACE_V_WAVE + k];
+            wl += v->wave[k] * v->wave[k];
+        }
+        if (v->mode > 0 && wl > 0.0) {
+            double ol = 0.0;
+            for (int k = 0; k < 3; k++) {
+                double o = v->kind == GJ_TRACE_SEGMENT ? v->in[k] : v->out[k];
+                wd += v->wave[k] * o;
+                ol += o * o;
+            }
+            double c = wd / sqrt(wl * ol);
+            v->walk_off_deg = acos(c > 1.0 ? 1.0 : c) * 180.0 / M_PI;
+        }
         for (int k = 0; k < 9; k++) {
             v->J[k][0] = f[GJ_TRACE_V_J + 2 * k];
             v->J[k][1] = f[GJ_TRACE_V_J + 2 * k + 1];
@@ -155,7 +172,11 @@ static void read_result(const float *o, const double dir0[3], gj_trace_result *r
             ko[k] = v->out[k] / sqrt(lo);
         }
         v->fresnel_factor = 1.0;
-        if (v->kind == GJ_TRACE_REFRACTION) {
+        if (v->kind != GJ_TRACE_SEGMENT && (v->flags & GJ_TRACE_F_CRYSTAL)) {
+            /* the kernel's field / flux ratio and radiance invariants (render/birefringent_boundary.h) */
+            v->fresnel_factor = f[GJ_TRACE_V_FIELD];
+            res->radiance_gain *= f[GJ_TRACE_V_RADIANCE];
+        } else if (v->kind == GJ_TRACE_REFRACTION) {
             double den = v->n_out * v->cos_out;   /* 0 only at grazing refraction, where t' = 0 */
             v->fresnel_factor = den > 0.0 ? sqrt(v->n_in * v->cos_in / den) : 0.0;
             res->radiance_gain *= (v->n_out / v->n_in) * (v->n_out / v->n_in);
@@ -214,8 +235,9 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
     for (int i = 0; i < rq->num_branches; i++) in[GJ_TRACE_IN_FLOATS + i] = (float)rq->branches[i];
 
     char opts[1100];
-    snprintf(opts, sizeof opts, "%s %s", (cl->type & CL_DEVICE_TYPE_GPU) ? "-DGJ_TARGET_GPU" : "",
-             cl->settings.cl_options);
+    /* double refraction as render.c's program options build it (a scene with such a crystal) */
+    snprintf(opts, sizeof opts, "%s %s %s", (cl->type & CL_DEVICE_TYPE_GPU) ? "-DGJ_TARGET_GPU" : "",
+             (g.optics_flags & GJ_SCENE_HAS_DOUBLE_REFRACTION) ? "-DGJ_DOUBLE_REFRACTION" : "", cl->settings.cl_options);
     if (gj_cl_build_program(cl, "stages/trace.cl", opts, &prog, err, errlen)) {
         rc = GJ_EXIT_OPENCL;
         goto done;

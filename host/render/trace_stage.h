@@ -19,7 +19,7 @@ typedef struct gj_trace_request {
     double lambda;          /* nm, in [GJ_TRACE_LAMBDA_MIN, GJ_TRACE_LAMBDA_MAX] */
     int max_vertices;       /* 1 .. GJ_TRACE_MAX_VERTICES */
     int num_branches;       /* letters of --branch */
-    const int *branches;    /* GJ_TRACE_BRANCH_R / _T, one per smooth-dielectric vertex in order */
+    const int *branches;    /* GJ_TRACE_BRANCH_R / _T / _O / _E, one per smooth-dielectric vertex in order */
 } gj_trace_request;
 
 #define GJ_TRACE_LAMBDA_MIN 360.0
@@ -37,6 +37,9 @@ typedef struct gj_trace_vertex {
     double metal_n, metal_k;        /* GJ_TRACE_CONDUCTOR */
     double film_ior, film_d;        /* GJ_TRACE_F_FILM */
     double length;                  /* GJ_TRACE_SEGMENT: the segment's length (m); pos is its end */
+    int mode;                       /* GJ_TRACE_F_CRYSTAL: the mode the ray leaves in (travels in), 0 none, 1 o, 2 e */
+    double wave[3];                 /* GJ_TRACE_F_CRYSTAL, mode > 0: its wave normal (`out` is the ray direction) */
+    double walk_off_deg;            /* GJ_TRACE_F_CRYSTAL, mode > 0: the angle between the ray and the wave normal */
     gj_trace_cmat J;        /* the kernel's forward Jones matrix (flux-normalised amplitudes) */
     gj_trace_cmat P_q;      /* this vertex's PRT matrix J + k_out k_in^T */
     gj_trace_cmat P;        /* the cumulative PRT matrix after this vertex */

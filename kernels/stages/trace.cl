@@ -40,6 +40,9 @@
 #include "shade/medium.h"
 #include "spectral/uplift.h"
 #include "trace/trace_layout.h"
+#ifdef GJ_DOUBLE_REFRACTION
+#include "render/birefringent_boundary.h"
+#endif
 
 /* The component of material m the trace follows at barycentrics (u, v) of prim, with the
  * per-hit inputs of shade/bsdf_bounce.h gj_shade_bsdf_setup (base colour, metallic-roughness
@@ -133,6 +136,7 @@ GJ_INLINE int gj_trace_branch(__global const float *branch, int n_branch, int *n
     int want;
     if (*n_diel < n_branch) {
         want = (int)branch[*n_diel];
+        if (want == GJ_TRACE_BRANCH_O || want == GJ_TRACE_BRANCH_E) want = GJ_TRACE_BRANCH_T;   /* no modes here */
         *flags |= GJ_TRACE_F_ASKED;
     } else {
         float er = has_r ? cm3_frobenius2(cm3_mul(Jr, P)) : -1.0f;
@@ -145,6 +149,133 @@ GJ_INLINE int gj_trace_branch(__global const float *branch, int n_branch, int *n
     if (want == GJ_TRACE_BRANCH_R && !has_r) want = GJ_TRACE_BRANCH_T;
     return want;
 }
+
+#ifdef GJ_DOUBLE_REFRACTION
+/* One candidate event at a crystal boundary: the forward J (flux-normalised), the exit ray
+ * direction, the wave normal, the field (unit) the light leaves in, the mode (0: the isotropic
+ * side, 1 o, 2 e), the field / flux amplitude ratio, N_out / N_in, the index along the wave
+ * normal and ||J P||^2 (0: the event does not exist). */
+typedef struct gj_trace_xev {
+    cmat3 J;
+    float3 dir, wave, e;
+    float field, rad, n, a;
+    int mode;
+} gj_trace_xev;
+
+/* A wave into the crystal in mode m (1 o, 2 e) from the boundary solution w. */
+GJ_INLINE gj_trace_xev gj_trace_xev_into(gj_uniaxial_waves w, int m, float n_i, cmat3 P)
+{
+    gj_trace_xev v;
+    int e = m == 2;
+    float f = w.flux_i > 0.0f ? (e ? w.flux_e : w.flux_o) / w.flux_i : 0.0f;
+    v.e = e ? w.e_e : w.e_o;
+    float ts = e ? w.t_se : w.t_so, tp = e ? w.t_pe : w.t_po;
+    v.J = cm3_scale(cm3_add(cm3_scale(cm3_outer_real(v.e, w.s), ts), cm3_scale(cm3_outer_real(v.e, w.p_i), tp)),
+                    sqrt(fmax(f, 0.0f)));
+    float3 k = e ? w.k_e : w.k_o;
+    v.dir = e ? w.ray_e : w.ray_o;
+    v.wave = normalize(k);
+    v.n = length(k);
+    v.field = f > 0.0f ? rsqrt(f) : 0.0f;
+    v.rad = 0.0f;   /* set by the caller (needs the crystal) */
+    v.mode = m;
+    v.a = f > 0.0f ? cm3_frobenius2(cm3_mul(v.J, P)) : 0.0f;
+    (void)n_i;
+    return v;
+}
+
+/* A reflection inside the crystal from the incident mode of e into mode m (1 o, 2 e). */
+GJ_INLINE gj_trace_xev gj_trace_xev_reflect(gj_uniaxial_exit x, int m, gj_crystal c, float N_in, cmat3 P)
+{
+    gj_trace_xev v;
+    int e = m == 2;
+    float fr = e ? x.flux_re : x.flux_ro;
+    float f = x.valid && x.flux_i > 0.0f ? fr / x.flux_i : 0.0f;
+    v.e = e ? x.e_re : x.e_ro;
+    float3 k = e ? x.k_re : x.k_ro;
+    v.J = cm3_cscale(cm3_outer_real(v.e, x.e_i), cx_scale(e ? x.r_e : x.r_o, sqrt(fmax(f, 0.0f))));
+    v.dir = gj_uniaxial_ray(k, v.e);
+    v.wave = normalize(k);
+    v.n = length(k);
+    v.field = f > 0.0f ? rsqrt(f) : 0.0f;
+    v.rad = gj_uniaxial_radiance_n2(k, e, c.c, c.n_o, c.n_e) / N_in;
+    v.mode = m;
+    v.a = f > 0.0f ? cm3_frobenius2(cm3_mul(v.J, P)) : 0.0f;
+    return v;
+}
+
+/* A true interface between a crystal with double refraction and an isotropic medium (the
+ * renderer's shade/crystal_boundary.h and render/birefringent_boundary.h, here in the light's
+ * direction: optics/uniaxial.h's boundary solutions). *mode: the ray's mode inside (0 outside);
+ * *e_mode: its field. Returns 1 (crossed), 0 (reflected), -1 (no event), -2 (the mean-index
+ * boundary applies: not a crystal interface, or an evanescent mode). The chosen event in *out. */
+GJ_INLINE int gj_trace_crystal(const gj_scene_data *sd, float lambda, int inside, int across, float3 d, float3 nb,
+                               int *mode, cmat3 P, __global const float *branch, int n_branch, int *n_diel,
+                               int *flags, gj_trace_xev *out)
+{
+    int dr_in = inside >= 0 && (sd->optics[inside].flags & GJ_OPT_DOUBLE_REFRACTION);
+    int dr_out = across >= 0 && (sd->optics[across].flags & GJ_OPT_DOUBLE_REFRACTION);
+    if (dr_in == dr_out || (dr_in && !*mode)) return -2;
+    int cry = dr_in ? inside : across, iso = dr_in ? across : inside;
+    gj_crystal c = gj_crystal_at(&sd->media[sd->optics[cry].medium], lambda);
+    float n1 = iso >= 0 ? gj_medium_mean_index(&sd->media[sd->optics[iso].medium], lambda).x : 1.0f;
+    gj_trace_xev ev[3];   /* entering: r, o, e; leaving: t, reflected o, reflected e */
+    if (!dr_in) {
+        gj_uniaxial_waves w = gj_uniaxial_refract(n1, d, nb, c.c, c.n_o, c.n_e);
+        if (!w.valid) return -2;
+        float3 r = d - 2.0f * dot(d, nb) * nb;
+        ev[0].J = cm3_add(cm3_add(cm3_scale(cm3_outer_real(w.s, w.s), w.r_ss), cm3_scale(cm3_outer_real(w.p_r, w.s), w.r_sp)),
+                          cm3_add(cm3_scale(cm3_outer_real(w.s, w.p_i), w.r_ps), cm3_scale(cm3_outer_real(w.p_r, w.p_i), w.r_pp)));
+        ev[0].dir = r;
+        ev[0].wave = r;
+        ev[0].e = (float3)(0.0f);
+        ev[0].field = 1.0f;
+        ev[0].rad = 1.0f;
+        ev[0].n = n1;
+        ev[0].mode = 0;
+        ev[0].a = cm3_frobenius2(cm3_mul(ev[0].J, P));
+        for (int m = 1; m <= 2; m++) {
+            ev[m] = gj_trace_xev_into(w, m, n1, P);
+            ev[m].rad = gj_uniaxial_radiance_n2(m == 2 ? w.k_e : w.k_o, m == 2, c.c, c.n_o, c.n_e) / (n1 * n1);
+        }
+    } else {
+        float3 km = gj_crystal_k_of_ray(c, *mode == 2, d);
+        float3 nout = -nb;
+        float3 kt = km - dot(km, nout) * nout;
+        gj_uniaxial_exit x = gj_uniaxial_leave(kt, *mode == 2, nout, c.c, c.n_o, c.n_e, n1);
+        float N_in = gj_uniaxial_radiance_n2(x.k_i, *mode == 2, c.c, c.n_o, c.n_e);
+        float f = x.valid && !x.tir && x.flux_i > 0.0f ? x.flux_t / x.flux_i : 0.0f;
+        ev[0].J = cm3_add(cm3_cscale(cm3_outer_real(x.s, x.e_i), cx_scale(x.t_s, sqrt(fmax(f, 0.0f)))),
+                          cm3_cscale(cm3_outer_real(x.p_t, x.e_i), cx_scale(x.t_p, sqrt(fmax(f, 0.0f)))));
+        ev[0].dir = x.d_t;
+        ev[0].wave = x.d_t;
+        ev[0].e = (float3)(0.0f);
+        ev[0].field = f > 0.0f ? rsqrt(f) : 0.0f;
+        ev[0].rad = n1 * n1 / N_in;
+        ev[0].n = n1;
+        ev[0].mode = 0;
+        ev[0].a = f > 0.0f ? cm3_frobenius2(cm3_mul(ev[0].J, P)) : 0.0f;
+        for (int m = 1; m <= 2; m++) ev[m] = gj_trace_xev_reflect(x, m, c, N_in, P);
+        if (!(ev[0].a > 0.0f)) *flags |= GJ_TRACE_F_TIR;
+    }
+    /* the branch: a letter (see trace_layout.h), else the most energetic event */
+    int k = ev[0].a >= ev[1].a ? (ev[0].a >= ev[2].a ? 0 : 2) : (ev[1].a >= ev[2].a ? 1 : 2);
+    if (*n_diel < n_branch) {
+        int want = (int)branch[*n_diel];
+        *flags |= GJ_TRACE_F_ASKED;
+        int cross = want == GJ_TRACE_BRANCH_T, back = want == GJ_TRACE_BRANCH_R;
+        int two = dr_in ? back : cross;   /* the more energetic of the two modes */
+        int kw = two ? (ev[1].a >= ev[2].a ? 1 : 2)
+                     : (want == GJ_TRACE_BRANCH_O ? 1 : (want == GJ_TRACE_BRANCH_E ? 2 : 0));
+        if (ev[kw].a > 0.0f) k = kw;
+    }
+    (*n_diel)++;
+    if (!(ev[k].a > 0.0f)) return -1;
+    *out = ev[k];
+    *mode = ev[k].mode;
+    return dr_in ? k == 0 : k != 0;
+}
+#endif
 
 __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float *tout)
 {
@@ -168,6 +299,10 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
      * vertices). */
     gj_slot ps = gj_slot_at(S, 0);
     int med_depth = 0;
+    /* in a crystal with double refraction: the mode (1 o, 2 e; 0: none) and its field */
+    int mode = 0;
+    float3 e_mode = (float3)(0.0f), wave_mode = (float3)(0.0f);
+    float n_mode = 1.0f;
     float3 seg_org = org;
     for (;;) {
         gj_hit h;
@@ -202,11 +337,23 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
                 float c = fmax(gj_sigmoid_eval(mo->att[0], mo->att[1], mo->att[2], lambda), 1e-6f);
                 att = exp(0.5f * log(c) * len / mo->att[3]);
             }
-            cmat3 X = gj_medium_segment(&sd.media[mo->medium], d, lambda, GJ_K0_PER_METRE(lambda), len);
-            if (att != 1.0f) X = cm3_scale(X, att);
             __global float *o = gj_trace_vertex(tout, nv);
             float2 nm = gj_shade_medium_index(&sd, mm, lambda);
-            gj_trace_put(o, p, d, d, (float3)(0.0f), GJ_TRACE_SEGMENT, mm, 0, nm.x, nm.x, X);
+            cmat3 X;
+            int sflags = 0;
+            if (mode) {
+                /* one crystal mode (shade/medium.h): its field's projector, the mean absorption,
+                 * no phase (one mode's phase is a global phase) */
+                X = cm3_scale(cm3_outer_real(e_mode, e_mode), att * exp(-GJ_K0_PER_METRE(lambda) * nm.y * len));
+                sflags = GJ_TRACE_F_CRYSTAL;
+                nm.x = n_mode;
+                o[GJ_TRACE_V_MODE] = (float)mode;
+                gj_trace_store3(o, GJ_TRACE_V_WAVE, wave_mode);
+            } else {
+                X = gj_medium_segment(&sd.media[mo->medium], d, lambda, GJ_K0_PER_METRE(lambda), len);
+                if (att != 1.0f) X = cm3_scale(X, att);
+            }
+            gj_trace_put(o, p, d, d, (float3)(0.0f), GJ_TRACE_SEGMENT, mm, sflags, nm.x, nm.x, X);
             o[GJ_TRACE_V_LENGTH] = len;
             P = cm3_mul(X, P);
             if (++nv >= max_vertices) { stop = GJ_TRACE_MAX_REACHED; break; }
@@ -229,24 +376,59 @@ __kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float
             cmat3 Jr, Jt, none = cm3_identity();
             float3 wr, wt;
             float wdummy;
-            int crossed_r = gj_dielectric_boundary(d, nb, n_a, n_b, 0.0f, 0, &none, &wr, &Jr, &wdummy);
-            int crossed_t = gj_dielectric_boundary(d, nb, n_a, n_b, 1.0f, 0, &none, &wt, &Jt, &wdummy);
-            Jr = cm3_transpose(Jr);
-            Jt = cm3_scale(cm3_transpose(Jt), n_b.x / n_a.x);
-            int want = gj_trace_branch(branch, n_branch, &n_diel, !crossed_r, crossed_t, Jr, Jt, P, &flags);
-            int crossed = want == GJ_TRACE_BRANCH_T ? crossed_t : crossed_r;
-            d_out = crossed ? wt : wr;
-            J = crossed ? Jt : Jr;
-            if (!(crossed ? dot(d_out, ng_side) < 0.0f : dot(d_out, ng_side) > 0.0f)) {
+            int xr = -2;   /* the crystal's event (-2: none, the mean-index boundary) */
+#ifdef GJ_DOUBLE_REFRACTION
+            gj_trace_xev xe;
+            int mode_before = mode;
+            xr = gj_trace_crystal(&sd, lambda, inside, across, d, nb, &mode, P, branch, n_branch, &n_diel, &flags, &xe);
+            if (xr == -1) {
                 stop = GJ_TRACE_ABSORBED;
                 break;
             }
-            kind = crossed ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION;
-            flags |= GJ_TRACE_F_BOUNDARY;
-            normal = nb;
-            n_in = n_a.x;
-            n_out = crossed ? n_b.x : n_a.x;
-            if (crossed) med_depth = gj_medium_stack_cross(ps, sd.optics, med_depth, m, front);
+            if (xr >= 0) {
+                if (!(xr ? dot(xe.dir, ng_side) < 0.0f : dot(xe.dir, ng_side) > 0.0f)) {
+                    stop = GJ_TRACE_ABSORBED;
+                    break;
+                }
+                d_out = xe.dir;
+                J = xe.J;
+                kind = xr ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION;
+                flags |= GJ_TRACE_F_BOUNDARY | GJ_TRACE_F_CRYSTAL;
+                normal = nb;
+                n_in = mode_before ? n_mode : n_a.x;
+                n_out = xe.n;
+                e_mode = xe.e;
+                wave_mode = xe.wave;
+                n_mode = xe.n;
+                o[GJ_TRACE_V_MODE] = (float)xe.mode;
+                gj_trace_store3(o, GJ_TRACE_V_WAVE, xe.wave);
+                o[GJ_TRACE_V_FIELD] = xe.field;
+                o[GJ_TRACE_V_RADIANCE] = xe.rad;
+                if (xr) med_depth = gj_medium_stack_cross(ps, sd.optics, med_depth, m, front);
+            } else {
+                mode = 0;   /* the mean-index boundary (and GJM segments) */
+            }
+#endif
+            if (xr == -2) {
+                int crossed_r = gj_dielectric_boundary(d, nb, n_a, n_b, 0.0f, 0, &none, &wr, &Jr, &wdummy);
+                int crossed_t = gj_dielectric_boundary(d, nb, n_a, n_b, 1.0f, 0, &none, &wt, &Jt, &wdummy);
+                Jr = cm3_transpose(Jr);
+                Jt = cm3_scale(cm3_transpose(Jt), n_b.x / n_a.x);
+                int want = gj_trace_branch(branch, n_branch, &n_diel, !crossed_r, crossed_t, Jr, Jt, P, &flags);
+                int crossed = want == GJ_TRACE_BRANCH_T ? crossed_t : crossed_r;
+                d_out = crossed ? wt : wr;
+                J = crossed ? Jt : Jr;
+                if (!(crossed ? dot(d_out, ng_side) < 0.0f : dot(d_out, ng_side) > 0.0f)) {
+                    stop = GJ_TRACE_ABSORBED;
+                    break;
+                }
+                kind = crossed ? GJ_TRACE_REFRACTION : GJ_TRACE_REFLECTION;
+                flags |= GJ_TRACE_F_BOUNDARY;
+                normal = nb;
+                n_in = n_a.x;
+                n_out = crossed ? n_b.x : n_a.x;
+                if (crossed) med_depth = gj_medium_stack_cross(ps, sd.optics, med_depth, m, front);
+            }
         } else if (opt->flags & GJ_OPT_SHEET) {
             J = gj_sheet_jones(opt, d, ng, lambda);
             kind = GJ_TRACE_SHEET;

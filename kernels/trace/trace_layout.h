@@ -3,7 +3,10 @@
  *
  * Input (GJ_TRACE_IN_FLOATS + branches): origin (3), direction (3, unit), lambda (nm),
  * max vertices, number of branch letters, then one code per smooth-dielectric vertex in
- * order (GJ_TRACE_BRANCH_R / _T; beyond the list: the more energetic branch).
+ * order (GJ_TRACE_BRANCH_R / _T / _O / _E; beyond the list: the more energetic branch). At a
+ * crystal boundary with double refraction (-DGJ_DOUBLE_REFRACTION): entering, r reflects, o and e
+ * refract into that mode, t into the more energetic mode; leaving, t refracts out, o and e
+ * reflect into that mode, r into the more energetic one. Elsewhere o and e read as t.
  *
  * Media (GJPT_materials_medium, KHR_materials_volume): a boundary is a smooth-dielectric
  * vertex (GJ_TRACE_F_BOUNDARY), and each segment inside a medium a vertex of its own
@@ -19,6 +22,8 @@
 #define GJ_TRACE_IN_FLOATS 9
 #define GJ_TRACE_BRANCH_R 0
 #define GJ_TRACE_BRANCH_T 1
+#define GJ_TRACE_BRANCH_O 2
+#define GJ_TRACE_BRANCH_E 3
 
 /* Why the trace stopped (header GJ_TRACE_H_STOP). */
 #define GJ_TRACE_ESCAPED 0       /* the ray left the scene */
@@ -60,11 +65,20 @@
 #define GJ_TRACE_V_FILM 21       /* 2: thin film index, thickness (nm) where GJ_TRACE_F_FILM */
 #define GJ_TRACE_V_J 23          /* 18: J, row-major, (re, im) */
 #define GJ_TRACE_V_LENGTH 41     /* GJ_TRACE_SEGMENT: its length (scene units, metres) */
-#define GJ_TRACE_VERTEX_FLOATS 42
+/* GJ_TRACE_F_CRYSTAL (double refraction): the mode the ray leaves in (a segment: travels in),
+ * its wave normal (the exit direction `out` is the mode's ray, Poynting, direction), the field
+ * amplitude over the flux-normalised one of J (1 for a reflection into the isotropic side), and
+ * the radiance invariant ratio N_out / N_in (render/birefringent_boundary.h). */
+#define GJ_TRACE_V_MODE 42       /* 0 none, 1 o, 2 e */
+#define GJ_TRACE_V_WAVE 43       /* 3: the wave normal (unit) */
+#define GJ_TRACE_V_FIELD 46
+#define GJ_TRACE_V_RADIANCE 47
+#define GJ_TRACE_VERTEX_FLOATS 48
 
 #define GJ_TRACE_F_TIR 1         /* total internal reflection (the t branch does not exist) */
 #define GJ_TRACE_F_FILM 2        /* the interface is a thin-film stack (KHR_materials_iridescence) */
 #define GJ_TRACE_F_ASKED 4       /* the branch came from --branch (else the more energetic one) */
 #define GJ_TRACE_F_BOUNDARY 8    /* a medium's boundary (render/medium_boundary.h), not a surface BSDF */
+#define GJ_TRACE_F_CRYSTAL 16    /* a crystal boundary with double refraction, or a segment in one mode */
 
 #endif
