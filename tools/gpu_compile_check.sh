@@ -20,6 +20,7 @@ kernels/stages/render.cl|
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
 kernels/stages/render.cl|-DGJ_AOV_STAGE
 kernels/stages/trace.cl|-DGJ_TARGET_GPU
+kernels/stages/trace.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION
 kernels/stages/trace.cl|
 tests/kernels/bsdf_eval.cl|
 tests/kernels/bvh_bench.cl|
