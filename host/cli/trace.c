@@ -19,7 +19,7 @@
 static void trace_usage(FILE *f)
 {
     fprintf(f,
-            "usage: render trace SCENE --ray OX,OY,OZ,DX,DY,DZ [--lambda NM] [--branch r|t,...]\n"
+            "usage: render trace SCENE --ray OX,OY,OZ,DX,DY,DZ [--lambda NM] [--branch r|t|o|e,...]\n"
             "                    [--max-vertices N] [--json] [--device N|NAME] [--variant NAME]\n"
             "                    [--allow-outside-paths]\n"
             "\n"
