@@ -163,7 +163,7 @@ typedef struct gj_trace_xev {
 } gj_trace_xev;
 
 /* A wave into the crystal in mode m (1 o, 2 e) from the boundary solution w. */
-GJ_INLINE gj_trace_xev gj_trace_xev_into(gj_uniaxial_waves w, int m, float n_i, cmat3 P)
+GJ_INLINE gj_trace_xev gj_trace_xev_into(gj_uniaxial_waves w, int m, gj_crystal c, float n1, cmat3 P)
 {
     gj_trace_xev v;
     int e = m == 2;
@@ -177,10 +177,9 @@ GJ_INLINE gj_trace_xev gj_trace_xev_into(gj_uniaxial_waves w, int m, float n_i, 
     v.wave = normalize(k);
     v.n = length(k);
     v.field = f > 0.0f ? rsqrt(f) : 0.0f;
-    v.rad = 0.0f;   /* set by the caller (needs the crystal) */
+    v.rad = gj_uniaxial_radiance_n2(k, e, c.c, c.n_o, c.n_e) / (n1 * n1);
     v.mode = m;
     v.a = f > 0.0f ? cm3_frobenius2(cm3_mul(v.J, P)) : 0.0f;
-    (void)n_i;
     return v;
 }
 
@@ -206,8 +205,8 @@ GJ_INLINE gj_trace_xev gj_trace_xev_reflect(gj_uniaxial_exit x, int m, gj_crysta
 
 /* A true interface between a crystal with double refraction and an isotropic medium (the
  * renderer's shade/crystal_boundary.h and render/birefringent_boundary.h, here in the light's
- * direction: optics/uniaxial.h's boundary solutions). *mode: the ray's mode inside (0 outside);
- * *e_mode: its field. Returns 1 (crossed), 0 (reflected), -1 (no event), -2 (the mean-index
+ * direction: optics/uniaxial.h's boundary solutions). *mode: the ray's mode inside (0 outside),
+ * updated to the chosen event's. Returns 1 (crossed), 0 (reflected), -1 (no event), -2 (the mean-index
  * boundary applies: not a crystal interface, or an evanescent mode). The chosen event in *out. */
 GJ_INLINE int gj_trace_crystal(const gj_scene_data *sd, float lambda, int inside, int across, float3 d, float3 nb,
                                int *mode, cmat3 P, __global const float *branch, int n_branch, int *n_diel,
@@ -234,10 +233,7 @@ GJ_INLINE int gj_trace_crystal(const gj_scene_data *sd, float lambda, int inside
         ev[0].n = n1;
         ev[0].mode = 0;
         ev[0].a = cm3_frobenius2(cm3_mul(ev[0].J, P));
-        for (int m = 1; m <= 2; m++) {
-            ev[m] = gj_trace_xev_into(w, m, n1, P);
-            ev[m].rad = gj_uniaxial_radiance_n2(m == 2 ? w.k_e : w.k_o, m == 2, c.c, c.n_o, c.n_e) / (n1 * n1);
-        }
+        for (int m = 1; m <= 2; m++) ev[m] = gj_trace_xev_into(w, m, c, n1, P);
     } else {
         float3 km = gj_crystal_k_of_ray(c, *mode == 2, d);
         float3 nout = -nb;
