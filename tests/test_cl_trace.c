@@ -744,6 +744,7 @@ static void test_calcite_walk_off(void **state)
         got[m] = r.v[0].walk_off_deg;
         gj_test_assert_close(r.v[1].walk_off_deg, got[m], 1e-4);
         for (int k = 0; k < 3; k++) gj_test_assert_close(r.k_out[k], r.k_in[k], 1e-6);   /* parallel plate */
+        gj_test_assert_close(r.radiance_gain, 1.0, 1e-5);   /* air to air: N_mode / 1 then 1 / N_mode */
         /* the exit point is displaced by 0.5 tan(rho) along the walk-off */
         double shift = hypot(r.v[2].pos[0] - org[0], r.v[2].pos[1] - org[1]);
         gj_test_assert_close(shift, 0.5 * tan((m ? rho : 0.0) * k_pi / 180.0), 1e-5);
