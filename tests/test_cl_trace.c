@@ -17,6 +17,19 @@
  * - media: a glass slab as a medium (KHR_materials_volume: boundaries and a segment) and as a
  *   surface BSDF give the same P to 1e-6; a 20 um uniaxial plate at normal incidence has
  *   arg(P_xx / P_yy) = k0 d (n_e - n_o) to 1e-5 rad;
+ * - nested media (render/medium_stack.h): a glass of water, two glass walls (n 1.5) with water
+ *   (n 1.333) between them overlapping each wall by 0.05, traced straight through at 35 degrees:
+ *   the true interfaces air -> glass -> water -> glass -> air only (the two false ones in the
+ *   overlaps give no vertex, and the water's segment spans its false interface), the indices
+ *   of each vertex, and the glass -> water and water -> glass amplitudes (t_s, t_p of the
+ *   default branch, r_s, r_p of branch r) against the closed form of that pair in double, to
+ *   1e-5; a thin glass sheet (surface BSDF) inside water reflects with the water -> glass r_s;
+ * - double refraction (-DGJ_DOUBLE_REFRACTION): a calcite plate (n_o 1.6584, n_e 1.4864, optic
+ *   axis at 45 degrees to the normal, the cleavage geometry of tests/test_cl_birefringence.c) at
+ *   normal incidence: branch e walks off by rho, tan(rho) = (n_o^2 - n_e^2) sin cos /
+ *   (n_e^2 cos^2 + n_o^2 sin^2) = 6.22 degrees, the angle the trace reports (host and the text
+ *   of the binary) to 1e-4 degrees; branch o has no walk-off; both leave parallel to k_in; the
+ *   default takes the more energetic mode;
  * - scenes/corner_cube.gltf: three TIRs, k_out = -k_in, |P e|^2 = 0.96^2 for every transverse e;
  * - bad input: malformed --ray, a zero direction, a bad --branch letter, a missing scene: the
  *   documented exit codes (1, 1, 1, 2) and a message naming the problem.
@@ -48,6 +61,7 @@ static char g_render[1024];
 static char g_vslab[1024], g_plate[1024], g_film[1024], g_sheets[1024];
 static double g_lambda = 550.0;   /* the wavelength of trace() */
 static char g_plane[1024], g_slab[1024], g_mirror1[1024], g_mirror2[1024], g_mirrors[1024];
+static char g_water_glass[1024], g_sheet_in_water[1024], g_calcite[1024];
 
 static const double k_pi = 3.14159265358979323846;
 
@@ -90,6 +104,33 @@ static const double k_pi = 3.14159265358979323846;
     "[{\"name\":\"mirror\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.9,0.8,0.7,1],"                \
     "\"metallicFactor\":1,\"roughnessFactor\":0}}]"
 
+/* a glass of water: glass (0) and water (1) media (KHR_materials_volume) */
+#define N_GLASS 1.5
+#define N_WATER 1.333
+#define WATER_MATERIALS                                                                                      \
+    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.5},\"KHR_materials_volume\":{\"thicknessFactor\":1}}},"                 \
+    "{\"name\":\"water\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.333},\"KHR_materials_volume\":{\"thicknessFactor\":1}}}]"
+/* a thin glass sheet (surface BSDF, material 0) inside a water box (material 1, a medium) */
+#define SHEET_WATER_MATERIALS                                                                                \
+    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.5}}},"                                                               \
+    "{\"name\":\"water\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.333},\"KHR_materials_volume\":{\"thicknessFactor\":1}}}]"
+
+/* calcite with double refraction, optic axis (1, 0, 1)/sqrt2: 45 degrees to the plate's normal z */
+#define NO_CALCITE 1.6584
+#define NE_CALCITE 1.4864
+#define CALCITE_MATERIALS                                                                                    \
+    "[{\"name\":\"calcite\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"        \
+    "\"extensions\":{\"GJPT_materials_medium\":{\"kind\":\"uniaxial\",\"n_o\":1.6584,\"n_e\":1.4864,"         \
+    "\"optic_axis\":[0.70710678,0,0.70710678],\"double_refraction\":true}}}]"
+
 /* A square of half-size a centred at c in the plane spanned by u, v (front normal u x v). */
 static gj_test_quad square(const double c[3], const double u[3], const double v[3], double a)
 {
@@ -128,6 +169,25 @@ static int setup(void **state)
     const float plo[3] = {-1e-3f, -1e-3f, (float)-PLATE_D}, phi[3] = {1e-3f, 1e-3f, 0};
     gj_test_box_quads(plo, phi, 0, box);
     copy_path(g_plate, gj_test_write_quads(g_dir, "plate", box, 6, QUARTZ_MATERIALS, QUARTZ_EXTENSIONS, NULL));
+    /* the glass of water along z: walls z in [-0.2, 0] and [-1.2, -1.0], the water z in
+     * [-1.05, -0.15] (0.05 into each wall, tests/test_cl_nested.c's overlap) */
+    gj_test_quad wg[18];
+    const float w1lo[3] = {-5, -5, -0.2f}, w1hi[3] = {5, 5, 0}, w2lo[3] = {-5, -5, -1.2f}, w2hi[3] = {5, 5, -1.0f};
+    const float wlo[3] = {-4, -4, -1.05f}, whi[3] = {4, 4, -0.15f};
+    gj_test_box_quads(w1lo, w1hi, 0, wg);
+    gj_test_box_quads(w2lo, w2hi, 0, wg + 6);
+    gj_test_box_quads(wlo, whi, 1, wg + 12);
+    copy_path(g_water_glass, gj_test_write_quads(g_dir, "water_glass", wg, 18, WATER_MATERIALS, VOLUME_EXTENSIONS, NULL));
+    /* a calcite plate z in [-0.5, 0] */
+    const float clo[3] = {-2, -2, -0.5f}, chi[3] = {2, 2, 0};
+    gj_test_box_quads(clo, chi, 0, box);
+    copy_path(g_calcite, gj_test_write_quads(g_dir, "calcite", box, 6, CALCITE_MATERIALS, QUARTZ_EXTENSIONS, NULL));
+    /* a glass sheet z = -0.5 inside the water box */
+    const double zs[3] = {0, 0, -0.5};
+    wg[0] = square(zs, ex, ey, 3.0);
+    gj_test_box_quads(wlo, whi, 1, wg + 1);
+    copy_path(g_sheet_in_water,
+              gj_test_write_quads(g_dir, "sheet_in_water", wg, 7, SHEET_WATER_MATERIALS, VOLUME_EXTENSIONS, NULL));
     /* Mirror 1 at the origin, normal (1, 0, 1)/sqrt2: -z -> +x. Mirror 2 at (3, 0, 0), normal
      * (-1, 1, 0)/sqrt2: +x -> +y (a fold out of the first plane of incidence). */
     const double h = sqrt(0.5);
@@ -141,18 +201,22 @@ static int setup(void **state)
 
 static int teardown(void **state)
 {
-    gj_test_remove_dir(g_dir);
+    if (!getenv("GJPT_KEEP_TEST_FILES")) gj_test_remove_dir(g_dir);
     return gj_test_cl_teardown(state);
 }
 
-/* Traces (org, dir) at g_lambda through the scene at path; branches "rt..." or NULL. */
+/* Traces (org, dir) at g_lambda through the scene at path; branches "rtoe..." or NULL. */
 static void trace(const char *path, const double org[3], const double dir[3], const char *branches,
                   gj_trace_result *res)
 {
     gj_scene s;
     gj_test_load_scene(path, &s);
     int codes[64], n = 0;
-    for (const char *p = branches; p && *p; p++) codes[n++] = *p == 't' ? GJ_TRACE_BRANCH_T : GJ_TRACE_BRANCH_R;
+    for (const char *p = branches; p && *p; p++)
+        codes[n++] = *p == 't'   ? GJ_TRACE_BRANCH_T
+                     : *p == 'o' ? GJ_TRACE_BRANCH_O
+                     : *p == 'e' ? GJ_TRACE_BRANCH_E
+                                 : GJ_TRACE_BRANCH_R;
     gj_trace_request rq;
     memset(&rq, 0, sizeof rq);
     memcpy(rq.origin, org, sizeof rq.origin);
@@ -549,6 +613,227 @@ static void test_media(void **state)
     gj_trace_result_free(&m);
 }
 
+/* ---- nested media: the closed form in double (tests/test_cl_nested.c, PHYSICS.md s. 3) ---- */
+
+typedef struct fres {
+    double complex rs, rp, ts, tp;
+} fres;
+
+static fres fresnel_pair(double ni, double nt, double cos_i)
+{
+    fres f;
+    double sin2 = 1.0 - cos_i * cos_i;
+    double complex kz_i = ni * cos_i, kz_t = csqrt(nt * nt - ni * ni * sin2);
+    f.rs = (kz_i - kz_t) / (kz_i + kz_t);
+    f.ts = 2 * kz_i / (kz_i + kz_t);
+    double complex a = nt * nt * kz_i, b = ni * ni * kz_t;
+    f.rp = (a - b) / (a + b);
+    f.tp = 2 * ni * nt * kz_i / (a + b);
+    return f;
+}
+
+static double g_worst_nested;
+
+/* The Fresnel field amplitudes of vertex v (s = (0, -1, 0), p = k x s) against f: t (refraction)
+ * or r (reflection). */
+static void check_vertex_amplitudes(const gj_trace_vertex *v, fres f, const char *what)
+{
+    const double s[3] = {0, -1, 0};
+    double p_in[3], p_out[3];
+    cross3(v->in, s, p_in);
+    cross3(v->out, s, p_out);
+    int t = v->kind == GJ_TRACE_REFRACTION;
+    double complex as = v->fresnel_factor * sandwich(v->J, s, s), ap = v->fresnel_factor * sandwich(v->J, p_out, p_in);
+    double complex ws = t ? f.ts : f.rs, wp = t ? f.tp : f.rp;
+    double e = fmax(cabs(as - ws), cabs(ap - wp));
+    g_worst_nested = fmax(g_worst_nested, e);
+    if (e > 1e-5)
+        fail_msg("%s: %s_s %.8f%+.8fi (closed form %.8f%+.8fi), %s_p %.8f%+.8fi (%.8f%+.8fi)", what, t ? "t" : "r",
+                 creal(as), cimag(as), creal(ws), cimag(ws), t ? "t" : "r", creal(ap), cimag(ap), creal(wp), cimag(wp));
+}
+
+/* The glass of water straight through at 35 degrees (see the top). */
+static void test_nested_glass_of_water(void **state)
+{
+    (void)state;
+    const double th = 35.0 * k_pi / 180.0;
+    const double ng = (double)(float)N_GLASS, nw = (double)(float)N_WATER;   /* as the scene holds them */
+    double org[3], dir[3];
+    plane_ray(th, 0, org, dir);
+    gj_trace_result r;
+    trace(g_water_glass, org, dir, NULL, &r);
+    /* boundary, segment (glass), boundary, segment (water), boundary, segment (glass), boundary */
+    assert_int_equal(r.num_vertices, 7);
+    assert_int_equal(r.stop, GJ_TRACE_ESCAPED);
+    const int kinds[7] = {GJ_TRACE_REFRACTION, GJ_TRACE_SEGMENT, GJ_TRACE_REFRACTION, GJ_TRACE_SEGMENT,
+                          GJ_TRACE_REFRACTION, GJ_TRACE_SEGMENT, GJ_TRACE_REFRACTION};
+    const int mats[7] = {0, 0, 1, 1, 0, 0, 0};
+    const double n_in[7] = {1, ng, ng, nw, nw, ng, ng}, n_out[7] = {ng, ng, nw, nw, ng, ng, 1};
+    for (int i = 0; i < 7; i++) {
+        assert_int_equal(r.v[i].kind, kinds[i]);
+        assert_int_equal(r.v[i].material, mats[i]);
+        gj_test_assert_close(r.v[i].n_in, n_in[i], 1e-6);
+        gj_test_assert_close(r.v[i].n_out, n_out[i], 1e-6);
+        if (i % 2 == 0) assert_true(r.v[i].flags & GJ_TRACE_F_BOUNDARY);
+    }
+    /* the interfaces at z = 0, -0.15, -1.0, -1.2 (none at the false -0.2 and -1.05) */
+    const double z[4] = {0, -0.15, -1.0, -1.2};
+    for (int i = 0; i < 4; i++) gj_test_assert_close(r.v[2 * i].pos[2], z[i], 1e-5);
+    /* the water's segment spans the overlap's false interface: 0.85 along z */
+    double sin_g = sin(th) / ng, cos_g = sqrt(1 - sin_g * sin_g), sin_w = sin(th) / nw, cos_w = sqrt(1 - sin_w * sin_w);
+    gj_test_assert_close(r.v[3].length, 0.85 / cos_w, 1e-5);
+    gj_test_assert_close(r.v[1].length, 0.15 / cos_g, 1e-5);
+    gj_test_assert_close(r.v[2].cos_in, cos_g, 1e-6);
+    gj_test_assert_close(r.v[2].cos_out, cos_w, 1e-6);
+    g_worst_nested = 0.0;
+    check_vertex_amplitudes(&r.v[0], fresnel_pair(1.0, ng, cos(th)), "air -> glass");
+    check_vertex_amplitudes(&r.v[2], fresnel_pair(ng, nw, cos_g), "glass -> water");
+    check_vertex_amplitudes(&r.v[4], fresnel_pair(nw, ng, cos_w), "water -> glass");
+    check_vertex_amplitudes(&r.v[6], fresnel_pair(ng, 1.0, cos_g), "glass -> air");
+    for (int k = 0; k < 3; k++) gj_test_assert_close(r.k_out[k], r.k_in[k], 1e-6);   /* parallel layers */
+    assert_k_row(&r);
+    gj_trace_result_free(&r);
+    /* branch r at the glass -> water interface: r_s, r_p of that pair (the reflected ray
+     * then leaves through the first wall) */
+    trace(g_water_glass, org, dir, "tr", &r);
+    assert_true(r.num_vertices >= 3);
+    assert_int_equal(r.v[2].kind, GJ_TRACE_REFLECTION);
+    gj_test_assert_close(r.v[2].n_in, ng, 1e-6);
+    check_vertex_amplitudes(&r.v[2], fresnel_pair(ng, nw, cos_g), "glass -> water (r)");
+    assert_k_row(&r);
+    gj_trace_result_free(&r);
+    /* a surface BSDF inside a medium: the glass sheet in water reflects with water -> glass */
+    trace(g_sheet_in_water, org, dir, "tr", &r);
+    assert_true(r.num_vertices >= 3);
+    assert_int_equal(r.v[0].kind, GJ_TRACE_REFRACTION);   /* air -> water */
+    assert_int_equal(r.v[1].kind, GJ_TRACE_SEGMENT);
+    assert_int_equal(r.v[2].kind, GJ_TRACE_REFLECTION);
+    assert_false(r.v[2].flags & GJ_TRACE_F_BOUNDARY);
+    gj_test_assert_close(r.v[2].n_in, nw, 1e-6);
+    check_vertex_amplitudes(&r.v[2], fresnel_pair(nw, ng, cos_w), "glass sheet in water (r)");
+    gj_trace_result_free(&r);
+    printf("glass of water: 4 true interfaces, no vertex at the 2 false ones; worst |amplitude - closed form| %.3g\n",
+           g_worst_nested);
+}
+
+/* Double refraction: calcite's walk-off at the cleavage geometry (see the top). */
+static void test_calcite_walk_off(void **state)
+{
+    (void)state;
+    const double no2 = (double)(float)NO_CALCITE * (double)(float)NO_CALCITE;
+    const double ne2 = (double)(float)NE_CALCITE * (double)(float)NE_CALCITE;
+    const double th = k_pi / 4, sn = sin(th), cs = cos(th);
+    const double rho = atan((no2 - ne2) * sn * cs / (ne2 * cs * cs + no2 * sn * sn)) * 180.0 / k_pi;
+    const double org[3] = {0.1, 0.2, 1}, dir[3] = {0, 0, -1};
+    gj_trace_result r;
+    double got[2];
+    for (int m = 0; m < 2; m++) {
+        trace(g_calcite, org, dir, m ? "et" : "ot", &r);
+        /* in (mode), the segment in that mode, out */
+        assert_int_equal(r.num_vertices, 3);
+        assert_int_equal(r.stop, GJ_TRACE_ESCAPED);
+        assert_true(r.v[0].flags & GJ_TRACE_F_CRYSTAL);
+        assert_int_equal(r.v[0].kind, GJ_TRACE_REFRACTION);
+        assert_int_equal(r.v[0].mode, m ? 2 : 1);
+        assert_int_equal(r.v[1].kind, GJ_TRACE_SEGMENT);
+        assert_int_equal(r.v[1].mode, m ? 2 : 1);
+        assert_int_equal(r.v[2].kind, GJ_TRACE_REFRACTION);
+        assert_int_equal(r.v[2].mode, 0);
+        /* at normal incidence the wave normal stays along the normal; the e ray walks off in x */
+        gj_test_assert_close(r.v[0].wave[2], -1.0, 1e-6);
+        got[m] = r.v[0].walk_off_deg;
+        gj_test_assert_close(r.v[1].walk_off_deg, got[m], 1e-4);
+        for (int k = 0; k < 3; k++) gj_test_assert_close(r.k_out[k], r.k_in[k], 1e-6);   /* parallel plate */
+        gj_test_assert_close(r.radiance_gain, 1.0, 1e-5);   /* air to air: N_mode / 1 then 1 / N_mode */
+        /* the exit point is displaced by 0.5 tan(rho) along the walk-off */
+        double shift = hypot(r.v[2].pos[0] - org[0], r.v[2].pos[1] - org[1]);
+        gj_test_assert_close(shift, 0.5 * tan((m ? rho : 0.0) * k_pi / 180.0), 1e-5);
+        assert_k_row(&r);
+        gj_trace_result_free(&r);
+    }
+    printf("calcite: walk-off e %.6f deg (tan rho closed form %.6f), o %.2e deg\n", got[1], rho, got[0]);
+    assert_true(fabs(rho - 6.22) < 0.005);
+    assert_true(fabs(got[1] - rho) < 1e-4);
+    assert_true(got[0] < 1e-4);
+    /* energy at an oblique entry (40 degrees, out of the axis' plane): the flux-normalised
+     * r, o and e vertex matrices of a lossless boundary keep |J_r e|^2 + |J_o e|^2 + |J_e e|^2 = 1
+     * for every transverse e (here s, p and their sum), and likewise leaving in either mode */
+    double worst = 0.0;
+    const double tho = 40.0 * k_pi / 180.0;
+    const double din[3] = {sin(tho) * cos(0.7), sin(tho) * sin(0.7), -cos(tho)};
+    const double oin[3] = {-din[0], -din[1], 1.0 - din[2]};
+    double sv[3], pv[3];
+    const double zz[3] = {0, 0, 1};
+    cross3(din, zz, sv);
+    double sl = sqrt(sv[0] * sv[0] + sv[1] * sv[1] + sv[2] * sv[2]);
+    for (int k = 0; k < 3; k++) sv[k] /= sl;
+    cross3(din, sv, pv);
+    const char *br[3] = {"r", "o", "e"};
+    for (int e = 0; e < 3; e++) {
+        double v[3];
+        for (int k = 0; k < 3; k++) v[k] = e == 0 ? sv[k] : e == 1 ? pv[k] : (sv[k] + pv[k]) / sqrt(2.0);
+        double sum = 0.0;
+        for (int b = 0; b < 3; b++) {
+            trace(g_calcite, oin, din, br[b], &r);
+            assert_true(r.v[0].flags & GJ_TRACE_F_CRYSTAL);
+            sum += norm2_apply(r.v[0].J, v);
+            gj_trace_result_free(&r);
+        }
+        worst = fmax(worst, fabs(sum - 1.0));
+    }
+    /* leaving: the e-mode's field onto the bottom face, out (t) and reflected into o and e */
+    for (int m = 0; m < 2; m++) {
+        const char *tb[3] = {m ? "et" : "ot", m ? "eo" : "oo", m ? "ee" : "oe"};
+        double sum = 0.0;
+        int have = 0;
+        for (int b = 0; b < 3; b++) {
+            trace(g_calcite, oin, din, tb[b], &r);
+            if (r.num_vertices >= 3 && (r.v[2].flags & GJ_TRACE_F_CRYSTAL)) {
+                /* the field arriving: the mode's field of vertex 1 (unit) */
+                double ef[3];
+                gj_trace_cmat E;
+                memcpy(E, r.v[1].J, sizeof E);
+                double n2 = 0;
+                for (int k = 0; k < 3; k++) {
+                    ef[k] = 0;
+                    n2 += E[4 * k][0];   /* the diagonal of e e^T: |e|^2 */
+                }
+                /* e e^T's column with the largest diagonal, normalised */
+                int c = 0;
+                for (int k = 1; k < 3; k++)
+                    if (E[4 * k][0] > E[4 * c][0]) c = k;
+                for (int k = 0; k < 3; k++) ef[k] = E[3 * k + c][0] / sqrt(E[4 * c][0] * n2);
+                sum += norm2_apply(r.v[2].J, ef);
+                have++;
+            }
+            gj_trace_result_free(&r);
+        }
+        assert_int_equal(have, 3);
+        worst = fmax(worst, fabs(sum - 1.0));
+    }
+    printf("calcite: |sum of |J e|^2 over the r, o, e (t, o, e) events - 1| max %.3g\n", worst);
+    assert_true(worst < 2e-6);
+    /* the default: the more energetic mode (the J with the larger ||J P||^2) */
+    trace(g_calcite, org, dir, NULL, &r);
+    assert_true(r.v[0].mode == 1 || r.v[0].mode == 2);
+    assert_false(r.v[0].flags & GJ_TRACE_F_ASKED);
+    gj_trace_result_free(&r);
+    /* the binary prints it */
+    if (access(g_render, X_OK)) fail_msg("%s is not built", g_render);
+    const char *args[] = {"trace", g_calcite, "--ray", "0.1,0.2,1,0,0,-1", "--branch", "e", NULL};
+    char *out = NULL, *err = NULL;
+    int rc = gj_test_run_child_io(g_render, g_dir, args, &out, &err, 0, 0);
+    if (rc) fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    const char *w = strstr(out, "e-mode, walk-off ");
+    assert_non_null(w);
+    double printed = strtod(w + strlen("e-mode, walk-off "), NULL);
+    printf("calcite: the text output's walk-off %.6f deg\n", printed);
+    assert_true(fabs(printed - rho) < 1e-4);
+    free(out);
+    free(err);
+}
+
 /* scenes/corner_cube.gltf (the demo of docs/trace.md): in at normal incidence, three total
  * internal reflections, out at normal incidence: k_out = -k_in, and the transverse part of P
  * is (1 - R) times a unitary map, R = 0.04 at n = 1.5 (TIR is lossless, the two normal-incidence
@@ -640,6 +925,8 @@ int main(void)
         cmocka_unit_test(test_tir_phase_maximum),
         cmocka_unit_test(test_k_row_and_energy),
         cmocka_unit_test(test_media),
+        cmocka_unit_test(test_nested_glass_of_water),
+        cmocka_unit_test(test_calcite_walk_off),
         cmocka_unit_test(test_corner_cube),
         cmocka_unit_test(test_cli_bad_input),
     };

@@ -8,6 +8,8 @@
 
 #include "core/exit_codes.h"
 #include "device/scene_device.h"
+#include "kernels/render/optics_gpu.h"
+#include "kernels/render/path_state.h"
 #include "render/frame_constants.h"
 #include "render/render.h"
 #include "render/stages.h"
@@ -139,6 +141,22 @@ static void read_result(const float *o, const double dir0[3], gj_trace_result *r
         v->film_ior = f[GJ_TRACE_V_FILM];
         v->film_d = f[GJ_TRACE_V_FILM + 1];
         v->length = f[GJ_TRACE_V_LENGTH];
+        v->mode = (int)f[GJ_TRACE_V_MODE];
+        double wl = 0.0, wd = 0.0;
+        for (int k = 0; k < 3; k++) {
+            v->wave[k] = f[GJ_TRACE_V_WAVE + k];
+            wl += v->wave[k] * v->wave[k];
+        }
+        if (v->mode > 0 && wl > 0.0) {
+            double ol = 0.0;
+            for (int k = 0; k < 3; k++) {
+                double o = v->kind == GJ_TRACE_SEGMENT ? v->in[k] : v->out[k];
+                wd += v->wave[k] * o;
+                ol += o * o;
+            }
+            double c = wd / sqrt(wl * ol);
+            v->walk_off_deg = acos(c > 1.0 ? 1.0 : c) * 180.0 / M_PI;
+        }
         for (int k = 0; k < 9; k++) {
             v->J[k][0] = f[GJ_TRACE_V_J + 2 * k];
             v->J[k][1] = f[GJ_TRACE_V_J + 2 * k + 1];
@@ -154,7 +172,11 @@ static void read_result(const float *o, const double dir0[3], gj_trace_result *r
             ko[k] = v->out[k] / sqrt(lo);
         }
         v->fresnel_factor = 1.0;
-        if (v->kind == GJ_TRACE_REFRACTION) {
+        if (v->kind != GJ_TRACE_SEGMENT && (v->flags & GJ_TRACE_F_CRYSTAL)) {
+            /* the kernel's field / flux ratio and radiance invariants (render/birefringent_boundary.h) */
+            v->fresnel_factor = f[GJ_TRACE_V_FIELD];
+            res->radiance_gain *= f[GJ_TRACE_V_RADIANCE];
+        } else if (v->kind == GJ_TRACE_REFRACTION) {
             double den = v->n_out * v->cos_out;   /* 0 only at grazing refraction, where t' = 0 */
             v->fresnel_factor = den > 0.0 ? sqrt(v->n_in * v->cos_in / den) : 0.0;
             res->radiance_gain *= (v->n_out / v->n_in) * (v->n_out / v->n_in);
@@ -197,7 +219,7 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
     res->v = calloc((size_t)rq->max_vertices, sizeof *res->v);
     cl_program prog = NULL;
     cl_kernel k = NULL;
-    cl_mem frame = NULL, dummy = NULL, tin = NULL, tout = NULL;
+    cl_mem frame = NULL, dummy = NULL, state = NULL, tin = NULL, tout = NULL;
     if (!in || !out || !res->v) {
         snprintf(err, errlen, "out of host memory for the trace");
         rc = GJ_EXIT_DEVICE_MEMORY;
@@ -213,8 +235,9 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
     for (int i = 0; i < rq->num_branches; i++) in[GJ_TRACE_IN_FLOATS + i] = (float)rq->branches[i];
 
     char opts[1100];
-    snprintf(opts, sizeof opts, "%s %s", (cl->type & CL_DEVICE_TYPE_GPU) ? "-DGJ_TARGET_GPU" : "",
-             cl->settings.cl_options);
+    /* double refraction as render.c's program options build it (a scene with such a crystal) */
+    snprintf(opts, sizeof opts, "%s %s %s", (cl->type & CL_DEVICE_TYPE_GPU) ? "-DGJ_TARGET_GPU" : "",
+             (g.optics_flags & GJ_SCENE_HAS_DOUBLE_REFRACTION) ? "-DGJ_DOUBLE_REFRACTION" : "", cl->settings.cl_options);
     if (gj_cl_build_program(cl, "stages/trace.cl", opts, &prog, err, errlen)) {
         rc = GJ_EXIT_OPENCL;
         goto done;
@@ -223,8 +246,12 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
     k = clCreateKernel(prog, kernel_name, &s);
     if (s == CL_SUCCESS)
         frame = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof fr, &fr, &s);
-    /* The stages' own buffers (path state, counters, samples) are not used: one small buffer for all. */
+    /* The stages' counters and samples are not used (one small buffer for both); the path state
+     * is one block, whose slot 0 holds the trace's medium stack (render/medium_stack.h). */
     if (s == CL_SUCCESS) dummy = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, 64, NULL, &s);
+    if (s == CL_SUCCESS)
+        state = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, (size_t)GJ_STATE_BLOCK * GJ_STATE_FIELDS * sizeof(float),
+                               NULL, &s);
     if (s == CL_SUCCESS)
         tin = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, n_in * sizeof *in, in, &s);
     if (s == CL_SUCCESS) tout = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, n_out * sizeof *out, NULL, &s);
@@ -234,7 +261,7 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
         goto done;
     }
     cl_uint next = 0;
-    rc = gj_stages_bind_kernel(k, kernel_name, dummy, 0, frame, dummy, dummy, &g.buf, &next, err, errlen);
+    rc = gj_stages_bind_kernel(k, kernel_name, state, 1, frame, dummy, dummy, &g.buf, &next, err, errlen);
     if (rc) goto done;
     s = clSetKernelArg(k, next, sizeof tin, &tin);
     if (s == CL_SUCCESS) s = clSetKernelArg(k, next + 1, sizeof tout, &tout);
@@ -251,6 +278,7 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
 done:
     if (tout) clReleaseMemObject(tout);
     if (tin) clReleaseMemObject(tin);
+    if (state) clReleaseMemObject(state);
     if (dummy) clReleaseMemObject(dummy);
     if (frame) clReleaseMemObject(frame);
     if (k) clReleaseKernel(k);
