@@ -594,11 +594,14 @@ static void test_lower_priority_medium_invisible(void **state)
 }
 
 /* A surface inside a medium sees that medium outside (gj_bsdf_outside_index): a smooth
- * glass BSDF sphere (KHR_materials_transmission, ior 1.333, no volume) inside a water
+ * white glass BSDF sphere (KHR_materials_transmission, ior 1.333, no volume: glTF's
+ * thin-walled sheet, materials/thin_dielectric.h, its transmission tinted by the base
+ * colour, hence white) inside a water
  * medium (n 1.333) is index-matched and vanishes; the image equals the water alone's within
  * the Monte Carlo error (the glass vertices shift the random numbers of later vertices; the
  * boundary choices are the only randomness). Before, its index was taken relative to
- * vacuum and it refracted like glass of 1.333 in air (most pixels off by many se). */
+ * vacuum and it refracted like glass of 1.333 in air (most pixels off by many se); as a sheet it reflects
+ * 2 R / (1 + R) of the light, 3.5% at normal incidence for 1.333 in air. */
 static void test_bsdf_inside_medium_index_matched(void **state)
 {
     (void)state;
@@ -609,6 +612,7 @@ static void test_bsdf_inside_medium_index_matched(void **state)
         b_init(&b, inner ? "glass BSDF sphere in water" : "water sphere");
         double ax[3] = { 0, 0, 1 }, c[3] = { -0.1, 0.05, 0.1 };
         gj_material water = m_medium(1.333, 1.333, ax), em = m_emitter(), glass = m_base();
+        glass = gj_test_lambert(1.0f);   /* white: the sheet's transmission tint */
         glass.transmission = 1.0f;
         glass.ior = 1.333f;
         glass.roughness = 0.0f;

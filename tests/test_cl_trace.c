@@ -65,11 +65,10 @@ static char g_water_glass[1024], g_sheet_in_water[1024], g_calcite[1024];
 
 static const double k_pi = 3.14159265358979323846;
 
-#define GLASS_MATERIALS                                                                                      \
-    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
-    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
-    "\"KHR_materials_ior\":{\"ior\":1.5}}}]"
-#define GLASS_EXTENSIONS "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\"]"
+/* one refracting interface: glTF's transmission with a volume (without one it is a thin-walled sheet,
+ * materials/thin_dielectric.h) */
+#define GLASS_MATERIALS VOLUME_MATERIALS
+#define GLASS_EXTENSIONS VOLUME_EXTENSIONS
 #define VOLUME_MATERIALS                                                                                     \
     "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
     "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
@@ -522,8 +521,8 @@ static void test_k_row_and_energy(void **state)
     /* through the slab: in (t) and out (t) */
     plane_ray(0.6, 0, org, dir);
     trace(g_slab, org, dir, "tt", &res);
-    assert_int_equal(res.num_vertices, 2);
-    assert_int_equal(res.v[1].kind, GJ_TRACE_REFRACTION);
+    assert_int_equal(res.num_vertices, 3);   /* glass with a volume is a medium: boundary, segment, boundary */
+    assert_int_equal(res.v[2].kind, GJ_TRACE_REFRACTION);
     for (int k = 0; k < 3; k++) gj_test_assert_close(res.k_out[k], res.k_in[k], 1e-6);   /* parallel slab */
     assert_k_row(&res);
     gj_trace_result_free(&res);
@@ -585,14 +584,16 @@ static void test_media(void **state)
     gj_trace_result b, m;
     trace(g_slab, org, dir, "tt", &b);
     trace(g_vslab, org, dir, "tt", &m);
-    assert_int_equal(b.num_vertices, 2);
+    assert_int_equal(b.num_vertices, 3);
     assert_int_equal(m.num_vertices, 3);
     assert_true(m.v[0].flags & GJ_TRACE_F_BOUNDARY);
     assert_int_equal(m.v[1].kind, GJ_TRACE_SEGMENT);
     gj_test_assert_close(m.v[1].length, 1.0 / cos(asin(sin(0.6) / 1.5)), 1e-5);
+    /* glTF's transmission without a volume is a thin-walled sheet (materials/thin_dielectric.h), so
+     * a closed solid of surface BSDFs no longer exists: both slabs are media now, the same P */
     double worst = 0.0;
     for (int k = 0; k < 9; k++) worst = fmax(worst, hypot(b.P[k][0] - m.P[k][0], b.P[k][1] - m.P[k][1]));
-    printf("slab: |P(medium) - P(surface BSDF)| max %.3g\n", worst);
+    printf("slab: |P(medium) - P(the same medium, second scene)| max %.3g\n", worst);
     assert_true(worst < 1e-6);
     assert_k_row(&m);
     gj_trace_result_free(&b);
@@ -702,7 +703,9 @@ static void test_nested_glass_of_water(void **state)
     check_vertex_amplitudes(&r.v[2], fresnel_pair(ng, nw, cos_g), "glass -> water (r)");
     assert_k_row(&r);
     gj_trace_result_free(&r);
-    /* a surface BSDF inside a medium: the glass sheet in water reflects with water -> glass */
+    /* a surface BSDF inside a medium: the glass sheet in water (no volume: glTF's thin-walled sheet,
+     * materials/thin_dielectric.h) reflects with the water -> glass interface, summed over the slab's
+     * internal reflections per polarization: |r'|^2 = 2 R / (1 + R), r' = r sqrt(2 / (1 + R)) */
     trace(g_sheet_in_water, org, dir, "tr", &r);
     assert_true(r.num_vertices >= 3);
     assert_int_equal(r.v[0].kind, GJ_TRACE_REFRACTION);   /* air -> water */
@@ -710,7 +713,10 @@ static void test_nested_glass_of_water(void **state)
     assert_int_equal(r.v[2].kind, GJ_TRACE_REFLECTION);
     assert_false(r.v[2].flags & GJ_TRACE_F_BOUNDARY);
     gj_test_assert_close(r.v[2].n_in, nw, 1e-6);
-    check_vertex_amplitudes(&r.v[2], fresnel_pair(nw, ng, cos_w), "glass sheet in water (r)");
+    fres sheet = fresnel_pair(nw, ng, cos_w);
+    sheet.rs *= sqrt(2.0 / (1.0 + cabs(sheet.rs) * cabs(sheet.rs)));
+    sheet.rp *= sqrt(2.0 / (1.0 + cabs(sheet.rp) * cabs(sheet.rp)));
+    check_vertex_amplitudes(&r.v[2], sheet, "glass sheet in water (r)");
     gj_trace_result_free(&r);
     printf("glass of water: 4 true interfaces, no vertex at the 2 false ones; worst |amplitude - closed form| %.3g\n",
            g_worst_nested);
