@@ -137,10 +137,11 @@ static void test_double_sided_false_back_face(void **state)
     printf("one-sided Lambert 0.5: front %.4f %.4f %.4f, back %.4f %.4f %.4f\n", m[1][0], m[1][1], m[1][2], m[0][0],
            m[0][1], m[0][2]);
     /* grey uplifts to a flat spectrum: the expectation is 0.5 at every wavelength. The film's colour
-     * noise (one wavelength per path: R and B swing by up to 8% at 16 spp over these 256 pixels, measured)
-     * is smallest in G, close to luminance (0.5019 measured): 2% there. The back face draws the same
-     * random numbers as the front: the same image up to float rounding. */
-    gj_test_assert_close(m[1][1], 0.5, 0.01);
+     * noise (one wavelength per path: R, G and B each swing by up to 8% at 16 spp over these 256
+     * pixels, measured on two sample streams: G 0.5019 and 0.5137, B 0.4615 and 0.4870) cancels in
+     * the luminance Y (Rec.709 weights): 0.4970 and 0.5064 measured, 2% allowed. The back face draws
+     * the same random numbers as the front: the same image up to float rounding. */
+    gj_test_assert_close(0.2126 * m[1][0] + 0.7152 * m[1][1] + 0.0722 * m[1][2], 0.5, 0.01);
     assert_true(max_abs_diff(m[0], m[1]) < 1e-4);
 
     /* a one-sided emitter (radiance 2, black base): its front face emits, its back face is black */
