@@ -24,8 +24,15 @@
  * of the s and p reflectances at every event (near Brewster's angle an R-based
  * choice multiplies one polarization by up to 2 per reflection: heavy tails inside
  * a glass sphere). Returns 1 for a refraction (the path crosses into n_b), 0 for a
- * reflection. */
-GJ_INLINE int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, float2 n_b, float u,
+ * reflection.
+ * Forced inline: Intel's OpenCL CPU compiler (runtime 2026.2), vectorizing a kernel across
+ * work-items, passed dir to an out-of-line call of this function from the wrong lanes (in
+ * work-item i the callee saw floats 4i..4i+2 of the lanes' dirs packed 3 floats apart, e.g.
+ * (0, -cos 1deg, sin 2deg) for (sin 1deg, 0, -cos 1deg): cos_a 0, a spurious total internal
+ * reflection; tests/test_cl_nested.c failed at several angles), which PoCL,
+ * CL_CONFIG_USE_VECTORIZER=False and Oclgrind (no uninitialised or out-of-bounds reads) do
+ * not show; inlined, the lanes are right. */
+GJ_FORCE_INLINE int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, float2 n_b, float u,
                                          int has_T, const cmat3 *T, float3 *wi, cmat3 *J, float *weight)
 {
     float cos_a = fmin(fmax(-dot(n, dir), 0.0f), 1.0f);
