@@ -41,7 +41,12 @@
  * thousands of BSDF samples in a loop per work-item: Intel's work-item vectorizer (runtime
  * 2026.2) returned garbage sample directions in the vector lanes of those kernels, which
  * -cl-opt-disable, CL_CONFIG_USE_VECTORIZER=False and PoCL do not show, and which Oclgrind
- * finds no uninitialised or out-of-bounds access behind (docs/device.md). */
+ * finds no uninitialised or out-of-bounds access behind (docs/device.md). The render stages and
+ * the trace kernel are declared so too: after the clearcoat, nested-media, sky and scattering
+ * work the same vectorizer handed a called function the directions of the neighbouring lanes
+ * (test_cl_nested's glass of water, test_cl_polarization's sheet scenes failed on Intel only;
+ * CL_CONFIG_USE_VECTORIZER=False passes them). Correctness first: Intel's CPU runtime runs the
+ * stages one work-item per lane. */
 #if defined(__OPENCL_VERSION__) && defined(__has_attribute)
 #if __has_attribute(intel_vec_len_hint)
 #define GJ_SCALAR_WORK_ITEMS __attribute__((intel_vec_len_hint(1)))

@@ -10,7 +10,7 @@
 #include "render/camera.h"
 #include "aov/aov_trace.h"
 
-__kernel void gj_aov(GJ_KERNEL_ARGS, __global float *aov, __global const float4 *aov_f0)
+__kernel GJ_SCALAR_WORK_ITEMS void gj_aov(GJ_KERNEL_ARGS, __global float *aov, __global const float4 *aov_f0)
 {
     uint pixel = get_global_id(0);
     if (pixel >= fr->num_pixels) return;

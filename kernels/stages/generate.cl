@@ -8,7 +8,7 @@
 #include "sampling/rng.h"
 #include "spectral/wavelength.h"
 
-__kernel void gj_generate(GJ_KERNEL_ARGS)
+__kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
 {
     /* Sample ids: one global atomic per work-group (the free slots of the group
      * count themselves in local memory, as stages/group_count.h), not one per slot:

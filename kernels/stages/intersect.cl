@@ -4,7 +4,7 @@
 #include "render/path_state.h"
 #include "geometry/bvh_traverse.h"
 
-__kernel void gj_intersect(GJ_KERNEL_ARGS)
+__kernel GJ_SCALAR_WORK_ITEMS void gj_intersect(GJ_KERNEL_ARGS)
 {
     uint i = get_global_id(0);
     if (i >= N) return;

@@ -30,7 +30,7 @@
 #include "shade/roulette.h"
 #include "shade/scatter_vertex.h"
 
-__kernel void gj_shade(GJ_KERNEL_ARGS)
+__kernel GJ_SCALAR_WORK_ITEMS void gj_shade(GJ_KERNEL_ARGS)
 {
     uint i = get_global_id(0);
     if (i >= N) return;

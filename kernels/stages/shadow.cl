@@ -32,7 +32,7 @@
 
 #define GJ_SHADOW_MAX_SHEETS 16
 
-__kernel void gj_shadow(GJ_KERNEL_ARGS)
+__kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
 {
     /* counters[3] += shadow rays traced (for --profile). */
     __local uint n_rays;

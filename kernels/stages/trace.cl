@@ -273,7 +273,7 @@ GJ_INLINE int gj_trace_crystal(const gj_scene_data *sd, float lambda, int inside
 }
 #endif
 
-__kernel void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float *tout)
+__kernel GJ_SCALAR_WORK_ITEMS void gj_trace(GJ_KERNEL_ARGS, __global const float *tin, __global float *tout)
 {
     if (get_global_id(0) != 0) return;
     GJ_SCENE_DATA(sd);

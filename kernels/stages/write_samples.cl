@@ -5,7 +5,7 @@
 #include "stages/group_count.h"
 #include "render/path_state.h"
 
-__kernel void gj_write_samples(GJ_KERNEL_ARGS)
+__kernel GJ_SCALAR_WORK_ITEMS void gj_write_samples(GJ_KERNEL_ARGS)
 {
     /* counters[1] += slots still alive: the host stops a pass when it is 0 and the
      * pass has no samples left. */
