@@ -164,7 +164,9 @@ __kernel GJ_SCALAR_WORK_ITEMS void bsdf_furnace(__global const gj_gpu_bsdf *recs
 
 /* One deterministic sample (u_lobe, u1, u2 given). in: rec, lambda, rho, film_t, wo(3), n(3),
  * u_lobe, u1, u2. out: a_s (re, im), a_p (re, im), weight, pdf, flags, eta, wi (3), kind. */
-__kernel void bsdf_one(__global const gj_gpu_bsdf *recs, __global const float *metal_nk,
+/* GJ_SCALAR_WORK_ITEMS: Intel's CPU work-item vectorizer mixed rows of test_thin_film (a lane got its
+ * neighbour's film Fresnel; compat.h); PoCL, Oclgrind and intel_vec_len_hint(1) agree. */
+__kernel GJ_SCALAR_WORK_ITEMS void bsdf_one(__global const gj_gpu_bsdf *recs, __global const float *metal_nk,
                        __global const float *in, __global float *out, int n)
 {
     int i = get_global_id(0);
