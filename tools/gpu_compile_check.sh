@@ -18,12 +18,16 @@ kernels/stages/render.cl|-DGJ_TARGET_GPU
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_NO_MEDIA
 kernels/stages/render.cl|
+kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_NO_TANGENT_SPACE
+kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
 kernels/stages/render.cl|-DGJ_AOV_STAGE
 kernels/stages/trace.cl|-DGJ_TARGET_GPU
 kernels/stages/trace.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION
 kernels/stages/trace.cl|
+tests/kernels/aniso_eval.cl|
 tests/kernels/bsdf_eval.cl|
+tests/kernels/bsdf_layers.cl|
 tests/kernels/bvh_bench.cl|
 tests/kernels/bvh_test.cl|
 tests/kernels/bvh_test.cl|-DGJ_TARGET_GPU
@@ -32,11 +36,13 @@ tests/kernels/gjm_eval.cl|-DGJ_LANES=1
 tests/kernels/gjm_eval.cl|-DGJ_LANES=1 -DGJ_DOUBLE=1
 tests/kernels/gjv_eval.cl|
 tests/kernels/gjv_eval.cl|-DGJ_DOUBLE=1
+tests/kernels/nested_eval.cl|
 tests/kernels/optics_eval.cl|
 tests/kernels/sampling_check.cl|
 tests/kernels/sampling_check.cl|-DGJ_PORTABLE_BITREVERSE=1
 tests/kernels/scatter_eval.cl|
 tests/kernels/spectral_check.cl|
+tests/kernels/uniaxial_eval.cl|
 LIST
 )
 missing=$(for f in tests/kernels/*.cl; do grep -q "^$f|" <<<"$configs" || echo "$f"; done)
