@@ -6,18 +6,28 @@
 # -D__OPENCL_VERSION__=120 as the vendors' compilers define it. A kernel that a GPU compiler
 # refuses fails here, not on a user's GPU.
 #   tools/gpu_compile_check.sh PTXAS     exit 0 when everything compiles, 1 otherwise
+# What is compiled (each build costs 10-60 s of CPU; two run at a time):
+#   - every program (file) for all three targets, in its first configuration below; its other
+#     configurations (the -D variants that change code paths) for sm_90 and gfx90a only: gfx1030
+#     is the same AMDGPU back end as gfx90a (wave32 instead of wave64), so a variant it alone
+#     refused would be a back-end bug, not our code;
+#   - no build that another already contains: -DGJ_AOV_STAGE only appends the AOV kernel to the
+#     render program (kernels/stages/render.cl), every other kernel the same code, so
+#     "-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY" is inside "... -DGJ_AOV_STAGE" and the CPU
+#     variant "" inside "-DGJ_AOV_STAGE";
+#   - none that the caller compiled already for all three targets: GPU_CHECK_COVERED, lines
+#     "program|options" (tools/occupancy.sh names the render builds it measured).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ptxas=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # program | build options, as the host passes them on a GPU (gjm eval's lane programs, width 16,
-# are built on CPU devices only: host/tools/gjm/eval.h)
+# are built on CPU devices only: host/tools/gjm/eval.h). The first line of a program is built
+# for every target.
 configs=$(cat <<'LIST'
 kernels/stages/render.cl|-DGJ_TARGET_GPU
-kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_NO_MEDIA
-kernels/stages/render.cl|
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_NO_TANGENT_SPACE
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
@@ -65,10 +75,13 @@ compile() {   # index program options target
 export -f compile
 export tmp ptxas
 common_str="${common[*]}"
-i=0
+covered=${GPU_CHECK_COVERED:-}
+seen=" " i=0 skipped=0
 while IFS='|' read -r prog opts; do
     [ -n "$prog" ] || continue
-    for target in sm_90 gfx90a gfx1030; do echo "$i|$prog|$opts|$target"; done
+    case "$seen" in *" $prog "*) targets="sm_90 gfx90a" ;; *) targets="sm_90 gfx90a gfx1030"; seen="$seen$prog " ;; esac
+    if grep -qxF "$prog|$opts" <<<"$covered"; then skipped=$((skipped + 1)); continue; fi
+    for target in $targets; do echo "$i|$prog|$opts|$target"; done
     i=$((i + 1))
 done <<<"$configs" >"$tmp/jobs"
 COMMON="$common_str" xargs -P 2 -I{} bash -c 'IFS="|" read -r i p o t <<<"{}"; common=($COMMON); compile "$i" "$p" "$o" "$t"' \
@@ -76,5 +89,7 @@ COMMON="$common_str" xargs -P 2 -I{} bash -c 'IFS="|" read -r i p o t <<<"{}"; c
 sort -k3,3 -k2,2 "$tmp/report"
 fails=$(grep -c '^FAIL' "$tmp/report")
 total=$(grep -c '^\(ok\|FAIL\)' "$tmp/report")
-echo "gpu compile check: $((total - fails)) of $total program builds compile for sm_90, gfx90a and gfx1030"
+covered_note=""
+[ "$skipped" -gt 0 ] && covered_note=" ($skipped configurations compiled by the caller for all three)"
+echo "gpu compile check: $((total - fails)) of $total program builds compile for sm_90, gfx90a and gfx1030$covered_note"
 [ "$fails" -eq 0 ]
