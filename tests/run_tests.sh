@@ -11,6 +11,10 @@
 # with bash, 77 likewise skipped.
 # With GJPT_TEST_EXR_DIR set (make test: build/test-exr) every test keeps the EXRs gjpt wrote there
 # (tests/keep_exrs.sh), and tests/clients/test_every_exr_opens.py, run last, opens each in oiiotool.
+# GJPT_TEST_JOBS=2 (CI: .ci/run) runs a kernel test on two implementations at once, each into its
+# own log, the logs then printed in the usual order with their own times: a program build is
+# one thread of one implementation (PoCL's and Intel's compilers), most of a cold kernel test's
+# time, so the two overlap on two cores. Default 1: one run at a time.
 set -u
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
@@ -30,6 +34,8 @@ fi
 [ ${#devices[@]} -gt 0 ] || { devices=(""); device_names=("default device"); }
 echo "OpenCL implementations for the kernel tests: ${#devices[@]}"
 for k in "${!devices[@]}"; do echo "  [${devices[$k]}] ${device_names[$k]}"; done
+jobs=${GJPT_TEST_JOBS:-1}
+[ "$jobs" -gt 1 ] && [ ${#devices[@]} -gt 1 ] && echo "  $jobs of them at once for each kernel test (GJPT_TEST_JOBS; the times overlap)"
 passed=0; failed=0; skipped=0; failed_names=()
 run_one() {   # binary, label, then the environment's GJPT_DEVICE
     local t=$1 label=$2
@@ -42,11 +48,35 @@ run_one() {   # binary, label, then the environment's GJPT_DEVICE
     *) "$t" ;;
     esac
     rc=$?
-    if [ $rc -eq 0 ]; then passed=$((passed+1))
-    elif [ $rc -eq 77 ]; then skipped=$((skipped+1))
-    else failed=$((failed+1)); failed_names+=("$label"); fi
+    tally $rc "$label"
     end=$(date +%s.%N)
     awk -v t="$label" -v a="$start" -v b="$end" 'BEGIN{printf "=== %s: %.1f s\n", t, b-a}'
+}
+tally() {   # rc, label
+    if [ "$1" -eq 0 ]; then passed=$((passed+1))
+    elif [ "$1" -eq 77 ]; then skipped=$((skipped+1))
+    else failed=$((failed+1)); failed_names+=("$2"); fi
+}
+logdir=$(mktemp -d)
+trap 'rm -rf "$logdir"' EXIT
+run_devices_at_once() {   # binary: its run on each implementation, $jobs at a time, logs in order
+    local t=$1 k first
+    for ((first = 0; first < ${#devices[@]}; first += jobs)); do
+        for ((k = first; k < first + jobs && k < ${#devices[@]}; k++)); do
+            ( start=$(date +%s.%N)
+              GJPT_DEVICE=${devices[$k]} "$t" >"$logdir/$k.log" 2>&1
+              echo $? >"$logdir/$k.rc"
+              awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}' >"$logdir/$k.time" ) &
+        done
+        wait
+        for ((k = first; k < first + jobs && k < ${#devices[@]}; k++)); do
+            local label="$t on ${device_names[$k]}"
+            echo "=== $label"
+            cat "$logdir/$k.log"
+            tally "$(cat "$logdir/$k.rc" 2>/dev/null || echo 1)" "$label"
+            echo "=== $label: $(cat "$logdir/$k.time") s"
+        done
+    done
 }
 # The check of every EXR the suite kept (tests/clients/test_every_exr_opens.py) runs last, after
 # the cross-implementation renders too, whatever its place on the command line.
@@ -55,6 +85,7 @@ for t in "$@"; do
     case "$(basename "$t")" in
     test_every_exr_opens.py) last+=("$t") ;;
     test_cl_*)
+        if [ "$jobs" -gt 1 ] && [ ${#devices[@]} -gt 1 ]; then run_devices_at_once "$t"; continue; fi
         for k in "${!devices[@]}"; do
             GJPT_DEVICE=${devices[$k]} run_one "$t" "$t on ${device_names[$k]}"
         done ;;
