@@ -33,6 +33,7 @@
 
 #include "cl/runtime.h"
 #include "common/cl_fixture.h"
+#include "common/render_stats.h"
 #include "film/film.h"
 #include "render/render.h"
 #include "scene/scene.h"
@@ -47,93 +48,11 @@ static double g_furnace_z = 0.0;
 /* > 0: every path of render() at this wavelength (gj_render_options.fixed_lambda) */
 static float g_fixed_lambda = 0.0f;
 
-/* ---- scenes built in memory ---------------------------------------------- */
-
-typedef struct builder {
-    gj_scene s;
-    size_t cap_v, cap_t;
-} builder;
-
-static void b_init(builder *b, const char *name)
-{
-    memset(b, 0, sizeof(*b));
-    snprintf(b->s.path, sizeof(b->s.path), "<%s>", name);
-}
-
-static int b_material(builder *b, const gj_material *m)
-{
-    b->s.materials = realloc(b->s.materials, (b->s.num_materials + 1) * sizeof(gj_material));
-    b->s.materials[b->s.num_materials] = *m;
-    return (int)b->s.num_materials++;
-}
-
-/* One flat triangle (its own vertices, normal = the winding's). */
-static void b_tri(builder *b, const double p0[3], const double p1[3], const double p2[3], int mat)
-{
-    gj_scene *s = &b->s;
-    if (s->num_vertices + 3 > b->cap_v) {
-        b->cap_v = 2 * b->cap_v + 24;
-        s->positions = realloc(s->positions, b->cap_v * 3 * sizeof(float));
-        s->normals = realloc(s->normals, b->cap_v * 3 * sizeof(float));
-        s->texcoords0 = realloc(s->texcoords0, b->cap_v * 2 * sizeof(float));
-        s->texcoords1 = realloc(s->texcoords1, b->cap_v * 2 * sizeof(float));
-    }
-    if (s->num_triangles + 1 > b->cap_t) {
-        b->cap_t = 2 * b->cap_t + 8;
-        s->indices = realloc(s->indices, b->cap_t * 3 * sizeof(uint32_t));
-        s->tri_material = realloc(s->tri_material, b->cap_t * sizeof(int32_t));
-    }
-    double e1[3], e2[3];
-    for (int k = 0; k < 3; k++) { e1[k] = p1[k] - p0[k]; e2[k] = p2[k] - p0[k]; }
-    double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
-    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    const double *p[3] = { p0, p1, p2 };
-    for (int v = 0; v < 3; v++) {
-        size_t vi = s->num_vertices++;
-        for (int k = 0; k < 3; k++) {
-            s->positions[3 * vi + k] = (float)p[v][k];
-            s->normals[3 * vi + k] = (float)(n[k] / l);
-        }
-        s->texcoords0[2 * vi] = s->texcoords0[2 * vi + 1] = 0.0f;
-        s->texcoords1[2 * vi] = s->texcoords1[2 * vi + 1] = 0.0f;
-        s->indices[3 * s->num_triangles + v] = (uint32_t)vi;
-    }
-    s->tri_material[s->num_triangles++] = mat;
-}
-
-/* A parallelogram c +- u +- v, front face (normal) along u x v. */
-static void b_quad(builder *b, const double c[3], const double u[3], const double v[3], int mat)
-{
-    double q[4][3];
-    for (int k = 0; k < 3; k++) {
-        q[0][k] = c[k] - u[k] - v[k];
-        q[1][k] = c[k] + u[k] - v[k];
-        q[2][k] = c[k] + u[k] + v[k];
-        q[3][k] = c[k] - u[k] + v[k];
-    }
-    b_tri(b, q[0], q[1], q[2], mat);
-    b_tri(b, q[0], q[2], q[3], mat);
-}
-
-/* An axis-aligned box, faces outward. */
-static void b_box(builder *b, const double lo[3], const double hi[3], int mat)
-{
-    double c[3], h[3];
-    for (int k = 0; k < 3; k++) { c[k] = 0.5 * (lo[k] + hi[k]); h[k] = 0.5 * (hi[k] - lo[k]); }
-    for (int ax = 0; ax < 3; ax++)
-        for (int sg = -1; sg <= 1; sg += 2) {
-            int a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
-            double fc[3] = { c[0], c[1], c[2] }, u[3] = { 0, 0, 0 }, v[3] = { 0, 0, 0 };
-            fc[ax] += sg * h[ax];
-            u[a1] = h[a1];
-            v[a2] = sg * h[a2];   /* u x v along +-ax */
-            b_quad(b, fc, u, v, mat);
-        }
-}
+/* ---- scenes built in memory (tests/common/render_stats.h) ------------------ */
 
 /* A closed UV sphere of centre c, flat triangles, faces outward (inward: faces inward,
  * the inner surface of a shell). */
-static void b_sphere_at(builder *b, const double c[3], double r, int inward, int mat)
+static void b_sphere_at(gj_test_builder *b, const double c[3], double r, int inward, int mat)
 {
     const int nu = 32, nv = 16;
     for (int j = 0; j < nv; j++)
@@ -151,27 +70,21 @@ static void b_sphere_at(builder *b, const double c[3], double r, int inward, int
             for (int q = 0; q < 4; q++)
                 for (int k = 0; k < 3; k++) p[q][k] += c[k];
             if (j > 0) {
-                if (inward) b_tri(b, p[0], p[3], p[1], mat);
-                else b_tri(b, p[0], p[1], p[3], mat);
+                if (inward) gj_tb_tri(b, p[0], p[3], p[1], mat);
+                else gj_tb_tri(b, p[0], p[1], p[3], mat);
             }
             if (j < nv - 1) {
-                if (inward) b_tri(b, p[1], p[3], p[2], mat);
-                else b_tri(b, p[1], p[2], p[3], mat);
+                if (inward) gj_tb_tri(b, p[1], p[3], p[2], mat);
+                else gj_tb_tri(b, p[1], p[2], p[3], mat);
             }
         }
 }
 
 /* A closed UV sphere at the origin, faces outward. */
-static void b_sphere(builder *b, double r, int mat)
+static void b_sphere(gj_test_builder *b, double r, int mat)
 {
     const double c[3] = { 0, 0, 0 };
     b_sphere_at(b, c, r, 0, mat);
-}
-
-static void b_done(builder *b)
-{
-    gj_scene_compute_bounds(&b->s);
-    gj_scene_update_emissive(&b->s);
 }
 
 static gj_material m_base(void) { return gj_test_lambert(0.0f); }
@@ -221,91 +134,15 @@ static gj_material m_medium(double n_o, double n_e, const double axis[3])
     return m;
 }
 
-static gj_camera cam_at(double x, double y, double z, double yfov, double aspect)
-{
-    gj_camera c;
-    memset(&c, 0, sizeof(c));
-    for (int k = 0; k < 16; k++) c.to_world[k] = (k % 5 == 0) ? 1.0f : 0.0f;
-    c.to_world[12] = (float)x;
-    c.to_world[13] = (float)y;
-    c.to_world[14] = (float)z;
-    c.yfov = (float)yfov;
-    c.aspect = (float)aspect;
-    return c;
-}
+/* ---- rendering with per-pixel statistics (tests/common/render_stats.h) ------ */
 
-/* ---- rendering with per-pixel statistics --------------------------------- */
-
-/* Per pixel: sums of S_j / Le(lambda) (Le: the white (1,1,1) emission every test
- * uses), of (S0/Le)^2, the sample count and the count of samples with S0 > 0. */
-typedef struct stats {
-    int w, h;
-    double *s[4], *sq[4];
-    uint32_t *n, *lit;
-    float le_f, le_c[3];
-    int bad, dbg;
-    long hist[6];
-} stats;
-
-static void on_samples(const gj_spectral_sample *smp, size_t n, void *user)
-{
-    stats *st = user;
-    for (size_t i = 0; i < n; i++) {
-        uint32_t p = smp[i].pixel;
-        if (p >= (uint32_t)(st->w * st->h) || !isfinite(smp[i].stokes[0])) { st->bad++; continue; }
-        double le = gj_emission_eval(st->le_f, st->le_c, smp[i].lambda);
-        for (int j = 0; j < 4; j++) st->s[j][p] += smp[i].stokes[j] / le;
-        for (int j = 0; j < 4; j++) st->sq[j][p] += (smp[i].stokes[j] / le) * (smp[i].stokes[j] / le);
-        st->n[p]++;
-        if (smp[i].stokes[0] > 0.0f) st->lit[p]++;
-        if (getenv("GJPT_TEST_VERBOSE")) {
-            double r = smp[i].stokes[0] / le;
-            int bin = r < 0.01 ? 0 : r < 0.9 ? 1 : r < 1.02 ? 2 : r < 1.1 ? 3 : r < 2 ? 4 : 5;
-            st->hist[bin]++;
-        }
-    }
-}
-
-static void stats_free(stats *st)
-{
-    for (int j = 0; j < 4; j++) { free(st->s[j]); free(st->sq[j]); } free(st->n); free(st->lit);
-}
-
-/* Renders scene s; env_white: a uniform white environment. Returns the film (the caller frees). */
+/* Renders scene s with this file's settings (g_rr_depth, g_fixed_lambda); env_white: a uniform
+ * white environment. Returns the film (the caller frees it and the stats). */
 static gj_film *render(const gj_scene *s, const gj_camera *cam, int w, int h, int spp, int env_white,
-                       int max_depth, int no_pol, stats *st)
+                       int max_depth, int no_pol, gj_test_stats *st)
 {
-    memset(st, 0, sizeof(*st));
-    st->w = w;
-    st->h = h;
-    for (int j = 0; j < 4; j++) {
-        st->s[j] = calloc((size_t)w * h, sizeof(double));
-        st->sq[j] = calloc((size_t)w * h, sizeof(double));
-    }
-    st->n = calloc((size_t)w * h, sizeof(uint32_t));
-    st->lit = calloc((size_t)w * h, sizeof(uint32_t));
-    float white[3] = { 1.0f, 1.0f, 1.0f };
-    assert_int_equal(gj_emission_params(white, &st->le_f, st->le_c), 0);
-    gj_render_options o = gj_test_render_options(w, h, spp, max_depth, cam);
-    o.rr_depth = g_rr_depth;
-    o.no_polarization = no_pol;
-    o.fixed_lambda = g_fixed_lambda;
-    if (env_white) {
-        o.env.type = GJ_ENV_UNIFORM;
-        o.env.color[0] = o.env.color[1] = o.env.color[2] = 1.0f;
-    }
-    o.on_samples = on_samples;
-    o.user = st;
-    char err[1024] = "";
-    gj_film *film = gj_film_create(w, h, err, sizeof(err));
-    assert_non_null(film);
-    gj_render_stats rs;
-    int rc = gj_render(&g_cl, s, &o, film, &rs, NULL, err, sizeof(err));
-    if (rc) fprintf(stderr, "render %s failed: %s\n", s->path, err);
-    assert_int_equal(rc, 0);
-    assert_int_equal(st->bad, 0);
-    assert_int_equal((int)rs.nonfinite, 0);
-    return film;
+    gj_test_stats_options opt = { g_rr_depth, no_pol, g_fixed_lambda };
+    return gj_test_render_stats(s, cam, w, h, spp, env_white, max_depth, &opt, st);
 }
 
 /* ---- the bench's polarizer scenes ----------------------------------------- */
@@ -340,8 +177,8 @@ static double polarizer_ratio(const char *config, int normal_incidence, int no_p
     assert_int_equal(rc, 0);
     double zc = normal_incidence ? 500.0 : 5.0;
     double yfov = normal_incidence ? 30.0 * M_PI / 180.0 / 100.0 : 30.0 * M_PI / 180.0;
-    gj_camera cam = cam_at(0, 0, zc, yfov, 1.0);
-    stats st;
+    gj_camera cam = gj_test_cam_at(0, 0, zc, yfov, 1.0);
+    gj_test_stats st;
     const int W = 32;
     gj_film *film = render(&s, &cam, W, W, 4, 0, 8, no_pol, &st);
     double c = 0, b = 0;
@@ -357,7 +194,7 @@ static double polarizer_ratio(const char *config, int normal_incidence, int no_p
     double r = (c / nc) / (b / nb);
     printf("  %-14s %s%s centre/bare = %.5f (%d centre, %d bare pixels; bare S0/Le %.5f)\n", config,
            normal_incidence ? "normal incidence" : "bench camera", no_pol ? ", scalar build" : "", r, nc, nb, b / nb);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&s);
     return r;
@@ -395,14 +232,14 @@ static void test_polarizer_scalar_build(void **state)
 
 static double circular_over_mirror(int flipped)
 {
-    builder b;
-    b_init(&b, flipped ? "flipped circular polarizer over a mirror" : "circular polarizer over a mirror");
+    gj_test_builder b;
+    gj_tb_init(&b, flipped ? "flipped circular polarizer over a mirror" : "circular polarizer over a mirror");
     gj_material mirror = m_base();
     mirror.base_color[0] = mirror.base_color[1] = mirror.base_color[2] = 1.0f;
     mirror.metallic = 1.0f;
     mirror.roughness = 0.0f;
     mirror.specular = 1.0f;
-    int mm = b_material(&b, &mirror);
+    int mm = gj_tb_material(&b, &mirror);
     gj_material cp = m_base();
     cp.double_sided = 1;
     cp.optics.flags = GJ_OPTICS_ELEMENT;
@@ -416,17 +253,17 @@ static double circular_over_mirror(int flipped)
     e->normal[2] = (float)sz;
     e->t_pass = 1.0f;
     e->retardance = (float)(M_PI / 2);
-    int mc = b_material(&b, &cp);
+    int mc = gj_tb_material(&b, &cp);
     double c0[3] = { 0, 0, 0 }, c1[3] = { 0, 0, 0.5 }, u[3] = { 3, 0, 0 }, v[3] = { 0, 3, 0 }, vf[3] = { 0, -3, 0 };
-    b_quad(&b, c0, u, v, mm);
-    b_quad(&b, c1, u, flipped ? vf : v, mc);
-    b_done(&b);
-    gj_camera cam = cam_at(0, 0, 5, 0.3, 1.0);
-    stats st;
+    gj_tb_quad(&b, c0, u, v, mm);
+    gj_tb_quad(&b, c1, u, flipped ? vf : v, mc);
+    gj_tb_done(&b);
+    gj_camera cam = gj_test_cam_at(0, 0, 5, 0.3, 1.0);
+    gj_test_stats st;
     gj_film *film = render(&b.s, &cam, 8, 8, 16, 1, 8, 0, &st);
     double m = 0;
     for (int p = 0; p < 64; p++) m += st.s[0][p] / st.n[p] / 64;
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
     return m;
@@ -443,11 +280,11 @@ static void test_circular_polarizer_mirror(void **state)
 
 /* ---- furnaces ------------------------------------------------------------- */
 
-static void furnace(builder *b, const char *what, int spp)
+static void furnace(gj_test_builder *b, const char *what, int spp)
 {
-    b_done(b);
-    gj_camera cam = cam_at(0, 0, 4, 0.6, 1.0);
-    stats st;
+    gj_tb_done(b);
+    gj_camera cam = gj_test_cam_at(0, 0, 4, 0.6, 1.0);
+    gj_test_stats st;
     const int W = 8;
     /* No Russian roulette (it is unbiased, but its kills would dominate the variance)
      * and up to 1000 segments: a faceted sphere traps some rays by total internal
@@ -483,7 +320,7 @@ static void furnace(builder *b, const char *what, int spp)
     } else {
         assert_true(worst < 0.01);
     }
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b->s);
 }
@@ -491,23 +328,23 @@ static void furnace(builder *b, const char *what, int spp)
 static void test_furnace_glass_sphere(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "glass sphere furnace");
+    gj_test_builder b;
+    gj_tb_init(&b, "glass sphere furnace");
     double ax[3] = { 0, 0, 1 };
     gj_material g = m_medium(1.5, 1.5, ax);
-    b_sphere(&b, 1.0, b_material(&b, &g));
+    b_sphere(&b, 1.0, gj_tb_material(&b, &g));
     furnace(&b, "glass sphere (n 1.5)", 1024);
 }
 
 static void test_furnace_birefringent_cube(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "birefringent cube furnace");
+    gj_test_builder b;
+    gj_tb_init(&b, "birefringent cube furnace");
     double ax[3] = { 1, 1, 0.3 };   /* optic axis oblique to every face */
     gj_material g = m_medium(1.658, 1.486, ax);   /* calcite-like */
     double lo[3] = { -0.8, -0.8, -0.8 }, hi[3] = { 0.8, 0.8, 0.8 };
-    b_box(&b, lo, hi, b_material(&b, &g));
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &g));
     furnace(&b, "uniaxial cube (calcite-like)", 1024);
 }
 
@@ -519,12 +356,12 @@ static void test_furnace_birefringent_cube(void **state)
 static void test_furnace_overlapping_media(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "overlapping media furnace");
+    gj_test_builder b;
+    gj_tb_init(&b, "overlapping media furnace");
     double ax[3] = { 0, 0, 1 }, c0[3] = { -0.3, 0, 0 }, c1[3] = { 0.45, 0.15, 0.2 };
     gj_material glass = m_medium(1.5, 1.5, ax), water = m_medium(1.333, 1.333, ax);
-    b_sphere_at(&b, c0, 0.8, 0, b_material(&b, &glass));
-    b_sphere_at(&b, c1, 0.55, 0, b_material(&b, &water));
+    b_sphere_at(&b, c0, 0.8, 0, gj_tb_material(&b, &glass));
+    b_sphere_at(&b, c1, 0.55, 0, gj_tb_material(&b, &water));
     furnace(&b, "water half in glass", 1024);
 }
 
@@ -532,12 +369,12 @@ static void test_furnace_overlapping_media(void **state)
  * the water (n 1.333) reaching 0.02 into the wall; the water's priority raised or not. */
 static void glass_of_water_furnace(int water_priority)
 {
-    builder b;
-    b_init(&b, "glass of water furnace");
+    gj_test_builder b;
+    gj_tb_init(&b, "glass of water furnace");
     double ax[3] = { 0, 0, 1 }, c[3] = { 0, 0, 0 };
     gj_material glass = m_medium(1.5, 1.5, ax), water = m_medium(1.333, 1.333, ax);
     water.optics.medium_priority = water_priority;
-    int mg = b_material(&b, &glass), mw = b_material(&b, &water);
+    int mg = gj_tb_material(&b, &glass), mw = gj_tb_material(&b, &water);
     b_sphere_at(&b, c, 1.0, 0, mg);
     b_sphere_at(&b, c, 0.8, 1, mg);
     b_sphere_at(&b, c, 0.82, 0, mw);
@@ -562,23 +399,23 @@ static void test_lower_priority_medium_invisible(void **state)
     const int W = 16;
     double mean[2][16 * 16];
     for (int inner = 0; inner < 2; inner++) {
-        builder b;
-        b_init(&b, inner ? "glass sphere with a lower-priority core" : "glass sphere");
+        gj_test_builder b;
+        gj_tb_init(&b, inner ? "glass sphere with a lower-priority core" : "glass sphere");
         double ax[3] = { 0, 0, 1 }, c[3] = { 0.1, 0, 0 };
         gj_material glass = m_medium(1.5, 1.5, ax), core = m_medium(1.2, 1.2, ax), em = m_emitter();
         glass.optics.medium_priority = 1;
         core.optics.medium_priority = 0;
-        b_sphere(&b, 1.0, b_material(&b, &glass));
-        int mc = b_material(&b, &core);
+        b_sphere(&b, 1.0, gj_tb_material(&b, &glass));
+        int mc = gj_tb_material(&b, &core);
         if (inner) b_sphere_at(&b, c, 0.5, 0, mc);
         double ce[3] = { 1.0, 0, -2 }, ue[3] = { 1.5, 0, 0 }, ve[3] = { 0, 2.5, 0 };   /* faces +z */
-        b_quad(&b, ce, ue, ve, b_material(&b, &em));
-        b_done(&b);
-        gj_camera cam = cam_at(0, 0, 4, 0.7, 1.0);
-        stats st;
+        gj_tb_quad(&b, ce, ue, ve, gj_tb_material(&b, &em));
+        gj_tb_done(&b);
+        gj_camera cam = gj_test_cam_at(0, 0, 4, 0.7, 1.0);
+        gj_test_stats st;
         gj_film *film = render(&b.s, &cam, W, W, 16, 0, 16, 0, &st);
         for (int p = 0; p < W * W; p++) mean[inner][p] = st.s[0][p] / st.n[p];
-        stats_free(&st);
+        gj_test_stats_free(&st);
         gj_film_destroy(film);
         gj_scene_free(&b.s);
     }
@@ -608,8 +445,8 @@ static void test_bsdf_inside_medium_index_matched(void **state)
     const int W = 16, spp = 64;
     double mean[2][16 * 16], var[2][16 * 16];
     for (int inner = 0; inner < 2; inner++) {
-        builder b;
-        b_init(&b, inner ? "glass BSDF sphere in water" : "water sphere");
+        gj_test_builder b;
+        gj_tb_init(&b, inner ? "glass BSDF sphere in water" : "water sphere");
         double ax[3] = { 0, 0, 1 }, c[3] = { -0.1, 0.05, 0.1 };
         gj_material water = m_medium(1.333, 1.333, ax), em = m_emitter(), glass = m_base();
         glass = gj_test_lambert(1.0f);   /* white: the sheet's transmission tint */
@@ -618,21 +455,21 @@ static void test_bsdf_inside_medium_index_matched(void **state)
         glass.roughness = 0.0f;
         glass.specular = 1.0f;
         glass.double_sided = 1;
-        b_sphere(&b, 1.0, b_material(&b, &water));
-        int mg = b_material(&b, &glass);
+        b_sphere(&b, 1.0, gj_tb_material(&b, &water));
+        int mg = gj_tb_material(&b, &glass);
         if (inner) b_sphere_at(&b, c, 0.6, 0, mg);
         double ce[3] = { 1.0, 0, -2 }, ue[3] = { 1.5, 0, 0 }, ve[3] = { 0, 2.5, 0 };   /* faces +z */
-        b_quad(&b, ce, ue, ve, b_material(&b, &em));
-        b_done(&b);
-        gj_camera cam = cam_at(0, 0, 4, 0.7, 1.0);
-        stats st;
+        gj_tb_quad(&b, ce, ue, ve, gj_tb_material(&b, &em));
+        gj_tb_done(&b);
+        gj_camera cam = gj_test_cam_at(0, 0, 4, 0.7, 1.0);
+        gj_test_stats st;
         gj_film *film = render(&b.s, &cam, W, W, spp, 0, 32, 0, &st);
         for (int p = 0; p < W * W; p++) {
             double n = st.n[p], m = st.s[0][p] / n;
             mean[inner][p] = m;
             var[inner][p] = fmax(st.sq[0][p] / n - m * m, 0.0) / n;
         }
-        stats_free(&st);
+        gj_test_stats_free(&st);
         gj_film_destroy(film);
         gj_scene_free(&b.s);
     }
@@ -660,13 +497,13 @@ static void test_bsdf_inside_medium_index_matched(void **state)
 static void test_furnace_double_refraction(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "double refraction furnace");
+    gj_test_builder b;
+    gj_tb_init(&b, "double refraction furnace");
     double ax[3] = { 1, 1, 0.3 };
     gj_material g = m_medium(1.6584, 1.4864, ax);
     g.optics.double_refraction = 1;
     double lo[3] = { -0.8, -0.8, -0.8 }, hi[3] = { 0.8, 0.8, 0.8 };
-    b_box(&b, lo, hi, b_material(&b, &g));
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &g));
     /* 64 pixels: a 4.5 se excursion has a chance of ~4e-4 (the seed is fixed) */
     g_furnace_z = 4.5;
     furnace(&b, "calcite cube, double refraction", 1024);
@@ -682,21 +519,21 @@ static void test_furnace_double_refraction(void **state)
 static void test_double_image_walk_off(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "calcite slab over a line");
+    gj_test_builder b;
+    gj_tb_init(&b, "calcite slab over a line");
     double ax[3] = { 1, 0, 1 };
     gj_material g = m_medium(1.6584, 1.4864, ax), em = m_emitter();
     g.optics.double_refraction = 1;
     double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 0 };
-    b_box(&b, lo, hi, b_material(&b, &g));
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &g));
     double ce[3] = { 0, 0, -1.05 }, ue[3] = { 0.01, 0, 0 }, ve[3] = { 0, 0.5, 0 };   /* faces +z */
-    b_quad(&b, ce, ue, ve, b_material(&b, &em));
-    b_done(&b);
+    gj_tb_quad(&b, ce, ue, ve, gj_tb_material(&b, &em));
+    gj_tb_done(&b);
     const int W = 64, H = 4;
     const double zc = 500.0, half_w = 0.25;   /* the view spans x in [-0.25, 0.25] */
-    gj_camera cam = cam_at(0, 0, zc, 2 * atan(half_w * H / W / zc), (double)W / H);
+    gj_camera cam = gj_test_cam_at(0, 0, zc, 2 * atan(half_w * H / W / zc), (double)W / H);
     g_fixed_lambda = 589.0f;
-    stats st;
+    gj_test_stats st;
     gj_film *film = render(&b.s, &cam, W, H, 256, 0, 16, 0, &st);
     g_fixed_lambda = 0.0f;
     double s0[64] = { 0 }, s1[64] = { 0 };
@@ -728,7 +565,7 @@ static void test_double_image_walk_off(void **state)
      * R 4-6%): between 0.40 and 0.50 of the line's */
     assert_true(wo * pix / 0.02 > 0.40 && wo * pix / 0.02 < 0.50);
     assert_true(we * pix / 0.02 > 0.40 && we * pix / 0.02 < 0.50);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
 }
@@ -736,8 +573,8 @@ static void test_double_image_walk_off(void **state)
 static void test_furnace_wave_plate(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "wave plate furnace");
+    gj_test_builder b;
+    gj_tb_init(&b, "wave plate furnace");
     gj_material r = m_base();
     r.double_sided = 1;
     r.optics.flags = GJ_OPTICS_ELEMENT;
@@ -747,7 +584,7 @@ static void test_furnace_wave_plate(void **state)
     r.optics.element.t_pass = 1.0f;
     r.optics.element.retardance = (float)(M_PI / 2);
     double c[3] = { 0, 0, 0 }, u[3] = { 0.7, 0, 0.3 }, v[3] = { 0, 0.7, 0 };
-    b_quad(&b, c, u, v, b_material(&b, &r));
+    gj_tb_quad(&b, c, u, v, gj_tb_material(&b, &r));
     furnace(&b, "quarter-wave sheet", 64);
 }
 
@@ -762,24 +599,24 @@ static void test_furnace_wave_plate(void **state)
  * its standard error (from the per-pixel sample variances). */
 static double floor_and_emitter(int box, double *se)
 {
-    builder b;
-    b_init(&b, box ? "floor and emitter in an index-1 box" : "floor and emitter");
+    gj_test_builder b;
+    gj_tb_init(&b, box ? "floor and emitter in an index-1 box" : "floor and emitter");
     gj_material fl = m_base(), em = m_emitter();
     fl.base_color[0] = fl.base_color[1] = fl.base_color[2] = 0.8f;
     double ax[3] = { 0, 0, 1 };
     gj_material md = m_medium(1.0, 1.0, ax);
-    int mf = b_material(&b, &fl), me = b_material(&b, &em), mm = b_material(&b, &md);
+    int mf = gj_tb_material(&b, &fl), me = gj_tb_material(&b, &em), mm = gj_tb_material(&b, &md);
     double c0[3] = { 0, 0, 0 }, u[3] = { 1.2, 0, 0 }, v[3] = { 0, 1.2, 0 };
     double ce[3] = { 0.6, 0, 1 }, ue[3] = { 0.3, 0, 0 }, ve[3] = { 0, -0.3, 0 };   /* faces -z */
-    b_quad(&b, c0, u, v, mf);
-    b_quad(&b, ce, ue, ve, me);
+    gj_tb_quad(&b, c0, u, v, mf);
+    gj_tb_quad(&b, ce, ue, ve, me);
     if (box) {
         double lo[3] = { -1.5, -1.5, -0.5 }, hi[3] = { 1.5, 1.5, 1.5 };
-        b_box(&b, lo, hi, mm);
+        gj_tb_box(&b, lo, hi, mm);
     }
-    b_done(&b);
-    gj_camera cam = cam_at(0, 0, 5, 0.5, 1.0);
-    stats st;
+    gj_tb_done(&b);
+    gj_camera cam = gj_test_cam_at(0, 0, 5, 0.5, 1.0);
+    gj_test_stats st;
     const int W = 16;
     gj_film *film = render(&b.s, &cam, W, W, 256, 0, 8, 0, &st);
     double m = 0, var = 0;
@@ -789,7 +626,7 @@ static double floor_and_emitter(int box, double *se)
         var += fmax(st.sq[0][p] / n - mp * mp, 0.0) / n / ((double)W * W * W * W);
     }
     *se = sqrt(var);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
     return m;
@@ -861,21 +698,21 @@ static void test_birefringent_plate_colour(void **state)
      * (z in [0.9, 0.9 + d]) with its optic axis in the plate plane at 45 deg,
      * polarizer along y (z = 1.5); a far camera on the axis (normal incidence). */
     const double d = 0.1, n_o = 1.5, dn = 8e-6;  /* R = d dn = 800 nm: a second-order colour */
-    builder b;
-    b_init(&b, "birefringent plate between crossed polarizers");
+    gj_test_builder b;
+    gj_tb_init(&b, "birefringent plate between crossed polarizers");
     gj_material em = m_emitter(), p1 = m_polarizer(1, 0, 0), p2 = m_polarizer(0, 1, 0);
     double ax[3] = { 1, 1, 0 };
     gj_material plate = m_medium(n_o, n_o + dn, ax);
-    int me = b_material(&b, &em), m1 = b_material(&b, &p1), m2 = b_material(&b, &p2), mp = b_material(&b, &plate);
+    int me = gj_tb_material(&b, &em), m1 = gj_tb_material(&b, &p1), m2 = gj_tb_material(&b, &p2), mp = gj_tb_material(&b, &plate);
     double c0[3] = { 0, 0, 0 }, c1[3] = { 0, 0, 0.5 }, c2[3] = { 0, 0, 1.5 }, u[3] = { 1, 0, 0 }, v[3] = { 0, 1, 0 };
-    b_quad(&b, c0, u, v, me);
-    b_quad(&b, c1, u, v, m1);
-    b_quad(&b, c2, u, v, m2);
+    gj_tb_quad(&b, c0, u, v, me);
+    gj_tb_quad(&b, c1, u, v, m1);
+    gj_tb_quad(&b, c2, u, v, m2);
     double lo[3] = { -0.8, -0.8, 0.9 }, hi[3] = { 0.8, 0.8, 0.9 + d };
-    b_box(&b, lo, hi, mp);
-    b_done(&b);
-    gj_camera cam = cam_at(0, 0, 100, 0.004, 1.0);
-    stats st;
+    gj_tb_box(&b, lo, hi, mp);
+    gj_tb_done(&b);
+    gj_camera cam = gj_test_cam_at(0, 0, 100, 0.004, 1.0);
+    gj_test_stats st;
     const int W = 4;
     gj_film *film = render(&b.s, &cam, W, W, 4096, 0, -1, 0, &st);
     float *xyz = malloc(sizeof(float) * 3 * W * W);
@@ -904,7 +741,7 @@ static void test_birefringent_plate_colour(void **state)
            lab_got[2], lab_want[0], lab_want[1], lab_want[2], de);
     assert_true(de < 2.0);
     free(xyz);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
 }
@@ -948,38 +785,38 @@ static double prism_screen_x(double u, int W, double tan_half_x, double n)
 static void test_prism_dispersion(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "prism");
+    gj_test_builder b;
+    gj_tb_init(&b, "prism");
     gj_material glass = m_medium(1.5, 1.5, (double[3]){ 0, 0, 1 });
     for (int k = 0; k < 3; k++) {
         glass.optics.medium.model[k] = GJ_IOR_SELLMEIER;
         memcpy(glass.optics.medium.coef[k], k_bk7, sizeof(k_bk7));
     }
-    int mg = b_material(&b, &glass);
+    int mg = gj_tb_material(&b, &glass);
     gj_material em = m_emitter();
-    int me = b_material(&b, &em);
+    int me = gj_tb_material(&b, &em);
     /* Prism: cross-section (x, z) (-1,-1), (1,-1), (1,-1-2tan30), extruded over y in [-1, 1]. */
     double zb = -1 - 2 * tan(M_PI / 6);
     double A[3] = { -1, -1, -1 }, B[3] = { 1, -1, -1 }, C[3] = { 1, -1, zb };
     double A2[3] = { -1, 1, -1 }, B2[3] = { 1, 1, -1 }, C2[3] = { 1, 1, zb };
-    b_tri(&b, A, B, B2, mg); b_tri(&b, A, B2, A2, mg);     /* front z = -1, normal +z */
-    b_tri(&b, B, C, C2, mg); b_tri(&b, B, C2, B2, mg);     /* x = 1, normal +x */
-    b_tri(&b, C, A, A2, mg); b_tri(&b, C, A2, C2, mg);     /* hypotenuse, normal (-1/2, 0, -sqrt3/2) */
-    b_tri(&b, A, C, B, mg);                                /* y = -1, normal -y */
-    b_tri(&b, A2, B2, C2, mg);                             /* y = +1, normal +y */
+    gj_tb_tri(&b, A, B, B2, mg); gj_tb_tri(&b, A, B2, A2, mg);     /* front z = -1, normal +z */
+    gj_tb_tri(&b, B, C, C2, mg); gj_tb_tri(&b, B, C2, B2, mg);     /* x = 1, normal +x */
+    gj_tb_tri(&b, C, A, A2, mg); gj_tb_tri(&b, C, A2, C2, mg);     /* hypotenuse, normal (-1/2, 0, -sqrt3/2) */
+    gj_tb_tri(&b, A, C, B, mg);                                /* y = -1, normal -y */
+    gj_tb_tri(&b, A2, B2, C2, mg);                             /* y = +1, normal +y */
     /* Emitting half-plane x > x0 on the screen z = -10, facing +z. */
     const double x0 = 3.0;
     double sc[3] = { x0 + 10, 0, -10 }, su[3] = { 10, 0, 0 }, sv[3] = { 0, 10, 0 };
-    b_quad(&b, sc, su, sv, me);
-    b_done(&b);
+    gj_tb_quad(&b, sc, su, sv, me);
+    gj_tb_done(&b);
     const int W = 128;
     double tan_half_x = tan(1.5 * M_PI / 180);
-    gj_camera cam = cam_at(0, 0, 0, 2 * atan(tan_half_x / W), (double)W);
+    gj_camera cam = gj_test_cam_at(0, 0, 0, 2 * atan(tan_half_x / W), (double)W);
     const double lambdas[3] = { 450.0, 550.0, 650.0 };
     double edge[3];
     for (int k = 0; k < 3; k++) {
         g_fixed_lambda = (float)lambdas[k];
-        stats st;
+        gj_test_stats st;
         gj_film *film = render(&b.s, &cam, W, 1, 2048, 0, 3, 0, &st);
         g_fixed_lambda = 0.0f;
         double n = gj_ior_eval(GJ_IOR_SELLMEIER, k_bk7, lambdas[k]);
@@ -1006,7 +843,7 @@ static void test_prism_dispersion(void **state)
         printf("  prism at %.0f nm (n %.5f): emitter edge at column %.2f, Snell %.2f (lit fraction %.3f)\n", lambdas[k], n,
                dark, lo, plateau);
         assert_true(fabs(dark - lo) < 0.25);
-        stats_free(&st);
+        gj_test_stats_free(&st);
         gj_film_destroy(film);
     }
     /* The test can fail: blue and red are far apart. */
@@ -1022,8 +859,8 @@ static void test_polarized_emitter(void **state)
     /* A backlight emitting light linearly polarized along world y (reference axis
      * y, S1 = 1): seen directly S1/S0 = -1 (sensor frame: S1 > 0 along camera
      * right); behind a polarizer along x it is dark, along y it passes. */
-    builder b;
-    b_init(&b, "polarized emitter");
+    gj_test_builder b;
+    gj_tb_init(&b, "polarized emitter");
     gj_material em = m_emitter();
     em.optics.flags = GJ_OPTICS_EMITTER;
     em.optics.emitter.type = GJ_EMITTER_LINEAR;
@@ -1032,15 +869,15 @@ static void test_polarized_emitter(void **state)
     em.optics.emitter.reference_axis[0] = 0.0f;
     em.optics.emitter.reference_axis[1] = 1.0f;
     gj_material px = m_polarizer(1, 0, 0), py = m_polarizer(0, 1, 0);
-    int me = b_material(&b, &em), mx = b_material(&b, &px), my = b_material(&b, &py);
+    int me = gj_tb_material(&b, &em), mx = gj_tb_material(&b, &px), my = gj_tb_material(&b, &py);
     double c0[3] = { 0, 0, 0 }, u[3] = { 3, 0, 0 }, v[3] = { 0, 3, 0 };
     double cl[3] = { -1, 0, 0.5 }, cr[3] = { 1, 0, 0.5 }, uh[3] = { 0.6, 0, 0 }, vh[3] = { 0, 0.6, 0 };
-    b_quad(&b, c0, u, v, me);
-    b_quad(&b, cl, uh, vh, mx);
-    b_quad(&b, cr, uh, vh, my);
-    b_done(&b);
-    gj_camera cam = cam_at(0, 0, 5, 0.8, 1.0);
-    stats st;
+    gj_tb_quad(&b, c0, u, v, me);
+    gj_tb_quad(&b, cl, uh, vh, mx);
+    gj_tb_quad(&b, cr, uh, vh, my);
+    gj_tb_done(&b);
+    gj_camera cam = gj_test_cam_at(0, 0, 5, 0.8, 1.0);
+    gj_test_stats st;
     const int W = 16;
     gj_film *film = render(&b.s, &cam, W, W, 4, 0, 8, 0, &st);
     /* Pixel rows: the centre row band; columns: left sheet, right sheet, top bare band. */
@@ -1052,7 +889,7 @@ static void test_polarized_emitter(void **state)
     assert_true(fabs(s1 + 1.0) < 1e-2);
     assert_true(sl < 1e-3);
     assert_true(fabs(sr - 1.0) < 1e-2);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
 }

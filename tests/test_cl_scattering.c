@@ -38,6 +38,7 @@
 
 #include "cl/runtime.h"
 #include "common/cl_fixture.h"
+#include "common/render_stats.h"
 #include "common/gltf_writer.h"
 #include "common/kernel_rows.h"
 #include "film/film.h"
@@ -53,183 +54,15 @@ static int g_rr_depth = 5;   /* Russian roulette from this depth (furnaces: none
 static float g_fixed_lambda = 0.0f;
 static int g_no_pol = 0;   /* the scalar build (GJ_NO_POLARIZATION) for the tests that take it */
 
-/* ---- scenes built in memory (as tests/test_cl_polarization.c) ------------- */
+/* ---- rendering with per-pixel statistics (tests/common/render_stats.h) ------ */
 
-typedef struct builder {
-    gj_scene s;
-    size_t cap_v, cap_t;
-} builder;
-
-static void b_init(builder *b, const char *name)
-{
-    memset(b, 0, sizeof(*b));
-    snprintf(b->s.path, sizeof(b->s.path), "<%s>", name);
-}
-
-static int b_material(builder *b, const gj_material *m)
-{
-    b->s.materials = realloc(b->s.materials, (b->s.num_materials + 1) * sizeof(gj_material));
-    b->s.materials[b->s.num_materials] = *m;
-    return (int)b->s.num_materials++;
-}
-
-/* One flat triangle (its own vertices, normal = the winding's). */
-static void b_tri(builder *b, const double p0[3], const double p1[3], const double p2[3], int mat)
-{
-    gj_scene *s = &b->s;
-    if (s->num_vertices + 3 > b->cap_v) {
-        b->cap_v = 2 * b->cap_v + 24;
-        s->positions = realloc(s->positions, b->cap_v * 3 * sizeof(float));
-        s->normals = realloc(s->normals, b->cap_v * 3 * sizeof(float));
-        s->texcoords0 = realloc(s->texcoords0, b->cap_v * 2 * sizeof(float));
-        s->texcoords1 = realloc(s->texcoords1, b->cap_v * 2 * sizeof(float));
-    }
-    if (s->num_triangles + 1 > b->cap_t) {
-        b->cap_t = 2 * b->cap_t + 8;
-        s->indices = realloc(s->indices, b->cap_t * 3 * sizeof(uint32_t));
-        s->tri_material = realloc(s->tri_material, b->cap_t * sizeof(int32_t));
-    }
-    double e1[3], e2[3];
-    for (int k = 0; k < 3; k++) { e1[k] = p1[k] - p0[k]; e2[k] = p2[k] - p0[k]; }
-    double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
-    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    const double *p[3] = { p0, p1, p2 };
-    for (int v = 0; v < 3; v++) {
-        size_t vi = s->num_vertices++;
-        for (int k = 0; k < 3; k++) {
-            s->positions[3 * vi + k] = (float)p[v][k];
-            s->normals[3 * vi + k] = (float)(n[k] / l);
-        }
-        s->texcoords0[2 * vi] = s->texcoords0[2 * vi + 1] = 0.0f;
-        s->texcoords1[2 * vi] = s->texcoords1[2 * vi + 1] = 0.0f;
-        s->indices[3 * s->num_triangles + v] = (uint32_t)vi;
-    }
-    s->tri_material[s->num_triangles++] = mat;
-}
-
-/* A parallelogram c +- u +- v, front face (normal) along u x v. */
-static void b_quad(builder *b, const double c[3], const double u[3], const double v[3], int mat)
-{
-    double q[4][3];
-    for (int k = 0; k < 3; k++) {
-        q[0][k] = c[k] - u[k] - v[k];
-        q[1][k] = c[k] + u[k] - v[k];
-        q[2][k] = c[k] + u[k] + v[k];
-        q[3][k] = c[k] - u[k] + v[k];
-    }
-    b_tri(b, q[0], q[1], q[2], mat);
-    b_tri(b, q[0], q[2], q[3], mat);
-}
-
-/* An axis-aligned box, faces outward. */
-static void b_box(builder *b, const double lo[3], const double hi[3], int mat)
-{
-    double c[3], h[3];
-    for (int k = 0; k < 3; k++) { c[k] = 0.5 * (lo[k] + hi[k]); h[k] = 0.5 * (hi[k] - lo[k]); }
-    for (int ax = 0; ax < 3; ax++)
-        for (int sg = -1; sg <= 1; sg += 2) {
-            int a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
-            double fc[3] = { c[0], c[1], c[2] }, u[3] = { 0, 0, 0 }, v[3] = { 0, 0, 0 };
-            fc[ax] += sg * h[ax];
-            u[a1] = h[a1];
-            v[a2] = sg * h[a2];   /* u x v along +-ax */
-            b_quad(b, fc, u, v, mat);
-        }
-}
-
-static void b_done(builder *b)
-{
-    gj_scene_compute_bounds(&b->s);
-    gj_scene_update_emissive(&b->s);
-}
-
-
-
-static gj_camera cam_at(double x, double y, double z, double yfov, double aspect)
-{
-    gj_camera c;
-    memset(&c, 0, sizeof(c));
-    for (int k = 0; k < 16; k++) c.to_world[k] = (k % 5 == 0) ? 1.0f : 0.0f;
-    c.to_world[12] = (float)x;
-    c.to_world[13] = (float)y;
-    c.to_world[14] = (float)z;
-    c.yfov = (float)yfov;
-    c.aspect = (float)aspect;
-    return c;
-}
-
-/* ---- rendering with per-pixel statistics --------------------------------- */
-
-/* Per pixel: sums of S_j / Le(lambda) (Le: the white (1,1,1) emission every test
- * uses), of (S0/Le)^2, the sample count and the count of samples with S0 > 0. */
-typedef struct stats {
-    int w, h;
-    double *s[4], *sq[4];
-    uint32_t *n, *lit;
-    float le_f, le_c[3];
-    int bad, dbg;
-    long hist[6];
-} stats;
-
-static void on_samples(const gj_spectral_sample *smp, size_t n, void *user)
-{
-    stats *st = user;
-    for (size_t i = 0; i < n; i++) {
-        uint32_t p = smp[i].pixel;
-        if (p >= (uint32_t)(st->w * st->h) || !isfinite(smp[i].stokes[0])) { st->bad++; continue; }
-        double le = gj_emission_eval(st->le_f, st->le_c, smp[i].lambda);
-        for (int j = 0; j < 4; j++) st->s[j][p] += smp[i].stokes[j] / le;
-        for (int j = 0; j < 4; j++) st->sq[j][p] += (smp[i].stokes[j] / le) * (smp[i].stokes[j] / le);
-        st->n[p]++;
-        if (smp[i].stokes[0] > 0.0f) st->lit[p]++;
-        if (getenv("GJPT_TEST_VERBOSE")) {
-            double r = smp[i].stokes[0] / le;
-            int bin = r < 0.01 ? 0 : r < 0.9 ? 1 : r < 1.02 ? 2 : r < 1.1 ? 3 : r < 2 ? 4 : 5;
-            st->hist[bin]++;
-        }
-    }
-}
-
-static void stats_free(stats *st)
-{
-    for (int j = 0; j < 4; j++) { free(st->s[j]); free(st->sq[j]); } free(st->n); free(st->lit);
-}
-
-/* Renders scene s; env_white: a uniform white environment. Returns the film (the caller frees). */
+/* Renders scene s with this file's settings (g_rr_depth, g_fixed_lambda); env_white: a uniform
+ * white environment. Returns the film (the caller frees it and the stats). */
 static gj_film *render(const gj_scene *s, const gj_camera *cam, int w, int h, int spp, int env_white,
-                       int max_depth, int no_pol, stats *st)
+                       int max_depth, int no_pol, gj_test_stats *st)
 {
-    memset(st, 0, sizeof(*st));
-    st->w = w;
-    st->h = h;
-    for (int j = 0; j < 4; j++) {
-        st->s[j] = calloc((size_t)w * h, sizeof(double));
-        st->sq[j] = calloc((size_t)w * h, sizeof(double));
-    }
-    st->n = calloc((size_t)w * h, sizeof(uint32_t));
-    st->lit = calloc((size_t)w * h, sizeof(uint32_t));
-    float white[3] = { 1.0f, 1.0f, 1.0f };
-    assert_int_equal(gj_emission_params(white, &st->le_f, st->le_c), 0);
-    gj_render_options o = gj_test_render_options(w, h, spp, max_depth, cam);
-    o.rr_depth = g_rr_depth;
-    o.no_polarization = no_pol;
-    o.fixed_lambda = g_fixed_lambda;
-    if (env_white) {
-        o.env.type = GJ_ENV_UNIFORM;
-        o.env.color[0] = o.env.color[1] = o.env.color[2] = 1.0f;
-    }
-    o.on_samples = on_samples;
-    o.user = st;
-    char err[1024] = "";
-    gj_film *film = gj_film_create(w, h, err, sizeof(err));
-    assert_non_null(film);
-    gj_render_stats rs;
-    int rc = gj_render(&g_cl, s, &o, film, &rs, NULL, err, sizeof(err));
-    if (rc) fprintf(stderr, "render %s failed: %s\n", s->path, err);
-    assert_int_equal(rc, 0);
-    assert_int_equal(st->bad, 0);
-    assert_int_equal((int)rs.nonfinite, 0);
-    return film;
+    gj_test_stats_options opt = { g_rr_depth, no_pol, g_fixed_lambda };
+    return gj_test_render_stats(s, cam, w, h, spp, env_white, max_depth, &opt, st);
 }
 
 static gj_material m_base(void) { return gj_test_lambert(0.0f); }
@@ -265,7 +98,7 @@ static gj_material m_scatter(double n, double kappa, double sigma_s, int phase, 
     return m;
 }
 
-static void add_directional(builder *b, double dx, double dy, double dz, double lux)
+static void add_directional(gj_test_builder *b, double dx, double dy, double dz, double lux)
 {
     gj_scene *s = &b->s;
     s->lights = realloc(s->lights, (s->num_lights + 1) * sizeof(gj_light));
@@ -283,7 +116,7 @@ static void add_directional(builder *b, double dx, double dy, double dz, double 
 /* A camera at `at` + dist * c looking along -c (c unit, in the xz plane), +y up. */
 static gj_camera cam_xz(const double c[3], double dist, double yfov)
 {
-    gj_camera cam = cam_at(dist * c[0], dist * c[1], dist * c[2], yfov, 1.0);
+    gj_camera cam = gj_test_cam_at(dist * c[0], dist * c[1], dist * c[2], yfov, 1.0);
     /* columns: right = y x c = (c_z, 0, -c_x), up = y, back = c */
     cam.to_world[0] = (float)c[2]; cam.to_world[1] = 0.0f; cam.to_world[2] = (float)-c[0];
     cam.to_world[4] = 0.0f; cam.to_world[5] = 1.0f; cam.to_world[6] = 0.0f;
@@ -292,7 +125,7 @@ static gj_camera cam_xz(const double c[3], double dist, double yfov)
 }
 
 /* Image means of S0..S3 (per-sample values / Le) and the standard error of S0's mean. */
-static void image_means(const stats *st, double m[4], double *se0, double *var_mean)
+static void image_means(const gj_test_stats *st, double m[4], double *se0, double *var_mean)
 {
     int np = st->w * st->h;
     double var = 0.0, vm = 0.0;
@@ -513,17 +346,17 @@ static void test_dipole_sampling(void **state)
  * analytic ratios, so the test is nearly noise-free. */
 static void rayleigh_dolp(double theta_deg, double *dolp, double *s1n, double *s2n)
 {
-    builder b;
-    b_init(&b, "rayleigh single scattering");
+    gj_test_builder b;
+    gj_tb_init(&b, "rayleigh single scattering");
     gj_material md = m_scatter(1.0, 0.0, 0.5, GJ_PHASE_RAYLEIGH, 0.0);
     double lo[3] = { -0.5, -0.5, -0.5 }, hi[3] = { 0.5, 0.5, 0.5 };
-    b_box(&b, lo, hi, b_material(&b, &md));
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &md));
     add_directional(&b, -1, 0, 0, 1.0);
-    b_done(&b);
+    gj_tb_done(&b);
     double th = theta_deg * M_PI / 180.0;
     double c[3] = { -cos(th), 0.0, sin(th) };
     gj_camera cam = cam_xz(c, 6.0, 0.02);
-    stats st;
+    gj_test_stats st;
     const int W = 8;
     gj_film *film = render(&b.s, &cam, W, W, 64, 0, 4, 0, &st);
     double m[4], se;
@@ -531,7 +364,7 @@ static void rayleigh_dolp(double theta_deg, double *dolp, double *s1n, double *s
     *dolp = sqrt(m[1] * m[1] + m[2] * m[2] + m[3] * m[3]) / m[0];
     *s1n = m[1] / m[0];
     *s2n = m[2] / m[0];
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
 }
@@ -557,14 +390,14 @@ static void test_rayleigh_polarization(void **state)
 
 static void furnace(int phase, double g, const char *name)
 {
-    builder b;
-    b_init(&b, "scattering furnace");
+    gj_test_builder b;
+    gj_tb_init(&b, "scattering furnace");
     gj_material md = m_scatter(1.0, 0.0, 3.0, phase, g);   /* optical depth 3 across the box */
     double lo[3] = { -0.5, -0.5, -0.5 }, hi[3] = { 0.5, 0.5, 0.5 };
-    b_box(&b, lo, hi, b_material(&b, &md));
-    b_done(&b);
-    gj_camera cam = cam_at(0, 0, 3, 0.5, 1.0);
-    stats st;
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &md));
+    gj_tb_done(&b);
+    gj_camera cam = gj_test_cam_at(0, 0, 3, 0.5, 1.0);
+    gj_test_stats st;
     const int W = 8;
     g_rr_depth = 1000;
     gj_film *film = render(&b.s, &cam, W, W, 256, 1, 1000, g_no_pol, &st);
@@ -587,7 +420,7 @@ static void furnace(int phase, double g, const char *name)
      * Rayleigh the dipole pattern of the path's state keeps w ||T P||^2 / 2 at 1 (the
      * polarization of a single sample is not 0; its mean is, within 5 se) */
     assert_true(worst < 1e-4);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
 }
@@ -605,12 +438,12 @@ static void test_furnace_hg(void **state) { (void)state; furnace(GJ_PHASE_HG, 0.
  * pixel within 5. */
 static void emitting_furnace(int phase, double g, const char *name)
 {
-    builder b;
-    b_init(&b, "emitting furnace");
+    gj_test_builder b;
+    gj_tb_init(&b, "emitting furnace");
     gj_material md = m_scatter(1.0, 0.0, 3.0, phase, g), em = m_emitter();
     double lo[3] = { -0.7, -0.7, -0.7 }, hi[3] = { 0.7, 0.7, 0.7 };
-    b_box(&b, lo, hi, b_material(&b, &md));
-    int me = b_material(&b, &em);
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &md));
+    int me = gj_tb_material(&b, &em);
     for (int ax = 0; ax < 3; ax++)
         for (int sg = -1; sg <= 1; sg += 2) {   /* the faces of [-3, 3]^3, normals inward */
             int a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
@@ -618,11 +451,11 @@ static void emitting_furnace(int phase, double g, const char *name)
             fc[ax] = 3.0 * sg;
             u[a1] = 3.0;
             v[a2] = -3.0 * sg;
-            b_quad(&b, fc, u, v, me);
+            gj_tb_quad(&b, fc, u, v, me);
         }
-    b_done(&b);
-    gj_camera cam = cam_at(0, 0, 2.5, 0.6, 1.0);
-    stats st;
+    gj_tb_done(&b);
+    gj_camera cam = gj_test_cam_at(0, 0, 2.5, 0.6, 1.0);
+    gj_test_stats st;
     const int W = 8;
     g_rr_depth = 1000;
     gj_film *film = render(&b.s, &cam, W, W, 256, 0, 1000, 0, &st);
@@ -637,7 +470,7 @@ static void emitting_furnace(int phase, double g, const char *name)
            se, fabs(m[0] - 1) / se, worst);
     assert_true(fabs(m[0] - 1.0) < 4 * se);
     assert_true(worst < 5.0);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
 }
@@ -665,17 +498,17 @@ static double kappa_of(double sigma_a) { return sigma_a * 550e-9 / (4 * M_PI); }
 static void test_beer_lambert_paths(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "slab over emitter");
+    gj_test_builder b;
+    gj_tb_init(&b, "slab over emitter");
     gj_material md = m_scatter(1.0, kappa_of(k_sigma_a), k_sigma_s, GJ_PHASE_HG, 0.3);
     gj_material em = m_emitter();
     double lo[3] = { -1, -1, 0 }, hi[3] = { 1, 1, k_slab_d };
-    b_box(&b, lo, hi, b_material(&b, &md));
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &md));
     double ce[3] = { 0, 0, -0.5 }, ue[3] = { 1.5, 0, 0 }, ve[3] = { 0, 1.5, 0 };
-    b_quad(&b, ce, ue, ve, b_material(&b, &em));
-    b_done(&b);
-    gj_camera cam = cam_at(0, 0, 3, 0.2, 1.0);
-    stats st;
+    gj_tb_quad(&b, ce, ue, ve, gj_tb_material(&b, &em));
+    gj_tb_done(&b);
+    gj_camera cam = gj_test_cam_at(0, 0, 3, 0.2, 1.0);
+    gj_test_stats st;
     g_fixed_lambda = 550.0f;
     gj_film *film = render(&b.s, &cam, 8, 8, 512, 0, 3, g_no_pol, &st);
     g_fixed_lambda = 0.0f;
@@ -694,7 +527,7 @@ static void test_beer_lambert_paths(void **state)
     printf("  Beer-Lambert, paths: unscattered transmittance %.5f (se %.5f), exp(-sigma_t d / cos) %.5f (%.1f se)\n",
            m[0], se, expect, fabs(m[0] - expect) / se);
     assert_true(fabs(m[0] - expect) < 4 * se + 2e-4);   /* 2e-4: the pixel-centre cosines */
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
 }
@@ -709,24 +542,24 @@ static void test_beer_lambert_paths(void **state)
 static void test_beer_lambert_shadow_rays(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "floor under a slab");
+    gj_test_builder b;
+    gj_tb_init(&b, "floor under a slab");
     gj_material md = m_scatter(1.0, kappa_of(k_sigma_a), k_sigma_s, GJ_PHASE_RAYLEIGH, 0.0);
     gj_material fl = m_base();
     fl.base_color[0] = fl.base_color[1] = fl.base_color[2] = 0.8f;
     double lo[3] = { -20, -20, 0.5 }, hi[3] = { 20, 20, 0.5 + k_slab_d };
-    b_box(&b, lo, hi, b_material(&b, &md));
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &md));
     double c0[3] = { 0, 0, 0 }, u[3] = { 10, 0, 0 }, v[3] = { 0, 10, 0 };
-    b_quad(&b, c0, u, v, b_material(&b, &fl));
+    gj_tb_quad(&b, c0, u, v, gj_tb_material(&b, &fl));
     add_directional(&b, 0, 0, -1, 1.0);
-    b_done(&b);
+    gj_tb_done(&b);
     double c[3] = { 0.0, 0.0, 0.0 };
-    gj_camera cam = cam_at(0, 0, 0.3, 0.1, 1.0);
+    gj_camera cam = gj_test_cam_at(0, 0, 0.3, 0.1, 1.0);
     /* looking down at 45 degrees toward -z, +x: rotate about y */
     c[0] = -sqrt(0.5), c[2] = sqrt(0.5);
     gj_camera rot = cam_xz(c, 0.0, 0.1);
     for (int k = 0; k < 12; k++) cam.to_world[k] = rot.to_world[k];
-    stats st;
+    gj_test_stats st;
     g_fixed_lambda = 550.0f;
     gj_film *film = render(&b.s, &cam, 8, 8, 16, 0, 4, g_no_pol, &st);
     g_fixed_lambda = 0.0f;
@@ -738,7 +571,7 @@ static void test_beer_lambert_shadow_rays(void **state)
     /* 1e-3: the Jakob-Hanika uplift of grey 0.8 is 0.8 to ~5e-4 at 550 nm (measured 5.2e-4
      * here; the transmittance in float is good to ~1e-6) */
     assert_true(fabs(m[0] / expect - 1) < 1e-3);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
 }
@@ -762,28 +595,28 @@ static void test_scalar_build(void **state)
  * Returns the image mean of S0/Le, its standard error and the mean per-sample variance. */
 static double lamp_in_box(int box, double n_box, double *se, double *var)
 {
-    builder b;
-    b_init(&b, "lamp in a box");
+    gj_test_builder b;
+    gj_tb_init(&b, "lamp in a box");
     gj_material fl = m_base(), em = m_emitter();
     fl.base_color[0] = fl.base_color[1] = fl.base_color[2] = 0.8f;
     gj_material md = m_scatter(n_box, 0.0, 0.0, GJ_PHASE_ISOTROPIC, 0.0);
-    int mf = b_material(&b, &fl), me = b_material(&b, &em), mm = b_material(&b, &md);
+    int mf = gj_tb_material(&b, &fl), me = gj_tb_material(&b, &em), mm = gj_tb_material(&b, &md);
     double c0[3] = { 0, 0, 0 }, u[3] = { 1.2, 0, 0 }, v[3] = { 0, 1.2, 0 };
     double ce[3] = { 0.6, 0, 1 }, ue[3] = { 0.3, 0, 0 }, ve[3] = { 0, -0.3, 0 };   /* faces -z */
-    b_quad(&b, c0, u, v, mf);
-    b_quad(&b, ce, ue, ve, me);
+    gj_tb_quad(&b, c0, u, v, mf);
+    gj_tb_quad(&b, ce, ue, ve, me);
     if (box) {
         double lo[3] = { 0.0, -0.6, 0.5 }, hi[3] = { 1.2, 0.6, 1.5 };
-        b_box(&b, lo, hi, mm);
+        gj_tb_box(&b, lo, hi, mm);
     }
-    b_done(&b);
-    gj_camera cam = cam_at(0, 0, 5, 0.5, 1.0);
-    stats st;
+    gj_tb_done(&b);
+    gj_camera cam = gj_test_cam_at(0, 0, 5, 0.5, 1.0);
+    gj_test_stats st;
     const int W = 16;
     gj_film *film = render(&b.s, &cam, W, W, 128, 0, 8, 0, &st);
     double m[4];
     image_means(&st, m, se, var);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
     return m[0];
