@@ -57,6 +57,10 @@ tally() {   # rc, label
     elif [ "$1" -eq 77 ]; then skipped=$((skipped+1))
     else failed=$((failed+1)); failed_names+=("$2"); fi
 }
+# The kernel tests that stop a child render after a delay (a signal at 2.5 s, a time limit) run
+# on one implementation at a time even so: the other's run beside it would slow the child's
+# start towards its delay.
+alone=" test_cl_cli test_cl_split_and_resume "
 logdir=$(mktemp -d)
 trap 'rm -rf "$logdir"' EXIT
 run_devices_at_once() {   # binary: its run on each implementation, $jobs at a time, logs in order
@@ -85,7 +89,9 @@ for t in "$@"; do
     case "$(basename "$t")" in
     test_every_exr_opens.py) last+=("$t") ;;
     test_cl_*)
-        if [ "$jobs" -gt 1 ] && [ ${#devices[@]} -gt 1 ]; then run_devices_at_once "$t"; continue; fi
+        if [ "$jobs" -gt 1 ] && [ ${#devices[@]} -gt 1 ] && [[ "$alone" != *" $(basename "$t") "* ]]; then
+            run_devices_at_once "$t"; continue
+        fi
         for k in "${!devices[@]}"; do
             GJPT_DEVICE=${devices[$k]} run_one "$t" "$t on ${device_names[$k]}"
         done ;;
