@@ -7,24 +7,27 @@
 # refuses fails here, not on a user's GPU.
 #   tools/gpu_compile_check.sh PTXAS     exit 0 when everything compiles, 1 otherwise
 # What is compiled (each build costs 10-60 s of CPU; two run at a time):
-#   - every program (file) for all three targets, in its first configuration below; its other
-#     configurations (the -D variants that change code paths) for sm_90 and gfx90a only: gfx1030
-#     is the same AMDGPU back end as gfx90a (wave32 instead of wave64), so a variant it alone
-#     refused would be a back-end bug, not our code;
+#   - every configuration below (the -D variants that change code paths) for sm_90 and gfx90a;
+#   - gfx1030 too for the first configuration of each program of kernels/ (the render program,
+#     the trace kernel): gfx1030 is the same AMDGPU back end as gfx90a (wave32 instead of
+#     wave64), so a variant or a test kernel (tests/kernels: small wrappers of the kernels/
+#     headers that the render program compiles for gfx1030 as well) that it alone refused would be
+#     a back-end bug, not our code;
 #   - no build that another already contains: -DGJ_AOV_STAGE only appends the AOV kernel to the
 #     render program (kernels/stages/render.cl), every other kernel the same code, so
 #     "-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY" is inside "... -DGJ_AOV_STAGE" and the CPU
 #     variant "" inside "-DGJ_AOV_STAGE";
 #   - none that the caller compiled already for all three targets: GPU_CHECK_COVERED, lines
 #     "program|options" (tools/occupancy.sh names the render builds it measured).
+# 56 builds alone, 51 under make occupancy (87 before these rules).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ptxas=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # program | build options, as the host passes them on a GPU (gjm eval's lane programs, width 16,
-# are built on CPU devices only: host/tools/gjm/eval.h). The first line of a program is built
-# for every target.
+# are built on CPU devices only: host/tools/gjm/eval.h). The first line of a program of
+# kernels/ is built for gfx1030 too.
 configs=$(cat <<'LIST'
 kernels/stages/render.cl|-DGJ_TARGET_GPU
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_NO_MEDIA
@@ -70,7 +73,8 @@ compile() {   # index program options target
             --rocm-device-lib-path=/usr/lib/x86_64-linux-gnu/amdgcn/bitcode -c "$prog" -o "$tmp/$i.$target.o" \
             >"$log" 2>&1 ;;
     esac
-    if [ $? -eq 0 ]; then echo "ok    $target $prog $opts"; else echo "FAIL  $target $prog $opts"; sed 's/^/      /' "$log" | head -20; fi
+    if [ $? -eq 0 ]; then echo "ok    $target $prog $opts"
+    else echo "FAIL  $target $prog $opts"; { echo "FAIL  $target $prog $opts:"; sed 's/^/      /' "$log" | head -20; } >"$tmp/$i.$target.fail"; fi
 }
 export -f compile
 export tmp ptxas
@@ -79,7 +83,8 @@ covered=${GPU_CHECK_COVERED:-}
 seen=" " i=0 skipped=0
 while IFS='|' read -r prog opts; do
     [ -n "$prog" ] || continue
-    case "$seen" in *" $prog "*) targets="sm_90 gfx90a" ;; *) targets="sm_90 gfx90a gfx1030"; seen="$seen$prog " ;; esac
+    targets="sm_90 gfx90a"
+    case "$seen" in *" $prog "*) ;; *) seen="$seen$prog "; case $prog in kernels/*) targets="sm_90 gfx90a gfx1030" ;; esac ;; esac
     if grep -qxF "$prog|$opts" <<<"$covered"; then skipped=$((skipped + 1)); continue; fi
     for target in $targets; do echo "$i|$prog|$opts|$target"; done
     i=$((i + 1))
@@ -87,6 +92,7 @@ done <<<"$configs" >"$tmp/jobs"
 COMMON="$common_str" xargs -P 2 -I{} bash -c 'IFS="|" read -r i p o t <<<"{}"; common=($COMMON); compile "$i" "$p" "$o" "$t"' \
     <"$tmp/jobs" >"$tmp/report"
 sort -k3,3 -k2,2 "$tmp/report"
+cat "$tmp"/*.fail 2>/dev/null   # the failed builds' messages, after the sorted list
 fails=$(grep -c '^FAIL' "$tmp/report")
 total=$(grep -c '^\(ok\|FAIL\)' "$tmp/report")
 covered_note=""
