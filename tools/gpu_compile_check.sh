@@ -16,10 +16,8 @@
 #   - no build that another already contains: -DGJ_AOV_STAGE only appends the AOV kernel to the
 #     render program (kernels/stages/render.cl), every other kernel the same code, so
 #     "-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY" is inside "... -DGJ_AOV_STAGE" and the CPU
-#     variant "" inside "-DGJ_AOV_STAGE";
-#   - none that the caller compiled already for all three targets: GPU_CHECK_COVERED, lines
-#     "program|options" (tools/occupancy.sh names the render builds it measured).
-# 56 builds alone, 51 under make occupancy (87 before these rules).
+#     variant "" inside "-DGJ_AOV_STAGE".
+# 56 builds (87 before these rules).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ptxas=$1
@@ -79,13 +77,11 @@ compile() {   # index program options target
 export -f compile
 export tmp ptxas
 common_str="${common[*]}"
-covered=${GPU_CHECK_COVERED:-}
-seen=" " i=0 skipped=0
+seen=" " i=0
 while IFS='|' read -r prog opts; do
     [ -n "$prog" ] || continue
     targets="sm_90 gfx90a"
     case "$seen" in *" $prog "*) ;; *) seen="$seen$prog "; case $prog in kernels/*) targets="sm_90 gfx90a gfx1030" ;; esac ;; esac
-    if grep -qxF "$prog|$opts" <<<"$covered"; then skipped=$((skipped + 1)); continue; fi
     for target in $targets; do echo "$i|$prog|$opts|$target"; done
     i=$((i + 1))
 done <<<"$configs" >"$tmp/jobs"
@@ -95,7 +91,5 @@ sort -k3,3 -k2,2 "$tmp/report"
 cat "$tmp"/*.fail 2>/dev/null   # the failed builds' messages, after the sorted list
 fails=$(grep -c '^FAIL' "$tmp/report")
 total=$(grep -c '^\(ok\|FAIL\)' "$tmp/report")
-covered_note=""
-[ "$skipped" -gt 0 ] && covered_note=" ($skipped configurations compiled by the caller for all three)"
-echo "gpu compile check: $((total - fails)) of $total program builds compile for sm_90, gfx90a and gfx1030$covered_note"
+echo "gpu compile check: $((total - fails)) of $total program builds compile for sm_90, gfx90a and gfx1030"
 [ "$fails" -eq 0 ]

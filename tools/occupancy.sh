@@ -111,9 +111,5 @@ for k in $stages; do
 done
 [ -n "$json" ] && printf '\n}\n' >>"$json"
 echo "NVIDIA: ptxas --maxrregcount (the host's -cl-nv-maxrregcount) for gj_shade ${nv_cap:-none}, gj_shadow_walk ${nv_cap_walk:-none};${spills:- no spills}"
-# every kernel program of the project, test kernels included, must compile for the GPUs (less
-# the two render builds measured above, when they are the source tree's: GPU_CHECK_COVERED)
-covered=""
-[ "$kdir" = "$PWD/kernels" ] && covered="kernels/stages/render.cl|${gpu_opts[*]} -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
-kernels/stages/render.cl|${gpu_opts[*]}"
-GPU_CHECK_COVERED=$covered bash tools/gpu_compile_check.sh "$ptxas"
+# every kernel program of the project, test kernels included, must compile for the GPUs
+bash tools/gpu_compile_check.sh "$ptxas"
