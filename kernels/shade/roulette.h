@@ -11,12 +11,27 @@
 #include "shade/medium.h"
 
 /* Russian roulette after a non-diffuse scattering starts no earlier than this depth. */
+#ifndef GJ_RR_DEPTH_GLOSSY
 #define GJ_RR_DEPTH_GLOSSY 5
+#endif
+
+/* The policy (bench/chroma.md, "Russian roulette policies"): 0 survival min(est, 0.95) from
+ * rr_depth after a diffuse vertex, from max(rr_depth, GJ_RR_DEPTH_GLOSSY) after others;
+ * 1 survival min(est, 1) from rr_depth after any vertex, no roulette while est >= 1
+ * (pbrt-v4's rule; est already has the eta^2 correction below); 2 the depths of 0 with the
+ * survival of 1; 3 survival min(sqrt(est), 1) from rr_depth after any vertex (Cycles). */
+#ifndef GJ_RR_POLICY
+#define GJ_RR_POLICY 0
+#endif
 
 GJ_FORCE_INLINE void gj_shade_roulette(const gj_scene_data *sd, gj_shade_path *pt, gj_shade_scatter *sc)
 {
     int rr_depth = sd->fr->rr_depth;
+#if GJ_RR_POLICY == 1 || GJ_RR_POLICY == 3
+    if (!(sc->alive && pt->depth >= rr_depth)) return;
+#else
     if (!(sc->alive && pt->depth >= (sc->diffuse_vertex ? rr_depth : max(rr_depth, GJ_RR_DEPTH_GLOSSY)))) return;
+#endif
     float est = sc->w * ((pt->flags & GJ_PATH_DEPOLARIZED) ? gj_get_stokes(pt->ps).x : 1.0f);
     if (!(pt->flags & GJ_PATH_T_IDENTITY)) {
         cmat3 T = gj_get_T(pt->ps);
@@ -36,7 +51,15 @@ GJ_FORCE_INLINE void gj_shade_roulette(const gj_scene_data *sd, gj_shade_path *p
         float n_in = gj_shade_medium_index(sd, gj_get_med_stack(pt->ps, pt->med_depth - 1), pt->lambda).x;
         est *= n_in * n_in;
     }
+#if GJ_RR_POLICY == 0
     float q = fmin(est, 0.95f);
+#else
+#if GJ_RR_POLICY == 3
+    est = sqrt(est);
+#endif
+    if (!(est < 1.0f)) return;   /* no roulette while the throughput is >= 1 */
+    float q = est;
+#endif
     /* the path's first roulette takes the camera net's number (sampling/rng.h) */
     int joint = GJ_DIM_JOINT != 0u && !(pt->flags & GJ_PATH_JOINT_RR_USED);
     float u = joint ? gj_rng_joint_rr(pt->rng) : gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_RR));
