@@ -8,7 +8,8 @@ luminance Y, chroma), and from the render's profile (--profile-json) the work pe
   segments/sample  intersect work-items (camera + extension rays) per camera sample
   rays/sample      segments + shadow rays (next-event visibility tests) per camera sample
 
-Efficiency = 1 / (variance x rays/sample) (higher is better), for a renderer whose cost is
+Efficiency = 1 / (variance x rays/sample) (higher is better; also by segments alone, the
+shade work-items, most of the time on a CPU), for a renderer whose cost is
 its rays: the time to a given RMSE is proportional to variance x time per sample. Printed
 relative to the first policy. A policy is NAME=RENDER_ARGS[;CL_OPTIONS], e.g.
 'T2=--rr-depth 2;-DGJ_RR_POLICY=1' (CL_OPTIONS go to GJPT_CL_OPTIONS).
@@ -97,8 +98,9 @@ def report(results):
         ref = rs[names[0]]
         print('\n%s: per-sample variance (pairs: %s), work per sample, efficiency 1/(var x rays) relative to %s'
               % (scene, ', '.join('seeds %d/%d' % (2 * k + 1, 2 * k + 2) for k in range(len(ref['pairs']))), names[0]))
-        print('%-6s %10s %10s %10s %8s %8s   %-22s %-22s %-22s' % ('policy', 'var RGB', 'var Y', 'var chroma', 'segs/s',
-                                                                   'rays/s', 'eff RGB (per pair)', 'eff Y', 'eff chroma'))
+        print('%-6s %10s %10s %10s %8s %8s   %-22s %-22s %-22s %s' % ('policy', 'var RGB', 'var Y', 'var chroma', 'segs/s',
+                                                                      'rays/s', 'eff RGB (per pair)', 'eff Y', 'eff chroma',
+                                                                      'eff RGB by segments'))
         for n in names:
             r = rs[n]
             line = '%-6s' % n
@@ -109,6 +111,9 @@ def report(results):
                 e = [(ref['rays_per_sample'] * pr[key]) / (r['rays_per_sample'] * p[key])
                      for p, pr in zip(r['pairs'], ref['pairs'])]
                 line += ' %-22s' % ('%.3f (%s)' % (np.exp(np.mean(np.log(e))), ' '.join('%.2f' % x for x in e)))
+            e = [(ref['segments_per_sample'] * pr['var_rgb']) / (r['segments_per_sample'] * p['var_rgb'])
+                 for p, pr in zip(r['pairs'], ref['pairs'])]
+            line += ' %.3f' % np.exp(np.mean(np.log(e)))
             print(line)
 
 
