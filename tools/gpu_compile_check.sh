@@ -26,6 +26,7 @@ kernels/stages/trace.cl|-DGJ_TARGET_GPU
 kernels/stages/trace.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION
 kernels/stages/trace.cl|
 tests/kernels/aniso_eval.cl|
+tests/kernels/biaxial_eval.cl|
 tests/kernels/bsdf_eval.cl|
 tests/kernels/bsdf_layers.cl|
 tests/kernels/bvh_bench.cl|
