@@ -360,18 +360,18 @@ static void test_biaxial_principal_cut(void **state)
 static void test_biaxial_conical(void **state)
 {
     (void)state;
-    enum { NC = 40 };
+    enum { NC = 56 };
     bxrow rows[NC];
     double offs[NC];
     int n = 0;
     for (int c = 0; c < 2; c++)
         for (int t = 0; t < 4; t++)
-            for (int o = 0; o < 5; o++) {
+            for (int o = 0; o < 7; o++) {
                 double nx = c ? 1.530 : 1.50, ny = c ? 1.681 : 1.60, nz = c ? 1.686 : 1.75;
                 double V = atan(sqrt((1 / (nx * nx) - 1 / (ny * ny)) / (1 / (ny * ny) - 1 / (nz * nz))));
                 double th_i = t * 20.0 * M_PI / 180;   /* incidence in the x-z plane */
                 double th_c = asin(sin(th_i) / ny);    /* the internal wave normal, from -z */
-                double off = o == 0 ? 0 : 1e-5 * pow(10, o - 1) * ((o & 1) ? 1 : -1);
+                double off = o == 0 ? 0 : 1e-7 * pow(10, o - 1) * ((o & 1) ? 1 : -1);
                 offs[n] = off;
                 /* the crystal: principal frame rotated about y so that the binormal (sin V, 0, cos V)
                  * goes to the internal wave normal (sin th_c, 0, -cos th_c) (plus off) */
@@ -401,7 +401,7 @@ static void test_biaxial_conical(void **state)
     for (int dbl = 0; dbl < 2; dbl++) {
         if (!g.prog[dbl]) continue;
         double *out = gj_rows_run(&g, dbl, "eval_biaxial", NULL, in, n, BX_IN, BX_OUT);
-        double w_axis = 0, w_energy_axis = 0, w_energy_near[4] = { 0 }, cone = 0;
+        double w_axis = 0, w_energy_axis = 0, w_energy_near[6] = { 0 }, cone = 0;
         for (int i = 0; i < n; i++) {
             const double *o = out + BX_OUT * i;
             for (int k = 0; k < BX_OUT; k++) assert_true(isfinite(o[k]));
@@ -415,18 +415,18 @@ static void test_biaxial_conical(void **state)
                 w_energy_axis = fmax(w_energy_axis, we);
                 cone = fmax(cone, acos(fmin(1, dot3(o + 9, o + 24))));
             } else {
-                int dec = (int)lround(log10(fabs(offs[i]))) + 5;
+                int dec = (int)lround(log10(fabs(offs[i]))) + 7;
                 w_energy_near[dec] = fmax(w_energy_near[dec], we);
             }
         }
         printf("  conical refraction %s: on the optic axis worst ||k| - n_y|, |D0.D1| %.1e, |R + T - 1| %.1e (the two "
-               "rays %.2f deg apart: the internal cone); off it by 1e-5, 1e-4, 1e-3, 1e-2 rad: |R + T - 1| %.1e %.1e "
+               "rays %.2f deg apart: the internal cone); off it by 1e-7 ... 1e-2 rad: |R + T - 1| %.1e %.1e %.1e %.1e "
                "%.1e %.1e\n", dbl ? "double" : "float ", w_axis, w_energy_axis, cone * 180 / M_PI, w_energy_near[0],
-               w_energy_near[1], w_energy_near[2], w_energy_near[3]);
+               w_energy_near[1], w_energy_near[2], w_energy_near[3], w_energy_near[4], w_energy_near[5]);
         double tol = dbl ? 1e-11 : 1e-5;
         assert_true(w_axis < (dbl ? 1e-11 : 2e-6));
         assert_true(w_energy_axis < tol);
-        for (int k = 0; k < 4; k++) assert_true(w_energy_near[k] < (dbl ? 1e-9 : 1e-3));
+        for (int k = 0; k < 6; k++) assert_true(w_energy_near[k] < tol);
         free(out);
     }
 }

@@ -46,37 +46,75 @@
 
 #include "optics/uniaxial.h"   /* gj_det4, gj_det4c, gj_ux_tangential, gj_ux_flux, gj_ux_perp */
 
-/* The crystal: principal axes (orthonormal) and indices. */
+/* The crystal: principal axes (orthonormal) and indices, and the same inverse permittivity in
+ * the form of its optic axes (binormals; Born & Wolf s. 15.3.3):
+ *     A = eps^-1 = i_mid I + (g / 2) (b1 b2^T + b2 b1^T),   g = 1/n_hi^2 - 1/n_lo^2 <= 0,
+ * b1,2 = cos(V) a_hi +- sin(V) a_lo, sin^2 V = (1/n_lo^2 - 1/n_mid^2) / (1/n_lo^2 - 1/n_hi^2)
+ * (a_lo, a_mid, a_hi: the axes of the lowest, middle, highest index). The kernels use this form:
+ * its transverse eigenproblem has the closed form below, exact for the float b1, b2 (so the
+ * modes stay consistent with the A they are used with near an optic axis, where the
+ * eigenvectors turn fast with the wave normal). Uniaxial: b1 = +-b2 = the optic axis. */
 typedef struct gj_biaxial {
     real3 ax, ay, az;
     real nx, ny, nz;
+    real3 b1, b2;   /* the optic axes (unit) */
+    real imid, g;   /* 1/n_mid^2, 1/n_hi^2 - 1/n_lo^2 */
 } gj_biaxial;
 
-/* A' v = (eps^-1 - mean(1/n_i^2) I) v: the anisotropic part of the inverse permittivity. */
-GJ_INLINE real3 gj_bx_adev(gj_biaxial x, real3 v)
+GJ_INLINE real3 gj_bx_pick3(int i, real3 a, real3 b, real3 c) { return i == 0 ? a : (i == 1 ? b : c); }
+GJ_INLINE real gj_bx_pick(int i, real a, real b, real c) { return i == 0 ? a : (i == 1 ? b : c); }
+
+/* 1/a^2 - 1/b^2 without cancellation. */
+GJ_INLINE real gj_bx_idiff(real a, real b) { return (b - a) * (b + a) / (a * a * b * b); }
+
+GJ_INLINE gj_biaxial gj_biaxial_make(real3 ax, real3 ay, real3 az, real nx, real ny, real nz)
 {
-    real ix = R(1.0) / (x.nx * x.nx), iy = R(1.0) / (x.ny * x.ny), iz = R(1.0) / (x.nz * x.nz);
-    real im = (ix + iy + iz) / R(3.0);
-    return (ix - im) * dot(x.ax, v) * x.ax + (iy - im) * dot(x.ay, v) * x.ay + (iz - im) * dot(x.az, v) * x.az;
+    gj_biaxial x;
+    x.ax = ax;
+    x.ay = ay;
+    x.az = az;
+    x.nx = nx;
+    x.ny = ny;
+    x.nz = nz;
+    int lo = nx <= ny ? (nx <= nz ? 0 : 2) : (ny <= nz ? 1 : 2);
+    int hi = nx > ny ? (nx > nz ? 0 : 2) : (ny > nz ? 1 : 2);   /* != lo, ties included */
+    int mid = 3 - lo - hi;
+    real nlo = gj_bx_pick(lo, nx, ny, nz), nmid = gj_bx_pick(mid, nx, ny, nz), nhi = gj_bx_pick(hi, nx, ny, nz);
+    real span = gj_bx_idiff(nlo, nhi);   /* 1/n_lo^2 - 1/n_hi^2 >= 0 */
+    real s2 = span > R(0.0) ? gj_bx_idiff(nlo, nmid) / span : R(0.0);
+    real sv = sqrt(fmin(fmax(s2, R(0.0)), R(1.0))), cv = sqrt(fmin(fmax(R(1.0) - s2, R(0.0)), R(1.0)));
+    real3 alo = gj_bx_pick3(lo, ax, ay, az), ahi = gj_bx_pick3(hi, ax, ay, az);
+    x.b1 = cv * ahi + sv * alo;
+    x.b2 = cv * ahi - sv * alo;
+    x.imid = R(1.0) / (nmid * nmid);
+    x.g = -span;
+    return x;
 }
 
-/* The mean of 1/n_i^2. */
-GJ_INLINE real gj_bx_imean(gj_biaxial x)
+/* A v = eps^-1 v (the optic-axis form). */
+GJ_INLINE real3 gj_bx_epsinv(gj_biaxial x, real3 v)
 {
-    return (R(1.0) / (x.nx * x.nx) + R(1.0) / (x.ny * x.ny) + R(1.0) / (x.nz * x.nz)) / R(3.0);
+    return x.imid * v + (R(0.5) * x.g) * (dot(x.b2, v) * x.b1 + dot(x.b1, v) * x.b2);
 }
 
-/* eps^-1 v and eps v. */
-GJ_INLINE real3 gj_bx_epsinv(gj_biaxial x, real3 v) { return gj_bx_imean(x) * v + gj_bx_adev(x, v); }
-
-GJ_INLINE real3 gj_bx_eps(gj_biaxial x, real3 v)
+/* a b - c d to a few ulps of the result (Kahan's fma difference of products). */
+GJ_INLINE real gj_bx_dop(real a, real b, real c, real d)
 {
-    return x.nx * x.nx * dot(x.ax, v) * x.ax + x.ny * x.ny * dot(x.ay, v) * x.ay + x.nz * x.nz * dot(x.az, v) * x.az;
+    real w = c * d;
+    real e = fma(-c, d, w);
+    return fma(a, b, -w) + e;
+}
+
+/* a x b with every component accurate relative to itself (the small k x b1 near an optic axis). */
+GJ_INLINE real3 gj_bx_cross(real3 a, real3 b)
+{
+    return make_real3(gj_bx_dop(a.y, b.z, a.z, b.y), gj_bx_dop(a.z, b.x, a.x, b.z), gj_bx_dop(a.x, b.y, a.y, b.x));
 }
 
 /* The Fresnel wave-normal equation F(k) = det(k k^T - |k|^2 I + eps)
  *   = |k|^2 k^T eps k - (|k|^2 tr(adj eps) - k^T adj(eps) k) + det(eps)
- * (the matrix determinant lemma on eps - |k|^2 I plus k k^T); zero on both sheets. */
+ * (the matrix determinant lemma on eps - |k|^2 I plus k k^T), in the principal frame; zero on
+ * both sheets. */
 GJ_INLINE real gj_biaxial_fresnel(gj_biaxial x, real3 k)
 {
     real ex = x.nx * x.nx, ey = x.ny * x.ny, ez = x.nz * x.nz;
@@ -87,12 +125,20 @@ GJ_INLINE real gj_biaxial_fresnel(gj_biaxial x, real3 k)
     return k2 * keps - (k2 * (ey * ez + ex * ez + ex * ey) - kadj) + ex * ey * ez;
 }
 
-/* The two modes of wave vector k (any length): khat's eigenvalues lambda_0 >= lambda_1 of the
- * transverse eps^-1 and the unit D fields, in the transverse basis (u, khat x u) (u: a unit
- * vector perpendicular to k). */
 #ifndef GJ_BX_DEG
-#define GJ_BX_DEG 1000
+#define GJ_BX_DEG 16
 #endif
+
+/* The two modes of wave vector k (any length): the eigenvalues lambda_0 >= lambda_1 of the
+ * transverse eps^-1 and the unit D fields. With p_j = the part of b_j transverse to k
+ * (|p_j| = sin(theta_j), theta_j the angle to optic axis j):
+ *     lambda = i_mid + (g / 2) (p1 . p2 -+ |p1| |p2|)
+ * (lambda_0 - lambda_1 = (1/n_lo^2 - 1/n_hi^2) sin(theta_1) sin(theta_2), Born & Wolf 15.3 (35)),
+ * the D fields along p1/|p1| - p2/|p2| (mode 0) and p1/|p1| + p2/|p2| (mode 1), the bisectors of
+ * the planes through k and the optic axes; all from m_j = k x b_j (gj_bx_cross), accurate near
+ * the axes. On an optic axis (sin(theta_1) sin(theta_2) below 16 ulps) the pair of the transverse
+ * (w nu^T + nu w^T) = (nu.v) [[0, w_u], [w_u, 2 w_v]], w = A k, in the basis (u, v = khat x u),
+ * u a unit vector perpendicular to k (the flux-orthogonal limit, the header's comment). */
 typedef struct gj_bx_split {
     real lam0, lam1;   /* 1/n^2 of mode 0 (lower index) and mode 1 */
     real3 d0, d1;      /* unit D fields, d1 = khat x d0 */
@@ -101,26 +147,25 @@ typedef struct gj_bx_split {
 GJ_INLINE gj_bx_split gj_biaxial_split(gj_biaxial x, real3 k, real3 u, real3 nu)
 {
     gj_bx_split s;
-    real3 kh = normalize(k);
-    real3 v = cross(kh, u);
-    real3 au = gj_bx_adev(x, u), av = gj_bx_adev(x, v);
-    real h = R(0.5) * (dot(u, au) - dot(v, av)), r = dot(u, av), m = R(0.5) * (dot(u, au) + dot(v, av));
-    real rad = sqrt(h * h + r * r);
-    real scale = fabs(x.nx - x.ny) + fabs(x.ny - x.nz) + fabs(x.nz - x.nx);   /* the anisotropy, ~ |A'| n^3 / 2 */
-    if (!(rad > (real)GJ_BX_DEG * GJ_EPS * scale * gj_bx_imean(x))) {
-        /* degenerate (an optic axis, or an isotropic crystal): the flux-orthogonal pair, the
-         * eigenvectors of the transverse (w nu^T + nu w^T) = (nu.v) [[0, w_u], [w_u, 2 w_v]] */
-        real wu = dot(u, gj_bx_adev(x, kh)), wv = dot(v, gj_bx_adev(x, kh)), nv = dot(nu, v);
-        h = -nv * wv;
-        r = nv * wu;
+    real k2 = dot(k, k), kl = sqrt(k2);
+    real3 m1 = gj_bx_cross(k, x.b1), m2 = gj_bx_cross(k, x.b2);
+    real s1 = sqrt(dot(m1, m1)), s2 = sqrt(dot(m2, m2));   /* |k| sin(theta_j) */
+    real pp = dot(m1, m2) / k2, ss = s1 * s2 / k2;         /* p1 . p2, |p1| |p2| */
+    s.lam0 = x.imid + R(0.5) * x.g * (pp - ss);
+    s.lam1 = x.imid + R(0.5) * x.g * (pp + ss);
+    if (ss > (real)GJ_BX_DEG * GJ_EPS && x.g != R(0.0)) {
+        real3 p1 = cross(m1, k) / (s1 * kl), p2 = cross(m2, k) / (s2 * kl);   /* (k x b) x k = k^2 p */
+        real3 dm = p1 - p2, dp = p1 + p2;
+        real lm = dot(dm, dm), lp = dot(dp, dp);
+        s.d0 = lm >= lp ? dm / sqrt(lm) : normalize(cross(k, dp));
+    } else {
+        real3 v = cross(k, u) / kl;
+        real3 w = gj_bx_epsinv(x, k);
+        real nv = dot(nu, v);
+        real phi = R(0.5) * atan2(nv * dot(u, w), -nv * dot(v, w));
+        s.d0 = cos(phi) * u + sin(phi) * v;
     }
-    real phi = R(0.5) * atan2(r, h);
-    real c = cos(phi), sn = sin(phi);
-    s.d0 = c * u + sn * v;
-    s.d1 = cross(kh, s.d0);
-    real im = gj_bx_imean(x);
-    s.lam0 = im + m + rad;
-    s.lam1 = im + m - rad;
+    s.d1 = cross(k, s.d0) / kl;
     return s;
 }
 
@@ -162,7 +207,7 @@ GJ_INLINE gj_bx_mode gj_biaxial_mode(gj_biaxial x, real3 kt, real3 nu, int j)
         s = gj_biaxial_split(x, k, u, nu);
         real3 d = j ? s.d1 : s.d0;
         lam = j ? s.lam1 : s.lam0;
-        real dlam = -R(2.0) * dot(d, nu) * dot(k, gj_bx_adev(x, d)) / (kl * kl);   /* A = A' + mean I, khat . d = 0 */
+        real dlam = -R(2.0) * dot(d, nu) * dot(k, gj_bx_epsinv(x, d)) / (kl * kl);
         real g = lam * kl * kl - R(1.0), dg = dlam * kl * kl + R(2.0) * q * lam;
         real dq = dg != R(0.0) ? g / dg : R(0.0);
         real qn = q - dq;
@@ -178,6 +223,25 @@ GJ_INLINE gj_bx_mode gj_biaxial_mode(gj_biaxial x, real3 kt, real3 nu, int j)
     md.flux = gj_ux_flux(md.k, md.e, nu);
     md.ok = ok && md.flux > R(0.0);
     return md;
+}
+
+/* Mode b made flux-orthogonal to mode a (the same k_t, both along nu): b's field less the part
+ * alpha E_a that carries the interference flux C = nu . (E_a x (k_b x E_b) + E_b x (k_a x E_a)),
+ * alpha = C / nu . (E_a x (k_b x E_a) + E_a x (k_a x E_a)). Exact modes of distinct q carry no
+ * interference flux, but near an optic axis (the two sheets close: a gap delta in 1/n^2) a
+ * mode's polarization is fixed by the wave equation only to rounding / delta, and so is C; the
+ * correction stays within that (its residual in the wave equation is of rounding size, E_a being
+ * nearly a mode at k_b there) and makes R + T0 + T1 = 1 hold to rounding at every distance from
+ * the axis (measured without it: errors growing as 1/delta, 3e-3 in float 1e-5 rad off an axis). */
+GJ_INLINE gj_bx_mode gj_bx_flux_orthogonal(gj_bx_mode a, gj_bx_mode b, real3 nu)
+{
+    real c = dot(nu, cross(a.e, cross(b.k, b.e)) + cross(b.e, cross(a.k, a.e)));
+    real f = dot(nu, cross(a.e, cross(b.k, a.e)) + cross(a.e, cross(a.k, a.e)));
+    real alpha = f != R(0.0) ? c / f : R(0.0);
+    b.e = normalize(b.e - alpha * a.e);
+    b.ray = normalize(cross(b.e, cross(b.k, b.e)));
+    b.flux = gj_ux_flux(b.k, b.e, nu);
+    return b;
 }
 
 /* The phase index along the ray: k . S (the phase of a segment of length l along the ray S is
@@ -204,7 +268,7 @@ GJ_INLINE gj_biaxial_waves gj_biaxial_refract(real n1, real3 d, real3 N, gj_biax
     real cos_i = -dot(d, N);
     real3 kt = n1 * (d + cos_i * N);
     w.m0 = gj_biaxial_mode(x, kt, nu, 0);
-    w.m1 = gj_biaxial_mode(x, kt, nu, 1);
+    w.m1 = gj_bx_flux_orthogonal(w.m0, gj_biaxial_mode(x, kt, nu, 1), nu);
     w.valid = w.m0.ok && w.m1.ok;
     real3 r = d + R(2.0) * cos_i * N;
     real3 sx = cross(d, N);
@@ -247,7 +311,7 @@ GJ_INLINE gj_biaxial_exit gj_biaxial_leave(real3 kt, int mode, real3 N, gj_biaxi
     gj_biaxial_exit e;
     e.mi = gj_biaxial_mode(x, kt, N, mode);
     e.r0 = gj_biaxial_mode(x, kt, -N, 0);
-    e.r1 = gj_biaxial_mode(x, kt, -N, 1);
+    e.r1 = gj_bx_flux_orthogonal(e.r0, gj_biaxial_mode(x, kt, -N, 1), -N);
     e.valid = e.mi.ok && e.r0.ok && e.r1.ok;
     real kt2 = dot(kt, kt), qt2 = n1 * n1 - kt2;
     e.tir = !(qt2 > R(0.0));

@@ -7,14 +7,8 @@ GJ_INLINE void put3(__global real *o, real3 v) { o[0] = v.x; o[1] = v.y; o[2] = 
 
 GJ_INLINE gj_biaxial get_crystal(__global const real *a)
 {
-    gj_biaxial x;
-    x.ax = normalize(make_real3(a[0], a[1], a[2]));
-    x.ay = normalize(make_real3(a[3], a[4], a[5]));
-    x.az = cross(x.ax, x.ay);
-    x.nx = a[6];
-    x.ny = a[7];
-    x.nz = a[8];
-    return x;
+    real3 ax = normalize(make_real3(a[0], a[1], a[2])), ay = normalize(make_real3(a[3], a[4], a[5]));
+    return gj_biaxial_make(ax, ay, cross(ax, ay), a[6], a[7], a[8]);
 }
 
 /* k, d, e, ray (3 each), flux, ok, ray index (15). */
