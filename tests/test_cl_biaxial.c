@@ -579,12 +579,143 @@ static void test_biaxial_uniaxial_limit(void **state)
     free(uin);
 }
 
+/* grad F of the Fresnel function (host, double, principal frame): dF/dk_i = 2 k_i (k^T eps k +
+ * eps_i |k|^2 - tr(adj eps) + (adj eps)_i). */
+static void fresnel_grad(const xtal *x, const double k[3], double gr[3])
+{
+    double e[3], c[3], k2 = dot3(k, k), P = 0;
+    for (int i = 0; i < 3; i++) {
+        e[i] = x->n[i] * x->n[i];
+        c[i] = dot3(x->a[i], k);
+        P += e[i] * c[i] * c[i];
+    }
+    double ad[3] = { e[1] * e[2], e[0] * e[2], e[0] * e[1] }, s2 = ad[0] + ad[1] + ad[2];
+    gr[0] = gr[1] = gr[2] = 0;
+    for (int i = 0; i < 3; i++) {
+        double d = 2 * c[i] * (P + e[i] * k2 - s2 + ad[i]);
+        for (int q = 0; q < 3; q++) gr[q] += d * x->a[i][q];
+    }
+}
+
+/* The point of sheet j along the unit dir, and its ray (the sheet's normal, along +k). */
+static void sheet_point(const xtal *x, const double dir[3], int j, double k[3], double ray[3])
+{
+    double n2[2];
+    index_ellipsoid(x, dir, n2);
+    for (int q = 0; q < 3; q++) k[q] = sqrt(n2[j]) * dir[q];
+    fresnel_grad(x, k, ray);
+    norm3(ray);
+    if (dot3(ray, dir) < 0)
+        for (int q = 0; q < 3; q++) ray[q] = -ray[q];
+}
+
+/* The radiance invariant (inverse Gaussian curvature of the mode's sheet) against a
+ * finite-difference area ratio of the sheet over its Gauss map (as test_cl_birefringence.c's
+ * for the e-wave), and against optics/uniaxial.h's for n_x = n_y; the ray S of the mode's field
+ * (Poynting) along the sheet's normal grad F (Born & Wolf 15.3: the ray is normal to the
+ * wave-vector surface); gj_biaxial_k_of_ray(S) returns the mode's k (the dual problem). */
+static void test_biaxial_radiance_and_ray(void **state)
+{
+    (void)state;
+    enum { NR = 192 };
+    double in[NR * 13], fd[NR];
+    xtal xs[NR];
+    int far[NR];
+    for (int i = 0; i < NR; i++) {
+        int cry = (i / 2) % 4, j = i % 2;
+        double th = 0.07 + 3.0 * (i / 8) / (NR / 8), ph = 0.4 + 0.9 * i;
+        double dir[3] = { sin(th) * cos(ph), sin(th) * sin(ph), cos(th) }, k[3], ray[3];
+        xs[i] = cry == 0 ? crystal(TESTXTAL, 0.3, 0.9, 1.4)
+              : cry == 1 ? crystal(ARAGONITE, 2.1, 0.5, 0.2)
+              : cry == 2 ? crystal(1.6584, 1.6584, 1.4864, 0.7, 1.2, 0.1) : crystal(1.5442, 1.5442, 1.5533, 1.3, 0.4, 2.2);
+        sheet_point(&xs[i], dir, j, k, ray);
+        double n2[2];
+        index_ellipsoid(&xs[i], dir, n2);
+        far[i] = n2[1] - n2[0] > 0.003;   /* off the optic axes (the sheets' singular points) */
+        double *a = in + 13 * i;
+        for (int q = 0; q < 3; q++) a[q] = k[q];
+        a[3] = j;
+        put_crystal(&xs[i], a + 4);
+        /* the finite-difference area ratio on a patch around dir */
+        double t1[3], t2[3], h = 1e-4, ax[3] = { 0.3, 0.5, 0.8 };
+        cross3(dir, ax, t1);
+        norm3(t1);
+        cross3(dir, t1, t2);
+        double P[4][3], Q[4][3];
+        for (int q = 0; q < 4; q++) {
+            double su = (q == 1 || q == 2) ? h : -h, sv = q >= 2 ? h : -h, dq[3];
+            for (int c = 0; c < 3; c++) dq[c] = dir[c] + su * t1[c] + sv * t2[c];
+            norm3(dq);
+            sheet_point(&xs[i], dq, j, P[q], Q[q]);
+        }
+        double d1[3], d2[3], x[3], e1[3], e2[3], y[3];
+        for (int c = 0; c < 3; c++) {
+            d1[c] = P[2][c] - P[0][c];
+            d2[c] = P[3][c] - P[1][c];
+            e1[c] = Q[2][c] - Q[0][c];
+            e2[c] = Q[3][c] - Q[1][c];
+        }
+        cross3(d1, d2, x);
+        cross3(e1, e2, y);
+        fd[i] = sqrt(dot3(x, x)) / sqrt(dot3(y, y));
+    }
+    /* the uniaxial rows through optics/uniaxial.h (mode 0 is the lower index: e in calcite) */
+    double uin[NR * 9];
+    for (int i = 0; i < NR; i++) {
+        double *u = uin + 9 * i, *a = in + 13 * i;
+        for (int q = 0; q < 3; q++) {
+            u[q] = a[q];
+            u[4 + q] = xs[i].a[2][q];
+        }
+        int neg = xs[i].n[2] < xs[i].n[0];
+        u[3] = neg ? 1 - (int)a[3] : (int)a[3];
+        u[7] = xs[i].n[0];
+        u[8] = xs[i].n[2];
+    }
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!g.prog[dbl]) continue;
+        double *out = gj_rows_run(&g, dbl, "eval_biaxial_n2", NULL, in, NR, 13, 7);
+        double *ou = gu.prog[dbl] ? gj_rows_run(&gu, dbl, "eval_uniaxial_n2", NULL, uin, NR, 9, 1) : NULL;
+        double w_fd = 0, w_ux = 0, w_rt = 0, w_ray = 0, lo = 1e9, hi = 0;
+        int nfar = 0;
+        for (int i = 0; i < NR; i++) {
+            const double *o = out + 7 * i, *a = in + 13 * i;
+            int cry = (i / 2) % 4;
+            double k[3] = { a[0], a[1], a[2] }, dir[3] = { a[0], a[1], a[2] }, kk[3], ray[3], c[3];
+            norm3(dir);
+            sheet_point(&xs[i], dir, (int)a[3], kk, ray);
+            if (far[i]) {
+                w_fd = fmax(w_fd, fabs(o[0] / fd[i] - 1));
+                nfar++;
+                lo = fmin(lo, o[0]);
+                hi = fmax(hi, o[0]);
+                cross3(ray, o + 4, c);
+                w_ray = fmax(w_ray, sqrt(dot3(c, c)));
+                for (int q = 0; q < 3; q++) w_rt = fmax(w_rt, fabs(o[1 + q] - k[q]));
+            }
+            if (cry >= 2 && ou) w_ux = fmax(w_ux, fabs(o[0] / ou[i] - 1));
+        }
+        printf("  biaxial radiance invariant %s: N from %.4f to %.4f over %d wave vectors off the optic axes, worst "
+               "|N / finite difference - 1| %.1e; n_x = n_y vs optics/uniaxial.h %.1e; ray vs the sheet's normal %.1e; "
+               "k_of_ray(ray) - k %.1e\n", dbl ? "double" : "float ", lo, hi, nfar, w_fd, w_ux, w_ray, w_rt);
+        /* the finite difference is second-order: h^2 ~ 1e-8 relative, times the curvature's variation */
+        assert_true(w_fd < (dbl ? 1e-6 : 5e-5));
+        assert_true(w_ux < (dbl ? 1e-11 : 1e-5));
+        assert_true(w_ray < (dbl ? 1e-11 : 2e-6));
+        assert_true(w_rt < (dbl ? 1e-11 : 1e-5));
+        assert_true(nfar > NR / 2);
+        free(out);
+        free(ou);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_biaxial_split),         cmocka_unit_test(test_biaxial_entry),
         cmocka_unit_test(test_biaxial_principal_cut), cmocka_unit_test(test_biaxial_conical),
         cmocka_unit_test(test_biaxial_leave),         cmocka_unit_test(test_biaxial_uniaxial_limit),
+        cmocka_unit_test(test_biaxial_radiance_and_ray),
     };
     return cmocka_run_group_tests_name("biaxial boundary", tests, setup, teardown);
 }

@@ -16,20 +16,19 @@
  * wave-vector surface; mode 1: the higher index, the outer sheet) are the roots of
  *     lambda^2 - (tr A - khat^T A khat) lambda + det(A) khat^T eps khat = 0,   A = eps^-1,
  * which is the Fresnel wave-normal equation det(k k^T - |k|^2 I + eps) = 0 (a quartic in the
- * normal component q of k = k_t + q nu, gj_biaxial_fresnel below) split into its two sheets.
- * Each sheet's forward root solves g_j(q) = |k|^2 lambda_j(khat(q)) - 1 = 0, a simple root even
- * where the two sheets touch (the conical-refraction directions, the optic axes: the quartic's
- * double root), by Newton's method from the fixed point of q = sqrt(1/lambda_j - k_t^2), with
- * the eigenvalue's derivative by Hellmann-Feynman: d lambda_j / dq = -2 (D.nu)(khat^T A D)/|k|.
- * The eigenproblem is solved in the transverse basis u = normalize(k_t x nu) (the s axis,
- * the same for every q), v = khat x u, on the anisotropic part A' = A - mean(1/n_i^2) I (no
- * cancellation against the mean): D_0 = cos(phi) u + sin(phi) v, phi = atan2(2 A'_uv,
- * A'_uu - A'_vv) / 2, D_1 = khat x D_0. Where the transverse A' is isotropic to rounding (on an
- * optic axis) the split is the one both D-orthogonal and flux-orthogonal, the eigenvectors of
- * the transverse part of (w nu^T + nu w^T), w = A khat: the limit of the two exact modes, whose
- * fluxes never cross (modes of one k_t and distinct q carry no interference flux), so
- * R + T0 + T1 = 1 holds there too. E = eps^-1 D; the ray along E x (k x E); the phase index
- * along the ray k . S (the segment along the ray S of length l has the phase k0 l k . S).
+ * normal component q of k = k_t + q nu, gj_biaxial_fresnel below) split into its two sheets;
+ * in closed form from the optic axes (gj_biaxial_split: lambda_0 - lambda_1 = (1/n_lo^2 -
+ * 1/n_hi^2) sin(theta_1) sin(theta_2), D along the bisectors of the planes through khat and
+ * the two optic axes, Born & Wolf 15.3.3). Each sheet's forward root solves
+ * g_j(q) = |k|^2 lambda_j(khat(q)) - 1 = 0, a simple root even where the two sheets touch (the
+ * conical-refraction directions, the optic axes: the quartic's double root), by Newton's method
+ * from the fixed point of q = sqrt(1/lambda_j - k_t^2) at the mean index, with the eigenvalue's
+ * derivative by Hellmann-Feynman: d lambda_j / dq = -2 (D.nu)(khat^T A D)/|k|. On an optic axis
+ * the split is the one both D-orthogonal and flux-orthogonal: the limit of the two exact modes,
+ * whose fluxes never cross (modes of one k_t and distinct q carry no interference flux; near an
+ * axis the pair is made flux-orthogonal to rounding, gj_bx_flux_orthogonal), so R + T0 + T1 = 1
+ * holds there too. E = eps^-1 D; the ray along E x (k x E); the phase index along the ray
+ * k . S (a segment of length l along the ray S has the phase k0 l k . S).
  *
  * Amplitudes: the tangential E and H are continuous; the incident wave of unit amplitude in s
  * or p (PHYSICS.md s. 3: s = normalize(d x N), p = w x s per wave) and the four unknowns
@@ -39,8 +38,9 @@
  * amplitudes. Limits: every crystal mode must propagate (an evanescent crystal mode, entering
  * from a denser medium past a mode's critical angle, or a reflected mode inside past its own:
  * valid = 0, the caller falls back); the forward root is the larger one of each sheet, checked
- * by the Poynting vector (S . nu > 0, else valid = 0). GPU cost: no arrays; per mode a few
- * Newton steps of a 2x2 eigenproblem (one atan2, cos, sin each). */
+ * by the Poynting vector (S . nu > 0, else valid = 0). GPU cost: no arrays, no trigonometry
+ * off the optic axes; per mode up to 8 Newton steps (3-5 in practice) of the closed-form split
+ * (two accurate cross products, a few dot products). */
 #ifndef GJ_OPTICS_BIAXIAL_H
 #define GJ_OPTICS_BIAXIAL_H
 
@@ -247,6 +247,72 @@ GJ_INLINE gj_bx_mode gj_bx_flux_orthogonal(gj_bx_mode a, gj_bx_mode b, real3 nu)
 /* The phase index along the ray: k . S (the phase of a segment of length l along the ray S is
  * k0 l k . S; n cos(rho) with rho the walk-off). */
 GJ_INLINE real gj_biaxial_ray_index(gj_bx_mode m) { return dot(m.k, m.ray); }
+
+/* c (a b^T + b a^T) added to the symmetric matrix of rows hx, hy, hz. */
+GJ_INLINE void gj_bx_sym_add(real3 *hx, real3 *hy, real3 *hz, real c, real3 a, real3 b)
+{
+    *hx += c * (a.x * b + b.x * a);
+    *hy += c * (a.y * b + b.y * a);
+    *hz += c * (a.z * b + b.z * a);
+}
+
+/* The radiance invariant of mode j at wave vector k (on its sheet), the n^2 of L / n^2 in an
+ * isotropic medium (optics/uniaxial.h's gj_uniaxial_radiance_n2 for the uniaxial case): the
+ * inverse Gaussian curvature 1/|K| of the sheet mu_j(k) = |k|^2 lambda_j(khat) = 1, with
+ *     mu_j = i_mid |k|^2 + (g/2) (Q12 -+ sqrt(Q1 Q2)),  Q12 = (k x b1).(k x b2), Qi = |k x bi|^2
+ * and K = grad^T adj(Hess) grad / |grad|^4 (the Gaussian curvature of an implicit surface,
+ * Goldman 2005, "Curvature formulas for implicit curves and surfaces", CAGD 22). The outer sheet
+ * is saddle-shaped near the optic axes (K < 0: the absolute value, the Jacobian's size). At an
+ * optic axis (the conical point, Q1 Q2 = 0) the sheets are not smooth: the invariant is then
+ * that of the smooth part Q12 alone (a finite placeholder for a set of measure zero). */
+GJ_INLINE real gj_biaxial_radiance_n2(gj_biaxial x, real3 k, int j)
+{
+    real3 m1 = gj_bx_cross(k, x.b1), m2 = gj_bx_cross(k, x.b2);
+    real q1 = dot(m1, m1), q2 = dot(m2, m2), r = sqrt(q1 * q2);
+    real k2 = dot(k, k), kb1 = dot(k, x.b1), kb2 = dot(k, x.b2), bb = dot(x.b1, x.b2);
+    real sg = j ? R(1.0) : R(-1.0), hg = R(0.5) * x.g;
+    real3 g12 = R(2.0) * bb * k - kb2 * x.b1 - kb1 * x.b2;
+    real3 gq1 = R(2.0) * (k - kb1 * x.b1), gq2 = R(2.0) * (k - kb2 * x.b2);
+    real zero = R(0.0);
+    real3 hx = make_real3(zero, zero, zero), hy = hx, hz = hx;
+    real3 grad = R(2.0) * x.imid * k + hg * g12;
+    real diag = R(2.0) * x.imid + hg * R(2.0) * bb;
+    gj_bx_sym_add(&hx, &hy, &hz, -hg, x.b1, x.b2);
+    if (r > (real)GJ_BX_DEG * GJ_EPS * k2) {
+        real3 gr = (q2 * gq1 + q1 * gq2) / (R(2.0) * r);
+        grad += hg * sg * gr;
+        /* Hess r = (gq1 gq2^T + gq2 gq1^T + q2 H1 + q1 H2) / (2 r) - gr gr^T / r, Hi = 2 I - 2 bi bi^T */
+        diag += hg * sg * (q1 + q2) / r;
+        gj_bx_sym_add(&hx, &hy, &hz, hg * sg / (R(2.0) * r), gq1, gq2);
+        gj_bx_sym_add(&hx, &hy, &hz, -R(0.5) * hg * sg * q2 / r, x.b1, x.b1);
+        gj_bx_sym_add(&hx, &hy, &hz, -R(0.5) * hg * sg * q1 / r, x.b2, x.b2);
+        gj_bx_sym_add(&hx, &hy, &hz, -R(0.5) * hg * sg / r, gr, gr);
+    }
+    hx.x += diag;
+    hy.y += diag;
+    hz.z += diag;
+    /* adj(H) of the symmetric H: rows hy x hz, hz x hx, hx x hy */
+    real num = grad.x * dot(cross(hy, hz), grad) + grad.y * dot(cross(hz, hx), grad) + grad.z * dot(cross(hx, hy), grad);
+    real gl2 = dot(grad, grad);
+    return gl2 * gl2 / fabs(num);
+}
+
+/* The wave vector of mode j whose ray is along the unit S: the dual problem (Born & Wolf 15.2.2:
+ * E <-> D, ray <-> wave normal, eps <-> eps^-1): E is an eigenvector of the transverse eps at S
+ * with eigenvalue n_r^2 (the ray index n_r = n cos(rho); the larger n_r^2 is mode 1), D = eps E,
+ * H along S x E, khat along D x H, |k| = n_r / (khat . S). */
+GJ_INLINE real3 gj_biaxial_k_of_ray(gj_biaxial x, int j, real3 S)
+{
+    gj_biaxial xd = gj_biaxial_make(x.ax, x.ay, x.az, R(1.0) / x.nx, R(1.0) / x.ny, R(1.0) / x.nz);
+    real3 u = gj_ux_perp(S);
+    gj_bx_split s = gj_biaxial_split(xd, S, u, S);
+    real3 e = j ? s.d0 : s.d1;
+    real nr2 = j ? s.lam0 : s.lam1;
+    real3 d = gj_bx_epsinv(xd, e);   /* eps E */
+    real3 kh = normalize(cross(d, cross(S, e)));
+    kh = dot(kh, S) < R(0.0) ? -kh : kh;
+    return kh * (sqrt(nr2) / dot(kh, S));
+}
 
 /* The waves of one boundary entered from outside. Amplitude a_XY: incident polarization X (s, p)
  * into wave Y (reflected s, p; transmitted modes 0, 1) of the unit fields below. */

@@ -68,3 +68,22 @@ __kernel void eval_biaxial_split(__global const real *in, __global real *out, in
     o[0] = gj_biaxial_fresnel(x, k); o[1] = s.lam0; o[2] = s.lam1;
     put3(o + 3, s.d0); put3(o + 6, s.d1);
 }
+
+/* in: k (3), mode, crystal (9). out: the radiance invariant N, the wave vector of the mode's ray
+ * from gj_biaxial_k_of_ray with the ray S of (k, mode) (3: the round trip), S (3) (7). */
+__kernel void eval_biaxial_n2(__global const real *in, __global real *out, int n)
+{
+    int i = get_global_id(0);
+    if (i >= n) return;
+    __global const real *a = in + 13 * i;
+    gj_biaxial x = get_crystal(a + 4);
+    real3 k = make_real3(a[0], a[1], a[2]);
+    int j = (int)a[3];
+    gj_bx_split s = gj_biaxial_split(x, k, gj_ux_perp(normalize(k)), normalize(k));
+    real3 e = normalize(gj_bx_epsinv(x, j ? s.d1 : s.d0));
+    real3 S = normalize(cross(e, cross(k, e)));
+    __global real *o = out + 7 * i;
+    o[0] = gj_biaxial_radiance_n2(x, k, j);
+    put3(o + 1, gj_biaxial_k_of_ray(x, j, S));
+    put3(o + 4, S);
+}
