@@ -673,6 +673,26 @@ static void test_furnace_double_refraction(void **state)
     g_furnace_z = 0.0;
 }
 
+/* The same with a biaxial crystal (kernels/optics/biaxial.h through render/crystal_modes.h, the
+ * program built with -DGJ_BIAXIAL_REFRACTION): an aragonite cube (n 1.530, 1.681, 1.686, its
+ * principal axes turned off the cube's), invisible in the furnace. */
+static void test_furnace_biaxial_refraction(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "biaxial double refraction furnace");
+    double ax[3] = { 1, 1, 0.3 };
+    gj_material g = m_medium(1.530, 1.686, ax);
+    g.optics.medium_type = GJ_MEDIUM_TYPE_BIAXIAL;
+    g.optics.medium.coef[1][0] = 1.681f;
+    g.optics.double_refraction = 1;
+    double lo[3] = { -0.8, -0.8, -0.8 }, hi[3] = { 0.8, 0.8, 0.8 };
+    b_box(&b, lo, hi, b_material(&b, &g));
+    g_furnace_z = getenv("GJPT_DBG") ? 0.0 : 4.5;
+    furnace(&b, "aragonite cube, biaxial double refraction", getenv("GJPT_DBG") ? 256 : 1024);
+    g_furnace_z = 0.0;
+}
+
 /* The double image: a thin emitter line (along y) seen from far above (near-orthographic)
  * through a calcite slab of thickness t = 1 whose optic axis is at 45 degrees to its normal in
  * the x-z plane. The o-image lies over the line, polarized along y (S1/S0 = -1: E_o along
@@ -1070,6 +1090,7 @@ int main(void)
         cmocka_unit_test(test_lower_priority_medium_invisible),
         cmocka_unit_test(test_bsdf_inside_medium_index_matched),
         cmocka_unit_test(test_furnace_double_refraction),
+        cmocka_unit_test(test_furnace_biaxial_refraction),
         cmocka_unit_test(test_double_image_walk_off),
         cmocka_unit_test(test_light_inside_medium),
         cmocka_unit_test(test_birefringent_plate_colour),

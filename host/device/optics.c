@@ -43,9 +43,11 @@ int gj_device_optics(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *g,
             o->flags |= GJ_OPT_MEDIUM;
             o->medium = (int)nmed;
             o->priority = so->medium_priority;
-            if (so->double_refraction && so->medium_type == GJ_MEDIUM_TYPE_UNIAXIAL) {
+            if (so->double_refraction &&
+                (so->medium_type == GJ_MEDIUM_TYPE_UNIAXIAL || so->medium_type == GJ_MEDIUM_TYPE_BIAXIAL)) {
                 o->flags |= GJ_OPT_DOUBLE_REFRACTION;
                 g->optics_flags |= GJ_SCENE_HAS_DOUBLE_REFRACTION;
+                if (so->medium_type == GJ_MEDIUM_TYPE_BIAXIAL) g->optics_flags |= GJ_SCENE_HAS_BIAXIAL_REFRACTION;
             }
             media[nmed++] = so->medium;
             if ((so->flags & GJ_OPTICS_MEDIUM_FROM_KHR) && isfinite(src->attenuation_distance) &&

@@ -236,8 +236,9 @@ int gj_trace_run(gj_cl *cl, const gj_scene *scene, const gj_trace_request *rq, g
 
     char opts[1100];
     /* double refraction as render.c's program options build it (a scene with such a crystal) */
-    snprintf(opts, sizeof opts, "%s %s %s", (cl->type & CL_DEVICE_TYPE_GPU) ? "-DGJ_TARGET_GPU" : "",
-             (g.optics_flags & GJ_SCENE_HAS_DOUBLE_REFRACTION) ? "-DGJ_DOUBLE_REFRACTION" : "", cl->settings.cl_options);
+    snprintf(opts, sizeof opts, "%s %s %s %s", (cl->type & CL_DEVICE_TYPE_GPU) ? "-DGJ_TARGET_GPU" : "",
+             (g.optics_flags & GJ_SCENE_HAS_DOUBLE_REFRACTION) ? "-DGJ_DOUBLE_REFRACTION" : "",
+             (g.optics_flags & GJ_SCENE_HAS_BIAXIAL_REFRACTION) ? "-DGJ_BIAXIAL_REFRACTION" : "", cl->settings.cl_options);
     if (gj_cl_build_program(cl, "stages/trace.cl", opts, &prog, err, errlen)) {
         rc = GJ_EXIT_OPENCL;
         goto done;

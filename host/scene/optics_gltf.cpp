@@ -463,8 +463,13 @@ void OpticsParser::medium(const tinygltf::Value &ext, OpticsLocal &out) const
         }
     } else if (kind == "biaxial") {
         out.o.medium_type = GJ_MEDIUM_TYPE_BIAXIAL;
-        members(ext, path, {"kind", "space", "priority", "indices", "axes", "absorption", "attenuation", "rotatory_power",
-                            "circular_dichroism", "scattering"});
+        members(ext, path, {"kind", "space", "priority", "double_refraction", "indices", "axes", "absorption", "attenuation",
+                            "rotatory_power", "circular_dichroism", "scattering"});
+        if (ext.Has("double_refraction")) {
+            const tinygltf::Value &b = ext.Get("double_refraction");
+            if (!b.IsBool()) error(path + ".double_refraction", std::string("expected true or false, got ") + json_type_name(b));
+            out.o.double_refraction = b.Get<bool>() ? 1 : 0;
+        }
         const tinygltf::Value &ind = need("indices");
         if (!ind.IsArray() || ind.ArrayLen() != 3) error(path + ".indices", "expected 3 indices");
         for (int k = 0; k < 3; ++k) ior(ind.Get(k), path + strf(".indices[%d]", k), &m.model[k], m.coef[k]);

@@ -29,30 +29,7 @@
 #include "math/cmat3.h"
 #include "optics/media.h"
 #include "optics/uniaxial.h"
-
-/* The crystal at one wavelength: optic axis c (unit), n_o, n_e. */
-typedef struct gj_crystal {
-    float3 c;
-    float n_o, n_e;
-} gj_crystal;
-
-GJ_INLINE gj_crystal gj_crystal_at(__global const gj_medium_desc *m, float lambda)
-{
-    gj_crystal x;
-    x.c = normalize((float3)(m->axes[6], m->axes[7], m->axes[8]));
-    x.n_o = gj_medium_axis_index(m, 0, lambda);
-    x.n_e = gj_medium_axis_index(m, 2, lambda);
-    return x;
-}
-
-/* The wave vector of mode `mode` whose ray is along the unit S: o: n_o S; e: M^-1 S scaled onto
- * k^T M k = 1 (M^-1 = n_e^2 I + (n_o^2 - n_e^2) c c^T). */
-GJ_INLINE float3 gj_crystal_k_of_ray(gj_crystal x, int mode, float3 S)
-{
-    if (!mode) return x.n_o * S;
-    float3 v = x.n_e * x.n_e * S + (x.n_o * x.n_o - x.n_e * x.n_e) * dot(x.c, S) * x.c;
-    return v / sqrt(dot(v, S));
-}
+#include "render/crystal_modes.h"   /* gj_crystal: uniaxial, or biaxial with -DGJ_BIAXIAL_REFRACTION */
 
 /* One event's weight for the choice: ||T J||^2 (||J||^2 without T). */
 GJ_INLINE float gj_crystal_event_weight(int has_T, const cmat3 *T, cmat3 J)
@@ -87,9 +64,9 @@ GJ_INLINE gj_crystal_event gj_crystal_exit_event(float3 kt, int m, float3 n, flo
                                                  const cmat3 *T)
 {
     gj_crystal_event ev;
-    gj_uniaxial_exit e = gj_uniaxial_leave(kt, m, n, x.c, x.n_o, x.n_e, n1);
+    gj_uniaxial_exit e = gj_crystal_leave(kt, m, n, x, n1);
     float f = e.valid && !e.tir && e.flux_i > 0.0f
-                  ? sqrt(e.flux_t / e.flux_i * n1 * n1 / gj_uniaxial_radiance_n2(e.k_i, m, x.c, x.n_o, x.n_e))
+                  ? sqrt(e.flux_t / e.flux_i * n1 * n1 / gj_crystal_n2(x, e.k_i, m))
                   : 0.0f;
     cplx fs = cx_scale(e.t_s, f), fp = cx_scale(e.t_p, f);
     ev.J = cm3_add(cm3_cscale(cm3_outer_real(e.s, e.e_i), fs), cm3_cscale(cm3_outer_real(e.p_t, e.e_i), fp));
@@ -104,11 +81,11 @@ GJ_INLINE gj_crystal_event gj_crystal_reflect_event(float3 kt, int mi, int m, fl
                                                     gj_crystal x, int has_T, const cmat3 *T)
 {
     gj_crystal_event ev;
-    gj_uniaxial_exit e = gj_uniaxial_leave(kt, mi, nout, x.c, x.n_o, x.n_e, n1);   /* !valid: no mode mi here */
+    gj_uniaxial_exit e = gj_crystal_leave(kt, mi, nout, x, n1);   /* !valid: no mode mi here */
     cplx rm = m ? e.r_e : e.r_o;
     float3 em = m ? e.e_re : e.e_ro;
     float fr = m ? e.flux_re : e.flux_ro;
-    float Ni = gj_uniaxial_radiance_n2(e.k_i, mi, x.c, x.n_o, x.n_e);
+    float Ni = gj_crystal_n2(x, e.k_i, mi);
     float f = e.valid && e.flux_i > 0.0f ? sqrt(fr / e.flux_i * Nm / Ni) : 0.0f;
     ev.J = cm3_cscale(cm3_outer_real(em, e.e_i), cx_scale(rm, f));
     ev.dir = -gj_uniaxial_ray(e.k_i, e.e_i);
@@ -125,7 +102,7 @@ GJ_INLINE int gj_crystal_from_outside(float3 dir, float3 n, float n1, gj_crystal
 {
     float3 r = dir - 2.0f * dot(dir, n) * n;
     /* reflection: the light along -r, reflected into -dir */
-    gj_uniaxial_waves w = gj_uniaxial_refract(n1, -r, n, x.c, x.n_o, x.n_e);
+    gj_uniaxial_waves w = gj_crystal_refract(n1, -r, n, x);
     if (!w.valid) return -2;
     cmat3 Jr = cm3_add(cm3_add(cm3_scale(cm3_outer_real(w.s, w.s), w.r_ss), cm3_scale(cm3_outer_real(w.p_r, w.s), w.r_sp)),
                        cm3_add(cm3_scale(cm3_outer_real(w.s, w.p_i), w.r_ps), cm3_scale(cm3_outer_real(w.p_r, w.p_i), w.r_pp)));
@@ -156,7 +133,7 @@ GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal 
 {
     int m = *mode;
     float3 km = gj_crystal_k_of_ray(x, m, -dir);   /* the light leaves the surface along -dir */
-    float Nm = gj_uniaxial_radiance_n2(km, m, x.c, x.n_o, x.n_e);
+    float Nm = gj_crystal_n2(x, km, m);
     float3 kt = km - dot(km, n) * n;
     float kt2 = dot(kt, kt);
     float3 nout = -n;
@@ -166,7 +143,7 @@ GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal 
     float at = 0.0f;
     if (kt2 < n1 * n1) {
         float3 dl = (kt + sqrt(n1 * n1 - kt2) * n) / n1;
-        gj_uniaxial_waves w = gj_uniaxial_refract(n1, dl, nout, x.c, x.n_o, x.n_e);
+        gj_uniaxial_waves w = gj_crystal_refract(n1, dl, nout, x);
         if (!w.valid) return -2;
         float tsm = m ? w.t_se : w.t_so, tpm = m ? w.t_pe : w.t_po;
         float3 em = m ? w.e_e : w.e_o;

@@ -17,7 +17,7 @@
 #define GJ_OPT_SHEET       1
 #define GJ_OPT_MEDIUM      2
 #define GJ_OPT_EMITTER_POL 4
-#define GJ_OPT_DOUBLE_REFRACTION 16  /* medium: a uniaxial crystal with double refraction
+#define GJ_OPT_DOUBLE_REFRACTION 16  /* medium: a uniaxial or biaxial crystal with double refraction
                                        (render/birefringent_boundary.h, -DGJ_DOUBLE_REFRACTION) */
 #define GJ_OPT_RETARDANCE_COS 8  /* retarder: retardance scaled by |cos theta_i| (Mitsuba 3's
                                     retarder, off_axis "mitsuba"; kernels/render/sheet.h) */
@@ -30,6 +30,7 @@
 #define GJ_SCENE_HAS_TANGENT_SPACE 0x100 /* normal maps or anisotropy (else the render program is built
                                             with -DGJ_NO_TANGENT_SPACE: the isotropic code alone) */
 #define GJ_SCENE_HAS_DOUBLE_REFRACTION 16   /* a crystal with double refraction: -DGJ_DOUBLE_REFRACTION */
+#define GJ_SCENE_HAS_BIAXIAL_REFRACTION 0x800 /* a biaxial one among them: also -DGJ_BIAXIAL_REFRACTION (render/crystal_modes.h) */
 
 typedef struct gj_gpu_optics {
     int flags;            /* GJ_OPT_* */

@@ -177,7 +177,7 @@ GJ_INLINE gj_trace_xev gj_trace_xev_into(gj_uniaxial_waves w, int m, gj_crystal 
     v.wave = normalize(k);
     v.n = length(k);
     v.field = f > 0.0f ? rsqrt(f) : 0.0f;
-    v.rad = gj_uniaxial_radiance_n2(k, e, c.c, c.n_o, c.n_e) / (n1 * n1);
+    v.rad = gj_crystal_n2(c, k, e) / (n1 * n1);
     v.mode = m;
     v.a = f > 0.0f ? cm3_frobenius2(cm3_mul(v.J, P)) : 0.0f;
     return v;
@@ -197,7 +197,7 @@ GJ_INLINE gj_trace_xev gj_trace_xev_reflect(gj_uniaxial_exit x, int m, gj_crysta
     v.wave = normalize(k);
     v.n = length(k);
     v.field = f > 0.0f ? rsqrt(f) : 0.0f;
-    v.rad = gj_uniaxial_radiance_n2(k, e, c.c, c.n_o, c.n_e) / N_in;
+    v.rad = gj_crystal_n2(c, k, e) / N_in;
     v.mode = m;
     v.a = f > 0.0f ? cm3_frobenius2(cm3_mul(v.J, P)) : 0.0f;
     return v;
@@ -220,7 +220,7 @@ GJ_INLINE int gj_trace_crystal(const gj_scene_data *sd, float lambda, int inside
     float n1 = iso >= 0 ? gj_medium_mean_index(&sd->media[sd->optics[iso].medium], lambda).x : 1.0f;
     gj_trace_xev ev[3];   /* entering: r, o, e; leaving: t, reflected o, reflected e */
     if (!dr_in) {
-        gj_uniaxial_waves w = gj_uniaxial_refract(n1, d, nb, c.c, c.n_o, c.n_e);
+        gj_uniaxial_waves w = gj_crystal_refract(n1, d, nb, c);
         if (!w.valid) return -2;
         float3 r = d - 2.0f * dot(d, nb) * nb;
         ev[0].J = cm3_add(cm3_add(cm3_scale(cm3_outer_real(w.s, w.s), w.r_ss), cm3_scale(cm3_outer_real(w.p_r, w.s), w.r_sp)),
@@ -238,8 +238,8 @@ GJ_INLINE int gj_trace_crystal(const gj_scene_data *sd, float lambda, int inside
         float3 km = gj_crystal_k_of_ray(c, *mode == 2, d);
         float3 nout = -nb;
         float3 kt = km - dot(km, nout) * nout;
-        gj_uniaxial_exit x = gj_uniaxial_leave(kt, *mode == 2, nout, c.c, c.n_o, c.n_e, n1);
-        float N_in = gj_uniaxial_radiance_n2(x.k_i, *mode == 2, c.c, c.n_o, c.n_e);
+        gj_uniaxial_exit x = gj_crystal_leave(kt, *mode == 2, nout, c, n1);
+        float N_in = gj_crystal_n2(c, x.k_i, *mode == 2);
         float f = x.valid && !x.tir && x.flux_i > 0.0f ? x.flux_t / x.flux_i : 0.0f;
         ev[0].J = cm3_add(cm3_cscale(cm3_outer_real(x.s, x.e_i), cx_scale(x.t_s, sqrt(fmax(f, 0.0f)))),
                           cm3_cscale(cm3_outer_real(x.p_t, x.e_i), cx_scale(x.t_p, sqrt(fmax(f, 0.0f)))));
