@@ -445,7 +445,7 @@ static void test_biaxial_leave(void **state)
     for (int dbl = 0; dbl < 2; dbl++) {
         if (!g.prog[dbl]) continue;
         double *ent = gj_rows_run(&g, dbl, "eval_biaxial", NULL, in, n, BX_IN, BX_OUT);
-        int nl = 2 * n + 48;
+        int nl = 2 * n + 96;
         double *lin = calloc((size_t)nl * LV_IN, sizeof(double));
         for (int i = 0; i < n; i++)
             for (int m = 0; m < 2; m++) {
@@ -458,9 +458,9 @@ static void test_biaxial_leave(void **state)
                 for (int q = 0; q < 9; q++) l[7 + q] = a[7 + q];
                 l[16] = a[0];
             }
-        for (int i = 0; i < 48; i++) {   /* TIR: into air past the critical angle of both modes */
+        for (int i = 0; i < 96; i++) {   /* TIR: into air past the critical angle of both modes */
             double *l = lin + LV_IN * (2 * n + i);
-            double kt = 1.05 + 0.4 * (i / 2) / 23.0, az = 0.3 * i;
+            double kt = 1.05 + 0.65 * (i / 2) / 47.0, az = 0.3 * i;
             xtal x = (i & 2) ? crystal(ARAGONITE, 0.2 * i, 0.3 * i, 0.5) : crystal(TESTXTAL, 0.5, 0.2 * i, 0.1 * i);
             l[0] = kt * cos(az);
             l[1] = kt * sin(az);
@@ -471,7 +471,7 @@ static void test_biaxial_leave(void **state)
         }
         double *lv = gj_rows_run(&g, dbl, "eval_biaxial_leave", NULL, lin, nl, LV_IN, LV_OUT);
         double w_dir = 0, w_energy = 0, w_recip = 0, w_tir = 0;
-        int ntir = 0;
+        int ntir = 0, nevan = 0;
         for (int i = 0; i < nl; i++) {
             const double *x = lv + LV_OUT * i;
             double complex ts = x[54] + I * x[55], tp = x[56] + I * x[57], r0 = x[58] + I * x[59], r1 = x[60] + I * x[61];
@@ -479,10 +479,12 @@ static void test_biaxial_leave(void **state)
             double T = (creal(ts * conj(ts)) + creal(tp * conj(tp))) * x[62];
             double R = creal(r0 * conj(r0)) * x[27] + creal(r1 * conj(r1)) * x[42];
             if (i >= 2 * n) {
-                if (!(int)x[63]) continue;   /* a reflected mode evanescent: not handled (valid = 0) */
+                if (!(int)x[13]) continue;   /* the incident mode itself past its sheet (kt > its index) */
+                assert_int_equal((int)x[63], 1);
                 assert_int_equal((int)x[64], 1);
                 w_tir = fmax(w_tir, fabs((R + T) / Fi - 1));
                 ntir++;
+                if (x[27] == 0 || x[42] == 0) nevan++;
                 continue;
             }
             int r = i / 2, m = i % 2;
@@ -501,13 +503,13 @@ static void test_biaxial_leave(void **state)
             w_recip = fmax(w_recip, fmax(fabs(ent_s - lv_s), fabs(ent_p - lv_p)));
         }
         printf("  biaxial leave %s: %d modes reversed, worst |d_t + d|, |k_i + k_m| %.1e, |R + T - 1| %.1e, "
-               "reciprocity %.1e; total internal reflection (%d of 48 rows with both reflected modes propagating): "
-               "|R - 1| %.1e\n", dbl ? "double" : "float ", 2 * n, w_dir, w_energy, w_recip, ntir, w_tir);
+               "reciprocity %.1e; total internal reflection (%d rows, %d with a reflected mode evanescent): "
+               "|R - 1| %.1e\n", dbl ? "double" : "float ", 2 * n, w_dir, w_energy, w_recip, ntir, nevan, w_tir);
         double tol = dbl ? 1e-11 : 1e-5;
         assert_true(w_dir < tol);
         assert_true(w_energy < tol);
         assert_true(w_recip < tol);
-        assert_true(ntir > 10);
+        assert_true(ntir > 60 && nevan > 5);
         assert_true(w_tir < tol);
         free(lv);
         free(lin);

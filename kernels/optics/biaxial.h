@@ -185,44 +185,51 @@ typedef struct gj_bx_mode {
 
 /* Mode j (0: lower index, 1: higher) of tangential wave vector kt (perpendicular to the unit
  * nu) whose energy flows along nu: k = kt + q nu with g_j(q) = 0 (the header's comment). */
-GJ_INLINE gj_bx_mode gj_biaxial_mode(gj_biaxial x, real3 kt, real3 nu, int j)
+/* Newton on g(q) = lam_j(q) (kt^2 + q^2) - 1 from q, and the mode there (ok: converged to a
+ * root whose energy flows along nu). pos: keep q > 0 (the forward root of a sheet the line
+ * crosses once on each side). */
+GJ_INLINE gj_bx_mode gj_bx_solve(gj_biaxial x, real3 kt, real3 nu, int j, real q, int ok, int pos)
 {
     gj_bx_mode md;
     real kt2 = dot(kt, kt);
     real3 u = gj_bx_u(kt, nu);
     real nmax = fmax(x.nx, fmax(x.ny, x.nz));
-    /* start: the mean index, then one fixed-point step q = sqrt(1/lambda_j - kt^2) */
-    real n0 = (x.nx + x.ny + x.nz) / R(3.0);
-    real q = sqrt(fmax(n0 * n0 - kt2, R(0.0))) + R(1e-3) * nmax;
-    int ok = 1;
-    gj_bx_split s = gj_biaxial_split(x, kt + q * nu, u, nu);
-    real lam = j ? s.lam1 : s.lam0;
-    real q2 = R(1.0) / lam - kt2;
-    ok = q2 > R(0.0);
-    q = sqrt(fmax(q2, R(0.0)));
-    /* Newton on g(q) = lam(q) (kt^2 + q^2) - 1 */
     for (int it = 0; it < 8 && ok; ++it) {
         real3 k = kt + q * nu;
         real kl = sqrt(dot(k, k));
-        s = gj_biaxial_split(x, k, u, nu);
+        gj_bx_split s = gj_biaxial_split(x, k, u, nu);
         real3 d = j ? s.d1 : s.d0;
-        lam = j ? s.lam1 : s.lam0;
+        real lam = j ? s.lam1 : s.lam0;
         real dlam = -R(2.0) * dot(d, nu) * dot(k, gj_bx_epsinv(x, d)) / (kl * kl);
         real g = lam * kl * kl - R(1.0), dg = dlam * kl * kl + R(2.0) * q * lam;
         real dq = dg != R(0.0) ? g / dg : R(0.0);
         real qn = q - dq;
-        if (!(qn > R(0.0))) qn = R(0.5) * q;   /* keep the forward root: stay on q > 0 */
-        q = fmin(qn, R(2.0) * nmax);
-        if (fabs(dq) <= R(4.0) * GJ_EPS * (q + sqrt(kt2))) break;
+        if (pos && !(qn > R(0.0))) qn = R(0.5) * q;   /* keep the forward root: stay on q > 0 */
+        q = fmax(fmin(qn, R(2.0) * nmax), -R(2.0) * nmax);
+        if (fabs(dq) <= R(4.0) * GJ_EPS * (fabs(q) + sqrt(kt2))) break;
     }
     md.k = kt + q * nu;
-    s = gj_biaxial_split(x, md.k, u, nu);
+    gj_bx_split s = gj_biaxial_split(x, md.k, u, nu);
+    real lamf = j ? s.lam1 : s.lam0;
+    ok = ok && fabs(lamf * dot(md.k, md.k) - R(1.0)) < R(1e-4);   /* converged: a root (else no root, evanescent) */
     md.d = j ? s.d1 : s.d0;
     md.e = normalize(gj_bx_epsinv(x, md.d));
     md.ray = normalize(cross(md.e, cross(md.k, md.e)));
     md.flux = gj_ux_flux(md.k, md.e, nu);
     md.ok = ok && md.flux > R(0.0);
     return md;
+}
+
+GJ_INLINE gj_bx_mode gj_biaxial_mode(gj_biaxial x, real3 kt, real3 nu, int j)
+{
+    real kt2 = dot(kt, kt);
+    real nmax = fmax(x.nx, fmax(x.ny, x.nz));
+    /* start: the mean index, then one fixed-point step q = sqrt(1/lambda_j - kt^2) */
+    real n0 = (x.nx + x.ny + x.nz) / R(3.0);
+    real q = sqrt(fmax(n0 * n0 - kt2, R(0.0))) + R(1e-3) * nmax;
+    gj_bx_split s = gj_biaxial_split(x, kt + q * nu, gj_bx_u(kt, nu), nu);
+    real q2 = R(1.0) / (j ? s.lam1 : s.lam0) - kt2;
+    return gj_bx_solve(x, kt, nu, j, sqrt(fmax(q2, R(0.0))), q2 > R(0.0), 1);
 }
 
 /* Mode b made flux-orthogonal to mode a (the same k_t, both along nu): b's field less the part
@@ -359,6 +366,64 @@ GJ_INLINE gj_biaxial_waves gj_biaxial_refract(real n1, real3 d, real3 N, gj_biax
     return w;
 }
 
+/* eps v (principal form). */
+GJ_INLINE real3 gj_bx_eps(gj_biaxial x, real3 v)
+{
+    return x.nx * x.nx * dot(x.ax, v) * x.ax + x.ny * x.ny * dot(x.ay, v) * x.ay + x.nz * x.nz * dot(x.az, v) * x.az;
+}
+
+/* An evanescent mode inside (leaving, a reflected mode past its own critical angle): the sheet
+ * misses the line k_t + q nu, and its two roots are the complex pair of the Fresnel quartic
+ * F(q) = a4 q^4 + ... + a0 (gj_biaxial_fresnel along the line) left when the other sheet's two
+ * real roots qa, qb are divided out: F = a4 (q^2 - (qa + qb) q + qa qb)(q^2 + beta q + gamma),
+ * q = -beta/2 + i sqrt(gamma - beta^2/4) (decaying along nu). The field: the null vector of
+ * the complex symmetric k k^T - (k.k) I + eps (the largest cross product of two of its rows),
+ * scaled to |E| = 1. Returns 0 where the pair is not complex (the caller's valid = 0). */
+GJ_INLINE int gj_biaxial_evanescent(gj_biaxial x, real3 kt, real3 nu, real qa, real qb, real3 *kr, real3 *ki, real3 *er,
+                                    real3 *ei)
+{
+    real kt2 = dot(kt, kt);
+    real3 et = gj_bx_eps(x, kt), en = gj_bx_eps(x, nu);
+    real ex = x.nx * x.nx, ey = x.ny * x.ny, ez = x.nz * x.nz, s2 = ey * ez + ex * ez + ex * ey;
+    /* adj(eps) = det(eps) eps^-1 with the principal eps^-1 */
+    real det = ex * ey * ez;
+    real3 ct = det * (dot(x.ax, kt) / ex * x.ax + dot(x.ay, kt) / ey * x.ay + dot(x.az, kt) / ez * x.az);
+    real3 cn = det * (dot(x.ax, nu) / ex * x.ax + dot(x.ay, nu) / ey * x.ay + dot(x.az, nu) / ez * x.az);
+    real a4 = dot(nu, en), a3 = R(2.0) * dot(kt, en);
+    real a2 = dot(kt, et) + kt2 * a4 - s2 + dot(nu, cn);
+    real sa = qa + qb, pa = qa * qb;
+    real beta = a3 / a4 + sa, gamma = a2 / a4 + sa * beta - pa;
+    real disc = gamma - R(0.25) * beta * beta;
+    if (!(disc > R(0.0))) {
+        /* a real pair: the sheet crosses the line twice on one side (|k_t| above its lowest
+         * index); *kr.x, *kr.y return the two roots for the caller to solve from */
+        real h = sqrt(-disc);
+        *kr = make_real3(-R(0.5) * beta - h, -R(0.5) * beta + h, R(0.0));
+        return 0;
+    }
+    real qr = -R(0.5) * beta, qi = sqrt(disc);
+    *kr = kt + qr * nu;
+    *ki = qi * nu;
+    /* M = k k^T - (k.k) I + eps, complex: rows r_j = (k_j k - (k.k) e_j + eps e_j) */
+    real kkr = dot(*kr, *kr) - dot(*ki, *ki), kki = R(2.0) * dot(*kr, *ki);
+    real3 ux = make_real3(R(1.0), R(0.0), R(0.0)), uy = make_real3(R(0.0), R(1.0), R(0.0)), uz = make_real3(R(0.0), R(0.0), R(1.0));
+    real3 xr = (*kr).x * *kr - (*ki).x * *ki - kkr * ux + gj_bx_eps(x, ux), xi = (*kr).x * *ki + (*ki).x * *kr - kki * ux;
+    real3 yr = (*kr).y * *kr - (*ki).y * *ki - kkr * uy + gj_bx_eps(x, uy), yi = (*kr).y * *ki + (*ki).y * *kr - kki * uy;
+    real3 zr = (*kr).z * *kr - (*ki).z * *ki - kkr * uz + gj_bx_eps(x, uz), zi = (*kr).z * *ki + (*ki).z * *kr - kki * uz;
+    /* complex cross products of the row pairs */
+    real3 c1r = cross(xr, yr) - cross(xi, yi), c1i = cross(xr, yi) + cross(xi, yr);
+    real3 c2r = cross(yr, zr) - cross(yi, zi), c2i = cross(yr, zi) + cross(yi, zr);
+    real3 c3r = cross(zr, xr) - cross(zi, xi), c3i = cross(zr, xi) + cross(zi, xr);
+    real l1 = dot(c1r, c1r) + dot(c1i, c1i), l2 = dot(c2r, c2r) + dot(c2i, c2i), l3 = dot(c3r, c3r) + dot(c3i, c3i);
+    real3 vr = l1 >= l2 && l1 >= l3 ? c1r : (l2 >= l3 ? c2r : c3r);
+    real3 vi = l1 >= l2 && l1 >= l3 ? c1i : (l2 >= l3 ? c2i : c3i);
+    real l = sqrt(fmax(l1, fmax(l2, l3)));
+    if (!(l > R(0.0))) return 0;
+    *er = vr / l;
+    *ei = vi / l;
+    return 1;
+}
+
 /* Leaving the crystal: mode `mode` inside, of tangential wave vector kt, meets the surface
  * (N: the unit normal on the isotropic side, out of the crystal) and splits into the s and p
  * waves in the isotropic n1 (evanescent under total internal reflection: columns as
@@ -377,7 +442,8 @@ GJ_INLINE gj_biaxial_exit gj_biaxial_leave(real3 kt, int mode, real3 N, gj_biaxi
     gj_biaxial_exit e;
     e.mi = gj_biaxial_mode(x, kt, N, mode);
     e.r0 = gj_biaxial_mode(x, kt, -N, 0);
-    e.r1 = gj_bx_flux_orthogonal(e.r0, gj_biaxial_mode(x, kt, -N, 1), -N);
+    e.r1 = gj_biaxial_mode(x, kt, -N, 1);
+    if (e.r0.ok && e.r1.ok) e.r1 = gj_bx_flux_orthogonal(e.r0, e.r1, -N);
     e.valid = e.mi.ok && e.r0.ok && e.r1.ok;
     real kt2 = dot(kt, kt), qt2 = n1 * n1 - kt2;
     e.tir = !(qt2 > R(0.0));
@@ -395,6 +461,36 @@ GJ_INLINE gj_biaxial_exit gj_biaxial_leave(real3 kt, int mode, real3 N, gj_biaxi
     cp.im = make_real4(R(0.0), kz.y / n1, R(0.0), R(0.0));
     gj_ux_c4 c0 = gj_ux_c4_real(-gj_ux_tangential(t1, t2, e.r0.k, e.r0.e));
     gj_ux_c4 c1 = gj_ux_c4_real(-gj_ux_tangential(t1, t2, e.r1.k, e.r1.e));
+    if (e.mi.ok && (e.r0.ok != e.r1.ok)) {
+        /* one reflected mode evanescent: the other sheet's real roots along -N are the
+         * reflected mode's and the incident one's (-q_i) */
+        gj_bx_mode rp = e.r0.ok ? e.r0 : e.r1;
+        real qa = -dot(rp.k, N), qb = dot(e.mi.k, -N);
+        real3 kr, ki, er, ei;
+        int ev = gj_biaxial_evanescent(x, kt, -N, qa, qb, &kr, &ki, &er, &ei);
+        int je = e.r0.ok ? 1 : 0;
+        gj_bx_mode *m = je ? &e.r1 : &e.r0;
+        if (ev) {
+            gj_ux_c4 ce = gj_ux_tangential_c(t1, t2, kr, ki, er, ei);
+            ce.re = -ce.re;
+            ce.im = -ce.im;
+            if (je) c1 = ce;
+            else c0 = ce;
+            m->k = kr;
+            m->e = er;
+            m->flux = R(0.0);
+            e.valid = 1;
+        } else {
+            /* the sheet crosses the line twice with the energy along -N at one of the two
+             * roots: that one, polished by Newton */
+            gj_bx_mode ma = gj_bx_solve(x, kt, -N, je, kr.x, 1, 0), mb = gj_bx_solve(x, kt, -N, je, kr.y, 1, 0);
+            *m = gj_bx_flux_orthogonal(rp, ma.ok ? ma : mb, -N);
+            e.valid = m->ok;
+            gj_ux_c4 cm = gj_ux_c4_real(-gj_ux_tangential(t1, t2, m->k, m->e));
+            if (je) c1 = cm;
+            else c0 = cm;
+        }
+    }
     gj_ux_c4 b = gj_ux_c4_real(gj_ux_tangential(t1, t2, e.mi.k, e.mi.e));
     cplx det = gj_det4c(cs, cp, c0, c1);
     cplx inv = cx_abs2(det) > R(0.0) ? cx_div(cx_one(), det) : cx(R(0.0), R(0.0));
