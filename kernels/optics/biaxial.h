@@ -387,7 +387,6 @@ GJ_INLINE int gj_biaxial_evanescent(gj_biaxial x, real3 kt, real3 nu, real qa, r
     real ex = x.nx * x.nx, ey = x.ny * x.ny, ez = x.nz * x.nz, s2 = ey * ez + ex * ez + ex * ey;
     /* adj(eps) = det(eps) eps^-1 with the principal eps^-1 */
     real det = ex * ey * ez;
-    real3 ct = det * (dot(x.ax, kt) / ex * x.ax + dot(x.ay, kt) / ey * x.ay + dot(x.az, kt) / ez * x.az);
     real3 cn = det * (dot(x.ax, nu) / ex * x.ax + dot(x.ay, nu) / ey * x.ay + dot(x.az, nu) / ez * x.az);
     real a4 = dot(nu, en), a3 = R(2.0) * dot(kt, en);
     real a2 = dot(kt, et) + kt2 * a4 - s2 + dot(nu, cn);
