@@ -229,7 +229,14 @@ GJ_INLINE gj_bx_mode gj_biaxial_mode(gj_biaxial x, real3 kt, real3 nu, int j)
     real q = sqrt(fmax(n0 * n0 - kt2, R(0.0))) + R(1e-3) * nmax;
     gj_bx_split s = gj_biaxial_split(x, kt + q * nu, gj_bx_u(kt, nu), nu);
     real q2 = R(1.0) / (j ? s.lam1 : s.lam0) - kt2;
-    return gj_bx_solve(x, kt, nu, j, sqrt(fmax(q2, R(0.0))), q2 > R(0.0), 1);
+    gj_bx_mode m = gj_bx_solve(x, kt, nu, j, sqrt(fmax(q2, R(0.0))), q2 > R(0.0), 1);
+    if (!m.ok && kt2 < nmax * nmax) {
+        /* |k_t| above the sheet's lowest index: the line may cross it twice on the side of nu,
+         * the forward root the farther one; Newton from beyond the sheet reaches it */
+        gj_bx_mode m2 = gj_bx_solve(x, kt, nu, j, R(1.01) * sqrt(nmax * nmax - kt2), 1, 1);
+        m = m2.ok ? m2 : m;
+    }
+    return m;
 }
 
 /* Mode b made flux-orthogonal to mode a (the same k_t, both along nu): b's field less the part
