@@ -20,6 +20,7 @@ docs/extensions/GJPT_*.md; the KHR extensions are the Khronos ones.
   circular_polarizer_mirror   circular polarizer sheets over an aluminium mirror, one flipped
   metal_spheres               a gold and a copper sphere (GJPT_materials_conductor)
   calcite_rhomb               a calcite block with double refraction over printed text, half under a polarizer
+  aragonite_block             a biaxial aragonite block with double refraction over printed text, half under a polarizer
 """
 import argparse
 import json
@@ -451,6 +452,10 @@ FONT = {
     "C": ["01110", "10001", "10000", "10000", "10000", "10001", "01110"],
     "A": ["01110", "10001", "10001", "11111", "10001", "10001", "10001"],
     "L": ["10000", "10000", "10000", "10000", "10000", "10000", "11111"],
+    "R": ["11110", "10001", "10001", "11110", "10100", "10010", "10001"],
+    "G": ["01110", "10001", "10000", "10111", "10001", "10001", "01111"],
+    "O": ["01110", "10001", "10001", "10001", "10001", "10001", "01110"],
+    "N": ["10001", "11001", "10101", "10011", "10001", "10001", "10001"],
     "I": ["01110", "00100", "00100", "00100", "00100", "00100", "01110"],
     "T": ["11111", "00100", "00100", "00100", "00100", "00100", "00100"],
     "E": ["11111", "10000", "10000", "11110", "10000", "10000", "11111"],
@@ -491,6 +496,31 @@ def calcite_rhomb():
         MED: {"kind": "uniaxial", "n_o": 1.6584, "n_e": 1.4864, "optic_axis": [1, 0, 1], "space": "world",
               "double_refraction": True}})
     s.add("calcite", box([0, 0, 0.0205], [0.07, 0.045, 0.04]), calcite)
+    pol = s.material("analyzer_0", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
+    s.add("analyzer", quad([0.0175, 0, 0.05], [0.035, 0, 0], [0, 0.05, 0]), pol)
+    s.camera([0, 0, 0.25], [0, 0, 0], 26)
+    return s
+
+
+def aragonite_block():
+    # aragonite (CaCO3, orthorhombic), n_alpha 1.530, n_beta 1.681, n_gamma 1.686 at 589 nm
+    # (Anthony et al., Handbook of Mineralogy vol. V, "Aragonite"); the alpha and gamma axes in
+    # the x-z plane at 45 degrees to the block's faces, beta along y
+    c45 = math.sqrt(0.5)
+    s = Scene("aragonite_block", "An aragonite block (GJPT_materials_medium, biaxial, double_refraction; 40 mm "
+              "thick, principal indices 1.530, 1.681, 1.686, the alpha and gamma axes at 45 deg to its faces) over "
+              "text on a light table: a double image, the mode polarized in the x-z plane shifted about 4 mm by "
+              "its walk-off; a linear polarizer over its right half passes only that one.")
+    png, aspect = text_png(["ARAGONITE", "ARAGONITE", "ARAGONITE"], 4)
+    tex = s.texture_png("printed_text", png)
+    paper_w = 0.11
+    paper = s.material("light_table_text", base=(0, 0, 0), emissiveFactor=[1, 1, 1],
+                       emissiveTexture={"index": tex})
+    s.add("light_table", quad([0, 0, 0], [paper_w, 0, 0], [0, paper_w / aspect, 0]), paper)
+    arag = s.material("aragonite", base=(1, 1, 1), roughness=0.0, ext={
+        MED: {"kind": "biaxial", "indices": [1.530, 1.681, 1.686],
+              "axes": [[c45, 0, c45], [0, 1, 0], [-c45, 0, c45]], "space": "world", "double_refraction": True}})
+    s.add("aragonite", box([0, 0, 0.0205], [0.07, 0.045, 0.04]), arag)
     pol = s.material("analyzer_0", base=(1, 1, 1), doubleSided=True, ext=polarizer_ext())
     s.add("analyzer", quad([0.0175, 0, 0.05], [0.035, 0, 0], [0, 0.05, 0]), pol)
     s.camera([0, 0, 0.25], [0, 0, 0], 26)
@@ -697,7 +727,7 @@ def check(out_dir):
 
 
 SCENES = [polarizers, brewster_window, soap_film, oil_slick, dispersive_prism, birefringent_wedge,
-          sugar_solution, circular_polarizer_mirror, metal_spheres, calcite_rhomb]
+          sugar_solution, circular_polarizer_mirror, metal_spheres, calcite_rhomb, aragonite_block]
 
 
 def main():
