@@ -635,6 +635,9 @@ static void test_schema_messages(void **state)
     expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"biaxial\", \"indices\": [1.5, 1.6, 1.7], "
                   "\"axes\": [[1, 0, 0], [0, 1], [0, 0, 1]]}}",
                   "GJPT_materials_medium.axes[1]: expected 3 items, got 2");
+    expect_schema("{\"GJPT_materials_medium\": {\"kind\": \"biaxial\", \"indices\": [1.5, 1.6, 1.7], "
+                  "\"axes\": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], \"double_refraction\": 1}}",
+                  "GJPT_materials_medium.double_refraction: expected a boolean, got a number");
     /* enum, minimum, maximum */
     expect_schema("{\"GJPT_emitter_polarization\": {\"type\": \"radial\"}}",
                   "GJPT_emitter_polarization.type: unknown value 'radial' (expected \"unpolarized\", \"linear\", "
@@ -720,6 +723,7 @@ static const struct {
     {"circular_polarizer_mirror.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_CONDUCTOR, 2},
     {"metal_spheres.gltf", GJ_OPTICS_CONDUCTOR, 0},
     {"calcite_rhomb.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_MEDIUM, 1},
+    {"aragonite_block.gltf", GJ_OPTICS_ELEMENT | GJ_OPTICS_MEDIUM, 1},
 };
 
 static void test_scenes(void **state)
@@ -744,6 +748,12 @@ static void test_scenes(void **state)
         assert_null(s.warnings);
         assert_true(s.num_cameras >= 1);
         assert_true(s.has_emissive_triangles || s.num_lights > 0);
+        if (!strcmp(kScenes[i].file, "aragonite_block.gltf")) {   /* biaxial with double refraction */
+            int dr = 0;
+            for (size_t m = 0; m < s.num_materials; ++m)
+                dr += s.materials[m].optics.medium_type == GJ_MEDIUM_TYPE_BIAXIAL && s.materials[m].optics.double_refraction;
+            assert_int_equal(dr, 1);
+        }
         gj_scene_free(&s);
     }
 }
