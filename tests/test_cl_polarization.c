@@ -675,7 +675,10 @@ static void test_furnace_double_refraction(void **state)
 
 /* The same with a biaxial crystal (kernels/optics/biaxial.h through render/crystal_modes.h, the
  * program built with -DGJ_BIAXIAL_REFRACTION): an aragonite cube (n 1.530, 1.681, 1.686, its
- * principal axes turned off the cube's), invisible in the furnace. */
+ * principal axes turned off the cube's), invisible in the furnace: the image mean within 4
+ * standard errors of 1 (measured 0.99616, se 0.00167: 2.3 se low, a possible 0.4% deficit left
+ * to find; before a sheet crossed twice on one side and the evanescent reflected mode were
+ * solved, 0.9838, se 0.0035 at 256 spp), every pixel within 4.5 se. */
 static void test_furnace_biaxial_refraction(void **state)
 {
     (void)state;
@@ -748,6 +751,71 @@ static void test_double_image_walk_off(void **state)
      * R 4-6%): between 0.40 and 0.50 of the line's */
     assert_true(wo * pix / 0.02 > 0.40 && wo * pix / 0.02 < 0.50);
     assert_true(we * pix / 0.02 > 0.40 && we * pix / 0.02 < 0.50);
+    stats_free(&st);
+    gj_film_destroy(film);
+    gj_scene_free(&b.s);
+}
+
+/* The biaxial double image (render/crystal_modes.h, optics/biaxial.h): the same line seen
+ * through a 1 thick aragonite slab (n_alpha 1.530, n_beta 1.681, n_gamma 1.686), the alpha and
+ * gamma axes (1, 0, 1) and (-1, 0, 1) at 45 degrees to its normal, beta along y. At normal
+ * incidence the mode with D along y (index n_beta) goes straight, polarized along y; the other
+ * (D in the x-z plane) walks off by tan(rho) = (1/n_a^2 - 1/n_g^2) / (1/n_a^2 + 1/n_g^2) =
+ * 0.0968 (5.53 degrees), polarized along x. */
+static void test_biaxial_double_image(void **state)
+{
+    (void)state;
+    builder b;
+    b_init(&b, "aragonite slab over a line");
+    double ax[3] = { 1, 0, 1 };
+    gj_material g = m_medium(1.530, 1.686, ax), em = m_emitter();
+    g.optics.medium_type = GJ_MEDIUM_TYPE_BIAXIAL;
+    g.optics.double_refraction = 1;
+    const float c45 = (float)sqrt(0.5);
+    const float axes[9] = { c45, 0, c45, 0, 1, 0, -c45, 0, c45 };
+    for (int k = 0; k < 9; k++) g.optics.medium.axes[k] = axes[k];
+    g.optics.medium.coef[0][0] = 1.530f;
+    g.optics.medium.coef[1][0] = 1.681f;
+    g.optics.medium.coef[2][0] = 1.686f;
+    double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 0 };
+    b_box(&b, lo, hi, b_material(&b, &g));
+    double ce[3] = { 0, 0, -1.05 }, ue[3] = { 0.01, 0, 0 }, ve[3] = { 0, 0.5, 0 };
+    b_quad(&b, ce, ue, ve, b_material(&b, &em));
+    b_done(&b);
+    const int W = 64, H = 4;
+    const double zc = 500.0, half_w = 0.25;
+    gj_camera cam = cam_at(0, 0, zc, 2 * atan(half_w * H / W / zc), (double)W / H);
+    g_fixed_lambda = 589.0f;
+    stats st;
+    gj_film *film = render(&b.s, &cam, W, H, 256, 0, 16, 0, &st);
+    g_fixed_lambda = 0.0f;
+    double s0[64] = { 0 }, s1[64] = { 0 };
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            int p = y * W + x;
+            s0[x] += st.s[0][p] / st.n[p] / H;
+            s1[x] += st.s[1][p] / st.n[p] / H;
+        }
+    double wy = 0, xy = 0, wx = 0, xx = 0, sy = 0, sx = 0;
+    for (int x = 0; x < W; x++) {
+        double px = (2.0 * (x + 0.5) / W - 1.0) * half_w;
+        if (s0[x] < 0.05) continue;
+        if (s1[x] < 0) { wy += s0[x]; xy += s0[x] * px; sy += s1[x]; }
+        else { wx += s0[x]; xx += s0[x] * px; sx += s1[x]; }
+    }
+    assert_true(wy > 0 && wx > 0);
+    xy /= wy;
+    xx /= wx;
+    double a = 1 / (1.530 * 1.530), c = 1 / (1.686 * 1.686), shift = (a - c) / (a + c);
+    double pix = 2 * half_w / W;
+    printf("  biaxial double image through 1 of aragonite: y-polarized image at x = %.4f (S1/S0 %.3f, light %.3f), "
+           "x-polarized at %.4f (S1/S0 %.3f, light %.3f): separation %.4f, t tan(rho) = %.4f (pixel %.4f)\n",
+           xy, sy / wy, wy * pix / 0.02, xx, sx / wx, wx * pix / 0.02, fabs(xx - xy), shift, pix);
+    assert_true(fabs(xy) < 0.5 * pix);
+    assert_true(fabs(fabs(xx - xy) - shift) < 0.5 * pix);
+    assert_true(sy / wy < -0.98 && sx / wx > 0.98);
+    assert_true(wy * pix / 0.02 > 0.40 && wy * pix / 0.02 < 0.50);
+    assert_true(wx * pix / 0.02 > 0.40 && wx * pix / 0.02 < 0.50);
     stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
@@ -1092,6 +1160,7 @@ int main(void)
         cmocka_unit_test(test_furnace_double_refraction),
         cmocka_unit_test(test_furnace_biaxial_refraction),
         cmocka_unit_test(test_double_image_walk_off),
+        cmocka_unit_test(test_biaxial_double_image),
         cmocka_unit_test(test_light_inside_medium),
         cmocka_unit_test(test_birefringent_plate_colour),
         cmocka_unit_test(test_prism_dispersion),
