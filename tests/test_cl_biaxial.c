@@ -711,13 +711,62 @@ static void test_biaxial_radiance_and_ray(void **state)
     }
 }
 
+/* Near an optic axis (wave normals 1e-4 to 0.1 rad from a binormal, 16 azimuths, both modes):
+ * the radiance invariant stays finite and positive, and 0.1 rad off the axis the ray-to-wave-
+ * normal map (the dual problem) returns each mode's own k. Closer (measured: up to 0.03 rad in
+ * the test crystal) it does not for some azimuths (error 0.24, float and double alike: not
+ * rounding): there two wave normals share one ray direction (the rays of the sheets near the
+ * conical point spread over the internal cone) and the dual problem's two solutions are not
+ * one per sheet. Reported, not asserted: a known limit of gj_biaxial_k_of_ray (the renderer's
+ * path inside would need to keep which solution it is on, a path flag). */
+static void test_biaxial_near_axis_rays(void **state)
+{
+    (void)state;
+    enum { ND = 5, NA = 16, NN = ND * NA * 2 };
+    static double in[NN * 13];
+    xtal x = crystal(TESTXTAL, 0, 0, 0);
+    double nx = 1.50, ny = 1.60, nz = 1.75;
+    double V = atan(sqrt((1 / (nx * nx) - 1 / (ny * ny)) / (1 / (ny * ny) - 1 / (nz * nz))));
+    double b[3] = { sin(V), 0, cos(V) }, t1[3] = { cos(V), 0, -sin(V) }, t2[3] = { 0, 1, 0 };
+    const double dl[ND] = { 1e-4, 1e-3, 1e-2, 3e-2, 0.1 };
+    int n = 0;
+    for (int d = 0; d < ND; d++)
+        for (int a = 0; a < NA; a++)
+            for (int j = 0; j < 2; j++) {
+                double ph = 2 * M_PI * (a + 0.5) / NA, dir[3], k[3], ray[3];
+                for (int q = 0; q < 3; q++) dir[q] = b[q] + dl[d] * (cos(ph) * t1[q] + sin(ph) * t2[q]);
+                norm3(dir);
+                sheet_point(&x, dir, j, k, ray);
+                double *r = in + 13 * n++;
+                for (int q = 0; q < 3; q++) r[q] = k[q];
+                r[3] = j;
+                put_crystal(&x, r + 4);
+            }
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!g.prog[dbl]) continue;
+        double *out = gj_rows_run(&g, dbl, "eval_biaxial_n2", NULL, in, n, 13, 7);
+        double w_rt[ND] = { 0 }, nmin = 1e9;
+        for (int i = 0; i < n; i++) {
+            const double *o = out + 7 * i, *r = in + 13 * i;
+            int d = i / (NA * 2);
+            for (int q = 0; q < 3; q++) w_rt[d] = fmax(w_rt[d], fabs(o[1 + q] - r[q]));
+            assert_true(isfinite(o[0]) && o[0] > 0);
+            nmin = fmin(nmin, o[0]);
+        }
+        printf("  near an optic axis %s: k_of_ray(ray) - k at 1e-4, 1e-3, 1e-2, 3e-2, 0.1 rad: %.1e %.1e %.1e %.1e %.1e "
+               "(N >= %.3f)\n", dbl ? "double" : "float ", w_rt[0], w_rt[1], w_rt[2], w_rt[3], w_rt[4], nmin);
+        assert_true(w_rt[4] < (dbl ? 1e-11 : 1e-5));
+        free(out);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_biaxial_split),         cmocka_unit_test(test_biaxial_entry),
         cmocka_unit_test(test_biaxial_principal_cut), cmocka_unit_test(test_biaxial_conical),
         cmocka_unit_test(test_biaxial_leave),         cmocka_unit_test(test_biaxial_uniaxial_limit),
-        cmocka_unit_test(test_biaxial_radiance_and_ray),
+        cmocka_unit_test(test_biaxial_radiance_and_ray),   cmocka_unit_test(test_biaxial_near_axis_rays),
     };
     return cmocka_run_group_tests_name("biaxial boundary", tests, setup, teardown);
 }

@@ -311,21 +311,41 @@ GJ_INLINE real gj_biaxial_radiance_n2(gj_biaxial x, real3 k, int j)
     return gl2 * gl2 / fabs(num);
 }
 
+/* The wave vector of the ray mode e (unit E, transverse to S) of ray index^2 nr2: D = eps E,
+ * H along S x E, khat along D x H, |k| = n_r / (khat . S). */
+GJ_INLINE real3 gj_bx_k_of_ray_mode(gj_biaxial xd, real3 S, real3 e, real nr2)
+{
+    real3 d = gj_bx_epsinv(xd, e);   /* eps E (xd: the dual crystal) */
+    real3 kh = normalize(cross(d, cross(S, e)));
+    kh = dot(kh, S) < R(0.0) ? -kh : kh;
+    return kh * (sqrt(nr2) / dot(kh, S));
+}
+
+/* How far k is from sheet j: |lambda_j(khat) |k|^2 - 1|. */
+GJ_INLINE real gj_bx_sheet_residual(gj_biaxial x, real3 k, int j)
+{
+    gj_bx_split s = gj_biaxial_split(x, k, gj_ux_perp(normalize(k)), normalize(k));
+    return fabs((j ? s.lam1 : s.lam0) * dot(k, k) - R(1.0));
+}
+
 /* The wave vector of mode j whose ray is along the unit S: the dual problem (Born & Wolf 15.2.2:
  * E <-> D, ray <-> wave normal, eps <-> eps^-1): E is an eigenvector of the transverse eps at S
- * with eigenvalue n_r^2 (the ray index n_r = n cos(rho); the larger n_r^2 is mode 1), D = eps E,
- * H along S x E, khat along D x H, |k| = n_r / (khat . S). */
+ * with eigenvalue n_r^2 (the ray index n_r = n cos(rho)). Of the two ray modes, the one whose
+ * wave vector lies on sheet j: mostly the larger n_r^2 is mode 1, but not near the optic axes
+ * (the rays of one wave-normal sheet there spread over the internal cone of conical refraction,
+ * which reaches across the ray axes, where the ray sheets' order swaps). */
 GJ_INLINE real3 gj_biaxial_k_of_ray(gj_biaxial x, int j, real3 S)
 {
     gj_biaxial xd = gj_biaxial_make(x.ax, x.ay, x.az, R(1.0) / x.nx, R(1.0) / x.ny, R(1.0) / x.nz);
     real3 u = gj_ux_perp(S);
     gj_bx_split s = gj_biaxial_split(xd, S, u, S);
-    real3 e = j ? s.d0 : s.d1;
-    real nr2 = j ? s.lam0 : s.lam1;
-    real3 d = gj_bx_epsinv(xd, e);   /* eps E */
-    real3 kh = normalize(cross(d, cross(S, e)));
-    kh = dot(kh, S) < R(0.0) ? -kh : kh;
-    return kh * (sqrt(nr2) / dot(kh, S));
+    real3 ka = gj_bx_k_of_ray_mode(xd, S, s.d0, s.lam0);   /* the larger ray index: mostly mode 1 */
+    real3 kb = gj_bx_k_of_ray_mode(xd, S, s.d1, s.lam1);
+    real3 kj = j ? ka : kb, ko = j ? kb : ka;
+    /* keep kj unless ko is on sheet j and kj is not */
+    int swap = gj_bx_sheet_residual(x, ko, j) < gj_bx_sheet_residual(x, ko, 1 - j) &&
+               !(gj_bx_sheet_residual(x, kj, j) < gj_bx_sheet_residual(x, kj, 1 - j));
+    return swap ? ko : kj;
 }
 
 /* The waves of one boundary entered from outside. Amplitude a_XY: incident polarization X (s, p)
