@@ -717,8 +717,9 @@ static void test_biaxial_radiance_and_ray(void **state)
  * the test crystal) it does not for some azimuths (error 0.24, float and double alike: not
  * rounding): there two wave normals share one ray direction (the rays of the sheets near the
  * conical point spread over the internal cone) and the dual problem's two solutions are not
- * one per sheet. Reported, not asserted: a known limit of gj_biaxial_k_of_ray (the renderer's
- * path inside would need to keep which solution it is on, a path flag). */
+ * one per sheet. Reported, not asserted: gj_biaxial_k_of_ray2 returns both, and the renderer's
+ * path keeps which one it is on (GJ_PATH_MODE_ALT, render/crystal_modes.h: with it the aragonite
+ * furnace's mean went from 0.99616 to 0.99902, se 0.0017). */
 static void test_biaxial_near_axis_rays(void **state)
 {
     (void)state;

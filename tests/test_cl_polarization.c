@@ -676,9 +676,10 @@ static void test_furnace_double_refraction(void **state)
 /* The same with a biaxial crystal (kernels/optics/biaxial.h through render/crystal_modes.h, the
  * program built with -DGJ_BIAXIAL_REFRACTION): an aragonite cube (n 1.530, 1.681, 1.686, its
  * principal axes turned off the cube's), invisible in the furnace: the image mean within 4
- * standard errors of 1 (measured 0.99616, se 0.00167: 2.3 se low, a possible 0.4% deficit left
- * to find; before a sheet crossed twice on one side and the evanescent reflected mode were
- * solved, 0.9838, se 0.0035 at 256 spp), every pixel within 4.5 se. */
+ * standard errors of 1 (measured 0.99902, se 0.00171; worst pixel 0.038 off, 1.6 se), every
+ * pixel within 4.5 se. Before the path kept which of its ray's two wave vectors it is on
+ * (GJ_PATH_MODE_ALT, near an optic axis) 0.99616 (2.3 se low, worst pixel 0.156); before a sheet
+ * crossed twice on one side and the evanescent reflected mode were solved, 0.9838 (256 spp). */
 static void test_furnace_biaxial_refraction(void **state)
 {
     (void)state;

@@ -334,7 +334,7 @@ GJ_INLINE real gj_bx_sheet_residual(gj_biaxial x, real3 k, int j)
  * wave vector lies on sheet j: mostly the larger n_r^2 is mode 1, but not near the optic axes
  * (the rays of one wave-normal sheet there spread over the internal cone of conical refraction,
  * which reaches across the ray axes, where the ray sheets' order swaps). */
-GJ_INLINE real3 gj_biaxial_k_of_ray(gj_biaxial x, int j, real3 S)
+GJ_INLINE real3 gj_biaxial_k_of_ray2(gj_biaxial x, int j, real3 S, real3 *other)
 {
     gj_biaxial xd = gj_biaxial_make(x.ax, x.ay, x.az, R(1.0) / x.nx, R(1.0) / x.ny, R(1.0) / x.nz);
     real3 u = gj_ux_perp(S);
@@ -345,7 +345,16 @@ GJ_INLINE real3 gj_biaxial_k_of_ray(gj_biaxial x, int j, real3 S)
     /* keep kj unless ko is on sheet j and kj is not */
     int swap = gj_bx_sheet_residual(x, ko, j) < gj_bx_sheet_residual(x, ko, 1 - j) &&
                !(gj_bx_sheet_residual(x, kj, j) < gj_bx_sheet_residual(x, kj, 1 - j));
+    *other = swap ? kj : ko;
     return swap ? ko : kj;
+}
+
+/* The first choice of gj_biaxial_k_of_ray2 (near an optic axis the other may be the path's: a
+ * caller that knows which keeps it, render/crystal_modes.h's alt). */
+GJ_INLINE real3 gj_biaxial_k_of_ray(gj_biaxial x, int j, real3 S)
+{
+    real3 o;
+    return gj_biaxial_k_of_ray2(x, j, S, &o);
 }
 
 /* The waves of one boundary entered from outside. Amplitude a_XY: incident polarization X (s, p)

@@ -54,7 +54,7 @@ GJ_INLINE int gj_crystal_choose(float a0, float a1, float a2, float u, float *we
 /* One candidate event: its Jones matrix, the camera path's next direction, its choice weight. */
 typedef struct gj_crystal_event {
     cmat3 J;
-    float3 dir;
+    float3 dir, k;   /* k: the wave vector of the light's mode inside (exit, reflection) */
     float a;
 } gj_crystal_event;
 
@@ -71,6 +71,7 @@ GJ_INLINE gj_crystal_event gj_crystal_exit_event(float3 kt, int m, float3 n, flo
     cplx fs = cx_scale(e.t_s, f), fp = cx_scale(e.t_p, f);
     ev.J = cm3_add(cm3_cscale(cm3_outer_real(e.s, e.e_i), fs), cm3_cscale(cm3_outer_real(e.p_t, e.e_i), fp));
     ev.dir = -gj_uniaxial_ray(e.k_i, e.e_i);
+    ev.k = e.k_i;
     ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, ev.J) : 0.0f;
     return ev;
 }
@@ -89,6 +90,7 @@ GJ_INLINE gj_crystal_event gj_crystal_reflect_event(float3 kt, int mi, int m, fl
     float f = e.valid && e.flux_i > 0.0f ? sqrt(fr / e.flux_i * Nm / Ni) : 0.0f;
     ev.J = cm3_cscale(cm3_outer_real(em, e.e_i), cx_scale(rm, f));
     ev.dir = -gj_uniaxial_ray(e.k_i, e.e_i);
+    ev.k = e.k_i;
     ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, ev.J) : 0.0f;
     return ev;
 }
@@ -98,7 +100,7 @@ GJ_INLINE gj_crystal_event gj_crystal_reflect_event(float3 kt, int mi, int m, fl
  * when no event is possible, -2 where the optics do not apply (an evanescent crystal mode: the
  * caller falls back to the mean-index boundary). */
 GJ_INLINE int gj_crystal_from_outside(float3 dir, float3 n, float n1, gj_crystal x, float u, int has_T, const cmat3 *T,
-                                      float3 *wi, cmat3 *J, float *weight, int *mode)
+                                      float3 *wi, cmat3 *J, float *weight, int *mode, int *alt)
 {
     float3 r = dir - 2.0f * dot(dir, n) * n;
     /* reflection: the light along -r, reflected into -dir */
@@ -121,6 +123,7 @@ GJ_INLINE int gj_crystal_from_outside(float3 dir, float3 n, float n1, gj_crystal
     *mode = k - 1;
     *wi = k == 1 ? eo.dir : ee.dir;
     *J = k == 1 ? eo.J : ee.J;
+    *alt = gj_crystal_ray_alt(x, *mode, -*wi, k == 1 ? eo.k : ee.k);
     return 1;
 }
 
@@ -129,10 +132,10 @@ GJ_INLINE int gj_crystal_from_outside(float3 dir, float3 n, float n1, gj_crystal
  * in from outside), 0 for an internal reflection (*mode: the mode the light arrived in), -1 when
  * no event is possible, -2 where the optics do not apply. */
 GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal x, float u, int has_T, const cmat3 *T,
-                                     float3 *wi, cmat3 *J, float *weight, int *mode)
+                                     float3 *wi, cmat3 *J, float *weight, int *mode, int *alt)
 {
     int m = *mode;
-    float3 km = gj_crystal_k_of_ray(x, m, -dir);   /* the light leaves the surface along -dir */
+    float3 km = gj_crystal_k_of_ray_alt(x, m, -dir, *alt);   /* the light leaves the surface along -dir */
     float Nm = gj_crystal_n2(x, km, m);
     float3 kt = km - dot(km, n) * n;
     float kt2 = dot(kt, kt);
@@ -166,6 +169,7 @@ GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal 
     *mode = k - 1;
     *wi = k == 1 ? ro.dir : re.dir;
     *J = k == 1 ? ro.J : re.J;
+    *alt = gj_crystal_ray_alt(x, *mode, -*wi, k == 1 ? ro.k : re.k);
     return 0;
 }
 

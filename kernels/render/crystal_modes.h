@@ -43,6 +43,21 @@ GJ_INLINE float3 gj_crystal_k_of_ray(gj_crystal x, int mode, float3 S)
     return v / sqrt(dot(v, S));
 }
 
+/* alt: which of the ray's wave vectors (biaxial, near an optic axis, where one ray direction
+ * has two on one sheet: the path flag GJ_PATH_MODE_ALT); none for a uniaxial crystal. */
+GJ_INLINE float3 gj_crystal_k_of_ray_alt(gj_crystal x, int mode, float3 S, int alt)
+{
+    (void)alt;
+    return gj_crystal_k_of_ray(x, mode, S);
+}
+
+/* The alt of the mode's wave vector k whose ray is S. */
+GJ_INLINE int gj_crystal_ray_alt(gj_crystal x, int mode, float3 S, float3 k)
+{
+    (void)x; (void)mode; (void)S; (void)k;
+    return 0;
+}
+
 GJ_INLINE gj_uniaxial_waves gj_crystal_refract(float n1, float3 d, float3 N, gj_crystal x)
 {
     return gj_uniaxial_refract(n1, d, N, x.c, x.n_o, x.n_e);
@@ -79,6 +94,20 @@ GJ_INLINE gj_crystal gj_crystal_at(__global const gj_medium_desc *m, float lambd
 }
 
 GJ_INLINE float3 gj_crystal_k_of_ray(gj_crystal x, int mode, float3 S) { return gj_biaxial_k_of_ray(x.b, mode, S); }
+
+/* alt: the second of the ray's two wave vectors on the mode's sheet (near an optic axis). */
+GJ_INLINE float3 gj_crystal_k_of_ray_alt(gj_crystal x, int mode, float3 S, int alt)
+{
+    float3 o, k = gj_biaxial_k_of_ray2(x.b, mode, S, &o);
+    return alt ? o : k;
+}
+
+GJ_INLINE int gj_crystal_ray_alt(gj_crystal x, int mode, float3 S, float3 k)
+{
+    float3 o, k0 = gj_biaxial_k_of_ray2(x.b, mode, S, &o);
+    float3 d0 = k0 - k, d1 = o - k;
+    return dot(d1, d1) < dot(d0, d0);
+}
 
 GJ_INLINE gj_uniaxial_waves gj_crystal_refract(float n1, float3 d, float3 N, gj_crystal x)
 {

@@ -67,5 +67,6 @@
 #define GJ_PATH_JOINT_USED 1024u /* the camera net's joint pair was used (sampling/rng.h gj_rng_joint) */
 #define GJ_PATH_JOINT_RR_USED 2048u /* its roulette number was used (gj_rng_joint_rr) */
 #define GJ_PATH_SH_TMIN0  4096u /* the pending shadow ray leaves a medium scattering point: tmin = 0 */
+#define GJ_PATH_MODE_ALT  8192u /* that mode's wave vector is its ray's second one (a biaxial crystal near an optic axis: render/crystal_modes.h) */
 
 #endif

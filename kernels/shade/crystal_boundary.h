@@ -21,12 +21,12 @@ GJ_FORCE_INLINE int gj_shade_crystal_boundary(const gj_scene_data *sd, gj_shade_
     gj_crystal x = gj_crystal_at(&sd->media[sd->optics[cry].medium], pt->lambda);
     float n1 = iso >= 0 ? gj_medium_mean_index(&sd->media[sd->optics[iso].medium], pt->lambda).x : 1.0f;
     float u = gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE));
-    int mode = (pt->flags & GJ_PATH_MODE_E) ? 1 : 0;
-    int r = dr_in ? gj_crystal_from_inside(pt->dir, nb, n1, x, u, has_T, T, wi, J, wt, &mode)
-                  : gj_crystal_from_outside(pt->dir, nb, n1, x, u, has_T, T, wi, J, wt, &mode);
+    int mode = (pt->flags & GJ_PATH_MODE_E) ? 1 : 0, alt = (pt->flags & GJ_PATH_MODE_ALT) ? 1 : 0;
+    int r = dr_in ? gj_crystal_from_inside(pt->dir, nb, n1, x, u, has_T, T, wi, J, wt, &mode, &alt)
+                  : gj_crystal_from_outside(pt->dir, nb, n1, x, u, has_T, T, wi, J, wt, &mode, &alt);
     if (r < 0) return r;
-    pt->flags &= ~(GJ_PATH_MODE | GJ_PATH_MODE_E);
-    if (dr_in ? !r : r) pt->flags |= GJ_PATH_MODE | (mode ? GJ_PATH_MODE_E : 0u);
+    pt->flags &= ~(GJ_PATH_MODE | GJ_PATH_MODE_E | GJ_PATH_MODE_ALT);
+    if (dr_in ? !r : r) pt->flags |= GJ_PATH_MODE | (mode ? GJ_PATH_MODE_E : 0u) | (alt ? GJ_PATH_MODE_ALT : 0u);
     return r;
 }
 
