@@ -209,8 +209,8 @@ GJ_INLINE gj_trace_xev gj_trace_xev_reflect(gj_uniaxial_exit x, int m, gj_crysta
  * updated to the chosen event's. Returns 1 (crossed), 0 (reflected), -1 (no event), -2 (the mean-index
  * boundary applies: not a crystal interface, or an evanescent mode). The chosen event in *out. */
 GJ_INLINE int gj_trace_crystal(const gj_scene_data *sd, float lambda, int inside, int across, float3 d, float3 nb,
-                               int *mode, cmat3 P, __global const float *branch, int n_branch, int *n_diel,
-                               int *flags, gj_trace_xev *out)
+                               int *mode, float3 k_mode, cmat3 P, __global const float *branch, int n_branch,
+                               int *n_diel, int *flags, gj_trace_xev *out)
 {
     int dr_in = inside >= 0 && (sd->optics[inside].flags & GJ_OPT_DOUBLE_REFRACTION);
     int dr_out = across >= 0 && (sd->optics[across].flags & GJ_OPT_DOUBLE_REFRACTION);
@@ -235,7 +235,12 @@ GJ_INLINE int gj_trace_crystal(const gj_scene_data *sd, float lambda, int inside
         ev[0].a = cm3_frobenius2(cm3_mul(ev[0].J, P));
         for (int m = 1; m <= 2; m++) ev[m] = gj_trace_xev_into(w, m, c, n1, P);
     } else {
+#ifdef GJ_BIAXIAL_REFRACTION
+        float3 km = k_mode;   /* the mode's own wave vector (near an optic axis a ray has two on one sheet) */
+#else
         float3 km = gj_crystal_k_of_ray(c, *mode == 2, d);
+        (void)k_mode;
+#endif
         float3 nout = -nb;
         float3 kt = km - dot(km, nout) * nout;
         gj_uniaxial_exit x = gj_crystal_leave(kt, *mode == 2, nout, c, n1);
@@ -376,7 +381,8 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_trace(GJ_KERNEL_ARGS, __global const float
 #ifdef GJ_DOUBLE_REFRACTION
             gj_trace_xev xe;
             int mode_before = mode;
-            xr = gj_trace_crystal(&sd, lambda, inside, across, d, nb, &mode, P, branch, n_branch, &n_diel, &flags, &xe);
+            xr = gj_trace_crystal(&sd, lambda, inside, across, d, nb, &mode, n_mode * wave_mode, P, branch, n_branch, &n_diel,
+                                  &flags, &xe);
             if (xr == -1) {
                 stop = GJ_TRACE_ABSORBED;
                 break;
