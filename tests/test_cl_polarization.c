@@ -520,15 +520,15 @@ static void test_furnace_double_refraction(void **state)
 static void test_furnace_biaxial_refraction(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "biaxial double refraction furnace");
+    gj_test_builder b;
+    gj_tb_init(&b, "biaxial double refraction furnace");
     double ax[3] = { 1, 1, 0.3 };
     gj_material g = m_medium(1.530, 1.686, ax);
     g.optics.medium_type = GJ_MEDIUM_TYPE_BIAXIAL;
     g.optics.medium.coef[1][0] = 1.681f;
     g.optics.double_refraction = 1;
     double lo[3] = { -0.8, -0.8, -0.8 }, hi[3] = { 0.8, 0.8, 0.8 };
-    b_box(&b, lo, hi, b_material(&b, &g));
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &g));
     g_furnace_z = getenv("GJPT_DBG") ? 0.0 : 4.5;
     furnace(&b, "aragonite cube, biaxial double refraction", getenv("GJPT_DBG") ? 256 : 1024);
     g_furnace_z = 0.0;
@@ -603,8 +603,8 @@ static void test_double_image_walk_off(void **state)
 static void test_biaxial_double_image(void **state)
 {
     (void)state;
-    builder b;
-    b_init(&b, "aragonite slab over a line");
+    gj_test_builder b;
+    gj_tb_init(&b, "aragonite slab over a line");
     double ax[3] = { 1, 0, 1 };
     gj_material g = m_medium(1.530, 1.686, ax), em = m_emitter();
     g.optics.medium_type = GJ_MEDIUM_TYPE_BIAXIAL;
@@ -616,15 +616,15 @@ static void test_biaxial_double_image(void **state)
     g.optics.medium.coef[1][0] = 1.681f;
     g.optics.medium.coef[2][0] = 1.686f;
     double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 0 };
-    b_box(&b, lo, hi, b_material(&b, &g));
+    gj_tb_box(&b, lo, hi, gj_tb_material(&b, &g));
     double ce[3] = { 0, 0, -1.05 }, ue[3] = { 0.01, 0, 0 }, ve[3] = { 0, 0.5, 0 };
-    b_quad(&b, ce, ue, ve, b_material(&b, &em));
-    b_done(&b);
+    gj_tb_quad(&b, ce, ue, ve, gj_tb_material(&b, &em));
+    gj_tb_done(&b);
     const int W = 64, H = 4;
     const double zc = 500.0, half_w = 0.25;
-    gj_camera cam = cam_at(0, 0, zc, 2 * atan(half_w * H / W / zc), (double)W / H);
+    gj_camera cam = gj_test_cam_at(0, 0, zc, 2 * atan(half_w * H / W / zc), (double)W / H);
     g_fixed_lambda = 589.0f;
-    stats st;
+    gj_test_stats st;
     gj_film *film = render(&b.s, &cam, W, H, 256, 0, 16, 0, &st);
     g_fixed_lambda = 0.0f;
     double s0[64] = { 0 }, s1[64] = { 0 };
@@ -654,7 +654,7 @@ static void test_biaxial_double_image(void **state)
     assert_true(sy / wy < -0.98 && sx / wx > 0.98);
     assert_true(wy * pix / 0.02 > 0.40 && wy * pix / 0.02 < 0.50);
     assert_true(wx * pix / 0.02 > 0.40 && wx * pix / 0.02 < 0.50);
-    stats_free(&st);
+    gj_test_stats_free(&st);
     gj_film_destroy(film);
     gj_scene_free(&b.s);
 }
