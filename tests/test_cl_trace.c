@@ -24,6 +24,10 @@
  *   of each vertex, and the glass -> water and water -> glass amplitudes (t_s, t_p of the
  *   default branch, r_s, r_p of branch r) against the closed form of that pair in double, to
  *   1e-5; a thin glass sheet (surface BSDF) inside water reflects with the water -> glass r_s;
+ * - index-matched true interfaces (media/scatter.h gj_index_matched): a glass slab (n 1.5) holding
+ *   a box of another medium of index 1.5, and a box of index-1 medium in air in front of a glass
+ *   plane: no vertex at the matched faces (only the segments, which end there), no branch letter
+ *   used there, and the PRT matrix of the plain slab (resp. plane) to 1e-6;
  * - double refraction (-DGJ_DOUBLE_REFRACTION): a calcite plate (n_o 1.6584, n_e 1.4864, optic
  *   axis at 45 degrees to the normal, the cleavage geometry of tests/test_cl_birefringence.c) at
  *   normal incidence: branch e walks off by rho, tan(rho) = (n_o^2 - n_e^2) sin cos /
@@ -62,6 +66,7 @@ static char g_vslab[1024], g_plate[1024], g_film[1024], g_sheets[1024];
 static double g_lambda = 550.0;   /* the wavelength of trace() */
 static char g_plane[1024], g_slab[1024], g_mirror1[1024], g_mirror2[1024], g_mirrors[1024];
 static char g_water_glass[1024], g_sheet_in_water[1024], g_calcite[1024];
+static char g_matched_in_glass[1024], g_air_box_plane[1024];
 
 static const double k_pi = 3.14159265358979323846;
 
@@ -121,6 +126,17 @@ static const double k_pi = 3.14159265358979323846;
     "{\"name\":\"water\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
     "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
     "\"KHR_materials_ior\":{\"ior\":1.333},\"KHR_materials_volume\":{\"thicknessFactor\":1}}}]"
+
+/* glass (KHR_materials_volume, n 1.5) and two GJPT media: isotropic n 1.5, isotropic n 1 */
+#define MATCHED_MATERIALS                                                                                    \
+    "[{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"metallicFactor\":0,\"roughnessFactor\":0},"          \
+    "\"extensions\":{\"KHR_materials_transmission\":{\"transmissionFactor\":1},"                            \
+    "\"KHR_materials_ior\":{\"ior\":1.5},\"KHR_materials_volume\":{\"thicknessFactor\":1}}},"                 \
+    "{\"name\":\"matched\",\"extensions\":{\"GJPT_materials_medium\":{\"kind\":\"isotropic\",\"ior\":1.5}}},"  \
+    "{\"name\":\"air_box\",\"extensions\":{\"GJPT_materials_medium\":{\"kind\":\"isotropic\",\"ior\":1.0}}}]"
+#define MATCHED_EXTENSIONS                                                                                   \
+    "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_ior\",\"KHR_materials_volume\","     \
+    "\"GJPT_materials_medium\"]"
 
 /* calcite with double refraction, optic axis (1, 0, 1)/sqrt2: 45 degrees to the plate's normal z */
 #define NO_CALCITE 1.6584
@@ -187,6 +203,19 @@ static int setup(void **state)
     gj_test_box_quads(wlo, whi, 1, wg + 1);
     copy_path(g_sheet_in_water,
               gj_test_write_quads(g_dir, "sheet_in_water", wg, 7, SHEET_WATER_MATERIALS, VOLUME_EXTENSIONS, NULL));
+    /* the glass slab z in [-1, 0] holding a box of the matched medium z in [-0.7, -0.3]; a box
+     * of index-1 medium z in [0.2, 0.6] above the glass plane z = 0 */
+    gj_test_quad mq[12];
+    const float gl[3] = {-5, -5, -1}, gh[3] = {5, 5, 0}, ml[3] = {-4, -4, -0.7f}, mh[3] = {4, 4, -0.3f};
+    gj_test_box_quads(gl, gh, 0, mq);
+    gj_test_box_quads(ml, mh, 1, mq + 6);
+    copy_path(g_matched_in_glass,
+              gj_test_write_quads(g_dir, "matched_in_glass", mq, 12, MATCHED_MATERIALS, MATCHED_EXTENSIONS, NULL));
+    const float al[3] = {-4, -4, 0.2f}, ah[3] = {4, 4, 0.6f};
+    mq[0] = square(o, ex, ey, 10.0);
+    gj_test_box_quads(al, ah, 2, mq + 1);
+    copy_path(g_air_box_plane,
+              gj_test_write_quads(g_dir, "air_box_plane", mq, 7, MATCHED_MATERIALS, MATCHED_EXTENSIONS, NULL));
     /* Mirror 1 at the origin, normal (1, 0, 1)/sqrt2: -z -> +x. Mirror 2 at (3, 0, 0), normal
      * (-1, 1, 0)/sqrt2: +x -> +y (a fold out of the first plane of incidence). */
     const double h = sqrt(0.5);
@@ -722,6 +751,63 @@ static void test_nested_glass_of_water(void **state)
            g_worst_nested);
 }
 
+static double p_diff(const gj_trace_result *a, const gj_trace_result *b)
+{
+    double worst = 0.0;
+    for (int k = 0; k < 9; k++) worst = fmax(worst, hypot(a->P[k][0] - b->P[k][0], a->P[k][1] - b->P[k][1]));
+    return worst;
+}
+
+/* Index-matched true interfaces: passed without a vertex and without a branch letter (see the top). */
+static void test_index_matched_interfaces(void **state)
+{
+    (void)state;
+    const double th = 0.6, cos_g = sqrt(1.0 - sin(th) * sin(th) / 2.25);
+    double org[3], dir[3];
+    plane_ray(th, 0, org, dir);
+    gj_trace_result r, ref;
+    trace(g_matched_in_glass, org, dir, NULL, &r);
+    trace(g_vslab, org, dir, NULL, &ref);
+    /* refraction, segment (glass), segment (matched), segment (glass), refraction */
+    assert_int_equal(r.num_vertices, 5);
+    assert_int_equal(r.stop, GJ_TRACE_ESCAPED);
+    const int kinds[5] = {GJ_TRACE_REFRACTION, GJ_TRACE_SEGMENT, GJ_TRACE_SEGMENT, GJ_TRACE_SEGMENT,
+                          GJ_TRACE_REFRACTION};
+    const int mats[5] = {0, 0, 1, 0, 0};
+    const double len[5] = {0, 0.3 / cos_g, 0.4 / cos_g, 0.3 / cos_g, 0};
+    for (int i = 0; i < 5; i++) {
+        assert_int_equal(r.v[i].kind, kinds[i]);
+        assert_int_equal(r.v[i].material, mats[i]);
+        if (len[i] > 0) gj_test_assert_close(r.v[i].length, len[i], 1e-5);
+    }
+    double d_slab = p_diff(&r, &ref);
+    assert_true(d_slab < 1e-6);
+    assert_k_row(&r);
+    gj_trace_result_free(&r);
+    /* branch r: used at the glass -> air face, not at the matched ones */
+    trace(g_matched_in_glass, org, dir, "tr", &r);
+    assert_true(r.num_vertices >= 5);
+    assert_int_equal(r.v[4].kind, GJ_TRACE_REFLECTION);
+    gj_test_assert_close(r.v[4].pos[2], -1.0, 1e-5);
+    gj_trace_result_free(&r);
+    gj_trace_result_free(&ref);
+    /* an index-1 medium in air before the glass plane: its segment only, then the plane's
+     * refraction; P that of the bare plane */
+    trace(g_air_box_plane, org, dir, NULL, &r);
+    trace(g_plane, org, dir, NULL, &ref);
+    assert_int_equal(r.num_vertices, 2);
+    assert_int_equal(r.v[0].kind, GJ_TRACE_SEGMENT);
+    assert_int_equal(r.v[0].material, 2);
+    gj_test_assert_close(r.v[0].length, 0.4 / cos(th), 1e-5);
+    assert_int_equal(r.v[1].kind, GJ_TRACE_REFRACTION);
+    double d_plane = p_diff(&r, &ref);
+    assert_true(d_plane < 1e-6);
+    gj_trace_result_free(&r);
+    gj_trace_result_free(&ref);
+    printf("index-matched interfaces: no vertex, no branch letter; |P - P(plain slab)| %.3g, |P - P(bare plane)| %.3g\n",
+           d_slab, d_plane);
+}
+
 /* Double refraction: calcite's walk-off at the cleavage geometry (see the top). */
 static void test_calcite_walk_off(void **state)
 {
@@ -932,6 +1018,7 @@ int main(void)
         cmocka_unit_test(test_k_row_and_energy),
         cmocka_unit_test(test_media),
         cmocka_unit_test(test_nested_glass_of_water),
+        cmocka_unit_test(test_index_matched_interfaces),
         cmocka_unit_test(test_calcite_walk_off),
         cmocka_unit_test(test_corner_cube),
         cmocka_unit_test(test_cli_bad_input),

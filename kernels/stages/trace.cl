@@ -319,6 +319,18 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_trace(GJ_KERNEL_ARGS, __global const float
             tmin = fr->ray_eps;
             continue;
         }
+        /* An index-matched true interface (media/scatter.h gj_index_matched, as shade/medium.h
+         * gj_shade_medium_boundary): no Fresnel event, so no vertex and no branch letter; the
+         * segment inside the medium left ends here (a vertex where there is one) and the next
+         * medium's begins. */
+        int matched = (opt->flags & GJ_OPT_MEDIUM) && gj_index_matched(gj_shade_medium_index(&sd, inside, lambda),
+                                                                        gj_shade_medium_index(&sd, across, lambda));
+        if (matched && med_depth == 0) {   /* from vacuum into an index-1 medium: nothing to record */
+            med_depth = gj_medium_stack_cross(ps, sd.optics, med_depth, m, front);
+            org = seg_org = p;
+            tmin = fr->ray_eps;
+            continue;
+        }
         stop_p = p;
         stop_mat = m;
         if (nv >= max_vertices) { stop = GJ_TRACE_MAX_REACHED; break; }
@@ -353,6 +365,13 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_trace(GJ_KERNEL_ARGS, __global const float
             o[GJ_TRACE_V_LENGTH] = len;
             P = cm3_mul(X, P);
             if (++nv >= max_vertices) { stop = GJ_TRACE_MAX_REACHED; break; }
+        }
+        if (matched) {
+            med_depth = gj_medium_stack_cross(ps, sd.optics, med_depth, m, front);
+            org = seg_org = p;
+            tmin = fr->ray_eps;
+            stop_mat = -1;
+            continue;
         }
         __global float *o = gj_trace_vertex(tout, nv);
         float3 d_out = d, normal = ng_side;
