@@ -1,9 +1,11 @@
-/* The media along a shadow ray (stages/shadow.cl). The ray starts in the medium on top of the
- * path's stack (the slot's med_stack, depth d) and crosses only index-matched boundaries
- * (media/scatter.h; any other refracts and blocks it), with the path's own rule of true and
- * false interfaces (render/medium_stack.h). One medium may be entered on the ray (`pushed`)
- * beyond the path's stack; a second, or a false interface, blocks the ray (limits: nested
- * index-matched media entered from outside along one shadow ray, overlapping media). */
+/* The media along a shadow ray (stages/shadow.cl). The ray starts in the media of the path's
+ * stack (the slot's med_stack, depth d) and follows the path's own rule of true and false
+ * interfaces (render/medium_stack.h) on a copy of that stack packed into one ulong (16 bits an
+ * entry: GJ_MEDIUM_STACK 4 entries, optics indices below 0xFFFF), so that it crosses every
+ * boundary the physics lets a straight ray cross: a false interface (nested or overlapping
+ * media: no optical event, only the stack changes) and an index-matched true interface
+ * (media/scatter.h: r = 0, t = 1), any number of media deep; a refracting true interface blocks
+ * it. The medium on top of the copy is the one whose segment attenuates the ray. */
 #ifndef GJ_MEDIA_SHADOW_CROSSING_H
 #define GJ_MEDIA_SHADOW_CROSSING_H
 
@@ -13,11 +15,30 @@
 #include "render/medium_stack.h"
 #include "render/path_state.h"
 
-/* The optics index of the medium the ray is in, -1 for none. */
-GJ_INLINE int gj_shadow_medium(gj_slot ps, int d, int pushed)
+#if GJ_MEDIUM_STACK > 4
+#error "the shadow ray's packed medium stack holds 4 entries of 16 bits"
+#endif
+
+typedef ulong gj_shadow_stack;   /* entry i in bits 16 i .. 16 i + 15 */
+
+GJ_INLINE int gj_shadow_stack_get(gj_shadow_stack s, int i) { return (int)((s >> (16 * i)) & 0xFFFFul); }
+
+GJ_INLINE gj_shadow_stack gj_shadow_stack_set(gj_shadow_stack s, int i, int m)
 {
-    return pushed >= 0 ? pushed : (d > 0 ? gj_get_med_stack(ps, d - 1) : -1);
+    uint sh = (uint)(16 * i);
+    return (s & ~(0xFFFFul << sh)) | ((ulong)(uint)m << sh);
 }
+
+/* The path's stack (d entries) packed. */
+GJ_INLINE gj_shadow_stack gj_shadow_stack_load(gj_slot ps, int d)
+{
+    gj_shadow_stack s = 0;
+    for (int i = 0; i < d; i++) s = gj_shadow_stack_set(s, i, gj_get_med_stack(ps, i));
+    return s;
+}
+
+/* The optics index of the medium the ray is in (the top of the stack), -1 for none. */
+GJ_INLINE int gj_shadow_medium(gj_shadow_stack s, int d) { return d > 0 ? gj_shadow_stack_get(s, d - 1) : -1; }
 
 GJ_INLINE float2 gj_shadow_medium_index(__global const gj_gpu_optics *optics, __global const gj_medium_desc *media,
                                         int m, float lambda)
@@ -32,29 +53,59 @@ GJ_INLINE int gj_shadow_front(__global const float4 *tris, int prim, float3 dir)
     return dot(cross(v1 - v0, v2 - v0), dir) < 0.0f;
 }
 
-/* Crossing the boundary of medium material m (front: into it), with the path's rule
- * (render/medium_stack.h) on the path's stack down to depth d. Returns 0 where the ray is
- * blocked: a refracting true interface, a false interface of overlapping media (the stack's
- * reordering is not followed on a shadow ray), a second medium entered; else updates
- * (d, pushed). */
-GJ_INLINE int gj_shadow_cross(__global const gj_gpu_optics *optics, __global const gj_medium_desc *media, gj_slot ps,
-                              int m, int front, float lambda, int *d, int *pushed)
+/* The topmost entry of m, -1 where absent (gj_medium_stack_find on the copy). */
+GJ_INLINE int gj_shadow_stack_find(gj_shadow_stack s, int d, int m)
 {
-    int inside, across;
-    if (*pushed >= 0) {   /* only leaving the medium entered on the ray */
-        if (front || m != *pushed) return 0;
-        inside = *pushed;
-        across = gj_shadow_medium(ps, *d, -1);
-    } else if (!gj_medium_interface(ps, optics, *d, m, front, &inside, &across)) {
-        return 0;
+    int k = -1;
+    for (int i = 0; i < d; i++)
+        if (gj_shadow_stack_get(s, i) == m) k = i;
+    return k;
+}
+
+/* Crossing the boundary of medium material m (front: into it) with the stack (s, d): the rule
+ * of gj_medium_interface and gj_medium_stack_cross (render/medium_stack.h), line for line.
+ * Returns 0 where the ray is blocked (a true interface between different indices); else
+ * updates (s, d) and returns 1 for an index-matched true interface (a vertex, as the path's
+ * crossing is), 2 for a false interface (no vertex: the path passes it without one). */
+GJ_INLINE int gj_shadow_cross(__global const gj_gpu_optics *optics, __global const gj_medium_desc *media,
+                              gj_shadow_stack *s, int *d, int m, int front, float lambda)
+{
+    if (m >= 0xFFFF) return 0;   /* not representable in the copy (65535 materials): blocked */
+    int depth = *d;
+    int top = gj_shadow_medium(*s, depth);
+    int k = gj_shadow_stack_find(*s, depth, m);
+    int inside = top, across = m, is_true;
+    if (front) is_true = top < 0 || (top != m && optics[m].priority >= optics[top].priority);
+    else if (k < 0) {   /* leaving a medium the stack does not hold: into the top */
+        inside = m;
+        across = top;
+        is_true = 1;
+    } else if (k < depth - 1) {
+        is_true = 0;   /* leaving a medium that is not the top */
+    } else {
+        across = depth > 1 ? gj_shadow_stack_get(*s, depth - 2) : -1;
+        is_true = across != m;
     }
-    if (!gj_index_matched(gj_shadow_medium_index(optics, media, inside, lambda),
-                          gj_shadow_medium_index(optics, media, across, lambda)))
+    if (is_true && !gj_index_matched(gj_shadow_medium_index(optics, media, inside, lambda),
+                                     gj_shadow_medium_index(optics, media, across, lambda)))
         return 0;
-    if (*pushed >= 0) *pushed = -1;
-    else if (front) *pushed = m;
-    else if (gj_medium_stack_find(ps, *d, m) == *d - 1) (*d)--;   /* left the top (else: one the stack lacks) */
-    return 1;
+    if (front) {   /* inserted above the entries of lower or equal priority (a full stack: as it is) */
+        if (depth >= GJ_MEDIUM_STACK) return is_true ? 1 : 2;
+        int p = optics[m].priority;
+        int i = depth;
+        while (i > 0) {
+            int e = gj_shadow_stack_get(*s, i - 1);
+            if (optics[e].priority <= p) break;
+            *s = gj_shadow_stack_set(*s, i, e);
+            i--;
+        }
+        *s = gj_shadow_stack_set(*s, i, m);
+        *d = depth + 1;
+    } else if (k >= 0) {   /* its topmost entry removed */
+        for (int i = k; i < depth - 1; i++) *s = gj_shadow_stack_set(*s, i, gj_shadow_stack_get(*s, i + 1));
+        *d = depth - 1;
+    }
+    return is_true ? 1 : 2;
 }
 
 #endif

@@ -6,9 +6,10 @@
  * that the means agree with BSDF sampling through the sheets); a surface cut out by
  * its alpha MASK is passed (not a vertex, as for extension rays), an alphaMode BLEND
  * surface passes 1 - alpha of the light (the expectation of the extension rays'
- * stochastic transparency); any other surface blocks, except an index-matched medium
- * boundary (kernels/media/shadow_crossing.h), which is passed like a sheet (a vertex for
- * max_depth, as the path's own crossing is). The media along the ray attenuate it: each
+ * stochastic transparency); any other surface blocks, except a medium boundary the path
+ * would cross straight (kernels/media/shadow_crossing.h: an index-matched true interface, a
+ * false interface of nested or overlapping media), which is passed like a sheet (a vertex for
+ * max_depth; the path's false interfaces are not vertices, its matched crossings are). The media along the ray attenuate it: each
  * stretch inside a medium is a Jones matrix in J_sh (absorption, birefringence, KHR
  * attenuation and the scattering extinction exp(-sigma_s l): kernels/media/transfer.h),
  * from the stretch nearest the vertex (the path's medium) on.
@@ -56,7 +57,8 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
 #else
     const int walk = opt_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS | GJ_SCENE_HAS_MEDIA);
 #endif
-    int n_sheets = 0;   /* sheets and index-matched boundaries crossed */
+    int n_sheets = 0;   /* sheets and medium boundaries crossed */
+    int n_false = 0;    /* of which false interfaces (no path vertex, render/medium_stack.h) */
     float vis = 1.0f;   /* the product of the BLEND surfaces' 1 - alpha along the ray */
 #if defined(GJ_SHADOW_ANY_HIT_ONLY) || defined(GJ_SHADOW_NO_MEDIA)
     /* built so for scenes without media (host/render/render.c): no medium code, the registers
@@ -82,7 +84,8 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
             return;
         }
     } else {
-        int med_d = med_d0, pushed = -1;
+        int med_d = med_d0;
+        gj_shadow_stack stk = has_media ? gj_shadow_stack_load(ps, med_d0) : 0;
         for (;;) {
             gj_hit hit;
             if (!gj_bvh_closest(nodes, org, dir, tmin, tmax, &hit)) break;
@@ -96,14 +99,18 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
             __global const gj_gpu_optics *o = &optics[m];
             if (!(o->flags & (GJ_OPT_SHEET | (has_media ? GJ_OPT_MEDIUM : 0)))) return;   /* opaque: blocked */
             if (n_sheets == GJ_SHADOW_MAX_SHEETS) return;
-            if (fr->max_depth >= 0 && gj_get_sh_depth(ps) + n_sheets + 1 >= fr->max_depth) return;
 #ifdef GJ_NO_POLARIZATION
-            int cur = gj_shadow_medium(ps, med_d, pushed);
+            int cur = gj_shadow_medium(stk, med_d);
 #endif
-            if (has_media && (o->flags & GJ_OPT_MEDIUM) &&
-                !gj_shadow_cross(optics, media, ps, m, gj_shadow_front(tris, hit.prim, dir), gj_get_lambda(ps), &med_d,
-                                 &pushed))
-                return;   /* a refracting boundary */
+            int crossed = 1;   /* 1: a sheet or an index-matched boundary (a vertex), 2: a false interface */
+            if (has_media && (o->flags & GJ_OPT_MEDIUM)) {
+                crossed = gj_shadow_cross(optics, media, &stk, &med_d, m, gj_shadow_front(tris, hit.prim, dir),
+                                          gj_get_lambda(ps));
+                if (!crossed) return;   /* a refracting boundary */
+            }
+            n_false += crossed == 2;
+            if (crossed == 1 && fr->max_depth >= 0 && gj_get_sh_depth(ps) + n_sheets - n_false + 1 >= fr->max_depth)
+                return;
 #ifndef GJ_NO_POLARIZATION
             sheet_prim[n_sheets] = hit.prim;
 #else
@@ -116,7 +123,7 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
             tmin = hit.t + fr->ray_eps;
         }
 #ifdef GJ_NO_POLARIZATION
-        int cur = gj_shadow_medium(ps, med_d, pushed);
+        int cur = gj_shadow_medium(stk, med_d);
         if (has_media && cur >= 0 && isfinite(tmax))
             tsh *= gj_medium_transfer_scalar(&optics[cur], media, gj_get_lambda(ps), tmax - t_prev, 1);
 #endif
@@ -137,13 +144,14 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
          * boundary (already checked to pass). */
         float lambda = gj_get_lambda(ps);
         cmat3 Jsh = cm3_identity();
-        int med_d = med_d0, pushed = -1;
+        int med_d = med_d0;
+        gj_shadow_stack stk = has_media ? gj_shadow_stack_load(ps, med_d0) : 0;
         float t_prev = 0.0f;
         for (int k = 0; k < n_sheets; k++) {
             int prim = sheet_prim[k];
             float3 v0 = tris[3 * prim].xyz, v1 = tris[3 * prim + 1].xyz, v2 = tris[3 * prim + 2].xyz;
             float3 ng = cross(v1 - v0, v2 - v0);
-            int cur = gj_shadow_medium(ps, med_d, pushed);
+            int cur = gj_shadow_medium(stk, med_d);
             float t = dot(v0 - org, ng) / dot(dir, ng);
             if (has_media && cur >= 0)
                 Jsh = cm3_mul(Jsh, gj_medium_transfer(&optics[cur], media, -dir, lambda, t - t_prev, 1));
@@ -151,9 +159,9 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
             __global const gj_gpu_optics *o = &optics[tri_mat[prim]];
             if (o->flags & GJ_OPT_SHEET) Jsh = cm3_mul(Jsh, gj_sheet_jones(o, -dir, ng, lambda));
             else if (has_media)
-                gj_shadow_cross(optics, media, ps, tri_mat[prim], dot(ng, dir) < 0.0f, lambda, &med_d, &pushed);
+                gj_shadow_cross(optics, media, &stk, &med_d, tri_mat[prim], dot(ng, dir) < 0.0f, lambda);
         }
-        int cur = gj_shadow_medium(ps, med_d, pushed);
+        int cur = gj_shadow_medium(stk, med_d);
         if (has_media && cur >= 0 && isfinite(tmax))
             Jsh = cm3_mul(Jsh, gj_medium_transfer(&optics[cur], media, -dir, lambda, tmax - t_prev, 1));
         C = cm3_mul(Jsh, cm3_mul(C, cm3_adjoint(Jsh)));
