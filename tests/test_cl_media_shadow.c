@@ -12,7 +12,8 @@
  * MIS-weighted as if it had passed, the mean fell below the bare scene's (a bias, not noise).
  * With absorption in the overlapping boxes, a floor under them lit by a directional light
  * straight down, seen straight down: its radiance in closed form (the attenuation of the
- * segments along the shadow ray through the false interface, the overlap counted once).
+ * segments along the shadow ray through the false interface, the overlap counted once), in the
+ * polarized and the scalar build.
  * Every path at 550 nm.
  * Per-sample values divided by the white emission spectrum there. */
 #include <math.h>
@@ -256,7 +257,7 @@ static void test_false_interface(void **state) { (void)state; check_like_bare(OV
  * 0.8/pi exp(-2 sigma_a 1.3): the union's 1.3 m each way, the overlap counted once (both boxes'
  * lengths, 1.6 m, would give 0.41 of it). Before, the false interface blocked the shadow ray: 0. */
 /* The floor's radiance (mean and standard error) with (boxes) or without the boxes. */
-static double sun_floor(int boxes, double kappa, double *se)
+static double sun_floor(int boxes, double kappa, int no_pol, double *se)
 {
     builder b;
     memset(&b, 0, sizeof(b));
@@ -291,6 +292,7 @@ static double sun_floor(int boxes, double kappa, double *se)
     float white[3] = { 1.0f, 1.0f, 1.0f };
     assert_int_equal(gj_emission_params(white, &st.le_f, st.le_c), 0);
     gj_render_options o = gj_test_render_options(W, W, 16, 16, &cam);
+    o.no_polarization = no_pol;
     o.fixed_lambda = 550.0f;
     o.on_samples = on_samples;
     o.user = &st;
@@ -319,16 +321,19 @@ static void test_false_interface_absorbing(void **state)
 {
     (void)state;
     const double sigma_a = 1.5, kappa = sigma_a * 550e-9 / (4.0 * M_PI);
-    double se0, se1;
-    double bare = sun_floor(0, kappa, &se0), boxed = sun_floor(1, kappa, &se1);
-    double want = exp(-2.0 * sigma_a * 1.3), got = boxed / bare;
-    double se = got * sqrt((se0 / bare) * (se0 / bare) + (se1 / boxed) * (se1 / boxed));
-    printf("  absorbing overlapping boxes, sun straight down: floor %.6f, bare floor %.6f (0.8/pi %.6f: the "
-           "uplifted grey), ratio %.6f +- %.1e (exp(-2 sigma_a 1.3) = %.6f, relative %+.1e)\n",
-           boxed, bare, 0.8 / M_PI, got, se, want, got / want - 1.0);
-    /* every sample is the same deterministic product (the Lambert lobe's NEE at one point, the
-     * float32 segment matrices: exp of -3.9 to a few 1e-6): 1e-4 */
-    assert_true(fabs(got / want - 1.0) < 1e-4 + 4.0 * se / want);
+    const double want = exp(-2.0 * sigma_a * 1.3);
+    for (int no_pol = 0; no_pol <= 1; no_pol++) {   /* and the scalar build (GJ_NO_POLARIZATION) */
+        double se0, se1;
+        double bare = sun_floor(0, kappa, no_pol, &se0), boxed = sun_floor(1, kappa, no_pol, &se1);
+        double got = boxed / bare;
+        double se = got * sqrt((se0 / bare) * (se0 / bare) + (se1 / boxed) * (se1 / boxed));
+        printf("  absorbing overlapping boxes, sun straight down%s: floor %.6f, bare floor %.6f (0.8/pi %.6f: the "
+               "uplifted grey), ratio %.6f +- %.1e (exp(-2 sigma_a 1.3) = %.6f, relative %+.1e)\n",
+               no_pol ? " (scalar build)" : "", boxed, bare, 0.8 / M_PI, got, se, want, got / want - 1.0);
+        /* every sample is the same deterministic product (the Lambert lobe's NEE at one point,
+         * the float32 segment matrices: exp of -3.9 to a few 1e-6): 1e-4 */
+        assert_true(fabs(got / want - 1.0) < 1e-4 + 4.0 * se / want);
+    }
 }
 
 int main(void)
