@@ -336,6 +336,86 @@ static void test_false_interface_absorbing(void **state)
     }
 }
 
+/* Light leaving an absorbing medium through an oblique boundary (kernels/optics/fresnel.h
+ * gj_kz): an emitter (z = 0, radiance 1) seen at 45 degrees through a slab of n 1.5 with
+ * absorption index kappa (sigma_a 0.75/m at 550 nm), z in [0.5, 0.9]. The slab's transmittance,
+ * incoherent over its internal reflections, per polarization (R the Fresnel reflectance at 45
+ * degrees, the same from inside at the refracted angle; a = sigma_a d / cos theta_t):
+ * T = (1 - R)^2 e^-a / (1 - R^2 e^-2a); the unpolarized emitter gives (T_s + T_p)/2. Before,
+ * the reverse interface (the light from the absorbing slab into air) took the root of
+ * kz = sqrt(1 - n^2 sin^2) with a negative real part (its imaginary part, ~1e-8 from kappa, is
+ * negative), so T_s, T_p < 0: no light came out (0). */
+static void test_absorbing_slab_oblique(void **state)
+{
+    (void)state;
+    const double sigma_a = 0.75, d = 0.4, n = 1.5, kappa = sigma_a * 550e-9 / (4.0 * M_PI);
+    builder b;
+    memset(&b, 0, sizeof(b));
+    snprintf(b.s.path, sizeof(b.s.path), "<emitter under an absorbing slab>");
+    gj_material em = gj_test_lambert(0.0f), md = m_medium(n, kappa);
+    em.emissive[0] = em.emissive[1] = em.emissive[2] = 1.0f;
+    int me = b_material(&b, &em), mm = b_material(&b, &md);
+    double c0[3] = { 0, 0, 0 }, u[3] = { 20, 0, 0 }, v[3] = { 0, 20, 0 };
+    b_quad(&b, c0, u, v, me);
+    double lo[3] = { -10, -10, 0.5 }, hi[3] = { 10, 10, 0.5 + d };
+    b_box(&b, lo, hi, mm);
+    gj_scene_compute_bounds(&b.s);
+    gj_scene_update_emissive(&b.s);
+    /* camera at (-3, 0, 3.9) looking along (1, 0, -1)/sqrt2 (45 degrees), up +y */
+    gj_camera cam;
+    memset(&cam, 0, sizeof(cam));
+    const double h = sqrt(0.5);
+    const float right[3] = { (float)h, 0, (float)h }, up[3] = { 0, 1, 0 }, back[3] = { (float)-h, 0, (float)h };
+    for (int k = 0; k < 3; k++) {
+        cam.to_world[k] = right[k];
+        cam.to_world[4 + k] = up[k];
+        cam.to_world[8 + k] = back[k];
+    }
+    cam.to_world[12] = -3.0f;
+    cam.to_world[14] = 3.9f;
+    cam.to_world[15] = 1.0f;
+    cam.yfov = 0.02f;
+    cam.aspect = 1.0f;
+    static stats st;
+    memset(&st, 0, sizeof(st));
+    float white[3] = { 1.0f, 1.0f, 1.0f };
+    assert_int_equal(gj_emission_params(white, &st.le_f, st.le_c), 0);
+    gj_render_options o = gj_test_render_options(W, W, 64, 32, &cam);
+    o.rr_depth = 64;   /* no roulette: the internal reflections' weights stay 1 */
+    o.fixed_lambda = 550.0f;
+    o.on_samples = on_samples;
+    o.user = &st;
+    char err[1024] = "";
+    gj_film *film = gj_film_create(W, W, err, sizeof(err));
+    assert_non_null(film);
+    gj_render_stats rs;
+    int rc = gj_render(&g_cl, &b.s, &o, film, &rs, NULL, err, sizeof(err));
+    if (rc) fprintf(stderr, "render %s failed: %s\n", b.s.path, err);
+    assert_int_equal(rc, 0);
+    assert_int_equal(st.bad, 0);
+    double sum = 0.0, sq = 0.0, cnt = 0.0;
+    for (int p = 0; p < W * W; p++) {
+        sum += st.s[p];
+        sq += st.sq[p];
+        cnt += st.n[p];
+    }
+    double m = sum / cnt, se = sqrt(fmax(sq / cnt - m * m, 0.0) / cnt);
+    double ci = h, si = h, st_ = si / n, ct = sqrt(1.0 - st_ * st_);
+    double rs_ = (ci - n * ct) / (ci + n * ct), rp_ = (n * ci - ct) / (n * ci + ct);
+    double a = sigma_a * d / ct, e = exp(-a), want = 0.0, lossless = 0.0;
+    const double R[2] = { rs_ * rs_, rp_ * rp_ };
+    for (int k = 0; k < 2; k++) {
+        want += 0.5 * (1 - R[k]) * (1 - R[k]) * e / (1 - R[k] * R[k] * e * e);
+        lossless += 0.5 * (1 - R[k]) / (1 + R[k]);
+    }
+    printf("  emitter through an absorbing slab (n 1.5, sigma_a 0.75/m) at 45 degrees: %.5f +- %.5f (closed form "
+           "%.5f, %+.1f se; lossless %.5f)\n",
+           m, se, want, (m - want) / se, lossless);
+    gj_film_destroy(film);
+    gj_scene_free(&b.s);
+    assert_true(fabs(m - want) < 4.0 * se + 1e-5);
+}
+
 int main(void)
 {
 
@@ -344,6 +424,7 @@ int main(void)
         cmocka_unit_test(test_nested_index_matched),
         cmocka_unit_test(test_false_interface),
         cmocka_unit_test(test_false_interface_absorbing),
+        cmocka_unit_test(test_absorbing_slab_oblique),
     };
     return cmocka_run_group_tests_name("cl_media_shadow", tests, gj_test_cl_setup, gj_test_cl_teardown);
 }
