@@ -14,6 +14,8 @@
  * straight down, seen straight down: its radiance in closed form (the attenuation of the
  * segments along the shadow ray through the false interface, the overlap counted once), in the
  * polarized and the scalar build.
+ * And light leaving an absorbing medium through an oblique boundary (kernels/optics/fresnel.h
+ * gj_kz): an emitter seen through an absorbing glass slab against the incoherent slab formula.
  * Every path at 550 nm.
  * Per-sample values divided by the white emission spectrum there. */
 #include <math.h>
