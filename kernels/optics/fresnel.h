@@ -30,17 +30,18 @@ typedef struct gj_fresnel {
 } gj_fresnel;
 
 /* kz = n cos(theta) = sqrt(n^2 - nsin2) on the decaying branch; nsin2 = (n0 sin theta0)^2.
- * In a lossless medium (n real) where Re(n^2 - nsin2) >= 0 the wave propagates: the branch
- * with Re kz > 0 (the principal root). nsin2 is complex there only when the light comes from an
- * absorbing medium (an inhomogeneous wave: Im nsin2 ~ 2 n0 kappa0 sin^2), and the sign of the
- * root's tiny imaginary part, ~ -Im nsin2 / (2 Re kz) < 0, is no decay: choosing Im > 0 there
- * turned the transmitted wave backward (Re kz < 0, T < 0, no light left an absorbing medium
- * through an oblique boundary). Evanescent (Re < 0) and absorbing media: Im kz > 0 as before. */
+ * Where Re(n^2 - nsin2) >= 0 the wave propagates: the principal root (Re kz >= 0). For a real
+ * nsin2 that is the decaying branch too (Im(n^2) = 2 n kappa >= 0), so nothing changes there;
+ * nsin2 is complex only when the light comes from an absorbing medium (an inhomogeneous wave:
+ * Im nsin2 = 2 n0 kappa0 sin^2), whose root in a lossless medium has a tiny negative
+ * imaginary part that is no growth into it: choosing Im > 0 there turned the transmitted wave
+ * backward (Re kz < 0, T < 0: no light left an absorbing medium through an oblique boundary).
+ * Evanescent (Re < 0, total internal reflection, metals): Im kz > 0. */
 GJ_INLINE cplx gj_kz(cplx n, cplx nsin2)
 {
     cplx z = cx_sub(cx_mul(n, n), nsin2);
     cplx w = cx_sqrt(z);   /* principal: Re w >= 0 */
-    if (n.y == R(0.0) && z.x >= R(0.0)) return w;
+    if (z.x >= R(0.0)) return w;
     if (w.y < R(0.0) || (w.y == R(0.0) && w.x < R(0.0)))
         w = cx_neg(w);
     return w;
