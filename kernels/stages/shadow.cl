@@ -9,8 +9,8 @@
  * stochastic transparency); any other surface blocks, except a medium boundary the path
  * would cross straight (kernels/media/shadow_crossing.h: an index-matched true interface, a
  * false interface of nested or overlapping media), which is passed like a sheet (a vertex for
- * max_depth; the path's false interfaces are not vertices, its matched crossings are). The media along the ray attenuate it: each
- * stretch inside a medium is a Jones matrix in J_sh (absorption, birefringence, KHR
+ * max_depth; the path's false interfaces are not vertices, its matched crossings are). The
+ * media along the ray attenuate it: each stretch inside a medium is a Jones matrix in J_sh (absorption, birefringence, KHR
  * attenuation and the scattering extinction exp(-sigma_s l): kernels/media/transfer.h),
  * from the stretch nearest the vertex (the path's medium) on.
  * The contribution the shade stage prepared (shade.cl) is then
