@@ -6,13 +6,14 @@
  * that the means agree with BSDF sampling through the sheets); a surface cut out by
  * its alpha MASK is passed (not a vertex, as for extension rays), an alphaMode BLEND
  * surface passes 1 - alpha of the light (the expectation of the extension rays'
- * stochastic transparency); any other surface blocks, except a medium boundary the path
- * would cross straight (kernels/media/shadow_crossing.h: an index-matched true interface, a
- * false interface of nested or overlapping media), which is passed like a sheet (a vertex for
- * max_depth; the path's false interfaces are not vertices, its matched crossings are). The
- * media along the ray attenuate it: each stretch inside a medium is a Jones matrix in J_sh (absorption, birefringence, KHR
- * attenuation and the scattering extinction exp(-sigma_s l): kernels/media/transfer.h),
- * from the stretch nearest the vertex (the path's medium) on.
+ * stochastic transparency); any other surface blocks, except a medium boundary the
+ * path would cross straight (kernels/media/shadow_crossing.h: an index-matched true
+ * interface, a false interface of nested or overlapping media), which is passed like a
+ * sheet (a vertex for max_depth where the path's crossing is one: not at a false
+ * interface). The media along the ray attenuate it: each stretch inside a medium is a
+ * Jones matrix in J_sh (absorption, birefringence, KHR attenuation and the scattering
+ * extinction exp(-sigma_s l): kernels/media/transfer.h), from the stretch nearest the
+ * vertex (the path's medium) on.
  * The contribution the shade stage prepared (shade.cl) is then
  *   SH_L trace(J_sh C_e J_sh^H) + SH_K Stokes(M J_sh C_e J_sh^H M^H)
  * with C_e the emitter's normalized coherency (trace 1) for light travelling along
