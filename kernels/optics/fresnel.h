@@ -29,10 +29,19 @@ typedef struct gj_fresnel {
     cplx kz_i, kz_t; /* n_i cos(theta_i), n_t cos(theta_t) */
 } gj_fresnel;
 
-/* kz = n cos(theta) = sqrt(n^2 - nsin2) on the decaying branch; nsin2 = (n0 sin theta0)^2. */
+/* kz = n cos(theta) = sqrt(n^2 - nsin2) on the decaying branch; nsin2 = (n0 sin theta0)^2.
+ * Where Re(n^2 - nsin2) >= 0 the wave propagates: the principal root (Re kz >= 0). For a real
+ * nsin2 that is the decaying branch too (Im(n^2) = 2 n kappa >= 0), so nothing changes there;
+ * nsin2 is complex only when the light comes from an absorbing medium (an inhomogeneous wave:
+ * Im nsin2 = 2 n0 kappa0 sin^2), whose root in a lossless medium has a tiny negative
+ * imaginary part that is no growth into it: choosing Im > 0 there turned the transmitted wave
+ * backward (Re kz < 0, T < 0: no light left an absorbing medium through an oblique boundary).
+ * Evanescent (Re < 0, total internal reflection, metals): Im kz > 0. */
 GJ_INLINE cplx gj_kz(cplx n, cplx nsin2)
 {
-    cplx w = cx_sqrt(cx_sub(cx_mul(n, n), nsin2));
+    cplx z = cx_sub(cx_mul(n, n), nsin2);
+    cplx w = cx_sqrt(z);   /* principal: Re w >= 0 */
+    if (z.x >= R(0.0)) return w;
     if (w.y < R(0.0) || (w.y == R(0.0) && w.x < R(0.0)))
         w = cx_neg(w);
     return w;
