@@ -257,6 +257,15 @@ coat-albedo-table:
 	$(BUILD)/tools/gen_coat_albedo >kernels/materials/coat_albedo_table.h.tmp
 	mv kernels/materials/coat_albedo_table.h.tmp kernels/materials/coat_albedo_table.h
 
+# The rough glass albedo table of a volume's interface (kernels/materials/glass_albedo_table.h, committed)
+# made by tools/gen_glass_albedo.c (~10 s): `make glass-albedo-table`.
+.PHONY: glass-albedo-table
+glass-albedo-table:
+	@mkdir -p $(BUILD)/tools
+	$(CC) -std=c11 $(WARN) -D_DEFAULT_SOURCE -O2 tools/gen_glass_albedo.c -lm -o $(BUILD)/tools/gen_glass_albedo
+	$(BUILD)/tools/gen_glass_albedo >kernels/materials/glass_albedo_table.h.tmp
+	mv kernels/materials/glass_albedo_table.h.tmp kernels/materials/glass_albedo_table.h
+
 # The KHR_materials_sheen albedo table (kernels/materials/sheen_albedo_table.h, committed) made by
 # tools/gen_sheen_albedo.c: `make sheen-albedo-table`.
 .PHONY: sheen-albedo-table

@@ -92,6 +92,21 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
      * interface where the mesh does not close one). */
     if (out->transmission > 0.0f && !(m->thickness > 0.0f) && !(o->flags & GJ_OPTICS_MEDIUM))
         out->flags |= GJ_BSDF_REC_THIN_WALLED;
+    /* A KHR_materials_volume medium's boundary through the BSDF (kernels/shade/volume_boundary.h) wherever the
+     * smooth medium boundary would drop an input: roughness, metallic, transmissionFactor < 1, a transmission,
+     * roughness or base-colour texture, specular, iridescence, clearcoat, sheen, anisotropy, a base colour that
+     * tints (COLOR_0 in the scene: gj_device_bsdfs). Otherwise the two agree and the medium boundary stays. */
+    if ((o->flags & GJ_OPTICS_MEDIUM_FROM_KHR) && out->transmission > 0.0f) {
+        const int plain_colour = m->base_color[0] == 1.0f && m->base_color[1] == 1.0f && m->base_color[2] == 1.0f &&
+                                 m->base_color_tex.texture < 0;
+        const int plain_specular = out->spec_factor == 1.0f && !(out->flags & GJ_BSDF_REC_SPEC_F0) &&
+                                   m->specular_tex.texture < 0;
+        if (!(out->alpha < 2e-3f) || out->metallic > 0.0f || out->transmission < 1.0f ||
+            m->transmission_tex.texture >= 0 || m->metallic_roughness_tex.texture >= 0 || !plain_colour ||
+            !plain_specular || m->iridescence > 0.0f || out->cc_factor > 0.0f || out->sheen_max > 0.0f ||
+            m->anisotropy_strength > 0.0f)
+            out->flags |= GJ_BSDF_REC_VOLUME;
+    }
     /* Thin film. */
     out->irid_factor = clamp01(m->iridescence);
     out->irid_ior = m->iridescence_ior;
@@ -121,6 +136,9 @@ int gj_device_bsdfs(const gj_scene *scene, gj_scene_arrays *a, char *err, size_t
             snprintf(err, errlen, "%s: %s", scene->path, why);
             return GJ_EXIT_INPUT;
         }
+        /* COLOR_0 may tint a volume's glass (per hit): the BSDF boundary wherever the scene has colours */
+        if (scene->colors && (src.optics.flags & GJ_OPTICS_MEDIUM_FROM_KHR) && bsdfs[m].transmission > 0.0f)
+            bsdfs[m].flags |= GJ_BSDF_REC_VOLUME;
     }
     return 0;
 }

@@ -34,6 +34,12 @@ std::string extension_note(const std::string &e, const gj_material &mat)
 {
     if (e == "KHR_materials_emissive_strength") return e + ": honoured (multiplies emissiveFactor)";
     if (e == "KHR_materials_ior") return e + ": honoured (the coat's and the glass's index)";
+    const bool volume_glass = mat.transmission > 0.0f && (mat.optics.flags & GJ_OPTICS_MEDIUM_FROM_KHR);
+    if (e == "KHR_materials_specular" && volume_glass)
+        return e + ": honoured (on the coated base as without transmission; on the volume's interface "
+                   "specularFactor x specularTexture A scales its reflectance and specularColorFactor x "
+                   "specularColorTexture its F0 (glTF's Schlick curve, rising to 1 at grazing untinted), the "
+                   "transmission taking the rest at each wavelength (kernels/materials/dielectric.h))";
     if (e == "KHR_materials_specular")
         return e + (mat.transmission > 0.0f
                         ? ": approximated: honoured on the coated base (specularFactor x specularTexture A scales the "
@@ -50,6 +56,12 @@ std::string extension_note(const std::string &e, const gj_material &mat)
             return e + ": honoured (thin-walled, no volume: a sheet of index ior crossed without bending, its "
                        "internal reflections summed per polarization, the transmitted light tinted by the base colour "
                        "(kernels/materials/thin_dielectric.h))";
+        if (volume_glass)
+            return e + ": honoured (with KHR_materials_volume: the boundary of the volume's medium, a GGX dielectric "
+                       "of the material's roughness between the media on its two sides; transmissionFactor x "
+                       "transmissionTexture R the probability of it, the rest the opaque coated base; iridescence and "
+                       "specular on the interface; the transmitted light tinted by the base colour at each crossing "
+                       "(kernels/shade/volume_boundary.h))";
         return e + ": approximated: with a volume, transmissionFactor mixes in a refracting glass lobe (or the medium "
                    "boundary); the base colour does not tint it";
     }

@@ -119,6 +119,8 @@
 #define GJ_BSDF_DEPOLARIZING 4u   /* coated diffuse base: J = J_exit, J_enter valid, see above */
 #define GJ_BSDF_BARE_BASE 8u      /* with DEPOLARIZING: no coat, J_exit = J_enter = identity */
 #define GJ_BSDF_ABSORBED 16u      /* no valid direction: end the path */
+#define GJ_BSDF_NO_MIS 32u        /* a lobe light sampling does not reach (a volume's transmission: its shadow
+                                     rays stop at the boundary): the next emitter hit takes the full weight */
 
 /* Lobes present in gj_bsdf_value.flags. */
 #define GJ_BSDF_LOBE_JONES 1u
@@ -132,6 +134,10 @@
 #define GJ_BSDF_COATED_DIFFUSE 0
 #define GJ_BSDF_DIELECTRIC 1
 #define GJ_BSDF_CONDUCTOR 2
+
+/* gj_bsdf.thin */
+#define GJ_DIELECTRIC_THIN 1
+#define GJ_DIELECTRIC_VOLUME 2
 
 /* J = a_s s s^T + a_p p_out p_in^T. */
 typedef struct gj_jones_iface {
@@ -150,14 +156,18 @@ typedef struct gj_bsdf {
     real ior;        /* dielectric index (glass, coat) at lambda, outside = 1 */
     cplx n_metal;    /* conductor complex index at lambda */
     real rho;        /* diffuse base reflectance */
-    real spec_k;     /* coat reflectance scale in [0, 1] (specularFactor x specularColor) */
+    real spec_k;     /* coat reflectance scale in [0, 1] (specularFactor x specularColor); a volume's
+                        interface (thin GJ_DIELECTRIC_VOLUME): specularFactor */
+    real spec_c;     /* a volume's interface: specularColor at lambda (scales its F0 only), else 1 */
     real film_ior, film_d; /* film index and thickness (nm) */
     /* KHR_materials_clearcoat / KHR_materials_sheen layers (clearcoat_layer.h; 0: absent) */
     real cc, cc_alpha;     /* clearcoatFactor, GGX alpha of clearcoatRoughness */
     real sheen, sheen_max, sheen_r; /* sheen colour at lambda, max(sheenColor RGB), sheenRoughness */
     real layer_norm;       /* the diffuse base's renormalization under the clearcoat */
     real u_layer;          /* the uniform left from u_select: picks coat / sheen / base at wo */
-    int thin;        /* DIELECTRIC: a thin-walled sheet (materials/thin_dielectric.h), air on both sides */
+    int thin;        /* DIELECTRIC: GJ_DIELECTRIC_THIN a thin-walled sheet (materials/thin_dielectric.h), air on
+                        both sides; GJ_DIELECTRIC_VOLUME the boundary of a KHR_materials_volume medium
+                        (gj_bsdf_volume_boundary: indices from the medium stack, tint, specular); 0 a solid */
     int dtrans;      /* COATED_DIFFUSE: the diffuse lobe transmits (KHR_materials_diffuse_transmission; rho is
                         then diffuseTransmissionColor): the reflection's lobe mirrored through the surface */
 } gj_bsdf;

@@ -19,6 +19,10 @@
                                       without a volume; materials/thin_dielectric.h) */
 #define GJ_BSDF_REC_SPEC_F0 2       /* KHR_materials_specular with a colour (specularColorFactor not white, or
                                       specularColorTexture): the colour scales the coat's F0 only (gj_bsdf_specular) */
+#define GJ_BSDF_REC_VOLUME 4        /* the glass component bounds a KHR_materials_volume medium through the BSDF
+                                      (roughness, transmissionFactor < 1, specular, iridescence or a tint:
+                                      shade/volume_boundary.h; without them the medium boundary's smooth
+                                      dielectric, render/medium_boundary.h) */
 
 /* GGX alpha of a glTF roughness: roughness^2 of the roughness clamped to [0, 1], at least
  * 1e-3 (the host for roughnessFactor, the kernels for a textured roughness per hit). */

@@ -12,6 +12,7 @@
 #include "materials/coated_diffuse.h"
 #include "materials/conductor.h"
 #include "materials/dielectric.h"
+#include "materials/glass_albedo.h"
 #include "materials/thin_dielectric.h"
 
 /* n(lambda) of a GJ_IOR_* model (medium_desc.h). */
@@ -35,6 +36,11 @@ GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
  * its s/p polarization and albedo table stay consistent), sqrt F0 at most 0.75 (n' 7, the table's end). */
 GJ_INLINE void gj_bsdf_specular(gj_bsdf *b, __global const gj_gpu_bsdf *rec, real weight, real color)
 {
+    if (b->kind == GJ_BSDF_DIELECTRIC) {   /* used by a volume's interface only (dielectric.h gj_volume_spec_k) */
+        b->spec_k = clamp(weight, R(0.0), R(1.0));
+        b->spec_c = fmax(color, R(0.0));
+        return;
+    }
     if (b->kind != GJ_BSDF_COATED_DIFFUSE) return;
     if (!(rec->flags & GJ_BSDF_REC_SPEC_F0)) {
         b->spec_k = clamp(weight * color, R(0.0), R(1.0));
@@ -73,6 +79,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global co
     b.ior = gj_bsdf_ior(rec->ior_model, rec->ior_coef, lambda);
     b.n_metal = cx_one();
     b.spec_k = R(0.0);
+    b.spec_c = R(1.0);
     b.film = 0;
     b.thin = 0;
     b.dtrans = 0;
@@ -94,7 +101,10 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global co
         if (u < pt) {
             b.kind = GJ_BSDF_DIELECTRIC;
             u = u / pt;
-            b.thin = (rec->flags & GJ_BSDF_REC_THIN_WALLED) != 0;
+            b.thin = (rec->flags & GJ_BSDF_REC_THIN_WALLED) != 0 ? GJ_DIELECTRIC_THIN : 0;
+            if (rec->flags & GJ_BSDF_REC_VOLUME)   /* KHR_materials_specular of a volume's interface */
+                gj_bsdf_specular(&b, rec, rec->spec_factor,
+                                 gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda));
         } else {
             b.kind = GJ_BSDF_COATED_DIFFUSE;
             u = pt < R(1.0) ? (u - pt) / (R(1.0) - pt) : R(0.0);
@@ -151,6 +161,23 @@ GJ_INLINE void gj_bsdf_outside_index(gj_bsdf *b, real n_out)
     b->lambda *= inv;
 }
 
+/* The surface is the boundary of a KHR_materials_volume medium (GJ_BSDF_REC_VOLUME, shade/volume_boundary.h):
+ * the glass component becomes the interface between the media of the path's stack on its two sides, of real
+ * mean indices n_front (the side its normal points to: outside) and n_back (inside), every index relative to
+ * n_front (Fresnel depends on the ratio, a film's phase on n_f d / lambda), and it is tinted and takes the
+ * specular inputs (GJ_DIELECTRIC_VOLUME, dielectric.h). n_applied: the index gj_bsdf_outside_index was called
+ * with (1 if not), undone here. Other components (the opaque rest of transmissionFactor < 1) keep what
+ * gj_bsdf_outside_index gave them: the medium the path is in. */
+GJ_INLINE void gj_bsdf_volume_boundary(gj_bsdf *b, real n_front, real n_back, real n_applied)
+{
+    if (b->kind != GJ_BSDF_DIELECTRIC) return;
+    real s = n_applied / n_front;
+    b->thin = GJ_DIELECTRIC_VOLUME;
+    b->ior = n_back / n_front;
+    b->film_ior *= s;
+    b->lambda *= s;
+}
+
 /* KHR_materials_diffuse_transmission: w mirrored through the surface (normal nf), and an interface-form
  * Jones matrix mirrored with it (each axis mirrored: M J M, M the mirror). */
 GJ_INLINE float3 gj_dtrans_mirror(float3 w, float3 nf)
@@ -164,6 +191,16 @@ GJ_INLINE gj_jones_iface gj_dtrans_mirror_iface(gj_jones_iface j, float3 nf)
     j.p_in = gj_dtrans_mirror(j.p_in, nf);
     j.p_out = gj_dtrans_mirror(j.p_out, nf);
     return j;
+}
+
+/* 1 / the efficiency of a rough volume interface's reflection (refract 0) or refraction lobe at mu_o
+ * (materials/glass_albedo.h: energy conserving), at most 4 (where a lobe nearly never survives, at grazing
+ * mu_o, its rare samples are not blown up); 1 for other interfaces. */
+GJ_INLINE real gj_bsdf_volume_albedo_scale(const gj_bsdf *b, int refract, real mu_o, real n_o, real n_x)
+{
+    if (b->thin != GJ_DIELECTRIC_VOLUME || b->alpha < GJ_BSDF_SMOOTH_ALPHA) return R(1.0);
+    real e = gj_glass_albedo(refract, mu_o, sqrt(sqrt(b->alpha * b->alpha_t)), n_x / n_o);
+    return e > R(0.25) ? R(1.0) / e : R(4.0);
 }
 
 GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)
@@ -221,8 +258,9 @@ GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, re
     if (f.pick.layer == GJ_LAYER_SHEEN) return gj_sheen_sample(b, f.pick, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, u1, u2);
     gj_bsdf_sampled r;
     if (b->kind == GJ_BSDF_DIELECTRIC) {
-        r = b->thin ? gj_thin_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, u_lobe, u1, u2)
+        r = b->thin == GJ_DIELECTRIC_THIN ? gj_thin_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, u_lobe, u1, u2)
                     : gj_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, f.n_o, f.n_x, u_lobe, u1, u2);
+        r.weight *= gj_bsdf_volume_albedo_scale(b, (r.flags & GJ_BSDF_TRANSMISSION) != 0, f.wo_l.z, f.n_o, f.n_x);
         if (gj_bsdf_layered(b) && !(r.flags & GJ_BSDF_ABSORBED)) {
             /* signed cosines: > 0 outside (the layers' side) */
             real wiz = dot(r.wi, f.nf);
@@ -276,8 +314,10 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
     }
     real wiz = dot(wi, f.nf);
     if (b->kind == GJ_BSDF_DIELECTRIC) {
-        if (b->thin) gj_thin_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
-        else gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
+        if (b->thin == GJ_DIELECTRIC_THIN) gj_thin_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
+        else if (!(b->thin == GJ_DIELECTRIC_VOLUME && wiz < R(0.0)))   /* (a volume's transmission: GJ_BSDF_NO_MIS) */
+            gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
+        v.value_jones *= gj_bsdf_volume_albedo_scale(b, wiz < R(0.0), f.wo_l.z, f.n_o, f.n_x);
         if (gj_bsdf_layered(b) && v.flags) {
             real mo = f.inside ? -R(1.0) : f.wo_l.z;
             real mi = f.inside ? (wiz < R(0.0) ? -wiz : -R(1.0)) : (wiz > R(0.0) ? wiz : -R(1.0));

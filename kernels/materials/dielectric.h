@@ -58,15 +58,61 @@ GJ_INLINE gj_jones_iface gj_iface_make(real3 d_in, real3 w_out, real3 m, cplx a_
     return j;
 }
 
+/* KHR_materials_specular on a volume's interface (GJ_DIELECTRIC_VOLUME, indices relative to the front
+ * side's: gj_bsdf_volume_boundary): the reflectance times k = specularFactor S(F0 c) / S(F0), S(F) = F +
+ * (1 - F)(1 - cos)^5 the Schlick curve of glTF's fresnel_mix, F0 = ((n - 1)/(n + 1))^2, c the
+ * specularColor (F0 c at most 1): the colour tints F0 only and the curve still rises to 1 at grazing,
+ * untinted; cos on the front side (cos_front < 0: total internal reflection, left total, k = 1). At normal
+ * incidence R' = specularFactor min(F0 c, 1). The transmission takes what reflection leaves, per
+ * polarization (gj_volume_spec_t), as glTF's (1 - weight F) base: the sum stays 1 at every wavelength
+ * (glTF's RGB rule subtracts max3(F) instead, a bound for three channels at once). */
+GJ_INLINE real gj_volume_spec_k(const gj_bsdf *b, real cos_front)
+{
+    if (b->thin != GJ_DIELECTRIC_VOLUME || (b->spec_k == R(1.0) && b->spec_c == R(1.0)) || cos_front < R(0.0))
+        return R(1.0);
+    real s = (b->ior - R(1.0)) / (b->ior + R(1.0));
+    real f0 = s * s, f0c = fmin(f0 * b->spec_c, R(1.0));
+    real x = R(1.0) - fmin(cos_front, R(1.0)), x2 = x * x, x5 = x2 * x2 * x;
+    real sf = f0 + (R(1.0) - f0) * x5;
+    return sf > R(0.0) ? b->spec_k * (f0c + (R(1.0) - f0c) * x5) / sf : b->spec_k;
+}
+
+/* The reflection amplitudes times sqrt(k), |r'| at most 1. */
+GJ_INLINE cplx gj_volume_spec_r(cplx r, real k)
+{
+    real a = cx_abs2(r);
+    return k == R(1.0) ? r : cx_scale(r, sqrt(a * k > R(1.0) ? R(1.0) / a : k));
+}
+
+/* A radiance-normalised transmission amplitude t (|r|^2 + |t|^2 = 1, r the interface's reflection
+ * amplitude for that polarization) rescaled to |t'|^2 = 1 - |r'|^2, r' = gj_volume_spec_r(r, k). */
+GJ_INLINE cplx gj_volume_spec_t(cplx t, cplx r, real k)
+{
+    if (k == R(1.0)) return t;
+    real left = fmax(R(1.0) - cx_abs2(gj_volume_spec_r(r, k)), R(0.0)), a = cx_abs2(t);
+    return a > R(1e-12) ? cx_scale(t, sqrt(left / a)) : cx_real(sqrt(left));
+}
+
+/* The cosine on the front side (relative index 1) for a facet cosine wom on wo's side of index n_o
+ * (n_x beyond): wom itself outside, else the refracted cosine; -1 on total internal reflection. */
+GJ_INLINE real gj_volume_cos_front(real wom, real n_o, real n_x)
+{
+    if (n_o == R(1.0)) return wom;
+    real e = n_o / n_x, sin2 = e * e * (R(1.0) - wom * wom);
+    return sin2 < R(1.0) ? sqrt(R(1.0) - sin2) : -R(1.0);
+}
+
 /* The transmission Jones matrix for light arriving along -wi from the medium n_x through
- * facet m into wo in n_o (|wi.m| = cos_i on the n_x side). */
+ * facet m into wo in n_o (|wi.m| = cos_i on the n_x side); k: gj_volume_spec_k (1: none). */
 GJ_INLINE gj_jones_iface gj_dielectric_transmission(const gj_bsdf *b, real3 wo, real3 wi, real3 m,
-                                                     real n_o, real n_x)
+                                                     real n_o, real n_x, real k)
 {
     cplx ni = cx_real(n_x), nt = cx_real(n_o);
     gj_fresnel f = gj_bsdf_interface(b, ni, nt, fmin(fabs(dot(wi, m)), R(1.0)));
     cplx ts, tp;
     gj_fresnel_radiance_t(ni, nt, f, &ts, &tp);
+    ts = gj_volume_spec_t(ts, f.rs, k);
+    tp = gj_volume_spec_t(tp, f.rp, k);
     return gj_iface_make(-wi, wo, m, ts, tp);
 }
 
@@ -83,6 +129,9 @@ GJ_INLINE gj_bsdf_sampled gj_dielectric_sample(const gj_bsdf *b, float3 t, float
     float wom = dot(wo, m);
     if (!(wom > 0.0f)) return r;
     gj_fresnel fo = gj_bsdf_interface(b, cx_real(n_o), cx_real(n_x), fmin(wom, R(1.0)));
+    real k = gj_volume_spec_k(b, gj_volume_cos_front(wom, n_o, n_x));
+    fo.rs = gj_volume_spec_r(fo.rs, k);
+    fo.rp = gj_volume_spec_r(fo.rp, k);
     real pr = fmin(gj_fresnel_unpolarized(fo), R(1.0));
     float3 wi;
     real prob, scale, jac;
@@ -97,11 +146,16 @@ GJ_INLINE gj_bsdf_sampled gj_dielectric_sample(const gj_bsdf *b, float3 t, float
         r.flags = 0;
     } else {
         if (!(dot(wi, nf) < 0.0f)) return r;
-        r.J = gj_dielectric_transmission(b, wo, wi, m, n_o, n_x);
+        r.J = gj_dielectric_transmission(b, wo, wi, m, n_o, n_x, k);
         prob = R(1.0) - pr;
         scale = (n_o * n_o) / (n_x * n_x);
         jac = gj_mf_refract_jacobian(wom, dot(wi, m), n_o, n_x);
         r.flags = GJ_BSDF_TRANSMISSION;
+        if (b->thin == GJ_DIELECTRIC_VOLUME) {   /* glTF's tint, once per crossing; the medium's shadow rays
+                                                    stop at its boundary: no light sampling through it */
+            scale *= b->rho;
+            r.flags |= GJ_BSDF_NO_MIS;
+        }
         r.eta = n_x / n_o;
     }
     if (!(prob > R(0.0))) { r.flags = GJ_BSDF_ABSORBED; return r; }
@@ -141,6 +195,9 @@ GJ_INLINE void gj_dielectric_eval(const gj_bsdf *b, float3 t, float3 bb, float3 
     float d = gj_aggx_d(m_l, b->alpha_t, b->alpha);
     float g2 = gj_aggx_g2(wo_l, wi_l, b->alpha_t, b->alpha);
     gj_fresnel fo = gj_bsdf_interface(b, cx_real(n_o), cx_real(n_x), fmin(wom, R(1.0)));
+    real k = gj_volume_spec_k(b, gj_volume_cos_front(wom, n_o, n_x));
+    fo.rs = gj_volume_spec_r(fo.rs, k);
+    fo.rp = gj_volume_spec_r(fo.rp, k);
     real pr = fmin(gj_fresnel_unpolarized(fo), R(1.0));
     float vpdf = gj_aggx_vn_pdf(wo_l, m_l, b->alpha_t, b->alpha);
     if (wiz > 0.0f) {
@@ -148,9 +205,10 @@ GJ_INLINE void gj_dielectric_eval(const gj_bsdf *b, float3 t, float3 bb, float3 
         v->value_jones = d * g2 / (4.0f * wo_l.z);
         v->pdf_jones = pr * vpdf * gj_mf_reflect_jacobian(wom);
     } else {
-        v->J = gj_dielectric_transmission(b, wo, wi, m, n_o, n_x);
+        v->J = gj_dielectric_transmission(b, wo, wi, m, n_o, n_x, k);
         float den = n_o * wom + n_x * wim;
         v->value_jones = d * g2 * fabs(wim) * wom * (n_o * n_o) / (wo_l.z * den * den);
+        if (b->thin == GJ_DIELECTRIC_VOLUME) v->value_jones *= b->rho;   /* the tint (gj_dielectric_sample) */
         v->pdf_jones = (R(1.0) - pr) * vpdf * gj_mf_refract_jacobian(wom, wim, n_o, n_x);
     }
     if (v->value_jones > 0.0f) v->flags |= GJ_BSDF_LOBE_JONES;

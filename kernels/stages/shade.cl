@@ -10,7 +10,9 @@
  *  4. gj_shade_unlit           KHR_materials_unlit: its base colour as emission, the path ends;
  *     gj_shade_emission        a front-face emitter adds its emission (MIS-weighted);
  *  5. gj_shade_scatters        max_depth ends the path (every face scatters: doubleSided, surface.h);
- *  6. gj_shade_medium_boundary a medium's boundary: smooth dielectric, medium stack;
+ *  6. gj_shade_medium_boundary a medium's boundary: smooth dielectric, medium stack (a KHR_materials_volume
+ *                              one with roughness, transmissionFactor < 1, specular, a film or a tint
+ *                              goes through the BSDF instead: shade/volume_boundary.h);
  *     or gj_shade_next_event   next-event estimation, prepared for the shadow stage,
  *     and gj_shade_bsdf_bounce one BSDF lobe sampled, the path state updated;
  *  7. gj_shade_roulette        Russian roulette;
@@ -29,6 +31,7 @@
 #include "shade/tangent_frame.h"
 #include "shade/roulette.h"
 #include "shade/scatter_vertex.h"
+#include "shade/volume_boundary.h"
 
 __kernel GJ_SCALAR_WORK_ITEMS void gj_shade(GJ_KERNEL_ARGS)
 {
@@ -86,7 +89,9 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shade(GJ_KERNEL_ARGS)
     float3 ng_side = h.front ? h.ng : -h.ng;   /* the geometric normal on the side the ray came from */
     gj_set_org(pt.ps, h.p);   /* rays leave with tmin = ray_eps; the shadow ray leaves from here even
                                  when the path ends at this vertex */
-    if (h.opt->flags & GJ_OPT_MEDIUM) {
+    float2 n_fb;   /* a volume boundary through the BSDF: the indices on its two sides (shade/volume_boundary.h) */
+    int vol = gj_shade_volume_bsdf(&sd, &pt, &h, &n_fb);
+    if ((h.opt->flags & GJ_OPT_MEDIUM) && !vol) {
         /* no vtx: a refraction stores an infinite pdf, an index-matched crossing keeps the
          * last scattering vertex for MIS as a sheet does */
         gj_shade_medium_boundary(&sd, &pt, &h, ng_side, &sc);
@@ -96,11 +101,13 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shade(GJ_KERNEL_ARGS)
         float3 ngf = h.ng;
         float3 ns = gj_shade_normal(&sd, &h, ngf);
         gj_bsdf bsdf = gj_shade_bsdf_setup(&sd, &pt, &h);
+        if (vol) gj_shade_volume_indices(&sd, &pt, &bsdf, n_fb);
 #ifndef GJ_NO_TANGENT_SPACE
         if (h.m->flags & GJ_MAT_TANGENT_SPACE) gj_shade_tangent_space(&sd, &pt, &h, ngf, &ns, &bsdf);
 #endif
         int nee = gj_shade_next_event(&sd, &pt, &bsdf, h.p, ns, ngf, ng_side);
         gj_shade_bsdf_bounce(&sd, &pt, &bsdf, ns, ngf, nee, &sc);
+        if (vol) gj_shade_volume_cross(&sd, &pt, &h, ns, ngf, ng_side, &sc);
     }
     gj_shade_roulette(&sd, &pt, &sc);
 
