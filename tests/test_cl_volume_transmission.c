@@ -521,63 +521,64 @@ static void test_slab_tint(void **state)
 }
 
 /* ---- the roughness sweep -------------------------------------------------------------------------------- */
-enum { RS_N = 5, RS_LAT = 16, RS_LON = 32 };
-#define RS_STEP 2.5f
+enum { RS_N = 5, RS_LAT = 16, RS_LON = 32, RS_W = 48 };
 
-/* A row of glass spheres with a volume (ior 1.5, radius 1, roughness 0, 0.25, .., 1, white), each with a
- * square emitter (1 wide, radiance 100) 10 behind its centre, hidden by it, in the dark: a smooth sphere
- * shows the emitter as a small image at its centre, a rough one spreads its light over the disc. The statistic: the light's spread, the intensity-weighted mean of (d / R)^2 over the disc (d
- * the distance from the centre), increasing with roughness by more than 3 of its standard errors (from
- * two independent renders' difference). */
+/* A glass sphere with a volume (ior 1.5, radius 1, white) of each roughness 0, 0.25, .., 1, with a square
+ * emitter (1 wide, radiance 100) 10 behind its centre, hidden by it, in the dark (one scene per roughness:
+ * a neighbour's emitter would be imaged off-centre): a smooth sphere shows the emitter as a small image at
+ * its centre (and a ring at the rim), a rough one spreads its light over the disc. The statistic: the
+ * light's spread, the intensity-weighted mean of (d / R)^2 over the inner disc d < 0.6 R (d the distance
+ * from the centre; the rim's ring left out), increasing with
+ * roughness by more than 3 of its standard errors (from two independent renders' difference). The row of
+ * the five first renders is docs/materials/transmission_roughness.png (GJPT_WRITE_DOC_IMAGES). */
 static void test_roughness_sweep(void **state)
 {
     (void)state;
     const char *dir = gj_test_temp_dir("vol_sweep");
-    const int nq = RS_LAT * RS_LON;
-    gj_test_quad *q = malloc(sizeof *q * ((size_t)nq * RS_N + RS_N));
-    assert_non_null(q);
-    float c[RS_N][3];
-    char mats[8192];
-    size_t len = (size_t)snprintf(mats, sizeof mats, "[");
-    for (int k = 0; k < RS_N; k++) {
-        c[k][0] = RS_STEP * ((float)k - 0.5f * (RS_N - 1));
-        c[k][1] = c[k][2] = 0.0f;
-        sphere_quads(c[k], 1.0f, k, RS_LAT, RS_LON, q + (size_t)k * nq);
-        len += (size_t)(k ? snprintf(mats + len, sizeof mats - len, ",") : 0);
-        len += (size_t)glass_json(mats + len, sizeof mats - len, 1.0f, (float)k / (RS_N - 1), 1.0f, NULL);
-        float x0 = c[k][0] - 0.5f, x1 = c[k][0] + 0.5f;
-        q[(size_t)nq * RS_N + k] = (gj_test_quad){{{x0, -0.5f, -10}, {x1, -0.5f, -10}, {x1, 0.5f, -10}, {x0, 0.5f, -10}}, RS_N};
-    }
-    snprintf(mats + len, sizeof mats - len,
-             ",{\"pbrMetallicRoughness\":{\"baseColorFactor\":[0,0,0,1]},\"emissiveFactor\":[1,1,1],"
-             "\"extensions\":{\"KHR_materials_emissive_strength\":{\"emissiveStrength\":100}}}]");
-    const char *ext = "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_volume\","
-                      "\"KHR_materials_emissive_strength\"]";
-    gj_scene s;
-    gj_test_load_scene(gj_test_write_quads(dir, "sweep", q, (size_t)nq * RS_N + RS_N, mats, ext, NULL), &s);
-    free(q);
-    sphere_normals(&s, (const float(*)[3])c, RS_N);
-    const int doc = getenv("GJPT_WRITE_DOC_IMAGES") != NULL;
-    const int w = doc ? 500 : 250, h = doc ? 100 : 50, spp = doc ? 512 : 128;
-    const double half_h = 0.5 * RS_STEP;
+    const int nq = RS_LAT * RS_LON, w = RS_W, h = RS_W, spp = 96;
+    const double half_h = 1.2;
     gj_camera cam = camera(20.0, half_h, w, h);
-    float *img[2];
-    for (int r = 0; r < 2; r++) img[r] = render(&s, &cam, w, h, spp, 0.0f, 200 + r);
     double px = h / (2 * half_h), spread[2][RS_N];
-    for (int r = 0; r < 2; r++)
-        for (int k = 0; k < RS_N; k++) {
-            double cx = 0.5 * w + c[k][0] * px, cy = 0.5 * h, rr = 0.95 * px, sw = 0, sd = 0;
+    float *row = calloc((size_t)3 * RS_N * w * h, sizeof(float));
+    assert_non_null(row);
+    const float c[1][3] = {{0, 0, 0}};
+    for (int k = 0; k < RS_N; k++) {
+        gj_test_quad *q = malloc(sizeof *q * ((size_t)nq + 1));
+        assert_non_null(q);
+        sphere_quads(c[0], 1.0f, 0, RS_LAT, RS_LON, q);
+        q[nq] = (gj_test_quad){{{-0.5f, -0.5f, -10}, {0.5f, -0.5f, -10}, {0.5f, 0.5f, -10}, {-0.5f, 0.5f, -10}}, 1};
+        char mats[4096];
+        size_t len = (size_t)snprintf(mats, sizeof mats, "[");
+        len += (size_t)glass_json(mats + len, sizeof mats - len, 1.0f, (float)k / (RS_N - 1), 1.0f, NULL);
+        snprintf(mats + len, sizeof mats - len,
+                 ",{\"pbrMetallicRoughness\":{\"baseColorFactor\":[0,0,0,1]},\"emissiveFactor\":[1,1,1],"
+                 "\"extensions\":{\"KHR_materials_emissive_strength\":{\"emissiveStrength\":100}}}]");
+        const char *ext = "\"extensionsUsed\":[\"KHR_materials_transmission\",\"KHR_materials_volume\","
+                          "\"KHR_materials_emissive_strength\"]";
+        char name[16];
+        snprintf(name, sizeof name, "r%d", k);
+        gj_scene s;
+        gj_test_load_scene(gj_test_write_quads(dir, name, q, (size_t)nq + 1, mats, ext, NULL), &s);
+        free(q);
+        sphere_normals(&s, c, 1);
+        for (int r = 0; r < 2; r++) {
+            float *img = render(&s, &cam, w, h, spp, 0.0f, 200 + r);
+            double sw = 0, sd = 0;
             for (int y = 0; y < h; y++)
                 for (int x = 0; x < w; x++) {
-                    double dx = x + 0.5 - cx, dy = y + 0.5 - cy, d2 = (dx * dx + dy * dy) / (px * px);
-                    if (d2 > (rr / px) * (rr / px)) continue;
-                    const float *p = img[r] + 3 * ((size_t)y * w + x);
+                    double dx = (x + 0.5 - 0.5 * w) / px, dy = (y + 0.5 - 0.5 * h) / px, d2 = dx * dx + dy * dy;
+                    const float *p = img + 3 * ((size_t)y * w + x);
+                    if (r == 0) memcpy(row + 3 * ((size_t)y * RS_N * w + (size_t)k * w + x), p, 3 * sizeof(float));
+                    if (d2 > 0.6 * 0.6) continue;   /* inside the rim's ring (light at grazing exits) */
                     double v = (p[0] + p[1] + p[2]) / 3;
                     sw += v;
                     sd += v * d2;
                 }
             spread[r][k] = sd / sw;
+            free(img);
         }
+        gj_scene_free(&s);
+    }
     double var = 0;
     for (int k = 0; k < RS_N; k++) var += 0.5 * (spread[0][k] - spread[1][k]) * (spread[0][k] - spread[1][k]);
     double sig = sqrt(var / RS_N) / sqrt(2.0);   /* of the mean of the two renders */
@@ -587,15 +588,14 @@ static void test_roughness_sweep(void **state)
     int bad = 0;
     for (int k = 0; k + 1 < RS_N; k++)
         bad += !(0.5 * (spread[0][k + 1] + spread[1][k + 1] - spread[0][k] - spread[1][k]) > 3 * sig);
-    if (doc) {
+    if (getenv("GJPT_WRITE_DOC_IMAGES")) {
         char out[1024], err[256];
         snprintf(out, sizeof out, "%s/docs/materials/transmission_roughness.png", GJPT_SOURCE_DIR);
-        assert_int_equal(gj_png_write_preview(out, w, h, img[0], 0.0f, err, sizeof err), 0);
+        assert_int_equal(gj_png_write_preview(out, RS_N * w, h, row, 0.0f, err, sizeof err), 0);
         printf("  wrote %s\n", out);
     }
+    free(row);
     assert_int_equal(bad, 0);
-    for (int r = 0; r < 2; r++) free(img[r]);
-    gj_scene_free(&s);
     gj_test_remove_dir(dir);
 }
 
