@@ -43,6 +43,7 @@ tests/kernels/sampling_check.cl|-DGJ_PORTABLE_BITREVERSE=1
 tests/kernels/scatter_eval.cl|
 tests/kernels/spectral_check.cl|
 tests/kernels/uniaxial_eval.cl|
+tests/kernels/volume_eval.cl|
 LIST
 )
 missing=$(for f in tests/kernels/*.cl; do grep -q "^$f|" <<<"$configs" || echo "$f"; done)
