@@ -521,7 +521,7 @@ static void test_slab_tint(void **state)
 }
 
 /* ---- the roughness sweep -------------------------------------------------------------------------------- */
-enum { RS_N = 5, RS_LAT = 16, RS_LON = 32, RS_W = 48 };
+enum { RS_N = 5, RS_LAT = 16, RS_LON = 32, RS_W = 48, RS_R = 4 };
 
 /* A glass sphere with a volume (ior 1.5, radius 1, white) of each roughness 0, 0.25, .., 1, with a square
  * emitter (1 wide, radiance 100) 10 behind its centre, hidden by it, in the dark (one scene per roughness:
@@ -529,7 +529,7 @@ enum { RS_N = 5, RS_LAT = 16, RS_LON = 32, RS_W = 48 };
  * its centre (and a ring at the rim), a rough one spreads its light over the disc. The statistic: the
  * light's spread, the intensity-weighted mean of (d / R)^2 over the inner disc d < 0.6 R (d the distance
  * from the centre; the rim's ring left out), increasing with
- * roughness by more than 3 of its standard errors (from two independent renders' difference). The row of
+ * roughness by more than 3 standard errors of the step (each sphere's from 4 independent renders). The row of
  * the five first renders is docs/materials/transmission_roughness.png (GJPT_WRITE_DOC_IMAGES). */
 static void test_roughness_sweep(void **state)
 {
@@ -538,7 +538,7 @@ static void test_roughness_sweep(void **state)
     const int nq = RS_LAT * RS_LON, w = RS_W, h = RS_W, spp = 96;
     const double half_h = 1.2;
     gj_camera cam = camera(20.0, half_h, w, h);
-    double px = h / (2 * half_h), spread[2][RS_N];
+    double px = h / (2 * half_h), spread[RS_R][RS_N];
     float *row = calloc((size_t)3 * RS_N * w * h, sizeof(float));
     assert_non_null(row);
     const float c[1][3] = {{0, 0, 0}};
@@ -561,7 +561,7 @@ static void test_roughness_sweep(void **state)
         gj_test_load_scene(gj_test_write_quads(dir, name, q, (size_t)nq + 1, mats, ext, NULL), &s);
         free(q);
         sphere_normals(&s, c, 1);
-        for (int r = 0; r < 2; r++) {
+        for (int r = 0; r < RS_R; r++) {
             float *img = render(&s, &cam, w, h, spp, 0.0f, 200 + r);
             double sw = 0, sd = 0;
             for (int y = 0; y < h; y++)
@@ -579,15 +579,19 @@ static void test_roughness_sweep(void **state)
         }
         gj_scene_free(&s);
     }
-    double var = 0;
-    for (int k = 0; k < RS_N; k++) var += 0.5 * (spread[0][k] - spread[1][k]) * (spread[0][k] - spread[1][k]);
-    double sig = sqrt(var / RS_N) / sqrt(2.0);   /* of the mean of the two renders */
+    double mean[RS_N], se[RS_N];   /* each sphere's mean over the renders and its standard error */
     printf("  spread <(d/R)^2> of the light through roughness 0, 0.25, 0.5, 0.75, 1:");
-    for (int k = 0; k < RS_N; k++) printf(" %.4f", 0.5 * (spread[0][k] + spread[1][k]));
-    printf("  (sigma %.4f)\n", sig);
+    for (int k = 0; k < RS_N; k++) {
+        double m = 0, v = 0;
+        for (int r = 0; r < RS_R; r++) m += spread[r][k] / RS_R;
+        for (int r = 0; r < RS_R; r++) v += (spread[r][k] - m) * (spread[r][k] - m) / (RS_R - 1);
+        mean[k] = m;
+        se[k] = sqrt(v / RS_R);
+        printf(" %.4f (+- %.4f)", m, se[k]);
+    }
+    printf("\n");
     int bad = 0;
-    for (int k = 0; k + 1 < RS_N; k++)
-        bad += !(0.5 * (spread[0][k + 1] + spread[1][k + 1] - spread[0][k] - spread[1][k]) > 3 * sig);
+    for (int k = 0; k + 1 < RS_N; k++) bad += !(mean[k + 1] - mean[k] > 3 * sqrt(se[k] * se[k] + se[k + 1] * se[k + 1]));
     if (getenv("GJPT_WRITE_DOC_IMAGES")) {
         char out[1024], err[256];
         snprintf(out, sizeof out, "%s/docs/materials/transmission_roughness.png", GJPT_SOURCE_DIR);

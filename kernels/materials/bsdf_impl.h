@@ -194,13 +194,14 @@ GJ_INLINE gj_jones_iface gj_dtrans_mirror_iface(gj_jones_iface j, float3 nf)
 }
 
 /* 1 / the efficiency of a rough volume interface's reflection (refract 0) or refraction lobe at mu_o
- * (materials/glass_albedo.h: energy conserving), at most 20 (where a lobe nearly never survives, at grazing
- * mu_o from inside, its rare samples are not blown up further); 1 for other interfaces. */
+ * (materials/glass_albedo.h: energy conserving), at most 8 (where a lobe nearly never survives, at grazing
+ * mu_o from inside, its rare samples are not blown up into fireflies: 20 made them at roughness 1, 4 lost
+ * 1.7% of a roughness-0.7 sphere in a white furnace); 1 for other interfaces. */
 GJ_INLINE real gj_bsdf_volume_albedo_scale(const gj_bsdf *b, int refract, real mu_o, real n_o, real n_x)
 {
     if (b->thin != GJ_DIELECTRIC_VOLUME || b->alpha < GJ_BSDF_SMOOTH_ALPHA) return R(1.0);
     real e = gj_glass_albedo(refract, mu_o, sqrt(sqrt(b->alpha * b->alpha_t)), n_x / n_o);
-    return e > R(0.05) ? R(1.0) / e : R(20.0);
+    return e > R(0.125) ? R(1.0) / e : R(8.0);
 }
 
 GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)
