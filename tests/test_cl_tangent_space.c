@@ -379,6 +379,133 @@ static void test_khronos_scenes(void **state)
     render_khronos("NormalTangentTest");
 }
 
+/* ---- clearcoatNormalTexture: the coat's own normal ------------------------------------- */
+/* Two RGBA8 1x1 textures: 0 the base's normal map, 1 the coat's (tangent-space normals tilted
+ * by the given angles about the tangent's bitangent: (sin t, 0, cos t)). */
+static void add_tilt_textures(gj_scene *s, double base_deg, double coat_deg)
+{
+    s->textures = calloc(2, sizeof(gj_texture));
+    s->num_textures = 2;
+    const double deg[2] = {base_deg, coat_deg};
+    for (int k = 0; k < 2; k++) {
+        gj_texture *t = &s->textures[k];
+        snprintf(t->name, sizeof t->name, "map%d", k);
+        t->width = t->height = 1;
+        t->rgba = malloc(4);
+        double a = deg[k] * M_PI / 180;
+        t->rgba[0] = (uint8_t)lround((sin(a) + 1) / 2 * 255);
+        t->rgba[1] = 128;
+        t->rgba[2] = (uint8_t)lround((cos(a) + 1) / 2 * 255);
+        t->rgba[3] = 255;
+        t->wrap_s = t->wrap_t = 10497;
+    }
+}
+
+/* A plane under a smooth clearcoat, seen straight down, with an emitter at 20 deg (+-2): base
+ * `metal` (a mirror, else black Lambert), base normal map tilted base_deg (< 0: none), the coat's
+ * tilted coat_deg (< 0: none). Mean of the 8 x 8 image. */
+static double coat_mirror_mean(int metal, double base_deg, double coat_deg, int spp)
+{
+    const float mid[4][2] = {{0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f}};
+    gj_material m = gj_test_lambert(metal ? 0.9f : 0.0f);
+    if (metal) {
+        m.metallic = 1.0f;
+        m.roughness = 0.0f;
+    }
+    m.clearcoat = 1.0f;
+    m.clearcoat_roughness = 0.0f;
+    if (base_deg >= 0) {
+        m.normal_tex = gj_texref_none();
+        m.normal_tex.texture = 0;
+    }
+    if (coat_deg >= 0) {
+        m.clearcoat_normal_tex = gj_texref_none();
+        m.clearcoat_normal_tex.texture = 1;
+    }
+    const double e2 = 20.0 * M_PI / 180;
+    const float dist = 10.0f, ec[3] = {(float)(dist * sin(e2)), 0, (float)(dist * cos(e2))};
+    gj_scene s;
+    make_scene(&s, 1.0f, mid, &m, 1, ec, dist * tanf(2.0f * (float)M_PI / 180));
+    add_tilt_textures(&s, base_deg < 0 ? 0 : base_deg, coat_deg < 0 ? 0 : coat_deg);
+    const int w = 8;
+    float *img = render(&s, 5.0f, 0.02f, w, spp);
+    double mean = 0;
+    for (int i = 0; i < 3 * w * w; i++) mean += img[i] / (3.0 * w * w);
+    free(img);
+    gj_scene_free(&s);
+    return mean;
+}
+
+/* A flat clearcoat normal map (texel 0.5, 0.5, 1) renders as no map to float precision (rough coat
+ * over a grey Lambert base under a point light: the coat's lobe and its selection both seen). */
+static void test_flat_coat_normal_map(void **state)
+{
+    (void)state;
+    const float mid[4][2] = {{0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f}};
+    gj_material m = gj_test_lambert(0.5f);
+    m.clearcoat = 1.0f;
+    m.clearcoat_roughness = 0.3f;
+    m.anisotropy_strength = 0.0f;
+    gj_scene a, b;
+    make_scene(&a, 2.0f, mid, &m, 0, NULL, 0);
+    point_light(&a, 1.5f);
+    /* the reference with the tangent-space program too: an unused anisotropic material beside it */
+    a.materials[1] = m;
+    a.materials[1].anisotropy_strength = 0.5f;
+    a.num_materials = 2;
+    m.clearcoat_normal_tex = gj_texref_none();
+    m.clearcoat_normal_tex.texture = 0;
+    make_scene(&b, 2.0f, mid, &m, 0, NULL, 0);
+    point_light(&b, 1.5f);
+    const uint8_t tex[16] = {127, 127, 255, 255, 128, 128, 255, 255, 127, 127, 255, 255, 128, 128, 255, 255};
+    add_texture(&b, 2, 2, tex);
+    const int w = 24;
+    float *ia = render(&a, 1.5f, 1.2f, w, 4), *ib = render(&b, 1.5f, 1.2f, w, 4);
+    assert_non_null(b.tangents);
+    double peak = 0, worst = 0;
+    for (int i = 0; i < 3 * w * w; i++) peak = fmax(peak, ia[i]);
+    for (int i = 0; i < 3 * w * w; i++) worst = fmax(worst, fabs(ia[i] - ib[i]) / peak);
+    printf("flat clearcoat normal map vs none: worst |difference| / peak = %.2e (peak %.4f)\n", worst, peak);
+    assert_true(peak > 0.01);
+    assert_true(worst < 1e-6);
+    free(ia);
+    free(ib);
+    gj_scene_free(&a);
+    gj_scene_free(&b);
+}
+
+/* A tilted clearcoat normal map moves the coat's mirror image by twice the tilt (emitter at 20 deg:
+ * seen for a 10 deg tilt, not for 0, 8, 12), while the base keeps its own normal: a mirror base with
+ * its normal map tilted 10 deg shows the emitter as brightly under a coat tilted 3 deg (its own
+ * reflection at 6 deg, off the emitter) as under a flat coat. */
+static void test_tilted_coat_normal_map(void **state)
+{
+    (void)state;
+    double c0 = coat_mirror_mean(0, -1, 0, 4), c8 = coat_mirror_mean(0, -1, 8, 4);
+    double c10 = coat_mirror_mean(0, -1, 10, 4), c12 = coat_mirror_mean(0, -1, 12, 4);
+    printf("black base under a smooth coat, emitter at 20 deg: coat normal tilted 0 / 8 / 10 / 12 deg: "
+           "%.5f / %.5f / %.5f / %.5f\n", c0, c8, c10, c12);
+    /* the same coat tilted by the base's normal map (no coat map: the coat shares the base's normal) */
+    double shared = coat_mirror_mean(0, 10, -1, 4);
+    printf("  the coat tilted 10 deg by the shared (base) normal map: %.5f\n", shared);
+    assert_true(c10 > 0.03 && c10 < 0.06);
+    assert_true(fabs(c10 - shared) < 1e-5 * shared);
+    assert_true(c0 < 1e-4 * c10);
+    assert_true(c8 < 1e-4 * c10);
+    assert_true(c12 < 1e-4 * c10);
+    const int spp = 256;
+    double b_flat = coat_mirror_mean(1, 10, 0, spp), b_tilt = coat_mirror_mean(1, 10, 3, spp);
+    double b_none = coat_mirror_mean(1, -1, 3, spp);
+    printf("mirror base tilted 10 deg under the coat: coat flat %.5f, coat tilted 3 deg %.5f (base untilted: "
+           "%.5f)\n", b_flat, b_tilt, b_none);
+    assert_true(b_flat > 0.5);
+    assert_true(b_none < 1e-4 * b_flat);
+    /* the base's share is chosen with probability 1 - F_coat(mu_o) (about 0.96) and weighted by its
+       inverse: the selection noise of 8 x 8 x 256 samples is sqrt(0.04 / 0.96 / 16384) = 0.16%; the
+       coat's probability itself moves by < 1e-4 between 0 and 3 deg */
+    assert_true(fabs(b_tilt - b_flat) < 0.01 * b_flat);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -386,6 +513,8 @@ int main(void)
         cmocka_unit_test(test_isotropic_unchanged),
         cmocka_unit_test(test_tilted_normal_map_moves_highlight),
         cmocka_unit_test(test_anisotropic_highlight),
+        cmocka_unit_test(test_flat_coat_normal_map),
+        cmocka_unit_test(test_tilted_coat_normal_map),
         cmocka_unit_test(test_khronos_scenes),
     };
     return cmocka_run_group_tests_name("cl_tangent_space", tests, gj_test_cl_setup, gj_test_cl_teardown);

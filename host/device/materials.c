@@ -11,7 +11,7 @@
 #include "scene/tangents.h"
 #include "spectral/spectrum.h"
 
-_Static_assert(sizeof(gj_gpu_material) == 536, "gj_gpu_material: host and kernel layouts must agree");
+_Static_assert(sizeof(gj_gpu_material) == 572, "gj_gpu_material: host and kernel layouts must agree");
 
 /* A material's texture reference: its index (-1 when there is none or it is out of range),
  * UV slot (0 or 1: which of the material's two TEXCOORD sets, gj_material_uv_sets; the set
@@ -115,11 +115,15 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
         d->aniso_rot[0] = cosf(src.anisotropy_rotation);
         d->aniso_rot[1] = sinf(src.anisotropy_rotation);
         texture_slot(scene, sets, &src.anisotropy_tex, &d->aniso_tex, &d->aniso_texcoord, d->aniso_xf);
+        texture_slot(scene, sets, &src.clearcoat_normal_tex, &d->ccn_tex, &d->ccn_texcoord, d->ccn_xf);
+        d->ccn_scale = src.clearcoat_normal_scale;
+        if (!(src.clearcoat > 0.0f)) d->ccn_tex = -1;   /* no coat: no coat normal */
         if (scene->tangents && gj_material_needs_tangents(scene, &src)) {
             d->flags |= GJ_MAT_TANGENT_SPACE;
             g->optics_flags |= GJ_SCENE_HAS_TANGENT_SPACE;
         } else {
             d->normal_tex = -1;
+            d->ccn_tex = -1;
             d->aniso_tex = -1;
             d->aniso_strength = 0.0f;
         }

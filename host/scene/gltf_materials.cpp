@@ -68,11 +68,7 @@ std::string extension_note(const std::string &e, const gj_material &mat)
         return e + ": honoured (docs/extensions/" + e + ".schema.json)";
     if (e == "KHR_materials_clearcoat")
         return e + ": honoured (a second dielectric interface, ior 1.5, GGX of clearcoatRoughness, over the whole "
-                   "base; clearcoatTexture and clearcoatRoughnessTexture per hit)" +
-               (mat.clearcoat_normal_tex.texture >= 0
-                    ? "; approximated: clearcoatNormalTexture is recorded, not applied (the coat uses the "
-                      "shading normal)"
-                    : "");
+                   "base; clearcoatTexture, clearcoatRoughnessTexture and clearcoatNormalTexture per hit)";
     if (e == "KHR_materials_sheen")
         return e + ": honoured (Charlie sheen, Estevez-Kulla visibility, the layer below albedo-scaled by "
                    "1 - max(sheenColor) E; sheenColorTexture and sheenRoughnessTexture per hit)";
@@ -286,7 +282,9 @@ void Loader::read_materials()
         note_texture(notes, "clearcoatTexture", mat.clearcoat_tex, "honoured");
         note_texture(notes, "clearcoatRoughnessTexture", mat.clearcoat_roughness_tex, "honoured");
         note_texture(notes, "clearcoatNormalTexture", mat.clearcoat_normal_tex,
-                     "ignored: recorded, not applied (the coat uses the shading normal)");
+                     mat.clearcoat > 0.0f ? "honoured (the coat's own shading normal, tangent space as normalTexture; "
+                                            "the base keeps its normalTexture)"
+                                          : "ignored: clearcoatFactor is 0");
         note_texture(notes, "sheenColorTexture", mat.sheen_color_tex, "honoured");
         note_texture(notes, "sheenRoughnessTexture", mat.sheen_roughness_tex, "honoured");
         int uv_sets[2];

@@ -26,7 +26,8 @@ static int tex_in_range(const gj_scene *scene, const gj_texref *t)
 
 int gj_material_needs_tangents(const gj_scene *scene, const gj_material *m)
 {
-    return tex_in_range(scene, &m->normal_tex) || m->anisotropy_strength > 0.0f;
+    return tex_in_range(scene, &m->normal_tex) || m->anisotropy_strength > 0.0f ||
+           (m->clearcoat > 0.0f && tex_in_range(scene, &m->clearcoat_normal_tex));
 }
 
 int gj_triangle_tangent(const float p0[3], const float p1[3], const float p2[3], const float uv0[2],

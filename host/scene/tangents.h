@@ -5,8 +5,8 @@
 
 #include "scene/scene.h"
 
-/* Whether material m of the scene needs a tangent frame: a normal texture in range, or
- * KHR_materials_anisotropy with a strength > 0. */
+/* Whether material m of the scene needs a tangent frame: a normal texture in range,
+ * KHR_materials_anisotropy with a strength > 0, or a clearcoat with a clearcoatNormalTexture in range. */
 int gj_material_needs_tangents(const gj_scene *scene, const gj_material *m);
 
 /* The tangent (dP/du) and bitangent (-dP/dv, glTF's v grows downward, so that a normal map's

@@ -50,6 +50,10 @@
  *       the same with the per-hit conductor probability `metallic` and GGX `alpha` in place
  *       of recs[mat].metallic and .alpha (gj_bsdf_setup is this with those two).
  *
+ *   KHR_materials_clearcoat clearcoatNormalTexture: gj_bsdf_set_coat_normal(&b, n_coat) after the
+ *       setup: the coat's lobe (and its selection probability at wo) about n_coat, the base's lobes
+ *       about the n given to eval / sample (clearcoat_layer.h).
+ *
  *   KHR_materials_anisotropy: gj_bsdf_set_anisotropy(&b, strength, dir) after the setup:
  *       alpha_t = mix(alpha, 1, strength^2) along the world direction dir (projected onto the
  *       shading normal's plane), alpha_b = alpha along n x dir (materials/anisotropic_ggx.h);
@@ -160,6 +164,11 @@ typedef struct gj_bsdf {
     int thin;        /* DIELECTRIC: a thin-walled sheet (materials/thin_dielectric.h), air on both sides */
     int dtrans;      /* COATED_DIFFUSE: the diffuse lobe transmits (KHR_materials_diffuse_transmission; rho is
                         then diffuseTransmissionColor): the reflection's lobe mirrored through the surface */
+#ifndef GJ_NO_TANGENT_SPACE
+    int cc_nmap;     /* 1: the clearcoat has its own shading normal cc_n (clearcoatNormalTexture,
+                        gj_bsdf_set_coat_normal); 0: the coat shares the base's */
+    float3 cc_n;     /* the coat's shading normal (front side of the mesh, as n) */
+#endif
 } gj_bsdf;
 
 typedef struct gj_bsdf_sampled {

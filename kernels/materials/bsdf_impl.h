@@ -76,6 +76,9 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global co
     b.film = 0;
     b.thin = 0;
     b.dtrans = 0;
+#ifndef GJ_NO_TANGENT_SPACE
+    b.cc_nmap = 0;
+#endif
     b.film_ior = rec->irid_ior;
     b.film_d = rec->irid_thickness[0] + (rec->irid_thickness[1] - rec->irid_thickness[0]) * film_t;
     /* One uniform number, rescaled after each choice (metal | glass | coated diffuse; film). */
@@ -136,6 +139,20 @@ GJ_INLINE void gj_bsdf_set_anisotropy(gj_bsdf *b, real strength, float3 dir)
     b->alpha = fmax(b->alpha, GJ_BSDF_SMOOTH_ALPHA);
     b->alpha_t = b->alpha + (R(1.0) - b->alpha) * s * s;
     b->aniso_t = dir;
+}
+
+/* KHR_materials_clearcoat clearcoatNormalTexture: the coat's own shading normal n (unit, front side of
+ * the mesh like the base's; kernels/shade/tangent_frame.h maps it). No-op without a clearcoat. */
+GJ_INLINE void gj_bsdf_set_coat_normal(gj_bsdf *b, float3 n)
+{
+#ifndef GJ_NO_TANGENT_SPACE
+    if (!(b->cc > R(0.0))) return;
+    b->cc_nmap = 1;
+    b->cc_n = n;
+#else
+    (void)b;
+    (void)n;
+#endif
 }
 
 /* The surface inside a medium of real index n_out (the medium the path is in, instead of
@@ -208,16 +225,43 @@ GJ_INLINE gj_bsdf_frame gj_bsdf_frame_at(const gj_bsdf *b, real3 n, real3 ng, re
     f.n_o = inside ? b->ior : R(1.0);
     f.n_x = inside ? R(1.0) : b->ior;
     f.inside = inside && b->kind == GJ_BSDF_DIELECTRIC;
-    f.pick = gj_layer_choose(b, f.wo_l.z, f.inside);
+    real mu_c = f.wo_l.z;
+#ifndef GJ_NO_TANGENT_SPACE
+    if (b->cc_nmap) {   /* the coat's share of wo's light from its own normal (clearcoat_layer.h) */
+        float3 cn, cg;
+        gj_bsdf_side(b->cc_n, ng, wo, &cn, &cg);
+        mu_c = dot(wo, cn);
+    }
+#endif
+    f.pick = gj_layer_choose(b, mu_c, f.inside);
     return f;
+}
+
+/* The clearcoat lobe's frame: f's, or about the coat's own normal (clearcoatNormalTexture; the same
+ * side rules as the base's normal, gj_bsdf_side). */
+GJ_INLINE void gj_bsdf_coat_frame(const gj_bsdf *b, real3 ng, real3 wo, gj_bsdf_frame *f)
+{
+#ifndef GJ_NO_TANGENT_SPACE
+    if (!b->cc_nmap) return;
+    gj_bsdf_side(b->cc_n, ng, wo, &f->nf, &f->ngf);
+    gj_onb(f->nf, &f->t, &f->bb);
+    f->wo_l = (float3)(dot(wo, f->t), dot(wo, f->bb), dot(wo, f->nf));
+#else
+    (void)b;
+    (void)ng;
+    (void)wo;
+    (void)f;
+#endif
 }
 
 GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real u_lobe, real u1,
                                          real u2)
 {
     gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
-    if (f.pick.layer == GJ_LAYER_CLEARCOAT)
+    if (f.pick.layer == GJ_LAYER_CLEARCOAT) {
+        gj_bsdf_coat_frame(b, ng, wo, &f);
         return gj_clearcoat_sample(b, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, f.pick.p, u1, u2);
+    }
     if (f.pick.layer == GJ_LAYER_SHEEN) return gj_sheen_sample(b, f.pick, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, u1, u2);
     gj_bsdf_sampled r;
     if (b->kind == GJ_BSDF_DIELECTRIC) {
@@ -267,6 +311,7 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
         if ((dot(wi, f.ngf) > 0.0f) != (dot(wi, f.nf) > 0.0f)) return v;
     } else if (!(dot(wi, f.ngf) > 0.0f) && !(b->dtrans && f.pick.layer == GJ_LAYER_BASE)) return v;
     if (f.pick.layer == GJ_LAYER_CLEARCOAT) {
+        gj_bsdf_coat_frame(b, ng, wo, &f);
         gj_clearcoat_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.pick.p, &v);
         return v;
     }

@@ -31,8 +31,10 @@
  *    gj_bsdf_set_layers), so that its albedo is the exit transmission times rho
  *    (coated_diffuse.h's argument with two coats and the sheen).
  *    Polarization approximation: the glossy lobes' coat factors are applied to the microfacet
- *    frame's s / p (exact when m lies in the macro plane of incidence); the coat's normal is the
- *    shading normal (clearcoatNormalTexture is not applied).
+ *    frame's s / p (exact when m lies in the macro plane of incidence). The coat's lobe and its
+ *    probability P_cc take the coat's own normal where clearcoatNormalTexture gives one
+ *    (gj_bsdf_set_coat_normal; mu_o about it), the coat's transmission over the base the base's
+ *    normal (the base's lobes are unchanged by the coat's map).
  *  - the sheen lobe under the clearcoat: D(wo), D(wi) as the diffuse, / (1 - cc E_cc,avg).
  * Absent layers (cc = 0, smax = 0) leave every value and sample bit-identical. */
 #ifndef GJ_MATERIALS_CLEARCOAT_LAYER_H

@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (536 bytes).
+ * C and OpenCL C layouts agree (572 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
@@ -75,6 +75,11 @@ typedef struct gj_gpu_material {
     int spec_color_texcoord;
     float spec_color_xf[6];
     float spec_color_rgb[3]; /* specularColorFactor (for the textured colour) */
+    /* KHR_materials_clearcoat clearcoatNormalTexture (GJ_MAT_TANGENT_SPACE; shade/tangent_frame.h): the
+       coat's own normal map, -1: none (the coat shares the base's shading normal) */
+    int ccn_tex, ccn_texcoord;
+    float ccn_xf[6];
+    float ccn_scale;      /* clearcoatNormalTexture.scale */
 } gj_gpu_material;
 
 /* One texture in the shared RGBA8 texel buffer. */

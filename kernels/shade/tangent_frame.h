@@ -1,6 +1,6 @@
 /* The tangent space of a hit (materials with GJ_MAT_TANGENT_SPACE): the interpolated vertex
  * tangent (glTF TANGENT, or generated: host/scene/tangents.c), the normal-mapped shading
- * normal (materials/normal_map.h) and the KHR_materials_anisotropy direction and strength
+ * normal (materials/normal_map.h), the clearcoat's own normal (clearcoatNormalTexture) and the KHR_materials_anisotropy direction and strength
  * given to the BSDF (gj_bsdf_set_anisotropy). */
 #ifndef GJ_SHADE_TANGENT_FRAME_H
 #define GJ_SHADE_TANGENT_FRAME_H
@@ -45,6 +45,13 @@ GJ_FORCE_INLINE void gj_shade_tangent_space(const gj_scene_data *sd, const gj_sh
 {
     __global const gj_gpu_material *mat = h->m;
     float4 tan = gj_shade_tangent(sd, h);
+    if (mat->ccn_tex >= 0) {
+        /* clearcoatNormalTexture: the coat's own normal about the interpolated one (not the base's mapped
+           one, glTF KHR_materials_clearcoat), the same frame and valid-reflection rule as the base's */
+        float3 n = gj_normal_map_sample(sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v, mat->ccn_tex,
+                                        mat->ccn_texcoord, mat->ccn_xf, mat->ccn_scale, *ns, tan);
+        gj_bsdf_set_coat_normal(bsdf, gj_normal_valid_reflection(n, ngf, -pt->dir));
+    }
     if (mat->normal_tex >= 0) {
         float3 n = gj_normal_map_sample(sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v, mat->normal_tex,
                                         mat->normal_texcoord, mat->normal_xf, mat->normal_scale, *ns, tan);
