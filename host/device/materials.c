@@ -11,7 +11,7 @@
 #include "scene/tangents.h"
 #include "spectral/spectrum.h"
 
-_Static_assert(sizeof(gj_gpu_material) == 572, "gj_gpu_material: host and kernel layouts must agree");
+_Static_assert(sizeof(gj_gpu_material) == 648, "gj_gpu_material: host and kernel layouts must agree");
 
 /* A material's texture reference: its index (-1 when there is none or it is out of range),
  * UV slot (0 or 1: which of the material's two TEXCOORD sets, gj_material_uv_sets; the set
@@ -108,6 +108,11 @@ int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu 
         if (d->cc_tex >= 0 || d->ccr_tex >= 0 || d->sheen_tex >= 0 || d->sheenr_tex >= 0)
             d->flags |= GJ_MAT_LAYER_TEX;
         memcpy(d->emit_rgb, src.emissive, 3 * sizeof(float));
+        /* KHR_materials_diffuse_transmission textures (kernels/shade/bsdf_bounce.h) */
+        texture_slot(scene, sets, &src.diffuse_transmission_tex, &d->dt_tex, &d->dt_texcoord, d->dt_xf);
+        texture_slot(scene, sets, &src.diffuse_transmission_color_tex, &d->dtc_tex, &d->dtc_texcoord, d->dtc_xf);
+        memcpy(d->dt_color_rgb, src.diffuse_transmission_color, 3 * sizeof(float));
+        if (!(src.diffuse_transmission > 0.0f)) d->dt_tex = d->dtc_tex = -1;   /* factor 0: nothing transmits */
         /* Tangent space (kernels/shade/tangent_frame.h): normal map, KHR_materials_anisotropy. */
         texture_slot(scene, sets, &src.normal_tex, &d->normal_tex, &d->normal_texcoord, d->normal_xf);
         d->normal_scale = src.normal_scale;

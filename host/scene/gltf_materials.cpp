@@ -82,7 +82,8 @@ std::string extension_note(const std::string &e, const gj_material &mat)
                    "scatters nothing, is not sampled as a light, and ignores emissiveFactor)";
     if (e == "KHR_materials_diffuse_transmission")
         return e + ": honoured (diffuseTransmissionFactor and ColorFactor: the coated base's Lambertian lobe "
-                   "transmits with that probability, in that colour, under the same coat; its textures are not used)";
+                   "transmits with that probability, in that colour, under the same coat; diffuseTransmissionTexture A and "
+                   "diffuseTransmissionColorTexture RGB scale them per hit)";
     if (e == "KHR_materials_pbrSpecularGlossiness")
         return e + ": ignored: the material's pbrMetallicRoughness is used";
     return e + ": ignored: its parameters are not read";
@@ -275,8 +276,13 @@ void Loader::read_materials()
                                          : "ignored: specularFactor is 0");
         note_texture(notes, "thicknessTexture", mat.thickness_tex,
                      "ignored on purpose: the path tracer measures the thickness by tracing the volume");
-        note_texture(notes, "diffuseTransmissionTexture", mat.diffuse_transmission_tex, unused);
-        note_texture(notes, "diffuseTransmissionColorTexture", mat.diffuse_transmission_color_tex, unused);
+        note_texture(notes, "diffuseTransmissionTexture", mat.diffuse_transmission_tex,
+                     mat.diffuse_transmission > 0.0f ? "honoured (A scales diffuseTransmissionFactor per hit)"
+                                                     : "ignored: diffuseTransmissionFactor is 0");
+        note_texture(notes, "diffuseTransmissionColorTexture", mat.diffuse_transmission_color_tex,
+                     mat.diffuse_transmission > 0.0f
+                         ? "honoured (RGB, sRGB, scales diffuseTransmissionColorFactor per hit)"
+                         : "ignored: diffuseTransmissionFactor is 0");
         note_texture(notes, "iridescenceTexture", mat.iridescence_tex, unused);
         note_texture(notes, "iridescenceThicknessTexture", mat.iridescence_thickness_tex, "honoured");
         note_texture(notes, "clearcoatTexture", mat.clearcoat_tex, "honoured");

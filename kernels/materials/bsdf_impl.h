@@ -59,10 +59,25 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global con
     return gj_bsdf_setup_mrt(rec, metal_nk, lambda, rho, film_t, metallic, alpha, rec->transmission, u);
 }
 
+GJ_INLINE gj_bsdf gj_bsdf_setup_mrtd(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
+                                     real rho, real film_t, real metallic, real alpha, real transmission,
+                                     real dt_factor, real dt_rho, real u);
+
 /* gj_bsdf_setup_mr with the per-hit glass probability `transmission` (KHR_materials_transmission's
  * transmissionFactor x transmissionTexture R) in place of rec->transmission. */
 GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
                                     real rho, real film_t, real metallic, real alpha, real transmission, real u)
+{
+    return gj_bsdf_setup_mrtd(rec, metal_nk, lambda, rho, film_t, metallic, alpha, transmission, rec->dt_factor,
+                              -R(1.0), u);
+}
+
+/* gj_bsdf_setup_mrt with the per-hit KHR_materials_diffuse_transmission: dt_factor (diffuseTransmissionFactor
+ * x its texture's A) in place of rec->dt_factor and dt_rho the transmitted colour at lambda (< 0: the
+ * record's diffuseTransmissionColorFactor; material_textures.h gj_mat_diffuse_transmission). */
+GJ_INLINE gj_bsdf gj_bsdf_setup_mrtd(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
+                                     real rho, real film_t, real metallic, real alpha, real transmission,
+                                     real dt_factor, real dt_rho, real u)
 {
     gj_bsdf b;
     b.lambda = lambda;
@@ -103,11 +118,13 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global co
             u = pt < R(1.0) ? (u - pt) / (R(1.0) - pt) : R(0.0);
             real sc = gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda);
             gj_bsdf_specular(&b, rec, rec->spec_factor, sc);
-            real pd = rec->dt_factor;
+            real pd = clamp(dt_factor, R(0.0), R(1.0));
             if (pd > R(0.0)) {   /* diffuse transmission: glTF's mix(diffuse_brdf, diffuse_btdf, factor) */
                 b.dtrans = u < pd;
-                u = b.dtrans ? u / pd : (u - pd) / (R(1.0) - pd);
-                if (b.dtrans) b.rho = gj_sigmoid_eval(rec->dt_color[0], rec->dt_color[1], rec->dt_color[2], lambda);
+                u = b.dtrans ? u / pd : (pd < R(1.0) ? (u - pd) / (R(1.0) - pd) : R(0.0));
+                if (b.dtrans)
+                    b.rho = dt_rho >= R(0.0) ? dt_rho
+                                             : gj_sigmoid_eval(rec->dt_color[0], rec->dt_color[1], rec->dt_color[2], lambda);
             }
         }
     }

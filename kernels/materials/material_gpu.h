@@ -1,6 +1,6 @@
 /* Device form of one glTF metallic-roughness material, shared by the host
  * (host/device/scene_device.c fills it) and the kernels. Plain 4-byte fields only, so the
- * C and OpenCL C layouts agree (572 bytes).
+ * C and OpenCL C layouts agree (648 bytes).
  *
  * Spectra are Jakob-Hanika sigmoid coefficients (c0, c1, c2), lambda in nm
  * (kernels/spectral/uplift.h). Emission is Mitsuba's `d65` emitter:
@@ -80,6 +80,13 @@ typedef struct gj_gpu_material {
     int ccn_tex, ccn_texcoord;
     float ccn_xf[6];
     float ccn_scale;      /* clearcoatNormalTexture.scale */
+    /* KHR_materials_diffuse_transmission textures (material_textures.h gj_mat_diffuse_transmission; the
+       factors are in the gj_gpu_bsdf), -1: none */
+    int dt_tex, dt_texcoord;       /* diffuseTransmissionTexture (A, linear, x diffuseTransmissionFactor) */
+    float dt_xf[6];
+    int dtc_tex, dtc_texcoord;     /* diffuseTransmissionColorTexture (RGB, sRGB, x the colour factor) */
+    float dtc_xf[6];
+    float dt_color_rgb[3];         /* diffuseTransmissionColorFactor (for the textured colour) */
 } gj_gpu_material;
 
 /* One texture in the shared RGBA8 texel buffer. */

@@ -155,6 +155,32 @@ GJ_INLINE float gj_mat_specular(__global const gj_gpu_material *mat, __global co
     return f * gj_sigmoid_eval(c[0], c[1], c[2], lambda);
 }
 
+/* KHR_materials_diffuse_transmission per hit (the material has dt_tex or dtc_tex >= 0): returns the
+ * probability that the coated base's diffuse lobe transmits, diffuseTransmissionFactor x the A channel
+ * (linear) of diffuseTransmissionTexture, and *color the transmitted colour at lambda,
+ * diffuseTransmissionColorFactor x diffuseTransmissionColorTexture RGB (sRGB) uplifted (without that
+ * texture the record's sigmoid), each texture read only where the material has it. */
+GJ_INLINE float gj_mat_diffuse_transmission(__global const gj_gpu_material *mat, __global const gj_gpu_bsdf *rec,
+                                            __global const gj_gpu_texture *textures, __global const uchar4 *texels,
+                                            __global const float2 *tri_uvs, __global const float *uplift, int prim,
+                                            float u, float v, float lambda, float *color)
+{
+    float f = rec->dt_factor;
+    if (mat->dt_tex >= 0)
+        f *= gj_tex_sample_linear(texels, textures[mat->dt_tex], gj_tex_uv(tri_uvs, prim, mat->dt_texcoord, mat->dt_xf, u, v)).w;
+    if (mat->dtc_tex < 0) {
+        *color = gj_sigmoid_eval(rec->dt_color[0], rec->dt_color[1], rec->dt_color[2], lambda);
+        return f;
+    }
+    float4 t = gj_tex_sample_srgb(texels, textures[mat->dtc_tex],
+                                  gj_tex_uv(tri_uvs, prim, mat->dtc_texcoord, mat->dtc_xf, u, v));
+    float c[3];
+    gj_uplift_lookup(uplift, clamp(mat->dt_color_rgb[0] * t.x, 0.0f, 1.0f), clamp(mat->dt_color_rgb[1] * t.y, 0.0f, 1.0f),
+                     clamp(mat->dt_color_rgb[2] * t.z, 0.0f, 1.0f), c);
+    *color = gj_sigmoid_eval(c[0], c[1], c[2], lambda);
+    return f;
+}
+
 /* Emitted radiance at lambda of a material with an emissive texture (emit_tex >= 0)
  * at barycentrics (u, v) of prim. */
 GJ_INLINE float gj_mat_emission_textured(__global const gj_gpu_material *mat,

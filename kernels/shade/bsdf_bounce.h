@@ -20,7 +20,8 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup_factors(const gj_scene_data *sd, con
                                                     float film_t, float u_alpha)
 {
     __global const gj_gpu_material *mat = h->m;
-    if (mat->mr_tex < 0 && mat->trans_tex < 0) return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
+    if (mat->mr_tex < 0 && mat->trans_tex < 0 && mat->dt_tex < 0 && mat->dtc_tex < 0)
+        return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
     /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
     float metallic = rec->metallic, alpha = rec->alpha, trans = rec->transmission;
     if (mat->mr_tex >= 0) {
@@ -30,6 +31,12 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup_factors(const gj_scene_data *sd, con
     }
     if (mat->trans_tex >= 0)   /* transmissionTexture: R scales transmissionFactor */
         trans = gj_mat_transmission(mat, sd->textures, sd->texels, sd->tri_uvs, h->prim, h->u, h->v, trans);
+    if (mat->dt_tex >= 0 || mat->dtc_tex >= 0) {   /* KHR_materials_diffuse_transmission textures */
+        float dt_rho;
+        float dt = gj_mat_diffuse_transmission(mat, rec, sd->textures, sd->texels, sd->tri_uvs, sd->uplift, h->prim,
+                                               h->u, h->v, lambda, &dt_rho);
+        return gj_bsdf_setup_mrtd(rec, sd->metal_nk, lambda, rho, film_t, metallic, alpha, trans, dt, dt_rho, u_alpha);
+    }
     return gj_bsdf_setup_mrt(rec, sd->metal_nk, lambda, rho, film_t, metallic, alpha, trans, u_alpha);
 }
 
