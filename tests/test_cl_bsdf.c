@@ -410,6 +410,78 @@ static void test_furnace_thin_walled(void **state)
     free(o);
 }
 
+/* The thin slab's unpolarized reflectance R' = (2 Rs / (1 + Rs) + 2 Rp / (1 + Rp)) / 2 (thin_dielectric.h). */
+static double slab_r(double n, double cos_i)
+{
+    ref_fresnel f = ref_interface(1.0, n, cos_i);
+    return 0.5 * (2 * f.Rs / (1 + f.Rs) + 2 * f.Rp / (1 + f.Rp));
+}
+
+/* KHR_materials_specular on a thin-walled sheet (GJ_BSDF_REC_SPEC_GLASS, materials/thin_dielectric.h), in a
+ * white environment on both sides, tint 1: specularFactor 0.5 halves the smooth sheet's reflection
+ * (against the slab's R' in double precision) and the rest is transmitted (albedo 1 within 1%, never
+ * above); specularColorFactor 0.5 reflects as the sheet of index n' with F0' = 0.04 x 0.5; a rough sheet's
+ * reflection is halved too and its albedo stays <= 1; the sheet without the flag is glTF's default. */
+static void test_thin_walled_specular(void **state)
+{
+    (void)state;
+    gj_gpu_bsdf recs[5];
+    const float alphas[5] = {1e-3f, 1e-3f, 1e-3f, 0.09f, 0.09f};
+    for (int m = 0; m < 5; m++) {
+        recs[m] = rec_glass(1.5f, alphas[m]);
+        recs[m].flags = GJ_BSDF_REC_THIN_WALLED;
+    }
+    recs[1].spec_factor = recs[4].spec_factor = 0.5f;
+    recs[1].flags |= GJ_BSDF_REC_SPEC_GLASS;
+    recs[4].flags |= GJ_BSDF_REC_SPEC_GLASS;
+    const float grey[3] = {0.5f, 0.5f, 0.5f};
+    assert_int_equal(gj_rgb_to_sigmoid(grey, recs[2].spec_color), 0);
+    recs[2].flags |= GJ_BSDF_REC_SPEC_F0 | GJ_BSDF_REC_SPEC_GLASS;
+    double sc = gj_sigmoid_spectrum(recs[2].spec_color, 550.0f);
+    double sq = 0.2 * sqrt(sc), n2 = (1 + sq) / (1 - sq);
+    const char *name[5] = {"smooth, default", "smooth, factor 0.5", "smooth, colour 0.5", "rough, default",
+                           "rough, factor 0.5"};
+    const double ang[4] = {10, 60, 80, 170};
+    const int na = 4, ns = 40000, nrows = 5 * na;
+    float *in = calloc((size_t)nrows * IN_STRIDE, sizeof(float));
+    for (int m = 0; m < 5; m++)
+        for (int i = 0; i < na; i++)
+            row(in + IN_STRIDE * (m * na + i), m, 550.0f, 1.0f, ang[i], 0, ns, 9100 + m * na + i, 1.0f);
+    float *o = run("bsdf_furnace", recs, 5, in, nrows);
+    int bad = 0;
+    for (int i = 0; i < na; i++) {
+        double ci = fabs(cos(ang[i] * M_PI / 180.0));
+        double refl[5], tot[5], sig[5];
+        for (int m = 0; m < 5; m++) {
+            const float *r = o + OUT_STRIDE * (m * na + i);
+            tot[m] = r[0];
+            refl[m] = r[0] - r[8];
+            sig[m] = sqrt(fmax(r[9], 0) / ns);   /* bounds the error of the total and of its reflected part */
+        }
+        double want[3] = {slab_r(1.5, ci), 0.5 * slab_r(1.5, ci), slab_r(n2, ci)};
+        for (int m = 0; m < 5; m++) {
+            printf("  thin sheet %-18s %3.0f deg: albedo %.5f (+-%.5f), reflected %.5f", name[m], ang[i], tot[m], sig[m],
+                   refl[m]);
+            if (m < 3) {
+                /* smooth: each sample carries 1, reflected with probability R': binomial error */
+                double sb = sqrt(want[m] * (1 - want[m]) / ns);
+                printf(" (want %.5f +-%.5f)", want[m], sb);
+                bad += !(fabs(refl[m] - want[m]) < 5 * sb + 1e-5);
+                bad += !(fabs(tot[m] - 1.0) < 0.01);
+            }
+            printf("\n");
+            bad += !(tot[m] <= 1.0 + 1e-5 + 5 * sig[m]);
+        }
+        double sr = sqrt(sig[3] * sig[3] * 0.25 + sig[4] * sig[4]);
+        printf("    rough: factor 0.5 reflects %.5f, half the default's %.5f (+-%.5f)\n", refl[4], 0.5 * refl[3], sr);
+        bad += !(fabs(refl[4] - 0.5 * refl[3]) < 5 * sr);
+        bad += !(tot[4] >= tot[3] - 5 * sqrt(sig[3] * sig[3] + sig[4] * sig[4]));   /* less reflected, more through */
+    }
+    assert_int_equal(bad, 0);
+    free(in);
+    free(o);
+}
+
 /* KHR_materials_specular's colour scales F0 only (GJ_BSDF_REC_SPEC_F0, materials/bsdf_impl.h
  * gj_bsdf_specular): a smooth coat of ior 1.5 with specularColorFactor 0.5 over a black base reflects as
  * the interface of index n' with ((n'-1)/(n'+1))^2 = 0.04 x 0.5, at every angle (normal incidence 0.02,
@@ -885,6 +957,7 @@ int main(void)
         cmocka_unit_test(test_furnace_thin_walled),
         cmocka_unit_test(test_specular_color_f0),
         cmocka_unit_test(test_furnace_diffuse_transmission),
+        cmocka_unit_test(test_thin_walled_specular),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

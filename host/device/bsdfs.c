@@ -92,6 +92,11 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
      * interface where the mesh does not close one). */
     if (out->transmission > 0.0f && !(m->thickness > 0.0f) && !(o->flags & GJ_OPTICS_MEDIUM))
         out->flags |= GJ_BSDF_REC_THIN_WALLED;
+    /* KHR_materials_specular on the sheet (materials/thin_dielectric.h): only where it is not glTF's default
+     * (specularFactor 1, white, no texture), so sheets without it keep every bit */
+    if ((out->flags & GJ_BSDF_REC_THIN_WALLED) &&
+        (m->specular != 1.0f || (out->flags & GJ_BSDF_REC_SPEC_F0) || m->specular_tex.texture >= 0))
+        out->flags |= GJ_BSDF_REC_SPEC_GLASS;
     /* Thin film. */
     out->irid_factor = clamp01(m->iridescence);
     out->irid_ior = m->iridescence_ior;

@@ -35,10 +35,14 @@ std::string extension_note(const std::string &e, const gj_material &mat)
     if (e == "KHR_materials_emissive_strength") return e + ": honoured (multiplies emissiveFactor)";
     if (e == "KHR_materials_ior") return e + ": honoured (the coat's and the glass's index)";
     if (e == "KHR_materials_specular")
-        return e + (mat.transmission > 0.0f
+        return e + (mat.transmission > 0.0f && !(mat.thickness > 0.0f)
+                        ? ": honoured (the coated base's coat and the thin-walled sheet's reflection: specularFactor x "
+                          "specularTexture A scales them, the sheet's remainder transmitted; specularColorFactor x "
+                          "specularColorTexture scales their F0 only)"
+                    : mat.transmission > 0.0f
                         ? ": approximated: honoured on the coated base (specularFactor x specularTexture A scales the "
                           "coat, specularColorFactor x specularColorTexture its F0 only); the glass (transmission) "
-                          "component ignores it"
+                          "component with a volume ignores it"
                         : ": honoured (specularFactor x specularTexture A scales the coat's reflectance; "
                           "specularColorFactor x specularColorTexture scales its F0 only: the coat takes the index "
                           "of that F0, so the Fresnel still rises to 1 at grazing, untinted; F0 0 reflects nothing)");

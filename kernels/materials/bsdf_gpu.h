@@ -19,6 +19,9 @@
                                       without a volume; materials/thin_dielectric.h) */
 #define GJ_BSDF_REC_SPEC_F0 2       /* KHR_materials_specular with a colour (specularColorFactor not white, or
                                       specularColorTexture): the colour scales the coat's F0 only (gj_bsdf_specular) */
+#define GJ_BSDF_REC_SPEC_GLASS 4    /* KHR_materials_specular on a thin-walled sheet (not the glTF defaults): the
+                                      sheet's reflection scaled, its F0 tinted, the rest transmitted
+                                      (materials/thin_dielectric.h) */
 
 /* GGX alpha of a glTF roughness: roughness^2 of the roughness clamped to [0, 1], at least
  * 1e-3 (the host for roughnessFactor, the kernels for a textured roughness per hit). */

@@ -26,7 +26,8 @@ GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
     }
 }
 
-/* KHR_materials_specular on the coated diffuse (no-op for the other components): `weight` =
+/* KHR_materials_specular on the coated diffuse and on a thin-walled sheet with GJ_BSDF_REC_SPEC_GLASS
+ * (no-op for the other components; on the sheet spec_k scales its reflectance, thin_dielectric.h): `weight` =
  * specularFactor (x specularTexture A) scales the coat's reflectance; `color` = specularColor at lambda
  * (factor x specularColorTexture, uplifted). Without GJ_BSDF_REC_SPEC_F0 (a white colour) the coat is
  * scaled by weight x color as before; with it the colour scales F0 only, as the extension says
@@ -35,7 +36,12 @@ GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
  * its s/p polarization and albedo table stay consistent), sqrt F0 at most 0.75 (n' 7, the table's end). */
 GJ_INLINE void gj_bsdf_specular(gj_bsdf *b, __global const gj_gpu_bsdf *rec, real weight, real color)
 {
-    if (b->kind != GJ_BSDF_COATED_DIFFUSE) return;
+    if (b->kind == GJ_BSDF_DIELECTRIC) {
+        /* a thin-walled sheet with GJ_BSDF_REC_SPEC_GLASS: the same on its reflection (thin_dielectric.h) */
+        if (!b->thin || !(rec->flags & GJ_BSDF_REC_SPEC_GLASS)) return;
+    } else if (b->kind != GJ_BSDF_COATED_DIFFUSE) {
+        return;
+    }
     if (!(rec->flags & GJ_BSDF_REC_SPEC_F0)) {
         b->spec_k = clamp(weight * color, R(0.0), R(1.0));
         return;
@@ -130,6 +136,12 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrtd(__global const gj_gpu_bsdf *rec, __global c
     }
     b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
     if (b.film) b.thin = 0;   /* a filmed sheet stays the one filmed interface (a soap film: ior 1 both sides) */
+    if (b.thin) {   /* the sheet's reflectance scale: 1, or KHR_materials_specular's (thin_dielectric.h) */
+        b.spec_k = R(1.0);
+        if (rec->flags & GJ_BSDF_REC_SPEC_GLASS)
+            gj_bsdf_specular(&b, rec, rec->spec_factor,
+                             gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda));
+    }
     /* what is left of u picks the clearcoat / sheen / base component per wo (clearcoat_layer.h) */
     real pf = rec->irid_factor;
     b.u_layer = pf > R(0.0) ? (u < pf ? u / pf : (pf < R(1.0) ? (u - pf) / (R(1.0) - pf) : R(0.0))) : u;

@@ -17,7 +17,13 @@
  * transmission that reflection mirrored through the sheet's plane (the straight-through lobe
  * with the reflection's blur, as thin-walled BSDFs of Blender and the Enterprise PBR model
  * have it); the mirror keeps solid angle, so both lobes share the reflection's pdf and G2/G1
- * weight. Lossless when smooth (R' + T' = 1); single-scattering loss when rough. */
+ * weight. Lossless when smooth (R' + T' = 1); single-scattering loss when rough.
+ *
+ * KHR_materials_specular (GJ_BSDF_REC_SPEC_GLASS; bsdf_impl.h gj_bsdf_specular): R' -> spec_k R' per s / p,
+ * spec_k = specularFactor (x specularTexture A), T' = 1 - spec_k R' (the energy the reflection loses goes
+ * through); specularColor tints F0 only: the sheet takes the index whose normal reflectance is
+ * ((n-1)/(n+1))^2 x color (the Fresnel still rising to 1 at grazing), as the coated base does. The
+ * sheet bends no ray, so that index changes nothing but its reflectance. */
 #ifndef GJ_MATERIALS_THIN_DIELECTRIC_H
 #define GJ_MATERIALS_THIN_DIELECTRIC_H
 
@@ -28,7 +34,9 @@ GJ_INLINE void gj_thin_slab(const gj_bsdf *b, real cos_i, cplx *rs, cplx *rp, cp
 {
     gj_fresnel f = gj_fresnel_interface(cx_one(), cx_real(b->ior), cos_i);
     real Rs = cx_abs2(f.rs), Rp = cx_abs2(f.rp);
-    real Rs2 = R(2.0) * Rs / (R(1.0) + Rs), Rp2 = R(2.0) * Rp / (R(1.0) + Rp);
+    /* spec_k: KHR_materials_specular's scale of the sheet's reflectance (1 without it, gj_bsdf_specular);
+       what it does not reflect is transmitted, so a smooth sheet stays lossless */
+    real Rs2 = b->spec_k * (R(2.0) * Rs / (R(1.0) + Rs)), Rp2 = b->spec_k * (R(2.0) * Rp / (R(1.0) + Rp));
     *rs = Rs > R(0.0) ? cx_scale(f.rs, sqrt(Rs2 / Rs)) : cx_real(R(0.0));
     *rp = Rp > R(0.0) ? cx_scale(f.rp, sqrt(Rp2 / Rp)) : cx_real(R(0.0));
     *ts = cx_real(sqrt(fmax(R(1.0) - Rs2, R(0.0))));
