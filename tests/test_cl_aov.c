@@ -193,6 +193,57 @@ static void test_textured_albedo(void **state)
     gj_scene_free(&s);
 }
 
+/* COLOR_0 multiplies the base colour in the albedo (as in the shade stage); an unlit material's albedo
+ * is its base colour (factor x COLOR_0); alphaMode BLEND is the coverage-weighted mix the camera sees:
+ * a quad of alpha 0.25 in colour A over a floor in colour B has albedo 0.25 A + 0.75 B over the pixels'
+ * samples (the path tracer's stochastic transparency: per sample one surface or the other). */
+static void test_vertex_color_unlit_blend(void **state)
+{
+    (void)state;
+    /* left half: a Lambert floor with COLOR_0 (0.5, 0.25, 1); right half: the same colour unlit */
+    gj_material lit = colour(0.8f, 0.6f, 0.4f), unlit = colour(0.8f, 0.6f, 0.4f);
+    unlit.unlit = 1;
+    gj_material mats[2] = { lit, unlit };
+    quad q[2] = { { -4, 0, -4, 4, 0, 1, 0 }, { 0, 4, -4, 4, 0, 1, 1 } };
+    gj_scene s;
+    make_scene(&s, q, 2, mats, 2);
+    const float vc[4] = { 0.5f, 0.25f, 1.0f, 1.0f };
+    s.colors = malloc(s.num_vertices * 4 * sizeof(float));
+    for (size_t v = 0; v < s.num_vertices; v++) memcpy(s.colors + 4 * v, vc, sizeof vc);
+    float *a = malloc(sizeof(float) * W * H * GJ_AOV_RESOLVED);
+    render_aovs(&s, 2, a);
+    for (int py = 0; py < H; py++)
+        for (int px = 0; px < W; px++) {
+            const float *p = a + (py * W + px) * GJ_AOV_RESOLVED;
+            for (int k = 0; k < 3; k++) gj_test_assert_close(p[k], lit.base_color[k] * vc[k], 1e-5);
+        }
+    printf("COLOR_0 (lit and unlit): albedo = base colour x vertex colour; unlit: (%.3f %.3f %.3f)\n",
+           a[(W - 1) * GJ_AOV_RESOLVED], a[(W - 1) * GJ_AOV_RESOLVED + 1], a[(W - 1) * GJ_AOV_RESOLVED + 2]);
+    gj_scene_free(&s);
+    /* BLEND: the quad at z = 1 (alpha 0.25) over the floor at z = 0 */
+    gj_material top = colour(0.9f, 0.1f, 0.1f), floor = colour(0.1f, 0.2f, 0.9f);
+    top.base_color[3] = 0.25f;
+    top.alpha_mode = GJ_ALPHA_BLEND;
+    gj_material bm[2] = { top, floor };
+    quad qb[2] = { { -4, 4, -4, 4, 1, 1, 0 }, { -4, 4, -4, 4, 0, 1, 1 } };
+    make_scene(&s, qb, 2, bm, 2);
+    const int spp = 64;
+    render_aovs(&s, spp, a);
+    double mean[3] = { 0, 0, 0 };
+    for (int i = 0; i < W * H; i++)
+        for (int k = 0; k < 3; k++) mean[k] += a[i * GJ_AOV_RESOLVED + k] / (W * H);
+    /* per sample a Bernoulli choice of two colours: sigma of the image mean sqrt(a (1 - a) / n) |A - B| */
+    const double al = 0.25, n = (double)W * H * spp;
+    for (int k = 0; k < 3; k++) {
+        double want = al * top.base_color[k] + (1 - al) * floor.base_color[k];
+        double sig = sqrt(al * (1 - al) / n) * fabs(top.base_color[k] - floor.base_color[k]);
+        printf("BLEND alpha 0.25 over the floor, channel %d: albedo %.5f, want %.5f (+-%.5f)\n", k, mean[k], want, sig);
+        assert_true(fabs(mean[k] - want) < 5 * sig + 1e-6);
+    }
+    free(a);
+    gj_scene_free(&s);
+}
+
 static void test_mirror_chain(void **state)
 {
     (void)state;
@@ -289,6 +340,7 @@ int main(void)
         cmocka_unit_test(test_parse),
         cmocka_unit_test(test_flat_floor),
         cmocka_unit_test(test_textured_albedo),
+        cmocka_unit_test(test_vertex_color_unlit_blend),
         cmocka_unit_test(test_mirror_chain),
         cmocka_unit_test(test_glass_fresnel_blend),
     };

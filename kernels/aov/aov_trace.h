@@ -1,5 +1,6 @@
 /* One camera sample of the AOV stage: the camera ray traced with the closest-hit
- * traversal, through alpha-MASK cut-outs as the path tracer does (no vertex there):
+ * traversal, through alpha-MASK cut-outs as the path tracer does (no vertex there), and through
+ * alphaMode BLEND surfaces with probability 1 - alpha (the path tracer's stochastic transparency):
  *   - first hit (the first surface that is not cut out, sheets and glass included): its
  *     world position, its distance to the camera, its material index;
  *   - albedo and normal for denoisers, OpenImageDenoise's convention for perfect specular
@@ -28,6 +29,7 @@
 /* The AOV stage's random numbers: a dimension block of their own, far beyond the path's
  * (rng.h: GJ_DIM_VERTEX0 + 8 per vertex), two per delta vertex. */
 #define GJ_DIM_AOV 0x40000000u
+#define GJ_DIM_AOV_BLEND (GJ_DIM_AOV + 0x100000u)   /* the BLEND decisions: 64 per segment */
 
 /* Wavelength (nm) at which a dielectric's index is taken. */
 #define GJ_AOV_LAMBDA 550.0f
@@ -63,6 +65,24 @@ GJ_INLINE int gj_aov_closest_surface(const gj_scene_data *sd, float3 org, float3
     return 0;
 }
 
+/* gj_aov_closest_surface, and alphaMode BLEND as the path tracer has it (shade/surface.h: stochastic
+ * transparency): a BLEND surface is there with probability alpha, else the ray goes on through it (no
+ * vertex), so the mean over a pixel's samples is the coverage-weighted mix the camera sees. Segment seg
+ * of the sample's chain; random numbers from its own block (GJ_DIM_AOV_BLEND). */
+GJ_INLINE int gj_aov_visible_surface(const gj_scene_data *sd, gj_rng rng, int seg, float3 org, float3 dir, float tmin,
+                                     gj_hit *h)
+{
+    for (int k = 0; k < GJ_AOV_MAX_SEGMENTS; k++) {
+        if (!gj_aov_closest_surface(sd, org, dir, tmin, h)) return 0;
+        __global const gj_gpu_material *mat = &sd->mats[sd->tri_mat[h->prim]];
+        if (!(mat->flags & GJ_MAT_ALPHA_BLEND)) return 1;
+        float a = gj_mat_alpha(mat, sd->textures, sd->texels, sd->tri_uvs, sd->tri_colors, h->prim, h->u, h->v);
+        if (gj_rng_1d(rng, GJ_DIM_AOV_BLEND + 64u * (uint)seg + (uint)k) < a) return 1;
+        tmin = h->t + sd->fr->ray_eps;
+    }
+    return 0;
+}
+
 /* The mirror direction of dir about n, or about ng when it would leave below the surface
  * (n and ng both on the side the ray came from). */
 GJ_INLINE float3 gj_aov_reflect(float3 dir, float3 n, float3 ng)
@@ -84,7 +104,10 @@ GJ_INLINE void gj_aov_trace(const gj_scene_data *sd, __global const float4 *f0_t
     int n_delta = 0, seg_first = 1;
     for (int seg = 0; seg < GJ_AOV_MAX_SEGMENTS; seg++) {
         gj_hit h;
-        if (!gj_aov_closest_surface(sd, org, dir, tmin, &h)) break;   /* the environment: adds 0 */
+        /* the environment adds 0; the pixel's centre ray (its material index) takes BLEND surfaces as there */
+        if (!(centre ? gj_aov_closest_surface(sd, org, dir, tmin, &h)
+                     : gj_aov_visible_surface(sd, rng, seg, org, dir, tmin, &h)))
+            break;
         int prim = h.prim, m = sd->tri_mat[prim];
         __global const float4 *tris = sd->tris;
         float3 v0 = tris[3 * prim].xyz, v1 = tris[3 * prim + 1].xyz, v2 = tris[3 * prim + 2].xyz;

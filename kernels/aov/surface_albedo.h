@@ -14,7 +14,9 @@
  *   - glass: 1 when rough (OIDN: "either 1 or ..."); when smooth it is delta.
  * A smooth (alpha < GJ_BSDF_SMOOTH_ALPHA) conductor or glass component is the delta part:
  * its probability p_delta, of which p_metal is the conductor's. Iridescence and emission are
- * ignored. */
+ * ignored. The base colour is factor x texture x COLOR_0 (as the shade stage has it); an unlit
+ * material (KHR_materials_unlit) has that colour as its albedo, all of it non-delta (OIDN: the
+ * albedo of an emitter-like surface is its colour). alphaMode BLEND is aov_trace.h's. */
 #ifndef GJ_AOV_SURFACE_ALBEDO_H
 #define GJ_AOV_SURFACE_ALBEDO_H
 
@@ -41,7 +43,15 @@ GJ_INLINE gj_aov_albedo gj_aov_surface_albedo(const gj_scene_data *sd, __global 
         float2 uv = gj_tex_uv(sd->tri_uvs, prim, mat->base_texcoord, mat->tex_xf, u, v);
         base *= gj_tex_sample_srgb(sd->texels, sd->textures[mat->base_tex], uv).xyz;
     }
+    if (mat->flags & GJ_MAT_VERTEX_COLOR) base *= gj_vertex_color(sd->tri_colors, prim, u, v).xyz;   /* COLOR_0 */
     base = clamp(base, 0.0f, 1.0f);
+    gj_aov_albedo a;
+    if (mat->flags & GJ_MAT_UNLIT) {   /* KHR_materials_unlit: its colour is what the camera sees (shade/unlit.h) */
+        a.diffuse = base;
+        a.f0 = (float3)(0.0f);
+        a.p_delta = a.p_metal = 0.0f;
+        return a;
+    }
     float metallic = rec->metallic, alpha = rec->alpha;
     if (mat->mr_tex >= 0) {   /* as gj_shade_bsdf_setup: B scales metallic, G roughness */
         float2 mr = gj_mat_mr_texel(mat, sd->textures, sd->texels, sd->tri_uvs, prim, u, v);
@@ -49,7 +59,6 @@ GJ_INLINE gj_aov_albedo gj_aov_surface_albedo(const gj_scene_data *sd, __global 
         alpha = gj_ggx_alpha(mat->roughness * mr.y);
     }
     float4 f0t = f0_table[m];
-    gj_aov_albedo a;
     a.f0 = f0t.w > 0.0f ? f0t.xyz : base;
     float pm = clamp(metallic, 0.0f, 1.0f);
     float pt = (1.0f - pm) * rec->transmission;
