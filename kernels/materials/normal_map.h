@@ -53,7 +53,7 @@ GJ_INLINE float3 gj_normal_map_apply(float3 n, float4 tangent, float3 rgb, float
 /* The mapped normal at barycentrics (u, v) of prim from texture `tex` (its TEXCOORD set and
  * 2x3 transform xf, normal scale), about the interpolated normal n with the interpolated
  * tangent (kernels/shade/tangent_frame.h gj_shade_tangent). */
-GJ_INLINE float3 gj_normal_map_sample(__global const gj_gpu_texture *textures, __global const uchar4 *texels,
+GJ_FORCE_INLINE float3 gj_normal_map_sample(__global const gj_gpu_texture *textures, __global const uchar4 *texels,
                                       __global const float2 *tri_uvs, int prim, float u, float v, int tex,
                                       int texcoord, __global const float *xf, float scale, float3 n, float4 tangent)
 {
