@@ -186,7 +186,7 @@ static void test_isotropic_unchanged(void **state)
         gj_material m = gj_test_lambert(0.8f);
         if (kind == 0) { m.metallic = 1.0f; m.roughness = 0.3f; }       /* rough conductor */
         if (kind == 1) { m.specular = 1.0f; m.roughness = 0.4f; }       /* coated diffuse, rough coat */
-        if (kind == 2) { m.transmission = 1.0f; m.roughness = 0.2f; m.double_sided = 1; } /* rough glass */
+        if (kind == 2) { m.transmission = 1.0f; m.roughness = 0.2f; m.double_sided = 1; m.specular = 1.0f; } /* rough glass (glTF's specularFactor 1: it reflects) */
         gj_scene a, b;
         make_scene(&a, 2.0f, kUnitUV, &m, 0, NULL, 0);
         point_light(&a, 1.5f);
