@@ -107,6 +107,11 @@ int gj_bsdf_gpu_from_material(const gj_material *m, gj_gpu_bsdf *out, char *err,
             m->anisotropy_strength > 0.0f)
             out->flags |= GJ_BSDF_REC_VOLUME;
     }
+    /* KHR_materials_specular on the sheet (materials/thin_dielectric.h): only where it is not glTF's default
+     * (specularFactor 1, white, no texture), so sheets without it keep every bit */
+    if ((out->flags & GJ_BSDF_REC_THIN_WALLED) &&
+        (m->specular != 1.0f || (out->flags & GJ_BSDF_REC_SPEC_F0) || m->specular_tex.texture >= 0))
+        out->flags |= GJ_BSDF_REC_SPEC_GLASS;
     /* Thin film. */
     out->irid_factor = clamp01(m->iridescence);
     out->irid_ior = m->iridescence_ior;

@@ -41,10 +41,14 @@ std::string extension_note(const std::string &e, const gj_material &mat)
                    "specularColorTexture its F0 (glTF's Schlick curve, rising to 1 at grazing untinted), the "
                    "transmission taking the rest at each wavelength (kernels/materials/dielectric.h))";
     if (e == "KHR_materials_specular")
-        return e + (mat.transmission > 0.0f
+        return e + (mat.transmission > 0.0f && !(mat.thickness > 0.0f)
+                        ? ": honoured (the coated base's coat and the thin-walled sheet's reflection: specularFactor x "
+                          "specularTexture A scales them, the sheet's remainder transmitted; specularColorFactor x "
+                          "specularColorTexture scales their F0 only)"
+                    : mat.transmission > 0.0f
                         ? ": approximated: honoured on the coated base (specularFactor x specularTexture A scales the "
                           "coat, specularColorFactor x specularColorTexture its F0 only); the glass (transmission) "
-                          "component ignores it"
+                          "component with a volume ignores it"
                         : ": honoured (specularFactor x specularTexture A scales the coat's reflectance; "
                           "specularColorFactor x specularColorTexture scales its F0 only: the coat takes the index "
                           "of that F0, so the Fresnel still rises to 1 at grazing, untinted; F0 0 reflects nothing)");
@@ -80,11 +84,7 @@ std::string extension_note(const std::string &e, const gj_material &mat)
         return e + ": honoured (docs/extensions/" + e + ".schema.json)";
     if (e == "KHR_materials_clearcoat")
         return e + ": honoured (a second dielectric interface, ior 1.5, GGX of clearcoatRoughness, over the whole "
-                   "base; clearcoatTexture and clearcoatRoughnessTexture per hit)" +
-               (mat.clearcoat_normal_tex.texture >= 0
-                    ? "; approximated: clearcoatNormalTexture is recorded, not applied (the coat uses the "
-                      "shading normal)"
-                    : "");
+                   "base; clearcoatTexture, clearcoatRoughnessTexture and clearcoatNormalTexture per hit)";
     if (e == "KHR_materials_sheen")
         return e + ": honoured (Charlie sheen, Estevez-Kulla visibility, the layer below albedo-scaled by "
                    "1 - max(sheenColor) E; sheenColorTexture and sheenRoughnessTexture per hit)";
@@ -98,7 +98,8 @@ std::string extension_note(const std::string &e, const gj_material &mat)
                    "scatters nothing, is not sampled as a light, and ignores emissiveFactor)";
     if (e == "KHR_materials_diffuse_transmission")
         return e + ": honoured (diffuseTransmissionFactor and ColorFactor: the coated base's Lambertian lobe "
-                   "transmits with that probability, in that colour, under the same coat; its textures are not used)";
+                   "transmits with that probability, in that colour, under the same coat; diffuseTransmissionTexture A and "
+                   "diffuseTransmissionColorTexture RGB scale them per hit)";
     if (e == "KHR_materials_pbrSpecularGlossiness")
         return e + ": ignored: the material's pbrMetallicRoughness is used";
     return e + ": ignored: its parameters are not read";
@@ -291,14 +292,21 @@ void Loader::read_materials()
                                          : "ignored: specularFactor is 0");
         note_texture(notes, "thicknessTexture", mat.thickness_tex,
                      "ignored on purpose: the path tracer measures the thickness by tracing the volume");
-        note_texture(notes, "diffuseTransmissionTexture", mat.diffuse_transmission_tex, unused);
-        note_texture(notes, "diffuseTransmissionColorTexture", mat.diffuse_transmission_color_tex, unused);
+        note_texture(notes, "diffuseTransmissionTexture", mat.diffuse_transmission_tex,
+                     mat.diffuse_transmission > 0.0f ? "honoured (A scales diffuseTransmissionFactor per hit)"
+                                                     : "ignored: diffuseTransmissionFactor is 0");
+        note_texture(notes, "diffuseTransmissionColorTexture", mat.diffuse_transmission_color_tex,
+                     mat.diffuse_transmission > 0.0f
+                         ? "honoured (RGB, sRGB, scales diffuseTransmissionColorFactor per hit)"
+                         : "ignored: diffuseTransmissionFactor is 0");
         note_texture(notes, "iridescenceTexture", mat.iridescence_tex, unused);
         note_texture(notes, "iridescenceThicknessTexture", mat.iridescence_thickness_tex, "honoured");
         note_texture(notes, "clearcoatTexture", mat.clearcoat_tex, "honoured");
         note_texture(notes, "clearcoatRoughnessTexture", mat.clearcoat_roughness_tex, "honoured");
         note_texture(notes, "clearcoatNormalTexture", mat.clearcoat_normal_tex,
-                     "ignored: recorded, not applied (the coat uses the shading normal)");
+                     mat.clearcoat > 0.0f ? "honoured (the coat's own shading normal, tangent space as normalTexture; "
+                                            "the base keeps its normalTexture)"
+                                          : "ignored: clearcoatFactor is 0");
         note_texture(notes, "sheenColorTexture", mat.sheen_color_tex, "honoured");
         note_texture(notes, "sheenRoughnessTexture", mat.sheen_roughness_tex, "honoured");
         int uv_sets[2];

@@ -23,6 +23,9 @@
                                       (roughness, transmissionFactor < 1, specular, iridescence or a tint:
                                       shade/volume_boundary.h; without them the medium boundary's smooth
                                       dielectric, render/medium_boundary.h) */
+#define GJ_BSDF_REC_SPEC_GLASS 8    /* KHR_materials_specular on a thin-walled sheet (not the glTF defaults): the
+                                      sheet's reflection scaled, its F0 tinted, the rest transmitted
+                                      (materials/thin_dielectric.h) */
 
 /* GGX alpha of a glTF roughness: roughness^2 of the roughness clamped to [0, 1], at least
  * 1e-3 (the host for roughnessFactor, the kernels for a textured roughness per hit). */

@@ -27,7 +27,8 @@ GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
     }
 }
 
-/* KHR_materials_specular on the coated diffuse (no-op for the other components): `weight` =
+/* KHR_materials_specular on the coated diffuse and on a thin-walled sheet with GJ_BSDF_REC_SPEC_GLASS
+ * (no-op for the other components; on the sheet spec_k scales its reflectance, thin_dielectric.h): `weight` =
  * specularFactor (x specularTexture A) scales the coat's reflectance; `color` = specularColor at lambda
  * (factor x specularColorTexture, uplifted). Without GJ_BSDF_REC_SPEC_F0 (a white colour) the coat is
  * scaled by weight x color as before; with it the colour scales F0 only, as the extension says
@@ -36,12 +37,17 @@ GJ_INLINE real gj_bsdf_ior(int model, __global const float *c, real lambda)
  * its s/p polarization and albedo table stay consistent), sqrt F0 at most 0.75 (n' 7, the table's end). */
 GJ_INLINE void gj_bsdf_specular(gj_bsdf *b, __global const gj_gpu_bsdf *rec, real weight, real color)
 {
-    if (b->kind == GJ_BSDF_DIELECTRIC) {   /* used by a volume's interface only (dielectric.h gj_volume_spec_k) */
-        b->spec_k = clamp(weight, R(0.0), R(1.0));
-        b->spec_c = fmax(color, R(0.0));
+    if (b->kind == GJ_BSDF_DIELECTRIC) {
+        if (!b->thin) {   /* a volume's interface (dielectric.h gj_volume_spec_k) */
+            b->spec_k = clamp(weight, R(0.0), R(1.0));
+            b->spec_c = fmax(color, R(0.0));
+            return;
+        }
+        /* a thin-walled sheet with GJ_BSDF_REC_SPEC_GLASS: the same on its reflection (thin_dielectric.h) */
+        if (!(rec->flags & GJ_BSDF_REC_SPEC_GLASS)) return;
+    } else if (b->kind != GJ_BSDF_COATED_DIFFUSE) {
         return;
     }
-    if (b->kind != GJ_BSDF_COATED_DIFFUSE) return;
     if (!(rec->flags & GJ_BSDF_REC_SPEC_F0)) {
         b->spec_k = clamp(weight * color, R(0.0), R(1.0));
         return;
@@ -65,10 +71,25 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mr(__global const gj_gpu_bsdf *rec, __global con
     return gj_bsdf_setup_mrt(rec, metal_nk, lambda, rho, film_t, metallic, alpha, rec->transmission, u);
 }
 
+GJ_INLINE gj_bsdf gj_bsdf_setup_mrtd(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
+                                     real rho, real film_t, real metallic, real alpha, real transmission,
+                                     real dt_factor, real dt_rho, real u);
+
 /* gj_bsdf_setup_mr with the per-hit glass probability `transmission` (KHR_materials_transmission's
  * transmissionFactor x transmissionTexture R) in place of rec->transmission. */
 GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
                                     real rho, real film_t, real metallic, real alpha, real transmission, real u)
+{
+    return gj_bsdf_setup_mrtd(rec, metal_nk, lambda, rho, film_t, metallic, alpha, transmission, rec->dt_factor,
+                              -R(1.0), u);
+}
+
+/* gj_bsdf_setup_mrt with the per-hit KHR_materials_diffuse_transmission: dt_factor (diffuseTransmissionFactor
+ * x its texture's A) in place of rec->dt_factor and dt_rho the transmitted colour at lambda (< 0: the
+ * record's diffuseTransmissionColorFactor; material_textures.h gj_mat_diffuse_transmission). */
+GJ_INLINE gj_bsdf gj_bsdf_setup_mrtd(__global const gj_gpu_bsdf *rec, __global const float *metal_nk, real lambda,
+                                     real rho, real film_t, real metallic, real alpha, real transmission,
+                                     real dt_factor, real dt_rho, real u)
 {
     gj_bsdf b;
     b.lambda = lambda;
@@ -83,6 +104,9 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global co
     b.film = 0;
     b.thin = 0;
     b.dtrans = 0;
+#ifndef GJ_NO_TANGENT_SPACE
+    b.cc_nmap = 0;
+#endif
     b.film_ior = rec->irid_ior;
     b.film_d = rec->irid_thickness[0] + (rec->irid_thickness[1] - rec->irid_thickness[0]) * film_t;
     /* One uniform number, rescaled after each choice (metal | glass | coated diffuse; film). */
@@ -110,16 +134,24 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrt(__global const gj_gpu_bsdf *rec, __global co
             u = pt < R(1.0) ? (u - pt) / (R(1.0) - pt) : R(0.0);
             real sc = gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda);
             gj_bsdf_specular(&b, rec, rec->spec_factor, sc);
-            real pd = rec->dt_factor;
+            real pd = clamp(dt_factor, R(0.0), R(1.0));
             if (pd > R(0.0)) {   /* diffuse transmission: glTF's mix(diffuse_brdf, diffuse_btdf, factor) */
                 b.dtrans = u < pd;
-                u = b.dtrans ? u / pd : (u - pd) / (R(1.0) - pd);
-                if (b.dtrans) b.rho = gj_sigmoid_eval(rec->dt_color[0], rec->dt_color[1], rec->dt_color[2], lambda);
+                u = b.dtrans ? u / pd : (pd < R(1.0) ? (u - pd) / (R(1.0) - pd) : R(0.0));
+                if (b.dtrans)
+                    b.rho = dt_rho >= R(0.0) ? dt_rho
+                                             : gj_sigmoid_eval(rec->dt_color[0], rec->dt_color[1], rec->dt_color[2], lambda);
             }
         }
     }
     b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
     if (b.film) b.thin = 0;   /* a filmed sheet stays the one filmed interface (a soap film: ior 1 both sides) */
+    if (b.thin) {   /* the sheet's reflectance scale: 1, or KHR_materials_specular's (thin_dielectric.h) */
+        b.spec_k = R(1.0);
+        if (rec->flags & GJ_BSDF_REC_SPEC_GLASS)
+            gj_bsdf_specular(&b, rec, rec->spec_factor,
+                             gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda));
+    }
     /* what is left of u picks the clearcoat / sheen / base component per wo (clearcoat_layer.h) */
     real pf = rec->irid_factor;
     b.u_layer = pf > R(0.0) ? (u < pf ? u / pf : (pf < R(1.0) ? (u - pf) / (R(1.0) - pf) : R(0.0))) : u;
@@ -146,6 +178,20 @@ GJ_INLINE void gj_bsdf_set_anisotropy(gj_bsdf *b, real strength, float3 dir)
     b->alpha = fmax(b->alpha, GJ_BSDF_SMOOTH_ALPHA);
     b->alpha_t = b->alpha + (R(1.0) - b->alpha) * s * s;
     b->aniso_t = dir;
+}
+
+/* KHR_materials_clearcoat clearcoatNormalTexture: the coat's own shading normal n (unit, front side of
+ * the mesh like the base's; kernels/shade/tangent_frame.h maps it). No-op without a clearcoat. */
+GJ_INLINE void gj_bsdf_set_coat_normal(gj_bsdf *b, float3 n)
+{
+#ifndef GJ_NO_TANGENT_SPACE
+    if (!(b->cc > R(0.0))) return;
+    b->cc_nmap = 1;
+    b->cc_n = n;
+#else
+    (void)b;
+    (void)n;
+#endif
 }
 
 /* The surface inside a medium of real index n_out (the medium the path is in, instead of
@@ -246,16 +292,43 @@ GJ_INLINE gj_bsdf_frame gj_bsdf_frame_at(const gj_bsdf *b, real3 n, real3 ng, re
     f.n_o = inside ? b->ior : R(1.0);
     f.n_x = inside ? R(1.0) : b->ior;
     f.inside = inside && b->kind == GJ_BSDF_DIELECTRIC;
-    f.pick = gj_layer_choose(b, f.wo_l.z, f.inside);
+    real mu_c = f.wo_l.z;
+#ifndef GJ_NO_TANGENT_SPACE
+    if (b->cc_nmap) {   /* the coat's share of wo's light from its own normal (clearcoat_layer.h) */
+        float3 cn, cg;
+        gj_bsdf_side(b->cc_n, ng, wo, &cn, &cg);
+        mu_c = dot(wo, cn);
+    }
+#endif
+    f.pick = gj_layer_choose(b, mu_c, f.inside);
     return f;
+}
+
+/* The clearcoat lobe's frame: f's, or about the coat's own normal (clearcoatNormalTexture; the same
+ * side rules as the base's normal, gj_bsdf_side). */
+GJ_INLINE void gj_bsdf_coat_frame(const gj_bsdf *b, real3 ng, real3 wo, gj_bsdf_frame *f)
+{
+#ifndef GJ_NO_TANGENT_SPACE
+    if (!b->cc_nmap) return;
+    gj_bsdf_side(b->cc_n, ng, wo, &f->nf, &f->ngf);
+    gj_onb(f->nf, &f->t, &f->bb);
+    f->wo_l = (float3)(dot(wo, f->t), dot(wo, f->bb), dot(wo, f->nf));
+#else
+    (void)b;
+    (void)ng;
+    (void)wo;
+    (void)f;
+#endif
 }
 
 GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real u_lobe, real u1,
                                          real u2)
 {
     gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
-    if (f.pick.layer == GJ_LAYER_CLEARCOAT)
+    if (f.pick.layer == GJ_LAYER_CLEARCOAT) {
+        gj_bsdf_coat_frame(b, ng, wo, &f);
         return gj_clearcoat_sample(b, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, f.pick.p, u1, u2);
+    }
     if (f.pick.layer == GJ_LAYER_SHEEN) return gj_sheen_sample(b, f.pick, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, u1, u2);
     gj_bsdf_sampled r;
     if (b->kind == GJ_BSDF_DIELECTRIC) {
@@ -306,6 +379,7 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
         if ((dot(wi, f.ngf) > 0.0f) != (dot(wi, f.nf) > 0.0f)) return v;
     } else if (!(dot(wi, f.ngf) > 0.0f) && !(b->dtrans && f.pick.layer == GJ_LAYER_BASE)) return v;
     if (f.pick.layer == GJ_LAYER_CLEARCOAT) {
+        gj_bsdf_coat_frame(b, ng, wo, &f);
         gj_clearcoat_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.pick.p, &v);
         return v;
     }
