@@ -32,6 +32,79 @@
 
 #define GJ_SHADOW_MAX_SHEETS 16
 
+#ifndef GJ_NO_POLARIZATION
+/* Out-of-line calls on GPUs, where they were measured to hold the stage's registers down (make
+ * occupancy, docs/gpu.md): on NVIDIA the whole step of the replay (its state in memory, not
+ * spilled around the stretch's matrix: sm_90 under the cap of 96, 664 -> 480 bytes of stack),
+ * on AMD only the stretch's matrix (gfx90a: 1 -> 2 waves, no VGPR spill). On CPUs both are
+ * inlined: the same code as one loop. */
+#if defined(GJ_TARGET_GPU) && (defined(__NVPTX__) || defined(__NV_CL_C_VERSION))
+#define GJ_SHADOW_STEP_CALL __attribute__((noinline)) static
+#else
+#define GJ_SHADOW_STEP_CALL GJ_INLINE
+#endif
+#if defined(GJ_TARGET_GPU) && (defined(__AMDGCN__) || defined(__AMD__))
+#define GJ_SHADOW_STRETCH_CALL __attribute__((noinline)) static
+#else
+#define GJ_SHADOW_STRETCH_CALL GJ_INLINE
+#endif
+
+/* The replay's state (stages/shadow.cl): the product so far, the ray, the medium stack. */
+typedef struct gj_shadow_replay {
+    cmat3 J;
+    float3 org, dir;
+    float lambda, tmax, t_prev;
+    int med_d, pushed;
+} gj_shadow_replay;
+
+/* J <- J X, X the Jones matrix of len inside the medium of material mo (media/transfer.h). */
+GJ_SHADOW_STRETCH_CALL void gj_shadow_stretch(cmat3 *J, __global const gj_gpu_optics *mo,
+                                              __global const gj_medium_desc *media, float3 w, float lambda, float len)
+{
+    *J = cm3_mul(*J, gj_medium_transfer(mo, media, w, lambda, len, 1));
+}
+
+/* One step of the replay: the stretch in the medium up to crossing prim (last: up to tmax, where
+ * finite), then the crossing, a sheet's matrix or the medium stack updated. Returns 0 after the
+ * last stretch. */
+GJ_SHADOW_STEP_CALL int gj_shadow_replay_step(gj_shadow_replay *r, int prim, int last, gj_slot ps, int has_media,
+                                              __global const gj_gpu_optics *optics,
+                                              __global const gj_medium_desc *media, __global const float4 *tris,
+                                              __global const int *tri_mat)
+{
+    float3 ng = (float3)(0.0f);
+    float t = r->tmax;
+    float3 dir = r->dir;
+    if (!last) {   /* the crossing's distance from its plane */
+        float3 v0 = tris[3 * prim].xyz, v1 = tris[3 * prim + 1].xyz, v2 = tris[3 * prim + 2].xyz;
+        ng = cross(v1 - v0, v2 - v0);
+        t = dot(v0 - r->org, ng) / dot(dir, ng);
+    }
+    int cur = gj_shadow_medium(ps, r->med_d, r->pushed);
+    if (has_media && cur >= 0 && (!last || isfinite(t)))
+        gj_shadow_stretch(&r->J, &optics[cur], media, -dir, r->lambda, t - r->t_prev);
+    if (last) return 0;
+    r->t_prev = t;
+    __global const gj_gpu_optics *o = &optics[tri_mat[prim]];
+    if (o->flags & GJ_OPT_SHEET) r->J = cm3_mul(r->J, gj_sheet_jones(o, -dir, ng, r->lambda));
+    else if (has_media)
+        gj_shadow_cross(optics, media, ps, tri_mat[prim], dot(ng, dir) < 0.0f, r->lambda, &r->med_d, &r->pushed);
+    return 1;
+}
+#endif
+
+#ifndef GJ_NO_POLARIZATION
+/* The emitter's normalized coherency for light arriving along -dir (formed after the walk's
+ * replay, so that it is not live across it). */
+GJ_INLINE cmat3 gj_shadow_emitter_coherency(gj_slot ps, __global const gj_gpu_optics *optics,
+                                            __global const float4 *env_tex, float3 dir)
+{
+    int emat = gj_get_sh_emat(ps);
+    return emat == GJ_LIGHT_PRIM_SKY ? gj_sky_coherency(env_tex, dir, gj_get_lambda(ps))   /* --sky */
+                                     : gj_emitter_coherency(emat >= 0 ? &optics[emat] : 0, -dir);
+}
+#endif
+
 __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
 {
     /* counters[3] += shadow rays traced (for --profile). */
@@ -121,48 +194,44 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
             tsh *= gj_medium_transfer_scalar(&optics[cur], media, gj_get_lambda(ps), tmax - t_prev, 1);
 #endif
     }
-    float4 L = gj_get_L(ps);
-    float4 shl = gj_get_sh_L(ps);
-    if (vis < 1.0f) {   /* (1 exactly without BLEND surfaces: the same sums as before) */
-        if (!(vis > 0.0f)) return;
-        shl *= vis;
-    }
+    if (vis < 1.0f && !(vis > 0.0f)) return;   /* a BLEND surface of alpha 1 */
 #ifndef GJ_NO_POLARIZATION
-    int emat = gj_get_sh_emat(ps);
-    cmat3 C = emat == GJ_LIGHT_PRIM_SKY ? gj_sky_coherency(env_tex, dir, gj_get_lambda(ps))   /* --sky */
-                                        : gj_emitter_coherency(emat >= 0 ? &optics[emat] : 0, -dir);
+    cmat3 C;
     if (n_sheets || med_d0 > 0) {
         /* The walk replayed: a stretch inside a medium before each crossing (its distance from
-         * the crossing's plane), the sheet's matrix at a sheet, the medium stack updated at a
-         * boundary (already checked to pass). */
-        float lambda = gj_get_lambda(ps);
-        cmat3 Jsh = cm3_identity();
-        int med_d = med_d0, pushed = -1;
-        float t_prev = 0.0f;
-        for (int k = 0; k < n_sheets; k++) {
-            int prim = sheet_prim[k];
-            float3 v0 = tris[3 * prim].xyz, v1 = tris[3 * prim + 1].xyz, v2 = tris[3 * prim + 2].xyz;
-            float3 ng = cross(v1 - v0, v2 - v0);
-            int cur = gj_shadow_medium(ps, med_d, pushed);
-            float t = dot(v0 - org, ng) / dot(dir, ng);
-            if (has_media && cur >= 0)
-                Jsh = cm3_mul(Jsh, gj_medium_transfer(&optics[cur], media, -dir, lambda, t - t_prev, 1));
-            t_prev = t;
-            __global const gj_gpu_optics *o = &optics[tri_mat[prim]];
-            if (o->flags & GJ_OPT_SHEET) Jsh = cm3_mul(Jsh, gj_sheet_jones(o, -dir, ng, lambda));
-            else if (has_media)
-                gj_shadow_cross(optics, media, ps, tri_mat[prim], dot(ng, dir) < 0.0f, lambda, &med_d, &pushed);
-        }
-        int cur = gj_shadow_medium(ps, med_d, pushed);
-        if (has_media && cur >= 0 && isfinite(tmax))
-            Jsh = cm3_mul(Jsh, gj_medium_transfer(&optics[cur], media, -dir, lambda, tmax - t_prev, 1));
+         * the crossing's plane) and after the last (to tmax), the sheet's matrix at a sheet,
+         * the medium stack updated at a boundary (already checked to pass). One place computes
+         * a stretch's matrix (its code, the largest of the stage's, inlined once). */
+        gj_shadow_replay r;
+        r.J = cm3_identity();
+        r.org = org;
+        r.dir = dir;
+        r.lambda = gj_get_lambda(ps);
+        r.tmax = tmax;
+        r.t_prev = 0.0f;
+        r.med_d = med_d0;
+        r.pushed = -1;
+        int k = 0;
+        while (gj_shadow_replay_step(&r, k < n_sheets ? sheet_prim[k] : 0, k == n_sheets, ps, has_media, optics, media,
+                                     tris, tri_mat))
+            k++;
+        cmat3 Jsh = r.J;
+        C = gj_shadow_emitter_coherency(ps, optics, env_tex, dir);
         C = cm3_mul(Jsh, cm3_mul(C, cm3_adjoint(Jsh)));
+    } else {
+        C = gj_shadow_emitter_coherency(ps, optics, env_tex, dir);
     }
+    float4 L = gj_get_L(ps);
+    float4 shl = gj_get_sh_L(ps);
+    if (vis < 1.0f) shl *= vis;   /* (1 exactly without BLEND surfaces: the same sums as before) */
     L += cm3_trace(C).x * shl;
     float ks = gj_get_sh_k(ps) * vis;
     if (ks > 0.0f)
         L += gj_coherency_anchor(ps, flags & GJ_PATH_SH_DEPOL, ks, gj_get_sh_M(ps), C, vload3(0, fr->cam_right));
 #else
+    float4 L = gj_get_L(ps);
+    float4 shl = gj_get_sh_L(ps);
+    if (vis < 1.0f) shl *= vis;
     L += tsh * shl;
 #endif
     gj_set_L(ps, L);
