@@ -10,12 +10,17 @@
 #     (-Rpass-analysis=kernel-resource-usage): VGPRs, scratch bytes per lane, waves per SIMD.
 # The vendors' OpenCL compilers use the same back ends, so this is a close proxy.
 # The program is built with the options the host gives a GPU (host/render/render.c:
-# -DGJ_TARGET_GPU), or with $OCC_OPTIONS where set (OCC_OPTIONS= for the CPU variant). The
-# NVIDIA rows of gj_shade and gj_shadow_walk come from ptxas with the register caps the host
-# gives them on NVIDIA GPUs (each its own build with -cl-nv-maxrregcount=N, passed on to ptxas
-# as --maxrregcount N; host/render/render.c): 128 and 96, or $OCC_NV_MAXRREG and
+# -DGJ_TARGET_GPU), or with $OCC_OPTIONS where set (OCC_OPTIONS= for the CPU variant). One row
+# per stage of the default program (-DGJ_SHADOW_ANY_HIT_ONLY, tangent space on, the AOV stage),
+# then one per build variant the host chooses by the scene's features (host/render/render.c):
+# the shadow walk with media and without (-DGJ_SHADOW_NO_MEDIA), gj_shade without the tangent
+# space (-DGJ_NO_TANGENT_SPACE) and with double refraction (-DGJ_DOUBLE_REFRACTION); a variant
+# is compiled from its stage's file alone (the same kernel, less to compile). The NVIDIA rows of
+# gj_shade and gj_shadow_walk come from ptxas with the register caps the host gives them on
+# NVIDIA GPUs (each its own build with -cl-nv-maxrregcount=N, passed on to ptxas as
+# --maxrregcount N; host/render/render.c): 128 and 96, or $OCC_NV_MAXRREG and
 # $OCC_NV_MAXRREG_WALK where set (empty: none). A spill is in the stack bytes and is named after
-# the table.
+# the table. The builds run in parallel ($OCC_JOBS at a time, default the CPU count).
 #
 #   tools/occupancy.sh [KERNEL_DIR] [JSON_OUT]     (default: kernels/, no JSON)
 # Needs clang-15, libclc-15, rocm-device-libs (Debian) and ptxas (PyPI nvidia-cuda-nvcc-cu12,
@@ -34,67 +39,113 @@ fi
 [ -x "$ptxas" ] || { echo "occupancy: no ptxas (pip install nvidia-cuda-nvcc-cu12 into .venv, or set PTXAS)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-# A GPU's options: the scenes without sheets or cut-outs (most) get the plain shadow stage
-# (-DGJ_SHADOW_ANY_HIT_ONLY); the others are measured as the row gj_shadow_walk.
 read -r -a gpu_opts <<<"${OCC_OPTIONS--DGJ_TARGET_GPU}"
 nv_cap=${OCC_NV_MAXRREG-128}
 nv_cap_walk=${OCC_NV_MAXRREG_WALK-96}
 common=(-x cl -cl-std=CL1.2 -D__OPENCL_VERSION__=120 -O3 -I"$kdir" "${gpu_opts[@]}")
-stages="gj_generate gj_intersect gj_shade gj_shadow gj_shadow_walk gj_write_samples gj_aov"
+# The rows: name, source (stages/NAME.cl alone, or the whole program: render), the kernel ("" for
+# every kernel of the default program), register cap class (shade, walk, none), options.
+# A GPU's default options: scenes without sheets, cut-outs or media (most) get the plain shadow
+# stage (-DGJ_SHADOW_ANY_HIT_ONLY); the AOV stage (--aov) is built into the same program:
+# -DGJ_AOV_STAGE only adds its kernel.
+rows=(
+    "default|render||-DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE"
+    "gj_shadow_walk|shadow|gj_shadow|"
+    "gj_shadow_walk:no_media|shadow|gj_shadow|-DGJ_SHADOW_NO_MEDIA"
+    "gj_shade:no_tangent_space|shade|gj_shade|-DGJ_NO_TANGENT_SPACE"
+    "gj_shade:double_refraction|shade|gj_shade|-DGJ_DOUBLE_REFRACTION"
+)
+stages="gj_generate gj_intersect gj_shade gj_shadow gj_write_samples gj_aov"
 
-# measure SUFFIX OPTIONS...: every kernel of the program built with OPTIONS, named kernel SUFFIX
-measure() {
-    local suffix=$1
-    shift
-    clang-15 "${common[@]}" "$@" -target nvptx64-nvidia-nvcl -march=sm_80 -Xclang -finclude-default-header \
-        -Xclang -mlink-builtin-bitcode -Xclang /usr/lib/clc/nvptx64--nvidiacl.bc -S "$kdir/stages/render.cl" \
-        -o "$tmp/render.ptx" 2>"$tmp/nv.log" || { cat "$tmp/nv.log"; exit 2; }
-    for arch in sm_80 sm_90; do
-        # cap: the gj_shade rows (the build without the walk) and gj_shadow_walk's, with the host's caps
-        local cap=$nv_cap
-        [ "$suffix" = _walk ] && cap=$nv_cap_walk
-        for run in plain cap; do
-            [ $run = cap ] && [ -z "$cap" ] && continue
-            local opts=()
-            [ $run = cap ] && opts=(--maxrregcount "$cap")
-            "$ptxas" -arch=$arch -v "${opts[@]}" "$tmp/render.ptx" -o /dev/null 2>&1 |
-                awk -v arch=$arch -v sfx="$suffix" '/Compiling entry function/ { k = $7; gsub(/[\047]/, "", k); k = k sfx }
-                               /bytes stack frame/ && k != "" && !(k in stack) { stack[k] = $1; spill[k] = $5 }
-                               /Used [0-9]+ registers/ && k != "" { for (i = 1; i <= NF; i++) if ($i == "Used") reg[k] = $(i + 1); k = "" }
-                               END { for (k in reg) print arch, k, reg[k], stack[k], spill[k] + 0 }' >>"$tmp/nv_$run.txt"
-        done
-    done
-    for gfx in gfx90a gfx1030; do
-        clang-15 "${common[@]}" "$@" -target amdgcn-amd-amdhsa -mcpu=$gfx \
-            --rocm-device-lib-path=/usr/lib/x86_64-linux-gnu/amdgcn/bitcode -Rpass-analysis=kernel-resource-usage \
-            -c "$kdir/stages/render.cl" -o "$tmp/render.o" 2>&1 |
-            sed -n 's/.*remark: *//p' | sed 's/ \[-Rpass.*//; s/^ *//' |
-            awk -v gfx=$gfx -v sfx="$suffix" '/^Function Name:/ { k = $3 sfx } /^VGPRs:/ { v[k] = $2 } /^ScratchSize/ { s[k] = $NF }
-                             /^Occupancy/ { o[k] = $NF } END { for (k in v) print gfx, k, v[k], s[k], o[k] }' >>"$tmp/amd.txt"
-    done
+# cap_of NAME: the ptxas register cap of row NAME (the host's, by stage)
+cap_of() {
+    case $1 in
+    gj_shade*) echo "$nv_cap" ;;
+    gj_shadow_walk*) echo "$nv_cap_walk" ;;
+    *) echo "" ;;
+    esac
 }
-# the AOV stage (--aov) is built into the first: -DGJ_AOV_STAGE only adds its kernel
-measure "" -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
-measure _walk
+
+# measure N ROW: the NVIDIA and AMD figures of row N into $tmp/N.{nv,amd}, lines
+# "arch name regs stack spill" and "gfx name vgprs scratch waves" (name: the row's, or for the
+# default program each kernel's)
+measure() {
+    local n=$1 name src kern opts
+    IFS='|' read -r name src kern opts <<<"$2"
+    local o=()
+    read -r -a o <<<"$opts"
+    local w=$tmp/$n.cl
+    echo "#include \"stages/$src.cl\"" >"$w"
+    clang-15 "${common[@]}" "${o[@]}" -target nvptx64-nvidia-nvcl -march=sm_80 -Xclang -finclude-default-header \
+        -Xclang -mlink-builtin-bitcode -Xclang /usr/lib/clc/nvptx64--nvidiacl.bc -S "$w" \
+        -o "$tmp/$n.ptx" 2>"$tmp/$n.log" || { cat "$tmp/$n.log" >&2; return 2; }
+    for arch in sm_80 sm_90; do
+        # the default program: every kernel uncapped, gj_shade again under its cap (a build of its own)
+        local runs=()
+        if [ -z "$kern" ]; then
+            runs=("|" "gj_shade|$nv_cap")
+        else
+            runs=("$kern|$(cap_of "$name")")
+        fi
+        for r in "${runs[@]}"; do
+            local e=${r%%|*} cap=${r#*|} args=()
+            [ -n "$e" ] && args+=(-e "$e")
+            [ -n "$cap" ] && args+=(--maxrregcount "$cap")
+            "$ptxas" -arch=$arch -v "${args[@]}" "$tmp/$n.ptx" -o /dev/null 2>&1 |
+                awk -v arch=$arch -v row="$kern" -v name="$name" -v capped="$e" \
+                    '/Compiling entry function/ { k = $7; gsub(/[\047]/, "", k) }
+                     /bytes stack frame/ && k != "" && !(k in stack) { stack[k] = $1; spill[k] = $5 }
+                     /Used [0-9]+ registers/ && k != "" { for (i = 1; i <= NF; i++) if ($i == "Used") reg[k] = $(i + 1); k = "" }
+                     END { for (k in reg) { if (row == "" && capped == "" && k == "gj_shade") continue
+                                            print arch, (row == "" ? k : name), reg[k], stack[k], spill[k] + 0 } }'
+        done
+    done >"$tmp/$n.nv"
+    for gfx in gfx90a gfx1030; do
+        clang-15 "${common[@]}" "${o[@]}" -target amdgcn-amd-amdhsa -mcpu=$gfx \
+            --rocm-device-lib-path=/usr/lib/x86_64-linux-gnu/amdgcn/bitcode -Rpass-analysis=kernel-resource-usage \
+            -c "$w" -o "$tmp/$n.$gfx.o" 2>&1 |
+            sed -n 's/.*remark: *//p' | sed 's/ \[-Rpass.*//; s/^ *//' |
+            awk -v gfx=$gfx -v row="$kern" -v name="$name" \
+                '/^Function Name:/ { k = $3 } /^VGPRs:/ { v[k] = $2 } /^ScratchSize/ { s[k] = $NF } /^Occupancy/ { o[k] = $NF }
+                 END { for (k in o) if (row == "" || k == row) print gfx, (row == "" ? k : name), v[k], s[k], o[k] }'
+    done >"$tmp/$n.amd"
+}
+jobs_max=${OCC_JOBS:-$(nproc 2>/dev/null || echo 2)}
+for n in "${!rows[@]}"; do
+    while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || true; done
+    measure "$n" "${rows[$n]}" &
+done
+fail=0
+for p in $(jobs -p); do wait "$p" || fail=1; done
+[ $fail = 0 ] || { echo "occupancy: a build failed" >&2; exit 2; }
+cat "$tmp"/*.nv >"$tmp/nv.txt"
+cat "$tmp"/*.amd >"$tmp/amd.txt"
 
 occ() {   # NVIDIA theoretical occupancy of r registers per work-item, work-groups of 64
     awk -v r="$1" 'BEGIN { if (r <= 0) { printf "?"; exit } per_warp = int((r * 32 + 255) / 256) * 256; w = int(65536 / per_warp); w -= w % 2;
                            if (w > 64) w = 64; printf "%d%%", 100 * w / 64 }'
 }
-printf '%-17s | %-21s | %-21s | %-16s | %-16s\n' kernel "sm_80 regs/stack/occ" "sm_90 regs/stack/occ" \
+names=$stages
+for n in "${!rows[@]}"; do
+    IFS='|' read -r name _ kern opts <<<"${rows[$n]}"
+    [ -n "$kern" ] && names="$names $name"
+done
+printf '%-27s | %-21s | %-21s | %-16s | %-16s\n' kernel "sm_80 regs/stack/occ" "sm_90 regs/stack/occ" \
     "gfx90a VGPR/scr/w" "gfx1030 VGPR/scr/w"
 [ -n "$json" ] && echo '{' >"$json"
 first=1
 spills=""
-for k in $stages; do
-    line=$(printf '%-17s' "$k")
-    [ -n "$json" ] && { [ $first = 1 ] || echo ',' >>"$json"; printf '  "%s": {' "$k" >>"$json"; }
+for k in $names; do
+    line=$(printf '%-27s' "$k")
+    opts=""
+    for n in "${!rows[@]}"; do
+        IFS='|' read -r name _ kern o <<<"${rows[$n]}"
+        [ "$name" = "$k" ] && opts=$o
+    done
+    [ -n "$json" ] && { [ $first = 1 ] || echo ',' >>"$json"; printf '  "%s": {"options": "%s", ' "$k" "$opts" >>"$json"; }
     sep=""
     for arch in sm_80 sm_90; do
-        src=$tmp/nv_plain.txt
-        [ "$k" = gj_shade ] && [ -n "$nv_cap" ] && src=$tmp/nv_cap.txt
-        [ "$k" = gj_shadow_walk ] && [ -n "$nv_cap_walk" ] && src=$tmp/nv_cap.txt
-        read -r _ _ r s sp < <(grep "^$arch $k " "$src" || echo "x x 0 0 0")
+        read -r _ _ r s sp < <(grep "^$arch $k " "$tmp/nv.txt" || echo "x x 0 0 0")
         line="$line | $(printf '%-21s' "$r / $s / $(occ "$r")")"
         [ "$sp" != 0 ] && spills="$spills $arch $k: $sp bytes of spill stores in the stack;"
         [ -n "$json" ] && printf '%s"%s": {"registers": %s, "stack_bytes": %s, "spill_store_bytes": %s, "occupancy": "%s"}' "$sep" $arch "$r" "$s" "$sp" "$(occ "$r")" >>"$json"
@@ -110,6 +161,9 @@ for k in $stages; do
     echo "$line"
 done
 [ -n "$json" ] && printf '\n}\n' >>"$json"
+echo "default: the program of a scene without sheets, cut-outs or media ($(echo "${rows[0]}" | cut -d'|' -f4), tangent space on);"
+echo "  gj_shadow_walk: sheets, cut-outs and media; :no_media -DGJ_SHADOW_NO_MEDIA; gj_shade:no_tangent_space -DGJ_NO_TANGENT_SPACE; :double_refraction -DGJ_DOUBLE_REFRACTION"
 echo "NVIDIA: ptxas --maxrregcount (the host's -cl-nv-maxrregcount) for gj_shade ${nv_cap:-none}, gj_shadow_walk ${nv_cap_walk:-none};${spills:- no spills}"
+[ -n "${OCC_NO_COMPILE_CHECK:-}" ] && exit 0
 # every kernel program of the project, test kernels included, must compile for the GPUs
 bash tools/gpu_compile_check.sh "$ptxas"
