@@ -80,10 +80,10 @@ measure() {
         -Xclang -mlink-builtin-bitcode -Xclang /usr/lib/clc/nvptx64--nvidiacl.bc -S "$w" \
         -o "$tmp/$n.ptx" 2>"$tmp/$n.log" || { cat "$tmp/$n.log" >&2; return 2; }
     for arch in sm_80 sm_90; do
-        # the default program: every kernel uncapped, gj_shade again under its cap (a build of its own)
+        # the default program: every other kernel uncapped, gj_shade under its cap (a build of its own)
         local runs=()
         if [ -z "$kern" ]; then
-            runs=("|" "gj_shade|$nv_cap")
+            runs=("$(echo $stages | sed 's/ *gj_shade / /; s/ /,/g')|" "gj_shade|$nv_cap")
         else
             runs=("$kern|$(cap_of "$name")")
         fi
@@ -92,12 +92,11 @@ measure() {
             [ -n "$e" ] && args+=(-e "$e")
             [ -n "$cap" ] && args+=(--maxrregcount "$cap")
             "$ptxas" -arch=$arch -v "${args[@]}" "$tmp/$n.ptx" -o /dev/null 2>&1 |
-                awk -v arch=$arch -v row="$kern" -v name="$name" -v capped="$e" \
+                awk -v arch=$arch -v row="$kern" -v name="$name" \
                     '/Compiling entry function/ { k = $7; gsub(/[\047]/, "", k) }
                      /bytes stack frame/ && k != "" && !(k in stack) { stack[k] = $1; spill[k] = $5 }
                      /Used [0-9]+ registers/ && k != "" { for (i = 1; i <= NF; i++) if ($i == "Used") reg[k] = $(i + 1); k = "" }
-                     END { for (k in reg) { if (row == "" && capped == "" && k == "gj_shade") continue
-                                            print arch, (row == "" ? k : name), reg[k], stack[k], spill[k] + 0 } }'
+                     END { for (k in reg) print arch, (row == "" ? k : name), reg[k], stack[k], spill[k] + 0 }'
         done
     done >"$tmp/$n.nv"
     for gfx in gfx90a gfx1030; do
