@@ -37,16 +37,17 @@
  * occupancy, docs/gpu.md): on NVIDIA the whole step of the replay (its state in memory, not
  * spilled around the stretch's matrix: sm_90 under the cap of 96, 664 -> 480 bytes of stack),
  * on AMD only the stretch's matrix (gfx90a: 1 -> 2 waves, no VGPR spill). On CPUs both are
- * inlined: the same code as one loop. */
+ * forced inline (Intel's CPU compiler once mixed lanes in out-of-line calls): the same code as one
+ * loop. */
 #if defined(GJ_TARGET_GPU) && (defined(__NVPTX__) || defined(__NV_CL_C_VERSION))
 #define GJ_SHADOW_STEP_CALL __attribute__((noinline)) static
 #else
-#define GJ_SHADOW_STEP_CALL GJ_INLINE
+#define GJ_SHADOW_STEP_CALL GJ_FORCE_INLINE
 #endif
 #if defined(GJ_TARGET_GPU) && (defined(__AMDGCN__) || defined(__AMD__))
 #define GJ_SHADOW_STRETCH_CALL __attribute__((noinline)) static
 #else
-#define GJ_SHADOW_STRETCH_CALL GJ_INLINE
+#define GJ_SHADOW_STRETCH_CALL GJ_FORCE_INLINE
 #endif
 
 /* The replay's state (stages/shadow.cl): the product so far, the ray, the medium stack. */
