@@ -17,7 +17,7 @@
 #     render program (kernels/stages/render.cl), every other kernel the same code, so
 #     "-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY" is inside "... -DGJ_AOV_STAGE" and the CPU
 #     variant "" inside "-DGJ_AOV_STAGE".
-# 56 builds (87 before these rules).
+# 58 builds (87 before these rules).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ptxas=$1
@@ -31,6 +31,7 @@ kernels/stages/render.cl|-DGJ_TARGET_GPU
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_NO_MEDIA
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_NO_TANGENT_SPACE
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION
+kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION -DGJ_BIAXIAL_REFRACTION
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
 kernels/stages/render.cl|-DGJ_AOV_STAGE
 kernels/stages/trace.cl|-DGJ_TARGET_GPU
