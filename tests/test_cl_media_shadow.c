@@ -31,6 +31,7 @@
 
 #include "cl/runtime.h"
 #include "common/cl_fixture.h"
+#include "common/render_stats.h"
 #include "common/test_util.h"
 #include "film/film.h"
 #include "kernels/optics/medium_desc.h"
@@ -38,81 +39,6 @@
 #include "scene/optics.h"
 #include "scene/scene.h"
 #include "spectral/spectrum.h"
-
-typedef struct builder {
-    gj_scene s;
-    size_t cap_v, cap_t;
-} builder;
-
-static int b_material(builder *b, const gj_material *m)
-{
-    b->s.materials = realloc(b->s.materials, (b->s.num_materials + 1) * sizeof(gj_material));
-    b->s.materials[b->s.num_materials] = *m;
-    return (int)b->s.num_materials++;
-}
-
-static void b_tri(builder *b, const double p0[3], const double p1[3], const double p2[3], int mat)
-{
-    gj_scene *s = &b->s;
-    if (s->num_vertices + 3 > b->cap_v) {
-        b->cap_v = 2 * b->cap_v + 24;
-        s->positions = realloc(s->positions, b->cap_v * 3 * sizeof(float));
-        s->normals = realloc(s->normals, b->cap_v * 3 * sizeof(float));
-        s->texcoords0 = realloc(s->texcoords0, b->cap_v * 2 * sizeof(float));
-        s->texcoords1 = realloc(s->texcoords1, b->cap_v * 2 * sizeof(float));
-    }
-    if (s->num_triangles + 1 > b->cap_t) {
-        b->cap_t = 2 * b->cap_t + 8;
-        s->indices = realloc(s->indices, b->cap_t * 3 * sizeof(uint32_t));
-        s->tri_material = realloc(s->tri_material, b->cap_t * sizeof(int32_t));
-    }
-    double e1[3], e2[3];
-    for (int k = 0; k < 3; k++) { e1[k] = p1[k] - p0[k]; e2[k] = p2[k] - p0[k]; }
-    double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
-    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    const double *p[3] = { p0, p1, p2 };
-    for (int v = 0; v < 3; v++) {
-        size_t vi = s->num_vertices++;
-        for (int k = 0; k < 3; k++) {
-            s->positions[3 * vi + k] = (float)p[v][k];
-            s->normals[3 * vi + k] = (float)(n[k] / l);
-        }
-        s->texcoords0[2 * vi] = s->texcoords0[2 * vi + 1] = 0.0f;
-        s->texcoords1[2 * vi] = s->texcoords1[2 * vi + 1] = 0.0f;
-        s->indices[3 * s->num_triangles + v] = (uint32_t)vi;
-    }
-    s->tri_material[s->num_triangles++] = mat;
-}
-
-/* A parallelogram c +- u +- v, front face along u x v. */
-static void b_quad(builder *b, const double c[3], const double u[3], const double v[3], int mat)
-{
-    double q[4][3];
-    for (int k = 0; k < 3; k++) {
-        q[0][k] = c[k] - u[k] - v[k];
-        q[1][k] = c[k] + u[k] - v[k];
-        q[2][k] = c[k] + u[k] + v[k];
-        q[3][k] = c[k] - u[k] + v[k];
-    }
-    b_tri(b, q[0], q[1], q[2], mat);
-    b_tri(b, q[0], q[2], q[3], mat);
-}
-
-/* An axis-aligned box, faces outward. */
-static void b_box(builder *b, const double lo[3], const double hi[3], int mat)
-{
-    double c[3], h[3];
-    for (int k = 0; k < 3; k++) { c[k] = 0.5 * (lo[k] + hi[k]); h[k] = 0.5 * (hi[k] - lo[k]); }
-    for (int ax = 0; ax < 3; ax++)
-        for (int sg = -1; sg <= 1; sg += 2) {
-            int a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
-            double fc[3] = { c[0], c[1], c[2] }, u[3] = { 0, 0, 0 }, v[3] = { 0, 0, 0 };
-            fc[ax] += sg * h[ax];
-            u[a1] = h[a1];
-            v[a2] = sg * h[a2];
-            b_quad(b, fc, u, v, mat);
-        }
-}
 
 /* An isotropic medium of index n and absorption index kappa, no scattering. */
 static gj_material m_medium(double n, double kappa)
@@ -165,25 +91,25 @@ enum { BARE, NESTED, OVERLAP };
  * index kappa. Returns the image mean, its standard error and the mean per-sample variance. */
 static double lamp(int arrangement, double n, double kappa, double *se, double *var)
 {
-    builder b;
+    gj_test_builder b;
     memset(&b, 0, sizeof(b));
     snprintf(b.s.path, sizeof(b.s.path), "<lamp in media %d, n %g>", arrangement, n);
     gj_material fl = gj_test_lambert(0.8f), em = gj_test_lambert(0.0f);
     em.emissive[0] = em.emissive[1] = em.emissive[2] = 1.0f;
-    int mf = b_material(&b, &fl), me = b_material(&b, &em);
+    int mf = gj_tb_material(&b, &fl), me = gj_tb_material(&b, &em);
     double c0[3] = { 0, 0, 0 }, u[3] = { 1.2, 0, 0 }, v[3] = { 0, 1.2, 0 };
     double ce[3] = { 0.6, 0, 1 }, ue[3] = { 0.3, 0, 0 }, ve[3] = { 0, -0.3, 0 };
-    b_quad(&b, c0, u, v, mf);
-    b_quad(&b, ce, ue, ve, me);
+    gj_tb_quad(&b, c0, u, v, mf);
+    gj_tb_quad(&b, ce, ue, ve, me);
     if (arrangement != BARE) {
         gj_material ma = m_medium(n, kappa), mb = m_medium(n, kappa);
-        int ia = b_material(&b, &ma), ib = b_material(&b, &mb);
+        int ia = gj_tb_material(&b, &ma), ib = gj_tb_material(&b, &mb);
         double olo[3] = { 0.0, -0.6, 0.5 }, ohi[3] = { 1.2, 0.6, 1.5 };
         double ilo[3] = { 0.1, -0.5, 0.7 }, ihi[3] = { 1.1, 0.5, 1.3 };
         double llo[3] = { -0.1, -0.7, 0.2 }, lhi[3] = { 1.3, 0.7, 0.8 };
-        b_box(&b, olo, ohi, ia);
-        if (arrangement == NESTED) b_box(&b, ilo, ihi, ib);
-        else b_box(&b, llo, lhi, ib);
+        gj_tb_box(&b, olo, ohi, ia);
+        if (arrangement == NESTED) gj_tb_box(&b, ilo, ihi, ib);
+        else gj_tb_box(&b, llo, lhi, ib);
     }
     gj_scene_compute_bounds(&b.s);
     gj_scene_update_emissive(&b.s);
@@ -261,18 +187,18 @@ static void test_false_interface(void **state) { (void)state; check_like_bare(OV
 /* The floor's radiance (mean and standard error) with (boxes) or without the boxes. */
 static double sun_floor(int boxes, double kappa, int no_pol, double *se)
 {
-    builder b;
+    gj_test_builder b;
     memset(&b, 0, sizeof(b));
     snprintf(b.s.path, sizeof(b.s.path), "<floor under absorbing overlapping boxes %d>", boxes);
     gj_material fl = gj_test_lambert(0.8f), ma = m_medium(1.0, kappa), mb = m_medium(1.0, kappa);
-    int mf = b_material(&b, &fl), ia = b_material(&b, &ma), ib = b_material(&b, &mb);
+    int mf = gj_tb_material(&b, &fl), ia = gj_tb_material(&b, &ma), ib = gj_tb_material(&b, &mb);
     double c0[3] = { 0, 0, 0 }, u[3] = { 3, 0, 0 }, v[3] = { 0, 3, 0 };
-    b_quad(&b, c0, u, v, mf);
+    gj_tb_quad(&b, c0, u, v, mf);
     if (boxes) {
         double ulo[3] = { 0.0, -0.6, 0.5 }, uhi[3] = { 1.2, 0.6, 1.5 };
         double llo[3] = { -0.1, -0.7, 0.2 }, lhi[3] = { 1.3, 0.7, 0.8 };
-        b_box(&b, ulo, uhi, ia);
-        b_box(&b, llo, lhi, ib);
+        gj_tb_box(&b, ulo, uhi, ia);
+        gj_tb_box(&b, llo, lhi, ib);
     }
     b.s.lights = calloc(1, sizeof(gj_light));
     b.s.num_lights = 1;
@@ -351,16 +277,16 @@ static void test_absorbing_slab_oblique(void **state)
 {
     (void)state;
     const double sigma_a = 0.75, d = 0.4, n = 1.5, kappa = sigma_a * 550e-9 / (4.0 * M_PI);
-    builder b;
+    gj_test_builder b;
     memset(&b, 0, sizeof(b));
     snprintf(b.s.path, sizeof(b.s.path), "<emitter under an absorbing slab>");
     gj_material em = gj_test_lambert(0.0f), md = m_medium(n, kappa);
     em.emissive[0] = em.emissive[1] = em.emissive[2] = 1.0f;
-    int me = b_material(&b, &em), mm = b_material(&b, &md);
+    int me = gj_tb_material(&b, &em), mm = gj_tb_material(&b, &md);
     double c0[3] = { 0, 0, 0 }, u[3] = { 20, 0, 0 }, v[3] = { 0, 20, 0 };
-    b_quad(&b, c0, u, v, me);
+    gj_tb_quad(&b, c0, u, v, me);
     double lo[3] = { -10, -10, 0.5 }, hi[3] = { 10, 10, 0.5 + d };
-    b_box(&b, lo, hi, mm);
+    gj_tb_box(&b, lo, hi, mm);
     gj_scene_compute_bounds(&b.s);
     gj_scene_update_emissive(&b.s);
     /* camera at (-3, 0, 3.9) looking along (1, 0, -1)/sqrt2 (45 degrees), up +y */

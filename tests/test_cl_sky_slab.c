@@ -35,6 +35,7 @@
 
 #include "cl/runtime.h"
 #include "common/cl_fixture.h"
+#include "common/render_stats.h"
 #include "common/test_util.h"
 #include "film/film.h"
 #include "kernels/optics/medium_desc.h"
@@ -50,68 +51,9 @@
 
 /* ---- the scene (as tests/test_cl_scattering.c) ---------------------------------------- */
 
-typedef struct builder {
-    gj_scene s;
-    size_t cap_v, cap_t;
-} builder;
-
-static void b_tri(builder *b, const double p0[3], const double p1[3], const double p2[3], int mat)
-{
-    gj_scene *s = &b->s;
-    if (s->num_vertices + 3 > b->cap_v) {
-        b->cap_v = 2 * b->cap_v + 24;
-        s->positions = realloc(s->positions, b->cap_v * 3 * sizeof(float));
-        s->normals = realloc(s->normals, b->cap_v * 3 * sizeof(float));
-        s->texcoords0 = realloc(s->texcoords0, b->cap_v * 2 * sizeof(float));
-        s->texcoords1 = realloc(s->texcoords1, b->cap_v * 2 * sizeof(float));
-    }
-    if (s->num_triangles + 1 > b->cap_t) {
-        b->cap_t = 2 * b->cap_t + 8;
-        s->indices = realloc(s->indices, b->cap_t * 3 * sizeof(uint32_t));
-        s->tri_material = realloc(s->tri_material, b->cap_t * sizeof(int32_t));
-    }
-    double e1[3], e2[3];
-    for (int k = 0; k < 3; k++) { e1[k] = p1[k] - p0[k]; e2[k] = p2[k] - p0[k]; }
-    double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
-    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    const double *p[3] = { p0, p1, p2 };
-    for (int v = 0; v < 3; v++) {
-        size_t vi = s->num_vertices++;
-        for (int k = 0; k < 3; k++) {
-            s->positions[3 * vi + k] = (float)p[v][k];
-            s->normals[3 * vi + k] = (float)(n[k] / l);
-        }
-        s->texcoords0[2 * vi] = s->texcoords0[2 * vi + 1] = 0.0f;
-        s->texcoords1[2 * vi] = s->texcoords1[2 * vi + 1] = 0.0f;
-        s->indices[3 * s->num_triangles + v] = (uint32_t)vi;
-    }
-    s->tri_material[s->num_triangles++] = mat;
-}
-
-/* An axis-aligned box, faces outward. */
-static void b_box(builder *b, const double lo[3], const double hi[3], int mat)
-{
-    double c[3], h[3];
-    for (int k = 0; k < 3; k++) { c[k] = 0.5 * (lo[k] + hi[k]); h[k] = 0.5 * (hi[k] - lo[k]); }
-    for (int ax = 0; ax < 3; ax++)
-        for (int sg = -1; sg <= 1; sg += 2) {
-            int a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
-            double q[4][3];
-            for (int i = 0; i < 4; i++) {
-                double su = (i == 1 || i == 2) ? 1.0 : -1.0, sv = (i >= 2) ? 1.0 : -1.0;
-                for (int k = 0; k < 3; k++) q[i][k] = c[k];
-                q[i][ax] += sg * h[ax];
-                q[i][a1] += su * h[a1];
-                q[i][a2] += sg * sv * h[a2];   /* u x v along +-ax */
-            }
-            b_tri(b, q[0], q[1], q[2], mat);
-            b_tri(b, q[0], q[2], q[3], mat);
-        }
-}
-
 /* The slab y in [0, H], |x|, |z| < SLAB_HALF, of vertical optical depth tau; the sun (1 lux)
  * 45 degrees up toward -x (its light travels along (cos 45, -sin 45, 0)). */
-static void slab_scene(builder *b, double tau)
+static void slab_scene(gj_test_builder *b, double tau)
 {
     memset(b, 0, sizeof(*b));
     snprintf(b->s.path, sizeof(b->s.path), "<rayleigh slab tau %g>", tau);
@@ -134,7 +76,7 @@ static void slab_scene(builder *b, double tau)
     b->s.materials[0] = m;
     b->s.num_materials = 1;
     double lo[3] = { -SLAB_HALF, 0.0, -SLAB_HALF }, hi[3] = { SLAB_HALF, SLAB_H, SLAB_HALF };
-    b_box(b, lo, hi, 0);
+    gj_tb_box(b, lo, hi, 0);
     b->s.lights = calloc(1, sizeof(gj_light));
     b->s.num_lights = 1;
     gj_light *l = &b->s.lights[0];
@@ -191,7 +133,7 @@ static void on_samples(const gj_spectral_sample *smp, size_t n, void *user)
 
 static void render_slab(double tau, int max_depth, int spp, pix *px)
 {
-    builder b;
+    gj_test_builder b;
     slab_scene(&b, tau);
     gj_camera cam = slab_camera();
     memset(px, 0, sizeof(*px));
