@@ -965,7 +965,8 @@ static void test_material_report_cli(void **state)
     assert_int_equal(run_render_stdout(a, &out, &err), 0);
     assert_has(out, "report.gltf: 1 material(s)\nmaterial 0 'cc' (2 triangles):\n");
     assert_has(out, "  KHR_materials_clearcoat: honoured (a second dielectric interface, ior 1.5, GGX of "
-                    "clearcoatRoughness, over the whole base; clearcoatTexture and clearcoatRoughnessTexture per hit)\n");
+                    "clearcoatRoughness, over the whole base; clearcoatTexture, clearcoatRoughnessTexture and "
+                    "clearcoatNormalTexture per hit)\n");
     free(out);
     free(err);
     struct stat sb;
