@@ -21,6 +21,8 @@
  *
  *   make glass-albedo-table   (about 10 s; deterministic) */
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 #include <stdio.h>
 
 #define NMU 16
@@ -47,6 +49,29 @@ static double lambda_ggx(double z, double alpha)
 }
 
 static double table[2][NS][NR][NMU][2];
+
+/* IEEE binary16 bits of v, rounded to nearest even (the table is read by vload_half: half the
+ * __constant memory of floats, NVIDIA allowing 64 KiB for all a program's tables). */
+static unsigned short half_bits(double v)
+{
+    float f = (float)v;
+    uint32_t x;
+    memcpy(&x, &f, sizeof x);
+    uint32_t sign = (x >> 16) & 0x8000u, m = x & 0x7fffffu;
+    int e = (int)((x >> 23) & 0xffu) - 127 + 15;
+    if (e >= 31) return (unsigned short)(sign | 0x7c00u);
+    if (e <= 0) {   /* subnormal: (m | 2^23) 2^(e - 14 - 23 + 23) in units of 2^-24 */
+        if (e < -10) return (unsigned short)sign;
+        m |= 0x800000u;
+        int shift = 14 - e;
+        uint32_t hm = m >> shift, rem = m & ((1u << shift) - 1u), half = 1u << (shift - 1);
+        if (rem > half || (rem == half && (hm & 1u))) hm++;
+        return (unsigned short)(sign | hm);
+    }
+    uint32_t h = sign | ((uint32_t)e << 10) | (m >> 13), rem = m & 0x1fffu;
+    if (rem > 0x1000u || (rem == 0x1000u && (h & 1u))) h++;   /* a carry moves into the exponent, as it should */
+    return (unsigned short)h;
+}
 
 int main(void)
 {
@@ -116,12 +141,12 @@ int main(void)
            " * Smith, unpolarized Fresnel; flux units), on the grid mu = i / (NMU - 1), r = sqrt(alpha) =\n"
            " * j / (NR - 1), s = (e - 1)/(e + 1) = k DS with e = eta (side 0, into the denser side) or 1 / eta\n"
            " * (side 1); each lobe's efficiency (its albedo over its Fresnel share), reflection (lobe 0) and\n"
-           " * refraction (lobe 1): gj_glass_e_table[(((lobe 2 + side) NS + k) NR + j) NMU + i]\n"
-           " * (kernels/materials/glass_albedo.h). */\n");
+           " * refraction (lobe 1), stored as its loss 1 - E in IEEE half bits (read by vload_half; 1e-3 of the\n"
+           " * loss): gj_glass_loss_table[(((lobe 2 + side) NS + k) NR + j) NMU + i] (kernels/materials/glass_albedo.h). */\n");
     printf("#ifndef GJ_MATERIALS_GLASS_ALBEDO_TABLE_H\n#define GJ_MATERIALS_GLASS_ALBEDO_TABLE_H\n\n");
     printf("#define GJ_GLASS_E_NMU %d\n#define GJ_GLASS_E_NR %d\n#define GJ_GLASS_E_NS %d\n#define GJ_GLASS_E_DS %.2ff\n\n",
            NMU, NR, NS, DS);
-    printf("__constant float gj_glass_e_table[2 * 2 * GJ_GLASS_E_NS * GJ_GLASS_E_NR * GJ_GLASS_E_NMU] = {\n");
+    printf("__constant ushort gj_glass_loss_table[2 * 2 * GJ_GLASS_E_NS * GJ_GLASS_E_NR * GJ_GLASS_E_NMU] = {\n");
     for (int lobe = 0; lobe < 2; lobe++)
         for (int side = 0; side < 2; side++)
             for (int k = 0; k < NS; k++)
@@ -129,7 +154,7 @@ int main(void)
                     printf("    /* %s side %d s %.2f r %.4f */", lobe ? "refraction" : "reflection", side, k * DS,
                            (double)j / (NR - 1));
                     for (int i = 0; i < NMU; i++)
-                        printf("%s%.6ef,", i % 8 == 0 ? "\n    " : " ", table[side][k][j][i][lobe]);
+                        printf("%s0x%04x,", i % 8 == 0 ? "\n    " : " ", half_bits(1.0 - table[side][k][j][i][lobe]));
                     printf("\n");
                 }
     printf("};\n\n#endif\n");

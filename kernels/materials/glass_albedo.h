@@ -15,13 +15,14 @@
 #include "materials/coat_albedo.h"
 #include "materials/glass_albedo_table.h"
 
-/* The efficiency at roughness node j, linear in mu (cell i, fraction fi) and s (k, fk). */
-GJ_INLINE float gj_glass_albedo_node(int lobe, int side, int k, float fk, int j, int i, float fi)
+/* The loss 1 - E at roughness node j, linear in mu (cell i, fraction fi) and s (k, fk); the table
+ * holds it in half precision (vload_half). */
+GJ_INLINE float gj_glass_loss_node(int lobe, int side, int k, float fk, int j, int i, float fi)
 {
-    __constant const float *t =
-        gj_glass_e_table + (((lobe * 2 + side) * GJ_GLASS_E_NS + k) * GJ_GLASS_E_NR + j) * GJ_GLASS_E_NMU + i;
-    __constant const float *u = t + GJ_GLASS_E_NR * GJ_GLASS_E_NMU;
-    return mix(mix(t[0], t[1], fi), mix(u[0], u[1], fi), fk);
+    __constant const half *t = (__constant const half *)gj_glass_loss_table +
+                               (((lobe * 2 + side) * GJ_GLASS_E_NS + k) * GJ_GLASS_E_NR + j) * GJ_GLASS_E_NMU + i;
+    __constant const half *u = t + GJ_GLASS_E_NR * GJ_GLASS_E_NMU;
+    return mix(mix(vload_half(0, t), vload_half(1, t), fi), mix(vload_half(0, u), vload_half(1, u), fi), fk);
 }
 
 /* The efficiency of the reflection (lobe 0) or the refraction (lobe 1) at mu, r, eta. */
@@ -34,8 +35,8 @@ GJ_INLINE float gj_glass_albedo(int lobe, float mu, float r, float eta)
     int i = gj_coat_cell(mu * (float)(GJ_GLASS_E_NMU - 1), GJ_GLASS_E_NMU, &fi);
     int j = gj_coat_cell(r * (float)(GJ_GLASS_E_NR - 1), GJ_GLASS_E_NR, &fj);
     int k = gj_coat_cell(s * (1.0f / GJ_GLASS_E_DS), GJ_GLASS_E_NS, &fk);
-    float l0 = 1.0f - gj_glass_albedo_node(lobe, side, k, fk, j, i, fi);
-    float l1 = 1.0f - gj_glass_albedo_node(lobe, side, k, fk, j + 1, i, fi);
+    float l0 = gj_glass_loss_node(lobe, side, k, fk, j, i, fi);
+    float l1 = gj_glass_loss_node(lobe, side, k, fk, j + 1, i, fi);
     /* the loss grows as a power of r (1 - E about r^4.4 for ior 1.5 between r 0.2 and 0.4, where a linear
        interpolation is 0.25% off): interpolated as a power between nodes, as r^4 below the first */
     if (j == 0) return 1.0f - l1 * (fj * fj) * (fj * fj);
