@@ -17,7 +17,7 @@
 #     render program (kernels/stages/render.cl), every other kernel the same code, so
 #     "-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY" is inside "... -DGJ_AOV_STAGE" and the CPU
 #     variant "" inside "-DGJ_AOV_STAGE".
-# 58 builds (87 before these rules).
+# 62 builds (87 before these rules).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ptxas=$1
