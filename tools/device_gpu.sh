@@ -23,6 +23,11 @@ mkdir -p "$out"
 # the benchmark's size (a dry run on PoCL here: GJPT_ICD_LIB=libpocl.so.2.10.0 GJPT_DEVICE=pthread
 # GJPT_BENCH_ITEMS=16384 OUT=/tmp/dry bash tools/device_gpu.sh)
 dev=${GJPT_DEVICE:-NVIDIA}
+# the kit must be built from this tree's sources (tools/device_kit.sh writes their hash)
+if [ ! -f .device/sources.sha256 ] || [ "$(bash tools/device_sources.sh)" != "$(cat .device/sources.sha256)" ]; then
+    echo "device_gpu: .device was not built from this tree's host/ and kernels/ (or has no sources.sha256): run tools/device_kit.sh again" | tee "$out/devices.txt" >&2
+    exit 2
+fi
 lib=${GJPT_ICD_LIB:-$(find /usr/local/nvidia /usr/lib/x86_64-linux-gnu /usr/lib64 /usr/lib -name 'libnvidia-opencl.so.1' 2>/dev/null | head -1)}
 if [ -z "$lib" ]; then
     echo "device_gpu: no libnvidia-opencl.so.1 under /usr/local/nvidia or /usr/lib*" | tee "$out/devices.txt"

@@ -33,4 +33,8 @@ for lib in $(ldd build/render build/gjm build/bench/bench_gjm build/bench/bench_
     *) cp -L "$lib" .device/lib/ ;;
     esac
 done
+# what the binaries were built from: tools/device_gpu.sh refuses a kit whose sources differ
+# from the tree it runs in (a host binary against newer kernels fails at run time, e.g. with
+# CL_INVALID_KERNEL_ARGS, which reads as a device problem)
+bash tools/device_sources.sh >.device/sources.sha256
 echo "device_kit: $(du -sh .device | cut -f1) in .device ($(ls .device/lib | tr '\n' ' '))"
