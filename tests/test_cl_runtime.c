@@ -1,11 +1,13 @@
 /* OpenCL runtime: device choice, error names, program builds with #include
- * resolution, build-failure reporting and the binary cache. */
+ * resolution, build-failure reporting and the binary cache (and its absence on PoCL, whose
+ * own kernel cache serves warm builds). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <dirent.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -15,6 +17,9 @@
 #include "core/settings.h"
 
 static char tmpdir[256];
+/* GJPT_DEVICE as the caller set it (test_device_choice unsets it): the build tests' device */
+static char test_device[256];
+static const char *caller_device(void) { return test_device[0] ? test_device : NULL; }
 
 static void write_file(const char *path, const char *text)
 {
@@ -36,6 +41,8 @@ static const gj_settings *env_settings(const char *device)
 static int setup(void **state)
 {
     (void)state;
+    const char *dev = getenv("GJPT_DEVICE");
+    snprintf(test_device, sizeof test_device, "%s", dev ? dev : "");
     snprintf(tmpdir, sizeof tmpdir, "/tmp/gjpt-test-runtime-XXXXXX");
     if (!mkdtemp(tmpdir))
         return -1;
@@ -143,12 +150,57 @@ static float run_fill(gj_cl *cl, cl_program prog)
     return out[3];
 }
 
+/* PoCL: CL_PLATFORM_NAME "Portable Computing Language" */
+static int on_pocl(const gj_cl *cl)
+{
+    return strstr(cl->platform_name, "Portable Computing Language") != NULL ||
+           strstr(cl->device_version, "PoCL") != NULL;
+}
+
+/* The number of gjpt cache entries (*.clbin) in dir (0 when it does not exist). */
+static int clbin_files(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return 0;
+    int n = 0;
+    for (struct dirent *e; (e = readdir(d));) {
+        size_t len = strlen(e->d_name);
+        n += len > 6 && strcmp(e->d_name + len - 6, ".clbin") == 0;
+    }
+    closedir(d);
+    return n;
+}
+
+/* POCL_KERNEL_CACHE as the caller had it (NULL: unset), restored by restore_pocl_cache. */
+static char saved_pocl_cache[64];
+static int had_pocl_cache;
+static void save_pocl_cache(void)
+{
+    const char *v = getenv("POCL_KERNEL_CACHE");
+    had_pocl_cache = v != NULL;
+    snprintf(saved_pocl_cache, sizeof saved_pocl_cache, "%s", v ? v : "");
+}
+static void restore_pocl_cache(void)
+{
+    if (had_pocl_cache)
+        setenv("POCL_KERNEL_CACHE", saved_pocl_cache, 1);
+    else
+        unsetenv("POCL_KERNEL_CACHE");
+}
+
 static void test_build_include_and_cache(void **state)
 {
     (void)state;
     gj_cl cl;
     char err[1024];
-    assert_int_equal(gj_cl_open(&cl, env_settings(NULL), err, sizeof err), 0);
+    /* gjpt's cache, on every implementation: on PoCL it applies where PoCL's own kernel cache is
+     * off (POCL_KERNEL_CACHE=0; gjpt reads it at each build, PoCL at its start: PoCL's own
+     * cache may still be on in this process, which the counts below do not see) */
+    save_pocl_cache();
+    setenv("POCL_KERNEL_CACHE", "0", 1);
+    assert_int_equal(gj_cl_open(&cl, env_settings(caller_device()), err, sizeof err), 0);
+    assert_int_equal(gj_cl_binary_cache_applies(&cl), 1);
     char hdr[600], src[600];
     snprintf(hdr, sizeof hdr, "%s/local_helper.h", tmpdir);
     snprintf(src, sizeof src, "%s/fill.cl", tmpdir);
@@ -205,6 +257,67 @@ static void test_build_include_and_cache(void **state)
     assert_int_equal(gj_cl_build_stats().compiled, s4.compiled + 2);
     clReleaseProgram(prog);
     gj_cl_close(&cl);
+    restore_pocl_cache();
+}
+
+/* On PoCL with its kernel cache on (the default) gjpt neither stores nor loads program binaries:
+ * the build compiles from source every time (PoCL's cache serves the repeats), and no cache
+ * file is written. Elsewhere gjpt's cache applies whatever POCL_KERNEL_CACHE says. */
+static void test_no_binary_cache_on_pocl(void **state)
+{
+    (void)state;
+    gj_cl cl;
+    char err[1024];
+    save_pocl_cache();
+    unsetenv("POCL_KERNEL_CACHE");
+    assert_int_equal(gj_cl_open(&cl, env_settings(caller_device()), err, sizeof err), 0);
+    char cache[600], src[600];
+    snprintf(cache, sizeof cache, "%s/pocl_rule_cache", tmpdir);
+    snprintf(cl.settings.cache_dir, sizeof cl.settings.cache_dir, "%s", cache);
+    snprintf(src, sizeof src, "%s/fill_pocl.cl", tmpdir);
+    write_file(src, "__kernel void fill(__global float *out) {\n"
+                    "  int i = get_global_id(0);\n  out[i] = 3.0f * (float)i + OFFSET;\n}\n");
+    int pocl = on_pocl(&cl);
+    print_message("device %s (%s): %s\n", cl.device_name, cl.platform_name,
+                  pocl ? "PoCL, gjpt's cache off unless POCL_KERNEL_CACHE=0" : "not PoCL, gjpt's cache on");
+    assert_int_equal(gj_cl_binary_cache_applies(&cl), !pocl);
+    setenv("POCL_KERNEL_CACHE", "1", 1);
+    assert_int_equal(gj_cl_binary_cache_applies(&cl), !pocl);
+    setenv("POCL_KERNEL_CACHE", "0", 1);
+    assert_int_equal(gj_cl_binary_cache_applies(&cl), 1);
+    unsetenv("POCL_KERNEL_CACHE");
+
+    /* two builds of the same source and options */
+    cl_program prog;
+    gj_build_stats s0 = gj_cl_build_stats();
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(gj_cl_build_program(&cl, src, "-DOFFSET=0.25f", &prog, err, sizeof err), 0);
+        assert_true(run_fill(&cl, prog) == 9.25f);
+        clReleaseProgram(prog);
+    }
+    gj_build_stats s1 = gj_cl_build_stats();
+    if (pocl) {
+        assert_int_equal(clbin_files(cache), 0);     /* nothing stored */
+        assert_int_equal(s1.compiled, s0.compiled + 2);  /* nothing loaded */
+        assert_int_equal(s1.cache_hits, s0.cache_hits);
+        /* with PoCL's cache off gjpt's applies: stored, then loaded (the count can see a file) */
+        setenv("POCL_KERNEL_CACHE", "0", 1);
+        for (int k = 0; k < 2; k++) {
+            assert_int_equal(gj_cl_build_program(&cl, src, "-DOFFSET=0.25f", &prog, err, sizeof err), 0);
+            assert_true(run_fill(&cl, prog) == 9.25f);
+            clReleaseProgram(prog);
+        }
+        gj_build_stats s2 = gj_cl_build_stats();
+        assert_int_equal(clbin_files(cache), 1);
+        assert_int_equal(s2.compiled, s1.compiled + 1);
+        assert_int_equal(s2.cache_hits, s1.cache_hits + 1);
+    } else {
+        assert_int_equal(clbin_files(cache), 1);
+        assert_int_equal(s1.compiled, s0.compiled + 1);
+        assert_int_equal(s1.cache_hits, s0.cache_hits + 1);
+    }
+    gj_cl_close(&cl);
+    restore_pocl_cache();
 }
 
 static void test_build_failure_reports_log(void **state)
@@ -261,6 +374,7 @@ int main(void)
         cmocka_unit_test(test_list_devices),
         cmocka_unit_test(test_device_choice),
         cmocka_unit_test(test_build_include_and_cache),
+        cmocka_unit_test(test_no_binary_cache_on_pocl),
         cmocka_unit_test(test_build_failure_reports_log),
     };
     return cmocka_run_group_tests_name("cl_runtime", tests, setup, teardown);

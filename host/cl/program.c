@@ -1,6 +1,7 @@
 /* OpenCL program builds: host-side #include flattening (with #line, so build logs
  * name the original files), and an on-disk cache of program binaries keyed by
- * device, driver, flattened source and options. */
+ * device, driver, flattened source and options (not on PoCL with its own kernel cache:
+ * gj_cl_binary_cache_applies). */
 #include "cl/runtime.h"
 #include "cl/quirks.h"
 
@@ -283,6 +284,28 @@ static void store_cached(cl_program prog, const char *file)
     free(bin);
 }
 
+/* PoCL (CL_PLATFORM_NAME "Portable Computing Language", CL_DEVICE_VERSION "... PoCL ...") */
+static int is_pocl(const gj_cl *cl)
+{
+    return strstr(cl->platform_name, "Portable Computing Language") || strstr(cl->platform_name, "PoCL") ||
+           strstr(cl->device_version, "PoCL");
+}
+
+/* PoCL's own kernel cache (POCL_KERNEL_CACHE: on unless set to a value not starting with "1",
+ * as PoCL's pocl_get_bool_option reads it) keeps each program's bitcode and compiled
+ * work-group functions, keyed by source, options and device, so a warm build from source
+ * is served from it. gjpt's cache is redundant there, and costly: CL_PROGRAM_BINARIES makes
+ * PoCL compile an any-local-size copy of every kernel besides the specialized ones that
+ * launches use. PoCL 3.1, cornell_box 64x64 4 spp, CPU seconds (user+sys): cold 30-33 with
+ * gjpt's cache, 17-20 without; warm 0.31 with it, 0.53 with PoCL's alone (docs/opencl.md). */
+int gj_cl_binary_cache_applies(const gj_cl *cl)
+{
+    if (!is_pocl(cl))
+        return 1;
+    const char *v = getenv("POCL_KERNEL_CACHE");
+    return v && v[0] != '1';
+}
+
 int gj_cl_build_program(gj_cl *cl, const char *path, const char *options, cl_program *out, char *err,
                         size_t errlen)
 {
@@ -317,7 +340,7 @@ int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, 
     hash_bytes(&key, opts, strlen(opts));
     hash_bytes(&key, src.p, src.n);
 
-    int use_cache = !cl->settings.no_cache && !(flags & GJ_BUILD_NO_CACHE);
+    int use_cache = !cl->settings.no_cache && !(flags & GJ_BUILD_NO_CACHE) && gj_cl_binary_cache_applies(cl);
     char dir[4096], file[4200];
     file[0] = 0;
     if (use_cache && cache_dir(cl->settings.cache_dir, dir, sizeof dir) == 0) {

@@ -1,5 +1,6 @@
 /* OpenCL runtime: device discovery and choice, context and queue, program builds
- * from kernels/ with #include resolution and an on-disk binary cache, error names.
+ * from kernels/ with #include resolution and an on-disk binary cache (not on PoCL, which has
+ * its own), error names.
  *
  * Conventions: functions that can fail return 0 on success and non-zero on failure,
  * writing a one-line message (naming the file and the problem) into err[errlen]. */
@@ -73,8 +74,9 @@ int gj_cl_device_count(void);
  * name the original file and line. `options` are extra build options (e.g.
  * "-DGJ_DOUBLE=1"); -cl-std=CL1.2 is always added. The compiled binary is cached
  * in cl->settings.cache_dir keyed by device, platform, driver version, flattened
- * source and options (not with settings.no_cache or GJ_BUILD_NO_CACHE). On a build
- * failure the build log is written to stderr and the function fails. */
+ * source and options (not with settings.no_cache or GJ_BUILD_NO_CACHE, nor where
+ * gj_cl_binary_cache_applies says no). On a build failure the build log is written
+ * to stderr and the function fails. */
 int gj_cl_build_program(gj_cl *cl, const char *path, const char *options,
                         cl_program *out, char *err, size_t errlen);
 /* gj_cl_build_program with flags: GJ_BUILD_NO_CACHE compiles from source (a program loaded
@@ -82,6 +84,12 @@ int gj_cl_build_program(gj_cl *cl, const char *path, const char *options,
 #define GJ_BUILD_NO_CACHE 1
 int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, int flags,
                               cl_program *out, char *err, size_t errlen);
+
+/* Non-zero where gjpt's binary cache is used for cl's device: everywhere but on PoCL with
+ * its own kernel cache on (POCL_KERNEL_CACHE unset or "1...", read now: set it before
+ * gj_cl_open, where PoCL reads it), which serves warm builds from source by itself and
+ * where asking for the binary costs a second compilation of every kernel. */
+int gj_cl_binary_cache_applies(const gj_cl *cl);
 
 /* Process-wide build counters (for tests and --verbose). */
 gj_build_stats gj_cl_build_stats(void);
