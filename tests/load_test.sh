@@ -19,12 +19,13 @@ trap 'bash "$root/tests/keep_exrs.sh" "$tmp"; rm -rf "$tmp"' EXIT  # keeps its E
 fail() { echo "load test: FAIL: $*"; exit 1; }
 scene=$root/tests/data/render/cornell.gltf
 
-# 1. the cache, filled by two processes at once
+# 1. the cache, filled by two processes at once (POCL_KERNEL_CACHE=0: on PoCL with its own
+#    kernel cache on gjpt keeps no binaries, host/cl/program.c gj_cl_binary_cache_applies)
 mkdir -p "$tmp/cache"
 small=(--width 8 --height 8 --spp 1 --quiet --checkpoint 0)
-GJPT_CACHE_DIR=$tmp/cache "$render" "$scene" -o "$tmp/c1.exr" "${small[@]}" 2>"$tmp/c1.err" &
+GJPT_CACHE_DIR=$tmp/cache POCL_KERNEL_CACHE=0 "$render" "$scene" -o "$tmp/c1.exr" "${small[@]}" 2>"$tmp/c1.err" &
 p1=$!
-GJPT_CACHE_DIR=$tmp/cache "$render" "$scene" -o "$tmp/c2.exr" "${small[@]}" 2>"$tmp/c2.err" &
+GJPT_CACHE_DIR=$tmp/cache POCL_KERNEL_CACHE=0 "$render" "$scene" -o "$tmp/c2.exr" "${small[@]}" 2>"$tmp/c2.err" &
 p2=$!
 wait $p1 || fail "the first of two concurrent renders failed: $(cat "$tmp/c1.err")"
 wait $p2 || fail "the second of two concurrent renders failed: $(cat "$tmp/c2.err")"
@@ -33,7 +34,7 @@ leftovers=$(find "$tmp/cache" -name '*.tmp' | wc -l)
 [ "$entries" -ge 1 ] || fail "the cache folder is empty after two renders"
 [ "$leftovers" = 0 ] || fail "temporary files left in the cache: $(find "$tmp/cache" -name '*.tmp')"
 before=$(find "$tmp/cache" -type f -newer "$tmp/c1.exr" | wc -l)
-GJPT_CACHE_DIR=$tmp/cache "$render" "$scene" -o "$tmp/c3.exr" "${small[@]}" || fail "a render from the cache failed"
+GJPT_CACHE_DIR=$tmp/cache POCL_KERNEL_CACHE=0 "$render" "$scene" -o "$tmp/c3.exr" "${small[@]}" || fail "a render from the cache failed"
 after=$(find "$tmp/cache" -type f -newer "$tmp/c1.exr" | wc -l)
 [ "$before" = "$after" ] || fail "the third render rewrote the cache instead of loading it"
 for k in 2 3; do
