@@ -172,21 +172,27 @@ static int clbin_files(const char *dir)
     return n;
 }
 
-/* POCL_KERNEL_CACHE as the caller had it (NULL: unset), restored by restore_pocl_cache. */
-static char saved_pocl_cache[64];
-static int had_pocl_cache;
-static void save_pocl_cache(void)
+/* PoCL's options that gj_cl_binary_cache_applies reads, as the caller had them (restored by
+ * restore_pocl_options) */
+static const char *const pocl_vars[2] = {"POCL_KERNEL_CACHE", "POCL_WORK_GROUP_SPECIALIZATION"};
+static char saved_pocl[2][64];
+static int had_pocl[2];
+static void save_pocl_options(void)
 {
-    const char *v = getenv("POCL_KERNEL_CACHE");
-    had_pocl_cache = v != NULL;
-    snprintf(saved_pocl_cache, sizeof saved_pocl_cache, "%s", v ? v : "");
+    for (int i = 0; i < 2; i++) {
+        const char *v = getenv(pocl_vars[i]);
+        had_pocl[i] = v != NULL;
+        snprintf(saved_pocl[i], sizeof saved_pocl[i], "%s", v ? v : "");
+    }
 }
-static void restore_pocl_cache(void)
+static void restore_pocl_options(void)
 {
-    if (had_pocl_cache)
-        setenv("POCL_KERNEL_CACHE", saved_pocl_cache, 1);
-    else
-        unsetenv("POCL_KERNEL_CACHE");
+    for (int i = 0; i < 2; i++) {
+        if (had_pocl[i])
+            setenv(pocl_vars[i], saved_pocl[i], 1);
+        else
+            unsetenv(pocl_vars[i]);
+    }
 }
 
 static void test_build_include_and_cache(void **state)
@@ -197,7 +203,7 @@ static void test_build_include_and_cache(void **state)
     /* gjpt's cache, on every implementation: on PoCL it applies where PoCL's own kernel cache is
      * off (POCL_KERNEL_CACHE=0; gjpt reads it at each build, PoCL at its start: PoCL's own
      * cache may still be on in this process, which the counts below do not see) */
-    save_pocl_cache();
+    save_pocl_options();
     setenv("POCL_KERNEL_CACHE", "0", 1);
     assert_int_equal(gj_cl_open(&cl, env_settings(caller_device()), err, sizeof err), 0);
     assert_int_equal(gj_cl_binary_cache_applies(&cl), 1);
@@ -257,19 +263,21 @@ static void test_build_include_and_cache(void **state)
     assert_int_equal(gj_cl_build_stats().compiled, s4.compiled + 2);
     clReleaseProgram(prog);
     gj_cl_close(&cl);
-    restore_pocl_cache();
+    restore_pocl_options();
 }
 
-/* On PoCL with its kernel cache on (the default) gjpt neither stores nor loads program binaries:
- * the build compiles from source every time (PoCL's cache serves the repeats), and no cache
- * file is written. Elsewhere gjpt's cache applies whatever POCL_KERNEL_CACHE says. */
+/* On PoCL with its kernel cache and work-group specialization on (the defaults) gjpt neither
+ * stores nor loads program binaries: the build compiles from source every time (PoCL's cache
+ * serves the repeats), and no cache file is written. With either off gjpt's cache applies, and
+ * elsewhere whatever the two say. */
 static void test_no_binary_cache_on_pocl(void **state)
 {
     (void)state;
     gj_cl cl;
     char err[1024];
-    save_pocl_cache();
+    save_pocl_options();
     unsetenv("POCL_KERNEL_CACHE");
+    unsetenv("POCL_WORK_GROUP_SPECIALIZATION");
     assert_int_equal(gj_cl_open(&cl, env_settings(caller_device()), err, sizeof err), 0);
     char cache[600], src[600];
     snprintf(cache, sizeof cache, "%s/pocl_rule_cache", tmpdir);
@@ -279,13 +287,19 @@ static void test_no_binary_cache_on_pocl(void **state)
                     "  int i = get_global_id(0);\n  out[i] = 3.0f * (float)i + OFFSET;\n}\n");
     int pocl = on_pocl(&cl);
     print_message("device %s (%s): %s\n", cl.device_name, cl.platform_name,
-                  pocl ? "PoCL, gjpt's cache off unless POCL_KERNEL_CACHE=0" : "not PoCL, gjpt's cache on");
+                  pocl ? "PoCL, gjpt's cache off unless POCL_KERNEL_CACHE=0 or POCL_WORK_GROUP_SPECIALIZATION=0"
+                       : "not PoCL, gjpt's cache on");
     assert_int_equal(gj_cl_binary_cache_applies(&cl), !pocl);
     setenv("POCL_KERNEL_CACHE", "1", 1);
+    setenv("POCL_WORK_GROUP_SPECIALIZATION", "1", 1);
     assert_int_equal(gj_cl_binary_cache_applies(&cl), !pocl);
     setenv("POCL_KERNEL_CACHE", "0", 1);
     assert_int_equal(gj_cl_binary_cache_applies(&cl), 1);
+    setenv("POCL_KERNEL_CACHE", "1", 1);
+    setenv("POCL_WORK_GROUP_SPECIALIZATION", "0", 1);
+    assert_int_equal(gj_cl_binary_cache_applies(&cl), 1);
     unsetenv("POCL_KERNEL_CACHE");
+    unsetenv("POCL_WORK_GROUP_SPECIALIZATION");
 
     /* two builds of the same source and options */
     cl_program prog;
@@ -300,8 +314,9 @@ static void test_no_binary_cache_on_pocl(void **state)
         assert_int_equal(clbin_files(cache), 0);     /* nothing stored */
         assert_int_equal(s1.compiled, s0.compiled + 2);  /* nothing loaded */
         assert_int_equal(s1.cache_hits, s0.cache_hits);
-        /* with PoCL's cache off gjpt's applies: stored, then loaded (the count can see a file) */
-        setenv("POCL_KERNEL_CACHE", "0", 1);
+        /* with the specialization off gjpt's cache applies: stored, then loaded (the count
+         * can see a file) */
+        setenv("POCL_WORK_GROUP_SPECIALIZATION", "0", 1);
         for (int k = 0; k < 2; k++) {
             assert_int_equal(gj_cl_build_program(&cl, src, "-DOFFSET=0.25f", &prog, err, sizeof err), 0);
             assert_true(run_fill(&cl, prog) == 9.25f);
@@ -317,7 +332,7 @@ static void test_no_binary_cache_on_pocl(void **state)
         assert_int_equal(s1.cache_hits, s0.cache_hits + 1);
     }
     gj_cl_close(&cl);
-    restore_pocl_cache();
+    restore_pocl_options();
 }
 
 static void test_build_failure_reports_log(void **state)

@@ -1,7 +1,7 @@
 /* OpenCL program builds: host-side #include flattening (with #line, so build logs
  * name the original files), and an on-disk cache of program binaries keyed by
- * device, driver, flattened source and options (not on PoCL with its own kernel cache:
- * gj_cl_binary_cache_applies). */
+ * device, driver, flattened source and options (not on PoCL with its own kernel cache and
+ * work-group specialization: gj_cl_binary_cache_applies). */
 #include "cl/runtime.h"
 #include "cl/quirks.h"
 
@@ -291,19 +291,30 @@ static int is_pocl(const gj_cl *cl)
            strstr(cl->device_version, "PoCL");
 }
 
-/* PoCL's own kernel cache (POCL_KERNEL_CACHE: on unless set to a value not starting with "1",
- * as PoCL's pocl_get_bool_option reads it) keeps each program's bitcode and compiled
- * work-group functions, keyed by source, options and device, so a warm build from source
- * is served from it. gjpt's cache is redundant there, and costly: CL_PROGRAM_BINARIES makes
- * PoCL compile an any-local-size copy of every kernel besides the specialized ones that
- * launches use. PoCL 3.1, cornell_box 64x64 4 spp, CPU seconds (user+sys): cold 30-33 with
- * gjpt's cache, 17-20 without; warm 0.31 with it, 0.53 with PoCL's alone (docs/opencl.md). */
+/* A PoCL boolean option as PoCL reads it (pocl_get_bool_option): unset gives the default,
+ * set is on when the value starts with "1". */
+static int pocl_option(const char *name, int dflt)
+{
+    const char *v = getenv(name);
+    return v ? v[0] == '1' : dflt;
+}
+
+/* Where gjpt's binary cache costs more than it saves: on PoCL (3.1) with its own kernel cache
+ * on (POCL_KERNEL_CACHE, default on: each program's bitcode and compiled work-group functions
+ * under $POCL_CACHE_DIR or $XDG_CACHE_HOME/pocl, keyed by source, options and device, so a warm
+ * build from source is served from it) and its work-group specialization on
+ * (POCL_WORK_GROUP_SPECIALIZATION, default on: launches compile a copy for their local size).
+ * There CL_PROGRAM_BINARIES makes PoCL compile an any-local-size copy of every kernel besides:
+ * cornell_box 64x64 4 spp, CPU seconds (user+sys), cold 30-37 with gjpt's cache against 17-20
+ * without, warm 0.31 against 0.53. With the specialization off (tests/run_tests.sh) that copy
+ * is the one launches compile anyway: gjpt's cache costs no cold time there (test_cl_gltf_surface
+ * 116 s with it, 122 s without) and saves warm time (10.2 s against 18.5 s, PoCL's cache alone
+ * preprocesses and hashes the source of every build). docs/opencl.md, "Program caches". */
 int gj_cl_binary_cache_applies(const gj_cl *cl)
 {
     if (!is_pocl(cl))
         return 1;
-    const char *v = getenv("POCL_KERNEL_CACHE");
-    return v && v[0] != '1';
+    return !(pocl_option("POCL_KERNEL_CACHE", 1) && pocl_option("POCL_WORK_GROUP_SPECIALIZATION", 1));
 }
 
 int gj_cl_build_program(gj_cl *cl, const char *path, const char *options, cl_program *out, char *err,

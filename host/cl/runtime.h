@@ -1,6 +1,6 @@
 /* OpenCL runtime: device discovery and choice, context and queue, program builds
- * from kernels/ with #include resolution and an on-disk binary cache (not on PoCL, which has
- * its own), error names.
+ * from kernels/ with #include resolution and an on-disk binary cache (not where PoCL's own
+ * serves better: gj_cl_binary_cache_applies), error names.
  *
  * Conventions: functions that can fail return 0 on success and non-zero on failure,
  * writing a one-line message (naming the file and the problem) into err[errlen]. */
@@ -85,10 +85,11 @@ int gj_cl_build_program(gj_cl *cl, const char *path, const char *options,
 int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, int flags,
                               cl_program *out, char *err, size_t errlen);
 
-/* Non-zero where gjpt's binary cache is used for cl's device: everywhere but on PoCL with
- * its own kernel cache on (POCL_KERNEL_CACHE unset or "1...", read now: set it before
- * gj_cl_open, where PoCL reads it), which serves warm builds from source by itself and
- * where asking for the binary costs a second compilation of every kernel. */
+/* Non-zero where gjpt's binary cache is used for cl's device: everywhere but on PoCL with its
+ * own kernel cache and its work-group specialization on (POCL_KERNEL_CACHE and
+ * POCL_WORK_GROUP_SPECIALIZATION both unset or "1...", the defaults; read at each build, PoCL
+ * reads them at its start: set them before gj_cl_open). There PoCL's cache serves warm builds
+ * from source, and asking for the binary costs a second compilation of every kernel. */
 int gj_cl_binary_cache_applies(const gj_cl *cl);
 
 /* Process-wide build counters (for tests and --verbose). */
