@@ -20,8 +20,8 @@ fail() { echo "load test: FAIL: $*"; exit 1; }
 scene=$root/tests/data/render/cornell.gltf
 
 # 1. the cache, filled by two processes at once (POCL_KERNEL_CACHE=0: on PoCL with its own
-#    kernel cache and work-group specialization on gjpt keeps no binaries, whatever the caller
-#    sets: host/cl/program.c gj_cl_binary_cache_applies)
+#    kernel cache and work-group specialization both on gjpt keeps no binaries, and the caller
+#    may have the specialization on: host/cl/program.c gj_cl_binary_cache_applies)
 mkdir -p "$tmp/cache"
 small=(--width 8 --height 8 --spp 1 --quiet --checkpoint 0)
 GJPT_CACHE_DIR=$tmp/cache POCL_KERNEL_CACHE=0 "$render" "$scene" -o "$tmp/c1.exr" "${small[@]}" 2>"$tmp/c1.err" &
