@@ -1,6 +1,7 @@
 /* OpenCL program builds: host-side #include flattening (with #line, so build logs
  * name the original files), and an on-disk cache of program binaries keyed by
- * device, driver, flattened source and options. */
+ * device, driver, flattened source and options (not on PoCL with its own kernel cache and
+ * work-group specialization: gj_cl_binary_cache_applies). */
 #include "cl/runtime.h"
 #include "cl/quirks.h"
 
@@ -283,6 +284,39 @@ static void store_cached(cl_program prog, const char *file)
     free(bin);
 }
 
+/* PoCL (CL_PLATFORM_NAME "Portable Computing Language", CL_DEVICE_VERSION "... PoCL ...") */
+static int is_pocl(const gj_cl *cl)
+{
+    return strstr(cl->platform_name, "Portable Computing Language") || strstr(cl->platform_name, "PoCL") ||
+           strstr(cl->device_version, "PoCL");
+}
+
+/* A PoCL boolean option as PoCL reads it (pocl_get_bool_option): unset gives the default,
+ * set is on when the value starts with "1". */
+static int pocl_option(const char *name, int dflt)
+{
+    const char *v = getenv(name);
+    return v ? v[0] == '1' : dflt;
+}
+
+/* Where gjpt's binary cache costs more than it saves: on PoCL (3.1) with its own kernel cache
+ * on (POCL_KERNEL_CACHE, default on: each program's bitcode and compiled work-group functions
+ * under $POCL_CACHE_DIR or $XDG_CACHE_HOME/pocl, keyed by source, options and device, so a warm
+ * build from source is served from it) and its work-group specialization on
+ * (POCL_WORK_GROUP_SPECIALIZATION, default on: launches compile a copy for their local size).
+ * There CL_PROGRAM_BINARIES makes PoCL compile an any-local-size copy of every kernel besides:
+ * cornell_box 64x64 4 spp, CPU seconds (user+sys), cold 30-37 with gjpt's cache against 17-20
+ * without, warm 0.31 against 0.53. With the specialization off (tests/run_tests.sh) that copy
+ * is the one launches compile anyway: gjpt's cache costs no cold time there (test_cl_gltf_surface
+ * 116 s with it, 122 s without) and saves warm time (10.2 s against 18.5 s, PoCL's cache alone
+ * preprocesses and hashes the source of every build). docs/opencl.md, "Program caches". */
+int gj_cl_binary_cache_applies(const gj_cl *cl)
+{
+    if (!is_pocl(cl))
+        return 1;
+    return !(pocl_option("POCL_KERNEL_CACHE", 1) && pocl_option("POCL_WORK_GROUP_SPECIALIZATION", 1));
+}
+
 int gj_cl_build_program(gj_cl *cl, const char *path, const char *options, cl_program *out, char *err,
                         size_t errlen)
 {
@@ -317,7 +351,7 @@ int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, 
     hash_bytes(&key, opts, strlen(opts));
     hash_bytes(&key, src.p, src.n);
 
-    int use_cache = !cl->settings.no_cache && !(flags & GJ_BUILD_NO_CACHE);
+    int use_cache = !cl->settings.no_cache && !(flags & GJ_BUILD_NO_CACHE) && gj_cl_binary_cache_applies(cl);
     char dir[4096], file[4200];
     file[0] = 0;
     if (use_cache && cache_dir(cl->settings.cache_dir, dir, sizeof dir) == 0) {
