@@ -11,14 +11,16 @@
 # with bash, 77 likewise skipped.
 # With GJPT_TEST_EXR_DIR set (make test: build/test-exr) every test keeps the EXRs gjpt wrote there
 # (tests/keep_exrs.sh), and tests/clients/test_every_exr_opens.py, run last, opens each in oiiotool.
-# GJPT_TEST_JOBS=2 (CI: .ci/run) runs a kernel test on two implementations at once, each into its
-# own log, the logs then printed in the usual order with their own times: a program build is
-# one thread of one implementation (PoCL's and Intel's compilers), most of a cold kernel test's
-# time, so the two overlap on two cores. Default 1: one run at a time.
+# GJPT_TEST_JOBS=2 (CI: .ci/run) runs the kernel tests' runs (one per implementation) and the
+# host tests two at a time from a pool (below), each into its own log, the logs then printed
+# whole, in the pool's order, with their own times: a program build is one thread of one
+# implementation (PoCL's and Intel's compilers), most of a cold kernel test's time, so two runs
+# overlap on two cores. Default 1: one run at a time, in the order given.
 # Each run's closing line "=== NAME: T s" says how many programs it built (the binaries it
 # added to gjpt's program cache, $GJPT_CACHE_DIR or ~/.cache/gjpt; runs that the cache served
 # built none, and a test that gives its renders a cache of its own is not counted): the work
-# of a cold run, for comparing suites on a shared machine where the times say little.
+# of a cold run, for comparing suites on a shared machine where the times say little (the
+# pool's runs share the cache side by side: their count is on the pool's closing line).
 # PoCL builds each kernel once, for any work-group size (POCL_WORK_GROUP_SPECIALIZATION=0, unless
 # the caller sets it): by default it compiles a kernel again for every work-group size a launch
 # gets (a test kernel launched on 10 row counts, 10 builds: the program binaries gjpt caches
@@ -49,7 +51,7 @@ fi
 echo "OpenCL implementations for the kernel tests: ${#devices[@]}"
 for k in "${!devices[@]}"; do echo "  [${devices[$k]}] ${device_names[$k]}"; done
 jobs=${GJPT_TEST_JOBS:-1}
-[ "$jobs" -gt 1 ] && [ ${#devices[@]} -gt 1 ] && echo "  $jobs of them at once for each kernel test (GJPT_TEST_JOBS; the times overlap)"
+[ "$jobs" -gt 1 ] && echo "  the kernel and host tests $jobs at a time (GJPT_TEST_JOBS; the times overlap)"
 passed=0; failed=0; skipped=0; failed_names=()
 cache_dir=${GJPT_CACHE_DIR:-${XDG_CACHE_HOME:+$XDG_CACHE_HOME/gjpt}}
 cache_dir=${cache_dir:-${HOME:+$HOME/.cache/gjpt}}
@@ -85,38 +87,83 @@ tally() {   # rc, label
 alone=" test_cl_cli test_cl_split_and_resume "
 logdir=$(mktemp -d)
 trap 'rm -rf "$logdir"' EXIT
-run_devices_at_once() {   # binary: its run on each implementation, $jobs at a time, logs in order
-    local t=$1 k first c0
-    for ((first = 0; first < ${#devices[@]}; first += jobs)); do
-        c0=$(cached)
-        for ((k = first; k < first + jobs && k < ${#devices[@]}; k++)); do
-            ( start=$(date +%s.%N)
-              GJPT_DEVICE=${devices[$k]} "$t" >"$logdir/$k.log" 2>&1
-              echo $? >"$logdir/$k.rc"
-              awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}' >"$logdir/$k.time" ) &
-        done
-        wait
-        local built; built=$(builds_since "$c0")
-        for ((k = first; k < first + jobs && k < ${#devices[@]}; k++)); do
-            local label="$t on ${device_names[$k]}"
-            echo "=== $label"
-            cat "$logdir/$k.log"
-            tally "$(cat "$logdir/$k.rc" 2>/dev/null || echo 1)" "$label"
-            # the programs built: the runs' together (the same cache), on the first one's line
-            echo "=== $label: $(cat "$logdir/$k.time") s$([ $k = $first ] && echo "$built${built:+ by these $jobs runs}")"
+# GJPT_TEST_JOBS=N above 1: a pool of N slots runs the kernel tests (each on every
+# implementation: one job per run) and the host tests (plain and under the sanitizers) until
+# all are done, a new job starting whenever one ends, so that no core waits for the slower
+# implementation's run of a test; the longest kernel tests first (their PoCL times in CI, s:
+# polarization 111, gltf_surface 97, volume_transmission 63, gjm 60, bvh 54-59, aov 52), so
+# that the pool ends on short jobs. Each job's log is printed whole, in the pool's order (a log
+# waits for those before it), then the pool's closing line with the programs built by all its
+# runs together (runs side by side share one cache: no count per run).
+longest_first="test_cl_polarization test_cl_gltf_surface test_cl_volume_transmission test_cl_gjm test_cl_bvh test_cl_aov"
+pool=()   # jobs: "binary<TAB>device index, or - for none<TAB>label"
+pool_add() { pool+=("$1"$'\t'"$2"$'\t'"$3"); }
+pool_start() {   # job index
+    local t dev label
+    IFS=$'\t' read -r t dev label <<<"${pool[$1]}"
+    ( start=$(date +%s.%N)
+      if [ "$dev" = - ]; then "$t" >"$logdir/$1.log" 2>&1; else GJPT_DEVICE=$dev "$t" >"$logdir/$1.log" 2>&1; fi
+      rc=$?
+      awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}' >"$logdir/$1.time"
+      echo $rc >"$logdir/$1.rc" ) &
+}
+pool_show() {   # job index: its log, whole, and its closing line
+    local t dev label
+    IFS=$'\t' read -r t dev label <<<"${pool[$1]}"
+    echo "=== $label"
+    cat "$logdir/$1.log" 2>/dev/null
+    tally "$(cat "$logdir/$1.rc" 2>/dev/null || echo 1)" "$label"
+    echo "=== $label: $(cat "$logdir/$1.time" 2>/dev/null || echo '?') s"
+}
+pool_run() {
+    local n=${#pool[@]} next=0 shown=0 start c0
+    [ "$n" -gt 0 ] || return 0
+    start=$(date +%s.%N) c0=$(cached)
+    while [ $shown -lt "$n" ]; do
+        while [ $next -lt "$n" ] && [ "$(jobs -rp | wc -l)" -lt "$jobs" ]; do pool_start $next; next=$((next + 1)); done
+        if [ "$(jobs -rp | wc -l)" -gt 0 ]; then wait -n; fi
+        # every finished job in order; with none running, the next is shown even without its
+        # status (a job that died: counted failed)
+        while [ $shown -lt "$n" ] && { [ -e "$logdir/$shown.rc" ] ||
+                { [ $shown -lt $next ] && [ "$(jobs -rp | wc -l)" -eq 0 ]; }; }; do
+            pool_show $shown; shown=$((shown + 1))
         done
     done
+    wait
+    awk -v n="$n" -v j="$jobs" -v a="$start" -v b="$(date +%s.%N)" -v k="$(builds_since "$c0")" \
+        'BEGIN{printf "=== the pool: %d runs, %d at a time: %.1f s%s\n", n, j, b-a, k}'
 }
 # The check of every EXR the suite kept (tests/clients/test_every_exr_opens.py) runs last, after
 # the cross-implementation renders too, whatever its place on the command line.
-last=()
+last=() rest=()
 for t in "$@"; do
     case "$(basename "$t")" in
     test_every_exr_opens.py) last+=("$t") ;;
     test_cl_*)
-        if [ "$jobs" -gt 1 ] && [ ${#devices[@]} -gt 1 ] && [[ "$alone" != *" $(basename "$t") "* ]]; then
-            run_devices_at_once "$t"; continue
+        if [ "$jobs" -gt 1 ] && [[ "$alone" != *" $(basename "$t") "* ]]; then
+            continue   # into the pool, below
         fi
+        rest+=("$t") ;;
+    test_host_*) [ "$jobs" -gt 1 ] || rest+=("$t") ;;
+    *) rest+=("$t") ;;
+    esac
+done
+if [ "$jobs" -gt 1 ]; then
+    for first in $longest_first ""; do   # "": the other kernel tests, in the given order
+        for t in "$@"; do
+            b=$(basename "$t")
+            [[ "$b" == test_cl_* ]] && [[ "$alone" != *" $b "* ]] || continue
+            if [ -n "$first" ]; then [ "$b" = "$first" ] || continue
+            else [[ " $longest_first " != *" $b "* ]] || continue; fi
+            for k in "${!devices[@]}"; do pool_add "$t" "${devices[$k]:--}" "$t on ${device_names[$k]}"; done
+        done
+    done
+    for t in "$@"; do [[ "$(basename "$t")" == test_host_* ]] && pool_add "$t" - "$t"; done
+    pool_run
+fi
+for t in ${rest[@]+"${rest[@]}"}; do
+    case "$(basename "$t")" in
+    test_cl_*)
         for k in "${!devices[@]}"; do
             GJPT_DEVICE=${devices[$k]} run_one "$t" "$t on ${device_names[$k]}"
         done ;;
