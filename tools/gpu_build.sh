@@ -11,7 +11,7 @@
 # it) and the OpenCL header (clang-15's driver adds -finclude-default-header for OpenCL anyway).
 # The build folder, $GPU_BUILD_DIR, holds per build KEY (a hash of target, absolute source and
 # include paths and the options' words): KEY.log (the compiler's messages), KEY.ok or KEY.fail,
-# the output (KEY.ptx, KEY.o); and per ptxas'ed kernel KEY.ARCH.KERNEL.ok. A file is compiled
+# the output (KEY.ptx, KEY.o); and the kernels' PTX and ptxas results (below). A file is compiled
 # again only where its KEY.ok is missing; nothing outlives the caller's run (the callers make the
 # folder in their mktemp -d), so the kernel sources cannot change under a key.
 GPU_BUILD_COMMON=(-x cl -cl-std=CL1.2 -D__OPENCL_VERSION__=120 -O3 -Xclang -finclude-default-header)
@@ -55,24 +55,69 @@ gpu_build() {
 # gpu_kernels KEY: the kernels (entries) of PTX build KEY, one a line
 gpu_kernels() { sed -n 's/^\(\.visible \)\{0,1\}\.entry \([A-Za-z0-9_]*\).*/\2/p' "$GPU_BUILD_DIR/$1.ptx"; }
 
-# gpu_ptxas PTXAS KEY ARCH CAP [KERNEL,...]: ptxas -v on PTX build KEY for ARCH (every kernel,
-# or those named), with --maxrregcount CAP unless CAP is empty; its messages into
-# KEY.ARCH.<cap>.<kernels>.log (printed by the caller), and KEY.ARCH.KERNEL.ok per kernel on success.
-# Prints the log's path; the status is ptxas's.
+# ptxas runs once per distinct kernel PTX: a kernel's PTX is the PTX build with every other
+# .entry block taken out (the header, its .const tables and any .func kept in place), and two
+# programs whose kernel comes out byte for byte the same (gj_shade under options that only
+# touch the shadow stage, say) share one ptxas run, whoever asks first: the occupancy table or
+# the compile check. ptxas then assembles exactly that text, the bytes the hash was taken of.
+# Under $GPU_BUILD_DIR/k/: HASH.ptx, and per (arch, cap) HASH.ARCH.CAP.log and .ok or .fail.
+
+# gpu_kernel_ptx KEY KERNEL: the hash of KERNEL's PTX in build KEY (made on first use)
+gpu_kernel_ptx() {
+    local key=$1 kern=$2 d=$GPU_BUILD_DIR h tmpf
+    if [ -s "$d/$key.$kern.khash" ]; then cat "$d/$key.$kern.khash"; return 0; fi
+    mkdir -p "$d/k"
+    tmpf=$d/k/$key.$kern.$BASHPID.tmp
+    awk -v keep="$kern" '
+        /^(\.visible |\.weak )?\.entry [A-Za-z0-9_]+ *\(/ {
+            name = $0; sub(/^(\.visible |\.weak )?\.entry /, "", name); sub(/ *\(.*/, "", name)
+            inside = 1; skip = (name != keep) }
+        !skip { print }
+        inside && /^}/ { inside = 0; skip = 0 }' "$d/$key.ptx" >"$tmpf" || return 1
+    h=$(sha1sum <"$tmpf" | cut -c1-20)
+    mv "$tmpf" "$d/k/$h.ptx"   # the same bytes, whoever writes it last
+    echo "$h" >"$tmpf" && mv "$tmpf" "$d/$key.$kern.khash"
+    echo "$h"
+}
+
+# gpu_kernel_assembled KEY ARCH KERNEL: true when ptxas has assembled KERNEL's PTX of build KEY
+# for ARCH (under any register cap), in this build or another with the same kernel PTX
+gpu_kernel_assembled() {
+    local h
+    h=$(gpu_kernel_ptx "$1" "$3")
+    compgen -G "$GPU_BUILD_DIR/k/$h.$2.*.ok" >/dev/null
+}
+
+# gpu_ptxas PTXAS KEY ARCH CAP [KERNEL,...]: ptxas -v on each kernel's PTX (every kernel of PTX
+# build KEY, or those named) for ARCH, with --maxrregcount CAP unless CAP is empty; a kernel
+# PTX assembled before for this ARCH and CAP is not assembled again (its log reused). The
+# kernels' messages, in order, into KEY.ARCH.<cap>.<kernels>.log (printed by the caller), the
+# kernels this call assembled itself into that name's .ran.
+# Prints the log's path; the status is 0 when every kernel assembled.
 gpu_ptxas() {
     local ptxas=$1 key=$2 arch=$3 cap=$4 kernels=${5:-} d=$GPU_BUILD_DIR args=()
-    [ -n "$kernels" ] && args+=(-e "$kernels")
     [ -n "$cap" ] && args+=(--maxrregcount "$cap")
-    local log="$d/$key.$arch.${cap:-nocap}.$(echo "${kernels:-all}" | tr ',' '+').log" rc=0
+    local log="$d/$key.$arch.${cap:-nocap}.$(echo "${kernels:-all}" | tr ',' '+').log" rc=0 k h r
     echo "$log"
-    "$ptxas" -arch="$arch" -v "${args[@]}" "$d/$key.ptx" -o /dev/null >"$log" 2>&1 || rc=$?
-    echo "ptxas $arch $key ${kernels:-all} ${cap:+--maxrregcount $cap}" >>"$d/builds.list"
-    if [ $rc -eq 0 ]; then
-        local k
-        for k in $(if [ -n "$kernels" ]; then echo "$kernels" | tr ',' ' '; else gpu_kernels "$key"; fi); do
-            : >"$d/$key.$arch.$k.ok"
-        done
-    fi
+    : >"$log"; : >"$log.ran"
+    for k in $(if [ -n "$kernels" ]; then echo "$kernels" | tr ',' ' '; else gpu_kernels "$key"; fi); do
+        h=$(gpu_kernel_ptx "$key" "$k")
+        r=$d/k/$h.$arch.${cap:-nocap}
+        # one run per (PTX, arch, cap): a second asker waits for the first one's result
+        (
+            flock 9
+            if [ ! -e "$r.ok" ] && [ ! -e "$r.fail" ]; then
+                if "$ptxas" -arch="$arch" -v "${args[@]}" "$d/k/$h.ptx" -o /dev/null >"$r.log" 2>&1; then
+                    : >"$r.ok"; else : >"$r.fail"; fi
+                echo "ptxas $arch $k $h ${cap:+--maxrregcount $cap} ($key)" >>"$d/builds.list"
+                echo "$k" >>"$log.ran"
+            else
+                echo "$arch $k $h ${cap:+--maxrregcount $cap} ($key)" >>"$d/ptxas_reused.list"
+            fi
+        ) 9>"$r.lock"
+        cat "$r.log" >>"$log"
+        [ -e "$r.ok" ] || rc=1
+    done
     return $rc
 }
 

@@ -20,15 +20,16 @@
 #   - no build that the occupancy table (tools/occupancy.sh, which runs this script after its
 #     table) compiled already: it builds through tools/gpu_build.sh into $GPU_BUILD_DIR, and a
 #     (program, options, target) whose build there compiled is counted here without a second
-#     build (a failed one fails occupancy.sh first). Its rows are the programs below with
-#     "-DGJ_TARGET_GPU", "... -DGJ_SHADOW_NO_MEDIA", "... -DGJ_SHADOW_ANY_HIT_ONLY
-#     -DGJ_NO_TANGENT_SPACE", "... -DGJ_DOUBLE_REFRACTION", "... -DGJ_DOUBLE_REFRACTION
-#     -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR" (every crystal's code) and "... -DGJ_SHADOW_ANY_HIT_ONLY
-#     -DGJ_AOV_STAGE", for all three targets; for sm_90 its ptxas runs assembled some kernels
-#     (gj_shade and the shadow walk under the register caps the host gives them on NVIDIA, the
-#     default program's every kernel), and ptxas runs here on the others only.
-# 62 builds (87 before these rules); with the occupancy table's run, 7 of them built there
-# and 4 more in part (their PTX, and ptxas of some kernels).
+#     build (a failed one fails occupancy.sh first). Its rows are the render programs below
+#     (the first for sm_90, gfx90a and gfx1030 there too, the others for sm_90 and gfx90a);
+#   - no ptxas run on a kernel whose PTX ptxas has assembled for sm_90 already
+#     (tools/gpu_build.sh: a kernel's PTX is its .entry with the PTX file's header, tables and
+#     functions; one ptxas run per distinct such text): the table's runs (gj_shade and the walk
+#     under the host's register caps, the default program's every kernel), or another program's
+#     here with that kernel byte for byte the same (gj_shade under options that only touch the
+#     shadow stage, the unchanged stages of every variant). Every program is still compiled by
+#     clang-15 for each of its targets, and every distinct kernel PTX assembled by ptxas.
+# 62 builds (87 before these rules); with the occupancy table's run, 13 of them built there.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ptxas=$1
@@ -38,12 +39,12 @@ trap 'rm -rf "$tmp"' EXIT
 # are built on CPU devices only: host/tools/gjm/eval.h). The first line of a program of
 # kernels/ is built for gfx1030 too.
 configs=$(cat <<'LIST'
+kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
 kernels/stages/render.cl|-DGJ_TARGET_GPU
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_NO_MEDIA
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_NO_TANGENT_SPACE
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION
 kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR
-kernels/stages/render.cl|-DGJ_TARGET_GPU -DGJ_SHADOW_ANY_HIT_ONLY -DGJ_AOV_STAGE
 kernels/stages/render.cl|-DGJ_AOV_STAGE
 kernels/stages/trace.cl|-DGJ_TARGET_GPU
 kernels/stages/trace.cl|-DGJ_TARGET_GPU -DGJ_DOUBLE_REFRACTION
@@ -86,14 +87,18 @@ compile() {   # index program options target
     key=$(gpu_build $build "$prog" kernels "${o[@]}"); rc=$?
     log=$GPU_BUILD_DIR/$key.log
     if [ $rc -eq 0 ] && [ $build = nvptx ]; then
-        # ptxas for sm_90 on every kernel of the PTX, less those the table's ptxas runs assembled
-        # for sm_90 already (gj_shade and the walk under the host's register caps)
-        local all rest
+        # ptxas for sm_90 on every kernel of the PTX whose PTX (tools/gpu_build.sh:
+        # gpu_kernel_ptx) ptxas has not assembled for sm_90 already: in the table's runs (under
+        # the host's register caps), or for another program here with that kernel byte for
+        # byte the same (gpu_ptxas: one run per distinct PTX, whoever comes first)
+        local all rest ran
         all=$(gpu_kernels "$key" | paste -sd,)
-        rest=$(for k in ${all//,/ }; do [ -e "$GPU_BUILD_DIR/$key.$arch.$k.ok" ] || echo "$k"; done | paste -sd,)
-        if [ "$rest" = "$all" ]; then how=""; log=$(gpu_ptxas "$ptxas" "$key" $arch "" ""); rc=$?
-        elif [ -n "$rest" ]; then how=" (PTX and ptxas of the other kernels by the occupancy table's run; ptxas of $rest here)"
-            log=$(gpu_ptxas "$ptxas" "$key" $arch "" "$rest"); rc=$?
+        rest=$(for k in ${all//,/ }; do gpu_kernel_assembled "$key" $arch "$k" || echo "$k"; done | paste -sd,)
+        [ -n "$rest" ] && { log=$(gpu_ptxas "$ptxas" "$key" $arch "" "$rest"); rc=$?; }
+        ran=$(paste -sd, "$log.ran" 2>/dev/null)
+        if [ "$ran" != "$all" ]; then
+            local note="ptxas here of ${ran:-none}, the other kernels' PTX assembled already"
+            if [ -n "$how" ]; then how="${how%)}; $note)"; else how=" ($note)"; fi
         fi
     fi
     if [ $rc -eq 0 ]; then echo "ok    $target $prog $opts$how"
@@ -116,9 +121,8 @@ cat "$tmp"/*.fail 2>/dev/null   # the failed builds' messages, after the sorted 
 fails=$(grep -c '^FAIL' "$tmp/report")
 total=$(grep -c '^\(ok\|FAIL\)' "$tmp/report")
 reused=$(grep -c "^ok.*(built by the occupancy table's run)" "$tmp/report")
-partly=$(grep -c "^ok.*(PTX and ptxas of the other kernels by the occupancy" "$tmp/report")
 work=$(tail -n +$((built_before + 1)) "$GPU_BUILD_DIR/builds.list")
 echo "gpu compile check: $((total - fails)) of $total program builds compile for sm_90, gfx90a and gfx1030" \
-    "($reused of them built by the occupancy table's run, $partly partly; here $(grep -vc '^ptxas' <<<"$work") clang-15 builds," \
-    "$(grep -c '^ptxas' <<<"$work") ptxas runs)"
+    "($reused of them built by the occupancy table's run; here $(grep -vc '^ptxas' <<<"$work") clang-15 builds," \
+    "$(grep -c '^ptxas' <<<"$work") ptxas runs on $(ls "$GPU_BUILD_DIR"/k/*.ptx 2>/dev/null | wc -l) distinct kernels' PTX in all)"
 [ "$fails" -eq 0 ]

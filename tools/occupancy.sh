@@ -16,11 +16,17 @@
 # the shadow walk with media and without (-DGJ_SHADOW_NO_MEDIA), gj_shade without the tangent
 # space (-DGJ_NO_TANGENT_SPACE, in the default program's -DGJ_SHADOW_ANY_HIT_ONLY) and with double
 # refraction (-DGJ_DOUBLE_REFRACTION; :biaxial_pair with every crystal's code, biaxial crystals and
-# two crystals in contact: -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR); a variant is read from the whole program built with its
+# two crystals in contact: -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR). The default program's rows
+# have all four targets, a variant's sm_90 and gfx90a only ("-" and no JSON key for the others):
+# sm_80 and gfx1030 are the same back ends as sm_90 and gfx90a, their figures for the default
+# program enough to see a difference, and a variant's sm_80 ptxas run of gj_shade with double
+# refraction (thousands of bytes of spill) was the slowest of the table. A variant is read from the whole program built with its
 # options, as the host builds it: the compile check (tools/gpu_compile_check.sh, run at the end)
 # builds these same programs, and finds them built (tools/gpu_build.sh's build folder). Its
 # kernel's PTX is the same as from its stage's file alone (gj_shade's .entry text with
-# -DGJ_NO_TANGENT_SPACE, compared, differs only in its labels' numbers). The NVIDIA rows of
+# -DGJ_NO_TANGENT_SPACE, compared, differs only in its labels' numbers). ptxas runs once per
+# distinct kernel PTX (tools/gpu_build.sh: gpu_ptxas), the table's and the compile check's
+# runs together: a kernel whose PTX two programs share is assembled once. The NVIDIA rows of
 # gj_shade and gj_shadow_walk come from ptxas with the register caps the host gives them on
 # NVIDIA GPUs (each its own build with -cl-nv-maxrregcount=N, passed on to ptxas as
 # --maxrregcount N; host/render/render.c): 128 and 96, or $OCC_NV_MAXRREG and
@@ -89,7 +95,10 @@ measure() {
     fail_log() { { echo "occupancy: $1 failed (row $name):"; gpu_build_log "$2" | sed 's/^/      /'; } >"$tmp/$n.failed"; return 2; }
     key=$(gpu_build nvptx "$s" "$kdir" "${gpu_opts[@]}" "${o[@]}") ||
         fail_log "clang-15 nvptx64 $s ${gpu_opts[*]} ${o[*]}" "$GPU_BUILD_DIR/$key.log" || return 2
-    for arch in sm_80 sm_90; do
+    # the default program for all four targets, a variant for sm_90 and gfx90a only
+    local nv_archs=sm_90 amd_archs=gfx90a
+    [ -z "$kern" ] && nv_archs="sm_80 sm_90" amd_archs="gfx90a gfx1030"
+    for arch in $nv_archs; do
         # the default program: every other kernel uncapped, gj_shade under its cap (a build of its own)
         local runs=()
         if [ -z "$kern" ]; then
@@ -108,7 +117,7 @@ measure() {
                  END { for (k in reg) print arch, (row == "" ? k : name), reg[k], stack[k], spill[k] + 0 }' "$log"
         done
     done >"$tmp/$n.nv"
-    for gfx in gfx90a gfx1030; do
+    for gfx in $amd_archs; do
         key=$(gpu_build $gfx "$s" "$kdir" "${gpu_opts[@]}" "${o[@]}") ||
             fail_log "clang-15 $gfx $s ${gpu_opts[*]} ${o[*]}" "$GPU_BUILD_DIR/$key.log" || return 2
         sed -n 's/.*remark: *//p' "$GPU_BUILD_DIR/$key.log" | sed 's/ \[-Rpass.*//; s/^ *//' |
@@ -147,14 +156,16 @@ first=1
 spills=""
 for k in $names; do
     line=$(printf '%-27s' "$k")
-    opts=""
+    opts="" variant=0
     for n in "${!rows[@]}"; do
         IFS='|' read -r name _ kern o <<<"${rows[$n]}"
-        [ "$name" = "$k" ] && opts=$o
+        [ "$name" = "$k" ] && opts=$o variant=1
     done
     [ -n "$json" ] && { [ $first = 1 ] || echo ',' >>"$json"; printf '  "%s": {"options": "%s", ' "$k" "$opts" >>"$json"; }
     sep=""
     for arch in sm_80 sm_90; do
+        # a variant row has no sm_80 (nor gfx1030) figures: "-", and no such key in the JSON
+        if [ $variant = 1 ] && [ $arch = sm_80 ]; then line="$line | $(printf '%-21s' -)"; continue; fi
         read -r _ _ r s sp < <(grep "^$arch $k " "$tmp/nv.txt" || echo "x x 0 0 0")
         line="$line | $(printf '%-21s' "$r / $s / $(occ "$r")")"
         [ "$sp" != 0 ] && spills="$spills $arch $k: $sp bytes of spill stores in the stack;"
@@ -162,6 +173,7 @@ for k in $names; do
         sep=", "
     done
     for gfx in gfx90a gfx1030; do
+        if [ $variant = 1 ] && [ $gfx = gfx1030 ]; then line="$line | $(printf '%-16s' -)"; continue; fi
         read -r _ _ v s o < <(grep "^$gfx $k " "$tmp/amd.txt" || echo "x x 0 0 0")
         line="$line | $(printf '%-16s' "$v / $s / $o")"
         [ -n "$json" ] && printf '%s"%s": {"vgprs": %s, "scratch_bytes": %s, "waves_per_simd": %s}' "$sep" $gfx "$v" "$s" "$o" >>"$json"
@@ -174,7 +186,8 @@ done
 echo "default: the program of a scene without sheets, cut-outs or media ($(echo "${rows[0]}" | cut -d'|' -f4), tangent space on);"
 echo "  gj_shadow_walk: sheets, cut-outs and media; :no_media -DGJ_SHADOW_NO_MEDIA; gj_shade:no_tangent_space -DGJ_NO_TANGENT_SPACE; :double_refraction -DGJ_DOUBLE_REFRACTION; :biaxial_pair also -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR"
 echo "NVIDIA: ptxas --maxrregcount (the host's -cl-nv-maxrregcount) for gj_shade ${nv_cap:-none}, gj_shadow_walk ${nv_cap_walk:-none};${spills:- no spills}"
-echo "occupancy: $(grep -vc '^ptxas' "$GPU_BUILD_DIR/builds.list") clang-15 builds ($(grep -c '^nvptx' "$GPU_BUILD_DIR/builds.list") PTX), $(grep -c '^ptxas' "$GPU_BUILD_DIR/builds.list") ptxas runs"
+echo "variants: sm_90 and gfx90a only (sm_80 and gfx1030: the default program's rows; the same back ends)"
+echo "occupancy: $(grep -vc '^ptxas' "$GPU_BUILD_DIR/builds.list") clang-15 builds ($(grep -c '^nvptx' "$GPU_BUILD_DIR/builds.list") PTX), $(grep -c '^ptxas' "$GPU_BUILD_DIR/builds.list") ptxas runs ($(cat "$GPU_BUILD_DIR/ptxas_reused.list" 2>/dev/null | wc -l) kernels' PTX identical to one assembled already)"
 [ -n "${OCC_NO_COMPILE_CHECK:-}" ] && exit 0
 # every kernel program of the project, test kernels included, must compile for the GPUs; those
 # that the table's builds compiled (same program, options and target) are not built again
