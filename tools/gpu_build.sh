@@ -55,12 +55,43 @@ gpu_build() {
 # gpu_kernels KEY: the kernels (entries) of PTX build KEY, one a line
 gpu_kernels() { sed -n 's/^\(\.visible \)\{0,1\}\.entry \([A-Za-z0-9_]*\).*/\2/p' "$GPU_BUILD_DIR/$1.ptx"; }
 
-# ptxas runs once per distinct kernel PTX: a kernel's PTX is the PTX build with every other
-# .entry block taken out (the header, its .const tables and any .func kept in place), and two
-# programs whose kernel comes out byte for byte the same (gj_shade under options that only
-# touch the shadow stage, say) share one ptxas run, whoever asks first: the occupancy table or
-# the compile check. ptxas then assembles exactly that text, the bytes the hash was taken of.
+# ptxas runs once per distinct kernel PTX: a kernel's PTX is the PTX build less the other
+# .entry blocks, the .func definitions and prototypes that the kernel does not call (directly
+# or through other functions: the shadow walk's gj_shadow_replay_step, say) and the comment
+# lines (// .globl NAME of the other kernels; ptxas reads no comment); the header's directives
+# and .const tables stay. Two programs whose kernel comes out byte for byte the same (gj_shade
+# and the other stages under options that only touch the shadow stage, say) share one ptxas
+# run, whoever asks first: the occupancy table or the compile check. ptxas then assembles
+# exactly that text, the bytes the hash was taken of.
 # Under $GPU_BUILD_DIR/k/: HASH.ptx, and per (arch, cap) HASH.ARCH.CAP.log and .ok or .fail.
+GPU_KERNEL_PTX_AWK='
+function block_name(line,   s) {   # ".entry NAME(", ".func  (.param ...) NAME(" or "... NAME"
+    s = line; sub(/[ \t]*\([ \t]*$/, "", s); sub(/^.*[ \t)]/, "", s); return s
+}
+{ L[NR] = $0 }
+END {
+    cur = ""
+    for (i = 1; i <= NR; i++) {
+        line = L[i]
+        if (cur == "" && line ~ /^(\.visible |\.weak |\.extern )?\.(entry|func)[ \t]/) {
+            cur = block_name(line); kind[cur] = (line ~ /\.entry/) ? "entry" : "func"
+            owner[i] = cur; continue
+        }
+        if (cur == "") continue
+        owner[i] = cur
+        if (line ~ /^[};]/) { cur = ""; continue }   # a body ends at "}", a prototype at ";"
+        m = split(line, w, /[^A-Za-z0-9_$]+/)
+        for (j = 1; j <= m; j++) if (w[j] != "") uses[cur SUBSEP w[j]] = 1
+    }
+    need[keep] = 1
+    for (more = 1; more; ) {
+        more = 0
+        for (f in kind) if (kind[f] == "func" && !(f in need))
+            for (g in need) if ((g SUBSEP f) in uses) { need[f] = 1; more = 1; break }
+    }
+    for (i = 1; i <= NR; i++)
+        if ((!(i in owner) || (owner[i] in need)) && L[i] !~ /^[ \t]*\/\//) print L[i]
+}'
 
 # gpu_kernel_ptx KEY KERNEL: the hash of KERNEL's PTX in build KEY (made on first use)
 gpu_kernel_ptx() {
@@ -68,12 +99,7 @@ gpu_kernel_ptx() {
     if [ -s "$d/$key.$kern.khash" ]; then cat "$d/$key.$kern.khash"; return 0; fi
     mkdir -p "$d/k"
     tmpf=$d/k/$key.$kern.$BASHPID.tmp
-    awk -v keep="$kern" '
-        /^(\.visible |\.weak )?\.entry [A-Za-z0-9_]+ *\(/ {
-            name = $0; sub(/^(\.visible |\.weak )?\.entry /, "", name); sub(/ *\(.*/, "", name)
-            inside = 1; skip = (name != keep) }
-        !skip { print }
-        inside && /^}/ { inside = 0; skip = 0 }' "$d/$key.ptx" >"$tmpf" || return 1
+    awk -v keep="$kern" "$GPU_KERNEL_PTX_AWK" "$d/$key.ptx" >"$tmpf" || return 1
     h=$(sha1sum <"$tmpf" | cut -c1-20)
     mv "$tmpf" "$d/k/$h.ptx"   # the same bytes, whoever writes it last
     echo "$h" >"$tmpf" && mv "$tmpf" "$d/$key.$kern.khash"

@@ -24,7 +24,7 @@
 #     (the first for sm_90, gfx90a and gfx1030 there too, the others for sm_90 and gfx90a);
 #   - no ptxas run on a kernel whose PTX ptxas has assembled for sm_90 already
 #     (tools/gpu_build.sh: a kernel's PTX is its .entry with the PTX file's header, tables and
-#     functions; one ptxas run per distinct such text): the table's runs (gj_shade and the walk
+#     the functions it calls; one ptxas run per distinct such text): the table's runs (gj_shade and the walk
 #     under the host's register caps, the default program's every kernel), or another program's
 #     here with that kernel byte for byte the same (gj_shade under options that only touch the
 #     shadow stage, the unchanged stages of every variant). Every program is still compiled by
