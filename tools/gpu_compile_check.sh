@@ -91,13 +91,16 @@ compile() {   # index program options target
         # gpu_kernel_ptx) ptxas has not assembled for sm_90 already: in the table's runs (under
         # the host's register caps), or for another program here with that kernel byte for
         # byte the same (gpu_ptxas: one run per distinct PTX, whoever comes first)
-        local all rest ran
+        local all rest ran=""
         all=$(gpu_kernels "$key" | paste -sd,)
         rest=$(for k in ${all//,/ }; do gpu_kernel_assembled "$key" $arch "$k" || echo "$k"; done | paste -sd,)
         [ -n "$rest" ] && { log=$(gpu_ptxas "$ptxas" "$key" $arch "" "$rest"); rc=$?; }
-        ran=$(paste -sd, "$log.ran" 2>/dev/null)
-        if [ "$ran" != "$all" ]; then
-            local note="ptxas here of ${ran:-none}, the other kernels' PTX assembled already"
+        [ -n "$rest" ] && ran=$(paste -sd, "$log.ran" 2>/dev/null)
+        # the kernels not assembled here: their PTX assembled already (counted for the summary)
+        comm -23 <(tr ',' '\n' <<<"$all" | sort) <(tr ',' '\n' <<<"${ran:-}" | sort) | grep -c . >"$tmp/$i.$target.skipped"
+        if [ -z "${ran:-}" ]; then [ -n "$how" ] || how=" (every kernel's PTX assembled already)"
+        elif [ "$ran" != "$all" ]; then
+            local note="ptxas here of $ran only, the other kernels' PTX assembled already"
             if [ -n "$how" ]; then how="${how%)}; $note)"; else how=" ($note)"; fi
         fi
     fi
@@ -124,5 +127,6 @@ reused=$(grep -c "^ok.*(built by the occupancy table's run)" "$tmp/report")
 work=$(tail -n +$((built_before + 1)) "$GPU_BUILD_DIR/builds.list")
 echo "gpu compile check: $((total - fails)) of $total program builds compile for sm_90, gfx90a and gfx1030" \
     "($reused of them built by the occupancy table's run; here $(grep -vc '^ptxas' <<<"$work") clang-15 builds," \
-    "$(grep -c '^ptxas' <<<"$work") ptxas runs on $(ls "$GPU_BUILD_DIR"/k/*.ptx 2>/dev/null | wc -l) distinct kernels' PTX in all)"
+    "$(grep -c '^ptxas' <<<"$work") ptxas runs; $(cat "$tmp"/*.skipped 2>/dev/null | awk '{ n += $1 } END { print n + 0 }') kernels'" \
+    "PTX assembled already, by the table or for another program: $(ls "$GPU_BUILD_DIR"/k/*.ptx 2>/dev/null | wc -l) distinct kernel PTX in all)"
 [ "$fails" -eq 0 ]

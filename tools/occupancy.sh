@@ -187,7 +187,7 @@ echo "default: the program of a scene without sheets, cut-outs or media ($(echo 
 echo "  gj_shadow_walk: sheets, cut-outs and media; :no_media -DGJ_SHADOW_NO_MEDIA; gj_shade:no_tangent_space -DGJ_NO_TANGENT_SPACE; :double_refraction -DGJ_DOUBLE_REFRACTION; :biaxial_pair also -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR"
 echo "NVIDIA: ptxas --maxrregcount (the host's -cl-nv-maxrregcount) for gj_shade ${nv_cap:-none}, gj_shadow_walk ${nv_cap_walk:-none};${spills:- no spills}"
 echo "variants: sm_90 and gfx90a only (sm_80 and gfx1030: the default program's rows; the same back ends)"
-echo "occupancy: $(grep -vc '^ptxas' "$GPU_BUILD_DIR/builds.list") clang-15 builds ($(grep -c '^nvptx' "$GPU_BUILD_DIR/builds.list") PTX), $(grep -c '^ptxas' "$GPU_BUILD_DIR/builds.list") ptxas runs ($(cat "$GPU_BUILD_DIR/ptxas_reused.list" 2>/dev/null | wc -l) kernels' PTX identical to one assembled already)"
+echo "occupancy: $(grep -vc '^ptxas' "$GPU_BUILD_DIR/builds.list") clang-15 builds ($(grep -c '^nvptx' "$GPU_BUILD_DIR/builds.list") PTX), $(grep -c '^ptxas' "$GPU_BUILD_DIR/builds.list") ptxas runs"
 [ -n "${OCC_NO_COMPILE_CHECK:-}" ] && exit 0
 # every kernel program of the project, test kernels included, must compile for the GPUs; those
 # that the table's builds compiled (same program, options and target) are not built again
