@@ -137,8 +137,6 @@ gpu_ptxas() {
                     : >"$r.ok"; else : >"$r.fail"; fi
                 echo "ptxas $arch $k $h ${cap:+--maxrregcount $cap} ($key)" >>"$d/builds.list"
                 echo "$k" >>"$log.ran"
-            else
-                echo "$arch $k $h ${cap:+--maxrregcount $cap} ($key)" >>"$d/ptxas_reused.list"
             fi
         ) 9>"$r.lock"
         cat "$r.log" >>"$log"
