@@ -38,6 +38,27 @@ GJ_INLINE int gj_shade_medium_top(const gj_shade_path *pt)
     return pt->med_depth > 0 ? gj_get_med_stack(pt->ps, pt->med_depth - 1) : -1;
 }
 
+/* A medium whose segment matrix (optics/media.h gj_medium_segment) is the transverse projector
+ * P(w) alone: of kind PRINCIPAL, one index on all three axes (the same dispersion model and
+ * coefficients, so every n_k - n_0 is exactly 0), lossless (kappa_k = 0), without optical
+ * activity and circular dichroism. Gamma's anisotropic part is then zero, the common phase is
+ * dropped, and gj_medium_segment's closed form returns P exactly, so the segment is P(w) with
+ * its KHR attenuation (gj_medium_amplitude) and no GJM: the glass of a KHR_materials_volume
+ * mesh. On PoCL the general closed form is ~3000 instructions a segment (13% of gj_shade's on
+ * bench/make_glass_metal_scenes.py's glass_metal, callgrind) and its 17 KB of code a seventh
+ * of the stage's instruction-cache misses. */
+GJ_INLINE int gj_shade_medium_plain(__global const gj_medium_desc *md)
+{
+    if (md->kind != GJ_MEDIUM_PRINCIPAL || md->rot_power != 0.0f || md->circ_dichroism != 0.0f) return 0;
+    if (md->kappa[0] != 0.0f || md->kappa[1] != 0.0f || md->kappa[2] != 0.0f) return 0;
+    for (int k = 1; k < 3; k++) {
+        if (md->model[k] != md->model[0]) return 0;
+        for (int j = 0; j < 6; j++)
+            if (md->coef[k][j] != md->coef[0][j]) return 0;
+    }
+    return 1;
+}
+
 /* The segment just traced crossed the medium on top of the path's stack. A scattering
  * medium samples a free flight (pdf sigma_s exp(-sigma_s t), media/scatter.h): when it ends
  * before the hit, the segment stops there and the distance is returned (the caller makes
@@ -61,7 +82,16 @@ GJ_FORCE_INLINE float gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_
     }
 #endif
 #ifndef GJ_NO_POLARIZATION
-    gj_T_mul(pt->ps, pt->flags, gj_medium_transfer(mo, sd->media, -pt->dir, lambda, len, 0));
+    cmat3 X;
+    __global const gj_medium_desc *md = &sd->media[mo->medium];
+    if (gj_shade_medium_plain(md)) {
+        float a = gj_medium_amplitude(mo, md, lambda, len, 0);
+        X = cm3_projector(-pt->dir);
+        if (a != 1.0f) X = cm3_scale(X, a);
+    } else {
+        X = gj_medium_transfer(mo, sd->media, -pt->dir, lambda, len, 0);
+    }
+    gj_T_mul(pt->ps, pt->flags, X);
     pt->flags &= ~GJ_PATH_T_IDENTITY;
 #else
     gj_set_w(pt->ps, gj_get_w(pt->ps) * gj_medium_transfer_scalar(mo, sd->media, lambda, len, 0));
