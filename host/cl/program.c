@@ -343,18 +343,19 @@ int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, 
     gj_cl_quirk_options(cl, quirks, sizeof quirks);
     snprintf(opts, sizeof opts, "-cl-std=CL1.2 %s%s%s", quirks, quirks[0] ? " " : "", options ? options : "");
 
-    key128 key = {0xcbf29ce484222325ULL, 0x84222325cbf29ce4ULL};
-    hash_bytes(&key, cl->platform_name, strlen(cl->platform_name));
-    hash_bytes(&key, cl->device_name, strlen(cl->device_name));
-    hash_bytes(&key, cl->driver_version, strlen(cl->driver_version));
-    hash_bytes(&key, cl->device_version, strlen(cl->device_version));
-    hash_bytes(&key, opts, strlen(opts));
-    hash_bytes(&key, src.p, src.n);
-
     int use_cache = !cl->settings.no_cache && !(flags & GJ_BUILD_NO_CACHE) && gj_cl_binary_cache_applies(cl);
     char dir[4096], file[4200];
     file[0] = 0;
     if (use_cache && cache_dir(cl->settings.cache_dir, dir, sizeof dir) == 0) {
+        /* the key only where the cache is used: hashing the flattened source is most of a
+         * short render's host instructions (callgrind) */
+        key128 key = {0xcbf29ce484222325ULL, 0x84222325cbf29ce4ULL};
+        hash_bytes(&key, cl->platform_name, strlen(cl->platform_name));
+        hash_bytes(&key, cl->device_name, strlen(cl->device_name));
+        hash_bytes(&key, cl->driver_version, strlen(cl->driver_version));
+        hash_bytes(&key, cl->device_version, strlen(cl->device_version));
+        hash_bytes(&key, opts, strlen(opts));
+        hash_bytes(&key, src.p, src.n);
         snprintf(file, sizeof file, "%s/%016llx%016llx.clbin", dir, (unsigned long long)key.a,
                  (unsigned long long)key.b);
         cl_program prog = load_cached(cl, file, opts);
