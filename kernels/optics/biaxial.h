@@ -618,16 +618,20 @@ GJ_INLINE gj_biaxial_waves gj_biaxial_refract(real n1, real3 d, real3 N, gj_biax
         kr = kt + qr * nu;
         ki = qi * nu;
         ok = (ok || (sh == je && qi > R(1e-3))) && gj_bx_null_field(x, kr, ki, &er, &ei);
-        gj_bx_mode *m = je ? &w.m1 : &w.m0;
-        m->k = kr;
-        m->e = er;
-        m->d = er;
-        m->ray = normalize(kt);
-        m->flux = zero;
+        /* the mode written by branch, not through a selected pointer (which kept both modes in
+         * memory on GPUs) */
+        gj_bx_mode m = je ? w.m1 : w.m0;
+        m.k = kr;
+        m.e = er;
+        m.d = er;
+        m.ray = normalize(kt);
+        m.flux = zero;
         if (je) {
+            w.m1 = m;
             k1i = ki;
             e1i = ei;
         } else {
+            w.m0 = m;
             k0i = ki;
             e0i = ei;
         }
@@ -693,27 +697,29 @@ GJ_INLINE gj_biaxial_exit gj_biaxial_leave(real3 kt, int mode, real3 N, gj_biaxi
         real3 kr, ki, er, ei;
         int ev = gj_biaxial_evanescent(x, kt, -N, qa, qb, &kr, &ki, &er, &ei);
         int je = e.r0.ok ? 1 : 0;
-        gj_bx_mode *m = je ? &e.r1 : &e.r0;
+        gj_bx_mode m = je ? e.r1 : e.r0;   /* (a copy, written back: no selected pointer, as in refract) */
         if (ev) {
             gj_ux_c4 ce = gj_ux_tangential_c(t1, t2, kr, ki, er, ei);
             ce.re = -ce.re;
             ce.im = -ce.im;
             if (je) c1 = ce;
             else c0 = ce;
-            m->k = kr;
-            m->e = er;
-            m->flux = R(0.0);
+            m.k = kr;
+            m.e = er;
+            m.flux = R(0.0);
             e.valid = 1;
         } else {
             /* the sheet crosses the line twice with the energy along -N at one of the two
              * roots: that one, polished by Newton */
             gj_bx_mode ma = gj_bx_solve(x, kt, -N, je, kr.x, 1, 0), mb = gj_bx_solve(x, kt, -N, je, kr.y, 1, 0);
-            *m = gj_bx_flux_orthogonal(rp, ma.ok ? ma : mb, -N);
-            e.valid = m->ok;
-            gj_ux_c4 cm = gj_ux_c4_real(-gj_ux_tangential(t1, t2, m->k, m->e));
+            m = gj_bx_flux_orthogonal(rp, ma.ok ? ma : mb, -N);
+            e.valid = m.ok;
+            gj_ux_c4 cm = gj_ux_c4_real(-gj_ux_tangential(t1, t2, m.k, m.e));
             if (je) c1 = cm;
             else c0 = cm;
         }
+        if (je) e.r1 = m;
+        else e.r0 = m;
     }
     gj_ux_c4 b = gj_ux_c4_real(gj_ux_tangential(t1, t2, e.mi.k, e.mi.e));
     int solved;
@@ -751,49 +757,81 @@ GJ_INLINE int gj_bx_mode_c(gj_biaxial x, real3 kt, real3 nu, int j, gj_bx_mode *
 }
 
 /* Two biaxial crystals in contact (optics/uniaxial.h gj_uniaxial_pair_solve, its struct: "o" mode
- * 0, "e" mode 1): mode `mode` of xa, tangential kt, energy along N (into xb). */
+ * 0, "e" mode 1, and its pieces: gj_ux_pair_in, gj_ux_pair_side): mode `mode` of xa, tangential
+ * kt, energy along N (into xb). The incident mode (ok: it propagates). */
+GJ_INLINE gj_ux_pair_in gj_biaxial_pair_incident(real3 kt, int mode, real3 N, real3 t1, real3 t2, gj_biaxial x)
+{
+    gj_ux_pair_in in;
+    gj_bx_mode mi;
+    real3 ki, ei;
+    in.ok = gj_bx_mode_c(x, kt, N, mode, &mi, &ki, &ei) == 1;
+    in.k = mi.k;
+    in.e = mi.e;
+    in.flux = mi.flux;
+    in.b = gj_ux_c4_real(gj_ux_tangential(t1, t2, mi.k, mi.e));
+    return in;
+}
+
+/* One side's two modes (refl: xa's reflected ones along -N; else xb's transmitted ones along N),
+ * made flux-orthogonal where both propagate; ok: both were found (propagating or evanescent). */
+GJ_INLINE gj_ux_pair_side gj_biaxial_pair_side(real3 kt, real3 N, int refl, real3 t1, real3 t2, gj_biaxial x)
+{
+    gj_ux_pair_side p;
+    gj_bx_mode m0, m1;
+    real3 ki0, ei0, ki1, ei1;
+    real3 nu = refl ? -N : N;
+    int a0 = gj_bx_mode_c(x, kt, nu, 0, &m0, &ki0, &ei0), a1 = gj_bx_mode_c(x, kt, nu, 1, &m1, &ki1, &ei1);
+    if (a0 == 1 && a1 == 1) m1 = gj_bx_flux_orthogonal(m0, m1, nu);
+    p.c0 = gj_ux_tangential_c(t1, t2, m0.k, ki0, m0.e, ei0);
+    p.c1 = gj_ux_tangential_c(t1, t2, m1.k, ki1, m1.e, ei1);
+    if (refl) {
+        p.c0.re = -p.c0.re;
+        p.c0.im = -p.c0.im;
+        p.c1.re = -p.c1.re;
+        p.c1.im = -p.c1.im;
+    }
+    p.k0 = m0.k;
+    p.k1 = m1.k;
+    p.e0 = m0.e;
+    p.e1 = m1.e;
+    p.prop0 = a0 == 1;
+    p.prop1 = a1 == 1;
+    p.flux0 = a0 == 1 ? m0.flux : R(0.0);
+    p.flux1 = a1 == 1 ? m1.flux : R(0.0);
+    p.ok = a0 >= 0 && a1 >= 0;
+    return p;
+}
+
 GJ_INLINE gj_uniaxial_pair gj_biaxial_pair_solve(real3 kt, int mode, real3 N, gj_biaxial xa, gj_biaxial xb)
 {
-    gj_uniaxial_pair p;
-    gj_bx_mode mi, r0, r1, t0, t1;
-    real3 kri, eri, k0i, e0i, k1i, e1i, l0i, f0i, l1i, f1i;
-    int vi = gj_bx_mode_c(xa, kt, N, mode, &mi, &kri, &eri);
-    int a0 = gj_bx_mode_c(xa, kt, -N, 0, &r0, &k0i, &e0i), a1 = gj_bx_mode_c(xa, kt, -N, 1, &r1, &k1i, &e1i);
-    int b0 = gj_bx_mode_c(xb, kt, N, 0, &t0, &l0i, &f0i), b1 = gj_bx_mode_c(xb, kt, N, 1, &t1, &l1i, &f1i);
-    if (a0 == 1 && a1 == 1) r1 = gj_bx_flux_orthogonal(r0, r1, -N);
-    if (b0 == 1 && b1 == 1) t1 = gj_bx_flux_orthogonal(t0, t1, N);
-    real3 sx = cross(kt, N);
-    real3 t1v = dot(sx, sx) > R(1e-12) ? normalize(sx) : gj_ux_perp(N), t2v = cross(N, t1v);
-    gj_ux_c4 co = gj_ux_tangential_c(t1v, t2v, r0.k, k0i, r0.e, e0i), ce = gj_ux_tangential_c(t1v, t2v, r1.k, k1i, r1.e, e1i);
-    co.re = -co.re;
-    co.im = -co.im;
-    ce.re = -ce.re;
-    ce.im = -ce.im;
-    gj_ux_c4 cto = gj_ux_tangential_c(t1v, t2v, t0.k, l0i, t0.e, f0i), cte = gj_ux_tangential_c(t1v, t2v, t1.k, l1i, t1.e, f1i);
-    gj_ux_c4 b = gj_ux_c4_real(gj_ux_tangential(t1v, t2v, mi.k, mi.e));
-    gj_ux_x4 a = gj_cramer4c(co, ce, cto, cte, b,
-                             gj_det4c_inv(co, ce, cto, cte, vi == 1 && a0 >= 0 && a1 >= 0 && b0 >= 0 && b1 >= 0, &p.valid));
-    p.r_o = a.x0;
-    p.r_e = a.x1;
-    p.t_o = a.x2;
-    p.t_e = a.x3;
-    p.k_i = mi.k;
-    p.e_i = mi.e;
-    p.k_ro = r0.k;
-    p.k_re = r1.k;
-    p.e_ro = r0.e;
-    p.e_re = r1.e;
-    p.k_to = t0.k;
-    p.k_te = t1.k;
-    p.e_to = t0.e;
-    p.e_te = t1.e;
-    p.flux_i = mi.flux;
-    p.flux_ro = a0 == 1 ? r0.flux : R(0.0);
-    p.flux_re = a1 == 1 ? r1.flux : R(0.0);
-    p.flux_to = b0 == 1 ? t0.flux : R(0.0);
-    p.flux_te = b1 == 1 ? t1.flux : R(0.0);
-    p.tir = b0 != 1 && b1 != 1;
-    return p;
+    gj_uniaxial_pair x;
+    real3 t1, t2;
+    gj_ux_pair_axes(kt, N, &t1, &t2);
+    gj_ux_pair_in in = gj_biaxial_pair_incident(kt, mode, N, t1, t2, xa);
+    gj_ux_pair_side r = gj_biaxial_pair_side(kt, N, 1, t1, t2, xa);
+    gj_ux_pair_side t = gj_biaxial_pair_side(kt, N, 0, t1, t2, xb);
+    cplx inv = gj_det_inv(gj_ux_pair_det(r, t), in.ok && r.ok && t.ok, &x.valid);
+    x.r_o = gj_ux_pair_unknown(r, t, in.b, 0, inv);
+    x.r_e = gj_ux_pair_unknown(r, t, in.b, 1, inv);
+    x.t_o = gj_ux_pair_unknown(r, t, in.b, 2, inv);
+    x.t_e = gj_ux_pair_unknown(r, t, in.b, 3, inv);
+    x.k_i = in.k;
+    x.e_i = in.e;
+    x.k_ro = r.k0;
+    x.k_re = r.k1;
+    x.e_ro = r.e0;
+    x.e_re = r.e1;
+    x.k_to = t.k0;
+    x.k_te = t.k1;
+    x.e_to = t.e0;
+    x.e_te = t.e1;
+    x.flux_i = in.flux;
+    x.flux_ro = r.flux0;
+    x.flux_re = r.flux1;
+    x.flux_to = t.flux0;
+    x.flux_te = t.flux1;
+    x.tir = !t.prop0 && !t.prop1;
+    return x;
 }
 
 #endif

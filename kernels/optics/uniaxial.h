@@ -182,11 +182,15 @@ GJ_INLINE cplx gj_det4c(gj_ux_c4 a, gj_ux_c4 b, gj_ux_c4 c, gj_ux_c4 d)
 
 /* The complex Cramer's rule (as gj_cramer4): inv = 1 / det [a b c d], 0 unless ok and the system
  * is regular (*solved says which). */
-GJ_INLINE cplx gj_det4c_inv(gj_ux_c4 a, gj_ux_c4 b, gj_ux_c4 c, gj_ux_c4 d, int ok, int *solved)
+GJ_INLINE cplx gj_det_inv(cplx det, int ok, int *solved)
 {
-    cplx det = gj_det4c(a, b, c, d);
     *solved = ok && cx_abs2(det) > R(0.0);
     return *solved ? cx_div(cx_one(), det) : cx(R(0.0), R(0.0));
+}
+
+GJ_INLINE cplx gj_det4c_inv(gj_ux_c4 a, gj_ux_c4 b, gj_ux_c4 c, gj_ux_c4 d, int ok, int *solved)
+{
+    return gj_det_inv(gj_det4c(a, b, c, d), ok, solved);
 }
 
 typedef struct gj_ux_x4 { cplx x0, x1, x2, x3; } gj_ux_x4;
@@ -437,36 +441,114 @@ typedef struct gj_uniaxial_pair {
     int tir;                           /* both transmitted modes evanescent */
 } gj_uniaxial_pair;
 
+/* The pair's system in pieces, solved in stages (render/birefringent_boundary.h's
+ * gj_crystal_between solves it once per side for both incident modes and keeps only the
+ * unknown it needs: fewer values live at once, GPU registers). The tangential axes t1 = s
+ * (normalize(kt x N)), t2 = N x s. */
+GJ_INLINE void gj_ux_pair_axes(real3 kt, real3 N, real3 *t1, real3 *t2)
+{
+    real3 sx = cross(kt, N);
+    *t1 = dot(sx, sx) > R(1e-12) ? normalize(sx) : gj_ux_perp(N);
+    *t2 = cross(N, *t1);
+}
+
+/* The incident mode: wave vector, unit field, normal flux along N, its column b (the system's
+ * right-hand side), ok: it propagates. */
+typedef struct gj_ux_pair_in {
+    real3 k, e;
+    real flux;
+    gj_ux_c4 b;
+    int ok;
+} gj_ux_pair_in;
+
+/* One side's two modes leaving the boundary: refl, the incident crystal's reflected modes
+ * (energy along -N, columns -c_ro, -c_re); else the other crystal's transmitted ones (along N,
+ * c_to, c_te). Fluxes 0 for an evanescent mode (prop0, prop1: which propagate); ok: both were
+ * found (uniaxial: always). */
+typedef struct gj_ux_pair_side {
+    real3 k0, k1, e0, e1;   /* (of an evanescent mode the real parts) */
+    real flux0, flux1;
+    gj_ux_c4 c0, c1;
+    int prop0, prop1, ok;
+} gj_ux_pair_side;
+
+GJ_INLINE gj_ux_pair_in gj_uniaxial_pair_incident(real3 kt, int mode, real3 N, real3 t1, real3 t2, real3 c, real n_o,
+                                                  real n_e)
+{
+    gj_ux_pair_in in;
+    real3 ki, ei;
+    in.ok = gj_uniaxial_mode_c(kt, N, c, n_o, n_e, mode, &in.k, &ki, &in.e, &ei);
+    in.b = gj_ux_c4_real(gj_ux_tangential(t1, t2, in.k, in.e));
+    in.flux = gj_ux_flux(in.k, in.e, N);
+    return in;
+}
+
+GJ_INLINE gj_ux_pair_side gj_uniaxial_pair_side(real3 kt, real3 N, int refl, real3 t1, real3 t2, real3 c, real n_o,
+                                                real n_e)
+{
+    gj_ux_pair_side p;
+    real3 ki0, ki1, ei0, ei1;
+    real3 nu = refl ? -N : N;
+    p.prop0 = gj_uniaxial_mode_c(kt, nu, c, n_o, n_e, 0, &p.k0, &ki0, &p.e0, &ei0);
+    p.prop1 = gj_uniaxial_mode_c(kt, nu, c, n_o, n_e, 1, &p.k1, &ki1, &p.e1, &ei1);
+    p.c0 = gj_ux_tangential_c(t1, t2, p.k0, ki0, p.e0, ei0);
+    p.c1 = gj_ux_tangential_c(t1, t2, p.k1, ki1, p.e1, ei1);
+    if (refl) {
+        p.c0.re = -p.c0.re;
+        p.c0.im = -p.c0.im;
+        p.c1.re = -p.c1.re;
+        p.c1.im = -p.c1.im;
+        p.flux0 = p.prop0 ? -gj_ux_flux(p.k0, p.e0, N) : R(0.0);   /* an evanescent mode carries none */
+        p.flux1 = p.prop1 ? -gj_ux_flux(p.k1, p.e1, N) : R(0.0);
+    } else {
+        p.flux0 = p.prop0 ? gj_ux_flux(p.k0, p.e0, N) : R(0.0);
+        p.flux1 = p.prop1 ? gj_ux_flux(p.k1, p.e1, N) : R(0.0);
+    }
+    p.ok = 1;
+    return p;
+}
+
+/* The pair system's determinant det [-c_ro, -c_re, c_to, c_te] (r: the reflected side, t: the
+ * transmitted one). */
+GJ_INLINE cplx gj_ux_pair_det(gj_ux_pair_side r, gj_ux_pair_side t) { return gj_det4c(r.c0, r.c1, t.c0, t.c1); }
+
+/* Unknown w (0: r_o, 1: r_e, 2: t_o, 3: t_e) of the pair's system for the incident column b,
+ * by Cramer's rule (gj_cramer4c's x_w; inv from gj_det_inv). */
+GJ_INLINE cplx gj_ux_pair_unknown(gj_ux_pair_side r, gj_ux_pair_side t, gj_ux_c4 b, int w, cplx inv)
+{
+    return cx_mul(gj_det4c(w == 0 ? b : r.c0, w == 1 ? b : r.c1, w == 2 ? b : t.c0, w == 3 ? b : t.c1), inv);
+}
+
 GJ_INLINE gj_uniaxial_pair gj_uniaxial_pair_solve(real3 kt, int mode, real3 N, real3 ca, real n_oa, real n_ea, real3 cb,
                                                   real n_ob, real n_eb)
 {
     gj_uniaxial_pair x;
-    real3 kii, eii, koi, kei, eoi, eei, toi, tei, tooi, teei;
-    x.valid = gj_uniaxial_mode_c(kt, N, ca, n_oa, n_ea, mode, &x.k_i, &kii, &x.e_i, &eii);
-    int ro = gj_uniaxial_mode_c(kt, -N, ca, n_oa, n_ea, 0, &x.k_ro, &koi, &x.e_ro, &eoi);
-    int re = gj_uniaxial_mode_c(kt, -N, ca, n_oa, n_ea, 1, &x.k_re, &kei, &x.e_re, &eei);
-    int to = gj_uniaxial_mode_c(kt, N, cb, n_ob, n_eb, 0, &x.k_to, &toi, &x.e_to, &tooi);
-    int te = gj_uniaxial_mode_c(kt, N, cb, n_ob, n_eb, 1, &x.k_te, &tei, &x.e_te, &teei);
-    real3 sx = cross(kt, N);
-    real3 t1 = dot(sx, sx) > R(1e-12) ? normalize(sx) : gj_ux_perp(N), t2 = cross(N, t1);
-    gj_ux_c4 co = gj_ux_tangential_c(t1, t2, x.k_ro, koi, x.e_ro, eoi), ce = gj_ux_tangential_c(t1, t2, x.k_re, kei, x.e_re, eei);
-    co.re = -co.re;
-    co.im = -co.im;
-    ce.re = -ce.re;
-    ce.im = -ce.im;
-    gj_ux_c4 cto = gj_ux_tangential_c(t1, t2, x.k_to, toi, x.e_to, tooi), cte = gj_ux_tangential_c(t1, t2, x.k_te, tei, x.e_te, teei);
-    gj_ux_c4 b = gj_ux_c4_real(gj_ux_tangential(t1, t2, x.k_i, x.e_i));
-    gj_ux_x4 a = gj_cramer4c(co, ce, cto, cte, b, gj_det4c_inv(co, ce, cto, cte, x.valid, &x.valid));
-    x.r_o = a.x0;
-    x.r_e = a.x1;
-    x.t_o = a.x2;
-    x.t_e = a.x3;
-    x.flux_i = gj_ux_flux(x.k_i, x.e_i, N);
-    x.flux_ro = ro ? -gj_ux_flux(x.k_ro, x.e_ro, N) : R(0.0);
-    x.flux_re = re ? -gj_ux_flux(x.k_re, x.e_re, N) : R(0.0);
-    x.flux_to = to ? gj_ux_flux(x.k_to, x.e_to, N) : R(0.0);
-    x.flux_te = te ? gj_ux_flux(x.k_te, x.e_te, N) : R(0.0);
-    x.tir = !to && !te;
+    real3 t1, t2;
+    gj_ux_pair_axes(kt, N, &t1, &t2);
+    gj_ux_pair_in in = gj_uniaxial_pair_incident(kt, mode, N, t1, t2, ca, n_oa, n_ea);
+    gj_ux_pair_side r = gj_uniaxial_pair_side(kt, N, 1, t1, t2, ca, n_oa, n_ea);
+    gj_ux_pair_side t = gj_uniaxial_pair_side(kt, N, 0, t1, t2, cb, n_ob, n_eb);
+    cplx inv = gj_det_inv(gj_ux_pair_det(r, t), in.ok, &x.valid);
+    x.r_o = gj_ux_pair_unknown(r, t, in.b, 0, inv);
+    x.r_e = gj_ux_pair_unknown(r, t, in.b, 1, inv);
+    x.t_o = gj_ux_pair_unknown(r, t, in.b, 2, inv);
+    x.t_e = gj_ux_pair_unknown(r, t, in.b, 3, inv);
+    x.k_i = in.k;
+    x.e_i = in.e;
+    x.k_ro = r.k0;
+    x.k_re = r.k1;
+    x.e_ro = r.e0;
+    x.e_re = r.e1;
+    x.k_to = t.k0;
+    x.k_te = t.k1;
+    x.e_to = t.e0;
+    x.e_te = t.e1;
+    x.flux_i = in.flux;
+    x.flux_ro = r.flux0;
+    x.flux_re = r.flux1;
+    x.flux_to = t.flux0;
+    x.flux_te = t.flux1;
+    x.tir = !t.prop0 && !t.prop1;
     return x;
 }
 

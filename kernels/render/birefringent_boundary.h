@@ -55,28 +55,52 @@ GJ_INLINE int gj_crystal_choose(float a0, float a1, float a2, float u, float *we
     return k;
 }
 
-/* One candidate event: its Jones matrix, the camera path's next direction, its choice weight. */
+/* One candidate event of rank one (a reflection inside, the events of two crystals in contact):
+ * its Jones matrix in factors, J = c u v^T (v: the light's field arriving, u: the field leaving
+ * toward the camera), 8 floats, not J's 18: the choice among the events keeps every candidate
+ * live (GPU registers); the camera path's next direction, the wave vector of the light's mode
+ * inside, the event's choice weight. gj_crystal_event_J builds J. */
 typedef struct gj_crystal_event {
-    cmat3 J;
-    float3 dir, k;   /* k: the wave vector of the light's mode inside (exit, reflection) */
+    float3 u, v;
+    cplx c;
+    float3 dir, k;
     float a;
 } gj_crystal_event;
 
+GJ_INLINE cmat3 gj_crystal_event_J(gj_crystal_event ev) { return cm3_cscale(cm3_outer_real(ev.u, ev.v), ev.c); }
+
+/* The light leaving the crystal toward the camera: J = c_s s v^T + c_p p v^T (v: the mode's
+ * field, s and p outside), in factors as gj_crystal_event. */
+typedef struct gj_crystal_exit_ev {
+    float3 s, p, v;
+    cplx cs, cp;
+    float3 dir, k;
+    float a;
+} gj_crystal_exit_ev;
+
+GJ_INLINE cmat3 gj_crystal_exit_J(gj_crystal_exit_ev ev)
+{
+    return cm3_add(cm3_cscale(cm3_outer_real(ev.s, ev.v), ev.cs), cm3_cscale(cm3_outer_real(ev.p, ev.v), ev.cp));
+}
+
 /* The light leaving the crystal in mode m toward the camera (tangential wave vector kt outside,
  * n: the normal on the outside): J from the mode's field to the transmitted s, p field. */
-GJ_INLINE gj_crystal_event gj_crystal_exit_event(float3 kt, int m, float3 n, float n1, gj_crystal x, int has_T,
-                                                 const cmat3 *T)
+GJ_INLINE gj_crystal_exit_ev gj_crystal_exit_event(float3 kt, int m, float3 n, float n1, gj_crystal x, int has_T,
+                                                   const cmat3 *T)
 {
-    gj_crystal_event ev;
+    gj_crystal_exit_ev ev;
     gj_uniaxial_exit e = gj_crystal_leave(kt, m, n, x, n1);
     float f = e.valid && !e.tir && e.flux_i > 0.0f
                   ? sqrt(e.flux_t / e.flux_i * n1 * n1 / gj_crystal_n2(x, e.k_i, m))
                   : 0.0f;
-    cplx fs = cx_scale(e.t_s, f), fp = cx_scale(e.t_p, f);
-    ev.J = cm3_add(cm3_cscale(cm3_outer_real(e.s, e.e_i), fs), cm3_cscale(cm3_outer_real(e.p_t, e.e_i), fp));
+    ev.s = e.s;
+    ev.p = e.p_t;
+    ev.v = e.e_i;
+    ev.cs = cx_scale(e.t_s, f);
+    ev.cp = cx_scale(e.t_p, f);
     ev.dir = -gj_uniaxial_ray(e.k_i, e.e_i);
     ev.k = e.k_i;
-    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, ev.J) : 0.0f;
+    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, gj_crystal_exit_J(ev)) : 0.0f;
     return ev;
 }
 
@@ -92,10 +116,12 @@ GJ_INLINE gj_crystal_event gj_crystal_reflect_event(float3 kt, int mi, int m, fl
     float fr = m ? e.flux_re : e.flux_ro;
     float Ni = gj_crystal_n2(x, e.k_i, mi);
     float f = e.valid && e.flux_i > 0.0f ? sqrt(fr / e.flux_i * Nm / Ni) : 0.0f;
-    ev.J = cm3_cscale(cm3_outer_real(em, e.e_i), cx_scale(rm, f));
+    ev.u = em;
+    ev.v = e.e_i;
+    ev.c = cx_scale(rm, f);
     ev.dir = -gj_uniaxial_ray(e.k_i, e.e_i);
     ev.k = e.k_i;
-    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, ev.J) : 0.0f;
+    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, gj_crystal_event_J(ev)) : 0.0f;
     return ev;
 }
 
@@ -117,8 +143,8 @@ GJ_INLINE int gj_crystal_from_outside(float3 dir, float3 n, float n1, gj_crystal
     float ar = gj_crystal_event_weight(has_T, T, Jr);
     /* the light leaving the crystal in mode o or e toward the camera (along -dir) */
     float3 kt = -n1 * (dir - dot(dir, n) * n);
-    gj_crystal_event eo = gj_crystal_exit_event(kt, 0, n, n1, x, has_T, T);
-    gj_crystal_event ee = gj_crystal_exit_event(kt, 1, n, n1, x, has_T, T);
+    gj_crystal_exit_ev eo = gj_crystal_exit_event(kt, 0, n, n1, x, has_T, T);
+    gj_crystal_exit_ev ee = gj_crystal_exit_event(kt, 1, n, n1, x, has_T, T);
     int k = gj_crystal_choose(ar, eo.a, ee.a, u, weight);
     if (k < 0) return -1;
     if (k == 0) {
@@ -128,7 +154,7 @@ GJ_INLINE int gj_crystal_from_outside(float3 dir, float3 n, float n1, gj_crystal
     }
     *mode = k - 1;
     *wi = k == 1 ? eo.dir : ee.dir;
-    *J = k == 1 ? eo.J : ee.J;
+    *J = gj_crystal_exit_J(k == 1 ? eo : ee);
     *alt = gj_crystal_ray_alt(x, *mode, -*wi, k == 1 ? eo.k : ee.k);
     return 1;
 }
@@ -146,21 +172,26 @@ GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal 
     float3 kt = km - dot(km, n) * n;
     float kt2 = dot(kt, kt);
     float3 nout = -n;
-    /* the light from outside refracted into mode m (none past the critical angle) */
-    cmat3 Jt = cm3_zero();
-    float3 dt = dir;
+    /* the light from outside refracted into mode m (none past the critical angle): its J =
+     * c_s em s^T + c_p em p^T in factors (as gj_crystal_event), built for the chosen event */
+    float3 dt = dir, em = (float3)(0.0f), ts = em, tp = em;
+    cplx cs = cx(0.0f, 0.0f), cp = cs;
     float at = 0.0f;
-    if (kt2 < n1 * n1) {
+    int refr = kt2 < n1 * n1;
+    if (refr) {
         float3 dl = (kt + sqrt(n1 * n1 - kt2) * n) / n1;
         gj_uniaxial_waves w = gj_crystal_refract(n1, dl, nout, x);
         if (!w.valid) return -2;
         cplx tsm = m ? w.t_se : w.t_so, tpm = m ? w.t_pe : w.t_po;
-        float3 em = m ? w.e_e : w.e_o;
+        em = m ? w.e_e : w.e_o;
         float fm = m ? w.flux_e : w.flux_o;
         float f = sqrt(fm / w.flux_i * Nm / (n1 * n1));
-        Jt = cm3_add(cm3_cscale(cm3_outer_real(em, w.s), cx_scale(tsm, f)), cm3_cscale(cm3_outer_real(em, w.p_i), cx_scale(tpm, f)));
+        ts = w.s;
+        tp = w.p_i;
+        cs = cx_scale(tsm, f);
+        cp = cx_scale(tpm, f);
         dt = -dl;
-        at = gj_crystal_event_weight(has_T, T, Jt);
+        at = gj_crystal_event_weight(has_T, T, cm3_add(cm3_cscale(cm3_outer_real(em, ts), cs), cm3_cscale(cm3_outer_real(em, tp), cp)));
     }
     /* the light in mode o or e from inside, reflected into m */
     gj_crystal_event ro = gj_crystal_reflect_event(kt, 0, m, Nm, nout, n1, x, has_T, T);
@@ -169,33 +200,48 @@ GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal 
     if (k < 0) return -1;
     if (k == 0) {
         *wi = dt;
-        *J = Jt;
+        *J = refr ? cm3_add(cm3_cscale(cm3_outer_real(em, ts), cs), cm3_cscale(cm3_outer_real(em, tp), cp)) : cm3_zero();
         return 1;
     }
     *mode = k - 1;
     *wi = k == 1 ? ro.dir : re.dir;
-    *J = k == 1 ? ro.J : re.J;
+    *J = gj_crystal_event_J(k == 1 ? ro : re);
     *alt = gj_crystal_ray_alt(x, *mode, -*wi, k == 1 ? ro.k : re.k);
     return 0;
 }
 
-/* The light in mode mi of crystal xi (tangential kt, energy along N, the normal into xo) leaving
- * the surface toward the camera in the path's mode m of the crystal the path is in (refl: xi
- * itself, reflected; else xo, transmitted). Nm: mode m's radiance invariant. */
-GJ_INLINE gj_crystal_event gj_crystal_pair_event(float3 kt, int mi, int m, int refl, float Nm, float3 N, gj_crystal xi,
-                                                 gj_crystal xo, int has_T, const cmat3 *T)
+/* Event k of two crystals in contact (gj_crystal_between: 0, 1 the light from xb's mode k & 1
+ * transmitted, 2, 3 xa's reflected) into the path's mode m of xa (Nm its radiance invariant, kt
+ * the tangential wave vector, n the normal into xa). The boundary system in stages (the incident
+ * mode, the reflected side, the transmitted side: optics/uniaxial.h gj_ux_pair_side) and only
+ * the unknown of mode m (gj_ux_pair_unknown). (Out of line on NVIDIA, measured: the solve's
+ * stack grew, sm_90 480 -> 896 bytes in a kernel of this function alone.) */
+GJ_INLINE gj_crystal_event gj_crystal_pair_event(float3 kt, int k, int m, float Nm, float3 n, gj_crystal xa, gj_crystal xb,
+                                                 int has_T, const cmat3 *T)
 {
+    int refl = k >> 1, mi = k & 1;
+    gj_crystal xi = refl ? xa : xb, xo = refl ? xb : xa;   /* the light from xi, along N into xo */
+    float3 N = refl ? -n : n;
+    float3 t1, t2;
+    gj_ux_pair_axes(kt, N, &t1, &t2);
+    gj_ux_pair_in in = gj_crystal_pair_incident(kt, mi, N, t1, t2, xi);
+    gj_ux_pair_side r = gj_crystal_pair_side(kt, N, 1, t1, t2, xi);
+    gj_ux_pair_side t = gj_crystal_pair_side(kt, N, 0, t1, t2, xo);
+    int valid;
+    cplx inv = gj_det_inv(gj_ux_pair_det(r, t), in.ok && r.ok && t.ok, &valid);
+    /* the path's mode: xa's reflected (refl) or transmitted wave */
+    cplx a = gj_ux_pair_unknown(r, t, in.b, refl ? m : 2 + m, inv);
+    float3 em = refl ? (m ? r.e1 : r.e0) : (m ? t.e1 : t.e0);
+    float fm = refl ? (m ? r.flux1 : r.flux0) : (m ? t.flux1 : t.flux0);
+    float Ni = gj_crystal_n2(xi, in.k, mi);
+    float f = valid && in.flux > 0.0f && fm > 0.0f ? sqrt(fm / in.flux * Nm / Ni) : 0.0f;
     gj_crystal_event ev;
-    gj_uniaxial_pair p = gj_crystal_pair(kt, mi, N, xi, xo);
-    cplx a = refl ? (m ? p.r_e : p.r_o) : (m ? p.t_e : p.t_o);
-    float3 em = refl ? (m ? p.e_re : p.e_ro) : (m ? p.e_te : p.e_to);
-    float fm = refl ? (m ? p.flux_re : p.flux_ro) : (m ? p.flux_te : p.flux_to);
-    float Ni = gj_crystal_n2(xi, p.k_i, mi);
-    float f = p.valid && p.flux_i > 0.0f && fm > 0.0f ? sqrt(fm / p.flux_i * Nm / Ni) : 0.0f;
-    ev.J = cm3_cscale(cm3_outer_real(em, p.e_i), cx_scale(a, f));
-    ev.dir = -gj_uniaxial_ray(p.k_i, p.e_i);
-    ev.k = p.k_i;
-    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, ev.J) : 0.0f;
+    ev.u = em;
+    ev.v = in.e;
+    ev.c = cx_scale(a, f);
+    ev.dir = -gj_uniaxial_ray(in.k, in.e);
+    ev.k = in.k;
+    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, gj_crystal_event_J(ev)) : 0.0f;
     return ev;
 }
 
@@ -214,15 +260,13 @@ GJ_INLINE int gj_crystal_between(float3 dir, float3 n, gj_crystal xa, gj_crystal
     float3 kt = km - dot(km, n) * n;
     /* the four events (0, 1: from xb's o, e transmitted; 2, 3: xa's o, e reflected) in one loop,
      * one boundary solve live at a time: chosen with probability a_k / sum by one uniform,
-     * rescaled after each event (weighted reservoir sampling) */
+     * rescaled after each event (weighted reservoir sampling); the chosen event's J in factors */
     float sum = 0.0f, a_sel = 0.0f;
     int k_sel = -1;
     gj_crystal_event sel;
     sel.a = 0.0f;
     for (int k = 0; k < 4; ++k) {
-        int refl = k >> 1;
-        gj_crystal_event ev = gj_crystal_pair_event(kt, k & 1, m, refl, Nm, refl ? -n : n, refl ? xa : xb, refl ? xb : xa,
-                                                    has_T, T);
+        gj_crystal_event ev = gj_crystal_pair_event(kt, k, m, Nm, n, xa, xb, has_T, T);
         if (!(ev.a > 0.0f)) continue;
         sum += ev.a;
         float p = ev.a / sum;
@@ -239,7 +283,7 @@ GJ_INLINE int gj_crystal_between(float3 dir, float3 n, gj_crystal xa, gj_crystal
     *weight = sum / a_sel;
     *mode = k_sel & 1;
     *wi = sel.dir;
-    *J = sel.J;
+    *J = gj_crystal_event_J(sel);
     *alt = gj_crystal_ray_alt(k_sel < 2 ? xb : xa, *mode, -*wi, sel.k);
     return k_sel < 2;
 }
