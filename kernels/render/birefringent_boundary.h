@@ -210,40 +210,6 @@ GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal 
     return 0;
 }
 
-/* Event k of two crystals in contact (gj_crystal_between: 0, 1 the light from xb's mode k & 1
- * transmitted, 2, 3 xa's reflected) into the path's mode m of xa (Nm its radiance invariant, kt
- * the tangential wave vector, n the normal into xa). The boundary system in stages (the incident
- * mode, the reflected side, the transmitted side: optics/uniaxial.h gj_ux_pair_side) and only
- * the unknown of mode m (gj_ux_pair_unknown). */
-GJ_INLINE gj_crystal_event gj_crystal_pair_event(float3 kt, int k, int m, float Nm, float3 n, gj_crystal xa, gj_crystal xb,
-                                                 int has_T, const cmat3 *T)
-{
-    int refl = k >> 1, mi = k & 1;
-    gj_crystal xi = refl ? xa : xb, xo = refl ? xb : xa;   /* the light from xi, along N into xo */
-    float3 N = refl ? -n : n;
-    float3 t1, t2;
-    gj_ux_pair_axes(kt, N, &t1, &t2);
-    gj_ux_pair_in in = gj_crystal_pair_incident(kt, mi, N, t1, t2, xi);
-    gj_ux_pair_side r = gj_crystal_pair_side(kt, N, 1, t1, t2, xi);
-    gj_ux_pair_side t = gj_crystal_pair_side(kt, N, 0, t1, t2, xo);
-    int valid;
-    cplx inv = gj_det_inv(gj_ux_pair_det(r, t), in.ok && r.ok && t.ok, &valid);
-    /* the path's mode: xa's reflected (refl) or transmitted wave */
-    cplx a = gj_ux_pair_unknown(r, t, in.b, refl ? m : 2 + m, inv);
-    float3 em = refl ? (m ? r.e1 : r.e0) : (m ? t.e1 : t.e0);
-    float fm = refl ? (m ? r.flux1 : r.flux0) : (m ? t.flux1 : t.flux0);
-    float Ni = gj_crystal_n2(xi, in.k, mi);
-    float f = valid && in.flux > 0.0f && fm > 0.0f ? sqrt(fm / in.flux * Nm / Ni) : 0.0f;
-    gj_crystal_event ev;
-    ev.u = em;
-    ev.v = in.e;
-    ev.c = cx_scale(a, f);
-    ev.dir = -gj_uniaxial_ray(in.k, in.e);
-    ev.k = in.k;
-    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, gj_crystal_event_J(ev)) : 0.0f;
-    return ev;
-}
-
 /* The camera path in mode *mode of crystal xa (its ray `dir`, n: the normal on its side, into xa)
  * at a boundary with crystal xb (two crystals in contact: a Wollaston or Rochon prism, a crystal
  * cemented to another): the light came from xb in its mode o or e and was transmitted into the
@@ -259,29 +225,44 @@ GJ_INLINE int gj_crystal_between(float3 dir, float3 n, gj_crystal xa, gj_crystal
     float3 kt = km - dot(km, n) * n;
     /* the four events (0, 1: from xb's o, e transmitted; 2, 3: xa's o, e reflected) in one loop,
      * one boundary solve live at a time: chosen with probability a_k / sum by one uniform,
-     * rescaled after each event (weighted reservoir sampling). Only the choice is carried
-     * through the loop, and a fifth pass solves the chosen event again for its J, direction and
-     * wave vector (the same numbers: GPU registers, the candidate's 15 floats not live across
-     * the next solves). (The event's solve out of line on NVIDIA, tried: sm_90's stack grew,
-     * 480 -> 896 bytes in a kernel of gj_crystal_between alone.) */
+     * rescaled after each event (weighted reservoir sampling). Each solve in stages (the incident
+     * mode, the reflected side, the transmitted side: optics/uniaxial.h gj_ux_pair_side) and only
+     * the unknown of the path's mode m (gj_ux_pair_unknown), the chosen event's J in factors.
+     * (The event's solve out of line on NVIDIA, tried: sm_90's stack grew, 480 -> 896 bytes in
+     * a kernel of gj_crystal_between alone.) */
     float sum = 0.0f, a_sel = 0.0f;
     int k_sel = -1;
-    for (int it = 0; it < 5; ++it) {
-        if (it == 4 && k_sel < 0) break;
-        int k = it < 4 ? it : k_sel;
-        gj_crystal_event ev = gj_crystal_pair_event(kt, k, m, Nm, n, xa, xb, has_T, T);
-        if (it == 4) {
-            *weight = sum / a_sel;
-            *mode = k & 1;
-            *wi = ev.dir;
-            *J = gj_crystal_event_J(ev);
-            *alt = gj_crystal_ray_alt(k < 2 ? xb : xa, *mode, -*wi, ev.k);
-            return k < 2;
-        }
+    gj_crystal_event sel;
+    sel.a = 0.0f;
+    for (int k = 0; k < 4; ++k) {
+        int refl = k >> 1, mi = k & 1;
+        gj_crystal xi = refl ? xa : xb, xo = refl ? xb : xa;   /* the light from xi, along N into xo */
+        float3 N = refl ? -n : n;
+        float3 t1, t2;
+        gj_ux_pair_axes(kt, N, &t1, &t2);
+        gj_ux_pair_in in = gj_crystal_pair_incident(kt, mi, N, t1, t2, xi);
+        gj_ux_pair_side r = gj_crystal_pair_side(kt, N, 1, t1, t2, xi);
+        gj_ux_pair_side t = gj_crystal_pair_side(kt, N, 0, t1, t2, xo);
+        int valid;
+        cplx inv = gj_det_inv(gj_ux_pair_det(r, t), in.ok && r.ok && t.ok, &valid);
+        /* the path's mode: xa's reflected (refl) or transmitted wave */
+        cplx a = gj_ux_pair_unknown(r, t, in.b, refl ? m : 2 + m, inv);
+        float3 em = refl ? (m ? r.e1 : r.e0) : (m ? t.e1 : t.e0);
+        float fm = refl ? (m ? r.flux1 : r.flux0) : (m ? t.flux1 : t.flux0);
+        float Ni = gj_crystal_n2(xi, in.k, mi);
+        float f = valid && in.flux > 0.0f && fm > 0.0f ? sqrt(fm / in.flux * Nm / Ni) : 0.0f;
+        gj_crystal_event ev;
+        ev.u = em;
+        ev.v = in.e;
+        ev.c = cx_scale(a, f);
+        ev.dir = -gj_uniaxial_ray(in.k, in.e);
+        ev.k = in.k;
+        ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, gj_crystal_event_J(ev)) : 0.0f;
         if (!(ev.a > 0.0f)) continue;
         sum += ev.a;
         float p = ev.a / sum;
         if (u < p) {
+            sel = ev;
             k_sel = k;
             a_sel = ev.a;
             u = u / p;
@@ -289,7 +270,13 @@ GJ_INLINE int gj_crystal_between(float3 dir, float3 n, gj_crystal xa, gj_crystal
             u = (u - p) / (1.0f - p);
         }
     }
-    return -1;
+    if (k_sel < 0) return -1;
+    *weight = sum / a_sel;
+    *mode = k_sel & 1;
+    *wi = sel.dir;
+    *J = gj_crystal_event_J(sel);
+    *alt = gj_crystal_ray_alt(k_sel < 2 ? xb : xa, *mode, -*wi, sel.k);
+    return k_sel < 2;
 }
 
 #endif
