@@ -229,7 +229,8 @@ GJ_INLINE int gj_crystal_between(float3 dir, float3 n, gj_crystal xa, gj_crystal
      * mode, the reflected side, the transmitted side: optics/uniaxial.h gj_ux_pair_side) and only
      * the unknown of the path's mode m (gj_ux_pair_unknown), the chosen event's J in factors.
      * (The event's solve out of line on NVIDIA, tried: sm_90's stack grew, 480 -> 896 bytes in
-     * a kernel of gj_crystal_between alone.) */
+     * a kernel of gj_crystal_between alone; so was carrying only the choice and solving the
+     * chosen event again after the loop: gj_shade:biaxial_pair 600 -> 992 bytes.) */
     float sum = 0.0f, a_sel = 0.0f;
     int k_sel = -1;
     gj_crystal_event sel;
