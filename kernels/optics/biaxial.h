@@ -804,34 +804,12 @@ GJ_INLINE gj_ux_pair_side gj_biaxial_pair_side(real3 kt, real3 N, int refl, real
 
 GJ_INLINE gj_uniaxial_pair gj_biaxial_pair_solve(real3 kt, int mode, real3 N, gj_biaxial xa, gj_biaxial xb)
 {
-    gj_uniaxial_pair x;
     real3 t1, t2;
     gj_ux_pair_axes(kt, N, &t1, &t2);
     gj_ux_pair_in in = gj_biaxial_pair_incident(kt, mode, N, t1, t2, xa);
     gj_ux_pair_side r = gj_biaxial_pair_side(kt, N, 1, t1, t2, xa);
     gj_ux_pair_side t = gj_biaxial_pair_side(kt, N, 0, t1, t2, xb);
-    cplx inv = gj_det_inv(gj_ux_pair_det(r, t), in.ok && r.ok && t.ok, &x.valid);
-    x.r_o = gj_ux_pair_unknown(r, t, in.b, 0, inv);
-    x.r_e = gj_ux_pair_unknown(r, t, in.b, 1, inv);
-    x.t_o = gj_ux_pair_unknown(r, t, in.b, 2, inv);
-    x.t_e = gj_ux_pair_unknown(r, t, in.b, 3, inv);
-    x.k_i = in.k;
-    x.e_i = in.e;
-    x.k_ro = r.k0;
-    x.k_re = r.k1;
-    x.e_ro = r.e0;
-    x.e_re = r.e1;
-    x.k_to = t.k0;
-    x.k_te = t.k1;
-    x.e_to = t.e0;
-    x.e_te = t.e1;
-    x.flux_i = in.flux;
-    x.flux_ro = r.flux0;
-    x.flux_re = r.flux1;
-    x.flux_to = t.flux0;
-    x.flux_te = t.flux1;
-    x.tir = !t.prop0 && !t.prop1;
-    return x;
+    return gj_ux_pair_from_sides(in, r, t, in.ok && r.ok && t.ok);
 }
 
 #endif

@@ -519,16 +519,12 @@ GJ_INLINE cplx gj_ux_pair_unknown(gj_ux_pair_side r, gj_ux_pair_side t, gj_ux_c4
     return cx_mul(gj_det4c(w == 0 ? b : r.c0, w == 1 ? b : r.c1, w == 2 ? b : t.c0, w == 3 ? b : t.c1), inv);
 }
 
-GJ_INLINE gj_uniaxial_pair gj_uniaxial_pair_solve(real3 kt, int mode, real3 N, real3 ca, real n_oa, real n_ea, real3 cb,
-                                                  real n_ob, real n_eb)
+/* The pair's solution from its incident column and its two sides (uniaxial or biaxial: the
+ * same system); ok: every mode was found. */
+GJ_INLINE gj_uniaxial_pair gj_ux_pair_from_sides(gj_ux_pair_in in, gj_ux_pair_side r, gj_ux_pair_side t, int ok)
 {
     gj_uniaxial_pair x;
-    real3 t1, t2;
-    gj_ux_pair_axes(kt, N, &t1, &t2);
-    gj_ux_pair_in in = gj_uniaxial_pair_incident(kt, mode, N, t1, t2, ca, n_oa, n_ea);
-    gj_ux_pair_side r = gj_uniaxial_pair_side(kt, N, 1, t1, t2, ca, n_oa, n_ea);
-    gj_ux_pair_side t = gj_uniaxial_pair_side(kt, N, 0, t1, t2, cb, n_ob, n_eb);
-    cplx inv = gj_det_inv(gj_ux_pair_det(r, t), in.ok, &x.valid);
+    cplx inv = gj_det_inv(gj_ux_pair_det(r, t), ok, &x.valid);
     x.r_o = gj_ux_pair_unknown(r, t, in.b, 0, inv);
     x.r_e = gj_ux_pair_unknown(r, t, in.b, 1, inv);
     x.t_o = gj_ux_pair_unknown(r, t, in.b, 2, inv);
@@ -550,6 +546,17 @@ GJ_INLINE gj_uniaxial_pair gj_uniaxial_pair_solve(real3 kt, int mode, real3 N, r
     x.flux_te = t.flux1;
     x.tir = !t.prop0 && !t.prop1;
     return x;
+}
+
+GJ_INLINE gj_uniaxial_pair gj_uniaxial_pair_solve(real3 kt, int mode, real3 N, real3 ca, real n_oa, real n_ea, real3 cb,
+                                                  real n_ob, real n_eb)
+{
+    real3 t1, t2;
+    gj_ux_pair_axes(kt, N, &t1, &t2);
+    gj_ux_pair_in in = gj_uniaxial_pair_incident(kt, mode, N, t1, t2, ca, n_oa, n_ea);
+    gj_ux_pair_side r = gj_uniaxial_pair_side(kt, N, 1, t1, t2, ca, n_oa, n_ea);
+    gj_ux_pair_side t = gj_uniaxial_pair_side(kt, N, 0, t1, t2, cb, n_ob, n_eb);
+    return gj_ux_pair_from_sides(in, r, t, in.ok);
 }
 
 #undef GJ_UX_M
