@@ -76,7 +76,10 @@ static void usage(FILE *f)
         "                         directly, 2 = direct lighting (default %d; -1 unlimited)\n"
         "  --rr-depth D           Russian roulette from D segments after a diffuse vertex,\n"
         "                         after others from max(D, 5) (default %d)\n"
-        "  --seed S               random seed (default %u)\n",
+        "  --seed S               random seed (default %u)\n"
+        "  --spectral-guide on|off|A:S:T  wavelength pdf guided per T x T pixel tile by a pilot of\n"
+        "                         S spp (own seed), mixed with the default pdf at A (on: 0.5:8:4;\n"
+        "                         default off; bench/chroma.md)\n",
         d.spp, CLI_DEFAULT_WIDTH, d.max_depth, d.rr_depth, d.seed);
     fprintf(f,
         "  --camera N             camera index in the file (default 0; none: frame the scene)\n"
@@ -161,6 +164,8 @@ typedef struct cli {
     float sky[4];          /* --sky (device/sky.h) */
     const gj_render_metadata *metadata; /* the render's record for the outputs' headers */
     int spp_given, have_samples, keep_state;
+    int spectral_guide, guide_spp, guide_tile;   /* --spectral-guide */
+    double guide_alpha;
     gj_sample_range samples;    /* --samples A:B */
     const char *resume;         /* --resume FILE */
     const char *devices;        /* --devices all|LIST */
@@ -239,6 +244,26 @@ static int parse_args(int argc, char **argv, cli *c)
         else if (!strcmp(a, "--height")) { NEEDV(); if (parse_int(a, v, 1, 32768, &c->height)) return 1; }
         else if (!strcmp(a, "--max-depth")) { NEEDV(); if (parse_int(a, v, -1, 1000, &c->max_depth)) return 1;
                                               if (c->max_depth == 0) { fprintf(stderr, "render: --max-depth 0 renders nothing; use >= 1 or -1\n"); return 1; } }
+        else if (!strcmp(a, "--spectral-guide")) {
+            NEEDV();
+            if (!strcmp(v, "off")) c->spectral_guide = 0;
+            else if (!strcmp(v, "on")) c->spectral_guide = 1;
+            else {
+                char *end;
+                c->guide_alpha = strtod(v, &end);
+                long sp = *end == ':' ? strtol(end + 1, &end, 10) : -1;
+                long ti = *end == ':' ? strtol(end + 1, &end, 10) : -1;
+                if (*end || !(c->guide_alpha > 0.0 && c->guide_alpha <= 1.0) || sp < 1 || sp > 4096 || ti < 1 ||
+                    ti > 4096) {
+                    fprintf(stderr, "render: --spectral-guide: '%s' is not on, off or ALPHA:SPP:TILE "
+                                    "(0 < ALPHA <= 1, SPP and TILE in [1, 4096])\n", v);
+                    return 1;
+                }
+                c->spectral_guide = 2;
+                c->guide_spp = (int)sp;
+                c->guide_tile = (int)ti;
+            }
+        }
         else if (!strcmp(a, "--rr-depth")) { NEEDV(); if (parse_int(a, v, 1, 1000, &c->rr_depth)) return 1; }
         else if (!strcmp(a, "--seed")) { int s; NEEDV(); if (parse_int(a, v, 0, 2147483647, &s)) return 1; c->seed = (unsigned)s; }
         else if (!strcmp(a, "--camera")) { NEEDV(); if (parse_int(a, v, 0, 1 << 20, &c->camera)) return 1; }
@@ -659,6 +684,12 @@ int main(int argc, char **argv)
     o.max_depth = c.max_depth;
     o.rr_depth = c.rr_depth;
     o.seed = c.seed;
+    o.spectral_guide = c.spectral_guide != 0;
+    if (c.spectral_guide == 2) {
+        o.spectral_guide_alpha = (float)c.guide_alpha;
+        o.spectral_guide_spp = c.guide_spp;
+        o.spectral_guide_tile = c.guide_tile;
+    }
     o.camera = &cam;
     o.time_limit_s = c.time_limit;
     o.checkpoint_s = c.checkpoint;

@@ -1,6 +1,6 @@
 /* The spectral tables the kernels read (host/spectral/spectrum.h): the RGB uplift table
  * (kernels/spectral/uplift.h), D65 (kernels/spectral/illuminant.h) and the wavelength
- * sampling table (kernels/spectral/wavelength.h), borrowed: they live as long as the process. */
+ * sampling table (kernels/spectral/wavelength.h) and the wavelength guide's off table, borrowed: they live as long as the process. */
 #include <stdio.h>
 
 #include "core/exit_codes.h"
@@ -20,5 +20,9 @@ int gj_device_spectral_tables(gj_scene_arrays *a, char *err, size_t errlen)
     gj_host_array_borrow(&a->uplift, up, n_up * sizeof(float));
     gj_host_array_borrow(&a->d65, d65, n_d65 * sizeof(float));
     gj_host_array_borrow(&a->wl_table, wl, n_wl * sizeof(float));
+    /* The wavelength guide off (kernels/spectral/wavelength_guide.h); a render with
+     * --spectral-guide replaces the buffer (host/render/render.c). */
+    static const float guide_off[1] = { 0.0f };
+    gj_host_array_borrow(&a->wl_guide, guide_off, sizeof guide_off);
     return 0;
 }

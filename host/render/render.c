@@ -13,11 +13,13 @@
 #include "cl/quirks.h"
 #include "core/exit_codes.h"
 #include "device/memory.h"
+#include "film/spectral_guide.h"
 #include "kernels/geometry/bvh_node.h"
 #include "kernels/render/frame.h"
 #include "kernels/render/optics_gpu.h"
 #include "kernels/render/path_state.h"
 #include "kernels/spectral/sample.h"
+#include "kernels/spectral/wavelength.h"
 #include "render/aov_stage.h"
 #include "render/frame_constants.h"
 #include "render/progress.h"
@@ -44,6 +46,9 @@ void gj_render_options_default(gj_render_options *o)
     o->max_depth = 8;
     o->rr_depth = 1;   /* docs/rendering.md: measured on the Cornell benchmark */
     o->env.type = GJ_ENV_NONE;
+    o->spectral_guide_spp = 8;
+    o->spectral_guide_tile = 4;
+    o->spectral_guide_alpha = 0.5f;
 }
 
 void gj_render_options_from_settings(gj_render_options *o, const gj_settings *s)
@@ -331,6 +336,75 @@ static int program_options(const gj_render_options *o, const gj_cl *cl, const gj
     return 0;
 }
 
+/* ---- the wavelength guide (--spectral-guide) ------------------------------------------------
+ * A pilot render of o->spectral_guide_spp samples per pixel with its own seed (a hash of the
+ * render's: the guide is a function of scene, options and seed only, so resumed, split and
+ * multi-device renders see the same guide), its samples reduced to the guide's table
+ * (host/film/spectral_guide.h), which replaces the scene's wl_guide buffer (off: one 0). */
+static void guide_samples(const gj_spectral_sample *s, size_t n, void *user)
+{
+    gj_spectral_guide_add_samples(user, s, n);
+}
+
+static int spectral_guide_pilot(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, float **table,
+                                size_t *count, char *err, size_t errlen)
+{
+    *table = NULL;
+    gj_spectral_guide *sg = gj_spectral_guide_create(o->width, o->height, o->spectral_guide_tile,
+                                                     o->spectral_guide_alpha);
+    gj_film *film = gj_film_create(o->width, o->height, err, errlen);
+    if (!sg || !film) {
+        gj_spectral_guide_destroy(sg);
+        gj_film_destroy(film);
+        snprintf(err, errlen, "render: --spectral-guide: bad parameters or no memory (tile %d, alpha %g)",
+                 o->spectral_guide_tile, (double)o->spectral_guide_alpha);
+        return GJ_EXIT_USAGE;
+    }
+    gj_render_options p = *o;
+    p.spectral_guide = 0;
+    p.spp = o->spectral_guide_spp;
+    p.first_sample = 0;
+    p.seed = gj_hash_u32(o->seed ^ 0x6a09e667u) ^ 0xbb67ae85u;
+    p.time_limit_s = 0.0;
+    p.checkpoint = NULL;
+    p.checkpoint_s = 0.0;
+    p.progress = 0;
+    p.profile = 0;
+    p.spectral = NULL;
+    p.aov = NULL;
+    p.on_samples = guide_samples;
+    p.user = sg;
+    gj_render_stats stats;
+    int rc = gj_render(cl, scene, &p, film, &stats, NULL, err, errlen);
+    if (!rc) {
+        *table = gj_spectral_guide_table(sg, count);
+        if (!*table) {
+            snprintf(err, errlen, "render: out of host memory for the wavelength guide");
+            rc = GJ_EXIT_DEVICE_MEMORY;
+        }
+    }
+    gj_spectral_guide_destroy(sg);
+    gj_film_destroy(film);
+    return rc;
+}
+
+static int spectral_guide_install(gj_cl *cl, gj_scene_gpu *g, const float *table, size_t count, char *err,
+                                  size_t errlen)
+{
+    cl_int st;
+    cl_mem m = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, count * sizeof(float),
+                              (void *)table, &st);
+    if (st != CL_SUCCESS) {
+        snprintf(err, errlen, "cannot create the wavelength guide buffer (%.1f MiB): %s",
+                 count * sizeof(float) / 1048576.0, gj_cl_error_name(st));
+        return GJ_EXIT_DEVICE_MEMORY;
+    }
+    if (g->buf.wl_guide) clReleaseMemObject(g->buf.wl_guide);
+    g->buf.wl_guide = m;
+    g->device_bytes += count * sizeof(float);
+    return 0;
+}
+
 int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_film *film,
               gj_render_stats *stats, gj_profile *prof, char *err, size_t errlen)
 {
@@ -360,6 +434,14 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     int rc = gj_scene_gpu_upload(cl, scene, &o->env, &g, err, errlen);
     if (rc) return rc;
     stats->default_env = g.default_env;
+    if (o->spectral_guide) {
+        float *table;
+        size_t count = 0;
+        rc = spectral_guide_pilot(cl, scene, o, &table, &count, err, errlen);
+        if (!rc) rc = spectral_guide_install(cl, &g, table, count, err, errlen);
+        free(table);
+        if (rc) goto out;
+    }
 
     char opts[1536], stage_opts[GJ_STAGE_COUNT][64];
     rc = program_options(o, cl, &g, opts, sizeof opts, stage_opts, err, errlen);
@@ -643,6 +725,9 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
     m.end = o->first_sample + (unsigned)o->spp;
     m.ndev = ndev;
     int rc = 0;
+    float *guide = NULL;   /* --spectral-guide: one pilot (on the first device) for all */
+    size_t guide_count = 0;
+    if (o->spectral_guide) rc = spectral_guide_pilot(cls[0], scene, o, &guide, &guide_count, err, errlen);
     for (int i = 0; i < ndev && !rc; i++) { /* uploads one after the other: messages stay in order */
         w[i].m = &m;
         w[i].o = *o;
@@ -654,7 +739,9 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
         rc = gj_scene_gpu_upload(cls[i], scene, &o->env, &w[i].g, err, errlen);
         if (rc) break;
         w[i].uploaded = 1;
+        if (guide) rc = spectral_guide_install(cls[i], &w[i].g, guide, guide_count, err, errlen);
     }
+    free(guide);
     stats->setup_seconds = now_s() - t_setup;
     m.t0 = m.last_ckpt = now_s();
     m.progress.lines = o->progress == 2;

@@ -29,6 +29,7 @@
     X(env_cdf, float, "environment CDF")             /* marginal, then conditional per row */       \
     X(d65, float, "D65 table")                       /* spectral/illuminant.h */                    \
     X(wl_table, float, "wavelength table")           /* spectral/wavelength.h */                    \
+    X(wl_guide, float, "wavelength guide")           /* spectral/wavelength_guide.h (--spectral-guide) */ \
     X(optics, gj_gpu_optics, "material optics")      /* render/optics_gpu.h, per material */        \
     X(media, gj_medium_desc, "media")                /* optics/medium_desc.h */                     \
     X(bsdfs, gj_gpu_bsdf, "material BSDFs")          /* materials/bsdf_gpu.h, per material */       \

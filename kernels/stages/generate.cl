@@ -7,6 +7,7 @@
 #include "render/camera.h"
 #include "sampling/rng.h"
 #include "spectral/wavelength.h"
+#include "spectral/wavelength_guide.h"
 
 __kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
 {
@@ -37,6 +38,7 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
     float3 org, dir;
     gj_camera_ray(fr, pixel, uc.xy, &org, &dir);
     float pdf;
+    if (wl_guide[0] != 0.0f) uc.z = gj_guide_map_u(wl_guide, pixel, uc.z);   /* --spectral-guide */
     float lambda = gj_sample_wavelength(wl_table, uc.z, &pdf);
     if (fr->fixed_lambda > 0.0f) lambda = fr->fixed_lambda;   /* tests only (frame.h) */
     gj_set_org(ps, org);

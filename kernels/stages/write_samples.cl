@@ -1,9 +1,10 @@
 /* Stage 5, write samples: every finished path writes its spectral sample
  * (pixel, lambda, Stokes S0..S3 in the sensor frame; no 1/p(lambda), the film
- * applies it) at its place in the pass's output and frees its slot. */
+ * applies it; a guided wavelength's p0 / p is applied here, spectral/wavelength_guide.h) at its place in the pass's output and frees its slot. */
 #include "stages/kernel_args.h"
 #include "stages/group_count.h"
 #include "render/path_state.h"
+#include "spectral/wavelength_guide.h"
 
 __kernel GJ_SCALAR_WORK_ITEMS void gj_write_samples(GJ_KERNEL_ARGS)
 {
@@ -23,8 +24,11 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_write_samples(GJ_KERNEL_ARGS)
         L = (float4)(0.0f);
         atomic_inc(&counters[2]);
     }
-    out[o].pixel = gj_get_pixel(ps);
-    out[o].lambda = gj_get_lambda(ps);
+    uint pixel = gj_get_pixel(ps);
+    float lambda = gj_get_lambda(ps);
+    if (wl_guide[0] != 0.0f && !(fr->fixed_lambda > 0.0f)) L *= gj_guide_weight(wl_guide, pixel, lambda);
+    out[o].pixel = pixel;
+    out[o].lambda = lambda;
     out[o].stokes[0] = L.x;
     out[o].stokes[1] = L.y;
     out[o].stokes[2] = L.z;

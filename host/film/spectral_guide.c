@@ -1,0 +1,109 @@
+/* The wavelength guide from a pilot's samples (spectral_guide.h). */
+#include "film/spectral_guide.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "kernels/spectral/wavelength.h"
+#include "kernels/spectral/wavelength_guide.h"
+#include "spectral/spectrum.h"
+
+struct gj_spectral_guide {
+    int width, height, tile, tiles_x, tiles_y;
+    float alpha;
+    float edges[GJ_GUIDE_BINS - 1];   /* e_1 .. e_{K-1} */
+    double *q;                        /* tiles x K target masses */
+};
+
+gj_spectral_guide *gj_spectral_guide_create(int width, int height, int tile, float alpha)
+{
+    if (width <= 0 || height <= 0 || tile < 1 || !(alpha > 0.0f && alpha <= 1.0f)) return NULL;
+    gj_spectral_guide *g = calloc(1, sizeof *g);
+    if (!g) return NULL;
+    g->width = width;
+    g->height = height;
+    g->tile = tile;
+    g->alpha = alpha;
+    g->tiles_x = (width + tile - 1) / tile;
+    g->tiles_y = (height + tile - 1) / tile;
+    g->q = calloc((size_t)g->tiles_x * g->tiles_y * GJ_GUIDE_BINS, sizeof *g->q);
+    if (!g->q) {
+        free(g);
+        return NULL;
+    }
+    /* The p0 quantiles j / K, by the kernel's own inversion (so the kernel's samples of bin
+     * k lie in [e_k, e_{k+1}]). */
+    const float *wl = gj_wavelength_table(NULL);
+    for (int j = 1; j < GJ_GUIDE_BINS; j++) {
+        float pdf;
+        g->edges[j - 1] = gj_sample_wavelength(wl, (float)j / GJ_GUIDE_BINS, &pdf);
+    }
+    return g;
+}
+
+void gj_spectral_guide_destroy(gj_spectral_guide *g)
+{
+    if (!g) return;
+    free(g->q);
+    free(g);
+}
+
+double gj_spectral_guide_cmf_norm(float lambda)
+{
+    double xyz[3] = { gj_wss_xbar(lambda), gj_wss_ybar(lambda), gj_wss_zbar(lambda) }, rgb[3];
+    gj_xyz_to_rgb(xyz, rgb);
+    return sqrt(rgb[0] * rgb[0] + rgb[1] * rgb[1] + rgb[2] * rgb[2]);
+}
+
+static int bin_of(const float *edges, float lambda)
+{
+    int k = 0;
+    while (k < GJ_GUIDE_BINS - 1 && edges[k] <= lambda) k++;
+    return k;
+}
+
+int gj_spectral_guide_bin(const float *table, float lambda) { return bin_of(table + 4, lambda); }
+
+void gj_spectral_guide_add_samples(gj_spectral_guide *g, const gj_spectral_sample *s, size_t n)
+{
+    const float *wl = gj_wavelength_table(NULL);
+    size_t num_pixels = (size_t)g->width * g->height;
+    for (size_t i = 0; i < n; i++) {
+        if (s[i].pixel >= num_pixels) continue;
+        float p0 = gj_wavelength_pdf_eval(wl, s[i].lambda);
+        double v = fabs((double)s[i].stokes[0]);
+        if (!(p0 > 0.0f) || !isfinite(v)) continue;
+        int x = (int)(s[i].pixel % (unsigned)g->width), y = (int)(s[i].pixel / (unsigned)g->width);
+        size_t t = (size_t)(y / g->tile) * g->tiles_x + x / g->tile;
+        g->q[t * GJ_GUIDE_BINS + bin_of(g->edges, s[i].lambda)] += v * gj_spectral_guide_cmf_norm(s[i].lambda) / p0;
+    }
+}
+
+float *gj_spectral_guide_table(const gj_spectral_guide *g, size_t *count)
+{
+    size_t tiles = (size_t)g->tiles_x * g->tiles_y;
+    size_t n = GJ_GUIDE_HEADER + tiles * GJ_GUIDE_BINS;
+    float *t = calloc(n, sizeof *t);
+    if (!t) return NULL;
+    t[0] = 1.0f;
+    t[1] = (float)g->tile;
+    t[2] = (float)g->tiles_x;
+    t[3] = (float)g->width;
+    for (int j = 0; j < GJ_GUIDE_BINS - 1; j++) t[4 + j] = g->edges[j];
+    double a = g->alpha;
+    for (size_t i = 0; i < tiles; i++) {
+        const double *q = g->q + i * GJ_GUIDE_BINS;
+        double sum = 0.0;
+        for (int k = 0; k < GJ_GUIDE_BINS; k++) sum += q[k];
+        double c = 0.0;
+        float *out = t + GJ_GUIDE_HEADER + i * GJ_GUIDE_BINS;
+        for (int k = 0; k < GJ_GUIDE_BINS; k++) {
+            double mass = sum > 0.0 ? a / GJ_GUIDE_BINS + (1.0 - a) * q[k] / sum : 1.0 / GJ_GUIDE_BINS;
+            c += mass;
+            out[k] = (float)c;
+        }
+        out[GJ_GUIDE_BINS - 1] = 1.0f;
+    }
+    *count = n;
+    return t;
+}

@@ -1,0 +1,33 @@
+/* The per-pixel wavelength guide (--spectral-guide; kernels/spectral/wavelength_guide.h):
+ * built from a pilot render's samples (its own seed, host/render/render.c), so that it is a
+ * function of the scene, the options and the seed only, never of the render's own passes:
+ * resume, split renders and several devices stay bit-exact.
+ *
+ * Per tile of tile x tile pixels and per bin of equal p0 mass, the target mass
+ *   Q_k = sum over the tile's pilot samples in bin k of |S0| ||rgbbar(lambda)|| / p0(lambda),
+ * an estimate of the integral over the bin of |L(lambda)| ||rgbbar(lambda)|| (rgbbar: the
+ * linear Rec.709 colour matching functions; the pdf proportional to |L| ||rgbbar|| minimises
+ * the sum of the R, G, B variances of a one-wavelength estimate), mixed with p0:
+ *   mass_k = alpha / K + (1 - alpha) Q_k / sum_j Q_j     (p0 alone where the sum is 0). */
+#ifndef GJ_FILM_SPECTRAL_GUIDE_H
+#define GJ_FILM_SPECTRAL_GUIDE_H
+
+#include <stddef.h>
+
+#include "kernels/spectral/sample.h"
+
+typedef struct gj_spectral_guide gj_spectral_guide;
+
+/* NULL on bad arguments (tile >= 1, 0 < alpha <= 1) or no memory. */
+gj_spectral_guide *gj_spectral_guide_create(int width, int height, int tile, float alpha);
+void gj_spectral_guide_destroy(gj_spectral_guide *g);
+/* The pilot's samples (as the film takes them). */
+void gj_spectral_guide_add_samples(gj_spectral_guide *g, const gj_spectral_sample *s, size_t n);
+/* The kernel table (malloc'd, *count floats), or NULL (no memory). */
+float *gj_spectral_guide_table(const gj_spectral_guide *g, size_t *count);
+/* The bin of lambda in the interior edges of the table (0 .. K-1), as the kernel finds it. */
+int gj_spectral_guide_bin(const float *table, float lambda);
+/* ||rgbbar(lambda)|| (Euclidean norm of the linear Rec.709 matching functions, WSS fits). */
+double gj_spectral_guide_cmf_norm(float lambda);
+
+#endif
