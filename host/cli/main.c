@@ -164,7 +164,7 @@ typedef struct cli {
     float sky[4];          /* --sky (device/sky.h) */
     const gj_render_metadata *metadata; /* the render's record for the outputs' headers */
     int spp_given, have_samples, keep_state;
-    int spectral_guide, guide_spp, guide_tile;   /* --spectral-guide */
+    int spectral_guide, guide_spp, guide_tile, guide_mode;   /* --spectral-guide */
     double guide_alpha;
     gj_sample_range samples;    /* --samples A:B */
     const char *resume;         /* --resume FILE */
@@ -253,15 +253,17 @@ static int parse_args(int argc, char **argv, cli *c)
                 c->guide_alpha = strtod(v, &end);
                 long sp = *end == ':' ? strtol(end + 1, &end, 10) : -1;
                 long ti = *end == ':' ? strtol(end + 1, &end, 10) : -1;
+                long mo = *end == ':' ? strtol(end + 1, &end, 10) : 0;
                 if (*end || !(c->guide_alpha > 0.0 && c->guide_alpha <= 1.0) || sp < 1 || sp > 4096 || ti < 1 ||
-                    ti > 4096) {
-                    fprintf(stderr, "render: --spectral-guide: '%s' is not on, off or ALPHA:SPP:TILE "
-                                    "(0 < ALPHA <= 1, SPP and TILE in [1, 4096])\n", v);
+                    ti > 4096 || mo < 0 || mo > 1) {
+                    fprintf(stderr, "render: --spectral-guide: '%s' is not on, off or ALPHA:SPP:TILE[:MODE] "
+                                    "(0 < ALPHA <= 1, SPP and TILE in [1, 4096], MODE 0 or 1)\n", v);
                     return 1;
                 }
                 c->spectral_guide = 2;
                 c->guide_spp = (int)sp;
                 c->guide_tile = (int)ti;
+                c->guide_mode = (int)mo;
             }
         }
         else if (!strcmp(a, "--rr-depth")) { NEEDV(); if (parse_int(a, v, 1, 1000, &c->rr_depth)) return 1; }
@@ -689,6 +691,7 @@ int main(int argc, char **argv)
         o.spectral_guide_alpha = (float)c.guide_alpha;
         o.spectral_guide_spp = c.guide_spp;
         o.spectral_guide_tile = c.guide_tile;
+        o.spectral_guide_mode = c.guide_mode;
     }
     o.camera = &cam;
     o.time_limit_s = c.time_limit;

@@ -11,6 +11,8 @@
 struct gj_spectral_guide {
     int width, height, tile, tiles_x, tiles_y;
     float alpha;
+    int mode;                         /* spectral_guide.h */
+    double *xyz;                      /* tiles x 3: the pilot's XYZ sums (mode 1) */
     float edges[GJ_GUIDE_BINS - 1];   /* e_1 .. e_{K-1} */
     double *q;                        /* tiles x K target masses */
 };
@@ -27,7 +29,10 @@ gj_spectral_guide *gj_spectral_guide_create(int width, int height, int tile, flo
     g->tiles_x = (width + tile - 1) / tile;
     g->tiles_y = (height + tile - 1) / tile;
     g->q = calloc((size_t)g->tiles_x * g->tiles_y * GJ_GUIDE_BINS, sizeof *g->q);
-    if (!g->q) {
+    g->xyz = calloc((size_t)g->tiles_x * g->tiles_y * 3, sizeof *g->xyz);
+    if (!g->q || !g->xyz) {
+        free(g->q);
+        free(g->xyz);
         free(g);
         return NULL;
     }
@@ -45,8 +50,11 @@ void gj_spectral_guide_destroy(gj_spectral_guide *g)
 {
     if (!g) return;
     free(g->q);
+    free(g->xyz);
     free(g);
 }
+
+void gj_spectral_guide_set_mode(gj_spectral_guide *g, int mode) { g->mode = mode; }
 
 double gj_spectral_guide_cmf_norm(float lambda)
 {
@@ -76,6 +84,10 @@ void gj_spectral_guide_add_samples(gj_spectral_guide *g, const gj_spectral_sampl
         int x = (int)(s[i].pixel % (unsigned)g->width), y = (int)(s[i].pixel / (unsigned)g->width);
         size_t t = (size_t)(y / g->tile) * g->tiles_x + x / g->tile;
         g->q[t * GJ_GUIDE_BINS + bin_of(g->edges, s[i].lambda)] += v * gj_spectral_guide_cmf_norm(s[i].lambda) / p0;
+        double s0 = s[i].stokes[0] / p0;
+        g->xyz[3 * t] += s0 * gj_wss_xbar(s[i].lambda);
+        g->xyz[3 * t + 1] += s0 * gj_wss_ybar(s[i].lambda);
+        g->xyz[3 * t + 2] += s0 * gj_wss_zbar(s[i].lambda);
     }
 }
 
@@ -91,8 +103,27 @@ float *gj_spectral_guide_table(const gj_spectral_guide *g, size_t *count)
     t[3] = (float)g->width;
     for (int j = 0; j < GJ_GUIDE_BINS - 1; j++) t[4 + j] = g->edges[j];
     double a = g->alpha;
+    double *qs = NULL;
+    if (g->mode == 1) {
+        /* Q_k of the tile's colour as an RGB emitter spectrum, in 0.25 nm steps */
+        qs = calloc(tiles * GJ_GUIDE_BINS, sizeof *qs);
+        if (!qs) {
+            free(t);
+            return NULL;
+        }
+        for (size_t i = 0; i < tiles; i++) {
+            double rgb[3];
+            gj_xyz_to_rgb(g->xyz + 3 * i, rgb);
+            float c3[3] = { (float)fmax(rgb[0], 0.0), (float)fmax(rgb[1], 0.0), (float)fmax(rgb[2], 0.0) }, f, c[3];
+            if (!(c3[0] + c3[1] + c3[2] > 0.0f) || gj_emission_params(c3, &f, c)) continue;
+            for (int j = 0; j < 4 * (GJ_CIE_COUNT - 1); j++) {
+                float l = GJ_LAMBDA_MIN + 0.25f * ((float)j + 0.5f);
+                qs[i * GJ_GUIDE_BINS + bin_of(g->edges, l)] += gj_emission_eval(f, c, l) * gj_spectral_guide_cmf_norm(l);
+            }
+        }
+    }
     for (size_t i = 0; i < tiles; i++) {
-        const double *q = g->q + i * GJ_GUIDE_BINS;
+        const double *q = (qs ? qs : g->q) + i * GJ_GUIDE_BINS;
         double sum = 0.0;
         for (int k = 0; k < GJ_GUIDE_BINS; k++) sum += q[k];
         double c = 0.0;
@@ -104,6 +135,7 @@ float *gj_spectral_guide_table(const gj_spectral_guide *g, size_t *count)
         }
         out[GJ_GUIDE_BINS - 1] = 1.0f;
     }
+    free(qs);
     *count = n;
     return t;
 }

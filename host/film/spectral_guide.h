@@ -8,7 +8,12 @@
  * an estimate of the integral over the bin of |L(lambda)| ||rgbbar(lambda)|| (rgbbar: the
  * linear Rec.709 colour matching functions; the pdf proportional to |L| ||rgbbar|| minimises
  * the sum of the R, G, B variances of a one-wavelength estimate), mixed with p0:
- *   mass_k = alpha / K + (1 - alpha) Q_k / sum_j Q_j     (p0 alone where the sum is 0). */
+ *   mass_k = alpha / K + (1 - alpha) Q_k / sum_j Q_j     (p0 alone where the sum is 0).
+ *
+ * Mode 1 (gj_spectral_guide_set_mode) takes |L| from the tile's mean pilot RGB instead, as a
+ * smooth spectrum: L(lambda) = the RGB emitter spectrum of that colour (D65 times its
+ * uplift, gj_emission_params), Q_k its integral times ||rgbbar|| over the bin: the samples'
+ * noise then moves only the tile's colour, not single bins. */
 #ifndef GJ_FILM_SPECTRAL_GUIDE_H
 #define GJ_FILM_SPECTRAL_GUIDE_H
 
@@ -21,6 +26,8 @@ typedef struct gj_spectral_guide gj_spectral_guide;
 /* NULL on bad arguments (tile >= 1, 0 < alpha <= 1) or no memory. */
 gj_spectral_guide *gj_spectral_guide_create(int width, int height, int tile, float alpha);
 void gj_spectral_guide_destroy(gj_spectral_guide *g);
+/* 0 (default): Q_k from the samples in bin k; 1: from the tile's mean RGB, uplifted. */
+void gj_spectral_guide_set_mode(gj_spectral_guide *g, int mode);
 /* The pilot's samples (as the film takes them). */
 void gj_spectral_guide_add_samples(gj_spectral_guide *g, const gj_spectral_sample *s, size_t n);
 /* The kernel table (malloc'd, *count floats), or NULL (no memory). */

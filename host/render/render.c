@@ -360,6 +360,7 @@ static int spectral_guide_pilot(gj_cl *cl, const gj_scene *scene, const gj_rende
                  o->spectral_guide_tile, (double)o->spectral_guide_alpha);
         return GJ_EXIT_USAGE;
     }
+    gj_spectral_guide_set_mode(sg, o->spectral_guide_mode);
     gj_render_options p = *o;
     p.spectral_guide = 0;
     p.spp = o->spectral_guide_spp;

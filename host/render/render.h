@@ -48,7 +48,7 @@ typedef struct gj_render_options {
     /* --spectral-guide: 1: the wavelength pdf guided per tile of spectral_guide_tile pixels by a
      * pilot of spectral_guide_spp samples per pixel (its own seed), mixed with p0 at
      * spectral_guide_alpha (host/film/spectral_guide.h); 0 (default): p0 alone. */
-    int spectral_guide, spectral_guide_spp, spectral_guide_tile;
+    int spectral_guide, spectral_guide_spp, spectral_guide_tile, spectral_guide_mode;
     float spectral_guide_alpha;
     size_t local_size;          /* work-group size of the stages; 0: 64 */
     const char *cl_options;     /* extra build options of the render program (experiments), or NULL */

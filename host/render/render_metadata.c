@@ -116,8 +116,8 @@ int gj_render_options_canonical(const gj_render_options *ro, int camera_index, c
         if (put_pair(buf, n, &used, keys[i], v[i])) return 1;
     if (ro->spectral_guide) { /* only when on: files rendered without it keep their options */
         char g[64];
-        snprintf(g, sizeof g, "%.9g:%d:%d", (double)ro->spectral_guide_alpha, ro->spectral_guide_spp,
-                 ro->spectral_guide_tile);
+        snprintf(g, sizeof g, "%.9g:%d:%d:%d", (double)ro->spectral_guide_alpha, ro->spectral_guide_spp,
+                 ro->spectral_guide_tile, ro->spectral_guide_mode);
         if (put_pair(buf, n, &used, "spectral-guide", g)) return 1;
     }
     return 0;
