@@ -1,6 +1,6 @@
 /* The guided wavelength pdf (kernels/spectral/wavelength_guide.h, host/film/spectral_guide.c),
  * on the host (the kernel header compiles as C): a guide built from synthetic pilot samples of
- * a saturated red and of a blue-green spectrum, mixed with p0 at alpha = 0.5:
+ * a saturated red and of a blue-green spectrum, mixed with p0 at alpha = 0.5, in both modes:
  *  - every bin's mass is >= alpha / K and the C's end at 1;
  *  - the pdf p0(lambda) K (C_{k+1} - C_k) integrates to 1 over [360, 830];
  *  - wavelengths sampled through gj_guide_map_u and p0's CDF follow it (chi-square over
@@ -25,11 +25,13 @@
 
 enum { W = 8, H = 4, TILE = 4 };
 
-/* A 2-tile guide: tile 0 lit by a red spectrum (lambda > 600 nm), tile 1 by a band at 480-540 nm. */
-static float *make_table(size_t *count)
+/* A 2-tile guide: tile 0 lit by a red spectrum (lambda > 600 nm), tile 1 by a band at 480-540 nm;
+ * mode 0 (from the samples per bin) or 1 (the tiles' colours uplifted). */
+static float *make_table_mode(size_t *count, int mode)
 {
     gj_spectral_guide *g = gj_spectral_guide_create(W, H, TILE, 0.5f);
     assert_non_null(g);
+    gj_spectral_guide_set_mode(g, mode);
     const float *wl = gj_wavelength_table(NULL);
     uint64_t rng = 5;
     enum { N = 4000 };
@@ -50,6 +52,9 @@ static float *make_table(size_t *count)
     assert_int_equal(*count, GJ_GUIDE_HEADER + 2 * GJ_GUIDE_BINS);
     return t;
 }
+
+static int g_mode = 0;
+static float *make_table(size_t *count) { return make_table_mode(count, g_mode); }
 
 static double guided_pdf(const float *t, unsigned pixel, float l)
 {
@@ -141,6 +146,32 @@ static void test_sampling_follows_pdf(void **state)
     free(t);
 }
 
+/* Mode 1: the same checks, and the red tile's heaviest bin lies above 580 nm, the blue-green
+ * tile's in 440-560 nm (the uplifted colours' spectra). */
+static void test_mode1(void **state)
+{
+    g_mode = 1;
+    test_masses_and_normalisation(state);
+    test_sampling_follows_pdf(state);
+    size_t n;
+    float *t = make_table(&n);
+    for (int tile = 0; tile < 2; tile++) {
+        const float *c = t + GJ_GUIDE_HEADER + tile * GJ_GUIDE_BINS;
+        int best = 0;
+        double lo = 0.0, mmax = 0.0;
+        for (int k = 0; k < GJ_GUIDE_BINS; k++) {
+            if (c[k] - lo > mmax) { mmax = c[k] - lo; best = k; }
+            lo = c[k];
+        }
+        float from = best ? t[4 + best - 1] : GJ_LAMBDA_MIN, to = best < GJ_GUIDE_BINS - 1 ? t[4 + best] : GJ_LAMBDA_MAX;
+        printf("mode 1 tile %d: heaviest bin %d [%.1f, %.1f] nm, mass %.3f\n", tile, best, from, to, mmax);
+        if (tile == 0) assert_true(from >= 580.0f);
+        else assert_true(from >= 440.0f && to <= 560.0f);
+    }
+    free(t);
+    g_mode = 0;
+}
+
 static void test_black_tile_is_p0(void **state)
 {
     (void)state;
@@ -160,6 +191,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_masses_and_normalisation),
         cmocka_unit_test(test_sampling_follows_pdf),
+        cmocka_unit_test(test_mode1),
         cmocka_unit_test(test_black_tile_is_p0),
     };
     return cmocka_run_group_tests_name("host_wavelength_guide", tests, NULL, NULL);

@@ -77,9 +77,9 @@ static void usage(FILE *f)
         "  --rr-depth D           Russian roulette from D segments after a diffuse vertex,\n"
         "                         after others from max(D, 5) (default %d)\n"
         "  --seed S               random seed (default %u)\n"
-        "  --spectral-guide on|off|A:S:T  wavelength pdf guided per T x T pixel tile by a pilot of\n"
-        "                         S spp (own seed), mixed with the default pdf at A (on: 0.5:8:4;\n"
-        "                         default off; bench/chroma.md)\n",
+        "  --spectral-guide on|off|A:S:T[:M]  wavelength pdf guided per T x T pixel tile by a\n"
+        "                         pilot of S spp (own seed), mixed with the default pdf at A\n"
+        "                         (on: 0.5:8:4:1; default off; docs/cli.md, bench/chroma.md)\n",
         d.spp, CLI_DEFAULT_WIDTH, d.max_depth, d.rr_depth, d.seed);
     fprintf(f,
         "  --camera N             camera index in the file (default 0; none: frame the scene)\n"
@@ -253,7 +253,7 @@ static int parse_args(int argc, char **argv, cli *c)
                 c->guide_alpha = strtod(v, &end);
                 long sp = *end == ':' ? strtol(end + 1, &end, 10) : -1;
                 long ti = *end == ':' ? strtol(end + 1, &end, 10) : -1;
-                long mo = *end == ':' ? strtol(end + 1, &end, 10) : 0;
+                long mo = *end == ':' ? strtol(end + 1, &end, 10) : 1;
                 if (*end || !(c->guide_alpha > 0.0 && c->guide_alpha <= 1.0) || sp < 1 || sp > 4096 || ti < 1 ||
                     ti > 4096 || mo < 0 || mo > 1) {
                     fprintf(stderr, "render: --spectral-guide: '%s' is not on, off or ALPHA:SPP:TILE[:MODE] "

@@ -49,6 +49,7 @@ void gj_render_options_default(gj_render_options *o)
     o->spectral_guide_spp = 8;
     o->spectral_guide_tile = 4;
     o->spectral_guide_alpha = 0.5f;
+    o->spectral_guide_mode = 1;   /* the tile's colour, uplifted (bench/chroma.md: mode 0 is noisier) */
 }
 
 void gj_render_options_from_settings(gj_render_options *o, const gj_settings *s)

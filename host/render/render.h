@@ -47,7 +47,8 @@ typedef struct gj_render_options {
     float fixed_lambda;         /* > 0 (360..830 nm): every path at this wavelength (tests of dispersion) */
     /* --spectral-guide: 1: the wavelength pdf guided per tile of spectral_guide_tile pixels by a
      * pilot of spectral_guide_spp samples per pixel (its own seed), mixed with p0 at
-     * spectral_guide_alpha (host/film/spectral_guide.h); 0 (default): p0 alone. */
+     * spectral_guide_alpha, from the pilot's samples per bin (spectral_guide_mode 0) or the tile's
+     * mean colour uplifted (1, the default) (host/film/spectral_guide.h); 0 (default): p0 alone. */
     int spectral_guide, spectral_guide_spp, spectral_guide_tile, spectral_guide_mode;
     float spectral_guide_alpha;
     size_t local_size;          /* work-group size of the stages; 0: 64 */
