@@ -27,6 +27,13 @@
 #include "compat.h"
 
 #define GJ_GUIDE_BINS 16
+
+/* Where p0 / p goes: 0 (default) the finished sample (write_samples), so that Russian roulette
+ * sees the same throughput as without the guide; 1 the path's initial scalar weight w
+ * (generate), so that roulette follows the weighted contribution (bench/chroma.md). */
+#ifndef GJ_GUIDE_WEIGHT_IN_W
+#define GJ_GUIDE_WEIGHT_IN_W 0
+#endif
 #define GJ_GUIDE_HEADER 20   /* 4 + 15 edges, padded to 4 floats */
 
 /* The tile's C_1 .. C_K. */

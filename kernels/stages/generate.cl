@@ -45,7 +45,11 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
     gj_set_dir(ps, dir);
     gj_set_cam_dir(ps, dir);
     gj_set_lambda(ps, lambda);
+#if GJ_GUIDE_WEIGHT_IN_W
+    gj_set_w(ps, wl_guide[0] != 0.0f && !(fr->fixed_lambda > 0.0f) ? gj_guide_weight(wl_guide, pixel, lambda) : 1.0f);
+#else
     gj_set_w(ps, 1.0f);
+#endif
     gj_set_L(ps, (float4)(0.0f));
     /* T and stokes are not written: GJ_PATH_T_IDENTITY says T = I, and stokes is
      * read only once GJ_PATH_DEPOLARIZED is set. */

@@ -26,7 +26,9 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_write_samples(GJ_KERNEL_ARGS)
     }
     uint pixel = gj_get_pixel(ps);
     float lambda = gj_get_lambda(ps);
+#if !GJ_GUIDE_WEIGHT_IN_W
     if (wl_guide[0] != 0.0f && !(fr->fixed_lambda > 0.0f)) L *= gj_guide_weight(wl_guide, pixel, lambda);
+#endif
     out[o].pixel = pixel;
     out[o].lambda = lambda;
     out[o].stokes[0] = L.x;
