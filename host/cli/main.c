@@ -79,7 +79,7 @@ static void usage(FILE *f)
         "  --seed S               random seed (default %u)\n"
         "  --spectral-guide on|off|A:S:T[:M]  wavelength pdf guided per T x T pixel tile by a\n"
         "                         pilot of S spp (own seed), mixed with the default pdf at A\n"
-        "                         (on: 0.5:8:4:1; default off; docs/cli.md, bench/chroma.md)\n",
+        "                         (on: 0.5:2:8:1; default off; docs/cli.md, bench/chroma.md)\n",
         d.spp, CLI_DEFAULT_WIDTH, d.max_depth, d.rr_depth, d.seed);
     fprintf(f,
         "  --camera N             camera index in the file (default 0; none: frame the scene)\n"

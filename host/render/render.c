@@ -46,8 +46,8 @@ void gj_render_options_default(gj_render_options *o)
     o->max_depth = 8;
     o->rr_depth = 1;   /* docs/rendering.md: measured on the Cornell benchmark */
     o->env.type = GJ_ENV_NONE;
-    o->spectral_guide_spp = 8;
-    o->spectral_guide_tile = 4;
+    o->spectral_guide_spp = 2;    /* bench/chroma.md: 2 spp on 8 x 8 tiles as good as 8 on 4 x 4 */
+    o->spectral_guide_tile = 8;
     o->spectral_guide_alpha = 0.5f;
     o->spectral_guide_mode = 1;   /* the tile's colour, uplifted (bench/chroma.md: mode 0 is noisier) */
 }
