@@ -255,9 +255,9 @@ static int parse_args(int argc, char **argv, cli *c)
                 long ti = *end == ':' ? strtol(end + 1, &end, 10) : -1;
                 long mo = *end == ':' ? strtol(end + 1, &end, 10) : 1;
                 if (*end || !(c->guide_alpha > 0.0 && c->guide_alpha <= 1.0) || sp < 1 || sp > 4096 || ti < 1 ||
-                    ti > 4096 || mo < 0 || mo > 1) {
+                    ti > 4096 || mo < 0 || mo > 2) {
                     fprintf(stderr, "render: --spectral-guide: '%s' is not on, off or ALPHA:SPP:TILE[:MODE] "
-                                    "(0 < ALPHA <= 1, SPP and TILE in [1, 4096], MODE 0 or 1)\n", v);
+                                    "(0 < ALPHA <= 1, SPP and TILE in [1, 4096], MODE 0, 1 or 2)\n", v);
                     return 1;
                 }
                 c->spectral_guide = 2;

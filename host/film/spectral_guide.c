@@ -63,6 +63,16 @@ double gj_spectral_guide_cmf_norm(float lambda)
     return sqrt(rgb[0] * rgb[0] + rgb[1] * rgb[1] + rgb[2] * rgb[2]);
 }
 
+/* ||rgbbar - Y(rgbbar) (1, 1, 1)||: the matching functions' part that the chroma sees (mode 2). */
+static double chroma_norm(float lambda)
+{
+    double xyz[3] = { gj_wss_xbar(lambda), gj_wss_ybar(lambda), gj_wss_zbar(lambda) }, rgb[3];
+    gj_xyz_to_rgb(xyz, rgb);
+    double y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2], d2 = 0.0;
+    for (int k = 0; k < 3; k++) d2 += (rgb[k] - y) * (rgb[k] - y);
+    return sqrt(d2);
+}
+
 static int bin_of(const float *edges, float lambda)
 {
     int k = 0;
@@ -104,7 +114,7 @@ float *gj_spectral_guide_table(const gj_spectral_guide *g, size_t *count)
     for (int j = 0; j < GJ_GUIDE_BINS - 1; j++) t[4 + j] = g->edges[j];
     double a = g->alpha;
     double *qs = NULL;
-    if (g->mode == 1) {
+    if (g->mode >= 1) {
         /* Q_k of the tile's colour as an RGB emitter spectrum, in 0.25 nm steps */
         qs = calloc(tiles * GJ_GUIDE_BINS, sizeof *qs);
         if (!qs) {
@@ -118,7 +128,8 @@ float *gj_spectral_guide_table(const gj_spectral_guide *g, size_t *count)
             if (!(c3[0] + c3[1] + c3[2] > 0.0f) || gj_emission_params(c3, &f, c)) continue;
             for (int j = 0; j < 4 * (GJ_CIE_COUNT - 1); j++) {
                 float l = GJ_LAMBDA_MIN + 0.25f * ((float)j + 0.5f);
-                qs[i * GJ_GUIDE_BINS + bin_of(g->edges, l)] += gj_emission_eval(f, c, l) * gj_spectral_guide_cmf_norm(l);
+                double cmf = g->mode == 2 ? chroma_norm(l) : gj_spectral_guide_cmf_norm(l);
+                qs[i * GJ_GUIDE_BINS + bin_of(g->edges, l)] += gj_emission_eval(f, c, l) * cmf;
             }
         }
     }

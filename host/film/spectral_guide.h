@@ -26,7 +26,8 @@ typedef struct gj_spectral_guide gj_spectral_guide;
 /* NULL on bad arguments (tile >= 1, 0 < alpha <= 1) or no memory. */
 gj_spectral_guide *gj_spectral_guide_create(int width, int height, int tile, float alpha);
 void gj_spectral_guide_destroy(gj_spectral_guide *g);
-/* 0 (default): Q_k from the samples in bin k; 1: from the tile's mean RGB, uplifted. */
+/* 0 (default): Q_k from the samples in bin k; 1: from the tile's mean RGB, uplifted; 2: as 1
+ * with ||rgbbar - Y(rgbbar) (1, 1, 1)|| (the chroma's matching functions) for ||rgbbar||. */
 void gj_spectral_guide_set_mode(gj_spectral_guide *g, int mode);
 /* The pilot's samples (as the film takes them). */
 void gj_spectral_guide_add_samples(gj_spectral_guide *g, const gj_spectral_sample *s, size_t n);
