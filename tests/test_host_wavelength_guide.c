@@ -1,12 +1,13 @@
 /* The guided wavelength pdf (kernels/spectral/wavelength_guide.h, host/film/spectral_guide.c),
  * on the host (the kernel header compiles as C): a guide built from synthetic pilot samples of
- * a saturated red and of a blue-green spectrum, mixed with p0 at alpha = 0.5, in both modes:
+ * a saturated red and of a blue-green spectrum, mixed with p0 at alpha = 0.5, in the three modes:
  *  - every bin's mass is >= alpha / K and the C's end at 1;
  *  - the pdf p0(lambda) K (C_{k+1} - C_k) integrates to 1 over [360, 830];
  *  - wavelengths sampled through gj_guide_map_u and p0's CDF follow it (chi-square over
  *    10 nm bins against the pdf's own bin masses);
  *  - the weight p0 / p of a sampled wavelength is that of the bin u chose (the kernel's two
- *    searches agree), so that E[f(lambda) w / p0] = integral of f (checked for ybar). */
+ *    searches agree, with gj_guide_keep_in_bin), so that E[f(lambda) w / p0] = integral of f
+ *    (checked for ybar). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -106,19 +107,21 @@ static void test_sampling_follows_pdf(void **state)
         for (int b = 0; b < NB; b++) hist[b] = 0.0;
         uint64_t rng = 77 + (uint64_t)tile;
         double est_y = 0.0, est_y2 = 0.0;
-        int mismatch = 0;
+        int mismatch = 0, moved = 0;
         for (int i = 0; i < N; i++) {
             float u = (float)gj_test_rnd(&rng);
-            float up = gj_guide_map_u(t, pixel, u);
+            int kb;
+            float up = gj_guide_map_u(t, pixel, u, &kb);
             float pdf0;
-            float l = gj_sample_wavelength(wl, up, &pdf0);
+            float l0 = gj_sample_wavelength(wl, up, &pdf0);
+            float l = gj_guide_keep_in_bin(t, kb, l0);
+            if (l != l0) moved++;
+            pdf0 = gj_wavelength_pdf_eval(wl, l);
             int b = (int)((l - GJ_LAMBDA_MIN) / 10.0f);
             if (b >= NB) b = NB - 1;
             hist[b] += 1.0;
             /* the bin u chose (its C's) against the bin the weight finds from lambda */
-            int ku = (int)floorf(up * GJ_GUIDE_BINS);
-            if (ku > GJ_GUIDE_BINS - 1) ku = GJ_GUIDE_BINS - 1;
-            if (gj_spectral_guide_bin(t, l) != ku) mismatch++;
+            if (gj_spectral_guide_bin(t, l) != kb) mismatch++;
             double f = gj_wss_ybar(l) * gj_guide_weight(t, pixel, l) / pdf0;
             est_y += f;
             est_y2 += f * f;
@@ -137,10 +140,12 @@ static void test_sampling_follows_pdf(void **state)
         double ref = 0.0;
         for (int i = 0; i < 47000; i++) ref += gj_wss_ybar(GJ_LAMBDA_MIN + 0.01f * (i + 0.5f)) * 0.01;
         double mean = est_y / N, sd = sqrt((est_y2 / N - mean * mean) / N);
-        printf("tile %d: chi-square %.1f (46 degrees of freedom; 0.1%% quantile 80.1), bin mismatches %d of %d, "
-               "E[ybar w / p0] = %.5f +- %.5f (integral %.5f)\n", tile, chi2, mismatch, N, mean, sd, ref);
+        printf("tile %d: chi-square %.1f (46 degrees of freedom; 0.1%% quantile 80.1), bin mismatches %d of %d (%d kept "
+               "in their bin), E[ybar w / p0] = %.5f +- %.5f (integral %.5f)\n", tile, chi2, mismatch, N, moved, mean,
+               sd, ref);
         assert_true(chi2 < 80.1);
-        assert_true(mismatch <= N / 100000);   /* float rounding at the 15 edges only */
+        assert_int_equal(mismatch, 0);   /* gj_guide_keep_in_bin */
+        assert_true(moved <= N / 100000);  /* float rounding at the 15 edges only */
         assert_true(fabs(mean - ref) < 5.0 * sd);
     }
     free(t);
@@ -172,6 +177,15 @@ static void test_mode1(void **state)
     g_mode = 0;
 }
 
+/* Mode 2 (the chroma's matching functions): normalisation and sampling as the others. */
+static void test_mode2(void **state)
+{
+    g_mode = 2;
+    test_masses_and_normalisation(state);
+    test_sampling_follows_pdf(state);
+    g_mode = 0;
+}
+
 static void test_black_tile_is_p0(void **state)
 {
     (void)state;
@@ -192,6 +206,7 @@ int main(void)
         cmocka_unit_test(test_masses_and_normalisation),
         cmocka_unit_test(test_sampling_follows_pdf),
         cmocka_unit_test(test_mode1),
+        cmocka_unit_test(test_mode2),
         cmocka_unit_test(test_black_tile_is_p0),
     };
     return cmocka_run_group_tests_name("host_wavelength_guide", tests, NULL, NULL);

@@ -36,6 +36,13 @@
 #endif
 #define GJ_GUIDE_HEADER 20   /* 4 + 15 edges, padded to 4 floats */
 
+#ifdef __OPENCL_VERSION__
+#define GJ_GUIDE_BELOW(x) nextafter((x), 0.0f)
+#else
+#include <math.h>
+#define GJ_GUIDE_BELOW(x) nextafterf((x), 0.0f)
+#endif
+
 /* The tile's C_1 .. C_K. */
 GJ_INLINE __global const float *gj_guide_tile(__global const float *g, unsigned int pixel)
 {
@@ -44,8 +51,9 @@ GJ_INLINE __global const float *gj_guide_tile(__global const float *g, unsigned 
     return g + GJ_GUIDE_HEADER + (size_t)((y / tile) * tiles_x + x / tile) * GJ_GUIDE_BINS;
 }
 
-/* u (in [0, 1)) mapped so that p0's CDF inverted at the result samples the guided pdf. */
-GJ_INLINE float gj_guide_map_u(__global const float *g, unsigned int pixel, float u)
+/* u (in [0, 1)) mapped so that p0's CDF inverted at the result samples the guided pdf; *bin:
+ * the bin (for gj_guide_keep_in_bin). */
+GJ_INLINE float gj_guide_map_u(__global const float *g, unsigned int pixel, float u, int *bin)
 {
     GJ_NO_CONTRACT
     __global const float *c = gj_guide_tile(g, pixel);
@@ -59,7 +67,20 @@ GJ_INLINE float gj_guide_map_u(__global const float *g, unsigned int pixel, floa
     float f = (u - lo) / (c[k] - lo);
     if (!(f >= 0.0f)) f = 0.0f;
     if (f > 1.0f) f = 1.0f;
+    *bin = k;
     return ((float)k + f) * (1.0f / GJ_GUIDE_BINS);
+}
+
+/* The wavelength sampled in bin k kept in [e_k, e_{k+1}), where gj_guide_weight finds bin k:
+ * float rounding of the map's u' at a bin's end (f = 1, or the CDF inversion's last ulp) can
+ * give the next bin's edge itself (~1e-6 of the samples, tests/test_host_wavelength_guide.c);
+ * so the weight is always that of the bin whose mass sampled it. */
+GJ_INLINE float gj_guide_keep_in_bin(__global const float *g, int k, float lambda)
+{
+    __global const float *e = g + 4;   /* e_j = e[j - 1] */
+    if (k > 0 && lambda < e[k - 1]) lambda = e[k - 1];
+    if (k < GJ_GUIDE_BINS - 1 && !(lambda < e[k])) lambda = GJ_GUIDE_BELOW(e[k]);
+    return lambda;
 }
 
 /* p0(lambda) / p(lambda) of the pixel's guided pdf. */

@@ -38,8 +38,11 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
     float3 org, dir;
     gj_camera_ray(fr, pixel, uc.xy, &org, &dir);
     float pdf;
-    if (wl_guide[0] != 0.0f) uc.z = gj_guide_map_u(wl_guide, pixel, uc.z);   /* --spectral-guide */
+    int guide_bin = 0;
+    int guided = wl_guide[0] != 0.0f;   /* --spectral-guide (spectral/wavelength_guide.h) */
+    if (guided) uc.z = gj_guide_map_u(wl_guide, pixel, uc.z, &guide_bin);
     float lambda = gj_sample_wavelength(wl_table, uc.z, &pdf);
+    if (guided) lambda = gj_guide_keep_in_bin(wl_guide, guide_bin, lambda);
     if (fr->fixed_lambda > 0.0f) lambda = fr->fixed_lambda;   /* tests only (frame.h) */
     gj_set_org(ps, org);
     gj_set_dir(ps, dir);
