@@ -7,6 +7,7 @@
 #include "render/camera.h"
 #include "sampling/rng.h"
 #include "spectral/wavelength.h"
+#include "spectral/wavelength_guide.h"
 
 __kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
 {
@@ -37,13 +38,21 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
     float3 org, dir;
     gj_camera_ray(fr, pixel, uc.xy, &org, &dir);
     float pdf;
+    int guide_bin = 0;
+    int guided = wl_guide[0] != 0.0f;   /* --spectral-guide (spectral/wavelength_guide.h) */
+    if (guided) uc.z = gj_guide_map_u(wl_guide, pixel, uc.z, &guide_bin);
     float lambda = gj_sample_wavelength(wl_table, uc.z, &pdf);
+    if (guided) lambda = gj_guide_keep_in_bin(wl_guide, guide_bin, lambda);
     if (fr->fixed_lambda > 0.0f) lambda = fr->fixed_lambda;   /* tests only (frame.h) */
     gj_set_org(ps, org);
     gj_set_dir(ps, dir);
     gj_set_cam_dir(ps, dir);
     gj_set_lambda(ps, lambda);
+#if GJ_GUIDE_WEIGHT_IN_W
+    gj_set_w(ps, wl_guide[0] != 0.0f && !(fr->fixed_lambda > 0.0f) ? gj_guide_weight(wl_guide, pixel, lambda) : 1.0f);
+#else
     gj_set_w(ps, 1.0f);
+#endif
     gj_set_L(ps, (float4)(0.0f));
     /* T and stokes are not written: GJ_PATH_T_IDENTITY says T = I, and stokes is
      * read only once GJ_PATH_DEPOLARIZED is set. */
