@@ -782,18 +782,11 @@ GJ_INLINE gj_ux_pair_side gj_biaxial_pair_side(real3 kt, real3 N, int refl, real
     real3 nu = refl ? -N : N;
     int a0 = gj_bx_mode_c(x, kt, nu, 0, &m0, &ki0, &ei0), a1 = gj_bx_mode_c(x, kt, nu, 1, &m1, &ki1, &ei1);
     if (a0 == 1 && a1 == 1) m1 = gj_bx_flux_orthogonal(m0, m1, nu);
-    p.c0 = gj_ux_tangential_c(t1, t2, m0.k, ki0, m0.e, ei0);
-    p.c1 = gj_ux_tangential_c(t1, t2, m1.k, ki1, m1.e, ei1);
-    if (refl) {
-        p.c0.re = -p.c0.re;
-        p.c0.im = -p.c0.im;
-        p.c1.re = -p.c1.re;
-        p.c1.im = -p.c1.im;
-    }
     p.k0 = m0.k;
     p.k1 = m1.k;
     p.e0 = m0.e;
     p.e1 = m1.e;
+    gj_ux_pair_columns(&p, refl, t1, t2, ki0, ei0, ki1, ei1);
     p.prop0 = a0 == 1;
     p.prop1 = a1 == 1;
     p.flux0 = a0 == 1 ? m0.flux : R(0.0);

@@ -472,6 +472,22 @@ typedef struct gj_ux_pair_side {
     int prop0, prop1, ok;
 } gj_ux_pair_side;
 
+/* A side's two columns from its modes (k0, e0, k1, e1 set: their real parts; ki, ei the
+ * imaginary ones), negated on the reflected side (refl: the system's -c_ro, -c_re). Shared by
+ * gj_uniaxial_pair_side and gj_biaxial_pair_side. */
+GJ_INLINE void gj_ux_pair_columns(gj_ux_pair_side *p, int refl, real3 t1, real3 t2, real3 ki0, real3 ei0, real3 ki1,
+                                  real3 ei1)
+{
+    p->c0 = gj_ux_tangential_c(t1, t2, p->k0, ki0, p->e0, ei0);
+    p->c1 = gj_ux_tangential_c(t1, t2, p->k1, ki1, p->e1, ei1);
+    if (refl) {
+        p->c0.re = -p->c0.re;
+        p->c0.im = -p->c0.im;
+        p->c1.re = -p->c1.re;
+        p->c1.im = -p->c1.im;
+    }
+}
+
 GJ_INLINE gj_ux_pair_in gj_uniaxial_pair_incident(real3 kt, int mode, real3 N, real3 t1, real3 t2, real3 c, real n_o,
                                                   real n_e)
 {
@@ -491,13 +507,8 @@ GJ_INLINE gj_ux_pair_side gj_uniaxial_pair_side(real3 kt, real3 N, int refl, rea
     real3 nu = refl ? -N : N;
     p.prop0 = gj_uniaxial_mode_c(kt, nu, c, n_o, n_e, 0, &p.k0, &ki0, &p.e0, &ei0);
     p.prop1 = gj_uniaxial_mode_c(kt, nu, c, n_o, n_e, 1, &p.k1, &ki1, &p.e1, &ei1);
-    p.c0 = gj_ux_tangential_c(t1, t2, p.k0, ki0, p.e0, ei0);
-    p.c1 = gj_ux_tangential_c(t1, t2, p.k1, ki1, p.e1, ei1);
+    gj_ux_pair_columns(&p, refl, t1, t2, ki0, ei0, ki1, ei1);
     if (refl) {
-        p.c0.re = -p.c0.re;
-        p.c0.im = -p.c0.im;
-        p.c1.re = -p.c1.re;
-        p.c1.im = -p.c1.im;
         p.flux0 = p.prop0 ? -gj_ux_flux(p.k0, p.e0, N) : R(0.0);   /* an evanescent mode carries none */
         p.flux1 = p.prop1 ? -gj_ux_flux(p.k1, p.e1, N) : R(0.0);
     } else {

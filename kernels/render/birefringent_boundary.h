@@ -69,6 +69,21 @@ typedef struct gj_crystal_event {
 
 GJ_INLINE cmat3 gj_crystal_event_J(gj_crystal_event ev) { return cm3_cscale(cm3_outer_real(ev.u, ev.v), ev.c); }
 
+/* The event of the light in the mode of wave vector k and field v leaving toward the camera in
+ * the field u, amplitude a times f (the flux and radiance factor, sqrt(F_out / F_in N_out /
+ * N_in); 0: not possible, weight 0). */
+GJ_INLINE gj_crystal_event gj_crystal_event_of(float3 u, float3 v, float3 k, cplx a, float f, int has_T, const cmat3 *T)
+{
+    gj_crystal_event ev;
+    ev.u = u;
+    ev.v = v;
+    ev.c = cx_scale(a, f);
+    ev.dir = -gj_uniaxial_ray(k, v);
+    ev.k = k;
+    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, gj_crystal_event_J(ev)) : 0.0f;
+    return ev;
+}
+
 /* The light leaving the crystal toward the camera: J = c_s s v^T + c_p p v^T (v: the mode's
  * field, s and p outside), in factors as gj_crystal_event. */
 typedef struct gj_crystal_exit_ev {
@@ -109,20 +124,13 @@ GJ_INLINE gj_crystal_exit_ev gj_crystal_exit_event(float3 kt, int m, float3 n, f
 GJ_INLINE gj_crystal_event gj_crystal_reflect_event(float3 kt, int mi, int m, float Nm, float3 nout, float n1,
                                                     gj_crystal x, int has_T, const cmat3 *T)
 {
-    gj_crystal_event ev;
     gj_uniaxial_exit e = gj_crystal_leave(kt, mi, nout, x, n1);   /* !valid: no mode mi here */
     cplx rm = m ? e.r_e : e.r_o;
     float3 em = m ? e.e_re : e.e_ro;
     float fr = m ? e.flux_re : e.flux_ro;
     float Ni = gj_crystal_n2(x, e.k_i, mi);
     float f = e.valid && e.flux_i > 0.0f ? sqrt(fr / e.flux_i * Nm / Ni) : 0.0f;
-    ev.u = em;
-    ev.v = e.e_i;
-    ev.c = cx_scale(rm, f);
-    ev.dir = -gj_uniaxial_ray(e.k_i, e.e_i);
-    ev.k = e.k_i;
-    ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, gj_crystal_event_J(ev)) : 0.0f;
-    return ev;
+    return gj_crystal_event_of(em, e.e_i, e.k_i, rm, f, has_T, T);
 }
 
 /* The camera path outside (isotropic n1, its ray `dir`, n: the surface normal on its side) at the
@@ -252,13 +260,7 @@ GJ_INLINE int gj_crystal_between(float3 dir, float3 n, gj_crystal xa, gj_crystal
         float fm = refl ? (m ? r.flux1 : r.flux0) : (m ? t.flux1 : t.flux0);
         float Ni = gj_crystal_n2(xi, in.k, mi);
         float f = valid && in.flux > 0.0f && fm > 0.0f ? sqrt(fm / in.flux * Nm / Ni) : 0.0f;
-        gj_crystal_event ev;
-        ev.u = em;
-        ev.v = in.e;
-        ev.c = cx_scale(a, f);
-        ev.dir = -gj_uniaxial_ray(in.k, in.e);
-        ev.k = in.k;
-        ev.a = f > 0.0f ? gj_crystal_event_weight(has_T, T, gj_crystal_event_J(ev)) : 0.0f;
+        gj_crystal_event ev = gj_crystal_event_of(em, in.e, in.k, a, f, has_T, T);
         if (!(ev.a > 0.0f)) continue;
         sum += ev.a;
         float p = ev.a / sum;
