@@ -441,10 +441,9 @@ typedef struct gj_uniaxial_pair {
     int tir;                           /* both transmitted modes evanescent */
 } gj_uniaxial_pair;
 
-/* The pair's system in pieces, solved in stages (render/birefringent_boundary.h's
- * gj_crystal_between solves it once per side for both incident modes and keeps only the
- * unknown it needs: fewer values live at once, GPU registers). The tangential axes t1 = s
- * (normalize(kt x N)), t2 = N x s. */
+/* The pair's system in pieces (the incident mode, the two sides), shared by the uniaxial and
+ * the biaxial solve (gj_ux_pair_from_sides). The tangential axes t1 = s (normalize(kt x N)),
+ * t2 = N x s. */
 GJ_INLINE void gj_ux_pair_axes(real3 kt, real3 N, real3 *t1, real3 *t2)
 {
     real3 sx = cross(kt, N);

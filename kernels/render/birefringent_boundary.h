@@ -221,46 +221,50 @@ GJ_INLINE int gj_crystal_from_inside(float3 dir, float3 n, float n1, gj_crystal 
 /* The camera path in mode *mode of crystal xa (its ray `dir`, n: the normal on its side, into xa)
  * at a boundary with crystal xb (two crystals in contact: a Wollaston or Rochon prism, a crystal
  * cemented to another): the light came from xb in its mode o or e and was transmitted into the
- * path's mode, or came in mode o or e of xa and was reflected into it (gj_crystal_pair's pieces: the four
- * waves of the boundary, evanescent ones carry nothing). Returns 1 when it crosses into xb (*mode:
+ * path's mode, or came in mode o or e of xa and was reflected into it (gj_crystal_pair: the four
+ * waves of the boundary, evanescent ones carry nothing). ma, mb: the media of xa and xb (each
+ * crystal made from its description where it is used, gj_crystal_at at lambda: the comment in
+ * the body). Returns 1 when it crosses into xb (*mode:
  * the light's mode there), 0 for a reflection (*mode in xa), -1 when no event is possible. */
-GJ_INLINE int gj_crystal_between(float3 dir, float3 n, gj_crystal xa, gj_crystal xb, float u, int has_T, const cmat3 *T,
-                                 float3 *wi, cmat3 *J, float *weight, int *mode, int *alt)
+GJ_INLINE int gj_crystal_between(float3 dir, float3 n, __global const gj_medium_desc *ma, __global const gj_medium_desc *mb,
+                                 float lambda, float u, int has_T, const cmat3 *T, float3 *wi, cmat3 *J, float *weight,
+                                 int *mode, int *alt)
 {
     int m = *mode;
+    gj_crystal xa = gj_crystal_at(ma, lambda);
     float3 km = gj_crystal_k_of_ray_alt(xa, m, -dir, *alt);   /* the light leaves the surface along -dir */
     float Nm = gj_crystal_n2(xa, km, m);
     float3 kt = km - dot(km, n) * n;
     /* the four events (0, 1: from xb's o, e transmitted; 2, 3: xa's o, e reflected) in one loop,
      * one boundary solve live at a time: chosen with probability a_k / sum by one uniform,
-     * rescaled after each event (weighted reservoir sampling). Each solve in stages (the incident
-     * mode, the reflected side, the transmitted side: optics/uniaxial.h gj_ux_pair_side) and only
-     * the unknown of the path's mode m (gj_ux_pair_unknown), the chosen event's J in factors.
-     * (The event's solve out of line on NVIDIA, tried: sm_90's stack grew, 480 -> 896 bytes in
-     * a kernel of gj_crystal_between alone; so was carrying only the choice and solving the
-     * chosen event again after the loop: gj_shade:biaxial_pair 600 -> 992 bytes.) */
+     * rescaled after each event (weighted reservoir sampling); the chosen event's J in factors,
+     * its direction made from them after the loop (-ray(k, v): not kept through it). GPU stack
+     * (the loop's live values; ptxas spills under the 128-register cap): the crystals made from
+     * their descriptions in each event (gj_crystal_at of ma or mb by the event: loads the
+     * compiler cannot hoist), not kept through the loop (two gj_biaxial, 40 floats); each
+     * event's whole system solved (gj_crystal_pair, every unknown), measured better than the
+     * staged solve (only the unknown of mode m, 2 of 5 determinants) once the crystals are not
+     * live: in a kernel of this function alone sm_90 424 -> 280 bytes of stack (the crystals
+     * reloaded) -> 248 (the whole solve) -> 240 (the direction after the loop).
+     * Tried before, worse: the event's solve out of line on NVIDIA (sm_90's stack 480 -> 896
+     * bytes in a kernel of this function alone); carrying only the choice and solving the chosen
+     * event again after the loop (gj_shade:biaxial_pair 600 -> 992 bytes). */
     float sum = 0.0f, a_sel = 0.0f;
     int k_sel = -1;
     gj_crystal_event sel;
     sel.a = 0.0f;
     for (int k = 0; k < 4; ++k) {
         int refl = k >> 1, mi = k & 1;
-        gj_crystal xi = refl ? xa : xb, xo = refl ? xb : xa;   /* the light from xi, along N into xo */
+        /* the light from xi, along N into xo */
+        gj_crystal xi = gj_crystal_at(refl ? ma : mb, lambda), xo = gj_crystal_at(refl ? mb : ma, lambda);
         float3 N = refl ? -n : n;
-        float3 t1, t2;
-        gj_ux_pair_axes(kt, N, &t1, &t2);
-        gj_ux_pair_in in = gj_crystal_pair_incident(kt, mi, N, t1, t2, xi);
-        gj_ux_pair_side r = gj_crystal_pair_side(kt, N, 1, t1, t2, xi);
-        gj_ux_pair_side t = gj_crystal_pair_side(kt, N, 0, t1, t2, xo);
-        int valid;
-        cplx inv = gj_det_inv(gj_ux_pair_det(r, t), in.ok && r.ok && t.ok, &valid);
-        /* the path's mode: xa's reflected (refl) or transmitted wave */
-        cplx a = gj_ux_pair_unknown(r, t, in.b, refl ? m : 2 + m, inv);
-        float3 em = refl ? (m ? r.e1 : r.e0) : (m ? t.e1 : t.e0);
-        float fm = refl ? (m ? r.flux1 : r.flux0) : (m ? t.flux1 : t.flux0);
-        float Ni = gj_crystal_n2(xi, in.k, mi);
-        float f = valid && in.flux > 0.0f && fm > 0.0f ? sqrt(fm / in.flux * Nm / Ni) : 0.0f;
-        gj_crystal_event ev = gj_crystal_event_of(em, in.e, in.k, a, f, has_T, T);
+        gj_uniaxial_pair pr = gj_crystal_pair(kt, mi, N, xi, xo);
+        cplx a = refl ? (m ? pr.r_e : pr.r_o) : (m ? pr.t_e : pr.t_o);
+        float3 em = refl ? (m ? pr.e_re : pr.e_ro) : (m ? pr.e_te : pr.e_to);
+        float fm = refl ? (m ? pr.flux_re : pr.flux_ro) : (m ? pr.flux_te : pr.flux_to);
+        float Ni = gj_crystal_n2(xi, pr.k_i, mi);
+        float f = pr.valid && pr.flux_i > 0.0f && fm > 0.0f ? sqrt(fm / pr.flux_i * Nm / Ni) : 0.0f;
+        gj_crystal_event ev = gj_crystal_event_of(em, pr.e_i, pr.k_i, a, f, has_T, T);
         if (!(ev.a > 0.0f)) continue;
         sum += ev.a;
         float p = ev.a / sum;
@@ -276,9 +280,9 @@ GJ_INLINE int gj_crystal_between(float3 dir, float3 n, gj_crystal xa, gj_crystal
     if (k_sel < 0) return -1;
     *weight = sum / a_sel;
     *mode = k_sel & 1;
-    *wi = sel.dir;
+    *wi = -gj_uniaxial_ray(sel.k, sel.v);   /* sel.dir, not kept through the loop */
     *J = gj_crystal_event_J(sel);
-    *alt = gj_crystal_ray_alt(k_sel < 2 ? xb : xa, *mode, -*wi, sel.k);
+    *alt = gj_crystal_ray_alt(gj_crystal_at(k_sel < 2 ? mb : ma, lambda), *mode, -*wi, sel.k);
     return k_sel < 2;
 }
 

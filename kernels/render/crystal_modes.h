@@ -81,19 +81,6 @@ GJ_INLINE gj_uniaxial_pair gj_crystal_pair(float3 kt, int mode, float3 N, gj_cry
     return gj_uniaxial_pair_solve(kt, mode, N, xa.c, xa.n_o, xa.n_e, xb.c, xb.n_o, xb.n_e);
 }
 
-/* The pair's system in pieces (optics/uniaxial.h gj_ux_pair_in, gj_ux_pair_side): the incident
- * mode of x along N, and one side's two modes (refl: x's reflected ones, along -N; else x's
- * transmitted ones). t1, t2: gj_ux_pair_axes. */
-GJ_INLINE gj_ux_pair_in gj_crystal_pair_incident(float3 kt, int mode, float3 N, float3 t1, float3 t2, gj_crystal x)
-{
-    return gj_uniaxial_pair_incident(kt, mode, N, t1, t2, x.c, x.n_o, x.n_e);
-}
-
-GJ_INLINE gj_ux_pair_side gj_crystal_pair_side(float3 kt, float3 N, int refl, float3 t1, float3 t2, gj_crystal x)
-{
-    return gj_uniaxial_pair_side(kt, N, refl, t1, t2, x.c, x.n_o, x.n_e);
-}
-
 #else
 
 typedef struct gj_crystal {
@@ -192,16 +179,6 @@ GJ_INLINE float gj_crystal_n2(gj_crystal x, float3 k, int mode) { return gj_biax
 GJ_INLINE gj_uniaxial_pair gj_crystal_pair(float3 kt, int mode, float3 N, gj_crystal xa, gj_crystal xb)
 {
     return gj_biaxial_pair_solve(kt, mode, N, xa.b, xb.b);
-}
-
-GJ_INLINE gj_ux_pair_in gj_crystal_pair_incident(float3 kt, int mode, float3 N, float3 t1, float3 t2, gj_crystal x)
-{
-    return gj_biaxial_pair_incident(kt, mode, N, t1, t2, x.b);
-}
-
-GJ_INLINE gj_ux_pair_side gj_crystal_pair_side(float3 kt, float3 N, int refl, float3 t1, float3 t2, gj_crystal x)
-{
-    return gj_biaxial_pair_side(kt, N, refl, t1, t2, x.b);
 }
 
 #endif

@@ -19,14 +19,14 @@ GJ_FORCE_INLINE int gj_shade_crystal_boundary(const gj_scene_data *sd, gj_shade_
     int dr_out = across >= 0 && (sd->optics[across].flags & GJ_OPT_DOUBLE_REFRACTION);
     if ((!dr_in && !dr_out) || (dr_in && !(pt->flags & GJ_PATH_MODE))) return -2;
     int cry = dr_in ? inside : across, iso = dr_in ? across : inside;
-    gj_crystal x = gj_crystal_at(&sd->media[sd->optics[cry].medium], pt->lambda);
     float u = gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE));
     int mode = (pt->flags & GJ_PATH_MODE_E) ? 1 : 0, alt = (pt->flags & GJ_PATH_MODE_ALT) ? 1 : 0;
     int r;
 #ifdef GJ_CRYSTAL_PAIR
-    if (dr_in && dr_out) {   /* two crystals in contact: the path stays in a mode on either side */
-        gj_crystal xb = gj_crystal_at(&sd->media[sd->optics[across].medium], pt->lambda);
-        r = gj_crystal_between(pt->dir, nb, x, xb, u, has_T, T, wi, J, wt, &mode, &alt);
+    if (dr_in && dr_out) {   /* two crystals in contact: the path stays in a mode on either side (the
+                                crystals made from their media inside, render/birefringent_boundary.h) */
+        r = gj_crystal_between(pt->dir, nb, &sd->media[sd->optics[inside].medium], &sd->media[sd->optics[across].medium],
+                               pt->lambda, u, has_T, T, wi, J, wt, &mode, &alt);
     } else
 #else
     /* programs of scenes with one crystal (no -DGJ_CRYSTAL_PAIR: the host sets it where a scene holds
@@ -35,6 +35,7 @@ GJ_FORCE_INLINE int gj_shade_crystal_boundary(const gj_scene_data *sd, gj_shade_
     if (dr_in && dr_out) return -2;
 #endif
     {
+        gj_crystal x = gj_crystal_at(&sd->media[sd->optics[cry].medium], pt->lambda);
         float n1 = iso >= 0 ? gj_medium_mean_index(&sd->media[sd->optics[iso].medium], pt->lambda).x : 1.0f;
         r = dr_in ? gj_crystal_from_inside(pt->dir, nb, n1, x, u, has_T, T, wi, J, wt, &mode, &alt)
                   : gj_crystal_from_outside(pt->dir, nb, n1, x, u, has_T, T, wi, J, wt, &mode, &alt);
