@@ -244,8 +244,11 @@ GJ_INLINE int gj_crystal_between(float3 dir, float3 n, __global const gj_medium_
      * compiler cannot hoist), not kept through the loop (two gj_biaxial, 40 floats); each
      * event's whole system solved (gj_crystal_pair, every unknown), measured better than the
      * staged solve (only the unknown of mode m, 2 of 5 determinants) once the crystals are not
-     * live: in a kernel of this function alone sm_90 424 -> 280 bytes of stack (the crystals
-     * reloaded) -> 248 (the whole solve) -> 240 (the direction after the loop).
+     * live. Measured (sm_90 under ptxas --maxrregcount 128: stack bytes; gfx90a: scratch bytes)
+     * in a kernel of this function alone, sm_90 424 -> 280 (the crystals from their media) -> 248
+     * (and the whole solve) -> 240 (and the direction after the loop); in gj_shade:biaxial_pair
+     * (make occupancy's row) 600 / 1312 -> 456 / 1088 (the crystals from their media) -> 432 /
+     * 1072 (and the whole solve).
      * Tried before, worse: the event's solve out of line on NVIDIA (sm_90's stack 480 -> 896
      * bytes in a kernel of this function alone); carrying only the choice and solving the chosen
      * event again after the loop (gj_shade:biaxial_pair 600 -> 992 bytes). */
