@@ -248,7 +248,8 @@ GJ_INLINE int gj_crystal_between(float3 dir, float3 n, __global const gj_medium_
      * in a kernel of this function alone, sm_90 424 -> 280 (the crystals from their media) -> 248
      * (and the whole solve) -> 240 (and the direction after the loop); in gj_shade:biaxial_pair
      * (make occupancy's row) 600 / 1312 -> 456 / 1088 (the crystals from their media) -> 432 /
-     * 1072 (and the whole solve).
+     * 1072 (and the whole solve) -> 440 / 1072 (and the direction after the loop, with
+     * shade/crystal_boundary.h's single crystal made in its branch: not measured apart).
      * Tried before, worse: the event's solve out of line on NVIDIA (sm_90's stack 480 -> 896
      * bytes in a kernel of this function alone); carrying only the choice and solving the chosen
      * event again after the loop (gj_shade:biaxial_pair 600 -> 992 bytes). */
