@@ -157,6 +157,14 @@ int main(void)
                         printf("%s0x%04x,", i % 8 == 0 ? "\n    " : " ", half_bits(1.0 - table[side][k][j][i][lobe]));
                     printf("\n");
                 }
-    printf("};\n\n#endif\n");
+    printf("};\n\n");
+    /* the power-law interpolation in r between nodes j and j + 1 (materials/glass_albedo.h): its exponent
+       log2(x / j) / log2((j + 1) / j) at x = r (NR - 1), the divisor's reciprocal per node */
+    printf("/* 1 / log2((j + 1) / j) per roughness node j >= 1 (0 at j = 0, where the interpolation is r^4): the\n"
+           " * exponent of the power-law interpolation between nodes j and j + 1 is log2(x / j) times it. */\n");
+    printf("__constant float gj_glass_e_inv_log2_step[GJ_GLASS_E_NR] = {");
+    for (int j = 0; j < NR; j++)
+        printf("%s%.9ef,", j % 4 == 0 ? "\n    " : " ", j == 0 ? 0.0 : (double)(float)(1.0 / log2((j + 1.0) / j)));
+    printf("\n};\n\n#endif\n");
     return 0;
 }

@@ -41,8 +41,11 @@ GJ_INLINE float gj_glass_albedo(int lobe, float mu, float r, float eta)
        interpolation is 0.25% off): interpolated as a power between nodes, as r^4 below the first */
     if (j == 0) return 1.0f - l1 * (fj * fj) * (fj * fj);
     if (!(l0 > 1e-6f && l1 > 1e-6f)) return 1.0f - mix(l0, l1, fj);
-    float t = log(((float)j + fj) / (float)j) / log((float)(j + 1) / (float)j);
-    return 1.0f - l0 * pow(l1 / l0, t);
+    /* l0 (l1 / l0)^t, t = log(x / j) / log((j + 1) / j) at x = j + fj: as exp2(t log2(l1 / l0)), the
+       divisor's reciprocal from the table (pow and the two log were ~8% of gj_shade on a rough glass
+       scene, PoCL) */
+    float t = log2(((float)j + fj) / (float)j) * gj_glass_e_inv_log2_step[j];
+    return 1.0f - l0 * exp2(t * log2(l1 / l0));
 }
 
 #endif

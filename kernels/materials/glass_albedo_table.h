@@ -976,4 +976,13 @@ __constant ushort gj_glass_loss_table[2 * 2 * GJ_GLASS_E_NS * GJ_GLASS_E_NR * GJ
     0x35ae, 0x3508, 0x345e, 0x3368, 0x321d, 0x30d6, 0x2f34, 0x2ccd,
 };
 
+/* 1 / log2((j + 1) / j) per roughness node j >= 1 (0 at j = 0, where the interpolation is r^4): the
+ * exponent of the power-law interpolation between nodes j and j + 1 is log2(x / j) times it. */
+__constant float gj_glass_e_inv_log2_step[GJ_GLASS_E_NR] = {
+    0.000000000e+00f, 1.000000000e+00f, 1.709511280e+00f, 2.409420729e+00f,
+    3.106283665e+00f, 3.801784039e+00f, 4.496556282e+00f, 5.190893173e+00f,
+    5.884949207e+00f, 6.578813553e+00f, 7.272541046e+00f, 7.966167450e+00f,
+    8.659716606e+00f, 9.353206635e+00f, 1.004664898e+01f, 1.074005413e+01f,
+};
+
 #endif
