@@ -228,6 +228,9 @@ GJ_INLINE cvec3 gj_jones_iface_apply(gj_jones_iface j, cvec3 e)
  * gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, real3 wo,
  *                                real u_lobe, real u1, real u2);
  * gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real3 wi);
+ * gj_bsdf_frame gj_bsdf_frame_at(const gj_bsdf *b, real3 n, real3 ng, real3 wo);   the query's frame at wo,
+ * gj_bsdf_sample_framed(b, &f, ng, wo, u_lobe, u1, u2), gj_bsdf_eval_framed(b, &f, ng, wo, wi): the same
+ *     in a frame set up once for several queries at one wo (NEE and the bounce of a vertex)
  * int gj_bsdf_has_smooth_only(const gj_bsdf *b);   1: every lobe is delta (skip NEE)
  * ------------------------------------------------------------------------------------ */
 #include "materials/bsdf_impl.h"

@@ -304,67 +304,82 @@ GJ_INLINE gj_bsdf_frame gj_bsdf_frame_at(const gj_bsdf *b, real3 n, real3 ng, re
     return f;
 }
 
-/* The clearcoat lobe's frame: f's, or about the coat's own normal (clearcoatNormalTexture; the same
- * side rules as the base's normal, gj_bsdf_side). */
-GJ_INLINE void gj_bsdf_coat_frame(const gj_bsdf *b, real3 ng, real3 wo, gj_bsdf_frame *f)
+/* The clearcoat lobe's frame: f's (nf, ngf, t, bb, wo_l as given), or about the coat's own normal
+ * (clearcoatNormalTexture; the same side rules as the base's normal, gj_bsdf_side). */
+GJ_INLINE void gj_bsdf_coat_frame(const gj_bsdf *b, real3 ng, real3 wo, float3 *nf, float3 *ngf, float3 *t, float3 *bb,
+                                  float3 *wo_l)
 {
 #ifndef GJ_NO_TANGENT_SPACE
     if (!b->cc_nmap) return;
-    gj_bsdf_side(b->cc_n, ng, wo, &f->nf, &f->ngf);
-    gj_onb(f->nf, &f->t, &f->bb);
-    f->wo_l = (float3)(dot(wo, f->t), dot(wo, f->bb), dot(wo, f->nf));
+    gj_bsdf_side(b->cc_n, ng, wo, nf, ngf);
+    gj_onb(*nf, t, bb);
+    *wo_l = (float3)(dot(wo, *t), dot(wo, *bb), dot(wo, *nf));
 #else
     (void)b;
     (void)ng;
     (void)wo;
-    (void)f;
+    (void)nf;
+    (void)ngf;
+    (void)t;
+    (void)bb;
+    (void)wo_l;
 #endif
 }
 
-GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real u_lobe, real u1,
-                                         real u2)
+/* gj_bsdf_sample in the query's frame f = gj_bsdf_frame_at(b, n, ng, wo): a vertex that evaluates (next-event
+ * estimation) and samples its BSDF at the same wo sets the frame up once (shade/). */
+GJ_INLINE gj_bsdf_sampled gj_bsdf_sample_framed(const gj_bsdf *b, const gj_bsdf_frame *f, real3 ng, real3 wo,
+                                                real u_lobe, real u1, real u2)
 {
-    gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
-    if (f.pick.layer == GJ_LAYER_CLEARCOAT) {
-        gj_bsdf_coat_frame(b, ng, wo, &f);
-        return gj_clearcoat_sample(b, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, f.pick.p, u1, u2);
+    if (f->pick.layer == GJ_LAYER_CLEARCOAT) {
+        float3 nf = f->nf, ngf = f->ngf, t = f->t, bb = f->bb, wo_l = f->wo_l;
+        gj_bsdf_coat_frame(b, ng, wo, &nf, &ngf, &t, &bb, &wo_l);
+        return gj_clearcoat_sample(b, t, bb, nf, ngf, wo, wo_l, f->pick.p, u1, u2);
     }
-    if (f.pick.layer == GJ_LAYER_SHEEN) return gj_sheen_sample(b, f.pick, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, u1, u2);
+    if (f->pick.layer == GJ_LAYER_SHEEN) return gj_sheen_sample(b, f->pick, f->t, f->bb, f->nf, f->ngf, wo, f->wo_l, u1, u2);
     gj_bsdf_sampled r;
     if (b->kind == GJ_BSDF_DIELECTRIC) {
-        r = b->thin == GJ_DIELECTRIC_THIN ? gj_thin_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, u_lobe, u1, u2)
-                    : gj_dielectric_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, f.n_o, f.n_x, u_lobe, u1, u2);
-        r.weight *= gj_bsdf_volume_albedo_scale(b, (r.flags & GJ_BSDF_TRANSMISSION) != 0, f.wo_l.z, f.n_o, f.n_x);
+        r = b->thin == GJ_DIELECTRIC_THIN ? gj_thin_dielectric_sample(b, f->t, f->bb, f->nf, wo, f->wo_l, u_lobe, u1, u2)
+                    : gj_dielectric_sample(b, f->t, f->bb, f->nf, wo, f->wo_l, f->n_o, f->n_x, u_lobe, u1, u2);
+        r.weight *= gj_bsdf_volume_albedo_scale(b, (r.flags & GJ_BSDF_TRANSMISSION) != 0, f->wo_l.z, f->n_o, f->n_x);
         if (gj_bsdf_layered(b) && !(r.flags & GJ_BSDF_ABSORBED)) {
             /* signed cosines: > 0 outside (the layers' side) */
-            real wiz = dot(r.wi, f.nf);
-            real mo = f.inside ? -R(1.0) : f.wo_l.z;
-            real mi = f.inside ? (wiz < R(0.0) ? -wiz : -R(1.0)) : (wiz > R(0.0) ? wiz : -R(1.0));
-            gj_layer_base_sampled(b, f.pick, f.nf, wo, mo, mi, &r);
+            real wiz = dot(r.wi, f->nf);
+            real mo = f->inside ? -R(1.0) : f->wo_l.z;
+            real mi = f->inside ? (wiz < R(0.0) ? -wiz : -R(1.0)) : (wiz > R(0.0) ? wiz : -R(1.0));
+            gj_layer_base_sampled(b, f->pick, f->nf, wo, mo, mi, &r);
         }
         return r;
     }
-    if (b->kind == GJ_BSDF_CONDUCTOR) r = gj_conductor_sample(b, f.t, f.bb, f.nf, wo, f.wo_l, u1, u2);
-    else r = gj_coated_diffuse_sample(b, f.t, f.bb, f.nf, f.ngf, wo, f.wo_l, u_lobe, u1, u2);
+    if (b->kind == GJ_BSDF_CONDUCTOR) r = gj_conductor_sample(b, f->t, f->bb, f->nf, wo, f->wo_l, u1, u2);
+    else r = gj_coated_diffuse_sample(b, f->t, f->bb, f->nf, f->ngf, wo, f->wo_l, u_lobe, u1, u2);
     if (gj_bsdf_layered(b) && !(r.flags & GJ_BSDF_ABSORBED))
-        gj_layer_base_sampled(b, f.pick, f.nf, wo, f.wo_l.z, dot(r.wi, f.nf), &r);
+        gj_layer_base_sampled(b, f->pick, f->nf, wo, f->wo_l.z, dot(r.wi, f->nf), &r);
     /* Opaque: the light must come from wo's side of the geometry too. */
-    if (!(r.flags & GJ_BSDF_ABSORBED) && !(dot(r.wi, f.ngf) > 0.0f)) {
+    if (!(r.flags & GJ_BSDF_ABSORBED) && !(dot(r.wi, f->ngf) > 0.0f)) {
         r.flags = GJ_BSDF_ABSORBED;
         r.weight = R(0.0);
     }
     if (b->dtrans && (r.flags & GJ_BSDF_DEPOLARIZING) && !(r.flags & GJ_BSDF_ABSORBED)) {
         /* diffuse transmission: the base's lobe mirrored through the surface, the coat on the far side
          * the mirror image of this one (J_enter's axes mirrored: M J M is the entry diattenuator there) */
-        r.wi = gj_dtrans_mirror(r.wi, f.nf);
-        if (!(dot(r.wi, f.ngf) < 0.0f)) return gj_bsdf_sampled_absorbed();
-        r.J_enter = gj_dtrans_mirror_iface(r.J_enter, f.nf);
+        r.wi = gj_dtrans_mirror(r.wi, f->nf);
+        if (!(dot(r.wi, f->ngf) < 0.0f)) return gj_bsdf_sampled_absorbed();
+        r.J_enter = gj_dtrans_mirror_iface(r.J_enter, f->nf);
         r.flags |= GJ_BSDF_TRANSMISSION;
     }
     return r;
 }
 
-GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real3 wi)
+GJ_INLINE gj_bsdf_sampled gj_bsdf_sample(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real u_lobe, real u1,
+                                         real u2)
+{
+    gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
+    return gj_bsdf_sample_framed(b, &f, ng, wo, u_lobe, u1, u2);
+}
+
+/* gj_bsdf_eval in the query's frame f = gj_bsdf_frame_at(b, n, ng, wo) (as gj_bsdf_sample_framed). */
+GJ_INLINE gj_bsdf_value gj_bsdf_eval_framed(const gj_bsdf *b, const gj_bsdf_frame *f, real3 ng, real3 wo, real3 wi)
 {
     gj_bsdf_value v;
     v.flags = 0;
@@ -373,56 +388,62 @@ GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 
     v.pdf_jones = R(0.0);
     v.pdf_depol = R(0.0);
     v.t_enter = R(0.0);
-    gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
     if (b->kind == GJ_BSDF_DIELECTRIC) {
         /* The light must be on the side of the geometry the lobe's wi is on. */
-        if ((dot(wi, f.ngf) > 0.0f) != (dot(wi, f.nf) > 0.0f)) return v;
-    } else if (!(dot(wi, f.ngf) > 0.0f) && !(b->dtrans && f.pick.layer == GJ_LAYER_BASE)) return v;
-    if (f.pick.layer == GJ_LAYER_CLEARCOAT) {
-        gj_bsdf_coat_frame(b, ng, wo, &f);
-        gj_clearcoat_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.pick.p, &v);
+        if ((dot(wi, f->ngf) > 0.0f) != (dot(wi, f->nf) > 0.0f)) return v;
+    } else if (!(dot(wi, f->ngf) > 0.0f) && !(b->dtrans && f->pick.layer == GJ_LAYER_BASE)) return v;
+    if (f->pick.layer == GJ_LAYER_CLEARCOAT) {
+        float3 nf = f->nf, ngf = f->ngf, t = f->t, bb = f->bb, wo_l = f->wo_l;
+        gj_bsdf_coat_frame(b, ng, wo, &nf, &ngf, &t, &bb, &wo_l);
+        gj_clearcoat_eval(b, t, bb, nf, wo, wo_l, wi, f->pick.p, &v);
         return v;
     }
-    if (f.pick.layer == GJ_LAYER_SHEEN) {
-        gj_sheen_eval(b, f.pick, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
+    if (f->pick.layer == GJ_LAYER_SHEEN) {
+        gj_sheen_eval(b, f->pick, f->t, f->bb, f->nf, wo, f->wo_l, wi, &v);
         return v;
     }
-    real wiz = dot(wi, f.nf);
+    real wiz = dot(wi, f->nf);
     if (b->kind == GJ_BSDF_DIELECTRIC) {
-        if (b->thin == GJ_DIELECTRIC_THIN) gj_thin_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
-        else gj_dielectric_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, f.n_o, f.n_x, &v);
-        v.value_jones *= gj_bsdf_volume_albedo_scale(b, wiz < R(0.0), f.wo_l.z, f.n_o, f.n_x);
+        if (b->thin == GJ_DIELECTRIC_THIN) gj_thin_dielectric_eval(b, f->t, f->bb, f->nf, wo, f->wo_l, wi, &v);
+        else gj_dielectric_eval(b, f->t, f->bb, f->nf, wo, f->wo_l, wi, f->n_o, f->n_x, &v);
+        v.value_jones *= gj_bsdf_volume_albedo_scale(b, wiz < R(0.0), f->wo_l.z, f->n_o, f->n_x);
         if (gj_bsdf_layered(b) && v.flags) {
-            real mo = f.inside ? -R(1.0) : f.wo_l.z;
-            real mi = f.inside ? (wiz < R(0.0) ? -wiz : -R(1.0)) : (wiz > R(0.0) ? wiz : -R(1.0));
-            gj_layer_base_value(b, f.pick, f.nf, wo, wi, mo, mi, &v);
+            real mo = f->inside ? -R(1.0) : f->wo_l.z;
+            real mi = f->inside ? (wiz < R(0.0) ? -wiz : -R(1.0)) : (wiz > R(0.0) ? wiz : -R(1.0));
+            gj_layer_base_value(b, f->pick, f->nf, wo, wi, mo, mi, &v);
         }
         return v;
     }
     if (b->dtrans) {
         /* the specular lobe on wo's side, the diffuse lobe on the far side only (mirrored); the layers
          * above act on the mirrored direction, as gj_bsdf_sample applies them before mirroring */
-        int behind = dot(wi, f.ngf) < 0.0f;
-        if (behind && !(dot(wi, f.nf) < 0.0f)) return v;
-        real3 wm = behind ? gj_dtrans_mirror(wi, f.nf) : wi;
-        gj_coated_diffuse_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wm, &v);
+        int behind = dot(wi, f->ngf) < 0.0f;
+        if (behind && !(dot(wi, f->nf) < 0.0f)) return v;
+        real3 wm = behind ? gj_dtrans_mirror(wi, f->nf) : wi;
+        gj_coated_diffuse_eval(b, f->t, f->bb, f->nf, wo, f->wo_l, wm, &v);
         if (behind) {
             v.flags &= ~GJ_BSDF_LOBE_JONES;
             v.value_jones = R(0.0);
             v.pdf_jones = R(0.0);
-            v.J_enter = gj_dtrans_mirror_iface(v.J_enter, f.nf);
+            v.J_enter = gj_dtrans_mirror_iface(v.J_enter, f->nf);
         } else {
             v.flags &= ~(GJ_BSDF_LOBE_DEPOL | GJ_BSDF_BARE_BASE);
             v.value_depol = R(0.0);
             v.pdf_depol = R(0.0);
         }
-        if (gj_bsdf_layered(b) && v.flags) gj_layer_base_value(b, f.pick, f.nf, wo, wm, f.wo_l.z, dot(wm, f.nf), &v);
+        if (gj_bsdf_layered(b) && v.flags) gj_layer_base_value(b, f->pick, f->nf, wo, wm, f->wo_l.z, dot(wm, f->nf), &v);
         return v;
     }
-    if (b->kind == GJ_BSDF_CONDUCTOR) gj_conductor_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
-    else gj_coated_diffuse_eval(b, f.t, f.bb, f.nf, wo, f.wo_l, wi, &v);
-    if (gj_bsdf_layered(b) && v.flags) gj_layer_base_value(b, f.pick, f.nf, wo, wi, f.wo_l.z, wiz, &v);
+    if (b->kind == GJ_BSDF_CONDUCTOR) gj_conductor_eval(b, f->t, f->bb, f->nf, wo, f->wo_l, wi, &v);
+    else gj_coated_diffuse_eval(b, f->t, f->bb, f->nf, wo, f->wo_l, wi, &v);
+    if (gj_bsdf_layered(b) && v.flags) gj_layer_base_value(b, f->pick, f->nf, wo, wi, f->wo_l.z, wiz, &v);
     return v;
+}
+
+GJ_INLINE gj_bsdf_value gj_bsdf_eval(const gj_bsdf *b, real3 n, real3 ng, real3 wo, real3 wi)
+{
+    gj_bsdf_frame f = gj_bsdf_frame_at(b, n, ng, wo);
+    return gj_bsdf_eval_framed(b, &f, ng, wo, wi);
 }
 
 #endif

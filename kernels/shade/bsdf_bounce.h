@@ -79,21 +79,21 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_sh
     return b;
 }
 
-/* Samples one lobe of the BSDF at the hit (ns: shading normal, ngf: front-side geometric
- * normal) and updates the path: T (or stokes and w at a depolarizing vertex), sc->w, sc->wi,
+/* Samples one lobe of the BSDF at the hit (bf: its frame at wo, gj_bsdf_frame_at of the shading normal
+ * and ngf; ngf: front-side geometric normal) and updates the path: T (or stokes and w at a depolarizing vertex), sc->w, sc->wi,
  * sc->alive, sc->diffuse_vertex and the stored pdf for MIS: infinite (the next emitter or
  * environment hit takes the full weight) after a delta lobe, or where light sampling was not
  * done at this vertex (nee = 0, gj_shade_next_event). */
-GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 ns,
-                                    float3 ngf, int nee, gj_shade_scatter *sc)
+GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf,
+                                          const gj_bsdf_frame *bf, float3 ngf, int nee, gj_shade_scatter *sc)
 {
     float3 wo = -pt->dir;
     /* the first vertex that is not smooth only takes the camera net's joint pair (rng.h) */
     int joint = GJ_DIM_JOINT != 0u && !(pt->flags & GJ_PATH_JOINT_USED) && !gj_bsdf_has_smooth_only(bsdf);
     float2 ub = joint ? gj_rng_joint(pt->rng) : gj_rng_2d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_BSDF));
     if (joint) pt->flags |= GJ_PATH_JOINT_USED;
-    gj_bsdf_sampled r = gj_bsdf_sample(bsdf, ns, ngf, wo, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
-                                       ub.x, ub.y);
+    gj_bsdf_sampled r = gj_bsdf_sample_framed(bsdf, bf, ngf, wo,
+                                              gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)), ub.x, ub.y);
     sc->wi = r.wi;
     sc->alive = !(r.flags & GJ_BSDF_ABSORBED) && r.weight > 0.0f;
     if (!sc->alive) return;

@@ -50,10 +50,11 @@ GJ_INLINE void gj_shade_shadow_ray(gj_shade_path *pt, const gj_light_sample *ls,
     pt->flags = (pt->flags & GJ_PATH_DEPOLARIZED) ? (pt->flags | GJ_PATH_SH_DEPOL) : (pt->flags & ~GJ_PATH_SH_DEPOL);
 }
 
-/* p: the vertex; ns, ngf: shading and front-side geometric normal; ng_side: the geometric
+/* p: the vertex; bf: the BSDF's frame at wo (gj_bsdf_frame_at of the shading normal ns and ngf, set up
+ * once for this and gj_shade_bsdf_bounce); ngf: the front-side geometric normal; ng_side: the geometric
  * normal on wo's side. */
-GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf, float3 p,
-                                   float3 ns, float3 ngf, float3 ng_side)
+GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *pt, const gj_bsdf *bsdf,
+                                        const gj_bsdf_frame *bf, float3 p, float3 ngf, float3 ng_side)
 {
     __global const gj_frame *fr = sd->fr;
     float lambda = pt->lambda;
@@ -71,7 +72,7 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
     if (ls.prim >= 0 && sd->mats[tri_mat[ls.prim]].emit_tex >= 0)   /* textured emitter: Li at the sampled point */
         ls.Li = gj_mat_emission_textured(&sd->mats[tri_mat[ls.prim]], sd->textures, sd->texels, sd->tri_uvs,
                                          sd->uplift, sd->d65, ls.prim, ls.bary.x, ls.bary.y, lambda);
-    gj_bsdf_value bv = gj_bsdf_eval(bsdf, ns, ngf, wo, ls.wi);
+    gj_bsdf_value bv = gj_bsdf_eval_framed(bsdf, bf, ngf, wo, ls.wi);
 #ifdef GJ_SKY_NEE_ONLY
     if (ls.prim == GJ_LIGHT_PRIM_SKY) bv.pdf_depol = bv.pdf_jones = 0.0f;   /* tests: lights/sky_emission.h */
 #endif

@@ -116,10 +116,11 @@ __kernel GJ_SCALAR_WORK_ITEMS GJ_SHADE_WAVES void gj_shade(GJ_KERNEL_ARGS)
 #ifndef GJ_NO_TANGENT_SPACE
         if (h.m->flags & GJ_MAT_TANGENT_SPACE) gj_shade_tangent_space(&sd, &pt, &h, ngf, &ns, &bsdf);
 #endif
-        int nee = !vol || GJ_VOLUME_NEE ? gj_shade_next_event(&sd, &pt, &bsdf, h.p, ns, ngf, ng_side) : 0;
+        gj_bsdf_frame bf = gj_bsdf_frame_at(&bsdf, ns, ngf, -pt.dir);   /* once for NEE and the bounce */
+        int nee = !vol || GJ_VOLUME_NEE ? gj_shade_next_event(&sd, &pt, &bsdf, &bf, h.p, ngf, ng_side) : 0;
         if (vol) gj_shade_volume_shadow_stack(&sd, &pt, &h, ng_side);   /* before the bounce crosses the stack */
         sc.w = gj_get_w(pt.ps);
-        gj_shade_bsdf_bounce(&sd, &pt, &bsdf, ns, ngf, nee, &sc);
+        gj_shade_bsdf_bounce(&sd, &pt, &bsdf, &bf, ngf, nee, &sc);
         if (vol) gj_shade_volume_cross(&sd, &pt, &h, ns, ngf, ng_side, &sc);
     }
     gj_shade_roulette(&sd, &pt, &sc);
