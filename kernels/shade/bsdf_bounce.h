@@ -11,6 +11,7 @@
 
 #include "materials/bsdf.h"
 #include "materials/material_textures.h"
+#include "shade/jones_update.h"
 #include "shade/medium.h"
 #include "spectral/uplift.h"
 
@@ -113,7 +114,7 @@ GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path
             }
             pt->flags |= GJ_PATH_T_IDENTITY;
         } else {
-            cmat3 Te = cm3_mul(gj_T_load(ps, pt->flags), gj_jones_iface_matrix(r.J));
+            cmat3 Te = gj_T_times_iface(ps, pt->flags, r.J);
             float4 a = gj_coherency_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, 1.0f, Te,
                                            cm3_scale(cm3_projector(wo), 0.5f), cam_right);
             if (!(pt->flags & GJ_PATH_DEPOLARIZED)) {

@@ -21,6 +21,7 @@
 #if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
 #include "shade/crystal_boundary.h"
 #endif
+#include "shade/jones_update.h"
 #include "shade/surface.h"
 #include "spectral/uplift.h"
 
@@ -82,16 +83,11 @@ GJ_FORCE_INLINE float gj_shade_medium_segment(const gj_scene_data *sd, gj_shade_
     }
 #endif
 #ifndef GJ_NO_POLARIZATION
-    cmat3 X;
     __global const gj_medium_desc *md = &sd->media[mo->medium];
-    if (gj_shade_medium_plain(md)) {
-        float a = gj_medium_amplitude(mo, md, lambda, len, 0);
-        X = cm3_projector(-pt->dir);
-        if (a != 1.0f) X = cm3_scale(X, a);
-    } else {
-        X = gj_medium_transfer(mo, sd->media, -pt->dir, lambda, len, 0);
-    }
-    gj_T_mul(pt->ps, pt->flags, X);
+    if (gj_shade_medium_plain(md))   /* a P(-dir): T's rank-1 update (shade/jones_update.h) */
+        gj_T_times_projector(pt->ps, pt->flags, -pt->dir, gj_medium_amplitude(mo, md, lambda, len, 0));
+    else
+        gj_T_mul(pt->ps, pt->flags, gj_medium_transfer(mo, sd->media, -pt->dir, lambda, len, 0));
     pt->flags &= ~GJ_PATH_T_IDENTITY;
 #else
     gj_set_w(pt->ps, gj_get_w(pt->ps) * gj_medium_transfer_scalar(mo, sd->media, lambda, len, 0));

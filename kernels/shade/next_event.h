@@ -33,6 +33,7 @@
 #include "materials/bsdf.h"
 #include "materials/material_textures.h"
 #include "sampling/mis.h"
+#include "shade/jones_update.h"
 #include "shade/shade_path.h"
 
 /* Stores the prepared shadow ray (stages/shadow.cl) of light sample ls. */
@@ -98,12 +99,12 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
          * light polarized by sheets on the shadow ray sees the entry coat's average). */
         float4 anc = (bv.flags & GJ_BSDF_BARE_BASE) ? pt->anchor
             : gj_coherency_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, wcur,
-                                  cm3_mul(gj_T_load(ps, pt->flags), gj_jones_iface_matrix(bv.J_exit)),
+                                  gj_T_times_iface(ps, pt->flags, bv.J_exit),
                                   cm3_scale(cm3_projector(wo), 0.5f), cam_right);
         shl += (c_d * bv.t_enter) * anc;
     }
     if (c_s > 0.0f) {
-        cmat3 M = cm3_mul(gj_T_load(ps, pt->flags), gj_jones_iface_matrix(bv.J));
+        cmat3 M = gj_T_times_iface(ps, pt->flags, bv.J);
         if (polarized_light) {
             gj_set_sh_M(ps, M);
             k_s = c_s * wcur;
