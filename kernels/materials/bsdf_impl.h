@@ -256,6 +256,13 @@ GJ_INLINE int gj_bsdf_has_smooth_only(const gj_bsdf *b)
            !(b->cc > R(0.0) && b->cc_alpha >= GJ_BSDF_SMOOTH_ALPHA) && !(b->sheen_max > R(0.0));
 }
 
+/* Whether a lobe of b can depolarize (the diffuse base of a coated diffuse, the sheen of the layers):
+ * where not, the vertex's depolarizing rule (its anchor) is never applied (shade/). */
+GJ_INLINE int gj_bsdf_may_depolarize(const gj_bsdf *b)
+{
+    return b->kind == GJ_BSDF_COATED_DIFFUSE || gj_bsdf_layered(b);
+}
+
 /* The shading frame on wo's side: nf, ngf, and whether wo is inside (back side of ng). */
 GJ_INLINE int gj_bsdf_side(real3 n, real3 ng, real3 wo, float3 *nf, float3 *ngf)
 {
@@ -339,8 +346,9 @@ GJ_INLINE gj_bsdf_sampled gj_bsdf_sample_framed(const gj_bsdf *b, const gj_bsdf_
     if (f->pick.layer == GJ_LAYER_SHEEN) return gj_sheen_sample(b, f->pick, f->t, f->bb, f->nf, f->ngf, wo, f->wo_l, u1, u2);
     gj_bsdf_sampled r;
     if (b->kind == GJ_BSDF_DIELECTRIC) {
-        r = b->thin == GJ_DIELECTRIC_THIN ? gj_thin_dielectric_sample(b, f->t, f->bb, f->nf, wo, f->wo_l, u_lobe, u1, u2)
-                    : gj_dielectric_sample(b, f->t, f->bb, f->nf, wo, f->wo_l, f->n_o, f->n_x, u_lobe, u1, u2);
+        /* if/else, not a ?: of the two calls (whose struct value went through one more copy on PoCL) */
+        if (b->thin == GJ_DIELECTRIC_THIN) r = gj_thin_dielectric_sample(b, f->t, f->bb, f->nf, wo, f->wo_l, u_lobe, u1, u2);
+        else r = gj_dielectric_sample(b, f->t, f->bb, f->nf, wo, f->wo_l, f->n_o, f->n_x, u_lobe, u1, u2);
         r.weight *= gj_bsdf_volume_albedo_scale(b, (r.flags & GJ_BSDF_TRANSMISSION) != 0, f->wo_l.z, f->n_o, f->n_x);
         if (gj_bsdf_layered(b) && !(r.flags & GJ_BSDF_ABSORBED)) {
             /* signed cosines: > 0 outside (the layers' side) */

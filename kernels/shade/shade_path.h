@@ -24,7 +24,8 @@ typedef struct gj_shade_path {
     float4 L;            /* the Stokes sample so far */
     gj_rng rng;
     int med_depth;       /* medium stack depth (0 where the scene has no media) */
-    float4 anchor;       /* gj_vertex_anchor of light leaving the hit toward the previous vertex */
+    float4 anchor;       /* gj_vertex_anchor of light leaving the hit toward the previous vertex
+                            (set where read: gj_shade_set_anchor) */
     float k_anchor;      /* its ||T P(d)||^2 / 2 */
 } gj_shade_path;
 
@@ -41,6 +42,21 @@ typedef struct gj_shade_hit {
     int textured;        /* a base-colour texture was sampled: texc */
     float4 texc;         /* the base-colour texel (sRGB decoded), 1 without a texture */
 } gj_shade_hit;
+
+/* pt->anchor and pt->k_anchor (gj_vertex_anchor: the ray direction d, P(d) = P(-d)), set only where a
+ * step reads them (stages/shade.cl): a scattering point in a medium, the environment, an emitting
+ * or unlit hit, a BSDF that can depolarize (gj_bsdf_may_depolarize) or the scalar transport; a
+ * specular vertex (glass, metal) does not read them (~5% of gj_shade on PoCL). */
+GJ_FORCE_INLINE void gj_shade_set_anchor(const gj_scene_data *sd, gj_shade_path *pt)
+{
+    pt->anchor = gj_vertex_anchor(pt->ps, pt->flags, pt->dir, vload3(0, sd->fr->cam_right), &pt->k_anchor);
+}
+
+/* Whether the hit's steps before the BSDF (unlit, emission: shade/unlit.h, shade/emission.h) read the anchor. */
+GJ_FORCE_INLINE int gj_shade_hit_emits(const gj_shade_hit *h)
+{
+    return (h->m->flags & GJ_MAT_UNLIT) || (h->front && h->m->emit[3] > 0.0f);
+}
 
 /* The path ends here: write_samples takes its sample. */
 GJ_INLINE void gj_shade_finish(gj_slot ps, uint flags)

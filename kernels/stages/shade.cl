@@ -63,9 +63,9 @@ __kernel GJ_SCALAR_WORK_ITEMS GJ_SHADE_WAVES void gj_shade(GJ_KERNEL_ARGS)
     pt.med_depth = (fr->optics_flags & GJ_SCENE_HAS_MEDIA) ? gj_get_med_depth(pt.ps) : 0;
 
     float t_scatter = gj_shade_medium_segment(&sd, &pt, prim);
-    /* The anchor for light leaving the hit point toward the previous vertex
-     * (d = the ray direction: P(d) = P(-d)). */
-    pt.anchor = gj_vertex_anchor(pt.ps, pt.flags, pt.dir, vload3(0, fr->cam_right), &pt.k_anchor);
+    /* The anchor for light leaving the hit point toward the previous vertex, where a step reads
+     * it (gj_shade_set_anchor) */
+    if (t_scatter >= 0.0f || prim < 0) gj_shade_set_anchor(&sd, &pt);
     if (t_scatter >= 0.0f) {
         gj_shade_medium_scatter(&sd, &pt, t_scatter);
         return;
@@ -83,6 +83,8 @@ __kernel GJ_SCALAR_WORK_ITEMS GJ_SHADE_WAVES void gj_shade(GJ_KERNEL_ARGS)
         gj_shade_sheet(&sd, &pt, &h);
         return;
     }
+    int emits = gj_shade_hit_emits(&h);
+    if (emits) gj_shade_set_anchor(&sd, &pt);
     if (gj_shade_unlit(&sd, &pt, &h)) return;
     gj_shade_emission(&sd, &pt, &h);
     /* The sample is final here (the steps below add nothing to it: next-event estimation goes to
@@ -115,6 +117,11 @@ __kernel GJ_SCALAR_WORK_ITEMS GJ_SHADE_WAVES void gj_shade(GJ_KERNEL_ARGS)
         if (vol) gj_shade_volume_indices(&sd, &pt, &bsdf, n_fb);
 #ifndef GJ_NO_TANGENT_SPACE
         if (h.m->flags & GJ_MAT_TANGENT_SPACE) gj_shade_tangent_space(&sd, &pt, &h, ngf, &ns, &bsdf);
+#endif
+#ifdef GJ_NO_POLARIZATION
+        if (!emits) gj_shade_set_anchor(&sd, &pt);   /* next-event estimation reads it */
+#else
+        if (!emits && gj_bsdf_may_depolarize(&bsdf)) gj_shade_set_anchor(&sd, &pt);
 #endif
         gj_bsdf_frame bf = gj_bsdf_frame_at(&bsdf, ns, ngf, -pt.dir);   /* once for NEE and the bounce */
         int nee = !vol || GJ_VOLUME_NEE ? gj_shade_next_event(&sd, &pt, &bsdf, &bf, h.p, ngf, ng_side) : 0;
