@@ -108,11 +108,7 @@ static void test_joint_pair_unbiased_rough_metal(void **state)
     (void)state;
     gj_scene s;
     gj_test_load_scene("tests/data/render/cornell.gltf", &s);
-    for (size_t m = 0; m < s.num_materials; m++)
-        if (!(s.materials[m].emissive[0] > 0.0f)) {
-            s.materials[m].metallic = 1.0f;
-            s.materials[m].roughness = 0.3f;
-        }
+    gj_test_make_rough_metal(&s);
     compare("cornell, rough metal", &s);
     gj_scene_free(&s);
 }

@@ -77,6 +77,15 @@ void gj_test_load_scene(const char *path, gj_scene *s)
     assert_int_equal(vrc, 0);
 }
 
+void gj_test_make_rough_metal(gj_scene *s)
+{
+    for (size_t m = 0; m < s->num_materials; m++)
+        if (!(s->materials[m].emissive[0] > 0.0f)) {
+            s->materials[m].metallic = 1.0f;
+            s->materials[m].roughness = 0.3f;
+        }
+}
+
 gj_material gj_test_lambert(float albedo)
 {
     gj_material m = gj_material_default();

@@ -28,6 +28,10 @@ void gj_test_remove_dir(const char *dir);
 /* Loads a glTF file that must load and validate (cmocka failures with the loader's message). */
 void gj_test_load_scene(const char *path, gj_scene *s);
 
+/* Every material that does not emit made a rough metal (metallic 1, roughness 0.3): the Cornell
+ * box's all-rough-metal twin of the sampling tests. */
+void gj_test_make_rough_metal(gj_scene *s);
+
 /* A one-sided Lambertian material of the given albedo: no coat (specular 0), roughness 1, no
  * emission, no optics. */
 gj_material gj_test_lambert(float albedo);
