@@ -72,14 +72,6 @@ static void render(const gj_scene *s, int guide, unsigned seed, float *rgb)
     gj_film_destroy(film);
 }
 
-/* Region r (0: the whole image, 1..4: the quadrants) holds pixel p. */
-static int in_region(int p, int r)
-{
-    if (r == 0) return 1;
-    int x = p % W, y = p / W;
-    return (x >= W / 2) == ((r - 1) & 1) && (y >= H / 2) == ((r - 1) >> 1);
-}
-
 static void compare(const char *what, const gj_scene *s)
 {
     static float img[2][2][NPIX * 3]; /* [guide off, on][seed] */
@@ -100,21 +92,8 @@ static void compare(const char *what, const gj_scene *s)
     for (int r = 0; r < 5; r++)
         for (int c = 0; c < 3; c++) {
             double mean[2], var_mean[2];
-            for (int j = 0; j < 2; j++) {
-                double m = 0, d2 = 0;
-                int n = 0;
-                for (int p = 0; p < NPIX; p++) {
-                    if (!in_region(p, r)) continue;
-                    double a = img[j][0][3 * p + c], b = img[j][1][3 * p + c];
-                    m += 0.5 * (a + b);
-                    d2 += (a - b) * (a - b);
-                    n++;
-                }
-                mean[j] = m / n;
-                /* one render's pixel variance is E[(a - b)^2] / 2; the mean of the pair over n
-                 * pixels has a quarter of it over n */
-                var_mean[j] = d2 / n / 2.0 / 2.0 / n;
-            }
+            for (int j = 0; j < 2; j++)
+                gj_test_pair_region_mean(img[j][0], img[j][1], W, H, r, c, &mean[j], &var_mean[j], NULL);
             double z = (mean[1] - mean[0]) / sqrt(var_mean[0] + var_mean[1]);
             if (fabs(z) > zmax) zmax = fabs(z);
             if (r == 0 || fabs(z) > 3.0)

@@ -86,6 +86,24 @@ void gj_test_make_rough_metal(gj_scene *s)
         }
 }
 
+void gj_test_pair_region_mean(const float *a, const float *b, int w, int h, int r, int c, double *mean,
+                              double *var_mean, double *pixel_var)
+{
+    double m = 0, d2 = 0;
+    int n = 0;
+    for (int p = 0; p < w * h; p++) {
+        int x = p % w, y = p / w;
+        if (r != 0 && !((x >= w / 2) == ((r - 1) & 1) && (y >= h / 2) == ((r - 1) >> 1))) continue;
+        double u = a[3 * p + c], v = b[3 * p + c];
+        m += 0.5 * (u + v);
+        d2 += (u - v) * (u - v);
+        n++;
+    }
+    *mean = m / n;
+    *var_mean = d2 / n / 2.0 / 2.0 / n;
+    if (pixel_var) *pixel_var = d2 / n / 2.0;
+}
+
 gj_material gj_test_lambert(float albedo)
 {
     gj_material m = gj_material_default();

@@ -32,6 +32,14 @@ void gj_test_load_scene(const char *path, gj_scene *s);
  * box's all-rough-metal twin of the sampling tests. */
 void gj_test_make_rough_metal(gj_scene *s);
 
+/* Two renders a and b (w x h RGB floats, independent seeds) of one setting, channel c over
+ * region r (0: the whole image, 1..4: its quadrants): *mean the mean of the pair, *var_mean its
+ * variance from the pair's difference (one render's pixel variance is E[(a - b)^2] / 2, the
+ * pair's mean over n pixels has a quarter of it over n), *pixel_var (if not NULL) one render's
+ * pixel variance E[(a - b)^2] / 2. */
+void gj_test_pair_region_mean(const float *a, const float *b, int w, int h, int r, int c, double *mean,
+                              double *var_mean, double *pixel_var);
+
 /* A one-sided Lambertian material of the given albedo: no coat (specular 0), roughness 1, no
  * emission, no optics. */
 gj_material gj_test_lambert(float albedo);
