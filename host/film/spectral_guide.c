@@ -115,23 +115,36 @@ float *gj_spectral_guide_table(const gj_spectral_guide *g, size_t *count)
     double a = g->alpha;
     double *qs = NULL;
     if (g->mode >= 1) {
-        /* Q_k of the tile's colour as an RGB emitter spectrum, in 0.25 nm steps */
+        /* Q_k of the tile's colour as an RGB emitter spectrum, in 0.25 nm steps; the matching
+         * functions' norm and the bin of each step are the same for every tile: once */
+        enum { STEPS = 4 * (GJ_CIE_COUNT - 1) };
         qs = calloc(tiles * GJ_GUIDE_BINS, sizeof *qs);
-        if (!qs) {
+        double *cmf_at = malloc(STEPS * sizeof *cmf_at);
+        int *bin_at = malloc(STEPS * sizeof *bin_at);
+        if (!qs || !cmf_at || !bin_at) {
+            free(qs);
+            free(cmf_at);
+            free(bin_at);
             free(t);
             return NULL;
+        }
+        for (int j = 0; j < STEPS; j++) {
+            float l = GJ_LAMBDA_MIN + 0.25f * ((float)j + 0.5f);
+            cmf_at[j] = g->mode == 2 ? chroma_norm(l) : gj_spectral_guide_cmf_norm(l);
+            bin_at[j] = bin_of(g->edges, l);
         }
         for (size_t i = 0; i < tiles; i++) {
             double rgb[3];
             gj_xyz_to_rgb(g->xyz + 3 * i, rgb);
             float c3[3] = { (float)fmax(rgb[0], 0.0), (float)fmax(rgb[1], 0.0), (float)fmax(rgb[2], 0.0) }, f, c[3];
             if (!(c3[0] + c3[1] + c3[2] > 0.0f) || gj_emission_params(c3, &f, c)) continue;
-            for (int j = 0; j < 4 * (GJ_CIE_COUNT - 1); j++) {
+            for (int j = 0; j < STEPS; j++) {
                 float l = GJ_LAMBDA_MIN + 0.25f * ((float)j + 0.5f);
-                double cmf = g->mode == 2 ? chroma_norm(l) : gj_spectral_guide_cmf_norm(l);
-                qs[i * GJ_GUIDE_BINS + bin_of(g->edges, l)] += gj_emission_eval(f, c, l) * cmf;
+                qs[i * GJ_GUIDE_BINS + bin_at[j]] += gj_emission_eval(f, c, l) * cmf_at[j];
             }
         }
+        free(cmf_at);
+        free(bin_at);
     }
     for (size_t i = 0; i < tiles; i++) {
         const double *q = (qs ? qs : g->q) + i * GJ_GUIDE_BINS;
