@@ -115,6 +115,7 @@
 
 #include "sampling/warp.h"
 #include "math/cmat3.h"
+#include "optics/fresnel.h"   /* gj_jones_iface */
 #include "materials/bsdf_gpu.h"
 
 /* Flags of a sampled lobe (gj_bsdf_sampled.flags). */
@@ -140,12 +141,6 @@
 /* gj_bsdf.thin */
 #define GJ_DIELECTRIC_THIN 1
 #define GJ_DIELECTRIC_VOLUME 2
-
-/* J = a_s s s^T + a_p p_out p_in^T. */
-typedef struct gj_jones_iface {
-    real3 s, p_in, p_out;
-    cplx a_s, a_p;
-} gj_jones_iface;
 
 /* One vertex's material at one wavelength (after the component choice). */
 typedef struct gj_bsdf {
@@ -198,13 +193,6 @@ typedef struct gj_bsdf_value {
     real t_enter;           /* (|a_s|^2 + |a_p|^2)/2 of J_enter: unpolarized entry transmittance (1 bare) */
     uint flags;             /* GJ_BSDF_LOBE_*, GJ_BSDF_BARE_BASE */
 } gj_bsdf_value;
-
-/* The full 3x3 matrix of an interface-form J. */
-GJ_INLINE cmat3 gj_jones_iface_matrix(gj_jones_iface j)
-{
-    return cm3_add(cm3_cscale(cm3_outer_real(j.s, j.s), j.a_s),
-                   cm3_cscale(cm3_outer_real(j.p_out, j.p_in), j.a_p));
-}
 
 /* J E for a complex field E. */
 GJ_INLINE cvec3 gj_jones_iface_apply(gj_jones_iface j, cvec3 e)

@@ -132,16 +132,55 @@ GJ_INLINE real3 gj_fresnel_p_axis(real3 w, real3 s)
     return make_real3(w.y * s.z - w.z * s.y, w.z * s.x - w.x * s.z, w.x * s.y - w.y * s.x);
 }
 
-/* Jones matrix mapping the field of a wave travelling along w_in to the field of the
- * outgoing wave along w_out, with amplitudes (a_s, a_p) in the frames (s, w x s):
- *   J = a_s s s^T + a_p p_out p_in^T. */
+/* An interface-form Jones matrix by its factors, J = a_s s s^T + a_p p_out p_in^T (s, p_in
+ * orthonormal, as are s, p_out): the products with it need no 3x3 complex product. */
+typedef struct gj_jones_iface {
+    real3 s, p_in, p_out;
+    cplx a_s, a_p;
+} gj_jones_iface;
+
+/* The full 3x3 matrix of an interface-form J. */
+GJ_INLINE cmat3 gj_jones_iface_matrix(gj_jones_iface j)
+{
+    return cm3_add(cm3_cscale(cm3_outer_real(j.s, j.s), j.a_s),
+                   cm3_cscale(cm3_outer_real(j.p_out, j.p_in), j.a_p));
+}
+
+/* The Jones matrix mapping the field of a wave travelling along w_in to the field of the
+ * outgoing wave along w_out, with amplitudes (a_s, a_p) in the frames (s, w x s), by its
+ * factors: J = a_s s s^T + a_p p_out p_in^T. */
+GJ_INLINE gj_jones_iface gj_interface_iface(real3 w_in, real3 w_out, real3 s, cplx a_s, cplx a_p)
+{
+    gj_jones_iface j;
+    j.s = s;
+    j.p_in = gj_fresnel_p_axis(w_in, s);
+    j.p_out = gj_fresnel_p_axis(w_out, s);
+    j.a_s = a_s;
+    j.a_p = a_p;
+    return j;
+}
+
+/* The same as the full matrix. */
 GJ_INLINE cmat3 gj_interface_jones(real3 w_in, real3 w_out, real3 s, cplx a_s, cplx a_p)
 {
-    real3 p_in = gj_fresnel_p_axis(w_in, s);
-    real3 p_out = gj_fresnel_p_axis(w_out, s);
-    cmat3 js = cm3_cscale(cm3_outer_real(s, s), a_s);
-    cmat3 jp = cm3_cscale(cm3_outer_real(p_out, p_in), a_p);
-    return cm3_add(js, jp);
+    return gj_jones_iface_matrix(gj_interface_iface(w_in, w_out, s, a_s, a_p));
+}
+
+/* ||T J||_F^2 for an interface-form J: T J = a_s (T s) s^T + a_p (T p_out) p_in^T, and with s,
+ * p_in orthonormal the cross term's trace vanishes: |a_s|^2 ||T s||^2 + |a_p|^2 ||T p_out||^2
+ * (two complex-by-real matrix-vector products instead of a 3x3 complex product). */
+GJ_INLINE lreal gj_times_iface_frobenius2(const cmat3 *T, gj_jones_iface j)
+{
+    lreal ns = R(0.0), np = R(0.0);
+    GJ_UNROLL for (int r = 0; r < 3; r++) {
+        cplx ts = cx_add(cx_add(cx_scale(T->m[3 * r], j.s.x), cx_scale(T->m[3 * r + 1], j.s.y)),
+                         cx_scale(T->m[3 * r + 2], j.s.z));
+        cplx tp = cx_add(cx_add(cx_scale(T->m[3 * r], j.p_out.x), cx_scale(T->m[3 * r + 1], j.p_out.y)),
+                         cx_scale(T->m[3 * r + 2], j.p_out.z));
+        ns += cx_abs2(ts);
+        np += cx_abs2(tp);
+    }
+    return cx_abs2(j.a_s) * ns + cx_abs2(j.a_p) * np;
 }
 
 #endif

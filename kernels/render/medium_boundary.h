@@ -32,8 +32,9 @@
  * reflection; tests/test_cl_nested.c failed at several angles), which PoCL,
  * CL_CONFIG_USE_VECTORIZER=False and Oclgrind (no uninitialised or out-of-bounds reads) do
  * not show; inlined, the lanes are right. */
-GJ_FORCE_INLINE int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, float2 n_b, float u,
-                                         int has_T, const cmat3 *T, float3 *wi, cmat3 *J, float *weight)
+GJ_FORCE_INLINE int gj_dielectric_boundary_iface(float3 dir, float3 n, float2 n_a, float2 n_b, float u,
+                                               int has_T, const cmat3 *T, float3 *wi, gj_jones_iface *J,
+                                               float *weight)
 {
     float cos_a = fmin(fmax(-dot(n, dir), 0.0f), 1.0f);
     gj_fresnel fa = gj_fresnel_interface(n_a, n_b, cos_a);
@@ -44,7 +45,7 @@ GJ_FORCE_INLINE int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, flo
     if (sin2_b >= 1.0f) {   /* total internal reflection */
         *wi = r;
 #ifndef GJ_NO_POLARIZATION
-        *J = gj_interface_jones(-r, -dir, gj_fresnel_s_axis(-r, n), fa.rs, fa.rp);
+        *J = gj_interface_iface(-r, -dir, gj_fresnel_s_axis(-r, n), fa.rs, fa.rp);
 #endif
         *weight = 1.0f;
         return 0;
@@ -52,15 +53,15 @@ GJ_FORCE_INLINE int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, flo
     float cos_b = sqrt(fmax(1.0f - sin2_b, 0.0f));
     float3 t = normalize(eta * dir + (eta * cos_a - cos_b) * n);
 #ifndef GJ_NO_POLARIZATION
-    cmat3 Jr = gj_interface_jones(-r, -dir, gj_fresnel_s_axis(-r, n), fa.rs, fa.rp);
+    gj_jones_iface Jr = gj_interface_iface(-r, -dir, gj_fresnel_s_axis(-r, n), fa.rs, fa.rp);
     gj_fresnel fb = gj_fresnel_interface(n_b, n_a, cos_b);
     float2 ts, tp;
     gj_fresnel_radiance_t(n_b, n_a, fb, &ts, &tp);
-    cmat3 Jt = gj_interface_jones(-t, -dir, gj_fresnel_s_axis(-t, n), ts, tp);
+    gj_jones_iface Jt = gj_interface_iface(-t, -dir, gj_fresnel_s_axis(-t, n), ts, tp);
     float a_r, a_t;
     if (has_T) {
-        a_r = cm3_frobenius2(cm3_mul(*T, Jr));
-        a_t = cm3_frobenius2(cm3_mul(*T, Jt));
+        a_r = gj_times_iface_frobenius2(T, Jr);
+        a_t = gj_times_iface_frobenius2(T, Jt);
     } else {
         a_r = 2.0f * Rr;
         a_t = cx_abs2(ts) + cx_abs2(tp);
@@ -73,7 +74,9 @@ GJ_FORCE_INLINE int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, flo
         return 0;
     }
     *wi = t;
-    *J = cm3_scale(Jt, eta);
+    Jt.a_s *= eta;   /* the radiance compression as an amplitude factor */
+    Jt.a_p *= eta;
+    *J = Jt;
     *weight = 1.0f / (1.0f - p_r);
     return 1;
 #else
@@ -86,6 +89,20 @@ GJ_FORCE_INLINE int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, flo
     *weight = eta * eta;
     return 1;
 #endif
+}
+
+/* gj_dielectric_boundary_iface with J as the full matrix (render trace, the kernel tests). */
+GJ_FORCE_INLINE int gj_dielectric_boundary(float3 dir, float3 n, float2 n_a, float2 n_b, float u,
+                                         int has_T, const cmat3 *T, float3 *wi, cmat3 *J, float *weight)
+{
+    gj_jones_iface j;
+    int crossed = gj_dielectric_boundary_iface(dir, n, n_a, n_b, u, has_T, T, wi, &j, weight);
+#ifndef GJ_NO_POLARIZATION
+    *J = gj_jones_iface_matrix(j);
+#else
+    (void)J;
+#endif
+    return crossed;
 }
 
 #endif

@@ -143,7 +143,7 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
     }
     float3 nb = gj_shade_normal(sd, h, ng);
     if (dot(nb, pt->dir) >= -1e-4f) nb = ng;
-    cmat3 J, Tcur;
+    cmat3 Tcur;
     float wt;
 #ifndef GJ_NO_POLARIZATION
     int t_id = pt->flags & GJ_PATH_T_IDENTITY;
@@ -157,20 +157,30 @@ GJ_FORCE_INLINE void gj_shade_medium_boundary(const gj_scene_data *sd, gj_shade_
 #endif
     int crossed = -2;
 #if defined(GJ_DOUBLE_REFRACTION) && !defined(GJ_NO_POLARIZATION)
+    cmat3 J;   /* a crystal's event: the full matrix */
     crossed = gj_shade_crystal_boundary(sd, pt, inside, across, nb, !t_id, &Tcur, &sc->wi, &J, &wt);
     if (crossed == -1) {
         sc->alive = 0;
         return;
     }
+    int crystal = crossed != -2;
     if (crossed == -2) pt->flags &= ~(GJ_PATH_MODE | GJ_PATH_MODE_E);   /* the mean-index boundary and GJM */
 #endif
+    /* the smooth dielectric's J by its factors: the event's choice and T J without a 3x3 complex product */
+    gj_jones_iface Ji;
     if (crossed == -2)
-        crossed = gj_dielectric_boundary(pt->dir, nb, n_a, n_b, gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)),
-                                         !t_id, &Tcur, &sc->wi, &J, &wt);
+        crossed = gj_dielectric_boundary_iface(pt->dir, nb, n_a, n_b,
+                                               gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)), !t_id, &Tcur,
+                                               &sc->wi, &Ji, &wt);
     sc->alive = crossed ? dot(sc->wi, ng) < 0.0f : dot(sc->wi, ng) > 0.0f;
     if (!sc->alive) return;
 #ifndef GJ_NO_POLARIZATION
-    gj_set_T(pt->ps, t_id ? J : cm3_mul(Tcur, J));
+#if defined(GJ_DOUBLE_REFRACTION)
+    if (crystal)
+        gj_set_T(pt->ps, t_id ? J : cm3_mul(Tcur, J));
+    else
+#endif
+        gj_set_T(pt->ps, gj_T_times_iface(pt->ps, pt->flags, Ji));
     pt->flags &= ~GJ_PATH_T_IDENTITY;
 #endif
     sc->w *= wt;
