@@ -80,7 +80,16 @@ GJ_INLINE cplx cx_expi(lreal theta) { GJ_NO_CONTRACT return gj_cos_sin(theta); }
 GJ_INLINE cplx cx_exp(cplx a) { GJ_NO_CONTRACT return cx_scale(cx_expi(a.y), gj_exp(a.x)); }
 
 #if GJ_LANES == 1 /* the renderer's: builtins (hypot, atan2, cbrt) and branches */
-GJ_INLINE real cx_abs(cplx a) { GJ_NO_CONTRACT return hypot(a.x, a.y); }
+/* |a| = sqrt(x^2 + y^2) where the squares neither overflow nor lose precision to subnormals
+ * (|a| in [2^-60, 2^60]: every |a| of the optics), hypot otherwise: on PoCL hypot is an
+ * out-of-line SLEEF call (5% of gj_shade on glass and gold, where cx_sqrt takes Fresnel's
+ * complex cosines); sqrt of the sum is within 1 ulp of hypot's 0.5. */
+GJ_INLINE real cx_abs(cplx a)
+{
+    GJ_NO_CONTRACT
+    real n2 = a.x * a.x + a.y * a.y;
+    return n2 >= R(7.52316384526264e-37) && n2 <= R(1.329227995784916e36) ? sqrt(n2) : hypot(a.x, a.y);
+}
 GJ_INLINE real cx_arg(cplx a) { GJ_NO_CONTRACT return atan2(a.y, a.x); }
 
 /* Principal square root (branch cut on the negative real axis), without cancellation:
