@@ -25,17 +25,19 @@ typedef struct gj_cv3f { float2 x, y, z; } gj_cv3f;
 
 GJ_INLINE float2 gj_cmulf(float2 a, float2 b) { return (float2)(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
 
-/* T v for a real v. */
-GJ_INLINE gj_cv3f gj_T_apply(gj_slot ps, float3 v)
+/* A v for a real v. */
+GJ_INLINE gj_cv3f gj_cm3_apply_real(cmat3 A, float3 v)
 {
-    cmat3 T = gj_get_T(ps);
-    const float2 *t = T.m;
+    const float2 *t = A.m;
     gj_cv3f r;
     r.x = t[0] * v.x + t[1] * v.y + t[2] * v.z;
     r.y = t[3] * v.x + t[4] * v.y + t[5] * v.z;
     r.z = t[6] * v.x + t[7] * v.y + t[8] * v.z;
     return r;
 }
+
+/* T v for a real v. */
+GJ_INLINE gj_cv3f gj_T_apply(gj_slot ps, float3 v) { return gj_cm3_apply_real(gj_get_T(ps), v); }
 
 /* T <- r_s a s^T + r_p b p_i^T with a = T s, b = T p_o: T times the interface
  * Jones matrix J = r_s s s^T + r_p p_o p_i^T (PHYSICS.md s. 3). */
@@ -70,6 +72,36 @@ GJ_INLINE void gj_sensor_frame(float3 d, float3 right, float3 *ex, float3 *ey)
     if (!(l > 1e-6f)) { float3 b; gj_onb(d, &x, &b); } else x /= l;
     *ex = x;
     *ey = cross(-d, x);
+}
+
+/* The sensor Stokes vector (frame ex, ey) of the coherency (a a^H + b b^H) / 2 of two fields. */
+GJ_INLINE float4 gj_stokes_of_field_pair(gj_cv3f a, gj_cv3f b, float3 ex, float3 ey)
+{
+    float2 ax = a.x * ex.x + a.y * ex.y + a.z * ex.z, ay = a.x * ey.x + a.y * ey.y + a.z * ey.z;
+    float2 bx = b.x * ex.x + b.y * ex.y + b.z * ex.z, by = b.x * ey.x + b.y * ey.y + b.z * ey.z;
+    float xx = dot(ax, ax) + dot(bx, bx), yy = dot(ay, ay) + dot(by, by);
+    /* conj(E_x) E_y summed over the two fields. */
+    float2 xy = (float2)(ax.x * ay.x + ax.y * ay.y, ax.x * ay.y - ax.y * ay.x)
+              + (float2)(bx.x * by.x + bx.y * by.y, bx.x * by.y - bx.y * by.x);
+    return 0.5f * (float4)(xx + yy, xx - yy, 2.0f * xy.x, 2.0f * xy.y);
+}
+
+/* gj_coherency_anchor (below) for unpolarized light along d, C = P(d)/2 = (s1 s1^T + s2 s2^T)/2
+ * (s1, s2 orthonormal, across d): A C A^H = ((A s1)(A s1)^H + (A s2)(A s2)^H)/2, from two
+ * complex-by-real matrix-vector products instead of two 3x3 complex products. *k_out gets
+ * ||A P(d)||_F^2 / 2 = trace(A C A^H) (the factor of the later-depolarizing rule). */
+GJ_INLINE float4 gj_projector_anchor(gj_slot ps, int depolarized, float w, cmat3 A, float3 d, float3 cam_right,
+                                     float *k_out)
+{
+    float3 s1, s2;
+    gj_onb(d, &s1, &s2);
+    gj_cv3f a = gj_cm3_apply_real(A, s1), b = gj_cm3_apply_real(A, s2);
+    float k = 0.5f * (dot(a.x, a.x) + dot(a.y, a.y) + dot(a.z, a.z) + dot(b.x, b.x) + dot(b.y, b.y) + dot(b.z, b.z));
+    *k_out = k;
+    if (depolarized) return w * k * gj_get_stokes(ps);
+    float3 ex, ey;
+    gj_sensor_frame(gj_get_cam_dir(ps), cam_right, &ex, &ey);
+    return w * gj_stokes_of_field_pair(a, b, ex, ey);
 }
 
 /* The anchor of the current vertex: the sensor Stokes vector that unpolarized
@@ -107,13 +139,7 @@ GJ_FORCE_INLINE float4 gj_vertex_anchor(gj_slot ps, uint flags, float3 d, float3
     float k = 0.5f * (dot(a.x, a.x) + dot(a.y, a.y) + dot(a.z, a.z) + dot(b.x, b.x) + dot(b.y, b.y) + dot(b.z, b.z));
     *k_out = k;
     if (flags & GJ_PATH_DEPOLARIZED) return w * k * gj_get_stokes(ps);
-    float2 ax = a.x * ex.x + a.y * ex.y + a.z * ex.z, ay = a.x * ey.x + a.y * ey.y + a.z * ey.z;
-    float2 bx = b.x * ex.x + b.y * ex.y + b.z * ex.z, by = b.x * ey.x + b.y * ey.y + b.z * ey.z;
-    float xx = dot(ax, ax) + dot(bx, bx), yy = dot(ay, ay) + dot(by, by);
-    /* conj(E_x) E_y summed over the two fields. */
-    float2 xy = (float2)(ax.x * ay.x + ax.y * ay.y, ax.x * ay.y - ax.y * ay.x)
-              + (float2)(bx.x * by.x + bx.y * by.y, bx.x * by.y - bx.y * by.x);
-    return 0.5f * w * (float4)(xx + yy, xx - yy, 2.0f * xy.x, 2.0f * xy.y);
+    return w * gj_stokes_of_field_pair(a, b, ex, ey);
 }
 
 

@@ -114,14 +114,14 @@ GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path
             }
             pt->flags |= GJ_PATH_T_IDENTITY;
         } else {
-            cmat3 Te = gj_T_times_iface(ps, pt->flags, r.J);
-            float4 a = gj_coherency_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, 1.0f, Te,
-                                           cm3_scale(cm3_projector(wo), 0.5f), cam_right);
+            float k_exit;   /* ||T J_exit P(wo)||^2 / 2 */
+            float4 a = gj_projector_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, 1.0f,
+                                           gj_T_times_iface(ps, pt->flags, r.J), wo, cam_right, &k_exit);
             if (!(pt->flags & GJ_PATH_DEPOLARIZED)) {
                 gj_set_stokes(ps, a);
                 pt->flags |= GJ_PATH_DEPOLARIZED;
             } else {
-                w *= 0.5f * cm3_frobenius2(cm3_mul(Te, cm3_projector(wo)));   /* ||T J_exit P(wo)||^2 / 2 */
+                w *= k_exit;
             }
             gj_set_T(ps, gj_jones_iface_matrix(r.J_enter));
             pt->flags &= ~GJ_PATH_T_IDENTITY;

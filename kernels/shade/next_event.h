@@ -97,10 +97,10 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
         /* Diffuse base: the depolarizing rule through the coat's exit (J_exit),
          * times the unpolarized entry transmittance (exact for unpolarized light;
          * light polarized by sheets on the shadow ray sees the entry coat's average). */
+        float k_exit;
         float4 anc = (bv.flags & GJ_BSDF_BARE_BASE) ? pt->anchor
-            : gj_coherency_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, wcur,
-                                  gj_T_times_iface(ps, pt->flags, bv.J_exit),
-                                  cm3_scale(cm3_projector(wo), 0.5f), cam_right);
+            : gj_projector_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, wcur,
+                                  gj_T_times_iface(ps, pt->flags, bv.J_exit), wo, cam_right, &k_exit);
         shl += (c_d * bv.t_enter) * anc;
     }
     if (c_s > 0.0f) {
@@ -109,8 +109,8 @@ GJ_FORCE_INLINE int gj_shade_next_event(const gj_scene_data *sd, gj_shade_path *
             gj_set_sh_M(ps, M);
             k_s = c_s * wcur;
         } else {
-            shl += c_s * gj_coherency_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, wcur, M,
-                                             cm3_scale(cm3_projector(ls.wi), 0.5f), cam_right);
+            float k_light;
+            shl += c_s * gj_projector_anchor(ps, pt->flags & GJ_PATH_DEPOLARIZED, wcur, M, ls.wi, cam_right, &k_light);
         }
     }
 #else
