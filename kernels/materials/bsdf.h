@@ -8,7 +8,7 @@
  * p_in = d_in x s for the light's travel direction d_in = -wi, p_out = w_out x s. Every
  * matrix here has that form (reflection, radiance-normalised transmission, thin-film stacks,
  * the coat's exit/entry diattenuators, where p_in = p_out = p), which is exactly what
- * kernels/render/jones_path.h gj_T_times_interface(s, p_in, p_out, a_s, a_p) consumes;
+ * kernels/shade/jones_update.h gj_T_times_iface consumes (T J from T s and T p_out);
  * gj_jones_iface_matrix() builds the full cmat3 for code that wants it.
  *
  * Directions (world space, unit): wo points from the vertex toward the camera, wi toward

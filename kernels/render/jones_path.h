@@ -39,29 +39,6 @@ GJ_INLINE gj_cv3f gj_cm3_apply_real(cmat3 A, float3 v)
 /* T v for a real v. */
 GJ_INLINE gj_cv3f gj_T_apply(gj_slot ps, float3 v) { return gj_cm3_apply_real(gj_get_T(ps), v); }
 
-/* T <- r_s a s^T + r_p b p_i^T with a = T s, b = T p_o: T times the interface
- * Jones matrix J = r_s s s^T + r_p p_o p_i^T (PHYSICS.md s. 3). */
-GJ_INLINE void gj_T_times_interface(gj_slot ps, int t_identity, float3 s, float3 p_i, float3 p_o, float2 r_s,
-                                    float2 r_p)
-{
-    gj_cv3f a, b;
-    if (t_identity) {
-        a.x = (float2)(s.x, 0.0f); a.y = (float2)(s.y, 0.0f); a.z = (float2)(s.z, 0.0f);
-        b.x = (float2)(p_o.x, 0.0f); b.y = (float2)(p_o.y, 0.0f); b.z = (float2)(p_o.z, 0.0f);
-    } else {
-        a = gj_T_apply(ps, s);
-        b = gj_T_apply(ps, p_o);
-    }
-    float2 ra[3] = { gj_cmulf(r_s, a.x), gj_cmulf(r_s, a.y), gj_cmulf(r_s, a.z) };
-    float2 rb[3] = { gj_cmulf(r_p, b.x), gj_cmulf(r_p, b.y), gj_cmulf(r_p, b.z) };
-    float sv[3] = { s.x, s.y, s.z }, pv[3] = { p_i.x, p_i.y, p_i.z };
-    cmat3 T;
-    for (int row = 0; row < 3; row++)
-        for (int col = 0; col < 3; col++)
-            T.m[3 * row + col] = ra[row] * sv[col] + rb[row] * pv[col];
-    gj_set_T(ps, T);
-}
-
 /* The sensor frame of a camera ray d (unit): e_x = right made transverse to d,
  * e_y = (-d) x e_x, so (e_x, e_y, -d) is right-handed for light travelling to
  * the camera along -d. */

@@ -127,7 +127,7 @@ GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path
             pt->flags &= ~GJ_PATH_T_IDENTITY;
         }
     } else {
-        gj_T_times_interface(ps, pt->flags & GJ_PATH_T_IDENTITY, r.J.s, r.J.p_in, r.J.p_out, r.J.a_s, r.J.a_p);
+        gj_set_T(ps, gj_T_times_iface(ps, pt->flags, r.J));
         pt->flags &= ~GJ_PATH_T_IDENTITY;
     }
 #else

@@ -4,7 +4,7 @@
  *  - a segment in a plain medium: T a P(d), P(d) = I - d d^T (rank-1 update of T:
  *    a (T - (T d) d^T));
  *  - an interface-form Jones matrix J = r_s s s^T + r_p p_o p_i^T (materials/bsdf.h):
- *    T J = r_s (T s) s^T + r_p (T p_o) p_i^T (as gj_T_times_interface, render/jones_path.h).
+ *    T J = r_s (T s) s^T + r_p (T p_o) p_i^T.
  * Where T is the identity they give the matrices themselves, as before. The same products
  * in another order: they differ from cm3_mul's by float rounding only. */
 #ifndef GJ_SHADE_JONES_UPDATE_H
