@@ -124,6 +124,14 @@ GJ_SHADOW_STEP_CALL int gj_shadow_replay_step(gj_shadow_replay *r, int prim, int
 #ifndef GJ_NO_POLARIZATION
 /* The emitter's normalized coherency for light arriving along -dir (formed after the walk's
  * replay, so that it is not live across it). */
+/* 1: the shadow ray's emitter sends unpolarized light (gj_emitter_coherency's P(w)/2: not the
+ * --sky, no GJPT_emitter_polarization). */
+GJ_INLINE int gj_shadow_emitter_unpolarized(gj_slot ps, __global const gj_gpu_optics *optics)
+{
+    int emat = gj_get_sh_emat(ps);
+    return emat != GJ_LIGHT_PRIM_SKY && !(emat >= 0 && (optics[emat].flags & GJ_OPT_EMITTER_POL));
+}
+
 GJ_INLINE cmat3 gj_shadow_emitter_coherency(gj_slot ps, __global const gj_gpu_optics *optics,
                                             __global const float4 *env_tex, float3 dir)
 {
@@ -232,7 +240,8 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
     }
     if (vis < 1.0f && !(vis > 0.0f)) return;   /* a BLEND surface of alpha 1 */
 #ifndef GJ_NO_POLARIZATION
-    cmat3 C;
+    cmat3 C = cm3_zero();   /* read only where the emitter is polarized or the ray crossed something */
+    int unpolarized = 0;
     if (n_sheets || med_d0 > 0) {
         /* The walk replayed: a stretch inside a medium before each crossing (its distance from
          * the crossing's plane) and after the last (to tmax), the sheet's matrix at a sheet,
@@ -254,16 +263,21 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
         cmat3 Jsh = r.J;
         C = gj_shadow_emitter_coherency(ps, optics, env_tex, dir);
         C = cm3_mul(Jsh, cm3_mul(C, cm3_adjoint(Jsh)));
-    } else {
+    } else if (!(unpolarized = gj_shadow_emitter_unpolarized(ps, optics))) {
         C = gj_shadow_emitter_coherency(ps, optics, env_tex, dir);
     }
+    /* unpolarized: C = P(-dir)/2, trace 1, the anchor from sh_M s1 and sh_M s2 (no 3x3 product) */
     float4 L = gj_get_L(ps);
     float4 shl = gj_get_sh_L(ps);
     if (vis < 1.0f) shl *= vis;   /* (1 exactly without BLEND surfaces: the same sums as before) */
-    L += cm3_trace(C).x * shl;
+    L += (unpolarized ? 1.0f : cm3_trace(C).x) * shl;
     float ks = gj_get_sh_k(ps) * vis;
+    float k_light;
     if (ks > 0.0f)
-        L += gj_coherency_anchor(ps, flags & GJ_PATH_SH_DEPOL, ks, gj_get_sh_M(ps), C, vload3(0, fr->cam_right));
+        L += unpolarized ? gj_projector_anchor(ps, flags & GJ_PATH_SH_DEPOL, ks, gj_get_sh_M(ps), -dir,
+                                               vload3(0, fr->cam_right), &k_light)
+                         : gj_coherency_anchor(ps, flags & GJ_PATH_SH_DEPOL, ks, gj_get_sh_M(ps), C,
+                                               vload3(0, fr->cam_right));
 #else
     float4 L = gj_get_L(ps);
     float4 shl = gj_get_sh_L(ps);
