@@ -4,10 +4,12 @@
 #   glass_metal         smooth glass small box, smooth gold large box (bench_polarization.sh's)
 #   rough_glass_copper  rough glass (r 0.3) and rough copper (r 0.3)
 #   rough_gold_copper   rough copper (r 0.2) and rough gold (r 0.35)
-# For each scene bench/noise_split.py renders ours and the peer (llvm_ad_spectral) at SPP with
-# seeds 1 and 2 and prints the per-sample noise variance of the pair difference (RGB,
-# luminance Y, chroma = RGB minus the grey of the same Y; also with the 0.1% worst pixels
-# dropped and as the median over 16x16 blocks of the block ratio), the RMSE at SPP against a
+# For each scene bench/noise_split.py renders ours and the peer at SPP with seeds 1 and 2 (the
+# peer in two variants: llvm_ad_spectral, intensity only, and llvm_ad_spectral_polarized, the
+# same polarized transport as ours and as the reference) and prints the per-sample noise
+# variance of the pair difference (RGB, luminance Y, chroma = RGB minus the grey of the same
+# Y; also with the 0.1% worst pixels dropped and as the median over 16x16 blocks of the block
+# ratio), the RMSE at SPP against a
 # reference (the peer llvm_ad_spectral_polarized at REF_SPP, seed 100), samples/s (ours: the
 # render's own figure, set-up excluded; the peer: its timed second render call, JIT excluded)
 # and the time to RMSE TARGET as t * (RMSE / TARGET)^2 (RMSE ~ 1/sqrt(spp)). Run it on a quiet
@@ -17,7 +19,8 @@
 # Environment: SHARED (default ../shared or /work/shared), RENDER (default build/render),
 # RES (default 128), REF_SPP (default 1024), TARGET (default 0.05), OUT (default out/chroma),
 # PYTHON (default .venv/bin/python, else python3), OURS_ARGS (extra arguments of our render,
-# e.g. "--rr-depth 5"), SCENES (default: the three above), LABEL (default now).
+# e.g. "--rr-depth 5"), SCENES (default: the three above), LABEL (default now), PEER_VARIANTS
+# (default "llvm_ad_spectral llvm_ad_spectral_polarized").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SHARED=${SHARED:-$( [ -d ../shared/bench ] && echo ../shared || echo /work/shared )}
@@ -30,6 +33,7 @@ TARGET=${TARGET:-0.05}
 OUT=${OUT:-out/chroma}
 LABEL=${LABEL:-now}
 SCENES=${SCENES:-glass_metal rough_glass_copper rough_gold_copper}
+PEER_VARIANTS=${PEER_VARIANTS:-llvm_ad_spectral llvm_ad_spectral_polarized}
 PYTHON=${PYTHON:-$( [ -x .venv/bin/python ] && echo .venv/bin/python || echo python3 )}
 mkdir -p "$OUT"
 [ -x "$RENDER" ] || make -j2 "$RENDER"
@@ -38,6 +42,7 @@ mkdir -p "$OUT"
 "$PYTHON" bench/make_glass_metal_scenes.py "$SHARED/bench/scenes/cornell" "$OUT/scenes"
 extra=()
 for a in ${OURS_ARGS:-}; do extra+=("--ours-arg=$a"); done
+for v in $PEER_VARIANTS; do extra+=("--variant=$v"); done
 printf 'bench_chroma: %s spp, %sx%s, reference peer llvm_ad_spectral_polarized %s spp, target RMSE %s\n' \
   "$SPP" "$RES" "$RES" "$REF_SPP" "$TARGET"
 for scene in $SCENES; do

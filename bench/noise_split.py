@@ -121,7 +121,9 @@ def main():
     ap.add_argument('--render', default=os.path.join(HERE, '..', 'build', 'render'))
     ap.add_argument('--ours-arg', action='append', default=[], help='extra argument for our render (repeatable)')
     ap.add_argument('--shared', default=None)
-    ap.add_argument('--variant', default='llvm_ad_spectral', help='peer variant for the noise pair')
+    ap.add_argument('--variant', action='append', default=None,
+                    help='peer variant for the noise pair (repeatable: one row and one ratio per variant; '
+                         'default llvm_ad_spectral)')
     ap.add_argument('--ref-variant', default='llvm_ad_spectral_polarized')
     ap.add_argument('--ref-spp', type=int, default=1024)
     ap.add_argument('--timing', action='store_true')
@@ -145,11 +147,14 @@ def main():
     else:
         o = [ours(a, s, p) for s, p in zip((1, 2), paths)]
     runs['ours'] = o
+    variants = a.variant or ['llvm_ad_spectral']
     if not a.no_peer:
         cache = not (a.timing or a.fresh_peer)
-        runs['peer'] = [peer(a, a.variant, a.spp, s, 'peer_%s_%s_%d_%d_s%d' % (a.name, a.variant, a.res, a.spp, s), cache,
-                             'auto' if a.timing else 'no')
-                        for s in (1, 2)]
+        for v in variants:
+            runs[v] = [peer(a, v, a.spp, s, 'peer_%s_%s_%d_%d_s%d' % (a.name, v, a.res, a.spp, s), cache,
+                            'auto' if a.timing else 'no')
+                       for s in (1, 2)]
+    res['peers'] = {}
     for who, (r1, r2) in runs.items():
         A, B = read_rgb(r1['exr']), read_rgb(r2['exr'])
         e = dict(split(A, B, a.spp), **errors(A, B, ref))
@@ -159,35 +164,42 @@ def main():
             e['seconds_render'] = r1['seconds_render']
             if e['seconds_render']:
                 e['t_target'] = e['seconds_render'] * (e['rmse'] / a.target) ** 2
-        res[who] = e
-    if 'peer' in res:
-        res['ratio'] = {k: res['ours'][k] / res['peer'][k] for k in res['ours'] if k.startswith(('var', 'trim'))}
+        if who == 'ours':
+            res['ours'] = e
+        else:
+            res['peers'][who] = e
+    res['ratios'] = {}
+    for v, pe in res['peers'].items():
+        r = {k: res['ours'][k] / pe[k] for k in res['ours'] if k.startswith(('var', 'trim'))}
         for k in ('Y', 'chroma'):
-            res['ratio']['block_median_' + k] = float(np.median(res['ours']['_blocks_' + k] / res['peer']['_blocks_' + k]))
-    for who in ('ours', 'peer'):
-        for k in [k for k in res.get(who, {}) if k.startswith('_')]:
-            del res[who][k]
+            r['block_median_' + k] = float(np.median(res['ours']['_blocks_' + k] / pe['_blocks_' + k]))
+        if res['ours'].get('t_target') and pe.get('t_target'):
+            r['t_target'] = res['ours']['t_target'] / pe['t_target']
+        res['ratios'][v] = r
+    for e in [res['ours']] + list(res['peers'].values()):
+        for k in [k for k in e if k.startswith('_')]:
+            del e[k]
 
     json.dump(res, open(os.path.join(a.out, '%s_%s.json' % (a.name, a.label)), 'w'), indent=1)
     print('\n%s (%s): %dx%d, %d spp, seeds 1 and 2; per-sample noise variance; reference %s %d spp'
           % (a.name, a.label, a.res, a.res, a.spp, a.ref_variant, a.ref_spp))
     cols = ['var_rgb', 'var_Y', 'var_chroma', 'trim_var_Y', 'trim_var_chroma', 'rmse', 'rmse_pair_mean']
-    head = '%-10s' % '' + ''.join('%16s' % c for c in cols) + '   bias R/G/B'
+    head = '%-34s' % '' + ''.join('%16s' % c for c in cols) + '   bias R/G/B'
     if a.timing:
         head += '   Msamples/s  t(RMSE %g) s' % a.target
     print(head)
-    for who in [w for w in ('ours', 'peer') if w in res]:
-        e = res[who]
-        line = '%-10s' % who + ''.join('%16.5g' % e[c] for c in cols)
+    rows = [('ours', res['ours'])] + [('peer ' + v, e) for v, e in res['peers'].items()]
+    for who, e in rows:
+        line = '%-34s' % who + ''.join('%16.5g' % e[c] for c in cols)
         line += '   ' + '/'.join('%+.2f%%' % (100 * b) for b in e['bias_rgb'])
         if a.timing and e.get('samples_per_s'):
             line += '   %10.3f  %12.2f' % (e['samples_per_s'] / 1e6, e.get('t_target', float('nan')))
         print(line)
-    if 'ratio' in res:
-        print('%-10s' % 'ours/peer' + ''.join('%16.3f' % res['ratio'][c] if c in res['ratio'] else '%16s' % ''
-                                               for c in cols))
-        print('ours/peer, median over 16x16 blocks of the block variance ratio: Y %.3f, chroma %.3f'
-              % (res['ratio']['block_median_Y'], res['ratio']['block_median_chroma']))
+    for v, r in res['ratios'].items():
+        print('%-34s' % ('ours / ' + v) + ''.join('%16.3f' % r[c] if c in r else '%16s' % '' for c in cols))
+        print('%-34s median over 16x16 blocks of the block variance ratio: Y %.3f, chroma %.3f%s'
+              % ('', r['block_median_Y'], r['block_median_chroma'],
+                 ('; time to RMSE %g, ours / peer: %.2f' % (a.target, r['t_target'])) if 't_target' in r else ''))
 
 
 if __name__ == '__main__':
