@@ -273,6 +273,38 @@ static double urand(uint64_t *s)
     return (double)(*s >> 11) * (1.0 / 9007199254740992.0);
 }
 
+/* Row i of eval_jones's input (tests/kernels/fresnel_eval.cl): a random normal, a direction
+ * against it (row 0: normal incidence), n_i, n_t (odd rows from glass into air, with total
+ * internal reflection beyond 41.8 degrees) and a random complex field. */
+static void jones_geometry(uint64_t *s, int i, double *a)
+{
+    double nz = 2 * urand(s) - 1, ph = 2 * M_PI * urand(s), r = sqrt(1 - nz * nz);
+    double nrm[3] = {r * cos(ph), r * sin(ph), nz};
+    double w[3];
+    double dot;
+    do { /* a direction against the normal */
+        double z = 2 * urand(s) - 1, p2 = 2 * M_PI * urand(s), q = sqrt(1 - z * z);
+        w[0] = q * cos(p2);
+        w[1] = q * sin(p2);
+        w[2] = z;
+        dot = w[0] * nrm[0] + w[1] * nrm[1] + w[2] * nrm[2];
+    } while (dot > -1e-3);
+    if (i == 0) { /* normal incidence */
+        w[0] = -nrm[0];
+        w[1] = -nrm[1];
+        w[2] = -nrm[2];
+    }
+    for (int k = 0; k < 3; k++) {
+        a[k] = w[k];
+        a[3 + k] = nrm[k];
+    }
+    int flip = i & 1;
+    a[6] = flip ? 1.5 : 1.0;
+    a[7] = flip ? 1.0 : (1.2 + urand(s));
+    for (int k = 0; k < 6; k++)
+        a[8 + k] = 2 * urand(s) - 1;
+}
+
 /* |J_r E|^2 + |J_t' E|^2 = |E|^2 (radiance-normalised transmission) for any transverse
  * field and geometry of a lossless interface, and the outgoing fields are transverse. */
 static void test_jones_energy(void **state)
@@ -281,34 +313,8 @@ static void test_jones_energy(void **state)
     enum { N = 4096 };
     double *in = malloc(sizeof(double) * 14 * N);
     uint64_t s = 12345;
-    for (int i = 0; i < N; i++) {
-        double *a = in + 14 * i;
-        double nz = 2 * urand(&s) - 1, ph = 2 * M_PI * urand(&s), r = sqrt(1 - nz * nz);
-        double nrm[3] = {r * cos(ph), r * sin(ph), nz};
-        double w[3];
-        double dot;
-        do { /* a direction against the normal */
-            double z = 2 * urand(&s) - 1, p2 = 2 * M_PI * urand(&s), q = sqrt(1 - z * z);
-            w[0] = q * cos(p2);
-            w[1] = q * sin(p2);
-            w[2] = z;
-            dot = w[0] * nrm[0] + w[1] * nrm[1] + w[2] * nrm[2];
-        } while (dot > -1e-3);
-        if (i == 0) { /* normal incidence */
-            w[0] = -nrm[0];
-            w[1] = -nrm[1];
-            w[2] = -nrm[2];
-        }
-        for (int k = 0; k < 3; k++) {
-            a[k] = w[k];
-            a[3 + k] = nrm[k];
-        }
-        int flip = i & 1;
-        a[6] = flip ? 1.5 : 1.0;
-        a[7] = flip ? 1.0 : (1.2 + urand(&s));
-        for (int k = 0; k < 6; k++)
-            a[8 + k] = 2 * urand(&s) - 1;
-    }
+    for (int i = 0; i < N; i++)
+        jones_geometry(&s, i, in + 14 * i);
     for (int dbl = 0; dbl < 2; dbl++) {
         if (!g.prog[dbl])
             continue;
@@ -328,12 +334,54 @@ static void test_jones_energy(void **state)
     free(in);
 }
 
+/* ||T J||_F^2 from the interface form's factors (gj_times_iface_frobenius2, which the smooth medium
+ * boundary's event choice uses: |a_s|^2 ||T s||^2 + |a_p|^2 ||T p_out||^2, the cross term's trace
+ * vanishing as s and p_in are orthonormal) equals the full product's, for random complex T and the
+ * geometries of test_jones_energy (normal incidence, total internal reflection included).
+ * Tolerance: relative 1e-5 in float, 1e-12 in double: both sides are sums of squares of O(1)
+ * products (no cancellation), and they differ by the order of their roundings and by s . p_in,
+ * which is zero to a few ulps. */
+static void test_iface_frobenius(void **state)
+{
+    (void)state;
+    enum { N = 4096, NIN = 32 };
+    double *in = malloc(sizeof(double) * NIN * N);
+    uint64_t s = 777;
+    for (int i = 0; i < N; i++) {
+        jones_geometry(&s, i, in + NIN * i);
+        for (int k = 14; k < NIN; k++)
+            in[NIN * i + k] = 2 * urand(&s) - 1;
+    }
+    for (int dbl = 0; dbl < 2; dbl++) {
+        if (!g.prog[dbl])
+            continue;
+        double *o = run(dbl, "eval_iface_frobenius", in, N, NIN, 4);
+        double worst = 0;
+        int n_t = 0;
+        for (int i = 0; i < N; i++) {
+            worst = fmax(worst, fabs(o[4 * i] - o[4 * i + 1]) / o[4 * i + 1]);
+            if (o[4 * i + 3] > 0) {
+                worst = fmax(worst, fabs(o[4 * i + 2] - o[4 * i + 3]) / o[4 * i + 3]);
+                n_t++;
+            }
+        }
+        printf("  ||T J||^2 from the factors %s: worst relative difference to the full product %.2e (%d reflected, "
+               "%d refracted)\n",
+               dbl ? "double" : "float ", worst, N, n_t);
+        assert_true(n_t > N / 4);
+        assert_true(worst <= (dbl ? 1e-12 : 1e-5));
+        free(o);
+    }
+    free(in);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_interfaces_dielectric), cmocka_unit_test(test_interfaces_conductors),
         cmocka_unit_test(test_lossless_energy),       cmocka_unit_test(test_brewster),
         cmocka_unit_test(test_thin_films),            cmocka_unit_test(test_jones_energy),
+        cmocka_unit_test(test_iface_frobenius),
     };
     return cmocka_run_group_tests_name("fresnel", tests, setup, teardown);
 }
