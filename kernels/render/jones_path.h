@@ -101,22 +101,18 @@ GJ_FORCE_INLINE float4 gj_vertex_anchor(gj_slot ps, uint flags, float3 d, float3
         *k_out = 1.0f;
         return w * gj_get_stokes(ps);
     }
-    float3 s1, s2;
-    gj_onb(d, &s1, &s2);
-    float3 ex, ey;
-    gj_sensor_frame(gj_get_cam_dir(ps), cam_right, &ex, &ey);
     if (flags & GJ_PATH_T_IDENTITY) {
         *k_out = 1.0f;
         /* C = P(d)/2, E components are real. */
+        float3 s1, s2;
+        gj_onb(d, &s1, &s2);
+        float3 ex, ey;
+        gj_sensor_frame(gj_get_cam_dir(ps), cam_right, &ex, &ey);
         float ax1 = dot(s1, ex), ay1 = dot(s1, ey), ax2 = dot(s2, ex), ay2 = dot(s2, ey);
         float xx = ax1 * ax1 + ax2 * ax2, yy = ay1 * ay1 + ay2 * ay2, xy = ax1 * ay1 + ax2 * ay2;
         return 0.5f * w * (float4)(xx + yy, xx - yy, 2.0f * xy, 0.0f);
     }
-    gj_cv3f a = gj_T_apply(ps, s1), b = gj_T_apply(ps, s2);
-    float k = 0.5f * (dot(a.x, a.x) + dot(a.y, a.y) + dot(a.z, a.z) + dot(b.x, b.x) + dot(b.y, b.y) + dot(b.z, b.z));
-    *k_out = k;
-    if (flags & GJ_PATH_DEPOLARIZED) return w * k * gj_get_stokes(ps);
-    return w * gj_stokes_of_field_pair(a, b, ex, ey);
+    return gj_projector_anchor(ps, flags & GJ_PATH_DEPOLARIZED, w, gj_get_T(ps), d, cam_right, k_out);
 }
 
 
