@@ -20,7 +20,10 @@
 # RES (default 128), REF_SPP (default 1024), TARGET (default 0.05), OUT (default out/chroma),
 # PYTHON (default .venv/bin/python, else python3), OURS_ARGS (extra arguments of our render,
 # e.g. "--rr-depth 5"), SCENES (default: the three above), LABEL (default now), PEER_VARIANTS
-# (default "llvm_ad_spectral llvm_ad_spectral_polarized").
+# (default "llvm_ad_spectral llvm_ad_spectral_polarized"), OURS_DEVICES (our render on each of
+# these OpenCL devices, as --device takes them; default: each CPU implementation that
+# render --list-devices shows, PoCL ("Portable") and Intel's CPU runtime ("Intel"), with
+# OCL_ICD_VENDORS set to build/opencl-vendors as make test does; none of them: the default device).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SHARED=${SHARED:-$( [ -d ../shared/bench ] && echo ../shared || echo /work/shared )}
@@ -37,17 +40,32 @@ PEER_VARIANTS=${PEER_VARIANTS:-llvm_ad_spectral llvm_ad_spectral_polarized}
 PYTHON=${PYTHON:-$( [ -x .venv/bin/python ] && echo .venv/bin/python || echo python3 )}
 mkdir -p "$OUT"
 [ -x "$RENDER" ] || make -j2 "$RENDER"
+if [ -z "${OCL_ICD_VENDORS:-}" ] && [ -d build/opencl-vendors ]; then
+  export OCL_ICD_VENDORS=$PWD/build/opencl-vendors
+fi
+if [ -z "${OURS_DEVICES+set}" ]; then
+  listed=$("$RENDER" --list-devices 2>/dev/null || true)
+  OURS_DEVICES=
+  grep -q '^platform: Portable Computing Language' <<<"$listed" && OURS_DEVICES="Portable"
+  grep -q '^platform: Intel(R) OpenCL' <<<"$listed" && OURS_DEVICES="${OURS_DEVICES:+$OURS_DEVICES }Intel"
+fi
 "$PYTHON" -c 'import mitsuba, numpy, OpenEXR' 2>/dev/null || bash "$SHARED/bench/install_peer.sh"
 
 "$PYTHON" bench/make_glass_metal_scenes.py "$SHARED/bench/scenes/cornell" "$OUT/scenes"
 extra=()
 for a in ${OURS_ARGS:-}; do extra+=("--ours-arg=$a"); done
 for v in $PEER_VARIANTS; do extra+=("--variant=$v"); done
-printf 'bench_chroma: %s spp, %sx%s, reference peer llvm_ad_spectral_polarized %s spp, target RMSE %s\n' \
-  "$SPP" "$RES" "$RES" "$REF_SPP" "$TARGET"
+for d in $OURS_DEVICES; do extra+=("--ours-device=$d"); done
+printf 'bench_chroma: %s spp, %sx%s, reference peer llvm_ad_spectral_polarized %s spp, target RMSE %s, ours on: %s\n' \
+  "$SPP" "$RES" "$RES" "$REF_SPP" "$TARGET" "${OURS_DEVICES:-the default device}"
 for scene in $SCENES; do
   # one untimed render first: the kernel build (or its cache) is not in the timed ones
-  "$RENDER" "$OUT/scenes/$scene.gltf" -o "$OUT/warm.exr" --spp 1 --quiet --width 64 --height 64 > /dev/null 2>&1
+  for d in ${OURS_DEVICES:-default}; do
+    dev=()
+    [ "$d" = default ] || dev=(--device "$d")
+    "$RENDER" "$OUT/scenes/$scene.gltf" -o "$OUT/warm.exr" --spp 1 --quiet --width 64 --height 64 \
+      "${dev[@]}" > /dev/null 2>&1
+  done
   "$PYTHON" bench/noise_split.py --gltf "$OUT/scenes/$scene.gltf" --xml "$OUT/scenes/$scene.xml" --name "$scene" \
     --label "$LABEL" --spp "$SPP" --res "$RES" --ref-spp "$REF_SPP" --out "$OUT" --render "$RENDER" \
     --shared "$SHARED" --timing --target "$TARGET" ${extra[@]+"${extra[@]}"}

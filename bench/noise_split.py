@@ -20,6 +20,11 @@ Also the RMSE (all channels) of seed 1 at spp and of the pair's mean against a r
 
   .venv/bin/python bench/noise_split.py --gltf S.gltf --xml S.xml --name S [--spp 256]
       [--res 128] [--out out/chroma] [--label now] [--timing] [--target 0.05]
+      [--ours-device NAME ...] [--variant V ...]
+
+--ours-device (repeatable): our render on each named OpenCL device (render's --device: an
+index or a substring of "platform / device", e.g. pthread for PoCL, Intel for Intel's CPU
+runtime), one row and one set of ratios per device; default: render's default device.
 
 --timing: also prints samples/s of ours (the render's --verbose figure, set-up excluded)
 and of the peer (its timed second render call), and the time to --target RMSE as
@@ -53,9 +58,11 @@ def shared_dir():
     raise SystemExit('noise_split: no shared/bench folder (set --shared)')
 
 
-def ours(a, seed, path):
+def ours(a, seed, path, device=None):
     cmd = [a.render, a.gltf, '-o', path, '--spp', str(a.spp), '--seed', str(seed), '--exr-float', '--quiet',
            '--checkpoint', '0', '--width', str(a.res), '--height', str(a.res), '--verbose'] + a.ours_arg
+    if device:
+        cmd += ['--device', device]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         raise SystemExit('noise_split: %s failed (%d):\n%s' % (' '.join(cmd), r.returncode, r.stderr[-2000:]))
@@ -120,6 +127,9 @@ def main():
     ap.add_argument('--label', default='now', help='tag of our build in the file names (e.g. before, after)')
     ap.add_argument('--render', default=os.path.join(HERE, '..', 'build', 'render'))
     ap.add_argument('--ours-arg', action='append', default=[], help='extra argument for our render (repeatable)')
+    ap.add_argument('--ours-device', action='append', default=None,
+                    help="our render's OpenCL device (repeatable: one row and one set of ratios per device; "
+                         "default: render's default device)")
     ap.add_argument('--shared', default=None)
     ap.add_argument('--variant', action='append', default=None,
                     help='peer variant for the noise pair (repeatable: one row and one ratio per variant; '
@@ -141,21 +151,25 @@ def main():
     res = {'scene': a.name, 'spp': a.spp, 'res': a.res, 'label': a.label, 'ref': ref_d['exr'],
            'ours_args': a.ours_arg}
     runs = {}
-    paths = [os.path.join(a.out, '%s_%s_%d_%d_s%d.exr' % (a.name, a.label, a.res, a.spp, s)) for s in (1, 2)]
-    if a.reuse and all(os.path.exists(p) for p in paths):
-        o = [{'exr': p, 'seconds_render': None, 'samples_per_s': None} for p in paths]
-    else:
-        o = [ours(a, s, p) for s, p in zip((1, 2), paths)]
-    runs['ours'] = o
+    devices = a.ours_device or [None]
+    for dev in devices:
+        tag = a.label + ('_' + re.sub(r'[^A-Za-z0-9]+', '-', dev) if dev else '')
+        paths = [os.path.join(a.out, '%s_%s_%d_%d_s%d.exr' % (a.name, tag, a.res, a.spp, s)) for s in (1, 2)]
+        if a.reuse and all(os.path.exists(p) for p in paths):
+            o = [{'exr': p, 'seconds_render': None, 'samples_per_s': None} for p in paths]
+        else:
+            o = [ours(a, s, p, dev) for s, p in zip((1, 2), paths)]
+        runs[('ours', dev or 'default')] = o
     variants = a.variant or ['llvm_ad_spectral']
     if not a.no_peer:
         cache = not (a.timing or a.fresh_peer)
         for v in variants:
-            runs[v] = [peer(a, v, a.spp, s, 'peer_%s_%s_%d_%d_s%d' % (a.name, v, a.res, a.spp, s), cache,
-                            'auto' if a.timing else 'no')
-                       for s in (1, 2)]
+            runs[('peer', v)] = [peer(a, v, a.spp, s, 'peer_%s_%s_%d_%d_s%d' % (a.name, v, a.res, a.spp, s), cache,
+                                      'auto' if a.timing else 'no')
+                                 for s in (1, 2)]
+    res['ours'] = {}
     res['peers'] = {}
-    for who, (r1, r2) in runs.items():
+    for (kind, who), (r1, r2) in runs.items():
         A, B = read_rgb(r1['exr']), read_rgb(r2['exr'])
         e = dict(split(A, B, a.spp), **errors(A, B, ref))
         e['mean_rgb'] = [float(v) for v in (0.5 * (A + B)).reshape(-1, 3).mean(0)]
@@ -164,19 +178,19 @@ def main():
             e['seconds_render'] = r1['seconds_render']
             if e['seconds_render']:
                 e['t_target'] = e['seconds_render'] * (e['rmse'] / a.target) ** 2
-        if who == 'ours':
-            res['ours'] = e
-        else:
-            res['peers'][who] = e
+        res['ours' if kind == 'ours' else 'peers'][who] = e
+    # ratios[device][variant]: ours on that device over the peer variant
     res['ratios'] = {}
-    for v, pe in res['peers'].items():
-        r = {k: res['ours'][k] / pe[k] for k in res['ours'] if k.startswith(('var', 'trim'))}
-        for k in ('Y', 'chroma'):
-            r['block_median_' + k] = float(np.median(res['ours']['_blocks_' + k] / pe['_blocks_' + k]))
-        if res['ours'].get('t_target') and pe.get('t_target'):
-            r['t_target'] = res['ours']['t_target'] / pe['t_target']
-        res['ratios'][v] = r
-    for e in [res['ours']] + list(res['peers'].values()):
+    for dev, oe in res['ours'].items():
+        res['ratios'][dev] = {}
+        for v, pe in res['peers'].items():
+            r = {k: oe[k] / pe[k] for k in oe if k.startswith(('var', 'trim'))}
+            for k in ('Y', 'chroma'):
+                r['block_median_' + k] = float(np.median(oe['_blocks_' + k] / pe['_blocks_' + k]))
+            if oe.get('t_target') and pe.get('t_target'):
+                r['t_target'] = oe['t_target'] / pe['t_target']
+            res['ratios'][dev][v] = r
+    for e in list(res['ours'].values()) + list(res['peers'].values()):
         for k in [k for k in e if k.startswith('_')]:
             del e[k]
 
@@ -188,15 +202,17 @@ def main():
     if a.timing:
         head += '   Msamples/s  t(RMSE %g) s' % a.target
     print(head)
-    rows = [('ours', res['ours'])] + [('peer ' + v, e) for v, e in res['peers'].items()]
+    rows = ([('ours' + ('' if d == 'default' else ' ' + d), e) for d, e in res['ours'].items()]
+            + [('peer ' + v, e) for v, e in res['peers'].items()])
     for who, e in rows:
         line = '%-34s' % who + ''.join('%16.5g' % e[c] for c in cols)
         line += '   ' + '/'.join('%+.2f%%' % (100 * b) for b in e['bias_rgb'])
         if a.timing and e.get('samples_per_s'):
             line += '   %10.3f  %12.2f' % (e['samples_per_s'] / 1e6, e.get('t_target', float('nan')))
         print(line)
-    for v, r in res['ratios'].items():
-        print('%-34s' % ('ours / ' + v) + ''.join('%16.3f' % r[c] if c in r else '%16s' % '' for c in cols))
+    for (d, v), r in [((d, v), r) for d, rv in res['ratios'].items() for v, r in rv.items()]:
+        who = 'ours' + ('' if d == 'default' else ' ' + d) + ' / ' + v
+        print('%-34s' % who + ''.join('%16.3f' % r[c] if c in r else '%16s' % '' for c in cols))
         print('%-34s median over 16x16 blocks of the block variance ratio: Y %.3f, chroma %.3f%s'
               % ('', r['block_median_Y'], r['block_median_chroma'],
                  ('; time to RMSE %g, ours / peer: %.2f' % (a.target, r['t_target'])) if 't_target' in r else ''))
