@@ -1,6 +1,6 @@
 /* The guided wavelength pdf (kernels/spectral/wavelength_guide.h, host/film/spectral_guide.c),
  * on the host (the kernel header compiles as C): a guide built from synthetic pilot samples of
- * a saturated red and of a blue-green spectrum, mixed with p0 at alpha = 0.5, in the three modes:
+ * a saturated red and of a blue-green spectrum, mixed with p0 at alpha = 0.5, in the four modes:
  *  - every bin's mass is >= alpha / K and the C's end at 1;
  *  - the pdf p0(lambda) K (C_{k+1} - C_k) integrates to 1 over [360, 830];
  *  - wavelengths sampled through gj_guide_map_u and p0's CDF follow it (chi-square over
@@ -186,6 +186,36 @@ static void test_mode2(void **state)
     g_mode = 0;
 }
 
+/* The mass of the bin that holds lambda, in tile `tile` of table t. */
+static double bin_mass_at(const float *t, int tile, float lambda)
+{
+    int k = gj_spectral_guide_bin(t, lambda);
+    const float *c = t + GJ_GUIDE_HEADER + tile * GJ_GUIDE_BINS;
+    return c[k] - (k ? c[k - 1] : 0.0f);
+}
+
+/* Mode 3 (mode 1 toward ||rgbbar|| + ybar / 2, the default of `on`): normalisation and sampling
+ * as the others; in both tiles the bin of ybar's peak (555 nm) heavier than in mode 1 (the
+ * luminance's share), and the bin of the tile's own colour (620 nm, 510 nm) still above the
+ * uniform mass 1 / K. */
+static void test_mode3(void **state)
+{
+    g_mode = 3;
+    test_masses_and_normalisation(state);
+    test_sampling_follows_pdf(state);
+    size_t n1, n3;
+    float *t1 = make_table_mode(&n1, 1), *t3 = make_table_mode(&n3, 3);
+    for (int tile = 0; tile < 2; tile++) {
+        double m1 = bin_mass_at(t1, tile, 555.0f), m3 = bin_mass_at(t3, tile, 555.0f);
+        printf("mode 3 tile %d: mass of the 555 nm bin %.4f (mode 1: %.4f)\n", tile, m3, m1);
+        assert_true(m3 > m1);
+        assert_true(bin_mass_at(t3, tile, tile ? 510.0f : 620.0f) > 1.0 / GJ_GUIDE_BINS);
+    }
+    free(t1);
+    free(t3);
+    g_mode = 0;
+}
+
 static void test_black_tile_is_p0(void **state)
 {
     (void)state;
@@ -207,6 +237,7 @@ int main(void)
         cmocka_unit_test(test_sampling_follows_pdf),
         cmocka_unit_test(test_mode1),
         cmocka_unit_test(test_mode2),
+        cmocka_unit_test(test_mode3),
         cmocka_unit_test(test_black_tile_is_p0),
     };
     return cmocka_run_group_tests_name("host_wavelength_guide", tests, NULL, NULL);

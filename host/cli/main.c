@@ -79,7 +79,7 @@ static void usage(FILE *f)
         "  --seed S               random seed (default %u)\n"
         "  --spectral-guide on|off|A:S:T[:M]  wavelength pdf guided per T x T pixel tile by a\n"
         "                         pilot of S spp (own seed), mixed with the default pdf at A\n"
-        "                         (on: 0.5:2:8:1; default off; docs/cli.md, bench/chroma.md)\n",
+        "                         (on: 0.5:2:8:3; default off; docs/cli.md, bench/chroma.md)\n",
         d.spp, CLI_DEFAULT_WIDTH, d.max_depth, d.rr_depth, d.seed);
     fprintf(f,
         "  --camera N             camera index in the file (default 0; none: frame the scene)\n"
@@ -253,11 +253,11 @@ static int parse_args(int argc, char **argv, cli *c)
                 c->guide_alpha = strtod(v, &end);
                 long sp = *end == ':' ? strtol(end + 1, &end, 10) : -1;
                 long ti = *end == ':' ? strtol(end + 1, &end, 10) : -1;
-                long mo = *end == ':' ? strtol(end + 1, &end, 10) : 1;
+                long mo = *end == ':' ? strtol(end + 1, &end, 10) : 3;
                 if (*end || !(c->guide_alpha > 0.0 && c->guide_alpha <= 1.0) || sp < 1 || sp > 4096 || ti < 1 ||
-                    ti > 4096 || mo < 0 || mo > 2) {
+                    ti > 4096 || mo < 0 || mo > 3) {
                     fprintf(stderr, "render: --spectral-guide: '%s' is not on, off or ALPHA:SPP:TILE[:MODE] "
-                                    "(0 < ALPHA <= 1, SPP and TILE in [1, 4096], MODE 0, 1 or 2)\n", v);
+                                    "(0 < ALPHA <= 1, SPP and TILE in [1, 4096], MODE 0 to 3)\n", v);
                     return 1;
                 }
                 c->spectral_guide = 2;

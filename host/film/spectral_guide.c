@@ -63,6 +63,9 @@ double gj_spectral_guide_cmf_norm(float lambda)
     return sqrt(rgb[0] * rgb[0] + rgb[1] * rgb[1] + rgb[2] * rgb[2]);
 }
 
+/* Mode 3's weight of ybar next to ||rgbbar|| (bench/chroma.md, "Mode 3"). */
+#define GJ_GUIDE_LUMINANCE_SHARE 0.5
+
 /* ||rgbbar - Y(rgbbar) (1, 1, 1)||: the matching functions' part that the chroma sees (mode 2). */
 static double chroma_norm(float lambda)
 {
@@ -131,6 +134,7 @@ float *gj_spectral_guide_table(const gj_spectral_guide *g, size_t *count)
         for (int j = 0; j < STEPS; j++) {
             float l = GJ_LAMBDA_MIN + 0.25f * ((float)j + 0.5f);
             cmf_at[j] = g->mode == 2 ? chroma_norm(l) : gj_spectral_guide_cmf_norm(l);
+            if (g->mode == 3) cmf_at[j] += GJ_GUIDE_LUMINANCE_SHARE * gj_wss_ybar(l);
             bin_at[j] = bin_of(g->edges, l);
         }
         for (size_t i = 0; i < tiles; i++) {

@@ -13,7 +13,10 @@
  * Mode 1 (gj_spectral_guide_set_mode) takes |L| from the tile's mean pilot RGB instead, as a
  * smooth spectrum: L(lambda) = the RGB emitter spectrum of that colour (D65 times its
  * uplift, gj_emission_params), Q_k its integral times ||rgbbar|| over the bin: the samples'
- * noise then moves only the tile's colour, not single bins. */
+ * noise then moves only the tile's colour, not single bins. Mode 3 (the default of `on`) is
+ * mode 1 against ||rgbbar|| + ybar / 2: the pdf a mixture of the one that minimises the R, G,
+ * B variances (|L| ||rgbbar||) and the one that minimises the luminance's (|L| ybar), which
+ * keeps nearly all of mode 1's RGB gain without its luminance cost (bench/chroma.md). */
 #ifndef GJ_FILM_SPECTRAL_GUIDE_H
 #define GJ_FILM_SPECTRAL_GUIDE_H
 
@@ -27,7 +30,8 @@ typedef struct gj_spectral_guide gj_spectral_guide;
 gj_spectral_guide *gj_spectral_guide_create(int width, int height, int tile, float alpha);
 void gj_spectral_guide_destroy(gj_spectral_guide *g);
 /* 0 (default): Q_k from the samples in bin k; 1: from the tile's mean RGB, uplifted; 2: as 1
- * with ||rgbbar - Y(rgbbar) (1, 1, 1)|| (the chroma's matching functions) for ||rgbbar||. */
+ * with ||rgbbar - Y(rgbbar) (1, 1, 1)|| (the chroma's matching functions) for ||rgbbar||; 3: as 1
+ * with ||rgbbar|| + ybar / 2. */
 void gj_spectral_guide_set_mode(gj_spectral_guide *g, int mode);
 /* The pilot's samples (as the film takes them). */
 void gj_spectral_guide_add_samples(gj_spectral_guide *g, const gj_spectral_sample *s, size_t n);

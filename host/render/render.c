@@ -49,7 +49,8 @@ void gj_render_options_default(gj_render_options *o)
     o->spectral_guide_spp = 2;    /* bench/chroma.md: 2 spp on 8 x 8 tiles as good as 8 on 4 x 4 */
     o->spectral_guide_tile = 8;
     o->spectral_guide_alpha = 0.5f;
-    o->spectral_guide_mode = 1;   /* the tile's colour, uplifted (bench/chroma.md: mode 0 is noisier) */
+    o->spectral_guide_mode = 3;   /* the tile's colour, uplifted, toward ||rgbbar|| + ybar / 2 (bench/chroma.md:
+                                     mode 0 is noisier, mode 1 costs luminance) */
 }
 
 void gj_render_options_from_settings(gj_render_options *o, const gj_settings *s)

@@ -48,7 +48,8 @@ typedef struct gj_render_options {
     /* --spectral-guide: 1: the wavelength pdf guided per tile of spectral_guide_tile pixels by a
      * pilot of spectral_guide_spp samples per pixel (its own seed), mixed with p0 at
      * spectral_guide_alpha, from the pilot's samples per bin (spectral_guide_mode 0) or the tile's
-     * mean colour uplifted (1, the default) (host/film/spectral_guide.h); 0 (default): p0 alone. */
+     * mean colour uplifted (1; 3, the default, also toward ybar) (host/film/spectral_guide.h);
+     * 0 (default): p0 alone. */
     int spectral_guide, spectral_guide_spp, spectral_guide_tile, spectral_guide_mode;
     float spectral_guide_alpha;
     size_t local_size;          /* work-group size of the stages; 0: 64 */
