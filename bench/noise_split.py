@@ -210,12 +210,13 @@ def main():
         if a.timing and e.get('samples_per_s'):
             line += '   %10.3f  %12.2f' % (e['samples_per_s'] / 1e6, e.get('t_target', float('nan')))
         print(line)
-    for (d, v), r in [((d, v), r) for d, rv in res['ratios'].items() for v, r in rv.items()]:
-        who = 'ours' + ('' if d == 'default' else ' ' + d) + ' / ' + v
-        print('%-34s' % who + ''.join('%16.3f' % r[c] if c in r else '%16s' % '' for c in cols))
-        print('%-34s median over 16x16 blocks of the block variance ratio: Y %.3f, chroma %.3f%s'
-              % ('', r['block_median_Y'], r['block_median_chroma'],
-                 ('; time to RMSE %g, ours / peer: %.2f' % (a.target, r['t_target'])) if 't_target' in r else ''))
+    for d, rv in res['ratios'].items():
+        for v, r in rv.items():
+            who = 'ours' + ('' if d == 'default' else ' ' + d) + ' / ' + v
+            print('%-34s' % who + ''.join('%16.3f' % r[c] if c in r else '%16s' % '' for c in cols))
+            print('%-34s median over 16x16 blocks of the block variance ratio: Y %.3f, chroma %.3f%s'
+                  % ('', r['block_median_Y'], r['block_median_chroma'],
+                     ('; time to RMSE %g, ours / peer: %.2f' % (a.target, r['t_target'])) if 't_target' in r else ''))
 
 
 if __name__ == '__main__':
