@@ -9,24 +9,9 @@
 #include "spectral/wavelength.h"
 #include "spectral/wavelength_guide.h"
 
-__kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
+/* Path g of the pass starts in slot ps. */
+GJ_FORCE_INLINE void gj_generate_path(GJ_KERNEL_ARGS, gj_slot ps, uint g)
 {
-    /* Sample ids: one global atomic per work-group (the free slots of the group
-     * count themselves in local memory, as stages/group_count.h), not one per slot:
-     * the counter's cache line is shared by all cores. */
-    __local uint n_free, base;
-    uint i = get_global_id(0);
-    if (get_local_id(0) == 0) n_free = 0;
-    barrier(CLK_LOCAL_MEM_FENCE);
-    gj_slot ps = gj_slot_at(S, i);
-    int free_slot = i < N && !(gj_get_flags(ps) & GJ_PATH_ALIVE);
-    uint mine = free_slot ? atomic_inc(&n_free) : 0u;
-    barrier(CLK_LOCAL_MEM_FENCE);
-    if (get_local_id(0) == 0) base = n_free ? atomic_add(&counters[0], n_free) : 0u;
-    barrier(CLK_LOCAL_MEM_FENCE);
-    if (!free_slot) return;
-    uint g = base + mine;
-    if (g >= fr->pass_end) return;
     uint pixel = g % fr->num_pixels;
     uint sample = fr->spp_done + g / fr->num_pixels;
     gj_rng rng = gj_rng_key(pixel, sample / GJ_LAMBDA_GROUP, fr->seed);
@@ -63,4 +48,25 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
     gj_set_pdf(ps, INFINITY);
     gj_set_med_depth(ps, 0);   /* the camera is outside every medium */
     gj_set_flags(ps, GJ_PATH_ALIVE | GJ_PATH_T_IDENTITY | GJ_PATH_EXTEND | GJ_PATH_CAMERA);
+}
+
+__kernel GJ_SCALAR_WORK_ITEMS void gj_generate(GJ_KERNEL_ARGS)
+{
+    /* Sample ids: one global atomic per work-group (the free slots of the group
+     * count themselves in local memory, as stages/group_count.h), not one per slot:
+     * the counter's cache line is shared by all cores. */
+    __local uint n_free, base;
+    uint i = get_global_id(0);
+    if (get_local_id(0) == 0) n_free = 0;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    gj_slot ps = gj_slot_at(S, i);
+    int free_slot = i < N && !(gj_get_flags(ps) & GJ_PATH_ALIVE);
+    uint mine = free_slot ? atomic_inc(&n_free) : 0u;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (get_local_id(0) == 0) base = n_free ? atomic_add(&counters[0], n_free) : 0u;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (!free_slot) return;
+    uint g = base + mine;
+    if (g >= fr->pass_end) return;
+    gj_generate_path(GJ_KERNEL_ARG_NAMES, ps, g);
 }

@@ -23,11 +23,16 @@
     uint N,                               /* path slots */                                          \
     __global const gj_frame *fr,          /* per-render constants (render/frame.h) */               \
     __global uint *counters,              /* [0] samples taken, [1] paths alive, [2] non-finite     \
-                                             samples, [3] shadow rays */                            \
+                                             samples, [3] shadow rays, [4] segments (fused kernel) */ \
     __global gj_spectral_sample *out      /* the pass's samples */
 
 #define GJ_SCENE_BUFFER_PARAM(name, type, what) , __global const type *name
 #define GJ_KERNEL_ARGS GJ_RENDER_ARGS GJ_SCENE_BUFFERS(GJ_SCENE_BUFFER_PARAM)
+
+/* The same arguments passed on, from a kernel to a stage's per-slot function (stages/paths.cl
+ * calls every stage's function for one slot). */
+#define GJ_SCENE_BUFFER_ARG(name, type, what) , name
+#define GJ_KERNEL_ARG_NAMES S, N, fr, counters, out GJ_SCENE_BUFFERS(GJ_SCENE_BUFFER_ARG)
 
 #ifdef __OPENCL_VERSION__
 typedef struct gj_scene_data {

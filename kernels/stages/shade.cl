@@ -41,15 +41,13 @@
 #define GJ_SHADE_WAVES
 #endif
 
-__kernel GJ_SCALAR_WORK_ITEMS GJ_SHADE_WAVES void gj_shade(GJ_KERNEL_ARGS)
+/* The end of slot ps's segment, whose flags say GJ_PATH_EXTEND. */
+GJ_FORCE_INLINE void gj_shade_slot(GJ_KERNEL_ARGS, gj_slot ps, uint flags)
 {
-    uint i = get_global_id(0);
-    if (i >= N) return;
     GJ_SCENE_DATA(sd);
     gj_shade_path pt;
-    pt.ps = gj_slot_at(S, i);
-    pt.flags = gj_get_flags(pt.ps);
-    if (!(pt.flags & GJ_PATH_EXTEND)) return;
+    pt.ps = ps;
+    pt.flags = flags;
     pt.flags &= ~(GJ_PATH_EXTEND | GJ_PATH_CAMERA);
     pt.depth = gj_get_depth(pt.ps) + 1;   /* segments traced, this one included */
     gj_set_depth(pt.ps, pt.depth);
@@ -139,4 +137,13 @@ __kernel GJ_SCALAR_WORK_ITEMS GJ_SHADE_WAVES void gj_shade(GJ_KERNEL_ARGS)
     gj_set_w(pt.ps, sc.w);
     gj_set_dir(pt.ps, sc.wi);
     gj_set_flags(pt.ps, pt.flags | GJ_PATH_EXTEND);
+}
+
+__kernel GJ_SCALAR_WORK_ITEMS GJ_SHADE_WAVES void gj_shade(GJ_KERNEL_ARGS)
+{
+    uint i = get_global_id(0);
+    if (i >= N) return;
+    gj_slot ps = gj_slot_at(S, i);
+    uint flags = gj_get_flags(ps);
+    if (flags & GJ_PATH_EXTEND) gj_shade_slot(GJ_KERNEL_ARG_NAMES, ps, flags);
 }

@@ -141,15 +141,9 @@ GJ_INLINE cmat3 gj_shadow_emitter_coherency(gj_slot ps, __global const gj_gpu_op
 }
 #endif
 
-__kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
+/* The pending next-event ray of slot ps, whose flags say GJ_PATH_SHADOW. */
+GJ_FORCE_INLINE void gj_shadow_slot(GJ_KERNEL_ARGS, gj_slot ps, uint flags)
 {
-    /* counters[3] += shadow rays traced (for --profile). */
-    __local uint n_rays;
-    uint i = get_global_id(0);
-    gj_slot ps = gj_slot_at(S, i);
-    uint flags = i < N ? gj_get_flags(ps) : 0u;
-    gj_group_count(&n_rays, (flags & GJ_PATH_SHADOW) != 0, &counters[3]);
-    if (!(flags & GJ_PATH_SHADOW)) return;
     gj_set_flags(ps, flags & ~(GJ_PATH_SHADOW | GJ_PATH_SH_TMIN0));
     float tmin = (flags & GJ_PATH_SH_TMIN0) ? 0.0f : fr->ray_eps;   /* 0 from a medium scattering point */
     /* Each field is read where it is needed, so that no more than the ray is live across a
@@ -285,4 +279,15 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
     L += tsh * shl;
 #endif
     gj_set_L(ps, L);
+}
+
+__kernel GJ_SCALAR_WORK_ITEMS void gj_shadow(GJ_KERNEL_ARGS)
+{
+    /* counters[3] += shadow rays traced (for --profile). */
+    __local uint n_rays;
+    uint i = get_global_id(0);
+    gj_slot ps = gj_slot_at(S, i);
+    uint flags = i < N ? gj_get_flags(ps) : 0u;
+    gj_group_count(&n_rays, (flags & GJ_PATH_SHADOW) != 0, &counters[3]);
+    if (flags & GJ_PATH_SHADOW) gj_shadow_slot(GJ_KERNEL_ARG_NAMES, ps, flags);
 }

@@ -6,16 +6,9 @@
 #include "render/path_state.h"
 #include "spectral/wavelength_guide.h"
 
-__kernel GJ_SCALAR_WORK_ITEMS void gj_write_samples(GJ_KERNEL_ARGS)
+/* The finished path of slot ps writes its sample and frees the slot. */
+GJ_FORCE_INLINE void gj_write_sample(GJ_KERNEL_ARGS, gj_slot ps)
 {
-    /* counters[1] += slots still alive: the host stops a pass when it is 0 and the
-     * pass has no samples left. */
-    __local uint n_alive;
-    uint i = get_global_id(0);
-    gj_slot ps = gj_slot_at(S, i);
-    uint flags = i < N ? gj_get_flags(ps) : 0u;
-    gj_group_count(&n_alive, (flags & GJ_PATH_ALIVE) && !(flags & GJ_PATH_DONE), &counters[1]);
-    if (!(flags & GJ_PATH_DONE)) return;
     uint o = gj_get_out(ps);
     float4 L = gj_get_L(ps);
     /* A NaN or Inf sample (a numerical failure) must not poison the pixel: it
@@ -36,4 +29,16 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_write_samples(GJ_KERNEL_ARGS)
     out[o].stokes[2] = L.z;
     out[o].stokes[3] = L.w;
     gj_set_flags(ps, 0u);
+}
+
+__kernel GJ_SCALAR_WORK_ITEMS void gj_write_samples(GJ_KERNEL_ARGS)
+{
+    /* counters[1] += slots still alive: the host stops a pass when it is 0 and the
+     * pass has no samples left. */
+    __local uint n_alive;
+    uint i = get_global_id(0);
+    gj_slot ps = gj_slot_at(S, i);
+    uint flags = i < N ? gj_get_flags(ps) : 0u;
+    gj_group_count(&n_alive, (flags & GJ_PATH_ALIVE) && !(flags & GJ_PATH_DONE), &counters[1]);
+    if (flags & GJ_PATH_DONE) gj_write_sample(GJ_KERNEL_ARG_NAMES, ps);
 }
