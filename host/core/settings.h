@@ -11,6 +11,9 @@
 
 #define GJ_SETTINGS_PATH_MAX 4096
 
+/* How the render's kernels follow the paths (host/render/render.c). */
+enum { GJ_PATH_LOOP_AUTO, GJ_PATH_LOOP_WAVEFRONT, GJ_PATH_LOOP_FUSED };
+
 typedef struct gj_settings {
     char device[256];                       /* GJPT_DEVICE: default device (index or name substring);
                                                "": the first GPU, else the first CPU */
@@ -32,6 +35,9 @@ typedef struct gj_settings {
     int build_log;                          /* GJPT_BUILD_LOG=1: print the log of every successful build */
     char cl_options[1024];                  /* GJPT_CL_OPTIONS: extra build options of the render program */
     int local_size;                         /* GJPT_LOCAL_SIZE: work-group size of the stages (0: 64) */
+    int path_loop;                          /* GJPT_PATH_LOOP: GJ_PATH_LOOP_WAVEFRONT ("wavefront") or
+                                               GJ_PATH_LOOP_FUSED ("fused") on every device; 0 (unset):
+                                               fused on CPUs, the wavefront on GPUs and accelerators */
     unsigned long long device_mem_limit;    /* GJPT_DEVICE_MEM_LIMIT: bytes the device is taken to have
                                                (0: its own size; tests reach the out-of-memory path) */
     int no_polarization;                    /* GJPT_NO_POLARIZATION=1: as --no-polarization */

@@ -105,6 +105,7 @@ void gj_profile_print(const gj_profile *p, FILE *out)
             "mean ms", "share", "global", "local", "wgmax", "pref", "private", "local", "regs", "occ");
     for (int i = 0; i < p->num_kernels; i++) {
         const gj_kernel_profile *k = &p->k[i];
+        if (!k->launches) continue;   /* the five stages under the fused kernel, or it under them */
         char regs[16] = "n/a", occ[16] = "n/a";
         if (k->registers > 0) snprintf(regs, sizeof(regs), "%d", k->registers);
         if (k->occupancy >= 0.0) snprintf(occ, sizeof(occ), "%.0f%%", 100.0 * k->occupancy);
@@ -117,6 +118,7 @@ void gj_profile_print(const gj_profile *p, FILE *out)
     fprintf(out, "  rays: camera %.3f M (%.2f M/s), extension %.3f M (%.2f M/s), shadow %.3f M (%.2f M/s)\n",
             p->camera_rays / 1e6, p->camera_rays / 1e6 / s, p->extension_rays / 1e6, p->extension_rays / 1e6 / s,
             p->shadow_rays / 1e6, p->shadow_rays / 1e6 / s);
+    if (!p->num_iters) return;   /* the fused kernel: no wavefront iterations */
     fprintf(out, "  live path slots per wavefront iteration:");
     for (int i = 0; i < p->num_iters; i++)
         fprintf(out, " %d:%.2f", i, p->live_count[i] ? p->live_sum[i] / p->live_count[i] : 0.0);
@@ -133,6 +135,7 @@ int gj_profile_write_json(const gj_profile *p, const char *path, char *err, size
     cJSON *ks = cJSON_AddArrayToObject(root, "kernels");
     for (int i = 0; i < p->num_kernels; i++) {
         const gj_kernel_profile *k = &p->k[i];
+        if (!k->launches) continue;
         cJSON *o = cJSON_CreateObject();
         cJSON_AddStringToObject(o, "name", k->name);
         cJSON_AddNumberToObject(o, "launches", (double)k->launches);

@@ -25,6 +25,9 @@
 #include "render/progress.h"
 #include "render/stages.h"
 
+/* The render's counters (kernels/stages/kernel_args.h). */
+#define GJ_RENDER_COUNTERS 5
+
 /* Wavefront iterations enqueued per host sync (counter read), without --profile. */
 #ifndef GJ_ITERS_PER_SYNC
 #define GJ_ITERS_PER_SYNC 4
@@ -58,6 +61,7 @@ void gj_render_options_from_settings(gj_render_options *o, const gj_settings *s)
     if (s->no_polarization) o->no_polarization = 1;
     if (s->fixed_lambda > 0.0f) o->fixed_lambda = s->fixed_lambda;
     if (s->local_size > 0) o->local_size = (size_t)s->local_size;
+    if (s->path_loop) o->path_loop = s->path_loop;
     if (*s->cl_options) o->cl_options = s->cl_options;
 }
 
@@ -122,7 +126,7 @@ static int create_buffers(render_run *r, const gj_scene *scene, const gj_scene_g
     else
         r->state = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, state_bytes, NULL, &st);
     if (st == CL_SUCCESS) r->frame = clCreateBuffer(cl->context, CL_MEM_READ_ONLY, sizeof(gj_frame), NULL, &st);
-    if (st == CL_SUCCESS) r->counters = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, 4 * sizeof(cl_uint), NULL, &st);
+    if (st == CL_SUCCESS) r->counters = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, GJ_RENDER_COUNTERS * sizeof(cl_uint), NULL, &st);
     if (st == CL_SUCCESS) r->out = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, out_bytes, NULL, &st);
     if (st != CL_SUCCESS) {
         snprintf(err, errlen, "cannot allocate the path state (%.1f MiB) and sample buffer (%.1f MiB): %s",
@@ -206,7 +210,7 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
     r->fr.pass_begin = 0;
     r->fr.pass_end = (cl_uint)pass_samples;
     r->fr.spp_done = (cl_uint)r->pass_first;
-    cl_uint zeros[4] = { 0, 0, 0, 0 };
+    cl_uint zeros[GJ_RENDER_COUNTERS] = { 0 };
     cl_int st = clEnqueueWriteBuffer(cl->queue, r->frame, CL_FALSE, 0, sizeof(r->fr), &r->fr, 0, NULL, NULL);
     if (st == CL_SUCCESS) st = clEnqueueWriteBuffer(cl->queue, r->counters, CL_TRUE, 0, sizeof(zeros), zeros, 0, NULL, NULL);
     if (st != CL_SUCCESS) {
@@ -214,16 +218,18 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
         return GJ_EXIT_OPENCL;
     }
     /* Where buffers must be written whole (gj_cl_quirk_whole_writes: Oclgrind), one iteration
-     * per sync and counters[1] reset by writing all four counters as last read. */
+     * per sync and counters[1] reset by writing all the counters as last read. The fused
+     * kernel runs one launch per sync: each launch follows GJ_PATHS_PER_LAUNCH paths per slot. */
     const int whole_writes = gj_cl_quirk_whole_writes(cl);
-    const int iters_per_sync = prof || whole_writes ? 1 : GJ_ITERS_PER_SYNC;
-    cl_uint c[4] = { 0, 0, 0, 0 };
+    const int fused = r->stages.paths != NULL;
+    const int iters_per_sync = prof || whole_writes || fused ? 1 : GJ_ITERS_PER_SYNC;
+    cl_uint c[GJ_RENDER_COUNTERS] = { 0 };
     size_t slots = r->slots, cont = 0, next = 0;
     for (int iter = 0;; iter++) {
         size_t remaining = next < pass_samples ? pass_samples - next : 0;
         size_t gen = slots - cont < remaining ? slots - cont : remaining;
         size_t active = cont + gen;
-        if (prof) {
+        if (prof && !fused) {
             gj_profile_live(prof, iter, (double)active / (double)slots);
             prof->extension_rays += active;
         }
@@ -247,6 +253,13 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
                     return GJ_EXIT_OPENCL;
                 }
             }
+            if (fused) {
+                int rc = gj_stages_enqueue_kernel(&r->stages, r->stages.paths, "gj_paths",
+                                                  r->stages.paths_profile_index, slots, r->stages.local, prof, err,
+                                                  errlen);
+                if (rc) return rc;
+                continue;
+            }
             for (int k = 0; k < GJ_STAGE_COUNT; k++) {
                 int rc = gj_stages_enqueue(&r->stages, k, slots, prof, err, errlen);
                 if (rc) return rc;
@@ -262,6 +275,7 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
         if (next >= pass_samples && cont == 0) {
             stats->nonfinite += c[2];
             if (prof) prof->shadow_rays += c[3];
+            if (prof && fused) prof->extension_rays += c[4];
             break;
         }
         if (o->interrupt && *o->interrupt) {
@@ -301,6 +315,18 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
 #define GJ_NV_SHADE_MAX_REGISTERS 128
 #define GJ_NV_SHADOW_WALK_MAX_REGISTERS 96
 
+/* 1: the paths are followed by the fused kernel (kernels/stages/paths.cl): on CPUs, unless
+ * GJPT_PATH_LOOP says otherwise. A CPU runs one work-item at a time per core, so the
+ * wavefront's coherence buys nothing there, while each of its five launches per segment streams
+ * every slot's state through the caches; the fused loop keeps a slot's state in the core's
+ * cache from the camera ray to the sample (glass_metal on PoCL: bench/chroma.md). GPUs keep the
+ * wavefront: each stage's registers, not the largest stage's for all. */
+static int gj_render_fused(const gj_render_options *o, const gj_cl *cl)
+{
+    if (o->path_loop) return o->path_loop == GJ_PATH_LOOP_FUSED;
+    return (cl->type & CL_DEVICE_TYPE_CPU) != 0;
+}
+
 /* The build options of the render program. GPUs get the kernels' GPU variants
  * (-DGJ_TARGET_GPU: kernels/geometry/bvh_traverse_gpu.h), whose traversal stack entries
  * address at most GJ_BVH_GPU_MAX_FLOAT4S of the BVH (bvh_node.h; the leaves the upload
@@ -322,7 +348,8 @@ static int program_options(const gj_render_options *o, const gj_cl *cl, const gj
     int walk = (g->optics_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS | GJ_SCENE_HAS_MEDIA)) != 0;
     int media = (g->optics_flags & GJ_SCENE_HAS_MEDIA) != 0;
     int tangent = (g->optics_flags & GJ_SCENE_HAS_TANGENT_SPACE) != 0;
-    snprintf(opts, n, "%s %s%s %s %s %s%s%s%s%s", gpu ? "-DGJ_TARGET_GPU" : "", walk ? "" : "-DGJ_SHADOW_ANY_HIT_ONLY",
+    const char *fused = gj_render_fused(o, cl) ? "-DGJ_FUSED_PATHS " : "";
+    snprintf(opts, n, "%s%s %s%s %s %s %s%s%s%s%s", fused, gpu ? "-DGJ_TARGET_GPU" : "", walk ? "" : "-DGJ_SHADOW_ANY_HIT_ONLY",
              walk && !media ? "-DGJ_SHADOW_NO_MEDIA" : "", tangent ? "" : "-DGJ_NO_TANGENT_SPACE",
              o->no_polarization ? "-DGJ_NO_POLARIZATION" : "", o->aov ? GJ_AOV_STAGE_OPTION " " : "",
              (g->optics_flags & GJ_SCENE_HAS_DOUBLE_REFRACTION) ? "-DGJ_DOUBLE_REFRACTION " : "",

@@ -53,6 +53,7 @@ typedef struct gj_render_options {
     int spectral_guide, spectral_guide_spp, spectral_guide_tile, spectral_guide_mode;
     float spectral_guide_alpha;
     size_t local_size;          /* work-group size of the stages; 0: 64 */
+    int path_loop;              /* GJ_PATH_LOOP_* (core/settings.h); 0: fused on CPUs, else the wavefront */
     const char *cl_options;     /* extra build options of the render program (experiments), or NULL */
     gj_env_options env;
     /* NULL, or a spectral film (width x height) that gets every pass's samples with the film. */

@@ -63,6 +63,11 @@ int gj_stages_build(gj_stages *st, gj_cl *cl, const char *options, const char *c
             free(log);
         }
     }
+    if (options && strstr(options, "-DGJ_FUSED_PATHS")) {
+        int rc = gj_stages_extra_kernel(st, "gj_paths", prof, &st->paths, &st->paths_profile_index, &st->local, err,
+                                        errlen);
+        if (rc) return rc;
+    }
     if (prof)
         for (int i = 0; i < prof->num_kernels; i++)
             prof->k[i].occupancy = gj_profile_nv_occupancy(cl, prof->k[i].registers, st->local);
@@ -108,6 +113,8 @@ int gj_stages_bind(gj_stages *st, cl_mem state, cl_uint slots, cl_mem frame, cl_
                                        NULL, err, errlen);
         if (rc) return rc;
     }
+    if (st->paths)
+        return gj_stages_bind_kernel(st->paths, "gj_paths", state, slots, frame, counters, out, buf, NULL, err, errlen);
     return 0;
 }
 
@@ -167,6 +174,7 @@ void gj_stages_release(gj_stages *st)
 {
     for (int i = 0; i < GJ_STAGE_COUNT; i++)
         if (st->k[i]) clReleaseKernel(st->k[i]);
+    if (st->paths) clReleaseKernel(st->paths);
     if (st->prog) clReleaseProgram(st->prog);
     for (int i = 0; i < GJ_STAGE_COUNT; i++)
         if (st->prog_stage[i]) clReleaseProgram(st->prog_stage[i]);

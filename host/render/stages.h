@@ -1,5 +1,6 @@
 /* The wavefront's stages on the host: the render program (kernels/stages/render.cl) built,
- * its five kernels created, every stage's arguments bound from one list (the render's buffers,
+ * its five kernels created (and the fused path loop, gj_paths, where the options build it:
+ * -DGJ_FUSED_PATHS), every stage's arguments bound from one list (the render's buffers,
  * then each buffer of kernels/render/scene_buffers.h: GJ_KERNEL_ARGS of
  * kernels/stages/kernel_args.h), and the launches. */
 #ifndef GJ_RENDER_STAGES_H
@@ -19,6 +20,8 @@ typedef struct gj_stages {
     cl_program prog_stage[GJ_STAGE_COUNT]; /* the build of a stage with options of its own, else 0 */
     cl_kernel k[GJ_STAGE_COUNT];
     int profile_index[GJ_STAGE_COUNT];
+    cl_kernel paths;            /* the fused stages (kernels/stages/paths.cl), CPUs; else NULL */
+    int paths_profile_index;
     size_t local;               /* work-group size of every launch */
     unsigned long launches;     /* launches so far (GJPT_FAULT_INJECT counts them) */
 } gj_stages;
