@@ -4,6 +4,7 @@
 # checks, at a tiny size (docs/opencl.md):
 #   - every render stage: each scene in scenes/ at 8x8 pixels, 1 spp, 64 path slots, and three of
 #     them again with the GPU variant of the stages (-DGJ_TARGET_GPU);
+#   - the fused path loop of CPUs (GJPT_PATH_LOOP=fused, kernels/stages/paths.cl) on three scenes;
 #   - the AOV stage (--aov all, 2 spp) on two scenes, CPU and GPU variants;
 #   - `gjm eval`'s kernels: the first 16 reference cases, closed form and Pade, float and double.
 # The host builds the kernels for Oclgrind with host/cl/quirks.c's options. Prints one line per
@@ -41,6 +42,15 @@ for scene in scenes/cornell_box.gltf scenes/polarizers.gltf scenes/metal_spheres
     rc=$?
     [ $rc -eq 0 ] || cat "$tmp/gpu.out" >>"$tmp/gpu.log"
     report "$name" "$tmp/gpu.log" $rc
+done
+echo "check-ub: the fused path loop of CPUs (GJPT_PATH_LOOP=fused: stages/paths.cl; Oclgrind is a GPU)"
+for scene in scenes/cornell_box.gltf scenes/polarizers.gltf scenes/rayleigh_beam.gltf; do
+    name="$(basename "$scene" .gltf) (fused)"
+    GJPT_PATH_LOOP=fused oclgrind "${checks[@]}" --log "$tmp/fused.log" "$build/render" "$scene" \
+        --width 8 --height 8 --spp 1 --slots 64 -o "$tmp/fused.exr" >"$tmp/fused.out" 2>&1
+    rc=$?
+    [ $rc -eq 0 ] || cat "$tmp/fused.out" >>"$tmp/fused.log"
+    report "$name" "$tmp/fused.log" $rc
 done
 echo "check-ub: the AOV stage (--aov all; stages/aov.cl), CPU and GPU variants"
 for scene in scenes/cornell_box.gltf scenes/metal_spheres.gltf; do
