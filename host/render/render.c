@@ -126,7 +126,8 @@ static int create_buffers(render_run *r, const gj_scene *scene, const gj_scene_g
     else
         r->state = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, state_bytes, NULL, &st);
     if (st == CL_SUCCESS) r->frame = clCreateBuffer(cl->context, CL_MEM_READ_ONLY, sizeof(gj_frame), NULL, &st);
-    if (st == CL_SUCCESS) r->counters = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, GJ_RENDER_COUNTERS * sizeof(cl_uint), NULL, &st);
+    if (st == CL_SUCCESS)
+        r->counters = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, GJ_RENDER_COUNTERS * sizeof(cl_uint), NULL, &st);
     if (st == CL_SUCCESS) r->out = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, out_bytes, NULL, &st);
     if (st != CL_SUCCESS) {
         snprintf(err, errlen, "cannot allocate the path state (%.1f MiB) and sample buffer (%.1f MiB): %s",
@@ -321,7 +322,7 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
  * every slot's state through the caches; the fused loop keeps a slot's state in the core's
  * cache from the camera ray to the sample (glass_metal on PoCL: bench/chroma.md). GPUs keep the
  * wavefront: each stage's registers, not the largest stage's for all. */
-static int gj_render_fused(const gj_render_options *o, const gj_cl *cl)
+static int fused_path_loop(const gj_render_options *o, const gj_cl *cl)
 {
     if (o->path_loop) return o->path_loop == GJ_PATH_LOOP_FUSED;
     return (cl->type & CL_DEVICE_TYPE_CPU) != 0;
@@ -348,8 +349,9 @@ static int program_options(const gj_render_options *o, const gj_cl *cl, const gj
     int walk = (g->optics_flags & (GJ_SCENE_HAS_SHEETS | GJ_SCENE_HAS_CUTOUTS | GJ_SCENE_HAS_MEDIA)) != 0;
     int media = (g->optics_flags & GJ_SCENE_HAS_MEDIA) != 0;
     int tangent = (g->optics_flags & GJ_SCENE_HAS_TANGENT_SPACE) != 0;
-    const char *fused = gj_render_fused(o, cl) ? "-DGJ_FUSED_PATHS " : "";
-    snprintf(opts, n, "%s%s %s%s %s %s %s%s%s%s%s", fused, gpu ? "-DGJ_TARGET_GPU" : "", walk ? "" : "-DGJ_SHADOW_ANY_HIT_ONLY",
+    const char *fused = fused_path_loop(o, cl) ? "-DGJ_FUSED_PATHS " : "";
+    snprintf(opts, n, "%s%s %s%s %s %s %s%s%s%s%s", fused, gpu ? "-DGJ_TARGET_GPU" : "",
+             walk ? "" : "-DGJ_SHADOW_ANY_HIT_ONLY",
              walk && !media ? "-DGJ_SHADOW_NO_MEDIA" : "", tangent ? "" : "-DGJ_NO_TANGENT_SPACE",
              o->no_polarization ? "-DGJ_NO_POLARIZATION" : "", o->aov ? GJ_AOV_STAGE_OPTION " " : "",
              (g->optics_flags & GJ_SCENE_HAS_DOUBLE_REFRACTION) ? "-DGJ_DOUBLE_REFRACTION " : "",
@@ -477,7 +479,8 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     rc = program_options(o, cl, &g, opts, sizeof opts, stage_opts, err, errlen);
     const char *stage_list[GJ_STAGE_COUNT];
     for (int i = 0; i < GJ_STAGE_COUNT; i++) stage_list[i] = stage_opts[i];
-    if (!rc) rc = gj_stages_build(&r.stages, cl, opts, stage_list, o->local_size, prof, err, errlen);
+    if (!rc)
+        rc = gj_stages_build(&r.stages, cl, opts, stage_list, fused_path_loop(o, cl), o->local_size, prof, err, errlen);
     int retried = 0;
     if (!rc) {
         plan_slots(&r);
@@ -645,7 +648,8 @@ static void *device_worker_main(void *arg)
     const char *stage_list[GJ_STAGE_COUNT];
     for (int i = 0; i < GJ_STAGE_COUNT; i++) stage_list[i] = stage_opts[i];
     if (!w->rc)
-        w->rc = gj_stages_build(&r->stages, r->cl, opts, stage_list, w->o.local_size, NULL, w->err, sizeof w->err);
+        w->rc = gj_stages_build(&r->stages, r->cl, opts, stage_list, fused_path_loop(&w->o, r->cl), w->o.local_size,
+                                NULL, w->err, sizeof w->err);
     if (!w->rc) {
         plan_slots(r);
         w->rc = create_buffers(r, m->scene, &w->g, NULL, w->err, sizeof w->err);

@@ -22,7 +22,7 @@ static char *build_log(const gj_cl *cl, cl_program prog)
 }
 
 int gj_stages_build(gj_stages *st, gj_cl *cl, const char *options, const char *const *stage_options,
-                    size_t local_size, gj_profile *prof, char *err, size_t errlen)
+                    int fused_paths, size_t local_size, gj_profile *prof, char *err, size_t errlen)
 {
     memset(st, 0, sizeof *st);
     st->cl = cl;
@@ -63,7 +63,7 @@ int gj_stages_build(gj_stages *st, gj_cl *cl, const char *options, const char *c
             free(log);
         }
     }
-    if (options && strstr(options, "-DGJ_FUSED_PATHS")) {
+    if (fused_paths) {
         int rc = gj_stages_extra_kernel(st, "gj_paths", prof, &st->paths, &st->paths_profile_index, &st->local, err,
                                         errlen);
         if (rc) return rc;

@@ -29,12 +29,14 @@ typedef struct gj_stages {
 /* Builds the program and creates the kernels. options: extra build options; stage_options
  * (NULL, or per stage NULL or empty: none): options added for one stage only, which then comes
  * from a build of its own (an option such as NVIDIA's register cap holds for a whole program;
- * a build that fails with them leaves the stage to the first, with a line on stderr); local_size: the
+ * a build that fails with them leaves the stage to the first, with a line on stderr); fused_paths:
+ * options build the fused path loop too (-DGJ_FUSED_PATHS), whose kernel is created as st->paths;
+ * local_size: the
  * wanted work-group size (0: 64), lowered to what the device and every kernel allow. With a
  * profile the kernels are registered in it (on NVIDIA with -cl-nv-verbose register counts, so
  * compiled from source). GJ_EXIT_OPENCL with a message on failure. */
 int gj_stages_build(gj_stages *st, gj_cl *cl, const char *options, const char *const *stage_options,
-                    size_t local_size, gj_profile *prof, char *err, size_t errlen);
+                    int fused_paths, size_t local_size, gj_profile *prof, char *err, size_t errlen);
 /* Binds the same arguments to every stage (the order of GJ_KERNEL_ARGS). */
 int gj_stages_bind(gj_stages *st, cl_mem state, cl_uint slots, cl_mem frame, cl_mem counters, cl_mem out,
                    const gj_device_buffers *buf, char *err, size_t errlen);
