@@ -256,18 +256,28 @@ static void test_device_fault_retry(void **state)
     assert_non_null(strstr(err, "another device"));
     free(err);
     assert_int_not_equal(access(faulty, F_OK), 0);
-    /* every launch from the 100th fails (after the first pass): exit 4, the passes done are kept
-     * with their state, and the render goes on from them to the fault-free image */
-    assert_int_equal(render_with_fault("launch:100:1000000", args, &err), 4);
-    assert_non_null(strstr(err, "go on with --resume"));
-    free(err);
-    char range[64], e[512];
-    if (gj_exr_read_string_attr(faulty, "gjpt/sampleRanges", range, sizeof range, e, sizeof e)) fail_msg("%s", e);
-    assert_true(strncmp(range, "0:", 2) == 0);
-    render_expect(0, NULL, (const char *[]){g_cornell, "-o", faulty, "--spp", "40", "--slots", "256", "--stokes",
-                                            "--resume", faulty, NULL});
-    int differ;
-    assert_int_equal(max_ulps(clean, faulty, &differ), 0);
+    /* every launch from the Nth fails (after the first pass): exit 4, the passes done are kept
+     * with their state, and the render goes on from them to the fault-free image. Both path
+     * loops (docs/rendering.md): the wavefront's first pass here takes 5 launches an iteration
+     * over ~8 iterations, the fused loop's one launch (256 slots x 16 paths per launch). */
+    static const char *const loops[2][2] = { { "wavefront", "launch:100:1000000" }, { "fused", "launch:4:1000000" } };
+    for (int k = 0; k < 2; k++) {
+        remove(faulty);
+        setenv("GJPT_PATH_LOOP", loops[k][0], 1);
+        int rc = render_with_fault(loops[k][1], args, &err);
+        if (rc != 4) fprintf(stderr, "GJPT_PATH_LOOP=%s %s: exit %d:\n%s\n", loops[k][0], loops[k][1], rc, err);
+        assert_int_equal(rc, 4);
+        assert_non_null(strstr(err, "go on with --resume"));
+        free(err);
+        char range[64], e[512];
+        if (gj_exr_read_string_attr(faulty, "gjpt/sampleRanges", range, sizeof range, e, sizeof e)) fail_msg("%s", e);
+        assert_true(strncmp(range, "0:", 2) == 0);
+        render_expect(0, NULL, (const char *[]){g_cornell, "-o", faulty, "--spp", "40", "--slots", "256", "--stokes",
+                                                "--resume", faulty, NULL});
+        unsetenv("GJPT_PATH_LOOP");
+        int differ;
+        assert_int_equal(max_ulps(clean, faulty, &differ), 0);
+    }
 }
 
 /* The device the suite runs this binary on (GJPT_DEVICE, an index), else 0. */
