@@ -1,7 +1,7 @@
 /* The wavefront's stages on the host: the render program (kernels/stages/render.cl) built,
- * its five kernels created (and the fused path loop, gj_paths, where the options build it:
- * -DGJ_FUSED_PATHS), every stage's arguments bound from one list (the render's buffers,
- * then each buffer of kernels/render/scene_buffers.h: GJ_KERNEL_ARGS of
+ * its five kernels created (and on CPUs the fused path loop, gj_paths, built with
+ * -DGJ_FUSED_PATHS: host/render/render.c), every stage's arguments bound from one list (the
+ * render's buffers, then each buffer of kernels/render/scene_buffers.h: GJ_KERNEL_ARGS of
  * kernels/stages/kernel_args.h), and the launches. */
 #ifndef GJ_RENDER_STAGES_H
 #define GJ_RENDER_STAGES_H
@@ -30,11 +30,10 @@ typedef struct gj_stages {
  * (NULL, or per stage NULL or empty: none): options added for one stage only, which then comes
  * from a build of its own (an option such as NVIDIA's register cap holds for a whole program;
  * a build that fails with them leaves the stage to the first, with a line on stderr); fused_paths:
- * options build the fused path loop too (-DGJ_FUSED_PATHS), whose kernel is created as st->paths;
- * local_size: the
- * wanted work-group size (0: 64), lowered to what the device and every kernel allow. With a
- * profile the kernels are registered in it (on NVIDIA with -cl-nv-verbose register counts, so
- * compiled from source). GJ_EXIT_OPENCL with a message on failure. */
+ * the options build the fused path loop too (-DGJ_FUSED_PATHS), its kernel created as st->paths;
+ * local_size: the wanted work-group size (0: 64), lowered to what the device and every kernel
+ * allow. With a profile the kernels are registered in it (on NVIDIA with -cl-nv-verbose register
+ * counts, so compiled from source). GJ_EXIT_OPENCL with a message on failure. */
 int gj_stages_build(gj_stages *st, gj_cl *cl, const char *options, const char *const *stage_options,
                     int fused_paths, size_t local_size, gj_profile *prof, char *err, size_t errlen);
 /* Binds the same arguments to every stage (the order of GJ_KERNEL_ARGS). */
