@@ -20,6 +20,18 @@
 #endif
 #define GJ_PATHS_BATCHES ((GJ_PATHS_PER_LAUNCH + GJ_PATHS_BATCH - 1) / GJ_PATHS_BATCH)
 
+/* Each stage out of line, called once per segment: the same code as the stages' kernels, built
+ * as five functions instead of one body. PoCL's cold build of a sheet scene's program takes
+ * 8.6 s so against 26.8 s with everything inlined into the loop (20.7 s for the wavefront's five
+ * kernels); the throughput is the same (glass_metal: 1.01x, interleaved), the images bit-exact
+ * (tests/test_cl_path_loop.c on PoCL and Intel's runtime). */
+#define GJ_PATHS_CALL(stage, ...) __attribute__((noinline)) static void gj_paths_##stage(GJ_KERNEL_ARGS, __VA_ARGS__)
+GJ_PATHS_CALL(generate, gj_slot ps, uint g) { gj_generate_path(GJ_KERNEL_ARG_NAMES, ps, g); }
+GJ_PATHS_CALL(intersect, gj_slot ps, uint f) { gj_intersect_slot(GJ_KERNEL_ARG_NAMES, ps, f); }
+GJ_PATHS_CALL(shade, gj_slot ps, uint f) { gj_shade_slot(GJ_KERNEL_ARG_NAMES, ps, f); }
+GJ_PATHS_CALL(shadow, gj_slot ps, uint f) { gj_shadow_slot(GJ_KERNEL_ARG_NAMES, ps, f); }
+GJ_PATHS_CALL(write, gj_slot ps) { gj_write_sample(GJ_KERNEL_ARG_NAMES, ps); }
+
 __kernel GJ_SCALAR_WORK_ITEMS void gj_paths(GJ_KERNEL_ARGS)
 {
     uint i = get_global_id(0);
@@ -31,20 +43,20 @@ __kernel GJ_SCALAR_WORK_ITEMS void gj_paths(GJ_KERNEL_ARGS)
         if (g0 >= fr->pass_end) break;
         uint g1 = min(g0 + (uint)GJ_PATHS_BATCH, fr->pass_end);
         for (uint g = g0; g < g1; g++) {
-            gj_generate_path(GJ_KERNEL_ARG_NAMES, ps, g);
+            gj_paths_generate(GJ_KERNEL_ARG_NAMES, ps, g);
             uint flags = gj_get_flags(ps);
             while (flags & GJ_PATH_EXTEND) {
                 segments++;
-                gj_intersect_slot(GJ_KERNEL_ARG_NAMES, ps, flags);
-                gj_shade_slot(GJ_KERNEL_ARG_NAMES, ps, flags);
+                gj_paths_intersect(GJ_KERNEL_ARG_NAMES, ps, flags);
+                gj_paths_shade(GJ_KERNEL_ARG_NAMES, ps, flags);
                 flags = gj_get_flags(ps);
                 if (flags & GJ_PATH_SHADOW) {
                     shadow_rays++;
-                    gj_shadow_slot(GJ_KERNEL_ARG_NAMES, ps, flags);
+                    gj_paths_shadow(GJ_KERNEL_ARG_NAMES, ps, flags);
                     flags = gj_get_flags(ps);
                 }
             }
-            if (flags & GJ_PATH_DONE) gj_write_sample(GJ_KERNEL_ARG_NAMES, ps);
+            if (flags & GJ_PATH_DONE) gj_paths_write(GJ_KERNEL_ARG_NAMES, ps);
             gj_set_flags(ps, 0u);
         }
     }
