@@ -1,15 +1,21 @@
 /* The two ways the render follows its paths give the same image bit for bit, with the real
- * binary on the test's device (docs/rendering.md, "Path loop"):
+ * binary on the test's device (docs/rendering.md, "Path loop"), and so do the two programs it can
+ * build (kernels/render/kernel_features.h):
  * - GJPT_PATH_LOOP=wavefront: the five stage kernels, one launch each per segment (GPUs'
  *   default);
  * - GJPT_PATH_LOOP=fused: kernels/stages/paths.cl, one work-item following its paths from
- *   the camera ray to the sample (CPUs' default).
+ *   the camera ray to the sample (CPUs' default);
+ * - the wavefront renders with GJPT_KERNEL_FEATURES=all (every kernel feature group in the
+ *   program), the fused ones with the scene's groups only (the default), so that each
+ *   comparison checks both: a scene without any group, one with sheets only, one with
+ *   lights (a medium's beam), one with textures only and one with layers and lights.
  * A sample is a function of its pixel, sample index and seed only, and both loops call the
  * same per-slot functions in the same order, so every channel (RGB, XYZ, Stokes) must be equal,
  * and so must the ray counts of --profile-json (camera, extension, shadow). Scenes: the test
  * Cornell box with the spectral guide on (its pilot renders through the same loop), the
  * polarizers (sheets crossed by extension rays; no next-event rays there) and a scattering
- * medium in a beam (medium segments, scattering vertices, the shadow stage's walk with media). Since the CPUs of the test
+ * medium in a beam (medium segments, scattering vertices, the shadow stage's walk with media), a
+ * textured metallic-roughness scene and spheres with a thin film under the sky. Since the CPUs of the test
  * suite render fused by default, this is also what keeps the GPUs' wavefront checked on them. */
 #include <math.h>
 #include <setjmp.h>
@@ -45,10 +51,14 @@ static void render_with(const char *scene, const char *loop, const char *out, co
     for (int i = 0; extra && extra[i] && n < 38; i++) argv[n++] = extra[i];
     argv[n] = NULL;
     setenv("GJPT_PATH_LOOP", loop, 1);
+    int all = !strcmp(loop, "wavefront");
+    if (all) setenv("GJPT_KERNEL_FEATURES", "all", 1);
     char *err = NULL;
     int rc = gj_test_run_child(g_render, g_dir, argv, &err, 0, 0);
     unsetenv("GJPT_PATH_LOOP");
-    if (rc) fprintf(stderr, "render %s (GJPT_PATH_LOOP=%s): exit %d\n%s\n", scene, loop, rc, err ? err : "");
+    unsetenv("GJPT_KERNEL_FEATURES");
+    if (rc) fprintf(stderr, "render %s (GJPT_PATH_LOOP=%s%s): exit %d\n%s\n", scene, loop,
+                    all ? ", GJPT_KERNEL_FEATURES=all" : "", rc, err ? err : "");
     free(err);
     assert_int_equal(rc, 0);
 }
@@ -134,6 +144,18 @@ static void test_scattering_medium(void **state)
     check_equal("scenes/rayleigh_beam.gltf", "rayleigh_beam", NULL);
 }
 
+static void test_textures(void **state)
+{
+    (void)state;
+    check_equal("tests/data/render/textures/mr.gltf", "textures", NULL);
+}
+
+static void test_layers_and_sky(void **state)
+{
+    (void)state;
+    check_equal("scenes/sky_spheres.gltf", "sky_spheres", NULL);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -161,6 +183,8 @@ int main(void)
         cmocka_unit_test(test_cornell_guided),
         cmocka_unit_test(test_polarizers),
         cmocka_unit_test(test_scattering_medium),
+        cmocka_unit_test(test_textures),
+        cmocka_unit_test(test_layers_and_sky),
     };
     return cmocka_run_group_tests_name("cl_path_loop", tests, setup, teardown);
 }

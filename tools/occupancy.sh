@@ -14,7 +14,9 @@
 # per stage of the default program (-DGJ_SHADOW_ANY_HIT_ONLY, tangent space on, the AOV stage),
 # then one per build variant the host chooses by the scene's features (host/render/render.c):
 # the shadow walk with media and without (-DGJ_SHADOW_NO_MEDIA), gj_shade without the tangent
-# space (-DGJ_NO_TANGENT_SPACE, in the default program's -DGJ_SHADOW_ANY_HIT_ONLY) and with double
+# space (-DGJ_NO_TANGENT_SPACE, in the default program's -DGJ_SHADOW_ANY_HIT_ONLY), also without any
+# kernel feature group (:plain_scene, -DGJ_FEATURES_OFF=15: kernels/render/kernel_features.h; the
+# Cornell box's program) and with double
 # refraction (-DGJ_DOUBLE_REFRACTION; :biaxial_pair with every crystal's code, biaxial crystals and
 # two crystals in contact: -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR). The default program's rows
 # have all four targets, a variant's sm_90 and gfx90a only ("-" and no JSON key for the others):
@@ -68,6 +70,7 @@ rows=(
     "gj_shadow_walk|render|gj_shadow|"
     "gj_shadow_walk:no_media|render|gj_shadow|-DGJ_SHADOW_NO_MEDIA"
     "gj_shade:no_tangent_space|render|gj_shade|-DGJ_SHADOW_ANY_HIT_ONLY -DGJ_NO_TANGENT_SPACE"
+    "gj_shade:plain_scene|render|gj_shade|-DGJ_SHADOW_ANY_HIT_ONLY -DGJ_NO_TANGENT_SPACE -DGJ_FEATURES_OFF=15"
     "gj_shade:double_refraction|render|gj_shade|-DGJ_DOUBLE_REFRACTION"
     "gj_shade:biaxial_pair|render|gj_shade|-DGJ_DOUBLE_REFRACTION -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR"
 )
@@ -184,7 +187,7 @@ for k in $names; do
 done
 [ -n "$json" ] && printf '\n}\n' >>"$json"
 echo "default: the program of a scene without sheets, cut-outs or media ($(echo "${rows[0]}" | cut -d'|' -f4), tangent space on);"
-echo "  gj_shadow_walk: sheets, cut-outs and media; :no_media -DGJ_SHADOW_NO_MEDIA; gj_shade:no_tangent_space -DGJ_NO_TANGENT_SPACE; :double_refraction -DGJ_DOUBLE_REFRACTION; :biaxial_pair also -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR"
+echo "  gj_shadow_walk: sheets, cut-outs and media; :no_media -DGJ_SHADOW_NO_MEDIA; gj_shade:no_tangent_space -DGJ_NO_TANGENT_SPACE; :plain_scene also -DGJ_FEATURES_OFF=15 (no textures, layers, lights but emissive triangles, sheets); :double_refraction -DGJ_DOUBLE_REFRACTION; :biaxial_pair also -DGJ_BIAXIAL_REFRACTION -DGJ_CRYSTAL_PAIR"
 echo "NVIDIA: ptxas --maxrregcount (the host's -cl-nv-maxrregcount) for gj_shade ${nv_cap:-none}, gj_shadow_walk ${nv_cap_walk:-none};${spills:- no spills}"
 echo "variants: sm_90 and gfx90a only (sm_80 and gfx1030: the default program's rows; the same back ends)"
 echo "occupancy: $(grep -vc '^ptxas' "$GPU_BUILD_DIR/builds.list") clang-15 builds ($(grep -c '^nvptx' "$GPU_BUILD_DIR/builds.list") PTX), $(grep -c '^ptxas' "$GPU_BUILD_DIR/builds.list") ptxas runs"

@@ -9,6 +9,7 @@
 
 #include "cl/runtime.h"
 #include "core/settings.h"
+#include "kernels/render/kernel_features.h"
 #include "film/aov_film.h"
 #include "film/film.h"
 #include "image/exr.h"
@@ -803,6 +804,11 @@ int main(int argc, char **argv)
                     st.gpu.num_punctual, scene.num_cameras);
             fprintf(stderr, "render: BVH %zu nodes, depth %d, built in %.1f ms, %.1f bytes/triangle; device buffers %.1f MiB\n",
                     st.gpu.num_nodes, st.gpu.bvh_depth, st.gpu.bvh_ms, st.gpu.bvh_bytes_per_tri, st.gpu.device_bytes / 1048576.0);
+            int kf = st.gpu.kernel_features;
+            fprintf(stderr, "render: kernel feature groups the scene uses: textures %s, layers %s, lights %s, sheets %s (%s)\n",
+                    kf & GJ_FEATURE_TEXTURES ? "yes" : "no", kf & GJ_FEATURE_LAYERS ? "yes" : "no",
+                    kf & GJ_FEATURE_LIGHTS ? "yes" : "no", kf & GJ_FEATURE_SHEETS ? "yes" : "no",
+                    settings.all_kernel_features ? "all built in: GJPT_KERNEL_FEATURES=all" : "the others compiled out");
             fprintf(stderr, "render: setup %.2f s, %d spp in %d passes, %.2f s, %.3f Msamples/s\n", st.setup_seconds,
                     st.spp_done, st.passes, st.seconds, st.samples / 1e6 / (st.seconds > 0 ? st.seconds : 1e-9));
         }

@@ -38,6 +38,10 @@ typedef struct gj_settings {
     int path_loop;                          /* GJPT_PATH_LOOP: GJ_PATH_LOOP_WAVEFRONT ("wavefront") or
                                                GJ_PATH_LOOP_FUSED ("fused") on every device; 0 (unset):
                                                fused on CPUs, the wavefront on GPUs and accelerators */
+    int all_kernel_features;                /* GJPT_KERNEL_FEATURES=all: the render program with every
+                                               kernel feature group, whatever the scene uses
+                                               (kernels/render/kernel_features.h); unset or "scene": the
+                                               scene's groups only */
     unsigned long long device_mem_limit;    /* GJPT_DEVICE_MEM_LIMIT: bytes the device is taken to have
                                                (0: its own size; tests reach the out-of-memory path) */
     int no_polarization;                    /* GJPT_NO_POLARIZATION=1: as --no-polarization */

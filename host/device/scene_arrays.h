@@ -50,6 +50,9 @@ int gj_device_geometry(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *
 int gj_device_materials(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *g, char *err, size_t errlen);
 /* optics.c: optics and media (and the GJ_SCENE_HAS_* of sheets, media, polarized emitters). */
 int gj_device_optics(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *g, char *err, size_t errlen);
+/* kernel_features.c: the GJ_FEATURE_* groups (kernels/render/kernel_features.h) that the scene's
+ * materials, BSDF records, lights and environment use; after every array above is built. */
+int gj_device_kernel_features(const gj_scene_arrays *a, const gj_scene_gpu *g);
 /* bsdfs.c: bsdfs and metal_nk. */
 int gj_device_bsdfs(const gj_scene *scene, gj_scene_arrays *a, char *err, size_t errlen);
 /* textures.c: textures and texels. */

@@ -109,6 +109,7 @@ int gj_scene_arrays_build(const gj_scene *scene, const gj_env_options *env, gj_s
     if (!rc) rc = gj_device_environment(scene, env, a, g, &lt, err, errlen);
     if (!rc) rc = gj_device_light_cdf(scene, a, g, &lt, err, errlen);
     if (!rc) rc = gj_device_spectral_tables(a, err, errlen);
+    if (!rc) g->kernel_features = gj_device_kernel_features(a, g);
     free(lt.lights);
     free(lt.power);
     if (rc) gj_scene_arrays_free(a);

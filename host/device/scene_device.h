@@ -43,6 +43,7 @@ typedef struct gj_scene_gpu {
     int default_env;           /* the scene had no light: uniform white was added */
     float center[3], radius;
     int optics_flags;          /* GJ_SCENE_HAS_* (kernels/render/optics_gpu.h) */
+    int kernel_features;       /* GJ_FEATURE_* groups the scene uses (kernels/render/kernel_features.h) */
     size_t num_media;
 } gj_scene_gpu;
 

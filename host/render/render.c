@@ -16,6 +16,7 @@
 #include "film/spectral_guide.h"
 #include "kernels/geometry/bvh_node.h"
 #include "kernels/render/frame.h"
+#include "kernels/render/kernel_features.h"
 #include "kernels/render/optics_gpu.h"
 #include "kernels/render/path_state.h"
 #include "kernels/spectral/sample.h"
@@ -62,6 +63,7 @@ void gj_render_options_from_settings(gj_render_options *o, const gj_settings *s)
     if (s->fixed_lambda > 0.0f) o->fixed_lambda = s->fixed_lambda;
     if (s->local_size > 0) o->local_size = (size_t)s->local_size;
     if (s->path_loop) o->path_loop = s->path_loop;
+    if (s->all_kernel_features) o->all_kernel_features = 1;
     if (*s->cl_options) o->cl_options = s->cl_options;
 }
 
@@ -337,7 +339,10 @@ static int fused_path_loop(const gj_render_options *o, const gj_cl *cl)
  * media a walk without the media's code (-DGJ_SHADOW_NO_MEDIA), on every device; one without
  * normal maps and anisotropy gets the shade stage without the tangent space
  * (-DGJ_NO_TANGENT_SPACE: the anisotropic lobes and their frame compiled out, no registers
- * spent on them). */
+ * spent on them). The kernel feature groups the scene does not use (textures, layers, lights
+ * other than emissive triangles, sheets: kernels/render/kernel_features.h) are compiled out
+ * (-DGJ_FEATURES_OFF), on every device, unless GJPT_KERNEL_FEATURES=all; the image is the same
+ * bit for bit. */
 static int program_options(const gj_render_options *o, const gj_cl *cl, const gj_scene_gpu *g, char *opts, size_t n,
                            char stage_opts[GJ_STAGE_COUNT][64], char *err, size_t errlen)
 {
@@ -350,7 +355,10 @@ static int program_options(const gj_render_options *o, const gj_cl *cl, const gj
     int media = (g->optics_flags & GJ_SCENE_HAS_MEDIA) != 0;
     int tangent = (g->optics_flags & GJ_SCENE_HAS_TANGENT_SPACE) != 0;
     const char *fused = fused_path_loop(o, cl) ? "-DGJ_FUSED_PATHS " : "";
-    snprintf(opts, n, "%s%s %s%s %s %s %s%s%s%s%s", fused, gpu ? "-DGJ_TARGET_GPU" : "",
+    char features[48] = "";
+    int off = o->all_kernel_features ? 0 : GJ_FEATURES_ALL & ~g->kernel_features;
+    if (off) snprintf(features, sizeof features, "-DGJ_FEATURES_OFF=%d ", off);
+    snprintf(opts, n, "%s%s%s %s%s %s %s %s%s%s%s%s", fused, features, gpu ? "-DGJ_TARGET_GPU" : "",
              walk ? "" : "-DGJ_SHADOW_ANY_HIT_ONLY",
              walk && !media ? "-DGJ_SHADOW_NO_MEDIA" : "", tangent ? "" : "-DGJ_NO_TANGENT_SPACE",
              o->no_polarization ? "-DGJ_NO_POLARIZATION" : "", o->aov ? GJ_AOV_STAGE_OPTION " " : "",

@@ -54,6 +54,7 @@ typedef struct gj_render_options {
     float spectral_guide_alpha;
     size_t local_size;          /* work-group size of the stages; 0: 64 */
     int path_loop;              /* GJ_PATH_LOOP_* (core/settings.h); 0: fused on CPUs, else the wavefront */
+    int all_kernel_features;    /* 1: the program with every kernel feature group (GJPT_KERNEL_FEATURES=all) */
     const char *cl_options;     /* extra build options of the render program (experiments), or NULL */
     gj_env_options env;
     /* NULL, or a spectral film (width x height) that gets every pass's samples with the film. */

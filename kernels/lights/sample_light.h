@@ -8,6 +8,7 @@
 #include "compat.h"
 #include "lights/light_gpu.h"
 #include "lights/environment.h"
+#include "render/kernel_features.h"
 
 typedef struct gj_light_sample {
     float3 wi;      /* unit, from the shading point toward the light */
@@ -51,7 +52,7 @@ GJ_FORCE_INLINE int gj_sample_light(__global const gj_frame *fr, __global const 
     ls->prim = l->type == GJ_LIGHT_TRI ? l->prim : -1;
     if (!(pmf > 0.0f)) return 0;
     float4 emit = vload4(0, l->emit);
-    if (l->type == GJ_LIGHT_TRI) {
+    if (!GJ_HAS_FEATURE(GJ_FEATURE_LIGHTS) || l->type == GJ_LIGHT_TRI) {   /* (only triangles without the group) */
         float2 b = gj_square_to_triangle(u);
         float3 v0 = vload3(0, l->p0), e1 = vload3(0, l->p1), e2 = vload3(0, l->p2);
         float3 q = v0 + b.x * e1 + b.y * e2;

@@ -125,7 +125,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrtd(__global const gj_gpu_bsdf *rec, __global c
         if (u < pt) {
             b.kind = GJ_BSDF_DIELECTRIC;
             u = u / pt;
-            b.thin = (rec->flags & GJ_BSDF_REC_THIN_WALLED) != 0 ? GJ_DIELECTRIC_THIN : 0;
+            b.thin = GJ_HAS_FEATURE(GJ_FEATURE_LAYERS) && (rec->flags & GJ_BSDF_REC_THIN_WALLED) != 0 ? GJ_DIELECTRIC_THIN : 0;
             if (rec->flags & GJ_BSDF_REC_VOLUME)   /* KHR_materials_specular of a volume's interface */
                 gj_bsdf_specular(&b, rec, rec->spec_factor,
                                  gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda));
@@ -135,7 +135,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrtd(__global const gj_gpu_bsdf *rec, __global c
             real sc = gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda);
             gj_bsdf_specular(&b, rec, rec->spec_factor, sc);
             real pd = clamp(dt_factor, R(0.0), R(1.0));
-            if (pd > R(0.0)) {   /* diffuse transmission: glTF's mix(diffuse_brdf, diffuse_btdf, factor) */
+            if (GJ_HAS_FEATURE(GJ_FEATURE_LAYERS) && pd > R(0.0)) {   /* diffuse transmission: glTF's mix(diffuse_brdf, diffuse_btdf, factor) */
                 b.dtrans = u < pd;
                 u = b.dtrans ? u / pd : (pd < R(1.0) ? (u - pd) / (R(1.0) - pd) : R(0.0));
                 if (b.dtrans)
@@ -144,7 +144,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrtd(__global const gj_gpu_bsdf *rec, __global c
             }
         }
     }
-    b.film = rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
+    b.film = GJ_HAS_FEATURE(GJ_FEATURE_LAYERS) && rec->irid_factor > R(0.0) && u < rec->irid_factor && b.film_d > R(0.0);
     if (b.film) b.thin = 0;   /* a filmed sheet stays the one filmed interface (a soap film: ior 1 both sides) */
     if (b.thin) {   /* the sheet's reflectance scale: 1, or KHR_materials_specular's (thin_dielectric.h) */
         b.spec_k = R(1.0);
@@ -153,7 +153,7 @@ GJ_INLINE gj_bsdf gj_bsdf_setup_mrtd(__global const gj_gpu_bsdf *rec, __global c
                              gj_sigmoid_eval(rec->spec_color[0], rec->spec_color[1], rec->spec_color[2], lambda));
     }
     /* what is left of u picks the clearcoat / sheen / base component per wo (clearcoat_layer.h) */
-    real pf = rec->irid_factor;
+    real pf = GJ_HAS_FEATURE(GJ_FEATURE_LAYERS) ? rec->irid_factor : R(0.0);
     b.u_layer = pf > R(0.0) ? (u < pf ? u / pf : (pf < R(1.0) ? (u - pf) / (R(1.0) - pf) : R(0.0))) : u;
     real sheen = rec->sheen_max > R(0.0)
                      ? gj_sigmoid_eval(rec->sheen_color[0], rec->sheen_color[1], rec->sheen_color[2], lambda)

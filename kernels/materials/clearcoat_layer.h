@@ -44,6 +44,7 @@
 #include "materials/coated_diffuse.h"
 #include "materials/sheen.h"
 #include "materials/sheen_albedo.h"
+#include "render/kernel_features.h"
 
 #define GJ_LAYER_BASE 0
 #define GJ_LAYER_CLEARCOAT 1
@@ -108,6 +109,7 @@ GJ_INLINE float2 gj_layer_base_coat_t(const gj_bsdf *b, real mu)
  * normalization under the clearcoat (the header's N). */
 GJ_INLINE void gj_bsdf_set_layers(gj_bsdf *b, real cc, real cc_alpha, real sheen, real sheen_max, real sheen_r)
 {
+    if (!GJ_HAS_FEATURE(GJ_FEATURE_LAYERS)) cc = sheen_max = R(0.0);   /* the scene has neither */
     b->cc = clamp(cc, R(0.0), R(1.0));
     b->cc_alpha = cc_alpha;
     b->sheen = sheen;

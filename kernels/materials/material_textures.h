@@ -15,6 +15,7 @@
 #include "materials/material_gpu.h"
 #include "materials/texture.h"
 #include "materials/vertex_color.h"
+#include "render/kernel_features.h"
 #include "spectral/uplift.h"
 
 /* The (B, G) texel of the metallic-roughness texture at barycentrics (u, v) of prim
@@ -82,7 +83,7 @@ GJ_INLINE float gj_mat_film_t(__global const gj_gpu_material *mat, __global cons
                                   __global const uchar4 *texels, __global const float2 *tri_uvs, int prim, float u,
                                   float v)
 {
-    if (mat->irid_tex < 0) return 1.0f;
+    if (!GJ_HAS_FEATURE(GJ_FEATURE_TEXTURES) || mat->irid_tex < 0) return 1.0f;
     float2 uv = gj_tex_uv(tri_uvs, prim, mat->irid_texcoord, mat->irid_xf, u, v);
     return gj_tex_sample_linear(texels, textures[mat->irid_tex], uv).y;
 }

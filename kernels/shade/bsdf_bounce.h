@@ -11,6 +11,7 @@
 
 #include "materials/bsdf.h"
 #include "materials/material_textures.h"
+#include "render/kernel_features.h"
 #include "shade/jones_update.h"
 #include "shade/medium.h"
 #include "spectral/uplift.h"
@@ -21,7 +22,8 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup_factors(const gj_scene_data *sd, con
                                                     float film_t, float u_alpha)
 {
     __global const gj_gpu_material *mat = h->m;
-    if (mat->mr_tex < 0 && mat->trans_tex < 0 && mat->dt_tex < 0 && mat->dtc_tex < 0)
+    if (!GJ_HAS_FEATURE(GJ_FEATURE_TEXTURES) ||
+        (mat->mr_tex < 0 && mat->trans_tex < 0 && mat->dt_tex < 0 && mat->dtc_tex < 0))
         return gj_bsdf_setup(rec, sd->metal_nk, lambda, rho, film_t, u_alpha);
     /* metallicRoughnessTexture: B scales metallic, G roughness (the same b for NEE and sampling) */
     float metallic = rec->metallic, alpha = rec->alpha, trans = rec->transmission;
@@ -60,13 +62,13 @@ GJ_FORCE_INLINE gj_bsdf gj_shade_bsdf_setup(const gj_scene_data *sd, const gj_sh
     float u_alpha = gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_ALPHA));
     __global const gj_gpu_bsdf *rec = &sd->bsdfs[h->mat];
     gj_bsdf b = gj_shade_bsdf_setup_factors(sd, h, rec, lambda, rho, film_t, u_alpha);
-    if (mat->spec_tex >= 0 || mat->spec_color_tex >= 0) {   /* KHR_materials_specular textures */
+    if (GJ_HAS_FEATURE(GJ_FEATURE_TEXTURES) && (mat->spec_tex >= 0 || mat->spec_color_tex >= 0)) {   /* KHR_materials_specular textures */
         float weight;
         float color = gj_mat_specular(mat, rec, sd->textures, sd->texels, sd->tri_uvs, sd->uplift, h->prim, h->u,
                                       h->v, lambda, &weight);
         gj_bsdf_specular(&b, rec, weight, color);
     }
-    if (mat->flags & GJ_MAT_LAYER_TEX) {
+    if (GJ_HAS_FEATURE(GJ_FEATURE_TEXTURES) && (mat->flags & GJ_MAT_LAYER_TEX)) {
         /* clearcoat / sheen textures (KHR_materials_clearcoat, KHR_materials_sheen) */
         float cc, cca, sh, shm, shr;
         gj_mat_layers(mat, sd->textures, sd->texels, sd->tri_uvs, sd->uplift, h->prim, h->u, h->v, lambda,

@@ -10,6 +10,7 @@
 #include "lights/sample_light.h"
 #include "lights/sky_emission.h"
 #include "materials/material_textures.h"
+#include "render/kernel_features.h"
 #include "sampling/mis.h"
 #include "shade/shade_path.h"
 
@@ -17,7 +18,8 @@
 GJ_FORCE_INLINE void gj_shade_miss(const gj_scene_data *sd, gj_shade_path *pt)
 {
     __global const gj_frame *fr = sd->fr;
-    if (fr->env_type == GJ_ENV_SKY) gj_shade_miss_sky(sd, pt);   /* the polarized sky and the sun */
+    if (!GJ_HAS_FEATURE(GJ_FEATURE_LIGHTS)) {   /* no environment */
+    } else if (fr->env_type == GJ_ENV_SKY) gj_shade_miss_sky(sd, pt);   /* the polarized sky and the sun */
     else if (fr->env_type != GJ_ENV_NONE) {
         float Le = gj_env_radiance(fr, sd->env_tex, sd->d65, pt->dir, pt->lambda);
         float mis = 1.0f;
@@ -34,7 +36,7 @@ GJ_FORCE_INLINE void gj_shade_emission(const gj_scene_data *sd, gj_shade_path *p
     __global const gj_gpu_material *mat = h->m;
     if (!(h->front && mat->emit[3] > 0.0f)) return;
     /* emissiveTexture: the texel times emissiveFactor * strength, uplifted here */
-    float Le = mat->emit_tex >= 0 ? gj_mat_emission_textured(mat, sd->textures, sd->texels, sd->tri_uvs, sd->uplift,
+    float Le = GJ_HAS_FEATURE(GJ_FEATURE_TEXTURES) && mat->emit_tex >= 0 ? gj_mat_emission_textured(mat, sd->textures, sd->texels, sd->tri_uvs, sd->uplift,
                                                              sd->d65, h->prim, h->u, h->v, pt->lambda)
                                   : gj_emission_coef(vload4(0, mat->emit), sd->d65, pt->lambda);
     float mis = 1.0f;
@@ -45,7 +47,7 @@ GJ_FORCE_INLINE void gj_shade_emission(const gj_scene_data *sd, gj_shade_path *p
         mis = gj_mis_power(pt->pdf_prev, gj_tri_light_pdf(&sd->lights[li], vtx, h->p, -dot(h->ng, pt->dir)));
     }
 #ifndef GJ_NO_POLARIZATION
-    if (h->opt->flags & GJ_OPT_EMITTER_POL)
+    if (GJ_HAS_FEATURE(GJ_FEATURE_LIGHTS) && (h->opt->flags & GJ_OPT_EMITTER_POL))
         pt->L += (Le * mis) * gj_coherency_anchor(pt->ps, pt->flags & GJ_PATH_DEPOLARIZED, gj_get_w(pt->ps),
                                                   gj_T_load(pt->ps, pt->flags), gj_emitter_coherency(h->opt, -pt->dir),
                                                   vload3(0, sd->fr->cam_right));

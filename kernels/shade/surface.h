@@ -7,6 +7,7 @@
 #include "materials/material_textures.h"
 #include "materials/texture.h"
 #include "materials/vertex_color.h"
+#include "render/kernel_features.h"
 #include "render/sheet.h"
 #include "shade/shade_path.h"
 
@@ -27,7 +28,7 @@ GJ_FORCE_INLINE void gj_shade_hit_setup(const gj_scene_data *sd, const gj_shade_
     h->opt = &sd->optics[h->mat];
     __global const gj_gpu_material *mat = h->m;
     h->base = vload4(0, mat->base);
-    h->textured = mat->base_tex >= 0;
+    h->textured = GJ_HAS_FEATURE(GJ_FEATURE_TEXTURES) && mat->base_tex >= 0;
     h->texc = (float4)(1.0f);
     if (h->textured) {
         __global const float2 *tri_uvs = sd->tri_uvs;
@@ -39,7 +40,7 @@ GJ_FORCE_INLINE void gj_shade_hit_setup(const gj_scene_data *sd, const gj_shade_
                               mat->tex_xf[3] * uv.x + mat->tex_xf[4] * uv.y + mat->tex_xf[5]);
         h->texc = gj_tex_sample_srgb(sd->texels, sd->textures[mat->base_tex], uvx);
     }
-    if (mat->flags & GJ_MAT_VERTEX_COLOR) {   /* COLOR_0 x baseColor (materials/vertex_color.h) */
+    if (GJ_HAS_FEATURE(GJ_FEATURE_TEXTURES) && (mat->flags & GJ_MAT_VERTEX_COLOR)) {   /* COLOR_0 x baseColor (materials/vertex_color.h) */
         h->texc *= gj_vertex_color(sd->tri_colors, prim, u, v);
         h->textured = 1;
     }

@@ -77,7 +77,7 @@ GJ_FORCE_INLINE void gj_shade_slot(GJ_KERNEL_ARGS, gj_slot ps, uint flags)
     gj_shade_hit_setup(&sd, &pt, prim, &h);
     if (gj_shade_cut_out(&pt, &h)) return;
     if ((h.opt->flags & GJ_OPT_MEDIUM) && gj_shade_medium_false_interface(&sd, &pt, &h)) return;
-    if (h.opt->flags & GJ_OPT_SHEET) {
+    if (GJ_HAS_FEATURE(GJ_FEATURE_SHEETS) && (h.opt->flags & GJ_OPT_SHEET)) {
         gj_shade_sheet(&sd, &pt, &h);
         return;
     }
