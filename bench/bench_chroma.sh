@@ -12,12 +12,16 @@
 # ratio), the RMSE at SPP against a
 # reference (the peer llvm_ad_spectral_polarized at REF_SPP, seed 100), samples/s (ours: the
 # render's own figure, set-up excluded; the peer: its timed second render call, JIT excluded)
-# and the time to RMSE TARGET as t * (RMSE / TARGET)^2 (RMSE ~ 1/sqrt(spp)). Run it on a quiet
-# machine: the noise figures do not depend on the load, the times do. Results in bench/chroma.md.
+# and the time to RMSE TARGET as t * (RMSE / TARGET)^2 (RMSE ~ 1/sqrt(spp)), then the same ratio
+# from ROUNDS rounds of timing renders in which ours and the peer alternate (noise_split.py
+# --timing-rounds: the median over the rounds, which this VM's speed swings move much less than the
+# single pair of main renders). Run it on a quiet machine: the noise figures do not depend on the
+# load, the times do. Results in bench/chroma.md.
 #
 #   bash bench/bench_chroma.sh [SPP]        (default 256)
 # Environment: SHARED (default ../shared or /work/shared), RENDER (default build/render),
 # RES (default 128), REF_SPP (default 1024), TARGET (default 0.05), OUT (default out/chroma),
+# ROUNDS (interleaved timing rounds, default 5; 0: none), TIMING_SPP (their spp, default SPP),
 # PYTHON (default .venv/bin/python, else python3), OURS_ARGS (extra arguments of our render,
 # e.g. "--rr-depth 5"), SCENES (default: the three above), LABEL (default now), PEER_VARIANTS
 # (default "llvm_ad_spectral llvm_ad_spectral_polarized"), OURS_DEVICES (our render on each of
@@ -68,5 +72,6 @@ for scene in $SCENES; do
   done
   "$PYTHON" bench/noise_split.py --gltf "$OUT/scenes/$scene.gltf" --xml "$OUT/scenes/$scene.xml" --name "$scene" \
     --label "$LABEL" --spp "$SPP" --res "$RES" --ref-spp "$REF_SPP" --out "$OUT" --render "$RENDER" \
-    --shared "$SHARED" --timing --target "$TARGET" ${extra[@]+"${extra[@]}"}
+    --shared "$SHARED" --timing --target "$TARGET" --timing-rounds "${ROUNDS:-5}" --timing-spp "${TIMING_SPP:-$SPP}" \
+    ${extra[@]+"${extra[@]}"}
 done

@@ -30,7 +30,16 @@ runtime), one row and one set of ratios per device; default: render's default de
 and of the peer (its timed second render call), and the time to --target RMSE as
 t * (RMSE / target)^2 (RMSE ~ 1/sqrt(spp)). The peer's images are cached per (scene,
 variant, spp, res, seed) unless --timing or --fresh-peer. Prints one table; writes
-OUT/NAME_LABEL.json."""
+OUT/NAME_LABEL.json.
+
+--timing-rounds K (with --timing): then K rounds of timing renders at --timing-spp (default
+--spp), ours on each device and the peer in each variant one after the other (ours first in
+even rounds, the peer first in odd ones), and the time to --target RMSE over the peer's taken
+from each round's pair of render times: (t_ours / t_peer) (RMSE_ours / RMSE_peer)^2, the
+RMSEs from the seed-1 images above. Printed as the median over the rounds with its range: a
+machine whose speed swings between minutes (this VM: up to 1.6x) moves both renders of a
+round alike, where the single pair of the main renders can catch ours in a slow minute and
+the peer in a fast one."""
 import argparse
 import json
 import os
@@ -139,6 +148,9 @@ def main():
     ap.add_argument('--timing', action='store_true')
     ap.add_argument('--fresh-peer', action='store_true')
     ap.add_argument('--target', type=float, default=0.05)
+    ap.add_argument('--timing-rounds', type=int, default=0,
+                    help='with --timing: rounds of interleaved timing renders (ours, the peer) for the time ratio')
+    ap.add_argument('--timing-spp', type=int, default=None, help='spp of the timing rounds (default --spp)')
     ap.add_argument('--no-peer', action='store_true', help='ours only (ratios left out)')
     ap.add_argument('--reuse', action='store_true', help="reuse our images of this label where they exist (no render)")
     a = ap.parse_args()
@@ -179,6 +191,31 @@ def main():
             if e['seconds_render']:
                 e['t_target'] = e['seconds_render'] * (e['rmse'] / a.target) ** 2
         res['ours' if kind == 'ours' else 'peers'][who] = e
+    # interleaved timing rounds: render seconds per round of ours on each device and each peer variant
+    rounds = []
+    if a.timing and a.timing_rounds > 0:
+        tspp = a.timing_spp or a.spp
+        saved_spp = a.spp
+        for k in range(a.timing_rounds):
+            secs = {}
+            def time_ours():
+                a.spp = tspp
+                for dev in devices:
+                    tag = a.label + ('_' + re.sub(r'[^A-Za-z0-9]+', '-', dev) if dev else '')
+                    secs[('ours', dev or 'default')] = ours(
+                        a, 1, os.path.join(a.out, '%s_%s_timing.exr' % (a.name, tag)), dev)['seconds_render']
+                a.spp = saved_spp
+            def time_peer():
+                if a.no_peer:
+                    return
+                for v in variants:
+                    secs[('peer', v)] = peer(a, v, tspp, 1, 'peer_%s_%s_timing' % (a.name, v), False,
+                                             'auto')['seconds_render']
+            for step in ((time_ours, time_peer) if k % 2 == 0 else (time_peer, time_ours)):
+                step()
+            rounds.append(secs)
+        res['timing_rounds'] = [{'%s %s' % kw: t for kw, t in r.items()} for r in rounds]
+        res['timing_spp'] = tspp
     # ratios[device][variant]: ours on that device over the peer variant
     res['ratios'] = {}
     for dev, oe in res['ours'].items():
@@ -189,6 +226,11 @@ def main():
                 r['block_median_' + k] = float(np.median(oe['_blocks_' + k] / pe['_blocks_' + k]))
             if oe.get('t_target') and pe.get('t_target'):
                 r['t_target'] = oe['t_target'] / pe['t_target']
+            per_round = [rd[('ours', dev)] / rd[('peer', v)] * (oe['rmse'] / pe['rmse']) ** 2
+                         for rd in rounds if rd.get(('ours', dev)) and rd.get(('peer', v))]
+            if per_round:
+                r['t_target_rounds'] = per_round
+                r['t_target_interleaved'] = float(np.median(per_round))
             res['ratios'][dev][v] = r
     for e in list(res['ours'].values()) + list(res['peers'].values()):
         for k in [k for k in e if k.startswith('_')]:
@@ -217,6 +259,11 @@ def main():
             print('%-34s median over 16x16 blocks of the block variance ratio: Y %.3f, chroma %.3f%s'
                   % ('', r['block_median_Y'], r['block_median_chroma'],
                      ('; time to RMSE %g, ours / peer: %.2f' % (a.target, r['t_target'])) if 't_target' in r else ''))
+            if 't_target_interleaved' in r:
+                pr = r['t_target_rounds']
+                print('%-34s time to RMSE %g, ours / peer, interleaved: median %.2f over %d rounds (%.2f-%.2f; %s)'
+                      % ('', a.target, r['t_target_interleaved'], len(pr), min(pr), max(pr),
+                         ' '.join('%.2f' % x for x in pr)))
 
 
 if __name__ == '__main__':
