@@ -31,6 +31,15 @@
 # cornell box at 96x96, 32 spp (tests/cross_implementation.sh's size) 41 s cold instead of 25 s,
 # its EXR byte for byte the same, the warm render no slower (0.68 s of CPU against 0.52 s).
 export POCL_WORK_GROUP_SPECIALIZATION=${POCL_WORK_GROUP_SPECIALIZATION:-0}
+# The renders of the tests build the render program with every kernel feature group
+# (GJPT_KERNEL_FEATURES=all, unless the caller sets it; docs/rendering.md, "Kernel feature
+# groups"): the suite's scenes use nearly every combination of groups, and a program per
+# combination made a warm-cache make test take 38 min instead of about 25 (test_cl_gltf_surface
+# alone built 9 programs, 250 s). The scene's program gives the same image bit for bit:
+# tests/test_cl_path_loop.c checks that on five scenes whatever this says (it sets the variable
+# per render), and GJPT_KERNEL_FEATURES=scene make test runs the whole suite with the scenes'
+# programs.
+export GJPT_KERNEL_FEATURES=${GJPT_KERNEL_FEATURES:-all}
 set -u
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

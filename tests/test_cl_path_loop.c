@@ -52,13 +52,12 @@ static void render_with(const char *scene, const char *loop, const char *out, co
     argv[n] = NULL;
     setenv("GJPT_PATH_LOOP", loop, 1);
     int all = !strcmp(loop, "wavefront");
-    if (all) setenv("GJPT_KERNEL_FEATURES", "all", 1);
+    setenv("GJPT_KERNEL_FEATURES", all ? "all" : "scene", 1);   /* whatever tests/run_tests.sh set */
     char *err = NULL;
     int rc = gj_test_run_child(g_render, g_dir, argv, &err, 0, 0);
     unsetenv("GJPT_PATH_LOOP");
-    unsetenv("GJPT_KERNEL_FEATURES");
-    if (rc) fprintf(stderr, "render %s (GJPT_PATH_LOOP=%s%s): exit %d\n%s\n", scene, loop,
-                    all ? ", GJPT_KERNEL_FEATURES=all" : "", rc, err ? err : "");
+    if (rc) fprintf(stderr, "render %s (GJPT_PATH_LOOP=%s, GJPT_KERNEL_FEATURES=%s): exit %d\n%s\n", scene, loop,
+                    all ? "all" : "scene", rc, err ? err : "");
     free(err);
     assert_int_equal(rc, 0);
 }
