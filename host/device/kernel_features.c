@@ -21,7 +21,7 @@ static int material_textured(const gj_gpu_material *d)
     return (d->flags & (GJ_MAT_VERTEX_COLOR | GJ_MAT_LAYER_TEX)) != 0;
 }
 
-/* Whether record r has a layer or a variant of materials/bsdf_imp.h's setup beyond the glTF base
+/* Whether record r has a layer or a variant of materials/bsdf_impl.h's setup beyond the glTF base
  * mix (written as !(x == 0) so that a NaN factor counts as present). */
 static int bsdf_layered(const gj_gpu_bsdf *r)
 {

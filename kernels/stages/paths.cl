@@ -22,7 +22,7 @@
 
 /* Each stage out of line, called once per segment: the same code as the stages' kernels, built
  * as five functions instead of one body. PoCL's cold build of a sheet scene's program takes
- * 8.6 s so against 26.8 s with everything inlined into the loop (20.7 s for the wavefront's five
+ * 8.6 s, against 26.8 s with everything inlined into the loop (20.7 s for the wavefront's five
  * kernels); the throughput is the same (glass_metal: 1.01x, interleaved), the images bit-exact
  * (tests/test_cl_path_loop.c on PoCL and Intel's runtime). */
 #define GJ_PATHS_CALL(stage, ...) __attribute__((noinline)) static void gj_paths_##stage(GJ_KERNEL_ARGS, __VA_ARGS__)
