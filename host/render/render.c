@@ -356,7 +356,10 @@ static int program_options(const gj_render_options *o, const gj_cl *cl, const gj
     int tangent = (g->optics_flags & GJ_SCENE_HAS_TANGENT_SPACE) != 0;
     const char *fused = fused_path_loop(o, cl) ? "-DGJ_FUSED_PATHS " : "";
     char features[48] = "";
-    int off = o->all_kernel_features ? 0 : GJ_FEATURES_ALL & ~g->kernel_features;
+    /* GJPT_KERNEL_FEATURES=all reaches every render through the device's settings (the CLI's and the
+     * in-process tests' alike), or through the options */
+    int all = o->all_kernel_features || cl->settings.all_kernel_features;
+    int off = all ? 0 : GJ_FEATURES_ALL & ~g->kernel_features;
     if (off) snprintf(features, sizeof features, "-DGJ_FEATURES_OFF=%d ", off);
     snprintf(opts, n, "%s%s%s %s%s %s %s %s%s%s%s%s", fused, features, gpu ? "-DGJ_TARGET_GPU" : "",
              walk ? "" : "-DGJ_SHADOW_ANY_HIT_ONLY",
