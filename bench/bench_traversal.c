@@ -196,9 +196,11 @@ int main(int argc, char **argv)
         if ((q == 0 && !do_closest) || (q == 1 && !do_any)) continue;
         cl_kernel k = clCreateKernel(prog, q == 0 ? "trace_closest" : "trace_any", &st);
         check(st, "clCreateKernel");
+        float extent = gj_bvh_root_extent(&bvh); /* as a render's frame passes it */
         clSetKernelArg(k, 0, sizeof(cl_mem), &dtrav);
-        clSetKernelArg(k, 1, sizeof(cl_mem), &drays);
-        clSetKernelArg(k, 2, sizeof(cl_mem), q == 0 ? &dhits : &docc);
+        clSetKernelArg(k, 1, sizeof(float), &extent);
+        clSetKernelArg(k, 2, sizeof(cl_mem), &drays);
+        clSetKernelArg(k, 3, sizeof(cl_mem), q == 0 ? &dhits : &docc);
         double w0 = now_s();
         double cpu;
         run_query(&cl, k, nrays, local, repeat, ms, &cpu);

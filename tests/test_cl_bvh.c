@@ -32,7 +32,7 @@
 
 static gj_cl cl;
 static cl_program prog;
-static cl_kernel k_closest, k_any, k_brute, k_scalar, k_lanes;
+static cl_kernel k_closest, k_any, k_brute, k_scalar, k_lanes, k_extent;
 
 static uint64_t rng_state = 12345;
 static double rnd(void) { return gj_test_rnd(&rng_state); }
@@ -269,15 +269,27 @@ static void trace_all(const scene_dev *s, const rays *r, results *res)
     cl_mem hb = buf_out(n * 16), hr = buf_out(n * 16), ha = buf_out(n * 4), hc = buf_out(n * 4);
     cl_mem hs = buf_out(n * 16), hsa = buf_out(n * 4), hl = buf_out(n * 16);
     int nt = (int)s->n;
+    /* the tolerance's scene part as a render passes it (the host's), and as the kernels compute it */
+    float extent = gj_bvh_root_extent(&s->bvh), extent_dev = -1.0f;
+    cl_mem he = buf_out(sizeof(float));
+    clSetKernelArg(k_extent, 0, sizeof(cl_mem), &s->trav);
+    clSetKernelArg(k_extent, 1, sizeof(cl_mem), &he);
+    run_kernel(k_extent, 1);
+    assert_int_equal(clEnqueueReadBuffer(cl.queue, he, CL_TRUE, 0, sizeof(float), &extent_dev, 0, NULL, NULL),
+                     CL_SUCCESS);
+    clReleaseMemObject(he);
+    assert_true(extent == extent_dev);
     clSetKernelArg(k_closest, 0, sizeof(cl_mem), &s->trav);
-    clSetKernelArg(k_closest, 1, sizeof(cl_mem), &o);
-    clSetKernelArg(k_closest, 2, sizeof(cl_mem), &d);
-    clSetKernelArg(k_closest, 3, sizeof(cl_mem), &hb);
+    clSetKernelArg(k_closest, 1, sizeof(float), &extent);
+    clSetKernelArg(k_closest, 2, sizeof(cl_mem), &o);
+    clSetKernelArg(k_closest, 3, sizeof(cl_mem), &d);
+    clSetKernelArg(k_closest, 4, sizeof(cl_mem), &hb);
     run_kernel(k_closest, n);
     clSetKernelArg(k_any, 0, sizeof(cl_mem), &s->trav);
-    clSetKernelArg(k_any, 1, sizeof(cl_mem), &o);
-    clSetKernelArg(k_any, 2, sizeof(cl_mem), &d);
-    clSetKernelArg(k_any, 3, sizeof(cl_mem), &ha);
+    clSetKernelArg(k_any, 1, sizeof(float), &extent);
+    clSetKernelArg(k_any, 2, sizeof(cl_mem), &o);
+    clSetKernelArg(k_any, 3, sizeof(cl_mem), &d);
+    clSetKernelArg(k_any, 4, sizeof(cl_mem), &ha);
     run_kernel(k_any, n);
     clSetKernelArg(k_scalar, 0, sizeof(cl_mem), &s->nodes);
     clSetKernelArg(k_scalar, 1, sizeof(cl_mem), &s->tris);
@@ -776,6 +788,8 @@ static int setup(void **state)
     if (st != CL_SUCCESS) return -1;
     k_lanes = clCreateKernel(prog, "tri4_lanes", &st);
     if (st != CL_SUCCESS) return -1;
+    k_extent = clCreateKernel(prog, "scene_extent", &st);
+    if (st != CL_SUCCESS) return -1;
     return 0;
 }
 
@@ -787,6 +801,7 @@ static int teardown(void **state)
     clReleaseKernel(k_brute);
     clReleaseKernel(k_scalar);
     clReleaseKernel(k_lanes);
+    clReleaseKernel(k_extent);
     clReleaseProgram(prog);
     gj_cl_close(&cl);
     return 0;

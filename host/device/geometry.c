@@ -40,6 +40,7 @@ int gj_device_geometry(const gj_scene *scene, gj_scene_arrays *a, gj_scene_gpu *
         return GJ_EXIT_INPUT;
     }
     g->bvh_ms = bvh.build_ms;
+    g->bvh_extent = gj_bvh_root_extent(&bvh);
     g->bvh_depth = bvh.max_depth;
     g->num_nodes = bvh.num_nodes;
     g->num_tris = nt;

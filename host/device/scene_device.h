@@ -42,6 +42,7 @@ typedef struct gj_scene_gpu {
     float env_coef[4];
     int default_env;           /* the scene had no light: uniform white was added */
     float center[3], radius;
+    float bvh_extent;          /* gj_bvh_root_extent: the scene part of the traversal's hit tolerance */
     int optics_flags;          /* GJ_SCENE_HAS_* (kernels/render/optics_gpu.h) */
     int kernel_features;       /* GJ_FEATURE_* groups the scene uses (kernels/render/kernel_features.h) */
     size_t num_media;

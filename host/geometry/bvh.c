@@ -595,6 +595,18 @@ void gj_bvh_pack_traversal(const gj_bvh *bvh, const float *tri_verts, float *out
         }
 }
 
+float gj_bvh_root_extent(const gj_bvh *bvh)
+{
+    float m = 0.0f;
+    if (bvh->num_nodes == 0) return m;
+    const gj_bvh_node *root = &bvh->nodes[0];
+    for (int c = 0; c < GJ_BVH_WIDTH; c++) {
+        if (root->count[c] < 0) continue; /* empty slot: an inverted infinite box */
+        for (int a = 0; a < 3; a++) m = fmaxf(m, fmaxf(fabsf(root->bmin[a][c]), fabsf(root->bmax[a][c])));
+    }
+    return m;
+}
+
 size_t gj_bvh_num_leaves(const gj_bvh *bvh)
 {
     size_t n = 0;

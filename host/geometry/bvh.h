@@ -82,6 +82,13 @@ void gj_bvh_pack_triangles(const gj_bvh *bvh, const float *tri_verts, float *out
 size_t gj_bvh_traversal_float4s(const gj_bvh *bvh);
 void gj_bvh_pack_traversal(const gj_bvh *bvh, const float *tri_verts, float *out);
 
+/* The scene part of the traversal's hit tolerance (gj_bvh_ray_eps in
+ * kernels/geometry/bvh_traverse.h): the largest coordinate magnitude of the root's
+ * child boxes, empty slots left out; 0 for a tree without nodes. The same float as
+ * the kernels' gj_bvh_scene_extent (a maximum rounds nothing); a render passes it
+ * in its frame (gj_frame.bvh_extent) so that no ray reads the root for it. */
+float gj_bvh_root_extent(const gj_bvh *bvh);
+
 /* Number of leaf children over all nodes (for --verbose and the tests). */
 size_t gj_bvh_num_leaves(const gj_bvh *bvh);
 

@@ -44,6 +44,7 @@ void gj_frame_setup(gj_frame *fr, const gj_render_options *o, const gj_scene_gpu
     fr->scene_radius = g->radius;
     float cmax = fmaxf(fabsf(g->center[0]), fmaxf(fabsf(g->center[1]), fabsf(g->center[2])));
     fr->ray_eps = 2e-5f * (g->radius + cmax);
+    fr->bvh_extent = g->bvh_extent;
     fr->num_pixels = (cl_uint)num_pixels;
     fr->optics_flags = g->optics_flags;
     /* every path at one wavelength (tests of dispersion; the film still weights by the

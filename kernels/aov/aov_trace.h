@@ -57,7 +57,7 @@ GJ_INLINE float3 gj_aov_shading_normal(const gj_scene_data *sd, int prim, float 
 GJ_INLINE int gj_aov_closest_surface(const gj_scene_data *sd, float3 org, float3 dir, float tmin, gj_hit *h)
 {
     for (int k = 0; k < GJ_AOV_MAX_SEGMENTS; k++) {
-        if (!gj_bvh_closest(sd->nodes, org, dir, tmin, INFINITY, h)) return 0;
+        if (!gj_bvh_closest(sd->nodes, sd->fr->bvh_extent, org, dir, tmin, INFINITY, h)) return 0;
         int m = sd->tri_mat[h->prim];
         if (!gj_mat_cut_out(&sd->mats[m], sd->textures, sd->texels, sd->tri_uvs, sd->tri_colors, h->prim, h->u, h->v)) return 1;
         tmin = h->t + sd->fr->ray_eps;

@@ -23,7 +23,8 @@
  * carry errors of about 2.5 ulp of |v - org| (Woop et al. 2013, sec. 4), so it
  * may report a hit that far outside the triangle, hence outside its leaf box.
  * It accepts hits within eps = 2^-21 (max|org| + max|scene bounds|) of the
- * triangle's box (gj_bvh_ray_eps); traversal widens every box by 2 eps so that
+ * triangle's box (gj_bvh_ray_eps; the scene part is the caller's `extent`,
+ * gj_bvh_scene_extent); traversal widens every box by 2 eps so that
  * it never culls a hit the test accepts (or a ray through an edge on a box face
  * could leak between two leaves). Folded into two shifted copies of the
  * origin, the widening costs nothing per box.
@@ -66,16 +67,25 @@ GJ_INLINE float4 gj_slab_min(float4 a, float4 x, float4 y, float4 z)
     return select(a, z, z < a);
 }
 
-/* Tolerance of the hit-point check of gj_triangle_intersect for a ray from org,
- * from the scene bounds (the children of the root; empty slots left out). */
-GJ_INLINE float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org)
+/* The scene part of the hit tolerance: the largest coordinate magnitude of the
+ * root's child boxes (empty slots left out). A render reads it from its frame
+ * (gj_frame.bvh_extent, the same value from the host's gj_bvh_root_extent) rather
+ * than from the root's eight float4 per ray; the tests compute it here. */
+GJ_INLINE float gj_bvh_scene_extent(__global const gj_bvh_node *nodes)
 {
     __global const float4 *nf = (__global const float4 *)nodes;
     int4 valid = as_int4(nf[7]) >= 0;
     float4 m = fmax(fmax(fabs(nf[0]), fabs(nf[3])), fmax(fmax(fabs(nf[1]), fabs(nf[4])), fmax(fabs(nf[2]), fabs(nf[5]))));
     m = select((float4)(0.0f), m, valid);
+    return fmax(fmax(m.x, m.y), fmax(m.z, m.w));
+}
+
+/* Tolerance of the hit-point check of gj_triangle_intersect for a ray from org,
+ * for a scene of that extent (gj_bvh_scene_extent). */
+GJ_INLINE float gj_bvh_ray_eps(float extent, float3 org)
+{
     float3 ao = fabs(org);
-    return 0x1p-21f * (fmax(fmax(ao.x, ao.y), ao.z) + fmax(fmax(m.x, m.y), fmax(m.z, m.w)));
+    return 0x1p-21f * (fmax(fmax(ao.x, ao.y), ao.z) + extent);
 }
 
 /* Takes lane k of group g (results h4, mask m) if the scalar loop would:
@@ -94,8 +104,8 @@ GJ_INLINE float gj_bvh_ray_eps(__global const gj_bvh_node *nodes, float3 org)
  * Always inlined, so that each call site gets the code for its constant any_hit
  * (the shadow kernel's three call sites made LLVM call one shared copy, which
  * tests any_hit at run time and keeps the hit record in memory). */
-GJ_FORCE_INLINE int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
-                               int any_hit, gj_hit *hit)
+GJ_FORCE_INLINE int gj_bvh_trace(__global const gj_bvh_node *nodes, float extent, float3 org, float3 dir, float tmin,
+                                 float tmax, int any_hit, gj_hit *hit)
 {
     __global const float4 *nf = (__global const float4 *)nodes;
     hit->t = tmax;
@@ -103,7 +113,7 @@ GJ_FORCE_INLINE int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, 
     hit->v = 0.0f;
     hit->prim = -1;
     float3 inv = 1.0f / dir;
-    float eps = gj_bvh_ray_eps(nodes, org);
+    float eps = gj_bvh_ray_eps(extent, org);
     gj_ray_shear sh = gj_ray_shear_make(org, dir, eps);
     /* Per axis: which plane of a box the ray meets first (by the sign of the
      * reciprocal, -0 counting as negative) and the origin shifted by 2 eps away
@@ -191,18 +201,20 @@ GJ_FORCE_INLINE int gj_bvh_trace(__global const gj_bvh_node *nodes, float3 org, 
 #define GJ_BVH_TRACE gj_bvh_trace
 #endif
 
-/* Closest hit with tmin < t < tmax; returns 1 and fills *hit, or 0 (hit->prim = -1). */
-GJ_INLINE int gj_bvh_closest(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
-                                 gj_hit *hit)
+/* Closest hit with tmin < t < tmax; returns 1 and fills *hit, or 0 (hit->prim = -1).
+ * extent: gj_bvh_scene_extent(nodes) (a render's fr->bvh_extent). */
+GJ_INLINE int gj_bvh_closest(__global const gj_bvh_node *nodes, float extent, float3 org, float3 dir, float tmin,
+                             float tmax, gj_hit *hit)
 {
-    return GJ_BVH_TRACE(nodes, org, dir, tmin, tmax, 0, hit);
+    return GJ_BVH_TRACE(nodes, extent, org, dir, tmin, tmax, 0, hit);
 }
 
 /* 1 if any triangle is hit with tmin < t < tmax (shadow rays). */
-GJ_INLINE int gj_bvh_any(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax)
+GJ_INLINE int gj_bvh_any(__global const gj_bvh_node *nodes, float extent, float3 org, float3 dir, float tmin,
+                         float tmax)
 {
     gj_hit h;
-    return GJ_BVH_TRACE(nodes, org, dir, tmin, tmax, 1, &h);
+    return GJ_BVH_TRACE(nodes, extent, org, dir, tmin, tmax, 1, &h);
 }
 
 #endif

@@ -38,12 +38,12 @@ GJ_FORCE_INLINE int gj_bvh_gpu_place(int4 h, float4 t, float tc, int c)
     return -(m.s0 + m.s1 + m.s2 + m.s3);
 }
 
-GJ_FORCE_INLINE int gj_bvh_trace_gpu(__global const gj_bvh_node *nodes, float3 org, float3 dir, float tmin, float tmax,
-                                     int any_hit, gj_hit *hit)
+GJ_FORCE_INLINE int gj_bvh_trace_gpu(__global const gj_bvh_node *nodes, float extent, float3 org, float3 dir,
+                                     float tmin, float tmax, int any_hit, gj_hit *hit)
 {
     __global const float4 *nf = (__global const float4 *)nodes;
     float3 inv = 1.0f / dir;
-    float eps = gj_bvh_ray_eps(nodes, org);
+    float eps = gj_bvh_ray_eps(extent, org);
     gj_ray_shear sh = gj_ray_shear_make(org, dir, eps);
     /* near and far planes and the widened origins, as in gj_bvh_trace */
     int nx = 3 * (inv.x < 0.0f), ny = 1 + 3 * (inv.y < 0.0f), nz = 2 + 3 * (inv.z < 0.0f);

@@ -34,6 +34,8 @@ typedef struct gj_frame {
     unsigned int spp_done;   /* samples per pixel finished before this pass */
     int optics_flags;     /* GJ_SCENE_HAS_* (kernels/render/optics_gpu.h) */
     float fixed_lambda;   /* > 0: every path at this wavelength (nm; gj_render_options.fixed_lambda, tests) */
+    float bvh_extent;     /* largest |coordinate| of the BVH root's child boxes: the scene part of the
+                             traversal's hit tolerance (gj_bvh_ray_eps, host gj_bvh_root_extent) */
 } gj_frame;
 
 #endif

@@ -12,7 +12,7 @@ GJ_FORCE_INLINE void gj_intersect_slot(GJ_KERNEL_ARGS, gj_slot ps, uint flags)
     /* Rays leaving a surface skip ray_eps (self-intersection); camera rays start at the lens. */
     float tmin = (flags & GJ_PATH_CAMERA) ? 0.0f : fr->ray_eps;
     gj_hit hit;
-    int found = gj_bvh_closest(nodes, org, dir, tmin, INFINITY, &hit);
+    int found = gj_bvh_closest(nodes, fr->bvh_extent, org, dir, tmin, INFINITY, &hit);
     gj_set_hit_t(ps, found ? hit.t : INFINITY);
     gj_set_hit_u(ps, hit.u);
     gj_set_hit_v(ps, hit.v);

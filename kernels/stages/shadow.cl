@@ -181,7 +181,7 @@ GJ_FORCE_INLINE void gj_shadow_slot(GJ_KERNEL_ARGS, gj_slot ps, uint flags)
     float t_prev = 0.0f;
 #endif
     if (!walk) {
-        if (gj_bvh_any(nodes, org, dir, tmin, tmax)) return;
+        if (gj_bvh_any(nodes, fr->bvh_extent, org, dir, tmin, tmax)) return;
         if (!(opt_flags & GJ_SCENE_HAS_POL_EMITTERS)) {
             /* Unpolarized light, nothing between: the prepared contribution as it is. */
             gj_set_L(ps, gj_get_L(ps) + gj_get_sh_L(ps));
@@ -192,7 +192,7 @@ GJ_FORCE_INLINE void gj_shadow_slot(GJ_KERNEL_ARGS, gj_slot ps, uint flags)
         gj_shadow_stack stk = stk0;
         for (;;) {
             gj_hit hit;
-            if (!gj_bvh_closest(nodes, org, dir, tmin, tmax, &hit)) break;
+            if (!gj_bvh_closest(nodes, fr->bvh_extent, org, dir, tmin, tmax, &hit)) break;
             int m = tri_mat[hit.prim];
             float pass = gj_mat_pass_fraction(&mats[m], textures, texels, tri_uvs, tri_colors, hit.prim, hit.u, hit.v);
             if (pass > 0.0f) {   /* MASK cut out (1) or BLEND (1 - alpha of the light goes on) */

@@ -5,26 +5,33 @@
  * bvh = traversal buffer (gj_bvh_pack_traversal), nodes = host-layout nodes
  * (gj_bvh.nodes), tris = leaf-ordered triangles (gj_bvh_pack_triangles).
  * Rays: org_tmin[i] = (org, tmin), dir_tmax[i] = (dir, tmax).
- * Hits: (t, u, v, as_float(prim)), prim = -1 on a miss. */
+ * Hits: (t, u, v, as_float(prim)), prim = -1 on a miss. extent: the host's
+ * gj_bvh_root_extent, as a render's frame passes it; the references compute it
+ * from the nodes (gj_bvh_scene_extent), and scene_extent checks the two agree. */
 #include "geometry/bvh_traverse.h"
 #include "geometry/triangle4_lane.h"
 
-__kernel void bvh_closest(__global const gj_bvh_node *bvh, __global const float4 *org_tmin,
+__kernel void scene_extent(__global const gj_bvh_node *nodes, __global float *out)
+{
+    if (get_global_id(0) == 0) out[0] = gj_bvh_scene_extent(nodes);
+}
+
+__kernel void bvh_closest(__global const gj_bvh_node *bvh, float extent, __global const float4 *org_tmin,
                           __global const float4 *dir_tmax, __global float4 *hits)
 {
     size_t i = get_global_id(0);
     float4 o = org_tmin[i], d = dir_tmax[i];
     gj_hit h;
-    gj_bvh_closest(bvh, o.xyz, d.xyz, o.w, d.w, &h);
+    gj_bvh_closest(bvh, extent, o.xyz, d.xyz, o.w, d.w, &h);
     hits[i] = (float4)(h.t, h.u, h.v, as_float(h.prim));
 }
 
-__kernel void bvh_any(__global const gj_bvh_node *bvh, __global const float4 *org_tmin,
+__kernel void bvh_any(__global const gj_bvh_node *bvh, float extent, __global const float4 *org_tmin,
                       __global const float4 *dir_tmax, __global int *occluded)
 {
     size_t i = get_global_id(0);
     float4 o = org_tmin[i], d = dir_tmax[i];
-    occluded[i] = gj_bvh_any(bvh, o.xyz, d.xyz, o.w, d.w);
+    occluded[i] = gj_bvh_any(bvh, extent, o.xyz, d.xyz, o.w, d.w);
 }
 
 /* gj_ray_shear_make as it was written before its branch-free form (the
@@ -62,7 +69,7 @@ __kernel void brute_closest(__global const gj_bvh_node *nodes, __global const fl
 {
     size_t i = get_global_id(0);
     float4 o = org_tmin[i], d = dir_tmax[i];
-    gj_ray_shear sh = ref_shear_make(o.xyz, d.xyz, gj_bvh_ray_eps(nodes, o.xyz));
+    gj_ray_shear sh = ref_shear_make(o.xyz, d.xyz, gj_bvh_ray_eps(gj_bvh_scene_extent(nodes), o.xyz));
     float best = d.w, bu = 0.0f, bv = 0.0f;
     int prim = -1, n = 0;
     for (int k = 0; k < num_tris; k++) {
@@ -91,7 +98,7 @@ static int scalar_trace(__global const gj_bvh_node *nodes, __global const float4
     hit->v = 0.0f;
     hit->prim = -1;
     float3 inv = 1.0f / dir;
-    float eps = gj_bvh_ray_eps(nodes, org);
+    float eps = gj_bvh_ray_eps(gj_bvh_scene_extent(nodes), org);
     gj_ray_shear sh = ref_shear_make(org, dir, eps);
     int nx = inv.x < 0.0f ? 3 : 0, ny = inv.y < 0.0f ? 4 : 1, nz = inv.z < 0.0f ? 5 : 2;
     int fx = nx == 0 ? 3 : 0, fy = ny == 1 ? 4 : 1, fz = nz == 2 ? 5 : 2;
@@ -200,7 +207,7 @@ __kernel void tri4_lanes(__global const gj_bvh_node *bvh, int first_group, int n
 {
     size_t i = get_global_id(0);
     float4 o = org_tmin[i], d = dir_tmax[i];
-    gj_ray_shear sh = gj_ray_shear_make(o.xyz, d.xyz, gj_bvh_ray_eps(bvh, o.xyz));
+    gj_ray_shear sh = gj_ray_shear_make(o.xyz, d.xyz, gj_bvh_ray_eps(gj_bvh_scene_extent(bvh), o.xyz));
     __global const float4 *nf = (__global const float4 *)bvh;
     int hits = 0, bad = 0, padding = 0;
     float tmax = d.w, nearest = d.w;
