@@ -29,6 +29,8 @@
                            depolarizing vertex); the identity while GJ_PATH_T_IDENTITY is set */    \
     X(pixel, U1)                                                                                    \
     X(sample, U1)       /* sample index inside the pixel */                                         \
+    X(net, U1)          /* its index in the pixel's camera net (sampling/rng.h gj_rng_net_index),   \
+                           for the joint numbers (gj_rng_joint, gj_rng_joint_rr) */                 \
     X(depth, I1)        /* path segments traced (1 after the camera ray) */                         \
     X(flags, U1)        /* GJ_PATH_* */                                                             \
     X(pdf, F1)          /* solid-angle pdf of the last BSDF sample (MIS); inf: the next light hit   \

@@ -253,22 +253,37 @@ GJ_INLINE float gj_u32_to_unit(uint v)
 #define GJ_LAMBDA_GROUP 1u
 #endif
 
+/* The index of key r's sample in its pixel's camera net: the sample index, shuffled per pixel
+ * and seed. gj_rng_camera, gj_rng_joint and gj_rng_joint_rr take the Sobol dimensions of this
+ * one index; a path keeps it (path state field net) so that its joint numbers later on hash
+ * and shuffle no more (a pcg3d and two bit reversals each: 114 of glass_metal's kernel
+ * instructions per sample, bench/kernel_instructions.sh). */
+GJ_INLINE uint gj_rng_net_index(gj_rng r)
+{
+    return gj_shuffle_index(r.sample, gj_pcg3d((uint3)(r.pixel, GJ_DIM_PIXEL, r.seed)).x);
+}
+
 /* The camera sample's three numbers, jointly stratified: (x, y) the position in
  * the pixel, z the wavelength's u. The first three Sobol dimensions of one
  * shuffled index, each Owen-scrambled: every aligned block of 2^k samples of a
  * pixel is a (0,k,2)-net in (x, y) and a (1,k,3)-net in (x, y, z), so the
  * samples of a pixel that hit an object (an edge through the pixel) still have
  * stratified wavelengths (one wavelength per path: a bright emitter's edge pixels
- * otherwise carry most of the image's error). */
-GJ_INLINE float4 gj_rng_camera(gj_rng r)
+ * otherwise carry most of the image's error). n: the sample's net index,
+ * gj_rng_net_index(r); gj_rng_camera below computes it. */
+GJ_INLINE float4 gj_rng_camera_at(gj_rng r, uint n)
 {
     uint3 s = gj_pcg3d((uint3)(r.pixel, GJ_DIM_PIXEL, r.seed));
     uint sz = gj_pcg3d((uint3)(r.pixel, GJ_DIM_LAMBDA, r.seed)).x;
-    uint n = gj_shuffle_index(r.sample, s.x);
     uint x = gj_reverse_bits(gj_lk_scramble(n, s.y));
     uint y = gj_reverse_bits(gj_lk_scramble(gj_sobol1_reversed(n), s.z));
     uint z = gj_reverse_bits(gj_lk_scramble(gj_sobol2_reversed(n), sz));
     return (float4)(gj_u32_to_unit(x), gj_u32_to_unit(y), gj_u32_to_unit(z), 0.0f);
+}
+
+GJ_INLINE float4 gj_rng_camera(gj_rng r)
+{
+    return gj_rng_camera_at(r, gj_rng_net_index(r));
 }
 
 /* One Owen-scrambled, index-shuffled Sobol pair (dimensions 0 and 1 of the
@@ -293,16 +308,15 @@ GJ_INLINE float2 gj_rng_sobol_pair(gj_rng r, uint dim)
  * product of the direction's and the wavelength's variation; in one net the pairs
  * (direction, wavelength) of a pixel are stratified jointly, not paired at random
  * (bench/chroma.md). GJ_DIM_JOINT is the scramble's dimension id (an id no other dimension
- * uses); -DGJ_DIM_JOINT=0: no joint pair, the sampling before (tests). */
+ * uses); -DGJ_DIM_JOINT=0: no joint pair, the sampling before (tests). n: the sample's net
+ * index, gj_rng_net_index(r). */
 #ifndef GJ_DIM_JOINT
 #define GJ_DIM_JOINT 0x4a4f494eu
 #endif
 
-GJ_INLINE float2 gj_rng_joint(gj_rng r)
+GJ_INLINE float2 gj_rng_joint(gj_rng r, uint n)
 {
-    uint sh = gj_pcg3d((uint3)(r.pixel, GJ_DIM_PIXEL, r.seed)).x;
     uint2 s = gj_pcg3d((uint3)(r.pixel, GJ_DIM_JOINT, r.seed)).xy;
-    uint n = gj_shuffle_index(r.sample, sh);
     uint x = gj_reverse_bits(gj_lk_scramble(gj_sobol3_reversed(n), s.x));
     uint y = gj_reverse_bits(gj_lk_scramble(gj_sobol4_reversed(n), s.y));
     return (float2)(gj_u32_to_unit(x), gj_u32_to_unit(y));
@@ -312,12 +326,10 @@ GJ_INLINE float2 gj_rng_joint(gj_rng r)
  * (kernels/shade/roulette.h, flag GJ_PATH_JOINT_RR_USED: once per path), so that of a
  * pixel's samples that reach it with survival probability q, a share q survives up to the
  * net's stratification instead of a binomial draw, jointly with the wavelength and the
- * first direction. */
-GJ_INLINE float gj_rng_joint_rr(gj_rng r)
+ * first direction. n: gj_rng_net_index(r). */
+GJ_INLINE float gj_rng_joint_rr(gj_rng r, uint n)
 {
-    uint sh = gj_pcg3d((uint3)(r.pixel, GJ_DIM_PIXEL, r.seed)).x;
     uint s = gj_pcg3d((uint3)(r.pixel, GJ_DIM_JOINT + 1u, r.seed)).x;
-    uint n = gj_shuffle_index(r.sample, sh);
     return gj_u32_to_unit(gj_reverse_bits(gj_lk_scramble(gj_sobol5_reversed(n), s)));
 }
 

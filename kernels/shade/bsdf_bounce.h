@@ -93,7 +93,7 @@ GJ_FORCE_INLINE void gj_shade_bsdf_bounce(const gj_scene_data *sd, gj_shade_path
     float3 wo = -pt->dir;
     /* the first vertex that is not smooth only takes the camera net's joint pair (rng.h) */
     int joint = GJ_DIM_JOINT != 0u && !(pt->flags & GJ_PATH_JOINT_USED) && !gj_bsdf_has_smooth_only(bsdf);
-    float2 ub = joint ? gj_rng_joint(pt->rng) : gj_rng_2d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_BSDF));
+    float2 ub = joint ? gj_rng_joint(pt->rng, gj_get_net(pt->ps)) : gj_rng_2d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_BSDF));
     if (joint) pt->flags |= GJ_PATH_JOINT_USED;
     gj_bsdf_sampled r = gj_bsdf_sample_framed(bsdf, bf, ngf, wo,
                                               gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_LOBE)), ub.x, ub.y);

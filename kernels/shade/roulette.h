@@ -62,7 +62,7 @@ GJ_FORCE_INLINE void gj_shade_roulette(const gj_scene_data *sd, gj_shade_path *p
 #endif
     /* the path's first roulette takes the camera net's number (sampling/rng.h) */
     int joint = GJ_DIM_JOINT != 0u && !(pt->flags & GJ_PATH_JOINT_RR_USED);
-    float u = joint ? gj_rng_joint_rr(pt->rng) : gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_RR));
+    float u = joint ? gj_rng_joint_rr(pt->rng, gj_get_net(pt->ps)) : gj_rng_1d(pt->rng, gj_vertex_dim(pt->depth, GJ_DIM_RR));
     if (joint) pt->flags |= GJ_PATH_JOINT_RR_USED;
     if (u >= q) sc->alive = 0;
     else sc->w /= q;

@@ -15,7 +15,8 @@ GJ_FORCE_INLINE void gj_generate_path(GJ_KERNEL_ARGS, gj_slot ps, uint g)
     uint pixel = g % fr->num_pixels;
     uint sample = fr->spp_done + g / fr->num_pixels;
     gj_rng rng = gj_rng_key(pixel, sample / GJ_LAMBDA_GROUP, fr->seed);
-    float4 uc = gj_rng_camera(rng); /* pixel position and wavelength, jointly stratified */
+    uint net = gj_rng_net_index(rng);
+    float4 uc = gj_rng_camera_at(rng, net); /* pixel position and wavelength, jointly stratified */
 #if GJ_LAMBDA_GROUP > 1
     uc.z += (float)(sample % GJ_LAMBDA_GROUP) * (1.0f / GJ_LAMBDA_GROUP);   /* sampling/rng.h */
     uc.z -= uc.z >= 1.0f ? 1.0f : 0.0f;
@@ -43,6 +44,7 @@ GJ_FORCE_INLINE void gj_generate_path(GJ_KERNEL_ARGS, gj_slot ps, uint g)
      * read only once GJ_PATH_DEPOLARIZED is set. */
     gj_set_pixel(ps, pixel);
     gj_set_sample(ps, sample);
+    gj_set_net(ps, net);
     gj_set_out(ps, g - fr->pass_begin);
     gj_set_depth(ps, 0);
     gj_set_pdf(ps, INFINITY);

@@ -35,8 +35,8 @@ __kernel void joint_samples(__global float4 *out, uint pixel, uint seed, uint n)
     uint i = get_global_id(0);
     if (i >= n) return;
     gj_rng r = gj_rng_key(pixel, i, seed);
-    float2 u = gj_rng_joint(r);
-    out[i] = (float4)(gj_rng_camera(r).z, u.x, u.y, gj_rng_joint_rr(r));
+    float2 u = gj_rng_joint(r, gj_rng_net_index(r));
+    out[i] = (float4)(gj_rng_camera(r).z, u.x, u.y, gj_rng_joint_rr(r, gj_rng_net_index(r)));
 }
 
 /* out[i] = the same for sample index `sample` of pixel i. */
@@ -45,6 +45,6 @@ __kernel void joint_samples_pixels(__global float4 *out, uint sample, uint seed,
     uint i = get_global_id(0);
     if (i >= n) return;
     gj_rng r = gj_rng_key(i, sample, seed);
-    float2 u = gj_rng_joint(r);
-    out[i] = (float4)(gj_rng_camera(r).z, u.x, u.y, gj_rng_joint_rr(r));
+    float2 u = gj_rng_joint(r, gj_rng_net_index(r));
+    out[i] = (float4)(gj_rng_camera(r).z, u.x, u.y, gj_rng_joint_rr(r, gj_rng_net_index(r)));
 }
