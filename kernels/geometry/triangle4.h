@@ -60,13 +60,17 @@ GJ_INLINE int4 gj_triangle4_intersect(const gj_ray_shear *r, __global const floa
      *   x = (pk + rk (-Sx)) + qk 0,  y = (qk + rk (-Sy)) + pk 0,
      *   z = (rk Sz + pk 0) + qk 0,
      * five products per vertex instead of nine. */
-    const int kx = r->kx, ky = r->ky, kz = r->kz;
     const float msx = r->msx, msy = r->msy, sz = r->sz;
-    float4 pk = g[kx] - r->okx, qk = g[ky] - r->oky, rk = g[kz] - r->okz, zp = pk * 0.0f, zq = qk * 0.0f;
+    /* the group's coordinates along kx, ky, kz, through one pointer per axis: written as
+     * g[3 * v + k] the x86 back end hoisted nine per-ray address offsets out of the traversal
+     * loop and spilled them, then rebuilt nine pointers at every leaf (160 of glass_metal's
+     * 7055 kernel instructions per sample, bench/kernel_instructions.sh) */
+    __global const float4 *gx = g + r->kx, *gy = g + r->ky, *gz = g + r->kz;
+    float4 pk = gx[0] - r->okx, qk = gy[0] - r->oky, rk = gz[0] - r->okz, zp = pk * 0.0f, zq = qk * 0.0f;
     float4 Ax = (pk + rk * msx) + zq, Ay = (qk + rk * msy) + zp, Az = (rk * sz + zp) + zq;
-    pk = g[3 + kx] - r->okx; qk = g[3 + ky] - r->oky; rk = g[3 + kz] - r->okz; zp = pk * 0.0f; zq = qk * 0.0f;
+    pk = gx[3] - r->okx; qk = gy[3] - r->oky; rk = gz[3] - r->okz; zp = pk * 0.0f; zq = qk * 0.0f;
     float4 Bx = (pk + rk * msx) + zq, By = (qk + rk * msy) + zp, Bz = (rk * sz + zp) + zq;
-    pk = g[6 + kx] - r->okx; qk = g[6 + ky] - r->oky; rk = g[6 + kz] - r->okz; zp = pk * 0.0f; zq = qk * 0.0f;
+    pk = gx[6] - r->okx; qk = gy[6] - r->oky; rk = gz[6] - r->okz; zp = pk * 0.0f; zq = qk * 0.0f;
     float4 Cx = (pk + rk * msx) + zq, Cy = (qk + rk * msy) + zp, Cz = (rk * sz + zp) + zq;
     /* scaled barycentrics (Woop et al. 2013, eq. 5) */
     float4 U = Cx * By - Cy * Bx;
