@@ -46,20 +46,11 @@ typedef struct gj_ray_shear {
     float okx, oky, okz, msx, msy, sz;
 } gj_ray_shear;
 
-/* v[k] for k in 0..2, the bits of v[k] exactly and no branch: on GPUs by bit masks
- * (a GPU keeps a dynamically indexed private array in local memory); on CPUs by a
- * store of the three floats and a load (the masks cost a broadcast, a compare and
- * four shuffles and ors: glass_metal's kernels ran 115 instructions per sample more,
- * bench/kernel_instructions.sh). */
+/* v[k] for k in 0..2, by bit masks: no branch, and the bits of v[k] exactly. */
 GJ_INLINE float gj_pick3(float3 v, int k)
 {
-#ifdef GJ_TARGET_GPU
     int3 b = as_int3(v) & ((int3)(0, 1, 2) == (int3)(k));
     return as_float(b.x | b.y | b.z);
-#else
-    float a[3] = {v.x, v.y, v.z};
-    return a[k];
-#endif
 }
 
 /* eps must cover the rounding of the test and of org + t dir: about 4 ulp of the
