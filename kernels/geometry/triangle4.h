@@ -63,8 +63,8 @@ GJ_INLINE int4 gj_triangle4_intersect(const gj_ray_shear *r, __global const floa
     const float msx = r->msx, msy = r->msy, sz = r->sz;
     /* the group's coordinates along kx, ky, kz, through one pointer per axis: written as
      * g[3 * v + k] the x86 back end hoisted nine per-ray address offsets out of the traversal
-     * loop and spilled them, then rebuilt nine pointers at every leaf (160 of glass_metal's
-     * 7055 kernel instructions per sample, bench/kernel_instructions.sh) */
+     * loop and spilled them, then rebuilt nine pointers at every leaf (160 kernel instructions
+     * per sample more on glass_metal, bench/kernel_instructions.sh) */
     __global const float4 *gx = g + r->kx, *gy = g + r->ky, *gz = g + r->kz;
     float4 pk = gx[0] - r->okx, qk = gy[0] - r->oky, rk = gz[0] - r->okz, zp = pk * 0.0f, zq = qk * 0.0f;
     float4 Ax = (pk + rk * msx) + zq, Ay = (qk + rk * msy) + zp, Az = (rk * sz + zp) + zq;
