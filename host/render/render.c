@@ -22,6 +22,7 @@
 #include "kernels/spectral/sample.h"
 #include "kernels/spectral/wavelength.h"
 #include "render/aov_stage.h"
+#include "render/film_feed.h"
 #include "render/frame_constants.h"
 #include "render/progress.h"
 #include "render/stages.h"
@@ -473,6 +474,11 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     memset(&r, 0, sizeof(r));
     r.cl = cl;
     r.o = o;
+    /* The film is filled on a thread of its own while the next pass renders (film_feed.h):
+     * the pass's samples go to `spare`, and host_out takes the other buffer. */
+    gj_film_feed feed;
+    gj_film_feed_init(&feed, film, o->spectral, o->on_samples, o->user);
+    gj_spectral_sample *spare = NULL;
     gj_scene_gpu g;
     int rc = gj_scene_gpu_upload(cl, scene, &o->env, &g, err, errlen);
     if (rc) return rc;
@@ -526,9 +532,17 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         if (rc || !finished) break;
         /* The AOVs of the same samples, with the pass's frame constants (before the next pass's). */
         if (o->aov && (rc = gj_aov_stage_run(&r.aov, &r.stages, o->aov, spp_pass, prof, err, errlen))) break;
-        if (o->on_samples) o->on_samples(r.host_out, pass_samples, o->user);
-        gj_film_add_samples(film, r.host_out, pass_samples);
-        if (o->spectral) gj_spectral_film_add_samples(o->spectral, r.host_out, pass_samples);
+        gj_film_feed_wait(&feed); /* the previous pass is in the film: its buffer is free */
+        if (!spare) spare = malloc(r.max_pass_samples * sizeof *spare);
+        if (spare) {
+            gj_spectral_sample *filled = r.host_out;
+            r.host_out = spare;
+            spare = filled;
+            gj_film_feed_start(&feed, spare, pass_samples);
+        } else { /* no second buffer: the film is filled here */
+            gj_film_feed_start(&feed, r.host_out, pass_samples);
+            gj_film_feed_wait(&feed);
+        }
         r.spp_done += spp_pass;
         stats->passes++;
         double tn = now_s();
@@ -549,11 +563,13 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         int want = (int)(pass_rate * target / num_pixels);
         spp_pass = want < 1 ? 1 : want;
         if (o->checkpoint && o->checkpoint_s > 0 && tn - last_ckpt >= o->checkpoint_s && r.spp_done < o->spp) {
+            gj_film_feed_wait(&feed);
             o->checkpoint(film, o->user);
             last_ckpt = now_s();
         }
         if (o->interrupt && *o->interrupt) { stats->interrupted = 1; break; }
     }
+    gj_film_feed_wait(&feed);
     stats->seconds = now_s() - r.t0;
     stats->spp_done = r.spp_done;
     stats->samples = (uint64_t)r.spp_done * num_pixels;
@@ -566,6 +582,8 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     }
     if (!rc && stats->interrupted) rc = GJ_EXIT_INTERRUPTED;
 out:
+    gj_film_feed_wait(&feed);
+    free(spare);
     stats->gpu = g;
     release_run(&r);
     gj_scene_gpu_release(&g);
