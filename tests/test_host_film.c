@@ -170,6 +170,44 @@ static void test_merge(void **state)
     gj_film_destroy(other);
 }
 
+/* gj_film_add_samples_threads equals gj_film_add_samples bit for bit at 1 to 5 threads, for
+ * samples in a scattered pixel order with rejected (pixel out of range) and non-finite ones. */
+static void test_threads_bit_exact(void **state)
+{
+    (void)state;
+    enum { W = 23, H = 17 };
+    const size_t n = 5 * 65536 + 123;
+    gj_spectral_sample *s = malloc(n * sizeof *s);
+    assert_non_null(s);
+    uint32_t x = 12345u;
+    for (size_t i = 0; i < n; i++) {
+        x ^= x << 13; x ^= x >> 17; x ^= x << 5;
+        s[i].pixel = x % (W * H + 3);       /* 3 of W * H + 3 values out of range */
+        s[i].lambda = 355.0f + (float)(x % 4800u) * 0.1f; /* a few below 360 nm */
+        for (int j = 0; j < 4; j++) s[i].stokes[j] = (float)((x >> (3 * j)) & 1023u) / 256.0f - (j ? 2.0f : 0.0f);
+        if (i % 9973 == 0) s[i].stokes[1] = NAN;
+    }
+    gj_film *serial = gj_film_create(W, H, err, sizeof err);
+    gj_film_add_samples(serial, s, n);
+    gj_film_add_samples(serial, s, n / 3);
+    assert_true(gj_film_rejected(serial) > 0);
+    assert_true(gj_film_nonfinite(serial) > 0);
+    static uint32_t a[W * H * GJ_FILM_STATE_WORDS], b[W * H * GJ_FILM_STATE_WORDS];
+    gj_film_export_words(serial, a);
+    for (int t = 1; t <= 5; t++) {
+        gj_film *f = gj_film_create(W, H, err, sizeof err);
+        gj_film_add_samples_threads(f, s, n, t);
+        gj_film_add_samples_threads(f, s, n / 3, t);
+        gj_film_export_words(f, b);
+        assert_memory_equal(a, b, sizeof a);
+        assert_int_equal(gj_film_rejected(f), gj_film_rejected(serial));
+        assert_int_equal(gj_film_nonfinite(f), gj_film_nonfinite(serial));
+        gj_film_destroy(f);
+    }
+    gj_film_destroy(serial);
+    free(s);
+}
+
 /* Throughput of gj_film_add_samples (reported; the bound only catches a gross
  * regression and allows for the sanitizer build). */
 static void test_throughput(void **state)
@@ -207,6 +245,7 @@ int main(void)
         cmocka_unit_test(test_constant_spectrum),
         cmocka_unit_test(test_bad_samples),
         cmocka_unit_test(test_merge),
+        cmocka_unit_test(test_threads_bit_exact),
         cmocka_unit_test(test_throughput),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

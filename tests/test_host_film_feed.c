@@ -67,7 +67,7 @@ static void test_same_sums_in_order(void **state)
     calls c = { 0 };
     c.film = fed;
     gj_film_feed feed;
-    gj_film_feed_init(&feed, fed, NULL, on_pass, &c);
+    gj_film_feed_init(&feed, fed, NULL, on_pass, &c, 1);
     for (int p = 0; p < PASSES; p++) gj_film_feed_start(&feed, pass[p], PASS); /* each waits for the one before */
     gj_film_feed_wait(&feed);
     gj_film_feed_wait(&feed); /* nothing in flight: returns */

@@ -82,13 +82,17 @@ void gj_film_clear(gj_film *f)
 int gj_film_width(const gj_film *f) { return f->width; }
 int gj_film_height(const gj_film *f) { return f->height; }
 
-void gj_film_add_samples(gj_film *f, const gj_spectral_sample *s, size_t n)
+/* Adds the samples of pixels [p0, p1) among the n, in their order; samples with pixel >=
+ * npix too where with_rejected. The counters go to *rejected and *nonfinite. */
+static void add_range(gj_film *f, const gj_spectral_sample *s, size_t n, size_t p0, size_t p1, int with_rejected,
+                      uint64_t *rejected, uint64_t *nonfinite)
 {
     const size_t npix = f->npix;
+    uint64_t rej = 0, bad = 0;
     for (size_t k = 0; k < n; k++) {
         const gj_spectral_sample *q = &s[k];
-        if (q->pixel >= npix) {
-            f->rejected++;
+        if (q->pixel < p0 || q->pixel >= p1) {
+            if (q->pixel >= npix && with_rejected) rej++;
             continue;
         }
         f->count[q->pixel]++;
@@ -96,7 +100,7 @@ void gj_film_add_samples(gj_film *f, const gj_spectral_sample *s, size_t n)
         float s0 = q->stokes[0], s1 = q->stokes[1], s2 = q->stokes[2], s3 = q->stokes[3];
         if (!(lambda >= GJ_LAMBDA_MIN && lambda <= GJ_LAMBDA_MAX) ||
             !isfinite(s0) || !isfinite(s1) || !isfinite(s2) || !isfinite(s3)) {
-            f->nonfinite++;
+            bad++;
             continue;
         }
         float t;
@@ -113,6 +117,62 @@ void gj_film_add_samples(gj_film *f, const gj_spectral_sample *s, size_t n)
         acc[3] += s1 * cx;  acc[4] += s1 * cy;  acc[5] += s1 * cz;
         acc[6] += s2 * cx;  acc[7] += s2 * cy;  acc[8] += s2 * cz;
         acc[9] += s3 * cx;  acc[10] += s3 * cy; acc[11] += s3 * cz;
+    }
+    *rejected = rej;
+    *nonfinite = bad;
+}
+
+void gj_film_add_samples(gj_film *f, const gj_spectral_sample *s, size_t n)
+{
+    uint64_t rej, bad;
+    add_range(f, s, n, 0, f->npix, 1, &rej, &bad);
+    f->rejected += rej;
+    f->nonfinite += bad;
+}
+
+typedef struct film_part {
+    gj_film *f;
+    const gj_spectral_sample *s;
+    size_t n, p0, p1;
+    int with_rejected;
+    uint64_t rejected, nonfinite;
+} film_part;
+
+static void *add_part(void *arg)
+{
+    film_part *t = arg;
+    add_range(t->f, t->s, t->n, t->p0, t->p1, t->with_rejected, &t->rejected, &t->nonfinite);
+    return NULL;
+}
+
+/* Below this many samples per thread the threads' start costs more than they save. */
+#define FILM_SAMPLES_PER_THREAD_MIN 65536
+
+void gj_film_add_samples_threads(gj_film *f, const gj_spectral_sample *s, size_t n, int threads)
+{
+    if (threads > GJ_FILM_MAX_THREADS) threads = GJ_FILM_MAX_THREADS;
+    if ((size_t)threads > n / FILM_SAMPLES_PER_THREAD_MIN) threads = (int)(n / FILM_SAMPLES_PER_THREAD_MIN);
+    if ((size_t)threads > f->npix) threads = (int)f->npix;
+    if (threads <= 1) {
+        gj_film_add_samples(f, s, n);
+        return;
+    }
+    film_part part[GJ_FILM_MAX_THREADS];
+    pthread_t tid[GJ_FILM_MAX_THREADS];
+    int started[GJ_FILM_MAX_THREADS];
+    for (int t = 0; t < threads; t++) {
+        part[t] = (film_part){ f, s, n, f->npix * (size_t)t / (size_t)threads,
+                               f->npix * (size_t)(t + 1) / (size_t)threads, t == 0, 0, 0 };
+        /* part 0 on this thread, after the others have started; a part whose thread
+         * cannot start runs here too */
+        started[t] = t > 0 && pthread_create(&tid[t], NULL, add_part, &part[t]) == 0;
+    }
+    for (int t = 0; t < threads; t++)
+        if (!started[t]) add_part(&part[t]);
+    for (int t = 0; t < threads; t++) {
+        if (started[t]) pthread_join(tid[t], NULL);
+        f->rejected += part[t].rejected;
+        f->nonfinite += part[t].nonfinite;
     }
 }
 

@@ -36,6 +36,13 @@ int gj_film_height(const gj_film *film);
  * values are not finite counts as a sample of its pixel with zero contribution
  * (counted in gj_film_nonfinite), so one bad path does not ruin an image. */
 void gj_film_add_samples(gj_film *film, const gj_spectral_sample *samples, size_t n);
+/* The same on up to `threads` threads (at most GJ_FILM_MAX_THREADS), each adding the samples
+ * of one range of pixels: every pixel's samples are added in their order, so the sums are
+ * those of gj_film_add_samples bit for bit, whatever the samples' order. Each thread reads
+ * every sample's pixel and reduces its own (~2 ns a sample read against ~27 ns a sample
+ * reduced on this VM), so a GPU's passes are not held up by one host core (render.c). */
+#define GJ_FILM_MAX_THREADS 16
+void gj_film_add_samples_threads(gj_film *film, const gj_spectral_sample *samples, size_t n, int threads);
 /* dst += src; both the same size. Returns 0, non-zero on a size mismatch. */
 int gj_film_merge(gj_film *dst, const gj_film *src, char *err, size_t errlen);
 

@@ -1,10 +1,14 @@
 /* Film reduction on a thread of its own (see film_feed.h). */
 #include "render/film_feed.h"
 
+#include <unistd.h>
+
+#include <CL/cl.h>
+
 static void add_pass(gj_film_feed *f)
 {
     if (f->on_samples) f->on_samples(f->samples, f->n, f->user);
-    gj_film_add_samples(f->film, f->samples, f->n);
+    gj_film_add_samples_threads(f->film, f->samples, f->n, f->threads);
     if (f->spectral) gj_spectral_film_add_samples(f->spectral, f->samples, f->n);
 }
 
@@ -15,8 +19,9 @@ static void *feed_thread(void *arg)
 }
 
 void gj_film_feed_init(gj_film_feed *f, gj_film *film, gj_spectral_film *spectral,
-                       void (*on_samples)(const gj_spectral_sample *, size_t, void *), void *user)
+                       void (*on_samples)(const gj_spectral_sample *, size_t, void *), void *user, int threads)
 {
+    f->threads = threads;
     f->film = film;
     f->spectral = spectral;
     f->on_samples = on_samples;
@@ -42,4 +47,12 @@ void gj_film_feed_start(gj_film_feed *f, const gj_spectral_sample *samples, size
         f->busy = 1;
     else
         add_pass(f); /* no thread: the same work, here */
+}
+
+int gj_film_feed_threads(unsigned long long device_type)
+{
+    if (device_type & CL_DEVICE_TYPE_CPU) return 1;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    if (cores - 1 > GJ_FILM_MAX_THREADS) return GJ_FILM_MAX_THREADS;
+    return cores > 2 ? (int)(cores - 1) : 1;
 }

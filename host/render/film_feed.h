@@ -20,6 +20,7 @@ typedef struct gj_film_feed {
     gj_spectral_film *spectral;                                       /* or NULL */
     void (*on_samples)(const gj_spectral_sample *samples, size_t n, void *user); /* or NULL */
     void *user;
+    int threads;                        /* of the film's reduction (gj_film_add_samples_threads) */
     const gj_spectral_sample *samples;  /* the pass being added, while busy */
     size_t n;
     int busy;                           /* a thread is adding samples: join it before the next */
@@ -27,7 +28,11 @@ typedef struct gj_film_feed {
 } gj_film_feed;
 
 void gj_film_feed_init(gj_film_feed *f, gj_film *film, gj_spectral_film *spectral,
-                       void (*on_samples)(const gj_spectral_sample *, size_t, void *), void *user);
+                       void (*on_samples)(const gj_spectral_sample *, size_t, void *), void *user, int threads);
+
+/* Threads for the film's reduction beside a device of this OpenCL type: one beside a CPU
+ * device (its cores render), else the host's cores but one, at most GJ_FILM_MAX_THREADS. */
+int gj_film_feed_threads(unsigned long long device_type);
 
 /* Waits for the pass in flight, then starts adding these n samples (on_samples first, then
  * the film, then the spectral film) on a new thread; the caller leaves the buffer alone until

@@ -477,7 +477,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     /* The film is filled on a thread of its own while the next pass renders (film_feed.h):
      * the pass's samples go to `spare`, and host_out takes the other buffer. */
     gj_film_feed feed;
-    gj_film_feed_init(&feed, film, o->spectral, o->on_samples, o->user);
+    gj_film_feed_init(&feed, film, o->spectral, o->on_samples, o->user, gj_film_feed_threads(cl->type));
     gj_spectral_sample *spare = NULL;
     gj_scene_gpu g;
     int rc = gj_scene_gpu_upload(cl, scene, &o->env, &g, err, errlen);
@@ -634,6 +634,7 @@ struct multi_render {
     double t0, last_ckpt;
     gj_progress progress;
     int passes, ndev;
+    int film_threads;           /* gj_film_feed_threads: 1 if any device is a CPU */
 };
 
 /* Adds the pending passes that continue the film, in sample order. Called with the lock. */
@@ -644,7 +645,7 @@ static void commit_passes(multi_render *m)
         pass_done *p = m->pending;
         m->pending = p->next;
         if (o->on_samples) o->on_samples(p->samples, p->n, o->user);
-        gj_film_add_samples(m->film, p->samples, p->n);
+        gj_film_add_samples_threads(m->film, p->samples, p->n, m->film_threads);
         if (o->spectral) gj_spectral_film_add_samples(o->spectral, p->samples, p->n);
         m->committed += p->spp;
         m->passes++;
@@ -787,6 +788,11 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
     m.next = m.committed = o->first_sample;
     m.end = o->first_sample + (unsigned)o->spp;
     m.ndev = ndev;
+    m.film_threads = GJ_FILM_MAX_THREADS;
+    for (int i = 0; i < ndev; i++) {
+        int t = gj_film_feed_threads(cls[i]->type);
+        if (t < m.film_threads) m.film_threads = t;
+    }
     int rc = 0;
     float *guide = NULL;   /* --spectral-guide: one pilot (on the first device) for all */
     size_t guide_count = 0;
