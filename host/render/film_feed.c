@@ -1,9 +1,6 @@
 /* Film reduction on a thread of its own (see film_feed.h). */
 #include "render/film_feed.h"
 
-#include <unistd.h>
-
-#include <CL/cl.h>
 
 static void add_pass(gj_film_feed *f)
 {
@@ -47,12 +44,4 @@ void gj_film_feed_start(gj_film_feed *f, const gj_spectral_sample *samples, size
         f->busy = 1;
     else
         add_pass(f); /* no thread: the same work, here */
-}
-
-int gj_film_feed_threads(unsigned long long device_type)
-{
-    if (device_type & CL_DEVICE_TYPE_CPU) return 1;
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    if (cores - 1 > GJ_FILM_MAX_THREADS) return GJ_FILM_MAX_THREADS;
-    return cores > 2 ? (int)(cores - 1) : 1;
 }

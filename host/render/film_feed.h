@@ -30,10 +30,6 @@ typedef struct gj_film_feed {
 void gj_film_feed_init(gj_film_feed *f, gj_film *film, gj_spectral_film *spectral,
                        void (*on_samples)(const gj_spectral_sample *, size_t, void *), void *user, int threads);
 
-/* Threads for the film's reduction beside a device of this OpenCL type: one beside a CPU
- * device (its cores render), else the host's cores but one, at most GJ_FILM_MAX_THREADS. */
-int gj_film_feed_threads(unsigned long long device_type);
-
 /* Waits for the pass in flight, then starts adding these n samples (on_samples first, then
  * the film, then the spectral film) on a new thread; the caller leaves the buffer alone until
  * the next gj_film_feed_wait. Where no thread can be started, adds them before returning. */

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "cl/quirks.h"
 #include "core/exit_codes.h"
@@ -319,6 +320,17 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
 #define GJ_NV_SHADE_MAX_REGISTERS 128
 #define GJ_NV_SHADOW_WALK_MAX_REGISTERS 96
 
+/* Threads for the film's reduction (gj_film_add_samples_threads) beside a device of this type:
+ * one beside a CPU device (its cores render), else the host's cores but one, at most
+ * GJ_FILM_MAX_THREADS (a serial reduction, ~37 Msamples/s on one core, would hold a GPU up). */
+static int film_threads(cl_device_type type)
+{
+    if (type & CL_DEVICE_TYPE_CPU) return 1;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    if (cores - 1 > GJ_FILM_MAX_THREADS) return GJ_FILM_MAX_THREADS;
+    return cores > 2 ? (int)(cores - 1) : 1;
+}
+
 /* 1: the paths are followed by the fused kernel (kernels/stages/paths.cl): on CPUs, unless
  * GJPT_PATH_LOOP says otherwise. A CPU runs one work-item at a time per core, so the
  * wavefront's coherence buys nothing there, while each of its five launches per segment streams
@@ -477,7 +489,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     /* The film is filled on a thread of its own while the next pass renders (film_feed.h):
      * the pass's samples go to `spare`, and host_out takes the other buffer. */
     gj_film_feed feed;
-    gj_film_feed_init(&feed, film, o->spectral, o->on_samples, o->user, gj_film_feed_threads(cl->type));
+    gj_film_feed_init(&feed, film, o->spectral, o->on_samples, o->user, film_threads(cl->type));
     gj_spectral_sample *spare = NULL;
     gj_scene_gpu g;
     int rc = gj_scene_gpu_upload(cl, scene, &o->env, &g, err, errlen);
@@ -634,7 +646,7 @@ struct multi_render {
     double t0, last_ckpt;
     gj_progress progress;
     int passes, ndev;
-    int film_threads;           /* gj_film_feed_threads: 1 if any device is a CPU */
+    int film_threads;           /* film_threads: 1 if any device is a CPU */
 };
 
 /* Adds the pending passes that continue the film, in sample order. Called with the lock. */
@@ -790,7 +802,7 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
     m.ndev = ndev;
     m.film_threads = GJ_FILM_MAX_THREADS;
     for (int i = 0; i < ndev; i++) {
-        int t = gj_film_feed_threads(cls[i]->type);
+        int t = film_threads(cls[i]->type);
         if (t < m.film_threads) m.film_threads = t;
     }
     int rc = 0;
