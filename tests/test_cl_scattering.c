@@ -656,7 +656,9 @@ static int load_scattering(const char *scat, char *err, size_t errlen, gj_medium
     gj_test_quad q[6];
     const float lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
     gj_test_box_quads(lo, hi, 0, q);
-    const char *path = gj_test_write_quads(gj_test_temp_dir("scatter"), name, q, 6, mats,
+    char dir[256];
+    snprintf(dir, sizeof dir, "%s", gj_test_temp_dir("scatter"));
+    const char *path = gj_test_write_quads(dir, name, q, 6, mats,
                                            "\"extensionsUsed\":[\"GJPT_materials_medium\"]", NULL);
     gj_scene sc;
     int rc = gj_scene_load_gltf(path, &sc, err, errlen);
@@ -667,6 +669,7 @@ static int load_scattering(const char *scat, char *err, size_t errlen, gj_medium
         fprintf(stderr, "the error does not name the file: %s\n", err);
         rc = -1000;
     }
+    gj_test_remove_dir(dir);
     return rc;
 }
 
