@@ -139,6 +139,8 @@ void gj_settings_from_env(gj_settings *s)
     if ((v = env("GJPT_LOCAL_SIZE")) && atoi(v) > 0) s->local_size = atoi(v);
     if ((v = env("GJPT_PATH_LOOP")))
         s->path_loop = !strcmp(v, "wavefront") ? GJ_PATH_LOOP_WAVEFRONT : !strcmp(v, "fused") ? GJ_PATH_LOOP_FUSED : 0;
+    if ((v = env("GJPT_READBACK")))
+        s->readback = !strcmp(v, "overlap") ? GJ_READBACK_OVERLAP : !strcmp(v, "serial") ? GJ_READBACK_SERIAL : 0;
     if ((v = env("GJPT_KERNEL_FEATURES"))) s->all_kernel_features = !strcmp(v, "all");
     if ((v = env("GJPT_DEVICE_MEM_LIMIT"))) s->device_mem_limit = strtoull(v, NULL, 10);
     if ((v = env("GJPT_NO_POLARIZATION")) && atoi(v) > 0) s->no_polarization = 1;

@@ -13,6 +13,8 @@
 
 /* How the render's kernels follow the paths (host/render/render.c). */
 enum { GJ_PATH_LOOP_AUTO, GJ_PATH_LOOP_WAVEFRONT, GJ_PATH_LOOP_FUSED };
+/* How a pass's samples come back from the device (host/render/pass_readback.h). */
+enum { GJ_READBACK_AUTO, GJ_READBACK_SERIAL, GJ_READBACK_OVERLAP };
 
 typedef struct gj_settings {
     char device[256];                       /* GJPT_DEVICE: default device (index or name substring);
@@ -38,6 +40,10 @@ typedef struct gj_settings {
     int path_loop;                          /* GJPT_PATH_LOOP: GJ_PATH_LOOP_WAVEFRONT ("wavefront") or
                                                GJ_PATH_LOOP_FUSED ("fused") on every device; 0 (unset):
                                                fused on CPUs, the wavefront on GPUs and accelerators */
+    int readback;                           /* GJPT_READBACK: GJ_READBACK_OVERLAP ("overlap": read beside
+                                               the next pass) or GJ_READBACK_SERIAL ("serial": on the
+                                               render's queue after the pass) on every device; 0
+                                               (unset): overlap on GPUs and accelerators, serial on CPUs */
     int all_kernel_features;                /* GJPT_KERNEL_FEATURES=all: the render program with every
                                                kernel feature group, whatever the scene uses
                                                (kernels/render/kernel_features.h); unset or "scene": the

@@ -24,6 +24,7 @@
 #include "kernels/spectral/wavelength.h"
 #include "render/aov_stage.h"
 #include "render/film_feed.h"
+#include "render/pass_readback.h"
 #include "render/frame_constants.h"
 #include "render/progress.h"
 #include "render/stages.h"
@@ -65,6 +66,7 @@ void gj_render_options_from_settings(gj_render_options *o, const gj_settings *s)
     if (s->fixed_lambda > 0.0f) o->fixed_lambda = s->fixed_lambda;
     if (s->local_size > 0) o->local_size = (size_t)s->local_size;
     if (s->path_loop) o->path_loop = s->path_loop;
+    if (s->readback) o->readback = s->readback;
     if (s->all_kernel_features) o->all_kernel_features = 1;
     if (*s->cl_options) o->cl_options = s->cl_options;
 }
@@ -76,7 +78,9 @@ typedef struct render_run {
     gj_stages stages;
     gj_aov_stage aov;           /* with o->aov only */
     cl_mem state, frame, counters, out;
-    gj_spectral_sample *host_out;
+    gj_spectral_sample *host_out;   /* the pass's samples read on the render's queue (NULL with readback) */
+    int overlap_readback;       /* 1: the samples read beside the next pass (readback), if it can be made */
+    gj_pass_readback readback;  /* its queue and buffers (readback.queue NULL: not used) */
     size_t num_pixels, total_samples, slots, slots_quantum, max_pass_samples;
     int max_spp_pass;
     gj_frame fr;
@@ -124,6 +128,12 @@ static int create_buffers(render_run *r, const gj_scene *scene, const gj_scene_g
     int rc = gj_device_memory_check(cl, "path state and sample buffers", g->device_bytes + state_bytes + out_bytes,
                                     state_bytes > out_bytes ? state_bytes : out_bytes, err, errlen);
     if (rc) return rc;
+    /* The second sample buffer (pass_readback.h) where the device has room for it too; else
+     * one, read on the render's queue. */
+    char unused[8];
+    int overlap = r->overlap_readback &&
+                  !gj_device_memory_check(cl, "", g->device_bytes + state_bytes + 2 * out_bytes, out_bytes, unused,
+                                          sizeof unused);
     cl_int st;
     if (++r->allocs <= cl->settings.fault_alloc_count)
         st = CL_MEM_OBJECT_ALLOCATION_FAILURE; /* injected (GJPT_FAULT_INJECT) */
@@ -138,8 +148,9 @@ static int create_buffers(render_run *r, const gj_scene *scene, const gj_scene_g
                  state_bytes / 1048576.0, out_bytes / 1048576.0, gj_cl_error_name(st));
         return GJ_EXIT_DEVICE_MEMORY;
     }
-    r->host_out = malloc(out_bytes);
-    if (!r->host_out) {
+    if (overlap) overlap = !gj_pass_readback_create(&r->readback, cl, r->out, r->max_pass_samples);
+    if (!overlap) r->host_out = malloc(out_bytes);
+    if (!overlap && !r->host_out) {
         snprintf(err, errlen, "out of host memory for %.1f MiB of samples", out_bytes / 1048576.0);
         return GJ_EXIT_DEVICE_MEMORY;
     }
@@ -158,6 +169,7 @@ static int create_buffers(render_run *r, const gj_scene *scene, const gj_scene_g
 static void release_buffers(render_run *r)
 {
     gj_aov_stage_release(&r->aov);
+    gj_pass_readback_release(&r->readback);
     cl_mem *m[] = { &r->state, &r->frame, &r->counters, &r->out };
     for (int i = 0; i < 4; i++)
         if (*m[i]) {
@@ -204,7 +216,8 @@ static int retry_with_half_slots(render_run *r, const gj_scene *scene, const gj_
 }
 
 /* One pass of pass_samples samples: wavefront iterations until every sample of the pass is
- * done (*finished = 1, the samples in r->host_out), or until an interrupt or the time limit
+ * done (*finished = 1, the samples in r->host_out, or with r->readback on the device in its
+ * target buffer), or until an interrupt or the time limit
  * stops it (*finished = 0: the pass is discarded). */
 static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, gj_profile *prof, int *finished,
                     char *err, size_t errlen)
@@ -300,6 +313,10 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
             r->progress.last = tn;
         }
     }
+    if (r->readback.queue) { /* read beside the next pass (render_passes) */
+        *finished = 1;
+        return 0;
+    }
     st = clEnqueueReadBuffer(cl->queue, r->out, CL_TRUE, 0, pass_samples * sizeof(gj_spectral_sample), r->host_out, 0,
                              NULL, NULL);
     if (st != CL_SUCCESS) {
@@ -337,6 +354,16 @@ static int film_threads(cl_device_type type)
  * every slot's state through the caches; the fused loop keeps a slot's state in the core's
  * cache from the camera ray to the sample (glass_metal on PoCL: bench/chroma.md). GPUs keep the
  * wavefront: each stage's registers, not the largest stage's for all. */
+/* Whether a pass's samples are read beside the next pass (pass_readback.h): on GPUs and
+ * accelerators, where the copy holds the device, unless GJPT_READBACK says otherwise. On a CPU
+ * device the copy is a memcpy beside the kernels' threads, and the second buffer costs host
+ * memory for nothing. */
+static int overlap_readback(const gj_render_options *o, const gj_cl *cl)
+{
+    if (o->readback) return o->readback == GJ_READBACK_OVERLAP;
+    return !(cl->type & CL_DEVICE_TYPE_CPU);
+}
+
 static int fused_path_loop(const gj_render_options *o, const gj_cl *cl)
 {
     if (o->path_loop) return o->path_loop == GJ_PATH_LOOP_FUSED;
@@ -396,6 +423,54 @@ static int program_options(const gj_render_options *o, const gj_cl *cl, const gj
  * render's: the guide is a function of scene, options and seed only, so resumed, split and
  * multi-device renders see the same guide), its samples reduced to the guide's table
  * (host/film/spectral_guide.h), which replaces the scene's wl_guide buffer (off: one 0). */
+/* Without r->readback: the pass's samples, read into r->host_out, go to the film's thread
+ * (film_feed.h), and host_out takes the other host buffer (*spare, made at the first pass). */
+static void feed_pass(render_run *r, gj_film_feed *feed, gj_spectral_sample **spare, size_t pass_samples)
+{
+    gj_film_feed_wait(feed); /* the previous pass is in the film: its buffer is free */
+    if (!*spare) *spare = malloc(r->max_pass_samples * sizeof **spare);
+    if (*spare) {
+        gj_spectral_sample *filled = r->host_out;
+        r->host_out = *spare;
+        *spare = filled;
+        gj_film_feed_start(feed, filled, pass_samples);
+    } else { /* no second buffer: the film is filled here */
+        gj_film_feed_start(feed, r->host_out, pass_samples);
+        gj_film_feed_wait(feed);
+    }
+}
+
+/* With r->readback: the pass just finished on the device goes to the film in two steps beside
+ * the passes after it. Its read starts now, and the pass before it, whose read ran beside this
+ * one, goes to the film's thread (film_feed.h): the film takes the passes in order, one pass
+ * behind the device. Returns 0, or an error code with a message. */
+static int readback_pass(render_run *r, gj_film_feed *feed, size_t pass_samples, char *err, size_t errlen)
+{
+    const gj_spectral_sample *prev;
+    size_t prev_n;
+    int rc = gj_pass_readback_finish(&r->readback, &prev, &prev_n, err, errlen);
+    gj_film_feed_wait(feed); /* the pass before that is in the film: its host buffer is free */
+    if (prev) gj_film_feed_start(feed, prev, prev_n);
+    if (!rc) rc = gj_pass_readback_start(&r->readback, pass_samples, err, errlen);
+    if (!rc) rc = gj_stages_bind_output(&r->stages, gj_pass_readback_target(&r->readback), err, errlen);
+    return rc;
+}
+
+/* Every finished pass in the film: the read in flight (r->readback) added, and the film's
+ * thread done. Returns 0, or an error code with a message (the film then lacks that pass). */
+static int film_catch_up(render_run *r, gj_film_feed *feed, char *err, size_t errlen)
+{
+    const gj_spectral_sample *prev;
+    size_t prev_n;
+    int rc = gj_pass_readback_finish(&r->readback, &prev, &prev_n, err, errlen);
+    gj_film_feed_wait(feed);
+    if (prev) {
+        gj_film_feed_start(feed, prev, prev_n);
+        gj_film_feed_wait(feed);
+    }
+    return rc;
+}
+
 static void guide_samples(const gj_spectral_sample *s, size_t n, void *user)
 {
     gj_spectral_guide_add_samples(user, s, n);
@@ -511,6 +586,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     if (!rc)
         rc = gj_stages_build(&r.stages, cl, opts, stage_list, fused_path_loop(o, cl), o->local_size, prof, err, errlen);
     int retried = 0;
+    r.overlap_readback = overlap_readback(o, cl);
     if (!rc) {
         plan_slots(&r);
         rc = create_buffers(&r, scene, &g, prof, err, errlen);
@@ -519,6 +595,8 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     if (rc) goto out;
     gj_frame_setup(&r.fr, o, &g, r.num_pixels);
     if (prof) prof->slots = r.slots;
+    stats->readback = r.readback.queue ? GJ_READBACK_OVERLAP : GJ_READBACK_SERIAL;
+    stats->readback_pinned = (r.readback.pinned[0] != NULL) + (r.readback.pinned[1] != NULL);
 
     stats->setup_seconds = now_s() - t_setup;
     r.t0 = now_s();
@@ -538,22 +616,19 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         r.pass_first = o->first_sample + (unsigned)r.spp_done;
         rc = run_pass(&r, pass_samples, stats, prof, &finished, err, errlen);
         if (rc) {
+            /* the passes before it into the film, then new buffers */
+            char unused[256];
+            film_catch_up(&r, &feed, unused, sizeof unused);
             rc = retry_with_half_slots(&r, scene, &g, prof, rc, &retried, err, errlen);
             if (!rc) continue; /* the same pass again, on the new buffers */
         }
         if (rc || !finished) break;
         /* The AOVs of the same samples, with the pass's frame constants (before the next pass's). */
         if (o->aov && (rc = gj_aov_stage_run(&r.aov, &r.stages, o->aov, spp_pass, prof, err, errlen))) break;
-        gj_film_feed_wait(&feed); /* the previous pass is in the film: its buffer is free */
-        if (!spare) spare = malloc(r.max_pass_samples * sizeof *spare);
-        if (spare) {
-            gj_spectral_sample *filled = r.host_out;
-            r.host_out = spare;
-            spare = filled;
-            gj_film_feed_start(&feed, spare, pass_samples);
-        } else { /* no second buffer: the film is filled here */
-            gj_film_feed_start(&feed, r.host_out, pass_samples);
-            gj_film_feed_wait(&feed);
+        if (r.readback.queue) {
+            if ((rc = readback_pass(&r, &feed, pass_samples, err, errlen))) break;
+        } else {
+            feed_pass(&r, &feed, &spare, pass_samples);
         }
         r.spp_done += spp_pass;
         stats->passes++;
@@ -575,13 +650,13 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         int want = (int)(pass_rate * target / num_pixels);
         spp_pass = want < 1 ? 1 : want;
         if (o->checkpoint && o->checkpoint_s > 0 && tn - last_ckpt >= o->checkpoint_s && r.spp_done < o->spp) {
-            gj_film_feed_wait(&feed);
+            if ((rc = film_catch_up(&r, &feed, err, errlen))) break;
             o->checkpoint(film, o->user);
             last_ckpt = now_s();
         }
         if (o->interrupt && *o->interrupt) { stats->interrupted = 1; break; }
     }
-    gj_film_feed_wait(&feed);
+    if (!rc) rc = film_catch_up(&r, &feed, err, errlen);
     stats->seconds = now_s() - r.t0;
     stats->spp_done = r.spp_done;
     stats->samples = (uint64_t)r.spp_done * num_pixels;
@@ -594,7 +669,10 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     }
     if (!rc && stats->interrupted) rc = GJ_EXIT_INTERRUPTED;
 out:
-    gj_film_feed_wait(&feed);
+    {
+        char unused[256];
+        film_catch_up(&r, &feed, unused, sizeof unused); /* after an error: the passes read so far */
+    }
     free(spare);
     stats->gpu = g;
     release_run(&r);

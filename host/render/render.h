@@ -54,6 +54,9 @@ typedef struct gj_render_options {
     float spectral_guide_alpha;
     size_t local_size;          /* work-group size of the stages; 0: 64 */
     int path_loop;              /* GJ_PATH_LOOP_* (core/settings.h); 0: fused on CPUs, else the wavefront */
+    int readback;               /* GJ_READBACK_* (core/settings.h); 0: a pass's samples read beside the
+                                   next pass on GPUs and accelerators, after it on CPUs (single-device
+                                   renders; gj_render_devices reads after each pass) */
     int all_kernel_features;    /* 1: the program with every kernel feature group (GJPT_KERNEL_FEATURES=all) */
     const char *cl_options;     /* extra build options of the render program (experiments), or NULL */
     gj_env_options env;
@@ -81,6 +84,9 @@ typedef struct gj_render_stats {
     int interrupted, time_limited;
     uint64_t nonfinite;         /* samples written as 0 because they were NaN/Inf */
     int default_env;            /* the scene had no light: lit by a uniform white environment */
+    int readback;               /* how the passes came back: GJ_READBACK_SERIAL, or GJ_READBACK_OVERLAP
+                                   (pass_readback.h) with readback_pinned of its 2 host buffers pinned */
+    int readback_pinned;
     gj_scene_gpu gpu;           /* counts and sizes for --verbose (its buffers are released) */
 } gj_render_stats;
 

@@ -118,6 +118,25 @@ int gj_stages_bind(gj_stages *st, cl_mem state, cl_uint slots, cl_mem frame, cl_
     return 0;
 }
 
+/* The index of `out` in GJ_RENDER_ARGS (kernels/stages/kernel_args.h): state, slots, frame,
+ * counters, out. */
+#define GJ_ARG_OUT 4
+
+int gj_stages_bind_output(gj_stages *st, cl_mem out, char *err, size_t errlen)
+{
+    for (int which = 0; which <= GJ_STAGE_COUNT; which++) {
+        cl_kernel k = which < GJ_STAGE_COUNT ? st->k[which] : st->paths;
+        if (!k) continue;
+        cl_int s = clSetKernelArg(k, GJ_ARG_OUT, sizeof out, &out);
+        if (s != CL_SUCCESS) {
+            snprintf(err, errlen, "clSetKernelArg(%s, argument %d): %s",
+                     which < GJ_STAGE_COUNT ? stage_names[which] : "gj_paths", GJ_ARG_OUT, gj_cl_error_name(s));
+            return GJ_EXIT_OPENCL;
+        }
+    }
+    return 0;
+}
+
 int gj_stages_enqueue_kernel(gj_stages *st, cl_kernel k, const char *name, int profile_index, size_t global,
                              size_t local, gj_profile *prof, char *err, size_t errlen)
 {

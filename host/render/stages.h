@@ -39,6 +39,9 @@ int gj_stages_build(gj_stages *st, gj_cl *cl, const char *options, const char *c
 /* Binds the same arguments to every stage (the order of GJ_KERNEL_ARGS). */
 int gj_stages_bind(gj_stages *st, cl_mem state, cl_uint slots, cl_mem frame, cl_mem counters, cl_mem out,
                    const gj_device_buffers *buf, char *err, size_t errlen);
+/* Binds the pass's sample buffer `out` (GJ_RENDER_ARGS' fifth) to every stage that gj_stages_bind
+ * bound, the others' arguments kept (host/render/pass_readback.h: two buffers in turn). */
+int gj_stages_bind_output(gj_stages *st, cl_mem out, char *err, size_t errlen);
 /* Binds GJ_KERNEL_ARGS to kernel k (named `name` in messages), as gj_stages_bind does for the
  * stages; *next_arg (may be NULL) = the index of the first argument after them. */
 int gj_stages_bind_kernel(cl_kernel k, const char *name, cl_mem state, cl_uint slots, cl_mem frame,
