@@ -13,7 +13,11 @@
  *   stops the render with exit 4, the passes completed written with their state, and a
  *   message saying what to try; the render then resumes to the fault-free image;
  * - --devices: the device of the test opened twice, and split in two by device fission, each
- *   part rendering some of the passes, gives the one-device image bit for bit. */
+ *   part rendering some of the passes, gives the one-device image bit for bit;
+ * - a pass's samples read on the render's queue after it or beside the next pass
+ *   (GJPT_READBACK=serial / overlap, host/render/pass_readback.h; overlap is the default on GPUs
+ *   only) give the same image bit for bit, with checkpoints after every pass too; the SIGTERM and
+ *   device-fault cases above run in both modes. */
 #include <math.h>
 #include <setjmp.h>
 #include <signal.h>
@@ -113,9 +117,8 @@ static void test_resume_is_bit_exact(void **state)
 
 /* The case resume is for: a render stopped by SIGTERM (as Slurm's time limit sends) goes on
  * to the same image as one that was never stopped. */
-static void test_resume_after_sigterm(void **state)
+static void resume_after_sigterm(void)
 {
-    (void)state;
     char stopped[512], full[512], e[1024];
     path_in_dir(stopped, sizeof stopped, "stopped.exr");
     path_in_dir(full, sizeof full, "full_term.exr");
@@ -145,6 +148,19 @@ static void test_resume_after_sigterm(void **state)
     assert_int_equal(gj_test_run_child(g_render, g_dir, once, NULL, 0, 0), 0);
     int differ;
     assert_int_equal(max_ulps(full, stopped, &differ), 0);
+}
+
+/* The two ways of reading a pass back (the child renders inherit GJPT_READBACK). */
+static const char *const k_readback[2] = { "serial", "overlap" };
+
+static void test_resume_after_sigterm(void **state)
+{
+    (void)state;
+    for (int m = 0; m < 2; m++) {
+        setenv("GJPT_READBACK", k_readback[m], 1);
+        resume_after_sigterm();
+    }
+    unsetenv("GJPT_READBACK");
 }
 
 static void test_resume_refused(void **state)
@@ -226,9 +242,10 @@ static int render_with_fault(const char *fault, const char *const *args, char **
     return rc;
 }
 
-static void test_device_fault_retry(void **state)
+/* all: every case; else only a fault that stops the render after its first pass, with the
+ * wavefront (the case where a read of a finished pass may be in flight at the fault) */
+static void device_fault_retry(int all)
 {
-    (void)state;
     char clean[512], faulty[512];
     path_in_dir(clean, sizeof clean, "clean.exr");
     path_in_dir(faulty, sizeof faulty, "faulty.exr");
@@ -237,7 +254,7 @@ static void test_device_fault_retry(void **state)
                           "--seed", "5", "--quiet", "--checkpoint", "0", "--stokes", NULL};
     /* one launch fails, then one allocation: each retried once with half the slots */
     const char *faults[2] = {"launch:3", "alloc:1"};
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < 2 * all; k++) {
         char *err = NULL;
         int rc = render_with_fault(faults[k], args, &err);
         if (rc != 0 || !strstr(err, "retrying once with half the path slots (256 -> 128)"))
@@ -251,17 +268,19 @@ static void test_device_fault_retry(void **state)
     /* two allocations fail: exit 4 before any pass, nothing written, what to try said */
     remove(faulty);
     char *err = NULL;
-    assert_int_equal(render_with_fault("alloc:2", args, &err), 4);
-    assert_non_null(strstr(err, "try --slots 64"));
-    assert_non_null(strstr(err, "another device"));
-    free(err);
-    assert_int_not_equal(access(faulty, F_OK), 0);
+    if (all) {
+        assert_int_equal(render_with_fault("alloc:2", args, &err), 4);
+        assert_non_null(strstr(err, "try --slots 64"));
+        assert_non_null(strstr(err, "another device"));
+        free(err);
+        assert_int_not_equal(access(faulty, F_OK), 0);
+    }
     /* every launch from the Nth fails (after the first pass): exit 4, the passes done are kept
      * with their state, and the render goes on from them to the fault-free image. Both path
      * loops (docs/rendering.md): the wavefront's first pass here takes 5 launches an iteration
      * over ~8 iterations, the fused loop's one launch (256 slots x 16 paths per launch). */
     static const char *const loops[2][2] = { { "wavefront", "launch:100:1000000" }, { "fused", "launch:4:1000000" } };
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < (all ? 2 : 1); k++) {
         remove(faulty);
         setenv("GJPT_PATH_LOOP", loops[k][0], 1);
         int rc = render_with_fault(loops[k][1], args, &err);
@@ -278,6 +297,52 @@ static void test_device_fault_retry(void **state)
         int differ;
         assert_int_equal(max_ulps(clean, faulty, &differ), 0);
     }
+}
+
+static void test_device_fault_retry(void **state)
+{
+    (void)state;
+    for (int m = 0; m < 2; m++) { /* overlap: the case where it matters */
+        setenv("GJPT_READBACK", k_readback[m], 1);
+        device_fault_retry(m == 0);
+    }
+    unsetenv("GJPT_READBACK");
+}
+
+/* The same image, bit for bit, from the samples read after each pass and beside the next one,
+ * with no checkpoint and with one after every pass (each takes the read in flight into the
+ * film first); --verbose says which way the passes came back. */
+static void test_readback_modes(void **state)
+{
+    (void)state;
+    char serial[512], overlap[512];
+    path_in_dir(serial, sizeof serial, "readback_serial.exr");
+    path_in_dir(overlap, sizeof overlap, "readback_overlap.exr");
+    static const char *const said[2] = { "each pass's samples read after it, on the render's queue",
+                                         "each pass's samples read beside the next pass" };
+    /* serial, then overlap without checkpoints and with one after every pass */
+    for (int run = 0; run < 3; run++) {
+        const int m = run > 0, c = run == 2;
+        setenv("GJPT_READBACK", k_readback[m], 1);
+        const char *args[] = {g_cornell, "-o", m ? overlap : serial, "--spp", "48", "--slots", "256",
+                              "--width", "32", "--height", "32", "--seed", "5", "--quiet", "--stokes",
+                              "--verbose", "--checkpoint", c ? "0.000001" : "0", NULL};
+        char *err = NULL;
+        int rc = gj_test_run_child(g_render, g_dir, args, &err, 0, 0);
+        const char *p = strstr(err, " passes, ");
+        int passes = 0;
+        while (p && p > err && p[-1] >= '0' && p[-1] <= '9') p--;
+        if (p) passes = atoi(p);
+        if (rc != 0 || !strstr(err, said[m]) || passes < 2)
+            fprintf(stderr, "GJPT_READBACK=%s: exit %d, %d passes:\n%s\n", k_readback[m], rc, passes, err);
+        assert_int_equal(rc, 0);
+        assert_non_null(strstr(err, said[m]));
+        assert_true(passes >= 2); /* the first pass is one spp (256 slots), then the rest */
+        free(err);
+        int differ;
+        if (m) assert_int_equal(max_ulps(serial, overlap, &differ), 0);
+    }
+    unsetenv("GJPT_READBACK");
 }
 
 /* The device the suite runs this binary on (GJPT_DEVICE, an index), else 0. */
@@ -362,6 +427,7 @@ int main(void)
         cmocka_unit_test(test_resume_refused),
         cmocka_unit_test(test_merge_equals_one_render),
         cmocka_unit_test(test_device_fault_retry),
+        cmocka_unit_test(test_readback_modes),
         cmocka_unit_test(test_several_devices),
     };
     return cmocka_run_group_tests_name("cl_split_and_resume", tests, setup, teardown);
