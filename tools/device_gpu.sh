@@ -5,7 +5,9 @@
 #   2. `gjm eval` on the reference cases, float and double (accuracy on the GPU);
 #   3. the GJM benchmark, one case per work-item (closed form vs scaling and squaring,
 #      bench/bench_gjm.c);
-#   4. a profiled Cornell box render (render --profile);
+#   4. a profiled Cornell box render (render --profile), then the same box at 512x512 for 8 s
+#      twice, each pass's samples read after it and beside the next pass (GJPT_READBACK=serial,
+#      overlap: host/render/pass_readback.h), for the samples per second of each;
 #   5. the traversal benchmark (closest and any hit, the kit's Cornell box, primary and
 #      incoherent rays made by tools/device_kit.sh);
 #   6. the GJM benchmark with the lane programs too;
@@ -64,6 +66,10 @@ tail -n 4 "$out/gjm_float.txt" "$out/gjm_double.txt" >"$out/gjm.txt"
 step bench_gjm_scalar 120 $bin/bench_gjm --device "$dev" --items "${GJPT_BENCH_ITEMS:-1048576}" --scalar-only
 step cornell 90 $bin/render scenes/cornell_box.gltf -o /tmp/cornell_gpu.exr --spp 256 --device "$dev" \
     --profile --profile-json "$out/cornell_profile.json" --verbose --quiet
+for m in serial overlap; do   # the first builds the program without -cl-nv-verbose, the second loads it
+    GJPT_READBACK=$m step "readback_$m" 60 $bin/render scenes/cornell_box.gltf -o /tmp/cornell_$m.exr --spp 100000 \
+        --width 512 --height 512 --time-limit 8 --checkpoint 0 --device "$dev" --verbose --quiet
+done
 : >"$out/traversal.jsonl"
 if [ -f .device/traversal/cornell.tris ]; then
     for k in primary incoherent; do
@@ -83,6 +89,8 @@ json_text() { sed -e 's/\\/\\\\/g' -e 's/"/\\"/g' -e 's/\t/ /g' "$1" 2>/dev/null
     printf '  "bench_gjm_scalar": "%s",\n' "$(json_text "$out/bench_gjm_scalar.txt")"
     printf '  "bench_gjm": "%s",\n' "$(json_text "$out/bench_gjm.txt")"
     printf '  "cornell": "%s",\n' "$(json_text "$out/cornell.txt")"
+    printf '  "readback_serial": "%s",\n' "$(json_text "$out/readback_serial.txt")"
+    printf '  "readback_overlap": "%s",\n' "$(json_text "$out/readback_overlap.txt")"
     printf '  "cornell_profile": %s,\n' "$( [ -s "$out/cornell_profile.json" ] && cat "$out/cornell_profile.json" || echo null)"
     printf '  "traversal": [%s],\n' "$(paste -sd, "$out/traversal.jsonl")"
     printf '  "static_occupancy": %s,\n' "$( [ -s .device/occupancy_static.json ] && cat .device/occupancy_static.json || echo null)"
