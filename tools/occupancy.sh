@@ -33,8 +33,8 @@
 # NVIDIA GPUs (each its own build with -cl-nv-maxrregcount=N, passed on to ptxas as
 # --maxrregcount N; host/render/render.c): 128 and 96, or $OCC_NV_MAXRREG and
 # $OCC_NV_MAXRREG_WALK where set (empty: none). A spill is in the stack bytes and is named after
-# the table. The builds run in parallel ($OCC_JOBS at a time, default the CPU count); a build
-# that fails fails the run, its compiler's messages printed.
+# the table. The builds run in parallel ($OCC_JOBS at a time, default the CPU count; the longest
+# first, below); a build that fails fails the run, its compiler's messages printed.
 #
 #   tools/occupancy.sh [KERNEL_DIR] [JSON_OUT]     (default: kernels/, no JSON)
 # Needs clang-15, libclc-15, rocm-device-libs (Debian) and ptxas (PyPI nvidia-cuda-nvcc-cu12,
@@ -85,22 +85,33 @@ cap_of() {
     esac
 }
 
-# measure N ROW: the NVIDIA and AMD figures of row N into $tmp/N.{nv,amd}, lines
-# "arch name regs stack spill" and "gfx name vgprs scratch waves" (name: the row's, or for the
-# default program each kernel's). Its builds go through tools/gpu_build.sh into $GPU_BUILD_DIR,
-# where the compile check finds them. A build that fails: its log into $tmp/N.failed, status 2.
+# measure N ROW PART: for PART nv the NVIDIA figures of row N into $tmp/N.nv, lines
+# "arch name regs stack spill"; for PART gfx90a or gfx1030 that target's AMD figures into
+# $tmp/N.PART.amd, lines "gfx name vgprs scratch waves" (name: the row's, or for the default
+# program each kernel's). Its builds go through tools/gpu_build.sh into $GPU_BUILD_DIR, where
+# the compile check finds them. A build that fails: its log into $tmp/N.PART.failed, status 2.
 measure() {
-    local n=$1 name src kern opts
+    local n=$1 name src kern opts part=$3
     IFS='|' read -r name src kern opts <<<"$2"
     local o=() key log
     read -r -a o <<<"$opts"
     local s=$kdir/stages/$src.cl
-    fail_log() { { echo "occupancy: $1 failed (row $name):"; gpu_build_log "$2" | sed 's/^/      /'; } >"$tmp/$n.failed"; return 2; }
+    fail_log() { { echo "occupancy: $1 failed (row $name):"; gpu_build_log "$2" | sed 's/^/      /'; } >"$tmp/$n.$part.failed"; return 2; }
+    if [ "$part" != nv ]; then
+        key=$(gpu_build "$part" "$s" "$kdir" "${gpu_opts[@]}" "${o[@]}") ||
+            fail_log "clang-15 $part $s ${gpu_opts[*]} ${o[*]}" "$GPU_BUILD_DIR/$key.log" || return 2
+        sed -n 's/.*remark: *//p' "$GPU_BUILD_DIR/$key.log" | sed 's/ \[-Rpass.*//; s/^ *//' |
+            awk -v gfx="$part" -v row="$kern" -v name="$name" \
+                '/^Function Name:/ { k = $3 } /^VGPRs:/ { v[k] = $2 } /^ScratchSize/ { s[k] = $NF } /^Occupancy/ { o[k] = $NF }
+                 END { for (k in o) if (row == "" || k == row) print gfx, (row == "" ? k : name), v[k], s[k], o[k] }' \
+            >"$tmp/$n.$part.amd"
+        return 0
+    fi
     key=$(gpu_build nvptx "$s" "$kdir" "${gpu_opts[@]}" "${o[@]}") ||
         fail_log "clang-15 nvptx64 $s ${gpu_opts[*]} ${o[*]}" "$GPU_BUILD_DIR/$key.log" || return 2
-    # the default program for all four targets, a variant for sm_90 and gfx90a only
-    local nv_archs=sm_90 amd_archs=gfx90a
-    [ -z "$kern" ] && nv_archs="sm_80 sm_90" amd_archs="gfx90a gfx1030"
+    # the default program for sm_80 and sm_90, a variant for sm_90 only
+    local nv_archs=sm_90
+    [ -z "$kern" ] && nv_archs="sm_80 sm_90"
     for arch in $nv_archs; do
         # the default program: every other kernel uncapped, gj_shade under its cap (a build of its own)
         local runs=()
@@ -120,20 +131,28 @@ measure() {
                  END { for (k in reg) print arch, (row == "" ? k : name), reg[k], stack[k], spill[k] + 0 }' "$log"
         done
     done >"$tmp/$n.nv"
-    for gfx in $amd_archs; do
-        key=$(gpu_build $gfx "$s" "$kdir" "${gpu_opts[@]}" "${o[@]}") ||
-            fail_log "clang-15 $gfx $s ${gpu_opts[*]} ${o[*]}" "$GPU_BUILD_DIR/$key.log" || return 2
-        sed -n 's/.*remark: *//p' "$GPU_BUILD_DIR/$key.log" | sed 's/ \[-Rpass.*//; s/^ *//' |
-            awk -v gfx=$gfx -v row="$kern" -v name="$name" \
-                '/^Function Name:/ { k = $3 } /^VGPRs:/ { v[k] = $2 } /^ScratchSize/ { s[k] = $NF } /^Occupancy/ { o[k] = $NF }
-                 END { for (k in o) if (row == "" || k == row) print gfx, (row == "" ? k : name), v[k], s[k], o[k] }'
-    done >"$tmp/$n.amd"
 }
+# The jobs: each row's NVIDIA part (the PTX build and its ptxas runs) and one per AMD target
+# (the default program gfx90a and gfx1030, a variant gfx90a), $OCC_JOBS at a time, about the
+# longest first, so that the last to end are short and no core waits on one long build: the rows
+# from the last (the variants with the most code) to the first, within a row gfx90a, the PTX
+# part, gfx1030. Seconds on this project's 2-core VM: gj_shade:biaxial_pair's PTX 73 and
+# its gj_shade ptxas 158, its gfx90a build 132; :double_refraction's gfx90a 55-82, PTX 27-33
+# and ptxas 53; the default program's gj_shade ptxas 45 for each of sm_80 and sm_90; the other
+# builds 8-45. In one job per row (its PTX, its ptxas runs, then its AMD builds), in row order, the
+# table took 13.8 min with the compile check after it, and 11.1 min like this (the same builds,
+# 20.4 min of CPU on 2 cores).
+job_list=()
+for ((n = ${#rows[@]} - 1; n >= 0; n--)); do
+    job_list+=("$n gfx90a" "$n nv")
+    [ -z "$(cut -d'|' -f3 <<<"${rows[$n]}")" ] && job_list+=("$n gfx1030")
+done
 jobs_max=${OCC_JOBS:-$(nproc 2>/dev/null || echo 2)}
 fail=0
-for n in "${!rows[@]}"; do
+for j in "${job_list[@]}"; do
+    read -r n part <<<"$j"
     while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || fail=1; done
-    measure "$n" "${rows[$n]}" &
+    measure "$n" "${rows[$n]}" "$part" &
 done
 for p in $(jobs -p); do wait "$p" || fail=1; done
 if [ $fail != 0 ] || ls "$tmp"/*.failed >/dev/null 2>&1; then
