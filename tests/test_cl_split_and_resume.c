@@ -16,8 +16,9 @@
  *   part rendering some of the passes, gives the one-device image bit for bit;
  * - a pass's samples read on the render's queue after it or beside the next pass
  *   (GJPT_READBACK=serial / overlap, host/render/pass_readback.h; overlap is the default on GPUs
- *   only) give the same image bit for bit, with checkpoints after every pass too; the SIGTERM and
- *   device-fault cases above run in both modes. */
+ *   only) give the same image bit for bit, with checkpoints after every pass too; a failed read
+ *   (GJPT_FAULT_INJECT read:2) keeps the passes before it, and the render resumes from them to
+ *   that image; the SIGTERM and device-fault cases above run in both modes. */
 #include <math.h>
 #include <setjmp.h>
 #include <signal.h>
@@ -342,6 +343,30 @@ static void test_readback_modes(void **state)
         int differ;
         if (m) assert_int_equal(max_ulps(serial, overlap, &differ), 0);
     }
+    /* the second read fails (the last pass's, waited for at the end): exit 3, the passes before
+     * it written with their state, and the render resumed to the same image */
+    remove(overlap);
+    const char *args[] = {g_cornell, "-o", overlap, "--spp", "48", "--slots", "256", "--width", "32", "--height",
+                          "32", "--seed", "5", "--quiet", "--stokes", "--checkpoint", "0", NULL};
+    char *err = NULL;
+    int rc = render_with_fault("read:2", args, &err);
+    if (rc != 3 || !strstr(err, "go on with --resume")) fprintf(stderr, "read:2: exit %d:\n%s\n", rc, err);
+    assert_int_equal(rc, 3);
+    const char *said_done = strstr(err, "render: the ");
+    int said_spp = said_done ? atoi(said_done + strlen("render: the ")) : -1;
+    free(err);
+    char range[64], e[512];
+    if (gj_exr_read_string_attr(overlap, "gjpt/sampleRanges", range, sizeof range, e, sizeof e)) fail_msg("%s", e);
+    int done = strncmp(range, "0:", 2) == 0 ? atoi(range + 2) : -1;
+    if (done <= 0 || done >= 48 || said_spp != done)
+        fprintf(stderr, "read:2: sample ranges %s, \"the %d spp completed\"\n", range, said_spp);
+    assert_true(done > 0 && done < 48);
+    assert_int_equal(said_spp, done); /* the render's count leaves the lost pass out too */
+    const char *resume[] = {g_cornell, "-o", overlap, "--spp", "48", "--slots", "256", "--width", "32", "--height",
+                            "32", "--seed", "5", "--quiet", "--stokes", "--checkpoint", "0", "--resume", overlap, NULL};
+    assert_int_equal(gj_test_run_child(g_render, g_dir, resume, NULL, 0, 0), 0);
+    int differ;
+    assert_int_equal(max_ulps(serial, overlap, &differ), 0);
     unsetenv("GJPT_READBACK");
 }
 

@@ -153,6 +153,8 @@ void gj_settings_from_env(gj_settings *s)
             s->fault_launch_count = b;
         } else if (sscanf(v, "alloc:%lu", &a) == 1) {
             s->fault_alloc_count = a;
+        } else if (sscanf(v, "read:%lu", &a) == 1) {
+            s->fault_read = a;
         }
     }
 }

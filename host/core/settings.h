@@ -58,8 +58,9 @@ typedef struct gj_settings {
     char gjm_extra_options[1024];           /* GJM_EXTRA_OPTS: extra build options of the gjm tool's kernels */
     /* GJPT_FAULT_INJECT (tests of the device-fault retry): "launch:N[:K]" makes kernel launches
        N..N+K-1 of a render (from 1; K default 1) fail with CL_OUT_OF_RESOURCES, "alloc:K" the
-       first K path-state allocations with CL_MEM_OBJECT_ALLOCATION_FAILURE. */
-    unsigned long fault_launch, fault_launch_count, fault_alloc_count;
+       first K path-state allocations with CL_MEM_OBJECT_ALLOCATION_FAILURE, "read:N" the Nth
+       pass read beside the next pass (host/render/pass_readback.h) with CL_OUT_OF_RESOURCES. */
+    unsigned long fault_launch, fault_launch_count, fault_alloc_count, fault_read;
 } gj_settings;
 
 /* The defaults: the installed tree next to the binary, else the compiled-in source tree; no

@@ -36,12 +36,13 @@ int gj_pass_readback_create(gj_pass_readback *rb, const gj_cl *cl, cl_mem first_
     }
     rb->out[0] = first_out;
     rb->capacity = capacity;
+    rb->fault_read = cl->settings.fault_read;
     return 0;
 }
 
-cl_mem gj_pass_readback_target(const gj_pass_readback *rb)
+cl_mem gj_pass_readback_other(const gj_pass_readback *rb)
 {
-    return rb->out[rb->write];
+    return rb->out[1 - rb->write];
 }
 
 int gj_pass_readback_start(gj_pass_readback *rb, size_t n, char *err, size_t errlen)
@@ -79,6 +80,7 @@ int gj_pass_readback_finish(gj_pass_readback *rb, const gj_spectral_sample **sam
     clReleaseEvent(rb->read);
     rb->read = NULL;
     if (st == CL_SUCCESS && status < 0) st = status;
+    if (++rb->reads == rb->fault_read) st = CL_OUT_OF_RESOURCES; /* injected (GJPT_FAULT_INJECT) */
     if (st != CL_SUCCESS) {
         snprintf(err, errlen, "reading the samples: %s", gj_cl_error_name(st));
         return GJ_EXIT_OPENCL;

@@ -9,9 +9,10 @@
  * NVIDIA's OpenCL guide gives as the fast path for device-to-host copies (malloc where that
  * fails). The reads are in pass order, so the film takes the same samples in the same order.
  *
- * Use: gj_pass_readback_create, then after each finished pass gj_pass_readback_start (the read
- * of the buffer just written; the kernels are then bound to the other), and
- * gj_pass_readback_finish to wait for the read in flight and take its samples. */
+ * Use: gj_pass_readback_create (the kernels write the caller's buffer first), then after each
+ * finished pass gj_pass_readback_finish (wait for the read in flight and take its samples), the
+ * kernels bound to gj_pass_readback_other, and gj_pass_readback_start (the read of the buffer
+ * just written). */
 #ifndef GJ_PASS_READBACK_H
 #define GJ_PASS_READBACK_H
 
@@ -32,6 +33,8 @@ typedef struct gj_pass_readback {
     cl_event read;                 /* the read in flight, NULL when none */
     int read_buffer;               /* its buffer */
     size_t read_samples;           /* its sample count */
+    unsigned long reads;           /* reads finished so far */
+    unsigned long fault_read;      /* the read that fails (GJPT_FAULT_INJECT read:N; 0: none) */
 } gj_pass_readback;
 
 /* Makes the second device buffer (first_out, the render's, is the first; it stays the
@@ -39,11 +42,12 @@ typedef struct gj_pass_readback {
  * the device or the host has no room or no second queue (nothing is kept: the render reads on
  * its own queue). */
 int gj_pass_readback_create(gj_pass_readback *rb, const gj_cl *cl, cl_mem first_out, size_t capacity);
-/* The buffer the kernels are to write (bind it to them). */
-cl_mem gj_pass_readback_target(const gj_pass_readback *rb);
-/* Starts reading the n samples the kernels wrote into the target buffer, whose kernels have
- * all finished (the render's queue was read after them); no read may be in flight. The target
- * becomes the other buffer. Returns 0, or GJ_EXIT_OPENCL with a message. */
+/* The buffer that the kernels write once the next read starts (the one they do not write now):
+ * bind it to them before gj_pass_readback_start. */
+cl_mem gj_pass_readback_other(const gj_pass_readback *rb);
+/* Starts reading the n samples the kernels wrote into the buffer they write now, whose kernels
+ * have all finished (the render's queue was read after them); no read may be in flight. They
+ * write the other buffer from then on. Returns 0, or GJ_EXIT_OPENCL with a message (nothing started). */
 int gj_pass_readback_start(gj_pass_readback *rb, size_t n, char *err, size_t errlen);
 /* Waits for the read in flight: *samples and *n are its samples on the host (valid until the
  * second gj_pass_readback_start after it), or NULL and 0 when none was in flight. Returns 0,

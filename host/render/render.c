@@ -81,6 +81,7 @@ typedef struct render_run {
     gj_spectral_sample *host_out;   /* the pass's samples read on the render's queue (NULL with readback) */
     int overlap_readback;       /* 1: the samples read beside the next pass (readback), if it can be made */
     gj_pass_readback readback;  /* its queue and buffers (readback.queue NULL: not used) */
+    int read_spp;               /* spp of the pass whose read is in flight (counted in spp_done) */
     size_t num_pixels, total_samples, slots, slots_quantum, max_pass_samples;
     int max_spp_pass;
     gj_frame fr;
@@ -216,8 +217,8 @@ static int retry_with_half_slots(render_run *r, const gj_scene *scene, const gj_
 }
 
 /* One pass of pass_samples samples: wavefront iterations until every sample of the pass is
- * done (*finished = 1, the samples in r->host_out, or with r->readback on the device in its
- * target buffer), or until an interrupt or the time limit
+ * done (*finished = 1, the samples in r->host_out, or with r->readback in the device buffer the
+ * kernels wrote), or until an interrupt or the time limit
  * stops it (*finished = 0: the pass is discarded). */
 static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, gj_profile *prof, int *finished,
                     char *err, size_t errlen)
@@ -313,7 +314,7 @@ static int run_pass(render_run *r, size_t pass_samples, gj_render_stats *stats, 
             r->progress.last = tn;
         }
     }
-    if (r->readback.queue) { /* read beside the next pass (render_passes) */
+    if (r->readback.queue) { /* read beside the next pass (gj_render: readback_pass) */
         *finished = 1;
         return 0;
     }
@@ -348,12 +349,6 @@ static int film_threads(cl_device_type type)
     return cores > 2 ? (int)(cores - 1) : 1;
 }
 
-/* 1: the paths are followed by the fused kernel (kernels/stages/paths.cl): on CPUs, unless
- * GJPT_PATH_LOOP says otherwise. A CPU runs one work-item at a time per core, so the
- * wavefront's coherence buys nothing there, while each of its five launches per segment streams
- * every slot's state through the caches; the fused loop keeps a slot's state in the core's
- * cache from the camera ray to the sample (glass_metal on PoCL: bench/chroma.md). GPUs keep the
- * wavefront: each stage's registers, not the largest stage's for all. */
 /* Whether a pass's samples are read beside the next pass (pass_readback.h): on GPUs and
  * accelerators, where the copy holds the device, unless GJPT_READBACK says otherwise. On a CPU
  * device the copy is a memcpy beside the kernels' threads, and the second buffer costs host
@@ -364,6 +359,12 @@ static int overlap_readback(const gj_render_options *o, const gj_cl *cl)
     return !(cl->type & CL_DEVICE_TYPE_CPU);
 }
 
+/* 1: the paths are followed by the fused kernel (kernels/stages/paths.cl): on CPUs, unless
+ * GJPT_PATH_LOOP says otherwise. A CPU runs one work-item at a time per core, so the
+ * wavefront's coherence buys nothing there, while each of its five launches per segment streams
+ * every slot's state through the caches; the fused loop keeps a slot's state in the core's
+ * cache from the camera ray to the sample (glass_metal on PoCL: bench/chroma.md). GPUs keep the
+ * wavefront: each stage's registers, not the largest stage's for all. */
 static int fused_path_loop(const gj_render_options *o, const gj_cl *cl)
 {
     if (o->path_loop) return o->path_loop == GJ_PATH_LOOP_FUSED;
@@ -418,11 +419,6 @@ static int program_options(const gj_render_options *o, const gj_cl *cl, const gj
     return 0;
 }
 
-/* ---- the wavelength guide (--spectral-guide) ------------------------------------------------
- * A pilot render of o->spectral_guide_spp samples per pixel with its own seed (a hash of the
- * render's: the guide is a function of scene, options and seed only, so resumed, split and
- * multi-device renders see the same guide), its samples reduced to the guide's table
- * (host/film/spectral_guide.h), which replaces the scene's wl_guide buffer (off: one 0). */
 /* Without r->readback: the pass's samples, read into r->host_out, go to the film's thread
  * (film_feed.h), and host_out takes the other host buffer (*spare, made at the first pass). */
 static void feed_pass(render_run *r, gj_film_feed *feed, gj_spectral_sample **spare, size_t pass_samples)
@@ -440,37 +436,50 @@ static void feed_pass(render_run *r, gj_film_feed *feed, gj_spectral_sample **sp
     }
 }
 
-/* With r->readback: the pass just finished on the device goes to the film in two steps beside
- * the passes after it. Its read starts now, and the pass before it, whose read ran beside this
- * one, goes to the film's thread (film_feed.h): the film takes the passes in order, one pass
- * behind the device. Returns 0, or an error code with a message. */
-static int readback_pass(render_run *r, gj_film_feed *feed, size_t pass_samples, char *err, size_t errlen)
+/* With r->readback: the read in flight (the pass before) waited for and its samples handed to
+ * the film's thread (film_feed.h). A failed read takes its pass out of r->spp_done: the film
+ * holds samples 0 .. spp_done - 1 of every pixel whatever happens. */
+static int readback_take(render_run *r, gj_film_feed *feed, char *err, size_t errlen)
 {
     const gj_spectral_sample *prev;
     size_t prev_n;
     int rc = gj_pass_readback_finish(&r->readback, &prev, &prev_n, err, errlen);
     gj_film_feed_wait(feed); /* the pass before that is in the film: its host buffer is free */
-    if (prev) gj_film_feed_start(feed, prev, prev_n);
+    if (rc) r->spp_done -= r->read_spp;
+    else if (prev) gj_film_feed_start(feed, prev, prev_n);
+    r->read_spp = 0;
+    return rc;
+}
+
+/* With r->readback: the pass of spp_pass just finished on the device goes to the film in two
+ * steps beside the passes after it. The pass before it, whose read ran beside this one, goes to
+ * the film's thread, the kernels are bound to the other device buffer and this pass's read
+ * starts: the film takes the passes in order, one behind the device. Returns 0, or an error code
+ * with a message (no read then in flight). */
+static int readback_pass(render_run *r, gj_film_feed *feed, size_t pass_samples, int spp_pass, char *err,
+                         size_t errlen)
+{
+    int rc = readback_take(r, feed, err, errlen);
+    if (!rc) rc = gj_stages_bind_output(&r->stages, gj_pass_readback_other(&r->readback), err, errlen);
     if (!rc) rc = gj_pass_readback_start(&r->readback, pass_samples, err, errlen);
-    if (!rc) rc = gj_stages_bind_output(&r->stages, gj_pass_readback_target(&r->readback), err, errlen);
+    if (!rc) r->read_spp = spp_pass;
     return rc;
 }
 
 /* Every finished pass in the film: the read in flight (r->readback) added, and the film's
- * thread done. Returns 0, or an error code with a message (the film then lacks that pass). */
+ * thread done. Returns 0, or an error code with a message (spp_done then without that pass). */
 static int film_catch_up(render_run *r, gj_film_feed *feed, char *err, size_t errlen)
 {
-    const gj_spectral_sample *prev;
-    size_t prev_n;
-    int rc = gj_pass_readback_finish(&r->readback, &prev, &prev_n, err, errlen);
+    int rc = readback_take(r, feed, err, errlen);
     gj_film_feed_wait(feed);
-    if (prev) {
-        gj_film_feed_start(feed, prev, prev_n);
-        gj_film_feed_wait(feed);
-    }
     return rc;
 }
 
+/* ---- the wavelength guide (--spectral-guide) ------------------------------------------------
+ * A pilot render of o->spectral_guide_spp samples per pixel with its own seed (a hash of the
+ * render's: the guide is a function of scene, options and seed only, so resumed, split and
+ * multi-device renders see the same guide), its samples reduced to the guide's table
+ * (host/film/spectral_guide.h), which replaces the scene's wl_guide buffer (off: one 0). */
 static void guide_samples(const gj_spectral_sample *s, size_t n, void *user)
 {
     gj_spectral_guide_add_samples(user, s, n);
@@ -626,7 +635,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         /* The AOVs of the same samples, with the pass's frame constants (before the next pass's). */
         if (o->aov && (rc = gj_aov_stage_run(&r.aov, &r.stages, o->aov, spp_pass, prof, err, errlen))) break;
         if (r.readback.queue) {
-            if ((rc = readback_pass(&r, &feed, pass_samples, err, errlen))) break;
+            if ((rc = readback_pass(&r, &feed, pass_samples, spp_pass, err, errlen))) break;
         } else {
             feed_pass(&r, &feed, &spare, pass_samples);
         }
@@ -656,7 +665,11 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         }
         if (o->interrupt && *o->interrupt) { stats->interrupted = 1; break; }
     }
-    if (!rc) rc = film_catch_up(&r, &feed, err, errlen);
+    {
+        char unused[256];
+        int crc = rc ? film_catch_up(&r, &feed, unused, sizeof unused) : film_catch_up(&r, &feed, err, errlen);
+        if (!rc) rc = crc;
+    }
     stats->seconds = now_s() - r.t0;
     stats->spp_done = r.spp_done;
     stats->samples = (uint64_t)r.spp_done * num_pixels;
@@ -671,7 +684,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
 out:
     {
         char unused[256];
-        film_catch_up(&r, &feed, unused, sizeof unused); /* after an error: the passes read so far */
+        film_catch_up(&r, &feed, unused, sizeof unused); /* a failed set-up: nothing in flight */
     }
     free(spare);
     stats->gpu = g;
