@@ -15,8 +15,8 @@
  * - --devices: the device of the test opened twice, and split in two by device fission, each
  *   part rendering some of the passes, gives the one-device image bit for bit;
  * - a pass's samples read on the render's queue after it or beside the next pass
- *   (GJPT_READBACK=serial / overlap, host/render/pass_readback.h; overlap is the default on GPUs
- *   only) give the same image bit for bit, with checkpoints after every pass too; a failed read
+ *   (GJPT_READBACK=serial / overlap, host/render/pass_readback.h; overlap is the default on
+ *   devices other than CPUs) give the same image bit for bit, with checkpoints after every pass too; a failed read
  *   (GJPT_FAULT_INJECT read:2) keeps the passes before it, and the render resumes from them to
  *   that image; the SIGTERM and device-fault cases above run in both modes. */
 #include <math.h>

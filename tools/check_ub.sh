@@ -34,11 +34,14 @@ for scene in scenes/*.gltf; do
     [ $rc -eq 0 ] || cat "$tmp/$name.out" >>"$tmp/$name.log"
     report "$name" "$tmp/$name.log" $rc
 done
-echo "check-ub: the GPU variant of the stages (-DGJ_TARGET_GPU: the GPU traversal and shadow)"
+# with the GPUs' read-back too (GJPT_READBACK=overlap: the kernels write two sample buffers in
+# turn; Oclgrind's device is every type at once, CPU included, so the host picks serial there by
+# default): 2 spp, two passes of one at 64 slots
+echo "check-ub: the GPU variant of the stages (-DGJ_TARGET_GPU: the GPU traversal and shadow; the read-back beside the next pass)"
 for scene in scenes/cornell_box.gltf scenes/polarizers.gltf scenes/metal_spheres.gltf; do
     name="$(basename "$scene" .gltf) (GPU variant)"
-    GJPT_CL_OPTIONS=-DGJ_TARGET_GPU oclgrind "${checks[@]}" --log "$tmp/gpu.log" "$build/render" "$scene" \
-        --width 8 --height 8 --spp 1 --slots 64 -o "$tmp/gpu.exr" >"$tmp/gpu.out" 2>&1
+    GJPT_CL_OPTIONS=-DGJ_TARGET_GPU GJPT_READBACK=overlap oclgrind "${checks[@]}" --log "$tmp/gpu.log" "$build/render" \
+        "$scene" --width 8 --height 8 --spp 2 --slots 64 -o "$tmp/gpu.exr" >"$tmp/gpu.out" 2>&1
     rc=$?
     [ $rc -eq 0 ] || cat "$tmp/gpu.out" >>"$tmp/gpu.log"
     report "$name" "$tmp/gpu.log" $rc

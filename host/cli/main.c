@@ -812,8 +812,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "render: setup %.2f s, %d spp in %d passes, %.2f s, %.3f Msamples/s\n", st.setup_seconds,
                     st.spp_done, st.passes, st.seconds, st.samples / 1e6 / (st.seconds > 0 ? st.seconds : 1e-9));
             if (st.readback == GJ_READBACK_OVERLAP)
-                fprintf(stderr, "render: each pass's samples read beside the next pass (%d of 2 host buffers pinned)\n",
-                        st.readback_pinned);
+                fprintf(stderr, "render: each pass's samples read beside the next pass (%d of 2 host buffers "
+                        "CL_MEM_ALLOC_HOST_PTR)\n", st.readback_pinned);
             else if (st.readback == GJ_READBACK_SERIAL)
                 fprintf(stderr, "render: each pass's samples read after it, on the render's queue\n");
         }

@@ -45,7 +45,7 @@ cl_mem gj_pass_readback_other(const gj_pass_readback *rb)
     return rb->out[1 - rb->write];
 }
 
-int gj_pass_readback_start(gj_pass_readback *rb, size_t n, char *err, size_t errlen)
+int gj_pass_readback_start(gj_pass_readback *rb, size_t n, cl_event after, char *err, size_t errlen)
 {
     int b = rb->write;
     if (rb->read || n > rb->capacity) {
@@ -53,7 +53,7 @@ int gj_pass_readback_start(gj_pass_readback *rb, size_t n, char *err, size_t err
         return GJ_EXIT_OPENCL;
     }
     cl_int st = clEnqueueReadBuffer(rb->queue, rb->out[b], CL_FALSE, 0, n * sizeof(gj_spectral_sample), rb->host[b],
-                                    0, NULL, &rb->read);
+                                    after ? 1 : 0, after ? &after : NULL, &rb->read);
     if (st == CL_SUCCESS) st = clFlush(rb->queue); /* start it now, not at the wait */
     if (st != CL_SUCCESS) {
         if (rb->read) clReleaseEvent(rb->read);
@@ -77,6 +77,8 @@ int gj_pass_readback_finish(gj_pass_readback *rb, const gj_spectral_sample **sam
     cl_int status = CL_COMPLETE;
     if (st == CL_SUCCESS)
         st = clGetEventInfo(rb->read, CL_EVENT_COMMAND_EXECUTION_STATUS, sizeof status, &status, NULL);
+    else
+        clFinish(rb->queue); /* the wait itself failed: no copy may still write host memory */
     clReleaseEvent(rb->read);
     rb->read = NULL;
     if (st == CL_SUCCESS && status < 0) st = status;

@@ -1,6 +1,7 @@
 /* A pass's samples read back from the device beside the next pass (host/render/render.c).
  *
- * Read on the render's queue, the samples of a pass (24 bytes each, up to 4M samples: 100 MB)
+ * Read on the render's queue, the samples of a pass (24 bytes each; 4M samples, 100 MB, unless
+ * the image has more pixels)
  * hold the device until they are on the host, and a GPU renders a pass of 4M simple samples in
  * about the time that PCIe takes to carry them. So on GPUs and accelerators the kernels write
  * two device buffers in turn, and a command queue of its own reads the finished pass's buffer
@@ -8,6 +9,8 @@
  * CL_MEM_ALLOC_HOST_PTR buffers, mapped once: pinned where the implementation pins them, which
  * NVIDIA's OpenCL guide gives as the fast path for device-to-host copies (malloc where that
  * fails). The reads are in pass order, so the film takes the same samples in the same order.
+ * Each read waits for an event of the render's queue (a marker after the pass), as OpenCL
+ * orders commands of two queues only through events (OpenCL 1.2, 5.13 and appendix A.1).
  *
  * Use: gj_pass_readback_create (the kernels write the caller's buffer first), then after each
  * finished pass gj_pass_readback_finish (wait for the read in flight and take its samples), the
@@ -45,10 +48,11 @@ int gj_pass_readback_create(gj_pass_readback *rb, const gj_cl *cl, cl_mem first_
 /* The buffer that the kernels write once the next read starts (the one they do not write now):
  * bind it to them before gj_pass_readback_start. */
 cl_mem gj_pass_readback_other(const gj_pass_readback *rb);
-/* Starts reading the n samples the kernels wrote into the buffer they write now, whose kernels
- * have all finished (the render's queue was read after them); no read may be in flight. They
- * write the other buffer from then on. Returns 0, or GJ_EXIT_OPENCL with a message (nothing started). */
-int gj_pass_readback_start(gj_pass_readback *rb, size_t n, char *err, size_t errlen);
+/* Starts reading the n samples the kernels wrote into the buffer they write now, after the
+ * event `after` (of the render's queue, behind the pass's kernels; NULL: none); no read may be
+ * in flight. They write the other buffer from then on. Returns 0, or GJ_EXIT_OPENCL with a
+ * message (nothing started). */
+int gj_pass_readback_start(gj_pass_readback *rb, size_t n, cl_event after, char *err, size_t errlen);
 /* Waits for the read in flight: *samples and *n are its samples on the host (valid until the
  * second gj_pass_readback_start after it), or NULL and 0 when none was in flight. Returns 0,
  * or GJ_EXIT_OPENCL with a message. */

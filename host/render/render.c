@@ -437,16 +437,22 @@ static void feed_pass(render_run *r, gj_film_feed *feed, gj_spectral_sample **sp
 }
 
 /* With r->readback: the read in flight (the pass before) waited for and its samples handed to
- * the film's thread (film_feed.h). A failed read takes its pass out of r->spp_done: the film
- * holds samples 0 .. spp_done - 1 of every pixel whatever happens. */
-static int readback_take(render_run *r, gj_film_feed *feed, char *err, size_t errlen)
+ * the film's thread (film_feed.h). A failed read takes its pass out of r->spp_done and
+ * stats->passes: the film holds samples 0 .. spp_done - 1 of every pixel whatever happens (the
+ * AOV film, --aov, keeps that pass's first hits and the next one's: an image of the exit-3 render
+ * only, as a resume refuses --aov). */
+static int readback_take(render_run *r, gj_film_feed *feed, gj_render_stats *stats, char *err, size_t errlen)
 {
     const gj_spectral_sample *prev;
     size_t prev_n;
     int rc = gj_pass_readback_finish(&r->readback, &prev, &prev_n, err, errlen);
     gj_film_feed_wait(feed); /* the pass before that is in the film: its host buffer is free */
-    if (rc) r->spp_done -= r->read_spp;
-    else if (prev) gj_film_feed_start(feed, prev, prev_n);
+    if (rc && r->read_spp) {
+        r->spp_done -= r->read_spp;
+        stats->passes--;
+    } else if (prev) {
+        gj_film_feed_start(feed, prev, prev_n);
+    }
     r->read_spp = 0;
     return rc;
 }
@@ -456,21 +462,29 @@ static int readback_take(render_run *r, gj_film_feed *feed, char *err, size_t er
  * the film's thread, the kernels are bound to the other device buffer and this pass's read
  * starts: the film takes the passes in order, one behind the device. Returns 0, or an error code
  * with a message (no read then in flight). */
-static int readback_pass(render_run *r, gj_film_feed *feed, size_t pass_samples, int spp_pass, char *err,
-                         size_t errlen)
+static int readback_pass(render_run *r, gj_film_feed *feed, gj_render_stats *stats, size_t pass_samples,
+                         int spp_pass, char *err, size_t errlen)
 {
-    int rc = readback_take(r, feed, err, errlen);
+    int rc = readback_take(r, feed, stats, err, errlen);
     if (!rc) rc = gj_stages_bind_output(&r->stages, gj_pass_readback_other(&r->readback), err, errlen);
-    if (!rc) rc = gj_pass_readback_start(&r->readback, pass_samples, err, errlen);
+    /* the read after a marker behind the pass's kernels: the order of two queues is an event's
+     * (the marker is complete already, the counters having been read after those kernels) */
+    cl_event pass_done = NULL;
+    if (!rc && clEnqueueMarkerWithWaitList(r->cl->queue, 0, NULL, &pass_done) != CL_SUCCESS) {
+        snprintf(err, errlen, "clEnqueueMarkerWithWaitList after the pass failed");
+        rc = GJ_EXIT_OPENCL;
+    }
+    if (!rc) rc = gj_pass_readback_start(&r->readback, pass_samples, pass_done, err, errlen);
+    if (pass_done) clReleaseEvent(pass_done);
     if (!rc) r->read_spp = spp_pass;
     return rc;
 }
 
 /* Every finished pass in the film: the read in flight (r->readback) added, and the film's
  * thread done. Returns 0, or an error code with a message (spp_done then without that pass). */
-static int film_catch_up(render_run *r, gj_film_feed *feed, char *err, size_t errlen)
+static int film_catch_up(render_run *r, gj_film_feed *feed, gj_render_stats *stats, char *err, size_t errlen)
 {
-    int rc = readback_take(r, feed, err, errlen);
+    int rc = readback_take(r, feed, stats, err, errlen);
     gj_film_feed_wait(feed);
     return rc;
 }
@@ -604,8 +618,6 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     if (rc) goto out;
     gj_frame_setup(&r.fr, o, &g, r.num_pixels);
     if (prof) prof->slots = r.slots;
-    stats->readback = r.readback.queue ? GJ_READBACK_OVERLAP : GJ_READBACK_SERIAL;
-    stats->readback_pinned = (r.readback.pinned[0] != NULL) + (r.readback.pinned[1] != NULL);
 
     stats->setup_seconds = now_s() - t_setup;
     r.t0 = now_s();
@@ -626,8 +638,9 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         rc = run_pass(&r, pass_samples, stats, prof, &finished, err, errlen);
         if (rc) {
             /* the passes before it into the film, then new buffers */
-            char unused[256];
-            film_catch_up(&r, &feed, unused, sizeof unused);
+            char read_err[256];
+            if (film_catch_up(&r, &feed, stats, read_err, sizeof read_err))
+                fprintf(stderr, "%srender: %s; that pass is rendered again\n", o->progress ? "\n" : "", read_err);
             rc = retry_with_half_slots(&r, scene, &g, prof, rc, &retried, err, errlen);
             if (!rc) continue; /* the same pass again, on the new buffers */
         }
@@ -635,7 +648,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         /* The AOVs of the same samples, with the pass's frame constants (before the next pass's). */
         if (o->aov && (rc = gj_aov_stage_run(&r.aov, &r.stages, o->aov, spp_pass, prof, err, errlen))) break;
         if (r.readback.queue) {
-            if ((rc = readback_pass(&r, &feed, pass_samples, spp_pass, err, errlen))) break;
+            if ((rc = readback_pass(&r, &feed, stats, pass_samples, spp_pass, err, errlen))) break;
         } else {
             feed_pass(&r, &feed, &spare, pass_samples);
         }
@@ -659,7 +672,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
         int want = (int)(pass_rate * target / num_pixels);
         spp_pass = want < 1 ? 1 : want;
         if (o->checkpoint && o->checkpoint_s > 0 && tn - last_ckpt >= o->checkpoint_s && r.spp_done < o->spp) {
-            if ((rc = film_catch_up(&r, &feed, err, errlen))) break;
+            if ((rc = film_catch_up(&r, &feed, stats, err, errlen))) break;
             o->checkpoint(film, o->user);
             last_ckpt = now_s();
         }
@@ -667,9 +680,12 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
     }
     {
         char unused[256];
-        int crc = rc ? film_catch_up(&r, &feed, unused, sizeof unused) : film_catch_up(&r, &feed, err, errlen);
+        int crc = rc ? film_catch_up(&r, &feed, stats, unused, sizeof unused)
+                     : film_catch_up(&r, &feed, stats, err, errlen);
         if (!rc) rc = crc;
     }
+    stats->readback = r.readback.queue ? GJ_READBACK_OVERLAP : GJ_READBACK_SERIAL; /* after any retry */
+    stats->readback_pinned = (r.readback.pinned[0] != NULL) + (r.readback.pinned[1] != NULL);
     stats->seconds = now_s() - r.t0;
     stats->spp_done = r.spp_done;
     stats->samples = (uint64_t)r.spp_done * num_pixels;
@@ -684,7 +700,7 @@ int gj_render(gj_cl *cl, const gj_scene *scene, const gj_render_options *o, gj_f
 out:
     {
         char unused[256];
-        film_catch_up(&r, &feed, unused, sizeof unused); /* a failed set-up: nothing in flight */
+        film_catch_up(&r, &feed, stats, unused, sizeof unused); /* after a failed set-up; else nothing left */
     }
     free(spare);
     stats->gpu = g;

@@ -85,7 +85,8 @@ typedef struct gj_render_stats {
     uint64_t nonfinite;         /* samples written as 0 because they were NaN/Inf */
     int default_env;            /* the scene had no light: lit by a uniform white environment */
     int readback;               /* how the passes came back: GJ_READBACK_SERIAL, or GJ_READBACK_OVERLAP
-                                   (pass_readback.h) with readback_pinned of its 2 host buffers pinned */
+                                   (pass_readback.h) with readback_pinned of its 2 host buffers
+                                   CL_MEM_ALLOC_HOST_PTR (pinned where the implementation pins them) */
     int readback_pinned;
     gj_scene_gpu gpu;           /* counts and sizes for --verbose (its buffers are released) */
 } gj_render_stats;
