@@ -718,7 +718,10 @@ out:
  * same order as on one device and the image equals a one-device render of the same samples bit
  * for bit when the devices compute alike (the same implementation; PoCL's CPU device opened
  * twice or split by fission). A pass that was stopped (interrupt, time limit, a device fault)
- * ends the render at its first sample: the passes after it are dropped. */
+ * ends the render at its first sample: the passes after it are dropped. No device takes a pass
+ * before every device has its program and buffers (as Cycles' multi-device loads every device's
+ * kernels first): a device whose build ran late would otherwise find the samples all handed out
+ * and render none, and a set-up that fails stops the render before any pass. */
 
 typedef struct pass_done {
     unsigned int first, spp;
@@ -754,6 +757,8 @@ struct multi_render {
     gj_progress progress;
     int passes, ndev;
     int film_threads;           /* film_threads: 1 if any device is a CPU */
+    int ready;                  /* workers whose set-up has ended, well or not */
+    pthread_cond_t all_ready;   /* ready == ndev, or stop */
 };
 
 /* Adds the pending passes that continue the film, in sample order. Called with the lock. */
@@ -805,6 +810,12 @@ static void *device_worker_main(void *arg)
         if (w->rc) w->rc = retry_with_half_slots(r, m->scene, &w->g, NULL, w->rc, &retried, w->err, sizeof w->err);
     }
     if (!w->rc) gj_frame_setup(&r->fr, &w->o, &w->g, r->num_pixels);
+    pthread_mutex_lock(&m->lock); /* the start line: every device set up, or the render stopped */
+    m->ready++;
+    if (w->rc) m->stop = 1;
+    pthread_cond_broadcast(&m->all_ready);
+    while (m->ready < m->ndev && !m->stop) pthread_cond_wait(&m->all_ready, &m->lock);
+    pthread_mutex_unlock(&m->lock);
     r->t0 = m->t0;
     int spp_pass = (int)((r->slots + num_pixels - 1) / num_pixels);
     while (!w->rc) {
@@ -901,6 +912,7 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
     multi_render m;
     memset(&m, 0, sizeof m);
     pthread_mutex_init(&m.lock, NULL);
+    pthread_cond_init(&m.all_ready, NULL);
     m.o = o;
     m.scene = scene;
     m.film = film;
@@ -940,6 +952,7 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
             rc = GJ_EXIT_OPENCL;
             pthread_mutex_lock(&m.lock);
             m.stop = 1;
+            pthread_cond_broadcast(&m.all_ready);
             pthread_mutex_unlock(&m.lock);
             break;
         }
@@ -985,6 +998,7 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
         release_run(&w[i].r);
         if (w[i].uploaded) gj_scene_gpu_release(&w[i].g);
     }
+    pthread_cond_destroy(&m.all_ready);
     pthread_mutex_destroy(&m.lock);
     free(w);
     return rc;
