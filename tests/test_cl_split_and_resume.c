@@ -116,15 +116,24 @@ static void test_resume_is_bit_exact(void **state)
                   (const char *[]){g_cornell, "-o", resumed, "--spp", "9", "--resume", full, NULL});
 }
 
+/* The device the test runs on (GJPT_DEVICE, else 0), as --devices names it. */
+static const char *test_device(void)
+{
+    const char *d = getenv("GJPT_DEVICE");
+    return d && *d ? d : "0";
+}
+
 /* The case resume is for: a render stopped by SIGTERM (as Slurm's time limit sends) goes on
  * to the same image as one that was never stopped. */
-static void resume_after_sigterm(void)
+/* devices: NULL, or the --devices list that the stopped render runs on (the resume and the
+ * render in one go run on the test's device). */
+static void resume_after_sigterm(const char *devices)
 {
     char stopped[512], full[512], e[1024];
     path_in_dir(stopped, sizeof stopped, "stopped.exr");
     path_in_dir(full, sizeof full, "full_term.exr");
     const char *args[] = {g_cornell, "-o", stopped, "--spp", "1000000", "--width", "8", "--height", "8", "--seed", "5",
-                          "--quiet", "--stokes", NULL};
+                          "--quiet", "--stokes", devices ? "--devices" : NULL, devices, NULL};
     char *err = NULL;
     int rc = gj_test_run_child(g_render, g_dir, args, &err, 2.5, SIGTERM);
     if (rc != 143) fprintf(stderr, "exit %d:\n%s\n", rc, err);
@@ -159,9 +168,13 @@ static void test_resume_after_sigterm(void **state)
     (void)state;
     for (int m = 0; m < 2; m++) {
         setenv("GJPT_READBACK", k_readback[m], 1);
-        resume_after_sigterm();
+        resume_after_sigterm(NULL);
     }
     unsetenv("GJPT_READBACK");
+    /* stopped on two devices: the film holds the passes of both in sample order */
+    char twice[64];
+    snprintf(twice, sizeof twice, "%s,%s", test_device(), test_device());
+    resume_after_sigterm(twice);
 }
 
 static void test_resume_refused(void **state)
@@ -371,12 +384,6 @@ static void test_readback_modes(void **state)
 }
 
 /* The device the suite runs this binary on (GJPT_DEVICE, an index), else 0. */
-static const char *test_device(void)
-{
-    const char *d = getenv("GJPT_DEVICE");
-    return d && *d ? d : "0";
-}
-
 /* Samples per pixel that device i rendered, from --verbose's "render: device i (...): N spp". */
 static int device_spp(const char *err, int i)
 {
