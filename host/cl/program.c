@@ -6,6 +6,7 @@
 #include "cl/quirks.h"
 
 #include <errno.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,9 +15,14 @@
 
 #define MAX_INCLUDE_DEPTH 32
 
-static gj_build_stats g_stats;
+/* Atomic: the workers of several devices (render --devices) build their programs at once. */
+static atomic_int g_compiled, g_cache_hits;
 
-gj_build_stats gj_cl_build_stats(void) { return g_stats; }
+gj_build_stats gj_cl_build_stats(void)
+{
+    gj_build_stats s = {atomic_load(&g_compiled), atomic_load(&g_cache_hits)};
+    return s;
+}
 
 char *gj_read_file(const char *path, size_t *size)
 {
@@ -360,7 +366,7 @@ int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, 
                  (unsigned long long)key.b);
         cl_program prog = load_cached(cl, file, opts);
         if (prog) {
-            g_stats.cache_hits++;
+            atomic_fetch_add(&g_cache_hits, 1);
             free(src.p);
             *out = prog;
             return 0;
@@ -374,7 +380,7 @@ int gj_cl_build_program_flags(gj_cl *cl, const char *path, const char *options, 
     free(src.p);
     if (gj_cl_fail(st, "clCreateProgramWithSource", err, errlen))
         return 1;
-    g_stats.compiled++;
+    atomic_fetch_add(&g_compiled, 1);
     st = clBuildProgram(prog, 1, &cl->device, opts, NULL, NULL);
     if (st != CL_SUCCESS) {
         print_build_log(cl, prog, full);
