@@ -403,11 +403,13 @@ static void test_several_devices(void **state)
     snprintf(twice, sizeof twice, "%s,%s", test_device(), test_device());
     snprintf(halves, sizeof halves, "%s/2", test_device());
     render_expect(0, NULL, (const char *[]){g_cornell, "-o", one, "--spp", "1500", "--slots", "256", "--stokes", NULL});
-    const char *specs[2] = {twice, halves};
-    for (int k = 0; k < 2; k++) {
-        const char *args[] = {"--width", W, "--height", H, "--seed", "5", "--quiet", "--checkpoint", "0", g_cornell,
-                              "-o", split, "--spp", "1500", "--slots", "256", "--stokes", "--verbose", "--devices",
-                              specs[k], NULL};
+    /* the device twice, split in two, and twice with a checkpoint after every pass (written by
+     * the film's thread while the devices render) */
+    const char *specs[3] = {twice, halves, twice};
+    for (int k = 0; k < 3; k++) {
+        const char *args[] = {"--width", W, "--height", H, "--seed", "5", "--quiet", "--checkpoint",
+                              k == 2 ? "0.000001" : "0", g_cornell, "-o", split, "--spp", "1500", "--slots", "256",
+                              "--stokes", "--verbose", "--devices", specs[k], NULL};
         char *err = NULL;
         int rc = gj_test_run_child(g_render, g_dir, args, &err, 0, 0);
         int a = device_spp(err, 0), b = device_spp(err, 1);

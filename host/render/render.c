@@ -721,14 +721,24 @@ out:
  * ends the render at its first sample: the passes after it are dropped. No device takes a pass
  * before every device has its program and buffers (as Cycles' multi-device loads every device's
  * kernels first): a device whose build ran late would otherwise find the samples all handed out
- * and render none, and a set-up that fails stops the render before any pass. */
+ * and render none, and a set-up that fails stops the render before any pass.
+ *
+ * The film is filled by a thread of its own (film_main), as film_feed.h does for one device: a
+ * worker hands its pass over and starts the next one at once, where adding it to the film (and
+ * the checkpoints that the film's thread writes) held the lock that every device needs for its
+ * next range, so that all of them waited for each reduction. At most FILM_QUEUE_PER_DEVICE
+ * passes per device wait for the film's thread; a worker with a pass to hand over waits below
+ * that, so a film slower than the devices bounds their host memory instead of growing it. */
 
 typedef struct pass_done {
     unsigned int first, spp;
     gj_spectral_sample *samples;
     size_t n;
-    struct pass_done *next;     /* sorted by first */
+    struct pass_done *next;     /* pending: sorted by first; to_film: in the film's order */
 } pass_done;
+
+/* Passes per device that may wait for the film's thread. */
+#define FILM_QUEUE_PER_DEVICE 2
 
 typedef struct multi_render multi_render;
 
@@ -750,8 +760,14 @@ struct multi_render {
     const gj_scene *scene;
     gj_film *film;
     unsigned int next, end;     /* the next sample to hand out, the end of the render's samples */
+    unsigned int handed;        /* samples o->first_sample .. handed - 1 are in the film or in to_film */
     unsigned int committed;     /* the film holds samples o->first_sample .. committed - 1 */
-    pass_done *pending;         /* finished passes not yet in the film (a gap before them) */
+    pass_done *pending;         /* finished passes not yet handed to the film (a gap before them) */
+    pass_done *to_film, **to_film_tail; /* handed to the film's thread, in order */
+    int to_film_count;
+    int film_done;              /* no more passes will be handed over: the film's thread ends */
+    pthread_cond_t film_wake;   /* to_film has a pass, or film_done */
+    pthread_cond_t film_took;   /* the film's thread took a pass (room in to_film) */
     int stop;                   /* no more passes: interrupt, time limit, a failed device */
     double t0, last_ckpt;
     gj_progress progress;
@@ -761,33 +777,65 @@ struct multi_render {
     pthread_cond_t all_ready;   /* ready == ndev, or stop */
 };
 
-/* Adds the pending passes that continue the film, in sample order. Called with the lock. */
-static void commit_passes(multi_render *m)
+/* Hands the pending passes that continue the film to the film's thread, in sample order.
+ * Called with the lock. */
+static void hand_passes(multi_render *m)
 {
-    const gj_render_options *o = m->o;
-    while (m->pending && m->pending->first == m->committed) {
+    while (m->pending && m->pending->first == m->handed) {
         pass_done *p = m->pending;
         m->pending = p->next;
+        p->next = NULL;
+        *m->to_film_tail = p;
+        m->to_film_tail = &p->next;
+        m->to_film_count++;
+        m->handed += p->spp;
+    }
+    pthread_cond_signal(&m->film_wake);
+}
+
+/* The film's thread: adds the passes handed over, one at a time and in order, outside the lock,
+ * then counts them, prints the progress and writes the checkpoints (only this thread touches the
+ * film while the workers run). */
+static void *film_main(void *arg)
+{
+    multi_render *m = arg;
+    const gj_render_options *o = m->o;
+    size_t num_pixels = (size_t)o->width * o->height;
+    pthread_mutex_lock(&m->lock);
+    for (;;) {
+        while (!m->to_film && !m->film_done) pthread_cond_wait(&m->film_wake, &m->lock);
+        pass_done *p = m->to_film;
+        if (!p) break;
+        m->to_film = p->next;
+        if (!m->to_film) m->to_film_tail = &m->to_film;
+        m->to_film_count--;
+        pthread_cond_broadcast(&m->film_took);
+        pthread_mutex_unlock(&m->lock);
         if (o->on_samples) o->on_samples(p->samples, p->n, o->user);
         gj_film_add_samples_threads(m->film, p->samples, p->n, m->film_threads);
         if (o->spectral) gj_spectral_film_add_samples(o->spectral, p->samples, p->n);
+        pthread_mutex_lock(&m->lock);
         m->committed += p->spp;
         m->passes++;
+        int more = m->committed < m->end;
+        pthread_mutex_unlock(&m->lock);
         free(p->samples);
         free(p);
         double tn = now_s();
-        size_t num_pixels = (size_t)o->width * o->height;
         double done = (double)(m->committed - o->first_sample) * num_pixels;
         if (o->progress && (!m->progress.lines || tn - m->progress.last > 10.0)) {
             gj_progress_print(&m->progress, done, (double)o->spp * num_pixels, (double)num_pixels,
                               done / fmax(tn - m->t0, 1e-9), tn - m->t0, 0);
             m->progress.last = tn;
         }
-        if (o->checkpoint && o->checkpoint_s > 0 && tn - m->last_ckpt >= o->checkpoint_s && m->committed < m->end) {
+        if (o->checkpoint && o->checkpoint_s > 0 && tn - m->last_ckpt >= o->checkpoint_s && more) {
             o->checkpoint(m->film, o->user);
             m->last_ckpt = now_s();
         }
+        pthread_mutex_lock(&m->lock);
     }
+    pthread_mutex_unlock(&m->lock);
+    return NULL;
 }
 
 static void *device_worker_main(void *arg)
@@ -861,11 +909,13 @@ static void *device_worker_main(void *arg)
         }
         pthread_mutex_lock(&m->lock);
         if (p) {
+            /* room in the film's queue first (the film's thread always makes progress) */
+            while (m->to_film_count >= FILM_QUEUE_PER_DEVICE * m->ndev) pthread_cond_wait(&m->film_took, &m->lock);
             pass_done **at = &m->pending;
             while (*at && (*at)->first < p->first) at = &(*at)->next;
             p->next = *at;
             *at = p;
-            commit_passes(m);
+            hand_passes(m);
             w->spp_done += spp_pass;
             w->passes++;
         } else {
@@ -913,10 +963,13 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
     memset(&m, 0, sizeof m);
     pthread_mutex_init(&m.lock, NULL);
     pthread_cond_init(&m.all_ready, NULL);
+    pthread_cond_init(&m.film_wake, NULL);
+    pthread_cond_init(&m.film_took, NULL);
     m.o = o;
     m.scene = scene;
     m.film = film;
-    m.next = m.committed = o->first_sample;
+    m.next = m.handed = m.committed = o->first_sample;
+    m.to_film_tail = &m.to_film;
     m.end = o->first_sample + (unsigned)o->spp;
     m.ndev = ndev;
     m.film_threads = GJ_FILM_MAX_THREADS;
@@ -946,6 +999,15 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
     m.t0 = m.last_ckpt = now_s();
     m.progress.lines = o->progress == 2;
     m.progress.last = m.t0;
+    pthread_t film_thread;
+    int film_running = 0;
+    if (!rc) {
+        if (pthread_create(&film_thread, NULL, film_main, &m)) {
+            snprintf(err, errlen, "render: cannot start the film's thread");
+            rc = GJ_EXIT_OPENCL;
+        } else
+            film_running = 1;
+    }
     for (int i = 0; i < ndev && !rc; i++) {
         if (pthread_create(&w[i].thread, NULL, device_worker_main, &w[i])) {
             snprintf(err, errlen, "render: cannot start a thread for device %d", i);
@@ -960,6 +1022,13 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
     }
     for (int i = 0; i < ndev; i++)
         if (w[i].running) pthread_join(w[i].thread, NULL);
+    if (film_running) { /* the passes handed over go into the film */
+        pthread_mutex_lock(&m.lock);
+        m.film_done = 1;
+        pthread_cond_signal(&m.film_wake);
+        pthread_mutex_unlock(&m.lock);
+        pthread_join(film_thread, NULL);
+    }
     for (int i = 0; i < ndev; i++) {
         if (!rc && w[i].rc) {
             rc = w[i].rc;
@@ -998,6 +1067,8 @@ int gj_render_devices(gj_cl *const *cls, int ndev, const gj_scene *scene, const 
         release_run(&w[i].r);
         if (w[i].uploaded) gj_scene_gpu_release(&w[i].g);
     }
+    pthread_cond_destroy(&m.film_took);
+    pthread_cond_destroy(&m.film_wake);
     pthread_cond_destroy(&m.all_ready);
     pthread_mutex_destroy(&m.lock);
     free(w);
