@@ -32,6 +32,9 @@ ALL_CFLAGS   := -std=c11 $(WARN) $(DEFS) $(INCLUDES) $(OPENEXR_CFLAGS) $(CFLAGS)
 ALL_CXXFLAGS := -std=c++17 $(WARN) $(DEFS) $(INCLUDES) $(CXXFLAGS)
 LDLIBS   := -ltinygltf -lOpenEXRCore-3_1 -lcjson -lOpenCL -lstdc++ -lpthread -lm
 SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+# ThreadSanitizer: the render built again with it (build/tsan/render) for tests/threads_test.sh,
+# the film's, read-back's and devices' threads of a render.
+TSAN     := -fsanitize=thread -fno-omit-frame-pointer
 
 # Host library: every host source except the programs' mains.
 MAINS      := host/cli/main.c host/tools/gjm/main.c
@@ -39,6 +42,7 @@ HOST_C     := $(filter-out $(MAINS),$(shell find host -name '*.c' | sort))
 HOST_CXX   := $(shell find host -name '*.cpp' | sort)
 LIB_OBJ    := $(HOST_C:%.c=$(BUILD)/obj/%.o) $(HOST_CXX:%.cpp=$(BUILD)/obj/%.o)
 SANLIB_OBJ := $(HOST_C:%.c=$(BUILD)/san/%.o) $(HOST_CXX:%.cpp=$(BUILD)/san/%.o)
+TSANLIB_OBJ := $(HOST_C:%.c=$(BUILD)/tsan/%.o) $(HOST_CXX:%.cpp=$(BUILD)/tsan/%.o)
 
 # Tests: test_host_*.c are pure host code (also run under the sanitizers);
 # test_cl_*.c drive kernels on an OpenCL device (PoCL in CI).
@@ -76,6 +80,13 @@ $(BUILD)/san/%.o: %.cpp | $(DEPS_OK)
 	@mkdir -p $(@D)
 	$(CXX) $(ALL_CXXFLAGS) $(SAN) -O1 -MMD -MP -c $< -o $@
 
+$(BUILD)/tsan/%.o: %.c | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(TSAN) -O1 -MMD -MP -c $< -o $@
+$(BUILD)/tsan/%.o: %.cpp | $(DEPS_OK)
+	@mkdir -p $(@D)
+	$(CXX) $(ALL_CXXFLAGS) $(TSAN) -O1 -MMD -MP -c $< -o $@
+
 $(BUILD)/libgjpt.a: $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
@@ -83,8 +94,16 @@ $(BUILD)/libgjpt_san.a: $(SANLIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
+# the generated sources are tables (no code to instrument): their plain objects
+$(BUILD)/libgjpt_tsan.a: $(TSANLIB_OBJ) $(BUILD)/obj/gen/spectral/cie_tables.o $(BUILD)/obj/gen/scene/optics_schemas.o \
+                         $(BUILD)/obj/gen/spectral/metal_tables.o
+	@rm -f $@
+	ar rcs $@ $^
+
 $(BUILD)/render: $(BUILD)/obj/host/cli/main.o $(BUILD)/libgjpt.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+$(BUILD)/tsan/render: $(BUILD)/tsan/host/cli/main.o $(BUILD)/libgjpt_tsan.a
+	$(CC) $(CFLAGS) $(TSAN) $^ $(LDLIBS) -o $@
 $(BUILD)/gjm: $(BUILD)/obj/host/tools/gjm/main.o $(BUILD)/libgjpt.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
@@ -101,7 +120,7 @@ $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(BUILD)/libgjpt.a
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
-test-build: all $(TEST_BINS) $(SAN_BINS) $(BUILD)/tools/exr_means $(BUILD)/tools/exr_diff
+test-build: all $(TEST_BINS) $(SAN_BINS) $(BUILD)/tools/exr_means $(BUILD)/tools/exr_diff $(BUILD)/tsan/render
 
 # The suite: every test binary (the kernel tests on every OpenCL implementation found, with
 # Intel's CPU runtime installed into .venv by tools/install_opencl_runtimes.sh; CI sets
@@ -112,8 +131,9 @@ OPENCL_VENDORS := $(BUILD)/opencl-vendors
 # CI sets GJPT_REQUIRE_CLIENTS=1 so that a failed install fails) reading gjpt's output.
 CLIENT_TESTS := $(sort $(wildcard tests/clients/test_*.py))
 # End-to-end shell tests (exit 77: skipped, with the reason printed); tests/install_test.sh: make
-# install into a temporary prefix, the installed render with the source tree hidden.
-SHELL_TESTS := tests/slurm_test.sh tests/load_test.sh tests/install_test.sh
+# install into a temporary prefix, the installed render with the source tree hidden;
+# tests/threads_test.sh: the render's threads under ThreadSanitizer (build/tsan/render).
+SHELL_TESTS := tests/slurm_test.sh tests/load_test.sh tests/install_test.sh tests/threads_test.sh
 # Every EXR the suite writes is kept here (emptied first) for tests/clients/test_every_exr_opens.py.
 TEST_EXR_DIR := $(BUILD)/test-exr
 test: test-build
