@@ -35,6 +35,9 @@ SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-r
 # ThreadSanitizer: the render built again with it (build/tsan/render) for tests/threads_test.sh,
 # the film's, read-back's and devices' threads of a render.
 TSAN     := -fsanitize=thread -fno-omit-frame-pointer
+# Whether $(CC) links a ThreadSanitizer program (not every compiler and target has its runtime):
+# without, test-build leaves build/tsan/render out and the test is skipped.
+TSAN_OK  := $(shell echo 'int main(void){return 0;}' | $(CC) -fsanitize=thread -x c - -o /dev/null 2>/dev/null && echo 1)
 
 # Host library: every host source except the programs' mains.
 MAINS      := host/cli/main.c host/tools/gjm/main.c
@@ -120,7 +123,7 @@ $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(BUILD)/libgjpt.a
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
-test-build: all $(TEST_BINS) $(SAN_BINS) $(BUILD)/tools/exr_means $(BUILD)/tools/exr_diff $(BUILD)/tsan/render
+test-build: all $(TEST_BINS) $(SAN_BINS) $(BUILD)/tools/exr_means $(BUILD)/tools/exr_diff $(if $(TSAN_OK),$(BUILD)/tsan/render)
 
 # The suite: every test binary (the kernel tests on every OpenCL implementation found, with
 # Intel's CPU runtime installed into .venv by tools/install_opencl_runtimes.sh; CI sets

@@ -383,7 +383,6 @@ static void test_readback_modes(void **state)
     unsetenv("GJPT_READBACK");
 }
 
-/* The device the suite runs this binary on (GJPT_DEVICE, an index), else 0. */
 /* Samples per pixel that device i rendered, from --verbose's "render: device i (...): N spp". */
 static int device_spp(const char *err, int i)
 {

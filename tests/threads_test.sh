@@ -9,20 +9,22 @@
 # libintelocl.so, none in gjpt's code). Exit 77 (skipped) without PoCL, or where ThreadSanitizer
 # cannot run (its "unexpected memory mapping" on kernels with more address randomisation than it
 # knows, tried once more without randomisation first).
-#   TSAN_RENDER (default $BUILD/tsan/render, BUILD default build)
+#   TSAN_RENDER (default $BUILD/tsan/render, BUILD default build; the Makefile builds it where the
+#   compiler has ThreadSanitizer, else the test is skipped)
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-render=${TSAN_RENDER:-$root/${BUILD:-build}/tsan/render}
-[ -x "$render" ] || { echo "threads test: no $render (make test-build)"; exit 1; }
+build=${BUILD:-build}
+[[ $build == /* ]] || build=$root/$build
+render=${TSAN_RENDER:-$build/tsan/render}
+if [ ! -x "$render" ]; then
+  echo "threads test: skipped: no $render (make test-build makes it where \$CC has -fsanitize=thread)"
+  exit 77
+fi
 tmp=$(mktemp -d /tmp/gjpt-threads.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 scene=$root/tests/data/render/cornell.gltf
 export TSAN_OPTIONS="halt_on_error=0 exitcode=66 ${TSAN_OPTIONS:-}"
 
-if ! "$render" --list-devices 2>/dev/null | grep -q '^platform: Portable Computing Language'; then
-  echo "threads test: skipped: no PoCL device"
-  exit 77
-fi
 run=("$render")
 if ! "${run[@]}" --version > "$tmp/probe.log" 2>&1; then
   if grep -q 'unexpected memory mapping' "$tmp/probe.log" && command -v setarch > /dev/null &&
@@ -32,6 +34,11 @@ if ! "${run[@]}" --version > "$tmp/probe.log" 2>&1; then
     echo "threads test: skipped: ThreadSanitizer cannot run here: $(head -3 "$tmp/probe.log")"
     exit 77
   fi
+fi
+devices=$("${run[@]}" --list-devices 2>&1)
+if ! grep -q '^platform: Portable Computing Language' <<<"$devices"; then
+  echo "threads test: skipped: no PoCL device"
+  exit 77
 fi
 
 fails=0

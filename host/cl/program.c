@@ -275,9 +275,16 @@ static void store_cached(cl_program prog, const char *file)
         return;
     unsigned char *bins[1] = {bin};
     if (clGetProgramInfo(prog, CL_PROGRAM_BINARIES, sizeof bins, bins, NULL) == CL_SUCCESS) {
-        char tmp[4300]; /* file (< 4200) + ".<pid>.tmp" */
-        snprintf(tmp, sizeof tmp, "%s.%ld.tmp", file, (long)getpid());
-        FILE *f = fopen(tmp, "wb");
+        /* a temporary file of this writer's own (mkstemp): two processes, or the workers of
+         * one render --devices, may store the same entry at once */
+        char tmp[4300]; /* file (< 4200) + ".XXXXXX.tmp" */
+        snprintf(tmp, sizeof tmp, "%s.XXXXXX.tmp", file);
+        int fd = mkstemps(tmp, 4);
+        FILE *f = fd >= 0 ? fdopen(fd, "wb") : NULL;
+        if (!f && fd >= 0) {
+            close(fd);
+            remove(tmp);
+        }
         if (f) {
             int ok = fwrite(bin, 1, size, f) == size;
             ok = (fclose(f) == 0) && ok;

@@ -726,9 +726,11 @@ out:
  * The film is filled by a thread of its own (film_main), as film_feed.h does for one device: a
  * worker hands its pass over and starts the next one at once, where adding it to the film (and
  * the checkpoints that the film's thread writes) held the lock that every device needs for its
- * next range, so that all of them waited for each reduction. At most FILM_QUEUE_PER_DEVICE
- * passes per device wait for the film's thread; a worker with a pass to hand over waits below
- * that, so a film slower than the devices bounds their host memory instead of growing it. */
+ * next range, so that all of them waited for each reduction. A worker with a pass to hand over
+ * waits while FILM_QUEUE_PER_DEVICE passes per device wait for the film's thread, so a film
+ * slower than the devices holds the devices back instead of filling the host's memory. (The
+ * passes behind a gap, waiting for an earlier pass of a slower device, are not counted: each is
+ * about a second of one device's work, and the gap closes when that pass ends.) */
 
 typedef struct pass_done {
     unsigned int first, spp;
@@ -781,6 +783,7 @@ struct multi_render {
  * Called with the lock. */
 static void hand_passes(multi_render *m)
 {
+    if (!(m->pending && m->pending->first == m->handed)) return;
     while (m->pending && m->pending->first == m->handed) {
         pass_done *p = m->pending;
         m->pending = p->next;
