@@ -783,7 +783,6 @@ struct multi_render {
  * Called with the lock. */
 static void hand_passes(multi_render *m)
 {
-    if (!(m->pending && m->pending->first == m->handed)) return;
     while (m->pending && m->pending->first == m->handed) {
         pass_done *p = m->pending;
         m->pending = p->next;
@@ -793,7 +792,7 @@ static void hand_passes(multi_render *m)
         m->to_film_count++;
         m->handed += p->spp;
     }
-    pthread_cond_signal(&m->film_wake);
+    if (m->to_film) pthread_cond_signal(&m->film_wake);
 }
 
 /* The film's thread: adds the passes handed over, one at a time and in order, outside the lock,
